@@ -1,0 +1,70 @@
+/* bench_eval — time one design's quasi-static evaluation (12 band forces, 6
+ * stresses, fatigue life, eps_DF, eps_S, constraints), median over runs.
+ * Baseline in the same run: the evaluation with the damper (valve network,
+ * GSL workspaces) built once and reused, so the ratio shows the set-up cost.
+ * Not a test: run on demand, e.g. build/bench/bench_eval [runs]. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "case_io.h"
+#include "evaluate.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+int main(int argc, char **argv)
+{
+    int runs = argc > 1 ? atoi(argv[1]) : 2000;
+    if (runs < 10)
+        runs = 10;
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    if (case_io_load_default(c, &e) != SO_OK) {
+        fprintf(stderr, "%s\n", e.msg);
+        return 1;
+    }
+    const int level[6] = {3, 7, 3, 4, 1, 8};
+    design_t d;
+    case_design_from_levels(c, level, &d, NULL);
+    double *t_full = malloc(sizeof(double) * (size_t)runs);
+    double *t_reuse = malloc(sizeof(double) * (size_t)runs);
+    damper_t *dm = NULL;
+    damper_create(c, &d, &dm, NULL);
+    eval_qs_t r;
+    double sink = 0;
+    for (int i = 0; i < runs; i++) {
+        double t0 = now();
+        evaluate_quasi_static(c, &d, &r, NULL);
+        double t1 = now();
+        evaluate_quasi_static_with(c, &d, dm, &r, NULL);
+        double t2 = now();
+        t_full[i] = t1 - t0;
+        t_reuse[i] = t2 - t1;
+        sink += r.eps_df;
+    }
+    qsort(t_full, (size_t)runs, sizeof(double), cmp);
+    qsort(t_reuse, (size_t)runs, sizeof(double), cmp);
+    double mf = t_full[runs / 2], mr = t_reuse[runs / 2];
+    printf("quasi-static evaluation of #19 (18 operating points), %d runs, one core\n", runs);
+    printf("  create + evaluate:  median %8.1f us  (p10 %.1f, p90 %.1f)\n", mf * 1e6,
+           t_full[runs / 10] * 1e6, t_full[runs * 9 / 10] * 1e6);
+    printf("  evaluate (reused):  median %8.1f us  (baseline)\n", mr * 1e6);
+    printf("  ratio create+evaluate / baseline: %.3f\n", mf / mr);
+    printf("  (checksum %.6g)\n", sink / runs);
+    damper_free(dm);
+    free(t_full);
+    free(t_reuse);
+    free(c);
+    return 0;
+}

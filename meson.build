@@ -1,0 +1,53 @@
+project('shockopt', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c17', 'warning_level=3', 'buildtype=release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_DEFAULT_SOURCE', '-DSHOCKOPT_VERSION="@0@"'.format(meson.project_version()),
+  language : 'c')
+
+m_dep = cc.find_library('m')
+thread_dep = dependency('threads')
+gsl_dep = dependency('gsl')
+config_dep = dependency('libconfig')
+fftw_dep = dependency('fftw3')
+ncurses_dep = dependency('ncursesw')
+cmocka_dep = dependency('cmocka', required : false)
+sundials_dep = dependency('SUNDIALS', method : 'cmake',
+  modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
+
+inc = include_directories('model', 'opt', 'src', 'ui')
+
+# model/: physics, no I/O beyond stdio, no ncurses, no globals
+model_lib = static_library('shockmodel',
+  'model/err.c', 'model/case.c', 'model/fluid.c', 'model/orifice.c',
+  'model/valve_stack.c', 'model/valve_net.c', 'model/damper.c',
+  'model/fatigue.c', 'model/objectives.c', 'model/evaluate.c', 'model/fit.c',
+  include_directories : inc,
+  dependencies : [gsl_dep, m_dep])
+model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
+  dependencies : [gsl_dep, m_dep])
+
+# The built-in case is share/cases/paper.cfg compiled in.
+embed = executable('embed', 'src/embed.c', native : true)
+default_case_c = custom_target('default_case',
+  input : 'share/cases/paper.cfg',
+  output : 'default_case.c',
+  command : [embed, 'shockopt_default_case', '@INPUT@', '@OUTPUT@'])
+
+caseio_lib = static_library('shockcaseio',
+  'src/case_io.c', 'src/csv.c', default_case_c,
+  include_directories : inc,
+  dependencies : [config_dep, model_dep])
+caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : inc,
+  dependencies : [config_dep, model_dep])
+
+shockopt = executable('shockopt',
+  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c',
+  dependencies : [caseio_dep, model_dep, thread_dep],
+  install : true)
+
+subdir('tests')
+subdir('bench')

@@ -1,0 +1,117 @@
+#include "case.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const var_label[CASE_NVARS] = {
+    "x1 compression thickness", "x2 compression discs",     "x3 rebound thickness",
+    "x4 rebound discs",         "x5 top-mount force factor", "x6 top-mount displacement factor",
+};
+
+const char *direction_name(direction_t d)
+{
+    return d == DIR_REBOUND ? "rebound" : "compression";
+}
+
+int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design_t *out,
+                            err_t *e)
+{
+    double v[CASE_NVARS];
+    for (int i = 0; i < CASE_NVARS; i++) {
+        if (level[i] < 1 || level[i] > c->levels[i].n)
+            return err_set(e, SO_ERR_INPUT, "design level %d of %s is outside 1..%d", level[i],
+                           var_label[i], c->levels[i].n);
+        v[i] = c->levels[i].value[level[i] - 1];
+    }
+    out->thickness[DIR_COMPRESSION] = v[VAR_HC];
+    out->discs[DIR_COMPRESSION] = (int)lround(v[VAR_NC]);
+    out->thickness[DIR_REBOUND] = v[VAR_HR];
+    out->discs[DIR_REBOUND] = (int)lround(v[VAR_NR]);
+    out->force_factor = v[VAR_SF];
+    out->displacement_factor = v[VAR_SX];
+    return SO_OK;
+}
+
+int case_find_design(const case_t *c, const char *name)
+{
+    for (int i = 0; i < c->n_designs; i++)
+        if (strcmp(c->design[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+int case_parse_levels(const case_t *c, const char *text, int level[CASE_NVARS], err_t *e)
+{
+    const char *p = text;
+    for (int i = 0; i < CASE_NVARS; i++) {
+        char *end;
+        errno = 0;
+        long v = strtol(p, &end, 10);
+        if (end == p || errno)
+            return err_set(e, SO_ERR_INPUT,
+                           "--design '%s': expected 6 comma-separated level numbers "
+                           "(e.g. 3,7,3,4,1,8)",
+                           text);
+        level[i] = (int)v;
+        p = end;
+        if (i < CASE_NVARS - 1) {
+            if (*p != ',')
+                return err_set(e, SO_ERR_INPUT,
+                               "--design '%s': expected 6 comma-separated level numbers", text);
+            p++;
+        }
+    }
+    if (*p != '\0')
+        return err_set(e, SO_ERR_INPUT, "--design '%s': trailing text after 6 levels", text);
+    design_t d;
+    return case_design_from_levels(c, level, &d, e);
+}
+
+int case_parse_values(const char *text, design_t *out, err_t *e)
+{
+    char buf[512];
+    if (strlen(text) >= sizeof buf)
+        return err_set(e, SO_ERR_INPUT, "--values: too long");
+    strcpy(buf, text);
+    design_t d = *out;
+    for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok;
+         tok = strtok_r(NULL, ",", &save)) {
+        char *eq = strchr(tok, '=');
+        if (!eq)
+            return err_set(e, SO_ERR_INPUT, "--values: '%s' is not key=value", tok);
+        *eq = '\0';
+        char *end;
+        errno = 0;
+        double v = strtod(eq + 1, &end);
+        if (end == eq + 1 || *end || errno || !isfinite(v))
+            return err_set(e, SO_ERR_INPUT, "--values: '%s' is not a number", eq + 1);
+        if (!strcmp(tok, "h_c") || !strcmp(tok, "h_r")) {
+            if (v < 0.01 || v > 2.0)
+                return err_set(e, SO_ERR_INPUT, "--values: %s = %g mm outside [0.01, 2] mm",
+                               tok, v);
+            d.thickness[tok[2] == 'c' ? DIR_COMPRESSION : DIR_REBOUND] = v * 1e-3;
+        } else if (!strcmp(tok, "n_c") || !strcmp(tok, "n_r")) {
+            if (v != floor(v) || v < 1 || v > 50)
+                return err_set(e, SO_ERR_INPUT, "--values: %s = %g must be an integer in 1..50",
+                               tok, v);
+            d.discs[tok[2] == 'c' ? DIR_COMPRESSION : DIR_REBOUND] = (int)v;
+        } else if (!strcmp(tok, "s_f") || !strcmp(tok, "s_F")) {
+            if (v <= 0 || v > 100)
+                return err_set(e, SO_ERR_INPUT, "--values: s_F = %g outside (0, 100]", v);
+            d.force_factor = v;
+        } else if (!strcmp(tok, "s_x")) {
+            if (v <= 0 || v > 100)
+                return err_set(e, SO_ERR_INPUT, "--values: s_x = %g outside (0, 100]", v);
+            d.displacement_factor = v;
+        } else {
+            return err_set(e, SO_ERR_INPUT,
+                           "--values: unknown key '%s' (allowed: h_c, n_c, h_r, n_r in mm and "
+                           "counts; s_F, s_x factors)",
+                           tok);
+        }
+    }
+    *out = d;
+    return SO_OK;
+}

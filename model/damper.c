@@ -1,0 +1,73 @@
+#include "damper.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "fluid.h"
+
+struct damper {
+    damper_params_t p;
+    valve_net_t *net;
+};
+
+int damper_create(const case_t *c, const design_t *d, damper_t **out, err_t *e)
+{
+    damper_t *dm = calloc(1, sizeof *dm);
+    if (!dm)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    dm->p = c->damper;
+    int rc = valve_net_create(c, d, &dm->net, e);
+    if (rc) {
+        free(dm);
+        return rc;
+    }
+    *out = dm;
+    return SO_OK;
+}
+
+void damper_free(damper_t *dm)
+{
+    if (!dm)
+        return;
+    valve_net_free(dm->net);
+    free(dm);
+}
+
+valve_net_t *damper_valve_net(damper_t *dm)
+{
+    return dm->net;
+}
+
+double damper_friction(const damper_params_t *p, double v)
+{
+    return p->coulomb_friction * tanh(v / p->friction_smoothing_velocity) +
+           p->viscous_friction * v; /* §3 */
+}
+
+double damper_static_gas_force(const damper_params_t *p, double x)
+{
+    double pg = fluid_gas_pressure_at_stroke(p, x, NULL);
+    return -(pg - p->atmospheric_pressure) * p->rod_area; /* §3 static gas force */
+}
+
+int damper_quasi_static(damper_t *dm, double v, damper_point_t *out, err_t *e)
+{
+    const damper_params_t *p = &dm->p;
+    double a_reb = p->piston_area - p->rod_area;
+    int rc = valve_net_dp_for_flow(dm->net, a_reb * v, &out->net, e);
+    if (rc)
+        return err_prefix(e, "at %.3g m/s", v);
+    double pc = p->gas_pressure; /* massless floating piston: p_c = p_gas (x = 0) */
+    double pr = pc + out->net.dp;
+    out->velocity = v;
+    out->p_compression = pc;
+    out->p_rebound = pr;
+    out->friction = damper_friction(p, v);
+    /* §3: F_d = p_r A_reb - p_c A_com + p_atm A_rod + friction */
+    out->force_raw = pr * a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area +
+                     out->friction;
+    out->force = out->force_raw;
+    if (p->gas_force_compensation)
+        out->force -= damper_static_gas_force(p, 0.0);
+    return SO_OK;
+}

@@ -1,0 +1,42 @@
+/* evaluate — one design's quasi-static verdict: band forces, disc stresses,
+ * fatigue life, eps_DF (eq. 11-12), eps_S (eq. 14) and the constraints.
+ * This is the fast, deterministic part of a design's evaluation (no ODEs);
+ * the optimizer, the CLI and the TUI all call it. */
+#ifndef SHOCKOPT_EVALUATE_H
+#define SHOCKOPT_EVALUATE_H
+
+#include "case.h"
+#include "damper.h"
+
+typedef struct {
+    design_t design;
+    /* damping force at each band velocity, per direction (magnitudes, N) */
+    int n_band[DIR_COUNT];
+    double band_force[DIR_COUNT][CASE_MAX_BAND_ROWS];
+    bool in_band[DIR_COUNT][CASE_MAX_BAND_ROWS];
+    double deviation_pct[DIR_COUNT][CASE_MAX_BAND_ROWS]; /* (F - F_nom)/F_nom */
+    double min_chamber_pressure[DIR_COUNT]; /* lowest absolute pressure seen, Pa */
+    /* critical disc stress of each valve at the stress velocities, Pa */
+    int n_stress_v;
+    double stress[DIR_COUNT][CASE_MAX_STRESS_V];
+    double lift[DIR_COUNT][CASE_MAX_STRESS_V]; /* m */
+    double critical_stress; /* highest velocity, most stressed valve (paper §6), Pa */
+    direction_t critical_valve;
+    double critical_thickness; /* m, the critical (thickest) disc */
+    double life;            /* cycles at the critical stress (INFINITY = endurance) */
+    double eps_df_dir[DIR_COUNT], eps_df;
+    double eps_s_valve[DIR_COUNT], eps_s;
+    /* constraints (<= 0 is satisfied) */
+    int n_out_of_band;
+    double band_violation;  /* sum of normalized excess over all points */
+    double stress_excess;   /* (sigma_crit - allowable) / allowable */
+    bool feasible;
+} eval_qs_t;
+
+int evaluate_quasi_static(const case_t *c, const design_t *d, eval_qs_t *out, err_t *e);
+
+/* The same with a caller-owned damper (built for d), to avoid re-allocation. */
+int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm, eval_qs_t *out,
+                               err_t *e);
+
+#endif

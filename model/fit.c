@@ -1,0 +1,203 @@
+#include "fit.h"
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_vector.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "damper.h"
+
+const char *const fit_param_names[FIT_NPARAMS] = {"outer_radius", "preload", "bleed_area",
+                                                  "port_area"};
+
+void fit_default_bounds(const valve_geometry_t *g, fit_problem_t *p)
+{
+    p->lo[FIT_OUTER_RADIUS] = g->load_radius + 0.5e-3;
+    p->hi[FIT_OUTER_RADIUS] = g->load_radius + 20e-3;
+    p->lo[FIT_PRELOAD] = 0.0;
+    p->hi[FIT_PRELOAD] = 0.2e-3;
+    p->lo[FIT_BLEED_AREA] = 0.0;
+    p->hi[FIT_BLEED_AREA] = 20e-6;
+    p->lo[FIT_PORT_AREA] = 2e-6;
+    p->hi[FIT_PORT_AREA] = 1000e-6;
+}
+
+static double *geom_slot(valve_geometry_t *g, int k)
+{
+    switch (k) {
+    case FIT_OUTER_RADIUS: return &g->outer_radius;
+    case FIT_PRELOAD: return &g->preload;
+    case FIT_BLEED_AREA: return &g->bleed_area;
+    default: return &g->port_area;
+    }
+}
+
+/* Bounds by a smooth map: value = lo + (hi - lo) (1 + sin t) / 2. */
+static double to_value(const fit_problem_t *p, int k, double t)
+{
+    return p->lo[k] + (p->hi[k] - p->lo[k]) * 0.5 * (1.0 + sin(t));
+}
+
+static double to_param(const fit_problem_t *p, int k, double v)
+{
+    double u = 2.0 * (v - p->lo[k]) / (p->hi[k] - p->lo[k]) - 1.0;
+    u = fmin(fmax(u, -0.999), 0.999); /* start strictly inside */
+    return asin(u);
+}
+
+struct fit_ctx {
+    case_t *c; /* scratch copy whose valve geometry is varied */
+    const fit_problem_t *p;
+    int idx[FIT_NPARAMS], nfree;
+    double *model_force; /* optional output */
+};
+
+static void apply(struct fit_ctx *x, const gsl_vector *t)
+{
+    valve_geometry_t *g = &x->c->valve[x->p->dir];
+    for (int j = 0; j < x->nfree; j++)
+        *geom_slot(g, x->idx[j]) = to_value(x->p, x->idx[j], gsl_vector_get(t, (size_t)j));
+}
+
+static int residuals(const gsl_vector *t, void *arg, gsl_vector *f)
+{
+    struct fit_ctx *x = arg;
+    apply(x, t);
+    damper_t *dm = NULL;
+    if (damper_create(x->c, &x->p->design, &dm, NULL) != SO_OK)
+        return GSL_EDOM;
+    double sign = x->p->dir == DIR_REBOUND ? 1.0 : -1.0;
+    int rc = GSL_SUCCESS;
+    for (int i = 0; i < x->p->n; i++) {
+        damper_point_t pt;
+        if (damper_quasi_static(dm, sign * x->p->velocity[i], &pt, NULL) != SO_OK) {
+            rc = GSL_EDOM;
+            break;
+        }
+        double fm = fabs(pt.force);
+        if (x->model_force)
+            x->model_force[i] = fm;
+        gsl_vector_set(f, (size_t)i, (fm - x->p->force[i]) / x->p->force[i]);
+    }
+    damper_free(dm);
+    return rc;
+}
+
+int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
+{
+    int rc = SO_OK;
+    gsl_multifit_nlinear_workspace *w = NULL;
+    gsl_vector *t0 = NULL;
+    struct fit_ctx x = {0};
+    case_t *scratch = malloc(sizeof *scratch);
+    if (!scratch)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    *scratch = *c;
+    x.c = scratch;
+    x.p = p;
+    for (int k = 0; k < FIT_NPARAMS; k++)
+        if (p->use[k])
+            x.idx[x.nfree++] = k;
+    if (x.nfree == 0) {
+        rc = err_set(e, SO_ERR_INPUT, "fit: no free parameter chosen");
+        goto cleanup;
+    }
+    if (p->n < x.nfree) {
+        rc = err_set(e, SO_ERR_INPUT, "fit: %d points cannot determine %d parameters", p->n,
+                     x.nfree);
+        goto cleanup;
+    }
+    for (int j = 0; j < x.nfree; j++) {
+        int k = x.idx[j];
+        if (!(p->lo[k] < p->hi[k])) {
+            rc = err_set(e, SO_ERR_INPUT, "fit: bounds of %s are empty", fit_param_names[k]);
+            goto cleanup;
+        }
+    }
+    memset(r, 0, sizeof *r);
+    r->before = c->valve[p->dir];
+
+    gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+    fp.trs = gsl_multifit_nlinear_trs_lmaccel;
+    fp.h_df = 1e-6; /* forward-difference step, relative: the model is smooth */
+    gsl_multifit_nlinear_fdf fdf = {0};
+    fdf.f = residuals;
+    fdf.df = NULL; /* finite differences: each residual needs nested root solves */
+    fdf.n = (size_t)p->n;
+    fdf.p = (size_t)x.nfree;
+    fdf.params = &x;
+    w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, fdf.n, fdf.p);
+    t0 = gsl_vector_alloc(fdf.p);
+    if (!w || !t0) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    for (int j = 0; j < x.nfree; j++)
+        gsl_vector_set(t0, (size_t)j,
+                       to_param(p, x.idx[j], *geom_slot(&scratch->valve[p->dir], x.idx[j])));
+    gsl_multifit_nlinear_init(t0, &fdf, w);
+    int info = 0;
+    int status = gsl_multifit_nlinear_driver((size_t)(p->max_iter > 0 ? p->max_iter : 200),
+                                             1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
+    r->iterations = (int)gsl_multifit_nlinear_niter(w);
+    r->stop_reason = status != GSL_SUCCESS ? gsl_strerror(status)
+                     : info == 1             ? "small step"
+                                             : "small gradient";
+    if (status != GSL_SUCCESS && status != GSL_EMAXITER) {
+        rc = err_set(e, SO_ERR_RUN, "fit failed: %s", gsl_strerror(status));
+        goto cleanup;
+    }
+    /* final residuals at the solution, with the model forces */
+    {
+        gsl_vector *f = gsl_vector_alloc(fdf.n);
+        if (!f) {
+            rc = err_set(e, SO_ERR_RUN, "out of memory");
+            goto cleanup;
+        }
+        x.model_force = r->model_force;
+        if (residuals(gsl_multifit_nlinear_position(w), &x, f) != GSL_SUCCESS) {
+            gsl_vector_free(f);
+            rc = err_set(e, SO_ERR_RUN, "fit: the model fails at the fitted values");
+            goto cleanup;
+        }
+        double ss = 0.0;
+        for (int i = 0; i < p->n; i++) {
+            double rp = 100.0 * gsl_vector_get(f, (size_t)i);
+            r->residual_pct[i] = rp;
+            ss += rp * rp;
+            r->max_abs_pct = fmax(r->max_abs_pct, fabs(rp));
+        }
+        r->rms_pct = sqrt(ss / p->n);
+        gsl_vector_free(f);
+    }
+    r->after = scratch->valve[p->dir];
+    c->valve[p->dir] = r->after;
+cleanup:
+    if (w)
+        gsl_multifit_nlinear_free(w);
+    if (t0)
+        gsl_vector_free(t0);
+    free(scratch);
+    return rc;
+}
+
+int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, double v,
+                      double target, double *c_sigma, err_t *e)
+{
+    damper_t *dm = NULL;
+    int rc = damper_create(c, d, &dm, e);
+    if (rc)
+        return rc;
+    damper_point_t pt;
+    rc = damper_quasi_static(dm, dir == DIR_REBOUND ? fabs(v) : -fabs(v), &pt, e);
+    if (!rc) {
+        if (!(pt.net.stress > 0))
+            rc = err_set(e, SO_ERR_RUN, "no disc stress at %g m/s: cannot scale c_sigma", v);
+        else
+            *c_sigma = c->disc.stress_factor * target / pt.net.stress; /* sigma ~ c_sigma */
+    }
+    damper_free(dm);
+    return rc;
+}

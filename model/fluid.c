@@ -1,0 +1,36 @@
+#include "fluid.h"
+
+#include <math.h>
+
+double fluid_oil_density(const fluid_params_t *f, double p)
+{
+    return f->density * exp((p - f->ref_pressure) / f->bulk_modulus); /* §2 */
+}
+
+double fluid_density(const fluid_params_t *f, double p)
+{
+    double v_gas = f->gas_mass_ratio * f->gas_constant * f->temperature / p;
+    return (1.0 + f->gas_mass_ratio) / (1.0 / fluid_oil_density(f, p) + v_gas); /* §2 */
+}
+
+double fluid_bulk_modulus(const fluid_params_t *f, double p)
+{
+    double ro = fluid_oil_density(f, p);
+    double zrt = f->gas_mass_ratio * f->gas_constant * f->temperature;
+    /* §2: K_eff = [1/rho_o + zRT/p] / [1/(rho_o K) + zRT/p^2] */
+    return (1.0 / ro + zrt / p) / (1.0 / (ro * f->bulk_modulus) + zrt / (p * p));
+}
+
+double fluid_dynamic_viscosity(const fluid_params_t *f)
+{
+    return f->density * f->kinematic_viscosity;
+}
+
+double fluid_gas_pressure_at_stroke(const damper_params_t *d, double x, double *volume)
+{
+    /* The rod leaving the tube (x > 0) frees A_rod x of volume that the gas fills. */
+    double vg = d->gas_volume + d->rod_area * x;
+    if (volume)
+        *volume = vg;
+    return d->gas_pressure * pow(d->gas_volume / vg, d->polytropic_index); /* p V^n = const */
+}

@@ -1,0 +1,24 @@
+/* fluid — oil-gas emulsion (MODEL.md §2) and the gas spring (§3). */
+#ifndef SHOCKOPT_FLUID_H
+#define SHOCKOPT_FLUID_H
+
+#include "case.h"
+
+/* Pure-oil density rho_o(p) = rho0 exp((p - p0)/K), kg/m^3. */
+double fluid_oil_density(const fluid_params_t *f, double p);
+
+/* Emulsion density rho(p) = (1 + zeta) / (1/rho_o + zeta R_s T / p), kg/m^3. */
+double fluid_density(const fluid_params_t *f, double p);
+
+/* Effective bulk modulus K_eff(p) = rho dp/drho of the emulsion, Pa (MODEL.md §2). */
+double fluid_bulk_modulus(const fluid_params_t *f, double p);
+
+/* Dynamic viscosity mu = rho0 nu, Pa s. */
+double fluid_dynamic_viscosity(const fluid_params_t *f);
+
+/* Gas pressure of the compensation chamber with the rod extended by x (oil taken
+ * as incompressible for this static relation): V_g = V_g0 + A_rod x,
+ * p_g = p_g0 (V_g0 / V_g)^n.  Returns Pa; *volume gets V_g when non-NULL. */
+double fluid_gas_pressure_at_stroke(const damper_params_t *d, double x, double *volume);
+
+#endif

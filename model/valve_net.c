@@ -1,0 +1,293 @@
+#include "valve_net.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_interp.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "fluid.h"
+#include "orifice.h"
+
+struct valve_net {
+    valve_path_t path[DIR_COUNT];
+    double cd, re_cr, rho, nu;
+    double p_open, p_full;
+    double leak_coeff; /* m^3/(s Pa) */
+    gsl_root_fsolver *inner, *outer;
+};
+
+/* One direction's flows at a given junction load u (junction -> downstream). */
+static double port_flow(const valve_net_t *n, const valve_path_t *p, double dp)
+{
+    double s = orifice_check_opening(n->p_open, n->p_full, dp);
+    return orifice_flow(n->cd, n->re_cr, n->rho, n->nu, p->port_area * s, p->port_dh, dp);
+}
+
+static double bleed_flow(const valve_net_t *n, const valve_path_t *p, double u)
+{
+    return orifice_flow(n->cd, n->re_cr, n->rho, n->nu, p->bleed_area, p->bleed_dh, u);
+}
+
+static double disc_flow(const valve_net_t *n, const valve_path_t *p, double u, double *lift)
+{
+    double z = valve_stack_lift(&p->stack, u);
+    if (lift)
+        *lift = z;
+    /* curtain area 2 pi a z, hydraulic diameter of a gap 2z (§4) */
+    return orifice_flow(n->cd, n->re_cr, n->rho, n->nu, 2.0 * M_PI * p->curtain_radius * z,
+                        2.0 * z, u);
+}
+
+struct junction_arg {
+    const valve_net_t *n;
+    const valve_path_t *p;
+    double dp;
+};
+
+/* Flow balance at J: in through the port minus out through bleed and stack. */
+static double junction_residual(double u, void *arg)
+{
+    const struct junction_arg *a = arg;
+    return port_flow(a->n, a->p, a->dp - u) - bleed_flow(a->n, a->p, u) -
+           disc_flow(a->n, a->p, u, NULL);
+}
+
+/* Bracketed Brent solve of a monotone f on [lo, hi] with f(lo) > 0 > f(hi). */
+static double brent(gsl_root_fsolver *s, gsl_function *f, double lo, double hi, double epsabs,
+                    double epsrel)
+{
+    if (gsl_root_fsolver_set(s, f, lo, hi) != GSL_SUCCESS)
+        return 0.5 * (lo + hi);
+    double r = 0.5 * (lo + hi);
+    for (int it = 0; it < 200; it++) {
+        if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS)
+            break;
+        r = gsl_root_fsolver_root(s);
+        double a = gsl_root_fsolver_x_lower(s), b = gsl_root_fsolver_x_upper(s);
+        if (gsl_root_test_interval(a, b, epsabs, epsrel) == GSL_SUCCESS)
+            break;
+    }
+    return r;
+}
+
+double valve_net_path_flow(valve_net_t *n, direction_t dir, double dp, valve_net_state_t *st)
+{
+    const valve_path_t *p = &n->path[dir];
+    double u = 0.0, q = 0.0;
+    if (dp > 0.0) {
+        struct junction_arg arg = {n, p, dp};
+        gsl_function f = {junction_residual, &arg};
+        double f0 = junction_residual(0.0, &arg);
+        double f1 = junction_residual(dp, &arg);
+        if (f0 <= 0.0)
+            u = 0.0; /* check valve closed: no flow reaches J */
+        else if (f1 >= 0.0)
+            u = dp; /* nothing leaves J (no bleed, stack seated): J at upstream pressure */
+        else
+            u = brent(n->inner, &f, 0.0, dp, 1e-9, 1e-13);
+        q = port_flow(n, p, dp - u);
+    }
+    if (st) {
+        double lift = 0.0;
+        st->dir = dir;
+        st->valve_flow = q;
+        st->dp_port = dp > 0 ? dp - u : 0.0;
+        st->dp_junction = u;
+        st->bleed_flow = bleed_flow(n, p, u);
+        st->disc_flow = disc_flow(n, p, u, &lift);
+        st->lift = lift;
+        st->stress = valve_stack_max_stress(&p->stack, u);
+    }
+    return q;
+}
+
+double valve_net_flow(valve_net_t *n, double dp, valve_net_state_t *st)
+{
+    double leak = n->leak_coeff * dp;
+    double q = dp >= 0.0 ? valve_net_path_flow(n, DIR_REBOUND, dp, st)
+                         : -valve_net_path_flow(n, DIR_COMPRESSION, -dp, st);
+    if (st) {
+        st->dp = dp;
+        st->leak_flow = leak;
+        st->flow = q + leak;
+    }
+    return q + leak;
+}
+
+struct flow_arg {
+    valve_net_t *n;
+    direction_t dir;
+    double q; /* magnitude */
+};
+
+static double flow_residual(double dp, void *arg)
+{
+    struct flow_arg *a = arg;
+    return a->q - valve_net_path_flow(a->n, a->dir, dp, NULL) - a->n->leak_coeff * dp;
+}
+
+int valve_net_dp_for_flow(valve_net_t *n, double q, valve_net_state_t *st, err_t *e)
+{
+    direction_t dir = q >= 0.0 ? DIR_REBOUND : DIR_COMPRESSION;
+    struct flow_arg arg = {n, dir, fabs(q)};
+    double dp = 0.0;
+    if (arg.q > 0.0) {
+        gsl_function f = {flow_residual, &arg};
+        double hi = 1e5;
+        while (flow_residual(hi, &arg) > 0.0) {
+            hi *= 2.0;
+            if (hi > 1e11)
+                return err_set(e, SO_ERR_RUN,
+                               "%s valve cannot pass %.4g m^3/s below 1e6 bar "
+                               "(no open path: check port, bleed and disc geometry)",
+                               direction_name(dir), arg.q);
+        }
+        dp = brent(n->outer, &f, 0.0, hi, 1e-8, 1e-12);
+    }
+    valve_net_flow(n, dir == DIR_REBOUND ? dp : -dp, st);
+    return SO_OK;
+}
+
+const valve_path_t *valve_net_path(const valve_net_t *n, direction_t dir)
+{
+    return &n->path[dir];
+}
+
+int valve_net_create(const case_t *c, const design_t *d, valve_net_t **out, err_t *e)
+{
+    int rc = SO_OK;
+    valve_net_t *n = calloc(1, sizeof *n);
+    if (!n)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    const restriction_params_t *r = &c->restriction;
+    n->cd = r->discharge_coefficient;
+    n->re_cr = r->critical_reynolds;
+    n->rho = c->fluid.density;
+    n->nu = c->fluid.kinematic_viscosity;
+    n->p_open = r->check_open_pressure;
+    n->p_full = r->check_full_pressure;
+    /* Q_l = pi D c^3 dp / (12 mu L) per unit dp (§4) */
+    n->leak_coeff = orifice_seal_leakage(r->seal_diameter, r->seal_clearance, r->seal_length,
+                                         fluid_dynamic_viscosity(&c->fluid), 1.0);
+    for (int k = 0; k < DIR_COUNT; k++) {
+        const valve_geometry_t *g = &c->valve[k];
+        valve_path_t *p = &n->path[k];
+        rc = valve_stack_init_uniform(&p->stack, g, &c->disc, d->discs[k], d->thickness[k], e);
+        if (rc) {
+            err_prefix(e, "%s valve", direction_name((direction_t)k));
+            goto cleanup;
+        }
+        p->port_area = g->port_area;
+        p->port_dh = orifice_hole_diameter(g->port_area);
+        p->bleed_area = g->bleed_area;
+        p->bleed_dh = orifice_hole_diameter(g->bleed_area);
+        p->curtain_radius = g->outer_radius;
+    }
+    n->inner = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    n->outer = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!n->inner || !n->outer) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    *out = n;
+    return SO_OK;
+cleanup:
+    valve_net_free(n);
+    return rc;
+}
+
+void valve_net_free(valve_net_t *n)
+{
+    if (!n)
+        return;
+    if (n->inner)
+        gsl_root_fsolver_free(n->inner);
+    if (n->outer)
+        gsl_root_fsolver_free(n->outer);
+    free(n);
+}
+
+/* ---------------- look-up table ---------------- */
+
+struct valve_lut {
+    int n;
+    double dp_max;
+    double *dp;                  /* grid, 0..dp_max */
+    double *q[DIR_COUNT];        /* total flow magnitude per direction on the grid */
+    gsl_interp *interp[DIR_COUNT];
+    double leak_coeff;
+};
+
+int valve_lut_create(valve_net_t *net, int points, double dp_max, valve_lut_t **out, err_t *e)
+{
+    int rc = SO_OK;
+    if (points < 16 || !(dp_max > 0))
+        return err_set(e, SO_ERR_INPUT, "look-up table needs >= 16 points and dp_max > 0");
+    valve_lut_t *l = calloc(1, sizeof *l);
+    if (!l)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    l->n = points;
+    l->dp_max = dp_max;
+    l->leak_coeff = net->leak_coeff;
+    l->dp = malloc(sizeof(double) * (size_t)points);
+    for (int k = 0; k < DIR_COUNT; k++)
+        l->q[k] = malloc(sizeof(double) * (size_t)points);
+    if (!l->dp || !l->q[0] || !l->q[1]) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    for (int i = 0; i < points; i++) {
+        double t = (double)i / (points - 1);
+        l->dp[i] = dp_max * t * t; /* dense near 0, where the valves open */
+    }
+    for (int k = 0; k < DIR_COUNT; k++) {
+        for (int i = 0; i < points; i++)
+            l->q[k][i] = valve_net_path_flow(net, (direction_t)k, l->dp[i], NULL) +
+                         net->leak_coeff * l->dp[i];
+        l->interp[k] = gsl_interp_alloc(gsl_interp_steffen, (size_t)points);
+        if (!l->interp[k] ||
+            gsl_interp_init(l->interp[k], l->dp, l->q[k], (size_t)points) != GSL_SUCCESS) {
+            rc = err_set(e, SO_ERR_RUN, "cannot build the valve look-up table");
+            goto cleanup;
+        }
+    }
+    *out = l;
+    return SO_OK;
+cleanup:
+    valve_lut_free(l);
+    return rc;
+}
+
+void valve_lut_free(valve_lut_t *l)
+{
+    if (!l)
+        return;
+    for (int k = 0; k < DIR_COUNT; k++) {
+        if (l->interp[k])
+            gsl_interp_free(l->interp[k]);
+        free(l->q[k]);
+    }
+    free(l->dp);
+    free(l);
+}
+
+double valve_lut_flow(const valve_lut_t *l, double dp, double *dqdp)
+{
+    direction_t k = dp >= 0.0 ? DIR_REBOUND : DIR_COMPRESSION;
+    double x = fabs(dp), q, dq;
+    if (x <= l->dp_max) {
+        /* gsl_interp_eval_e: no error handler on the hot path, x is in range */
+        gsl_interp_eval_e(l->interp[k], l->dp, l->q[k], x, NULL, &q);
+        gsl_interp_eval_deriv_e(l->interp[k], l->dp, l->q[k], x, NULL, &dq);
+    } else {
+        /* beyond the table: turbulent sqrt law on the valve part, linear leak */
+        double qv = l->q[k][l->n - 1] - l->leak_coeff * l->dp_max;
+        double r = sqrt(x / l->dp_max);
+        q = qv * r + l->leak_coeff * x;
+        dq = 0.5 * qv / (l->dp_max * r) + l->leak_coeff;
+    }
+    if (dqdp)
+        *dqdp = dq;
+    return k == DIR_REBOUND ? q : -q;
+}

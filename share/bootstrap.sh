@@ -1,0 +1,30 @@
+#!/bin/sh
+# Install what shockopt needs on Debian 12 (only the missing packages), then
+# configure and build it in ./build.  Safe to run any number of times.
+# Usage: sh share/bootstrap.sh            (from the top of the work tree)
+set -eu
+cd "$(dirname "$0")/.."
+
+PKGS="build-essential meson ninja-build pkg-config cmake libncurses-dev \
+libsundials-dev libconfig-dev libfftw3-dev libcmocka-dev libgsl-dev tmux \
+python3 valgrind"
+
+missing=""
+for p in $PKGS; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing="$missing $p"
+    fi
+done
+if [ -n "$missing" ]; then
+    echo "bootstrap: installing:$missing" >&2
+    SUDO=""
+    if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+    $SUDO apt-get update -qq
+    # shellcheck disable=SC2086
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing >&2
+fi
+
+if [ ! -f build/build.ninja ]; then
+    meson setup build --buildtype=release -Dwarning_level=3 >&2
+fi
+ninja -C build >&2

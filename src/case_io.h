@@ -1,0 +1,44 @@
+/* case_io — the case file: libconfig in, validated case_t out, and back.
+ *
+ * Keys name their units (rod_area_m2, thickness_mm, pressure_bar, ...); the
+ * loader converts to SI.  Every key's type and range is checked; missing and
+ * unknown keys are errors; cross-field rules (radii order, band rows, design
+ * levels, ...) too.  Any error leaves *out untouched and gives SO_ERR_INPUT
+ * with one message "FILE:LINE: KEY: problem (allowed ...)".  Nothing is
+ * half-loaded. */
+#ifndef SHOCKOPT_CASE_IO_H
+#define SHOCKOPT_CASE_IO_H
+
+#include <stdio.h>
+
+#include "case.h"
+
+/* The built-in case (share/cases/paper.cfg compiled into the binary). */
+const char *case_io_default_text(void);
+int case_io_load_default(case_t *out, err_t *e);
+
+int case_io_load_file(const char *path, case_t *out, err_t *e);
+/* name is used in messages in place of a file name. */
+int case_io_load_string(const char *text, const char *name, case_t *out, err_t *e);
+
+/* Load FILE, or the built-in case when path is NULL. */
+int case_io_load(const char *path, case_t *out, err_t *e);
+
+/* Write the case as a libconfig file (every value, with units in comments).
+ * Numbers are written with the fewest digits that read back to the same
+ * double after the unit conversion, so load -> save -> load is exact. */
+int case_io_write(FILE *f, const case_t *c, err_t *e);
+
+/* Atomic save: write PATH.tmp.XXXXXX in the same directory, fsync, rename.
+ * before_rename (may be NULL; a test seam) runs on the complete temp file;
+ * a non-zero return aborts the save, removes the temp file and leaves PATH
+ * as it was. */
+int case_io_save_ex(const char *path, const case_t *c,
+                    int (*before_rename)(const char *tmp_path, void *arg), void *arg, err_t *e);
+int case_io_save(const char *path, const case_t *c, err_t *e);
+
+/* Human-readable listing: every value with its unit and meaning, band
+ * tables, design space and named designs with physical values. */
+void case_io_show(FILE *f, const case_t *c);
+
+#endif

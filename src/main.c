@@ -1,0 +1,51 @@
+/* shockopt — design a monotube shock absorber by simulation and
+ * multi-objective optimization.  This file only dispatches subcommands. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command_t;
+
+static const command_t commands[] = {
+    {"eval", cli_eval, "evaluate one design: band forces, stresses, life, objectives"},
+    {"curves", cli_curves, "force-velocity curve of a design on a fine grid (CSV)"},
+    {"fit", cli_fit, "calibrate one direction's valve geometry to target forces"},
+    {"case", cli_case, "check, show, write the default, or save a case file"},
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: shockopt COMMAND [OPTIONS]   (shockopt COMMAND --help for details)\n\n"
+               "commands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(f, "  %-8s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\nWithout -c CASE every command uses the built-in case (the paper's,\n"
+               "share/cases/paper.cfg). Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stdout);
+        return EXIT_OK;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return EXIT_OK;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("shockopt %s\n", SHOCKOPT_VERSION);
+        return EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name))
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "shockopt: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return EXIT_USAGE;
+}

@@ -1,0 +1,24 @@
+# Unit, physics, paper and CLI tests (cmocka).  SRCDIR and SHOCKOPT reach the
+# tests through the environment, so they run from any directory.
+test_env = environment()
+test_env.set('SHOCKOPT_SRCDIR', meson.project_source_root())
+test_env.set('SHOCKOPT_BIN', shockopt.full_path())
+
+if cmocka_dep.found()
+  unit_tests = {
+    'physics' : ['unit/test_physics.c'],
+    'objectives' : ['unit/test_objectives.c'],
+    'case_io' : ['unit/test_case_io.c'],
+    'paper' : ['unit/test_paper.c'],
+    'fit' : ['unit/test_fit.c'],
+    'cli' : ['unit/test_cli.c'],
+  }
+  foreach name, srcs : unit_tests
+    exe = executable('test_' + name, srcs,
+      include_directories : [inc, include_directories('.')],
+      dependencies : [caseio_dep, model_dep, cmocka_dep, thread_dep])
+    test(name, exe, env : test_env, depends : shockopt, timeout : 300)
+  endforeach
+else
+  error('cmocka not found: run share/bootstrap.sh (installs libcmocka-dev)')
+endif

@@ -1,0 +1,37 @@
+#!/usr/bin/env python3
+"""Sum the individual test cases of meson test logs and print 'N passed, N failed'.
+
+A cmocka executable counts its cases ("[  PASSED  ] n test(s)." and
+"[  FAILED  ] n test(s)"); any other meson test counts as one case.
+A build whose log is missing counts as one failure."""
+import json, re, sys
+
+passed = failed = 0
+for path in sys.argv[1:]:
+    try:
+        lines = open(path, encoding="utf-8", errors="replace").read().splitlines()
+    except OSError:
+        print(f"summarize: no test log {path}", file=sys.stderr)
+        failed += 1
+        continue
+    for line in lines:
+        if not line.strip():
+            continue
+        t = json.loads(line)
+        out = (t.get("stdout", "") or "") + (t.get("stderr", "") or "")
+        ok = t.get("result") in ("OK", "EXPECTEDFAIL")
+        p = re.search(r"\[  PASSED  \] (\d+) test", out)
+        f = re.search(r"\[  FAILED  \] (\d+) test", out)
+        if p or f:
+            np = int(p.group(1)) if p else 0
+            nf = int(f.group(1)) if f else 0
+            if not ok and nf == 0:
+                nf = 1  # crashed or leaked after its cases passed
+            passed += np
+            failed += nf
+        elif ok:
+            passed += 1
+        else:
+            failed += 1
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)

@@ -1,0 +1,331 @@
+/* Case files: malformed inputs, round trip, atomic save. */
+#include "test_util.h"
+
+#include <dirent.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "case_io.h"
+
+static char tmpdir[256];
+
+static int setup_dir(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/shockopt_caseio_XXXXXX");
+    return mkdtemp(tmpdir) ? 0 : -1;
+}
+
+static int remove_dir(void **state)
+{
+    (void)state;
+    DIR *d = opendir(tmpdir);
+    if (d) {
+        struct dirent *de;
+        while ((de = readdir(d))) {
+            if (de->d_name[0] == '.')
+                continue;
+            char p[600];
+            snprintf(p, sizeof p, "%s/%s", tmpdir, de->d_name);
+            unlink(p);
+        }
+        closedir(d);
+    }
+    rmdir(tmpdir);
+    return 0;
+}
+
+static int count_files(void)
+{
+    int n = 0;
+    DIR *d = opendir(tmpdir);
+    struct dirent *de;
+    while (d && (de = readdir(d)))
+        if (de->d_name[0] != '.')
+            n++;
+    if (d)
+        closedir(d);
+    return n;
+}
+
+static int line_at(const char *text, const char *pos)
+{
+    int l = 1;
+    for (const char *p = text; p < pos; p++)
+        l += *p == '\n';
+    return l;
+}
+
+/* ---- malformed case files ---- */
+
+typedef struct {
+    const char *name;
+    const char *find;     /* first occurrence in the default case ... */
+    const char *replace;  /* ... replaced by this */
+    const char *at_line;  /* expected line: that of this text in the new file (NULL: of find) */
+    int line_slack;       /* syntax errors may be reported a line later */
+    const char *key;      /* expected in the message */
+    const char *message;  /* expected in the message */
+} bad_case_t;
+
+static const bad_case_t bad_cases[] = {
+    {"syntax_error", "temperature_K = 309.0;", "temperature_K = 309.0 ;;", NULL, 1, "",
+     "syntax error"},
+    {"unknown_key", "bulk_modulus_Pa = 1.6e9;", "bulk_modulu_Pa = 1.6e9;", NULL, 0,
+     "fluid.bulk_modulu_Pa", "did you mean 'bulk_modulus_Pa'"},
+    {"unknown_group", "top_mount = {", "top_mont = {", NULL, 0, "top_mont", "unknown key"},
+    {"wrong_type", "temperature_K = 309.0;", "temperature_K = \"hot\";", NULL, 0,
+     "fluid.temperature_K", "expected a number"},
+    {"float_for_int", "seed = 1;", "seed = 1.5;", NULL, 0, "excitation.seed",
+     "expected an integer"},
+    {"out_of_range", "poisson_ratio = 0.3;", "poisson_ratio = 0.7;", NULL, 0,
+     "disc.poisson_ratio", "allowed (0, 0.5)"},
+    {"zero_geometry", "clamp_radius_mm = 6.0;", "clamp_radius_mm = 0.0;", NULL, 0,
+     "valves.rebound.clamp_radius_mm", "allowed (0, 100] mm"},
+    {"negative_area", "rod_area_m2 = 9.5033e-5;", "rod_area_m2 = -9.5033e-5;", NULL, 0,
+     "damper.rod_area_m2", "out of range"},
+    {"radii_order", "load_radius_mm = 8.0;", "load_radius_mm = 14.0;", NULL, 0,
+     "valves.rebound.load_radius_mm", "outer radius a"},
+    {"min_above_max", "min_N = 180.0;", "min_N = 230.0;", NULL, 0, "bands.rebound[0].max_N",
+     "must be greater than min"},
+    {"nominal_outside", "nominal_N = 293.0;", "nominal_N = 393.0;", NULL, 0,
+     "bands.rebound[1].nominal_N", "outside [min, max]"},
+    {"velocity_not_increasing", "velocity_m_per_s = 0.39; min_N = 336.6",
+     "velocity_m_per_s = 0.2; min_N = 336.6", NULL, 0, "bands.rebound[2].velocity_m_per_s",
+     "velocities must increase"},
+    {"missing_row_field", "max_N = 220.0;  tolerance_pct = 15.0;", "max_N = 220.0;",
+     "{ velocity_m_per_s = 0.13; min_N = 180.0", 0, "bands.rebound[0]",
+     "missing key 'tolerance_pct'"},
+    {"row_not_a_group",
+     "    { velocity_m_per_s = 0.13; min_N = 180.0;  nominal_N = 200.0;  max_N = 220.0;  "
+     "tolerance_pct = 15.0; },",
+     "    0.13,", NULL, 0, "bands.rebound[0]", "expected a row"},
+    {"missing_key", "  seal_length_mm = 6.0;", "  # seal_length_mm removed", "restrictions = {",
+     0, "restrictions", "missing key 'seal_length_mm'"},
+    {"empty_levels", "rebound_discs = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10];", "rebound_discs = [];",
+     NULL, 0, "design_space.rebound_discs", "needs 1..64 levels"},
+    {"bad_design_index", "levels = [3, 7, 3, 4, 1, 8];", "levels = [3, 7, 3, 4, 1, 11];", NULL, 0,
+     "designs[0].levels[5]", "allowed 1..10"},
+    {"short_design", "levels = [3, 7, 3, 4, 1, 8];", "levels = [3, 7, 3, 4, 1];", NULL, 0,
+     "designs[0].levels", "needs 6 level indices"},
+    {"bad_enum", "df_mode = \"signed_mean\";", "df_mode = \"signed\";", NULL, 0,
+     "objectives.df_mode", "allowed: \"signed_mean\", \"mean_abs\""},
+    {"unknown_baseline", "baseline = \"14\";", "baseline = \"99\";", NULL, 0,
+     "objectives.baseline", "not a design"},
+    {"check_ramp_order", "check_full_pressure_bar = 0.4;", "check_full_pressure_bar = 0.1;", NULL,
+     0, "restrictions.check_full_pressure_bar", "must exceed check_open_pressure_bar"},
+};
+
+static char *default_with(const bad_case_t *b, int *expect_line)
+{
+    const char *text = case_io_default_text();
+    const char *pos = strstr(text, b->find);
+    if (!pos)
+        fail_msg("'%s' not in the default case", b->find);
+    size_t pre = (size_t)(pos - text), lf = strlen(b->find), lr = strlen(b->replace);
+    char *out = malloc(strlen(text) - lf + lr + 1);
+    memcpy(out, text, pre);
+    memcpy(out + pre, b->replace, lr);
+    strcpy(out + pre + lr, pos + lf);
+    const char *anchor = b->at_line ? strstr(out, b->at_line) : out + pre;
+    if (!anchor)
+        fail_msg("anchor '%s' not found", b->at_line);
+    *expect_line = line_at(out, anchor);
+    return out;
+}
+
+static void malformed(void **state)
+{
+    const bad_case_t *b = *state;
+    int line;
+    char *text = default_with(b, &line);
+    char path[400];
+    snprintf(path, sizeof path, "%s/%s.cfg", tmpdir, b->name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    free(text);
+
+    case_t *c = malloc(sizeof *c), *before = malloc(sizeof *before);
+    memset(c, 0xA5, sizeof *c);
+    memcpy(before, c, sizeof *c);
+    err_t e = {0};
+    assert_int_equal(case_io_load_file(path, c, &e), SO_ERR_INPUT);
+    assert_memory_equal(c, before, sizeof *c); /* nothing half-loaded */
+    free(c);
+    free(before);
+    int ok_line = 0;
+    for (int l = line; l <= line + b->line_slack; l++) {
+        char want[512];
+        snprintf(want, sizeof want, "%s:%d:", path, l);
+        if (strncmp(e.msg, want, strlen(want)) == 0)
+            ok_line = 1;
+    }
+    if (!ok_line)
+        fail_msg("%s: expected '%s:%d:' in: %s", b->name, path, line, e.msg);
+    if (!strstr(e.msg, b->key))
+        fail_msg("%s: key '%s' missing in: %s", b->name, b->key, e.msg);
+    if (!strstr(e.msg, b->message))
+        fail_msg("%s: '%s' missing in: %s", b->name, b->message, e.msg);
+    /* one message, one line */
+    assert_null(strchr(e.msg, '\n'));
+}
+
+static void missing_file(void **state)
+{
+    (void)state;
+    case_t c;
+    err_t e = {0};
+    assert_int_equal(case_io_load_file("/nonexistent/x.cfg", &c, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "/nonexistent/x.cfg"));
+}
+
+static void ints_accepted_for_numbers(void **state)
+{
+    (void)state;
+    bad_case_t ok = {"int", "temperature_K = 309.0;", "temperature_K = 309;", NULL, 0, "", ""};
+    int line;
+    char *text = default_with(&ok, &line);
+    case_t c;
+    err_t e = {0};
+    assert_int_equal(case_io_load_string(text, "int", &c, &e), SO_OK);
+    assert_close(c.fluid.temperature, 309.0, 0, 0);
+    free(text);
+}
+
+/* ---- round trip ---- */
+
+static case_t *save_load(const case_t *c)
+{
+    char path[400];
+    snprintf(path, sizeof path, "%s/rt.cfg", tmpdir);
+    err_t e = {0};
+    assert_int_equal(case_io_save(path, c, &e), SO_OK);
+    case_t *back = calloc(1, sizeof *back);
+    if (case_io_load_file(path, back, &e) != SO_OK)
+        fail_msg("reload: %s", e.msg);
+    unlink(path);
+    return back;
+}
+
+/* load -> save -> load is exact.  (The structs come from the same calloc'd
+ * load path, so padding and unused array tails are zero in both.) */
+static void round_trip(const case_t *loaded)
+{
+    case_t *back = save_load(loaded);
+    assert_memory_equal(back, loaded, sizeof *loaded);
+    free(back);
+}
+
+static void round_trip_default(void **state)
+{
+    (void)state;
+    case_t *c = calloc(1, sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    round_trip(c);
+    free(c);
+}
+
+static void round_trip_awkward_values(void **state)
+{
+    (void)state;
+    case_t *c = calloc(1, sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    /* values whose unit conversion is inexact in binary */
+    unsigned long long s = 12345;
+    for (int i = 0; i < 200; i++) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        double u = (double)(s >> 11) / 9007199254740992.0;
+        c->valve[0].outer_radius = 9e-3 + 10e-3 * u;
+        c->valve[1].preload = 1e-5 * u;
+        c->valve[0].port_area = 1e-5 + 1e-4 * u;
+        c->damper.gas_pressure = 2e5 + 4e6 * u;
+        c->disc.youngs_modulus = 2.06e11 * (0.9 + 0.2 * u);
+        c->objectives.stress_tol = 1e8 * (0.5 + u);
+        c->levels[VAR_HR].value[2] = 0.2e-3 * (0.5 + u);
+        c->fluid.kinematic_viscosity = 1.2e-5 * (0.5 + u);
+        c->sn.n_points = 2;
+        c->sn.point_stress[0] = 9e8 * (0.5 + 0.1 * u);
+        c->sn.point_stress[1] = 1.2e9;
+        c->sn.point_cycles[0] = 1e7;
+        c->sn.point_cycles[1] = 1e5 * (1 + u);
+        /* an arbitrary SI value may have no exact file representation (x 1e-3 is
+         * not onto the doubles): it comes back within an ulp, and from then on
+         * the round trip is exact */
+        case_t *once = save_load(c);
+        assert_close(once->valve[0].outer_radius, c->valve[0].outer_radius, 3e-16, 0);
+        assert_close(once->valve[1].preload, c->valve[1].preload, 3e-16, 0);
+        assert_close(once->valve[0].port_area, c->valve[0].port_area, 3e-16, 0);
+        assert_close(once->levels[VAR_HR].value[2], c->levels[VAR_HR].value[2], 3e-16, 0);
+        assert_close(once->sn.point_stress[0], c->sn.point_stress[0], 3e-16, 0);
+        round_trip(once);
+        free(once);
+    }
+    free(c);
+}
+
+/* ---- atomic save ---- */
+
+static int interrupt(const char *tmp, void *arg)
+{
+    (void)arg;
+    struct stat st;
+    assert_int_equal(stat(tmp, &st), 0); /* the complete temp file exists */
+    assert_true(st.st_size > 1000);
+    return 1;                            /* simulate a crash before rename */
+}
+
+static void interrupted_save_keeps_old_file(void **state)
+{
+    (void)state;
+    char path[400];
+    snprintf(path, sizeof path, "%s/keep.cfg", tmpdir);
+    case_t *c = calloc(1, sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    err_t e = {0};
+    assert_int_equal(case_io_save(path, c, &e), SO_OK);
+    int files = count_files();
+    FILE *f = fopen(path, "rb");
+    char old[65536];
+    size_t n_old = fread(old, 1, sizeof old, f);
+    fclose(f);
+
+    c->fluid.temperature = 350.0;
+    assert_int_equal(case_io_save_ex(path, c, interrupt, NULL, &e), SO_ERR_RUN);
+    assert_non_null(strstr(e.msg, "unchanged"));
+    f = fopen(path, "rb");
+    char now[65536];
+    size_t n_now = fread(now, 1, sizeof now, f);
+    fclose(f);
+    assert_int_equal(n_now, n_old);
+    assert_memory_equal(now, old, n_old);
+    assert_int_equal(count_files(), files); /* no temp file left behind */
+
+    /* an unwritable target also leaves nothing behind and says why */
+    assert_int_equal(case_io_save("/nonexistent-dir/x.cfg", c, &e), SO_ERR_RUN);
+    assert_non_null(strstr(e.msg, "/nonexistent-dir/x.cfg"));
+    /* and a completed save does replace it */
+    assert_int_equal(case_io_save(path, c, &e), SO_OK);
+    case_t *back = calloc(1, sizeof *back);
+    assert_int_equal(case_io_load_file(path, back, &e), SO_OK);
+    assert_close(back->fluid.temperature, 350.0, 0, 0);
+    free(back);
+    free(c);
+}
+
+int main(void)
+{
+    enum { NB = sizeof bad_cases / sizeof bad_cases[0] };
+    struct CMUnitTest tests[NB + 5];
+    for (int i = 0; i < NB; i++)
+        tests[i] = (struct CMUnitTest){bad_cases[i].name, malformed, NULL, NULL,
+                                       (void *)&bad_cases[i]};
+    tests[NB] = (struct CMUnitTest)cmocka_unit_test(missing_file);
+    tests[NB + 1] = (struct CMUnitTest)cmocka_unit_test(ints_accepted_for_numbers);
+    tests[NB + 2] = (struct CMUnitTest)cmocka_unit_test(round_trip_default);
+    tests[NB + 3] = (struct CMUnitTest)cmocka_unit_test(round_trip_awkward_values);
+    tests[NB + 4] = (struct CMUnitTest)cmocka_unit_test(interrupted_save_keeps_old_file);
+    return _cmocka_run_group_tests("case_io", tests, NB + 5, setup_dir, remove_dir);
+}

@@ -1,0 +1,281 @@
+/* End-to-end tests of the shockopt binary: exit codes, stdout/stderr split,
+ * reports, CSV, case subcommands, fit. */
+#include "test_util.h"
+
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char dir[256];
+static const char *bin;
+
+typedef struct {
+    int status;
+    char *out, *err;
+} run_t;
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return strdup("");
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    size_t got = fread(s, 1, (size_t)n, f);
+    s[got] = '\0';
+    fclose(f);
+    return s;
+}
+
+/* Run "shockopt ARGS" through the shell, in the test directory; ARGS may go on
+ * with pipes and redirections of its own (the capture wraps the whole group). */
+static run_t run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static run_t run(const char *fmt, ...)
+{
+    char args[2048], cmd[4096], o[512], e[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    snprintf(o, sizeof o, "%s/stdout", dir);
+    snprintf(e, sizeof e, "%s/stderr", dir);
+    snprintf(cmd, sizeof cmd, "cd %s && { %s %s ; } >%s 2>%s </dev/null", dir, bin, args, o, e);
+    int st = system(cmd);
+    run_t r = {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+    return r;
+}
+
+static void done(run_t *r)
+{
+    free(r->out);
+    free(r->err);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    bin = getenv("SHOCKOPT_BIN");
+    if (!bin) {
+        fprintf(stderr, "SHOCKOPT_BIN not set\n");
+        return -1;
+    }
+    snprintf(dir, sizeof dir, "/tmp/shockopt_cli_XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void help_everywhere(void **state)
+{
+    (void)state;
+    const char *cmds[] = {"--help", "eval --help", "curves --help", "fit --help", "case --help"};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        run_t r = run("%s", cmds[i]);
+        assert_int_equal(r.status, 0);
+        assert_non_null(strstr(r.out, "usage: shockopt"));
+        done(&r);
+    }
+    run_t r = run("frobnicate");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "unknown command"));
+    done(&r);
+    r = run("eval --bogus");
+    assert_int_equal(r.status, 2);
+    done(&r);
+}
+
+static void eval_default_report(void **state)
+{
+    (void)state;
+    run_t r = run("eval");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "design 19 = [3 7 3 4 1 8]"));
+    assert_non_null(strstr(r.out, "12 of 12 points -- ok"));
+    assert_non_null(strstr(r.out, "eps_DF ="));
+    assert_non_null(strstr(r.out, "eps_S  ="));
+    assert_non_null(strstr(r.out, "Critical stress: 1007.0 MPa, rebound valve"));
+    assert_non_null(strstr(r.out, "FEASIBLE"));
+    assert_string_equal(r.err, "");
+    done(&r);
+    r = run("eval --design 2,7,4,8,1,8");
+    assert_int_equal(r.status, 0); /* an infeasible design is a result, not an error */
+    assert_non_null(strstr(r.out, "INFEASIBLE"));
+    assert_non_null(strstr(r.out, "0 of 12 points -- VIOLATED"));
+    done(&r);
+}
+
+static int count_lines_with(const char *s, const char *needle)
+{
+    int n = 0;
+    for (const char *p = s; (p = strstr(p, needle)); p++)
+        n++;
+    return n;
+}
+
+static void eval_csv(void **state)
+{
+    (void)state;
+    run_t r = run("eval --csv --design 19");
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "section,direction,velocity_m_per_s,quantity,value,unit,", 50) ==
+                0);
+    assert_int_equal(count_lines_with(r.out, "\nband,"), 12);
+    assert_int_equal(count_lines_with(r.out, ",stress,"), 6);
+    assert_non_null(strstr(r.out, "\nband,rebound,0.13,force,"));
+    assert_non_null(strstr(r.out, "\nconstraint,,,feasible,1,"));
+    /* --values with #19's physical values gives the same data */
+    run_t v = run("eval --csv --values h_c=0.2,n_c=7,h_r=0.2,n_r=4,s_F=0.1,s_x=0.8");
+    assert_int_equal(v.status, 0);
+    assert_string_equal(v.out, r.out);
+    done(&v);
+    done(&r);
+}
+
+static void eval_bad_input(void **state)
+{
+    (void)state;
+    run_t r = run("eval --design 3,7,3,4,1,11");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "outside 1..10"));
+    assert_string_equal(r.out, "");
+    done(&r);
+    r = run("eval --design 3,7,3");
+    assert_int_equal(r.status, 2);
+    done(&r);
+    r = run("eval --values n_r=4.5");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "integer"));
+    done(&r);
+    r = run("eval -c missing.cfg");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "missing.cfg"));
+    done(&r);
+}
+
+static void malformed_case_exit_2(void **state)
+{
+    (void)state;
+    run_t r = run("case default | sed 's/poisson_ratio = 0.3;/poisson_ratio = 0.9;/' > bad.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    const char *cmds[] = {"case check bad.cfg", "eval -c bad.cfg", "curves -c bad.cfg",
+                          "case show bad.cfg"};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        r = run("%s", cmds[i]);
+        assert_int_equal(r.status, 2);
+        assert_non_null(strstr(r.err, "bad.cfg:"));
+        assert_non_null(strstr(r.err, "disc.poisson_ratio"));
+        assert_non_null(strstr(r.err, "allowed (0, 0.5)"));
+        assert_string_equal(r.out, "");
+        done(&r);
+    }
+}
+
+static void case_commands(void **state)
+{
+    (void)state;
+    run_t r = run("case default > paper.cfg && %s case check paper.cfg", bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "paper.cfg: ok"));
+    done(&r);
+    r = run("case save - saved.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    run_t a = run("eval --csv"), b = run("eval --csv -c saved.cfg");
+    assert_int_equal(b.status, 0);
+    assert_string_equal(a.out, b.out);
+    done(&a);
+    done(&b);
+    r = run("case show");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "bulk_modulus_Pa"));
+    assert_non_null(strstr(r.out, "bands.compression"));
+    assert_non_null(strstr(r.out, "[3 7 3 4 1 8]"));
+    done(&r);
+    r = run("case check");
+    assert_int_equal(r.status, 2);
+    done(&r);
+}
+
+static void curves_csv(void **state)
+{
+    (void)state;
+    run_t r = run("curves --design 19 --points 101 --vmax 2");
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "velocity_m_per_s,force_N,", 25) == 0);
+    int rows = 0;
+    double prev_f = -INFINITY;
+    char *save = NULL;
+    for (char *line = strtok_r(r.out, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+        if (rows++ == 0)
+            continue;
+        double v, f;
+        assert_int_equal(sscanf(line, "%lf,%lf", &v, &f), 2);
+        assert_true(f > prev_f);
+        prev_f = f;
+    }
+    assert_int_equal(rows, 102);
+    done(&r);
+    r = run("curves --points 2");
+    assert_int_equal(r.status, 2);
+    done(&r);
+}
+
+static void fit_to_measured_csv(void **state)
+{
+    (void)state;
+    /* a "measurement": the model's own rebound curve, then fit from a detuned case */
+    run_t r = run("curves --design 19 --points 21 --vmax 1.6 | awk -F, 'NR>1 && $1>0.05 "
+                  "{print $1\",\"$2}' > measured.csv");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    r = run("case default | sed '0,/port_area_mm2 = 76.33012;/s//port_area_mm2 = 95.0;/' > "
+            "detuned.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    r = run("fit -c detuned.cfg --direction rebound --target measured.csv --params port_area "
+            "-o fitted.cfg");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "port_area     free"));
+    assert_non_null(strstr(r.out, "wrote fitted.cfg"));
+    double rms = -1;
+    const char *p = strstr(r.out, "rms ");
+    assert_non_null(p);
+    sscanf(p, "rms %lf", &rms);
+    assert_true(rms >= 0 && rms < 0.01);
+    done(&r);
+    r = run("case show fitted.cfg | grep port_area_mm2 | head -1");
+    assert_int_equal(r.status, 0);
+    double area = 0;
+    p = strstr(r.out, "port_area_mm2");
+    assert_non_null(p);
+    sscanf(p, "port_area_mm2 %lf", &area);
+    assert_close(area, 76.33012, 1e-4, 0);
+    done(&r);
+    r = run("fit --direction sideways");
+    assert_int_equal(r.status, 2);
+    done(&r);
+    r = run("fit --direction rebound --params diameter");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "unknown parameter 'diameter'"));
+    done(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(help_everywhere),     cmocka_unit_test(eval_default_report),
+        cmocka_unit_test(eval_csv),            cmocka_unit_test(eval_bad_input),
+        cmocka_unit_test(malformed_case_exit_2), cmocka_unit_test(case_commands),
+        cmocka_unit_test(curves_csv),          cmocka_unit_test(fit_to_measured_csv),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
