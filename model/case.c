@@ -6,7 +6,7 @@
 #include <string.h>
 
 static const char *const var_label[CASE_NVARS] = {
-    "x1 compression thickness", "x2 compression discs",     "x3 rebound thickness",
+    "x1 compression thickness", "x2 compression discs",      "x3 rebound thickness",
     "x4 rebound discs",         "x5 top-mount force factor", "x6 top-mount displacement factor",
 };
 
@@ -15,8 +15,7 @@ const char *direction_name(direction_t d)
     return d == DIR_REBOUND ? "rebound" : "compression";
 }
 
-int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design_t *out,
-                            err_t *e)
+int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design_t *out, err_t *e)
 {
     double v[CASE_NVARS];
     for (int i = 0; i < CASE_NVARS; i++) {
@@ -89,8 +88,8 @@ int case_parse_values(const char *text, design_t *out, err_t *e)
             return err_set(e, SO_ERR_INPUT, "--values: '%s' is not a number", eq + 1);
         if (!strcmp(tok, "h_c") || !strcmp(tok, "h_r")) {
             if (v < 0.01 || v > 2.0)
-                return err_set(e, SO_ERR_INPUT, "--values: %s = %g mm outside [0.01, 2] mm",
-                               tok, v);
+                return err_set(e, SO_ERR_INPUT, "--values: %s = %g mm outside [0.01, 2] mm", tok,
+                               v);
             d.thickness[tok[2] == 'c' ? DIR_COMPRESSION : DIR_REBOUND] = v * 1e-3;
         } else if (!strcmp(tok, "n_c") || !strcmp(tok, "n_r")) {
             if (v != floor(v) || v < 1 || v > 50)

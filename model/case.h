@@ -27,29 +27,29 @@
 typedef enum { DIR_REBOUND = 0, DIR_COMPRESSION = 1, DIR_COUNT = 2 } direction_t;
 
 typedef struct {
-    double bulk_modulus;       /* K, Pa (Table 1) */
-    double gas_mass_ratio;     /* zeta, - (Table 1) */
-    double gas_constant;       /* R_s, J/(kg K) (MODEL.md D1) */
-    double temperature;        /* T, K (Table 1) */
-    double density;            /* rho0 at p_ref, kg/m^3 */
-    double ref_pressure;       /* p0 of the density law, Pa */
-    double kinematic_viscosity;/* nu, m^2/s */
+    double bulk_modulus;        /* K, Pa (Table 1) */
+    double gas_mass_ratio;      /* zeta, - (Table 1) */
+    double gas_constant;        /* R_s, J/(kg K) (MODEL.md D1) */
+    double temperature;         /* T, K (Table 1) */
+    double density;             /* rho0 at p_ref, kg/m^3 */
+    double ref_pressure;        /* p0 of the density law, Pa */
+    double kinematic_viscosity; /* nu, m^2/s */
 } fluid_params_t;
 
 typedef struct {
-    double rod_area;           /* A_rod, m^2 */
-    double piston_area;        /* A_com, m^2 */
-    double rebound_volume;     /* V_r0, m^3 */
-    double compression_volume; /* V_c0, m^3 */
-    double moving_mass;        /* m1, kg */
-    double gas_volume;         /* V_g0, m^3 */
-    double gas_pressure;       /* p_g0 absolute, Pa (D2) */
-    double polytropic_index;   /* n, - */
-    double atmospheric_pressure; /* Pa */
-    double coulomb_friction;   /* F_c, N */
+    double rod_area;                    /* A_rod, m^2 */
+    double piston_area;                 /* A_com, m^2 */
+    double rebound_volume;              /* V_r0, m^3 */
+    double compression_volume;          /* V_c0, m^3 */
+    double moving_mass;                 /* m1, kg */
+    double gas_volume;                  /* V_g0, m^3 */
+    double gas_pressure;                /* p_g0 absolute, Pa (D2) */
+    double polytropic_index;            /* n, - */
+    double atmospheric_pressure;        /* Pa */
+    double coulomb_friction;            /* F_c, N */
     double friction_smoothing_velocity; /* v_s, m/s */
-    double viscous_friction;   /* c_f, N s/m */
-    bool gas_force_compensation; /* subtract the static gas force (dyno) */
+    double viscous_friction;            /* c_f, N s/m */
+    bool gas_force_compensation;        /* subtract the static gas force (dyno) */
 } damper_params_t;
 
 typedef struct {
@@ -63,46 +63,46 @@ typedef struct {
 } restriction_params_t;
 
 typedef struct {
-    double outer_radius;   /* a: seat / outer disc radius, m */
-    double clamp_radius;   /* b: clamp radius, m */
-    double load_radius;    /* r0: pressure acts on r0..a, m */
-    double preload;        /* z0, m */
-    double bleed_area;     /* A_b, m^2 */
-    double port_area;      /* A_p, m^2 */
+    double outer_radius; /* a: seat / outer disc radius, m */
+    double clamp_radius; /* b: clamp radius, m */
+    double load_radius;  /* r0: pressure acts on r0..a, m */
+    double preload;      /* z0, m */
+    double bleed_area;   /* A_b, m^2 */
+    double port_area;    /* A_p, m^2 */
 } valve_geometry_t;
 
 typedef struct {
-    double youngs_modulus;  /* E, Pa */
-    double poisson_ratio;   /* nu */
-    double stress_factor;   /* c_sigma (MODEL.md §5) */
-    double allowable_stress;/* Pa (Table 3, D6) */
+    double youngs_modulus;   /* E, Pa */
+    double poisson_ratio;    /* nu */
+    double stress_factor;    /* c_sigma (MODEL.md §5) */
+    double allowable_stress; /* Pa (Table 3, D6) */
 } disc_material_t;
 
 typedef struct {
-    double endurance_stress; /* sigma_D, Pa */
-    double endurance_cycles; /* N_D */
-    double exponent;         /* k */
-    int n_points;            /* optional measured table (0 = use the power law) */
+    double endurance_stress;                 /* sigma_D, Pa */
+    double endurance_cycles;                 /* N_D */
+    double exponent;                         /* k */
+    int n_points;                            /* optional measured table (0 = use the power law) */
     double point_stress[CASE_MAX_SN_POINTS]; /* Pa, increasing */
     double point_cycles[CASE_MAX_SN_POINTS]; /* cycles, non-increasing */
 } sn_curve_t;
 
 typedef struct {
     double p_gain, i_gain, d_gain, ff_gain; /* Table 2, MODEL.md D9 */
-    double dp_feedback;       /* K_dp, 1/Pa */
-    double output_scale;      /* controller output multiplier */
-    double bulk_modulus;      /* Pa */
-    double rod_diameter;      /* m */
-    double chamber_volume;    /* V_A0 = V_B0, m^3 */
-    double piston_area;       /* A, m^2 */
-    double piston_mass;       /* m_a, kg */
-    double piston_friction;   /* c_a, N s/m */
-    double leak_coefficient;  /* C_L, m^3/(s Pa) */
-    double valve_flow_gain;   /* K_v, m^3/(s sqrt(Pa)) */
-    double supply_pressure;   /* p_s, Pa */
-    double tank_pressure;     /* p_T, Pa */
-    double valve_frequency;   /* omega_v / 2pi, Hz */
-    double valve_damping;     /* zeta_v */
+    double dp_feedback;                     /* K_dp, 1/Pa */
+    double output_scale;                    /* controller output multiplier */
+    double bulk_modulus;                    /* Pa */
+    double rod_diameter;                    /* m */
+    double chamber_volume;                  /* V_A0 = V_B0, m^3 */
+    double piston_area;                     /* A, m^2 */
+    double piston_mass;                     /* m_a, kg */
+    double piston_friction;                 /* c_a, N s/m */
+    double leak_coefficient;                /* C_L, m^3/(s Pa) */
+    double valve_flow_gain;                 /* K_v, m^3/(s sqrt(Pa)) */
+    double supply_pressure;                 /* p_s, Pa */
+    double tank_pressure;                   /* p_T, Pa */
+    double valve_frequency;                 /* omega_v / 2pi, Hz */
+    double valve_damping;                   /* zeta_v */
 } rig_params_t;
 
 typedef struct {
@@ -113,33 +113,33 @@ typedef struct {
 
 typedef struct {
     int seed;
-    double sigma;            /* position command standard deviation, m */
-    double cutoff;           /* Hz */
+    double sigma;  /* position command standard deviation, m */
+    double cutoff; /* Hz */
     int filter_order;
-    double sample_rate;      /* Hz */
-    double preroll;          /* filter pre-roll, s */
-    double fade_in;          /* s */
-    double transient;        /* dropped before the record, s */
-    double record;           /* analysed record length, s */
+    double sample_rate; /* Hz */
+    double preroll;     /* filter pre-roll, s */
+    double fade_in;     /* s */
+    double transient;   /* dropped before the record, s */
+    double record;      /* analysed record length, s */
 } excitation_params_t;
 
 typedef enum { SPEC_OUT_ROD = 0, SPEC_OUT_ACTUATOR = 1 } spectrum_output_t;
 
 typedef struct {
-    int segment;             /* Welch segment length, samples */
-    double overlap;          /* 0..0.9 */
-    double band_halfwidth;   /* Hz */
+    int segment;           /* Welch segment length, samples */
+    double overlap;        /* 0..0.9 */
+    double band_halfwidth; /* Hz */
     spectrum_output_t output;
 } spectrum_params_t;
 
 typedef struct {
     double rtol;
-    double atol_pressure;    /* Pa */
-    double atol_position;    /* m */
-    double atol_velocity;    /* m/s */
-    int max_steps;           /* per output interval */
-    double max_step;         /* s, 0 = no limit */
-    int lut_points;          /* valve look-up table size */
+    double atol_pressure; /* Pa */
+    double atol_position; /* m */
+    double atol_velocity; /* m/s */
+    int max_steps;        /* per output interval */
+    double max_step;      /* s, 0 = no limit */
+    int lut_points;       /* valve look-up table size */
 } solver_params_t;
 
 typedef struct {
@@ -175,48 +175,48 @@ typedef enum { PSD_NORM_SPAN = 0, PSD_NORM_POINTS = 1 } psd_norm_t;
 typedef enum { PSD_TARGET_BASELINE = 0, PSD_TARGET_FILE = 1 } psd_target_t;
 
 typedef struct {
-    df_mode_t df_mode;       /* D3 */
+    df_mode_t df_mode; /* D3 */
     double df_alpha;
-    combine_t df_combine;    /* rebound + compression */
+    combine_t df_combine;                  /* rebound + compression */
     double psd_f_lo, psd_f_hi, psd_f_step; /* Hz */
-    double psd_tol;          /* dB */
+    double psd_tol;                        /* dB */
     double psd_alpha;
-    psd_norm_t psd_norm;     /* D4 */
+    psd_norm_t psd_norm; /* D4 */
     psd_target_t psd_target;
     char psd_target_file[CASE_PATH_LEN];
-    double psd_target_offset; /* dB added to the baseline spectrum */
+    double psd_target_offset;     /* dB added to the baseline spectrum */
     char baseline[CASE_NAME_LEN]; /* design name for the PSD target */
     int n_stress_v;
     double stress_velocity[CASE_MAX_STRESS_V]; /* m/s */
-    double stress_tol;       /* Pa */
-    double stress_ref;       /* Pa */
-    double stress_alpha;     /* D5 */
+    double stress_tol;                         /* Pa */
+    double stress_ref;                         /* Pa */
+    double stress_alpha;                       /* D5 */
     combine_t stress_combine;
 } objective_params_t;
 
 typedef struct {
     bool force_in_band;
-    double max_stress;       /* Pa */
-    double max_psd_error;    /* 0 = off */
+    double max_stress;    /* Pa */
+    double max_psd_error; /* 0 = off */
 } constraint_params_t;
 
 typedef struct {
     int population;
     int generations;
     int seed;
-    int threads;             /* 0 = all cores */
+    int threads; /* 0 = all cores */
     double pareto_fraction;
     double crossover_fraction;
     double mutation_rate;
-    int max_evaluations;     /* 0 = no limit */
-    double max_time;         /* s, 0 = no limit */
+    int max_evaluations; /* 0 = no limit */
+    double max_time;     /* s, 0 = no limit */
     int stall_generations;
     double hv_tolerance;
     bool seed_weighted_sum;
 } optimizer_params_t;
 
 typedef struct {
-    double minkowski_c;      /* > 0; INFINITY for Chebyshev */
+    double minkowski_c;            /* > 0; INFINITY for Chebyshev */
     char reference[CASE_NAME_LEN]; /* "utopia" or a design name */
     bool normalize;
     double weight_total_discs;
@@ -251,15 +251,14 @@ typedef struct case_s {
 typedef struct {
     double thickness[DIR_COUNT]; /* m, per disc (uniform stacks) */
     int discs[DIR_COUNT];
-    double force_factor;         /* s_F */
-    double displacement_factor;  /* s_x */
+    double force_factor;        /* s_F */
+    double displacement_factor; /* s_x */
 } design_t;
 
 const char *direction_name(direction_t d);
 
 /* Levels (1-based, eq. 15) -> physical design; SO_ERR_INPUT if out of range. */
-int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design_t *out,
-                            err_t *e);
+int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design_t *out, err_t *e);
 
 /* Find a named design; returns its index or -1. */
 int case_find_design(const case_t *c, const char *name);

@@ -64,8 +64,8 @@ int damper_quasi_static(damper_t *dm, double v, damper_point_t *out, err_t *e)
     out->p_rebound = pr;
     out->friction = damper_friction(p, v);
     /* §3: F_d = p_r A_reb - p_c A_com + p_atm A_rod + friction */
-    out->force_raw = pr * a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area +
-                     out->friction;
+    out->force_raw =
+        pr * a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area + out->friction;
     out->force = out->force_raw;
     if (p->gas_force_compensation)
         out->force -= damper_static_gas_force(p, 0.0);

@@ -10,8 +10,8 @@
 
 enum {
     SO_OK = 0,
-    SO_ERR_INPUT = 2,  /* bad usage or bad input: exit status 2 */
-    SO_ERR_RUN = 1,    /* a computation failed: exit status 1 */
+    SO_ERR_INPUT = 2, /* bad usage or bad input: exit status 2 */
+    SO_ERR_RUN = 1,   /* a computation failed: exit status 1 */
 };
 
 typedef struct err {

@@ -29,8 +29,8 @@ int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm,
             out->min_chamber_pressure[k] =
                 fmin(out->min_chamber_pressure[k], fmin(pt.p_rebound, pt.p_compression));
         }
-        out->eps_df_dir[k] = objectives_df_direction(b, out->band_force[k], o->df_mode,
-                                                     o->df_alpha);
+        out->eps_df_dir[k] =
+            objectives_df_direction(b, out->band_force[k], o->df_mode, o->df_alpha);
         int nout = 0;
         out->band_violation += objectives_band_violation(b, out->band_force[k], &nout);
         out->n_out_of_band += nout;
@@ -44,9 +44,8 @@ int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm,
             out->stress[k][i] = pt.net.stress;
             out->lift[k][i] = pt.net.lift;
         }
-        out->eps_s_valve[k] = objectives_stress_valve(out->stress[k], o->n_stress_v,
-                                                      o->stress_ref, o->stress_tol,
-                                                      o->stress_alpha);
+        out->eps_s_valve[k] = objectives_stress_valve(out->stress[k], o->n_stress_v, o->stress_ref,
+                                                      o->stress_tol, o->stress_alpha);
     }
     out->eps_df = objectives_combine(out->eps_df_dir[0], out->eps_df_dir[1], o->df_combine);
     out->eps_s = o->stress_combine == COMBINE_MAX
@@ -66,8 +65,8 @@ int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm,
     out->life = fatigue_life(&c->sn, out->critical_stress);
     out->stress_excess =
         (out->critical_stress - c->constraints.max_stress) / c->constraints.max_stress;
-    out->feasible = out->stress_excess <= 0.0 &&
-                    (!c->constraints.force_in_band || out->n_out_of_band == 0);
+    out->feasible =
+        out->stress_excess <= 0.0 && (!c->constraints.force_in_band || out->n_out_of_band == 0);
     return SO_OK;
 }
 

@@ -15,7 +15,7 @@ typedef struct {
     double band_force[DIR_COUNT][CASE_MAX_BAND_ROWS];
     bool in_band[DIR_COUNT][CASE_MAX_BAND_ROWS];
     double deviation_pct[DIR_COUNT][CASE_MAX_BAND_ROWS]; /* (F - F_nom)/F_nom */
-    double min_chamber_pressure[DIR_COUNT]; /* lowest absolute pressure seen, Pa */
+    double min_chamber_pressure[DIR_COUNT];              /* lowest absolute pressure seen, Pa */
     /* critical disc stress of each valve at the stress velocities, Pa */
     int n_stress_v;
     double stress[DIR_COUNT][CASE_MAX_STRESS_V];
@@ -23,13 +23,13 @@ typedef struct {
     double critical_stress; /* highest velocity, most stressed valve (paper §6), Pa */
     direction_t critical_valve;
     double critical_thickness; /* m, the critical (thickest) disc */
-    double life;            /* cycles at the critical stress (INFINITY = endurance) */
+    double life;               /* cycles at the critical stress (INFINITY = endurance) */
     double eps_df_dir[DIR_COUNT], eps_df;
     double eps_s_valve[DIR_COUNT], eps_s;
     /* constraints (<= 0 is satisfied) */
     int n_out_of_band;
-    double band_violation;  /* sum of normalized excess over all points */
-    double stress_excess;   /* (sigma_crit - allowable) / allowable */
+    double band_violation; /* sum of normalized excess over all points */
+    double stress_excess;  /* (sigma_crit - allowable) / allowable */
     bool feasible;
 } eval_qs_t;
 

@@ -27,10 +27,14 @@ void fit_default_bounds(const valve_geometry_t *g, fit_problem_t *p)
 static double *geom_slot(valve_geometry_t *g, int k)
 {
     switch (k) {
-    case FIT_OUTER_RADIUS: return &g->outer_radius;
-    case FIT_PRELOAD: return &g->preload;
-    case FIT_BLEED_AREA: return &g->bleed_area;
-    default: return &g->port_area;
+    case FIT_OUTER_RADIUS:
+        return &g->outer_radius;
+    case FIT_PRELOAD:
+        return &g->preload;
+    case FIT_BLEED_AREA:
+        return &g->bleed_area;
+    default:
+        return &g->port_area;
     }
 }
 
@@ -139,12 +143,12 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
                        to_param(p, x.idx[j], *geom_slot(&scratch->valve[p->dir], x.idx[j])));
     gsl_multifit_nlinear_init(t0, &fdf, w);
     int info = 0;
-    int status = gsl_multifit_nlinear_driver((size_t)(p->max_iter > 0 ? p->max_iter : 200),
-                                             1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
+    int status = gsl_multifit_nlinear_driver((size_t)(p->max_iter > 0 ? p->max_iter : 200), 1e-10,
+                                             1e-10, 1e-12, NULL, NULL, &info, w);
     r->iterations = (int)gsl_multifit_nlinear_niter(w);
     r->stop_reason = status != GSL_SUCCESS ? gsl_strerror(status)
-                     : info == 1             ? "small step"
-                                             : "small gradient";
+                     : info == 1           ? "small step"
+                                           : "small gradient";
     if (status != GSL_SUCCESS && status != GSL_EMAXITER) {
         rc = err_set(e, SO_ERR_RUN, "fit failed: %s", gsl_strerror(status));
         goto cleanup;
@@ -183,8 +187,8 @@ cleanup:
     return rc;
 }
 
-int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, double v,
-                      double target, double *c_sigma, err_t *e)
+int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, double v, double target,
+                      double *c_sigma, err_t *e)
 {
     damper_t *dm = NULL;
     int rc = damper_create(c, d, &dm, e);

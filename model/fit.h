@@ -12,19 +12,19 @@ enum { FIT_OUTER_RADIUS = 0, FIT_PRELOAD, FIT_BLEED_AREA, FIT_PORT_AREA, FIT_NPA
 
 typedef struct {
     direction_t dir;
-    bool use[FIT_NPARAMS];             /* which geometry values are free */
+    bool use[FIT_NPARAMS];                   /* which geometry values are free */
     double lo[FIT_NPARAMS], hi[FIT_NPARAMS]; /* bounds, SI */
     int n;
-    double velocity[FIT_MAX_POINTS];   /* m/s, magnitudes */
-    double force[FIT_MAX_POINTS];      /* N, magnitudes */
-    design_t design;                   /* the stack the targets were measured with */
+    double velocity[FIT_MAX_POINTS]; /* m/s, magnitudes */
+    double force[FIT_MAX_POINTS];    /* N, magnitudes */
+    design_t design;                 /* the stack the targets were measured with */
     int max_iter;
 } fit_problem_t;
 
 typedef struct {
     valve_geometry_t before, after;
-    double model_force[FIT_MAX_POINTS]; /* N at the fitted values */
-    double residual_pct[FIT_MAX_POINTS];/* 100 (F_model - F_target)/F_target */
+    double model_force[FIT_MAX_POINTS];  /* N at the fitted values */
+    double residual_pct[FIT_MAX_POINTS]; /* 100 (F_model - F_target)/F_target */
     double rms_pct, max_abs_pct;
     int iterations;
     const char *stop_reason;
@@ -40,7 +40,7 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e);
 
 /* c_sigma that makes the critical disc stress of direction dir equal
  * target (Pa) at velocity v (m/s); sigma is linear in c_sigma. */
-int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, double v,
-                      double target, double *c_sigma, err_t *e);
+int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, double v, double target,
+                      double *c_sigma, err_t *e);
 
 #endif

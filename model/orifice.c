@@ -28,8 +28,7 @@ double orifice_check_opening(double p_open, double p_full, double dp)
     return t * t * t * (t * (6.0 * t - 15.0) + 10.0); /* smootherstep, C2 */
 }
 
-double orifice_seal_leakage(double diameter, double clearance, double length, double mu,
-                            double dp)
+double orifice_seal_leakage(double diameter, double clearance, double length, double mu, double dp)
 {
     /* plane Poiseuille flow in a thin annulus */
     return M_PI * diameter * clearance * clearance * clearance * dp / (12.0 * mu * length);

@@ -19,7 +19,6 @@ double orifice_hole_diameter(double area);
 double orifice_check_opening(double p_open, double p_full, double dp);
 
 /* Laminar leakage through the piston-seal annulus: Q = pi D c^3 dp / (12 mu L). */
-double orifice_seal_leakage(double diameter, double clearance, double length, double mu,
-                            double dp);
+double orifice_seal_leakage(double diameter, double clearance, double length, double mu, double dp);
 
 #endif

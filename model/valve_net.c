@@ -35,8 +35,8 @@ static double disc_flow(const valve_net_t *n, const valve_path_t *p, double u, d
     if (lift)
         *lift = z;
     /* curtain area 2 pi a z, hydraulic diameter of a gap 2z (§4) */
-    return orifice_flow(n->cd, n->re_cr, n->rho, n->nu, 2.0 * M_PI * p->curtain_radius * z,
-                        2.0 * z, u);
+    return orifice_flow(n->cd, n->re_cr, n->rho, n->nu, 2.0 * M_PI * p->curtain_radius * z, 2.0 * z,
+                        u);
 }
 
 struct junction_arg {
@@ -213,8 +213,8 @@ void valve_net_free(valve_net_t *n)
 struct valve_lut {
     int n;
     double dp_max;
-    double *dp;                  /* grid, 0..dp_max */
-    double *q[DIR_COUNT];        /* total flow magnitude per direction on the grid */
+    double *dp;           /* grid, 0..dp_max */
+    double *q[DIR_COUNT]; /* total flow magnitude per direction on the grid */
     gsl_interp *interp[DIR_COUNT];
     double leak_coeff;
 };

@@ -2,8 +2,7 @@
 
 #include <math.h>
 
-int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, double *k_m,
-                      err_t *e)
+int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, double *k_m, err_t *e)
 {
     if (!(b > 0 && b < a && r0 >= b && r0 < a && nu > 0 && nu < 0.5))
         return err_set(e, SO_ERR_INPUT,
@@ -29,12 +28,11 @@ int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, dou
     return SO_OK;
 }
 
-int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m,
-                     int n, const double *h, err_t *e)
+int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m, int n,
+                     const double *h, err_t *e)
 {
     if (n < 1 || n > VALVE_STACK_MAX_DISCS)
-        return err_set(e, SO_ERR_INPUT, "disc count %d outside 1..%d", n,
-                       VALVE_STACK_MAX_DISCS);
+        return err_set(e, SO_ERR_INPUT, "disc count %d outside 1..%d", n, VALVE_STACK_MAX_DISCS);
     s->a = g->outer_radius;
     s->b = g->clamp_radius;
     s->r0 = g->load_radius;
@@ -55,13 +53,12 @@ int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_mat
     return valve_stack_roark(s->a, s->b, s->r0, s->nu, &s->k_y, &s->k_m, e);
 }
 
-int valve_stack_init_uniform(valve_stack_t *s, const valve_geometry_t *g,
-                             const disc_material_t *m, int n, double h, err_t *e)
+int valve_stack_init_uniform(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m,
+                             int n, double h, err_t *e)
 {
     double hs[VALVE_STACK_MAX_DISCS];
     if (n < 1 || n > VALVE_STACK_MAX_DISCS)
-        return err_set(e, SO_ERR_INPUT, "disc count %d outside 1..%d", n,
-                       VALVE_STACK_MAX_DISCS);
+        return err_set(e, SO_ERR_INPUT, "disc count %d outside 1..%d", n, VALVE_STACK_MAX_DISCS);
     for (int i = 0; i < n; i++)
         hs[i] = h;
     return valve_stack_init(s, g, m, n, hs, e);
@@ -81,7 +78,7 @@ double valve_stack_lift(const valve_stack_t *s, double q)
 
 double valve_stack_disc_stress(const valve_stack_t *s, int i, double q)
 {
-    double m = fabs(s->k_m * q * s->a * s->a); /* M_rb per unit circumference, N m/m */
+    double m = fabs(s->k_m * q * s->a * s->a);         /* M_rb per unit circumference, N m/m */
     return s->c_sigma * 6.0 * m * s->h[i] / s->sum_h3; /* §5: moment share h_i^3/sum h^3 */
 }
 

@@ -13,31 +13,30 @@
 #define VALVE_STACK_MAX_DISCS 64
 
 typedef struct {
-    double a, b, r0;       /* m */
-    double E, nu;          /* Pa, - */
-    double c_sigma;        /* empirical stress factor (§5) */
-    double preload;        /* z0, m */
-    int n;                 /* number of discs */
+    double a, b, r0;                 /* m */
+    double E, nu;                    /* Pa, - */
+    double c_sigma;                  /* empirical stress factor (§5) */
+    double preload;                  /* z0, m */
+    int n;                           /* number of discs */
     double h[VALVE_STACK_MAX_DISCS]; /* m */
     /* derived */
-    double sum_h3;         /* sum h_i^3, m^3 */
-    double D;              /* stack rigidity E sum h^3 / (12 (1 - nu^2)), N m */
-    double k_y;            /* y_a = k_y q a^4 / D (signed, Roark) */
-    double k_m;            /* M_rb = k_m q a^2 (signed) */
+    double sum_h3; /* sum h_i^3, m^3 */
+    double D;      /* stack rigidity E sum h^3 / (12 (1 - nu^2)), N m */
+    double k_y;    /* y_a = k_y q a^4 / D (signed, Roark) */
+    double k_m;    /* M_rb = k_m q a^2 (signed) */
 } valve_stack_t;
 
 /* Roark coefficients for b/a, r0/a and nu: y_a = k_y q a^4 / D and
  * M_rb = k_m q a^2 (both negative for a downward load in Roark's signs). */
-int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, double *k_m,
-                      err_t *e);
+int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, double *k_m, err_t *e);
 
 /* Set up a stack of n discs with thicknesses h[0..n-1] on a valve geometry. */
-int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m,
-                     int n, const double *h, err_t *e);
+int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m, int n,
+                     const double *h, err_t *e);
 
 /* Convenience: n identical discs of thickness h. */
-int valve_stack_init_uniform(valve_stack_t *s, const valve_geometry_t *g,
-                             const disc_material_t *m, int n, double h, err_t *e);
+int valve_stack_init_uniform(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m,
+                             int n, double h, err_t *e);
 
 /* Free-edge deflection |y_a| under pressure q (Pa), m. */
 double valve_stack_deflection(const valve_stack_t *s, double q);

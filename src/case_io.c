@@ -22,14 +22,14 @@ enum { F_LO_OPEN = 1, F_HI_OPEN = 2 };
 typedef struct {
     const char *key;
     int type;
-    size_t off;       /* offset inside the group's struct */
-    double scale;     /* file unit -> SI */
-    double lo, hi;    /* allowed range in file units */
+    size_t off;    /* offset inside the group's struct */
+    double scale;  /* file unit -> SI */
+    double lo, hi; /* allowed range in file units */
     int flags;
-    const char *unit; /* shown in messages */
+    const char *unit;         /* shown in messages */
     const char *const *names; /* FT_ENUM */
-    size_t len;       /* FT_STRING buffer size, FT_DARRAY capacity */
-    size_t count_off; /* FT_DARRAY: offset of its int count */
+    size_t len;               /* FT_STRING buffer size, FT_DARRAY capacity */
+    size_t count_off;         /* FT_DARRAY: offset of its int count */
     const char *doc;
 } field_t;
 
@@ -42,18 +42,31 @@ typedef struct {
     const char *doc;
 } group_t;
 
-#define NUM(k, st, m, sc, lo, hi, fl, u, doc) \
-    {k, FT_DOUBLE, offsetof(st, m), sc, lo, hi, fl, u, NULL, 0, 0, doc}
-#define INT(k, st, m, lo, hi, doc) {k, FT_INT, offsetof(st, m), 1, lo, hi, 0, "", NULL, 0, 0, doc}
-#define BOOL(k, st, m, doc)        {k, FT_BOOL, offsetof(st, m), 1, 0, 1, 0, "", NULL, 0, 0, doc}
-#define STR(k, st, m, doc) \
-    {k, FT_STRING, offsetof(st, m), 1, 0, 0, 0, "", NULL, sizeof(((st *)0)->m), 0, doc}
-#define ENUM(k, st, m, names, doc) \
-    {k, FT_ENUM, offsetof(st, m), 1, 0, 0, 0, "", names, 0, 0, doc}
-#define ARR(k, st, m, cnt, sc, lo, hi, fl, u, doc)                                     \
-    {k,  FT_DARRAY, offsetof(st, m), sc, lo, hi, fl, u, NULL, sizeof(((st *)0)->m) / \
-                                                                  sizeof(double),      \
-     offsetof(st, cnt), doc}
+#define NUM(k, st, m, sc, lo, hi, fl, u, doc)                                                      \
+    {                                                                                              \
+        k, FT_DOUBLE, offsetof(st, m), sc, lo, hi, fl, u, NULL, 0, 0, doc                          \
+    }
+#define INT(k, st, m, lo, hi, doc)                                                                 \
+    {                                                                                              \
+        k, FT_INT, offsetof(st, m), 1, lo, hi, 0, "", NULL, 0, 0, doc                              \
+    }
+#define BOOL(k, st, m, doc)                                                                        \
+    {                                                                                              \
+        k, FT_BOOL, offsetof(st, m), 1, 0, 1, 0, "", NULL, 0, 0, doc                               \
+    }
+#define STR(k, st, m, doc)                                                                         \
+    {                                                                                              \
+        k, FT_STRING, offsetof(st, m), 1, 0, 0, 0, "", NULL, sizeof(((st *)0)->m), 0, doc          \
+    }
+#define ENUM(k, st, m, names, doc)                                                                 \
+    {                                                                                              \
+        k, FT_ENUM, offsetof(st, m), 1, 0, 0, 0, "", names, 0, 0, doc                              \
+    }
+#define ARR(k, st, m, cnt, sc, lo, hi, fl, u, doc)                                                 \
+    {                                                                                              \
+        k, FT_DARRAY, offsetof(st, m), sc, lo, hi, fl, u, NULL,                                    \
+            sizeof(((st *)0)->m) / sizeof(double), offsetof(st, cnt), doc                          \
+    }
 #define LEN(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
 static const double BAR = 1e5, MM = 1e-3, MM2 = 1e-6, MPA = 1e6;
@@ -63,25 +76,24 @@ static const field_t fluid_fields[] = {
         "oil bulk modulus K"),
     NUM("gas_oil_mass_ratio", fluid_params_t, gas_mass_ratio, 1, 0, 1e-2, 0, "-",
         "dissolved/entrained gas mass fraction zeta"),
-    NUM("gas_constant_J_per_kgK", fluid_params_t, gas_constant, 1, 1, 1e5, F_LO_OPEN,
-        "J/(kg K)", "specific gas constant R_s (N2: 296.8)"),
+    NUM("gas_constant_J_per_kgK", fluid_params_t, gas_constant, 1, 1, 1e5, F_LO_OPEN, "J/(kg K)",
+        "specific gas constant R_s (N2: 296.8)"),
     NUM("temperature_K", fluid_params_t, temperature, 1, 200, 500, 0, "K", "oil temperature T"),
     NUM("density_kg_per_m3", fluid_params_t, density, 1, 500, 2000, 0, "kg/m^3",
         "oil density rho0 at the reference pressure"),
     NUM("reference_pressure_bar", fluid_params_t, ref_pressure, BAR, 0, 1000, 0, "bar",
         "reference pressure p0 of the density law"),
-    NUM("kinematic_viscosity_cSt", fluid_params_t, kinematic_viscosity, 1e-6, 0.1, 10000,
-        0, "cSt", "kinematic viscosity nu"),
+    NUM("kinematic_viscosity_cSt", fluid_params_t, kinematic_viscosity, 1e-6, 0.1, 10000, 0, "cSt",
+        "kinematic viscosity nu"),
 };
 
 static const field_t damper_fields[] = {
     NUM("rod_area_m2", damper_params_t, rod_area, 1, 0, 1e-2, F_LO_OPEN, "m^2", "A_rod"),
     NUM("piston_area_m2", damper_params_t, piston_area, 1, 0, 1e-1, F_LO_OPEN, "m^2",
         "A_com (A_reb = A_com - A_rod)"),
-    NUM("rebound_volume_m3", damper_params_t, rebound_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3",
-        "V_r0"),
-    NUM("compression_volume_m3", damper_params_t, compression_volume, 1, 0, 1e-1, F_LO_OPEN,
-        "m^3", "V_c0"),
+    NUM("rebound_volume_m3", damper_params_t, rebound_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3", "V_r0"),
+    NUM("compression_volume_m3", damper_params_t, compression_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3",
+        "V_c0"),
     NUM("moving_mass_kg", damper_params_t, moving_mass, 1, 0, 1000, F_LO_OPEN, "kg",
         "m1: top mount + piston-rod assembly"),
     NUM("gas_volume_m3", damper_params_t, gas_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3", "V_g0"),
@@ -89,27 +101,27 @@ static const field_t damper_fields[] = {
         "initial gas pressure p_g0, absolute"),
     NUM("polytropic_index", damper_params_t, polytropic_index, 1, 1, 1.67, 0, "-",
         "gas polytropic index n (1 = isothermal)"),
-    NUM("atmospheric_pressure_bar", damper_params_t, atmospheric_pressure, BAR, 0.5, 1.2, 0,
-        "bar", "ambient pressure"),
+    NUM("atmospheric_pressure_bar", damper_params_t, atmospheric_pressure, BAR, 0.5, 1.2, 0, "bar",
+        "ambient pressure"),
     NUM("coulomb_friction_N", damper_params_t, coulomb_friction, 1, 0, 1000, 0, "N",
         "seal friction F_c"),
-    NUM("friction_smoothing_velocity_m_per_s", damper_params_t, friction_smoothing_velocity,
-        1, 0, 1, F_LO_OPEN, "m/s", "v_s of F_c tanh(v/v_s)"),
-    NUM("viscous_friction_Ns_per_m", damper_params_t, viscous_friction, 1, 0, 1e4, 0,
-        "N s/m", "c_f"),
+    NUM("friction_smoothing_velocity_m_per_s", damper_params_t, friction_smoothing_velocity, 1, 0,
+        1, F_LO_OPEN, "m/s", "v_s of F_c tanh(v/v_s)"),
+    NUM("viscous_friction_Ns_per_m", damper_params_t, viscous_friction, 1, 0, 1e4, 0, "N s/m",
+        "c_f"),
     BOOL("gas_force_compensation", damper_params_t, gas_force_compensation,
          "subtract the static gas force from damping forces (dyno practice)"),
 };
 
 static const field_t restriction_fields[] = {
-    NUM("discharge_coefficient", restriction_params_t, discharge_coefficient, 1, 0, 1,
-        F_LO_OPEN, "-", "C_d of every orifice"),
+    NUM("discharge_coefficient", restriction_params_t, discharge_coefficient, 1, 0, 1, F_LO_OPEN,
+        "-", "C_d of every orifice"),
     NUM("critical_reynolds", restriction_params_t, critical_reynolds, 1, 1, 1000, 0, "-",
         "Re_cr of the laminar-turbulent transition (10-150 typical)"),
-    NUM("check_open_pressure_bar", restriction_params_t, check_open_pressure, BAR, 0, 50, 0,
-        "bar", "check valve starts to open"),
-    NUM("check_full_pressure_bar", restriction_params_t, check_full_pressure, BAR, 0, 50,
-        F_LO_OPEN, "bar", "check valve fully open"),
+    NUM("check_open_pressure_bar", restriction_params_t, check_open_pressure, BAR, 0, 50, 0, "bar",
+        "check valve starts to open"),
+    NUM("check_full_pressure_bar", restriction_params_t, check_full_pressure, BAR, 0, 50, F_LO_OPEN,
+        "bar", "check valve fully open"),
     NUM("seal_diameter_mm", restriction_params_t, seal_diameter, MM, 0, 500, F_LO_OPEN, "mm",
         "piston seal diameter"),
     NUM("seal_clearance_um", restriction_params_t, seal_clearance, 1e-6, 0, 1000, 0, "um",
@@ -138,8 +150,8 @@ static const field_t disc_fields[] = {
         "nu"),
     NUM("stress_factor", disc_material_t, stress_factor, 1, 0, 10, F_LO_OPEN, "-",
         "c_sigma: plate-theory correction (fitted)"),
-    NUM("allowable_stress_MPa", disc_material_t, allowable_stress, MPA, 0, 10000, F_LO_OPEN,
-        "MPa", "allowable stress (Table 3, D6)"),
+    NUM("allowable_stress_MPa", disc_material_t, allowable_stress, MPA, 0, 10000, F_LO_OPEN, "MPa",
+        "allowable stress (Table 3, D6)"),
 };
 
 static const field_t fatigue_fields[] = {
@@ -169,12 +181,11 @@ static const field_t rig_fields[] = {
     NUM("piston_area_mm2", rig_params_t, piston_area, MM2, 0, 1e6, F_LO_OPEN, "mm^2",
         "A, each side"),
     NUM("piston_mass_kg", rig_params_t, piston_mass, 1, 0, 1e4, F_LO_OPEN, "kg", "m_a"),
-    NUM("piston_friction_Ns_per_m", rig_params_t, piston_friction, 1, 0, 1e6, 0, "N s/m",
-        "c_a"),
-    NUM("leak_coefficient_m3_per_sPa", rig_params_t, leak_coefficient, 1, 0, 1e-8, 0,
-        "m^3/(s Pa)", "C_L cross-piston leakage"),
-    NUM("valve_flow_gain_m3_per_s_sqrtPa", rig_params_t, valve_flow_gain, 1, 0, 1e-3,
-        F_LO_OPEN, "m^3/(s sqrt(Pa))", "K_v of the servo valve"),
+    NUM("piston_friction_Ns_per_m", rig_params_t, piston_friction, 1, 0, 1e6, 0, "N s/m", "c_a"),
+    NUM("leak_coefficient_m3_per_sPa", rig_params_t, leak_coefficient, 1, 0, 1e-8, 0, "m^3/(s Pa)",
+        "C_L cross-piston leakage"),
+    NUM("valve_flow_gain_m3_per_s_sqrtPa", rig_params_t, valve_flow_gain, 1, 0, 1e-3, F_LO_OPEN,
+        "m^3/(s sqrt(Pa))", "K_v of the servo valve"),
     NUM("supply_pressure_bar", rig_params_t, supply_pressure, BAR, 1, 1000, 0, "bar", "p_s"),
     NUM("tank_pressure_bar", rig_params_t, tank_pressure, BAR, 0, 100, 0, "bar", "p_T"),
     NUM("valve_frequency_Hz", rig_params_t, valve_frequency, 1, 1, 10000, 0, "Hz",
@@ -186,8 +197,8 @@ static const field_t rig_fields[] = {
 static const field_t top_mount_fields[] = {
     NUM("stiffness_N_per_mm", top_mount_params_t, stiffness, 1e3, 0, 1e6, F_LO_OPEN, "N/mm",
         "k0 of the reference curve"),
-    NUM("nonlinear_travel_mm", top_mount_params_t, nonlinear_travel, MM, 0, 100, F_LO_OPEN,
-        "mm", "delta0: F = k0 d (1 + (d/delta0)^2)"),
+    NUM("nonlinear_travel_mm", top_mount_params_t, nonlinear_travel, MM, 0, 100, F_LO_OPEN, "mm",
+        "delta0: F = k0 d (1 + (d/delta0)^2)"),
     NUM("damping_Ns_per_m", top_mount_params_t, damping, 1, 0, 1e6, 0, "N s/m", "c_tm"),
 };
 
@@ -242,8 +253,7 @@ static const field_t objective_fields[] = {
     ENUM("df_combine", objective_params_t, df_combine, combines,
          "rebound + compression: mean | max"),
     NUM("psd_low_Hz", objective_params_t, psd_f_lo, 1, 0, 10000, F_LO_OPEN, "Hz", "a of eq. 13"),
-    NUM("psd_high_Hz", objective_params_t, psd_f_hi, 1, 0, 10000, F_LO_OPEN, "Hz",
-        "b of eq. 13"),
+    NUM("psd_high_Hz", objective_params_t, psd_f_hi, 1, 0, 10000, F_LO_OPEN, "Hz", "b of eq. 13"),
     NUM("psd_step_Hz", objective_params_t, psd_f_step, 1, 0, 1000, F_LO_OPEN, "Hz",
         "frequency step of eq. 13"),
     NUM("psd_tol_dB", objective_params_t, psd_tol, 1, 0, 100, F_LO_OPEN, "dB", "tol_PSD"),
@@ -257,12 +267,11 @@ static const field_t objective_fields[] = {
     NUM("psd_target_offset_dB", objective_params_t, psd_target_offset, 1, -100, 100, 0, "dB",
         "added to the baseline spectrum (Table 3: -3 dB)"),
     STR("baseline", objective_params_t, baseline, "design whose spectrum is the PSD target"),
-    ARR("stress_velocities_m_per_s", objective_params_t, stress_velocity, n_stress_v, 1, 0,
-        20, F_LO_OPEN, "m/s", "velocities of eq. 14"),
+    ARR("stress_velocities_m_per_s", objective_params_t, stress_velocity, n_stress_v, 1, 0, 20,
+        F_LO_OPEN, "m/s", "velocities of eq. 14"),
     NUM("stress_tol_MPa", objective_params_t, stress_tol, MPA, 0, 10000, F_LO_OPEN, "MPa",
         "tol_STRESS"),
-    NUM("stress_ref_MPa", objective_params_t, stress_ref, MPA, 0, 10000, 0, "MPa",
-        "sigma_ref"),
+    NUM("stress_ref_MPa", objective_params_t, stress_ref, MPA, 0, 10000, 0, "MPa", "sigma_ref"),
     NUM("stress_alpha", objective_params_t, stress_alpha, 1, 0, 10, F_LO_OPEN, "-",
         "alpha of eq. 14 (D5: 1; 2 as printed)"),
     ENUM("stress_combine", objective_params_t, stress_combine, combines,
@@ -270,8 +279,7 @@ static const field_t objective_fields[] = {
 };
 
 static const field_t constraint_fields[] = {
-    BOOL("force_in_band", constraint_params_t, force_in_band,
-         "every band force inside [min, max]"),
+    BOOL("force_in_band", constraint_params_t, force_in_band, "every band force inside [min, max]"),
     NUM("max_stress_MPa", constraint_params_t, max_stress, MPA, 0, 10000, F_LO_OPEN, "MPa",
         "critical disc stress limit"),
     NUM("max_psd_error", constraint_params_t, max_psd_error, 1, 0, 1e6, 0, "-",
@@ -308,14 +316,16 @@ static const field_t preference_fields[] = {
     BOOL("normalize", preference_params_t, normalize, "normalize objectives by ideal-nadir"),
     NUM("weight_total_discs", preference_params_t, weight_total_discs, 1, 0, 1000, 0, "-",
         "preference for fewer discs (cost)"),
-    NUM("weight_distinct_thickness", preference_params_t, weight_distinct_thickness, 1, 0,
-        1000, 0, "-", "preference for one disc thickness (standardization)"),
+    NUM("weight_distinct_thickness", preference_params_t, weight_distinct_thickness, 1, 0, 1000, 0,
+        "-", "preference for one disc thickness (standardization)"),
     NUM("weight_fatigue_life", preference_params_t, weight_fatigue_life, 1, 0, 1000, 0, "-",
         "preference for fatigue life"),
 };
 
-#define G(path, member, fields, extra, doc) \
-    {path, offsetof(case_t, member), fields, LEN(fields), extra, doc}
+#define G(path, member, fields, extra, doc)                                                        \
+    {                                                                                              \
+        path, offsetof(case_t, member), fields, LEN(fields), extra, doc                            \
+    }
 static const group_t groups[] = {
     G("fluid", fluid, fluid_fields, NULL, "oil and emulsion (Table 1, MODEL.md §2)"),
     G("damper", damper, damper_fields, NULL, "chambers, gas, friction (Table 1, MODEL.md §3)"),
@@ -336,17 +346,18 @@ static const group_t groups[] = {
 };
 
 static const char *const root_keys[] = {
-    "fluid",     "damper",     "restrictions", "valves",     "disc",        "fatigue",
-    "rig",       "top_mount",  "excitation",   "spectrum",   "solver",      "bands",
-    "design_space", "designs", "reference_design", "objectives", "constraints",
-    "optimizer", "preferences", NULL};
+    "fluid",      "damper",      "restrictions", "valves",      "disc",
+    "fatigue",    "rig",         "top_mount",    "excitation",  "spectrum",
+    "solver",     "bands",       "design_space", "designs",     "reference_design",
+    "objectives", "constraints", "optimizer",    "preferences", NULL};
 
 static const char *const var_keys[CASE_NVARS] = {
-    "compression_thickness_mm", "compression_discs",      "rebound_thickness_mm",
-    "rebound_discs",            "top_mount_force_factor", "top_mount_displacement_factor"};
+    "compression_thickness_mm", "compression_discs",
+    "rebound_thickness_mm",     "rebound_discs",
+    "top_mount_force_factor",   "top_mount_displacement_factor"};
 
 static const char *const band_keys[] = {"velocity_m_per_s", "min_N", "nominal_N", "max_N",
-                                        "tolerance_pct", NULL};
+                                        "tolerance_pct",    NULL};
 static const char *const design_keys[] = {"name", "levels", "note", NULL};
 static const char *const sn_point_keys[] = {"stress_MPa", "cycles", NULL};
 
@@ -457,15 +468,23 @@ static int check_unknown(const ctx_t *x, const config_setting_t *s, const char *
 static const char *type_name(int t)
 {
     switch (t) {
-    case CONFIG_TYPE_GROUP: return "a group { }";
+    case CONFIG_TYPE_GROUP:
+        return "a group { }";
     case CONFIG_TYPE_INT:
-    case CONFIG_TYPE_INT64: return "an integer";
-    case CONFIG_TYPE_FLOAT: return "a number";
-    case CONFIG_TYPE_STRING: return "a string";
-    case CONFIG_TYPE_BOOL: return "true/false";
-    case CONFIG_TYPE_ARRAY: return "an array [ ]";
-    case CONFIG_TYPE_LIST: return "a list ( )";
-    default: return "unknown";
+    case CONFIG_TYPE_INT64:
+        return "an integer";
+    case CONFIG_TYPE_FLOAT:
+        return "a number";
+    case CONFIG_TYPE_STRING:
+        return "a string";
+    case CONFIG_TYPE_BOOL:
+        return "true/false";
+    case CONFIG_TYPE_ARRAY:
+        return "an array [ ]";
+    case CONFIG_TYPE_LIST:
+        return "a list ( )";
+    default:
+        return "unknown";
     }
 }
 
@@ -553,13 +572,11 @@ static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *
     }
     case FT_INT: {
         int t = config_setting_type(s);
-        if ((rc = need_type(x, s, t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64,
-                            "an integer")))
+        if ((rc = need_type(x, s, t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64, "an integer")))
             return rc;
         long long v = config_setting_get_int64(s);
         if (v < f->lo || v > f->hi)
-            return fail(x, s, "value %lld is out of range (allowed %.0f..%.0f)", v, f->lo,
-                        f->hi);
+            return fail(x, s, "value %lld is out of range (allowed %.0f..%.0f)", v, f->lo, f->hi);
         *(int *)dst = (int)v;
         return SO_OK;
     }
@@ -667,8 +684,7 @@ static int load_bands(const ctx_t *x, const config_t *cfg, case_t *c)
 {
     config_setting_t *b = config_lookup(cfg, "bands");
     if (!b)
-        return err_set(x->e, SO_ERR_INPUT, "%s:1: missing group 'bands' (Tables 4 and 5)",
-                       x->file);
+        return err_set(x->e, SO_ERR_INPUT, "%s:1: missing group 'bands' (Tables 4 and 5)", x->file);
     int rc = need_type(x, b, config_setting_is_group(b), "a group { }");
     static const char *const dirs[] = {"rebound", "compression", NULL};
     if (rc || (rc = check_unknown(x, b, dirs, -1, NULL)))
@@ -713,12 +729,11 @@ static int load_bands(const ctx_t *x, const config_t *cfg, case_t *c)
                             row->fmin);
             if (!(row->fmin < row->fmax))
                 return fail(x, config_setting_get_member(r, "max_N"),
-                            "band max %g N must be greater than min %g N", row->fmax,
-                            row->fmin);
+                            "band max %g N must be greater than min %g N", row->fmax, row->fmin);
             if (!(row->fnom >= row->fmin && row->fnom <= row->fmax))
                 return fail(x, config_setting_get_member(r, "nominal_N"),
-                            "nominal %g N outside [min, max] = [%g, %g] N", row->fnom,
-                            row->fmin, row->fmax);
+                            "nominal %g N outside [min, max] = [%g, %g] N", row->fnom, row->fmin,
+                            row->fmax);
             if (!(row->tol_pct >= 0 && row->tol_pct <= 100))
                 return fail(x, config_setting_get_member(r, "tolerance_pct"),
                             "value %g out of range (allowed [0, 100] %%)", row->tol_pct);
@@ -732,8 +747,7 @@ static int load_design_space(const ctx_t *x, const config_t *cfg, case_t *c)
     config_setting_t *g = config_lookup(cfg, "design_space");
     if (!g)
         return err_set(x->e, SO_ERR_INPUT,
-                       "%s:1: missing group 'design_space' (levels of x1..x6, eq. 15)",
-                       x->file);
+                       "%s:1: missing group 'design_space' (levels of x1..x6, eq. 15)", x->file);
     int rc = need_type(x, g, config_setting_is_group(g), "a group { }");
     if (rc || (rc = check_unknown(x, g, var_keys, CASE_NVARS, NULL)))
         return rc;
@@ -747,8 +761,9 @@ static int load_design_space(const ctx_t *x, const config_t *cfg, case_t *c)
             return rc;
         int n = config_setting_length(a);
         if (n < 1 || n > CASE_MAX_LEVELS)
-            return fail(x, a, "needs 1..%d levels, found %d (an empty level list leaves "
-                              "nothing to choose)",
+            return fail(x, a,
+                        "needs 1..%d levels, found %d (an empty level list leaves "
+                        "nothing to choose)",
                         CASE_MAX_LEVELS, n);
         int is_count = v == VAR_NC || v == VAR_NR;
         int is_thick = v == VAR_HC || v == VAR_HR;
@@ -896,8 +911,7 @@ static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
     const restriction_params_t *r = &c->restriction;
     if (!(r->check_open_pressure < r->check_full_pressure))
         return fail(x, config_lookup(cfg, "restrictions.check_full_pressure_bar"),
-                    "must exceed check_open_pressure_bar (%g bar)",
-                    r->check_open_pressure / BAR);
+                    "must exceed check_open_pressure_bar (%g bar)", r->check_open_pressure / BAR);
     const damper_params_t *d = &c->damper;
     if (!(d->rod_area < d->piston_area))
         return fail(x, config_lookup(cfg, "damper.rod_area_m2"),
@@ -988,7 +1002,7 @@ int case_io_load_string(const char *text, const char *name, case_t *out, err_t *
     config_init(&cfg);
     config_set_auto_convert(&cfg, CONFIG_TRUE);
     int rc = config_read_string(&cfg, text) == CONFIG_TRUE ? load_config(&x, &cfg, out)
-                                                             : syntax_error(&x, &cfg);
+                                                           : syntax_error(&x, &cfg);
     config_destroy(&cfg);
     return rc;
 }
@@ -1002,8 +1016,8 @@ int case_io_load_file(const char *path, case_t *out, err_t *e)
     config_t cfg;
     config_init(&cfg);
     config_set_auto_convert(&cfg, CONFIG_TRUE);
-    int rc = config_read(&cfg, f) == CONFIG_TRUE ? load_config(&x, &cfg, out)
-                                                   : syntax_error(&x, &cfg);
+    int rc =
+        config_read(&cfg, f) == CONFIG_TRUE ? load_config(&x, &cfg, out) : syntax_error(&x, &cfg);
     config_destroy(&cfg);
     fclose(f);
     return rc;
@@ -1086,10 +1100,18 @@ static void write_field(FILE *f, const field_t *fd, const char *base, const char
             fputs(num, f);
         }
         break;
-    case FT_INT: fprintf(f, "%d", *(const int *)src); break;
-    case FT_BOOL: fputs(*(const bool *)src ? "true" : "false", f); break;
-    case FT_STRING: put_string(f, (const char *)src); break;
-    case FT_ENUM: put_string(f, fd->names[*(const int *)src]); break;
+    case FT_INT:
+        fprintf(f, "%d", *(const int *)src);
+        break;
+    case FT_BOOL:
+        fputs(*(const bool *)src ? "true" : "false", f);
+        break;
+    case FT_STRING:
+        put_string(f, (const char *)src);
+        break;
+    case FT_ENUM:
+        put_string(f, fd->names[*(const int *)src]);
+        break;
     case FT_DARRAY: {
         int cnt = *(const int *)(base + fd->count_off);
         fputc('[', f);
@@ -1226,8 +1248,7 @@ int case_io_save_ex(const char *path, const case_t *c,
     if (fclose(f) != 0 && !rc)
         rc = err_set(e, SO_ERR_RUN, "%s: cannot close: %s", tmp, strerror(errno));
     if (!rc && before_rename && before_rename(tmp, arg) != 0)
-        rc = err_set(e, SO_ERR_RUN, "%s: save interrupted before rename; %s unchanged", tmp,
-                     path);
+        rc = err_set(e, SO_ERR_RUN, "%s: save interrupted before rename; %s unchanged", tmp, path);
     if (!rc && rename(tmp, path) != 0)
         rc = err_set(e, SO_ERR_RUN, "%s: cannot rename into place: %s", path, strerror(errno));
 cleanup:
@@ -1260,10 +1281,18 @@ static void show_value(FILE *f, const field_t *fd, const char *base)
             fputs(num, f);
         }
         break;
-    case FT_INT: fprintf(f, "%d", *(const int *)src); break;
-    case FT_BOOL: fputs(*(const bool *)src ? "yes" : "no", f); break;
-    case FT_STRING: fprintf(f, "\"%s\"", (const char *)src); break;
-    case FT_ENUM: fputs(fd->names[*(const int *)src], f); break;
+    case FT_INT:
+        fprintf(f, "%d", *(const int *)src);
+        break;
+    case FT_BOOL:
+        fputs(*(const bool *)src ? "yes" : "no", f);
+        break;
+    case FT_STRING:
+        fprintf(f, "\"%s\"", (const char *)src);
+        break;
+    case FT_ENUM:
+        fputs(fd->names[*(const int *)src], f);
+        break;
     case FT_DARRAY: {
         int cnt = *(const int *)(base + fd->count_off);
         for (int i = 0; i < cnt; i++) {
@@ -1300,12 +1329,11 @@ void case_io_show(FILE *f, const case_t *c)
     }
     for (int k = 0; k < DIR_COUNT; k++) {
         fprintf(f, "bands.%s -- tolerance band (force magnitudes)\n", direction_name(k));
-        fprintf(f, "  %8s %9s %9s %9s %6s\n", "v [m/s]", "min [N]", "nom [N]", "max [N]",
-                "tol %");
+        fprintf(f, "  %8s %9s %9s %9s %6s\n", "v [m/s]", "min [N]", "nom [N]", "max [N]", "tol %");
         for (int i = 0; i < c->band[k].n; i++) {
             const band_row_t *r = &c->band[k].row[i];
-            fprintf(f, "  %8.3f %9.1f %9.1f %9.1f %6.1f\n", r->velocity, r->fmin, r->fnom,
-                    r->fmax, r->tol_pct);
+            fprintf(f, "  %8.3f %9.1f %9.1f %9.1f %6.1f\n", r->velocity, r->fmin, r->fnom, r->fmax,
+                    r->tol_pct);
         }
         fputc('\n', f);
     }

@@ -18,8 +18,7 @@ int cli_fit(int argc, char **argv);
 int cli_load_case(const char *path, case_t *c);
 /* Design from --design levels, --values (on top of the reference design) or,
  * with neither, the case's reference design.  label gets a printable name. */
-int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt,
-                    design_t *d, int level[CASE_NVARS], bool *have_levels, char *label,
-                    size_t label_len);
+int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt, design_t *d,
+                    int level[CASE_NVARS], bool *have_levels, char *label, size_t label_len);
 
 #endif

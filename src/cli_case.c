@@ -30,8 +30,8 @@ int cli_case(int argc, char **argv)
         fputs(case_io_default_text(), stdout);
     } else if (!strcmp(sub, "check") && argc == 3) {
         if ((rc = cli_load_case(argv[2], c)) == EXIT_OK)
-            printf("%s: ok (%d + %d band rows, %d designs)\n", argv[2], c->band[0].n,
-                   c->band[1].n, c->n_designs);
+            printf("%s: ok (%d + %d band rows, %d designs)\n", argv[2], c->band[0].n, c->band[1].n,
+                   c->n_designs);
     } else if (!strcmp(sub, "show") && (argc == 2 || argc == 3)) {
         if ((rc = cli_load_case(argc == 3 ? argv[2] : NULL, c)) == EXIT_OK)
             case_io_show(stdout, c);

@@ -21,9 +21,8 @@ int cli_load_case(const char *path, case_t *c)
     return EXIT_OK;
 }
 
-int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt,
-                    design_t *d, int level[CASE_NVARS], bool *have_levels, char *label,
-                    size_t label_len)
+int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt, design_t *d,
+                    int level[CASE_NVARS], bool *have_levels, char *label, size_t label_len)
 {
     err_t e = {0};
     int ref = case_find_design(c, c->reference_design);
@@ -85,8 +84,8 @@ static void print_life(FILE *f, double life)
         fprintf(f, "%.3g cycles", life);
 }
 
-static void report_text(const case_t *c, const char *case_name, const char *label,
-                        const int *level, bool have_levels, const eval_qs_t *r)
+static void report_text(const case_t *c, const char *case_name, const char *label, const int *level,
+                        bool have_levels, const eval_qs_t *r)
 {
     const design_t *d = &r->design;
     const objective_params_t *o = &c->objectives;
@@ -97,8 +96,8 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
     printf("\n  compression stack %d x %.3g mm, rebound stack %d x %.3g mm, top mount s_F %.3g, "
            "s_x %.3g\n  %d discs in all, %d distinct thickness%s\n\n",
            d->discs[DIR_COMPRESSION], d->thickness[DIR_COMPRESSION] * 1e3, d->discs[DIR_REBOUND],
-           d->thickness[DIR_REBOUND] * 1e3, d->force_factor, d->displacement_factor,
-           total_discs(d), distinct_thickness(d), distinct_thickness(d) > 1 ? "es" : "");
+           d->thickness[DIR_REBOUND] * 1e3, d->force_factor, d->displacement_factor, total_discs(d),
+           distinct_thickness(d), distinct_thickness(d) > 1 ? "es" : "");
 
     printf("Damping force%s against the tolerance bands (magnitudes)\n",
            c->damper.gas_force_compensation ? " (gas force compensated)" : "");
@@ -145,9 +144,8 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
     printf("  design is %s\n", r->feasible ? "FEASIBLE" : "INFEASIBLE");
 }
 
-static void csv_row(const char *section, const char *dir, double v, const char *qty,
-                    double value, const char *unit, const band_row_t *b, int in_band,
-                    double dev)
+static void csv_row(const char *section, const char *dir, double v, const char *qty, double value,
+                    const char *unit, const band_row_t *b, int in_band, double dev)
 {
     printf("%s,%s,", section, dir);
     if (isfinite(v))
@@ -185,23 +183,23 @@ static void report_csv(const case_t *c, const eval_qs_t *r)
     for (int k = 0; k < DIR_COUNT; k++)
         for (int i = 0; i < r->n_stress_v; i++) {
             double v = c->objectives.stress_velocity[i];
-            csv_row("stress", direction_name((direction_t)k), v, "stress",
-                    r->stress[k][i] * 1e-6, "MPa", NULL, 0, 0);
-            csv_row("stress", direction_name((direction_t)k), v, "lift", r->lift[k][i] * 1e3,
-                    "mm", NULL, 0, 0);
+            csv_row("stress", direction_name((direction_t)k), v, "stress", r->stress[k][i] * 1e-6,
+                    "MPa", NULL, 0, 0);
+            csv_row("stress", direction_name((direction_t)k), v, "lift", r->lift[k][i] * 1e3, "mm",
+                    NULL, 0, 0);
         }
     for (int k = 0; k < DIR_COUNT; k++) {
-        csv_row("objective", direction_name((direction_t)k), NAN, "eps_df", r->eps_df_dir[k],
-                "-", NULL, 0, 0);
-        csv_row("objective", direction_name((direction_t)k), NAN, "eps_s", r->eps_s_valve[k],
-                "-", NULL, 0, 0);
+        csv_row("objective", direction_name((direction_t)k), NAN, "eps_df", r->eps_df_dir[k], "-",
+                NULL, 0, 0);
+        csv_row("objective", direction_name((direction_t)k), NAN, "eps_s", r->eps_s_valve[k], "-",
+                NULL, 0, 0);
     }
     csv_row("objective", "", NAN, "eps_df", r->eps_df, "-", NULL, 0, 0);
     csv_row("objective", "", NAN, "eps_s", r->eps_s, "-", NULL, 0, 0);
     csv_row("summary", direction_name(r->critical_valve), NAN, "critical_stress",
             r->critical_stress * 1e-6, "MPa", NULL, 0, 0);
-    csv_row("summary", direction_name(r->critical_valve), NAN, "fatigue_life", r->life,
-            "cycles", NULL, 0, 0);
+    csv_row("summary", direction_name(r->critical_valve), NAN, "fatigue_life", r->life, "cycles",
+            NULL, 0, 0);
     csv_row("constraint", "", NAN, "points_out_of_band", r->n_out_of_band, "-", NULL, 0, 0);
     csv_row("constraint", "", NAN, "band_violation", r->band_violation, "-", NULL, 0, 0);
     csv_row("constraint", "", NAN, "stress_excess", r->stress_excess, "-", NULL, 0, 0);
@@ -231,23 +229,33 @@ static void eval_usage(FILE *f)
 
 int cli_eval(int argc, char **argv)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"design", required_argument, NULL, 'd'},
-                                         {"values", required_argument, NULL, 'v'},
-                                         {"csv", no_argument, NULL, 'C'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
+        {"values", required_argument, NULL, 'v'}, {"csv", no_argument, NULL, 'C'},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *levels = NULL, *values = NULL;
     int csv = 0, ch;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:d:v:h", opts, NULL)) != -1) {
         switch (ch) {
-        case 'c': case_path = optarg; break;
-        case 'd': levels = optarg; break;
-        case 'v': values = optarg; break;
-        case 'C': csv = 1; break;
-        case 'h': eval_usage(stdout); return EXIT_OK;
-        default: eval_usage(stderr); return EXIT_USAGE;
+        case 'c':
+            case_path = optarg;
+            break;
+        case 'd':
+            levels = optarg;
+            break;
+        case 'v':
+            values = optarg;
+            break;
+        case 'C':
+            csv = 1;
+            break;
+        case 'h':
+            eval_usage(stdout);
+            return EXIT_OK;
+        default:
+            eval_usage(stderr);
+            return EXIT_USAGE;
         }
     }
     if (optind < argc) {
@@ -276,8 +284,7 @@ int cli_eval(int argc, char **argv)
     if (csv)
         report_csv(c, &r);
     else
-        report_text(c, case_path ? case_path : "built-in (paper)", label, level, have_levels,
-                    &r);
+        report_text(c, case_path ? case_path : "built-in (paper)", label, level, have_levels, &r);
 cleanup:
     free(c);
     return rc;
@@ -285,18 +292,17 @@ cleanup:
 
 static void curves_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: shockopt curves [-c CASE] [--design LEVELS|NAME] [--values K=V,...]\n"
-            "                       [--vmax M_PER_S] [--points N]\n\n"
-            "Write the quasi-static force-velocity characteristic of a design as CSV on a\n"
-            "uniform velocity grid from -vmax (compression) to +vmax (rebound): force,\n"
-            "pressure drop, junction pressure, disc lift, critical disc stress, flow.\n\n"
-            "  -c, --case FILE   case file (default: built-in)\n"
-            "  -d, --design ...  as for eval\n"
-            "  -v, --values ...  as for eval\n"
-            "      --vmax V      largest speed, m/s (default 2.5, range (0, 20])\n"
-            "      --points N    grid points (default 201, range 3..100001)\n"
-            "  -h, --help        this text\n");
+    fprintf(f, "usage: shockopt curves [-c CASE] [--design LEVELS|NAME] [--values K=V,...]\n"
+               "                       [--vmax M_PER_S] [--points N]\n\n"
+               "Write the quasi-static force-velocity characteristic of a design as CSV on a\n"
+               "uniform velocity grid from -vmax (compression) to +vmax (rebound): force,\n"
+               "pressure drop, junction pressure, disc lift, critical disc stress, flow.\n\n"
+               "  -c, --case FILE   case file (default: built-in)\n"
+               "  -d, --design ...  as for eval\n"
+               "  -v, --values ...  as for eval\n"
+               "      --vmax V      largest speed, m/s (default 2.5, range (0, 20])\n"
+               "      --points N    grid points (default 201, range 3..100001)\n"
+               "  -h, --help        this text\n");
 }
 
 int cli_curves(int argc, char **argv)
@@ -316,9 +322,15 @@ int cli_curves(int argc, char **argv)
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:d:v:h", opts, NULL)) != -1) {
         switch (ch) {
-        case 'c': case_path = optarg; break;
-        case 'd': levels = optarg; break;
-        case 'v': values = optarg; break;
+        case 'c':
+            case_path = optarg;
+            break;
+        case 'd':
+            levels = optarg;
+            break;
+        case 'v':
+            values = optarg;
+            break;
         case 'V':
             vmax = strtod(optarg, &end);
             if (*end || !(vmax > 0 && vmax <= 20)) {
@@ -333,8 +345,12 @@ int cli_curves(int argc, char **argv)
                 return EXIT_USAGE;
             }
             break;
-        case 'h': curves_usage(stdout); return EXIT_OK;
-        default: curves_usage(stderr); return EXIT_USAGE;
+        case 'h':
+            curves_usage(stdout);
+            return EXIT_OK;
+        default:
+            curves_usage(stderr);
+            return EXIT_USAGE;
         }
     }
     if (optind < argc) {

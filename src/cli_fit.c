@@ -71,9 +71,11 @@ int cli_fit(int argc, char **argv)
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:r:d:t:p:s:o:h", opts, NULL)) != -1) {
         switch (ch) {
-        case 'c': case_path = optarg; break;
+        case 'c':
+            case_path = optarg;
+            break;
         case 'r':
-            dir = !strcmp(optarg, "rebound") ? DIR_REBOUND
+            dir = !strcmp(optarg, "rebound")       ? DIR_REBOUND
                   : !strcmp(optarg, "compression") ? DIR_COMPRESSION
                                                    : -2;
             if (dir == -2) {
@@ -81,13 +83,27 @@ int cli_fit(int argc, char **argv)
                 return EXIT_USAGE;
             }
             break;
-        case 'd': levels = optarg; break;
-        case 't': target = optarg; break;
-        case 'p': params = optarg; break;
-        case 's': stress = optarg; break;
-        case 'o': out = optarg; break;
-        case 'h': fit_usage(stdout); return EXIT_OK;
-        default: fit_usage(stderr); return EXIT_USAGE;
+        case 'd':
+            levels = optarg;
+            break;
+        case 't':
+            target = optarg;
+            break;
+        case 'p':
+            params = optarg;
+            break;
+        case 's':
+            stress = optarg;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'h':
+            fit_usage(stdout);
+            return EXIT_OK;
+        default:
+            fit_usage(stderr);
+            return EXIT_USAGE;
         }
     }
     if (dir < 0 || optind < argc) {
@@ -97,8 +113,8 @@ int cli_fit(int argc, char **argv)
         return EXIT_USAGE;
     }
     double s_mpa = 0, s_v = 0;
-    if (stress && (sscanf(stress, "%lf@%lf", &s_mpa, &s_v) != 2 || !(s_mpa > 0) ||
-                   !(s_v > 0) || s_v > 20)) {
+    if (stress &&
+        (sscanf(stress, "%lf@%lf", &s_mpa, &s_v) != 2 || !(s_mpa > 0) || !(s_v > 0) || s_v > 20)) {
         fprintf(stderr, "shockopt fit: --stress-target '%s' must be MPA@V, e.g. 1007@2.5\n",
                 stress);
         return EXIT_USAGE;
@@ -171,8 +187,8 @@ int cli_fit(int argc, char **argv)
     }
     printf("  %8s %10s %10s %10s\n", "v [m/s]", "target [N]", "model [N]", "resid [%]");
     for (int i = 0; i < p->n; i++)
-        printf("  %8.3f %10.1f %10.1f %+10.3f\n", p->velocity[i], p->force[i],
-               r->model_force[i], r->residual_pct[i]);
+        printf("  %8.3f %10.1f %10.1f %+10.3f\n", p->velocity[i], p->force[i], r->model_force[i],
+               r->residual_pct[i]);
     printf("  rms %.3f %%, max |residual| %.3f %%\n", r->rms_pct, r->max_abs_pct);
     if (stress) {
         double cs;

@@ -5,8 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int *rows,
-                   err_t *e)
+int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int *rows, err_t *e)
 {
     FILE *f = fopen(path, "r");
     if (!f)
@@ -46,8 +45,8 @@ int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int
                 seen_data = 1; /* header line */
                 continue;
             }
-            rc = err_set(e, SO_ERR_INPUT, "%s:%d: expected %d numbers separated by commas",
-                         path, lineno, ncols);
+            rc = err_set(e, SO_ERR_INPUT, "%s:%d: expected %d numbers separated by commas", path,
+                         lineno, ncols);
             goto cleanup;
         }
         seen_data = 1;

@@ -61,12 +61,12 @@ static int line_at(const char *text, const char *pos)
 
 typedef struct {
     const char *name;
-    const char *find;     /* first occurrence in the default case ... */
-    const char *replace;  /* ... replaced by this */
-    const char *at_line;  /* expected line: that of this text in the new file (NULL: of find) */
-    int line_slack;       /* syntax errors may be reported a line later */
-    const char *key;      /* expected in the message */
-    const char *message;  /* expected in the message */
+    const char *find;    /* first occurrence in the default case ... */
+    const char *replace; /* ... replaced by this */
+    const char *at_line; /* expected line: that of this text in the new file (NULL: of find) */
+    int line_slack;      /* syntax errors may be reported a line later */
+    const char *key;     /* expected in the message */
+    const char *message; /* expected in the message */
 } bad_case_t;
 
 static const bad_case_t bad_cases[] = {
@@ -79,8 +79,8 @@ static const bad_case_t bad_cases[] = {
      "fluid.temperature_K", "expected a number"},
     {"float_for_int", "seed = 1;", "seed = 1.5;", NULL, 0, "excitation.seed",
      "expected an integer"},
-    {"out_of_range", "poisson_ratio = 0.3;", "poisson_ratio = 0.7;", NULL, 0,
-     "disc.poisson_ratio", "allowed (0, 0.5)"},
+    {"out_of_range", "poisson_ratio = 0.3;", "poisson_ratio = 0.7;", NULL, 0, "disc.poisson_ratio",
+     "allowed (0, 0.5)"},
     {"zero_geometry", "clamp_radius_mm = 6.0;", "clamp_radius_mm = 0.0;", NULL, 0,
      "valves.rebound.clamp_radius_mm", "allowed (0, 100] mm"},
     {"negative_area", "rod_area_m2 = 9.5033e-5;", "rod_area_m2 = -9.5033e-5;", NULL, 0,
@@ -101,8 +101,8 @@ static const bad_case_t bad_cases[] = {
      "    { velocity_m_per_s = 0.13; min_N = 180.0;  nominal_N = 200.0;  max_N = 220.0;  "
      "tolerance_pct = 15.0; },",
      "    0.13,", NULL, 0, "bands.rebound[0]", "expected a row"},
-    {"missing_key", "  seal_length_mm = 6.0;", "  # seal_length_mm removed", "restrictions = {",
-     0, "restrictions", "missing key 'seal_length_mm'"},
+    {"missing_key", "  seal_length_mm = 6.0;", "  # seal_length_mm removed", "restrictions = {", 0,
+     "restrictions", "missing key 'seal_length_mm'"},
     {"empty_levels", "rebound_discs = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10];", "rebound_discs = [];",
      NULL, 0, "design_space.rebound_discs", "needs 1..64 levels"},
     {"bad_design_index", "levels = [3, 7, 3, 4, 1, 8];", "levels = [3, 7, 3, 4, 1, 11];", NULL, 0,
@@ -111,8 +111,8 @@ static const bad_case_t bad_cases[] = {
      "designs[0].levels", "needs 6 level indices"},
     {"bad_enum", "df_mode = \"signed_mean\";", "df_mode = \"signed\";", NULL, 0,
      "objectives.df_mode", "allowed: \"signed_mean\", \"mean_abs\""},
-    {"unknown_baseline", "baseline = \"14\";", "baseline = \"99\";", NULL, 0,
-     "objectives.baseline", "not a design"},
+    {"unknown_baseline", "baseline = \"14\";", "baseline = \"99\";", NULL, 0, "objectives.baseline",
+     "not a design"},
     {"check_ramp_order", "check_full_pressure_bar = 0.4;", "check_full_pressure_bar = 0.1;", NULL,
      0, "restrictions.check_full_pressure_bar", "must exceed check_open_pressure_bar"},
 };
@@ -274,7 +274,7 @@ static int interrupt(const char *tmp, void *arg)
     struct stat st;
     assert_int_equal(stat(tmp, &st), 0); /* the complete temp file exists */
     assert_true(st.st_size > 1000);
-    return 1;                            /* simulate a crash before rename */
+    return 1; /* simulate a crash before rename */
 }
 
 static void interrupted_save_keeps_old_file(void **state)
@@ -320,8 +320,8 @@ int main(void)
     enum { NB = sizeof bad_cases / sizeof bad_cases[0] };
     struct CMUnitTest tests[NB + 5];
     for (int i = 0; i < NB; i++)
-        tests[i] = (struct CMUnitTest){bad_cases[i].name, malformed, NULL, NULL,
-                                       (void *)&bad_cases[i]};
+        tests[i] =
+            (struct CMUnitTest){bad_cases[i].name, malformed, NULL, NULL, (void *)&bad_cases[i]};
     tests[NB] = (struct CMUnitTest)cmocka_unit_test(missing_file);
     tests[NB + 1] = (struct CMUnitTest)cmocka_unit_test(ints_accepted_for_numbers);
     tests[NB + 2] = (struct CMUnitTest)cmocka_unit_test(round_trip_default);

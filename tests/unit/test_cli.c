@@ -125,8 +125,7 @@ static void eval_csv(void **state)
     (void)state;
     run_t r = run("eval --csv --design 19");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "section,direction,velocity_m_per_s,quantity,value,unit,", 50) ==
-                0);
+    assert_true(strncmp(r.out, "section,direction,velocity_m_per_s,quantity,value,unit,", 50) == 0);
     assert_int_equal(count_lines_with(r.out, "\nband,"), 12);
     assert_int_equal(count_lines_with(r.out, ",stress,"), 6);
     assert_non_null(strstr(r.out, "\nband,rebound,0.13,force,"));
@@ -272,10 +271,14 @@ static void fit_to_measured_csv(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(help_everywhere),     cmocka_unit_test(eval_default_report),
-        cmocka_unit_test(eval_csv),            cmocka_unit_test(eval_bad_input),
-        cmocka_unit_test(malformed_case_exit_2), cmocka_unit_test(case_commands),
-        cmocka_unit_test(curves_csv),          cmocka_unit_test(fit_to_measured_csv),
+        cmocka_unit_test(help_everywhere),
+        cmocka_unit_test(eval_default_report),
+        cmocka_unit_test(eval_csv),
+        cmocka_unit_test(eval_bad_input),
+        cmocka_unit_test(malformed_case_exit_2),
+        cmocka_unit_test(case_commands),
+        cmocka_unit_test(curves_csv),
+        cmocka_unit_test(fit_to_measured_csv),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

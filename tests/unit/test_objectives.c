@@ -118,10 +118,10 @@ static void band_violation(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(df_signed_mean), cmocka_unit_test(df_mean_abs),
+        cmocka_unit_test(df_signed_mean),       cmocka_unit_test(df_mean_abs),
         cmocka_unit_test(df_compression_signs), cmocka_unit_test(combine),
-        cmocka_unit_test(stress_eq14), cmocka_unit_test(psd_eq13),
-        cmocka_unit_test(power_rule), cmocka_unit_test(band_violation),
+        cmocka_unit_test(stress_eq14),          cmocka_unit_test(psd_eq13),
+        cmocka_unit_test(power_rule),           cmocka_unit_test(band_violation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -178,9 +178,9 @@ static void design19_inside_every_band_point(void **state)
         assert_int_equal(r.n_band[k], 6);
         for (int i = 0; i < 6; i++) {
             if (!r.in_band[k][i])
-                fail_msg("#19 %s point %d: %.1f N outside [%g, %g]",
-                         direction_name((direction_t)k), i + 1, r.band_force[k][i],
-                         the_case.band[k].row[i].fmin, the_case.band[k].row[i].fmax);
+                fail_msg("#19 %s point %d: %.1f N outside [%g, %g]", direction_name((direction_t)k),
+                         i + 1, r.band_force[k][i], the_case.band[k].row[i].fmin,
+                         the_case.band[k].row[i].fmax);
             /* MODEL.md §4: within 1 % (rebound) and 4 % (compression) of nominal */
             assert_true(fabs(r.deviation_pct[k][i]) < (k == DIR_REBOUND ? 1.0 : 4.0));
         }

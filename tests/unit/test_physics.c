@@ -49,8 +49,7 @@ static void orifice_hand_values(void **state)
     assert_close(orifice_flow(0.7, 12, 870, 12e-6, 1e-6, dh, 1e6), 0.7e-6 * sqrt(2e6 / 870), 1e-9,
                  0);
     /* laminar, dp = 1 Pa << p_cr: Q = Cd A sqrt(2/rho) dp / (dp^2 + p_cr^2)^(1/4) */
-    assert_close(orifice_flow(0.7, 12, 870, 12e-6, 1e-6, dh, 1.0), 8.816195684523858e-09, 1e-12,
-                 0);
+    assert_close(orifice_flow(0.7, 12, 870, 12e-6, 1e-6, dh, 1.0), 8.816195684523858e-09, 1e-12, 0);
     assert_true(orifice_flow(0.7, 12, 870, 12e-6, 0.0, dh, 1e5) == 0.0);
 }
 
@@ -144,8 +143,8 @@ static valve_stack_t stack(int n, double h)
 {
     const case_t *c = paper();
     valve_stack_t s;
-    assert_int_equal(
-        valve_stack_init_uniform(&s, &c->valve[DIR_REBOUND], &c->disc, n, h, NULL), SO_OK);
+    assert_int_equal(valve_stack_init_uniform(&s, &c->valve[DIR_REBOUND], &c->disc, n, h, NULL),
+                     SO_OK);
     return s;
 }
 
@@ -199,7 +198,7 @@ static void stress_at_fixed_flow(void **state)
     c.restriction.check_full_pressure = 1; /* 1 Pa ramp: no check-valve drop */
     c.restriction.seal_clearance = 0;
     c.restriction.critical_reynolds = 1; /* turbulent everywhere that matters */
-    double q = 2e-4; /* m^3/s */
+    double q = 2e-4;                     /* m^3/s */
     double sig[3][2];
     const int ns[3] = {2, 4, 8};
     const double hs[2] = {0.15e-3, 0.3e-3};
@@ -270,7 +269,8 @@ static void lut_matches_direct(void **state)
             prev = q;
         }
         /* beyond the table, the sqrt extension continues smoothly */
-        double q1 = valve_lut_flow(l, 200e5, NULL), q2 = valve_lut_flow(l, 200e5 * (1 + 1e-9), NULL);
+        double q1 = valve_lut_flow(l, 200e5, NULL),
+               q2 = valve_lut_flow(l, 200e5 * (1 + 1e-9), NULL);
         assert_close(q2, q1, 1e-8, 0);
         valve_lut_free(l);
         valve_net_free(n);
