@@ -18,7 +18,7 @@ cmocka_dep = dependency('cmocka', required : false)
 sundials_dep = dependency('SUNDIALS', method : 'cmake',
   modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
 
-inc = include_directories('model', 'opt', 'src', 'ui')
+inc = include_directories('model', 'src')
 
 # model/: physics, no I/O beyond stdio, no ncurses, no globals
 model_lib = static_library('shockmodel',
