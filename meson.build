@@ -13,6 +13,8 @@ thread_dep = dependency('threads')
 gsl_dep = dependency('gsl')
 config_dep = dependency('libconfig')
 fftw_dep = dependency('fftw3')
+# the planner lock (fftw_make_planner_thread_safe) lives in libfftw3_threads
+fftw_threads_dep = cc.find_library('fftw3_threads')
 ncurses_dep = dependency('ncursesw')
 cmocka_dep = dependency('cmocka', required : false)
 sundials_dep = dependency('SUNDIALS', method : 'cmake',
@@ -25,10 +27,12 @@ model_lib = static_library('shockmodel',
   'model/err.c', 'model/case.c', 'model/fluid.c', 'model/orifice.c',
   'model/valve_stack.c', 'model/valve_net.c', 'model/damper.c',
   'model/fatigue.c', 'model/objectives.c', 'model/evaluate.c', 'model/fit.c',
+  'model/excitation.c', 'model/spectrum.c', 'model/rig.c', 'model/simulate.c',
+  'model/vibration.c',
   include_directories : inc,
-  dependencies : [gsl_dep, m_dep])
+  dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
-  dependencies : [gsl_dep, m_dep])
+  dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 
 # The built-in case is share/cases/paper.cfg compiled in.
 embed = executable('embed', 'src/embed.c', native : true)
@@ -45,7 +49,7 @@ caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : in
   dependencies : [config_dep, model_dep])
 
 shockopt = executable('shockopt',
-  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c',
+  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c',
   dependencies : [caseio_dep, model_dep, thread_dep],
   install : true)
 

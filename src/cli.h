@@ -12,6 +12,10 @@ int cli_case(int argc, char **argv);
 int cli_eval(int argc, char **argv);
 int cli_curves(int argc, char **argv);
 int cli_fit(int argc, char **argv);
+int cli_simulate(int argc, char **argv);
+int cli_psd(int argc, char **argv);
+int cli_dyno(int argc, char **argv);
+int cli_compare(int argc, char **argv);
 
 /* Shared helpers (cli_eval.c). */
 /* Load the case (NULL = built-in); prints the error; returns an exit status. */

@@ -10,6 +10,7 @@
 #include "csv.h"
 #include "damper.h"
 #include "evaluate.h"
+#include "vibration.h"
 
 int cli_load_case(const char *path, case_t *c)
 {
@@ -84,8 +85,38 @@ static void print_life(FILE *f, double life)
         fprintf(f, "%.3g cycles", life);
 }
 
-static void report_text(const case_t *c, const char *case_name, const char *label, const int *level,
-                        bool have_levels, const eval_qs_t *r)
+/* The vibration part of an evaluation (eq. 13). */
+typedef struct {
+    bool wanted, ok;
+    double eps;
+    sim_stats_t stats;
+    char error[1024];
+} psd_part_t;
+
+static void report_psd_text(const case_t *c, const psd_part_t *p)
+{
+    const objective_params_t *o = &c->objectives;
+    if (!p->wanted) {
+        printf("  eps_PSD: not computed (--no-psd)\n");
+        return;
+    }
+    if (!p->ok) {
+        printf("  eps_PSD: FAILED: %s\n", p->error);
+        return;
+    }
+    printf("  eps_PSD = %.6g   (eq. 13, %g-%g Hz step %g, tol %g dB, alpha %g, / %s, target %s)\n",
+           p->eps, o->psd_f_lo, o->psd_f_hi, o->psd_f_step, o->psd_tol, o->psd_alpha,
+           o->psd_norm == PSD_NORM_POINTS ? "points" : "span (b - a)",
+           o->psd_target == PSD_TARGET_FILE ? o->psd_target_file : "baseline spectrum + offset");
+    printf("  solver: %.3g s simulated, %ld steps, %ld right-hand sides (+%ld for Jacobians), "
+           "%ld error-test / %ld convergence failures, %.3g s CPU\n",
+           p->stats.simulated, p->stats.steps, p->stats.rhs_evals, p->stats.lin_rhs_evals,
+           p->stats.err_test_fails, p->stats.conv_fails, p->stats.wall);
+}
+
+static void report_text(const case_t *c, const char *case_name, const char *label,
+                        const int *level, bool have_levels, const eval_qs_t *r,
+                        const psd_part_t *psd)
 {
     const design_t *d = &r->design;
     const objective_params_t *o = &c->objectives;
@@ -130,6 +161,7 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
            r->eps_s, o->stress_alpha, o->stress_tol * 1e-6, o->stress_ref * 1e-6,
            combine_name(o->stress_combine), r->eps_s_valve[DIR_REBOUND],
            r->eps_s_valve[DIR_COMPRESSION]);
+    report_psd_text(c, psd);
     printf("\nConstraints\n");
     int npts = r->n_band[0] + r->n_band[1];
     printf("  forces in band:  %d of %d points%s%s\n", npts - r->n_out_of_band, npts,
@@ -141,7 +173,12 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
         if (r->min_chamber_pressure[k] < 1e5)
             printf("  warning: %s: a chamber pressure falls to %.2f bar (cavitation risk)\n",
                    direction_name((direction_t)k), r->min_chamber_pressure[k] * 1e-5);
-    printf("  design is %s\n", r->feasible ? "FEASIBLE" : "INFEASIBLE");
+    bool psd_ok = !psd->wanted || !psd->ok || c->constraints.max_psd_error <= 0 ||
+                  psd->eps <= c->constraints.max_psd_error;
+    if (psd->wanted && psd->ok && c->constraints.max_psd_error > 0)
+        printf("  eps_PSD: %.4g <= %.4g -- %s\n", psd->eps, c->constraints.max_psd_error,
+               psd_ok ? "ok" : "VIOLATED");
+    printf("  design is %s\n", r->feasible && psd_ok ? "FEASIBLE" : "INFEASIBLE");
 }
 
 static void csv_row(const char *section, const char *dir, double v, const char *qty, double value,
@@ -170,7 +207,7 @@ static void csv_row(const char *section, const char *dir, double v, const char *
     putchar('\n');
 }
 
-static void report_csv(const case_t *c, const eval_qs_t *r)
+static void report_csv(const case_t *c, const eval_qs_t *r, const psd_part_t *psd)
 {
     printf("section,direction,velocity_m_per_s,quantity,value,unit,min,nominal,max,in_band,"
            "deviation_pct\n");
@@ -196,6 +233,15 @@ static void report_csv(const case_t *c, const eval_qs_t *r)
     }
     csv_row("objective", "", NAN, "eps_df", r->eps_df, "-", NULL, 0, 0);
     csv_row("objective", "", NAN, "eps_s", r->eps_s, "-", NULL, 0, 0);
+    if (psd->wanted && psd->ok) {
+        csv_row("objective", "", NAN, "eps_psd", psd->eps, "-", NULL, 0, 0);
+        csv_row("solver", "", NAN, "simulated", psd->stats.simulated, "s", NULL, 0, 0);
+        csv_row("solver", "", NAN, "steps", (double)psd->stats.steps, "-", NULL, 0, 0);
+        csv_row("solver", "", NAN, "rhs_evals", (double)psd->stats.rhs_evals, "-", NULL, 0, 0);
+        csv_row("solver", "", NAN, "err_test_fails", (double)psd->stats.err_test_fails, "-",
+                NULL, 0, 0);
+        csv_row("solver", "", NAN, "conv_fails", (double)psd->stats.conv_fails, "-", NULL, 0, 0);
+    }
     csv_row("summary", direction_name(r->critical_valve), NAN, "critical_stress",
             r->critical_stress * 1e-6, "MPa", NULL, 0, 0);
     csv_row("summary", direction_name(r->critical_valve), NAN, "fatigue_life", r->life, "cycles",
@@ -221,10 +267,13 @@ static void eval_usage(FILE *f)
             "  -v, --values LIST   physical values on top of the design: h_c, h_r (mm), n_c,\n"
             "                      n_r (discs), s_F, s_x, e.g. h_c=0.2,n_c=7,h_r=0.2,n_r=4\n"
             "      --csv           the same data as CSV (tidy: one value per row)\n"
+            "      --no-psd        skip eps_PSD (the rig simulations of the design and the\n"
+            "                      baseline), for a quick quasi-static check\n"
             "  -h, --help          this text\n\n"
             "Without --design the case's reference_design is used.\n"
             "Exit status: 0 ok (whether or not the design is feasible), 1 the evaluation\n"
-            "failed, 2 bad usage or input.\n");
+            "failed (e.g. the solver: the report still shows the quasi-static part), 2 bad\n"
+            "usage or input.\n");
 }
 
 int cli_eval(int argc, char **argv)
@@ -232,9 +281,10 @@ int cli_eval(int argc, char **argv)
     static const struct option opts[] = {
         {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
         {"values", required_argument, NULL, 'v'}, {"csv", no_argument, NULL, 'C'},
-        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+        {"no-psd", no_argument, NULL, 'P'},       {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *levels = NULL, *values = NULL;
-    int csv = 0, ch;
+    int csv = 0, no_psd = 0, ch;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:d:v:h", opts, NULL)) != -1) {
         switch (ch) {
@@ -249,6 +299,9 @@ int cli_eval(int argc, char **argv)
             break;
         case 'C':
             csv = 1;
+            break;
+        case 'P':
+            no_psd = 1;
             break;
         case 'h':
             eval_usage(stdout);
@@ -281,10 +334,24 @@ int cli_eval(int argc, char **argv)
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
+    psd_part_t psd = {.wanted = !no_psd};
+    if (psd.wanted) {
+        vibration_t *vib = NULL;
+        err_t pe = {0};
+        psd.ok = vibration_create(c, true, &vib, &pe) == SO_OK &&
+                 vibration_eps_psd(vib, c, &d, &psd.eps, NULL, &psd.stats, &pe) == SO_OK;
+        if (!psd.ok) {
+            snprintf(psd.error, sizeof psd.error, "%s", pe.msg);
+            fprintf(stderr, "shockopt eval: design %s: eps_PSD failed: %s\n", label, pe.msg);
+            rc = pe.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
+        }
+        vibration_free(vib);
+    }
     if (csv)
-        report_csv(c, &r);
+        report_csv(c, &r, &psd);
     else
-        report_text(c, case_path ? case_path : "built-in (paper)", label, level, have_levels, &r);
+        report_text(c, case_path ? case_path : "built-in (paper)", label, level, have_levels, &r,
+                    &psd);
 cleanup:
     free(c);
     return rc;

@@ -14,6 +14,10 @@ typedef struct {
 static const command_t commands[] = {
     {"eval", cli_eval, "evaluate one design: band forces, stresses, life, objectives"},
     {"curves", cli_curves, "force-velocity curve of a design on a fine grid (CSV)"},
+    {"psd", cli_psd, "rod-acceleration spectrum on the rig against the target (CSV)"},
+    {"simulate", cli_simulate, "time series of one rig simulation (CSV)"},
+    {"dyno", cli_dyno, "sinusoidal dyno: force at peak velocity and force-displacement loops"},
+    {"compare", cli_compare, "model against a measured force-velocity table or spectrum"},
     {"fit", cli_fit, "calibrate one direction's valve geometry to target forces"},
     {"case", cli_case, "check, show, write the default, or save a case file"},
 };

@@ -105,7 +105,7 @@ static void eval_default_report(void **state)
     assert_non_null(strstr(r.out, "FEASIBLE"));
     assert_string_equal(r.err, "");
     done(&r);
-    r = run("eval --design 2,7,4,8,1,8");
+    r = run("eval --no-psd --design 2,7,4,8,1,8");
     assert_int_equal(r.status, 0); /* an infeasible design is a result, not an error */
     assert_non_null(strstr(r.out, "INFEASIBLE"));
     assert_non_null(strstr(r.out, "0 of 12 points -- VIOLATED"));
@@ -123,7 +123,7 @@ static int count_lines_with(const char *s, const char *needle)
 static void eval_csv(void **state)
 {
     (void)state;
-    run_t r = run("eval --csv --design 19");
+    run_t r = run("eval --no-psd --csv --design 19");
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "section,direction,velocity_m_per_s,quantity,value,unit,", 50) == 0);
     assert_int_equal(count_lines_with(r.out, "\nband,"), 12);
@@ -131,7 +131,7 @@ static void eval_csv(void **state)
     assert_non_null(strstr(r.out, "\nband,rebound,0.13,force,"));
     assert_non_null(strstr(r.out, "\nconstraint,,,feasible,1,"));
     /* --values with #19's physical values gives the same data */
-    run_t v = run("eval --csv --values h_c=0.2,n_c=7,h_r=0.2,n_r=4,s_F=0.1,s_x=0.8");
+    run_t v = run("eval --no-psd --csv --values h_c=0.2,n_c=7,h_r=0.2,n_r=4,s_F=0.1,s_x=0.8");
     assert_int_equal(v.status, 0);
     assert_string_equal(v.out, r.out);
     done(&v);
@@ -188,7 +188,7 @@ static void case_commands(void **state)
     r = run("case save - saved.cfg");
     assert_int_equal(r.status, 0);
     done(&r);
-    run_t a = run("eval --csv"), b = run("eval --csv -c saved.cfg");
+    run_t a = run("eval --no-psd --csv"), b = run("eval --no-psd --csv -c saved.cfg");
     assert_int_equal(b.status, 0);
     assert_string_equal(a.out, b.out);
     done(&a);

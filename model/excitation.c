@@ -1,0 +1,169 @@
+#include "excitation.h"
+
+#include <gsl/gsl_spline.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_SECTIONS 4
+
+struct excitation {
+    int n;
+    double fs, fade;
+    double *t, *r;
+    gsl_spline *spline;
+};
+
+uint64_t excitation_splitmix64(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ULL); /* Steele, Lea, Flood 2014 */
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+static double uniform_pm1(uint64_t *s)
+{
+    return (double)(excitation_splitmix64(s) >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+}
+
+void excitation_gaussian(uint64_t seed, double *out, int n)
+{
+    uint64_t s = seed;
+    for (int i = 0; i < n; i += 2) {
+        double u, v, q;
+        do { /* Marsaglia's polar method */
+            u = uniform_pm1(&s);
+            v = uniform_pm1(&s);
+            q = u * u + v * v;
+        } while (q >= 1.0 || q == 0.0);
+        double m = sqrt(-2.0 * log(q) / q);
+        out[i] = u * m;
+        if (i + 1 < n)
+            out[i + 1] = v * m;
+    }
+}
+
+int excitation_butterworth(int order, double cutoff, double fs, double (*sos)[5], err_t *e)
+{
+    if (order < 2 || order > 2 * MAX_SECTIONS || order % 2)
+        return err_set(e, SO_ERR_INPUT, "Butterworth order %d: need an even order 2..%d", order,
+                       2 * MAX_SECTIONS);
+    if (!(cutoff > 0 && cutoff < 0.5 * fs))
+        return err_set(e, SO_ERR_INPUT, "cutoff %g Hz must be below Nyquist %g Hz", cutoff,
+                       0.5 * fs);
+    double k = tan(M_PI * cutoff / fs); /* prewarped analog corner */
+    for (int j = 0; j < order / 2; j++) {
+        /* analog pole pair s^2 + 2 cos(theta) s + 1, theta = pi (2j + 1) / (2 order) */
+        double c = 2.0 * cos(M_PI * (2.0 * j + 1.0) / (2.0 * order));
+        double a0 = 1.0 + c * k + k * k;
+        sos[j][0] = k * k / a0;
+        sos[j][1] = 2.0 * k * k / a0;
+        sos[j][2] = k * k / a0;
+        sos[j][3] = 2.0 * (k * k - 1.0) / a0;
+        sos[j][4] = (1.0 - c * k + k * k) / a0;
+    }
+    return SO_OK;
+}
+
+void excitation_filter(const double (*sos)[5], int nsec, double *x, int n)
+{
+    for (int j = 0; j < nsec; j++) {
+        double z1 = 0, z2 = 0;
+        const double *s = sos[j];
+        for (int i = 0; i < n; i++) {
+            double in = x[i], y = s[0] * in + z1;
+            z1 = s[1] * in - s[3] * y + z2;
+            z2 = s[2] * in - s[4] * y;
+            x[i] = y;
+        }
+    }
+}
+
+int excitation_create(const excitation_params_t *p, double duration, excitation_t **out,
+                      err_t *e)
+{
+    int rc = SO_OK;
+    double sos[MAX_SECTIONS][5];
+    if ((rc = excitation_butterworth(p->filter_order, p->cutoff, p->sample_rate, sos, e)))
+        return rc;
+    int nsec = p->filter_order / 2;
+    int npre = (int)lround(p->preroll * p->sample_rate);
+    int n = (int)ceil(duration * p->sample_rate) + 2;
+    excitation_t *x = calloc(1, sizeof *x);
+    double *w = malloc(sizeof(double) * (size_t)(n + npre));
+    double *h = calloc(8192, sizeof(double));
+    if (!x || !w || !h) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    x->n = n;
+    x->fs = p->sample_rate;
+    x->fade = p->fade_in;
+    x->t = malloc(sizeof(double) * (size_t)n);
+    x->r = malloc(sizeof(double) * (size_t)n);
+    if (!x->t || !x->r) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    /* noise gain of the filter: sqrt(sum h^2) of its impulse response */
+    h[0] = 1.0;
+    excitation_filter((const double(*)[5])sos, nsec, h, 8192);
+    double g2 = 0;
+    for (int i = 0; i < 8192; i++)
+        g2 += h[i] * h[i];
+    double scale = p->sigma / sqrt(g2);
+
+    excitation_gaussian((uint64_t)p->seed, w, n + npre);
+    excitation_filter((const double(*)[5])sos, nsec, w, n + npre);
+    for (int i = 0; i < n; i++) {
+        double t = i / p->sample_rate;
+        double fade = t >= p->fade_in ? 1.0 : 0.5 * (1.0 - cos(M_PI * t / p->fade_in));
+        x->t[i] = t;
+        x->r[i] = scale * w[npre + i] * fade;
+    }
+    x->spline = gsl_spline_alloc(gsl_interp_cspline, (size_t)n); /* natural cubic: C2 */
+    if (!x->spline || gsl_spline_init(x->spline, x->t, x->r, (size_t)n) != 0) {
+        rc = err_set(e, SO_ERR_RUN, "cannot build the command spline");
+        goto cleanup;
+    }
+    *out = x;
+    x = NULL;
+cleanup:
+    excitation_free(x);
+    free(w);
+    free(h);
+    return rc;
+}
+
+void excitation_free(excitation_t *x)
+{
+    if (!x)
+        return;
+    if (x->spline)
+        gsl_spline_free(x->spline);
+    free(x->t);
+    free(x->r);
+    free(x);
+}
+
+void excitation_eval(const excitation_t *x, double t, double *r, double *rdot)
+{
+    double tmax = x->t[x->n - 1];
+    if (t < 0)
+        t = 0;
+    if (t > tmax)
+        t = tmax;
+    /* accel NULL: no shared mutable lookup state, so threads may share x */
+    double v, d;
+    gsl_spline_eval_e(x->spline, t, NULL, &v);
+    gsl_spline_eval_deriv_e(x->spline, t, NULL, &d);
+    *r = v;
+    *rdot = d;
+}
+
+const double *excitation_samples(const excitation_t *x, int *n)
+{
+    *n = x->n;
+    return x->r;
+}

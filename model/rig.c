@@ -1,0 +1,88 @@
+#include "rig.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+
+double rig_sqrt_reg(double d, double p_delta)
+{
+    return d / sqrt(sqrt(d * d + p_delta * p_delta));
+}
+
+void rig_valve_flows(const rig_params_t *r, double xs, double pa, double pb, double *qa,
+                     double *qb)
+{
+    const double pd = 1e4; /* 0.1 bar: regularization of the orifice square root */
+    if (xs >= 0.0) {
+        *qa = r->valve_flow_gain * xs * rig_sqrt_reg(r->supply_pressure - pa, pd);
+        *qb = r->valve_flow_gain * xs * rig_sqrt_reg(pb - r->tank_pressure, pd);
+    } else {
+        *qa = r->valve_flow_gain * xs * rig_sqrt_reg(pa - r->tank_pressure, pd);
+        *qb = r->valve_flow_gain * xs * rig_sqrt_reg(r->supply_pressure - pb, pd);
+    }
+}
+
+double rig_hydraulic_stiffness(const rig_params_t *r, double xa)
+{
+    double a = r->piston_area;
+    return r->bulk_modulus * a * a *
+           (1.0 / (r->chamber_volume + a * xa) + 1.0 / (r->chamber_volume - a * xa));
+}
+
+double top_mount_force(const top_mount_params_t *t, const design_t *d, double delta,
+                       double ddelta)
+{
+    double u = delta / d->displacement_factor;
+    double q = u / t->nonlinear_travel;
+    return d->force_factor * t->stiffness * u * (1.0 + q * q) + t->damping * ddelta; /* §7 */
+}
+
+double top_mount_stiffness(const top_mount_params_t *t, const design_t *d)
+{
+    return d->force_factor * t->stiffness / d->displacement_factor;
+}
+
+struct defl_arg {
+    const top_mount_params_t *t;
+    const design_t *d;
+    double f;
+};
+
+static double defl_residual(double x, void *p)
+{
+    const struct defl_arg *a = p;
+    return top_mount_force(a->t, a->d, x, 0.0) - a->f;
+}
+
+int top_mount_deflection(const top_mount_params_t *t, const design_t *d, double force,
+                         double *delta, err_t *e)
+{
+    struct defl_arg a = {t, d, force};
+    double k = top_mount_stiffness(t, d);
+    if (!(k > 0))
+        return err_set(e, SO_ERR_INPUT, "top mount stiffness must be > 0");
+    if (force == 0.0) {
+        *delta = 0.0;
+        return SO_OK;
+    }
+    double hi = fabs(force) / k; /* the cubic only stiffens: the linear guess overshoots */
+    double lo = force > 0 ? 0.0 : -hi, up = force > 0 ? hi : 0.0;
+    gsl_function f = {defl_residual, &a};
+    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!s)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    int rc = SO_OK;
+    if (gsl_root_fsolver_set(s, &f, lo, up) != GSL_SUCCESS) {
+        rc = err_set(e, SO_ERR_RUN, "top-mount deflection: no bracket");
+    } else {
+        for (int i = 0; i < 200; i++) {
+            gsl_root_fsolver_iterate(s);
+            if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
+                                       1e-15, 1e-13) == GSL_SUCCESS)
+                break;
+        }
+        *delta = gsl_root_fsolver_root(s);
+    }
+    gsl_root_fsolver_free(s);
+    return rc;
+}

@@ -1,0 +1,83 @@
+/* simulate — the dynamic damper, alone on a sinusoidal dyno or coupled to the
+ * servo-hydraulic rig and top mount, integrated with SUNDIALS CVODE (BDF,
+ * Newton, dense direct linear solver).  MODEL.md §3, §4, §7.
+ *
+ * Every run owns its SUNContext, solver memory, valve network and look-up
+ * table, so runs on different threads never share mutable state.  A solver
+ * failure (too much work, error-test or convergence failures, a right-hand
+ * side that cannot be evaluated) is returned as SO_ERR_RUN with CVODE's flag
+ * name and message; it never aborts the process. */
+#ifndef SHOCKOPT_SIMULATE_H
+#define SHOCKOPT_SIMULATE_H
+
+#include <stdbool.h>
+
+#include "case.h"
+#include "excitation.h"
+
+typedef enum {
+    SIM_RIG = 0, /* damper + top mount + servo-hydraulic actuator, closed loop */
+    SIM_DYNO = 1 /* damper alone, stroke x = A sin(2 pi f t) imposed */
+} sim_mode_t;
+
+typedef enum {
+    SIM_DAMPER_HYDRAULIC = 0, /* the model of §3-4 */
+    SIM_DAMPER_LOCKED = 1,    /* a stiff link (rig checks, §10 item 9) */
+    SIM_DAMPER_NONE = 2       /* no damper: bare actuator, top mount unloaded */
+} sim_damper_t;
+
+/* A position command other than the random excitation (e.g. a sine for the
+ * controller test): returns r(t), sets *rdot. */
+typedef double (*sim_command_fn)(double t, double *rdot, void *arg);
+
+typedef struct {
+    sim_mode_t mode;
+    sim_damper_t damper;
+    bool spool_blocked;      /* rig: spool held at null (open loop) */
+    const excitation_t *excitation; /* rig: the random command (or command_fn) */
+    sim_command_fn command_fn;
+    void *command_arg;
+    double t_end;            /* s */
+    double out_rate;         /* Hz, output sample rate */
+    double t_record;         /* outputs are stored from this time on */
+    double dyno_amplitude;   /* m */
+    double dyno_frequency;   /* Hz */
+    double initial_actuator_offset; /* rig: x_a(0) - equilibrium, m (free-vibration tests) */
+    double pulse_velocity;   /* dyno: add a rebound pulse of this peak speed (m/s), 0 = none */
+    bool direct_valves;      /* evaluate the valve network directly, not by look-up table */
+} sim_options_t;
+
+/* Defaults for a mode: the case's excitation timing and output rate. */
+void simulate_default_options(const case_t *c, sim_mode_t mode, sim_options_t *o);
+
+typedef struct {
+    long steps, rhs_evals, lin_rhs_evals, jac_evals, err_test_fails, conv_fails, lin_setups;
+    double simulated;        /* s */
+    double wall;             /* s of CPU time in CVODE */
+} sim_stats_t;
+
+typedef struct {
+    int n;                   /* stored samples */
+    double *t;               /* s */
+    double *command;         /* m (rig) or imposed stroke (dyno) */
+    double *actuator;        /* actuator position, m */
+    double *extension;       /* damper extension x, m */
+    double *velocity;        /* damper extension rate, m/s */
+    double *rod_acc;         /* piston-rod (m1) acceleration, m/s^2 */
+    double *act_acc;         /* actuator acceleration, m/s^2 */
+    double *force;           /* damper force F_d, N (tension positive, not compensated) */
+    double *p_rebound, *p_compression; /* Pa absolute */
+    double *oil_mass;        /* rho(p_r) V_r + rho(p_c) V_c, kg */
+    double *work;            /* int F_d x' dt, J */
+    double *dissipation;     /* int (dp Q + friction x') dt, J */
+    double static_force;     /* F_d at rest (the static gas force), N */
+    sim_stats_t stats;
+    int cvode_flag;          /* 0, or CVODE's failure flag */
+    char message[512];       /* CVODE's flag name and message on failure */
+} sim_result_t;
+
+int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim_result_t *r,
+                 err_t *e);
+void sim_result_free(sim_result_t *r);
+
+#endif
