@@ -80,8 +80,7 @@ void excitation_filter(const double (*sos)[5], int nsec, double *x, int n)
     }
 }
 
-int excitation_create(const excitation_params_t *p, double duration, excitation_t **out,
-                      err_t *e)
+int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e)
 {
     int rc = SO_OK;
     double sos[MAX_SECTIONS][5];

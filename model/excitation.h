@@ -18,8 +18,7 @@
 typedef struct excitation excitation_t;
 
 /* A command of the given duration (s) from t = 0. */
-int excitation_create(const excitation_params_t *p, double duration, excitation_t **out,
-                      err_t *e);
+int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e);
 void excitation_free(excitation_t *x);
 
 /* Command position r(t) (m) and velocity (m/s) at time t (clamped to the record). */

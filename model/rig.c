@@ -9,8 +9,7 @@ double rig_sqrt_reg(double d, double p_delta)
     return d / sqrt(sqrt(d * d + p_delta * p_delta));
 }
 
-void rig_valve_flows(const rig_params_t *r, double xs, double pa, double pb, double *qa,
-                     double *qb)
+void rig_valve_flows(const rig_params_t *r, double xs, double pa, double pb, double *qa, double *qb)
 {
     const double pd = 1e4; /* 0.1 bar: regularization of the orifice square root */
     if (xs >= 0.0) {
@@ -29,8 +28,7 @@ double rig_hydraulic_stiffness(const rig_params_t *r, double xa)
            (1.0 / (r->chamber_volume + a * xa) + 1.0 / (r->chamber_volume - a * xa));
 }
 
-double top_mount_force(const top_mount_params_t *t, const design_t *d, double delta,
-                       double ddelta)
+double top_mount_force(const top_mount_params_t *t, const design_t *d, double delta, double ddelta)
 {
     double u = delta / d->displacement_factor;
     double q = u / t->nonlinear_travel;

@@ -18,8 +18,7 @@ void rig_valve_flows(const rig_params_t *r, double xs, double pa, double pb, dou
 double rig_hydraulic_stiffness(const rig_params_t *r, double xa);
 
 /* Top-mount force F = s_F F_ref(d / s_x) + c_tm d', F_ref(d) = k0 d (1 + (d/delta0)^2). */
-double top_mount_force(const top_mount_params_t *t, const design_t *d, double delta,
-                       double ddelta);
+double top_mount_force(const top_mount_params_t *t, const design_t *d, double delta, double ddelta);
 
 /* Small-signal stiffness dF/d(delta) at delta = 0: s_F k0 / s_x, N/m. */
 double top_mount_stiffness(const top_mount_params_t *t, const design_t *d);

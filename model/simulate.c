@@ -32,8 +32,8 @@ typedef struct {
     valve_net_t *net;
     valve_lut_t *lut;
     double a_reb;
-    double y0;        /* static top-mount deflection */
-    double f_static;  /* F_d at rest */
+    double y0;       /* static top-mount deflection */
+    double f_static; /* F_d at rest */
     double lock_damping;
     char rhs_error[160];
 } sim_ctx_t;
@@ -59,12 +59,12 @@ static int damper_rhs(sim_ctx_t *s, double pr, double pc, double x, double xd, d
      * exactly by the equations (§10 item 5); the mean density keeps it smooth */
     double mdot = 0.5 * (rho_r + rho_c) * q;
     double kr = fluid_bulk_modulus(fl, pr), kc = fluid_bulk_modulus(fl, pc);
-    *dpr = kr / vr * (s->a_reb * xd - mdot / rho_r);                     /* §3 */
-    *dpc = (mdot / rho_c - p->piston_area * xd) /
-           (vc / kc + vg / (p->polytropic_index * pc));                 /* §3 */
+    *dpr = kr / vr * (s->a_reb * xd - mdot / rho_r); /* §3 */
+    *dpc =
+        (mdot / rho_c - p->piston_area * xd) / (vc / kc + vg / (p->polytropic_index * pc)); /* §3 */
     double friction = damper_friction(p, xd);
     *fd = pr * s->a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area +
-          friction;                                                     /* §3 */
+          friction; /* §3 */
     *diss_power = dp * q + friction * xd;
     return 0;
 }
@@ -99,7 +99,8 @@ static int rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *
     case SIM_DAMPER_LOCKED:
         fd = s->f_static + LOCK_STIFFNESS * x + s->lock_damping * xd;
         break;
-    case SIM_DAMPER_NONE: break;
+    case SIM_DAMPER_NONE:
+        break;
     }
     double ftm = top_mount_force(&s->c->top_mount, d, u[S_Y], u[S_YD]);
     double yacc = (-ftm - fd) / s->c->damper.moving_mass; /* m1 y'' = -F_tm - F_d */
@@ -176,8 +177,8 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
     sim_ctx_t *s = user;
     const double *u = N_VGetArrayPointer(y);
     double *du = N_VGetArrayPointer(ydot);
-    int rc = s->o->mode == SIM_DYNO ? dyno_rhs(t, u, du, s, NULL)
-                                    : rig_rhs(t, u, du, s, NULL, NULL);
+    int rc =
+        s->o->mode == SIM_DYNO ? dyno_rhs(t, u, du, s, NULL) : rig_rhs(t, u, du, s, NULL, NULL);
     sunindextype n = N_VGetLength(y);
     for (sunindextype i = 0; !rc && i < n; i++)
         if (!isfinite(du[i]))
@@ -216,9 +217,9 @@ void simulate_default_options(const case_t *c, sim_mode_t mode, sim_options_t *o
 
 void sim_result_free(sim_result_t *r)
 {
-    double **arrays[] = {&r->t,        &r->command,   &r->actuator,      &r->extension,
-                         &r->velocity, &r->rod_acc,   &r->act_acc,       &r->force,
-                         &r->p_rebound, &r->p_compression, &r->oil_mass, &r->work,
+    double **arrays[] = {&r->t,          &r->command,       &r->actuator, &r->extension,
+                         &r->velocity,   &r->rod_acc,       &r->act_acc,  &r->force,
+                         &r->p_rebound,  &r->p_compression, &r->oil_mass, &r->work,
                          &r->dissipation};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) {
         free(*arrays[i]);
@@ -229,9 +230,9 @@ void sim_result_free(sim_result_t *r)
 
 static int alloc_outputs(sim_result_t *r, int n)
 {
-    double **arrays[] = {&r->t,        &r->command,   &r->actuator,      &r->extension,
-                         &r->velocity, &r->rod_acc,   &r->act_acc,       &r->force,
-                         &r->p_rebound, &r->p_compression, &r->oil_mass, &r->work,
+    double **arrays[] = {&r->t,          &r->command,       &r->actuator, &r->extension,
+                         &r->velocity,   &r->rod_acc,       &r->act_acc,  &r->force,
+                         &r->p_rebound,  &r->p_compression, &r->oil_mass, &r->work,
                          &r->dissipation};
     for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) {
         *arrays[i] = calloc((size_t)n, sizeof(double));
@@ -307,11 +308,23 @@ int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim
     r->static_force = s.f_static;
 
     if (!(o->t_end > 0) || !(o->out_rate > 0) || o->t_record < 0 || o->t_record > o->t_end)
-        return err_set(e, SO_ERR_INPUT, "simulation: need t_end > 0, out_rate > 0 and "
-                                        "0 <= t_record <= t_end");
+        return err_set(e, SO_ERR_INPUT,
+                       "simulation: need t_end > 0, out_rate > 0 and "
+                       "0 <= t_record <= t_end");
     if (o->mode == SIM_DYNO && !(o->dyno_amplitude > 0 && o->dyno_frequency > 0))
         return err_set(e, SO_ERR_INPUT, "dyno: amplitude and frequency must be > 0");
-    if (o->mode == SIM_RIG && !o->excitation && !o->command_fn && !o->initial_actuator_offset)
+    if (o->mode == SIM_DYNO) {
+        /* the stroke must stay inside the damper: rebound chamber and gas volume */
+        double travel = fmin(dp->rebound_volume / s.a_reb, dp->gas_volume / dp->rod_area);
+        double stroke = o->dyno_amplitude + 2.0 * fabs(o->pulse_velocity) * 0.005 / M_PI;
+        if (stroke >= 0.9 * travel)
+            return err_set(e, SO_ERR_INPUT,
+                           "dyno: stroke amplitude %.1f mm exceeds the damper's travel (%.1f mm "
+                           "to the end of the rebound chamber or gas volume): lower the "
+                           "amplitude or raise the frequency",
+                           stroke * 1e3, 0.9 * travel * 1e3);
+    }
+    if (o->mode == SIM_RIG && !o->excitation && !o->command_fn && !o->initial_actuator_velocity)
         return err_set(e, SO_ERR_INPUT, "rig simulation without a command");
 
     if ((rc = valve_net_create(c, d, &s.net, e)))
@@ -352,15 +365,15 @@ int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim
         u[S_PR] = u[S_PC] = dp->gas_pressure;
         u[S_Y] = s.y0;
         u[S_YD] = 0.0;
-        u[S_XA] = o->initial_actuator_offset;
-        u[S_XAD] = 0.0;
+        u[S_XA] = 0.0;
+        u[S_XAD] = o->initial_actuator_velocity;
         u[S_PA] = pm + 0.5 * dpab;
         u[S_PB] = pm - 0.5 * dpab;
         u[S_XS] = u[S_XSD] = 0.0;
         u[S_IE] = rg->i_gain > 0 ? rg->dp_feedback * dpab / rg->i_gain : 0.0;
         u[S_W] = u[S_D] = 0.0;
         if (o->damper == SIM_DAMPER_LOCKED)
-            u[S_Y] = s.y0 + o->initial_actuator_offset; /* the link starts unstretched */
+            u[S_YD] = o->initial_actuator_velocity; /* m1 moves with the locked damper */
         at[S_PR] = at[S_PC] = at[S_PA] = at[S_PB] = sp->atol_pressure;
         at[S_Y] = at[S_XA] = sp->atol_position;
         at[S_YD] = at[S_XAD] = sp->atol_velocity;
@@ -412,8 +425,7 @@ int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim
             char *name = CVodeGetReturnFlagName(flag);
             char detail[400];
             snprintf(detail, sizeof detail, "%.399s", r->message[0] ? r->message : s.rhs_error);
-            snprintf(r->message, sizeof r->message, "%s: %s", name ? name : "CV_FAILURE",
-                     detail);
+            snprintf(r->message, sizeof r->message, "%s: %s", name ? name : "CV_FAILURE", detail);
             free(name);
             r->cvode_flag = flag;
             rc = err_set(e, SO_ERR_RUN, "CVODE failed at t = %.6g s: %s", t, r->message);

@@ -33,18 +33,18 @@ typedef double (*sim_command_fn)(double t, double *rdot, void *arg);
 typedef struct {
     sim_mode_t mode;
     sim_damper_t damper;
-    bool spool_blocked;      /* rig: spool held at null (open loop) */
+    bool spool_blocked;             /* rig: spool held at null (open loop) */
     const excitation_t *excitation; /* rig: the random command (or command_fn) */
     sim_command_fn command_fn;
     void *command_arg;
-    double t_end;            /* s */
-    double out_rate;         /* Hz, output sample rate */
-    double t_record;         /* outputs are stored from this time on */
-    double dyno_amplitude;   /* m */
-    double dyno_frequency;   /* Hz */
-    double initial_actuator_offset; /* rig: x_a(0) - equilibrium, m (free-vibration tests) */
-    double pulse_velocity;   /* dyno: add a rebound pulse of this peak speed (m/s), 0 = none */
-    bool direct_valves;      /* evaluate the valve network directly, not by look-up table */
+    double t_end;                     /* s */
+    double out_rate;                  /* Hz, output sample rate */
+    double t_record;                  /* outputs are stored from this time on */
+    double dyno_amplitude;            /* m */
+    double dyno_frequency;            /* Hz */
+    double initial_actuator_velocity; /* rig: x_a'(0), m/s (free-vibration tests) */
+    double pulse_velocity; /* dyno: add a rebound pulse of this peak speed (m/s), 0 = none */
+    bool direct_valves;    /* evaluate the valve network directly, not by look-up table */
 } sim_options_t;
 
 /* Defaults for a mode: the case's excitation timing and output rate. */
@@ -52,28 +52,28 @@ void simulate_default_options(const case_t *c, sim_mode_t mode, sim_options_t *o
 
 typedef struct {
     long steps, rhs_evals, lin_rhs_evals, jac_evals, err_test_fails, conv_fails, lin_setups;
-    double simulated;        /* s */
-    double wall;             /* s of CPU time in CVODE */
+    double simulated; /* s */
+    double wall;      /* s of CPU time in CVODE */
 } sim_stats_t;
 
 typedef struct {
-    int n;                   /* stored samples */
-    double *t;               /* s */
-    double *command;         /* m (rig) or imposed stroke (dyno) */
-    double *actuator;        /* actuator position, m */
-    double *extension;       /* damper extension x, m */
-    double *velocity;        /* damper extension rate, m/s */
-    double *rod_acc;         /* piston-rod (m1) acceleration, m/s^2 */
-    double *act_acc;         /* actuator acceleration, m/s^2 */
-    double *force;           /* damper force F_d, N (tension positive, not compensated) */
+    int n;                             /* stored samples */
+    double *t;                         /* s */
+    double *command;                   /* m (rig) or imposed stroke (dyno) */
+    double *actuator;                  /* actuator position, m */
+    double *extension;                 /* damper extension x, m */
+    double *velocity;                  /* damper extension rate, m/s */
+    double *rod_acc;                   /* piston-rod (m1) acceleration, m/s^2 */
+    double *act_acc;                   /* actuator acceleration, m/s^2 */
+    double *force;                     /* damper force F_d, N (tension positive, not compensated) */
     double *p_rebound, *p_compression; /* Pa absolute */
-    double *oil_mass;        /* rho(p_r) V_r + rho(p_c) V_c, kg */
-    double *work;            /* int F_d x' dt, J */
-    double *dissipation;     /* int (dp Q + friction x') dt, J */
-    double static_force;     /* F_d at rest (the static gas force), N */
+    double *oil_mass;                  /* rho(p_r) V_r + rho(p_c) V_c, kg */
+    double *work;                      /* int F_d x' dt, J */
+    double *dissipation;               /* int (dp Q + friction x') dt, J */
+    double static_force;               /* F_d at rest (the static gas force), N */
     sim_stats_t stats;
-    int cvode_flag;          /* 0, or CVODE's failure flag */
-    char message[512];       /* CVODE's flag name and message on failure */
+    int cvode_flag;    /* 0, or CVODE's failure flag */
+    char message[512]; /* CVODE's flag name and message on failure */
 } sim_result_t;
 
 int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim_result_t *r,

@@ -52,8 +52,7 @@ int vibration_levels(const vibration_t *v, const case_t *c, const design_t *d, p
         return rc;
     const objective_params_t *ob = &c->objectives;
     out->n = spectrum_band_levels(&s, ob->psd_f_lo, ob->psd_f_hi, ob->psd_f_step,
-                                  c->spectrum.band_halfwidth, out->freq, out->db,
-                                  VIB_MAX_POINTS);
+                                  c->spectrum.band_halfwidth, out->freq, out->db, VIB_MAX_POINTS);
     for (int i = 0; i < out->n; i++)
         if (!isfinite(out->db[i])) {
             rc = err_set(e, SO_ERR_INPUT,
@@ -118,7 +117,8 @@ int vibration_read_target(const case_t *c, const char *path, psd_levels_t *out, 
     }
     const objective_params_t *o = &c->objectives;
     out->n = 0;
-    for (double fq = o->psd_f_lo; fq <= o->psd_f_hi + 1e-9 * o->psd_f_step && out->n < VIB_MAX_POINTS;
+    for (double fq = o->psd_f_lo;
+         fq <= o->psd_f_hi + 1e-9 * o->psd_f_step && out->n < VIB_MAX_POINTS;
          fq = o->psd_f_lo + out->n * o->psd_f_step) {
         if (n < 2 || fq < hz[0] - 1e-9 || fq > hz[n - 1] + 1e-9) {
             rc = err_set(e, SO_ERR_INPUT, "%s: does not cover %g Hz (needs %g..%g Hz)", path, fq,
@@ -155,8 +155,8 @@ int vibration_create(const case_t *c, bool with_target, vibration_t **out, err_t
             int k = case_find_design(c, o->baseline);
             design_t d;
             if (k < 0) {
-                rc = err_set(e, SO_ERR_INPUT, "baseline design \"%s\" not in the case",
-                             o->baseline);
+                rc =
+                    err_set(e, SO_ERR_INPUT, "baseline design \"%s\" not in the case", o->baseline);
                 goto fail;
             }
             if ((rc = case_design_from_levels(c, c->design[k].level, &d, e)))

@@ -114,9 +114,8 @@ static void report_psd_text(const case_t *c, const psd_part_t *p)
            p->stats.err_test_fails, p->stats.conv_fails, p->stats.wall);
 }
 
-static void report_text(const case_t *c, const char *case_name, const char *label,
-                        const int *level, bool have_levels, const eval_qs_t *r,
-                        const psd_part_t *psd)
+static void report_text(const case_t *c, const char *case_name, const char *label, const int *level,
+                        bool have_levels, const eval_qs_t *r, const psd_part_t *psd)
 {
     const design_t *d = &r->design;
     const objective_params_t *o = &c->objectives;
@@ -238,8 +237,8 @@ static void report_csv(const case_t *c, const eval_qs_t *r, const psd_part_t *ps
         csv_row("solver", "", NAN, "simulated", psd->stats.simulated, "s", NULL, 0, 0);
         csv_row("solver", "", NAN, "steps", (double)psd->stats.steps, "-", NULL, 0, 0);
         csv_row("solver", "", NAN, "rhs_evals", (double)psd->stats.rhs_evals, "-", NULL, 0, 0);
-        csv_row("solver", "", NAN, "err_test_fails", (double)psd->stats.err_test_fails, "-",
-                NULL, 0, 0);
+        csv_row("solver", "", NAN, "err_test_fails", (double)psd->stats.err_test_fails, "-", NULL,
+                0, 0);
         csv_row("solver", "", NAN, "conv_fails", (double)psd->stats.conv_fails, "-", NULL, 0, 0);
     }
     csv_row("summary", direction_name(r->critical_valve), NAN, "critical_stress",
@@ -278,11 +277,13 @@ static void eval_usage(FILE *f)
 
 int cli_eval(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
-        {"values", required_argument, NULL, 'v'}, {"csv", no_argument, NULL, 'C'},
-        {"no-psd", no_argument, NULL, 'P'},       {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
+                                         {"design", required_argument, NULL, 'd'},
+                                         {"values", required_argument, NULL, 'v'},
+                                         {"csv", no_argument, NULL, 'C'},
+                                         {"no-psd", no_argument, NULL, 'P'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *levels = NULL, *values = NULL;
     int csv = 0, no_psd = 0, ch;
     optind = 1;

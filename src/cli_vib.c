@@ -46,14 +46,30 @@ static int parse(int argc, char **argv, const char *cmd, void (*usage)(FILE *), 
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:d:v:o:m:h", opts, NULL)) != -1) {
         switch (ch) {
-        case 'c': v->case_path = optarg; break;
-        case 'd': v->levels = optarg; break;
-        case 'v': v->values = optarg; break;
-        case 'o': v->out = optarg; break;
-        case 'm': v->measured = optarg; break;
-        case 'l': v->loops = optarg; break;
-        case 'k': v->kind = optarg; break;
-        case 'F': v->full = true; break;
+        case 'c':
+            v->case_path = optarg;
+            break;
+        case 'd':
+            v->levels = optarg;
+            break;
+        case 'v':
+            v->values = optarg;
+            break;
+        case 'o':
+            v->out = optarg;
+            break;
+        case 'm':
+            v->measured = optarg;
+            break;
+        case 'l':
+            v->loops = optarg;
+            break;
+        case 'k':
+            v->kind = optarg;
+            break;
+        case 'F':
+            v->full = true;
+            break;
         case 's':
             v->stroke = strtod(optarg, &end) * 1e-3;
             if (*end || !(v->stroke > 0 && v->stroke <= 0.2)) {
@@ -75,8 +91,12 @@ static int parse(int argc, char **argv, const char *cmd, void (*usage)(FILE *), 
                 return EXIT_USAGE;
             }
             break;
-        case 'h': usage(stdout); return -1;
-        default: usage(stderr); return EXIT_USAGE;
+        case 'h':
+            usage(stdout);
+            return -1;
+        default:
+            usage(stderr);
+            return EXIT_USAGE;
         }
     }
     if (optind < argc) {
@@ -86,8 +106,7 @@ static int parse(int argc, char **argv, const char *cmd, void (*usage)(FILE *), 
     return EXIT_OK;
 }
 
-static int load_case_design(const vib_opts_t *v, case_t *c, design_t *d, char *label,
-                            size_t len)
+static int load_case_design(const vib_opts_t *v, case_t *c, design_t *d, char *label, size_t len)
 {
     int rc = cli_load_case(v->case_path, c);
     if (rc)
@@ -165,9 +184,9 @@ int cli_simulate(int argc, char **argv)
     fprintf(f, "time_s,command_m,actuator_m,extension_m,rod_acceleration_m_per_s2,"
                "actuator_acceleration_m_per_s2,damper_force_N,p_rebound_bar,p_compression_bar\n");
     for (int i = 0; i < r.n; i++) {
-        const double row[] = {r.t[i],        r.command[i], r.actuator[i],
-                              r.extension[i], r.rod_acc[i], r.act_acc[i],
-                              r.force[i],    r.p_rebound[i] * 1e-5, r.p_compression[i] * 1e-5};
+        const double row[] = {r.t[i],         r.command[i],          r.actuator[i],
+                              r.extension[i], r.rod_acc[i],          r.act_acc[i],
+                              r.force[i],     r.p_rebound[i] * 1e-5, r.p_compression[i] * 1e-5};
         for (size_t k = 0; k < sizeof row / sizeof row[0]; k++) {
             if (k)
                 fputc(',', f);
@@ -191,10 +210,11 @@ cleanup:
 
 static void psd_usage(FILE *f)
 {
-    fprintf(f, "usage: shockopt psd [-c CASE] [--design ...] [--values ...] [--full] [--out FILE]\n\n"
-               "Piston-rod acceleration spectrum of the design on the rig: A_f in dB at the\n"
-               "eq. 13 frequencies with the target spectrum and eps_PSD, as CSV (Hz, dB,\n"
-               "target dB).  --full writes every Welch bin (Hz, PSD in (m/s^2)^2/Hz, dB).\n");
+    fprintf(f,
+            "usage: shockopt psd [-c CASE] [--design ...] [--values ...] [--full] [--out FILE]\n\n"
+            "Piston-rod acceleration spectrum of the design on the rig: A_f in dB at the\n"
+            "eq. 13 frequencies with the target spectrum and eps_PSD, as CSV (Hz, dB,\n"
+            "target dB).  --full writes every Welch bin (Hz, PSD in (m/s^2)^2/Hz, dB).\n");
 }
 
 int cli_psd(int argc, char **argv)
@@ -303,15 +323,14 @@ static int dyno_point(const case_t *c, const design_t *d, const vib_opts_t *v, d
 
 static void dyno_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: shockopt dyno [-c CASE] [--design ...] [--values ...] [--stroke-mm A]\n"
-            "                     [--frequency HZ] [--cycles N] [--loops FILE] [--out FILE]\n\n"
-            "Run the damper alone on a sinusoidal dyno at each band velocity, as a damper\n"
-            "dyno does: stroke amplitude A (default 25 mm) and frequency v / (2 pi A), or a\n"
-            "fixed --frequency with the amplitude following.  Writes the force at peak\n"
-            "velocity of the last cycle, per direction, beside the quasi-static force (CSV);\n"
-            "--loops FILE writes the force-displacement loops (velocity point, frequency,\n"
-            "displacement mm, velocity m/s, force N).\n");
+    fprintf(f, "usage: shockopt dyno [-c CASE] [--design ...] [--values ...] [--stroke-mm A]\n"
+               "                     [--frequency HZ] [--cycles N] [--loops FILE] [--out FILE]\n\n"
+               "Run the damper alone on a sinusoidal dyno at each band velocity, as a damper\n"
+               "dyno does: stroke amplitude A (default 25 mm) and frequency v / (2 pi A), or a\n"
+               "fixed --frequency with the amplitude following.  Writes the force at peak\n"
+               "velocity of the last cycle, per direction, beside the quasi-static force (CSV);\n"
+               "--loops FILE writes the force-displacement loops (velocity point, frequency,\n"
+               "displacement mm, velocity m/s, force N).\n");
 }
 
 int cli_dyno(int argc, char **argv)
@@ -392,17 +411,16 @@ cleanup:
 
 static void compare_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: shockopt compare --measured FILE.csv [--kind force|psd] [-c CASE]\n"
-            "                        [--design ...] [--values ...]\n\n"
-            "Compare the model with a measurement, as the paper's Table 8 and Fig. 14 do:\n"
-            "  force: FILE has velocity_m_per_s, force_N (signed: rebound > 0); the model is\n"
-            "         the quasi-static characteristic at the same velocities;\n"
-            "  psd:   FILE has frequency_Hz, level_dB; the model is the rod-acceleration\n"
-            "         spectrum (A_f averaged over +- band_halfwidth_Hz around each frequency).\n"
-            "Prints the error per point, the percentage fit 100 (1 - |y - m| / |y - mean(y)|)\n"
-            "(normalized RMS, as MATLAB's compare) and the correlation coefficient.\n"
-            "The kind defaults to psd when the first column looks like frequencies > 20.\n");
+    fprintf(f, "usage: shockopt compare --measured FILE.csv [--kind force|psd] [-c CASE]\n"
+               "                        [--design ...] [--values ...]\n\n"
+               "Compare the model with a measurement, as the paper's Table 8 and Fig. 14 do:\n"
+               "  force: FILE has velocity_m_per_s, force_N (signed: rebound > 0); the model is\n"
+               "         the quasi-static characteristic at the same velocities;\n"
+               "  psd:   FILE has frequency_Hz, level_dB; the model is the rod-acceleration\n"
+               "         spectrum (A_f averaged over +- band_halfwidth_Hz around each frequency).\n"
+               "Prints the error per point, the percentage fit 100 (1 - |y - m| / |y - mean(y)|)\n"
+               "(normalized RMS, as MATLAB's compare) and the correlation coefficient.\n"
+               "The kind defaults to psd when the first column looks like frequencies > 20.\n");
 }
 
 int cli_compare(int argc, char **argv)
@@ -465,8 +483,8 @@ int cli_compare(int argc, char **argv)
                     cnt++;
                 }
             if (!cnt) {
-                fprintf(stderr, "shockopt compare: %s: %g Hz is outside the spectrum\n",
-                        v.measured, x[i]);
+                fprintf(stderr, "shockopt compare: %s: %g Hz is outside the spectrum\n", v.measured,
+                        x[i]);
                 rc = EXIT_USAGE;
                 goto cleanup;
             }

@@ -12,6 +12,7 @@ if cmocka_dep.found()
     'paper' : ['unit/test_paper.c'],
     'fit' : ['unit/test_fit.c'],
     'cli' : ['unit/test_cli.c'],
+    'vibration' : ['unit/test_vibration.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,

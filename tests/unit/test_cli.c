@@ -76,7 +76,9 @@ static int teardown(void **state)
 static void help_everywhere(void **state)
 {
     (void)state;
-    const char *cmds[] = {"--help", "eval --help", "curves --help", "fit --help", "case --help"};
+    const char *cmds[] = {"--help",          "eval --help", "curves --help",
+                          "fit --help",      "case --help", "psd --help",
+                          "simulate --help", "dyno --help", "compare --help"};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         run_t r = run("%s", cmds[i]);
         assert_int_equal(r.status, 0);
@@ -268,6 +270,117 @@ static void fit_to_measured_csv(void **state)
     done(&r);
 }
 
+/* a short-record case for the rig commands */
+static void write_short_case(void)
+{
+    run_t r = run("case default | sed 's/record_s = 8.0;/record_s = 1.5;/' > short.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+}
+
+static void psd_and_eval_psd(void **state)
+{
+    (void)state;
+    write_short_case();
+    run_t r = run("psd -c short.cfg --design 19");
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "frequency_Hz,level_dB,target_dB\n70,", 35) == 0);
+    assert_int_equal(count_lines_with(r.out, "\n"), 35);
+    assert_non_null(strstr(r.err, "eps_PSD = "));
+    done(&r);
+    r = run("eval -c short.cfg --design 19");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "eps_PSD = "));
+    assert_non_null(strstr(r.out, "solver: 2 s simulated"));
+    assert_non_null(strstr(r.out, "right-hand sides"));
+    done(&r);
+    r = run("psd -c short.cfg --full --design 19");
+    assert_int_equal(r.status, 0);
+    assert_int_equal(count_lines_with(r.out, "\n"), 1026);
+    done(&r);
+}
+
+static void solver_failure_exit_1(void **state)
+{
+    (void)state;
+    run_t r = run("case default | sed -e 's/record_s = 8.0;/record_s = 1.5;/' -e "
+                  "'s/max_steps = 200000;/max_steps = 2;/' > fail.cfg");
+    done(&r);
+    r = run("eval -c fail.cfg");
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "CV_TOO_MUCH_WORK"));
+    /* the quasi-static part of the report is still there */
+    assert_non_null(strstr(r.out, "eps_DF ="));
+    assert_non_null(strstr(r.out, "eps_PSD: FAILED"));
+    done(&r);
+    r = run("simulate -c fail.cfg --out never.csv");
+    assert_int_equal(r.status, 1);
+    done(&r);
+}
+
+static void simulate_and_dyno(void **state)
+{
+    (void)state;
+    write_short_case();
+    run_t r = run("simulate -c short.cfg --design 14 --out run.csv && head -1 run.csv && wc -l < "
+                  "run.csv");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "time_s,command_m,actuator_m,extension_m,rod_acceleration"));
+    assert_non_null(strstr(r.out, "\n8194\n")); /* 0..2 s at 4096 Hz, + header */
+    assert_non_null(strstr(r.err, "steps"));
+    done(&r);
+    r = run("dyno --design 19 --loops loops.csv");
+    assert_int_equal(r.status, 0);
+    assert_int_equal(count_lines_with(r.out, "\n"), 7);
+    /* rebound force at 0.13 m/s near the quasi-static one */
+    double v, fr, qr, fc, qc;
+    const char *p = strchr(r.out, '\n') + 1;
+    assert_int_equal(sscanf(p, "%lf,%lf,%lf,%lf,%lf", &v, &fr, &qr, &fc, &qc), 5);
+    assert_close(fr, qr, 0.05, 0);
+    assert_close(fc, qc, 0.05, 0);
+    done(&r);
+    r = run("dyno --stroke-mm 190 --design 19");
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "exceeds the damper's travel"));
+    done(&r);
+}
+
+static void compare_fit_and_correlation(void **state)
+{
+    (void)state;
+    write_short_case();
+    /* a "measured" spectrum that is the model's own output: 100 % fit, correlation 1 */
+    run_t r = run("psd -c short.cfg --design 19 2>/dev/null | cut -d, -f1,2 > own.csv && %s "
+                  "compare -c short.cfg --design 19 --measured own.csv",
+                  bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "fit 100.0000 %, correlation 1.000000, rms error 0 dB"));
+    done(&r);
+    /* shifted by +1 dB: every error is -1 dB, correlation still 1 */
+    r = run("--version >/dev/null && awk -F, 'NR==1 {print; next} {printf \"%%s,%%.17g\\n\", "
+            "$1, $2 + 1}' own.csv > shifted.csv && %s compare -c short.cfg --design 19 --measured "
+            "shifted.csv",
+            bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "correlation 1.000000, rms error 1 dB"));
+    assert_non_null(strstr(r.out, "\n70,"));
+    assert_non_null(strstr(r.out, ",-1,"));
+    done(&r);
+    /* force-velocity: the model's own curve, then 10 % above it */
+    r = run("curves --design 19 --points 11 --vmax 1.5 | awk -F, -v OFS=, 'NR>1 && $1 != 0 "
+            "{print $1, $2}' > fv.csv && awk -F, '{printf \"%%s,%%.17g\\n\", $1, 1.1 * $2}' fv.csv "
+            "> fv10.csv && %s compare --kind force --design 19 --measured fv.csv && %s compare "
+            "--kind force --design 19 --measured fv10.csv",
+            bin, bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "fit 100.0000 %, correlation 1.000000"));
+    assert_non_null(strstr(r.out, ",-9.09091\n")); /* model 1/1.1 of measured: -9.09 % */
+    done(&r);
+    r = run("compare --measured nothing.csv");
+    assert_int_equal(r.status, 2);
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -279,6 +392,10 @@ int main(void)
         cmocka_unit_test(case_commands),
         cmocka_unit_test(curves_csv),
         cmocka_unit_test(fit_to_measured_csv),
+        cmocka_unit_test(psd_and_eval_psd),
+        cmocka_unit_test(solver_failure_exit_1),
+        cmocka_unit_test(simulate_and_dyno),
+        cmocka_unit_test(compare_fit_and_correlation),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
