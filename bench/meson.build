@@ -1,3 +1,5 @@
 # Benchmarks: built with the project, run on demand (never by meson test).
 bench_eval = executable('bench_eval', 'bench_eval.c',
   include_directories : inc, dependencies : [caseio_dep, model_dep])
+bench_psd = executable('bench_psd', 'bench_psd.c',
+  include_directories : inc, dependencies : [caseio_dep, model_dep])

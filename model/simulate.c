@@ -38,6 +38,14 @@ typedef struct {
     char rhs_error[160];
 } sim_ctx_t;
 
+/* V_g = V_g0 (p_g0 / p_c)^(1/n); pow() is a measurable share of the right-hand
+ * side, so the isothermal default skips it. */
+static double gas_volume(const damper_params_t *p, double pc)
+{
+    double r = p->gas_pressure / pc;
+    return p->gas_volume * (p->polytropic_index == 1.0 ? r : pow(r, 1.0 / p->polytropic_index));
+}
+
 /* Damper chamber model, MODEL.md §3: returns F_d and fills dp_r/dt, dp_c/dt, and
  * the dissipated power.  Returns -1 if a pressure left the physical range. */
 static int damper_rhs(sim_ctx_t *s, double pr, double pc, double x, double xd, double *dpr,
@@ -48,7 +56,7 @@ static int damper_rhs(sim_ctx_t *s, double pr, double pc, double x, double xd, d
     if (!(pr > 0.0) || !(pc > 0.0) || !isfinite(pr) || !isfinite(pc))
         return -1;
     double vr = p->rebound_volume - s->a_reb * x;
-    double vg = p->gas_volume * pow(p->gas_pressure / pc, 1.0 / p->polytropic_index);
+    double vg = gas_volume(p, pc);
     double vc = p->compression_volume + p->gas_volume + p->piston_area * x - vg;
     if (!(vr > 0.0) || !(vc > 0.0))
         return -1;
@@ -246,7 +254,7 @@ static double oil_mass(const sim_ctx_t *s, double pr, double pc, double x)
 {
     const damper_params_t *p = &s->c->damper;
     double vr = p->rebound_volume - s->a_reb * x;
-    double vg = p->gas_volume * pow(p->gas_pressure / pc, 1.0 / p->polytropic_index);
+    double vg = gas_volume(p, pc);
     double vc = p->compression_volume + p->gas_volume + p->piston_area * x - vg;
     return fluid_density(&s->c->fluid, pr) * vr + fluid_density(&s->c->fluid, pc) * vc;
 }

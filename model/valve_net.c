@@ -279,7 +279,9 @@ double valve_lut_flow(const valve_lut_t *l, double dp, double *dqdp)
     if (x <= l->dp_max) {
         /* gsl_interp_eval_e: no error handler on the hot path, x is in range */
         gsl_interp_eval_e(l->interp[k], l->dp, l->q[k], x, NULL, &q);
-        gsl_interp_eval_deriv_e(l->interp[k], l->dp, l->q[k], x, NULL, &dq);
+        dq = 0.0;
+        if (dqdp)
+            gsl_interp_eval_deriv_e(l->interp[k], l->dp, l->q[k], x, NULL, &dq);
     } else {
         /* beyond the table: turbulent sqrt law on the valve part, linear leak */
         double qv = l->q[k][l->n - 1] - l->leak_coeff * l->dp_max;

@@ -273,7 +273,7 @@ static void fit_to_measured_csv(void **state)
 /* a short-record case for the rig commands */
 static void write_short_case(void)
 {
-    run_t r = run("case default | sed 's/record_s = 8.0;/record_s = 1.5;/' > short.cfg");
+    run_t r = run("case default | sed 's/record_s = 2.0;/record_s = 1.5;/' > short.cfg");
     assert_int_equal(r.status, 0);
     done(&r);
 }
@@ -303,7 +303,7 @@ static void psd_and_eval_psd(void **state)
 static void solver_failure_exit_1(void **state)
 {
     (void)state;
-    run_t r = run("case default | sed -e 's/record_s = 8.0;/record_s = 1.5;/' -e "
+    run_t r = run("case default | sed -e 's/record_s = 2.0;/record_s = 1.5;/' -e "
                   "'s/max_steps = 200000;/max_steps = 2;/' > fail.cfg");
     done(&r);
     r = run("eval -c fail.cfg");

@@ -106,7 +106,10 @@ static void static_force_slow_stroke(void **state)
 {
     (void)state;
     design_t d = named("19");
-    sim_result_t r = dyno(&base, &d, 0.06, 0.005, 1, 200); /* 1.9 mm/s peak */
+    case_t c = base;
+    c.solver.rtol = 1e-7; /* 200 s of slow stroke: keep the drift of the pressures small */
+    c.solver.atol_pressure = 1.0;
+    sim_result_t r = dyno(&c, &d, 0.06, 0.005, 1, 200); /* 1.9 mm/s peak */
     const damper_params_t *p = &base.damper;
     double a_reb = p->piston_area - p->rod_area;
     for (int i = 0; i < r.n; i++) {
