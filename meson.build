@@ -20,7 +20,7 @@ cmocka_dep = dependency('cmocka', required : false)
 sundials_dep = dependency('SUNDIALS', method : 'cmake',
   modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
 
-inc = include_directories('model', 'src')
+inc = include_directories('model', 'opt', 'src')
 
 # model/: physics, no I/O beyond stdio, no ncurses, no globals
 model_lib = static_library('shockmodel',
@@ -33,6 +33,15 @@ model_lib = static_library('shockmodel',
   dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
   dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
+
+# opt/: the optimizer, knows nothing of dampers (problems come as callbacks)
+opt_lib = static_library('shockopt_opt',
+  'opt/problem.c', 'opt/pareto.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
+  'opt/enumerate.c', 'opt/rank.c', 'opt/testprob.c',
+  include_directories : inc,
+  dependencies : [m_dep, thread_dep, config_dep])
+opt_dep = declare_dependency(link_with : opt_lib, include_directories : inc,
+  dependencies : [m_dep, thread_dep, config_dep])
 
 # The built-in case is share/cases/paper.cfg compiled in.
 embed = executable('embed', 'src/embed.c', native : true)

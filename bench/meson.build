@@ -3,3 +3,5 @@ bench_eval = executable('bench_eval', 'bench_eval.c',
   include_directories : inc, dependencies : [caseio_dep, model_dep])
 bench_psd = executable('bench_psd', 'bench_psd.c',
   include_directories : inc, dependencies : [caseio_dep, model_dep])
+bench_opt = executable('bench_opt', 'bench_opt.c',
+  include_directories : inc, dependencies : [opt_dep])

@@ -13,11 +13,12 @@ if cmocka_dep.found()
     'fit' : ['unit/test_fit.c'],
     'cli' : ['unit/test_cli.c'],
     'vibration' : ['unit/test_vibration.c'],
+    'opt' : ['unit/test_opt.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,
       include_directories : [inc, include_directories('.')],
-      dependencies : [caseio_dep, model_dep, cmocka_dep, thread_dep])
+      dependencies : [caseio_dep, model_dep, opt_dep, cmocka_dep, thread_dep])
     test(name, exe, env : test_env, depends : shockopt, timeout : 300)
   endforeach
 else

@@ -1,0 +1,22 @@
+/* memo — every design evaluated in a run, keyed by its level vector, so no
+ * design is simulated twice; in evaluation order (evaluations.csv). */
+#ifndef OPT_MEMO_H
+#define OPT_MEMO_H
+
+typedef struct opt_memo opt_memo_t;
+
+opt_memo_t *opt_memo_create(int nvar, int nobj, int ncon);
+void opt_memo_free(opt_memo_t *m);
+
+/* index of design x, or -1 */
+int opt_memo_find(const opt_memo_t *m, const double *x);
+/* append (x must not be present); returns its index or -1 (out of memory) */
+int opt_memo_add(opt_memo_t *m, const double *x, const double *f, const double *g, int status);
+
+int opt_memo_count(const opt_memo_t *m);
+const double *opt_memo_x(const opt_memo_t *m, int i);
+const double *opt_memo_f(const opt_memo_t *m, int i);
+const double *opt_memo_g(const opt_memo_t *m, int i);
+int opt_memo_status(const opt_memo_t *m, int i);
+
+#endif

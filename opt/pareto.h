@@ -1,0 +1,35 @@
+/* pareto — dominance, non-dominated sorting, crowding, hypervolume, IGD+. */
+#ifndef OPT_PARETO_H
+#define OPT_PARETO_H
+
+/* Deb's constraint-domination of a over b: a feasible design beats an
+ * infeasible one, two infeasible ones compare by total violation cv, two
+ * feasible ones by Pareto dominance (minimization).  Returns 1 if a
+ * dominates b, -1 if b dominates a, 0 otherwise. */
+int pareto_compare(const double *fa, double cva, const double *fb, double cvb, int m);
+
+/* Fast non-dominated sort (Deb et al. 2002) with constraint-domination:
+ * rank[i] = 0 for the first front.  f is n x m row-major; cv may be NULL.
+ * Returns the number of fronts. */
+int pareto_sort(const double *f, const double *cv, int n, int m, int *rank);
+
+/* Crowding distance of the members idx[0..k) of one front (INFINITY at the
+ * boundary of each objective). */
+void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist);
+
+/* Indices of the non-dominated points among n (feasible ones only when cv is
+ * given); returns their count. */
+int pareto_filter(const double *f, const double *cv, int n, int m, int *out);
+
+/* Exact hypervolume dominated by the points w.r.t. the reference point ref
+ * (points not strictly better than ref in every objective add nothing).
+ * m = 2: sort and sweep, O(n log n).  m = 3: dimension sweep over the third
+ * objective with the 2-D staircase kept in a balanced tree, O(n log n).
+ * Returns -1 for other m. */
+double pareto_hypervolume(const double *f, int n, int m, const double *ref);
+
+/* IGD+ (Ishibuchi et al. 2015) of the approximation a (na points) against the
+ * reference set r (nr points). */
+double pareto_igd_plus(const double *a, int na, const double *r, int nr, int m);
+
+#endif

@@ -1,0 +1,411 @@
+/* opt/: sorting, crowding, hypervolume, IGD+, ranking, NSGA-II quality,
+ * determinism across threads, checkpoint/resume. */
+#include "test_util.h"
+
+#include <string.h>
+#include <unistd.h>
+
+#include "nsga2.h"
+#include "pareto.h"
+#include "rank.h"
+#include "rng.h"
+#include "testprob.h"
+
+static void sort_hand_made(void **state)
+{
+    (void)state;
+    /* front 0: (1,4) (2,2) (4,1); front 1: (3,3) (5,2); front 2: (5,5) */
+    const double f[] = {3, 3, 1, 4, 5, 5, 2, 2, 5, 2, 4, 1};
+    int rank[6];
+    assert_int_equal(pareto_sort(f, NULL, 6, 2, rank), 3);
+    const int want[] = {1, 0, 2, 0, 1, 0};
+    assert_memory_equal(rank, want, sizeof want);
+    /* constraint-domination: an infeasible point ranks behind every feasible one */
+    const double cv[] = {0, 0, 0, 0, 0, 0.5};
+    const double g[] = {3, 3, 1, 4, 5, 5, 2, 2, 5, 2, 0, 0};
+    assert_int_equal(pareto_sort(g, cv, 6, 2, rank), 4);
+    assert_int_equal(rank[5], 3);
+    assert_int_equal(pareto_compare((double[]){9, 9}, 0, (double[]){0, 0}, 1, 2), 1);
+    assert_int_equal(pareto_compare((double[]){0, 0}, 2, (double[]){0, 0}, 1, 2), -1);
+}
+
+static void crowding_hand_made(void **state)
+{
+    (void)state;
+    const double f[] = {0, 4, 1, 2, 3, 1, 4, 0};
+    const int idx[] = {0, 1, 2, 3};
+    double d[4];
+    pareto_crowding(f, 2, idx, 4, d);
+    assert_true(isinf(d[0]) && isinf(d[3]));
+    /* point 1: (3-0)/4 + (4-1)/4 = 1.5; point 2: (4-1)/4 + (2-0)/4 = 1.25 */
+    assert_close(d[1], 1.5, 1e-14, 0);
+    assert_close(d[2], 1.25, 1e-14, 0);
+}
+
+/* exact hypervolume by brute force on the grid of all coordinates */
+static double hv_brute(const double *f, int n, int m, const double *ref)
+{
+    double *c[3];
+    int nc[3];
+    for (int j = 0; j < m; j++) {
+        c[j] = malloc(sizeof(double) * (size_t)(n + 1));
+        nc[j] = 0;
+        for (int i = 0; i < n; i++)
+            if (f[i * m + j] < ref[j])
+                c[j][nc[j]++] = f[i * m + j];
+        c[j][nc[j]++] = ref[j];
+        for (int a = 1; a < nc[j]; a++) /* sort */
+            for (int b = a; b > 0 && c[j][b] < c[j][b - 1]; b--) {
+                double t = c[j][b];
+                c[j][b] = c[j][b - 1];
+                c[j][b - 1] = t;
+            }
+    }
+    double vol = 0;
+    int nz = m == 3 ? nc[2] - 1 : 1;
+    for (int a = 0; a + 1 < nc[0]; a++)
+        for (int b = 0; b + 1 < nc[1]; b++)
+            for (int k = 0; k < nz; k++) {
+                double lo[3] = {c[0][a], c[1][b], m == 3 ? c[2][k] : 0};
+                int covered = 0;
+                for (int i = 0; i < n && !covered; i++) {
+                    int in = 1;
+                    for (int j = 0; j < m; j++)
+                        in &= f[i * m + j] <= lo[j] && f[i * m + j] < ref[j];
+                    covered = in;
+                }
+                if (covered)
+                    vol += (c[0][a + 1] - c[0][a]) * (c[1][b + 1] - c[1][b]) *
+                           (m == 3 ? c[2][k + 1] - c[2][k] : 1);
+            }
+    for (int j = 0; j < m; j++)
+        free(c[j]);
+    return vol;
+}
+
+static void hypervolume_closed_forms(void **state)
+{
+    (void)state;
+    const double r2[] = {1, 1}, r3[] = {1, 1, 1};
+    assert_close(pareto_hypervolume((double[]){0.5, 0.5}, 1, 2, r2), 0.25, 1e-15, 0);
+    /* two points (0.2, 0.6), (0.6, 0.2): 0.8*0.4 + 0.4*0.8 - 0.4*0.4 = 0.48 */
+    assert_close(pareto_hypervolume((double[]){0.2, 0.6, 0.6, 0.2}, 2, 2, r2), 0.48, 1e-14, 0);
+    /* a point outside the reference adds nothing; a dominated one neither */
+    assert_close(pareto_hypervolume((double[]){0.5, 0.5, 1.5, 0.1, 0.7, 0.7}, 3, 2, r2), 0.25,
+                 1e-15, 0);
+    assert_close(pareto_hypervolume((double[]){0.5, 0.5, 0.5}, 1, 3, r3), 0.125, 1e-15, 0);
+    /* three axis points of a 3-D staircase: 3 boxes overlapping */
+    const double p[] = {0, 0.5, 0.5, 0.5, 0, 0.5, 0.5, 0.5, 0};
+    assert_close(pareto_hypervolume(p, 3, 3, r3), 0.5, 1e-14, 0);
+    /* a dense sample of the linear front x + y = 1 approaches 1 - 1/2 */
+    double lin[2 * 2001];
+    for (int i = 0; i <= 2000; i++) {
+        lin[2 * i] = i / 2000.0;
+        lin[2 * i + 1] = 1 - i / 2000.0;
+    }
+    assert_close(pareto_hypervolume(lin, 2001, 2, (double[]){1, 1}), 0.5, 1e-3, 0);
+}
+
+static void hypervolume_random_vs_brute(void **state)
+{
+    (void)state;
+    opt_rng_t r;
+    opt_rng_seed(&r, 42, 0, 0);
+    for (int trial = 0; trial < 40; trial++) {
+        int m = 2 + trial % 2, n = 1 + opt_rng_int(&r, 25);
+        double f[3 * 25], ref[3] = {1, 1, 1};
+        for (int i = 0; i < n * m; i++)
+            f[i] = opt_rng_uniform(&r) * 1.1; /* some points beyond the reference */
+        if (trial % 5 == 0)                   /* ties */
+            for (int i = 0; i < n * m; i++)
+                f[i] = floor(f[i] * 4) / 4;
+        assert_close(pareto_hypervolume(f, n, m, ref), hv_brute(f, n, m, ref), 1e-12, 1e-15);
+    }
+}
+
+static void igd_plus_and_filter(void **state)
+{
+    (void)state;
+    const double ref[] = {0, 1, 1, 0};
+    assert_close(pareto_igd_plus(ref, 2, ref, 2, 2), 0, 0, 0);
+    /* an approximation 0.1 worse in f1 everywhere: IGD+ = 0.1 */
+    const double a[] = {0.1, 1, 1.1, 0};
+    assert_close(pareto_igd_plus(a, 2, ref, 2, 2), 0.1, 1e-14, 0);
+    /* better points do not count against it (the "+") */
+    const double b[] = {-1, -1};
+    assert_close(pareto_igd_plus(b, 1, ref, 2, 2), 0, 0, 0);
+    const double f[] = {1, 1, 0, 2, 2, 2, 1, 1};
+    int out[4];
+    assert_int_equal(pareto_filter(f, NULL, 4, 2, out), 2); /* duplicate kept once */
+    assert_int_equal(out[0], 0);
+    assert_int_equal(out[1], 1);
+}
+
+static void minkowski_eq10(void **state)
+{
+    (void)state;
+    const double f[] = {3, 4, 1, 1, 0, 5};
+    const double p0[] = {0, 0};
+    double d[3];
+    rank_minkowski(f, 3, 2, p0, 2, 0, d);
+    assert_close(d[0], 5, 1e-14, 0);
+    assert_close(d[1], sqrt(2), 1e-14, 0);
+    rank_minkowski(f, 3, 2, p0, 1, 0, d);
+    assert_close(d[0], 7, 1e-14, 0);
+    rank_minkowski(f, 3, 2, p0, INFINITY, 0, d);
+    assert_close(d[0], 4, 1e-14, 0);
+    assert_close(d[2], 5, 1e-14, 0);
+    int order[3];
+    rank_minkowski(f, 3, 2, p0, 2, 0, d);
+    rank_order(d, 3, order);
+    assert_int_equal(order[0], 1);
+    /* normalized by the ideal-nadir range: (3,4) -> (1, 0.75) */
+    rank_minkowski(f, 3, 2, (double[]){0, 1}, 2, 1, d);
+    assert_close(d[0], sqrt(1 + 0.75 * 0.75), 1e-14, 0);
+    double s[3];
+    rank_weighted_sum(f, 3, 2, (double[]){0.5, 0.5}, 0, s);
+    assert_close(s[0], 3.5, 1e-14, 0);
+}
+
+static double run_hv(const char *name, int pop, int gens, uint64_t seed, int threads)
+{
+    opt_problem_t p;
+    assert_int_equal(testprob_setup(name, 0, 0, &p), 0);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = pop;
+    o.generations = gens;
+    o.seed = seed;
+    o.threads = threads;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    nsga2_run(s);
+    const double *x, *f;
+    int n = nsga2_front(s, &x, &f, NULL);
+    double ref[3] = {1.1, 1.1, 1.1};
+    double hv = pareto_hypervolume(f, n, p.nobj, ref);
+    nsga2_free(s);
+    return hv;
+}
+
+static void zdt1_quality(void **state)
+{
+    (void)state;
+    for (uint64_t seed = 1; seed <= 3; seed++) {
+        double hv = run_hv("zdt1", 100, 200, seed, 1);
+        print_message("ZDT1 seed %llu: HV %.6f (front %.6f)\n", (unsigned long long)seed, hv,
+                      testprob_front_hv("zdt1", 2));
+        assert_true(hv >= 0.865);
+        assert_true(hv <= testprob_front_hv("zdt1", 2) + 1e-6);
+    }
+}
+
+static void dtlz2_quality(void **state)
+{
+    (void)state;
+    for (uint64_t seed = 1; seed <= 3; seed++) {
+        double hv = run_hv("dtlz2", 100, 300, seed, 2);
+        print_message("DTLZ2 seed %llu: HV %.6f (front %.6f)\n", (unsigned long long)seed, hv,
+                      testprob_front_hv("dtlz2", 3));
+        assert_true(hv >= 0.67);
+        assert_true(hv <= testprob_front_hv("dtlz2", 3) + 1e-6);
+    }
+}
+
+static void constrained_keeps_feasible(void **state)
+{
+    (void)state;
+    opt_problem_t p;
+    assert_int_equal(testprob_setup("bnh", 0, 0, &p), 0);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 40;
+    o.generations = 30;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    int feasible_seen = 0;
+    while (nsga2_step(s) == NSGA2_RUNNING || nsga2_generation(s) <= o.generations) {
+        const double *x, *f, *g;
+        const int *st;
+        int n = nsga2_population(s, &x, &f, &g, &st);
+        int nfeas = 0;
+        for (int i = 0; i < n; i++)
+            nfeas += g[2 * i] <= 0 && g[2 * i + 1] <= 0;
+        /* once the population holds feasible designs, infeasible ones only fill the
+         * places feasible ones cannot: with more than N feasible in parents +
+         * offspring, none survives */
+        if (feasible_seen >= n)
+            assert_int_equal(nfeas, n);
+        feasible_seen = nfeas;
+        if (nsga2_generation(s) >= o.generations)
+            break;
+    }
+    const double *x, *f, *g;
+    int na = nsga2_front(s, &x, &f, &g);
+    assert_true(na > 10);
+    for (int i = 0; i < na; i++)
+        assert_true(g[2 * i] <= 0 && g[2 * i + 1] <= 0);
+    nsga2_free(s);
+}
+
+/* a discrete problem: levels of a 4-variable toy with 2 objectives */
+static int toy_eval(void *ctx, int worker, const double *x, double *f, double *g)
+{
+    (void)ctx;
+    (void)worker;
+    double a = x[0] / 9, b = x[1] / 9, c = x[2] / 4, d = x[3] / 4;
+    f[0] = a + 0.1 * c * c;
+    f[1] = (1 - a) * (1 + b) + 0.1 * (d - c) * (d - c);
+    g[0] = 0.3 - (a + b);                                    /* a + b >= 0.3 */
+    return x[0] == 9 && x[1] == 9 && x[2] == 4 && x[3] == 4; /* one design "fails" */
+}
+
+static opt_problem_t toy(void)
+{
+    opt_problem_t p = {0};
+    p.nvar = 4;
+    p.nobj = 2;
+    p.ncon = 1;
+    p.levels[0] = p.levels[1] = 10;
+    p.levels[2] = p.levels[3] = 5;
+    p.eval = toy_eval;
+    return p;
+}
+
+static void write_front(nsga2_t *s, char **buf, size_t *len)
+{
+    FILE *f = open_memstream(buf, len);
+    const double *x, *fo;
+    int n = nsga2_front(s, &x, &fo, NULL);
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%a %a %a %a %a %a\n", x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3],
+                fo[2 * i], fo[2 * i + 1]);
+    const double *px, *pf;
+    int np = nsga2_population(s, &px, &pf, NULL, NULL);
+    for (int i = 0; i < np; i++)
+        fprintf(f, "p %a %a %a %a\n", px[4 * i], px[4 * i + 1], px[4 * i + 2], px[4 * i + 3]);
+    fprintf(f, "unique %ld\n", nsga2_progress(s)->unique);
+    fclose(f);
+}
+
+static void same_seed_any_threads(void **state)
+{
+    (void)state;
+    char *ref = NULL;
+    size_t rlen = 0;
+    for (int threads = 1; threads <= 4; threads *= 2) {
+        opt_problem_t p = toy();
+        nsga2_options_t o;
+        nsga2_default_options(&o);
+        o.population = 20;
+        o.generations = 15;
+        o.seed = 7;
+        o.threads = threads;
+        o.pareto_fraction = 0.35;
+        nsga2_t *s = NULL;
+        assert_int_equal(nsga2_create(&p, &o, &s), 0);
+        nsga2_run(s);
+        char *buf;
+        size_t len;
+        write_front(s, &buf, &len);
+        /* memo: no design twice */
+        const opt_memo_t *m = nsga2_memo(s);
+        assert_int_equal(opt_memo_count(m), nsga2_progress(s)->unique);
+        assert_true(nsga2_progress(s)->unique < nsga2_progress(s)->evaluations);
+        if (!ref) {
+            ref = buf;
+            rlen = len;
+        } else {
+            assert_int_equal(len, rlen);
+            assert_memory_equal(buf, ref, len);
+            free(buf);
+        }
+        nsga2_free(s);
+    }
+    free(ref);
+}
+
+static void checkpoint_resume_identical(void **state)
+{
+    (void)state;
+    opt_problem_t p = toy();
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 20;
+    o.generations = 12;
+    o.seed = 3;
+    o.threads = 2;
+    nsga2_t *full = NULL, *part = NULL, *resumed = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &full), 0);
+    nsga2_run(full);
+    char *a, *b;
+    size_t la, lb;
+    write_front(full, &a, &la);
+
+    assert_int_equal(nsga2_create(&p, &o, &part), 0);
+    for (int k = 0; k <= 5; k++)
+        nsga2_step(part); /* initial population + 5 generations */
+    char path[] = "/tmp/shockopt_ckpt_XXXXXX";
+    int fd = mkstemp(path);
+    FILE *f = fdopen(fd, "w");
+    assert_int_equal(nsga2_save(part, f), 0);
+    fclose(f);
+    nsga2_free(part);
+
+    assert_int_equal(nsga2_create(&p, &o, &resumed), 0);
+    char err[256];
+    if (nsga2_load(resumed, path, err, sizeof err))
+        fail_msg("%s", err);
+    assert_int_equal(nsga2_generation(resumed), 5);
+    nsga2_run(resumed);
+    write_front(resumed, &b, &lb);
+    assert_int_equal(lb, la);
+    assert_memory_equal(a, b, la);
+    assert_int_equal(nsga2_progress(resumed)->unique, nsga2_progress(full)->unique);
+    free(a);
+    free(b);
+    nsga2_free(full);
+    nsga2_free(resumed);
+    unlink(path);
+}
+
+static void cancel_stops(void **state)
+{
+    (void)state;
+    opt_problem_t p = toy();
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 20;
+    o.generations = 50;
+    atomic_int cancel = 0;
+    o.cancel = &cancel;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    nsga2_step(s);
+    nsga2_step(s);
+    atomic_store(&cancel, 1);
+    assert_int_equal(nsga2_step(s), NSGA2_CANCELLED);
+    assert_int_equal(nsga2_generation(s), 1); /* the last complete population stays */
+    const double *x, *f;
+    assert_true(nsga2_front(s, &x, &f, NULL) > 0);
+    nsga2_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sort_hand_made),
+        cmocka_unit_test(crowding_hand_made),
+        cmocka_unit_test(hypervolume_closed_forms),
+        cmocka_unit_test(hypervolume_random_vs_brute),
+        cmocka_unit_test(igd_plus_and_filter),
+        cmocka_unit_test(minkowski_eq10),
+        cmocka_unit_test(zdt1_quality),
+        cmocka_unit_test(dtlz2_quality),
+        cmocka_unit_test(constrained_keeps_feasible),
+        cmocka_unit_test(same_seed_any_threads),
+        cmocka_unit_test(checkpoint_resume_identical),
+        cmocka_unit_test(cancel_stops),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
