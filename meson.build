@@ -58,8 +58,8 @@ caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : in
   dependencies : [config_dep, model_dep])
 
 shockopt = executable('shockopt',
-  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c',
-  dependencies : [caseio_dep, model_dep, thread_dep],
+  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c', 'src/cli_opt.c',
+  dependencies : [caseio_dep, model_dep, opt_dep, thread_dep],
   install : true)
 
 subdir('tests')

@@ -16,6 +16,7 @@ int cli_simulate(int argc, char **argv);
 int cli_psd(int argc, char **argv);
 int cli_dyno(int argc, char **argv);
 int cli_compare(int argc, char **argv);
+int cli_optimize(int argc, char **argv);
 
 /* Shared helpers (cli_eval.c). */
 /* Load the case (NULL = built-in); prints the error; returns an exit status. */

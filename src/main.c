@@ -14,6 +14,8 @@ typedef struct {
 static const command_t commands[] = {
     {"eval", cli_eval, "evaluate one design: band forces, stresses, life, objectives"},
     {"curves", cli_curves, "force-velocity curve of a design on a fine grid (CSV)"},
+    {"optimize", cli_optimize,
+     "NSGA-II over the design space: Pareto front, ranked, to a directory"},
     {"psd", cli_psd, "rod-acceleration spectrum on the rig against the target (CSV)"},
     {"simulate", cli_simulate, "time series of one rig simulation (CSV)"},
     {"dyno", cli_dyno, "sinusoidal dyno: force at peak velocity and force-displacement loops"},

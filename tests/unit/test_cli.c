@@ -76,9 +76,9 @@ static int teardown(void **state)
 static void help_everywhere(void **state)
 {
     (void)state;
-    const char *cmds[] = {"--help",          "eval --help", "curves --help",
-                          "fit --help",      "case --help", "psd --help",
-                          "simulate --help", "dyno --help", "compare --help"};
+    const char *cmds[] = {"--help",         "eval --help",    "curves --help",   "fit --help",
+                          "case --help",    "psd --help",     "simulate --help", "dyno --help",
+                          "compare --help", "optimize --help"};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         run_t r = run("%s", cmds[i]);
         assert_int_equal(r.status, 0);
@@ -381,6 +381,47 @@ static void compare_fit_and_correlation(void **state)
     done(&r);
 }
 
+static void optimize_outputs_and_threads(void **state)
+{
+    (void)state;
+    run_t r = run("optimize --no-psd --pop 24 --gens 8 --threads 1 --out o1");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "generation limit after generation 8"));
+    done(&r);
+    r = run("optimize --no-psd --pop 24 --gens 8 --threads 2 --out o2 && cmp o1/pareto.csv "
+            "o2/pareto.csv && cmp o1/evaluations.csv o2/evaluations.csv && head -1 o1/pareto.csv");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "rank,minkowski,x1,x2,x3,x4,x5,x6,"));
+    done(&r);
+    /* result.cfg is a case: eval reads it and starts from the optimum */
+    r = run("eval --no-psd -c o1/result.cfg");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "design optimum"));
+    done(&r);
+}
+
+static void optimize_sigint_keeps_results(void **state)
+{
+    (void)state;
+    run_t r = run("--version >/dev/null; timeout --preserve-status -s INT 1 %s optimize --no-psd "
+                  "--pop 400 --gens "
+                  "100000 --threads 2 --out big; echo status=$?; tail -c 200 big/run.log",
+                  bin);
+    assert_non_null(strstr(r.out, "status=0")); /* a clean stop, not killed by the signal */
+    assert_non_null(strstr(r.out, "stopped: cancelled"));
+    done(&r);
+    r = run("case check big/result.cfg && test -s big/pareto.csv && test -s big/evaluations.csv "
+            "&& test -s big/checkpoint.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    /* the checkpoint resumes */
+    r = run("optimize --no-psd --pop 400 --gens 100000 --threads 2 --resume big & pid=$!; sleep "
+            "1; kill -INT $pid; wait $pid; echo status=$?");
+    assert_non_null(strstr(r.out, "status=0"));
+    assert_non_null(strstr(r.err, "cancelled after generation"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -396,6 +437,8 @@ int main(void)
         cmocka_unit_test(solver_failure_exit_1),
         cmocka_unit_test(simulate_and_dyno),
         cmocka_unit_test(compare_fit_and_correlation),
+        cmocka_unit_test(optimize_outputs_and_threads),
+        cmocka_unit_test(optimize_sigint_keeps_results),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
