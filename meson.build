@@ -37,7 +37,7 @@ model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
 # opt/: the optimizer, knows nothing of dampers (problems come as callbacks)
 opt_lib = static_library('shockopt_opt',
   'opt/problem.c', 'opt/pareto.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
-  'opt/enumerate.c', 'opt/rank.c', 'opt/testprob.c',
+  'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c',
   include_directories : inc,
   dependencies : [m_dep, thread_dep, config_dep])
 opt_dep = declare_dependency(link_with : opt_lib, include_directories : inc,
@@ -50,12 +50,13 @@ default_case_c = custom_target('default_case',
   output : 'default_case.c',
   command : [embed, 'shockopt_default_case', '@INPUT@', '@OUTPUT@'])
 
+# src/ library: case files, CSV, the damper as an optimization problem
 caseio_lib = static_library('shockcaseio',
-  'src/case_io.c', 'src/csv.c', default_case_c,
+  'src/case_io.c', 'src/csv.c', 'src/damper_problem.c', default_case_c,
   include_directories : inc,
-  dependencies : [config_dep, model_dep])
+  dependencies : [config_dep, model_dep, opt_dep])
 caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : inc,
-  dependencies : [config_dep, model_dep])
+  dependencies : [config_dep, model_dep, opt_dep])
 
 shockopt = executable('shockopt',
   'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c', 'src/cli_opt.c',

@@ -33,6 +33,17 @@ struct nsga2 {
     nsga2_stop_t stop;
 };
 
+static double violation(const nsga2_t *s, const double *g, int status);
+static void archive_add(nsga2_t *s, const double *x, const double *f, const double *g);
+
+static int lex_greater(const double *a, const double *b, int n)
+{
+    for (int j = 0; j < n; j++)
+        if (a[j] != b[j])
+            return a[j] > b[j];
+    return 0;
+}
+
 static double now(void)
 {
     struct timespec ts;
@@ -93,6 +104,32 @@ int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out
         (opt_problem_discrete(p) && !s->memo) || opt_pool_create(o->threads, &s->pool)) {
         nsga2_free(s);
         return -1;
+    }
+    if (s->memo && o->warm && opt_memo_count(o->warm) > 0) {
+        const opt_memo_t *w = o->warm;
+        int nw = opt_memo_count(w);
+        /* worker threads filled the warm cache in completion order: import it in
+         * design order so the run does not depend on scheduling */
+        int *ord = malloc(sizeof(int) * (size_t)nw);
+        for (int i = 0; i < nw; i++)
+            ord[i] = i;
+        for (int a = 1; a < nw; a++) {
+            int v = ord[a], b = a - 1;
+            while (b >= 0 && lex_greater(opt_memo_x(w, ord[b]), opt_memo_x(w, v), s->nv)) {
+                ord[b + 1] = ord[b];
+                b--;
+            }
+            ord[b + 1] = v;
+        }
+        for (int a = 0; a < nw; a++) {
+            int i = ord[a];
+            opt_memo_add(s->memo, opt_memo_x(w, i), opt_memo_f(w, i), opt_memo_g(w, i),
+                         opt_memo_status(w, i));
+            if (opt_memo_status(w, i) == 0 && violation(s, opt_memo_g(w, i), 0) <= 0)
+                archive_add(s, opt_memo_x(w, i), opt_memo_f(w, i), opt_memo_g(w, i));
+        }
+        free(ord);
+        s->unique = s->evaluations = opt_memo_count(w); /* made in this run, before gen 0 */
     }
     if (o->have_hv_ref) {
         s->have_ref = 1;
@@ -391,6 +428,19 @@ static void make_offspring(nsga2_t *s, double *child)
                 }
             }
             clamp(s, c);
+            /* A discrete space is small enough for children to repeat designs
+             * already evaluated; re-drawing one variable of such a child (a few
+             * times at most) keeps the search finding new designs instead of
+             * spending generations on memo hits. */
+            for (int tries = 0; s->memo && tries < 8; tries++) {
+                int dup = opt_memo_find(s->memo, c) >= 0;
+                for (int q = 0; !dup && q < i + k; q++)
+                    dup = !memcmp(child + (size_t)q * s->nv, c, sizeof(double) * s->nv);
+                if (!dup)
+                    break;
+                int j = opt_rng_int(&r, s->nv);
+                c[j] = opt_rng_int(&r, s->p.levels[j]);
+            }
         }
     }
 }

@@ -54,6 +54,7 @@ typedef struct {
     double hv_ref[OPT_MAX_OBJ]; /* reference point; else 1.1 x the first front's nadir */
     int n_initial;              /* designs to seed the first population with */
     const double *initial;      /* n_initial x nvar */
+    const opt_memo_t *warm;     /* evaluations already made in this run (seeding): reused */
     atomic_int *cancel;         /* set to stop (checked between designs) */
     void (*progress)(const opt_progress_t *p, void *arg);
     void *progress_arg;

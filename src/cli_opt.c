@@ -1,6 +1,4 @@
-/* shockopt optimize: the case as an opt/ problem, NSGA-II in threads, results
- * to a directory.  The damper problem lives here (src/), so opt/ never sees a
- * damper. */
+/* shockopt optimize, enumerate, rank: the case as an opt/ problem. */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -14,65 +12,13 @@
 
 #include "case_io.h"
 #include "cli.h"
-#include "evaluate.h"
+#include "damper_problem.h"
+#include "enumerate.h"
 #include "nsga2.h"
-#include "rank.h"
-#include "vibration.h"
+#include "pareto.h"
+#include "seeding.h"
 
-/* ---- the damper as an optimization problem ---- */
-
-typedef struct {
-    const case_t *c;
-    vibration_t *vib; /* shared read-only; NULL without eps_PSD */
-} damper_problem_t;
-
-enum { OBJ_DF = 0, OBJ_PSD = 1 }; /* eps_S is the last objective */
-
-static int damper_eval(void *ctx, int worker, const double *x, double *f, double *g)
-{
-    (void)worker;
-    const damper_problem_t *dp = ctx;
-    int level[CASE_NVARS];
-    for (int j = 0; j < CASE_NVARS; j++)
-        level[j] = (int)x[j] + 1; /* opt/ counts levels from 0, eq. 15 from 1 */
-    design_t d;
-    eval_qs_t r;
-    if (case_design_from_levels(dp->c, level, &d, NULL) ||
-        evaluate_quasi_static(dp->c, &d, &r, NULL))
-        return 1;
-    int m = dp->vib ? 3 : 2;
-    f[OBJ_DF] = r.eps_df;
-    f[m - 1] = r.eps_s;
-    g[0] = dp->c->constraints.force_in_band ? r.band_violation : 0.0;
-    g[1] = r.stress_excess;
-    g[2] = 0.0;
-    if (dp->vib) {
-        double eps;
-        if (vibration_eps_psd(dp->vib, dp->c, &d, &eps, NULL, NULL, NULL))
-            return 2; /* a failed solve marks the design failed, the run goes on */
-        f[OBJ_PSD] = eps;
-        if (dp->c->constraints.max_psd_error > 0)
-            g[2] = eps - dp->c->constraints.max_psd_error;
-    }
-    return 0;
-}
-
-static void damper_problem(const case_t *c, damper_problem_t *dp, opt_problem_t *p)
-{
-    memset(p, 0, sizeof *p);
-    p->nvar = CASE_NVARS;
-    p->nobj = dp->vib ? 3 : 2;
-    p->ncon = 3;
-    for (int j = 0; j < CASE_NVARS; j++)
-        p->levels[j] = c->levels[j].n;
-    p->eval = damper_eval;
-    p->ctx = dp;
-    dp->c = c;
-}
-
-/* ---- signals: the one place a static is unavoidable ---- */
-
-/* A signal handler can only reach static storage; the lock-free atomic it sets
+/* A signal handler can only reach static storage: the lock-free atomic it sets
  * is the run's cancel flag, read between designs and generations. */
 static atomic_int *cancel_flag;
 
@@ -83,22 +29,22 @@ static void on_signal(int sig)
         atomic_store(cancel_flag, 1);
 }
 
-/* ---- output ---- */
+static void catch_signals(atomic_int *flag)
+{
+    cancel_flag = flag;
+    struct sigaction sa = {0};
+    sa.sa_handler = flag ? on_signal : SIG_DFL;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
 
 typedef struct {
     FILE *log;
     int tty;
 } progress_ctx_t;
 
-static void progress(const opt_progress_t *p, void *arg)
+static void say(progress_ctx_t *pc, const char *line)
 {
-    progress_ctx_t *pc = arg;
-    char line[256];
-    snprintf(line, sizeof line,
-             "gen %d: %ld evaluations (%ld unique), front %d, HV %.5g, best %.4g %.4g %.4g, "
-             "%.1f s, ETA %.0f s",
-             p->generation, p->evaluations, p->unique, p->front_size, p->hv, p->best[0], p->best[1],
-             p->best[2], p->elapsed, p->eta);
     if (pc->tty)
         fprintf(stderr, "\r\033[K%s", line);
     else
@@ -107,134 +53,80 @@ static void progress(const opt_progress_t *p, void *arg)
         fprintf(pc->log, "%s\n", line);
 }
 
-static int write_atomic(const char *dir, const char *name, int (*writer)(FILE *f, const void *arg),
-                        const void *arg)
+static void progress(const opt_progress_t *p, void *arg)
 {
-    char path[1024], tmp[1100];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0)
-        return -1;
-    fchmod(fd, 0644);
-    FILE *f = fdopen(fd, "w");
-    int rc = f ? writer(f, arg) : -1;
-    if (f && (fflush(f) || fsync(fileno(f))))
-        rc = -1;
-    if (f && fclose(f))
-        rc = -1;
-    if (!rc && rename(tmp, path))
-        rc = -1;
-    if (rc)
-        unlink(tmp);
-    return rc;
+    char line[256];
+    snprintf(line, sizeof line,
+             "gen %d: %ld evaluations (%ld unique), front %d, HV %.5g, best %.4g %.4g %.4g, "
+             "%.1f s, ETA %.0f s",
+             p->generation, p->evaluations, p->unique, p->front_size, p->hv, p->best[0], p->best[1],
+             p->best[2], p->elapsed, p->eta);
+    say(arg, line);
 }
 
+/* Shared set-up of optimize and enumerate: case, output directory, rig target. */
 typedef struct {
-    const case_t *c;
-    const nsga2_t *s;
-    int m;
-} out_ctx_t;
+    case_t *c;
+    vibration_t *vib;
+    damper_problem_t dp;
+    opt_problem_t prob;
+    FILE *log;
+} run_setup_t;
 
-static void put_design(FILE *f, const case_t *c, const double *x)
+static int setup_run(const char *case_path, const char *dir, int no_psd, int append, run_setup_t *s)
 {
-    int level[CASE_NVARS];
-    for (int j = 0; j < CASE_NVARS; j++)
-        level[j] = (int)x[j] + 1;
-    design_t d;
-    case_design_from_levels(c, level, &d, NULL);
-    fprintf(f, "%d,%d,%d,%d,%d,%d,%.6g,%d,%.6g,%d,%.6g,%.6g", level[0], level[1], level[2],
-            level[3], level[4], level[5], d.thickness[DIR_COMPRESSION] * 1e3,
-            d.discs[DIR_COMPRESSION], d.thickness[DIR_REBOUND] * 1e3, d.discs[DIR_REBOUND],
-            d.force_factor, d.displacement_factor);
-}
-
-static const char *obj_header(int m)
-{
-    return m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s";
-}
-
-static const char *design_header =
-    "x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,rebound_thickness_mm,"
-    "rebound_discs,top_mount_force_factor,top_mount_displacement_factor";
-
-/* the front ranked by Minkowski distance (eq. 10, case preferences) */
-static int ranked_front(const out_ctx_t *o, int **order, double **dist)
-{
-    const double *x, *f;
-    int n = nsga2_front(o->s, &x, &f, NULL);
-    *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
-    *dist = malloc(sizeof(double) * (size_t)(n ? n : 1));
-    double p0[OPT_MAX_OBJ] = {0};
-    const preference_params_t *pr = &o->c->preferences;
-    int k = case_find_design(o->c, pr->reference);
-    if (k >= 0) {
-        /* the reference design's own objectives as P0 (eq. 9) */
-        design_t d;
-        eval_qs_t r;
-        if (!case_design_from_levels(o->c, o->c->design[k].level, &d, NULL) &&
-            !evaluate_quasi_static(o->c, &d, &r, NULL)) {
-            p0[0] = r.eps_df;
-            p0[o->m - 1] = r.eps_s;
-        }
+    memset(s, 0, sizeof *s);
+    err_t e = {0};
+    s->c = malloc(sizeof *s->c);
+    if (!s->c)
+        return EXIT_RUN;
+    int rc = cli_load_case(case_path, s->c);
+    if (rc)
+        return rc;
+    if (mkdir(dir, 0755) && errno != EEXIST) {
+        fprintf(stderr, "shockopt: %s: %s\n", dir, strerror(errno));
+        return EXIT_USAGE;
     }
-    rank_minkowski(f, n, o->m, p0, pr->minkowski_c, pr->normalize, *dist);
-    rank_order(*dist, n, *order);
-    return n;
+    if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
+        fprintf(stderr, "shockopt: PSD target: %s\n", e.msg);
+        return EXIT_RUN;
+    }
+    damper_problem_setup(&s->dp, s->c, s->vib, &s->prob);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/run.log", dir);
+    s->log = fopen(path, append ? "a" : "w");
+    return EXIT_OK;
 }
 
-static int write_pareto(FILE *fp, const void *arg)
+static void free_run(run_setup_t *s)
 {
-    const out_ctx_t *o = arg;
-    const double *x, *f, *g;
-    nsga2_front(o->s, &x, &f, &g);
-    int *order;
-    double *dist;
-    int n = ranked_front(o, &order, &dist);
-    fprintf(fp, "rank,minkowski,%s,%s,band_violation,stress_excess,psd_excess\n", design_header,
-            obj_header(o->m));
-    for (int a = 0; a < n; a++) {
-        int i = order[a];
-        fprintf(fp, "%d,%.10g,", a + 1, dist[i]);
-        put_design(fp, o->c, x + (size_t)i * CASE_NVARS);
-        for (int j = 0; j < o->m; j++)
-            fprintf(fp, ",%.10g", f[(size_t)i * o->m + j]);
-        for (int j = 0; j < 3; j++)
-            fprintf(fp, ",%.10g", g[(size_t)i * 3 + j]);
-        fputc('\n', fp);
-    }
-    free(order);
-    free(dist);
-    return ferror(fp) ? -1 : 0;
+    if (s->log)
+        fclose(s->log);
+    vibration_free(s->vib);
+    free(s->c);
 }
 
-static int write_evaluations(FILE *fp, const void *arg)
+static int write_results(const char *dir, dp_results_t *r, const char *note)
 {
-    const out_ctx_t *o = arg;
-    const opt_memo_t *m = nsga2_memo(o->s);
-    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess,status\n", design_header,
-            obj_header(o->m));
-    for (int i = 0; i < opt_memo_count(m); i++) {
-        fprintf(fp, "%d,", i + 1);
-        put_design(fp, o->c, opt_memo_x(m, i));
-        int st = opt_memo_status(m, i);
-        for (int j = 0; j < o->m; j++) {
-            if (st)
-                fputs(",", fp);
-            else
-                fprintf(fp, ",%.10g", opt_memo_f(m, i)[j]);
-        }
-        for (int j = 0; j < 3; j++)
-            fprintf(fp, ",%.10g", opt_memo_g(m, i)[j]);
-        fprintf(fp, ",%s\n", st ? "failed" : "ok");
+    err_t e = {0};
+    if (dp_write_atomic(dir, "pareto.csv", dp_write_pareto, r) ||
+        (r->memo && dp_write_atomic(dir, "evaluations.csv", dp_write_evaluations, r))) {
+        fprintf(stderr, "shockopt: cannot write to %s: %s\n", dir, strerror(errno));
+        return EXIT_RUN;
     }
-    return ferror(fp) ? -1 : 0;
+    if (r->n > 0 && dp_write_result_case(dir, r, note, &e)) {
+        fprintf(stderr, "shockopt: %s\n", e.msg);
+        return EXIT_RUN;
+    }
+    return EXIT_OK;
 }
 
 static int write_checkpoint(FILE *fp, const void *arg)
 {
-    return nsga2_save(((const out_ctx_t *)arg)->s, fp);
+    return nsga2_save(arg, fp);
 }
+
+/* ---------------------------------------------------------------- optimize */
 
 static void optimize_usage(FILE *f)
 {
@@ -242,12 +134,27 @@ static void optimize_usage(FILE *f)
                "                         [--no-psd] [--out DIR] [--resume DIR]\n\n"
                "Find the Pareto front of eps_DF, eps_PSD and eps_S (eq. 11-14) over the case's\n"
                "design space with NSGA-II (constraints: forces in band, critical stress, optional\n"
-               "PSD limit).  Settings default to the case's optimizer group.  Progress goes to\n"
-               "stderr; Ctrl-C or SIGTERM stops cleanly and keeps everything found.  DIR gets\n"
-               "pareto.csv (ranked by Minkowski distance, eq. 10), evaluations.csv (every unique\n"
-               "design), result.cfg (the case with the top-ranked design as reference_design),\n"
-               "run.log and checkpoint.cfg (resume with --resume DIR, same settings).\n"
-               "  --no-psd   optimize eps_DF and eps_S only (quasi-static, fast)\n");
+               "PSD limit).  Settings default to the case's optimizer group; the first\n"
+               "population holds the case's named designs when seed_weighted_sum is on.\n"
+               "Progress goes to stderr; Ctrl-C or SIGTERM stops cleanly and keeps everything\n"
+               "found.  DIR (default shockopt-run) gets, after every generation:\n"
+               "  pareto.csv       the feasible front, ranked (eq. 10 + preferences)\n"
+               "  evaluations.csv  every unique design evaluated\n"
+               "  result.cfg       the case with the top-ranked design as reference_design\n"
+               "  checkpoint.cfg   resume with --resume DIR and the same settings\n"
+               "  run.log          settings, seed, version, progress, timings\n"
+               "  --no-psd         eps_DF and eps_S only (quasi-static: fast)\n");
+}
+
+static int parse_count(const char *opt, const char *arg, long *out)
+{
+    char *end;
+    *out = strtol(arg, &end, 10);
+    if (*end || *out < 0 || *out > 1000000000) {
+        fprintf(stderr, "shockopt: --%s '%s' must be a non-negative integer\n", opt, arg);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
 }
 
 int cli_optimize(int argc, char **argv)
@@ -260,11 +167,9 @@ int cli_optimize(int argc, char **argv)
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *out = "shockopt-run", *resume = NULL;
     long pop = -1, gens = -1, seed = -1, threads = -1;
-    int no_psd = 0, ch;
-    char *end;
+    int no_psd = 0, ch, rc;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:o:h", opts, NULL)) != -1) {
-        long *dst = ch == 'p' ? &pop : ch == 'g' ? &gens : ch == 's' ? &seed : &threads;
         switch (ch) {
         case 'c':
             case_path = optarg;
@@ -279,19 +184,20 @@ int cli_optimize(int argc, char **argv)
             no_psd = 1;
             break;
         case 'p':
+            if ((rc = parse_count("pop", optarg, &pop)))
+                return rc;
+            break;
         case 'g':
+            if ((rc = parse_count("gens", optarg, &gens)))
+                return rc;
+            break;
         case 's':
+            if ((rc = parse_count("seed", optarg, &seed)))
+                return rc;
+            break;
         case 't':
-            *dst = strtol(optarg, &end, 10);
-            if (*end || *dst < 0 || *dst > 1000000000) {
-                fprintf(stderr, "shockopt optimize: --%s '%s' must be a non-negative integer\n",
-                        ch == 'p'   ? "pop"
-                        : ch == 'g' ? "gens"
-                        : ch == 's' ? "seed"
-                                    : "threads",
-                        optarg);
-                return EXIT_USAGE;
-            }
+            if ((rc = parse_count("threads", optarg, &threads)))
+                return rc;
             break;
         case 'h':
             optimize_usage(stdout);
@@ -305,28 +211,19 @@ int cli_optimize(int argc, char **argv)
         fprintf(stderr, "shockopt optimize: unexpected argument '%s'\n", argv[optind]);
         return EXIT_USAGE;
     }
-    if (resume)
-        out = resume;
     if (pop >= 0 && pop < 4) {
         fprintf(stderr, "shockopt optimize: --pop must be at least 4\n");
         return EXIT_USAGE;
     }
-    int rc = EXIT_OK;
-    case_t *c = malloc(sizeof *c);
-    damper_problem_t dp = {0};
+    if (resume)
+        out = resume;
+    run_setup_t rs;
     nsga2_t *s = NULL;
-    FILE *log = NULL;
-    err_t e = {0};
+    opt_memo_t *warm = NULL;
     atomic_int cancel = 0;
-    if (!c)
-        return EXIT_RUN;
-    if ((rc = cli_load_case(case_path, c)))
+    if ((rc = setup_run(case_path, out, no_psd, resume != NULL, &rs)))
         goto cleanup;
-    if (mkdir(out, 0755) && errno != EEXIST) {
-        fprintf(stderr, "shockopt optimize: %s: %s\n", out, strerror(errno));
-        rc = EXIT_USAGE;
-        goto cleanup;
-    }
+    const case_t *c = rs.c;
     const optimizer_params_t *op = &c->optimizer;
     nsga2_options_t o;
     nsga2_default_options(&o);
@@ -342,42 +239,51 @@ int cli_optimize(int argc, char **argv)
     o.stall_generations = op->stall_generations;
     o.hv_tolerance = op->hv_tolerance;
     o.cancel = &cancel;
-    /* seed the first population with the case's named designs (paper §4) */
-    double initial[CASE_MAX_DESIGNS * CASE_NVARS];
-    for (int i = 0; i < c->n_designs; i++)
-        for (int j = 0; j < CASE_NVARS; j++)
-            initial[i * CASE_NVARS + j] = c->design[i].level[j] - 1;
-    if (op->seed_weighted_sum) {
-        o.n_initial = c->n_designs;
+    double initial[(CASE_MAX_DESIGNS + OPT_MAX_OBJ + 1) * CASE_NVARS];
+    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
+    if (op->seed_weighted_sum && !resume) {
+        /* paper §4: the case's named designs and the best designs of short
+         * single-objective (weighted-sum) runs start the Pareto search */
+        int ni = 0;
+        for (int i = 0; i < c->n_designs; i++, ni++)
+            for (int j = 0; j < CASE_NVARS; j++)
+                initial[ni * CASE_NVARS + j] = c->design[i].level[j] - 1;
+        warm = opt_memo_create(CASE_NVARS, rs.prob.nobj, DP_NCON);
+        if (!warm) {
+            rc = EXIT_RUN;
+            goto cleanup;
+        }
+        catch_signals(&cancel);
+        int pop_ws = o.population / 4 > 8 ? o.population / 4 : 8;
+        int ns = opt_weighted_sum_seeds(&rs.prob, &o, pop_ws, 5, initial + ni * CASE_NVARS, warm);
+        catch_signals(NULL);
+        char line[160];
+        snprintf(line, sizeof line, "weighted-sum seeding: %d designs from %d evaluations", ns,
+                 opt_memo_count(warm));
+        say(&pc, line);
+        if (pc.tty)
+            fputc('\n', stderr);
+        ni += ns;
+        o.n_initial = ni < o.population ? ni : o.population;
         o.initial = initial;
+        o.warm = warm;
     }
-    if (!no_psd && vibration_create(c, true, &dp.vib, &e)) {
-        fprintf(stderr, "shockopt optimize: PSD target: %s\n", e.msg);
-        rc = EXIT_RUN;
-        goto cleanup;
-    }
-    opt_problem_t prob;
-    damper_problem(c, &dp, &prob);
-    char path[1024];
-    snprintf(path, sizeof path, "%s/run.log", out);
-    log = fopen(path, resume ? "a" : "w");
-    progress_ctx_t pc = {log, isatty(STDERR_FILENO)};
     o.progress = progress;
     o.progress_arg = &pc;
-    if (nsga2_create(&prob, &o, &s)) {
+    if (nsga2_create(&rs.prob, &o, &s)) {
         fprintf(stderr, "shockopt optimize: cannot set up the optimizer\n");
         rc = EXIT_RUN;
         goto cleanup;
     }
-    if (log)
-        fprintf(log,
+    if (rs.log)
+        fprintf(rs.log,
                 "shockopt %s optimize: case %s, population %d, generations %d, seed %llu, "
-                "threads %d, objectives %s, design space %.0f designs%s\n",
+                "threads %d, objectives %d, design space %.0f designs%s\n",
                 SHOCKOPT_VERSION, case_path ? case_path : "built-in", o.population, o.generations,
-                (unsigned long long)o.seed, o.threads, obj_header(prob.nobj),
-                opt_problem_space_size(&prob), resume ? " (resumed)" : "");
+                (unsigned long long)o.seed, o.threads, rs.prob.nobj,
+                opt_problem_space_size(&rs.prob), resume ? " (resumed)" : "");
     if (resume) {
-        char err[512];
+        char err[512], path[1024];
         snprintf(path, sizeof path, "%s/checkpoint.cfg", resume);
         if (nsga2_load(s, path, err, sizeof err)) {
             fprintf(stderr, "shockopt optimize: %s\n", err);
@@ -385,68 +291,313 @@ int cli_optimize(int argc, char **argv)
             goto cleanup;
         }
     }
-    cancel_flag = &cancel;
-    struct sigaction sa = {0};
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    out_ctx_t oc = {c, s, prob.nobj};
+    dp_results_t res;
+    err_t e = {0};
+    if (dp_results_init(&res, c, rs.vib, rs.prob.nobj, &e)) {
+        fprintf(stderr, "shockopt optimize: %s\n", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    res.memo = nsga2_memo(s);
+    char note[128];
+    snprintf(note, sizeof note, "top-ranked design of optimize, seed %llu",
+             (unsigned long long)o.seed);
+    catch_signals(&cancel);
     nsga2_stop_t stop;
-    while ((stop = nsga2_step(s)) == NSGA2_RUNNING || nsga2_generation(s) >= 0) {
-        /* everything is written after each generation: a kill loses at most one */
-        if (write_atomic(out, "checkpoint.cfg", write_checkpoint, &oc) ||
-            write_atomic(out, "pareto.csv", write_pareto, &oc) ||
-            write_atomic(out, "evaluations.csv", write_evaluations, &oc)) {
+    do {
+        stop = nsga2_step(s);
+        /* everything is written after each generation (a kill loses at most one),
+         * and also when a cancel came before the first population was complete:
+         * what seeding evaluated is kept */
+        res.n = nsga2_front(s, &res.x, &res.f, &res.g);
+        if ((nsga2_generation(s) >= 0 &&
+             dp_write_atomic(out, "checkpoint.cfg", write_checkpoint, s)) ||
+            write_results(out, &res, note)) {
             fprintf(stderr, "shockopt optimize: cannot write to %s\n", out);
             rc = EXIT_RUN;
             break;
         }
-        if (stop != NSGA2_RUNNING)
-            break;
-    }
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    cancel_flag = NULL;
+    } while (stop == NSGA2_RUNNING);
+    catch_signals(NULL);
     if (pc.tty)
         fputc('\n', stderr);
-    int *order;
-    double *dist;
-    int n = ranked_front(&oc, &order, &dist);
-    if (n > 0) {
-        const double *x, *f;
-        nsga2_front(s, &x, &f, NULL);
-        case_t *res = malloc(sizeof *res);
-        *res = *c;
-        int k = res->n_designs < CASE_MAX_DESIGNS ? res->n_designs++ : CASE_MAX_DESIGNS - 1;
-        named_design_t *nd = &res->design[k];
-        snprintf(nd->name, sizeof nd->name, "optimum");
-        snprintf(nd->note, sizeof nd->note, "top-ranked of %d on the front, seed %llu", n,
-                 (unsigned long long)o.seed);
-        for (int j = 0; j < CASE_NVARS; j++)
-            nd->level[j] = (int)x[(size_t)order[0] * CASE_NVARS + j] + 1;
-        snprintf(res->reference_design, sizeof res->reference_design, "optimum");
-        snprintf(path, sizeof path, "%s/result.cfg", out);
-        if (case_io_save(path, res, &e)) {
-            fprintf(stderr, "shockopt optimize: %s\n", e.msg);
-            rc = EXIT_RUN;
-        }
-        free(res);
-    }
-    free(order);
-    free(dist);
     const opt_progress_t *p = nsga2_progress(s);
     fprintf(stderr,
-            "shockopt optimize: %s after generation %d: %ld unique evaluations, %d on "
-            "the front, results in %s/\n",
-            nsga2_stop_name(stop), nsga2_generation(s), p->unique, n, out);
-    if (log)
-        fprintf(log, "stopped: %s at generation %d, %ld unique evaluations, %.2f s\n",
+            "shockopt optimize: %s after generation %d: %ld unique evaluations, %d on the "
+            "front, results in %s/\n",
+            nsga2_stop_name(stop), nsga2_generation(s), p->unique, res.n, out);
+    if (rs.log)
+        fprintf(rs.log, "stopped: %s at generation %d, %ld unique evaluations, %.2f s\n",
                 nsga2_stop_name(stop), nsga2_generation(s), p->unique, p->elapsed);
 cleanup:
-    if (log)
-        fclose(log);
     nsga2_free(s);
-    vibration_free(dp.vib);
+    opt_memo_free(warm);
+    free_run(&rs);
+    return rc;
+}
+
+/* --------------------------------------------------------------- enumerate */
+
+static void enumerate_usage(FILE *f)
+{
+    fprintf(f, "usage: shockopt enumerate [-c CASE] [--threads N] [--no-psd] [--out DIR]\n\n"
+               "Evaluate every design of the case's design space (in batches, on all\n"
+               "threads) and write the exact Pareto front as optimize does: DIR/pareto.csv,\n"
+               "evaluations.csv, result.cfg, run.log.  The rig simulation is skipped for\n"
+               "designs outside the force band or over the stress limit (no spectrum can\n"
+               "make them feasible).  Ctrl-C stops and writes what was evaluated.\n");
+}
+
+static void enum_progress(long done, double total, void *arg)
+{
+    char line[160];
+    snprintf(line, sizeof line, "enumerate: %ld of %.0f designs", done, total);
+    say(arg, line);
+}
+
+int cli_enumerate(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'}, {"threads", required_argument, NULL, 't'},
+        {"out", required_argument, NULL, 'o'},  {"no-psd", no_argument, NULL, 'P'},
+        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
+    const char *case_path = NULL, *out = "shockopt-enumerate";
+    long threads = -1;
+    int no_psd = 0, ch, rc;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "c:o:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'c':
+            case_path = optarg;
+            break;
+        case 'o':
+            out = optarg;
+            break;
+        case 'P':
+            no_psd = 1;
+            break;
+        case 't':
+            if ((rc = parse_count("threads", optarg, &threads)))
+                return rc;
+            break;
+        case 'h':
+            enumerate_usage(stdout);
+            return EXIT_OK;
+        default:
+            enumerate_usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "shockopt enumerate: unexpected argument '%s'\n", argv[optind]);
+        return EXIT_USAGE;
+    }
+    run_setup_t rs;
+    opt_pool_t *pool = NULL;
+    opt_memo_t *memo = NULL;
+    double *fx = NULL, *ff = NULL, *fg = NULL;
+    int *idx = NULL;
+    atomic_int cancel = 0;
+    if ((rc = setup_run(case_path, out, no_psd, 0, &rs)))
+        goto cleanup;
+    int m = rs.prob.nobj;
+    memo = opt_memo_create(CASE_NVARS, m, DP_NCON);
+    if (!memo || opt_pool_create(threads >= 0 ? (int)threads : rs.c->optimizer.threads, &pool)) {
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
+    if (rs.log)
+        fprintf(rs.log, "shockopt %s enumerate: case %s, %.0f designs, %d threads, objectives %d\n",
+                SHOCKOPT_VERSION, case_path ? case_path : "built-in",
+                opt_problem_space_size(&rs.prob), opt_pool_threads(pool), m);
+    catch_signals(&cancel);
+    long done = opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc);
+    catch_signals(NULL);
+    if (pc.tty)
+        fputc('\n', stderr);
+    /* the exact front: feasible, non-dominated */
+    int n = opt_memo_count(memo);
+    double *f = malloc(sizeof(double) * (size_t)(n ? n : 1) * m);
+    double *cv = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    idx = malloc(sizeof(int) * (size_t)(n ? n : 1));
+    for (int i = 0; i < n; i++) {
+        memcpy(f + (size_t)i * m, opt_memo_f(memo, i), sizeof(double) * m);
+        double v = opt_memo_status(memo, i) ? INFINITY : 0;
+        for (int j = 0; j < DP_NCON; j++)
+            v += fmax(0.0, opt_memo_g(memo, i)[j]);
+        cv[i] = v;
+    }
+    int nf = pareto_filter(f, cv, n, m, idx);
+    fx = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * CASE_NVARS);
+    ff = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * m);
+    fg = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * DP_NCON);
+    for (int a = 0; a < nf; a++) {
+        memcpy(fx + (size_t)a * CASE_NVARS, opt_memo_x(memo, idx[a]), sizeof(double) * CASE_NVARS);
+        memcpy(ff + (size_t)a * m, opt_memo_f(memo, idx[a]), sizeof(double) * m);
+        memcpy(fg + (size_t)a * DP_NCON, opt_memo_g(memo, idx[a]), sizeof(double) * DP_NCON);
+    }
+    free(f);
+    free(cv);
+    dp_results_t res;
+    err_t e = {0};
+    if (dp_results_init(&res, rs.c, rs.vib, m, &e)) {
+        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    res.memo = memo;
+    res.n = nf;
+    res.x = fx;
+    res.f = ff;
+    res.g = fg;
+    rc = write_results(out, &res, "top-ranked design of the exact front (enumerate)");
+    fprintf(stderr,
+            "shockopt enumerate: %ld designs evaluated%s, %d on the exact front, results "
+            "in %s/\n",
+            done, atomic_load(&cancel) ? " (cancelled)" : "", nf, out);
+    if (rs.log)
+        fprintf(rs.log, "done: %ld designs, %d on the front%s\n", done, nf,
+                atomic_load(&cancel) ? ", cancelled" : "");
+cleanup:
+    free(fx);
+    free(ff);
+    free(fg);
+    free(idx);
+    opt_memo_free(memo);
+    opt_pool_free(pool);
+    free_run(&rs);
+    return rc;
+}
+
+/* -------------------------------------------------------------------- rank */
+
+static void rank_usage(FILE *f)
+{
+    fprintf(f, "usage: shockopt rank PARETO.csv [-c CASE] [--c C] [--ref REF] [--no-normalize]\n"
+               "                     [--weights DISCS,THICKNESSES,LIFE]\n\n"
+               "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
+               "distance (eq. 10) with exponent C (1, 2, ... or inf) from REF (utopia, the name\n"
+               "of a design in the case, or objective values v1,v2[,v3]), optionally normalized\n"
+               "by the front's ideal-nadir range, plus the weighted customer preferences.\n"
+               "Defaults come from the case's preferences group.  Writes the ranked CSV to\n"
+               "stdout.\n");
+}
+
+int cli_rank(int argc, char **argv)
+{
+    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
+                                         {"c", required_argument, NULL, 'C'},
+                                         {"ref", required_argument, NULL, 'r'},
+                                         {"no-normalize", no_argument, NULL, 'N'},
+                                         {"weights", required_argument, NULL, 'w'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL;
+    int no_norm = 0, ch, rc;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'c':
+            case_path = optarg;
+            break;
+        case 'C':
+            cexp = optarg;
+            break;
+        case 'r':
+            ref = optarg;
+            break;
+        case 'N':
+            no_norm = 1;
+            break;
+        case 'w':
+            weights = optarg;
+            break;
+        case 'h':
+            rank_usage(stdout);
+            return EXIT_OK;
+        default:
+            rank_usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        rank_usage(stderr);
+        return EXIT_USAGE;
+    }
+    case_t *c = malloc(sizeof *c);
+    vibration_t *vib = NULL;
+    double *x = NULL, *f = NULL, *g = NULL;
+    err_t e = {0};
+    if (!c)
+        return EXIT_RUN;
+    if ((rc = cli_load_case(case_path, c)))
+        goto cleanup;
+    int m;
+    int n = dp_read_pareto(argv[optind], c, &x, &f, &g, &m, &e);
+    if (n < 0) {
+        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    dp_results_t r;
+    /* a named reference with eps_PSD needs the rig */
+    int named = ref && case_find_design(c, ref) >= 0;
+    if (named)
+        snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", ref);
+    if (m == 3 && case_find_design(c, c->preferences.reference) >= 0 &&
+        vibration_create(c, true, &vib, &e)) {
+        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if (dp_results_init(&r, c, vib, m, &e)) {
+        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if (ref && !named && strcmp(ref, "utopia")) {
+        int k = 0;
+        for (char *s = (char *)ref, *end; k < m; s = end + 1) {
+            r.p0[k++] = strtod(s, &end);
+            if (end == s || (*end != ',' && k < m) || (*end && k == m)) {
+                fprintf(stderr,
+                        "shockopt rank: --ref '%s': utopia, a design name or %d "
+                        "comma-separated objective values\n",
+                        ref, m);
+                rc = EXIT_USAGE;
+                goto cleanup;
+            }
+        }
+    } else if (ref && !strcmp(ref, "utopia")) {
+        memset(r.p0, 0, sizeof r.p0);
+    }
+    if (cexp) {
+        char *end;
+        r.minkowski_c = !strcmp(cexp, "inf") ? INFINITY : strtod(cexp, &end);
+        if (strcmp(cexp, "inf") && (*end || !(r.minkowski_c > 0))) {
+            fprintf(stderr, "shockopt rank: --c must be > 0 or inf\n");
+            rc = EXIT_USAGE;
+            goto cleanup;
+        }
+    }
+    if (no_norm)
+        r.normalize = 0;
+    if (weights && sscanf(weights, "%lf,%lf,%lf", &r.weight[0], &r.weight[1], &r.weight[2]) != 3) {
+        fprintf(stderr, "shockopt rank: --weights needs three numbers, e.g. 1,1,1\n");
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    r.n = n;
+    r.x = x;
+    r.f = f;
+    r.g = g;
+    dp_write_pareto(stdout, &r);
+cleanup:
+    free(x);
+    free(f);
+    free(g);
+    vibration_free(vib);
     free(c);
     return rc;
 }

@@ -16,6 +16,8 @@ static const command_t commands[] = {
     {"curves", cli_curves, "force-velocity curve of a design on a fine grid (CSV)"},
     {"optimize", cli_optimize,
      "NSGA-II over the design space: Pareto front, ranked, to a directory"},
+    {"enumerate", cli_enumerate, "every design of the space: the exact Pareto front"},
+    {"rank", cli_rank, "re-rank a pareto.csv (Minkowski c, reference, preferences)"},
     {"psd", cli_psd, "rod-acceleration spectrum on the rig against the target (CSV)"},
     {"simulate", cli_simulate, "time series of one rig simulation (CSV)"},
     {"dyno", cli_dyno, "sinusoidal dyno: force at peak velocity and force-displacement loops"},

@@ -14,6 +14,7 @@ if cmocka_dep.found()
     'cli' : ['unit/test_cli.c'],
     'vibration' : ['unit/test_vibration.c'],
     'opt' : ['unit/test_opt.c'],
+    'damper_opt' : ['unit/test_damper_opt.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,

@@ -76,9 +76,9 @@ static int teardown(void **state)
 static void help_everywhere(void **state)
 {
     (void)state;
-    const char *cmds[] = {"--help",         "eval --help",    "curves --help",   "fit --help",
-                          "case --help",    "psd --help",     "simulate --help", "dyno --help",
-                          "compare --help", "optimize --help"};
+    const char *cmds[] = {"--help",         "eval --help",     "curves --help",    "fit --help",
+                          "case --help",    "psd --help",      "simulate --help",  "dyno --help",
+                          "compare --help", "optimize --help", "enumerate --help", "rank --help"};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         run_t r = run("%s", cmds[i]);
         assert_int_equal(r.status, 0);
@@ -391,7 +391,7 @@ static void optimize_outputs_and_threads(void **state)
     r = run("optimize --no-psd --pop 24 --gens 8 --threads 2 --out o2 && cmp o1/pareto.csv "
             "o2/pareto.csv && cmp o1/evaluations.csv o2/evaluations.csv && head -1 o1/pareto.csv");
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "rank,minkowski,x1,x2,x3,x4,x5,x6,"));
+    assert_non_null(strstr(r.out, "rank,score,minkowski,x1,x2,x3,x4,x5,x6,"));
     done(&r);
     /* result.cfg is a case: eval reads it and starts from the optimum */
     r = run("eval --no-psd -c o1/result.cfg");
@@ -400,12 +400,54 @@ static void optimize_outputs_and_threads(void **state)
     done(&r);
 }
 
+static void enumerate_and_rank(void **state)
+{
+    (void)state;
+    /* a small space: the rebound stack alone varies */
+    run_t r = run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+                  "compression_thickness_mm = [0.20];/' -e 's/compression_discs = \\[.*\\];/"
+                  "compression_discs = [7];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+                  "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+                  "\\[.*\\];/top_mount_displacement_factor = [0.8];/' -e "
+                  "'s/levels = \\[[0-9, ]*\\];/levels = [1, 1, 3, 4, 1, 1];/' > small.cfg && "
+                  "%s case check small.cfg",
+                  bin);
+    assert_int_equal(r.status, 0);
+    done(&r);
+    r = run("enumerate -c small.cfg --no-psd --out en && wc -l < en/evaluations.csv && cat "
+            "en/pareto.csv");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "51\n")); /* 5 x 10 designs + header */
+    /* #19's rebound stack (4 x 0.2 mm) is on the exact front */
+    assert_non_null(strstr(r.out, "\n1,"));
+    assert_non_null(strstr(r.out, ",1,1,3,4,1,1,0.2,7,0.2,4,0.1,0.8,"));
+    assert_non_null(strstr(r.err, "50 designs evaluated"));
+    done(&r);
+    r = run("rank en/pareto.csv -c small.cfg --c inf --ref utopia --no-normalize --weights 0,0,0");
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "rank,score,minkowski,", 21) == 0);
+    /* Chebyshev distance from the origin, no preferences: the score is max(eps), which
+     * the 9 x 0.15 mm stack minimizes with its lower eps_S */
+    double score, dist;
+    const char *p = strchr(r.out, '\n') + 1;
+    assert_int_equal(sscanf(p, "1,%lf,%lf,", &score, &dist), 2);
+    assert_close(score, dist, 1e-12, 0);
+    assert_close(dist, 7.8285193519597245, 1e-9, 0);
+    done(&r);
+    r = run("rank en/pareto.csv --ref 1,2,3,4");
+    assert_int_equal(r.status, 2);
+    done(&r);
+    r = run("rank nothing.csv");
+    assert_int_equal(r.status, 2);
+    done(&r);
+}
+
 static void optimize_sigint_keeps_results(void **state)
 {
     (void)state;
-    run_t r = run("--version >/dev/null; timeout --preserve-status -s INT 1 %s optimize --no-psd "
-                  "--pop 400 --gens "
-                  "100000 --threads 2 --out big; echo status=$?; tail -c 200 big/run.log",
+    run_t r = run("--version >/dev/null; timeout --preserve-status -s INT 2 %s optimize --no-psd "
+                  "--pop 100 --gens 100000 --threads 2 --out big; echo status=$?; tail -c 200 "
+                  "big/run.log",
                   bin);
     assert_non_null(strstr(r.out, "status=0")); /* a clean stop, not killed by the signal */
     assert_non_null(strstr(r.out, "stopped: cancelled"));
@@ -415,7 +457,7 @@ static void optimize_sigint_keeps_results(void **state)
     assert_int_equal(r.status, 0);
     done(&r);
     /* the checkpoint resumes */
-    r = run("optimize --no-psd --pop 400 --gens 100000 --threads 2 --resume big & pid=$!; sleep "
+    r = run("optimize --no-psd --pop 100 --gens 100000 --threads 2 --resume big & pid=$!; sleep "
             "1; kill -INT $pid; wait $pid; echo status=$?");
     assert_non_null(strstr(r.out, "status=0"));
     assert_non_null(strstr(r.err, "cancelled after generation"));
@@ -439,6 +481,7 @@ int main(void)
         cmocka_unit_test(compare_fit_and_correlation),
         cmocka_unit_test(optimize_outputs_and_threads),
         cmocka_unit_test(optimize_sigint_keeps_results),
+        cmocka_unit_test(enumerate_and_rank),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -9,6 +9,7 @@
 #include "pareto.h"
 #include "rank.h"
 #include "rng.h"
+#include "seeding.h"
 #include "testprob.h"
 
 static void sort_hand_made(void **state)
@@ -251,8 +252,9 @@ static void constrained_keeps_feasible(void **state)
 /* a discrete problem: levels of a 4-variable toy with 2 objectives */
 static int toy_eval(void *ctx, int worker, const double *x, double *f, double *g)
 {
-    (void)ctx;
     (void)worker;
+    if (ctx)
+        atomic_fetch_add((atomic_long *)ctx, 1); /* calls actually made */
     double a = x[0] / 9, b = x[1] / 9, c = x[2] / 4, d = x[3] / 4;
     f[0] = a + 0.1 * c * c;
     f[1] = (1 - a) * (1 + b) + 0.1 * (d - c) * (d - c);
@@ -295,6 +297,8 @@ static void same_seed_any_threads(void **state)
     size_t rlen = 0;
     for (int threads = 1; threads <= 4; threads *= 2) {
         opt_problem_t p = toy();
+        atomic_long calls = 0;
+        p.ctx = &calls;
         nsga2_options_t o;
         nsga2_default_options(&o);
         o.population = 20;
@@ -311,7 +315,11 @@ static void same_seed_any_threads(void **state)
         /* memo: no design twice */
         const opt_memo_t *m = nsga2_memo(s);
         assert_int_equal(opt_memo_count(m), nsga2_progress(s)->unique);
-        assert_true(nsga2_progress(s)->unique < nsga2_progress(s)->evaluations);
+        assert_int_equal(atomic_load(&calls), nsga2_progress(s)->unique);
+        assert_true(nsga2_progress(s)->unique <= nsga2_progress(s)->evaluations);
+        for (int i = 0; i < opt_memo_count(m); i++)
+            for (int j = 0; j < i; j++)
+                assert_true(memcmp(opt_memo_x(m, i), opt_memo_x(m, j), 4 * sizeof(double)));
         if (!ref) {
             ref = buf;
             rlen = len;
@@ -391,6 +399,51 @@ static void cancel_stops(void **state)
     nsga2_free(s);
 }
 
+static void weighted_sum_seeding(void **state)
+{
+    (void)state;
+    opt_problem_t p = toy();
+    atomic_long calls = 0;
+    p.ctx = &calls;
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 20;
+    o.generations = 10;
+    o.seed = 11;
+    o.threads = 2;
+    opt_memo_t *cache = opt_memo_create(4, 2, 1);
+    double seeds[3 * 4];
+    int ns = opt_weighted_sum_seeds(&p, &o, 12, 6, seeds, cache);
+    assert_true(ns >= 2);
+    /* the f0-alone seed is the best feasible f0 among everything evaluated: f0 = 0 needs
+     * a = 0 and c = 0 (b >= 0.3 keeps it feasible), which such a run finds */
+    double f[2], g[1];
+    toy_eval(NULL, 0, seeds, f, g);
+    assert_true(g[0] <= 0);
+    assert_close(f[0], 0.0, 0, 1e-12);
+    assert_int_equal(atomic_load(&calls), opt_memo_count(cache));
+    /* the main run imports the cache: no design is evaluated twice */
+    long before = atomic_load(&calls);
+    o.n_initial = ns;
+    o.initial = seeds;
+    o.warm = cache;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    nsga2_run(s);
+    assert_int_equal(nsga2_progress(s)->unique, atomic_load(&calls));
+    assert_int_equal(opt_memo_count(nsga2_memo(s)), atomic_load(&calls));
+    assert_true(atomic_load(&calls) >= before);
+    /* the seed is on the final front or dominated by it: the run never loses it */
+    const double *ax, *af;
+    int na = nsga2_front(s, &ax, &af, NULL);
+    double best0 = INFINITY;
+    for (int i = 0; i < na; i++)
+        best0 = fmin(best0, af[2 * i]);
+    assert_close(best0, 0.0, 0, 1e-12);
+    nsga2_free(s);
+    opt_memo_free(cache);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -406,6 +459,7 @@ int main(void)
         cmocka_unit_test(same_seed_any_threads),
         cmocka_unit_test(checkpoint_resume_identical),
         cmocka_unit_test(cancel_stops),
+        cmocka_unit_test(weighted_sum_seeding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,315 @@
+#include "damper_problem.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "case_io.h"
+#include "evaluate.h"
+#include "rank.h"
+
+static int design_of(const case_t *c, const double *x, design_t *d)
+{
+    int level[CASE_NVARS];
+    for (int j = 0; j < CASE_NVARS; j++)
+        level[j] = (int)x[j] + 1; /* opt/ counts levels from 0, eq. 15 from 1 */
+    return case_design_from_levels(c, level, d, NULL);
+}
+
+static int damper_eval(void *ctx, int worker, const double *x, double *f, double *g)
+{
+    (void)worker;
+    const damper_problem_t *dp = ctx;
+    design_t d;
+    eval_qs_t r;
+    if (design_of(dp->c, x, &d) || evaluate_quasi_static(dp->c, &d, &r, NULL))
+        return 1;
+    int m = dp->vib ? 3 : 2;
+    f[0] = r.eps_df;
+    f[m - 1] = r.eps_s;
+    g[0] = dp->c->constraints.force_in_band ? r.band_violation : 0.0;
+    g[1] = r.stress_excess;
+    g[2] = 0.0;
+    if (dp->vib) {
+        if (g[0] > 0 || g[1] > 0) {
+            f[1] = DP_PSD_SKIPPED;
+            return 0;
+        }
+        double eps;
+        if (vibration_eps_psd(dp->vib, dp->c, &d, &eps, NULL, NULL, NULL))
+            return 2; /* a failed solve marks the design failed; the run goes on */
+        f[1] = eps;
+        if (dp->c->constraints.max_psd_error > 0)
+            g[2] = eps - dp->c->constraints.max_psd_error;
+    }
+    return 0;
+}
+
+void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
+                          opt_problem_t *p)
+{
+    memset(p, 0, sizeof *p);
+    dp->c = c;
+    dp->vib = vib;
+    p->nvar = CASE_NVARS;
+    p->nobj = vib ? 3 : 2;
+    p->ncon = DP_NCON;
+    for (int j = 0; j < CASE_NVARS; j++)
+        p->levels[j] = c->levels[j].n;
+    p->eval = damper_eval;
+    p->ctx = dp;
+}
+
+int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e)
+{
+    memset(r, 0, sizeof *r);
+    const preference_params_t *pr = &c->preferences;
+    r->c = c;
+    r->m = m;
+    r->minkowski_c = pr->minkowski_c;
+    r->normalize = pr->normalize;
+    r->weight[0] = pr->weight_total_discs;
+    r->weight[1] = pr->weight_distinct_thickness;
+    r->weight[2] = pr->weight_fatigue_life;
+    int k = case_find_design(c, pr->reference);
+    if (k < 0)
+        return SO_OK; /* utopia: the origin (eq. 9) */
+    /* a reference design: its own objectives are P0 */
+    damper_problem_t dp;
+    opt_problem_t p;
+    damper_problem_setup(&dp, c, m == 3 ? vib : NULL, &p);
+    double x[CASE_NVARS], g[DP_NCON];
+    for (int j = 0; j < CASE_NVARS; j++)
+        x[j] = c->design[k].level[j] - 1;
+    if (m == 3 && !vib)
+        return err_set(e, SO_ERR_INPUT, "reference design %s: eps_PSD needs the rig",
+                       pr->reference);
+    if (p.eval(p.ctx, 0, x, r->p0, g))
+        return err_set(e, SO_ERR_RUN, "reference design %s could not be evaluated", pr->reference);
+    return SO_OK;
+}
+
+void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
+{
+    int n = r->n;
+    rank_minkowski(r->f, n, r->m, r->p0, r->minkowski_c, r->normalize, dist);
+    double *pref = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < n; i++) {
+        design_t d;
+        eval_qs_t q;
+        double life = 0;
+        if (!design_of(r->c, r->x + (size_t)i * CASE_NVARS, &d) &&
+            !evaluate_quasi_static(r->c, &d, &q, NULL))
+            life = isinf(q.life) ? 1e12 : q.life; /* endurance: better than any finite life */
+        double *p = pref + 3 * (size_t)i;
+        p[0] = d.discs[0] + d.discs[1];                      /* cost */
+        p[1] = d.thickness[0] == d.thickness[1] ? 0.0 : 1.0; /* standardization */
+        p[2] = -log10(fmax(life, 1.0));                      /* durability (more is better) */
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], p[k]);
+            hi[k] = fmax(hi[k], p[k]);
+        }
+    }
+    for (int i = 0; i < n; i++) {
+        score[i] = dist[i];
+        for (int k = 0; k < 3; k++) {
+            double span = hi[k] > lo[k] ? hi[k] - lo[k] : 1.0;
+            score[i] += r->weight[k] * (pref[3 * (size_t)i + k] - lo[k]) / span;
+        }
+    }
+    free(pref);
+    rank_order(score, n, order);
+}
+
+static void put_design(FILE *fp, const case_t *c, const double *x)
+{
+    design_t d;
+    design_of(c, x, &d);
+    fprintf(fp, "%d,%d,%d,%d,%d,%d,%.6g,%d,%.6g,%d,%.6g,%.6g", (int)x[0] + 1, (int)x[1] + 1,
+            (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1,
+            d.thickness[DIR_COMPRESSION] * 1e3, d.discs[DIR_COMPRESSION],
+            d.thickness[DIR_REBOUND] * 1e3, d.discs[DIR_REBOUND], d.force_factor,
+            d.displacement_factor);
+}
+
+static const char *design_header =
+    "x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,rebound_thickness_mm,"
+    "rebound_discs,top_mount_force_factor,top_mount_displacement_factor";
+
+static const char *obj_header(int m)
+{
+    return m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s";
+}
+
+int dp_write_pareto(FILE *fp, const void *arg)
+{
+    const dp_results_t *r = arg;
+    int n = r->n;
+    double *dist = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    double *score = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
+    dp_rank(r, dist, score, order);
+    fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess\n",
+            design_header, obj_header(r->m));
+    for (int a = 0; a < n; a++) {
+        int i = order[a];
+        fprintf(fp, "%d,%.10g,%.10g,", a + 1, score[i], dist[i]);
+        put_design(fp, r->c, r->x + (size_t)i * CASE_NVARS);
+        for (int j = 0; j < r->m; j++)
+            fprintf(fp, ",%.17g", r->f[(size_t)i * r->m + j]);
+        for (int j = 0; j < DP_NCON; j++)
+            fprintf(fp, ",%.10g", r->g[(size_t)i * DP_NCON + j]);
+        fputc('\n', fp);
+    }
+    free(dist);
+    free(score);
+    free(order);
+    return ferror(fp) ? -1 : 0;
+}
+
+int dp_write_evaluations(FILE *fp, const void *arg)
+{
+    const dp_results_t *r = arg;
+    const opt_memo_t *m = r->memo;
+    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess,status\n", design_header,
+            obj_header(r->m));
+    for (int i = 0; m && i < opt_memo_count(m); i++) {
+        fprintf(fp, "%d,", i + 1);
+        put_design(fp, r->c, opt_memo_x(m, i));
+        int st = opt_memo_status(m, i);
+        for (int j = 0; j < r->m; j++) {
+            double v = opt_memo_f(m, i)[j];
+            if (st || (r->m == 3 && j == 1 && v == DP_PSD_SKIPPED))
+                fputs(",", fp); /* not simulated */
+            else
+                fprintf(fp, ",%.17g", v);
+        }
+        for (int j = 0; j < DP_NCON; j++)
+            fprintf(fp, ",%.10g", opt_memo_g(m, i)[j]);
+        fprintf(fp, ",%s\n", st ? "failed" : "ok");
+    }
+    return ferror(fp) ? -1 : 0;
+}
+
+int dp_write_result_case(const char *dir, const dp_results_t *r, const char *note, err_t *e)
+{
+    if (r->n < 1)
+        return err_set(e, SO_ERR_RUN, "no feasible design found: no result.cfg written");
+    double *dist = malloc(sizeof(double) * (size_t)r->n);
+    double *score = malloc(sizeof(double) * (size_t)r->n);
+    int *order = malloc(sizeof(int) * (size_t)r->n);
+    dp_rank(r, dist, score, order);
+    case_t *res = malloc(sizeof *res);
+    *res = *r->c;
+    int k = case_find_design(res, "optimum");
+    if (k < 0)
+        k = res->n_designs < CASE_MAX_DESIGNS ? res->n_designs++ : CASE_MAX_DESIGNS - 1;
+    named_design_t *nd = &res->design[k];
+    snprintf(nd->name, sizeof nd->name, "optimum");
+    snprintf(nd->note, sizeof nd->note, "%s", note);
+    for (int j = 0; j < CASE_NVARS; j++)
+        nd->level[j] = (int)r->x[(size_t)order[0] * CASE_NVARS + j] + 1;
+    snprintf(res->reference_design, sizeof res->reference_design, "optimum");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/result.cfg", dir);
+    int rc = case_io_save(path, res, e);
+    free(res);
+    free(dist);
+    free(score);
+    free(order);
+    return rc;
+}
+
+int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, double **g, int *m,
+                   err_t *e)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    char line[4096];
+    int n = 0, cap = 64, lineno = 1, rc = 0;
+    *x = malloc(sizeof(double) * CASE_NVARS * (size_t)cap);
+    *f = malloc(sizeof(double) * 3 * (size_t)cap);
+    *g = malloc(sizeof(double) * DP_NCON * (size_t)cap);
+    if (!fgets(line, sizeof line, fp) || strncmp(line, "rank,score,minkowski,x1,", 24)) {
+        err_set(e, SO_ERR_INPUT, "%s:1: not a shockopt pareto.csv (header rank,score,...)", path);
+        rc = -1;
+        goto done;
+    }
+    *m = strstr(line, "eps_psd") ? 3 : 2;
+    while (fgets(line, sizeof line, fp)) {
+        lineno++;
+        double v[32];
+        int k = 0;
+        for (char *s = line, *end; k < 32; s = end + 1) {
+            v[k++] = strtod(s, &end);
+            if (end == s || *end != ',')
+                break;
+        }
+        if (k < 15 + *m + DP_NCON) {
+            err_set(e, SO_ERR_INPUT, "%s:%d: expected %d columns", path, lineno, 15 + *m + 3);
+            rc = -1;
+            goto done;
+        }
+        if (n == cap) {
+            cap *= 2;
+            *x = realloc(*x, sizeof(double) * CASE_NVARS * (size_t)cap);
+            *f = realloc(*f, sizeof(double) * 3 * (size_t)cap);
+            *g = realloc(*g, sizeof(double) * DP_NCON * (size_t)cap);
+        }
+        for (int j = 0; j < CASE_NVARS; j++) {
+            int lv = (int)v[3 + j];
+            if (lv < 1 || lv > c->levels[j].n) {
+                err_set(e, SO_ERR_INPUT, "%s:%d: x%d = %d is outside the case's levels 1..%d", path,
+                        lineno, j + 1, lv, c->levels[j].n);
+                rc = -1;
+                goto done;
+            }
+            (*x)[(size_t)n * CASE_NVARS + j] = lv - 1;
+        }
+        for (int j = 0; j < *m; j++)
+            (*f)[(size_t)n * *m + j] = v[15 + j];
+        for (int j = 0; j < DP_NCON; j++)
+            (*g)[(size_t)n * DP_NCON + j] = v[15 + *m + j];
+        n++;
+    }
+done:
+    fclose(fp);
+    if (rc) {
+        free(*x);
+        free(*f);
+        free(*g);
+        *x = *f = *g = NULL;
+        return -1;
+    }
+    return n;
+}
+
+int dp_write_atomic(const char *dir, const char *name, int (*writer)(FILE *f, const void *arg),
+                    const void *arg)
+{
+    char path[1024], tmp[1100];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", path);
+    int fd = mkstemp(tmp);
+    if (fd < 0)
+        return -1;
+    fchmod(fd, 0644);
+    FILE *f = fdopen(fd, "w");
+    int rc = f ? writer(f, arg) : -1;
+    if (f && (fflush(f) || fsync(fileno(f))))
+        rc = -1;
+    if (f && fclose(f))
+        rc = -1;
+    if (!rc && rename(tmp, path))
+        rc = -1;
+    if (rc)
+        unlink(tmp);
+    return rc;
+}

@@ -1,0 +1,66 @@
+/* damper_problem — the case as an opt/ problem, and what shockopt writes about
+ * a front: ranking with the customer's preferences, CSV and result case. */
+#ifndef SHOCKOPT_DAMPER_PROBLEM_H
+#define SHOCKOPT_DAMPER_PROBLEM_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "case.h"
+#include "memo.h"
+#include "problem.h"
+#include "vibration.h"
+
+#define DP_NCON 3 /* band violation, stress excess, PSD excess */
+/* eps_PSD of a design that violates the band or stress constraint: its rig
+ * simulation is skipped, since no spectrum can make it feasible (constraint-
+ * domination compares infeasible designs by their violation only). */
+#define DP_PSD_SKIPPED 1e9
+
+typedef struct {
+    const case_t *c;
+    const vibration_t *vib; /* shared, read-only; NULL: eps_DF and eps_S only */
+} damper_problem_t;
+
+/* Objectives: eps_DF, [eps_PSD,] eps_S.  Variables: the six level indices (0-based). */
+void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
+                          opt_problem_t *p);
+
+/* A front to report. */
+typedef struct {
+    const case_t *c;
+    int m;                  /* objectives: 2 or 3 */
+    const opt_memo_t *memo; /* every evaluation, or NULL */
+    int n;
+    const double *x, *f, *g; /* the front: n x 6, n x m, n x DP_NCON */
+    /* ranking (eq. 10 and preferences) */
+    double minkowski_c;
+    int normalize;
+    double p0[4];     /* reference point */
+    double weight[3]; /* total discs, distinct thicknesses, fatigue life */
+} dp_results_t;
+
+/* Ranking settings from the case (preferences group; reference = utopia or a
+ * named design's objectives, computed here). */
+int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e);
+
+/* Score each front member: normalized Minkowski distance + sum of weighted
+ * preference terms (each in [0, 1]: total discs, distinct thicknesses - 1,
+ * 1 - normalized log10 life).  order[] sorts by score (best first). */
+void dp_rank(const dp_results_t *r, double *dist, double *score, int *order);
+
+int dp_write_pareto(FILE *fp, const void *results);
+int dp_write_evaluations(FILE *fp, const void *results);
+/* DIR/result.cfg: the case with the top-ranked design as reference_design "optimum". */
+int dp_write_result_case(const char *dir, const dp_results_t *r, const char *note, err_t *e);
+
+/* Read a pareto.csv written by dp_write_pareto into x (n x 6, 0-based levels),
+ * f (n x m) and g (n x DP_NCON); returns n, or -1 with a message. */
+int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, double **g, int *m,
+                   err_t *e);
+
+/* Write a file in dir atomically (temp + rename) with writer. */
+int dp_write_atomic(const char *dir, const char *name, int (*writer)(FILE *f, const void *arg),
+                    const void *arg);
+
+#endif
