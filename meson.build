@@ -20,7 +20,7 @@ cmocka_dep = dependency('cmocka', required : false)
 sundials_dep = dependency('SUNDIALS', method : 'cmake',
   modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
 
-inc = include_directories('model', 'opt', 'src')
+inc = include_directories('model', 'opt', 'src', 'ui')
 
 # model/: physics, no I/O beyond stdio, no ncurses, no globals
 model_lib = static_library('shockmodel',
@@ -43,6 +43,11 @@ opt_lib = static_library('shockopt_opt',
 opt_dep = declare_dependency(link_with : opt_lib, include_directories : inc,
   dependencies : [m_dep, thread_dep, config_dep])
 
+# ui/plot: the pure text-plot rasterizer (no ncurses; tested on golden text)
+plot_lib = static_library('shockplot', 'ui/plot.c',
+  include_directories : inc, dependencies : [m_dep])
+plot_dep = declare_dependency(link_with : plot_lib, include_directories : inc)
+
 # The built-in case is share/cases/paper.cfg compiled in.
 embed = executable('embed', 'src/embed.c', native : true)
 default_case_c = custom_target('default_case',
@@ -50,9 +55,10 @@ default_case_c = custom_target('default_case',
   output : 'default_case.c',
   command : [embed, 'shockopt_default_case', '@INPUT@', '@OUTPUT@'])
 
-# src/ library: case files, CSV, the damper as an optimization problem
+# model/ I/O library: case files (libconfig), CSV, the damper as an opt/ problem
+# and its result writers.  Used by the CLI (src/) and the TUI (ui/) alike.
 caseio_lib = static_library('shockcaseio',
-  'src/case_io.c', 'src/csv.c', 'src/damper_problem.c', default_case_c,
+  'model/case_io.c', 'model/csv.c', 'model/damper_problem.c', default_case_c,
   include_directories : inc,
   dependencies : [config_dep, model_dep, opt_dep])
 caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : inc,

@@ -5,3 +5,5 @@ bench_psd = executable('bench_psd', 'bench_psd.c',
   include_directories : inc, dependencies : [caseio_dep, model_dep])
 bench_opt = executable('bench_opt', 'bench_opt.c',
   include_directories : inc, dependencies : [opt_dep])
+bench_damper_opt = executable('bench_damper_opt', 'bench_damper_opt.c',
+  include_directories : inc, dependencies : [caseio_dep, model_dep, opt_dep])

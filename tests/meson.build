@@ -15,11 +15,12 @@ if cmocka_dep.found()
     'vibration' : ['unit/test_vibration.c'],
     'opt' : ['unit/test_opt.c'],
     'damper_opt' : ['unit/test_damper_opt.c'],
+    'plot' : ['unit/test_plot.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,
       include_directories : [inc, include_directories('.')],
-      dependencies : [caseio_dep, model_dep, opt_dep, cmocka_dep, thread_dep])
+      dependencies : [caseio_dep, model_dep, opt_dep, plot_dep, cmocka_dep, thread_dep])
     test(name, exe, env : test_env, depends : shockopt, timeout : 300)
   endforeach
 else

@@ -41,4 +41,19 @@ int case_io_save(const char *path, const case_t *c, err_t *e);
  * tables, design space and named designs with physical values. */
 void case_io_show(FILE *f, const case_t *c);
 
+/* ---- field access for editors (the TUI's Model screen) ----
+ * The scalar fields of the schema in file order, shown and parsed in the
+ * file's units with the same type and range checks as the loader. */
+typedef struct {
+    const char *group, *key, *unit, *doc;
+    char range[160];
+} case_field_info_t;
+
+int case_io_field_count(void);
+int case_io_field_info(int i, case_field_info_t *out);
+int case_io_field_format(const case_t *c, int i, char *buf, size_t n);
+int case_io_field_parse(case_t *c, int i, const char *text, err_t *e);
+/* Every rule of the loader, cross-field ones included (write + reload). */
+int case_io_validate(const case_t *c, err_t *e);
+
 #endif

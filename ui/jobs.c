@@ -1,0 +1,315 @@
+#include "jobs.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "damper_problem.h"
+
+struct jobs {
+    int wake_fd;
+    pthread_mutex_t lock;
+    pthread_cond_t cond;
+    bool quit;
+    /* PSD worker */
+    pthread_t psd_thread;
+    bool psd_started;
+    bool psd_pending; /* a request waits */
+    bool psd_working;
+    case_t *psd_case; /* the request */
+    design_t psd_design;
+    long psd_seq;
+    psd_result_t psd_done;
+    bool psd_have;
+    /* optimization */
+    pthread_t opt_thread;
+    bool opt_joinable;
+    atomic_int opt_cancel;
+    case_t *opt_case;
+    opt_settings_t opt_settings;
+    opt_status_t *opt;
+};
+
+static void wake(jobs_t *j)
+{
+    char b = 1;
+    ssize_t r = write(j->wake_fd, &b, 1); /* a full pipe already means "look" */
+    (void)r;
+}
+
+static void block_signals(void)
+{
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGINT);
+    sigaddset(&s, SIGTERM);
+    sigaddset(&s, SIGWINCH);
+    pthread_sigmask(SIG_BLOCK, &s, NULL);
+}
+
+/* The PSD worker keeps the vibration set-up (command, target) of the last case
+ * it saw and rebuilds it only when the case changes. */
+static void *psd_main(void *arg)
+{
+    jobs_t *j = arg;
+    block_signals();
+    case_t *have = malloc(sizeof *have), *req = malloc(sizeof *req);
+    vibration_t *vib = NULL;
+    bool have_valid = false;
+    psd_result_t *res = malloc(sizeof *res);
+    pthread_mutex_lock(&j->lock);
+    for (;;) {
+        while (!j->quit && !j->psd_pending)
+            pthread_cond_wait(&j->cond, &j->lock);
+        if (j->quit)
+            break;
+        memcpy(req, j->psd_case, sizeof *req);
+        design_t d = j->psd_design;
+        long seq = j->psd_seq;
+        j->psd_pending = false;
+        j->psd_working = true;
+        pthread_mutex_unlock(&j->lock);
+
+        memset(res, 0, sizeof *res);
+        res->seq = seq;
+        err_t e = {0};
+        if (!have_valid || memcmp(have, req, sizeof *req)) {
+            vibration_free(vib);
+            vib = NULL;
+            memcpy(have, req, sizeof *req);
+            have_valid = vibration_create(have, true, &vib, &e) == SO_OK;
+        }
+        if (have_valid) {
+            res->ok =
+                vibration_eps_psd(vib, have, &d, &res->eps, &res->levels, &res->stats, &e) == SO_OK;
+            if (res->ok)
+                res->target = *vibration_target(vib);
+        }
+        if (!res->ok)
+            snprintf(res->error, sizeof res->error, "%s", e.msg);
+
+        pthread_mutex_lock(&j->lock);
+        j->psd_done = *res;
+        j->psd_have = true;
+        j->psd_working = false;
+        wake(j);
+    }
+    pthread_mutex_unlock(&j->lock);
+    vibration_free(vib);
+    free(have);
+    free(req);
+    free(res);
+    return NULL;
+}
+
+jobs_t *jobs_create(int wake_fd)
+{
+    jobs_t *j = calloc(1, sizeof *j);
+    if (!j)
+        return NULL;
+    j->wake_fd = wake_fd;
+    j->psd_case = malloc(sizeof *j->psd_case);
+    j->opt_case = malloc(sizeof *j->opt_case);
+    j->opt = calloc(1, sizeof *j->opt);
+    pthread_mutex_init(&j->lock, NULL);
+    pthread_cond_init(&j->cond, NULL);
+    if (!j->psd_case || !j->opt_case || !j->opt ||
+        pthread_create(&j->psd_thread, NULL, psd_main, j)) {
+        jobs_free(j);
+        return NULL;
+    }
+    j->psd_started = true;
+    return j;
+}
+
+void jobs_free(jobs_t *j)
+{
+    if (!j)
+        return;
+    jobs_opt_stop(j);
+    pthread_mutex_lock(&j->lock);
+    j->quit = true;
+    pthread_cond_broadcast(&j->cond);
+    pthread_mutex_unlock(&j->lock);
+    if (j->psd_started)
+        pthread_join(j->psd_thread, NULL);
+    if (j->opt_joinable)
+        pthread_join(j->opt_thread, NULL);
+    pthread_mutex_destroy(&j->lock);
+    pthread_cond_destroy(&j->cond);
+    free(j->psd_case);
+    free(j->opt_case);
+    free(j->opt);
+    free(j);
+}
+
+void jobs_psd_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+{
+    pthread_mutex_lock(&j->lock);
+    memcpy(j->psd_case, c, sizeof *c);
+    j->psd_design = *d;
+    j->psd_seq = seq;
+    j->psd_pending = true; /* replaces any request not yet started */
+    pthread_cond_broadcast(&j->cond);
+    pthread_mutex_unlock(&j->lock);
+}
+
+int jobs_psd_result(jobs_t *j, long *seen, psd_result_t *out)
+{
+    int fresh = 0;
+    pthread_mutex_lock(&j->lock);
+    if (j->psd_have && j->psd_done.seq != *seen) {
+        *out = j->psd_done;
+        *seen = j->psd_done.seq;
+        fresh = 1;
+    }
+    pthread_mutex_unlock(&j->lock);
+    return fresh;
+}
+
+bool jobs_psd_busy(jobs_t *j)
+{
+    pthread_mutex_lock(&j->lock);
+    bool b = j->psd_pending || j->psd_working;
+    pthread_mutex_unlock(&j->lock);
+    return b;
+}
+
+/* ---- optimization ---- */
+
+typedef struct {
+    jobs_t *j;
+    nsga2_t *s;
+} opt_run_t;
+
+static void publish(jobs_t *j, nsga2_t *s, const opt_progress_t *p, int m)
+{
+    const double *x, *f, *g;
+    int n = nsga2_front(s, &x, &f, &g);
+    if (n > JOBS_MAX_FRONT)
+        n = JOBS_MAX_FRONT;
+    pthread_mutex_lock(&j->lock);
+    opt_status_t *o = j->opt;
+    o->progress = *p;
+    o->m = m;
+    o->n = n;
+    memcpy(o->x, x, sizeof(double) * (size_t)n * CASE_NVARS);
+    memcpy(o->f, f, sizeof(double) * (size_t)n * m);
+    memcpy(o->g, g, sizeof(double) * (size_t)n * DP_NCON);
+    o->version++;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+}
+
+static void *opt_main(void *arg)
+{
+    jobs_t *j = arg;
+    block_signals();
+    const case_t *c = j->opt_case;
+    const opt_settings_t *st = &j->opt_settings;
+    vibration_t *vib = NULL;
+    nsga2_t *s = NULL;
+    err_t e = {0};
+    char status[256] = "";
+    if (st->with_psd && vibration_create(c, true, &vib, &e)) {
+        snprintf(status, sizeof status, "PSD target failed: %.200s", e.msg);
+        goto done;
+    }
+    damper_problem_t dp;
+    opt_problem_t p;
+    damper_problem_setup(&dp, c, vib, &p);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = st->population;
+    o.generations = st->generations;
+    o.seed = st->seed;
+    o.threads = st->threads;
+    o.pareto_fraction = c->optimizer.pareto_fraction;
+    o.crossover_fraction = c->optimizer.crossover_fraction;
+    o.mutation_rate = c->optimizer.mutation_rate;
+    o.stall_generations = c->optimizer.stall_generations;
+    o.hv_tolerance = c->optimizer.hv_tolerance;
+    o.max_evaluations = c->optimizer.max_evaluations;
+    o.max_time = c->optimizer.max_time;
+    o.cancel = &j->opt_cancel;
+    double initial[CASE_MAX_DESIGNS * CASE_NVARS];
+    for (int i = 0; i < c->n_designs; i++)
+        for (int v = 0; v < CASE_NVARS; v++)
+            initial[i * CASE_NVARS + v] = c->design[i].level[v] - 1;
+    o.n_initial = c->n_designs < o.population ? c->n_designs : o.population;
+    o.initial = initial;
+    if (nsga2_create(&p, &o, &s)) {
+        snprintf(status, sizeof status, "cannot set up the optimizer");
+        goto done;
+    }
+    nsga2_stop_t r;
+    do {
+        r = nsga2_step(s);
+        publish(j, s, nsga2_progress(s), p.nobj);
+    } while (r == NSGA2_RUNNING);
+    snprintf(status, sizeof status, "%s after generation %d, %ld unique evaluations",
+             nsga2_stop_name(r), nsga2_generation(s), nsga2_progress(s)->unique);
+done:
+    pthread_mutex_lock(&j->lock);
+    j->opt->running = false;
+    snprintf(j->opt->status, sizeof j->opt->status, "%s", status);
+    j->opt->version++;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+    nsga2_free(s);
+    vibration_free(vib);
+    return NULL;
+}
+
+int jobs_opt_start(jobs_t *j, const case_t *c, const opt_settings_t *s)
+{
+    pthread_mutex_lock(&j->lock);
+    bool running = j->opt->running;
+    pthread_mutex_unlock(&j->lock);
+    if (running)
+        return -1;
+    if (j->opt_joinable) {
+        pthread_join(j->opt_thread, NULL);
+        j->opt_joinable = false;
+    }
+    memcpy(j->opt_case, c, sizeof *c);
+    j->opt_settings = *s;
+    atomic_store(&j->opt_cancel, 0);
+    pthread_mutex_lock(&j->lock);
+    long v = j->opt->version;
+    memset(j->opt, 0, sizeof *j->opt);
+    j->opt->version = v + 1;
+    j->opt->running = true;
+    snprintf(j->opt->status, sizeof j->opt->status, "running");
+    pthread_mutex_unlock(&j->lock);
+    if (pthread_create(&j->opt_thread, NULL, opt_main, j)) {
+        pthread_mutex_lock(&j->lock);
+        j->opt->running = false;
+        pthread_mutex_unlock(&j->lock);
+        return -1;
+    }
+    j->opt_joinable = true;
+    return 0;
+}
+
+void jobs_opt_stop(jobs_t *j)
+{
+    atomic_store(&j->opt_cancel, 1);
+}
+
+int jobs_opt_status(jobs_t *j, long *seen, opt_status_t *out)
+{
+    int fresh = 0;
+    pthread_mutex_lock(&j->lock);
+    if (j->opt->version != *seen) {
+        memcpy(out, j->opt, sizeof *out);
+        *seen = j->opt->version;
+        fresh = 1;
+    }
+    pthread_mutex_unlock(&j->lock);
+    return fresh;
+}

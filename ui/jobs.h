@@ -1,0 +1,60 @@
+/* jobs — the TUI's background work: eps_PSD of the design being edited and
+ * optimization runs, in their own threads, never touching ncurses.  Each job
+ * gets a private copy of the case and design; results come back under a
+ * mutex, and a byte written to wake_fd tells the UI's poll() to look. */
+#ifndef SHOCKOPT_JOBS_H
+#define SHOCKOPT_JOBS_H
+
+#include <stdbool.h>
+
+#include "case.h"
+#include "nsga2.h"
+#include "vibration.h"
+
+typedef struct jobs jobs_t;
+
+jobs_t *jobs_create(int wake_fd);
+void jobs_free(jobs_t *j);
+
+/* ---- eps_PSD of one design: a newer request supersedes an older one ---- */
+void jobs_psd_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
+
+typedef struct {
+    long seq; /* the request this answers */
+    bool ok;
+    double eps;
+    psd_levels_t levels, target;
+    sim_stats_t stats;
+    char error[512];
+} psd_result_t;
+
+/* Latest finished result; returns 1 when it is newer than *seen (updated). */
+int jobs_psd_result(jobs_t *j, long *seen, psd_result_t *out);
+bool jobs_psd_busy(jobs_t *j);
+
+/* ---- optimization ---- */
+typedef struct {
+    int population, generations, threads;
+    unsigned long seed;
+    bool with_psd;
+} opt_settings_t;
+
+#define JOBS_MAX_FRONT 2048
+
+typedef struct {
+    bool running;
+    opt_progress_t progress;
+    int m, n;                              /* objectives, front size */
+    double x[JOBS_MAX_FRONT * CASE_NVARS]; /* 0-based levels */
+    double f[JOBS_MAX_FRONT * 3];
+    double g[JOBS_MAX_FRONT * 3];
+    char status[256]; /* how it ended, or an error */
+    long version;     /* bumps with every update */
+} opt_status_t;
+
+int jobs_opt_start(jobs_t *j, const case_t *c, const opt_settings_t *s);
+void jobs_opt_stop(jobs_t *j);
+/* Copy the status out when its version differs from *seen; returns 1 if copied. */
+int jobs_opt_status(jobs_t *j, long *seen, opt_status_t *out);
+
+#endif
