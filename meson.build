@@ -64,9 +64,15 @@ caseio_lib = static_library('shockcaseio',
 caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : inc,
   dependencies : [config_dep, model_dep, opt_dep])
 
+# ui/: the ncurses front end
+ui_lib = static_library('shockui', 'ui/tui.c', 'ui/jobs.c',
+  include_directories : inc,
+  dependencies : [ncurses_dep, caseio_dep, model_dep, opt_dep, plot_dep, thread_dep])
+
 shockopt = executable('shockopt',
   'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c', 'src/cli_opt.c',
-  dependencies : [caseio_dep, model_dep, opt_dep, thread_dep],
+  link_with : ui_lib,
+  dependencies : [caseio_dep, model_dep, opt_dep, plot_dep, ncurses_dep, thread_dep],
   install : true)
 
 subdir('tests')

@@ -1066,6 +1066,18 @@ static void fmt_num(char *buf, size_t n, double si, double scale)
         if (strtod(buf, NULL) == y)
             break;
     }
+    /* a plain decimal reads better than 8.7e+02 when it is as exact */
+    if (strpbrk(buf, "eE") && fabs(y) >= 1e-3 && fabs(y) < 1e9) {
+        char alt[64];
+        for (int d = 0; d <= 12; d++) {
+            snprintf(alt, sizeof alt, "%.*f", d, y);
+            if (strtod(alt, NULL) == y) {
+                if (strlen(alt) < n)
+                    strcpy(buf, alt);
+                break;
+            }
+        }
+    }
     /* libconfig needs a '.' or an exponent to read a float */
     if (!strpbrk(buf, ".eE") && strlen(buf) + 3 < n)
         strcat(buf, ".0");

@@ -2,8 +2,10 @@
  * multi-objective optimization.  This file only dispatches subcommands. */
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "tui.h"
 
 typedef struct {
     const char *name;
@@ -12,6 +14,7 @@ typedef struct {
 } command_t;
 
 static const command_t commands[] = {
+    {"tui", NULL, "the terminal front end (also: shockopt with no arguments)"},
     {"eval", cli_eval, "evaluate one design: band forces, stresses, life, objectives"},
     {"curves", cli_curves, "force-velocity curve of a design on a fine grid (CSV)"},
     {"optimize", cli_optimize,
@@ -39,9 +42,17 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
+        /* `shockopt` alone: the TUI on the built-in case, when there is a terminal */
+        if (isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))
+            return tui_main(0, argv);
         usage(stdout);
         return EXIT_OK;
     }
+    if (!strcmp(argv[1], "tui"))
+        return tui_main(argc - 1, argv + 1);
+    if (argv[1][0] == '-' && strcmp(argv[1], "--help") && strcmp(argv[1], "-h") &&
+        strcmp(argv[1], "--version"))
+        return tui_main(argc, argv); /* shockopt --ascii, shockopt -c CASE, ... */
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         usage(stdout);
         return EXIT_OK;
@@ -51,7 +62,7 @@ int main(int argc, char **argv)
         return EXIT_OK;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name))
+        if (commands[i].run && !strcmp(argv[1], commands[i].name))
             return commands[i].run(argc - 1, argv + 1);
     fprintf(stderr, "shockopt: unknown command '%s'\n", argv[1]);
     usage(stderr);

@@ -26,3 +26,9 @@ if cmocka_dep.found()
 else
   error('cmocka not found: run share/bootstrap.sh (installs libcmocka-dev)')
 endif
+
+# End-to-end TUI tests in a private tmux server (TAP on stdout).
+bash = find_program('bash')
+test('tui', bash,
+  args : [files('tui/tui_test.sh'), shockopt.full_path(), meson.project_source_root()],
+  depends : shockopt, timeout : 600, is_parallel : false)

@@ -2,7 +2,8 @@
 """Sum the individual test cases of meson test logs and print 'N passed, N failed'.
 
 A cmocka executable counts its cases ("[  PASSED  ] n test(s)." and
-"[  FAILED  ] n test(s)"); any other meson test counts as one case.
+"[  FAILED  ] n test(s)"), a TAP script its "ok" / "not ok" lines; any other
+meson test counts as one case.
 A build whose log is missing counts as one failure."""
 import json, re, sys
 
@@ -20,6 +21,14 @@ for path in sys.argv[1:]:
         t = json.loads(line)
         out = (t.get("stdout", "") or "") + (t.get("stderr", "") or "")
         ok = t.get("result") in ("OK", "EXPECTEDFAIL")
+        tap_ok = len(re.findall(r"^ok \d+", out, re.M))
+        tap_bad = len(re.findall(r"^not ok \d+", out, re.M))
+        if tap_ok or tap_bad:  # a TAP script: count its cases
+            if not ok and tap_bad == 0:
+                tap_bad = 1
+            passed += tap_ok
+            failed += tap_bad
+            continue
         p = re.search(r"\[  PASSED  \] (\d+) test", out)
         f = re.search(r"\[  FAILED  \] (\d+) test", out)
         if p or f:

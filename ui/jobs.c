@@ -90,7 +90,7 @@ static void *psd_main(void *arg)
                 res->target = *vibration_target(vib);
         }
         if (!res->ok)
-            snprintf(res->error, sizeof res->error, "%s", e.msg);
+            snprintf(res->error, sizeof res->error, "%.511s", e.msg);
 
         pthread_mutex_lock(&j->lock);
         j->psd_done = *res;
@@ -197,9 +197,11 @@ static void publish(jobs_t *j, nsga2_t *s, const opt_progress_t *p, int m)
     o->progress = *p;
     o->m = m;
     o->n = n;
-    memcpy(o->x, x, sizeof(double) * (size_t)n * CASE_NVARS);
-    memcpy(o->f, f, sizeof(double) * (size_t)n * m);
-    memcpy(o->g, g, sizeof(double) * (size_t)n * DP_NCON);
+    if (n > 0) { /* an empty front has no arrays yet */
+        memcpy(o->x, x, sizeof(double) * (size_t)n * CASE_NVARS);
+        memcpy(o->f, f, sizeof(double) * (size_t)n * m);
+        memcpy(o->g, g, sizeof(double) * (size_t)n * DP_NCON);
+    }
     o->version++;
     pthread_mutex_unlock(&j->lock);
     wake(j);

@@ -1,0 +1,162 @@
+#!/bin/bash
+# End-to-end tests of the TUI: drive the real binary in a private tmux server
+# (-L, -f /dev/null, fixed size), poll the screen for text instead of sleeping.
+# Prints TAP.  usage: tui_test.sh SHOCKOPT_BINARY SOURCE_DIR
+set -u
+BIN=$1
+SRC=$2
+WORK=$(mktemp -d /tmp/shockopt_tui_XXXXXX)
+SOCK="shockopt-tui-$$"
+T="tmux -L $SOCK -f /dev/null"
+n=0
+fails=0
+cleanup() { $T kill-server 2>/dev/null; rm -rf "$WORK"; }
+trap cleanup EXIT
+
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+bad() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+screen() { $T capture-pane -p -t so 2>/dev/null; }
+# wait_for TEXT [SECONDS]: poll the screen every 50 ms
+wait_for() {
+    local deadline=$(( $(date +%s%N) + ${2:-10} * 1000000000 ))
+    while [ "$(date +%s%N)" -lt $deadline ]; do
+        screen | grep -qF -- "$1" && return 0
+        sleep 0.05
+    done
+    return 1
+}
+check() { # check NAME TEXT [SECONDS]
+    if wait_for "$2" "${3:-10}"; then ok "$1"; else bad "$1" "missing: $2" "$(screen | sed 's/^/| /')"; fi
+}
+keys() { $T send-keys -t so "$@"; }
+start() { # start ARGS...: a fresh session in WORK
+    $T kill-session -t so 2>/dev/null
+    $T new-session -d -s so -x 80 -y 24 -c "$WORK" \
+        "LANG=C.UTF-8 $BIN $* 2>>$WORK/stderr.log; echo EXITED \$? >> $WORK/exit.log; sleep 30"
+}
+
+: > "$WORK/stderr.log"
+start
+check "starts on the default case (#19)" "eps_DF  = 0.0013812"
+check "eps_PSD arrives from the background thread" "eps_PSD = 0.1"
+
+# change the rebound disc count: x4 from 4 to 5 discs
+keys j j j +
+check "rebound disc count 5: force table marks out-of-band cells" "220.9!"
+check "eps_DF follows the edit" "eps_DF  = 0.29334"
+keys u
+check "undo restores #19" "eps_DF  = 0.0013812"
+keys U
+check "redo" "eps_DF  = 0.29334"
+keys u
+wait_for "eps_DF  = 0.0013812"
+
+# bands: rebound row 1, max = 199 N -> #19's 199.5 N becomes out of band
+keys F3
+check "Bands screen" "tol %"
+keys l l l Enter
+check "band cell editor opens" "rebound row 1 max N: 220"
+keys BSpace BSpace BSpace 1 9 9 Enter
+check "edited band point becomes out of band" "199!"
+keys l Escape
+keys h h h h j Enter BSpace BSpace BSpace BSpace 0 . 1 Enter
+check "refused band input gets a message" "refused: velocities must increase"
+keys Escape
+
+# model parameters: a refused value names the allowed range
+keys F4
+check "Model screen" "bulk_modulus_Pa"
+keys Enter BSpace BSpace BSpace BSpace BSpace BSpace BSpace BSpace BSpace BSpace - 1 Enter
+check "invalid model value refused with its range" "allowed [1e+07, 1e+11] Pa"
+
+# a small optimization in the background
+keys F5
+check "Optimize screen" "NSGA-II settings"
+keys Enter 2 0 Enter j Enter 6 Enter
+check "settings edited" "generations  6"
+keys s
+check "progress advances" "optimizing gen" 20
+# the UI never blocks: a keystroke shows while the optimizer runs
+t0=$(date +%s%N)
+keys F1
+if wait_for "Keys (screen-specific" 5; then
+    ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+    if [ $ms -lt 1000 ]; then ok "keystroke during optimization shows in ${ms} ms"; else bad "keystroke took ${ms} ms"; fi
+else
+    bad "keystroke during optimization did not show"
+fi
+keys F5
+check "the optimization finishes" "generation limit after generation 6" 60
+keys F6
+check "the front appears on the Pareto screen" "   1 " 5
+check "ranked table" "ranked by Minkowski c=2"
+keys c
+check "Minkowski c changes live" "c=inf"
+keys Enter
+check "Enter loads the selected Pareto design" "Pareto design #1 loaded into Design"
+shown=$(screen | sed -n 's/.*eps_DF  = \([0-9.e+-]*\).*/\1/p' | head -1)
+
+# save, then the CLI evaluates the saved file to the same objectives
+keys S
+check "save prompt" "save case as: shockopt-case.cfg"
+keys Enter
+check "saved" "saved shockopt-case.cfg"
+cli=$($BIN eval -c "$WORK/shockopt-case.cfg" --no-psd --csv 2>/dev/null | sed -n 's/^objective,,,eps_df,\([^,]*\),.*/\1/p')
+if [ -n "$shown" ] && [ -n "$cli" ] && awk -v a="$shown" -v b="$cli" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-4 * (b < 0 ? -b : b) + 1e-12) }'; then
+    ok "eval -c of the saved file gives the screen's eps_DF ($shown vs $cli)"
+else
+    bad "saved file's eps_DF differs" "screen '$shown' cli '$cli'"
+fi
+
+# resize at any moment
+$T resize-window -t so -x 100 -y 30
+check "resize to 100x30" "shockopt Design"
+$T resize-window -t so -x 60 -y 20
+check "below 80x24: a notice, no garbage" "terminal too small: 60x20"
+$T resize-window -t so -x 80 -y 24
+check "and back to 80x24" "shockopt Design"
+if screen | grep -q "terminal too small"; then bad "stale notice after resize"; else ok "no stale text after resize"; fi
+
+# quitting with unsaved edits asks
+keys j +
+keys q
+check "quit with unsaved edits asks" "unsaved changes: quit anyway?"
+keys y
+if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then :; fi
+sleep 0.3
+if grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then ok "quits cleanly"; else bad "did not quit" "$(cat "$WORK/exit.log" 2>/dev/null)"; fi
+
+# --ascii: only ASCII bytes on every screen
+start --ascii --mono
+check "shockopt --ascii --mono starts" "eps_PSD = 0.1"
+nonascii=0
+for k in F2 F3 F4 F5 F6 F7 Tab Tab Tab F1; do
+    keys $k
+    sleep 0.3
+    if screen | LC_ALL=C grep -q '[^ -~]'; then nonascii=1; echo "# non-ASCII after $k"; fi
+done
+if [ $nonascii -eq 0 ]; then ok "--ascii screens contain only ASCII bytes"; else bad "--ascii screens contain non-ASCII bytes"; fi
+keys F7
+check "--ascii plots draw with glyphs" "*"
+keys q
+sleep 0.5
+
+# sanitizers (when the binary has them) found nothing in these sessions
+if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
+    bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
+else
+    ok "no sanitizer or leak report from the scripted sessions"
+fi
+# no ncurses outside ui/
+if grep -rlE "include <n?curses" "$SRC/model" "$SRC/opt" "$SRC/src" 2>/dev/null | grep -q .; then
+    bad "ncurses included outside ui/" "$(grep -rlE 'include <n?curses' "$SRC/model" "$SRC/opt" "$SRC/src")"
+else
+    ok "no ncurses call outside ui/"
+fi
+if [ $fails -ne 0 ]; then
+    echo "# stderr of the sessions:"
+    sed 's/^/#   /' "$WORK/stderr.log" | head -60
+    echo "# exit codes: $(cat "$WORK/exit.log" 2>/dev/null | tr '\n' ' ')"
+fi
+echo "1..$n"
+[ $fails -eq 0 ]
