@@ -16,6 +16,7 @@
 #include "enumerate.h"
 #include "nsga2.h"
 #include "pareto.h"
+#include "rank.h"
 #include "seeding.h"
 
 /* A signal handler can only reach static storage: the lock-free atomic it sets
@@ -474,26 +475,26 @@ cleanup:
 
 static void rank_usage(FILE *f)
 {
-    fprintf(f, "usage: shockopt rank PARETO.csv [-c CASE] [--c C] [--ref REF] [--no-normalize]\n"
-               "                     [--weights DISCS,THICKNESSES,LIFE]\n\n"
-               "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
-               "distance (eq. 10) with exponent C (1, 2, ... or inf) from REF (utopia, the name\n"
-               "of a design in the case, or objective values v1,v2[,v3]), optionally normalized\n"
-               "by the front's ideal-nadir range, plus the weighted customer preferences.\n"
-               "Defaults come from the case's preferences group.  Writes the ranked CSV to\n"
-               "stdout.\n");
+    fprintf(
+        f, "usage: shockopt rank PARETO.csv [-c CASE] [--c C] [--ref REF] [--no-normalize]\n"
+           "                     [--weights DISCS,THICKNESSES,LIFE] [--weighted-sum W1,W2[,W3]]\n\n"
+           "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
+           "distance (eq. 10) with exponent C (1, 2, ... or inf) from REF (utopia, the name\n"
+           "of a design in the case, or objective values v1,v2[,v3]), optionally normalized\n"
+           "by the front's ideal-nadir range, plus the weighted customer preferences.\n"
+           "Defaults come from the case's preferences group.  --weighted-sum ranks by the\n"
+           "weighted sum of the (normalized) objectives instead (eq. 2), the single-\n"
+           "objective scan the paper compares with.  Writes the ranked CSV to stdout.\n");
 }
 
 int cli_rank(int argc, char **argv)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"c", required_argument, NULL, 'C'},
-                                         {"ref", required_argument, NULL, 'r'},
-                                         {"no-normalize", no_argument, NULL, 'N'},
-                                         {"weights", required_argument, NULL, 'w'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
-    const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL;
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},    {"c", required_argument, NULL, 'C'},
+        {"ref", required_argument, NULL, 'r'},     {"no-normalize", no_argument, NULL, 'N'},
+        {"weights", required_argument, NULL, 'w'}, {"weighted-sum", required_argument, NULL, 'W'},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL, *wsum = NULL;
     int no_norm = 0, ch, rc;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
@@ -512,6 +513,9 @@ int cli_rank(int argc, char **argv)
             break;
         case 'w':
             weights = optarg;
+            break;
+        case 'W':
+            wsum = optarg;
             break;
         case 'h':
             rank_usage(stdout);
@@ -592,7 +596,37 @@ int cli_rank(int argc, char **argv)
     r.x = x;
     r.f = f;
     r.g = g;
-    dp_write_pareto(stdout, &r);
+    if (wsum) {
+        /* eq. 2: the weighted sum replaces the distance; no preference terms */
+        double w[3] = {0, 0, 0};
+        int k = sscanf(wsum, "%lf,%lf,%lf", &w[0], &w[1], &w[2]);
+        if (k != m || w[0] < 0 || w[1] < 0 || w[2] < 0) {
+            fprintf(stderr, "shockopt rank: --weighted-sum needs %d weights >= 0\n", m);
+            rc = EXIT_USAGE;
+            goto cleanup;
+        }
+        double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
+        rank_weighted_sum(f, n, m, w, r.normalize, s);
+        /* reuse the writer: the score is the weighted sum, P0 at the origin, c = 1 on
+         * weight-scaled objectives gives the same order, so write it directly */
+        int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
+        rank_order(s, n, order);
+        printf("rank,weighted_sum,x1,x2,x3,x4,x5,x6,%s\n",
+               m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s");
+        for (int a = 0; a < n; a++) {
+            int i = order[a];
+            printf("%d,%.10g", a + 1, s[i]);
+            for (int j = 0; j < CASE_NVARS; j++)
+                printf(",%d", (int)x[(size_t)i * CASE_NVARS + j] + 1);
+            for (int j = 0; j < m; j++)
+                printf(",%.17g", f[(size_t)i * m + j]);
+            putchar('\n');
+        }
+        free(s);
+        free(order);
+    } else {
+        dp_write_pareto(stdout, &r);
+    }
 cleanup:
     free(x);
     free(f);

@@ -208,9 +208,11 @@ static void pad_range(double *lo, double *hi)
     *hi += pad;
 }
 
+/* Monochrome plots draw every series with its own glyph (braille dots of
+ * different series would look alike without colour). */
 static plot_t *new_plot(const app_t *a, int w, int h)
 {
-    return plot_create(w, h, a->ascii ? PLOT_ASCII : PLOT_BRAILLE);
+    return plot_create(w, h, a->ascii || a->mono ? PLOT_ASCII : PLOT_BRAILLE);
 }
 
 static int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)

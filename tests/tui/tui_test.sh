@@ -62,6 +62,11 @@ keys l Escape
 keys h h h h j Enter BSpace BSpace BSpace BSpace 0 . 1 Enter
 check "refused band input gets a message" "refused: velocities must increase"
 keys Escape
+keys a
+check "a adds a band row" "rebound       7"
+keys d
+check "d deletes it again" "row deleted"
+if screen | grep -q "rebound       7"; then bad "row still there"; else ok "the band has 6 rows again"; fi
 
 # model parameters: a refused value names the allowed range
 keys F4
@@ -72,8 +77,15 @@ check "invalid model value refused with its range" "allowed [1e+07, 1e+11] Pa"
 # a small optimization in the background
 keys F5
 check "Optimize screen" "NSGA-II settings"
-keys Enter 2 0 Enter j Enter 6 Enter
-check "settings edited" "generations  6"
+keys Enter 2 0 Enter j Enter 5 0 0 Enter
+check "settings edited" "generations  500"
+# a long run, stopped from the keyboard
+keys s
+check "a long run starts" "optimizing gen" 20
+keys x
+check "x stops it and keeps what was found" "cancelled after generation" 30
+keys Enter 6 Enter
+check "generations set to 6" "generations  6"
 keys s
 check "progress advances" "optimizing gen" 20
 # the UI never blocks: a keystroke shows while the optimizer runs

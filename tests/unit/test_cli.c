@@ -389,7 +389,10 @@ static void optimize_outputs_and_threads(void **state)
     assert_non_null(strstr(r.err, "generation limit after generation 8"));
     done(&r);
     r = run("optimize --no-psd --pop 24 --gens 8 --threads 2 --out o2 && cmp o1/pareto.csv "
-            "o2/pareto.csv && cmp o1/evaluations.csv o2/evaluations.csv && head -1 o1/pareto.csv");
+            "o2/pareto.csv && cmp o1/evaluations.csv o2/evaluations.csv && %s optimize --no-psd "
+            "--pop 24 --gens 8 --threads 4 --out o4 2>/dev/null && cmp o1/pareto.csv o4/pareto.csv "
+            "&& cmp o1/evaluations.csv o4/evaluations.csv && head -1 o1/pareto.csv",
+            bin);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "rank,score,minkowski,x1,x2,x3,x4,x5,x6,"));
     done(&r);
@@ -433,6 +436,13 @@ static void enumerate_and_rank(void **state)
     assert_int_equal(sscanf(p, "1,%lf,%lf,", &score, &dist), 2);
     assert_close(score, dist, 1e-12, 0);
     assert_close(dist, 7.8285193519597245, 1e-9, 0);
+    done(&r);
+    /* the weighted sum (eq. 2): all weight on eps_DF puts #19's stack first */
+    r = run("rank en/pareto.csv -c small.cfg --weighted-sum 1,0 --no-normalize");
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "rank,weighted_sum,x1,", 21) == 0);
+    assert_non_null(strstr(r.out, "\n1,0.001381237788,"));
+    assert_non_null(strstr(r.out, ",1,1,3,4,1,1,0.0013812377882869"));
     done(&r);
     r = run("rank en/pareto.csv --ref 1,2,3,4");
     assert_int_equal(r.status, 2);
