@@ -1094,11 +1094,12 @@ static void put_string(FILE *f, const char *s)
     fputc('"', f);
 }
 
-static void write_field(FILE *f, const field_t *fd, const char *base, const char *indent)
+/* One value: in libconfig syntax (human = 0), or for people (human = 1: yes/no,
+ * inf, strings unescaped, array items comma-separated); never a unit. */
+static void put_value(FILE *f, const field_t *fd, const char *base, int human)
 {
     const void *src = base + fd->off;
     char num[64];
-    fprintf(f, "%s%s = ", indent, fd->key);
     switch (fd->type) {
     case FT_DOUBLE:
         fmt_num(num, sizeof num, *(const double *)src, fd->scale);
@@ -1106,7 +1107,7 @@ static void write_field(FILE *f, const field_t *fd, const char *base, const char
         break;
     case FT_NUM_OR_INF:
         if (isinf(*(const double *)src))
-            fputs("\"inf\"", f);
+            fputs(human ? "inf" : "\"inf\"", f);
         else {
             fmt_num(num, sizeof num, *(const double *)src, fd->scale);
             fputs(num, f);
@@ -1116,27 +1117,45 @@ static void write_field(FILE *f, const field_t *fd, const char *base, const char
         fprintf(f, "%d", *(const int *)src);
         break;
     case FT_BOOL:
-        fputs(*(const bool *)src ? "true" : "false", f);
+        fputs(*(const bool *)src ? (human ? "yes" : "true") : (human ? "no" : "false"), f);
         break;
     case FT_STRING:
-        put_string(f, (const char *)src);
+        if (human)
+            fprintf(f, "\"%s\"", (const char *)src);
+        else
+            put_string(f, (const char *)src);
         break;
     case FT_ENUM:
-        put_string(f, fd->names[*(const int *)src]);
+        if (human)
+            fputs(fd->names[*(const int *)src], f);
+        else
+            put_string(f, fd->names[*(const int *)src]);
         break;
     case FT_DARRAY: {
         int cnt = *(const int *)(base + fd->count_off);
-        fputc('[', f);
+        if (!human)
+            fputc('[', f);
         for (int i = 0; i < cnt; i++) {
             fmt_num(num, sizeof num, ((const double *)src)[i], fd->scale);
             fprintf(f, "%s%s", i ? ", " : "", num);
         }
-        fputc(']', f);
+        if (!human)
+            fputc(']', f);
         break;
     }
     }
-    fprintf(f, ";  # %s%s%s\n", fd->doc, fd->unit[0] && strcmp(fd->unit, "-") ? ", " : "",
-            fd->unit[0] && strcmp(fd->unit, "-") ? fd->unit : "");
+}
+
+static const char *unit_of(const field_t *fd)
+{
+    return strcmp(fd->unit, "-") ? fd->unit : "";
+}
+
+static void write_field(FILE *f, const field_t *fd, const char *base, const char *indent)
+{
+    fprintf(f, "%s%s = ", indent, fd->key);
+    put_value(f, fd, base, 0);
+    fprintf(f, ";  # %s%s%s\n", fd->doc, unit_of(fd)[0] ? ", " : "", unit_of(fd));
 }
 
 static void write_group(FILE *f, const group_t *g, const case_t *c, const char *name,
@@ -1276,47 +1295,6 @@ int case_io_save(const char *path, const case_t *c, err_t *e)
 
 /* ------------------------------------------------------------------- show */
 
-static void show_value(FILE *f, const field_t *fd, const char *base)
-{
-    const void *src = base + fd->off;
-    char num[64];
-    switch (fd->type) {
-    case FT_DOUBLE:
-        fmt_num(num, sizeof num, *(const double *)src, fd->scale);
-        fprintf(f, "%s %s", num, strcmp(fd->unit, "-") ? fd->unit : "");
-        break;
-    case FT_NUM_OR_INF:
-        if (isinf(*(const double *)src))
-            fprintf(f, "inf");
-        else {
-            fmt_num(num, sizeof num, *(const double *)src, fd->scale);
-            fputs(num, f);
-        }
-        break;
-    case FT_INT:
-        fprintf(f, "%d", *(const int *)src);
-        break;
-    case FT_BOOL:
-        fputs(*(const bool *)src ? "yes" : "no", f);
-        break;
-    case FT_STRING:
-        fprintf(f, "\"%s\"", (const char *)src);
-        break;
-    case FT_ENUM:
-        fputs(fd->names[*(const int *)src], f);
-        break;
-    case FT_DARRAY: {
-        int cnt = *(const int *)(base + fd->count_off);
-        for (int i = 0; i < cnt; i++) {
-            fmt_num(num, sizeof num, ((const double *)src)[i], fd->scale);
-            fprintf(f, "%s%s", i ? ", " : "", num);
-        }
-        fprintf(f, " %s", fd->unit);
-        break;
-    }
-    }
-}
-
 void case_io_show(FILE *f, const case_t *c)
 {
     for (int i = 0; i < LEN(groups); i++) {
@@ -1327,7 +1305,9 @@ void case_io_show(FILE *f, const case_t *c)
             FILE *m = fmemopen(line, sizeof line, "w");
             if (!m)
                 continue;
-            show_value(m, &g->f[j], (const char *)c + g->base);
+            put_value(m, &g->f[j], (const char *)c + g->base, 1);
+            if (g->f[j].type == FT_DOUBLE || g->f[j].type == FT_DARRAY)
+                fprintf(m, " %s", unit_of(&g->f[j]));
             fclose(m);
             fprintf(f, "  %-36s %-22s %s\n", g->f[j].key, line, g->f[j].doc);
         }
@@ -1447,15 +1427,8 @@ int case_io_field_format(const case_t *c, int i, char *buf, size_t n)
     FILE *m = fmemopen(buf, n, "w");
     if (!m)
         return -1;
-    show_value(m, f, base);
+    put_value(m, f, base, 1);
     fclose(m);
-    /* show_value appends the unit for numbers: the editor shows it apart */
-    size_t l = strlen(buf);
-    size_t u = strlen(f->unit);
-    if ((f->type == FT_DOUBLE) && l > u && !strcmp(buf + l - u, f->unit))
-        buf[l - u] = '\0';
-    for (l = strlen(buf); l > 0 && buf[l - 1] == ' '; l--)
-        buf[l - 1] = '\0';
     return 0;
 }
 
