@@ -533,6 +533,10 @@ static void draw_opt(app_t *a)
         if (i == a->sel[SCR_OPT])
             attroff(A_REVERSE);
     }
+    const optimizer_params_t *op = &a->c->optimizer;
+    mvprintw(8, 3, "stopping: generations above, stall %d gens (HV tol %g), time %s, evals %s",
+             op->stall_generations, op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
+             op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
     mvprintw(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
