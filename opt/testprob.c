@@ -105,8 +105,8 @@ int testprob_setup(const char *name, int nvar, int nobj, opt_problem_t *p)
 
 double testprob_front_hv(const char *name, int nobj)
 {
-    if (!strcmp(name, "zdt1"))
-        return 0.876667; /* 1.21 - 1/3 */
+    if (!strcmp(name, "zdt1") || !strcmp(name, "zdt4"))
+        return 0.876667; /* 1.21 - 1/3 (ZDT4 has ZDT1's front) */
     if (!strcmp(name, "zdt2"))
         return 0.543333; /* 1.21 - 2/3 */
     if (!strcmp(name, "dtlz2") && (nobj == 3 || nobj == 0))
