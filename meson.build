@@ -77,3 +77,4 @@ shockopt = executable('shockopt',
 
 subdir('tests')
 subdir('bench')
+install_man('share/shockopt.1')

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "damper_problem.h"
+#include "seeding.h"
 
 struct jobs {
     int wake_fd;
@@ -215,6 +216,7 @@ static void *opt_main(void *arg)
     const opt_settings_t *st = &j->opt_settings;
     vibration_t *vib = NULL;
     nsga2_t *s = NULL;
+    opt_memo_t *warm = NULL;
     err_t e = {0};
     char status[256] = "";
     if (st->with_psd && vibration_create(c, true, &vib, &e)) {
@@ -238,11 +240,19 @@ static void *opt_main(void *arg)
     o.max_evaluations = c->optimizer.max_evaluations;
     o.max_time = c->optimizer.max_time;
     o.cancel = &j->opt_cancel;
-    double initial[CASE_MAX_DESIGNS * CASE_NVARS];
-    for (int i = 0; i < c->n_designs; i++)
+    /* as `shockopt optimize`: the named designs, and with seed_weighted_sum the
+     * best designs of short weighted-sum runs, whose evaluations are reused */
+    double initial[(CASE_MAX_DESIGNS + OPT_MAX_OBJ + 1) * CASE_NVARS];
+    int ni = 0;
+    for (int i = 0; i < c->n_designs; i++, ni++)
         for (int v = 0; v < CASE_NVARS; v++)
-            initial[i * CASE_NVARS + v] = c->design[i].level[v] - 1;
-    o.n_initial = c->n_designs < o.population ? c->n_designs : o.population;
+            initial[ni * CASE_NVARS + v] = c->design[i].level[v] - 1;
+    if (c->optimizer.seed_weighted_sum && (warm = opt_memo_create(CASE_NVARS, p.nobj, DP_NCON))) {
+        int pop_ws = o.population / 4 > 8 ? o.population / 4 : 8;
+        ni += opt_weighted_sum_seeds(&p, &o, pop_ws, 5, initial + ni * CASE_NVARS, warm);
+        o.warm = warm;
+    }
+    o.n_initial = ni < o.population ? ni : o.population;
     o.initial = initial;
     if (nsga2_create(&p, &o, &s)) {
         snprintf(status, sizeof status, "cannot set up the optimizer");
@@ -263,6 +273,7 @@ done:
     pthread_mutex_unlock(&j->lock);
     wake(j);
     nsga2_free(s);
+    opt_memo_free(warm);
     vibration_free(vib);
     return NULL;
 }
