@@ -1,5 +1,6 @@
 /* shockopt — design a monotube shock absorber by simulation and
  * multi-objective optimization.  This file only dispatches subcommands. */
+#include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -41,6 +42,10 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* GSL's default error handler aborts the process; every GSL call here checks
+     * its status instead, so a failed solve fails one design, never the run.
+     * (A process-wide GSL setting, made once before any thread starts.) */
+    gsl_set_error_handler_off();
     if (argc < 2) {
         /* `shockopt` alone: the TUI on the built-in case, when there is a terminal */
         if (isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))
