@@ -401,8 +401,15 @@ static void draw_design(app_t *a)
             mvprintw(y++, x, "eps_PSD failed");
         else
             mvprintw(y++, x, "eps_PSD %c computing", "|/-\\"[a->spin % 4]);
-        mvprintw(y++, x, "sigma %.0f MPa (%s)", q->critical_stress * 1e-6,
-                 q->critical_valve == DIR_REBOUND ? "reb." : "comp.");
+        /* both valves at the highest stress velocity; the critical one marked */
+        int top = 0;
+        for (int i = 1; i < q->n_stress_v; i++)
+            if (a->c->objectives.stress_velocity[i] > a->c->objectives.stress_velocity[top])
+                top = i;
+        mvprintw(y++, x, "sigma %s%.0f/%s%.0f MPa", q->critical_valve == DIR_REBOUND ? "*r " : "r ",
+                 q->stress[DIR_REBOUND][top] * 1e-6,
+                 q->critical_valve == DIR_COMPRESSION ? "*c " : "c ",
+                 q->stress[DIR_COMPRESSION][top] * 1e-6);
         if (isinf(q->life))
             mvprintw(y++, x, "life: endurance");
         else
