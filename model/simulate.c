@@ -262,7 +262,7 @@ static double oil_mass(const sim_ctx_t *s, double pr, double pc, double x)
 /* Store one output sample from the state u at time t. */
 static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double *u)
 {
-    double du[S_RIG_N], fd = 0, acc = 0;
+    double du[S_RIG_N] = {0}, fd = 0, acc = 0; /* zeros if the state is not evaluable */
     r->t[k] = t;
     if (s->o->mode == SIM_DYNO) {
         double x, xd;

@@ -577,7 +577,7 @@ int cli_rank(int argc, char **argv)
         memset(r.p0, 0, sizeof r.p0);
     }
     if (cexp) {
-        char *end;
+        char *end = (char *)cexp; /* set by strtod unless "inf" */
         r.minkowski_c = !strcmp(cexp, "inf") ? INFINITY : strtod(cexp, &end);
         if (strcmp(cexp, "inf") && (*end || !(r.minkowski_c > 0))) {
             fprintf(stderr, "shockopt rank: --c must be > 0 or inf\n");
