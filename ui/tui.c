@@ -744,9 +744,13 @@ static void k_plots(app_t *a)
     go(a, SCR_PLOTS);
 }
 
+static int help_lines(void);
+
 static int rows_of(const app_t *a)
 {
     switch (a->screen) {
+    case SCR_HELP:
+        return help_lines() - (LINES - 6) + 1;
     case SCR_DESIGN:
         return CASE_NVARS;
     case SCR_BANDS:
@@ -1255,7 +1259,7 @@ static const keydef_t keys[] = {
     {'\t', "Tab", SCR_PLOTS, "next plot", k_right, NULL},
     {'+', "+", SCR_DESIGN, "next level of the selected variable", k_plus, NULL},
     {'-', "-", SCR_DESIGN, "previous level of the selected variable", k_minus, NULL},
-    {'\n', "Enter", -1, "edit the selected value / load the Pareto design", k_enter, "Edit"},
+    {'\n', "Enter", -1, "edit the selected value / load the Pareto design", k_enter, NULL},
     {KEY_ENTER, NULL, -1, NULL, k_enter, NULL},
     {'a', "a", SCR_BANDS, "add a band row after the cursor", k_add_row, NULL},
     {'d', "d", SCR_BANDS, "delete the band row", k_del_row, NULL},
@@ -1276,17 +1280,36 @@ static const keydef_t keys[] = {
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
+static int help_lines(void)
+{
+    int n = 0;
+    for (int i = 0; i < NKEYS; i++)
+        n += keys[i].name && keys[i].what;
+    return n;
+}
+
+/* The key table itself, scrolled with the cursor keys when it is taller than
+ * the terminal. */
 static void draw_help(app_t *a)
 {
-    mvprintw(2, 1, "Keys (screen-specific ones name their screen)");
-    int y = 3;
+    int rows = LINES - 6, n = help_lines(), top = a->sel[SCR_HELP];
+    if (top > n - rows)
+        top = n - rows > 0 ? n - rows : 0;
+    mvprintw(2, 1, "Keys (screen-specific ones name their screen)%s",
+             n > rows ? "   Up/Down scroll" : "");
+    int y = 3, line = 0;
     for (int i = 0; i < NKEYS && y < LINES - 3; i++) {
-        if (!keys[i].name || !keys[i].what)
+        if (!keys[i].name || !keys[i].what || line++ < top)
             continue;
-        mvprintw(y++, 3, "%-9s %-9s %s", keys[i].name,
-                 keys[i].screen < 0 ? "" : screen_name[keys[i].screen], keys[i].what);
+        mvprintw(y++, 3, "%-9s %-9s %.*s", keys[i].name,
+                 keys[i].screen < 0 ? "" : screen_name[keys[i].screen], COLS - 25, keys[i].what);
     }
-    (void)a;
+}
+
+/* Width of a key-bar item: key name, label, one space (htop style). */
+static int bar_width(const keydef_t *k)
+{
+    return (int)strcspn(k->name, " ") + (int)strlen(k->bar) + 1;
 }
 
 static void draw_keybar(app_t *a)
@@ -1297,16 +1320,14 @@ static void draw_keybar(app_t *a)
     for (int i = 0; i < NKEYS; i++) {
         if (!keys[i].bar)
             continue;
-        char k[8];
-        snprintf(k, sizeof k, "%.*s", (int)strcspn(keys[i].name, " "), keys[i].name);
-        if (x + (int)strlen(k) + (int)strlen(keys[i].bar) + 1 >= COLS)
+        if (x + bar_width(&keys[i]) > COLS)
             break;
-        mvprintw(y, x, "%s", k);
-        x += (int)strlen(k);
+        int kl = (int)strcspn(keys[i].name, " ");
+        mvprintw(y, x, "%.*s", kl, keys[i].name);
         attron(a->mono ? A_REVERSE : COLOR_PAIR(C_BAR));
-        mvprintw(y, x, "%-6s", keys[i].bar);
+        mvprintw(y, x + kl, "%s", keys[i].bar);
         attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_BAR));
-        x += 7;
+        x += bar_width(&keys[i]);
     }
 }
 
@@ -1410,7 +1431,7 @@ static void handle_key(app_t *a, int ch)
             for (int i = 0; i < NKEYS; i++) {
                 if (!keys[i].bar)
                     continue;
-                int w = (int)strcspn(keys[i].name, " ") + 7;
+                int w = bar_width(&keys[i]);
                 if (ev.x >= x && ev.x < x + w) {
                     keys[i].fn(a);
                     return;

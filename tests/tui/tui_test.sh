@@ -39,6 +39,12 @@ start() { # start ARGS...: a fresh session in WORK
 start
 check "starts on the default case (#19)" "eps_DF  = 0.0013812"
 check "eps_PSD arrives from the background thread" "eps_PSD = 0.1"
+check "the key bar fits 80 columns, Quit included" "qQuit"
+keys F1
+check "Help lists the key table" "help: this list (generated from the key table)"
+keys NPage
+check "Help scrolls to the rest of the table" "redo"
+keys F2
 
 # change the rebound disc count: x4 from 4 to 5 discs
 keys j j j +
