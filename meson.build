@@ -65,7 +65,9 @@ caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : in
   dependencies : [config_dep, model_dep, opt_dep])
 
 # ui/: the ncurses front end
-ui_lib = static_library('shockui', 'ui/tui.c', 'ui/jobs.c',
+ui_lib = static_library('shockui', 'ui/tui.c', 'ui/app.c', 'ui/keymap.c', 'ui/jobs.c',
+  'ui/screen_design.c', 'ui/screen_bands.c', 'ui/screen_model.c', 'ui/screen_opt.c',
+  'ui/screen_pareto.c', 'ui/screen_plots.c',
   include_directories : inc,
   dependencies : [ncurses_dep, caseio_dep, model_dep, opt_dep, plot_dep, thread_dep])
 

@@ -1,0 +1,200 @@
+#include <stdarg.h>
+
+#include <curses.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "damper.h"
+#include "damper_problem.h"
+
+const char *const screen_name[NSCR] = {"Help",     "Design", "Bands", "Model",
+                                       "Optimize", "Pareto", "Plots"};
+
+/* ------------------------------------------------------------ helpers */
+
+void say(app_t *a, bool bad, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(a->status, sizeof a->status, fmt, ap);
+    va_end(ap);
+    a->status_bad = bad;
+}
+
+void clear_stack(snap_t **s, int *n)
+{
+    for (int i = 0; i < *n; i++)
+        free(s[i]);
+    *n = 0;
+}
+
+static snap_t *snapshot(const app_t *a)
+{
+    snap_t *s = malloc(sizeof *s);
+    if (s) {
+        s->c = *a->c;
+        memcpy(s->level, a->level, sizeof s->level);
+    }
+    return s;
+}
+
+/* Before every change: remember the state for undo; a new change drops redo. */
+void push_undo(app_t *a)
+{
+    snap_t *s = snapshot(a);
+    if (!s)
+        return;
+    if (a->nundo == MAX_UNDO) {
+        free(a->undo[0]);
+        memmove(a->undo, a->undo + 1, sizeof(snap_t *) * (MAX_UNDO - 1));
+        a->nundo--;
+    }
+    a->undo[a->nundo++] = s;
+    clear_stack(a->redo, &a->nredo);
+    a->dirty = true;
+}
+
+/* Quasi-static verdict now; eps_PSD requested from the worker. */
+void evaluate(app_t *a)
+{
+    err_t e = {0};
+    a->qs_ok = case_design_from_levels(a->c, a->level, &a->d, &e) == SO_OK &&
+               evaluate_quasi_static(a->c, &a->d, &a->qs, &e) == SO_OK;
+    if (!a->qs_ok)
+        snprintf(a->qs_err, sizeof a->qs_err, "%.511s", e.msg);
+    a->psd_seq++;
+    a->psd_current = false;
+    if (a->qs_ok)
+        jobs_psd_request(a->jobs, a->c, &a->d, a->psd_seq);
+}
+
+void restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what)
+{
+    if (*nfrom == 0) {
+        say(a, true, "nothing to %s", what);
+        return;
+    }
+    snap_t *cur = snapshot(a);
+    snap_t *s = from[--*nfrom];
+    *a->c = s->c;
+    memcpy(a->level, s->level, sizeof a->level);
+    free(s);
+    if (cur && *nto < MAX_UNDO)
+        to[(*nto)++] = cur;
+    else
+        free(cur);
+    a->dirty = true;
+    evaluate(a);
+    say(a, false, "%s done", what);
+}
+
+void prompt(app_t *a, const char *label, const char *initial, edit_fn done)
+{
+    a->editing = true;
+    snprintf(a->edit_label, sizeof a->edit_label, "%.159s", label);
+    snprintf(a->edit, sizeof a->edit, "%.159s", initial);
+    a->edit_len = (int)strlen(a->edit);
+    a->edit_done = done;
+}
+
+int attr_series(const app_t *a, int s)
+{
+    if (a->mono)
+        return s == 1 ? A_BOLD : s == 3 ? A_UNDERLINE : 0;
+    return COLOR_PAIR(C_SERIES + s % 6);
+}
+
+int attr_bad(const app_t *a)
+{
+    return a->mono ? A_REVERSE | A_BOLD : COLOR_PAIR(C_BAD) | A_BOLD;
+}
+
+/* ------------------------------------------------------------ plots */
+
+void blit(app_t *a, plot_t *p, int y, int x)
+{
+    for (int r = 0; r < plot_height(p); r++) {
+        const char *s = plot_row(p, r);
+        move(y + r, x);
+        for (int c = 0; c < plot_width(p) && *s; c++) {
+            int len = ((unsigned char)*s & 0xE0) == 0xE0 ? 3 : 1;
+            int ser = plot_cell_series(p, r, c);
+            if (ser >= 0)
+                attron(attr_series(a, ser));
+            addnstr(s, len);
+            if (ser >= 0)
+                attroff(attr_series(a, ser));
+            s += len;
+        }
+    }
+}
+
+/* A range around [lo, hi] with a margin, never empty (one point, equal values). */
+void pad_range(double *lo, double *hi)
+{
+    double span = *hi - *lo, mag = fmax(fabs(*lo), fabs(*hi));
+    double pad = fmax(0.05 * span, fmax(0.02 * mag, 1e-12));
+    *lo -= pad;
+    *hi += pad;
+}
+
+/* Monochrome plots draw every series with its own glyph (braille dots of
+ * different series would look alike without colour). */
+plot_t *new_plot(const app_t *a, int w, int h)
+{
+    return plot_create(w, h, a->ascii || a->mono ? PLOT_ASCII : PLOT_BRAILLE);
+}
+
+int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)
+{
+    damper_t *dm = NULL;
+    if (damper_create(c, d, &dm, NULL))
+        return 0;
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        damper_point_t p;
+        double vi = -2.0 + 4.0 * i / (n - 1);
+        if (damper_quasi_static(dm, vi, &p, NULL))
+            continue;
+        v[k] = vi;
+        f[k++] = p.force;
+    }
+    damper_free(dm);
+    return k;
+}
+
+void rank_front(app_t *a)
+{
+    const opt_status_t *o = a->opt;
+    a->nrank = o->n;
+    if (o->n == 0)
+        return;
+    dp_results_t r = {0};
+    r.c = a->c;
+    r.m = o->m;
+    r.n = o->n;
+    r.x = o->x;
+    r.f = o->f;
+    r.g = o->g;
+    r.minkowski_c = a->mink == 0 ? 1.0 : a->mink == 1 ? 2.0 : INFINITY;
+    r.normalize = a->normalize;
+    memcpy(r.weight, a->weight, sizeof r.weight);
+    if (a->rank_vs_design && a->qs_ok) {
+        r.p0[0] = a->qs.eps_df;
+        r.p0[o->m - 1] = a->qs.eps_s;
+        if (o->m == 3)
+            r.p0[1] = a->psd_current && a->psd.ok ? a->psd.eps : 0.0;
+    }
+    dp_rank(&r, a->dist, a->score, a->order);
+    if (a->sel[SCR_PARETO] >= o->n)
+        a->sel[SCR_PARETO] = o->n - 1;
+}
+
+void load_design_of_case(app_t *a)
+{
+    int k = case_find_design(a->c, a->c->reference_design);
+    memcpy(a->level, a->c->design[k < 0 ? 0 : k].level, sizeof a->level);
+}

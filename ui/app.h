@@ -1,0 +1,123 @@
+/* app — the TUI's state (one struct, no globals) and the helpers its screens
+ * share.  Screens live in screen_*.c, keys in keymap.c, the loop in tui.c. */
+#ifndef SHOCKOPT_APP_H
+#define SHOCKOPT_APP_H
+
+#include <stdbool.h>
+
+#include "case.h"
+#include "evaluate.h"
+#include "jobs.h"
+#include "plot.h"
+
+enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, NSCR };
+extern const char *const screen_name[NSCR];
+enum { PLOT_FORCE, PLOT_PSD, PLOT_STRESS, PLOT_SN, NPLOTS };
+enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series from C_SERIES */
+#define MAX_UNDO 64
+#define MIN_W    80
+#define MIN_H    24
+
+typedef struct {
+    case_t c;
+    int level[CASE_NVARS];
+} snap_t;
+
+struct app;
+typedef void (*edit_fn)(struct app *a, const char *text);
+
+typedef struct app {
+    case_t *c;
+    char path[512];
+    bool dirty;
+    int level[CASE_NVARS];
+    design_t d;
+    eval_qs_t qs;
+    bool qs_ok;
+    char qs_err[512];
+    /* background */
+    int wake[2];
+    jobs_t *jobs;
+    long psd_seq, psd_seen;
+    psd_result_t psd;
+    bool psd_current;
+    opt_settings_t opt_set;
+    opt_status_t *opt;
+    long opt_seen;
+    /* Pareto ranking */
+    int nrank;
+    int order[JOBS_MAX_FRONT];
+    double dist[JOBS_MAX_FRONT], score[JOBS_MAX_FRONT];
+    int mink; /* 0: c = 1, 1: c = 2, 2: c = inf */
+    bool rank_vs_design, normalize;
+    double weight[3];
+    /* UI state */
+    int screen, sel[NSCR], col, top[NSCR], plot_kind;
+    bool editing;
+    char edit[160], edit_label[160];
+    int edit_len;
+    edit_fn edit_done;
+    bool asking_quit;
+    char status[512];
+    bool status_bad;
+    bool ascii, mono, mouse, quit;
+    int spin;
+    snap_t *undo[MAX_UNDO], *redo[MAX_UNDO];
+    int nundo, nredo;
+} app_t;
+
+/* app.c: status line, undo/redo, evaluation, prompts, drawing helpers */
+void say(app_t *a, bool bad, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void clear_stack(snap_t **s, int *n);
+void push_undo(app_t *a);
+void evaluate(app_t *a);
+void restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what);
+void prompt(app_t *a, const char *label, const char *initial, edit_fn done);
+int attr_series(const app_t *a, int s);
+int attr_bad(const app_t *a);
+void blit(app_t *a, plot_t *p, int y, int x);
+void pad_range(double *lo, double *hi);
+plot_t *new_plot(const app_t *a, int w, int h);
+int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n);
+void rank_front(app_t *a);
+void load_design_of_case(app_t *a);
+
+/* screens: draw, and the actions their keys call */
+void draw_design(app_t *a);
+void step_level(app_t *a, int d);
+void k_plus(app_t *a);
+void k_minus(app_t *a);
+void done_design(app_t *a, const char *t);
+extern const char *const var_label[CASE_NVARS];
+
+void draw_bands(app_t *a);
+band_row_t *band_at(app_t *a, int row, int *dir, int *idx);
+void done_band(app_t *a, const char *t);
+void k_add_row(app_t *a);
+void k_del_row(app_t *a);
+
+void draw_model(app_t *a);
+void done_model(app_t *a, const char *t);
+
+void draw_opt(app_t *a);
+void done_opt(app_t *a, const char *t);
+void k_start(app_t *a);
+void k_stop(app_t *a);
+extern const char *const opt_field[5];
+
+void draw_pareto(app_t *a);
+void k_mink(app_t *a);
+void k_ref(app_t *a);
+void k_norm(app_t *a);
+void k_weights(app_t *a);
+
+void draw_plots(app_t *a);
+
+/* keymap.c: the key table, help, key bar, input */
+void draw_help(app_t *a);
+void draw_keybar(app_t *a);
+void handle_key(app_t *a, int ch);
+void k_save(app_t *a);
+int rows_of(const app_t *a); /* rows of the current screen's list */
+
+#endif

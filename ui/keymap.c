@@ -1,0 +1,444 @@
+/* keymap — the key table (the Help screen is generated from it), the key bar,
+ * navigation and file actions, line editing. */
+#include <errno.h>
+#include <curses.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "case_io.h"
+#include "damper_problem.h"
+
+/* ------------------------------------------------------------ keys */
+
+typedef struct {
+    int key;
+    const char *name;
+    int screen; /* -1: every screen */
+    const char *what;
+    void (*fn)(app_t *a);
+    const char *bar; /* label in the key bar, or NULL */
+} keydef_t;
+
+static void go(app_t *a, int s)
+{
+    a->screen = s;
+    if (s == SCR_PARETO)
+        rank_front(a);
+}
+static void k_help(app_t *a)
+{
+    go(a, SCR_HELP);
+}
+static void k_design(app_t *a)
+{
+    go(a, SCR_DESIGN);
+}
+static void k_bands(app_t *a)
+{
+    go(a, SCR_BANDS);
+}
+static void k_model(app_t *a)
+{
+    go(a, SCR_MODEL);
+}
+static void k_opt(app_t *a)
+{
+    go(a, SCR_OPT);
+}
+static void k_pareto(app_t *a)
+{
+    go(a, SCR_PARETO);
+}
+static void k_plots(app_t *a)
+{
+    go(a, SCR_PLOTS);
+}
+
+static int help_lines(void);
+
+int rows_of(const app_t *a)
+{
+    switch (a->screen) {
+    case SCR_HELP:
+        return help_lines() - (LINES - 6) + 1;
+    case SCR_DESIGN:
+        return CASE_NVARS;
+    case SCR_BANDS:
+        return a->c->band[0].n + a->c->band[1].n;
+    case SCR_MODEL:
+        return case_io_field_count();
+    case SCR_OPT:
+        return 5;
+    case SCR_PARETO:
+        return a->nrank;
+    default:
+        return 0;
+    }
+}
+
+static void k_up(app_t *a)
+{
+    if (a->sel[a->screen] > 0)
+        a->sel[a->screen]--;
+}
+static void k_down(app_t *a)
+{
+    if (a->sel[a->screen] < rows_of(a) - 1)
+        a->sel[a->screen]++;
+}
+static void k_pgup(app_t *a)
+{
+    for (int i = 0; i < 10; i++)
+        k_up(a);
+}
+static void k_pgdn(app_t *a)
+{
+    for (int i = 0; i < 10; i++)
+        k_down(a);
+}
+
+static void k_left(app_t *a)
+{
+    if (a->screen == SCR_DESIGN)
+        k_minus(a);
+    else if (a->screen == SCR_BANDS && a->col > 0)
+        a->col--;
+    else if (a->screen == SCR_PLOTS)
+        a->plot_kind = (a->plot_kind + NPLOTS - 1) % NPLOTS;
+}
+static void k_right(app_t *a)
+{
+    if (a->screen == SCR_DESIGN)
+        k_plus(a);
+    else if (a->screen == SCR_BANDS && a->col < 4)
+        a->col++;
+    else if (a->screen == SCR_PLOTS)
+        a->plot_kind = (a->plot_kind + 1) % NPLOTS;
+}
+
+/* Design: a typed level number, or a value in the variable's unit. */
+static void k_enter(app_t *a)
+{
+    char init[64] = "", label[160];
+    switch (a->screen) {
+    case SCR_DESIGN:
+        snprintf(label, sizeof label, "%s: level 1..%d or value", var_label[a->sel[SCR_DESIGN]],
+                 a->c->levels[a->sel[SCR_DESIGN]].n);
+        prompt(a, label, "", done_design);
+        break;
+    case SCR_BANDS: {
+        int dir, idx;
+        band_row_t *b = band_at(a, a->sel[SCR_BANDS], &dir, &idx);
+        double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
+        static const char *const col[] = {"velocity m/s", "min N", "nominal N", "max N", "tol %"};
+        snprintf(init, sizeof init, "%.10g", v[a->col]);
+        snprintf(label, sizeof label, "%s row %d %s", direction_name((direction_t)dir), idx + 1,
+                 col[a->col]);
+        prompt(a, label, init, done_band);
+        break;
+    }
+    case SCR_MODEL: {
+        case_field_info_t info;
+        case_io_field_info(a->sel[SCR_MODEL], &info);
+        case_io_field_format(a->c, a->sel[SCR_MODEL], init, sizeof init);
+        snprintf(label, sizeof label, "%.40s.%.50s [%.60s]", info.group, info.key, info.range);
+        prompt(a, label, init, done_model);
+        break;
+    }
+    case SCR_OPT:
+        prompt(a, opt_field[a->sel[SCR_OPT]], "", done_opt);
+        break;
+    case SCR_PARETO: {
+        if (a->nrank == 0)
+            break;
+        const double *x = a->opt->x + (size_t)a->order[a->sel[SCR_PARETO]] * CASE_NVARS;
+        push_undo(a);
+        for (int j = 0; j < CASE_NVARS; j++)
+            a->level[j] = (int)x[j] + 1;
+        evaluate(a);
+        go(a, SCR_DESIGN);
+        say(a, false, "Pareto design #%d loaded into Design", a->sel[SCR_PARETO] + 1);
+        break;
+    }
+    default:
+        break;
+    }
+}
+
+static void k_undo(app_t *a)
+{
+    restore(a, a->undo, &a->nundo, a->redo, &a->nredo, "undo");
+}
+static void k_redo(app_t *a)
+{
+    restore(a, a->redo, &a->nredo, a->undo, &a->nundo, "redo");
+}
+
+static void done_save(app_t *a, const char *t)
+{
+    err_t e = {0};
+    /* the design on screen becomes the case's reference design */
+    case_t *c = malloc(sizeof *c);
+    *c = *a->c;
+    int k = case_find_design(c, "edited");
+    if (k < 0 && c->n_designs < CASE_MAX_DESIGNS)
+        k = c->n_designs++;
+    if (k >= 0) {
+        snprintf(c->design[k].name, sizeof c->design[k].name, "edited");
+        snprintf(c->design[k].note, sizeof c->design[k].note, "saved from the TUI");
+        memcpy(c->design[k].level, a->level, sizeof a->level);
+        snprintf(c->reference_design, sizeof c->reference_design, "edited");
+    }
+    if (case_io_save(t, c, &e)) {
+        say(a, true, "%s", e.msg);
+    } else {
+        *a->c = *c;
+        snprintf(a->path, sizeof a->path, "%.511s", t);
+        a->dirty = false;
+        say(a, false, "saved %s", t);
+    }
+    free(c);
+}
+void k_save(app_t *a)
+{
+    prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", done_save);
+}
+
+static void done_open(app_t *a, const char *t)
+{
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    if (case_io_load_file(t, c, &e)) {
+        say(a, true, "%s", e.msg);
+    } else {
+        push_undo(a);
+        *a->c = *c;
+        snprintf(a->path, sizeof a->path, "%.511s", t);
+        load_design_of_case(a);
+        evaluate(a);
+        a->dirty = false;
+        say(a, false, "opened %s", t);
+    }
+    free(c);
+}
+static void k_open(app_t *a)
+{
+    prompt(a, "open case file", a->path, done_open);
+}
+
+static int write_curves(FILE *f, const void *arg)
+{
+    const app_t *a = arg;
+    double v[201], F[201];
+    int n = force_curve(a->c, &a->d, v, F, 201);
+    fprintf(f, "velocity_m_per_s,force_N\n");
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%.6g,%.10g\n", v[i], F[i]);
+    return ferror(f) ? -1 : 0;
+}
+
+static void done_export(app_t *a, const char *dir)
+{
+    dp_results_t r = {0};
+    r.c = a->c;
+    r.m = a->opt->m ? a->opt->m : 2;
+    r.n = a->opt->n;
+    r.x = a->opt->x;
+    r.f = a->opt->f;
+    r.g = a->opt->g;
+    r.minkowski_c = a->mink == 0 ? 1.0 : a->mink == 1 ? 2.0 : INFINITY;
+    r.normalize = a->normalize;
+    memcpy(r.weight, a->weight, sizeof r.weight);
+    if (dp_write_atomic(dir, "curves.csv", write_curves, a) ||
+        (r.n > 0 && dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r)))
+        say(a, true, "%s: cannot write: %s", dir, strerror(errno));
+    else
+        say(a, false, "wrote %s/curves.csv%s", dir, r.n > 0 ? " and pareto.csv" : "");
+}
+static void k_export(app_t *a)
+{
+    prompt(a, "export CSV to directory", ".", done_export);
+}
+
+static void k_quit(app_t *a)
+{
+    if (a->dirty) {
+        a->asking_quit = true;
+        say(a, true, "unsaved changes: quit anyway? (y = quit, n = stay, s = save first)");
+    } else {
+        a->quit = true;
+    }
+}
+static void k_redraw(app_t *a)
+{
+    (void)a;
+    clearok(curscr, TRUE);
+}
+
+static const keydef_t keys[] = {
+    {KEY_F(1), "F1 ?", -1, "help: this list (generated from the key table)", k_help, "Help"},
+    {KEY_F(2), "F2 D", -1, "Design screen: the six design variables", k_design, "Design"},
+    {KEY_F(3), "F3 B", -1, "Bands screen: tolerance bands (Tables 4, 5)", k_bands, "Bands"},
+    {KEY_F(4), "F4 M", -1, "Model screen: the case's model parameters", k_model, "Model"},
+    {KEY_F(5), "F5 O", -1, "Optimize screen: settings, start and stop", k_opt, "Optim"},
+    {KEY_F(6), "F6 P", -1, "Pareto screen: projections and ranked table", k_pareto, "Pareto"},
+    {KEY_F(7), "F7 L", -1, "Plots screen: force, PSD, stress, s-N", k_plots, "Plots"},
+    {'?', NULL, -1, NULL, k_help, NULL},
+    {'D', NULL, -1, NULL, k_design, NULL},
+    {'B', NULL, -1, NULL, k_bands, NULL},
+    {'M', NULL, -1, NULL, k_model, NULL},
+    {'O', NULL, -1, NULL, k_opt, NULL},
+    {'P', NULL, -1, NULL, k_pareto, NULL},
+    {'L', NULL, -1, NULL, k_plots, NULL},
+    {KEY_UP, "Up k", -1, "move up", k_up, NULL},
+    {'k', NULL, -1, NULL, k_up, NULL},
+    {KEY_DOWN, "Down j", -1, "move down", k_down, NULL},
+    {'j', NULL, -1, NULL, k_down, NULL},
+    {KEY_PPAGE, "PgUp", -1, "page up", k_pgup, NULL},
+    {KEY_NPAGE, "PgDn", -1, "page down", k_pgdn, NULL},
+    {KEY_LEFT, "Left h", -1, "previous level / column / plot", k_left, NULL},
+    {'h', NULL, -1, NULL, k_left, NULL},
+    {KEY_RIGHT, "Right l", -1, "next level / column / plot", k_right, NULL},
+    {'l', NULL, -1, NULL, k_right, NULL},
+    {'\t', "Tab", SCR_PLOTS, "next plot", k_right, NULL},
+    {'+', "+", SCR_DESIGN, "next level of the selected variable", k_plus, NULL},
+    {'-', "-", SCR_DESIGN, "previous level of the selected variable", k_minus, NULL},
+    {'\n', "Enter", -1, "edit the selected value / load the Pareto design", k_enter, NULL},
+    {KEY_ENTER, NULL, -1, NULL, k_enter, NULL},
+    {'a', "a", SCR_BANDS, "add a band row after the cursor", k_add_row, NULL},
+    {'d', "d", SCR_BANDS, "delete the band row", k_del_row, NULL},
+    {'s', "s", SCR_OPT, "start the optimization (background threads)", k_start, NULL},
+    {'x', "x", SCR_OPT, "stop the optimization (keeps what was found)", k_stop, NULL},
+    {'c', "c", SCR_PARETO, "Minkowski c: 1, 2, inf", k_mink, NULL},
+    {'r', "r", SCR_PARETO, "reference point: utopia / the Design screen's design", k_ref, NULL},
+    {'n', "n", SCR_PARETO, "normalize objectives by the front's range: on / off", k_norm, NULL},
+    {'w', "w", SCR_PARETO, "preference weights (discs, thicknesses, life)", k_weights, NULL},
+    {'u', "u", -1, "undo", k_undo, "Undo"},
+    {'U', "U", -1, "redo", k_redo, NULL},
+    {'S', "S", -1, "save the case (atomic; the design becomes its reference)", k_save, "Save"},
+    {'R', "R", -1, "read (open) a case file", k_open, NULL},
+    {'E', "E", -1, "export curves.csv and pareto.csv", k_export, NULL},
+    {12, "^L", -1, "redraw the screen", k_redraw, NULL},
+    {'q', "q F10", -1, "quit (asks when there are unsaved edits)", k_quit, "Quit"},
+    {KEY_F(10), NULL, -1, NULL, k_quit, NULL},
+};
+#define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+
+static int help_lines(void)
+{
+    int n = 0;
+    for (int i = 0; i < NKEYS; i++)
+        n += keys[i].name && keys[i].what;
+    return n;
+}
+
+/* The key table itself, scrolled with the cursor keys when it is taller than
+ * the terminal. */
+void draw_help(app_t *a)
+{
+    int rows = LINES - 6, n = help_lines(), top = a->sel[SCR_HELP];
+    if (top > n - rows)
+        top = n - rows > 0 ? n - rows : 0;
+    mvprintw(2, 1, "Keys (screen-specific ones name their screen)%s",
+             n > rows ? "   Up/Down scroll" : "");
+    int y = 3, line = 0;
+    for (int i = 0; i < NKEYS && y < LINES - 3; i++) {
+        if (!keys[i].name || !keys[i].what || line++ < top)
+            continue;
+        mvprintw(y++, 3, "%-9s %-9s %.*s", keys[i].name,
+                 keys[i].screen < 0 ? "" : screen_name[keys[i].screen], COLS - 25, keys[i].what);
+    }
+}
+
+/* Width of a key-bar item: key name, label, one space (htop style). */
+static int bar_width(const keydef_t *k)
+{
+    return (int)strcspn(k->name, " ") + (int)strlen(k->bar) + 1;
+}
+
+void draw_keybar(app_t *a)
+{
+    int x = 0, y = LINES - 1;
+    move(y, 0);
+    clrtoeol();
+    for (int i = 0; i < NKEYS; i++) {
+        if (!keys[i].bar)
+            continue;
+        if (x + bar_width(&keys[i]) > COLS)
+            break;
+        int kl = (int)strcspn(keys[i].name, " ");
+        mvprintw(y, x, "%.*s", kl, keys[i].name);
+        attron(a->mono ? A_REVERSE : COLOR_PAIR(C_BAR));
+        mvprintw(y, x + kl, "%s", keys[i].bar);
+        attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_BAR));
+        x += bar_width(&keys[i]);
+    }
+}
+
+static void edit_key(app_t *a, int ch)
+{
+    if (ch == 27) {
+        a->editing = false;
+        say(a, false, "cancelled");
+    } else if (ch == '\n' || ch == KEY_ENTER) {
+        a->editing = false;
+        a->status[0] = '\0';
+        if (a->edit_done)
+            a->edit_done(a, a->edit);
+    } else if (ch == KEY_BACKSPACE || ch == 127 || ch == 8) {
+        if (a->edit_len > 0)
+            a->edit[--a->edit_len] = '\0';
+    } else if (ch >= 32 && ch < 127 && a->edit_len < (int)sizeof a->edit - 1) {
+        a->edit[a->edit_len++] = (char)ch;
+        a->edit[a->edit_len] = '\0';
+    }
+}
+
+void handle_key(app_t *a, int ch)
+{
+    if (a->editing) {
+        edit_key(a, ch);
+        return;
+    }
+    if (a->asking_quit) {
+        a->asking_quit = false;
+        if (ch == 'y')
+            a->quit = true;
+        else if (ch == 's')
+            k_save(a);
+        else
+            say(a, false, "not quitting");
+        return;
+    }
+    if (ch == KEY_RESIZE)
+        return;
+    if (ch == KEY_MOUSE && a->mouse) {
+        MEVENT ev;
+        if (getmouse(&ev) == OK && ev.y == LINES - 1) {
+            int x = 0;
+            for (int i = 0; i < NKEYS; i++) {
+                if (!keys[i].bar)
+                    continue;
+                int w = bar_width(&keys[i]);
+                if (ev.x >= x && ev.x < x + w) {
+                    keys[i].fn(a);
+                    return;
+                }
+                x += w;
+            }
+        } else if (ev.y >= 3 && a->screen == SCR_DESIGN && ev.y < 3 + CASE_NVARS) {
+            a->sel[SCR_DESIGN] = ev.y - 3;
+        }
+        return;
+    }
+    for (int i = 0; i < NKEYS; i++)
+        if (keys[i].key == ch && (keys[i].screen < 0 || keys[i].screen == a->screen)) {
+            keys[i].fn(a);
+            return;
+        }
+}
+
+/* Results from the worker threads. */

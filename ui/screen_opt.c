@@ -1,0 +1,125 @@
+/* Optimize screen: settings, start, stop, live progress. */
+#include <curses.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+
+const char *const opt_field[5] = {"population", "generations", "seed", "threads", "objectives"};
+
+void draw_opt(app_t *a)
+{
+    mvprintw(2, 1, "NSGA-II settings");
+    for (int i = 0; i < 5; i++) {
+        char v[64];
+        switch (i) {
+        case 0:
+            snprintf(v, sizeof v, "%d", a->opt_set.population);
+            break;
+        case 1:
+            snprintf(v, sizeof v, "%d", a->opt_set.generations);
+            break;
+        case 2:
+            snprintf(v, sizeof v, "%lu", a->opt_set.seed);
+            break;
+        case 3:
+            snprintf(v, sizeof v, "%d%s", a->opt_set.threads, a->opt_set.threads ? "" : " (all)");
+            break;
+        default:
+            snprintf(v, sizeof v, "%s",
+                     a->opt_set.with_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
+            break;
+        }
+        if (i == a->sel[SCR_OPT])
+            attron(A_REVERSE);
+        mvprintw(3 + i, 3, "%-12s %-28s", opt_field[i], v);
+        if (i == a->sel[SCR_OPT])
+            attroff(A_REVERSE);
+    }
+    const optimizer_params_t *op = &a->c->optimizer;
+    mvprintw(8, 3, "stopping: generations above, stall %d gens (HV tol %g), time %s, evals %s",
+             op->stall_generations, op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
+             op->max_evaluations > 0 ? "limited" : "no limit");
+    const opt_status_t *o = a->opt;
+    const opt_progress_t *p = &o->progress;
+    mvprintw(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
+    mvprintw(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
+             p->evaluations, p->unique, o->n);
+    mvprintw(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
+    if (o->n > 0) {
+        plot_t *pl = new_plot(a, 60, LINES - 16);
+        if (pl) {
+            double x[JOBS_MAX_FRONT], y[JOBS_MAX_FRONT];
+            double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+            for (int i = 0; i < o->n; i++) {
+                x[i] = o->f[i * o->m];
+                y[i] = o->f[i * o->m + o->m - 1];
+                x0 = fmin(x0, x[i]);
+                x1 = fmax(x1, x[i]);
+                y0 = fmin(y0, y[i]);
+                y1 = fmax(y1, y[i]);
+            }
+            plot_set_title(pl, "front so far");
+            plot_set_labels(pl, "eps_DF", "eps_S");
+            pad_range(&x0, &x1);
+            pad_range(&y0, &y1);
+            plot_set_range(pl, x0, x1, y0, y1);
+            plot_series(pl, 0, "front", 'o');
+            plot_points(pl, 0, x, y, o->n);
+            plot_render(pl);
+            blit(a, pl, 13, 1);
+            plot_free(pl);
+        }
+    }
+}
+
+void done_opt(app_t *a, const char *t)
+{
+    int i = a->sel[SCR_OPT];
+    char *end;
+    long v = strtol(t, &end, 10);
+    static const long lo[] = {4, 1, 0, 0}, hi[] = {10000, 100000, 2147483647, 256};
+    if (i == 4) {
+        bool yes = !strcmp(t, "3") || !strcmp(t, "yes") || !strcmp(t, "psd");
+        bool no = !strcmp(t, "2") || !strcmp(t, "no");
+        if (!yes && !no) {
+            say(a, true, "objectives: 3 (with eps_PSD) or 2 (quasi-static only)");
+            return;
+        }
+        a->opt_set.with_psd = yes;
+        return;
+    }
+    if (end == t || *end || v < lo[i] || v > hi[i]) {
+        say(a, true, "%s: '%s' refused: allowed %ld..%ld", opt_field[i], t, lo[i], hi[i]);
+        return;
+    }
+    if (i == 0)
+        a->opt_set.population = (int)v;
+    else if (i == 1)
+        a->opt_set.generations = (int)v;
+    else if (i == 2)
+        a->opt_set.seed = (unsigned long)v;
+    else
+        a->opt_set.threads = (int)v;
+}
+
+void k_start(app_t *a)
+{
+    if (a->opt->running) {
+        say(a, true, "an optimization is already running (x stops it)");
+        return;
+    }
+    if (jobs_opt_start(a->jobs, a->c, &a->opt_set))
+        say(a, true, "cannot start the optimization");
+    else
+        say(a, false, "optimization started");
+    a->opt->running = true;
+}
+
+void k_stop(app_t *a)
+{
+    jobs_opt_stop(a->jobs);
+    say(a, false, "stopping after the designs in evaluation");
+}

@@ -1,0 +1,111 @@
+/* Pareto screen: three projections and the ranked table. */
+#include <curses.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+
+void draw_pareto(app_t *a)
+{
+    const opt_status_t *o = a->opt;
+    if (o->n == 0) {
+        mvprintw(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
+        return;
+    }
+    int m = o->m, sel = a->order[a->sel[SCR_PARETO] < 0 ? 0 : a->sel[SCR_PARETO]];
+    static const char *const name3[3] = {"eps_DF", "eps_PSD", "eps_S"};
+    static const char *const name2[2] = {"eps_DF", "eps_S"};
+    const char *const *nm = m == 3 ? name3 : name2;
+    int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}}, np = m == 3 ? 3 : 1;
+    int w = np == 3 ? 26 : 60, h = 10;
+    for (int k = 0; k < np; k++) {
+        plot_t *pl = new_plot(a, w, h);
+        if (!pl)
+            continue;
+        int i0 = pairs[k][0], i1 = m == 3 ? pairs[k][1] : 1, third = 3 - i0 - i1;
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, zmid = 0;
+        double zs[JOBS_MAX_FRONT];
+        for (int i = 0; i < o->n; i++) {
+            x0 = fmin(x0, o->f[i * m + i0]);
+            x1 = fmax(x1, o->f[i * m + i0]);
+            y0 = fmin(y0, o->f[i * m + i1]);
+            y1 = fmax(y1, o->f[i * m + i1]);
+            zs[i] = m == 3 ? o->f[i * m + third] : 0;
+            zmid += zs[i] / o->n;
+        }
+        plot_set_labels(pl, nm[i0], nm[i1]);
+        pad_range(&x0, &x1);
+        pad_range(&y0, &y1);
+        plot_set_range(pl, x0, x1, y0, y1);
+        /* the third objective as colour and glyph: below or above its mean */
+        plot_series(pl, 0, m == 3 ? "low" : "", 'o');
+        plot_series(pl, 1, m == 3 ? "high" : "", 'x');
+        for (int i = 0; i < o->n; i++) {
+            double px = o->f[i * m + i0], py = o->f[i * m + i1];
+            plot_points(pl, zs[i] <= zmid ? 0 : 1, &px, &py, 1);
+        }
+        plot_mark(pl, 2, o->f[sel * m + i0], o->f[sel * m + i1], '@');
+        plot_render(pl);
+        blit(a, pl, 2, 1 + k * (w + 1));
+        plot_free(pl);
+    }
+    static const char *const cname[3] = {"1", "2", "inf"};
+    mvprintw(12, 1, "ranked by Minkowski c=%s from %s, %snormalized, preference weights %g/%g/%g",
+             cname[a->mink], a->rank_vs_design ? "the Design" : "utopia",
+             a->normalize ? "" : "not ", a->weight[0], a->weight[1], a->weight[2]);
+    mvprintw(13, 1, "rank  score   dist  levels         %s",
+             m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
+    int h2 = LINES - 17, *top = &a->top[SCR_PARETO];
+    if (a->sel[SCR_PARETO] < *top)
+        *top = a->sel[SCR_PARETO];
+    if (a->sel[SCR_PARETO] >= *top + h2)
+        *top = a->sel[SCR_PARETO] - h2 + 1;
+    for (int r = *top, y = 14; r < a->nrank && y < LINES - 3; r++, y++) {
+        int i = a->order[r];
+        const double *x = o->x + (size_t)i * CASE_NVARS;
+        if (r == a->sel[SCR_PARETO])
+            attron(A_REVERSE);
+        mvprintw(y, 1, "%4d %6.3f %6.3f  %d %d %d %d %d %d  ", r + 1, a->score[i], a->dist[i],
+                 (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1,
+                 (int)x[5] + 1);
+        for (int j = 0; j < m; j++)
+            printw(" %8.4g", o->f[i * m + j]);
+        if (r == a->sel[SCR_PARETO])
+            attroff(A_REVERSE);
+    }
+}
+
+void k_mink(app_t *a)
+{
+    a->mink = (a->mink + 1) % 3;
+    rank_front(a);
+}
+void k_ref(app_t *a)
+{
+    a->rank_vs_design = !a->rank_vs_design;
+    rank_front(a);
+}
+void k_norm(app_t *a)
+{
+    a->normalize = !a->normalize;
+    rank_front(a);
+}
+
+void done_weights(app_t *a, const char *t)
+{
+    double w[3];
+    if (sscanf(t, "%lf,%lf,%lf", &w[0], &w[1], &w[2]) != 3 || w[0] < 0 || w[1] < 0 || w[2] < 0) {
+        say(a, true, "weights: three numbers >= 0, e.g. 1,1,1");
+        return;
+    }
+    memcpy(a->weight, w, sizeof w);
+    rank_front(a);
+}
+void k_weights(app_t *a)
+{
+    char init[64];
+    snprintf(init, sizeof init, "%g,%g,%g", a->weight[0], a->weight[1], a->weight[2]);
+    prompt(a, "preference weights: discs,thicknesses,life", init, done_weights);
+}
