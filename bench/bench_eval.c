@@ -9,6 +9,7 @@
 
 #include "case_io.h"
 #include "evaluate.h"
+#include "valve_net.h"
 
 static double now(void)
 {
@@ -61,6 +62,22 @@ int main(int argc, char **argv)
            t_full[runs / 10] * 1e6, t_full[runs * 9 / 10] * 1e6);
     printf("  evaluate (reused):  median %8.1f us  (baseline)\n", mr * 1e6);
     printf("  ratio create+evaluate / baseline: %.3f\n", mf / mr);
+    /* the valve look-up table each rig simulation builds (MODEL.md §4) */
+    valve_net_t *net = NULL;
+    valve_net_create(c, &d, &net, NULL);
+    double *t_lut = malloc(sizeof(double) * 50);
+    for (int i = 0; i < 50; i++) {
+        valve_lut_t *l = NULL;
+        double t0 = now();
+        valve_lut_create(net, c->solver.lut_points, 400e5, &l, NULL);
+        t_lut[i] = now() - t0;
+        valve_lut_free(l);
+    }
+    qsort(t_lut, 50, sizeof(double), cmp);
+    printf("  valve look-up table (%d points x 2 directions): median %.2f ms\n",
+           c->solver.lut_points, t_lut[25] * 1e3);
+    free(t_lut);
+    valve_net_free(net);
     printf("  (checksum %.6g)\n", sink / runs);
     damper_free(dm);
     free(t_full);
