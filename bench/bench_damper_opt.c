@@ -55,7 +55,8 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--seed") && i + 1 < argc)
             seed = strtoull(argv[++i], NULL, 10);
         else {
-            fprintf(stderr, "usage: bench_damper_opt [--exact FILE] [--pop N] [--gens N] [--seed S]\n");
+            fprintf(stderr,
+                    "usage: bench_damper_opt [--exact FILE] [--pop N] [--gens N] [--seed S]\n");
             return 2;
         }
     }

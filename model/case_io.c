@@ -287,7 +287,7 @@ static const field_t constraint_fields[] = {
 };
 
 static const field_t optimizer_fields[] = {
-    INT("population", optimizer_params_t, population, 4, 100000, "population size"),
+    INT("population", optimizer_params_t, population, 4, 5000, "population size"),
     INT("generations", optimizer_params_t, generations, 1, 1000000, "generation limit"),
     INT("seed", optimizer_params_t, seed, 0, 2147483647, "random seed"),
     INT("threads", optimizer_params_t, threads, 0, 1024, "worker threads (0 = all cores)"),

@@ -77,7 +77,8 @@ const char *nsga2_stop_name(nsga2_stop_t r)
 int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out)
 {
     if (p->nvar < 1 || p->nvar > OPT_MAX_VARS || p->nobj < 1 || p->nobj > OPT_MAX_OBJ ||
-        p->ncon < 0 || p->ncon > OPT_MAX_CON || o->population < 4 || o->generations < 0)
+        p->ncon < 0 || p->ncon > OPT_MAX_CON || o->population < 4 ||
+        o->population > NSGA2_MAX_POPULATION || o->generations < 0)
         return -1;
     nsga2_t *s = calloc(1, sizeof *s);
     if (!s)
@@ -219,7 +220,7 @@ static void archive_add(nsga2_t *s, const double *x, const double *f, const doub
 /* Evaluate n designs through the memo and the pool.  Returns 1 if cancelled. */
 static int evaluate(nsga2_t *s, int n, const double *x, double *f, double *g, int *st, double *cv)
 {
-    int *miss = malloc(sizeof(int) * (size_t)n), *src = malloc(sizeof(int) * (size_t)n);
+    int *src = malloc(sizeof(int) * (size_t)n); /* where design i's result comes from */
     double *mx = calloc((size_t)n * s->nv, sizeof(double));
     double *mf = malloc(sizeof(double) * (size_t)n * s->m);
     double *mg = malloc(sizeof(double) * (size_t)n * (s->nc ? s->nc : 1));
@@ -243,7 +244,6 @@ static int evaluate(nsga2_t *s, int n, const double *x, double *f, double *g, in
                 continue;
         }
         memcpy(mx + (size_t)nm * s->nv, xi, sizeof(double) * s->nv);
-        miss[nm] = i;
         src[i] = nm++;
     }
     opt_pool_evaluate(s->pool, &s->p, nm, mx, mf, mg, ms, s->o.cancel);
@@ -288,7 +288,6 @@ static int evaluate(nsga2_t *s, int n, const double *x, double *f, double *g, in
             continue;
         archive_add(s, mx + (size_t)j * s->nv, mf + (size_t)j * s->m, mg + (size_t)j * s->nc);
     }
-    free(miss);
     free(src);
     free(mx);
     free(mf);

@@ -38,6 +38,9 @@ typedef enum {
     NSGA2_FAILED
 } nsga2_stop_t;
 
+/* Non-dominated sorting keeps a 2N x 2N dominance table: N is bounded. */
+#define NSGA2_MAX_POPULATION 5000
+
 typedef struct {
     int population, generations;
     uint64_t seed;

@@ -30,8 +30,13 @@ int pareto_sort(const double *f, const double *cv, int n, int m, int *rank)
     int *ndom = calloc((size_t)n, sizeof(int));
     int *front = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
     int nf = 0;
-    if (!count || !dominated || !ndom || !front)
+    if (!count || !dominated || !ndom || !front) {
+        /* out of memory: one front, so callers still get defined ranks */
+        for (int i = 0; i < n; i++)
+            rank[i] = 0;
+        nf = n > 0;
         goto cleanup;
+    }
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++) {
             int c = pareto_compare(f + (size_t)i * m, cv ? cv[i] : 0, f + (size_t)j * m,
@@ -78,7 +83,6 @@ cleanup:
 void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist)
 {
     int *ord = malloc(sizeof(int) * (size_t)(k > 0 ? k : 1));
-    int *pos = malloc(sizeof(int) * (size_t)(k > 0 ? k : 1));
     for (int a = 0; a < k; a++)
         dist[a] = 0.0;
     if (k <= 2) {
@@ -106,31 +110,57 @@ void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist
                     (f[(size_t)idx[ord[a + 1]] * m + j] - f[(size_t)idx[ord[a - 1]] * m + j]) /
                     (hi - lo);
     }
-    (void)pos;
 cleanup:
     free(ord);
-    free(pos);
 }
 
+typedef struct {
+    const double *f;
+    int m, idx;
+} row_t;
+
+/* lexicographic on the objectives, then index: deterministic, stable for ties */
+static int cmp_row(const void *a, const void *b)
+{
+    const row_t *p = a, *q = b;
+    for (int j = 0; j < p->m; j++)
+        if (p->f[j] != q->f[j])
+            return p->f[j] < q->f[j] ? -1 : 1;
+    return (p->idx > q->idx) - (p->idx < q->idx);
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* Sorted lexicographically, a point can only be dominated by one before it,
+ * and then by a member of the front kept so far: O(n log n + n |front|),
+ * not O(n^2), so a whole enumerated space filters quickly. */
 int pareto_filter(const double *f, const double *cv, int n, int m, int *out)
 {
-    int k = 0;
-    for (int i = 0; i < n; i++) {
-        if (cv && cv[i] > 0)
-            continue;
+    row_t *r = malloc(sizeof(row_t) * (size_t)(n > 0 ? n : 1));
+    if (!r)
+        return 0;
+    int nr = 0, k = 0;
+    for (int i = 0; i < n; i++)
+        if (!cv || cv[i] <= 0)
+            r[nr++] = (row_t){f + (size_t)i * m, m, i};
+    qsort(r, (size_t)nr, sizeof *r, cmp_row);
+    for (int a = 0; a < nr; a++) {
         int dominated = 0;
-        for (int j = 0; j < n && !dominated; j++) {
-            if (j == i || (cv && cv[j] > 0))
-                continue;
-            if (pareto_compare(f + (size_t)j * m, 0, f + (size_t)i * m, 0, m) > 0)
-                dominated = 1;
-            /* of identical points keep the first */
-            else if (j < i && !memcmp(f + (size_t)j * m, f + (size_t)i * m, sizeof(double) * m))
-                dominated = 1;
+        for (int b = 0; b < k && !dominated; b++) {
+            const double *fb = f + (size_t)out[b] * m;
+            /* of identical points the first (lowest index) is kept */
+            dominated = pareto_compare(fb, 0, r[a].f, 0, m) > 0 ||
+                        !memcmp(fb, r[a].f, sizeof(double) * (size_t)m);
         }
         if (!dominated)
-            out[k++] = i;
+            out[k++] = r[a].idx;
     }
+    free(r);
+    qsort(out, (size_t)k, sizeof(int), cmp_int); /* in index order, as given */
     return k;
 }
 

@@ -174,14 +174,11 @@ int cli_fit(int argc, char **argv)
            direction_name((direction_t)dir), label, target, r->iterations, r->stop_reason);
     static const double to_file[FIT_NPARAMS] = {1e3, 1e3, 1e6, 1e6};
     static const char *const units[FIT_NPARAMS] = {"mm", "mm", "mm^2", "mm^2"};
-    const double *before = &r->before.outer_radius, *after = &r->after.outer_radius;
-    (void)before;
     for (int k = 0; k < FIT_NPARAMS; k++) {
         const double vb[] = {r->before.outer_radius, r->before.preload, r->before.bleed_area,
                              r->before.port_area};
         const double va[] = {r->after.outer_radius, r->after.preload, r->after.bleed_area,
                              r->after.port_area};
-        (void)after;
         printf("  %-13s %-5s %12.6g -> %12.6g %s\n", fit_param_names[k],
                p->use[k] ? "free" : "fixed", vb[k] * to_file[k], va[k] * to_file[k], units[k]);
     }

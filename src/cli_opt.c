@@ -212,8 +212,9 @@ int cli_optimize(int argc, char **argv)
         fprintf(stderr, "shockopt optimize: unexpected argument '%s'\n", argv[optind]);
         return EXIT_USAGE;
     }
-    if (pop >= 0 && pop < 4) {
-        fprintf(stderr, "shockopt optimize: --pop must be at least 4\n");
+    if (pop >= 0 && (pop < 4 || pop > 5000)) {
+        /* non-dominated sorting keeps a 2N x 2N dominance table */
+        fprintf(stderr, "shockopt optimize: --pop must be in 4..5000\n");
         return EXIT_USAGE;
     }
     if (resume)

@@ -80,7 +80,7 @@ void done_opt(app_t *a, const char *t)
     int i = a->sel[SCR_OPT];
     char *end;
     long v = strtol(t, &end, 10);
-    static const long lo[] = {4, 1, 0, 0}, hi[] = {10000, 100000, 2147483647, 256};
+    static const long lo[] = {4, 1, 0, 0}, hi[] = {5000, 100000, 2147483647, 256};
     if (i == 4) {
         bool yes = !strcmp(t, "3") || !strcmp(t, "yes") || !strcmp(t, "psd");
         bool no = !strcmp(t, "2") || !strcmp(t, "no");

@@ -142,6 +142,36 @@ static void igd_plus_and_filter(void **state)
     assert_int_equal(out[1], 1);
 }
 
+/* the sorted filter against the O(n^2) definition, ties and constraints included */
+static void filter_vs_brute(void **state)
+{
+    (void)state;
+    opt_rng_t r;
+    opt_rng_seed(&r, 9, 0, 0);
+    for (int trial = 0; trial < 30; trial++) {
+        int m = 2 + trial % 2, n = 1 + opt_rng_int(&r, 60);
+        double f[3 * 60], cv[60];
+        for (int i = 0; i < n * m; i++)
+            f[i] = floor(opt_rng_uniform(&r) * 5); /* many ties */
+        for (int i = 0; i < n; i++)
+            cv[i] = opt_rng_uniform(&r) < 0.2 ? 1.0 : 0.0;
+        int got[60], ng = pareto_filter(f, cv, n, m, got), want[60], nw = 0;
+        for (int i = 0; i < n; i++) {
+            if (cv[i] > 0)
+                continue;
+            int dom = 0;
+            for (int j = 0; j < n && !dom; j++)
+                dom = cv[j] <= 0 && j != i &&
+                      (pareto_compare(f + j * m, 0, f + i * m, 0, m) > 0 ||
+                       (j < i && !memcmp(f + j * m, f + i * m, sizeof(double) * m)));
+            if (!dom)
+                want[nw++] = i;
+        }
+        assert_int_equal(ng, nw);
+        assert_memory_equal(got, want, sizeof(int) * (size_t)nw);
+    }
+}
+
 static void minkowski_eq10(void **state)
 {
     (void)state;
@@ -452,6 +482,7 @@ int main(void)
         cmocka_unit_test(hypervolume_closed_forms),
         cmocka_unit_test(hypervolume_random_vs_brute),
         cmocka_unit_test(igd_plus_and_filter),
+        cmocka_unit_test(filter_vs_brute),
         cmocka_unit_test(minkowski_eq10),
         cmocka_unit_test(zdt1_quality),
         cmocka_unit_test(dtlz2_quality),
