@@ -545,16 +545,7 @@ static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *
         return rc;
     void *dst = base + f->off;
     switch (f->type) {
-    case FT_DOUBLE: {
-        if ((rc = need_type(x, s, is_number(s), "a number")))
-            return rc;
-        double v = num_value(s);
-        if ((rc = check_range(x, s, f, v)))
-            return rc;
-        *(double *)dst = v * f->scale;
-        return SO_OK;
-    }
-    case FT_NUM_OR_INF: {
+    case FT_NUM_OR_INF:
         if (config_setting_type(s) == CONFIG_TYPE_STRING) {
             const char *t = config_setting_get_string(s);
             if (strcmp(t, "inf") != 0)
@@ -562,7 +553,11 @@ static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *
             *(double *)dst = INFINITY;
             return SO_OK;
         }
-        if ((rc = need_type(x, s, is_number(s), "a number or \"inf\"")))
+        /* otherwise a number like any other */
+        __attribute__((fallthrough));
+    case FT_DOUBLE: {
+        if ((rc = need_type(x, s, is_number(s),
+                            f->type == FT_NUM_OR_INF ? "a number or \"inf\"" : "a number")))
             return rc;
         double v = num_value(s);
         if ((rc = check_range(x, s, f, v)))

@@ -10,6 +10,7 @@
 #include "case_io.h"
 #include "evaluate.h"
 #include "rank.h"
+#include "seeding.h"
 
 static int design_of(const case_t *c, const double *x, design_t *d)
 {
@@ -61,6 +62,43 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
         p->levels[j] = c->levels[j].n;
     p->eval = damper_eval;
     p->ctx = dp;
+}
+
+void dp_nsga2_options(const case_t *c, nsga2_options_t *o)
+{
+    const optimizer_params_t *op = &c->optimizer;
+    nsga2_default_options(o);
+    o->population = op->population;
+    o->generations = op->generations;
+    o->seed = (uint64_t)op->seed;
+    o->threads = op->threads;
+    o->pareto_fraction = op->pareto_fraction;
+    o->crossover_fraction = op->crossover_fraction;
+    o->mutation_rate = op->mutation_rate;
+    o->max_evaluations = op->max_evaluations;
+    o->max_time = op->max_time;
+    o->stall_generations = op->stall_generations;
+    o->hv_tolerance = op->hv_tolerance;
+}
+
+void dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_options_t *o,
+                           double *initial, opt_memo_t **warm, int *seeded)
+{
+    int ni = 0;
+    for (int i = 0; i < c->n_designs; i++, ni++)
+        for (int j = 0; j < CASE_NVARS; j++)
+            initial[ni * CASE_NVARS + j] = c->design[i].level[j] - 1;
+    *warm = NULL;
+    *seeded = 0;
+    if (c->optimizer.seed_weighted_sum &&
+        (*warm = opt_memo_create(CASE_NVARS, p->nobj, DP_NCON)) != NULL) {
+        int pop_ws = o->population / 4 > 8 ? o->population / 4 : 8;
+        *seeded = opt_weighted_sum_seeds(p, o, pop_ws, 5, initial + ni * CASE_NVARS, *warm);
+        ni += *seeded;
+        o->warm = *warm;
+    }
+    o->n_initial = ni < o->population ? ni : o->population;
+    o->initial = initial;
 }
 
 int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e)

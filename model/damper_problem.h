@@ -8,6 +8,7 @@
 
 #include "case.h"
 #include "memo.h"
+#include "nsga2.h"
 #include "problem.h"
 #include "vibration.h"
 
@@ -25,6 +26,20 @@ typedef struct {
 /* Objectives: eps_DF, [eps_PSD,] eps_S.  Variables: the six level indices (0-based). */
 void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
                           opt_problem_t *p);
+
+/* NSGA-II options from the case's optimizer group (callers override what
+ * their command line or screen sets). */
+void dp_nsga2_options(const case_t *c, nsga2_options_t *o);
+
+/* The first population (paper §4): the case's named designs and, with
+ * optimizer.seed_weighted_sum, the best designs of short weighted-sum runs.
+ * initial holds DP_MAX_INITIAL designs; *warm (free with opt_memo_free; NULL
+ * when there was no seeding) gets the seeding's evaluations for o->warm;
+ * *seeded the designs the weighted-sum runs added.  Sets o->initial,
+ * o->n_initial and o->warm. */
+#define DP_MAX_INITIAL (CASE_MAX_DESIGNS + OPT_MAX_OBJ + 1)
+void dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_options_t *o,
+                           double *initial, opt_memo_t **warm, int *seeded);
 
 /* A front to report. */
 typedef struct {

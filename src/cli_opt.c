@@ -17,7 +17,6 @@
 #include "nsga2.h"
 #include "pareto.h"
 #include "rank.h"
-#include "seeding.h"
 
 /* A signal handler can only reach static storage: the lock-free atomic it sets
  * is the run's cancel flag, read between designs and generations. */
@@ -226,49 +225,32 @@ int cli_optimize(int argc, char **argv)
     if ((rc = setup_run(case_path, out, no_psd, resume != NULL, &rs)))
         goto cleanup;
     const case_t *c = rs.c;
-    const optimizer_params_t *op = &c->optimizer;
     nsga2_options_t o;
-    nsga2_default_options(&o);
-    o.population = pop >= 0 ? (int)pop : op->population;
-    o.generations = gens >= 0 ? (int)gens : op->generations;
-    o.seed = (uint64_t)(seed >= 0 ? seed : op->seed);
-    o.threads = threads >= 0 ? (int)threads : op->threads;
-    o.pareto_fraction = op->pareto_fraction;
-    o.crossover_fraction = op->crossover_fraction;
-    o.mutation_rate = op->mutation_rate;
-    o.max_evaluations = op->max_evaluations;
-    o.max_time = op->max_time;
-    o.stall_generations = op->stall_generations;
-    o.hv_tolerance = op->hv_tolerance;
+    dp_nsga2_options(c, &o);
+    if (pop >= 0)
+        o.population = (int)pop;
+    if (gens >= 0)
+        o.generations = (int)gens;
+    if (seed >= 0)
+        o.seed = (uint64_t)seed;
+    if (threads >= 0)
+        o.threads = (int)threads;
     o.cancel = &cancel;
-    double initial[(CASE_MAX_DESIGNS + OPT_MAX_OBJ + 1) * CASE_NVARS];
+    double initial[DP_MAX_INITIAL * CASE_NVARS];
     progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
-    if (op->seed_weighted_sum && !resume) {
-        /* paper §4: the case's named designs and the best designs of short
-         * single-objective (weighted-sum) runs start the Pareto search */
-        int ni = 0;
-        for (int i = 0; i < c->n_designs; i++, ni++)
-            for (int j = 0; j < CASE_NVARS; j++)
-                initial[ni * CASE_NVARS + j] = c->design[i].level[j] - 1;
-        warm = opt_memo_create(CASE_NVARS, rs.prob.nobj, DP_NCON);
-        if (!warm) {
-            rc = EXIT_RUN;
-            goto cleanup;
-        }
+    if (!resume) { /* a resumed run has its population in the checkpoint */
+        int seeded;
         catch_signals(&cancel);
-        int pop_ws = o.population / 4 > 8 ? o.population / 4 : 8;
-        int ns = opt_weighted_sum_seeds(&rs.prob, &o, pop_ws, 5, initial + ni * CASE_NVARS, warm);
+        dp_initial_population(c, &rs.prob, &o, initial, &warm, &seeded);
         catch_signals(NULL);
-        char line[160];
-        snprintf(line, sizeof line, "weighted-sum seeding: %d designs from %d evaluations", ns,
-                 opt_memo_count(warm));
-        say(&pc, line);
-        if (pc.tty)
-            fputc('\n', stderr);
-        ni += ns;
-        o.n_initial = ni < o.population ? ni : o.population;
-        o.initial = initial;
-        o.warm = warm;
+        if (warm) {
+            char line[160];
+            snprintf(line, sizeof line, "weighted-sum seeding: %d designs from %d evaluations",
+                     seeded, opt_memo_count(warm));
+            say(&pc, line);
+            if (pc.tty)
+                fputc('\n', stderr);
+        }
     }
     o.progress = progress;
     o.progress_arg = &pc;

@@ -166,31 +166,37 @@ int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)
     return k;
 }
 
-void rank_front(app_t *a)
+void front_results(const app_t *a, dp_results_t *r)
 {
     const opt_status_t *o = a->opt;
-    a->nrank = o->n;
-    if (o->n == 0)
-        return;
-    dp_results_t r = {0};
-    r.c = a->c;
-    r.m = o->m;
-    r.n = o->n;
-    r.x = o->x;
-    r.f = o->f;
-    r.g = o->g;
-    r.minkowski_c = a->mink == 0 ? 1.0 : a->mink == 1 ? 2.0 : INFINITY;
-    r.normalize = a->normalize;
-    memcpy(r.weight, a->weight, sizeof r.weight);
+    memset(r, 0, sizeof *r);
+    r->c = a->c;
+    r->m = o->m ? o->m : 2;
+    r->n = o->n;
+    r->x = o->x;
+    r->f = o->f;
+    r->g = o->g;
+    r->minkowski_c = a->mink == 0 ? 1.0 : a->mink == 1 ? 2.0 : INFINITY;
+    r->normalize = a->normalize;
+    memcpy(r->weight, a->weight, sizeof r->weight);
     if (a->rank_vs_design && a->qs_ok) {
-        r.p0[0] = a->qs.eps_df;
-        r.p0[o->m - 1] = a->qs.eps_s;
-        if (o->m == 3)
-            r.p0[1] = a->psd_current && a->psd.ok ? a->psd.eps : 0.0;
+        r->p0[0] = a->qs.eps_df;
+        r->p0[r->m - 1] = a->qs.eps_s;
+        if (r->m == 3)
+            r->p0[1] = a->psd_current && a->psd.ok ? a->psd.eps : 0.0;
     }
+}
+
+void rank_front(app_t *a)
+{
+    a->nrank = a->opt->n;
+    if (a->nrank == 0)
+        return;
+    dp_results_t r;
+    front_results(a, &r);
     dp_rank(&r, a->dist, a->score, a->order);
-    if (a->sel[SCR_PARETO] >= o->n)
-        a->sel[SCR_PARETO] = o->n - 1;
+    if (a->sel[SCR_PARETO] >= a->nrank)
+        a->sel[SCR_PARETO] = a->nrank - 1;
 }
 
 void load_design_of_case(app_t *a)

@@ -6,6 +6,7 @@
 #include <stdbool.h>
 
 #include "case.h"
+#include "damper_problem.h"
 #include "evaluate.h"
 #include "jobs.h"
 #include "plot.h"
@@ -79,6 +80,8 @@ void blit(app_t *a, plot_t *p, int y, int x);
 void pad_range(double *lo, double *hi);
 plot_t *new_plot(const app_t *a, int w, int h);
 int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n);
+/* The front with the Pareto screen's ranking settings (c, reference, weights). */
+void front_results(const app_t *a, dp_results_t *r);
 void rank_front(app_t *a);
 void load_design_of_case(app_t *a);
 

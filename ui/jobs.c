@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include "damper_problem.h"
-#include "seeding.h"
 
 struct jobs {
     int wake_fd;
@@ -227,33 +226,16 @@ static void *opt_main(void *arg)
     opt_problem_t p;
     damper_problem_setup(&dp, c, vib, &p);
     nsga2_options_t o;
-    nsga2_default_options(&o);
+    dp_nsga2_options(c, &o);
     o.population = st->population;
     o.generations = st->generations;
     o.seed = st->seed;
     o.threads = st->threads;
-    o.pareto_fraction = c->optimizer.pareto_fraction;
-    o.crossover_fraction = c->optimizer.crossover_fraction;
-    o.mutation_rate = c->optimizer.mutation_rate;
-    o.stall_generations = c->optimizer.stall_generations;
-    o.hv_tolerance = c->optimizer.hv_tolerance;
-    o.max_evaluations = c->optimizer.max_evaluations;
-    o.max_time = c->optimizer.max_time;
     o.cancel = &j->opt_cancel;
-    /* as `shockopt optimize`: the named designs, and with seed_weighted_sum the
-     * best designs of short weighted-sum runs, whose evaluations are reused */
-    double initial[(CASE_MAX_DESIGNS + OPT_MAX_OBJ + 1) * CASE_NVARS];
-    int ni = 0;
-    for (int i = 0; i < c->n_designs; i++, ni++)
-        for (int v = 0; v < CASE_NVARS; v++)
-            initial[ni * CASE_NVARS + v] = c->design[i].level[v] - 1;
-    if (c->optimizer.seed_weighted_sum && (warm = opt_memo_create(CASE_NVARS, p.nobj, DP_NCON))) {
-        int pop_ws = o.population / 4 > 8 ? o.population / 4 : 8;
-        ni += opt_weighted_sum_seeds(&p, &o, pop_ws, 5, initial + ni * CASE_NVARS, warm);
-        o.warm = warm;
-    }
-    o.n_initial = ni < o.population ? ni : o.population;
-    o.initial = initial;
+    /* the same first population as `shockopt optimize` */
+    double initial[DP_MAX_INITIAL * CASE_NVARS];
+    int seeded;
+    dp_initial_population(c, &p, &o, initial, &warm, &seeded);
     if (nsga2_create(&p, &o, &s)) {
         snprintf(status, sizeof status, "cannot set up the optimizer");
         goto done;

@@ -242,16 +242,8 @@ static int write_curves(FILE *f, const void *arg)
 
 static void done_export(app_t *a, const char *dir)
 {
-    dp_results_t r = {0};
-    r.c = a->c;
-    r.m = a->opt->m ? a->opt->m : 2;
-    r.n = a->opt->n;
-    r.x = a->opt->x;
-    r.f = a->opt->f;
-    r.g = a->opt->g;
-    r.minkowski_c = a->mink == 0 ? 1.0 : a->mink == 1 ? 2.0 : INFINITY;
-    r.normalize = a->normalize;
-    memcpy(r.weight, a->weight, sizeof r.weight);
+    dp_results_t r;
+    front_results(a, &r); /* the export ranks as the Pareto screen does */
     if (dp_write_atomic(dir, "curves.csv", write_curves, a) ||
         (r.n > 0 && dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r)))
         say(a, true, "%s: cannot write: %s", dir, strerror(errno));
