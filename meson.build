@@ -20,33 +20,46 @@ cmocka_dep = dependency('cmocka', required : false)
 sundials_dep = dependency('SUNDIALS', method : 'cmake',
   modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
 
-inc = include_directories('model', 'opt', 'src', 'ui')
+# Layers (README "Layout"): src -> ui -> study -> model, opt -> base.  Each
+# library sees only its own and its lower layers' headers, so an include that
+# points up or sideways does not compile (tests/check_layers.sh checks too).
+base_inc = include_directories('base')
+model_inc = include_directories('model', 'base')
+opt_inc = include_directories('opt', 'base')
+study_inc = include_directories('study', 'model', 'opt', 'base')
+plot_inc = include_directories('ui')
+ui_inc = include_directories('ui', 'study', 'model', 'opt', 'base')
+src_inc = include_directories('src', 'ui', 'study', 'model', 'opt', 'base')
 
-# model/: physics, no I/O beyond stdio, no ncurses, no globals
+# base/: what every layer uses: errors, atomic files, units, the CSV reader
+base_lib = static_library('shockbase',
+  'base/err.c', 'base/atomic_file.c', 'base/csv.c',
+  include_directories : base_inc, implicit_include_directories : false,
+  dependencies : [m_dep])
+base_dep = declare_dependency(link_with : base_lib, include_directories : base_inc,
+  dependencies : [m_dep])
+
+# model/: physics only: no libconfig, no opt/, no ncurses, no globals (SI inside)
 model_lib = static_library('shockmodel',
-  'model/err.c', 'model/case.c', 'model/fluid.c', 'model/orifice.c',
+  'model/case.c', 'model/fluid.c', 'model/orifice.c',
   'model/valve_stack.c', 'model/valve_net.c', 'model/damper.c',
   'model/fatigue.c', 'model/objectives.c', 'model/evaluate.c', 'model/fit.c',
   'model/excitation.c', 'model/spectrum.c', 'model/rig.c', 'model/simulate.c',
   'model/vibration.c',
-  include_directories : inc,
-  dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
-model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
-  dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
+  include_directories : model_inc, implicit_include_directories : false,
+  dependencies : [base_dep, gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
+model_dep = declare_dependency(link_with : model_lib, include_directories : model_inc,
+  dependencies : [base_dep, gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 
-# opt/: the optimizer, knows nothing of dampers (problems come as callbacks)
+# opt/: the optimizer, knows nothing of dampers (problems come as callbacks);
+# only its checkpoint file uses libconfig
 opt_lib = static_library('shockopt_opt',
   'opt/problem.c', 'opt/pareto.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
   'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c',
-  include_directories : inc,
-  dependencies : [m_dep, thread_dep, config_dep])
-opt_dep = declare_dependency(link_with : opt_lib, include_directories : inc,
-  dependencies : [m_dep, thread_dep, config_dep])
-
-# ui/plot: the pure text-plot rasterizer (no ncurses; tested on golden text)
-plot_lib = static_library('shockplot', 'ui/plot.c',
-  include_directories : inc, dependencies : [m_dep])
-plot_dep = declare_dependency(link_with : plot_lib, include_directories : inc)
+  include_directories : opt_inc, implicit_include_directories : false,
+  dependencies : [base_dep, m_dep, thread_dep, config_dep])
+opt_dep = declare_dependency(link_with : opt_lib, include_directories : opt_inc,
+  dependencies : [base_dep, m_dep, thread_dep, config_dep])
 
 # The built-in case is share/cases/paper.cfg compiled in.
 embed = executable('embed', 'src/embed.c', native : true)
@@ -55,26 +68,37 @@ default_case_c = custom_target('default_case',
   output : 'default_case.c',
   command : [embed, 'shockopt_default_case', '@INPUT@', '@OUTPUT@'])
 
-# model/ I/O library: case files (libconfig), CSV, the damper as an opt/ problem
-# and its result writers.  Used by the CLI (src/) and the TUI (ui/) alike.
-caseio_lib = static_library('shockcaseio',
-  'model/case_io.c', 'model/csv.c', 'model/damper_problem.c', default_case_c,
-  include_directories : inc,
+# study/: the case as a design study: case files (libconfig), band rules, the
+# damper as an opt/ problem, result files, ranking.  Used by ui/ and src/.
+study_lib = static_library('shockstudy',
+  'study/case_schema.c', 'study/case_load.c', 'study/case_write.c', 'study/case_show.c',
+  'study/case_field.c', 'study/bands.c', 'study/damper_problem.c', default_case_c,
+  include_directories : study_inc, implicit_include_directories : false,
   dependencies : [config_dep, model_dep, opt_dep])
-caseio_dep = declare_dependency(link_with : caseio_lib, include_directories : inc,
+study_dep = declare_dependency(link_with : study_lib, include_directories : study_inc,
   dependencies : [config_dep, model_dep, opt_dep])
 
-# ui/: the ncurses front end
+# ui/plot: the pure text-plot rasterizer (no ncurses; tested on golden text)
+plot_lib = static_library('shockplot', 'ui/plot.c',
+  include_directories : plot_inc, implicit_include_directories : false,
+  dependencies : [m_dep])
+plot_dep = declare_dependency(link_with : plot_lib, include_directories : plot_inc)
+
+# ui/: the ncurses front end (the only user of ncurses)
 ui_lib = static_library('shockui', 'ui/tui.c', 'ui/app.c', 'ui/keymap.c', 'ui/jobs.c',
   'ui/screen_design.c', 'ui/screen_bands.c', 'ui/screen_model.c', 'ui/screen_opt.c',
   'ui/screen_pareto.c', 'ui/screen_plots.c',
-  include_directories : inc,
-  dependencies : [ncurses_dep, caseio_dep, model_dep, opt_dep, plot_dep, thread_dep])
+  include_directories : ui_inc, implicit_include_directories : false,
+  dependencies : [ncurses_dep, study_dep, plot_dep, thread_dep])
+ui_dep = declare_dependency(link_with : ui_lib, include_directories : ui_inc,
+  dependencies : [ncurses_dep, study_dep, plot_dep, thread_dep])
 
+# src/: main and the CLI subcommands
 shockopt = executable('shockopt',
-  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c', 'src/cli_opt.c',
-  link_with : ui_lib,
-  dependencies : [caseio_dep, model_dep, opt_dep, plot_dep, ncurses_dep, thread_dep],
+  'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c',
+  'src/cli_run.c', 'src/cli_optimize.c', 'src/cli_enumerate.c', 'src/cli_rank.c',
+  include_directories : src_inc, implicit_include_directories : false,
+  dependencies : [ui_dep, study_dep, thread_dep],
   install : true)
 
 subdir('tests')

@@ -23,6 +23,11 @@
 #define CASE_NAME_LEN      64
 #define CASE_PATH_LEN      512
 #define CASE_NVARS         6
+/* Physical limits every layer checks against (case schema, CLI, TUI). */
+#define CASE_MAX_VELOCITY     20.0  /* m/s: band rows, stress velocities, curves */
+#define CASE_MAX_DISCS        64    /* discs in one stack */
+#define CASE_MAX_THICKNESS_MM 2.0   /* mm: one disc */
+#define CASE_MAX_MOUNT_FACTOR 100.0 /* top-mount force and displacement factors */
 
 typedef enum { DIR_REBOUND = 0, DIR_COMPRESSION = 1, DIR_COUNT = 2 } direction_t;
 

@@ -1,3 +1,4 @@
+#include "units.h"
 #include "valve_stack.h"
 
 #include <math.h>
@@ -8,7 +9,7 @@ int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, dou
         return err_set(e, SO_ERR_INPUT,
                        "valve geometry needs 0 < clamp radius b (%g mm) <= load radius r0 "
                        "(%g mm) < outer radius a (%g mm)",
-                       b * 1e3, r0 * 1e3, a * 1e3);
+                       b / MM, r0 / MM, a / MM);
     double x = b / a, s = r0 / a;
     double la = log(a / b), l0 = log(a / r0);
     double x2 = x * x, s2 = s * s, s4 = s2 * s2;
@@ -45,7 +46,7 @@ int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_mat
     for (int i = 0; i < n; i++) {
         if (!(h[i] > 0))
             return err_set(e, SO_ERR_INPUT, "disc %d thickness %g mm must be > 0", i + 1,
-                           h[i] * 1e3);
+                           h[i] / MM);
         s->h[i] = h[i];
         s->sum_h3 += h[i] * h[i] * h[i];
     }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "units.h"
 #include "case_io.h"
 #include "cli.h"
 #include "csv.h"
@@ -125,8 +126,8 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
                level[5]);
     printf("\n  compression stack %d x %.3g mm, rebound stack %d x %.3g mm, top mount s_F %.3g, "
            "s_x %.3g\n  %d discs in all, %d distinct thickness%s\n\n",
-           d->discs[DIR_COMPRESSION], d->thickness[DIR_COMPRESSION] * 1e3, d->discs[DIR_REBOUND],
-           d->thickness[DIR_REBOUND] * 1e3, d->force_factor, d->displacement_factor, total_discs(d),
+           d->discs[DIR_COMPRESSION], d->thickness[DIR_COMPRESSION] / MM, d->discs[DIR_REBOUND],
+           d->thickness[DIR_REBOUND] / MM, d->force_factor, d->displacement_factor, total_discs(d),
            distinct_thickness(d), distinct_thickness(d) > 1 ? "es" : "");
 
     printf("Damping force%s against the tolerance bands (magnitudes)\n",
@@ -145,10 +146,9 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
     for (int k = 0; k < DIR_COUNT; k++)
         for (int i = 0; i < r->n_stress_v; i++)
             printf("  %-12s %8.3f %13.1f %10.4f\n", direction_name((direction_t)k),
-                   o->stress_velocity[i], r->stress[k][i] * 1e-6, r->lift[k][i] * 1e3);
+                   o->stress_velocity[i], r->stress[k][i] / MPA, r->lift[k][i] / MM);
     printf("\nCritical stress: %.1f MPa, %s valve, %.3g mm disc; fatigue life ",
-           r->critical_stress * 1e-6, direction_name(r->critical_valve),
-           r->critical_thickness * 1e3);
+           r->critical_stress / MPA, direction_name(r->critical_valve), r->critical_thickness / MM);
     print_life(stdout, r->life);
     printf("\n\nObjectives\n");
     printf("  eps_DF = %.6g   (eq. 11-12, %s, alpha %g, %s of rebound %.6g and compression "
@@ -157,7 +157,7 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
            r->eps_df_dir[DIR_REBOUND], r->eps_df_dir[DIR_COMPRESSION]);
     printf("  eps_S  = %.6g   (eq. 14, alpha %g, tol %g MPa, ref %g MPa, %s of rebound %.6g "
            "and compression %.6g)\n",
-           r->eps_s, o->stress_alpha, o->stress_tol * 1e-6, o->stress_ref * 1e-6,
+           r->eps_s, o->stress_alpha, o->stress_tol / MPA, o->stress_ref / MPA,
            combine_name(o->stress_combine), r->eps_s_valve[DIR_REBOUND],
            r->eps_s_valve[DIR_COMPRESSION]);
     report_psd_text(c, psd);
@@ -166,12 +166,12 @@ static void report_text(const case_t *c, const char *case_name, const char *labe
     printf("  forces in band:  %d of %d points%s%s\n", npts - r->n_out_of_band, npts,
            r->n_out_of_band ? " -- VIOLATED" : " -- ok",
            c->constraints.force_in_band ? "" : " (not enforced)");
-    printf("  critical stress: %.1f MPa <= %.1f MPa -- %s\n", r->critical_stress * 1e-6,
-           c->constraints.max_stress * 1e-6, r->stress_excess <= 0 ? "ok" : "VIOLATED");
+    printf("  critical stress: %.1f MPa <= %.1f MPa -- %s\n", r->critical_stress / MPA,
+           c->constraints.max_stress / MPA, r->stress_excess <= 0 ? "ok" : "VIOLATED");
     for (int k = 0; k < DIR_COUNT; k++)
-        if (r->min_chamber_pressure[k] < 1e5)
+        if (r->min_chamber_pressure[k] < 1.0 * BAR)
             printf("  warning: %s: a chamber pressure falls to %.2f bar (cavitation risk)\n",
-                   direction_name((direction_t)k), r->min_chamber_pressure[k] * 1e-5);
+                   direction_name((direction_t)k), r->min_chamber_pressure[k] / BAR);
     bool psd_ok = !psd->wanted || !psd->ok || c->constraints.max_psd_error <= 0 ||
                   psd->eps <= c->constraints.max_psd_error;
     if (psd->wanted && psd->ok && c->constraints.max_psd_error > 0)
@@ -219,9 +219,9 @@ static void report_csv(const case_t *c, const eval_qs_t *r, const psd_part_t *ps
     for (int k = 0; k < DIR_COUNT; k++)
         for (int i = 0; i < r->n_stress_v; i++) {
             double v = c->objectives.stress_velocity[i];
-            csv_row("stress", direction_name((direction_t)k), v, "stress", r->stress[k][i] * 1e-6,
+            csv_row("stress", direction_name((direction_t)k), v, "stress", r->stress[k][i] / MPA,
                     "MPa", NULL, 0, 0);
-            csv_row("stress", direction_name((direction_t)k), v, "lift", r->lift[k][i] * 1e3, "mm",
+            csv_row("stress", direction_name((direction_t)k), v, "lift", r->lift[k][i] / MM, "mm",
                     NULL, 0, 0);
         }
     for (int k = 0; k < DIR_COUNT; k++) {
@@ -242,7 +242,7 @@ static void report_csv(const case_t *c, const eval_qs_t *r, const psd_part_t *ps
         csv_row("solver", "", NAN, "conv_fails", (double)psd->stats.conv_fails, "-", NULL, 0, 0);
     }
     csv_row("summary", direction_name(r->critical_valve), NAN, "critical_stress",
-            r->critical_stress * 1e-6, "MPa", NULL, 0, 0);
+            r->critical_stress / MPA, "MPa", NULL, 0, 0);
     csv_row("summary", direction_name(r->critical_valve), NAN, "fatigue_life", r->life, "cycles",
             NULL, 0, 0);
     csv_row("constraint", "", NAN, "points_out_of_band", r->n_out_of_band, "-", NULL, 0, 0);
@@ -456,13 +456,13 @@ int cli_curves(int argc, char **argv)
         }
         double vals[] = {v,
                          pt.force,
-                         pt.net.dp * 1e-5,
-                         pt.net.dp_junction * 1e-5,
-                         pt.net.lift * 1e3,
-                         pt.net.stress * 1e-6,
-                         pt.net.flow * 6e4,
-                         pt.p_rebound * 1e-5,
-                         pt.p_compression * 1e-5};
+                         pt.net.dp / BAR,
+                         pt.net.dp_junction / BAR,
+                         pt.net.lift / MM,
+                         pt.net.stress / MPA,
+                         pt.net.flow / LPM,
+                         pt.p_rebound / BAR,
+                         pt.p_compression / BAR};
         for (size_t k = 0; k < sizeof vals / sizeof vals[0]; k++) {
             if (k)
                 putchar(',');

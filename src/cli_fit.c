@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "units.h"
 #include "case_io.h"
 #include "cli.h"
 #include "csv.h"
@@ -172,7 +173,7 @@ int cli_fit(int argc, char **argv)
     }
     printf("fit of the %s valve, design %s, target %s: %d iterations (%s)\n",
            direction_name((direction_t)dir), label, target, r->iterations, r->stop_reason);
-    static const double to_file[FIT_NPARAMS] = {1e3, 1e3, 1e6, 1e6};
+    static const double from_file[FIT_NPARAMS] = {MM, MM, MM2, MM2};
     static const char *const units[FIT_NPARAMS] = {"mm", "mm", "mm^2", "mm^2"};
     for (int k = 0; k < FIT_NPARAMS; k++) {
         const double vb[] = {r->before.outer_radius, r->before.preload, r->before.bleed_area,
@@ -180,7 +181,7 @@ int cli_fit(int argc, char **argv)
         const double va[] = {r->after.outer_radius, r->after.preload, r->after.bleed_area,
                              r->after.port_area};
         printf("  %-13s %-5s %12.6g -> %12.6g %s\n", fit_param_names[k],
-               p->use[k] ? "free" : "fixed", vb[k] * to_file[k], va[k] * to_file[k], units[k]);
+               p->use[k] ? "free" : "fixed", vb[k] / from_file[k], va[k] / from_file[k], units[k]);
     }
     printf("  %8s %10s %10s %10s\n", "v [m/s]", "target [N]", "model [N]", "resid [%]");
     for (int i = 0; i < p->n; i++)
@@ -189,7 +190,7 @@ int cli_fit(int argc, char **argv)
     printf("  rms %.3f %%, max |residual| %.3f %%\n", r->rms_pct, r->max_abs_pct);
     if (stress) {
         double cs;
-        if (fit_stress_factor(c, &p->design, (direction_t)dir, s_v, s_mpa * 1e6, &cs, &e)) {
+        if (fit_stress_factor(c, &p->design, (direction_t)dir, s_v, s_mpa * MPA, &cs, &e)) {
             fprintf(stderr, "shockopt fit: %s\n", e.msg);
             rc = EXIT_RUN;
             goto cleanup;

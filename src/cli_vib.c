@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "units.h"
 #include "case_io.h"
 #include "cli.h"
 #include "csv.h"
@@ -71,7 +72,7 @@ static int parse(int argc, char **argv, const char *cmd, void (*usage)(FILE *), 
             v->full = true;
             break;
         case 's':
-            v->stroke = strtod(optarg, &end) * 1e-3;
+            v->stroke = strtod(optarg, &end) * MM;
             if (*end || !(v->stroke > 0 && v->stroke <= 0.2)) {
                 fprintf(stderr, "shockopt %s: --stroke-mm must be in (0, 200] mm\n", cmd);
                 return EXIT_USAGE;
@@ -184,9 +185,9 @@ int cli_simulate(int argc, char **argv)
     fprintf(f, "time_s,command_m,actuator_m,extension_m,rod_acceleration_m_per_s2,"
                "actuator_acceleration_m_per_s2,damper_force_N,p_rebound_bar,p_compression_bar\n");
     for (int i = 0; i < r.n; i++) {
-        const double row[] = {r.t[i],         r.command[i],          r.actuator[i],
-                              r.extension[i], r.rod_acc[i],          r.act_acc[i],
-                              r.force[i],     r.p_rebound[i] * 1e-5, r.p_compression[i] * 1e-5};
+        const double row[] = {r.t[i],         r.command[i],         r.actuator[i],
+                              r.extension[i], r.rod_acc[i],         r.act_acc[i],
+                              r.force[i],     r.p_rebound[i] / BAR, r.p_compression[i] / BAR};
         for (size_t k = 0; k < sizeof row / sizeof row[0]; k++) {
             if (k)
                 fputc(',', f);
@@ -316,7 +317,7 @@ static int dyno_point(const case_t *c, const design_t *d, const vib_opts_t *v, d
     if (loops)
         for (int i = 0; i < r.n; i++)
             fprintf(loops, "%.6g,%.6g,%.8g,%.8g,%.8g\n", vmax, o.dyno_frequency,
-                    r.extension[i] * 1e3, r.velocity[i], r.force[i] - comp);
+                    r.extension[i] / MM, r.velocity[i], r.force[i] - comp);
     sim_result_free(&r);
     return SO_OK;
 }

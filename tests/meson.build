@@ -6,6 +6,7 @@ test_env.set('SHOCKOPT_BIN', shockopt.full_path())
 
 if cmocka_dep.found()
   unit_tests = {
+    'base' : ['unit/test_base.c'],
     'physics' : ['unit/test_physics.c'],
     'objectives' : ['unit/test_objectives.c'],
     'case_io' : ['unit/test_case_io.c'],
@@ -19,8 +20,8 @@ if cmocka_dep.found()
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,
-      include_directories : [inc, include_directories('.')],
-      dependencies : [caseio_dep, model_dep, opt_dep, plot_dep, cmocka_dep, thread_dep])
+      include_directories : include_directories('.'),
+      dependencies : [study_dep, plot_dep, cmocka_dep, thread_dep])
     test(name, exe, env : test_env, depends : shockopt, timeout : 300)
   endforeach
 else
@@ -32,3 +33,10 @@ bash = find_program('bash')
 test('tui', bash,
   args : [files('tui/tui_test.sh'), shockopt.full_path(), meson.project_source_root()],
   depends : shockopt, timeout : 600, is_parallel : false)
+
+# The layers' include directions (README "Layout"), and a proof that the
+# check catches a wrong-way include.
+sh = find_program('sh')
+test('layers', sh, args : [files('check_layers.sh'), meson.project_source_root()])
+test('layers_selftest', sh,
+  args : [files('check_layers_selftest.sh'), meson.project_source_root()])

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "app.h"
+#include "case_io.h"
 #include "damper.h"
 #include "damper_problem.h"
 
@@ -15,7 +16,7 @@ const char *const screen_name[NSCR] = {"Help",     "Design", "Bands", "Model",
 
 /* ------------------------------------------------------------ helpers */
 
-void say(app_t *a, bool bad, const char *fmt, ...)
+void app_say(app_t *a, bool bad, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -24,7 +25,7 @@ void say(app_t *a, bool bad, const char *fmt, ...)
     a->status_bad = bad;
 }
 
-void clear_stack(snap_t **s, int *n)
+void app_clear_stack(snap_t **s, int *n)
 {
     for (int i = 0; i < *n; i++)
         free(s[i]);
@@ -42,7 +43,7 @@ static snap_t *snapshot(const app_t *a)
 }
 
 /* Before every change: remember the state for undo; a new change drops redo. */
-void push_undo(app_t *a)
+void app_push_undo(app_t *a)
 {
     snap_t *s = snapshot(a);
     if (!s)
@@ -53,12 +54,12 @@ void push_undo(app_t *a)
         a->nundo--;
     }
     a->undo[a->nundo++] = s;
-    clear_stack(a->redo, &a->nredo);
+    app_clear_stack(a->redo, &a->nredo);
     a->dirty = true;
 }
 
 /* Quasi-static verdict now; eps_PSD requested from the worker. */
-void evaluate(app_t *a)
+void app_evaluate(app_t *a)
 {
     err_t e = {0};
     a->qs_ok = case_design_from_levels(a->c, a->level, &a->d, &e) == SO_OK &&
@@ -71,10 +72,10 @@ void evaluate(app_t *a)
         jobs_psd_request(a->jobs, a->c, &a->d, a->psd_seq);
 }
 
-void restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what)
+void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what)
 {
     if (*nfrom == 0) {
-        say(a, true, "nothing to %s", what);
+        app_say(a, true, "nothing to %s", what);
         return;
     }
     snap_t *cur = snapshot(a);
@@ -87,11 +88,11 @@ void restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const c
     else
         free(cur);
     a->dirty = true;
-    evaluate(a);
-    say(a, false, "%s done", what);
+    app_evaluate(a);
+    app_say(a, false, "%s done", what);
 }
 
-void prompt(app_t *a, const char *label, const char *initial, edit_fn done)
+void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done)
 {
     a->editing = true;
     snprintf(a->edit_label, sizeof a->edit_label, "%.159s", label);
@@ -100,21 +101,21 @@ void prompt(app_t *a, const char *label, const char *initial, edit_fn done)
     a->edit_done = done;
 }
 
-int attr_series(const app_t *a, int s)
+int app_attr_series(const app_t *a, int s)
 {
     if (a->mono)
         return s == 1 ? A_BOLD : s == 3 ? A_UNDERLINE : 0;
     return COLOR_PAIR(C_SERIES + s % 6);
 }
 
-int attr_bad(const app_t *a)
+int app_attr_bad(const app_t *a)
 {
     return a->mono ? A_REVERSE | A_BOLD : COLOR_PAIR(C_BAD) | A_BOLD;
 }
 
 /* ------------------------------------------------------------ plots */
 
-void blit(app_t *a, plot_t *p, int y, int x)
+void app_blit(app_t *a, plot_t *p, int y, int x)
 {
     for (int r = 0; r < plot_height(p); r++) {
         const char *s = plot_row(p, r);
@@ -123,17 +124,17 @@ void blit(app_t *a, plot_t *p, int y, int x)
             int len = ((unsigned char)*s & 0xE0) == 0xE0 ? 3 : 1;
             int ser = plot_cell_series(p, r, c);
             if (ser >= 0)
-                attron(attr_series(a, ser));
+                attron(app_attr_series(a, ser));
             addnstr(s, len);
             if (ser >= 0)
-                attroff(attr_series(a, ser));
+                attroff(app_attr_series(a, ser));
             s += len;
         }
     }
 }
 
 /* A range around [lo, hi] with a margin, never empty (one point, equal values). */
-void pad_range(double *lo, double *hi)
+void app_pad_range(double *lo, double *hi)
 {
     double span = *hi - *lo, mag = fmax(fabs(*lo), fabs(*hi));
     double pad = fmax(0.05 * span, fmax(0.02 * mag, 1e-12));
@@ -143,12 +144,12 @@ void pad_range(double *lo, double *hi)
 
 /* Monochrome plots draw every series with its own glyph (braille dots of
  * different series would look alike without colour). */
-plot_t *new_plot(const app_t *a, int w, int h)
+plot_t *app_new_plot(const app_t *a, int w, int h)
 {
     return plot_create(w, h, a->ascii || a->mono ? PLOT_ASCII : PLOT_BRAILLE);
 }
 
-int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)
+int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)
 {
     damper_t *dm = NULL;
     if (damper_create(c, d, &dm, NULL))
@@ -166,7 +167,7 @@ int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)
     return k;
 }
 
-void front_results(const app_t *a, dp_results_t *r)
+void app_front_results(const app_t *a, dp_results_t *r)
 {
     const opt_status_t *o = a->opt;
     memset(r, 0, sizeof *r);
@@ -187,20 +188,44 @@ void front_results(const app_t *a, dp_results_t *r)
     }
 }
 
-void rank_front(app_t *a)
+void app_rank_front(app_t *a)
 {
     a->nrank = a->opt->n;
     if (a->nrank == 0)
         return;
     dp_results_t r;
-    front_results(a, &r);
+    app_front_results(a, &r);
     dp_rank(&r, a->dist, a->score, a->order);
     if (a->sel[SCR_PARETO] >= a->nrank)
         a->sel[SCR_PARETO] = a->nrank - 1;
 }
 
-void load_design_of_case(app_t *a)
+void app_load_design_of_case(app_t *a)
 {
     int k = case_find_design(a->c, a->c->reference_design);
     memcpy(a->level, a->c->design[k < 0 ? 0 : k].level, sizeof a->level);
+}
+
+int app_edit_field(app_t *a, int field, const char *text)
+{
+    case_t *c = malloc(sizeof *c);
+    if (!c) {
+        app_say(a, true, "out of memory");
+        return SO_ERR_RUN;
+    }
+    *c = *a->c;
+    err_t e = {0};
+    int rc = case_io_field_parse(c, field, text, &e);
+    if (!rc)
+        rc = case_io_validate(c, &e);
+    if (rc) {
+        app_say(a, true, "%s", e.msg);
+    } else {
+        app_push_undo(a);
+        *a->c = *c;
+        app_evaluate(a);
+        app_say(a, false, "updated");
+    }
+    free(c);
+    return rc;
 }

@@ -68,59 +68,63 @@ typedef struct app {
 } app_t;
 
 /* app.c: status line, undo/redo, evaluation, prompts, drawing helpers */
-void say(app_t *a, bool bad, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-void clear_stack(snap_t **s, int *n);
-void push_undo(app_t *a);
-void evaluate(app_t *a);
-void restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what);
-void prompt(app_t *a, const char *label, const char *initial, edit_fn done);
-int attr_series(const app_t *a, int s);
-int attr_bad(const app_t *a);
-void blit(app_t *a, plot_t *p, int y, int x);
-void pad_range(double *lo, double *hi);
-plot_t *new_plot(const app_t *a, int w, int h);
-int force_curve(const case_t *c, const design_t *d, double *v, double *f, int n);
+void app_say(app_t *a, bool bad, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+void app_clear_stack(snap_t **s, int *n);
+void app_push_undo(app_t *a);
+void app_evaluate(app_t *a);
+void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what);
+void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done);
+int app_attr_series(const app_t *a, int s);
+int app_attr_bad(const app_t *a);
+void app_blit(app_t *a, plot_t *p, int y, int x);
+void app_pad_range(double *lo, double *hi);
+plot_t *app_new_plot(const app_t *a, int w, int h);
+int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, int n);
 /* The front with the Pareto screen's ranking settings (c, reference, weights). */
-void front_results(const app_t *a, dp_results_t *r);
-void rank_front(app_t *a);
-void load_design_of_case(app_t *a);
+void app_front_results(const app_t *a, dp_results_t *r);
+void app_rank_front(app_t *a);
+void app_load_design_of_case(app_t *a);
 
 /* screens: draw, and the actions their keys call */
-void draw_design(app_t *a);
-void step_level(app_t *a, int d);
-void k_plus(app_t *a);
-void k_minus(app_t *a);
-void done_design(app_t *a, const char *t);
-extern const char *const var_label[CASE_NVARS];
+void screen_design_draw(app_t *a);
+void screen_design_step(app_t *a, int d);
+void screen_design_plus(app_t *a);
+void screen_design_minus(app_t *a);
+void screen_design_done(app_t *a, const char *t);
+extern const char *const screen_design_var_label[CASE_NVARS];
 
-void draw_bands(app_t *a);
-band_row_t *band_at(app_t *a, int row, int *dir, int *idx);
-void done_band(app_t *a, const char *t);
-void k_add_row(app_t *a);
-void k_del_row(app_t *a);
+void screen_bands_draw(app_t *a);
+band_row_t *screen_bands_row_at(app_t *a, int row, int *dir, int *idx);
+void screen_bands_done(app_t *a, const char *t);
+void screen_bands_add_row(app_t *a);
+void screen_bands_del_row(app_t *a);
 
-void draw_model(app_t *a);
-void done_model(app_t *a, const char *t);
+void screen_model_draw(app_t *a);
+void screen_model_done(app_t *a, const char *t);
 
-void draw_opt(app_t *a);
-void done_opt(app_t *a, const char *t);
-void k_start(app_t *a);
-void k_stop(app_t *a);
-extern const char *const opt_field[5];
+void screen_opt_draw(app_t *a);
+void screen_opt_done(app_t *a, const char *t);
+void screen_opt_start(app_t *a);
+void screen_opt_stop(app_t *a);
+extern const char *const screen_opt_field[5];
 
-void draw_pareto(app_t *a);
-void k_mink(app_t *a);
-void k_ref(app_t *a);
-void k_norm(app_t *a);
-void k_weights(app_t *a);
+void screen_pareto_draw(app_t *a);
+void screen_pareto_mink(app_t *a);
+void screen_pareto_ref(app_t *a);
+void screen_pareto_norm(app_t *a);
+void screen_pareto_weights(app_t *a);
 
-void draw_plots(app_t *a);
+void screen_plots_draw(app_t *a);
 
 /* keymap.c: the key table, help, key bar, input */
-void draw_help(app_t *a);
-void draw_keybar(app_t *a);
-void handle_key(app_t *a, int ch);
-void k_save(app_t *a);
-int rows_of(const app_t *a); /* rows of the current screen's list */
+void keymap_draw_help(app_t *a);
+void keymap_draw_keybar(app_t *a);
+void keymap_handle_key(app_t *a, int ch);
+void keymap_save(app_t *a);
+int app_rows_of(const app_t *a); /* rows of the current screen's list */
+/* Parse text into case field `field` (case_io_field_*) with every rule of
+ * the loader, on a copy; on success the edit is undoable and re-evaluated,
+ * otherwise the message says why.  Model and Optimize screens edit this way. */
+int app_edit_field(app_t *a, int field, const char *text);
 
 #endif

@@ -26,7 +26,7 @@ static void go(app_t *a, int s)
 {
     a->screen = s;
     if (s == SCR_PARETO)
-        rank_front(a);
+        app_rank_front(a);
 }
 static void k_help(app_t *a)
 {
@@ -59,7 +59,7 @@ static void k_plots(app_t *a)
 
 static int help_lines(void);
 
-int rows_of(const app_t *a)
+int app_rows_of(const app_t *a)
 {
     switch (a->screen) {
     case SCR_HELP:
@@ -86,7 +86,7 @@ static void k_up(app_t *a)
 }
 static void k_down(app_t *a)
 {
-    if (a->sel[a->screen] < rows_of(a) - 1)
+    if (a->sel[a->screen] < app_rows_of(a) - 1)
         a->sel[a->screen]++;
 }
 static void k_pgup(app_t *a)
@@ -103,7 +103,7 @@ static void k_pgdn(app_t *a)
 static void k_left(app_t *a)
 {
     if (a->screen == SCR_DESIGN)
-        k_minus(a);
+        screen_design_minus(a);
     else if (a->screen == SCR_BANDS && a->col > 0)
         a->col--;
     else if (a->screen == SCR_PLOTS)
@@ -112,7 +112,7 @@ static void k_left(app_t *a)
 static void k_right(app_t *a)
 {
     if (a->screen == SCR_DESIGN)
-        k_plus(a);
+        screen_design_plus(a);
     else if (a->screen == SCR_BANDS && a->col < 4)
         a->col++;
     else if (a->screen == SCR_PLOTS)
@@ -125,19 +125,19 @@ static void k_enter(app_t *a)
     char init[64] = "", label[160];
     switch (a->screen) {
     case SCR_DESIGN:
-        snprintf(label, sizeof label, "%s: level 1..%d or value", var_label[a->sel[SCR_DESIGN]],
-                 a->c->levels[a->sel[SCR_DESIGN]].n);
-        prompt(a, label, "", done_design);
+        snprintf(label, sizeof label, "%s: level 1..%d or value",
+                 screen_design_var_label[a->sel[SCR_DESIGN]], a->c->levels[a->sel[SCR_DESIGN]].n);
+        app_prompt(a, label, "", screen_design_done);
         break;
     case SCR_BANDS: {
         int dir, idx;
-        band_row_t *b = band_at(a, a->sel[SCR_BANDS], &dir, &idx);
+        band_row_t *b = screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
         double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
         static const char *const col[] = {"velocity m/s", "min N", "nominal N", "max N", "tol %"};
         snprintf(init, sizeof init, "%.10g", v[a->col]);
         snprintf(label, sizeof label, "%s row %d %s", direction_name((direction_t)dir), idx + 1,
                  col[a->col]);
-        prompt(a, label, init, done_band);
+        app_prompt(a, label, init, screen_bands_done);
         break;
     }
     case SCR_MODEL: {
@@ -145,22 +145,22 @@ static void k_enter(app_t *a)
         case_io_field_info(a->sel[SCR_MODEL], &info);
         case_io_field_format(a->c, a->sel[SCR_MODEL], init, sizeof init);
         snprintf(label, sizeof label, "%.40s.%.50s [%.60s]", info.group, info.key, info.range);
-        prompt(a, label, init, done_model);
+        app_prompt(a, label, init, screen_model_done);
         break;
     }
     case SCR_OPT:
-        prompt(a, opt_field[a->sel[SCR_OPT]], "", done_opt);
+        app_prompt(a, screen_opt_field[a->sel[SCR_OPT]], "", screen_opt_done);
         break;
     case SCR_PARETO: {
         if (a->nrank == 0)
             break;
         const double *x = a->opt->x + (size_t)a->order[a->sel[SCR_PARETO]] * CASE_NVARS;
-        push_undo(a);
+        app_push_undo(a);
         for (int j = 0; j < CASE_NVARS; j++)
             a->level[j] = (int)x[j] + 1;
-        evaluate(a);
+        app_evaluate(a);
         go(a, SCR_DESIGN);
-        say(a, false, "Pareto design #%d loaded into Design", a->sel[SCR_PARETO] + 1);
+        app_say(a, false, "Pareto design #%d loaded into Design", a->sel[SCR_PARETO] + 1);
         break;
     }
     default:
@@ -170,11 +170,11 @@ static void k_enter(app_t *a)
 
 static void k_undo(app_t *a)
 {
-    restore(a, a->undo, &a->nundo, a->redo, &a->nredo, "undo");
+    app_restore(a, a->undo, &a->nundo, a->redo, &a->nredo, "undo");
 }
 static void k_redo(app_t *a)
 {
-    restore(a, a->redo, &a->nredo, a->undo, &a->nundo, "redo");
+    app_restore(a, a->redo, &a->nredo, a->undo, &a->nundo, "redo");
 }
 
 static void done_save(app_t *a, const char *t)
@@ -193,18 +193,18 @@ static void done_save(app_t *a, const char *t)
         snprintf(c->reference_design, sizeof c->reference_design, "edited");
     }
     if (case_io_save(t, c, &e)) {
-        say(a, true, "%s", e.msg);
+        app_say(a, true, "%s", e.msg);
     } else {
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
         a->dirty = false;
-        say(a, false, "saved %s", t);
+        app_say(a, false, "saved %s", t);
     }
     free(c);
 }
-void k_save(app_t *a)
+void keymap_save(app_t *a)
 {
-    prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", done_save);
+    app_prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", done_save);
 }
 
 static void done_open(app_t *a, const char *t)
@@ -212,28 +212,28 @@ static void done_open(app_t *a, const char *t)
     case_t *c = malloc(sizeof *c);
     err_t e = {0};
     if (case_io_load_file(t, c, &e)) {
-        say(a, true, "%s", e.msg);
+        app_say(a, true, "%s", e.msg);
     } else {
-        push_undo(a);
+        app_push_undo(a);
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
-        load_design_of_case(a);
-        evaluate(a);
+        app_load_design_of_case(a);
+        app_evaluate(a);
         a->dirty = false;
-        say(a, false, "opened %s", t);
+        app_say(a, false, "opened %s", t);
     }
     free(c);
 }
 static void k_open(app_t *a)
 {
-    prompt(a, "open case file", a->path, done_open);
+    app_prompt(a, "open case file", a->path, done_open);
 }
 
 static int write_curves(FILE *f, const void *arg)
 {
     const app_t *a = arg;
     double v[201], F[201];
-    int n = force_curve(a->c, &a->d, v, F, 201);
+    int n = app_force_curve(a->c, &a->d, v, F, 201);
     fprintf(f, "velocity_m_per_s,force_N\n");
     for (int i = 0; i < n; i++)
         fprintf(f, "%.6g,%.10g\n", v[i], F[i]);
@@ -243,23 +243,24 @@ static int write_curves(FILE *f, const void *arg)
 static void done_export(app_t *a, const char *dir)
 {
     dp_results_t r;
-    front_results(a, &r); /* the export ranks as the Pareto screen does */
-    if (dp_write_atomic(dir, "curves.csv", write_curves, a) ||
-        (r.n > 0 && dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r)))
-        say(a, true, "%s: cannot write: %s", dir, strerror(errno));
+    app_front_results(a, &r); /* the export ranks as the Pareto screen does */
+    err_t e = {0};
+    if (dp_write_atomic(dir, "curves.csv", write_curves, a, &e) ||
+        (r.n > 0 && dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r, &e)))
+        app_say(a, true, "%s", e.msg);
     else
-        say(a, false, "wrote %s/curves.csv%s", dir, r.n > 0 ? " and pareto.csv" : "");
+        app_say(a, false, "wrote %s/curves.csv%s", dir, r.n > 0 ? " and pareto.csv" : "");
 }
 static void k_export(app_t *a)
 {
-    prompt(a, "export CSV to directory", ".", done_export);
+    app_prompt(a, "export CSV to directory", ".", done_export);
 }
 
 static void k_quit(app_t *a)
 {
     if (a->dirty) {
         a->asking_quit = true;
-        say(a, true, "unsaved changes: quit anyway? (y = quit, n = stay, s = save first)");
+        app_say(a, true, "unsaved changes: quit anyway? (y = quit, n = stay, s = save first)");
     } else {
         a->quit = true;
     }
@@ -296,21 +297,24 @@ static const keydef_t keys[] = {
     {KEY_RIGHT, "Right l", -1, "next level / column / plot", k_right, NULL},
     {'l', NULL, -1, NULL, k_right, NULL},
     {'\t', "Tab", SCR_PLOTS, "next plot", k_right, NULL},
-    {'+', "+", SCR_DESIGN, "next level of the selected variable", k_plus, NULL},
-    {'-', "-", SCR_DESIGN, "previous level of the selected variable", k_minus, NULL},
+    {'+', "+", SCR_DESIGN, "next level of the selected variable", screen_design_plus, NULL},
+    {'-', "-", SCR_DESIGN, "previous level of the selected variable", screen_design_minus, NULL},
     {'\n', "Enter", -1, "edit the selected value / load the Pareto design", k_enter, NULL},
     {KEY_ENTER, NULL, -1, NULL, k_enter, NULL},
-    {'a', "a", SCR_BANDS, "add a band row after the cursor", k_add_row, NULL},
-    {'d', "d", SCR_BANDS, "delete the band row", k_del_row, NULL},
-    {'s', "s", SCR_OPT, "start the optimization (background threads)", k_start, NULL},
-    {'x', "x", SCR_OPT, "stop the optimization (keeps what was found)", k_stop, NULL},
-    {'c', "c", SCR_PARETO, "Minkowski c: 1, 2, inf", k_mink, NULL},
-    {'r', "r", SCR_PARETO, "reference point: utopia / the Design screen's design", k_ref, NULL},
-    {'n', "n", SCR_PARETO, "normalize objectives by the front's range: on / off", k_norm, NULL},
-    {'w', "w", SCR_PARETO, "preference weights (discs, thicknesses, life)", k_weights, NULL},
+    {'a', "a", SCR_BANDS, "add a band row after the cursor", screen_bands_add_row, NULL},
+    {'d', "d", SCR_BANDS, "delete the band row", screen_bands_del_row, NULL},
+    {'s', "s", SCR_OPT, "start the optimization (background threads)", screen_opt_start, NULL},
+    {'x', "x", SCR_OPT, "stop the optimization (keeps what was found)", screen_opt_stop, NULL},
+    {'c', "c", SCR_PARETO, "Minkowski c: 1, 2, inf", screen_pareto_mink, NULL},
+    {'r', "r", SCR_PARETO, "reference point: utopia / the Design screen's design",
+     screen_pareto_ref, NULL},
+    {'n', "n", SCR_PARETO, "normalize objectives by the front's range: on / off",
+     screen_pareto_norm, NULL},
+    {'w', "w", SCR_PARETO, "preference weights (discs, thicknesses, life)", screen_pareto_weights,
+     NULL},
     {'u', "u", -1, "undo", k_undo, "Undo"},
     {'U', "U", -1, "redo", k_redo, NULL},
-    {'S', "S", -1, "save the case (atomic; the design becomes its reference)", k_save, "Save"},
+    {'S', "S", -1, "save the case (atomic; the design becomes its reference)", keymap_save, "Save"},
     {'R', "R", -1, "read (open) a case file", k_open, NULL},
     {'E', "E", -1, "export curves.csv and pareto.csv", k_export, NULL},
     {12, "^L", -1, "redraw the screen", k_redraw, NULL},
@@ -329,7 +333,7 @@ static int help_lines(void)
 
 /* The key table itself, scrolled with the cursor keys when it is taller than
  * the terminal. */
-void draw_help(app_t *a)
+void keymap_draw_help(app_t *a)
 {
     int rows = LINES - 6, n = help_lines(), top = a->sel[SCR_HELP];
     if (top > n - rows)
@@ -351,7 +355,7 @@ static int bar_width(const keydef_t *k)
     return (int)strcspn(k->name, " ") + (int)strlen(k->bar) + 1;
 }
 
-void draw_keybar(app_t *a)
+void keymap_draw_keybar(app_t *a)
 {
     int x = 0, y = LINES - 1;
     move(y, 0);
@@ -374,7 +378,7 @@ static void edit_key(app_t *a, int ch)
 {
     if (ch == 27) {
         a->editing = false;
-        say(a, false, "cancelled");
+        app_say(a, false, "cancelled");
     } else if (ch == '\n' || ch == KEY_ENTER) {
         a->editing = false;
         a->status[0] = '\0';
@@ -389,7 +393,7 @@ static void edit_key(app_t *a, int ch)
     }
 }
 
-void handle_key(app_t *a, int ch)
+void keymap_handle_key(app_t *a, int ch)
 {
     if (a->editing) {
         edit_key(a, ch);
@@ -400,9 +404,9 @@ void handle_key(app_t *a, int ch)
         if (ch == 'y')
             a->quit = true;
         else if (ch == 's')
-            k_save(a);
+            keymap_save(a);
         else
-            say(a, false, "not quitting");
+            app_say(a, false, "not quitting");
         return;
     }
     if (ch == KEY_RESIZE)

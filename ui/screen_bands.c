@@ -6,9 +6,10 @@
 #include <string.h>
 
 #include "app.h"
+#include "bands.h"
 #include "case_io.h"
 
-void draw_bands(app_t *a)
+void screen_bands_draw(app_t *a)
 {
     static const char *const col[] = {"v [m/s]", "min [N]", "nominal", "max [N]", "tol %"};
     mvprintw(2, 1, "%-12s %2s", "direction", "#");
@@ -34,16 +35,16 @@ void draw_bands(app_t *a)
             if (a->qs_ok && i < a->qs.n_band[k]) {
                 bool in = a->qs.in_band[k][i];
                 if (!in)
-                    attron(attr_bad(a));
+                    attron(app_attr_bad(a));
                 mvprintw(y, 72, "%6.0f%s", a->qs.band_force[k][i], in ? " " : "!");
                 if (!in)
-                    attroff(attr_bad(a));
+                    attroff(app_attr_bad(a));
             }
             y++;
         }
 }
 
-band_row_t *band_at(app_t *a, int row, int *dir, int *idx)
+band_row_t *screen_bands_row_at(app_t *a, int row, int *dir, int *idx)
 {
     int n0 = a->c->band[0].n;
     *dir = row < n0 ? 0 : 1;
@@ -51,18 +52,22 @@ band_row_t *band_at(app_t *a, int row, int *dir, int *idx)
     return &a->c->band[*dir].row[*idx];
 }
 
-void done_band(app_t *a, const char *t)
+void screen_bands_done(app_t *a, const char *t)
 {
     int dir, idx;
     char *end;
     double x = strtod(t, &end);
     if (end == t || *end || !isfinite(x)) {
-        say(a, true, "'%s' is not a number", t);
+        app_say(a, true, "'%s' is not a number", t);
         return;
     }
     case_t *c = malloc(sizeof *c);
+    if (!c) {
+        app_say(a, true, "out of memory");
+        return;
+    }
     *c = *a->c;
-    band_at(a, a->sel[SCR_BANDS], &dir, &idx);
+    screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
     band_row_t *b = &c->band[dir].row[idx];
     switch (a->col) {
     case 0:
@@ -90,65 +95,88 @@ void done_band(app_t *a, const char *t)
         b->fmax = b->fnom * (1 + x / 100);
         break;
     }
-    const band_t *bd = &c->band[dir];
-    const char *why = NULL;
-    if (!(b->velocity > 0))
-        why = "velocities must be > 0 m/s";
-    else if ((idx > 0 && !(b->velocity > bd->row[idx - 1].velocity)) ||
-             (idx + 1 < bd->n && !(b->velocity < bd->row[idx + 1].velocity)))
-        why = "velocities must increase";
-    else if (!(b->fmin > 0 && b->fmin <= b->fnom && b->fnom <= b->fmax && b->fmin < b->fmax))
-        why = "needs 0 < min <= nominal <= max";
-    else if (!(b->tol_pct >= 0 && b->tol_pct <= 100))
-        why = "tolerance must be 0..100 %";
     err_t e = {0};
-    if (why)
-        say(a, true, "refused: %s", why);
+    if (bands_check_row(&c->band[dir], idx, NULL, &e))
+        app_say(a, true, "refused: %s", e.msg);
     else if (case_io_validate(c, &e))
-        say(a, true, "refused: %s", e.msg);
+        app_say(a, true, "refused: %s", e.msg);
     else {
-        push_undo(a);
+        app_push_undo(a);
         *a->c = *c;
-        evaluate(a);
-        say(a, false, "%s row %d updated", direction_name((direction_t)dir), idx + 1);
+        app_evaluate(a);
+        app_say(a, false, "%s row %d updated", direction_name((direction_t)dir), idx + 1);
     }
     free(c);
 }
 
-void k_add_row(app_t *a)
+/* A row between two rows takes their mean velocity and forces; after the
+ * last it extends the last two rows' line (or copies a single row) at 1.25x
+ * the velocity, kept below CASE_MAX_VELOCITY.  Either way it is a band the
+ * neighbours already imply, not a copy that the design misses at once. */
+static band_row_t new_row(const band_t *b, int idx)
 {
-    int dir, idx;
-    band_at(a, a->sel[SCR_BANDS], &dir, &idx);
-    band_t *b = &a->c->band[dir];
-    if (b->n >= CASE_MAX_BAND_ROWS) {
-        say(a, true, "at most %d rows", CASE_MAX_BAND_ROWS);
-        return;
+    const band_row_t *p = &b->row[idx];
+    band_row_t r = *p;
+    if (idx + 1 < b->n) {
+        const band_row_t *q = &b->row[idx + 1];
+        r.velocity = 0.5 * (p->velocity + q->velocity);
+        r.fmin = 0.5 * (p->fmin + q->fmin);
+        r.fnom = 0.5 * (p->fnom + q->fnom);
+        r.fmax = 0.5 * (p->fmax + q->fmax);
+    } else {
+        r.velocity = fmin(p->velocity * 1.25, 0.5 * (p->velocity + CASE_MAX_VELOCITY));
+        if (idx > 0) {
+            const band_row_t *o = &b->row[idx - 1];
+            double t = (r.velocity - p->velocity) / (p->velocity - o->velocity);
+            r.fmin = p->fmin + t * (p->fmin - o->fmin);
+            r.fnom = p->fnom + t * (p->fnom - o->fnom);
+            r.fmax = p->fmax + t * (p->fmax - o->fmax);
+        }
     }
-    push_undo(a);
-    band_row_t r = b->row[idx];
-    r.velocity = idx + 1 < b->n ? 0.5 * (r.velocity + b->row[idx + 1].velocity) : r.velocity * 1.25;
-    memmove(&b->row[idx + 2], &b->row[idx + 1], sizeof(band_row_t) * (size_t)(b->n - idx - 1));
-    b->row[idx + 1] = r;
-    b->n++;
-    a->sel[SCR_BANDS]++;
-    evaluate(a);
-    say(a, false, "row added: edit its velocity and forces");
+    r.tol_pct = r.fnom > 0 ? 100 * (r.fmax - r.fmin) / (2 * r.fnom) : 0;
+    return r;
 }
 
-void k_del_row(app_t *a)
+void screen_bands_add_row(app_t *a)
 {
     int dir, idx;
-    band_at(a, a->sel[SCR_BANDS], &dir, &idx);
-    band_t *b = &a->c->band[dir];
-    if (b->n <= 1) {
-        say(a, true, "refused: a band needs at least one row");
+    screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+    band_t b = a->c->band[dir];
+    if (b.n >= CASE_MAX_BAND_ROWS) {
+        app_say(a, true, "at most %d rows", CASE_MAX_BAND_ROWS);
         return;
     }
-    push_undo(a);
+    band_row_t r = new_row(&b, idx);
+    memmove(&b.row[idx + 2], &b.row[idx + 1], sizeof(band_row_t) * (size_t)(b.n - idx - 1));
+    b.row[idx + 1] = r;
+    b.n++;
+    err_t e = {0};
+    int bad;
+    if (bands_check(&b, &bad, NULL, &e)) {
+        app_say(a, true, "refused: row %d: %s", bad + 1, e.msg);
+        return;
+    }
+    app_push_undo(a);
+    a->c->band[dir] = b;
+    a->sel[SCR_BANDS]++;
+    app_evaluate(a);
+    app_say(a, false, "row added between its neighbours: edit its velocity and forces");
+}
+
+void screen_bands_del_row(app_t *a)
+{
+    int dir, idx;
+    screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+    band_t *b = &a->c->band[dir];
+    if (b->n <= 1) {
+        app_say(a, true, "refused: a band needs at least one row");
+        return;
+    }
+    app_push_undo(a);
     memmove(&b->row[idx], &b->row[idx + 1], sizeof(band_row_t) * (size_t)(b->n - idx - 1));
     b->n--;
-    if (a->sel[SCR_BANDS] >= rows_of(a))
-        a->sel[SCR_BANDS] = rows_of(a) - 1;
-    evaluate(a);
-    say(a, false, "row deleted");
+    if (a->sel[SCR_BANDS] >= app_rows_of(a))
+        a->sel[SCR_BANDS] = app_rows_of(a) - 1;
+    app_evaluate(a);
+    app_say(a, false, "row deleted");
 }

@@ -5,44 +5,46 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "units.h"
 #include "app.h"
 
 /* ------------------------------------------------------------ screens */
 
-const char *const var_label[CASE_NVARS] = {
+const char *const screen_design_var_label[CASE_NVARS] = {
     "x1 compression disc thickness", "x2 compression disc count", "x3 rebound disc thickness",
     "x4 rebound disc count",         "x5 top-mount force factor", "x6 top-mount displacement"};
 
-void var_value(const app_t *a, int v, char *buf, size_t n)
+void screen_design_var_value(const app_t *a, int v, char *buf, size_t n)
 {
     double val = a->c->levels[v].value[a->level[v] - 1];
     if (v == VAR_HC || v == VAR_HR)
-        snprintf(buf, n, "%.3g mm", val * 1e3);
+        snprintf(buf, n, "%.3g mm", val / MM);
     else if (v == VAR_NC || v == VAR_NR)
         snprintf(buf, n, "%d discs", (int)lround(val));
     else
         snprintf(buf, n, "%.3g", val);
 }
 
-void draw_design(app_t *a)
+void screen_design_draw(app_t *a)
 {
     int y = 2;
     mvprintw(y++, 1, "Design variables (eq. 15)     level      value");
     for (int v = 0; v < CASE_NVARS; v++, y++) {
         char val[32];
-        var_value(a, v, val, sizeof val);
+        screen_design_var_value(a, v, val, sizeof val);
         if (v == a->sel[SCR_DESIGN])
             attron(A_REVERSE);
-        mvprintw(y, 1, "%-30s %2d/%-2d  %-12s", var_label[v], a->level[v], a->c->levels[v].n, val);
+        mvprintw(y, 1, "%-30s %2d/%-2d  %-12s", screen_design_var_label[v], a->level[v],
+                 a->c->levels[v].n, val);
         if (v == a->sel[SCR_DESIGN])
             attroff(A_REVERSE);
     }
     int x = 52;
     y = 2;
     if (!a->qs_ok) {
-        attron(attr_bad(a));
+        attron(app_attr_bad(a));
         mvprintw(y, x, "evaluation failed");
-        attroff(attr_bad(a));
+        attroff(app_attr_bad(a));
         mvprintw(y + 1, x, "%.27s", a->qs_err);
     } else {
         const eval_qs_t *q = &a->qs;
@@ -62,18 +64,18 @@ void draw_design(app_t *a)
             if (a->c->objectives.stress_velocity[i] > a->c->objectives.stress_velocity[top])
                 top = i;
         mvprintw(y++, x, "sigma %s%.0f/%s%.0f MPa", q->critical_valve == DIR_REBOUND ? "*r " : "r ",
-                 q->stress[DIR_REBOUND][top] * 1e-6,
+                 q->stress[DIR_REBOUND][top] / MPA,
                  q->critical_valve == DIR_COMPRESSION ? "*c " : "c ",
-                 q->stress[DIR_COMPRESSION][top] * 1e-6);
+                 q->stress[DIR_COMPRESSION][top] / MPA);
         if (isinf(q->life))
             mvprintw(y++, x, "life: endurance");
         else
             mvprintw(y++, x, "life %.3g cycles", q->life);
         if (!q->feasible)
-            attron(attr_bad(a));
+            attron(app_attr_bad(a));
         mvprintw(y++, x, "%s", q->feasible ? "FEASIBLE" : "INFEASIBLE");
         if (!q->feasible)
-            attroff(attr_bad(a));
+            attroff(app_attr_bad(a));
     }
     y = 10;
     mvprintw(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");
@@ -89,10 +91,10 @@ void draw_design(app_t *a)
             if (a->qs_ok) {
                 bool in = a->qs.in_band[k][i];
                 if (!in)
-                    attron(attr_bad(a));
+                    attron(app_attr_bad(a));
                 mvprintw(y, x0 + 8, "%7.1f%s", a->qs.band_force[k][i], in ? " " : "!");
                 if (!in)
-                    attroff(attr_bad(a));
+                    attroff(app_attr_bad(a));
             }
             mvprintw(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
         }
@@ -101,38 +103,39 @@ void draw_design(app_t *a)
     }
 }
 
-void step_level(app_t *a, int d)
+void screen_design_step(app_t *a, int d)
 {
     int v = a->sel[SCR_DESIGN], nl = a->level[v] + d;
     if (nl < 1 || nl > a->c->levels[v].n) {
-        say(a, true, "%s: level %d is outside 1..%d", var_label[v], nl, a->c->levels[v].n);
+        app_say(a, true, "%s: level %d is outside 1..%d", screen_design_var_label[v], nl,
+                a->c->levels[v].n);
         return;
     }
-    push_undo(a);
+    app_push_undo(a);
     a->level[v] = nl;
-    evaluate(a);
-    say(a, false, "%s -> level %d", var_label[v], nl);
+    app_evaluate(a);
+    app_say(a, false, "%s -> level %d", screen_design_var_label[v], nl);
 }
-void k_plus(app_t *a)
+void screen_design_plus(app_t *a)
 {
-    step_level(a, +1);
+    screen_design_step(a, +1);
 }
-void k_minus(app_t *a)
+void screen_design_minus(app_t *a)
 {
-    step_level(a, -1);
+    screen_design_step(a, -1);
 }
 
-void done_design(app_t *a, const char *t)
+void screen_design_done(app_t *a, const char *t)
 {
     int v = a->sel[SCR_DESIGN];
     char *end;
     double x = strtod(t, &end);
     if (end == t || *end) {
-        say(a, true, "'%s' is not a number", t);
+        app_say(a, true, "'%s' is not a number", t);
         return;
     }
     int lv = -1;
-    double scale = (v == VAR_HC || v == VAR_HR) ? 1e-3 : 1.0;
+    double scale = (v == VAR_HC || v == VAR_HR) ? MM : 1.0;
     for (int i = 0; i < a->c->levels[v].n; i++)
         if (fabs(a->c->levels[v].value[i] - x * scale) <= 1e-9 * fmax(1.0, fabs(x * scale)))
             lv = i + 1;
@@ -143,12 +146,12 @@ void done_design(app_t *a, const char *t)
             if (a->c->levels[v].value[i] == x)
                 lv = i + 1;
     if (lv < 0) {
-        say(a, true, "%s: %s is neither a level 1..%d nor one of its values", var_label[v], t,
-            a->c->levels[v].n);
+        app_say(a, true, "%s: %s is neither a level 1..%d nor one of its values",
+                screen_design_var_label[v], t, a->c->levels[v].n);
         return;
     }
-    push_undo(a);
+    app_push_undo(a);
     a->level[v] = lv;
-    evaluate(a);
-    say(a, false, "%s -> level %d", var_label[v], lv);
+    app_evaluate(a);
+    app_say(a, false, "%s -> level %d", screen_design_var_label[v], lv);
 }

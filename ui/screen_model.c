@@ -8,7 +8,7 @@
 #include "app.h"
 #include "case_io.h"
 
-void draw_model(app_t *a)
+void screen_model_draw(app_t *a)
 {
     int n = case_io_field_count(), h = LINES - 5;
     int *top = &a->top[SCR_MODEL], sel = a->sel[SCR_MODEL];
@@ -35,18 +35,7 @@ void draw_model(app_t *a)
     }
 }
 
-void done_model(app_t *a, const char *t)
+void screen_model_done(app_t *a, const char *t)
 {
-    case_t *c = malloc(sizeof *c);
-    *c = *a->c;
-    err_t e = {0};
-    if (case_io_field_parse(c, a->sel[SCR_MODEL], t, &e) || case_io_validate(c, &e)) {
-        say(a, true, "%s", e.msg);
-    } else {
-        push_undo(a);
-        *a->c = *c;
-        evaluate(a);
-        say(a, false, "updated");
-    }
-    free(c);
+    app_edit_field(a, a->sel[SCR_MODEL], t);
 }

@@ -6,26 +6,29 @@
 #include <string.h>
 
 #include "app.h"
+#include "case_io.h"
 
-const char *const opt_field[5] = {"population", "generations", "seed", "threads", "objectives"};
+const char *const screen_opt_field[5] = {"population", "generations", "seed", "threads",
+                                         "objectives"};
 
-void draw_opt(app_t *a)
+void screen_opt_draw(app_t *a)
 {
     mvprintw(2, 1, "NSGA-II settings");
     for (int i = 0; i < 5; i++) {
         char v[64];
         switch (i) {
         case 0:
-            snprintf(v, sizeof v, "%d", a->opt_set.population);
+            snprintf(v, sizeof v, "%d", a->c->optimizer.population);
             break;
         case 1:
-            snprintf(v, sizeof v, "%d", a->opt_set.generations);
+            snprintf(v, sizeof v, "%d", a->c->optimizer.generations);
             break;
         case 2:
-            snprintf(v, sizeof v, "%lu", a->opt_set.seed);
+            snprintf(v, sizeof v, "%d", a->c->optimizer.seed);
             break;
         case 3:
-            snprintf(v, sizeof v, "%d%s", a->opt_set.threads, a->opt_set.threads ? "" : " (all)");
+            snprintf(v, sizeof v, "%d%s", a->c->optimizer.threads,
+                     a->c->optimizer.threads ? "" : " (all)");
             break;
         default:
             snprintf(v, sizeof v, "%s",
@@ -34,7 +37,7 @@ void draw_opt(app_t *a)
         }
         if (i == a->sel[SCR_OPT])
             attron(A_REVERSE);
-        mvprintw(3 + i, 3, "%-12s %-28s", opt_field[i], v);
+        mvprintw(3 + i, 3, "%-12s %-28s", screen_opt_field[i], v);
         if (i == a->sel[SCR_OPT])
             attroff(A_REVERSE);
     }
@@ -49,7 +52,7 @@ void draw_opt(app_t *a)
              p->evaluations, p->unique, o->n);
     mvprintw(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
     if (o->n > 0) {
-        plot_t *pl = new_plot(a, 60, LINES - 16);
+        plot_t *pl = app_new_plot(a, 60, LINES - 16);
         if (pl) {
             double x[JOBS_MAX_FRONT], y[JOBS_MAX_FRONT];
             double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
@@ -63,63 +66,57 @@ void draw_opt(app_t *a)
             }
             plot_set_title(pl, "front so far");
             plot_set_labels(pl, "eps_DF", "eps_S");
-            pad_range(&x0, &x1);
-            pad_range(&y0, &y1);
+            app_pad_range(&x0, &x1);
+            app_pad_range(&y0, &y1);
             plot_set_range(pl, x0, x1, y0, y1);
             plot_series(pl, 0, "front", 'o');
             plot_points(pl, 0, x, y, o->n);
             plot_render(pl);
-            blit(a, pl, 13, 1);
+            app_blit(a, pl, 13, 1);
             plot_free(pl);
         }
     }
 }
 
-void done_opt(app_t *a, const char *t)
+void screen_opt_done(app_t *a, const char *t)
 {
     int i = a->sel[SCR_OPT];
-    char *end;
-    long v = strtol(t, &end, 10);
-    static const long lo[] = {4, 1, 0, 0}, hi[] = {5000, 100000, 2147483647, 256};
     if (i == 4) {
         bool yes = !strcmp(t, "3") || !strcmp(t, "yes") || !strcmp(t, "psd");
         bool no = !strcmp(t, "2") || !strcmp(t, "no");
         if (!yes && !no) {
-            say(a, true, "objectives: 3 (with eps_PSD) or 2 (quasi-static only)");
+            app_say(a, true, "objectives: 3 (with eps_PSD) or 2 (quasi-static only)");
             return;
         }
         a->opt_set.with_psd = yes;
         return;
     }
-    if (end == t || *end || v < lo[i] || v > hi[i]) {
-        say(a, true, "%s: '%s' refused: allowed %ld..%ld", opt_field[i], t, lo[i], hi[i]);
-        return;
-    }
-    if (i == 0)
-        a->opt_set.population = (int)v;
-    else if (i == 1)
-        a->opt_set.generations = (int)v;
-    else if (i == 2)
-        a->opt_set.seed = (unsigned long)v;
-    else
-        a->opt_set.threads = (int)v;
+    /* the case's optimizer group is the one source of these settings: edited
+     * through the case's own field parser (same ranges as a case file), kept
+     * with undo and saved with the case */
+    app_edit_field(a, case_io_field_find("optimizer", screen_opt_field[i]), t);
 }
 
-void k_start(app_t *a)
+void screen_opt_start(app_t *a)
 {
     if (a->opt->running) {
-        say(a, true, "an optimization is already running (x stops it)");
+        app_say(a, true, "an optimization is already running (x stops it)");
         return;
     }
+    const optimizer_params_t *op = &a->c->optimizer;
+    a->opt_set.population = op->population;
+    a->opt_set.generations = op->generations;
+    a->opt_set.seed = (unsigned long)op->seed;
+    a->opt_set.threads = op->threads;
     if (jobs_opt_start(a->jobs, a->c, &a->opt_set))
-        say(a, true, "cannot start the optimization");
+        app_say(a, true, "cannot start the optimization");
     else
-        say(a, false, "optimization started");
+        app_say(a, false, "optimization started");
     a->opt->running = true;
 }
 
-void k_stop(app_t *a)
+void screen_opt_stop(app_t *a)
 {
     jobs_opt_stop(a->jobs);
-    say(a, false, "stopping after the designs in evaluation");
+    app_say(a, false, "stopping after the designs in evaluation");
 }

@@ -7,7 +7,7 @@
 
 #include "app.h"
 
-void draw_pareto(app_t *a)
+void screen_pareto_draw(app_t *a)
 {
     const opt_status_t *o = a->opt;
     if (o->n == 0) {
@@ -21,7 +21,7 @@ void draw_pareto(app_t *a)
     int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}}, np = m == 3 ? 3 : 1;
     int w = np == 3 ? 26 : 60, h = 10;
     for (int k = 0; k < np; k++) {
-        plot_t *pl = new_plot(a, w, h);
+        plot_t *pl = app_new_plot(a, w, h);
         if (!pl)
             continue;
         int i0 = pairs[k][0], i1 = m == 3 ? pairs[k][1] : 1, third = 3 - i0 - i1;
@@ -36,8 +36,8 @@ void draw_pareto(app_t *a)
             zmid += zs[i] / o->n;
         }
         plot_set_labels(pl, nm[i0], nm[i1]);
-        pad_range(&x0, &x1);
-        pad_range(&y0, &y1);
+        app_pad_range(&x0, &x1);
+        app_pad_range(&y0, &y1);
         plot_set_range(pl, x0, x1, y0, y1);
         /* the third objective as colour and glyph: below or above its mean */
         plot_series(pl, 0, m == 3 ? "low" : "", 'o');
@@ -48,7 +48,7 @@ void draw_pareto(app_t *a)
         }
         plot_mark(pl, 2, o->f[sel * m + i0], o->f[sel * m + i1], '@');
         plot_render(pl);
-        blit(a, pl, 2, 1 + k * (w + 1));
+        app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
     }
     static const char *const cname[3] = {"1", "2", "inf"};
@@ -77,35 +77,35 @@ void draw_pareto(app_t *a)
     }
 }
 
-void k_mink(app_t *a)
+void screen_pareto_mink(app_t *a)
 {
     a->mink = (a->mink + 1) % 3;
-    rank_front(a);
+    app_rank_front(a);
 }
-void k_ref(app_t *a)
+void screen_pareto_ref(app_t *a)
 {
     a->rank_vs_design = !a->rank_vs_design;
-    rank_front(a);
+    app_rank_front(a);
 }
-void k_norm(app_t *a)
+void screen_pareto_norm(app_t *a)
 {
     a->normalize = !a->normalize;
-    rank_front(a);
+    app_rank_front(a);
 }
 
-void done_weights(app_t *a, const char *t)
+void screen_pareto_done_weights(app_t *a, const char *t)
 {
     double w[3];
     if (sscanf(t, "%lf,%lf,%lf", &w[0], &w[1], &w[2]) != 3 || w[0] < 0 || w[1] < 0 || w[2] < 0) {
-        say(a, true, "weights: three numbers >= 0, e.g. 1,1,1");
+        app_say(a, true, "weights: three numbers >= 0, e.g. 1,1,1");
         return;
     }
     memcpy(a->weight, w, sizeof w);
-    rank_front(a);
+    app_rank_front(a);
 }
-void k_weights(app_t *a)
+void screen_pareto_weights(app_t *a)
 {
     char init[64];
     snprintf(init, sizeof init, "%g,%g,%g", a->weight[0], a->weight[1], a->weight[2]);
-    prompt(a, "preference weights: discs,thicknesses,life", init, done_weights);
+    app_prompt(a, "preference weights: discs,thicknesses,life", init, screen_pareto_done_weights);
 }

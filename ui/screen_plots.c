@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "units.h"
 #include "app.h"
 #include "damper.h"
 #include "fatigue.h"
@@ -12,11 +13,11 @@
 static void plot_force(app_t *a, plot_t *p)
 {
     double v[101], f[101], vr[101], fr[101];
-    int n = force_curve(a->c, &a->d, v, f, 101);
+    int n = app_force_curve(a->c, &a->d, v, f, 101);
     int ref = case_find_design(a->c, a->c->reference_design), nr = 0;
     design_t rd;
     if (ref >= 0 && !case_design_from_levels(a->c, a->c->design[ref].level, &rd, NULL))
-        nr = force_curve(a->c, &rd, vr, fr, 101);
+        nr = app_force_curve(a->c, &rd, vr, fr, 101);
     double lo = 0, hi = 0;
     for (int i = 0; i < n; i++) {
         lo = fmin(lo, f[i]);
@@ -72,7 +73,7 @@ static void plot_psd(app_t *a, plot_t *p)
 
 static void plot_stress(app_t *a, plot_t *p)
 {
-    double v[2][41], s[2][41], hi = a->c->constraints.max_stress * 1e-6;
+    double v[2][41], s[2][41], hi = a->c->constraints.max_stress / MPA;
     damper_t *dm = NULL;
     plot_set_title(p, "critical disc stress vs velocity");
     plot_set_labels(p, "|v| [m/s]", "sigma [MPa]");
@@ -87,13 +88,13 @@ static void plot_stress(app_t *a, plot_t *p)
                 v[k][i] = 2.5 * i / 40;
                 s[k][i] = damper_quasi_static(dm, k ? -v[k][i] : v[k][i], &q, NULL)
                               ? NAN
-                              : q.net.stress * 1e-6;
+                              : q.net.stress / MPA;
             }
         damper_free(dm);
     }
     plot_set_range(p, 0, 2.5, 0, hi * 1.1);
     double ax[2] = {0, 2.5}, ay[2] = {hi, hi}, ey[2];
-    ey[0] = ey[1] = a->c->sn.endurance_stress * 1e-6;
+    ey[0] = ey[1] = a->c->sn.endurance_stress / MPA;
     plot_line(p, 2, ax, ay, 2);
     plot_line(p, 3, ax, ey, 2);
     plot_line(p, 0, v[0], s[0], 41);
@@ -111,7 +112,7 @@ static void plot_sn(app_t *a, plot_t *p)
         if (!isfinite(life))
             continue;
         x[n] = log10(life);
-        y[n++] = sig * 1e-6;
+        y[n++] = sig / MPA;
     }
     plot_set_title(p, "s-N curve with the design's critical disc");
     plot_set_labels(p, "log10 N [cycles]", "sigma [MPa]");
@@ -120,17 +121,17 @@ static void plot_sn(app_t *a, plot_t *p)
     plot_series(p, 2, "design", '@');
     plot_set_range(p, 3, 9, sn->endurance_stress * 0.8e-6, sn->endurance_stress * 1.9e-6);
     double ex[2] = {log10(sn->endurance_cycles), 9}, ey[2];
-    ey[0] = ey[1] = sn->endurance_stress * 1e-6;
+    ey[0] = ey[1] = sn->endurance_stress / MPA;
     plot_line(p, 1, ex, ey, 2);
     plot_line(p, 0, x, y, n);
     if (a->qs_ok)
         plot_mark(p, 2, isfinite(a->qs.life) ? log10(a->qs.life) : 8.95,
-                  a->qs.critical_stress * 1e-6, '@');
+                  a->qs.critical_stress / MPA, '@');
 }
 
-void draw_plots(app_t *a)
+void screen_plots_draw(app_t *a)
 {
-    plot_t *p = new_plot(a, COLS - 2, LINES - 5);
+    plot_t *p = app_new_plot(a, COLS - 2, LINES - 5);
     if (!p)
         return;
     switch (a->plot_kind) {
@@ -148,6 +149,6 @@ void draw_plots(app_t *a)
         break;
     }
     plot_render(p);
-    blit(a, p, 2, 1);
+    app_blit(a, p, 2, 1);
     plot_free(p);
 }

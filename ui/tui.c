@@ -36,25 +36,25 @@ static void draw(app_t *a)
     attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
     switch (a->screen) {
     case SCR_HELP:
-        draw_help(a);
+        keymap_draw_help(a);
         break;
     case SCR_DESIGN:
-        draw_design(a);
+        screen_design_draw(a);
         break;
     case SCR_BANDS:
-        draw_bands(a);
+        screen_bands_draw(a);
         break;
     case SCR_MODEL:
-        draw_model(a);
+        screen_model_draw(a);
         break;
     case SCR_OPT:
-        draw_opt(a);
+        screen_opt_draw(a);
         break;
     case SCR_PARETO:
-        draw_pareto(a);
+        screen_pareto_draw(a);
         break;
     default:
-        draw_plots(a);
+        screen_plots_draw(a);
         break;
     }
     move(LINES - 2, 0);
@@ -63,12 +63,12 @@ static void draw(app_t *a)
         mvprintw(LINES - 2, 0, "%.*s: %s", COLS / 2, a->edit_label, a->edit);
     } else if (a->status[0]) {
         if (a->status_bad)
-            attron(attr_bad(a));
+            attron(app_attr_bad(a));
         mvprintw(LINES - 2, 0, "%.*s", COLS - 1, a->status);
         if (a->status_bad)
-            attroff(attr_bad(a));
+            attroff(app_attr_bad(a));
     }
-    draw_keybar(a);
+    keymap_draw_keybar(a);
     refresh();
 }
 
@@ -81,7 +81,7 @@ static bool collect(app_t *a)
             a->psd = r;
             a->psd_current = true;
             if (!r.ok)
-                say(a, true, "eps_PSD failed: %s", r.error);
+                app_say(a, true, "eps_PSD failed: %s", r.error);
         }
         changed = true;
     }
@@ -89,9 +89,9 @@ static bool collect(app_t *a)
     if (jobs_opt_status(a->jobs, &a->opt_seen, a->opt)) {
         changed = true;
         if (a->screen == SCR_PARETO || !a->opt->running)
-            rank_front(a);
+            app_rank_front(a);
         if (was && !a->opt->running)
-            say(a, false, "optimization: %s", a->opt->status);
+            app_say(a, false, "optimization: %s", a->opt->status);
     }
     return changed;
 }
@@ -171,8 +171,8 @@ int tui_main(int argc, char **argv)
     a->opt_set =
         (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
                          a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
-    load_design_of_case(a);
-    evaluate(a);
+    app_load_design_of_case(a);
+    app_evaluate(a);
 
     if (!getenv("ESCDELAY"))
         set_escdelay(25); /* Esc answers at once, even over SSH */
@@ -197,7 +197,7 @@ int tui_main(int argc, char **argv)
     }
     if (a->mouse)
         mousemask(BUTTON1_CLICKED | BUTTON1_PRESSED, NULL);
-    say(a, false, "F1 or ? for help; + / - change the selected variable");
+    app_say(a, false, "F1 or ? for help; + / - change the selected variable");
     bool dirty = true;
     while (!a->quit) {
         if (dirty)
@@ -214,7 +214,7 @@ int tui_main(int argc, char **argv)
         if (collect(a))
             dirty = true;
         while ((ch = getch()) != ERR) {
-            handle_key(a, ch);
+            keymap_handle_key(a, ch);
             dirty = true;
         }
         if (busy) {
@@ -229,8 +229,8 @@ cleanup:
         close(a->wake[0]);
         close(a->wake[1]);
     }
-    clear_stack(a->undo, &a->nundo);
-    clear_stack(a->redo, &a->nredo);
+    app_clear_stack(a->undo, &a->nundo);
+    app_clear_stack(a->redo, &a->nredo);
     free(a->c);
     free(a->opt);
     free(a);

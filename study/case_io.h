@@ -13,6 +13,9 @@
 
 #include "case.h"
 
+/* Case files are a few kB: anything larger is refused before parsing. */
+#define CASE_MAX_FILE_BYTES (1024 * 1024)
+
 /* The built-in case (share/cases/paper.cfg compiled into the binary). */
 const char *case_io_default_text(void);
 int case_io_load_default(case_t *out, err_t *e);
@@ -50,6 +53,8 @@ typedef struct {
 } case_field_info_t;
 
 int case_io_field_count(void);
+/* Index of group.key ("optimizer", "population"), or -1. */
+int case_io_field_find(const char *group, const char *key);
 int case_io_field_info(int i, case_field_info_t *out);
 int case_io_field_format(const case_t *c, int i, char *buf, size_t n);
 int case_io_field_parse(case_t *c, int i, const char *text, err_t *e);

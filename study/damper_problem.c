@@ -7,10 +7,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "case_io.h"
+#include "csv.h"
 #include "evaluate.h"
 #include "rank.h"
 #include "seeding.h"
+#include "units.h"
 
 static int design_of(const case_t *c, const double *x, design_t *d)
 {
@@ -169,8 +172,8 @@ static void put_design(FILE *fp, const case_t *c, const double *x)
     design_of(c, x, &d);
     fprintf(fp, "%d,%d,%d,%d,%d,%d,%.6g,%d,%.6g,%d,%.6g,%.6g", (int)x[0] + 1, (int)x[1] + 1,
             (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1,
-            d.thickness[DIR_COMPRESSION] * 1e3, d.discs[DIR_COMPRESSION],
-            d.thickness[DIR_REBOUND] * 1e3, d.discs[DIR_REBOUND], d.force_factor,
+            d.thickness[DIR_COMPRESSION] / MM, d.discs[DIR_COMPRESSION],
+            d.thickness[DIR_REBOUND] / MM, d.discs[DIR_REBOUND], d.force_factor,
             d.displacement_factor);
 }
 
@@ -262,63 +265,73 @@ int dp_write_result_case(const char *dir, const dp_results_t *r, const char *not
     return rc;
 }
 
+/* pareto.csv's columns by header name (dp_write_pareto writes them). */
+static const char *const x_cols[CASE_NVARS] = {"x1", "x2", "x3", "x4", "x5", "x6"};
+static const char *const f_cols[2][3] = {{"eps_df", "eps_s", NULL}, {"eps_df", "eps_psd", "eps_s"}};
+static const char *const g_cols[DP_NCON] = {"band_violation", "stress_excess", "psd_excess"};
+
+static int find_col(const csv_table_t *t, const char *name, err_t *e)
+{
+    const char *names[] = {name, NULL};
+    return csv_table_find(t, names, e);
+}
+
+static int dp_call_writer(FILE *f, const void *arg, err_t *e)
+{
+    (void)e;
+    const struct {
+        int (*writer)(FILE *, const void *);
+        const void *arg;
+    } *a = arg;
+    return a->writer(f, a->arg) ? SO_ERR_RUN : SO_OK;
+}
+
 int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, double **g, int *m,
                    err_t *e)
 {
-    FILE *fp = fopen(path, "r");
-    if (!fp) {
-        err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
+    *x = *f = *g = NULL;
+    csv_table_t *t;
+    if (csv_table_read(path, &t, e))
+        return -1;
+    int rc = SO_OK, n = csv_table_rows(t), jx[CASE_NVARS], jf[3], jg[DP_NCON];
+    const char *rank_col[] = {"rank", NULL};
+    if (!csv_table_has_header(t) || csv_table_find(t, rank_col, NULL) < 0) {
+        err_set(e, SO_ERR_INPUT, "%s:1: not a shockopt pareto.csv (header rank,score,...)", path);
+        csv_table_free(t);
         return -1;
     }
-    char line[4096];
-    int n = 0, cap = 64, lineno = 1, rc = 0;
-    *x = malloc(sizeof(double) * CASE_NVARS * (size_t)cap);
-    *f = malloc(sizeof(double) * 3 * (size_t)cap);
-    *g = malloc(sizeof(double) * DP_NCON * (size_t)cap);
-    if (!fgets(line, sizeof line, fp) || strncmp(line, "rank,score,minkowski,x1,", 24)) {
-        err_set(e, SO_ERR_INPUT, "%s:1: not a shockopt pareto.csv (header rank,score,...)", path);
-        rc = -1;
-        goto done;
+    const char *psd_col[] = {"eps_psd", NULL};
+    *m = csv_table_find(t, psd_col, NULL) >= 0 ? 3 : 2;
+    for (int j = 0; !rc && j < CASE_NVARS; j++)
+        rc = (jx[j] = find_col(t, x_cols[j], e)) < 0;
+    for (int j = 0; !rc && j < *m; j++)
+        rc = (jf[j] = find_col(t, f_cols[*m - 2][j], e)) < 0;
+    for (int j = 0; !rc && j < DP_NCON; j++)
+        rc = (jg[j] = find_col(t, g_cols[j], e)) < 0;
+    if (!rc && n > 0) {
+        *x = malloc(sizeof(double) * CASE_NVARS * (size_t)n);
+        *f = malloc(sizeof(double) * 3 * (size_t)n);
+        *g = malloc(sizeof(double) * DP_NCON * (size_t)n);
+        if (!*x || !*f || !*g)
+            rc = err_set(e, SO_ERR_RUN, "%s: out of memory", path);
     }
-    *m = strstr(line, "eps_psd") ? 3 : 2;
-    while (fgets(line, sizeof line, fp)) {
-        lineno++;
-        double v[32];
-        int k = 0;
-        for (char *s = line, *end; k < 32; s = end + 1) {
-            v[k++] = strtod(s, &end);
-            if (end == s || *end != ',')
+    for (int i = 0; !rc && i < n; i++) {
+        for (int j = 0; !rc && j < CASE_NVARS; j++) {
+            double lv;
+            if ((rc = csv_table_number(t, i, jx[j], 1, &lv, e)))
                 break;
+            if (lv < 1 || lv > c->levels[j].n)
+                rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), x_cols[j],
+                                "level %g is outside the case's levels 1..%d", lv, c->levels[j].n);
+            else
+                (*x)[(size_t)i * CASE_NVARS + j] = lv - 1;
         }
-        if (k < 15 + *m + DP_NCON) {
-            err_set(e, SO_ERR_INPUT, "%s:%d: expected %d columns", path, lineno, 15 + *m + 3);
-            rc = -1;
-            goto done;
-        }
-        if (n == cap) {
-            cap *= 2;
-            *x = realloc(*x, sizeof(double) * CASE_NVARS * (size_t)cap);
-            *f = realloc(*f, sizeof(double) * 3 * (size_t)cap);
-            *g = realloc(*g, sizeof(double) * DP_NCON * (size_t)cap);
-        }
-        for (int j = 0; j < CASE_NVARS; j++) {
-            int lv = (int)v[3 + j];
-            if (lv < 1 || lv > c->levels[j].n) {
-                err_set(e, SO_ERR_INPUT, "%s:%d: x%d = %d is outside the case's levels 1..%d", path,
-                        lineno, j + 1, lv, c->levels[j].n);
-                rc = -1;
-                goto done;
-            }
-            (*x)[(size_t)n * CASE_NVARS + j] = lv - 1;
-        }
-        for (int j = 0; j < *m; j++)
-            (*f)[(size_t)n * *m + j] = v[15 + j];
-        for (int j = 0; j < DP_NCON; j++)
-            (*g)[(size_t)n * DP_NCON + j] = v[15 + *m + j];
-        n++;
+        for (int j = 0; !rc && j < *m; j++)
+            rc = csv_table_number(t, i, jf[j], 0, &(*f)[(size_t)i * *m + j], e);
+        for (int j = 0; !rc && j < DP_NCON; j++)
+            rc = csv_table_number(t, i, jg[j], 0, &(*g)[(size_t)i * DP_NCON + j], e);
     }
-done:
-    fclose(fp);
+    csv_table_free(t);
     if (rc) {
         free(*x);
         free(*f);
@@ -330,24 +343,13 @@ done:
 }
 
 int dp_write_atomic(const char *dir, const char *name, int (*writer)(FILE *f, const void *arg),
-                    const void *arg)
+                    const void *arg, err_t *e)
 {
-    char path[1024], tmp[1100];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(tmp);
-    if (fd < 0)
-        return -1;
-    fchmod(fd, 0644);
-    FILE *f = fdopen(fd, "w");
-    int rc = f ? writer(f, arg) : -1;
-    if (f && (fflush(f) || fsync(fileno(f))))
-        rc = -1;
-    if (f && fclose(f))
-        rc = -1;
-    if (!rc && rename(tmp, path))
-        rc = -1;
-    if (rc)
-        unlink(tmp);
-    return rc;
+    /* the writers report failure by status; the step and errno come from
+     * atomic_file */
+    struct adapter {
+        int (*writer)(FILE *, const void *);
+        const void *arg;
+    } a = {writer, arg};
+    return atomic_file_write_in(dir, name, dp_call_writer, &a, e);
 }

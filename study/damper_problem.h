@@ -74,8 +74,8 @@ int dp_write_result_case(const char *dir, const dp_results_t *r, const char *not
 int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, double **g, int *m,
                    err_t *e);
 
-/* Write a file in dir atomically (temp + rename) with writer. */
+/* Write DIR/NAME atomically (atomic_file) with writer; e names the failed step. */
 int dp_write_atomic(const char *dir, const char *name, int (*writer)(FILE *f, const void *arg),
-                    const void *arg);
+                    const void *arg, err_t *e);
 
 #endif

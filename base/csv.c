@@ -1,0 +1,312 @@
+#include "csv.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+struct csv_table {
+    char path[1024];
+    int rows, cols, header;
+    char **names; /* cols entries when header */
+    double *v;    /* rows x cols, NaN for empty cells */
+    int *line;    /* rows */
+};
+
+void csv_table_free(csv_table_t *t)
+{
+    if (!t)
+        return;
+    if (t->names)
+        for (int j = 0; j < t->cols; j++)
+            free(t->names[j]);
+    free(t->names);
+    free(t->v);
+    free(t->line);
+    free(t);
+}
+
+/* Split line in place into fields (at most max); returns the count. */
+static int split(char *line, char **field, int max)
+{
+    int n = 0;
+    char *s = line;
+    for (;;) {
+        while (*s == ' ' || *s == '\t')
+            s++;
+        if (n < max)
+            field[n] = s;
+        n++;
+        char *end = s + strcspn(s, ",;");
+        char sep = *end;
+        char *t = end;
+        while (t > s && isspace((unsigned char)t[-1]))
+            t--;
+        *t = '\0';
+        if (!sep)
+            break;
+        s = end + 1;
+    }
+    return n;
+}
+
+/* 1: a number (finite or not), 0: empty, -1: not a number. */
+static int parse_num(const char *s, double *v)
+{
+    if (!*s) {
+        *v = NAN;
+        return 0;
+    }
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    return (end != s && *end == '\0') ? 1 : -1;
+}
+
+static int grow(csv_table_t *t, int *cap)
+{
+    int nc = *cap ? *cap * 2 : 256;
+    double *v = realloc(t->v, sizeof *v * (size_t)nc * (size_t)t->cols);
+    if (!v)
+        return -1;
+    t->v = v;
+    int *l = realloc(t->line, sizeof *l * (size_t)nc);
+    if (!l)
+        return -1;
+    t->line = l;
+    *cap = nc;
+    return 0;
+}
+
+static int take_header(csv_table_t *t, char **field, int n)
+{
+    t->header = 1;
+    t->cols = n;
+    t->names = calloc((size_t)n, sizeof *t->names);
+    if (!t->names)
+        return -1;
+    for (int j = 0; j < n; j++)
+        if (!(t->names[j] = strdup(field[j])))
+            return -1;
+    return 0;
+}
+
+enum { CSV_MAX_FIELDS = 4096 };
+
+static int read_rows(csv_table_t *t, FILE *f, err_t *e)
+{
+    char *line = NULL;
+    size_t len = 0;
+    int lineno = 0, cap = 0, rc = SO_OK;
+    char **field = malloc(sizeof *field * CSV_MAX_FIELDS);
+    if (!field)
+        return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+    while (getline(&line, &len, f) >= 0) {
+        lineno++;
+        char *p = line;
+        if (lineno == 1 && (unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB &&
+            (unsigned char)p[2] == 0xBF)
+            p += 3; /* UTF-8 byte-order mark (spreadsheet exports) */
+        p[strcspn(p, "\r\n")] = '\0';
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\0')
+            continue;
+        int n = split(p, field, CSV_MAX_FIELDS);
+        if (n > CSV_MAX_FIELDS) {
+            rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL, "more than %d columns",
+                            CSV_MAX_FIELDS);
+            break;
+        }
+        if (t->cols == 0) { /* the first line: header or data? */
+            int text = 0;
+            for (int j = 0; j < n; j++) {
+                double v;
+                text |= parse_num(field[j], &v) < 0;
+            }
+            if (text) {
+                if (take_header(t, field, n)) {
+                    rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                    break;
+                }
+                continue;
+            }
+            t->cols = n;
+        }
+        if (t->rows == cap && grow(t, &cap)) {
+            rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+            break;
+        }
+        double *row = t->v + (size_t)t->rows * (size_t)t->cols;
+        for (int j = 0; j < t->cols; j++) {
+            row[j] = NAN;
+            if (j >= n)
+                continue;
+            int k = parse_num(field[j], &row[j]);
+            const char *col = t->header ? t->names[j] : NULL;
+            char key[32];
+            if (!col) {
+                snprintf(key, sizeof key, "column %d", j + 1);
+                col = key;
+            }
+            if (k < 0) {
+                rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, col, "'%s' is not a number",
+                                field[j]);
+                goto done;
+            }
+            if (k > 0 && !isfinite(row[j])) {
+                rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, col,
+                                "'%s' is not a finite number", field[j]);
+                goto done;
+            }
+        }
+        t->line[t->rows++] = lineno;
+    }
+    if (!rc && ferror(f))
+        rc = err_set(e, SO_ERR_INPUT, "%s: read error: %s", t->path, strerror(errno));
+done:
+    free(field);
+    free(line);
+    return rc;
+}
+
+int csv_table_read(const char *path, csv_table_t **out, err_t *e)
+{
+    *out = NULL;
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
+    if (!S_ISREG(st.st_mode))
+        return err_set(e, SO_ERR_INPUT, "%s: not a regular file", path);
+    if (st.st_size > CSV_MAX_BYTES)
+        return err_set(e, SO_ERR_INPUT, "%s: %lld bytes, more than the %ld a CSV may have", path,
+                       (long long)st.st_size, CSV_MAX_BYTES);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
+    csv_table_t *t = calloc(1, sizeof *t);
+    if (!t) {
+        fclose(f);
+        return err_set(e, SO_ERR_RUN, "%s: out of memory", path);
+    }
+    snprintf(t->path, sizeof t->path, "%s", path);
+    int rc = read_rows(t, f, e);
+    fclose(f);
+    if (rc) {
+        csv_table_free(t);
+        return rc;
+    }
+    *out = t;
+    return SO_OK;
+}
+
+const char *csv_table_path(const csv_table_t *t)
+{
+    return t->path;
+}
+
+int csv_table_rows(const csv_table_t *t)
+{
+    return t->rows;
+}
+
+int csv_table_cols(const csv_table_t *t)
+{
+    return t->cols;
+}
+
+int csv_table_has_header(const csv_table_t *t)
+{
+    return t->header;
+}
+
+const char *csv_table_name(const csv_table_t *t, int j)
+{
+    return t->header && j >= 0 && j < t->cols ? t->names[j] : "";
+}
+
+int csv_table_find(const csv_table_t *t, const char *const *names, err_t *e)
+{
+    if (t->header)
+        for (int j = 0; j < t->cols; j++)
+            for (const char *const *n = names; *n; n++)
+                if (strcasecmp(t->names[j], *n) == 0)
+                    return j;
+    char have[512] = "";
+    size_t len = 0;
+    for (int j = 0; t->header && j < t->cols && len < sizeof have; j++)
+        len += (size_t)snprintf(have + len, sizeof have - len, "%s%s", j ? ", " : "", t->names[j]);
+    err_set(e, SO_ERR_INPUT, "%s: no column '%s'%s%s%s", t->path, names[0],
+            t->header ? " (the file has: " : " (the file has no header line)", have,
+            t->header ? ")" : "");
+    return -1;
+}
+
+int csv_table_line(const csv_table_t *t, int i)
+{
+    return i >= 0 && i < t->rows ? t->line[i] : 0;
+}
+
+double csv_table_value(const csv_table_t *t, int i, int j)
+{
+    if (i < 0 || i >= t->rows || j < 0 || j >= t->cols)
+        return NAN;
+    return t->v[(size_t)i * (size_t)t->cols + (size_t)j];
+}
+
+int csv_table_number(const csv_table_t *t, int i, int j, int integral, double *v, err_t *e)
+{
+    double x = csv_table_value(t, i, j);
+    char key[32];
+    const char *col = csv_table_name(t, j);
+    if (!col[0]) {
+        snprintf(key, sizeof key, "column %d", j + 1);
+        col = key;
+    }
+    if (isnan(x))
+        return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col, "empty cell");
+    if (integral && x != floor(x))
+        return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col,
+                          "%.17g is not a whole number", x);
+    *v = x;
+    return SO_OK;
+}
+
+int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int *rows, err_t *e)
+{
+    csv_table_t *t;
+    int rc = csv_table_read(path, &t, e);
+    if (rc)
+        return rc;
+    int n = t->rows;
+    if (n == 0)
+        rc = err_set(e, SO_ERR_INPUT, "%s: no data rows", path);
+    else if (t->cols < ncols)
+        rc = err_set_at(e, SO_ERR_INPUT, path, t->line[0], NULL,
+                        "expected %d numbers separated by commas", ncols);
+    else if (n > max_rows)
+        rc = err_set_at(e, SO_ERR_INPUT, path, t->line[max_rows], NULL, "more than %d rows",
+                        max_rows);
+    for (int i = 0; !rc && i < n; i++)
+        for (int c = 0; c < ncols && !rc; c++)
+            if (csv_table_number(t, i, c, 0, &cols[c][i], e))
+                rc = SO_ERR_INPUT;
+    if (!rc)
+        *rows = n;
+    csv_table_free(t);
+    return rc;
+}
+
+void csv_put_double(FILE *f, double v)
+{
+    char buf[40];
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(buf, sizeof buf, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    fputs(buf, f);
+}

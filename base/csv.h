@@ -1,0 +1,52 @@
+/* csv — the one reader of every CSV file the program reads (measured curves
+ * and spectra, PSD targets, fit targets, pareto.csv), and the number printer
+ * of the files it writes.
+ *
+ * Lines starting with '#' and blank lines are skipped; a UTF-8 byte-order
+ * mark is ignored; fields are separated by ',' (or ';').  The first line that
+ * is not a comment is the header when any of its fields is not a number, and
+ * columns are then found by header name.  Every value must be a finite
+ * number (an empty cell reads as missing); errors name the file, the line and
+ * the column.  Lines have no length limit. */
+#ifndef SHOCKOPT_CSV_H
+#define SHOCKOPT_CSV_H
+
+#include <stdio.h>
+
+#include "err.h"
+
+/* Files larger than this are refused before reading (a CSV of a million
+ * rows fits): a device or a runaway file never hangs the reader. */
+#define CSV_MAX_BYTES (512L * 1024 * 1024)
+
+typedef struct csv_table csv_table_t;
+
+int csv_table_read(const char *path, csv_table_t **out, err_t *e);
+void csv_table_free(csv_table_t *t);
+
+const char *csv_table_path(const csv_table_t *t);
+int csv_table_rows(const csv_table_t *t);
+int csv_table_cols(const csv_table_t *t);
+int csv_table_has_header(const csv_table_t *t);
+/* Header name of column j ("" without a header). */
+const char *csv_table_name(const csv_table_t *t, int j);
+/* The column whose header is one of names (NULL-terminated aliases, compared
+ * without case), or -1 with a message listing the file's columns. */
+int csv_table_find(const csv_table_t *t, const char *const *names, err_t *e);
+/* Line number in the file of data row i (for messages). */
+int csv_table_line(const csv_table_t *t, int i);
+/* Value of row i, column j; NaN when the cell is empty or the row is short. */
+double csv_table_value(const csv_table_t *t, int i, int j);
+/* The same, with an error naming file:line:column when the cell is empty;
+ * when integral is set, a value that is not a whole number is refused too. */
+int csv_table_number(const csv_table_t *t, int i, int j, int integral, double *v, err_t *e);
+
+/* Positional read of a numeric table (header optional): the first ncols
+ * columns of every row into cols[c][row] (capacity max_rows); *rows gets the
+ * count. */
+int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int *rows, err_t *e);
+
+/* Write a double so that it reads back exactly (shortest %.17g). */
+void csv_put_double(FILE *f, double v);
+
+#endif

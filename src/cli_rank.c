@@ -1,0 +1,185 @@
+/* shockopt rank: re-rank a pareto.csv with other preferences. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "case_io.h"
+#include "cli.h"
+#include "cli_run.h"
+#include "damper_problem.h"
+#include "enumerate.h"
+#include "nsga2.h"
+#include "pareto.h"
+#include "rank.h"
+
+/* -------------------------------------------------------------------- rank */
+
+static void rank_usage(FILE *f)
+{
+    fprintf(
+        f, "usage: shockopt rank PARETO.csv [-c CASE] [--c C] [--ref REF] [--no-normalize]\n"
+           "                     [--weights DISCS,THICKNESSES,LIFE] [--weighted-sum W1,W2[,W3]]\n\n"
+           "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
+           "distance (eq. 10) with exponent C (1, 2, ... or inf) from REF (utopia, the name\n"
+           "of a design in the case, or objective values v1,v2[,v3]), optionally normalized\n"
+           "by the front's ideal-nadir range, plus the weighted customer preferences.\n"
+           "Defaults come from the case's preferences group.  --weighted-sum ranks by the\n"
+           "weighted sum of the (normalized) objectives instead (eq. 2), the single-\n"
+           "objective scan the paper compares with.  Writes the ranked CSV to stdout.\n");
+}
+
+int cli_rank(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},    {"c", required_argument, NULL, 'C'},
+        {"ref", required_argument, NULL, 'r'},     {"no-normalize", no_argument, NULL, 'N'},
+        {"weights", required_argument, NULL, 'w'}, {"weighted-sum", required_argument, NULL, 'W'},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL, *wsum = NULL;
+    int no_norm = 0, ch, rc;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'c':
+            case_path = optarg;
+            break;
+        case 'C':
+            cexp = optarg;
+            break;
+        case 'r':
+            ref = optarg;
+            break;
+        case 'N':
+            no_norm = 1;
+            break;
+        case 'w':
+            weights = optarg;
+            break;
+        case 'W':
+            wsum = optarg;
+            break;
+        case 'h':
+            rank_usage(stdout);
+            return EXIT_OK;
+        default:
+            rank_usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        rank_usage(stderr);
+        return EXIT_USAGE;
+    }
+    case_t *c = malloc(sizeof *c);
+    vibration_t *vib = NULL;
+    double *x = NULL, *f = NULL, *g = NULL;
+    err_t e = {0};
+    if (!c)
+        return EXIT_RUN;
+    if ((rc = cli_load_case(case_path, c)))
+        goto cleanup;
+    int m;
+    int n = dp_read_pareto(argv[optind], c, &x, &f, &g, &m, &e);
+    if (n < 0) {
+        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    dp_results_t r;
+    /* a named reference with eps_PSD needs the rig */
+    int named = ref && case_find_design(c, ref) >= 0;
+    if (named)
+        snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", ref);
+    if (m == 3 && case_find_design(c, c->preferences.reference) >= 0 &&
+        vibration_create(c, true, &vib, &e)) {
+        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if (dp_results_init(&r, c, vib, m, &e)) {
+        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if (ref && !named && strcmp(ref, "utopia")) {
+        int k = 0;
+        for (char *s = (char *)ref, *end; k < m; s = end + 1) {
+            r.p0[k++] = strtod(s, &end);
+            if (end == s || (*end != ',' && k < m) || (*end && k == m)) {
+                fprintf(stderr,
+                        "shockopt rank: --ref '%s': utopia, a design name or %d "
+                        "comma-separated objective values\n",
+                        ref, m);
+                rc = EXIT_USAGE;
+                goto cleanup;
+            }
+        }
+    } else if (ref && !strcmp(ref, "utopia")) {
+        memset(r.p0, 0, sizeof r.p0);
+    }
+    if (cexp) {
+        char *end = (char *)cexp; /* set by strtod unless "inf" */
+        r.minkowski_c = !strcmp(cexp, "inf") ? INFINITY : strtod(cexp, &end);
+        if (strcmp(cexp, "inf") && (*end || !(r.minkowski_c > 0))) {
+            fprintf(stderr, "shockopt rank: --c must be > 0 or inf\n");
+            rc = EXIT_USAGE;
+            goto cleanup;
+        }
+    }
+    if (no_norm)
+        r.normalize = 0;
+    if (weights && sscanf(weights, "%lf,%lf,%lf", &r.weight[0], &r.weight[1], &r.weight[2]) != 3) {
+        fprintf(stderr, "shockopt rank: --weights needs three numbers, e.g. 1,1,1\n");
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    r.n = n;
+    r.x = x;
+    r.f = f;
+    r.g = g;
+    if (wsum) {
+        /* eq. 2: the weighted sum replaces the distance; no preference terms */
+        double w[3] = {0, 0, 0};
+        int k = sscanf(wsum, "%lf,%lf,%lf", &w[0], &w[1], &w[2]);
+        if (k != m || w[0] < 0 || w[1] < 0 || w[2] < 0) {
+            fprintf(stderr, "shockopt rank: --weighted-sum needs %d weights >= 0\n", m);
+            rc = EXIT_USAGE;
+            goto cleanup;
+        }
+        double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
+        rank_weighted_sum(f, n, m, w, r.normalize, s);
+        /* reuse the writer: the score is the weighted sum, P0 at the origin, c = 1 on
+         * weight-scaled objectives gives the same order, so write it directly */
+        int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
+        rank_order(s, n, order);
+        printf("rank,weighted_sum,x1,x2,x3,x4,x5,x6,%s\n",
+               m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s");
+        for (int a = 0; a < n; a++) {
+            int i = order[a];
+            printf("%d,%.10g", a + 1, s[i]);
+            for (int j = 0; j < CASE_NVARS; j++)
+                printf(",%d", (int)x[(size_t)i * CASE_NVARS + j] + 1);
+            for (int j = 0; j < m; j++)
+                printf(",%.17g", f[(size_t)i * m + j]);
+            putchar('\n');
+        }
+        free(s);
+        free(order);
+    } else {
+        dp_write_pareto(stdout, &r);
+    }
+cleanup:
+    free(x);
+    free(f);
+    free(g);
+    vibration_free(vib);
+    free(c);
+    return rc;
+}

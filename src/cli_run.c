@@ -1,0 +1,125 @@
+/* cli_run — the run set-up shared by optimize and enumerate (cli_run.h). */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "case_io.h"
+#include "cli.h"
+#include "cli_run.h"
+#include "damper_problem.h"
+#include "enumerate.h"
+#include "nsga2.h"
+#include "pareto.h"
+#include "rank.h"
+
+/* A signal handler can only reach static storage: the lock-free atomic it sets
+ * is the run's cancel flag, read between designs and generations. */
+static atomic_int *cancel_flag;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    if (cancel_flag)
+        atomic_store(cancel_flag, 1);
+}
+
+void cli_run_catch_signals(atomic_int *flag)
+{
+    cancel_flag = flag;
+    struct sigaction sa = {0};
+    sa.sa_handler = flag ? on_signal : SIG_DFL;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+void cli_run_say(progress_ctx_t *pc, const char *line)
+{
+    if (pc->tty)
+        fprintf(stderr, "\r\033[K%s", line);
+    else
+        fprintf(stderr, "%s\n", line);
+    if (pc->log)
+        fprintf(pc->log, "%s\n", line);
+}
+
+void cli_run_progress(const opt_progress_t *p, void *arg)
+{
+    char line[256];
+    snprintf(line, sizeof line,
+             "gen %d: %ld evaluations (%ld unique), front %d, HV %.5g, best %.4g %.4g %.4g, "
+             "%.1f s, ETA %.0f s",
+             p->generation, p->evaluations, p->unique, p->front_size, p->hv, p->best[0], p->best[1],
+             p->best[2], p->elapsed, p->eta);
+    cli_run_say(arg, line);
+}
+
+int cli_run_setup(const char *case_path, const char *dir, int no_psd, int append, run_setup_t *s)
+{
+    memset(s, 0, sizeof *s);
+    err_t e = {0};
+    s->c = malloc(sizeof *s->c);
+    if (!s->c)
+        return EXIT_RUN;
+    int rc = cli_load_case(case_path, s->c);
+    if (rc)
+        return rc;
+    if (mkdir(dir, 0755) && errno != EEXIST) {
+        fprintf(stderr, "shockopt: %s: %s\n", dir, strerror(errno));
+        return EXIT_USAGE;
+    }
+    if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
+        fprintf(stderr, "shockopt: PSD target: %s\n", e.msg);
+        return EXIT_RUN;
+    }
+    damper_problem_setup(&s->dp, s->c, s->vib, &s->prob);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/run.log", dir);
+    s->log = fopen(path, append ? "a" : "w");
+    return EXIT_OK;
+}
+
+void cli_run_free(run_setup_t *s)
+{
+    if (s->log)
+        fclose(s->log);
+    vibration_free(s->vib);
+    free(s->c);
+}
+
+int cli_run_write_results(const char *dir, dp_results_t *r, const char *note)
+{
+    err_t e = {0};
+    if (dp_write_atomic(dir, "pareto.csv", dp_write_pareto, r, &e) ||
+        (r->memo && dp_write_atomic(dir, "evaluations.csv", dp_write_evaluations, r, &e))) {
+        fprintf(stderr, "shockopt: %s\n", e.msg);
+        return EXIT_RUN;
+    }
+    if (r->n > 0 && dp_write_result_case(dir, r, note, &e)) {
+        fprintf(stderr, "shockopt: %s\n", e.msg);
+        return EXIT_RUN;
+    }
+    return EXIT_OK;
+}
+
+int cli_run_write_checkpoint(FILE *fp, const void *arg)
+{
+    return nsga2_save(arg, fp);
+}
+
+int cli_parse_count(const char *opt, const char *arg, long *out)
+{
+    char *end;
+    *out = strtol(arg, &end, 10);
+    if (*end || *out < 0 || *out > 1000000000) {
+        fprintf(stderr, "shockopt: --%s '%s' must be a non-negative integer\n", opt, arg);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}

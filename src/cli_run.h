@@ -1,0 +1,46 @@
+/* cli_run — what optimize and enumerate share: the case and output
+ * directory set-up, signal handling (Ctrl-C / SIGTERM stop cleanly), the
+ * progress line and the result writers. */
+#ifndef SHOCKOPT_CLI_RUN_H
+#define SHOCKOPT_CLI_RUN_H
+
+#include <stdatomic.h>
+#include <stdio.h>
+
+#include "case.h"
+#include "damper_problem.h"
+#include "nsga2.h"
+#include "vibration.h"
+
+typedef struct {
+    FILE *log;
+    int tty;
+} progress_ctx_t;
+
+/* Shared set-up of optimize and enumerate: case, output directory, rig target. */
+typedef struct {
+    case_t *c;
+    vibration_t *vib;
+    damper_problem_t dp;
+    opt_problem_t prob;
+    FILE *log;
+} run_setup_t;
+
+/* SIGINT and SIGTERM set *flag (NULL: default handling again). */
+void cli_run_catch_signals(atomic_int *flag);
+/* One progress line: overwritten in place on a terminal, one per line in a
+ * pipe, and always appended to the run log. */
+void cli_run_say(progress_ctx_t *pc, const char *line);
+/* nsga2 progress callback (arg: progress_ctx_t). */
+void cli_run_progress(const opt_progress_t *p, void *arg);
+/* Case, output directory, PSD target and run.log (appended when append). */
+int cli_run_setup(const char *case_path, const char *dir, int no_psd, int append, run_setup_t *s);
+void cli_run_free(run_setup_t *s);
+/* pareto.csv, evaluations.csv and result.cfg, each atomically. */
+int cli_run_write_results(const char *dir, dp_results_t *r, const char *note);
+/* dp_write_atomic writer of the solver's checkpoint (arg: nsga2_t). */
+int cli_run_write_checkpoint(FILE *fp, const void *arg);
+/* A non-negative count option; prints the error; returns an exit status. */
+int cli_parse_count(const char *opt, const char *arg, long *out);
+
+#endif

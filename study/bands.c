@@ -1,0 +1,70 @@
+#include "bands.h"
+
+static const char *const field_keys[BAND_NFIELDS] = {"velocity_m_per_s", "min_N", "nominal_N",
+                                                     "max_N", "tolerance_pct"};
+
+const char *bands_field_key(band_field_t f)
+{
+    return f >= 0 && f < BAND_NFIELDS ? field_keys[f] : "?";
+}
+
+static int refuse(band_field_t *at, band_field_t f, int rc)
+{
+    if (at)
+        *at = f;
+    return rc;
+}
+
+int bands_check_row(const band_t *b, int i, band_field_t *at, err_t *e)
+{
+    const band_row_t *r = &b->row[i];
+    if (!(r->velocity > 0 && r->velocity <= CASE_MAX_VELOCITY))
+        return refuse(at, BAND_VELOCITY,
+                      err_set(e, SO_ERR_INPUT,
+                              "velocity %g m/s out of range (allowed (0, %g] m/s, a magnitude)",
+                              r->velocity, CASE_MAX_VELOCITY));
+    if (i > 0 && !(r->velocity > b->row[i - 1].velocity))
+        return refuse(at, BAND_VELOCITY,
+                      err_set(e, SO_ERR_INPUT, "velocities must increase: %g m/s after %g m/s",
+                              r->velocity, b->row[i - 1].velocity));
+    if (i + 1 < b->n && !(r->velocity < b->row[i + 1].velocity))
+        return refuse(at, BAND_VELOCITY,
+                      err_set(e, SO_ERR_INPUT, "velocities must increase: %g m/s before %g m/s",
+                              r->velocity, b->row[i + 1].velocity));
+    if (!(r->fmin > 0))
+        return refuse(at, BAND_MIN,
+                      err_set(e, SO_ERR_INPUT,
+                              "force %g N must be > 0 (forces are magnitudes in both "
+                              "directions, D7)",
+                              r->fmin));
+    if (!(r->fmin < r->fmax))
+        return refuse(at, BAND_MAX,
+                      err_set(e, SO_ERR_INPUT, "band max %g N must be greater than min %g N",
+                              r->fmax, r->fmin));
+    if (!(r->fnom >= r->fmin && r->fnom <= r->fmax))
+        return refuse(at, BAND_NOMINAL,
+                      err_set(e, SO_ERR_INPUT, "nominal %g N outside [min, max] = [%g, %g] N",
+                              r->fnom, r->fmin, r->fmax));
+    if (!(r->tol_pct >= 0 && r->tol_pct <= 100))
+        return refuse(
+            at, BAND_TOLERANCE,
+            err_set(e, SO_ERR_INPUT, "value %g out of range (allowed [0, 100] %%)", r->tol_pct));
+    return SO_OK;
+}
+
+int bands_check(const band_t *b, int *row, band_field_t *at, err_t *e)
+{
+    *row = 0;
+    if (b->n < 1 || b->n > CASE_MAX_BAND_ROWS)
+        return refuse(
+            at, BAND_VELOCITY,
+            err_set(e, SO_ERR_INPUT, "needs 1..%d rows, found %d", CASE_MAX_BAND_ROWS, b->n));
+    for (int i = 0; i < b->n; i++) {
+        int rc = bands_check_row(b, i, at, e);
+        if (rc) {
+            *row = i;
+            return rc;
+        }
+    }
+    return SO_OK;
+}

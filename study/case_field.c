@@ -1,0 +1,181 @@
+/* case_field — the case's scalar fields for editors (case_io.h). */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "case_io.h"
+#include "case_schema.h"
+#include "units.h"
+
+/* ------------------------------------------------- field access for editors */
+
+/* The editable fields are the schema's scalar fields, in file order. */
+static const field_t *field_at(int i, const group_t **g)
+{
+    for (int k = 0; k < case_schema_ngroups; k++) {
+        for (int j = 0; j < case_schema_groups[k].n; j++) {
+            if (case_schema_groups[k].f[j].type == FT_DARRAY)
+                continue;
+            if (i-- == 0) {
+                *g = &case_schema_groups[k];
+                return &case_schema_groups[k].f[j];
+            }
+        }
+    }
+    return NULL;
+}
+
+int case_io_field_count(void)
+{
+    int n = 0;
+    for (int k = 0; k < case_schema_ngroups; k++)
+        for (int j = 0; j < case_schema_groups[k].n; j++)
+            n += case_schema_groups[k].f[j].type != FT_DARRAY;
+    return n;
+}
+
+int case_io_field_find(const char *group, const char *key)
+{
+    for (int i = 0, n = case_io_field_count(); i < n; i++) {
+        const group_t *g = NULL;
+        const field_t *f = field_at(i, &g);
+        if (f && g && !strcmp(g->path, group) && !strcmp(f->key, key))
+            return i;
+    }
+    return -1;
+}
+
+int case_io_field_info(int i, case_field_info_t *out)
+{
+    const group_t *g;
+    const field_t *f = field_at(i, &g);
+    if (!f)
+        return -1;
+    out->group = g->path;
+    out->key = f->key;
+    out->unit = strcmp(f->unit, "-") ? f->unit : "";
+    out->doc = f->doc;
+    switch (f->type) {
+    case FT_DOUBLE:
+    case FT_NUM_OR_INF:
+        case_schema_range_text(f, out->range, sizeof out->range);
+        break;
+    case FT_INT:
+        snprintf(out->range, sizeof out->range, "%.0f..%.0f", f->lo, f->hi);
+        break;
+    case FT_BOOL:
+        snprintf(out->range, sizeof out->range, "yes | no");
+        break;
+    case FT_ENUM: {
+        out->range[0] = '\0';
+        for (int k = 0; f->names[k]; k++) {
+            size_t l = strlen(out->range);
+            snprintf(out->range + l, sizeof out->range - l, "%s%s", k ? " | " : "", f->names[k]);
+        }
+        break;
+    }
+    default:
+        snprintf(out->range, sizeof out->range, "text");
+        break;
+    }
+    return 0;
+}
+
+int case_io_field_format(const case_t *c, int i, char *buf, size_t n)
+{
+    const group_t *g;
+    const field_t *f = field_at(i, &g);
+    if (!f)
+        return -1;
+    const char *base = (const char *)c + g->base;
+    FILE *m = fmemopen(buf, n, "w");
+    if (!m)
+        return -1;
+    case_schema_put_value(m, f, base, 1);
+    fclose(m);
+    return 0;
+}
+
+int case_io_field_parse(case_t *c, int i, const char *text, err_t *e)
+{
+    const group_t *g;
+    const field_t *f = field_at(i, &g);
+    if (!f)
+        return err_set(e, SO_ERR_INPUT, "no such field");
+    char *base = (char *)c + g->base, *end;
+    void *dst = base + f->off;
+    char r[128];
+    switch (f->type) {
+    case FT_DOUBLE:
+    case FT_NUM_OR_INF: {
+        if (f->type == FT_NUM_OR_INF && !strcmp(text, "inf")) {
+            *(double *)dst = INFINITY;
+            return SO_OK;
+        }
+        errno = 0;
+        double v = strtod(text, &end);
+        case_schema_range_text(f, r, sizeof r);
+        if (end == text || *end || errno || !case_schema_in_range(f, v))
+            return err_set(e, SO_ERR_INPUT, "%s.%s: '%s' refused: allowed %s", g->path, f->key,
+                           text, r);
+        *(double *)dst = v * f->scale;
+        return SO_OK;
+    }
+    case FT_INT: {
+        errno = 0;
+        long v = strtol(text, &end, 10);
+        if (end == text || *end || errno || v < f->lo || v > f->hi)
+            return err_set(e, SO_ERR_INPUT, "%s.%s: '%s' refused: allowed integers %.0f..%.0f",
+                           g->path, f->key, text, f->lo, f->hi);
+        *(int *)dst = (int)v;
+        return SO_OK;
+    }
+    case FT_BOOL:
+        if (!strcmp(text, "yes") || !strcmp(text, "true") || !strcmp(text, "1"))
+            *(bool *)dst = true;
+        else if (!strcmp(text, "no") || !strcmp(text, "false") || !strcmp(text, "0"))
+            *(bool *)dst = false;
+        else
+            return err_set(e, SO_ERR_INPUT, "%s.%s: '%s' refused: allowed yes or no", g->path,
+                           f->key, text);
+        return SO_OK;
+    case FT_ENUM:
+        for (int k = 0; f->names[k]; k++)
+            if (!strcmp(text, f->names[k])) {
+                *(int *)dst = k;
+                return SO_OK;
+            }
+        case_field_info_t info;
+        case_io_field_info(i, &info);
+        return err_set(e, SO_ERR_INPUT, "%s.%s: '%s' refused: allowed %s", g->path, f->key, text,
+                       info.range);
+    case FT_STRING:
+        if (strlen(text) >= f->len)
+            return err_set(e, SO_ERR_INPUT, "%s.%s: longer than %zu characters", g->path, f->key,
+                           f->len - 1);
+        strcpy((char *)dst, text);
+        return SO_OK;
+    }
+    return err_set(e, SO_ERR_INPUT, "%s.%s cannot be edited here", g->path, f->key);
+}
+
+int case_io_validate(const case_t *c, err_t *e)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    if (!m)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    int rc = case_io_write(m, c, e);
+    fclose(m);
+    if (!rc) {
+        case_t *tmp = malloc(sizeof *tmp);
+        rc = tmp ? case_io_load_string(buf, "edited case", tmp, e) : SO_ERR_RUN;
+        free(tmp);
+    }
+    free(buf);
+    return rc;
+}

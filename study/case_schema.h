@@ -1,0 +1,60 @@
+/* case_schema — the case file's schema, private to study/: every key of
+ * every group with its C member, unit conversion, allowed range and meaning.
+ * The loader, the writer, the listing and the field editor all read this one
+ * table, so a key, a range or a unit is written once. */
+#ifndef SHOCKOPT_CASE_SCHEMA_H
+#define SHOCKOPT_CASE_SCHEMA_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "case.h"
+
+enum { FT_DOUBLE, FT_INT, FT_BOOL, FT_STRING, FT_ENUM, FT_DARRAY, FT_NUM_OR_INF };
+enum { F_LO_OPEN = 1, F_HI_OPEN = 2 };
+
+typedef struct {
+    const char *key;
+    int type;
+    size_t off;    /* offset inside the group's struct */
+    double scale;  /* file unit -> SI */
+    double lo, hi; /* allowed range in file units */
+    int flags;
+    const char *unit;         /* shown in messages */
+    const char *const *names; /* FT_ENUM */
+    size_t len;               /* FT_STRING buffer size, FT_DARRAY capacity */
+    size_t count_off;         /* FT_DARRAY: offset of its int count */
+    const char *doc;
+} field_t;
+
+typedef struct {
+    const char *path; /* libconfig path, e.g. "valves.rebound" */
+    size_t base;      /* offset of the group's struct inside case_t */
+    const field_t *f;
+    int n;
+    const char *extra; /* a key handled by special code, or NULL */
+    const char *doc;
+} group_t;
+
+#define LEN(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+extern const group_t case_schema_groups[];
+extern const int case_schema_ngroups;
+/* Top-level keys of a case file. */
+extern const char *const case_schema_root_keys[];
+/* Keys of x1..x6 in design_space (eq. 15). */
+extern const char *const case_schema_var_keys[CASE_NVARS];
+
+/* "[lo, hi] unit" with open ends as ( ). */
+void case_schema_range_text(const field_t *f, char *buf, size_t n);
+/* 1 when v (file units) is finite and inside f's range. */
+int case_schema_in_range(const field_t *f, double v);
+/* The shortest decimal that reads back to si after the unit conversion. */
+void case_schema_fmt_num(char *buf, size_t n, double si, double scale);
+void case_schema_put_string(FILE *f, const char *s);
+/* One value: libconfig syntax (human = 0) or for people (human = 1). */
+void case_schema_put_value(FILE *f, const field_t *fd, const char *base, int human);
+/* The unit for display ("" for dimensionless). */
+const char *case_schema_unit_of(const field_t *fd);
+
+#endif

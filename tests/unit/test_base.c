@@ -1,0 +1,325 @@
+/* base/: the error type, atomic file replacement, the CSV reader; and the
+ * band rules of study/bands (one definition for the loader and the TUI). */
+#include "test_util.h"
+
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "atomic_file.h"
+#include "bands.h"
+#include "csv.h"
+#include "err.h"
+
+static char dir[256];
+
+static int setup_dir(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/shockopt_base_XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int remove_dir(void **state)
+{
+    (void)state;
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void path_in(char *buf, size_t n, const char *name)
+{
+    snprintf(buf, n, "%s/%s", dir, name);
+}
+
+static int write_text(FILE *f, const void *arg, err_t *e)
+{
+    (void)e;
+    return fputs(arg, f) < 0 ? SO_ERR_RUN : SO_OK;
+}
+
+static void slurp(const char *path, char *buf, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    size_t k = fread(buf, 1, n - 1, f);
+    buf[k] = '\0';
+    fclose(f);
+}
+
+static void put_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static int count_temps(const char *name)
+{
+    char cmd[600], out[32] = "";
+    snprintf(cmd, sizeof cmd, "ls -a '%s' | grep -c '^%s\\.tmp\\.' ", dir, name);
+    FILE *p = popen(cmd, "r");
+    if (!p)
+        return -1;
+    if (!fgets(out, sizeof out, p))
+        out[0] = '\0';
+    pclose(p);
+    return atoi(out);
+}
+
+static void err_set_at_names_place(void **state)
+{
+    (void)state;
+    err_t e = {0};
+    assert_int_equal(err_set_at(&e, SO_ERR_INPUT, "a.cfg", 12, "fluid.temperature_K",
+                                "value %g is out of range", 900.0),
+                     SO_ERR_INPUT);
+    assert_string_equal(e.msg, "a.cfg:12: fluid.temperature_K: value 900 is out of range");
+    assert_string_equal(e.file, "a.cfg");
+    assert_int_equal(e.line, 12);
+    assert_string_equal(e.key, "fluid.temperature_K");
+    err_set(&e, SO_ERR_RUN, "plain");
+    assert_string_equal(e.key, "");
+    assert_int_equal(e.line, 0);
+}
+
+static void atomic_keeps_mode(void **state)
+{
+    (void)state;
+    char p[512], buf[64];
+    path_in(p, sizeof p, "private.cfg");
+    put_file(p, "old");
+    assert_int_equal(chmod(p, 0600), 0);
+    err_t e = {0};
+    assert_int_equal(atomic_file_write(p, write_text, "new", NULL, &e), SO_OK);
+    struct stat st;
+    assert_int_equal(stat(p, &st), 0);
+    assert_int_equal(st.st_mode & 07777, 0600);
+    slurp(p, buf, sizeof buf);
+    assert_string_equal(buf, "new");
+    /* a new file is an ordinary document */
+    path_in(p, sizeof p, "fresh.cfg");
+    assert_int_equal(atomic_file_write(p, write_text, "x", NULL, &e), SO_OK);
+    assert_int_equal(stat(p, &st), 0);
+    assert_int_equal(st.st_mode & 07777, 0644);
+}
+
+static void atomic_follows_symlink(void **state)
+{
+    (void)state;
+    char target[512], link[512], buf[64];
+    path_in(target, sizeof target, "real.cfg");
+    path_in(link, sizeof link, "link.cfg");
+    put_file(target, "old");
+    assert_int_equal(symlink("real.cfg", link), 0);
+    err_t e = {0};
+    assert_int_equal(atomic_file_write(link, write_text, "through", NULL, &e), SO_OK);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode)); /* the link stays a link */
+    slurp(target, buf, sizeof buf);
+    assert_string_equal(buf, "through");
+}
+
+static void atomic_refuses_directory(void **state)
+{
+    (void)state;
+    char p[512];
+    path_in(p, sizeof p, "sub");
+    assert_int_equal(mkdir(p, 0755), 0);
+    err_t e = {0};
+    assert_int_equal(atomic_file_write(p, write_text, "x", NULL, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not a regular file"));
+}
+
+static void atomic_removes_stale_temps(void **state)
+{
+    (void)state;
+    char p[512], stale[600], live[600];
+    path_in(p, sizeof p, "c.cfg");
+    /* a pid that cannot run (above pid_max) and this process's own pid */
+    snprintf(stale, sizeof stale, "%s.tmp.%d.AbCdEf", p, 99999999);
+    snprintf(live, sizeof live, "%s.tmp.%ld.ZyXwVu", p, (long)getppid());
+    put_file(stale, "half");
+    put_file(live, "in progress");
+    assert_int_equal(count_temps("c.cfg"), 2);
+    err_t e = {0};
+    assert_int_equal(atomic_file_write(p, write_text, "x", NULL, &e), SO_OK);
+    assert_int_equal(access(stale, F_OK), -1);
+    assert_int_equal(access(live, F_OK), 0); /* its writer may still rename it */
+    unlink(live);
+}
+
+static int fail_write(FILE *f, const void *arg, err_t *e)
+{
+    (void)f;
+    (void)arg;
+    (void)e;
+    errno = ENOSPC;
+    return SO_ERR_RUN;
+}
+
+static void atomic_names_step_and_keeps_errno(void **state)
+{
+    (void)state;
+    char p[512], buf[64];
+    path_in(p, sizeof p, "keep.cfg");
+    put_file(p, "old");
+    err_t e = {0};
+    errno = 0;
+    assert_int_equal(atomic_file_write(p, fail_write, NULL, NULL, &e), SO_ERR_RUN);
+    assert_int_equal(errno, ENOSPC);
+    assert_non_null(strstr(e.msg, "writing failed"));
+    assert_non_null(strstr(e.msg, "keep.cfg"));
+    slurp(p, buf, sizeof buf);
+    assert_string_equal(buf, "old");
+    assert_int_equal(count_temps("keep.cfg"), 0);
+    /* a directory that does not exist: the step and the errno text */
+    assert_int_equal(atomic_file_write("/nonexistent-dir/x.cfg", write_text, "x", NULL, &e),
+                     SO_ERR_RUN);
+    assert_non_null(strstr(e.msg, "creating a temporary file failed"));
+    assert_int_equal(errno, ENOENT);
+}
+
+static void check_dir_before_work(void **state)
+{
+    (void)state;
+    err_t e = {0};
+    assert_int_equal(atomic_file_check_dir(dir, &e), SO_OK);
+    assert_int_equal(atomic_file_check_dir("/nonexistent-dir", &e), SO_ERR_INPUT);
+    char p[512];
+    path_in(p, sizeof p, "file");
+    put_file(p, "x");
+    assert_int_equal(atomic_file_check_dir(p, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not a directory"));
+}
+
+static void csv_by_header_name(void **state)
+{
+    (void)state;
+    char p[512];
+    path_in(p, sizeof p, "t.csv");
+    put_file(p, "\xEF\xBB\xBF# a comment\nforce_N;velocity_m_per_s\n10;0.5\n\n# more\n20;1.0\n");
+    csv_table_t *t;
+    err_t e = {0};
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_rows(t), 2);
+    const char *v_names[] = {"v", "velocity_m_per_s", NULL}, *f_names[] = {"force_N", NULL};
+    int jv = csv_table_find(t, v_names, &e), jf = csv_table_find(t, f_names, &e);
+    assert_int_equal(jv, 1);
+    assert_int_equal(jf, 0);
+    assert_close(csv_table_value(t, 1, jv), 1.0, 0, 0);
+    assert_close(csv_table_value(t, 0, jf), 10.0, 0, 0);
+    assert_int_equal(csv_table_line(t, 1), 6);
+    const char *missing[] = {"frequency_Hz", NULL};
+    assert_int_equal(csv_table_find(t, missing, &e), -1);
+    assert_non_null(strstr(e.msg, "force_N, velocity_m_per_s"));
+    csv_table_free(t);
+}
+
+static void csv_errors_name_line_and_column(void **state)
+{
+    (void)state;
+    char p[512];
+    path_in(p, sizeof p, "bad.csv");
+    put_file(p, "a,b\n1,2\n# c\n3,nan\n");
+    csv_table_t *t;
+    err_t e = {0};
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 4);
+    assert_string_equal(e.key, "b");
+    /* a first row of numbers with nan is data, not a header: refused */
+    put_file(p, "nan,1\n2,3\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 1);
+    /* levels must be whole numbers */
+    put_file(p, "x1\n2.9\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    double v;
+    assert_int_equal(csv_table_number(t, 0, 0, 1, &v, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not a whole number"));
+    csv_table_free(t);
+    /* not a regular file */
+    assert_int_equal(csv_table_read(dir, &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not a regular file"));
+}
+
+static void csv_long_line_is_one_row(void **state)
+{
+    (void)state;
+    char p[512];
+    path_in(p, sizeof p, "long.csv");
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    for (int j = 0; j < 2000; j++)
+        fprintf(f, "%s%d", j ? "," : "", j);
+    fputc('\n', f);
+    fclose(f);
+    csv_table_t *t;
+    err_t e = {0};
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_rows(t), 1); /* > 4095 characters, no phantom row */
+    assert_int_equal(csv_table_cols(t), 2000);
+    assert_close(csv_table_value(t, 0, 1999), 1999, 0, 0);
+    csv_table_free(t);
+}
+
+static band_t paper_like_band(void)
+{
+    band_t b = {0};
+    b.n = 3;
+    b.row[0] = (band_row_t){.velocity = 0.05, .fmin = 90, .fnom = 100, .fmax = 110, .tol_pct = 10};
+    b.row[1] = (band_row_t){.velocity = 0.5, .fmin = 450, .fnom = 500, .fmax = 550, .tol_pct = 10};
+    b.row[2] = (band_row_t){.velocity = 2.5, .fmin = 900, .fnom = 1e3, .fmax = 1100, .tol_pct = 10};
+    return b;
+}
+
+static void band_rules(void **state)
+{
+    (void)state;
+    band_t b = paper_like_band();
+    err_t e = {0};
+    int row;
+    band_field_t at;
+    assert_int_equal(bands_check(&b, &row, &at, &e), SO_OK);
+    b.row[1].velocity = 3.0; /* above its successor */
+    assert_int_equal(bands_check(&b, &row, &at, &e), SO_ERR_INPUT);
+    assert_int_equal(row, 1);
+    assert_int_equal(at, BAND_VELOCITY);
+    b = paper_like_band();
+    b.row[2].velocity = CASE_MAX_VELOCITY + 1;
+    assert_int_equal(bands_check_row(&b, 2, &at, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "(0, 20] m/s"));
+    b = paper_like_band();
+    b.row[0].fnom = 200;
+    assert_int_equal(bands_check_row(&b, 0, &at, &e), SO_ERR_INPUT);
+    assert_int_equal(at, BAND_NOMINAL);
+    assert_string_equal(bands_field_key(at), "nominal_N");
+    b = paper_like_band();
+    b.row[0].fmax = 80;
+    assert_int_equal(bands_check_row(&b, 0, &at, &e), SO_ERR_INPUT);
+    assert_int_equal(at, BAND_MAX);
+    b.n = 0;
+    assert_int_equal(bands_check(&b, &row, &at, &e), SO_ERR_INPUT);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(err_set_at_names_place),
+        cmocka_unit_test(atomic_keeps_mode),
+        cmocka_unit_test(atomic_follows_symlink),
+        cmocka_unit_test(atomic_refuses_directory),
+        cmocka_unit_test(atomic_removes_stale_temps),
+        cmocka_unit_test(atomic_names_step_and_keeps_errno),
+        cmocka_unit_test(check_dir_before_work),
+        cmocka_unit_test(csv_by_header_name),
+        cmocka_unit_test(csv_errors_name_line_and_column),
+        cmocka_unit_test(csv_long_line_is_one_row),
+        cmocka_unit_test(band_rules),
+    };
+    return cmocka_run_group_tests(tests, setup_dir, remove_dir);
+}
