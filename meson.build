@@ -72,7 +72,8 @@ default_case_c = custom_target('default_case',
 # damper as an opt/ problem, result files, ranking.  Used by ui/ and src/.
 study_lib = static_library('shockstudy',
   'study/case_schema.c', 'study/case_load.c', 'study/case_write.c', 'study/case_show.c',
-  'study/case_field.c', 'study/bands.c', 'study/damper_problem.c', default_case_c,
+  'study/case_field.c', 'study/bands.c', 'study/damper_problem.c', 'study/robust.c',
+  default_case_c,
   include_directories : study_inc, implicit_include_directories : false,
   dependencies : [config_dep, model_dep, opt_dep])
 study_dep = declare_dependency(link_with : study_lib, include_directories : study_inc,

@@ -116,6 +116,29 @@ typedef struct {
     double damping;          /* c_tm, N s/m */
 } top_mount_params_t;
 
+/* Manufacturing scatter of one parameter (study/robust): a distribution and
+ * its spread (normal: sigma; uniform: half-width), 0 = no scatter. */
+typedef enum { SCATTER_NORMAL = 0, SCATTER_UNIFORM = 1 } scatter_dist_t;
+typedef struct {
+    int dist;      /* scatter_dist_t */
+    double spread; /* SI, or a fraction for the relative ones */
+} scatter_t;
+
+typedef enum {
+    TOL_DISC_THICKNESS, /* m, each disc of each stack independently */
+    TOL_PRELOAD,        /* m, per valve */
+    TOL_PORT_AREA,      /* fraction of the nominal area, per valve */
+    TOL_BLEED_AREA,     /* fraction of the nominal area, per valve */
+    TOL_OUTER_RADIUS,   /* m, per valve */
+    TOL_CLAMP_RADIUS,   /* m, per valve */
+    TOL_GAS_PRESSURE,   /* Pa */
+    TOL_COUNT
+} tolerance_param_t;
+
+typedef struct {
+    scatter_t p[TOL_COUNT];
+} tolerance_params_t;
+
 typedef struct {
     int seed;
     double sigma;  /* position command standard deviation, m */
@@ -250,6 +273,7 @@ typedef struct case_s {
     constraint_params_t constraints;
     optimizer_params_t optimizer;
     preference_params_t preferences;
+    tolerance_params_t tolerances;
 } case_t;
 
 /* A design in physical terms (MODEL.md §1). */

@@ -282,6 +282,8 @@ static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *
 static int load_group(const ctx_t *x, const config_t *cfg, const group_t *g, case_t *c)
 {
     config_setting_t *s = config_lookup(cfg, g->path);
+    if (!s && g->optional)
+        return SO_OK; /* c is zeroed: every scatter off */
     if (!s) {
         /* name the enclosing group's line when it exists */
         char parent[64];

@@ -286,9 +286,24 @@ static const field_t preference_fields[] = {
         "preference for fatigue life"),
 };
 
+static const char *const scatter_dists[] = {"normal", "uniform", NULL};
+#define TOL(name, k, sc, hi, u, doc)                                                               \
+    ENUM(name "_dist", tolerance_params_t, p[k].dist, scatter_dists,                               \
+         "normal (spread = sigma) | uniform (spread = half-width)"),                               \
+        NUM(name "_" u, tolerance_params_t, p[k].spread, sc, 0, hi, 0, u, doc)
+static const field_t tolerance_fields[] = {
+    TOL("disc_thickness", TOL_DISC_THICKNESS, UM, 100, "um", "each disc's thickness"),
+    TOL("preload", TOL_PRELOAD, UM, 1000, "um", "stack preload z0"),
+    TOL("port_area", TOL_PORT_AREA, 0.01, 50, "pct", "port area, % of nominal"),
+    TOL("bleed_area", TOL_BLEED_AREA, 0.01, 50, "pct", "bleed area, % of nominal"),
+    TOL("outer_radius", TOL_OUTER_RADIUS, UM, 1000, "um", "seat / outer disc radius a"),
+    TOL("clamp_radius", TOL_CLAMP_RADIUS, UM, 1000, "um", "clamp radius b"),
+    TOL("gas_pressure", TOL_GAS_PRESSURE, BAR, 50, "bar", "initial gas pressure"),
+};
+
 #define G(path, member, fields, extra, doc)                                                        \
     {                                                                                              \
-        path, offsetof(case_t, member), fields, LEN(fields), extra, doc                            \
+        path, offsetof(case_t, member), fields, LEN(fields), extra, doc, 0                         \
     }
 const group_t case_schema_groups[] = {
     G("fluid", fluid, fluid_fields, NULL, "oil and emulsion (Table 1, MODEL.md §2)"),
@@ -307,6 +322,8 @@ const group_t case_schema_groups[] = {
     G("constraints", constraints, constraint_fields, NULL, "Table 3 acceptable values"),
     G("optimizer", optimizer, optimizer_fields, NULL, "NSGA-II settings"),
     G("preferences", preferences, preference_fields, NULL, "ranking (eq. 10, §6)"),
+    {"tolerances", offsetof(case_t, tolerances), tolerance_fields, LEN(tolerance_fields), NULL,
+     "manufacturing scatter for robust / sensitivity (0 = off; optional group)", 1},
 };
 
 const int case_schema_ngroups = LEN(case_schema_groups);
@@ -315,7 +332,7 @@ const char *const case_schema_root_keys[] = {
     "fluid",      "damper",      "restrictions", "valves",      "disc",
     "fatigue",    "rig",         "top_mount",    "excitation",  "spectrum",
     "solver",     "bands",       "design_space", "designs",     "reference_design",
-    "objectives", "constraints", "optimizer",    "preferences", NULL};
+    "objectives", "constraints", "optimizer",    "preferences", "tolerances", NULL};
 
 const char *const case_schema_var_keys[CASE_NVARS] = {
     "compression_thickness_mm", "compression_discs",

@@ -34,6 +34,7 @@ typedef struct {
     int n;
     const char *extra; /* a key handled by special code, or NULL */
     const char *doc;
+    int optional; /* absent: every field 0 (the group is written all the same) */
 } group_t;
 
 #define LEN(a) ((int)(sizeof(a) / sizeof((a)[0])))

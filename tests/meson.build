@@ -17,6 +17,7 @@ if cmocka_dep.found()
     'opt' : ['unit/test_opt.c'],
     'damper_opt' : ['unit/test_damper_opt.c'],
     'plot' : ['unit/test_plot.c'],
+    'robust' : ['unit/test_robust.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,

@@ -1,0 +1,168 @@
+/* study/robust: yield under scatter, its standard error, Sobol indices
+ * (Ishigami), elasticities against a finite difference, thread independence. */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "case_io.h"
+#include "robust.h"
+
+static case_t *the_case;
+
+static int load(void **state)
+{
+    (void)state;
+    the_case = malloc(sizeof *the_case);
+    err_t e = {0};
+    return the_case && case_io_load_default(the_case, &e) == SO_OK ? 0 : -1;
+}
+
+static int unload(void **state)
+{
+    (void)state;
+    free(the_case);
+    return 0;
+}
+
+static design_t named(const case_t *c, const char *name)
+{
+    int k = case_find_design(c, name);
+    assert_true(k >= 0);
+    design_t d;
+    assert_int_equal(case_design_from_levels(c, c->design[k].level, &d, NULL), SO_OK);
+    return d;
+}
+
+static void zero_scatter_yield_is_exact(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    memset(&c->tolerances, 0, sizeof c->tolerances);
+    robust_options_t o = {200, 7, 2};
+    robust_result_t r;
+    err_t e = {0};
+    design_t d19 = named(c, "19"), d14 = named(c, "14");
+    assert_int_equal(robust_run(c, &d19, &o, &r, &e), SO_OK);
+    assert_true(r.yield == 1.0);
+    assert_true(r.yield_se == 0.0);
+    assert_int_equal(r.failed, 0);
+    assert_int_equal(robust_run(c, &d14, &o, &r, &e), SO_OK);
+    assert_true(r.yield == 0.0);
+    free(c);
+}
+
+static void yield_se_matches_seed_spread(void **state)
+{
+    (void)state;
+    /* a scatter that puts #19 near the edge of the band: yield well inside (0, 1) */
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    c->tolerances.p[TOL_DISC_THICKNESS].spread *= 3;
+    design_t d = named(c, "19");
+    enum { SEEDS = 20, N = 300 };
+    double y[SEEDS], se = 0;
+    for (int s = 0; s < SEEDS; s++) {
+        robust_options_t o = {N, (uint64_t)(100 + s), 0};
+        robust_result_t r;
+        err_t e = {0};
+        assert_int_equal(robust_run(c, &d, &o, &r, &e), SO_OK);
+        y[s] = r.yield;
+        se += r.yield_se / SEEDS;
+    }
+    double m = 0, v = 0;
+    for (int s = 0; s < SEEDS; s++)
+        m += y[s] / SEEDS;
+    for (int s = 0; s < SEEDS; s++)
+        v += (y[s] - m) * (y[s] - m) / (SEEDS - 1);
+    double sd = sqrt(v);
+    print_message("yield %.3f, SE %.4f, seed spread %.4f, ratio %.2f\n", m, se, sd, se / sd);
+    assert_true(m > 0.1 && m < 0.9);
+    assert_true(se / sd < 1.5 && sd / se < 1.5);
+    free(c);
+}
+
+static void threads_give_identical_results(void **state)
+{
+    (void)state;
+    design_t d = named(the_case, "3");
+    robust_result_t a, b;
+    err_t e = {0};
+    robust_options_t o1 = {300, 5, 1}, o3 = {300, 5, 3};
+    assert_int_equal(robust_run(the_case, &d, &o1, &a, &e), SO_OK);
+    assert_int_equal(robust_run(the_case, &d, &o3, &b, &e), SO_OK);
+    assert_memory_equal(&a, &b, sizeof a);
+}
+
+/* Ishigami: f = sin x1 + a sin^2 x2 + b x3^4 sin x1, x in [-pi, pi]^3. */
+static int ishigami(const double *u, double *y, void *arg)
+{
+    (void)arg;
+    double x1 = M_PI * (2 * u[0] - 1), x2 = M_PI * (2 * u[1] - 1), x3 = M_PI * (2 * u[2] - 1);
+    y[0] = sin(x1) + 7.0 * sin(x2) * sin(x2) + 0.1 * pow(x3, 4) * sin(x1);
+    return 0;
+}
+
+static void sobol_reproduces_ishigami(void **state)
+{
+    (void)state;
+    /* analytic (a = 7, b = 0.1): S1 0.3139 0.4424 0, ST3 0.2437 */
+    sobol_options_t o = {3, 1, 8192, 100, 11, 2};
+    double s1[3], st[3], lo[3], hi[3], tlo[3], thi[3];
+    err_t e = {0};
+    assert_int_equal(robust_sobol(ishigami, NULL, &o, s1, st, lo, hi, tlo, thi, &e), SO_OK);
+    print_message("S1 %.4f %.4f %.4f  ST %.4f %.4f %.4f\n", s1[0], s1[1], s1[2], st[0], st[1],
+                  st[2]);
+    assert_close(s1[0], 0.3139, 0, 0.02);
+    assert_close(s1[1], 0.4424, 0, 0.02);
+    assert_close(s1[2], 0.0, 0, 0.02);
+    assert_close(st[2], 0.2437, 0, 0.02);
+    assert_close(st[0], 0.5576, 0, 0.02); /* 1 - S2 - S3 */
+    for (int j = 0; j < 3; j++) {
+        assert_true(lo[j] <= s1[j] && s1[j] <= hi[j]);
+        assert_true(tlo[j] <= st[j] && st[j] <= thi[j]);
+    }
+}
+
+static void elasticity_matches_finite_difference(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    design_t d = named(c, "19");
+    d.discs[DIR_REBOUND] = 1; /* a single-disc stack */
+    int ny = robust_damper_outputs(c), np = robust_param_count();
+    double *el = malloc(sizeof(double) * (size_t)(ny * np));
+    err_t e = {0};
+    assert_int_equal(robust_elasticities(c, &d, 1e-3, el, &e), SO_OK);
+    /* the highest rebound band point: output 2 + n_reb - 1, parameter 0 */
+    int nreb = c->band[DIR_REBOUND].n, out = 2 + nreb - 1;
+    eval_qs_t qp, qm;
+    design_t dp = d, dm = d;
+    double h = 1e-2; /* a different, one-sided-free step than the module's */
+    dp.thickness[DIR_REBOUND] *= 1 + h;
+    dm.thickness[DIR_REBOUND] *= 1 - h;
+    assert_int_equal(evaluate_quasi_static(c, &dp, &qp, &e), SO_OK);
+    assert_int_equal(evaluate_quasi_static(c, &dm, &qm, &e), SO_OK);
+    double fd =
+        (log(qp.band_force[DIR_REBOUND][nreb - 1]) - log(qm.band_force[DIR_REBOUND][nreb - 1])) /
+        (log1p(h) - log1p(-h));
+    print_message("d ln F / d ln h: %.4f (module), %.4f (finite difference)\n", el[0 * ny + out],
+                  fd);
+    assert_true(el[0 * ny + out] > 0); /* a stiffer disc gives more force */
+    assert_close(el[0 * ny + out], fd, 0.02, 1e-3);
+    free(el);
+    free(c);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(zero_scatter_yield_is_exact),
+        cmocka_unit_test(yield_se_matches_seed_spread),
+        cmocka_unit_test(threads_give_identical_results),
+        cmocka_unit_test(sobol_reproduces_ishigami),
+        cmocka_unit_test(elasticity_matches_finite_difference),
+    };
+    return cmocka_run_group_tests(tests, load, unload);
+}
