@@ -111,7 +111,14 @@ typedef struct {
     double damping;          /* c_tm, N s/m */
 } top_mount_params_t;
 
+/* Kind of random command (MODEL.md §7 D10 Gaussian; multisine: issue 9). */
+typedef enum {
+    EXC_GAUSSIAN = 0, /* filtered Gaussian noise (D10), the default when the key is absent */
+    EXC_MULTISINE = 1 /* random-phase multisine, flat amplitude, period = record */
+} excitation_kind_t;
+
 typedef struct {
+    excitation_kind_t kind;
     int seed;
     double sigma;  /* position command standard deviation, m */
     double cutoff; /* Hz */
@@ -173,6 +180,9 @@ typedef enum { DF_SIGNED_MEAN = 0, DF_MEAN_ABS = 1 } df_mode_t;
 typedef enum { COMBINE_MEAN = 0, COMBINE_MAX = 1 } combine_t;
 typedef enum { PSD_NORM_SPAN = 0, PSD_NORM_POINTS = 1 } psd_norm_t;
 typedef enum { PSD_TARGET_BASELINE = 0, PSD_TARGET_FILE = 1 } psd_target_t;
+/* eq. 13 as printed (both signs of A - A_ref count) or one-sided: only bands
+ * louder than the target count (quieter is no error). */
+typedef enum { PSD_TWO_SIDED = 0, PSD_LOUDER = 1 } psd_sided_t;
 
 typedef struct {
     df_mode_t df_mode; /* D3 */
@@ -181,7 +191,8 @@ typedef struct {
     double psd_f_lo, psd_f_hi, psd_f_step; /* Hz */
     double psd_tol;                        /* dB */
     double psd_alpha;
-    psd_norm_t psd_norm; /* D4 */
+    psd_norm_t psd_norm;   /* D4 */
+    psd_sided_t psd_sided; /* eq. 13 literal (default) | one-sided */
     psd_target_t psd_target;
     char psd_target_file[CASE_PATH_LEN];
     double psd_target_offset;     /* dB added to the baseline spectrum */

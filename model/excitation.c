@@ -1,5 +1,6 @@
 #include "excitation.h"
 
+#include <fftw3.h>
 #include <gsl/gsl_spline.h>
 #include <math.h>
 #include <stdlib.h>
@@ -80,28 +81,18 @@ void excitation_filter(const double (*sos)[5], int nsec, double *x, int n)
     }
 }
 
-int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e)
+/* Filtered Gaussian noise (D10), n samples into r (no fade). */
+static int gaussian_command(const excitation_params_t *p, int n, double *r, err_t *e)
 {
-    int rc = SO_OK;
     double sos[MAX_SECTIONS][5];
-    if ((rc = excitation_butterworth(p->filter_order, p->cutoff, p->sample_rate, sos, e)))
+    int rc = excitation_butterworth(p->filter_order, p->cutoff, p->sample_rate, sos, e);
+    if (rc)
         return rc;
     int nsec = p->filter_order / 2;
     int npre = (int)lround(p->preroll * p->sample_rate);
-    int n = (int)ceil(duration * p->sample_rate) + 2;
-    excitation_t *x = calloc(1, sizeof *x);
     double *w = malloc(sizeof(double) * (size_t)(n + npre));
     double *h = calloc(8192, sizeof(double));
-    if (!x || !w || !h) {
-        rc = err_set(e, SO_ERR_RUN, "out of memory");
-        goto cleanup;
-    }
-    x->n = n;
-    x->fs = p->sample_rate;
-    x->fade = p->fade_in;
-    x->t = malloc(sizeof(double) * (size_t)n);
-    x->r = malloc(sizeof(double) * (size_t)n);
-    if (!x->t || !x->r) {
+    if (!w || !h) {
         rc = err_set(e, SO_ERR_RUN, "out of memory");
         goto cleanup;
     }
@@ -112,14 +103,102 @@ int excitation_create(const excitation_params_t *p, double duration, excitation_
     for (int i = 0; i < 8192; i++)
         g2 += h[i] * h[i];
     double scale = p->sigma / sqrt(g2);
-
     excitation_gaussian((uint64_t)p->seed, w, n + npre);
     excitation_filter((const double(*)[5])sos, nsec, w, n + npre);
+    for (int i = 0; i < n; i++)
+        r[i] = scale * w[npre + i];
+cleanup:
+    free(w);
+    free(h);
+    return rc;
+}
+
+int excitation_multisine_period(const excitation_params_t *p, double *out, err_t *e)
+{
+    double np = p->record * p->sample_rate;
+    if (fabs(np - lround(np)) > 1e-6 * np)
+        return err_set(e, SO_ERR_INPUT,
+                       "multisine: the record (%g s) must be a whole number of samples at %g Hz",
+                       p->record, p->sample_rate);
+    if (p->cutoff * p->record < 1.0)
+        return err_set(e, SO_ERR_INPUT, "multisine: no line below %g Hz in a %g s period",
+                       p->cutoff, p->record);
+    *out = p->record;
+    return SO_OK;
+}
+
+/* Random-phase multisine (issue 9): lines k / T, k = 1..K (K / T <= cutoff,
+ * T = the analysed record), equal amplitude a = sigma sqrt(2 / K) so the rms
+ * is sigma exactly (sum of K sines of amplitude a), phases uniform from the
+ * seeded generator.  One period is synthesized by FFTW's inverse real FFT
+ * and repeated: the record holds exactly one period, its spectrum is leakage
+ * free. */
+static int multisine_command(const excitation_params_t *p, int n, double *r, err_t *e)
+{
+    double period;
+    int rc = excitation_multisine_period(p, &period, e);
+    if (rc)
+        return rc;
+    int np = (int)lround(period * p->sample_rate), nb = np / 2 + 1;
+    int k_max = (int)floor(p->cutoff * period + 1e-9);
+    if (k_max >= nb - 1)
+        k_max = nb - 2; /* below Nyquist */
+    double *x = fftw_malloc(sizeof(double) * (size_t)np);
+    fftw_complex *X = fftw_malloc(sizeof(fftw_complex) * (size_t)nb);
+    fftw_plan plan = NULL;
+    if (!x || !X) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    plan = fftw_plan_dft_c2r_1d(np, X, x, FFTW_ESTIMATE);
+    if (!plan) {
+        rc = err_set(e, SO_ERR_RUN, "FFTW could not plan a %d-point transform", np);
+        goto cleanup;
+    }
+    double a = p->sigma * sqrt(2.0 / k_max);
+    uint64_t st = (uint64_t)p->seed;
+    memset(X, 0, sizeof(fftw_complex) * (size_t)nb);
+    for (int k = 1; k <= k_max; k++) {
+        double phi = 2.0 * M_PI * (double)(excitation_splitmix64(&st) >> 11) / 9007199254740992.0;
+        X[k][0] = 0.5 * a * cos(phi); /* c2r: x[i] = sum_k a cos(2 pi k i / np + phi) */
+        X[k][1] = 0.5 * a * sin(phi);
+    }
+    fftw_execute(plan);
+    for (int i = 0; i < n; i++)
+        r[i] = x[i % np];
+cleanup:
+    if (plan)
+        fftw_destroy_plan(plan);
+    fftw_free(x);
+    fftw_free(X);
+    return rc;
+}
+
+int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e)
+{
+    int rc = SO_OK;
+    int n = (int)ceil(duration * p->sample_rate) + 2;
+    excitation_t *x = calloc(1, sizeof *x);
+    if (!x)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    x->n = n;
+    x->fs = p->sample_rate;
+    x->fade = p->fade_in;
+    x->t = malloc(sizeof(double) * (size_t)n);
+    x->r = malloc(sizeof(double) * (size_t)n);
+    if (!x->t || !x->r) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+        goto cleanup;
+    }
+    rc = p->kind == EXC_MULTISINE ? multisine_command(p, n, x->r, e)
+                                  : gaussian_command(p, n, x->r, e);
+    if (rc)
+        goto cleanup;
     for (int i = 0; i < n; i++) {
         double t = i / p->sample_rate;
         double fade = t >= p->fade_in ? 1.0 : 0.5 * (1.0 - cos(M_PI * t / p->fade_in));
         x->t[i] = t;
-        x->r[i] = scale * w[npre + i] * fade;
+        x->r[i] *= fade;
     }
     x->spline = gsl_spline_alloc(gsl_interp_cspline, (size_t)n); /* natural cubic: C2 */
     if (!x->spline || gsl_spline_init(x->spline, x->t, x->r, (size_t)n) != 0) {
@@ -130,8 +209,6 @@ int excitation_create(const excitation_params_t *p, double duration, excitation_
     x = NULL;
 cleanup:
     excitation_free(x);
-    free(w);
-    free(h);
     return rc;
 }
 

@@ -7,7 +7,13 @@
  * D10), faded in with a raised cosine and interpolated by a C2 cubic spline
  * (GSL) for the integrator.  Same seed, same signal: every design of a run sees
  * the same command (common random numbers).  Read-only after creation, so one
- * excitation may be shared by threads. */
+ * excitation may be shared by threads.
+ *
+ * kind = multisine (issue 9): a random-phase multisine instead, flat amplitude
+ * at the lines k / T up to the cutoff, the same rms (sigma), T = the analysed
+ * record so the record holds one whole period (leakage-free spectrum of the
+ * command); the amplitude scatter of Gaussian noise is absent.  Unlike the
+ * Butterworth noise it has no content above the cutoff. */
 #ifndef SHOCKOPT_EXCITATION_H
 #define SHOCKOPT_EXCITATION_H
 
@@ -20,6 +26,10 @@ typedef struct excitation excitation_t;
 /* A command of the given duration (s) from t = 0. */
 int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e);
 void excitation_free(excitation_t *x);
+
+/* The multisine period (s) for these parameters (the record), or SO_ERR_INPUT
+ * if the record is not a whole number of samples or holds no line. */
+int excitation_multisine_period(const excitation_params_t *p, double *out, err_t *e);
 
 /* Command position r(t) (m) and velocity (m/s) at time t (clamped to the record). */
 void excitation_eval(const excitation_t *x, double t, double *r, double *rdot);

@@ -54,10 +54,19 @@ double objectives_stress_valve(const double *sigma, int k, double sigma_ref, dou
 double objectives_psd(const double *a_db, const double *ref_db, int n, double span_hz,
                       double tol_db, double alpha, psd_norm_t norm)
 {
+    return objectives_psd_sided(a_db, ref_db, n, span_hz, tol_db, alpha, norm, PSD_TWO_SIDED);
+}
+
+double objectives_psd_sided(const double *a_db, const double *ref_db, int n, double span_hz,
+                            double tol_db, double alpha, psd_norm_t norm, psd_sided_t sided)
+{
     double sum = 0.0;
     for (int i = 0; i < n; i++) {
         double d = a_db[i] - ref_db[i];
-        sum += sgn(d) * objectives_pow(d / tol_db, alpha); /* eq. 13 */
+        if (sided == PSD_LOUDER)
+            sum += d > 0 ? pow(d / tol_db, alpha) : 0.0; /* one-sided eq. 13 */
+        else
+            sum += sgn(d) * objectives_pow(d / tol_db, alpha); /* eq. 13 */
     }
     double div = norm == PSD_NORM_POINTS ? (double)n : span_hz;
     return fabs(sum / div);

@@ -30,6 +30,13 @@ double objectives_stress_valve(const double *sigma, int k, double sigma_ref, dou
 double objectives_psd(const double *a_db, const double *ref_db, int n, double span_hz,
                       double tol_db, double alpha, psd_norm_t norm);
 
+/* eq. 13 with the side option: PSD_TWO_SIDED is objectives_psd (the literal
+ * eq. 13); PSD_LOUDER counts only bands louder than the target,
+ * 1/N sum_f max(0, (A - A_ref)/tol)^a (quieter than the target is no error,
+ * so no cancellation and no outer absolute value is needed). */
+double objectives_psd_sided(const double *a_db, const double *ref_db, int n, double span_hz,
+                            double tol_db, double alpha, psd_norm_t norm, psd_sided_t sided);
+
 /* Band constraint: sum over points of the out-of-band excess / b (0 when
  * every point is inside); *n_out gets the number of points outside. */
 double objectives_band_violation(const band_t *band, const double *force, int *n_out);

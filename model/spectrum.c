@@ -3,6 +3,7 @@
 #include <fftw3.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -15,16 +16,26 @@ static void make_planner_thread_safe(void)
     fftw_make_planner_thread_safe();
 }
 
-int spectrum_welch(const double *x, int n, double fs, int seg, double overlap, spectrum_t *out,
-                   err_t *e)
+static int welch_hop(int seg, double overlap)
+{
+    int hop = (int)lround(seg * (1.0 - overlap));
+    return hop < 1 ? 1 : hop;
+}
+
+/* periodic Hann, as the Welch estimate uses */
+static double hann(int i, int seg)
+{
+    return 0.5 * (1.0 - cos(2.0 * M_PI * i / seg));
+}
+
+static int welch(const double *x, int n, double fs, int seg, double overlap, bool keep,
+                 spectrum_t *out, err_t *e)
 {
     memset(out, 0, sizeof *out);
     if (seg < 8 || seg > n)
         return err_set(e, SO_ERR_INPUT, "Welch segment %d samples needs 8 <= segment <= %d", seg,
                        n);
-    int hop = (int)lround(seg * (1.0 - overlap));
-    if (hop < 1)
-        hop = 1;
+    int hop = welch_hop(seg, overlap);
     pthread_once(&planner_once, make_planner_thread_safe);
     int rc = SO_OK, nb = seg / 2 + 1;
     double *buf = fftw_malloc(sizeof(double) * (size_t)seg);
@@ -32,8 +43,11 @@ int spectrum_welch(const double *x, int n, double fs, int seg, double overlap, s
     double *win = malloc(sizeof(double) * (size_t)seg);
     out->freq = calloc((size_t)nb, sizeof(double));
     out->psd = calloc((size_t)nb, sizeof(double));
+    int nseg = (n - seg) / hop + 1;
+    if (keep)
+        out->seg_psd = malloc(sizeof(double) * (size_t)nseg * (size_t)nb);
     fftw_plan plan = NULL;
-    if (!buf || !spec || !win || !out->freq || !out->psd) {
+    if (!buf || !spec || !win || !out->freq || !out->psd || (keep && !out->seg_psd)) {
         rc = err_set(e, SO_ERR_RUN, "out of memory");
         goto cleanup;
     }
@@ -44,7 +58,7 @@ int spectrum_welch(const double *x, int n, double fs, int seg, double overlap, s
     }
     double w2 = 0;
     for (int i = 0; i < seg; i++) {
-        win[i] = 0.5 * (1.0 - cos(2.0 * M_PI * i / seg)); /* periodic Hann */
+        win[i] = hann(i, seg);
         w2 += win[i] * win[i];
     }
     int m = 0;
@@ -56,14 +70,20 @@ int spectrum_welch(const double *x, int n, double fs, int seg, double overlap, s
         for (int i = 0; i < seg; i++)
             buf[i] = (x[start + i] - mean) * win[i];
         fftw_execute(plan);
-        for (int k = 0; k < nb; k++)
-            out->psd[k] += spec[k][0] * spec[k][0] + spec[k][1] * spec[k][1];
+        for (int k = 0; k < nb; k++) {
+            double p2 = spec[k][0] * spec[k][0] + spec[k][1] * spec[k][1];
+            out->psd[k] += p2;
+            if (keep)
+                out->seg_psd[(size_t)m * nb + k] = p2;
+        }
     }
     /* one-sided density: |X|^2 / (fs sum w^2), doubled except at DC and Nyquist */
     for (int k = 0; k < nb; k++) {
         double one_sided = (k == 0 || (seg % 2 == 0 && k == nb - 1)) ? 1.0 : 2.0;
         out->psd[k] *= one_sided / (fs * w2 * m);
         out->freq[k] = k * fs / seg;
+        for (int j = 0; keep && j < m; j++)
+            out->seg_psd[(size_t)j * nb + k] *= one_sided / (fs * w2);
     }
     out->nbins = nb;
     out->df = fs / seg;
@@ -79,12 +99,109 @@ cleanup:
     return rc;
 }
 
+int spectrum_welch(const double *x, int n, double fs, int seg, double overlap, spectrum_t *out,
+                   err_t *e)
+{
+    return welch(x, n, fs, seg, overlap, false, out, e);
+}
+
+int spectrum_welch_segments(const double *x, int n, double fs, int seg, double overlap,
+                            spectrum_t *out, err_t *e)
+{
+    return welch(x, n, fs, seg, overlap, true, out, e);
+}
+
 void spectrum_free(spectrum_t *s)
 {
     free(s->freq);
     free(s->psd);
-    s->freq = s->psd = NULL;
+    free(s->seg_psd);
+    s->freq = s->psd = s->seg_psd = NULL;
     s->nbins = 0;
+}
+
+int spectrum_segment_bands(const spectrum_t *s, double f_lo, double f_hi, double step,
+                           double halfwidth, double *out, int max_points, int *bins)
+{
+    if (!s->seg_psd)
+        return -1;
+    int n = 0;
+    for (int j = 0; n < max_points; j++) {
+        double f = f_lo + j * step;
+        if (f > f_hi + 1e-9 * step)
+            break;
+        int k0 = -1, cnt = 0; /* the same bins as spectrum_band_levels */
+        for (int k = 0; k < s->nbins; k++)
+            if (fabs(s->freq[k] - f) <= halfwidth + 1e-9) {
+                if (k0 < 0)
+                    k0 = k;
+                cnt++;
+            }
+        if (!cnt)
+            return -1;
+        if (bins && n == 0)
+            *bins = cnt;
+        for (int m = 0; m < s->segments; m++) {
+            const double *p = s->seg_psd + (size_t)m * s->nbins;
+            double sum = 0;
+            for (int k = k0; k < k0 + cnt; k++)
+                sum += p[k];
+            out[(size_t)m * max_points + n] = sum / cnt;
+        }
+        n++;
+    }
+    return n;
+}
+
+/* |G_h(m)|^2, G_h(m) = sum_i w[i] w[i-h] exp(-2 pi i m i / seg): the covariance
+ * of the DFTs at bins k and k - m of two segments h samples apart, for white
+ * Gaussian data (up to sigma^2). */
+static double lag_kernel2(int seg, int h, int m)
+{
+    double re = 0, im = 0;
+    for (int i = h; i < seg; i++) {
+        double ww = hann(i, seg) * hann(i - h, seg), ph = 2.0 * M_PI * m * i / seg;
+        re += ww * cos(ph);
+        im -= ww * sin(ph);
+    }
+    return re * re + im * im;
+}
+
+/* Covariance of the band power (sum over `bins` adjacent bins) of two segments
+ * h samples apart: sum_{k,k'} |G_h(k - k')|^2 (Isserlis; the E[X X] term at
+ * k + k' is negligible away from DC). */
+static double band_cov(int seg, int h, int bins)
+{
+    double c = 0;
+    for (int m = -(bins - 1); m <= bins - 1; m++)
+        c += (bins - abs(m)) * lag_kernel2(seg, h, m);
+    return c;
+}
+
+int spectrum_overlap_rho(int seg, double overlap, int bins, double *rho, int max)
+{
+    int hop = welch_hop(seg, overlap), n = 0;
+    if (bins < 1)
+        return 0;
+    double c0 = band_cov(seg, 0, bins);
+    for (int j = 1; n < max && (long)j * hop < seg; j++)
+        rho[n++] = band_cov(seg, j * hop, bins) / c0;
+    return n;
+}
+
+double spectrum_jackknife_factor(const double *rho, int nrho, int segments)
+{
+    int M = segments;
+    if (M < 2)
+        return 1.0;
+    /* Segments j apart correlate by rho_j, so Var(mean) = s^2/M [1 + 2 sum_j rho_j
+     * (M - j)/M], while the sample variance (hence the jackknife, to first order
+     * the sample variance of the linearized contributions over M) has
+     * E = s^2 [1 - 2 sum_j rho_j (M - j)/(M (M - 1))]. */
+    double s1 = 0;
+    for (int j = 1; j <= nrho && j < M; j++)
+        s1 += rho[j - 1] * (M - j) / M;
+    return (1.0 + 2.0 * s1) / (1.0 - 2.0 * s1 / (M - 1));
 }
 
 int spectrum_band_levels(const spectrum_t *s, double f_lo, double f_hi, double step,

@@ -23,6 +23,31 @@ typedef struct {
     double db[VIB_MAX_POINTS];   /* dB re 1 (m/s^2)^2/Hz */
 } psd_levels_t;
 
+/* The per-segment record of one run, kept so that standard errors can be
+ * estimated from the record itself and two runs on the same excitation can be
+ * paired segment by segment.  band[s * points + i] is Welch segment s's mean
+ * density in the bins A_f averages at point i ((m/s^2)^2/Hz).  Heap-owned:
+ * vib_record_free.  About 8 * points bytes per segment (1 KB per 4 s of record
+ * at the paper's 34 points, 0.5 s segments, 50 % overlap). */
+typedef struct {
+    int segments, points;
+    double *band;
+    double var_factor; /* spectrum_overlap_factor of this record's Welch setup */
+} vib_record_t;
+
+void vib_record_free(vib_record_t *r);
+
+/* One design's vibration result: levels, eq. 13 and its standard error. */
+typedef struct {
+    psd_levels_t levels;
+    double eps;    /* eq. 13 against the case's target (NAN without a target) */
+    double eps_se; /* standard error of eps from the record (NAN without a target) */
+    vib_record_t rec;
+    sim_stats_t stats;
+} vib_result_t;
+
+void vib_result_free(vib_result_t *r);
+
 typedef struct vibration vibration_t;
 
 /* with_target false skips the target (simulate/psd of a design only). */
@@ -46,6 +71,25 @@ double vibration_objective(const case_t *c, const psd_levels_t *a, const psd_lev
 /* Levels + objective in one call. */
 int vibration_eps_psd(const vibration_t *v, const case_t *c, const design_t *d, double *eps,
                       psd_levels_t *levels, sim_stats_t *stats, err_t *e);
+
+/* Simulate a design and fill out (free with vib_result_free, also on error).
+ * out->eps is bit-identical to vibration_eps_psd; without a target eps and
+ * eps_se are NAN but levels and rec are filled. */
+int vibration_evaluate(const vibration_t *v, const case_t *c, const design_t *d, vib_result_t *out,
+                       err_t *e);
+
+/* Standard error of eps from a record (see vibration.c for the estimator).
+ * With the baseline target the target's own record is paired with it (the
+ * target is random too); a file target is exact. */
+int vibration_eps_se(const vibration_t *v, const case_t *c, const vib_record_t *r, double *se,
+                     err_t *e);
+
+/* The difference eps(a) - eps(b) of two designs run on this vibration_t's
+ * excitation and its standard error, paired segment by segment (common random
+ * numbers: most of the sampling error is shared and cancels).  Use it, not the
+ * absolute standard errors, to decide whether two designs are tied. */
+int vibration_paired_diff(const vibration_t *v, const case_t *c, const vib_result_t *a,
+                          const vib_result_t *b, double *diff, double *se, err_t *e);
 
 /* Read a (Hz, dB) CSV and interpolate it linearly at the case's eq. 13 frequencies. */
 int vibration_read_target(const case_t *c, const char *path, psd_levels_t *out, err_t *e);

@@ -92,6 +92,30 @@ static void psd_eq13(void **state)
     assert_close(objectives_psd(a, ref, 3, 330, 2, 2, PSD_NORM_POINTS), 0.5, 1e-14, 0);
 }
 
+/* One-sided eq. 13 (issue 9): only bands louder than the target count. */
+static void psd_one_sided(void **state)
+{
+    (void)state;
+    const double a[] = {11, 8, 13}, ref[] = {10, 10, 10};
+    /* d = 1, -2, 3 dB: louder bands 1 and 3 -> (1 + 3)/2 = 2 over 3 points */
+    assert_close(objectives_psd_sided(a, ref, 3, 330, 2, 1, PSD_NORM_POINTS, PSD_LOUDER), 2.0 / 3.0,
+                 1e-14, 0);
+    assert_close(objectives_psd_sided(a, ref, 3, 330, 2, 1, PSD_NORM_SPAN, PSD_LOUDER), 2.0 / 330.0,
+                 1e-14, 0);
+    /* alpha 2: 0.25 + 2.25 = 2.5, no signed cancellation */
+    assert_close(objectives_psd_sided(a, ref, 3, 330, 2, 2, PSD_NORM_POINTS, PSD_LOUDER), 2.5 / 3.0,
+                 1e-14, 0);
+    /* quieter everywhere: no error (two-sided: 2) */
+    const double q[] = {8, 8, 8};
+    assert_close(objectives_psd_sided(q, ref, 3, 330, 2, 1, PSD_NORM_POINTS, PSD_LOUDER), 0.0, 0,
+                 0);
+    assert_close(objectives_psd_sided(q, ref, 3, 330, 2, 1, PSD_NORM_POINTS, PSD_TWO_SIDED), 1.0,
+                 1e-14, 0);
+    /* two-sided is eq. 13 exactly */
+    assert_close(objectives_psd_sided(a, ref, 3, 330, 2, 2, PSD_NORM_POINTS, PSD_TWO_SIDED),
+                 objectives_psd(a, ref, 3, 330, 2, 2, PSD_NORM_POINTS), 0, 0);
+}
+
 static void power_rule(void **state)
 {
     (void)state;
@@ -118,10 +142,11 @@ static void band_violation(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(df_signed_mean),       cmocka_unit_test(df_mean_abs),
-        cmocka_unit_test(df_compression_signs), cmocka_unit_test(combine),
-        cmocka_unit_test(stress_eq14),          cmocka_unit_test(psd_eq13),
-        cmocka_unit_test(power_rule),           cmocka_unit_test(band_violation),
+        cmocka_unit_test(psd_one_sided),  cmocka_unit_test(df_signed_mean),
+        cmocka_unit_test(df_mean_abs),    cmocka_unit_test(df_compression_signs),
+        cmocka_unit_test(combine),        cmocka_unit_test(stress_eq14),
+        cmocka_unit_test(psd_eq13),       cmocka_unit_test(power_rule),
+        cmocka_unit_test(band_violation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
