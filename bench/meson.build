@@ -7,3 +7,5 @@ bench_opt = executable('bench_opt', 'bench_opt.c',
   dependencies : [opt_dep])
 bench_damper_opt = executable('bench_damper_opt', 'bench_damper_opt.c',
   dependencies : [study_dep])
+bench_psd_se = executable('bench_psd_se', 'bench_psd_se.c',
+  dependencies : [study_dep])

@@ -190,6 +190,8 @@ static int need_type(const ctx_t *x, const config_setting_t *s, int ok, const ch
 static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *f, char *base)
 {
     config_setting_t *s;
+    if ((f->flags & F_OPTIONAL) && !config_setting_get_member(g, f->key))
+        return SO_OK; /* the zero value of c (calloc) is its default */
     int rc = require(x, g, f->key, &s);
     if (rc)
         return rc;

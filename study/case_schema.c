@@ -23,6 +23,10 @@
     {                                                                                              \
         k, FT_STRING, offsetof(st, m), 1, 0, 0, 0, "", NULL, sizeof(((st *)0)->m), 0, doc          \
     }
+#define OPT_ENUM(k, st, m, names, doc)                                                             \
+    {                                                                                              \
+        k, FT_ENUM, offsetof(st, m), 1, 0, 0, F_OPTIONAL, "", names, 0, 0, doc                     \
+    }
 #define ENUM(k, st, m, names, doc)                                                                 \
     {                                                                                              \
         k, FT_ENUM, offsetof(st, m), 1, 0, 0, 0, "", names, 0, 0, doc                              \
@@ -164,7 +168,11 @@ static const field_t top_mount_fields[] = {
     NUM("damping_Ns_per_m", top_mount_params_t, damping, 1, 0, 1e6, 0, "N s/m", "c_tm"),
 };
 
+static const char *const excitation_kinds[] = {"gaussian", "multisine", NULL};
 static const field_t excitation_fields[] = {
+    OPT_ENUM("kind", excitation_params_t, kind, excitation_kinds,
+             "gaussian (D10, default) | multisine (random phases, flat to the cutoff, period = "
+             "record)"),
     INT("seed", excitation_params_t, seed, 0, 2147483647, "random command seed"),
     NUM("sigma_mm", excitation_params_t, sigma, MM, 0, 100, F_LO_OPEN, "mm",
         "command standard deviation (D10: 10 mm p-p = 6 sigma)"),
@@ -208,6 +216,7 @@ static const char *const df_modes[] = {"signed_mean", "mean_abs", NULL};
 static const char *const combines[] = {"mean", "max", NULL};
 static const char *const psd_norms[] = {"span", "points", NULL};
 static const char *const psd_targets[] = {"baseline", "file", NULL};
+static const char *const psd_sides[] = {"two_sided", "louder", NULL};
 static const field_t objective_fields[] = {
     ENUM("df_mode", objective_params_t, df_mode, df_modes,
          "eq. 11: signed_mean (D3 default) | mean_abs"),
@@ -220,6 +229,8 @@ static const field_t objective_fields[] = {
         "frequency step of eq. 13"),
     NUM("psd_tol_dB", objective_params_t, psd_tol, 1, 0, 100, F_LO_OPEN, "dB", "tol_PSD"),
     NUM("psd_alpha", objective_params_t, psd_alpha, 1, 0, 10, F_LO_OPEN, "-", "alpha of eq. 13"),
+    OPT_ENUM("psd_sided", objective_params_t, psd_sided, psd_sides,
+             "eq. 13 as printed: two_sided (default) | louder (only bands above the target)"),
     ENUM("psd_norm", objective_params_t, psd_norm, psd_norms,
          "divide by span (b - a, as printed) | points (D4)"),
     ENUM("psd_target", objective_params_t, psd_target, psd_targets,

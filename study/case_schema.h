@@ -11,7 +11,9 @@
 #include "case.h"
 
 enum { FT_DOUBLE, FT_INT, FT_BOOL, FT_STRING, FT_ENUM, FT_DARRAY, FT_NUM_OR_INF };
-enum { F_LO_OPEN = 1, F_HI_OPEN = 2 };
+/* F_OPTIONAL: a key added after case files were in use; absent, it keeps
+ * its zero value (which is then the documented default). */
+enum { F_LO_OPEN = 1, F_HI_OPEN = 2, F_OPTIONAL = 4 };
 
 typedef struct {
     const char *key;
