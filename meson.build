@@ -22,26 +22,31 @@ sundials_dep = dependency('SUNDIALS', method : 'cmake',
 
 inc = include_directories('model', 'opt', 'src', 'ui')
 
+# the error type every layer uses (opt/ included)
+base_lib = static_library('shockbase', 'model/err.c', include_directories : inc)
+base_dep = declare_dependency(link_with : base_lib, include_directories : inc)
+
 # model/: physics, no I/O beyond stdio, no ncurses, no globals
 model_lib = static_library('shockmodel',
-  'model/err.c', 'model/case.c', 'model/fluid.c', 'model/orifice.c',
+  'model/case.c', 'model/fluid.c', 'model/orifice.c',
   'model/valve_stack.c', 'model/valve_net.c', 'model/damper.c',
   'model/fatigue.c', 'model/objectives.c', 'model/evaluate.c', 'model/fit.c',
   'model/excitation.c', 'model/spectrum.c', 'model/rig.c', 'model/simulate.c',
   'model/vibration.c',
   include_directories : inc,
-  dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
+  dependencies : [base_dep, gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 model_dep = declare_dependency(link_with : model_lib, include_directories : inc,
-  dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
+  dependencies : [base_dep, gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 
 # opt/: the optimizer, knows nothing of dampers (problems come as callbacks)
 opt_lib = static_library('shockopt_opt',
   'opt/problem.c', 'opt/pareto.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
-  'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c',
+  'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c', 'opt/archive.c',
+  'opt/checkpoint.c',
   include_directories : inc,
-  dependencies : [m_dep, thread_dep, config_dep])
+  dependencies : [base_dep, m_dep, thread_dep, config_dep])
 opt_dep = declare_dependency(link_with : opt_lib, include_directories : inc,
-  dependencies : [m_dep, thread_dep, config_dep])
+  dependencies : [base_dep, m_dep, thread_dep, config_dep])
 
 # ui/plot: the pure text-plot rasterizer (no ncurses; tested on golden text)
 plot_lib = static_library('shockplot', 'ui/plot.c',

@@ -81,10 +81,18 @@ int main(int argc, char **argv)
         printf("exact front: %d designs from %s\n", nf, exact);
     } else {
         opt_pool_t *pool = NULL;
-        opt_pool_create(2, &pool);
-        opt_memo_t *memo = opt_memo_create(6, 3, DP_NCON);
+        opt_memo_t *memo = NULL;
+        err_t e = {0};
+        long n = 0;
+        if (opt_pool_create(2, &pool, &e) || opt_memo_create(6, 3, DP_NCON, &memo, &e)) {
+            fprintf(stderr, "bench_damper_opt: %s\n", e.msg);
+            return 1;
+        }
         double t0 = now();
-        long n = opt_enumerate(&p, pool, 512, memo, NULL, NULL, NULL);
+        if (opt_enumerate(&p, pool, 512, memo, NULL, NULL, NULL, &n, &e)) {
+            fprintf(stderr, "bench_damper_opt: %s\n", e.msg);
+            return 1;
+        }
         double te = now() - t0;
         double *f = malloc(sizeof(double) * 3 * (size_t)n), *cv = malloc(sizeof(double) * n);
         int *idx = malloc(sizeof(int) * (size_t)n);
@@ -130,7 +138,8 @@ int main(int argc, char **argv)
         o.progress = watch;
         o.progress_arg = &w;
         nsga2_t *s = NULL;
-        nsga2_create(&p, &o, &s);
+        if (nsga2_create(&p, &o, &s, NULL))
+            return 1;
         nsga2_run(s);
         t_run[threads - 1] = now() - w.t0;
         const double *ax, *af;

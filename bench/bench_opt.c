@@ -1,9 +1,9 @@
-/* bench_opt — NSGA-II on a named test problem: hypervolume w.r.t. (1.1, ...),
- * evaluations, time; --front FILE writes the final front as CSV.  Also the
- * optimizer's own overhead per generation (evaluation excluded: measured
- * against a run whose evaluations are the same function calls timed alone).
+/* bench_opt — NSGA-II on a named test problem: the final population's and the
+ * archive's hypervolumes w.r.t. (1.1, ...), evaluations, time, and the time
+ * split (evaluation / sort and survival / archive / progress hypervolume, the
+ * last 0 here: nothing reads it); --front FILE writes the archive as CSV.
  * usage: bench_opt [zdt1|zdt2|zdt3|zdt4|zdt6|dtlz1|dtlz2] [--pop N] [--gens N]
- *                  [--seed S] [--threads N] [--front FILE] */
+ *                  [--seed S] [--threads N] [--eta-c E] [--front FILE] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +12,13 @@
 #include "nsga2.h"
 #include "pareto.h"
 #include "testprob.h"
+
+static double cpu(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 static double now(void)
 {
@@ -35,13 +42,15 @@ int main(int argc, char **argv)
             o.seed = strtoull(argv[++i], NULL, 10);
         else if (!strcmp(argv[i], "--threads") && i + 1 < argc)
             o.threads = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--eta-c") && i + 1 < argc)
+            o.eta_c = atof(argv[++i]);
         else if (!strcmp(argv[i], "--front") && i + 1 < argc)
             front = argv[++i];
         else if (argv[i][0] != '-')
             name = argv[i];
         else {
             fprintf(stderr, "usage: bench_opt [problem] [--pop N] [--gens N] [--seed S] "
-                            "[--threads N] [--front FILE]\n");
+                            "[--threads N] [--eta-c E] [--front FILE]\n");
             return 2;
         }
     }
@@ -54,30 +63,32 @@ int main(int argc, char **argv)
     for (int j = 0; j < p.nobj; j++)
         o.hv_ref[j] = 1.1;
     nsga2_t *s = NULL;
-    if (nsga2_create(&p, &o, &s)) {
-        fprintf(stderr, "cannot create the optimizer\n");
+    err_t e = {0};
+    if (nsga2_create(&p, &o, &s, &e)) {
+        fprintf(stderr, "bench_opt: %s\n", e.msg);
         return 1;
     }
-    double t0 = now();
+    double t0 = now(), c0 = cpu();
     nsga2_stop_t r = nsga2_run(s);
-    double t = now() - t0;
-    const double *x, *f;
+    double t = now() - t0, ct = cpu() - c0;
+    const nsga2_timing_t tm = *nsga2_timing(s); /* the run's alone */
+    const double *x, *f, *px, *pf;
     int n = nsga2_front(s, &x, &f, NULL);
+    int np = nsga2_population(s, &px, &pf, NULL, NULL);
     double hv = pareto_hypervolume(f, n, p.nobj, o.hv_ref);
-    /* the evaluations alone: the same number of calls on the final front's designs */
-    long evals = nsga2_progress(s)->unique;
-    double fx[OPT_MAX_OBJ], t1 = now();
-    for (long i = 0; i < evals; i++)
-        p.eval(p.ctx, 0, x + (size_t)(i % n) * p.nvar, fx, NULL);
-    double te = now() - t1;
-    printf("%s: pop %d, %d generations (%s), seed %llu, %d threads\n", name, o.population,
-           nsga2_generation(s), nsga2_stop_name(r), (unsigned long long)o.seed, o.threads);
-    printf("  hypervolume %.6f w.r.t. (1.1, ...)  (true front %.6f, ratio %.4f)\n", hv,
-           testprob_front_hv(name, p.nobj), hv / testprob_front_hv(name, p.nobj));
-    printf("  %ld evaluations, %d points on the front, %.3f s in all\n", evals, n, t);
-    printf("  optimizer overhead per generation (evaluation excluded): %.3f ms; evaluations "
-           "alone %.3f s (ratio run / evaluations %.1f)\n",
-           (t - te) / (nsga2_generation(s) + 1) * 1e3, te, t / (te > 0 ? te : 1e-12));
+    double hvp = pareto_hypervolume(pf, np, p.nobj, o.hv_ref);
+    double tf = testprob_front_hv(name, p.nobj);
+    printf("%s: pop %d, %d generations (%s), seed %llu, %d threads, eta_c %g\n", name, o.population,
+           nsga2_generation(s), nsga2_stop_name(r), (unsigned long long)o.seed, o.threads, o.eta_c);
+    printf("  final population hypervolume %.6f w.r.t. (1.1, ...)  (true front %.6f, ratio "
+           "%.4f)\n",
+           hvp, tf, hvp / tf);
+    printf("  archive hypervolume          %.6f  (%d points, ratio %.4f)\n", hv, n, hv / tf);
+    printf("  %ld evaluations, %.3f s wall, %.3f s CPU in the run\n", nsga2_progress(s)->unique, t,
+           ct);
+    printf("  time split: evaluation %.4f s, sort and survival %.4f s, archive %.4f s, "
+           "hypervolume %.4f s, other %.4f s\n",
+           tm.eval, tm.sort, tm.archive, tm.hv, t - tm.eval - tm.sort - tm.archive - tm.hv);
     if (front) {
         FILE *fp = fopen(front, "w");
         if (!fp) {

@@ -79,6 +79,14 @@ void dp_nsga2_options(const case_t *c, nsga2_options_t *o)
     o->max_time = op->max_time;
     o->stall_generations = op->stall_generations;
     o->hv_tolerance = op->hv_tolerance;
+    /* progress HV: reference = the feasible named designs' worst objectives
+     * x 1.1 (they come first in the initial population); the objectives are
+     * >= 0 (outer absolute values of eq. 11-14), so the box starts at 0 */
+    o->hv_ref_designs = c->n_designs;
+    o->hv_ref_margin = 0.1;
+    o->have_hv_ideal = 1;
+    for (int j = 0; j < OPT_MAX_OBJ; j++)
+        o->hv_ideal[j] = 0.0;
 }
 
 void dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_options_t *o,
@@ -90,8 +98,7 @@ void dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_option
             initial[ni * CASE_NVARS + j] = c->design[i].level[j] - 1;
     *warm = NULL;
     *seeded = 0;
-    if (c->optimizer.seed_weighted_sum &&
-        (*warm = opt_memo_create(CASE_NVARS, p->nobj, DP_NCON)) != NULL) {
+    if (c->optimizer.seed_weighted_sum && !opt_memo_create(CASE_NVARS, p->nobj, DP_NCON, warm, NULL)) {
         int pop_ws = o->population / 4 > 8 ? o->population / 4 : 8;
         *seeded = opt_weighted_sum_seeds(p, o, pop_ws, 5, initial + ni * CASE_NVARS, *warm);
         ni += *seeded;
@@ -133,7 +140,10 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
 void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
 {
     int n = r->n;
-    rank_minkowski(r->f, n, r->m, r->p0, r->minkowski_c, r->normalize, dist);
+    if (r->normalize)
+        rank_minkowski_normalized(r->f, n, r->m, r->p0, r->minkowski_c, dist);
+    else
+        rank_minkowski(r->f, n, r->m, r->p0, r->minkowski_c, 0, dist);
     double *pref = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (int i = 0; i < n; i++) {

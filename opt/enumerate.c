@@ -3,12 +3,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-long opt_enumerate(const opt_problem_t *p, opt_pool_t *pool, int batch, opt_memo_t *memo,
-                   atomic_int *cancel, void (*progress)(long done, double total, void *arg),
-                   void *arg)
+int opt_enumerate(const opt_problem_t *p, opt_pool_t *pool, int batch, opt_memo_t *memo,
+                  atomic_int *cancel, void (*progress)(long done, double total, void *arg),
+                  void *arg, long *ndone, err_t *e)
 {
+    *ndone = 0;
     if (!opt_problem_discrete(p))
-        return -1;
+        return err_set(e, SO_ERR_INPUT, "enumerate: the problem has continuous variables");
     if (batch < 1)
         batch = 256;
     double total = opt_problem_space_size(p);
@@ -18,7 +19,11 @@ long opt_enumerate(const opt_problem_t *p, opt_pool_t *pool, int batch, opt_memo
     int *st = malloc(sizeof(int) * (size_t)batch);
     int level[OPT_MAX_VARS] = {0};
     long done = 0;
-    int more = 1;
+    int more = 1, rc = SO_OK;
+    if (!x || !f || !g || !st) {
+        rc = err_set(e, SO_ERR_RUN, "enumerate: out of memory for a batch of %d", batch);
+        more = 0;
+    }
     while (more && !(cancel && atomic_load(cancel))) {
         int n = 0;
         while (more && n < batch) {
@@ -35,8 +40,12 @@ long opt_enumerate(const opt_problem_t *p, opt_pool_t *pool, int batch, opt_memo
         for (int i = 0; i < n; i++) {
             if (st[i] == OPT_CANCELLED)
                 continue;
-            opt_memo_add(memo, x + (size_t)i * p->nvar, f + (size_t)i * p->nobj,
-                         g + (size_t)i * p->ncon, st[i]);
+            if (opt_memo_add(memo, x + (size_t)i * p->nvar, f + (size_t)i * p->nobj,
+                             g + (size_t)i * p->ncon, st[i]) < 0) {
+                rc = err_set(e, SO_ERR_RUN, "enumerate: out of memory after %ld designs", done);
+                more = 0;
+                break;
+            }
             done++;
         }
         if (progress)
@@ -46,5 +55,6 @@ long opt_enumerate(const opt_problem_t *p, opt_pool_t *pool, int batch, opt_memo
     free(f);
     free(g);
     free(st);
-    return done;
+    *ndone = done;
+    return rc;
 }

@@ -25,11 +25,15 @@ static uint64_t hash(const double *x, int n)
     return h;
 }
 
-opt_memo_t *opt_memo_create(int nvar, int nobj, int ncon)
+int opt_memo_create(int nvar, int nobj, int ncon, opt_memo_t **out, err_t *e)
 {
+    *out = NULL;
+    if (nvar < 1 || nobj < 1 || ncon < 0)
+        return err_set(e, SO_ERR_INPUT, "memo: %d variables, %d objectives, %d constraints", nvar,
+                       nobj, ncon);
     opt_memo_t *m = calloc(1, sizeof *m);
     if (!m)
-        return NULL;
+        return err_set(e, SO_ERR_RUN, "memo: out of memory");
     m->nvar = nvar;
     m->nobj = nobj;
     m->ncon = ncon;
@@ -37,9 +41,10 @@ opt_memo_t *opt_memo_create(int nvar, int nobj, int ncon)
     m->table = calloc((size_t)m->tsize, sizeof(int));
     if (!m->table) {
         free(m);
-        return NULL;
+        return err_set(e, SO_ERR_RUN, "memo: out of memory");
     }
-    return m;
+    *out = m;
+    return SO_OK;
 }
 
 void opt_memo_free(opt_memo_t *m)

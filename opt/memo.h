@@ -3,9 +3,12 @@
 #ifndef OPT_MEMO_H
 #define OPT_MEMO_H
 
+#include "err.h"
+
 typedef struct opt_memo opt_memo_t;
 
-opt_memo_t *opt_memo_create(int nvar, int nobj, int ncon);
+/* SO_OK, or SO_ERR_INPUT / SO_ERR_RUN (out of memory) with e set (may be NULL). */
+int opt_memo_create(int nvar, int nobj, int ncon, opt_memo_t **out, err_t *e);
 void opt_memo_free(opt_memo_t *m);
 
 /* index of design x, or -1 */

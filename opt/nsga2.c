@@ -1,50 +1,25 @@
+/* nsga2 — the algorithm; the checkpoint is in checkpoint.c.
+ * (Over 600 lines: one algorithm whose parts share the state; split further
+ * it would only move static helpers into headers.) */
 #include "nsga2.h"
 
-#include <libconfig.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-#include "pareto.h"
+#include "nsga2_impl.h"
 #include "rng.h"
 
-struct nsga2 {
-    opt_problem_t p;
-    nsga2_options_t o;
-    opt_pool_t *pool;
-    opt_memo_t *memo; /* discrete problems */
-    int N, nv, m, nc;
-    /* population */
-    double *x, *f, *g, *cv;
-    int *st, *rank;
-    double *crowd;
-    /* archive: feasible non-dominated designs found */
-    int na, acap;
-    double *ax, *af, *ag;
-    /* run state */
-    int gen; /* completed generations; -1 before the initial population */
-    long evaluations, unique;
-    double *hv; /* per generation */
-    int have_ref;
-    double ref[OPT_MAX_OBJ];
-    double t0, elapsed_before;
-    opt_progress_t prog;
-    nsga2_stop_t stop;
-};
-
-static double violation(const nsga2_t *s, const double *g, int status);
-static void archive_add(nsga2_t *s, const double *x, const double *f, const double *g);
-
-static int lex_greater(const double *a, const double *b, int n)
+static int lex_less(const double *a, const double *b, int n)
 {
     for (int j = 0; j < n; j++)
         if (a[j] != b[j])
-            return a[j] > b[j];
+            return a[j] < b[j];
     return 0;
 }
 
-static double now(void)
+double nsga2_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -61,9 +36,10 @@ void nsga2_default_options(nsga2_options_t *o)
     o->pareto_fraction = 1.0;
     o->crossover_fraction = 0.9;
     o->mutation_rate = 0.0;
-    o->eta_c = 15.0;
+    o->eta_c = 20.0; /* Deb's reference code */
     o->eta_m = 20.0;
     o->hv_tolerance = 1e-4;
+    o->hv_ref_margin = 0.1;
 }
 
 const char *nsga2_stop_name(nsga2_stop_t r)
@@ -74,94 +50,7 @@ const char *nsga2_stop_name(nsga2_stop_t r)
     return names[r];
 }
 
-int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out)
-{
-    if (p->nvar < 1 || p->nvar > OPT_MAX_VARS || p->nobj < 1 || p->nobj > OPT_MAX_OBJ ||
-        p->ncon < 0 || p->ncon > OPT_MAX_CON || o->population < 4 ||
-        o->population > NSGA2_MAX_POPULATION || o->generations < 0)
-        return -1;
-    nsga2_t *s = calloc(1, sizeof *s);
-    if (!s)
-        return -1;
-    s->p = *p;
-    s->o = *o;
-    s->N = o->population + (o->population % 2); /* even: offspring come in pairs */
-    s->nv = p->nvar;
-    s->m = p->nobj;
-    s->nc = p->ncon;
-    s->gen = -1;
-    size_t n2 = 2 * (size_t)s->N;
-    s->x = calloc(n2 * s->nv, sizeof(double));
-    s->f = calloc(n2 * s->m, sizeof(double));
-    s->g = calloc(n2 * (s->nc ? s->nc : 1), sizeof(double));
-    s->cv = calloc(n2, sizeof(double));
-    s->st = calloc(n2, sizeof(int));
-    s->rank = calloc(n2, sizeof(int));
-    s->crowd = calloc(n2, sizeof(double));
-    s->hv = calloc((size_t)o->generations + 2, sizeof(double));
-    if (opt_problem_discrete(p))
-        s->memo = opt_memo_create(s->nv, s->m, s->nc);
-    if (!s->x || !s->f || !s->g || !s->cv || !s->st || !s->rank || !s->crowd || !s->hv ||
-        (opt_problem_discrete(p) && !s->memo) || opt_pool_create(o->threads, &s->pool)) {
-        nsga2_free(s);
-        return -1;
-    }
-    if (s->memo && o->warm && opt_memo_count(o->warm) > 0) {
-        const opt_memo_t *w = o->warm;
-        int nw = opt_memo_count(w);
-        /* worker threads filled the warm cache in completion order: import it in
-         * design order so the run does not depend on scheduling */
-        int *ord = malloc(sizeof(int) * (size_t)nw);
-        for (int i = 0; i < nw; i++)
-            ord[i] = i;
-        for (int a = 1; a < nw; a++) {
-            int v = ord[a], b = a - 1;
-            while (b >= 0 && lex_greater(opt_memo_x(w, ord[b]), opt_memo_x(w, v), s->nv)) {
-                ord[b + 1] = ord[b];
-                b--;
-            }
-            ord[b + 1] = v;
-        }
-        for (int a = 0; a < nw; a++) {
-            int i = ord[a];
-            opt_memo_add(s->memo, opt_memo_x(w, i), opt_memo_f(w, i), opt_memo_g(w, i),
-                         opt_memo_status(w, i));
-            if (opt_memo_status(w, i) == 0 && violation(s, opt_memo_g(w, i), 0) <= 0)
-                archive_add(s, opt_memo_x(w, i), opt_memo_f(w, i), opt_memo_g(w, i));
-        }
-        free(ord);
-        s->unique = s->evaluations = opt_memo_count(w); /* made in this run, before gen 0 */
-    }
-    if (o->have_hv_ref) {
-        s->have_ref = 1;
-        memcpy(s->ref, o->hv_ref, sizeof s->ref);
-    }
-    s->t0 = now();
-    *out = s;
-    return 0;
-}
-
-void nsga2_free(nsga2_t *s)
-{
-    if (!s)
-        return;
-    opt_pool_free(s->pool);
-    opt_memo_free(s->memo);
-    free(s->x);
-    free(s->f);
-    free(s->g);
-    free(s->cv);
-    free(s->st);
-    free(s->rank);
-    free(s->crowd);
-    free(s->hv);
-    free(s->ax);
-    free(s->af);
-    free(s->ag);
-    free(s);
-}
-
-static double violation(const nsga2_t *s, const double *g, int status)
+double nsga2_violation(const nsga2_t *s, const double *g, int status)
 {
     if (status != 0)
         return INFINITY;
@@ -171,61 +60,146 @@ static double violation(const nsga2_t *s, const double *g, int status)
     return v;
 }
 
-/* Insert a feasible design into the archive unless dominated; drop what it dominates. */
-static void archive_add(nsga2_t *s, const double *x, const double *f, const double *g)
+typedef struct {
+    const double *x;
+    int nv, i;
+} xkey_t;
+
+static int cmp_xkey(const void *a, const void *b)
 {
-    for (int i = 0; i < s->na; i++) {
-        const double *fa = s->af + (size_t)i * s->m;
-        if (pareto_compare(fa, 0, f, 0, s->m) > 0 ||
-            !memcmp(s->ax + (size_t)i * s->nv, x, sizeof(double) * s->nv) ||
-            !memcmp(fa, f, sizeof(double) * s->m))
-            return;
-    }
-    int k = 0;
-    for (int i = 0; i < s->na; i++) {
-        if (pareto_compare(f, 0, s->af + (size_t)i * s->m, 0, s->m) > 0)
-            continue;
-        if (k != i) {
-            memcpy(s->ax + (size_t)k * s->nv, s->ax + (size_t)i * s->nv, sizeof(double) * s->nv);
-            memcpy(s->af + (size_t)k * s->m, s->af + (size_t)i * s->m, sizeof(double) * s->m);
-            if (s->nc)
-                memcpy(s->ag + (size_t)k * s->nc, s->ag + (size_t)i * s->nc,
-                       sizeof(double) * s->nc);
-        }
-        k++;
-    }
-    s->na = k;
-    if (s->na == s->acap) {
-        int cap = s->acap ? 2 * s->acap : 256;
-        double *nx = realloc(s->ax, sizeof(double) * (size_t)cap * s->nv);
-        if (nx)
-            s->ax = nx;
-        double *nf = realloc(s->af, sizeof(double) * (size_t)cap * s->m);
-        if (nf)
-            s->af = nf;
-        double *ng = realloc(s->ag, sizeof(double) * (size_t)cap * (s->nc ? s->nc : 1));
-        if (ng)
-            s->ag = ng;
-        if (!nx || !nf || !ng)
-            return; /* out of memory: the archive stops growing, the run goes on */
-        s->acap = cap;
-    }
-    memcpy(s->ax + (size_t)s->na * s->nv, x, sizeof(double) * s->nv);
-    memcpy(s->af + (size_t)s->na * s->m, f, sizeof(double) * s->m);
-    if (s->nc)
-        memcpy(s->ag + (size_t)s->na * s->nc, g, sizeof(double) * s->nc);
-    s->na++;
+    const xkey_t *p = a, *q = b;
+    if (lex_less(p->x, q->x, p->nv))
+        return -1;
+    if (lex_less(q->x, p->x, p->nv))
+        return 1;
+    return (p->i > q->i) - (p->i < q->i);
 }
 
-/* Evaluate n designs through the memo and the pool.  Returns 1 if cancelled. */
+/* Worker threads filled the warm cache in completion order: import it in
+ * design order so the run does not depend on scheduling. */
+static int import_warm(nsga2_t *s, const opt_memo_t *w, err_t *e)
+{
+    int nw = opt_memo_count(w);
+    xkey_t *k = malloc(sizeof(xkey_t) * (size_t)nw);
+    if (!k)
+        return err_set(e, SO_ERR_RUN, "optimizer: out of memory importing %d evaluations", nw);
+    for (int i = 0; i < nw; i++)
+        k[i] = (xkey_t){opt_memo_x(w, i), s->nv, i};
+    qsort(k, (size_t)nw, sizeof *k, cmp_xkey);
+    int rc = SO_OK;
+    for (int a = 0; a < nw && !rc; a++) {
+        int i = k[a].i;
+        if (opt_memo_add(s->memo, opt_memo_x(w, i), opt_memo_f(w, i), opt_memo_g(w, i),
+                         opt_memo_status(w, i)) < 0)
+            rc = err_set(e, SO_ERR_RUN, "optimizer: out of memory importing evaluations");
+        else if (opt_memo_status(w, i) == 0 && nsga2_violation(s, opt_memo_g(w, i), 0) <= 0)
+            rc = opt_archive_add(s->archive, opt_memo_x(w, i), opt_memo_f(w, i), opt_memo_g(w, i),
+                                 e);
+    }
+    free(k);
+    s->unique = s->evaluations = nw; /* made in this run, before gen 0 */
+    return rc;
+}
+
+static int alloc_state(nsga2_t *s, err_t *e)
+{
+    size_t n = (size_t)s->N, n2 = 2 * n;
+    s->x = calloc(n2 * s->nv, sizeof(double));
+    s->f = calloc(n2 * s->m, sizeof(double));
+    s->g = calloc(n2 * s->gw, sizeof(double));
+    s->cv = calloc(n2, sizeof(double));
+    s->st = calloc(n2, sizeof(int));
+    s->rank = calloc(n2, sizeof(int));
+    s->crowd = calloc(n2, sizeof(double));
+    s->sx = malloc(sizeof(double) * n * s->nv);
+    s->sf = malloc(sizeof(double) * n * s->m);
+    s->sg = malloc(sizeof(double) * n * s->gw);
+    s->scv = malloc(sizeof(double) * n);
+    s->sst = malloc(sizeof(int) * n);
+    s->sel = malloc(sizeof(int) * n);
+    s->order = malloc(sizeof(int) * n2);
+    s->taken = malloc(n2);
+    s->src = malloc(sizeof(int) * n);
+    s->ms = malloc(sizeof(int) * n);
+    s->mx = calloc(n * s->nv, sizeof(double));
+    s->mf = malloc(sizeof(double) * n * s->m);
+    s->mg = malloc(sizeof(double) * n * s->gw);
+    s->hv = calloc((size_t)s->o.generations + 2, sizeof(double));
+    if (!s->x || !s->f || !s->g || !s->cv || !s->st || !s->rank || !s->crowd || !s->sx || !s->sf ||
+        !s->sg || !s->scv || !s->sst || !s->sel || !s->order || !s->taken || !s->src || !s->ms ||
+        !s->mx || !s->mf || !s->mg || !s->hv || pareto_ws_create((int)n2, &s->ws))
+        return err_set(e, SO_ERR_RUN, "optimizer: out of memory for a population of %d", s->N);
+    if (opt_archive_create(s->nv, s->m, s->nc, &s->archive, e))
+        return e ? e->code : SO_ERR_RUN;
+    if (opt_problem_discrete(&s->p) && opt_memo_create(s->nv, s->m, s->nc, &s->memo, e))
+        return e ? e->code : SO_ERR_RUN;
+    return opt_pool_create(s->o.threads, &s->pool, e);
+}
+
+int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out, err_t *e)
+{
+    *out = NULL;
+    if (p->nvar < 1 || p->nvar > OPT_MAX_VARS || p->nobj < 1 || p->nobj > OPT_MAX_OBJ ||
+        p->ncon < 0 || p->ncon > OPT_MAX_CON)
+        return err_set(e, SO_ERR_INPUT,
+                       "optimizer: %d variables (1..%d), %d objectives (1..%d), %d constraints "
+                       "(0..%d)",
+                       p->nvar, OPT_MAX_VARS, p->nobj, OPT_MAX_OBJ, p->ncon, OPT_MAX_CON);
+    if (o->population < 4 || o->population > NSGA2_MAX_POPULATION)
+        return err_set(e, SO_ERR_INPUT, "optimizer: population %d outside 4..%d", o->population,
+                       NSGA2_MAX_POPULATION);
+    if (o->generations < 0 || o->generations > 1000000000)
+        return err_set(e, SO_ERR_INPUT, "optimizer: %d generations", o->generations);
+    if (o->n_initial < 0 || (o->n_initial > 0 && !o->initial))
+        return err_set(e, SO_ERR_INPUT, "optimizer: %d initial designs", o->n_initial);
+    nsga2_t *s = calloc(1, sizeof *s);
+    if (!s)
+        return err_set(e, SO_ERR_RUN, "optimizer: out of memory");
+    s->p = *p;
+    s->o = *o;
+    s->N = o->population + (o->population % 2); /* even: offspring come in pairs */
+    s->nv = p->nvar;
+    s->m = p->nobj;
+    s->nc = p->ncon;
+    s->gw = p->ncon ? p->ncon : 1;
+    s->gen = -1;
+    s->hv_gen = -2;
+    int rc = alloc_state(s, e);
+    if (!rc && s->memo && o->warm && opt_memo_count(o->warm) > 0)
+        rc = import_warm(s, o->warm, e);
+    if (rc) {
+        nsga2_free(s);
+        return rc;
+    }
+    s->t0 = nsga2_now();
+    *out = s;
+    return SO_OK;
+}
+
+void nsga2_free(nsga2_t *s)
+{
+    if (!s)
+        return;
+    opt_pool_free(s->pool);
+    opt_memo_free(s->memo);
+    opt_archive_free(s->archive);
+    pareto_ws_free(s->ws);
+    void *bufs[] = {s->x,     s->f,  s->g,   s->cv,  s->st,  s->rank,  s->crowd, s->sx,
+                    s->sf,    s->sg, s->scv, s->sst, s->sel, s->order, s->src,   s->ms,
+                    s->taken, s->mx, s->mf,  s->mg,  s->hv,  s->hvbuf};
+    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
+        free(bufs[i]);
+    free(s);
+}
+
+/* Evaluate n designs through the memo and the pool.  Returns 1 if cancelled:
+ * then nothing of this batch is kept (memo, counters), so the state stays
+ * that of the last complete generation and a resume replays it exactly. */
 static int evaluate(nsga2_t *s, int n, const double *x, double *f, double *g, int *st, double *cv)
 {
-    int *src = malloc(sizeof(int) * (size_t)n); /* where design i's result comes from */
-    double *mx = calloc((size_t)n * s->nv, sizeof(double));
-    double *mf = malloc(sizeof(double) * (size_t)n * s->m);
-    double *mg = malloc(sizeof(double) * (size_t)n * (s->nc ? s->nc : 1));
-    int *ms = malloc(sizeof(int) * (size_t)n);
-    int nm = 0, cancelled = 0;
+    double t0 = nsga2_now();
+    int *src = s->src; /* where design i's result comes from */
+    int nm = 0;
     for (int i = 0; i < n; i++) {
         const double *xi = x + (size_t)i * s->nv;
         src[i] = -1;
@@ -236,26 +210,27 @@ static int evaluate(nsga2_t *s, int n, const double *x, double *f, double *g, in
                 continue;
             }
             for (int j = 0; j < nm; j++) /* the same design twice in this batch */
-                if (!memcmp(mx + (size_t)j * s->nv, xi, sizeof(double) * s->nv)) {
+                if (!memcmp(s->mx + (size_t)j * s->nv, xi, sizeof(double) * s->nv)) {
                     src[i] = j;
                     break;
                 }
             if (src[i] >= 0)
                 continue;
         }
-        memcpy(mx + (size_t)nm * s->nv, xi, sizeof(double) * s->nv);
+        memcpy(s->mx + (size_t)nm * s->nv, xi, sizeof(double) * s->nv);
         src[i] = nm++;
     }
-    opt_pool_evaluate(s->pool, &s->p, nm, mx, mf, mg, ms, s->o.cancel);
-    for (int j = 0; j < nm; j++) {
-        if (ms[j] == OPT_CANCELLED) {
-            cancelled = 1;
-            continue;
+    opt_pool_evaluate(s->pool, &s->p, nm, s->mx, s->mf, s->mg, s->ms, s->o.cancel);
+    for (int j = 0; j < nm; j++)
+        if (s->ms[j] == OPT_CANCELLED) {
+            s->timing.eval += nsga2_now() - t0;
+            return 1;
         }
+    for (int j = 0; j < nm; j++) {
         s->unique++;
-        if (s->memo)
-            opt_memo_add(s->memo, mx + (size_t)j * s->nv, mf + (size_t)j * s->m,
-                         mg + (size_t)j * s->nc, ms[j]);
+        if (s->memo && opt_memo_add(s->memo, s->mx + (size_t)j * s->nv, s->mf + (size_t)j * s->m,
+                                    s->mg + (size_t)j * s->nc, s->ms[j]) < 0)
+            return -1;
     }
     for (int i = 0; i < n; i++) {
         const double *fi, *gi;
@@ -266,34 +241,22 @@ static int evaluate(nsga2_t *s, int n, const double *x, double *f, double *g, in
             gi = opt_memo_g(s->memo, k);
             sti = opt_memo_status(s->memo, k);
         } else {
-            fi = mf + (size_t)src[i] * s->m;
-            gi = mg + (size_t)src[i] * s->nc;
-            sti = ms[src[i]];
+            fi = s->mf + (size_t)src[i] * s->m;
+            gi = s->mg + (size_t)src[i] * s->nc;
+            sti = s->ms[src[i]];
         }
         memcpy(f + (size_t)i * s->m, fi, sizeof(double) * s->m);
         if (s->nc)
             memcpy(g + (size_t)i * s->nc, gi, sizeof(double) * s->nc);
         st[i] = sti;
-        if (sti != 0 && sti != OPT_CANCELLED)
+        if (sti != 0)
             for (int j = 0; j < s->m; j++)
                 f[(size_t)i * s->m + j] = INFINITY; /* a failed design is never chosen */
-        cv[i] = sti == OPT_CANCELLED ? INFINITY : violation(s, g + (size_t)i * s->nc, sti);
+        cv[i] = nsga2_violation(s, g + (size_t)i * s->nc, sti);
     }
     s->evaluations += n;
-    /* the archive, in batch order (deterministic) */
-    for (int j = 0; j < nm; j++) {
-        if (ms[j] != 0)
-            continue;
-        if (violation(s, mg + (size_t)j * s->nc, 0) > 0)
-            continue;
-        archive_add(s, mx + (size_t)j * s->nv, mf + (size_t)j * s->m, mg + (size_t)j * s->nc);
-    }
-    free(src);
-    free(mx);
-    free(mf);
-    free(mg);
-    free(ms);
-    return cancelled;
+    s->timing.eval += nsga2_now() - t0;
+    return 0;
 }
 
 static void random_design(const nsga2_t *s, opt_rng_t *r, double *x)
@@ -323,22 +286,28 @@ static void clamp(const nsga2_t *s, double *x)
 }
 
 /* Rank and crowding of the first n members of the arrays. */
-static void rank_and_crowd(nsga2_t *s, int n)
+static int rank_and_crowd(nsga2_t *s, int n)
 {
-    int nf = pareto_sort(s->f, s->cv, n, s->m, s->rank);
-    int *idx = malloc(sizeof(int) * (size_t)n);
-    double *d = malloc(sizeof(double) * (size_t)n);
-    for (int k = 0; k < nf; k++) {
-        int c = 0;
-        for (int i = 0; i < n; i++)
-            if (s->rank[i] == k)
-                idx[c++] = i;
-        pareto_crowding(s->f, s->m, idx, c, d);
-        for (int a = 0; a < c; a++)
-            s->crowd[idx[a]] = d[a];
-    }
-    free(idx);
-    free(d);
+    double t0 = nsga2_now();
+    int nf = pareto_rank_crowd(s->ws, s->f, s->cv, n, s->m, s->rank, s->crowd);
+    s->timing.sort += nsga2_now() - t0;
+    return nf;
+}
+
+/* Members [from, to) that are feasible and on the first front go to the
+ * archive, in index order (= evaluation order).  Every other feasible design
+ * evaluated is dominated by one of them or by one archived before, so the
+ * archive gets the same set as if every evaluation were offered. */
+static int archive_front(nsga2_t *s, int from, int to)
+{
+    double t0 = nsga2_now();
+    int rc = SO_OK;
+    for (int i = from; i < to && !rc; i++)
+        if (s->rank[i] == 0 && s->st[i] == 0 && s->cv[i] <= 0)
+            rc = opt_archive_add(s->archive, s->x + (size_t)i * s->nv, s->f + (size_t)i * s->m,
+                                 s->g + (size_t)i * s->nc, NULL);
+    s->timing.archive += nsga2_now() - t0;
+    return rc;
 }
 
 static int better(const nsga2_t *s, int a, int b)
@@ -444,27 +413,38 @@ static void make_offspring(nsga2_t *s, double *child)
     }
 }
 
-/* Elitist survival of N out of the 2N members, with the Pareto fraction cap on
- * the first front (controlled elitism, as gamultiobj). */
-static void survive(nsga2_t *s)
+typedef struct {
+    int rank, i;
+    double crowd;
+} skey_t;
+
+/* by rank, then crowding (descending), then index: deterministic */
+static int cmp_skey(const void *a, const void *b)
 {
-    int n2 = 2 * s->N;
-    rank_and_crowd(s, n2);
-    int *order = malloc(sizeof(int) * (size_t)n2);
-    char *taken = calloc((size_t)n2, 1);
-    int *sel = malloc(sizeof(int) * (size_t)s->N);
+    const skey_t *p = a, *q = b;
+    if (p->rank != q->rank)
+        return p->rank < q->rank ? -1 : 1;
+    if (p->crowd != q->crowd)
+        return p->crowd > q->crowd ? -1 : 1;
+    return (p->i > q->i) - (p->i < q->i);
+}
+
+/* Elitist survival of N out of the 2N members (ranked), with the Pareto
+ * fraction cap on the first front (controlled elitism, as gamultiobj). */
+static int survive(nsga2_t *s)
+{
+    int n2 = 2 * s->N, *order = s->order, *sel = s->sel;
+    skey_t *k2 = malloc(sizeof(skey_t) * (size_t)n2);
+    if (!k2)
+        return -1;
+    double t0 = nsga2_now();
     for (int i = 0; i < n2; i++)
-        order[i] = i;
-    /* by rank, then crowding (descending), then index: deterministic */
-    for (int a = 1; a < n2; a++) {
-        int v = order[a], b = a - 1;
-        while (b >= 0 && (s->rank[order[b]] > s->rank[v] ||
-                          (s->rank[order[b]] == s->rank[v] && s->crowd[order[b]] < s->crowd[v]))) {
-            order[b + 1] = order[b];
-            b--;
-        }
-        order[b + 1] = v;
-    }
+        k2[i] = (skey_t){s->rank[i], i, s->crowd[i]};
+    qsort(k2, (size_t)n2, sizeof *k2, cmp_skey);
+    for (int i = 0; i < n2; i++)
+        order[i] = k2[i].i;
+    free(k2);
+    memset(s->taken, 0, 2 * (size_t)s->N);
     int cap0 = (int)ceil(s->o.pareto_fraction * s->N), k = 0, in0 = 0;
     if (cap0 < 1)
         cap0 = 1;
@@ -474,71 +454,139 @@ static void survive(nsga2_t *s)
             continue;
         in0 += s->rank[i] == 0;
         sel[k++] = i;
-        taken[i] = 1;
+        s->taken[i] = 1;
     }
     for (int a = 0; a < n2 && k < s->N; a++)
-        if (!taken[order[a]])
+        if (!s->taken[order[a]])
             sel[k++] = order[a];
     /* compact the selection into the first N slots */
-    double *x = malloc(sizeof(double) * (size_t)s->N * s->nv);
-    double *f = malloc(sizeof(double) * (size_t)s->N * s->m);
-    double *g = malloc(sizeof(double) * (size_t)s->N * (s->nc ? s->nc : 1));
-    double *cv = malloc(sizeof(double) * (size_t)s->N);
-    int *st = malloc(sizeof(int) * (size_t)s->N);
     for (int a = 0; a < s->N; a++) {
         int i = sel[a];
-        memcpy(x + (size_t)a * s->nv, s->x + (size_t)i * s->nv, sizeof(double) * s->nv);
-        memcpy(f + (size_t)a * s->m, s->f + (size_t)i * s->m, sizeof(double) * s->m);
+        memcpy(s->sx + (size_t)a * s->nv, s->x + (size_t)i * s->nv, sizeof(double) * s->nv);
+        memcpy(s->sf + (size_t)a * s->m, s->f + (size_t)i * s->m, sizeof(double) * s->m);
         if (s->nc)
-            memcpy(g + (size_t)a * s->nc, s->g + (size_t)i * s->nc, sizeof(double) * s->nc);
-        cv[a] = s->cv[i];
-        st[a] = s->st[i];
+            memcpy(s->sg + (size_t)a * s->nc, s->g + (size_t)i * s->nc, sizeof(double) * s->nc);
+        s->scv[a] = s->cv[i];
+        s->sst[a] = s->st[i];
     }
-    memcpy(s->x, x, sizeof(double) * (size_t)s->N * s->nv);
-    memcpy(s->f, f, sizeof(double) * (size_t)s->N * s->m);
+    memcpy(s->x, s->sx, sizeof(double) * (size_t)s->N * s->nv);
+    memcpy(s->f, s->sf, sizeof(double) * (size_t)s->N * s->m);
     if (s->nc)
-        memcpy(s->g, g, sizeof(double) * (size_t)s->N * s->nc);
-    memcpy(s->cv, cv, sizeof(double) * (size_t)s->N);
-    memcpy(s->st, st, sizeof(int) * (size_t)s->N);
-    free(x);
-    free(f);
-    free(g);
-    free(cv);
-    free(st);
-    free(order);
-    free(taken);
-    free(sel);
+        memcpy(s->g, s->sg, sizeof(double) * (size_t)s->N * s->nc);
+    memcpy(s->cv, s->scv, sizeof(double) * (size_t)s->N);
+    memcpy(s->st, s->sst, sizeof(int) * (size_t)s->N);
+    s->timing.sort += nsga2_now() - t0;
+    return 0;
+}
+
+/* The progress HV's box, from the first generation with a feasible design
+ * (see nsga2_options_t). */
+static void set_box(nsga2_t *s)
+{
+    const nsga2_options_t *o = &s->o;
+    int nd = o->hv_ref_designs < o->n_initial ? o->hv_ref_designs : o->n_initial;
+    if (nd > s->N)
+        nd = s->N;
+    int any = 0;
+    for (int i = 0; i < s->N; i++)
+        any |= s->st[i] == 0 && s->cv[i] <= 0;
+    if (!any)
+        return;
+    for (int j = 0; j < s->m; j++) {
+        double lo = INFINITY, hi = -INFINITY, named = -INFINITY;
+        for (int i = 0; i < s->N; i++) {
+            if (s->st[i] != 0 || s->cv[i] > 0)
+                continue;
+            double v = s->f[(size_t)i * s->m + j];
+            lo = fmin(lo, v);
+            hi = fmax(hi, v);
+            if (i < nd)
+                named = fmax(named, v);
+        }
+        double mg = o->hv_ref_margin > 0 ? o->hv_ref_margin : 0.1, r;
+        if (o->have_hv_ref)
+            r = o->hv_ref[j];
+        else if (isfinite(named) && named != 0)
+            r = named + mg * fabs(named);
+        else {
+            double w = fmax(hi - lo, fabs(hi));
+            r = hi + mg * (w > 0 ? w : 1.0);
+        }
+        s->ref[j] = r;
+        if (o->have_hv_ideal)
+            s->ideal[j] = o->hv_ideal[j];
+        else
+            s->ideal[j] = lo < r ? lo - (r - lo) : r - 1.0;
+        if (!(s->ideal[j] < s->ref[j]))
+            s->ideal[j] = s->ref[j] - 1.0; /* a degenerate box: unit width */
+    }
+    s->have_ref = 1;
+}
+
+/* The archive's hypervolume in the box, normalized: in [0, 1]; 0 for more
+ * than 3 objectives (no exact algorithm here). */
+static double progress_hv(nsga2_t *s)
+{
+    double t0 = nsga2_now(), hv = 0;
+    const double *x, *f;
+    int n = s->m <= 3 && s->have_ref ? opt_archive_get(s->archive, &x, &f, NULL, NULL) : 0;
+    if (n > 0 && n > s->hvcap) {
+        double *b = realloc(s->hvbuf, sizeof(double) * (size_t)n * s->m);
+        if (b) {
+            s->hvbuf = b;
+            s->hvcap = n;
+        }
+    }
+    if (n > 0 && n <= s->hvcap) {
+        double vol = 1;
+        for (int j = 0; j < s->m; j++)
+            vol *= s->ref[j] - s->ideal[j];
+        for (size_t i = 0; i < (size_t)n * s->m; i++)
+            s->hvbuf[i] = fmax(f[i], s->ideal[i % s->m]); /* clipped to the box */
+        hv = pareto_hypervolume(s->hvbuf, n, s->m, s->ref) / vol;
+        hv = fmin(fmax(hv, 0.0), 1.0);
+    }
+    s->timing.hv += nsga2_now() - t0;
+    return hv;
+}
+
+/* What the progress record says of the archive: size, best values, HV
+ * (the archive of three or more objectives is filtered on reading). */
+static void front_stats(nsga2_t *s)
+{
+    opt_progress_t *p = &s->prog;
+    double t0 = nsga2_now();
+    const double *x, *f;
+    int na = opt_archive_get(s->archive, &x, &f, NULL, NULL);
+    if (na < 0)
+        na = 0;
+    p->front_size = na;
+    for (int j = 0; j < s->m; j++) {
+        p->best[j] = INFINITY;
+        for (int i = 0; i < na; i++)
+            p->best[j] = fmin(p->best[j], f[(size_t)i * s->m + j]);
+    }
+    s->timing.archive += nsga2_now() - t0;
+    p->hv = progress_hv(s);
+    s->hv_gen = s->gen;
+    if (s->gen >= 0 && s->gen <= s->o.generations)
+        s->hv[s->gen] = p->hv;
 }
 
 static void update_progress(nsga2_t *s)
 {
     opt_progress_t *p = &s->prog;
-    if (!s->have_ref && s->na > 0) {
-        /* reference: 10 % beyond the first front's nadir, fixed for the run */
-        for (int j = 0; j < s->m; j++) {
-            double lo = INFINITY, hi = -INFINITY;
-            for (int i = 0; i < s->na; i++) {
-                lo = fmin(lo, s->af[(size_t)i * s->m + j]);
-                hi = fmax(hi, s->af[(size_t)i * s->m + j]);
-            }
-            s->ref[j] = hi + 0.1 * (hi - lo) + 1e-9 * (1 + fabs(hi));
-        }
-        s->have_ref = 1;
-    }
+    if (!s->have_ref && s->gen >= 0)
+        set_box(s);
     p->generation = s->gen;
     p->evaluations = s->evaluations;
     p->unique = s->unique;
-    p->front_size = s->na;
-    p->hv = s->have_ref && s->m <= 3 ? pareto_hypervolume(s->af, s->na, s->m, s->ref) : 0.0;
-    for (int j = 0; j < s->m; j++) {
-        p->best[j] = INFINITY;
-        for (int i = 0; i < s->na; i++)
-            p->best[j] = fmin(p->best[j], s->af[(size_t)i * s->m + j]);
-    }
-    p->elapsed = s->elapsed_before + now() - s->t0;
+    /* the front's figures only when something reads them */
+    s->hv_gen = -2;
+    if (s->o.progress || s->o.stall_generations > 0)
+        front_stats(s);
+    p->elapsed = s->elapsed_before + nsga2_now() - s->t0;
     p->eta = s->gen > 0 ? p->elapsed / (s->gen + 1) * (s->o.generations - s->gen) : 0;
-    if (s->gen >= 0 && s->gen <= s->o.generations)
-        s->hv[s->gen] = p->hv;
     if (s->o.progress)
         s->o.progress(p, s->o.progress_arg);
 }
@@ -554,7 +602,7 @@ static nsga2_stop_t check_stop(nsga2_t *s)
     if (s->o.max_time > 0 && s->prog.elapsed >= s->o.max_time)
         return NSGA2_TIME;
     int w = s->o.stall_generations;
-    if (w > 0 && s->gen >= w && s->have_ref) {
+    if (w > 0 && s->gen >= w && s->have_ref && s->m <= 3) {
         double now_hv = s->hv[s->gen], then = s->hv[s->gen - w];
         if (now_hv - then <= s->o.hv_tolerance * fmax(fabs(now_hv), 1e-300))
             return NSGA2_STALL;
@@ -562,38 +610,58 @@ static nsga2_stop_t check_stop(nsga2_t *s)
     return NSGA2_RUNNING;
 }
 
+nsga2_stop_t nsga2_resumed(nsga2_t *s, double elapsed_before)
+{
+    s->elapsed_before = elapsed_before;
+    s->t0 = nsga2_now();
+    s->stop = NSGA2_RUNNING;
+    update_progress(s);
+    return s->stop = check_stop(s);
+}
+
+static nsga2_stop_t first_generation(nsga2_t *s)
+{
+    for (int i = 0; i < s->N; i++) {
+        double *x = s->x + (size_t)i * s->nv;
+        if (i < s->o.n_initial) {
+            memcpy(x, s->o.initial + (size_t)i * s->nv, sizeof(double) * s->nv);
+            clamp(s, x);
+        } else {
+            opt_rng_t r;
+            opt_rng_seed(&r, s->o.seed, 0, (uint64_t)i + 1);
+            random_design(s, &r, x);
+        }
+    }
+    int c = evaluate(s, s->N, s->x, s->f, s->g, s->st, s->cv);
+    if (c)
+        return s->stop = c > 0 ? NSGA2_CANCELLED : NSGA2_FAILED;
+    if (rank_and_crowd(s, s->N) < 0 || archive_front(s, 0, s->N))
+        return s->stop = NSGA2_FAILED;
+    s->gen = 0;
+    update_progress(s);
+    return s->stop = check_stop(s);
+}
+
 nsga2_stop_t nsga2_step(nsga2_t *s)
 {
     if (s->stop != NSGA2_RUNNING)
         return s->stop;
-    if (s->gen < 0) {
-        for (int i = 0; i < s->N; i++) {
-            double *x = s->x + (size_t)i * s->nv;
-            if (i < s->o.n_initial) {
-                memcpy(x, s->o.initial + (size_t)i * s->nv, sizeof(double) * s->nv);
-                clamp(s, x);
-            } else {
-                opt_rng_t r;
-                opt_rng_seed(&r, s->o.seed, 0, (uint64_t)i + 1);
-                random_design(s, &r, x);
-            }
-        }
-        if (evaluate(s, s->N, s->x, s->f, s->g, s->st, s->cv))
-            return s->stop = NSGA2_CANCELLED;
-        s->gen = 0;
-        rank_and_crowd(s, s->N);
-        update_progress(s);
-        return s->stop = check_stop(s);
-    }
-    rank_and_crowd(s, s->N);
+    if (s->gen < 0)
+        return first_generation(s);
+    if (rank_and_crowd(s, s->N) < 0)
+        return s->stop = NSGA2_FAILED;
     double *child = s->x + (size_t)s->N * s->nv;
     make_offspring(s, child);
-    if (evaluate(s, s->N, child, s->f + (size_t)s->N * s->m, s->g + (size_t)s->N * s->nc,
-                 s->st + s->N, s->cv + s->N)) {
+    int c = evaluate(s, s->N, child, s->f + (size_t)s->N * s->m, s->g + (size_t)s->N * s->nc,
+                     s->st + s->N, s->cv + s->N);
+    if (c < 0)
+        return s->stop = NSGA2_FAILED;
+    if (c > 0) {
         update_progress(s);
         return s->stop = NSGA2_CANCELLED; /* the population stays the last complete one */
     }
-    survive(s);
+    if (rank_and_crowd(s, 2 * s->N) < 0 || archive_front(s, s->N, 2 * s->N) || survive(s))
+        return s->stop = NSGA2_FAILED;
     s->gen++;
     update_progress(s);
     return s->stop = check_stop(s);
@@ -612,18 +680,31 @@ int nsga2_generation(const nsga2_t *s)
     return s->gen;
 }
 
-const opt_progress_t *nsga2_progress(const nsga2_t *s)
+const opt_progress_t *nsga2_progress(nsga2_t *s)
 {
+    if (s->hv_gen != s->gen)
+        front_stats(s);
     return &s->prog;
 }
 
-int nsga2_front(const nsga2_t *s, const double **x, const double **f, const double **g)
+const nsga2_timing_t *nsga2_timing(const nsga2_t *s)
 {
-    *x = s->ax;
-    *f = s->af;
-    if (g)
-        *g = s->ag;
-    return s->na;
+    return &s->timing;
+}
+
+int nsga2_hv_box(const nsga2_t *s, double *ref, double *ideal)
+{
+    for (int j = 0; j < s->m; j++) {
+        ref[j] = s->have_ref ? s->ref[j] : 0;
+        ideal[j] = s->have_ref ? s->ideal[j] : 0;
+    }
+    return s->have_ref;
+}
+
+int nsga2_front(nsga2_t *s, const double **x, const double **f, const double **g)
+{
+    int n = opt_archive_get(s->archive, x, f, g, NULL);
+    return n > 0 ? n : 0;
 }
 
 int nsga2_population(const nsga2_t *s, const double **x, const double **f, const double **g,
@@ -641,227 +722,4 @@ int nsga2_population(const nsga2_t *s, const double **x, const double **f, const
 const opt_memo_t *nsga2_memo(const nsga2_t *s)
 {
     return s->memo;
-}
-
-/* ---------------------------------------------------------- checkpoint */
-
-static void put_num(FILE *f, double v)
-{
-    char b[40];
-    if (!isfinite(v)) {
-        fputs("0.0", f); /* only failed designs carry non-finite values: rebuilt on load */
-        return;
-    }
-    snprintf(b, sizeof b, "%.17g", v);
-    if (!strpbrk(b, ".eE"))
-        strcat(b, ".0");
-    fputs(b, f);
-}
-
-static void put_rows(FILE *f, const char *name, const double *a, int n, int w)
-{
-    fprintf(f, "  %s = (", name);
-    for (int i = 0; i < n; i++) {
-        fputs(i ? ",\n    [" : "\n    [", f);
-        for (int j = 0; j < w; j++) {
-            if (j)
-                fputs(", ", f);
-            put_num(f, a[(size_t)i * w + j]);
-        }
-        fputc(']', f);
-    }
-    fputs(" );\n", f);
-}
-
-static void put_ints(FILE *f, const char *name, const int *a, int n)
-{
-    fprintf(f, "  %s = [", name);
-    for (int i = 0; i < n; i++)
-        fprintf(f, "%s%d", i ? ", " : "", a[i]);
-    fputs("];\n", f);
-}
-
-int nsga2_save(const nsga2_t *s, FILE *f)
-{
-    fprintf(f,
-            "# shockopt NSGA-II checkpoint (libconfig syntax): resume with --resume\n"
-            "nsga2 = {\n  version = 1;\n  generation = %d;\n  evaluations = %ldL;\n"
-            "  unique = %ldL;\n  elapsed_s = ",
-            s->gen, s->evaluations, s->unique);
-    put_num(f, s->prog.elapsed);
-    fprintf(f, ";\n  have_ref = %s;\n  ref = [", s->have_ref ? "true" : "false");
-    for (int j = 0; j < s->m; j++) {
-        if (j)
-            fputs(", ", f);
-        put_num(f, s->ref[j]);
-    }
-    fputs("];\n  hv = [", f);
-    for (int k = 0; k <= s->gen && k <= s->o.generations; k++) {
-        if (k)
-            fputs(", ", f);
-        put_num(f, s->hv[k]);
-    }
-    fputs("];\n", f);
-    int np = s->gen >= 0 ? s->N : 0;
-    put_rows(f, "pop_x", s->x, np, s->nv);
-    put_rows(f, "pop_f", s->f, np, s->m);
-    if (s->nc)
-        put_rows(f, "pop_g", s->g, np, s->nc);
-    put_ints(f, "pop_status", s->st, np);
-    put_rows(f, "archive_x", s->ax, s->na, s->nv);
-    put_rows(f, "archive_f", s->af, s->na, s->m);
-    if (s->nc)
-        put_rows(f, "archive_g", s->ag, s->na, s->nc);
-    if (s->memo) {
-        int n = opt_memo_count(s->memo);
-        fprintf(f, "  memo = (");
-        for (int i = 0; i < n; i++) {
-            fputs(i ? ",\n    [" : "\n    [", f);
-            int w = s->nv + s->m + s->nc;
-            double row[OPT_MAX_VARS + OPT_MAX_OBJ + OPT_MAX_CON];
-            memcpy(row, opt_memo_x(s->memo, i), sizeof(double) * s->nv);
-            memcpy(row + s->nv, opt_memo_f(s->memo, i), sizeof(double) * s->m);
-            if (s->nc)
-                memcpy(row + s->nv + s->m, opt_memo_g(s->memo, i), sizeof(double) * s->nc);
-            for (int j = 0; j < w; j++) {
-                if (j)
-                    fputs(", ", f);
-                put_num(f, row[j]);
-            }
-            fputc(']', f);
-        }
-        fputs(" );\n", f);
-        int *ms = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
-        for (int i = 0; i < n; i++)
-            ms[i] = opt_memo_status(s->memo, i);
-        put_ints(f, "memo_status", ms, n);
-        free(ms);
-    }
-    fputs("};\n", f);
-    return ferror(f) ? -1 : 0;
-}
-
-static int get_rows(const config_setting_t *grp, const char *name, double *a, int n, int w)
-{
-    const config_setting_t *l = config_setting_get_member(grp, name);
-    if (!l || config_setting_length(l) != n)
-        return -1;
-    for (int i = 0; i < n; i++) {
-        const config_setting_t *row = config_setting_get_elem(l, (unsigned)i);
-        if (!row || config_setting_length(row) != w)
-            return -1;
-        for (int j = 0; j < w; j++)
-            a[(size_t)i * w + j] = config_setting_get_float_elem(row, j);
-    }
-    return 0;
-}
-
-static int get_ints(const config_setting_t *grp, const char *name, int *a, int n)
-{
-    const config_setting_t *l = config_setting_get_member(grp, name);
-    if (!l || config_setting_length(l) != n)
-        return -1;
-    for (int i = 0; i < n; i++)
-        a[i] = config_setting_get_int_elem(l, i);
-    return 0;
-}
-
-int nsga2_load(nsga2_t *s, const char *path, char *err, size_t errlen)
-{
-    config_t cfg;
-    config_init(&cfg);
-    int rc = -1;
-    if (config_read_file(&cfg, path) != CONFIG_TRUE) {
-        snprintf(err, errlen, "%s:%d: %s", path, config_error_line(&cfg), config_error_text(&cfg));
-        goto cleanup;
-    }
-    config_setting_t *g = config_lookup(&cfg, "nsga2");
-    int ver = 0, gen = 0, have_ref = 0;
-    long long ev = 0, un = 0;
-    double el = 0;
-    if (!g || !config_setting_lookup_int(g, "version", &ver) || ver != 1 ||
-        !config_setting_lookup_int(g, "generation", &gen) ||
-        !config_setting_lookup_int64(g, "evaluations", &ev) ||
-        !config_setting_lookup_int64(g, "unique", &un) ||
-        !config_setting_lookup_float(g, "elapsed_s", &el) ||
-        !config_setting_lookup_bool(g, "have_ref", &have_ref)) {
-        snprintf(err, errlen, "%s: not a version-1 NSGA-II checkpoint", path);
-        goto cleanup;
-    }
-    if (gen > s->o.generations) {
-        snprintf(err, errlen, "%s: generation %d is past the generation limit %d", path, gen,
-                 s->o.generations);
-        goto cleanup;
-    }
-    const config_setting_t *ref = config_setting_get_member(g, "ref");
-    const config_setting_t *hv = config_setting_get_member(g, "hv");
-    const config_setting_t *ax = config_setting_get_member(g, "archive_x");
-    if (!ref || config_setting_length(ref) != s->m || !hv || !ax) {
-        snprintf(err, errlen, "%s: checkpoint does not match this problem", path);
-        goto cleanup;
-    }
-    for (int j = 0; j < s->m; j++)
-        s->ref[j] = config_setting_get_float_elem(ref, j);
-    for (int k = 0; k < config_setting_length(hv) && k <= s->o.generations; k++)
-        s->hv[k] = config_setting_get_float_elem(hv, k);
-    int na = config_setting_length(ax);
-    s->na = 0;
-    double *tx = malloc(sizeof(double) * (size_t)(na ? na : 1) * s->nv);
-    double *tf = malloc(sizeof(double) * (size_t)(na ? na : 1) * s->m);
-    double *tg = malloc(sizeof(double) * (size_t)(na ? na : 1) * (s->nc ? s->nc : 1));
-    int ok = get_rows(g, "pop_x", s->x, s->N, s->nv) == 0 &&
-             get_rows(g, "pop_f", s->f, s->N, s->m) == 0 &&
-             (!s->nc || get_rows(g, "pop_g", s->g, s->N, s->nc) == 0) &&
-             get_ints(g, "pop_status", s->st, s->N) == 0 &&
-             get_rows(g, "archive_x", tx, na, s->nv) == 0 &&
-             get_rows(g, "archive_f", tf, na, s->m) == 0 &&
-             (!s->nc || get_rows(g, "archive_g", tg, na, s->nc) == 0);
-    if (ok) {
-        /* rebuild the archive in its saved order (no dominance among its members) */
-        for (int i = 0; i < na; i++)
-            archive_add(s, tx + (size_t)i * s->nv, tf + (size_t)i * s->m, tg + (size_t)i * s->nc);
-    }
-    free(tx);
-    free(tf);
-    free(tg);
-    if (ok && s->memo) {
-        const config_setting_t *mm = config_setting_get_member(g, "memo");
-        int n = mm ? config_setting_length(mm) : -1, w = s->nv + s->m + s->nc;
-        int *ms = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
-        double *row = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1) * w);
-        ok =
-            n >= 0 && get_rows(g, "memo", row, n, w) == 0 && get_ints(g, "memo_status", ms, n) == 0;
-        for (int i = 0; ok && i < n; i++) {
-            double *r = row + (size_t)i * w;
-            if (ms[i] != 0)
-                for (int j = 0; j < s->m; j++)
-                    r[s->nv + j] = 0.0; /* as saved */
-            opt_memo_add(s->memo, r, r + s->nv, r + s->nv + s->m, ms[i]);
-        }
-        free(ms);
-        free(row);
-    }
-    if (!ok) {
-        snprintf(err, errlen, "%s: checkpoint does not match this problem and population", path);
-        goto cleanup;
-    }
-    for (int i = 0; i < s->N; i++) {
-        if (s->st[i] != 0)
-            for (int j = 0; j < s->m; j++)
-                s->f[(size_t)i * s->m + j] = INFINITY;
-        s->cv[i] = violation(s, s->g + (size_t)i * s->nc, s->st[i]);
-    }
-    s->gen = gen;
-    s->evaluations = ev;
-    s->unique = un;
-    s->have_ref = have_ref;
-    s->elapsed_before = el;
-    s->t0 = now();
-    s->stop = NSGA2_RUNNING;
-    update_progress(s);
-    s->stop = check_stop(s);
-    rc = 0;
-cleanup:
-    config_destroy(&cfg);
-    return rc;
 }

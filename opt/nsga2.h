@@ -14,6 +14,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "err.h"
 #include "memo.h"
 #include "pool.h"
 #include "problem.h"
@@ -23,7 +24,7 @@ typedef struct {
     long evaluations; /* requested, memo hits included */
     long unique;      /* actually evaluated */
     int front_size;   /* feasible non-dominated designs found */
-    double hv;        /* hypervolume of that front w.r.t. the reference */
+    double hv;        /* normalized hypervolume of that front, in [0, 1] (see hv_ref) */
     double best[OPT_MAX_OBJ];
     double elapsed, eta; /* s */
 } opt_progress_t;
@@ -38,8 +39,17 @@ typedef enum {
     NSGA2_FAILED
 } nsga2_stop_t;
 
-/* Non-dominated sorting keeps a 2N x 2N dominance table: N is bounded. */
-#define NSGA2_MAX_POPULATION 5000
+/* The one population limit (case schema, CLI and TUI use it).  Memory is
+ * O(N) now, but sorting 2N points with 3 or more objectives costs up to
+ * m (2N)^2 / 2 comparisons a generation when most points share a front:
+ * at 50 000 that is ~10^10 (tens of seconds a generation), beyond which a
+ * run is better split; indices stay far from INT_MAX. */
+#define NSGA2_MAX_POPULATION 50000
+
+/* Time spent in each part of the run (s, monotonic clock). */
+typedef struct {
+    double eval, sort, archive, hv;
+} nsga2_timing_t;
 
 typedef struct {
     int population, generations;
@@ -48,17 +58,30 @@ typedef struct {
     double pareto_fraction;    /* (0, 1]: share of the population kept on front 1 */
     double crossover_fraction; /* probability an offspring is made by crossover */
     double mutation_rate;      /* per variable; 0 = 1 / nvar */
-    double eta_c, eta_m;       /* SBX and polynomial-mutation indices (continuous) */
+    double eta_c, eta_m;       /* SBX and polynomial-mutation indices (continuous): 20, 20 */
     long max_evaluations;      /* unique evaluations, 0 = none */
     double max_time;           /* s, 0 = none */
     int stall_generations;     /* 0 = no stall test */
-    double hv_tolerance;
+    double hv_tolerance;       /* relative rise of the progress HV over the stall window */
+    /* Progress hypervolume: the front's, clipped to the box [ideal, ref] and
+     * divided by the box's volume, so it lies in [0, 1] and never falls.
+     * Each objective's reference: hv_ref when have_hv_ref; else the worst
+     * value among the feasible ones of the first hv_ref_designs initial
+     * designs (named designs), plus hv_ref_margin of its magnitude; else (or
+     * when none is feasible) the first generation's feasible worst plus
+     * hv_ref_margin of its range (or magnitude).  Ideal: hv_ideal when
+     * have_hv_ideal, else the first generation's best minus (ref - best).
+     * Fixed at the first generation with a feasible design; checkpointed. */
     int have_hv_ref;
-    double hv_ref[OPT_MAX_OBJ]; /* reference point; else 1.1 x the first front's nadir */
-    int n_initial;              /* designs to seed the first population with */
-    const double *initial;      /* n_initial x nvar */
-    const opt_memo_t *warm;     /* evaluations already made in this run (seeding): reused */
-    atomic_int *cancel;         /* set to stop (checked between designs) */
+    double hv_ref[OPT_MAX_OBJ];
+    int hv_ref_designs;
+    double hv_ref_margin; /* 0.1 */
+    int have_hv_ideal;
+    double hv_ideal[OPT_MAX_OBJ];
+    int n_initial;          /* designs to seed the first population with */
+    const double *initial;  /* n_initial x nvar */
+    const opt_memo_t *warm; /* evaluations already made in this run (seeding): reused */
+    atomic_int *cancel;     /* set to stop (checked between designs) */
     void (*progress)(const opt_progress_t *p, void *arg);
     void *progress_arg;
 } nsga2_options_t;
@@ -67,7 +90,9 @@ void nsga2_default_options(nsga2_options_t *o);
 
 typedef struct nsga2 nsga2_t;
 
-int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out);
+/* SO_OK, or SO_ERR_INPUT (sizes, population outside 4..NSGA2_MAX_POPULATION)
+ * / SO_ERR_RUN (out of memory, threads) with a message in e (may be NULL). */
+int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out, err_t *e);
 void nsga2_free(nsga2_t *s);
 
 /* One generation (the first call evaluates the initial population).
@@ -78,19 +103,21 @@ nsga2_stop_t nsga2_run(nsga2_t *s);
 
 const char *nsga2_stop_name(nsga2_stop_t r);
 int nsga2_generation(const nsga2_t *s);
-const opt_progress_t *nsga2_progress(const nsga2_t *s);
+/* The progress record; its hypervolume is computed here when the run did not
+ * need it (no progress callback, no stall rule). */
+const opt_progress_t *nsga2_progress(nsga2_t *s);
+const nsga2_timing_t *nsga2_timing(const nsga2_t *s);
+/* The progress HV's box: reference and ideal points (0 before the first
+ * generation with a feasible design). */
+int nsga2_hv_box(const nsga2_t *s, double *ref, double *ideal);
 
-/* The feasible non-dominated designs found so far (archive): n, x, f, g. */
-int nsga2_front(const nsga2_t *s, const double **x, const double **f, const double **g);
+/* The feasible non-dominated designs found so far (archive): n, x, f, g;
+ * valid until the next step.  0 when out of memory filtering it. */
+int nsga2_front(nsga2_t *s, const double **x, const double **f, const double **g);
 /* Current population. */
 int nsga2_population(const nsga2_t *s, const double **x, const double **f, const double **g,
                      const int **status);
 /* Every design evaluated (discrete problems; NULL otherwise). */
 const opt_memo_t *nsga2_memo(const nsga2_t *s);
-
-/* Checkpoint: the whole state in libconfig syntax; load it into a solver
- * created with the same problem and options to resume. */
-int nsga2_save(const nsga2_t *s, FILE *f);
-int nsga2_load(nsga2_t *s, const char *path, char *err, size_t errlen);
 
 #endif

@@ -23,96 +23,7 @@ int pareto_compare(const double *fa, double cva, const double *fb, double cvb, i
     return better && !worse ? 1 : worse && !better ? -1 : 0;
 }
 
-int pareto_sort(const double *f, const double *cv, int n, int m, int *rank)
-{
-    int *count = calloc((size_t)n, sizeof(int)); /* how many dominate i */
-    int *dominated = malloc(sizeof(int) * (size_t)n * (size_t)(n > 0 ? n : 1));
-    int *ndom = calloc((size_t)n, sizeof(int));
-    int *front = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
-    int nf = 0;
-    if (!count || !dominated || !ndom || !front) {
-        /* out of memory: one front, so callers still get defined ranks */
-        for (int i = 0; i < n; i++)
-            rank[i] = 0;
-        nf = n > 0;
-        goto cleanup;
-    }
-    for (int i = 0; i < n; i++)
-        for (int j = i + 1; j < n; j++) {
-            int c = pareto_compare(f + (size_t)i * m, cv ? cv[i] : 0, f + (size_t)j * m,
-                                   cv ? cv[j] : 0, m);
-            if (c > 0) {
-                dominated[(size_t)i * n + ndom[i]++] = j;
-                count[j]++;
-            } else if (c < 0) {
-                dominated[(size_t)j * n + ndom[j]++] = i;
-                count[i]++;
-            }
-        }
-    int k = 0;
-    for (int i = 0; i < n; i++)
-        if (count[i] == 0)
-            front[k++] = i;
-    while (k > 0) {
-        int next = 0;
-        for (int a = 0; a < k; a++)
-            rank[front[a]] = nf;
-        /* in place: collect the next front after this one's members */
-        int *cur = malloc(sizeof(int) * (size_t)k);
-        memcpy(cur, front, sizeof(int) * (size_t)k);
-        for (int a = 0; a < k; a++) {
-            int i = cur[a];
-            for (int b = 0; b < ndom[i]; b++) {
-                int j = dominated[(size_t)i * n + b];
-                if (--count[j] == 0)
-                    front[next++] = j;
-            }
-        }
-        free(cur);
-        k = next;
-        nf++;
-    }
-cleanup:
-    free(count);
-    free(dominated);
-    free(ndom);
-    free(front);
-    return nf;
-}
-
-void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist)
-{
-    int *ord = malloc(sizeof(int) * (size_t)(k > 0 ? k : 1));
-    for (int a = 0; a < k; a++)
-        dist[a] = 0.0;
-    if (k <= 2) {
-        for (int a = 0; a < k; a++)
-            dist[a] = INFINITY;
-        goto cleanup;
-    }
-    for (int j = 0; j < m; j++) {
-        for (int a = 0; a < k; a++)
-            ord[a] = a;
-        /* sort positions a by f[idx[a]][j] */
-        for (int a = 1; a < k; a++) {
-            int v = ord[a], b = a - 1;
-            while (b >= 0 && f[(size_t)idx[ord[b]] * m + j] > f[(size_t)idx[v] * m + j]) {
-                ord[b + 1] = ord[b];
-                b--;
-            }
-            ord[b + 1] = v;
-        }
-        double lo = f[(size_t)idx[ord[0]] * m + j], hi = f[(size_t)idx[ord[k - 1]] * m + j];
-        dist[ord[0]] = dist[ord[k - 1]] = INFINITY;
-        if (hi > lo)
-            for (int a = 1; a < k - 1; a++)
-                dist[ord[a]] +=
-                    (f[(size_t)idx[ord[a + 1]] * m + j] - f[(size_t)idx[ord[a - 1]] * m + j]) /
-                    (hi - lo);
-    }
-cleanup:
-    free(ord);
-}
+/* ---- non-dominated sorting ---- */
 
 typedef struct {
     const double *f;
@@ -129,35 +40,269 @@ static int cmp_row(const void *a, const void *b)
     return (p->idx > q->idx) - (p->idx < q->idx);
 }
 
+typedef struct {
+    double v;
+    int idx;
+} vkey_t;
+
+/* by value, then index (stable, as the insertion sorts this replaced) */
+static int cmp_key(const void *a, const void *b)
+{
+    const vkey_t *p = a, *q = b;
+    if (p->v != q->v)
+        return p->v < q->v ? -1 : 1;
+    return (p->idx > q->idx) - (p->idx < q->idx);
+}
+
+struct pareto_ws {
+    int nmax;
+    row_t *rows;
+    vkey_t *keys;
+    int *head, *prev, *idx; /* per front: last member; per point: the member before it */
+    double *lastf;          /* per front: the last member's objectives (m = 2) */
+    double *dist;
+};
+
+int pareto_ws_create(int nmax, pareto_ws_t **out)
+{
+    *out = NULL;
+    if (nmax < 1)
+        nmax = 1;
+    pareto_ws_t *w = calloc(1, sizeof *w);
+    if (!w)
+        return -1;
+    size_t n = (size_t)nmax;
+    w->nmax = nmax;
+    w->rows = malloc(sizeof(row_t) * n);
+    w->keys = malloc(sizeof(vkey_t) * n);
+    w->head = malloc(sizeof(int) * n);
+    w->prev = malloc(sizeof(int) * n);
+    w->idx = malloc(sizeof(int) * n);
+    w->lastf = malloc(sizeof(double) * 2 * n);
+    w->dist = malloc(sizeof(double) * n);
+    if (!w->rows || !w->keys || !w->head || !w->prev || !w->idx || !w->lastf || !w->dist) {
+        pareto_ws_free(w);
+        return -1;
+    }
+    *out = w;
+    return 0;
+}
+
+void pareto_ws_free(pareto_ws_t *w)
+{
+    if (!w)
+        return;
+    free(w->rows);
+    free(w->keys);
+    free(w->head);
+    free(w->prev);
+    free(w->idx);
+    free(w->lastf);
+    free(w->dist);
+    free(w);
+}
+
+/* Does a member of front k dominate f?  Members are scanned from the last
+ * added, which is the likeliest to (Zhang et al. 2015). */
+static int front_dominates(const pareto_ws_t *w, int k, const double *f, int m)
+{
+    for (int q = w->head[k]; q >= 0; q = w->prev[q]) {
+        const double *fq = w->rows[q].f;
+        int le = 1, lt = 0;
+        for (int j = 0; j < m && le; j++) {
+            le = fq[j] <= f[j];
+            lt |= fq[j] < f[j];
+        }
+        if (le && lt)
+            return 1;
+    }
+    return 0;
+}
+
+/* Efficient non-dominated sort with binary search (ENS-BS, Zhang, Tian, Cheng
+ * & Jin 2015) on the feasible points rows[0..n): sorted lexicographically, a
+ * point can only be dominated by points before it, and if front k does not
+ * dominate it no later front does, so its front is found by bisection.  For
+ * m = 2 a front dominates a later point iff its last member does (that member
+ * has the front's smallest f2), so the sort is O(n log n); for m >= 3 it is
+ * O(m n^2) at worst, O(m n sqrt n) typically, with O(n) memory.  prev[] and
+ * head[] index rows[]. */
+static int ens_sort(pareto_ws_t *w, int n, int m, int *rank, int base)
+{
+    qsort(w->rows, (size_t)n, sizeof(row_t), cmp_row);
+    int nf = 0;
+    for (int a = 0; a < n; a++) {
+        const double *f = w->rows[a].f;
+        int lo = 0, hi = nf; /* fronts [0, lo) dominate f, [hi, nf) do not */
+        while (lo < hi) {
+            int k = lo + (hi - lo) / 2, dom;
+            if (m == 2) {
+                const double *l = w->lastf + 2 * (size_t)k;
+                dom = l[1] < f[1] || (l[1] == f[1] && l[0] < f[0]);
+            } else {
+                dom = front_dominates(w, k, f, m);
+            }
+            if (dom)
+                lo = k + 1;
+            else
+                hi = k;
+        }
+        if (lo == nf)
+            w->head[nf++] = -1;
+        w->prev[a] = w->head[lo];
+        w->head[lo] = a;
+        if (m == 2) {
+            w->lastf[2 * (size_t)lo] = f[0];
+            w->lastf[2 * (size_t)lo + 1] = f[1];
+        }
+        rank[w->rows[a].idx] = base + lo;
+    }
+    return nf;
+}
+
+int pareto_sort_ws(pareto_ws_t *w, const double *f, const double *cv, int n, int m, int *rank)
+{
+    if (n > w->nmax)
+        return -1;
+    int nfeas = 0, ninf = 0;
+    for (int i = 0; i < n; i++) {
+        if (!cv || cv[i] <= 0)
+            w->rows[nfeas++] = (row_t){f + (size_t)i * m, m, i};
+        else
+            w->keys[ninf++] = (vkey_t){cv[i], i};
+    }
+    int nf = ens_sort(w, nfeas, m, rank, 0);
+    /* infeasible points compare by total violation alone: a front per value */
+    qsort(w->keys, (size_t)ninf, sizeof(vkey_t), cmp_key);
+    for (int a = 0; a < ninf; a++) {
+        if (a == 0 || w->keys[a].v != w->keys[a - 1].v)
+            nf++;
+        rank[w->keys[a].idx] = nf - 1;
+    }
+    return nf;
+}
+
+int pareto_sort(const double *f, const double *cv, int n, int m, int *rank)
+{
+    pareto_ws_t *w = NULL;
+    if (pareto_ws_create(n, &w)) {
+        /* out of memory: one front, so callers still get defined ranks */
+        for (int i = 0; i < n; i++)
+            rank[i] = 0;
+        return n > 0;
+    }
+    int nf = pareto_sort_ws(w, f, cv, n, m, rank);
+    pareto_ws_free(w);
+    return nf;
+}
+
+/* Crowding of idx[0..k) into dist[0..k), with keys[] as scratch. */
+static void crowding(const double *f, int m, const int *idx, int k, double *dist, vkey_t *keys)
+{
+    for (int a = 0; a < k; a++)
+        dist[a] = k <= 2 ? INFINITY : 0.0;
+    if (k <= 2)
+        return;
+    for (int j = 0; j < m; j++) {
+        for (int a = 0; a < k; a++)
+            keys[a] = (vkey_t){f[(size_t)idx[a] * m + j], a};
+        qsort(keys, (size_t)k, sizeof(vkey_t), cmp_key);
+        double lo = keys[0].v, hi = keys[k - 1].v;
+        dist[keys[0].idx] = dist[keys[k - 1].idx] = INFINITY;
+        if (hi > lo)
+            for (int a = 1; a < k - 1; a++)
+                dist[keys[a].idx] += (keys[a + 1].v - keys[a - 1].v) / (hi - lo);
+    }
+}
+
+void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist)
+{
+    vkey_t *keys = malloc(sizeof(vkey_t) * (size_t)(k > 0 ? k : 1));
+    if (!keys) {
+        for (int a = 0; a < k; a++)
+            dist[a] = INFINITY; /* out of memory: no preference within the front */
+        return;
+    }
+    crowding(f, m, idx, k, dist, keys);
+    free(keys);
+}
+
+int pareto_rank_crowd(pareto_ws_t *w, const double *f, const double *cv, int n, int m, int *rank,
+                      double *crowd)
+{
+    int nf = pareto_sort_ws(w, f, cv, n, m, rank);
+    if (nf < 0)
+        return -1;
+    /* the members of each front, in index order: a counting sort by rank */
+    int *start = w->head; /* free again: nf <= n <= nmax */
+    for (int k = 0; k < nf; k++)
+        start[k] = 0;
+    for (int i = 0; i < n; i++)
+        if (rank[i] + 1 < nf)
+            start[rank[i] + 1]++;
+    for (int k = 1; k < nf; k++)
+        start[k] += start[k - 1];
+    for (int i = 0; i < n; i++)
+        w->idx[start[rank[i]]++] = i;
+    for (int k = 0, a = 0; k < nf; k++) {
+        int b = a;
+        while (b < n && rank[w->idx[b]] == k)
+            b++;
+        crowding(f, m, w->idx + a, b - a, w->dist, w->keys);
+        for (int c = a; c < b; c++)
+            crowd[w->idx[c]] = w->dist[c - a];
+        a = b;
+    }
+    return nf;
+}
+
 static int cmp_int(const void *a, const void *b)
 {
     int x = *(const int *)a, y = *(const int *)b;
     return (x > y) - (x < y);
 }
 
-/* Sorted lexicographically, a point can only be dominated by one before it,
- * and then by a member of the front kept so far: O(n log n + n |front|),
- * not O(n^2), so a whole enumerated space filters quickly. */
+static int filter_3d(const row_t *r, int nr, int *out);
+
+/* Sorted lexicographically, a point can only be dominated by one before it
+ * (or is a later copy of it, dropped: the first is kept).  m = 2: kept iff its
+ * f2 is below every earlier f2, O(n log n).  m = 3: the earlier points'
+ * (f2, f3) staircase in a balanced tree (Kung, Luccio & Preparata 1975),
+ * O(n log n).  Otherwise against the front kept so far, O(n log n + n |front|). */
 int pareto_filter(const double *f, const double *cv, int n, int m, int *out)
 {
     row_t *r = malloc(sizeof(row_t) * (size_t)(n > 0 ? n : 1));
     if (!r)
-        return 0;
+        return -1;
     int nr = 0, k = 0;
     for (int i = 0; i < n; i++)
         if (!cv || cv[i] <= 0)
             r[nr++] = (row_t){f + (size_t)i * m, m, i};
     qsort(r, (size_t)nr, sizeof *r, cmp_row);
-    for (int a = 0; a < nr; a++) {
-        int dominated = 0;
-        for (int b = 0; b < k && !dominated; b++) {
-            const double *fb = f + (size_t)out[b] * m;
-            /* of identical points the first (lowest index) is kept */
-            dominated = pareto_compare(fb, 0, r[a].f, 0, m) > 0 ||
-                        !memcmp(fb, r[a].f, sizeof(double) * (size_t)m);
+    if (m == 2) {
+        double best = INFINITY;
+        for (int a = 0; a < nr; a++)
+            if (r[a].f[1] < best || (a == 0 && isinf(best))) {
+                best = r[a].f[1];
+                out[k++] = r[a].idx;
+            }
+    } else if (m == 3) {
+        k = filter_3d(r, nr, out);
+        if (k < 0) {
+            free(r);
+            return -1;
         }
-        if (!dominated)
-            out[k++] = r[a].idx;
+    } else {
+        for (int a = 0; a < nr; a++) {
+            int dominated = 0;
+            for (int b = 0; b < k && !dominated; b++) {
+                const double *fb = f + (size_t)out[b] * m;
+                dominated = pareto_compare(fb, 0, r[a].f, 0, m) > 0 ||
+                            !memcmp(fb, r[a].f, sizeof(double) * (size_t)m);
+            }
+            if (!dominated)
+                out[k++] = r[a].idx;
+        }
     }
     free(r);
     qsort(out, (size_t)k, sizeof(int), cmp_int); /* in index order, as given */
@@ -313,6 +458,39 @@ static double hv3(const double *f, int n, const double *ref)
     free(p);
     free(t);
     return vol;
+}
+
+/* Kung's sweep for m = 3 on rows sorted lexicographically: a point is
+ * dominated by (or a copy of) an earlier one iff an earlier point has f2 and
+ * f3 no larger; the earlier survivors' (f2, f3) staircase is a treap ordered
+ * by f2 (f3 then decreases), so each point costs O(log n) amortized. */
+static int filter_3d(const row_t *r, int nr, int *out)
+{
+    tnode_t *t = malloc(sizeof(tnode_t) * (size_t)(nr > 0 ? nr : 1));
+    if (!t)
+        return -1;
+    int root = -1, k = 0;
+    uint64_t seed = 0x853c49e6748fea9bULL;
+    for (int i = 0; i < nr; i++) {
+        double y = r[i].f[1], z = r[i].f[2];
+        int left, right;
+        split(t, root, y, &left, &right);
+        int lmax = tmax(t, left), rmin = tmin(t, right);
+        int dominated =
+            (lmax >= 0 && t[lmax].y <= z) || (rmin >= 0 && t[rmin].x == y && t[rmin].y <= z);
+        if (!dominated) {
+            while (rmin >= 0 && t[rmin].y >= z) { /* dominated by this one in (f2, f3) */
+                right = pop_min(t, right);
+                rmin = tmin(t, right);
+            }
+            t[i] = (tnode_t){y, z, opt_hash_prio(&seed), -1, -1};
+            left = merge(t, left, i);
+            out[k++] = r[i].idx;
+        }
+        root = merge(t, left, right);
+    }
+    free(t);
+    return k;
 }
 
 double pareto_hypervolume(const double *f, int n, int m, const double *ref)

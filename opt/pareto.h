@@ -8,17 +8,30 @@
  * dominates b, -1 if b dominates a, 0 otherwise. */
 int pareto_compare(const double *fa, double cva, const double *fb, double cvb, int m);
 
-/* Fast non-dominated sort (Deb et al. 2002) with constraint-domination:
- * rank[i] = 0 for the first front.  f is n x m row-major; cv may be NULL.
- * Returns the number of fronts. */
+/* Non-dominated sort with constraint-domination: rank[i] = 0 for the first
+ * front.  f is n x m row-major; cv may be NULL (all feasible).  Feasible
+ * points by ENS-BS (Zhang et al. 2015): O(n log n) for m = 2, O(m n^2) at
+ * worst otherwise, O(n) memory; infeasible ones after them, a front per
+ * distinct total violation.  Returns the number of fronts. */
 int pareto_sort(const double *f, const double *cv, int n, int m, int *rank);
+
+/* The same with preallocated scratch for up to nmax points (no allocation
+ * per call); pareto_sort_ws returns -1 when n > nmax. */
+typedef struct pareto_ws pareto_ws_t;
+int pareto_ws_create(int nmax, pareto_ws_t **out); /* 0, or -1: out of memory */
+void pareto_ws_free(pareto_ws_t *w);
+int pareto_sort_ws(pareto_ws_t *w, const double *f, const double *cv, int n, int m, int *rank);
+/* Sort, then the crowding distance of every point within its front. */
+int pareto_rank_crowd(pareto_ws_t *w, const double *f, const double *cv, int n, int m, int *rank,
+                      double *crowd);
 
 /* Crowding distance of the members idx[0..k) of one front (INFINITY at the
  * boundary of each objective). */
 void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist);
 
 /* Indices of the non-dominated points among n (feasible ones only when cv is
- * given); returns their count. */
+ * given; of identical points the first), in index order; returns their count,
+ * or -1 when out of memory.  O(n log n) for m <= 3. */
 int pareto_filter(const double *f, const double *cv, int n, int m, int *out);
 
 /* Exact hypervolume dominated by the points w.r.t. the reference point ref

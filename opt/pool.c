@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 struct opt_pool {
-    int nthreads;
+    int nthreads, started; /* started: worker threads (none for one thread) */
     pthread_t *threads;
     pthread_mutex_t lock;
     pthread_cond_t work, done;
@@ -68,23 +68,27 @@ static void *worker_main(void *arg)
     return NULL;
 }
 
-int opt_pool_create(int threads, opt_pool_t **out)
+int opt_pool_create(int threads, opt_pool_t **out, err_t *e)
 {
+    *out = NULL;
     if (threads <= 0) {
         long n = sysconf(_SC_NPROCESSORS_ONLN);
         threads = n > 0 ? (int)n : 1;
     }
     opt_pool_t *p = calloc(1, sizeof *p);
     if (!p)
-        return -1;
+        return err_set(e, SO_ERR_RUN, "thread pool: out of memory");
     p->nthreads = threads;
     pthread_mutex_init(&p->lock, NULL);
     pthread_cond_init(&p->work, NULL);
     pthread_cond_init(&p->done, NULL);
     p->threads = calloc((size_t)threads, sizeof(pthread_t));
     if (!p->threads) {
+        pthread_mutex_destroy(&p->lock);
+        pthread_cond_destroy(&p->work);
+        pthread_cond_destroy(&p->done);
         free(p);
-        return -1;
+        return err_set(e, SO_ERR_RUN, "thread pool: out of memory for %d threads", threads);
     }
     /* workers never take the terminal's signals: the UI / CLI thread does */
     sigset_t block, old;
@@ -93,8 +97,12 @@ int opt_pool_create(int threads, opt_pool_t **out)
     sigaddset(&block, SIGTERM);
     sigaddset(&block, SIGWINCH);
     pthread_sigmask(SIG_BLOCK, &block, &old);
-    for (int i = 0; i < threads; i++) {
+    for (int i = 0; threads > 1 && i < threads; i++) {
         worker_arg_t *w = malloc(sizeof *w);
+        if (!w) {
+            p->nthreads = i;
+            break;
+        }
         w->p = p;
         w->index = i;
         if (pthread_create(&p->threads[i], NULL, worker_main, w) != 0) {
@@ -102,14 +110,15 @@ int opt_pool_create(int threads, opt_pool_t **out)
             p->nthreads = i;
             break;
         }
+        p->started = i + 1;
     }
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     if (p->nthreads == 0) {
         opt_pool_free(p);
-        return -1;
+        return err_set(e, SO_ERR_RUN, "thread pool: no worker thread could start");
     }
     *out = p;
-    return 0;
+    return SO_OK;
 }
 
 void opt_pool_free(opt_pool_t *p)
@@ -120,7 +129,7 @@ void opt_pool_free(opt_pool_t *p)
     p->quit = 1;
     pthread_cond_broadcast(&p->work);
     pthread_mutex_unlock(&p->lock);
-    for (int i = 0; i < p->nthreads; i++)
+    for (int i = 0; i < p->started; i++)
         pthread_join(p->threads[i], NULL);
     pthread_mutex_destroy(&p->lock);
     pthread_cond_destroy(&p->work);
@@ -139,6 +148,20 @@ void opt_pool_evaluate(opt_pool_t *p, const opt_problem_t *prob, int n, const do
 {
     if (n <= 0)
         return;
+    if (p->nthreads == 1) {
+        /* one thread: the caller evaluates, no hand-off (two context switches
+         * a batch, ~0.3 ms a generation on a loaded machine: bench_opt) */
+        p->prob = prob;
+        p->n = n;
+        p->x = x;
+        p->f = f;
+        p->g = g;
+        p->status = status;
+        p->cancel = cancel;
+        atomic_store(&p->next, 0);
+        run_batch(p, 0);
+        return;
+    }
     pthread_mutex_lock(&p->lock);
     p->prob = prob;
     p->n = n;

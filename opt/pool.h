@@ -7,14 +7,17 @@
 
 #include <stdatomic.h>
 
+#include "err.h"
 #include "problem.h"
 
 #define OPT_CANCELLED (-999) /* status of a design skipped because of a cancel */
 
 typedef struct opt_pool opt_pool_t;
 
-/* threads <= 0: one per online core.  Workers block SIGINT, SIGTERM, SIGWINCH. */
-int opt_pool_create(int threads, opt_pool_t **out);
+/* threads <= 0: one per online core.  Workers block SIGINT, SIGTERM, SIGWINCH.
+ * With one thread the caller evaluates (no worker: no hand-off per batch).
+ * SO_OK, or SO_ERR_RUN (out of memory, no thread could start) with e set. */
+int opt_pool_create(int threads, opt_pool_t **out, err_t *e);
 void opt_pool_free(opt_pool_t *p);
 int opt_pool_threads(const opt_pool_t *p);
 

@@ -36,6 +36,24 @@ void rank_minkowski(const double *f, int n, int m, const double *p0, double c, i
     }
 }
 
+void rank_minkowski_normalized(const double *f, int n, int m, const double *p0, double c, double *d)
+{
+    double span[16];
+    for (int j = 0; j < m; j++) {
+        span[j] = 0;
+        for (int i = 0; i < n; i++)
+            span[j] = fmax(span[j], fabs(f[(size_t)i * m + j] - p0[j]));
+    }
+    for (int i = 0; i < n; i++) {
+        double acc = 0;
+        for (int j = 0; j < m; j++) {
+            double t = span[j] > 0 ? fabs(f[(size_t)i * m + j] - p0[j]) / span[j] : 0.0;
+            acc = isinf(c) ? fmax(acc, t) : acc + pow(t, c); /* eq. 10, normalized */
+        }
+        d[i] = isinf(c) ? acc : pow(acc, 1.0 / c);
+    }
+}
+
 void rank_order(const double *score, int n, int *order)
 {
     for (int i = 0; i < n; i++)

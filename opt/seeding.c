@@ -31,7 +31,7 @@ static int ws_eval(void *ctx, int worker, const double *x, double *f, double *g)
         st = p->eval(p->ctx, worker, x, fi, gi);
         pthread_mutex_lock(w->lock);
         if (opt_memo_find(w->cache, x) < 0)
-            opt_memo_add(w->cache, x, fi, gi, st);
+            opt_memo_add(w->cache, x, fi, gi, st); /* out of memory: just not cached */
         pthread_mutex_unlock(w->lock);
     }
     f[0] = 0;
@@ -42,7 +42,15 @@ static int ws_eval(void *ctx, int worker, const double *x, double *f, double *g)
     return st;
 }
 
-int opt_weighted_sum_best(const opt_memo_t *m, int nobj, int ncon, const double *w,
+static int lex_less(const double *a, const double *b, int n)
+{
+    for (int j = 0; j < n; j++)
+        if (a[j] != b[j])
+            return a[j] < b[j];
+    return 0;
+}
+
+int opt_weighted_sum_best(const opt_memo_t *m, int nvar, int nobj, int ncon, const double *w,
                           const double *scale)
 {
     int best = -1;
@@ -58,7 +66,11 @@ int opt_weighted_sum_best(const opt_memo_t *m, int nobj, int ncon, const double 
         double v = 0;
         for (int j = 0; j < nobj; j++)
             v += w[j] * opt_memo_f(m, i)[j] / scale[j];
-        if (v < bv) {
+        /* ties go to the smallest x: the cache is in completion order, which
+         * depends on the threads, and a variable that changes no objective
+         * makes ties common */
+        if (v < bv ||
+            (v == bv && best >= 0 && lex_less(opt_memo_x(m, i), opt_memo_x(m, best), nvar))) {
             bv = v;
             best = i;
         }
@@ -93,14 +105,14 @@ int opt_weighted_sum_seeds(const opt_problem_t *p, const nsga2_options_t *o, int
         so.stall_generations = 0;
         so.max_evaluations = 0;
         nsga2_t *s = NULL;
-        if (nsga2_create(&sp, &so, &s))
+        if (nsga2_create(&sp, &so, &s, NULL))
             break;
         nsga2_run(s);
         nsga2_free(s);
         if (o->cancel && atomic_load(o->cancel))
             break;
         /* the best of this weighting among everything evaluated so far */
-        int k = opt_weighted_sum_best(cache, p->nobj, p->ncon, w.w, w.scale);
+        int k = opt_weighted_sum_best(cache, p->nvar, p->nobj, p->ncon, w.w, w.scale);
         if (k < 0)
             continue;
         if (run < p->nobj)

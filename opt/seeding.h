@@ -17,8 +17,9 @@ int opt_weighted_sum_seeds(const opt_problem_t *p, const nsga2_options_t *o, int
                            double *seeds, opt_memo_t *cache);
 
 /* The weighted sum of eq. 2 over a set of designs: index of the best feasible
- * one for weights w (objectives divided by scale), or -1. */
-int opt_weighted_sum_best(const opt_memo_t *m, int nobj, int ncon, const double *w,
+ * one for weights w (objectives divided by scale), ties to the smallest x
+ * (lexicographically: independent of the order of m), or -1. */
+int opt_weighted_sum_best(const opt_memo_t *m, int nvar, int nobj, int ncon, const double *w,
                           const double *scale);
 
 #endif

@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "damper_problem.h"
 #include "enumerate.h"
+#include "checkpoint.h"
 #include "nsga2.h"
 #include "pareto.h"
 #include "rank.h"
@@ -123,7 +124,7 @@ static int write_results(const char *dir, dp_results_t *r, const char *note)
 
 static int write_checkpoint(FILE *fp, const void *arg)
 {
-    return nsga2_save(arg, fp);
+    return nsga2_save(arg, fp, NULL);
 }
 
 /* ---------------------------------------------------------------- optimize */
@@ -211,9 +212,8 @@ int cli_optimize(int argc, char **argv)
         fprintf(stderr, "shockopt optimize: unexpected argument '%s'\n", argv[optind]);
         return EXIT_USAGE;
     }
-    if (pop >= 0 && (pop < 4 || pop > 5000)) {
-        /* non-dominated sorting keeps a 2N x 2N dominance table */
-        fprintf(stderr, "shockopt optimize: --pop must be in 4..5000\n");
+    if (pop >= 0 && (pop < 4 || pop > NSGA2_MAX_POPULATION)) {
+        fprintf(stderr, "shockopt optimize: --pop must be in 4..%d\n", NSGA2_MAX_POPULATION);
         return EXIT_USAGE;
     }
     if (resume)
@@ -254,9 +254,10 @@ int cli_optimize(int argc, char **argv)
     }
     o.progress = progress;
     o.progress_arg = &pc;
-    if (nsga2_create(&rs.prob, &o, &s)) {
-        fprintf(stderr, "shockopt optimize: cannot set up the optimizer\n");
-        rc = EXIT_RUN;
+    err_t e = {0};
+    if (nsga2_create(&rs.prob, &o, &s, &e)) {
+        fprintf(stderr, "shockopt optimize: %s\n", e.msg);
+        rc = e.code;
         goto cleanup;
     }
     if (rs.log)
@@ -267,16 +268,15 @@ int cli_optimize(int argc, char **argv)
                 (unsigned long long)o.seed, o.threads, rs.prob.nobj,
                 opt_problem_space_size(&rs.prob), resume ? " (resumed)" : "");
     if (resume) {
-        char err[512], path[1024];
+        char path[1024];
         snprintf(path, sizeof path, "%s/checkpoint.cfg", resume);
-        if (nsga2_load(s, path, err, sizeof err)) {
-            fprintf(stderr, "shockopt optimize: %s\n", err);
+        if (nsga2_load(s, path, &e)) {
+            fprintf(stderr, "shockopt optimize: %s\n", e.msg);
             rc = EXIT_USAGE;
             goto cleanup;
         }
     }
     dp_results_t res;
-    err_t e = {0};
     if (dp_results_init(&res, c, rs.vib, rs.prob.nobj, &e)) {
         fprintf(stderr, "shockopt optimize: %s\n", e.msg);
         rc = EXIT_RUN;
@@ -385,8 +385,10 @@ int cli_enumerate(int argc, char **argv)
     if ((rc = setup_run(case_path, out, no_psd, 0, &rs)))
         goto cleanup;
     int m = rs.prob.nobj;
-    memo = opt_memo_create(CASE_NVARS, m, DP_NCON);
-    if (!memo || opt_pool_create(threads >= 0 ? (int)threads : rs.c->optimizer.threads, &pool)) {
+    err_t e = {0};
+    if (opt_memo_create(CASE_NVARS, m, DP_NCON, &memo, &e) ||
+        opt_pool_create(threads >= 0 ? (int)threads : rs.c->optimizer.threads, &pool, &e)) {
+        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
@@ -396,7 +398,13 @@ int cli_enumerate(int argc, char **argv)
                 SHOCKOPT_VERSION, case_path ? case_path : "built-in",
                 opt_problem_space_size(&rs.prob), opt_pool_threads(pool), m);
     catch_signals(&cancel);
-    long done = opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc);
+    long done = 0;
+    if (opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc, &done, &e)) {
+        catch_signals(NULL);
+        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
+        rc = e.code;
+        goto cleanup;
+    }
     catch_signals(NULL);
     if (pc.tty)
         fputc('\n', stderr);
@@ -405,14 +413,21 @@ int cli_enumerate(int argc, char **argv)
     double *f = malloc(sizeof(double) * (size_t)(n ? n : 1) * m);
     double *cv = malloc(sizeof(double) * (size_t)(n ? n : 1));
     idx = malloc(sizeof(int) * (size_t)(n ? n : 1));
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; f && cv && idx && i < n; i++) {
         memcpy(f + (size_t)i * m, opt_memo_f(memo, i), sizeof(double) * m);
         double v = opt_memo_status(memo, i) ? INFINITY : 0;
         for (int j = 0; j < DP_NCON; j++)
             v += fmax(0.0, opt_memo_g(memo, i)[j]);
         cv[i] = v;
     }
-    int nf = pareto_filter(f, cv, n, m, idx);
+    int nf = f && cv && idx ? pareto_filter(f, cv, n, m, idx) : -1;
+    if (nf < 0) {
+        free(f);
+        free(cv);
+        fprintf(stderr, "shockopt enumerate: out of memory for %d designs\n", n);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
     fx = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * CASE_NVARS);
     ff = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * m);
     fg = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * DP_NCON);
@@ -424,7 +439,6 @@ int cli_enumerate(int argc, char **argv)
     free(f);
     free(cv);
     dp_results_t res;
-    err_t e = {0};
     if (dp_results_init(&res, rs.c, rs.vib, m, &e)) {
         fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
         rc = EXIT_RUN;

@@ -236,8 +236,8 @@ static void *opt_main(void *arg)
     double initial[DP_MAX_INITIAL * CASE_NVARS];
     int seeded;
     dp_initial_population(c, &p, &o, initial, &warm, &seeded);
-    if (nsga2_create(&p, &o, &s)) {
-        snprintf(status, sizeof status, "cannot set up the optimizer");
+    if (nsga2_create(&p, &o, &s, &e)) {
+        snprintf(status, sizeof status, "%.250s", e.msg);
         goto done;
     }
     nsga2_stop_t r;

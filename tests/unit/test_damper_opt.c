@@ -58,9 +58,12 @@ static void ga_reaches_exact_front(void **state)
 
     /* exact front by enumeration */
     opt_pool_t *pool = NULL;
-    assert_int_equal(opt_pool_create(2, &pool), 0);
-    opt_memo_t *memo = opt_memo_create(6, 3, DP_NCON);
-    assert_int_equal(opt_enumerate(&p, pool, 64, memo, NULL, NULL, NULL), space);
+    assert_int_equal(opt_pool_create(2, &pool, NULL), 0);
+    opt_memo_t *memo = NULL;
+    assert_int_equal(opt_memo_create(6, 3, DP_NCON, &memo, NULL), 0);
+    long done = 0;
+    assert_int_equal(opt_enumerate(&p, pool, 64, memo, NULL, NULL, NULL, &done, NULL), 0);
+    assert_int_equal(done, space);
     double *f = malloc(sizeof(double) * 3 * (size_t)space), *cv = malloc(sizeof(double) * space);
     int *idx = malloc(sizeof(int) * (size_t)space);
     for (int i = 0; i < space; i++) {
@@ -94,7 +97,7 @@ static void ga_reaches_exact_front(void **state)
     o.have_hv_ref = 1;
     memcpy(o.hv_ref, ref, sizeof ref);
     nsga2_t *s = NULL;
-    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
     nsga2_run(s);
     const double *ax, *af;
     int na = nsga2_front(s, &ax, &af, NULL);

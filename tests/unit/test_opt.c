@@ -5,6 +5,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "archive.h"
+#include "checkpoint.h"
 #include "nsga2.h"
 #include "pareto.h"
 #include "rank.h"
@@ -209,7 +211,7 @@ static double run_hv(const char *name, int pop, int gens, uint64_t seed, int thr
     o.seed = seed;
     o.threads = threads;
     nsga2_t *s = NULL;
-    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
     nsga2_run(s);
     const double *x, *f;
     int n = nsga2_front(s, &x, &f, NULL);
@@ -253,7 +255,7 @@ static void constrained_keeps_feasible(void **state)
     o.population = 40;
     o.generations = 30;
     nsga2_t *s = NULL;
-    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
     int feasible_seen = 0;
     while (nsga2_step(s) == NSGA2_RUNNING || nsga2_generation(s) <= o.generations) {
         const double *x, *f, *g;
@@ -337,7 +339,7 @@ static void same_seed_any_threads(void **state)
         o.threads = threads;
         o.pareto_fraction = 0.35;
         nsga2_t *s = NULL;
-        assert_int_equal(nsga2_create(&p, &o, &s), 0);
+        assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
         nsga2_run(s);
         char *buf;
         size_t len;
@@ -374,26 +376,26 @@ static void checkpoint_resume_identical(void **state)
     o.seed = 3;
     o.threads = 2;
     nsga2_t *full = NULL, *part = NULL, *resumed = NULL;
-    assert_int_equal(nsga2_create(&p, &o, &full), 0);
+    assert_int_equal(nsga2_create(&p, &o, &full, NULL), 0);
     nsga2_run(full);
     char *a, *b;
     size_t la, lb;
     write_front(full, &a, &la);
 
-    assert_int_equal(nsga2_create(&p, &o, &part), 0);
+    assert_int_equal(nsga2_create(&p, &o, &part, NULL), 0);
     for (int k = 0; k <= 5; k++)
         nsga2_step(part); /* initial population + 5 generations */
     char path[] = "/tmp/shockopt_ckpt_XXXXXX";
     int fd = mkstemp(path);
     FILE *f = fdopen(fd, "w");
-    assert_int_equal(nsga2_save(part, f), 0);
+    assert_int_equal(nsga2_save(part, f, NULL), 0);
     fclose(f);
     nsga2_free(part);
 
-    assert_int_equal(nsga2_create(&p, &o, &resumed), 0);
-    char err[256];
-    if (nsga2_load(resumed, path, err, sizeof err))
-        fail_msg("%s", err);
+    assert_int_equal(nsga2_create(&p, &o, &resumed, NULL), 0);
+    err_t err = {0};
+    if (nsga2_load(resumed, path, &err))
+        fail_msg("%s", err.msg);
     assert_int_equal(nsga2_generation(resumed), 5);
     nsga2_run(resumed);
     write_front(resumed, &b, &lb);
@@ -418,7 +420,7 @@ static void cancel_stops(void **state)
     atomic_int cancel = 0;
     o.cancel = &cancel;
     nsga2_t *s = NULL;
-    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
     nsga2_step(s);
     nsga2_step(s);
     atomic_store(&cancel, 1);
@@ -441,7 +443,8 @@ static void weighted_sum_seeding(void **state)
     o.generations = 10;
     o.seed = 11;
     o.threads = 2;
-    opt_memo_t *cache = opt_memo_create(4, 2, 1);
+    opt_memo_t *cache = NULL;
+    assert_int_equal(opt_memo_create(4, 2, 1, &cache, NULL), 0);
     double seeds[3 * 4];
     int ns = opt_weighted_sum_seeds(&p, &o, 12, 6, seeds, cache);
     assert_true(ns >= 2);
@@ -458,7 +461,7 @@ static void weighted_sum_seeding(void **state)
     o.initial = seeds;
     o.warm = cache;
     nsga2_t *s = NULL;
-    assert_int_equal(nsga2_create(&p, &o, &s), 0);
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
     nsga2_run(s);
     assert_int_equal(nsga2_progress(s)->unique, atomic_load(&calls));
     assert_int_equal(opt_memo_count(nsga2_memo(s)), atomic_load(&calls));
@@ -472,6 +475,421 @@ static void weighted_sum_seeding(void **state)
     assert_close(best0, 0.0, 0, 1e-12);
     nsga2_free(s);
     opt_memo_free(cache);
+}
+
+/* ---- issue 10: sort, archive, progress HV, ranking, seeding ties ---- */
+
+/* Deb's definition: front k = the points dominated only by points of fronts < k */
+static void sort_brute(const double *f, const double *cv, int n, int m, int *rank)
+{
+    int *done = calloc((size_t)n, sizeof(int));
+    for (int k = 0, left = n; left > 0; k++) {
+        int *now = calloc((size_t)n, sizeof(int));
+        for (int i = 0; i < n; i++) {
+            if (done[i])
+                continue;
+            int dom = 0;
+            for (int j = 0; j < n && !dom; j++)
+                dom = !done[j] && pareto_compare(f + j * m, cv[j], f + i * m, cv[i], m) > 0;
+            now[i] = !dom;
+        }
+        for (int i = 0; i < n; i++)
+            if (now[i]) {
+                rank[i] = k;
+                done[i] = 1;
+                left--;
+            }
+        free(now);
+    }
+    free(done);
+}
+
+static void sort_vs_brute(void **state)
+{
+    (void)state;
+    opt_rng_t r;
+    opt_rng_seed(&r, 17, 0, 0);
+    pareto_ws_t *ws = NULL;
+    assert_int_equal(pareto_ws_create(80, &ws), 0);
+    for (int trial = 0; trial < 60; trial++) {
+        int m = 2 + trial % 3, n = 1 + opt_rng_int(&r, 80);
+        double f[4 * 80], cv[80];
+        for (int i = 0; i < n * m; i++)
+            f[i] = trial % 4 ? opt_rng_uniform(&r) : floor(opt_rng_uniform(&r) * 4); /* ties */
+        for (int i = 0; i < n; i++)
+            cv[i] = opt_rng_uniform(&r) < 0.2 ? floor(opt_rng_uniform(&r) * 3) + 0.5 : 0.0;
+        int got[80], want[80];
+        sort_brute(f, cv, n, m, want);
+        int nf = pareto_sort_ws(ws, f, cv, n, m, got), maxr = 0;
+        assert_memory_equal(got, want, sizeof(int) * (size_t)n);
+        for (int i = 0; i < n; i++)
+            maxr = want[i] > maxr ? want[i] : maxr;
+        assert_int_equal(nf, maxr + 1);
+    }
+    assert_int_equal(pareto_sort_ws(ws, (double[4 * 81]){0}, NULL, 81, 2, (int[81]){0}), -1);
+    pareto_ws_free(ws);
+}
+
+/* the archive against the O(n^2) definition: every point offered, the
+ * non-dominated ones kept (of equal ones the first), in the order offered */
+static void archive_vs_brute(void **state)
+{
+    (void)state;
+    opt_rng_t r;
+    opt_rng_seed(&r, 23, 0, 0);
+    enum { NMAX = 1500 };
+    double *f = malloc(sizeof(double) * 4 * NMAX), *x = malloc(sizeof(double) * NMAX);
+    for (int trial = 0; trial < 12; trial++) {
+        int m = 2 + trial % 3, n = trial < 6 ? 1 + opt_rng_int(&r, 200) : NMAX;
+        for (int i = 0; i < n; i++) {
+            x[i] = i;
+            double s = 0;
+            for (int j = 0; j < m; j++) {
+                double v = opt_rng_uniform(&r);
+                f[i * m + j] = trial % 2 ? floor(v * 6) : v; /* ties, copies */
+                s += f[i * m + j];
+            }
+            if (trial >= 6) /* near a front: many points survive a while */
+                for (int j = 0; j < m; j++)
+                    f[i * m + j] /= s > 0 ? 0.5 * s + 0.5 : 1;
+        }
+        opt_archive_t *a = NULL;
+        assert_int_equal(opt_archive_create(1, m, 0, &a, NULL), 0);
+        const double *ax, *af;
+        for (int i = 0; i < n; i++) {
+            assert_int_equal(opt_archive_add(a, x + i, f + i * m, NULL, NULL), 0);
+            if (i == n / 2) /* a read in the middle changes nothing */
+                opt_archive_get(a, &ax, &af, NULL, NULL);
+        }
+        int na = opt_archive_get(a, &ax, &af, NULL, NULL), nw = 0;
+        for (int i = 0; i < n; i++) {
+            int dom = 0;
+            for (int j = 0; j < n && !dom; j++)
+                dom = j != i && (pareto_compare(f + j * m, 0, f + i * m, 0, m) > 0 ||
+                                 (j < i && !memcmp(f + j * m, f + i * m, sizeof(double) * m)));
+            if (dom)
+                continue;
+            assert_true(nw < na);
+            assert_close(ax[nw], (double)i, 0, 0);
+            assert_memory_equal(af + nw * m, f + i * m, sizeof(double) * m);
+            nw++;
+        }
+        assert_int_equal(na, nw);
+        opt_archive_free(a);
+    }
+    free(f);
+    free(x);
+}
+
+/* a population above the old limit of 5000 runs (no 2N x 2N table) */
+static void large_population(void **state)
+{
+    (void)state;
+    opt_problem_t p;
+    assert_int_equal(testprob_setup("zdt1", 0, 0, &p), 0);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 6000;
+    o.generations = 2;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    assert_int_equal(nsga2_run(s), NSGA2_GENERATIONS);
+    assert_int_equal(nsga2_progress(s)->unique, 3 * 6000);
+    nsga2_free(s);
+    err_t e = {0};
+    o.population = NSGA2_MAX_POPULATION + 1;
+    assert_int_equal(nsga2_create(&p, &o, &s, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "population"));
+}
+
+typedef struct {
+    double last;
+    int calls, bad;
+} hv_watch_t;
+
+static void watch_hv(const opt_progress_t *p, void *arg)
+{
+    hv_watch_t *w = arg;
+    w->bad |= !(p->hv > 0 && p->hv <= 1) || p->hv < w->last;
+    w->last = p->hv;
+    w->calls++;
+}
+
+/* the progress HV lies in (0, 1] and never falls; the box comes from the
+ * named (first) designs when asked, and is kept in the checkpoint */
+static void progress_hv_normalized(void **state)
+{
+    (void)state;
+    opt_problem_t p;
+    assert_int_equal(testprob_setup("zdt1", 0, 0, &p), 0);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 40;
+    o.generations = 30;
+    hv_watch_t w = {0, 0, 0};
+    o.progress = watch_hv;
+    o.progress_arg = &w;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    nsga2_run(s);
+    assert_int_equal(w.calls, 31);
+    assert_false(w.bad);
+    assert_true(w.last > 0.1); /* a real fraction of the box, not 1e-20 */
+    nsga2_free(s);
+    /* reference from two "named" designs: worst x 1.1 */
+    double named[2 * 30];
+    for (int i = 0; i < 60; i++)
+        named[i] = 0.5;
+    named[30] = 0.0; /* f1 = 0, f2 = 1 + 9 * 0.5 = 5.5 - ... */
+    o.initial = named;
+    o.n_initial = 2;
+    o.hv_ref_designs = 2;
+    o.have_hv_ideal = 1;
+    o.hv_ideal[0] = o.hv_ideal[1] = 0;
+    w = (hv_watch_t){0, 0, 0};
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    nsga2_step(s);
+    double ref[2], ideal[2], f0[2], f1[2];
+    assert_int_equal(nsga2_hv_box(s, ref, ideal), 1);
+    p.eval(p.ctx, 0, named, f0, NULL);
+    p.eval(p.ctx, 0, named + 30, f1, NULL);
+    assert_close(ref[0], 1.1 * fmax(f0[0], f1[0]), 1e-15, 0);
+    assert_close(ref[1], 1.1 * fmax(f0[1], f1[1]), 1e-15, 0);
+    assert_close(ideal[0], 0, 0, 0);
+    for (int k = 0; k < 3; k++)
+        nsga2_step(s);
+    char path[] = "/tmp/shockopt_box_XXXXXX";
+    FILE *fp = fdopen(mkstemp(path), "w");
+    assert_int_equal(nsga2_save(s, fp, NULL), 0);
+    fclose(fp);
+    nsga2_options_t o2 = o; /* resumed without the named designs: the box is the saved one */
+    o2.n_initial = 0;
+    o2.hv_ref_designs = 0;
+    nsga2_t *r2 = NULL;
+    err_t e = {0};
+    assert_int_equal(nsga2_create(&p, &o2, &r2, NULL), 0);
+    if (nsga2_load(r2, path, &e))
+        fail_msg("%s", e.msg);
+    double ref2[2], ideal2[2];
+    nsga2_hv_box(r2, ref2, ideal2);
+    assert_memory_equal(ref2, ref, sizeof ref);
+    assert_memory_equal(ideal2, ideal, sizeof ideal);
+    assert_close(nsga2_progress(r2)->hv, nsga2_progress(s)->hv, 0, 0);
+    nsga2_free(s);
+    nsga2_free(r2);
+    unlink(path);
+}
+
+static void minkowski_normalized_unit_free(void **state)
+{
+    (void)state;
+    /* a hand-made front far from the origin (utopia): f2 in its own units */
+    double f[] = {0.1, 13.0, 0.4, 12.6, 0.7, 12.5, 1.0, 12.4};
+    const double p0[] = {0, 0};
+    double d[4], d2[4];
+    int o1[4], o2[4];
+    rank_minkowski_normalized(f, 4, 2, p0, 2, d);
+    rank_order(d, 4, o1);
+    /* each term in [0, 1]: D in [0, sqrt 2]; f1 matters (the old rule gave
+     * f2's far origin the whole distance) */
+    for (int i = 0; i < 4; i++)
+        assert_true(d[i] >= 0 && d[i] <= sqrt(2) + 1e-15);
+    assert_close(d[3], sqrt(1 + pow(12.4 / 13.0, 2)), 1e-14, 0);
+    assert_int_equal(o1[0], 0);
+    for (int i = 0; i < 4; i++)
+        f[2 * i + 1] *= 1000; /* another unit for f2 */
+    rank_minkowski_normalized(f, 4, 2, p0, 2, d2);
+    rank_order(d2, 4, o2);
+    assert_memory_equal(o1, o2, sizeof o1);
+    for (int i = 0; i < 4; i++)
+        assert_close(d2[i], d[i], 1e-14, 0);
+    for (int i = 0; i < 4; i++)
+        f[2 * i] *= 1000; /* and for f1, with Chebyshev */
+    rank_minkowski_normalized(f, 4, 2, p0, INFINITY, d2);
+    for (int i = 0; i < 4; i++)
+        assert_true(d2[i] <= 1 + 1e-15);
+}
+
+/* the toy with a dummy variable x[4] (3 levels) that changes no objective */
+static int dummy_eval(void *ctx, int worker, const double *x, double *f, double *g)
+{
+    (void)ctx;
+    (void)worker;
+    double a = x[0] / 9, b = x[1] / 9;
+    f[0] = a;
+    f[1] = (1 - a) * (1 + b);
+    g[0] = 0.3 - (a + b);
+    return 0;
+}
+
+static void seeding_ties_any_threads(void **state)
+{
+    (void)state;
+    opt_problem_t p = {0};
+    p.nvar = 3;
+    p.nobj = 2;
+    p.ncon = 1;
+    p.levels[0] = p.levels[1] = 10;
+    p.levels[2] = 3;
+    p.eval = dummy_eval;
+    double ref[3 * 3];
+    int nref = -1;
+    for (int threads = 1; threads <= 4; threads *= 2) {
+        nsga2_options_t o;
+        nsga2_default_options(&o);
+        o.seed = 5;
+        o.threads = threads;
+        opt_memo_t *cache = NULL;
+        assert_int_equal(opt_memo_create(3, 2, 1, &cache, NULL), 0);
+        double seeds[3 * 3];
+        int ns = opt_weighted_sum_seeds(&p, &o, 12, 6, seeds, cache);
+        assert_true(ns >= 1);
+        if (nref < 0) {
+            nref = ns;
+            memcpy(ref, seeds, sizeof(double) * 3 * (size_t)ns);
+        } else {
+            assert_int_equal(ns, nref);
+            assert_memory_equal(seeds, ref, sizeof(double) * 3 * (size_t)ns);
+        }
+        opt_memo_free(cache);
+    }
+    /* tied designs in either order: the smallest x wins */
+    for (int order = 0; order < 2; order++) {
+        opt_memo_t *m = NULL;
+        assert_int_equal(opt_memo_create(3, 2, 1, &m, NULL), 0);
+        double xa[] = {0, 5, 2}, xb[] = {0, 5, 1}, f[] = {0, 1.5}, g[] = {-1};
+        opt_memo_add(m, order ? xa : xb, f, g, 0);
+        opt_memo_add(m, order ? xb : xa, f, g, 0);
+        int k = opt_weighted_sum_best(m, 3, 2, 1, (double[]){1, 0}, (double[]){1, 1});
+        assert_memory_equal(opt_memo_x(m, k), xb, sizeof xb);
+        opt_memo_free(m);
+    }
+}
+
+/* issue 15: a cancel in the middle of a generation, a checkpoint, a resume:
+ * the same run as one never interrupted (the partial generation is dropped) */
+typedef struct {
+    atomic_long calls;
+    long cancel_at;
+    atomic_int *cancel;
+} cancel_ctx_t;
+
+static int cancel_eval(void *ctx, int worker, const double *x, double *f, double *g)
+{
+    cancel_ctx_t *c = ctx;
+    if (c && atomic_fetch_add(&c->calls, 1) + 1 == c->cancel_at)
+        atomic_store(c->cancel, 1);
+    return toy_eval(NULL, worker, x, f, g);
+}
+
+static void cancel_resume_identical(void **state)
+{
+    (void)state;
+    opt_problem_t p = toy();
+    p.eval = cancel_eval;
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 20;
+    o.generations = 12;
+    o.seed = 4;
+    o.threads = 2;
+    nsga2_t *full = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &full, NULL), 0);
+    nsga2_run(full);
+    char *a, *b;
+    size_t la, lb;
+    write_front(full, &a, &la);
+    for (long at = 25; at <= 85; at += 30) {
+        atomic_int cancel = 0;
+        cancel_ctx_t c = {0, at, &cancel};
+        opt_problem_t pc = p;
+        pc.ctx = &c;
+        nsga2_options_t oc = o;
+        oc.cancel = &cancel;
+        nsga2_t *part = NULL, *resumed = NULL;
+        assert_int_equal(nsga2_create(&pc, &oc, &part, NULL), 0);
+        assert_int_equal(nsga2_run(part), NSGA2_CANCELLED);
+        assert_true(nsga2_generation(part) >= 0);
+        char path[] = "/tmp/shockopt_cancel_XXXXXX";
+        FILE *f = fdopen(mkstemp(path), "w");
+        assert_int_equal(nsga2_save(part, f, NULL), 0);
+        fclose(f);
+        nsga2_free(part);
+        assert_int_equal(nsga2_create(&p, &o, &resumed, NULL), 0);
+        err_t e = {0};
+        if (nsga2_load(resumed, path, &e))
+            fail_msg("%s", e.msg);
+        nsga2_run(resumed);
+        write_front(resumed, &b, &lb);
+        assert_int_equal(lb, la);
+        assert_memory_equal(a, b, la);
+        free(b);
+        nsga2_free(resumed);
+        unlink(path);
+    }
+    free(a);
+    nsga2_free(full);
+}
+
+/* issue 15: a checkpoint of another seed or problem is refused, and so is a
+ * value out of range */
+static void checkpoint_validated(void **state)
+{
+    (void)state;
+    opt_problem_t p = toy();
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 20;
+    o.generations = 6;
+    o.seed = 3;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    for (int k = 0; k < 3; k++)
+        nsga2_step(s);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *mf = open_memstream(&buf, &len);
+    assert_int_equal(nsga2_save(s, mf, NULL), 0);
+    fclose(mf);
+    nsga2_free(s);
+    struct {
+        const char *from, *to, *names;
+        int seed;
+    } cases[] = {
+        {NULL, NULL, "seed", 4},                         /* another seed */
+        {"nvar = 4;", "nvar = 5;", "nvar", 3},           /* another problem */
+        {"levels = [10,", "levels = [11,", "levels", 3}, /* another design space */
+        {"generation = 2;", "generation = -1;", "generation", 3},
+        {"generation = 2;", "generation = 99;", "generation", 3},
+        {"unique = ", "unique = 9", "unique", 3},
+        {"pop_x = (\n    [", "pop_x = (\n    [99", "pop_x", 3}, /* a level out of range */
+        {"memo_status = [", "memo_status = [-999, ", "memo_status", 3},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        char path[] = "/tmp/shockopt_bad_XXXXXX";
+        FILE *f = fdopen(mkstemp(path), "w");
+        const char *at = cases[k].from ? strstr(buf, cases[k].from) : NULL;
+        if (cases[k].from) {
+            assert_non_null(at);
+            fwrite(buf, 1, (size_t)(at - buf), f);
+            fputs(cases[k].to, f);
+            fputs(at + strlen(cases[k].from), f);
+        } else {
+            fputs(buf, f);
+        }
+        fclose(f);
+        nsga2_options_t o2 = o;
+        o2.seed = (uint64_t)cases[k].seed;
+        assert_int_equal(nsga2_create(&p, &o2, &s, NULL), 0);
+        err_t e = {0};
+        assert_int_equal(nsga2_load(s, path, &e), SO_ERR_INPUT);
+        if (!strstr(e.msg, cases[k].names))
+            fail_msg("case %zu: '%s' does not name %s", k, e.msg, cases[k].names);
+        assert_int_equal(nsga2_generation(s), -1);
+        nsga2_free(s);
+        unlink(path);
+    }
+    free(buf);
 }
 
 int main(void)
@@ -491,6 +909,14 @@ int main(void)
         cmocka_unit_test(checkpoint_resume_identical),
         cmocka_unit_test(cancel_stops),
         cmocka_unit_test(weighted_sum_seeding),
+        cmocka_unit_test(sort_vs_brute),
+        cmocka_unit_test(archive_vs_brute),
+        cmocka_unit_test(large_population),
+        cmocka_unit_test(progress_hv_normalized),
+        cmocka_unit_test(minkowski_normalized_unit_free),
+        cmocka_unit_test(seeding_ties_any_threads),
+        cmocka_unit_test(cancel_resume_identical),
+        cmocka_unit_test(checkpoint_validated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,418 @@
+#include "checkpoint.h"
+
+#include <libconfig.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "nsga2_impl.h"
+
+#define CKPT_VERSION 2
+
+static void put_num(FILE *f, double v)
+{
+    char b[40];
+    if (!isfinite(v)) {
+        fputs("0.0", f); /* only failed designs carry non-finite values: rebuilt on load */
+        return;
+    }
+    snprintf(b, sizeof b, "%.17g", v);
+    if (!strpbrk(b, ".eE"))
+        strcat(b, ".0");
+    fputs(b, f);
+}
+
+static void put_vec(FILE *f, const char *name, const double *a, int n)
+{
+    fprintf(f, "  %s = [", name);
+    for (int j = 0; j < n; j++) {
+        if (j)
+            fputs(", ", f);
+        put_num(f, a[j]);
+    }
+    fputs("];\n", f);
+}
+
+static void put_rows(FILE *f, const char *name, const double *a, int n, int w)
+{
+    fprintf(f, "  %s = (", name);
+    for (int i = 0; i < n; i++) {
+        fputs(i ? ",\n    [" : "\n    [", f);
+        for (int j = 0; j < w; j++) {
+            if (j)
+                fputs(", ", f);
+            put_num(f, a[(size_t)i * w + j]);
+        }
+        fputc(']', f);
+    }
+    fputs(" );\n", f);
+}
+
+static void put_ints(FILE *f, const char *name, const int *a, int n)
+{
+    fprintf(f, "  %s = [", name);
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%s%d", i ? ", " : "", a[i]);
+    fputs("];\n", f);
+}
+
+static void put_memo(const nsga2_t *s, FILE *f)
+{
+    int n = opt_memo_count(s->memo), w = s->nv + s->m + s->nc;
+    fprintf(f, "  memo = (");
+    for (int i = 0; i < n; i++) {
+        fputs(i ? ",\n    [" : "\n    [", f);
+        double row[OPT_MAX_VARS + OPT_MAX_OBJ + OPT_MAX_CON];
+        memcpy(row, opt_memo_x(s->memo, i), sizeof(double) * s->nv);
+        memcpy(row + s->nv, opt_memo_f(s->memo, i), sizeof(double) * s->m);
+        if (s->nc)
+            memcpy(row + s->nv + s->m, opt_memo_g(s->memo, i), sizeof(double) * s->nc);
+        for (int j = 0; j < w; j++) {
+            if (j)
+                fputs(", ", f);
+            put_num(f, row[j]);
+        }
+        fputc(']', f);
+    }
+    fputs(" );\n  memo_status = [", f);
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%s%d", i ? ", " : "", opt_memo_status(s->memo, i));
+    fputs("];\n", f);
+}
+
+int nsga2_save(const nsga2_t *s, FILE *f, err_t *e)
+{
+    fprintf(f,
+            "# shockopt NSGA-II checkpoint (libconfig syntax): resume with --resume\n"
+            "nsga2 = {\n  version = %d;\n  nvar = %d;\n  nobj = %d;\n  ncon = %d;\n"
+            "  population = %d;\n  seed = %lluL;\n  levels = [",
+            CKPT_VERSION, s->nv, s->m, s->nc, s->N, (unsigned long long)s->o.seed);
+    for (int j = 0; j < s->nv; j++)
+        fprintf(f, "%s%d", j ? ", " : "", s->p.levels[j]);
+    fputs("];\n", f);
+    put_vec(f, "lower", s->p.lower, s->nv);
+    put_vec(f, "upper", s->p.upper, s->nv);
+    fprintf(f,
+            "  generation = %d;\n  evaluations = %ldL;\n  unique = %ldL;\n  elapsed_s = ", s->gen,
+            s->evaluations, s->unique);
+    put_num(f, s->prog.elapsed);
+    fprintf(f, ";\n  have_ref = %s;\n", s->have_ref ? "true" : "false");
+    put_vec(f, "ref", s->ref, s->m);
+    put_vec(f, "ideal", s->ideal, s->m);
+    put_vec(f, "hv", s->hv, s->gen >= 0 ? s->gen + 1 : 0);
+    int np = s->gen >= 0 ? s->N : 0;
+    put_rows(f, "pop_x", s->x, np, s->nv);
+    put_rows(f, "pop_f", s->f, np, s->m);
+    if (s->nc)
+        put_rows(f, "pop_g", s->g, np, s->nc);
+    put_ints(f, "pop_status", s->st, np);
+    const double *ax, *af, *ag;
+    /* the archive is filtered on reading; nsga2_step leaves it filtered */
+    int na = opt_archive_get(s->archive, &ax, &af, &ag, e);
+    if (na < 0)
+        return SO_ERR_RUN;
+    put_rows(f, "archive_x", ax, na, s->nv);
+    put_rows(f, "archive_f", af, na, s->m);
+    if (s->nc)
+        put_rows(f, "archive_g", ag, na, s->nc);
+    if (s->memo)
+        put_memo(s, f);
+    fputs("};\n", f);
+    return ferror(f) ? err_set(e, SO_ERR_RUN, "checkpoint: write error") : SO_OK;
+}
+
+/* ------------------------------------------------------------------ load */
+
+typedef struct {
+    const char *path;
+    const config_setting_t *grp;
+    err_t *e;
+} rd_t;
+
+static int bad(const rd_t *r, const char *key, const char *what)
+{
+    return err_set(r->e, SO_ERR_INPUT, "%s: checkpoint key %s: %s", r->path, key, what);
+}
+
+static int get_int(const rd_t *r, const char *key, long long lo, long long hi, long long *v)
+{
+    const config_setting_t *s = config_setting_get_member(r->grp, key);
+    int t = s ? config_setting_type(s) : 0;
+    if (t != CONFIG_TYPE_INT && t != CONFIG_TYPE_INT64)
+        return bad(r, key, "missing or not an integer");
+    *v = config_setting_get_int64(s);
+    if (*v < lo || *v > hi) {
+        char m[96];
+        snprintf(m, sizeof m, "%lld outside %lld..%lld", *v, lo, hi);
+        return bad(r, key, m);
+    }
+    return SO_OK;
+}
+
+/* Check a value against the run's: a checkpoint of another run is refused. */
+static int same(const rd_t *r, const char *key, long long want)
+{
+    long long v = 0;
+    int rc = get_int(r, key, LLONG_MIN, LLONG_MAX, &v);
+    if (rc)
+        return rc;
+    if (v != want) {
+        char m[128];
+        snprintf(m, sizeof m, "%lld, but this run has %lld: a checkpoint of another run", v, want);
+        return bad(r, key, m);
+    }
+    return SO_OK;
+}
+
+/* n numbers (n < 0: any count, returned), each finite. */
+static int get_vec(const rd_t *r, const char *key, double *a, int n, int *count)
+{
+    const config_setting_t *l = config_setting_get_member(r->grp, key);
+    if (!l || !config_setting_is_array(l))
+        return bad(r, key, "missing or not an array");
+    int len = config_setting_length(l);
+    if (n >= 0 && len != n) {
+        char m[64];
+        snprintf(m, sizeof m, "%d values, %d expected", len, n);
+        return bad(r, key, m);
+    }
+    for (int j = 0; j < len; j++) {
+        const config_setting_t *v = config_setting_get_elem(l, (unsigned)j);
+        if (config_setting_type(v) != CONFIG_TYPE_FLOAT ||
+            !isfinite(a[j] = config_setting_get_float(v)))
+            return bad(r, key, "a value is not a finite number");
+    }
+    if (count)
+        *count = len;
+    return SO_OK;
+}
+
+/* n rows of w finite numbers (n < 0: the list's length, returned in *count). */
+static int get_rows(const rd_t *r, const char *key, double **a, int n, int w, int *count)
+{
+    const config_setting_t *l = config_setting_get_member(r->grp, key);
+    if (!l || !config_setting_is_list(l))
+        return bad(r, key, "missing or not a list");
+    int len = config_setting_length(l);
+    if (n >= 0 && len != n) {
+        char m[64];
+        snprintf(m, sizeof m, "%d rows, %d expected", len, n);
+        return bad(r, key, m);
+    }
+    if (!*a && !(*a = malloc(sizeof(double) * (size_t)(len ? len : 1) * w)))
+        return err_set(r->e, SO_ERR_RUN, "%s: out of memory reading %s", r->path, key);
+    for (int i = 0; i < len; i++) {
+        const config_setting_t *row = config_setting_get_elem(l, (unsigned)i);
+        if (!row || !config_setting_is_array(row) || config_setting_length(row) != w)
+            return bad(r, key, "a row of the wrong length");
+        for (int j = 0; j < w; j++) {
+            const config_setting_t *v = config_setting_get_elem(row, (unsigned)j);
+            double x;
+            if (config_setting_type(v) != CONFIG_TYPE_FLOAT ||
+                !isfinite(x = config_setting_get_float(v)))
+                return bad(r, key, "a value is not a finite number");
+            (*a)[(size_t)i * w + j] = x;
+        }
+    }
+    if (count)
+        *count = len;
+    return SO_OK;
+}
+
+static int get_status(const rd_t *r, const char *key, int *a, int n)
+{
+    const config_setting_t *l = config_setting_get_member(r->grp, key);
+    if (!l || !config_setting_is_array(l) || config_setting_length(l) != n)
+        return bad(r, key, "missing or of the wrong length");
+    for (int i = 0; i < n; i++) {
+        const config_setting_t *v = config_setting_get_elem(l, (unsigned)i);
+        if (config_setting_type(v) != CONFIG_TYPE_INT)
+            return bad(r, key, "a status is not an integer");
+        a[i] = config_setting_get_int(v);
+        if (a[i] == OPT_CANCELLED)
+            return bad(r, key, "a cancelled design (not a complete generation)");
+    }
+    return SO_OK;
+}
+
+/* Each design inside the design space: levels integral and in range. */
+static int check_designs(const rd_t *r, const nsga2_t *s, const char *key, const double *x, int n,
+                         int stride)
+{
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < s->nv; j++) {
+            double v = x[(size_t)i * stride + j];
+            int ok = s->p.levels[j] > 0 ? v == floor(v) && v >= 0 && v < s->p.levels[j]
+                                        : v >= s->p.lower[j] && v <= s->p.upper[j];
+            if (!ok)
+                return bad(r, key, "a design outside the design space");
+        }
+    return SO_OK;
+}
+
+static int check_identity(const rd_t *r, const nsga2_t *s)
+{
+    int rc;
+    if ((rc = same(r, "version", CKPT_VERSION)) || (rc = same(r, "nvar", s->nv)) ||
+        (rc = same(r, "nobj", s->m)) || (rc = same(r, "ncon", s->nc)) ||
+        (rc = same(r, "population", s->N)))
+        return rc;
+    const config_setting_t *sd = config_setting_get_member(r->grp, "seed");
+    if (!sd || (config_setting_type(sd) != CONFIG_TYPE_INT64 &&
+                config_setting_type(sd) != CONFIG_TYPE_INT))
+        return bad(r, "seed", "missing or not an integer");
+    if ((uint64_t)config_setting_get_int64(sd) != s->o.seed) {
+        char m[128];
+        snprintf(m, sizeof m, "%llu, but this run has %llu: a checkpoint of another run",
+                 (unsigned long long)config_setting_get_int64(sd), (unsigned long long)s->o.seed);
+        return bad(r, "seed", m);
+    }
+    const config_setting_t *lv = config_setting_get_member(r->grp, "levels");
+    if (!lv || config_setting_length(lv) != s->nv)
+        return bad(r, "levels", "missing or of the wrong length");
+    for (int j = 0; j < s->nv; j++)
+        if (config_setting_get_int_elem(lv, j) != s->p.levels[j])
+            return bad(r, "levels", "another design space: a checkpoint of another run");
+    double lo[OPT_MAX_VARS], hi[OPT_MAX_VARS];
+    if ((rc = get_vec(r, "lower", lo, s->nv, NULL)) || (rc = get_vec(r, "upper", hi, s->nv, NULL)))
+        return rc;
+    for (int j = 0; j < s->nv; j++)
+        if (!s->p.levels[j] && (lo[j] != s->p.lower[j] || hi[j] != s->p.upper[j]))
+            return bad(r, "lower", "other bounds: a checkpoint of another run");
+    return SO_OK;
+}
+
+/* The population (generation >= 0). */
+static int load_population(const rd_t *r, nsga2_t *s)
+{
+    int rc;
+    if ((rc = get_rows(r, "pop_x", &s->x, s->N, s->nv, NULL)) ||
+        (rc = get_rows(r, "pop_f", &s->f, s->N, s->m, NULL)) ||
+        (s->nc && (rc = get_rows(r, "pop_g", &s->g, s->N, s->nc, NULL))) ||
+        (rc = get_status(r, "pop_status", s->st, s->N)) ||
+        (rc = check_designs(r, s, "pop_x", s->x, s->N, s->nv)))
+        return rc;
+    for (int i = 0; i < s->N; i++) {
+        if (s->st[i] != 0)
+            for (int j = 0; j < s->m; j++)
+                s->f[(size_t)i * s->m + j] = INFINITY;
+        s->cv[i] = nsga2_violation(s, s->g + (size_t)i * s->nc, s->st[i]);
+    }
+    return SO_OK;
+}
+
+static int load_archive(const rd_t *r, nsga2_t *s)
+{
+    double *tx = NULL, *tf = NULL, *tg = NULL;
+    int na = 0, rc;
+    if (!(rc = get_rows(r, "archive_x", &tx, -1, s->nv, &na)) &&
+        !(rc = get_rows(r, "archive_f", &tf, na, s->m, NULL)) &&
+        !(rc = s->nc ? get_rows(r, "archive_g", &tg, na, s->nc, NULL) : SO_OK) &&
+        !(rc = check_designs(r, s, "archive_x", tx, na, s->nv))) {
+        for (int i = 0; i < na && !rc; i++) {
+            const double *g = s->nc ? tg + (size_t)i * s->nc : NULL;
+            if (g && nsga2_violation(s, g, 0) > 0)
+                rc = bad(r, "archive_g", "an infeasible design in the archive");
+            else
+                rc = opt_archive_add(s->archive, tx + (size_t)i * s->nv, tf + (size_t)i * s->m, g,
+                                     r->e);
+        }
+        const double *ax, *af;
+        if (!rc && opt_archive_get(s->archive, &ax, &af, NULL, r->e) != na)
+            rc = rc ? rc : bad(r, "archive_f", "members dominate one another");
+    }
+    free(tx);
+    free(tf);
+    free(tg);
+    return rc;
+}
+
+static int load_memo(const rd_t *r, nsga2_t *s, long long unique)
+{
+    int w = s->nv + s->m + s->nc, n = 0, rc;
+    double *row = NULL;
+    int *ms = NULL;
+    if (!(rc = get_rows(r, "memo", &row, -1, w, &n))) {
+        if (n != unique)
+            rc = bad(r, "memo", "not as many designs as unique evaluations");
+        else if (!(ms = malloc(sizeof(int) * (size_t)(n ? n : 1))))
+            rc = err_set(r->e, SO_ERR_RUN, "%s: out of memory", r->path);
+        else if (!(rc = get_status(r, "memo_status", ms, n)))
+            rc = check_designs(r, s, "memo", row, n, w);
+    }
+    for (int i = 0; !rc && i < n; i++) {
+        double *d = row + (size_t)i * w;
+        if (opt_memo_find(s->memo, d) >= 0)
+            rc = bad(r, "memo", "a design twice");
+        else if (opt_memo_add(s->memo, d, d + s->nv, d + s->nv + s->m, ms[i]) < 0)
+            rc = err_set(r->e, SO_ERR_RUN, "%s: out of memory", r->path);
+    }
+    free(row);
+    free(ms);
+    return rc;
+}
+
+static int load_group(const rd_t *r, nsga2_t *s)
+{
+    int rc = check_identity(r, s);
+    long long gen = 0, ev = 0, un = 0;
+    double el;
+    int have_ref = 0, nhv = 0;
+    if (rc || (rc = get_int(r, "generation", 0, s->o.generations, &gen)) ||
+        (rc = get_int(r, "evaluations", 0, LONG_MAX / 2, &ev)) ||
+        (rc = get_int(r, "unique", 0, ev, &un)))
+        return rc;
+    if (!config_setting_lookup_float(r->grp, "elapsed_s", &el) || !(el >= 0) || !isfinite(el))
+        return bad(r, "elapsed_s", "missing or not a non-negative number");
+    if (!config_setting_lookup_bool(r->grp, "have_ref", &have_ref))
+        return bad(r, "have_ref", "missing or not a boolean");
+    if ((rc = get_vec(r, "ref", s->ref, s->m, NULL)) ||
+        (rc = get_vec(r, "ideal", s->ideal, s->m, NULL)))
+        return rc;
+    for (int j = 0; have_ref && j < s->m; j++)
+        if (!(s->ideal[j] < s->ref[j]))
+            return bad(r, "ideal", "not below ref in every objective");
+    if ((rc = get_vec(r, "hv", s->hv, (int)gen + 1, &nhv)))
+        return rc;
+    for (int k = 0; k <= gen; k++)
+        if (!(s->hv[k] >= 0 && s->hv[k] <= 1))
+            return bad(r, "hv", "a value outside [0, 1]");
+    if ((rc = load_population(r, s)) || (rc = load_archive(r, s)) ||
+        (s->memo && (rc = load_memo(r, s, un))))
+        return rc;
+    s->gen = (int)gen;
+    s->evaluations = (long)ev;
+    s->unique = (long)un;
+    s->have_ref = have_ref;
+    s->elapsed_before = el;
+    return SO_OK;
+}
+
+int nsga2_load(nsga2_t *s, const char *path, err_t *e)
+{
+    if (s->gen >= 0 || (s->memo && opt_memo_count(s->memo) > 0))
+        return err_set(e, SO_ERR_INPUT, "%s: load into a fresh solver (no warm start)", path);
+    config_t cfg;
+    config_init(&cfg);
+    int rc;
+    if (config_read_file(&cfg, path) != CONFIG_TRUE) {
+        rc = err_set(e, SO_ERR_INPUT, "%s:%d: %s", path, config_error_line(&cfg),
+                     config_error_text(&cfg));
+    } else {
+        rd_t r = {path, config_lookup(&cfg, "nsga2"), e};
+        rc = r.grp
+                 ? load_group(&r, s)
+                 : err_set(e, SO_ERR_INPUT, "%s: not an NSGA-II checkpoint (no nsga2 group)", path);
+    }
+    config_destroy(&cfg);
+    if (rc) {
+        /* leave the solver as created */
+        opt_archive_clear(s->archive);
+        s->gen = -1;
+        s->have_ref = 0;
+        return rc;
+    }
+    nsga2_resumed(s, s->elapsed_before);
+    return SO_OK;
+}
