@@ -54,10 +54,54 @@ static int cmp_key(const void *a, const void *b)
     return (p->idx > q->idx) - (p->idx < q->idx);
 }
 
+/* Stable sort of keys by (v, idx): a merge sort with insertion-sorted runs,
+ * the comparison inlined.  Hand-written because the crowding distance sorts
+ * every front on every objective each generation: with qsort (a call per
+ * comparison, glibc's msort copying through memcpy and allocating its
+ * buffer) these sorts were ~35 % of bench_opt dtlz2's CPU (perf). */
+static int key_less(const vkey_t *a, const vkey_t *b)
+{
+    return a->v < b->v || (a->v == b->v && a->idx < b->idx);
+}
+
+static void sort_keys(vkey_t *a, int n, vkey_t *tmp)
+{
+    enum { RUN = 16 };
+    for (int s = 0; s < n; s += RUN) {
+        int e = s + RUN < n ? s + RUN : n;
+        for (int i = s + 1; i < e; i++) {
+            vkey_t v = a[i];
+            int j = i - 1;
+            while (j >= s && key_less(&v, &a[j])) {
+                a[j + 1] = a[j];
+                j--;
+            }
+            a[j + 1] = v;
+        }
+    }
+    vkey_t *src = a, *dst = tmp;
+    for (int w = RUN; w < n; w *= 2) {
+        for (int s = 0; s < n; s += 2 * w) {
+            int m = s + w < n ? s + w : n, e = s + 2 * w < n ? s + 2 * w : n, i = s, j = m, k = s;
+            while (i < m && j < e)
+                dst[k++] = key_less(&src[j], &src[i]) ? src[j++] : src[i++];
+            while (i < m)
+                dst[k++] = src[i++];
+            while (j < e)
+                dst[k++] = src[j++];
+        }
+        vkey_t *t = src;
+        src = dst;
+        dst = t;
+    }
+    if (src != a)
+        memcpy(a, src, sizeof(vkey_t) * (size_t)n);
+}
+
 struct pareto_ws {
     int nmax;
     row_t *rows;
-    vkey_t *keys;
+    vkey_t *keys, *ktmp;
     int *head, *prev, *idx; /* per front: last member; per point: the member before it */
     double *lastf;          /* per front: the last member's objectives (m = 2) */
     double *dist;
@@ -75,12 +119,14 @@ int pareto_ws_create(int nmax, pareto_ws_t **out)
     w->nmax = nmax;
     w->rows = malloc(sizeof(row_t) * n);
     w->keys = malloc(sizeof(vkey_t) * n);
+    w->ktmp = malloc(sizeof(vkey_t) * n);
     w->head = malloc(sizeof(int) * n);
     w->prev = malloc(sizeof(int) * n);
     w->idx = malloc(sizeof(int) * n);
     w->lastf = malloc(sizeof(double) * 2 * n);
     w->dist = malloc(sizeof(double) * n);
-    if (!w->rows || !w->keys || !w->head || !w->prev || !w->idx || !w->lastf || !w->dist) {
+    if (!w->rows || !w->keys || !w->ktmp || !w->head || !w->prev || !w->idx || !w->lastf ||
+        !w->dist) {
         pareto_ws_free(w);
         return -1;
     }
@@ -94,6 +140,7 @@ void pareto_ws_free(pareto_ws_t *w)
         return;
     free(w->rows);
     free(w->keys);
+    free(w->ktmp);
     free(w->head);
     free(w->prev);
     free(w->idx);
@@ -106,6 +153,14 @@ void pareto_ws_free(pareto_ws_t *w)
  * added, which is the likeliest to (Zhang et al. 2015). */
 static int front_dominates(const pareto_ws_t *w, int k, const double *f, int m)
 {
+    if (m == 3) { /* f1 is no smaller than any member's (sorted): f2 and f3 decide */
+        for (int q = w->head[k]; q >= 0; q = w->prev[q]) {
+            const double *fq = w->rows[q].f;
+            if (fq[1] <= f[1] && fq[2] <= f[2] && (fq[0] < f[0] || fq[1] < f[1] || fq[2] < f[2]))
+                return 1;
+        }
+        return 0;
+    }
     for (int q = w->head[k]; q >= 0; q = w->prev[q]) {
         const double *fq = w->rows[q].f;
         int le = 1, lt = 0;
@@ -197,7 +252,8 @@ int pareto_sort(const double *f, const double *cv, int n, int m, int *rank)
 }
 
 /* Crowding of idx[0..k) into dist[0..k), with keys[] as scratch. */
-static void crowding(const double *f, int m, const int *idx, int k, double *dist, vkey_t *keys)
+static void crowding(const double *f, int m, const int *idx, int k, double *dist, vkey_t *keys,
+                     vkey_t *tmp)
 {
     for (int a = 0; a < k; a++)
         dist[a] = k <= 2 ? INFINITY : 0.0;
@@ -206,7 +262,7 @@ static void crowding(const double *f, int m, const int *idx, int k, double *dist
     for (int j = 0; j < m; j++) {
         for (int a = 0; a < k; a++)
             keys[a] = (vkey_t){f[(size_t)idx[a] * m + j], a};
-        qsort(keys, (size_t)k, sizeof(vkey_t), cmp_key);
+        sort_keys(keys, k, tmp);
         double lo = keys[0].v, hi = keys[k - 1].v;
         dist[keys[0].idx] = dist[keys[k - 1].idx] = INFINITY;
         if (hi > lo)
@@ -217,13 +273,13 @@ static void crowding(const double *f, int m, const int *idx, int k, double *dist
 
 void pareto_crowding(const double *f, int m, const int *idx, int k, double *dist)
 {
-    vkey_t *keys = malloc(sizeof(vkey_t) * (size_t)(k > 0 ? k : 1));
+    vkey_t *keys = malloc(sizeof(vkey_t) * 2 * (size_t)(k > 0 ? k : 1));
     if (!keys) {
         for (int a = 0; a < k; a++)
             dist[a] = INFINITY; /* out of memory: no preference within the front */
         return;
     }
-    crowding(f, m, idx, k, dist, keys);
+    crowding(f, m, idx, k, dist, keys, keys + (k > 0 ? k : 1));
     free(keys);
 }
 
@@ -248,7 +304,7 @@ int pareto_rank_crowd(pareto_ws_t *w, const double *f, const double *cv, int n, 
         int b = a;
         while (b < n && rank[w->idx[b]] == k)
             b++;
-        crowding(f, m, w->idx + a, b - a, w->dist, w->keys);
+        crowding(f, m, w->idx + a, b - a, w->dist, w->keys, w->ktmp);
         for (int c = a; c < b; c++)
             crowd[w->idx[c]] = w->dist[c - a];
         a = b;
