@@ -55,7 +55,8 @@ model_dep = declare_dependency(link_with : model_lib, include_directories : mode
 # only its checkpoint file uses libconfig
 opt_lib = static_library('shockopt_opt',
   'opt/problem.c', 'opt/pareto.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
-  'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c',
+  'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c', 'opt/archive.c',
+  'opt/checkpoint.c',
   include_directories : opt_inc, implicit_include_directories : false,
   dependencies : [base_dep, m_dep, thread_dep, config_dep])
 opt_dep = declare_dependency(link_with : opt_lib, include_directories : opt_inc,

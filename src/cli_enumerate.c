@@ -84,8 +84,10 @@ int cli_enumerate(int argc, char **argv)
     if ((rc = cli_run_setup(case_path, out, no_psd, 0, &rs)))
         goto cleanup;
     int m = rs.prob.nobj;
-    memo = opt_memo_create(CASE_NVARS, m, DP_NCON);
-    if (!memo || opt_pool_create(threads >= 0 ? (int)threads : rs.c->optimizer.threads, &pool)) {
+    err_t e = {0};
+    if (opt_memo_create(CASE_NVARS, m, DP_NCON, &memo, &e) ||
+        opt_pool_create(threads >= 0 ? (int)threads : rs.c->optimizer.threads, &pool, &e)) {
+        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
@@ -95,7 +97,13 @@ int cli_enumerate(int argc, char **argv)
                 SHOCKOPT_VERSION, case_path ? case_path : "built-in",
                 opt_problem_space_size(&rs.prob), opt_pool_threads(pool), m);
     cli_run_catch_signals(&cancel);
-    long done = opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc);
+    long done = 0;
+    if (opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc, &done, &e)) {
+        cli_run_catch_signals(NULL);
+        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
+        rc = e.code;
+        goto cleanup;
+    }
     cli_run_catch_signals(NULL);
     if (pc.tty)
         fputc('\n', stderr);
@@ -104,14 +112,21 @@ int cli_enumerate(int argc, char **argv)
     double *f = malloc(sizeof(double) * (size_t)(n ? n : 1) * m);
     double *cv = malloc(sizeof(double) * (size_t)(n ? n : 1));
     idx = malloc(sizeof(int) * (size_t)(n ? n : 1));
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; f && cv && idx && i < n; i++) {
         memcpy(f + (size_t)i * m, opt_memo_f(memo, i), sizeof(double) * m);
         double v = opt_memo_status(memo, i) ? INFINITY : 0;
         for (int j = 0; j < DP_NCON; j++)
             v += fmax(0.0, opt_memo_g(memo, i)[j]);
         cv[i] = v;
     }
-    int nf = pareto_filter(f, cv, n, m, idx);
+    int nf = f && cv && idx ? pareto_filter(f, cv, n, m, idx) : -1;
+    if (nf < 0) {
+        free(f);
+        free(cv);
+        fprintf(stderr, "shockopt enumerate: out of memory for %d designs\n", n);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
     fx = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * CASE_NVARS);
     ff = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * m);
     fg = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * DP_NCON);
@@ -123,7 +138,6 @@ int cli_enumerate(int argc, char **argv)
     free(f);
     free(cv);
     dp_results_t res;
-    err_t e = {0};
     if (dp_results_init(&res, rs.c, rs.vib, m, &e)) {
         fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
         rc = EXIT_RUN;

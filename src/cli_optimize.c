@@ -15,7 +15,9 @@
 #include "cli_run.h"
 #include "damper_problem.h"
 #include "enumerate.h"
+#include "checkpoint.h"
 #include "nsga2.h"
+#include "opt_limits.h"
 #include "pareto.h"
 #include "rank.h"
 
@@ -93,9 +95,9 @@ int cli_optimize(int argc, char **argv)
         fprintf(stderr, "shockopt optimize: unexpected argument '%s'\n", argv[optind]);
         return EXIT_USAGE;
     }
-    if (pop >= 0 && (pop < 4 || pop > 5000)) {
-        /* non-dominated sorting keeps a 2N x 2N dominance table */
-        fprintf(stderr, "shockopt optimize: --pop must be in 4..5000\n");
+    if (pop >= 0 && (pop < OPT_MIN_POPULATION || pop > OPT_MAX_POPULATION)) {
+        fprintf(stderr, "shockopt optimize: --pop must be in %d..%d\n", OPT_MIN_POPULATION,
+                OPT_MAX_POPULATION);
         return EXIT_USAGE;
     }
     if (resume)
@@ -136,9 +138,10 @@ int cli_optimize(int argc, char **argv)
     }
     o.progress = cli_run_progress;
     o.progress_arg = &pc;
-    if (nsga2_create(&rs.prob, &o, &s)) {
-        fprintf(stderr, "shockopt optimize: cannot set up the optimizer\n");
-        rc = EXIT_RUN;
+    err_t e = {0};
+    if (nsga2_create(&rs.prob, &o, &s, &e)) {
+        fprintf(stderr, "shockopt optimize: %s\n", e.msg);
+        rc = e.code;
         goto cleanup;
     }
     if (rs.log)
@@ -149,16 +152,15 @@ int cli_optimize(int argc, char **argv)
                 (unsigned long long)o.seed, o.threads, rs.prob.nobj,
                 opt_problem_space_size(&rs.prob), resume ? " (resumed)" : "");
     if (resume) {
-        char err[512], path[1024];
+        char path[1024];
         snprintf(path, sizeof path, "%s/checkpoint.cfg", resume);
-        if (nsga2_load(s, path, err, sizeof err)) {
-            fprintf(stderr, "shockopt optimize: %s\n", err);
+        if (nsga2_load(s, path, &e)) {
+            fprintf(stderr, "shockopt optimize: %s\n", e.msg);
             rc = EXIT_USAGE;
             goto cleanup;
         }
     }
     dp_results_t res;
-    err_t e = {0};
     if (dp_results_init(&res, c, rs.vib, rs.prob.nobj, &e)) {
         fprintf(stderr, "shockopt optimize: %s\n", e.msg);
         rc = EXIT_RUN;

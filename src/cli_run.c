@@ -15,6 +15,7 @@
 #include "cli_run.h"
 #include "damper_problem.h"
 #include "enumerate.h"
+#include "checkpoint.h"
 #include "nsga2.h"
 #include "pareto.h"
 #include "rank.h"
@@ -110,7 +111,7 @@ int cli_run_write_results(const char *dir, dp_results_t *r, const char *note)
 
 int cli_run_write_checkpoint(FILE *fp, const void *arg)
 {
-    return nsga2_save(arg, fp);
+    return nsga2_save(arg, fp, NULL);
 }
 
 int cli_parse_count(const char *opt, const char *arg, long *out)

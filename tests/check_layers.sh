@@ -50,7 +50,6 @@ for layer in base model opt study ui src; do
         if grep -Eq '^[[:space:]]*#[[:space:]]*include[[:space:]]*<libconfig\.h>' "$f"; then
             case $f in
             study/* | opt/checkpoint.c) ;;
-            opt/nsga2.c) ;; # until its checkpoint code moves to opt/checkpoint.c
             *)
                 echo "# $f includes libconfig: only study/ and opt/checkpoint.c may"
                 bad=$((bad + 1))
