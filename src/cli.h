@@ -19,6 +19,8 @@ int cli_compare(int argc, char **argv);
 int cli_optimize(int argc, char **argv);
 int cli_enumerate(int argc, char **argv);
 int cli_rank(int argc, char **argv);
+int cli_robust(int argc, char **argv);
+int cli_sensitivity(int argc, char **argv);
 
 /* Shared helpers (cli_eval.c). */
 /* Load the case (NULL = built-in); prints the error; returns an exit status. */

@@ -27,6 +27,8 @@ static const command_t commands[] = {
     {"dyno", cli_dyno, "sinusoidal dyno: force at peak velocity and force-displacement loops"},
     {"compare", cli_compare, "model against a measured force-velocity table or spectrum"},
     {"fit", cli_fit, "calibrate one direction's valve geometry to target forces"},
+    {"robust", cli_robust, "yield and force percentiles under manufacturing scatter"},
+    {"sensitivity", cli_sensitivity, "Sobol indices and elasticities w.r.t. the scatter"},
     {"case", cli_case, "check, show, write the default, or save a case file"},
 };
 

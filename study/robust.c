@@ -373,7 +373,10 @@ static void estimate(const sobol_job_t *s, const long *rows, int o, double *s1, 
             long i = rows[r];
             double fa = s->fa[i * s->ny + o], fb = s->fb[i * s->ny + o];
             double fab = s->fab[(j * n + i) * s->ny + o];
-            v1 += fb * (fab - fa);               /* Saltelli et al. 2010, eq. (b) */
+            /* Saltelli et al. 2010, with f_B centred: the same expectation
+             * (E[f_ABj - f_A] = 0) without the cancellation a large mean
+             * (a stress of 1e9 Pa) brings */
+            v1 += (fb - mean) * (fab - fa);
             vt += 0.5 * (fa - fab) * (fa - fab); /* Jansen 1999 */
         }
         s1[j] = var > 0 ? v1 / (double)n / var : 0.0;

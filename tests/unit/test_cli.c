@@ -474,6 +474,35 @@ static void optimize_sigint_keeps_results(void **state)
     done(&r);
 }
 
+static void robust_and_sensitivity(void **state)
+{
+    (void)state;
+    run_t a = run("robust --design 19 --samples 400 --threads 1 --csv");
+    assert_int_equal(a.status, 0);
+    assert_non_null(strstr(a.out, "direction,velocity_m_per_s,min_N,max_N,f_p5_N"));
+    assert_non_null(strstr(a.out, "# yield "));
+    run_t b = run("robust --design 19 --samples 400 --threads 2 --csv");
+    assert_int_equal(b.status, 0);
+    assert_string_equal(a.out, b.out); /* threads give identical results */
+    done(&b);
+    done(&a);
+    run_t t = run("robust --design 19 --samples 400");
+    assert_int_equal(t.status, 0);
+    assert_non_null(strstr(t.out, "yield"));
+    assert_non_null(strstr(t.out, "<- worst"));
+    done(&t);
+    run_t bad = run("robust --samples 3");
+    assert_int_equal(bad.status, 2);
+    assert_non_null(strstr(bad.err, "--samples '3' must be an integer in 16..100000000"));
+    done(&bad);
+    run_t s = run("sensitivity --design 19 --samples 64 --boot 20 --csv");
+    assert_int_equal(s.status, 0);
+    assert_non_null(strstr(s.out, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,elasticity"));
+    assert_non_null(strstr(s.out, "eps_df,rebound.disc_thickness,"));
+    assert_non_null(strstr(s.out, "F_compression@1.57,gas_pressure,"));
+    done(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -492,6 +521,7 @@ int main(void)
         cmocka_unit_test(optimize_outputs_and_threads),
         cmocka_unit_test(optimize_sigint_keeps_results),
         cmocka_unit_test(enumerate_and_rank),
+        cmocka_unit_test(robust_and_sensitivity),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

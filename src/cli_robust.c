@@ -1,0 +1,257 @@
+/* shockopt robust, sensitivity: a design under manufacturing scatter
+ * (study/robust; the case's tolerances group). */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "case_io.h"
+#include "cli.h"
+#include "robust.h"
+#include "units.h"
+
+typedef struct {
+    const char *case_path, *design, *values;
+    long samples, boots, threads;
+    unsigned long seed;
+    int csv;
+} robust_args_t;
+
+static void robust_usage(FILE *f, const char *cmd)
+{
+    if (!strcmp(cmd, "robust"))
+        fprintf(f, "usage: shockopt robust [-c CASE] [--design ...] [--samples N] [--seed S]\n"
+                   "                       [--threads N] [--csv]\n\n"
+                   "Monte Carlo over the case's tolerances (each disc's thickness, preload,\n"
+                   "port and bleed areas, radii, gas pressure) on the quasi-static model:\n"
+                   "yield (all band points inside) with its standard error, per band point\n"
+                   "P5/P50/P95 force and the probability of being out, P95 critical stress,\n"
+                   "P5 fatigue life.  Threads give identical results for a seed.\n"
+                   "  --samples N   default 10000\n");
+    else
+        fprintf(f, "usage: shockopt sensitivity [-c CASE] [--design ...] [--samples N] [--seed S]\n"
+                   "                            [--threads N] [--boot B] [--csv]\n\n"
+                   "Variance-based sensitivity of eps_DF, the critical stress and each band\n"
+                   "force to the scatter parameters: Sobol first-order (S1, Saltelli 2010) and\n"
+                   "total (ST, Jansen) indices with 95 %% bootstrap intervals, on a scrambled\n"
+                   "Sobol sequence (cost N (k + 2) evaluations, k = 13 parameters); and the\n"
+                   "one-at-a-time elasticities d ln y / d ln p at nominal.\n"
+                   "  --samples N   base samples, default 1024;  --boot B  default 200\n");
+}
+
+static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
+{
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
+        {"values", required_argument, NULL, 'v'}, {"samples", required_argument, NULL, 'n'},
+        {"seed", required_argument, NULL, 's'},   {"threads", required_argument, NULL, 't'},
+        {"boot", required_argument, NULL, 'b'},   {"csv", no_argument, NULL, 'C'},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+    int ch;
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+        char *end = NULL;
+        switch (ch) {
+        case 'c':
+            a->case_path = optarg;
+            break;
+        case 'd':
+            a->design = optarg;
+            break;
+        case 'v':
+            a->values = optarg;
+            break;
+        case 'n':
+        case 't':
+        case 'b': {
+            long v = strtol(optarg, &end, 10);
+            long lo = ch == 't' ? 0 : ch == 'b' ? 0 : 16, hi = ch == 't' ? 1024 : 100000000L;
+            if (*end || v < lo || v > hi) {
+                fprintf(stderr, "shockopt %s: --%s '%s' must be an integer in %ld..%ld\n", cmd,
+                        ch == 'n'   ? "samples"
+                        : ch == 't' ? "threads"
+                                    : "boot",
+                        optarg, lo, hi);
+                return EXIT_USAGE;
+            }
+            *(ch == 'n' ? &a->samples : ch == 't' ? &a->threads : &a->boots) = v;
+            break;
+        }
+        case 's':
+            a->seed = strtoul(optarg, &end, 10);
+            if (*end) {
+                fprintf(stderr, "shockopt %s: --seed '%s' must be a non-negative integer\n", cmd,
+                        optarg);
+                return EXIT_USAGE;
+            }
+            break;
+        case 'C':
+            a->csv = 1;
+            break;
+        case 'h':
+            robust_usage(stdout, cmd);
+            exit(EXIT_OK);
+        default:
+            robust_usage(stderr, cmd);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "shockopt %s: unexpected argument '%s'\n", cmd, argv[optind]);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
+static int load(const robust_args_t *a, case_t *c, design_t *d, char *label, size_t n)
+{
+    int rc = cli_load_case(a->case_path, c);
+    if (rc)
+        return rc;
+    int level[CASE_NVARS];
+    bool have;
+    return cli_pick_design(c, a->design, a->values, d, level, &have, label, n);
+}
+
+static int finish(const char *cmd)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "shockopt %s: cannot write the output\n", cmd);
+        return EXIT_RUN;
+    }
+    return EXIT_OK;
+}
+
+int cli_robust(int argc, char **argv)
+{
+    robust_args_t a = {.samples = 10000, .seed = 1};
+    int rc = parse_args(argc, argv, "robust", &a);
+    if (rc)
+        return rc;
+    case_t *c = malloc(sizeof *c);
+    if (!c)
+        return EXIT_RUN;
+    design_t d;
+    char label[128];
+    if ((rc = load(&a, c, &d, label, sizeof label)))
+        goto done;
+    robust_options_t o = {a.samples, a.seed, (int)a.threads};
+    robust_result_t r;
+    err_t e = {0};
+    if (robust_run(c, &d, &o, &r, &e)) {
+        fprintf(stderr, "shockopt robust: %s\n", e.msg);
+        rc = e.code;
+        goto done;
+    }
+    if (a.csv) {
+        printf("direction,velocity_m_per_s,min_N,max_N,f_p5_N,f_p50_N,f_p95_N,p_out\n");
+        for (int k = 0; k < DIR_COUNT; k++)
+            for (int b = 0; b < r.n_band[k]; b++) {
+                const band_row_t *row = &c->band[k].row[b];
+                printf("%s,%g,%g,%g,%.6g,%.6g,%.6g,%.6g\n", direction_name((direction_t)k),
+                       row->velocity, row->fmin, row->fmax, r.f_p5[k][b], r.f_p50[k][b],
+                       r.f_p95[k][b], r.p_out[k][b]);
+            }
+        printf("# yield %.6g, se %.6g, samples %ld, failed %ld, stress_p95_MPa %.6g, "
+               "life_p5 %.6g\n",
+               r.yield, r.yield_se, r.samples, r.failed, r.stress_p95 / MPA, r.life_p5);
+    } else {
+        printf("design %s under scatter: %ld samples (seed %lu), %ld failed\n", label, r.samples,
+               a.seed, r.failed);
+        printf("  yield %.1f %% +- %.1f %% (all band points inside)\n", 100 * r.yield,
+               100 * r.yield_se);
+        printf("  %-11s %7s %8s %8s %8s %8s %8s %7s\n", "direction", "v m/s", "min N", "max N",
+               "P5 N", "P50 N", "P95 N", "P(out)");
+        for (int k = 0; k < DIR_COUNT; k++)
+            for (int b = 0; b < r.n_band[k]; b++) {
+                const band_row_t *row = &c->band[k].row[b];
+                printf("  %-11s %7.3f %8.1f %8.1f %8.1f %8.1f %8.1f %6.1f%%%s\n",
+                       direction_name((direction_t)k), row->velocity, row->fmin, row->fmax,
+                       r.f_p5[k][b], r.f_p50[k][b], r.f_p95[k][b], 100 * r.p_out[k][b],
+                       k == r.worst_dir && b == r.worst_row ? "  <- worst" : "");
+            }
+        printf("  critical stress P95 %.1f MPa (limit %.0f), fatigue life P5 ", r.stress_p95 / MPA,
+               c->constraints.max_stress / MPA);
+        if (isinf(r.life_p5))
+            printf("infinite (below the endurance limit)\n");
+        else
+            printf("%.3g cycles\n", r.life_p5);
+    }
+    rc = finish("robust");
+done:
+    free(c);
+    return rc;
+}
+
+static const char *output_name(const case_t *c, int o, char *buf, size_t n)
+{
+    if (o == 0)
+        return "eps_df";
+    if (o == 1)
+        return "critical_stress";
+    o -= 2;
+    int k = o < c->band[DIR_REBOUND].n ? DIR_REBOUND : DIR_COMPRESSION;
+    int b = k == DIR_REBOUND ? o : o - c->band[DIR_REBOUND].n;
+    snprintf(buf, n, "F_%s@%g", direction_name((direction_t)k), c->band[k].row[b].velocity);
+    return buf;
+}
+
+int cli_sensitivity(int argc, char **argv)
+{
+    robust_args_t a = {.samples = 1024, .boots = 200, .seed = 1};
+    int rc = parse_args(argc, argv, "sensitivity", &a);
+    if (rc)
+        return rc;
+    case_t *c = malloc(sizeof *c);
+    double *buf = NULL;
+    if (!c)
+        return EXIT_RUN;
+    design_t d;
+    char label[128];
+    if ((rc = load(&a, c, &d, label, sizeof label)))
+        goto done;
+    int k = robust_param_count(), ny = robust_damper_outputs(c);
+    size_t kn = (size_t)k * (size_t)ny;
+    buf = malloc(sizeof(double) * kn * 7);
+    if (!buf) {
+        rc = EXIT_RUN;
+        goto done;
+    }
+    double *s1 = buf, *st = buf + kn, *l1 = buf + 2 * kn, *h1 = buf + 3 * kn, *lt = buf + 4 * kn,
+           *ht = buf + 5 * kn, *el = buf + 6 * kn;
+    robust_damper_t m = {c, &d};
+    sobol_options_t so = {k, ny, a.samples, (int)a.boots, a.seed, (int)a.threads};
+    err_t e = {0};
+    if (robust_sobol(robust_damper_model, &m, &so, s1, st, l1, h1, lt, ht, &e) ||
+        robust_elasticities(c, &d, 1e-3, el, &e)) {
+        fprintf(stderr, "shockopt sensitivity: %s\n", e.msg);
+        rc = e.code;
+        goto done;
+    }
+    char nb[64];
+    if (a.csv)
+        printf("output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,elasticity\n");
+    for (int o = 0; o < ny; o++) {
+        const char *on = output_name(c, o, nb, sizeof nb);
+        if (!a.csv)
+            printf("%s (design %s, %ld base samples)\n  %-26s %18s %18s %10s\n", on, label,
+                   a.samples, "parameter", "S1 [95% CI]", "ST [95% CI]", "d ln/d ln");
+        for (int j = 0; j < k; j++) {
+            size_t i = (size_t)j * (size_t)ny + (size_t)o;
+            if (a.csv)
+                printf("%s,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", on, robust_param_name(j),
+                       s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
+            else if (st[i] > 0.005 || fabs(el[i]) > 0.01)
+                printf("  %-26s %5.3f [%5.3f %5.3f] %5.3f [%5.3f %5.3f] %10.3f\n",
+                       robust_param_name(j), s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
+        }
+        if (!a.csv)
+            printf("\n");
+    }
+    rc = finish("sensitivity");
+done:
+    free(buf);
+    free(c);
+    return rc;
+}
