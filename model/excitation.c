@@ -116,7 +116,7 @@ cleanup:
 int excitation_multisine_period(const excitation_params_t *p, double *out, err_t *e)
 {
     double np = p->record * p->sample_rate;
-    if (fabs(np - lround(np)) > 1e-6 * np)
+    if (fabs(np - lround(np)) > 1e-6 * np) /* a whole number of samples, to rounding (not a unit) */
         return err_set(e, SO_ERR_INPUT,
                        "multisine: the record (%g s) must be a whole number of samples at %g Hz",
                        p->record, p->sample_rate);

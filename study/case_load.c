@@ -1,4 +1,9 @@
-/* case_load — libconfig text in, a validated case_t out (case_io.h). */
+/* case_load — libconfig text in, a validated case_t out (case_io.h).
+ *
+ * About 700 lines, kept in one file on purpose: every rule of the file
+ * format (types, ranges, tables, cross-field checks) reads next to the key it
+ * guards, and the load context (file, line, key of each message) is private
+ * to it. */
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>

@@ -134,6 +134,7 @@ static const field_t rig_fields[] = {
     NUM("d_gain_s_per_mm", rig_params_t, d_gain, PER_MM, 0, 10, 0, "s/mm", "D"),
     NUM("ff_gain_s_per_mm", rig_params_t, ff_gain, PER_MM, 0, 10, 0, "s/mm",
         "FF: on the command velocity"),
+    /* range, not a unit: K_dp is 1e-8 /Pa in the shipped case */
     NUM("dp_feedback_per_Pa", rig_params_t, dp_feedback, 1, 0, 1e-6, 0, "1/Pa",
         "K_dp: delta-p stabilization (D9)"),
     NUM("output_scale", rig_params_t, output_scale, 1, 0, 100, F_LO_OPEN, "-",

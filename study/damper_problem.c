@@ -101,7 +101,8 @@ void dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_option
             initial[ni * CASE_NVARS + j] = c->design[i].level[j] - 1;
     *warm = NULL;
     *seeded = 0;
-    if (c->optimizer.seed_weighted_sum && !opt_memo_create(CASE_NVARS, p->nobj, DP_NCON, warm, NULL)) {
+    if (c->optimizer.seed_weighted_sum &&
+        !opt_memo_create(CASE_NVARS, p->nobj, DP_NCON, warm, NULL)) {
         int pop_ws = o->population / 4 > 8 ? o->population / 4 : 8;
         *seeded = opt_weighted_sum_seeds(p, o, pop_ws, 5, initial + ni * CASE_NVARS, *warm);
         ni += *seeded;
@@ -140,14 +141,16 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
     return SO_OK;
 }
 
-void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
+int dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
 {
     int n = r->n;
+    double *pref = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
+    if (!pref)
+        return SO_ERR_RUN;
     if (r->normalize)
         rank_minkowski_normalized(r->f, n, r->m, r->p0, r->minkowski_c, dist);
     else
         rank_minkowski(r->f, n, r->m, r->p0, r->minkowski_c, 0, dist);
-    double *pref = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (int i = 0; i < n; i++) {
         design_t d;
@@ -174,6 +177,7 @@ void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
     }
     free(pref);
     rank_order(score, n, order);
+    return SO_OK;
 }
 
 static void put_design(FILE *fp, const case_t *c, const double *x)
@@ -203,7 +207,12 @@ int dp_write_pareto(FILE *fp, const void *arg)
     double *dist = malloc(sizeof(double) * (size_t)(n ? n : 1));
     double *score = malloc(sizeof(double) * (size_t)(n ? n : 1));
     int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
-    dp_rank(r, dist, score, order);
+    if (!dist || !score || !order || dp_rank(r, dist, score, order)) {
+        free(dist);
+        free(score);
+        free(order);
+        return -1;
+    }
     fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess\n",
             design_header, obj_header(r->m));
     for (int a = 0; a < n; a++) {
@@ -253,8 +262,12 @@ int dp_write_result_case(const char *dir, const dp_results_t *r, const char *not
     double *dist = malloc(sizeof(double) * (size_t)r->n);
     double *score = malloc(sizeof(double) * (size_t)r->n);
     int *order = malloc(sizeof(int) * (size_t)r->n);
-    dp_rank(r, dist, score, order);
     case_t *res = malloc(sizeof *res);
+    int rc = SO_OK;
+    if (!dist || !score || !order || !res || dp_rank(r, dist, score, order)) {
+        rc = err_set(e, SO_ERR_RUN, "%s/result.cfg: out of memory", dir);
+        goto cleanup;
+    }
     *res = *r->c;
     int k = case_find_design(res, "optimum");
     if (k < 0)
@@ -267,7 +280,8 @@ int dp_write_result_case(const char *dir, const dp_results_t *r, const char *not
     snprintf(res->reference_design, sizeof res->reference_design, "optimum");
     char path[1024];
     snprintf(path, sizeof path, "%s/result.cfg", dir);
-    int rc = case_io_save(path, res, e);
+    rc = case_io_save(path, res, e);
+cleanup:
     free(res);
     free(dist);
     free(score);

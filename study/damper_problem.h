@@ -61,8 +61,9 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
 
 /* Score each front member: normalized Minkowski distance + sum of weighted
  * preference terms (each in [0, 1]: total discs, distinct thicknesses - 1,
- * 1 - normalized log10 life).  order[] sorts by score (best first). */
-void dp_rank(const dp_results_t *r, double *dist, double *score, int *order);
+ * 1 - normalized log10 life).  order[] sorts by score (best first).
+ * SO_OK, or SO_ERR_RUN when out of memory. */
+int dp_rank(const dp_results_t *r, double *dist, double *score, int *order);
 
 int dp_write_pareto(FILE *fp, const void *results);
 int dp_write_evaluations(FILE *fp, const void *results);
