@@ -28,6 +28,7 @@ model_lib = static_library('shockmodel',
   'model/valve_stack.c', 'model/valve_net.c', 'model/damper.c',
   'model/fatigue.c', 'model/objectives.c', 'model/evaluate.c', 'model/fit.c',
   'model/excitation.c', 'model/spectrum.c', 'model/rig.c', 'model/simulate.c',
+  'model/sim_model.c', 'model/cvode_kernels.c',
   'model/vibration.c',
   include_directories : inc,
   dependencies : [gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])

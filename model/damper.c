@@ -44,6 +44,13 @@ double damper_friction(const damper_params_t *p, double v)
            p->viscous_friction * v; /* §3 */
 }
 
+double damper_friction_slope(const damper_params_t *p, double v)
+{
+    double th = tanh(v / p->friction_smoothing_velocity);
+    return p->coulomb_friction * (1.0 - th * th) / p->friction_smoothing_velocity +
+           p->viscous_friction; /* d/dv of §3's friction */
+}
+
 double damper_static_gas_force(const damper_params_t *p, double x)
 {
     double pg = fluid_gas_pressure_at_stroke(p, x, NULL);

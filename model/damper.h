@@ -37,6 +37,9 @@ int damper_quasi_static(damper_t *dm, double v, damper_point_t *out, err_t *e);
 /* Friction force F_c tanh(v/v_s) + c_f v, N (§3). */
 double damper_friction(const damper_params_t *p, double v);
 
+/* Its slope dF/dv, N s/m. */
+double damper_friction_slope(const damper_params_t *p, double v);
+
 /* Static gas force at stroke x (v = 0): -(p_g(x) - p_atm) A_rod, N (§3, §10.7). */
 double damper_static_gas_force(const damper_params_t *p, double x);
 

@@ -4,20 +4,48 @@
 #include <gsl/gsl_roots.h>
 #include <math.h>
 
+#include "units.h"
+
+/* Regularization of the servo valve's orifice square root (§7). */
+#define VALVE_SQRT_REG (0.1 * BAR)
+
 double rig_sqrt_reg(double d, double p_delta)
 {
     return d / sqrt(sqrt(d * d + p_delta * p_delta));
 }
 
+double rig_sqrt_reg_slope(double d, double p_delta)
+{
+    double s = d * d + p_delta * p_delta; /* d/dd [d s^(-1/4)] = (d^2/2 + p^2) s^(-5/4) */
+    return (0.5 * d * d + p_delta * p_delta) / (s * sqrt(sqrt(s)));
+}
+
 void rig_valve_flows(const rig_params_t *r, double xs, double pa, double pb, double *qa, double *qb)
 {
-    const double pd = 1e4; /* 0.1 bar: regularization of the orifice square root */
+    const double pd = VALVE_SQRT_REG;
     if (xs >= 0.0) {
         *qa = r->valve_flow_gain * xs * rig_sqrt_reg(r->supply_pressure - pa, pd);
         *qb = r->valve_flow_gain * xs * rig_sqrt_reg(pb - r->tank_pressure, pd);
     } else {
         *qa = r->valve_flow_gain * xs * rig_sqrt_reg(pa - r->tank_pressure, pd);
         *qb = r->valve_flow_gain * xs * rig_sqrt_reg(r->supply_pressure - pb, pd);
+    }
+}
+
+void rig_valve_flows_jac(const rig_params_t *r, double xs, double pa, double pb, double *qa_xs,
+                         double *qa_pa, double *qb_xs, double *qb_pb)
+{
+    const double pd = VALVE_SQRT_REG, kv = r->valve_flow_gain;
+    if (xs >= 0.0) {
+        *qa_xs = kv * rig_sqrt_reg(r->supply_pressure - pa, pd);
+        *qa_pa = -kv * xs * rig_sqrt_reg_slope(r->supply_pressure - pa, pd);
+        *qb_xs = kv * rig_sqrt_reg(pb - r->tank_pressure, pd);
+        *qb_pb = kv * xs * rig_sqrt_reg_slope(pb - r->tank_pressure, pd);
+    } else {
+        *qa_xs = kv * rig_sqrt_reg(pa - r->tank_pressure, pd);
+        *qa_pa = kv * xs * rig_sqrt_reg_slope(pa - r->tank_pressure, pd);
+        *qb_xs = kv * rig_sqrt_reg(r->supply_pressure - pb, pd);
+        *qb_pb = -kv * xs * rig_sqrt_reg_slope(r->supply_pressure - pb, pd);
     }
 }
 
@@ -33,6 +61,12 @@ double top_mount_force(const top_mount_params_t *t, const design_t *d, double de
     double u = delta / d->displacement_factor;
     double q = u / t->nonlinear_travel;
     return d->force_factor * t->stiffness * u * (1.0 + q * q) + t->damping * ddelta; /* §7 */
+}
+
+double top_mount_tangent_stiffness(const top_mount_params_t *t, const design_t *d, double delta)
+{
+    double q = delta / d->displacement_factor / t->nonlinear_travel;
+    return d->force_factor * t->stiffness * (1.0 + 3.0 * q * q) / d->displacement_factor; /* §7 */
 }
 
 double top_mount_stiffness(const top_mount_params_t *t, const design_t *d)

@@ -1,3 +1,14 @@
+/* simulate — the dynamic damper on the dyno or the rig, integrated with CVODE.
+ *
+ * Cost (issue 9, measured with perf on a 32 s record of #19): CVODE's own work
+ * (dense LU and solves, vector operations) dominates; the right-hand side is a
+ * small share.  So the state is kept small (the energy integrals W and D are
+ * states only when asked for), the Jacobian is analytic (a difference-quotient
+ * one costs n right-hand sides each time Newton needs a new one), and the BDF
+ * order is capped (see SIM_BDF_MAX_ORDER).  The installed SUNDIALS is built
+ * without optimization, so its vector, matrix and LU kernels are replaced by
+ * compiled ones (cvode_kernels.h, with the figures).  The right-hand side and
+ * its Jacobian are in sim_model.c. */
 #include "simulate.h"
 
 #include <cvode/cvode.h>
@@ -11,184 +22,33 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
 
+#include "cvode_kernels.h"
 #include "damper.h"
-#include "fluid.h"
 #include "rig.h"
-#include "valve_net.h"
+#include "sim_model.h"
+#include "units.h"
 
-/* State layout.  Rig: damper pressures, top-mount deflection and rate, actuator
- * position and rate, chamber pressures, spool and rate, error integral, then
- * the two energy integrals.  Dyno: damper pressures and the energy integrals. */
-enum { S_PR, S_PC, S_Y, S_YD, S_XA, S_XAD, S_PA, S_PB, S_XS, S_XSD, S_IE, S_W, S_D, S_RIG_N };
-enum { D_PR, D_PC, D_W, D_D, S_DYNO_N };
+/* Absolute tolerances of the states the case does not set. */
+#define ATOL_SPOOL      1e-7 /* spool position, fraction of full opening */
+#define ATOL_SPOOL_RATE 1e-4 /* 1/s */
+#define ATOL_IE_PER_POS 1e-2 /* error integral: atol_position times this, m s */
+#define ATOL_ENERGY     1e-6 /* J */
 
-/* Stiff link standing in for a locked damper: 4 kHz against m1, damping 0.2. */
-#define LOCK_STIFFNESS 1e9
-
-typedef struct {
-    const case_t *c;
-    const design_t *d;
-    const sim_options_t *o;
-    valve_net_t *net;
-    valve_lut_t *lut;
-    double a_reb;
-    double y0;       /* static top-mount deflection */
-    double f_static; /* F_d at rest */
-    double lock_damping;
-    char rhs_error[160];
-} sim_ctx_t;
-
-/* V_g = V_g0 (p_g0 / p_c)^(1/n); pow() is a measurable share of the right-hand
- * side, so the isothermal default skips it. */
-static double gas_volume(const damper_params_t *p, double pc)
-{
-    double r = p->gas_pressure / pc;
-    return p->gas_volume * (p->polytropic_index == 1.0 ? r : pow(r, 1.0 / p->polytropic_index));
-}
-
-/* Damper chamber model, MODEL.md §3: returns F_d and fills dp_r/dt, dp_c/dt, and
- * the dissipated power.  Returns -1 if a pressure left the physical range. */
-static int damper_rhs(sim_ctx_t *s, double pr, double pc, double x, double xd, double *dpr,
-                      double *dpc, double *fd, double *diss_power)
-{
-    const damper_params_t *p = &s->c->damper;
-    const fluid_params_t *fl = &s->c->fluid;
-    if (!(pr > 0.0) || !(pc > 0.0) || !isfinite(pr) || !isfinite(pc))
-        return -1;
-    double vr = p->rebound_volume - s->a_reb * x;
-    double vg = gas_volume(p, pc);
-    double vc = p->compression_volume + p->gas_volume + p->piston_area * x - vg;
-    if (!(vr > 0.0) || !(vc > 0.0))
-        return -1;
-    double dp = pr - pc;
-    double q = s->lut ? valve_lut_flow(s->lut, dp, NULL) : valve_net_flow(s->net, dp, NULL);
-    double rho_r = fluid_density(fl, pr), rho_c = fluid_density(fl, pc);
-    /* one mass flow leaves one chamber and enters the other: oil mass is conserved
-     * exactly by the equations (§10 item 5); the mean density keeps it smooth */
-    double mdot = 0.5 * (rho_r + rho_c) * q;
-    double kr = fluid_bulk_modulus(fl, pr), kc = fluid_bulk_modulus(fl, pc);
-    *dpr = kr / vr * (s->a_reb * xd - mdot / rho_r); /* §3 */
-    *dpc =
-        (mdot / rho_c - p->piston_area * xd) / (vc / kc + vg / (p->polytropic_index * pc)); /* §3 */
-    double friction = damper_friction(p, xd);
-    *fd = pr * s->a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area +
-          friction; /* §3 */
-    *diss_power = dp * q + friction * xd;
-    return 0;
-}
-
-static double command(const sim_ctx_t *s, double t, double *rdot)
-{
-    if (s->o->command_fn)
-        return s->o->command_fn(t, rdot, s->o->command_arg);
-    if (s->o->excitation) {
-        double r;
-        excitation_eval(s->o->excitation, t, &r, rdot);
-        return r;
-    }
-    *rdot = 0.0;
-    return 0.0;
-}
-
-/* The coupled rig of MODEL.md §7. */
-static int rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
-                   double *fd_out)
-{
-    const rig_params_t *r = &s->c->rig;
-    const design_t *d = s->d;
-    double x = (u[S_Y] - s->y0) - u[S_XA], xd = u[S_YD] - u[S_XAD];
-    double fd = 0.0, pw = 0.0;
-    du[S_PR] = du[S_PC] = 0.0;
-    switch (s->o->damper) {
-    case SIM_DAMPER_HYDRAULIC:
-        if (damper_rhs(s, u[S_PR], u[S_PC], x, xd, &du[S_PR], &du[S_PC], &fd, &pw))
-            return -1;
-        break;
-    case SIM_DAMPER_LOCKED:
-        fd = s->f_static + LOCK_STIFFNESS * x + s->lock_damping * xd;
-        break;
-    case SIM_DAMPER_NONE:
-        break;
-    }
-    double ftm = top_mount_force(&s->c->top_mount, d, u[S_Y], u[S_YD]);
-    double yacc = (-ftm - fd) / s->c->damper.moving_mass; /* m1 y'' = -F_tm - F_d */
-
-    double rdot, ref = command(s, t, &rdot);
-    double err = ref - u[S_XA], errd = rdot - u[S_XAD];
-    double dpab = u[S_PA] - u[S_PB];
-    double ctl = r->output_scale * (r->p_gain * err + r->i_gain * u[S_IE] + r->d_gain * errd +
-                                    r->ff_gain * rdot - r->dp_feedback * dpab); /* §7, D9 */
-    double sat = ctl > 1.0 ? 1.0 : ctl < -1.0 ? -1.0 : ctl;
-    double wv = 2.0 * M_PI * r->valve_frequency;
-    if (s->o->spool_blocked) {
-        du[S_XS] = du[S_XSD] = 0.0;
-    } else {
-        du[S_XS] = u[S_XSD];
-        du[S_XSD] = wv * wv * (sat - u[S_XS]) - 2.0 * r->valve_damping * wv * u[S_XSD];
-    }
-    double qa, qb;
-    rig_valve_flows(r, s->o->spool_blocked ? 0.0 : u[S_XS], u[S_PA], u[S_PB], &qa, &qb);
-    double a = r->piston_area;
-    double va = r->chamber_volume + a * u[S_XA], vb = r->chamber_volume - a * u[S_XA];
-    if (!(va > 0) || !(vb > 0))
-        return -1;
-    double leak = r->leak_coefficient * dpab;
-    du[S_PA] = r->bulk_modulus / va * (qa - a * u[S_XAD] - leak);
-    du[S_PB] = r->bulk_modulus / vb * (-qb + a * u[S_XAD] + leak);
-    du[S_XA] = u[S_XAD];
-    du[S_XAD] = (a * dpab - r->piston_friction * u[S_XAD] + fd) / r->piston_mass;
-    du[S_Y] = u[S_YD];
-    du[S_YD] = yacc;
-    du[S_IE] = err;
-    du[S_W] = fd * xd;
-    du[S_D] = pw;
-    if (rod_acc)
-        *rod_acc = yacc;
-    if (fd_out)
-        *fd_out = fd;
-    return 0;
-}
-
-static void dyno_stroke(const sim_ctx_t *s, double t, double *x, double *xd)
-{
-    double w = 2.0 * M_PI * s->o->dyno_frequency, a = s->o->dyno_amplitude;
-    *x = a * sin(w * t);
-    *xd = a * w * cos(w * t);
-    if (s->o->pulse_velocity != 0.0) {
-        /* a 5 ms half-sine velocity pulse at t = 10 ms: a violent rebound blow */
-        const double t0 = 0.01, tp = 0.005;
-        double vp = s->o->pulse_velocity;
-        if (t > t0 && t < t0 + tp) {
-            *xd += vp * sin(M_PI * (t - t0) / tp);
-            *x += vp * tp / M_PI * (1.0 - cos(M_PI * (t - t0) / tp));
-        } else if (t >= t0 + tp) {
-            *x += 2.0 * vp * tp / M_PI;
-        }
-    }
-}
-
-static int dyno_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *fd_out)
-{
-    double x, xd, fd, pw;
-    dyno_stroke(s, t, &x, &xd);
-    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &du[D_PR], &du[D_PC], &fd, &pw))
-        return -1;
-    du[D_W] = fd * xd;
-    du[D_D] = pw;
-    if (fd_out)
-        *fd_out = fd;
-    return 0;
-}
+/* Highest BDF order.  Orders 4 and 5 are not A(alpha)-stable near the imaginary
+ * axis, where the lightly damped rig and top-mount modes sit: CVODE then rejects
+ * more steps.  #19, 32 s record, rtol 1e-4: order 5 took 154.8 k steps, 220 k
+ * right-hand sides, 6781 error-test failures and 18.6 k LU set-ups; order 3
+ * 159.0 k steps, 208 k, 4561 and 15.6 k, about 10 % less time, eps_PSD
+ * 0.1376 vs 0.1373 (the rtol 1e-7 reference: bench_psd). */
+#define SIM_BDF_MAX_ORDER 3
 
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
 {
     sim_ctx_t *s = user;
     const double *u = N_VGetArrayPointer(y);
     double *du = N_VGetArrayPointer(ydot);
-    int rc =
-        s->o->mode == SIM_DYNO ? dyno_rhs(t, u, du, s, NULL) : rig_rhs(t, u, du, s, NULL, NULL);
-    sunindextype n = N_VGetLength(y);
-    for (sunindextype i = 0; !rc && i < n; i++)
+    int rc = sim_rhs(s, t, u, du);
+    for (int i = 0; !rc && i < s->n; i++)
         if (!isfinite(du[i]))
             rc = -1;
     if (rc) {
@@ -199,6 +59,17 @@ static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
         return 1; /* recoverable: CVODE retries with a smaller step */
     }
     return 0;
+}
+
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void *user, N_Vector t1,
+                  N_Vector t2, N_Vector t3)
+{
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    /* recoverable: CVODE retries with a smaller step */
+    return sim_jac(user, t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac)) ? 1 : 0;
 }
 
 static void cv_error_handler(int code, const char *module, const char *function, char *msg,
@@ -219,67 +90,63 @@ void simulate_default_options(const case_t *c, sim_mode_t mode, sim_options_t *o
     o->out_rate = c->excitation.sample_rate;
     o->t_record = c->excitation.transient;
     o->t_end = c->excitation.transient + c->excitation.record;
-    o->dyno_amplitude = 0.025;
+    o->dyno_amplitude = 25 * MM;
     o->dyno_frequency = 1.0;
+}
+
+/* The output arrays; work and dissipation come last (only with energy). */
+#define N_OUTPUTS 13
+static void output_arrays(sim_result_t *r, double **a[N_OUTPUTS])
+{
+    double **all[N_OUTPUTS] = {&r->t,          &r->command,  &r->actuator,      &r->extension,
+                               &r->velocity,   &r->rod_acc,  &r->act_acc,       &r->force,
+                               &r->p_rebound,  &r->oil_mass, &r->p_compression, &r->work,
+                               &r->dissipation};
+    memcpy(a, all, sizeof all);
 }
 
 void sim_result_free(sim_result_t *r)
 {
-    double **arrays[] = {&r->t,          &r->command,       &r->actuator, &r->extension,
-                         &r->velocity,   &r->rod_acc,       &r->act_acc,  &r->force,
-                         &r->p_rebound,  &r->p_compression, &r->oil_mass, &r->work,
-                         &r->dissipation};
-    for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) {
-        free(*arrays[i]);
-        *arrays[i] = NULL;
+    double **a[N_OUTPUTS];
+    output_arrays(r, a);
+    for (int i = 0; i < N_OUTPUTS; i++) {
+        free(*a[i]);
+        *a[i] = NULL;
     }
     r->n = 0;
 }
 
-static int alloc_outputs(sim_result_t *r, int n)
+static int alloc_outputs(sim_result_t *r, int n, bool energy)
 {
-    double **arrays[] = {&r->t,          &r->command,       &r->actuator, &r->extension,
-                         &r->velocity,   &r->rod_acc,       &r->act_acc,  &r->force,
-                         &r->p_rebound,  &r->p_compression, &r->oil_mass, &r->work,
-                         &r->dissipation};
-    for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++) {
-        *arrays[i] = calloc((size_t)n, sizeof(double));
-        if (!*arrays[i])
+    double **a[N_OUTPUTS];
+    output_arrays(r, a);
+    for (int i = 0; i < (energy ? N_OUTPUTS : N_OUTPUTS - 2); i++) {
+        *a[i] = calloc((size_t)n, sizeof(double));
+        if (!*a[i])
             return -1;
     }
     return 0;
 }
 
-static double oil_mass(const sim_ctx_t *s, double pr, double pc, double x)
-{
-    const damper_params_t *p = &s->c->damper;
-    double vr = p->rebound_volume - s->a_reb * x;
-    double vg = gas_volume(p, pc);
-    double vc = p->compression_volume + p->gas_volume + p->piston_area * x - vg;
-    return fluid_density(&s->c->fluid, pr) * vr + fluid_density(&s->c->fluid, pc) * vc;
-}
-
 /* Store one output sample from the state u at time t. */
 static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double *u)
 {
-    double du[S_RIG_N] = {0}, fd = 0, acc = 0; /* zeros if the state is not evaluable */
+    double du[S_RIG_N + E_N] = {0}, fd = 0, acc = 0; /* zeros if the state is not evaluable */
     r->t[k] = t;
     if (s->o->mode == SIM_DYNO) {
         double x, xd;
-        dyno_stroke(s, t, &x, &xd);
-        dyno_rhs(t, u, du, s, &fd);
+        sim_dyno_stroke(s, t, &x, &xd);
+        sim_dyno_rhs(t, u, du, s, &fd);
         r->command[k] = x;
         r->extension[k] = x;
         r->velocity[k] = xd;
         r->p_rebound[k] = u[D_PR];
         r->p_compression[k] = u[D_PC];
-        r->oil_mass[k] = oil_mass(s, u[D_PR], u[D_PC], x);
-        r->work[k] = u[D_W];
-        r->dissipation[k] = u[D_D];
+        r->oil_mass[k] = sim_oil_mass(s, u[D_PR], u[D_PC], x);
     } else {
-        rig_rhs(t, u, du, s, &acc, &fd); /* the force balance at this instant */
+        sim_rig_rhs(t, u, du, s, &acc, &fd); /* the force balance at this instant */
         double rdot;
-        r->command[k] = command(s, t, &rdot);
+        r->command[k] = sim_command(s, t, &rdot);
         r->actuator[k] = u[S_XA];
         r->extension[k] = (u[S_Y] - s->y0) - u[S_XA];
         r->velocity[k] = u[S_YD] - u[S_XAD];
@@ -287,34 +154,18 @@ static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double 
         r->act_acc[k] = du[S_XAD];
         r->p_rebound[k] = u[S_PR];
         r->p_compression[k] = u[S_PC];
-        r->oil_mass[k] = oil_mass(s, u[S_PR], u[S_PC], r->extension[k]);
-        r->work[k] = u[S_W];
-        r->dissipation[k] = u[S_D];
+        r->oil_mass[k] = sim_oil_mass(s, u[S_PR], u[S_PC], r->extension[k]);
+    }
+    if (s->iw >= 0) {
+        r->work[k] = u[s->iw + E_W];
+        r->dissipation[k] = u[s->iw + E_D];
     }
     r->force[k] = fd;
 }
 
-int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim_result_t *r,
-                 err_t *e)
+static int check_options(const case_t *c, const sim_options_t *o, err_t *e)
 {
-    int rc = SO_OK;
-    SUNContext ctx = NULL;
-    N_Vector y = NULL, atol = NULL;
-    SUNMatrix jac = NULL;
-    SUNLinearSolver ls = NULL;
-    void *mem = NULL;
-    sim_ctx_t s = {0};
-    memset(r, 0, sizeof *r);
-    s.c = c;
-    s.d = d;
-    s.o = o;
     const damper_params_t *dp = &c->damper;
-    const solver_params_t *sp = &c->solver;
-    s.a_reb = dp->piston_area - dp->rod_area;
-    s.f_static = o->damper == SIM_DAMPER_NONE ? 0.0 : damper_static_gas_force(dp, 0.0);
-    s.lock_damping = 0.4 * sqrt(LOCK_STIFFNESS * dp->moving_mass);
-    r->static_force = s.f_static;
-
     if (!(o->t_end > 0) || !(o->out_rate > 0) || o->t_record < 0 || o->t_record > o->t_end)
         return err_set(e, SO_ERR_INPUT,
                        "simulation: need t_end > 0, out_rate > 0 and "
@@ -323,128 +174,182 @@ int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim
         return err_set(e, SO_ERR_INPUT, "dyno: amplitude and frequency must be > 0");
     if (o->mode == SIM_DYNO) {
         /* the stroke must stay inside the damper: rebound chamber and gas volume */
-        double travel = fmin(dp->rebound_volume / s.a_reb, dp->gas_volume / dp->rod_area);
-        double stroke = o->dyno_amplitude + 2.0 * fabs(o->pulse_velocity) * 0.005 / M_PI;
+        double a_reb = dp->piston_area - dp->rod_area;
+        double travel = fmin(dp->rebound_volume / a_reb, dp->gas_volume / dp->rod_area);
+        double stroke = o->dyno_amplitude + 2.0 * fabs(o->pulse_velocity) * 5 * MS / M_PI;
         if (stroke >= 0.9 * travel)
             return err_set(e, SO_ERR_INPUT,
                            "dyno: stroke amplitude %.1f mm exceeds the damper's travel (%.1f mm "
                            "to the end of the rebound chamber or gas volume): lower the "
                            "amplitude or raise the frequency",
-                           stroke * 1e3, 0.9 * travel * 1e3);
+                           stroke / MM, 0.9 * travel / MM);
     }
     if (o->mode == SIM_RIG && !o->excitation && !o->command_fn && !o->initial_actuator_velocity)
         return err_set(e, SO_ERR_INPUT, "rig simulation without a command");
+    return SO_OK;
+}
 
-    if ((rc = valve_net_create(c, d, &s.net, e)))
-        goto cleanup;
-    if (!o->direct_valves) {
-        /* table range: well past the largest drop a 5 m/s stroke produces */
-        if ((rc = valve_lut_create(s.net, sp->lut_points, 400e5, &s.lut, e)))
-            goto cleanup;
-    }
-    if (o->mode == SIM_RIG && o->damper != SIM_DAMPER_NONE) {
-        if ((rc = top_mount_deflection(&c->top_mount, d, -s.f_static, &s.y0, e)))
-            goto cleanup;
-    }
+/* The model's side of a run: valve network, look-up table, static deflection. */
+static int ctx_init(sim_ctx_t *s, const case_t *c, const design_t *d, const sim_options_t *o,
+                    err_t *e)
+{
+    const damper_params_t *dp = &c->damper;
+    int rc;
+    memset(s, 0, sizeof *s);
+    s->c = c;
+    s->d = d;
+    s->o = o;
+    s->a_reb = dp->piston_area - dp->rod_area;
+    s->f_static = o->damper == SIM_DAMPER_NONE ? 0.0 : damper_static_gas_force(dp, 0.0);
+    s->lock_damping = 0.4 * sqrt(LOCK_STIFFNESS * dp->moving_mass);
+    int base = o->mode == SIM_DYNO ? S_DYNO_N : S_RIG_N;
+    s->n = o->energy ? base + E_N : base;
+    s->iw = o->energy ? base : -1;
+    if ((rc = valve_net_create(c, d, &s->net, e)))
+        return rc;
+    if (!o->direct_valves &&
+        (rc = valve_lut_create(s->net, c->solver.lut_points, VALVE_LUT_DP_MAX, &s->lut, e)))
+        return rc;
+    if (o->mode == SIM_RIG && o->damper != SIM_DAMPER_NONE)
+        return top_mount_deflection(&c->top_mount, d, -s->f_static, &s->y0, e);
+    return SO_OK;
+}
 
-    int n = o->mode == SIM_DYNO ? S_DYNO_N : S_RIG_N;
-    if (SUNContext_Create(NULL, &ctx)) {
-        rc = err_set(e, SO_ERR_RUN, "SUNContext_Create failed");
-        goto cleanup;
-    }
-    y = N_VNew_Serial(n, ctx);
-    atol = N_VNew_Serial(n, ctx);
-    if (!y || !atol) {
-        rc = err_set(e, SO_ERR_RUN, "out of memory");
-        goto cleanup;
-    }
-    double *u = N_VGetArrayPointer(y), *at = N_VGetArrayPointer(atol);
-    if (o->mode == SIM_DYNO) {
+/* Initial state and absolute tolerances. */
+static void initial_state(const sim_ctx_t *s, double *u, double *at)
+{
+    const case_t *c = s->c;
+    const damper_params_t *dp = &c->damper;
+    const solver_params_t *sp = &c->solver;
+    if (s->o->mode == SIM_DYNO) {
         u[D_PR] = u[D_PC] = dp->gas_pressure;
-        u[D_W] = u[D_D] = 0.0;
         at[D_PR] = at[D_PC] = sp->atol_pressure;
-        at[D_W] = at[D_D] = 1e-6;
     } else {
         const rig_params_t *rg = &c->rig;
         /* start at equilibrium: the actuator carries -F_d, the spool is at null with
          * the controller integral preset to hold it there (§7) */
-        double dpab = -s.f_static / rg->piston_area;
+        double dpab = -s->f_static / rg->piston_area;
         double pm = 0.5 * (rg->supply_pressure + rg->tank_pressure);
         u[S_PR] = u[S_PC] = dp->gas_pressure;
-        u[S_Y] = s.y0;
+        u[S_Y] = s->y0;
         u[S_YD] = 0.0;
         u[S_XA] = 0.0;
-        u[S_XAD] = o->initial_actuator_velocity;
+        u[S_XAD] = s->o->initial_actuator_velocity;
         u[S_PA] = pm + 0.5 * dpab;
         u[S_PB] = pm - 0.5 * dpab;
         u[S_XS] = u[S_XSD] = 0.0;
         u[S_IE] = rg->i_gain > 0 ? rg->dp_feedback * dpab / rg->i_gain : 0.0;
-        u[S_W] = u[S_D] = 0.0;
-        if (o->damper == SIM_DAMPER_LOCKED)
-            u[S_YD] = o->initial_actuator_velocity; /* m1 moves with the locked damper */
+        if (s->o->damper == SIM_DAMPER_LOCKED)
+            u[S_YD] = s->o->initial_actuator_velocity; /* m1 moves with the locked damper */
         at[S_PR] = at[S_PC] = at[S_PA] = at[S_PB] = sp->atol_pressure;
         at[S_Y] = at[S_XA] = sp->atol_position;
         at[S_YD] = at[S_XAD] = sp->atol_velocity;
-        at[S_XS] = 1e-7;
-        at[S_XSD] = 1e-4;
-        at[S_IE] = sp->atol_position * 1e-2;
-        at[S_W] = at[S_D] = 1e-6;
+        at[S_XS] = ATOL_SPOOL;
+        at[S_XSD] = ATOL_SPOOL_RATE;
+        at[S_IE] = sp->atol_position * ATOL_IE_PER_POS;
     }
+    if (s->iw >= 0) {
+        u[s->iw + E_W] = u[s->iw + E_D] = 0.0;
+        at[s->iw + E_W] = at[s->iw + E_D] = ATOL_ENERGY;
+    }
+}
 
-    mem = CVodeCreate(CV_BDF, ctx);
-    if (!mem || CVodeInit(mem, cv_rhs, 0.0, y) != CV_SUCCESS ||
-        CVodeSVtolerances(mem, sp->rtol, atol) != CV_SUCCESS) {
-        rc = err_set(e, SO_ERR_RUN, "CVODE set-up failed");
-        goto cleanup;
-    }
-    CVodeSetErrHandlerFn(mem, cv_error_handler, r);
-    CVodeSetUserData(mem, &s);
-    CVodeSetMaxNumSteps(mem, sp->max_steps);
-    if (sp->max_step > 0)
-        CVodeSetMaxStep(mem, sp->max_step);
-    /* Dense direct solver with CVODE's difference-quotient Jacobian: with at most
-     * 13 states a DQ Jacobian costs 13 right-hand sides and is needed only when
-     * Newton stalls, while an analytic one would have to differentiate the
-     * valve table, the emulsion law and the saturating controller. */
-    jac = SUNDenseMatrix(n, n, ctx);
-    ls = SUNLinSol_Dense(y, jac, ctx);
-    if (!jac || !ls || CVodeSetLinearSolver(mem, ls, jac) != CV_SUCCESS) {
-        rc = err_set(e, SO_ERR_RUN, "CVODE linear solver set-up failed");
-        goto cleanup;
-    }
+/* A run's solver objects; freed by run_close whatever was created. */
+typedef struct {
+    sim_ctx_t s;
+    SUNContext ctx;
+    N_Vector y, atol;
+    SUNMatrix jac;
+    SUNLinearSolver ls;
+    void *mem;
+} sim_run_t;
 
-    double dt = 1.0 / o->out_rate;
-    int first = (int)ceil(o->t_record / dt - 1e-9);
-    int last = (int)floor(o->t_end / dt + 1e-9);
-    int nout = last - first + 1;
-    if (nout < 1 || alloc_outputs(r, nout)) {
-        rc = err_set(e, SO_ERR_RUN, "out of memory for %d output samples", nout);
-        goto cleanup;
+/* SUNDIALS examples' check_flag: a negative return is a failure. */
+static int check_flag(int flag, const char *call, err_t *e)
+{
+    return flag < 0 ? err_set(e, SO_ERR_RUN, "CVODE set-up: %s failed (flag %d)", call, flag)
+                    : SO_OK;
+}
+
+/* CVODE: BDF, Newton, dense direct solver with the analytic Jacobian (when the
+ * valves come from the table, whose derivative is exact: with direct_valves the
+ * network has no derivative and CVODE's difference quotients stand in). */
+static int cvode_setup(sim_run_t *run, sim_result_t *r, err_t *e)
+{
+    const solver_params_t *sp = &run->s.c->solver;
+    int rc;
+    if (!(run->mem = CVodeCreate(CV_BDF, run->ctx)))
+        return err_set(e, SO_ERR_RUN, "CVodeCreate failed");
+    void *mem = run->mem;
+    if ((rc = check_flag(CVodeInit(mem, cv_rhs, 0.0, run->y), "CVodeInit", e)) ||
+        (rc = check_flag(CVodeSVtolerances(mem, sp->rtol, run->atol), "CVodeSVtolerances", e)) ||
+        (rc = check_flag(CVodeSetErrHandlerFn(mem, cv_error_handler, r), "CVodeSetErrHandlerFn",
+                         e)) ||
+        (rc = check_flag(CVodeSetUserData(mem, &run->s), "CVodeSetUserData", e)) ||
+        (rc = check_flag(CVodeSetMaxNumSteps(mem, sp->max_steps), "CVodeSetMaxNumSteps", e)) ||
+        (rc = check_flag(CVodeSetMaxOrd(mem, SIM_BDF_MAX_ORDER), "CVodeSetMaxOrd", e)))
+        return rc;
+    if (sp->max_step > 0 &&
+        (rc = check_flag(CVodeSetMaxStep(mem, sp->max_step), "CVodeSetMaxStep", e)))
+        return rc;
+    if (run->s.o->stock_kernels) {
+        run->jac = SUNDenseMatrix(run->s.n, run->s.n, run->ctx);
+        run->ls = run->jac ? SUNLinSol_Dense(run->y, run->jac, run->ctx) : NULL;
+    } else {
+        run->jac = cvk_dense_matrix(run->s.n, run->ctx);
+        run->ls = run->jac ? cvk_dense_solver(run->s.n, run->ctx) : NULL;
     }
-    clock_t c0 = clock();
-    double t = 0.0;
-    int k = 0;
-    if (first == 0)
-        record(&s, r, k++, 0.0, u);
-    for (int i = first > 0 ? first : 1; i <= last; i++) {
-        double tout = i * dt;
-        int flag = CVode(mem, tout, y, &t, CV_NORMAL);
-        if (flag < 0) {
-            char *name = CVodeGetReturnFlagName(flag);
-            char detail[400];
-            snprintf(detail, sizeof detail, "%.399s", r->message[0] ? r->message : s.rhs_error);
-            snprintf(r->message, sizeof r->message, "%s: %s", name ? name : "CV_FAILURE", detail);
-            free(name);
-            r->cvode_flag = flag;
-            rc = err_set(e, SO_ERR_RUN, "CVODE failed at t = %.6g s: %s", t, r->message);
-            break;
-        }
-        u = N_VGetArrayPointer(y);
-        record(&s, r, k++, tout, u);
-    }
-    r->n = k;
-    r->stats.wall = (double)(clock() - c0) / CLOCKS_PER_SEC;
-    r->stats.simulated = t;
+    if (!run->ls)
+        return err_set(e, SO_ERR_RUN, "CVODE dense linear solver: out of memory");
+    if ((rc = check_flag(CVodeSetLinearSolver(mem, run->ls, run->jac), "CVodeSetLinearSolver", e)))
+        return rc;
+    if (run->s.lut && (rc = check_flag(CVodeSetJacFn(mem, cv_jac), "CVodeSetJacFn", e)))
+        return rc;
+    return SO_OK;
+}
+
+static void run_close(sim_run_t *run)
+{
+    if (run->mem)
+        CVodeFree(&run->mem);
+    if (run->ls)
+        SUNLinSolFree(run->ls);
+    if (run->jac)
+        SUNMatDestroy(run->jac);
+    if (run->y)
+        N_VDestroy(run->y);
+    if (run->atol)
+        N_VDestroy(run->atol);
+    if (run->ctx)
+        SUNContext_Free(&run->ctx);
+    valve_lut_free(run->s.lut);
+    valve_net_free(run->s.net);
+}
+
+/* Everything up to the first step; on failure the caller still calls run_close. */
+static int run_open(sim_run_t *run, const case_t *c, const design_t *d, const sim_options_t *o,
+                    sim_result_t *r, err_t *e)
+{
+    int rc;
+    memset(run, 0, sizeof *run);
+    if ((rc = check_options(c, o, e)) || (rc = ctx_init(&run->s, c, d, o, e)))
+        return rc;
+    r->static_force = run->s.f_static;
+    if (SUNContext_Create(NULL, &run->ctx))
+        return err_set(e, SO_ERR_RUN, "SUNContext_Create failed");
+    run->y = N_VNew_Serial(run->s.n, run->ctx);
+    run->atol = N_VNew_Serial(run->s.n, run->ctx);
+    if (!run->y || !run->atol)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    initial_state(&run->s, N_VGetArrayPointer(run->y), N_VGetArrayPointer(run->atol));
+    if (!o->stock_kernels)
+        cvk_vector_ops(run->y); /* before CVodeInit: CVODE's clones inherit the table */
+    return cvode_setup(run, r, e);
+}
+
+static void collect_stats(void *mem, sim_result_t *r)
+{
+    /* counters only: they cannot fail on a valid CVODE memory */
     CVodeGetNumSteps(mem, &r->stats.steps);
     CVodeGetNumRhsEvals(mem, &r->stats.rhs_evals);
     CVodeGetNumLinRhsEvals(mem, &r->stats.lin_rhs_evals);
@@ -452,22 +357,90 @@ int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim
     CVodeGetNumErrTestFails(mem, &r->stats.err_test_fails);
     CVodeGetNumNonlinSolvConvFails(mem, &r->stats.conv_fails);
     CVodeGetNumLinSolvSetups(mem, &r->stats.lin_setups);
-cleanup:
-    if (mem)
-        CVodeFree(&mem);
-    if (ls)
-        SUNLinSolFree(ls);
-    if (jac)
-        SUNMatDestroy(jac);
-    if (y)
-        N_VDestroy(y);
-    if (atol)
-        N_VDestroy(atol);
-    if (ctx)
-        SUNContext_Free(&ctx);
-    valve_lut_free(s.lut);
-    valve_net_free(s.net);
+}
+
+/* Integrate from 0 to o->t_end, storing samples from o->t_record on. */
+static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
+{
+    const sim_options_t *o = run->s.o;
+    double dt = 1.0 / o->out_rate;
+    int first = (int)ceil(o->t_record / dt - 1e-9);
+    int last = (int)floor(o->t_end / dt + 1e-9);
+    int nout = last - first + 1, rc = SO_OK, k = 0;
+    if (nout < 1 || alloc_outputs(r, nout, o->energy))
+        return err_set(e, SO_ERR_RUN, "out of memory for %d output samples", nout);
+    clock_t c0 = clock();
+    double t = 0.0;
+    if (first == 0)
+        record(&run->s, r, k++, 0.0, N_VGetArrayPointer(run->y));
+    for (int i = first > 0 ? first : 1; i <= last; i++) {
+        double tout = i * dt;
+        int flag = CVode(run->mem, tout, run->y, &t, CV_NORMAL);
+        if (flag < 0) {
+            char *name = CVodeGetReturnFlagName(flag);
+            char detail[400];
+            snprintf(detail, sizeof detail, "%.399s",
+                     r->message[0] ? r->message : run->s.rhs_error);
+            snprintf(r->message, sizeof r->message, "%s: %s", name ? name : "CV_FAILURE", detail);
+            free(name);
+            r->cvode_flag = flag;
+            rc = err_set(e, SO_ERR_RUN, "CVODE failed at t = %.6g s: %s", t, r->message);
+            break;
+        }
+        record(&run->s, r, k++, tout, N_VGetArrayPointer(run->y));
+    }
+    r->n = k;
+    r->stats.wall = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    r->stats.simulated = t;
+    collect_stats(run->mem, r);
+    return rc;
+}
+
+int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim_result_t *r,
+                 err_t *e)
+{
+    sim_run_t run;
+    memset(r, 0, sizeof *r);
+    int rc = run_open(&run, c, d, o, r, e);
+    if (!rc)
+        rc = integrate(&run, r, e);
+    run_close(&run);
     if (rc == SO_OK && r->cvode_flag == 0)
         r->message[0] = '\0';
+    return rc;
+}
+
+int simulate_jacobian_check(const case_t *c, const design_t *d, const sim_options_t *o,
+                            double t_stop, int *n, double *u, double *jac, double *jac_fd, err_t *e)
+{
+    sim_run_t run;
+    sim_result_t r = {0};
+    int rc = run_open(&run, c, d, o, &r, e);
+    double t = 0.0;
+    if (!rc && t_stop > 0 && CVode(run.mem, t_stop, run.y, &t, CV_NORMAL) < 0)
+        rc = err_set(e, SO_ERR_RUN, "CVODE failed before t = %g s: %s", t_stop, r.message);
+    if (!rc) {
+        sim_ctx_t *s = &run.s;
+        *n = s->n;
+        memcpy(u, N_VGetArrayPointer(run.y), sizeof(double) * (size_t)s->n);
+        if (sim_jac(s, t, u, jac))
+            rc = err_set(e, SO_ERR_RUN, "Jacobian not evaluable at t = %g s", t);
+        /* central differences, step relative to each state's tolerance scale */
+        const double *at = N_VGetArrayPointer(run.atol);
+        double up[SIM_MAX_STATES], fp[SIM_MAX_STATES], fm[SIM_MAX_STATES];
+        for (int j = 0; !rc && j < s->n; j++) {
+            double h = 1e-6 * fmax(fabs(u[j]), 1e3 * at[j]);
+            memcpy(up, u, sizeof(double) * (size_t)s->n);
+            up[j] = u[j] + h;
+            int bad = sim_rhs(s, t, up, fp);
+            up[j] = u[j] - h;
+            bad |= sim_rhs(s, t, up, fm);
+            if (bad)
+                rc = err_set(e, SO_ERR_RUN, "right-hand side not evaluable near the state");
+            for (int i = 0; !rc && i < s->n; i++)
+                jac_fd[(size_t)j * (size_t)s->n + (size_t)i] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    run_close(&run);
     return rc;
 }

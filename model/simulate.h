@@ -1,6 +1,6 @@
 /* simulate — the dynamic damper, alone on a sinusoidal dyno or coupled to the
  * servo-hydraulic rig and top mount, integrated with SUNDIALS CVODE (BDF,
- * Newton, dense direct linear solver).  MODEL.md §3, §4, §7.
+ * Newton, dense direct linear solver, analytic Jacobian).  MODEL.md §3, §4, §7.
  *
  * Every run owns its SUNContext, solver memory, valve network and look-up
  * table, so runs on different threads never share mutable state.  A solver
@@ -44,7 +44,11 @@ typedef struct {
     double dyno_frequency;            /* Hz */
     double initial_actuator_velocity; /* rig: x_a'(0), m/s (free-vibration tests) */
     double pulse_velocity; /* dyno: add a rebound pulse of this peak speed (m/s), 0 = none */
-    bool direct_valves;    /* evaluate the valve network directly, not by look-up table */
+    bool direct_valves;    /* evaluate the valve network directly, not by look-up table
+                              (then CVODE's difference-quotient Jacobian) */
+    bool energy;           /* also integrate W and D (sim_result_t.work, .dissipation) */
+    bool stock_kernels;    /* SUNDIALS' own vector, dense-matrix and dense-solver kernels
+                              instead of cvode_kernels' (same bits, slower: for tests) */
 } sim_options_t;
 
 /* Defaults for a mode: the case's excitation timing and output rate. */
@@ -68,8 +72,8 @@ typedef struct {
     double *force;                     /* damper force F_d, N (tension positive, not compensated) */
     double *p_rebound, *p_compression; /* Pa absolute */
     double *oil_mass;                  /* rho(p_r) V_r + rho(p_c) V_c, kg */
-    double *work;                      /* int F_d x' dt, J */
-    double *dissipation;               /* int (dp Q + friction x') dt, J */
+    double *work;                      /* int F_d x' dt, J (NULL unless options.energy) */
+    double *dissipation;               /* int (dp Q + friction x') dt, J (likewise) */
     double static_force;               /* F_d at rest (the static gas force), N */
     sim_stats_t stats;
     int cvode_flag;    /* 0, or CVODE's failure flag */
@@ -79,5 +83,13 @@ typedef struct {
 int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim_result_t *r,
                  err_t *e);
 void sim_result_free(sim_result_t *r);
+
+/* For tests: integrate to t_stop, then fill u with the state reached (*n states),
+ * jac with the analytic Jacobian df/du the solver uses and jac_fd with its
+ * central-difference estimate (both column-major n x n, n <= SIM_MAX_STATES). */
+#define SIM_MAX_STATES 13
+int simulate_jacobian_check(const case_t *c, const design_t *d, const sim_options_t *o,
+                            double t_stop, int *n, double *u, double *jac, double *jac_fd,
+                            err_t *e);
 
 #endif

@@ -277,11 +277,17 @@ double valve_lut_flow(const valve_lut_t *l, double dp, double *dqdp)
     direction_t k = dp >= 0.0 ? DIR_REBOUND : DIR_COMPRESSION;
     double x = fabs(dp), q, dq;
     if (x <= l->dp_max) {
-        /* gsl_interp_eval_e: no error handler on the hot path, x is in range */
-        gsl_interp_eval_e(l->interp[k], l->dp, l->q[k], x, NULL, &q);
+        /* The grid is dp_i = dp_max (i/(n-1))^2, so the interval of x is known
+         * without a search: handed to GSL as a local accelerator's cache, it
+         * skips the bisection (gsl_interp_accel_find checks the hint and
+         * searches only when it is wrong).  gsl_interp_eval_e: no error
+         * handler on the hot path, x is in range. */
+        size_t i = (size_t)(sqrt(x / l->dp_max) * (l->n - 1));
+        gsl_interp_accel acc = {i < (size_t)l->n - 1 ? i : (size_t)l->n - 2, 0, 0};
+        gsl_interp_eval_e(l->interp[k], l->dp, l->q[k], x, &acc, &q);
         dq = 0.0;
         if (dqdp)
-            gsl_interp_eval_deriv_e(l->interp[k], l->dp, l->q[k], x, NULL, &dq);
+            gsl_interp_eval_deriv_e(l->interp[k], l->dp, l->q[k], x, &acc, &dq);
     } else {
         /* beyond the table: turbulent sqrt law on the valve part, linear leak */
         double qv = l->q[k][l->n - 1] - l->leak_coeff * l->dp_max;

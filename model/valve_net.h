@@ -12,6 +12,7 @@
 #define SHOCKOPT_VALVE_NET_H
 
 #include "case.h"
+#include "units.h"
 #include "valve_stack.h"
 
 typedef struct {
@@ -60,6 +61,10 @@ int valve_net_dp_for_flow(valve_net_t *n, double q, valve_net_state_t *st, err_t
  * dp_max with the turbulent sqrt law.  Read-only after creation: safe to share
  * between threads. */
 typedef struct valve_lut valve_lut_t;
+
+/* Table range of the rig simulation: well past the largest drop a 5 m/s stroke
+ * produces (beyond it the sqrt law takes over). */
+#define VALVE_LUT_DP_MAX (400 * BAR)
 
 int valve_lut_create(valve_net_t *n, int points, double dp_max, valve_lut_t **out, err_t *e);
 void valve_lut_free(valve_lut_t *l);

@@ -51,6 +51,7 @@ static sim_result_t dyno(const case_t *c, const design_t *d, double amp, double 
     o.t_end = cycles / freq;
     o.t_record = 0.0;
     o.out_rate = rate_per_cycle * freq;
+    o.energy = true; /* energy_balance reads W and D */
     sim_result_t r;
     err_t e = {0};
     if (simulate_run(c, d, &o, &r, &e) != SO_OK)

@@ -1,0 +1,37 @@
+/* cvode_kernels — compiled replacements for the small-vector and small dense
+ * matrix kernels CVODE calls through SUNDIALS' operation tables.
+ *
+ * Why hand-written (issue 9): the installed SUNDIALS 6.4.1 is built without
+ * optimization (its kernels keep every variable on the stack: see
+ * `objdump -d libsundials_cvode.so`, N_VWSqrSumLocal_Serial), and on an
+ * 11-state system CVODE's time is these calls, not arithmetic.  perf on a
+ * 32 s rig simulation of #19: dense LU solve 15 %, LU factorization 3 %,
+ * matrix copy/scale 2 %, vector operations about 25 %.  The replacements do
+ * the same arithmetic in the same order as the serial vector and the dense
+ * matrix/solver (no FMA contraction on the baseline target), so results stay
+ * bit-identical to the stock kernels: what changes is the compiler's work.
+ *
+ * Use: cvk_vector_ops on the state vector before CVodeInit (CVODE's clones
+ * inherit the table), cvk_dense_matrix for the Jacobian, cvk_dense_solver for
+ * the linear solver (a SUNLinearSolver of type DIRECT built through
+ * SUNLinSolNewEmpty, i.e. SUNDIALS' own custom-solver API). */
+#ifndef SHOCKOPT_CVODE_KERNELS_H
+#define SHOCKOPT_CVODE_KERNELS_H
+
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
+
+/* Install the compiled operations in a serial vector's table. */
+void cvk_vector_ops(N_Vector v);
+
+/* An n x n SUNDIALS dense matrix (SUNDenseMatrix layout, so CVODE's
+ * difference-quotient Jacobian still works) with compiled zero, copy, scale-add
+ * and clone; NULL when out of memory. */
+SUNMatrix cvk_dense_matrix(sunindextype n, SUNContext ctx);
+
+/* LU with partial pivoting of a dense matrix, and its solve; NULL when out of
+ * memory. */
+SUNLinearSolver cvk_dense_solver(sunindextype n, SUNContext ctx);
+
+#endif

@@ -1,0 +1,59 @@
+/* sim_model — the state, right-hand side and analytic Jacobian of the dyno and
+ * rig ODEs (MODEL.md §3, §4, §7).  Internal to simulate.c (and its tests
+ * through simulate_jacobian_check); no solver in here. */
+#ifndef SHOCKOPT_SIM_MODEL_H
+#define SHOCKOPT_SIM_MODEL_H
+
+#include <stdbool.h>
+
+#include "simulate.h"
+#include "valve_net.h"
+
+/* State layout.  Rig: damper pressures, top-mount deflection and rate, actuator
+ * position and rate, chamber pressures, spool and rate, error integral.  Dyno:
+ * the damper pressures.  With sim_options_t.energy the two energy integrals
+ * W = int F_d x' dt and D = int (dp Q + friction x') dt follow. */
+enum { S_PR, S_PC, S_Y, S_YD, S_XA, S_XAD, S_PA, S_PB, S_XS, S_XSD, S_IE, S_RIG_N };
+enum { D_PR, D_PC, S_DYNO_N };
+enum { E_W, E_D, E_N }; /* offsets of the energy integrals after the base state */
+
+/* Stiff link standing in for a locked damper: 4 kHz against m1, damping 0.2. */
+#define LOCK_STIFFNESS 1e9
+typedef struct {
+    const case_t *c;
+    const design_t *d;
+    const sim_options_t *o;
+    valve_net_t *net;
+    valve_lut_t *lut;
+    int n;  /* states */
+    int iw; /* index of W (D follows), -1 without energy integrals */
+    double a_reb;
+    double y0;       /* static top-mount deflection */
+    double f_static; /* F_d at rest */
+    double lock_damping;
+    bool cmd_valid; /* the last command evaluated: r(cmd_t), r'(cmd_t) */
+    double cmd_t, cmd_r, cmd_rdot;
+    char rhs_error[160];
+} sim_ctx_t;
+
+/* du = f(t, u); -1 if the state is not evaluable (pressure or volume <= 0). */
+int sim_rhs(sim_ctx_t *s, double t, const double *u, double *du);
+
+/* df/du at (t, u), column-major n x n (SUNDIALS' dense layout). */
+int sim_jac(sim_ctx_t *s, double t, const double *u, double *jac);
+
+/* The rig's right-hand side, also giving the rod acceleration and F_d. */
+int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
+                double *fd_out);
+
+/* The dyno's, also giving F_d; the imposed stroke x(t), x'(t). */
+int sim_dyno_rhs(double t, const double *u, double *du, const sim_ctx_t *s, double *fd_out);
+void sim_dyno_stroke(const sim_ctx_t *s, double t, double *x, double *xd);
+
+/* The position command r(t), r'(t) (the last value cached in s). */
+double sim_command(sim_ctx_t *s, double t, double *rdot);
+
+/* Oil mass rho(p_r) V_r + rho(p_c) V_c at extension x, kg. */
+double sim_oil_mass(const sim_ctx_t *s, double pr, double pc, double x);
+
+#endif

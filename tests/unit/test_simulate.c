@@ -1,0 +1,157 @@
+/* The rig simulation's numerics (issue 9): the analytic Jacobian against
+ * central differences, the compiled CVODE kernels against SUNDIALS' own, and
+ * the energy integrals as an option. */
+#include "test_util.h"
+
+#include <string.h>
+
+#include "case_io.h"
+#include "simulate.h"
+#include "vibration.h"
+
+static case_t base;
+
+static int load(void **state)
+{
+    (void)state;
+    return case_io_load_default(&base, NULL) == SO_OK ? 0 : -1;
+}
+
+static design_t named(const char *name)
+{
+    int k = case_find_design(&base, name);
+    assert_true(k >= 0);
+    design_t d;
+    assert_int_equal(case_design_from_levels(&base, base.design[k].level, &d, NULL), SO_OK);
+    return d;
+}
+
+/* Every entry of the analytic Jacobian within 1e-4 of its central difference,
+ * relative to the entry, or to a 1e-8 share of its row's largest term
+ * |df_i/du_k u_k| scaled back by |u_j| (entries that are round-off zeros). */
+static void check_jacobian(const sim_options_t *o, double t_stop, const char *what)
+{
+    design_t d = named("19");
+    int n = 0;
+    double u[SIM_MAX_STATES], jac[SIM_MAX_STATES * SIM_MAX_STATES],
+        fd[SIM_MAX_STATES * SIM_MAX_STATES];
+    err_t e = {0};
+    if (simulate_jacobian_check(&base, &d, o, t_stop, &n, u, jac, fd, &e) != SO_OK)
+        fail_msg("%s: %s", what, e.msg);
+    int nonzero = 0;
+    for (int i = 0; i < n; i++) {
+        double row = 0;
+        for (int j = 0; j < n; j++)
+            row = fmax(row, fabs(fd[j * n + i]) * fmax(fabs(u[j]), 1e-9));
+        for (int j = 0; j < n; j++) {
+            double a = jac[j * n + i], b = fd[j * n + i];
+            double tol = 1e-4 * fabs(b) + 1e-8 * row / fmax(fabs(u[j]), 1e-9);
+            if (!(fabs(a - b) <= tol))
+                fail_msg("%s, t = %g s: d f%d / d u%d analytic %.9g, central difference %.9g", what,
+                         t_stop, i, j, a, b);
+            nonzero += a != 0.0;
+        }
+    }
+    assert_true(nonzero >= n); /* not a trivially empty matrix */
+}
+
+static void jacobian_matches_central_differences(void **state)
+{
+    (void)state;
+    vibration_t *v = NULL;
+    assert_int_equal(vibration_create(&base, false, &v, NULL), SO_OK);
+    const sim_damper_t dampers[] = {SIM_DAMPER_HYDRAULIC, SIM_DAMPER_LOCKED, SIM_DAMPER_NONE};
+    const char *names[] = {"rig, hydraulic damper", "rig, locked damper", "rig, no damper"};
+    const double times[] = {0.3, 0.61, 0.9, 1.37}; /* during and after the fade-in */
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 4; i++) {
+            sim_options_t o;
+            simulate_default_options(&base, SIM_RIG, &o);
+            o.excitation = vibration_excitation(v);
+            o.damper = dampers[k];
+            o.energy = i % 2 == 0; /* with and without the energy integrals */
+            check_jacobian(&o, times[i], names[k]);
+        }
+    for (int i = 0; i < 4; i++) {
+        sim_options_t o;
+        simulate_default_options(&base, SIM_DYNO, &o);
+        o.dyno_amplitude = 0.03;
+        o.dyno_frequency = 8.0; /* 1.5 m/s peak: valves wide open */
+        o.energy = true;
+        check_jacobian(&o, 0.1 * times[i], "dyno");
+    }
+    vibration_free(v);
+}
+
+static sim_result_t rig_run(const case_t *c, const vibration_t *v, bool stock, bool energy)
+{
+    design_t d = named("19");
+    sim_options_t o;
+    simulate_default_options(c, SIM_RIG, &o);
+    o.excitation = vibration_excitation(v);
+    o.stock_kernels = stock;
+    o.energy = energy;
+    sim_result_t r;
+    err_t e = {0};
+    if (simulate_run(c, &d, &o, &r, &e) != SO_OK)
+        fail_msg("%s", e.msg);
+    return r;
+}
+
+/* The compiled kernels do the stock kernels' arithmetic: the same bits. */
+static void kernels_bit_identical_to_sundials(void **state)
+{
+    (void)state;
+    case_t c = base;
+    c.excitation.record = 1.0;
+    vibration_t *v = NULL;
+    assert_int_equal(vibration_create(&c, false, &v, NULL), SO_OK);
+    sim_result_t a = rig_run(&c, v, false, false), b = rig_run(&c, v, true, false);
+    assert_int_equal(a.n, b.n);
+    assert_true(a.n > 4000);
+    assert_memory_equal(a.rod_acc, b.rod_acc, sizeof(double) * (size_t)a.n);
+    assert_memory_equal(a.p_rebound, b.p_rebound, sizeof(double) * (size_t)a.n);
+    assert_int_equal(a.stats.steps, b.stats.steps);
+    assert_int_equal(a.stats.lin_setups, b.stats.lin_setups);
+    sim_result_free(&a);
+    sim_result_free(&b);
+    vibration_free(v);
+}
+
+/* W and D are states only when asked for; the motion is the same either way
+ * (to the solver's tolerance: the two extra states enter its error norm). */
+static void energy_integrals_optional(void **state)
+{
+    (void)state;
+    case_t c = base;
+    c.excitation.record = 1.0;
+    vibration_t *v = NULL;
+    assert_int_equal(vibration_create(&c, false, &v, NULL), SO_OK);
+    sim_result_t a = rig_run(&c, v, false, false), b = rig_run(&c, v, false, true);
+    assert_null(a.work);
+    assert_null(a.dissipation);
+    assert_non_null(b.work);
+    assert_int_equal(a.n, b.n);
+    double da = 0, ra = 0;
+    for (int i = 0; i < a.n; i++) {
+        da += (a.rod_acc[i] - b.rod_acc[i]) * (a.rod_acc[i] - b.rod_acc[i]);
+        ra += b.rod_acc[i] * b.rod_acc[i];
+    }
+    print_message("rod acceleration, rms difference with / without W, D: %.3g of rms\n",
+                  sqrt(da / ra));
+    assert_true(sqrt(da / ra) < 0.02);
+    assert_true(b.work[b.n - 1] != 0.0 && b.dissipation[b.n - 1] > 0.0);
+    sim_result_free(&a);
+    sim_result_free(&b);
+    vibration_free(v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(jacobian_matches_central_differences),
+        cmocka_unit_test(kernels_bit_identical_to_sundials),
+        cmocka_unit_test(energy_integrals_optional),
+    };
+    return cmocka_run_group_tests(tests, load, NULL);
+}
