@@ -148,6 +148,7 @@ int main(int argc, char **argv)
         nsga2_free(s);
     }
     printf("speed-up 1 -> 2 threads: %.2f\n", t_run[0] / t_run[1]);
+    damper_problem_free(&dp);
     free(fx);
     free(ff);
     free(fg);

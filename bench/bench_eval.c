@@ -1,14 +1,16 @@
 /* bench_eval — time one design's quasi-static evaluation (12 band forces, 6
  * stresses, fatigue life, eps_DF, eps_S, constraints), median over runs.
  * Baseline in the same run: the evaluation with the damper (valve network,
- * GSL workspaces) built once and reused, so the ratio shows the set-up cost.
- * Not a test: run on demand, e.g. build/bench/bench_eval [runs]. */
+ * GSL workspaces) built once and reused, so the ratio shows the set-up cost;
+ * then through the per-direction cache, on a miss (a fresh cache) and on a
+ * hit.  Not a test: run on demand, e.g. build/bench/bench_eval [runs]. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
 #include "case_io.h"
 #include "evaluate.h"
+#include "units.h"
 #include "valve_net.h"
 
 static double now(void)
@@ -54,14 +56,41 @@ int main(int argc, char **argv)
         t_reuse[i] = t2 - t1;
         sink += r.eps_df;
     }
+    /* the cache: a miss (fresh cache, both directions computed) and a hit */
+    double *t_miss = malloc(sizeof(double) * (size_t)runs);
+    double *t_hit = malloc(sizeof(double) * (size_t)runs);
+    qs_cache_t *warm = NULL;
+    qs_cache_create(&warm, NULL);
+    evaluate_quasi_static_cached(c, &d, warm, &r, NULL);
+    for (int i = 0; i < runs; i++) {
+        qs_cache_t *cold = NULL;
+        qs_cache_create(&cold, NULL);
+        double t0 = now();
+        evaluate_quasi_static_cached(c, &d, cold, &r, NULL);
+        double t1 = now();
+        evaluate_quasi_static_cached(c, &d, warm, &r, NULL);
+        double t2 = now();
+        qs_cache_free(cold);
+        t_miss[i] = t1 - t0;
+        t_hit[i] = t2 - t1;
+        sink += r.eps_df;
+    }
+    qs_cache_free(warm);
+    qsort(t_miss, (size_t)runs, sizeof(double), cmp);
+    qsort(t_hit, (size_t)runs, sizeof(double), cmp);
     qsort(t_full, (size_t)runs, sizeof(double), cmp);
     qsort(t_reuse, (size_t)runs, sizeof(double), cmp);
     double mf = t_full[runs / 2], mr = t_reuse[runs / 2];
     printf("quasi-static evaluation of #19 (18 operating points), %d runs, one core\n", runs);
-    printf("  create + evaluate:  median %8.1f us  (p10 %.1f, p90 %.1f)\n", mf * 1e6,
-           t_full[runs / 10] * 1e6, t_full[runs * 9 / 10] * 1e6);
-    printf("  evaluate (reused):  median %8.1f us  (baseline)\n", mr * 1e6);
+    printf("  create + evaluate:  median %8.1f us  (p10 %.1f, p90 %.1f)\n", mf / US,
+           t_full[runs / 10] / US, t_full[runs * 9 / 10] / US);
+    printf("  evaluate (reused):  median %8.1f us  (baseline)\n", mr / US);
     printf("  ratio create+evaluate / baseline: %.3f\n", mf / mr);
+    printf("  cached, miss:       median %8.1f us\n", t_miss[runs / 2] / US);
+    printf("  cached, hit:        median %8.2f us  (miss / hit %.0f)\n", t_hit[runs / 2] / US,
+           t_miss[runs / 2] / t_hit[runs / 2]);
+    free(t_miss);
+    free(t_hit);
     /* the valve look-up table each rig simulation builds (MODEL.md §4) */
     valve_net_t *net = NULL;
     valve_net_create(c, &d, &net, NULL);
@@ -69,13 +98,13 @@ int main(int argc, char **argv)
     for (int i = 0; i < 50; i++) {
         valve_lut_t *l = NULL;
         double t0 = now();
-        valve_lut_create(net, c->solver.lut_points, 400e5, &l, NULL);
+        valve_lut_create(net, c->solver.lut_points, VALVE_LUT_DP_MAX, &l, NULL);
         t_lut[i] = now() - t0;
         valve_lut_free(l);
     }
     qsort(t_lut, 50, sizeof(double), cmp);
     printf("  valve look-up table (%d points x 2 directions): median %.2f ms\n",
-           c->solver.lut_points, t_lut[25] * 1e3);
+           c->solver.lut_points, t_lut[25] / MS);
     free(t_lut);
     valve_net_free(net);
     printf("  (checksum %.6g)\n", sink / runs);

@@ -26,7 +26,7 @@ static int damper_eval(void *ctx, int worker, const double *x, double *f, double
     const damper_problem_t *dp = ctx;
     design_t d;
     eval_qs_t r;
-    if (design_of(dp->c, x, &d) || evaluate_quasi_static(dp->c, &d, &r, NULL))
+    if (design_of(dp->c, x, &d) || evaluate_quasi_static_cached(dp->c, &d, dp->cache, &r, NULL))
         return 1;
     int m = dp->vib ? 3 : 2;
     f[0] = r.eps_df;
@@ -55,6 +55,8 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
     memset(p, 0, sizeof *p);
     dp->c = c;
     dp->vib = vib;
+    if (qs_cache_create(&dp->cache, NULL))
+        dp->cache = NULL; /* evaluations then simply recompute */
     p->nvar = CASE_NVARS;
     p->nobj = vib ? 3 : 2;
     p->ncon = DP_NCON;
@@ -62,6 +64,12 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
         p->levels[j] = c->levels[j].n;
     p->eval = damper_eval;
     p->ctx = dp;
+}
+
+void damper_problem_free(damper_problem_t *dp)
+{
+    qs_cache_free(dp->cache);
+    dp->cache = NULL;
 }
 
 void dp_nsga2_options(const case_t *c, nsga2_options_t *o)
@@ -122,12 +130,13 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
     double x[CASE_NVARS], g[DP_NCON];
     for (int j = 0; j < CASE_NVARS; j++)
         x[j] = c->design[k].level[j] - 1;
+    int rc = SO_OK;
     if (m == 3 && !vib)
-        return err_set(e, SO_ERR_INPUT, "reference design %s: eps_PSD needs the rig",
-                       pr->reference);
-    if (p.eval(p.ctx, 0, x, r->p0, g))
-        return err_set(e, SO_ERR_RUN, "reference design %s could not be evaluated", pr->reference);
-    return SO_OK;
+        rc = err_set(e, SO_ERR_INPUT, "reference design %s: eps_PSD needs the rig", pr->reference);
+    else if (p.eval(p.ctx, 0, x, r->p0, g))
+        rc = err_set(e, SO_ERR_RUN, "reference design %s could not be evaluated", pr->reference);
+    damper_problem_free(&dp);
+    return rc;
 }
 
 void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)

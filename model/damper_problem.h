@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "case.h"
+#include "evaluate.h"
 #include "memo.h"
 #include "nsga2.h"
 #include "problem.h"
@@ -21,11 +22,14 @@
 typedef struct {
     const case_t *c;
     const vibration_t *vib; /* shared, read-only; NULL: eps_DF and eps_S only */
+    qs_cache_t *cache;      /* per-direction quasi-static results (NULL: none) */
 } damper_problem_t;
 
 /* Objectives: eps_DF, [eps_PSD,] eps_S.  Variables: the six level indices (0-based). */
 void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
                           opt_problem_t *p);
+/* Free what setup allocated (the quasi-static cache). */
+void damper_problem_free(damper_problem_t *dp);
 
 /* NSGA-II options from the case's optimizer group (callers override what
  * their command line or screen sets). */

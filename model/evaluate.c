@@ -1,57 +1,89 @@
 #include "evaluate.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fatigue.h"
 #include "objectives.h"
 
-int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm, eval_qs_t *out,
-                               err_t *e)
+/* What one direction contributes to a verdict: a function of that direction's
+ * stack, valve geometry, band and the case's fluid, damper and objective
+ * settings alone (MODEL.md §4: the two directions' paths are independent). */
+typedef struct {
+    int n_band;
+    double band_force[CASE_MAX_BAND_ROWS];
+    bool in_band[CASE_MAX_BAND_ROWS];
+    double deviation_pct[CASE_MAX_BAND_ROWS];
+    double min_chamber_pressure;
+    double stress[CASE_MAX_STRESS_V];
+    double lift[CASE_MAX_STRESS_V];
+    double eps_df, eps_s, band_violation;
+    int n_out_of_band;
+} qs_dir_t;
+
+/* Band forces, stresses and the direction's objectives (eq. 11, 14). */
+static int evaluate_direction(const case_t *c, damper_t *dm, direction_t k, qs_dir_t *r, err_t *e)
+{
+    const objective_params_t *o = &c->objectives;
+    double sign = k == DIR_REBOUND ? 1.0 : -1.0;
+    const band_t *b = &c->band[k];
+    memset(r, 0, sizeof *r);
+    r->n_band = b->n;
+    r->min_chamber_pressure = INFINITY;
+    for (int i = 0; i < b->n; i++) {
+        damper_point_t pt;
+        int rc = damper_quasi_static(dm, sign * b->row[i].velocity, &pt, e);
+        if (rc)
+            return rc;
+        double f = fabs(pt.force); /* D7: magnitudes in both directions */
+        r->band_force[i] = f;
+        r->in_band[i] = f >= b->row[i].fmin && f <= b->row[i].fmax;
+        r->deviation_pct[i] = 100.0 * (f - b->row[i].fnom) / b->row[i].fnom;
+        r->min_chamber_pressure =
+            fmin(r->min_chamber_pressure, fmin(pt.p_rebound, pt.p_compression));
+    }
+    r->eps_df = objectives_df_direction(b, r->band_force, o->df_mode, o->df_alpha);
+    r->band_violation = objectives_band_violation(b, r->band_force, &r->n_out_of_band);
+    for (int i = 0; i < o->n_stress_v; i++) {
+        damper_point_t pt;
+        int rc = damper_quasi_static(dm, sign * o->stress_velocity[i], &pt, e);
+        if (rc)
+            return rc;
+        r->stress[i] = pt.net.stress;
+        r->lift[i] = pt.net.lift;
+    }
+    r->eps_s = objectives_stress_valve(r->stress, o->n_stress_v, o->stress_ref, o->stress_tol,
+                                       o->stress_alpha);
+    return SO_OK;
+}
+
+/* The design's verdict from its two directions (paper §6, eq. 12, 14). */
+static void combine(const case_t *c, const design_t *d, const qs_dir_t r[DIR_COUNT], eval_qs_t *out)
 {
     const objective_params_t *o = &c->objectives;
     memset(out, 0, sizeof *out);
     out->design = *d;
+    out->n_stress_v = o->n_stress_v;
     for (int k = 0; k < DIR_COUNT; k++) {
-        double sign = k == DIR_REBOUND ? 1.0 : -1.0;
-        const band_t *b = &c->band[k];
-        out->n_band[k] = b->n;
-        out->min_chamber_pressure[k] = INFINITY;
-        for (int i = 0; i < b->n; i++) {
-            damper_point_t pt;
-            int rc = damper_quasi_static(dm, sign * b->row[i].velocity, &pt, e);
-            if (rc)
-                return rc;
-            double f = fabs(pt.force); /* D7: magnitudes in both directions */
-            out->band_force[k][i] = f;
-            out->in_band[k][i] = f >= b->row[i].fmin && f <= b->row[i].fmax;
-            out->deviation_pct[k][i] = 100.0 * (f - b->row[i].fnom) / b->row[i].fnom;
-            out->min_chamber_pressure[k] =
-                fmin(out->min_chamber_pressure[k], fmin(pt.p_rebound, pt.p_compression));
-        }
-        out->eps_df_dir[k] =
-            objectives_df_direction(b, out->band_force[k], o->df_mode, o->df_alpha);
-        int nout = 0;
-        out->band_violation += objectives_band_violation(b, out->band_force[k], &nout);
-        out->n_out_of_band += nout;
-
-        out->n_stress_v = o->n_stress_v;
-        for (int i = 0; i < o->n_stress_v; i++) {
-            damper_point_t pt;
-            int rc = damper_quasi_static(dm, sign * o->stress_velocity[i], &pt, e);
-            if (rc)
-                return rc;
-            out->stress[k][i] = pt.net.stress;
-            out->lift[k][i] = pt.net.lift;
-        }
-        out->eps_s_valve[k] = objectives_stress_valve(out->stress[k], o->n_stress_v, o->stress_ref,
-                                                      o->stress_tol, o->stress_alpha);
+        out->n_band[k] = r[k].n_band;
+        memcpy(out->band_force[k], r[k].band_force, sizeof r[k].band_force);
+        memcpy(out->in_band[k], r[k].in_band, sizeof r[k].in_band);
+        memcpy(out->deviation_pct[k], r[k].deviation_pct, sizeof r[k].deviation_pct);
+        out->min_chamber_pressure[k] = r[k].min_chamber_pressure;
+        memcpy(out->stress[k], r[k].stress, sizeof r[k].stress);
+        memcpy(out->lift[k], r[k].lift, sizeof r[k].lift);
+        out->eps_df_dir[k] = r[k].eps_df;
+        out->eps_s_valve[k] = r[k].eps_s;
+        out->band_violation += r[k].band_violation;
+        out->n_out_of_band += r[k].n_out_of_band;
     }
     out->eps_df = objectives_combine(out->eps_df_dir[0], out->eps_df_dir[1], o->df_combine);
     out->eps_s = o->stress_combine == COMBINE_MAX
                      ? fmax(out->eps_s_valve[0], out->eps_s_valve[1])
                      : 0.5 * (out->eps_s_valve[0] + out->eps_s_valve[1]);
-
     /* Paper §6: the highest velocity is critical, then the most stressed valve. */
     int top = 0;
     for (int i = 1; i < o->n_stress_v; i++)
@@ -67,16 +99,277 @@ int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm,
         (out->critical_stress - c->constraints.max_stress) / c->constraints.max_stress;
     out->feasible =
         out->stress_excess <= 0.0 && (!c->constraints.force_in_band || out->n_out_of_band == 0);
+}
+
+int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm, eval_qs_t *out,
+                               err_t *e)
+{
+    qs_dir_t r[DIR_COUNT];
+    for (int k = 0; k < DIR_COUNT; k++) {
+        int rc = evaluate_direction(c, dm, (direction_t)k, &r[k], e);
+        if (rc)
+            return rc;
+    }
+    combine(c, d, r, out);
     return SO_OK;
 }
 
 int evaluate_quasi_static(const case_t *c, const design_t *d, eval_qs_t *out, err_t *e)
 {
-    damper_t *dm = NULL;
-    int rc = damper_create(c, d, &dm, e);
-    if (rc)
-        return rc;
-    rc = evaluate_quasi_static_with(c, d, dm, out, e);
-    damper_free(dm);
-    return rc;
+    return evaluate_quasi_static_cached(c, d, NULL, out, e);
+}
+
+/* ---------------- the per-direction cache ----------------
+ * Keyed by the values a direction's result depends on, serialized as doubles
+ * (no padding bytes, no pointers): a case edited anywhere (TUI, fit) gives
+ * new keys, so nothing needs invalidating.  A hit is compared in full, never
+ * by hash alone.  The values are a deterministic function of the key, so a
+ * hit returns the bits a recomputation would: results do not depend on the
+ * thread count or the order of evaluations. */
+
+#define KEY_MAX      (64 + 5 * CASE_MAX_BAND_ROWS + CASE_MAX_STRESS_V)
+#define CACHE_LIMIT  4096 /* entries; a full cache is emptied (a few MB) */
+#define CACHE_SLOTS0 256  /* initial table size (a power of two) */
+
+typedef struct {
+    int n;
+    double v[KEY_MAX];
+} qs_key_t;
+
+typedef struct {
+    uint64_t hash;
+    qs_key_t key;
+    qs_dir_t value;
+} qs_entry_t;
+
+struct qs_cache {
+    pthread_mutex_t lock;
+    qs_entry_t **slot; /* open addressing, linear probing */
+    size_t n_slots, n_entries;
+    long hits, misses;
+};
+
+static void key_put(qs_key_t *k, double x)
+{
+    k->v[k->n++] = x;
+}
+
+/* Everything direction k's result reads: damper_quasi_static (damper, fluid,
+ * restrictions, this valve's geometry, disc material, this stack) and the
+ * direction's band and objective settings. */
+static void direction_key(const case_t *c, const design_t *d, direction_t dir, qs_key_t *k)
+{
+    const damper_params_t *p = &c->damper;
+    const restriction_params_t *r = &c->restriction;
+    const valve_geometry_t *g = &c->valve[dir];
+    const objective_params_t *o = &c->objectives;
+    const band_t *b = &c->band[dir];
+    const double v[] = {dir,
+                        p->rod_area,
+                        p->piston_area,
+                        p->rebound_volume,
+                        p->compression_volume,
+                        p->gas_volume,
+                        p->gas_pressure,
+                        p->polytropic_index,
+                        p->atmospheric_pressure,
+                        p->coulomb_friction,
+                        p->friction_smoothing_velocity,
+                        p->viscous_friction,
+                        p->gas_force_compensation,
+                        c->fluid.density,
+                        c->fluid.kinematic_viscosity,
+                        c->fluid.bulk_modulus,
+                        c->fluid.gas_mass_ratio,
+                        c->fluid.gas_constant,
+                        c->fluid.temperature,
+                        c->fluid.ref_pressure,
+                        r->discharge_coefficient,
+                        r->critical_reynolds,
+                        r->check_open_pressure,
+                        r->check_full_pressure,
+                        r->seal_diameter,
+                        r->seal_clearance,
+                        r->seal_length,
+                        g->outer_radius,
+                        g->clamp_radius,
+                        g->load_radius,
+                        g->preload,
+                        g->bleed_area,
+                        g->port_area,
+                        c->disc.youngs_modulus,
+                        c->disc.poisson_ratio,
+                        c->disc.stress_factor,
+                        d->thickness[dir],
+                        d->discs[dir],
+                        o->df_mode,
+                        o->df_alpha,
+                        o->stress_ref,
+                        o->stress_tol,
+                        o->stress_alpha,
+                        o->n_stress_v,
+                        b->n};
+    k->n = 0;
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+        key_put(k, v[i]);
+    for (int i = 0; i < o->n_stress_v && i < CASE_MAX_STRESS_V; i++)
+        key_put(k, o->stress_velocity[i]);
+    for (int i = 0; i < b->n && i < CASE_MAX_BAND_ROWS; i++) {
+        key_put(k, b->row[i].velocity);
+        key_put(k, b->row[i].fmin);
+        key_put(k, b->row[i].fnom);
+        key_put(k, b->row[i].fmax);
+    }
+}
+
+/* 64-bit mix of the key's bit patterns (splitmix64 finalizer per word). */
+static uint64_t key_hash(const qs_key_t *k)
+{
+    uint64_t h = 0x9e3779b97f4a7c15u ^ (uint64_t)k->n;
+    for (int i = 0; i < k->n; i++) {
+        uint64_t w;
+        memcpy(&w, &k->v[i], sizeof w);
+        h ^= w + 0x9e3779b97f4a7c15u + (h << 6) + (h >> 2);
+        h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9u;
+        h = (h ^ (h >> 27)) * 0x94d049bb133111ebu;
+        h ^= h >> 31;
+    }
+    return h;
+}
+
+static bool key_equal(const qs_key_t *a, const qs_key_t *b)
+{
+    return a->n == b->n && memcmp(a->v, b->v, sizeof(double) * (size_t)a->n) == 0;
+}
+
+int qs_cache_create(qs_cache_t **out, err_t *e)
+{
+    qs_cache_t *c = calloc(1, sizeof *c);
+    if (c)
+        c->slot = calloc(CACHE_SLOTS0, sizeof *c->slot);
+    if (!c || !c->slot || pthread_mutex_init(&c->lock, NULL)) {
+        if (c)
+            free(c->slot);
+        free(c);
+        return err_set(e, SO_ERR_RUN, "out of memory for the quasi-static cache");
+    }
+    c->n_slots = CACHE_SLOTS0;
+    *out = c;
+    return SO_OK;
+}
+
+static void cache_clear(qs_cache_t *c)
+{
+    for (size_t i = 0; i < c->n_slots; i++) {
+        free(c->slot[i]);
+        c->slot[i] = NULL;
+    }
+    c->n_entries = 0;
+}
+
+void qs_cache_free(qs_cache_t *c)
+{
+    if (!c)
+        return;
+    cache_clear(c);
+    free(c->slot);
+    pthread_mutex_destroy(&c->lock);
+    free(c);
+}
+
+void qs_cache_stats(qs_cache_t *c, long *hits, long *misses)
+{
+    pthread_mutex_lock(&c->lock);
+    *hits = c->hits;
+    *misses = c->misses;
+    pthread_mutex_unlock(&c->lock);
+}
+
+/* Slot of key k: its entry or the empty slot where it belongs (lock held). */
+static size_t cache_find(const qs_cache_t *c, const qs_key_t *k, uint64_t h)
+{
+    size_t i = (size_t)h & (c->n_slots - 1);
+    while (c->slot[i] && !(c->slot[i]->hash == h && key_equal(&c->slot[i]->key, k)))
+        i = (i + 1) & (c->n_slots - 1);
+    return i;
+}
+
+/* Double the table (lock held); on failure the table stays as it was. */
+static void cache_grow(qs_cache_t *c)
+{
+    qs_entry_t **old = c->slot;
+    size_t n_old = c->n_slots;
+    qs_entry_t **slot = calloc(2 * n_old, sizeof *slot);
+    if (!slot)
+        return;
+    c->slot = slot;
+    c->n_slots = 2 * n_old;
+    for (size_t i = 0; i < n_old; i++)
+        if (old[i])
+            c->slot[cache_find(c, &old[i]->key, old[i]->hash)] = old[i];
+    free(old);
+}
+
+static bool cache_get(qs_cache_t *c, const qs_key_t *k, uint64_t h, qs_dir_t *out)
+{
+    pthread_mutex_lock(&c->lock);
+    const qs_entry_t *en = c->slot[cache_find(c, k, h)];
+    if (en)
+        *out = en->value;
+    if (en)
+        c->hits++;
+    else
+        c->misses++;
+    pthread_mutex_unlock(&c->lock);
+    return en != NULL;
+}
+
+/* Insert (an allocation failure only costs a later recomputation). */
+static void cache_put(qs_cache_t *c, const qs_key_t *k, uint64_t h, const qs_dir_t *v)
+{
+    qs_entry_t *en = malloc(sizeof *en);
+    if (!en)
+        return;
+    en->hash = h;
+    en->key = *k;
+    en->value = *v;
+    pthread_mutex_lock(&c->lock);
+    if (c->n_entries >= CACHE_LIMIT)
+        cache_clear(c);
+    if (2 * (c->n_entries + 1) > c->n_slots)
+        cache_grow(c);
+    size_t i = cache_find(c, k, h);
+    if (!c->slot[i] && 2 * (c->n_entries + 1) <= c->n_slots) {
+        c->slot[i] = en; /* another thread may have put the same key meanwhile */
+        c->n_entries++;
+        en = NULL;
+    }
+    pthread_mutex_unlock(&c->lock);
+    free(en);
+}
+
+int evaluate_quasi_static_cached(const case_t *c, const design_t *d, qs_cache_t *cache,
+                                 eval_qs_t *out, err_t *e)
+{
+    qs_dir_t r[DIR_COUNT];
+    qs_key_t key[DIR_COUNT];
+    uint64_t hash[DIR_COUNT] = {0};
+    bool have[DIR_COUNT] = {false, false};
+    for (int k = 0; cache && k < DIR_COUNT; k++) {
+        direction_key(c, d, (direction_t)k, &key[k]);
+        hash[k] = key_hash(&key[k]);
+        have[k] = cache_get(cache, &key[k], hash[k], &r[k]);
+    }
+    if (!have[0] || !have[1]) {
+        damper_t *dm = NULL;
+        int rc = damper_create(c, d, &dm, e);
+        for (int k = 0; !rc && k < DIR_COUNT; k++)
+            if (!have[k] && !(rc = evaluate_direction(c, dm, (direction_t)k, &r[k], e)) && cache)
+                cache_put(cache, &key[k], hash[k], &r[k]);
+        damper_free(dm);
+        if (rc)
+            return rc;
+    }
+    combine(c, d, r, out);
+    return SO_OK;
 }

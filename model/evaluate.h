@@ -35,6 +35,21 @@ typedef struct {
 
 int evaluate_quasi_static(const case_t *c, const design_t *d, eval_qs_t *out, err_t *e);
 
+/* Each direction's band forces, stresses and objectives depend only on that
+ * direction's stack, valve, band and the case's fluid, damper and objective
+ * settings: a qs_cache_t keeps them, keyed by those values (not pointers, so
+ * an edited case simply misses).  Thread-safe: one cache may serve a thread
+ * pool, and a hit returns exactly the bits a recomputation gives. */
+typedef struct qs_cache qs_cache_t;
+int qs_cache_create(qs_cache_t **out, err_t *e);
+void qs_cache_free(qs_cache_t *cache);
+/* Look-ups answered from the cache and computed (per direction). */
+void qs_cache_stats(qs_cache_t *cache, long *hits, long *misses);
+
+/* evaluate_quasi_static through a cache (NULL: no cache). */
+int evaluate_quasi_static_cached(const case_t *c, const design_t *d, qs_cache_t *cache,
+                                 eval_qs_t *out, err_t *e);
+
 /* The same with a caller-owned damper (built for d), to avoid re-allocation. */
 int evaluate_quasi_static_with(const case_t *c, const design_t *d, damper_t *dm, eval_qs_t *out,
                                err_t *e);

@@ -5,7 +5,9 @@
  * -> downstream chamber.  The piston-seal leakage is in parallel with both.
  * Every restriction is monotone in its pressure drop, so for a given total
  * drop the junction pressure is the unique root of a monotone equation
- * (bracketed, GSL Brent), and for a given flow the total drop likewise.
+ * (bracketed, GSL Brent); for a given flow, the junction load that passes it
+ * through bleed, stack, port and seal likewise (junction and port solved in
+ * sequence, the port in closed form).
  *
  * A valve_net_t owns GSL solver workspaces: one per thread, never shared. */
 #ifndef SHOCKOPT_VALVE_NET_H
@@ -46,13 +48,16 @@ void valve_net_free(valve_net_t *n);
 const valve_path_t *valve_net_path(const valve_net_t *n, direction_t dir);
 
 /* Flow of one direction's valve for a drop dp >= 0 across it (0 for dp <= 0),
- * junction solved directly.  st (may be NULL) receives the details. */
+ * junction solved directly.  st (may be NULL) receives the details.  NaN if
+ * the junction solve fails (a failed bracket: the caller fails the design). */
 double valve_net_path_flow(valve_net_t *n, direction_t dir, double dp, valve_net_state_t *st);
 
-/* Total signed flow rebound -> compression for dp = p_r - p_c (direct solve). */
+/* Total signed flow rebound -> compression for dp = p_r - p_c (direct solve;
+ * NaN like valve_net_path_flow). */
 double valve_net_flow(valve_net_t *n, double dp, valve_net_state_t *st);
 
-/* Inverse: the dp that passes the total signed flow q (direct solve). */
+/* Inverse: the dp that passes the total signed flow q; SO_ERR_RUN when no
+ * path can pass it or a solve fails. */
 int valve_net_dp_for_flow(valve_net_t *n, double q, valve_net_state_t *st, err_t *e);
 
 /* ---- fast path: monotone look-up table of the total flow Q(dp) ----

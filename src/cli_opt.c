@@ -102,6 +102,7 @@ static void free_run(run_setup_t *s)
 {
     if (s->log)
         fclose(s->log);
+    damper_problem_free(&s->dp);
     vibration_free(s->vib);
     free(s->c);
 }

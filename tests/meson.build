@@ -14,6 +14,7 @@ if cmocka_dep.found()
     'cli' : ['unit/test_cli.c'],
     'vibration' : ['unit/test_vibration.c'],
     'simulate' : ['unit/test_simulate.c'],
+    'evaluate' : ['unit/test_evaluate.c'],
     'opt' : ['unit/test_opt.c'],
     'damper_opt' : ['unit/test_damper_opt.c'],
     'plot' : ['unit/test_plot.c'],

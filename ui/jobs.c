@@ -216,13 +216,13 @@ static void *opt_main(void *arg)
     vibration_t *vib = NULL;
     nsga2_t *s = NULL;
     opt_memo_t *warm = NULL;
+    damper_problem_t dp = {0};
     err_t e = {0};
     char status[256] = "";
     if (st->with_psd && vibration_create(c, true, &vib, &e)) {
         snprintf(status, sizeof status, "PSD target failed: %.200s", e.msg);
         goto done;
     }
-    damper_problem_t dp;
     opt_problem_t p;
     damper_problem_setup(&dp, c, vib, &p);
     nsga2_options_t o;
@@ -256,6 +256,7 @@ done:
     wake(j);
     nsga2_free(s);
     opt_memo_free(warm);
+    damper_problem_free(&dp);
     vibration_free(vib);
     return NULL;
 }

@@ -441,8 +441,10 @@ static void enumerate_and_rank(void **state)
     r = run("rank en/pareto.csv -c small.cfg --weighted-sum 1,0 --no-normalize");
     assert_int_equal(r.status, 0);
     assert_true(strncmp(r.out, "rank,weighted_sum,x1,", 21) == 0);
-    assert_non_null(strstr(r.out, "\n1,0.001381237788,"));
-    assert_non_null(strstr(r.out, ",1,1,3,4,1,1,0.0013812377882869"));
+    /* (the junction and port solved in sequence: eps_DF moved by 2.6e-10, towards
+     * a bisection of the forward network to machine precision) */
+    assert_non_null(strstr(r.out, "\n1,0.001381237789,"));
+    assert_non_null(strstr(r.out, ",1,1,3,4,1,1,0.0013812377886420"));
     done(&r);
     r = run("rank en/pareto.csv --ref 1,2,3,4");
     assert_int_equal(r.status, 2);

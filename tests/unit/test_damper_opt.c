@@ -112,6 +112,7 @@ static void ga_reaches_exact_front(void **state)
     free(front);
     opt_memo_free(memo);
     opt_pool_free(pool);
+    damper_problem_free(&dp);
     vibration_free(vib);
     free(c);
 }
