@@ -19,6 +19,9 @@
 #define MPA      1e6 /* Pa per MPa */
 #define GPA      1e9 /* Pa per GPa */
 #define N_PER_MM 1e3 /* N/m per N/mm */
+/* time */
+#define MS 1e-3 /* s per millisecond */
+#define US 1e-6 /* s per microsecond */
 /* kinematic viscosity */
 #define CST 1e-6 /* m^2/s per centistokes */
 /* controller gains given per mm of position error */

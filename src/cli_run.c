@@ -90,6 +90,7 @@ void cli_run_free(run_setup_t *s)
 {
     if (s->log)
         fclose(s->log);
+    damper_problem_free(&s->dp);
     vibration_free(s->vib);
     free(s->c);
 }

@@ -15,6 +15,8 @@ if cmocka_dep.found()
     'cli' : ['unit/test_cli.c'],
     'vibration' : ['unit/test_vibration.c'],
     'psd_stats' : ['unit/test_psd_stats.c'],
+    'simulate' : ['unit/test_simulate.c'],
+    'evaluate' : ['unit/test_evaluate.c'],
     'opt' : ['unit/test_opt.c'],
     'damper_opt' : ['unit/test_damper_opt.c'],
     'plot' : ['unit/test_plot.c'],
