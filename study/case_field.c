@@ -58,6 +58,11 @@ int case_io_field_info(int i, case_field_info_t *out)
     out->key = f->key;
     out->unit = strcmp(f->unit, "-") ? f->unit : "";
     out->doc = f->doc;
+    out->numeric = f->type == FT_DOUBLE || f->type == FT_NUM_OR_INF || f->type == FT_INT;
+    out->lo = out->numeric ? f->lo : 0;
+    out->hi = out->numeric ? f->hi : 0;
+    out->lo_open = (f->flags & F_LO_OPEN) != 0;
+    out->hi_open = (f->flags & F_HI_OPEN) != 0;
     switch (f->type) {
     case FT_DOUBLE:
     case FT_NUM_OR_INF:

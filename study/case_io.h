@@ -50,6 +50,11 @@ void case_io_show(FILE *f, const case_t *c);
 typedef struct {
     const char *group, *key, *unit, *doc;
     char range[160];
+    /* numbers and integers: the allowed range in file units (open ends are
+     * excluded: the smallest value is then the next double above lo) */
+    int numeric;
+    double lo, hi;
+    int lo_open, hi_open;
 } case_field_info_t;
 
 int case_io_field_count(void);

@@ -15,6 +15,11 @@
 
 #include "default_case.h" /* generated: shockopt_default_case[] */
 
+/* The thinnest disc and smallest mount factor a design space may hold: below
+ * them the plate stress (~ 1/h^2) and the mount curve leave the doubles. */
+#define CASE_MIN_THICKNESS_MM 0.01
+#define CASE_MIN_MOUNT_FACTOR 1e-3
+
 static const char *const band_keys[] = {"velocity_m_per_s", "min_N", "nominal_N", "max_N",
                                         "tolerance_pct",    NULL};
 static const char *const design_keys[] = {"name", "levels", "note", NULL};
@@ -413,9 +418,10 @@ static int load_design_space(const ctx_t *x, const config_t *cfg, case_t *c)
                     return rc;
                 double val = num_value(el);
                 double hi = is_thick ? CASE_MAX_THICKNESS_MM : CASE_MAX_MOUNT_FACTOR;
-                if (!(val > 0 && val <= hi))
-                    return fail(x, el, "level %g out of range (allowed (0, %g] %s)", val, hi,
-                                is_thick ? "mm" : "");
+                double lo = is_thick ? CASE_MIN_THICKNESS_MM : CASE_MIN_MOUNT_FACTOR;
+                if (!(val >= lo && val <= hi))
+                    return fail(x, el, "level %g out of range (allowed [%g, %g]%s)", val, lo, hi,
+                                is_thick ? " mm" : "");
                 c->levels[v].value[i] = is_thick ? val * MM : val;
             }
         }

@@ -1,5 +1,6 @@
 #include "case_schema.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,7 +39,7 @@ static const field_t fluid_fields[] = {
         "oil bulk modulus K"),
     NUM("gas_oil_mass_ratio", fluid_params_t, gas_mass_ratio, 1, 0, 1e-2, 0, "-",
         "dissolved/entrained gas mass fraction zeta"),
-    NUM("gas_constant_J_per_kgK", fluid_params_t, gas_constant, 1, 1, 1e5, F_LO_OPEN, "J/(kg K)",
+    NUM("gas_constant_J_per_kgK", fluid_params_t, gas_constant, 1, 1, 1e5, 0, "J/(kg K)",
         "specific gas constant R_s (N2: 296.8)"),
     NUM("temperature_K", fluid_params_t, temperature, 1, 200, 500, 0, "K", "oil temperature T"),
     NUM("density_kg_per_m3", fluid_params_t, density, 1, 500, 2000, 0, "kg/m^3",
@@ -50,15 +51,15 @@ static const field_t fluid_fields[] = {
 };
 
 static const field_t damper_fields[] = {
-    NUM("rod_area_m2", damper_params_t, rod_area, 1, 0, 1e-2, F_LO_OPEN, "m^2", "A_rod"),
-    NUM("piston_area_m2", damper_params_t, piston_area, 1, 0, 1e-1, F_LO_OPEN, "m^2",
+    NUM("rod_area_m2", damper_params_t, rod_area, 1, 1e-6, 1e-2, 0, "m^2", "A_rod"),
+    NUM("piston_area_m2", damper_params_t, piston_area, 1, 1e-6, 1e-1, 0, "m^2",
         "A_com (A_reb = A_com - A_rod)"),
-    NUM("rebound_volume_m3", damper_params_t, rebound_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3", "V_r0"),
-    NUM("compression_volume_m3", damper_params_t, compression_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3",
+    NUM("rebound_volume_m3", damper_params_t, rebound_volume, 1, 1e-9, 1e-1, 0, "m^3", "V_r0"),
+    NUM("compression_volume_m3", damper_params_t, compression_volume, 1, 1e-9, 1e-1, 0, "m^3",
         "V_c0"),
-    NUM("moving_mass_kg", damper_params_t, moving_mass, 1, 0, 1000, F_LO_OPEN, "kg",
+    NUM("moving_mass_kg", damper_params_t, moving_mass, 1, 1e-3, 1000, 0, "kg",
         "m1: top mount + piston-rod assembly"),
-    NUM("gas_volume_m3", damper_params_t, gas_volume, 1, 0, 1e-1, F_LO_OPEN, "m^3", "V_g0"),
+    NUM("gas_volume_m3", damper_params_t, gas_volume, 1, 1e-9, 1e-1, 0, "m^3", "V_g0"),
     NUM("gas_pressure_bar", damper_params_t, gas_pressure, BAR, 1.5, 500, 0, "bar",
         "initial gas pressure p_g0, absolute"),
     NUM("polytropic_index", damper_params_t, polytropic_index, 1, 1, 1.67, 0, "-",
@@ -67,8 +68,8 @@ static const field_t damper_fields[] = {
         "ambient pressure"),
     NUM("coulomb_friction_N", damper_params_t, coulomb_friction, 1, 0, 1000, 0, "N",
         "seal friction F_c"),
-    NUM("friction_smoothing_velocity_m_per_s", damper_params_t, friction_smoothing_velocity, 1, 0,
-        1, F_LO_OPEN, "m/s", "v_s of F_c tanh(v/v_s)"),
+    NUM("friction_smoothing_velocity_m_per_s", damper_params_t, friction_smoothing_velocity, 1,
+        1e-6, 1, 0, "m/s", "v_s of F_c tanh(v/v_s)"),
     NUM("viscous_friction_Ns_per_m", damper_params_t, viscous_friction, 1, 0, 1e4, 0, "N s/m",
         "c_f"),
     BOOL("gas_force_compensation", damper_params_t, gas_force_compensation,
@@ -76,49 +77,47 @@ static const field_t damper_fields[] = {
 };
 
 static const field_t restriction_fields[] = {
-    NUM("discharge_coefficient", restriction_params_t, discharge_coefficient, 1, 0, 1, F_LO_OPEN,
-        "-", "C_d of every orifice"),
+    NUM("discharge_coefficient", restriction_params_t, discharge_coefficient, 1, 0.01, 1, 0, "-",
+        "C_d of every orifice"),
     NUM("critical_reynolds", restriction_params_t, critical_reynolds, 1, 1, 1000, 0, "-",
         "Re_cr of the laminar-turbulent transition (10-150 typical)"),
     NUM("check_open_pressure_bar", restriction_params_t, check_open_pressure, BAR, 0, 50, 0, "bar",
         "check valve starts to open"),
-    NUM("check_full_pressure_bar", restriction_params_t, check_full_pressure, BAR, 0, 50, F_LO_OPEN,
+    NUM("check_full_pressure_bar", restriction_params_t, check_full_pressure, BAR, 1e-3, 50, 0,
         "bar", "check valve fully open"),
-    NUM("seal_diameter_mm", restriction_params_t, seal_diameter, MM, 0, 500, F_LO_OPEN, "mm",
+    NUM("seal_diameter_mm", restriction_params_t, seal_diameter, MM, 1, 500, 0, "mm",
         "piston seal diameter"),
     NUM("seal_clearance_um", restriction_params_t, seal_clearance, UM, 0, 1000, 0, "um",
         "radial clearance of the piston seal"),
-    NUM("seal_length_mm", restriction_params_t, seal_length, MM, 0, 100, F_LO_OPEN, "mm",
+    NUM("seal_length_mm", restriction_params_t, seal_length, MM, 0.01, 100, 0, "mm",
         "seal land length"),
 };
 
 static const field_t valve_fields[] = {
-    NUM("outer_radius_mm", valve_geometry_t, outer_radius, MM, 0, 100, F_LO_OPEN, "mm",
+    NUM("outer_radius_mm", valve_geometry_t, outer_radius, MM, 0.1, 100, 0, "mm",
         "a: seat / outer disc radius (fitted)"),
-    NUM("clamp_radius_mm", valve_geometry_t, clamp_radius, MM, 0, 100, F_LO_OPEN, "mm",
+    NUM("clamp_radius_mm", valve_geometry_t, clamp_radius, MM, 0.1, 100, 0, "mm",
         "b: clamp radius"),
-    NUM("load_radius_mm", valve_geometry_t, load_radius, MM, 0, 100, F_LO_OPEN, "mm",
+    NUM("load_radius_mm", valve_geometry_t, load_radius, MM, 0.1, 100, 0, "mm",
         "r0: pressure acts on r0..a"),
     NUM("preload_mm", valve_geometry_t, preload, MM, 0, 5, 0, "mm", "z0: stack preload"),
     NUM("bleed_area_mm2", valve_geometry_t, bleed_area, MM2, 0, 1000, 0, "mm^2",
         "A_b: bleed orifice area"),
-    NUM("port_area_mm2", valve_geometry_t, port_area, MM2, 0, 10000, F_LO_OPEN, "mm^2",
+    NUM("port_area_mm2", valve_geometry_t, port_area, MM2, 0.01, 10000, 0, "mm^2",
         "A_p: port + check valve area"),
 };
 
 static const field_t disc_fields[] = {
     NUM("youngs_modulus_GPa", disc_material_t, youngs_modulus, GPA, 1, 1000, 0, "GPa", "E"),
-    NUM("poisson_ratio", disc_material_t, poisson_ratio, 1, 0, 0.5, F_LO_OPEN | F_HI_OPEN, "-",
-        "nu"),
-    NUM("stress_factor", disc_material_t, stress_factor, 1, 0, 10, F_LO_OPEN, "-",
+    NUM("poisson_ratio", disc_material_t, poisson_ratio, 1, 0.01, 0.5, F_HI_OPEN, "-", "nu"),
+    NUM("stress_factor", disc_material_t, stress_factor, 1, 0.01, 10, 0, "-",
         "c_sigma: plate-theory correction (fitted)"),
-    NUM("allowable_stress_MPa", disc_material_t, allowable_stress, MPA, 0, 10000, F_LO_OPEN, "MPa",
+    NUM("allowable_stress_MPa", disc_material_t, allowable_stress, MPA, 1, 10000, 0, "MPa",
         "allowable stress (Table 3, D6)"),
 };
 
 static const field_t fatigue_fields[] = {
-    NUM("endurance_stress_MPa", sn_curve_t, endurance_stress, MPA, 0, 10000, F_LO_OPEN, "MPa",
-        "sigma_D"),
+    NUM("endurance_stress_MPa", sn_curve_t, endurance_stress, MPA, 1, 10000, 0, "MPa", "sigma_D"),
     NUM("endurance_cycles", sn_curve_t, endurance_cycles, 1, 1, 1e15, 0, "cycles", "N_D"),
     NUM("exponent", sn_curve_t, exponent, 1, 1, 100, 0, "-", "k of N = N_D (sigma_D/sigma)^k"),
 };
@@ -132,43 +131,40 @@ static const field_t rig_fields[] = {
         "FF: on the command velocity"),
     NUM("dp_feedback_per_Pa", rig_params_t, dp_feedback, 1, 0, 1e-6, 0, "1/Pa",
         "K_dp: delta-p stabilization (D9)"),
-    NUM("output_scale", rig_params_t, output_scale, 1, 0, 100, F_LO_OPEN, "-",
+    NUM("output_scale", rig_params_t, output_scale, 1, 1e-3, 100, 0, "-",
         "controller output multiplier"),
     NUM("bulk_modulus_Pa", rig_params_t, bulk_modulus, 1, 1e7, 1e11, 0, "Pa",
         "actuator oil bulk modulus"),
-    NUM("rod_diameter_mm", rig_params_t, rod_diameter, MM, 0, 1000, F_LO_OPEN, "mm",
+    NUM("rod_diameter_mm", rig_params_t, rod_diameter, MM, 1, 1000, 0, "mm",
         "actuator rod diameter"),
-    NUM("chamber_volume_m3", rig_params_t, chamber_volume, 1, 0, 1, F_LO_OPEN, "m^3",
-        "V_A0 = V_B0"),
-    NUM("piston_area_mm2", rig_params_t, piston_area, MM2, 0, 1e6, F_LO_OPEN, "mm^2",
-        "A, each side"),
-    NUM("piston_mass_kg", rig_params_t, piston_mass, 1, 0, 1e4, F_LO_OPEN, "kg", "m_a"),
+    NUM("chamber_volume_m3", rig_params_t, chamber_volume, 1, 1e-9, 1, 0, "m^3", "V_A0 = V_B0"),
+    NUM("piston_area_mm2", rig_params_t, piston_area, MM2, 1, 1e6, 0, "mm^2", "A, each side"),
+    NUM("piston_mass_kg", rig_params_t, piston_mass, 1, 1e-3, 1e4, 0, "kg", "m_a"),
     NUM("piston_friction_Ns_per_m", rig_params_t, piston_friction, 1, 0, 1e6, 0, "N s/m", "c_a"),
     NUM("leak_coefficient_m3_per_sPa", rig_params_t, leak_coefficient, 1, 0, 1e-8, 0, "m^3/(s Pa)",
         "C_L cross-piston leakage"),
-    NUM("valve_flow_gain_m3_per_s_sqrtPa", rig_params_t, valve_flow_gain, 1, 0, 1e-3, F_LO_OPEN,
+    NUM("valve_flow_gain_m3_per_s_sqrtPa", rig_params_t, valve_flow_gain, 1, 1e-12, 1e-3, 0,
         "m^3/(s sqrt(Pa))", "K_v of the servo valve"),
     NUM("supply_pressure_bar", rig_params_t, supply_pressure, BAR, 1, 1000, 0, "bar", "p_s"),
     NUM("tank_pressure_bar", rig_params_t, tank_pressure, BAR, 0, 100, 0, "bar", "p_T"),
     NUM("valve_frequency_Hz", rig_params_t, valve_frequency, 1, 1, 10000, 0, "Hz",
         "spool natural frequency"),
-    NUM("valve_damping", rig_params_t, valve_damping, 1, 0, 10, F_LO_OPEN, "-",
-        "spool damping ratio"),
+    NUM("valve_damping", rig_params_t, valve_damping, 1, 1e-3, 10, 0, "-", "spool damping ratio"),
 };
 
 static const field_t top_mount_fields[] = {
-    NUM("stiffness_N_per_mm", top_mount_params_t, stiffness, N_PER_MM, 0, 1e6, F_LO_OPEN, "N/mm",
+    NUM("stiffness_N_per_mm", top_mount_params_t, stiffness, N_PER_MM, 1e-3, 1e6, 0, "N/mm",
         "k0 of the reference curve"),
-    NUM("nonlinear_travel_mm", top_mount_params_t, nonlinear_travel, MM, 0, 100, F_LO_OPEN, "mm",
+    NUM("nonlinear_travel_mm", top_mount_params_t, nonlinear_travel, MM, 1e-3, 100, 0, "mm",
         "delta0: F = k0 d (1 + (d/delta0)^2)"),
     NUM("damping_Ns_per_m", top_mount_params_t, damping, 1, 0, 1e6, 0, "N s/m", "c_tm"),
 };
 
 static const field_t excitation_fields[] = {
     INT("seed", excitation_params_t, seed, 0, 2147483647, "random command seed"),
-    NUM("sigma_mm", excitation_params_t, sigma, MM, 0, 100, F_LO_OPEN, "mm",
+    NUM("sigma_mm", excitation_params_t, sigma, MM, 1e-3, 100, 0, "mm",
         "command standard deviation (D10: 10 mm p-p = 6 sigma)"),
-    NUM("cutoff_Hz", excitation_params_t, cutoff, 1, 0, 1000, F_LO_OPEN, "Hz",
+    NUM("cutoff_Hz", excitation_params_t, cutoff, 1, 0.1, 1000, 0, "Hz",
         "Butterworth low-pass corner"),
     INT("filter_order", excitation_params_t, filter_order, 2, 8, "Butterworth order (even)"),
     NUM("sample_rate_Hz", excitation_params_t, sample_rate, 1, 256, 65536, 0, "Hz",
@@ -177,15 +173,14 @@ static const field_t excitation_fields[] = {
     NUM("fade_in_s", excitation_params_t, fade_in, 1, 0, 100, 0, "s", "raised-cosine fade-in"),
     NUM("transient_s", excitation_params_t, transient, 1, 0, 100, 0, "s",
         "dropped before the record"),
-    NUM("record_s", excitation_params_t, record, 1, 0, 3600, F_LO_OPEN, "s",
-        "analysed record length"),
+    NUM("record_s", excitation_params_t, record, 1, 1e-3, 3600, 0, "s", "analysed record length"),
 };
 
 static const char *const spectrum_outputs[] = {"rod", "actuator", NULL};
 static const field_t spectrum_fields[] = {
     INT("segment_samples", spectrum_params_t, segment, 64, 1 << 20, "Welch segment length"),
     NUM("overlap", spectrum_params_t, overlap, 1, 0, 0.9, 0, "-", "Welch overlap fraction"),
-    NUM("band_halfwidth_Hz", spectrum_params_t, band_halfwidth, 1, 0, 100, F_LO_OPEN, "Hz",
+    NUM("band_halfwidth_Hz", spectrum_params_t, band_halfwidth, 1, 1e-3, 100, 0, "Hz",
         "A_f averages bins within +- this of f"),
     ENUM("output", spectrum_params_t, output, spectrum_outputs,
          "acceleration analysed: rod | actuator"),
@@ -193,11 +188,11 @@ static const field_t spectrum_fields[] = {
 
 static const field_t solver_fields[] = {
     NUM("rtol", solver_params_t, rtol, 1, 1e-12, 1e-1, 0, "-", "CVODE relative tolerance"),
-    NUM("atol_pressure_Pa", solver_params_t, atol_pressure, 1, 0, 1e5, F_LO_OPEN, "Pa",
+    NUM("atol_pressure_Pa", solver_params_t, atol_pressure, 1, 1e-9, 1e5, 0, "Pa",
         "absolute tolerance of pressures"),
-    NUM("atol_position_m", solver_params_t, atol_position, 1, 0, 1, F_LO_OPEN, "m",
+    NUM("atol_position_m", solver_params_t, atol_position, 1, 1e-15, 1, 0, "m",
         "absolute tolerance of positions"),
-    NUM("atol_velocity_m_per_s", solver_params_t, atol_velocity, 1, 0, 10, F_LO_OPEN, "m/s",
+    NUM("atol_velocity_m_per_s", solver_params_t, atol_velocity, 1, 1e-15, 10, 0, "m/s",
         "absolute tolerance of velocities"),
     INT("max_steps", solver_params_t, max_steps, 1, 100000000, "CVODE step limit per output"),
     NUM("max_step_s", solver_params_t, max_step, 1, 0, 10, 0, "s", "largest step (0 = none)"),
@@ -211,15 +206,15 @@ static const char *const psd_targets[] = {"baseline", "file", NULL};
 static const field_t objective_fields[] = {
     ENUM("df_mode", objective_params_t, df_mode, df_modes,
          "eq. 11: signed_mean (D3 default) | mean_abs"),
-    NUM("df_alpha", objective_params_t, df_alpha, 1, 0, 10, F_LO_OPEN, "-", "alpha of eq. 11"),
+    NUM("df_alpha", objective_params_t, df_alpha, 1, 1e-3, 10, 0, "-", "alpha of eq. 11"),
     ENUM("df_combine", objective_params_t, df_combine, combines,
          "rebound + compression: mean | max"),
-    NUM("psd_low_Hz", objective_params_t, psd_f_lo, 1, 0, 10000, F_LO_OPEN, "Hz", "a of eq. 13"),
-    NUM("psd_high_Hz", objective_params_t, psd_f_hi, 1, 0, 10000, F_LO_OPEN, "Hz", "b of eq. 13"),
-    NUM("psd_step_Hz", objective_params_t, psd_f_step, 1, 0, 1000, F_LO_OPEN, "Hz",
+    NUM("psd_low_Hz", objective_params_t, psd_f_lo, 1, 1e-3, 10000, 0, "Hz", "a of eq. 13"),
+    NUM("psd_high_Hz", objective_params_t, psd_f_hi, 1, 1e-3, 10000, 0, "Hz", "b of eq. 13"),
+    NUM("psd_step_Hz", objective_params_t, psd_f_step, 1, 1e-3, 1000, 0, "Hz",
         "frequency step of eq. 13"),
-    NUM("psd_tol_dB", objective_params_t, psd_tol, 1, 0, 100, F_LO_OPEN, "dB", "tol_PSD"),
-    NUM("psd_alpha", objective_params_t, psd_alpha, 1, 0, 10, F_LO_OPEN, "-", "alpha of eq. 13"),
+    NUM("psd_tol_dB", objective_params_t, psd_tol, 1, 1e-3, 100, 0, "dB", "tol_PSD"),
+    NUM("psd_alpha", objective_params_t, psd_alpha, 1, 1e-3, 10, 0, "-", "alpha of eq. 13"),
     ENUM("psd_norm", objective_params_t, psd_norm, psd_norms,
          "divide by span (b - a, as printed) | points (D4)"),
     ENUM("psd_target", objective_params_t, psd_target, psd_targets,
@@ -229,12 +224,11 @@ static const field_t objective_fields[] = {
     NUM("psd_target_offset_dB", objective_params_t, psd_target_offset, 1, -100, 100, 0, "dB",
         "added to the baseline spectrum (Table 3: -3 dB)"),
     STR("baseline", objective_params_t, baseline, "design whose spectrum is the PSD target"),
-    ARR("stress_velocities_m_per_s", objective_params_t, stress_velocity, n_stress_v, 1, 0,
-        CASE_MAX_VELOCITY, F_LO_OPEN, "m/s", "velocities of eq. 14"),
-    NUM("stress_tol_MPa", objective_params_t, stress_tol, MPA, 0, 10000, F_LO_OPEN, "MPa",
-        "tol_STRESS"),
+    ARR("stress_velocities_m_per_s", objective_params_t, stress_velocity, n_stress_v, 1, 1e-4,
+        CASE_MAX_VELOCITY, 0, "m/s", "velocities of eq. 14"),
+    NUM("stress_tol_MPa", objective_params_t, stress_tol, MPA, 1e-3, 10000, 0, "MPa", "tol_STRESS"),
     NUM("stress_ref_MPa", objective_params_t, stress_ref, MPA, 0, 10000, 0, "MPa", "sigma_ref"),
-    NUM("stress_alpha", objective_params_t, stress_alpha, 1, 0, 10, F_LO_OPEN, "-",
+    NUM("stress_alpha", objective_params_t, stress_alpha, 1, 1e-3, 10, 0, "-",
         "alpha of eq. 14 (D5: 1; 2 as printed)"),
     ENUM("stress_combine", objective_params_t, stress_combine, combines,
          "rebound + compression valves: max (critical) | mean"),
@@ -242,7 +236,7 @@ static const field_t objective_fields[] = {
 
 static const field_t constraint_fields[] = {
     BOOL("force_in_band", constraint_params_t, force_in_band, "every band force inside [min, max]"),
-    NUM("max_stress_MPa", constraint_params_t, max_stress, MPA, 0, 10000, F_LO_OPEN, "MPa",
+    NUM("max_stress_MPa", constraint_params_t, max_stress, MPA, 1e-3, 10000, 0, "MPa",
         "critical disc stress limit"),
     NUM("max_psd_error", constraint_params_t, max_psd_error, 1, 0, 1e6, 0, "-",
         "eps_PSD limit (0 = off)"),
@@ -255,7 +249,7 @@ static const field_t optimizer_fields[] = {
     INT("seed", optimizer_params_t, seed, 0, 2147483647, "random seed"),
     INT("threads", optimizer_params_t, threads, 0, OPT_MAX_THREADS,
         "worker threads (0 = all cores)"),
-    NUM("pareto_fraction", optimizer_params_t, pareto_fraction, 1, 0, 1, F_LO_OPEN, "-",
+    NUM("pareto_fraction", optimizer_params_t, pareto_fraction, 1, 0.01, 1, 0, "-",
         "share of the population kept on the first front (gamultiobj)"),
     NUM("crossover_fraction", optimizer_params_t, crossover_fraction, 1, 0, 1, 0, "-",
         "offspring made by crossover"),
@@ -273,8 +267,8 @@ static const field_t optimizer_fields[] = {
 };
 
 static const field_t preference_fields[] = {
-    {"minkowski_c", FT_NUM_OR_INF, offsetof(preference_params_t, minkowski_c), 1, 0, 1000,
-     F_LO_OPEN, "-", NULL, 0, 0, "c of eq. 10: 1, 2, ... or \"inf\" (Chebyshev)"},
+    {"minkowski_c", FT_NUM_OR_INF, offsetof(preference_params_t, minkowski_c), 1, 0.1, 20, 0, "-",
+     NULL, 0, 0, "c of eq. 10: 1, 2, ... or \"inf\" (Chebyshev)"},
     STR("reference", preference_params_t, reference,
         "reference point of eq. 10: \"utopia\" or a design name"),
     BOOL("normalize", preference_params_t, normalize, "normalize objectives by ideal-nadir"),
@@ -335,32 +329,49 @@ int case_schema_in_range(const field_t *f, double v)
 {
     int lo_ok = (f->flags & F_LO_OPEN) ? v > f->lo : v >= f->lo;
     int hi_ok = (f->flags & F_HI_OPEN) ? v < f->hi : v <= f->hi;
-    return isfinite(v) && lo_ok && hi_ok;
+    /* a subnormal (in the file's unit or in SI) loses its digits in the
+     * arithmetic downstream: it becomes 0 or divides to inf */
+    double si = v * f->scale;
+    int normal = v == 0 || (fabs(v) >= DBL_MIN && fabs(si) >= DBL_MIN);
+    return isfinite(v) && isfinite(si) && lo_ok && hi_ok && normal;
 }
 
-void case_schema_fmt_num(char *buf, size_t n, double si, double scale)
+/* Does the decimal text read back to si (and, with a field, inside its range)? */
+static int reads_back(const char *text, double si, double scale, const field_t *f)
 {
-    double y = si / scale;
-    if (scale != 1.0 && y * scale != si) {
-        double up = y, dn = y;
-        for (int i = 0; i < 8; i++) {
-            up = nextafter(up, INFINITY);
-            dn = nextafter(dn, -INFINITY);
-            if (up * scale == si) {
-                y = up;
-                break;
-            }
-            if (dn * scale == si) {
-                y = dn;
-                break;
-            }
+    double v = strtod(text, NULL);
+    return v * scale == si && (!f || case_schema_in_range(f, v));
+}
+
+/* The shortest "%.*g" of a file-unit value near si / scale that reads back.
+ * The quotient may be an ulp or two away from the value that was typed (1000
+ * um -> 1e-3 m -> 1000.0000000000001), so its neighbours compete too. */
+static void fmt_shortest(char *buf, size_t n, double si, double scale, const field_t *f)
+{
+    enum { ULPS = 8 };
+    double y = si / scale, cand[2 * ULPS + 1];
+    cand[0] = y;
+    double up = y, dn = y;
+    for (int i = 0; i < ULPS; i++) {
+        up = nextafter(up, INFINITY);
+        dn = nextafter(dn, -INFINITY);
+        cand[1 + 2 * i] = up;
+        cand[2 + 2 * i] = dn;
+    }
+    for (int prec = 1; prec <= 17; prec++)
+        for (int k = 0; k < 2 * ULPS + 1; k++) {
+            snprintf(buf, n, "%.*g", prec, cand[k]);
+            if (reads_back(buf, si, scale, f))
+                return;
         }
-    }
-    for (int prec = 1; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, y);
-        if (strtod(buf, NULL) == y)
-            break;
-    }
+    /* none reads back (si has no file-unit double): the nearest one */
+    snprintf(buf, n, "%.17g", y);
+}
+
+static void fmt_num(char *buf, size_t n, double si, double scale, const field_t *f)
+{
+    fmt_shortest(buf, n, si, scale, f);
+    double y = strtod(buf, NULL);
     /* a plain decimal reads better than 8.7e+02 when it is as exact */
     if (strpbrk(buf, "eE") && fabs(y) >= 1e-3 && fabs(y) < 1e9) {
         char alt[64];
@@ -376,6 +387,16 @@ void case_schema_fmt_num(char *buf, size_t n, double si, double scale)
     /* libconfig needs a '.' or an exponent to read a float */
     if (!strpbrk(buf, ".eE") && strlen(buf) + 3 < n)
         strcat(buf, ".0");
+}
+
+void case_schema_fmt_num(char *buf, size_t n, double si, double scale)
+{
+    fmt_num(buf, n, si, scale, NULL);
+}
+
+void case_schema_fmt_field(char *buf, size_t n, double si, const field_t *f)
+{
+    fmt_num(buf, n, si, f->scale, f);
 }
 
 void case_schema_put_string(FILE *f, const char *s)
@@ -397,14 +418,14 @@ void case_schema_put_value(FILE *f, const field_t *fd, const char *base, int hum
     char num[64];
     switch (fd->type) {
     case FT_DOUBLE:
-        case_schema_fmt_num(num, sizeof num, *(const double *)src, fd->scale);
+        case_schema_fmt_field(num, sizeof num, *(const double *)src, fd);
         fputs(num, f);
         break;
     case FT_NUM_OR_INF:
         if (isinf(*(const double *)src))
             fputs(human ? "inf" : "\"inf\"", f);
         else {
-            case_schema_fmt_num(num, sizeof num, *(const double *)src, fd->scale);
+            case_schema_fmt_field(num, sizeof num, *(const double *)src, fd);
             fputs(num, f);
         }
         break;
@@ -431,7 +452,7 @@ void case_schema_put_value(FILE *f, const field_t *fd, const char *base, int hum
         if (!human)
             fputc('[', f);
         for (int i = 0; i < cnt; i++) {
-            case_schema_fmt_num(num, sizeof num, ((const double *)src)[i], fd->scale);
+            case_schema_fmt_field(num, sizeof num, ((const double *)src)[i], fd);
             fprintf(f, "%s%s", i ? ", " : "", num);
         }
         if (!human)

@@ -51,6 +51,9 @@ void case_schema_range_text(const field_t *f, char *buf, size_t n);
 int case_schema_in_range(const field_t *f, double v);
 /* The shortest decimal that reads back to si after the unit conversion. */
 void case_schema_fmt_num(char *buf, size_t n, double si, double scale);
+/* The same for a field: the shortest decimal that reads back AND is in its
+ * range (1000 um, not 1000.0000000000001 um, at the top of [0, 1000]). */
+void case_schema_fmt_field(char *buf, size_t n, double si, const field_t *f);
 void case_schema_put_string(FILE *f, const char *s);
 /* One value: libconfig syntax (human = 0) or for people (human = 1). */
 void case_schema_put_value(FILE *f, const field_t *fd, const char *base, int human);

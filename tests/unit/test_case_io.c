@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "case_io.h"
+#include "evaluate.h"
 
 static char tmpdir[256];
 
@@ -80,9 +81,9 @@ static const bad_case_t bad_cases[] = {
     {"float_for_int", "seed = 1;", "seed = 1.5;", NULL, 0, "excitation.seed",
      "expected an integer"},
     {"out_of_range", "poisson_ratio = 0.3;", "poisson_ratio = 0.7;", NULL, 0, "disc.poisson_ratio",
-     "allowed (0, 0.5)"},
+     "allowed [0.01, 0.5)"},
     {"zero_geometry", "clamp_radius_mm = 6.0;", "clamp_radius_mm = 0.0;", NULL, 0,
-     "valves.rebound.clamp_radius_mm", "allowed (0, 100] mm"},
+     "valves.rebound.clamp_radius_mm", "allowed [0.1, 100] mm"},
     {"negative_area", "rod_area_m2 = 9.5033e-5;", "rod_area_m2 = -9.5033e-5;", NULL, 0,
      "damper.rod_area_m2", "out of range"},
     {"radii_order", "load_radius_mm = 8.0;", "load_radius_mm = 14.0;", NULL, 0,
@@ -266,6 +267,142 @@ static void round_trip_awkward_values(void **state)
     free(c);
 }
 
+/* ---- every key at the ends of its range ---- */
+
+/* The quasi-static objectives of the reference design are finite. */
+static void expect_finite_objectives(const case_t *c, const char *what)
+{
+    design_t d;
+    err_t e = {0};
+    int ref = case_find_design(c, c->reference_design);
+    assert_true(ref >= 0);
+    if (case_design_from_levels(c, c->design[ref].level, &d, &e) != SO_OK)
+        fail_msg("%s: design: %s", what, e.msg);
+    eval_qs_t *q = calloc(1, sizeof *q);
+    if (evaluate_quasi_static(c, &d, q, &e) != SO_OK)
+        fail_msg("%s: evaluate: %s", what, e.msg);
+    if (!isfinite(q->eps_df) || !isfinite(q->eps_s) || !isfinite(q->critical_stress) ||
+        !isfinite(q->band_violation) || !isfinite(q->stress_excess))
+        fail_msg("%s: eps_df %g eps_s %g sigma %g violation %g excess %g", what, q->eps_df,
+                 q->eps_s, q->critical_stress, q->band_violation, q->stress_excess);
+    free(q);
+}
+
+/* Load the default case, set one key to lo or hi (file units, via the
+ * editors' parser), save, reload: the reload gives the same case back, or a
+ * cross-field refusal (never a range refusal of a value the range allowed),
+ * and the objectives are finite. */
+static void one_extreme(const case_t *base, int i, const case_field_info_t *fi, int top)
+{
+    double v = top ? fi->hi : fi->lo;
+    if (top ? fi->hi_open : fi->lo_open)
+        v = nextafter(v, top ? -INFINITY : INFINITY);
+    char text[64], what[160];
+    snprintf(text, sizeof text, "%.17g", v);
+    snprintf(what, sizeof what, "%s.%s = %s", fi->group, fi->key, text);
+    case_t *c = malloc(sizeof *c);
+    memcpy(c, base, sizeof *c);
+    err_t e = {0};
+    if (case_io_field_parse(c, i, text, &e) != SO_OK)
+        fail_msg("%s: the editor refuses the end of its own range: %s", what, e.msg);
+    char path[400];
+    snprintf(path, sizeof path, "%s/ext.cfg", tmpdir);
+    assert_int_equal(case_io_save(path, c, &e), SO_OK);
+    case_t *back = calloc(1, sizeof *back);
+    int rc = case_io_load_file(path, back, &e);
+    if (rc != SO_OK) {
+        /* another key's rule (radii order, Nyquist, ...) may refuse the pair */
+        if (strstr(e.msg, "out of range") || strstr(e.msg, "syntax"))
+            fail_msg("%s: saved and refused: %s", what, e.msg);
+    } else {
+        case_t *again = calloc(1, sizeof *again);
+        if (case_io_save(path, back, &e) != SO_OK || case_io_load_file(path, again, &e) != SO_OK)
+            fail_msg("%s: second round: %s", what, e.msg);
+        assert_memory_equal(again, back, sizeof *back);
+        free(again);
+        expect_finite_objectives(back, what);
+    }
+    unlink(path);
+    free(back);
+    free(c);
+}
+
+static void every_key_at_its_extremes(void **state)
+{
+    (void)state;
+    case_t *base = calloc(1, sizeof *base);
+    assert_int_equal(case_io_load_default(base, NULL), SO_OK);
+    int n = case_io_field_count(), tried = 0;
+    for (int i = 0; i < n; i++) {
+        case_field_info_t fi;
+        assert_int_equal(case_io_field_info(i, &fi), 0);
+        if (!fi.numeric)
+            continue;
+        one_extreme(base, i, &fi, 0);
+        one_extreme(base, i, &fi, 1);
+        tried++;
+    }
+    assert_true(tried > 100);
+    free(base);
+}
+
+/* The two keys of issue 15 whose top value came back as 1000.0000000000001. */
+static void top_of_range_saves_exactly(void **state)
+{
+    (void)state;
+    case_t *c = calloc(1, sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    err_t e = {0};
+    assert_int_equal(
+        case_io_field_parse(c, case_io_field_find("restrictions", "seal_clearance_um"), "1000", &e),
+        SO_OK);
+    assert_int_equal(
+        case_io_field_parse(c, case_io_field_find("valves.rebound", "bleed_area_mm2"), "1000", &e),
+        SO_OK);
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    assert_int_equal(case_io_write(m, c, &e), SO_OK);
+    fclose(m);
+    assert_non_null(strstr(buf, "seal_clearance_um = 1000.0;"));
+    assert_non_null(strstr(buf, "bleed_area_mm2 = 1000.0;"));
+    free(buf);
+    assert_int_equal(case_io_validate(c, &e), SO_OK);
+    free(c);
+}
+
+/* Values the arithmetic cannot carry are refused by the loader. */
+static void subnormal_and_overflowing_values_refused(void **state)
+{
+    (void)state;
+    static const bad_case_t refused[] = {
+        {"denormal", "seal_clearance_um = ", "seal_clearance_um = 5e-324; #", NULL, 0,
+         "restrictions.seal_clearance_um", "out of range"},
+        {"denormal_tol", "psd_tol_dB = ", "psd_tol_dB = 1e-320; #", NULL, 0,
+         "objectives.psd_tol_dB", "out of range"},
+        {"denormal_stress_tol", "stress_tol_MPa = ", "stress_tol_MPa = 1e-320; #", NULL, 0,
+         "objectives.stress_tol_MPa", "out of range"},
+        {"denormal_max_stress", "max_stress_MPa = ", "max_stress_MPa = 1e-320; #", NULL, 0,
+         "constraints.max_stress_MPa", "out of range"},
+        {"minkowski_overflow", "minkowski_c = ", "minkowski_c = 1000.0; #", NULL, 0,
+         "preferences.minkowski_c", "out of range"},
+        {"denormal_thickness", "rebound_thickness_mm = [", "rebound_thickness_mm = [5e-324, ", NULL,
+         0, "design_space.rebound_thickness_mm", "out of range"},
+    };
+    for (size_t k = 0; k < sizeof refused / sizeof refused[0]; k++) {
+        int line;
+        char *text = default_with(&refused[k], &line);
+        case_t *c = calloc(1, sizeof *c);
+        err_t e = {0};
+        if (case_io_load_string(text, "x.cfg", c, &e) != SO_ERR_INPUT)
+            fail_msg("%s: accepted", refused[k].name);
+        if (!strstr(e.msg, refused[k].key) || !strstr(e.msg, refused[k].message))
+            fail_msg("%s: %s", refused[k].name, e.msg);
+        free(c);
+        free(text);
+    }
+}
+
 /* ---- atomic save ---- */
 
 static int interrupt(const char *tmp, void *arg)
@@ -318,7 +455,7 @@ static void interrupted_save_keeps_old_file(void **state)
 int main(void)
 {
     enum { NB = sizeof bad_cases / sizeof bad_cases[0] };
-    struct CMUnitTest tests[NB + 5];
+    struct CMUnitTest tests[NB + 8];
     for (int i = 0; i < NB; i++)
         tests[i] =
             (struct CMUnitTest){bad_cases[i].name, malformed, NULL, NULL, (void *)&bad_cases[i]};
@@ -327,5 +464,8 @@ int main(void)
     tests[NB + 2] = (struct CMUnitTest)cmocka_unit_test(round_trip_default);
     tests[NB + 3] = (struct CMUnitTest)cmocka_unit_test(round_trip_awkward_values);
     tests[NB + 4] = (struct CMUnitTest)cmocka_unit_test(interrupted_save_keeps_old_file);
-    return _cmocka_run_group_tests("case_io", tests, NB + 5, setup_dir, remove_dir);
+    tests[NB + 5] = (struct CMUnitTest)cmocka_unit_test(every_key_at_its_extremes);
+    tests[NB + 6] = (struct CMUnitTest)cmocka_unit_test(top_of_range_saves_exactly);
+    tests[NB + 7] = (struct CMUnitTest)cmocka_unit_test(subnormal_and_overflowing_values_refused);
+    return _cmocka_run_group_tests("case_io", tests, NB + 8, setup_dir, remove_dir);
 }

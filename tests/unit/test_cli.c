@@ -174,7 +174,7 @@ static void malformed_case_exit_2(void **state)
         assert_int_equal(r.status, 2);
         assert_non_null(strstr(r.err, "bad.cfg:"));
         assert_non_null(strstr(r.err, "disc.poisson_ratio"));
-        assert_non_null(strstr(r.err, "allowed (0, 0.5)"));
+        assert_non_null(strstr(r.err, "allowed [0.01, 0.5)"));
         assert_string_equal(r.out, "");
         done(&r);
     }
