@@ -10,6 +10,7 @@
 #include "bands.h"
 #include "case_schema.h"
 #include "units.h"
+#include "vibration.h"
 #include <libconfig.h>
 #include <sys/stat.h>
 
@@ -530,6 +531,45 @@ static int load_sn_points(const ctx_t *x, const config_t *cfg, case_t *c)
     return SO_OK;
 }
 
+/* The eq. 13 grid against the Welch bins (spectrum_band_levels averages the
+ * bins within band_halfwidth_Hz of each grid frequency, vibration.c refuses
+ * a grid point without one), and the target file when there is one: what
+ * `eval`/`psd` would refuse after a simulation, refused here. */
+static int check_psd_grid(const ctx_t *x, const config_t *cfg, const case_t *c)
+{
+    const objective_params_t *o = &c->objectives;
+    const excitation_params_t *ex = &c->excitation;
+    const spectrum_params_t *sp = &c->spectrum;
+    double points = floor((o->psd_f_hi - o->psd_f_lo) / o->psd_f_step + 1e-9) + 1;
+    if (points > VIB_MAX_POINTS)
+        return fail(x, config_lookup(cfg, "objectives.psd_step_Hz"),
+                    "%g Hz from %g to %g Hz gives %.0f frequencies (at most %d)", o->psd_f_step,
+                    o->psd_f_lo, o->psd_f_hi, points, VIB_MAX_POINTS);
+    double df = ex->sample_rate / sp->segment; /* bin k at k fs / segment */
+    int top = sp->segment / 2;
+    for (int j = 0; j < (int)points; j++) {
+        double f = o->psd_f_lo + j * o->psd_f_step;
+        double k = fmin(fmax(round(f / df), 0), top);
+        if (!(fabs(k * df - f) <= sp->band_halfwidth + 1e-9))
+            return fail(x, config_lookup(cfg, "spectrum.segment_samples"),
+                        "no spectrum bin within band_halfwidth_Hz %g Hz of %g Hz: bins are "
+                        "sample_rate_Hz / segment_samples = %g Hz apart (raise segment_samples "
+                        "or band_halfwidth_Hz)",
+                        sp->band_halfwidth, f, df);
+    }
+    if (o->psd_target != PSD_TARGET_FILE)
+        return SO_OK;
+    psd_levels_t *lv = malloc(sizeof *lv);
+    if (!lv)
+        return err_set(x->e, SO_ERR_RUN, "out of memory");
+    err_t why = {0};
+    int rc = vibration_read_target(c, o->psd_target_file, lv, &why);
+    free(lv);
+    if (rc)
+        return fail(x, config_lookup(cfg, "objectives.psd_target_file"), "%s", why.msg);
+    return SO_OK;
+}
+
 /* Rules that involve more than one key. */
 static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
 {
@@ -588,7 +628,7 @@ static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
     if ((double)c->spectrum.segment > ex->record * ex->sample_rate)
         return fail(x, config_lookup(cfg, "spectrum.segment_samples"),
                     "segment longer than the record (%g samples)", ex->record * ex->sample_rate);
-    return SO_OK;
+    return check_psd_grid(x, cfg, c);
 }
 
 static int load_config(const ctx_t *x, config_t *cfg, case_t *out)

@@ -40,3 +40,13 @@ sh = find_program('sh')
 test('layers', sh, args : [files('check_layers.sh'), meson.project_source_root()])
 test('layers_selftest', sh,
   args : [files('check_layers_selftest.sh'), meson.project_source_root()])
+
+# Fuzz smoke (tests/fuzz/): clang-14 libFuzzer targets built from the sources
+# by tests/fuzz/build.sh, each run 15 s on its committed corpus; skipped (77)
+# without clang-14's libFuzzer.  Long runs: tests/fuzz/run.sh --seconds 600.
+# Only in the plain build: the targets carry their own ASan/UBSan.
+if get_option('b_sanitize') == 'none'
+  test('fuzz', sh,
+    args : [files('fuzz/run.sh'), '--seconds', '15', '--out', meson.current_build_dir() / 'fuzz'],
+    timeout : 900, is_parallel : false)
+endif

@@ -206,6 +206,62 @@ static void case_commands(void **state)
     done(&r);
 }
 
+static void write_text(const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* `case check` refuses what eval/psd would refuse after a simulation: no
+ * Welch bin near an eq. 13 frequency, a missing or short target file; the
+ * message names file:line:key. */
+static void expect_check_refuses(const char *edit, const char *key, const char *message)
+{
+    run_t r = run("case default | sed '%s' > cross.cfg && grep -n '%s' cross.cfg | head -1 | "
+                  "cut -d: -f1",
+                  edit, strrchr(key, '.') + 1);
+    assert_int_equal(r.status, 0);
+    int line = atoi(r.out);
+    assert_true(line > 0);
+    done(&r);
+    r = run("case check cross.cfg");
+    char want[256];
+    snprintf(want, sizeof want, "cross.cfg:%d: %s:", line, key);
+    if (r.status != 2 || !strstr(r.err, want) || !strstr(r.err, message))
+        fail_msg("%s: exit %d, expected '%s' and '%s' in: %s", edit, r.status, want, message,
+                 r.err);
+    done(&r);
+}
+
+static void case_check_cross_rules(void **state)
+{
+    (void)state;
+    expect_check_refuses("s/sample_rate_Hz = 4096.0;/sample_rate_Hz = 65536.0;/",
+                         "spectrum.segment_samples", "no spectrum bin within");
+    expect_check_refuses("s/segment_samples = 2048;/segment_samples = 64;/",
+                         "spectrum.segment_samples", "no spectrum bin within");
+    expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                         "s/psd_target_file = \"\";/psd_target_file = \"nothere.csv\";/",
+                         "objectives.psd_target_file", "nothere.csv");
+    write_text("short.csv", "Hz,dB\n60,-20\n200,-30\n");
+    expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                         "s/psd_target_file = \"\";/psd_target_file = \"short.csv\";/",
+                         "objectives.psd_target_file", "does not cover");
+    /* a target that covers the grid passes */
+    write_text("target.csv", "Hz,dB\n60,-20\n500,-30\n");
+    run_t r = run("case default | sed 's/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                  "s/psd_target_file = \"\";/psd_target_file = \"target.csv\";/' > ok.cfg && "
+                  "%s case check ok.cfg",
+                  bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    done(&r);
+}
+
 static void curves_csv(void **state)
 {
     (void)state;
@@ -483,6 +539,7 @@ int main(void)
         cmocka_unit_test(eval_bad_input),
         cmocka_unit_test(malformed_case_exit_2),
         cmocka_unit_test(case_commands),
+        cmocka_unit_test(case_check_cross_rules),
         cmocka_unit_test(curves_csv),
         cmocka_unit_test(fit_to_measured_csv),
         cmocka_unit_test(psd_and_eval_psd),

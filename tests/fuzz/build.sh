@@ -1,0 +1,42 @@
+#!/bin/sh
+# Build the libFuzzer targets with clang-14 (-fsanitize=fuzzer,address,undefined)
+# straight from the sources, into OUT (default build-fuzz/ at the top).  Kept
+# out of meson: the project builds with gcc and meson cannot mix compilers in
+# one build.  Exit 77 (skip) when clang-14 or its libFuzzer is missing.
+set -eu
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+OUT=${1:-$SRC/build-fuzz}
+CC=${FUZZ_CC:-clang-14}
+if ! command -v "$CC" >/dev/null 2>&1; then
+    echo "fuzz: $CC not found: skipped" >&2
+    exit 77
+fi
+mkdir -p "$OUT"
+probe="$OUT/probe.c"
+echo 'int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n){(void)d;(void)n;return 0;}' >"$probe"
+if ! "$CC" -fsanitize=fuzzer "$probe" -o "$OUT/probe" 2>/dev/null; then
+    echo "fuzz: $CC has no libFuzzer (-fsanitize=fuzzer): skipped" >&2
+    exit 77
+fi
+rm -f "$probe" "$OUT/probe"
+
+# the built-in case, as meson's embed step makes it
+"$CC" -O1 -o "$OUT/embed" "$SRC/src/embed.c"
+"$OUT/embed" shockopt_default_case "$SRC/share/cases/paper.cfg" "$OUT/default_case.c"
+
+FLAGS="-std=c17 -D_DEFAULT_SOURCE -DSHOCKOPT_VERSION=\"fuzz\" -g -O1 -fno-omit-frame-pointer
+ -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+ -I$SRC/base -I$SRC/model -I$SRC/opt -I$SRC/study"
+BASE="$SRC/base/err.c $SRC/base/atomic_file.c $SRC/base/csv.c"
+MODEL=$(ls "$SRC"/model/*.c)
+OPT=$(ls "$SRC"/opt/*.c)
+STUDY="$(ls "$SRC"/study/*.c) $OUT/default_case.c"
+LIBS="-lconfig -lgsl -lgslcblas -lsundials_cvode -lsundials_nvecserial -lfftw3_threads -lfftw3 -lpthread -lm"
+
+# shellcheck disable=SC2086
+"$CC" $FLAGS -o "$OUT/fuzz_csv_table" "$SRC/tests/fuzz/fuzz_csv_table.c" $BASE -lm
+# shellcheck disable=SC2086
+"$CC" $FLAGS -o "$OUT/fuzz_case_load" "$SRC/tests/fuzz/fuzz_case_load.c" $BASE $MODEL $OPT $STUDY $LIBS
+# shellcheck disable=SC2086
+"$CC" $FLAGS -o "$OUT/fuzz_dp_pareto" "$SRC/tests/fuzz/fuzz_dp_pareto.c" $BASE $MODEL $OPT $STUDY $LIBS
+echo "fuzz: targets in $OUT"
