@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "case_io.h"
 #include "cli.h"
 #include "cli_run.h"
@@ -60,7 +61,31 @@ void cli_run_progress(const opt_progress_t *p, void *arg)
     cli_run_say(arg, line);
 }
 
-int cli_run_setup(const char *case_path, const char *dir, int no_psd, int append, run_setup_t *s)
+/* The output directory before any computing: created unless resuming (a
+ * resume needs the run it continues), and proved writable. */
+static int prepare_dir(const char *dir, int resume)
+{
+    struct stat st;
+    err_t e = {0};
+    if (resume) {
+        if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "shockopt: --resume %s: %s (nothing to resume)\n", dir,
+                    stat(dir, &st) != 0 ? strerror(errno) : "not a directory");
+            return EXIT_USAGE;
+        }
+    } else if (mkdir(dir, 0755) && errno != EEXIST) {
+        fprintf(stderr, "shockopt: %s: cannot create the output directory: %s\n", dir,
+                strerror(errno));
+        return EXIT_USAGE;
+    }
+    if (atomic_file_check_dir(dir, &e)) {
+        fprintf(stderr, "shockopt: cannot write %s/pareto.csv: %s\n", dir, e.msg);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
+int cli_run_setup(const char *case_path, const char *dir, int no_psd, int resume, run_setup_t *s)
 {
     memset(s, 0, sizeof *s);
     err_t e = {0};
@@ -68,10 +93,13 @@ int cli_run_setup(const char *case_path, const char *dir, int no_psd, int append
     if (!s->c)
         return EXIT_RUN;
     int rc = cli_load_case(case_path, s->c);
-    if (rc)
+    if (rc || (rc = prepare_dir(dir, resume)))
         return rc;
-    if (mkdir(dir, 0755) && errno != EEXIST) {
-        fprintf(stderr, "shockopt: %s: %s\n", dir, strerror(errno));
+    char path[1024];
+    snprintf(path, sizeof path, "%s/run.log", dir);
+    s->log = fopen(path, resume ? "a" : "w");
+    if (!s->log) {
+        fprintf(stderr, "shockopt: %s: %s\n", path, strerror(errno));
         return EXIT_USAGE;
     }
     if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
@@ -79,9 +107,6 @@ int cli_run_setup(const char *case_path, const char *dir, int no_psd, int append
         return EXIT_RUN;
     }
     damper_problem_setup(&s->dp, s->c, s->vib, &s->prob);
-    char path[1024];
-    snprintf(path, sizeof path, "%s/run.log", dir);
-    s->log = fopen(path, append ? "a" : "w");
     return EXIT_OK;
 }
 

@@ -33,8 +33,10 @@ void cli_run_catch_signals(atomic_int *flag);
 void cli_run_say(progress_ctx_t *pc, const char *line);
 /* nsga2 progress callback (arg: progress_ctx_t). */
 void cli_run_progress(const opt_progress_t *p, void *arg);
-/* Case, output directory, PSD target and run.log (appended when append). */
-int cli_run_setup(const char *case_path, const char *dir, int no_psd, int append, run_setup_t *s);
+/* Case, output directory (created unless resume; refused before any computing
+ * when it cannot be written; a resume needs it to exist), run.log (appended
+ * on resume) and PSD target. */
+int cli_run_setup(const char *case_path, const char *dir, int no_psd, int resume, run_setup_t *s);
 void cli_run_free(run_setup_t *s);
 /* pareto.csv, evaluations.csv and result.cfg, each atomically. */
 int cli_run_write_results(const char *dir, dp_results_t *r, const char *note);

@@ -18,13 +18,13 @@ while [ $# -gt 0 ]; do
 done
 TARGETS=${*:-"case_load csv_table dp_pareto"}
 mkdir -p "$OUT"
-sh "$SRC/tests/fuzz/build.sh" "$OUT" >"$OUT.build.log" 2>&1
+sh "$SRC/tests/fuzz/build.sh" "$OUT" >"$OUT/build.log" 2>&1
 rc=$?
 if [ $rc -eq 77 ]; then
-    cat "$OUT.build.log" >&2
+    cat "$OUT/build.log" >&2
     exit 77
 elif [ $rc -ne 0 ]; then
-    cat "$OUT.build.log" >&2
+    cat "$OUT/build.log" >&2
     exit 1
 fi
 export LSAN_OPTIONS="suppressions=$SRC/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"

@@ -508,6 +508,38 @@ static void enumerate_and_rank(void **state)
     done(&r);
 }
 
+/* An output directory that cannot be written is refused before anything is
+ * computed, naming the file and the reason; --resume never creates one. */
+static void output_dir_checked_first(void **state)
+{
+    (void)state;
+    /* /proc/self exists and no one (root included) can create files in it */
+    const char *runs[] = {"optimize --no-psd --pop 8 --gens 2 --out /proc/self",
+                          "enumerate --no-psd --out /proc/self"};
+    for (int i = 0; i < 2; i++) {
+        run_t r = run("%s", runs[i]);
+        if (r.status != 2 || !strstr(r.err, "cannot write /proc/self/pareto.csv") ||
+            strstr(r.err, "gen ") || strstr(r.err, "seeding") || strstr(r.err, "evaluated"))
+            fail_msg("%s: exit %d: %s", runs[i], r.status, r.err);
+        done(&r);
+    }
+    if (geteuid() != 0) { /* permissions bind only non-root users */
+        run_t r = run("mkdir -p ro && chmod 555 ro && %s enumerate --no-psd --out ro", bin);
+        assert_int_equal(r.status, 2);
+        assert_non_null(strstr(r.err, "ro/pareto.csv"));
+        assert_non_null(strstr(r.err, "Permission denied"));
+        done(&r);
+    }
+    run_t r = run("optimize --no-psd --resume never-made");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "never-made"));
+    assert_non_null(strstr(r.err, "nothing to resume"));
+    done(&r);
+    char path[512];
+    snprintf(path, sizeof path, "%s/never-made", dir);
+    assert_int_not_equal(access(path, F_OK), 0);
+}
+
 static void optimize_sigint_keeps_results(void **state)
 {
     (void)state;
@@ -548,6 +580,7 @@ int main(void)
         cmocka_unit_test(compare_fit_and_correlation),
         cmocka_unit_test(optimize_outputs_and_threads),
         cmocka_unit_test(optimize_sigint_keeps_results),
+        cmocka_unit_test(output_dir_checked_first),
         cmocka_unit_test(enumerate_and_rank),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
