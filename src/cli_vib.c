@@ -424,6 +424,17 @@ static void compare_usage(FILE *f)
                "The kind defaults to psd when the first column looks like frequencies > 20.\n");
 }
 
+/* max - min of v[0..n) */
+static double spread(const double *v, int n)
+{
+    double lo = v[0], hi = v[0];
+    for (int i = 1; i < n; i++) {
+        lo = fmin(lo, v[i]);
+        hi = fmax(hi, v[i]);
+    }
+    return hi - lo;
+}
+
 int cli_compare(int argc, char **argv)
 {
     vib_opts_t v;
@@ -437,7 +448,7 @@ int cli_compare(int argc, char **argv)
     enum { MAXP = 8192 };
     case_t *c = malloc(sizeof *c);
     double *x = malloc(sizeof(double) * MAXP), *y = malloc(sizeof(double) * MAXP);
-    double *m = malloc(sizeof(double) * MAXP);
+    double *m = calloc(MAXP, sizeof(double));
     damper_t *dm = NULL;
     vibration_t *vib = NULL;
     spectrum_t full = {0};
@@ -454,6 +465,16 @@ int cli_compare(int argc, char **argv)
     double *cols[2] = {x, y};
     if (csv_read_table(v.measured, 2, cols, MAXP, &n, &e)) {
         fprintf(stderr, "shockopt compare: %s\n", e.msg);
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    /* the fit divides by the spread of the measurement, the correlation by
+     * both spreads: one row or a constant column has neither */
+    if (n < 2 || spread(y, n) == 0) {
+        fprintf(stderr,
+                "shockopt compare: %s: %s: fit and correlation need at least 2 rows with "
+                "different measured values\n",
+                v.measured, n < 2 ? (n ? "one row" : "no rows") : "every measured value is equal");
         rc = EXIT_USAGE;
         goto cleanup;
     }
@@ -506,6 +527,14 @@ int cli_compare(int argc, char **argv)
             }
             m[i] = p.force;
         }
+    }
+    if (spread(m, n) == 0) {
+        fprintf(stderr,
+                "shockopt compare: %s: the model gives %g at every point: no correlation to "
+                "report (measure at different %s)\n",
+                v.measured, m[0], psd ? "frequencies" : "velocities");
+        rc = EXIT_USAGE;
+        goto cleanup;
     }
     double my = 0, mm = 0;
     for (int i = 0; i < n; i++) {

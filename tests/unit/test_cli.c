@@ -435,6 +435,20 @@ static void compare_fit_and_correlation(void **state)
     r = run("compare --measured nothing.csv");
     assert_int_equal(r.status, 2);
     done(&r);
+    /* one row, or constant values: no fit and no correlation, refused */
+    write_text("one.csv", "velocity_m_per_s,force_N\n0.5,800\n");
+    write_text("flat.csv", "velocity_m_per_s,force_N\n0.2,800\n0.5,800\n1.0,800\n");
+    write_text("same_v.csv", "velocity_m_per_s,force_N\n0.5,700\n0.5,800\n");
+    const char *bad[][2] = {{"one.csv", "one row"},
+                            {"flat.csv", "every measured value is equal"},
+                            {"same_v.csv", "no correlation"}};
+    for (int i = 0; i < 3; i++) {
+        r = run("compare --kind force --design 19 --measured %s", bad[i][0]);
+        if (r.status != 2 || !strstr(r.err, bad[i][0]) || !strstr(r.err, bad[i][1]) ||
+            strstr(r.out, "nan") || strstr(r.out, "inf"))
+            fail_msg("%s: exit %d: %s%s", bad[i][0], r.status, r.out, r.err);
+        done(&r);
+    }
 }
 
 static void optimize_outputs_and_threads(void **state)
