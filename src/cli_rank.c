@@ -154,11 +154,18 @@ int cli_rank(int argc, char **argv)
             goto cleanup;
         }
         double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
-        rank_weighted_sum(f, n, m, w, r.normalize, s);
+        if (s)
+            rank_weighted_sum(f, n, m, w, r.normalize, s);
         /* reuse the writer: the score is the weighted sum, P0 at the origin, c = 1 on
          * weight-scaled objectives gives the same order, so write it directly */
         int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
-        rank_order(s, n, order);
+        if (!s || !order || dp_rank_order(s, n, order)) {
+            fprintf(stderr, "shockopt rank: out of memory for %d rows\n", n);
+            free(s);
+            free(order);
+            rc = EXIT_RUN;
+            goto cleanup;
+        }
         printf("rank,weighted_sum,x1,x2,x3,x4,x5,x6,%s\n",
                m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s");
         for (int a = 0; a < n; a++) {

@@ -133,23 +133,123 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
     return SO_OK;
 }
 
+/* ------------------------------------------------------------ ranking */
+
+typedef struct {
+    double key;
+    int i;
+} keyed_t;
+
+/* A total order: ascending key, NaN last, ties by index (qsort is not stable). */
+static int cmp_keyed(const void *pa, const void *pb)
+{
+    const keyed_t *a = pa, *b = pb;
+    int na = isnan(a->key), nb = isnan(b->key);
+    if (na != nb)
+        return na - nb;
+    if (!na && a->key != b->key)
+        return a->key < b->key ? -1 : 1;
+    return (a->i > b->i) - (a->i < b->i);
+}
+
+int dp_rank_order(const double *score, int n, int *order)
+{
+    keyed_t *k = malloc(sizeof *k * (size_t)(n ? n : 1));
+    if (!k)
+        return SO_ERR_RUN;
+    for (int i = 0; i < n; i++)
+        k[i] = (keyed_t){score[i], i};
+    qsort(k, (size_t)n, sizeof *k, cmp_keyed);
+    for (int a = 0; a < n; a++)
+        order[a] = k[a].i;
+    free(k);
+    return SO_OK;
+}
+
+/* The quasi-static verdict depends on the valves only (x1..x4: thickness and
+ * discs of each stack); x5 and x6 scale the top mount, which only the rig
+ * sees (test_damper_opt checks this).  Rows are grouped by x1..x4 so each
+ * distinct valve pair is evaluated once: a front of a million rows from the
+ * paper's space needs at most 2500 evaluations. */
+enum { VALVE_VARS = 4 };
+
+typedef struct {
+    int lv[VALVE_VARS];
+    int i;
+} valve_key_t;
+
+static int cmp_valves(const void *pa, const void *pb)
+{
+    const valve_key_t *a = pa, *b = pb;
+    for (int j = 0; j < VALVE_VARS; j++)
+        if (a->lv[j] != b->lv[j])
+            return a->lv[j] < b->lv[j] ? -1 : 1;
+    return (a->i > b->i) - (a->i < b->i);
+}
+
+static double life_of(const case_t *c, const double *x)
+{
+    design_t d;
+    eval_qs_t q;
+    if (design_of(c, x, &d) || evaluate_quasi_static(c, &d, &q, NULL))
+        return 0;
+    return isinf(q.life) ? 1e12 : q.life; /* endurance: better than any finite life */
+}
+
+/* life[i] of each row (0 where the evaluation fails); SO_ERR_RUN without memory. */
+static int row_lives(const dp_results_t *r, double *life)
+{
+    int n = r->n;
+    if (r->weight[2] == 0) { /* the durability term is not asked for */
+        for (int i = 0; i < n; i++)
+            life[i] = 0;
+        return SO_OK;
+    }
+    valve_key_t *k = malloc(sizeof *k * (size_t)(n ? n : 1));
+    if (!k)
+        return SO_ERR_RUN;
+    for (int i = 0; i < n; i++) {
+        k[i].i = i;
+        for (int j = 0; j < VALVE_VARS; j++)
+            k[i].lv[j] = (int)r->x[(size_t)i * CASE_NVARS + j];
+    }
+    qsort(k, (size_t)n, sizeof *k, cmp_valves);
+    double cur = 0;
+    for (int a = 0; a < n; a++) {
+        if (a == 0 || memcmp(k[a].lv, k[a - 1].lv, sizeof k[a].lv) != 0)
+            cur = life_of(r->c, r->x + (size_t)k[a].i * CASE_NVARS);
+        life[k[a].i] = cur;
+    }
+    free(k);
+    return SO_OK;
+}
+
 void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
 {
     int n = r->n;
     rank_minkowski(r->f, n, r->m, r->p0, r->minkowski_c, r->normalize, dist);
     double *pref = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
+    double *life = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    if (!pref || !life || row_lives(r, life)) {
+        /* out of memory: the distance alone, in file order on failure */
+        for (int i = 0; i < n; i++)
+            score[i] = dist[i];
+        free(pref);
+        free(life);
+        if (dp_rank_order(score, n, order))
+            for (int i = 0; i < n; i++)
+                order[i] = i;
+        return;
+    }
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (int i = 0; i < n; i++) {
         design_t d;
-        eval_qs_t q;
-        double life = 0;
-        if (!design_of(r->c, r->x + (size_t)i * CASE_NVARS, &d) &&
-            !evaluate_quasi_static(r->c, &d, &q, NULL))
-            life = isinf(q.life) ? 1e12 : q.life; /* endurance: better than any finite life */
+        if (design_of(r->c, r->x + (size_t)i * CASE_NVARS, &d))
+            memset(&d, 0, sizeof d);
         double *p = pref + 3 * (size_t)i;
         p[0] = d.discs[0] + d.discs[1];                      /* cost */
         p[1] = d.thickness[0] == d.thickness[1] ? 0.0 : 1.0; /* standardization */
-        p[2] = -log10(fmax(life, 1.0));                      /* durability (more is better) */
+        p[2] = -log10(fmax(life[i], 1.0));                   /* durability (more is better) */
         for (int k = 0; k < 3; k++) {
             lo[k] = fmin(lo[k], p[k]);
             hi[k] = fmax(hi[k], p[k]);
@@ -163,7 +263,10 @@ void dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
         }
     }
     free(pref);
-    rank_order(score, n, order);
+    free(life);
+    if (dp_rank_order(score, n, order))
+        for (int i = 0; i < n; i++)
+            order[i] = i;
 }
 
 static void put_design(FILE *fp, const case_t *c, const double *x)

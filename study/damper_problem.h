@@ -63,6 +63,9 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
  * preference terms (each in [0, 1]: total discs, distinct thicknesses - 1,
  * 1 - normalized log10 life).  order[] sorts by score (best first). */
 void dp_rank(const dp_results_t *r, double *dist, double *score, int *order);
+/* order[] of n scores, ascending, NaN last, ties by index: O(n log n)
+ * (qsort); SO_ERR_RUN without memory. */
+int dp_rank_order(const double *score, int n, int *order);
 
 int dp_write_pareto(FILE *fp, const void *results);
 int dp_write_evaluations(FILE *fp, const void *results);

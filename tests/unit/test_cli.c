@@ -520,6 +520,17 @@ static void enumerate_and_rank(void **state)
     r = run("rank nothing.csv");
     assert_int_equal(r.status, 2);
     done(&r);
+    /* a NaN (or inf) objective is refused with file:line, never ranked first */
+    const char *bad[] = {"nan", "inf", "-nan"};
+    for (int i = 0; i < 3; i++) {
+        r = run("--version >/dev/null && awk -F, -v OFS=, 'NR == 3 { $16 = \"%s\" } { print }' "
+                "en/pareto.csv > bad.csv && "
+                "%s rank bad.csv -c small.cfg",
+                bad[i], bin);
+        if (r.status != 2 || !strstr(r.err, "bad.csv:3") || !strstr(r.err, "eps_df"))
+            fail_msg("%s: exit %d: %s", bad[i], r.status, r.err);
+        done(&r);
+    }
 }
 
 /* An output directory that cannot be written is refused before anything is

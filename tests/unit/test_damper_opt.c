@@ -8,6 +8,7 @@
 #include "case_io.h"
 #include "damper_problem.h"
 #include "enumerate.h"
+#include "evaluate.h"
 #include "nsga2.h"
 #include "pareto.h"
 
@@ -40,6 +41,118 @@ static case_t *reduced_case(void)
     snprintf(c->objectives.baseline, sizeof c->objectives.baseline, "14");
     snprintf(c->reference_design, sizeof c->reference_design, "14");
     return c;
+}
+
+/* dp_rank groups rows by x1..x4 for the durability term: the quasi-static
+ * verdict must not depend on the top-mount factors x5, x6. */
+static void quasi_static_ignores_top_mount(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    int level[CASE_NVARS] = {3, 7, 3, 4, 1, 8};
+    design_t d;
+    eval_qs_t *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+    assert_int_equal(case_design_from_levels(c, level, &d, NULL), SO_OK);
+    assert_int_equal(evaluate_quasi_static(c, &d, a, NULL), SO_OK);
+    for (int sf = 1; sf <= c->levels[VAR_SF].n; sf += 3)
+        for (int sx = 1; sx <= c->levels[VAR_SX].n; sx += 4) {
+            level[VAR_SF] = sf;
+            level[VAR_SX] = sx;
+            assert_int_equal(case_design_from_levels(c, level, &d, NULL), SO_OK);
+            assert_int_equal(evaluate_quasi_static(c, &d, b, NULL), SO_OK);
+            assert_true(a->life == b->life);
+            assert_true(a->critical_stress == b->critical_stress);
+            assert_true(a->eps_df == b->eps_df && a->eps_s == b->eps_s);
+        }
+    free(a);
+    free(b);
+    free(c);
+}
+
+/* The rank order is total: ascending, NaN last, ties in index order. */
+static void rank_order_total(void **state)
+{
+    (void)state;
+    const double s[] = {3, NAN, 1, 3, -INFINITY, 1, NAN, 0};
+    const int want[] = {4, 7, 2, 5, 0, 3, 1, 6};
+    int order[8];
+    assert_int_equal(dp_rank_order(s, 8, order), SO_OK);
+    for (int i = 0; i < 8; i++)
+        assert_int_equal(order[i], want[i]);
+    /* a large random input against the definition */
+    enum { N = 20000 };
+    double *v = malloc(sizeof(double) * N);
+    int *o = malloc(sizeof(int) * N);
+    unsigned long long r = 7;
+    for (int i = 0; i < N; i++) {
+        r = r * 6364136223846793005ULL + 1442695040888963407ULL;
+        v[i] = (double)(r >> 54); /* many ties */
+    }
+    assert_int_equal(dp_rank_order(v, N, o), SO_OK);
+    for (int a = 1; a < N; a++)
+        assert_true(v[o[a - 1]] < v[o[a]] || (v[o[a - 1]] == v[o[a]] && o[a - 1] < o[a]));
+    free(v);
+    free(o);
+}
+
+/* Grouping rows by valves gives the scores of one evaluation per row. */
+static void rank_scores_match_per_row(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    enum { N = 40 };
+    double x[N * CASE_NVARS], f[N * 2], g[N * DP_NCON] = {0};
+    unsigned long long r = 99;
+    for (int i = 0; i < N; i++) {
+        for (int j = 0; j < CASE_NVARS; j++) {
+            r = r * 6364136223846793005ULL + 1442695040888963407ULL;
+            /* few valve pairs, so groups have several rows */
+            int nl = j < 4 ? 2 : c->levels[j].n;
+            x[i * CASE_NVARS + j] = (double)((r >> 33) % (unsigned)nl);
+        }
+        f[2 * i] = (double)(i % 7);
+        f[2 * i + 1] = (double)(i % 5);
+    }
+    dp_results_t res;
+    assert_int_equal(dp_results_init(&res, c, NULL, 2, NULL), SO_OK);
+    res.n = N;
+    res.x = x;
+    res.f = f;
+    res.g = g;
+    double dist[N], score[N];
+    int order[N];
+    dp_rank(&res, dist, score, order);
+    /* the definition, row by row (paper §6 preference terms) */
+    double pref[N][3], lo[3] = {INFINITY, INFINITY, INFINITY},
+                       hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < N; i++) {
+        int level[CASE_NVARS];
+        for (int j = 0; j < CASE_NVARS; j++)
+            level[j] = (int)x[i * CASE_NVARS + j] + 1;
+        design_t d;
+        eval_qs_t q;
+        assert_int_equal(case_design_from_levels(c, level, &d, NULL), SO_OK);
+        double life = evaluate_quasi_static(c, &d, &q, NULL) ? 0 : q.life;
+        life = isinf(life) ? 1e12 : life;
+        pref[i][0] = d.discs[0] + d.discs[1];
+        pref[i][1] = d.thickness[0] == d.thickness[1] ? 0.0 : 1.0;
+        pref[i][2] = -log10(fmax(life, 1.0));
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], pref[i][k]);
+            hi[k] = fmax(hi[k], pref[i][k]);
+        }
+    }
+    for (int i = 0; i < N; i++) {
+        double want = dist[i];
+        for (int k = 0; k < 3; k++)
+            want += res.weight[k] * (pref[i][k] - lo[k]) / (hi[k] > lo[k] ? hi[k] - lo[k] : 1.0);
+        assert_true(score[i] == want);
+    }
+    for (int a = 1; a < N; a++)
+        assert_true(score[order[a - 1]] <= score[order[a]]);
+    free(c);
 }
 
 static void ga_reaches_exact_front(void **state)
@@ -120,6 +233,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ga_reaches_exact_front),
+        cmocka_unit_test(quasi_static_ignores_top_mount),
+        cmocka_unit_test(rank_order_total),
+        cmocka_unit_test(rank_scores_match_per_row),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
