@@ -15,10 +15,16 @@
 #include "bands.h"
 #include "case_schema.h"
 #include "units.h"
+#include "vibration.h"
 #include <libconfig.h>
 #include <sys/stat.h>
 
 #include "default_case.h" /* generated: shockopt_default_case[] */
+
+/* The thinnest disc and smallest mount factor a design space may hold: below
+ * them the plate stress (~ 1/h^2) and the mount curve leave the doubles. */
+#define CASE_MIN_THICKNESS_MM 0.01
+#define CASE_MIN_MOUNT_FACTOR 1e-3
 
 static const char *const band_keys[] = {"velocity_m_per_s", "min_N", "nominal_N", "max_N",
                                         "tolerance_pct",    NULL};
@@ -422,9 +428,10 @@ static int load_design_space(const ctx_t *x, const config_t *cfg, case_t *c)
                     return rc;
                 double val = num_value(el);
                 double hi = is_thick ? CASE_MAX_THICKNESS_MM : CASE_MAX_MOUNT_FACTOR;
-                if (!(val > 0 && val <= hi))
-                    return fail(x, el, "level %g out of range (allowed (0, %g] %s)", val, hi,
-                                is_thick ? "mm" : "");
+                double lo = is_thick ? CASE_MIN_THICKNESS_MM : CASE_MIN_MOUNT_FACTOR;
+                if (!(val >= lo && val <= hi))
+                    return fail(x, el, "level %g out of range (allowed [%g, %g]%s)", val, lo, hi,
+                                is_thick ? " mm" : "");
                 c->levels[v].value[i] = is_thick ? val * MM : val;
             }
         }
@@ -533,6 +540,45 @@ static int load_sn_points(const ctx_t *x, const config_t *cfg, case_t *c)
     return SO_OK;
 }
 
+/* The eq. 13 grid against the Welch bins (spectrum_band_levels averages the
+ * bins within band_halfwidth_Hz of each grid frequency, vibration.c refuses
+ * a grid point without one), and the target file when there is one: what
+ * `eval`/`psd` would refuse after a simulation, refused here. */
+static int check_psd_grid(const ctx_t *x, const config_t *cfg, const case_t *c)
+{
+    const objective_params_t *o = &c->objectives;
+    const excitation_params_t *ex = &c->excitation;
+    const spectrum_params_t *sp = &c->spectrum;
+    double points = floor((o->psd_f_hi - o->psd_f_lo) / o->psd_f_step + 1e-9) + 1;
+    if (points > VIB_MAX_POINTS)
+        return fail(x, config_lookup(cfg, "objectives.psd_step_Hz"),
+                    "%g Hz from %g to %g Hz gives %.0f frequencies (at most %d)", o->psd_f_step,
+                    o->psd_f_lo, o->psd_f_hi, points, VIB_MAX_POINTS);
+    double df = ex->sample_rate / sp->segment; /* bin k at k fs / segment */
+    int top = sp->segment / 2;
+    for (int j = 0; j < (int)points; j++) {
+        double f = o->psd_f_lo + j * o->psd_f_step;
+        double k = fmin(fmax(round(f / df), 0), top);
+        if (!(fabs(k * df - f) <= sp->band_halfwidth + 1e-9))
+            return fail(x, config_lookup(cfg, "spectrum.segment_samples"),
+                        "no spectrum bin within band_halfwidth_Hz %g Hz of %g Hz: bins are "
+                        "sample_rate_Hz / segment_samples = %g Hz apart (raise segment_samples "
+                        "or band_halfwidth_Hz)",
+                        sp->band_halfwidth, f, df);
+    }
+    if (o->psd_target != PSD_TARGET_FILE)
+        return SO_OK;
+    psd_levels_t *lv = malloc(sizeof *lv);
+    if (!lv)
+        return err_set(x->e, SO_ERR_RUN, "out of memory");
+    err_t why = {0};
+    int rc = vibration_read_target(c, o->psd_target_file, lv, &why);
+    free(lv);
+    if (rc)
+        return fail(x, config_lookup(cfg, "objectives.psd_target_file"), "%s", why.msg);
+    return SO_OK;
+}
+
 /* Rules that involve more than one key. */
 static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
 {
@@ -591,7 +637,7 @@ static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
     if ((double)c->spectrum.segment > ex->record * ex->sample_rate)
         return fail(x, config_lookup(cfg, "spectrum.segment_samples"),
                     "segment longer than the record (%g samples)", ex->record * ex->sample_rate);
-    return SO_OK;
+    return check_psd_grid(x, cfg, c);
 }
 
 static int load_config(const ctx_t *x, config_t *cfg, case_t *out)

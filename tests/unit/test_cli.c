@@ -174,7 +174,7 @@ static void malformed_case_exit_2(void **state)
         assert_int_equal(r.status, 2);
         assert_non_null(strstr(r.err, "bad.cfg:"));
         assert_non_null(strstr(r.err, "disc.poisson_ratio"));
-        assert_non_null(strstr(r.err, "allowed (0, 0.5)"));
+        assert_non_null(strstr(r.err, "allowed [0.01, 0.5)"));
         assert_string_equal(r.out, "");
         done(&r);
     }
@@ -203,6 +203,62 @@ static void case_commands(void **state)
     done(&r);
     r = run("case check");
     assert_int_equal(r.status, 2);
+    done(&r);
+}
+
+static void write_text(const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* `case check` refuses what eval/psd would refuse after a simulation: no
+ * Welch bin near an eq. 13 frequency, a missing or short target file; the
+ * message names file:line:key. */
+static void expect_check_refuses(const char *edit, const char *key, const char *message)
+{
+    run_t r = run("case default | sed '%s' > cross.cfg && grep -n '%s' cross.cfg | head -1 | "
+                  "cut -d: -f1",
+                  edit, strrchr(key, '.') + 1);
+    assert_int_equal(r.status, 0);
+    int line = atoi(r.out);
+    assert_true(line > 0);
+    done(&r);
+    r = run("case check cross.cfg");
+    char want[256];
+    snprintf(want, sizeof want, "cross.cfg:%d: %s:", line, key);
+    if (r.status != 2 || !strstr(r.err, want) || !strstr(r.err, message))
+        fail_msg("%s: exit %d, expected '%s' and '%s' in: %s", edit, r.status, want, message,
+                 r.err);
+    done(&r);
+}
+
+static void case_check_cross_rules(void **state)
+{
+    (void)state;
+    expect_check_refuses("s/sample_rate_Hz = 4096.0;/sample_rate_Hz = 65536.0;/",
+                         "spectrum.segment_samples", "no spectrum bin within");
+    expect_check_refuses("s/segment_samples = 2048;/segment_samples = 64;/",
+                         "spectrum.segment_samples", "no spectrum bin within");
+    expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                         "s/psd_target_file = \"\";/psd_target_file = \"nothere.csv\";/",
+                         "objectives.psd_target_file", "nothere.csv");
+    write_text("short.csv", "Hz,dB\n60,-20\n200,-30\n");
+    expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                         "s/psd_target_file = \"\";/psd_target_file = \"short.csv\";/",
+                         "objectives.psd_target_file", "does not cover");
+    /* a target that covers the grid passes */
+    write_text("target.csv", "Hz,dB\n60,-20\n500,-30\n");
+    run_t r = run("case default | sed 's/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                  "s/psd_target_file = \"\";/psd_target_file = \"target.csv\";/' > ok.cfg && "
+                  "%s case check ok.cfg",
+                  bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
     done(&r);
 }
 
@@ -379,6 +435,20 @@ static void compare_fit_and_correlation(void **state)
     r = run("compare --measured nothing.csv");
     assert_int_equal(r.status, 2);
     done(&r);
+    /* one row, or constant values: no fit and no correlation, refused */
+    write_text("one.csv", "velocity_m_per_s,force_N\n0.5,800\n");
+    write_text("flat.csv", "velocity_m_per_s,force_N\n0.2,800\n0.5,800\n1.0,800\n");
+    write_text("same_v.csv", "velocity_m_per_s,force_N\n0.5,700\n0.5,800\n");
+    const char *bad[][2] = {{"one.csv", "one row"},
+                            {"flat.csv", "every measured value is equal"},
+                            {"same_v.csv", "no correlation"}};
+    for (int i = 0; i < 3; i++) {
+        r = run("compare --kind force --design 19 --measured %s", bad[i][0]);
+        if (r.status != 2 || !strstr(r.err, bad[i][0]) || !strstr(r.err, bad[i][1]) ||
+            strstr(r.out, "nan") || strstr(r.out, "inf"))
+            fail_msg("%s: exit %d: %s%s", bad[i][0], r.status, r.out, r.err);
+        done(&r);
+    }
 }
 
 static void optimize_outputs_and_threads(void **state)
@@ -452,6 +522,49 @@ static void enumerate_and_rank(void **state)
     r = run("rank nothing.csv");
     assert_int_equal(r.status, 2);
     done(&r);
+    /* a NaN (or inf) objective is refused with file:line, never ranked first */
+    const char *bad[] = {"nan", "inf", "-nan"};
+    for (int i = 0; i < 3; i++) {
+        r = run("--version >/dev/null && awk -F, -v OFS=, 'NR == 3 { $16 = \"%s\" } { print }' "
+                "en/pareto.csv > bad.csv && "
+                "%s rank bad.csv -c small.cfg",
+                bad[i], bin);
+        if (r.status != 2 || !strstr(r.err, "bad.csv:3") || !strstr(r.err, "eps_df"))
+            fail_msg("%s: exit %d: %s", bad[i], r.status, r.err);
+        done(&r);
+    }
+}
+
+/* An output directory that cannot be written is refused before anything is
+ * computed, naming the file and the reason; --resume never creates one. */
+static void output_dir_checked_first(void **state)
+{
+    (void)state;
+    /* /proc/self exists and no one (root included) can create files in it */
+    const char *runs[] = {"optimize --no-psd --pop 8 --gens 2 --out /proc/self",
+                          "enumerate --no-psd --out /proc/self"};
+    for (int i = 0; i < 2; i++) {
+        run_t r = run("%s", runs[i]);
+        if (r.status != 2 || !strstr(r.err, "cannot write /proc/self/pareto.csv") ||
+            strstr(r.err, "gen ") || strstr(r.err, "seeding") || strstr(r.err, "evaluated"))
+            fail_msg("%s: exit %d: %s", runs[i], r.status, r.err);
+        done(&r);
+    }
+    if (geteuid() != 0) { /* permissions bind only non-root users */
+        run_t r = run("mkdir -p ro && chmod 555 ro && %s enumerate --no-psd --out ro", bin);
+        assert_int_equal(r.status, 2);
+        assert_non_null(strstr(r.err, "ro/pareto.csv"));
+        assert_non_null(strstr(r.err, "Permission denied"));
+        done(&r);
+    }
+    run_t r = run("optimize --no-psd --resume never-made");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "never-made"));
+    assert_non_null(strstr(r.err, "nothing to resume"));
+    done(&r);
+    char path[512];
+    snprintf(path, sizeof path, "%s/never-made", dir);
+    assert_int_not_equal(access(path, F_OK), 0);
 }
 
 static void optimize_sigint_keeps_results(void **state)
@@ -514,6 +627,7 @@ int main(void)
         cmocka_unit_test(eval_bad_input),
         cmocka_unit_test(malformed_case_exit_2),
         cmocka_unit_test(case_commands),
+        cmocka_unit_test(case_check_cross_rules),
         cmocka_unit_test(curves_csv),
         cmocka_unit_test(fit_to_measured_csv),
         cmocka_unit_test(psd_and_eval_psd),
@@ -522,6 +636,7 @@ int main(void)
         cmocka_unit_test(compare_fit_and_correlation),
         cmocka_unit_test(optimize_outputs_and_threads),
         cmocka_unit_test(optimize_sigint_keeps_results),
+        cmocka_unit_test(output_dir_checked_first),
         cmocka_unit_test(enumerate_and_rank),
         cmocka_unit_test(robust_and_sensitivity),
     };
