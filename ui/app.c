@@ -88,6 +88,7 @@ void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, con
     else
         free(cur);
     a->dirty = true;
+    app_clamp(a); /* the restored case may have fewer rows than the cursor */
     app_evaluate(a);
     app_say(a, false, "%s done", what);
 }
@@ -111,6 +112,25 @@ int app_attr_series(const app_t *a, int s)
 int app_attr_bad(const app_t *a)
 {
     return a->mono ? A_REVERSE | A_BOLD : COLOR_PAIR(C_BAD) | A_BOLD;
+}
+
+/* Text clipped before the last column: a line never wraps onto the next. */
+void app_print(int y, int x, const char *fmt, ...)
+{
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    int room = COLS - 1 - x;
+    if (y < 0 || y >= LINES || room <= 0)
+        return;
+    mvaddnstr(y, x, buf, room);
+}
+
+int app_design_force_rows(const app_t *a)
+{
+    return a->c->band[0].n > a->c->band[1].n ? a->c->band[0].n : a->c->band[1].n;
 }
 
 /* ------------------------------------------------------------ plots */
@@ -191,13 +211,13 @@ void app_front_results(const app_t *a, dp_results_t *r)
 void app_rank_front(app_t *a)
 {
     a->nrank = a->opt->n;
+    app_clamp(a);
     if (a->nrank == 0)
         return;
     dp_results_t r;
     app_front_results(a, &r);
     dp_rank(&r, a->dist, a->score, a->order);
-    if (a->sel[SCR_PARETO] >= a->nrank)
-        a->sel[SCR_PARETO] = a->nrank - 1;
+    app_clamp(a);
 }
 
 void app_load_design_of_case(app_t *a)

@@ -9,6 +9,7 @@
 #include "damper_problem.h"
 #include "evaluate.h"
 #include "jobs.h"
+#include "list_view.h"
 #include "plot.h"
 
 enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, NSCR };
@@ -53,7 +54,9 @@ typedef struct app {
     bool rank_vs_design, normalize;
     double weight[3];
     /* UI state */
-    int screen, sel[NSCR], col, top[NSCR], plot_kind;
+    int screen, col, plot_kind;
+    list_view_t list[NSCR]; /* each screen's list */
+    list_view_t force;      /* the Design screen's force table (PgUp/PgDn/Home/End) */
     bool editing;
     char edit[160], edit_label[160];
     int edit_len;
@@ -69,6 +72,9 @@ typedef struct app {
 
 /* app.c: status line, undo/redo, evaluation, prompts, drawing helpers */
 void app_say(app_t *a, bool bad, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* printf at (y, x), clipped before the last column (nothing wraps). */
+void app_print(int y, int x, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int app_design_force_rows(const app_t *a); /* rows of the Design force table */
 void app_clear_stack(snap_t **s, int *n);
 void app_push_undo(app_t *a);
 void app_evaluate(app_t *a);
@@ -121,7 +127,9 @@ void keymap_draw_help(app_t *a);
 void keymap_draw_keybar(app_t *a);
 void keymap_handle_key(app_t *a, int ch);
 void keymap_save(app_t *a);
-int app_rows_of(const app_t *a); /* rows of the current screen's list */
+int app_rows_of(const app_t *a, int screen); /* rows of a screen's list */
+/* Clamp every list's cursor to its rows: after every change of the data. */
+void app_clamp(app_t *a);
 /* Parse text into case field `field` (case_io_field_*) with every rule of
  * the loader, on a copy; on success the edit is undoable and re-evaluated,
  * otherwise the message says why.  Model and Optimize screens edit this way. */

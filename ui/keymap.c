@@ -59,11 +59,11 @@ static void k_plots(app_t *a)
 
 static int help_lines(void);
 
-int app_rows_of(const app_t *a)
+int app_rows_of(const app_t *a, int screen)
 {
-    switch (a->screen) {
+    switch (screen) {
     case SCR_HELP:
-        return help_lines() - (LINES - 6) + 1;
+        return help_lines();
     case SCR_DESIGN:
         return CASE_NVARS;
     case SCR_BANDS:
@@ -79,25 +79,48 @@ int app_rows_of(const app_t *a)
     }
 }
 
+void app_clamp(app_t *a)
+{
+    for (int s = 0; s < NSCR; s++)
+        list_view_clamp(&a->list[s], app_rows_of(a, s));
+    list_view_clamp(&a->force, app_design_force_rows(a));
+}
+
+/* The list keys: the current screen's list; on Design the paging keys
+ * scroll the force table (the six variables always fit). */
+static void nav(app_t *a, int ch)
+{
+    bool paging = ch != KEY_UP && ch != KEY_DOWN && ch != 'k' && ch != 'j';
+    if (a->screen == SCR_DESIGN && paging) { /* a table without a cursor: pages move its top */
+        list_view_t *f = &a->force;
+        f->sel = f->top;
+        list_view_key(f, app_design_force_rows(a), ch);
+    } else
+        list_view_key(&a->list[a->screen], app_rows_of(a, a->screen), ch);
+}
 static void k_up(app_t *a)
 {
-    if (a->sel[a->screen] > 0)
-        a->sel[a->screen]--;
+    nav(a, KEY_UP);
 }
 static void k_down(app_t *a)
 {
-    if (a->sel[a->screen] < app_rows_of(a) - 1)
-        a->sel[a->screen]++;
+    nav(a, KEY_DOWN);
 }
 static void k_pgup(app_t *a)
 {
-    for (int i = 0; i < 10; i++)
-        k_up(a);
+    nav(a, KEY_PPAGE);
 }
 static void k_pgdn(app_t *a)
 {
-    for (int i = 0; i < 10; i++)
-        k_down(a);
+    nav(a, KEY_NPAGE);
+}
+static void k_home(app_t *a)
+{
+    nav(a, KEY_HOME);
+}
+static void k_end(app_t *a)
+{
+    nav(a, KEY_END);
 }
 
 static void k_left(app_t *a)
@@ -126,12 +149,13 @@ static void k_enter(app_t *a)
     switch (a->screen) {
     case SCR_DESIGN:
         snprintf(label, sizeof label, "%s: level 1..%d or value",
-                 screen_design_var_label[a->sel[SCR_DESIGN]], a->c->levels[a->sel[SCR_DESIGN]].n);
+                 screen_design_var_label[a->list[SCR_DESIGN].sel],
+                 a->c->levels[a->list[SCR_DESIGN].sel].n);
         app_prompt(a, label, "", screen_design_done);
         break;
     case SCR_BANDS: {
         int dir, idx;
-        band_row_t *b = screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+        band_row_t *b = screen_bands_row_at(a, a->list[SCR_BANDS].sel, &dir, &idx);
         double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
         static const char *const col[] = {"velocity m/s", "min N", "nominal N", "max N", "tol %"};
         snprintf(init, sizeof init, "%.10g", v[a->col]);
@@ -142,25 +166,25 @@ static void k_enter(app_t *a)
     }
     case SCR_MODEL: {
         case_field_info_t info;
-        case_io_field_info(a->sel[SCR_MODEL], &info);
-        case_io_field_format(a->c, a->sel[SCR_MODEL], init, sizeof init);
+        case_io_field_info(a->list[SCR_MODEL].sel, &info);
+        case_io_field_format(a->c, a->list[SCR_MODEL].sel, init, sizeof init);
         snprintf(label, sizeof label, "%.40s.%.50s [%.60s]", info.group, info.key, info.range);
         app_prompt(a, label, init, screen_model_done);
         break;
     }
     case SCR_OPT:
-        app_prompt(a, screen_opt_field[a->sel[SCR_OPT]], "", screen_opt_done);
+        app_prompt(a, screen_opt_field[a->list[SCR_OPT].sel], "", screen_opt_done);
         break;
     case SCR_PARETO: {
         if (a->nrank == 0)
             break;
-        const double *x = a->opt->x + (size_t)a->order[a->sel[SCR_PARETO]] * CASE_NVARS;
+        const double *x = a->opt->x + (size_t)a->order[a->list[SCR_PARETO].sel] * CASE_NVARS;
         app_push_undo(a);
         for (int j = 0; j < CASE_NVARS; j++)
             a->level[j] = (int)x[j] + 1;
         app_evaluate(a);
         go(a, SCR_DESIGN);
-        app_say(a, false, "Pareto design #%d loaded into Design", a->sel[SCR_PARETO] + 1);
+        app_say(a, false, "Pareto design #%d loaded into Design", a->list[SCR_PARETO].sel + 1);
         break;
     }
     default:
@@ -218,6 +242,7 @@ static void done_open(app_t *a, const char *t)
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
         app_load_design_of_case(a);
+        app_clamp(a); /* the new case may have fewer band rows */
         app_evaluate(a);
         a->dirty = false;
         app_say(a, false, "opened %s", t);
@@ -290,8 +315,12 @@ static const keydef_t keys[] = {
     {'k', NULL, -1, NULL, k_up, NULL},
     {KEY_DOWN, "Down j", -1, "move down", k_down, NULL},
     {'j', NULL, -1, NULL, k_down, NULL},
-    {KEY_PPAGE, "PgUp", -1, "page up", k_pgup, NULL},
-    {KEY_NPAGE, "PgDn", -1, "page down", k_pgdn, NULL},
+    {KEY_PPAGE, "PgUp", -1, "page up (Design: the force table)", k_pgup, NULL},
+    {KEY_NPAGE, "PgDn", -1, "page down (Design: the force table)", k_pgdn, NULL},
+    {KEY_HOME, "Home g", -1, "first row", k_home, NULL},
+    {'g', NULL, -1, NULL, k_home, NULL},
+    {KEY_END, "End G", -1, "last row", k_end, NULL},
+    {'G', NULL, -1, NULL, k_end, NULL},
     {KEY_LEFT, "Left h", -1, "previous level / column / plot", k_left, NULL},
     {'h', NULL, -1, NULL, k_left, NULL},
     {KEY_RIGHT, "Right l", -1, "next level / column / plot", k_right, NULL},
@@ -331,21 +360,22 @@ static int help_lines(void)
     return n;
 }
 
-/* The key table itself, scrolled with the cursor keys when it is taller than
- * the terminal. */
+/* The key table itself, a list that scrolls when it is taller than the
+ * terminal. */
 void keymap_draw_help(app_t *a)
 {
-    int rows = LINES - 6, n = help_lines(), top = a->sel[SCR_HELP];
-    if (top > n - rows)
-        top = n - rows > 0 ? n - rows : 0;
-    mvprintw(2, 1, "Keys (screen-specific ones name their screen)%s",
-             n > rows ? "   Up/Down scroll" : "");
-    int y = 3, line = 0;
-    for (int i = 0; i < NKEYS && y < LINES - 3; i++) {
-        if (!keys[i].name || !keys[i].what || line++ < top)
+    mvprintw(2, 1, "Keys (screen-specific ones name their screen)");
+    list_view_t *lv = &a->list[SCR_HELP];
+    list_view_frame_t f = list_view_draw(lv, help_lines(), 3, LINES - 6, 3);
+    for (int i = 0, line = 0, y = f.y; i < NKEYS && y < f.y + f.count; i++) {
+        if (!keys[i].name || !keys[i].what || line++ < lv->top)
             continue;
-        mvprintw(y++, 3, "%-9s %-9s %.*s", keys[i].name,
-                 keys[i].screen < 0 ? "" : screen_name[keys[i].screen], COLS - 25, keys[i].what);
+        if (line - 1 == lv->sel)
+            attron(A_REVERSE);
+        app_print(y++, 3, "%-9s %-9s %s", keys[i].name,
+                  keys[i].screen < 0 ? "" : screen_name[keys[i].screen], keys[i].what);
+        if (line - 1 == lv->sel)
+            attroff(A_REVERSE);
     }
 }
 
@@ -395,6 +425,7 @@ static void edit_key(app_t *a, int ch)
 
 void keymap_handle_key(app_t *a, int ch)
 {
+    app_clamp(a);
     if (a->editing) {
         edit_key(a, ch);
         return;
@@ -426,7 +457,7 @@ void keymap_handle_key(app_t *a, int ch)
                 x += w;
             }
         } else if (ev.y >= 3 && a->screen == SCR_DESIGN && ev.y < 3 + CASE_NVARS) {
-            a->sel[SCR_DESIGN] = ev.y - 3;
+            a->list[SCR_DESIGN].sel = ev.y - 3;
         }
         return;
     }

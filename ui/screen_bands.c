@@ -16,32 +16,30 @@ void screen_bands_draw(app_t *a)
     for (int j = 0; j < 5; j++)
         mvprintw(2, 17 + 11 * j, "%10s", col[j]);
     mvprintw(2, 72, "model");
-    int row = 0, y = 3;
-    for (int k = 0; k < DIR_COUNT; k++)
-        for (int i = 0; i < a->c->band[k].n; i++, row++) {
-            if (y >= LINES - 3)
-                break;
-            const band_row_t *b = &a->c->band[k].row[i];
-            double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
-            mvprintw(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
-            for (int j = 0; j < 5; j++) {
-                bool cur = row == a->sel[SCR_BANDS] && j == a->col;
-                if (cur)
-                    attron(A_REVERSE);
-                mvprintw(y, 17 + 11 * j, "%10.6g", v[j]);
-                if (cur)
-                    attroff(A_REVERSE);
-            }
-            if (a->qs_ok && i < a->qs.n_band[k]) {
-                bool in = a->qs.in_band[k][i];
-                if (!in)
-                    attron(app_attr_bad(a));
-                mvprintw(y, 72, "%6.0f%s", a->qs.band_force[k][i], in ? " " : "!");
-                if (!in)
-                    attroff(app_attr_bad(a));
-            }
-            y++;
+    list_view_t *lv = &a->list[SCR_BANDS];
+    list_view_frame_t f = list_view_draw(lv, app_rows_of(a, SCR_BANDS), 3, LINES - 6, 1);
+    for (int r = 0; r < f.count; r++) {
+        int row = lv->top + r, y = f.y + r, k, i;
+        const band_row_t *b = screen_bands_row_at(a, row, &k, &i);
+        double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
+        mvprintw(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
+        for (int j = 0; j < 5; j++) {
+            bool cur = row == lv->sel && j == a->col;
+            if (cur)
+                attron(A_REVERSE);
+            mvprintw(y, 17 + 11 * j, "%10.6g", v[j]);
+            if (cur)
+                attroff(A_REVERSE);
         }
+        if (a->qs_ok && i < a->qs.n_band[k]) {
+            bool in = a->qs.in_band[k][i];
+            if (!in)
+                attron(app_attr_bad(a));
+            mvprintw(y, 72, "%6.0f%s", a->qs.band_force[k][i], in ? " " : "!");
+            if (!in)
+                attroff(app_attr_bad(a));
+        }
+    }
 }
 
 band_row_t *screen_bands_row_at(app_t *a, int row, int *dir, int *idx)
@@ -67,7 +65,7 @@ void screen_bands_done(app_t *a, const char *t)
         return;
     }
     *c = *a->c;
-    screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+    screen_bands_row_at(a, a->list[SCR_BANDS].sel, &dir, &idx);
     band_row_t *b = &c->band[dir].row[idx];
     switch (a->col) {
     case 0:
@@ -140,7 +138,7 @@ static band_row_t new_row(const band_t *b, int idx)
 void screen_bands_add_row(app_t *a)
 {
     int dir, idx;
-    screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+    screen_bands_row_at(a, a->list[SCR_BANDS].sel, &dir, &idx);
     band_t b = a->c->band[dir];
     if (b.n >= CASE_MAX_BAND_ROWS) {
         app_say(a, true, "at most %d rows", CASE_MAX_BAND_ROWS);
@@ -158,7 +156,8 @@ void screen_bands_add_row(app_t *a)
     }
     app_push_undo(a);
     a->c->band[dir] = b;
-    a->sel[SCR_BANDS]++;
+    a->list[SCR_BANDS].sel++;
+    app_clamp(a);
     app_evaluate(a);
     app_say(a, false, "row added between its neighbours: edit its velocity and forces");
 }
@@ -166,7 +165,7 @@ void screen_bands_add_row(app_t *a)
 void screen_bands_del_row(app_t *a)
 {
     int dir, idx;
-    screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+    screen_bands_row_at(a, a->list[SCR_BANDS].sel, &dir, &idx);
     band_t *b = &a->c->band[dir];
     if (b->n <= 1) {
         app_say(a, true, "refused: a band needs at least one row");
@@ -175,8 +174,7 @@ void screen_bands_del_row(app_t *a)
     app_push_undo(a);
     memmove(&b->row[idx], &b->row[idx + 1], sizeof(band_row_t) * (size_t)(b->n - idx - 1));
     b->n--;
-    if (a->sel[SCR_BANDS] >= app_rows_of(a))
-        a->sel[SCR_BANDS] = app_rows_of(a) - 1;
+    app_clamp(a);
     app_evaluate(a);
     app_say(a, false, "row deleted");
 }

@@ -32,11 +32,11 @@ void screen_design_draw(app_t *a)
     for (int v = 0; v < CASE_NVARS; v++, y++) {
         char val[32];
         screen_design_var_value(a, v, val, sizeof val);
-        if (v == a->sel[SCR_DESIGN])
+        if (v == a->list[SCR_DESIGN].sel)
             attron(A_REVERSE);
         mvprintw(y, 1, "%-30s %2d/%-2d  %-12s", screen_design_var_label[v], a->level[v],
                  a->c->levels[v].n, val);
-        if (v == a->sel[SCR_DESIGN])
+        if (v == a->list[SCR_DESIGN].sel)
             attroff(A_REVERSE);
     }
     int x = 52;
@@ -79,12 +79,13 @@ void screen_design_draw(app_t *a)
     }
     y = 10;
     mvprintw(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");
-    for (int i = 0; i < CASE_MAX_BAND_ROWS && y < LINES - 3; i++, y++) {
-        bool any = false;
+    list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 3 - y, 1);
+    for (int r = 0; r < f.count; r++) {
+        int i = a->force.top + r;
+        y = f.y + r;
         for (int k = 0; k < DIR_COUNT; k++) {
             if (i >= a->c->band[k].n)
                 continue;
-            any = true;
             const band_row_t *b = &a->c->band[k].row[i];
             int x0 = k ? 39 : 1;
             mvprintw(y, x0, "%-6.3g", b->velocity);
@@ -98,14 +99,12 @@ void screen_design_draw(app_t *a)
             }
             mvprintw(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
         }
-        if (!any)
-            break;
     }
 }
 
 void screen_design_step(app_t *a, int d)
 {
-    int v = a->sel[SCR_DESIGN], nl = a->level[v] + d;
+    int v = a->list[SCR_DESIGN].sel, nl = a->level[v] + d;
     if (nl < 1 || nl > a->c->levels[v].n) {
         app_say(a, true, "%s: level %d is outside 1..%d", screen_design_var_label[v], nl,
                 a->c->levels[v].n);
@@ -127,7 +126,7 @@ void screen_design_minus(app_t *a)
 
 void screen_design_done(app_t *a, const char *t)
 {
-    int v = a->sel[SCR_DESIGN];
+    int v = a->list[SCR_DESIGN].sel;
     char *end;
     double x = strtod(t, &end);
     if (end == t || *end) {

@@ -10,32 +10,31 @@
 
 void screen_model_draw(app_t *a)
 {
-    int n = case_io_field_count(), h = LINES - 5;
-    int *top = &a->top[SCR_MODEL], sel = a->sel[SCR_MODEL];
-    if (sel < *top)
-        *top = sel;
-    if (sel >= *top + h)
-        *top = sel - h + 1;
+    list_view_t *lv = &a->list[SCR_MODEL];
+    list_view_frame_t f = list_view_draw(lv, case_io_field_count(), 2, LINES - 5, 1);
+    /* the group and key columns share what the value and unit leave */
+    int kw = COLS - 1 - 14 - 1 - 12 - 1 - 8;
     const char *group = "";
-    for (int i = *top, y = 2; i < n && y < LINES - 3; i++, y++) {
+    for (int r = 0; r < f.count; r++) {
+        int i = lv->top + r, y = f.y + r;
         case_field_info_t info;
         char val[64];
         case_io_field_info(i, &info);
         case_io_field_format(a->c, i, val, sizeof val);
-        if (strcmp(group, info.group) || i == *top)
-            mvprintw(y, 1, "%-12.12s", info.group);
+        if (strcmp(group, info.group) || r == 0)
+            app_print(y, 1, "%-12.12s", info.group);
         group = info.group;
-        if (i == sel)
+        if (i == lv->sel)
             attron(A_REVERSE);
-        mvprintw(y, 14, "%-34.34s %12.12s %-8.8s", info.key, val, info.unit);
-        if (i == sel)
+        app_print(y, 14, "%-*.*s %12.12s %-8.8s", kw, kw, info.key, val, info.unit);
+        if (i == lv->sel)
             attroff(A_REVERSE);
-        if (i == sel)
-            mvprintw(LINES - 3, 1, "%.*s  allowed %s", COLS - 14, info.doc, info.range);
+        if (i == lv->sel)
+            app_print(LINES - 3, 1, "%s  allowed %s", info.doc, info.range);
     }
 }
 
 void screen_model_done(app_t *a, const char *t)
 {
-    app_edit_field(a, a->sel[SCR_MODEL], t);
+    app_edit_field(a, a->list[SCR_MODEL].sel, t);
 }

@@ -35,10 +35,10 @@ void screen_opt_draw(app_t *a)
                      a->opt_set.with_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
             break;
         }
-        if (i == a->sel[SCR_OPT])
+        if (i == a->list[SCR_OPT].sel)
             attron(A_REVERSE);
         mvprintw(3 + i, 3, "%-12s %-28s", screen_opt_field[i], v);
-        if (i == a->sel[SCR_OPT])
+        if (i == a->list[SCR_OPT].sel)
             attroff(A_REVERSE);
     }
     const optimizer_params_t *op = &a->c->optimizer;
@@ -80,7 +80,7 @@ void screen_opt_draw(app_t *a)
 
 void screen_opt_done(app_t *a, const char *t)
 {
-    int i = a->sel[SCR_OPT];
+    int i = a->list[SCR_OPT].sel;
     if (i == 4) {
         bool yes = !strcmp(t, "3") || !strcmp(t, "yes") || !strcmp(t, "psd");
         bool no = !strcmp(t, "2") || !strcmp(t, "no");

@@ -14,7 +14,7 @@ void screen_pareto_draw(app_t *a)
         mvprintw(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
         return;
     }
-    int m = o->m, sel = a->order[a->sel[SCR_PARETO] < 0 ? 0 : a->sel[SCR_PARETO]];
+    int m = o->m, sel = a->order[a->list[SCR_PARETO].sel < 0 ? 0 : a->list[SCR_PARETO].sel];
     static const char *const name3[3] = {"eps_DF", "eps_PSD", "eps_S"};
     static const char *const name2[2] = {"eps_DF", "eps_S"};
     const char *const *nm = m == 3 ? name3 : name2;
@@ -57,22 +57,19 @@ void screen_pareto_draw(app_t *a)
              a->normalize ? "" : "not ", a->weight[0], a->weight[1], a->weight[2]);
     mvprintw(13, 1, "rank  score   dist  levels         %s",
              m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
-    int h2 = LINES - 17, *top = &a->top[SCR_PARETO];
-    if (a->sel[SCR_PARETO] < *top)
-        *top = a->sel[SCR_PARETO];
-    if (a->sel[SCR_PARETO] >= *top + h2)
-        *top = a->sel[SCR_PARETO] - h2 + 1;
-    for (int r = *top, y = 14; r < a->nrank && y < LINES - 3; r++, y++) {
+    list_view_t *lv = &a->list[SCR_PARETO];
+    list_view_frame_t f = list_view_draw(lv, a->nrank, 14, LINES - 17, 1);
+    for (int r = lv->top, y = f.y; r < lv->top + f.count; r++, y++) {
         int i = a->order[r];
         const double *x = o->x + (size_t)i * CASE_NVARS;
-        if (r == a->sel[SCR_PARETO])
+        if (r == a->list[SCR_PARETO].sel)
             attron(A_REVERSE);
         mvprintw(y, 1, "%4d %6.3f %6.3f  %d %d %d %d %d %d  ", r + 1, a->score[i], a->dist[i],
                  (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1,
                  (int)x[5] + 1);
         for (int j = 0; j < m; j++)
             printw(" %8.4g", o->f[i * m + j]);
-        if (r == a->sel[SCR_PARETO])
+        if (r == a->list[SCR_PARETO].sel)
             attroff(A_REVERSE);
     }
 }

@@ -74,6 +74,49 @@ keys d
 check "d deletes it again" "row deleted"
 if screen | grep -q "rebound       7"; then bad "row still there"; else ok "the band has 6 rows again"; fi
 
+# issue 12's crash: B, j x11, a, u, a (or d): undo left the cursor past the
+# last row and add/delete moved a negative size (ASan report, corrupt band)
+asan_clean() { ! grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; }
+keys g
+sleep 0.3
+before=$(screen | sed -n '3,16p')
+keys B j j j j j j j j j j j a
+check "reproducer: a after the last row adds compression row 7" "compression   7"
+keys u
+wait_for "undo done" 5
+after=$(screen | sed -n '3,16p')
+if [ "$before" = "$after" ]; then ok "the band is unchanged after undo"; else bad "band differs after undo" "$before" "---" "$after"; fi
+keys a
+check "a after undo adds a row again (cursor clamped to the last row)" "compression   7"
+keys u
+wait_for "undo done" 5
+keys d
+check "d after undo deletes the last row" "row deleted"
+keys u F1
+check "the program still answers after the reproducer" "Keys (screen-specific"
+if asan_clean; then ok "no sanitizer report from the reproducer"; else bad "sanitizer report" "$(head -30 "$WORK/stderr.log")"; fi
+keys F3 g
+sleep 0.2
+after=$(screen | sed -n '3,16p')
+if [ "$before" = "$after" ]; then ok "the band is as before the reproducer after undo"; else bad "band differs" "$before" "---" "$after"; fi
+
+# a band taller than the screen scrolls with the cursor (80x24: 18 lines)
+keys a a a a a a a a
+check "eight rows added: rebound has 14 rows" "row added"
+keys G
+check "G: the last row is visible" "compression   6"
+check "rows above are marked" "more above"
+keys g
+check "g: back to the first row, rows below are marked" "more below"
+keys j j j j j j j j j j j j j
+check "row 14 is visible with the cursor on it" "rebound      14"
+keys Enter
+check "the editor opens on row 14" "rebound row 14 velocity m/s"
+keys Escape u u u u u u u u
+wait_for "undo done" 5
+sleep 0.2
+if screen | grep -q "more below"; then bad "still scrolled after undoing the rows"; else ok "undo of the added rows: the band fits again"; fi
+
 # model parameters: a refused value names the allowed range
 keys F4
 check "Model screen" "bulk_modulus_Pa"

@@ -1,0 +1,34 @@
+/* list_view — one scrolling list: a selection, the first visible row, "more"
+ * markers when the rows do not fit, and the keys every list shares
+ * (Up/Down/k/j, PgUp/PgDn, Home/End, g/G).  Every list of the TUI (Bands
+ * rows, the Design force table, Model fields, the Pareto table, Help, the
+ * message log) is one of these; the screen only says how many rows it has and
+ * which lines they may use. */
+#ifndef SHOCKOPT_LIST_VIEW_H
+#define SHOCKOPT_LIST_VIEW_H
+
+#include <stdbool.h>
+
+typedef struct {
+    int sel;  /* selected row, 0..n-1 (0 when the list is empty) */
+    int top;  /* first visible row */
+    int page; /* rows visible at the last layout (PgUp/PgDn step) */
+} list_view_t;
+
+/* Rows to draw: rows top..top+count-1 at lines y, y+1, ... */
+typedef struct {
+    int y, count;
+} list_view_frame_t;
+
+/* Keep sel in 0..n-1 and top in range; call on every change of the rows. */
+void list_view_clamp(list_view_t *lv, int n);
+/* Move the selection: Up/Down/k/j, PgUp/PgDn, Home/End/g/G.  Returns true
+ * when ch is one of these keys (handled, even at an end of the list). */
+bool list_view_key(list_view_t *lv, int n, int ch);
+/* Lay n rows into the h lines from line y, scrolling so the selection is
+ * visible; when they do not fit, the first and last lines hold the
+ * "N more above / below" markers (drawn from column x, ASCII).  Draws the
+ * markers with ncurses and returns where the rows go. */
+list_view_frame_t list_view_draw(list_view_t *lv, int n, int y, int h, int x);
+
+#endif
