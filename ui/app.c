@@ -12,7 +12,7 @@
 #include "damper_problem.h"
 
 const char *const screen_name[NSCR] = {"Help",     "Design", "Bands", "Model",
-                                       "Optimize", "Pareto", "Plots"};
+                                       "Optimize", "Pareto", "Plots", "Messages"};
 
 /* ------------------------------------------------------------ helpers */
 
@@ -23,6 +23,29 @@ void app_say(app_t *a, bool bad, const char *fmt, ...)
     vsnprintf(a->status, sizeof a->status, fmt, ap);
     va_end(ap);
     a->status_bad = bad;
+    /* the log keeps the last APP_LOG_N messages, a repeat only once */
+    if (a->nlog > 0 && !strncmp(a->log[a->nlog - 1] + 2, a->status, sizeof a->log[0] - 3))
+        return;
+    if (a->nlog == APP_LOG_N) {
+        memmove(a->log[0], a->log[1], sizeof a->log[0] * (APP_LOG_N - 1));
+        a->nlog--;
+    }
+    snprintf(a->log[a->nlog++], sizeof a->log[0], "%c %s", bad ? '!' : ' ', a->status);
+}
+
+void screen_log_draw(app_t *a)
+{
+    app_print(2, 1, "The last %d messages (! marks a refusal or an error), newest last", APP_LOG_N);
+    list_view_t *lv = &a->list[SCR_LOG];
+    list_view_frame_t f = list_view_draw(lv, a->nlog, 3, LINES - 6, 1);
+    for (int r = 0; r < f.count; r++) {
+        int i = lv->top + r;
+        if (i == lv->sel)
+            attron(A_REVERSE);
+        app_print(f.y + r, 1, "%3d %s", i + 1, a->log[i]);
+        if (i == lv->sel)
+            attroff(A_REVERSE);
+    }
 }
 
 void app_clear_stack(snap_t **s, int *n)
@@ -96,10 +119,22 @@ void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, con
 void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done)
 {
     a->editing = true;
-    snprintf(a->edit_label, sizeof a->edit_label, "%.159s", label);
-    snprintf(a->edit, sizeof a->edit, "%.159s", initial);
-    a->edit_len = (int)strlen(a->edit);
+    snprintf(a->edit_label, sizeof a->edit_label, "%s", label);
+    line_edit_set(&a->edit, initial);
     a->edit_done = done;
+    a->edit_hint[0] = '\0';
+}
+
+void app_prompt_hint(app_t *a, const char *hint)
+{
+    snprintf(a->edit_hint, sizeof a->edit_hint, "%s", hint);
+}
+
+void app_confirm(app_t *a, const char *question, edit_fn yes, const char *arg)
+{
+    a->confirm_fn = yes;
+    snprintf(a->confirm_arg, sizeof a->confirm_arg, "%s", arg);
+    app_say(a, true, "%s (y = yes, n = no)", question);
 }
 
 int app_attr_series(const app_t *a, int s)

@@ -9,16 +9,18 @@
 #include "damper_problem.h"
 #include "evaluate.h"
 #include "jobs.h"
+#include "line_edit.h"
 #include "list_view.h"
 #include "plot.h"
 
-enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, NSCR };
+enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, SCR_LOG, NSCR };
 extern const char *const screen_name[NSCR];
 enum { PLOT_FORCE, PLOT_PSD, PLOT_STRESS, PLOT_SN, NPLOTS };
 enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series from C_SERIES */
-#define MAX_UNDO 64
-#define MIN_W    80
-#define MIN_H    24
+#define MAX_UNDO  64
+#define APP_LOG_N 50 /* messages kept for the log screen */
+#define MIN_W     80
+#define MIN_H     24
 
 typedef struct {
     case_t c;
@@ -58,10 +60,14 @@ typedef struct app {
     list_view_t list[NSCR]; /* each screen's list */
     list_view_t force;      /* the Design screen's force table (PgUp/PgDn/Home/End) */
     bool editing;
-    char edit[160], edit_label[160];
-    int edit_len;
+    line_edit_t edit;
+    char edit_label[200], edit_hint[256]; /* hint: the allowed range, above the prompt */
     edit_fn edit_done;
-    bool asking_quit;
+    bool asking_quit, quit_after_save;
+    edit_fn confirm_fn; /* a pending yes/no question: y calls confirm_fn(confirm_arg) */
+    char confirm_arg[LINE_EDIT_MAX];
+    char log[APP_LOG_N][520]; /* the last messages, oldest first */
+    int nlog;
     char status[512];
     bool status_bad;
     bool ascii, mono, mouse, quit;
@@ -80,6 +86,9 @@ void app_push_undo(app_t *a);
 void app_evaluate(app_t *a);
 void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what);
 void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done);
+void app_prompt_hint(app_t *a, const char *hint); /* after app_prompt */
+/* Ask question (y/n); on y, yes(a, arg) runs. */
+void app_confirm(app_t *a, const char *question, edit_fn yes, const char *arg);
 int app_attr_series(const app_t *a, int s);
 int app_attr_bad(const app_t *a);
 void app_blit(app_t *a, plot_t *p, int y, int x);
@@ -111,6 +120,7 @@ void screen_model_done(app_t *a, const char *t);
 void screen_opt_draw(app_t *a);
 void screen_opt_done(app_t *a, const char *t);
 void screen_opt_start(app_t *a);
+void screen_opt_prompt(app_t *a);
 void screen_opt_stop(app_t *a);
 extern const char *const screen_opt_field[5];
 
@@ -121,6 +131,8 @@ void screen_pareto_norm(app_t *a);
 void screen_pareto_weights(app_t *a);
 
 void screen_plots_draw(app_t *a);
+
+void screen_log_draw(app_t *a);
 
 /* keymap.c: the key table, help, key bar, input */
 void keymap_draw_help(app_t *a);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "app.h"
 #include "case_io.h"
@@ -74,6 +75,8 @@ int app_rows_of(const app_t *a, int screen)
         return 5;
     case SCR_PARETO:
         return a->nrank;
+    case SCR_LOG:
+        return a->nlog;
     default:
         return 0;
     }
@@ -151,7 +154,9 @@ static void k_enter(app_t *a)
         snprintf(label, sizeof label, "%s: level 1..%d or value",
                  screen_design_var_label[a->list[SCR_DESIGN].sel],
                  a->c->levels[a->list[SCR_DESIGN].sel].n);
-        app_prompt(a, label, "", screen_design_done);
+        snprintf(init, sizeof init, "%d", a->level[a->list[SCR_DESIGN].sel]);
+        app_prompt(a, label, init, screen_design_done);
+        app_prompt_hint(a, "a level number, or a value in the unit shown (mm, discs)");
         break;
     case SCR_BANDS: {
         int dir, idx;
@@ -162,18 +167,27 @@ static void k_enter(app_t *a)
         snprintf(label, sizeof label, "%s row %d %s", direction_name((direction_t)dir), idx + 1,
                  col[a->col]);
         app_prompt(a, label, init, screen_bands_done);
+        static const char *const hint[] = {
+            "velocity in (0, 20] m/s, above the row before and below the row after",
+            "min > 0 and below max; nominal becomes the middle",
+            "nominal: min and max keep the band's relative width",
+            "max above min; nominal becomes the middle", "tolerance 0..100 % around nominal"};
+        app_prompt_hint(a, hint[a->col]);
         break;
     }
     case SCR_MODEL: {
         case_field_info_t info;
         case_io_field_info(a->list[SCR_MODEL].sel, &info);
         case_io_field_format(a->c, a->list[SCR_MODEL].sel, init, sizeof init);
-        snprintf(label, sizeof label, "%.40s.%.50s [%.60s]", info.group, info.key, info.range);
+        snprintf(label, sizeof label, "%.40s.%.50s %.60s", info.group, info.key, info.range);
         app_prompt(a, label, init, screen_model_done);
+        char hint[256];
+        snprintf(hint, sizeof hint, "allowed %.60s %.20s: %.150s", info.range, info.unit, info.doc);
+        app_prompt_hint(a, hint);
         break;
     }
     case SCR_OPT:
-        app_prompt(a, screen_opt_field[a->list[SCR_OPT].sel], "", screen_opt_done);
+        screen_opt_prompt(a);
         break;
     case SCR_PARETO: {
         if (a->nrank == 0)
@@ -201,7 +215,7 @@ static void k_redo(app_t *a)
     app_restore(a, a->redo, &a->nredo, a->undo, &a->nundo, "redo");
 }
 
-static void done_save(app_t *a, const char *t)
+static void write_case(app_t *a, const char *t)
 {
     err_t e = {0};
     /* the design on screen becomes the case's reference design */
@@ -223,12 +237,45 @@ static void done_save(app_t *a, const char *t)
         snprintf(a->path, sizeof a->path, "%.511s", t);
         a->dirty = false;
         app_say(a, false, "saved %s", t);
+        if (a->quit_after_save)
+            a->quit = true;
     }
+    a->quit_after_save = false;
     free(c);
+}
+static bool exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+/* Another file of that name is overwritten only after a y; the case's own
+ * file is saved over without asking (that is what Save means). */
+static void done_save(app_t *a, const char *t)
+{
+    if (!t[0]) {
+        a->quit_after_save = false;
+        app_say(a, true, "no file name: not saved");
+    } else if (strcmp(t, a->path) && exists(t)) {
+        char q[LINE_EDIT_MAX + 40];
+        snprintf(q, sizeof q, "%s exists: overwrite it?", t);
+        app_confirm(a, q, write_case, t);
+    } else {
+        write_case(a, t);
+    }
 }
 void keymap_save(app_t *a)
 {
     app_prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", done_save);
+}
+/* Ctrl-S: the case's own file at once, else the Save prompt. */
+static void k_save_now(app_t *a)
+{
+    char path[sizeof a->path];
+    memcpy(path, a->path, sizeof path); /* write_case sets a->path */
+    if (path[0])
+        write_case(a, path);
+    else
+        keymap_save(a);
 }
 
 static void done_open(app_t *a, const char *t)
@@ -265,7 +312,7 @@ static int write_curves(FILE *f, const void *arg)
     return ferror(f) ? -1 : 0;
 }
 
-static void done_export(app_t *a, const char *dir)
+static void write_export(app_t *a, const char *dir)
 {
     dp_results_t r;
     app_front_results(a, &r); /* the export ranks as the Pareto screen does */
@@ -276,19 +323,46 @@ static void done_export(app_t *a, const char *dir)
     else
         app_say(a, false, "wrote %s/curves.csv%s", dir, r.n > 0 ? " and pareto.csv" : "");
 }
+static void done_export(app_t *a, const char *dir)
+{
+    char p1[LINE_EDIT_MAX + 16], p2[LINE_EDIT_MAX + 16];
+    snprintf(p1, sizeof p1, "%s/curves.csv", dir);
+    snprintf(p2, sizeof p2, "%s/pareto.csv", dir);
+    if (exists(p1) || (a->opt->n > 0 && exists(p2))) {
+        char q[LINE_EDIT_MAX + 60];
+        snprintf(q, sizeof q, "%s already has curves.csv or pareto.csv: overwrite?", dir);
+        app_confirm(a, q, write_export, dir);
+    } else {
+        write_export(a, dir);
+    }
+}
 static void k_export(app_t *a)
 {
     app_prompt(a, "export CSV to directory", ".", done_export);
 }
 
+/* q, F10, Ctrl-C and Ctrl-Q alike: a running optimization or unsaved edits
+ * are never lost without a y. */
 static void k_quit(app_t *a)
 {
-    if (a->dirty) {
+    if (a->opt->running || a->dirty) {
         a->asking_quit = true;
-        app_say(a, true, "unsaved changes: quit anyway? (y = quit, n = stay, s = save first)");
+        app_say(a, true, "%s%s%s: quit anyway? (y = quit, n = stay%s)",
+                a->opt->running ? "an optimization is running" : "",
+                a->opt->running && a->dirty ? " and " : "", a->dirty ? "unsaved changes" : "",
+                a->dirty ? ", s = save first" : "");
     } else {
         a->quit = true;
     }
+}
+static void k_messages(app_t *a)
+{
+    go(a, SCR_LOG);
+    a->list[SCR_LOG].sel = a->nlog - 1;
+}
+static void k_noop(app_t *a)
+{
+    (void)a;
 }
 static void k_redraw(app_t *a)
 {
@@ -346,9 +420,15 @@ static const keydef_t keys[] = {
     {'S', "S", -1, "save the case (atomic; the design becomes its reference)", keymap_save, "Save"},
     {'R', "R", -1, "read (open) a case file", k_open, NULL},
     {'E', "E", -1, "export curves.csv and pareto.csv", k_export, NULL},
+    {19, "^S", -1, "save the case to its file (no prompt once it has one)", k_save_now, NULL},
+    {'m', "m", -1, "messages: the last 50 (refusals marked !)", k_messages, NULL},
     {12, "^L", -1, "redraw the screen", k_redraw, NULL},
-    {'q', "q F10", -1, "quit (asks when there are unsaved edits)", k_quit, "Quit"},
+    {'q', "q F10 ^C", -1, "quit (asks when a run is going or edits are unsaved: y, n, s)", k_quit,
+     "Quit"},
     {KEY_F(10), NULL, -1, NULL, k_quit, NULL},
+    {3, NULL, -1, NULL, k_quit, NULL},
+    {17, "^Q", -1, "quit, as q", k_quit, NULL},
+    {27, "Esc", -1, "cancel a prompt or a question (Backspace edits, see Enter)", k_noop, NULL},
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -406,20 +486,31 @@ void keymap_draw_keybar(app_t *a)
 
 static void edit_key(app_t *a, int ch)
 {
-    if (ch == 27) {
+    line_edit_result_t r = line_edit_key(&a->edit, ch);
+    if (r == LINE_EDIT_CANCEL) {
         a->editing = false;
         app_say(a, false, "cancelled");
-    } else if (ch == '\n' || ch == KEY_ENTER) {
+    } else if (r == LINE_EDIT_DONE) {
         a->editing = false;
         a->status[0] = '\0';
+        char text[LINE_EDIT_MAX];
+        memcpy(text, a->edit.buf, sizeof text); /* the callback may prompt again */
         if (a->edit_done)
-            a->edit_done(a, a->edit);
-    } else if (ch == KEY_BACKSPACE || ch == 127 || ch == 8) {
-        if (a->edit_len > 0)
-            a->edit[--a->edit_len] = '\0';
-    } else if (ch >= 32 && ch < 127 && a->edit_len < (int)sizeof a->edit - 1) {
-        a->edit[a->edit_len++] = (char)ch;
-        a->edit[a->edit_len] = '\0';
+            a->edit_done(a, text);
+    }
+}
+
+/* A pending question: y runs it, anything else (n, Esc, Ctrl-C) does not. */
+static void confirm_key(app_t *a, int ch)
+{
+    edit_fn fn = a->confirm_fn;
+    a->confirm_fn = NULL;
+    if (ch == 'y' || ch == 'Y') {
+        char arg[LINE_EDIT_MAX];
+        memcpy(arg, a->confirm_arg, sizeof arg);
+        fn(a, arg);
+    } else {
+        app_say(a, false, "not done");
     }
 }
 
@@ -430,13 +521,18 @@ void keymap_handle_key(app_t *a, int ch)
         edit_key(a, ch);
         return;
     }
+    if (a->confirm_fn) {
+        confirm_key(a, ch);
+        return;
+    }
     if (a->asking_quit) {
         a->asking_quit = false;
-        if (ch == 'y')
+        if (ch == 'y' || ch == 'Y') {
             a->quit = true;
-        else if (ch == 's')
+        } else if (ch == 's' && a->dirty) {
+            a->quit_after_save = true;
             keymap_save(a);
-        else
+        } else
             app_say(a, false, "not quitting");
         return;
     }

@@ -97,6 +97,25 @@ void screen_opt_done(app_t *a, const char *t)
     app_edit_field(a, case_io_field_find("optimizer", screen_opt_field[i]), t);
 }
 
+/* The selected setting, prefilled, its allowed range above the prompt. */
+void screen_opt_prompt(app_t *a)
+{
+    int i = a->list[SCR_OPT].sel;
+    char init[64], hint[200];
+    if (i == 4) {
+        app_prompt(a, "objectives (3 or 2)", a->opt_set.with_psd ? "3" : "2", screen_opt_done);
+        app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S");
+        return;
+    }
+    int field = case_io_field_find("optimizer", screen_opt_field[i]);
+    case_field_info_t info;
+    case_io_field_info(field, &info);
+    case_io_field_format(a->c, field, init, sizeof init);
+    app_prompt(a, screen_opt_field[i], init, screen_opt_done);
+    snprintf(hint, sizeof hint, "allowed %.60s: %.120s", info.range, info.doc);
+    app_prompt_hint(a, hint);
+}
+
 void screen_opt_start(app_t *a)
 {
     if (a->opt->running) {

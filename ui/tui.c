@@ -53,6 +53,9 @@ static void draw(app_t *a)
     case SCR_PARETO:
         screen_pareto_draw(a);
         break;
+    case SCR_LOG:
+        screen_log_draw(a);
+        break;
     default:
         screen_plots_draw(a);
         break;
@@ -60,8 +63,24 @@ static void draw(app_t *a)
     move(LINES - 2, 0);
     clrtoeol();
     if (a->editing) {
-        mvprintw(LINES - 2, 0, "%.*s: %s", COLS / 2, a->edit_label, a->edit);
-    } else if (a->status[0]) {
+        /* the label gets at most half the line, the editor the rest */
+        int lw = (int)strlen(a->edit_label);
+        if (lw > COLS / 2)
+            lw = COLS / 2;
+        if (a->edit_hint[0]) {
+            move(LINES - 3, 0);
+            clrtoeol();
+            app_print(LINES - 3, 1, "%s", a->edit_hint);
+        }
+        mvprintw(LINES - 2, 0, "%.*s: ", lw, a->edit_label);
+        keymap_draw_keybar(a);
+        line_edit_draw(&a->edit, LINES - 2, lw + 2, COLS - lw - 3);
+        curs_set(1);
+        refresh();
+        return;
+    }
+    curs_set(0);
+    if (a->status[0]) {
         if (a->status_bad)
             attron(app_attr_bad(a));
         mvprintw(LINES - 2, 0, "%.*s", COLS - 1, a->status);
@@ -177,7 +196,7 @@ int tui_main(int argc, char **argv)
     if (!getenv("ESCDELAY"))
         set_escdelay(25); /* Esc answers at once, even over SSH */
     initscr();
-    cbreak();
+    raw(); /* Ctrl-C, Ctrl-S, Ctrl-Q arrive as keys (no signal, no XON/XOFF) */
     noecho();
     keypad(stdscr, TRUE);
     nodelay(stdscr, TRUE);

@@ -126,14 +126,36 @@ check "invalid model value refused with its range" "allowed [1e+07, 1e+11] Pa"
 # a small optimization in the background
 keys F5
 check "Optimize screen" "NSGA-II settings"
-keys Enter 2 0 Enter j Enter 5 0 0 Enter
+keys Enter
+check "the prompt is prefilled with the current value" "population: 60"
+check "and shows the allowed range" "allowed 4..5000: population size"
+keys C-u 2 0 Enter j Enter C-u 5 0 0 Enter
 check "settings edited" "generations  500"
 # a long run, stopped from the keyboard
 keys s
 check "a long run starts" "optimizing gen" 20
+# quitting during a run asks, with q and Ctrl-C alike (raw mode: a key, no signal)
+keys q
+check "q during a run asks" "an optimization is running"
+keys n
+check "n stays" "not quitting"
+keys C-c
+check "Ctrl-C during a run asks too" "an optimization is running"
+keys n
+sleep 0.3
+if grep -q EXITED "$WORK/exit.log" 2>/dev/null; then bad "the program exited on Ctrl-C"; else ok "Ctrl-C did not end the program"; fi
+check "the run goes on after the answers" "RUNNING"
 keys x
 check "x stops it and keeps what was found" "cancelled after generation" 30
-keys Enter 6 Enter
+# the line editor: Ctrl-A/E, Left, Backspace, Ctrl-K, Ctrl-U on the prefilled value
+keys Enter
+check "generations prompt prefilled" "generations: 500"
+keys C-a 9 C-e 1 Left Left BSpace
+check "Ctrl-A, Ctrl-E, Left and Backspace edit inside the text" "generations: 9501"
+keys C-k
+check "Ctrl-K kills to the end" "generations: 95"
+if screen | grep -q "generations: 951"; then bad "Ctrl-K left text"; else ok "nothing after the cursor is left"; fi
+keys C-u 6 Enter
 check "generations set to 6" "generations  6"
 keys s
 check "progress advances" "optimizing gen" 20
@@ -168,6 +190,48 @@ if [ -n "$shown" ] && [ -n "$cli" ] && awk -v a="$shown" -v b="$cli" 'BEGIN { d 
 else
     bad "saved file's eps_DF differs" "screen '$shown' cli '$cli'"
 fi
+
+# Ctrl-S saves to the case's own file at once (raw mode: no XON/XOFF freeze)
+keys F2 j +
+check "an edit marks the case modified" "(modified)"
+keys C-s
+check "Ctrl-S saves the case's file" "saved shockopt-case.cfg"
+if screen | grep -q "(modified)"; then bad "still modified after Ctrl-S"; else ok "not modified after Ctrl-S"; fi
+# Save over another existing file asks first; n keeps it
+echo "keep me" > "$WORK/other.cfg"
+keys S C-u "other.cfg" Enter
+check "Save over an existing file asks" "other.cfg exists: overwrite it?"
+keys n
+check "n: not saved" "not done"
+if [ "$(cat "$WORK/other.cfg")" = "keep me" ]; then ok "the existing file is untouched"; else bad "other.cfg was overwritten"; fi
+keys S C-u "other.cfg" Enter y
+check "y overwrites" "saved other.cfg"
+if grep -q "keep me" "$WORK/other.cfg"; then bad "other.cfg not written"; else ok "other.cfg now holds the case"; fi
+# Export twice: the second asks
+keys E Enter
+check "export writes the CSV files" "wrote ./curves.csv and pareto.csv"
+keys E Enter
+check "export over existing files asks" "already has curves.csv or pareto.csv: overwrite?"
+keys y
+check "y overwrites the export" "wrote ./curves.csv and pareto.csv"
+# R on a directory: a message, the program stays
+keys R C-u "$WORK" Enter
+check "R on a directory is refused with a message" "not a regular file"
+keys F1
+check "the program stays after R on a directory" "Keys (screen-specific"
+# a long text scrolls inside the prompt; Home shows its start
+keys S C-u "a-very-long-directory-name-for-the-case/another-long-part-of-the-path/and-the-case-file-itself.cfg"
+check "a long text scrolls: the cut start is marked" "save case as: <"
+keys Home
+check "Home shows the start, the cut end is marked" "save case as: a-very-long"
+if screen | grep "save case as: a-very-long" | grep -q '>$'; then ok "the end cut is marked with >"; else bad "no > mark at the end" "$(screen | grep 'save case as')"; fi
+keys Escape
+# the message log keeps what the one-line status lost
+keys m
+check "m shows the message log" "The last 50 messages"
+check "the log holds earlier messages" "saved other.cfg"
+check "refusals are marked" "! $WORK: not a regular file"
+keys F2 k
 
 # resize at any moment
 $T resize-window -t so -x 100 -y 30
