@@ -12,22 +12,22 @@
 void screen_bands_draw(app_t *a)
 {
     static const char *const col[] = {"v [m/s]", "min [N]", "nominal", "max [N]", "tol %"};
-    mvprintw(2, 1, "%-12s %2s", "direction", "#");
+    app_print(2, 1, "%-12s %2s", "direction", "#");
     for (int j = 0; j < 5; j++)
-        mvprintw(2, 17 + 11 * j, "%10s", col[j]);
-    mvprintw(2, 72, "model");
+        app_print(2, 17 + 11 * j, "%10s", col[j]);
+    app_print(2, 72, "model");
     list_view_t *lv = &a->list[SCR_BANDS];
     list_view_frame_t f = list_view_draw(lv, app_rows_of(a, SCR_BANDS), 3, LINES - 6, 1);
     for (int r = 0; r < f.count; r++) {
         int row = lv->top + r, y = f.y + r, k, i;
         const band_row_t *b = screen_bands_row_at(a, row, &k, &i);
         double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
-        mvprintw(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
+        app_print(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
         for (int j = 0; j < 5; j++) {
             bool cur = row == lv->sel && j == a->col;
             if (cur)
                 attron(A_REVERSE);
-            mvprintw(y, 17 + 11 * j, "%10.6g", v[j]);
+            app_print(y, 17 + 11 * j, "%10.6g", v[j]);
             if (cur)
                 attroff(A_REVERSE);
         }
@@ -35,7 +35,7 @@ void screen_bands_draw(app_t *a)
             bool in = a->qs.in_band[k][i];
             if (!in)
                 attron(app_attr_bad(a));
-            mvprintw(y, 72, "%6.0f%s", a->qs.band_force[k][i], in ? " " : "!");
+            app_print(y, 72, "%6.0f%s", a->qs.band_force[k][i], in ? " " : "!");
             if (!in)
                 attroff(app_attr_bad(a));
         }

@@ -28,14 +28,14 @@ void screen_design_var_value(const app_t *a, int v, char *buf, size_t n)
 void screen_design_draw(app_t *a)
 {
     int y = 2;
-    mvprintw(y++, 1, "Design variables (eq. 15)     level      value");
+    app_print(y++, 1, "Design variables (eq. 15)     level      value");
     for (int v = 0; v < CASE_NVARS; v++, y++) {
         char val[32];
         screen_design_var_value(a, v, val, sizeof val);
         if (v == a->list[SCR_DESIGN].sel)
             attron(A_REVERSE);
-        mvprintw(y, 1, "%-30s %2d/%-2d  %-12s", screen_design_var_label[v], a->level[v],
-                 a->c->levels[v].n, val);
+        app_print(y, 1, "%-30s %2d/%-2d  %-12s", screen_design_var_label[v], a->level[v],
+                  a->c->levels[v].n, val);
         if (v == a->list[SCR_DESIGN].sel)
             attroff(A_REVERSE);
     }
@@ -43,42 +43,42 @@ void screen_design_draw(app_t *a)
     y = 2;
     if (!a->qs_ok) {
         attron(app_attr_bad(a));
-        mvprintw(y, x, "evaluation failed");
+        app_print(y, x, "evaluation failed");
         attroff(app_attr_bad(a));
-        mvprintw(y + 1, x, "%.27s", a->qs_err);
+        app_print(y + 1, x, "%.27s", a->qs_err);
     } else {
         const eval_qs_t *q = &a->qs;
-        mvprintw(y++, x, "discs %d, thicknesses %d", a->d.discs[0] + a->d.discs[1],
-                 a->d.thickness[0] == a->d.thickness[1] ? 1 : 2);
-        mvprintw(y++, x, "eps_DF  = %.5g", q->eps_df);
-        mvprintw(y++, x, "eps_S   = %.5g", q->eps_s);
+        app_print(y++, x, "discs %d, thicknesses %d", a->d.discs[0] + a->d.discs[1],
+                  a->d.thickness[0] == a->d.thickness[1] ? 1 : 2);
+        app_print(y++, x, "eps_DF  = %.5g", q->eps_df);
+        app_print(y++, x, "eps_S   = %.5g", q->eps_s);
         if (a->psd_current && a->psd.ok)
-            mvprintw(y++, x, "eps_PSD = %.5g", a->psd.eps);
+            app_print(y++, x, "eps_PSD = %.5g", a->psd.eps);
         else if (a->psd_current)
-            mvprintw(y++, x, "eps_PSD failed");
+            app_print(y++, x, "eps_PSD failed");
         else
-            mvprintw(y++, x, "eps_PSD %c computing", "|/-\\"[a->spin % 4]);
+            app_print(y++, x, "eps_PSD %c computing", "|/-\\"[a->spin % 4]);
         /* both valves at the highest stress velocity; the critical one marked */
         int top = 0;
         for (int i = 1; i < q->n_stress_v; i++)
             if (a->c->objectives.stress_velocity[i] > a->c->objectives.stress_velocity[top])
                 top = i;
-        mvprintw(y++, x, "sigma %s%.0f/%s%.0f MPa", q->critical_valve == DIR_REBOUND ? "*r " : "r ",
-                 q->stress[DIR_REBOUND][top] / MPA,
-                 q->critical_valve == DIR_COMPRESSION ? "*c " : "c ",
-                 q->stress[DIR_COMPRESSION][top] / MPA);
+        app_print(
+            y++, x, "sigma %s%.0f/%s%.0f MPa", q->critical_valve == DIR_REBOUND ? "*r " : "r ",
+            q->stress[DIR_REBOUND][top] / MPA, q->critical_valve == DIR_COMPRESSION ? "*c " : "c ",
+            q->stress[DIR_COMPRESSION][top] / MPA);
         if (isinf(q->life))
-            mvprintw(y++, x, "life: endurance");
+            app_print(y++, x, "life: endurance");
         else
-            mvprintw(y++, x, "life %.3g cycles", q->life);
+            app_print(y++, x, "life %.3g cycles", q->life);
         if (!q->feasible)
             attron(app_attr_bad(a));
-        mvprintw(y++, x, "%s", q->feasible ? "FEASIBLE" : "INFEASIBLE");
+        app_print(y++, x, "%s", q->feasible ? "FEASIBLE" : "INFEASIBLE");
         if (!q->feasible)
             attroff(app_attr_bad(a));
     }
     y = 10;
-    mvprintw(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");
+    app_print(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");
     list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 3 - y, 1);
     for (int r = 0; r < f.count; r++) {
         int i = a->force.top + r;
@@ -88,16 +88,16 @@ void screen_design_draw(app_t *a)
                 continue;
             const band_row_t *b = &a->c->band[k].row[i];
             int x0 = k ? 39 : 1;
-            mvprintw(y, x0, "%-6.3g", b->velocity);
+            app_print(y, x0, "%-6.3g", b->velocity);
             if (a->qs_ok) {
                 bool in = a->qs.in_band[k][i];
                 if (!in)
                     attron(app_attr_bad(a));
-                mvprintw(y, x0 + 8, "%7.1f%s", a->qs.band_force[k][i], in ? " " : "!");
+                app_print(y, x0 + 8, "%7.1f%s", a->qs.band_force[k][i], in ? " " : "!");
                 if (!in)
                     attroff(app_attr_bad(a));
             }
-            mvprintw(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
+            app_print(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
         }
     }
 }

@@ -13,7 +13,7 @@ const char *const screen_opt_field[5] = {"population", "generations", "seed", "t
 
 void screen_opt_draw(app_t *a)
 {
-    mvprintw(2, 1, "NSGA-II settings");
+    app_print(2, 1, "NSGA-II settings");
     for (int i = 0; i < 5; i++) {
         char v[64];
         switch (i) {
@@ -37,20 +37,20 @@ void screen_opt_draw(app_t *a)
         }
         if (i == a->list[SCR_OPT].sel)
             attron(A_REVERSE);
-        mvprintw(3 + i, 3, "%-12s %-28s", screen_opt_field[i], v);
+        app_print(3 + i, 3, "%-12s %-28s", screen_opt_field[i], v);
         if (i == a->list[SCR_OPT].sel)
             attroff(A_REVERSE);
     }
     const optimizer_params_t *op = &a->c->optimizer;
-    mvprintw(8, 3, "stopping: generations above, stall %d gens (HV tol %g), time %s, evals %s",
-             op->stall_generations, op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
-             op->max_evaluations > 0 ? "limited" : "no limit");
+    app_print(8, 3, "stopping: stall %d gens (HV tol %g), time %s, evals %s", op->stall_generations,
+              op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
+              op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
-    mvprintw(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
-    mvprintw(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
-             p->evaluations, p->unique, o->n);
-    mvprintw(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
+    app_print(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
+    app_print(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
+              p->evaluations, p->unique, o->n);
+    app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
     if (o->n > 0) {
         plot_t *pl = app_new_plot(a, 60, LINES - 16);
         if (pl) {

@@ -11,7 +11,7 @@ void screen_pareto_draw(app_t *a)
 {
     const opt_status_t *o = a->opt;
     if (o->n == 0) {
-        mvprintw(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
+        app_print(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
         return;
     }
     int m = o->m, sel = a->order[a->list[SCR_PARETO].sel < 0 ? 0 : a->list[SCR_PARETO].sel];
@@ -19,7 +19,8 @@ void screen_pareto_draw(app_t *a)
     static const char *const name2[2] = {"eps_DF", "eps_S"};
     const char *const *nm = m == 3 ? name3 : name2;
     int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}}, np = m == 3 ? 3 : 1;
-    int w = np == 3 ? 26 : 60, h = 10;
+    /* three plots share the width, one column spare at the right */
+    int w = np == 3 ? (COLS - 2) / 3 - 1 : COLS - 3 < 72 ? COLS - 3 : 72, h = 10;
     for (int k = 0; k < np; k++) {
         plot_t *pl = app_new_plot(a, w, h);
         if (!pl)
@@ -52,11 +53,11 @@ void screen_pareto_draw(app_t *a)
         plot_free(pl);
     }
     static const char *const cname[3] = {"1", "2", "inf"};
-    mvprintw(12, 1, "ranked by Minkowski c=%s from %s, %snormalized, preference weights %g/%g/%g",
-             cname[a->mink], a->rank_vs_design ? "the Design" : "utopia",
-             a->normalize ? "" : "not ", a->weight[0], a->weight[1], a->weight[2]);
-    mvprintw(13, 1, "rank  score   dist  levels         %s",
-             m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
+    app_print(12, 1, "ranked by Minkowski c=%s from %s, %snormalized, preference weights %g/%g/%g",
+              cname[a->mink], a->rank_vs_design ? "the Design" : "utopia",
+              a->normalize ? "" : "not ", a->weight[0], a->weight[1], a->weight[2]);
+    app_print(13, 1, "rank  score   dist  levels            %s",
+              m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
     list_view_t *lv = &a->list[SCR_PARETO];
     list_view_frame_t f = list_view_draw(lv, a->nrank, 14, LINES - 17, 1);
     for (int r = lv->top, y = f.y; r < lv->top + f.count; r++, y++) {
@@ -64,11 +65,13 @@ void screen_pareto_draw(app_t *a)
         const double *x = o->x + (size_t)i * CASE_NVARS;
         if (r == a->list[SCR_PARETO].sel)
             attron(A_REVERSE);
-        mvprintw(y, 1, "%4d %6.3f %6.3f  %d %d %d %d %d %d  ", r + 1, a->score[i], a->dist[i],
-                 (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1,
-                 (int)x[5] + 1);
-        for (int j = 0; j < m; j++)
-            printw(" %8.4g", o->f[i * m + j]);
+        char line[160]; /* levels up to two digits each keep the columns aligned */
+        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
+                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
+                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
+        for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
+            len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
+        app_print(y, 1, "%s", line);
         if (r == a->list[SCR_PARETO].sel)
             attroff(A_REVERSE);
     }

@@ -16,6 +16,33 @@
 #include "app.h"
 #include "case_io.h"
 
+/* The header: screen, case path (its start cut with "..." when it does not
+ * fit), design levels and, at the right, the running optimization; never
+ * wider than the terminal. */
+static void draw_header(app_t *a)
+{
+    char right[64] = "", tail[96], path[600];
+    if (a->opt->running)
+        snprintf(right, sizeof right, " optimizing gen %d %c ", a->opt->progress.generation,
+                 "|/-\\"[a->spin % 4]);
+    snprintf(tail, sizeof tail, "%s | design [%d %d %d %d %d %d]", a->dirty ? " (modified)" : "",
+             a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
+    const char *p = a->path[0] ? a->path : "built-in paper case";
+    int fixed = 1 + (int)strlen("shockopt  | ") + (int)strlen(screen_name[a->screen]) +
+                (int)strlen(tail) + (int)strlen(right) + 1;
+    int room = COLS - fixed, len = (int)strlen(p);
+    if (len > room && room > 3)
+        snprintf(path, sizeof path, "...%s", p + len - (room - 3));
+    else
+        snprintf(path, sizeof path, "%s", p);
+    attron(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
+    mvhline(0, 0, ' ', COLS);
+    app_print(0, 1, "shockopt %s | %s%s", screen_name[a->screen], path, tail);
+    if (right[0] && (int)strlen(right) < COLS - 2)
+        mvaddstr(0, COLS - 1 - (int)strlen(right), right);
+    attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
+}
+
 static void draw(app_t *a)
 {
     erase();
@@ -25,15 +52,7 @@ static void draw(app_t *a)
         refresh();
         return;
     }
-    attron(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
-    mvhline(0, 0, ' ', COLS);
-    mvprintw(0, 1, "shockopt %s | %s%s | design [%d %d %d %d %d %d]", screen_name[a->screen],
-             a->path[0] ? a->path : "built-in paper case", a->dirty ? " (modified)" : "",
-             a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
-    if (a->opt->running)
-        mvprintw(0, COLS - 24, "optimizing gen %d %c", a->opt->progress.generation,
-                 "|/-\\"[a->spin % 4]);
-    attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
+    draw_header(a);
     switch (a->screen) {
     case SCR_HELP:
         keymap_draw_help(a);

@@ -266,6 +266,49 @@ check "--ascii plots draw with glyphs" "*"
 keys q
 sleep 0.5
 
+# layout: at 80x24 and 160x48 no screen has a line that reaches the last
+# column (text that would wrap onto the next line is clipped before it), the
+# header with a long case path and a running optimization included
+spilled() { # spilled COLS: lines (but the key bar) as long as the terminal is wide
+    screen | python3 -c '
+import sys
+rows = sys.stdin.read().split("\n")
+w = int(sys.argv[1])
+bad = [i for i, r in enumerate(rows[:-2]) if len(r) >= w]
+print(" ".join(map(str, bad)))' "$1"
+}
+LONG="$WORK/a-directory-with-a-rather-long-name/and-another-one-below-it/paper-case.cfg"
+mkdir -p "$(dirname "$LONG")"
+cp "$SRC/share/cases/paper.cfg" "$LONG"
+start -c "$LONG"
+check "a case with a long path opens" "eps_PSD = 0.1"
+keys F5 j Enter C-u 4 0 Enter s
+check "a short run for the layout checks" "generation limit after generation 40" 60
+# a run that outlasts the checks: a large population on one thread
+keys k Enter C-u 1 0 0 0 Enter j j j Enter C-u 1 Enter s
+check "a long run goes on during the layout checks" "optimizing gen" 20
+for size in 80x24 160x48; do
+    $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
+    sleep 0.3
+    spills=""
+    for k in F1 F2 F3 F4 F5 F6 F7 Tab Tab Tab m; do
+        keys $k
+        sleep 0.25
+        sp=$(spilled "${size%x*}")
+        [ -n "$sp" ] && spills="$spills $k:[$sp]" && screen | sed 's/^/# | /' | head -30
+    done
+    if [ -z "$spills" ]; then ok "no spilled line on any screen at $size"; else bad "spilled lines at $size:$spills"; fi
+    keys F2
+    sleep 0.2
+    if screen | head -1 | grep -q "optimizing gen"; then ok "header at $size: the run's progress at the right"; else bad "no progress in the header at $size" "$(screen | head -1)"; fi
+    if screen | head -1 | grep -q "design \[3 7 3 4 1 8\]"; then ok "header at $size: the levels stay visible with a long path"; else bad "header lost its levels at $size" "$(screen | head -1)"; fi
+done
+keys F5 x
+check "the long run stops" "cancelled after generation" 30
+$T resize-window -t so -x 80 -y 24
+keys q
+sleep 0.3
+
 # sanitizers (when the binary has them) found nothing in these sessions
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
     bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
