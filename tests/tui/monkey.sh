@@ -1,0 +1,115 @@
+#!/bin/bash
+# A seeded monkey test of the TUI: random keys (letters, digits, cursor and
+# F-keys, control keys, raw escape sequences, pastes) and random terminal
+# sizes from 20x5 to 250x80 while a short optimization runs.  Checks: no
+# sanitizer report, no hang (the program answers a probe every 500 keys), it
+# is still running at the end and quits cleanly.  Prints TAP.
+# usage: monkey.sh SHOCKOPT_BINARY [--keys N] [--seed S]
+# (the suite runs 3000 keys; `--keys 50000` is the long on-demand run)
+set -u
+BIN=$(realpath "$1")
+shift
+NKEYS=3000
+SEED=12
+while [ $# -gt 0 ]; do
+    case $1 in
+    --keys) NKEYS=$2; shift 2 ;;
+    --seed) SEED=$2; shift 2 ;;
+    *) echo "usage: monkey.sh BIN [--keys N] [--seed S]" >&2; exit 2 ;;
+    esac
+done
+WORK=$(mktemp -d /tmp/shockopt_monkey_XXXXXX)
+SOCK="shockopt-monkey-$$"
+T="tmux -L $SOCK -f /dev/null"
+n=0
+fails=0
+cleanup() { $T kill-server 2>/dev/null; rm -rf "$WORK"; }
+trap cleanup EXIT
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+bad() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+screen() { $T capture-pane -p -t so 2>/dev/null; }
+wait_for() {
+    local deadline=$(( $(date +%s%N) + ${2:-10} * 1000000000 ))
+    while [ "$(date +%s%N)" -lt $deadline ]; do
+        screen | grep -qF -- "$1" && return 0
+        sleep 0.05
+    done
+    return 1
+}
+keys() { $T send-keys -t so "$@"; }
+alive() { ! grep -q EXITED "$WORK/exit.log" 2>/dev/null; }
+clean() { ! grep -qE "Sanitizer|runtime error|AddressSanitizer|LeakSanitizer" "$WORK/stderr.log"; }
+
+: > "$WORK/stderr.log"
+$T new-session -d -s so -x 80 -y 24 -c "$WORK" \
+    "LANG=C.UTF-8 $BIN 2>>$WORK/stderr.log; echo EXITED \$? >> $WORK/exit.log; sleep 60"
+wait_for "eps_DF  =" 20 || bad "the program did not start" "$(screen)"
+# a short optimization running while the monkey types
+keys F5 j Enter C-u 3 0 Enter s
+wait_for "optimizing gen" 20
+
+RANDOM=$SEED
+# no quit keys (q, F10, Ctrl-C, Ctrl-Q): the program must stay to be probed
+special=(Up Down Left Right Home End PPage NPage Enter Escape BSpace Tab BTab DC IC
+         F1 F2 F3 F4 F5 F6 F7 F8 F9 F11 F12 C-a C-e C-u C-w C-k C-l C-s C-d C-g C-b C-f
+         Space)
+letters="abcdefghijklmnoprstuvwxzABCDEFGHIJKLMNOPRSTUVWXZ0123456789+-.,/?!@#\$%^&*()[]{};:'\"<>~|"
+escs=($'\e[' $'\eO' $'\e[1;5A' $'\e[200~' $'\e[M' $'\e[<0;5;5M' $'\e[99~' $'\e]0;x\a' $'\e' $'\e[15;2~')
+rand_letter() { echo -n "${letters:$((RANDOM % ${#letters})):1}"; }
+sent=0 resizes=0 probes=0 hangs=0 pastes=0
+every=$((NKEYS / 40)); [ $every -lt 1 ] && every=1
+t0=$(date +%s)
+while [ $sent -lt "$NKEYS" ]; do
+    batch=()
+    for _ in 1 2 3 4 5 6 7 8; do
+        r=$((RANDOM % 100))
+        if [ $r -lt 45 ]; then batch+=("$(rand_letter)")
+        else batch+=("${special[$((RANDOM % ${#special[@]}))]}"); fi
+    done
+    keys "${batch[@]}" 2>/dev/null
+    sent=$((sent + 8))
+    r=$((RANDOM % 100))
+    if [ $r -lt 6 ]; then # a raw escape sequence
+        $T send-keys -t so -l "${escs[$((RANDOM % ${#escs[@]}))]}" 2>/dev/null
+        sent=$((sent + 1))
+    elif [ $r -lt 10 ]; then # a paste: 20..80 characters at once
+        p=""
+        for _ in $(seq $((20 + RANDOM % 60))); do p+=$(rand_letter); done
+        p=${p//q/}
+        $T send-keys -t so -l "$p" 2>/dev/null
+        sent=$((sent + ${#p}))
+        pastes=$((pastes + 1))
+    fi
+    if [ $(( (sent / every) > resizes )) -eq 1 ]; then
+        $T resize-window -t so -x $((20 + RANDOM % 231)) -y $((5 + RANDOM % 76)) 2>/dev/null
+        resizes=$((resizes + 1))
+    fi
+    if [ $((sent / 500)) -gt $probes ]; then # the program still answers
+        probes=$((probes + 1))
+        $T resize-window -t so -x 80 -y 24
+        sleep 0.1; keys Escape; sleep 0.1; keys Escape; sleep 0.1; keys F1
+        if ! wait_for "Keys (screen-specific" 10; then
+            hangs=$((hangs + 1))
+            echo "# no answer at probe $probes (key $sent)"
+            screen | sed 's/^/# | /' | head -26
+        fi
+        alive || break
+    fi
+done
+secs=$(( $(date +%s) - t0 ))
+echo "# $sent keys, $pastes pastes, $resizes resizes, $probes probes, seed $SEED, ${secs} s"
+if alive; then ok "still running after $sent keys and $resizes resizes"; else bad "the program exited" "$(cat "$WORK/exit.log")" "$(head -40 "$WORK/stderr.log")"; fi
+if [ $resizes -ge 30 ] || [ "$NKEYS" -lt 3000 ]; then ok "$resizes resizes (20x5 to 250x80)"; else bad "only $resizes resizes"; fi
+if [ $hangs -eq 0 ]; then ok "answered all $probes probes (no hang)"; else bad "$hangs of $probes probes unanswered"; fi
+# the end: it answers and quits cleanly (leaks are checked at exit under ASan)
+$T resize-window -t so -x 80 -y 24
+sleep 0.1; keys Escape; sleep 0.1; keys Escape; sleep 0.1; keys F1
+if wait_for "Keys (screen-specific" 10; then ok "the program answers at the end"; else bad "no answer at the end" "$(screen)"; fi
+keys q
+sleep 0.3
+keys y
+for _ in $(seq 100); do grep -q EXITED "$WORK/exit.log" 2>/dev/null && break; sleep 0.1; done
+if grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then ok "quits cleanly"; else bad "did not quit cleanly" "$(cat "$WORK/exit.log" 2>/dev/null)" "$(screen | head -5)"; fi
+if clean; then ok "no sanitizer report"; else bad "sanitizer report" "$(grep -m1 -A30 -E 'Sanitizer|runtime error' "$WORK/stderr.log")"; fi
+echo "1..$n"
+[ $fails -eq 0 ]
