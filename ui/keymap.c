@@ -489,6 +489,7 @@ static void edit_key(app_t *a, int ch)
     line_edit_result_t r = line_edit_key(&a->edit, ch);
     if (r == LINE_EDIT_CANCEL) {
         a->editing = false;
+        a->quit_after_save = false; /* "s = save first", then Esc: stay */
         app_say(a, false, "cancelled");
     } else if (r == LINE_EDIT_DONE) {
         a->editing = false;
@@ -517,6 +518,13 @@ static void confirm_key(app_t *a, int ch)
 void keymap_handle_key(app_t *a, int ch)
 {
     app_clamp(a);
+    if (ch == KEY_RESIZE) /* never an answer to a prompt or a question */
+        return;
+    if (ch == KEY_MOUSE && (a->editing || a->confirm_fn || a->asking_quit)) {
+        MEVENT ev;
+        (void)getmouse(&ev);
+        return;
+    }
     if (a->editing) {
         edit_key(a, ch);
         return;
@@ -536,8 +544,6 @@ void keymap_handle_key(app_t *a, int ch)
             app_say(a, false, "not quitting");
         return;
     }
-    if (ch == KEY_RESIZE)
-        return;
     if (ch == KEY_MOUSE && a->mouse) {
         MEVENT ev;
         if (getmouse(&ev) == OK && ev.y == LINES - 1) {

@@ -246,6 +246,17 @@ if screen | grep -q "terminal too small"; then bad "stale notice after resize"; 
 keys j +
 keys q
 check "quit with unsaved edits asks" "unsaved changes: quit anyway?"
+$T resize-window -t so -x 90 -y 26
+sleep 0.2
+$T resize-window -t so -x 80 -y 24
+sleep 0.2
+if screen | grep -q "not quitting"; then bad "a resize answered the quit question"; else ok "a resize is no answer to the quit question"; fi
+keys s
+check "s = save first opens the save prompt" "save case as:"
+keys Escape
+check "Esc at that prompt: the program stays" "cancelled"
+keys q
+check "and q asks again" "unsaved changes: quit anyway?"
 keys y
 if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then :; fi
 sleep 0.3
