@@ -12,7 +12,7 @@
 #include "damper_problem.h"
 
 const char *const screen_name[NSCR] = {"Help",     "Design", "Bands", "Model",
-                                       "Optimize", "Pareto", "Plots"};
+                                       "Optimize", "Pareto", "Plots", "Messages"};
 
 /* ------------------------------------------------------------ helpers */
 
@@ -23,6 +23,29 @@ void app_say(app_t *a, bool bad, const char *fmt, ...)
     vsnprintf(a->status, sizeof a->status, fmt, ap);
     va_end(ap);
     a->status_bad = bad;
+    /* the log keeps the last APP_LOG_N messages, a repeat only once */
+    if (a->nlog > 0 && !strncmp(a->log[a->nlog - 1] + 2, a->status, sizeof a->log[0] - 3))
+        return;
+    if (a->nlog == APP_LOG_N) {
+        memmove(a->log[0], a->log[1], sizeof a->log[0] * (APP_LOG_N - 1));
+        a->nlog--;
+    }
+    snprintf(a->log[a->nlog++], sizeof a->log[0], "%c %s", bad ? '!' : ' ', a->status);
+}
+
+void screen_log_draw(app_t *a)
+{
+    app_print(2, 1, "The last %d messages (! marks a refusal or an error), newest last", APP_LOG_N);
+    list_view_t *lv = &a->list[SCR_LOG];
+    list_view_frame_t f = list_view_draw(lv, a->nlog, 3, LINES - 6, 1);
+    for (int r = 0; r < f.count; r++) {
+        int i = lv->top + r;
+        if (i == lv->sel)
+            attron(A_REVERSE);
+        app_print(f.y + r, 1, "%3d %s", i + 1, a->log[i]);
+        if (i == lv->sel)
+            attroff(A_REVERSE);
+    }
 }
 
 void app_clear_stack(snap_t **s, int *n)
@@ -88,6 +111,7 @@ void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, con
     else
         free(cur);
     a->dirty = true;
+    app_clamp(a); /* the restored case may have fewer rows than the cursor */
     app_evaluate(a);
     app_say(a, false, "%s done", what);
 }
@@ -95,10 +119,22 @@ void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, con
 void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done)
 {
     a->editing = true;
-    snprintf(a->edit_label, sizeof a->edit_label, "%.159s", label);
-    snprintf(a->edit, sizeof a->edit, "%.159s", initial);
-    a->edit_len = (int)strlen(a->edit);
+    snprintf(a->edit_label, sizeof a->edit_label, "%s", label);
+    line_edit_set(&a->edit, initial);
     a->edit_done = done;
+    a->edit_hint[0] = '\0';
+}
+
+void app_prompt_hint(app_t *a, const char *hint)
+{
+    snprintf(a->edit_hint, sizeof a->edit_hint, "%s", hint);
+}
+
+void app_confirm(app_t *a, const char *question, edit_fn yes, const char *arg)
+{
+    a->confirm_fn = yes;
+    snprintf(a->confirm_arg, sizeof a->confirm_arg, "%s", arg);
+    app_say(a, true, "%s (y = yes, n = no)", question);
 }
 
 int app_attr_series(const app_t *a, int s)
@@ -111,6 +147,25 @@ int app_attr_series(const app_t *a, int s)
 int app_attr_bad(const app_t *a)
 {
     return a->mono ? A_REVERSE | A_BOLD : COLOR_PAIR(C_BAD) | A_BOLD;
+}
+
+/* Text clipped before the last column: a line never wraps onto the next. */
+void app_print(int y, int x, const char *fmt, ...)
+{
+    char buf[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    int room = COLS - 1 - x;
+    if (y < 0 || y >= LINES || room <= 0)
+        return;
+    mvaddnstr(y, x, buf, room);
+}
+
+int app_design_force_rows(const app_t *a)
+{
+    return a->c->band[0].n > a->c->band[1].n ? a->c->band[0].n : a->c->band[1].n;
 }
 
 /* ------------------------------------------------------------ plots */
@@ -191,13 +246,13 @@ void app_front_results(const app_t *a, dp_results_t *r)
 void app_rank_front(app_t *a)
 {
     a->nrank = a->opt->n;
+    app_clamp(a);
     if (a->nrank == 0)
         return;
     dp_results_t r;
     app_front_results(a, &r);
     dp_rank(&r, a->dist, a->score, a->order);
-    if (a->sel[SCR_PARETO] >= a->nrank)
-        a->sel[SCR_PARETO] = a->nrank - 1;
+    app_clamp(a);
 }
 
 void app_load_design_of_case(app_t *a)

@@ -9,15 +9,18 @@
 #include "damper_problem.h"
 #include "evaluate.h"
 #include "jobs.h"
+#include "line_edit.h"
+#include "list_view.h"
 #include "plot.h"
 
-enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, NSCR };
+enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, SCR_LOG, NSCR };
 extern const char *const screen_name[NSCR];
 enum { PLOT_FORCE, PLOT_PSD, PLOT_STRESS, PLOT_SN, NPLOTS };
 enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series from C_SERIES */
-#define MAX_UNDO 64
-#define MIN_W    80
-#define MIN_H    24
+#define MAX_UNDO  64
+#define APP_LOG_N 50 /* messages kept for the log screen */
+#define MIN_W     80
+#define MIN_H     24
 
 typedef struct {
     case_t c;
@@ -53,12 +56,18 @@ typedef struct app {
     bool rank_vs_design, normalize;
     double weight[3];
     /* UI state */
-    int screen, sel[NSCR], col, top[NSCR], plot_kind;
+    int screen, col, plot_kind;
+    list_view_t list[NSCR]; /* each screen's list */
+    list_view_t force;      /* the Design screen's force table (PgUp/PgDn/Home/End) */
     bool editing;
-    char edit[160], edit_label[160];
-    int edit_len;
+    line_edit_t edit;
+    char edit_label[200], edit_hint[256]; /* hint: the allowed range, above the prompt */
     edit_fn edit_done;
-    bool asking_quit;
+    bool asking_quit, quit_after_save;
+    edit_fn confirm_fn; /* a pending yes/no question: y calls confirm_fn(confirm_arg) */
+    char confirm_arg[LINE_EDIT_MAX];
+    char log[APP_LOG_N][520]; /* the last messages, oldest first */
+    int nlog;
     char status[512];
     bool status_bad;
     bool ascii, mono, mouse, quit;
@@ -69,11 +78,17 @@ typedef struct app {
 
 /* app.c: status line, undo/redo, evaluation, prompts, drawing helpers */
 void app_say(app_t *a, bool bad, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* printf at (y, x), clipped before the last column (nothing wraps). */
+void app_print(int y, int x, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+int app_design_force_rows(const app_t *a); /* rows of the Design force table */
 void app_clear_stack(snap_t **s, int *n);
 void app_push_undo(app_t *a);
 void app_evaluate(app_t *a);
 void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what);
 void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done);
+void app_prompt_hint(app_t *a, const char *hint); /* after app_prompt */
+/* Ask question (y/n); on y, yes(a, arg) runs. */
+void app_confirm(app_t *a, const char *question, edit_fn yes, const char *arg);
 int app_attr_series(const app_t *a, int s);
 int app_attr_bad(const app_t *a);
 void app_blit(app_t *a, plot_t *p, int y, int x);
@@ -105,6 +120,7 @@ void screen_model_done(app_t *a, const char *t);
 void screen_opt_draw(app_t *a);
 void screen_opt_done(app_t *a, const char *t);
 void screen_opt_start(app_t *a);
+void screen_opt_prompt(app_t *a);
 void screen_opt_stop(app_t *a);
 extern const char *const screen_opt_field[5];
 
@@ -116,12 +132,16 @@ void screen_pareto_weights(app_t *a);
 
 void screen_plots_draw(app_t *a);
 
+void screen_log_draw(app_t *a);
+
 /* keymap.c: the key table, help, key bar, input */
 void keymap_draw_help(app_t *a);
 void keymap_draw_keybar(app_t *a);
 void keymap_handle_key(app_t *a, int ch);
 void keymap_save(app_t *a);
-int app_rows_of(const app_t *a); /* rows of the current screen's list */
+int app_rows_of(const app_t *a, int screen); /* rows of a screen's list */
+/* Clamp every list's cursor to its rows: after every change of the data. */
+void app_clamp(app_t *a);
 /* Parse text into case field `field` (case_io_field_*) with every rule of
  * the loader, on a copy; on success the edit is undoable and re-evaluated,
  * otherwise the message says why.  Model and Optimize screens edit this way. */

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "app.h"
 #include "case_io.h"
@@ -59,11 +60,11 @@ static void k_plots(app_t *a)
 
 static int help_lines(void);
 
-int app_rows_of(const app_t *a)
+int app_rows_of(const app_t *a, int screen)
 {
-    switch (a->screen) {
+    switch (screen) {
     case SCR_HELP:
-        return help_lines() - (LINES - 6) + 1;
+        return help_lines();
     case SCR_DESIGN:
         return CASE_NVARS;
     case SCR_BANDS:
@@ -74,30 +75,55 @@ int app_rows_of(const app_t *a)
         return 5;
     case SCR_PARETO:
         return a->nrank;
+    case SCR_LOG:
+        return a->nlog;
     default:
         return 0;
     }
 }
 
+void app_clamp(app_t *a)
+{
+    for (int s = 0; s < NSCR; s++)
+        list_view_clamp(&a->list[s], app_rows_of(a, s));
+    list_view_clamp(&a->force, app_design_force_rows(a));
+}
+
+/* The list keys: the current screen's list; on Design the paging keys
+ * scroll the force table (the six variables always fit). */
+static void nav(app_t *a, int ch)
+{
+    bool paging = ch != KEY_UP && ch != KEY_DOWN && ch != 'k' && ch != 'j';
+    if (a->screen == SCR_DESIGN && paging) { /* a table without a cursor: pages move its top */
+        list_view_t *f = &a->force;
+        f->sel = f->top;
+        list_view_key(f, app_design_force_rows(a), ch);
+    } else
+        list_view_key(&a->list[a->screen], app_rows_of(a, a->screen), ch);
+}
 static void k_up(app_t *a)
 {
-    if (a->sel[a->screen] > 0)
-        a->sel[a->screen]--;
+    nav(a, KEY_UP);
 }
 static void k_down(app_t *a)
 {
-    if (a->sel[a->screen] < app_rows_of(a) - 1)
-        a->sel[a->screen]++;
+    nav(a, KEY_DOWN);
 }
 static void k_pgup(app_t *a)
 {
-    for (int i = 0; i < 10; i++)
-        k_up(a);
+    nav(a, KEY_PPAGE);
 }
 static void k_pgdn(app_t *a)
 {
-    for (int i = 0; i < 10; i++)
-        k_down(a);
+    nav(a, KEY_NPAGE);
+}
+static void k_home(app_t *a)
+{
+    nav(a, KEY_HOME);
+}
+static void k_end(app_t *a)
+{
+    nav(a, KEY_END);
 }
 
 static void k_left(app_t *a)
@@ -126,41 +152,53 @@ static void k_enter(app_t *a)
     switch (a->screen) {
     case SCR_DESIGN:
         snprintf(label, sizeof label, "%s: level 1..%d or value",
-                 screen_design_var_label[a->sel[SCR_DESIGN]], a->c->levels[a->sel[SCR_DESIGN]].n);
-        app_prompt(a, label, "", screen_design_done);
+                 screen_design_var_label[a->list[SCR_DESIGN].sel],
+                 a->c->levels[a->list[SCR_DESIGN].sel].n);
+        snprintf(init, sizeof init, "%d", a->level[a->list[SCR_DESIGN].sel]);
+        app_prompt(a, label, init, screen_design_done);
+        app_prompt_hint(a, "a level number, or a value in the unit shown (mm, discs)");
         break;
     case SCR_BANDS: {
         int dir, idx;
-        band_row_t *b = screen_bands_row_at(a, a->sel[SCR_BANDS], &dir, &idx);
+        band_row_t *b = screen_bands_row_at(a, a->list[SCR_BANDS].sel, &dir, &idx);
         double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
         static const char *const col[] = {"velocity m/s", "min N", "nominal N", "max N", "tol %"};
         snprintf(init, sizeof init, "%.10g", v[a->col]);
         snprintf(label, sizeof label, "%s row %d %s", direction_name((direction_t)dir), idx + 1,
                  col[a->col]);
         app_prompt(a, label, init, screen_bands_done);
+        static const char *const hint[] = {
+            "velocity in (0, 20] m/s, above the row before and below the row after",
+            "min > 0 and below max; nominal becomes the middle",
+            "nominal: min and max keep the band's relative width",
+            "max above min; nominal becomes the middle", "tolerance 0..100 % around nominal"};
+        app_prompt_hint(a, hint[a->col]);
         break;
     }
     case SCR_MODEL: {
         case_field_info_t info;
-        case_io_field_info(a->sel[SCR_MODEL], &info);
-        case_io_field_format(a->c, a->sel[SCR_MODEL], init, sizeof init);
-        snprintf(label, sizeof label, "%.40s.%.50s [%.60s]", info.group, info.key, info.range);
+        case_io_field_info(a->list[SCR_MODEL].sel, &info);
+        case_io_field_format(a->c, a->list[SCR_MODEL].sel, init, sizeof init);
+        snprintf(label, sizeof label, "%.40s.%.50s %.60s", info.group, info.key, info.range);
         app_prompt(a, label, init, screen_model_done);
+        char hint[256];
+        snprintf(hint, sizeof hint, "allowed %.60s %.20s: %.150s", info.range, info.unit, info.doc);
+        app_prompt_hint(a, hint);
         break;
     }
     case SCR_OPT:
-        app_prompt(a, screen_opt_field[a->sel[SCR_OPT]], "", screen_opt_done);
+        screen_opt_prompt(a);
         break;
     case SCR_PARETO: {
         if (a->nrank == 0)
             break;
-        const double *x = a->opt->x + (size_t)a->order[a->sel[SCR_PARETO]] * CASE_NVARS;
+        const double *x = a->opt->x + (size_t)a->order[a->list[SCR_PARETO].sel] * CASE_NVARS;
         app_push_undo(a);
         for (int j = 0; j < CASE_NVARS; j++)
             a->level[j] = (int)x[j] + 1;
         app_evaluate(a);
         go(a, SCR_DESIGN);
-        app_say(a, false, "Pareto design #%d loaded into Design", a->sel[SCR_PARETO] + 1);
+        app_say(a, false, "Pareto design #%d loaded into Design", a->list[SCR_PARETO].sel + 1);
         break;
     }
     default:
@@ -177,7 +215,7 @@ static void k_redo(app_t *a)
     app_restore(a, a->redo, &a->nredo, a->undo, &a->nundo, "redo");
 }
 
-static void done_save(app_t *a, const char *t)
+static void write_case(app_t *a, const char *t)
 {
     err_t e = {0};
     /* the design on screen becomes the case's reference design */
@@ -199,12 +237,45 @@ static void done_save(app_t *a, const char *t)
         snprintf(a->path, sizeof a->path, "%.511s", t);
         a->dirty = false;
         app_say(a, false, "saved %s", t);
+        if (a->quit_after_save)
+            a->quit = true;
     }
+    a->quit_after_save = false;
     free(c);
+}
+static bool exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+/* Another file of that name is overwritten only after a y; the case's own
+ * file is saved over without asking (that is what Save means). */
+static void done_save(app_t *a, const char *t)
+{
+    if (!t[0]) {
+        a->quit_after_save = false;
+        app_say(a, true, "no file name: not saved");
+    } else if (strcmp(t, a->path) && exists(t)) {
+        char q[LINE_EDIT_MAX + 40];
+        snprintf(q, sizeof q, "%s exists: overwrite it?", t);
+        app_confirm(a, q, write_case, t);
+    } else {
+        write_case(a, t);
+    }
 }
 void keymap_save(app_t *a)
 {
     app_prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", done_save);
+}
+/* Ctrl-S: the case's own file at once, else the Save prompt. */
+static void k_save_now(app_t *a)
+{
+    char path[sizeof a->path];
+    memcpy(path, a->path, sizeof path); /* write_case sets a->path */
+    if (path[0])
+        write_case(a, path);
+    else
+        keymap_save(a);
 }
 
 static void done_open(app_t *a, const char *t)
@@ -218,6 +289,7 @@ static void done_open(app_t *a, const char *t)
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
         app_load_design_of_case(a);
+        app_clamp(a); /* the new case may have fewer band rows */
         app_evaluate(a);
         a->dirty = false;
         app_say(a, false, "opened %s", t);
@@ -240,7 +312,7 @@ static int write_curves(FILE *f, const void *arg)
     return ferror(f) ? -1 : 0;
 }
 
-static void done_export(app_t *a, const char *dir)
+static void write_export(app_t *a, const char *dir)
 {
     dp_results_t r;
     app_front_results(a, &r); /* the export ranks as the Pareto screen does */
@@ -251,19 +323,46 @@ static void done_export(app_t *a, const char *dir)
     else
         app_say(a, false, "wrote %s/curves.csv%s", dir, r.n > 0 ? " and pareto.csv" : "");
 }
+static void done_export(app_t *a, const char *dir)
+{
+    char p1[LINE_EDIT_MAX + 16], p2[LINE_EDIT_MAX + 16];
+    snprintf(p1, sizeof p1, "%s/curves.csv", dir);
+    snprintf(p2, sizeof p2, "%s/pareto.csv", dir);
+    if (exists(p1) || (a->opt->n > 0 && exists(p2))) {
+        char q[LINE_EDIT_MAX + 60];
+        snprintf(q, sizeof q, "%s already has curves.csv or pareto.csv: overwrite?", dir);
+        app_confirm(a, q, write_export, dir);
+    } else {
+        write_export(a, dir);
+    }
+}
 static void k_export(app_t *a)
 {
     app_prompt(a, "export CSV to directory", ".", done_export);
 }
 
+/* q, F10, Ctrl-C and Ctrl-Q alike: a running optimization or unsaved edits
+ * are never lost without a y. */
 static void k_quit(app_t *a)
 {
-    if (a->dirty) {
+    if (a->opt->running || a->dirty) {
         a->asking_quit = true;
-        app_say(a, true, "unsaved changes: quit anyway? (y = quit, n = stay, s = save first)");
+        app_say(a, true, "%s%s%s: quit anyway? (y = quit, n = stay%s)",
+                a->opt->running ? "an optimization is running" : "",
+                a->opt->running && a->dirty ? " and " : "", a->dirty ? "unsaved changes" : "",
+                a->dirty ? ", s = save first" : "");
     } else {
         a->quit = true;
     }
+}
+static void k_messages(app_t *a)
+{
+    go(a, SCR_LOG);
+    a->list[SCR_LOG].sel = a->nlog - 1;
+}
+static void k_noop(app_t *a)
+{
+    (void)a;
 }
 static void k_redraw(app_t *a)
 {
@@ -290,8 +389,12 @@ static const keydef_t keys[] = {
     {'k', NULL, -1, NULL, k_up, NULL},
     {KEY_DOWN, "Down j", -1, "move down", k_down, NULL},
     {'j', NULL, -1, NULL, k_down, NULL},
-    {KEY_PPAGE, "PgUp", -1, "page up", k_pgup, NULL},
-    {KEY_NPAGE, "PgDn", -1, "page down", k_pgdn, NULL},
+    {KEY_PPAGE, "PgUp", -1, "page up (Design: the force table)", k_pgup, NULL},
+    {KEY_NPAGE, "PgDn", -1, "page down (Design: the force table)", k_pgdn, NULL},
+    {KEY_HOME, "Home g", -1, "first row", k_home, NULL},
+    {'g', NULL, -1, NULL, k_home, NULL},
+    {KEY_END, "End G", -1, "last row", k_end, NULL},
+    {'G', NULL, -1, NULL, k_end, NULL},
     {KEY_LEFT, "Left h", -1, "previous level / column / plot", k_left, NULL},
     {'h', NULL, -1, NULL, k_left, NULL},
     {KEY_RIGHT, "Right l", -1, "next level / column / plot", k_right, NULL},
@@ -317,9 +420,15 @@ static const keydef_t keys[] = {
     {'S', "S", -1, "save the case (atomic; the design becomes its reference)", keymap_save, "Save"},
     {'R', "R", -1, "read (open) a case file", k_open, NULL},
     {'E', "E", -1, "export curves.csv and pareto.csv", k_export, NULL},
+    {19, "^S", -1, "save the case to its file (no prompt once it has one)", k_save_now, NULL},
+    {'m', "m", -1, "messages: the last 50 (refusals marked !)", k_messages, NULL},
     {12, "^L", -1, "redraw the screen", k_redraw, NULL},
-    {'q', "q F10", -1, "quit (asks when there are unsaved edits)", k_quit, "Quit"},
+    {'q', "q F10 ^C", -1, "quit (asks when a run is going or edits are unsaved: y, n, s)", k_quit,
+     "Quit"},
     {KEY_F(10), NULL, -1, NULL, k_quit, NULL},
+    {3, NULL, -1, NULL, k_quit, NULL},
+    {17, "^Q", -1, "quit, as q", k_quit, NULL},
+    {27, "Esc", -1, "cancel a prompt or a question (Backspace edits, see Enter)", k_noop, NULL},
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -331,21 +440,22 @@ static int help_lines(void)
     return n;
 }
 
-/* The key table itself, scrolled with the cursor keys when it is taller than
- * the terminal. */
+/* The key table itself, a list that scrolls when it is taller than the
+ * terminal. */
 void keymap_draw_help(app_t *a)
 {
-    int rows = LINES - 6, n = help_lines(), top = a->sel[SCR_HELP];
-    if (top > n - rows)
-        top = n - rows > 0 ? n - rows : 0;
-    mvprintw(2, 1, "Keys (screen-specific ones name their screen)%s",
-             n > rows ? "   Up/Down scroll" : "");
-    int y = 3, line = 0;
-    for (int i = 0; i < NKEYS && y < LINES - 3; i++) {
-        if (!keys[i].name || !keys[i].what || line++ < top)
+    mvprintw(2, 1, "Keys (screen-specific ones name their screen)");
+    list_view_t *lv = &a->list[SCR_HELP];
+    list_view_frame_t f = list_view_draw(lv, help_lines(), 3, LINES - 6, 3);
+    for (int i = 0, line = 0, y = f.y; i < NKEYS && y < f.y + f.count; i++) {
+        if (!keys[i].name || !keys[i].what || line++ < lv->top)
             continue;
-        mvprintw(y++, 3, "%-9s %-9s %.*s", keys[i].name,
-                 keys[i].screen < 0 ? "" : screen_name[keys[i].screen], COLS - 25, keys[i].what);
+        if (line - 1 == lv->sel)
+            attron(A_REVERSE);
+        app_print(y++, 3, "%-9s %-9s %s", keys[i].name,
+                  keys[i].screen < 0 ? "" : screen_name[keys[i].screen], keys[i].what);
+        if (line - 1 == lv->sel)
+            attroff(A_REVERSE);
     }
 }
 
@@ -376,41 +486,64 @@ void keymap_draw_keybar(app_t *a)
 
 static void edit_key(app_t *a, int ch)
 {
-    if (ch == 27) {
+    line_edit_result_t r = line_edit_key(&a->edit, ch);
+    if (r == LINE_EDIT_CANCEL) {
         a->editing = false;
+        a->quit_after_save = false; /* "s = save first", then Esc: stay */
         app_say(a, false, "cancelled");
-    } else if (ch == '\n' || ch == KEY_ENTER) {
+    } else if (r == LINE_EDIT_DONE) {
         a->editing = false;
         a->status[0] = '\0';
+        char text[LINE_EDIT_MAX];
+        memcpy(text, a->edit.buf, sizeof text); /* the callback may prompt again */
         if (a->edit_done)
-            a->edit_done(a, a->edit);
-    } else if (ch == KEY_BACKSPACE || ch == 127 || ch == 8) {
-        if (a->edit_len > 0)
-            a->edit[--a->edit_len] = '\0';
-    } else if (ch >= 32 && ch < 127 && a->edit_len < (int)sizeof a->edit - 1) {
-        a->edit[a->edit_len++] = (char)ch;
-        a->edit[a->edit_len] = '\0';
+            a->edit_done(a, text);
+    }
+}
+
+/* A pending question: y runs it, anything else (n, Esc, Ctrl-C) does not. */
+static void confirm_key(app_t *a, int ch)
+{
+    edit_fn fn = a->confirm_fn;
+    a->confirm_fn = NULL;
+    if (ch == 'y' || ch == 'Y') {
+        char arg[LINE_EDIT_MAX];
+        memcpy(arg, a->confirm_arg, sizeof arg);
+        fn(a, arg);
+    } else {
+        app_say(a, false, "not done");
     }
 }
 
 void keymap_handle_key(app_t *a, int ch)
 {
+    app_clamp(a);
+    if (ch == KEY_RESIZE) /* never an answer to a prompt or a question */
+        return;
+    if (ch == KEY_MOUSE && (a->editing || a->confirm_fn || a->asking_quit)) {
+        MEVENT ev;
+        (void)getmouse(&ev);
+        return;
+    }
     if (a->editing) {
         edit_key(a, ch);
         return;
     }
+    if (a->confirm_fn) {
+        confirm_key(a, ch);
+        return;
+    }
     if (a->asking_quit) {
         a->asking_quit = false;
-        if (ch == 'y')
+        if (ch == 'y' || ch == 'Y') {
             a->quit = true;
-        else if (ch == 's')
+        } else if (ch == 's' && a->dirty) {
+            a->quit_after_save = true;
             keymap_save(a);
-        else
+        } else
             app_say(a, false, "not quitting");
         return;
     }
-    if (ch == KEY_RESIZE)
-        return;
     if (ch == KEY_MOUSE && a->mouse) {
         MEVENT ev;
         if (getmouse(&ev) == OK && ev.y == LINES - 1) {
@@ -426,7 +559,7 @@ void keymap_handle_key(app_t *a, int ch)
                 x += w;
             }
         } else if (ev.y >= 3 && a->screen == SCR_DESIGN && ev.y < 3 + CASE_NVARS) {
-            a->sel[SCR_DESIGN] = ev.y - 3;
+            a->list[SCR_DESIGN].sel = ev.y - 3;
         }
         return;
     }

@@ -13,7 +13,7 @@ const char *const screen_opt_field[5] = {"population", "generations", "seed", "t
 
 void screen_opt_draw(app_t *a)
 {
-    mvprintw(2, 1, "NSGA-II settings");
+    app_print(2, 1, "NSGA-II settings");
     for (int i = 0; i < 5; i++) {
         char v[64];
         switch (i) {
@@ -35,22 +35,22 @@ void screen_opt_draw(app_t *a)
                      a->opt_set.with_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
             break;
         }
-        if (i == a->sel[SCR_OPT])
+        if (i == a->list[SCR_OPT].sel)
             attron(A_REVERSE);
-        mvprintw(3 + i, 3, "%-12s %-28s", screen_opt_field[i], v);
-        if (i == a->sel[SCR_OPT])
+        app_print(3 + i, 3, "%-12s %-28s", screen_opt_field[i], v);
+        if (i == a->list[SCR_OPT].sel)
             attroff(A_REVERSE);
     }
     const optimizer_params_t *op = &a->c->optimizer;
-    mvprintw(8, 3, "stopping: generations above, stall %d gens (HV tol %g), time %s, evals %s",
-             op->stall_generations, op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
-             op->max_evaluations > 0 ? "limited" : "no limit");
+    app_print(8, 3, "stopping: stall %d gens (HV tol %g), time %s, evals %s", op->stall_generations,
+              op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
+              op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
-    mvprintw(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
-    mvprintw(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
-             p->evaluations, p->unique, o->n);
-    mvprintw(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
+    app_print(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
+    app_print(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
+              p->evaluations, p->unique, o->n);
+    app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
     if (o->n > 0) {
         plot_t *pl = app_new_plot(a, 60, LINES - 16);
         if (pl) {
@@ -80,7 +80,7 @@ void screen_opt_draw(app_t *a)
 
 void screen_opt_done(app_t *a, const char *t)
 {
-    int i = a->sel[SCR_OPT];
+    int i = a->list[SCR_OPT].sel;
     if (i == 4) {
         bool yes = !strcmp(t, "3") || !strcmp(t, "yes") || !strcmp(t, "psd");
         bool no = !strcmp(t, "2") || !strcmp(t, "no");
@@ -95,6 +95,25 @@ void screen_opt_done(app_t *a, const char *t)
      * through the case's own field parser (same ranges as a case file), kept
      * with undo and saved with the case */
     app_edit_field(a, case_io_field_find("optimizer", screen_opt_field[i]), t);
+}
+
+/* The selected setting, prefilled, its allowed range above the prompt. */
+void screen_opt_prompt(app_t *a)
+{
+    int i = a->list[SCR_OPT].sel;
+    char init[64], hint[200];
+    if (i == 4) {
+        app_prompt(a, "objectives (3 or 2)", a->opt_set.with_psd ? "3" : "2", screen_opt_done);
+        app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S");
+        return;
+    }
+    int field = case_io_field_find("optimizer", screen_opt_field[i]);
+    case_field_info_t info;
+    case_io_field_info(field, &info);
+    case_io_field_format(a->c, field, init, sizeof init);
+    app_prompt(a, screen_opt_field[i], init, screen_opt_done);
+    snprintf(hint, sizeof hint, "allowed %.60s: %.120s", info.range, info.doc);
+    app_prompt_hint(a, hint);
 }
 
 void screen_opt_start(app_t *a)

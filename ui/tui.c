@@ -16,6 +16,33 @@
 #include "app.h"
 #include "case_io.h"
 
+/* The header: screen, case path (its start cut with "..." when it does not
+ * fit), design levels and, at the right, the running optimization; never
+ * wider than the terminal. */
+static void draw_header(app_t *a)
+{
+    char right[64] = "", tail[96], path[600];
+    if (a->opt->running)
+        snprintf(right, sizeof right, " optimizing gen %d %c ", a->opt->progress.generation,
+                 "|/-\\"[a->spin % 4]);
+    snprintf(tail, sizeof tail, "%s | design [%d %d %d %d %d %d]", a->dirty ? " (modified)" : "",
+             a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
+    const char *p = a->path[0] ? a->path : "built-in paper case";
+    int fixed = 1 + (int)strlen("shockopt  | ") + (int)strlen(screen_name[a->screen]) +
+                (int)strlen(tail) + (int)strlen(right) + 1;
+    int room = COLS - fixed, len = (int)strlen(p);
+    if (len > room && room > 3)
+        snprintf(path, sizeof path, "...%s", p + len - (room - 3));
+    else
+        snprintf(path, sizeof path, "%s", p);
+    attron(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
+    mvhline(0, 0, ' ', COLS);
+    app_print(0, 1, "shockopt %s | %s%s", screen_name[a->screen], path, tail);
+    if (right[0] && (int)strlen(right) < COLS - 2)
+        mvaddstr(0, COLS - 1 - (int)strlen(right), right);
+    attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
+}
+
 static void draw(app_t *a)
 {
     erase();
@@ -25,15 +52,7 @@ static void draw(app_t *a)
         refresh();
         return;
     }
-    attron(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
-    mvhline(0, 0, ' ', COLS);
-    mvprintw(0, 1, "shockopt %s | %s%s | design [%d %d %d %d %d %d]", screen_name[a->screen],
-             a->path[0] ? a->path : "built-in paper case", a->dirty ? " (modified)" : "",
-             a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
-    if (a->opt->running)
-        mvprintw(0, COLS - 24, "optimizing gen %d %c", a->opt->progress.generation,
-                 "|/-\\"[a->spin % 4]);
-    attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
+    draw_header(a);
     switch (a->screen) {
     case SCR_HELP:
         keymap_draw_help(a);
@@ -53,6 +72,9 @@ static void draw(app_t *a)
     case SCR_PARETO:
         screen_pareto_draw(a);
         break;
+    case SCR_LOG:
+        screen_log_draw(a);
+        break;
     default:
         screen_plots_draw(a);
         break;
@@ -60,8 +82,24 @@ static void draw(app_t *a)
     move(LINES - 2, 0);
     clrtoeol();
     if (a->editing) {
-        mvprintw(LINES - 2, 0, "%.*s: %s", COLS / 2, a->edit_label, a->edit);
-    } else if (a->status[0]) {
+        /* the label gets at most half the line, the editor the rest */
+        int lw = (int)strlen(a->edit_label);
+        if (lw > COLS / 2)
+            lw = COLS / 2;
+        if (a->edit_hint[0]) {
+            move(LINES - 3, 0);
+            clrtoeol();
+            app_print(LINES - 3, 1, "%s", a->edit_hint);
+        }
+        mvprintw(LINES - 2, 0, "%.*s: ", lw, a->edit_label);
+        keymap_draw_keybar(a);
+        line_edit_draw(&a->edit, LINES - 2, lw + 2, COLS - lw - 3);
+        curs_set(1);
+        refresh();
+        return;
+    }
+    curs_set(0);
+    if (a->status[0]) {
         if (a->status_bad)
             attron(app_attr_bad(a));
         mvprintw(LINES - 2, 0, "%.*s", COLS - 1, a->status);
@@ -177,7 +215,7 @@ int tui_main(int argc, char **argv)
     if (!getenv("ESCDELAY"))
         set_escdelay(25); /* Esc answers at once, even over SSH */
     initscr();
-    cbreak();
+    raw(); /* Ctrl-C, Ctrl-S, Ctrl-Q arrive as keys (no signal, no XON/XOFF) */
     noecho();
     keypad(stdscr, TRUE);
     nodelay(stdscr, TRUE);

@@ -74,6 +74,49 @@ keys d
 check "d deletes it again" "row deleted"
 if screen | grep -q "rebound       7"; then bad "row still there"; else ok "the band has 6 rows again"; fi
 
+# issue 12's crash: B, j x11, a, u, a (or d): undo left the cursor past the
+# last row and add/delete moved a negative size (ASan report, corrupt band)
+asan_clean() { ! grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; }
+keys g
+sleep 0.3
+before=$(screen | sed -n '3,16p')
+keys B j j j j j j j j j j j a
+check "reproducer: a after the last row adds compression row 7" "compression   7"
+keys u
+wait_for "undo done" 5
+after=$(screen | sed -n '3,16p')
+if [ "$before" = "$after" ]; then ok "the band is unchanged after undo"; else bad "band differs after undo" "$before" "---" "$after"; fi
+keys a
+check "a after undo adds a row again (cursor clamped to the last row)" "compression   7"
+keys u
+wait_for "undo done" 5
+keys d
+check "d after undo deletes the last row" "row deleted"
+keys u F1
+check "the program still answers after the reproducer" "Keys (screen-specific"
+if asan_clean; then ok "no sanitizer report from the reproducer"; else bad "sanitizer report" "$(head -30 "$WORK/stderr.log")"; fi
+keys F3 g
+sleep 0.2
+after=$(screen | sed -n '3,16p')
+if [ "$before" = "$after" ]; then ok "the band is as before the reproducer after undo"; else bad "band differs" "$before" "---" "$after"; fi
+
+# a band taller than the screen scrolls with the cursor (80x24: 18 lines)
+keys a a a a a a a a
+check "eight rows added: rebound has 14 rows" "row added"
+keys G
+check "G: the last row is visible" "compression   6"
+check "rows above are marked" "more above"
+keys g
+check "g: back to the first row, rows below are marked" "more below"
+keys j j j j j j j j j j j j j
+check "row 14 is visible with the cursor on it" "rebound      14"
+keys Enter
+check "the editor opens on row 14" "rebound row 14 velocity m/s"
+keys Escape u u u u u u u u
+wait_for "undo done" 5
+sleep 0.2
+if screen | grep -q "more below"; then bad "still scrolled after undoing the rows"; else ok "undo of the added rows: the band fits again"; fi
+
 # model parameters: a refused value names the allowed range
 keys F4
 check "Model screen" "bulk_modulus_Pa"
@@ -83,14 +126,36 @@ check "invalid model value refused with its range" "allowed [1e+07, 1e+11] Pa"
 # a small optimization in the background
 keys F5
 check "Optimize screen" "NSGA-II settings"
-keys Enter 2 0 Enter j Enter 5 0 0 Enter
+keys Enter
+check "the prompt is prefilled with the current value" "population: 60"
+check "and shows the allowed range" "allowed 4..5000: population size"
+keys C-u 2 0 Enter j Enter C-u 5 0 0 Enter
 check "settings edited" "generations  500"
 # a long run, stopped from the keyboard
 keys s
 check "a long run starts" "optimizing gen" 20
+# quitting during a run asks, with q and Ctrl-C alike (raw mode: a key, no signal)
+keys q
+check "q during a run asks" "an optimization is running"
+keys n
+check "n stays" "not quitting"
+keys C-c
+check "Ctrl-C during a run asks too" "an optimization is running"
+keys n
+sleep 0.3
+if grep -q EXITED "$WORK/exit.log" 2>/dev/null; then bad "the program exited on Ctrl-C"; else ok "Ctrl-C did not end the program"; fi
+check "the run goes on after the answers" "RUNNING"
 keys x
 check "x stops it and keeps what was found" "cancelled after generation" 30
-keys Enter 6 Enter
+# the line editor: Ctrl-A/E, Left, Backspace, Ctrl-K, Ctrl-U on the prefilled value
+keys Enter
+check "generations prompt prefilled" "generations: 500"
+keys C-a 9 C-e 1 Left Left BSpace
+check "Ctrl-A, Ctrl-E, Left and Backspace edit inside the text" "generations: 9501"
+keys C-k
+check "Ctrl-K kills to the end" "generations: 95"
+if screen | grep -q "generations: 951"; then bad "Ctrl-K left text"; else ok "nothing after the cursor is left"; fi
+keys C-u 6 Enter
 check "generations set to 6" "generations  6"
 keys s
 check "progress advances" "optimizing gen" 20
@@ -126,6 +191,48 @@ else
     bad "saved file's eps_DF differs" "screen '$shown' cli '$cli'"
 fi
 
+# Ctrl-S saves to the case's own file at once (raw mode: no XON/XOFF freeze)
+keys F2 j +
+check "an edit marks the case modified" "(modified)"
+keys C-s
+check "Ctrl-S saves the case's file" "saved shockopt-case.cfg"
+if screen | grep -q "(modified)"; then bad "still modified after Ctrl-S"; else ok "not modified after Ctrl-S"; fi
+# Save over another existing file asks first; n keeps it
+echo "keep me" > "$WORK/other.cfg"
+keys S C-u "other.cfg" Enter
+check "Save over an existing file asks" "other.cfg exists: overwrite it?"
+keys n
+check "n: not saved" "not done"
+if [ "$(cat "$WORK/other.cfg")" = "keep me" ]; then ok "the existing file is untouched"; else bad "other.cfg was overwritten"; fi
+keys S C-u "other.cfg" Enter y
+check "y overwrites" "saved other.cfg"
+if grep -q "keep me" "$WORK/other.cfg"; then bad "other.cfg not written"; else ok "other.cfg now holds the case"; fi
+# Export twice: the second asks
+keys E Enter
+check "export writes the CSV files" "wrote ./curves.csv and pareto.csv"
+keys E Enter
+check "export over existing files asks" "already has curves.csv or pareto.csv: overwrite?"
+keys y
+check "y overwrites the export" "wrote ./curves.csv and pareto.csv"
+# R on a directory: a message, the program stays
+keys R C-u "$WORK" Enter
+check "R on a directory is refused with a message" "not a regular file"
+keys F1
+check "the program stays after R on a directory" "Keys (screen-specific"
+# a long text scrolls inside the prompt; Home shows its start
+keys S C-u "a-very-long-directory-name-for-the-case/another-long-part-of-the-path/and-the-case-file-itself.cfg"
+check "a long text scrolls: the cut start is marked" "save case as: <"
+keys Home
+check "Home shows the start, the cut end is marked" "save case as: a-very-long"
+if screen | grep "save case as: a-very-long" | grep -q '>$'; then ok "the end cut is marked with >"; else bad "no > mark at the end" "$(screen | grep 'save case as')"; fi
+keys Escape
+# the message log keeps what the one-line status lost
+keys m
+check "m shows the message log" "The last 50 messages"
+check "the log holds earlier messages" "saved other.cfg"
+check "refusals are marked" "! $WORK: not a regular file"
+keys F2 k
+
 # resize at any moment
 $T resize-window -t so -x 100 -y 30
 check "resize to 100x30" "shockopt Design"
@@ -139,6 +246,17 @@ if screen | grep -q "terminal too small"; then bad "stale notice after resize"; 
 keys j +
 keys q
 check "quit with unsaved edits asks" "unsaved changes: quit anyway?"
+$T resize-window -t so -x 90 -y 26
+sleep 0.2
+$T resize-window -t so -x 80 -y 24
+sleep 0.2
+if screen | grep -q "not quitting"; then bad "a resize answered the quit question"; else ok "a resize is no answer to the quit question"; fi
+keys s
+check "s = save first opens the save prompt" "save case as:"
+keys Escape
+check "Esc at that prompt: the program stays" "cancelled"
+keys q
+check "and q asks again" "unsaved changes: quit anyway?"
 keys y
 if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then :; fi
 sleep 0.3
@@ -158,6 +276,49 @@ keys F7
 check "--ascii plots draw with glyphs" "*"
 keys q
 sleep 0.5
+
+# layout: at 80x24 and 160x48 no screen has a line that reaches the last
+# column (text that would wrap onto the next line is clipped before it), the
+# header with a long case path and a running optimization included
+spilled() { # spilled COLS: lines (but the key bar) as long as the terminal is wide
+    screen | python3 -c '
+import sys
+rows = sys.stdin.read().split("\n")
+w = int(sys.argv[1])
+bad = [i for i, r in enumerate(rows[:-2]) if len(r) >= w]
+print(" ".join(map(str, bad)))' "$1"
+}
+LONG="$WORK/a-directory-with-a-rather-long-name/and-another-one-below-it/paper-case.cfg"
+mkdir -p "$(dirname "$LONG")"
+cp "$SRC/share/cases/paper.cfg" "$LONG"
+start -c "$LONG"
+check "a case with a long path opens" "eps_PSD = 0.1"
+keys F5 j Enter C-u 4 0 Enter s
+check "a short run for the layout checks" "generation limit after generation 40" 60
+# a run that outlasts the checks: a large population on one thread
+keys k Enter C-u 1 0 0 0 Enter j j j Enter C-u 1 Enter s
+check "a long run goes on during the layout checks" "optimizing gen" 20
+for size in 80x24 160x48; do
+    $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
+    sleep 0.3
+    spills=""
+    for k in F1 F2 F3 F4 F5 F6 F7 Tab Tab Tab m; do
+        keys $k
+        sleep 0.25
+        sp=$(spilled "${size%x*}")
+        [ -n "$sp" ] && spills="$spills $k:[$sp]" && screen | sed 's/^/# | /' | head -30
+    done
+    if [ -z "$spills" ]; then ok "no spilled line on any screen at $size"; else bad "spilled lines at $size:$spills"; fi
+    keys F2
+    sleep 0.2
+    if screen | head -1 | grep -q "optimizing gen"; then ok "header at $size: the run's progress at the right"; else bad "no progress in the header at $size" "$(screen | head -1)"; fi
+    if screen | head -1 | grep -q "design \[3 7 3 4 1 8\]"; then ok "header at $size: the levels stay visible with a long path"; else bad "header lost its levels at $size" "$(screen | head -1)"; fi
+done
+keys F5 x
+check "the long run stops" "cancelled after generation" 30
+$T resize-window -t so -x 80 -y 24
+keys q
+sleep 0.3
 
 # sanitizers (when the binary has them) found nothing in these sessions
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
