@@ -128,7 +128,7 @@ keys F5
 check "Optimize screen" "NSGA-II settings"
 keys Enter
 check "the prompt is prefilled with the current value" "population: 60"
-check "and shows the allowed range" "allowed 4..5000: population size"
+check "and shows the allowed range" "allowed 4..50000: population size"
 keys C-u 2 0 Enter j Enter C-u 5 0 0 Enter
 check "settings edited" "generations  500"
 # a long run, stopped from the keyboard
