@@ -26,6 +26,41 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* The per-direction cache: a miss (a fresh cache, both directions computed)
+ * and a hit; returns a checksum. */
+static double time_cache(const case_t *c, const design_t *d, int runs)
+{
+    double *t_miss = malloc(sizeof(double) * (size_t)runs);
+    double *t_hit = malloc(sizeof(double) * (size_t)runs);
+    qs_cache_t *warm = NULL;
+    eval_qs_t r;
+    double sink = 0;
+    qs_cache_create(&warm, NULL);
+    evaluate_quasi_static_cached(c, d, warm, &r, NULL);
+    for (int i = 0; i < runs; i++) {
+        qs_cache_t *cold = NULL;
+        qs_cache_create(&cold, NULL);
+        double t0 = now();
+        evaluate_quasi_static_cached(c, d, cold, &r, NULL);
+        double t1 = now();
+        evaluate_quasi_static_cached(c, d, warm, &r, NULL);
+        double t2 = now();
+        qs_cache_free(cold);
+        t_miss[i] = t1 - t0;
+        t_hit[i] = t2 - t1;
+        sink += r.eps_df;
+    }
+    qs_cache_free(warm);
+    qsort(t_miss, (size_t)runs, sizeof(double), cmp);
+    qsort(t_hit, (size_t)runs, sizeof(double), cmp);
+    printf("  cached, miss:       median %8.1f us\n", t_miss[runs / 2] / US);
+    printf("  cached, hit:        median %8.2f us  (miss / hit %.0f)\n", t_hit[runs / 2] / US,
+           t_miss[runs / 2] / t_hit[runs / 2]);
+    free(t_miss);
+    free(t_hit);
+    return sink;
+}
+
 int main(int argc, char **argv)
 {
     int runs = argc > 1 ? atoi(argv[1]) : 2000;
@@ -56,28 +91,6 @@ int main(int argc, char **argv)
         t_reuse[i] = t2 - t1;
         sink += r.eps_df;
     }
-    /* the cache: a miss (fresh cache, both directions computed) and a hit */
-    double *t_miss = malloc(sizeof(double) * (size_t)runs);
-    double *t_hit = malloc(sizeof(double) * (size_t)runs);
-    qs_cache_t *warm = NULL;
-    qs_cache_create(&warm, NULL);
-    evaluate_quasi_static_cached(c, &d, warm, &r, NULL);
-    for (int i = 0; i < runs; i++) {
-        qs_cache_t *cold = NULL;
-        qs_cache_create(&cold, NULL);
-        double t0 = now();
-        evaluate_quasi_static_cached(c, &d, cold, &r, NULL);
-        double t1 = now();
-        evaluate_quasi_static_cached(c, &d, warm, &r, NULL);
-        double t2 = now();
-        qs_cache_free(cold);
-        t_miss[i] = t1 - t0;
-        t_hit[i] = t2 - t1;
-        sink += r.eps_df;
-    }
-    qs_cache_free(warm);
-    qsort(t_miss, (size_t)runs, sizeof(double), cmp);
-    qsort(t_hit, (size_t)runs, sizeof(double), cmp);
     qsort(t_full, (size_t)runs, sizeof(double), cmp);
     qsort(t_reuse, (size_t)runs, sizeof(double), cmp);
     double mf = t_full[runs / 2], mr = t_reuse[runs / 2];
@@ -86,11 +99,7 @@ int main(int argc, char **argv)
            t_full[runs / 10] / US, t_full[runs * 9 / 10] / US);
     printf("  evaluate (reused):  median %8.1f us  (baseline)\n", mr / US);
     printf("  ratio create+evaluate / baseline: %.3f\n", mf / mr);
-    printf("  cached, miss:       median %8.1f us\n", t_miss[runs / 2] / US);
-    printf("  cached, hit:        median %8.2f us  (miss / hit %.0f)\n", t_hit[runs / 2] / US,
-           t_miss[runs / 2] / t_hit[runs / 2]);
-    free(t_miss);
-    free(t_hit);
+    sink += time_cache(c, &d, runs);
     /* the valve look-up table each rig simulation builds (MODEL.md §4) */
     valve_net_t *net = NULL;
     valve_net_create(c, &d, &net, NULL);

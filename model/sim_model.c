@@ -90,9 +90,10 @@ static void damper_linearize(const sim_ctx_t *s, const damper_terms_t *m, const 
 }
 
 /* Damper chamber model, MODEL.md §3; lin (may be NULL) gets the partial
- * derivatives.  Returns -1 if a pressure or volume left the physical range. */
+ * derivatives; without rates only F_d (for an output sample: no valve flow,
+ * no fluid law).  Returns -1 if a pressure or volume left the physical range. */
 static int damper_rhs(const sim_ctx_t *s, double pr, double pc, double x, double xd,
-                      damper_out_t *out, damper_lin_t *lin)
+                      damper_out_t *out, damper_lin_t *lin, bool rates)
 {
     const damper_params_t *p = &s->c->damper;
     const fluid_params_t *fl = &s->c->fluid;
@@ -104,6 +105,11 @@ static int damper_rhs(const sim_ctx_t *s, double pr, double pc, double x, double
     m.vc = p->compression_volume + p->gas_volume + p->piston_area * x - m.vg;
     if (!(m.vr > 0.0) || !(m.vc > 0.0))
         return -1;
+    m.friction = damper_friction(p, xd);
+    out->fd = pr * s->a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area +
+              m.friction; /* §3 */
+    if (!rates)
+        return 0;
     m.dp = pr - pc;
     m.q = s->lut ? valve_lut_flow(s->lut, m.dp, lin ? &m.dq : NULL)
                  : valve_net_flow(s->net, m.dp, NULL);
@@ -119,9 +125,6 @@ static int damper_rhs(const sim_ctx_t *s, double pr, double pc, double x, double
     m.cap_c = m.vc / m.kc + m.vg / (p->polytropic_index * pc);
     out->dpr = m.kr / m.vr * m.inflow_r; /* §3 */
     out->dpc = m.num_c / m.cap_c;        /* §3 */
-    m.friction = damper_friction(p, xd);
-    out->fd = pr * s->a_reb - pc * p->piston_area + p->atmospheric_pressure * p->rod_area +
-              m.friction; /* §3 */
     out->pw = m.dp * m.q + m.friction * xd;
     if (lin)
         damper_linearize(s, &m, out, lin);
@@ -159,12 +162,12 @@ double sim_command(sim_ctx_t *s, double t, double *rdot)
 
 /* The damper as the rig sees it: F_d and the chamber rates at extension x. */
 static int rig_damper(const sim_ctx_t *s, const double *u, double x, double xd, damper_out_t *out,
-                      damper_lin_t *lin)
+                      damper_lin_t *lin, bool rates)
 {
     memset(out, 0, sizeof *out);
     switch (s->o->damper) {
     case SIM_DAMPER_HYDRAULIC:
-        return damper_rhs(s, u[S_PR], u[S_PC], x, xd, out, lin);
+        return damper_rhs(s, u[S_PR], u[S_PC], x, xd, out, lin, rates);
     case SIM_DAMPER_LOCKED:
         out->fd = s->f_static + LOCK_STIFFNESS * x + s->lock_damping * xd;
         if (lin) {
@@ -190,14 +193,14 @@ static double controller(const sim_ctx_t *s, double ref, double rdot, const doub
                               r->ff_gain * rdot - r->dp_feedback * (u[S_PA] - u[S_PB]));
 }
 
-/* The coupled rig of MODEL.md §7. */
-int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
-                double *fd_out)
+/* The coupled rig of MODEL.md §7 (without rates: the damper's F_d only). */
+static int rig_eval(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
+                    double *fd_out, bool rates)
 {
     const rig_params_t *r = &s->c->rig;
     double x = (u[S_Y] - s->y0) - u[S_XA], xd = u[S_YD] - u[S_XAD];
     damper_out_t dm;
-    if (rig_damper(s, u, x, xd, &dm, NULL))
+    if (rig_damper(s, u, x, xd, &dm, NULL, rates))
         return -1;
     du[S_PR] = dm.dpr;
     du[S_PC] = dm.dpc;
@@ -238,6 +241,21 @@ int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod
     if (fd_out)
         *fd_out = dm.fd;
     return 0;
+}
+
+int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
+                double *fd_out)
+{
+    return rig_eval(t, u, du, s, rod_acc, fd_out, true);
+}
+
+int sim_rig_outputs(double t, const double *u, sim_ctx_t *s, double *fd, double *rod_acc,
+                    double *act_acc)
+{
+    double du[S_RIG_N + E_N];
+    int rc = rig_eval(t, u, du, s, rod_acc, fd, false);
+    *act_acc = rc ? 0.0 : du[S_XAD];
+    return rc;
 }
 
 /* Column-major n x n Jacobian entry (the layout of SUNDIALS' dense matrix). */
@@ -314,7 +332,7 @@ static int rig_jac(sim_ctx_t *s, double t, const double *u, double *jac)
     double x = (u[S_Y] - s->y0) - u[S_XA], xd = u[S_YD] - u[S_XAD];
     damper_out_t dm;
     damper_lin_t l;
-    if (rig_damper(s, u, x, xd, &dm, &l))
+    if (rig_damper(s, u, x, xd, &dm, &l, true))
         return -1;
     if (s->o->damper == SIM_DAMPER_HYDRAULIC) {
         rig_chain(jac, n, S_PR, l.dpr, 1.0, true);
@@ -362,7 +380,7 @@ int sim_dyno_rhs(double t, const double *u, double *du, const sim_ctx_t *s, doub
     double x, xd;
     damper_out_t dm;
     sim_dyno_stroke(s, t, &x, &xd);
-    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &dm, NULL))
+    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &dm, NULL, true))
         return -1;
     du[D_PR] = dm.dpr;
     du[D_PC] = dm.dpc;
@@ -383,7 +401,7 @@ static int dyno_jac(const sim_ctx_t *s, double t, const double *u, double *jac)
     damper_out_t dm;
     damper_lin_t l;
     sim_dyno_stroke(s, t, &x, &xd);
-    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &dm, &l))
+    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &dm, &l, true))
         return -1;
     JE(D_PR, D_PR) = l.dpr[L_PR];
     JE(D_PR, D_PC) = l.dpr[L_PC];

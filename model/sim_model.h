@@ -46,6 +46,11 @@ int sim_jac(sim_ctx_t *s, double t, const double *u, double *jac);
 int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
                 double *fd_out);
 
+/* An output sample's F_d, rod and actuator accelerations (the force balance,
+ * without the chamber rates); zeros and -1 if the state is not evaluable. */
+int sim_rig_outputs(double t, const double *u, sim_ctx_t *s, double *fd, double *rod_acc,
+                    double *act_acc);
+
 /* The dyno's, also giving F_d; the imposed stroke x(t), x'(t). */
 int sim_dyno_rhs(double t, const double *u, double *du, const sim_ctx_t *s, double *fd_out);
 void sim_dyno_stroke(const sim_ctx_t *s, double t, double *x, double *xd);

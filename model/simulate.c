@@ -34,6 +34,11 @@
 #define ATOL_IE_PER_POS 1e-2 /* error integral: atol_position times this, m s */
 #define ATOL_ENERGY     1e-6 /* J */
 
+/* simulate_jacobian_check's central differences: a relative step, or a
+ * thousand absolute tolerances for a state near 0 (plain ratios, no units). */
+#define FD_STEP      1e-6
+#define FD_STEP_ATOL 1e-3
+
 /* Highest BDF order.  Orders 4 and 5 are not A(alpha)-stable near the imaginary
  * axis, where the lightly damped rig and top-mount modes sit: CVODE then rejects
  * more steps.  #19, 32 s record, rtol 1e-4: order 5 took 154.8 k steps, 220 k
@@ -144,14 +149,16 @@ static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double 
         r->p_compression[k] = u[D_PC];
         r->oil_mass[k] = sim_oil_mass(s, u[D_PR], u[D_PC], x);
     } else {
-        sim_rig_rhs(t, u, du, s, &acc, &fd); /* the force balance at this instant */
+        double act_acc = 0;
+        if (sim_rig_outputs(t, u, s, &fd, &acc, &act_acc)) /* the force balance now */
+            fd = acc = act_acc = 0;
         double rdot;
         r->command[k] = sim_command(s, t, &rdot);
         r->actuator[k] = u[S_XA];
         r->extension[k] = (u[S_Y] - s->y0) - u[S_XA];
         r->velocity[k] = u[S_YD] - u[S_XAD];
         r->rod_acc[k] = acc;
-        r->act_acc[k] = du[S_XAD];
+        r->act_acc[k] = act_acc;
         r->p_rebound[k] = u[S_PR];
         r->p_compression[k] = u[S_PC];
         r->oil_mass[k] = sim_oil_mass(s, u[S_PR], u[S_PC], r->extension[k]);
@@ -429,7 +436,7 @@ int simulate_jacobian_check(const case_t *c, const design_t *d, const sim_option
         const double *at = N_VGetArrayPointer(run.atol);
         double up[SIM_MAX_STATES], fp[SIM_MAX_STATES], fm[SIM_MAX_STATES];
         for (int j = 0; !rc && j < s->n; j++) {
-            double h = 1e-6 * fmax(fabs(u[j]), 1e3 * at[j]);
+            double h = FD_STEP * fmax(fabs(u[j]), at[j] / FD_STEP_ATOL);
             memcpy(up, u, sizeof(double) * (size_t)s->n);
             up[j] = u[j] + h;
             int bad = sim_rhs(s, t, up, fp);
