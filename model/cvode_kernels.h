@@ -9,7 +9,10 @@
  * matrix copy/scale 2 %, vector operations about 25 %.  The replacements do
  * the same arithmetic in the same order as the serial vector and the dense
  * matrix/solver (no FMA contraction on the baseline target), so results stay
- * bit-identical to the stock kernels: what changes is the compiler's work.
+ * bit-identical to the stock kernels (test_simulate): what changes is the
+ * compiler's work.  Measured on that run (sim_options_t.stock_kernels on and
+ * off, best of 3, CPU time, shared machine): 15.4 -> 8.9 ms per simulated
+ * second, the same steps.
  *
  * Use: cvk_vector_ops on the state vector before CVodeInit (CVODE's clones
  * inherit the table), cvk_dense_matrix for the Jacobian, cvk_dense_solver for
