@@ -36,15 +36,15 @@
 
 /* simulate_jacobian_check's central differences: a relative step, or a
  * thousand absolute tolerances for a state near 0 (plain ratios, no units). */
-#define FD_STEP      1e-6
-#define FD_STEP_ATOL 1e-3
+#define FD_STEP      1e-6 /* relative step (a ratio) */
+#define FD_STEP_ATOL 1e-3 /* absolute tolerances per step (a ratio) */
 
 /* Highest BDF order.  Orders 4 and 5 are not A(alpha)-stable near the imaginary
  * axis, where the lightly damped rig and top-mount modes sit: CVODE then rejects
  * more steps.  #19, 32 s record, rtol 1e-4: order 5 took 154.8 k steps, 220 k
  * right-hand sides, 6781 error-test failures and 18.6 k LU set-ups; order 3
- * 159.0 k steps, 208 k, 4561 and 15.6 k, about 10 % less time, eps_PSD
- * 0.1376 vs 0.1373 (the rtol 1e-7 reference: bench_psd). */
+ * 159.0 k steps, 208 k, 4561 and 15.6 k, about 10 % less time; eps_PSD
+ * 0.1376 and 0.1375 against 0.1371 at rtol 1e-7 (bench_psd). */
 #define SIM_BDF_MAX_ORDER 3
 
 static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
