@@ -19,6 +19,10 @@ enum { E_W, E_D, E_N }; /* offsets of the energy integrals after the base state 
 
 /* Stiff link standing in for a locked damper: 4 kHz against m1, damping 0.2. */
 #define LOCK_STIFFNESS 1e9
+
+/* One run's model: the case, design and options, the valve network and
+ * table, derived constants and the last command value (mutable: one run, one
+ * thread). */
 typedef struct {
     const case_t *c;
     const design_t *d;
