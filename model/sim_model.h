@@ -19,6 +19,10 @@ enum { E_W, E_D, E_N }; /* offsets of the energy integrals after the base state 
 
 /* Stiff link standing in for a locked damper: 4 kHz against m1, damping 0.2. */
 #define LOCK_STIFFNESS 1e9
+
+/* One run's model: the case, design and options, the valve network and
+ * table, derived constants and the last command value (mutable: one run, one
+ * thread). */
 typedef struct {
     const case_t *c;
     const design_t *d;
@@ -45,6 +49,11 @@ int sim_jac(sim_ctx_t *s, double t, const double *u, double *jac);
 /* The rig's right-hand side, also giving the rod acceleration and F_d. */
 int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
                 double *fd_out);
+
+/* An output sample's F_d, rod and actuator accelerations (the force balance,
+ * without the chamber rates); zeros and -1 if the state is not evaluable. */
+int sim_rig_outputs(double t, const double *u, sim_ctx_t *s, double *fd, double *rod_acc,
+                    double *act_acc);
 
 /* The dyno's, also giving F_d; the imposed stroke x(t), x'(t). */
 int sim_dyno_rhs(double t, const double *u, double *du, const sim_ctx_t *s, double *fd_out);
