@@ -9,6 +9,7 @@
 #include "case_io.h"
 #include "bands.h"
 #include "case_schema.h"
+#include "csv.h"
 #include "units.h"
 #include "vibration.h"
 #include <libconfig.h>
@@ -559,6 +560,16 @@ static int check_psd_grid(const ctx_t *x, const config_t *cfg, const case_t *c)
     }
     if (o->psd_target != PSD_TARGET_FILE)
         return SO_OK;
+    /* a device or a directory would never end a line-by-line read */
+    struct stat st;
+    const config_setting_t *at = config_lookup(cfg, "objectives.psd_target_file");
+    if (stat(o->psd_target_file, &st) != 0)
+        return fail(x, at, "target spectrum %s: %s", o->psd_target_file, strerror(errno));
+    if (!S_ISREG(st.st_mode))
+        return fail(x, at, "target spectrum %s: not a regular file", o->psd_target_file);
+    if (st.st_size > CSV_MAX_BYTES)
+        return fail(x, at, "target spectrum %s: %lld bytes (at most %ld)", o->psd_target_file,
+                    (long long)st.st_size, CSV_MAX_BYTES);
     psd_levels_t *lv = malloc(sizeof *lv);
     if (!lv)
         return err_set(x->e, SO_ERR_RUN, "out of memory");
@@ -566,7 +577,7 @@ static int check_psd_grid(const ctx_t *x, const config_t *cfg, const case_t *c)
     int rc = vibration_read_target(c, o->psd_target_file, lv, &why);
     free(lv);
     if (rc)
-        return fail(x, config_lookup(cfg, "objectives.psd_target_file"), "%s", why.msg);
+        return fail(x, at, "%s", why.msg);
     return SO_OK;
 }
 

@@ -247,6 +247,9 @@ static void case_check_cross_rules(void **state)
     expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
                          "s/psd_target_file = \"\";/psd_target_file = \"nothere.csv\";/",
                          "objectives.psd_target_file", "nothere.csv");
+    expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
+                         "s/psd_target_file = \"\";/psd_target_file = \"\\/dev\\/zero\";/",
+                         "objectives.psd_target_file", "not a regular file");
     write_text("short.csv", "Hz,dB\n60,-20\n200,-30\n");
     expect_check_refuses("s/psd_target = \"baseline\";/psd_target = \"file\";/; "
                          "s/psd_target_file = \"\";/psd_target_file = \"short.csv\";/",
