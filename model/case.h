@@ -155,6 +155,7 @@ typedef struct {
     double fade_in;     /* s */
     double transient;   /* dropped before the record, s */
     double record;      /* analysed record length, s */
+    double long_record_s; /* re-evaluation record of the front (study/refine), s; 0 = off */
 } excitation_params_t;
 
 typedef enum { SPEC_OUT_ROD = 0, SPEC_OUT_ACTUATOR = 1 } spectrum_output_t;
@@ -251,6 +252,7 @@ typedef struct {
     int stall_generations;
     double hv_tolerance;
     bool seed_weighted_sum;
+    double refine_margin_se; /* paired SEs within which a design ties with the front; 0 = 2 */
 } optimizer_params_t;
 
 typedef struct {

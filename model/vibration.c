@@ -247,6 +247,8 @@ int vibration_evaluate(const vibration_t *v, const case_t *c, const design_t *d,
     if (rc || !v->has_target)
         return rc;
     out->eps = vibration_objective(c, &out->levels, &v->target);
+    if (out->rec.segments < 2)
+        return SO_OK; /* one Welch segment: eps is defined, its standard error is not (NAN) */
     return vibration_eps_se(v, c, &out->rec, &out->eps_se, e);
 }
 

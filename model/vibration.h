@@ -74,7 +74,8 @@ int vibration_eps_psd(const vibration_t *v, const case_t *c, const design_t *d, 
 
 /* Simulate a design and fill out (free with vib_result_free, also on error).
  * out->eps is bit-identical to vibration_eps_psd; without a target eps and
- * eps_se are NAN but levels and rec are filled. */
+ * eps_se are NAN but levels and rec are filled; a record of one Welch
+ * segment has no standard error (eps_se NAN). */
 int vibration_evaluate(const vibration_t *v, const case_t *c, const design_t *d, vib_result_t *out,
                        err_t *e);
 

@@ -13,6 +13,7 @@
 #include "case_io.h"
 #include "cli.h"
 #include "cli_run.h"
+#include "refine.h"
 #include "damper_problem.h"
 #include "enumerate.h"
 #include "nsga2.h"
@@ -80,6 +81,7 @@ int cli_enumerate(int argc, char **argv)
     opt_memo_t *memo = NULL;
     double *fx = NULL, *ff = NULL, *fg = NULL;
     int *idx = NULL;
+    dp_refined_t *refined = NULL;
     atomic_int cancel = 0;
     if ((rc = cli_run_setup(case_path, out, no_psd, 0, &rs)))
         goto cleanup;
@@ -148,7 +150,12 @@ int cli_enumerate(int argc, char **argv)
     res.x = fx;
     res.f = ff;
     res.g = fg;
-    rc = cli_run_write_results(out, &res, "top-ranked design of the exact front (enumerate)");
+    if (!atomic_load(&cancel))
+        rc = cli_run_refine(&rs, memo, threads >= 0 ? (int)threads : rs.c->optimizer.threads,
+                            &cancel, &pc, &res, &refined);
+    nf = res.n;
+    int wrc = cli_run_write_results(out, &res, "top-ranked design of the exact front (enumerate)");
+    rc = rc ? rc : wrc;
     fprintf(stderr,
             "shockopt enumerate: %ld designs evaluated%s, %d on the exact front, results "
             "in %s/\n",
@@ -157,6 +164,7 @@ int cli_enumerate(int argc, char **argv)
         fprintf(rs.log, "done: %ld designs, %d on the front%s\n", done, nf,
                 atomic_load(&cancel) ? ", cancelled" : "");
 cleanup:
+    dp_refined_free(refined);
     free(fx);
     free(ff);
     free(fg);

@@ -13,6 +13,7 @@
 #include "case_io.h"
 #include "cli.h"
 #include "cli_run.h"
+#include "refine.h"
 #include "damper_problem.h"
 #include "enumerate.h"
 #include "checkpoint.h"
@@ -105,6 +106,7 @@ int cli_optimize(int argc, char **argv)
     run_setup_t rs;
     nsga2_t *s = NULL;
     opt_memo_t *warm = NULL;
+    dp_refined_t *refined = NULL;
     atomic_int cancel = 0;
     if ((rc = cli_run_setup(case_path, out, no_psd, resume != NULL, &rs)))
         goto cleanup;
@@ -190,18 +192,36 @@ int cli_optimize(int argc, char **argv)
             break;
         }
     } while (stop == NSGA2_RUNNING);
-    cli_run_catch_signals(NULL);
     if (pc.tty)
         fputc('\n', stderr);
+    /* the multi-fidelity front: only after a run that ended by its own rules
+     * (a cancelled run keeps its short-record files for --resume) */
+    if (!rc && stop != NSGA2_CANCELLED && stop != NSGA2_FAILED) {
+        rc = cli_run_refine(&rs, res.memo, o.threads, &cancel, &pc, &res, &refined);
+        if (res.refined && cli_run_write_results(out, &res, note))
+            rc = EXIT_RUN;
+    }
+    cli_run_catch_signals(NULL);
     const opt_progress_t *p = nsga2_progress(s);
     fprintf(stderr,
             "shockopt optimize: %s after generation %d: %ld unique evaluations, %d on the "
             "front, results in %s/\n",
             nsga2_stop_name(stop), nsga2_generation(s), p->unique, res.n, out);
+    double box_ref[OPT_MAX_OBJ], box_ideal[OPT_MAX_OBJ];
+    if (rs.log && nsga2_hv_box(s, box_ref, box_ideal)) {
+        fprintf(rs.log, "progress hypervolume box (normalized to [0, 1]): ideal");
+        for (int j = 0; j < rs.prob.nobj; j++)
+            fprintf(rs.log, " %.6g", box_ideal[j]);
+        fprintf(rs.log, ", reference");
+        for (int j = 0; j < rs.prob.nobj; j++)
+            fprintf(rs.log, " %.6g", box_ref[j]);
+        fputc('\n', rs.log);
+    }
     if (rs.log)
         fprintf(rs.log, "stopped: %s at generation %d, %ld unique evaluations, %.2f s\n",
                 nsga2_stop_name(stop), nsga2_generation(s), p->unique, p->elapsed);
 cleanup:
+    dp_refined_free(refined);
     nsga2_free(s);
     opt_memo_free(warm);
     cli_run_free(&rs);

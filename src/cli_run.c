@@ -14,6 +14,7 @@
 #include "case_io.h"
 #include "cli.h"
 #include "cli_run.h"
+#include "refine.h"
 #include "damper_problem.h"
 #include "enumerate.h"
 #include "checkpoint.h"
@@ -148,5 +149,41 @@ int cli_parse_count(const char *opt, const char *arg, long *out)
         fprintf(stderr, "shockopt: --%s '%s' must be a non-negative integer\n", opt, arg);
         return EXIT_USAGE;
     }
+    return EXIT_OK;
+}
+
+int cli_run_refine(run_setup_t *rs, const opt_memo_t *memo, int threads, atomic_int *cancel,
+                   progress_ctx_t *pc, dp_results_t *res, dp_refined_t **refined)
+{
+    *refined = NULL;
+    if (!rs->vib || !memo || !dp_refine_enabled(rs->c))
+        return EXIT_OK;
+    char line[256];
+    snprintf(line, sizeof line, "refine: re-evaluating the front's contenders at a %g s record",
+             rs->c->excitation.long_record_s);
+    cli_run_say(pc, line);
+    err_t e = {0};
+    if (dp_refine(&rs->dp, memo, threads, cancel, refined, &e)) {
+        if (pc->tty)
+            fputc('\n', stderr);
+        fprintf(stderr, "shockopt: refine: %s; the short-record front is kept\n", e.msg);
+        if (rs->log)
+            fprintf(rs->log, "refine failed: %s\n", e.msg);
+        return e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
+    }
+    const dp_refined_t *r = *refined;
+    snprintf(line, sizeof line,
+             "refine: %ld feasible designs screened at %g s, %d re-evaluated at %g s, %d on the "
+             "front",
+             r->screened, rs->c->excitation.record, r->n, r->record_s, r->nf);
+    cli_run_say(pc, line);
+    if (pc->tty)
+        fputc('\n', stderr);
+    res->n = r->nf;
+    res->x = r->fx;
+    res->f = r->ff;
+    res->g = r->fg;
+    res->refined = r;
+    res->psd_record_s = r->record_s;
     return EXIT_OK;
 }

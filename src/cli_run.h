@@ -42,6 +42,12 @@ void cli_run_free(run_setup_t *s);
 int cli_run_write_results(const char *dir, dp_results_t *r, const char *note);
 /* dp_write_atomic writer of the solver's checkpoint (arg: nsga2_t). */
 int cli_run_write_checkpoint(FILE *fp, const void *arg);
+/* The multi-fidelity front (study/refine.h) when the case asks for it
+ * (excitation.long_record_s): res then reports the long-record front and
+ * *refined (free with dp_refined_free) both fidelities.  Prints progress;
+ * on failure the short-record front in res is left as it was. */
+int cli_run_refine(run_setup_t *rs, const opt_memo_t *memo, int threads, atomic_int *cancel,
+                   progress_ctx_t *pc, dp_results_t *res, struct dp_refined **refined);
 /* A non-negative count option; prints the error; returns an exit status. */
 int cli_parse_count(const char *opt, const char *arg, long *out);
 

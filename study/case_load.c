@@ -648,6 +648,9 @@ static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
     if ((double)c->spectrum.segment > ex->record * ex->sample_rate)
         return fail(x, config_lookup(cfg, "spectrum.segment_samples"),
                     "segment longer than the record (%g samples)", ex->record * ex->sample_rate);
+    if (ex->long_record_s > 0 && !(ex->long_record_s > ex->record))
+        return fail(x, config_lookup(cfg, "excitation.long_record_s"),
+                    "must exceed record_s (%g s) to refine the front, or be 0 (off)", ex->record);
     return check_psd_grid(x, cfg, c);
 }
 

@@ -183,6 +183,8 @@ static const field_t excitation_fields[] = {
     NUM("transient_s", excitation_params_t, transient, 1, 0, 100, 0, "s",
         "dropped before the record"),
     NUM("record_s", excitation_params_t, record, 1, 1e-3, 3600, 0, "s", "analysed record length"),
+    NUM("long_record_s", excitation_params_t, long_record_s, 1, 0, 3600, F_OPTIONAL, "s",
+        "front re-evaluation record (multi-fidelity; 0 or absent = off)"),
 };
 
 static const char *const spectrum_outputs[] = {"rod", "actuator", NULL};
@@ -274,6 +276,9 @@ static const field_t optimizer_fields[] = {
         "hypervolume stall window"),
     NUM("hv_tolerance", optimizer_params_t, hv_tolerance, 1, 0, 1, 0, "-",
         "relative hypervolume change counted as a stall"),
+    NUM("refine_margin_se", optimizer_params_t, refine_margin_se, 1, 0, 10, F_OPTIONAL, "-",
+        "paired standard errors of eps_PSD within which a design is re-evaluated with the "
+        "front (0 or absent = 2)"),
     BOOL("seed_weighted_sum", optimizer_params_t, seed_weighted_sum,
          "seed the population with weighted-sum optima"),
 };

@@ -12,6 +12,7 @@
 #include "csv.h"
 #include "evaluate.h"
 #include "rank.h"
+#include "refine.h"
 #include "seeding.h"
 #include "units.h"
 
@@ -37,17 +38,23 @@ static int damper_eval(void *ctx, int worker, const double *x, double *f, double
     g[0] = dp->c->constraints.force_in_band ? r.band_violation : 0.0;
     g[1] = r.stress_excess;
     g[2] = 0.0;
+    g[DP_G_PSD_SE] = 0.0;
     if (dp->vib) {
         if (g[0] > 0 || g[1] > 0) {
             f[1] = DP_PSD_SKIPPED;
             return 0;
         }
-        double eps;
-        if (vibration_eps_psd(dp->vib, dp->c, &d, &eps, NULL, NULL, NULL))
+        vib_result_t v;
+        int rc = vibration_evaluate(dp->vib, dp->c, &d, &v, NULL);
+        if (!rc && dp->records)
+            rc = dp_records_put(dp->records, x, &v.rec, NULL);
+        f[1] = v.eps;
+        g[DP_G_PSD_SE] = isfinite(v.eps_se) ? -v.eps_se : 0.0; /* 0: unknown (one segment) */
+        vib_result_free(&v);
+        if (rc)
             return 2; /* a failed solve marks the design failed; the run goes on */
-        f[1] = eps;
         if (dp->c->constraints.max_psd_error > 0)
-            g[2] = eps - dp->c->constraints.max_psd_error;
+            g[2] = f[1] - dp->c->constraints.max_psd_error;
     }
     return 0;
 }
@@ -60,6 +67,10 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
     dp->vib = vib;
     if (qs_cache_create(&dp->cache, NULL))
         dp->cache = NULL; /* evaluations then simply recompute */
+    dp->records = NULL;
+    if (vib && c->excitation.long_record_s > c->excitation.record &&
+        dp_records_create(&dp->records, NULL))
+        dp->records = NULL; /* refine then simulates the short record again */
     p->nvar = CASE_NVARS;
     p->nobj = vib ? 3 : 2;
     p->ncon = DP_NCON;
@@ -73,6 +84,8 @@ void damper_problem_free(damper_problem_t *dp)
 {
     qs_cache_free(dp->cache);
     dp->cache = NULL;
+    dp_records_free(dp->records);
+    dp->records = NULL;
 }
 
 void dp_nsga2_options(const case_t *c, nsga2_options_t *o)
@@ -90,10 +103,12 @@ void dp_nsga2_options(const case_t *c, nsga2_options_t *o)
     o->max_time = op->max_time;
     o->stall_generations = op->stall_generations;
     o->hv_tolerance = op->hv_tolerance;
-    /* progress HV: reference = the feasible named designs' worst objectives
-     * x 1.1 (they come first in the initial population); the objectives are
-     * >= 0 (outer absolute values of eq. 11-14), so the box starts at 0 */
-    o->hv_ref_designs = c->n_designs;
+    /* progress HV: reference = the first generation's worst feasible value of
+     * each objective + 10 % of its range (the named designs alone make a box
+     * around #19 that every other front design lies outside of: the HV then
+     * stays at 0.008 all run); the objectives are >= 0 (outer absolute values
+     * of eq. 11-14), so the box starts at 0 */
+    o->hv_ref_designs = 0;
     o->hv_ref_margin = 0.1;
     o->have_hv_ideal = 1;
     for (int j = 0; j < OPT_MAX_OBJ; j++)
@@ -314,16 +329,24 @@ int dp_write_pareto(FILE *fp, const void *arg)
         free(order);
         return -1;
     }
-    fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess\n",
-            design_header, obj_header(r->m));
+    fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess%s\n",
+            design_header, obj_header(r->m), r->m == 3 ? ",eps_psd_se,psd_record_s" : "");
     for (int a = 0; a < n; a++) {
         int i = order[a];
         fprintf(fp, "%d,%.10g,%.10g,", a + 1, score[i], dist[i]);
         put_design(fp, r->c, r->x + (size_t)i * CASE_NVARS);
         for (int j = 0; j < r->m; j++)
             fprintf(fp, ",%.17g", r->f[(size_t)i * r->m + j]);
-        for (int j = 0; j < DP_NCON; j++)
-            fprintf(fp, ",%.10g", r->g[(size_t)i * DP_NCON + j]);
+        const double *g = r->g + (size_t)i * DP_NCON;
+        for (int j = 0; j < DP_G_PSD_SE; j++)
+            fprintf(fp, ",%.10g", g[j]);
+        if (r->m == 3) {
+            if (g[DP_G_PSD_SE] < 0)
+                fprintf(fp, ",%.6g", -g[DP_G_PSD_SE]);
+            else
+                fputc(',', fp); /* a record too short for a standard error */
+            fprintf(fp, ",%g", r->psd_record_s > 0 ? r->psd_record_s : r->c->excitation.record);
+        }
         fputc('\n', fp);
     }
     free(dist);
@@ -336,8 +359,8 @@ int dp_write_evaluations(FILE *fp, const void *arg)
 {
     const dp_results_t *r = arg;
     const opt_memo_t *m = r->memo;
-    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess,status\n", design_header,
-            obj_header(r->m));
+    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess%s,status\n", design_header,
+            obj_header(r->m), r->m == 3 ? ",eps_psd_se,eps_psd_long,eps_psd_long_se" : "");
     for (int i = 0; m && i < opt_memo_count(m); i++) {
         fprintf(fp, "%d,", i + 1);
         put_design(fp, r->c, opt_memo_x(m, i));
@@ -349,8 +372,22 @@ int dp_write_evaluations(FILE *fp, const void *arg)
             else
                 fprintf(fp, ",%.17g", v);
         }
-        for (int j = 0; j < DP_NCON; j++)
-            fprintf(fp, ",%.10g", opt_memo_g(m, i)[j]);
+        const double *g = opt_memo_g(m, i);
+        for (int j = 0; j < DP_G_PSD_SE; j++)
+            fprintf(fp, ",%.10g", g[j]);
+        if (r->m == 3) {
+            double f1 = opt_memo_f(m, i)[1];
+            if (st || f1 == DP_PSD_SKIPPED || g[DP_G_PSD_SE] == 0.0)
+                fputs(",", fp); /* not simulated, or a record too short for an SE */
+            else
+                fprintf(fp, ",%.6g", -g[DP_G_PSD_SE]);
+            /* the second fidelity: the long record, where it was run */
+            int k = dp_refined_find(r->refined, opt_memo_x(m, i));
+            if (k >= 0 && !r->refined->status[k])
+                fprintf(fp, ",%.17g,%.6g", r->refined->eps[k], r->refined->se[k]);
+            else
+                fputs(",,", fp);
+        }
         fprintf(fp, ",%s\n", st ? "failed" : "ok");
     }
     return ferror(fp) ? -1 : 0;
@@ -393,7 +430,7 @@ cleanup:
 /* pareto.csv's columns by header name (dp_write_pareto writes them). */
 static const char *const x_cols[CASE_NVARS] = {"x1", "x2", "x3", "x4", "x5", "x6"};
 static const char *const f_cols[2][3] = {{"eps_df", "eps_s", NULL}, {"eps_df", "eps_psd", "eps_s"}};
-static const char *const g_cols[DP_NCON] = {"band_violation", "stress_excess", "psd_excess"};
+static const char *const g_cols[DP_G_PSD_SE] = {"band_violation", "stress_excess", "psd_excess"};
 
 static int find_col(const csv_table_t *t, const char *name, err_t *e)
 {
@@ -431,8 +468,11 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
         rc = (jx[j] = find_col(t, x_cols[j], e)) < 0;
     for (int j = 0; !rc && j < *m; j++)
         rc = (jf[j] = find_col(t, f_cols[*m - 2][j], e)) < 0;
-    for (int j = 0; !rc && j < DP_NCON; j++)
+    for (int j = 0; !rc && j < DP_G_PSD_SE; j++)
         rc = (jg[j] = find_col(t, g_cols[j], e)) < 0;
+    /* the standard error is optional (older files, or a record too short) */
+    const char *se_col[] = {"eps_psd_se", NULL};
+    int jse = rc ? -1 : csv_table_find(t, se_col, NULL);
     if (!rc && n > 0) {
         *x = malloc(sizeof(double) * CASE_NVARS * (size_t)n);
         *f = malloc(sizeof(double) * 3 * (size_t)n);
@@ -453,8 +493,12 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
         }
         for (int j = 0; !rc && j < *m; j++)
             rc = csv_table_number(t, i, jf[j], 0, &(*f)[(size_t)i * *m + j], e);
-        for (int j = 0; !rc && j < DP_NCON; j++)
+        for (int j = 0; !rc && j < DP_G_PSD_SE; j++)
             rc = csv_table_number(t, i, jg[j], 0, &(*g)[(size_t)i * DP_NCON + j], e);
+        if (!rc) {
+            double se = jse >= 0 ? csv_table_value(t, i, jse) : NAN;
+            (*g)[(size_t)i * DP_NCON + DP_G_PSD_SE] = isfinite(se) && se > 0 ? -se : 0.0;
+        }
     }
     csv_table_free(t);
     if (rc) {

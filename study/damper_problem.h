@@ -11,9 +11,15 @@
 #include "memo.h"
 #include "nsga2.h"
 #include "problem.h"
+#include "records.h"
 #include "vibration.h"
 
-#define DP_NCON 3 /* band violation, stress excess, PSD excess */
+/* g of a design: band violation, stress excess, PSD excess (constraints,
+ * <= 0 satisfied), then DP_G_PSD_SE = -(standard error of eps_PSD), never
+ * positive so it never constrains: carried in g so that the memo, the
+ * checkpoint and any batch backend keep it with the design. */
+#define DP_NCON      4
+#define DP_G_PSD_SE  3
 /* eps_PSD of a design that violates the band or stress constraint: its rig
  * simulation is skipped, since no spectrum can make it feasible (constraint-
  * domination compares infeasible designs by their violation only). */
@@ -23,6 +29,8 @@ typedef struct {
     const case_t *c;
     const vibration_t *vib; /* shared, read-only; NULL: eps_DF and eps_S only */
     qs_cache_t *cache;      /* per-direction quasi-static results (NULL: none) */
+    dp_records_t *records;  /* each simulated design's vibration record, for the
+                               paired comparisons of refine.h (NULL: not kept) */
 } damper_problem_t;
 
 /* Objectives: eps_DF, [eps_PSD,] eps_S.  Variables: the six level indices (0-based). */
@@ -52,6 +60,10 @@ typedef struct {
     const opt_memo_t *memo; /* every evaluation, or NULL */
     int n;
     const double *x, *f, *g; /* the front: n x 6, n x m, n x DP_NCON */
+    /* the long-record re-evaluation (refine.h), or NULL: evaluations.csv
+     * gets both fidelities, pareto.csv says which record its eps_PSD is from */
+    const struct dp_refined *refined;
+    double psd_record_s; /* record length of the front's eps_PSD values */
     /* ranking (eq. 10 and preferences) */
     double minkowski_c;
     int normalize;

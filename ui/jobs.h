@@ -8,6 +8,7 @@
 #include <stdbool.h>
 
 #include "case.h"
+#include "damper_problem.h"
 #include "nsga2.h"
 #include "vibration.h"
 
@@ -47,7 +48,7 @@ typedef struct {
     int m, n;                              /* objectives, front size */
     double x[JOBS_MAX_FRONT * CASE_NVARS]; /* 0-based levels */
     double f[JOBS_MAX_FRONT * 3];
-    double g[JOBS_MAX_FRONT * 3];
+    double g[JOBS_MAX_FRONT * DP_NCON];
     char status[256]; /* how it ended, or an error */
     long version;     /* bumps with every update */
 } opt_status_t;

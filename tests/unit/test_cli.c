@@ -592,6 +592,38 @@ static void optimize_sigint_keeps_results(void **state)
     done(&r);
 }
 
+static void enumerate_refines_the_front(void **state)
+{
+    (void)state;
+    /* the rebound stack alone varies (as in enumerate_and_rank), with eps_PSD:
+     * screened at 2 s, contenders re-run at 4 s */
+    run_t r = run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+                  "compression_thickness_mm = [0.20];/' -e 's/compression_discs = \\[.*\\];/"
+                  "compression_discs = [7];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+                  "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+                  "\\[.*\\];/top_mount_displacement_factor = [0.8];/' -e "
+                  "'s/levels = \\[[0-9, ]*\\];/levels = [1, 1, 3, 4, 1, 1];/' -e "
+                  "'s/long_record_s = [0-9.]*;/long_record_s = 4.0;/' > mf.cfg && "
+                  "%s enumerate -c mf.cfg --threads 2 --out mf && head -1 mf/evaluations.csv && "
+                  "cat mf/pareto.csv",
+                  bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    assert_non_null(strstr(r.err, "refine: "));
+    assert_non_null(strstr(r.err, "re-evaluated at 4 s"));
+    assert_non_null(strstr(r.out, ",eps_psd_se,eps_psd_long,eps_psd_long_se,status\n"));
+    assert_non_null(strstr(r.out, "psd_excess,eps_psd_se,psd_record_s\n"));
+    assert_non_null(strstr(r.out, ",4\n")); /* the front's eps_PSD is the 4 s record's */
+    done(&r);
+    /* a long record that does not exceed the short one is refused by case check */
+    r = run("sed 's/long_record_s = 4.0;/long_record_s = 1.0;/' mf.cfg > mf1.cfg && "
+            "%s case check mf1.cfg",
+            bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "excitation.long_record_s: must exceed record_s"));
+    done(&r);
+}
+
 static void robust_and_sensitivity(void **state)
 {
     (void)state;
@@ -641,6 +673,7 @@ int main(void)
         cmocka_unit_test(optimize_sigint_keeps_results),
         cmocka_unit_test(output_dir_checked_first),
         cmocka_unit_test(enumerate_and_rank),
+        cmocka_unit_test(enumerate_refines_the_front),
         cmocka_unit_test(robust_and_sensitivity),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

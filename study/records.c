@@ -1,0 +1,137 @@
+#include "records.h"
+
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    uint64_t key; /* 0: empty */
+    vib_record_t rec;
+} slot_t;
+
+struct dp_records {
+    pthread_mutex_t lock;
+    slot_t *slot;
+    long cap, n; /* cap a power of two, n <= cap / 2 */
+};
+
+/* Levels are < CASE_MAX_LEVELS = 64: six 6-bit fields, +1 so 0 means empty. */
+static uint64_t key_of(const double *x)
+{
+    uint64_t k = 0;
+    for (int j = 0; j < CASE_NVARS; j++)
+        k = (k << 6) | (uint64_t)((int)x[j] & 63);
+    return k + 1;
+}
+
+static long home(uint64_t k, long cap)
+{
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdULL; /* murmur3 finalizer: keys differ in few bits */
+    k ^= k >> 33;
+    return (long)(k & (uint64_t)(cap - 1));
+}
+
+int dp_records_create(dp_records_t **out, err_t *e)
+{
+    dp_records_t *r = calloc(1, sizeof *r);
+    if (r) {
+        r->cap = 1024;
+        r->slot = calloc((size_t)r->cap, sizeof *r->slot);
+    }
+    if (!r || !r->slot || pthread_mutex_init(&r->lock, NULL) != 0) {
+        if (r)
+            free(r->slot);
+        free(r);
+        return err_set(e, SO_ERR_RUN, "out of memory for the vibration records");
+    }
+    *out = r;
+    return SO_OK;
+}
+
+void dp_records_free(dp_records_t *r)
+{
+    if (!r)
+        return;
+    for (long i = 0; i < r->cap; i++)
+        if (r->slot[i].key)
+            vib_record_free(&r->slot[i].rec);
+    free(r->slot);
+    pthread_mutex_destroy(&r->lock);
+    free(r);
+}
+
+static slot_t *find(const dp_records_t *r, uint64_t k)
+{
+    for (long i = home(k, r->cap);; i = (i + 1) & (r->cap - 1))
+        if (r->slot[i].key == k || r->slot[i].key == 0)
+            return &r->slot[i];
+}
+
+static int grow(dp_records_t *r)
+{
+    long cap = r->cap * 2;
+    slot_t *old = r->slot, *s = calloc((size_t)cap, sizeof *s);
+    if (!s)
+        return -1;
+    long oc = r->cap;
+    r->slot = s;
+    r->cap = cap;
+    for (long i = 0; i < oc; i++)
+        if (old[i].key)
+            *find(r, old[i].key) = old[i];
+    free(old);
+    return 0;
+}
+
+static int copy_record(vib_record_t *dst, const vib_record_t *src)
+{
+    *dst = *src;
+    size_t n = (size_t)src->segments * (size_t)src->points;
+    dst->band = malloc(sizeof(double) * (n ? n : 1));
+    if (!dst->band)
+        return -1;
+    memcpy(dst->band, src->band, sizeof(double) * n);
+    return 0;
+}
+
+int dp_records_put(dp_records_t *r, const double *x, const vib_record_t *rec, err_t *e)
+{
+    uint64_t k = key_of(x);
+    int rc = SO_OK;
+    pthread_mutex_lock(&r->lock);
+    slot_t *s = find(r, k);
+    if (s->key == 0) {
+        if (copy_record(&s->rec, rec)) {
+            rc = err_set(e, SO_ERR_RUN, "out of memory for a vibration record");
+        } else {
+            s->key = k;
+            if (++r->n * 2 > r->cap && grow(r))
+                rc = err_set(e, SO_ERR_RUN, "out of memory for the vibration records");
+        }
+    }
+    pthread_mutex_unlock(&r->lock);
+    return rc;
+}
+
+int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e)
+{
+    int rc = SO_OK;
+    pthread_mutex_lock(&r->lock);
+    slot_t *s = find(r, key_of(x));
+    if (s->key == 0)
+        rc = err_set(e, SO_ERR_INPUT, "no vibration record of this design");
+    else if (copy_record(out, &s->rec))
+        rc = err_set(e, SO_ERR_RUN, "out of memory for a vibration record");
+    pthread_mutex_unlock(&r->lock);
+    return rc;
+}
+
+long dp_records_count(dp_records_t *r)
+{
+    pthread_mutex_lock(&r->lock);
+    long n = r->n;
+    pthread_mutex_unlock(&r->lock);
+    return n;
+}

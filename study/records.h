@@ -1,0 +1,23 @@
+/* records — each simulated design's per-segment vibration record (the
+ * short-record screening run), kept by design so that two designs can later
+ * be paired segment by segment (vibration_paired_diff) without simulating
+ * them again.  Thread-safe: the optimizer's workers add records while others
+ * read.  About 2 kB a design at the shipped 2 s record. */
+#ifndef SHOCKOPT_RECORDS_H
+#define SHOCKOPT_RECORDS_H
+
+#include "case.h"
+#include "vibration.h"
+
+typedef struct dp_records dp_records_t;
+
+int dp_records_create(dp_records_t **out, err_t *e);
+void dp_records_free(dp_records_t *r);
+/* Keep a copy of rec for design x (0-based levels); the first one stays. */
+int dp_records_put(dp_records_t *r, const double *x, const vib_record_t *rec, err_t *e);
+/* Copy design x's record into out (free with vib_record_free); SO_ERR_INPUT
+ * when there is none. */
+int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e);
+long dp_records_count(dp_records_t *r);
+
+#endif

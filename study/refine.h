@@ -1,0 +1,47 @@
+/* refine — the multi-fidelity front (issue 9).  Optimization and enumeration
+ * screen every design at the case's short record (excitation.record_s); its
+ * eps_PSD carries a sampling error larger than the differences between
+ * front designs.  Then every feasible design that the short-record front does
+ * not dominate with confidence is simulated again at the long record
+ * (excitation.long_record_s), and the front is made from those values.
+ *
+ * "Dominated with confidence": some front design p is no worse in eps_DF and
+ * eps_S and better in eps_PSD by more than k paired standard errors
+ * (optimizer.refine_margin_se, default 2), the standard error of the
+ * difference estimated from the two designs' records on the same excitation
+ * (vibration_paired_diff: common random numbers cancel most of the error).
+ * With a PSD limit a design p prunes others only when it meets the limit with
+ * the same confidence. */
+#ifndef SHOCKOPT_REFINE_H
+#define SHOCKOPT_REFINE_H
+
+#include <stdatomic.h>
+
+#include "damper_problem.h"
+
+typedef struct dp_refined {
+    double record_s; /* the long record */
+    long screened;   /* feasible, simulated designs at the short record */
+    int n;           /* re-evaluated at the long record */
+    double *x;       /* n x CASE_NVARS, 0-based levels */
+    double *eps, *se;
+    int *status; /* 0 ok, else the evaluation failed */
+    /* the front from the long-record values: nf designs */
+    int nf;
+    double *fx, *ff, *fg; /* nf x 6, nf x 3, nf x DP_NCON */
+} dp_refined_t;
+
+/* dp: the problem the screening ran (its records are used when it kept
+ * them, otherwise designs are simulated at the short record again, with the
+ * same bits).  memo: every evaluation of the run.  cancel (may be NULL)
+ * stops the long-record runs: SO_ERR_RUN "cancelled". */
+int dp_refine(const damper_problem_t *dp, const opt_memo_t *memo, int threads, atomic_int *cancel,
+              dp_refined_t **out, err_t *e);
+void dp_refined_free(dp_refined_t *r);
+/* Index of design x among the re-evaluated ones, or -1. */
+int dp_refined_find(const dp_refined_t *r, const double *x);
+
+/* 1 when the case asks for a re-evaluation (long_record_s > record_s). */
+int dp_refine_enabled(const case_t *c);
+
+#endif
