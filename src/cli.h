@@ -4,7 +4,10 @@
 #ifndef SHOCKOPT_CLI_H
 #define SHOCKOPT_CLI_H
 
+#include <stdio.h>
+
 #include "case.h"
+#include "csv.h"
 
 enum { EXIT_OK = 0, EXIT_RUN = 1, EXIT_USAGE = 2 };
 
@@ -22,12 +25,69 @@ int cli_rank(int argc, char **argv);
 int cli_robust(int argc, char **argv);
 int cli_sensitivity(int argc, char **argv);
 
-/* Shared helpers (cli_eval.c). */
-/* Load the case (NULL = built-in); prints the error; returns an exit status. */
+int cli_sweep(int argc, char **argv);
+int cli_plot(int argc, char **argv);
+
+/* ---- shared helpers (cli_util.c) ----
+ * Messages: "shockopt SUB: text" on stderr (sub NULL: "shockopt: text"). */
+void cli_error(const char *sub, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* The message (fmt may be NULL: getopt printed it) and "Try 'shockopt SUB
+ * --help'"; returns EXIT_USAGE. */
+int cli_usage_error(const char *sub, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* PATH for writing (NULL or "-": stdout); prints the error. */
+FILE *cli_open_output(const char *path, const char *sub);
+/* Flush, check for a write error and close (not stdout): EXIT_OK or, with a
+ * message naming the file, EXIT_RUN. */
+int cli_close_output(FILE *f, const char *path, const char *sub);
+
+/* Shortest text that reads back to the same double; -0 prints as 0. */
+enum { CLI_NUM_LEN = 40 };
+const char *cli_num(char buf[CLI_NUM_LEN], double v);
+void cli_put_num(FILE *f, double v);
+
+/* --set GROUP.KEY=VALUE overrides, in order (the strings are argv's). */
+enum { CLI_MAX_SETS = 64 };
+typedef struct {
+    int n;
+    const char *item[CLI_MAX_SETS];
+} cli_sets_t;
+/* Append one --set argument (syntax checked; prints the error). */
+int cli_sets_add(cli_sets_t *s, const char *arg, const char *sub);
+/* Field index of "group.key", or -1 with the loader's unknown-key message. */
+int cli_field_lookup(const char *path, err_t *e);
+/* Apply one "group.key=value" in the file's units, checked as the loader does. */
+int cli_apply_set(case_t *c, const char *item, err_t *e);
+/* Load the case (NULL = built-in, "-" = stdin), apply sets (may be NULL) and
+ * validate the result like a file; prints "shockopt SUB: ..." on error;
+ * returns an exit status. */
+int cli_load_case_set(const char *sub, const char *path, const cli_sets_t *sets, case_t *c);
+/* The same without --set, messages prefixed "shockopt:". */
 int cli_load_case(const char *path, case_t *c);
-/* Design from --design levels, --values (on top of the reference design) or,
- * with neither, the case's reference design.  label gets a printable name. */
+
+/* --design TEXT: a design name of the case or six level numbers separated by
+ * commas or blanks ("3,7,3,4,1,8", "3 7 3 4 1 8", "[3 7 3 4 1 8]").  An
+ * unknown name lists the case's names. */
+int cli_parse_design(const case_t *c, const char *text, int level[CASE_NVARS], char *label,
+                     size_t label_len, err_t *e);
+/* Design from --design, --values (on top of the reference design) or, with
+ * neither, the case's reference design.  label gets a printable name. */
+int cli_pick_design_ex(const char *sub, const case_t *c, const char *levels_opt,
+                       const char *values_opt, design_t *d, int level[CASE_NVARS],
+                       bool *have_levels, char *label, size_t label_len);
 int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt, design_t *d,
                     int level[CASE_NVARS], bool *have_levels, char *label, size_t label_len);
+
+/* Point i of n on [lo, hi], exact at the ends (and 0 mid-way when lo = -hi). */
+double cli_grid_point(double lo, double hi, long i, long n);
+
+/* A measured table (csv_table); decimal_comma: ';' separates fields and ','
+ * is the decimal point. */
+int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t *e);
+/* Column of role: the header named by map ("v=speed,F=load", may be NULL),
+ * else the first of aliases present; in a file without a header, position
+ * (-1: refused).  -1 with a message when there is none. */
+int cli_table_column(const csv_table_t *t, const char *map, const char *role,
+                     const char *const *aliases, int position, err_t *e);
 
 #endif

@@ -16,12 +16,19 @@ static void fit_usage(FILE *f)
     fprintf(f,
             "usage: shockopt fit [-c CASE] --direction rebound|compression [--design LEVELS|NAME]\n"
             "                    [--target band|FILE.csv] [--params LIST]\n"
-            "                    [--stress-target MPA@V] [-o OUT.cfg]\n\n"
+            "                    [--stress-target MPA@V] [--set K=V]... [--columns v=NAME,F=NAME]\n"
+            "                    [--decimal-comma] [-o OUT.cfg]\n\n"
             "Fit one direction's unknown valve geometry by bounded nonlinear least squares\n"
             "(GSL trust region) so that the design's quasi-static damping force matches the\n"
-            "target: the band's nominal curve (default) or a measured CSV of velocity_m_per_s,\n"
-            "force_N (magnitudes or signed). Residuals are relative, (F - F_target)/F_target.\n\n"
-            "  -c, --case FILE        case to start from (default: built-in)\n"
+            "target: the band's nominal curve (default) or a measured CSV with velocity and\n"
+            "force columns, found by header name as in compare (velocity_m_per_s, force_N and\n"
+            "their aliases; --columns maps others).  Magnitudes, or signed (rebound > 0): then\n"
+            "only the rows of the fitted direction are used.  Residuals are relative,\n"
+            "(F - F_target)/F_target.\n\n"
+            "  -c, --case FILE        case to start from (default: built-in; - reads stdin)\n"
+            "  -S, --set K=V          change one case value first, as for eval (repeatable)\n"
+            "      --columns MAP      target columns by name, e.g. v=speed,F=load\n"
+            "      --decimal-comma    the target file uses ';' and decimal commas\n"
             "  -r, --direction DIR    rebound or compression (required)\n"
             "  -d, --design ...       stack the targets belong to (default: reference design)\n"
             "  -t, --target T         band | FILE.csv\n"
@@ -29,7 +36,8 @@ static void fit_usage(FILE *f)
             "                         port_area (default preload,bleed_area,port_area)\n"
             "  -s, --stress-target S  also set the stress factor c_sigma so that the critical\n"
             "                         disc of this direction sees S MPa at V m/s, e.g. 1007@2.5\n"
-            "  -o, --output FILE      write the case with the fitted values (atomically)\n"
+            "  -o, --out FILE         write the case with the fitted values (atomically;\n"
+            "                         --output is the same)\n"
             "  -h, --help             this text\n\n"
             "Prints the fitted values and the residual per point on stdout.\n");
 }
@@ -55,6 +63,59 @@ static int parse_params(const char *s, bool use[FIT_NPARAMS])
     return EXIT_OK;
 }
 
+/* A measured target: columns by name; in a signed file (velocities of both
+ * signs) only the rows of dir (rebound: v > 0). */
+static int read_target(const char *path, const char *columns, int decimal_comma, direction_t dir,
+                       fit_problem_t *p)
+{
+    static const char *const v_names[] = {"velocity_m_per_s", "velocity", "v", "speed",
+                                          "v_m_per_s",        NULL};
+    static const char *const f_names[] = {"force_N", "force", "F", "F_N", "load_N", NULL};
+    csv_table_t *t = NULL;
+    err_t e = {0};
+    int rc = cli_table_read(path, decimal_comma, &t, &e), jv = -1, jf = -1;
+    if (!rc && (jv = cli_table_column(t, columns, "v", v_names, 0, &e)) >= 0)
+        jf = cli_table_column(t, columns, "F", f_names, 1, &e);
+    if (!rc && (jv < 0 || jf < 0))
+        rc = SO_ERR_INPUT;
+    int n = rc ? 0 : csv_table_rows(t), neg = 0, pos = 0;
+    for (int i = 0; i < n && !rc; i++) {
+        double v = csv_table_value(t, i, jv);
+        neg += v < 0;
+        pos += v > 0;
+    }
+    p->n = 0;
+    for (int i = 0; i < n && !rc; i++) {
+        double v, f;
+        if (csv_table_number(t, i, jv, 0, &v, &e) || csv_table_number(t, i, jf, 0, &f, &e)) {
+            rc = SO_ERR_INPUT;
+            break;
+        }
+        if (neg && pos && (dir == DIR_REBOUND ? v <= 0 : v >= 0))
+            continue; /* the other direction's row of a signed file */
+        if (!(v != 0) || !(f != 0)) {
+            rc = err_set_at(&e, SO_ERR_INPUT, path, csv_table_line(t, i), NULL,
+                            "velocity and force must be non-zero");
+            break;
+        }
+        if (p->n == FIT_MAX_POINTS) {
+            rc = err_set_at(&e, SO_ERR_INPUT, path, csv_table_line(t, i), NULL,
+                            "more than %d points", FIT_MAX_POINTS);
+            break;
+        }
+        p->velocity[p->n] = fabs(v);
+        p->force[p->n++] = fabs(f);
+    }
+    if (!rc && p->n == 0)
+        rc = err_set(&e, SO_ERR_INPUT, "%s: no %s rows", path, direction_name(dir));
+    csv_table_free(t);
+    if (rc) {
+        cli_error("fit", "%s", e.msg);
+        return e.code == SO_ERR_RUN ? EXIT_RUN : EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
 int cli_fit(int argc, char **argv)
 {
     static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
@@ -64,13 +125,18 @@ int cli_fit(int argc, char **argv)
                                          {"params", required_argument, NULL, 'p'},
                                          {"stress-target", required_argument, NULL, 's'},
                                          {"output", required_argument, NULL, 'o'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"set", required_argument, NULL, 'S'},
+                                         {"columns", required_argument, NULL, 'C'},
+                                         {"decimal-comma", no_argument, NULL, ','},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *levels = NULL, *target = "band", *out = NULL;
-    const char *params = "preload,bleed_area,port_area", *stress = NULL;
-    int dir = -1, ch;
+    const char *params = "preload,bleed_area,port_area", *stress = NULL, *columns = NULL;
+    cli_sets_t sets = {0};
+    int dir = -1, ch, decimal_comma = 0;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:r:d:t:p:s:o:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, "c:r:d:t:p:s:S:o:h", opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             case_path = optarg;
@@ -79,10 +145,8 @@ int cli_fit(int argc, char **argv)
             dir = !strcmp(optarg, "rebound")       ? DIR_REBOUND
                   : !strcmp(optarg, "compression") ? DIR_COMPRESSION
                                                    : -2;
-            if (dir == -2) {
-                fprintf(stderr, "shockopt fit: --direction must be rebound or compression\n");
-                return EXIT_USAGE;
-            }
+            if (dir == -2)
+                return cli_usage_error("fit", "--direction must be rebound or compression");
             break;
         case 'd':
             levels = optarg;
@@ -99,26 +163,31 @@ int cli_fit(int argc, char **argv)
         case 'o':
             out = optarg;
             break;
+        case 'S':
+            if (cli_sets_add(&sets, optarg, "fit"))
+                return EXIT_USAGE;
+            break;
+        case 'C':
+            columns = optarg;
+            break;
+        case ',':
+            decimal_comma = 1;
+            break;
         case 'h':
             fit_usage(stdout);
             return EXIT_OK;
         default:
-            fit_usage(stderr);
-            return EXIT_USAGE;
+            return cli_usage_error("fit", NULL);
         }
     }
-    if (dir < 0 || optind < argc) {
-        fprintf(stderr, "shockopt fit: %s\n",
-                dir < 0 ? "--direction is required" : "unexpected argument");
-        fit_usage(stderr);
-        return EXIT_USAGE;
-    }
+    if (dir < 0)
+        return cli_usage_error("fit", "--direction is required");
+    if (optind < argc)
+        return cli_usage_error("fit", "unexpected argument '%s'", argv[optind]);
     double s_mpa = 0, s_v = 0;
     if (stress &&
         (sscanf(stress, "%lf@%lf", &s_mpa, &s_v) != 2 || !(s_mpa > 0) || !(s_v > 0) || s_v > 20)) {
-        fprintf(stderr, "shockopt fit: --stress-target '%s' must be MPA@V, e.g. 1007@2.5\n",
-                stress);
-        return EXIT_USAGE;
+        return cli_usage_error("fit", "--stress-target '%s' must be MPA@V, e.g. 1007@2.5", stress);
     }
     int rc = EXIT_OK;
     err_t e = {0};
@@ -129,13 +198,13 @@ int cli_fit(int argc, char **argv)
         rc = EXIT_RUN;
         goto cleanup;
     }
-    if ((rc = cli_load_case(case_path, c)))
+    if ((rc = cli_load_case_set("fit", case_path, &sets, c)))
         goto cleanup;
     int level[CASE_NVARS];
     bool have_levels;
     char label[256];
-    if ((rc = cli_pick_design(c, levels, NULL, &p->design, level, &have_levels, label,
-                              sizeof label)))
+    if ((rc = cli_pick_design_ex("fit", c, levels, NULL, &p->design, level, &have_levels, label,
+                                 sizeof label)))
         goto cleanup;
     if ((rc = parse_params(params, p->use)))
         goto cleanup;
@@ -149,25 +218,11 @@ int cli_fit(int argc, char **argv)
             p->force[i] = b->row[i].fnom;
         }
     } else {
-        double *cols[2] = {p->velocity, p->force};
-        if (csv_read_table(target, 2, cols, FIT_MAX_POINTS, &p->n, &e) != SO_OK) {
-            fprintf(stderr, "shockopt fit: %s\n", e.msg);
-            rc = EXIT_USAGE;
+        if ((rc = read_target(target, columns, decimal_comma, (direction_t)dir, p)))
             goto cleanup;
-        }
-        for (int i = 0; i < p->n; i++) {
-            p->velocity[i] = fabs(p->velocity[i]);
-            p->force[i] = fabs(p->force[i]);
-            if (!(p->velocity[i] > 0) || !(p->force[i] > 0)) {
-                fprintf(stderr, "shockopt fit: %s: row %d: velocity and force must be non-zero\n",
-                        target, i + 1);
-                rc = EXIT_USAGE;
-                goto cleanup;
-            }
-        }
     }
     if (fit_valve(c, p, r, &e) != SO_OK) {
-        fprintf(stderr, "shockopt fit: %s\n", e.msg);
+        cli_error("fit", "%s", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
@@ -191,7 +246,7 @@ int cli_fit(int argc, char **argv)
     if (stress) {
         double cs;
         if (fit_stress_factor(c, &p->design, (direction_t)dir, s_v, s_mpa * MPA, &cs, &e)) {
-            fprintf(stderr, "shockopt fit: %s\n", e.msg);
+            cli_error("fit", "%s", e.msg);
             rc = EXIT_RUN;
             goto cleanup;
         }
@@ -201,7 +256,7 @@ int cli_fit(int argc, char **argv)
     }
     if (out) {
         if (case_io_save(out, c, &e) != SO_OK) {
-            fprintf(stderr, "shockopt fit: %s\n", e.msg);
+            cli_error("fit", "%s", e.msg);
             rc = EXIT_RUN;
             goto cleanup;
         }

@@ -24,15 +24,18 @@
 static void rank_usage(FILE *f)
 {
     fprintf(
-        f, "usage: shockopt rank PARETO.csv [-c CASE] [--c C] [--ref REF] [--no-normalize]\n"
-           "                     [--weights DISCS,THICKNESSES,LIFE] [--weighted-sum W1,W2[,W3]]\n\n"
-           "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
-           "distance (eq. 10) with exponent C (1, 2, ... or inf) from REF (utopia, the name\n"
-           "of a design in the case, or objective values v1,v2[,v3]), optionally normalized\n"
-           "by the front's ideal-nadir range, plus the weighted customer preferences.\n"
-           "Defaults come from the case's preferences group.  --weighted-sum ranks by the\n"
-           "weighted sum of the (normalized) objectives instead (eq. 2), the single-\n"
-           "objective scan the paper compares with.  Writes the ranked CSV to stdout.\n");
+        f,
+        "usage: shockopt rank PARETO.csv [-c CASE] [--set K=V]... [--c C] [--ref REF] [-o FILE]\n"
+        "                     [--no-normalize]\n"
+        "                     [--weights DISCS,THICKNESSES,LIFE] [--weighted-sum W1,W2[,W3]]\n\n"
+        "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
+        "distance (eq. 10) with exponent C (1, 2, ... or inf) from REF (utopia, the name\n"
+        "of a design in the case, or objective values v1,v2[,v3]), optionally normalized\n"
+        "by the front's ideal-nadir range, plus the weighted customer preferences.\n"
+        "Defaults come from the case's preferences group.  --weighted-sum ranks by the\n"
+        "weighted sum of the (normalized) objectives instead (eq. 2), the single-\n"
+        "objective scan the paper compares with.  Writes the ranked CSV to stdout (or\n"
+        "-o/--out FILE).\n");
 }
 
 int cli_rank(int argc, char **argv)
@@ -41,11 +44,14 @@ int cli_rank(int argc, char **argv)
         {"case", required_argument, NULL, 'c'},    {"c", required_argument, NULL, 'C'},
         {"ref", required_argument, NULL, 'r'},     {"no-normalize", no_argument, NULL, 'N'},
         {"weights", required_argument, NULL, 'w'}, {"weighted-sum", required_argument, NULL, 'W'},
+        {"out", required_argument, NULL, 'o'},     {"set", required_argument, NULL, 's'},
         {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL, *wsum = NULL;
+    const char *out = NULL;
+    cli_sets_t sets = {0};
     int no_norm = 0, ch, rc;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, "c:o:s:h", opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             case_path = optarg;
@@ -65,30 +71,36 @@ int cli_rank(int argc, char **argv)
         case 'W':
             wsum = optarg;
             break;
+        case 'o':
+            out = optarg;
+            break;
+        case 's':
+            if (cli_sets_add(&sets, optarg, "rank"))
+                return EXIT_USAGE;
+            break;
         case 'h':
             rank_usage(stdout);
             return EXIT_OK;
         default:
-            rank_usage(stderr);
-            return EXIT_USAGE;
+            return cli_usage_error("rank", NULL);
         }
     }
-    if (optind != argc - 1) {
-        rank_usage(stderr);
-        return EXIT_USAGE;
-    }
+    if (optind != argc - 1)
+        return cli_usage_error("rank", optind < argc ? "one PARETO.csv, not several"
+                                                     : "which PARETO.csv? (e.g. DIR/pareto.csv)");
     case_t *c = malloc(sizeof *c);
     vibration_t *vib = NULL;
     double *x = NULL, *f = NULL, *g = NULL;
     err_t e = {0};
     if (!c)
         return EXIT_RUN;
-    if ((rc = cli_load_case(case_path, c)))
+    FILE *fo = NULL;
+    if ((rc = cli_load_case_set("rank", case_path, &sets, c)))
         goto cleanup;
     int m;
     int n = dp_read_pareto(argv[optind], c, &x, &f, &g, &m, &e);
     if (n < 0) {
-        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        cli_error("rank", "%s", e.msg);
         rc = EXIT_USAGE;
         goto cleanup;
     }
@@ -99,12 +111,12 @@ int cli_rank(int argc, char **argv)
         snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", ref);
     if (m == 3 && case_find_design(c, c->preferences.reference) >= 0 &&
         vibration_create(c, true, &vib, &e)) {
-        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        cli_error("rank", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
     if (dp_results_init(&r, c, vib, m, &e)) {
-        fprintf(stderr, "shockopt rank: %s\n", e.msg);
+        cli_error("rank", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
@@ -166,23 +178,38 @@ int cli_rank(int argc, char **argv)
             rc = EXIT_RUN;
             goto cleanup;
         }
-        printf("rank,weighted_sum,x1,x2,x3,x4,x5,x6,%s\n",
-               m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s");
+        if (!(fo = cli_open_output(out, "rank"))) {
+            free(s);
+            free(order);
+            rc = EXIT_USAGE;
+            goto cleanup;
+        }
+        fprintf(fo, "rank,weighted_sum,x1,x2,x3,x4,x5,x6,%s\n",
+                m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s");
         for (int a = 0; a < n; a++) {
             int i = order[a];
-            printf("%d,%.10g", a + 1, s[i]);
+            fprintf(fo, "%d,%.10g", a + 1, s[i]);
             for (int j = 0; j < CASE_NVARS; j++)
-                printf(",%d", (int)x[(size_t)i * CASE_NVARS + j] + 1);
-            for (int j = 0; j < m; j++)
-                printf(",%.17g", f[(size_t)i * m + j]);
-            putchar('\n');
+                fprintf(fo, ",%d", (int)x[(size_t)i * CASE_NVARS + j] + 1);
+            for (int j = 0; j < m; j++) {
+                fputc(',', fo);
+                cli_put_num(fo, f[(size_t)i * m + j]);
+            }
+            fputc('\n', fo);
         }
         free(s);
         free(order);
+    } else if (!(fo = cli_open_output(out, "rank"))) {
+        rc = EXIT_USAGE;
+        goto cleanup;
     } else {
-        dp_write_pareto(stdout, &r);
+        dp_write_pareto(fo, &r);
     }
 cleanup:
+    if (fo) {
+        int wr = cli_close_output(fo, out, "rank");
+        rc = rc ? rc : wr;
+    }
     free(x);
     free(f);
     free(g);

@@ -1,4 +1,4 @@
-/* shockopt simulate, psd, dyno, compare: the vibration engine on the command line. */
+/* shockopt simulate, psd, dyno: the vibration engine on the command line. */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -14,38 +14,101 @@
 #include "simulate.h"
 #include "vibration.h"
 
-/* Options shared by these commands. */
+/* Options shared by these commands; each command takes some (OPT_ bits). */
+enum {
+    OPT_OUT = 1 << 0,
+    OPT_LOOPS = 1 << 1,
+    OPT_STROKE = 1 << 2,
+    OPT_FREQ = 1 << 3,
+    OPT_CYCLES = 1 << 4,
+    OPT_FULL = 1 << 5,
+};
+
 typedef struct {
-    const char *case_path, *levels, *values, *out, *measured, *loops;
+    const char *case_path, *levels, *values, *out, *loops;
+    cli_sets_t sets;
     double stroke; /* dyno stroke amplitude, m */
     double freq;   /* dyno frequency, Hz (0 = from the stroke and velocity) */
     int cycles;
     bool full;
-    const char *kind;
 } vib_opts_t;
 
-static int parse(int argc, char **argv, const char *cmd, void (*usage)(FILE *), vib_opts_t *v)
+static const struct option vib_long_opts[] = {{"case", required_argument, NULL, 'c'},
+                                              {"design", required_argument, NULL, 'd'},
+                                              {"values", required_argument, NULL, 'v'},
+                                              {"set", required_argument, NULL, 'S'},
+                                              {"out", required_argument, NULL, 'o'},
+                                              {"loops", required_argument, NULL, 'l'},
+                                              {"stroke-mm", required_argument, NULL, 's'},
+                                              {"frequency", required_argument, NULL, 'f'},
+                                              {"cycles", required_argument, NULL, 'n'},
+                                              {"full", no_argument, NULL, 'F'},
+                                              {"help", no_argument, NULL, 'h'},
+                                              {NULL, 0, NULL, 0}};
+
+/* The OPT_ bit of an option character (0: every command takes it). */
+static int opt_bit(int ch)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"design", required_argument, NULL, 'd'},
-                                         {"values", required_argument, NULL, 'v'},
-                                         {"out", required_argument, NULL, 'o'},
-                                         {"measured", required_argument, NULL, 'm'},
-                                         {"loops", required_argument, NULL, 'l'},
-                                         {"stroke-mm", required_argument, NULL, 's'},
-                                         {"frequency", required_argument, NULL, 'f'},
-                                         {"cycles", required_argument, NULL, 'n'},
-                                         {"kind", required_argument, NULL, 'k'},
-                                         {"full", no_argument, NULL, 'F'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
+    switch (ch) {
+    case 'o':
+        return OPT_OUT;
+    case 'l':
+        return OPT_LOOPS;
+    case 's':
+        return OPT_STROKE;
+    case 'f':
+        return OPT_FREQ;
+    case 'n':
+        return OPT_CYCLES;
+    case 'F':
+        return OPT_FULL;
+    default:
+        return 0;
+    }
+}
+
+static int parse_value(int ch, const char *cmd, vib_opts_t *v)
+{
+    char *end;
+    switch (ch) {
+    case 's':
+        v->stroke = strtod(optarg, &end) * MM;
+        if (*end || !(v->stroke > 0 && v->stroke <= 0.2))
+            return cli_usage_error(cmd, "--stroke-mm must be in (0, 200] mm");
+        break;
+    case 'f':
+        v->freq = strtod(optarg, &end);
+        if (*end || !(v->freq > 0 && v->freq <= 200))
+            return cli_usage_error(cmd, "--frequency must be in (0, 200] Hz");
+        break;
+    case 'n':
+        v->cycles = (int)strtol(optarg, &end, 10);
+        if (*end || v->cycles < 2 || v->cycles > 100)
+            return cli_usage_error(cmd, "--cycles must be in 2..100");
+        break;
+    default:
+        break;
+    }
+    return EXIT_OK;
+}
+
+/* Every accepted option has an effect: one the command does not take is
+ * refused, not ignored. */
+static int parse(int argc, char **argv, const char *cmd, int takes, void (*usage)(FILE *),
+                 vib_opts_t *v)
+{
     memset(v, 0, sizeof *v);
     v->stroke = 0.025;
     v->cycles = 3;
-    int ch;
-    char *end;
+    int ch, idx;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:d:v:o:m:h", opts, NULL)) != -1) {
+    while ((idx = -1, ch = getopt_long(argc, argv, "c:d:v:o:h", vib_long_opts, &idx)) != -1) {
+        int bit = opt_bit(ch);
+        if (bit && !(takes & bit))
+            return cli_usage_error(cmd, "--%s is not an option of %s (see its --help)",
+                                   idx >= 0 ? vib_long_opts[idx].name : "?", cmd);
+        if (parse_value(ch, cmd, v))
+            return EXIT_USAGE;
         switch (ch) {
         case 'c':
             v->case_path = optarg;
@@ -56,75 +119,49 @@ static int parse(int argc, char **argv, const char *cmd, void (*usage)(FILE *), 
         case 'v':
             v->values = optarg;
             break;
+        case 'S':
+            if (cli_sets_add(&v->sets, optarg, cmd))
+                return EXIT_USAGE;
+            break;
         case 'o':
             v->out = optarg;
             break;
-        case 'm':
-            v->measured = optarg;
-            break;
         case 'l':
             v->loops = optarg;
-            break;
-        case 'k':
-            v->kind = optarg;
             break;
         case 'F':
             v->full = true;
             break;
         case 's':
-            v->stroke = strtod(optarg, &end) * MM;
-            if (*end || !(v->stroke > 0 && v->stroke <= 0.2)) {
-                fprintf(stderr, "shockopt %s: --stroke-mm must be in (0, 200] mm\n", cmd);
-                return EXIT_USAGE;
-            }
-            break;
         case 'f':
-            v->freq = strtod(optarg, &end);
-            if (*end || !(v->freq > 0 && v->freq <= 200)) {
-                fprintf(stderr, "shockopt %s: --frequency must be in (0, 200] Hz\n", cmd);
-                return EXIT_USAGE;
-            }
-            break;
         case 'n':
-            v->cycles = (int)strtol(optarg, &end, 10);
-            if (*end || v->cycles < 2 || v->cycles > 100) {
-                fprintf(stderr, "shockopt %s: --cycles must be in 2..100\n", cmd);
-                return EXIT_USAGE;
-            }
             break;
         case 'h':
             usage(stdout);
             return -1;
         default:
-            usage(stderr);
-            return EXIT_USAGE;
+            return cli_usage_error(cmd, NULL);
         }
     }
-    if (optind < argc) {
-        fprintf(stderr, "shockopt %s: unexpected argument '%s'\n", cmd, argv[optind]);
-        return EXIT_USAGE;
-    }
+    if (optind < argc)
+        return cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
     return EXIT_OK;
 }
 
-static int load_case_design(const vib_opts_t *v, case_t *c, design_t *d, char *label, size_t len)
+static int load_case_design(const vib_opts_t *v, const char *cmd, case_t *c, design_t *d,
+                            char *label, size_t len)
 {
-    int rc = cli_load_case(v->case_path, c);
+    int rc = cli_load_case_set(cmd, v->case_path, &v->sets, c);
     if (rc)
         return rc;
     int level[CASE_NVARS];
     bool have;
-    return cli_pick_design(c, v->levels, v->values, d, level, &have, label, len);
+    return cli_pick_design_ex(cmd, c, v->levels, v->values, d, level, &have, label, len);
 }
 
 static FILE *open_out(const char *path, const char *cmd)
 {
-    if (!path || !strcmp(path, "-"))
-        return stdout;
-    FILE *f = fopen(path, "w");
-    if (!f)
-        fprintf(stderr, "shockopt %s: %s: %s\n", cmd, path, strerror(errno));
-    return f;
+    return cli_open_output(path, cmd);
 }
 
 static void print_stats(FILE *f, const char *what, const sim_stats_t *s)
@@ -150,7 +187,7 @@ static void simulate_usage(FILE *f)
 int cli_simulate(int argc, char **argv)
 {
     vib_opts_t v;
-    int rc = parse(argc, argv, "simulate", simulate_usage, &v);
+    int rc = parse(argc, argv, "simulate", OPT_OUT, simulate_usage, &v);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
     case_t *c = malloc(sizeof *c);
@@ -162,10 +199,10 @@ int cli_simulate(int argc, char **argv)
     FILE *f = NULL;
     if (!c)
         return EXIT_RUN;
-    if ((rc = load_case_design(&v, c, &d, label, sizeof label)))
+    if ((rc = load_case_design(&v, "simulate", c, &d, label, sizeof label)))
         goto cleanup;
     if (vibration_create(c, false, &vib, &e)) {
-        fprintf(stderr, "shockopt simulate: %s\n", e.msg);
+        cli_error("simulate", "%s", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
@@ -174,7 +211,7 @@ int cli_simulate(int argc, char **argv)
     o.excitation = vibration_excitation(vib);
     o.t_record = 0.0;
     if (simulate_run(c, &d, &o, &r, &e)) {
-        fprintf(stderr, "shockopt simulate: design %s failed: %s\n", label, e.msg);
+        cli_error("simulate", "design %s failed: %s", label, e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
@@ -191,15 +228,15 @@ int cli_simulate(int argc, char **argv)
         for (size_t k = 0; k < sizeof row / sizeof row[0]; k++) {
             if (k)
                 fputc(',', f);
-            csv_put_double(f, row[k]);
+            cli_put_num(f, row[k]);
         }
         fputc('\n', f);
     }
     print_stats(stderr, "simulate", &r.stats);
 cleanup:
-    if (f && f != stdout && fclose(f) != 0) {
-        fprintf(stderr, "shockopt simulate: %s: write error\n", v.out);
-        rc = EXIT_RUN;
+    if (f) {
+        int wr = cli_close_output(f, v.out, "simulate");
+        rc = rc ? rc : wr;
     }
     sim_result_free(&r);
     vibration_free(vib);
@@ -212,16 +249,28 @@ cleanup:
 static void psd_usage(FILE *f)
 {
     fprintf(f,
-            "usage: shockopt psd [-c CASE] [--design ...] [--values ...] [--full] [--out FILE]\n\n"
+            "usage: shockopt psd [-c CASE] [--design ...] [--values ...] [--set K=V]... [--full]\n"
+            "                    [-o FILE]\n\n"
             "Piston-rod acceleration spectrum of the design on the rig: A_f in dB at the\n"
-            "eq. 13 frequencies with the target spectrum and eps_PSD, as CSV (Hz, dB,\n"
-            "target dB).  --full writes every Welch bin (Hz, PSD in (m/s^2)^2/Hz, dB).\n");
+            "eq. 13 frequencies with the target spectrum, as CSV (Hz, dB, target dB);\n"
+            "eps_PSD and its standard error eps_psd_se go to stderr.  --full writes every\n"
+            "Welch bin (Hz, PSD in (m/s^2)^2/Hz, dB) and needs no target.\n");
+}
+
+static void put_row3(FILE *f, double a, double b, double c)
+{
+    cli_put_num(f, a);
+    fputc(',', f);
+    cli_put_num(f, b);
+    fputc(',', f);
+    cli_put_num(f, c);
+    fputc('\n', f);
 }
 
 int cli_psd(int argc, char **argv)
 {
     vib_opts_t v;
-    int rc = parse(argc, argv, "psd", psd_usage, &v);
+    int rc = parse(argc, argv, "psd", OPT_OUT | OPT_FULL, psd_usage, &v);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
     case_t *c = malloc(sizeof *c);
@@ -231,53 +280,47 @@ int cli_psd(int argc, char **argv)
     char label[256];
     FILE *f = NULL;
     spectrum_t full = {0};
+    vib_result_t vr = {0};
     if (!c)
         return EXIT_RUN;
-    if ((rc = load_case_design(&v, c, &d, label, sizeof label)))
+    if ((rc = load_case_design(&v, "psd", c, &d, label, sizeof label)))
         goto cleanup;
     if (vibration_create(c, !v.full, &vib, &e)) {
-        fprintf(stderr, "shockopt psd: %s\n", e.msg);
+        cli_error("psd", "%s", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
-    psd_levels_t lv;
     sim_stats_t st;
-    if (vibration_levels(vib, c, &d, &lv, v.full ? &full : NULL, &st, &e)) {
-        fprintf(stderr, "shockopt psd: design %s failed: %s\n", label, e.msg);
+    int failed = v.full ? vibration_levels(vib, c, &d, &vr.levels, &full, &st, &e)
+                        : vibration_evaluate(vib, c, &d, &vr, &e);
+    if (failed) {
+        cli_error("psd", "design %s failed: %s", label, e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
+    if (!v.full)
+        st = vr.stats;
     if (!(f = open_out(v.out, "psd"))) {
         rc = EXIT_USAGE;
         goto cleanup;
     }
     if (v.full) {
         fprintf(f, "frequency_Hz,psd_m2_per_s4_Hz,level_dB\n");
-        for (int k = 0; k < full.nbins; k++) {
-            csv_put_double(f, full.freq[k]);
-            fputc(',', f);
-            csv_put_double(f, full.psd[k]);
-            fputc(',', f);
-            csv_put_double(f, 10 * log10(fmax(full.psd[k], 1e-300)));
-            fputc('\n', f);
-        }
+        for (int k = 0; k < full.nbins; k++)
+            put_row3(f, full.freq[k], full.psd[k], 10 * log10(fmax(full.psd[k], 1e-300)));
     } else {
         const psd_levels_t *t = vibration_target(vib);
         fprintf(f, "frequency_Hz,level_dB,target_dB\n");
-        for (int i = 0; i < lv.n; i++) {
-            csv_put_double(f, lv.freq[i]);
-            fputc(',', f);
-            csv_put_double(f, lv.db[i]);
-            fputc(',', f);
-            csv_put_double(f, t->db[i]);
-            fputc('\n', f);
-        }
-        fprintf(stderr, "eps_PSD = %.6g\n", vibration_objective(c, &lv, t));
+        for (int i = 0; i < vr.levels.n; i++)
+            put_row3(f, vr.levels.freq[i], vr.levels.db[i], t->db[i]);
+        char a[CLI_NUM_LEN], b[CLI_NUM_LEN];
+        fprintf(stderr, "eps_PSD = %.6g, eps_psd_se = %s (full precision %s)\n", vr.eps,
+                cli_num(a, vr.eps_se), cli_num(b, vr.eps));
     }
     print_stats(stderr, "psd", &st);
+    rc = cli_close_output(f, v.out, "psd");
 cleanup:
-    if (f && f != stdout)
-        fclose(f);
+    vib_result_free(&vr);
     spectrum_free(&full);
     vibration_free(vib);
     free(c);
@@ -291,6 +334,16 @@ typedef struct {
     double force[DIR_COUNT]; /* at peak velocity, gas-compensated per the case */
     double quasi_static[DIR_COUNT];
 } dyno_point_t;
+
+static void put_row(FILE *f, const double *row, int n)
+{
+    for (int k = 0; k < n; k++) {
+        if (k)
+            fputc(',', f);
+        cli_put_num(f, row[k]);
+    }
+    fputc('\n', f);
+}
 
 /* Sine stroke with peak velocity vmax: force at the last cycle's x = 0 crossings. */
 static int dyno_point(const case_t *c, const design_t *d, const vib_opts_t *v, double vmax,
@@ -315,9 +368,11 @@ static int dyno_point(const case_t *c, const design_t *d, const vib_opts_t *v, d
     p->force[DIR_REBOUND] = r.force[0] - comp;
     p->force[DIR_COMPRESSION] = r.force[r.n / 2] - comp;
     if (loops)
-        for (int i = 0; i < r.n; i++)
-            fprintf(loops, "%.6g,%.6g,%.8g,%.8g,%.8g\n", vmax, o.dyno_frequency,
-                    r.extension[i] / MM, r.velocity[i], r.force[i] - comp);
+        for (int i = 0; i < r.n; i++) {
+            const double row[] = {vmax, o.dyno_frequency, r.extension[i] / MM, r.velocity[i],
+                                  r.force[i] - comp};
+            put_row(loops, row, 5);
+        }
     sim_result_free(&r);
     return SO_OK;
 }
@@ -337,7 +392,8 @@ static void dyno_usage(FILE *f)
 int cli_dyno(int argc, char **argv)
 {
     vib_opts_t v;
-    int rc = parse(argc, argv, "dyno", dyno_usage, &v);
+    int rc = parse(argc, argv, "dyno", OPT_OUT | OPT_LOOPS | OPT_STROKE | OPT_FREQ | OPT_CYCLES,
+                   dyno_usage, &v);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
     case_t *c = malloc(sizeof *c);
@@ -348,14 +404,14 @@ int cli_dyno(int argc, char **argv)
     FILE *f = NULL, *loops = NULL;
     if (!c)
         return EXIT_RUN;
-    if ((rc = load_case_design(&v, c, &d, label, sizeof label)))
+    if ((rc = load_case_design(&v, "dyno", c, &d, label, sizeof label)))
         goto cleanup;
     if (!(f = open_out(v.out, "dyno")) || (v.loops && !(loops = open_out(v.loops, "dyno")))) {
         rc = EXIT_USAGE;
         goto cleanup;
     }
     if (damper_create(c, &d, &dm, &e)) {
-        fprintf(stderr, "shockopt dyno: %s\n", e.msg);
+        cli_error("dyno", "%s", e.msg);
         rc = EXIT_USAGE;
         goto cleanup;
     }
@@ -385,189 +441,30 @@ int cli_dyno(int argc, char **argv)
     for (int i = 0; i < nv; i++) {
         dyno_point_t p;
         if (dyno_point(c, &d, &v, vel[i], &p, loops, &e)) {
-            fprintf(stderr, "shockopt dyno: %s at %g m/s: %s\n", label, vel[i], e.msg);
+            cli_error("dyno", "%s at %g m/s: %s", label, vel[i], e.msg);
             rc = EXIT_RUN;
             goto cleanup;
         }
         damper_point_t qr, qc;
         if (damper_quasi_static(dm, vel[i], &qr, &e) || damper_quasi_static(dm, -vel[i], &qc, &e)) {
-            fprintf(stderr, "shockopt dyno: %s\n", e.msg);
+            cli_error("dyno", "%s", e.msg);
             rc = EXIT_RUN;
             goto cleanup;
         }
-        fprintf(f, "%.6g,%.8g,%.8g,%.8g,%.8g\n", vel[i], p.force[DIR_REBOUND], qr.force,
-                p.force[DIR_COMPRESSION], qc.force);
+        const double row[] = {vel[i], p.force[DIR_REBOUND], qr.force, p.force[DIR_COMPRESSION],
+                              qc.force};
+        put_row(f, row, 5);
     }
 cleanup:
-    if (f && f != stdout)
-        fclose(f);
-    if (loops && loops != stdout)
-        fclose(loops);
+    if (f) {
+        int wr = cli_close_output(f, v.out, "dyno");
+        rc = rc ? rc : wr;
+    }
+    if (loops) {
+        int wr = cli_close_output(loops, v.loops, "dyno");
+        rc = rc ? rc : wr;
+    }
     damper_free(dm);
     free(c);
-    return rc;
-}
-
-/* ------------------------------------------------------------- compare */
-
-static void compare_usage(FILE *f)
-{
-    fprintf(f, "usage: shockopt compare --measured FILE.csv [--kind force|psd] [-c CASE]\n"
-               "                        [--design ...] [--values ...]\n\n"
-               "Compare the model with a measurement, as the paper's Table 8 and Fig. 14 do:\n"
-               "  force: FILE has velocity_m_per_s, force_N (signed: rebound > 0); the model is\n"
-               "         the quasi-static characteristic at the same velocities;\n"
-               "  psd:   FILE has frequency_Hz, level_dB; the model is the rod-acceleration\n"
-               "         spectrum (A_f averaged over +- band_halfwidth_Hz around each frequency).\n"
-               "Prints the error per point, the percentage fit 100 (1 - |y - m| / |y - mean(y)|)\n"
-               "(normalized RMS, as MATLAB's compare) and the correlation coefficient.\n"
-               "The kind defaults to psd when the first column looks like frequencies > 20.\n");
-}
-
-/* max - min of v[0..n) */
-static double spread(const double *v, int n)
-{
-    double lo = v[0], hi = v[0];
-    for (int i = 1; i < n; i++) {
-        lo = fmin(lo, v[i]);
-        hi = fmax(hi, v[i]);
-    }
-    return hi - lo;
-}
-
-int cli_compare(int argc, char **argv)
-{
-    vib_opts_t v;
-    int rc = parse(argc, argv, "compare", compare_usage, &v);
-    if (rc)
-        return rc < 0 ? EXIT_OK : rc;
-    if (!v.measured) {
-        fprintf(stderr, "shockopt compare: --measured FILE is required\n");
-        return EXIT_USAGE;
-    }
-    enum { MAXP = 8192 };
-    case_t *c = malloc(sizeof *c);
-    double *x = malloc(sizeof(double) * MAXP), *y = malloc(sizeof(double) * MAXP);
-    double *m = calloc(MAXP, sizeof(double));
-    damper_t *dm = NULL;
-    vibration_t *vib = NULL;
-    spectrum_t full = {0};
-    err_t e = {0};
-    design_t d;
-    char label[256];
-    int n = 0;
-    if (!c || !x || !y || !m) {
-        rc = EXIT_RUN;
-        goto cleanup;
-    }
-    if ((rc = load_case_design(&v, c, &d, label, sizeof label)))
-        goto cleanup;
-    double *cols[2] = {x, y};
-    if (csv_read_table(v.measured, 2, cols, MAXP, &n, &e)) {
-        fprintf(stderr, "shockopt compare: %s\n", e.msg);
-        rc = EXIT_USAGE;
-        goto cleanup;
-    }
-    /* the fit divides by the spread of the measurement, the correlation by
-     * both spreads: one row or a constant column has neither */
-    if (n < 2 || spread(y, n) == 0) {
-        fprintf(stderr,
-                "shockopt compare: %s: %s: fit and correlation need at least 2 rows with "
-                "different measured values\n",
-                v.measured, n < 2 ? (n ? "one row" : "no rows") : "every measured value is equal");
-        rc = EXIT_USAGE;
-        goto cleanup;
-    }
-    bool psd = v.kind ? !strcmp(v.kind, "psd") : x[0] > 20.0;
-    if (v.kind && strcmp(v.kind, "psd") && strcmp(v.kind, "force")) {
-        fprintf(stderr, "shockopt compare: --kind must be force or psd\n");
-        rc = EXIT_USAGE;
-        goto cleanup;
-    }
-    if (psd) {
-        if (vibration_create(c, false, &vib, &e)) {
-            fprintf(stderr, "shockopt compare: %s\n", e.msg);
-            rc = EXIT_RUN;
-            goto cleanup;
-        }
-        psd_levels_t lv;
-        if (vibration_levels(vib, c, &d, &lv, &full, NULL, &e)) {
-            fprintf(stderr, "shockopt compare: %s\n", e.msg);
-            rc = EXIT_RUN;
-            goto cleanup;
-        }
-        for (int i = 0; i < n; i++) {
-            double sum = 0;
-            int cnt = 0;
-            for (int k = 0; k < full.nbins; k++)
-                if (fabs(full.freq[k] - x[i]) <= c->spectrum.band_halfwidth + 1e-9) {
-                    sum += full.psd[k];
-                    cnt++;
-                }
-            if (!cnt) {
-                fprintf(stderr, "shockopt compare: %s: %g Hz is outside the spectrum\n", v.measured,
-                        x[i]);
-                rc = EXIT_USAGE;
-                goto cleanup;
-            }
-            m[i] = 10 * log10(fmax(sum / cnt, 1e-300));
-        }
-    } else {
-        if (damper_create(c, &d, &dm, &e)) {
-            fprintf(stderr, "shockopt compare: %s\n", e.msg);
-            rc = EXIT_USAGE;
-            goto cleanup;
-        }
-        for (int i = 0; i < n; i++) {
-            damper_point_t p;
-            if (damper_quasi_static(dm, x[i], &p, &e)) {
-                fprintf(stderr, "shockopt compare: %s\n", e.msg);
-                rc = EXIT_RUN;
-                goto cleanup;
-            }
-            m[i] = p.force;
-        }
-    }
-    if (spread(m, n) == 0) {
-        fprintf(stderr,
-                "shockopt compare: %s: the model gives %g at every point: no correlation to "
-                "report (measure at different %s)\n",
-                v.measured, m[0], psd ? "frequencies" : "velocities");
-        rc = EXIT_USAGE;
-        goto cleanup;
-    }
-    double my = 0, mm = 0;
-    for (int i = 0; i < n; i++) {
-        my += y[i];
-        mm += m[i];
-    }
-    my /= n;
-    mm /= n;
-    double se = 0, sv = 0, sxy = 0, sxx = 0, syy = 0;
-    printf("%s,measured,model,error,error_pct\n", psd ? "frequency_Hz" : "velocity_m_per_s");
-    for (int i = 0; i < n; i++) {
-        double err = m[i] - y[i];
-        se += err * err;
-        sv += (y[i] - my) * (y[i] - my);
-        sxy += (y[i] - my) * (m[i] - mm);
-        sxx += (m[i] - mm) * (m[i] - mm);
-        syy += (y[i] - my) * (y[i] - my);
-        printf("%.8g,%.8g,%.8g,%.6g,%.6g\n", x[i], y[i], m[i], err,
-               y[i] != 0 ? 100 * err / fabs(y[i]) : NAN);
-    }
-    double fit = sv > 0 ? 100.0 * (1.0 - sqrt(se / sv)) : (se == 0 ? 100.0 : -INFINITY);
-    double corr = sxx > 0 && syy > 0 ? sxy / sqrt(sxx * syy) : NAN;
-    printf("# design %s vs %s (%s, %d points): fit %.4f %%, correlation %.6f, rms error %.6g "
-           "%s\n",
-           label, v.measured, psd ? "spectrum" : "force-velocity", n, fit, corr, sqrt(se / n),
-           psd ? "dB" : "N");
-cleanup:
-    spectrum_free(&full);
-    vibration_free(vib);
-    damper_free(dm);
-    free(c);
-    free(x);
-    free(y);
-    free(m);
     return rc;
 }

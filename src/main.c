@@ -1,5 +1,6 @@
 /* shockopt — design a monotube shock absorber by simulation and
  * multi-objective optimization.  This file only dispatches subcommands. */
+#include <errno.h>
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -42,6 +43,44 @@ static void usage(FILE *f)
                "share/cases/paper.cfg). Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n");
 }
 
+static const command_t *find_command(const char *name)
+{
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(name, commands[i].name))
+            return &commands[i];
+    return NULL;
+}
+
+static int is_version(const char *a)
+{
+    return !strcmp(a, "--version") || !strcmp(a, "-V");
+}
+
+/* The TUI needs a terminal on stdin and stdout: without one it could never
+ * read a key. */
+static int run_tui(int argc, char **argv)
+{
+    if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+        fprintf(stderr, "shockopt tui: standard input and output must be a terminal (the "
+                        "terminal UI); for scripts use a command, e.g. shockopt eval\n"
+                        "Try 'shockopt --help'\n");
+        return EXIT_USAGE;
+    }
+    return tui_main(argc, argv);
+}
+
+/* Every output is checked: a write error on stdout (a full disk, /dev/full)
+ * fails the command, naming it. */
+static int finish(const char *sub, int rc)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "shockopt%s%s: standard output: write error: %s\n", sub ? " " : "",
+                sub ? sub : "", strerror(errno ? errno : EIO));
+        return rc == EXIT_OK ? EXIT_RUN : rc;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     /* GSL's default error handler aborts the process; every GSL call here checks
@@ -53,25 +92,63 @@ int main(int argc, char **argv)
         if (isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))
             return tui_main(0, argv);
         usage(stdout);
-        return EXIT_OK;
+        return finish(NULL, EXIT_OK);
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
+        (!strcmp(argv[1], "help") && argc == 2)) {
+        usage(stdout);
+        return finish(NULL, EXIT_OK);
+    }
+    if (is_version(argv[1])) {
+        printf("shockopt %s\n", SHOCKOPT_VERSION);
+        return finish(NULL, EXIT_OK);
+    }
+    if (!strcmp(argv[1], "help")) { /* shockopt help SUB = shockopt SUB --help */
+        const command_t *c = find_command(argv[2]);
+        if (!c) {
+            fprintf(stderr, "shockopt: unknown command '%s'\nTry 'shockopt --help'\n", argv[2]);
+            return EXIT_USAGE;
+        }
+        if (!c->run) {
+            printf("usage: shockopt tui [-c CASE] [--ascii] [--mono] [--no-mouse]\n\n%s\n",
+                   c->summary);
+            return finish(NULL, EXIT_OK);
+        }
+        char name[64], help[] = "--help";
+        snprintf(name, sizeof name, "shockopt %s", c->name);
+        char *sub_argv[] = {name, help, NULL};
+        return finish(c->name, c->run(2, sub_argv));
+    }
+    if (argv[1][0] == '-') {
+        /* shockopt --ascii, shockopt -c CASE: the TUI; an option before a
+         * command (shockopt -c x.cfg eval) is refused, not run as the TUI */
+        for (int i = 2; i < argc; i++)
+            if (find_command(argv[i]) && strcmp(argv[i - 1], "-c") &&
+                strcmp(argv[i - 1], "--case")) {
+                fprintf(stderr,
+                        "shockopt: options go after the command: shockopt %s %s ...\n"
+                        "Try 'shockopt %s --help'\n",
+                        argv[i], argv[1], argv[i]);
+                return EXIT_USAGE;
+            }
+        return run_tui(argc, argv);
     }
     if (!strcmp(argv[1], "tui"))
-        return tui_main(argc - 1, argv + 1);
-    if (argv[1][0] == '-' && strcmp(argv[1], "--help") && strcmp(argv[1], "-h") &&
-        strcmp(argv[1], "--version"))
-        return tui_main(argc, argv); /* shockopt --ascii, shockopt -c CASE, ... */
-    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-        usage(stdout);
-        return EXIT_OK;
+        return run_tui(argc - 1, argv + 1);
+    const command_t *c = find_command(argv[1]);
+    if (!c) {
+        fprintf(stderr, "shockopt: unknown command '%s'\nTry 'shockopt --help'\n", argv[1]);
+        return EXIT_USAGE;
     }
-    if (!strcmp(argv[1], "--version")) {
-        printf("shockopt %s\n", SHOCKOPT_VERSION);
-        return EXIT_OK;
-    }
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (commands[i].run && !strcmp(argv[1], commands[i].name))
-            return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "shockopt: unknown command '%s'\n", argv[1]);
-    usage(stderr);
-    return EXIT_USAGE;
+    /* SUB --version / -V, for every command */
+    for (int i = 2; i < argc && strcmp(argv[i], "--"); i++)
+        if (is_version(argv[i])) {
+            printf("shockopt %s\n", SHOCKOPT_VERSION);
+            return finish(c->name, EXIT_OK);
+        }
+    /* getopt's own messages then read "shockopt SUB: ..." */
+    char name[64];
+    snprintf(name, sizeof name, "shockopt %s", c->name);
+    argv[1] = name;
+    return finish(c->name, c->run(argc - 1, argv + 1));
 }

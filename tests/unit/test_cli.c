@@ -410,7 +410,9 @@ static void compare_fit_and_correlation(void **state)
                   "compare -c short.cfg --design 19 --measured own.csv",
                   bin);
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "fit 100.0000 %, correlation 1.000000, rms error 0 dB"));
+    /* the summary goes to stderr: stdout stays one CSV */
+    assert_non_null(strstr(r.err, "fit 100.0000 %, correlation 1.000000, rms error 0 dB"));
+    assert_null(strstr(r.out, "#"));
     done(&r);
     /* shifted by +1 dB: every error is -1 dB, correlation still 1 */
     r = run("--version >/dev/null && awk -F, 'NR==1 {print; next} {printf \"%%s,%%.17g\\n\", "
@@ -418,7 +420,7 @@ static void compare_fit_and_correlation(void **state)
             "shifted.csv",
             bin);
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "correlation 1.000000, rms error 1 dB"));
+    assert_non_null(strstr(r.err, "correlation 1.000000, rms error 1 dB"));
     assert_non_null(strstr(r.out, "\n70,"));
     assert_non_null(strstr(r.out, ",-1,"));
     done(&r);
@@ -429,8 +431,8 @@ static void compare_fit_and_correlation(void **state)
             "--kind force --design 19 --measured fv10.csv",
             bin, bin);
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "fit 100.0000 %, correlation 1.000000"));
-    assert_non_null(strstr(r.out, ",-9.09091\n")); /* model 1/1.1 of measured: -9.09 % */
+    assert_non_null(strstr(r.err, "fit 100.0000 %, correlation 1.000000"));
+    assert_non_null(strstr(r.out, ",-9.0909090")); /* model 1/1.1 of measured: -9.09 % */
     done(&r);
     r = run("compare --measured nothing.csv");
     assert_int_equal(r.status, 2);
@@ -618,6 +620,319 @@ static void robust_and_sensitivity(void **state)
     done(&s);
 }
 
+/* issue 13: no terminal, an option before the command: a message, exit 2 */
+static void tui_needs_terminal(void **state)
+{
+    (void)state;
+    const char *runs[] = {"tui", "--ascii", "-c x.cfg eval", "tui -c x.cfg"};
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        run_t r = run("%s", runs[i]); /* stdin is /dev/null: the old code spun forever */
+        if (r.status != 2 || !strstr(r.err, "shockopt") || r.out[0])
+            fail_msg("%s: exit %d: %s", runs[i], r.status, r.err);
+        done(&r);
+    }
+    run_t r = run("-c x.cfg eval");
+    assert_non_null(strstr(r.err, "options go after the command: shockopt eval"));
+    done(&r);
+    r = run("tui");
+    assert_non_null(strstr(r.err, "must be a terminal"));
+    done(&r);
+}
+
+/* a failed write fails the command and names the file */
+static void write_errors_exit_1(void **state)
+{
+    (void)state;
+    const char *runs[][2] = {{"curves >/dev/full", "standard output"},
+                             {"eval --no-psd >/dev/full", "standard output"},
+                             {"eval --no-psd -o /dev/full", "/dev/full"},
+                             {"case default >/dev/full", "standard output"},
+                             {"curves -o /dev/full", "/dev/full"},
+                             {"dyno --cycles 2 --out /dev/full", "/dev/full"},
+                             {"--help >/dev/full", "standard output"}};
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        run_t r = run("%s", runs[i][0]);
+        if (r.status != 1 || !strstr(r.err, runs[i][1]) || !strstr(r.err, "write error"))
+            fail_msg("%s: exit %d: %s", runs[i][0], r.status, r.err);
+        done(&r);
+    }
+    /* rank: a front to rank first */
+    run_t r = run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+                  "compression_thickness_mm = [0.20];/' -e 's/compression_discs = \\[.*\\];/"
+                  "compression_discs = [7];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+                  "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+                  "\\[.*\\];/top_mount_displacement_factor = [0.8];/' -e "
+                  "'s/levels = \\[[0-9, ]*\\];/levels = [1, 1, 3, 4, 1, 1];/' > wsmall.cfg && "
+                  "%s enumerate -c wsmall.cfg --no-psd --out wen 2>/dev/null && %s rank "
+                  "wen/pareto.csv -c wsmall.cfg > /dev/full",
+                  bin, bin);
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "shockopt rank: standard output: write error"));
+    done(&r);
+}
+
+/* options a command does not use are refused, not ignored */
+static void options_have_effect_or_refused(void **state)
+{
+    (void)state;
+    const char *runs[][2] = {{"simulate --stroke-mm 10", "--stroke-mm is not an option"},
+                             {"psd --loops l.csv", "--loops is not an option"},
+                             {"psd --measured m.csv", "unrecognized option '--measured'"},
+                             {"eval --bogus", "unrecognized option '--bogus'"},
+                             {"curves --points 2", "--points '2' must be in"}};
+    for (size_t i = 0; i < sizeof runs / sizeof runs[0]; i++) {
+        run_t r = run("%s", runs[i][0]);
+        char sub[64];
+        snprintf(sub, sizeof sub, "shockopt %.*s: ", (int)strcspn(runs[i][0], " "), runs[i][0]);
+        if (r.status != 2 || !strstr(r.err, runs[i][1]) || !strstr(r.err, sub) ||
+            !strstr(r.err, "Try 'shockopt ") || strstr(r.err, "usage:"))
+            fail_msg("%s: exit %d: %s", runs[i][0], r.status, r.err);
+        done(&r);
+    }
+    /* compare --out writes the CSV there */
+    run_t r = run("curves --points 11 --vmax 1.5 > cmp.csv && %s compare --measured cmp.csv "
+                  "--out cmpout.csv && head -1 cmpout.csv && wc -l < cmpout.csv",
+                  bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "velocity_m_per_s,measured,model,error,error_pct\n12\n"));
+    assert_non_null(strstr(r.err, "fit 100.0000 %"));
+    done(&r);
+}
+
+/* help SUB, -V/--version everywhere, -o/--out, -c - */
+static void help_version_out_stdin(void **state)
+{
+    (void)state;
+    run_t a = run("help eval"), b = run("eval --help");
+    assert_int_equal(a.status, 0);
+    assert_string_equal(a.out, b.out);
+    assert_non_null(strstr(a.out, "usage: shockopt eval"));
+    done(&a);
+    done(&b);
+    const char *v[] = {"-V", "--version", "eval --version", "curves -V", "optimize --version"};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        run_t r = run("%s", v[i]);
+        if (r.status != 0 || strncmp(r.out, "shockopt ", 9))
+            fail_msg("%s: exit %d: %s", v[i], r.status, r.out);
+        done(&r);
+    }
+    run_t r = run("case default | sed 's/record_s = 2.0;/record_s = 1.5;/' | %s eval --no-psd "
+                  "--csv -c - -o stdin.csv && %s eval --no-psd --csv --out file.csv && cmp "
+                  "stdin.csv file.csv && %s fit --direction rebound --out fitted2.cfg && test -s "
+                  "fitted2.cfg",
+                  bin, bin, bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    done(&r);
+    r = run("case default | sed 's/poisson_ratio = 0.3;/poisson_ratio = 0.9;/' | %s eval -c -",
+            bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "<stdin>:"));
+    assert_non_null(strstr(r.err, "disc.poisson_ratio"));
+    done(&r);
+}
+
+/* names the case's designs; the printed form "3 7 3 4 1 8" is accepted */
+static void design_names_and_blanks(void **state)
+{
+    (void)state;
+    run_t r = run("eval --no-psd --design nineteen");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "shockopt eval: --design 'nineteen'"));
+    assert_non_null(strstr(r.err, "its designs: 19, 3, 14"));
+    done(&r);
+    run_t a = run("eval --no-psd --csv --design '3 7 3 4 1 8'"),
+          b = run("eval --no-psd --csv --design '[3 7 3 4 1 8]'"),
+          c = run("eval --no-psd --csv --design 19");
+    assert_int_equal(a.status, 0);
+    assert_string_equal(a.out, c.out);
+    assert_string_equal(b.out, c.out);
+    done(&a);
+    done(&b);
+    done(&c);
+}
+
+/* shortest round-trip numbers: no 30.000000000000004, -0.04999999999999982, -0 */
+static void numbers_shortest(void **state)
+{
+    (void)state;
+    run_t r = run("curves --points 201");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\n-0.05,"));
+    assert_non_null(strstr(r.out, "\n0,0,0,0,0,0,0,30,30\n"));
+    assert_null(strstr(r.out, "e-13"));
+    assert_null(strstr(r.out, ",-0,"));
+    /* the grid velocities (step 0.025) print as typed: at most "-0.175" */
+    int rows = 0;
+    for (const char *line = strchr(r.out, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+        size_t len = strcspn(line + 1, ",");
+        if (len > 6)
+            fail_msg("velocity '%.*s'", (int)len, line + 1);
+        rows++;
+    }
+    assert_int_equal(rows, 201);
+    done(&r);
+}
+
+/* measured files by header name, --columns, decimal comma, signed fit */
+static void measured_by_header(void **state)
+{
+    (void)state;
+    /* force first, velocity second: read by name, a perfect fit */
+    run_t r = run("curves --points 11 --vmax 1.5 | awk -F, -v OFS=, '{print $2, $1}' > "
+                  "swapped.csv && %s compare --measured swapped.csv",
+                  bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "force-velocity, 11 points): fit 100.0000 %"));
+    done(&r);
+    /* other names, mapped */
+    write_text("named.csv", "speed,load\n0.13,199.5\n0.52,449.8\n1.05,788.3\n");
+    r = run("compare --measured named.csv");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "named.csv"));
+    assert_non_null(strstr(r.err, "--columns"));
+    done(&r);
+    write_text("named2.csv", "spd,load\n0.13,199.5\n0.52,449.8\n1.05,788.3\n");
+    r = run("compare --kind force --measured named2.csv --columns v=spd,F=load");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "3 points): fit 99.9"));
+    done(&r);
+    /* a dyno loops file: velocity and force by name, not frequency as force */
+    r = run("dyno --cycles 2 --loops loops2.csv >/dev/null && %s compare --measured loops2.csv",
+            bin);
+    assert_int_equal(r.status, 0);
+    double fit = -1e9;
+    const char *p = strstr(r.err, "fit ");
+    assert_non_null(p);
+    sscanf(p, "fit %lf", &fit);
+    assert_true(fit > 90);
+    done(&r);
+    /* decimal comma with semicolons */
+    write_text("comma.csv", "velocity_m_per_s;force_N\n0,13;199,49463505752266\n"
+                            "0,52;449,8\n1,05;788,3\n");
+    r = run("compare --measured comma.csv --decimal-comma");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\n0.13,199.49463505752266,"));
+    done(&r);
+    /* fit --direction rebound on a signed file: only the rebound rows */
+    r = run("curves --design 19 --points 21 --vmax 1.6 > signed.csv && %s fit --direction "
+            "rebound --target signed.csv",
+            bin);
+    assert_int_equal(r.status, 0);
+    p = strstr(r.out, "rms ");
+    assert_non_null(p);
+    double rms = -1;
+    sscanf(p, "rms %lf", &rms);
+    assert_true(rms >= 0 && rms < 0.01);
+    assert_int_equal(count_lines_with(r.out, "\n     "), 10 + 4 /* params */ - 4);
+    done(&r);
+}
+
+/* --set: what-ifs without an edited copy, checked like the file */
+static void set_overrides(void **state)
+{
+    (void)state;
+    run_t r = run("case default | sed 's/gas_pressure_bar = 30.0;/gas_pressure_bar = 25.0;/' > "
+                  "gas25.cfg && %s eval --no-psd --csv -c gas25.cfg",
+                  bin);
+    assert_int_equal(r.status, 0);
+    run_t s = run("eval --no-psd --csv --set damper.gas_pressure_bar=25");
+    assert_int_equal(s.status, 0);
+    assert_string_equal(r.out, s.out);
+    run_t d = run("eval --no-psd --csv");
+    assert_string_not_equal(d.out, s.out);
+    done(&r);
+    done(&s);
+    done(&d);
+    r = run("eval --no-psd --set damper.gas_presure_bar=25");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "unknown key (did you mean 'damper.gas_pressure_bar'?)"));
+    done(&r);
+    /* the range message of the file */
+    r = run("case default | sed 's/gas_pressure_bar = 30.0;/gas_pressure_bar = 0.5;/' > "
+            "gas05.cfg; %s eval -c gas05.cfg; %s curves --set damper.gas_pressure_bar=0.5",
+            bin, bin);
+    assert_int_equal(r.status, 2);
+    assert_int_equal(count_lines_with(r.err, "damper.gas_pressure_bar: value 0.5 is out of range "
+                                             "(allowed [1.5, 500] bar)"),
+                     2);
+    done(&r);
+    r = run("curves --set nonsense");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "GROUP.KEY=VALUE"));
+    done(&r);
+}
+
+/* eval --design A --design B: side by side; CSV with a design column */
+static void eval_side_by_side(void **state)
+{
+    (void)state;
+    run_t r = run("eval --no-psd --design 19 --design 3");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "2 designs side by side"));
+    assert_non_null(strstr(r.out, "delta"));
+    /* same eps_S as the single reports, delta = 3 - 19 */
+    run_t a = run("eval --no-psd --csv --design 19"), b = run("eval --no-psd --csv --design 3");
+    double s19 = 0, s3 = 0, t19 = 0, t3 = 0, dt = 0;
+    const char *p = strstr(a.out, "\nobjective,,,eps_s,");
+    assert_non_null(p);
+    sscanf(p, "\nobjective,,,eps_s,%lf", &s19);
+    p = strstr(b.out, "\nobjective,,,eps_s,");
+    assert_non_null(p);
+    sscanf(p, "\nobjective,,,eps_s,%lf", &s3);
+    p = strstr(r.out, "\neps_s ");
+    assert_non_null(p);
+    assert_int_equal(sscanf(p, "\neps_s - %lf %lf %lf", &t19, &t3, &dt), 3);
+    assert_close(t19, s19, 1e-5, 0);
+    assert_close(t3, s3, 1e-5, 0);
+    assert_close(dt, s3 - s19, 1e-5, 0);
+    done(&r);
+    r = run("eval --no-psd --csv --design 19 --design 3");
+    assert_int_equal(r.status, 0);
+    assert_true(strncmp(r.out, "design,section,direction,", 25) == 0);
+    /* every row of each single CSV, with the design in front */
+    int rows = count_lines_with(a.out, "\n");
+    assert_int_equal(count_lines_with(r.out, "\n"), 2 * rows - 1);
+    assert_non_null(strstr(r.out, "\n19,objective,,,eps_s,"));
+    assert_non_null(strstr(r.out, "\n3,objective,,,eps_s,"));
+    done(&a);
+    done(&b);
+    done(&r);
+}
+
+/* eval --json parses back, with eps_psd and its standard error */
+static void eval_json_round_trip(void **state)
+{
+    (void)state;
+    write_short_case();
+    run_t r = run("eval -c short.cfg --json --design 19 --design 14 > e.json && python3 -c '"
+                  "import json; d = json.load(open(\"e.json\")); a, b = d[\"designs\"]; "
+                  "print(a[\"design\"], b[\"design\"], a[\"eps_df\"], a[\"eps_psd\"] > 0, "
+                  "a[\"eps_psd_se\"] > 0, len(a[\"bands\"]), a[\"feasible\"])' && %s eval -c "
+                  "short.cfg --csv --design 19",
+                  bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    assert_non_null(strstr(r.out, "19 14 0.0013812377886420757 True True 12 True\n"));
+    assert_non_null(strstr(r.out, "\nobjective,,,eps_psd_se,0."));
+    done(&r);
+    r = run("eval -c short.cfg --design 19");
+    assert_non_null(strstr(r.out, "eps_psd_se = 0."));
+    done(&r);
+    r = run("psd -c short.cfg --design 19 >/dev/null");
+    assert_non_null(strstr(r.err, "eps_psd_se = 0."));
+    done(&r);
+    /* --no-psd: the same columns, blank values; JSON null */
+    r = run("eval --no-psd --json | python3 -c 'import json, sys; d = json.load(sys.stdin); "
+            "print(d[\"designs\"][0][\"eps_psd\"], d[\"designs\"][0][\"eps_psd_se\"])'");
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "None None\n");
+    done(&r);
+    r = run("eval --no-psd --csv");
+    assert_non_null(strstr(r.out, "\nobjective,,,eps_psd,,-,"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -639,6 +954,16 @@ int main(void)
         cmocka_unit_test(output_dir_checked_first),
         cmocka_unit_test(enumerate_and_rank),
         cmocka_unit_test(robust_and_sensitivity),
+        cmocka_unit_test(tui_needs_terminal),
+        cmocka_unit_test(write_errors_exit_1),
+        cmocka_unit_test(options_have_effect_or_refused),
+        cmocka_unit_test(help_version_out_stdin),
+        cmocka_unit_test(design_names_and_blanks),
+        cmocka_unit_test(numbers_shortest),
+        cmocka_unit_test(measured_by_header),
+        cmocka_unit_test(set_overrides),
+        cmocka_unit_test(eval_side_by_side),
+        cmocka_unit_test(eval_json_round_trip),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

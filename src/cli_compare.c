@@ -1,0 +1,330 @@
+/* shockopt compare: the model against a measured force-velocity table or
+ * spectrum, columns found by header name. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "csv.h"
+#include "damper.h"
+#include "vibration.h"
+
+static void compare_usage(FILE *f)
+{
+    fprintf(f, "usage: shockopt compare --measured FILE.csv [--kind force|psd] [-c CASE]\n"
+               "                        [--design ...] [--values ...] [--set K=V]...\n"
+               "                        [--columns ROLE=NAME,...] [--decimal-comma]\n"
+               "                        [-o FILE] [--summary FILE]\n\n"
+               "Compare the model with a measurement, as the paper's Table 8 and Fig. 14 do:\n"
+               "  force: FILE has a velocity and a force column (signed: rebound > 0); the model\n"
+               "         is the quasi-static characteristic at the same velocities;\n"
+               "  psd:   FILE has a frequency and a level (dB) column; the model is the rod-\n"
+               "         acceleration spectrum (A_f averaged over +- band_halfwidth_Hz).\n"
+               "Columns are found by header name: velocity_m_per_s (or velocity, v, speed,\n"
+               "v_m_per_s), force_N (force, F, F_N, load_N), frequency_Hz (frequency, freq, f,\n"
+               "Hz), level_dB (level, dB, psd_dB); --columns v=NAME,F=NAME (f=, dB= for a\n"
+               "spectrum) maps others.  The kind follows the columns unless --kind is given;\n"
+               "a file without a header needs --kind and has the columns in that order.\n"
+               "--decimal-comma reads ';'-separated files with ',' as the decimal point.\n"
+               "Writes the error per point as CSV (stdout or -o FILE) and the summary -- the\n"
+               "percentage fit 100 (1 - |y - m| / |y - mean(y)|) (normalized RMS, as MATLAB's\n"
+               "compare), the correlation coefficient and the rms error -- to stderr (or\n"
+               "--summary FILE).\n");
+}
+
+typedef struct {
+    const char *case_path, *levels, *values, *out, *measured, *columns, *summary, *kind;
+    cli_sets_t sets;
+    int decimal_comma;
+} compare_args_t;
+
+static int compare_parse(int argc, char **argv, compare_args_t *a)
+{
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
+        {"values", required_argument, NULL, 'v'},  {"set", required_argument, NULL, 's'},
+        {"out", required_argument, NULL, 'o'},     {"measured", required_argument, NULL, 'm'},
+        {"kind", required_argument, NULL, 'k'},    {"columns", required_argument, NULL, 'C'},
+        {"summary", required_argument, NULL, 'u'}, {"decimal-comma", no_argument, NULL, ','},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    int ch;
+    memset(a, 0, sizeof *a);
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "c:d:v:s:o:m:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'c':
+            a->case_path = optarg;
+            break;
+        case 'd':
+            a->levels = optarg;
+            break;
+        case 'v':
+            a->values = optarg;
+            break;
+        case 's':
+            if (cli_sets_add(&a->sets, optarg, "compare"))
+                return EXIT_USAGE;
+            break;
+        case 'o':
+            a->out = optarg;
+            break;
+        case 'm':
+            a->measured = optarg;
+            break;
+        case 'k':
+            if (strcmp(optarg, "psd") && strcmp(optarg, "force"))
+                return cli_usage_error("compare", "--kind must be force or psd");
+            a->kind = optarg;
+            break;
+        case 'C':
+            a->columns = optarg;
+            break;
+        case 'u':
+            a->summary = optarg;
+            break;
+        case ',':
+            a->decimal_comma = 1;
+            break;
+        case 'h':
+            compare_usage(stdout);
+            return -1;
+        default:
+            return cli_usage_error("compare", NULL);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error("compare", "unexpected argument '%s'", argv[optind]);
+    if (!a->measured)
+        return cli_usage_error("compare", "--measured FILE is required");
+    return EXIT_OK;
+}
+
+static const char *const v_names[] = {"velocity_m_per_s", "velocity", "v", "speed",
+                                      "v_m_per_s",        NULL};
+static const char *const f_names[] = {"force_N", "force", "F", "F_N", "load_N", NULL};
+static const char *const hz_names[] = {"frequency_Hz", "frequency", "freq", "f", "Hz", NULL};
+static const char *const db_names[] = {"level_dB", "level", "dB", "psd_dB", NULL};
+
+/* The measured points: x (velocity or frequency), y (force or level). */
+typedef struct {
+    int n, psd;
+    double *x, *y;
+} measured_t;
+
+static int read_measured(const compare_args_t *a, measured_t *m, err_t *e)
+{
+    csv_table_t *t = NULL;
+    int rc = cli_table_read(a->measured, a->decimal_comma, &t, e);
+    if (rc)
+        return rc;
+    int header = csv_table_has_header(t);
+    if (a->kind) {
+        m->psd = !strcmp(a->kind, "psd");
+    } else if (!header) {
+        csv_table_free(t);
+        return err_set(e, SO_ERR_INPUT,
+                       "%s: no header line: name the columns (velocity_m_per_s,force_N or "
+                       "frequency_Hz,level_dB) or give --kind force|psd for the columns in "
+                       "that order",
+                       a->measured);
+    } else {
+        /* by the columns: a level column (or a mapped one) means a spectrum */
+        err_t ignore = {0};
+        m->psd = cli_table_column(t, a->columns, "dB", db_names, -1, &ignore) >= 0 &&
+                 cli_table_column(t, a->columns, "f", hz_names, -1, &ignore) >= 0;
+    }
+    int jx = cli_table_column(t, a->columns, m->psd ? "f" : "v", m->psd ? hz_names : v_names, 0, e);
+    int jy = jx < 0 ? -1
+                    : cli_table_column(t, a->columns, m->psd ? "dB" : "F",
+                                       m->psd ? db_names : f_names, 1, e);
+    m->n = csv_table_rows(t);
+    if (jx < 0 || jy < 0) {
+        rc = SO_ERR_INPUT;
+    } else if (!(m->x = malloc(sizeof(double) * (size_t)(m->n + 1))) ||
+               !(m->y = malloc(sizeof(double) * (size_t)(m->n + 1)))) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory for %d rows", m->n);
+    }
+    for (int i = 0; !rc && i < m->n; i++)
+        if (csv_table_number(t, i, jx, 0, &m->x[i], e) ||
+            csv_table_number(t, i, jy, 0, &m->y[i], e))
+            rc = SO_ERR_INPUT;
+    csv_table_free(t);
+    return rc;
+}
+
+/* max - min of v[0..n) */
+static double spread(const double *v, int n)
+{
+    double lo = v[0], hi = v[0];
+    for (int i = 1; i < n; i++) {
+        lo = fmin(lo, v[i]);
+        hi = fmax(hi, v[i]);
+    }
+    return hi - lo;
+}
+
+/* The model at the measured points. */
+static int model_values(const case_t *c, const design_t *d, const compare_args_t *a,
+                        const measured_t *ms, double *m, err_t *e)
+{
+    int rc = SO_OK;
+    if (ms->psd) {
+        vibration_t *vib = NULL;
+        spectrum_t full = {0};
+        psd_levels_t lv;
+        rc = vibration_create(c, false, &vib, e);
+        if (!rc)
+            rc = vibration_levels(vib, c, d, &lv, &full, NULL, e);
+        for (int i = 0; !rc && i < ms->n; i++) {
+            double sum = 0;
+            int cnt = 0;
+            for (int k = 0; k < full.nbins; k++)
+                if (fabs(full.freq[k] - ms->x[i]) <= c->spectrum.band_halfwidth + 1e-9) {
+                    sum += full.psd[k];
+                    cnt++;
+                }
+            if (!cnt)
+                rc = err_set(e, SO_ERR_INPUT, "%s: %g Hz is outside the spectrum", a->measured,
+                             ms->x[i]);
+            else
+                m[i] = 10 * log10(fmax(sum / cnt, 1e-300));
+        }
+        spectrum_free(&full);
+        vibration_free(vib);
+        return rc;
+    }
+    damper_t *dm = NULL;
+    if ((rc = damper_create(c, d, &dm, e)))
+        return SO_ERR_INPUT;
+    for (int i = 0; !rc && i < ms->n; i++) {
+        damper_point_t p;
+        rc = damper_quasi_static(dm, ms->x[i], &p, e);
+        m[i] = p.force;
+    }
+    damper_free(dm);
+    return rc;
+}
+
+static void write_points(FILE *f, const measured_t *ms, const double *m)
+{
+    fprintf(f, "%s,measured,model,error,error_pct\n",
+            ms->psd ? "frequency_Hz" : "velocity_m_per_s");
+    for (int i = 0; i < ms->n; i++) {
+        double err = m[i] - ms->y[i];
+        const double row[] = {ms->x[i], ms->y[i], m[i], err,
+                              ms->y[i] != 0 ? 100 * err / fabs(ms->y[i]) : NAN};
+        for (int k = 0; k < 5; k++) {
+            if (k)
+                fputc(',', f);
+            if (!isnan(row[k]))
+                cli_put_num(f, row[k]);
+        }
+        fputc('\n', f);
+    }
+}
+
+static void write_summary(FILE *f, const char *label, const compare_args_t *a, const measured_t *ms,
+                          const double *m)
+{
+    int n = ms->n;
+    double my = 0, mm = 0;
+    for (int i = 0; i < n; i++) {
+        my += ms->y[i];
+        mm += m[i];
+    }
+    my /= n;
+    mm /= n;
+    double se = 0, sxy = 0, sxx = 0, syy = 0;
+    for (int i = 0; i < n; i++) {
+        double err = m[i] - ms->y[i];
+        se += err * err;
+        sxy += (ms->y[i] - my) * (m[i] - mm);
+        sxx += (m[i] - mm) * (m[i] - mm);
+        syy += (ms->y[i] - my) * (ms->y[i] - my);
+    }
+    double fit = syy > 0 ? 100.0 * (1.0 - sqrt(se / syy)) : (se == 0 ? 100.0 : -INFINITY);
+    double corr = sxx > 0 && syy > 0 ? sxy / sqrt(sxx * syy) : NAN;
+    char rms[CLI_NUM_LEN];
+    fprintf(f, "design %s vs %s (%s, %d points): fit %.4f %%, correlation %.6f, rms error %s %s\n",
+            label, a->measured, ms->psd ? "spectrum" : "force-velocity", n, fit, corr,
+            cli_num(rms, sqrt(se / n)), ms->psd ? "dB" : "N");
+}
+
+int cli_compare(int argc, char **argv)
+{
+    compare_args_t a;
+    int rc = compare_parse(argc, argv, &a);
+    if (rc)
+        return rc < 0 ? EXIT_OK : rc;
+    case_t *c = malloc(sizeof *c);
+    measured_t ms = {0};
+    double *m = NULL;
+    FILE *f = NULL, *sf = NULL;
+    err_t e = {0};
+    design_t d;
+    char label[256];
+    int level[CASE_NVARS];
+    bool have;
+    if (!c)
+        return EXIT_RUN;
+    if ((rc = cli_load_case_set("compare", a.case_path, &a.sets, c)) ||
+        (rc = cli_pick_design_ex("compare", c, a.levels, a.values, &d, level, &have, label,
+                                 sizeof label)))
+        goto cleanup;
+    if (read_measured(&a, &ms, &e)) {
+        cli_error("compare", "%s", e.msg);
+        rc = e.code == SO_ERR_RUN ? EXIT_RUN : EXIT_USAGE;
+        goto cleanup;
+    }
+    /* the fit divides by the spread of the measurement, the correlation by
+     * both spreads: one row or a constant column has neither */
+    if (ms.n < 2 || spread(ms.y, ms.n) == 0) {
+        cli_error("compare",
+                  "%s: %s: fit and correlation need at least 2 rows with different measured "
+                  "values",
+                  a.measured,
+                  ms.n < 2 ? (ms.n ? "one row" : "no rows") : "every measured value is equal");
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    if (!(m = calloc((size_t)ms.n, sizeof *m))) {
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if (model_values(c, &d, &a, &ms, m, &e)) {
+        cli_error("compare", "%s", e.msg);
+        rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
+        goto cleanup;
+    }
+    if (spread(m, ms.n) == 0) {
+        cli_error("compare",
+                  "%s: the model gives %g at every point: no correlation to report (measure at "
+                  "different %s)",
+                  a.measured, m[0], ms.psd ? "frequencies" : "velocities");
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    if (!(f = cli_open_output(a.out, "compare")) ||
+        (a.summary && !(sf = cli_open_output(a.summary, "compare")))) {
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    write_points(f, &ms, m);
+    write_summary(sf ? sf : stderr, label, &a, &ms, m);
+cleanup:
+    if (f) {
+        int wr = cli_close_output(f, a.out, "compare");
+        rc = rc ? rc : wr;
+    }
+    if (sf) {
+        int wr = cli_close_output(sf, a.summary, "compare");
+        rc = rc ? rc : wr;
+    }
+    free(c);
+    free(ms.x);
+    free(ms.y);
+    free(m);
+    return rc;
+}

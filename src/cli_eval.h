@@ -1,0 +1,41 @@
+/* cli_eval — the reports of shockopt eval (internal to src/): text, side by
+ * side, CSV and JSON. */
+#ifndef SHOCKOPT_CLI_EVAL_H
+#define SHOCKOPT_CLI_EVAL_H
+
+#include <stdio.h>
+
+#include "case.h"
+#include "evaluate.h"
+#include "simulate.h"
+
+/* The vibration part of an evaluation (eq. 13). */
+typedef struct {
+    bool wanted, ok;
+    double eps, eps_se; /* eq. 13 and its standard error from the record */
+    sim_stats_t stats;
+    char error[1024];
+} psd_part_t;
+
+/* One design of an eval run. */
+typedef struct {
+    char label[256];
+    int level[CASE_NVARS];
+    bool have_levels;
+    bool qs_ok; /* the quasi-static part succeeded */
+    eval_qs_t r;
+    psd_part_t psd;
+} eval_one_t;
+
+void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eval_one_t *one);
+/* The designs side by side: one row per quantity, delta = design - the first. */
+void eval_report_side_by_side(FILE *f, const case_t *c, const char *case_name,
+                              const eval_one_t *all, int n);
+/* The CSV header line; with_design: a leading design column. */
+void eval_report_csv_header(FILE *f, int with_design);
+/* Tidy rows of one design; design (NULL: no design column) names it. */
+void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char *design);
+void eval_report_json(FILE *f, const case_t *c, const char *case_name, const eval_one_t *all,
+                      int n);
+
+#endif

@@ -1,0 +1,418 @@
+/* The reports of shockopt eval: text, side by side, CSV, JSON. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cli_eval.h"
+#include "units.h"
+
+static const char *df_mode_name(df_mode_t m)
+{
+    return m == DF_MEAN_ABS ? "mean_abs" : "signed_mean";
+}
+
+static const char *combine_name(combine_t c)
+{
+    return c == COMBINE_MAX ? "max" : "mean";
+}
+
+static int total_discs(const design_t *d)
+{
+    return d->discs[0] + d->discs[1];
+}
+
+static int distinct_thickness(const design_t *d)
+{
+    return d->thickness[0] == d->thickness[1] ? 1 : 2;
+}
+
+static int npts_of(const eval_qs_t *r)
+{
+    return r->n_band[0] + r->n_band[1];
+}
+
+static void print_life(FILE *f, double life)
+{
+    if (isinf(life))
+        fprintf(f, "infinite (at or below the endurance limit)");
+    else
+        fprintf(f, "%.3g cycles", life);
+}
+
+static void report_psd_text(FILE *f, const case_t *c, const psd_part_t *p)
+{
+    const objective_params_t *o = &c->objectives;
+    char a[CLI_NUM_LEN], b[CLI_NUM_LEN];
+    if (!p->wanted) {
+        fprintf(f, "  eps_PSD: not computed (--no-psd)\n");
+        return;
+    }
+    if (!p->ok) {
+        fprintf(f, "  eps_PSD: FAILED: %s\n", p->error);
+        return;
+    }
+    fprintf(f,
+            "  eps_PSD = %.6g   (eq. 13, %g-%g Hz step %g, tol %g dB, alpha %g, / %s, target %s)\n"
+            "  eps_psd_se = %s   (standard error of eps_PSD from the record's Welch segments; "
+            "eps_PSD %s)\n",
+            p->eps, o->psd_f_lo, o->psd_f_hi, o->psd_f_step, o->psd_tol, o->psd_alpha,
+            o->psd_norm == PSD_NORM_POINTS ? "points" : "span (b - a)",
+            o->psd_target == PSD_TARGET_FILE ? o->psd_target_file : "baseline spectrum + offset",
+            cli_num(a, p->eps_se), cli_num(b, p->eps));
+    fprintf(f,
+            "  solver: %.3g s simulated, %ld steps, %ld right-hand sides (+%ld for Jacobians), "
+            "%ld error-test / %ld convergence failures, %.3g s CPU\n",
+            p->stats.simulated, p->stats.steps, p->stats.rhs_evals, p->stats.lin_rhs_evals,
+            p->stats.err_test_fails, p->stats.conv_fails, p->stats.wall);
+}
+
+static bool psd_feasible(const case_t *c, const psd_part_t *psd)
+{
+    return !psd->wanted || !psd->ok || c->constraints.max_psd_error <= 0 ||
+           psd->eps <= c->constraints.max_psd_error;
+}
+
+static void report_forces_text(FILE *f, const case_t *c, const eval_qs_t *r)
+{
+    const objective_params_t *o = &c->objectives;
+    fprintf(f, "Damping force%s against the tolerance bands (magnitudes)\n",
+            c->damper.gas_force_compensation ? " (gas force compensated)" : "");
+    fprintf(f, "  %-12s %8s %9s %9s %9s %9s %8s  %s\n", "direction", "v [m/s]", "F [N]", "min [N]",
+            "nom [N]", "max [N]", "dev [%]", "in band");
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_band[k]; i++) {
+            const band_row_t *b = &c->band[k].row[i];
+            fprintf(f, "  %-12s %8.3f %9.1f %9.1f %9.1f %9.1f %+8.2f  %s\n",
+                    direction_name((direction_t)k), b->velocity, r->band_force[k][i], b->fmin,
+                    b->fnom, b->fmax, r->deviation_pct[k][i], r->in_band[k][i] ? "yes" : "NO");
+        }
+    fprintf(f, "\nDisc stress (critical = thickest disc of each stack)\n");
+    fprintf(f, "  %-12s %8s %13s %10s\n", "valve", "v [m/s]", "sigma [MPa]", "lift [mm]");
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_stress_v; i++)
+            fprintf(f, "  %-12s %8.3f %13.1f %10.4f\n", direction_name((direction_t)k),
+                    o->stress_velocity[i], r->stress[k][i] / MPA, r->lift[k][i] / MM);
+    fprintf(f, "\nCritical stress: %.1f MPa, %s valve, %.3g mm disc; fatigue life ",
+            r->critical_stress / MPA, direction_name(r->critical_valve),
+            r->critical_thickness / MM);
+    print_life(f, r->life);
+}
+
+void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eval_one_t *one)
+{
+    const eval_qs_t *r = &one->r;
+    const psd_part_t *psd = &one->psd;
+    const design_t *d = &r->design;
+    const objective_params_t *o = &c->objectives;
+    const int *level = one->level;
+    fprintf(f, "shockopt eval: case %s, design %s", case_name, one->label);
+    if (one->have_levels && one->label[0] != '[')
+        fprintf(f, " = [%d %d %d %d %d %d]", level[0], level[1], level[2], level[3], level[4],
+                level[5]);
+    fprintf(f,
+            "\n  compression stack %d x %.3g mm, rebound stack %d x %.3g mm, top mount s_F %.3g, "
+            "s_x %.3g\n  %d discs in all, %d distinct thickness%s\n\n",
+            d->discs[DIR_COMPRESSION], d->thickness[DIR_COMPRESSION] / MM, d->discs[DIR_REBOUND],
+            d->thickness[DIR_REBOUND] / MM, d->force_factor, d->displacement_factor, total_discs(d),
+            distinct_thickness(d), distinct_thickness(d) > 1 ? "es" : "");
+    report_forces_text(f, c, r);
+    fprintf(f, "\n\nObjectives\n");
+    fprintf(f,
+            "  eps_DF = %.6g   (eq. 11-12, %s, alpha %g, %s of rebound %.6g and compression "
+            "%.6g)\n",
+            r->eps_df, df_mode_name(o->df_mode), o->df_alpha, combine_name(o->df_combine),
+            r->eps_df_dir[DIR_REBOUND], r->eps_df_dir[DIR_COMPRESSION]);
+    fprintf(f,
+            "  eps_S  = %.6g   (eq. 14, alpha %g, tol %g MPa, ref %g MPa, %s of rebound %.6g "
+            "and compression %.6g)\n",
+            r->eps_s, o->stress_alpha, o->stress_tol / MPA, o->stress_ref / MPA,
+            combine_name(o->stress_combine), r->eps_s_valve[DIR_REBOUND],
+            r->eps_s_valve[DIR_COMPRESSION]);
+    report_psd_text(f, c, psd);
+    fprintf(f, "\nConstraints\n");
+    int npts = r->n_band[0] + r->n_band[1];
+    fprintf(f, "  forces in band:  %d of %d points%s%s\n", npts - r->n_out_of_band, npts,
+            r->n_out_of_band ? " -- VIOLATED" : " -- ok",
+            c->constraints.force_in_band ? "" : " (not enforced)");
+    fprintf(f, "  critical stress: %.1f MPa <= %.1f MPa -- %s\n", r->critical_stress / MPA,
+            c->constraints.max_stress / MPA, r->stress_excess <= 0 ? "ok" : "VIOLATED");
+    for (int k = 0; k < DIR_COUNT; k++)
+        if (r->min_chamber_pressure[k] < 1.0 * BAR)
+            fprintf(f, "  warning: %s: a chamber pressure falls to %.2f bar (cavitation risk)\n",
+                    direction_name((direction_t)k), r->min_chamber_pressure[k] / BAR);
+    bool psd_ok = psd_feasible(c, psd);
+    if (psd->wanted && psd->ok && c->constraints.max_psd_error > 0)
+        fprintf(f, "  eps_PSD: %.4g <= %.4g -- %s\n", psd->eps, c->constraints.max_psd_error,
+                psd_ok ? "ok" : "VIOLATED");
+    fprintf(f, "  design is %s\n", r->feasible && psd_ok ? "FEASIBLE" : "INFEASIBLE");
+}
+
+/* ------------------------------------------------------------ side by side */
+
+/* The scalar results of a design, by row of the side-by-side table. */
+typedef struct {
+    char name[64];
+    char unit[16];
+    double v;
+} eval_item_t;
+
+enum { EVAL_MAX_ITEMS = 2 * CASE_MAX_BAND_ROWS + 2 * CASE_MAX_STRESS_V + 16 };
+
+static int eval_items(const case_t *c, const eval_one_t *one, eval_item_t *it)
+{
+    const eval_qs_t *r = &one->r;
+    int n = 0;
+#define ITEM(UNIT, V, ...)                                                                         \
+    do {                                                                                           \
+        snprintf(it[n].name, sizeof it[n].name, __VA_ARGS__);                                      \
+        snprintf(it[n].unit, sizeof it[n].unit, "%s", UNIT);                                       \
+        it[n++].v = (V);                                                                           \
+    } while (0)
+    bool psd = one->psd.wanted && one->psd.ok;
+    ITEM("-", r->eps_df, "eps_df");
+    ITEM("-", psd ? one->psd.eps : NAN, "eps_psd");
+    ITEM("-", psd ? one->psd.eps_se : NAN, "eps_psd_se");
+    ITEM("-", r->eps_s, "eps_s");
+    ITEM("MPa", r->critical_stress / MPA, "critical stress");
+    ITEM("cycles", r->life, "fatigue life");
+    ITEM("-", (double)total_discs(&r->design), "discs");
+    ITEM("-", (double)(npts_of(r) - r->n_out_of_band), "points in band");
+    ITEM("-", (double)(r->feasible && psd_feasible(c, &one->psd)), "feasible");
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_band[k]; i++)
+            ITEM("N", r->band_force[k][i], "F %s %g m/s", direction_name((direction_t)k),
+                 c->band[k].row[i].velocity);
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_stress_v; i++)
+            ITEM("MPa", r->stress[k][i] / MPA, "sigma %s %g m/s", direction_name((direction_t)k),
+                 c->objectives.stress_velocity[i]);
+#undef ITEM
+    return n;
+}
+
+static void cell(FILE *f, double v)
+{
+    if (isnan(v))
+        fprintf(f, " %14s", "-");
+    else if (isinf(v))
+        fprintf(f, " %14s", v > 0 ? "inf" : "-inf");
+    else
+        fprintf(f, " %14.6g", v);
+}
+
+/* The designs side by side: one row per quantity, Δ = design − the first. */
+void eval_report_side_by_side(FILE *f, const case_t *c, const char *case_name,
+                              const eval_one_t *all, int n)
+{
+    eval_item_t *it = calloc((size_t)n * EVAL_MAX_ITEMS, sizeof *it);
+    if (!it)
+        return;
+    int rows = 0;
+    for (int k = 0; k < n; k++)
+        rows = eval_items(c, &all[k], it + (size_t)k * EVAL_MAX_ITEMS);
+    fprintf(f, "shockopt eval: case %s, %d designs side by side (delta = design - %s)\n\n",
+            case_name, n, all[0].label);
+    fprintf(f, "%-26s %-7s", "quantity", "unit");
+    for (int k = 0; k < n; k++) {
+        fprintf(f, " %14.14s", all[k].label);
+        if (k)
+            fprintf(f, " %14s", "delta");
+    }
+    fputc('\n', f);
+    for (int i = 0; i < rows; i++) {
+        fprintf(f, "%-26s %-7s", it[i].name, it[i].unit);
+        double v0 = it[i].v;
+        for (int k = 0; k < n; k++) {
+            double v = it[(size_t)k * EVAL_MAX_ITEMS + (size_t)i].v;
+            cell(f, v);
+            if (k)
+                cell(f, isinf(v) || isinf(v0) ? NAN : v - v0);
+        }
+        fputc('\n', f);
+    }
+    free(it);
+}
+
+/* ------------------------------------------------------------ CSV */
+
+static void csv_row(FILE *f, const char *design, const char *section, const char *dir, double v,
+                    const char *qty, double value, const char *unit, const band_row_t *b,
+                    int in_band, double dev)
+{
+    if (design)
+        fprintf(f, "%s,", design);
+    fprintf(f, "%s,%s,", section, dir);
+    if (isfinite(v))
+        cli_put_num(f, v);
+    fprintf(f, ",%s,", qty);
+    if (!isnan(value))
+        cli_put_num(f, value);
+    fprintf(f, ",%s,", unit);
+    if (b) {
+        cli_put_num(f, b->fmin);
+        fputc(',', f);
+        cli_put_num(f, b->fnom);
+        fputc(',', f);
+        cli_put_num(f, b->fmax);
+        fprintf(f, ",%d,", in_band);
+        cli_put_num(f, dev);
+    } else {
+        fprintf(f, ",,,,");
+    }
+    fputc('\n', f);
+}
+
+/* Tidy rows of one design; design (NULL: no design column) names it. */
+void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char *design)
+{
+    const eval_qs_t *r = &one->r;
+    const psd_part_t *psd = &one->psd;
+    const char *dn = design;
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_band[k]; i++) {
+            const band_row_t *b = &c->band[k].row[i];
+            csv_row(f, dn, "band", direction_name((direction_t)k), b->velocity, "force",
+                    r->band_force[k][i], "N", b, r->in_band[k][i], r->deviation_pct[k][i]);
+        }
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_stress_v; i++) {
+            double v = c->objectives.stress_velocity[i];
+            csv_row(f, dn, "stress", direction_name((direction_t)k), v, "stress",
+                    r->stress[k][i] / MPA, "MPa", NULL, 0, 0);
+            csv_row(f, dn, "stress", direction_name((direction_t)k), v, "lift", r->lift[k][i] / MM,
+                    "mm", NULL, 0, 0);
+        }
+    for (int k = 0; k < DIR_COUNT; k++) {
+        csv_row(f, dn, "objective", direction_name((direction_t)k), NAN, "eps_df", r->eps_df_dir[k],
+                "-", NULL, 0, 0);
+        csv_row(f, dn, "objective", direction_name((direction_t)k), NAN, "eps_s", r->eps_s_valve[k],
+                "-", NULL, 0, 0);
+    }
+    csv_row(f, dn, "objective", "", NAN, "eps_df", r->eps_df, "-", NULL, 0, 0);
+    csv_row(f, dn, "objective", "", NAN, "eps_s", r->eps_s, "-", NULL, 0, 0);
+    /* the same rows whether or not eps_PSD was computed: blank values */
+    bool ok = psd->wanted && psd->ok;
+    csv_row(f, dn, "objective", "", NAN, "eps_psd", ok ? psd->eps : NAN, "-", NULL, 0, 0);
+    csv_row(f, dn, "objective", "", NAN, "eps_psd_se", ok ? psd->eps_se : NAN, "-", NULL, 0, 0);
+    csv_row(f, dn, "solver", "", NAN, "simulated", ok ? psd->stats.simulated : NAN, "s", NULL, 0,
+            0);
+    csv_row(f, dn, "solver", "", NAN, "steps", ok ? (double)psd->stats.steps : NAN, "-", NULL, 0,
+            0);
+    csv_row(f, dn, "solver", "", NAN, "rhs_evals", ok ? (double)psd->stats.rhs_evals : NAN, "-",
+            NULL, 0, 0);
+    csv_row(f, dn, "solver", "", NAN, "err_test_fails",
+            ok ? (double)psd->stats.err_test_fails : NAN, "-", NULL, 0, 0);
+    csv_row(f, dn, "solver", "", NAN, "conv_fails", ok ? (double)psd->stats.conv_fails : NAN, "-",
+            NULL, 0, 0);
+    csv_row(f, dn, "summary", direction_name(r->critical_valve), NAN, "critical_stress",
+            r->critical_stress / MPA, "MPa", NULL, 0, 0);
+    csv_row(f, dn, "summary", direction_name(r->critical_valve), NAN, "fatigue_life", r->life,
+            "cycles", NULL, 0, 0);
+    csv_row(f, dn, "constraint", "", NAN, "points_out_of_band", r->n_out_of_band, "-", NULL, 0, 0);
+    csv_row(f, dn, "constraint", "", NAN, "band_violation", r->band_violation, "-", NULL, 0, 0);
+    csv_row(f, dn, "constraint", "", NAN, "stress_excess", r->stress_excess, "-", NULL, 0, 0);
+    csv_row(f, dn, "constraint", "", NAN, "feasible", r->feasible && psd_feasible(c, psd), "-",
+            NULL, 0, 0);
+}
+
+/* ------------------------------------------------------------ JSON */
+
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\')
+            fprintf(f, "\\%c", ch);
+        else if (ch < 0x20)
+            fprintf(f, "\\u%04x", ch);
+        else
+            fputc(ch, f);
+    }
+    fputc('"', f);
+}
+
+/* A number, or null for NaN and infinities (JSON has neither). */
+static void json_num(FILE *f, double v)
+{
+    if (isfinite(v))
+        cli_put_num(f, v);
+    else
+        fputs("null", f);
+}
+
+static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
+{
+    const eval_qs_t *r = &one->r;
+    const psd_part_t *p = &one->psd;
+    bool ok = p->wanted && p->ok;
+    fprintf(f, "{\"design\": ");
+    json_str(f, one->label);
+    fprintf(f, ", \"levels\": ");
+    if (one->have_levels)
+        fprintf(f, "[%d, %d, %d, %d, %d, %d]", one->level[0], one->level[1], one->level[2],
+                one->level[3], one->level[4], one->level[5]);
+    else
+        fputs("null", f);
+    fprintf(f, ",\n  \"eps_df\": ");
+    json_num(f, r->eps_df);
+    fprintf(f, ", \"eps_s\": ");
+    json_num(f, r->eps_s);
+    fprintf(f, ", \"eps_psd\": ");
+    json_num(f, ok ? p->eps : NAN);
+    fprintf(f, ", \"eps_psd_se\": ");
+    json_num(f, ok ? p->eps_se : NAN);
+    fprintf(f, ",\n  \"critical_stress_MPa\": ");
+    json_num(f, r->critical_stress / MPA);
+    fprintf(f, ", \"critical_valve\": \"%s\", \"fatigue_life_cycles\": ",
+            direction_name(r->critical_valve));
+    json_num(f, r->life); /* null = infinite */
+    fprintf(f, ",\n  \"points_out_of_band\": %d, \"stress_excess\": ", r->n_out_of_band);
+    json_num(f, r->stress_excess);
+    fprintf(f, ", \"feasible\": %s,\n  \"bands\": [",
+            r->feasible && psd_feasible(c, p) ? "true" : "false");
+    int first = 1;
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < r->n_band[k]; i++) {
+            const band_row_t *b = &c->band[k].row[i];
+            fprintf(f, "%s\n    {\"direction\": \"%s\", \"velocity_m_per_s\": ", first ? "" : ",",
+                    direction_name((direction_t)k));
+            json_num(f, b->velocity);
+            fprintf(f, ", \"force_N\": ");
+            json_num(f, r->band_force[k][i]);
+            fprintf(f, ", \"min_N\": ");
+            json_num(f, b->fmin);
+            fprintf(f, ", \"max_N\": ");
+            json_num(f, b->fmax);
+            fprintf(f, ", \"in_band\": %s}", r->in_band[k][i] ? "true" : "false");
+            first = 0;
+        }
+    fprintf(f, "],\n  \"error\": ");
+    if (p->wanted && !p->ok)
+        json_str(f, p->error);
+    else
+        fputs("null", f);
+    fputc('}', f);
+}
+
+void eval_report_json(FILE *f, const case_t *c, const char *case_name, const eval_one_t *all, int n)
+{
+    fprintf(f, "{\"program\": \"shockopt %s\", \"case\": ", SHOCKOPT_VERSION);
+    json_str(f, case_name);
+    fprintf(f, ",\n \"designs\": [");
+    for (int k = 0; k < n; k++) {
+        fputs(k ? ",\n " : "\n ", f);
+        json_design(f, c, &all[k]);
+    }
+    fprintf(f, "]}\n");
+}
+
+void eval_report_csv_header(FILE *f, int with_design)
+{
+    fprintf(f,
+            "%ssection,direction,velocity_m_per_s,quantity,value,unit,min,nominal,max,"
+            "in_band,deviation_pct\n",
+            with_design ? "design," : "");
+}

@@ -1,0 +1,461 @@
+/* cli_util — what every subcommand shares: the message prefix, checked
+ * output, number printing, the case with --set overrides, design names and
+ * measured tables read by column name. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "case_io.h"
+#include "cli.h"
+#include "csv.h"
+
+void cli_error(const char *sub, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, sub ? "shockopt %s: " : "shockopt: ", sub);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+int cli_usage_error(const char *sub, const char *fmt, ...)
+{
+    if (fmt) {
+        va_list ap;
+        va_start(ap, fmt);
+        fprintf(stderr, "shockopt %s: ", sub);
+        vfprintf(stderr, fmt, ap);
+        fputc('\n', stderr);
+        va_end(ap);
+    }
+    fprintf(stderr, "Try 'shockopt %s --help'\n", sub);
+    return EXIT_USAGE;
+}
+
+FILE *cli_open_output(const char *path, const char *sub)
+{
+    if (!path || !strcmp(path, "-"))
+        return stdout;
+    FILE *f = fopen(path, "w");
+    if (!f)
+        cli_error(sub, "%s: %s", path, strerror(errno));
+    return f;
+}
+
+int cli_close_output(FILE *f, const char *path, const char *sub)
+{
+    if (!f)
+        return EXIT_OK;
+    const char *name = f == stdout || !path ? "standard output" : path;
+    int bad = fflush(f) != 0 || ferror(f);
+    int err = errno;
+    if (f != stdout && fclose(f) != 0 && !bad) {
+        bad = 1;
+        err = errno;
+    }
+    if (bad) {
+        cli_error(sub, "%s: write error: %s", name, strerror(err ? err : EIO));
+        return EXIT_RUN;
+    }
+    return EXIT_OK;
+}
+
+const char *cli_num(char buf[CLI_NUM_LEN], double v)
+{
+    if (v == 0) /* -0 prints as 0 */
+        v = 0;
+    if (isnan(v))
+        return strcpy(buf, "nan");
+    if (isinf(v))
+        return strcpy(buf, v > 0 ? "inf" : "-inf");
+    int prec = 1;
+    for (; prec < 17; prec++) {
+        snprintf(buf, CLI_NUM_LEN, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    /* whole digits stay digits: 30, not 3e+01 (below 1e15) */
+    double a = fabs(v);
+    if (a >= 1 && a < 1e15) {
+        int whole = (int)floor(log10(a)) + 1;
+        if (whole > prec)
+            prec = whole;
+    }
+    snprintf(buf, CLI_NUM_LEN, "%.*g", prec, v);
+    return buf;
+}
+
+void cli_put_num(FILE *f, double v)
+{
+    char b[CLI_NUM_LEN];
+    fputs(cli_num(b, v), f);
+}
+
+/* ------------------------------------------------------------ --set */
+
+int cli_sets_add(cli_sets_t *s, const char *arg, const char *sub)
+{
+    const char *eq = strchr(arg, '=');
+    const char *dot = eq ? memchr(arg, '.', (size_t)(eq - arg)) : NULL;
+    if (!eq || !dot || eq == arg || !eq[1]) {
+        cli_usage_error(sub, "--set '%s': expected GROUP.KEY=VALUE, e.g. --set gas.pressure_bar=25",
+                        arg);
+        return EXIT_USAGE;
+    }
+    if (s->n >= CLI_MAX_SETS) {
+        cli_usage_error(sub, "at most %d --set options", CLI_MAX_SETS);
+        return EXIT_USAGE;
+    }
+    s->item[s->n++] = arg;
+    return EXIT_OK;
+}
+
+/* Levenshtein distance of two short strings (for "did you mean"). */
+static int edit_distance(const char *a, const char *b)
+{
+    enum { N = 96 };
+    size_t la = strlen(a), lb = strlen(b);
+    if (la >= N || lb >= N)
+        return 1000;
+    int row[N];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= lb; j++) {
+            int up = row[j];
+            int best = diag + (a[i - 1] != b[j - 1]);
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+/* Field index of "group.key" (the key after the last dot), or -1 with the
+ * loader's message for an unknown key, "did you mean" included. */
+int cli_field_lookup(const char *path, err_t *e)
+{
+    char group[160];
+    const char *dot = strrchr(path, '.');
+    if (!dot || (size_t)(dot - path) >= sizeof group) {
+        err_set(e, SO_ERR_INPUT, "%s: expected GROUP.KEY", path);
+        return -1;
+    }
+    memcpy(group, path, (size_t)(dot - path));
+    group[dot - path] = '\0';
+    int i = case_io_field_find(group, dot + 1);
+    if (i >= 0)
+        return i;
+    int best = -1, bestd = 4;
+    char full[400], bestname[400] = "";
+    for (int k = 0; k < case_io_field_count(); k++) {
+        case_field_info_t fi;
+        if (case_io_field_info(k, &fi) != SO_OK)
+            continue;
+        snprintf(full, sizeof full, "%s.%s", fi.group, fi.key);
+        /* the whole path, or the key alone (a key given in the wrong group) */
+        char joined[400];
+        snprintf(joined, sizeof joined, "%s_%s", group, dot + 1); /* gas.pressure: gas_pressure */
+        int d = edit_distance(path, full), dk = edit_distance(dot + 1, fi.key),
+            dj = edit_distance(joined, fi.key);
+        if (dk < d)
+            d = dk;
+        if (dj < d)
+            d = dj;
+        if (d < bestd) {
+            bestd = d;
+            best = k;
+            snprintf(bestname, sizeof bestname, "%s", full);
+        }
+    }
+    if (best >= 0)
+        err_set(e, SO_ERR_INPUT, "%s: unknown key (did you mean '%s'?)", path, bestname);
+    else
+        err_set(e, SO_ERR_INPUT, "%s: unknown key", path);
+    return -1;
+}
+
+int cli_apply_set(case_t *c, const char *item, err_t *e)
+{
+    const char *eq = strchr(item, '=');
+    char path[400];
+    if (!eq || (size_t)(eq - item) >= sizeof path)
+        return err_set(e, SO_ERR_INPUT, "--set '%s': expected GROUP.KEY=VALUE", item);
+    memcpy(path, item, (size_t)(eq - item));
+    path[eq - item] = '\0';
+    int i = cli_field_lookup(path, e);
+    if (i < 0)
+        return err_prefix(e, "--set %s", item);
+    if (case_io_field_parse(c, i, eq + 1, e) != SO_OK) {
+        /* a number out of range: the loader's words for the same mistake */
+        case_field_info_t fi;
+        char *end;
+        double v = strtod(eq + 1, &end);
+        if (case_io_field_info(i, &fi) == SO_OK && fi.numeric && end != eq + 1 && !*end &&
+            isfinite(v)) {
+            char num[CLI_NUM_LEN];
+            err_set(e, SO_ERR_INPUT, "%s: value %s is out of range (allowed %s)", path,
+                    cli_num(num, v), fi.range);
+        }
+        return err_prefix(e, "--set %s", item);
+    }
+    return SO_OK;
+}
+
+/* The whole of stdin as a string (for -c -). */
+static char *read_stdin(err_t *e)
+{
+    size_t cap = 8192, n = 0;
+    char *s = malloc(cap);
+    if (!s) {
+        err_set(e, SO_ERR_RUN, "out of memory");
+        return NULL;
+    }
+    for (;;) {
+        if (n + 1 >= cap) {
+            if (cap > CASE_MAX_FILE_BYTES) {
+                free(s);
+                err_set(e, SO_ERR_INPUT, "standard input: larger than %d bytes: not a case file",
+                        CASE_MAX_FILE_BYTES);
+                return NULL;
+            }
+            char *t = realloc(s, cap * 2);
+            if (!t) {
+                free(s);
+                err_set(e, SO_ERR_RUN, "out of memory");
+                return NULL;
+            }
+            s = t;
+            cap *= 2;
+        }
+        size_t got = fread(s + n, 1, cap - 1 - n, stdin);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    if (ferror(stdin)) {
+        free(s);
+        err_set(e, SO_ERR_INPUT, "standard input: %s", strerror(errno));
+        return NULL;
+    }
+    s[n] = '\0';
+    return s;
+}
+
+int cli_load_case_set(const char *sub, const char *path, const cli_sets_t *sets, case_t *c)
+{
+    err_t e = {0};
+    int rc;
+    if (path && !strcmp(path, "-")) {
+        char *text = read_stdin(&e);
+        rc = text ? case_io_load_string(text, "<stdin>", c, &e) : e.code;
+        free(text);
+    } else {
+        rc = case_io_load(path, c, &e);
+    }
+    for (int k = 0; !rc && sets && k < sets->n; k++)
+        rc = cli_apply_set(c, sets->item[k], &e);
+    if (!rc && sets && sets->n)
+        rc = case_io_validate(c, &e); /* the cross-field rules of the file */
+    if (rc) {
+        cli_error(sub, "%s", e.msg);
+        return e.code == SO_ERR_RUN ? EXIT_RUN : EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
+int cli_load_case(const char *path, case_t *c)
+{
+    return cli_load_case_set(NULL, path, NULL, c);
+}
+
+/* ------------------------------------------------------------ designs */
+
+int cli_parse_design(const case_t *c, const char *text, int level[CASE_NVARS], char *label,
+                     size_t label_len, err_t *e)
+{
+    int k = case_find_design(c, text);
+    if (k >= 0) {
+        memcpy(level, c->design[k].level, sizeof c->design[k].level);
+        snprintf(label, label_len, "%s", c->design[k].name);
+        return SO_OK;
+    }
+    /* "3 7 3 4 1 8" and "[3 7 3 4 1 8]", as the program prints them, too */
+    char buf[256];
+    size_t n = 0;
+    int digits_only = 1;
+    for (const char *s = text; *s && n + 1 < sizeof buf; s++) {
+        if (*s == '[' || *s == ']')
+            continue;
+        char ch = (*s == ' ' || *s == '\t') ? ',' : *s;
+        if (ch == ',' && (n == 0 || buf[n - 1] == ','))
+            continue;
+        if (ch != ',' && (ch < '0' || ch > '9') && ch != '-' && ch != '+')
+            digits_only = 0;
+        buf[n++] = ch;
+    }
+    while (n && buf[n - 1] == ',')
+        n--;
+    buf[n] = '\0';
+    if (!digits_only || !n) {
+        char names[512] = "";
+        size_t len = 0;
+        for (int i = 0; i < c->n_designs && len < sizeof names; i++)
+            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", i ? ", " : "",
+                                    c->design[i].name);
+        return err_set(e, SO_ERR_INPUT,
+                       "--design '%s': no design of that name in the case (its designs: %s), "
+                       "and not %d level numbers",
+                       text, c->n_designs ? names : "none", CASE_NVARS);
+    }
+    if (case_parse_levels(c, buf, level, e) != SO_OK)
+        return err_prefix(e, "--design '%s'", text);
+    snprintf(label, label_len, "[%d %d %d %d %d %d]", level[0], level[1], level[2], level[3],
+             level[4], level[5]);
+    return SO_OK;
+}
+
+int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt, design_t *d,
+                    int level[CASE_NVARS], bool *have_levels, char *label, size_t label_len)
+{
+    return cli_pick_design_ex(NULL, c, levels_opt, values_opt, d, level, have_levels, label,
+                              label_len);
+}
+
+int cli_pick_design_ex(const char *sub, const case_t *c, const char *levels_opt,
+                       const char *values_opt, design_t *d, int level[CASE_NVARS],
+                       bool *have_levels, char *label, size_t label_len)
+{
+    err_t e = {0};
+    int ref = case_find_design(c, c->reference_design);
+    memcpy(level, c->design[ref].level, sizeof c->design[ref].level);
+    *have_levels = true;
+    snprintf(label, label_len, "%s", c->design[ref].name);
+    if (levels_opt && cli_parse_design(c, levels_opt, level, label, label_len, &e) != SO_OK) {
+        cli_error(sub, "%s", e.msg);
+        return EXIT_USAGE;
+    }
+    if (case_design_from_levels(c, level, d, &e) != SO_OK) {
+        cli_error(sub, "%s", e.msg);
+        return EXIT_USAGE;
+    }
+    if (values_opt) {
+        if (case_parse_values(values_opt, d, &e) != SO_OK) {
+            cli_error(sub, "%s", e.msg);
+            return EXIT_USAGE;
+        }
+        *have_levels = false;
+        snprintf(label, label_len, "values %s", values_opt);
+    }
+    return EXIT_OK;
+}
+
+/* ------------------------------------------------------------ measured tables */
+
+/* Replace every occurrence of from in e->msg by to (a temporary file's name
+ * by the user's). */
+static void msg_replace(err_t *e, const char *from, const char *to)
+{
+    char out[sizeof e->msg];
+    size_t n = 0, lf = strlen(from);
+    for (const char *s = e->msg; *s && n + 1 < sizeof out;) {
+        if (!strncmp(s, from, lf)) {
+            n += (size_t)snprintf(out + n, sizeof out - n, "%s", to);
+            s += lf;
+        } else {
+            out[n++] = *s++;
+        }
+    }
+    out[n < sizeof out ? n : sizeof out - 1] = '\0';
+    snprintf(e->msg, sizeof e->msg, "%s", out);
+}
+
+int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t *e)
+{
+    if (!decimal_comma)
+        return csv_table_read(path, out, e);
+    /* ';' separates the fields and ',' is the decimal point: rewrite the file
+     * to the reader's form in a temporary copy (the one reader stays csv_table) */
+    FILE *in = fopen(path, "rb");
+    if (!in)
+        return err_set(e, SO_ERR_INPUT, "%s: %s", path, strerror(errno));
+    char tmp[] = "/tmp/shockopt-csv-XXXXXX";
+    int fd = mkstemp(tmp);
+    FILE *o = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!o) {
+        if (fd >= 0) {
+            close(fd);
+            unlink(tmp);
+        }
+        fclose(in);
+        return err_set(e, SO_ERR_RUN, "temporary file: %s", strerror(errno));
+    }
+    int ch;
+    long n = 0;
+    while ((ch = fgetc(in)) != EOF && ++n <= CSV_MAX_BYTES)
+        fputc(ch == ',' ? '.' : ch == ';' ? ',' : ch, o);
+    int bad = ferror(in) || fclose(o) != 0;
+    fclose(in);
+    int rc = bad ? err_set(e, SO_ERR_RUN, "%s: cannot convert the decimal commas", path)
+                 : csv_table_read(tmp, out, e);
+    unlink(tmp);
+    if (rc && e)
+        msg_replace(e, tmp, path);
+    return rc;
+}
+
+/* The header name that --columns maps role to ("v=speed,F=load"), or NULL. */
+static const char *mapped(const char *map, const char *role, char *buf, size_t len)
+{
+    size_t lr = strlen(role);
+    for (const char *s = map; s && *s;) {
+        const char *end = strchr(s, ',');
+        size_t l = end ? (size_t)(end - s) : strlen(s);
+        if (l > lr && !strncmp(s, role, lr) && s[lr] == '=') {
+            snprintf(buf, len, "%.*s", (int)(l - lr - 1), s + lr + 1);
+            return buf;
+        }
+        s = end ? end + 1 : NULL;
+    }
+    return NULL;
+}
+
+int cli_table_column(const csv_table_t *t, const char *map, const char *role,
+                     const char *const *aliases, int position, err_t *e)
+{
+    char buf[128];
+    const char *name = mapped(map, role, buf, sizeof buf);
+    if (name) {
+        const char *one[] = {name, NULL};
+        return csv_table_find(t, one, e);
+    }
+    if (!csv_table_has_header(t)) {
+        if (position >= 0 && position < csv_table_cols(t))
+            return position;
+        err_set(e, SO_ERR_INPUT,
+                "%s: no header line: name the columns (%s, ...) or map them with --columns",
+                csv_table_path(t), aliases[0]);
+        return -1;
+    }
+    int j = csv_table_find(t, aliases, e);
+    if (j < 0) {
+        char names[256] = "";
+        size_t l = 0;
+        for (const char *const *a = aliases; *a && l < sizeof names; a++)
+            l +=
+                (size_t)snprintf(names + l, sizeof names - l, "%s%s", a == aliases ? "" : ", ", *a);
+        err_prefix(e, "%s (column names accepted: %s; or --columns %s=NAME)", role, names, role);
+    }
+    return j;
+}
