@@ -30,6 +30,7 @@ static const command_t commands[] = {
     {"fit", cli_fit, "calibrate one direction's valve geometry to target forces"},
     {"robust", cli_robust, "yield and force percentiles under manufacturing scatter"},
     {"sensitivity", cli_sensitivity, "Sobol indices and elasticities w.r.t. the scatter"},
+    {"sweep", cli_sweep, "one design over a grid of case values (--set KEY=A:B:N), tidy CSV"},
     {"case", cli_case, "check, show, write the default, or save a case file"},
 };
 

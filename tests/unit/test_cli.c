@@ -933,6 +933,53 @@ static void eval_json_round_trip(void **state)
     done(&r);
 }
 
+/* sweep: one row per grid point, inputs and outputs as columns; any thread
+ * count gives the same file */
+static void sweep_grid_threads(void **state)
+{
+    (void)state;
+    run_t r = run("sweep --no-psd --set damper.gas_pressure_bar=10:40:4 --set "
+                  "disc.poisson_ratio=0.28,0.3 --threads 1 -o sw1.csv && %s sweep --no-psd --set "
+                  "damper.gas_pressure_bar=10:40:4 --set disc.poisson_ratio=0.28,0.3 --threads 3 "
+                  "-o sw3.csv && cmp sw1.csv sw3.csv && cat sw1.csv",
+                  bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    const char *want = "damper.gas_pressure_bar,disc.poisson_ratio,eps_df,eps_s,eps_psd,"
+                       "eps_psd_se,critical_stress_MPa,fatigue_life_cycles,points_out_of_band,"
+                       "feasible,error\n10,0.28,";
+    assert_true(strncmp(r.out, want, strlen(want)) == 0);
+    assert_int_equal(count_lines_with(r.out, "\n"), 9);
+    assert_non_null(strstr(r.out, "\n40,0.3,"));
+    assert_non_null(strstr(r.err, "sweep: 8 of 8 points"));
+    done(&r);
+    /* a point equals eval with the same --set */
+    r = run("eval --no-psd --csv --set damper.gas_pressure_bar=20 --set disc.poisson_ratio=0.28 "
+            "| grep '^objective,,,eps_df,' | cut -d, -f5 && grep '^20,0.28,' sw1.csv | cut -d, "
+            "-f3");
+    assert_int_equal(r.status, 0);
+    char *nl = strchr(r.out, '\n');
+    assert_non_null(nl);
+    assert_true(strncmp(r.out, nl + 1, (size_t)(nl - r.out)) == 0);
+    done(&r);
+    /* with eps_PSD, on two threads */
+    write_short_case();
+    r = run("sweep -c short.cfg --set damper.gas_pressure_bar=20,30 --threads 2 -o swp2.csv && "
+            "%s sweep -c short.cfg --set damper.gas_pressure_bar=20,30 -o swp1.csv 2>/dev/null "
+            "&& cmp swp1.csv swp2.csv && tail -1 swp1.csv",
+            bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    assert_true(strncmp(r.out, "30,0.00138123778864", 19) == 0);
+    done(&r);
+    /* a point outside the file's range: refused before computing, exit 2 */
+    r = run("sweep --no-psd --set damper.gas_pressure_bar=1:40:4");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "value 1 is out of range (allowed [1.5, 500] bar)"));
+    assert_null(strstr(r.err, "of 4 points"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -964,6 +1011,7 @@ int main(void)
         cmocka_unit_test(set_overrides),
         cmocka_unit_test(eval_side_by_side),
         cmocka_unit_test(eval_json_round_trip),
+        cmocka_unit_test(sweep_grid_threads),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -1,0 +1,351 @@
+/* shockopt sweep: evaluate one design over a grid of case values (--set
+ * KEY=A:B:N or KEY=V1,V2,...; several keys make a grid) into one tidy CSV,
+ * one row per point.  Points run on worker threads; the rows are written in
+ * grid order, so the file is the same for any thread count. */
+#include <getopt.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "case_io.h"
+#include "cli.h"
+#include "evaluate.h"
+#include "units.h"
+#include "vibration.h"
+
+enum { SWEEP_MAX_KEYS = 8, SWEEP_MAX_VALUES = 1000, SWEEP_MAX_POINTS = 100000 };
+
+typedef struct {
+    char key[160];
+    int n;
+    double v[SWEEP_MAX_VALUES];
+} sweep_axis_t;
+
+typedef struct {
+    double eps_df, eps_s, eps_psd, eps_psd_se, stress, life;
+    int out_of_band, feasible, rc;
+    char error[256];
+} sweep_row_t;
+
+typedef struct {
+    const case_t *base;
+    const design_t *design;
+    const sweep_axis_t *axis;
+    int n_axes, n_points, psd;
+    sweep_row_t *rows;
+    atomic_int next, done;
+    pthread_mutex_t lock; /* progress output */
+} sweep_job_t;
+
+static void sweep_usage(FILE *f)
+{
+    fprintf(f, "usage: shockopt sweep [-c CASE] [--design D] --set KEY=A:B:N... [--set KEY=V]...\n"
+               "                      [--no-psd] [--threads N] [-o FILE]\n\n"
+               "Evaluate one design (default: the case's reference design) at every point of a\n"
+               "grid of case values and write one CSV row per point: the swept values, then\n"
+               "eps_df, eps_s, eps_psd, eps_psd_se, critical stress, fatigue life, points out of\n"
+               "band, feasible and an error (blank when the point evaluated).\n\n"
+               "  -s, --set KEY=A:B:N   N values from A to B (file units), e.g.\n"
+               "                        damper.gas_pressure_bar=10:40:7\n"
+               "      --set KEY=V1,V2   the listed values\n"
+               "      --set KEY=V       one value for every point (as in eval)\n"
+               "                        several swept keys make a grid (first key slowest)\n"
+               "  -d, --design D        as for eval\n"
+               "      --no-psd          skip eps_PSD (quasi-static only: fast)\n"
+               "  -j, --threads N       worker threads (default 1); the file does not depend on N\n"
+               "  -o, --out FILE        write to FILE instead of stdout\n"
+               "Progress goes to stderr.  Every point is checked like a case file before any\n"
+               "is computed.\n");
+}
+
+/* KEY=A:B:N or KEY=V1,V2,...; 0 = not a sweep (a plain --set). */
+static int parse_axis(const char *arg, sweep_axis_t *ax, err_t *e)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || (size_t)(eq - arg) >= sizeof ax->key)
+        return err_set(e, SO_ERR_INPUT, "--set '%s': expected KEY=VALUE", arg);
+    const char *val = eq + 1;
+    if (!strchr(val, ':') && !strchr(val, ','))
+        return -1;
+    snprintf(ax->key, sizeof ax->key, "%.*s", (int)(eq - arg), arg);
+    if (cli_field_lookup(ax->key, e) < 0)
+        return err_prefix(e, "--set %s", arg);
+    char *end;
+    if (strchr(val, ':')) {
+        double a = strtod(val, &end), b;
+        long n;
+        if (*end != ':' || (b = strtod(end + 1, &end), *end != ':') ||
+            (n = strtol(end + 1, &end, 10), *end) || n < 1 || n > SWEEP_MAX_VALUES ||
+            !isfinite(a) || !isfinite(b) || (n == 1 && a != b))
+            return err_set(e, SO_ERR_INPUT,
+                           "--set %s: expected A:B:N with N in 1..%d (e.g. 10:40:7)", arg,
+                           SWEEP_MAX_VALUES);
+        ax->n = (int)n;
+        for (long i = 0; i < n; i++)
+            ax->v[i] = n == 1 ? a : cli_grid_point(a, b, i, n);
+        return SO_OK;
+    }
+    ax->n = 0;
+    for (const char *s = val;; s = end + 1) {
+        if (ax->n == SWEEP_MAX_VALUES)
+            return err_set(e, SO_ERR_INPUT, "--set %s: more than %d values", arg, SWEEP_MAX_VALUES);
+        ax->v[ax->n++] = strtod(s, &end);
+        if (end == s || (*end && *end != ','))
+            return err_set(e, SO_ERR_INPUT, "--set %s: expected numbers separated by commas", arg);
+        if (!*end)
+            break;
+    }
+    return SO_OK;
+}
+
+/* The case at grid point p (axis 0 slowest). */
+static int point_case(const sweep_job_t *j, int p, case_t *c, err_t *e)
+{
+    *c = *j->base;
+    int stride = j->n_points;
+    for (int k = 0; k < j->n_axes; k++) {
+        stride /= j->axis[k].n;
+        int i = (p / stride) % j->axis[k].n;
+        char item[256], num[CLI_NUM_LEN];
+        snprintf(item, sizeof item, "%s=%s", j->axis[k].key, cli_num(num, j->axis[k].v[i]));
+        if (cli_apply_set(c, item, e))
+            return SO_ERR_INPUT;
+    }
+    return case_io_validate(c, e) ? err_prefix(e, "point %d", p + 1) : SO_OK;
+}
+
+static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
+{
+    err_t e = {0};
+    eval_qs_t r;
+    vibration_t *vib = NULL;
+    vib_result_t vr = {0};
+    row->eps_psd = row->eps_psd_se = NAN;
+    if ((row->rc = point_case(j, p, c, &e)) ||
+        (row->rc = evaluate_quasi_static(c, j->design, &r, &e)))
+        goto fail;
+    row->eps_df = r.eps_df;
+    row->eps_s = r.eps_s;
+    row->stress = r.critical_stress / MPA;
+    row->life = r.life;
+    row->out_of_band = r.n_out_of_band;
+    row->feasible = r.feasible;
+    if (j->psd) {
+        if ((row->rc = vibration_create(c, true, &vib, &e)) ||
+            (row->rc = vibration_evaluate(vib, c, j->design, &vr, &e)))
+            goto fail;
+        row->eps_psd = vr.eps;
+        row->eps_psd_se = vr.eps_se;
+        row->feasible = row->feasible && (c->constraints.max_psd_error <= 0 ||
+                                          vr.eps <= c->constraints.max_psd_error);
+    }
+fail:
+    if (row->rc)
+        snprintf(row->error, sizeof row->error, "%.255s", e.msg);
+    vib_result_free(&vr);
+    vibration_free(vib);
+}
+
+static void *worker(void *arg)
+{
+    sweep_job_t *j = arg;
+    case_t *c = malloc(sizeof *c);
+    for (int p; (p = atomic_fetch_add(&j->next, 1)) < j->n_points;) {
+        if (!c) {
+            j->rows[p].rc = SO_ERR_RUN;
+            snprintf(j->rows[p].error, sizeof j->rows[p].error, "out of memory");
+            continue;
+        }
+        eval_point(j, p, c, &j->rows[p]);
+        int d = atomic_fetch_add(&j->done, 1) + 1;
+        pthread_mutex_lock(&j->lock);
+        fprintf(stderr, "sweep: %d of %d points\n", d, j->n_points);
+        pthread_mutex_unlock(&j->lock);
+    }
+    free(c);
+    return NULL;
+}
+
+static void write_rows(FILE *f, const sweep_job_t *j)
+{
+    for (int k = 0; k < j->n_axes; k++)
+        fprintf(f, "%s,", j->axis[k].key);
+    fprintf(f, "eps_df,eps_s,eps_psd,eps_psd_se,critical_stress_MPa,fatigue_life_cycles,"
+               "points_out_of_band,feasible,error\n");
+    for (int p = 0; p < j->n_points; p++) {
+        const sweep_row_t *r = &j->rows[p];
+        int stride = j->n_points;
+        for (int k = 0; k < j->n_axes; k++) {
+            stride /= j->axis[k].n;
+            cli_put_num(f, j->axis[k].v[(p / stride) % j->axis[k].n]);
+            fputc(',', f);
+        }
+        const double v[] = {r->eps_df, r->eps_s, r->eps_psd, r->eps_psd_se, r->stress, r->life};
+        for (int k = 0; k < 6; k++) {
+            if (!r->rc && !isnan(v[k]))
+                cli_put_num(f, v[k]);
+            fputc(',', f);
+        }
+        if (!r->rc)
+            fprintf(f, "%d,%d,", r->out_of_band, r->feasible);
+        else
+            fputs(",,", f);
+        /* the message quoted, its quotes doubled */
+        if (r->rc) {
+            fputc('"', f);
+            for (const char *s = r->error; *s; s++)
+                fputs(*s == '"' ? "\"\"" : (char[2]){*s, 0}, f);
+            fputc('"', f);
+        }
+        fputc('\n', f);
+    }
+}
+
+typedef struct {
+    const char *case_path, *design, *out;
+    cli_sets_t sets;
+    sweep_axis_t *axis;
+    int n_axes, no_psd;
+    long threads;
+} sweep_args_t;
+
+static int sweep_parse(int argc, char **argv, sweep_args_t *a)
+{
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
+        {"set", required_argument, NULL, 's'},     {"out", required_argument, NULL, 'o'},
+        {"threads", required_argument, NULL, 'j'}, {"no-psd", no_argument, NULL, 'P'},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    int ch;
+    char *end;
+    err_t e = {0};
+    optind = 1;
+    while ((ch = getopt_long(argc, argv, "c:d:s:o:j:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'c':
+            a->case_path = optarg;
+            break;
+        case 'd':
+            a->design = optarg;
+            break;
+        case 's': {
+            if (a->n_axes == SWEEP_MAX_KEYS)
+                return cli_usage_error("sweep", "at most %d swept keys", SWEEP_MAX_KEYS);
+            int r = parse_axis(optarg, &a->axis[a->n_axes], &e);
+            if (r > 0)
+                return cli_usage_error("sweep", "%s", e.msg);
+            if (r == 0)
+                a->n_axes++;
+            else if (cli_sets_add(&a->sets, optarg, "sweep"))
+                return EXIT_USAGE;
+            break;
+        }
+        case 'o':
+            a->out = optarg;
+            break;
+        case 'j':
+            a->threads = strtol(optarg, &end, 10);
+            if (*end || a->threads < 1 || a->threads > 256)
+                return cli_usage_error("sweep", "--threads '%s' must be in 1..256", optarg);
+            break;
+        case 'P':
+            a->no_psd = 1;
+            break;
+        case 'h':
+            sweep_usage(stdout);
+            return -1;
+        default:
+            return cli_usage_error("sweep", NULL);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error("sweep", "unexpected argument '%s'", argv[optind]);
+    if (!a->n_axes)
+        return cli_usage_error("sweep", "nothing to sweep: give --set KEY=A:B:N");
+    return EXIT_OK;
+}
+
+int cli_sweep(int argc, char **argv)
+{
+    sweep_args_t a = {.threads = 1};
+    sweep_job_t j = {0};
+    case_t *c = malloc(sizeof *c), *pc = malloc(sizeof *pc);
+    a.axis = calloc(SWEEP_MAX_KEYS, sizeof *a.axis);
+    pthread_t th[256];
+    int started = 0, rc;
+    FILE *f = NULL;
+    if (!c || !pc || !a.axis) {
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if ((rc = sweep_parse(argc, argv, &a))) {
+        rc = rc < 0 ? EXIT_OK : rc;
+        goto cleanup;
+    }
+    if ((rc = cli_load_case_set("sweep", a.case_path, &a.sets, c)))
+        goto cleanup;
+    design_t d;
+    int level[CASE_NVARS];
+    bool have;
+    char label[256];
+    if ((rc =
+             cli_pick_design_ex("sweep", c, a.design, NULL, &d, level, &have, label, sizeof label)))
+        goto cleanup;
+    long np = 1;
+    for (int k = 0; k < a.n_axes; k++)
+        if ((np *= a.axis[k].n) > SWEEP_MAX_POINTS) {
+            rc = cli_usage_error("sweep", "more than %d points", SWEEP_MAX_POINTS);
+            goto cleanup;
+        }
+    j.base = c;
+    j.design = &d;
+    j.axis = a.axis;
+    j.n_axes = a.n_axes;
+    j.n_points = (int)np;
+    j.psd = !a.no_psd;
+    /* every point checked like a file before any is computed */
+    for (int p = 0; p < j.n_points; p++) {
+        err_t e = {0};
+        if (point_case(&j, p, pc, &e)) {
+            cli_error("sweep", "%s", e.msg);
+            rc = EXIT_USAGE;
+            goto cleanup;
+        }
+    }
+    if (!(f = cli_open_output(a.out, "sweep"))) {
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    if (!(j.rows = calloc((size_t)np, sizeof *j.rows)) || pthread_mutex_init(&j.lock, NULL)) {
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    for (; started < a.threads && started < j.n_points; started++)
+        if (pthread_create(&th[started], NULL, worker, &j))
+            break;
+    if (!started)
+        worker(&j);
+    for (int t = 0; t < started; t++)
+        pthread_join(th[t], NULL);
+    pthread_mutex_destroy(&j.lock);
+    write_rows(f, &j);
+    int failed = 0;
+    for (int p = 0; p < j.n_points; p++)
+        failed += j.rows[p].rc != 0;
+    fprintf(stderr, "sweep: %d points of design %s, %d failed (see the error column)\n", j.n_points,
+            label, failed);
+    rc = failed ? EXIT_RUN : EXIT_OK;
+cleanup:
+    if (f) {
+        int wr = cli_close_output(f, a.out, "sweep");
+        rc = rc ? rc : wr;
+    }
+    free(j.rows);
+    free(a.axis);
+    free(pc);
+    free(c);
+    return rc;
+}
