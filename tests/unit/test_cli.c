@@ -618,7 +618,7 @@ static void enumerate_refines_the_front(void **state)
     assert_non_null(strstr(r.out, ",4\n")); /* the front's eps_PSD is the 4 s record's */
     done(&r);
     /* a long record that does not exceed the short one is refused by case check */
-    r = run("sed 's/long_record_s = 4.0;/long_record_s = 1.0;/' mf.cfg > mf1.cfg && "
+    r = run("--version >/dev/null; sed 's/long_record_s = 4.0;/long_record_s = 1.0;/' mf.cfg > mf1.cfg && "
             "%s case check mf1.cfg",
             bin);
     assert_int_equal(r.status, 2);
