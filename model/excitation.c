@@ -8,11 +8,16 @@
 
 #define MAX_SECTIONS 4
 
+/* One interval of the natural cubic spline, r(t_i + h) = y + h (b + h (c + h d)). */
+typedef struct {
+    double y, b, c, d;
+} cubic_t;
+
 struct excitation {
     int n;
     double fs, fade;
     double *t, *r;
-    gsl_spline *spline;
+    cubic_t *cub; /* n - 1 intervals */
 };
 
 uint64_t excitation_splitmix64(uint64_t *s)
@@ -174,6 +179,47 @@ cleanup:
     return rc;
 }
 
+/* The command spline: GSL's natural cubic spline (C2) through the samples,
+ * tabulated per interval for excitation_eval.  Why not gsl_spline_eval: the
+ * integrator asks for r(t), r'(t) at about 9 k new times per simulated second
+ * (steps and output samples); two binary searches over the record plus GSL's
+ * per-call coefficients took 160 ns a pair, about 15 % of a 32 s rig run of #19
+ * (perf).  The uniform grid gives the interval in O(1) and the coefficients
+ * are GSL's own, b_i, c_i, d_i computed once with cspline.c's expressions
+ * from its second derivatives (c_i = r''(t_i) / 2, natural ends c = 0), so the
+ * values are bit-identical to gsl_spline_eval_e / _deriv_e (test_vibration). */
+static int spline_table(excitation_t *x, err_t *e)
+{
+    const size_t n = (size_t)x->n;
+    int rc = SO_OK;
+    gsl_spline *sp = gsl_spline_alloc(gsl_interp_cspline, n);
+    gsl_interp_accel *acc = gsl_interp_accel_alloc();
+    if (!sp || !acc || gsl_spline_init(sp, x->t, x->r, n) != 0) {
+        rc = err_set(e, SO_ERR_RUN, "cannot build the command spline");
+        goto cleanup;
+    }
+    double c_lo = 0.0; /* natural end */
+    for (size_t i = 0; i + 1 < n; i++) {
+        double c_hi = 0.0;
+        if (i + 2 < n && gsl_spline_eval_deriv2_e(sp, x->t[i + 1], acc, &c_hi) != 0) {
+            rc = err_set(e, SO_ERR_RUN, "cannot evaluate the command spline");
+            goto cleanup;
+        }
+        c_hi *= 0.5; /* exact: r'' = 2 c_i at the knot */
+        double dx = x->t[i + 1] - x->t[i], dy = x->r[i + 1] - x->r[i];
+        cubic_t *q = &x->cub[i];
+        q->y = x->r[i];
+        q->b = dy / dx - dx * (c_hi + 2.0 * c_lo) / 3.0;
+        q->c = c_lo;
+        q->d = (c_hi - c_lo) / (3.0 * dx);
+        c_lo = c_hi;
+    }
+cleanup:
+    gsl_interp_accel_free(acc);
+    gsl_spline_free(sp);
+    return rc;
+}
+
 int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e)
 {
     int rc = SO_OK;
@@ -200,11 +246,13 @@ int excitation_create(const excitation_params_t *p, double duration, excitation_
         x->t[i] = t;
         x->r[i] *= fade;
     }
-    x->spline = gsl_spline_alloc(gsl_interp_cspline, (size_t)n); /* natural cubic: C2 */
-    if (!x->spline || gsl_spline_init(x->spline, x->t, x->r, (size_t)n) != 0) {
-        rc = err_set(e, SO_ERR_RUN, "cannot build the command spline");
+    x->cub = malloc(sizeof(cubic_t) * (size_t)(n - 1));
+    if (!x->cub) {
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
         goto cleanup;
     }
+    if ((rc = spline_table(x, e)))
+        goto cleanup;
     *out = x;
     x = NULL;
 cleanup:
@@ -216,8 +264,7 @@ void excitation_free(excitation_t *x)
 {
     if (!x)
         return;
-    if (x->spline)
-        gsl_spline_free(x->spline);
+    free(x->cub);
     free(x->t);
     free(x->r);
     free(x);
@@ -225,17 +272,25 @@ void excitation_free(excitation_t *x)
 
 void excitation_eval(const excitation_t *x, double t, double *r, double *rdot)
 {
-    double tmax = x->t[x->n - 1];
+    const double *ta = x->t;
+    double tmax = ta[x->n - 1];
     if (t < 0)
         t = 0;
     if (t > tmax)
         t = tmax;
-    /* accel NULL: no shared mutable lookup state, so threads may share x */
-    double v, d;
-    gsl_spline_eval_e(x->spline, t, NULL, &v);
-    gsl_spline_eval_deriv_e(x->spline, t, NULL, &d);
-    *r = v;
-    *rdot = d;
+    /* the interval gsl_interp_bsearch finds: t_i <= t < t_i+1, the last one
+     * for t = t_max; the uniform grid gives it to within one step */
+    int i = (int)(t * x->fs);
+    if (i > x->n - 2)
+        i = x->n - 2;
+    while (i > 0 && ta[i] > t)
+        i--;
+    while (i < x->n - 2 && ta[i + 1] <= t)
+        i++;
+    const cubic_t *q = &x->cub[i];
+    double h = t - ta[i]; /* cspline_eval and cspline_eval_deriv of GSL 2.7 */
+    *r = q->y + h * (q->b + h * (q->c + h * q->d));
+    *rdot = q->b + h * (2.0 * q->c + 3.0 * q->d * h);
 }
 
 const double *excitation_samples(const excitation_t *x, int *n)

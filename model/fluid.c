@@ -21,6 +21,18 @@ double fluid_bulk_modulus(const fluid_params_t *f, double p)
     return (1.0 / ro + zrt / p) / (1.0 / (ro * f->bulk_modulus) + zrt / (p * p));
 }
 
+void fluid_state(const fluid_params_t *f, double p, fluid_state_t *out)
+{
+    /* the expressions of fluid_density and fluid_bulk_modulus, one exp */
+    double ro = fluid_oil_density(f, p);
+    double zrt = f->gas_mass_ratio * f->gas_constant * f->temperature;
+    double v_gas = zrt / p;
+    out->oil_density = ro;
+    out->density = (1.0 + f->gas_mass_ratio) / (1.0 / ro + v_gas); /* §2 */
+    out->bulk_modulus =
+        (1.0 / ro + zrt / p) / (1.0 / (ro * f->bulk_modulus) + zrt / (p * p)); /* §2 */
+}
+
 double fluid_dynamic_viscosity(const fluid_params_t *f)
 {
     return f->density * f->kinematic_viscosity;

@@ -13,6 +13,14 @@ double fluid_density(const fluid_params_t *f, double p);
 /* Effective bulk modulus K_eff(p) = rho dp/drho of the emulsion, Pa (MODEL.md §2). */
 double fluid_bulk_modulus(const fluid_params_t *f, double p);
 
+/* rho_o, rho and K_eff at one pressure from one exp: the same bits as
+ * fluid_oil_density, fluid_density and fluid_bulk_modulus (the right-hand
+ * side needs all three per chamber; exp was ~3 % of a rig run). */
+typedef struct {
+    double oil_density, density, bulk_modulus; /* kg/m^3, kg/m^3, Pa */
+} fluid_state_t;
+void fluid_state(const fluid_params_t *f, double p, fluid_state_t *out);
+
 /* Dynamic viscosity mu = rho0 nu, Pa s. */
 double fluid_dynamic_viscosity(const fluid_params_t *f);
 

@@ -21,9 +21,9 @@ static double gas_volume(const damper_params_t *p, double pc)
 /* dK_eff/dp of MODEL.md §2.  With N = 1/rho_o + zRT/p, D = 1/(rho_o K) + zRT/p^2
  * and rho_o' = rho_o/K: N' = -D, D' = -1/(rho_o K^2) - 2 zRT/p^3, so
  * K_eff' = (N' D - N D')/D^2 = -1 + K_eff (1/(rho_o K^2) + 2 zRT/p^3)/D. */
-static double bulk_modulus_slope(const fluid_params_t *f, double p, double k_eff)
+static double bulk_modulus_slope(const fluid_params_t *f, double p, double ro, double k_eff)
 {
-    double ro = fluid_oil_density(f, p), k = f->bulk_modulus;
+    double k = f->bulk_modulus;
     double zrt = f->gas_mass_ratio * f->gas_constant * f->temperature;
     double den = 1.0 / (ro * k) + zrt / (p * p);
     return -1.0 + k_eff * (1.0 / (ro * k * k) + 2.0 * zrt / (p * p * p)) / den;
@@ -44,6 +44,7 @@ typedef struct {
 /* Intermediate values of one evaluation of §3, kept for the linearization. */
 typedef struct {
     double pr, pc, xd, vr, vg, vc, dp, q, dq, rho_r, rho_c, mdot, kr, kc;
+    double ro_r, ro_c; /* pure-oil densities */
     double inflow_r, num_c, cap_c, friction;
 } damper_terms_t;
 
@@ -55,7 +56,8 @@ static void damper_linearize(const sim_ctx_t *s, const damper_terms_t *m, const 
     const fluid_params_t *fl = &s->c->fluid;
     const double n = p->polytropic_index, ap = p->piston_area, ar = s->a_reb;
     double rho_r1 = m->rho_r / m->kr, rho_c1 = m->rho_c / m->kc; /* rho' = rho / K_eff (§2) */
-    double kr1 = bulk_modulus_slope(fl, m->pr, m->kr), kc1 = bulk_modulus_slope(fl, m->pc, m->kc);
+    double kr1 = bulk_modulus_slope(fl, m->pr, m->ro_r, m->kr);
+    double kc1 = bulk_modulus_slope(fl, m->pc, m->ro_c, m->kc);
     double rho_m = 0.5 * (m->rho_r + m->rho_c);
     double mdot_pr = 0.5 * rho_r1 * m->q + rho_m * m->dq;
     double mdot_pc = 0.5 * rho_c1 * m->q - rho_m * m->dq;
@@ -113,13 +115,18 @@ static int damper_rhs(const sim_ctx_t *s, double pr, double pc, double x, double
     m.dp = pr - pc;
     m.q = s->lut ? valve_lut_flow(s->lut, m.dp, lin ? &m.dq : NULL)
                  : valve_net_flow(s->net, m.dp, NULL);
-    m.rho_r = fluid_density(fl, pr);
-    m.rho_c = fluid_density(fl, pc);
+    fluid_state_t fr, fc;
+    fluid_state(fl, pr, &fr);
+    fluid_state(fl, pc, &fc);
+    m.rho_r = fr.density;
+    m.rho_c = fc.density;
+    m.ro_r = fr.oil_density;
+    m.ro_c = fc.oil_density;
     /* one mass flow leaves one chamber and enters the other: oil mass is conserved
      * exactly by the equations (§10 item 5); the mean density keeps it smooth */
     m.mdot = 0.5 * (m.rho_r + m.rho_c) * m.q;
-    m.kr = fluid_bulk_modulus(fl, pr);
-    m.kc = fluid_bulk_modulus(fl, pc);
+    m.kr = fr.bulk_modulus;
+    m.kc = fc.bulk_modulus;
     m.inflow_r = s->a_reb * xd - m.mdot / m.rho_r;
     m.num_c = m.mdot / m.rho_c - p->piston_area * xd;
     m.cap_c = m.vc / m.kc + m.vg / (p->polytropic_index * pc);

@@ -125,6 +125,22 @@ static void bulk_modulus_increasing_to_k(void **state)
     }
 }
 
+/* fluid_state (one exp) gives the bits of the three separate laws. */
+static void fluid_state_matches_laws(void **state)
+{
+    (void)state;
+    const fluid_params_t *f = &paper()->fluid;
+    for (double p = 10; p < 1e8; p *= 1.37) {
+        fluid_state_t st;
+        fluid_state(f, p, &st);
+        double ro = fluid_oil_density(f, p), rho = fluid_density(f, p),
+               k = fluid_bulk_modulus(f, p);
+        assert_memory_equal(&st.oil_density, &ro, sizeof ro);
+        assert_memory_equal(&st.density, &rho, sizeof rho);
+        assert_memory_equal(&st.bulk_modulus, &k, sizeof k);
+    }
+}
+
 /* ---- Roark plate, MODEL.md §5 and §10 item 2 ---- */
 
 static void roark_coefficients(void **state)
@@ -397,6 +413,7 @@ int main(void)
         cmocka_unit_test(seal_leakage_hand),
         cmocka_unit_test(bulk_modulus_check_values),
         cmocka_unit_test(bulk_modulus_increasing_to_k),
+        cmocka_unit_test(fluid_state_matches_laws),
         cmocka_unit_test(roark_coefficients),
         cmocka_unit_test(plate_scaling),
         cmocka_unit_test(plate_mixed_stack),

@@ -2,6 +2,7 @@
  * physical response, solver failure. */
 #include "test_util.h"
 
+#include <gsl/gsl_spline.h>
 #include <pthread.h>
 #include <string.h>
 #include <unistd.h>
@@ -362,6 +363,47 @@ static void parseval_and_sine(void **state)
     free(x);
 }
 
+/* excitation_eval's tabulated spline gives GSL's natural cubic spline bit for
+ * bit: at every knot, between knots, at the ends and clamped outside. */
+static void excitation_eval_is_gsl_spline(void **state)
+{
+    (void)state;
+    excitation_params_t p = base.excitation;
+    excitation_t *x = NULL;
+    assert_int_equal(excitation_create(&p, 3.0, &x, NULL), SO_OK);
+    int n;
+    const double *r = excitation_samples(x, &n);
+    double *t = malloc(sizeof(double) * (size_t)n);
+    assert_non_null(t);
+    for (int i = 0; i < n; i++)
+        t[i] = i / p.sample_rate;
+    gsl_spline *sp = gsl_spline_alloc(gsl_interp_cspline, (size_t)n);
+    assert_non_null(sp);
+    assert_int_equal(gsl_spline_init(sp, t, r, (size_t)n), 0);
+    uint64_t seed = 7;
+    for (int k = 0; k < 4 * n + 4; k++) {
+        double tk;
+        if (k < n)
+            tk = t[k]; /* knots */
+        else if (k < 2 * n - 1)
+            tk = 0.5 * (t[k - n] + t[k - n + 1]); /* mid-points */
+        else if (k < 4 * n)
+            tk = t[n - 1] * (double)(excitation_splitmix64(&seed) >> 11) / 9007199254740992.0;
+        else
+            tk = (double[]){-1.0, 0.0, t[n - 1], t[n - 1] + 1.0}[k - 4 * n];
+        double tc = tk < 0 ? 0 : tk > t[n - 1] ? t[n - 1] : tk;
+        double v, dv, gv, gdv;
+        excitation_eval(x, tk, &v, &dv);
+        assert_int_equal(gsl_spline_eval_e(sp, tc, NULL, &gv), 0);
+        assert_int_equal(gsl_spline_eval_deriv_e(sp, tc, NULL, &gdv), 0);
+        assert_memory_equal(&v, &gv, sizeof v);
+        assert_memory_equal(&dv, &gdv, sizeof dv);
+    }
+    gsl_spline_free(sp);
+    free(t);
+    excitation_free(x);
+}
+
 static void excitation_statistics(void **state)
 {
     (void)state;
@@ -568,6 +610,7 @@ int main(void)
         cmocka_unit_test(pid_tracks_1hz),
         cmocka_unit_test(parseval_and_sine),
         cmocka_unit_test(excitation_statistics),
+        cmocka_unit_test(excitation_eval_is_gsl_spline),
         cmocka_unit_test(determinism),
         cmocka_unit_test(stiffer_mount_moves_resonance_up),
         cmocka_unit_test(designs_differ),
