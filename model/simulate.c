@@ -121,11 +121,19 @@ void sim_result_free(sim_result_t *r)
     r->n = 0;
 }
 
-static int alloc_outputs(sim_result_t *r, int n, bool energy)
+/* The outputs of accelerations_only: their indices in output_arrays. */
+static const int ACC_OUTPUTS[] = {0, 5, 6, 7};
+
+static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o)
 {
     double **a[N_OUTPUTS];
     output_arrays(r, a);
-    for (int i = 0; i < (energy ? N_OUTPUTS : N_OUTPUTS - 2); i++) {
+    bool few = o->accelerations_only && o->mode == SIM_RIG;
+    int m = few         ? (int)(sizeof ACC_OUTPUTS / sizeof ACC_OUTPUTS[0])
+            : o->energy ? N_OUTPUTS
+                        : N_OUTPUTS - 2;
+    for (int j = 0; j < m; j++) {
+        int i = few ? ACC_OUTPUTS[j] : j;
         *a[i] = calloc((size_t)n, sizeof(double));
         if (!*a[i])
             return -1;
@@ -152,13 +160,16 @@ static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double 
         double act_acc = 0;
         if (sim_rig_outputs(t, u, s, &fd, &acc, &act_acc)) /* the force balance now */
             fd = acc = act_acc = 0;
+        r->rod_acc[k] = acc;
+        r->act_acc[k] = act_acc;
+        r->force[k] = fd;
+        if (!r->command) /* accelerations_only */
+            return;
         double rdot;
         r->command[k] = sim_command(s, t, &rdot);
         r->actuator[k] = u[S_XA];
         r->extension[k] = (u[S_Y] - s->y0) - u[S_XA];
         r->velocity[k] = u[S_YD] - u[S_XAD];
-        r->rod_acc[k] = acc;
-        r->act_acc[k] = act_acc;
         r->p_rebound[k] = u[S_PR];
         r->p_compression[k] = u[S_PC];
         r->oil_mass[k] = sim_oil_mass(s, u[S_PR], u[S_PC], r->extension[k]);
@@ -374,7 +385,7 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
     int first = (int)ceil(o->t_record / dt - 1e-9);
     int last = (int)floor(o->t_end / dt + 1e-9);
     int nout = last - first + 1, rc = SO_OK, k = 0;
-    if (nout < 1 || alloc_outputs(r, nout, o->energy))
+    if (nout < 1 || alloc_outputs(r, nout, o))
         return err_set(e, SO_ERR_RUN, "out of memory for %d output samples", nout);
     clock_t c0 = clock();
     double t = 0.0;

@@ -43,12 +43,15 @@ typedef struct {
     double dyno_amplitude;            /* m */
     double dyno_frequency;            /* Hz */
     double initial_actuator_velocity; /* rig: x_a'(0), m/s (free-vibration tests) */
-    double pulse_velocity; /* dyno: add a rebound pulse of this peak speed (m/s), 0 = none */
-    bool direct_valves;    /* evaluate the valve network directly, not by look-up table
-                              (then CVODE's difference-quotient Jacobian) */
-    bool energy;           /* also integrate W and D (sim_result_t.work, .dissipation) */
-    bool stock_kernels;    /* SUNDIALS' own vector, dense-matrix and dense-solver kernels
-                              instead of cvode_kernels' (same bits, slower: for tests) */
+    double pulse_velocity;   /* dyno: add a rebound pulse of this peak speed (m/s), 0 = none */
+    bool direct_valves;      /* evaluate the valve network directly, not by look-up table
+                                (then CVODE's difference-quotient Jacobian) */
+    bool energy;             /* also integrate W and D (sim_result_t.work, .dissipation) */
+    bool stock_kernels;      /* SUNDIALS' own vector, dense-matrix and dense-solver kernels
+                                instead of cvode_kernels' (same bits, slower: for tests) */
+    bool accelerations_only; /* rig: store only t, rod_acc, act_acc and force (eps_PSD);
+                                the others (work, dissipation too) stay NULL; the
+                                same bits in those four */
 } sim_options_t;
 
 /* Defaults for a mode: the case's excitation timing and output rate. */

@@ -78,6 +78,7 @@ static int run_record(const vibration_t *v, const case_t *c, const design_t *d, 
     sim_options_t o;
     simulate_default_options(c, SIM_RIG, &o);
     o.excitation = v->ex;
+    o.accelerations_only = true; /* the Welch input only: no page faults for the rest */
     sim_result_t r;
     int rc = simulate_run(c, d, &o, &r, e);
     if (stats)

@@ -118,6 +118,41 @@ static void kernels_bit_identical_to_sundials(void **state)
     vibration_free(v);
 }
 
+/* accelerations_only stores t, rod_acc, act_acc and force with the bits of a
+ * full run (the trajectory does not depend on what is stored) and nothing else. */
+static void accelerations_only_same_bits(void **state)
+{
+    (void)state;
+    case_t c = base;
+    c.excitation.record = 1.0;
+    vibration_t *v = NULL;
+    assert_int_equal(vibration_create(&c, false, &v, NULL), SO_OK);
+    design_t d = named("19");
+    sim_options_t o;
+    simulate_default_options(&c, SIM_RIG, &o);
+    o.excitation = vibration_excitation(v);
+    o.accelerations_only = true;
+    sim_result_t a, b = rig_run(&c, v, false, false);
+    err_t e = {0};
+    if (simulate_run(&c, &d, &o, &a, &e) != SO_OK)
+        fail_msg("%s", e.msg);
+    assert_int_equal(a.n, b.n);
+    assert_true(a.n > 4000);
+    size_t bytes = sizeof(double) * (size_t)a.n;
+    assert_memory_equal(a.t, b.t, bytes);
+    assert_memory_equal(a.rod_acc, b.rod_acc, bytes);
+    assert_memory_equal(a.act_acc, b.act_acc, bytes);
+    assert_memory_equal(a.force, b.force, bytes);
+    assert_null(a.command);
+    assert_null(a.p_rebound);
+    assert_null(a.oil_mass);
+    assert_null(a.work);
+    assert_int_equal(a.stats.steps, b.stats.steps);
+    sim_result_free(&a);
+    sim_result_free(&b);
+    vibration_free(v);
+}
+
 /* W and D are states only when asked for; the motion is the same either way
  * (to the solver's tolerance: the two extra states enter its error norm). */
 static void energy_integrals_optional(void **state)
@@ -152,6 +187,7 @@ int main(void)
         cmocka_unit_test(jacobian_matches_central_differences),
         cmocka_unit_test(kernels_bit_identical_to_sundials),
         cmocka_unit_test(energy_integrals_optional),
+        cmocka_unit_test(accelerations_only_same_bits),
     };
     return cmocka_run_group_tests(tests, load, NULL);
 }
