@@ -29,8 +29,13 @@
 #include "units.h"
 
 /* Absolute tolerances of the states the case does not set. */
-#define ATOL_SPOOL      1e-7 /* spool position, fraction of full opening */
-#define ATOL_SPOOL_RATE 1e-4 /* 1/s */
+/* The spool's: it is the servo valve's internal state, seen by the rod only
+ * through the actuator flow.  At 1e-7 and 1e-4 1/s it set the step in a
+ * quarter of the output samples (CVodeGetEstLocalErrors, #19, 32 s record);
+ * 1e-5 and 1e-2 1/s: 8.6 % fewer steps, eps_PSD 0.137395 against 0.137456
+ * before and 0.137089 at rtol 1e-7. */
+#define ATOL_SPOOL      1e-5 /* spool position, fraction of full opening */
+#define ATOL_SPOOL_RATE 1e-2 /* 1/s */
 #define ATOL_IE_PER_POS 1e-2 /* error integral: atol_position times this, m s */
 #define ATOL_ENERGY     1e-6 /* J */
 
