@@ -1,7 +1,9 @@
 /* bench_psd — cost of one eps_PSD evaluation of #19 (one rig simulation,
  * Welch, eq. 13; the target spectrum is cached per case and not timed),
  * median of runs on one core, per evaluation and per simulated second, at
- * several fidelities, against a reference at the long record with rtol 1e-7.
+ * several fidelities, against a reference at the long record with rtol 1e-7;
+ * with the standard error of eps_PSD from the record (vibration_evaluate:
+ * Welch-segment jackknife), timed with it.
  * Not a test: run on demand, build/bench/bench_psd [runs] [long record, s]. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,7 +32,7 @@ typedef struct {
 } fidelity_t;
 
 typedef struct {
-    double eps, median, simulated; /* -, s, s */
+    double eps, eps_se, median, simulated; /* -, -, s, s */
     sim_stats_t stats;
 } measure_t;
 
@@ -50,10 +52,16 @@ static int run(const case_t *base, const fidelity_t *f, const design_t *d, int r
     if (vibration_create(c, true, &v, &e) != SO_OK)
         goto done;
     for (int i = 0; i < runs; i++) {
+        vib_result_t r;
         double t0 = now();
-        if (vibration_eps_psd(v, c, d, &m->eps, NULL, &m->stats, &e) != SO_OK)
-            goto done;
+        int bad = vibration_evaluate(v, c, d, &r, &e) != SO_OK;
         t[i] = now() - t0;
+        m->eps = r.eps;
+        m->eps_se = r.eps_se;
+        m->stats = r.stats;
+        vib_result_free(&r);
+        if (bad)
+            goto done;
     }
     qsort(t, (size_t)runs, sizeof(double), cmp);
     m->median = t[runs / 2];
@@ -71,10 +79,10 @@ done:
 static void print_row(const char *name, const measure_t *m, double eps_ref)
 {
     const sim_stats_t *s = &m->stats;
-    printf("  %-30s eps %.4f  |d| %.4f  %8.1f ms  %6.2f ms per simulated s  %6.0f steps/s  "
-           "%6.0f rhs/s\n",
-           name, m->eps, m->eps > eps_ref ? m->eps - eps_ref : eps_ref - m->eps, m->median / MS,
-           m->median / MS / m->simulated, s->steps / m->simulated,
+    printf("  %-30s eps %.4f +- %.4f (se)  |d| %.4f  %8.1f ms  %6.2f ms per simulated s  "
+           "%6.0f steps/s  %6.0f rhs/s\n",
+           name, m->eps, m->eps_se, m->eps > eps_ref ? m->eps - eps_ref : eps_ref - m->eps,
+           m->median / MS, m->median / MS / m->simulated, s->steps / m->simulated,
            (s->rhs_evals + s->lin_rhs_evals) / m->simulated);
 }
 
