@@ -24,12 +24,15 @@
 
 static void enumerate_usage(FILE *f)
 {
-    fprintf(f, "usage: shockopt enumerate [-c CASE] [--threads N] [--no-psd] [--out DIR]\n\n"
+    fprintf(f, "usage: shockopt enumerate [-c CASE] [--threads N] [--no-psd] [--out DIR]\n"
+               "                          [--set K=V ...]\n\n"
                "Evaluate every design of the case's design space (in batches, on all\n"
                "threads) and write the exact Pareto front as optimize does: DIR/pareto.csv,\n"
                "evaluations.csv, result.cfg, run.log.  The rig simulation is skipped for\n"
                "designs outside the force band or over the stress limit (no spectrum can\n"
-               "make them feasible).  Ctrl-C stops and writes what was evaluated.\n");
+               "make them feasible).  Ctrl-C stops and writes what was evaluated (a partial\n"
+               "front).  With excitation.long_record_s the front's contenders are re-run at\n"
+               "the long record (multi-fidelity front).\n");
 }
 
 static void enum_progress(long done, double total, void *arg)
@@ -39,81 +42,64 @@ static void enum_progress(long done, double total, void *arg)
     cli_run_say(arg, line);
 }
 
-int cli_enumerate(int argc, char **argv)
+typedef struct {
+    const char *case_path, *out;
+    long threads;
+    int no_psd;
+    cli_sets_t sets;
+} enumerate_args_t;
+
+static int parse_args(int argc, char **argv, enumerate_args_t *a)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'}, {"threads", required_argument, NULL, 't'},
-        {"out", required_argument, NULL, 'o'},  {"no-psd", no_argument, NULL, 'P'},
-        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
-    const char *case_path = NULL, *out = "shockopt-enumerate";
-    long threads = -1;
-    int no_psd = 0, ch, rc;
+    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"out", required_argument, NULL, 'o'},
+                                         {"no-psd", no_argument, NULL, 'P'},
+                                         {"set", required_argument, NULL, 'S'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
+    *a = (enumerate_args_t){.out = "shockopt-enumerate", .threads = -1};
+    int ch, rc;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:o:h", opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
-            case_path = optarg;
+            a->case_path = optarg;
             break;
         case 'o':
-            out = optarg;
+            a->out = optarg;
             break;
         case 'P':
-            no_psd = 1;
+            a->no_psd = 1;
+            break;
+        case 'S':
+            if ((rc = cli_sets_add(&a->sets, optarg, "enumerate")))
+                return rc;
             break;
         case 't':
-            if ((rc = cli_parse_count("threads", optarg, &threads)))
+            if ((rc = cli_parse_count("threads", optarg, &a->threads)))
                 return rc;
             break;
         case 'h':
             enumerate_usage(stdout);
-            return EXIT_OK;
+            return -1;
         default:
-            enumerate_usage(stderr);
-            return EXIT_USAGE;
+            return cli_usage_error("enumerate", NULL);
         }
     }
-    if (optind < argc) {
-        fprintf(stderr, "shockopt enumerate: unexpected argument '%s'\n", argv[optind]);
-        return EXIT_USAGE;
-    }
-    run_setup_t rs;
-    opt_pool_t *pool = NULL;
-    opt_memo_t *memo = NULL;
-    double *fx = NULL, *ff = NULL, *fg = NULL;
-    int *idx = NULL;
-    dp_refined_t *refined = NULL;
-    atomic_int cancel = 0;
-    if ((rc = cli_run_setup(case_path, out, no_psd, 0, &rs)))
-        goto cleanup;
-    int m = rs.prob.nobj;
-    err_t e = {0};
-    if (opt_memo_create(CASE_NVARS, m, DP_NCON, &memo, &e) ||
-        opt_pool_create(threads >= 0 ? (int)threads : rs.c->optimizer.threads, &pool, &e)) {
-        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
-        rc = EXIT_RUN;
-        goto cleanup;
-    }
-    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
-    if (rs.log)
-        fprintf(rs.log, "shockopt %s enumerate: case %s, %.0f designs, %d threads, objectives %d\n",
-                SHOCKOPT_VERSION, case_path ? case_path : "built-in",
-                opt_problem_space_size(&rs.prob), opt_pool_threads(pool), m);
-    cli_run_catch_signals(&cancel);
-    long done = 0;
-    if (opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc, &done, &e)) {
-        cli_run_catch_signals(NULL);
-        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
-        rc = e.code;
-        goto cleanup;
-    }
-    cli_run_catch_signals(NULL);
-    if (pc.tty)
-        fputc('\n', stderr);
-    /* the exact front: feasible, non-dominated */
-    int n = opt_memo_count(memo);
+    if (optind < argc)
+        return cli_usage_error("enumerate", "unexpected argument '%s'", argv[optind]);
+    return EXIT_OK;
+}
+
+/* The front of every evaluation: feasible, non-dominated; res gets copies
+ * (fx, ff, fg, owned by the caller). */
+static int memo_front(const opt_memo_t *memo, int m, double **fx, double **ff, double **fg, int *nf)
+{
+    int n = opt_memo_count(memo), rc = EXIT_OK;
     double *f = malloc(sizeof(double) * (size_t)(n ? n : 1) * m);
     double *cv = malloc(sizeof(double) * (size_t)(n ? n : 1));
-    idx = malloc(sizeof(int) * (size_t)(n ? n : 1));
+    int *idx = malloc(sizeof(int) * (size_t)(n ? n : 1));
     for (int i = 0; f && cv && idx && i < n; i++) {
         memcpy(f + (size_t)i * m, opt_memo_f(memo, i), sizeof(double) * m);
         double v = opt_memo_status(memo, i) ? INFINITY : 0;
@@ -121,27 +107,69 @@ int cli_enumerate(int argc, char **argv)
             v += fmax(0.0, opt_memo_g(memo, i)[j]);
         cv[i] = v;
     }
-    int nf = f && cv && idx ? pareto_filter(f, cv, n, m, idx) : -1;
-    if (nf < 0) {
-        free(f);
-        free(cv);
-        fprintf(stderr, "shockopt enumerate: out of memory for %d designs\n", n);
-        rc = EXIT_RUN;
-        goto cleanup;
+    *nf = f && cv && idx ? pareto_filter(f, cv, n, m, idx) : -1;
+    if (*nf >= 0) {
+        *fx = malloc(sizeof(double) * (size_t)(*nf ? *nf : 1) * CASE_NVARS);
+        *ff = malloc(sizeof(double) * (size_t)(*nf ? *nf : 1) * m);
+        *fg = malloc(sizeof(double) * (size_t)(*nf ? *nf : 1) * DP_NCON);
     }
-    fx = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * CASE_NVARS);
-    ff = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * m);
-    fg = malloc(sizeof(double) * (size_t)(nf ? nf : 1) * DP_NCON);
-    for (int a = 0; a < nf; a++) {
-        memcpy(fx + (size_t)a * CASE_NVARS, opt_memo_x(memo, idx[a]), sizeof(double) * CASE_NVARS);
-        memcpy(ff + (size_t)a * m, opt_memo_f(memo, idx[a]), sizeof(double) * m);
-        memcpy(fg + (size_t)a * DP_NCON, opt_memo_g(memo, idx[a]), sizeof(double) * DP_NCON);
+    if (*nf < 0 || !*fx || !*ff || !*fg) {
+        cli_error("enumerate", "out of memory for %d designs", n);
+        rc = EXIT_RUN;
+    }
+    for (int a = 0; !rc && a < *nf; a++) {
+        memcpy(*fx + (size_t)a * CASE_NVARS, opt_memo_x(memo, idx[a]), sizeof(double) * CASE_NVARS);
+        memcpy(*ff + (size_t)a * m, opt_memo_f(memo, idx[a]), sizeof(double) * m);
+        memcpy(*fg + (size_t)a * DP_NCON, opt_memo_g(memo, idx[a]), sizeof(double) * DP_NCON);
     }
     free(f);
     free(cv);
+    free(idx);
+    return rc;
+}
+
+int cli_enumerate(int argc, char **argv)
+{
+    enumerate_args_t a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc)
+        return rc < 0 ? EXIT_OK : rc;
+    run_setup_t rs;
+    opt_pool_t *pool = NULL;
+    opt_memo_t *memo = NULL;
+    double *fx = NULL, *ff = NULL, *fg = NULL;
+    dp_refined_t *refined = NULL;
+    atomic_int cancel = 0;
+    if ((rc = cli_run_setup("enumerate", a.case_path, &a.sets, a.out, a.no_psd, 0, &rs)))
+        goto cleanup;
+    int m = rs.prob.nobj, threads = a.threads >= 0 ? (int)a.threads : rs.c->optimizer.threads;
+    err_t e = {0};
+    if (opt_memo_create(CASE_NVARS, m, DP_NCON, &memo, &e) || opt_pool_create(threads, &pool, &e)) {
+        cli_error("enumerate", "%s", e.msg);
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
+    if (rs.log)
+        fprintf(rs.log, "shockopt %s enumerate: case %s, %.0f designs, %d threads, objectives %d\n",
+                SHOCKOPT_VERSION, a.case_path ? a.case_path : "built-in",
+                opt_problem_space_size(&rs.prob), opt_pool_threads(pool), m);
+    cli_run_catch_signals(&cancel);
+    long done = 0;
+    rc = opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc, &done, &e);
+    if (pc.tty)
+        fputc('\n', stderr);
+    if (rc) {
+        cli_run_catch_signals(NULL);
+        cli_error("enumerate", "%s", e.msg);
+        goto cleanup;
+    }
+    int nf;
     dp_results_t res;
+    if ((rc = memo_front(memo, m, &fx, &ff, &fg, &nf)))
+        goto cleanup;
     if (dp_results_init(&res, rs.c, rs.vib, m, &e)) {
-        fprintf(stderr, "shockopt enumerate: %s\n", e.msg);
+        cli_error("enumerate", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
@@ -150,25 +178,26 @@ int cli_enumerate(int argc, char **argv)
     res.x = fx;
     res.f = ff;
     res.g = fg;
-    if (!atomic_load(&cancel))
-        rc = cli_run_refine(&rs, memo, threads >= 0 ? (int)threads : rs.c->optimizer.threads,
-                            &cancel, &pc, &res, &refined);
-    nf = res.n;
-    int wrc = cli_run_write_results(out, &res, "top-ranked design of the exact front (enumerate)");
+    int cancelled = atomic_load(&cancel);
+    if (!cancelled)
+        rc = cli_run_refine(&rs, memo, threads, &cancel, &pc, &res, &refined);
+    cli_run_catch_signals(NULL);
+    int wrc = cli_run_write_results(a.out, &res,
+                                    cancelled ? "top-ranked design of a cancelled enumerate "
+                                                "(partial front)"
+                                              : "top-ranked design of the exact front (enumerate)");
     rc = rc ? rc : wrc;
-    fprintf(stderr,
-            "shockopt enumerate: %ld designs evaluated%s, %d on the exact front, results "
-            "in %s/\n",
-            done, atomic_load(&cancel) ? " (cancelled)" : "", nf, out);
+    fprintf(stderr, "shockopt enumerate: %ld designs evaluated%s, %d on the %s, results in %s/\n",
+            done, cancelled ? " (cancelled)" : "", res.n,
+            cancelled ? "partial front" : "exact front", a.out);
     if (rs.log)
-        fprintf(rs.log, "done: %ld designs, %d on the front%s\n", done, nf,
-                atomic_load(&cancel) ? ", cancelled" : "");
+        fprintf(rs.log, "done: %ld designs, %d on the %s\n", done, res.n,
+                cancelled ? "partial front (cancelled)" : "exact front");
 cleanup:
     dp_refined_free(refined);
     free(fx);
     free(ff);
     free(fg);
-    free(idx);
     opt_memo_free(memo);
     opt_pool_free(pool);
     cli_run_free(&rs);

@@ -16,13 +16,15 @@ typedef struct {
     long samples, boots, threads;
     unsigned long seed;
     int csv;
+    const char *cmd;
+    cli_sets_t sets;
 } robust_args_t;
 
 static void robust_usage(FILE *f, const char *cmd)
 {
     if (!strcmp(cmd, "robust"))
         fprintf(f, "usage: shockopt robust [-c CASE] [--design ...] [--samples N] [--seed S]\n"
-                   "                       [--threads N] [--csv]\n\n"
+                   "                       [--threads N] [--csv] [--set K=V ...]\n\n"
                    "Monte Carlo over the case's tolerances (each disc's thickness, preload,\n"
                    "port and bleed areas, radii, gas pressure) on the quasi-static model:\n"
                    "yield (all band points inside) with its standard error, per band point\n"
@@ -42,13 +44,19 @@ static void robust_usage(FILE *f, const char *cmd)
 
 static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
-        {"values", required_argument, NULL, 'v'}, {"samples", required_argument, NULL, 'n'},
-        {"seed", required_argument, NULL, 's'},   {"threads", required_argument, NULL, 't'},
-        {"boot", required_argument, NULL, 'b'},   {"csv", no_argument, NULL, 'C'},
-        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
+                                         {"design", required_argument, NULL, 'd'},
+                                         {"values", required_argument, NULL, 'v'},
+                                         {"samples", required_argument, NULL, 'n'},
+                                         {"seed", required_argument, NULL, 's'},
+                                         {"threads", required_argument, NULL, 't'},
+                                         {"boot", required_argument, NULL, 'b'},
+                                         {"csv", no_argument, NULL, 'C'},
+                                         {"set", required_argument, NULL, 'S'},
+                                         {"help", no_argument, NULL, 'h'},
+                                         {NULL, 0, NULL, 0}};
     int ch;
+    a->cmd = cmd;
     optind = 1;
     while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
         char *end = NULL;
@@ -89,6 +97,12 @@ static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
         case 'C':
             a->csv = 1;
             break;
+        case 'S': {
+            int rc = cli_sets_add(&a->sets, optarg, cmd);
+            if (rc)
+                return rc;
+            break;
+        }
         case 'h':
             robust_usage(stdout, cmd);
             exit(EXIT_OK);
@@ -106,7 +120,7 @@ static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
 
 static int load(const robust_args_t *a, case_t *c, design_t *d, char *label, size_t n)
 {
-    int rc = cli_load_case(a->case_path, c);
+    int rc = cli_load_case_set(a->cmd, a->case_path, &a->sets, c);
     if (rc)
         return rc;
     int level[CASE_NVARS];

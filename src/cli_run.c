@@ -87,14 +87,15 @@ static int prepare_dir(const char *dir, int resume)
     return EXIT_OK;
 }
 
-int cli_run_setup(const char *case_path, const char *dir, int no_psd, int resume, run_setup_t *s)
+int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets, const char *dir,
+                  int no_psd, int resume, run_setup_t *s)
 {
     memset(s, 0, sizeof *s);
     err_t e = {0};
     s->c = malloc(sizeof *s->c);
     if (!s->c)
         return EXIT_RUN;
-    int rc = cli_load_case(case_path, s->c);
+    int rc = cli_load_case_set(sub, case_path, sets, s->c);
     if (rc || (rc = prepare_dir(dir, resume)))
         return rc;
     char path[1024];

@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "case.h"
+#include "cli.h"
 #include "damper_problem.h"
 #include "nsga2.h"
 #include "vibration.h"
@@ -36,7 +37,8 @@ void cli_run_progress(const opt_progress_t *p, void *arg);
 /* Case, output directory (created unless resume; refused before any computing
  * when it cannot be written; a resume needs it to exist), run.log (appended
  * on resume) and PSD target. */
-int cli_run_setup(const char *case_path, const char *dir, int no_psd, int resume, run_setup_t *s);
+int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets, const char *dir,
+                  int no_psd, int resume, run_setup_t *s);
 void cli_run_free(run_setup_t *s);
 /* pareto.csv, evaluations.csv and result.cfg, each atomically. */
 int cli_run_write_results(const char *dir, dp_results_t *r, const char *note);

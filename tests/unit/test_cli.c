@@ -626,6 +626,27 @@ static void enumerate_refines_the_front(void **state)
     done(&r);
 }
 
+static void set_on_runs(void **state)
+{
+    (void)state;
+    /* optimize, enumerate and robust take --set, checked as a case file is */
+    run_t r = run("optimize --no-psd --set optimizer.population=2 --out setrun");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "optimizer.population"));
+    assert_non_null(strstr(r.err, "4..50000"));
+    done(&r);
+    r = run("enumerate --no-psd --set design_space.nope=1 --out setrun");
+    assert_int_equal(r.status, 2);
+    done(&r);
+    r = run("robust --design 19 --samples 100 --set tolerances.disc_thickness_um=0 "
+            "--set tolerances.preload_um=0 --set tolerances.port_area_pct=0 "
+            "--set tolerances.bleed_area_pct=0 --set tolerances.outer_radius_um=0 "
+            "--set tolerances.clamp_radius_um=0 --set tolerances.gas_pressure_bar=0");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "yield 100.0 % +- 0.0 %")); /* no scatter: #19 always in */
+    done(&r);
+}
+
 static void robust_and_sensitivity(void **state)
 {
     (void)state;
@@ -1036,6 +1057,7 @@ int main(void)
         cmocka_unit_test(output_dir_checked_first),
         cmocka_unit_test(enumerate_and_rank),
         cmocka_unit_test(enumerate_refines_the_front),
+        cmocka_unit_test(set_on_runs),
         cmocka_unit_test(robust_and_sensitivity),
         cmocka_unit_test(tui_needs_terminal),
         cmocka_unit_test(write_errors_exit_1),
