@@ -4,6 +4,7 @@
 #define SHOCKOPT_APP_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "case.h"
 #include "damper_problem.h"
@@ -106,6 +107,9 @@ void screen_design_step(app_t *a, int d);
 void screen_design_plus(app_t *a);
 void screen_design_minus(app_t *a);
 void screen_design_done(app_t *a, const char *t);
+/* Why the design is infeasible: the worst band point and its margin, the
+ * stress over its maximum; returns 0 (buf empty) when nothing fails. */
+int screen_design_why(const app_t *a, char *buf, size_t n);
 extern const char *const screen_design_var_label[CASE_NVARS];
 
 void screen_bands_draw(app_t *a);

@@ -84,10 +84,21 @@ static void *psd_main(void *arg)
             have_valid = vibration_create(have, true, &vib, &e) == SO_OK;
         }
         if (have_valid) {
-            res->ok =
-                vibration_eps_psd(vib, have, &d, &res->eps, &res->levels, &res->stats, &e) == SO_OK;
-            if (res->ok)
+            /* vib_result_t is large (levels + record): heap, like res */
+            vib_result_t *vr = calloc(1, sizeof *vr);
+            if (!vr)
+                err_set(&e, SO_ERR_RUN, "out of memory");
+            else if (vibration_evaluate(vib, have, &d, vr, &e) == SO_OK) {
+                res->ok = true;
+                res->eps = vr->eps;
+                res->eps_se = vr->eps_se;
+                res->levels = vr->levels;
+                res->stats = vr->stats;
                 res->target = *vibration_target(vib);
+            }
+            if (vr)
+                vib_result_free(vr);
+            free(vr);
         }
         if (!res->ok)
             snprintf(res->error, sizeof res->error, "%.511s", e.msg);

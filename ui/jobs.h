@@ -23,7 +23,7 @@ void jobs_psd_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
 typedef struct {
     long seq; /* the request this answers */
     bool ok;
-    double eps;
+    double eps, eps_se; /* eq. 13 and its standard error from the record (NAN: none) */
     psd_levels_t levels, target;
     sim_stats_t stats;
     char error[512];

@@ -25,6 +25,60 @@ void screen_design_var_value(const app_t *a, int v, char *buf, size_t n)
         snprintf(buf, n, "%.3g", val);
 }
 
+/* The worst band point: the largest excess over its limit normalized by the
+ * band's width, as the constraint counts it (objectives_band_violation).
+ * Returns 0 when every point is inside. */
+static int worst_band_point(const app_t *a, int *dir, int *row)
+{
+    double worst = 0.0;
+    int found = 0;
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < a->c->band[k].n && i < a->qs.n_band[k]; i++) {
+            const band_row_t *b = &a->c->band[k].row[i];
+            double f = a->qs.band_force[k][i], beta = fabs(b->fmax - b->fmin);
+            double ex = f > b->fmax ? f - b->fmax : f < b->fmin ? b->fmin - f : 0.0;
+            if (!(ex > 0.0) || a->qs.in_band[k][i])
+                continue;
+            ex /= beta > 0.0 ? beta : 1.0;
+            if (ex > worst) {
+                worst = ex;
+                *dir = k;
+                *row = i;
+                found = 1;
+            }
+        }
+    return found;
+}
+
+/* Why the design is infeasible (issue 12 "Say why"): the worst band point with
+ * its margin over the limit, and the stress over its maximum.  Returns 0 when
+ * no constraint fails. */
+int screen_design_why(const app_t *a, char *buf, size_t n)
+{
+    const eval_qs_t *q = &a->qs;
+    size_t len = 0;
+    buf[0] = 0;
+    int k, i;
+    if (a->c->constraints.force_in_band && worst_band_point(a, &k, &i)) {
+        const band_row_t *b = &a->c->band[k].row[i];
+        double f = q->band_force[k][i];
+        bool high = f > b->fmax;
+        double lim = high ? b->fmax : b->fmin;
+        int w = snprintf(buf, n, "%s %.3g m/s: %.1f N %c %.1f N %s, %+.1f %%",
+                         direction_name((direction_t)k), b->velocity, f, high ? '>' : '<', lim,
+                         high ? "max" : "min", 100.0 * (f - lim) / lim);
+        len = w > 0 ? (size_t)w : 0;
+        if (q->n_out_of_band > 1 && len < n)
+            len += (size_t)snprintf(buf + len, n - len, " (%d points out)", q->n_out_of_band);
+    }
+    if (q->stress_excess > 0.0 && len < n)
+        len += (size_t)snprintf(buf + len, n - len, "%s%s %s %.0f MPa > %.0f MPa max, %+.1f %%",
+                                len ? "; " : "", a->ascii ? "sigma" : "\u03c3",
+                                direction_name(q->critical_valve), q->critical_stress / MPA,
+                                a->c->constraints.max_stress / MPA, 100.0 * q->stress_excess);
+    return len > 0;
+}
+
 void screen_design_draw(app_t *a)
 {
     int y = 2;
@@ -52,21 +106,29 @@ void screen_design_draw(app_t *a)
                   a->d.thickness[0] == a->d.thickness[1] ? 1 : 2);
         app_print(y++, x, "eps_DF  = %.5g", q->eps_df);
         app_print(y++, x, "eps_S   = %.5g", q->eps_s);
-        if (a->psd_current && a->psd.ok)
+        if (a->psd_current && a->psd.ok && isfinite(a->psd.eps_se))
+            app_print(y++, x, "eps_PSD = %.4f %s %.4f", a->psd.eps, a->ascii ? "+/-" : "\u00b1",
+                      a->psd.eps_se);
+        else if (a->psd_current && a->psd.ok)
             app_print(y++, x, "eps_PSD = %.5g", a->psd.eps);
         else if (a->psd_current)
             app_print(y++, x, "eps_PSD failed");
         else
             app_print(y++, x, "eps_PSD %c computing", "|/-\\"[a->spin % 4]);
-        /* both valves at the highest stress velocity; the critical one marked */
-        int top = 0;
-        for (int i = 1; i < q->n_stress_v; i++)
-            if (a->c->objectives.stress_velocity[i] > a->c->objectives.stress_velocity[top])
-                top = i;
-        app_print(
-            y++, x, "sigma %s%.0f/%s%.0f MPa", q->critical_valve == DIR_REBOUND ? "*r " : "r ",
-            q->stress[DIR_REBOUND][top] / MPA, q->critical_valve == DIR_COMPRESSION ? "*c " : "c ",
-            q->stress[DIR_COMPRESSION][top] / MPA);
+        /* the critical stress (highest velocity, most stressed valve) against the limit */
+        double smax = a->c->constraints.max_stress;
+        bool over = q->stress_excess > 0.0;
+        if (over)
+            attron(app_attr_bad(a));
+        char sl[96];
+        int w =
+            snprintf(sl, sizeof sl, "%s %.0f MPa = %.0f %% of %.0f", a->ascii ? "sigma" : "\u03c3",
+                     q->critical_stress / MPA, 100.0 * q->critical_stress / smax, smax / MPA);
+        if (w > 0 && COLS - 1 - x >= w + 14) /* the critical valve, where it fits */
+            snprintf(sl + w, sizeof sl - (size_t)w, " (%s)", direction_name(q->critical_valve));
+        app_print(y++, x, "%s", sl);
+        if (over)
+            attroff(app_attr_bad(a));
         if (isinf(q->life))
             app_print(y++, x, "life: endurance");
         else
@@ -76,6 +138,12 @@ void screen_design_draw(app_t *a)
         app_print(y++, x, "%s", q->feasible ? "FEASIBLE" : "INFEASIBLE");
         if (!q->feasible)
             attroff(app_attr_bad(a));
+        char why[256];
+        if (screen_design_why(a, why, sizeof why)) {
+            attron(app_attr_bad(a));
+            app_print(9, 1, "%s", why);
+            attroff(app_attr_bad(a));
+        }
     }
     y = 10;
     app_print(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");

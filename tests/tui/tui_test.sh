@@ -39,6 +39,9 @@ start() { # start ARGS...: a fresh session in WORK
 start
 check "starts on the default case (#19)" "eps_DF  = 0.0013812"
 check "eps_PSD arrives from the background thread" "eps_PSD = 0.1"
+check "eps_PSD carries its standard error" "eps_PSD = 0.1360 ± 0.0"
+check "the critical stress against its limit (#19)" "σ 1007 MPa = 63 % of 1600"
+if screen | grep -q "points out\|max, +\|min, -"; then bad "a feasible design gives no reason" "$(screen | sed 's/^/| /')"; else ok "a feasible design names no failing constraint"; fi
 check "the key bar fits 80 columns, Quit included" "qQuit"
 keys F1
 check "Help lists the key table" "help: this list (generated from the key table)"
@@ -49,6 +52,9 @@ keys F2
 # change the rebound disc count: x4 from 4 to 5 discs
 keys j j j +
 check "rebound disc count 5: force table marks out-of-band cells" "220.9!"
+# the worst point as the constraint weighs it: excess over the band's width
+check "rebound disc count 5: the failing band point named with its margin" \
+    "rebound 0.39 m/s: 422.4 N > 411.4 N max, +2.7 % (6 points out)"
 check "eps_DF follows the edit" "eps_DF  = 0.29334"
 keys u
 check "undo restores #19" "eps_DF  = 0.0013812"
@@ -56,6 +62,15 @@ keys U
 check "redo" "eps_DF  = 0.29334"
 keys u
 wait_for "eps_DF  = 0.0013812"
+
+# design 14 (levels 2 7 4 8 1 8, typed from x1; the cursor is on x4): infeasible,
+# and the screen says why
+keys k k k Enter C-u 2 Enter j j Enter C-u 4 Enter j Enter C-u 8 Enter
+check "design 14: the worst band point with its margin" \
+    "rebound 0.39 m/s: 801.9 N > 411.4 N max, +94.9 % (12 points out)"
+check "design 14: the stress within its limit" "σ 913 MPa = 57 % of 1600"
+keys u u u
+check "undo back to #19" "eps_DF  = 0.0013812"
 
 # bands: rebound row 1, max = 199 N -> #19's 199.5 N becomes out of band
 keys F3
