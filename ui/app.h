@@ -46,6 +46,10 @@ typedef struct app {
     long psd_seq, psd_seen;
     psd_result_t psd;
     bool psd_current;
+    /* robust yield (y on Design): request number, the design (psd_seq) it was for */
+    long robust_req, robust_seen, robust_for;
+    robust_job_t robust;
+    bool robust_have;
     opt_settings_t opt_set;
     opt_status_t *opt;
     long opt_seen;
@@ -110,6 +114,7 @@ void screen_design_done(app_t *a, const char *t);
 /* Why the design is infeasible: the worst band point and its margin, the
  * stress over its maximum; returns 0 (buf empty) when nothing fails. */
 int screen_design_why(const app_t *a, char *buf, size_t n);
+void screen_design_robust(app_t *a); /* y: start the robust yield of the design */
 extern const char *const screen_design_var_label[CASE_NVARS];
 
 void screen_bands_draw(app_t *a);

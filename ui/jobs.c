@@ -25,6 +25,14 @@ struct jobs {
     long psd_seq;
     psd_result_t psd_done;
     bool psd_have;
+    /* robust yield: one thread per request */
+    pthread_t robust_thread;
+    bool robust_joinable, robust_running;
+    case_t *robust_case;
+    design_t robust_design;
+    long robust_seq;
+    robust_job_t *robust_done;
+    bool robust_have;
     /* optimization */
     pthread_t opt_thread;
     bool opt_joinable;
@@ -126,9 +134,11 @@ jobs_t *jobs_create(int wake_fd)
     j->psd_case = malloc(sizeof *j->psd_case);
     j->opt_case = malloc(sizeof *j->opt_case);
     j->opt = calloc(1, sizeof *j->opt);
+    j->robust_case = malloc(sizeof *j->robust_case);
+    j->robust_done = calloc(1, sizeof *j->robust_done);
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
-    if (!j->psd_case || !j->opt_case || !j->opt ||
+    if (!j->psd_case || !j->opt_case || !j->opt || !j->robust_case || !j->robust_done ||
         pthread_create(&j->psd_thread, NULL, psd_main, j)) {
         jobs_free(j);
         return NULL;
@@ -150,11 +160,15 @@ void jobs_free(jobs_t *j)
         pthread_join(j->psd_thread, NULL);
     if (j->opt_joinable)
         pthread_join(j->opt_thread, NULL);
+    if (j->robust_joinable) /* robust_run cannot be cancelled: about 0.3 s at most */
+        pthread_join(j->robust_thread, NULL);
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->cond);
     free(j->psd_case);
     free(j->opt_case);
     free(j->opt);
+    free(j->robust_case);
+    free(j->robust_done);
     free(j);
 }
 
@@ -186,6 +200,82 @@ bool jobs_psd_busy(jobs_t *j)
 {
     pthread_mutex_lock(&j->lock);
     bool b = j->psd_pending || j->psd_working;
+    pthread_mutex_unlock(&j->lock);
+    return b;
+}
+
+/* ---- robust yield ---- */
+
+static void *robust_main(void *arg)
+{
+    jobs_t *j = arg;
+    block_signals();
+    robust_job_t *res = calloc(1, sizeof *res);
+    err_t e = {0};
+    if (res) {
+        res->seq = j->robust_seq; /* written before the thread started */
+        robust_options_t o = {JOBS_ROBUST_SAMPLES, 1, 0};
+        res->ok = robust_run(j->robust_case, &j->robust_design, &o, &res->r, &e) == SO_OK;
+        if (!res->ok)
+            snprintf(res->error, sizeof res->error, "%.511s", e.msg);
+    }
+    pthread_mutex_lock(&j->lock);
+    if (res)
+        *j->robust_done = *res;
+    else {
+        memset(j->robust_done, 0, sizeof *j->robust_done);
+        j->robust_done->seq = j->robust_seq;
+        snprintf(j->robust_done->error, sizeof j->robust_done->error, "out of memory");
+    }
+    j->robust_have = true;
+    j->robust_running = false;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+    free(res);
+    return NULL;
+}
+
+int jobs_robust_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+{
+    if (jobs_robust_busy(j))
+        return -1;
+    if (j->robust_joinable) {
+        pthread_join(j->robust_thread, NULL);
+        j->robust_joinable = false;
+    }
+    memcpy(j->robust_case, c, sizeof *c);
+    j->robust_design = *d;
+    j->robust_seq = seq;
+    pthread_mutex_lock(&j->lock);
+    j->robust_running = true;
+    pthread_mutex_unlock(&j->lock);
+    if (pthread_create(&j->robust_thread, NULL, robust_main, j)) {
+        pthread_mutex_lock(&j->lock);
+        j->robust_running = false;
+        pthread_mutex_unlock(&j->lock);
+        return -1;
+    }
+    j->robust_joinable = true;
+    return 0;
+}
+
+int jobs_robust_result(jobs_t *j, long *seen, robust_job_t *out)
+{
+    int fresh = 0;
+    pthread_mutex_lock(&j->lock);
+    if (j->robust_have && j->robust_done->seq != *seen) {
+        *out = *j->robust_done;
+        *seen = j->robust_done->seq;
+        fresh = 1;
+    }
+    pthread_mutex_unlock(&j->lock);
+    return fresh;
+}
+
+bool jobs_robust_busy(jobs_t *j)
+{
+    pthread_mutex_lock(&j->lock);
+    bool b = j->robust_running;
     pthread_mutex_unlock(&j->lock);
     return b;
 }

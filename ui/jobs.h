@@ -10,6 +10,7 @@
 #include "case.h"
 #include "damper_problem.h"
 #include "nsga2.h"
+#include "robust.h"
 #include "vibration.h"
 
 typedef struct jobs jobs_t;
@@ -32,6 +33,23 @@ typedef struct {
 /* Latest finished result; returns 1 when it is newer than *seen (updated). */
 int jobs_psd_result(jobs_t *j, long *seen, psd_result_t *out);
 bool jobs_psd_busy(jobs_t *j);
+
+/* ---- robust yield of one design (study/robust.h), one run at a time ---- */
+#define JOBS_ROBUST_SAMPLES 1000
+
+typedef struct {
+    long seq; /* the request this answers */
+    bool ok;
+    robust_result_t r;
+    char error[512];
+} robust_job_t;
+
+/* Start robust_run (JOBS_ROBUST_SAMPLES samples, seed 1) on a copy of (c, d)
+ * in a thread; returns -1 (nothing started) while one is still running. */
+int jobs_robust_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
+/* The finished result; returns 1 when it is newer than *seen (updated). */
+int jobs_robust_result(jobs_t *j, long *seen, robust_job_t *out);
+bool jobs_robust_busy(jobs_t *j);
 
 /* ---- optimization ---- */
 typedef struct {

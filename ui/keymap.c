@@ -404,6 +404,8 @@ static const keydef_t keys[] = {
     {'-', "-", SCR_DESIGN, "previous level of the selected variable", screen_design_minus, NULL},
     {'\n', "Enter", -1, "edit the selected value / load the Pareto design", k_enter, NULL},
     {KEY_ENTER, NULL, -1, NULL, k_enter, NULL},
+    {'y', "y", SCR_DESIGN, "robust yield: 1000 Monte Carlo samples of the tolerances",
+     screen_design_robust, NULL},
     {'a', "a", SCR_BANDS, "add a band row after the cursor", screen_bands_add_row, NULL},
     {'d', "d", SCR_BANDS, "delete the band row", screen_bands_del_row, NULL},
     {'s', "s", SCR_OPT, "start the optimization (background threads)", screen_opt_start, NULL},

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "units.h"
 #include "app.h"
+#include "units.h"
 
 /* ------------------------------------------------------------ screens */
 
@@ -79,6 +79,49 @@ int screen_design_why(const app_t *a, char *buf, size_t n)
     return len > 0;
 }
 
+/* The robust yield line (y): the result for the design on screen, or a
+ * spinner while it runs; nothing before the first y. */
+static void draw_robust(app_t *a, int y)
+{
+    const robust_result_t *r = &a->robust.r;
+    if (jobs_robust_busy(a->jobs)) {
+        app_print(y, 1, "yield %c computing (%d samples)", "|/-\\"[a->spin % 4],
+                  JOBS_ROBUST_SAMPLES);
+        return;
+    }
+    if (!a->robust_have || !a->robust.ok)
+        return;
+    if (a->robust_for != a->psd_seq) {
+        app_print(y, 1, "yield: stale (the design or case changed; y recomputes)");
+        return;
+    }
+    const char *pm = a->ascii ? "+/-" : "\u00b1";
+    int k = r->worst_dir, i = r->worst_row;
+    if (r->p_out[k][i] > 0.0)
+        app_print(y, 1, "yield %.0f %% %s %.1g %%, worst: %s %.3g m/s %.0f %% out",
+                  100.0 * r->yield, pm, 100.0 * r->yield_se, direction_name((direction_t)k),
+                  a->c->band[k].row[i].velocity, 100.0 * r->p_out[k][i]);
+    else
+        app_print(y, 1, "yield %.0f %% %s %.1g %%, no band point out in %ld samples",
+                  100.0 * r->yield, pm, 100.0 * r->yield_se, r->samples);
+}
+
+void screen_design_robust(app_t *a)
+{
+    if (!a->qs_ok) {
+        app_say(a, true, "robust yield: the design does not evaluate");
+        return;
+    }
+    if (jobs_robust_request(a->jobs, a->c, &a->d, a->robust_req + 1)) {
+        app_say(a, true, "robust yield: one is still running");
+        return;
+    }
+    a->robust_req++;
+    a->robust_for = a->psd_seq;
+    a->robust_have = false;
+    app_say(a, false, "robust yield: %d samples of the tolerances", JOBS_ROBUST_SAMPLES);
+}
+
 void screen_design_draw(app_t *a)
 {
     int y = 2;
@@ -145,9 +188,10 @@ void screen_design_draw(app_t *a)
             attroff(app_attr_bad(a));
         }
     }
+    draw_robust(a, LINES - 4);
     y = 10;
     app_print(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");
-    list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 3 - y, 1);
+    list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 4 - y, 1);
     for (int r = 0; r < f.count; r++) {
         int i = a->force.top + r;
         y = f.y + r;

@@ -123,6 +123,12 @@ static bool collect(app_t *a)
         }
         changed = true;
     }
+    if (jobs_robust_result(a->jobs, &a->robust_seen, &a->robust)) {
+        a->robust_have = a->robust.seq == a->robust_req;
+        if (a->robust_have && !a->robust.ok)
+            app_say(a, true, "robust yield failed: %s", a->robust.error);
+        changed = true;
+    }
     bool was = a->opt->running;
     if (jobs_opt_status(a->jobs, &a->opt_seen, a->opt)) {
         changed = true;
@@ -242,7 +248,7 @@ int tui_main(int argc, char **argv)
             draw(a);
         dirty = false;
         struct pollfd pf[2] = {{STDIN_FILENO, POLLIN, 0}, {a->wake[0], POLLIN, 0}};
-        bool busy = !a->psd_current || a->opt->running;
+        bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs);
         int n = poll(pf, 2, busy ? 120 : 1000);
         if (n > 0 && (pf[1].revents & POLLIN)) {
             char buf[64];

@@ -42,6 +42,10 @@ check "eps_PSD arrives from the background thread" "eps_PSD = 0.1"
 check "eps_PSD carries its standard error" "eps_PSD = 0.1360 ± 0.0"
 check "the critical stress against its limit (#19)" "σ 1007 MPa = 63 % of 1600"
 if screen | grep -q "points out\|max, +\|min, -"; then bad "a feasible design gives no reason" "$(screen | sed 's/^/| /')"; else ok "a feasible design names no failing constraint"; fi
+# y: robust yield in the background; the same figures as `shockopt robust --samples 1000`
+keys y
+check "y: robust yield of #19 with its worst band point" \
+    "yield 82 % ± 1 %, worst: compression 0.13 m/s 14 % out"
 check "the key bar fits 80 columns, Quit included" "qQuit"
 keys F1
 check "Help lists the key table" "help: this list (generated from the key table)"
@@ -56,6 +60,7 @@ check "rebound disc count 5: force table marks out-of-band cells" "220.9!"
 check "rebound disc count 5: the failing band point named with its margin" \
     "rebound 0.39 m/s: 422.4 N > 411.4 N max, +2.7 % (6 points out)"
 check "eps_DF follows the edit" "eps_DF  = 0.29334"
+check "an edit marks the robust yield stale" "yield: stale"
 keys u
 check "undo restores #19" "eps_DF  = 0.0013812"
 keys U
