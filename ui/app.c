@@ -160,7 +160,15 @@ void app_print(int y, int x, const char *fmt, ...)
     int room = COLS - 1 - x;
     if (y < 0 || y >= LINES || room <= 0)
         return;
-    mvaddnstr(y, x, buf, room);
+    /* clip at room characters, not bytes (σ, ± are two bytes in UTF-8; each
+     * character the screens print is one column wide) */
+    size_t at = 0, len = strlen(buf);
+    mblen(NULL, 0);
+    for (int cols = 0; cols < room && at < len; cols++) {
+        int b = mblen(buf + at, len - at);
+        at += b > 0 ? (size_t)b : 1;
+    }
+    mvaddnstr(y, x, buf, (int)at);
 }
 
 int app_design_force_rows(const app_t *a)

@@ -69,12 +69,15 @@ int screen_design_why(const app_t *a, char *buf, size_t n)
                          high ? "max" : "min", 100.0 * (f - lim) / lim);
         len = w > 0 ? (size_t)w : 0;
         if (q->n_out_of_band > 1 && len < n)
-            len += (size_t)snprintf(buf + len, n - len, " (%d points out)", q->n_out_of_band);
+            len += (size_t)snprintf(buf + len, n - len, " (%d out)", q->n_out_of_band);
     }
-    if (q->stress_excess > 0.0 && len < n)
-        len += (size_t)snprintf(buf + len, n - len, "%s%s %s %.0f MPa > %.0f MPa max, %+.1f %%",
-                                len ? "; " : "", a->ascii ? "sigma" : "\u03c3",
-                                direction_name(q->critical_valve), q->critical_stress / MPA,
+    const char *sigma = a->ascii ? "sigma" : "\u03c3";
+    if (q->stress_excess > 0.0 && len > 0 && len < n) /* short: the σ line has the figures */
+        len += (size_t)snprintf(buf + len, n - len, "; %s %+.1f %% over max", sigma,
+                                100.0 * q->stress_excess);
+    else if (q->stress_excess > 0.0 && len < n)
+        len += (size_t)snprintf(buf + len, n - len, "%s %s %.0f MPa > %.0f MPa max, %+.1f %%",
+                                sigma, direction_name(q->critical_valve), q->critical_stress / MPA,
                                 a->c->constraints.max_stress / MPA, 100.0 * q->stress_excess);
     return len > 0;
 }
@@ -136,7 +139,7 @@ void screen_design_draw(app_t *a)
         if (v == a->list[SCR_DESIGN].sel)
             attroff(A_REVERSE);
     }
-    int x = 52;
+    int x = 50; /* room for "σ 1608 MPa = 100.5 % of 1600" at 80 columns */
     y = 2;
     if (!a->qs_ok) {
         attron(app_attr_bad(a));
@@ -164,9 +167,12 @@ void screen_design_draw(app_t *a)
         if (over)
             attron(app_attr_bad(a));
         char sl[96];
+        double pct = 100.0 * q->critical_stress / smax;
+        /* a decimal where rounding would hide which side of the limit it is */
+        int dec = fabs(pct - 100.0) < 0.5 && pct != 100.0 ? 1 : 0;
         int w =
-            snprintf(sl, sizeof sl, "%s %.0f MPa = %.0f %% of %.0f", a->ascii ? "sigma" : "\u03c3",
-                     q->critical_stress / MPA, 100.0 * q->critical_stress / smax, smax / MPA);
+            snprintf(sl, sizeof sl, "%s %.0f MPa = %.*f %% of %.0f", a->ascii ? "sigma" : "\u03c3",
+                     q->critical_stress / MPA, dec, pct, smax / MPA);
         if (w > 0 && COLS - 1 - x >= w + 14) /* the critical valve, where it fits */
             snprintf(sl + w, sizeof sl - (size_t)w, " (%s)", direction_name(q->critical_valve));
         app_print(y++, x, "%s", sl);

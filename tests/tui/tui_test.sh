@@ -41,7 +41,7 @@ check "starts on the default case (#19)" "eps_DF  = 0.0013812"
 check "eps_PSD arrives from the background thread" "eps_PSD = 0.1"
 check "eps_PSD carries its standard error" "eps_PSD = 0.1360 ± 0.0"
 check "the critical stress against its limit (#19)" "σ 1007 MPa = 63 % of 1600"
-if screen | grep -q "points out\|max, +\|min, -"; then bad "a feasible design gives no reason" "$(screen | sed 's/^/| /')"; else ok "a feasible design names no failing constraint"; fi
+if screen | grep -q " out)\|max, +\|min, -"; then bad "a feasible design gives no reason" "$(screen | sed 's/^/| /')"; else ok "a feasible design names no failing constraint"; fi
 # y: robust yield in the background; the same figures as `shockopt robust --samples 1000`
 keys y
 check "y: robust yield of #19 with its worst band point" \
@@ -58,7 +58,7 @@ keys j j j +
 check "rebound disc count 5: force table marks out-of-band cells" "220.9!"
 # the worst point as the constraint weighs it: excess over the band's width
 check "rebound disc count 5: the failing band point named with its margin" \
-    "rebound 0.39 m/s: 422.4 N > 411.4 N max, +2.7 % (6 points out)"
+    "rebound 0.39 m/s: 422.4 N > 411.4 N max, +2.7 % (6 out)"
 check "eps_DF follows the edit" "eps_DF  = 0.29334"
 check "an edit marks the robust yield stale" "yield: stale"
 keys u
@@ -72,10 +72,17 @@ wait_for "eps_DF  = 0.0013812"
 # and the screen says why
 keys k k k Enter C-u 2 Enter j j Enter C-u 4 Enter j Enter C-u 8 Enter
 check "design 14: the worst band point with its margin" \
-    "rebound 0.39 m/s: 801.9 N > 411.4 N max, +94.9 % (12 points out)"
+    "rebound 0.39 m/s: 801.9 N > 411.4 N max, +94.9 % (12 out)"
 check "design 14: the stress within its limit" "σ 913 MPa = 57 % of 1600"
 keys u u u
 check "undo back to #19" "eps_DF  = 0.0013812"
+# one rebound disc of 0.1 mm (x3 = 1, x4 = 1): out of band and over the stress limit
+keys k Enter C-u 1 Enter j Enter C-u 1 Enter
+check "thin rebound stack: the stress over its limit, to a decimal" "σ 1608 MPa = 100.5 % of 1600"
+check "thin rebound stack: both failing constraints named" \
+    "rebound 0.52 m/s: 125.4 N < 408.6 N min, -69.3 % (6 out); σ +0.5 % over max"
+keys u u
+check "undo back to #19 again" "eps_DF  = 0.0013812"
 
 # bands: rebound row 1, max = 199 N -> #19's 199.5 N becomes out of band
 keys F3
