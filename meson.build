@@ -33,7 +33,7 @@ src_inc = include_directories('src', 'ui', 'study', 'model', 'opt', 'base')
 
 # base/: what every layer uses: errors, atomic files, units, the CSV reader
 base_lib = static_library('shockbase',
-  'base/err.c', 'base/atomic_file.c', 'base/csv.c',
+  'base/err.c', 'base/atomic_file.c', 'base/csv.c', 'base/infile.c',
   include_directories : base_inc, implicit_include_directories : false,
   dependencies : [m_dep])
 base_dep = declare_dependency(link_with : base_lib, include_directories : base_inc,

@@ -1,4 +1,5 @@
 #include "csv.h"
+#include "infile.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -176,14 +177,9 @@ done:
 int csv_table_read(const char *path, csv_table_t **out, err_t *e)
 {
     *out = NULL;
-    struct stat st;
-    if (stat(path, &st) != 0)
-        return err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
-    if (!S_ISREG(st.st_mode))
-        return err_set(e, SO_ERR_INPUT, "%s: not a regular file", path);
-    if (st.st_size > CSV_MAX_BYTES)
-        return err_set(e, SO_ERR_INPUT, "%s: %lld bytes, more than the %ld a CSV may have", path,
-                       (long long)st.st_size, CSV_MAX_BYTES);
+    int rc = infile_check(path, CSV_MAX_BYTES, "a CSV", NULL, e);
+    if (rc)
+        return rc;
     FILE *f = fopen(path, "r");
     if (!f)
         return err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
@@ -193,7 +189,7 @@ int csv_table_read(const char *path, csv_table_t **out, err_t *e)
         return err_set(e, SO_ERR_RUN, "%s: out of memory", path);
     }
     snprintf(t->path, sizeof t->path, "%s", path);
-    int rc = read_rows(t, f, e);
+    rc = read_rows(t, f, e);
     fclose(f);
     if (rc) {
         csv_table_free(t);

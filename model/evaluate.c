@@ -81,6 +81,12 @@ static void combine(const case_t *c, const design_t *d, const qs_dir_t r[DIR_COU
         out->n_out_of_band += r[k].n_out_of_band;
     }
     out->eps_df = objectives_combine(out->eps_df_dir[0], out->eps_df_dir[1], o->df_combine);
+    evaluate_stress_verdict(c, d->thickness, out);
+}
+
+void evaluate_stress_verdict(const case_t *c, const double thickness[DIR_COUNT], eval_qs_t *out)
+{
+    const objective_params_t *o = &c->objectives;
     out->eps_s = o->stress_combine == COMBINE_MAX
                      ? fmax(out->eps_s_valve[0], out->eps_s_valve[1])
                      : 0.5 * (out->eps_s_valve[0] + out->eps_s_valve[1]);
@@ -93,7 +99,7 @@ static void combine(const case_t *c, const design_t *d, const qs_dir_t r[DIR_COU
                               ? DIR_REBOUND
                               : DIR_COMPRESSION;
     out->critical_stress = out->stress[out->critical_valve][top];
-    out->critical_thickness = d->thickness[out->critical_valve];
+    out->critical_thickness = thickness[out->critical_valve];
     out->life = fatigue_life(&c->sn, out->critical_stress);
     out->stress_excess =
         (out->critical_stress - c->constraints.max_stress) / c->constraints.max_stress;

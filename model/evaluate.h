@@ -35,6 +35,13 @@ typedef struct {
 
 int evaluate_quasi_static(const case_t *c, const design_t *d, eval_qs_t *out, err_t *e);
 
+/* From out->stress and out->eps_s_valve: eps_S, the critical valve and
+ * stress (paper §6: highest velocity, most stressed valve), life and the
+ * stress constraint.  thickness: the critical disc of each valve (m).  Part
+ * of every evaluation; exported for callers that rescale the stresses
+ * (study/robust: the thickest disc of a scattered stack). */
+void evaluate_stress_verdict(const case_t *c, const double thickness[DIR_COUNT], eval_qs_t *out);
+
 /* Each direction's band forces, stresses and objectives depend only on that
  * direction's stack, valve, band and the case's fluid, damper and objective
  * settings: a qs_cache_t keeps them, keyed by those values (not pointers, so

@@ -1,5 +1,7 @@
 #include "vibration.h"
 
+#include "csv.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -268,51 +270,52 @@ int vibration_eps_psd(const vibration_t *v, const case_t *c, const design_t *d, 
 
 int vibration_read_target(const case_t *c, const char *path, psd_levels_t *out, err_t *e)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return err_set(e, SO_ERR_INPUT, "target spectrum %s: cannot open: %s", path,
-                       strerror(errno));
-    double hz[4096], db[4096];
-    int n = 0, line = 0, rc = SO_OK;
-    char buf[512];
-    while (fgets(buf, sizeof buf, f)) {
-        line++;
-        if (buf[0] == '#' || buf[0] == '\n')
-            continue;
-        double a, b;
-        if (sscanf(buf, "%lf , %lf", &a, &b) != 2) {
-            if (n == 0)
-                continue; /* header */
-            rc = err_set(e, SO_ERR_INPUT, "%s:%d: expected Hz,dB", path, line);
-            goto cleanup;
-        }
-        if (n >= 4096 || (n > 0 && !(a > hz[n - 1]))) {
-            rc = err_set(e, SO_ERR_INPUT, "%s:%d: frequencies must increase (at most 4096 rows)",
-                         path, line);
-            goto cleanup;
-        }
-        hz[n] = a;
-        db[n++] = b;
+    /* base/csv: regular files only, a size cap, finite numbers, lines of any
+     * length; columns by name when the file has a header */
+    csv_table_t *t;
+    int rc = csv_table_read(path, &t, e);
+    if (rc)
+        return err_prefix(e, "target spectrum");
+    static const char *const hz_names[] = {"frequency_Hz", "frequency", "freq", "f", "Hz", NULL};
+    static const char *const db_names[] = {"level_dB", "level", "dB", "psd_dB", NULL};
+    int jh = 0, jd = 1, n = csv_table_rows(t);
+    if (csv_table_has_header(t) &&
+        ((jh = csv_table_find(t, hz_names, e)) < 0 || (jd = csv_table_find(t, db_names, e)) < 0))
+        rc = SO_ERR_INPUT;
+    else if (csv_table_cols(t) < 2)
+        rc = err_set(e, SO_ERR_INPUT, "%s: expected two columns, Hz and dB", path);
+    double *hz = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    double *db = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    if (!rc && (!hz || !db))
+        rc = err_set(e, SO_ERR_RUN, "%s: out of memory", path);
+    for (int i = 0; !rc && i < n; i++) {
+        if ((rc = csv_table_number(t, i, jh, 0, &hz[i], e)) ||
+            (rc = csv_table_number(t, i, jd, 0, &db[i], e)))
+            break;
+        if (i > 0 && !(hz[i] > hz[i - 1]))
+            rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), csv_table_name(t, jh),
+                            "frequencies must increase");
     }
     const objective_params_t *o = &c->objectives;
     out->n = 0;
     for (double fq = o->psd_f_lo;
-         fq <= o->psd_f_hi + 1e-9 * o->psd_f_step && out->n < VIB_MAX_POINTS;
+         !rc && fq <= o->psd_f_hi + 1e-9 * o->psd_f_step && out->n < VIB_MAX_POINTS;
          fq = o->psd_f_lo + out->n * o->psd_f_step) {
         if (n < 2 || fq < hz[0] - 1e-9 || fq > hz[n - 1] + 1e-9) {
             rc = err_set(e, SO_ERR_INPUT, "%s: does not cover %g Hz (needs %g..%g Hz)", path, fq,
                          o->psd_f_lo, o->psd_f_hi);
-            goto cleanup;
+            break;
         }
         int k = 1;
         while (k < n - 1 && hz[k] < fq)
             k++;
-        double t = (fq - hz[k - 1]) / (hz[k] - hz[k - 1]);
+        double w = (fq - hz[k - 1]) / (hz[k] - hz[k - 1]);
         out->freq[out->n] = fq;
-        out->db[out->n++] = db[k - 1] + t * (db[k] - db[k - 1]);
+        out->db[out->n++] = db[k - 1] + w * (db[k] - db[k - 1]);
     }
-cleanup:
-    fclose(f);
+    free(hz);
+    free(db);
+    csv_table_free(t);
     return rc;
 }
 

@@ -14,6 +14,7 @@
 #include "case_io.h"
 #include "bands.h"
 #include "case_schema.h"
+#include "infile.h"
 #include "csv.h"
 #include "units.h"
 #include "vibration.h"
@@ -569,16 +570,9 @@ static int check_psd_grid(const ctx_t *x, const config_t *cfg, const case_t *c)
     }
     if (o->psd_target != PSD_TARGET_FILE)
         return SO_OK;
-    /* a device or a directory would never end a line-by-line read */
-    struct stat st;
+    /* vibration_read_target reads through base/csv: a directory, a device
+     * or an oversized file is refused there, with its name */
     const config_setting_t *at = config_lookup(cfg, "objectives.psd_target_file");
-    if (stat(o->psd_target_file, &st) != 0)
-        return fail(x, at, "target spectrum %s: %s", o->psd_target_file, strerror(errno));
-    if (!S_ISREG(st.st_mode))
-        return fail(x, at, "target spectrum %s: not a regular file", o->psd_target_file);
-    if (st.st_size > CSV_MAX_BYTES)
-        return fail(x, at, "target spectrum %s: %lld bytes (at most %ld)", o->psd_target_file,
-                    (long long)st.st_size, CSV_MAX_BYTES);
     psd_levels_t *lv = malloc(sizeof *lv);
     if (!lv)
         return err_set(x->e, SO_ERR_RUN, "out of memory");
@@ -710,20 +704,15 @@ int case_io_load_file(const char *path, case_t *out, err_t *e)
     /* Read the whole file first: a directory or a device is refused with a
      * message (libconfig's scanner would exit() or spin on them), and the
      * size cap keeps its quadratic scanner from stalling on a huge file. */
-    struct stat st;
-    if (stat(path, &st) != 0)
-        return err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
-    if (!S_ISREG(st.st_mode))
-        return err_set(e, SO_ERR_INPUT, "%s: not a regular file", path);
-    if (st.st_size > CASE_MAX_FILE_BYTES)
-        return err_set(e, SO_ERR_INPUT, "%s: %lld bytes; a case file may have at most %d", path,
-                       (long long)st.st_size, CASE_MAX_FILE_BYTES);
+    long long size;
+    int rc = infile_check(path, CASE_MAX_FILE_BYTES, "a case file", &size, e);
+    if (rc)
+        return rc;
     FILE *f = fopen(path, "r");
     if (!f)
         return err_set(e, SO_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
-    char *text = malloc((size_t)st.st_size + 1);
-    size_t n = text ? fread(text, 1, (size_t)st.st_size, f) : 0;
-    int rc = SO_OK;
+    char *text = malloc((size_t)size + 1);
+    size_t n = text ? fread(text, 1, (size_t)size, f) : 0;
     if (!text)
         rc = err_set(e, SO_ERR_RUN, "%s: out of memory", path);
     else if (ferror(f))

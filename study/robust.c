@@ -11,7 +11,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "fatigue.h"
 #include "objectives.h"
 #include "rng.h"
 
@@ -117,7 +116,7 @@ int robust_evaluate(const case_t *cs, const design_t *ds, const double stress_sc
     if (rc)
         return rc;
     /* the thickest disc's stress (robust.h): stresses, eps_S, the critical
-     * stress, life and the stress constraint follow it, as in evaluate.c */
+     * stress, life and the stress constraint follow it */
     const objective_params_t *o = &cs->objectives;
     for (int k = 0; k < DIR_COUNT; k++) {
         for (int i = 0; i < out->n_stress_v; i++)
@@ -125,24 +124,10 @@ int robust_evaluate(const case_t *cs, const design_t *ds, const double stress_sc
         out->eps_s_valve[k] = objectives_stress_valve(out->stress[k], o->n_stress_v, o->stress_ref,
                                                       o->stress_tol, o->stress_alpha);
     }
-    out->eps_s = o->stress_combine == COMBINE_MAX
-                     ? fmax(out->eps_s_valve[0], out->eps_s_valve[1])
-                     : 0.5 * (out->eps_s_valve[0] + out->eps_s_valve[1]);
-    int top = 0;
-    for (int i = 1; i < o->n_stress_v; i++)
-        if (o->stress_velocity[i] > o->stress_velocity[top])
-            top = i;
-    out->critical_valve = out->stress[DIR_REBOUND][top] >= out->stress[DIR_COMPRESSION][top]
-                              ? DIR_REBOUND
-                              : DIR_COMPRESSION;
-    out->critical_stress = out->stress[out->critical_valve][top];
-    out->critical_thickness =
-        ds->thickness[out->critical_valve] * stress_scale[out->critical_valve];
-    out->life = fatigue_life(&cs->sn, out->critical_stress);
-    out->stress_excess =
-        (out->critical_stress - cs->constraints.max_stress) / cs->constraints.max_stress;
-    out->feasible =
-        out->stress_excess <= 0.0 && (!cs->constraints.force_in_band || out->n_out_of_band == 0);
+    double hmax[DIR_COUNT];
+    for (int k = 0; k < DIR_COUNT; k++)
+        hmax[k] = ds->thickness[k] * stress_scale[k];
+    evaluate_stress_verdict(cs, hmax, out);
     return SO_OK;
 }
 

@@ -27,7 +27,7 @@ rm -f "$probe" "$OUT/probe"
 FLAGS="-std=c17 -D_DEFAULT_SOURCE -DSHOCKOPT_VERSION=\"fuzz\" -g -O1 -fno-omit-frame-pointer
  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
  -I$SRC/base -I$SRC/model -I$SRC/opt -I$SRC/study"
-BASE="$SRC/base/err.c $SRC/base/atomic_file.c $SRC/base/csv.c"
+BASE="$SRC/base/err.c $SRC/base/atomic_file.c $SRC/base/csv.c $SRC/base/infile.c"
 MODEL=$(ls "$SRC"/model/*.c)
 OPT=$(ls "$SRC"/opt/*.c)
 STUDY="$(ls "$SRC"/study/*.c) $OUT/default_case.c"

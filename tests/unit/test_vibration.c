@@ -595,6 +595,16 @@ static void target_from_file(void **state)
     err_t e = {0};
     assert_int_equal(vibration_read_target(&base, path, &t, &e), SO_ERR_INPUT);
     assert_non_null(strstr(e.msg, "does not cover 70 Hz"));
+    /* columns by header name (base/csv), in any order */
+    f = fopen(path, "w");
+    fprintf(f, "# target\nlevel_dB,frequency_Hz\n10,0\n-40,500\n");
+    fclose(f);
+    assert_int_equal(vibration_read_target(&base, path, &t, &e), SO_OK);
+    assert_close(t.db[0], 10 - 50 * 70.0 / 500, 1e-12, 0);
+    /* a device or a directory is refused, not read forever */
+    assert_int_equal(vibration_read_target(&base, "/dev/zero", &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not a regular file"));
+    assert_int_equal(vibration_read_target(&base, "/tmp", &t, &e), SO_ERR_INPUT);
     unlink(path);
 }
 
