@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -167,7 +168,9 @@ int case_io_field_parse(case_t *c, int i, const char *text, err_t *e)
     return err_set(e, SO_ERR_INPUT, "%s.%s cannot be edited here", g->path, f->key);
 }
 
-int case_io_validate(const case_t *c, err_t *e)
+/* The case as canonical file text (case_io_write into memory): the one
+ * serialisation that validation and the digest both read.  *out is malloc'd. */
+static int canonical_text(const case_t *c, char **out, err_t *e)
 {
     char *buf = NULL;
     size_t len = 0;
@@ -175,7 +178,20 @@ int case_io_validate(const case_t *c, err_t *e)
     if (!m)
         return err_set(e, SO_ERR_RUN, "out of memory");
     int rc = case_io_write(m, c, e);
-    fclose(m);
+    if (fclose(m) != 0 && !rc)
+        rc = err_set(e, SO_ERR_RUN, "out of memory");
+    if (rc) {
+        free(buf);
+        return rc;
+    }
+    *out = buf;
+    return SO_OK;
+}
+
+int case_io_validate(const case_t *c, err_t *e)
+{
+    char *buf = NULL;
+    int rc = canonical_text(c, &buf, e);
     if (!rc) {
         case_t *tmp = malloc(sizeof *tmp);
         rc = tmp ? case_io_load_string(buf, "edited case", tmp, e) : SO_ERR_RUN;
@@ -183,4 +199,21 @@ int case_io_validate(const case_t *c, err_t *e)
     }
     free(buf);
     return rc;
+}
+
+int case_io_digest(const case_t *c, char out[CASE_DIGEST_LEN + 1], err_t *e)
+{
+    char *buf = NULL;
+    int rc = canonical_text(c, &buf, e);
+    if (rc)
+        return rc;
+    /* FNV-1a, 64 bit: an identity check against accidents (another case,
+     * an edited file), not a defence against forgery, so no cryptographic
+     * hash and no extra library. */
+    uint64_t h = 0xcbf29ce484222325u;
+    for (const unsigned char *p = (const unsigned char *)buf; *p; p++)
+        h = (h ^ *p) * 0x100000001b3u;
+    free(buf);
+    snprintf(out, CASE_DIGEST_LEN + 1, "%016" PRIx64, h);
+    return SO_OK;
 }

@@ -66,4 +66,11 @@ int case_io_field_parse(case_t *c, int i, const char *text, err_t *e);
 /* Every rule of the loader, cross-field ones included (write + reload). */
 int case_io_validate(const case_t *c, err_t *e);
 
+/* Content digest of the case: 16 hex digits of a 64-bit hash of its
+ * canonical text (case_io_write), so two files that load to the same case
+ * (comments, spacing, key order, number spelling aside) share a digest.
+ * Checkpoints and the header comments of output files record it. */
+#define CASE_DIGEST_LEN 16
+int case_io_digest(const case_t *c, char out[CASE_DIGEST_LEN + 1], err_t *e);
+
 #endif

@@ -452,10 +452,36 @@ static void interrupted_save_keeps_old_file(void **state)
     free(c);
 }
 
+/* Same case, other spelling -> same digest; any value changed -> another. */
+static void digest_follows_content_not_spelling(void **state)
+{
+    (void)state;
+    err_t e = {0};
+    case_t *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+    assert_int_equal(case_io_load_default(a, &e), SO_OK);
+    /* the default text with comments and spacing changed loads to the same case */
+    const char *text = case_io_default_text();
+    size_t n = strlen(text);
+    char *alt = malloc(n + 64);
+    snprintf(alt, n + 64, "# another comment\n\n%s\n# end\n", text);
+    assert_int_equal(case_io_load_string(alt, "alt", b, &e), SO_OK);
+    char da[CASE_DIGEST_LEN + 1], db[CASE_DIGEST_LEN + 1];
+    assert_int_equal(case_io_digest(a, da, &e), SO_OK);
+    assert_int_equal(case_io_digest(b, db, &e), SO_OK);
+    assert_int_equal(strlen(da), CASE_DIGEST_LEN);
+    assert_string_equal(da, db);
+    b->fluid.temperature += 1.0;
+    assert_int_equal(case_io_digest(b, db, &e), SO_OK);
+    assert_string_not_equal(da, db);
+    free(alt);
+    free(a);
+    free(b);
+}
+
 int main(void)
 {
     enum { NB = sizeof bad_cases / sizeof bad_cases[0] };
-    struct CMUnitTest tests[NB + 8];
+    struct CMUnitTest tests[NB + 9];
     for (int i = 0; i < NB; i++)
         tests[i] =
             (struct CMUnitTest){bad_cases[i].name, malformed, NULL, NULL, (void *)&bad_cases[i]};
@@ -467,5 +493,6 @@ int main(void)
     tests[NB + 5] = (struct CMUnitTest)cmocka_unit_test(every_key_at_its_extremes);
     tests[NB + 6] = (struct CMUnitTest)cmocka_unit_test(top_of_range_saves_exactly);
     tests[NB + 7] = (struct CMUnitTest)cmocka_unit_test(subnormal_and_overflowing_values_refused);
-    return _cmocka_run_group_tests("case_io", tests, NB + 8, setup_dir, remove_dir);
+    tests[NB + 8] = (struct CMUnitTest)cmocka_unit_test(digest_follows_content_not_spelling);
+    return _cmocka_run_group_tests("case_io", tests, NB + 9, setup_dir, remove_dir);
 }
