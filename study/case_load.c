@@ -200,6 +200,94 @@ static int need_type(const ctx_t *x, const config_setting_t *s, int ok, const ch
     return SO_OK;
 }
 
+/* One loader per field type; load_field picks the one the schema names. */
+static int load_number(const ctx_t *x, const config_setting_t *s, const field_t *f, double *dst)
+{
+    if (f->type == FT_NUM_OR_INF && config_setting_type(s) == CONFIG_TYPE_STRING) {
+        const char *t = config_setting_get_string(s);
+        if (strcmp(t, "inf") != 0)
+            return fail(x, s, "expected a number or \"inf\", found \"%s\"", t);
+        *dst = INFINITY;
+        return SO_OK;
+    }
+    int rc = need_type(x, s, is_number(s),
+                       f->type == FT_NUM_OR_INF ? "a number or \"inf\"" : "a number");
+    if (rc)
+        return rc;
+    double v = num_value(s);
+    if ((rc = check_range(x, s, f, v)))
+        return rc;
+    *dst = v * f->scale;
+    return SO_OK;
+}
+
+static int load_int(const ctx_t *x, const config_setting_t *s, const field_t *f, int *dst)
+{
+    int t = config_setting_type(s);
+    int rc = need_type(x, s, t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64, "an integer");
+    if (rc)
+        return rc;
+    long long v = config_setting_get_int64(s);
+    if (v < f->lo || v > f->hi)
+        return fail(x, s, "value %lld is out of range (allowed %.0f..%.0f)", v, f->lo, f->hi);
+    *dst = (int)v;
+    return SO_OK;
+}
+
+static int load_string(const ctx_t *x, const config_setting_t *s, const field_t *f, char *dst)
+{
+    int rc = need_type(x, s, config_setting_type(s) == CONFIG_TYPE_STRING, "a string");
+    if (rc)
+        return rc;
+    const char *t = config_setting_get_string(s);
+    if (strlen(t) >= f->len)
+        return fail(x, s, "string longer than %zu characters", f->len - 1);
+    strcpy(dst, t);
+    return SO_OK;
+}
+
+static int load_enum(const ctx_t *x, const config_setting_t *s, const field_t *f, int *dst)
+{
+    int rc = need_type(x, s, config_setting_type(s) == CONFIG_TYPE_STRING, "a string");
+    if (rc)
+        return rc;
+    const char *t = config_setting_get_string(s);
+    char allowed[256] = "";
+    for (int k = 0; f->names[k]; k++) {
+        if (!strcmp(t, f->names[k])) {
+            *dst = k;
+            return SO_OK;
+        }
+        size_t l = strlen(allowed);
+        snprintf(allowed + l, sizeof allowed - l, "%s\"%s\"", k ? ", " : "", f->names[k]);
+    }
+    return fail(x, s, "\"%s\" is not allowed (allowed: %s)", t, allowed);
+}
+
+static int load_darray(const ctx_t *x, const config_setting_t *s, const field_t *f, double *arr,
+                       int *count)
+{
+    int t = config_setting_type(s);
+    int rc =
+        need_type(x, s, t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST, "an array [ ] of numbers");
+    if (rc)
+        return rc;
+    int n = config_setting_length(s);
+    if (n < 1 || (size_t)n > f->len)
+        return fail(x, s, "needs 1..%zu values, found %d", f->len, n);
+    for (int i = 0; i < n; i++) {
+        const config_setting_t *el = config_setting_get_elem(s, (unsigned)i);
+        if ((rc = need_type(x, el, is_number(el), "a number")))
+            return rc;
+        double v = num_value(el);
+        if ((rc = check_range(x, el, f, v)))
+            return rc;
+        arr[i] = v * f->scale;
+    }
+    *count = n;
+    return SO_OK;
+}
+
 static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *f, char *base)
 {
     config_setting_t *s;
@@ -211,85 +299,21 @@ static int load_field(const ctx_t *x, const config_setting_t *g, const field_t *
     void *dst = base + f->off;
     switch (f->type) {
     case FT_NUM_OR_INF:
-        if (config_setting_type(s) == CONFIG_TYPE_STRING) {
-            const char *t = config_setting_get_string(s);
-            if (strcmp(t, "inf") != 0)
-                return fail(x, s, "expected a number or \"inf\", found \"%s\"", t);
-            *(double *)dst = INFINITY;
-            return SO_OK;
-        }
-        /* otherwise a number like any other */
-        __attribute__((fallthrough));
-    case FT_DOUBLE: {
-        if ((rc = need_type(x, s, is_number(s),
-                            f->type == FT_NUM_OR_INF ? "a number or \"inf\"" : "a number")))
-            return rc;
-        double v = num_value(s);
-        if ((rc = check_range(x, s, f, v)))
-            return rc;
-        *(double *)dst = v * f->scale;
-        return SO_OK;
-    }
-    case FT_INT: {
-        int t = config_setting_type(s);
-        if ((rc = need_type(x, s, t == CONFIG_TYPE_INT || t == CONFIG_TYPE_INT64, "an integer")))
-            return rc;
-        long long v = config_setting_get_int64(s);
-        if (v < f->lo || v > f->hi)
-            return fail(x, s, "value %lld is out of range (allowed %.0f..%.0f)", v, f->lo, f->hi);
-        *(int *)dst = (int)v;
-        return SO_OK;
-    }
+    case FT_DOUBLE:
+        return load_number(x, s, f, dst);
+    case FT_INT:
+        return load_int(x, s, f, dst);
     case FT_BOOL:
         if ((rc = need_type(x, s, config_setting_type(s) == CONFIG_TYPE_BOOL, "true or false")))
             return rc;
         *(bool *)dst = config_setting_get_bool(s) != 0;
         return SO_OK;
-    case FT_STRING: {
-        if ((rc = need_type(x, s, config_setting_type(s) == CONFIG_TYPE_STRING, "a string")))
-            return rc;
-        const char *t = config_setting_get_string(s);
-        if (strlen(t) >= f->len)
-            return fail(x, s, "string longer than %zu characters", f->len - 1);
-        strcpy((char *)dst, t);
-        return SO_OK;
-    }
-    case FT_ENUM: {
-        if ((rc = need_type(x, s, config_setting_type(s) == CONFIG_TYPE_STRING, "a string")))
-            return rc;
-        const char *t = config_setting_get_string(s);
-        char allowed[256] = "";
-        for (int k = 0; f->names[k]; k++) {
-            if (!strcmp(t, f->names[k])) {
-                *(int *)dst = k;
-                return SO_OK;
-            }
-            size_t l = strlen(allowed);
-            snprintf(allowed + l, sizeof allowed - l, "%s\"%s\"", k ? ", " : "", f->names[k]);
-        }
-        return fail(x, s, "\"%s\" is not allowed (allowed: %s)", t, allowed);
-    }
-    case FT_DARRAY: {
-        int t = config_setting_type(s);
-        if ((rc = need_type(x, s, t == CONFIG_TYPE_ARRAY || t == CONFIG_TYPE_LIST,
-                            "an array [ ] of numbers")))
-            return rc;
-        int n = config_setting_length(s);
-        if (n < 1 || (size_t)n > f->len)
-            return fail(x, s, "needs 1..%zu values, found %d", f->len, n);
-        double *arr = dst;
-        for (int i = 0; i < n; i++) {
-            const config_setting_t *el = config_setting_get_elem(s, (unsigned)i);
-            if ((rc = need_type(x, el, is_number(el), "a number")))
-                return rc;
-            double v = num_value(el);
-            if ((rc = check_range(x, el, f, v)))
-                return rc;
-            arr[i] = v * f->scale;
-        }
-        *(int *)(base + f->count_off) = n;
-        return SO_OK;
-    }
+    case FT_STRING:
+        return load_string(x, s, f, dst);
+    case FT_ENUM:
+        return load_enum(x, s, f, dst);
+    case FT_DARRAY:
+        return load_darray(x, s, f, dst, (int *)(base + f->count_off));
     }
     return fail(x, s, "internal: unknown field type");
 }
