@@ -89,9 +89,51 @@ static int residuals(const gsl_vector *t, void *arg, gsl_vector *f)
     return rc;
 }
 
+/* The free parameters of p, in x->idx; refused when the fit is not posed. */
+static int choose_free(const fit_problem_t *p, struct fit_ctx *x, err_t *e)
+{
+    for (int k = 0; k < FIT_NPARAMS; k++)
+        if (p->use[k])
+            x->idx[x->nfree++] = k;
+    if (x->nfree == 0)
+        return err_set(e, SO_ERR_INPUT, "fit: no free parameter chosen");
+    if (p->n < x->nfree)
+        return err_set(e, SO_ERR_INPUT, "fit: %d points cannot determine %d parameters", p->n,
+                       x->nfree);
+    for (int j = 0; j < x->nfree; j++) {
+        int k = x->idx[j];
+        if (!(p->lo[k] < p->hi[k]))
+            return err_set(e, SO_ERR_INPUT, "fit: bounds of %s are empty", fit_param_names[k]);
+    }
+    return SO_OK;
+}
+
+/* Residuals and model forces at the solution t into r. */
+static int final_residuals(struct fit_ctx *x, const gsl_vector *t, fit_result_t *r, err_t *e)
+{
+    const fit_problem_t *p = x->p;
+    gsl_vector *f = gsl_vector_alloc((size_t)p->n);
+    if (!f)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    x->model_force = r->model_force;
+    if (residuals(t, x, f) != GSL_SUCCESS) {
+        gsl_vector_free(f);
+        return err_set(e, SO_ERR_RUN, "fit: the model fails at the fitted values");
+    }
+    double ss = 0.0;
+    for (int i = 0; i < p->n; i++) {
+        double rp = 100.0 * gsl_vector_get(f, (size_t)i);
+        r->residual_pct[i] = rp;
+        ss += rp * rp;
+        r->max_abs_pct = fmax(r->max_abs_pct, fabs(rp));
+    }
+    r->rms_pct = sqrt(ss / p->n);
+    gsl_vector_free(f);
+    return SO_OK;
+}
+
 int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
 {
-    int rc = SO_OK;
     gsl_multifit_nlinear_workspace *w = NULL;
     gsl_vector *t0 = NULL;
     struct fit_ctx x = {0};
@@ -101,25 +143,9 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
     *scratch = *c;
     x.c = scratch;
     x.p = p;
-    for (int k = 0; k < FIT_NPARAMS; k++)
-        if (p->use[k])
-            x.idx[x.nfree++] = k;
-    if (x.nfree == 0) {
-        rc = err_set(e, SO_ERR_INPUT, "fit: no free parameter chosen");
+    int rc = choose_free(p, &x, e);
+    if (rc)
         goto cleanup;
-    }
-    if (p->n < x.nfree) {
-        rc = err_set(e, SO_ERR_INPUT, "fit: %d points cannot determine %d parameters", p->n,
-                     x.nfree);
-        goto cleanup;
-    }
-    for (int j = 0; j < x.nfree; j++) {
-        int k = x.idx[j];
-        if (!(p->lo[k] < p->hi[k])) {
-            rc = err_set(e, SO_ERR_INPUT, "fit: bounds of %s are empty", fit_param_names[k]);
-            goto cleanup;
-        }
-    }
     memset(r, 0, sizeof *r);
     r->before = c->valve[p->dir];
 
@@ -153,29 +179,8 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
         rc = err_set(e, SO_ERR_RUN, "fit failed: %s", gsl_strerror(status));
         goto cleanup;
     }
-    /* final residuals at the solution, with the model forces */
-    {
-        gsl_vector *f = gsl_vector_alloc(fdf.n);
-        if (!f) {
-            rc = err_set(e, SO_ERR_RUN, "out of memory");
-            goto cleanup;
-        }
-        x.model_force = r->model_force;
-        if (residuals(gsl_multifit_nlinear_position(w), &x, f) != GSL_SUCCESS) {
-            gsl_vector_free(f);
-            rc = err_set(e, SO_ERR_RUN, "fit: the model fails at the fitted values");
-            goto cleanup;
-        }
-        double ss = 0.0;
-        for (int i = 0; i < p->n; i++) {
-            double rp = 100.0 * gsl_vector_get(f, (size_t)i);
-            r->residual_pct[i] = rp;
-            ss += rp * rp;
-            r->max_abs_pct = fmax(r->max_abs_pct, fabs(rp));
-        }
-        r->rms_pct = sqrt(ss / p->n);
-        gsl_vector_free(f);
-    }
+    if ((rc = final_residuals(&x, gsl_multifit_nlinear_position(w), r, e)))
+        goto cleanup;
     r->after = scratch->valve[p->dir];
     c->valve[p->dir] = r->after;
 cleanup:
