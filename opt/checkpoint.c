@@ -6,9 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "infile.h"
 #include "nsga2_impl.h"
 
 #define CKPT_VERSION 2
+/* A regular file and at most 2 GB: a directory or a device would make
+ * libconfig's scanner exit or never end (a memo row is ~0.4 kB, so millions
+ * of designs fit). */
+#define CKPT_MAX_BYTES (2LL << 30)
 
 static void put_num(FILE *f, double v)
 {
@@ -393,9 +398,11 @@ int nsga2_load(nsga2_t *s, const char *path, err_t *e)
 {
     if (s->gen >= 0 || (s->memo && opt_memo_count(s->memo) > 0))
         return err_set(e, SO_ERR_INPUT, "%s: load into a fresh solver (no warm start)", path);
+    int rc = infile_check(path, CKPT_MAX_BYTES, "a checkpoint", NULL, e);
+    if (rc)
+        return rc;
     config_t cfg;
     config_init(&cfg);
-    int rc;
     if (config_read_file(&cfg, path) != CONFIG_TRUE) {
         rc = err_set(e, SO_ERR_INPUT, "%s:%d: %s", path, config_error_line(&cfg),
                      config_error_text(&cfg));
@@ -415,4 +422,129 @@ int nsga2_load(nsga2_t *s, const char *path, err_t *e)
     }
     nsga2_resumed(s, s->elapsed_before);
     return SO_OK;
+}
+
+/* ------------------------------------------------------------ run record */
+
+int nsga2_run_add(nsga2_run_t *r, const char *key, err_t *e, const char *fmt, ...)
+{
+    if (r->n >= NSGA2_RUN_MAX_ITEMS)
+        return err_set(e, SO_ERR_INPUT, "run record: more than %d items", NSGA2_RUN_MAX_ITEMS);
+    if (!*key || strchr(key, '='))
+        return err_set(e, SO_ERR_INPUT, "run record: key '%s' is empty or holds '='", key);
+    char *d = r->item[r->n];
+    int k = snprintf(d, NSGA2_RUN_TEXT, "%s=", key);
+    va_list ap;
+    va_start(ap, fmt);
+    int v =
+        k > 0 && k < NSGA2_RUN_TEXT ? vsnprintf(d + k, NSGA2_RUN_TEXT - (size_t)k, fmt, ap) : -1;
+    va_end(ap);
+    if (v < 0 || k + v >= NSGA2_RUN_TEXT)
+        return err_set(e, SO_ERR_INPUT, "run record: %s: longer than %d characters", key,
+                       NSGA2_RUN_TEXT - 1);
+    r->n++;
+    return SO_OK;
+}
+
+const char *nsga2_run_get(const nsga2_run_t *r, const char *key, int k)
+{
+    size_t n = strlen(key);
+    for (int i = 0; i < r->n; i++)
+        if (!strncmp(r->item[i], key, n) && r->item[i][n] == '=' && k-- == 0)
+            return r->item[i] + n + 1;
+    return NULL;
+}
+
+/* A libconfig string: quotes, backslashes and control bytes escaped. */
+static void put_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(f, "\\%c", *p);
+        else if (*p < 0x20 || *p == 0x7f)
+            fprintf(f, "\\x%02x", *p);
+        else
+            fputc(*p, f);
+    }
+    fputc('"', f);
+}
+
+int nsga2_save_run(const nsga2_t *s, const nsga2_run_t *run, FILE *f, err_t *e)
+{
+    int rc = nsga2_save(s, f, e);
+    if (rc || !run)
+        return rc;
+    fputs("run = {\n  digest = ", f);
+    put_str(f, run->digest);
+    fputs(";\n  options = [", f);
+    for (int i = 0; i < run->n; i++) {
+        fputs(i ? ",\n    " : "\n    ", f);
+        put_str(f, run->item[i]);
+    }
+    fputs(" ];\n};\n", f);
+    return ferror(f) ? err_set(e, SO_ERR_RUN, "checkpoint: write error") : SO_OK;
+}
+
+/* One string of the record into dst (NSGA2_RUN_TEXT bytes). */
+static int run_string(const char *path, const char *key, const config_setting_t *v, char *dst,
+                      err_t *e)
+{
+    const char *t =
+        v && config_setting_type(v) == CONFIG_TYPE_STRING ? config_setting_get_string(v) : NULL;
+    if (!t)
+        return err_set(e, SO_ERR_INPUT, "%s: checkpoint key run.%s: missing or not a string", path,
+                       key);
+    if (strlen(t) >= NSGA2_RUN_TEXT)
+        return err_set(e, SO_ERR_INPUT, "%s: checkpoint key run.%s: longer than %d characters",
+                       path, key, NSGA2_RUN_TEXT - 1);
+    strcpy(dst, t);
+    return SO_OK;
+}
+
+static int read_run_group(const char *path, const config_setting_t *g, nsga2_run_t *run, err_t *e)
+{
+    if (!g)
+        return err_set(e, SO_ERR_INPUT,
+                       "%s: no run record (group run: digest and options; a checkpoint of an "
+                       "older version)",
+                       path);
+    int rc = run_string(path, "digest", config_setting_get_member(g, "digest"), run->digest, e);
+    const config_setting_t *l = config_setting_get_member(g, "options");
+    if (rc)
+        return rc;
+    if (!l || !config_setting_is_array(l) || config_setting_length(l) > NSGA2_RUN_MAX_ITEMS)
+        return err_set(e, SO_ERR_INPUT,
+                       "%s: checkpoint key run.options: missing, not an array or over %d items",
+                       path, NSGA2_RUN_MAX_ITEMS);
+    run->n = config_setting_length(l);
+    for (int i = 0; i < run->n; i++) {
+        char *it = run->item[i];
+        if ((rc = run_string(path, "options", config_setting_get_elem(l, (unsigned)i), it, e)))
+            return rc;
+        if (it[0] == '=' || !strchr(it, '='))
+            return err_set(e, SO_ERR_INPUT, "%s: checkpoint key run.options: '%s' is not key=value",
+                           path, it);
+    }
+    return SO_OK;
+}
+
+int nsga2_read_run(const char *path, nsga2_run_t *run, err_t *e)
+{
+    memset(run, 0, sizeof *run);
+    int rc = infile_check(path, CKPT_MAX_BYTES, "a checkpoint", NULL, e);
+    if (rc)
+        return rc;
+    config_t cfg;
+    config_init(&cfg);
+    if (config_read_file(&cfg, path) != CONFIG_TRUE) {
+        rc = err_set(e, SO_ERR_INPUT, "%s:%d: %s", path, config_error_line(&cfg),
+                     config_error_text(&cfg));
+    } else {
+        rc = read_run_group(path, config_lookup(&cfg, "run"), run, e);
+    }
+    config_destroy(&cfg);
+    if (rc)
+        memset(run, 0, sizeof *run);
+    return rc;
 }

@@ -7,6 +7,7 @@
 #ifndef OPT_CHECKPOINT_H
 #define OPT_CHECKPOINT_H
 
+#include <stdarg.h>
 #include <stdio.h>
 
 #include "err.h"
@@ -16,5 +17,29 @@
 int nsga2_save(const nsga2_t *s, FILE *f, err_t *e);
 /* SO_OK, or SO_ERR_INPUT (unreadable, malformed, another run) with e set. */
 int nsga2_load(nsga2_t *s, const char *path, err_t *e);
+
+/* The run record: what determines a run beyond the solver's own state, as
+ * the caller states it (opt/ gives the strings no meaning): a content digest
+ * of the problem's inputs and the run's options as "key=value" items (a key
+ * may repeat).  Saved beside the solver's state, it lets a resume take its
+ * options from the checkpoint and refuse one of another run by name. */
+enum { NSGA2_RUN_MAX_ITEMS = 96, NSGA2_RUN_TEXT = 1024 };
+typedef struct {
+    char digest[NSGA2_RUN_TEXT];
+    int n;
+    char item[NSGA2_RUN_MAX_ITEMS][NSGA2_RUN_TEXT];
+} nsga2_run_t;
+
+/* Append "key=value" (printf-style value): SO_OK, or SO_ERR_INPUT (too many
+ * items, too long, key empty or holding '='). */
+int nsga2_run_add(nsga2_run_t *r, const char *key, err_t *e, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+/* The value of the k-th item with key (k from 0), or NULL. */
+const char *nsga2_run_get(const nsga2_run_t *r, const char *key, int k);
+/* nsga2_save, then the run record (run may be NULL: none). */
+int nsga2_save_run(const nsga2_t *s, const nsga2_run_t *run, FILE *f, err_t *e);
+/* The run record of the checkpoint at path, each string checked: SO_OK, or
+ * SO_ERR_INPUT (unreadable, malformed, no record) with e set. */
+int nsga2_read_run(const char *path, nsga2_run_t *run, err_t *e);
 
 #endif

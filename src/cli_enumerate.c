@@ -25,14 +25,15 @@
 static void enumerate_usage(FILE *f)
 {
     fprintf(f, "usage: shockopt enumerate [-c CASE] [--threads N] [--no-psd] [--out DIR]\n"
-               "                          [--set K=V ...]\n\n"
+               "                          [--force] [--set K=V ...]\n\n"
                "Evaluate every design of the case's design space (in batches, on all\n"
                "threads) and write the exact Pareto front as optimize does: DIR/pareto.csv,\n"
                "evaluations.csv, result.cfg, run.log.  The rig simulation is skipped for\n"
                "designs outside the force band or over the stress limit (no spectrum can\n"
-               "make them feasible).  Ctrl-C stops and writes what was evaluated (a partial\n"
-               "front).  With excitation.long_record_s the front's contenders are re-run at\n"
-               "the long record (multi-fidelity front).\n");
+               "make them feasible).  Ctrl-C or SIGTERM stops and writes what was evaluated\n"
+               "(a partial front; exit 130 or 143).  An existing DIR must be empty, or\n"
+               "--force replaces an earlier run's results.  With excitation.long_record_s\n"
+               "the front's contenders are re-run at the long record (multi-fidelity front).\n");
 }
 
 static void enum_progress(long done, double total, void *arg)
@@ -45,19 +46,17 @@ static void enum_progress(long done, double total, void *arg)
 typedef struct {
     const char *case_path, *out;
     long threads;
-    int no_psd;
+    int no_psd, force;
     cli_sets_t sets;
 } enumerate_args_t;
 
 static int parse_args(int argc, char **argv, enumerate_args_t *a)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"threads", required_argument, NULL, 't'},
-                                         {"out", required_argument, NULL, 'o'},
-                                         {"no-psd", no_argument, NULL, 'P'},
-                                         {"set", required_argument, NULL, 'S'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'}, {"threads", required_argument, NULL, 't'},
+        {"out", required_argument, NULL, 'o'},  {"no-psd", no_argument, NULL, 'P'},
+        {"set", required_argument, NULL, 'S'},  {"force", no_argument, NULL, 'F'},
+        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
     *a = (enumerate_args_t){.out = "shockopt-enumerate", .threads = -1};
     int ch, rc;
     optind = 1;
@@ -71,6 +70,9 @@ static int parse_args(int argc, char **argv, enumerate_args_t *a)
             break;
         case 'P':
             a->no_psd = 1;
+            break;
+        case 'F':
+            a->force = 1;
             break;
         case 'S':
             if ((rc = cli_sets_add(&a->sets, optarg, "enumerate")))
@@ -140,7 +142,8 @@ int cli_enumerate(int argc, char **argv)
     double *fx = NULL, *ff = NULL, *fg = NULL;
     dp_refined_t *refined = NULL;
     atomic_int cancel = 0;
-    if ((rc = cli_run_setup("enumerate", a.case_path, &a.sets, a.out, a.no_psd, 0, &rs)))
+    if ((rc = cli_run_setup("enumerate", a.case_path, &a.sets, a.out, a.no_psd,
+                            a.force ? CLI_RUN_FORCE : CLI_RUN_NEW, &rs)))
         goto cleanup;
     int m = rs.prob.nobj, threads = a.threads >= 0 ? (int)a.threads : rs.c->optimizer.threads;
     err_t e = {0};
@@ -201,5 +204,5 @@ cleanup:
     opt_memo_free(memo);
     opt_pool_free(pool);
     cli_run_free(&rs);
-    return rc;
+    return cli_run_exit_status(rc);
 }

@@ -1,6 +1,7 @@
 /* shockopt optimize: the case as an NSGA-II problem. */
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdatomic.h>
@@ -27,45 +28,48 @@
 static void optimize_usage(FILE *f)
 {
     fprintf(f, "usage: shockopt optimize [-c CASE] [--pop N] [--gens N] [--seed S] [--threads N]\n"
-               "                         [--no-psd] [--out DIR] [--resume DIR] [--set K=V ...]\n\n"
+               "                         [--no-psd] [--out DIR] [--force] [--set K=V ...]\n"
+               "       shockopt optimize --resume DIR [--threads N]\n\n"
                "Find the Pareto front of eps_DF, eps_PSD and eps_S (eq. 11-14) over the case's\n"
                "design space with NSGA-II (constraints: forces in band, critical stress, optional\n"
                "PSD limit).  Settings default to the case's optimizer group; the first\n"
                "population holds the case's named designs when seed_weighted_sum is on.\n"
-               "Progress goes to stderr; Ctrl-C or SIGTERM stops cleanly and keeps everything\n"
-               "found.  DIR (default shockopt-run) gets, after every generation:\n"
+               "Progress goes to stderr; Ctrl-C or SIGTERM stops after writing everything\n"
+               "found (exit 130 or 143).  DIR (default shockopt-run; an existing one must be\n"
+               "empty) gets, after every generation:\n"
                "  pareto.csv       the feasible front, ranked (eq. 10 + preferences)\n"
                "  evaluations.csv  every unique design evaluated\n"
                "  result.cfg       the case with the top-ranked design as reference_design\n"
-               "  checkpoint.cfg   resume with --resume DIR and the same settings\n"
+               "  checkpoint.cfg   the last complete generation, the case's digest, the options\n"
                "  run.log          settings, seed, version, progress, timings\n"
                "  --no-psd         eps_DF and eps_S only (quasi-static: fast)\n"
                "  --set KEY=VALUE  override a case value (repeatable), checked as in a file\n"
+               "  --force          replace the results of an earlier run in DIR\n"
+               "  --resume DIR     continue the run in DIR with its options (case file, --set,\n"
+               "                   --pop, --gens, --seed, --no-psd) from the checkpoint: the\n"
+               "                   files come out as without the stop.  An option given again\n"
+               "                   must agree (a case that changed is refused, exit 2)\n"
                "With excitation.long_record_s the front's contenders are re-run at the long\n"
                "record when the run ends (multi-fidelity front).\n");
 }
 
 /* The command line of optimize; -1 means "the case's value". */
 typedef struct {
-    const char *case_path, *out, *resume;
+    const char *case_path, *out, *resume, *out_opt;
     long pop, gens, seed, threads;
-    int no_psd;
+    int no_psd, force;
     cli_sets_t sets;
 } optimize_args_t;
 
 static int parse_args(int argc, char **argv, optimize_args_t *a)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"pop", required_argument, NULL, 'p'},
-                                         {"gens", required_argument, NULL, 'g'},
-                                         {"seed", required_argument, NULL, 's'},
-                                         {"threads", required_argument, NULL, 't'},
-                                         {"out", required_argument, NULL, 'o'},
-                                         {"resume", required_argument, NULL, 'r'},
-                                         {"no-psd", no_argument, NULL, 'P'},
-                                         {"set", required_argument, NULL, 'S'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'},    {"pop", required_argument, NULL, 'p'},
+        {"gens", required_argument, NULL, 'g'},    {"seed", required_argument, NULL, 's'},
+        {"threads", required_argument, NULL, 't'}, {"out", required_argument, NULL, 'o'},
+        {"resume", required_argument, NULL, 'r'},  {"no-psd", no_argument, NULL, 'P'},
+        {"set", required_argument, NULL, 'S'},     {"force", no_argument, NULL, 'F'},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     *a = (optimize_args_t){.out = "shockopt-run", .pop = -1, .gens = -1, .seed = -1, .threads = -1};
     int ch, rc;
     optind = 1;
@@ -75,7 +79,10 @@ static int parse_args(int argc, char **argv, optimize_args_t *a)
             a->case_path = optarg;
             break;
         case 'o':
-            a->out = optarg;
+            a->out = a->out_opt = optarg;
+            break;
+        case 'F':
+            a->force = 1;
             break;
         case 'r':
             a->resume = optarg;
@@ -110,9 +117,176 @@ static int parse_args(int argc, char **argv, optimize_args_t *a)
     if (a->pop >= 0 && (a->pop < OPT_MIN_POPULATION || a->pop > OPT_MAX_POPULATION))
         return cli_usage_error("optimize", "--pop must be in %d..%d", OPT_MIN_POPULATION,
                                OPT_MAX_POPULATION);
+    if (a->resume && a->out_opt && strcmp(a->out_opt, a->resume))
+        return cli_usage_error("optimize",
+                               "--out %s conflicts with --resume %s (a resumed run "
+                               "writes into its own directory)",
+                               a->out_opt, a->resume);
+    if (a->resume && a->force)
+        return cli_usage_error("optimize", "--force conflicts with --resume (which keeps the "
+                                           "run's files)");
     if (a->resume)
         a->out = a->resume;
     return EXIT_OK;
+}
+
+/* ------------------------------------------------------------ resuming */
+
+/* A count option the command line did not give: the run record's. */
+static int recorded_count(const nsga2_run_t *rec, const char *key, const char *path, long *v)
+{
+    const char *t = nsga2_run_get(rec, key, 0);
+    char *end = NULL;
+    if (*v >= 0)
+        return EXIT_OK;
+    long x = t ? strtol(t, &end, 10) : -1;
+    if (!t || *end || x < 0) {
+        cli_error("optimize", "%s: run record: %s missing or not a count", path, key);
+        return EXIT_USAGE;
+    }
+    *v = x;
+    return EXIT_OK;
+}
+
+/* --resume DIR: the run's options from its checkpoint where the command line
+ * gives none (a points into rec's strings).  DIR is never created. */
+static int resume_options(optimize_args_t *a, nsga2_run_t *rec)
+{
+    struct stat st;
+    char path[1024];
+    err_t e = {0};
+    if (stat(a->resume, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        cli_error("optimize", "--resume %s: %s (nothing to resume)", a->resume,
+                  stat(a->resume, &st) != 0 ? strerror(errno) : "not a directory");
+        return EXIT_USAGE;
+    }
+    snprintf(path, sizeof path, "%s/checkpoint.cfg", a->resume);
+    if (nsga2_read_run(path, rec, &e)) {
+        cli_error("optimize", "--resume %s: %s", a->resume, e.msg);
+        return EXIT_USAGE;
+    }
+    const char *cp = nsga2_run_get(rec, "case", 0), *psd = nsga2_run_get(rec, "psd", 0);
+    if (!cp || !psd) {
+        cli_error("optimize", "%s: run record: case or psd missing", path);
+        return EXIT_USAGE;
+    }
+    if (!a->case_path && !strcmp(cp, "-")) {
+        cli_error("optimize",
+                  "--resume %s: the run read its case from standard input: give it "
+                  "again with -c",
+                  a->resume);
+        return EXIT_USAGE;
+    }
+    if (!a->case_path && *cp)
+        a->case_path = cp;
+    for (const char *v;
+         !a->sets.n && (v = nsga2_run_get(rec, "set", a->sets.n)) && a->sets.n < CLI_MAX_SETS;)
+        a->sets.item[a->sets.n++] = v;
+    /* (a given --set list replaces the run's: the case digest then decides) */
+    if (a->no_psd && !strcmp(psd, "on")) {
+        cli_error("optimize",
+                  "--resume %s: --no-psd conflicts with the checkpoint's run, which "
+                  "computes eps_PSD (psd=on)",
+                  a->resume);
+        return EXIT_USAGE;
+    }
+    a->no_psd = a->no_psd || !strcmp(psd, "off");
+    int rc;
+    if ((rc = recorded_count(rec, "population", path, &a->pop)) ||
+        (rc = recorded_count(rec, "generations", path, &a->gens)) ||
+        (rc = recorded_count(rec, "seed", path, &a->seed)))
+        return rc;
+    if (a->threads < 0 && nsga2_run_get(rec, "threads", 0))
+        return recorded_count(rec, "threads", path, &a->threads);
+    return EXIT_OK;
+}
+
+/* The first --set of one list that the other lacks, or NULL. */
+static const char *set_missing(const nsga2_run_t *from, const nsga2_run_t *in)
+{
+    for (int i = 0; nsga2_run_get(from, "set", i); i++) {
+        const char *v = nsga2_run_get(from, "set", i), *w;
+        int k = 0;
+        while ((w = nsga2_run_get(in, "set", k)) && strcmp(v, w))
+            k++;
+        if (!w)
+            return v;
+    }
+    return NULL;
+}
+
+/* The case's content differs from the run's: name what the user changed. */
+static int case_differs(const nsga2_run_t *rec, const nsga2_run_t *now, const char *dir)
+{
+    char what[2200];
+    const char *v, *rc = nsga2_run_get(rec, "case", 0), *nc = nsga2_run_get(now, "case", 0);
+    if ((v = set_missing(now, rec)))
+        snprintf(what, sizeof what, "--set %s is not the run's", v);
+    else if ((v = set_missing(rec, now)))
+        snprintf(what, sizeof what, "the run had --set %s", v);
+    else if (strcmp(rc, nc))
+        snprintf(what, sizeof what, "-c %s is not the run's case (%s)", *nc ? nc : "(built-in)",
+                 *rc ? rc : "the built-in one");
+    else
+        snprintf(what, sizeof what, "the case file %s changed since the run",
+                 *nc ? nc : "(built-in)");
+    cli_error("optimize",
+              "--resume %s: %s: the case differs from the run's (content digest %s, "
+              "the checkpoint's %s)",
+              dir, what, now->digest, rec->digest);
+    return EXIT_USAGE;
+}
+
+/* A resume continues the recorded run: every item that determines it agrees,
+ * or the error names the one that differs (and the option that set it). */
+static int check_resume(const nsga2_run_t *rec, const nsga2_run_t *now, const char *dir)
+{
+    static const struct {
+        const char *key, *opt;
+    } items[] = {{"population", "--pop"}, {"generations", "--gens"}, {"seed", "--seed"},
+                 {"psd", "--no-psd"},     {"objectives", NULL},      {"refine", NULL}};
+    if (strcmp(rec->digest, now->digest))
+        return case_differs(rec, now, dir);
+    for (size_t i = 0; i < sizeof items / sizeof items[0]; i++) {
+        const char *r = nsga2_run_get(rec, items[i].key, 0),
+                   *n = nsga2_run_get(now, items[i].key, 0);
+        if (!r || strcmp(r, n)) {
+            cli_error("optimize", "--resume %s: %s%s%s %s, but the checkpoint's run has %s %s", dir,
+                      items[i].opt ? items[i].opt : "", items[i].opt ? ": " : "", items[i].key, n,
+                      items[i].key, r ? r : "none");
+            return EXIT_USAGE;
+        }
+    }
+    return EXIT_OK;
+}
+
+/* What determines the run, recorded in its checkpoint: the case's content
+ * digest and where it came from, the --set list and the solver options. */
+static int run_record(const run_setup_t *rs, const optimize_args_t *a, const nsga2_options_t *o,
+                      nsga2_run_t *r)
+{
+    err_t e = {0};
+    char abs[PATH_MAX];
+    const char *cp = !a->case_path                                              ? ""
+                     : strcmp(a->case_path, "-") && realpath(a->case_path, abs) ? abs
+                                                                                : a->case_path;
+    int rc = case_io_digest(rs->c, r->digest, &e);
+    if (!rc)
+        rc = nsga2_run_add(r, "case", &e, "%s", cp);
+    for (int i = 0; !rc && i < a->sets.n; i++)
+        rc = nsga2_run_add(r, "set", &e, "%s", a->sets.item[i]);
+    if (!rc && !(rc = nsga2_run_add(r, "population", &e, "%d", o->population)) &&
+        !(rc = nsga2_run_add(r, "generations", &e, "%d", o->generations)) &&
+        !(rc = nsga2_run_add(r, "seed", &e, "%llu", (unsigned long long)o->seed)) &&
+        !(rc = nsga2_run_add(r, "psd", &e, "%s", rs->vib ? "on" : "off")) &&
+        !(rc = nsga2_run_add(r, "objectives", &e, "%d", rs->prob.nobj)) &&
+        !(rc = nsga2_run_add(r, "threads", &e, "%d", o->threads)))
+        rc = rs->vib && dp_refine_enabled(rs->c)
+                 ? nsga2_run_add(r, "refine", &e, "%.17g s", rs->c->excitation.long_record_s)
+                 : nsga2_run_add(r, "refine", &e, "off");
+    if (rc)
+        cli_error("optimize", "%s", e.msg);
+    return rc == SO_ERR_INPUT ? EXIT_USAGE : rc ? EXIT_RUN : EXIT_OK;
 }
 
 /* NSGA-II options: the case's optimizer group, then the command line. */
@@ -179,15 +353,16 @@ static int make_solver(run_setup_t *rs, const optimize_args_t *a, const nsga2_op
 /* Generations until a stop rule; everything is written after each one (a
  * kill loses at most one), and also when a cancel came before the first
  * population was complete: what seeding evaluated is kept. */
-static int run_generations(nsga2_t *s, const char *out, dp_results_t *res, const char *note,
-                           nsga2_stop_t *stop)
+static int run_generations(nsga2_t *s, const nsga2_run_t *run, const char *out, dp_results_t *res,
+                           const char *note, nsga2_stop_t *stop)
 {
+    const cli_checkpoint_t ck = {s, run};
     do {
         *stop = nsga2_step(s);
         res->n = nsga2_front(s, &res->x, &res->f, &res->g);
         err_t we = {0};
         if (nsga2_generation(s) >= 0 &&
-            dp_write_atomic(out, "checkpoint.cfg", cli_run_write_checkpoint, s, &we)) {
+            dp_write_atomic(out, "checkpoint.cfg", cli_run_write_checkpoint, &ck, &we)) {
             cli_error("optimize", "%s", we.msg);
             return EXIT_RUN;
         }
@@ -222,16 +397,27 @@ int cli_optimize(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
-    run_setup_t rs;
+    run_setup_t rs = {0};
     nsga2_t *s = NULL;
     opt_memo_t *warm = NULL;
     dp_refined_t *refined = NULL;
     atomic_int cancel = 0;
-    if ((rc = cli_run_setup("optimize", a.case_path, &a.sets, a.out, a.no_psd, a.resume != NULL,
+    nsga2_run_t *rec = NULL, *now = calloc(1, sizeof *now);
+    if (!now || (a.resume && !(rec = calloc(1, sizeof *rec)))) {
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    if ((a.resume && (rc = resume_options(&a, rec))) ||
+        (rc = cli_run_setup("optimize", a.case_path, &a.sets, a.out, a.no_psd,
+                            a.resume  ? CLI_RUN_RESUME
+                            : a.force ? CLI_RUN_FORCE
+                                      : CLI_RUN_NEW,
                             &rs)))
         goto cleanup;
     nsga2_options_t o;
     solver_options(rs.c, &a, &cancel, &o);
+    if ((rc = run_record(&rs, &a, &o, now)) || (rec && (rc = check_resume(rec, now, a.resume))))
+        goto cleanup;
     double initial[DP_MAX_INITIAL * CASE_NVARS];
     progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
     if (!a.resume)
@@ -253,7 +439,7 @@ int cli_optimize(int argc, char **argv)
              (unsigned long long)o.seed);
     cli_run_catch_signals(&cancel);
     nsga2_stop_t stop;
-    rc = run_generations(s, a.out, &res, note, &stop);
+    rc = run_generations(s, now, a.out, &res, note, &stop);
     if (pc.tty)
         fputc('\n', stderr);
     /* the multi-fidelity front: only after a run that ended by its own rules
@@ -274,5 +460,7 @@ cleanup:
     nsga2_free(s);
     opt_memo_free(warm);
     cli_run_free(&rs);
-    return rc;
+    free(rec);
+    free(now);
+    return cli_run_exit_status(rc);
 }

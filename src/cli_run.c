@@ -1,4 +1,5 @@
 /* cli_run — the run set-up shared by optimize and enumerate (cli_run.h). */
+#include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -25,12 +26,19 @@
 /* A signal handler can only reach static storage: the lock-free atomic it sets
  * is the run's cancel flag, read between designs and generations. */
 static atomic_int *cancel_flag;
+/* The signal that stopped the run (0: none), for the exit status. */
+static volatile sig_atomic_t caught_signal;
 
 static void on_signal(int sig)
 {
-    (void)sig;
+    caught_signal = sig;
     if (cancel_flag)
         atomic_store(cancel_flag, 1);
+}
+
+int cli_run_exit_status(int rc)
+{
+    return rc == EXIT_OK && caught_signal ? 128 + caught_signal : rc;
 }
 
 void cli_run_catch_signals(atomic_int *flag)
@@ -63,13 +71,50 @@ void cli_run_progress(const opt_progress_t *p, void *arg)
     cli_run_say(arg, line);
 }
 
+/* The files a run writes into its directory. */
+static const char *const run_files[] = {"pareto.csv", "evaluations.csv", "result.cfg",
+                                        "checkpoint.cfg", "run.log"};
+
+/* A directory that already holds files is an earlier run's: a new run into
+ * it is refused (an infeasible run would leave the old result.cfg), unless
+ * --force, which first removes the files a run writes. */
+static int check_reuse(const char *sub, const char *dir, int force)
+{
+    DIR *d = opendir(dir);
+    const struct dirent *de;
+    int used = 0;
+    while (d && !used && (de = readdir(d)))
+        used = strcmp(de->d_name, ".") && strcmp(de->d_name, "..");
+    if (d)
+        closedir(d);
+    if (!used)
+        return EXIT_OK;
+    if (!force) {
+        cli_error(sub,
+                  "%s is not empty (an earlier run's results?): choose another --out, continue "
+                  "that run with --resume %s, or replace its results with --force",
+                  dir, dir);
+        return EXIT_USAGE;
+    }
+    for (size_t i = 0; i < sizeof run_files / sizeof run_files[0]; i++) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, run_files[i]);
+        if (unlink(path) && errno != ENOENT) {
+            cli_error(sub, "--force: cannot remove %s: %s", path, strerror(errno));
+            return EXIT_USAGE;
+        }
+    }
+    return EXIT_OK;
+}
+
 /* The output directory before any computing: created unless resuming (a
- * resume needs the run it continues), and proved writable. */
-static int prepare_dir(const char *dir, int resume)
+ * resume needs the run it continues), proved writable, and not an earlier
+ * run's unless resuming or forced. */
+static int prepare_dir(const char *sub, const char *dir, int mode)
 {
     struct stat st;
     err_t e = {0};
-    if (resume) {
+    if (mode == CLI_RUN_RESUME) {
         if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
             fprintf(stderr, "shockopt: --resume %s: %s (nothing to resume)\n", dir,
                     stat(dir, &st) != 0 ? strerror(errno) : "not a directory");
@@ -84,11 +129,11 @@ static int prepare_dir(const char *dir, int resume)
         fprintf(stderr, "shockopt: cannot write %s/pareto.csv: %s\n", dir, e.msg);
         return EXIT_USAGE;
     }
-    return EXIT_OK;
+    return mode == CLI_RUN_RESUME ? EXIT_OK : check_reuse(sub, dir, mode == CLI_RUN_FORCE);
 }
 
 int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets, const char *dir,
-                  int no_psd, int resume, run_setup_t *s)
+                  int no_psd, int mode, run_setup_t *s)
 {
     memset(s, 0, sizeof *s);
     err_t e = {0};
@@ -96,11 +141,11 @@ int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets
     if (!s->c)
         return EXIT_RUN;
     int rc = cli_load_case_set(sub, case_path, sets, s->c);
-    if (rc || (rc = prepare_dir(dir, resume)))
+    if (rc || (rc = prepare_dir(sub, dir, mode)))
         return rc;
     char path[1024];
     snprintf(path, sizeof path, "%s/run.log", dir);
-    s->log = fopen(path, resume ? "a" : "w");
+    s->log = fopen(path, mode == CLI_RUN_RESUME ? "a" : "w");
     if (!s->log) {
         fprintf(stderr, "shockopt: %s: %s\n", path, strerror(errno));
         return EXIT_USAGE;
@@ -139,7 +184,8 @@ int cli_run_write_results(const char *dir, dp_results_t *r, const char *note)
 
 int cli_run_write_checkpoint(FILE *fp, const void *arg)
 {
-    return nsga2_save(arg, fp, NULL);
+    const cli_checkpoint_t *c = arg;
+    return nsga2_save_run(c->s, c->run, fp, NULL);
 }
 
 int cli_parse_count(const char *opt, const char *arg, long *out)
@@ -167,6 +213,12 @@ int cli_run_refine(run_setup_t *rs, const opt_memo_t *memo, int threads, atomic_
     if (dp_refine(&rs->dp, memo, threads, cancel, refined, &e)) {
         if (pc->tty)
             fputc('\n', stderr);
+        if (cancel && atomic_load(cancel)) { /* Ctrl-C: the exit status says so */
+            fprintf(stderr, "shockopt: refine cancelled; the short-record front is kept\n");
+            if (rs->log)
+                fprintf(rs->log, "refine cancelled\n");
+            return EXIT_OK;
+        }
         fprintf(stderr, "shockopt: refine: %s; the short-record front is kept\n", e.msg);
         if (rs->log)
             fprintf(rs->log, "refine failed: %s\n", e.msg);

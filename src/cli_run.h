@@ -10,6 +10,7 @@
 #include "case.h"
 #include "cli.h"
 #include "damper_problem.h"
+#include "checkpoint.h"
 #include "nsga2.h"
 #include "vibration.h"
 
@@ -29,20 +30,31 @@ typedef struct {
 
 /* SIGINT and SIGTERM set *flag (NULL: default handling again). */
 void cli_run_catch_signals(atomic_int *flag);
+/* rc, or 128 + the signal (130 SIGINT, 143 SIGTERM) when one stopped the run
+ * and everything was written (rc EXIT_OK). */
+int cli_run_exit_status(int rc);
 /* One progress line: overwritten in place on a terminal, one per line in a
  * pipe, and always appended to the run log. */
 void cli_run_say(progress_ctx_t *pc, const char *line);
 /* nsga2 progress callback (arg: progress_ctx_t). */
 void cli_run_progress(const opt_progress_t *p, void *arg);
-/* Case, output directory (created unless resume; refused before any computing
- * when it cannot be written; a resume needs it to exist), run.log (appended
- * on resume) and PSD target. */
+/* How a run uses its output directory: a new one (created, or existing and
+ * empty), the run it resumes (must exist), or a new run replacing an earlier
+ * run's files (--force). */
+enum { CLI_RUN_NEW = 0, CLI_RUN_RESUME = 1, CLI_RUN_FORCE = 2 };
+/* Case, output directory (as mode says; refused before any computing when it
+ * cannot be written), run.log (appended on resume) and PSD target. */
 int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets, const char *dir,
-                  int no_psd, int resume, run_setup_t *s);
+                  int no_psd, int mode, run_setup_t *s);
 void cli_run_free(run_setup_t *s);
 /* pareto.csv, evaluations.csv and result.cfg, each atomically. */
 int cli_run_write_results(const char *dir, dp_results_t *r, const char *note);
-/* dp_write_atomic writer of the solver's checkpoint (arg: nsga2_t). */
+/* dp_write_atomic writer of the solver's checkpoint and its run record
+ * (arg: cli_checkpoint_t). */
+typedef struct {
+    const nsga2_t *s;
+    const nsga2_run_t *run;
+} cli_checkpoint_t;
 int cli_run_write_checkpoint(FILE *fp, const void *arg);
 /* The multi-fidelity front (study/refine.h) when the case asks for it
  * (excitation.long_record_s): res then reports the long-record front and

@@ -41,7 +41,9 @@ static void usage(FILE *f)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-8s %s\n", commands[i].name, commands[i].summary);
     fprintf(f, "\nWithout -c CASE every command uses the built-in case (the paper's,\n"
-               "share/cases/paper.cfg). Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n");
+               "share/cases/paper.cfg). Exit status: 0 ok, 1 run failed, 2 bad usage or input,\n"
+               "130 / 143 optimize or enumerate stopped by SIGINT (Ctrl-C) / SIGTERM after\n"
+               "writing its results.\n");
 }
 
 static const command_t *find_command(const char *name)

@@ -579,7 +579,8 @@ static void optimize_sigint_keeps_results(void **state)
                   "--pop 100 --gens 100000 --threads 2 --out big; echo status=$?; tail -c 200 "
                   "big/run.log",
                   bin);
-    assert_non_null(strstr(r.out, "status=0")); /* a clean stop, not killed by the signal */
+    /* a clean stop (results written, "stopped" logged), exit 128 + SIGINT */
+    assert_non_null(strstr(r.out, "status=130"));
     assert_non_null(strstr(r.out, "stopped: cancelled"));
     done(&r);
     r = run("case check big/result.cfg && test -s big/pareto.csv && test -s big/evaluations.csv "
@@ -589,7 +590,7 @@ static void optimize_sigint_keeps_results(void **state)
     /* the checkpoint resumes */
     r = run("optimize --no-psd --pop 100 --gens 100000 --threads 2 --resume big & pid=$!; sleep "
             "1; kill -INT $pid; wait $pid; echo status=$?");
-    assert_non_null(strstr(r.out, "status=0"));
+    assert_non_null(strstr(r.out, "status=130"));
     assert_non_null(strstr(r.err, "cancelled after generation"));
     done(&r);
 }
