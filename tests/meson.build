@@ -22,6 +22,7 @@ if cmocka_dep.found()
     'plot' : ['unit/test_plot.c'],
     'robust' : ['unit/test_robust.c'],
     'refine' : ['unit/test_refine.c'],
+    'resume' : ['unit/test_resume.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,
