@@ -39,4 +39,6 @@ LIBS="-lconfig -lgsl -lgslcblas -lsundials_cvode -lsundials_nvecserial -lfftw3_t
 "$CC" $FLAGS -o "$OUT/fuzz_case_load" "$SRC/tests/fuzz/fuzz_case_load.c" $BASE $MODEL $OPT $STUDY $LIBS
 # shellcheck disable=SC2086
 "$CC" $FLAGS -o "$OUT/fuzz_dp_pareto" "$SRC/tests/fuzz/fuzz_dp_pareto.c" $BASE $MODEL $OPT $STUDY $LIBS
+# shellcheck disable=SC2086
+"$CC" $FLAGS -o "$OUT/fuzz_checkpoint" "$SRC/tests/fuzz/fuzz_checkpoint.c" $BASE $OPT -lconfig -lpthread -lm
 echo "fuzz: targets in $OUT"

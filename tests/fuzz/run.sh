@@ -16,7 +16,7 @@ while [ $# -gt 0 ]; do
     *) break ;;
     esac
 done
-TARGETS=${*:-"case_load csv_table dp_pareto"}
+TARGETS=${*:-"case_load csv_table dp_pareto checkpoint"}
 mkdir -p "$OUT"
 sh "$SRC/tests/fuzz/build.sh" "$OUT" >"$OUT/build.log" 2>&1
 rc=$?

@@ -13,6 +13,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "checkpoint.h"
+#include "testprob.h"
+
 static char dir[256];
 static const char *bin;
 
@@ -408,12 +411,76 @@ static void enumerate_cancel_is_partial(void **state)
     }
 }
 
+/* opt's run record: saved beside the solver's state and read back string for
+ * string (quotes, backslashes, control bytes, UTF-8, '=' in a value); items
+ * beyond the limits are refused, never cut. */
+static void run_record_round_trip(void **state)
+{
+    (void)state;
+    opt_problem_t p;
+    assert_int_equal(testprob_setup("zdt1", 4, 0, &p), 0);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 8;
+    o.generations = 2;
+    o.threads = 1;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    nsga2_step(s);
+    nsga2_run_t *w = calloc(1, sizeof *w), *r = calloc(1, sizeof *r);
+    err_t e = {0};
+    strcpy(w->digest, "0123456789abcdef");
+    const char *odd = "/a dir/\"q\" \\ \t\n\x01\x7f \xc3\xa9=x";
+    assert_int_equal(nsga2_run_add(w, "case", &e, "%s", odd), SO_OK);
+    assert_int_equal(nsga2_run_add(w, "set", &e, "%s", "a.b=1"), SO_OK);
+    assert_int_equal(nsga2_run_add(w, "set", &e, "%s", "c.d=2"), SO_OK);
+    assert_int_equal(nsga2_run_add(w, "seed", &e, "%d", 7), SO_OK);
+    assert_int_equal(nsga2_run_add(w, "k=v", &e, "x"), SO_ERR_INPUT);
+    assert_int_equal(nsga2_run_add(w, "", &e, "x"), SO_ERR_INPUT);
+    char long_text[NSGA2_RUN_TEXT];
+    memset(long_text, 'x', sizeof long_text - 1);
+    long_text[sizeof long_text - 1] = '\0';
+    assert_int_equal(nsga2_run_add(w, "long", &e, "%s", long_text), SO_ERR_INPUT);
+    assert_int_equal(w->n, 4);
+    char path[600];
+    snprintf(path, sizeof path, "%s/record.cfg", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    assert_int_equal(nsga2_save_run(s, w, f, NULL), SO_OK);
+    fclose(f);
+    if (nsga2_read_run(path, r, &e))
+        fail_msg("%s", e.msg);
+    assert_string_equal(r->digest, w->digest);
+    assert_int_equal(r->n, w->n);
+    for (int i = 0; i < w->n; i++)
+        assert_string_equal(r->item[i], w->item[i]);
+    assert_string_equal(nsga2_run_get(r, "case", 0), odd);
+    assert_string_equal(nsga2_run_get(r, "set", 1), "c.d=2");
+    assert_null(nsga2_run_get(r, "set", 2));
+    assert_null(nsga2_run_get(r, "se", 0));
+    /* the solver's state still loads from the same file */
+    nsga2_t *t = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &t, NULL), 0);
+    if (nsga2_load(t, path, &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(nsga2_generation(t), 0);
+    nsga2_free(t);
+    for (int i = w->n; i < NSGA2_RUN_MAX_ITEMS; i++)
+        assert_int_equal(nsga2_run_add(w, "k", &e, "%d", i), SO_OK);
+    assert_int_equal(nsga2_run_add(w, "k", &e, "over"), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "more than"));
+    nsga2_free(s);
+    free(w);
+    free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(stop_resume_identical),      cmocka_unit_test(stop_resume_identical_psd),
-        cmocka_unit_test(resume_refuses_another_run), cmocka_unit_test(resume_checks_the_record),
-        cmocka_unit_test(results_dir_not_reused),     cmocka_unit_test(enumerate_cancel_is_partial),
+        cmocka_unit_test(run_record_round_trip),       cmocka_unit_test(stop_resume_identical),
+        cmocka_unit_test(stop_resume_identical_psd),   cmocka_unit_test(resume_refuses_another_run),
+        cmocka_unit_test(resume_checks_the_record),    cmocka_unit_test(results_dir_not_reused),
+        cmocka_unit_test(enumerate_cancel_is_partial),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
