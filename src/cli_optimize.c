@@ -161,6 +161,13 @@ static int resume_options(optimize_args_t *a, nsga2_run_t *rec)
         return EXIT_USAGE;
     }
     snprintf(path, sizeof path, "%s/checkpoint.cfg", a->resume);
+    if (access(path, F_OK) != 0 && errno == ENOENT) {
+        cli_error("optimize",
+                  "--resume %s: no checkpoint.cfg (nothing to resume: a run stopped before its "
+                  "first generation was complete has none; start it again with --force)",
+                  a->resume);
+        return EXIT_USAGE;
+    }
     if (nsga2_read_run(path, rec, &e)) {
         cli_error("optimize", "--resume %s: %s", a->resume, e.msg);
         return EXIT_USAGE;
@@ -179,10 +186,10 @@ static int resume_options(optimize_args_t *a, nsga2_run_t *rec)
     }
     if (!a->case_path && *cp)
         a->case_path = cp;
-    for (const char *v;
-         !a->sets.n && (v = nsga2_run_get(rec, "set", a->sets.n)) && a->sets.n < CLI_MAX_SETS;)
-        a->sets.item[a->sets.n++] = v;
-    /* (a given --set list replaces the run's: the case digest then decides) */
+    /* a given --set list replaces the run's (the case digest then decides) */
+    if (!a->sets.n)
+        for (const char *v; a->sets.n < CLI_MAX_SETS && (v = nsga2_run_get(rec, "set", a->sets.n));)
+            a->sets.item[a->sets.n++] = v;
     if (a->no_psd && !strcmp(psd, "on")) {
         cli_error("optimize",
                   "--resume %s: --no-psd conflicts with the checkpoint's run, which "

@@ -203,23 +203,42 @@ static void stop_resume_identical(void **state)
     }
 }
 
-/* With eps_PSD (a 1 s record) and the multi-fidelity front (2 s): stopped by
- * SIGINT, then SIGTERM, resumed with the original options repeated. */
+/* With eps_PSD (a 1 s record) and the multi-fidelity front (16 s): stopped by
+ * SIGINT, then SIGTERM, then SIGINT in the refine after the last generation,
+ * each resumed with no option repeated (two --set from the record). */
 #define PSD_OPTS                                                                                   \
     "--pop 16 --gens 10 --threads 2 --set excitation.record_s=1 "                                  \
-    "--set excitation.long_record_s=2"
+    "--set excitation.long_record_s=16"
 
 static void stop_resume_identical_psd(void **state)
 {
     (void)state;
     run_t r = run("optimize " PSD_OPTS " --out pref");
-    if (r.status != 0 || !strstr(r.err, "re-evaluated at 2 s"))
+    if (r.status != 0 || !strstr(r.err, "re-evaluated at 16 s"))
         fail_msg("exit %d: %s", r.status, r.err);
     done(&r);
     int g = interrupt_at("optimize " PSD_OPTS " --out psd", "psd", 1, SIGINT, 10);
-    g = interrupt_at("optimize " PSD_OPTS " --resume psd", "psd", g + 2, SIGTERM, 10);
-    r = run("optimize " PSD_OPTS " --resume psd");
-    if (r.status != 0 || !strstr(r.err, "re-evaluated at 2 s"))
+    g = interrupt_at("optimize --resume psd", "psd", g + 2, SIGTERM, 10);
+    /* the refine's long records: stopped there, the short-record front stays */
+    pid_t pid = start("optimize --resume psd");
+    struct timespec nap = {0, 1000000};
+    for (long i = 0;; i++) {
+        char *err = slurp_in("stderr");
+        int refining = strstr(err, "refine: re-evaluating") != NULL;
+        free(err);
+        if (refining)
+            break;
+        if (i > 120000)
+            fail_msg("no refine");
+        nanosleep(&nap, NULL);
+    }
+    assert_int_equal(kill(pid, SIGINT), 0);
+    r = finish(pid);
+    if (r.status != 130 || !strstr(r.err, "refine cancelled"))
+        fail_msg("exit %d: %s", r.status, r.err);
+    done(&r);
+    r = run("optimize --resume psd");
+    if (r.status != 0 || !strstr(r.err, "re-evaluated at 16 s"))
         fail_msg("exit %d: %s", r.status, r.err);
     done(&r);
     same_results("pref", "psd");
@@ -324,6 +343,11 @@ static void resume_checks_the_record(void **state)
             bin);
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "rec5/checkpoint.cfg: not a regular file"));
+    done(&r);
+    /* a directory without a checkpoint (a run stopped in its first generation) */
+    r = run("--version >/dev/null && mkdir -p rec6 && %s optimize --resume rec6", bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "rec6: no checkpoint.cfg (nothing to resume"));
     done(&r);
     /* --resume never creates its directory */
     r = run("optimize --resume never/made --no-psd --pop 8");
