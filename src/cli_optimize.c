@@ -148,6 +148,16 @@ static int recorded_count(const nsga2_run_t *rec, const char *key, const char *p
     return EXIT_OK;
 }
 
+/* The run's case path as it was given when it still names the same file from
+ * here (so what the run writes of its case reads the same), else the
+ * absolute one recorded. */
+static const char *case_as_given(const nsga2_run_t *rec, const char *abs_path)
+{
+    const char *given = nsga2_run_get(rec, "case_given", 0);
+    char here[PATH_MAX];
+    return given && realpath(given, here) && !strcmp(here, abs_path) ? given : abs_path;
+}
+
 /* --resume DIR: the run's options from its checkpoint where the command line
  * gives none (a points into rec's strings).  DIR is never created. */
 static int resume_options(optimize_args_t *a, nsga2_run_t *rec)
@@ -185,7 +195,7 @@ static int resume_options(optimize_args_t *a, nsga2_run_t *rec)
         return EXIT_USAGE;
     }
     if (!a->case_path && *cp)
-        a->case_path = cp;
+        a->case_path = case_as_given(rec, cp);
     /* a given --set list replaces the run's (the case digest then decides) */
     if (!a->sets.n)
         for (const char *v; a->sets.n < CLI_MAX_SETS && (v = nsga2_run_get(rec, "set", a->sets.n));)
@@ -280,6 +290,8 @@ static int run_record(const run_setup_t *rs, const optimize_args_t *a, const nsg
     int rc = case_io_digest(rs->c, r->digest, &e);
     if (!rc)
         rc = nsga2_run_add(r, "case", &e, "%s", cp);
+    if (!rc && a->case_path && strcmp(cp, a->case_path))
+        rc = nsga2_run_add(r, "case_given", &e, "%s", a->case_path);
     for (int i = 0; !rc && i < a->sets.n; i++)
         rc = nsga2_run_add(r, "set", &e, "%s", a->sets.item[i]);
     if (!rc && !(rc = nsga2_run_add(r, "population", &e, "%d", o->population)) &&
