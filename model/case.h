@@ -38,7 +38,8 @@ typedef struct {
     double temperature;         /* T, K (Table 1) */
     double density;             /* rho0 at p_ref, kg/m^3 */
     double ref_pressure;        /* p0 of the density law, Pa */
-    double kinematic_viscosity; /* nu, m^2/s */
+    double kinematic_viscosity; /* nu, m^2/s, at temperature */
+    double viscosity_slope;     /* Walther B of nu(T) (fluid.h); 0 = nu independent of T */
 } fluid_params_t;
 
 typedef struct {
@@ -132,6 +133,7 @@ typedef enum {
     TOL_OUTER_RADIUS,   /* m, per valve */
     TOL_CLAMP_RADIUS,   /* m, per valve */
     TOL_GAS_PRESSURE,   /* Pa */
+    TOL_OIL_TEMP,       /* K: oil (and gas) temperature at the test, both stacks */
     TOL_COUNT
 } tolerance_param_t;
 
@@ -253,6 +255,8 @@ typedef struct {
     double hv_tolerance;
     bool seed_weighted_sum;
     double refine_margin_se; /* paired SEs within which a design ties with the front; 0 = 2 */
+    double min_yield;        /* robust optimization: least yield under tolerances; 0 = off */
+    int yield_samples;       /* Monte Carlo samples of that yield; 0 = 1000 */
 } optimizer_params_t;
 
 typedef struct {

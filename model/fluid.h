@@ -21,6 +21,23 @@ typedef struct {
 } fluid_state_t;
 void fluid_state(const fluid_params_t *f, double p, fluid_state_t *out);
 
+/* Kinematic viscosity at oil temperature t (K), m^2/s, by Walther's
+ * equation as standardized in ASTM D341 ("Standard practice for viscosity-
+ * temperature charts for liquid petroleum products"):
+ *   log10 log10(nu_cSt + 0.7) = A - B log10(T / K),
+ * a straight line on the D341 chart.  B = f->viscosity_slope; A puts the line
+ * through the case's point (f->temperature, f->kinematic_viscosity), so at
+ * the case's temperature the result is exactly the case's viscosity (and with
+ * B = 0 it is that viscosity at every temperature: the paper's constant-
+ * temperature oil).  The 0.7 form holds for nu >= 2 cSt (the loader refuses a
+ * slope below that).  Density is kept as the case's (its thermal expansion,
+ * ~0.07 %/K for mineral oil, is outside the model). */
+double fluid_kinematic_viscosity_at(const fluid_params_t *f, double t);
+
+/* The fluid at oil temperature t: temperature (the emulsion's gas term, §2)
+ * and kinematic viscosity (fluid_kinematic_viscosity_at) follow t. */
+void fluid_at_temperature(const fluid_params_t *f, double t, fluid_params_t *out);
+
 /* Dynamic viscosity mu = rho0 nu, Pa s. */
 double fluid_dynamic_viscosity(const fluid_params_t *f);
 

@@ -26,10 +26,11 @@ static void robust_usage(FILE *f, const char *cmd)
         fprintf(f, "usage: shockopt robust [-c CASE] [--design ...] [--samples N] [--seed S]\n"
                    "                       [--threads N] [--csv] [--set K=V ...]\n\n"
                    "Monte Carlo over the case's tolerances (each disc's thickness, preload,\n"
-                   "port and bleed areas, radii, gas pressure) on the quasi-static model:\n"
-                   "yield (all band points inside) with its standard error, per band point\n"
-                   "P5/P50/P95 force and the probability of being out, P95 critical stress,\n"
-                   "P5 fatigue life.  Threads give identical results for a seed.\n"
+                   "port and bleed areas, radii, gas pressure, oil temperature) on the\n"
+                   "quasi-static model: yield (all band points inside) with its standard\n"
+                   "error, per band point P5/P50/P95 force and the probability of being\n"
+                   "out, P95 critical stress, P5 fatigue life.  Threads give identical\n"
+                   "results for a seed.\n"
                    "  --samples N   default 10000\n");
     else
         fprintf(f, "usage: shockopt sensitivity [-c CASE] [--design ...] [--samples N] [--seed S]\n"
@@ -37,7 +38,7 @@ static void robust_usage(FILE *f, const char *cmd)
                    "Variance-based sensitivity of eps_DF, the critical stress and each band\n"
                    "force to the scatter parameters: Sobol first-order (S1, Saltelli 2010) and\n"
                    "total (ST, Jansen) indices with 95 %% bootstrap intervals, on a scrambled\n"
-                   "Sobol sequence (cost N (k + 2) evaluations, k = 13 parameters); and the\n"
+                   "Sobol sequence (cost N (k + 2) evaluations, k = 14 parameters); and the\n"
                    "one-at-a-time elasticities d ln y / d ln p at nominal.\n"
                    "  --samples N   base samples, default 1024;  --boot B  default 200\n");
 }

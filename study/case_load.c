@@ -601,6 +601,15 @@ static int cross_check(const ctx_t *x, const config_t *cfg, case_t *c)
     if (!(r->check_open_pressure < r->check_full_pressure))
         return fail(x, config_lookup(cfg, "restrictions.check_full_pressure_bar"),
                     "must exceed check_open_pressure_bar (%g bar)", r->check_open_pressure / BAR);
+    const fluid_params_t *fl = &c->fluid; /* the viscosity law (fluid.h) */
+    if (fl->viscosity_slope > 0 && fl->kinematic_viscosity < 2.0 * CST)
+        return fail(x, config_lookup(cfg, "fluid.viscosity_temperature_slope"),
+                    "ASTM D341's law holds for nu >= 2 cSt (kinematic_viscosity_cSt is %g)",
+                    fl->kinematic_viscosity / CST);
+    if (c->tolerances.p[TOL_OIL_TEMP].spread > 0 && !(fl->viscosity_slope > 0))
+        return fail(x, config_lookup(cfg, "tolerances.oil_temperature_K"),
+                    "needs fluid.viscosity_temperature_slope > 0 (how viscosity follows "
+                    "temperature)");
     const damper_params_t *d = &c->damper;
     if (!(d->rod_area < d->piston_area))
         return fail(x, config_lookup(cfg, "damper.rod_area_m2"),

@@ -52,6 +52,8 @@ static const field_t fluid_fields[] = {
         "reference pressure p0 of the density law"),
     NUM("kinematic_viscosity_cSt", fluid_params_t, kinematic_viscosity, CST, 0.1, 10000, 0, "cSt",
         "kinematic viscosity nu"),
+    NUM("viscosity_temperature_slope", fluid_params_t, viscosity_slope, 1, 0, 10, F_OPTIONAL, "-",
+        "Walther (ASTM D341) slope B of nu(T) for tolerances.oil_temperature (0 = nu constant)"),
 };
 
 static const field_t damper_fields[] = {
@@ -281,6 +283,10 @@ static const field_t optimizer_fields[] = {
         "front (0 or absent = 2)"),
     BOOL("seed_weighted_sum", optimizer_params_t, seed_weighted_sum,
          "seed the population with weighted-sum optima"),
+    NUM("min_yield", optimizer_params_t, min_yield, 1, 0, 1, F_OPTIONAL, "-",
+        "robust optimization: least yield under the tolerances (0 or absent = off)"),
+    {"yield_samples", FT_INT, offsetof(optimizer_params_t, yield_samples), 1, 0, 1000000,
+     F_OPTIONAL, "", NULL, 0, 0, "Monte Carlo samples of that yield (0 or absent = 1000)"},
 };
 
 static const field_t preference_fields[] = {
@@ -310,6 +316,11 @@ static const field_t tolerance_fields[] = {
     TOL("outer_radius", TOL_OUTER_RADIUS, UM, 1000, "um", "seat / outer disc radius a"),
     TOL("clamp_radius", TOL_CLAMP_RADIUS, UM, 1000, "um", "clamp radius b"),
     TOL("gas_pressure", TOL_GAS_PRESSURE, BAR, 50, "bar", "initial gas pressure"),
+    OPT_ENUM("oil_temperature_dist", tolerance_params_t, p[TOL_OIL_TEMP].dist, scatter_dists,
+             "normal (spread = sigma) | uniform (spread = half-width)"),
+    NUM("oil_temperature_K", tolerance_params_t, p[TOL_OIL_TEMP].spread, 1, 0, 100,
+        F_OPTIONAL, "K",
+        "oil temperature at the test (viscosity and gas pressure follow); absent = 0"),
 };
 
 #define G(path, member, fields, extra, doc)                                                        \

@@ -13,6 +13,7 @@
 #include "evaluate.h"
 #include "rank.h"
 #include "refine.h"
+#include "robust.h"
 #include "seeding.h"
 #include "units.h"
 
@@ -39,8 +40,15 @@ static int damper_eval(void *ctx, int worker, const double *x, double *f, double
     g[1] = r.stress_excess;
     g[2] = 0.0;
     g[DP_G_PSD_SE] = 0.0;
+    g[DP_G_YIELD] = 0.0;
+    if (dp->c->optimizer.min_yield > 0) {
+        double y;
+        if (!dp->yield || robust_yield_cached(dp->yield, &d, &y, NULL))
+            return 1;
+        g[DP_G_YIELD] = dp->c->optimizer.min_yield - y;
+    }
     if (dp->vib) {
-        if (g[0] > 0 || g[1] > 0) {
+        if (g[0] > 0 || g[1] > 0 || g[DP_G_YIELD] > 0) {
             f[1] = DP_PSD_SKIPPED;
             return 0;
         }
@@ -68,6 +76,10 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
     if (qs_cache_create(&dp->cache, NULL))
         dp->cache = NULL; /* evaluations then simply recompute */
     dp->records = NULL;
+    dp->yield = NULL;
+    if (c->optimizer.min_yield > 0 &&
+        robust_yield_cache_create(c, dp_yield_samples(c), DP_YIELD_SEED, &dp->yield, NULL))
+        dp->yield = NULL; /* out of memory: every design then fails (damper_eval) */
     if (vib && c->excitation.long_record_s > c->excitation.record &&
         dp_records_create(&dp->records, NULL))
         dp->records = NULL; /* refine then simulates the short record again */
@@ -80,8 +92,15 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
     p->ctx = dp;
 }
 
+long dp_yield_samples(const case_t *c)
+{
+    return c->optimizer.yield_samples > 0 ? c->optimizer.yield_samples : 1000;
+}
+
 void damper_problem_free(damper_problem_t *dp)
 {
+    robust_yield_cache_free(dp->yield);
+    dp->yield = NULL;
     qs_cache_free(dp->cache);
     dp->cache = NULL;
     dp_records_free(dp->records);
@@ -307,6 +326,12 @@ static void put_design(FILE *fp, const case_t *c, const double *x)
             d.displacement_factor);
 }
 
+/* The yield that g's min_yield constraint was computed from. */
+static double yield_of(const case_t *c, const double *g)
+{
+    return c->optimizer.min_yield - g[DP_G_YIELD];
+}
+
 static const char *design_header =
     "x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,rebound_thickness_mm,"
     "rebound_discs,top_mount_force_factor,top_mount_displacement_factor";
@@ -329,8 +354,10 @@ int dp_write_pareto(FILE *fp, const void *arg)
         free(order);
         return -1;
     }
-    fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess%s\n",
-            design_header, obj_header(r->m), r->m == 3 ? ",eps_psd_se,psd_record_s" : "");
+    int robust = r->c->optimizer.min_yield > 0; /* off: the columns of before */
+    fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess%s%s\n",
+            design_header, obj_header(r->m), r->m == 3 ? ",eps_psd_se,psd_record_s" : "",
+            robust ? ",yield" : "");
     for (int a = 0; a < n; a++) {
         int i = order[a];
         fprintf(fp, "%d,%.10g,%.10g,", a + 1, score[i], dist[i]);
@@ -347,6 +374,8 @@ int dp_write_pareto(FILE *fp, const void *arg)
                 fputc(',', fp); /* a record too short for a standard error */
             fprintf(fp, ",%g", r->psd_record_s > 0 ? r->psd_record_s : r->c->excitation.record);
         }
+        if (robust)
+            fprintf(fp, ",%.10g", yield_of(r->c, g));
         fputc('\n', fp);
     }
     free(dist);
@@ -359,8 +388,10 @@ int dp_write_evaluations(FILE *fp, const void *arg)
 {
     const dp_results_t *r = arg;
     const opt_memo_t *m = r->memo;
-    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess%s,status\n", design_header,
-            obj_header(r->m), r->m == 3 ? ",eps_psd_se,eps_psd_long,eps_psd_long_se" : "");
+    int robust = r->c->optimizer.min_yield > 0; /* off: the columns of before */
+    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess%s,status%s\n", design_header,
+            obj_header(r->m), r->m == 3 ? ",eps_psd_se,eps_psd_long,eps_psd_long_se" : "",
+            robust ? ",yield" : "");
     for (int i = 0; m && i < opt_memo_count(m); i++) {
         fprintf(fp, "%d,", i + 1);
         put_design(fp, r->c, opt_memo_x(m, i));
@@ -388,7 +419,12 @@ int dp_write_evaluations(FILE *fp, const void *arg)
             else
                 fputs(",,", fp);
         }
-        fprintf(fp, ",%s\n", st ? "failed" : "ok");
+        fprintf(fp, ",%s", st ? "failed" : "ok");
+        if (robust && !st)
+            fprintf(fp, ",%.10g", yield_of(r->c, g));
+        else if (robust)
+            fputc(',', fp);
+        fputc('\n', fp);
     }
     return ferror(fp) ? -1 : 0;
 }
@@ -473,6 +509,8 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
     /* the standard error is optional (older files, or a record too short) */
     const char *se_col[] = {"eps_psd_se", NULL};
     int jse = rc ? -1 : csv_table_find(t, se_col, NULL);
+    const char *yield_col[] = {"yield", NULL};
+    int jy = rc ? -1 : csv_table_find(t, yield_col, NULL);
     if (!rc && n > 0) {
         *x = malloc(sizeof(double) * CASE_NVARS * (size_t)n);
         *f = malloc(sizeof(double) * 3 * (size_t)n);
@@ -498,6 +536,10 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
         if (!rc) {
             double se = jse >= 0 ? csv_table_value(t, i, jse) : NAN;
             (*g)[(size_t)i * DP_NCON + DP_G_PSD_SE] = isfinite(se) && se > 0 ? -se : 0.0;
+            /* the yield column is there with min_yield (older files: none) */
+            double y = jy >= 0 ? csv_table_value(t, i, jy) : NAN;
+            (*g)[(size_t)i * DP_NCON + DP_G_YIELD] =
+                isfinite(y) && c->optimizer.min_yield > 0 ? c->optimizer.min_yield - y : 0.0;
         }
     }
     csv_table_free(t);

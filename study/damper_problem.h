@@ -17,9 +17,12 @@
 /* g of a design: band violation, stress excess, PSD excess (constraints,
  * <= 0 satisfied), then DP_G_PSD_SE = -(standard error of eps_PSD), never
  * positive so it never constrains: carried in g so that the memo, the
- * checkpoint and any batch backend keep it with the design. */
-#define DP_NCON      4
-#define DP_G_PSD_SE  3
+ * checkpoint and any batch backend keep it with the design; then
+ * DP_G_YIELD = optimizer.min_yield - yield under the tolerances (robust
+ * optimization, study/robust's per-stack yield; 0 when min_yield is 0). */
+#define DP_NCON     5
+#define DP_G_PSD_SE 3
+#define DP_G_YIELD  4
 /* eps_PSD of a design that violates the band or stress constraint: its rig
  * simulation is skipped, since no spectrum can make it feasible (constraint-
  * domination compares infeasible designs by their violation only). */
@@ -27,11 +30,18 @@
 
 typedef struct {
     const case_t *c;
-    const vibration_t *vib; /* shared, read-only; NULL: eps_DF and eps_S only */
-    qs_cache_t *cache;      /* per-direction quasi-static results (NULL: none) */
-    dp_records_t *records;  /* each simulated design's vibration record, for the
-                               paired comparisons of refine.h (NULL: not kept) */
+    const vibration_t *vib;           /* shared, read-only; NULL: eps_DF and eps_S only */
+    qs_cache_t *cache;                /* per-direction quasi-static results (NULL: none) */
+    dp_records_t *records;            /* each simulated design's vibration record, for the
+                                         paired comparisons of refine.h (NULL: not kept) */
+    struct robust_yield_cache *yield; /* per-stack yields for min_yield (NULL: off) */
 } damper_problem_t;
+
+/* Samples of the min_yield constraint's yield (optimizer.yield_samples, 0 =
+ * 1000) and its seed: the yield `shockopt robust --samples N` reports (its
+ * default seed 1). */
+long dp_yield_samples(const case_t *c);
+#define DP_YIELD_SEED 1
 
 /* Objectives: eps_DF, [eps_PSD,] eps_S.  Variables: the six level indices (0-based). */
 void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,

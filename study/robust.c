@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "fluid.h"
 #include "objectives.h"
 #include "rng.h"
 
@@ -80,33 +81,66 @@ static void perturb_valve(const tolerance_params_t *t, valve_geometry_t *g, cons
     g->clamp_radius += deviate(&t->p[TOL_CLAMP_RADIUS], u[4]);
 }
 
-void robust_sample(const case_t *c, const design_t *d, uint64_t seed, long i, case_t *cs,
-                   design_t *ds, double stress_scale[DIR_COUNT])
+/* The oil at test temperature t (cs otherwise c's): viscosity by the fluid
+ * law (fluid.h, ASTM D341), the emulsion's gas term, and the sealed gas
+ * charge, whose pressure at fixed volume follows t (ideal gas, p ~ T). */
+static void at_temperature(const case_t *c, double t, case_t *cs)
+{
+    if (t == c->fluid.temperature)
+        return; /* nominal: the case's values, bit for bit */
+    fluid_at_temperature(&c->fluid, t, &cs->fluid);
+    cs->damper.gas_pressure *= t / c->fluid.temperature;
+}
+
+/* Sample i's random numbers: one stream per stack and one for what both
+ * stacks share, each a function of (seed, stream, i) alone, so a stack's
+ * draws do not depend on the other stack (robust_yield_cached). */
+enum { STREAM0 = 0x0B057, STREAM_SHARED = DIR_COUNT };
+
+static void perturb_stack(const case_t *c, const design_t *d, int k, uint64_t seed, long i,
+                          case_t *cs, design_t *ds, double *stress_scale)
 {
     const tolerance_params_t *t = &c->tolerances;
     opt_rng_t r;
-    opt_rng_seed(&r, seed, 0x0B057ULL, (uint64_t)i);
+    opt_rng_seed(&r, seed, STREAM0 + (uint64_t)k, (uint64_t)i);
+    /* each disc its own thickness: the stack bends as h_eq, the thickest
+     * disc carries the highest stress (robust.h) */
+    double h3 = 0.0, hmax = 0.0;
+    for (int j = 0; j < d->discs[k]; j++) {
+        double h = d->thickness[k] + deviate(&t->p[TOL_DISC_THICKNESS], open_uniform(&r));
+        h = fmax(h, 0.05 * d->thickness[k]);
+        h3 += h * h * h;
+        hmax = fmax(hmax, h);
+    }
+    double heq = cbrt(h3 / d->discs[k]);
+    ds->thickness[k] = heq;
+    *stress_scale = hmax / heq;
+    double u[5];
+    for (int j = 0; j < 5; j++)
+        u[j] = open_uniform(&r);
+    perturb_valve(t, &cs->valve[k], u);
+}
+
+/* What both stacks see: the gas charge and the oil temperature. */
+static void perturb_shared(const case_t *c, uint64_t seed, long i, case_t *cs)
+{
+    const tolerance_params_t *t = &c->tolerances;
+    opt_rng_t r;
+    opt_rng_seed(&r, seed, STREAM0 + STREAM_SHARED, (uint64_t)i);
+    double ug = open_uniform(&r), ut = open_uniform(&r);
+    cs->damper.gas_pressure = c->damper.gas_pressure + deviate(&t->p[TOL_GAS_PRESSURE], ug);
+    double temp = c->fluid.temperature + deviate(&t->p[TOL_OIL_TEMP], ut);
+    at_temperature(c, fmax(temp, 0.5 * c->fluid.temperature), cs);
+}
+
+void robust_sample(const case_t *c, const design_t *d, uint64_t seed, long i, case_t *cs,
+                   design_t *ds, double stress_scale[DIR_COUNT])
+{
     *cs = *c;
     *ds = *d;
-    for (int k = 0; k < DIR_COUNT; k++) {
-        /* each disc its own thickness: the stack bends as h_eq, the thickest
-         * disc carries the highest stress (robust.h) */
-        double h3 = 0.0, hmax = 0.0;
-        for (int j = 0; j < d->discs[k]; j++) {
-            double h = d->thickness[k] + deviate(&t->p[TOL_DISC_THICKNESS], open_uniform(&r));
-            h = fmax(h, 0.05 * d->thickness[k]);
-            h3 += h * h * h;
-            hmax = fmax(hmax, h);
-        }
-        double heq = cbrt(h3 / d->discs[k]);
-        ds->thickness[k] = heq;
-        stress_scale[k] = hmax / heq;
-        double u[5];
-        for (int j = 0; j < 5; j++)
-            u[j] = open_uniform(&r);
-        perturb_valve(t, &cs->valve[k], u);
-    }
-    cs->damper.gas_pressure += deviate(&t->p[TOL_GAS_PRESSURE], open_uniform(&r));
+    for (int k = 0; k < DIR_COUNT; k++)
+        perturb_stack(c, d, k, seed, i, cs, ds, &stress_scale[k]);
+    perturb_shared(c, seed, i, cs);
 }
 
 int robust_evaluate(const case_t *cs, const design_t *ds, const double stress_scale[DIR_COUNT],
@@ -141,6 +175,23 @@ typedef struct {
     unsigned char *ok;
 } mc_t;
 
+/* The Monte Carlo reports the critical stress and the life, which read the
+ * highest stress velocity alone (paper §6, evaluate_stress_verdict); eq. 14's
+ * other velocities feed eps_S only, which it does not report: they are
+ * skipped (3 of the paper case's 18 operating points per sample). */
+static void top_stress_only(case_t *cs)
+{
+    objective_params_t *o = &cs->objectives;
+    int top = 0;
+    for (int i = 1; i < o->n_stress_v; i++)
+        if (o->stress_velocity[i] > o->stress_velocity[top])
+            top = i;
+    if (o->n_stress_v > 1) {
+        o->stress_velocity[0] = o->stress_velocity[top];
+        o->n_stress_v = 1;
+    }
+}
+
 static void mc_one(long i, void *arg)
 {
     mc_t *m = arg;
@@ -150,6 +201,7 @@ static void mc_one(long i, void *arg)
     design_t ds;
     double scale[DIR_COUNT];
     robust_sample(m->c, m->d, m->seed, i, cs, &ds, scale);
+    top_stress_only(cs);
     m->ok[i] = robust_evaluate(cs, &ds, scale, &m->res[i], NULL) == SO_OK;
     free(cs);
 }
@@ -227,9 +279,176 @@ cleanup:
     return rc;
 }
 
+/* ------------------------------------------------------ per-stack yield */
+
+/* Why per stack, and why not P(rebound in) x P(compression in): a stack's
+ * band forces depend on its own stack and valve and on what the two
+ * directions share (the fluid and the gas: evaluate.h, MODEL.md §4), and
+ * robust_sample draws each stack's deviations from its own stream.  But the
+ * gas charge and the oil temperature are common to both stacks, and a colder
+ * oil raises both stacks' low-speed forces together: with those scattering,
+ * the two in-band events are correlated and the product of the marginals
+ * is wrong (it would be right only with independent stacks).  So each stack
+ * keeps its in-band bit per sample i, both stacks' sample i drawn with the
+ * same shared deviations (the shared stream depends on i alone: common
+ * random numbers), and a design's yield counts the samples with both bits
+ * set: the same estimate robust_run makes, bit for bit, at the cost of the
+ * distinct stacks (50 per direction in the paper's space) instead of the
+ * distinct stack pairs (2500). */
+typedef struct {
+    int dir, discs;
+    double thickness;
+    uint64_t *bits; /* NULL while being computed, or after a failure */
+    int state;      /* 0 computing, 1 done, -1 failed */
+} stack_entry_t;
+
+struct robust_yield_cache {
+    pthread_mutex_t lock;
+    pthread_cond_t done;
+    const case_t *c;
+    long samples;
+    uint64_t seed;
+    int n, cap;
+    stack_entry_t **e;
+};
+
+int robust_yield_cache_create(const case_t *c, long samples, uint64_t seed,
+                              robust_yield_cache_t **out, err_t *e)
+{
+    *out = NULL;
+    if (samples < 1 || samples > 100000000L)
+        return err_set(e, SO_ERR_INPUT, "yield samples %ld out of range (allowed 1..100000000)",
+                       samples);
+    robust_yield_cache_t *y = calloc(1, sizeof *y);
+    if (!y || pthread_mutex_init(&y->lock, NULL)) {
+        free(y);
+        return err_set(e, SO_ERR_RUN, "out of memory for the yield cache");
+    }
+    if (pthread_cond_init(&y->done, NULL)) {
+        pthread_mutex_destroy(&y->lock);
+        free(y);
+        return err_set(e, SO_ERR_RUN, "out of memory for the yield cache");
+    }
+    y->c = c;
+    y->samples = samples;
+    y->seed = seed;
+    *out = y;
+    return SO_OK;
+}
+
+void robust_yield_cache_free(robust_yield_cache_t *y)
+{
+    if (!y)
+        return;
+    for (int i = 0; i < y->n; i++) {
+        free(y->e[i]->bits);
+        free(y->e[i]);
+    }
+    free(y->e);
+    pthread_cond_destroy(&y->done);
+    pthread_mutex_destroy(&y->lock);
+    free(y);
+}
+
+/* Sample i of stack (d, k) alone: the other direction gets no band rows and
+ * no stress velocities are solved, so only stack k's band points are
+ * computed (the other stack is set to stack k's, a valid one, so that the
+ * result does not depend on it). */
+static int stack_in_band(const robust_yield_cache_t *y, const design_t *d, int k, long i,
+                         case_t *cs)
+{
+    const case_t *c = y->c;
+    design_t ds = *d;
+    double scale;
+    *cs = *c;
+    perturb_stack(c, d, k, y->seed, i, cs, &ds, &scale);
+    perturb_shared(c, y->seed, i, cs);
+    int o = 1 - k;
+    ds.thickness[o] = d->thickness[k];
+    ds.discs[o] = d->discs[k];
+    cs->band[o].n = 0;
+    cs->objectives.n_stress_v = 0;
+    eval_qs_t q;
+    return evaluate_quasi_static(cs, &ds, &q, NULL) == SO_OK && q.n_out_of_band == 0;
+}
+
+static uint64_t *stack_bits(const robust_yield_cache_t *y, const design_t *d, int k)
+{
+    long n = y->samples;
+    uint64_t *bits = calloc((size_t)(n + 63) / 64, sizeof *bits);
+    case_t *cs = malloc(sizeof *cs);
+    if (bits && cs)
+        for (long i = 0; i < n; i++)
+            if (stack_in_band(y, d, k, i, cs))
+                bits[i / 64] |= 1ULL << (i % 64);
+    if (!cs) {
+        free(bits);
+        bits = NULL;
+    }
+    free(cs);
+    return bits;
+}
+
+/* Stack (d, k)'s bits: looked up, or computed by this thread while others
+ * asking for the same stack wait (each stack is computed once). */
+static const uint64_t *stack_lookup(robust_yield_cache_t *y, const design_t *d, int k)
+{
+    pthread_mutex_lock(&y->lock);
+    stack_entry_t *s = NULL;
+    for (int i = 0; i < y->n && !s; i++)
+        if (y->e[i]->dir == k && y->e[i]->discs == d->discs[k] &&
+            y->e[i]->thickness == d->thickness[k])
+            s = y->e[i];
+    if (s) {
+        while (s->state == 0)
+            pthread_cond_wait(&y->done, &y->lock);
+        pthread_mutex_unlock(&y->lock);
+        return s->bits;
+    }
+    if (y->n == y->cap) {
+        int cap = y->cap ? 2 * y->cap : 64;
+        stack_entry_t **ne = realloc(y->e, sizeof *ne * (size_t)cap);
+        if (!ne) {
+            pthread_mutex_unlock(&y->lock);
+            return NULL;
+        }
+        y->e = ne;
+        y->cap = cap;
+    }
+    s = calloc(1, sizeof *s);
+    if (!s) {
+        pthread_mutex_unlock(&y->lock);
+        return NULL;
+    }
+    *s = (stack_entry_t){k, d->discs[k], d->thickness[k], NULL, 0};
+    y->e[y->n++] = s;
+    pthread_mutex_unlock(&y->lock);
+    uint64_t *bits = stack_bits(y, d, k); /* outside the lock: other stacks go on */
+    pthread_mutex_lock(&y->lock);
+    s->bits = bits;
+    s->state = bits ? 1 : -1;
+    pthread_cond_broadcast(&y->done);
+    pthread_mutex_unlock(&y->lock);
+    return bits;
+}
+
+int robust_yield_cached(robust_yield_cache_t *y, const design_t *d, double *yield, err_t *e)
+{
+    const uint64_t *b[DIR_COUNT];
+    for (int k = 0; k < DIR_COUNT; k++)
+        if (!(b[k] = stack_lookup(y, d, k)))
+            return err_set(e, SO_ERR_RUN, "out of memory for the %s stack's yield",
+                           direction_name((direction_t)k));
+    long in = 0;
+    for (long w = 0; w < (y->samples + 63) / 64; w++)
+        in += __builtin_popcountll(b[DIR_REBOUND][w] & b[DIR_COMPRESSION][w]);
+    *yield = (double)in / (double)y->samples;
+    return SO_OK;
+}
+
 /* ------------------------------------------------------------ sensitivity */
 
-enum { PER_VALVE = 6, N_PARAMS = 2 * PER_VALVE + 1 };
+enum { PER_VALVE = 6, P_GAS = 2 * PER_VALVE, P_TEMPERATURE, N_PARAMS };
 static const char *const param_names[N_PARAMS] = {"rebound.disc_thickness",
                                                   "rebound.preload",
                                                   "rebound.port_area",
@@ -242,7 +461,8 @@ static const char *const param_names[N_PARAMS] = {"rebound.disc_thickness",
                                                   "compression.bleed_area",
                                                   "compression.outer_radius",
                                                   "compression.clamp_radius",
-                                                  "gas_pressure"};
+                                                  "gas_pressure",
+                                                  "oil_temperature"};
 
 int robust_param_count(void)
 {
@@ -283,7 +503,9 @@ static void damper_at(const case_t *c, const design_t *d, const double *u, case_
                                 d->thickness[k] + deviate(&t->p[TOL_DISC_THICKNESS], uk[0]));
         perturb_valve(t, &cs->valve[k], uk + 1);
     }
-    cs->damper.gas_pressure += deviate(&t->p[TOL_GAS_PRESSURE], u[2 * PER_VALVE]);
+    cs->damper.gas_pressure += deviate(&t->p[TOL_GAS_PRESSURE], u[P_GAS]);
+    double temp = c->fluid.temperature + deviate(&t->p[TOL_OIL_TEMP], u[P_TEMPERATURE]);
+    at_temperature(c, fmax(temp, 0.5 * c->fluid.temperature), cs);
 }
 
 int robust_damper_model(const double *u, double *y, void *arg)
@@ -473,8 +695,10 @@ cleanup:
 /* Nominal value of parameter j, and a copy of the case/design with it set. */
 static double *param_ref(case_t *c, design_t *d, int j)
 {
-    if (j == 2 * PER_VALVE)
+    if (j == P_GAS)
         return &c->damper.gas_pressure;
+    if (j == P_TEMPERATURE)
+        return &c->fluid.temperature; /* the fluid law follows: robust_elasticities */
     int k = j < PER_VALVE ? DIR_REBOUND : DIR_COMPRESSION;
     switch (j % PER_VALVE) {
     case 0:
@@ -516,6 +740,11 @@ int robust_elasticities(const case_t *c, const design_t *d, double h, double *el
                 continue;
             }
             *p *= s == 0 ? 1.0 + h : 1.0 - h;
+            if (j == P_TEMPERATURE) { /* viscosity and gas charge at that temperature */
+                double t = cs->fluid.temperature;
+                cs->fluid = c->fluid;
+                at_temperature(c, t, cs);
+            }
             if ((rc = evaluate_quasi_static(cs, &ds, &q, e)))
                 break;
             outputs_of(cs, &q, y[s]);

@@ -51,6 +51,20 @@ int robust_evaluate(const case_t *cs, const design_t *ds, const double stress_sc
 int robust_run(const case_t *c, const design_t *d, const robust_options_t *o, robust_result_t *r,
                err_t *e);
 
+/* ---- per-stack yield (robust optimization, optimizer.min_yield) ----
+ * The yield of robust_run (same samples and seed: the same value, bit for
+ * bit) from each stack's in-band bits per sample, kept per stack (direction,
+ * thickness, discs) so that a design space costs its distinct stacks, not
+ * its designs (robust.c says why the bits are joined per sample rather than
+ * the two stacks' probabilities multiplied).  One cache per case c (kept by
+ * pointer: c must not change while the cache lives); thread-safe, a stack is
+ * computed once.  A sample the model cannot evaluate counts as out. */
+typedef struct robust_yield_cache robust_yield_cache_t;
+int robust_yield_cache_create(const case_t *c, long samples, uint64_t seed,
+                              robust_yield_cache_t **out, err_t *e);
+void robust_yield_cache_free(robust_yield_cache_t *y);
+int robust_yield_cached(robust_yield_cache_t *y, const design_t *d, double *yield, err_t *e);
+
 /* ---- sensitivity ---- */
 
 /* The scatter parameters, per valve where it applies: "rebound.disc_thickness",
