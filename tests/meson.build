@@ -21,6 +21,7 @@ if cmocka_dep.found()
     'damper_opt' : ['unit/test_damper_opt.c'],
     'plot' : ['unit/test_plot.c'],
     'robust' : ['unit/test_robust.c'],
+    'robust_opt' : ['unit/test_robust_opt.c'],
     'refine' : ['unit/test_refine.c'],
   }
   foreach name, srcs : unit_tests
