@@ -9,3 +9,5 @@ bench_damper_opt = executable('bench_damper_opt', 'bench_damper_opt.c',
   dependencies : [study_dep])
 bench_psd_se = executable('bench_psd_se', 'bench_psd_se.c',
   dependencies : [study_dep])
+bench_robust = executable('bench_robust', 'bench_robust.c',
+  dependencies : [study_dep])
