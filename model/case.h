@@ -257,6 +257,7 @@ typedef struct {
     double refine_margin_se; /* paired SEs within which a design ties with the front; 0 = 2 */
     double min_yield;        /* robust optimization: least yield under tolerances; 0 = off */
     int yield_samples;       /* Monte Carlo samples of that yield; 0 = 1000 */
+    bool yield_objective;    /* first objective 1 - yield instead of eps_DF */
 } optimizer_params_t;
 
 typedef struct {

@@ -287,6 +287,8 @@ static const field_t optimizer_fields[] = {
         "robust optimization: least yield under the tolerances (0 or absent = off)"),
     {"yield_samples", FT_INT, offsetof(optimizer_params_t, yield_samples), 1, 0, 1000000,
      F_OPTIONAL, "", NULL, 0, 0, "Monte Carlo samples of that yield (0 or absent = 1000)"},
+    {"yield_objective", FT_BOOL, offsetof(optimizer_params_t, yield_objective), 1, 0, 1, F_OPTIONAL,
+     "", NULL, 0, 0, "first objective 1 - yield (yield_loss) instead of eps_DF"},
 };
 
 static const field_t preference_fields[] = {
@@ -318,8 +320,7 @@ static const field_t tolerance_fields[] = {
     TOL("gas_pressure", TOL_GAS_PRESSURE, BAR, 50, "bar", "initial gas pressure"),
     OPT_ENUM("oil_temperature_dist", tolerance_params_t, p[TOL_OIL_TEMP].dist, scatter_dists,
              "normal (spread = sigma) | uniform (spread = half-width)"),
-    NUM("oil_temperature_K", tolerance_params_t, p[TOL_OIL_TEMP].spread, 1, 0, 100,
-        F_OPTIONAL, "K",
+    NUM("oil_temperature_K", tolerance_params_t, p[TOL_OIL_TEMP].spread, 1, 0, 100, F_OPTIONAL, "K",
         "oil temperature at the test (viscosity and gas pressure follow); absent = 0"),
 };
 

@@ -41,11 +41,13 @@ static int damper_eval(void *ctx, int worker, const double *x, double *f, double
     g[2] = 0.0;
     g[DP_G_PSD_SE] = 0.0;
     g[DP_G_YIELD] = 0.0;
-    if (dp->c->optimizer.min_yield > 0) {
+    if (dp_yield_on(dp->c)) {
         double y;
         if (!dp->yield || robust_yield_cached(dp->yield, &d, &y, NULL))
             return 1;
         g[DP_G_YIELD] = dp->c->optimizer.min_yield - y;
+        if (dp->c->optimizer.yield_objective)
+            f[0] = 1.0 - y; /* yield_loss: the robust objective in eps_DF's place */
     }
     if (dp->vib) {
         if (g[0] > 0 || g[1] > 0 || g[DP_G_YIELD] > 0) {
@@ -77,7 +79,7 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
         dp->cache = NULL; /* evaluations then simply recompute */
     dp->records = NULL;
     dp->yield = NULL;
-    if (c->optimizer.min_yield > 0 &&
+    if (dp_yield_on(c) &&
         robust_yield_cache_create(c, dp_yield_samples(c), DP_YIELD_SEED, &dp->yield, NULL))
         dp->yield = NULL; /* out of memory: every design then fails (damper_eval) */
     if (vib && c->excitation.long_record_s > c->excitation.record &&
@@ -90,6 +92,11 @@ void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration
         p->levels[j] = c->levels[j].n;
     p->eval = damper_eval;
     p->ctx = dp;
+}
+
+int dp_yield_on(const case_t *c)
+{
+    return c->optimizer.min_yield > 0 || c->optimizer.yield_objective;
 }
 
 long dp_yield_samples(const case_t *c)
@@ -336,8 +343,10 @@ static const char *design_header =
     "x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,rebound_thickness_mm,"
     "rebound_discs,top_mount_force_factor,top_mount_displacement_factor";
 
-static const char *obj_header(int m)
+static const char *obj_header(const case_t *c, int m)
 {
+    if (c->optimizer.yield_objective)
+        return m == 3 ? "yield_loss,eps_psd,eps_s" : "yield_loss,eps_s";
     return m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s";
 }
 
@@ -354,9 +363,9 @@ int dp_write_pareto(FILE *fp, const void *arg)
         free(order);
         return -1;
     }
-    int robust = r->c->optimizer.min_yield > 0; /* off: the columns of before */
+    int robust = dp_yield_on(r->c); /* off: the columns of before */
     fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess%s%s\n",
-            design_header, obj_header(r->m), r->m == 3 ? ",eps_psd_se,psd_record_s" : "",
+            design_header, obj_header(r->c, r->m), r->m == 3 ? ",eps_psd_se,psd_record_s" : "",
             robust ? ",yield" : "");
     for (int a = 0; a < n; a++) {
         int i = order[a];
@@ -388,9 +397,9 @@ int dp_write_evaluations(FILE *fp, const void *arg)
 {
     const dp_results_t *r = arg;
     const opt_memo_t *m = r->memo;
-    int robust = r->c->optimizer.min_yield > 0; /* off: the columns of before */
+    int robust = dp_yield_on(r->c); /* off: the columns of before */
     fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess%s,status%s\n", design_header,
-            obj_header(r->m), r->m == 3 ? ",eps_psd_se,eps_psd_long,eps_psd_long_se" : "",
+            obj_header(r->c, r->m), r->m == 3 ? ",eps_psd_se,eps_psd_long,eps_psd_long_se" : "",
             robust ? ",yield" : "");
     for (int i = 0; m && i < opt_memo_count(m); i++) {
         fprintf(fp, "%d,", i + 1);
@@ -466,6 +475,8 @@ cleanup:
 /* pareto.csv's columns by header name (dp_write_pareto writes them). */
 static const char *const x_cols[CASE_NVARS] = {"x1", "x2", "x3", "x4", "x5", "x6"};
 static const char *const f_cols[2][3] = {{"eps_df", "eps_s", NULL}, {"eps_df", "eps_psd", "eps_s"}};
+/* the first objective: eps_DF, or 1 - yield with optimizer.yield_objective */
+static const char *const f0_cols[] = {"eps_df", "yield_loss", NULL};
 static const char *const g_cols[DP_G_PSD_SE] = {"band_violation", "stress_excess", "psd_excess"};
 
 static int find_col(const csv_table_t *t, const char *name, err_t *e)
@@ -503,7 +514,8 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
     for (int j = 0; !rc && j < CASE_NVARS; j++)
         rc = (jx[j] = find_col(t, x_cols[j], e)) < 0;
     for (int j = 0; !rc && j < *m; j++)
-        rc = (jf[j] = find_col(t, f_cols[*m - 2][j], e)) < 0;
+        rc = (jf[j] = j == 0 ? csv_table_find(t, f0_cols, e) : find_col(t, f_cols[*m - 2][j], e)) <
+             0;
     for (int j = 0; !rc && j < DP_G_PSD_SE; j++)
         rc = (jg[j] = find_col(t, g_cols[j], e)) < 0;
     /* the standard error is optional (older files, or a record too short) */
@@ -536,10 +548,10 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
         if (!rc) {
             double se = jse >= 0 ? csv_table_value(t, i, jse) : NAN;
             (*g)[(size_t)i * DP_NCON + DP_G_PSD_SE] = isfinite(se) && se > 0 ? -se : 0.0;
-            /* the yield column is there with min_yield (older files: none) */
+            /* the yield column is there when the yield is on (older files: none) */
             double y = jy >= 0 ? csv_table_value(t, i, jy) : NAN;
             (*g)[(size_t)i * DP_NCON + DP_G_YIELD] =
-                isfinite(y) && c->optimizer.min_yield > 0 ? c->optimizer.min_yield - y : 0.0;
+                isfinite(y) && dp_yield_on(c) ? c->optimizer.min_yield - y : 0.0;
         }
     }
     csv_table_free(t);

@@ -41,9 +41,13 @@ typedef struct {
  * 1000) and its seed: the yield `shockopt robust --samples N` reports (its
  * default seed 1). */
 long dp_yield_samples(const case_t *c);
+/* 1 when designs get a yield: optimizer.min_yield > 0 or yield_objective
+ * (then f[0] = 1 - yield, "yield_loss", in eps_DF's place). */
+int dp_yield_on(const case_t *c);
 #define DP_YIELD_SEED 1
 
-/* Objectives: eps_DF, [eps_PSD,] eps_S.  Variables: the six level indices (0-based). */
+/* Objectives: eps_DF (1 - yield with optimizer.yield_objective), [eps_PSD,] eps_S.  Variables: the
+ * six level indices (0-based). */
 void damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
                           opt_problem_t *p);
 /* Free what setup allocated (the quasi-static cache). */

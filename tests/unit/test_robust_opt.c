@@ -242,6 +242,57 @@ static void min_yield_off_changes_nothing(void **state)
     free(p);
 }
 
+/* optimizer.yield_objective: f[0] = 1 - yield (eps_DF's place), written as
+ * yield_loss, read back by name; the front's best yield_loss is the best
+ * yield of the designs that meet the constraints. */
+static void yield_objective_replaces_eps_df(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    enum { N = 200 };
+    c->optimizer.yield_objective = true;
+    c->optimizer.yield_samples = N;
+    design_t d = named(c, "19");
+    robust_options_t o = {N, DP_YIELD_SEED, 0};
+    robust_result_t r;
+    err_t e = {0};
+    assert_int_equal(robust_run(c, &d, &o, &r, &e), SO_OK);
+    damper_problem_t dp;
+    opt_problem_t p;
+    damper_problem_setup(&dp, c, NULL, &p);
+    double x[CASE_NVARS], f[2], g[DP_NCON];
+    int k = case_find_design(c, "19");
+    for (int j = 0; j < CASE_NVARS; j++)
+        x[j] = c->design[k].level[j] - 1;
+    assert_int_equal(p.eval(p.ctx, 0, x, f, g), 0);
+    assert_true(f[0] == 1.0 - r.yield);
+    assert_true(g[DP_G_YIELD] == -r.yield); /* min_yield 0: never constrains */
+    damper_problem_free(&dp);
+    char args[256];
+    snprintf(args, sizeof args,
+             "enumerate --no-psd --threads 2 --out yobj --set optimizer.yield_objective=true "
+             "--set optimizer.yield_samples=%d",
+             N);
+    assert_int_equal(shockopt(args), 0);
+    char *pc = slurp("yobj/pareto.csv");
+    assert_non_null(strstr(pc, ",yield_loss,eps_s,"));
+    free(pc);
+    char path[512];
+    snprintf(path, sizeof path, "%s/yobj/pareto.csv", dir);
+    double *fx, *ff, *fg;
+    int m, n = dp_read_pareto(path, c, &fx, &ff, &fg, &m, &e);
+    assert_true(n > 0);
+    double best = INFINITY;
+    for (int i = 0; i < n; i++) {
+        assert_close(ff[i * 2], 1.0 + fg[i * DP_NCON + DP_G_YIELD], 0, 1e-9); /* 1 - yield */
+        best = fmin(best, ff[i * 2]);
+    }
+    assert_true(best <= 1.0 - r.yield); /* #19 is feasible: the front does at least as well */
+    free(fx), free(ff), free(fg);
+    free(c);
+}
+
 /* ---------------------------------------------- oil-temperature scatter */
 
 static void viscosity_law(void **state)
@@ -326,6 +377,7 @@ int main(void)
         cmocka_unit_test(min_yield_excludes_a_nominally_feasible_design),
         cmocka_unit_test(enumerate_front_respects_min_yield),
         cmocka_unit_test(min_yield_off_changes_nothing),
+        cmocka_unit_test(yield_objective_replaces_eps_df),
         cmocka_unit_test(viscosity_law),
         cmocka_unit_test(temperature_scatter_moves_forces_the_right_way),
         cmocka_unit_test(temperature_scatter_needs_the_law),
