@@ -40,7 +40,10 @@ typedef struct {
 } robust_result_t;
 
 /* Sample i of the scatter around (c, d): the perturbed case and design
- * (thickness h_eq per stack) and the stress factor h_max / h_eq per valve. */
+ * (thickness h_eq per stack) and the stress factor h_max / h_eq per valve.
+ * Each stack's deviations come from its own stream, the shared ones (gas
+ * charge; oil temperature, with viscosity and gas pressure following it)
+ * from a third: each a function of (seed, i) alone. */
 void robust_sample(const case_t *c, const design_t *d, uint64_t seed, long i, case_t *cs,
                    design_t *ds, double stress_scale[DIR_COUNT]);
 /* Evaluate a perturbed sample: evaluate_quasi_static with the disc-stress
@@ -53,7 +56,9 @@ int robust_run(const case_t *c, const design_t *d, const robust_options_t *o, ro
 
 /* ---- per-stack yield (robust optimization, optimizer.min_yield) ----
  * The yield of robust_run (same samples and seed: the same value, bit for
- * bit) from each stack's in-band bits per sample, kept per stack (direction,
+ * bit, unless the model fails at a sample's stress point, which robust_run
+ * counts as out and the band-only evaluation here never solves) from each
+ * stack's in-band bits per sample, kept per stack (direction,
  * thickness, discs) so that a design space costs its distinct stacks, not
  * its designs (robust.c says why the bits are joined per sample rather than
  * the two stacks' probabilities multiplied).  One cache per case c (kept by
@@ -68,7 +73,7 @@ int robust_yield_cached(robust_yield_cache_t *y, const design_t *d, double *yiel
 /* ---- sensitivity ---- */
 
 /* The scatter parameters, per valve where it applies: "rebound.disc_thickness",
- * ..., "gas_pressure".  robust_param_count() of them. */
+ * ..., "gas_pressure", "oil_temperature".  robust_param_count() of them. */
 int robust_param_count(void);
 const char *robust_param_name(int j);
 
