@@ -296,13 +296,33 @@ int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int
     return rc;
 }
 
-void csv_put_double(FILE *f, double v)
+const char *csv_format_double(char buf[CSV_NUM_LEN], double v)
 {
-    char buf[40];
-    for (int prec = 6; prec <= 17; prec++) {
-        snprintf(buf, sizeof buf, "%.*g", prec, v);
+    if (v == 0) /* -0 prints as 0 */
+        v = 0;
+    if (isnan(v))
+        return strcpy(buf, "nan");
+    if (isinf(v))
+        return strcpy(buf, v > 0 ? "inf" : "-inf");
+    int prec = 1;
+    for (; prec < 17; prec++) {
+        snprintf(buf, CSV_NUM_LEN, "%.*g", prec, v);
         if (strtod(buf, NULL) == v)
             break;
     }
-    fputs(buf, f);
+    /* whole digits stay digits: 30, not 3e+01 (below 1e15) */
+    double a = fabs(v);
+    if (a >= 1 && a < 1e15) {
+        int whole = (int)floor(log10(a)) + 1;
+        if (whole > prec)
+            prec = whole;
+    }
+    snprintf(buf, CSV_NUM_LEN, "%.*g", prec, v);
+    return buf;
+}
+
+void csv_put_double(FILE *f, double v)
+{
+    char buf[CSV_NUM_LEN];
+    fputs(csv_format_double(buf, v), f);
 }

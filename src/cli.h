@@ -4,6 +4,7 @@
 #ifndef SHOCKOPT_CLI_H
 #define SHOCKOPT_CLI_H
 
+#include <getopt.h>
 #include <stdio.h>
 
 #include "case.h"
@@ -41,8 +42,9 @@ FILE *cli_open_output(const char *path, const char *sub);
  * message naming the file, EXIT_RUN. */
 int cli_close_output(FILE *f, const char *path, const char *sub);
 
-/* Shortest text that reads back to the same double; -0 prints as 0. */
-enum { CLI_NUM_LEN = 40 };
+/* Shortest text that reads back to the same double; -0 prints as 0
+ * (csv_format_double: the one number format). */
+enum { CLI_NUM_LEN = CSV_NUM_LEN };
 const char *cli_num(char buf[CLI_NUM_LEN], double v);
 void cli_put_num(FILE *f, double v);
 
@@ -89,5 +91,43 @@ int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t
  * (-1: refused).  -1 with a message when there is none. */
 int cli_table_column(const csv_table_t *t, const char *map, const char *role,
                      const char *const *aliases, int position, err_t *e);
+
+/* ---- what made an output file: its '#' header lines ----
+ * Every CSV the program writes starts with them: program version and
+ * command, case (path and content digest), design, seed and settings.  No
+ * time, thread count or host: two runs of the same study give the same
+ * bytes.  The readers (base/csv, pandas comment='#', gnuplot) skip them. */
+typedef struct {
+    const char *sub;       /* "eval" */
+    const char *case_path; /* NULL: built-in, "-": stdin */
+    const case_t *c;       /* for the digest (case_io_digest) */
+    const char *design;    /* NULL: no design line */
+    long long seed;        /* < 0: no seed line */
+    const char *settings;  /* cli_settings, or NULL */
+} cli_about_t;
+void cli_about_write(FILE *f, const cli_about_t *a);
+/* The same into buf (len bytes); EXIT_RUN when it does not fit. */
+int cli_about_text(const cli_about_t *a, char *buf, size_t len);
+/* The options of a parsed command line as "--name=value ..." (canonical long
+ * names, the order given) and its operands, for the settings line; options
+ * named in omit (NULL-terminated: outputs, threads, progress) and --help are
+ * left out, since the file's content does not depend on them. */
+enum { CLI_SETTINGS_LEN = 2048 };
+void cli_settings(int argc, char **argv, const char *shortopts, const struct option *opts,
+                  const char *const *omit, char *buf, size_t len);
+/* Options that never change an output's content (outputs, threads,
+ * progress, the case option: the case line names the case). */
+extern const char *const cli_omit_outputs[];
+/* The header lines of a CSV from its command's parsed command line (outputs,
+ * threads, progress and the case option left out of the settings). */
+void cli_csv_header(FILE *f, const char *sub, const char *case_path, const case_t *c,
+                    const char *design, int argc, char **argv, const char *shortopts,
+                    const struct option *opts);
+/* The same into buf (len bytes; "" when it does not fit). */
+void cli_csv_header_text(char *buf, size_t len, const char *sub, const char *case_path,
+                         const case_t *c, const char *design, int argc, char **argv,
+                         const char *shortopts, const struct option *opts);
+/* "19 [3 7 3 4 1 8]" from a name and levels (level NULL: the name alone). */
+void cli_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len);
 
 #endif

@@ -40,19 +40,21 @@ typedef struct {
     int decimal_comma;
 } compare_args_t;
 
+static const char compare_short[] = "c:d:v:s:o:m:h";
+static const struct option compare_opts[] = {
+    {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
+    {"values", required_argument, NULL, 'v'},  {"set", required_argument, NULL, 's'},
+    {"out", required_argument, NULL, 'o'},     {"measured", required_argument, NULL, 'm'},
+    {"kind", required_argument, NULL, 'k'},    {"columns", required_argument, NULL, 'C'},
+    {"summary", required_argument, NULL, 'u'}, {"decimal-comma", no_argument, NULL, ','},
+    {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+
 static int compare_parse(int argc, char **argv, compare_args_t *a)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
-        {"values", required_argument, NULL, 'v'},  {"set", required_argument, NULL, 's'},
-        {"out", required_argument, NULL, 'o'},     {"measured", required_argument, NULL, 'm'},
-        {"kind", required_argument, NULL, 'k'},    {"columns", required_argument, NULL, 'C'},
-        {"summary", required_argument, NULL, 'u'}, {"decimal-comma", no_argument, NULL, ','},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     int ch;
     memset(a, 0, sizeof *a);
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:d:v:s:o:m:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, compare_short, compare_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             a->case_path = optarg;
@@ -311,6 +313,9 @@ int cli_compare(int argc, char **argv)
         rc = EXIT_USAGE;
         goto cleanup;
     }
+    char dl[300];
+    cli_design_label(label, have ? level : NULL, dl, sizeof dl);
+    cli_csv_header(f, "compare", a.case_path, c, dl, argc, argv, compare_short, compare_opts);
     write_points(f, &ms, m);
     write_summary(sf ? sf : stderr, label, &a, &ms, m);
 cleanup:

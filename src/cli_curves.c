@@ -33,24 +33,26 @@ typedef struct {
     long npts;
 } curves_args_t;
 
+static const char curves_short[] = "c:d:v:s:o:h";
+static const struct option curves_opts[] = {{"case", required_argument, NULL, 'c'},
+                                            {"design", required_argument, NULL, 'd'},
+                                            {"values", required_argument, NULL, 'v'},
+                                            {"set", required_argument, NULL, 's'},
+                                            {"out", required_argument, NULL, 'o'},
+                                            {"vmax", required_argument, NULL, 'V'},
+                                            {"points", required_argument, NULL, 'n'},
+                                            {"help", no_argument, NULL, 'h'},
+                                            {NULL, 0, NULL, 0}};
+
 static int curves_parse(int argc, char **argv, curves_args_t *a)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"design", required_argument, NULL, 'd'},
-                                         {"values", required_argument, NULL, 'v'},
-                                         {"set", required_argument, NULL, 's'},
-                                         {"out", required_argument, NULL, 'o'},
-                                         {"vmax", required_argument, NULL, 'V'},
-                                         {"points", required_argument, NULL, 'n'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
     int ch;
     char *end;
     memset(a, 0, sizeof *a);
     a->vmax = 2.5;
     a->npts = 201;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:d:v:s:o:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, curves_short, curves_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             a->case_path = optarg;
@@ -127,6 +129,9 @@ int cli_curves(int argc, char **argv)
         rc = EXIT_USAGE;
         goto cleanup;
     }
+    char dl[300];
+    cli_design_label(label, have_levels ? level : NULL, dl, sizeof dl);
+    cli_csv_header(f, "curves", a.case_path, c, dl, argc, argv, curves_short, curves_opts);
     fprintf(f, "velocity_m_per_s,force_N,dp_bar,dp_junction_bar,lift_mm,stress_MPa,flow_l_per_min,"
                "p_rebound_bar,p_compression_bar\n");
     for (long i = 0; i < a.npts && !rc; i++) {

@@ -174,6 +174,11 @@ int cli_enumerate(int argc, char **argv)
         goto cleanup;
     }
     res.memo = memo;
+    char comment[4096], settings[64]; /* the files' header lines (no thread count) */
+    snprintf(settings, sizeof settings, "objectives %d", m);
+    if (!cli_about_text(&(cli_about_t){"enumerate", a.case_path, rs.c, NULL, -1, settings}, comment,
+                        sizeof comment))
+        res.comment = comment;
     res.n = nf;
     res.x = fx;
     res.f = ff;

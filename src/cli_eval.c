@@ -59,18 +59,20 @@ typedef struct {
     int csv, json, no_psd;
 } eval_args_t;
 
+static const char eval_short[] = "c:d:v:s:o:h";
+static const struct option eval_opts[] = {
+    {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
+    {"values", required_argument, NULL, 'v'}, {"set", required_argument, NULL, 's'},
+    {"out", required_argument, NULL, 'o'},    {"csv", no_argument, NULL, 'C'},
+    {"json", no_argument, NULL, 'J'},         {"no-psd", no_argument, NULL, 'P'},
+    {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+
 static int eval_parse(int argc, char **argv, eval_args_t *a)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
-        {"values", required_argument, NULL, 'v'}, {"set", required_argument, NULL, 's'},
-        {"out", required_argument, NULL, 'o'},    {"csv", no_argument, NULL, 'C'},
-        {"json", no_argument, NULL, 'J'},         {"no-psd", no_argument, NULL, 'P'},
-        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
     int ch;
     memset(a, 0, sizeof *a);
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:d:v:s:o:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, eval_short, eval_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             a->case_path = optarg;
@@ -194,6 +196,14 @@ int cli_eval(int argc, char **argv)
     if (a.json) {
         eval_report_json(f, c, case_name, all, n);
     } else if (a.csv) {
+        char dl[EVAL_MAX_DESIGNS * 40] = "";
+        for (int k = 0, l = 0; k < n && l < (int)sizeof dl; k++) {
+            char one[300];
+            cli_design_label(all[k].label, all[k].have_levels ? all[k].level : NULL, one,
+                             sizeof one);
+            l += snprintf(dl + l, sizeof dl - (size_t)l, "%s%s", k ? "; " : "", one);
+        }
+        cli_csv_header(f, "eval", a.case_path, c, dl, argc, argv, eval_short, eval_opts);
         eval_report_csv_header(f, n > 1);
         for (int k = 0; k < n; k++)
             eval_report_csv(f, c, &all[k], n > 1 ? all[k].label : NULL);

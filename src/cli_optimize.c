@@ -248,6 +248,14 @@ int cli_optimize(int argc, char **argv)
         goto cleanup;
     }
     res.memo = nsga2_memo(s);
+    /* the files' header lines: the effective settings, never the threads */
+    char comment[4096], settings[160];
+    snprintf(settings, sizeof settings, "population %d, generations %d, objectives %d",
+             o.population, o.generations, rs.prob.nobj);
+    if (!cli_about_text(
+            &(cli_about_t){"optimize", a.case_path, rs.c, NULL, (long long)o.seed, settings},
+            comment, sizeof comment))
+        res.comment = comment;
     char note[128];
     snprintf(note, sizeof note, "top-ranked design of optimize, seed %llu",
              (unsigned long long)o.seed);

@@ -38,20 +38,22 @@ static void rank_usage(FILE *f)
         "-o/--out FILE).\n");
 }
 
+static const char rank_short[] = "c:o:s:h";
+static const struct option rank_opts[] = {
+    {"case", required_argument, NULL, 'c'},    {"c", required_argument, NULL, 'C'},
+    {"ref", required_argument, NULL, 'r'},     {"no-normalize", no_argument, NULL, 'N'},
+    {"weights", required_argument, NULL, 'w'}, {"weighted-sum", required_argument, NULL, 'W'},
+    {"out", required_argument, NULL, 'o'},     {"set", required_argument, NULL, 's'},
+    {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+
 int cli_rank(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},    {"c", required_argument, NULL, 'C'},
-        {"ref", required_argument, NULL, 'r'},     {"no-normalize", no_argument, NULL, 'N'},
-        {"weights", required_argument, NULL, 'w'}, {"weighted-sum", required_argument, NULL, 'W'},
-        {"out", required_argument, NULL, 'o'},     {"set", required_argument, NULL, 's'},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL, *wsum = NULL;
     const char *out = NULL;
     cli_sets_t sets = {0};
     int no_norm = 0, ch, rc;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:o:s:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, rank_short, rank_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             case_path = optarg;
@@ -156,6 +158,10 @@ int cli_rank(int argc, char **argv)
     r.x = x;
     r.f = f;
     r.g = g;
+    char comment[CLI_SETTINGS_LEN + 1024];
+    cli_csv_header_text(comment, sizeof comment, "rank", case_path, c, NULL, argc, argv, rank_short,
+                        rank_opts);
+    r.comment = comment;
     if (wsum) {
         /* eq. 2: the weighted sum replaces the distance; no preference terms */
         double w[3] = {0, 0, 0};
@@ -184,16 +190,21 @@ int cli_rank(int argc, char **argv)
             rc = EXIT_USAGE;
             goto cleanup;
         }
-        fprintf(fo, "rank,weighted_sum,x1,x2,x3,x4,x5,x6,%s\n",
-                m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s");
+        fputs(comment, fo);
+        fprintf(fo, "rank,weighted_sum,x1,x2,x3,x4,x5,x6,eps_df,eps_psd,eps_s\n");
         for (int a = 0; a < n; a++) {
             int i = order[a];
-            fprintf(fo, "%d,%.10g", a + 1, s[i]);
+            fprintf(fo, "%d,", a + 1);
+            cli_put_num(fo, s[i]);
             for (int j = 0; j < CASE_NVARS; j++)
                 fprintf(fo, ",%d", (int)x[(size_t)i * CASE_NVARS + j] + 1);
-            for (int j = 0; j < m; j++) {
+            /* the columns of pareto.csv: eps_PSD blank without the rig */
+            const double *fi = f + (size_t)i * m;
+            double row[3] = {fi[0], m == 3 ? fi[1] : NAN, fi[m - 1]};
+            for (int j = 0; j < 3; j++) {
                 fputc(',', fo);
-                cli_put_num(fo, f[(size_t)i * m + j]);
+                if (!isnan(row[j]))
+                    cli_put_num(fo, row[j]);
             }
             fputc('\n', fo);
         }

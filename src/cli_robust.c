@@ -42,23 +42,25 @@ static void robust_usage(FILE *f, const char *cmd)
                    "  --samples N   base samples, default 1024;  --boot B  default 200\n");
 }
 
+static const char robust_short[] = "c:h";
+static const struct option robust_opts[] = {{"case", required_argument, NULL, 'c'},
+                                            {"design", required_argument, NULL, 'd'},
+                                            {"values", required_argument, NULL, 'v'},
+                                            {"samples", required_argument, NULL, 'n'},
+                                            {"seed", required_argument, NULL, 's'},
+                                            {"threads", required_argument, NULL, 't'},
+                                            {"boot", required_argument, NULL, 'b'},
+                                            {"csv", no_argument, NULL, 'C'},
+                                            {"set", required_argument, NULL, 'S'},
+                                            {"help", no_argument, NULL, 'h'},
+                                            {NULL, 0, NULL, 0}};
+
 static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
 {
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
-                                         {"design", required_argument, NULL, 'd'},
-                                         {"values", required_argument, NULL, 'v'},
-                                         {"samples", required_argument, NULL, 'n'},
-                                         {"seed", required_argument, NULL, 's'},
-                                         {"threads", required_argument, NULL, 't'},
-                                         {"boot", required_argument, NULL, 'b'},
-                                         {"csv", no_argument, NULL, 'C'},
-                                         {"set", required_argument, NULL, 'S'},
-                                         {"help", no_argument, NULL, 'h'},
-                                         {NULL, 0, NULL, 0}};
     int ch;
     a->cmd = cmd;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, robust_short, robust_opts, NULL)) != -1) {
         char *end = NULL;
         switch (ch) {
         case 'c':
@@ -128,6 +130,24 @@ static int load(const robust_args_t *a, case_t *c, design_t *d, char *label, siz
     return cli_pick_design(c, a->design, a->values, d, level, &have, label, n);
 }
 
+/* The '#' lines that say what made the CSV (cli_csv_header). */
+static void csv_header(const robust_args_t *a, const case_t *c, const char *label, int argc,
+                       char **argv)
+{
+    char settings[CLI_SETTINGS_LEN];
+    cli_settings(argc, argv, robust_short, robust_opts, cli_omit_outputs, settings,
+                 sizeof settings);
+    cli_about_write(stdout,
+                    &(cli_about_t){a->cmd, a->case_path, c, label, (long long)a->seed, settings});
+}
+
+/* Comma and a number as every CSV writes it (csv_format_double). */
+static void put(double v)
+{
+    putchar(',');
+    cli_put_num(stdout, v);
+}
+
 static int finish(const char *cmd)
 {
     if (fflush(stdout) != 0 || ferror(stdout)) {
@@ -159,13 +179,17 @@ int cli_robust(int argc, char **argv)
         goto done;
     }
     if (a.csv) {
+        csv_header(&a, c, label, argc, argv);
         printf("direction,velocity_m_per_s,min_N,max_N,f_p5_N,f_p50_N,f_p95_N,p_out\n");
         for (int k = 0; k < DIR_COUNT; k++)
             for (int b = 0; b < r.n_band[k]; b++) {
                 const band_row_t *row = &c->band[k].row[b];
-                printf("%s,%g,%g,%g,%.6g,%.6g,%.6g,%.6g\n", direction_name((direction_t)k),
-                       row->velocity, row->fmin, row->fmax, r.f_p5[k][b], r.f_p50[k][b],
-                       r.f_p95[k][b], r.p_out[k][b]);
+                fputs(direction_name((direction_t)k), stdout);
+                const double v[] = {row->velocity, row->fmin,     row->fmax,    r.f_p5[k][b],
+                                    r.f_p50[k][b], r.f_p95[k][b], r.p_out[k][b]};
+                for (size_t q = 0; q < sizeof v / sizeof v[0]; q++)
+                    put(v[q]);
+                putchar('\n');
             }
         printf("# yield %.6g, se %.6g, samples %ld, failed %ld, stress_p95_MPa %.6g, "
                "life_p5 %.6g\n",
@@ -244,8 +268,10 @@ int cli_sensitivity(int argc, char **argv)
         goto done;
     }
     char nb[64];
-    if (a.csv)
+    if (a.csv) {
+        csv_header(&a, c, label, argc, argv);
         printf("output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,elasticity\n");
+    }
     for (int o = 0; o < ny; o++) {
         const char *on = output_name(c, o, nb, sizeof nb);
         if (!a.csv)
@@ -253,10 +279,13 @@ int cli_sensitivity(int argc, char **argv)
                    a.samples, "parameter", "S1 [95% CI]", "ST [95% CI]", "d ln/d ln");
         for (int j = 0; j < k; j++) {
             size_t i = (size_t)j * (size_t)ny + (size_t)o;
-            if (a.csv)
-                printf("%s,%s,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n", on, robust_param_name(j),
-                       s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
-            else if (st[i] > 0.005 || fabs(el[i]) > 0.01)
+            if (a.csv) {
+                printf("%s,%s", on, robust_param_name(j));
+                const double v[] = {s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]};
+                for (size_t q = 0; q < sizeof v / sizeof v[0]; q++)
+                    put(v[q]);
+                putchar('\n');
+            } else if (st[i] > 0.005 || fabs(el[i]) > 0.01)
                 printf("  %-26s %5.3f [%5.3f %5.3f] %5.3f [%5.3f %5.3f] %10.3f\n",
                        robust_param_name(j), s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
         }

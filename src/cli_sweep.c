@@ -212,18 +212,20 @@ typedef struct {
     long threads;
 } sweep_args_t;
 
+static const char sweep_short[] = "c:d:s:o:j:h";
+static const struct option sweep_opts[] = {
+    {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
+    {"set", required_argument, NULL, 's'},     {"out", required_argument, NULL, 'o'},
+    {"threads", required_argument, NULL, 'j'}, {"no-psd", no_argument, NULL, 'P'},
+    {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+
 static int sweep_parse(int argc, char **argv, sweep_args_t *a)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
-        {"set", required_argument, NULL, 's'},     {"out", required_argument, NULL, 'o'},
-        {"threads", required_argument, NULL, 'j'}, {"no-psd", no_argument, NULL, 'P'},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     int ch;
     char *end;
     err_t e = {0};
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:d:s:o:j:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, sweep_short, sweep_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             a->case_path = optarg;
@@ -331,6 +333,9 @@ int cli_sweep(int argc, char **argv)
     for (int t = 0; t < started; t++)
         pthread_join(th[t], NULL);
     pthread_mutex_destroy(&j.lock);
+    char dl[300];
+    cli_design_label(label, have ? level : NULL, dl, sizeof dl);
+    cli_csv_header(f, "sweep", a.case_path, c, dl, argc, argv, sweep_short, sweep_opts);
     write_rows(f, &j);
     int failed = 0;
     for (int p = 0; p < j.n_points; p++)

@@ -67,33 +67,12 @@ int cli_close_output(FILE *f, const char *path, const char *sub)
 
 const char *cli_num(char buf[CLI_NUM_LEN], double v)
 {
-    if (v == 0) /* -0 prints as 0 */
-        v = 0;
-    if (isnan(v))
-        return strcpy(buf, "nan");
-    if (isinf(v))
-        return strcpy(buf, v > 0 ? "inf" : "-inf");
-    int prec = 1;
-    for (; prec < 17; prec++) {
-        snprintf(buf, CLI_NUM_LEN, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v)
-            break;
-    }
-    /* whole digits stay digits: 30, not 3e+01 (below 1e15) */
-    double a = fabs(v);
-    if (a >= 1 && a < 1e15) {
-        int whole = (int)floor(log10(a)) + 1;
-        if (whole > prec)
-            prec = whole;
-    }
-    snprintf(buf, CLI_NUM_LEN, "%.*g", prec, v);
-    return buf;
+    return csv_format_double(buf, v);
 }
 
 void cli_put_num(FILE *f, double v)
 {
-    char b[CLI_NUM_LEN];
-    fputs(cli_num(b, v), f);
+    csv_put_double(f, v);
 }
 
 /* ------------------------------------------------------------ --set */
@@ -458,4 +437,108 @@ int cli_table_column(const csv_table_t *t, const char *map, const char *role,
         err_prefix(e, "%s (column names accepted: %s; or --columns %s=NAME)", role, names, role);
     }
     return j;
+}
+
+/* ------------------------------------------------------------ header comments */
+
+/* The canonical name of an option returned by getopt_long as ch (long index
+ * li, or -1 for a short option), or NULL. */
+static const struct option *option_of(const struct option *opts, int ch, int li)
+{
+    if (li >= 0)
+        ch = opts[li].val;
+    for (const struct option *o = opts; o->name; o++)
+        if (!o->flag && o->val == ch)
+            return o;
+    return li >= 0 ? &opts[li] : NULL;
+}
+
+void cli_settings(int argc, char **argv, const char *shortopts, const struct option *opts,
+                  const char *const *omit, char *buf, size_t len)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    int saved = opterr, ch, li = -1;
+    opterr = 0; /* the command has parsed (and reported) this line already */
+    optind = 0; /* glibc: start afresh */
+    while ((ch = getopt_long(argc, argv, shortopts, opts, &li)) != -1) {
+        const struct option *o = ch == '?' || ch == ':' ? NULL : option_of(opts, ch, li);
+        li = -1;
+        int skip = !o || !strcmp(o->name, "help");
+        for (const char *const *s = omit; !skip && s && *s; s++)
+            skip = !strcmp(o->name, *s);
+        if (!skip && n < len)
+            n += (size_t)snprintf(buf + n, len - n, "%s--%s%s%s", n ? " " : "", o->name,
+                                  optarg ? "=" : "", optarg ? optarg : "");
+    }
+    for (int i = optind; i < argc && n < len; i++) /* operands (input files) */
+        n += (size_t)snprintf(buf + n, len - n, "%s%s", n ? " " : "", argv[i]);
+    opterr = saved;
+    optind = 1;
+}
+
+void cli_about_write(FILE *f, const cli_about_t *a)
+{
+    char digest[CASE_DIGEST_LEN + 1] = "";
+    err_t e = {0};
+    if (!a->c || case_io_digest(a->c, digest, &e) != SO_OK)
+        snprintf(digest, sizeof digest, "unknown");
+    fprintf(f, "# shockopt %s %s\n", SHOCKOPT_VERSION, a->sub);
+    const char *path = a->case_path;
+    fprintf(f, "# case: %s, digest %s\n",
+            !path                ? "built-in (share/cases/paper.cfg)"
+            : !strcmp(path, "-") ? "<stdin>"
+                                 : path,
+            digest);
+    if (a->design && *a->design)
+        fprintf(f, "# design: %s\n", a->design);
+    if (a->seed >= 0)
+        fprintf(f, "# seed: %lld\n", a->seed);
+    if (a->settings && *a->settings)
+        fprintf(f, "# settings: %s\n", a->settings);
+}
+
+int cli_about_text(const cli_about_t *a, char *buf, size_t len)
+{
+    FILE *f = fmemopen(buf, len, "w");
+    if (!f)
+        return EXIT_RUN;
+    cli_about_write(f, a);
+    int bad = ferror(f) || ftell(f) >= (long)len;
+    fclose(f);
+    return bad ? EXIT_RUN : EXIT_OK;
+}
+
+void cli_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len)
+{
+    if (level)
+        snprintf(buf, len, "%s%s[%d %d %d %d %d %d]", name && *name != '[' ? name : "",
+                 name && *name != '[' ? " " : "", level[0], level[1], level[2], level[3], level[4],
+                 level[5]);
+    else
+        snprintf(buf, len, "%s", name ? name : "");
+}
+
+/* Options whose value never changes a file's content. */
+const char *const cli_omit_outputs[] = {"case",    "out",    "output",   "threads",
+                                        "summary", "loops",  "progress", "quiet",
+                                        "force",   "resume", NULL};
+
+void cli_csv_header(FILE *f, const char *sub, const char *case_path, const case_t *c,
+                    const char *design, int argc, char **argv, const char *shortopts,
+                    const struct option *opts)
+{
+    char settings[CLI_SETTINGS_LEN];
+    cli_settings(argc, argv, shortopts, opts, cli_omit_outputs, settings, sizeof settings);
+    cli_about_write(f, &(cli_about_t){sub, case_path, c, design, -1, settings});
+}
+
+void cli_csv_header_text(char *buf, size_t len, const char *sub, const char *case_path,
+                         const case_t *c, const char *design, int argc, char **argv,
+                         const char *shortopts, const struct option *opts)
+{
+    char settings[CLI_SETTINGS_LEN];
+    cli_settings(argc, argv, shortopts, opts, cli_omit_outputs, settings, sizeof settings);
+    if (cli_about_text(&(cli_about_t){sub, case_path, c, design, -1, settings}, buf, len))
+        buf[0] = '\0';
 }

@@ -156,7 +156,18 @@ static int load_case_design(const vib_opts_t *v, const char *cmd, case_t *c, des
         return rc;
     int level[CASE_NVARS];
     bool have;
-    return cli_pick_design_ex(cmd, c, v->levels, v->values, d, level, &have, label, len);
+    char name[256];
+    if ((rc = cli_pick_design_ex(cmd, c, v->levels, v->values, d, level, &have, name, sizeof name)))
+        return rc;
+    cli_design_label(name, have ? level : NULL, label, len);
+    return EXIT_OK;
+}
+
+/* The '#' lines that say what made the file (cli_csv_header). */
+static void header(FILE *f, const char *cmd, const vib_opts_t *v, const case_t *c,
+                   const char *label, int argc, char **argv)
+{
+    cli_csv_header(f, cmd, v->case_path, c, label, argc, argv, "c:d:v:o:h", vib_long_opts);
 }
 
 static FILE *open_out(const char *path, const char *cmd)
@@ -219,6 +230,7 @@ int cli_simulate(int argc, char **argv)
         rc = EXIT_USAGE;
         goto cleanup;
     }
+    header(f, "simulate", &v, c, label, argc, argv);
     fprintf(f, "time_s,command_m,actuator_m,extension_m,rod_acceleration_m_per_s2,"
                "actuator_acceleration_m_per_s2,damper_force_N,p_rebound_bar,p_compression_bar\n");
     for (int i = 0; i < r.n; i++) {
@@ -305,11 +317,13 @@ int cli_psd(int argc, char **argv)
         goto cleanup;
     }
     if (v.full) {
+        header(f, "psd", &v, c, label, argc, argv);
         fprintf(f, "frequency_Hz,psd_m2_per_s4_Hz,level_dB\n");
         for (int k = 0; k < full.nbins; k++)
             put_row3(f, full.freq[k], full.psd[k], 10 * log10(fmax(full.psd[k], 1e-300)));
     } else {
         const psd_levels_t *t = vibration_target(vib);
+        header(f, "psd", &v, c, label, argc, argv);
         fprintf(f, "frequency_Hz,level_dB,target_dB\n");
         for (int i = 0; i < vr.levels.n; i++)
             put_row3(f, vr.levels.freq[i], vr.levels.db[i], t->db[i]);
@@ -415,9 +429,12 @@ int cli_dyno(int argc, char **argv)
         rc = EXIT_USAGE;
         goto cleanup;
     }
-    if (loops)
+    if (loops) {
+        header(loops, "dyno", &v, c, label, argc, argv);
         fprintf(loops, "velocity_point_m_per_s,frequency_Hz,displacement_mm,velocity_m_per_s,"
                        "force_N\n");
+    }
+    header(f, "dyno", &v, c, label, argc, argv);
     fprintf(f, "velocity_m_per_s,rebound_force_N,rebound_quasi_static_N,compression_force_N,"
                "compression_quasi_static_N\n");
     /* the union of both bands' velocities */

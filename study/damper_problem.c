@@ -296,24 +296,60 @@ int dp_rank(const dp_results_t *r, double *dist, double *score, int *order)
     return dp_rank_order(score, n, order);
 }
 
+static void put_num(FILE *fp, double v)
+{
+    fputc(',', fp);
+    csv_put_double(fp, v);
+}
+
 static void put_design(FILE *fp, const case_t *c, const double *x)
 {
     design_t d;
     design_of(c, x, &d);
-    fprintf(fp, "%d,%d,%d,%d,%d,%d,%.6g,%d,%.6g,%d,%.6g,%.6g", (int)x[0] + 1, (int)x[1] + 1,
-            (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1,
-            d.thickness[DIR_COMPRESSION] / MM, d.discs[DIR_COMPRESSION],
-            d.thickness[DIR_REBOUND] / MM, d.discs[DIR_REBOUND], d.force_factor,
-            d.displacement_factor);
+    fprintf(fp, "%d,%d,%d,%d,%d,%d", (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1, (int)x[3] + 1,
+            (int)x[4] + 1, (int)x[5] + 1);
+    put_num(fp, d.thickness[DIR_COMPRESSION] / MM);
+    fprintf(fp, ",%d", d.discs[DIR_COMPRESSION]);
+    put_num(fp, d.thickness[DIR_REBOUND] / MM);
+    fprintf(fp, ",%d", d.discs[DIR_REBOUND]);
+    put_num(fp, d.force_factor);
+    put_num(fp, d.displacement_factor);
+}
+
+/* Every constraint met (DP_G_PSD_SE only carries the standard error). */
+static int dp_feasible(const double *g)
+{
+    for (int j = 0; j < DP_G_PSD_SE; j++)
+        if (!(g[j] <= 0))
+            return 0;
+    return 1;
+}
+
+/* The comment lines that say what made the file (dp_results_t.comment). */
+static void put_comment(FILE *fp, const char *comment)
+{
+    if (comment)
+        fputs(comment, fp);
 }
 
 static const char *design_header =
     "x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,rebound_thickness_mm,"
     "rebound_discs,top_mount_force_factor,top_mount_displacement_factor";
 
-static const char *obj_header(int m)
+/* The columns are the same with and without eps_PSD (blank cells when the
+ * rig was not run), so a script reads every run's files alike. */
+static const char *obj_header = "eps_df,eps_psd,eps_s";
+
+/* Objectives f[m] in obj_header's order; eps_PSD blank when m = 2 or when
+ * the rig was skipped (an infeasible design). */
+static void put_objectives(FILE *fp, const double *f, int m)
 {
-    return m == 3 ? "eps_df,eps_psd,eps_s" : "eps_df,eps_s";
+    put_num(fp, f[0]);
+    if (m == 3 && f[1] != DP_PSD_SKIPPED)
+        put_num(fp, f[1]);
+    else
+        fputc(',', fp);
+    put_num(fp, f[m - 1]);
 }
 
 int dp_write_pareto(FILE *fp, const void *arg)
@@ -329,24 +365,30 @@ int dp_write_pareto(FILE *fp, const void *arg)
         free(order);
         return -1;
     }
-    fprintf(fp, "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess%s\n",
-            design_header, obj_header(r->m), r->m == 3 ? ",eps_psd_se,psd_record_s" : "");
+    put_comment(fp, r->comment);
+    fprintf(fp,
+            "rank,score,minkowski,%s,%s,band_violation,stress_excess,psd_excess,eps_psd_se,"
+            "psd_record_s\n",
+            design_header, obj_header);
     for (int a = 0; a < n; a++) {
         int i = order[a];
-        fprintf(fp, "%d,%.10g,%.10g,", a + 1, score[i], dist[i]);
+        fprintf(fp, "%d", a + 1);
+        put_num(fp, score[i]);
+        put_num(fp, dist[i]);
+        fputc(',', fp);
         put_design(fp, r->c, r->x + (size_t)i * CASE_NVARS);
-        for (int j = 0; j < r->m; j++)
-            fprintf(fp, ",%.17g", r->f[(size_t)i * r->m + j]);
+        put_objectives(fp, r->f + (size_t)i * r->m, r->m);
         const double *g = r->g + (size_t)i * DP_NCON;
         for (int j = 0; j < DP_G_PSD_SE; j++)
-            fprintf(fp, ",%.10g", g[j]);
-        if (r->m == 3) {
-            if (g[DP_G_PSD_SE] < 0)
-                fprintf(fp, ",%.6g", -g[DP_G_PSD_SE]);
-            else
-                fputc(',', fp); /* a record too short for a standard error */
-            fprintf(fp, ",%g", r->psd_record_s > 0 ? r->psd_record_s : r->c->excitation.record);
-        }
+            put_num(fp, g[j]);
+        if (r->m == 3 && g[DP_G_PSD_SE] < 0)
+            put_num(fp, -g[DP_G_PSD_SE]);
+        else
+            fputc(',', fp); /* no rig, or a record too short for a standard error */
+        if (r->m == 3)
+            put_num(fp, r->psd_record_s > 0 ? r->psd_record_s : r->c->excitation.record);
+        else
+            fputc(',', fp);
         fputc('\n', fp);
     }
     free(dist);
@@ -359,36 +401,36 @@ int dp_write_evaluations(FILE *fp, const void *arg)
 {
     const dp_results_t *r = arg;
     const opt_memo_t *m = r->memo;
-    fprintf(fp, "order,%s,%s,band_violation,stress_excess,psd_excess%s,status\n", design_header,
-            obj_header(r->m), r->m == 3 ? ",eps_psd_se,eps_psd_long,eps_psd_long_se" : "");
+    put_comment(fp, r->comment);
+    fprintf(fp,
+            "order,%s,%s,band_violation,stress_excess,psd_excess,eps_psd_se,eps_psd_long,"
+            "eps_psd_long_se,feasible,status\n",
+            design_header, obj_header);
     for (int i = 0; m && i < opt_memo_count(m); i++) {
         fprintf(fp, "%d,", i + 1);
         put_design(fp, r->c, opt_memo_x(m, i));
         int st = opt_memo_status(m, i);
-        for (int j = 0; j < r->m; j++) {
-            double v = opt_memo_f(m, i)[j];
-            if (st || (r->m == 3 && j == 1 && v == DP_PSD_SKIPPED))
-                fputs(",", fp); /* not simulated */
-            else
-                fprintf(fp, ",%.17g", v);
-        }
-        const double *g = opt_memo_g(m, i);
+        const double *f = opt_memo_f(m, i), *g = opt_memo_g(m, i);
+        if (st)
+            fputs(",,,", fp); /* not simulated */
+        else
+            put_objectives(fp, f, r->m);
         for (int j = 0; j < DP_G_PSD_SE; j++)
-            fprintf(fp, ",%.10g", g[j]);
-        if (r->m == 3) {
-            double f1 = opt_memo_f(m, i)[1];
-            if (st || f1 == DP_PSD_SKIPPED || g[DP_G_PSD_SE] == 0.0)
-                fputs(",", fp); /* not simulated, or a record too short for an SE */
-            else
-                fprintf(fp, ",%.6g", -g[DP_G_PSD_SE]);
-            /* the second fidelity: the long record, where it was run */
-            int k = dp_refined_find(r->refined, opt_memo_x(m, i));
-            if (k >= 0 && !r->refined->status[k])
-                fprintf(fp, ",%.17g,%.6g", r->refined->eps[k], r->refined->se[k]);
-            else
-                fputs(",,", fp);
+            put_num(fp, g[j]);
+        int rig = r->m == 3 && !st && f[1] != DP_PSD_SKIPPED;
+        if (rig && g[DP_G_PSD_SE] != 0.0)
+            put_num(fp, -g[DP_G_PSD_SE]);
+        else
+            fputc(',', fp); /* not simulated, or a record too short for an SE */
+        /* the second fidelity: the long record, where it was run */
+        int k = r->m == 3 ? dp_refined_find(r->refined, opt_memo_x(m, i)) : -1;
+        if (k >= 0 && !r->refined->status[k]) {
+            put_num(fp, r->refined->eps[k]);
+            put_num(fp, r->refined->se[k]);
+        } else {
+            fputs(",,", fp);
         }
-        fprintf(fp, ",%s\n", st ? "failed" : "ok");
+        fprintf(fp, ",%s,%s\n", st ? "" : dp_feasible(g) ? "1" : "0", st ? "failed" : "ok");
     }
     return ferror(fp) ? -1 : 0;
 }
@@ -462,8 +504,14 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
         csv_table_free(t);
         return -1;
     }
+    /* eps_PSD: a column with numbers (a run without the rig leaves it blank,
+     * older files have none) */
     const char *psd_col[] = {"eps_psd", NULL};
-    *m = csv_table_find(t, psd_col, NULL) >= 0 ? 3 : 2;
+    int jpsd = csv_table_find(t, psd_col, NULL);
+    *m = 2;
+    for (int i = 0; jpsd >= 0 && i < n; i++)
+        if (!isnan(csv_table_value(t, i, jpsd)))
+            *m = 3;
     for (int j = 0; !rc && j < CASE_NVARS; j++)
         rc = (jx[j] = find_col(t, x_cols[j], e)) < 0;
     for (int j = 0; !rc && j < *m; j++)

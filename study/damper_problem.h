@@ -69,6 +69,9 @@ typedef struct {
     int normalize;
     double p0[4];     /* reference point */
     double weight[3]; /* total discs, distinct thicknesses, fatigue life */
+    /* '#' lines written first in pareto.csv and evaluations.csv (what made
+     * them: version, case, settings), or NULL */
+    const char *comment;
 } dp_results_t;
 
 /* Ranking settings from the case (preferences group; reference = utopia or a
@@ -84,6 +87,10 @@ int dp_rank(const dp_results_t *r, double *dist, double *score, int *order);
  * (qsort); SO_ERR_RUN without memory. */
 int dp_rank_order(const double *score, int n, int *order);
 
+/* pareto.csv and evaluations.csv: results->comment, a header line, one row
+ * a design; numbers as csv_format_double; evaluations.csv's feasible column
+ * is 1 or 0 (blank for a failed evaluation), its eps_PSD cells blank where
+ * the rig was not run. */
 int dp_write_pareto(FILE *fp, const void *results);
 int dp_write_evaluations(FILE *fp, const void *results);
 /* DIR/result.cfg: the case with the top-ranked design as reference_design "optimum". */

@@ -47,6 +47,16 @@ static run_t run(const char *fmt, ...)
     return r;
 }
 
+/* A CSV after its '#' header lines (what made it: version, case, settings). */
+static const char *body(const char *s)
+{
+    while (*s == '#') {
+        const char *nl = strchr(s, '\n');
+        s = nl ? nl + 1 : s + strlen(s);
+    }
+    return s;
+}
+
 static void done(run_t *r)
 {
     free(r->out);
@@ -127,7 +137,8 @@ static void eval_csv(void **state)
     (void)state;
     run_t r = run("eval --no-psd --csv --design 19");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "section,direction,velocity_m_per_s,quantity,value,unit,", 50) == 0);
+    assert_true(
+        strncmp(body(r.out), "section,direction,velocity_m_per_s,quantity,value,unit,", 50) == 0);
     assert_int_equal(count_lines_with(r.out, "\nband,"), 12);
     assert_int_equal(count_lines_with(r.out, ",stress,"), 6);
     assert_non_null(strstr(r.out, "\nband,rebound,0.13,force,"));
@@ -135,7 +146,7 @@ static void eval_csv(void **state)
     /* --values with #19's physical values gives the same data */
     run_t v = run("eval --no-psd --csv --values h_c=0.2,n_c=7,h_r=0.2,n_r=4,s_F=0.1,s_x=0.8");
     assert_int_equal(v.status, 0);
-    assert_string_equal(v.out, r.out);
+    assert_string_equal(body(v.out), body(r.out));
     done(&v);
     done(&r);
 }
@@ -192,7 +203,7 @@ static void case_commands(void **state)
     done(&r);
     run_t a = run("eval --no-psd --csv"), b = run("eval --no-psd --csv -c saved.cfg");
     assert_int_equal(b.status, 0);
-    assert_string_equal(a.out, b.out);
+    assert_string_equal(body(a.out), body(b.out));
     done(&a);
     done(&b);
     r = run("case show");
@@ -270,11 +281,12 @@ static void curves_csv(void **state)
     (void)state;
     run_t r = run("curves --design 19 --points 101 --vmax 2");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "velocity_m_per_s,force_N,", 25) == 0);
+    assert_true(strncmp(body(r.out), "velocity_m_per_s,force_N,", 25) == 0);
     int rows = 0;
     double prev_f = -INFINITY;
     char *save = NULL;
-    for (char *line = strtok_r(r.out, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
+    for (char *line = strtok_r((char *)body(r.out), "\n", &save); line;
+         line = strtok_r(NULL, "\n", &save)) {
         if (rows++ == 0)
             continue;
         double v, f;
@@ -343,8 +355,8 @@ static void psd_and_eval_psd(void **state)
     write_short_case();
     run_t r = run("psd -c short.cfg --design 19");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "frequency_Hz,level_dB,target_dB\n70,", 35) == 0);
-    assert_int_equal(count_lines_with(r.out, "\n"), 35);
+    assert_true(strncmp(body(r.out), "frequency_Hz,level_dB,target_dB\n70,", 35) == 0);
+    assert_int_equal(count_lines_with(body(r.out), "\n"), 35);
     assert_non_null(strstr(r.err, "eps_PSD = "));
     done(&r);
     r = run("eval -c short.cfg --design 19");
@@ -355,7 +367,7 @@ static void psd_and_eval_psd(void **state)
     done(&r);
     r = run("psd -c short.cfg --full --design 19");
     assert_int_equal(r.status, 0);
-    assert_int_equal(count_lines_with(r.out, "\n"), 1026);
+    assert_int_equal(count_lines_with(body(r.out), "\n"), 1026);
     done(&r);
 }
 
@@ -381,8 +393,9 @@ static void simulate_and_dyno(void **state)
 {
     (void)state;
     write_short_case();
-    run_t r = run("simulate -c short.cfg --design 14 --out run.csv && head -1 run.csv && wc -l < "
-                  "run.csv");
+    run_t r =
+        run("simulate -c short.cfg --design 14 --out run.csv && grep -v '^#' run.csv | head -1 "
+            "&& grep -vc '^#' run.csv");
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "time_s,command_m,actuator_m,extension_m,rod_acceleration"));
     assert_non_null(strstr(r.out, "\n8194\n")); /* 0..2 s at 4096 Hz, + header */
@@ -390,10 +403,10 @@ static void simulate_and_dyno(void **state)
     done(&r);
     r = run("dyno --design 19 --loops loops.csv");
     assert_int_equal(r.status, 0);
-    assert_int_equal(count_lines_with(r.out, "\n"), 7);
+    assert_int_equal(count_lines_with(body(r.out), "\n"), 7);
     /* rebound force at 0.13 m/s near the quasi-static one */
     double v, fr, qr, fc, qc;
-    const char *p = strchr(r.out, '\n') + 1;
+    const char *p = strchr(body(r.out), '\n') + 1;
     assert_int_equal(sscanf(p, "%lf,%lf,%lf,%lf,%lf", &v, &fr, &qr, &fc, &qc), 5);
     assert_close(fr, qr, 0.05, 0);
     assert_close(fc, qc, 0.05, 0);
@@ -415,24 +428,26 @@ static void compare_fit_and_correlation(void **state)
     assert_int_equal(r.status, 0);
     /* the summary goes to stderr: stdout stays one CSV */
     assert_non_null(strstr(r.err, "fit 100.0000 %, correlation 1.000000, rms error 0 dB"));
-    assert_null(strstr(r.out, "#"));
+    assert_null(strstr(body(r.out), "#"));
     done(&r);
     /* shifted by +1 dB: every error is -1 dB, correlation still 1 */
-    r = run("--version >/dev/null && awk -F, 'NR==1 {print; next} {printf \"%%s,%%.17g\\n\", "
-            "$1, $2 + 1}' own.csv > shifted.csv && %s compare -c short.cfg --design 19 --measured "
-            "shifted.csv",
-            bin);
+    r = run(
+        "--version >/dev/null && awk -F, '/^#/ || !h++ {print; next} {printf \"%%s,%%.17g\\n\", "
+        "$1, $2 + 1}' own.csv > shifted.csv && %s compare -c short.cfg --design 19 --measured "
+        "shifted.csv",
+        bin);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.err, "correlation 1.000000, rms error 1 dB"));
     assert_non_null(strstr(r.out, "\n70,"));
     assert_non_null(strstr(r.out, ",-1,"));
     done(&r);
     /* force-velocity: the model's own curve, then 10 % above it */
-    r = run("curves --design 19 --points 11 --vmax 1.5 | awk -F, -v OFS=, 'NR>1 && $1 != 0 "
-            "{print $1, $2}' > fv.csv && awk -F, '{printf \"%%s,%%.17g\\n\", $1, 1.1 * $2}' fv.csv "
-            "> fv10.csv && %s compare --kind force --design 19 --measured fv.csv && %s compare "
-            "--kind force --design 19 --measured fv10.csv",
-            bin, bin);
+    r = run(
+        "curves --design 19 --points 11 --vmax 1.5 | awk -F, -v OFS=, '!/^#/ && h++ && $1 != "
+        "0 {print $1, $2}' > fv.csv && awk -F, '{printf \"%%s,%%.17g\\n\", $1, 1.1 * $2}' fv.csv "
+        "> fv10.csv && %s compare --kind force --design 19 --measured fv.csv && %s compare "
+        "--kind force --design 19 --measured fv10.csv",
+        bin, bin);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.err, "fit 100.0000 %, correlation 1.000000"));
     assert_non_null(strstr(r.out, ",-9.0909090")); /* model 1/1.1 of measured: -9.09 % */
@@ -466,7 +481,7 @@ static void optimize_outputs_and_threads(void **state)
     r = run("optimize --no-psd --pop 24 --gens 8 --threads 2 --out o2 && cmp o1/pareto.csv "
             "o2/pareto.csv && cmp o1/evaluations.csv o2/evaluations.csv && %s optimize --no-psd "
             "--pop 24 --gens 8 --threads 4 --out o4 2>/dev/null && cmp o1/pareto.csv o4/pareto.csv "
-            "&& cmp o1/evaluations.csv o4/evaluations.csv && head -1 o1/pareto.csv",
+            "&& cmp o1/evaluations.csv o4/evaluations.csv && grep -v '^#' o1/pareto.csv | head -1",
             bin);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "rank,score,minkowski,x1,x2,x3,x4,x5,x6,"));
@@ -492,7 +507,7 @@ static void enumerate_and_rank(void **state)
                   bin);
     assert_int_equal(r.status, 0);
     done(&r);
-    r = run("enumerate -c small.cfg --no-psd --out en && wc -l < en/evaluations.csv && cat "
+    r = run("enumerate -c small.cfg --no-psd --out en && grep -vc '^#' en/evaluations.csv && cat "
             "en/pareto.csv");
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "51\n")); /* 5 x 10 designs + header */
@@ -503,11 +518,11 @@ static void enumerate_and_rank(void **state)
     done(&r);
     r = run("rank en/pareto.csv -c small.cfg --c inf --ref utopia --no-normalize --weights 0,0,0");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "rank,score,minkowski,", 21) == 0);
+    assert_true(strncmp(body(r.out), "rank,score,minkowski,", 21) == 0);
     /* Chebyshev distance from the origin, no preferences: the score is max(eps), which
      * the 9 x 0.15 mm stack minimizes with its lower eps_S */
     double score, dist;
-    const char *p = strchr(r.out, '\n') + 1;
+    const char *p = strchr(body(r.out), '\n') + 1;
     assert_int_equal(sscanf(p, "1,%lf,%lf,", &score, &dist), 2);
     assert_close(score, dist, 1e-12, 0);
     assert_close(dist, 7.8285193519597245, 1e-9, 0);
@@ -515,10 +530,10 @@ static void enumerate_and_rank(void **state)
     /* the weighted sum (eq. 2): all weight on eps_DF puts #19's stack first */
     r = run("rank en/pareto.csv -c small.cfg --weighted-sum 1,0 --no-normalize");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "rank,weighted_sum,x1,", 21) == 0);
+    assert_true(strncmp(body(r.out), "rank,weighted_sum,x1,", 21) == 0);
     /* (the junction and port solved in sequence: eps_DF moved by 2.6e-10, towards
      * a bisection of the forward network to machine precision) */
-    assert_non_null(strstr(r.out, "\n1,0.001381237789,"));
+    assert_non_null(strstr(r.out, "\n1,0.00138123778864"));
     assert_non_null(strstr(r.out, ",1,1,3,4,1,1,0.0013812377886420"));
     done(&r);
     r = run("rank en/pareto.csv --ref 1,2,3,4");
@@ -530,8 +545,8 @@ static void enumerate_and_rank(void **state)
     /* a NaN (or inf) objective is refused with file:line, never ranked first */
     const char *bad[] = {"nan", "inf", "-nan"};
     for (int i = 0; i < 3; i++) {
-        r = run("--version >/dev/null && awk -F, -v OFS=, 'NR == 3 { $16 = \"%s\" } { print }' "
-                "en/pareto.csv > bad.csv && "
+        r = run("--version >/dev/null && grep -v '^#' en/pareto.csv | awk -F, -v OFS=, 'NR == 3 "
+                "{ $16 = \"%s\" } { print }' > bad.csv && "
                 "%s rank bad.csv -c small.cfg",
                 bad[i], bin);
         if (r.status != 2 || !strstr(r.err, "bad.csv:3") || !strstr(r.err, "eps_df"))
@@ -599,26 +614,29 @@ static void enumerate_refines_the_front(void **state)
     (void)state;
     /* the rebound stack alone varies (as in enumerate_and_rank), with eps_PSD:
      * screened at 2 s, contenders re-run at 4 s */
-    run_t r = run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
-                  "compression_thickness_mm = [0.20];/' -e 's/compression_discs = \\[.*\\];/"
-                  "compression_discs = [7];/' -e 's/top_mount_force_factor = \\[.*\\];/"
-                  "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
-                  "\\[.*\\];/top_mount_displacement_factor = [0.8];/' -e "
-                  "'s/levels = \\[[0-9, ]*\\];/levels = [1, 1, 3, 4, 1, 1];/' -e "
-                  "'s/long_record_s = [0-9.]*;/long_record_s = 4.0;/' > mf.cfg && "
-                  "%s enumerate -c mf.cfg --threads 2 --out mf && head -1 mf/evaluations.csv && "
-                  "cat mf/pareto.csv",
-                  bin);
+    run_t r =
+        run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+            "compression_thickness_mm = [0.20];/' -e 's/compression_discs = \\[.*\\];/"
+            "compression_discs = [7];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+            "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+            "\\[.*\\];/top_mount_displacement_factor = [0.8];/' -e "
+            "'s/levels = \\[[0-9, ]*\\];/levels = [1, 1, 3, 4, 1, 1];/' -e "
+            "'s/long_record_s = [0-9.]*;/long_record_s = 4.0;/' > mf.cfg && "
+            "%s enumerate -c mf.cfg --threads 2 --out mf && grep -v '^#' mf/evaluations.csv | "
+            "head -1 && "
+            "cat mf/pareto.csv",
+            bin);
     if (r.status != 0)
         fail_msg("exit %d: %s", r.status, r.err);
     assert_non_null(strstr(r.err, "refine: "));
     assert_non_null(strstr(r.err, "re-evaluated at 4 s"));
-    assert_non_null(strstr(r.out, ",eps_psd_se,eps_psd_long,eps_psd_long_se,status\n"));
+    assert_non_null(strstr(r.out, ",eps_psd_se,eps_psd_long,eps_psd_long_se,feasible,status\n"));
     assert_non_null(strstr(r.out, "psd_excess,eps_psd_se,psd_record_s\n"));
     assert_non_null(strstr(r.out, ",4\n")); /* the front's eps_PSD is the 4 s record's */
     done(&r);
     /* a long record that does not exceed the short one is refused by case check */
-    r = run("--version >/dev/null; sed 's/long_record_s = 4.0;/long_record_s = 1.0;/' mf.cfg > mf1.cfg && "
+    r = run("--version >/dev/null; sed 's/long_record_s = 4.0;/long_record_s = 1.0;/' mf.cfg > "
+            "mf1.cfg && "
             "%s case check mf1.cfg",
             bin);
     assert_int_equal(r.status, 2);
@@ -746,9 +764,10 @@ static void options_have_effect_or_refused(void **state)
         done(&r);
     }
     /* compare --out writes the CSV there */
-    run_t r = run("curves --points 11 --vmax 1.5 > cmp.csv && %s compare --measured cmp.csv "
-                  "--out cmpout.csv && head -1 cmpout.csv && wc -l < cmpout.csv",
-                  bin);
+    run_t r =
+        run("curves --points 11 --vmax 1.5 > cmp.csv && %s compare --measured cmp.csv "
+            "--out cmpout.csv && grep -v '^#' cmpout.csv | head -1 && grep -vc '^#' cmpout.csv",
+            bin);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "velocity_m_per_s,measured,model,error,error_pct\n12\n"));
     assert_non_null(strstr(r.err, "fit 100.0000 %"));
@@ -772,11 +791,13 @@ static void help_version_out_stdin(void **state)
             fail_msg("%s: exit %d: %s", v[i], r.status, r.out);
         done(&r);
     }
-    run_t r = run("case default | sed 's/record_s = 2.0;/record_s = 1.5;/' | %s eval --no-psd "
-                  "--csv -c - -o stdin.csv && %s eval --no-psd --csv --out file.csv && cmp "
-                  "stdin.csv file.csv && %s fit --direction rebound --out fitted2.cfg && test -s "
-                  "fitted2.cfg",
-                  bin, bin, bin);
+    run_t r =
+        run("case default | sed 's/record_s = 2.0;/record_s = 1.5;/' | %s eval --no-psd "
+            "--csv -c - -o stdin.csv && %s eval --no-psd --csv --out file.csv && grep -v '^#' "
+            "stdin.csv > stdin.body && grep -v '^#' file.csv > file.body && cmp stdin.body "
+            "file.body && %s fit --direction rebound --out fitted2.cfg && test -s "
+            "fitted2.cfg",
+            bin, bin, bin);
     if (r.status != 0)
         fail_msg("exit %d: %s", r.status, r.err);
     done(&r);
@@ -801,8 +822,8 @@ static void design_names_and_blanks(void **state)
           b = run("eval --no-psd --csv --design '[3 7 3 4 1 8]'"),
           c = run("eval --no-psd --csv --design 19");
     assert_int_equal(a.status, 0);
-    assert_string_equal(a.out, c.out);
-    assert_string_equal(b.out, c.out);
+    assert_string_equal(body(a.out), body(c.out));
+    assert_string_equal(body(b.out), body(c.out));
     done(&a);
     done(&b);
     done(&c);
@@ -820,7 +841,8 @@ static void numbers_shortest(void **state)
     assert_null(strstr(r.out, ",-0,"));
     /* the grid velocities (step 0.025) print as typed: at most "-0.175" */
     int rows = 0;
-    for (const char *line = strchr(r.out, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+    for (const char *line = strchr(body(r.out), '\n'); line && line[1];
+         line = strchr(line + 1, '\n')) {
         size_t len = strcspn(line + 1, ",");
         if (len > 6)
             fail_msg("velocity '%.*s'", (int)len, line + 1);
@@ -835,9 +857,10 @@ static void measured_by_header(void **state)
 {
     (void)state;
     /* force first, velocity second: read by name, a perfect fit */
-    run_t r = run("curves --points 11 --vmax 1.5 | awk -F, -v OFS=, '{print $2, $1}' > "
-                  "swapped.csv && %s compare --measured swapped.csv",
-                  bin);
+    run_t r =
+        run("curves --points 11 --vmax 1.5 | grep -v '^#' | awk -F, -v OFS=, '{print $2, $1}' > "
+            "swapped.csv && %s compare --measured swapped.csv",
+            bin);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.err, "force-velocity, 11 points): fit 100.0000 %"));
     done(&r);
@@ -894,7 +917,7 @@ static void set_overrides(void **state)
     assert_int_equal(r.status, 0);
     run_t s = run("eval --no-psd --csv --set damper.gas_pressure_bar=25");
     assert_int_equal(s.status, 0);
-    assert_string_equal(r.out, s.out);
+    assert_string_equal(body(r.out), body(s.out));
     run_t d = run("eval --no-psd --csv");
     assert_string_not_equal(d.out, s.out);
     done(&r);
@@ -945,10 +968,10 @@ static void eval_side_by_side(void **state)
     done(&r);
     r = run("eval --no-psd --csv --design 19 --design 3");
     assert_int_equal(r.status, 0);
-    assert_true(strncmp(r.out, "design,section,direction,", 25) == 0);
+    assert_true(strncmp(body(r.out), "design,section,direction,", 25) == 0);
     /* every row of each single CSV, with the design in front */
-    int rows = count_lines_with(a.out, "\n");
-    assert_int_equal(count_lines_with(r.out, "\n"), 2 * rows - 1);
+    int rows = count_lines_with(body(a.out), "\n");
+    assert_int_equal(count_lines_with(body(r.out), "\n"), 2 * rows - 1);
     assert_non_null(strstr(r.out, "\n19,objective,,,eps_s,"));
     assert_non_null(strstr(r.out, "\n3,objective,,,eps_s,"));
     done(&a);
@@ -1004,8 +1027,8 @@ static void sweep_grid_threads(void **state)
     const char *want = "damper.gas_pressure_bar,disc.poisson_ratio,eps_df,eps_s,eps_psd,"
                        "eps_psd_se,critical_stress_MPa,fatigue_life_cycles,points_out_of_band,"
                        "feasible,error\n10,0.28,";
-    assert_true(strncmp(r.out, want, strlen(want)) == 0);
-    assert_int_equal(count_lines_with(r.out, "\n"), 9);
+    assert_true(strncmp(body(r.out), want, strlen(want)) == 0);
+    assert_int_equal(count_lines_with(body(r.out), "\n"), 9);
     assert_non_null(strstr(r.out, "\n40,0.3,"));
     assert_non_null(strstr(r.err, "sweep: 8 of 8 points"));
     done(&r);
