@@ -102,6 +102,7 @@ shockopt = executable('shockopt',
   'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c',
   'src/cli_run.c', 'src/cli_optimize.c', 'src/cli_enumerate.c', 'src/cli_rank.c',
   'src/cli_robust.c', 'src/cli_util.c', 'src/cli_sweep.c', 'src/cli_compare.c', 'src/cli_curves.c', 'src/cli_eval_report.c',
+  'src/cli_eval_batch.c',
   include_directories : src_inc, implicit_include_directories : false,
   dependencies : [ui_dep, study_dep, thread_dep],
   install : true)

@@ -80,6 +80,9 @@ int cli_pick_design_ex(const char *sub, const case_t *c, const char *levels_opt,
 int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt, design_t *d,
                     int level[CASE_NVARS], bool *have_levels, char *label, size_t label_len);
 
+/* eps_PSD within the case's limit (constraints.max_psd_error; 0 = no limit). */
+bool cli_psd_within_limit(const case_t *c, double eps_psd);
+
 /* Point i of n on [lo, hi], exact at the ends (and 0 mid-way when lo = -hi). */
 double cli_grid_point(double lo, double hi, long i, long n);
 

@@ -22,7 +22,9 @@ static void eval_usage(FILE *f)
             "usage: shockopt eval [-c CASE] [--design L1,..,L6 | --design NAME]... [--values "
             "K=V,...]\n"
             "                     [--set GROUP.KEY=VALUE]... [--csv | --json] [--no-psd] "
-            "[-o FILE]\n\n"
+            "[-o FILE]\n"
+            "       shockopt eval --designs FILE.csv [-c CASE] [--set K=V]... [--no-psd]\n"
+            "                     [--threads N] [-o FILE]\n\n"
             "Evaluate designs against the case: the damping force at every band velocity\n"
             "(force, min / nominal / max, inside or not, deviation from nominal), the critical\n"
             "disc stress of each valve at the stress velocities, the fatigue life, eps_DF\n"
@@ -41,6 +43,14 @@ static void eval_usage(FILE *f)
             "      --json          the results as JSON (NaN and infinite values are null)\n"
             "      --no-psd        skip eps_PSD (the rig simulations of the design and the\n"
             "                      baseline), for a quick quasi-static check\n"
+            "      --designs FILE  a batch: every row of FILE.csv a design, by its levels\n"
+            "                      (columns x1..x6) or its values (the columns of pareto.csv,\n"
+            "                      compression_thickness_mm ..., or h_c, n_c, h_r, n_r, s_F,\n"
+            "                      s_x; missing ones from the reference design), found by\n"
+            "                      header name (a pareto.csv works); writes one CSV row per\n"
+            "                      design (line, levels, values, objectives, eps_psd_se,\n"
+            "                      stress, life, constraints, feasible, error)\n"
+            "  -j, --threads N     worker threads for a batch (default 1; same file for any N)\n"
             "  -o, --out FILE      write to FILE instead of stdout\n"
             "  -h, --help          this text\n\n"
             "Without --design the case's reference_design is used.\n"
@@ -57,15 +67,18 @@ typedef struct {
     int n_levels;
     cli_sets_t sets;
     int csv, json, no_psd;
+    const char *designs; /* --designs FILE: a batch (cli_eval_batch.c) */
+    long threads;
 } eval_args_t;
 
-static const char eval_short[] = "c:d:v:s:o:h";
+static const char eval_short[] = "c:d:v:s:o:j:h";
 static const struct option eval_opts[] = {
-    {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
-    {"values", required_argument, NULL, 'v'}, {"set", required_argument, NULL, 's'},
-    {"out", required_argument, NULL, 'o'},    {"csv", no_argument, NULL, 'C'},
-    {"json", no_argument, NULL, 'J'},         {"no-psd", no_argument, NULL, 'P'},
-    {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+    {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
+    {"values", required_argument, NULL, 'v'},  {"set", required_argument, NULL, 's'},
+    {"out", required_argument, NULL, 'o'},     {"csv", no_argument, NULL, 'C'},
+    {"json", no_argument, NULL, 'J'},          {"no-psd", no_argument, NULL, 'P'},
+    {"designs", required_argument, NULL, 'D'}, {"threads", required_argument, NULL, 'j'},
+    {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
 
 static int eval_parse(int argc, char **argv, eval_args_t *a)
 {
@@ -101,6 +114,16 @@ static int eval_parse(int argc, char **argv, eval_args_t *a)
         case 'P':
             a->no_psd = 1;
             break;
+        case 'D':
+            a->designs = optarg;
+            break;
+        case 'j': {
+            char *end;
+            a->threads = strtol(optarg, &end, 10);
+            if (*end || end == optarg || a->threads < 1 || a->threads > 256)
+                return cli_usage_error("eval", "--threads '%s' must be in 1..256", optarg);
+            break;
+        }
         case 'h':
             eval_usage(stdout);
             return -1;
@@ -112,6 +135,11 @@ static int eval_parse(int argc, char **argv, eval_args_t *a)
         return cli_usage_error("eval", "unexpected argument '%s'", argv[optind]);
     if (a->csv && a->json)
         return cli_usage_error("eval", "--csv and --json exclude each other");
+    if (a->designs && (a->n_levels || a->values || a->json))
+        return cli_usage_error("eval", "--designs FILE gives the designs (one CSV row each): "
+                                       "without --design, --values and --json");
+    if (a->threads && !a->designs)
+        return cli_usage_error("eval", "--threads applies to a batch (--designs FILE)");
     if (a->values && a->n_levels > 1)
         return cli_usage_error("eval", "--values applies to one design: give one --design");
     return EXIT_OK;
@@ -150,6 +178,10 @@ int cli_eval(int argc, char **argv)
     int rc = eval_parse(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
+    if (a.designs)
+        return eval_batch(&(eval_batch_args_t){a.case_path, a.designs, a.out, &a.sets, a.no_psd,
+                                               a.threads ? a.threads : 1, argc, argv, eval_short,
+                                               eval_opts});
     int n = a.n_levels ? a.n_levels : 1;
     case_t *c = malloc(sizeof *c);
     eval_one_t *all = calloc((size_t)n, sizeof *all);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "case.h"
+#include "cli.h"
 #include "evaluate.h"
 #include "simulate.h"
 
@@ -37,5 +38,19 @@ void eval_report_csv_header(FILE *f, int with_design);
 void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char *design);
 void eval_report_json(FILE *f, const case_t *c, const char *case_name, const eval_one_t *all,
                       int n);
+
+/* eval --designs FILE (cli_eval_batch.c): the command line eval parsed. */
+typedef struct {
+    const char *case_path, *designs, *out;
+    const cli_sets_t *sets;
+    int no_psd;
+    long threads;
+    /* for the header lines (cli_csv_header) */
+    int argc;
+    char **argv;
+    const char *shortopts;
+    const struct option *opts;
+} eval_batch_args_t;
+int eval_batch(const eval_batch_args_t *a);
 
 #endif

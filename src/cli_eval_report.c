@@ -70,8 +70,7 @@ static void report_psd_text(FILE *f, const case_t *c, const psd_part_t *p)
 
 static bool psd_feasible(const case_t *c, const psd_part_t *psd)
 {
-    return !psd->wanted || !psd->ok || c->constraints.max_psd_error <= 0 ||
-           psd->eps <= c->constraints.max_psd_error;
+    return !psd->wanted || !psd->ok || cli_psd_within_limit(c, psd->eps);
 }
 
 static void report_forces_text(FILE *f, const case_t *c, const eval_qs_t *r)

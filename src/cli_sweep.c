@@ -139,8 +139,7 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
             goto fail;
         row->eps_psd = vr.eps;
         row->eps_psd_se = vr.eps_se;
-        row->feasible = row->feasible && (c->constraints.max_psd_error <= 0 ||
-                                          vr.eps <= c->constraints.max_psd_error);
+        row->feasible = row->feasible && cli_psd_within_limit(c, vr.eps);
     }
 fail:
     if (row->rc)

@@ -542,3 +542,8 @@ void cli_csv_header_text(char *buf, size_t len, const char *sub, const char *cas
     if (cli_about_text(&(cli_about_t){sub, case_path, c, design, -1, settings}, buf, len))
         buf[0] = '\0';
 }
+
+bool cli_psd_within_limit(const case_t *c, double eps_psd)
+{
+    return c->constraints.max_psd_error <= 0 || eps_psd <= c->constraints.max_psd_error;
+}

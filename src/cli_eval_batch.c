@@ -1,0 +1,280 @@
+/* shockopt eval --designs FILE.csv: a batch of designs, one CSV row each
+ * (for scripts: Python, Jupyter, pymoo).  Each row of FILE gives a design by
+ * its levels (x1..x6, as pareto.csv writes them) or by physical values on top
+ * of the reference design (the columns of pareto.csv or the --values keys);
+ * columns are found by header name.  Every row is checked before any design
+ * is computed, a bad one named file:line:column.  eps_PSD runs on worker
+ * threads; rows are written in input order, so the file does not depend on
+ * the thread count. */
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cli_eval.h"
+#include "csv.h"
+#include "evaluate.h"
+#include "units.h"
+#include "vibration.h"
+
+/* The physical value columns: pareto.csv's name, then the --values key. */
+static const char *const value_cols[CASE_NVARS][3] = {
+    {"compression_thickness_mm", "h_c", NULL}, {"compression_discs", "n_c", NULL},
+    {"rebound_thickness_mm", "h_r", NULL},     {"rebound_discs", "n_r", NULL},
+    {"top_mount_force_factor", "s_F", NULL},   {"top_mount_displacement_factor", "s_x", NULL},
+};
+static const char *const level_cols[CASE_NVARS] = {"x1", "x2", "x3", "x4", "x5", "x6"};
+
+typedef struct {
+    int line; /* in the input file */
+    bool have_levels;
+    int level[CASE_NVARS];
+    design_t d;
+    /* results */
+    eval_qs_t r;
+    bool psd_ok;
+    double eps_psd, eps_psd_se;
+    int rc;
+    char error[256];
+} batch_row_t;
+
+typedef struct {
+    const case_t *c;
+    const vibration_t *vib; /* NULL: no eps_PSD */
+    batch_row_t *rows;
+    int n;
+    atomic_int next;
+} batch_job_t;
+
+static int find(const csv_table_t *t, const char *const *names)
+{
+    return csv_table_find(t, names, NULL);
+}
+
+/* Row i's design from its level columns jx (all six). */
+static int row_levels(const case_t *c, const csv_table_t *t, int i, const int *jx, batch_row_t *b,
+                      err_t *e)
+{
+    for (int j = 0; j < CASE_NVARS; j++) {
+        double v;
+        if (csv_table_number(t, i, jx[j], 1, &v, e))
+            return SO_ERR_INPUT;
+        if (v < 1 || v > c->levels[j].n)
+            return err_set_at(e, SO_ERR_INPUT, csv_table_path(t), b->line, level_cols[j],
+                              "level %g is outside the case's levels 1..%d", v, c->levels[j].n);
+        b->level[j] = (int)v;
+    }
+    b->have_levels = true;
+    return case_design_from_levels(c, b->level, &b->d, e);
+}
+
+/* Row i's design from its value columns jv (-1: not in the file, the
+ * reference design's value stays), checked by case_parse_values. */
+static int row_values(const csv_table_t *t, int i, const int *jv, const design_t *ref,
+                      batch_row_t *b, err_t *e)
+{
+    b->d = *ref;
+    b->have_levels = false;
+    for (int j = 0; j < CASE_NVARS; j++) {
+        if (jv[j] < 0)
+            continue;
+        double v;
+        if (csv_table_number(t, i, jv[j], 0, &v, e))
+            return SO_ERR_INPUT;
+        char item[80], num[CLI_NUM_LEN];
+        snprintf(item, sizeof item, "%s=%s", value_cols[j][1], cli_num(num, v));
+        err_t ve = {0};
+        if (case_parse_values(item, &b->d, &ve)) {
+            const char *msg = strncmp(ve.msg, "--values: ", 10) ? ve.msg : ve.msg + 10;
+            return err_set_at(e, SO_ERR_INPUT, csv_table_path(t), b->line, csv_table_name(t, jv[j]),
+                              "%s", msg);
+        }
+    }
+    return SO_OK;
+}
+
+/* Every row of the file as a design; a message naming file:line on error. */
+static int read_designs(const case_t *c, const design_t *ref, const char *path, batch_row_t **out,
+                        int *n, err_t *e)
+{
+    csv_table_t *t;
+    *out = NULL;
+    if (csv_table_read(path, &t, e))
+        return SO_ERR_INPUT;
+    int jx[CASE_NVARS], jv[CASE_NVARS], nx = 0, nv = 0, rc = SO_OK;
+    for (int j = 0; j < CASE_NVARS; j++) {
+        const char *one[] = {level_cols[j], NULL};
+        nx += (jx[j] = csv_table_has_header(t) ? find(t, one) : -1) >= 0;
+        nv += (jv[j] = csv_table_has_header(t) ? find(t, value_cols[j]) : -1) >= 0;
+    }
+    if (!csv_table_has_header(t) || (nx == 0 && nv == 0))
+        rc = err_set(e, SO_ERR_INPUT,
+                     "%s: no design columns: name them x1..x6 (levels) or "
+                     "compression_thickness_mm, compression_discs, rebound_thickness_mm, "
+                     "rebound_discs, top_mount_force_factor, top_mount_displacement_factor "
+                     "(or h_c, n_c, h_r, n_r, s_F, s_x) in a header line",
+                     path);
+    else if (nx > 0 && nx < CASE_NVARS)
+        rc = err_set(e, SO_ERR_INPUT, "%s: levels need all six columns x1..x6 (%d of them found)",
+                     path, nx);
+    else if (csv_table_rows(t) == 0)
+        rc = err_set(e, SO_ERR_INPUT, "%s: no data rows", path);
+    *n = rc ? 0 : csv_table_rows(t);
+    if (!rc && !(*out = calloc((size_t)*n, sizeof **out)))
+        rc = err_set(e, SO_ERR_RUN, "%s: out of memory", path);
+    for (int i = 0; !rc && i < *n; i++) {
+        batch_row_t *b = &(*out)[i];
+        b->line = csv_table_line(t, i);
+        /* levels when the file has them (a pareto.csv has both) */
+        rc = nx ? row_levels(c, t, i, jx, b, e) : row_values(t, i, jv, ref, b, e);
+    }
+    csv_table_free(t);
+    if (rc) {
+        free(*out);
+        *out = NULL;
+    }
+    return rc;
+}
+
+static void eval_row(const batch_job_t *j, batch_row_t *b)
+{
+    err_t e = {0};
+    b->eps_psd = b->eps_psd_se = NAN;
+    if ((b->rc = evaluate_quasi_static(j->c, &b->d, &b->r, &e)) == SO_OK && j->vib) {
+        vib_result_t vr = {0};
+        if ((b->rc = vibration_evaluate(j->vib, j->c, &b->d, &vr, &e)) == SO_OK) {
+            b->psd_ok = true;
+            b->eps_psd = vr.eps;
+            b->eps_psd_se = vr.eps_se;
+        }
+        vib_result_free(&vr);
+    }
+    if (b->rc)
+        snprintf(b->error, sizeof b->error, "%.255s", e.msg);
+}
+
+static void *worker(void *arg)
+{
+    batch_job_t *j = arg;
+    for (int i; (i = atomic_fetch_add(&j->next, 1)) < j->n;)
+        eval_row(j, &j->rows[i]);
+    return NULL;
+}
+
+static void put(FILE *f, double v)
+{
+    if (!isnan(v))
+        cli_put_num(f, v);
+    fputc(',', f);
+}
+
+static void write_rows(FILE *f, const batch_job_t *j)
+{
+    fputs("line,x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,"
+          "rebound_thickness_mm,rebound_discs,top_mount_force_factor,"
+          "top_mount_displacement_factor,eps_df,eps_psd,eps_s,eps_psd_se,critical_stress_MPa,"
+          "fatigue_life_cycles,points_out_of_band,band_violation,stress_excess,feasible,error\n",
+          f);
+    for (int i = 0; i < j->n; i++) {
+        const batch_row_t *b = &j->rows[i];
+        const design_t *d = &b->d;
+        fprintf(f, "%d,", b->line);
+        for (int k = 0; k < CASE_NVARS; k++) {
+            if (b->have_levels) /* blank for a design given by its values */
+                fprintf(f, "%d", b->level[k]);
+            fputc(',', f);
+        }
+        const double dv[] = {d->thickness[DIR_COMPRESSION] / MM,
+                             d->discs[DIR_COMPRESSION],
+                             d->thickness[DIR_REBOUND] / MM,
+                             d->discs[DIR_REBOUND],
+                             d->force_factor,
+                             d->displacement_factor};
+        for (int k = 0; k < CASE_NVARS; k++)
+            put(f, dv[k]);
+        const eval_qs_t *r = &b->r;
+        const double out[] = {
+            r->eps_df, b->eps_psd, r->eps_s, b->eps_psd_se, r->critical_stress / MPA, r->life};
+        for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
+            put(f, b->rc ? NAN : out[k]);
+        if (b->rc) {
+            fputs(",,,,\"", f); /* the message quoted, its quotes doubled */
+            for (const char *s = b->error; *s; s++)
+                fputs(*s == '"' ? "\"\"" : (char[2]){*s, 0}, f);
+            fputs("\"\n", f);
+            continue;
+        }
+        fprintf(f, "%d,", r->n_out_of_band);
+        put(f, r->band_violation);
+        put(f, r->stress_excess);
+        bool feasible = r->feasible && (!b->psd_ok || cli_psd_within_limit(j->c, b->eps_psd));
+        fprintf(f, "%d,\n", feasible);
+    }
+}
+
+int eval_batch(const eval_batch_args_t *a)
+{
+    case_t *c = malloc(sizeof *c);
+    batch_job_t j = {0};
+    vibration_t *vib = NULL;
+    FILE *f = NULL;
+    err_t e = {0};
+    int rc;
+    if (!c)
+        return EXIT_RUN;
+    design_t ref;
+    int level[CASE_NVARS];
+    bool have;
+    char label[256];
+    if ((rc = cli_load_case_set("eval", a->case_path, a->sets, c)) ||
+        (rc = cli_pick_design_ex("eval", c, NULL, NULL, &ref, level, &have, label, sizeof label)))
+        goto cleanup;
+    if (read_designs(c, &ref, a->designs, &j.rows, &j.n, &e)) {
+        cli_error("eval", "%s", e.msg);
+        rc = e.code == SO_ERR_RUN ? EXIT_RUN : EXIT_USAGE;
+        goto cleanup;
+    }
+    if (!a->no_psd && vibration_create(c, true, &vib, &e)) {
+        cli_error("eval", "eps_PSD: %s", e.msg);
+        rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
+        goto cleanup;
+    }
+    if (!(f = cli_open_output(a->out, "eval"))) {
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
+    j.c = c;
+    j.vib = vib;
+    enum { MAX_THREADS = 256 };
+    pthread_t th[MAX_THREADS];
+    int started = 0;
+    for (; started < a->threads && started < MAX_THREADS && started < j.n; started++)
+        if (pthread_create(&th[started], NULL, worker, &j))
+            break;
+    if (!started)
+        worker(&j);
+    for (int t = 0; t < started; t++)
+        pthread_join(th[t], NULL);
+    char dl[1100];
+    snprintf(dl, sizeof dl, "%d designs from %s", j.n, a->designs);
+    cli_csv_header(f, "eval", a->case_path, c, dl, a->argc, a->argv, a->shortopts, a->opts);
+    write_rows(f, &j);
+    int failed = 0;
+    for (int i = 0; i < j.n; i++)
+        failed += j.rows[i].rc != 0;
+    fprintf(stderr, "shockopt eval: %d designs from %s, %d failed%s\n", j.n, a->designs, failed,
+            failed ? " (see the error column)" : "");
+    rc = failed ? EXIT_RUN : EXIT_OK;
+cleanup:
+    if (f) {
+        int wr = cli_close_output(f, a->out, "eval");
+        rc = rc ? rc : wr;
+    }
+    vibration_free(vib);
+    free(j.rows);
+    free(c);
+    return rc;
+}
