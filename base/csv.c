@@ -30,8 +30,9 @@ void csv_table_free(csv_table_t *t)
     free(t);
 }
 
-/* Split line in place into fields (at most max); returns the count. */
-static int split(char *line, char **field, int max)
+/* Split line in place into fields (at most max); returns the count.  seps:
+ * ",;" or, in a file of decimal commas, ";" alone. */
+static int split(char *line, char **field, int max, const char *seps)
 {
     int n = 0;
     char *s = line;
@@ -41,7 +42,7 @@ static int split(char *line, char **field, int max)
         if (n < max)
             field[n] = s;
         n++;
-        char *end = s + strcspn(s, ",;");
+        char *end = s + strcspn(s, seps);
         char sep = *end;
         char *t = end;
         while (t > s && isspace((unsigned char)t[-1]))
@@ -101,7 +102,7 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
 {
     char *line = NULL;
     size_t len = 0;
-    int lineno = 0, cap = 0, rc = SO_OK;
+    int lineno = 0, cap = 0, rc = SO_OK, semi = -1;
     char **field = malloc(sizeof *field * CSV_MAX_FIELDS);
     if (!field)
         return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
@@ -116,7 +117,13 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             p++;
         if (*p == '#' || *p == '\0')
             continue;
-        int n = split(p, field, CSV_MAX_FIELDS);
+        if (semi < 0) /* the first line decides: ';' separates, ',' is a decimal point */
+            semi = strchr(p, ';') != NULL;
+        int n = split(p, field, CSV_MAX_FIELDS, semi ? ";" : ",;");
+        if (semi) /* "0,13" is 0.13 (a header name keeps its text, ',' read as '.') */
+            for (int j = 0; j < n && j < CSV_MAX_FIELDS; j++)
+                for (char *q = field[j]; (q = strchr(q, ',')); q++)
+                    *q = '.';
         if (n > CSV_MAX_FIELDS) {
             rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL, "more than %d columns",
                             CSV_MAX_FIELDS);

@@ -3,7 +3,10 @@
  * of the files it writes.
  *
  * Lines starting with '#' and blank lines are skipped; a UTF-8 byte-order
- * mark is ignored; fields are separated by ',' (or ';').  The first line that
+ * mark is ignored; fields are separated by ',' or, when the first line that is
+ * not a comment has a ';', by ';' alone and a ',' in a number is its decimal
+ * point (a spreadsheet's export in a decimal-comma locale: "v;F" then
+ * "0,13;205").  The first line that
  * is not a comment is the header when any of its fields is not a number, and
  * columns are then found by header name.  Every value must be a finite
  * number (an empty cell reads as missing); errors name the file, the line and

@@ -228,6 +228,13 @@ static char *read_stdin(err_t *e)
         err_set(e, SO_ERR_INPUT, "standard input: %s", strerror(errno));
         return NULL;
     }
+    if (n == 0) { /* not a case with a missing group: nothing at all */
+        free(s);
+        err_set(e, SO_ERR_INPUT,
+                "standard input is empty: -c - reads a case file from it (e.g. shockopt case "
+                "default | shockopt eval -c -)");
+        return NULL;
+    }
     s[n] = '\0';
     return s;
 }

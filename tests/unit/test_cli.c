@@ -198,7 +198,7 @@ static void case_commands(void **state)
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "paper.cfg: ok"));
     done(&r);
-    r = run("case save - saved.cfg");
+    r = run("case default | %s case save - saved.cfg", bin); /* - is stdin, as for -c - */
     assert_int_equal(r.status, 0);
     done(&r);
     run_t a = run("eval --no-psd --csv"), b = run("eval --no-psd --csv -c saved.cfg");
