@@ -13,6 +13,7 @@ if cmocka_dep.found()
     'paper' : ['unit/test_paper.c'],
     'fit' : ['unit/test_fit.c'],
     'cli' : ['unit/test_cli.c'],
+    'cli2' : ['unit/test_cli2.c'],
     'vibration' : ['unit/test_vibration.c'],
     'psd_stats' : ['unit/test_psd_stats.c'],
     'simulate' : ['unit/test_simulate.c'],
