@@ -109,4 +109,8 @@ shockopt = executable('shockopt',
 
 subdir('tests')
 subdir('bench')
+# `meson install -C build` (README): the binary, the man page, and the model
+# document with the fit notes in PREFIX/share/doc/shockopt
 install_man('share/shockopt.1')
+install_data('share/doc/model.md', 'share/FIT.md',
+  install_dir : get_option('datadir') / 'doc' / meson.project_name())

@@ -49,6 +49,9 @@ test('tui_monkey', bash,
 # check catches a wrong-way include.
 sh = find_program('sh')
 test('layers', sh, args : [files('check_layers.sh'), meson.project_source_root()])
+# `meson install --destdir` installs the binary, man page and share/doc/model.md
+test('install', sh, args : [files('check_install.sh'), meson.project_build_root()],
+  depends : shockopt, is_parallel : false)
 test('layers_selftest', sh,
   args : [files('check_layers_selftest.sh'), meson.project_source_root()])
 
