@@ -142,9 +142,7 @@ int cli_curves(int argc, char **argv)
             rc = EXIT_RUN;
             break;
         }
-        /* at v = 0 the force is the difference of the chamber forces and the
-         * compensated gas force: 1e-13 N of rounding, printed as 0 */
-        double force = v == 0 && fabs(pt.force) < 1e-9 ? 0.0 : pt.force;
+        double force = cli_rest_force(v, pt.force);
         double vals[] = {v,
                          force,
                          pt.net.dp / BAR,

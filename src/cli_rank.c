@@ -127,11 +127,10 @@ int cli_rank(int argc, char **argv)
         for (char *s = (char *)ref, *end; k < m; s = end + 1) {
             r.p0[k++] = strtod(s, &end);
             if (end == s || (*end != ',' && k < m) || (*end && k == m)) {
-                fprintf(stderr,
-                        "shockopt rank: --ref '%s': utopia, a design name or %d "
-                        "comma-separated objective values\n",
-                        ref, m);
-                rc = EXIT_USAGE;
+                rc = cli_usage_error("rank",
+                                     "--ref '%s': utopia, a design name or %d "
+                                     "comma-separated objective values",
+                                     ref, m);
                 goto cleanup;
             }
         }
@@ -142,16 +141,14 @@ int cli_rank(int argc, char **argv)
         char *end = (char *)cexp; /* set by strtod unless "inf" */
         r.minkowski_c = !strcmp(cexp, "inf") ? INFINITY : strtod(cexp, &end);
         if (strcmp(cexp, "inf") && (*end || !(r.minkowski_c > 0))) {
-            fprintf(stderr, "shockopt rank: --c must be > 0 or inf\n");
-            rc = EXIT_USAGE;
+            rc = cli_usage_error("rank", "--c '%s' must be > 0 or inf", cexp);
             goto cleanup;
         }
     }
     if (no_norm)
         r.normalize = 0;
     if (weights && sscanf(weights, "%lf,%lf,%lf", &r.weight[0], &r.weight[1], &r.weight[2]) != 3) {
-        fprintf(stderr, "shockopt rank: --weights needs three numbers, e.g. 1,1,1\n");
-        rc = EXIT_USAGE;
+        rc = cli_usage_error("rank", "--weights '%s' needs three numbers, e.g. 1,1,1", weights);
         goto cleanup;
     }
     r.n = n;
@@ -167,8 +164,7 @@ int cli_rank(int argc, char **argv)
         double w[3] = {0, 0, 0};
         int k = sscanf(wsum, "%lf,%lf,%lf", &w[0], &w[1], &w[2]);
         if (k != m || w[0] < 0 || w[1] < 0 || w[2] < 0) {
-            fprintf(stderr, "shockopt rank: --weighted-sum needs %d weights >= 0\n", m);
-            rc = EXIT_USAGE;
+            rc = cli_usage_error("rank", "--weighted-sum '%s' needs %d weights >= 0", wsum, m);
             goto cleanup;
         }
         double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
@@ -178,7 +174,7 @@ int cli_rank(int argc, char **argv)
          * weight-scaled objectives gives the same order, so write it directly */
         int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
         if (!s || !order || dp_rank_order(s, n, order)) {
-            fprintf(stderr, "shockopt rank: out of memory for %d rows\n", n);
+            cli_error("rank", "out of memory for %d rows", n);
             free(s);
             free(order);
             rc = EXIT_RUN;

@@ -60,6 +60,8 @@ int cli_close_output(FILE *f, const char *path, const char *sub)
     }
     if (bad) {
         cli_error(sub, "%s: write error: %s", name, strerror(err ? err : EIO));
+        if (f == stdout) /* reported: main's final check of stdout stays quiet */
+            clearerr(stdout);
         return EXIT_RUN;
     }
     return EXIT_OK;
@@ -553,4 +555,9 @@ void cli_csv_header_text(char *buf, size_t len, const char *sub, const char *cas
 bool cli_psd_within_limit(const case_t *c, double eps_psd)
 {
     return c->constraints.max_psd_error <= 0 || eps_psd <= c->constraints.max_psd_error;
+}
+
+double cli_rest_force(double v, double force)
+{
+    return v == 0 && fabs(force) < 1e-9 ? 0.0 : force;
 }

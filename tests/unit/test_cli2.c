@@ -537,13 +537,50 @@ static void case_dash_help_decimal(void **state)
     done(&c);
 }
 
+static int count(const char *s, const char *needle)
+{
+    int n = 0;
+    for (const char *p = s; (p = strstr(p, needle)); p++)
+        n++;
+    return n;
+}
+
+/* a failed write is reported once; rank's bad values are usage errors; the
+ * model's force at v = 0 prints as 0 in compare as in curves */
+static void messages_once_and_rest_force(void **state)
+{
+    (void)state;
+    const char *cmds[] = {"curves", "eval --no-psd", "eval --no-psd --csv", "case default",
+                          "sweep --no-psd --set damper.gas_pressure_bar=20,30"};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+        run_t r = run("%s > /dev/full", cmds[i]);
+        if (r.status != 1 || count(r.err, "write error") != 1)
+            fail_msg("%s >/dev/full: exit %d: %s", cmds[i], r.status, r.err);
+        done(&r);
+    }
+    must(run("optimize --no-psd --pop 12 --gens 1 --out rk 2>/dev/null"));
+    const char *bad[] = {"--c -1", "--c x", "--weights 1,1", "--weighted-sum 1", "--ref 1,2,3,4"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        run_t r = run("rank rk/pareto.csv %s", bad[i]);
+        if (r.status != 2 || strncmp(r.err, "shockopt rank: ", 15) ||
+            !strstr(r.err, "Try 'shockopt rank --help'"))
+            fail_msg("rank %s: exit %d: %s", bad[i], r.status, r.err);
+        done(&r);
+    }
+    write_text("rest.csv", "v,F\n-0.13,-362\n0,0\n0.13,200\n");
+    run_t r = run("compare --measured rest.csv");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\n0,0,0,0,\n"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(csv_headers_everywhere), cmocka_unit_test(readers_and_threads),
         cmocka_unit_test(eval_designs_batch),     cmocka_unit_test(eval_designs_bad_rows),
         cmocka_unit_test(numbers_one_format),     cmocka_unit_test(fixed_columns_and_feasible),
-        cmocka_unit_test(case_dash_help_decimal),
+        cmocka_unit_test(case_dash_help_decimal), cmocka_unit_test(messages_once_and_rest_force),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
