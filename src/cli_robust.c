@@ -127,7 +127,7 @@ static int load(const robust_args_t *a, case_t *c, design_t *d, char *label, siz
         return rc;
     int level[CASE_NVARS];
     bool have;
-    return cli_pick_design(c, a->design, a->values, d, level, &have, label, n);
+    return cli_pick_design_ex(a->cmd, c, a->design, a->values, d, level, &have, label, n);
 }
 
 /* The '#' lines that say what made the CSV (cli_csv_header). */

@@ -307,8 +307,14 @@ int cli_parse_design(const case_t *c, const char *text, int level[CASE_NVARS], c
                        "and not %d level numbers",
                        text, c->n_designs ? names : "none", CASE_NVARS);
     }
-    if (case_parse_levels(c, buf, level, e) != SO_OK)
+    if (case_parse_levels(c, buf, level, e) != SO_OK) {
+        /* the message names the option once, as the user typed it */
+        char own[300];
+        snprintf(own, sizeof own, "--design '%s': ", buf);
+        if (e && !strncmp(e->msg, own, strlen(own)))
+            memmove(e->msg, e->msg + strlen(own), strlen(e->msg + strlen(own)) + 1);
         return err_prefix(e, "--design '%s'", text);
+    }
     snprintf(label, label_len, "[%d %d %d %d %d %d]", level[0], level[1], level[2], level[3],
              level[4], level[5]);
     return SO_OK;

@@ -567,6 +567,21 @@ static void messages_once_and_rest_force(void **state)
             fail_msg("rank %s: exit %d: %s", bad[i], r.status, r.err);
         done(&r);
     }
+    /* one prefix, the option named once */
+    const struct {
+        const char *cmd, *want;
+    } msg[] = {
+        {"robust --design foo", "shockopt robust: --design 'foo': no design of that name"},
+        {"sensitivity --design 1,2", "shockopt sensitivity: --design '1,2': expected 6"},
+        {"eval --no-psd --design '3 7 3'", "shockopt eval: --design '3 7 3': expected 6"},
+    };
+    for (size_t i = 0; i < sizeof msg / sizeof msg[0]; i++) {
+        run_t r = run("%s", msg[i].cmd);
+        if (r.status != 2 || strncmp(r.err, msg[i].want, strlen(msg[i].want)) ||
+            count(r.err, "--design") != 1)
+            fail_msg("%s: exit %d: %s", msg[i].cmd, r.status, r.err);
+        done(&r);
+    }
     write_text("rest.csv", "v,F\n-0.13,-362\n0,0\n0.13,200\n");
     run_t r = run("compare --measured rest.csv");
     assert_int_equal(r.status, 0);
