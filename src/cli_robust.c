@@ -12,7 +12,7 @@
 #include "units.h"
 
 typedef struct {
-    const char *case_path, *design, *values;
+    const char *case_path, *design, *values, *out;
     long samples, boots, threads;
     unsigned long seed;
     int csv;
@@ -24,36 +24,34 @@ static void robust_usage(FILE *f, const char *cmd)
 {
     if (!strcmp(cmd, "robust"))
         fprintf(f, "usage: shockopt robust [-c CASE] [--design ...] [--samples N] [--seed S]\n"
-                   "                       [--threads N] [--csv] [--set K=V ...]\n\n"
+                   "                       [--threads N] [--csv] [--set K=V ...] [-o FILE]\n\n"
                    "Monte Carlo over the case's tolerances (each disc's thickness, preload,\n"
                    "port and bleed areas, radii, gas pressure) on the quasi-static model:\n"
                    "yield (all band points inside) with its standard error, per band point\n"
                    "P5/P50/P95 force and the probability of being out, P95 critical stress,\n"
                    "P5 fatigue life.  Threads give identical results for a seed.\n"
-                   "  --samples N   default 10000\n");
+                   "  --samples N   default 10000;  -o, --out FILE  instead of stdout\n");
     else
         fprintf(f, "usage: shockopt sensitivity [-c CASE] [--design ...] [--samples N] [--seed S]\n"
-                   "                            [--threads N] [--boot B] [--csv]\n\n"
+                   "                            [--threads N] [--boot B] [--csv] [--set K=V ...]\n"
+                   "                            [-o FILE]\n\n"
                    "Variance-based sensitivity of eps_DF, the critical stress and each band\n"
                    "force to the scatter parameters: Sobol first-order (S1, Saltelli 2010) and\n"
                    "total (ST, Jansen) indices with 95 %% bootstrap intervals, on a scrambled\n"
                    "Sobol sequence (cost N (k + 2) evaluations, k = 13 parameters); and the\n"
                    "one-at-a-time elasticities d ln y / d ln p at nominal.\n"
-                   "  --samples N   base samples, default 1024;  --boot B  default 200\n");
+                   "  --samples N   base samples, default 1024;  --boot B  default 200\n"
+                   "  -o, --out FILE  instead of stdout\n");
 }
 
-static const char robust_short[] = "c:h";
-static const struct option robust_opts[] = {{"case", required_argument, NULL, 'c'},
-                                            {"design", required_argument, NULL, 'd'},
-                                            {"values", required_argument, NULL, 'v'},
-                                            {"samples", required_argument, NULL, 'n'},
-                                            {"seed", required_argument, NULL, 's'},
-                                            {"threads", required_argument, NULL, 't'},
-                                            {"boot", required_argument, NULL, 'b'},
-                                            {"csv", no_argument, NULL, 'C'},
-                                            {"set", required_argument, NULL, 'S'},
-                                            {"help", no_argument, NULL, 'h'},
-                                            {NULL, 0, NULL, 0}};
+static const char robust_short[] = "c:o:h";
+static const struct option robust_opts[] = {
+    {"case", required_argument, NULL, 'c'},   {"design", required_argument, NULL, 'd'},
+    {"values", required_argument, NULL, 'v'}, {"samples", required_argument, NULL, 'n'},
+    {"seed", required_argument, NULL, 's'},   {"threads", required_argument, NULL, 't'},
+    {"boot", required_argument, NULL, 'b'},   {"csv", no_argument, NULL, 'C'},
+    {"set", required_argument, NULL, 'S'},    {"out", required_argument, NULL, 'o'},
+    {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
 
 static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
 {
@@ -105,18 +103,18 @@ static int parse_args(int argc, char **argv, const char *cmd, robust_args_t *a)
                 return rc;
             break;
         }
+        case 'o':
+            a->out = optarg;
+            break;
         case 'h':
             robust_usage(stdout, cmd);
-            exit(EXIT_OK);
-        default:
-            robust_usage(stderr, cmd);
-            return EXIT_USAGE;
+            return -1;
+        default: /* getopt named the option; the whole help is one --help away */
+            return cli_usage_error(cmd, NULL);
         }
     }
-    if (optind < argc) {
-        fprintf(stderr, "shockopt %s: unexpected argument '%s'\n", cmd, argv[optind]);
-        return EXIT_USAGE;
-    }
+    if (optind < argc)
+        return cli_usage_error(cmd, "unexpected argument '%s'", argv[optind]);
     return EXIT_OK;
 }
 
@@ -131,30 +129,21 @@ static int load(const robust_args_t *a, case_t *c, design_t *d, char *label, siz
 }
 
 /* The '#' lines that say what made the CSV (cli_csv_header). */
-static void csv_header(const robust_args_t *a, const case_t *c, const char *label, int argc,
-                       char **argv)
+static void csv_header(FILE *out, const robust_args_t *a, const case_t *c, const char *label,
+                       int argc, char **argv)
 {
     char settings[CLI_SETTINGS_LEN];
     cli_settings(argc, argv, robust_short, robust_opts, cli_omit_outputs, settings,
                  sizeof settings);
-    cli_about_write(stdout,
+    cli_about_write(out,
                     &(cli_about_t){a->cmd, a->case_path, c, label, (long long)a->seed, settings});
 }
 
 /* Comma and a number as every CSV writes it (csv_format_double). */
-static void put(double v)
+static void put(FILE *out, double v)
 {
-    putchar(',');
-    cli_put_num(stdout, v);
-}
-
-static int finish(const char *cmd)
-{
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "shockopt %s: cannot write the output\n", cmd);
-        return EXIT_RUN;
-    }
-    return EXIT_OK;
+    fputc(',', out);
+    cli_put_num(out, v);
 }
 
 int cli_robust(int argc, char **argv)
@@ -162,7 +151,8 @@ int cli_robust(int argc, char **argv)
     robust_args_t a = {.samples = 10000, .seed = 1};
     int rc = parse_args(argc, argv, "robust", &a);
     if (rc)
-        return rc;
+        return rc < 0 ? EXIT_OK : rc;
+    FILE *out = NULL;
     case_t *c = malloc(sizeof *c);
     if (!c)
         return EXIT_RUN;
@@ -178,46 +168,55 @@ int cli_robust(int argc, char **argv)
         rc = e.code;
         goto done;
     }
+    /* opened when there is something to write */
+    if (!(out = cli_open_output(a.out, a.cmd))) {
+        rc = EXIT_USAGE;
+        goto done;
+    }
     if (a.csv) {
-        csv_header(&a, c, label, argc, argv);
-        printf("direction,velocity_m_per_s,min_N,max_N,f_p5_N,f_p50_N,f_p95_N,p_out\n");
+        csv_header(out, &a, c, label, argc, argv);
+        fprintf(out, "direction,velocity_m_per_s,min_N,max_N,f_p5_N,f_p50_N,f_p95_N,p_out\n");
         for (int k = 0; k < DIR_COUNT; k++)
             for (int b = 0; b < r.n_band[k]; b++) {
                 const band_row_t *row = &c->band[k].row[b];
-                fputs(direction_name((direction_t)k), stdout);
+                fputs(direction_name((direction_t)k), out);
                 const double v[] = {row->velocity, row->fmin,     row->fmax,    r.f_p5[k][b],
                                     r.f_p50[k][b], r.f_p95[k][b], r.p_out[k][b]};
                 for (size_t q = 0; q < sizeof v / sizeof v[0]; q++)
-                    put(v[q]);
-                putchar('\n');
+                    put(out, v[q]);
+                fputc('\n', out);
             }
-        printf("# yield %.6g, se %.6g, samples %ld, failed %ld, stress_p95_MPa %.6g, "
-               "life_p5 %.6g\n",
-               r.yield, r.yield_se, r.samples, r.failed, r.stress_p95 / MPA, r.life_p5);
+        fprintf(out,
+                "# yield %.6g, se %.6g, samples %ld, failed %ld, stress_p95_MPa %.6g, "
+                "life_p5 %.6g\n",
+                r.yield, r.yield_se, r.samples, r.failed, r.stress_p95 / MPA, r.life_p5);
     } else {
-        printf("design %s under scatter: %ld samples (seed %lu), %ld failed\n", label, r.samples,
-               a.seed, r.failed);
-        printf("  yield %.1f %% +- %.1f %% (all band points inside)\n", 100 * r.yield,
-               100 * r.yield_se);
-        printf("  %-11s %7s %8s %8s %8s %8s %8s %7s\n", "direction", "v m/s", "min N", "max N",
-               "P5 N", "P50 N", "P95 N", "P(out)");
+        fprintf(out, "design %s under scatter: %ld samples (seed %lu), %ld failed\n", label,
+                r.samples, a.seed, r.failed);
+        fprintf(out, "  yield %.1f %% +- %.1f %% (all band points inside)\n", 100 * r.yield,
+                100 * r.yield_se);
+        fprintf(out, "  %-11s %7s %8s %8s %8s %8s %8s %7s\n", "direction", "v m/s", "min N",
+                "max N", "P5 N", "P50 N", "P95 N", "P(out)");
         for (int k = 0; k < DIR_COUNT; k++)
             for (int b = 0; b < r.n_band[k]; b++) {
                 const band_row_t *row = &c->band[k].row[b];
-                printf("  %-11s %7.3f %8.1f %8.1f %8.1f %8.1f %8.1f %6.1f%%%s\n",
-                       direction_name((direction_t)k), row->velocity, row->fmin, row->fmax,
-                       r.f_p5[k][b], r.f_p50[k][b], r.f_p95[k][b], 100 * r.p_out[k][b],
-                       k == r.worst_dir && b == r.worst_row ? "  <- worst" : "");
+                fprintf(out, "  %-11s %7.3f %8.1f %8.1f %8.1f %8.1f %8.1f %6.1f%%%s\n",
+                        direction_name((direction_t)k), row->velocity, row->fmin, row->fmax,
+                        r.f_p5[k][b], r.f_p50[k][b], r.f_p95[k][b], 100 * r.p_out[k][b],
+                        k == r.worst_dir && b == r.worst_row ? "  <- worst" : "");
             }
-        printf("  critical stress P95 %.1f MPa (limit %.0f), fatigue life P5 ", r.stress_p95 / MPA,
-               c->constraints.max_stress / MPA);
+        fprintf(out, "  critical stress P95 %.1f MPa (limit %.0f), fatigue life P5 ",
+                r.stress_p95 / MPA, c->constraints.max_stress / MPA);
         if (isinf(r.life_p5))
-            printf("infinite (below the endurance limit)\n");
+            fprintf(out, "infinite (below the endurance limit)\n");
         else
-            printf("%.3g cycles\n", r.life_p5);
+            fprintf(out, "%.3g cycles\n", r.life_p5);
     }
-    rc = finish("robust");
+    rc = cli_close_output(out, a.out, "robust");
+    out = NULL;
 done:
+    if (out)
+        cli_close_output(out, a.out, a.cmd);
     free(c);
     return rc;
 }
@@ -240,7 +239,8 @@ int cli_sensitivity(int argc, char **argv)
     robust_args_t a = {.samples = 1024, .boots = 200, .seed = 1};
     int rc = parse_args(argc, argv, "sensitivity", &a);
     if (rc)
-        return rc;
+        return rc < 0 ? EXIT_OK : rc;
+    FILE *out = NULL;
     case_t *c = malloc(sizeof *c);
     double *buf = NULL;
     if (!c)
@@ -267,33 +267,40 @@ int cli_sensitivity(int argc, char **argv)
         rc = e.code;
         goto done;
     }
+    if (!(out = cli_open_output(a.out, a.cmd))) {
+        rc = EXIT_USAGE;
+        goto done;
+    }
     char nb[64];
     if (a.csv) {
-        csv_header(&a, c, label, argc, argv);
-        printf("output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,elasticity\n");
+        csv_header(out, &a, c, label, argc, argv);
+        fprintf(out, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,elasticity\n");
     }
     for (int o = 0; o < ny; o++) {
         const char *on = output_name(c, o, nb, sizeof nb);
         if (!a.csv)
-            printf("%s (design %s, %ld base samples)\n  %-26s %18s %18s %10s\n", on, label,
-                   a.samples, "parameter", "S1 [95% CI]", "ST [95% CI]", "d ln/d ln");
+            fprintf(out, "%s (design %s, %ld base samples)\n  %-26s %18s %18s %10s\n", on, label,
+                    a.samples, "parameter", "S1 [95% CI]", "ST [95% CI]", "d ln/d ln");
         for (int j = 0; j < k; j++) {
             size_t i = (size_t)j * (size_t)ny + (size_t)o;
             if (a.csv) {
-                printf("%s,%s", on, robust_param_name(j));
+                fprintf(out, "%s,%s", on, robust_param_name(j));
                 const double v[] = {s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]};
                 for (size_t q = 0; q < sizeof v / sizeof v[0]; q++)
-                    put(v[q]);
-                putchar('\n');
+                    put(out, v[q]);
+                fputc('\n', out);
             } else if (st[i] > 0.005 || fabs(el[i]) > 0.01)
-                printf("  %-26s %5.3f [%5.3f %5.3f] %5.3f [%5.3f %5.3f] %10.3f\n",
-                       robust_param_name(j), s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
+                fprintf(out, "  %-26s %5.3f [%5.3f %5.3f] %5.3f [%5.3f %5.3f] %10.3f\n",
+                        robust_param_name(j), s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
         }
         if (!a.csv)
-            printf("\n");
+            fprintf(out, "\n");
     }
-    rc = finish("sensitivity");
+    rc = cli_close_output(out, a.out, "sensitivity");
+    out = NULL;
 done:
+    if (out)
+        cli_close_output(out, a.out, a.cmd);
     free(buf);
     free(c);
     return rc;

@@ -589,13 +589,39 @@ static void messages_once_and_rest_force(void **state)
     done(&r);
 }
 
+/* robust and sensitivity take -o/--out like every command; a typo is one
+ * line and a hint, not the whole help */
+static void robust_out(void **state)
+{
+    (void)state;
+    must(run("robust --samples 40 --csv > r1.csv && %s robust --samples 40 --csv -o r2.csv && "
+             "cmp r1.csv r2.csv && %s sensitivity --samples 16 --boot 4 > s1.txt && %s "
+             "sensitivity --samples 16 --boot 4 --out s2.txt && cmp s1.txt s2.txt && test -s "
+             "s2.txt",
+             bin, bin, bin));
+    run_t r = run("robust --samples 40 -o /dev/full");
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "shockopt robust: /dev/full: write error"));
+    done(&r);
+    r = run("sensitivity --frob");
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.err, "shockopt sensitivity: unrecognized option '--frob'\n"
+                               "Try 'shockopt sensitivity --help'\n");
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(csv_headers_everywhere), cmocka_unit_test(readers_and_threads),
-        cmocka_unit_test(eval_designs_batch),     cmocka_unit_test(eval_designs_bad_rows),
-        cmocka_unit_test(numbers_one_format),     cmocka_unit_test(fixed_columns_and_feasible),
-        cmocka_unit_test(case_dash_help_decimal), cmocka_unit_test(messages_once_and_rest_force),
+        cmocka_unit_test(csv_headers_everywhere),
+        cmocka_unit_test(readers_and_threads),
+        cmocka_unit_test(eval_designs_batch),
+        cmocka_unit_test(eval_designs_bad_rows),
+        cmocka_unit_test(numbers_one_format),
+        cmocka_unit_test(fixed_columns_and_feasible),
+        cmocka_unit_test(case_dash_help_decimal),
+        cmocka_unit_test(messages_once_and_rest_force),
+        cmocka_unit_test(robust_out),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
