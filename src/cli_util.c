@@ -492,25 +492,36 @@ void cli_settings(int argc, char **argv, const char *shortopts, const struct opt
     optind = 1;
 }
 
+/* "# key: text\n" with every control character of text (a newline in a
+ * path or an option) shown as '?', so the line stays one comment line. */
+static void about_line(FILE *f, const char *key, const char *text, const char *tail)
+{
+    fprintf(f, "# %s: ", key);
+    for (const char *s = text; *s; s++)
+        fputc((unsigned char)*s < 0x20 || *s == 0x7f ? '?' : *s, f);
+    fprintf(f, "%s\n", tail);
+}
+
 void cli_about_write(FILE *f, const cli_about_t *a)
 {
-    char digest[CASE_DIGEST_LEN + 1] = "";
+    char digest[CASE_DIGEST_LEN + 1] = "", tail[64];
     err_t e = {0};
     if (!a->c || case_io_digest(a->c, digest, &e) != SO_OK)
         snprintf(digest, sizeof digest, "unknown");
     fprintf(f, "# shockopt %s %s\n", SHOCKOPT_VERSION, a->sub);
     const char *path = a->case_path;
-    fprintf(f, "# case: %s, digest %s\n",
-            !path                ? "built-in (share/cases/paper.cfg)"
-            : !strcmp(path, "-") ? "<stdin>"
-                                 : path,
-            digest);
+    snprintf(tail, sizeof tail, ", digest %s", digest);
+    about_line(f, "case",
+               !path                ? "built-in (share/cases/paper.cfg)"
+               : !strcmp(path, "-") ? "<stdin>"
+                                    : path,
+               tail);
     if (a->design && *a->design)
-        fprintf(f, "# design: %s\n", a->design);
+        about_line(f, "design", a->design, "");
     if (a->seed >= 0)
         fprintf(f, "# seed: %lld\n", a->seed);
     if (a->settings && *a->settings)
-        fprintf(f, "# settings: %s\n", a->settings);
+        about_line(f, "settings", a->settings, "");
 }
 
 int cli_about_text(const cli_about_t *a, char *buf, size_t len)

@@ -239,6 +239,13 @@ static void csv_headers_everywhere(void **state)
     assert_non_null(
         strstr(t, "# seed: 1\n# settings: population 12, generations 2, objectives 2\n"));
     free(t);
+    /* a newline in a path cannot break the comment block */
+    run_t nl = run("case default > \"$(printf 'x\\ny.cfg')\" && %s curves --points 3 -c "
+                   "\"$(printf 'x\\ny.cfg')\" | grep -vc '^#'",
+                   bin);
+    if (nl.status != 0 || atoi(nl.out) != 4)
+        fail_msg("exit %d: %s%s", nl.status, nl.out, nl.err);
+    done(&nl);
     t = read_in_dir("robust.csv");
     assert_non_null(strstr(t, "\n# seed: 1\n"));
     free(t);
