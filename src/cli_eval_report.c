@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "case_io.h"
 #include "cli.h"
 #include "cli_eval.h"
 #include "units.h"
@@ -400,6 +401,10 @@ void eval_report_json(FILE *f, const case_t *c, const char *case_name, const eva
 {
     fprintf(f, "{\"program\": \"shockopt %s\", \"case\": ", SHOCKOPT_VERSION);
     json_str(f, case_name);
+    char digest[CASE_DIGEST_LEN + 1]; /* the case's content, as the CSV headers give it */
+    err_t e = {0};
+    if (case_io_digest(c, digest, &e) == SO_OK)
+        fprintf(f, ", \"case_digest\": \"%s\"", digest);
     fprintf(f, ",\n \"designs\": [");
     for (int k = 0; k < n; k++) {
         fputs(k ? ",\n " : "\n ", f);

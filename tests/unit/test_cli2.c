@@ -246,6 +246,12 @@ static void csv_headers_everywhere(void **state)
     if (nl.status != 0 || atoi(nl.out) != 4)
         fail_msg("exit %d: %s%s", nl.status, nl.out, nl.err);
     done(&nl);
+    /* eval --json names the case's digest as the CSV headers do */
+    run_t js = run("eval --no-psd --json | python3 -c 'import json, sys; "
+                   "print(json.load(sys.stdin)[\"case_digest\"])'");
+    assert_int_equal(js.status, 0);
+    assert_true(strncmp(js.out, digest, CASE_DIGEST_LEN) == 0);
+    done(&js);
     t = read_in_dir("robust.csv");
     assert_non_null(strstr(t, "\n# seed: 1\n"));
     free(t);
