@@ -3,7 +3,10 @@
  * of the files it writes.
  *
  * Lines starting with '#' and blank lines are skipped; a UTF-8 byte-order
- * mark is ignored; fields are separated by ',' (or ';').  The first line that
+ * mark is ignored; fields are separated by ',' or, when the first line that is
+ * not a comment has a ';', by ';' alone and a ',' in a number is its decimal
+ * point (a spreadsheet's export in a decimal-comma locale: "v;F" then
+ * "0,13;205").  The first line that
  * is not a comment is the header when any of its fields is not a number, and
  * columns are then found by header name.  Every value must be a finite
  * number (an empty cell reads as missing); errors name the file, the line and
@@ -46,7 +49,13 @@ int csv_table_number(const csv_table_t *t, int i, int j, int integral, double *v
  * count. */
 int csv_read_table(const char *path, int ncols, double **cols, int max_rows, int *rows, err_t *e);
 
-/* Write a double so that it reads back exactly (shortest %.17g). */
+/* The shortest text that reads back to the same double (the one number
+ * format of every file the program writes): -0 prints as 0, whole numbers
+ * below 1e15 as digits (30, not 3e+01), NaN and infinities as nan, inf, -inf.
+ * Returns buf. */
+enum { CSV_NUM_LEN = 40 };
+const char *csv_format_double(char buf[CSV_NUM_LEN], double v);
+/* Write csv_format_double(v) to f. */
 void csv_put_double(FILE *f, double v);
 
 #endif

@@ -27,7 +27,8 @@ static void compare_usage(FILE *f)
                "Hz), level_dB (level, dB, psd_dB); --columns v=NAME,F=NAME (f=, dB= for a\n"
                "spectrum) maps others.  The kind follows the columns unless --kind is given;\n"
                "a file without a header needs --kind and has the columns in that order.\n"
-               "--decimal-comma reads ';'-separated files with ',' as the decimal point.\n"
+               "--decimal-comma reads ';'-separated files with ',' as the decimal point\n"
+               "(a file whose first line has a ';' is read that way without it).\n"
                "Writes the error per point as CSV (stdout or -o FILE) and the summary -- the\n"
                "percentage fit 100 (1 - |y - m| / |y - mean(y)|) (normalized RMS, as MATLAB's\n"
                "compare), the correlation coefficient and the rms error -- to stderr (or\n"
@@ -40,19 +41,21 @@ typedef struct {
     int decimal_comma;
 } compare_args_t;
 
+static const char compare_short[] = "c:d:v:s:o:m:h";
+static const struct option compare_opts[] = {
+    {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
+    {"values", required_argument, NULL, 'v'},  {"set", required_argument, NULL, 's'},
+    {"out", required_argument, NULL, 'o'},     {"measured", required_argument, NULL, 'm'},
+    {"kind", required_argument, NULL, 'k'},    {"columns", required_argument, NULL, 'C'},
+    {"summary", required_argument, NULL, 'u'}, {"decimal-comma", no_argument, NULL, ','},
+    {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+
 static int compare_parse(int argc, char **argv, compare_args_t *a)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'},    {"design", required_argument, NULL, 'd'},
-        {"values", required_argument, NULL, 'v'},  {"set", required_argument, NULL, 's'},
-        {"out", required_argument, NULL, 'o'},     {"measured", required_argument, NULL, 'm'},
-        {"kind", required_argument, NULL, 'k'},    {"columns", required_argument, NULL, 'C'},
-        {"summary", required_argument, NULL, 'u'}, {"decimal-comma", no_argument, NULL, ','},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
     int ch;
     memset(a, 0, sizeof *a);
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:d:v:s:o:m:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, compare_short, compare_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
             a->case_path = optarg;
@@ -201,7 +204,7 @@ static int model_values(const case_t *c, const design_t *d, const compare_args_t
     for (int i = 0; !rc && i < ms->n; i++) {
         damper_point_t p;
         rc = damper_quasi_static(dm, ms->x[i], &p, e);
-        m[i] = p.force;
+        m[i] = cli_rest_force(ms->x[i], p.force);
     }
     damper_free(dm);
     return rc;
@@ -311,6 +314,9 @@ int cli_compare(int argc, char **argv)
         rc = EXIT_USAGE;
         goto cleanup;
     }
+    char dl[300];
+    cli_design_label(label, have ? level : NULL, dl, sizeof dl);
+    cli_csv_header(f, "compare", a.case_path, c, dl, argc, argv, compare_short, compare_opts);
     write_points(f, &ms, m);
     write_summary(sf ? sf : stderr, label, &a, &ms, m);
 cleanup:

@@ -71,6 +71,17 @@ static char *slurp(const char *name)
     return s;
 }
 
+/* The data of an output file: past its '#' header lines, which name the
+ * case by its digest (so they differ when only the tolerances do). */
+static const char *data_of(const char *s)
+{
+    while (*s == '#') {
+        const char *nl = strchr(s, '\n');
+        s = nl ? nl + 1 : s + strlen(s);
+    }
+    return s;
+}
+
 /* ------------------------------------------------ the per-stack yield */
 
 static void per_stack_yield_equals_monte_carlo(void **state)
@@ -227,18 +238,18 @@ static void min_yield_off_changes_nothing(void **state)
         snprintf(a, sizeof a, "off1/%s", files[i]);
         snprintf(b, sizeof b, "off2/%s", files[i]);
         char *sa = slurp(a), *sb = slurp(b);
-        assert_string_equal(sa, sb);
-        assert_null(strstr(sa, "yield"));
+        assert_string_equal(data_of(sa), data_of(sb));
+        assert_null(strstr(data_of(sa), "yield"));
         free(sa);
         free(sb);
     }
     char *p = slurp("off1/pareto.csv");
-    assert_true(strncmp(p,
+    assert_true(strncmp(data_of(p),
                         "rank,score,minkowski,x1,x2,x3,x4,x5,x6,compression_thickness_mm,"
                         "compression_discs,rebound_thickness_mm,rebound_discs,top_mount_force_"
-                        "factor,top_mount_displacement_factor,eps_df,eps_s,band_violation,stress_"
-                        "excess,psd_excess\n",
-                        200) == 0);
+                        "factor,top_mount_displacement_factor,eps_df,eps_psd,eps_s,band_violation,"
+                        "stress_excess,psd_excess,eps_psd_se,psd_record_s\n",
+                        250) == 0);
     free(p);
 }
 
@@ -276,7 +287,7 @@ static void yield_objective_replaces_eps_df(void **state)
              N);
     assert_int_equal(shockopt(args), 0);
     char *pc = slurp("yobj/pareto.csv");
-    assert_non_null(strstr(pc, ",yield_loss,eps_s,"));
+    assert_non_null(strstr(pc, ",yield_loss,eps_psd,eps_s,"));
     free(pc);
     char path[512];
     snprintf(path, sizeof path, "%s/yobj/pareto.csv", dir);
