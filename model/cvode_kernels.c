@@ -7,17 +7,29 @@
 #include <string.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "sim_model.h" /* S_RIG_N: the size the solve is unrolled for */
+
 /* ---------------- vector operations (serial content) ----------------
  * Element by element as the serial vector computes them.  N_VLinearSum's
  * serial version special-cases a == b and a == -b (neither +-1) as a (x + y)
  * and a (x - y); every other special case there is exact (1 x, -1 x), so
  * a x + b y gives the same bits. */
 
-static void k_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
+/* The hottest kernels are inlined twice: for the rig's length S_RIG_N as a
+ * constant (the compiler then emits straight-line code: the loop and
+ * vectorization overhead was most of an 11-element call) and for any n. */
+#define INLINE static inline __attribute__((always_inline))
+#define BY_LENGTH(n, call)                                                                         \
+    do {                                                                                           \
+        if ((n) == S_RIG_N)                                                                        \
+            call(S_RIG_N);                                                                         \
+        else                                                                                       \
+            call(n);                                                                               \
+    } while (0)
+
+INLINE void linearsum_n(sunindextype n, sunrealtype a, const sunrealtype *xd, sunrealtype b,
+                        const sunrealtype *yd, sunrealtype *zd)
 {
-    const sunindextype n = NV_LENGTH_S(x);
-    const sunrealtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
-    sunrealtype *zd = NV_DATA_S(z);
     bool unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
     if (!unit && a == b)
         for (sunindextype i = 0; i < n; i++)
@@ -28,6 +40,14 @@ static void k_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_
     else
         for (sunindextype i = 0; i < n; i++)
             zd[i] = a * xd[i] + b * yd[i];
+}
+
+static void k_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
+{
+    const sunindextype n = NV_LENGTH_S(x);
+#define CALL(len) linearsum_n(len, a, NV_DATA_S(x), b, NV_DATA_S(y), NV_DATA_S(z))
+    BY_LENGTH(n, CALL);
+#undef CALL
 }
 
 static void k_const(sunrealtype c, N_Vector z)
@@ -53,12 +73,17 @@ static void k_div(N_Vector x, N_Vector y, N_Vector z)
         zd[i] = xd[i] / yd[i];
 }
 
+INLINE void scale_n(sunindextype n, sunrealtype c, const sunrealtype *xd, sunrealtype *zd)
+{
+    for (sunindextype i = 0; i < n; i++)
+        zd[i] = c * xd[i];
+}
+
 static void k_scale(sunrealtype c, N_Vector x, N_Vector z)
 {
-    const sunrealtype *xd = NV_DATA_S(x);
-    sunrealtype *zd = NV_DATA_S(z);
-    for (sunindextype i = 0; i < NV_LENGTH_S(x); i++)
-        zd[i] = c * xd[i];
+#define CALL(len) scale_n(len, c, NV_DATA_S(x), NV_DATA_S(z))
+    BY_LENGTH(NV_LENGTH_S(x), CALL);
+#undef CALL
 }
 
 static void k_abs(N_Vector x, N_Vector z)
@@ -104,14 +129,22 @@ static sunrealtype k_maxnorm(N_Vector x)
     return max;
 }
 
-static sunrealtype k_wsqrsum(N_Vector x, N_Vector w)
+INLINE sunrealtype wsqrsum_n(sunindextype n, const sunrealtype *xd, const sunrealtype *wd)
 {
-    const sunrealtype *xd = NV_DATA_S(x), *wd = NV_DATA_S(w);
     sunrealtype sum = 0.0;
-    for (sunindextype i = 0; i < NV_LENGTH_S(x); i++) {
+    for (sunindextype i = 0; i < n; i++) {
         sunrealtype p = xd[i] * wd[i];
         sum += p * p;
     }
+    return sum;
+}
+
+static sunrealtype k_wsqrsum(N_Vector x, N_Vector w)
+{
+    sunrealtype sum;
+#define CALL(len) sum = wsqrsum_n(len, NV_DATA_S(x), NV_DATA_S(w))
+    BY_LENGTH(NV_LENGTH_S(x), CALL);
+#undef CALL
     return sum;
 }
 
@@ -140,10 +173,9 @@ static void k_compare(sunrealtype c, N_Vector x, N_Vector z)
 
 /* z = sum c_i X_i, accumulated as N_VLinearCombination's unfused fallback
  * does (z = c_0 X_0, then z += c_i X_i), which the stock table uses. */
-static int k_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
+INLINE void linearcombination_n(sunindextype n, int nv, const sunrealtype *c, N_Vector *X,
+                                sunrealtype *zd)
 {
-    const sunindextype n = NV_LENGTH_S(z);
-    sunrealtype *zd = NV_DATA_S(z);
     const sunrealtype *x0 = NV_DATA_S(X[0]);
     for (sunindextype j = 0; j < n; j++)
         zd[j] = c[0] * x0[j];
@@ -152,20 +184,33 @@ static int k_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
         for (sunindextype j = 0; j < n; j++)
             zd[j] = c[i] * xd[j] + zd[j];
     }
+}
+
+static int k_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
+{
+#define CALL(len) linearcombination_n(len, nv, c, X, NV_DATA_S(z))
+    BY_LENGTH(NV_LENGTH_S(z), CALL);
+#undef CALL
     return 0;
 }
 
 /* Z_i = a_i x + Y_i. */
-static int k_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+INLINE void scaleaddmulti_n(sunindextype n, int nv, const sunrealtype *a, const sunrealtype *xd,
+                            N_Vector *Y, N_Vector *Z)
 {
-    const sunindextype n = NV_LENGTH_S(x);
-    const sunrealtype *xd = NV_DATA_S(x);
     for (int i = 0; i < nv; i++) {
         const sunrealtype *yd = NV_DATA_S(Y[i]);
         sunrealtype *zd = NV_DATA_S(Z[i]);
         for (sunindextype j = 0; j < n; j++)
             zd[j] = a[i] * xd[j] + yd[j];
     }
+}
+
+static int k_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+{
+#define CALL(len) scaleaddmulti_n(len, nv, a, NV_DATA_S(x), Y, Z)
+    BY_LENGTH(NV_LENGTH_S(x), CALL);
+#undef CALL
     return 0;
 }
 
@@ -235,11 +280,28 @@ SUNMatrix cvk_dense_matrix(sunindextype n, SUNContext ctx)
 
 /* ---------------- LU solver ---------------- */
 
+/* The factors are also kept packed by rows for the solve: row i holds L's
+ * multipliers l_i0 .. l_i,i-1, then U's u_i,n-1 down to u_i,i+1 (the order of
+ * the back substitution's subtractions), then u_ii: n values, contiguous. */
 typedef struct {
     sunindextype n;
     sunindextype *pivot;
     sunindextype last_flag;
+    sunrealtype *rows; /* n x n, packed as above */
 } lu_content_t;
+
+static void pack_rows(lu_content_t *lu, sunrealtype *const *a)
+{
+    const sunindextype n = lu->n;
+    for (sunindextype i = 0; i < n; i++) {
+        sunrealtype *r = lu->rows + i * n;
+        for (sunindextype k = 0; k < i; k++)
+            *r++ = a[k][i];
+        for (sunindextype k = n - 1; k > i; k--)
+            *r++ = a[k][i];
+        *r = a[i][i];
+    }
+}
 
 static SUNLinearSolver_Type ls_type(SUNLinearSolver s)
 {
@@ -291,20 +353,19 @@ static int ls_setup(SUNLinearSolver s, SUNMatrix m)
                     cj[i] -= akj * ck[i];
         }
     }
+    pack_rows(lu, a);
     return (int)(lu->last_flag = SUNLS_SUCCESS);
 }
 
-/* x = A^-1 b from the factors: permute, L y = b, U x = y.  Row by row (each
- * unknown's subtractions in the same order as the column-oriented version, so
- * the same bits), which keeps the running sum in a register: the column form
- * re-reads each unknown right after a vector store to it and stalls. */
-static int ls_solve(SUNLinearSolver s, SUNMatrix m, N_Vector x, N_Vector b, sunrealtype tol)
+/* x = A^-1 b from the factors: permute, L y = b, U x = y.  Row by row, each
+ * unknown's subtractions in the same order as the column-oriented stock solve
+ * (so the same bits), from the packed rows: contiguous loads and the running
+ * sum in a register (the column form re-reads each unknown right after a
+ * vector store to it and stalls; the column pointers cost a load each).
+ * Inlined with n a constant for the rig's system, so the compiler unrolls the
+ * short loops (on average 5 terms; the loop overhead was half the work). */
+INLINE void lu_solve(const lu_content_t *lu, sunrealtype *v, const sunindextype n)
 {
-    (void)tol;
-    const lu_content_t *lu = s->content;
-    const sunindextype n = lu->n;
-    sunrealtype **a = SM_COLS_D(m), *v = NV_DATA_S(x);
-    memmove(v, NV_DATA_S(b), sizeof(sunrealtype) * (size_t)n);
     for (sunindextype k = 0; k < n; k++) {
         sunindextype p = lu->pivot[k];
         if (p != k) {
@@ -314,17 +375,33 @@ static int ls_solve(SUNLinearSolver s, SUNMatrix m, N_Vector x, N_Vector b, sunr
         }
     }
     for (sunindextype i = 1; i < n; i++) {
+        const sunrealtype *l = lu->rows + i * n;
         sunrealtype sum = v[i];
         for (sunindextype k = 0; k < i; k++)
-            sum -= a[k][i] * v[k];
+            sum -= l[k] * v[k];
         v[i] = sum;
     }
     for (sunindextype i = n - 1; i >= 0; i--) {
+        const sunrealtype *u = lu->rows + i * n + i;
+        const sunindextype m_up = n - 1 - i;
         sunrealtype sum = v[i];
-        for (sunindextype k = n - 1; k > i; k--)
-            sum -= a[k][i] * v[k];
-        v[i] = sum / a[i][i];
+        for (sunindextype j = 0; j < m_up; j++)
+            sum -= u[j] * v[n - 1 - j];
+        v[i] = sum / u[m_up];
     }
+}
+
+static int ls_solve(SUNLinearSolver s, SUNMatrix m, N_Vector x, N_Vector b, sunrealtype tol)
+{
+    (void)m; /* factored in ls_setup, whose packed copy is used */
+    (void)tol;
+    const lu_content_t *lu = s->content;
+    sunrealtype *v = NV_DATA_S(x);
+    memmove(v, NV_DATA_S(b), sizeof(sunrealtype) * (size_t)lu->n);
+    if (lu->n == S_RIG_N)
+        lu_solve(lu, v, S_RIG_N);
+    else
+        lu_solve(lu, v, lu->n);
     return SUNLS_SUCCESS;
 }
 
@@ -338,8 +415,10 @@ static int ls_free(SUNLinearSolver s)
     if (!s)
         return SUNLS_SUCCESS;
     lu_content_t *lu = s->content;
-    if (lu)
+    if (lu) {
         free(lu->pivot);
+        free(lu->rows);
+    }
     free(lu);
     s->content = NULL;
     SUNLinSolFreeEmpty(s);
@@ -360,7 +439,8 @@ SUNLinearSolver cvk_dense_solver(sunindextype n, SUNContext ctx)
     s->ops->free = ls_free;
     lu_content_t *lu = calloc(1, sizeof *lu);
     s->content = lu;
-    if (!lu || !(lu->pivot = calloc((size_t)n, sizeof *lu->pivot))) {
+    if (!lu || !(lu->pivot = calloc((size_t)n, sizeof *lu->pivot)) ||
+        !(lu->rows = calloc((size_t)n * (size_t)n, sizeof *lu->rows))) {
         ls_free(s);
         return NULL;
     }

@@ -200,7 +200,8 @@ static double controller(const sim_ctx_t *s, double ref, double rdot, const doub
                               r->ff_gain * rdot - r->dp_feedback * (u[S_PA] - u[S_PB]));
 }
 
-/* The coupled rig of MODEL.md §7 (without rates: the damper's F_d only). */
+/* The coupled rig of MODEL.md §7.  Without rates only the force balance (F_d,
+ * y'', x_a''): an output sample needs no valve flows, command or controller. */
 static int rig_eval(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,
                     double *fd_out, bool rates)
 {
@@ -213,9 +214,21 @@ static int rig_eval(double t, const double *u, double *du, sim_ctx_t *s, double 
     du[S_PC] = dm.dpc;
     double ftm = top_mount_force(&s->c->top_mount, s->d, u[S_Y], u[S_YD]);
     double yacc = (-ftm - dm.fd) / s->c->damper.moving_mass; /* m1 y'' = -F_tm - F_d */
+    double dpab = u[S_PA] - u[S_PB];
+    double a = r->piston_area;
+    double va = r->chamber_volume + a * u[S_XA], vb = r->chamber_volume - a * u[S_XA];
+    if (!(va > 0) || !(vb > 0))
+        return -1;
+    du[S_XAD] = (a * dpab - r->piston_friction * u[S_XAD] + dm.fd) / r->piston_mass;
+    du[S_YD] = yacc;
+    if (rod_acc)
+        *rod_acc = yacc;
+    if (fd_out)
+        *fd_out = dm.fd;
+    if (!rates)
+        return 0;
     double rdot, ref = sim_command(s, t, &rdot);
     double err = ref - u[S_XA];
-    double dpab = u[S_PA] - u[S_PB];
     double ctl = controller(s, ref, rdot, u);
     double sat = ctl > 1.0 ? 1.0 : ctl < -1.0 ? -1.0 : ctl;
     double wv = 2.0 * M_PI * r->valve_frequency;
@@ -227,26 +240,16 @@ static int rig_eval(double t, const double *u, double *du, sim_ctx_t *s, double 
     }
     double qa, qb;
     rig_valve_flows(r, s->o->spool_blocked ? 0.0 : u[S_XS], u[S_PA], u[S_PB], &qa, &qb);
-    double a = r->piston_area;
-    double va = r->chamber_volume + a * u[S_XA], vb = r->chamber_volume - a * u[S_XA];
-    if (!(va > 0) || !(vb > 0))
-        return -1;
     double leak = r->leak_coefficient * dpab;
     du[S_PA] = r->bulk_modulus / va * (qa - a * u[S_XAD] - leak);
     du[S_PB] = r->bulk_modulus / vb * (-qb + a * u[S_XAD] + leak);
     du[S_XA] = u[S_XAD];
-    du[S_XAD] = (a * dpab - r->piston_friction * u[S_XAD] + dm.fd) / r->piston_mass;
     du[S_Y] = u[S_YD];
-    du[S_YD] = yacc;
     du[S_IE] = err;
     if (s->iw >= 0) {
         du[s->iw + E_W] = dm.fd * xd;
         du[s->iw + E_D] = dm.pw;
     }
-    if (rod_acc)
-        *rod_acc = yacc;
-    if (fd_out)
-        *fd_out = dm.fd;
     return 0;
 }
 
