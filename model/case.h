@@ -74,12 +74,16 @@ typedef struct {
     double preload;      /* z0, m */
     double bleed_area;   /* A_b, m^2 */
     double port_area;    /* A_p, m^2 */
+    /* c_sigma of this valve's stack (MODEL.md §5), fitted per valve (issue 9:
+     * one shared value gave #19's compression 913 MPa against Table 9's 875);
+     * 0 = disc_material_t.stress_factor (valve_stack_c_sigma) */
+    double stress_factor;
 } valve_geometry_t;
 
 typedef struct {
     double youngs_modulus;   /* E, Pa */
     double poisson_ratio;    /* nu */
-    double stress_factor;    /* c_sigma (MODEL.md §5) */
+    double stress_factor;    /* c_sigma (MODEL.md §5) of a valve without its own */
     double allowable_stress; /* Pa (Table 3, D6) */
 } disc_material_t;
 

@@ -206,6 +206,7 @@ static void direction_key(const case_t *c, const design_t *d, direction_t dir, q
                         c->disc.youngs_modulus,
                         c->disc.poisson_ratio,
                         c->disc.stress_factor,
+                        g->stress_factor,
                         d->thickness[dir],
                         d->discs[dir],
                         o->df_mode,

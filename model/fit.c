@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "damper.h"
+#include "valve_stack.h"
 
 const char *const fit_param_names[FIT_NPARAMS] = {"outer_radius", "preload", "bleed_area",
                                                   "port_area"};
@@ -200,7 +201,8 @@ int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, doubl
         if (!(pt.net.stress > 0))
             rc = err_set(e, SO_ERR_RUN, "no disc stress at %g m/s: cannot scale c_sigma", v);
         else
-            *c_sigma = c->disc.stress_factor * target / pt.net.stress; /* sigma ~ c_sigma */
+            *c_sigma = valve_stack_c_sigma(&c->valve[dir], &c->disc) * target /
+                       pt.net.stress; /* sigma ~ c_sigma */
     }
     damper_free(dm);
     return rc;

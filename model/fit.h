@@ -38,8 +38,9 @@ void fit_default_bounds(const valve_geometry_t *g, fit_problem_t *p);
 /* Fit; on success c->valve[p->dir] holds the fitted geometry. */
 int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e);
 
-/* c_sigma that makes the critical disc stress of direction dir equal
- * target (Pa) at velocity v (m/s); sigma is linear in c_sigma. */
+/* c_sigma of direction dir's valve (valves.<dir>.stress_factor) that makes
+ * its critical disc stress equal target (Pa) at velocity v (m/s); sigma is
+ * linear in c_sigma. */
 int fit_stress_factor(const case_t *c, const design_t *d, direction_t dir, double v, double target,
                       double *c_sigma, err_t *e);
 

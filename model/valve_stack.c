@@ -29,6 +29,11 @@ int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, dou
     return SO_OK;
 }
 
+double valve_stack_c_sigma(const valve_geometry_t *g, const disc_material_t *m)
+{
+    return g->stress_factor > 0 ? g->stress_factor : m->stress_factor;
+}
+
 int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m, int n,
                      const double *h, err_t *e)
 {
@@ -39,7 +44,7 @@ int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_mat
     s->r0 = g->load_radius;
     s->E = m->youngs_modulus;
     s->nu = m->poisson_ratio;
-    s->c_sigma = m->stress_factor;
+    s->c_sigma = valve_stack_c_sigma(g, m);
     s->preload = g->preload;
     s->n = n;
     s->sum_h3 = 0.0;

@@ -30,6 +30,9 @@ typedef struct {
  * M_rb = k_m q a^2 (both negative for a downward load in Roark's signs). */
 int valve_stack_roark(double a, double b, double r0, double nu, double *k_y, double *k_m, err_t *e);
 
+/* The c_sigma of a stack on valve g: the valve's own, else the material's. */
+double valve_stack_c_sigma(const valve_geometry_t *g, const disc_material_t *m);
+
 /* Set up a stack of n discs with thicknesses h[0..n-1] on a valve geometry. */
 int valve_stack_init(valve_stack_t *s, const valve_geometry_t *g, const disc_material_t *m, int n,
                      const double *h, err_t *e);

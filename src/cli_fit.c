@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "csv.h"
 #include "fit.h"
+#include "valve_stack.h"
 
 static void fit_usage(FILE *f)
 {
@@ -250,9 +251,10 @@ int cli_fit(int argc, char **argv)
             rc = EXIT_RUN;
             goto cleanup;
         }
-        printf("  stress_factor %.6g -> %.6g (%g MPa at %g m/s)\n", c->disc.stress_factor, cs,
-               s_mpa, s_v);
-        c->disc.stress_factor = cs;
+        printf("  stress_factor %.6g -> %.6g (%g MPa at %g m/s; valves.%s.stress_factor)\n",
+               valve_stack_c_sigma(&c->valve[dir], &c->disc), cs, s_mpa, s_v,
+               direction_name((direction_t)dir));
+        c->valve[dir].stress_factor = cs;
     }
     if (out) {
         if (case_io_save(out, c, &e) != SO_OK) {

@@ -109,13 +109,15 @@ static const field_t valve_fields[] = {
         "A_b: bleed orifice area"),
     NUM("port_area_mm2", valve_geometry_t, port_area, MM2, 0.01, 10000, 0, "mm^2",
         "A_p: port + check valve area"),
+    NUM("stress_factor", valve_geometry_t, stress_factor, 1, 0, 10, F_OPTIONAL, "-",
+        "c_sigma of this stack (fitted per valve; 0 or absent = disc.stress_factor)"),
 };
 
 static const field_t disc_fields[] = {
     NUM("youngs_modulus_GPa", disc_material_t, youngs_modulus, GPA, 1, 1000, 0, "GPa", "E"),
     NUM("poisson_ratio", disc_material_t, poisson_ratio, 1, 0.01, 0.5, F_HI_OPEN, "-", "nu"),
     NUM("stress_factor", disc_material_t, stress_factor, 1, 0.01, 10, 0, "-",
-        "c_sigma: plate-theory correction (fitted)"),
+        "c_sigma: plate-theory correction of a valve without its own (fitted)"),
     NUM("allowable_stress_MPa", disc_material_t, allowable_stress, MPA, 1, 10000, 0, "MPa",
         "allowable stress (Table 3, D6)"),
 };

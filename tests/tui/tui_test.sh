@@ -73,7 +73,7 @@ wait_for "eps_DF  = 0.0013812"
 keys k k k Enter C-u 2 Enter j j Enter C-u 4 Enter j Enter C-u 8 Enter
 check "design 14: the worst band point with its margin" \
     "rebound 0.39 m/s: 801.9 N > 411.4 N max, +94.9 % (12 out)"
-check "design 14: the stress within its limit" "σ 913 MPa = 57 % of 1600"
+check "design 14: the stress within its limit" "σ 875 MPa = 55 % of 1600"
 keys u u u
 check "undo back to #19" "eps_DF  = 0.0013812"
 # one rebound disc of 0.1 mm (x3 = 1, x4 = 1): out of band and over the stress limit

@@ -510,7 +510,8 @@ static void enumerate_and_rank(void **state)
     const char *p = strchr(r.out, '\n') + 1;
     assert_int_equal(sscanf(p, "1,%lf,%lf,", &score, &dist), 2);
     assert_close(score, dist, 1e-12, 0);
-    assert_close(dist, 7.8285193519597245, 1e-9, 0);
+    /* (its eps_S is the compression stack's, at 875 MPa with c_sigma fitted per valve) */
+    assert_close(dist, 7.5034381457349184, 1e-9, 0);
     done(&r);
     /* the weighted sum (eq. 2): all weight on eps_DF puts #19's stack first */
     r = run("rank en/pareto.csv -c small.cfg --weighted-sum 1,0 --no-normalize");

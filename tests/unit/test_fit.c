@@ -105,7 +105,7 @@ static void stress_factor_scaling(void **state)
     assert_int_equal(case_design_from_levels(c, l19, &d, NULL), SO_OK);
     double cs;
     assert_int_equal(fit_stress_factor(c, &d, DIR_REBOUND, 2.5, 900e6, &cs, NULL), SO_OK);
-    c->disc.stress_factor = cs;
+    c->valve[DIR_REBOUND].stress_factor = cs;
     damper_t *dm = NULL;
     assert_int_equal(damper_create(c, &d, &dm, NULL), SO_OK);
     damper_point_t pt;

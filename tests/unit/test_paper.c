@@ -3,6 +3,7 @@
  * says: #19 inside every band point of Tables 4 and 5, #14 outside. */
 #include "test_util.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "case_io.h"
@@ -218,6 +219,75 @@ static void design3_ranked_as_paper(void **state)
     assert_true(r3.eps_df > r19.eps_df);
 }
 
+/* The stress at 2.5 m/s of direction k (Table 9's velocity). */
+static double stress_at_2_5(const eval_qs_t *r, int k)
+{
+    for (int i = 0; i < r->n_stress_v; i++)
+        if (fabs(the_case.objectives.stress_velocity[i] - 2.5) < 1e-9)
+            return r->stress[k][i];
+    fail_msg("no stress velocity of 2.5 m/s in the case");
+    return NAN;
+}
+
+/* Table 9 with c_sigma fitted per valve (issue 9): #19's compression stack to
+ * 875 MPa, its rebound stack to 1007 MPa (the fits, to the 7 digits shipped);
+ * #3 and #14 are predictions of the model, reported and held within 2 % of
+ * the paper (one shared c_sigma put every compression stack near 913, +4 %). */
+static void table9_stresses(void **state)
+{
+    (void)state;
+    FILE *f = table("table9_valve_stress.csv");
+    char line[256];
+    int n = 0;
+    while (fgets(line, sizeof line, f)) {
+        char name[16];
+        double sc, sr, scrit;
+        if (sscanf(line, "%15[0-9],%lf,%lf,%lf", name, &sc, &sr, &scrit) != 4)
+            continue;
+        eval_qs_t r = eval_named(name);
+        double mc = stress_at_2_5(&r, DIR_COMPRESSION) / 1e6;
+        double mr = stress_at_2_5(&r, DIR_REBOUND) / 1e6;
+        print_message("#%-2s at 2.5 m/s: compression %6.1f MPa (Table 9 %g, %+.1f %%), rebound "
+                      "%6.1f MPa (%g, %+.1f %%), critical %6.1f MPa (%g)\n",
+                      name, mc, sc, 100 * (mc / sc - 1), mr, sr, 100 * (mr / sr - 1),
+                      r.critical_stress / 1e6, scrit);
+        bool fitted = !strcmp(name, "19");
+        assert_close(mc, sc, fitted ? 2e-4 : 0.02, 0);
+        assert_close(mr, sr, fitted ? 2e-4 : 0.02, 0);
+        assert_close(r.critical_stress / 1e6, scrit, fitted ? 2e-4 : 0.02, 0);
+        /* the critical valve is Table 9's: the larger of its two columns */
+        assert_int_equal(r.critical_valve, sc > sr ? DIR_COMPRESSION : DIR_REBOUND);
+        n++;
+    }
+    fclose(f);
+    assert_int_equal(n, 3);
+}
+
+/* A valve without its own c_sigma (0) takes the disc material's: the stress
+ * scales with c_sigma, so #19's compression goes back to the shared value's. */
+static void stress_factor_falls_back_to_disc(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_non_null(c);
+    *c = the_case;
+    const double own = c->valve[DIR_COMPRESSION].stress_factor;
+    assert_true(own > 0 && own != c->disc.stress_factor);
+    int k = case_find_design(c, "19");
+    design_t d;
+    assert_int_equal(case_design_from_levels(c, c->design[k].level, &d, NULL), SO_OK);
+    eval_qs_t a, b;
+    assert_int_equal(evaluate_quasi_static(c, &d, &a, NULL), SO_OK);
+    c->valve[DIR_COMPRESSION].stress_factor = 0;
+    assert_int_equal(evaluate_quasi_static(c, &d, &b, NULL), SO_OK);
+    for (int i = 0; i < a.n_stress_v; i++) {
+        assert_close(b.stress[DIR_COMPRESSION][i],
+                     a.stress[DIR_COMPRESSION][i] * c->disc.stress_factor / own, 1e-12, 0);
+        assert_true(b.stress[DIR_REBOUND][i] == a.stress[DIR_REBOUND][i]);
+    }
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -228,6 +298,8 @@ int main(void)
         cmocka_unit_test(design19_inside_every_band_point),
         cmocka_unit_test(design14_outside),
         cmocka_unit_test(design3_ranked_as_paper),
+        cmocka_unit_test(table9_stresses),
+        cmocka_unit_test(stress_factor_falls_back_to_disc),
     };
     return cmocka_run_group_tests(tests, load, NULL);
 }
