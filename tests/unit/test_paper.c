@@ -8,6 +8,7 @@
 
 #include "case_io.h"
 #include "evaluate.h"
+#include "fit.h"
 
 static case_t the_case;
 
@@ -261,6 +262,17 @@ static void table9_stresses(void **state)
     }
     fclose(f);
     assert_int_equal(n, 3);
+    /* the shipped values are the fit's (shockopt fit --stress-target), to 7 digits */
+    int k = case_find_design(&the_case, "19");
+    design_t d;
+    assert_int_equal(case_design_from_levels(&the_case, the_case.design[k].level, &d, NULL), SO_OK);
+    const double target[DIR_COUNT] = {[DIR_REBOUND] = 1007e6, [DIR_COMPRESSION] = 875e6};
+    for (int dir = 0; dir < DIR_COUNT; dir++) {
+        double cs;
+        assert_int_equal(
+            fit_stress_factor(&the_case, &d, (direction_t)dir, 2.5, target[dir], &cs, NULL), SO_OK);
+        assert_close(cs, the_case.valve[dir].stress_factor, 1e-6, 0);
+    }
 }
 
 /* A valve without its own c_sigma (0) takes the disc material's: the stress
