@@ -1,6 +1,6 @@
 /* bench_psd — cost of one eps_PSD evaluation of #19 (one rig simulation,
  * Welch, eq. 13; the target spectrum is cached per case and not timed),
- * median of runs on one core, per evaluation and per simulated second, at
+ * median CPU time of runs, per evaluation and per simulated second, at
  * several fidelities, against a reference at the long record with rtol 1e-7;
  * with the standard error of eps_PSD from the record (vibration_evaluate:
  * Welch-segment jackknife), timed with it.
@@ -13,10 +13,12 @@
 #include "units.h"
 #include "vibration.h"
 
+/* CPU time of the process: the runs are single-threaded, and on a shared
+ * machine wall time mostly measures the other processes. */
 static double now(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -116,7 +118,7 @@ int main(int argc, char **argv)
     measure_t mr;
     if (run(c, &ref, &d, 1, &mr))
         return 1;
-    printf("eps_PSD of #19 per fidelity (median of %d runs, one core; target cached)\n", runs);
+    printf("eps_PSD of #19 per fidelity (median of %d runs, CPU time; target cached)\n", runs);
     print_row(ref.name, &mr, mr.eps);
     for (size_t i = 0; i < sizeof fid / sizeof fid[0]; i++) {
         measure_t m;
