@@ -3,6 +3,7 @@
  * the energy integrals as an option. */
 #include "test_util.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "case_io.h"
@@ -181,6 +182,63 @@ static void energy_integrals_optional(void **state)
     vibration_free(v);
 }
 
+/* rms of a - b over rms of b, for samples lo..hi-1 */
+static double rms_rel(const double *a, const double *b, int lo, int hi)
+{
+    double d = 0, r = 0;
+    for (int i = lo; i < hi; i++) {
+        d += (a[i] - b[i]) * (a[i] - b[i]);
+        r += b[i] * b[i];
+    }
+    return sqrt(d / r);
+}
+
+/* An output sample's accelerations come from the force balance alone (no valve
+ * flows, command or controller): they must still be the second derivatives of
+ * the stored motion, y = x + x_a + y0 for the rod and x_a for the actuator
+ * (central second differences at the output rate: O((2 pi f dt)^2 / 12) and
+ * the interpolation error over dt^2; measured 1.3 % and 0.19 % rms). */
+static void output_accelerations_are_the_motions(void **state)
+{
+    (void)state;
+    case_t c = base;
+    c.excitation.record = 1.0;
+    vibration_t *v = NULL;
+    assert_int_equal(vibration_create(&c, false, &v, NULL), SO_OK);
+    sim_result_t r = rig_run(&c, v, false, false);
+    double dt = r.t[1] - r.t[0];
+    int n = r.n;
+    double *y = malloc(sizeof(double) * (size_t)n), *ydd = calloc((size_t)n, sizeof(double)),
+           *add = calloc((size_t)n, sizeof(double));
+    assert_non_null(y);
+    assert_non_null(ydd);
+    assert_non_null(add);
+    for (int i = 0; i < n; i++)
+        y[i] = r.extension[i] + r.actuator[i];
+    for (int i = 1; i < n - 1; i++) {
+        ydd[i] = (y[i + 1] - 2 * y[i] + y[i - 1]) / (dt * dt);
+        add[i] = (r.actuator[i + 1] - 2 * r.actuator[i] + r.actuator[i - 1]) / (dt * dt);
+    }
+    double er = rms_rel(ydd, r.rod_acc, 1, n - 1), ea = rms_rel(add, r.act_acc, 1, n - 1);
+    print_message("second differences against the stored accelerations: rod %.3g, actuator "
+                  "%.3g (rms relative)\n",
+                  er, ea);
+    assert_true(er < 0.02);
+    assert_true(ea < 0.02);
+    double fsum = 0, fmax = 0;
+    for (int i = 0; i < n; i++) {
+        fsum += r.force[i];
+        fmax = fmax > fabs(r.force[i]) ? fmax : fabs(r.force[i]);
+    }
+    /* F_d carries the static gas force: negative (compressive) on average */
+    assert_true(fsum / n < 0 && fmax > 0 && isfinite(fmax));
+    free(y);
+    free(ydd);
+    free(add);
+    sim_result_free(&r);
+    vibration_free(v);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -188,6 +246,7 @@ int main(void)
         cmocka_unit_test(kernels_bit_identical_to_sundials),
         cmocka_unit_test(energy_integrals_optional),
         cmocka_unit_test(accelerations_only_same_bits),
+        cmocka_unit_test(output_accelerations_are_the_motions),
     };
     return cmocka_run_group_tests(tests, load, NULL);
 }
