@@ -282,17 +282,28 @@ SUNMatrix cvk_dense_matrix(sunindextype n, SUNContext ctx)
 
 /* The factors are also kept packed by rows for the solve: row i holds L's
  * multipliers l_i0 .. l_i,i-1, then U's u_i,n-1 down to u_i,i+1 (the order of
- * the back substitution's subtractions), then u_ii: n values, contiguous. */
+ * the back substitution's subtractions), then u_ii: n values, contiguous.
+ * The row interchanges are kept composed: entry i of the permuted right-hand
+ * side is b[perm[i]] (a gather, no data-dependent branches). */
 typedef struct {
     sunindextype n;
     sunindextype *pivot;
+    sunindextype *perm;
     sunindextype last_flag;
     sunrealtype *rows; /* n x n, packed as above */
+    sunrealtype *work; /* n: the solve's intermediate y of L y = P b */
 } lu_content_t;
 
-static void pack_rows(lu_content_t *lu, sunrealtype *const *a)
+static void pack_factors(lu_content_t *lu, sunrealtype *const *a)
 {
     const sunindextype n = lu->n;
+    for (sunindextype i = 0; i < n; i++)
+        lu->perm[i] = i;
+    for (sunindextype k = 0; k < n; k++) {
+        sunindextype p = lu->pivot[k], t = lu->perm[k];
+        lu->perm[k] = lu->perm[p];
+        lu->perm[p] = t;
+    }
     for (sunindextype i = 0; i < n; i++) {
         sunrealtype *r = lu->rows + i * n;
         for (sunindextype k = 0; k < i; k++)
@@ -353,38 +364,34 @@ static int ls_setup(SUNLinearSolver s, SUNMatrix m)
                     cj[i] -= akj * ck[i];
         }
     }
-    pack_rows(lu, a);
+    pack_factors(lu, a);
     return (int)(lu->last_flag = SUNLS_SUCCESS);
 }
 
-/* x = A^-1 b from the factors: permute, L y = b, U x = y.  Row by row, each
+/* x = A^-1 b from the factors: permute, L y = P b, U x = y.  Row by row, each
  * unknown's subtractions in the same order as the column-oriented stock solve
  * (so the same bits), from the packed rows: contiguous loads and the running
  * sum in a register (the column form re-reads each unknown right after a
  * vector store to it and stalls; the column pointers cost a load each).
  * Inlined with n a constant for the rig's system, so the compiler unrolls the
  * short loops (on average 5 terms; the loop overhead was half the work). */
-INLINE void lu_solve(const lu_content_t *lu, sunrealtype *v, const sunindextype n)
+INLINE void lu_solve(const lu_content_t *lu, const sunrealtype *b, sunrealtype *v,
+                     const sunindextype n)
 {
-    for (sunindextype k = 0; k < n; k++) {
-        sunindextype p = lu->pivot[k];
-        if (p != k) {
-            sunrealtype t = v[k];
-            v[k] = v[p];
-            v[p] = t;
-        }
-    }
+    sunrealtype *w = lu->work; /* b is read whole before v is written: x may be b */
+    for (sunindextype i = 0; i < n; i++)
+        w[i] = b[lu->perm[i]];
     for (sunindextype i = 1; i < n; i++) {
         const sunrealtype *l = lu->rows + i * n;
-        sunrealtype sum = v[i];
+        sunrealtype sum = w[i];
         for (sunindextype k = 0; k < i; k++)
-            sum -= l[k] * v[k];
-        v[i] = sum;
+            sum -= l[k] * w[k];
+        w[i] = sum;
     }
     for (sunindextype i = n - 1; i >= 0; i--) {
         const sunrealtype *u = lu->rows + i * n + i;
         const sunindextype m_up = n - 1 - i;
-        sunrealtype sum = v[i];
+        sunrealtype sum = w[i];
         for (sunindextype j = 0; j < m_up; j++)
             sum -= u[j] * v[n - 1 - j];
         v[i] = sum / u[m_up];
@@ -396,12 +403,10 @@ static int ls_solve(SUNLinearSolver s, SUNMatrix m, N_Vector x, N_Vector b, sunr
     (void)m; /* factored in ls_setup, whose packed copy is used */
     (void)tol;
     const lu_content_t *lu = s->content;
-    sunrealtype *v = NV_DATA_S(x);
-    memmove(v, NV_DATA_S(b), sizeof(sunrealtype) * (size_t)lu->n);
     if (lu->n == S_RIG_N)
-        lu_solve(lu, v, S_RIG_N);
+        lu_solve(lu, NV_DATA_S(b), NV_DATA_S(x), S_RIG_N);
     else
-        lu_solve(lu, v, lu->n);
+        lu_solve(lu, NV_DATA_S(b), NV_DATA_S(x), lu->n);
     return SUNLS_SUCCESS;
 }
 
@@ -417,7 +422,9 @@ static int ls_free(SUNLinearSolver s)
     lu_content_t *lu = s->content;
     if (lu) {
         free(lu->pivot);
+        free(lu->perm);
         free(lu->rows);
+        free(lu->work);
     }
     free(lu);
     s->content = NULL;
@@ -440,7 +447,9 @@ SUNLinearSolver cvk_dense_solver(sunindextype n, SUNContext ctx)
     lu_content_t *lu = calloc(1, sizeof *lu);
     s->content = lu;
     if (!lu || !(lu->pivot = calloc((size_t)n, sizeof *lu->pivot)) ||
-        !(lu->rows = calloc((size_t)n * (size_t)n, sizeof *lu->rows))) {
+        !(lu->perm = calloc((size_t)n, sizeof *lu->perm)) ||
+        !(lu->rows = calloc((size_t)n * (size_t)n, sizeof *lu->rows)) ||
+        !(lu->work = calloc((size_t)n, sizeof *lu->work))) {
         ls_free(s);
         return NULL;
     }
