@@ -15,7 +15,7 @@
  * second, the same steps.  Then the solve from factors packed by rows and the
  * solve and hottest vector kernels inlined for the rig's 11 states (still the
  * same bits): callgrind, the design run of #19 at a 32 s record, 1.545 ->
- * 1.337 G instructions (ls_solve 1290 -> 875, N_VLinearSum 90 -> 68 per call);
+ * 1.337 G instructions (ls_solve 1290 -> 835, N_VLinearSum 90 -> 68 per call);
  * at 23c0f38 the same run took 5.235 G.
  *
  * Use: cvk_vector_ops on the state vector before CVodeInit (CVODE's clones
