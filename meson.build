@@ -82,11 +82,13 @@ study_lib = static_library('shockstudy',
 study_dep = declare_dependency(link_with : study_lib, include_directories : study_inc,
   dependencies : [config_dep, model_dep, opt_dep])
 
-# ui/plot: the pure text-plot rasterizer (no ncurses; tested on golden text)
-plot_lib = static_library('shockplot', 'ui/plot.c',
-  include_directories : plot_inc, implicit_include_directories : false,
-  dependencies : [m_dep])
-plot_dep = declare_dependency(link_with : plot_lib, include_directories : plot_inc)
+# ui/plot: the pure text-plot rasterizer and ui/plots, the program's plots
+# built on it (no ncurses: the TUI blits them, `shockopt plot` prints them)
+plot_lib = static_library('shockplot', 'ui/plot.c', 'ui/plots.c',
+  include_directories : ui_inc, implicit_include_directories : false,
+  dependencies : [study_dep, m_dep])
+plot_dep = declare_dependency(link_with : plot_lib, include_directories : plot_inc,
+  dependencies : [study_dep])
 
 # ui/: the ncurses front end (the only user of ncurses)
 ui_lib = static_library('shockui', 'ui/tui.c', 'ui/app.c', 'ui/keymap.c', 'ui/jobs.c',
@@ -102,6 +104,7 @@ shockopt = executable('shockopt',
   'src/main.c', 'src/cli_case.c', 'src/cli_eval.c', 'src/cli_fit.c', 'src/cli_vib.c',
   'src/cli_run.c', 'src/cli_optimize.c', 'src/cli_enumerate.c', 'src/cli_rank.c',
   'src/cli_robust.c', 'src/cli_util.c', 'src/cli_sweep.c', 'src/cli_compare.c', 'src/cli_curves.c', 'src/cli_eval_report.c',
+  'src/cli_plot.c',
   include_directories : src_inc, implicit_include_directories : false,
   dependencies : [ui_dep, study_dep, thread_dep],
   install : true)

@@ -31,6 +31,7 @@ static const command_t commands[] = {
     {"robust", cli_robust, "yield and force percentiles under manufacturing scatter"},
     {"sensitivity", cli_sensitivity, "Sobol indices and elasticities w.r.t. the scatter"},
     {"sweep", cli_sweep, "one design over a grid of case values (--set KEY=A:B:N), tidy CSV"},
+    {"plot", cli_plot, "the TUI's text plots (curves, psd, front, stress, s-N) on stdout"},
     {"case", cli_case, "check, show, write the default, or save a case file"},
 };
 

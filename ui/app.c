@@ -184,7 +184,7 @@ void app_blit(app_t *a, plot_t *p, int y, int x)
         const char *s = plot_row(p, r);
         move(y + r, x);
         for (int c = 0; c < plot_width(p) && *s; c++) {
-            int len = ((unsigned char)*s & 0xE0) == 0xE0 ? 3 : 1;
+            int len = plot_utf8_len(s);
             int ser = plot_cell_series(p, r, c);
             if (ser >= 0)
                 attron(app_attr_series(a, ser));
@@ -214,20 +214,7 @@ plot_t *app_new_plot(const app_t *a, int w, int h)
 
 int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, int n)
 {
-    damper_t *dm = NULL;
-    if (damper_create(c, d, &dm, NULL))
-        return 0;
-    int k = 0;
-    for (int i = 0; i < n; i++) {
-        damper_point_t p;
-        double vi = -2.0 + 4.0 * i / (n - 1);
-        if (damper_quasi_static(dm, vi, &p, NULL))
-            continue;
-        v[k] = vi;
-        f[k++] = p.force;
-    }
-    damper_free(dm);
-    return k;
+    return plots_force_curve(c, d, plots_force_vmax(c), v, f, n);
 }
 
 void app_front_results(const app_t *a, dp_results_t *r)

@@ -13,6 +13,7 @@
 #include "line_edit.h"
 #include "list_view.h"
 #include "plot.h"
+#include "plots.h"
 
 enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, SCR_LOG, NSCR };
 extern const char *const screen_name[NSCR];
@@ -62,8 +63,9 @@ typedef struct app {
     double weight[3];
     /* UI state */
     int screen, col, plot_kind;
-    list_view_t list[NSCR]; /* each screen's list */
-    list_view_t force;      /* the Design screen's force table (PgUp/PgDn/Home/End) */
+    bool grid, show_envelope; /* Plots: # and e */
+    list_view_t list[NSCR];   /* each screen's list */
+    list_view_t force;        /* the Design screen's force table (PgUp/PgDn/Home/End) */
     bool editing;
     line_edit_t edit;
     char edit_label[200], edit_hint[256]; /* hint: the allowed range, above the prompt */
@@ -140,6 +142,10 @@ void screen_pareto_norm(app_t *a);
 void screen_pareto_weights(app_t *a);
 
 void screen_plots_draw(app_t *a);
+void screen_plots_grid(app_t *a);     /* #: grid on / off (every plot) */
+void screen_plots_envelope(app_t *a); /* e: the P5-P95 scatter envelope */
+/* What the plots show of the app's state (ref: storage for the reference). */
+void app_plots_input(const app_t *a, plots_input_t *in, design_t *ref);
 
 void screen_log_draw(app_t *a);
 

@@ -1,10 +1,18 @@
-/* plot — a pure text-plot rasterizer (no ncurses): axes with 1-2-5 ticks and
- * units, a legend, line and point series drawn into a character grid, with
+/* plot — a pure text-plot rasterizer (no ncurses): axes with 1-2-5 ticks
+ * whose density follows the plot's size, axis labels, a legend that wraps
+ * onto as many rows as it needs, an optional grid and a note (e.g.
+ * "computing…"), line and point series drawn into a character grid, with
  * braille dots (2 x 4 per cell) when the terminal speaks UTF-8, or one glyph
  * per series in ASCII / monochrome mode.  The UI blits the rows and colours
- * each cell by the series that drew it last. */
+ * each cell by the series that drew it last (legend samples included); the
+ * CLI (`shockopt plot`) prints the rows as they are.
+ *
+ * Drawing calls are recorded and rasterized by plot_render, which first lays
+ * out the legend, ticks and margins from the plot's size. */
 #ifndef SHOCKOPT_PLOT_H
 #define SHOCKOPT_PLOT_H
+
+#include <stdbool.h>
 
 #define PLOT_MAX_SERIES 8
 
@@ -15,16 +23,31 @@ typedef enum {
 
 typedef struct plot plot_t;
 
-/* A plot of w x h character cells (axes, labels and legend included). */
+/* Smallest plot: axes, one row of legend and a few data cells. */
+#define PLOT_MIN_W 20
+#define PLOT_MIN_H 6
+
+/* A plot of w x h character cells (axes, labels and legend included);
+ * NULL below PLOT_MIN_W x PLOT_MIN_H or without memory. */
 plot_t *plot_create(int w, int h, plot_mode_t mode);
 void plot_free(plot_t *p);
+plot_mode_t plot_mode(const plot_t *p);
 
+/* Texts may be UTF-8 (one column per character); in PLOT_ASCII mode callers
+ * give 7-bit texts. */
 void plot_set_title(plot_t *p, const char *title);
+const char *plot_title(const plot_t *p);
 void plot_set_labels(plot_t *p, const char *xlabel, const char *ylabel);
 void plot_set_range(plot_t *p, double x0, double x1, double y0, double y1);
-/* Range from the data of the series drawn so far is not kept: callers give it. */
+/* Dotted lines at the ticks, under the data. */
+void plot_set_grid(plot_t *p, bool on);
+/* A note at the top right of the data area, over the data ("" = none). */
+void plot_set_note(plot_t *p, const char *note);
 
-/* Declare a series: legend name and glyph (used in ASCII mode and for points). */
+/* Declare a series: legend name and glyph (used in ASCII mode and for points).
+ * The legend lists every declared series with a name, its sample drawn (and
+ * coloured) as the series is: a line sample for series drawn by plot_line in
+ * braille mode, the glyph otherwise. */
 void plot_series(plot_t *p, int id, const char *name, char glyph);
 
 void plot_line(plot_t *p, int id, const double *x, const double *y, int n);
@@ -32,18 +55,22 @@ void plot_points(plot_t *p, int id, const double *x, const double *y, int n);
 /* One highlighted point: its glyph in a cell of its own, always on top. */
 void plot_mark(plot_t *p, int id, double x, double y, char glyph);
 
-/* Lay out axes, ticks, labels and legend; call after drawing. */
+/* Lay out legend, axes, ticks, labels and draw the series; call after drawing. */
 void plot_render(plot_t *p);
 
 int plot_width(const plot_t *p);
 int plot_height(const plot_t *p);
+/* Rows the legend (with title and y label) took at the last render. */
+int plot_legend_rows(const plot_t *p);
 /* Row r as a NUL-terminated UTF-8 (or ASCII) string. */
 const char *plot_row(const plot_t *p, int r);
 /* Series that drew cell (r, c) last, or -1 (axes, text, empty). */
 int plot_cell_series(const plot_t *p, int r, int c);
 
 /* "Nice" ticks (1-2-5 x 10^k) covering [lo, hi] with at most max ticks;
- * returns the count written to ticks. */
+ * returns the count written to ticks (at most 16). */
 int plot_ticks(double lo, double hi, int max, double *ticks);
+/* Bytes of the UTF-8 character starting at s (1 for a stray byte). */
+int plot_utf8_len(const char *s);
 
 #endif

@@ -52,25 +52,10 @@ void screen_opt_draw(app_t *a)
               p->evaluations, p->unique, o->n);
     app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
     if (o->n > 0) {
-        plot_t *pl = app_new_plot(a, 60, LINES - 16);
+        plot_t *pl = app_new_plot(a, COLS - 2, LINES - 16);
         if (pl) {
-            double x[JOBS_MAX_FRONT], y[JOBS_MAX_FRONT];
-            double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-            for (int i = 0; i < o->n; i++) {
-                x[i] = o->f[i * o->m];
-                y[i] = o->f[i * o->m + o->m - 1];
-                x0 = fmin(x0, x[i]);
-                x1 = fmax(x1, x[i]);
-                y0 = fmin(y0, y[i]);
-                y1 = fmax(y1, y[i]);
-            }
             plot_set_title(pl, "front so far");
-            plot_set_labels(pl, "eps_DF", "eps_S");
-            app_pad_range(&x0, &x1);
-            app_pad_range(&y0, &y1);
-            plot_set_range(pl, x0, x1, y0, y1);
-            plot_series(pl, 0, "front", 'o');
-            plot_points(pl, 0, x, y, o->n);
+            plots_front(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid);
             plot_render(pl);
             app_blit(a, pl, 13, 1);
             plot_free(pl);

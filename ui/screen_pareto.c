@@ -15,52 +15,31 @@ void screen_pareto_draw(app_t *a)
         return;
     }
     int m = o->m, sel = a->order[a->list[SCR_PARETO].sel < 0 ? 0 : a->list[SCR_PARETO].sel];
-    static const char *const name3[3] = {"eps_DF", "eps_PSD", "eps_S"};
-    static const char *const name2[2] = {"eps_DF", "eps_S"};
-    const char *const *nm = m == 3 ? name3 : name2;
     int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}}, np = m == 3 ? 3 : 1;
-    /* three plots share the width, one column spare at the right */
-    int w = np == 3 ? (COLS - 2) / 3 - 1 : COLS - 3 < 72 ? COLS - 3 : 72, h = 10;
+    /* three plots share the width, one column spare at the right; the plots
+     * take about half of the lines, the table the rest */
+    int w = np == 3 ? (COLS - 2) / 3 - 1 : COLS - 3, h = (LINES - 4) / 2;
+    if (h < 10)
+        h = 10;
     for (int k = 0; k < np; k++) {
         plot_t *pl = app_new_plot(a, w, h);
         if (!pl)
             continue;
-        int i0 = pairs[k][0], i1 = m == 3 ? pairs[k][1] : 1, third = 3 - i0 - i1;
-        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, zmid = 0;
-        double zs[JOBS_MAX_FRONT];
-        for (int i = 0; i < o->n; i++) {
-            x0 = fmin(x0, o->f[i * m + i0]);
-            x1 = fmax(x1, o->f[i * m + i0]);
-            y0 = fmin(y0, o->f[i * m + i1]);
-            y1 = fmax(y1, o->f[i * m + i1]);
-            zs[i] = m == 3 ? o->f[i * m + third] : 0;
-            zmid += zs[i] / o->n;
-        }
-        plot_set_labels(pl, nm[i0], nm[i1]);
-        app_pad_range(&x0, &x1);
-        app_pad_range(&y0, &y1);
-        plot_set_range(pl, x0, x1, y0, y1);
-        /* the third objective as colour and glyph: below or above its mean */
-        plot_series(pl, 0, m == 3 ? "low" : "", 'o');
-        plot_series(pl, 1, m == 3 ? "high" : "", 'x');
-        for (int i = 0; i < o->n; i++) {
-            double px = o->f[i * m + i0], py = o->f[i * m + i1];
-            plot_points(pl, zs[i] <= zmid ? 0 : 1, &px, &py, 1);
-        }
-        plot_mark(pl, 2, o->f[sel * m + i0], o->f[sel * m + i1], '@');
+        plots_front(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid);
         plot_render(pl);
         app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
     }
+    int y = 2 + h;
     static const char *const cname[3] = {"1", "2", "inf"};
-    app_print(12, 1, "ranked by Minkowski c=%s from %s, %snormalized, preference weights %g/%g/%g",
+    app_print(y, 1, "ranked by Minkowski c=%s from %s, %snormalized, preference weights %g/%g/%g",
               cname[a->mink], a->rank_vs_design ? "the Design" : "utopia",
               a->normalize ? "" : "not ", a->weight[0], a->weight[1], a->weight[2]);
-    app_print(13, 1, "rank  score   dist  levels            %s",
+    app_print(y + 1, 1, "rank  score   dist  levels            %s",
               m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
     list_view_t *lv = &a->list[SCR_PARETO];
-    list_view_frame_t f = list_view_draw(lv, a->nrank, 14, LINES - 17, 1);
-    for (int r = lv->top, y = f.y; r < lv->top + f.count; r++, y++) {
+    list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
+    for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
         int i = a->order[r];
         const double *x = o->x + (size_t)i * CASE_NVARS;
         if (r == a->list[SCR_PARETO].sel)
@@ -71,7 +50,7 @@ void screen_pareto_draw(app_t *a)
                            (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
         for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
             len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
-        app_print(y, 1, "%s", line);
+        app_print(ly, 1, "%s", line);
         if (r == a->list[SCR_PARETO].sel)
             attroff(A_REVERSE);
     }

@@ -1,9 +1,13 @@
 /* ui/plot: golden-text tests in UTF-8 (braille) and ASCII modes, ticks. */
 #include "test_util.h"
 
+#include <math.h>
 #include <string.h>
 
+#include "case_io.h"
+#include "evaluate.h"
 #include "plot.h"
+#include "plots.h"
 
 static char *render(plot_mode_t mode)
 {
@@ -35,7 +39,7 @@ static char *render(plot_mode_t mode)
         for (int c = 0; c < plot_width(p); c++)
             found |= plot_cell_series(p, r, c) == 1;
     assert_true(found);
-    assert_int_equal(plot_cell_series(p, 1, 8), -1);
+    assert_int_equal(plot_cell_series(p, plot_height(p) - 3, 4), -1); /* the axis */
     plot_free(p);
     return out;
 }
@@ -106,12 +110,274 @@ static void ticks_125(void **state)
     assert_int_equal(plot_ticks(1, 1, 5, t), 0);
 }
 
+/* Characters (columns) of a UTF-8 row. */
+static int cols(const char *s)
+{
+    int n = 0;
+    for (; *s; s += plot_utf8_len(s))
+        n++;
+    return n;
+}
+
+static char *all_rows(const plot_t *p)
+{
+    size_t cap = (size_t)plot_height(p) * ((size_t)plot_width(p) * 4 + 1) + 1, len = 0;
+    char *out = malloc(cap);
+    out[0] = '\0';
+    for (int r = 0; r < plot_height(p); r++)
+        len += (size_t)snprintf(out + len, cap - len, "%s\n", plot_row(p, r));
+    return out;
+}
+
+/* Every row is exactly w columns, whatever the labels' UTF-8. */
+static void rows_have_width(const plot_t *p)
+{
+    for (int r = 0; r < plot_height(p); r++)
+        if (cols(plot_row(p, r)) != plot_width(p))
+            fail_msg("row %d has %d columns, not %d: '%s'", r, cols(plot_row(p, r)), plot_width(p),
+                     plot_row(p, r));
+}
+
+/* A narrow plot: the legend wraps onto more rows and keeps every series,
+ * each sample coloured as its series. */
+static void legend_wraps_complete_coloured(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"design", "band min/max", "nominal", "reference 19",
+                                        "out of band"};
+    static const char glyphs[] = "*+xo!";
+    for (int mode = 0; mode < 2; mode++) {
+        plot_t *p = plot_create(30, 14, (plot_mode_t)mode);
+        plot_set_labels(p, "v [m/s]", "F [N]");
+        plot_set_title(p, "force");
+        plot_set_range(p, 0, 1, 0, 1);
+        double x[2] = {0, 1}, y[2] = {0, 1};
+        for (int i = 0; i < 5; i++)
+            plot_series(p, i, names[i], glyphs[i]);
+        plot_line(p, 0, x, y, 2);
+        plot_render(p);
+        assert_true(plot_legend_rows(p) >= 3);
+        char *out = all_rows(p);
+        for (int i = 0; i < 5; i++)
+            if (!strstr(out, names[i]))
+                fail_msg("legend lacks '%s':\n%s", names[i], out);
+        /* the sample before each name carries the series' colour */
+        for (int i = 0; i < 5; i++) {
+            int found = 0;
+            for (int r = 0; r < plot_legend_rows(p); r++) {
+                const char *row = plot_row(p, r), *at = strstr(row, names[i]);
+                if (!at)
+                    continue;
+                int c = 0;
+                for (const char *s = row; s < at; s += plot_utf8_len(s))
+                    c++;
+                found = plot_cell_series(p, r, c - 2) == i;
+            }
+            if (!found)
+                fail_msg("legend sample of '%s' not coloured as series %d:\n%s", names[i], i, out);
+        }
+        rows_have_width(p);
+        free(out);
+        plot_free(p);
+    }
+}
+
+/* Count the y tick labels: '+' on the y axis above the x axis. */
+static int y_ticks(const plot_t *p)
+{
+    int n = 0;
+    for (int r = plot_legend_rows(p); r < plot_height(p) - 3; r++) {
+        const char *row = plot_row(p, r);
+        const char *bar = strpbrk(row, "|+");
+        n += bar && *bar == '+';
+    }
+    return n;
+}
+
+static plot_t *sized(int w, int h, bool grid)
+{
+    plot_t *p = plot_create(w, h, PLOT_ASCII);
+    plot_set_labels(p, "x [1]", "y [1]");
+    plot_set_range(p, 0, 10, -3, 3);
+    plot_set_grid(p, grid);
+    plot_series(p, 0, "s", '*');
+    double x[2] = {0, 10}, y[2] = {-3, 3};
+    plot_line(p, 0, x, y, 2);
+    plot_render(p);
+    return p;
+}
+
+/* 1-2-5 ticks whose density follows the size. */
+static void tick_density_follows_size(void **state)
+{
+    (void)state;
+    plot_t *small = sized(40, 12, false), *large = sized(160, 48, false);
+    int ns = y_ticks(small), nl = y_ticks(large);
+    assert_true(ns >= 3);
+    assert_true(nl >= 2 * ns);
+    /* the x tick labels: more of them on the wide plot */
+    const char *xs = plot_row(small, plot_height(small) - 2),
+               *xl = plot_row(large, plot_height(large) - 2);
+    int cs = 0, cl = 0;
+    for (const char *s = xs; *s; s++)
+        cs += (s == xs || s[-1] == ' ') && *s != ' ';
+    for (const char *s = xl; *s; s++)
+        cl += (s == xl || s[-1] == ' ') && *s != ' ';
+    assert_true(cl > cs);
+    assert_true(cs >= 3);
+    plot_free(small);
+    plot_free(large);
+}
+
+static void grid_toggles(void **state)
+{
+    (void)state;
+    plot_t *off = sized(60, 20, false), *on = sized(60, 20, true);
+    char *a = all_rows(off), *b = all_rows(on);
+    assert_null(strchr(a, '.'));
+    assert_non_null(strchr(b, '.'));
+    free(a);
+    free(b);
+    plot_free(off);
+    plot_free(on);
+}
+
+/* A note (e.g. "computing") in the data area; UTF-8 labels keep the width. */
+static void note_and_utf8_labels(void **state)
+{
+    (void)state;
+    plot_t *p = plot_create(70, 16, PLOT_BRAILLE);
+    plot_set_labels(p, "f [Hz]", "L [dB re 1 (m/s²)²/Hz]");
+    plot_set_range(p, 1, 30, -20, 5);
+    plot_set_note(p, "ε_PSD computing…");
+    plot_series(p, 0, "design", '*');
+    plot_render(p);
+    assert_non_null(strstr(plot_row(p, 0), "L [dB re 1 (m/s²)²/Hz]"));
+    char *out = all_rows(p);
+    assert_non_null(strstr(out, "ε_PSD computing…"));
+    rows_have_width(p);
+    free(out);
+    plot_free(p);
+}
+
+/* The force plot's y-range holds the band even when the design misses it
+ * (#14 is far out of band): every band min/max value is inside the range,
+ * so the band's line appears on the plot near both extremes. */
+static void force_plot_band_inside(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    assert_int_equal(case_io_load(NULL, c, &e), SO_OK);
+    design_t d;
+    int k = case_find_design(c, "14");
+    assert_true(k >= 0);
+    assert_int_equal(case_design_from_levels(c, c->design[k].level, &d, &e), SO_OK);
+    eval_qs_t qs;
+    assert_int_equal(evaluate_quasi_static(c, &d, &qs, &e), SO_OK);
+    /* a design far below the band: halve the band's forces' scale by
+     * raising the band instead, so the design misses it entirely */
+    for (int dir = 0; dir < DIR_COUNT; dir++)
+        for (int i = 0; i < c->band[dir].n; i++) {
+            band_row_t *b = &c->band[dir].row[i];
+            b->fmin *= 4;
+            b->fnom *= 4;
+            b->fmax *= 4;
+        }
+    design_t ref;
+    int k19 = case_find_design(c, "19");
+    assert_int_equal(case_design_from_levels(c, c->design[k19].level, &ref, &e), SO_OK);
+    plots_input_t in = {.c = c, .d = &d, .qs = &qs, .ref = &ref, .ref_name = "19"};
+    plot_t *p = plot_create(80, 24, PLOT_ASCII);
+    plots_force(p, &in);
+    plot_render(p);
+    char *out = all_rows(p);
+    /* the band is drawn ('+' in the data area) in the top and bottom rows */
+    int top = plot_legend_rows(p), bottom = plot_height(p) - 4, band_top = 0, band_bottom = 0;
+    for (int r = top; r < top + 3; r++)
+        for (int col = 6; col < 80; col++)
+            band_top |= plot_cell_series(p, r, col) == 1;
+    for (int r = bottom - 2; r <= bottom; r++)
+        for (int col = 6; col < 80; col++)
+            band_bottom |= plot_cell_series(p, r, col) == 1;
+    if (!band_top || !band_bottom)
+        fail_msg("band clipped:\n%s", out);
+    /* and the y tick labels reach the band's extremes (within one step) */
+    double bmax = 0, bmin = 0, tmax = -INFINITY, tmin = INFINITY, t[32];
+    int nt = 0;
+    for (int i = 0; i < c->band[DIR_REBOUND].n; i++)
+        bmax = fmax(bmax, c->band[DIR_REBOUND].row[i].fmax);
+    for (int i = 0; i < c->band[DIR_COMPRESSION].n; i++)
+        bmin = fmin(bmin, -c->band[DIR_COMPRESSION].row[i].fmax);
+    for (int r = top; r < plot_height(p) - 3 && nt < 32; r++) {
+        const char *row = plot_row(p, r);
+        char *end;
+        double v = strtod(row, &end);
+        if (end != row && *end == '+') {
+            t[nt++] = v;
+            tmax = fmax(tmax, v);
+            tmin = fmin(tmin, v);
+        }
+    }
+    assert_true(nt >= 3);
+    double step = fabs(t[0] - t[1]);
+    if (!(tmax >= bmax - step && tmin <= bmin + step))
+        fail_msg("y range [%g, %g] (step %g) misses the band [%g, %g]:\n%s", tmin, tmax, step, bmin,
+                 bmax, out);
+    for (int i = 0; i < 5; i++) {
+        static const char *const names[] = {"design", "band min/max", "nominal", "reference 19",
+                                            "out of band"};
+        if (!strstr(out, names[i]))
+            fail_msg("force legend lacks %s:\n%s", names[i], out);
+    }
+    free(out);
+    plot_free(p);
+    free(c);
+}
+
+/* A stale PSD plot says so and names the curve the previous design's. */
+static void psd_stale_marked(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    assert_int_equal(case_io_load(NULL, c, &e), SO_OK);
+    psd_levels_t l = {.n = 3, .freq = {1, 2, 3}, .db = {-10, -5, -8}};
+    plots_input_t in = {.c = c, .levels = &l, .target = &l, .psd_stale = true};
+    plot_t *p = plot_create(80, 20, PLOT_ASCII);
+    plots_psd(p, &in);
+    plot_render(p);
+    char *out = all_rows(p);
+    assert_non_null(strstr(out, "computing..."));
+    assert_non_null(strstr(out, "previous design"));
+    assert_non_null(strstr(out, "L [dB re 1 (m/s^2)^2/Hz]"));
+    free(out);
+    plot_free(p);
+    in.psd_stale = false;
+    p = plot_create(80, 20, PLOT_BRAILLE);
+    plots_psd(p, &in);
+    plot_render(p);
+    out = all_rows(p);
+    assert_null(strstr(out, "computing"));
+    assert_null(strstr(out, "previous"));
+    assert_non_null(strstr(out, "L [dB re 1 (m/s²)²/Hz]"));
+    free(out);
+    plot_free(p);
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(golden_ascii),
         cmocka_unit_test(golden_braille),
         cmocka_unit_test(ticks_125),
+        cmocka_unit_test(legend_wraps_complete_coloured),
+        cmocka_unit_test(tick_density_follows_size),
+        cmocka_unit_test(grid_toggles),
+        cmocka_unit_test(note_and_utf8_labels),
+        cmocka_unit_test(force_plot_band_inside),
+        cmocka_unit_test(psd_stale_marked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

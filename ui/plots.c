@@ -1,0 +1,296 @@
+#include "plots.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "damper.h"
+#include "fatigue.h"
+#include "units.h"
+
+/* A range around [lo, hi] with a margin, never empty. */
+static void pad(double *lo, double *hi)
+{
+    double span = *hi - *lo, mag = fmax(fabs(*lo), fabs(*hi));
+    double m = fmax(0.05 * span, fmax(0.02 * mag, 1e-12));
+    *lo -= m;
+    *hi += m;
+}
+
+static bool ascii(const plot_t *p)
+{
+    return plot_mode(p) == PLOT_ASCII;
+}
+
+int plots_force_curve(const case_t *c, const design_t *d, double vmax, double *v, double *f, int n)
+{
+    damper_t *dm = NULL;
+    if (n < 2 || damper_create(c, d, &dm, NULL))
+        return 0;
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        damper_point_t q;
+        double vi = -vmax + 2.0 * vmax * i / (n - 1);
+        if (damper_quasi_static(dm, vi, &q, NULL))
+            continue;
+        v[k] = vi;
+        f[k++] = q.force;
+    }
+    damper_free(dm);
+    return k;
+}
+
+double plots_force_vmax(const case_t *c)
+{
+    double vmax = 2.0;
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < c->band[k].n; i++)
+            vmax = fmax(vmax, 1.05 * c->band[k].row[i].velocity);
+    return vmax;
+}
+
+static void grow(double *lo, double *hi, const double *y, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (isfinite(y[i])) {
+            *lo = fmin(*lo, y[i]);
+            *hi = fmax(*hi, y[i]);
+        }
+}
+
+/* One band's polyline of a quantity (signed: compression below zero). */
+typedef enum { Q_MIN, Q_MAX, Q_NOM, Q_P5, Q_P95 } band_q_t;
+
+static int band_line(const plots_input_t *in, int k, band_q_t q, double *x, double *y)
+{
+    const band_t *b = &in->c->band[k];
+    double s = k == DIR_REBOUND ? 1 : -1;
+    int n = 0;
+    for (int i = 0; i < b->n; i++) {
+        const band_row_t *r = &b->row[i];
+        double v = q == Q_MIN ? r->fmin : q == Q_MAX ? r->fmax : q == Q_NOM ? r->fnom : NAN;
+        if (q == Q_P5 || q == Q_P95) {
+            if (!in->robust || i >= in->robust->n_band[k])
+                continue;
+            v = q == Q_P5 ? in->robust->f_p5[k][i] : in->robust->f_p95[k][i];
+        }
+        x[n] = s * r->velocity;
+        y[n++] = s * v;
+    }
+    return n;
+}
+
+void plots_force(plot_t *p, const plots_input_t *in)
+{
+    enum { N = 161 };
+    double vmax = plots_force_vmax(in->c), v[N], f[N], vr[N], fr[N];
+    int n = plots_force_curve(in->c, in->d, vmax, v, f, N), nr = 0;
+    if (in->ref)
+        nr = plots_force_curve(in->c, in->ref, vmax, vr, fr, N);
+    /* the y-range holds the design, the reference, the band and the envelope:
+     * the band is never clipped when the design misses it */
+    double lo = 0, hi = 0, bx[CASE_MAX_BAND_ROWS], by[CASE_MAX_BAND_ROWS];
+    grow(&lo, &hi, f, n);
+    grow(&lo, &hi, fr, nr);
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (band_q_t q = Q_MIN; q <= Q_P95; q++)
+            grow(&lo, &hi, by, band_line(in, k, q, bx, by));
+    pad(&lo, &hi);
+    plot_set_title(p, "damping force vs rod velocity (compression < 0)");
+    plot_set_labels(p, "v [m/s]", "F [N]");
+    plot_set_range(p, -vmax, vmax, lo, hi);
+    plot_set_grid(p, in->grid);
+    plot_series(p, 0, "design", '*');
+    plot_series(p, 1, "band min/max", '+');
+    plot_series(p, 2, "nominal", 'x');
+    char name[96];
+    snprintf(name, sizeof name, "reference %s", in->ref_name ? in->ref_name : "");
+    if (nr)
+        plot_series(p, 3, name, 'o');
+    if (in->qs)
+        plot_series(p, 4, "out of band", '!');
+    if (in->robust)
+        plot_series(p, 5, "P5-P95 (scatter)", ':');
+    /* drawing order: the reference and the band under the design, the
+     * nominal points and the out-of-band marks over it */
+    if (nr)
+        plot_line(p, 3, vr, fr, nr);
+    for (int k = 0; k < DIR_COUNT; k++) {
+        int m = band_line(in, k, Q_MIN, bx, by);
+        plot_line(p, 1, bx, by, m);
+        m = band_line(in, k, Q_MAX, bx, by);
+        plot_line(p, 1, bx, by, m);
+        if (in->robust) {
+            m = band_line(in, k, Q_P5, bx, by);
+            plot_line(p, 5, bx, by, m);
+            m = band_line(in, k, Q_P95, bx, by);
+            plot_line(p, 5, bx, by, m);
+        }
+    }
+    plot_line(p, 0, v, f, n);
+    for (int k = 0; k < DIR_COUNT; k++) {
+        int m = band_line(in, k, Q_NOM, bx, by);
+        plot_points(p, 2, bx, by, m);
+    }
+    for (int k = 0; in->qs && k < DIR_COUNT; k++) {
+        double s = k == DIR_REBOUND ? 1 : -1;
+        for (int i = 0; i < in->c->band[k].n && i < in->qs->n_band[k]; i++)
+            if (!in->qs->in_band[k][i])
+                plot_mark(p, 4, s * in->c->band[k].row[i].velocity, s * in->qs->band_force[k][i],
+                          '!');
+    }
+}
+
+void plots_psd(plot_t *p, const plots_input_t *in)
+{
+    plot_set_title(p, "rod acceleration A_f vs target (eq. 13)");
+    plot_set_labels(p, "f [Hz]", ascii(p) ? "L [dB re 1 (m/s^2)^2/Hz]" : "L [dB re 1 (m/s²)²/Hz]");
+    plot_set_grid(p, in->grid);
+    /* a stale curve is shown as what it is: the previous design's */
+    plot_series(p, 0, in->psd_stale ? "previous design" : "design", in->psd_stale ? '.' : '*');
+    plot_series(p, 1, "target", 'o');
+    if (in->psd_stale)
+        plot_set_note(p, ascii(p) ? "eps_PSD computing..." : "ε_PSD computing…");
+    else if (in->psd_failed)
+        plot_set_note(p, "simulation failed");
+    const psd_levels_t *l = in->levels, *t = in->target;
+    double f0 = in->c->objectives.psd_f_lo, f1 = in->c->objectives.psd_f_hi;
+    double lo = INFINITY, hi = -INFINITY;
+    if (l && l->n > 0) {
+        grow(&lo, &hi, l->db, l->n);
+        f0 = l->freq[0];
+        f1 = l->freq[l->n - 1];
+    }
+    if (t && t->n > 0)
+        grow(&lo, &hi, t->db, t->n);
+    if (!(hi >= lo)) {
+        lo = -30;
+        hi = 10;
+    }
+    pad(&lo, &hi);
+    plot_set_range(p, f0, f1, lo, hi);
+    if (t && t->n > 0)
+        plot_line(p, 1, t->freq, t->db, t->n);
+    if (l && l->n > 0)
+        plot_line(p, 0, l->freq, l->db, l->n);
+}
+
+void plots_stress(plot_t *p, const plots_input_t *in)
+{
+    enum { N = 41 };
+    double vmax = plots_force_vmax(in->c), v[2][N], s[2][N];
+    double allow = in->c->constraints.max_stress / MPA, endur = in->c->sn.endurance_stress / MPA;
+    damper_t *dm = NULL;
+    plot_set_title(p, "critical disc stress vs rod speed");
+    plot_set_labels(p, "|v| [m/s]", ascii(p) ? "sigma [MPa]" : "σ [MPa]");
+    plot_set_grid(p, in->grid);
+    plot_series(p, 0, "rebound", '*');
+    plot_series(p, 1, "compression", 'o');
+    plot_series(p, 2, "allowable", '=');
+    plot_series(p, 3, "endurance", '-');
+    int ok = damper_create(in->c, in->d, &dm, NULL) == SO_OK;
+    double hi = fmax(allow, endur);
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i < N; i++) {
+            damper_point_t q;
+            v[k][i] = vmax * i / (N - 1);
+            s[k][i] = !ok || damper_quasi_static(dm, k ? -v[k][i] : v[k][i], &q, NULL)
+                          ? NAN
+                          : q.net.stress / MPA;
+            if (isfinite(s[k][i]))
+                hi = fmax(hi, s[k][i]);
+        }
+    if (ok)
+        damper_free(dm);
+    plot_set_range(p, 0, vmax, 0, hi * 1.08);
+    double ax[2] = {0, vmax}, ay[2] = {allow, allow}, ey[2] = {endur, endur};
+    plot_line(p, 2, ax, ay, 2);
+    plot_line(p, 3, ax, ey, 2);
+    plot_line(p, 0, v[0], s[0], N);
+    plot_line(p, 1, v[1], s[1], N);
+}
+
+void plots_sn(plot_t *p, const plots_input_t *in)
+{
+    const sn_curve_t *sn = &in->c->sn;
+    double x[60], y[60], lo = sn->endurance_stress * 0.8 / MPA,
+                         hi = sn->endurance_stress * 1.9 / MPA;
+    int n = 0;
+    for (int i = 0; i < 60; i++) {
+        double sig = sn->endurance_stress * (1.0 + 0.8 * i / 59.0);
+        double life = fatigue_life(sn, sig);
+        if (!isfinite(life))
+            continue;
+        x[n] = log10(life);
+        y[n++] = sig / MPA;
+    }
+    const char *sigma = ascii(p) ? "sigma" : "σ";
+    char yl[32];
+    snprintf(yl, sizeof yl, "%s [MPa]", sigma);
+    plot_set_title(p, "s-N curve with the design's critical disc");
+    plot_set_labels(p, "log10 N [cycles]", yl);
+    plot_set_grid(p, in->grid);
+    plot_series(p, 0, "s-N", '*');
+    plot_series(p, 1, "endurance", '-');
+    double mx = NAN, my = NAN;
+    if (in->qs) {
+        plot_series(p, 2, isfinite(in->qs->life) ? "design" : "design (endurance: right edge)",
+                    '@');
+        mx = isfinite(in->qs->life) ? log10(in->qs->life) : 8.95;
+        my = in->qs->critical_stress / MPA;
+        lo = fmin(lo, 0.95 * my);
+        hi = fmax(hi, 1.05 * my);
+    }
+    plot_set_range(p, 3, 9, lo, hi);
+    double ex[2] = {log10(sn->endurance_cycles), 9}, ey[2];
+    ey[0] = ey[1] = sn->endurance_stress / MPA;
+    plot_line(p, 1, ex, ey, 2);
+    plot_line(p, 0, x, y, n);
+    if (in->qs)
+        plot_mark(p, 2, fmin(mx, 8.95), my, '@');
+}
+
+const char *plots_objective_name(int m, int i)
+{
+    static const char *const name3[3] = {"eps_DF", "eps_PSD", "eps_S"};
+    static const char *const name2[2] = {"eps_DF", "eps_S"};
+    return m == 3 ? name3[i % 3] : name2[i % 2];
+}
+
+void plots_front(plot_t *p, int m, int n, const double *f, int i0, int i1, int sel, bool grid)
+{
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, zmid = 0;
+    int third = 3 - i0 - i1;
+    for (int i = 0; i < n; i++) {
+        x0 = fmin(x0, f[i * m + i0]);
+        x1 = fmax(x1, f[i * m + i0]);
+        y0 = fmin(y0, f[i * m + i1]);
+        y1 = fmax(y1, f[i * m + i1]);
+        zmid += m == 3 ? f[i * m + third] / n : 0;
+    }
+    if (n == 0)
+        x0 = y0 = 0, x1 = y1 = 1;
+    pad(&x0, &x1);
+    pad(&y0, &y1);
+    plot_set_labels(p, plots_objective_name(m, i0), plots_objective_name(m, i1));
+    plot_set_range(p, x0, x1, y0, y1);
+    plot_set_grid(p, grid);
+    char lo[48], hi[48];
+    if (m == 3) { /* the third objective as colour and glyph */
+        snprintf(lo, sizeof lo, "%s low", plots_objective_name(m, third));
+        snprintf(hi, sizeof hi, "%s high", plots_objective_name(m, third));
+    } else {
+        snprintf(lo, sizeof lo, "front");
+        hi[0] = '\0';
+    }
+    plot_series(p, 0, lo, 'o');
+    plot_series(p, 1, hi, 'x');
+    if (sel >= 0 && sel < n)
+        plot_series(p, 2, "selected", '@');
+    for (int i = 0; i < n; i++) {
+        double px = f[i * m + i0], py = f[i * m + i1];
+        plot_points(p, m == 3 && f[i * m + third] > zmid ? 1 : 0, &px, &py, 1);
+    }
+    if (sel >= 0 && sel < n)
+        plot_mark(p, 2, f[sel * m + i0], f[sel * m + i1], '@');
+}
