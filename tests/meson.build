@@ -20,6 +20,7 @@ if cmocka_dep.found()
     'opt' : ['unit/test_opt.c'],
     'damper_opt' : ['unit/test_damper_opt.c'],
     'plot' : ['unit/test_plot.c'],
+    'cli_plot' : ['unit/test_cli_plot.c'],
     'robust' : ['unit/test_robust.c'],
     'refine' : ['unit/test_refine.c'],
   }

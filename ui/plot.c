@@ -374,31 +374,51 @@ static int put_sample(plot_t *p, int r, int c, int id)
     return n;
 }
 
-/* The y label, title and legend from row 0, wrapping item by item onto
- * further rows; with draw false only counts the rows. */
+/* Flow one item of width iw after column *c of row *r (gap columns
+ * between items), wrapping to the next row (indented by one) when it does
+ * not fit; returns its column. */
+static int flow(const plot_t *p, int *r, int *c, int iw, int gap)
+{
+    int at = *c == 0 ? 0 : *c + gap;
+    if (at + iw > p->w && *c > 0) {
+        (*r)++;
+        at = 1;
+    }
+    *c = at + iw;
+    return at;
+}
+
+/* The y label, the title (word by word) and the legend (item by item) from
+ * row 0, wrapping onto further rows; with draw false only counts the rows. */
 static int layout_legend(plot_t *p, bool draw)
 {
-    char head[400];
-    snprintf(head, sizeof head, "%s%s%s", p->ylabel, p->ylabel[0] && p->title[0] ? "   " : "",
-             p->title);
-    int r = 0, c = text_cols(head);
-    if (draw)
-        put_text(p, 0, 0, head);
+    int r = 0, c = 0;
+    if (p->ylabel[0]) {
+        int at = flow(p, &r, &c, text_cols(p->ylabel), 0);
+        if (draw)
+            put_text(p, r, at, p->ylabel);
+    }
+    char word[sizeof p->title];
+    for (const char *s = p->title; *s;) {
+        size_t n = strcspn(s, " ");
+        if (n > 0) {
+            snprintf(word, sizeof word, "%.*s", (int)n, s);
+            /* three spaces between the y label and the title */
+            int at = flow(p, &r, &c, text_cols(word), s == p->title && p->ylabel[0] ? 3 : 1);
+            if (draw && r < p->h)
+                put_text(p, r, at, word);
+        }
+        s += n + (s[n] == ' ');
+    }
     for (int id = 0; id < PLOT_MAX_SERIES; id++) {
         if (!p->declared[id] || !p->names[id][0])
             continue;
         int sw = p->mode == PLOT_BRAILLE && p->has_line[id] ? 2 : 1;
-        int iw = sw + 1 + text_cols(p->names[id]);
-        int at = c == 0 ? 0 : c + 2;
-        if (at + iw > p->w && c > 0) { /* wrap: the next row, indented */
-            r++;
-            at = 1;
-        }
+        int at = flow(p, &r, &c, sw + 1 + text_cols(p->names[id]), 2);
         if (draw && r < p->h) {
             put_sample(p, r, at, id);
             put_text(p, r, at + sw + 1, p->names[id]);
         }
-        c = at + iw;
     }
     return r + 1;
 }
