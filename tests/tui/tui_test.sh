@@ -289,6 +289,48 @@ if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then 
 sleep 0.3
 if grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then ok "quits cleanly"; else bad "did not quit" "$(cat "$WORK/exit.log" 2>/dev/null)"; fi
 
+# plots: every legend complete at 80x24 and 160x48, plots that grow with
+# the terminal, the grid (#) and the P5-P95 scatter envelope (e)
+start
+check "plots session starts" "eps_PSD = 0.1"
+legend_complete() { # legend_complete SIZE KEY NAME...: every NAME on the screen
+    local size=$1 key=$2 missing=""
+    shift 2
+    for name in "$@"; do
+        wait_for "$name" 5 || missing="$missing '$name'"
+    done
+    if [ -z "$missing" ]; then ok "$size $key plot: legend complete"; else bad "$size $key plot: legend lacks$missing" "$(screen | sed 's/^/| /')"; fi
+}
+for size in 80x24 160x48; do
+    $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
+    keys F7
+    wait_for "damping force vs rod velocity" 5
+    legend_complete $size force "F [N]" "v [m/s]" "design" "band min/max" "nominal" "reference 19" "out of band"
+    keys Tab
+    legend_complete $size PSD "L [dB re 1 (m/s²)²/Hz]" "f [Hz]" "design" "target"
+    keys Tab
+    legend_complete $size stress "σ [MPa]" "|v| [m/s]" "rebound" "compression" "allowable" "endurance"
+    keys Tab
+    legend_complete $size s-N "log10 N [cycles]" "s-N" "endurance" "design"
+    keys Tab
+    # the x label sits on the line above the message line: the plot fills the height
+    row=$(screen | grep -n "v \[m/s\]" | tail -1 | cut -d: -f1)
+    if [ "$row" = $(( ${size#*x} - 3 )) ]; then ok "$size: the force plot fills the terminal's height"; else bad "$size: x label on line $row" "$(screen | sed 's/^/| /')"; fi
+done
+keys "#"
+check "# turns the grid on" "·"
+keys "#"
+sleep 0.2
+if screen | grep -q "·"; then bad "# did not turn the grid off"; else ok "# turns the grid off again"; fi
+keys e
+check "e: the P5-P95 envelope of the scatter on the force plot" "P5-P95 (scatter)" 20
+keys e
+sleep 0.2
+if screen | grep -q "P5-P95"; then bad "e did not hide the envelope"; else ok "e hides the envelope"; fi
+$T resize-window -t so -x 80 -y 24
+keys q
+sleep 0.3
+
 # --ascii: only ASCII bytes on every screen
 start --ascii --mono
 check "shockopt --ascii --mono starts" "eps_PSD = 0.1"
