@@ -1,3 +1,4 @@
+#include <errno.h>
 #include <stdarg.h>
 
 #include <curses.h>
@@ -5,6 +6,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 
 #include "app.h"
 #include "case_io.h"
@@ -217,9 +220,35 @@ int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, in
     return plots_force_curve(c, d, plots_force_vmax(c), v, f, n);
 }
 
-void app_front_results(const app_t *a, dp_results_t *r)
+/* The case's reference point (eq. 9) for an m-objective front, as the CLI's
+ * rank computes it (dp_results_init: a named design's own objectives, eps_PSD
+ * by the rig when m = 3); kept until the case changes. */
+static const double *case_reference_point(app_t *a, int m)
+{
+    if (a->rank_case && a->rank_m == m && !memcmp(a->rank_case, a->c, sizeof *a->c))
+        return a->rank_ok ? a->rank_p0 : NULL;
+    if (!a->rank_case && !(a->rank_case = malloc(sizeof *a->rank_case)))
+        return NULL;
+    *a->rank_case = *a->c;
+    a->rank_m = m;
+    vibration_t *vib = NULL;
+    dp_results_t r;
+    err_t e = {0};
+    bool named = case_find_design(a->c, a->c->preferences.reference) >= 0;
+    a->rank_ok = (!named || m != 3 || vibration_create(a->c, true, &vib, &e) == SO_OK) &&
+                 dp_results_init(&r, a->c, vib, m, &e) == SO_OK;
+    vibration_free(vib);
+    if (a->rank_ok)
+        memcpy(a->rank_p0, r.p0, sizeof a->rank_p0);
+    else
+        app_say(a, true, "ranking: %s (ranked from utopia)", e.msg);
+    return a->rank_ok ? a->rank_p0 : NULL;
+}
+
+void app_front_results(app_t *a, dp_results_t *r)
 {
     const opt_status_t *o = a->opt;
+    const preference_params_t *pr = &a->c->preferences;
     memset(r, 0, sizeof *r);
     r->c = a->c;
     r->m = o->m ? o->m : 2;
@@ -227,14 +256,20 @@ void app_front_results(const app_t *a, dp_results_t *r)
     r->x = o->x;
     r->f = o->f;
     r->g = o->g;
-    r->minkowski_c = a->mink == 0 ? 1.0 : a->mink == 1 ? 2.0 : INFINITY;
-    r->normalize = a->normalize;
-    memcpy(r->weight, a->weight, sizeof r->weight);
+    r->minkowski_c = pr->minkowski_c;
+    r->normalize = pr->normalize;
+    r->weight[0] = pr->weight_total_discs;
+    r->weight[1] = pr->weight_distinct_thickness;
+    r->weight[2] = pr->weight_fatigue_life;
     if (a->rank_vs_design && a->qs_ok) {
         r->p0[0] = a->qs.eps_df;
         r->p0[r->m - 1] = a->qs.eps_s;
         if (r->m == 3)
             r->p0[1] = a->psd_current && a->psd.ok ? a->psd.eps : 0.0;
+    } else if (!a->rank_vs_design) {
+        const double *p0 = case_reference_point(a, r->m);
+        if (p0)
+            memcpy(r->p0, p0, sizeof r->p0);
     }
 }
 
@@ -256,7 +291,7 @@ void app_load_design_of_case(app_t *a)
     memcpy(a->level, a->c->design[k < 0 ? 0 : k].level, sizeof a->level);
 }
 
-int app_edit_field(app_t *a, int field, const char *text)
+int app_edit_fields(app_t *a, int n, const int *field, const char *const *text)
 {
     case_t *c = malloc(sizeof *c);
     if (!c) {
@@ -265,7 +300,9 @@ int app_edit_field(app_t *a, int field, const char *text)
     }
     *c = *a->c;
     err_t e = {0};
-    int rc = case_io_field_parse(c, field, text, &e);
+    int rc = SO_OK;
+    for (int i = 0; i < n && !rc; i++)
+        rc = case_io_field_parse(c, field[i], text[i], &e);
     if (!rc)
         rc = case_io_validate(c, &e);
     if (rc) {
@@ -278,4 +315,39 @@ int app_edit_field(app_t *a, int field, const char *text)
     }
     free(c);
     return rc;
+}
+
+int app_edit_field(app_t *a, int field, const char *text)
+{
+    return app_edit_fields(a, 1, &field, &text);
+}
+
+/* A finished run's front is kept without asking (issue 12 "work never
+ * lost"): pareto.csv, ranked as the Pareto screen ranks, and result.cfg in
+ * a new results directory shockopt-tui-YYYYmmdd-HHMMSS[-N] in the current
+ * directory, as `shockopt optimize` keeps its shockopt-run. */
+void app_autosave_front(app_t *a)
+{
+    char dir[sizeof a->autosave - 16], stamp[32];
+    time_t now = time(NULL);
+    struct tm tm;
+    localtime_r(&now, &tm);
+    strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+    snprintf(dir, sizeof dir, "shockopt-tui-%s", stamp);
+    for (int k = 2; mkdir(dir, 0777) != 0; k++) {
+        if (errno != EEXIST || k > 99) {
+            app_say(a, true, "front not saved: %s: %s", dir, strerror(errno));
+            return;
+        }
+        snprintf(dir, sizeof dir, "shockopt-tui-%s-%d", stamp, k);
+    }
+    dp_results_t r;
+    app_front_results(a, &r);
+    err_t e = {0};
+    if (dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r, &e) ||
+        (r.n > 0 && dp_write_result_case(dir, &r, "top-ranked design of a TUI run", &e))) {
+        app_say(a, true, "front not saved: %s", e.msg);
+        return;
+    }
+    snprintf(a->autosave, sizeof a->autosave, "%s", dir);
 }

@@ -54,13 +54,19 @@ typedef struct app {
     opt_settings_t opt_set;
     opt_status_t *opt;
     long opt_seen;
-    /* Pareto ranking */
+    /* Pareto ranking: the case's preferences group (c, reference, weights,
+     * normalize; edited by the Pareto keys, saved with the case) as the CLI's
+     * rank reads it (dp_results_init); rank_vs_design ranks from the Design
+     * screen's design instead (not saved) */
     int nrank;
     int order[JOBS_MAX_FRONT];
     double dist[JOBS_MAX_FRONT], score[JOBS_MAX_FRONT];
-    int mink; /* 0: c = 1, 1: c = 2, 2: c = inf */
-    bool rank_vs_design, normalize;
-    double weight[3];
+    bool rank_vs_design;
+    case_t *rank_case; /* the case the reference point was computed for */
+    int rank_m;
+    double rank_p0[4];
+    bool rank_ok;
+    char autosave[600]; /* where the last finished run's front was saved */
     /* UI state */
     int screen, col, plot_kind;
     bool grid, show_envelope; /* Plots: # and e */
@@ -103,8 +109,10 @@ void app_pad_range(double *lo, double *hi);
 plot_t *app_new_plot(const app_t *a, int w, int h);
 int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, int n);
 /* The front with the Pareto screen's ranking settings (c, reference, weights). */
-void app_front_results(const app_t *a, dp_results_t *r);
+void app_front_results(app_t *a, dp_results_t *r);
 void app_rank_front(app_t *a);
+/* Save the finished run's front in a new results directory (a->autosave). */
+void app_autosave_front(app_t *a);
 void app_load_design_of_case(app_t *a);
 
 /* screens: draw, and the actions their keys call */
@@ -123,6 +131,8 @@ void screen_bands_draw(app_t *a);
 band_row_t *screen_bands_row_at(app_t *a, int row, int *dir, int *idx);
 void screen_bands_done(app_t *a, const char *t);
 void screen_bands_add_row(app_t *a);
+double screen_bands_tol(const band_row_t *b); /* half-width of [min, max], % of nominal */
+void screen_bands_tol_text(const band_row_t *b, bool ascii, char *buf, size_t n);
 void screen_bands_del_row(app_t *a);
 
 void screen_model_draw(app_t *a);
@@ -161,5 +171,7 @@ void app_clamp(app_t *a);
  * the loader, on a copy; on success the edit is undoable and re-evaluated,
  * otherwise the message says why.  Model and Optimize screens edit this way. */
 int app_edit_field(app_t *a, int field, const char *text);
+/* The same for n fields at once: one undo step, one message. */
+int app_edit_fields(app_t *a, int n, const int *field, const char *const *text);
 
 #endif

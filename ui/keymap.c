@@ -161,7 +161,7 @@ static void k_enter(app_t *a)
     case SCR_BANDS: {
         int dir, idx;
         band_row_t *b = screen_bands_row_at(a, a->list[SCR_BANDS].sel, &dir, &idx);
-        double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
+        double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, screen_bands_tol(b)};
         static const char *const col[] = {"velocity m/s", "min N", "nominal N", "max N", "tol %"};
         snprintf(init, sizeof init, "%.10g", v[a->col]);
         snprintf(label, sizeof label, "%s row %d %s", direction_name((direction_t)dir), idx + 1,
@@ -171,7 +171,8 @@ static void k_enter(app_t *a)
             "velocity in (0, 20] m/s, above the row before and below the row after",
             "min > 0 and below max; nominal becomes the middle",
             "nominal: min and max keep the band's relative width",
-            "max above min; nominal becomes the middle", "tolerance 0..100 % around nominal"};
+            "max above min; nominal becomes the middle",
+            "tolerance 0..100 %: min and max become nominal -+ tol"};
         app_prompt_hint(a, hint[a->col]);
         break;
     }
@@ -413,13 +414,14 @@ static const keydef_t keys[] = {
     {'d', "d", SCR_BANDS, "delete the band row", screen_bands_del_row, NULL},
     {'s', "s", SCR_OPT, "start the optimization (background threads)", screen_opt_start, NULL},
     {'x', "x", SCR_OPT, "stop the optimization (keeps what was found)", screen_opt_stop, NULL},
-    {'c', "c", SCR_PARETO, "Minkowski c: 1, 2, inf", screen_pareto_mink, NULL},
-    {'r', "r", SCR_PARETO, "reference point: utopia / the Design screen's design",
+    {'c', "c", SCR_PARETO, "Minkowski c: 1, 2, inf (the case's preferences, saved)",
+     screen_pareto_mink, NULL},
+    {'r', "r", SCR_PARETO, "reference point: the case's (utopia or a design) / the Design screen's",
      screen_pareto_ref, NULL},
     {'n', "n", SCR_PARETO, "normalize objectives by the front's range: on / off",
      screen_pareto_norm, NULL},
-    {'w', "w", SCR_PARETO, "preference weights (discs, thicknesses, life)", screen_pareto_weights,
-     NULL},
+    {'w', "w", SCR_PARETO, "preference weights (discs, thicknesses, life; saved)",
+     screen_pareto_weights, NULL},
     {'u', "u", -1, "undo", k_undo, "Undo"},
     {'U', "U", -1, "redo", k_redo, NULL},
     {'S', "S", -1, "save the case (atomic; the design becomes its reference)", keymap_save, "Save"},

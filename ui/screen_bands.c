@@ -18,18 +18,27 @@ void screen_bands_draw(app_t *a)
     app_print(2, 72, "model");
     list_view_t *lv = &a->list[SCR_BANDS];
     list_view_frame_t f = list_view_draw(lv, app_rows_of(a, SCR_BANDS), 3, LINES - 6, 1);
+    int labels = 0; /* rows whose tol_pct label differs from min/max */
     for (int r = 0; r < f.count; r++) {
         int row = lv->top + r, y = f.y + r, k, i;
         const band_row_t *b = screen_bands_row_at(a, row, &k, &i);
-        double v[5] = {b->velocity, b->fmin, b->fnom, b->fmax, b->tol_pct};
+        double v[4] = {b->velocity, b->fmin, b->fnom, b->fmax};
         app_print(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
         for (int j = 0; j < 5; j++) {
             bool cur = row == lv->sel && j == a->col;
             if (cur)
                 attron(A_REVERSE);
-            app_print(y, 17 + 11 * j, "%10.6g", v[j]);
+            if (j < 4) {
+                app_print(y, 17 + 11 * j, "%10.6g", v[j]);
+            } else { /* the tolerance min and max really give, not the file's label */
+                char t[32];
+                screen_bands_tol_text(b, a->ascii, t, sizeof t);
+                app_print(y, 17 + 11 * j, "%10s", t);
+            }
             if (cur)
                 attroff(A_REVERSE);
+            if (j == 4 && fabs(b->tol_pct - screen_bands_tol(b)) > 0.05)
+                labels++;
         }
         if (a->qs_ok && i < a->qs.n_band[k]) {
             bool in = a->qs.in_band[k][i];
@@ -40,6 +49,32 @@ void screen_bands_draw(app_t *a)
                 attroff(app_attr_bad(a));
         }
     }
+    if (labels > 0)
+        app_print(LINES - 3, 1,
+                  "tol %% is from min/max; the case's tol_pct label differs on %d row%s "
+                  "(unused)",
+                  labels, labels > 1 ? "s" : "");
+}
+
+/* The half-width of [min, max] around nominal, in per cent: what the band
+ * really allows (a band written as +-10 % with a label of 15 shows 10). */
+double screen_bands_tol(const band_row_t *b)
+{
+    return b->fnom > 0 ? 100.0 * (b->fmax - b->fmin) / (2.0 * b->fnom) : 0.0;
+}
+
+/* "±10.0" for a band symmetric around nominal, "-8.0/+12.0" otherwise. */
+void screen_bands_tol_text(const band_row_t *b, bool ascii, char *buf, size_t n)
+{
+    if (!(b->fnom > 0)) {
+        snprintf(buf, n, "-");
+        return;
+    }
+    double lo = 100.0 * (b->fnom - b->fmin) / b->fnom, hi = 100.0 * (b->fmax - b->fnom) / b->fnom;
+    if (fabs(lo - hi) < 0.05)
+        snprintf(buf, n, "%s%.1f", ascii ? "+-" : "\u00b1", 0.5 * (lo + hi));
+    else
+        snprintf(buf, n, "-%.1f/+%.1f", lo, hi);
 }
 
 band_row_t *screen_bands_row_at(app_t *a, int row, int *dir, int *idx)

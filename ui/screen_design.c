@@ -196,7 +196,14 @@ void screen_design_draw(app_t *a)
     }
     draw_robust(a, LINES - 4);
     y = 10;
-    app_print(y++, 1, "v [m/s]  rebound F [N]   min    max       compression F [N]  min    max");
+    /* headings at their values' columns (see the row format below) */
+    for (int k = 0; k < DIR_COUNT; k++) {
+        int x0 = k ? 39 : 1;
+        app_print(y, x0, "v [m/s]");
+        app_print(y, x0 + 8, "%7s", k ? "compr." : "rebound");
+        app_print(y, x0 + 19, "%6s %6s", "min N", "max N");
+    }
+    y++;
     list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 4 - y, 1);
     for (int r = 0; r < f.count; r++) {
         int i = a->force.top + r;

@@ -51,6 +51,8 @@ void screen_opt_draw(app_t *a)
     app_print(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
     app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
+    if (!o->running && a->autosave[0])
+        app_print(12, 3, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
     if (o->n > 0) {
         plot_t *pl = app_new_plot(a, COLS - 2, LINES - 16);
         if (pl) {

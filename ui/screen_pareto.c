@@ -6,10 +6,20 @@
 #include <string.h>
 
 #include "app.h"
+#include "case_io.h"
 
 void screen_pareto_draw(app_t *a)
 {
     const opt_status_t *o = a->opt;
+    if (o->n == 0 && o->status[0]) { /* a run went (or goes) on and found nothing feasible */
+        attron(app_attr_bad(a));
+        app_print(3, 2, "0 feasible designs%s", o->running ? " so far" : "");
+        attroff(app_attr_bad(a));
+        app_print(4, 2, "%ld designs evaluated, none meets the constraints (band, stress%s).",
+                  o->progress.unique, a->c->constraints.max_psd_error > 0 ? ", PSD" : "");
+        app_print(5, 2, "Run: %s", o->running ? "running" : o->status);
+        return;
+    }
     if (o->n == 0) {
         app_print(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
         return;
@@ -31,10 +41,17 @@ void screen_pareto_draw(app_t *a)
         plot_free(pl);
     }
     int y = 2 + h;
-    static const char *const cname[3] = {"1", "2", "inf"};
-    app_print(y, 1, "ranked by Minkowski c=%s from %s, %snormalized, preference weights %g/%g/%g",
-              cname[a->mink], a->rank_vs_design ? "the Design" : "utopia",
-              a->normalize ? "" : "not ", a->weight[0], a->weight[1], a->weight[2]);
+    const preference_params_t *pr = &a->c->preferences;
+    char from[96];
+    if (a->rank_vs_design)
+        snprintf(from, sizeof from, "the Design screen's design");
+    else if (case_find_design(a->c, pr->reference) >= 0)
+        snprintf(from, sizeof from, "design %s", pr->reference);
+    else
+        snprintf(from, sizeof from, "utopia");
+    app_print(y, 1, "ranked by Minkowski c=%g from %s, %snormalized, preference weights %g/%g/%g",
+              pr->minkowski_c, from, pr->normalize ? "" : "not ", pr->weight_total_discs,
+              pr->weight_distinct_thickness, pr->weight_fatigue_life);
     app_print(y + 1, 1, "rank  score   dist  levels            %s",
               m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
     list_view_t *lv = &a->list[SCR_PARETO];
@@ -56,10 +73,18 @@ void screen_pareto_draw(app_t *a)
     }
 }
 
+/* c, n and w edit the case's preferences group (undoable, saved with the
+ * case, the settings `shockopt rank` reads); r is the screen's own. */
+static void edit_pref(app_t *a, const char *key, const char *text)
+{
+    if (!app_edit_field(a, case_io_field_find("preferences", key), text))
+        app_rank_front(a);
+}
+
 void screen_pareto_mink(app_t *a)
 {
-    a->mink = (a->mink + 1) % 3;
-    app_rank_front(a);
+    double c = a->c->preferences.minkowski_c;
+    edit_pref(a, "minkowski_c", c == 1.0 ? "2" : c == 2.0 ? "inf" : "1");
 }
 void screen_pareto_ref(app_t *a)
 {
@@ -68,23 +93,36 @@ void screen_pareto_ref(app_t *a)
 }
 void screen_pareto_norm(app_t *a)
 {
-    a->normalize = !a->normalize;
-    app_rank_front(a);
+    edit_pref(a, "normalize", a->c->preferences.normalize ? "no" : "yes");
 }
 
 void screen_pareto_done_weights(app_t *a, const char *t)
 {
     double w[3];
-    if (sscanf(t, "%lf,%lf,%lf", &w[0], &w[1], &w[2]) != 3 || w[0] < 0 || w[1] < 0 || w[2] < 0) {
-        app_say(a, true, "weights: three numbers >= 0, e.g. 1,1,1");
+    char tail;
+    if (sscanf(t, "%lf,%lf,%lf%c", &w[0], &w[1], &w[2], &tail) != 3) {
+        app_say(a, true, "weights: three numbers separated by commas, e.g. 1,1,1");
         return;
     }
-    memcpy(a->weight, w, sizeof w);
-    app_rank_front(a);
+    static const char *const key[3] = {"weight_total_discs", "weight_distinct_thickness",
+                                       "weight_fatigue_life"};
+    int field[3];
+    char text[3][40];
+    const char *tp[3];
+    for (int i = 0; i < 3; i++) {
+        field[i] = case_io_field_find("preferences", key[i]);
+        snprintf(text[i], sizeof text[i], "%.17g", w[i]);
+        tp[i] = text[i];
+    }
+    if (!app_edit_fields(a, 3, field, tp)) /* the case's own range check */
+        app_rank_front(a);
 }
 void screen_pareto_weights(app_t *a)
 {
-    char init[64];
-    snprintf(init, sizeof init, "%g,%g,%g", a->weight[0], a->weight[1], a->weight[2]);
+    const preference_params_t *pr = &a->c->preferences;
+    char init[96];
+    snprintf(init, sizeof init, "%g,%g,%g", pr->weight_total_discs, pr->weight_distinct_thickness,
+             pr->weight_fatigue_life);
     app_prompt(a, "preference weights: discs,thicknesses,life", init, screen_pareto_done_weights);
+    app_prompt_hint(a, "the case's preferences group (saved with it); each weight >= 0");
 }

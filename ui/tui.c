@@ -134,8 +134,13 @@ static bool collect(app_t *a)
         changed = true;
         if (a->screen == SCR_PARETO || !a->opt->running)
             app_rank_front(a);
-        if (was && !a->opt->running)
-            app_say(a, false, "optimization: %s", a->opt->status);
+        if (was && !a->opt->running) {
+            a->autosave[0] = '\0';
+            app_autosave_front(a);
+            if (a->autosave[0])
+                app_say(a, false, "optimization: %s; front saved in %s/", a->opt->status,
+                        a->autosave);
+        }
     }
     return changed;
 }
@@ -145,7 +150,9 @@ static void usage(FILE *f)
     fprintf(f, "usage: shockopt tui [-c CASE] [--ascii] [--mono] [--no-mouse]\n\n"
                "The terminal front end (also `shockopt` alone).  --ascii draws plots and\n"
                "marks with 7-bit characters (automatic in a non-UTF-8 locale); --mono uses\n"
-               "no colours (automatic on a terminal without them).  ESCDELAY is 25 ms\n"
+               "no colours (automatic on a terminal without them, or with NO_COLOR set).\n"
+               "A finished optimization's front is saved in shockopt-tui-DATE-TIME/.\n"
+               "ESCDELAY is 25 ms "
                "unless the environment sets it.\n");
 }
 
@@ -207,11 +214,6 @@ int tui_main(int argc, char **argv)
     a->ascii = ascii;
     a->mouse = mouse;
     a->screen = SCR_DESIGN;
-    a->mink = 1;
-    a->normalize = a->c->preferences.normalize;
-    a->weight[0] = a->c->preferences.weight_total_discs;
-    a->weight[1] = a->c->preferences.weight_distinct_thickness;
-    a->weight[2] = a->c->preferences.weight_fatigue_life;
     a->opt_set =
         (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
                          a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
@@ -226,7 +228,9 @@ int tui_main(int argc, char **argv)
     keypad(stdscr, TRUE);
     nodelay(stdscr, TRUE);
     curs_set(0);
-    a->mono = mono || !has_colors();
+    /* NO_COLOR (no-color.org): present and not empty means no colours */
+    const char *no_color = getenv("NO_COLOR");
+    a->mono = mono || !has_colors() || (no_color && no_color[0]);
     if (!a->mono) {
         start_color();
         use_default_colors();
@@ -276,6 +280,7 @@ cleanup:
     app_clear_stack(a->undo, &a->nundo);
     app_clear_stack(a->redo, &a->nredo);
     free(a->c);
+    free(a->rank_case);
     free(a->opt);
     free(a);
     return rc;

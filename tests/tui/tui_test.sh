@@ -289,6 +289,67 @@ if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then 
 sleep 0.3
 if grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then ok "quits cleanly"; else bad "did not quit" "$(cat "$WORK/exit.log" 2>/dev/null)"; fi
 
+# settings flow: the case's ranking settings (c = 1 from design 19) drive the
+# Pareto screen, and the front is ranked exactly as `shockopt rank` ranks it
+$BIN case default > "$WORK/rank.cfg"
+sed -i 's/minkowski_c = 2.0;/minkowski_c = 1.0;/; s/reference = "utopia";/reference = "19";/' "$WORK/rank.cfg"
+rm -rf "$WORK"/shockopt-tui-*
+start -c rank.cfg
+check "a case with c = 1 from design 19 opens" "eps_PSD = 0.1"
+keys F5 j Enter C-u 4 Enter j j j Enter C-u 2 Enter s
+check "a short quasi-static run finishes" "generation limit after generation 4" 60
+check "the finished run's front is saved in a results directory" "front saved in shockopt-tui-"
+rundir=$(ls -d "$WORK"/shockopt-tui-* 2>/dev/null | head -1)
+if [ -n "$rundir" ] && [ "$(grep -vc '^#' "$rundir/pareto.csv")" -gt 1 ] && [ -s "$rundir/result.cfg" ]; then
+    ok "pareto.csv and result.cfg in $(basename "$rundir")"
+else
+    bad "no autosaved front" "$(ls -l "$WORK")"
+fi
+keys F6
+check "Pareto ranks with the case's settings" "ranked by Minkowski c=1 from design 19"
+tui_order=$(grep -v '^#' "$rundir/pareto.csv" | tail -n +2 | cut -d, -f4-9)
+cli_order=$($BIN rank "$rundir/pareto.csv" -c "$WORK/rank.cfg" 2>/dev/null | grep -v '^#' | tail -n +2 | cut -d, -f4-9)
+if [ -n "$tui_order" ] && [ "$tui_order" = "$cli_order" ]; then ok "the TUI's ranking is the CLI's rank (same order)"; else bad "rankings differ" "tui: $(echo $tui_order | head -c 300)" "cli: $(echo $cli_order | head -c 300)"; fi
+top=$(echo "$cli_order" | head -1 | tr ',' ' ')
+check "the table's first row is the CLI's first" "   1 " 5
+if screen | grep "^    1 " | grep -q "$(echo $top | sed 's/ /  */g')"; then ok "first row levels $top"; else bad "first row differs from $top" "$(screen | grep '^    1 ')"; fi
+keys c
+check "c edits the case's Minkowski c" "c=2 from design 19"
+check "and marks the case modified" "(modified)"
+keys C-s
+check "Ctrl-S saves it" "saved rank.cfg"
+if grep -q "minkowski_c = 2" "$WORK/rank.cfg"; then ok "the ranking setting is saved with the case"; else bad "minkowski_c not saved" "$(grep minkowski "$WORK/rank.cfg")"; fi
+keys q
+sleep 0.3
+
+# a run that finds no feasible design says so (the stress limit below every design)
+$BIN case default | sed 's/max_stress_MPa = 1600.0;/max_stress_MPa = 10.0;/' > "$WORK/infeasible.cfg"
+start -c infeasible.cfg
+check "an infeasible case opens" "INFEASIBLE"
+keys F5 j Enter C-u 3 Enter j j j Enter C-u 2 Enter s
+check "the infeasible run finishes" "generation limit after generation 3" 60
+keys F6
+check "Pareto: 0 feasible designs, not 'no front yet'" "0 feasible designs"
+if screen | grep -q "No front yet"; then bad "still says No front yet"; else ok "no 'No front yet' after a run"; fi
+keys q
+sleep 0.3
+
+# NO_COLOR: no colour escape sequences at all (reverse video stays)
+colours() { $T capture-pane -e -p -t so | grep -c $'\e\[[0-9;]*\(3[0-7]\|4[0-7]\)m'; }
+start
+check "colour session" "eps_PSD = 0.1"
+if [ "$(colours)" -gt 0 ]; then ok "colours without NO_COLOR"; else bad "no colour sequences in a colour session"; fi
+keys q
+sleep 0.3
+$T kill-session -t so 2>/dev/null
+$T new-session -d -s so -x 80 -y 24 -c "$WORK" "NO_COLOR=1 LANG=C.UTF-8 $BIN 2>>$WORK/stderr.log; sleep 30"
+check "NO_COLOR session" "eps_PSD = 0.1"
+keys F7
+sleep 0.3
+if [ "$(colours)" -eq 0 ]; then ok "NO_COLOR: no colours on Design and Plots"; else bad "NO_COLOR: colour sequences" "$($T capture-pane -e -p -t so | head -5 | cat -v)"; fi
+keys q
+sleep 0.3
+
 # plots: every legend complete at 80x24 and 160x48, plots that grow with
 # the terminal, the grid (#) and the P5-P95 scatter envelope (e)
 start
