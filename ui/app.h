@@ -81,6 +81,7 @@ typedef struct app {
     char confirm_arg[LINE_EDIT_MAX];
     char log[APP_LOG_N][520]; /* the last messages, oldest first */
     int nlog;
+    char search[LINE_EDIT_MAX]; /* the last / text */
     char status[512];
     bool status_bad;
     bool ascii, mono, mouse, quit;

@@ -361,6 +361,77 @@ static void k_messages(app_t *a)
     go(a, SCR_LOG);
     a->list[SCR_LOG].sel = a->nlog - 1;
 }
+/* ---- `/` search in the current screen's list ---- */
+static const keydef_t *help_key(int line);
+
+/* The text a row of a screen's list shows (what `/` searches). */
+static const char *row_text(void *ctx, int i, char *buf, int n)
+{
+    app_t *a = ctx;
+    buf[0] = '\0';
+    switch (a->screen) {
+    case SCR_HELP: {
+        const keydef_t *k = help_key(i);
+        if (k)
+            snprintf(buf, (size_t)n, "%s %s %s", k->name,
+                     k->screen < 0 ? "" : screen_name[k->screen], k->what);
+        break;
+    }
+    case SCR_DESIGN:
+        snprintf(buf, (size_t)n, "%s", screen_design_var_label[i]);
+        break;
+    case SCR_BANDS: {
+        int dir, idx;
+        const band_row_t *b = screen_bands_row_at(a, i, &dir, &idx);
+        snprintf(buf, (size_t)n, "%s %d %g %g %g %g", direction_name((direction_t)dir), idx + 1,
+                 b->velocity, b->fmin, b->fnom, b->fmax);
+        break;
+    }
+    case SCR_MODEL: {
+        case_field_info_t info;
+        case_io_field_info(i, &info);
+        snprintf(buf, (size_t)n, "%s.%s %s", info.group, info.key, info.doc);
+        break;
+    }
+    case SCR_OPT:
+        snprintf(buf, (size_t)n, "%s", screen_opt_field[i]);
+        break;
+    case SCR_PARETO: {
+        const double *x = a->opt->x + (size_t)a->order[i] * CASE_NVARS;
+        snprintf(buf, (size_t)n, "%d %d %d %d %d %d", (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
+                 (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
+        break;
+    }
+    case SCR_LOG:
+        snprintf(buf, (size_t)n, "%s", a->log[i]);
+        break;
+    default:
+        break;
+    }
+    return buf;
+}
+
+static void done_search(app_t *a, const char *t)
+{
+    snprintf(a->search, sizeof a->search, "%s", t);
+    int n = app_rows_of(a, a->screen);
+    if (n == 0 || !t[0])
+        app_say(a, true, "nothing to search");
+    else if (list_view_search(&a->list[a->screen], n, t, row_text, a))
+        app_say(a, false, "/%s: row %d (/ Enter: the next)", t, a->list[a->screen].sel + 1);
+    else
+        app_say(a, true, "/%s: not found", t);
+}
+static void k_search(app_t *a)
+{
+    if (app_rows_of(a, a->screen) == 0) {
+        app_say(a, true, "no list to search on this screen");
+        return;
+    }
+    app_prompt(a, "search", a->search, done_search);
+    app_prompt_hint(a, "text in a row, any case; from the row after the selection, round the end");
+}
+
 static void k_noop(app_t *a)
 {
     (void)a;
@@ -376,7 +447,7 @@ static const keydef_t keys[] = {
     {KEY_F(2), "F2 D", -1, "Design screen: the six design variables", k_design, "Design"},
     {KEY_F(3), "F3 B", -1, "Bands screen: tolerance bands (Tables 4, 5)", k_bands, "Bands"},
     {KEY_F(4), "F4 M", -1, "Model screen: the case's model parameters", k_model, "Model"},
-    {KEY_F(5), "F5 O", -1, "Optimize screen: settings, start and stop", k_opt, "Optim"},
+    {KEY_F(5), "F5 O", -1, "Optimize screen: settings, start and stop", k_opt, "Opt"},
     {KEY_F(6), "F6 P", -1, "Pareto screen: projections and ranked table", k_pareto, "Pareto"},
     {KEY_F(7), "F7 L", -1, "Plots screen: force, PSD, stress, s-N", k_plots, "Plots"},
     {'?', NULL, -1, NULL, k_help, NULL},
@@ -429,6 +500,7 @@ static const keydef_t keys[] = {
     {'E', "E", -1, "export curves.csv and pareto.csv", k_export, NULL},
     {19, "^S", -1, "save the case to its file (no prompt once it has one)", k_save_now, NULL},
     {'m', "m", -1, "messages: the last 50 (refusals marked !)", k_messages, NULL},
+    {'/', "/", -1, "search the list: the next row with the text (/ Enter: again)", k_search, NULL},
     {12, "^L", -1, "redraw the screen", k_redraw, NULL},
     {'q', "q F10 ^C", -1, "quit (asks when a run is going or edits are unsaved: y, n, s)", k_quit,
      "Quit"},
@@ -436,8 +508,24 @@ static const keydef_t keys[] = {
     {3, NULL, -1, NULL, k_quit, NULL},
     {17, "^Q", -1, "quit, as q", k_quit, NULL},
     {27, "Esc", -1, "cancel a prompt or a question (Backspace edits, see Enter)", k_noop, NULL},
+    /* not keys of their own: what the other inputs do (key -2 never arrives) */
+    {-2, "y n s", -1, "answers: y = yes (quit, overwrite), n or any other key = no, s = save first",
+     k_noop, NULL},
+    {-2, "prompt", -1, "^U ^K ^W kill, Left Right Home End ^A ^E ^B ^F, Backspace Del ^D", k_noop,
+     NULL},
+    {-2, "mouse", -1, "wheel scrolls a list, a click selects its row (Bands: the cell); key bar",
+     k_noop, NULL},
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+
+/* The key of Help line `line` (the entries with a name and a text). */
+static const keydef_t *help_key(int line)
+{
+    for (int i = 0; i < NKEYS; i++)
+        if (keys[i].name && keys[i].what && line-- == 0)
+            return &keys[i];
+    return NULL;
+}
 
 static int help_lines(void)
 {
@@ -466,12 +554,29 @@ void keymap_draw_help(app_t *a)
     }
 }
 
-/* Width of a key-bar item: key name, label, one space (htop style). */
-static int bar_width(const keydef_t *k)
+/* The keys of a key-bar item: its F-key and letter ("F2" "D" of "F2 D"),
+ * or the letter alone ("u"); *flen gets the F-key's length (0: none). */
+static int bar_keys(const keydef_t *k, char *buf, size_t n, int *flen)
 {
-    return (int)strcspn(k->name, " ") + (int)strlen(k->bar) + 1;
+    int a = (int)strcspn(k->name, " ");
+    const char *second = k->name[a] ? k->name + a + 1 : "";
+    *flen = k->name[0] == 'F' && a > 1 && strlen(second) == 1 ? a : 0;
+    if (*flen)
+        return snprintf(buf, n, "%.*s%s", a, k->name, second);
+    return snprintf(buf, n, "%.*s", a, k->name);
 }
 
+/* Width of a key-bar item: keys, label, one space (htop style). */
+static int bar_width(const keydef_t *k)
+{
+    char b[32];
+    int flen;
+    return bar_keys(k, b, sizeof b, &flen) + (int)strlen(k->bar) + 1;
+}
+
+/* F-keys plain, their letters bold (vt100 has no F5..F10), labels in the
+ * bar's colour; items that do not fit are left out, the last needs no
+ * trailing space. */
 void keymap_draw_keybar(app_t *a)
 {
     int x = 0, y = LINES - 1;
@@ -480,10 +585,14 @@ void keymap_draw_keybar(app_t *a)
     for (int i = 0; i < NKEYS; i++) {
         if (!keys[i].bar)
             continue;
-        if (x + bar_width(&keys[i]) > COLS)
+        if (x + bar_width(&keys[i]) - 1 > COLS - 1)
             break;
-        int kl = (int)strcspn(keys[i].name, " ");
-        mvprintw(y, x, "%.*s", kl, keys[i].name);
+        char kb[32];
+        int flen, kl = bar_keys(&keys[i], kb, sizeof kb, &flen);
+        mvprintw(y, x, "%.*s", flen, kb);
+        attron(A_BOLD);
+        mvprintw(y, x + flen, "%s", kb + flen);
+        attroff(A_BOLD);
         attron(a->mono ? A_REVERSE : COLOR_PAIR(C_BAR));
         mvprintw(y, x + kl, "%s", keys[i].bar);
         attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_BAR));
@@ -522,6 +631,53 @@ static void confirm_key(app_t *a, int ch)
     }
 }
 
+/* The key bar runs its key; in a list the wheel scrolls and a click
+ * selects (on Design the wheel scrolls the force table, a click selects a
+ * variable; on Bands the click picks the cell). */
+static void mouse_event(app_t *a)
+{
+    MEVENT ev;
+    if (getmouse(&ev) != OK)
+        return;
+    if (ev.y == LINES - 1 && (ev.bstate & (BUTTON1_PRESSED | BUTTON1_CLICKED))) {
+        for (int i = 0, x = 0; i < NKEYS; i++) {
+            if (!keys[i].bar)
+                continue;
+            int w = bar_width(&keys[i]);
+            if (ev.x >= x && ev.x < x + w) {
+                keys[i].fn(a);
+                return;
+            }
+            x += w;
+        }
+        return;
+    }
+    list_view_t *lv = &a->list[a->screen];
+    int n = app_rows_of(a, a->screen);
+    int wheel = 0;
+    if (ev.bstate & BUTTON4_PRESSED)
+        wheel = -3;
+#ifdef BUTTON5_PRESSED
+    if (ev.bstate & BUTTON5_PRESSED)
+        wheel = 3;
+#endif
+    if (a->screen == SCR_DESIGN && (wheel || ev.y >= a->force.y)) {
+        lv = &a->force;
+        n = app_design_force_rows(a);
+        lv->sel = lv->top; /* a table without a cursor: the wheel moves its top */
+        if (wheel > 0)
+            lv->sel = lv->top + lv->count - 1;
+    }
+    if (!wheel && !(ev.bstate & (BUTTON1_PRESSED | BUTTON1_CLICKED)))
+        return; /* a release */
+    if (wheel) {
+        list_view_wheel(lv, n, wheel);
+    } else if (list_view_click(lv, n, ev.y) && a->screen == SCR_BANDS && ev.x >= 17) {
+        int col = (ev.x - 17) / 11;
+        a->col = col > 4 ? 4 : col;
+    }
+}
+
 void keymap_handle_key(app_t *a, int ch)
 {
     app_clamp(a);
@@ -552,22 +708,7 @@ void keymap_handle_key(app_t *a, int ch)
         return;
     }
     if (ch == KEY_MOUSE && a->mouse) {
-        MEVENT ev;
-        if (getmouse(&ev) == OK && ev.y == LINES - 1) {
-            int x = 0;
-            for (int i = 0; i < NKEYS; i++) {
-                if (!keys[i].bar)
-                    continue;
-                int w = bar_width(&keys[i]);
-                if (ev.x >= x && ev.x < x + w) {
-                    keys[i].fn(a);
-                    return;
-                }
-                x += w;
-            }
-        } else if (ev.y >= 3 && a->screen == SCR_DESIGN && ev.y < 3 + CASE_NVARS) {
-            a->list[SCR_DESIGN].sel = ev.y - 3;
-        }
+        mouse_event(a);
         return;
     }
     for (int i = 0; i < NKEYS; i++)

@@ -1,6 +1,8 @@
 #include "list_view.h"
 
 #include <curses.h>
+#include <strings.h>
+#include <string.h>
 
 void list_view_clamp(list_view_t *lv, int n)
 {
@@ -64,6 +66,8 @@ list_view_frame_t list_view_draw(list_view_t *lv, int n, int y, int h, int x)
         lv->top = n - body > 0 ? n - body : 0;
     lv->page = body;
     list_view_frame_t f = {fits ? y : y + 1, n - lv->top < body ? n - lv->top : body};
+    lv->y = f.y;
+    lv->count = f.count;
     if (!fits) {
         int below = n - lv->top - f.count;
         move(y, x);
@@ -76,4 +80,44 @@ list_view_frame_t list_view_draw(list_view_t *lv, int n, int y, int h, int x)
             mvprintw(y + h - 1, x, "v %d more below", below);
     }
     return f;
+}
+
+bool list_view_click(list_view_t *lv, int n, int y)
+{
+    if (y < lv->y || y >= lv->y + lv->count || lv->top + (y - lv->y) >= n)
+        return false;
+    lv->sel = lv->top + (y - lv->y);
+    return true;
+}
+
+void list_view_wheel(list_view_t *lv, int n, int d)
+{
+    lv->sel += d;
+    lv->top += d;
+    list_view_clamp(lv, n);
+}
+
+/* strstr ignoring ASCII case */
+static bool contains(const char *hay, const char *needle)
+{
+    size_t m = strlen(needle);
+    for (; *hay; hay++)
+        if (!strncasecmp(hay, needle, m))
+            return true;
+    return m == 0;
+}
+
+bool list_view_search(list_view_t *lv, int n, const char *needle, list_view_text_fn text, void *ctx)
+{
+    char buf[512];
+    if (!needle[0])
+        return false;
+    for (int k = 1; k <= n; k++) {
+        int i = (lv->sel + k) % n;
+        if (contains(text(ctx, i, buf, (int)sizeof buf), needle)) {
+            lv->sel = i;
+            return true;
+        }
+    }
+    return false;
 }

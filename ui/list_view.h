@@ -10,9 +10,10 @@
 #include <stdbool.h>
 
 typedef struct {
-    int sel;  /* selected row, 0..n-1 (0 when the list is empty) */
-    int top;  /* first visible row */
-    int page; /* rows visible at the last layout (PgUp/PgDn step) */
+    int sel;      /* selected row, 0..n-1 (0 when the list is empty) */
+    int top;      /* first visible row */
+    int page;     /* rows visible at the last layout (PgUp/PgDn step) */
+    int y, count; /* where the rows went at the last draw (mouse clicks) */
 } list_view_t;
 
 /* Rows to draw: rows top..top+count-1 at lines y, y+1, ... */
@@ -30,5 +31,19 @@ bool list_view_key(list_view_t *lv, int n, int ch);
  * "N more above / below" markers (drawn from column x, ASCII).  Draws the
  * markers with ncurses and returns where the rows go. */
 list_view_frame_t list_view_draw(list_view_t *lv, int n, int y, int h, int x);
+
+/* A click on screen line y: selects the row drawn there; false when no row
+ * of the last draw is on that line. */
+bool list_view_click(list_view_t *lv, int n, int y);
+/* The mouse wheel: d rows down (d < 0: up), the view with the selection. */
+void list_view_wheel(list_view_t *lv, int n, int d);
+
+/* Text of row i for a search (into buf, n bytes). */
+typedef const char *(*list_view_text_fn)(void *ctx, int i, char *buf, int n);
+/* `/` search: the first row after the selection (wrapping round) whose text
+ * contains needle, ignoring case, becomes the selection; returns false (the
+ * selection unchanged) when no row matches. */
+bool list_view_search(list_view_t *lv, int n, const char *needle, list_view_text_fn text,
+                      void *ctx);
 
 #endif

@@ -129,6 +129,8 @@ void screen_design_draw(app_t *a)
 {
     int y = 2;
     app_print(y++, 1, "Design variables (eq. 15)     level      value");
+    a->list[SCR_DESIGN].y = y; /* where a click selects a variable */
+    a->list[SCR_DESIGN].count = CASE_NVARS;
     for (int v = 0; v < CASE_NVARS; v++, y++) {
         char val[32];
         screen_design_var_value(a, v, val, sizeof val);

@@ -14,6 +14,8 @@ const char *const screen_opt_field[5] = {"population", "generations", "seed", "t
 void screen_opt_draw(app_t *a)
 {
     app_print(2, 1, "NSGA-II settings");
+    a->list[SCR_OPT].y = 3; /* where a click selects a setting */
+    a->list[SCR_OPT].count = 5;
     for (int i = 0; i < 5; i++) {
         char v[64];
         switch (i) {

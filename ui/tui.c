@@ -243,8 +243,17 @@ int tui_main(int argc, char **argv)
         for (int i = 0; i < 6; i++)
             init_pair((short)(C_SERIES + i), sc[i], -1);
     }
-    if (a->mouse)
-        mousemask(BUTTON1_CLICKED | BUTTON1_PRESSED, NULL);
+    if (a->mouse) {
+        /* presses and releases (ignored), no click resolution (mouseinterval
+         * 0): with the release outside the mask ncurses swallowed the key
+         * typed right after a click */
+        mouseinterval(0);
+        mmask_t m = BUTTON1_PRESSED | BUTTON1_RELEASED | BUTTON4_PRESSED;
+#ifdef BUTTON5_PRESSED
+        m |= BUTTON5_PRESSED;
+#endif
+        mousemask(m, NULL);
+    }
     app_say(a, false, "F1 or ? for help; + / - change the selected variable");
     bool dirty = true;
     while (!a->quit) {

@@ -289,6 +289,58 @@ if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then 
 sleep 0.3
 if grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then ok "quits cleanly"; else bad "did not quit" "$(cat "$WORK/exit.log" 2>/dev/null)"; fi
 
+# keys: the key bar shows the letters beside the F-keys within 80 columns;
+# / searches a list; the mouse (SGR reports, as xterm and tmux send them)
+# wheels and clicks in the lists (TERM=xterm-256color: its terminfo has the
+# mouse, tmux's own entry may not)
+$T kill-session -t so 2>/dev/null
+$T new-session -d -s so -x 80 -y 24 -c "$WORK" "TERM=xterm-256color LANG=C.UTF-8 $BIN 2>>$WORK/stderr.log; sleep 30"
+check "keys session starts" "eps_PSD = 0.1"
+check "the key bar shows letters beside the F-keys" "F1?Help F2DDesign F3BBands F4MModel F5OOpt F6PPareto F7LPlots"
+bar=$(screen | tail -1)
+if [ ${#bar} -lt 80 ] && echo "$bar" | grep -q "qQuit"; then ok "the key bar fits 80 columns (${#bar})"; else bad "key bar: '$bar'"; fi
+# mouse BUTTON X Y (1-based): press (and for button 0 release) as SGR reports
+mouse() {
+    $T send-keys -t so -H $(printf '\e[<%s;%s;%sM' "$1" "$2" "$3" | od -An -tx1)
+    [ "$1" = 0 ] && $T send-keys -t so -H $(printf '\e[<0;%s;%sm' "$2" "$3" | od -An -tx1)
+    sleep 0.1
+}
+keys F4 / C-u max_stress Enter
+check "/ finds a row of the Model list" "row "
+keys Enter
+check "the found row is selected: its editor opens" "constraints.max_stress_MPa"
+keys Escape / Enter Enter
+check "/ Enter again: no other row matches, the selection stays" "constraints.max_stress_MPa"
+keys Escape
+keys / C-u no-such-text Enter
+check "/ without a match says so" "/no-such-text: not found"
+keys g
+wait_for "fluid              bulk_modulus_Pa" 5
+mouse 0 30 8
+keys Enter
+check "a click selects the Model row it hits" "fluid.density_kg_per_m3"
+keys Escape
+if screen | grep -q "more above"; then bad "the Model list scrolled before the wheel"; else ok "the Model list starts at its top"; fi
+for i in 1 2 3 4 5; do mouse 65 10 10; done
+check "the wheel scrolls the Model list" "more above"
+keys F3
+wait_for "tol %" 5
+mouse 0 30 11
+keys Enter
+check "a click selects a Bands cell (compression row 2, min)" "compression row 2 min N"
+keys Escape F2
+mouse 0 5 7
+keys Enter
+check "a click selects a Design variable (x4)" "x4 rebound disc count: level"
+keys Escape F1 / C-u mouse Enter
+check "Help lists the mouse" "wheel scrolls a list"
+keys / C-u answers Enter
+check "Help lists the answers to questions" "answers: y = yes"
+keys / C-u kill Enter
+check "Help lists the prompt keys" "^U ^K ^W kill"
+keys q
+sleep 0.3
+
 # settings flow: the case's ranking settings (c = 1 from design 19) drive the
 # Pareto screen, and the front is ranked exactly as `shockopt rank` ranks it
 $BIN case default > "$WORK/rank.cfg"
