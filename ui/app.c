@@ -14,8 +14,8 @@
 #include "damper.h"
 #include "damper_problem.h"
 
-const char *const screen_name[NSCR] = {"Help",     "Design", "Bands", "Model",
-                                       "Optimize", "Pareto", "Plots", "Messages"};
+const char *const screen_name[NSCR] = {"Help",   "Design", "Bands",    "Model",      "Optimize",
+                                       "Pareto", "Plots",  "Messages", "Sensitivity"};
 
 /* ------------------------------------------------------------ helpers */
 

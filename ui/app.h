@@ -15,7 +15,18 @@
 #include "plot.h"
 #include "plots.h"
 
-enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, SCR_LOG, NSCR };
+enum {
+    SCR_HELP,
+    SCR_DESIGN,
+    SCR_BANDS,
+    SCR_MODEL,
+    SCR_OPT,
+    SCR_PARETO,
+    SCR_PLOTS,
+    SCR_LOG,
+    SCR_SENS,
+    NSCR
+};
 extern const char *const screen_name[NSCR];
 enum { PLOT_FORCE, PLOT_PSD, PLOT_STRESS, PLOT_SN, NPLOTS };
 enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series from C_SERIES */
@@ -51,6 +62,11 @@ typedef struct app {
     long robust_req, robust_seen, robust_for;
     robust_job_t robust;
     bool robust_have;
+    /* sensitivity (z): request number, the design (psd_seq) and levels it was for */
+    long sens_req, sens_seen, sens_for;
+    int sens_level[CASE_NVARS], sens_out; /* sens_out: the output shown */
+    sens_job_t *sens;
+    bool sens_have;
     opt_settings_t opt_set;
     opt_status_t *opt;
     long opt_seen;
@@ -159,6 +175,12 @@ void screen_plots_envelope(app_t *a); /* e: the P5-P95 scatter envelope */
 void app_plots_input(const app_t *a, plots_input_t *in, design_t *ref);
 
 void screen_log_draw(app_t *a);
+
+void screen_sens_draw(app_t *a);
+void screen_sens_start(app_t *a);         /* z: in the background, then shown */
+void screen_sens_output(app_t *a, int d); /* Left/Right: the output shown */
+bool screen_sens_current(const app_t *a); /* computed for the design on screen */
+int screen_sens_rows(const app_t *a);
 
 /* keymap.c: the key table, help, key bar, input */
 void keymap_draw_help(app_t *a);

@@ -33,6 +33,14 @@ struct jobs {
     long robust_seq;
     robust_job_t *robust_done;
     bool robust_have;
+    /* sensitivity: one thread per request */
+    pthread_t sens_thread;
+    bool sens_joinable, sens_running;
+    case_t *sens_case;
+    design_t sens_design;
+    long sens_seq;
+    sens_job_t *sens_done;
+    bool sens_have;
     /* optimization */
     pthread_t opt_thread;
     bool opt_joinable;
@@ -136,10 +144,12 @@ jobs_t *jobs_create(int wake_fd)
     j->opt = calloc(1, sizeof *j->opt);
     j->robust_case = malloc(sizeof *j->robust_case);
     j->robust_done = calloc(1, sizeof *j->robust_done);
+    j->sens_case = malloc(sizeof *j->sens_case);
+    j->sens_done = calloc(1, sizeof *j->sens_done);
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
     if (!j->psd_case || !j->opt_case || !j->opt || !j->robust_case || !j->robust_done ||
-        pthread_create(&j->psd_thread, NULL, psd_main, j)) {
+        !j->sens_case || !j->sens_done || pthread_create(&j->psd_thread, NULL, psd_main, j)) {
         jobs_free(j);
         return NULL;
     }
@@ -162,6 +172,8 @@ void jobs_free(jobs_t *j)
         pthread_join(j->opt_thread, NULL);
     if (j->robust_joinable) /* robust_run cannot be cancelled: about 0.3 s at most */
         pthread_join(j->robust_thread, NULL);
+    if (j->sens_joinable) /* nor robust_sobol: about a second */
+        pthread_join(j->sens_thread, NULL);
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->cond);
     free(j->psd_case);
@@ -169,6 +181,8 @@ void jobs_free(jobs_t *j)
     free(j->opt);
     free(j->robust_case);
     free(j->robust_done);
+    free(j->sens_case);
+    free(j->sens_done);
     free(j);
 }
 
@@ -276,6 +290,95 @@ bool jobs_robust_busy(jobs_t *j)
 {
     pthread_mutex_lock(&j->lock);
     bool b = j->robust_running;
+    pthread_mutex_unlock(&j->lock);
+    return b;
+}
+
+/* ---- sensitivity ---- */
+
+static int sens_compute(const case_t *c, const design_t *d, sens_job_t *r, err_t *e)
+{
+    r->k = robust_param_count();
+    r->ny = robust_damper_outputs(c);
+    if (r->k > JOBS_SENS_MAX_K || r->ny > JOBS_SENS_MAX_Y)
+        return err_set(e, SO_ERR_RUN, "sensitivity: %d parameters x %d outputs is too many", r->k,
+                       r->ny);
+    robust_damper_t m = {c, d};
+    sobol_options_t so = {r->k, r->ny, JOBS_SENS_SAMPLES, JOBS_SENS_BOOTS, 1, 1};
+    int rc = robust_sobol(robust_damper_model, &m, &so, r->s1, r->st, r->s1_lo, r->s1_hi, r->st_lo,
+                          r->st_hi, e);
+    return rc ? rc : robust_elasticities(c, d, 1e-3, r->el, e);
+}
+
+static void *sens_main(void *arg)
+{
+    jobs_t *j = arg;
+    block_signals();
+    sens_job_t *res = calloc(1, sizeof *res);
+    err_t e = {0};
+    if (res) {
+        res->seq = j->sens_seq; /* written before the thread started */
+        res->ok = sens_compute(j->sens_case, &j->sens_design, res, &e) == SO_OK;
+        if (!res->ok)
+            snprintf(res->error, sizeof res->error, "%.511s", e.msg);
+    }
+    pthread_mutex_lock(&j->lock);
+    if (res) {
+        *j->sens_done = *res;
+    } else {
+        memset(j->sens_done, 0, sizeof *j->sens_done);
+        j->sens_done->seq = j->sens_seq;
+        snprintf(j->sens_done->error, sizeof j->sens_done->error, "out of memory");
+    }
+    j->sens_have = true;
+    j->sens_running = false;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+    free(res);
+    return NULL;
+}
+
+int jobs_sens_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+{
+    if (jobs_sens_busy(j))
+        return -1;
+    if (j->sens_joinable) {
+        pthread_join(j->sens_thread, NULL);
+        j->sens_joinable = false;
+    }
+    memcpy(j->sens_case, c, sizeof *c);
+    j->sens_design = *d;
+    j->sens_seq = seq;
+    pthread_mutex_lock(&j->lock);
+    j->sens_running = true;
+    pthread_mutex_unlock(&j->lock);
+    if (pthread_create(&j->sens_thread, NULL, sens_main, j)) {
+        pthread_mutex_lock(&j->lock);
+        j->sens_running = false;
+        pthread_mutex_unlock(&j->lock);
+        return -1;
+    }
+    j->sens_joinable = true;
+    return 0;
+}
+
+int jobs_sens_result(jobs_t *j, long *seen, sens_job_t *out)
+{
+    int fresh = 0;
+    pthread_mutex_lock(&j->lock);
+    if (j->sens_have && j->sens_done->seq != *seen) {
+        *out = *j->sens_done;
+        *seen = j->sens_done->seq;
+        fresh = 1;
+    }
+    pthread_mutex_unlock(&j->lock);
+    return fresh;
+}
+
+bool jobs_sens_busy(jobs_t *j)
+{
+    pthread_mutex_lock(&j->lock);
+    bool b = j->sens_running;
     pthread_mutex_unlock(&j->lock);
     return b;
 }

@@ -51,6 +51,32 @@ int jobs_robust_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
 int jobs_robust_result(jobs_t *j, long *seen, robust_job_t *out);
 bool jobs_robust_busy(jobs_t *j);
 
+/* ---- sensitivity of one design (study/robust.h), one run at a time ---- */
+#define JOBS_SENS_SAMPLES 512 /* Sobol base samples: cost 512 (k + 2) quasi-static runs */
+#define JOBS_SENS_BOOTS   100
+#define JOBS_SENS_MAX_K   32
+#define JOBS_SENS_MAX_Y   (2 + DIR_COUNT * CASE_MAX_BAND_ROWS)
+
+typedef struct {
+    long seq; /* the request this answers */
+    bool ok;
+    int k, ny; /* parameters, outputs (eps_DF, critical stress, band forces) */
+    /* [j * ny + o]: first-order and total Sobol indices with their 95 %
+     * bootstrap intervals, and the elasticity d ln y / d ln p at nominal */
+    double s1[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y], s1_lo[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y],
+        s1_hi[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y], st[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y],
+        st_lo[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y], st_hi[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y],
+        el[JOBS_SENS_MAX_K * JOBS_SENS_MAX_Y];
+    char error[512];
+} sens_job_t;
+
+/* Start robust_sobol (JOBS_SENS_SAMPLES, JOBS_SENS_BOOTS, seed 1) and
+ * robust_elasticities on a copy of (c, d) in a thread; -1 while one runs. */
+int jobs_sens_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
+/* The finished result; returns 1 when it is newer than *seen (updated). */
+int jobs_sens_result(jobs_t *j, long *seen, sens_job_t *out);
+bool jobs_sens_busy(jobs_t *j);
+
 /* ---- optimization ---- */
 typedef struct {
     int population, generations, threads;

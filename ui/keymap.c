@@ -77,6 +77,8 @@ int app_rows_of(const app_t *a, int screen)
         return a->nrank;
     case SCR_LOG:
         return a->nlog;
+    case SCR_SENS:
+        return screen_sens_rows(a);
     default:
         return 0;
     }
@@ -134,6 +136,8 @@ static void k_left(app_t *a)
         a->col--;
     else if (a->screen == SCR_PLOTS)
         a->plot_kind = (a->plot_kind + NPLOTS - 1) % NPLOTS;
+    else if (a->screen == SCR_SENS)
+        screen_sens_output(a, -1);
 }
 static void k_right(app_t *a)
 {
@@ -143,6 +147,8 @@ static void k_right(app_t *a)
         a->col++;
     else if (a->screen == SCR_PLOTS)
         a->plot_kind = (a->plot_kind + 1) % NPLOTS;
+    else if (a->screen == SCR_SENS)
+        screen_sens_output(a, +1);
 }
 
 /* Design: a typed level number, or a value in the variable's unit. */
@@ -405,6 +411,9 @@ static const char *row_text(void *ctx, int i, char *buf, int n)
     case SCR_LOG:
         snprintf(buf, (size_t)n, "%s", a->log[i]);
         break;
+    case SCR_SENS:
+        snprintf(buf, (size_t)n, "%s", robust_param_name(i));
+        break;
     default:
         break;
     }
@@ -467,9 +476,9 @@ static const keydef_t keys[] = {
     {'g', NULL, -1, NULL, k_home, NULL},
     {KEY_END, "End G", -1, "last row", k_end, NULL},
     {'G', NULL, -1, NULL, k_end, NULL},
-    {KEY_LEFT, "Left h", -1, "previous level / column / plot", k_left, NULL},
+    {KEY_LEFT, "Left h", -1, "previous level / column / plot / output", k_left, NULL},
     {'h', NULL, -1, NULL, k_left, NULL},
-    {KEY_RIGHT, "Right l", -1, "next level / column / plot", k_right, NULL},
+    {KEY_RIGHT, "Right l", -1, "next level / column / plot / output", k_right, NULL},
     {'l', NULL, -1, NULL, k_right, NULL},
     {'\t', "Tab", SCR_PLOTS, "next plot", k_right, NULL},
     {'+', "+", SCR_DESIGN, "next level of the selected variable", screen_design_plus, NULL},
@@ -479,8 +488,10 @@ static const keydef_t keys[] = {
     {'y', "y", SCR_DESIGN, "robust yield: 1000 Monte Carlo samples of the tolerances",
      screen_design_robust, NULL},
     {'#', "#", -1, "grid on the plots: on / off", screen_plots_grid, NULL},
-    {'e', "e", SCR_PLOTS, "force plot: P5-P95 band forces under the tolerances (background)",
+    {'e', "e", SCR_PLOTS, "force plot: P5-P95 band forces under the tolerances",
      screen_plots_envelope, NULL},
+    {'z', "z", -1, "sensitivity: Sobol indices, elasticities (background)", screen_sens_start,
+     NULL},
     {'a', "a", SCR_BANDS, "add a band row after the cursor", screen_bands_add_row, NULL},
     {'d', "d", SCR_BANDS, "delete the band row", screen_bands_del_row, NULL},
     {'s', "s", SCR_OPT, "start the optimization (background threads)", screen_opt_start, NULL},

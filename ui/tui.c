@@ -75,6 +75,9 @@ static void draw(app_t *a)
     case SCR_LOG:
         screen_log_draw(a);
         break;
+    case SCR_SENS:
+        screen_sens_draw(a);
+        break;
     default:
         screen_plots_draw(a);
         break;
@@ -127,6 +130,15 @@ static bool collect(app_t *a)
         a->robust_have = a->robust.seq == a->robust_req;
         if (a->robust_have && !a->robust.ok)
             app_say(a, true, "robust yield failed: %s", a->robust.error);
+        changed = true;
+    }
+    if (jobs_sens_result(a->jobs, &a->sens_seen, a->sens)) {
+        a->sens_have = a->sens->seq == a->sens_req;
+        if (a->sens_have && !a->sens->ok)
+            app_say(a, true, "sensitivity failed: %s", a->sens->error);
+        else if (a->sens_have)
+            app_say(a, false, "sensitivity done: Left/Right show the other outputs");
+        app_clamp(a);
         changed = true;
     }
     bool was = a->opt->running;
@@ -196,9 +208,10 @@ int tui_main(int argc, char **argv)
         return 1;
     a->c = malloc(sizeof *a->c);
     a->opt = calloc(1, sizeof *a->opt);
+    a->sens = calloc(1, sizeof *a->sens);
     err_t e = {0};
     int rc = 0;
-    if (!a->c || !a->opt || case_io_load(case_path, a->c, &e)) {
+    if (!a->c || !a->opt || !a->sens || case_io_load(case_path, a->c, &e)) {
         fprintf(stderr, "shockopt: %s\n", e.msg[0] ? e.msg : "out of memory");
         rc = 2;
         goto cleanup;
@@ -261,7 +274,8 @@ int tui_main(int argc, char **argv)
             draw(a);
         dirty = false;
         struct pollfd pf[2] = {{STDIN_FILENO, POLLIN, 0}, {a->wake[0], POLLIN, 0}};
-        bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs);
+        bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs) ||
+                    jobs_sens_busy(a->jobs);
         int n = poll(pf, 2, busy ? 120 : 1000);
         if (n > 0 && (pf[1].revents & POLLIN)) {
             char buf[64];
@@ -290,6 +304,7 @@ cleanup:
     app_clear_stack(a->redo, &a->nredo);
     free(a->c);
     free(a->rank_case);
+    free(a->sens);
     free(a->opt);
     free(a);
     return rc;

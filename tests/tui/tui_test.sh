@@ -49,7 +49,7 @@ check "y: robust yield of #19 with its worst band point" \
 check "the key bar fits 80 columns, Quit included" "qQuit"
 keys F1
 check "Help lists the key table" "help: this list (generated from the key table)"
-keys NPage
+keys NPage NPage
 check "Help scrolls to the rest of the table" "redo"
 keys F2
 
@@ -440,6 +440,27 @@ check "e: the P5-P95 envelope of the scatter on the force plot" "P5-P95 (scatter
 keys e
 sleep 0.2
 if screen | grep -q "P5-P95"; then bad "e did not hide the envelope"; else ok "e hides the envelope"; fi
+# z: the sensitivity table of the design in the background, the same
+# figures as `shockopt sensitivity --samples 512 --boot 100` (seed 1)
+keys z
+check "z computes the sensitivity in the background" "sensitivity done" 30
+cli=$($BIN sensitivity --samples 512 --boot 100 2>/dev/null | sed -n 's/^  compression.preload *\([-0-9.]*\) .*/\1/p' | head -1)
+check "the Sensitivity screen shows eps_DF's indices" "eps_DF of design [3 7 3 4 1 8]"
+if [ -n "$cli" ] && screen | grep "compression.preload" | grep -q -- " $cli \["; then ok "S1 of compression.preload as the CLI's ($cli)"; else bad "sensitivity differs from the CLI ($cli)" "$(screen | grep compression.preload)"; fi
+keys Right
+check "Right: the next output" "critical disc stress of design"
+spill=$(screen | awk -v w="$(tmux -L $SOCK display -p -t so '#{pane_width}')" 'NR < 23 && length($0) >= w')
+if [ -z "$spill" ]; then ok "the Sensitivity screen fits its width"; else bad "Sensitivity lines spill" "$spill"; fi
+keys F2 j j j +
+check "an edit of the design (x4 = 5 discs)" "eps_DF  = 0.29"
+keys Escape
+wait_for "eps_DF  = 0.29" 5
+keys z
+check "z again recomputes it for the new design" "of design [3 7 3 5 1 8]" 30
+check "and the table is current again" "sensitivity done" 30
+if screen | grep -q "stale"; then bad "still marked stale"; else ok "not stale after z"; fi
+keys u
+check "undo on the Sensitivity screen marks the table stale" "stale: z recomputes"
 $T resize-window -t so -x 80 -y 24
 keys q
 sleep 0.3

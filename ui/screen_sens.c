@@ -1,0 +1,103 @@
+/* Sensitivity screen (z): Sobol first-order and total indices with their
+ * bootstrap intervals and the elasticities of one output of the design to
+ * every scatter parameter, computed in the background (issue 14). */
+#include <curses.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "app.h"
+#include "robust.h"
+
+/* Output o of robust_damper_model: eps_DF, the critical stress, then the
+ * band forces (rebound rows, then compression rows). */
+static const char *output_name(const case_t *c, int o, char *buf, size_t n)
+{
+    if (o == 0)
+        return "eps_DF";
+    if (o == 1)
+        return "critical disc stress";
+    int b = o - 2, k = b < c->band[DIR_REBOUND].n ? DIR_REBOUND : DIR_COMPRESSION;
+    if (k == DIR_COMPRESSION)
+        b -= c->band[DIR_REBOUND].n;
+    snprintf(buf, n, "%s force at %.3g m/s", direction_name((direction_t)k),
+             c->band[k].row[b].velocity);
+    return buf;
+}
+
+bool screen_sens_current(const app_t *a)
+{
+    return a->sens_have && a->sens->ok && a->sens_for == a->psd_seq;
+}
+
+int screen_sens_rows(const app_t *a)
+{
+    return a->sens_have && a->sens->ok ? a->sens->k : 0;
+}
+
+void screen_sens_draw(app_t *a)
+{
+    const sens_job_t *s = a->sens;
+    if (jobs_sens_busy(a->jobs)) {
+        app_print(2, 1, "sensitivity %c computing: %d base samples x %d model runs each",
+                  "|/-\\"[a->spin % 4], JOBS_SENS_SAMPLES, robust_param_count() + 2);
+        return;
+    }
+    if (!a->sens_have) {
+        app_print(2, 1, "No sensitivity yet: z (on Design or here) computes it for the design.");
+        return;
+    }
+    if (!s->ok) {
+        app_print(2, 1, "sensitivity failed: %s", s->error);
+        return;
+    }
+    char nb[96];
+    int o = a->sens_out % s->ny;
+    app_print(2, 1, "%s of design [%d %d %d %d %d %d]%s  (Left/Right: output %d of %d)",
+              output_name(a->c, o, nb, sizeof nb), a->sens_level[0], a->sens_level[1],
+              a->sens_level[2], a->sens_level[3], a->sens_level[4], a->sens_level[5],
+              screen_sens_current(a) ? "" : ", stale: z recomputes", o + 1, s->ny);
+    app_print(3, 1, "%-26s %-22s %-19s %8s", "scatter parameter", "S1 [95% CI]", "ST [95% CI]",
+              "d ln/d ln");
+    list_view_t *lv = &a->list[SCR_SENS];
+    list_view_frame_t f = list_view_draw(lv, s->k, 4, LINES - 7, 1);
+    for (int r = 0; r < f.count; r++) {
+        int j = lv->top + r, i = j * s->ny + o;
+        if (j == lv->sel)
+            attron(A_REVERSE);
+        app_print(f.y + r, 1, "%-26.26s %6.3f [%6.3f %6.3f] %5.3f [%5.3f %5.3f] %8.3g",
+                  robust_param_name(j), s->s1[i], s->s1_lo[i], s->s1_hi[i], s->st[i], s->st_lo[i],
+                  s->st_hi[i], s->el[i]);
+        if (j == lv->sel)
+            attroff(A_REVERSE);
+    }
+    app_print(LINES - 3, 1,
+              "S1 Saltelli, ST Jansen, %d base samples, seed 1; d ln y/d ln p at nominal",
+              JOBS_SENS_SAMPLES);
+}
+
+/* z: the sensitivity of the design on screen, in the background. */
+void screen_sens_start(app_t *a)
+{
+    if (!a->qs_ok) {
+        app_say(a, true, "sensitivity: the design does not evaluate");
+        return;
+    }
+    a->screen = SCR_SENS;
+    if (jobs_sens_request(a->jobs, a->c, &a->d, a->sens_req + 1)) {
+        app_say(a, true, "sensitivity: one is still running");
+        return;
+    }
+    a->sens_req++;
+    a->sens_for = a->psd_seq;
+    memcpy(a->sens_level, a->level, sizeof a->sens_level);
+    app_say(a, false, "sensitivity of the design: %d base samples in the background",
+            JOBS_SENS_SAMPLES);
+}
+
+void screen_sens_output(app_t *a, int d)
+{
+    int ny = a->sens_have && a->sens->ok ? a->sens->ny : 1;
+    a->sens_out = ((a->sens_out + d) % ny + ny) % ny;
+}
