@@ -125,6 +125,41 @@ void screen_design_robust(app_t *a)
     app_say(a, false, "robust yield: %d samples of the tolerances", JOBS_ROBUST_SAMPLES);
 }
 
+/* The force table from line y: each band point's model force against the
+ * band, out-of-band cells marked, scrolling when it does not fit. */
+static void draw_force_table(app_t *a, int y)
+{
+    /* headings at their values' columns (see the row format below) */
+    for (int k = 0; k < DIR_COUNT; k++) {
+        int x0 = k ? 39 : 1;
+        app_print(y, x0, "v [m/s]");
+        app_print(y, x0 + 8, "%7s", k ? "compr." : "rebound");
+        app_print(y, x0 + 19, "%6s %6s", "min N", "max N");
+    }
+    y++;
+    list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 4 - y, 1);
+    for (int r = 0; r < f.count; r++) {
+        int i = a->force.top + r;
+        y = f.y + r;
+        for (int k = 0; k < DIR_COUNT; k++) {
+            if (i >= a->c->band[k].n)
+                continue;
+            const band_row_t *b = &a->c->band[k].row[i];
+            int x0 = k ? 39 : 1;
+            app_print(y, x0, "%-6.3g", b->velocity);
+            if (a->qs_ok) {
+                bool in = a->qs.in_band[k][i];
+                if (!in)
+                    attron(app_attr_bad(a));
+                app_print(y, x0 + 8, "%7.1f%s", a->qs.band_force[k][i], in ? " " : "!");
+                if (!in)
+                    attroff(app_attr_bad(a));
+            }
+            app_print(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
+        }
+    }
+}
+
 void screen_design_draw(app_t *a)
 {
     int y = 2;
@@ -197,36 +232,7 @@ void screen_design_draw(app_t *a)
         }
     }
     draw_robust(a, LINES - 4);
-    y = 10;
-    /* headings at their values' columns (see the row format below) */
-    for (int k = 0; k < DIR_COUNT; k++) {
-        int x0 = k ? 39 : 1;
-        app_print(y, x0, "v [m/s]");
-        app_print(y, x0 + 8, "%7s", k ? "compr." : "rebound");
-        app_print(y, x0 + 19, "%6s %6s", "min N", "max N");
-    }
-    y++;
-    list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 4 - y, 1);
-    for (int r = 0; r < f.count; r++) {
-        int i = a->force.top + r;
-        y = f.y + r;
-        for (int k = 0; k < DIR_COUNT; k++) {
-            if (i >= a->c->band[k].n)
-                continue;
-            const band_row_t *b = &a->c->band[k].row[i];
-            int x0 = k ? 39 : 1;
-            app_print(y, x0, "%-6.3g", b->velocity);
-            if (a->qs_ok) {
-                bool in = a->qs.in_band[k][i];
-                if (!in)
-                    attron(app_attr_bad(a));
-                app_print(y, x0 + 8, "%7.1f%s", a->qs.band_force[k][i], in ? " " : "!");
-                if (!in)
-                    attroff(app_attr_bad(a));
-            }
-            app_print(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
-        }
-    }
+    draw_force_table(a, 10);
 }
 
 void screen_design_step(app_t *a, int d)

@@ -168,71 +168,9 @@ static void usage(FILE *f)
                "unless the environment sets it.\n");
 }
 
-int tui_main(int argc, char **argv)
+/* Raw-enough curses: keys for Ctrl-C/S/Q, colours unless refused, the mouse. */
+static void start_curses(app_t *a, bool mono)
 {
-    static const struct option opts[] = {
-        {"case", required_argument, NULL, 'c'}, {"ascii", no_argument, NULL, 'a'},
-        {"mono", no_argument, NULL, 'm'},       {"no-mouse", no_argument, NULL, 'n'},
-        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
-    const char *case_path = NULL;
-    bool ascii = false, mono = false, mouse = true;
-    int ch;
-    optind = 1;
-    while (argc > 0 && (ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
-        switch (ch) {
-        case 'c':
-            case_path = optarg;
-            break;
-        case 'a':
-            ascii = true;
-            break;
-        case 'm':
-            mono = true;
-            break;
-        case 'n':
-            mouse = false;
-            break;
-        case 'h':
-            usage(stdout);
-            return 0;
-        default:
-            usage(stderr);
-            return 2;
-        }
-    }
-    setlocale(LC_ALL, "");
-    if (strcmp(nl_langinfo(CODESET), "UTF-8"))
-        ascii = true;
-    app_t *a = calloc(1, sizeof *a);
-    if (!a)
-        return 1;
-    a->c = malloc(sizeof *a->c);
-    a->opt = calloc(1, sizeof *a->opt);
-    a->sens = calloc(1, sizeof *a->sens);
-    err_t e = {0};
-    int rc = 0;
-    if (!a->c || !a->opt || !a->sens || case_io_load(case_path, a->c, &e)) {
-        fprintf(stderr, "shockopt: %s\n", e.msg[0] ? e.msg : "out of memory");
-        rc = 2;
-        goto cleanup;
-    }
-    if (case_path)
-        snprintf(a->path, sizeof a->path, "%.511s", case_path);
-    if (pipe(a->wake) || fcntl(a->wake[1], F_SETFL, O_NONBLOCK) ||
-        fcntl(a->wake[0], F_SETFL, O_NONBLOCK) || !(a->jobs = jobs_create(a->wake[1]))) {
-        fprintf(stderr, "shockopt: cannot start the worker thread\n");
-        rc = 1;
-        goto cleanup;
-    }
-    a->ascii = ascii;
-    a->mouse = mouse;
-    a->screen = SCR_DESIGN;
-    a->opt_set =
-        (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
-                         a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
-    app_load_design_of_case(a);
-    app_evaluate(a);
-
     if (!getenv("ESCDELAY"))
         set_escdelay(25); /* Esc answers at once, even over SSH */
     initscr();
@@ -267,6 +205,90 @@ int tui_main(int argc, char **argv)
 #endif
         mousemask(m, NULL);
     }
+}
+
+typedef struct {
+    const char *case_path;
+    bool ascii, mono, mouse;
+} tui_args_t;
+
+/* Returns -1 to go on, else the exit status (--help, a bad option). */
+static int parse_args(int argc, char **argv, tui_args_t *t)
+{
+    static const struct option opts[] = {
+        {"case", required_argument, NULL, 'c'}, {"ascii", no_argument, NULL, 'a'},
+        {"mono", no_argument, NULL, 'm'},       {"no-mouse", no_argument, NULL, 'n'},
+        {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
+    int ch;
+    *t = (tui_args_t){NULL, false, false, true};
+    optind = 1;
+    while (argc > 0 && (ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+        switch (ch) {
+        case 'c':
+            t->case_path = optarg;
+            break;
+        case 'a':
+            t->ascii = true;
+            break;
+        case 'm':
+            t->mono = true;
+            break;
+        case 'n':
+            t->mouse = false;
+            break;
+        case 'h':
+            usage(stdout);
+            return 0;
+        default:
+            usage(stderr);
+            return 2;
+        }
+    }
+    return -1;
+}
+
+int tui_main(int argc, char **argv)
+{
+    tui_args_t t;
+    int ch = parse_args(argc, argv, &t);
+    if (ch >= 0)
+        return ch;
+    const char *case_path = t.case_path;
+    bool ascii = t.ascii, mono = t.mono, mouse = t.mouse;
+    setlocale(LC_ALL, "");
+    if (strcmp(nl_langinfo(CODESET), "UTF-8"))
+        ascii = true;
+    app_t *a = calloc(1, sizeof *a);
+    if (!a)
+        return 1;
+    a->c = malloc(sizeof *a->c);
+    a->opt = calloc(1, sizeof *a->opt);
+    a->sens = calloc(1, sizeof *a->sens);
+    err_t e = {0};
+    int rc = 0;
+    if (!a->c || !a->opt || !a->sens || case_io_load(case_path, a->c, &e)) {
+        fprintf(stderr, "shockopt: %s\n", e.msg[0] ? e.msg : "out of memory");
+        rc = 2;
+        goto cleanup;
+    }
+    if (case_path)
+        snprintf(a->path, sizeof a->path, "%.511s", case_path);
+    if (pipe(a->wake) || fcntl(a->wake[1], F_SETFL, O_NONBLOCK) ||
+        fcntl(a->wake[0], F_SETFL, O_NONBLOCK) || !(a->jobs = jobs_create(a->wake[1]))) {
+        fprintf(stderr, "shockopt: cannot start the worker thread\n");
+        rc = 1;
+        goto cleanup;
+    }
+    a->ascii = ascii;
+    a->mouse = mouse;
+    a->screen = SCR_DESIGN;
+    a->opt_set =
+        (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
+                         a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
+    app_load_design_of_case(a);
+    app_evaluate(a);
+
+    start_curses(a, mono);
     app_say(a, false, "F1 or ? for help; + / - change the selected variable");
     bool dirty = true;
     while (!a->quit) {
