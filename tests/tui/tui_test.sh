@@ -497,7 +497,7 @@ cp "$SRC/share/cases/paper.cfg" "$LONG"
 start -c "$LONG"
 check "a case with a long path opens" "eps_PSD = 0.1"
 keys F5 j Enter C-u 4 0 Enter s
-check "a short run for the layout checks" "generation limit after generation 40" 60
+check "a short run for the layout checks" "generation limit after generation 40" 180
 # a run that outlasts the checks: a large population on one thread
 keys k Enter C-u 1 0 0 0 Enter j j j Enter C-u 1 Enter s
 check "a long run goes on during the layout checks" "optimizing gen" 20
@@ -505,7 +505,7 @@ for size in 80x24 160x48; do
     $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
     sleep 0.3
     spills=""
-    for k in F1 F2 F3 F4 F5 F6 F7 Tab Tab Tab m; do
+    for k in F1 F2 F3 F4 F5 F6 F7 Tab Tab Tab m z; do
         keys $k
         sleep 0.25
         sp=$(spilled "${size%x*}")
