@@ -395,7 +395,7 @@ static int layout_legend(plot_t *p, bool draw)
     int r = 0, c = 0;
     if (p->ylabel[0]) {
         int at = flow(p, &r, &c, text_cols(p->ylabel), 0);
-        if (draw)
+        if (draw && r < p->top) /* a tiny plot keeps the legend rows it has room for */
             put_text(p, r, at, p->ylabel);
     }
     char word[sizeof p->title];
@@ -405,7 +405,7 @@ static int layout_legend(plot_t *p, bool draw)
             snprintf(word, sizeof word, "%.*s", (int)n, s);
             /* three spaces between the y label and the title */
             int at = flow(p, &r, &c, text_cols(word), s == p->title && p->ylabel[0] ? 3 : 1);
-            if (draw && r < p->h)
+            if (draw && r < p->top)
                 put_text(p, r, at, word);
         }
         s += n + (s[n] == ' ');
@@ -415,7 +415,7 @@ static int layout_legend(plot_t *p, bool draw)
             continue;
         int sw = p->mode == PLOT_BRAILLE && p->has_line[id] ? 2 : 1;
         int at = flow(p, &r, &c, sw + 1 + text_cols(p->names[id]), 2);
-        if (draw && r < p->h) {
+        if (draw && r < p->top) {
             put_sample(p, r, at, id);
             put_text(p, r, at + sw + 1, p->names[id]);
         }

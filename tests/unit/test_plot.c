@@ -366,6 +366,31 @@ static void psd_stale_marked(void **state)
     free(c);
 }
 
+/* A plot too small for its legend keeps its axes: the legend gives way. */
+static void tiny_plot_keeps_axes(void **state)
+{
+    (void)state;
+    plot_t *p = plot_create(PLOT_MIN_W, PLOT_MIN_H, PLOT_ASCII);
+    plot_set_labels(p, "v [m/s]", "F [N]");
+    plot_set_title(p, "a title far too long for this plot");
+    plot_set_range(p, 0, 1, 0, 1);
+    static const char *const names[] = {"design", "band min/max", "nominal", "reference"};
+    for (int i = 0; i < 4; i++)
+        plot_series(p, i, names[i], "*+xo"[i]);
+    double x[2] = {0, 1}, y[2] = {0, 1};
+    plot_line(p, 0, x, y, 2);
+    plot_render(p);
+    rows_have_width(p);
+    char *out = all_rows(p);
+    assert_non_null(strstr(plot_row(p, PLOT_MIN_H - 3), "+-")); /* the x axis */
+    assert_non_null(strstr(plot_row(p, PLOT_MIN_H - 1), "v [m/s]"));
+    for (int r = plot_legend_rows(p); r < PLOT_MIN_H; r++)
+        if (strstr(plot_row(p, r), "design") || strstr(plot_row(p, r), "title"))
+            fail_msg("legend text in data row %d:\n%s", r, out);
+    free(out);
+    plot_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -378,6 +403,7 @@ int main(void)
         cmocka_unit_test(note_and_utf8_labels),
         cmocka_unit_test(force_plot_band_inside),
         cmocka_unit_test(psd_stale_marked),
+        cmocka_unit_test(tiny_plot_keeps_axes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
