@@ -13,8 +13,20 @@
 #include "line_edit.h"
 #include "list_view.h"
 #include "plot.h"
+#include "plots.h"
 
-enum { SCR_HELP, SCR_DESIGN, SCR_BANDS, SCR_MODEL, SCR_OPT, SCR_PARETO, SCR_PLOTS, SCR_LOG, NSCR };
+enum {
+    SCR_HELP,
+    SCR_DESIGN,
+    SCR_BANDS,
+    SCR_MODEL,
+    SCR_OPT,
+    SCR_PARETO,
+    SCR_PLOTS,
+    SCR_LOG,
+    SCR_SENS,
+    NSCR
+};
 extern const char *const screen_name[NSCR];
 enum { PLOT_FORCE, PLOT_PSD, PLOT_STRESS, PLOT_SN, NPLOTS };
 enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series from C_SERIES */
@@ -50,20 +62,32 @@ typedef struct app {
     long robust_req, robust_seen, robust_for;
     robust_job_t robust;
     bool robust_have;
+    /* sensitivity (z): request number, the design (psd_seq) and levels it was for */
+    long sens_req, sens_seen, sens_for;
+    int sens_level[CASE_NVARS], sens_out; /* sens_out: the output shown */
+    sens_job_t *sens;
+    bool sens_have;
     opt_settings_t opt_set;
     opt_status_t *opt;
     long opt_seen;
-    /* Pareto ranking */
+    /* Pareto ranking: the case's preferences group (c, reference, weights,
+     * normalize; edited by the Pareto keys, saved with the case) as the CLI's
+     * rank reads it (dp_results_init); rank_vs_design ranks from the Design
+     * screen's design instead (not saved) */
     int nrank;
     int order[JOBS_MAX_FRONT];
     double dist[JOBS_MAX_FRONT], score[JOBS_MAX_FRONT];
-    int mink; /* 0: c = 1, 1: c = 2, 2: c = inf */
-    bool rank_vs_design, normalize;
-    double weight[3];
+    bool rank_vs_design;
+    case_t *rank_case; /* the case the reference point was computed for */
+    int rank_m;
+    double rank_p0[4];
+    bool rank_ok;
+    char autosave[600]; /* where the last finished run's front was saved */
     /* UI state */
     int screen, col, plot_kind;
-    list_view_t list[NSCR]; /* each screen's list */
-    list_view_t force;      /* the Design screen's force table (PgUp/PgDn/Home/End) */
+    bool grid, show_envelope; /* Plots: # and e */
+    list_view_t list[NSCR];   /* each screen's list */
+    list_view_t force;        /* the Design screen's force table (PgUp/PgDn/Home/End) */
     bool editing;
     line_edit_t edit;
     char edit_label[200], edit_hint[256]; /* hint: the allowed range, above the prompt */
@@ -73,6 +97,7 @@ typedef struct app {
     char confirm_arg[LINE_EDIT_MAX];
     char log[APP_LOG_N][520]; /* the last messages, oldest first */
     int nlog;
+    char search[LINE_EDIT_MAX]; /* the last / text */
     char status[512];
     bool status_bad;
     bool ascii, mono, mouse, quit;
@@ -101,8 +126,10 @@ void app_pad_range(double *lo, double *hi);
 plot_t *app_new_plot(const app_t *a, int w, int h);
 int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, int n);
 /* The front with the Pareto screen's ranking settings (c, reference, weights). */
-void app_front_results(const app_t *a, dp_results_t *r);
+void app_front_results(app_t *a, dp_results_t *r);
 void app_rank_front(app_t *a);
+/* Save the finished run's front in a new results directory (a->autosave). */
+void app_autosave_front(app_t *a);
 void app_load_design_of_case(app_t *a);
 
 /* screens: draw, and the actions their keys call */
@@ -121,6 +148,8 @@ void screen_bands_draw(app_t *a);
 band_row_t *screen_bands_row_at(app_t *a, int row, int *dir, int *idx);
 void screen_bands_done(app_t *a, const char *t);
 void screen_bands_add_row(app_t *a);
+double screen_bands_tol(const band_row_t *b); /* half-width of [min, max], % of nominal */
+void screen_bands_tol_text(const band_row_t *b, bool ascii, char *buf, size_t n);
 void screen_bands_del_row(app_t *a);
 
 void screen_model_draw(app_t *a);
@@ -140,8 +169,18 @@ void screen_pareto_norm(app_t *a);
 void screen_pareto_weights(app_t *a);
 
 void screen_plots_draw(app_t *a);
+void screen_plots_grid(app_t *a);     /* #: grid on / off (every plot) */
+void screen_plots_envelope(app_t *a); /* e: the P5-P95 scatter envelope */
+/* What the plots show of the app's state (ref: storage for the reference). */
+void app_plots_input(const app_t *a, plots_input_t *in, design_t *ref);
 
 void screen_log_draw(app_t *a);
+
+void screen_sens_draw(app_t *a);
+void screen_sens_start(app_t *a);         /* z: in the background, then shown */
+void screen_sens_output(app_t *a, int d); /* Left/Right: the output shown */
+bool screen_sens_current(const app_t *a); /* computed for the design on screen */
+int screen_sens_rows(const app_t *a);
 
 /* keymap.c: the key table, help, key bar, input */
 void keymap_draw_help(app_t *a);
@@ -155,5 +194,7 @@ void app_clamp(app_t *a);
  * the loader, on a copy; on success the edit is undoable and re-evaluated,
  * otherwise the message says why.  Model and Optimize screens edit this way. */
 int app_edit_field(app_t *a, int field, const char *text);
+/* The same for n fields at once: one undo step, one message. */
+int app_edit_fields(app_t *a, int n, const int *field, const char *const *text);
 
 #endif

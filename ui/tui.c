@@ -75,6 +75,9 @@ static void draw(app_t *a)
     case SCR_LOG:
         screen_log_draw(a);
         break;
+    case SCR_SENS:
+        screen_sens_draw(a);
+        break;
     default:
         screen_plots_draw(a);
         break;
@@ -129,13 +132,27 @@ static bool collect(app_t *a)
             app_say(a, true, "robust yield failed: %s", a->robust.error);
         changed = true;
     }
+    if (jobs_sens_result(a->jobs, &a->sens_seen, a->sens)) {
+        a->sens_have = a->sens->seq == a->sens_req;
+        if (a->sens_have && !a->sens->ok)
+            app_say(a, true, "sensitivity failed: %s", a->sens->error);
+        else if (a->sens_have)
+            app_say(a, false, "sensitivity done: Left/Right show the other outputs");
+        app_clamp(a);
+        changed = true;
+    }
     bool was = a->opt->running;
     if (jobs_opt_status(a->jobs, &a->opt_seen, a->opt)) {
         changed = true;
         if (a->screen == SCR_PARETO || !a->opt->running)
             app_rank_front(a);
-        if (was && !a->opt->running)
-            app_say(a, false, "optimization: %s", a->opt->status);
+        if (was && !a->opt->running) {
+            a->autosave[0] = '\0';
+            app_autosave_front(a);
+            if (a->autosave[0])
+                app_say(a, false, "optimization: %s; front saved in %s/", a->opt->status,
+                        a->autosave);
+        }
     }
     return changed;
 }
@@ -145,33 +162,79 @@ static void usage(FILE *f)
     fprintf(f, "usage: shockopt tui [-c CASE] [--ascii] [--mono] [--no-mouse]\n\n"
                "The terminal front end (also `shockopt` alone).  --ascii draws plots and\n"
                "marks with 7-bit characters (automatic in a non-UTF-8 locale); --mono uses\n"
-               "no colours (automatic on a terminal without them).  ESCDELAY is 25 ms\n"
+               "no colours (automatic on a terminal without them, or with NO_COLOR set).\n"
+               "A finished optimization's front is saved in shockopt-tui-DATE-TIME/.\n"
+               "ESCDELAY is 25 ms "
                "unless the environment sets it.\n");
 }
 
-int tui_main(int argc, char **argv)
+/* Raw-enough curses: keys for Ctrl-C/S/Q, colours unless refused, the mouse. */
+static void start_curses(app_t *a, bool mono)
+{
+    if (!getenv("ESCDELAY"))
+        set_escdelay(25); /* Esc answers at once, even over SSH */
+    initscr();
+    raw(); /* Ctrl-C, Ctrl-S, Ctrl-Q arrive as keys (no signal, no XON/XOFF) */
+    noecho();
+    keypad(stdscr, TRUE);
+    nodelay(stdscr, TRUE);
+    curs_set(0);
+    /* NO_COLOR (no-color.org): present and not empty means no colours */
+    const char *no_color = getenv("NO_COLOR");
+    a->mono = mono || !has_colors() || (no_color && no_color[0]);
+    if (!a->mono) {
+        start_color();
+        use_default_colors();
+        init_pair(C_HEAD, COLOR_BLACK, COLOR_CYAN);
+        init_pair(C_BAD, COLOR_RED, -1);
+        init_pair(C_GOOD, COLOR_GREEN, -1);
+        init_pair(C_BAR, COLOR_BLACK, COLOR_CYAN);
+        static const short sc[6] = {COLOR_YELLOW,  COLOR_CYAN, COLOR_GREEN,
+                                    COLOR_MAGENTA, COLOR_RED,  COLOR_BLUE};
+        for (int i = 0; i < 6; i++)
+            init_pair((short)(C_SERIES + i), sc[i], -1);
+    }
+    if (a->mouse) {
+        /* presses and releases (ignored), no click resolution (mouseinterval
+         * 0): with the release outside the mask ncurses swallowed the key
+         * typed right after a click */
+        mouseinterval(0);
+        mmask_t m = BUTTON1_PRESSED | BUTTON1_RELEASED | BUTTON4_PRESSED;
+#ifdef BUTTON5_PRESSED
+        m |= BUTTON5_PRESSED;
+#endif
+        mousemask(m, NULL);
+    }
+}
+
+typedef struct {
+    const char *case_path;
+    bool ascii, mono, mouse;
+} tui_args_t;
+
+/* Returns -1 to go on, else the exit status (--help, a bad option). */
+static int parse_args(int argc, char **argv, tui_args_t *t)
 {
     static const struct option opts[] = {
         {"case", required_argument, NULL, 'c'}, {"ascii", no_argument, NULL, 'a'},
         {"mono", no_argument, NULL, 'm'},       {"no-mouse", no_argument, NULL, 'n'},
         {"help", no_argument, NULL, 'h'},       {NULL, 0, NULL, 0}};
-    const char *case_path = NULL;
-    bool ascii = false, mono = false, mouse = true;
     int ch;
+    *t = (tui_args_t){NULL, false, false, true};
     optind = 1;
     while (argc > 0 && (ch = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
-            case_path = optarg;
+            t->case_path = optarg;
             break;
         case 'a':
-            ascii = true;
+            t->ascii = true;
             break;
         case 'm':
-            mono = true;
+            t->mono = true;
             break;
         case 'n':
-            mouse = false;
+            t->mouse = false;
             break;
         case 'h':
             usage(stdout);
@@ -181,6 +244,17 @@ int tui_main(int argc, char **argv)
             return 2;
         }
     }
+    return -1;
+}
+
+int tui_main(int argc, char **argv)
+{
+    tui_args_t t;
+    int ch = parse_args(argc, argv, &t);
+    if (ch >= 0)
+        return ch;
+    const char *case_path = t.case_path;
+    bool ascii = t.ascii, mono = t.mono, mouse = t.mouse;
     setlocale(LC_ALL, "");
     if (strcmp(nl_langinfo(CODESET), "UTF-8"))
         ascii = true;
@@ -189,9 +263,10 @@ int tui_main(int argc, char **argv)
         return 1;
     a->c = malloc(sizeof *a->c);
     a->opt = calloc(1, sizeof *a->opt);
+    a->sens = calloc(1, sizeof *a->sens);
     err_t e = {0};
     int rc = 0;
-    if (!a->c || !a->opt || case_io_load(case_path, a->c, &e)) {
+    if (!a->c || !a->opt || !a->sens || case_io_load(case_path, a->c, &e)) {
         fprintf(stderr, "shockopt: %s\n", e.msg[0] ? e.msg : "out of memory");
         rc = 2;
         goto cleanup;
@@ -207,40 +282,13 @@ int tui_main(int argc, char **argv)
     a->ascii = ascii;
     a->mouse = mouse;
     a->screen = SCR_DESIGN;
-    a->mink = 1;
-    a->normalize = a->c->preferences.normalize;
-    a->weight[0] = a->c->preferences.weight_total_discs;
-    a->weight[1] = a->c->preferences.weight_distinct_thickness;
-    a->weight[2] = a->c->preferences.weight_fatigue_life;
     a->opt_set =
         (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
                          a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
     app_load_design_of_case(a);
     app_evaluate(a);
 
-    if (!getenv("ESCDELAY"))
-        set_escdelay(25); /* Esc answers at once, even over SSH */
-    initscr();
-    raw(); /* Ctrl-C, Ctrl-S, Ctrl-Q arrive as keys (no signal, no XON/XOFF) */
-    noecho();
-    keypad(stdscr, TRUE);
-    nodelay(stdscr, TRUE);
-    curs_set(0);
-    a->mono = mono || !has_colors();
-    if (!a->mono) {
-        start_color();
-        use_default_colors();
-        init_pair(C_HEAD, COLOR_BLACK, COLOR_CYAN);
-        init_pair(C_BAD, COLOR_RED, -1);
-        init_pair(C_GOOD, COLOR_GREEN, -1);
-        init_pair(C_BAR, COLOR_BLACK, COLOR_CYAN);
-        static const short sc[6] = {COLOR_YELLOW,  COLOR_CYAN, COLOR_GREEN,
-                                    COLOR_MAGENTA, COLOR_RED,  COLOR_BLUE};
-        for (int i = 0; i < 6; i++)
-            init_pair((short)(C_SERIES + i), sc[i], -1);
-    }
-    if (a->mouse)
-        mousemask(BUTTON1_CLICKED | BUTTON1_PRESSED, NULL);
+    start_curses(a, mono);
     app_say(a, false, "F1 or ? for help; + / - change the selected variable");
     bool dirty = true;
     while (!a->quit) {
@@ -248,7 +296,8 @@ int tui_main(int argc, char **argv)
             draw(a);
         dirty = false;
         struct pollfd pf[2] = {{STDIN_FILENO, POLLIN, 0}, {a->wake[0], POLLIN, 0}};
-        bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs);
+        bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs) ||
+                    jobs_sens_busy(a->jobs);
         int n = poll(pf, 2, busy ? 120 : 1000);
         if (n > 0 && (pf[1].revents & POLLIN)) {
             char buf[64];
@@ -276,6 +325,8 @@ cleanup:
     app_clear_stack(a->undo, &a->nundo);
     app_clear_stack(a->redo, &a->nredo);
     free(a->c);
+    free(a->rank_case);
+    free(a->sens);
     free(a->opt);
     free(a);
     return rc;

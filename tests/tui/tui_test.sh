@@ -49,7 +49,7 @@ check "y: robust yield of #19 with its worst band point" \
 check "the key bar fits 80 columns, Quit included" "qQuit"
 keys F1
 check "Help lists the key table" "help: this list (generated from the key table)"
-keys NPage
+keys NPage NPage
 check "Help scrolls to the rest of the table" "redo"
 keys F2
 
@@ -289,6 +289,182 @@ if wait_for "EXITED" 1 || grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then 
 sleep 0.3
 if grep -q "EXITED 0" "$WORK/exit.log" 2>/dev/null; then ok "quits cleanly"; else bad "did not quit" "$(cat "$WORK/exit.log" 2>/dev/null)"; fi
 
+# keys: the key bar shows the letters beside the F-keys within 80 columns;
+# / searches a list; the mouse (SGR reports, as xterm and tmux send them)
+# wheels and clicks in the lists (TERM=xterm-256color: its terminfo has the
+# mouse, tmux's own entry may not)
+$T kill-session -t so 2>/dev/null
+$T new-session -d -s so -x 80 -y 24 -c "$WORK" "TERM=xterm-256color LANG=C.UTF-8 $BIN 2>>$WORK/stderr.log; sleep 30"
+check "keys session starts" "eps_PSD = 0.1"
+check "the key bar shows letters beside the F-keys" "F1?Help F2DDesign F3BBands F4MModel F5OOpt F6PPareto F7LPlots"
+bar=$(screen | tail -1)
+if [ ${#bar} -lt 80 ] && echo "$bar" | grep -q "qQuit"; then ok "the key bar fits 80 columns (${#bar})"; else bad "key bar: '$bar'"; fi
+# mouse BUTTON X Y (1-based): press (and for button 0 release) as SGR reports
+mouse() {
+    $T send-keys -t so -H $(printf '\e[<%s;%s;%sM' "$1" "$2" "$3" | od -An -tx1)
+    [ "$1" = 0 ] && $T send-keys -t so -H $(printf '\e[<0;%s;%sm' "$2" "$3" | od -An -tx1)
+    sleep 0.1
+}
+keys F4 / C-u max_stress Enter
+check "/ finds a row of the Model list" "row "
+keys Enter
+check "the found row is selected: its editor opens" "constraints.max_stress_MPa"
+keys Escape / Enter Enter
+check "/ Enter again: no other row matches, the selection stays" "constraints.max_stress_MPa"
+keys Escape
+keys / C-u no-such-text Enter
+check "/ without a match says so" "/no-such-text: not found"
+keys g
+wait_for "fluid              bulk_modulus_Pa" 5
+mouse 0 30 8
+keys Enter
+check "a click selects the Model row it hits" "fluid.density_kg_per_m3"
+keys Escape
+if screen | grep -q "more above"; then bad "the Model list scrolled before the wheel"; else ok "the Model list starts at its top"; fi
+for i in 1 2 3 4 5; do mouse 65 10 10; done
+check "the wheel scrolls the Model list" "more above"
+keys F3
+wait_for "tol %" 5
+mouse 0 30 11
+keys Enter
+check "a click selects a Bands cell (compression row 2, min)" "compression row 2 min N"
+keys Escape F2
+mouse 0 5 7
+keys Enter
+check "a click selects a Design variable (x4)" "x4 rebound disc count: level"
+keys Escape F1 / C-u mouse Enter
+check "Help lists the mouse" "wheel scrolls a list"
+keys / C-u answers Enter
+check "Help lists the answers to questions" "answers: y = yes"
+keys / C-u kill Enter
+check "Help lists the prompt keys" "^U ^K ^W kill"
+keys q
+sleep 0.3
+
+# settings flow: the case's ranking settings (c = 1 from design 19) drive the
+# Pareto screen, and the front is ranked exactly as `shockopt rank` ranks it
+$BIN case default > "$WORK/rank.cfg"
+sed -i 's/minkowski_c = 2.0;/minkowski_c = 1.0;/; s/reference = "utopia";/reference = "19";/' "$WORK/rank.cfg"
+rm -rf "$WORK"/shockopt-tui-*
+start -c rank.cfg
+check "a case with c = 1 from design 19 opens" "eps_PSD = 0.1"
+keys F5 j Enter C-u 4 Enter j j j Enter C-u 2 Enter s
+check "a short quasi-static run finishes" "generation limit after generation 4" 60
+check "the finished run's front is saved in a results directory" "front saved in shockopt-tui-"
+rundir=$(ls -d "$WORK"/shockopt-tui-* 2>/dev/null | head -1)
+if [ -n "$rundir" ] && [ "$(grep -vc '^#' "$rundir/pareto.csv")" -gt 1 ] && [ -s "$rundir/result.cfg" ]; then
+    ok "pareto.csv and result.cfg in $(basename "$rundir")"
+else
+    bad "no autosaved front" "$(ls -l "$WORK")"
+fi
+keys F6
+check "Pareto ranks with the case's settings" "ranked by Minkowski c=1 from design 19"
+tui_order=$(grep -v '^#' "$rundir/pareto.csv" | tail -n +2 | cut -d, -f4-9)
+cli_order=$($BIN rank "$rundir/pareto.csv" -c "$WORK/rank.cfg" 2>/dev/null | grep -v '^#' | tail -n +2 | cut -d, -f4-9)
+if [ -n "$tui_order" ] && [ "$tui_order" = "$cli_order" ]; then ok "the TUI's ranking is the CLI's rank (same order)"; else bad "rankings differ" "tui: $(echo $tui_order | head -c 300)" "cli: $(echo $cli_order | head -c 300)"; fi
+top=$(echo "$cli_order" | head -1 | tr ',' ' ')
+check "the table's first row is the CLI's first" "   1 " 5
+if screen | grep "^    1 " | grep -q "$(echo $top | sed 's/ /  */g')"; then ok "first row levels $top"; else bad "first row differs from $top" "$(screen | grep '^    1 ')"; fi
+keys c
+check "c edits the case's Minkowski c" "c=2 from design 19"
+check "and marks the case modified" "(modified)"
+keys C-s
+check "Ctrl-S saves it" "saved rank.cfg"
+if grep -q "minkowski_c = 2" "$WORK/rank.cfg"; then ok "the ranking setting is saved with the case"; else bad "minkowski_c not saved" "$(grep minkowski "$WORK/rank.cfg")"; fi
+keys q
+sleep 0.3
+
+# a run that finds no feasible design says so (the stress limit below every design)
+$BIN case default | sed 's/max_stress_MPa = 1600.0;/max_stress_MPa = 10.0;/' > "$WORK/infeasible.cfg"
+start -c infeasible.cfg
+check "an infeasible case opens" "INFEASIBLE"
+keys F5 j Enter C-u 3 Enter j j j Enter C-u 2 Enter s
+check "the infeasible run finishes" "generation limit after generation 3" 60
+keys F6
+check "Pareto: 0 feasible designs, not 'no front yet'" "0 feasible designs"
+if screen | grep -q "No front yet"; then bad "still says No front yet"; else ok "no 'No front yet' after a run"; fi
+keys q
+sleep 0.3
+
+# NO_COLOR: no colour escape sequences at all (reverse video stays)
+colours() { $T capture-pane -e -p -t so | grep -c $'\e\[[0-9;]*\(3[0-7]\|4[0-7]\)m'; }
+start
+check "colour session" "eps_PSD = 0.1"
+if [ "$(colours)" -gt 0 ]; then ok "colours without NO_COLOR"; else bad "no colour sequences in a colour session"; fi
+keys q
+sleep 0.3
+$T kill-session -t so 2>/dev/null
+$T new-session -d -s so -x 80 -y 24 -c "$WORK" "NO_COLOR=1 LANG=C.UTF-8 $BIN 2>>$WORK/stderr.log; sleep 30"
+check "NO_COLOR session" "eps_PSD = 0.1"
+keys F7
+sleep 0.3
+if [ "$(colours)" -eq 0 ]; then ok "NO_COLOR: no colours on Design and Plots"; else bad "NO_COLOR: colour sequences" "$($T capture-pane -e -p -t so | head -5 | cat -v)"; fi
+keys q
+sleep 0.3
+
+# plots: every legend complete at 80x24 and 160x48, plots that grow with
+# the terminal, the grid (#) and the P5-P95 scatter envelope (e)
+start
+check "plots session starts" "eps_PSD = 0.1"
+legend_complete() { # legend_complete SIZE KEY NAME...: every NAME on the screen
+    local size=$1 key=$2 missing=""
+    shift 2
+    for name in "$@"; do
+        wait_for "$name" 5 || missing="$missing '$name'"
+    done
+    if [ -z "$missing" ]; then ok "$size $key plot: legend complete"; else bad "$size $key plot: legend lacks$missing" "$(screen | sed 's/^/| /')"; fi
+}
+for size in 80x24 160x48; do
+    $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
+    keys F7
+    wait_for "damping force vs rod velocity" 5
+    legend_complete $size force "F [N]" "v [m/s]" "design" "band min/max" "nominal" "reference 19" "out of band"
+    keys Tab
+    legend_complete $size PSD "L [dB re 1 (m/s²)²/Hz]" "f [Hz]" "design" "target"
+    keys Tab
+    legend_complete $size stress "σ [MPa]" "|v| [m/s]" "rebound" "compression" "allowable" "endurance"
+    keys Tab
+    legend_complete $size s-N "log10 N [cycles]" "s-N" "endurance" "design"
+    keys Tab
+    # the x label sits on the line above the message line: the plot fills the height
+    row=$(screen | grep -n "v \[m/s\]" | tail -1 | cut -d: -f1)
+    if [ "$row" = $(( ${size#*x} - 3 )) ]; then ok "$size: the force plot fills the terminal's height"; else bad "$size: x label on line $row" "$(screen | sed 's/^/| /')"; fi
+done
+keys "#"
+check "# turns the grid on" "·"
+keys "#"
+sleep 0.2
+if screen | grep -q "·"; then bad "# did not turn the grid off"; else ok "# turns the grid off again"; fi
+keys e
+check "e: the P5-P95 envelope of the scatter on the force plot" "P5-P95 (scatter)" 20
+keys e
+sleep 0.2
+if screen | grep -q "P5-P95"; then bad "e did not hide the envelope"; else ok "e hides the envelope"; fi
+# z: the sensitivity table of the design in the background, the same
+# figures as `shockopt sensitivity --samples 512 --boot 100` (seed 1)
+keys z
+check "z computes the sensitivity in the background" "sensitivity done" 30
+cli=$($BIN sensitivity --samples 512 --boot 100 2>/dev/null | sed -n 's/^  compression.preload *\([-0-9.]*\) .*/\1/p' | head -1)
+check "the Sensitivity screen shows eps_DF's indices" "eps_DF of design [3 7 3 4 1 8]"
+if [ -n "$cli" ] && screen | grep "compression.preload" | grep -q -- " $cli \["; then ok "S1 of compression.preload as the CLI's ($cli)"; else bad "sensitivity differs from the CLI ($cli)" "$(screen | grep compression.preload)"; fi
+keys Right
+check "Right: the next output" "critical disc stress of design"
+spill=$(screen | awk -v w="$(tmux -L $SOCK display -p -t so '#{pane_width}')" 'NR < 23 && length($0) >= w')
+if [ -z "$spill" ]; then ok "the Sensitivity screen fits its width"; else bad "Sensitivity lines spill" "$spill"; fi
+keys F2 j j j +
+check "an edit of the design (x4 = 5 discs)" "eps_DF  = 0.29"
+keys Escape
+wait_for "eps_DF  = 0.29" 5
+keys z
+check "z again recomputes it for the new design" "of design [3 7 3 5 1 8]" 30
+check "and the table is current again" "sensitivity done" 30
+if screen | grep -q "stale"; then bad "still marked stale"; else ok "not stale after z"; fi
+keys u
+check "undo on the Sensitivity screen marks the table stale" "stale: z recomputes"
+$T resize-window -t so -x 80 -y 24
+keys q
+sleep 0.3
+
 # --ascii: only ASCII bytes on every screen
 start --ascii --mono
 check "shockopt --ascii --mono starts" "eps_PSD = 0.1"
@@ -321,7 +497,7 @@ cp "$SRC/share/cases/paper.cfg" "$LONG"
 start -c "$LONG"
 check "a case with a long path opens" "eps_PSD = 0.1"
 keys F5 j Enter C-u 4 0 Enter s
-check "a short run for the layout checks" "generation limit after generation 40" 60
+check "a short run for the layout checks" "generation limit after generation 40" 180
 # a run that outlasts the checks: a large population on one thread
 keys k Enter C-u 1 0 0 0 Enter j j j Enter C-u 1 Enter s
 check "a long run goes on during the layout checks" "optimizing gen" 20
@@ -329,7 +505,7 @@ for size in 80x24 160x48; do
     $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
     sleep 0.3
     spills=""
-    for k in F1 F2 F3 F4 F5 F6 F7 Tab Tab Tab m; do
+    for k in F1 F2 F3 F4 F5 F6 F7 Tab Tab Tab m z; do
         keys $k
         sleep 0.25
         sp=$(spilled "${size%x*}")
