@@ -117,9 +117,14 @@ static int read_target(const char *path, const char *columns, int decimal_comma,
     return EXIT_OK;
 }
 
-int cli_fit(int argc, char **argv)
-{
-    static const struct option opts[] = {{"case", required_argument, NULL, 'c'},
+typedef struct {
+    const char *case_path, *levels, *target, *out, *params, *stress, *columns;
+    cli_sets_t sets;
+    int dir, decimal_comma;
+    double s_mpa, s_v; /* --stress-target MPA@V */
+} fit_args_t;
+
+static const struct option fit_opts[] = {{"case", required_argument, NULL, 'c'},
                                          {"direction", required_argument, NULL, 'r'},
                                          {"design", required_argument, NULL, 'd'},
                                          {"target", required_argument, NULL, 't'},
@@ -132,65 +137,126 @@ int cli_fit(int argc, char **argv)
                                          {"decimal-comma", no_argument, NULL, ','},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
-    const char *case_path = NULL, *levels = NULL, *target = "band", *out = NULL;
-    const char *params = "preload,bleed_area,port_area", *stress = NULL, *columns = NULL;
-    cli_sets_t sets = {0};
-    int dir = -1, ch, decimal_comma = 0;
+
+/* Options into *a; EXIT_OK to go on, -1 after --help, else the exit code. */
+static int fit_parse_args(int argc, char **argv, fit_args_t *a)
+{
+    *a = (fit_args_t){.target = "band", .params = "preload,bleed_area,port_area", .dir = -1};
+    int ch;
     optind = 1;
-    while ((ch = getopt_long(argc, argv, "c:r:d:t:p:s:S:o:h", opts, NULL)) != -1) {
+    while ((ch = getopt_long(argc, argv, "c:r:d:t:p:s:S:o:h", fit_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
-            case_path = optarg;
+            a->case_path = optarg;
             break;
         case 'r':
-            dir = !strcmp(optarg, "rebound")       ? DIR_REBOUND
-                  : !strcmp(optarg, "compression") ? DIR_COMPRESSION
-                                                   : -2;
-            if (dir == -2)
+            a->dir = !strcmp(optarg, "rebound")       ? DIR_REBOUND
+                     : !strcmp(optarg, "compression") ? DIR_COMPRESSION
+                                                      : -2;
+            if (a->dir == -2)
                 return cli_usage_error("fit", "--direction must be rebound or compression");
             break;
         case 'd':
-            levels = optarg;
+            a->levels = optarg;
             break;
         case 't':
-            target = optarg;
+            a->target = optarg;
             break;
         case 'p':
-            params = optarg;
+            a->params = optarg;
             break;
         case 's':
-            stress = optarg;
+            a->stress = optarg;
             break;
         case 'o':
-            out = optarg;
+            a->out = optarg;
             break;
         case 'S':
-            if (cli_sets_add(&sets, optarg, "fit"))
+            if (cli_sets_add(&a->sets, optarg, "fit"))
                 return EXIT_USAGE;
             break;
         case 'C':
-            columns = optarg;
+            a->columns = optarg;
             break;
         case ',':
-            decimal_comma = 1;
+            a->decimal_comma = 1;
             break;
         case 'h':
             fit_usage(stdout);
-            return EXIT_OK;
+            return -1;
         default:
             return cli_usage_error("fit", NULL);
         }
     }
-    if (dir < 0)
+    if (a->dir < 0)
         return cli_usage_error("fit", "--direction is required");
     if (optind < argc)
         return cli_usage_error("fit", "unexpected argument '%s'", argv[optind]);
-    double s_mpa = 0, s_v = 0;
-    if (stress &&
-        (sscanf(stress, "%lf@%lf", &s_mpa, &s_v) != 2 || !(s_mpa > 0) || !(s_v > 0) || s_v > 20)) {
-        return cli_usage_error("fit", "--stress-target '%s' must be MPA@V, e.g. 1007@2.5", stress);
+    if (a->stress && (sscanf(a->stress, "%lf@%lf", &a->s_mpa, &a->s_v) != 2 || !(a->s_mpa > 0) ||
+                      !(a->s_v > 0) || a->s_v > 20))
+        return cli_usage_error("fit", "--stress-target '%s' must be MPA@V, e.g. 1007@2.5",
+                               a->stress);
+    return EXIT_OK;
+}
+
+/* The fit's target: the band's nominal curve or a measured file. */
+static int fit_target(const fit_args_t *a, const case_t *c, fit_problem_t *p)
+{
+    if (strcmp(a->target, "band") != 0)
+        return read_target(a->target, a->columns, a->decimal_comma, (direction_t)a->dir, p);
+    const band_t *b = &c->band[a->dir];
+    p->n = b->n;
+    for (int i = 0; i < b->n; i++) {
+        p->velocity[i] = b->row[i].velocity;
+        p->force[i] = b->row[i].fnom;
     }
-    int rc = EXIT_OK;
+    return EXIT_OK;
+}
+
+static void fit_print(const fit_problem_t *p, const fit_result_t *r, const char *label,
+                      const char *target)
+{
+    printf("fit of the %s valve, design %s, target %s: %d iterations (%s)\n",
+           direction_name(p->dir), label, target, r->iterations, r->stop_reason);
+    static const double from_file[FIT_NPARAMS] = {MM, MM, MM2, MM2};
+    static const char *const units[FIT_NPARAMS] = {"mm", "mm", "mm^2", "mm^2"};
+    const double vb[] = {r->before.outer_radius, r->before.preload, r->before.bleed_area,
+                         r->before.port_area};
+    const double va[] = {r->after.outer_radius, r->after.preload, r->after.bleed_area,
+                         r->after.port_area};
+    for (int k = 0; k < FIT_NPARAMS; k++)
+        printf("  %-13s %-5s %12.6g -> %12.6g %s\n", fit_param_names[k],
+               p->use[k] ? "free" : "fixed", vb[k] / from_file[k], va[k] / from_file[k], units[k]);
+    printf("  %8s %10s %10s %10s\n", "v [m/s]", "target [N]", "model [N]", "resid [%]");
+    for (int i = 0; i < p->n; i++)
+        printf("  %8.3f %10.1f %10.1f %+10.3f\n", p->velocity[i], p->force[i], r->model_force[i],
+               r->residual_pct[i]);
+    printf("  rms %.3f %%, max |residual| %.3f %%\n", r->rms_pct, r->max_abs_pct);
+}
+
+/* --stress-target: the valve's c_sigma so that the critical disc sees it. */
+static int fit_stress(const fit_args_t *a, case_t *c, const design_t *d)
+{
+    err_t e = {0};
+    double cs;
+    direction_t dir = (direction_t)a->dir;
+    if (fit_stress_factor(c, d, dir, a->s_v, a->s_mpa * MPA, &cs, &e)) {
+        cli_error("fit", "%s", e.msg);
+        return EXIT_RUN;
+    }
+    printf("  stress_factor %.6g -> %.6g (%g MPa at %g m/s; valves.%s.stress_factor)\n",
+           valve_stack_c_sigma(&c->valve[dir], &c->disc), cs, a->s_mpa, a->s_v,
+           direction_name(dir));
+    c->valve[dir].stress_factor = cs;
+    return EXIT_OK;
+}
+
+int cli_fit(int argc, char **argv)
+{
+    fit_args_t a;
+    int rc = fit_parse_args(argc, argv, &a);
+    if (rc)
+        return rc < 0 ? EXIT_OK : rc;
     err_t e = {0};
     case_t *c = malloc(sizeof *c);
     fit_problem_t *p = calloc(1, sizeof *p);
@@ -199,70 +265,35 @@ int cli_fit(int argc, char **argv)
         rc = EXIT_RUN;
         goto cleanup;
     }
-    if ((rc = cli_load_case_set("fit", case_path, &sets, c)))
+    if ((rc = cli_load_case_set("fit", a.case_path, &a.sets, c)))
         goto cleanup;
     int level[CASE_NVARS];
     bool have_levels;
     char label[256];
-    if ((rc = cli_pick_design_ex("fit", c, levels, NULL, &p->design, level, &have_levels, label,
+    if ((rc = cli_pick_design_ex("fit", c, a.levels, NULL, &p->design, level, &have_levels, label,
                                  sizeof label)))
         goto cleanup;
-    if ((rc = parse_params(params, p->use)))
+    if ((rc = parse_params(a.params, p->use)))
         goto cleanup;
-    p->dir = (direction_t)dir;
-    fit_default_bounds(&c->valve[dir], p);
-    if (!strcmp(target, "band")) {
-        const band_t *b = &c->band[dir];
-        p->n = b->n;
-        for (int i = 0; i < b->n; i++) {
-            p->velocity[i] = b->row[i].velocity;
-            p->force[i] = b->row[i].fnom;
-        }
-    } else {
-        if ((rc = read_target(target, columns, decimal_comma, (direction_t)dir, p)))
-            goto cleanup;
-    }
+    p->dir = (direction_t)a.dir;
+    fit_default_bounds(&c->valve[a.dir], p);
+    if ((rc = fit_target(&a, c, p)))
+        goto cleanup;
     if (fit_valve(c, p, r, &e) != SO_OK) {
         cli_error("fit", "%s", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
-    printf("fit of the %s valve, design %s, target %s: %d iterations (%s)\n",
-           direction_name((direction_t)dir), label, target, r->iterations, r->stop_reason);
-    static const double from_file[FIT_NPARAMS] = {MM, MM, MM2, MM2};
-    static const char *const units[FIT_NPARAMS] = {"mm", "mm", "mm^2", "mm^2"};
-    for (int k = 0; k < FIT_NPARAMS; k++) {
-        const double vb[] = {r->before.outer_radius, r->before.preload, r->before.bleed_area,
-                             r->before.port_area};
-        const double va[] = {r->after.outer_radius, r->after.preload, r->after.bleed_area,
-                             r->after.port_area};
-        printf("  %-13s %-5s %12.6g -> %12.6g %s\n", fit_param_names[k],
-               p->use[k] ? "free" : "fixed", vb[k] / from_file[k], va[k] / from_file[k], units[k]);
-    }
-    printf("  %8s %10s %10s %10s\n", "v [m/s]", "target [N]", "model [N]", "resid [%]");
-    for (int i = 0; i < p->n; i++)
-        printf("  %8.3f %10.1f %10.1f %+10.3f\n", p->velocity[i], p->force[i], r->model_force[i],
-               r->residual_pct[i]);
-    printf("  rms %.3f %%, max |residual| %.3f %%\n", r->rms_pct, r->max_abs_pct);
-    if (stress) {
-        double cs;
-        if (fit_stress_factor(c, &p->design, (direction_t)dir, s_v, s_mpa * MPA, &cs, &e)) {
+    fit_print(p, r, label, a.target);
+    if (a.stress && (rc = fit_stress(&a, c, &p->design)))
+        goto cleanup;
+    if (a.out) {
+        if (case_io_save(a.out, c, &e) != SO_OK) {
             cli_error("fit", "%s", e.msg);
             rc = EXIT_RUN;
             goto cleanup;
         }
-        printf("  stress_factor %.6g -> %.6g (%g MPa at %g m/s; valves.%s.stress_factor)\n",
-               valve_stack_c_sigma(&c->valve[dir], &c->disc), cs, s_mpa, s_v,
-               direction_name((direction_t)dir));
-        c->valve[dir].stress_factor = cs;
-    }
-    if (out) {
-        if (case_io_save(out, c, &e) != SO_OK) {
-            cli_error("fit", "%s", e.msg);
-            rc = EXIT_RUN;
-            goto cleanup;
-        }
-        printf("wrote %s\n", out);
+        printf("wrote %s\n", a.out);
     }
 cleanup:
     free(c);

@@ -46,43 +46,48 @@ static const struct option rank_opts[] = {
     {"out", required_argument, NULL, 'o'},     {"set", required_argument, NULL, 's'},
     {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
 
-int cli_rank(int argc, char **argv)
+typedef struct {
+    const char *case_path, *cexp, *ref, *weights, *wsum, *out, *file;
+    cli_sets_t sets;
+    int no_norm;
+} rank_args_t;
+
+/* Options into *a; EXIT_OK to go on, -1 after --help, else the exit code. */
+static int rank_parse_args(int argc, char **argv, rank_args_t *a)
 {
-    const char *case_path = NULL, *cexp = NULL, *ref = NULL, *weights = NULL, *wsum = NULL;
-    const char *out = NULL;
-    cli_sets_t sets = {0};
-    int no_norm = 0, ch, rc;
+    *a = (rank_args_t){0};
+    int ch;
     optind = 1;
     while ((ch = getopt_long(argc, argv, rank_short, rank_opts, NULL)) != -1) {
         switch (ch) {
         case 'c':
-            case_path = optarg;
+            a->case_path = optarg;
             break;
         case 'C':
-            cexp = optarg;
+            a->cexp = optarg;
             break;
         case 'r':
-            ref = optarg;
+            a->ref = optarg;
             break;
         case 'N':
-            no_norm = 1;
+            a->no_norm = 1;
             break;
         case 'w':
-            weights = optarg;
+            a->weights = optarg;
             break;
         case 'W':
-            wsum = optarg;
+            a->wsum = optarg;
             break;
         case 'o':
-            out = optarg;
+            a->out = optarg;
             break;
         case 's':
-            if (cli_sets_add(&sets, optarg, "rank"))
+            if (cli_sets_add(&a->sets, optarg, "rank"))
                 return EXIT_USAGE;
             break;
         case 'h':
             rank_usage(stdout);
-            return EXIT_OK;
+            return -1;
         default:
             return cli_usage_error("rank", NULL);
         }
@@ -90,6 +95,92 @@ int cli_rank(int argc, char **argv)
     if (optind != argc - 1)
         return cli_usage_error("rank", optind < argc ? "one PARETO.csv, not several"
                                                      : "which PARETO.csv? (e.g. DIR/pareto.csv)");
+    a->file = argv[optind];
+    return EXIT_OK;
+}
+
+/* --ref (objective values or utopia; a design name was set in the case
+ * before dp_results_init), --c, --no-normalize and --weights onto r. */
+static int rank_apply_options(const rank_args_t *a, int named, int m, dp_results_t *r)
+{
+    if (a->ref && !named && strcmp(a->ref, "utopia")) {
+        int k = 0;
+        for (char *s = (char *)a->ref, *end; k < m; s = end + 1) {
+            r->p0[k++] = strtod(s, &end);
+            if (end == s || (*end != ',' && k < m) || (*end && k == m))
+                return cli_usage_error("rank",
+                                       "--ref '%s': utopia, a design name or %d "
+                                       "comma-separated objective values",
+                                       a->ref, m);
+        }
+    } else if (a->ref && !strcmp(a->ref, "utopia")) {
+        memset(r->p0, 0, sizeof r->p0);
+    }
+    if (a->cexp) {
+        char *end = (char *)a->cexp; /* set by strtod unless "inf" */
+        r->minkowski_c = !strcmp(a->cexp, "inf") ? INFINITY : strtod(a->cexp, &end);
+        if (strcmp(a->cexp, "inf") && (*end || !(r->minkowski_c > 0)))
+            return cli_usage_error("rank", "--c '%s' must be > 0 or inf", a->cexp);
+    }
+    if (a->no_norm)
+        r->normalize = 0;
+    if (a->weights &&
+        sscanf(a->weights, "%lf,%lf,%lf", &r->weight[0], &r->weight[1], &r->weight[2]) != 3)
+        return cli_usage_error("rank", "--weights '%s' needs three numbers, e.g. 1,1,1",
+                               a->weights);
+    return EXIT_OK;
+}
+
+/* eq. 2: the weighted sum replaces the distance; no preference terms.  The
+ * columns of pareto.csv's objectives: eps_PSD blank without the rig. */
+static int rank_weighted_sum_write(const rank_args_t *a, const dp_results_t *r, const char *comment,
+                                   FILE **fo)
+{
+    int n = r->n, m = r->m;
+    double w[3] = {0, 0, 0};
+    int k = sscanf(a->wsum, "%lf,%lf,%lf", &w[0], &w[1], &w[2]);
+    if (k != m || w[0] < 0 || w[1] < 0 || w[2] < 0)
+        return cli_usage_error("rank", "--weighted-sum '%s' needs %d weights >= 0", a->wsum, m);
+    double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
+    int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
+    int rc = EXIT_OK;
+    if (s)
+        rank_weighted_sum(r->f, n, m, w, r->normalize, s);
+    if (!s || !order || dp_rank_order(s, n, order)) {
+        cli_error("rank", "out of memory for %d rows", n);
+        rc = EXIT_RUN;
+    } else if (!(*fo = cli_open_output(a->out, "rank"))) {
+        rc = EXIT_USAGE;
+    } else {
+        fputs(comment, *fo);
+        fprintf(*fo, "rank,weighted_sum,x1,x2,x3,x4,x5,x6,eps_df,eps_psd,eps_s\n");
+        for (int b = 0; b < n; b++) {
+            int i = order[b];
+            fprintf(*fo, "%d,", b + 1);
+            cli_put_num(*fo, s[i]);
+            for (int j = 0; j < CASE_NVARS; j++)
+                fprintf(*fo, ",%d", (int)r->x[(size_t)i * CASE_NVARS + j] + 1);
+            const double *fi = r->f + (size_t)i * m;
+            double row[3] = {fi[0], m == 3 ? fi[1] : NAN, fi[m - 1]};
+            for (int j = 0; j < 3; j++) {
+                fputc(',', *fo);
+                if (!isnan(row[j]))
+                    cli_put_num(*fo, row[j]);
+            }
+            fputc('\n', *fo);
+        }
+    }
+    free(s);
+    free(order);
+    return rc;
+}
+
+int cli_rank(int argc, char **argv)
+{
+    rank_args_t a;
+    int rc = rank_parse_args(argc, argv, &a);
+    if (rc)
+        return rc < 0 ? EXIT_OK : rc;
     case_t *c = malloc(sizeof *c);
     vibration_t *vib = NULL;
     double *x = NULL, *f = NULL, *g = NULL;
@@ -97,10 +188,10 @@ int cli_rank(int argc, char **argv)
     if (!c)
         return EXIT_RUN;
     FILE *fo = NULL;
-    if ((rc = cli_load_case_set("rank", case_path, &sets, c)))
+    if ((rc = cli_load_case_set("rank", a.case_path, &a.sets, c)))
         goto cleanup;
     int m;
-    int n = dp_read_pareto(argv[optind], c, &x, &f, &g, &m, &e);
+    int n = dp_read_pareto(a.file, c, &x, &f, &g, &m, &e);
     if (n < 0) {
         cli_error("rank", "%s", e.msg);
         rc = EXIT_USAGE;
@@ -108,9 +199,9 @@ int cli_rank(int argc, char **argv)
     }
     dp_results_t r;
     /* a named reference with eps_PSD needs the rig */
-    int named = ref && case_find_design(c, ref) >= 0;
+    int named = a.ref && case_find_design(c, a.ref) >= 0;
     if (named)
-        snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", ref);
+        snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", a.ref);
     if (m == 3 && case_find_design(c, c->preferences.reference) >= 0 &&
         vibration_create(c, true, &vib, &e)) {
         cli_error("rank", "%s", e.msg);
@@ -122,99 +213,25 @@ int cli_rank(int argc, char **argv)
         rc = EXIT_RUN;
         goto cleanup;
     }
-    if (ref && !named && strcmp(ref, "utopia")) {
-        int k = 0;
-        for (char *s = (char *)ref, *end; k < m; s = end + 1) {
-            r.p0[k++] = strtod(s, &end);
-            if (end == s || (*end != ',' && k < m) || (*end && k == m)) {
-                rc = cli_usage_error("rank",
-                                     "--ref '%s': utopia, a design name or %d "
-                                     "comma-separated objective values",
-                                     ref, m);
-                goto cleanup;
-            }
-        }
-    } else if (ref && !strcmp(ref, "utopia")) {
-        memset(r.p0, 0, sizeof r.p0);
-    }
-    if (cexp) {
-        char *end = (char *)cexp; /* set by strtod unless "inf" */
-        r.minkowski_c = !strcmp(cexp, "inf") ? INFINITY : strtod(cexp, &end);
-        if (strcmp(cexp, "inf") && (*end || !(r.minkowski_c > 0))) {
-            rc = cli_usage_error("rank", "--c '%s' must be > 0 or inf", cexp);
-            goto cleanup;
-        }
-    }
-    if (no_norm)
-        r.normalize = 0;
-    if (weights && sscanf(weights, "%lf,%lf,%lf", &r.weight[0], &r.weight[1], &r.weight[2]) != 3) {
-        rc = cli_usage_error("rank", "--weights '%s' needs three numbers, e.g. 1,1,1", weights);
+    if ((rc = rank_apply_options(&a, named, m, &r)))
         goto cleanup;
-    }
     r.n = n;
     r.x = x;
     r.f = f;
     r.g = g;
     char comment[CLI_SETTINGS_LEN + 1024];
-    cli_csv_header_text(comment, sizeof comment, "rank", case_path, c, NULL, argc, argv, rank_short,
-                        rank_opts);
+    cli_csv_header_text(comment, sizeof comment, "rank", a.case_path, c, NULL, argc, argv,
+                        rank_short, rank_opts);
     r.comment = comment;
-    if (wsum) {
-        /* eq. 2: the weighted sum replaces the distance; no preference terms */
-        double w[3] = {0, 0, 0};
-        int k = sscanf(wsum, "%lf,%lf,%lf", &w[0], &w[1], &w[2]);
-        if (k != m || w[0] < 0 || w[1] < 0 || w[2] < 0) {
-            rc = cli_usage_error("rank", "--weighted-sum '%s' needs %d weights >= 0", wsum, m);
-            goto cleanup;
-        }
-        double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
-        if (s)
-            rank_weighted_sum(f, n, m, w, r.normalize, s);
-        /* reuse the writer: the score is the weighted sum, P0 at the origin, c = 1 on
-         * weight-scaled objectives gives the same order, so write it directly */
-        int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
-        if (!s || !order || dp_rank_order(s, n, order)) {
-            cli_error("rank", "out of memory for %d rows", n);
-            free(s);
-            free(order);
-            rc = EXIT_RUN;
-            goto cleanup;
-        }
-        if (!(fo = cli_open_output(out, "rank"))) {
-            free(s);
-            free(order);
-            rc = EXIT_USAGE;
-            goto cleanup;
-        }
-        fputs(comment, fo);
-        fprintf(fo, "rank,weighted_sum,x1,x2,x3,x4,x5,x6,eps_df,eps_psd,eps_s\n");
-        for (int a = 0; a < n; a++) {
-            int i = order[a];
-            fprintf(fo, "%d,", a + 1);
-            cli_put_num(fo, s[i]);
-            for (int j = 0; j < CASE_NVARS; j++)
-                fprintf(fo, ",%d", (int)x[(size_t)i * CASE_NVARS + j] + 1);
-            /* the columns of pareto.csv: eps_PSD blank without the rig */
-            const double *fi = f + (size_t)i * m;
-            double row[3] = {fi[0], m == 3 ? fi[1] : NAN, fi[m - 1]};
-            for (int j = 0; j < 3; j++) {
-                fputc(',', fo);
-                if (!isnan(row[j]))
-                    cli_put_num(fo, row[j]);
-            }
-            fputc('\n', fo);
-        }
-        free(s);
-        free(order);
-    } else if (!(fo = cli_open_output(out, "rank"))) {
+    if (a.wsum)
+        rc = rank_weighted_sum_write(&a, &r, comment, &fo);
+    else if (!(fo = cli_open_output(a.out, "rank")))
         rc = EXIT_USAGE;
-        goto cleanup;
-    } else {
+    else
         dp_write_pareto(fo, &r);
-    }
 cleanup:
     if (fo) {
-        int wr = cli_close_output(fo, out, "rank");
+        int wr = cli_close_output(fo, a.out, "rank");
         rc = rc ? rc : wr;
     }
     free(x);
