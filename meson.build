@@ -17,6 +17,10 @@ fftw_dep = dependency('fftw3')
 fftw_threads_dep = cc.find_library('fftw3_threads')
 ncurses_dep = dependency('ncursesw')
 cmocka_dep = dependency('cmocka', required : false)
+# MPI (meson_options.txt): opt/mpi_pool.c with it, opt/mpi_none.c (one rank,
+# multi-rank launches refused) without; only opt/ sees mpi.h.
+mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
+mpi_src = mpi_dep.found() ? 'opt/mpi_pool.c' : 'opt/mpi_none.c'
 sundials_dep = dependency('SUNDIALS', method : 'cmake',
   modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
 
@@ -57,11 +61,11 @@ model_dep = declare_dependency(link_with : model_lib, include_directories : mode
 opt_lib = static_library('shockopt_opt',
   'opt/problem.c', 'opt/pareto.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
   'opt/enumerate.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c', 'opt/archive.c',
-  'opt/checkpoint.c',
+  'opt/checkpoint.c', 'opt/mpi_env.c', mpi_src,
   include_directories : opt_inc, implicit_include_directories : false,
-  dependencies : [base_dep, m_dep, thread_dep, config_dep])
+  dependencies : [base_dep, m_dep, thread_dep, config_dep, mpi_dep])
 opt_dep = declare_dependency(link_with : opt_lib, include_directories : opt_inc,
-  dependencies : [base_dep, m_dep, thread_dep, config_dep])
+  dependencies : [base_dep, m_dep, thread_dep, config_dep, mpi_dep])
 
 # The built-in case is share/cases/paper.cfg compiled in.
 embed = executable('embed', 'src/embed.c', native : true)

@@ -133,6 +133,10 @@ static int alloc_state(nsga2_t *s, err_t *e)
         return e ? e->code : SO_ERR_RUN;
     if (opt_problem_discrete(&s->p) && opt_memo_create(s->nv, s->m, s->nc, &s->memo, e))
         return e ? e->code : SO_ERR_RUN;
+    if (s->o.pool) { /* the caller's (its backend may reach other processes) */
+        s->pool = s->o.pool;
+        return SO_OK;
+    }
     return opt_pool_create(s->o.threads, &s->pool, e);
 }
 
@@ -180,7 +184,8 @@ void nsga2_free(nsga2_t *s)
 {
     if (!s)
         return;
-    opt_pool_free(s->pool);
+    if (s->pool != s->o.pool)
+        opt_pool_free(s->pool);
     opt_memo_free(s->memo);
     opt_archive_free(s->archive);
     pareto_ws_free(s->ws);

@@ -79,6 +79,8 @@ typedef struct {
     const double *initial;  /* n_initial x nvar */
     const opt_memo_t *warm; /* evaluations already made in this run (seeding): reused */
     atomic_int *cancel;     /* set to stop (checked between designs) */
+    opt_pool_t *pool;       /* evaluate through this pool (not owned: e.g. one with an
+                               MPI backend); NULL: a pool of `threads` of its own */
     void (*progress)(const opt_progress_t *p, void *arg);
     void *progress_arg;
 } nsga2_options_t;

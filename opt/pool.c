@@ -21,6 +21,8 @@ struct opt_pool {
     int *status;
     atomic_int *cancel;
     atomic_int next;
+    opt_pool_backend_fn backend; /* NULL: the threads evaluate every batch */
+    void *backend_ctx;
 };
 
 typedef struct {
@@ -143,8 +145,24 @@ int opt_pool_threads(const opt_pool_t *p)
     return p->nthreads;
 }
 
+void opt_pool_set_backend(opt_pool_t *p, opt_pool_backend_fn fn, void *ctx)
+{
+    p->backend = fn;
+    p->backend_ctx = ctx;
+}
+
 void opt_pool_evaluate(opt_pool_t *p, const opt_problem_t *prob, int n, const double *x, double *f,
                        double *g, int *status, atomic_int *cancel)
+{
+    if (n <= 0)
+        return;
+    if (p->backend && p->backend(p->backend_ctx, p, prob, n, x, f, g, status, cancel))
+        return;
+    opt_pool_evaluate_local(p, prob, n, x, f, g, status, cancel);
+}
+
+void opt_pool_evaluate_local(opt_pool_t *p, const opt_problem_t *prob, int n, const double *x,
+                             double *f, double *g, int *status, atomic_int *cancel)
 {
     if (n <= 0)
         return;

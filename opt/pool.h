@@ -1,7 +1,7 @@
 /* pool — the batch evaluator: a fixed set of worker threads evaluates a batch
  * of designs, each result stored at its design's index, so the outcome does
  * not depend on the number of threads or on scheduling.  This is the one
- * batch interface; a cluster backend would plug in here. */
+ * batch interface; a cluster backend (opt/mpi_pool.h) plugs in here. */
 #ifndef OPT_POOL_H
 #define OPT_POOL_H
 
@@ -26,5 +26,19 @@ int opt_pool_threads(const opt_pool_t *p);
  * between designs: designs not started get status OPT_CANCELLED. */
 void opt_pool_evaluate(opt_pool_t *p, const opt_problem_t *prob, int n, const double *x, double *f,
                        double *g, int *status, atomic_int *cancel);
+
+/* The same on this process's threads only, bypassing any backend (what a
+ * backend calls for the share it evaluates itself). */
+void opt_pool_evaluate_local(opt_pool_t *p, const opt_problem_t *prob, int n, const double *x,
+                             double *f, double *g, int *status, atomic_int *cancel);
+
+/* A batch backend: opt_pool_evaluate hands it every batch first; it returns
+ * 1 when it evaluated the batch (same contract as opt_pool_evaluate: results
+ * at each design's index), 0 to leave it to the local threads (a problem it
+ * does not serve).  fn NULL removes the backend. */
+typedef int (*opt_pool_backend_fn)(void *ctx, opt_pool_t *p, const opt_problem_t *prob, int n,
+                                   const double *x, double *f, double *g, int *status,
+                                   atomic_int *cancel);
+void opt_pool_set_backend(opt_pool_t *p, opt_pool_backend_fn fn, void *ctx);
 
 #endif

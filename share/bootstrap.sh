@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 PKGS="build-essential meson ninja-build pkg-config cmake libncurses-dev \
 libsundials-dev libconfig-dev libfftw3-dev libcmocka-dev libgsl-dev tmux \
-python3 valgrind"
+python3 valgrind libopenmpi-dev openmpi-bin"
 
 missing=""
 for p in $PKGS; do

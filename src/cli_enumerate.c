@@ -35,13 +35,6 @@ static void enumerate_usage(FILE *f)
                "the long record (multi-fidelity front).\n");
 }
 
-static void enum_progress(long done, double total, void *arg)
-{
-    char line[160];
-    snprintf(line, sizeof line, "enumerate: %ld of %.0f designs", done, total);
-    cli_run_say(arg, line);
-}
-
 typedef struct {
     const char *case_path, *out;
     long threads;
@@ -134,6 +127,14 @@ int cli_enumerate(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
+    opt_mpi_t *mpi = NULL; /* under mpirun: rank 0 enumerates, the others evaluate */
+    if ((rc = cli_run_mpi_start("enumerate", &mpi)))
+        return rc;
+    if (opt_mpi_rank(mpi) > 0) {
+        rc = cli_run_serve("enumerate", a.case_path, &a.sets, a.no_psd, a.threads, mpi);
+        opt_mpi_free(mpi);
+        return rc;
+    }
     run_setup_t rs;
     opt_pool_t *pool = NULL;
     opt_memo_t *memo = NULL;
@@ -144,19 +145,24 @@ int cli_enumerate(int argc, char **argv)
         goto cleanup;
     int m = rs.prob.nobj, threads = a.threads >= 0 ? (int)a.threads : rs.c->optimizer.threads;
     err_t e = {0};
-    if (opt_memo_create(CASE_NVARS, m, DP_NCON, &memo, &e) || opt_pool_create(threads, &pool, &e)) {
+    if ((rc = cli_run_mpi_pool("enumerate", &rs, threads, mpi, &pool)))
+        goto cleanup;
+    if (opt_memo_create(CASE_NVARS, m, DP_NCON, &memo, &e) ||
+        (!pool && opt_pool_create(threads, &pool, &e))) {
         cli_error("enumerate", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
-    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
+    progress_ctx_t pc = {.log = rs.log, .tty = isatty(STDERR_FILENO), .m = m, .mpi = mpi};
     if (rs.log)
         fprintf(rs.log, "shockopt %s enumerate: case %s, %.0f designs, %d threads, objectives %d\n",
                 SHOCKOPT_VERSION, a.case_path ? a.case_path : "built-in",
                 opt_problem_space_size(&rs.prob), opt_pool_threads(pool), m);
     cli_run_catch_signals(&cancel);
     long done = 0;
-    rc = opt_enumerate(&rs.prob, pool, 512, memo, &cancel, enum_progress, &pc, &done, &e);
+    /* a batch is a barrier for the ranks: give each rank as many designs */
+    rc = opt_enumerate(&rs.prob, pool, 512 * opt_mpi_size(mpi), memo, &cancel,
+                       cli_run_enum_progress, &pc, &done, &e);
     if (pc.tty)
         fputc('\n', stderr);
     if (rc) {
@@ -193,6 +199,7 @@ int cli_enumerate(int argc, char **argv)
     if (rs.log)
         fprintf(rs.log, "done: %ld designs, %d on the %s\n", done, res.n,
                 cancelled ? "partial front (cancelled)" : "exact front");
+    cli_run_log_ranks(&pc);
 cleanup:
     dp_refined_free(refined);
     free(fx);
@@ -201,5 +208,6 @@ cleanup:
     opt_memo_free(memo);
     opt_pool_free(pool);
     cli_run_free(&rs);
+    opt_mpi_free(mpi);
     return rc;
 }

@@ -222,7 +222,16 @@ int cli_optimize(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
+    opt_mpi_t *mpi = NULL; /* under mpirun: rank 0 optimizes, the others evaluate */
+    if ((rc = cli_run_mpi_start("optimize", &mpi)))
+        return rc;
+    if (opt_mpi_rank(mpi) > 0) {
+        rc = cli_run_serve("optimize", a.case_path, &a.sets, a.no_psd, a.threads, mpi);
+        opt_mpi_free(mpi);
+        return rc;
+    }
     run_setup_t rs;
+    opt_pool_t *pool = NULL;
     nsga2_t *s = NULL;
     opt_memo_t *warm = NULL;
     dp_refined_t *refined = NULL;
@@ -232,8 +241,11 @@ int cli_optimize(int argc, char **argv)
         goto cleanup;
     nsga2_options_t o;
     solver_options(rs.c, &a, &cancel, &o);
+    if ((rc = cli_run_mpi_pool("optimize", &rs, o.threads, mpi, &pool)))
+        goto cleanup;
+    o.pool = pool;
     double initial[DP_MAX_INITIAL * CASE_NVARS];
-    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
+    progress_ctx_t pc = {.log = rs.log, .tty = isatty(STDERR_FILENO), .m = rs.prob.nobj, .mpi = mpi};
     if (!a.resume)
         first_population(&rs, &o, &cancel, &pc, initial, &warm);
     o.progress = cli_run_progress;
@@ -269,10 +281,13 @@ int cli_optimize(int argc, char **argv)
             "front, results in %s/\n",
             nsga2_stop_name(stop), nsga2_generation(s), nsga2_progress(s)->unique, res.n, a.out);
     log_end(rs.log, s, rs.prob.nobj, stop);
+    cli_run_log_ranks(&pc);
 cleanup:
     dp_refined_free(refined);
     nsga2_free(s);
+    opt_pool_free(pool);
     opt_memo_free(warm);
     cli_run_free(&rs);
+    opt_mpi_free(mpi);
     return rc;
 }

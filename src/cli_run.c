@@ -3,11 +3,14 @@
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "atomic_file.h"
@@ -18,8 +21,10 @@
 #include "damper_problem.h"
 #include "enumerate.h"
 #include "checkpoint.h"
+#include "mpi_pool.h"
 #include "nsga2.h"
 #include "pareto.h"
+#include "pool.h"
 #include "rank.h"
 
 /* A signal handler can only reach static storage: the lock-free atomic it sets
@@ -42,25 +47,199 @@ void cli_run_catch_signals(atomic_int *flag)
     sigaction(SIGTERM, &sa, NULL);
 }
 
+/* Columns of the terminal on stderr (ioctl, else $COLUMNS, else 80). */
+static int term_width(void)
+{
+    struct winsize w;
+    if (ioctl(STDERR_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 0)
+        return w.ws_col;
+    const char *c = getenv("COLUMNS");
+    int n = c ? atoi(c) : 0;
+    return n > 0 ? n : 80;
+}
+
 void cli_run_say(progress_ctx_t *pc, const char *line)
 {
     if (pc->tty)
-        fprintf(stderr, "\r\033[K%s", line);
+        fprintf(stderr, "\r\033[K%.*s", term_width() - 1, line);
     else
         fprintf(stderr, "%s\n", line);
     if (pc->log)
         fprintf(pc->log, "%s\n", line);
 }
 
+/* Fields joined by ", ", in priority order: the terminal line keeps the
+ * leading fields that fit in width - 1 columns (no wrap), the full line
+ * has them all. */
+typedef struct {
+    char text[12][96];
+    int n;
+} fields_t;
+
+static void field(fields_t *fs, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void field(fields_t *fs, const char *fmt, ...)
+{
+    if (fs->n >= 12)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(fs->text[fs->n++], sizeof fs->text[0], fmt, ap);
+    va_end(ap);
+}
+
+static void join(const fields_t *fs, size_t width, char *out, size_t size)
+{
+    size_t len = 0;
+    out[0] = 0;
+    for (int i = 0; i < fs->n; i++) {
+        size_t add = strlen(fs->text[i]) + (i ? 2 : 0);
+        if (len + add > width || len + add >= size)
+            break;
+        len += (size_t)snprintf(out + len, size - len, "%s%s", i ? ", " : "", fs->text[i]);
+    }
+}
+
+/* The terminal always gets the line; a pipe and the log only a step's. */
+static void say_fields(progress_ctx_t *pc, const fields_t *fs, int step)
+{
+    char full[1400];
+    join(fs, sizeof full, full, sizeof full);
+    if (pc->tty) {
+        char cut[1400];
+        join(fs, (size_t)term_width() - 1, cut, sizeof cut);
+        fprintf(stderr, "\r\033[K%s", cut);
+    } else if (step) {
+        fprintf(stderr, "%s\n", full);
+    }
+    if (pc->log && step)
+        fprintf(pc->log, "%s\n", full);
+}
+
+/* A duration as people read it: 42 s, 12 min, 3.2 h. */
+static void duration(double s, char *out, size_t size)
+{
+    if (!isfinite(s) || s < 0)
+        snprintf(out, size, "?");
+    else if (s < 100)
+        snprintf(out, size, "%.0f s", s);
+    else if (s < 6000)
+        snprintf(out, size, "%.0f min", s / 60);
+    else
+        snprintf(out, size, "%.1f h", s / 3600);
+}
+
+/* "3 ranks, busy 97 95 96 %" (many ranks: the lowest and the mean). */
+static void rank_field(fields_t *fs, const opt_mpi_t *mpi)
+{
+    int size = opt_mpi_size(mpi);
+    if (!mpi || size < 2)
+        return;
+    char b[80];
+    size_t len = 0;
+    double lo = 1e9, sum = 0;
+    b[0] = 0;
+    for (int r = 0; r < size; r++) {
+        double u = 100 * opt_mpi_busy(mpi, r);
+        lo = u < lo ? u : lo;
+        sum += u;
+        if (size <= 8 && len < sizeof b)
+            len += (size_t)snprintf(b + len, sizeof b - len, "%s%.0f", r ? " " : "",
+                                    opt_mpi_rank_alive(mpi, r) ? u : 0.0);
+    }
+    if (size <= 8)
+        field(fs, "%d ranks (%d up), busy %s %%", size, opt_mpi_alive(mpi), b);
+    else
+        field(fs, "%d ranks (%d up), busy min %.0f %% mean %.0f %%", size, opt_mpi_alive(mpi), lo,
+              sum / size);
+}
+
+/* A rank dropped since the last line: said once, on its own line. */
+static void say_lost(progress_ctx_t *pc)
+{
+    int r = opt_mpi_lost(pc->mpi);
+    if (r < 0)
+        return;
+    char line[160];
+    snprintf(line, sizeof line,
+             "MPI rank %d stopped answering: its designs were handed to the other ranks", r);
+    cli_run_say(pc, line);
+    if (pc->tty)
+        fputc('\n', stderr);
+}
+
 void cli_run_progress(const opt_progress_t *p, void *arg)
 {
-    char line[256];
-    snprintf(line, sizeof line,
-             "gen %d: %ld evaluations (%ld unique), front %d, HV %.5g, best %.4g %.4g %.4g, "
-             "%.1f s, ETA %.0f s",
-             p->generation, p->evaluations, p->unique, p->front_size, p->hv, p->best[0], p->best[1],
-             p->best[2], p->elapsed, p->eta);
-    cli_run_say(arg, line);
+    progress_ctx_t *pc = arg;
+    int m = pc->m > 0 && pc->m <= OPT_MAX_OBJ ? pc->m : 3;
+    fields_t fs = {.n = 0};
+    char eta[32], el[32], best[96];
+    size_t len = 0;
+    for (int j = 0; j < m && len < sizeof best; j++)
+        len += (size_t)snprintf(best + len, sizeof best - len, "%s%.4g", j ? " " : "", p->best[j]);
+    duration(p->eta, eta, sizeof eta);
+    duration(p->elapsed, el, sizeof el);
+    say_lost(pc);
+    field(&fs, "gen %d", p->generation);
+    field(&fs, "front %d", p->front_size);
+    field(&fs, "HV %.5g", p->hv);
+    field(&fs, "%.3g ev/s", p->elapsed > 0 ? p->unique / p->elapsed : 0.0);
+    field(&fs, "ETA %s", eta);
+    field(&fs, "best %s", best);
+    field(&fs, "%ld evaluations (%ld unique)", p->evaluations, p->unique);
+    field(&fs, "%s elapsed", el);
+    rank_field(&fs, pc->mpi);
+    say_fields(pc, &fs, 1);
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void cli_run_enum_progress(long done, double total, void *arg)
+{
+    progress_ctx_t *pc = arg;
+    if (pc->t0 == 0)
+        pc->t0 = now_s();
+    double pct = total > 0 ? 100.0 * (double)done / total : 100.0;
+    /* a pipe and run.log: one line per percent (at most 101), a terminal every batch */
+    int step = pct >= pc->next_pct || (double)done >= total;
+    if (!pc->tty && !step)
+        return;
+    if (step)
+        pc->next_pct = floor(pct) + 1.0;
+    double t = now_s() - pc->t0, rate = t > 0 ? (double)done / t : 0.0;
+    char eta[32], el[32];
+    duration(rate > 0 ? (total - (double)done) / rate : NAN, eta, sizeof eta);
+    duration(t, el, sizeof el);
+    say_lost(pc);
+    fields_t fs = {.n = 0};
+    field(&fs, "enumerate %.0f %%", floor(pct));
+    field(&fs, "%.3g ev/s", rate);
+    field(&fs, "ETA %s", eta);
+    field(&fs, "%ld of %.0f designs", done, total);
+    field(&fs, "%s elapsed", el);
+    rank_field(&fs, pc->mpi);
+    say_fields(pc, &fs, step);
+}
+
+void cli_run_log_ranks(const progress_ctx_t *pc)
+{
+    int size = opt_mpi_size(pc->mpi);
+    if (!pc->log || size < 2)
+        return;
+    long total = 0;
+    for (int r = 0; r < size; r++)
+        total += opt_mpi_designs(pc->mpi, r);
+    fprintf(pc->log,
+            "MPI: %d ranks, %d taking part at the end, %ld designs evaluated across them\n", size,
+            opt_mpi_alive(pc->mpi), total);
+    for (int r = 0; r < size; r++)
+        fprintf(pc->log, "MPI rank %d: %ld designs, busy %.1f %% of the run%s\n", r,
+                opt_mpi_designs(pc->mpi, r), 100 * opt_mpi_busy(pc->mpi, r),
+                opt_mpi_rank_alive(pc->mpi, r) ? "" : " (dropped)");
 }
 
 /* The output directory before any computing: created unless resuming (a
@@ -87,11 +266,22 @@ static int prepare_dir(const char *dir, int resume)
     return EXIT_OK;
 }
 
+/* The PSD target and the problem (the case loaded). */
+static int make_problem(int no_psd, run_setup_t *s)
+{
+    err_t e = {0};
+    if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
+        fprintf(stderr, "shockopt: PSD target: %s\n", e.msg);
+        return EXIT_RUN;
+    }
+    damper_problem_setup(&s->dp, s->c, s->vib, &s->prob);
+    return EXIT_OK;
+}
+
 int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets, const char *dir,
                   int no_psd, int resume, run_setup_t *s)
 {
     memset(s, 0, sizeof *s);
-    err_t e = {0};
     s->c = malloc(sizeof *s->c);
     if (!s->c)
         return EXIT_RUN;
@@ -105,11 +295,70 @@ int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets
         fprintf(stderr, "shockopt: %s: %s\n", path, strerror(errno));
         return EXIT_USAGE;
     }
-    if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
-        fprintf(stderr, "shockopt: PSD target: %s\n", e.msg);
+    return make_problem(no_psd, s);
+}
+
+int cli_run_mpi_start(const char *sub, opt_mpi_t **mpi)
+{
+    err_t e = {0};
+    if (opt_mpi_create(mpi, &e)) {
+        cli_error(sub, "%s", e.msg);
+        return e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
+    }
+    return EXIT_OK;
+}
+
+int cli_run_serve(const char *sub, const char *case_path, const cli_sets_t *sets, int no_psd,
+                  long threads, opt_mpi_t *mpi)
+{
+    run_setup_t s;
+    memset(&s, 0, sizeof s);
+    opt_pool_t *pool = NULL;
+    atomic_int cancel = 0;
+    err_t e = {0};
+    s.c = malloc(sizeof *s.c);
+    int rc = s.c ? cli_load_case_set(sub, case_path, sets, s.c) : EXIT_RUN;
+    if (!rc)
+        rc = make_problem(no_psd, &s);
+    if (!rc && opt_pool_create(threads >= 0 ? (int)threads : s.c->optimizer.threads, &pool, &e)) {
+        cli_error(sub, "MPI rank %d: %s", opt_mpi_rank(mpi), e.msg);
+        rc = EXIT_RUN;
+    }
+    /* mpirun passes Ctrl-C on as SIGTERM to every rank: finish the chunk in
+     * hand quickly (the rest comes back cancelled) and wait for rank 0's stop */
+    cli_run_catch_signals(&cancel);
+    if (opt_mpi_serve(mpi, rc ? NULL : pool, rc ? NULL : &s.prob, &cancel, &e)) {
+        cli_error(sub, "%s", e.msg);
+        rc = rc ? rc : EXIT_RUN;
+    }
+    cli_run_catch_signals(NULL);
+    opt_pool_free(pool);
+    cli_run_free(&s);
+    return rc;
+}
+
+int cli_run_mpi_pool(const char *sub, run_setup_t *rs, int threads, opt_mpi_t *mpi,
+                     opt_pool_t **pool)
+{
+    *pool = NULL;
+    if (opt_mpi_size(mpi) < 2)
+        return EXIT_OK;
+    err_t e = {0};
+    if (opt_pool_create(threads, pool, &e)) {
+        cli_error(sub, "%s", e.msg);
         return EXIT_RUN;
     }
-    damper_problem_setup(&s->dp, s->c, s->vib, &s->prob);
+    opt_mpi_attach(mpi, *pool, &rs->prob);
+    if (rs->log)
+        fprintf(rs->log, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",
+                opt_mpi_size(mpi), opt_mpi_alive(mpi) - 1, opt_pool_threads(*pool));
+    for (int r = 1; r < opt_mpi_size(mpi); r++)
+        if (!opt_mpi_rank_alive(mpi, r)) {
+            fprintf(stderr, "shockopt %s: MPI rank %d could not set up the case; it is left out\n",
+                    sub, r);
+            if (rs->log)
+                fprintf(rs->log, "MPI rank %d could not set up the case; left out\n", r);
+        }
     return EXIT_OK;
 }
 

@@ -10,12 +10,20 @@
 #include "case.h"
 #include "cli.h"
 #include "damper_problem.h"
+#include "mpi_pool.h"
 #include "nsga2.h"
 #include "vibration.h"
 
+/* Progress reporting: on a terminal one line rewritten in place, cut to the
+ * terminal's width by whole fields; in a pipe and in run.log every field,
+ * one line per generation (optimize) or per percent (enumerate). */
 typedef struct {
     FILE *log;
     int tty;
+    int m;           /* objectives shown as "best" (2 with --no-psd) */
+    opt_mpi_t *mpi;  /* the ranks' load balance (NULL: one process) */
+    double next_pct; /* enumerate: the next percentage a pipe / the log gets */
+    double t0;       /* enumerate: start (monotonic s) */
 } progress_ctx_t;
 
 /* Shared set-up of optimize and enumerate: case, output directory, rig target. */
@@ -34,6 +42,25 @@ void cli_run_catch_signals(atomic_int *flag);
 void cli_run_say(progress_ctx_t *pc, const char *line);
 /* nsga2 progress callback (arg: progress_ctx_t). */
 void cli_run_progress(const opt_progress_t *p, void *arg);
+/* opt_enumerate progress callback (arg: progress_ctx_t): designs done of
+ * total, evaluations per second, ETA, ranks. */
+void cli_run_enum_progress(long done, double total, void *arg);
+/* The ranks' load balance into run.log at the end of a run (nothing without MPI). */
+void cli_run_log_ranks(const progress_ctx_t *pc);
+
+/* MPI (opt/mpi_pool.h): *mpi NULL unless started by mpirun / srun; prints
+ * the error and returns an exit status. */
+int cli_run_mpi_start(const char *sub, opt_mpi_t **mpi);
+/* A rank other than 0: load the same case, then evaluate what rank 0 hands
+ * out on threads (-1: the case's optimizer.threads) until it says stop.
+ * Writes no file.  Returns the exit status. */
+int cli_run_serve(const char *sub, const char *case_path, const cli_sets_t *sets, int no_psd,
+                  long threads, opt_mpi_t *mpi);
+/* Rank 0 with several ranks: a pool of threads whose batches of the run's
+ * problem go across the ranks (*pool NULL with one rank).  Prints the error
+ * and returns an exit status. */
+int cli_run_mpi_pool(const char *sub, run_setup_t *rs, int threads, opt_mpi_t *mpi,
+                     opt_pool_t **pool);
 /* Case, output directory (created unless resume; refused before any computing
  * when it cannot be written; a resume needs it to exist), run.log (appended
  * on resume) and PSD target. */

@@ -1,0 +1,88 @@
+/* mpi_none — the MPI backend of a build without MPI (meson -Dmpi=disabled):
+ * one rank; a launch with more ranks is refused, since every rank would run
+ * the whole job and write the same files. */
+#include "mpi_pool.h"
+
+int opt_mpi_built(void)
+{
+    return 0;
+}
+
+int opt_mpi_create(opt_mpi_t **out, err_t *e)
+{
+    *out = NULL;
+    int n = opt_mpi_env_size();
+    if (n > 1)
+        return err_set(e, SO_ERR_INPUT,
+                       "started as %d MPI ranks, but this shockopt was built without MPI "
+                       "(rebuild with meson -Dmpi=enabled and libopenmpi-dev)",
+                       n);
+    return SO_OK;
+}
+
+void opt_mpi_free(opt_mpi_t *m)
+{
+    (void)m;
+}
+
+int opt_mpi_rank(const opt_mpi_t *m)
+{
+    (void)m;
+    return 0;
+}
+
+int opt_mpi_size(const opt_mpi_t *m)
+{
+    (void)m;
+    return 1;
+}
+
+void opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob)
+{
+    (void)m;
+    (void)pool;
+    (void)prob;
+}
+
+int opt_mpi_serve(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, atomic_int *cancel,
+                  err_t *e)
+{
+    (void)m;
+    (void)pool;
+    (void)prob;
+    (void)cancel;
+    (void)e;
+    return SO_OK;
+}
+
+int opt_mpi_alive(const opt_mpi_t *m)
+{
+    (void)m;
+    return 1;
+}
+
+long opt_mpi_designs(const opt_mpi_t *m, int r)
+{
+    (void)m;
+    (void)r;
+    return 0;
+}
+
+double opt_mpi_busy(const opt_mpi_t *m, int r)
+{
+    (void)m;
+    (void)r;
+    return 0;
+}
+
+int opt_mpi_rank_alive(const opt_mpi_t *m, int r)
+{
+    (void)m;
+    return r == 0;
+}
+
+int opt_mpi_lost(opt_mpi_t *m)
+{
+    (void)m;
+    return -1;
+}

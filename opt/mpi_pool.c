@@ -1,0 +1,434 @@
+/* mpi_pool — the MPI batch backend (mpi_pool.h). */
+#include "mpi_pool.h"
+
+#include <mpi.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+enum { TAG_HELLO = 1, TAG_WORK, TAG_RESULT, TAG_STOP };
+
+/* Chunks per rank and batch: enough that a rank finishing early finds work,
+ * few enough that messages stay a small part of a chunk's time. */
+#define CHUNKS_PER_RANK 4
+
+typedef struct {
+    int start, count; /* the chunk a rank evaluates now; count 0: idle */
+} chunk_t;
+
+struct opt_mpi {
+    int rank, size;
+    int attached;
+    opt_problem_t prob; /* the problem served (rank 0) */
+    int *threads;       /* per rank; 0: not taking part */
+    long *designs;
+    double *busy; /* s evaluating */
+    double t0;    /* attach */
+    int lost;     /* a rank dropped, not yet reported, or -1 */
+    chunk_t *run; /* per rank: what it evaluates now */
+    chunk_t *queue;
+    int nqueue;     /* chunks given back by dropped ranks */
+    double *buf;    /* a message */
+    size_t bufsize; /* doubles */
+};
+
+int opt_mpi_built(void)
+{
+    return 1;
+}
+
+static int ensure_buf(opt_mpi_t *m, size_t n)
+{
+    if (n <= m->bufsize)
+        return 0;
+    double *b = realloc(m->buf, n * sizeof(double));
+    if (!b)
+        return -1;
+    m->buf = b;
+    m->bufsize = n;
+    return 0;
+}
+
+int opt_mpi_create(opt_mpi_t **out, err_t *e)
+{
+    *out = NULL;
+    if (!opt_mpi_launched())
+        return SO_OK;
+    int provided, inited = 0;
+    MPI_Initialized(&inited);
+    if (!inited && MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+        return err_set(e, SO_ERR_RUN, "MPI_Init failed");
+    /* a failed message is an error code here, not an abort of the job */
+    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+    opt_mpi_t *m = calloc(1, sizeof *m);
+    if (!m) {
+        MPI_Finalize();
+        return err_set(e, SO_ERR_RUN, "MPI: out of memory");
+    }
+    MPI_Comm_rank(MPI_COMM_WORLD, &m->rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &m->size);
+    m->lost = -1;
+    m->threads = calloc((size_t)m->size, sizeof(int));
+    m->designs = calloc((size_t)m->size, sizeof(long));
+    m->busy = calloc((size_t)m->size, sizeof(double));
+    m->run = calloc((size_t)m->size, sizeof(chunk_t));
+    m->queue = calloc((size_t)m->size, sizeof(chunk_t));
+    if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue) {
+        opt_mpi_free(m);
+        return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", m->size);
+    }
+    *out = m;
+    return SO_OK;
+}
+
+/* Rank 0 before MPI_Finalize: the greetings of a run that never attached
+ * (its set-up failed), then the stop to every rank still serving. */
+static void stop_workers(opt_mpi_t *m)
+{
+    double hello;
+    for (int r = 1; !m->attached && r < m->size; r++)
+        MPI_Recv(&hello, 1, MPI_DOUBLE, r, TAG_HELLO, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    for (int r = 1; r < m->size; r++) /* a dropped rank too: it may be only slow */
+        MPI_Send(NULL, 0, MPI_DOUBLE, r, TAG_STOP, MPI_COMM_WORLD);
+}
+
+void opt_mpi_free(opt_mpi_t *m)
+{
+    if (!m)
+        return;
+    if (m->rank == 0 && m->threads)
+        stop_workers(m);
+    free(m->threads);
+    free(m->designs);
+    free(m->busy);
+    free(m->run);
+    free(m->queue);
+    free(m->buf);
+    free(m);
+    MPI_Finalize();
+}
+
+int opt_mpi_rank(const opt_mpi_t *m)
+{
+    return m ? m->rank : 0;
+}
+
+int opt_mpi_size(const opt_mpi_t *m)
+{
+    return m ? m->size : 1;
+}
+
+static int same_problem(const opt_problem_t *a, const opt_problem_t *b)
+{
+    return a->eval == b->eval && a->ctx == b->ctx && a->nvar == b->nvar && a->nobj == b->nobj &&
+           a->ncon == b->ncon;
+}
+
+/* Drop rank r (its messages failed): its chunk goes back to the queue. */
+static void drop(opt_mpi_t *m, int r)
+{
+    if (m->run[r].count > 0)
+        m->queue[m->nqueue++] = m->run[r];
+    m->run[r].count = 0;
+    m->threads[r] = 0;
+    m->lost = r;
+}
+
+/* The next chunk of at most size designs: a re-queued one first. */
+static int take(opt_mpi_t *m, int *next, int n, int size, chunk_t *c)
+{
+    if (m->nqueue > 0) {
+        *c = m->queue[--m->nqueue];
+        return 1;
+    }
+    if (*next >= n)
+        return 0;
+    c->start = *next;
+    c->count = n - *next < size ? n - *next : size;
+    *next += c->count;
+    return 1;
+}
+
+static int send_chunk(opt_mpi_t *m, int r, const double *x, chunk_t c)
+{
+    int nv = m->prob.nvar;
+    if (ensure_buf(m, 2 + (size_t)c.count * nv))
+        return -1;
+    m->buf[0] = c.start;
+    m->buf[1] = c.count;
+    memcpy(m->buf + 2, x + (size_t)c.start * nv, sizeof(double) * (size_t)c.count * nv);
+    if (MPI_Send(m->buf, 2 + c.count * nv, MPI_DOUBLE, r, TAG_WORK, MPI_COMM_WORLD) != MPI_SUCCESS)
+        return -1;
+    m->run[r] = c;
+    return 0;
+}
+
+/* A result message: [start, count, busy s, then per design status, f, g]. */
+static int receive(opt_mpi_t *m, int r, double *f, double *g, int *st)
+{
+    int nf = m->prob.nobj, nc = m->prob.ncon, len;
+    MPI_Status s;
+    if (MPI_Probe(r, TAG_RESULT, MPI_COMM_WORLD, &s) != MPI_SUCCESS ||
+        MPI_Get_count(&s, MPI_DOUBLE, &len) != MPI_SUCCESS || len < 3 ||
+        ensure_buf(m, (size_t)len) ||
+        MPI_Recv(m->buf, len, MPI_DOUBLE, r, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
+            MPI_SUCCESS)
+        return -1;
+    int start = (int)m->buf[0], count = (int)m->buf[1];
+    if (start != m->run[r].start || count != m->run[r].count || len != 3 + count * (1 + nf + nc))
+        return -1;
+    const double *p = m->buf + 3;
+    for (int i = start; i < start + count; i++) {
+        st[i] = (int)*p++;
+        memcpy(f + (size_t)i * nf, p, sizeof(double) * nf);
+        p += nf;
+        if (nc)
+            memcpy(g + (size_t)i * nc, p, sizeof(double) * nc);
+        p += nc;
+    }
+    m->busy[r] += m->buf[2];
+    m->designs[r] += count;
+    m->run[r].count = 0;
+    return 0;
+}
+
+static void nap(long ns)
+{
+    struct timespec t = {0, ns};
+    nanosleep(&t, NULL);
+}
+
+typedef struct {
+    opt_mpi_t *m;
+    opt_pool_t *pool;
+    int n;
+    const double *x;
+    double *f, *g;
+    int *st;
+    atomic_int *cancel;
+} batch_t;
+
+/* Hand chunks to idle ranks; 1 while any rank has one. */
+static int dispatch(batch_t *b, int *next, int size)
+{
+    opt_mpi_t *m = b->m;
+    int busy = 0;
+    for (int r = 1; r < m->size; r++) {
+        chunk_t c;
+        if (m->threads[r] > 0 && m->run[r].count == 0 && !(b->cancel && atomic_load(b->cancel)) &&
+            take(m, next, b->n, size * m->threads[r], &c) && send_chunk(m, r, b->x, c))
+            drop(m, r);
+        busy |= m->run[r].count > 0;
+    }
+    return busy;
+}
+
+/* Collect what has arrived; 1 when something did. */
+static int collect(batch_t *b)
+{
+    opt_mpi_t *m = b->m;
+    int got = 0;
+    for (;;) {
+        int flag = 0;
+        MPI_Status s;
+        if (MPI_Iprobe(MPI_ANY_SOURCE, TAG_RESULT, MPI_COMM_WORLD, &flag, &s) != MPI_SUCCESS ||
+            !flag)
+            return got;
+        int r = s.MPI_SOURCE, len = 0;
+        got = 1;
+        if (r > 0 && r < m->size && m->run[r].count > 0) {
+            if (receive(m, r, b->f, b->g, b->st))
+                drop(m, r);
+            continue;
+        }
+        /* from a rank already dropped: its chunk went elsewhere */
+        MPI_Get_count(&s, MPI_DOUBLE, &len);
+        if (ensure_buf(m, (size_t)len + 1) ||
+            MPI_Recv(m->buf, len, MPI_DOUBLE, r, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE))
+            return got;
+    }
+}
+
+/* Rank 0 evaluates a chunk itself (the size of its thread count, so that it is
+ * soon back to hand out the next chunks). */
+static int evaluate_own(batch_t *b, int *next)
+{
+    opt_mpi_t *m = b->m;
+    chunk_t c;
+    int t = opt_pool_threads(b->pool);
+    if (!take(m, next, b->n, t, &c))
+        return 0;
+    int nf = m->prob.nobj, nc = m->prob.ncon;
+    double t0 = MPI_Wtime();
+    opt_pool_evaluate_local(b->pool, &m->prob, c.count, b->x + (size_t)c.start * m->prob.nvar,
+                            b->f + (size_t)c.start * nf, nc ? b->g + (size_t)c.start * nc : NULL,
+                            b->st + c.start, b->cancel);
+    m->busy[0] += MPI_Wtime() - t0;
+    m->designs[0] += c.count;
+    return 1;
+}
+
+static int backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n, const double *x,
+                   double *f, double *g, int *st, atomic_int *cancel)
+{
+    opt_mpi_t *m = ctx;
+    if (!same_problem(prob, &m->prob))
+        return 0;
+    int ranks = 0;
+    for (int r = 0; r < m->size; r++)
+        ranks += m->threads[r];
+    int size = n / (CHUNKS_PER_RANK * (ranks > 0 ? ranks : 1)); /* designs per thread */
+    size = size < 1 ? 1 : size;
+    batch_t b = {m, pool, n, x, f, g, st, cancel};
+    int next = 0;
+    long wait = 20000;
+    for (;;) {
+        int busy = dispatch(&b, &next, size);
+        int got = collect(&b);
+        if (evaluate_own(&b, &next) || got) {
+            wait = 20000;
+            continue;
+        }
+        if (!busy && m->nqueue == 0)
+            break;
+        nap(wait); /* only waiting for other ranks: back off up to 1 ms */
+        wait = wait < 1000000 ? 2 * wait : 1000000;
+    }
+    for (int i = next; i < n; i++)
+        st[i] = OPT_CANCELLED; /* never handed out: a cancel stopped the dispatch */
+    return 1;
+}
+
+void opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob)
+{
+    if (!m || m->rank != 0)
+        return;
+    m->prob = *prob;
+    m->threads[0] = opt_pool_threads(pool);
+    for (int r = 1; r < m->size; r++) {
+        double hello = 0;
+        if (MPI_Recv(&hello, 1, MPI_DOUBLE, r, TAG_HELLO, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
+            MPI_SUCCESS)
+            hello = 0;
+        m->threads[r] = hello > 0 ? (int)hello : 0;
+    }
+    m->attached = 1;
+    m->t0 = MPI_Wtime();
+    opt_pool_set_backend(pool, backend, m);
+}
+
+/* One chunk on this rank's threads, and its result message. */
+static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, int len,
+                       atomic_int *cancel, err_t *e)
+{
+    int nv = prob->nvar, nf = prob->nobj, nc = prob->ncon;
+    int count = len >= 2 ? (int)m->buf[1] : -1;
+    if (count < 0 || len != 2 + count * nv)
+        return err_set(e, SO_ERR_RUN, "MPI rank %d: a malformed chunk", m->rank);
+    size_t out = 3 + (size_t)count * (1 + nf + nc);
+    double *x = malloc(sizeof(double) * ((size_t)count * nv + 1));
+    double *f = malloc(sizeof(double) * ((size_t)count * nf + 1));
+    double *g = malloc(sizeof(double) * ((size_t)count * nc + 1));
+    int *st = malloc(sizeof(int) * ((size_t)count + 1));
+    double start = m->buf[0];
+    int rc = SO_OK;
+    if (!x || !f || !g || !st)
+        rc = err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory for %d designs", m->rank, count);
+    if (!rc) {
+        memcpy(x, m->buf + 2, sizeof(double) * (size_t)count * nv);
+        double t0 = MPI_Wtime();
+        opt_pool_evaluate_local(pool, prob, count, x, f, nc ? g : NULL, st, cancel);
+        double busy = MPI_Wtime() - t0;
+        if (ensure_buf(m, out))
+            rc = err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory", m->rank);
+        double *p = m->buf;
+        if (!rc) {
+            *p++ = start;
+            *p++ = count;
+            *p++ = busy;
+        }
+        for (int i = 0; !rc && i < count; i++) {
+            *p++ = st[i];
+            memcpy(p, f + (size_t)i * nf, sizeof(double) * nf);
+            p += nf;
+            memcpy(p, g + (size_t)i * nc, sizeof(double) * nc);
+            p += nc;
+        }
+        if (!rc && MPI_Send(m->buf, (int)out, MPI_DOUBLE, 0, TAG_RESULT, MPI_COMM_WORLD))
+            rc = err_set(e, SO_ERR_RUN, "MPI rank %d: sending results failed", m->rank);
+    }
+    free(x);
+    free(f);
+    free(g);
+    free(st);
+    return rc;
+}
+
+int opt_mpi_serve(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, atomic_int *cancel,
+                  err_t *e)
+{
+    if (!m || m->rank == 0)
+        return SO_OK;
+    double hello = pool && prob ? opt_pool_threads(pool) : 0;
+    if (MPI_Send(&hello, 1, MPI_DOUBLE, 0, TAG_HELLO, MPI_COMM_WORLD) != MPI_SUCCESS)
+        return err_set(e, SO_ERR_RUN, "MPI rank %d: rank 0 unreachable", m->rank);
+    long wait = 20000;
+    for (;;) {
+        int flag = 0, len = 0;
+        MPI_Status s;
+        if (MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &s) != MPI_SUCCESS)
+            return err_set(e, SO_ERR_RUN, "MPI rank %d: rank 0 unreachable", m->rank);
+        if (!flag) {
+            nap(wait); /* idle while rank 0 sorts, writes or refines: not spinning */
+            wait = wait < 2000000 ? 2 * wait : 2000000;
+            continue;
+        }
+        wait = 20000;
+        MPI_Get_count(&s, MPI_DOUBLE, &len);
+        if (ensure_buf(m, (size_t)len + 1) ||
+            MPI_Recv(m->buf, len, MPI_DOUBLE, 0, s.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE))
+            return err_set(e, SO_ERR_RUN, "MPI rank %d: receiving from rank 0 failed", m->rank);
+        if (s.MPI_TAG == TAG_STOP)
+            return SO_OK;
+        if (s.MPI_TAG != TAG_WORK || !pool || !prob)
+            continue;
+        int rc = serve_chunk(m, pool, prob, len, cancel, e);
+        if (rc)
+            return rc;
+    }
+}
+
+int opt_mpi_alive(const opt_mpi_t *m)
+{
+    int n = 0;
+    for (int r = 0; m && r < m->size; r++)
+        n += m->threads[r] > 0;
+    return m ? n : 1;
+}
+
+long opt_mpi_designs(const opt_mpi_t *m, int r)
+{
+    return m && r >= 0 && r < m->size ? m->designs[r] : 0;
+}
+
+double opt_mpi_busy(const opt_mpi_t *m, int r)
+{
+    if (!m || r < 0 || r >= m->size || !m->attached)
+        return 0;
+    double wall = MPI_Wtime() - m->t0;
+    return wall > 0 ? m->busy[r] / wall : 0;
+}
+
+int opt_mpi_rank_alive(const opt_mpi_t *m, int r)
+{
+    return m && r >= 0 && r < m->size ? m->threads[r] > 0 : r == 0;
+}
+
+int opt_mpi_lost(opt_mpi_t *m)
+{
+    if (!m)
+        return -1;
+    int r = m->lost;
+    m->lost = -1;
+    return r;
+}

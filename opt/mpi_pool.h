@@ -1,0 +1,69 @@
+/* mpi_pool — a batch backend of opt_pool across MPI ranks (Open MPI).
+ *
+ * Every rank loads the same problem from the same arguments.  Rank 0 runs the
+ * optimizer: opt_pool_evaluate on the attached problem splits the batch into
+ * chunks of consecutive indices and hands them out dynamically (a rank that
+ * finishes gets the next chunk: costs of designs differ 1000-fold), evaluating
+ * chunks itself between messages.  The other ranks serve: they evaluate the
+ * chunks they get on their own threads and send back, for each design, its
+ * status, objectives and constraints (doubles).  Results land at each
+ * design's index, so a run gives the same bits for any number of ranks and
+ * threads.  opt/ knows nothing of the problem: only vectors travel.
+ *
+ * MPI is initialized only when the process was started by mpirun or srun
+ * (opt_mpi_launched), so a plain run never touches it.  Errors return
+ * (MPI_ERRORS_RETURN): a rank whose messages fail is dropped and its chunk
+ * re-queued, never waited for.  Without MPI (meson -Dmpi=disabled) the same
+ * API exists: one rank, and a multi-rank launch is refused. */
+#ifndef OPT_MPI_POOL_H
+#define OPT_MPI_POOL_H
+
+#include <stdatomic.h>
+
+#include "err.h"
+#include "pool.h"
+#include "problem.h"
+
+typedef struct opt_mpi opt_mpi_t;
+
+/* 1 when this build has MPI. */
+int opt_mpi_built(void);
+/* 1 when the environment says an MPI launcher started this process
+ * (Open MPI's mpirun, or srun / a PMI launcher). */
+int opt_mpi_launched(void);
+/* The number of ranks the launcher announced (1 when it did not say; 0 when
+ * not launched). */
+int opt_mpi_env_size(void);
+
+/* Initialize MPI when launched (else *out = NULL: one rank, nothing to do).
+ * SO_OK, or SO_ERR_INPUT (a multi-rank launch of a build without MPI) /
+ * SO_ERR_RUN (MPI_Init failed, out of memory) with e set. */
+int opt_mpi_create(opt_mpi_t **out, err_t *e);
+/* Rank 0: tell every serving rank to stop; every rank: MPI_Finalize.  NULL ok. */
+void opt_mpi_free(opt_mpi_t *m);
+int opt_mpi_rank(const opt_mpi_t *m); /* 0 for NULL */
+int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
+
+/* Rank 0: batches of prob given to pool go across the ranks from now on
+ * (other problems stay on pool's threads).  Waits for each serving rank's
+ * greeting (its thread count, or that its set-up failed: that rank is then
+ * left out).  prob must outlive the pool's use. */
+void opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob);
+/* Other ranks: greet rank 0, then evaluate chunks of prob on pool until rank 0
+ * says stop.  pool or prob NULL: this rank's set-up failed (it only waits for
+ * the stop).  cancel (may be NULL): designs not started when it is set come
+ * back as OPT_CANCELLED. */
+int opt_mpi_serve(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, atomic_int *cancel,
+                  err_t *e);
+
+/* Load balance on rank 0 since attach: ranks taking part, designs evaluated
+ * by rank r, the fraction of the wall time rank r spent evaluating, and
+ * whether rank r is still taking part.  */
+int opt_mpi_alive(const opt_mpi_t *m);
+long opt_mpi_designs(const opt_mpi_t *m, int r);
+double opt_mpi_busy(const opt_mpi_t *m, int r);
+int opt_mpi_rank_alive(const opt_mpi_t *m, int r);
+/* A rank dropped since the last call (its chunk was re-queued), or -1. */
+int opt_mpi_lost(opt_mpi_t *m);
+
+#endif
