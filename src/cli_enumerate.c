@@ -153,7 +153,8 @@ int cli_enumerate(int argc, char **argv)
         rc = EXIT_RUN;
         goto cleanup;
     }
-    progress_ctx_t pc = {.log = rs.log, .tty = isatty(STDERR_FILENO), .m = m, .mpi = mpi};
+    progress_ctx_t pc;
+    cli_run_progress_init(&pc, rs.log, m, mpi);
     if (rs.log)
         fprintf(rs.log, "shockopt %s enumerate: case %s, %.0f designs, %d threads, objectives %d\n",
                 SHOCKOPT_VERSION, a.case_path ? a.case_path : "built-in",

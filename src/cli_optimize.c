@@ -245,8 +245,8 @@ int cli_optimize(int argc, char **argv)
         goto cleanup;
     o.pool = pool;
     double initial[DP_MAX_INITIAL * CASE_NVARS];
-    progress_ctx_t pc = {
-        .log = rs.log, .tty = isatty(STDERR_FILENO), .m = rs.prob.nobj, .mpi = mpi};
+    progress_ctx_t pc;
+    cli_run_progress_init(&pc, rs.log, rs.prob.nobj, mpi);
     if (!a.resume)
         first_population(&rs, &o, &cancel, &pc, initial, &warm);
     o.progress = cli_run_progress;

@@ -198,11 +198,15 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+void cli_run_progress_init(progress_ctx_t *pc, FILE *log, int m, opt_mpi_t *mpi)
+{
+    *pc = (progress_ctx_t){
+        .log = log, .tty = isatty(STDERR_FILENO), .m = m, .mpi = mpi, .t0 = now_s()};
+}
+
 void cli_run_enum_progress(long done, double total, void *arg)
 {
     progress_ctx_t *pc = arg;
-    if (pc->t0 == 0)
-        pc->t0 = now_s();
     double pct = total > 0 ? 100.0 * (double)done / total : 100.0;
     /* a pipe and run.log: one line per percent (at most 101), a terminal every batch */
     int step = pct >= pc->next_pct || (double)done >= total;

@@ -40,6 +40,8 @@ void cli_run_catch_signals(atomic_int *flag);
 /* One progress line: overwritten in place on a terminal, one per line in a
  * pipe, and always appended to the run log. */
 void cli_run_say(progress_ctx_t *pc, const char *line);
+/* The progress context of a run starting now (m objectives, mpi may be NULL). */
+void cli_run_progress_init(progress_ctx_t *pc, FILE *log, int m, opt_mpi_t *mpi);
 /* nsga2 progress callback (arg: progress_ctx_t). */
 void cli_run_progress(const opt_progress_t *p, void *arg);
 /* opt_enumerate progress callback (arg: progress_ctx_t): designs done of
