@@ -44,6 +44,12 @@ void opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob)
     (void)prob;
 }
 
+void opt_mpi_set_timeout(opt_mpi_t *m, double seconds)
+{
+    (void)m;
+    (void)seconds;
+}
+
 int opt_mpi_serve(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, atomic_int *cancel,
                   err_t *e)
 {

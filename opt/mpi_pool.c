@@ -2,6 +2,8 @@
 #include "mpi_pool.h"
 
 #include <mpi.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -28,6 +30,9 @@ struct opt_mpi {
     chunk_t *run; /* per rank: what it evaluates now */
     chunk_t *queue;
     int nqueue;     /* chunks given back by dropped ranks */
+    double *sent;   /* per rank: when its chunk was sent (MPI_Wtime) */
+    double slowest; /* the longest a chunk took to come back, s */
+    double timeout; /* a rank silent longer than this and 10 x slowest is dropped */
     double *buf;    /* a message */
     size_t bufsize; /* doubles */
 };
@@ -73,7 +78,9 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
     m->busy = calloc((size_t)m->size, sizeof(double));
     m->run = calloc((size_t)m->size, sizeof(chunk_t));
     m->queue = calloc((size_t)m->size, sizeof(chunk_t));
-    if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue) {
+    m->sent = calloc((size_t)m->size, sizeof(double));
+    m->timeout = OPT_MPI_TIMEOUT_S;
+    if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue || !m->sent) {
         opt_mpi_free(m);
         return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", m->size);
     }
@@ -103,6 +110,7 @@ void opt_mpi_free(opt_mpi_t *m)
     free(m->busy);
     free(m->run);
     free(m->queue);
+    free(m->sent);
     free(m->buf);
     free(m);
     MPI_Finalize();
@@ -116,6 +124,18 @@ int opt_mpi_rank(const opt_mpi_t *m)
 int opt_mpi_size(const opt_mpi_t *m)
 {
     return m ? m->size : 1;
+}
+
+void opt_mpi_set_timeout(opt_mpi_t *m, double seconds)
+{
+    if (m && seconds > 0)
+        m->timeout = seconds;
+}
+
+/* How long a chunk may take before its rank counts as lost. */
+static double deadline(const opt_mpi_t *m)
+{
+    return 10 * m->slowest > m->timeout ? 10 * m->slowest : m->timeout;
 }
 
 static int same_problem(const opt_problem_t *a, const opt_problem_t *b)
@@ -198,33 +218,68 @@ static void nap(long ns)
     nanosleep(&t, NULL);
 }
 
+/* One batch on rank 0.  The main thread talks to the ranks (MPI is used
+ * from it only: MPI_THREAD_FUNNELED); a second thread evaluates rank 0's own
+ * chunks on its pool meanwhile, so a long design there never delays the
+ * hand-out to the others.  lock guards the hand-out (next, the queue). */
 typedef struct {
     opt_mpi_t *m;
     opt_pool_t *pool;
-    int n;
+    int n, size; /* designs; chunk designs per thread */
     const double *x;
     double *f, *g;
     int *st;
     atomic_int *cancel;
+    int next;
+    pthread_mutex_t lock;
+    atomic_int own_done;
 } batch_t;
 
-/* Hand chunks to idle ranks; 1 while any rank has one. */
-static int dispatch(batch_t *b, int *next, int size)
+static int take_locked(batch_t *b, int size, chunk_t *c)
+{
+    pthread_mutex_lock(&b->lock);
+    int ok = take(b->m, &b->next, b->n, size, c);
+    pthread_mutex_unlock(&b->lock);
+    return ok;
+}
+
+static void drop_locked(batch_t *b, int r)
+{
+    pthread_mutex_lock(&b->lock);
+    drop(b->m, r);
+    pthread_mutex_unlock(&b->lock);
+}
+
+static int cancelled(const batch_t *b)
+{
+    return b->cancel && atomic_load(b->cancel);
+}
+
+/* Hand chunks to idle ranks, drop a rank past its deadline; 1 while any rank
+ * has a chunk. */
+static int dispatch(batch_t *b, double now)
 {
     opt_mpi_t *m = b->m;
     int busy = 0;
     for (int r = 1; r < m->size; r++) {
         chunk_t c;
-        if (m->threads[r] > 0 && m->run[r].count == 0 && !(b->cancel && atomic_load(b->cancel)) &&
-            take(m, next, b->n, size * m->threads[r], &c) && send_chunk(m, r, b->x, c))
-            drop(m, r);
+        if (m->run[r].count > 0 && now - m->sent[r] > deadline(m))
+            drop_locked(b, r); /* dead or hung: its chunk goes to the others */
+        if (m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b) &&
+            take_locked(b, b->size * m->threads[r], &c)) {
+            m->sent[r] = now;
+            if (send_chunk(m, r, b->x, c)) {
+                m->run[r] = c;
+                drop_locked(b, r);
+            }
+        }
         busy |= m->run[r].count > 0;
     }
     return busy;
 }
 
 /* Collect what has arrived; 1 when something did. */
-static int collect(batch_t *b)
+static int collect(batch_t *b, double now)
 {
     opt_mpi_t *m = b->m;
     int got = 0;
@@ -238,7 +293,9 @@ static int collect(batch_t *b)
         got = 1;
         if (r > 0 && r < m->size && m->run[r].count > 0) {
             if (receive(m, r, b->f, b->g, b->st))
-                drop(m, r);
+                drop_locked(b, r);
+            else if (now - m->sent[r] > m->slowest)
+                m->slowest = now - m->sent[r];
             continue;
         }
         /* from a rank already dropped: its chunk went elsewhere */
@@ -249,23 +306,41 @@ static int collect(batch_t *b)
     }
 }
 
-/* Rank 0 evaluates a chunk itself (the size of its thread count, so that it is
- * soon back to hand out the next chunks). */
-static int evaluate_own(batch_t *b, int *next)
+/* One of rank 0's own chunks (its thread count of designs: the end of a
+ * batch stays short); 0 when none is left. */
+static int own_step(batch_t *b)
 {
     opt_mpi_t *m = b->m;
+    int t = opt_pool_threads(b->pool), nv = m->prob.nvar, nf = m->prob.nobj, nc = m->prob.ncon;
     chunk_t c;
-    int t = opt_pool_threads(b->pool);
-    if (!take(m, next, b->n, t, &c))
+    if (!take_locked(b, t, &c))
         return 0;
-    int nf = m->prob.nobj, nc = m->prob.ncon;
     double t0 = MPI_Wtime();
-    opt_pool_evaluate_local(b->pool, &m->prob, c.count, b->x + (size_t)c.start * m->prob.nvar,
+    opt_pool_evaluate_local(b->pool, &m->prob, c.count, b->x + (size_t)c.start * nv,
                             b->f + (size_t)c.start * nf, nc ? b->g + (size_t)c.start * nc : NULL,
                             b->st + c.start, b->cancel);
     m->busy[0] += MPI_Wtime() - t0;
     m->designs[0] += c.count;
     return 1;
+}
+
+static void *evaluate_own(void *arg)
+{
+    batch_t *b = arg;
+    while (own_step(b))
+        ;
+    atomic_store(&b->own_done, 1);
+    return NULL;
+}
+
+static int start_own(batch_t *b, pthread_t *th)
+{
+    sigset_t block, old;
+    sigfillset(&block); /* signals stay with the main thread */
+    pthread_sigmask(SIG_BLOCK, &block, &old);
+    int rc = pthread_create(th, NULL, evaluate_own, b);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return rc;
 }
 
 static int backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n, const double *x,
@@ -274,28 +349,52 @@ static int backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n
     opt_mpi_t *m = ctx;
     if (!same_problem(prob, &m->prob))
         return 0;
-    int ranks = 0;
+    int threads = 0;
     for (int r = 0; r < m->size; r++)
-        ranks += m->threads[r];
-    int size = n / (CHUNKS_PER_RANK * (ranks > 0 ? ranks : 1)); /* designs per thread */
-    size = size < 1 ? 1 : size;
-    batch_t b = {m, pool, n, x, f, g, st, cancel};
-    int next = 0;
+        threads += m->threads[r];
+    int size = n / (CHUNKS_PER_RANK * (threads > 0 ? threads : 1));
+    batch_t b = {.m = m,
+                 .pool = pool,
+                 .n = n,
+                 .size = size < 1 ? 1 : size,
+                 .x = x,
+                 .f = f,
+                 .g = g,
+                 .st = st,
+                 .cancel = cancel};
+    pthread_mutex_init(&b.lock, NULL);
+    pthread_t own;
+    int threaded = start_own(&b, &own) == 0;
     long wait = 20000;
     for (;;) {
-        int busy = dispatch(&b, &next, size);
-        int got = collect(&b);
-        if (evaluate_own(&b, &next) || got) {
+        double now = MPI_Wtime();
+        int busy = dispatch(&b, now);
+        int got = collect(&b, now);
+        /* without the second thread, or after it ended (a dropped rank's chunk
+         * came back): the main thread evaluates between messages */
+        if ((!threaded || atomic_load(&b.own_done)) && own_step(&b))
+            continue;
+        if (got) {
             wait = 20000;
             continue;
         }
-        if (!busy && m->nqueue == 0)
+        pthread_mutex_lock(&b.lock);
+        int left = m->nqueue > 0 || b.next < n;
+        pthread_mutex_unlock(&b.lock);
+        if (!busy && !left && (!threaded || atomic_load(&b.own_done)))
             break;
-        nap(wait); /* only waiting for other ranks: back off up to 1 ms */
-        wait = wait < 1000000 ? 2 * wait : 1000000;
+        nap(wait); /* waiting for other ranks: back off up to 0.5 ms */
+        wait = wait < 500000 ? 2 * wait : 500000;
     }
-    for (int i = next; i < n; i++)
-        st[i] = OPT_CANCELLED; /* never handed out: a cancel stopped the dispatch */
+    if (threaded)
+        pthread_join(own, NULL);
+    for (int i = b.next; i < n; i++)
+        st[i] = OPT_CANCELLED; /* never handed out: a cancel stopped the hand-out */
+    for (int q = 0; q < m->nqueue; q++)
+        for (int i = m->queue[q].start; i < m->queue[q].start + m->queue[q].count; i++)
+            st[i] = OPT_CANCELLED;
+    m->nqueue = 0;
+    pthread_mutex_destroy(&b.lock);
     return 1;
 }
 

@@ -49,6 +49,13 @@ int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
  * greeting (its thread count, or that its set-up failed: that rank is then
  * left out).  prob must outlive the pool's use. */
 void opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob);
+/* A rank whose chunk has not come back after max(seconds, 10 x the slowest
+ * chunk so far) is dropped and its chunk handed to the others (a dead rank
+ * under mpirun --enable-recovery; without it mpirun ends the job).
+ * Default OPT_MPI_TIMEOUT_S. */
+#define OPT_MPI_TIMEOUT_S 120.0
+void opt_mpi_set_timeout(opt_mpi_t *m, double seconds);
+
 /* Other ranks: greet rank 0, then evaluate chunks of prob on pool until rank 0
  * says stop.  pool or prob NULL: this rank's set-up failed (it only waits for
  * the stop).  cancel (may be NULL): designs not started when it is set come

@@ -352,6 +352,11 @@ int cli_run_mpi_pool(const char *sub, run_setup_t *rs, int threads, opt_mpi_t *m
         cli_error(sub, "%s", e.msg);
         return EXIT_RUN;
     }
+    /* how long a silent rank is waited for (README: MPI); for tests and
+     * clusters whose designs take longer than the default */
+    const char *t = getenv("SHOCKOPT_MPI_TIMEOUT_S");
+    if (t && atof(t) > 0)
+        opt_mpi_set_timeout(mpi, atof(t));
     opt_mpi_attach(mpi, *pool, &rs->prob);
     if (rs->log)
         fprintf(rs->log, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",
