@@ -44,6 +44,13 @@ test('tui_monkey', bash,
   args : [files('tui/monkey.sh'), shockopt.full_path()],
   depends : shockopt, timeout : 240, is_parallel : false)
 
+# optimize and enumerate across MPI ranks (issue 11; TAP; "ok # SKIP" without
+# mpirun): byte-identical files for any ranks and threads, failures, resume.
+test('mpi', bash,
+  args : [files('mpi/mpi_test.sh'), shockopt.full_path(), meson.project_source_root(),
+    mpi_dep.found() ? '1' : '0'],
+  depends : shockopt, timeout : 300, is_parallel : false)
+
 # The layers' include directions (README "Layout"), and a proof that the
 # check catches a wrong-way include.
 sh = find_program('sh')

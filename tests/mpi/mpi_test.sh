@@ -1,0 +1,156 @@
+#!/bin/bash
+# optimize and enumerate across MPI ranks (issue 11): the same files as a
+# threaded run, byte for byte, for any number of ranks and threads; failed
+# evaluations on a serving rank; Ctrl-C on mpirun and a resume with fewer
+# ranks; a rank killed under --enable-recovery.  Prints TAP.
+# usage: mpi_test.sh SHOCKOPT_BINARY SOURCE_DIR MPI_BUILT(1|0)
+set -u
+BIN=$(realpath "$1")
+SRC=$2
+BUILT=${3:-1}
+n=0
+fails=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+bad() {
+    n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift
+    for l in "$@"; do echo "# $l"; done
+}
+finish() { echo "1..$n"; [ "$fails" -eq 0 ]; exit $?; }
+
+if ! command -v mpirun >/dev/null 2>&1; then
+    echo "ok 1 # SKIP mpirun not found (apt-get install openmpi-bin libopenmpi-dev)"
+    echo "1..1"
+    exit 0
+fi
+WORK=$(mktemp -d /tmp/shockopt_mpi_XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK" || exit 1
+# CI runs as root, which Open MPI refuses without these
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# ASan builds: Open MPI's own allocations at exit (libmpi, libopen-pal, ...)
+# are suppressed by name; the project's code stays checked
+export LSAN_OPTIONS="suppressions=$SRC/tests/mpi/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+MPIRUN="mpirun --oversubscribe --bind-to none"
+
+if [ "$BUILT" != 1 ]; then
+    # a build without MPI refuses a multi-rank launch instead of running the job N times
+    $MPIRUN -n 2 "$BIN" optimize --no-psd --pop 8 --gens 1 --threads 1 --out nompi >out 2>err
+    rc=$?
+    if [ $rc -ne 0 ] && grep -q "built without MPI" err && [ ! -f nompi/pareto.csv ]; then
+        ok "a build without MPI refuses mpirun -n 2 with a message"
+    else
+        bad "a build without MPI refuses mpirun -n 2 with a message" "exit $rc" "$(cat err)"
+    fi
+    finish
+fi
+
+same() { # same NAME DIR_A DIR_B: the three result files byte for byte
+    local name=$1 a=$2 b=$3 f diff=""
+    for f in pareto.csv evaluations.csv result.cfg; do
+        if [ ! -s "$a/$f" ] || ! cmp -s "$a/$f" "$b/$f"; then diff="$diff $f"; fi
+    done
+    if [ -z "$diff" ]; then ok "$name"; else bad "$name" "differ or missing:$diff"; fi
+}
+
+# A reduced case: a 1 s screening record, the front re-run at 2 s (refine),
+# no weighted-sum seeding (so the generations evaluate through the ranks)
+SET="--set excitation.record_s=1.0 --set excitation.long_record_s=2.0 --set optimizer.seed_weighted_sum=false"
+OPT="$SET --pop 16 --gens 4 --seed 3"
+
+"$BIN" optimize $OPT --threads 2 --out opt_t >/dev/null 2>&1
+$MPIRUN -n 3 "$BIN" optimize $OPT --threads 1 --out opt_m3 >opt_m3.out 2>opt_m3.err
+same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, result.cfg)" opt_t opt_m3
+$MPIRUN -n 2 "$BIN" optimize $OPT --threads 2 --out opt_m2 >/dev/null 2>&1
+same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2
+
+# progress (a pipe: one line per generation) and run.log: ranks, rate, busy per rank
+lines=$(grep -c "^gen [0-9]*, .* ev/s, .*3 ranks (3 up), busy [0-9]* [0-9]* [0-9]* %" opt_m3.err)
+if [ "$lines" -eq 5 ] && grep -q "^MPI rank 2: [1-9][0-9]* designs, busy [0-9.]* % of the run" \
+    opt_m3/run.log && grep -q "^MPI: 3 ranks" opt_m3/run.log; then
+    ok "progress and run.log give ranks, evaluations/s and busy per rank"
+else
+    bad "progress and run.log give ranks, evaluations/s and busy per rank" "$lines lines" \
+        "$(cat opt_m3.err)" "$(grep MPI opt_m3/run.log)"
+fi
+
+# enumerate: a 100-design space (the rebound stack and one top-mount factor vary)
+"$BIN" case default | sed -e 's/compression_thickness_mm = \[.*\];/compression_thickness_mm = [0.20];/' \
+    -e 's/compression_discs = \[.*\];/compression_discs = [7];/' \
+    -e 's/top_mount_force_factor = \[.*\];/top_mount_force_factor = [0.1];/' \
+    -e 's/top_mount_displacement_factor = \[.*\];/top_mount_displacement_factor = [0.1, 0.8];/' \
+    -e 's/levels = \[[0-9, ]*\];/levels = [1, 1, 3, 4, 1, 2];/' \
+    -e 's/record_s = 2.0;/record_s = 1.0;/' -e 's/long_record_s = 32.0;/long_record_s = 2.0;/' \
+    >small.cfg
+"$BIN" enumerate -c small.cfg --threads 2 --out en_t >/dev/null 2>&1
+$MPIRUN -n 3 "$BIN" enumerate -c small.cfg --threads 1 --out en_m3 >/dev/null 2>en_m3.err
+same "enumerate: 3 ranks = threaded" en_t en_m3
+if grep -q "^enumerate 100 %, .* ev/s, ETA .*100 of 100 designs.*3 ranks" en_m3.err; then
+    ok "enumerate progress: percent, rate, ETA, ranks"
+else
+    bad "enumerate progress: percent, rate, ETA, ranks" "$(cat en_m3.err)"
+fi
+
+# a solver failure injected through the case (CVODE's step limit): some designs
+# fail wherever they are evaluated; the run completes with them marked failed
+sed 's/max_steps = 200000;/max_steps = 3000;/' small.cfg >fail.cfg
+"$BIN" enumerate -c fail.cfg --threads 2 --out fail_t >/dev/null 2>&1
+$MPIRUN -n 3 "$BIN" enumerate -c fail.cfg --threads 1 --out fail_m3 >/dev/null 2>fail_m3.err
+rc=$?
+nfail=$(grep -c ",failed$" fail_m3/evaluations.csv 2>/dev/null)
+served=$(grep -c "^MPI rank [12]: [1-9][0-9]* designs" fail_m3/run.log 2>/dev/null)
+if [ $rc -eq 0 ] && [ "${nfail:-0}" -gt 0 ] && [ "$served" -eq 2 ] &&
+    grep -q "100 designs evaluated" fail_m3.err; then
+    ok "failed evaluations across ranks: the run completes, $nfail designs marked failed"
+else
+    bad "failed evaluations across ranks: the run completes, designs marked failed" "exit $rc" \
+        "failed rows ${nfail:-none}, serving ranks with designs $served" "$(tail -3 fail_m3.err)"
+fi
+same "failed evaluations: the same files as threaded" fail_t fail_m3
+
+# Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2
+LONG="$SET --pop 16 --gens 40 --seed 5"
+"$BIN" optimize $LONG --threads 2 --out res_t >/dev/null 2>&1
+$MPIRUN -n 3 "$BIN" optimize $LONG --threads 1 --out res_m >res_1.out 2>res_1.err &
+mp=$!
+for _ in $(seq 300); do [ -f res_m/checkpoint.cfg ] && break; sleep 0.05; done
+kill -INT $mp
+wait $mp
+if grep -q "cancelled after generation" res_1.err && [ -f res_m/checkpoint.cfg ] &&
+    [ -f res_m/pareto.csv ]; then
+    ok "Ctrl-C on mpirun -n 3: cancelled with a checkpoint and the results so far"
+else
+    bad "Ctrl-C on mpirun -n 3: cancelled with a checkpoint and the results so far" \
+        "$(tail -4 res_1.err)" "$(ls res_m)"
+fi
+$MPIRUN -n 2 "$BIN" optimize $LONG --threads 1 --resume res_m >/dev/null 2>res_2.err
+same "--resume with 2 ranks of a run cancelled with 3 = an uninterrupted threaded run" res_t res_m
+
+# a rank killed mid-run under --enable-recovery: dropped after the deadline,
+# its chunk re-queued, the run completes with the same files
+$MPIRUN --enable-recovery -x SHOCKOPT_MPI_TIMEOUT_S=1 -n 3 "$BIN" optimize $OPT --gens 12 \
+    --threads 1 --out dead_m >/dev/null 2>dead.err &
+mp=$!
+for _ in $(seq 300); do [ -f dead_m/checkpoint.cfg ] && break; sleep 0.05; done
+victim=""
+for d in $(pgrep -P $mp); do # rank 2 among mpirun's children (or its daemon's)
+    for c in $d $(pgrep -P "$d"); do
+        tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" &&
+            victim=$c
+    done
+done
+[ -n "$victim" ] && kill -9 "$victim"
+( sleep 50; kill -9 $mp 2>/dev/null ) &
+guard=$!
+wait $mp
+rc=$?
+kill $guard 2>/dev/null
+"$BIN" optimize $OPT --gens 12 --threads 2 --out dead_t >/dev/null 2>&1
+if [ -n "$victim" ] && [ $rc -eq 0 ] && grep -q "stopped answering" dead.err; then
+    ok "a rank killed mid-run: reported, its designs handed to the others, exit 0"
+else
+    bad "a rank killed mid-run: reported, its designs handed to the others, exit 0" \
+        "victim '${victim}', exit $rc" "$(grep -v '^gen' dead.err | tail -5)"
+fi
+same "a rank killed mid-run: the same files as threaded" dead_t dead_m
+finish
