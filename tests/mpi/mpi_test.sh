@@ -28,10 +28,12 @@ cd "$WORK" || exit 1
 # CI runs as root, which Open MPI refuses without these
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # ASan builds: Open MPI's own allocations at exit (libmpi, libopen-pal, ...)
-# are suppressed by name; the project's code stays checked
+# are suppressed by library name; the project's code stays checked.  For the
+# names to be on the stacks, the ranks unwind without frame pointers (Open
+# MPI has none) and Open MPI keeps its components loaded at MPI_Finalize.
 export LSAN_OPTIONS="suppressions=$SRC/tests/mpi/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
-MPIRUN="mpirun --oversubscribe --bind-to none"
+A="ASAN_OPTIONS=fast_unwind_on_malloc=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+MPIRUN="env $A OMPI_MCA_mca_base_component_disable_dlclose=1 mpirun --oversubscribe --bind-to none"
 
 if [ "$BUILT" != 1 ]; then
     # a build without MPI refuses a multi-rank launch instead of running the job N times
@@ -45,11 +47,12 @@ if [ "$BUILT" != 1 ]; then
     finish
 fi
 
-same() { # same NAME DIR_A DIR_B: the three result files byte for byte
+same() { # same NAME DIR_A DIR_B [EXIT]: the three result files byte for byte (and exit 0)
     local name=$1 a=$2 b=$3 f diff=""
     for f in pareto.csv evaluations.csv result.cfg; do
         if [ ! -s "$a/$f" ] || ! cmp -s "$a/$f" "$b/$f"; then diff="$diff $f"; fi
     done
+    if [ "${4:-0}" -ne 0 ]; then diff="$diff (exit $4)"; fi
     if [ -z "$diff" ]; then ok "$name"; else bad "$name" "differ or missing:$diff"; fi
 }
 
@@ -60,9 +63,10 @@ OPT="$SET --pop 16 --gens 4 --seed 3"
 
 "$BIN" optimize $OPT --threads 2 --out opt_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $OPT --threads 1 --out opt_m3 >opt_m3.out 2>opt_m3.err
-same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, result.cfg)" opt_t opt_m3
+same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, result.cfg)" opt_t \
+    opt_m3 $?
 $MPIRUN -n 2 "$BIN" optimize $OPT --threads 2 --out opt_m2 >/dev/null 2>&1
-same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2
+same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2 $?
 
 # progress (a pipe: one line per generation) and run.log: ranks, rate, busy per rank
 lines=$(grep -c "^gen [0-9]*, .* ev/s, .*3 ranks (3 up), busy [0-9]* [0-9]* [0-9]* %" opt_m3.err)
@@ -84,7 +88,7 @@ fi
     >small.cfg
 "$BIN" enumerate -c small.cfg --threads 2 --out en_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" enumerate -c small.cfg --threads 1 --out en_m3 >/dev/null 2>en_m3.err
-same "enumerate: 3 ranks = threaded" en_t en_m3
+same "enumerate: 3 ranks = threaded" en_t en_m3 $?
 if grep -q "^enumerate 100 %, .* ev/s, ETA .*100 of 100 designs.*3 ranks" en_m3.err; then
     ok "enumerate progress: percent, rate, ETA, ranks"
 else
@@ -109,7 +113,7 @@ fi
 same "failed evaluations: the same files as threaded" fail_t fail_m3
 
 # Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2
-LONG="$SET --pop 16 --gens 40 --seed 5"
+LONG="$SET --pop 16 --gens 24 --seed 5"
 "$BIN" optimize $LONG --threads 2 --out res_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $LONG --threads 1 --out res_m >res_1.out 2>res_1.err &
 mp=$!
@@ -124,7 +128,8 @@ else
         "$(tail -4 res_1.err)" "$(ls res_m)"
 fi
 $MPIRUN -n 2 "$BIN" optimize $LONG --threads 1 --resume res_m >/dev/null 2>res_2.err
-same "--resume with 2 ranks of a run cancelled with 3 = an uninterrupted threaded run" res_t res_m
+same "--resume with 2 ranks of a run cancelled with 3 = an uninterrupted threaded run" res_t \
+    res_m $?
 
 # a rank killed mid-run under --enable-recovery: dropped after the deadline,
 # its chunk re-queued, the run completes with the same files
