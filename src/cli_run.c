@@ -167,6 +167,22 @@ static void say_lost(progress_ctx_t *pc)
         fputc('\n', stderr);
 }
 
+static double now_s(void);
+
+/* Evaluations per second of this process: from its start (seeding counts),
+ * or for a resumed run from its first generation (the checkpoint's count is
+ * not this process's work). */
+static double eval_rate(progress_ctx_t *pc, const opt_progress_t *p)
+{
+    double t = now_s();
+    if (!pc->started) {
+        pc->started = 1;
+        pc->base = p->generation > 0 ? p->unique : 0;
+        pc->tbase = p->generation > 0 ? t : pc->t0;
+    }
+    return t > pc->tbase ? (double)(p->unique - pc->base) / (t - pc->tbase) : 0.0;
+}
+
 void cli_run_progress(const opt_progress_t *p, void *arg)
 {
     progress_ctx_t *pc = arg;
@@ -182,7 +198,7 @@ void cli_run_progress(const opt_progress_t *p, void *arg)
     field(&fs, "gen %d", p->generation);
     field(&fs, "front %d", p->front_size);
     field(&fs, "HV %.5g", p->hv);
-    field(&fs, "%.3g ev/s", p->elapsed > 0 ? p->unique / p->elapsed : 0.0);
+    field(&fs, "%.3g ev/s", eval_rate(pc, p));
     field(&fs, "ETA %s", eta);
     field(&fs, "best %s", best);
     field(&fs, "%ld evaluations (%ld unique)", p->evaluations, p->unique);

@@ -23,7 +23,10 @@ typedef struct {
     int m;           /* objectives shown as "best" (2 with --no-psd) */
     opt_mpi_t *mpi;  /* the ranks' load balance (NULL: one process) */
     double next_pct; /* enumerate: the next percentage a pipe / the log gets */
-    double t0;       /* enumerate: start (monotonic s) */
+    double t0;       /* start of the run (monotonic s) */
+    int started;     /* optimize: the rate's base is set */
+    long base;       /* evaluations before it (a resumed run's) and when */
+    double tbase;
 } progress_ctx_t;
 
 /* Shared set-up of optimize and enumerate: case, output directory, rig target. */

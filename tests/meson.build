@@ -51,6 +51,11 @@ test('mpi', bash,
     mpi_dep.found() ? '1' : '0'],
   depends : shockopt, timeout : 300, is_parallel : false)
 
+# The progress lines of optimize and enumerate (issue 13; TAP): terminal
+# width, one line per generation / percent in a pipe, rate and ETA.
+test('progress', bash, args : [files('progress/progress_test.sh'), shockopt.full_path()],
+  depends : shockopt, timeout : 120)
+
 # The layers' include directions (README "Layout"), and a proof that the
 # check catches a wrong-way include.
 sh = find_program('sh')
