@@ -81,8 +81,9 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
     m->sent = calloc((size_t)m->size, sizeof(double));
     m->timeout = OPT_MPI_TIMEOUT_S;
     if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue || !m->sent) {
+        int size = m->size;
         opt_mpi_free(m);
-        return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", m->size);
+        return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", size);
     }
     *out = m;
     return SO_OK;
@@ -278,6 +279,14 @@ static int dispatch(batch_t *b, double now)
     return busy;
 }
 
+static int any_cancelled(const int *st, chunk_t c)
+{
+    for (int i = c.start; i < c.start + c.count; i++)
+        if (st[i] == OPT_CANCELLED)
+            return 1;
+    return 0;
+}
+
 /* Collect what has arrived; 1 when something did. */
 static int collect(batch_t *b, double now)
 {
@@ -292,9 +301,14 @@ static int collect(batch_t *b, double now)
         int r = s.MPI_SOURCE, len = 0;
         got = 1;
         if (r > 0 && r < m->size && m->run[r].count > 0) {
+            chunk_t c = m->run[r];
             if (receive(m, r, b->f, b->g, b->st))
                 drop_locked(b, r);
-            else if (now - m->sent[r] > m->slowest)
+            else if (!cancelled(b) && any_cancelled(b->st, c)) {
+                /* that rank alone was signalled: it is leaving; its chunk is not */
+                m->run[r] = c;
+                drop_locked(b, r);
+            } else if (now - m->sent[r] > m->slowest)
                 m->slowest = now - m->sent[r];
             continue;
         }

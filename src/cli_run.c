@@ -347,9 +347,13 @@ int cli_run_serve(const char *sub, const char *case_path, const cli_sets_t *sets
     /* mpirun passes Ctrl-C on as SIGTERM to every rank: finish the chunk in
      * hand quickly (the rest comes back cancelled) and wait for rank 0's stop */
     cli_run_catch_signals(&cancel);
+    /* a rank that could not set up said why and is left out by rank 0, which
+     * reports it: the job's exit status is rank 0's */
     if (opt_mpi_serve(mpi, rc ? NULL : pool, rc ? NULL : &s.prob, &cancel, &e)) {
         cli_error(sub, "%s", e.msg);
-        rc = rc ? rc : EXIT_RUN;
+        rc = EXIT_RUN;
+    } else {
+        rc = EXIT_OK;
     }
     cli_run_catch_signals(NULL);
     opt_pool_free(pool);
