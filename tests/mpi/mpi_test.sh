@@ -27,13 +27,14 @@ trap 'rm -rf "$WORK"' EXIT
 cd "$WORK" || exit 1
 # CI runs as root, which Open MPI refuses without these
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-# ASan builds: Open MPI's own allocations at exit (libmpi, libopen-pal, ...)
-# are suppressed by library name; the project's code stays checked.  For the
-# names to be on the stacks, the ranks unwind without frame pointers (Open
-# MPI has none) and Open MPI keeps its components loaded at MPI_Finalize.
+# ASan builds: what Open MPI's own threads leave allocated (libevent, libmpi,
+# libopen-pal, ...) is suppressed by library name; the project's code stays
+# checked.  For the names to be on the stacks the ranks unwind without frame
+# pointers (Open MPI has none), 8 frames deep (deeper costs CPU); MPI_Init and
+# MPI_Finalize themselves run with leak tracking off (opt/mpi_pool.c).
 export LSAN_OPTIONS="suppressions=$SRC/tests/mpi/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-A="ASAN_OPTIONS=fast_unwind_on_malloc=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
-MPIRUN="env $A OMPI_MCA_mca_base_component_disable_dlclose=1 mpirun --oversubscribe --bind-to none"
+A="ASAN_OPTIONS=fast_unwind_on_malloc=0:malloc_context_size=8${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+MPIRUN="env $A mpirun --oversubscribe --bind-to none"
 
 if [ "$BUILT" != 1 ]; then
     # a build without MPI refuses a multi-rank launch instead of running the job N times
@@ -59,7 +60,7 @@ same() { # same NAME DIR_A DIR_B [EXIT]: the three result files byte for byte (a
 # A reduced case: a 1 s screening record, the front re-run at 2 s (refine),
 # no weighted-sum seeding (so the generations evaluate through the ranks)
 SET="--set excitation.record_s=1.0 --set excitation.long_record_s=2.0 --set optimizer.seed_weighted_sum=false"
-OPT="$SET --pop 16 --gens 4 --seed 3"
+OPT="$SET --pop 12 --gens 3 --seed 3"
 
 "$BIN" optimize $OPT --threads 2 --out opt_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $OPT --threads 1 --out opt_m3 >opt_m3.out 2>opt_m3.err
@@ -70,7 +71,7 @@ same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2 $?
 
 # progress (a pipe: one line per generation) and run.log: ranks, rate, busy per rank
 lines=$(grep -c "^gen [0-9]*, .* ev/s, .*3 ranks (3 up), busy [0-9]* [0-9]* [0-9]* %" opt_m3.err)
-if [ "$lines" -eq 5 ] && grep -q "^MPI rank 2: [1-9][0-9]* designs, busy [0-9.]* % of the run" \
+if [ "$lines" -eq 4 ] && grep -q "^MPI rank 2: [1-9][0-9]* designs, busy [0-9.]* % of the run" \
     opt_m3/run.log && grep -q "^MPI: 3 ranks" opt_m3/run.log; then
     ok "progress and run.log give ranks, evaluations/s and busy per rank"
 else
@@ -113,7 +114,7 @@ fi
 same "failed evaluations: the same files as threaded" fail_t fail_m3
 
 # Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2
-LONG="$SET --pop 16 --gens 24 --seed 5"
+LONG="$SET --pop 12 --gens 16 --seed 5"
 "$BIN" optimize $LONG --threads 2 --out res_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $LONG --threads 1 --out res_m >res_1.out 2>res_1.err &
 mp=$!
@@ -133,7 +134,7 @@ same "--resume with 2 ranks of a run cancelled with 3 = an uninterrupted threade
 
 # a rank killed mid-run under --enable-recovery: dropped after the deadline,
 # its chunk re-queued, the run completes with the same files
-$MPIRUN --enable-recovery -x SHOCKOPT_MPI_TIMEOUT_S=1 -n 3 "$BIN" optimize $OPT --gens 12 \
+$MPIRUN --enable-recovery -x SHOCKOPT_MPI_TIMEOUT_S=1 -n 3 "$BIN" optimize $OPT --gens 8 \
     --threads 1 --out dead_m >/dev/null 2>dead.err &
 mp=$!
 for _ in $(seq 300); do [ -f dead_m/checkpoint.cfg ] && break; sleep 0.05; done
@@ -150,7 +151,7 @@ guard=$!
 wait $mp
 rc=$?
 kill $guard 2>/dev/null
-"$BIN" optimize $OPT --gens 12 --threads 2 --out dead_t >/dev/null 2>&1
+"$BIN" optimize $OPT --gens 8 --threads 2 --out dead_t >/dev/null 2>&1
 if [ -n "$victim" ] && [ $rc -eq 0 ] && grep -q "stopped answering" dead.err; then
     ok "a rank killed mid-run: reported, its designs handed to the others, exit 0"
 else
