@@ -107,15 +107,57 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
     return SO_OK;
 }
 
+static void nap(long ns);
+
+/* Rank 0: each rank's greeting (its thread count, 0 when its set-up failed)
+ * into m->threads.  A rank silent for max(timeout, 30 s) — dead before it
+ * could greet, under mpirun --enable-recovery — is left out, not waited for. */
+static void gather_hellos(opt_mpi_t *m)
+{
+    int n = m->size;
+    MPI_Request *req = calloc((size_t)n, sizeof *req);
+    double *hello = calloc((size_t)n, sizeof *hello);
+    if (!req || !hello) {
+        free(req);
+        free(hello);
+        return; /* threads stay 0: every rank is left out, rank 0 evaluates */
+    }
+    LSAN_OFF(); /* the first message from each rank: Open MPI sets up its links */
+    for (int r = 1; r < n; r++)
+        if (MPI_Irecv(&hello[r], 1, MPI_DOUBLE, r, TAG_HELLO, MPI_COMM_WORLD, &req[r]))
+            req[r] = MPI_REQUEST_NULL;
+    double t0 = MPI_Wtime(), wait = m->timeout > 30 ? m->timeout : 30;
+    for (int left = n - 1; left > 0 && MPI_Wtime() - t0 < wait;) {
+        left = 0;
+        for (int r = 1; r < n; r++) {
+            int done = 0;
+            if (req[r] != MPI_REQUEST_NULL &&
+                MPI_Test(&req[r], &done, MPI_STATUS_IGNORE) == MPI_SUCCESS && !done)
+                left++;
+        }
+        if (left)
+            nap(1000000);
+    }
+    for (int r = 1; r < n; r++) {
+        if (req[r] != MPI_REQUEST_NULL) { /* never greeted */
+            MPI_Cancel(&req[r]);
+            MPI_Request_free(&req[r]);
+            hello[r] = 0;
+            m->lost = r;
+        }
+        m->threads[r] = hello[r] > 0 ? (int)hello[r] : 0;
+    }
+    LSAN_ON();
+    free(req);
+    free(hello);
+}
+
 /* Rank 0 before MPI_Finalize: the greetings of a run that never attached
- * (its set-up failed), then the stop to every rank still serving. */
+ * (its set-up failed), then the stop to every rank. */
 static void stop_workers(opt_mpi_t *m)
 {
-    double hello;
-    LSAN_OFF(); /* the first message to each rank: Open MPI sets up its links */
-    for (int r = 1; !m->attached && r < m->size; r++)
-        MPI_Recv(&hello, 1, MPI_DOUBLE, r, TAG_HELLO, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    LSAN_ON();
+    if (!m->attached)
+        gather_hellos(m);
     for (int r = 1; r < m->size; r++) /* a dropped rank too: it may be only slow */
         MPI_Send(NULL, 0, MPI_DOUBLE, r, TAG_STOP, MPI_COMM_WORLD);
 }
@@ -440,15 +482,7 @@ void opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob)
         return;
     m->prob = *prob;
     m->threads[0] = opt_pool_threads(pool);
-    LSAN_OFF(); /* the first message from each rank: Open MPI sets up its links */
-    for (int r = 1; r < m->size; r++) {
-        double hello = 0;
-        if (MPI_Recv(&hello, 1, MPI_DOUBLE, r, TAG_HELLO, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
-            MPI_SUCCESS)
-            hello = 0;
-        m->threads[r] = hello > 0 ? (int)hello : 0;
-    }
-    LSAN_ON();
+    gather_hellos(m);
     m->attached = 1;
     m->t0 = MPI_Wtime();
     opt_pool_set_backend(pool, backend, m);

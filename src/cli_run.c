@@ -383,10 +383,13 @@ int cli_run_mpi_pool(const char *sub, run_setup_t *rs, int threads, opt_mpi_t *m
                 opt_mpi_size(mpi), opt_mpi_alive(mpi) - 1, opt_pool_threads(*pool));
     for (int r = 1; r < opt_mpi_size(mpi); r++)
         if (!opt_mpi_rank_alive(mpi, r)) {
-            fprintf(stderr, "shockopt %s: MPI rank %d could not set up the case; it is left out\n",
+            fprintf(stderr,
+                    "shockopt %s: MPI rank %d could not set up the case or did not answer; it is "
+                    "left out\n",
                     sub, r);
             if (rs->log)
-                fprintf(rs->log, "MPI rank %d could not set up the case; left out\n", r);
+                fprintf(rs->log,
+                        "MPI rank %d could not set up the case or did not answer; left out\n", r);
         }
     return EXIT_OK;
 }

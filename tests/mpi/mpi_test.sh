@@ -113,8 +113,11 @@ else
 fi
 same "failed evaluations: the same files as threaded" fail_t fail_m3
 
-# Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2
-LONG="$SET --pop 12 --gens 16 --seed 5"
+# Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2.
+# The small space is soon all in the memo: then the generations cost file
+# writes, not evaluations, so the run lasts long enough to be interrupted in
+# a release build without costing an ASan build much CPU.
+LONG="-c small.cfg --set optimizer.seed_weighted_sum=false --set optimizer.stall_generations=1000 --pop 12 --gens 150 --seed 5"
 "$BIN" optimize $LONG --threads 2 --out res_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $LONG --threads 1 --out res_m >res_1.out 2>res_1.err &
 mp=$!
@@ -134,7 +137,7 @@ same "--resume with 2 ranks of a run cancelled with 3 = an uninterrupted threade
 
 # a rank killed mid-run under --enable-recovery: dropped after the deadline,
 # its chunk re-queued, the run completes with the same files
-$MPIRUN --enable-recovery -x SHOCKOPT_MPI_TIMEOUT_S=1 -n 3 "$BIN" optimize $OPT --gens 8 \
+$MPIRUN --enable-recovery -x SHOCKOPT_MPI_TIMEOUT_S=1 -n 3 "$BIN" optimize $OPT --gens 30 \
     --threads 1 --out dead_m >/dev/null 2>dead.err &
 mp=$!
 for _ in $(seq 300); do [ -f dead_m/checkpoint.cfg ] && break; sleep 0.05; done
@@ -151,7 +154,7 @@ guard=$!
 wait $mp
 rc=$?
 kill $guard 2>/dev/null
-"$BIN" optimize $OPT --gens 8 --threads 2 --out dead_t >/dev/null 2>&1
+"$BIN" optimize $OPT --gens 30 --threads 2 --out dead_t >/dev/null 2>&1
 if [ -n "$victim" ] && [ $rc -eq 0 ] && grep -q "stopped answering" dead.err; then
     ok "a rank killed mid-run: reported, its designs handed to the others, exit 0"
 else
