@@ -32,7 +32,8 @@ static void enumerate_usage(FILE *f)
                "designs outside the force band or over the stress limit (no spectrum can\n"
                "make them feasible).  Ctrl-C stops and writes what was evaluated (a partial\n"
                "front).  With excitation.long_record_s the front's contenders are re-run at\n"
-               "the long record (multi-fidelity front).\n");
+               "the long record (multi-fidelity front).  Under mpirun / srun the ranks share\n"
+               "the evaluations (the same files; README \"Running on several machines\").\n");
 }
 
 typedef struct {

@@ -42,7 +42,9 @@ static void optimize_usage(FILE *f)
                "  --no-psd         eps_DF and eps_S only (quasi-static: fast)\n"
                "  --set KEY=VALUE  override a case value (repeatable), checked as in a file\n"
                "With excitation.long_record_s the front's contenders are re-run at the long\n"
-               "record when the run ends (multi-fidelity front).\n");
+               "record when the run ends (multi-fidelity front).\n"
+               "Under mpirun / srun the ranks share the evaluations (the same files; README\n"
+               "\"Running on several machines\"): mpirun -n 4 shockopt optimize --threads 1\n");
 }
 
 /* The command line of optimize; -1 means "the case's value". */
