@@ -50,7 +50,9 @@ static void optimize_usage(FILE *f)
                "                   files come out as without the stop.  An option given again\n"
                "                   must agree (a case that changed is refused, exit 2)\n"
                "With excitation.long_record_s the front's contenders are re-run at the long\n"
-               "record when the run ends (multi-fidelity front).\n");
+               "record when the run ends (multi-fidelity front).\n"
+               "Under mpirun / srun the ranks share the evaluations (the same files; README\n"
+               "\"Running on several machines\"): mpirun -n 4 shockopt optimize --threads 1\n");
 }
 
 /* The command line of optimize; -1 means "the case's value". */
@@ -410,13 +412,35 @@ static void log_end(FILE *log, nsga2_t *s, int m, nsga2_stop_t stop)
             nsga2_stop_name(stop), nsga2_generation(s), p->unique, p->elapsed);
 }
 
+/* A rank other than 0 under mpirun: the run's options (on --resume from its
+ * checkpoint, read as rank 0 reads them), then evaluate what rank 0 hands
+ * out until it says stop. */
+static int serve_rank(optimize_args_t *a, opt_mpi_t *mpi)
+{
+    nsga2_run_t *rec = a->resume ? calloc(1, sizeof *rec) : NULL;
+    int rc = a->resume && !rec ? EXIT_RUN : EXIT_OK;
+    if (!rc && a->resume)
+        rc = resume_options(a, rec);
+    if (!rc)
+        rc = cli_run_serve("optimize", a->case_path, &a->sets, a->no_psd, a->threads, mpi);
+    free(rec);
+    opt_mpi_free(mpi);
+    return cli_run_exit_status(rc);
+}
+
 int cli_optimize(int argc, char **argv)
 {
     optimize_args_t a;
     int rc = parse_args(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
+    opt_mpi_t *mpi = NULL; /* under mpirun: rank 0 optimizes, the others evaluate */
+    if ((rc = cli_run_mpi_start("optimize", &mpi)))
+        return rc;
+    if (opt_mpi_rank(mpi) > 0)
+        return serve_rank(&a, mpi);
     run_setup_t rs = {0};
+    opt_pool_t *pool = NULL;
     nsga2_t *s = NULL;
     opt_memo_t *warm = NULL;
     dp_refined_t *refined = NULL;
@@ -437,8 +461,12 @@ int cli_optimize(int argc, char **argv)
     solver_options(rs.c, &a, &cancel, &o);
     if ((rc = run_record(&rs, &a, &o, now)) || (rec && (rc = check_resume(rec, now, a.resume))))
         goto cleanup;
+    if ((rc = cli_run_mpi_pool("optimize", &rs, o.threads, mpi, &pool)))
+        goto cleanup;
+    o.pool = pool;
     double initial[DP_MAX_INITIAL * CASE_NVARS];
-    progress_ctx_t pc = {rs.log, isatty(STDERR_FILENO)};
+    progress_ctx_t pc;
+    cli_run_progress_init(&pc, rs.log, rs.prob.nobj, mpi);
     if (!a.resume)
         first_population(&rs, &o, &cancel, &pc, initial, &warm);
     o.progress = cli_run_progress;
@@ -482,12 +510,15 @@ int cli_optimize(int argc, char **argv)
             "front, results in %s/\n",
             nsga2_stop_name(stop), nsga2_generation(s), nsga2_progress(s)->unique, res.n, a.out);
     log_end(rs.log, s, rs.prob.nobj, stop);
+    cli_run_log_ranks(&pc);
 cleanup:
     dp_refined_free(refined);
     nsga2_free(s);
+    opt_pool_free(pool);
     opt_memo_free(warm);
     cli_run_free(&rs);
     free(rec);
     free(now);
+    opt_mpi_free(mpi);
     return cli_run_exit_status(rc);
 }
