@@ -131,8 +131,9 @@ else
     bad "Ctrl-C on mpirun -n 3: cancelled with a checkpoint and the results so far" \
         "$(tail -4 res_1.err)" "$(ls res_m)"
 fi
-$MPIRUN -n 2 "$BIN" optimize $LONG --threads 1 --resume res_m >/dev/null 2>res_2.err
-same "--resume with 2 ranks of a run cancelled with 3 = an uninterrupted threaded run" res_t \
+# no option repeated: every rank reads the run's options from its checkpoint
+$MPIRUN -n 2 "$BIN" optimize --threads 1 --resume res_m >/dev/null 2>res_2.err
+same "--resume with 2 ranks (options from the checkpoint) of a run cancelled with 3 = an uninterrupted threaded run" res_t \
     res_m $?
 
 # a rank killed mid-run (plain mpirun: Open MPI then ends the whole job):
