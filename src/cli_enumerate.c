@@ -74,7 +74,7 @@ static int parse_args(int argc, char **argv, enumerate_args_t *a)
                 return rc;
             break;
         case 't':
-            if ((rc = cli_parse_count("threads", optarg, &a->threads)))
+            if ((rc = cli_parse_count("enumerate", "threads", optarg, &a->threads)))
                 return rc;
             break;
         case 'h':
@@ -199,7 +199,7 @@ int cli_enumerate(int argc, char **argv)
     if (!cancelled)
         rc = cli_run_refine(&rs, memo, threads, &cancel, &pc, &res, &refined);
     cli_run_catch_signals(NULL);
-    int wrc = cli_run_write_results(a.out, &res,
+    int wrc = cli_run_write_results("enumerate", a.out, &res,
                                     cancelled ? "top-ranked design of a cancelled enumerate "
                                                 "(partial front)"
                                               : "top-ranked design of the exact front (enumerate)");

@@ -103,7 +103,7 @@ static int parse_args(int argc, char **argv, optimize_args_t *a)
             static const char *const names[] = {"pop", "gens", "seed", "threads"};
             int k = ch == 'p' ? 0 : ch == 'g' ? 1 : ch == 's' ? 2 : 3;
             long *dst[] = {&a->pop, &a->gens, &a->seed, &a->threads};
-            if ((rc = cli_parse_count(names[k], optarg, dst[k])))
+            if ((rc = cli_parse_count("optimize", names[k], optarg, dst[k])))
                 return rc;
             break;
         }
@@ -387,7 +387,7 @@ static int run_generations(nsga2_t *s, const nsga2_run_t *run, const char *out, 
             cli_error("optimize", "%s", we.msg);
             return EXIT_RUN;
         }
-        if (cli_run_write_results(out, res, note))
+        if (cli_run_write_results("optimize", out, res, note))
             return EXIT_RUN;
     } while (*stop == NSGA2_RUNNING);
     return EXIT_OK;
@@ -501,7 +501,7 @@ int cli_optimize(int argc, char **argv)
      * (a cancelled run keeps its short-record files for --resume) */
     if (!rc && stop != NSGA2_CANCELLED && stop != NSGA2_FAILED) {
         rc = cli_run_refine(&rs, res.memo, o.threads, &cancel, &pc, &res, &refined);
-        if (res.refined && cli_run_write_results(a.out, &res, note))
+        if (res.refined && cli_run_write_results("optimize", a.out, &res, note))
             rc = EXIT_RUN;
     }
     cli_run_catch_signals(NULL);

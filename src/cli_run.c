@@ -315,17 +315,16 @@ static int prepare_dir(const char *sub, const char *dir, int mode)
     err_t e = {0};
     if (mode == CLI_RUN_RESUME) {
         if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-            fprintf(stderr, "shockopt: --resume %s: %s (nothing to resume)\n", dir,
-                    stat(dir, &st) != 0 ? strerror(errno) : "not a directory");
+            cli_error(sub, "--resume %s: %s (nothing to resume)", dir,
+                      stat(dir, &st) != 0 ? strerror(errno) : "not a directory");
             return EXIT_USAGE;
         }
     } else if (mkdir(dir, 0755) && errno != EEXIST) {
-        fprintf(stderr, "shockopt: %s: cannot create the output directory: %s\n", dir,
-                strerror(errno));
+        cli_error(sub, "%s: cannot create the output directory: %s", dir, strerror(errno));
         return EXIT_USAGE;
     }
     if (atomic_file_check_dir(dir, &e)) {
-        fprintf(stderr, "shockopt: cannot write %s/pareto.csv: %s\n", dir, e.msg);
+        cli_error(sub, "cannot write %s/pareto.csv: %s", dir, e.msg);
         return EXIT_USAGE;
     }
     return mode == CLI_RUN_RESUME ? EXIT_OK : check_reuse(sub, dir, mode == CLI_RUN_FORCE);
@@ -336,7 +335,7 @@ static int make_problem(int no_psd, run_setup_t *s)
 {
     err_t e = {0};
     if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
-        fprintf(stderr, "shockopt: PSD target: %s\n", e.msg);
+        cli_error(s->sub, "PSD target: %s", e.msg);
         return EXIT_RUN;
     }
     damper_problem_setup(&s->dp, s->c, s->vib, &s->prob);
@@ -347,6 +346,7 @@ int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets
                   int no_psd, int mode, run_setup_t *s)
 {
     memset(s, 0, sizeof *s);
+    s->sub = sub;
     s->c = malloc(sizeof *s->c);
     if (!s->c)
         return EXIT_RUN;
@@ -357,7 +357,7 @@ int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets
     snprintf(path, sizeof path, "%s/run.log", dir);
     s->log = fopen(path, mode == CLI_RUN_RESUME ? "a" : "w");
     if (!s->log) {
-        fprintf(stderr, "shockopt: %s: %s\n", path, strerror(errno));
+        cli_error(sub, "%s: %s", path, strerror(errno));
         return EXIT_USAGE;
     }
     return make_problem(no_psd, s);
@@ -378,6 +378,7 @@ int cli_run_serve(const char *sub, const char *case_path, const cli_sets_t *sets
 {
     run_setup_t s;
     memset(&s, 0, sizeof s);
+    s.sub = sub;
     opt_pool_t *pool = NULL;
     atomic_int cancel = 0;
     err_t e = {0};
@@ -448,16 +449,16 @@ void cli_run_free(run_setup_t *s)
     free(s->c);
 }
 
-int cli_run_write_results(const char *dir, dp_results_t *r, const char *note)
+int cli_run_write_results(const char *sub, const char *dir, dp_results_t *r, const char *note)
 {
     err_t e = {0};
     if (dp_write_atomic(dir, "pareto.csv", dp_write_pareto, r, &e) ||
         (r->memo && dp_write_atomic(dir, "evaluations.csv", dp_write_evaluations, r, &e))) {
-        fprintf(stderr, "shockopt: %s\n", e.msg);
+        cli_error(sub, "%s", e.msg);
         return EXIT_RUN;
     }
     if (r->n > 0 && dp_write_result_case(dir, r, note, &e)) {
-        fprintf(stderr, "shockopt: %s\n", e.msg);
+        cli_error(sub, "%s", e.msg);
         return EXIT_RUN;
     }
     return EXIT_OK;
@@ -469,14 +470,12 @@ int cli_run_write_checkpoint(FILE *fp, const void *arg)
     return nsga2_save_run(c->s, c->run, fp, NULL);
 }
 
-int cli_parse_count(const char *opt, const char *arg, long *out)
+int cli_parse_count(const char *sub, const char *opt, const char *arg, long *out)
 {
     char *end;
     *out = strtol(arg, &end, 10);
-    if (*end || *out < 0 || *out > 1000000000) {
-        fprintf(stderr, "shockopt: --%s '%s' must be a non-negative integer\n", opt, arg);
-        return EXIT_USAGE;
-    }
+    if (end == arg || *end || *out < 0 || *out > 1000000000)
+        return cli_usage_error(sub, "--%s '%s' must be a non-negative integer", opt, arg);
     return EXIT_OK;
 }
 
@@ -495,12 +494,12 @@ int cli_run_refine(run_setup_t *rs, const opt_memo_t *memo, int threads, atomic_
         if (pc->tty)
             fputc('\n', stderr);
         if (cancel && atomic_load(cancel)) { /* Ctrl-C: the exit status says so */
-            fprintf(stderr, "shockopt: refine cancelled; the short-record front is kept\n");
+            cli_error(rs->sub, "refine cancelled; the short-record front is kept");
             if (rs->log)
                 fprintf(rs->log, "refine cancelled\n");
             return EXIT_OK;
         }
-        fprintf(stderr, "shockopt: refine: %s; the short-record front is kept\n", e.msg);
+        cli_error(rs->sub, "refine: %s; the short-record front is kept", e.msg);
         if (rs->log)
             fprintf(rs->log, "refine failed: %s\n", e.msg);
         return e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;

@@ -37,6 +37,7 @@ typedef struct {
     damper_problem_t dp;
     opt_problem_t prob;
     FILE *log;
+    const char *sub; /* the subcommand, for messages */
 } run_setup_t;
 
 /* SIGINT and SIGTERM set *flag (NULL: default handling again). */
@@ -80,7 +81,7 @@ int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets
                   int no_psd, int mode, run_setup_t *s);
 void cli_run_free(run_setup_t *s);
 /* pareto.csv, evaluations.csv and result.cfg, each atomically. */
-int cli_run_write_results(const char *dir, dp_results_t *r, const char *note);
+int cli_run_write_results(const char *sub, const char *dir, dp_results_t *r, const char *note);
 /* dp_write_atomic writer of the solver's checkpoint and its run record
  * (arg: cli_checkpoint_t). */
 typedef struct {
@@ -95,6 +96,6 @@ int cli_run_write_checkpoint(FILE *fp, const void *arg);
 int cli_run_refine(run_setup_t *rs, const opt_memo_t *memo, int threads, atomic_int *cancel,
                    progress_ctx_t *pc, dp_results_t *res, struct dp_refined **refined);
 /* A non-negative count option; prints the error; returns an exit status. */
-int cli_parse_count(const char *opt, const char *arg, long *out);
+int cli_parse_count(const char *sub, const char *opt, const char *arg, long *out);
 
 #endif

@@ -595,6 +595,23 @@ static void messages_once_and_rest_force(void **state)
             fail_msg("%s: exit %d: %s", msg[i].cmd, r.status, r.err);
         done(&r);
     }
+    /* optimize and enumerate: the run set-up's messages carry the command too */
+    const struct {
+        const char *cmd, *want;
+    } runmsg[] = {
+        {"optimize --pop x", "shockopt optimize: --pop 'x' must be a non-negative integer\n"
+                             "Try 'shockopt optimize --help'"},
+        {"enumerate --threads 1x", "shockopt enumerate: --threads '1x' must be"},
+        {"enumerate --no-psd --out /proc/nonexistent/x",
+         "shockopt enumerate: /proc/nonexistent/x: cannot create the output directory"},
+        {"optimize --resume no-such-dir", "shockopt optimize: --resume no-such-dir: "},
+    };
+    for (size_t i = 0; i < sizeof runmsg / sizeof runmsg[0]; i++) {
+        run_t r = run("%s", runmsg[i].cmd);
+        if (r.status != 2 || strncmp(r.err, runmsg[i].want, strlen(runmsg[i].want)))
+            fail_msg("%s: exit %d: %s", runmsg[i].cmd, r.status, r.err);
+        done(&r);
+    }
     write_text("rest.csv", "v,F\n-0.13,-362\n0,0\n0.13,200\n");
     run_t r = run("compare --measured rest.csv");
     assert_int_equal(r.status, 0);
