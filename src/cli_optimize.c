@@ -505,10 +505,18 @@ int cli_optimize(int argc, char **argv)
             rc = EXIT_RUN;
     }
     cli_run_catch_signals(NULL);
-    fprintf(stderr,
-            "shockopt optimize: %s after generation %d: %ld unique evaluations, %d on the "
-            "front, results in %s/\n",
-            nsga2_stop_name(stop), nsga2_generation(s), nsga2_progress(s)->unique, res.n, a.out);
+    if (nsga2_generation(s) < 0) /* stopped in seeding or the first population */
+        fprintf(stderr,
+                "shockopt optimize: %s before the first generation was complete: %d designs "
+                "on the front so far, results in %s/ (no checkpoint: to run it, start again "
+                "with --force)\n",
+                nsga2_stop_name(stop), res.n, a.out);
+    else
+        fprintf(stderr,
+                "shockopt optimize: %s after generation %d: %ld unique evaluations, %d on the "
+                "front, results in %s/\n",
+                nsga2_stop_name(stop), nsga2_generation(s), nsga2_progress(s)->unique, res.n,
+                a.out);
     log_end(rs.log, s, rs.prob.nobj, stop);
     cli_run_log_ranks(&pc);
 cleanup:
