@@ -68,7 +68,8 @@ test('layers', sh, args : [files('check_layers.sh'), meson.project_source_root()
 test('install', sh, args : [files('check_install.sh'), meson.project_build_root()],
   depends : shockopt, is_parallel : false)
 test('layers_selftest', sh,
-  args : [files('check_layers_selftest.sh'), meson.project_source_root()])
+  args : [files('check_layers_selftest.sh'), meson.project_source_root()],
+  timeout : 120)  # two passes of the shell check: ~15 s idle, 31 s seen on a loaded machine
 
 # Fuzz smoke (tests/fuzz/): clang-14 libFuzzer targets built from the sources
 # by tests/fuzz/build.sh, each run 15 s on its committed corpus; skipped (77)
