@@ -131,13 +131,17 @@ static int prune(const damper_problem_t *dp, const opt_memo_t *memo, screened_t 
 typedef struct {
     const case_t *c;
     const vibration_t *vib;
+    dp_refine_progress_fn progress;
+    void *arg;
+    atomic_int done;
+    int total;
 } long_ctx_t;
 
 static int long_eval(void *ctx, int worker, const double *x, double *f, double *g)
 {
     (void)worker;
     (void)g;
-    const long_ctx_t *l = ctx;
+    long_ctx_t *l = ctx;
     design_t d;
     if (design_at(l->c, x, &d))
         return 1;
@@ -146,11 +150,13 @@ static int long_eval(void *ctx, int worker, const double *x, double *f, double *
     f[0] = v.eps;
     f[1] = v.eps_se;
     vib_result_free(&v);
+    if (l->progress)
+        l->progress(l->arg, atomic_fetch_add(&l->done, 1) + 1, l->total);
     return rc ? 2 : 0;
 }
 
 static int run_long(const damper_problem_t *dp, dp_refined_t *r, int threads, atomic_int *cancel,
-                    err_t *e)
+                    dp_refine_progress_fn progress, void *arg, err_t *e)
 {
     case_t *cl = malloc(sizeof *cl);
     if (!cl)
@@ -166,7 +172,9 @@ static int run_long(const damper_problem_t *dp, dp_refined_t *r, int threads, at
     if (!rc)
         rc = opt_pool_create(threads, &pool, e);
     if (!rc) {
-        long_ctx_t ctx = {cl, vl};
+        long_ctx_t ctx = {cl, vl, progress, arg, 0, r->n};
+        if (progress)
+            progress(arg, 0, r->n);
         opt_problem_t p = {0};
         p.nvar = CASE_NVARS;
         p.nobj = 2;
@@ -236,6 +244,13 @@ static int long_front(const damper_problem_t *dp, const opt_memo_t *memo, const 
 int dp_refine(const damper_problem_t *dp, const opt_memo_t *memo, int threads, atomic_int *cancel,
               dp_refined_t **out, err_t *e)
 {
+    return dp_refine_progress(dp, memo, threads, cancel, NULL, NULL, out, e);
+}
+
+int dp_refine_progress(const damper_problem_t *dp, const opt_memo_t *memo, int threads,
+                       atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
+                       dp_refined_t **out, err_t *e)
+{
     *out = NULL;
     const case_t *c = dp->c;
     if (!dp->vib || !dp_refine_enabled(c))
@@ -282,7 +297,8 @@ int dp_refine(const damper_problem_t *dp, const opt_memo_t *memo, int threads, a
     for (int i = 0; i < r->n; i++)
         memcpy(r->x + (size_t)i * CASE_NVARS, opt_memo_x(memo, rows[i]),
                sizeof(double) * CASE_NVARS);
-    if ((rc = run_long(dp, r, threads, cancel, e)) || (rc = long_front(dp, memo, rows, r, e)))
+    if ((rc = run_long(dp, r, threads, cancel, progress, arg, e)) ||
+        (rc = long_front(dp, memo, rows, r, e)))
         goto cleanup;
 cleanup:
     for (int i = 0; s && i < n; i++)

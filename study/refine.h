@@ -37,6 +37,14 @@ typedef struct dp_refined {
  * stops the long-record runs: SO_ERR_RUN "cancelled". */
 int dp_refine(const damper_problem_t *dp, const opt_memo_t *memo, int threads, atomic_int *cancel,
               dp_refined_t **out, err_t *e);
+/* The same, reporting its progress: progress(arg, 0, n) once the n
+ * candidates are chosen, then progress(arg, done, n) after each long-record
+ * run.  Called from the pool's threads (the callback guards what it
+ * shares); progress may be NULL. */
+typedef void (*dp_refine_progress_fn)(void *arg, int done, int total);
+int dp_refine_progress(const damper_problem_t *dp, const opt_memo_t *memo, int threads,
+                       atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
+                       dp_refined_t **out, err_t *e);
 void dp_refined_free(dp_refined_t *r);
 /* Index of design x among the re-evaluated ones, or -1. */
 int dp_refined_find(const dp_refined_t *r, const double *x);

@@ -42,6 +42,9 @@ bash = find_program('bash')
 test('tui', bash,
   args : [files('tui/tui_test.sh'), shockopt.full_path(), meson.project_source_root()],
   depends : shockopt, timeout : 600, is_parallel : false)
+test('tui2', bash,
+  args : [files('tui/tui2_test.sh'), shockopt.full_path(), meson.project_source_root()],
+  depends : shockopt, timeout : 600, is_parallel : false)
 # A seeded monkey test (3000 keys, 40 resizes, a run going; ~60 s); the long
 # run is on demand: tests/tui/monkey.sh BUILD/shockopt --keys 50000.
 test('tui_monkey', bash,

@@ -256,6 +256,7 @@ void app_front_results(app_t *a, dp_results_t *r)
     r->x = o->x;
     r->f = o->f;
     r->g = o->g;
+    r->psd_record_s = o->psd_record_s; /* pareto.csv says which record eps_PSD is from */
     r->minkowski_c = pr->minkowski_c;
     r->normalize = pr->normalize;
     r->weight[0] = pr->weight_total_discs;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "damper_problem.h"
+#include "refine.h"
 
 struct jobs {
     int wake_fd;
@@ -400,6 +401,7 @@ static void publish(jobs_t *j, nsga2_t *s, const opt_progress_t *p, int m)
     opt_status_t *o = j->opt;
     o->progress = *p;
     o->m = m;
+    o->psd_record_s = m == 3 ? j->opt_case->excitation.record : 0;
     o->n = n;
     if (n > 0) { /* an empty front has no arrays yet */
         memcpy(o->x, x, sizeof(double) * (size_t)n * CASE_NVARS);
@@ -409,6 +411,62 @@ static void publish(jobs_t *j, nsga2_t *s, const opt_progress_t *p, int m)
     o->version++;
     pthread_mutex_unlock(&j->lock);
     wake(j);
+}
+
+static void refine_progress(void *arg, int done, int total)
+{
+    jobs_t *j = arg;
+    pthread_mutex_lock(&j->lock);
+    if (done > j->opt->refine_done || done == 0)
+        j->opt->refine_done = done; /* threads may report out of order */
+    j->opt->refine_total = total;
+    j->opt->version++;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+}
+
+/* After the last generation, as `shockopt optimize` does (study/refine): the
+ * contenders at the long record, the front from those values.  A cancel or
+ * a failure keeps the short-record front and says so in status. */
+static void refine_front(jobs_t *j, const damper_problem_t *dp, nsga2_t *s, char *status,
+                         size_t len)
+{
+    pthread_mutex_lock(&j->lock);
+    j->opt->refining = true;
+    j->opt->refine_done = j->opt->refine_total = 0;
+    j->opt->version++;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+    dp_refined_t *r = NULL;
+    err_t e = {0};
+    int rc = dp_refine_progress(dp, nsga2_memo(s), j->opt_settings.threads, &j->opt_cancel,
+                                refine_progress, j, &r, &e);
+    size_t used = strlen(status);
+    pthread_mutex_lock(&j->lock);
+    opt_status_t *o = j->opt;
+    o->refining = false;
+    if (rc) {
+        snprintf(o->refine_note, sizeof o->refine_note, "refine %.100s: the %g s front is kept",
+                 atomic_load(&j->opt_cancel) ? "cancelled" : e.msg, dp->c->excitation.record);
+    } else {
+        int n = r->nf < JOBS_MAX_FRONT ? r->nf : JOBS_MAX_FRONT;
+        o->n = n;
+        if (n > 0) {
+            memcpy(o->x, r->fx, sizeof(double) * (size_t)n * CASE_NVARS);
+            memcpy(o->f, r->ff, sizeof(double) * (size_t)n * 3);
+            memcpy(o->g, r->fg, sizeof(double) * (size_t)n * DP_NCON);
+        }
+        o->refined = true;
+        o->psd_record_s = r->record_s;
+        o->refine_screened = r->screened;
+        snprintf(o->refine_note, sizeof o->refine_note,
+                 "refined: %d of %ld feasible re-run at %g s, %d on the front", r->n, r->screened,
+                 r->record_s, r->nf);
+    }
+    snprintf(status + used, len - used, "; %s", o->refine_note);
+    o->version++;
+    pthread_mutex_unlock(&j->lock);
+    dp_refined_free(r);
 }
 
 static void *opt_main(void *arg)
@@ -451,6 +509,8 @@ static void *opt_main(void *arg)
     } while (r == NSGA2_RUNNING);
     snprintf(status, sizeof status, "%s after generation %d, %ld unique evaluations",
              nsga2_stop_name(r), nsga2_generation(s), nsga2_progress(s)->unique);
+    if (vib && dp_refine_enabled(c) && r != NSGA2_CANCELLED && r != NSGA2_FAILED)
+        refine_front(j, &dp, s, status, sizeof status);
 done:
     pthread_mutex_lock(&j->lock);
     j->opt->running = false;

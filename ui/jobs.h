@@ -93,8 +93,17 @@ typedef struct {
     double x[JOBS_MAX_FRONT * CASE_NVARS]; /* 0-based levels */
     double f[JOBS_MAX_FRONT * 3];
     double g[JOBS_MAX_FRONT * DP_NCON];
-    char status[256]; /* how it ended, or an error */
-    long version;     /* bumps with every update */
+    /* the multi-fidelity front (study/refine.h) after the last generation,
+     * when the case has excitation.long_record_s: the candidates re-run at
+     * the long record; then the front above is the long-record one */
+    bool refining;
+    int refine_done, refine_total;
+    long refine_screened;
+    double psd_record_s;   /* the record of the front's eps_PSD: 0 = not run */
+    bool refined;          /* the front is the long-record one */
+    char refine_note[160]; /* how the refine went ("" when it did not run) */
+    char status[256];      /* how it ended, or an error */
+    long version;          /* bumps with every update */
 } opt_status_t;
 
 int jobs_opt_start(jobs_t *j, const case_t *c, const opt_settings_t *s);

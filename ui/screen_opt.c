@@ -49,19 +49,31 @@ void screen_opt_draw(app_t *a)
               op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
-    app_print(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
+    if (o->running && o->refining)
+        app_print(9, 1,
+                  "Run: REFINING %d/%d contenders at the %g s record (x stops: the %g s "
+                  "front is kept)",
+                  o->refine_done, o->refine_total, a->c->excitation.long_record_s,
+                  a->c->excitation.record);
+    else
+        app_print(9, 1, "Run: %s",
+                  o->running     ? "RUNNING"
+                  : o->status[0] ? o->status
+                                 : "not started");
     app_print(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
     app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
     if (!o->running && a->autosave[0])
         app_print(12, 3, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
+    if (o->refine_note[0])
+        app_print(13, 3, "%s", o->refine_note);
     if (o->n > 0) {
-        plot_t *pl = app_new_plot(a, COLS - 2, LINES - 16);
+        plot_t *pl = app_new_plot(a, COLS - 2, LINES - 17);
         if (pl) {
             plot_set_title(pl, "front so far");
             plots_front(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid);
             plot_render(pl);
-            app_blit(a, pl, 13, 1);
+            app_blit(a, pl, 14, 1);
             plot_free(pl);
         }
     }

@@ -52,6 +52,20 @@ void screen_pareto_draw(app_t *a)
     app_print(y, 1, "ranked by Minkowski c=%g from %s, %snormalized, preference weights %g/%g/%g",
               pr->minkowski_c, from, pr->normalize ? "" : "not ", pr->weight_total_discs,
               pr->weight_distinct_thickness, pr->weight_fatigue_life);
+    if (m == 3) { /* which record the eps_PSD column comes from (issue 9) */
+        if (o->refined)
+            app_print(++y, 1,
+                      "eps_PSD at the %g s record: the front re-evaluated (%ld feasible "
+                      "screened at %g s)",
+                      o->psd_record_s, o->refine_screened, a->c->excitation.record);
+        else if (o->refining)
+            app_print(++y, 1, "eps_PSD at the %g s record; re-evaluating at %g s (%d/%d)",
+                      o->psd_record_s, a->c->excitation.long_record_s, o->refine_done,
+                      o->refine_total);
+        else
+            app_print(++y, 1, "eps_PSD at the %g s record (short: not re-evaluated%s%s)",
+                      o->psd_record_s, o->refine_note[0] ? "; " : "", o->refine_note);
+    }
     app_print(y + 1, 1, "rank  score   dist  levels            %s",
               m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
     list_view_t *lv = &a->list[SCR_PARETO];

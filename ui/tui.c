@@ -22,7 +22,10 @@
 static void draw_header(app_t *a)
 {
     char right[64] = "", tail[96], path[600];
-    if (a->opt->running)
+    if (a->opt->running && a->opt->refining)
+        snprintf(right, sizeof right, " refining %d/%d %c ", a->opt->refine_done,
+                 a->opt->refine_total, "|/-\\"[a->spin % 4]);
+    else if (a->opt->running)
         snprintf(right, sizeof right, " optimizing gen %d %c ", a->opt->progress.generation,
                  "|/-\\"[a->spin % 4]);
     snprintf(tail, sizeof tail, "%s | design [%d %d %d %d %d %d]", a->dirty ? " (modified)" : "",

@@ -1,0 +1,90 @@
+#!/bin/bash
+# End-to-end tests of the TUI (second file: issue 9's multi-fidelity front,
+# settings saved with the case, export headers, path completion, prompt
+# history): the real binary in a private tmux server, polling the screen.
+# Prints TAP.  usage: tui2_test.sh SHOCKOPT_BINARY SOURCE_DIR
+set -u
+BIN=$1
+SRC=$2
+WORK=$(mktemp -d /tmp/shockopt_tui2_XXXXXX)
+SOCK="shockopt-tui2-$$"
+T="tmux -L $SOCK -f /dev/null"
+n=0
+fails=0
+cleanup() { $T kill-server 2>/dev/null; rm -rf "$WORK"; }
+trap cleanup EXIT
+
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+bad() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+screen() { $T capture-pane -p -t so 2>/dev/null; }
+# wait_for TEXT [SECONDS]: poll the screen every 50 ms
+wait_for() {
+    local deadline=$(( $(date +%s%N) + ${2:-10} * 1000000000 ))
+    while [ "$(date +%s%N)" -lt $deadline ]; do
+        screen | grep -qF -- "$1" && return 0
+        sleep 0.05
+    done
+    return 1
+}
+check() { # check NAME TEXT [SECONDS]
+    if wait_for "$2" "${3:-10}"; then ok "$1"; else bad "$1" "missing: $2" "$(screen | sed 's/^/| /')"; fi
+}
+keys() { $T send-keys -t so "$@"; }
+start() { # start ARGS...: a fresh session in WORK
+    $T kill-session -t so 2>/dev/null
+    $T new-session -d -s so -x 80 -y 24 -c "$WORK" \
+        "LANG=C.UTF-8 $BIN $* 2>>$WORK/stderr.log; echo EXITED \$? >> $WORK/exit.log; sleep 30"
+}
+quit() { keys q; sleep 0.2; keys y; sleep 0.3; }
+: > "$WORK/stderr.log"
+
+# issue 9 in the TUI: after the last generation the front's contenders are
+# re-run at the long record, as `shockopt optimize` does, and the Pareto
+# screen shows the long-record eps_PSD, the CLI's pareto.csv values
+$BIN case default | sed 's/long_record_s = 32.0;/long_record_s = 8.0;/; s/population = 60;/population = 40;/; s/generations = 60;/generations = 10;/; s/^  seed = 1;$/  seed = 3;/' > "$WORK/mf.cfg"
+sed -n '/^optimizer/,/}/p' "$WORK/mf.cfg" | grep -q "seed = 3;" || bad "the test case has optimizer.seed 3" "$(grep -n seed "$WORK/mf.cfg")"
+$BIN optimize -c "$WORK/mf.cfg" --out "$WORK/cli-run" 2>/dev/null
+cli_top=$(grep -v '^#' "$WORK/cli-run/pareto.csv" | sed -n 2p)
+cli_levels=$(echo "$cli_top" | cut -d, -f4-9 | tr ',' ' ')
+cli_psd=$(echo "$cli_top" | cut -d, -f17)
+cli_rec=$(echo "$cli_top" | cut -d, -f23)
+[ "$cli_rec" = 8 ] && ok "the CLI's front is from the 8 s record" || bad "CLI pareto.csv psd_record_s '$cli_rec'" "$cli_top"
+start -c mf.cfg
+check "a case with long_record_s = 8 opens" "eps_PSD = 0.1" 20
+keys F5 s
+check "the run ends with the long-record re-evaluation" "refined: " 120
+keys F6
+check "Pareto says the front's eps_PSD is the long record's" "eps_PSD at the 8 s record: the front re-evaluated" 10
+row=$(screen | grep "^    1 ")
+tui_psd=$(echo "$row" | awk '{print $11}')
+want=$(printf '%.4g' "$cli_psd")
+if echo "$row" | grep -q "$(echo $cli_levels | sed 's/ /  */g')" && [ "$tui_psd" = "$want" ]; then
+    ok "first row: the CLI's top design [$cli_levels] with its 8 s eps_PSD $want"
+else
+    bad "the TUI's first row differs from the CLI's pareto.csv" "tui: $row" "cli: $cli_levels eps_psd $want"
+fi
+rundir=$(ls -d "$WORK"/shockopt-tui-* 2>/dev/null | head -1)
+auto=$(grep -v '^#' "$rundir/pareto.csv" 2>/dev/null | sed -n 2p | cut -d, -f17,23)
+if [ "$auto" = "$cli_psd,8" ]; then ok "the autosaved pareto.csv has the CLI's eps_PSD and psd_record_s 8"; else bad "autosaved front: '$auto'" "cli: $cli_psd,8"; fi
+quit
+
+# a refine stopped with x keeps the short-record front and says so
+$BIN case default | sed 's/population = 60;/population = 40;/; s/generations = 60;/generations = 6;/; s/long_record_s = 32.0;/long_record_s = 200.0;/' > "$WORK/slow.cfg"
+start -c slow.cfg
+check "a case with a 200 s long record opens" "eps_PSD = 0.1" 20
+keys F5 s
+check "the refine shows its progress" "REFINING" 120
+check "the header shows it too" "refining " 5
+keys x
+check "x stops the refine, the short front is kept" "refine cancelled: the 2 s front is kept" 60
+keys F6
+check "Pareto: the 2 s record's values" "eps_PSD at the 2 s record (short: not re-evaluated; refine cancelled" 10
+quit
+
+if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
+    bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
+else
+    ok "no sanitizer or leak report from these sessions"
+fi
+echo "1..$n"
+[ $fails -eq 0 ]
