@@ -262,6 +262,7 @@ typedef struct {
     double min_yield;        /* robust optimization: least yield under tolerances; 0 = off */
     int yield_samples;       /* Monte Carlo samples of that yield; 0 = 1000 */
     bool yield_objective;    /* first objective 1 - yield instead of eps_DF */
+    bool no_psd;             /* objectives eps_DF and eps_S only (the rig not run), as --no-psd */
 } optimizer_params_t;
 
 typedef struct {

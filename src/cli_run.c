@@ -150,7 +150,7 @@ int cli_run_setup(const char *sub, const char *case_path, const cli_sets_t *sets
         fprintf(stderr, "shockopt: %s: %s\n", path, strerror(errno));
         return EXIT_USAGE;
     }
-    if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
+    if (!no_psd && !s->c->optimizer.no_psd && vibration_create(s->c, true, &s->vib, &e)) {
         fprintf(stderr, "shockopt: PSD target: %s\n", e.msg);
         return EXIT_RUN;
     }

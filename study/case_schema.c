@@ -291,6 +291,8 @@ static const field_t optimizer_fields[] = {
      F_OPTIONAL, "", NULL, 0, 0, "Monte Carlo samples of that yield (0 or absent = 1000)"},
     {"yield_objective", FT_BOOL, offsetof(optimizer_params_t, yield_objective), 1, 0, 1, F_OPTIONAL,
      "", NULL, 0, 0, "first objective 1 - yield (yield_loss) instead of eps_DF"},
+    {"no_psd", FT_BOOL, offsetof(optimizer_params_t, no_psd), 1, 0, 1, F_OPTIONAL, "", NULL, 0, 0,
+     "optimize and enumerate without eps_PSD (eps_DF and eps_S: quasi-static, fast), as --no-psd"},
 };
 
 static const field_t preference_fields[] = {

@@ -34,7 +34,7 @@ void screen_opt_draw(app_t *a)
             break;
         default:
             snprintf(v, sizeof v, "%s",
-                     a->opt_set.with_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
+                     !a->c->optimizer.no_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
             break;
         }
         if (i == a->list[SCR_OPT].sel)
@@ -89,7 +89,8 @@ void screen_opt_done(app_t *a, const char *t)
             app_say(a, true, "objectives: 3 (with eps_PSD) or 2 (quasi-static only)");
             return;
         }
-        a->opt_set.with_psd = yes;
+        /* optimizer.no_psd: saved with the case, read by the CLI too */
+        app_edit_field(a, case_io_field_find("optimizer", "no_psd"), yes ? "false" : "true");
         return;
     }
     /* the case's optimizer group is the one source of these settings: edited
@@ -104,8 +105,9 @@ void screen_opt_prompt(app_t *a)
     int i = a->list[SCR_OPT].sel;
     char init[64], hint[200];
     if (i == 4) {
-        app_prompt(a, "objectives (3 or 2)", a->opt_set.with_psd ? "3" : "2", screen_opt_done);
-        app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S");
+        app_prompt(a, "objectives (3 or 2)", a->c->optimizer.no_psd ? "2" : "3", screen_opt_done);
+        app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S "
+                           "(optimizer.no_psd, saved with the case)");
         return;
     }
     int field = case_io_field_find("optimizer", screen_opt_field[i]);
@@ -128,6 +130,7 @@ void screen_opt_start(app_t *a)
     a->opt_set.generations = op->generations;
     a->opt_set.seed = (unsigned long)op->seed;
     a->opt_set.threads = op->threads;
+    a->opt_set.with_psd = !op->no_psd;
     if (jobs_opt_start(a->jobs, a->c, &a->opt_set))
         app_say(a, true, "cannot start the optimization");
     else

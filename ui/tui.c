@@ -285,9 +285,9 @@ int tui_main(int argc, char **argv)
     a->ascii = ascii;
     a->mouse = mouse;
     a->screen = SCR_DESIGN;
-    a->opt_set =
-        (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
-                         a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
+    a->opt_set = (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
+                                  a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed,
+                                  !a->c->optimizer.no_psd};
     app_load_design_of_case(a);
     app_evaluate(a);
 

@@ -81,6 +81,33 @@ keys F6
 check "Pareto: the 2 s record's values" "eps_PSD at the 2 s record (short: not re-evaluated; refine cancelled" 10
 quit
 
+# settings flow: the Optimize screen's objectives (2 or 3) is the case's
+# optimizer.no_psd, saved with the case; the CLI reads it as its --no-psd default
+$BIN case default > "$WORK/obj.cfg"
+start -c obj.cfg
+check "a case for the objectives setting opens" "eps_PSD = 0.1" 20
+keys F5 j j j j Enter
+check "the objectives prompt is prefilled from the case" "objectives (3 or 2): 3"
+keys C-u 2 Enter
+check "2 objectives on the Optimize screen" "objectives   eps_DF, eps_S (no rig)"
+check "the setting is a case edit" "(modified)"
+keys C-s
+check "Ctrl-S saves it" "saved obj.cfg"
+if grep -q "no_psd = true;" "$WORK/obj.cfg"; then ok "optimizer.no_psd = true in the saved case"; else bad "no_psd not saved" "$(grep -n no_psd "$WORK/obj.cfg")"; fi
+keys u
+check "undo restores 3 objectives" "objectives   eps_DF, eps_PSD, eps_S"
+keys q y
+sleep 0.3
+start -c obj.cfg
+check "the saved case reopens" "eps_DF  = 0.0013812" 20
+keys F5
+check "reopened: the Optimize screen has 2 objectives" "objectives   eps_DF, eps_S (no rig)"
+quit
+$BIN optimize -c "$WORK/obj.cfg" --pop 8 --gens 1 --out "$WORK/obj-run" 2>/dev/null
+if grep -q "^# settings: .*objectives 2" "$WORK/obj-run/pareto.csv"; then ok "optimize reads optimizer.no_psd: 2 objectives"; else bad "optimize ignored no_psd" "$(head -5 "$WORK/obj-run/pareto.csv")"; fi
+$BIN optimize -c "$WORK/obj.cfg" --set optimizer.no_psd=false --pop 8 --gens 1 --out "$WORK/obj-run3" 2>/dev/null
+if grep -q "^# settings: .*objectives 3" "$WORK/obj-run3/pareto.csv"; then ok "--set optimizer.no_psd=false: 3 objectives"; else bad "no_psd=false ignored" "$(head -5 "$WORK/obj-run3/pareto.csv")"; fi
+
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
     bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
 else
