@@ -9,6 +9,7 @@
 
 #include "case.h"
 #include "csv.h"
+#include "records.h"
 
 enum { EXIT_OK = 0, EXIT_RUN = 1, EXIT_USAGE = 2 };
 
@@ -100,22 +101,8 @@ int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t
 int cli_table_column(const csv_table_t *t, const char *map, const char *role,
                      const char *const *aliases, int position, err_t *e);
 
-/* ---- what made an output file: its '#' header lines ----
- * Every CSV the program writes starts with them: program version and
- * command, case (path and content digest), design, seed and settings.  No
- * time, thread count or host: two runs of the same study give the same
- * bytes.  The readers (base/csv, pandas comment='#', gnuplot) skip them. */
-typedef struct {
-    const char *sub;       /* "eval" */
-    const char *case_path; /* NULL: built-in, "-": stdin */
-    const case_t *c;       /* for the digest (case_io_digest) */
-    const char *design;    /* NULL: no design line */
-    long long seed;        /* < 0: no seed line */
-    const char *settings;  /* cli_settings, or NULL */
-} cli_about_t;
-void cli_about_write(FILE *f, const cli_about_t *a);
-/* The same into buf (len bytes); EXIT_RUN when it does not fit. */
-int cli_about_text(const cli_about_t *a, char *buf, size_t len);
+/* ---- what made an output file: its '#' header lines (study/records.h:
+ * dp_records_about_write) ---- */
 /* The options of a parsed command line as "--name=value ..." (canonical long
  * names, the order given) and its operands, for the settings line; options
  * named in omit (NULL-terminated: outputs, threads, progress) and --help are

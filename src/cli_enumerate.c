@@ -179,8 +179,9 @@ int cli_enumerate(int argc, char **argv)
     res.memo = memo;
     char comment[4096], settings[64]; /* the files' header lines (no thread count) */
     snprintf(settings, sizeof settings, "objectives %d", m);
-    if (!cli_about_text(&(cli_about_t){"enumerate", a.case_path, rs.c, NULL, -1, settings}, comment,
-                        sizeof comment))
+    if (!dp_records_about_text(
+            &(dp_records_about_t){"enumerate", a.case_path, rs.c, NULL, -1, settings}, comment,
+            sizeof comment))
         res.comment = comment;
     res.n = nf;
     res.x = fx;

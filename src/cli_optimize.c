@@ -457,8 +457,8 @@ int cli_optimize(int argc, char **argv)
     char comment[4096], settings[160];
     snprintf(settings, sizeof settings, "population %d, generations %d, objectives %d",
              o.population, o.generations, rs.prob.nobj);
-    if (!cli_about_text(
-            &(cli_about_t){"optimize", a.case_path, rs.c, NULL, (long long)o.seed, settings},
+    if (!dp_records_about_text(
+            &(dp_records_about_t){"optimize", a.case_path, rs.c, NULL, (long long)o.seed, settings},
             comment, sizeof comment))
         res.comment = comment;
     char note[128];

@@ -492,49 +492,6 @@ void cli_settings(int argc, char **argv, const char *shortopts, const struct opt
     optind = 1;
 }
 
-/* "# key: text\n" with every control character of text (a newline in a
- * path or an option) shown as '?', so the line stays one comment line. */
-static void about_line(FILE *f, const char *key, const char *text, const char *tail)
-{
-    fprintf(f, "# %s: ", key);
-    for (const char *s = text; *s; s++)
-        fputc((unsigned char)*s < 0x20 || *s == 0x7f ? '?' : *s, f);
-    fprintf(f, "%s\n", tail);
-}
-
-void cli_about_write(FILE *f, const cli_about_t *a)
-{
-    char digest[CASE_DIGEST_LEN + 1] = "", tail[64];
-    err_t e = {0};
-    if (!a->c || case_io_digest(a->c, digest, &e) != SO_OK)
-        snprintf(digest, sizeof digest, "unknown");
-    fprintf(f, "# shockopt %s %s\n", SHOCKOPT_VERSION, a->sub);
-    const char *path = a->case_path;
-    snprintf(tail, sizeof tail, ", digest %s", digest);
-    about_line(f, "case",
-               !path                ? "built-in (share/cases/paper.cfg)"
-               : !strcmp(path, "-") ? "<stdin>"
-                                    : path,
-               tail);
-    if (a->design && *a->design)
-        about_line(f, "design", a->design, "");
-    if (a->seed >= 0)
-        fprintf(f, "# seed: %lld\n", a->seed);
-    if (a->settings && *a->settings)
-        about_line(f, "settings", a->settings, "");
-}
-
-int cli_about_text(const cli_about_t *a, char *buf, size_t len)
-{
-    FILE *f = fmemopen(buf, len, "w");
-    if (!f)
-        return EXIT_RUN;
-    cli_about_write(f, a);
-    int bad = ferror(f) || ftell(f) >= (long)len;
-    fclose(f);
-    return bad ? EXIT_RUN : EXIT_OK;
-}
-
 void cli_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len)
 {
     if (level)
@@ -556,7 +513,7 @@ void cli_csv_header(FILE *f, const char *sub, const char *case_path, const case_
 {
     char settings[CLI_SETTINGS_LEN];
     cli_settings(argc, argv, shortopts, opts, cli_omit_outputs, settings, sizeof settings);
-    cli_about_write(f, &(cli_about_t){sub, case_path, c, design, -1, settings});
+    dp_records_about_write(f, &(dp_records_about_t){sub, case_path, c, design, -1, settings});
 }
 
 void cli_csv_header_text(char *buf, size_t len, const char *sub, const char *case_path,
@@ -565,7 +522,8 @@ void cli_csv_header_text(char *buf, size_t len, const char *sub, const char *cas
 {
     char settings[CLI_SETTINGS_LEN];
     cli_settings(argc, argv, shortopts, opts, cli_omit_outputs, settings, sizeof settings);
-    if (cli_about_text(&(cli_about_t){sub, case_path, c, design, -1, settings}, buf, len))
+    if (dp_records_about_text(&(dp_records_about_t){sub, case_path, c, design, -1, settings}, buf,
+                              len))
         buf[0] = '\0';
 }
 

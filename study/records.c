@@ -1,9 +1,12 @@
 #include "records.h"
 
 #include <pthread.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "case_io.h"
 
 typedef struct {
     uint64_t key; /* 0: empty */
@@ -134,4 +137,47 @@ long dp_records_count(dp_records_t *r)
     long n = r->n;
     pthread_mutex_unlock(&r->lock);
     return n;
+}
+
+/* "# key: text\n" with every control character of text (a newline in a
+ * path or an option) shown as '?', so the line stays one comment line. */
+static void about_line(FILE *f, const char *key, const char *text, const char *tail)
+{
+    fprintf(f, "# %s: ", key);
+    for (const char *s = text; *s; s++)
+        fputc((unsigned char)*s < 0x20 || *s == 0x7f ? '?' : *s, f);
+    fprintf(f, "%s\n", tail);
+}
+
+void dp_records_about_write(FILE *f, const dp_records_about_t *a)
+{
+    char digest[CASE_DIGEST_LEN + 1] = "", tail[64];
+    err_t e = {0};
+    if (!a->c || case_io_digest(a->c, digest, &e) != SO_OK)
+        snprintf(digest, sizeof digest, "unknown");
+    fprintf(f, "# shockopt %s %s\n", SHOCKOPT_VERSION, a->sub);
+    const char *path = a->case_path && *a->case_path ? a->case_path : NULL;
+    snprintf(tail, sizeof tail, ", digest %s", digest);
+    about_line(f, "case",
+               !path                ? "built-in (share/cases/paper.cfg)"
+               : !strcmp(path, "-") ? "<stdin>"
+                                    : path,
+               tail);
+    if (a->design && *a->design)
+        about_line(f, "design", a->design, "");
+    if (a->seed >= 0)
+        fprintf(f, "# seed: %lld\n", a->seed);
+    if (a->settings && *a->settings)
+        about_line(f, "settings", a->settings, "");
+}
+
+int dp_records_about_text(const dp_records_about_t *a, char *buf, size_t len)
+{
+    FILE *f = fmemopen(buf, len, "w");
+    if (!f)
+        return SO_ERR_RUN;
+    dp_records_about_write(f, a);
+    int bad = ferror(f) || ftell(f) >= (long)len;
+    fclose(f);
+    return bad ? SO_ERR_RUN : SO_OK;
 }

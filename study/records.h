@@ -6,6 +6,8 @@
 #ifndef SHOCKOPT_RECORDS_H
 #define SHOCKOPT_RECORDS_H
 
+#include <stdio.h>
+
 #include "case.h"
 #include "vibration.h"
 
@@ -19,5 +21,24 @@ int dp_records_put(dp_records_t *r, const double *x, const vib_record_t *rec, er
  * when there is none. */
 int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e);
 long dp_records_count(dp_records_t *r);
+
+/* ---- what made an output file: its '#' header lines ----
+ * Every CSV the program writes (CLI and TUI) starts with them: program
+ * version and command, case (path and content digest), design, seed and
+ * settings.  No time, thread count or host: two runs of the same study give
+ * the same bytes.  The readers (base/csv, pandas comment='#', gnuplot) skip
+ * them.  Control characters of a path or option are shown as '?', so a
+ * newline cannot end the comment block. */
+typedef struct {
+    const char *sub;       /* "eval", "tui export" */
+    const char *case_path; /* NULL or "": built-in, "-": stdin */
+    const case_t *c;       /* for the digest (case_io_digest) */
+    const char *design;    /* NULL: no design line */
+    long long seed;        /* < 0: no seed line */
+    const char *settings;  /* the options, or NULL */
+} dp_records_about_t;
+void dp_records_about_write(FILE *f, const dp_records_about_t *a);
+/* The same into buf (len bytes); SO_ERR_RUN when it does not fit. */
+int dp_records_about_text(const dp_records_about_t *a, char *buf, size_t len);
 
 #endif

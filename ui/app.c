@@ -323,6 +323,25 @@ int app_edit_field(app_t *a, int field, const char *text)
     return app_edit_fields(a, 1, &field, &text);
 }
 
+void app_about(const app_t *a, const char *sub, bool front, char *buf, size_t n)
+{
+    char design[64] = "", settings[160] = "";
+    if (front) /* as optimize's: the settings that determine the front */
+        snprintf(settings, sizeof settings, "population %d, generations %d, objectives %d",
+                 a->opt_set.population, a->opt_set.generations, a->opt->m ? a->opt->m : 2);
+    else
+        snprintf(design, sizeof design, "[%d %d %d %d %d %d]", a->level[0], a->level[1],
+                 a->level[2], a->level[3], a->level[4], a->level[5]);
+    dp_records_about_t ab = {sub,
+                             a->path,
+                             a->c,
+                             front ? NULL : design,
+                             front ? (long long)a->opt_set.seed : -1,
+                             front ? settings : NULL};
+    if (dp_records_about_text(&ab, buf, n))
+        buf[0] = '\0';
+}
+
 /* A finished run's front is kept without asking (issue 12 "work never
  * lost"): pareto.csv, ranked as the Pareto screen ranks, and result.cfg in
  * a new results directory shockopt-tui-YYYYmmdd-HHMMSS[-N] in the current
@@ -344,6 +363,9 @@ void app_autosave_front(app_t *a)
     }
     dp_results_t r;
     app_front_results(a, &r);
+    char comment[4096];
+    app_about(a, "tui optimize", true, comment, sizeof comment);
+    r.comment = comment;
     err_t e = {0};
     if (dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r, &e) ||
         (r.n > 0 && dp_write_result_case(dir, &r, "top-ranked design of a TUI run", &e))) {

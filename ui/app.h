@@ -128,6 +128,10 @@ int app_force_curve(const case_t *c, const design_t *d, double *v, double *f, in
 /* The front with the Pareto screen's ranking settings (c, reference, weights). */
 void app_front_results(app_t *a, dp_results_t *r);
 void app_rank_front(app_t *a);
+/* The '#' header lines of a file the TUI writes, the CLI's own
+ * (dp_records_about_write): sub names the writer; front: the last run's
+ * settings and seed, else the Design screen's design.  "" when too long. */
+void app_about(const app_t *a, const char *sub, bool front, char *buf, size_t n);
 /* Save the finished run's front in a new results directory (a->autosave). */
 void app_autosave_front(app_t *a);
 void app_load_design_of_case(app_t *a);

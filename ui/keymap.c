@@ -313,6 +313,9 @@ static int write_curves(FILE *f, const void *arg)
     const app_t *a = arg;
     double v[201], F[201];
     int n = app_force_curve(a->c, &a->d, v, F, 201);
+    char about[4096];
+    app_about(a, "tui export", false, about, sizeof about);
+    fputs(about, f);
     fprintf(f, "velocity_m_per_s,force_N\n");
     for (int i = 0; i < n; i++)
         fprintf(f, "%.6g,%.10g\n", v[i], F[i]);
@@ -323,6 +326,9 @@ static void write_export(app_t *a, const char *dir)
 {
     dp_results_t r;
     app_front_results(a, &r); /* the export ranks as the Pareto screen does */
+    char comment[4096];
+    app_about(a, "tui export", true, comment, sizeof comment);
+    r.comment = comment;
     err_t e = {0};
     if (dp_write_atomic(dir, "curves.csv", write_curves, a, &e) ||
         (r.n > 0 && dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r, &e)))

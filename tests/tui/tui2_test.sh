@@ -66,6 +66,30 @@ fi
 rundir=$(ls -d "$WORK"/shockopt-tui-* 2>/dev/null | head -1)
 auto=$(grep -v '^#' "$rundir/pareto.csv" 2>/dev/null | sed -n 2p | cut -d, -f17,23)
 if [ "$auto" = "$cli_psd,8" ]; then ok "the autosaved pareto.csv has the CLI's eps_PSD and psd_record_s 8"; else bad "autosaved front: '$auto'" "cli: $cli_psd,8"; fi
+# the TUI's files carry the CLI's '#' header lines (study/records: one writer)
+digest() { sed -n 's/^# case: .*, digest \([0-9a-f]*\)$/\1/p' "$1"; }
+cli_digest=$(digest "$WORK/cli-run/pareto.csv")
+if head -1 "$rundir/pareto.csv" | grep -q "^# shockopt .* tui optimize$" && [ -n "$cli_digest" ] &&
+    [ "$(digest "$rundir/pareto.csv")" = "$cli_digest" ] &&
+    [ "$(grep '^# settings\|^# seed' "$rundir/pareto.csv")" = "$(grep '^# settings\|^# seed' "$WORK/cli-run/pareto.csv")" ]; then
+    ok "the autosaved pareto.csv: '# shockopt', the case digest $cli_digest, optimize's seed and settings lines"
+else
+    bad "autosaved header differs from optimize's" "$(head -5 "$rundir/pareto.csv")" "---" "$(head -5 "$WORK/cli-run/pareto.csv")"
+fi
+keys E Enter
+check "E exports curves.csv and pareto.csv" "wrote ./curves.csv and pareto.csv"
+for f in curves.csv pareto.csv; do
+    if head -1 "$WORK/$f" | grep -q "^# shockopt .* tui export$" && [ "$(digest "$WORK/$f")" = "$cli_digest" ]; then
+        ok "exported $f starts with '# shockopt' and names the case digest"
+    else
+        bad "exported $f header" "$(head -5 "$WORK/$f")"
+    fi
+done
+if grep -q "^# design: \[3 7 3 4 1 8\]$" "$WORK/curves.csv" && grep -q "^velocity_m_per_s,force_N$" "$WORK/curves.csv"; then
+    ok "curves.csv names the design, then its column header"
+else
+    bad "curves.csv header" "$(head -6 "$WORK/curves.csv")"
+fi
 quit
 
 # a refine stopped with x keeps the short-record front and says so
