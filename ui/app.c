@@ -126,6 +126,25 @@ void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done)
     line_edit_set(&a->edit, initial);
     a->edit_done = done;
     a->edit_hint[0] = '\0';
+    a->edit_paths = false;
+    int k = 0;
+    while (k < a->nhist && strcmp(a->hist[k].label, label))
+        k++;
+    if (k == a->nhist) { /* a new prompt: a free slot, or the one used longest ago */
+        k = a->nhist < APP_HIST_N ? a->nhist++ : 0;
+        if (k == 0 && a->nhist == APP_HIST_N) {
+            memmove(&a->hist[0], &a->hist[1], sizeof a->hist[0] * (APP_HIST_N - 1));
+            k = APP_HIST_N - 1;
+        }
+        snprintf(a->hist[k].label, sizeof a->hist[k].label, "%s", label);
+        a->hist[k].h.n = 0;
+    }
+    line_edit_attach_history(&a->edit, &a->hist[k].h);
+}
+
+void app_prompt_paths(app_t *a)
+{
+    a->edit_paths = true;
 }
 
 void app_prompt_hint(app_t *a, const char *hint)

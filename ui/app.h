@@ -30,10 +30,11 @@ enum {
 extern const char *const screen_name[NSCR];
 enum { PLOT_FORCE, PLOT_PSD, PLOT_STRESS, PLOT_SN, NPLOTS };
 enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series from C_SERIES */
-#define MAX_UNDO  64
-#define APP_LOG_N 50 /* messages kept for the log screen */
-#define MIN_W     80
-#define MIN_H     24
+#define MAX_UNDO   64
+#define APP_LOG_N  50 /* messages kept for the log screen */
+#define APP_HIST_N 32 /* prompts with a history; then the oldest slot is reused */
+#define MIN_W      80
+#define MIN_H      24
 
 typedef struct {
     case_t c;
@@ -92,6 +93,13 @@ typedef struct app {
     line_edit_t edit;
     char edit_label[200], edit_hint[256]; /* hint: the allowed range, above the prompt */
     edit_fn edit_done;
+    bool edit_paths; /* Tab completes a path (Open, Save, Export) */
+    /* Up/Down history of each prompt, by its label, for the session */
+    struct {
+        char label[200];
+        line_edit_history_t h;
+    } hist[APP_HIST_N];
+    int nhist;
     bool asking_quit, quit_after_save;
     edit_fn confirm_fn; /* a pending yes/no question: y calls confirm_fn(confirm_arg) */
     char confirm_arg[LINE_EDIT_MAX];
@@ -117,6 +125,7 @@ void app_evaluate(app_t *a);
 void app_restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto, const char *what);
 void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done);
 void app_prompt_hint(app_t *a, const char *hint); /* after app_prompt */
+void app_prompt_paths(app_t *a);                  /* after app_prompt: Tab completes paths */
 /* Ask question (y/n); on y, yes(a, arg) runs. */
 void app_confirm(app_t *a, const char *question, edit_fn yes, const char *arg);
 int app_attr_series(const app_t *a, int s);

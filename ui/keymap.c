@@ -273,6 +273,7 @@ static void done_save(app_t *a, const char *t)
 void keymap_save(app_t *a)
 {
     app_prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", done_save);
+    app_prompt_paths(a);
 }
 /* Ctrl-S: the case's own file at once, else the Save prompt. */
 static void k_save_now(app_t *a)
@@ -306,6 +307,7 @@ static void done_open(app_t *a, const char *t)
 static void k_open(app_t *a)
 {
     app_prompt(a, "open case file", a->path, done_open);
+    app_prompt_paths(a);
 }
 
 static int write_curves(FILE *f, const void *arg)
@@ -352,6 +354,7 @@ static void done_export(app_t *a, const char *dir)
 static void k_export(app_t *a)
 {
     app_prompt(a, "export CSV to directory", ".", done_export);
+    app_prompt_paths(a);
 }
 
 /* q, F10, Ctrl-C and Ctrl-Q alike: a running optimization or unsaved edits
@@ -530,6 +533,8 @@ static const keydef_t keys[] = {
      k_noop, NULL},
     {-2, "prompt", -1, "^U ^K ^W kill, Left Right Home End ^A ^E ^B ^F, Backspace Del ^D", k_noop,
      NULL},
+    {-2, "prompt Up Down", -1, "earlier entries of the same prompt (this session)", k_noop, NULL},
+    {-2, "prompt Tab", -1, "completes a file name (Open, Save, Export)", k_noop, NULL},
     {-2, "mouse", -1, "wheel scrolls a list, a click selects its row (Bands: the cell); key bar",
      k_noop, NULL},
 };
@@ -619,6 +624,20 @@ void keymap_draw_keybar(app_t *a)
 
 static void edit_key(app_t *a, int ch)
 {
+    if (ch == '\t' && a->edit_paths) {
+        char list[400];
+        int n = line_edit_complete_path(&a->edit, list, sizeof list);
+        /* said above the prompt (the status line is the prompt now) */
+        if (n < 0)
+            snprintf(a->edit_hint, sizeof a->edit_hint, "Tab: cannot read that directory");
+        else if (n == 0)
+            snprintf(a->edit_hint, sizeof a->edit_hint, "Tab: no file matches");
+        else if (n > 1)
+            snprintf(a->edit_hint, sizeof a->edit_hint, "Tab: %d matches: %.200s", n, list);
+        else
+            a->edit_hint[0] = '\0';
+        return;
+    }
     line_edit_result_t r = line_edit_key(&a->edit, ch);
     if (r == LINE_EDIT_CANCEL) {
         a->editing = false;
@@ -629,6 +648,8 @@ static void edit_key(app_t *a, int ch)
         a->status[0] = '\0';
         char text[LINE_EDIT_MAX];
         memcpy(text, a->edit.buf, sizeof text); /* the callback may prompt again */
+        if (a->edit.hist)                       /* before the callback, which may prompt again */
+            line_edit_history_add(a->edit.hist, text);
         if (a->edit_done)
             a->edit_done(a, text);
     }

@@ -1,8 +1,11 @@
 #include "line_edit.h"
 
 #include <curses.h>
+#include <dirent.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define CTRL(c) ((c)&0x1f)
 
@@ -12,6 +15,40 @@ void line_edit_set(line_edit_t *le, const char *text)
     le->len = (int)strlen(le->buf);
     le->cur = le->len;
     le->scroll = 0;
+    le->hist = NULL;
+    le->hpos = 0;
+}
+
+void line_edit_attach_history(line_edit_t *le, line_edit_history_t *h)
+{
+    le->hist = h;
+    le->hpos = h ? h->n : 0;
+}
+
+void line_edit_history_add(line_edit_history_t *h, const char *text)
+{
+    if (!*text || (h->n > 0 && !strcmp(h->item[h->n - 1], text)))
+        return;
+    if (h->n == LINE_EDIT_HIST) {
+        memmove(h->item[0], h->item[1], sizeof h->item[0] * (LINE_EDIT_HIST - 1));
+        h->n--;
+    }
+    snprintf(h->item[h->n++], sizeof h->item[0], "%s", text);
+}
+
+/* Up (d = -1) / Down (+1) through the history; the typed text comes back
+ * below the newest entry. */
+static void recall(line_edit_t *le, int d)
+{
+    line_edit_history_t *h = le->hist;
+    int to = le->hpos + d;
+    if (!h || to < 0 || to > h->n)
+        return;
+    if (le->hpos == h->n)
+        snprintf(le->draft, sizeof le->draft, "%s", le->buf);
+    le->hpos = to;
+    snprintf(le->buf, sizeof le->buf, "%s", to == h->n ? le->draft : h->item[to]);
+    le->len = le->cur = (int)strlen(le->buf);
 }
 
 /* Remove characters [from, to) of the text. */
@@ -51,6 +88,14 @@ line_edit_result_t line_edit_key(line_edit_t *le, int ch)
     case CTRL('F'):
         if (le->cur < le->len)
             le->cur++;
+        break;
+    case KEY_UP:
+    case CTRL('P'):
+        recall(le, -1);
+        break;
+    case KEY_DOWN:
+    case CTRL('N'):
+        recall(le, +1);
         break;
     case KEY_HOME:
     case CTRL('A'):
@@ -115,4 +160,68 @@ void line_edit_draw(line_edit_t *le, int y, int x, int w)
     if (le->len - le->scroll > w)
         mvaddch(y, x + w - 1, '>');
     move(y, x + le->cur - le->scroll);
+}
+
+static void insert_text(line_edit_t *le, const char *t)
+{
+    for (; *t; t++)
+        insert(le, (unsigned char)*t);
+}
+
+/* Is dir/name a directory (following links)? */
+static int is_dir(const char *dir, const char *name)
+{
+    char p[2 * LINE_EDIT_MAX + 2];
+    struct stat st;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+int line_edit_complete_path(line_edit_t *le, char *list, size_t n)
+{
+    char dir[LINE_EDIT_MAX], base[LINE_EDIT_MAX], common[LINE_EDIT_MAX] = "", one[LINE_EDIT_MAX];
+    /* the path is the text before the cursor after its last blank */
+    int start = le->cur;
+    while (start > 0 && le->buf[start - 1] != ' ')
+        start--;
+    snprintf(dir, sizeof dir, "%.*s", le->cur - start, le->buf + start);
+    char *slash = strrchr(dir, '/');
+    snprintf(base, sizeof base, "%s", slash ? slash + 1 : dir);
+    if (slash)
+        slash[slash == dir ? 1 : 0] = '\0'; /* "/x" lists "/" */
+    else
+        snprintf(dir, sizeof dir, ".");
+    DIR *d = opendir(dir);
+    if (!d)
+        return -1;
+    size_t blen = strlen(base), used = 0;
+    int matches = 0;
+    if (n)
+        list[0] = '\0';
+    for (const struct dirent *e; (e = readdir(d));) {
+        const char *name = e->d_name;
+        if (!strcmp(name, ".") || !strcmp(name, "..") || strncmp(name, base, blen) ||
+            (name[0] == '.' && base[0] != '.'))
+            continue;
+        if (matches++ == 0) {
+            snprintf(common, sizeof common, "%s", name);
+            snprintf(one, sizeof one, "%s", name);
+        } else {
+            size_t k = 0;
+            while (common[k] && common[k] == name[k])
+                k++;
+            common[k] = '\0';
+        }
+        if (used + strlen(name) + 2 < n)
+            used += (size_t)snprintf(list + used, n - used, "%s%s", used ? " " : "", name);
+    }
+    closedir(d);
+    if (matches == 1) {
+        insert_text(le, one + blen);
+        if (is_dir(dir, one))
+            insert(le, '/');
+    } else if (matches > 1) {
+        insert_text(le, common + blen);
+    }
+    return matches;
 }

@@ -132,6 +132,56 @@ if grep -q "^# settings: .*objectives 2" "$WORK/obj-run/pareto.csv"; then ok "op
 $BIN optimize -c "$WORK/obj.cfg" --set optimizer.no_psd=false --pop 8 --gens 1 --out "$WORK/obj-run3" 2>/dev/null
 if grep -q "^# settings: .*objectives 3" "$WORK/obj-run3/pareto.csv"; then ok "--set optimizer.no_psd=false: 3 objectives"; else bad "no_psd=false ignored" "$(head -5 "$WORK/obj-run3/pareto.csv")"; fi
 
+# the line editor: Tab completes paths in the file prompts, Up/Down recall
+# the same prompt's earlier entries
+mkdir -p "$WORK/cases/deep-directory"
+$BIN case default > "$WORK/cases/deep-directory/unique-name.cfg"
+cp "$WORK/cases/deep-directory/unique-name.cfg" "$WORK/cases/twin-a.cfg"
+cp "$WORK/cases/deep-directory/unique-name.cfg" "$WORK/cases/twin-b.cfg"
+start
+check "a session for the line editor" "eps_PSD = 0.1" 20
+keys R C-u "cas" Tab
+check "Tab completes a directory with its /" "open case file: cases/"
+keys "d" Tab
+check "Tab again goes down into it" "open case file: cases/deep-directory/"
+keys Tab
+check "a single file is completed" "open case file: cases/deep-directory/unique-name.cfg"
+keys Enter
+check "the completed path opens" "opened cases/deep-directory/unique-name.cfg"
+keys R C-u "cases/tw" Tab
+check "several matches: the common prefix" "open case file: cases/twin-"
+check "and the matches are listed" "Tab: 2 matches:"
+keys "b.cfg" Enter
+check "the second case opens" "opened cases/twin-b.cfg"
+keys R C-u "cases/nothing" Tab
+check "no match says so" "Tab: no file matches"
+keys Escape
+keys R C-u Up
+check "Up recalls the last entry of this prompt" "open case file: cases/twin-b.cfg"
+keys Up
+check "Up again the one before" "open case file: cases/deep-directory/unique-name.cfg"
+keys Down
+check "Down goes forward" "open case file: cases/twin-b.cfg"
+keys Down
+if wait_for "open case file: cases/twin-b.cfg" 1; then bad "Down below the newest did not restore the typed text"; else ok "Down below the newest: the text being typed (empty) again"; fi
+keys Escape
+# another prompt has its own history
+keys F5 Enter C-u 3 0 Enter
+check "population set to 30" "population   30"
+keys Enter C-u 5 0 Enter
+check "population set to 50" "population   50"
+keys Enter Up
+check "the population prompt recalls its own last entry" "population: 50"
+keys Up
+check "and the one before" "population: 30"
+keys Up
+check "no older entry: stays" "population: 30"
+keys Escape E C-u Up
+check "the export prompt has its own (empty) history" "export CSV to directory:"
+if screen | grep -q "export CSV to directory: .*[0-9a-z]"; then bad "export prompt recalled another prompt's entry" "$(screen | grep 'export CSV')"; else ok "no entry of another prompt"; fi
+keys Escape
+quit
+
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
     bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
 else
