@@ -92,6 +92,11 @@ void app_evaluate(app_t *a)
                evaluate_quasi_static(a->c, &a->d, &a->qs, &e) == SO_OK;
     if (!a->qs_ok)
         snprintf(a->qs_err, sizeof a->qs_err, "%.511s", e.msg);
+    int k = case_find_design(a->c, a->c->reference_design);
+    design_t ref;
+    a->ref_ok = k >= 0 &&
+                case_design_from_levels(a->c, a->c->design[k].level, &ref, NULL) == SO_OK &&
+                evaluate_quasi_static(a->c, &ref, &a->ref_qs, NULL) == SO_OK;
     a->psd_seq++;
     a->psd_current = false;
     if (a->qs_ok)

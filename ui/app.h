@@ -52,6 +52,8 @@ typedef struct app {
     design_t d;
     eval_qs_t qs;
     bool qs_ok;
+    eval_qs_t ref_qs; /* the case's reference design (Design: the force difference to it) */
+    bool ref_ok;
     char qs_err[512];
     /* background */
     int wake[2];

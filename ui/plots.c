@@ -107,7 +107,11 @@ void plots_force(plot_t *p, const plots_input_t *in)
     snprintf(name, sizeof name, "reference %s", in->ref_name ? in->ref_name : "");
     if (nr)
         plot_series(p, 3, name, 'o');
-    if (in->qs)
+    int out = 0; /* the legend names the marks only when there are some */
+    for (int k = 0; in->qs && k < DIR_COUNT; k++)
+        for (int i = 0; i < in->c->band[k].n && i < in->qs->n_band[k]; i++)
+            out += !in->qs->in_band[k][i];
+    if (out)
         plot_series(p, 4, "out of band", '!');
     if (in->robust)
         plot_series(p, 5, "P5-P95 (scatter)", ':');
@@ -252,12 +256,25 @@ void plots_sn(plot_t *p, const plots_input_t *in)
 
 const char *plots_objective_name(int m, int i)
 {
+    return plots_objective_label(m, i, false);
+}
+
+const char *plots_objective_label(int m, int i, bool yield)
+{
     static const char *const name3[3] = {"eps_DF", "eps_PSD", "eps_S"};
     static const char *const name2[2] = {"eps_DF", "eps_S"};
+    if (yield && i % m == 0)
+        return "1-yield";
     return m == 3 ? name3[i % 3] : name2[i % 2];
 }
 
 void plots_front(plot_t *p, int m, int n, const double *f, int i0, int i1, int sel, bool grid)
+{
+    plots_front_of(p, m, n, f, i0, i1, sel, grid, false);
+}
+
+void plots_front_of(plot_t *p, int m, int n, const double *f, int i0, int i1, int sel, bool grid,
+                    bool yield)
 {
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, zmid = 0;
     int third = 3 - i0 - i1;
@@ -272,13 +289,13 @@ void plots_front(plot_t *p, int m, int n, const double *f, int i0, int i1, int s
         x0 = y0 = 0, x1 = y1 = 1;
     pad(&x0, &x1);
     pad(&y0, &y1);
-    plot_set_labels(p, plots_objective_name(m, i0), plots_objective_name(m, i1));
+    plot_set_labels(p, plots_objective_label(m, i0, yield), plots_objective_label(m, i1, yield));
     plot_set_range(p, x0, x1, y0, y1);
     plot_set_grid(p, grid);
     char lo[48], hi[48];
     if (m == 3) { /* the third objective as colour and glyph */
-        snprintf(lo, sizeof lo, "%s low", plots_objective_name(m, third));
-        snprintf(hi, sizeof hi, "%s high", plots_objective_name(m, third));
+        snprintf(lo, sizeof lo, "%s low", plots_objective_label(m, third, yield));
+        snprintf(hi, sizeof hi, "%s high", plots_objective_label(m, third, yield));
     } else {
         snprintf(lo, sizeof lo, "front");
         hi[0] = '\0';

@@ -46,5 +46,11 @@ void plots_front(plot_t *p, int m, int n, const double *f, int i0, int i1, int s
 /* Objective names for axis labels: eps_DF, eps_PSD, eps_S (m = 3) or
  * eps_DF, eps_S (m = 2). */
 const char *plots_objective_name(int m, int i);
+/* The same; yield: the first objective is 1 - yield (optimizer.yield_objective,
+ * column yield_loss) and is labelled "1-yield". */
+const char *plots_objective_label(int m, int i, bool yield);
+/* plots_front with the first objective labelled as plots_objective_label. */
+void plots_front_of(plot_t *p, int m, int n, const double *f, int i0, int i1, int sel, bool grid,
+                    bool yield);
 
 #endif

@@ -129,12 +129,15 @@ void screen_design_robust(app_t *a)
  * band, out-of-band cells marked, scrolling when it does not fit. */
 static void draw_force_table(app_t *a, int y)
 {
-    /* headings at their values' columns (see the row format below) */
+    /* headings at their values' columns (see the row format below); the
+     * last column: the force minus the case's reference design's there */
     for (int k = 0; k < DIR_COUNT; k++) {
-        int x0 = k ? 39 : 1;
+        int x0 = k ? 40 : 1;
         app_print(y, x0, "v [m/s]");
         app_print(y, x0 + 8, "%7s", k ? "compr." : "rebound");
-        app_print(y, x0 + 19, "%6s %6s", "min N", "max N");
+        app_print(y, x0 + 17, "%6s %6s", "min N", "max N");
+        if (a->ref_ok)
+            app_print(y, x0 + 32, "%s", a->ascii ? "d ref" : "Δ ref");
     }
     y++;
     list_view_frame_t f = list_view_draw(&a->force, app_design_force_rows(a), y, LINES - 4 - y, 1);
@@ -145,7 +148,7 @@ static void draw_force_table(app_t *a, int y)
             if (i >= a->c->band[k].n)
                 continue;
             const band_row_t *b = &a->c->band[k].row[i];
-            int x0 = k ? 39 : 1;
+            int x0 = k ? 40 : 1;
             app_print(y, x0, "%-6.3g", b->velocity);
             if (a->qs_ok) {
                 bool in = a->qs.in_band[k][i];
@@ -155,7 +158,11 @@ static void draw_force_table(app_t *a, int y)
                 if (!in)
                     attroff(app_attr_bad(a));
             }
-            app_print(y, x0 + 19, "%6.1f %6.1f", b->fmin, b->fmax);
+            app_print(y, x0 + 17, "%6.1f %6.1f", b->fmin, b->fmax);
+            if (a->qs_ok && a->ref_ok && i < a->ref_qs.n_band[k]) {
+                double d = a->qs.band_force[k][i] - a->ref_qs.band_force[k][i];
+                app_print(y, x0 + 31, fabs(d) < 999.95 ? "%+6.1f" : "%+6.0f", d);
+            }
         }
     }
 }

@@ -33,8 +33,8 @@ void screen_opt_draw(app_t *a)
                      a->c->optimizer.threads ? "" : " (all)");
             break;
         default:
-            snprintf(v, sizeof v, "%s",
-                     !a->c->optimizer.no_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
+            snprintf(v, sizeof v, "%s, %s", a->c->optimizer.yield_objective ? "1-yield" : "eps_DF",
+                     !a->c->optimizer.no_psd ? "eps_PSD, eps_S" : "eps_S (no rig)");
             break;
         }
         if (i == a->list[SCR_OPT].sel)
@@ -71,7 +71,8 @@ void screen_opt_draw(app_t *a)
         plot_t *pl = app_new_plot(a, COLS - 2, LINES - 17);
         if (pl) {
             plot_set_title(pl, "front so far");
-            plots_front(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid);
+            plots_front_of(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid,
+                           a->c->optimizer.yield_objective);
             plot_render(pl);
             app_blit(a, pl, 14, 1);
             plot_free(pl);

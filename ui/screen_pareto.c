@@ -35,7 +35,8 @@ void screen_pareto_draw(app_t *a)
         plot_t *pl = app_new_plot(a, w, h);
         if (!pl)
             continue;
-        plots_front(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid);
+        plots_front_of(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid,
+                       a->c->optimizer.yield_objective);
         plot_render(pl);
         app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
@@ -66,8 +67,9 @@ void screen_pareto_draw(app_t *a)
             app_print(++y, 1, "eps_PSD at the %g s record (short: not re-evaluated%s%s)",
                       o->psd_record_s, o->refine_note[0] ? "; " : "", o->refine_note);
     }
-    app_print(y + 1, 1, "rank  score   dist  levels            %s",
-              m == 3 ? "  eps_DF  eps_PSD    eps_S" : "  eps_DF    eps_S");
+    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s",
+              plots_objective_label(m, 0, a->c->optimizer.yield_objective),
+              m == 3 ? "  eps_PSD    eps_S" : "    eps_S");
     list_view_t *lv = &a->list[SCR_PARETO];
     list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
     for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {

@@ -182,6 +182,42 @@ if screen | grep -q "export CSV to directory: .*[0-9a-z]"; then bad "export prom
 keys Escape
 quit
 
+# Design: the force difference to the case's reference design (#19) at each
+# band point; the force legend lists "out of band" only when a point is out
+start
+check "a session for the Design table and the legend" "eps_PSD = 0.1" 20
+check "the force table has a column against the reference" "Δ ref"
+if screen | grep "^ 0.13 " | grep -q " +0.0  0.13 .* +0.0$"; then ok "#19 itself: +0.0 against the reference in both directions"; else bad "Δ ref of #19 not +0.0" "$(screen | grep '^ 0.13 ')"; fi
+keys F7
+check "Plots: the force plot" "reference 19" 10
+if screen | grep -q "out of band"; then bad "the legend lists out of band for #19, which is in band" "$(screen | sed -n 2,6p)"; else ok "#19 in band: no 'out of band' in the legend"; fi
+keys F2 j j j +
+check "x4 = 5 discs: out of band" "220.9!"
+if screen | grep "^ 0.13 " | grep -q "220.9!  180.0  220.0  +21.4  0.13 .* +0.0$"; then ok "x4 = 5: rebound +21.4 N against #19 at 0.13 m/s, compression unchanged"; else bad "Δ ref of x4 = 5" "$(screen | grep '^ 0.13 ')"; fi
+keys F7
+check "a point out of band: the legend lists it" "! out of band" 10
+wide() { screen | python3 -c 'import sys; print(" ".join(str(i) for i, r in enumerate(sys.stdin.read().split("\n")[:-2]) if len(r) >= 80))'; }
+spill=$(wide)
+keys F2
+sleep 0.3
+spill="$spill$(wide)"
+if [ -z "$spill" ]; then ok "Design and Plots fit 80 columns with the new column"; else bad "spilled lines" "$spill"; fi
+quit
+
+# optimizer.yield_objective: the first objective is labelled 1-yield
+$BIN case default | sed 's/yield_objective = false;/yield_objective = true;/; s/population = 60;/population = 12;/; s/generations = 60;/generations = 2;/; s/^  no_psd = false;/  no_psd = true;/' > "$WORK/yield.cfg"
+start -c yield.cfg
+check "a case with yield_objective opens" "eps_PSD = 0.1" 20
+keys F5
+check "Optimize names the objectives 1-yield, eps_S" "objectives   1-yield, eps_S (no rig)"
+keys s
+check "a short yield run finishes" "generation limit after generation 2" 120
+check "the Optimize plot's x axis is 1-yield" "1-yield" 5
+keys F6
+check "Pareto's table heads the first objective 1-yield" "levels             1-yield    eps_S"
+if screen | grep -q "eps_DF"; then bad "Pareto still says eps_DF" "$(screen | grep eps_DF)"; else ok "no eps_DF on the Pareto screen of a yield run"; fi
+quit
+
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
     bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
 else

@@ -418,7 +418,8 @@ for size in 80x24 160x48; do
     $T resize-window -t so -x "${size%x*}" -y "${size#*x}"
     keys F7
     wait_for "damping force vs rod velocity" 5
-    legend_complete $size force "F [N]" "v [m/s]" "design" "band min/max" "nominal" "reference 19" "out of band"
+    # #19 is in band: "out of band" is listed only with a point out (tui2_test.sh)
+    legend_complete $size force "F [N]" "v [m/s]" "design" "band min/max" "nominal" "reference 19"
     keys Tab
     legend_complete $size PSD "L [dB re 1 (m/s²)²/Hz]" "f [Hz]" "design" "target"
     keys Tab
