@@ -334,7 +334,8 @@ static int prepare_dir(const char *sub, const char *dir, int mode)
 static int make_problem(int no_psd, run_setup_t *s)
 {
     err_t e = {0};
-    if (!no_psd && vibration_create(s->c, true, &s->vib, &e)) {
+    /* --no-psd, or the case's optimizer.no_psd (the TUI's saved choice) */
+    if (!no_psd && !s->c->optimizer.no_psd && vibration_create(s->c, true, &s->vib, &e)) {
         cli_error(s->sub, "PSD target: %s", e.msg);
         return EXIT_RUN;
     }

@@ -92,6 +92,11 @@ void app_evaluate(app_t *a)
                evaluate_quasi_static(a->c, &a->d, &a->qs, &e) == SO_OK;
     if (!a->qs_ok)
         snprintf(a->qs_err, sizeof a->qs_err, "%.511s", e.msg);
+    int k = case_find_design(a->c, a->c->reference_design);
+    design_t ref;
+    a->ref_ok = k >= 0 &&
+                case_design_from_levels(a->c, a->c->design[k].level, &ref, NULL) == SO_OK &&
+                evaluate_quasi_static(a->c, &ref, &a->ref_qs, NULL) == SO_OK;
     a->psd_seq++;
     a->psd_current = false;
     if (a->qs_ok)
@@ -126,6 +131,25 @@ void app_prompt(app_t *a, const char *label, const char *initial, edit_fn done)
     line_edit_set(&a->edit, initial);
     a->edit_done = done;
     a->edit_hint[0] = '\0';
+    a->edit_paths = false;
+    int k = 0;
+    while (k < a->nhist && strcmp(a->hist[k].label, label))
+        k++;
+    if (k == a->nhist) { /* a new prompt: a free slot, or the one used longest ago */
+        k = a->nhist < APP_HIST_N ? a->nhist++ : 0;
+        if (k == 0 && a->nhist == APP_HIST_N) {
+            memmove(&a->hist[0], &a->hist[1], sizeof a->hist[0] * (APP_HIST_N - 1));
+            k = APP_HIST_N - 1;
+        }
+        snprintf(a->hist[k].label, sizeof a->hist[k].label, "%s", label);
+        a->hist[k].h.n = 0;
+    }
+    line_edit_attach_history(&a->edit, &a->hist[k].h);
+}
+
+void app_prompt_paths(app_t *a)
+{
+    a->edit_paths = true;
 }
 
 void app_prompt_hint(app_t *a, const char *hint)
@@ -256,6 +280,7 @@ void app_front_results(app_t *a, dp_results_t *r)
     r->x = o->x;
     r->f = o->f;
     r->g = o->g;
+    r->psd_record_s = o->psd_record_s; /* pareto.csv says which record eps_PSD is from */
     r->minkowski_c = pr->minkowski_c;
     r->normalize = pr->normalize;
     r->weight[0] = pr->weight_total_discs;
@@ -322,6 +347,25 @@ int app_edit_field(app_t *a, int field, const char *text)
     return app_edit_fields(a, 1, &field, &text);
 }
 
+void app_about(const app_t *a, const char *sub, bool front, char *buf, size_t n)
+{
+    char design[64] = "", settings[160] = "";
+    if (front) /* as optimize's: the settings that determine the front */
+        snprintf(settings, sizeof settings, "population %d, generations %d, objectives %d",
+                 a->opt_set.population, a->opt_set.generations, a->opt->m ? a->opt->m : 2);
+    else
+        snprintf(design, sizeof design, "[%d %d %d %d %d %d]", a->level[0], a->level[1],
+                 a->level[2], a->level[3], a->level[4], a->level[5]);
+    dp_records_about_t ab = {sub,
+                             a->path,
+                             a->c,
+                             front ? NULL : design,
+                             front ? (long long)a->opt_set.seed : -1,
+                             front ? settings : NULL};
+    if (dp_records_about_text(&ab, buf, n))
+        buf[0] = '\0';
+}
+
 /* A finished run's front is kept without asking (issue 12 "work never
  * lost"): pareto.csv, ranked as the Pareto screen ranks, and result.cfg in
  * a new results directory shockopt-tui-YYYYmmdd-HHMMSS[-N] in the current
@@ -343,6 +387,9 @@ void app_autosave_front(app_t *a)
     }
     dp_results_t r;
     app_front_results(a, &r);
+    char comment[4096];
+    app_about(a, "tui optimize", true, comment, sizeof comment);
+    r.comment = comment;
     err_t e = {0};
     if (dp_write_atomic(dir, "pareto.csv", dp_write_pareto, &r, &e) ||
         (r.n > 0 && dp_write_result_case(dir, &r, "top-ranked design of a TUI run", &e))) {

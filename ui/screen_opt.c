@@ -33,8 +33,8 @@ void screen_opt_draw(app_t *a)
                      a->c->optimizer.threads ? "" : " (all)");
             break;
         default:
-            snprintf(v, sizeof v, "%s",
-                     a->opt_set.with_psd ? "eps_DF, eps_PSD, eps_S" : "eps_DF, eps_S (no rig)");
+            snprintf(v, sizeof v, "%s, %s", a->c->optimizer.yield_objective ? "1-yield" : "eps_DF",
+                     !a->c->optimizer.no_psd ? "eps_PSD, eps_S" : "eps_S (no rig)");
             break;
         }
         if (i == a->list[SCR_OPT].sel)
@@ -49,19 +49,32 @@ void screen_opt_draw(app_t *a)
               op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
-    app_print(9, 1, "Run: %s", o->running ? "RUNNING" : o->status[0] ? o->status : "not started");
+    if (o->running && o->refining)
+        app_print(9, 1,
+                  "Run: REFINING %d/%d contenders at the %g s record (x stops: the %g s "
+                  "front is kept)",
+                  o->refine_done, o->refine_total, a->c->excitation.long_record_s,
+                  a->c->excitation.record);
+    else
+        app_print(9, 1, "Run: %s",
+                  o->running     ? "RUNNING"
+                  : o->status[0] ? o->status
+                                 : "not started");
     app_print(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
     app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
     if (!o->running && a->autosave[0])
         app_print(12, 3, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
+    if (o->refine_note[0])
+        app_print(13, 3, "%s", o->refine_note);
     if (o->n > 0) {
-        plot_t *pl = app_new_plot(a, COLS - 2, LINES - 16);
+        plot_t *pl = app_new_plot(a, COLS - 2, LINES - 17);
         if (pl) {
             plot_set_title(pl, "front so far");
-            plots_front(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid);
+            plots_front_of(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid,
+                           a->c->optimizer.yield_objective);
             plot_render(pl);
-            app_blit(a, pl, 13, 1);
+            app_blit(a, pl, 14, 1);
             plot_free(pl);
         }
     }
@@ -77,7 +90,8 @@ void screen_opt_done(app_t *a, const char *t)
             app_say(a, true, "objectives: 3 (with eps_PSD) or 2 (quasi-static only)");
             return;
         }
-        a->opt_set.with_psd = yes;
+        /* optimizer.no_psd: saved with the case, read by the CLI too */
+        app_edit_field(a, case_io_field_find("optimizer", "no_psd"), yes ? "false" : "true");
         return;
     }
     /* the case's optimizer group is the one source of these settings: edited
@@ -92,8 +106,9 @@ void screen_opt_prompt(app_t *a)
     int i = a->list[SCR_OPT].sel;
     char init[64], hint[200];
     if (i == 4) {
-        app_prompt(a, "objectives (3 or 2)", a->opt_set.with_psd ? "3" : "2", screen_opt_done);
-        app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S");
+        app_prompt(a, "objectives (3 or 2)", a->c->optimizer.no_psd ? "2" : "3", screen_opt_done);
+        app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S "
+                           "(optimizer.no_psd, saved with the case)");
         return;
     }
     int field = case_io_field_find("optimizer", screen_opt_field[i]);
@@ -116,6 +131,7 @@ void screen_opt_start(app_t *a)
     a->opt_set.generations = op->generations;
     a->opt_set.seed = (unsigned long)op->seed;
     a->opt_set.threads = op->threads;
+    a->opt_set.with_psd = !op->no_psd;
     if (jobs_opt_start(a->jobs, a->c, &a->opt_set))
         app_say(a, true, "cannot start the optimization");
     else

@@ -22,7 +22,10 @@
 static void draw_header(app_t *a)
 {
     char right[64] = "", tail[96], path[600];
-    if (a->opt->running)
+    if (a->opt->running && a->opt->refining)
+        snprintf(right, sizeof right, " refining %d/%d %c ", a->opt->refine_done,
+                 a->opt->refine_total, "|/-\\"[a->spin % 4]);
+    else if (a->opt->running)
         snprintf(right, sizeof right, " optimizing gen %d %c ", a->opt->progress.generation,
                  "|/-\\"[a->spin % 4]);
     snprintf(tail, sizeof tail, "%s | design [%d %d %d %d %d %d]", a->dirty ? " (modified)" : "",
@@ -282,9 +285,9 @@ int tui_main(int argc, char **argv)
     a->ascii = ascii;
     a->mouse = mouse;
     a->screen = SCR_DESIGN;
-    a->opt_set =
-        (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
-                         a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed, true};
+    a->opt_set = (opt_settings_t){a->c->optimizer.population, a->c->optimizer.generations,
+                                  a->c->optimizer.threads, (unsigned long)a->c->optimizer.seed,
+                                  !a->c->optimizer.no_psd};
     app_load_design_of_case(a);
     app_evaluate(a);
 

@@ -1,0 +1,227 @@
+#!/bin/bash
+# End-to-end tests of the TUI (second file: issue 9's multi-fidelity front,
+# settings saved with the case, export headers, path completion, prompt
+# history): the real binary in a private tmux server, polling the screen.
+# Prints TAP.  usage: tui2_test.sh SHOCKOPT_BINARY SOURCE_DIR
+set -u
+BIN=$1
+SRC=$2
+WORK=$(mktemp -d /tmp/shockopt_tui2_XXXXXX)
+SOCK="shockopt-tui2-$$"
+T="tmux -L $SOCK -f /dev/null"
+n=0
+fails=0
+cleanup() { $T kill-server 2>/dev/null; rm -rf "$WORK"; }
+trap cleanup EXIT
+
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+bad() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
+screen() { $T capture-pane -p -t so 2>/dev/null; }
+# wait_for TEXT [SECONDS]: poll the screen every 50 ms
+wait_for() {
+    local deadline=$(( $(date +%s%N) + ${2:-10} * 1000000000 ))
+    while [ "$(date +%s%N)" -lt $deadline ]; do
+        screen | grep -qF -- "$1" && return 0
+        sleep 0.05
+    done
+    return 1
+}
+check() { # check NAME TEXT [SECONDS]
+    if wait_for "$2" "${3:-10}"; then ok "$1"; else bad "$1" "missing: $2" "$(screen | sed 's/^/| /')"; fi
+}
+keys() { $T send-keys -t so "$@"; }
+start() { # start ARGS...: a fresh session in WORK
+    $T kill-session -t so 2>/dev/null
+    $T new-session -d -s so -x 80 -y 24 -c "$WORK" \
+        "LANG=C.UTF-8 $BIN $* 2>>$WORK/stderr.log; echo EXITED \$? >> $WORK/exit.log; sleep 30"
+}
+quit() { keys q; sleep 0.2; keys y; sleep 0.3; }
+: > "$WORK/stderr.log"
+
+# issue 9 in the TUI: after the last generation the front's contenders are
+# re-run at the long record, as `shockopt optimize` does, and the Pareto
+# screen shows the long-record eps_PSD, the CLI's pareto.csv values
+$BIN case default | sed 's/long_record_s = 32.0;/long_record_s = 8.0;/; s/population = 60;/population = 40;/; s/generations = 60;/generations = 10;/; s/^  seed = 1;$/  seed = 3;/' > "$WORK/mf.cfg"
+sed -n '/^optimizer/,/}/p' "$WORK/mf.cfg" | grep -q "seed = 3;" || bad "the test case has optimizer.seed 3" "$(grep -n seed "$WORK/mf.cfg")"
+$BIN optimize -c "$WORK/mf.cfg" --out "$WORK/cli-run" 2>/dev/null
+cli_top=$(grep -v '^#' "$WORK/cli-run/pareto.csv" | sed -n 2p)
+cli_levels=$(echo "$cli_top" | cut -d, -f4-9 | tr ',' ' ')
+cli_psd=$(echo "$cli_top" | cut -d, -f17)
+cli_rec=$(echo "$cli_top" | cut -d, -f23)
+[ "$cli_rec" = 8 ] && ok "the CLI's front is from the 8 s record" || bad "CLI pareto.csv psd_record_s '$cli_rec'" "$cli_top"
+start -c mf.cfg
+check "a case with long_record_s = 8 opens" "eps_PSD = 0.1" 20
+keys F5 s
+check "the run ends with the long-record re-evaluation" "refined: " 120
+keys F6
+check "Pareto says the front's eps_PSD is the long record's" "eps_PSD at the 8 s record: the front re-evaluated" 10
+row=$(screen | grep "^    1 ")
+tui_psd=$(echo "$row" | awk '{print $11}')
+want=$(printf '%.4g' "$cli_psd")
+if echo "$row" | grep -q "$(echo $cli_levels | sed 's/ /  */g')" && [ "$tui_psd" = "$want" ]; then
+    ok "first row: the CLI's top design [$cli_levels] with its 8 s eps_PSD $want"
+else
+    bad "the TUI's first row differs from the CLI's pareto.csv" "tui: $row" "cli: $cli_levels eps_psd $want"
+fi
+rundir=$(ls -d "$WORK"/shockopt-tui-* 2>/dev/null | head -1)
+auto=$(grep -v '^#' "$rundir/pareto.csv" 2>/dev/null | sed -n 2p | cut -d, -f17,23)
+if [ "$auto" = "$cli_psd,8" ]; then ok "the autosaved pareto.csv has the CLI's eps_PSD and psd_record_s 8"; else bad "autosaved front: '$auto'" "cli: $cli_psd,8"; fi
+# the TUI's files carry the CLI's '#' header lines (study/records: one writer)
+digest() { sed -n 's/^# case: .*, digest \([0-9a-f]*\)$/\1/p' "$1"; }
+cli_digest=$(digest "$WORK/cli-run/pareto.csv")
+if head -1 "$rundir/pareto.csv" | grep -q "^# shockopt .* tui optimize$" && [ -n "$cli_digest" ] &&
+    [ "$(digest "$rundir/pareto.csv")" = "$cli_digest" ] &&
+    [ "$(grep '^# settings\|^# seed' "$rundir/pareto.csv")" = "$(grep '^# settings\|^# seed' "$WORK/cli-run/pareto.csv")" ]; then
+    ok "the autosaved pareto.csv: '# shockopt', the case digest $cli_digest, optimize's seed and settings lines"
+else
+    bad "autosaved header differs from optimize's" "$(head -5 "$rundir/pareto.csv")" "---" "$(head -5 "$WORK/cli-run/pareto.csv")"
+fi
+keys E Enter
+check "E exports curves.csv and pareto.csv" "wrote ./curves.csv and pareto.csv"
+for f in curves.csv pareto.csv; do
+    if head -1 "$WORK/$f" | grep -q "^# shockopt .* tui export$" && [ "$(digest "$WORK/$f")" = "$cli_digest" ]; then
+        ok "exported $f starts with '# shockopt' and names the case digest"
+    else
+        bad "exported $f header" "$(head -5 "$WORK/$f")"
+    fi
+done
+if grep -q "^# design: \[3 7 3 4 1 8\]$" "$WORK/curves.csv" && grep -q "^velocity_m_per_s,force_N$" "$WORK/curves.csv"; then
+    ok "curves.csv names the design, then its column header"
+else
+    bad "curves.csv header" "$(head -6 "$WORK/curves.csv")"
+fi
+quit
+
+# a refine stopped with x keeps the short-record front and says so
+$BIN case default | sed 's/population = 60;/population = 40;/; s/generations = 60;/generations = 6;/; s/long_record_s = 32.0;/long_record_s = 200.0;/' > "$WORK/slow.cfg"
+start -c slow.cfg
+check "a case with a 200 s long record opens" "eps_PSD = 0.1" 20
+keys F5 s
+check "the refine shows its progress" "REFINING" 120
+check "the header shows it too" "refining " 5
+keys x
+check "x stops the refine, the short front is kept" "refine cancelled: the 2 s front is kept" 60
+keys F6
+check "Pareto: the 2 s record's values" "eps_PSD at the 2 s record (short: not re-evaluated; refine cancelled" 10
+quit
+
+# settings flow: the Optimize screen's objectives (2 or 3) is the case's
+# optimizer.no_psd, saved with the case; the CLI reads it as its --no-psd default
+$BIN case default > "$WORK/obj.cfg"
+start -c obj.cfg
+check "a case for the objectives setting opens" "eps_PSD = 0.1" 20
+keys F5 j j j j Enter
+check "the objectives prompt is prefilled from the case" "objectives (3 or 2): 3"
+keys C-u 2 Enter
+check "2 objectives on the Optimize screen" "objectives   eps_DF, eps_S (no rig)"
+check "the setting is a case edit" "(modified)"
+keys C-s
+check "Ctrl-S saves it" "saved obj.cfg"
+if grep -q "no_psd = true;" "$WORK/obj.cfg"; then ok "optimizer.no_psd = true in the saved case"; else bad "no_psd not saved" "$(grep -n no_psd "$WORK/obj.cfg")"; fi
+keys u
+check "undo restores 3 objectives" "objectives   eps_DF, eps_PSD, eps_S"
+keys q y
+sleep 0.3
+start -c obj.cfg
+check "the saved case reopens" "eps_DF  = 0.0013812" 20
+keys F5
+check "reopened: the Optimize screen has 2 objectives" "objectives   eps_DF, eps_S (no rig)"
+quit
+$BIN optimize -c "$WORK/obj.cfg" --pop 8 --gens 1 --out "$WORK/obj-run" 2>/dev/null
+if grep -q "^# settings: .*objectives 2" "$WORK/obj-run/pareto.csv"; then ok "optimize reads optimizer.no_psd: 2 objectives"; else bad "optimize ignored no_psd" "$(head -5 "$WORK/obj-run/pareto.csv")"; fi
+$BIN optimize -c "$WORK/obj.cfg" --set optimizer.no_psd=false --pop 8 --gens 1 --out "$WORK/obj-run3" 2>/dev/null
+if grep -q "^# settings: .*objectives 3" "$WORK/obj-run3/pareto.csv"; then ok "--set optimizer.no_psd=false: 3 objectives"; else bad "no_psd=false ignored" "$(head -5 "$WORK/obj-run3/pareto.csv")"; fi
+
+# the line editor: Tab completes paths in the file prompts, Up/Down recall
+# the same prompt's earlier entries
+mkdir -p "$WORK/cases/deep-directory"
+$BIN case default > "$WORK/cases/deep-directory/unique-name.cfg"
+cp "$WORK/cases/deep-directory/unique-name.cfg" "$WORK/cases/twin-a.cfg"
+cp "$WORK/cases/deep-directory/unique-name.cfg" "$WORK/cases/twin-b.cfg"
+start
+check "a session for the line editor" "eps_PSD = 0.1" 20
+keys R C-u "cas" Tab
+check "Tab completes a directory with its /" "open case file: cases/"
+keys "d" Tab
+check "Tab again goes down into it" "open case file: cases/deep-directory/"
+keys Tab
+check "a single file is completed" "open case file: cases/deep-directory/unique-name.cfg"
+keys Enter
+check "the completed path opens" "opened cases/deep-directory/unique-name.cfg"
+keys R C-u "cases/tw" Tab
+check "several matches: the common prefix" "open case file: cases/twin-"
+check "and the matches are listed" "Tab: 2 matches:"
+keys "b.cfg" Enter
+check "the second case opens" "opened cases/twin-b.cfg"
+keys R C-u "cases/nothing" Tab
+check "no match says so" "Tab: no file matches"
+keys Escape
+keys R C-u Up
+check "Up recalls the last entry of this prompt" "open case file: cases/twin-b.cfg"
+keys Up
+check "Up again the one before" "open case file: cases/deep-directory/unique-name.cfg"
+keys Down
+check "Down goes forward" "open case file: cases/twin-b.cfg"
+keys Down
+if wait_for "open case file: cases/twin-b.cfg" 1; then bad "Down below the newest did not restore the typed text"; else ok "Down below the newest: the text being typed (empty) again"; fi
+keys Escape
+# another prompt has its own history
+keys F5 Enter C-u 3 0 Enter
+check "population set to 30" "population   30"
+keys Enter C-u 5 0 Enter
+check "population set to 50" "population   50"
+keys Enter Up
+check "the population prompt recalls its own last entry" "population: 50"
+keys Up
+check "and the one before" "population: 30"
+keys Up
+check "no older entry: stays" "population: 30"
+keys Escape E C-u Up
+check "the export prompt has its own (empty) history" "export CSV to directory:"
+if screen | grep -q "export CSV to directory: .*[0-9a-z]"; then bad "export prompt recalled another prompt's entry" "$(screen | grep 'export CSV')"; else ok "no entry of another prompt"; fi
+keys Escape
+quit
+
+# Design: the force difference to the case's reference design (#19) at each
+# band point; the force legend lists "out of band" only when a point is out
+start
+check "a session for the Design table and the legend" "eps_PSD = 0.1" 20
+check "the force table has a column against the reference" "Δ ref"
+if screen | grep "^ 0.13 " | grep -q " +0.0  0.13 .* +0.0$"; then ok "#19 itself: +0.0 against the reference in both directions"; else bad "Δ ref of #19 not +0.0" "$(screen | grep '^ 0.13 ')"; fi
+keys F7
+check "Plots: the force plot" "reference 19" 10
+if screen | grep -q "out of band"; then bad "the legend lists out of band for #19, which is in band" "$(screen | sed -n 2,6p)"; else ok "#19 in band: no 'out of band' in the legend"; fi
+keys F2 j j j +
+check "x4 = 5 discs: out of band" "220.9!"
+if screen | grep "^ 0.13 " | grep -q "220.9!  180.0  220.0  +21.4  0.13 .* +0.0$"; then ok "x4 = 5: rebound +21.4 N against #19 at 0.13 m/s, compression unchanged"; else bad "Δ ref of x4 = 5" "$(screen | grep '^ 0.13 ')"; fi
+keys F7
+check "a point out of band: the legend lists it" "! out of band" 10
+wide() { screen | python3 -c 'import sys; print(" ".join(str(i) for i, r in enumerate(sys.stdin.read().split("\n")[:-2]) if len(r) >= 80))'; }
+spill=$(wide)
+keys F2
+sleep 0.3
+spill="$spill$(wide)"
+if [ -z "$spill" ]; then ok "Design and Plots fit 80 columns with the new column"; else bad "spilled lines" "$spill"; fi
+quit
+
+# optimizer.yield_objective: the first objective is labelled 1-yield
+$BIN case default | sed 's/yield_objective = false;/yield_objective = true;/; s/population = 60;/population = 12;/; s/generations = 60;/generations = 2;/; s/^  no_psd = false;/  no_psd = true;/' > "$WORK/yield.cfg"
+start -c yield.cfg
+check "a case with yield_objective opens" "eps_PSD = 0.1" 20
+keys F5
+check "Optimize names the objectives 1-yield, eps_S" "objectives   1-yield, eps_S (no rig)"
+keys s
+check "a short yield run finishes" "generation limit after generation 2" 120
+check "the Optimize plot's x axis is 1-yield" "1-yield" 5
+keys F6
+check "Pareto's table heads the first objective 1-yield" "levels             1-yield    eps_S"
+if screen | grep -q "eps_DF"; then bad "Pareto still says eps_DF" "$(screen | grep eps_DF)"; else ok "no eps_DF on the Pareto screen of a yield run"; fi
+quit
+
+if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
+    bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"
+else
+    ok "no sanitizer or leak report from these sessions"
+fi
+echo "1..$n"
+[ $fails -eq 0 ]
