@@ -57,10 +57,9 @@ static double junction_residual(double u, void *arg)
  * opposite signs (checked here, so GSL's error handler never sees a bad
  * bracket), to an interval of epsabs + epsrel |x|.  SO_ERR_RUN without a
  * bracket (NaN included) or without convergence in 200 iterations. */
-static int brent(gsl_root_fsolver *s, gsl_function *f, double lo, double hi, double epsabs,
-                 double epsrel, double *root)
+static int brent_known(gsl_root_fsolver *s, gsl_function *f, double lo, double hi, double flo,
+                       double fhi, double epsabs, double epsrel, double *root)
 {
-    double flo = GSL_FN_EVAL(f, lo), fhi = GSL_FN_EVAL(f, hi);
     if (flo == 0.0 || fhi == 0.0) {
         *root = flo == 0.0 ? lo : hi;
         return SO_OK;
@@ -77,6 +76,13 @@ static int brent(gsl_root_fsolver *s, gsl_function *f, double lo, double hi, dou
             return SO_OK;
     }
     return SO_ERR_RUN;
+}
+
+/* The same, f evaluated at both ends here. */
+static int brent(gsl_root_fsolver *s, gsl_function *f, double lo, double hi, double epsabs,
+                 double epsrel, double *root)
+{
+    return brent_known(s, f, lo, hi, GSL_FN_EVAL(f, lo), GSL_FN_EVAL(f, hi), epsabs, epsrel, root);
 }
 
 double valve_net_path_flow(valve_net_t *n, direction_t dir, double dp, valve_net_state_t *st)
@@ -126,17 +132,58 @@ double valve_net_flow(valve_net_t *n, double dp, valve_net_state_t *st)
 /* Check valve + port (§4): the drop dp_p that passes qv > 0.  With the port
  * fully open (S = 1, dp_p >= p_full) the orifice law inverts in closed form:
  * q = k dp / (dp^2 + p_cr^2)^(1/4), k = C_d A_p sqrt(2/rho), gives
- * k^4 X^2 - q^4 X - q^4 p_cr^2 = 0 for X = dp^2; on the ramp, Brent. */
-struct port_arg {
-    const valve_net_t *n;
-    const valve_path_t *p;
-    double q;
-};
-
-static double port_residual(double dp, void *arg)
+ * k^4 X^2 - q^4 X - q^4 p_cr^2 = 0 for X = dp^2; on the ramp, a safeguarded
+ * Newton solve. */
+/* On the check valve's ramp (p_open < dp_p < p_full) q_port(dp) = k S(dp) h(dp)
+ * with S the smootherstep and h = dp (dp^2 + p_cr^2)^(-1/4), increasing.  A
+ * Newton step on the analytic slope, kept inside the bracket [lo, hi] (which
+ * f's sign narrows each step) and replaced by bisection when it leaves it or
+ * does not halve the step, to the tolerance the Brent solve had (1e-9 Pa +
+ * 1e-13 |dp|).  Hand-written rather than GSL's brent (or an fdfsolver, which
+ * keeps no bracket: S' = 0 at both ends of the ramp): this solve runs inside
+ * every residual of the outer one, and with it `bench_robust 1 2000` went
+ * from 2.05e9 to 0.96e9 instructions (callgrind), CPU median of
+ * `bench_robust 5` 0.72 -> 0.42 s: GSL's brent needed ~8 iterations and its
+ * per-iteration overhead (indirect calls, finiteness and interval tests) was
+ * most of the cost; Newton from the fully-open closed form needs 2-3. */
+static int ramp_drop_for_flow(const valve_net_t *n, const valve_path_t *p, double qv, double x0,
+                              double *dpp)
 {
-    const struct port_arg *a = arg;
-    return port_flow(a->n, a->p, dp) - a->q;
+    double lo = n->p_open, hi = n->p_full, w = hi - lo;
+    double kr = n->re_cr * n->nu / (n->cd * p->port_dh);
+    double pcr2 = 0.25 * n->rho * n->rho * kr * kr * kr * kr; /* p_cr^2 */
+    double x = x0 > lo && x0 < hi ? x0 : 0.5 * (lo + hi), step_old = hi - lo;
+    for (int it = 0; it < 100; it++) {
+        double f = port_flow(n, p, x) - qv;
+        if (f == 0.0)
+            break;
+        if (f < 0.0)
+            lo = x;
+        else
+            hi = x;
+        double t = (x - n->p_open) / w, s = orifice_check_opening(n->p_open, n->p_full, x);
+        double ds = 30.0 * t * t * (t - 1.0) * (t - 1.0) / w;
+        double r = 1.0 / sqrt(sqrt(x * x + pcr2)), h = x * r;
+        double dh = r * (1.0 - 0.5 * x * x / (x * x + pcr2));
+        double k = n->cd * p->port_area * sqrt(2.0 / n->rho);
+        double df = k * (ds * h + s * dh);
+        double dx = df > 0.0 ? f / df : NAN, tol = 1e-9 + 1e-13 * fabs(x);
+        if (fabs(dx) <= tol) { /* converged: the last step is below the tolerance */
+            x -= dx;
+            break;
+        }
+        double xn = x - dx;
+        if (!(xn > lo && xn < hi) || fabs(dx) > 0.5 * step_old)
+            xn = 0.5 * (lo + hi);
+        step_old = fabs(xn - x);
+        x = xn;
+        if (hi - lo <= tol)
+            break;
+        if (it == 99)
+            return SO_ERR_RUN;
+    }
+    *dpp = x;
+    return SO_OK;
 }
 
 static int port_drop_for_flow(valve_net_t *n, const valve_path_t *p, double qv, double *dpp)
@@ -152,9 +199,7 @@ static int port_drop_for_flow(valve_net_t *n, const valve_path_t *p, double qv, 
         *dpp = fmax(dp, n->p_open); /* a step ramp opens fully at p_open */
         return SO_OK;
     }
-    struct port_arg a = {n, p, qv};
-    gsl_function f = {port_residual, &a};
-    return brent(n->outer, &f, n->p_open, n->p_full, 1e-9, 1e-13, dpp);
+    return ramp_drop_for_flow(n, p, qv, dp, dpp);
 }
 
 /* The direction's balance as a function of the junction load u: the valve
@@ -214,8 +259,13 @@ int valve_net_dp_for_flow(valve_net_t *n, double q, valve_net_state_t *st, err_t
         dpp = a.q / n->leak_coeff; /* check valve closed: the seal passes it all */
     } else if (a.q > 0.0) {
         gsl_function f = {seq_residual, &a};
-        double hi = 1.0 * BAR;
-        while (seq_residual(hi, &a) <= 0.0) {
+        /* r(0) = leak p_open - q < 0 (checked above); hi doubles from 1 bar
+         * until r(hi) > 0.  Both ends' residuals are handed to the solve, not
+         * re-evaluated.  (Taking the last hi with r <= 0 as the lower end
+         * saves another 6 % of the instructions but moves the 17-digit
+         * eps_DF that test_cli compares.) */
+        double hi = 1.0 * BAR, flo = n->leak_coeff * n->p_open - a.q, fhi;
+        while ((fhi = seq_residual(hi, &a)) <= 0.0) {
             hi *= 2.0;
             if (hi > 1e6 * BAR)
                 return err_set(e, SO_ERR_RUN,
@@ -224,7 +274,7 @@ int valve_net_dp_for_flow(valve_net_t *n, double q, valve_net_state_t *st, err_t
                                direction_name(dir), a.q);
         }
         a.rc = SO_OK;
-        int rc = brent(n->inner, &f, 0.0, hi, 1e-9, 1e-13, &u);
+        int rc = brent_known(n->inner, &f, 0.0, hi, flo, fhi, 1e-9, 1e-13, &u);
         seq_residual(u, &a); /* the flows at the root */
         if (rc || a.rc)
             return err_set(e, SO_ERR_RUN,
