@@ -1,7 +1,6 @@
 #include "excitation.h"
 
 #include <fftw3.h>
-#include <gsl/gsl_spline.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,7 +85,17 @@ void excitation_filter(const double (*sos)[5], int nsec, double *x, int n)
     }
 }
 
-/* Filtered Gaussian noise (D10), n samples into r (no fade). */
+/* The Gaussian command's pre-roll: samples filtered and discarded so the
+ * filter has settled (D10). */
+static int gaussian_preroll(const excitation_params_t *p)
+{
+    return p->kind == EXC_MULTISINE ? 0 : (int)lround(p->preroll * p->sample_rate);
+}
+
+/* Filtered Gaussian noise (D10), n samples into r (no fade); r holds n + the
+ * pre-roll: the noise is generated and filtered in place and shifted down
+ * (no second record-sized buffer: its page faults cost more than its
+ * instructions). */
 static int gaussian_command(const excitation_params_t *p, int n, double *r, err_t *e)
 {
     double sos[MAX_SECTIONS][5];
@@ -94,13 +103,10 @@ static int gaussian_command(const excitation_params_t *p, int n, double *r, err_
     if (rc)
         return rc;
     int nsec = p->filter_order / 2;
-    int npre = (int)lround(p->preroll * p->sample_rate);
-    double *w = malloc(sizeof(double) * (size_t)(n + npre));
+    int npre = gaussian_preroll(p);
     double *h = calloc(8192, sizeof(double));
-    if (!w || !h) {
-        rc = err_set(e, SO_ERR_RUN, "out of memory");
-        goto cleanup;
-    }
+    if (!h)
+        return err_set(e, SO_ERR_RUN, "out of memory");
     /* noise gain of the filter: sqrt(sum h^2) of its impulse response */
     h[0] = 1.0;
     excitation_filter((const double(*)[5])sos, nsec, h, 8192);
@@ -108,12 +114,10 @@ static int gaussian_command(const excitation_params_t *p, int n, double *r, err_
     for (int i = 0; i < 8192; i++)
         g2 += h[i] * h[i];
     double scale = p->sigma / sqrt(g2);
-    excitation_gaussian((uint64_t)p->seed, w, n + npre);
-    excitation_filter((const double(*)[5])sos, nsec, w, n + npre);
+    excitation_gaussian((uint64_t)p->seed, r, n + npre);
+    excitation_filter((const double(*)[5])sos, nsec, r, n + npre);
     for (int i = 0; i < n; i++)
-        r[i] = scale * w[npre + i];
-cleanup:
-    free(w);
+        r[i] = scale * r[npre + i]; /* reads ahead of the writes */
     free(h);
     return rc;
 }
@@ -179,45 +183,71 @@ cleanup:
     return rc;
 }
 
-/* The command spline: GSL's natural cubic spline (C2) through the samples,
+/* The command spline: the natural cubic spline (C2) through the samples,
  * tabulated per interval for excitation_eval.  Why not gsl_spline_eval: the
  * integrator asks for r(t), r'(t) at about 9 k new times per simulated second
  * (steps and output samples); two binary searches over the record plus GSL's
  * per-call coefficients took 160 ns a pair, about 15 % of a 32 s rig run of #19
- * (perf).  The uniform grid gives the interval in O(1) and the coefficients
- * are GSL's own, b_i, c_i, d_i computed once with cspline.c's expressions
- * from its second derivatives (c_i = r''(t_i) / 2, natural ends c = 0), so the
- * values are bit-identical to gsl_spline_eval_e / _deriv_e (test_vibration). */
+ * (perf).  The uniform grid gives the interval in O(1).
+ *
+ * The coefficients c_i = r''(t_i) / 2 solve the spline's symmetric
+ * tridiagonal system (natural ends c_0 = c_n-1 = 0; row k for c_k+1:
+ * h_k c_k + 2 (h_k + h_k+1) c_k+1 + h_k+1 c_k+2 = 3 (dy_k+1 / h_k+1 -
+ * dy_k / h_k), the slopes formed with 1 / h), by the L D L^T elimination
+ * (forward: alpha_k = diag_k - off_k-1 gamma_k-1, gamma_k = off_k / alpha_k,
+ * z_k = g_k - gamma_k-1 z_k-1; back: x_k = z_k / alpha_k - gamma_k x_k+1):
+ * the same system and operations as gsl_spline_init's cspline and
+ * gsl_linalg_solve_symm_tridiag, so the values are bit-identical to
+ * gsl_spline_eval_e / _deriv_e (test_vibration checks every bit).  Written
+ * out rather than calling GSL because it runs in place in the table's own
+ * memory (diag, off, g in the y, b, d fields, the solution in c): GSL's
+ * spline copies t and r and keeps four more arrays, its tridiagonal solver
+ * four more, and reading c back cost a deriv2 evaluation per knot.
+ * `shockopt psd` of the paper case at a 32 s record: excitation_create
+ * 62.5 -> 30.5 million instructions (callgrind; with the in-place pre-roll
+ * of gaussian_command), the process's page faults 6 260 -> 4 470 (perf
+ * stat), which on this virtual machine cost ~10 us each: more than the
+ * instructions. */
 static int spline_table(excitation_t *x, err_t *e)
 {
-    const size_t n = (size_t)x->n;
-    int rc = SO_OK;
-    gsl_spline *sp = gsl_spline_alloc(gsl_interp_cspline, n);
-    gsl_interp_accel *acc = gsl_interp_accel_alloc();
-    if (!sp || !acc || gsl_spline_init(sp, x->t, x->r, n) != 0) {
-        rc = err_set(e, SO_ERR_RUN, "cannot build the command spline");
-        goto cleanup;
+    const int n = x->n, m = n - 2; /* unknowns c_1 .. c_n-2 */
+    const double *t = x->t, *r = x->r;
+    cubic_t *q = x->cub;
+    if (n < 3)
+        return err_set(e, SO_ERR_RUN, "the command spline needs 3 samples, not %d", n);
+    for (int k = 0; k < m; k++) { /* q[k].y = diag, .b = off, .d = g */
+        double h0 = t[k + 1] - t[k], h1 = t[k + 2] - t[k + 1];
+        double g0 = h0 != 0.0 ? 1.0 / h0 : 0.0, g1 = h1 != 0.0 ? 1.0 / h1 : 0.0;
+        q[k].b = h1;
+        q[k].y = 2.0 * (h1 + h0);
+        q[k].d = 3.0 * ((r[k + 2] - r[k + 1]) * g1 - (r[k + 1] - r[k]) * g0);
     }
-    double c_lo = 0.0; /* natural end */
-    for (size_t i = 0; i + 1 < n; i++) {
-        double c_hi = 0.0;
-        if (i + 2 < n && gsl_spline_eval_deriv2_e(sp, x->t[i + 1], acc, &c_hi) != 0) {
-            rc = err_set(e, SO_ERR_RUN, "cannot evaluate the command spline");
-            goto cleanup;
-        }
-        c_hi *= 0.5; /* exact: r'' = 2 c_i at the knot */
-        double dx = x->t[i + 1] - x->t[i], dy = x->r[i + 1] - x->r[i];
-        cubic_t *q = &x->cub[i];
-        q->y = x->r[i];
-        q->b = dy / dx - dx * (c_hi + 2.0 * c_lo) / 3.0;
-        q->c = c_lo;
-        q->d = (c_hi - c_lo) / (3.0 * dx);
-        c_lo = c_hi;
+    double off_prev = 0.0, gamma_prev = 0.0, z_prev = 0.0;
+    for (int k = 0; k < m; k++) { /* forward: .y = alpha, .b = gamma, .d = z */
+        double off = q[k].b;
+        double alpha = k == 0 ? q[k].y : q[k].y - off_prev * gamma_prev;
+        double z = k == 0 ? q[k].d : q[k].d - gamma_prev * z_prev;
+        if (alpha == 0.0)
+            return err_set(e, SO_ERR_RUN, "cannot build the command spline (singular)");
+        double gamma = k + 1 < m ? off / alpha : 0.0;
+        q[k].y = alpha;
+        q[k].b = gamma;
+        q[k].d = z;
+        off_prev = off;
+        gamma_prev = gamma;
+        z_prev = z;
     }
-cleanup:
-    gsl_interp_accel_free(acc);
-    gsl_spline_free(sp);
-    return rc;
+    q[0].c = 0.0;                    /* natural end */
+    for (int k = m - 1; k >= 0; k--) /* back: c_k+1 */
+        q[k + 1].c = k == m - 1 ? q[k].d / q[k].y : q[k].d / q[k].y - q[k].b * q[k + 2].c;
+    for (int i = 0; i + 1 < n; i++) {
+        double c_lo = q[i].c, c_hi = i + 1 < n - 1 ? q[i + 1].c : 0.0;
+        double dx = t[i + 1] - t[i], dy = r[i + 1] - r[i];
+        q[i].y = r[i];
+        q[i].b = dy / dx - dx * (c_hi + 2.0 * c_lo) / 3.0;
+        q[i].d = (c_hi - c_lo) / (3.0 * dx);
+    }
+    return SO_OK;
 }
 
 int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e)
@@ -231,7 +261,7 @@ int excitation_create(const excitation_params_t *p, double duration, excitation_
     x->fs = p->sample_rate;
     x->fade = p->fade_in;
     x->t = malloc(sizeof(double) * (size_t)n);
-    x->r = malloc(sizeof(double) * (size_t)n);
+    x->r = malloc(sizeof(double) * (size_t)(n + gaussian_preroll(p)));
     if (!x->t || !x->r) {
         rc = err_set(e, SO_ERR_RUN, "out of memory");
         goto cleanup;
