@@ -7,9 +7,11 @@
 
 #define MAX_SECTIONS 4
 
-/* One interval of the natural cubic spline, r(t_i + h) = y + h (b + h (c + h d)). */
+/* One interval of the natural cubic spline, r(t_i + h) = r_i + h (b + h (c + h d))
+ * (r_i read from the samples: a fourth field would cost a megabyte of page
+ * faults per 32 s of record). */
 typedef struct {
-    double y, b, c, d;
+    double b, c, d;
 } cubic_t;
 
 struct excitation {
@@ -200,14 +202,14 @@ cleanup:
  * gsl_linalg_solve_symm_tridiag, so the values are bit-identical to
  * gsl_spline_eval_e / _deriv_e (test_vibration checks every bit).  Written
  * out rather than calling GSL because it runs in place in the table's own
- * memory (diag, off, g in the y, b, d fields, the solution in c): GSL's
+ * memory (gamma, z and alpha in the b, d, c fields, then c): GSL's
  * spline copies t and r and keeps four more arrays, its tridiagonal solver
  * four more, and reading c back cost a deriv2 evaluation per knot.
  * `shockopt psd` of the paper case at a 32 s record: excitation_create
  * 62.5 -> 30.5 million instructions (callgrind; with the in-place pre-roll
- * of gaussian_command), the process's page faults 6 260 -> 4 470 (perf
- * stat), which on this virtual machine cost ~10 us each: more than the
- * instructions. */
+ * of gaussian_command), the process's page faults 6 260 -> 4 210 (perf
+ * stat; 4 470 before r_i left the table), which on this virtual machine cost ~10 us each: more than
+ * the instructions. */
 static int spline_table(excitation_t *x, err_t *e)
 {
     const int n = x->n, m = n - 2; /* unknowns c_1 .. c_n-2 */
@@ -215,35 +217,34 @@ static int spline_table(excitation_t *x, err_t *e)
     cubic_t *q = x->cub;
     if (n < 3)
         return err_set(e, SO_ERR_RUN, "the command spline needs 3 samples, not %d", n);
-    for (int k = 0; k < m; k++) { /* q[k].y = diag, .b = off, .d = g */
+    /* forward, the system's row k formed on the fly: .b = gamma_k, .d = z_k,
+     * alpha_k parked in q[k + 1].c until the back substitution puts c_k+1 there */
+    double off_prev = 0.0, gamma_prev = 0.0, z_prev = 0.0;
+    for (int k = 0; k < m; k++) {
         double h0 = t[k + 1] - t[k], h1 = t[k + 2] - t[k + 1];
         double g0 = h0 != 0.0 ? 1.0 / h0 : 0.0, g1 = h1 != 0.0 ? 1.0 / h1 : 0.0;
-        q[k].b = h1;
-        q[k].y = 2.0 * (h1 + h0);
-        q[k].d = 3.0 * ((r[k + 2] - r[k + 1]) * g1 - (r[k + 1] - r[k]) * g0);
-    }
-    double off_prev = 0.0, gamma_prev = 0.0, z_prev = 0.0;
-    for (int k = 0; k < m; k++) { /* forward: .y = alpha, .b = gamma, .d = z */
-        double off = q[k].b;
-        double alpha = k == 0 ? q[k].y : q[k].y - off_prev * gamma_prev;
-        double z = k == 0 ? q[k].d : q[k].d - gamma_prev * z_prev;
+        double off = h1, diag = 2.0 * (h1 + h0);
+        double g = 3.0 * ((r[k + 2] - r[k + 1]) * g1 - (r[k + 1] - r[k]) * g0);
+        double alpha = k == 0 ? diag : diag - off_prev * gamma_prev;
+        double z = k == 0 ? g : g - gamma_prev * z_prev;
         if (alpha == 0.0)
             return err_set(e, SO_ERR_RUN, "cannot build the command spline (singular)");
         double gamma = k + 1 < m ? off / alpha : 0.0;
-        q[k].y = alpha;
         q[k].b = gamma;
         q[k].d = z;
+        q[k + 1].c = alpha;
         off_prev = off;
         gamma_prev = gamma;
         z_prev = z;
     }
-    q[0].c = 0.0;                    /* natural end */
-    for (int k = m - 1; k >= 0; k--) /* back: c_k+1 */
-        q[k + 1].c = k == m - 1 ? q[k].d / q[k].y : q[k].d / q[k].y - q[k].b * q[k + 2].c;
+    q[0].c = 0.0;                      /* natural end */
+    for (int k = m - 1; k >= 0; k--) { /* back: c_k+1 */
+        double alpha = q[k + 1].c;
+        q[k + 1].c = k == m - 1 ? q[k].d / alpha : q[k].d / alpha - q[k].b * q[k + 2].c;
+    }
     for (int i = 0; i + 1 < n; i++) {
         double c_lo = q[i].c, c_hi = i + 1 < n - 1 ? q[i + 1].c : 0.0;
         double dx = t[i + 1] - t[i], dy = r[i + 1] - r[i];
-        q[i].y = r[i];
         q[i].b = dy / dx - dx * (c_hi + 2.0 * c_lo) / 3.0;
         q[i].d = (c_hi - c_lo) / (3.0 * dx);
     }
@@ -319,7 +320,7 @@ void excitation_eval(const excitation_t *x, double t, double *r, double *rdot)
         i++;
     const cubic_t *q = &x->cub[i];
     double h = t - ta[i]; /* cspline_eval and cspline_eval_deriv of GSL 2.7 */
-    *r = q->y + h * (q->b + h * (q->c + h * q->d));
+    *r = x->r[i] + h * (q->b + h * (q->c + h * q->d));
     *rdot = q->b + h * (2.0 * q->c + 3.0 * q->d * h);
 }
 
