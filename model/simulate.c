@@ -133,12 +133,14 @@ static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o)
 {
     double **a[N_OUTPUTS];
     output_arrays(r, a);
-    bool few = o->accelerations_only && o->mode == SIM_RIG;
-    int m = few         ? (int)(sizeof ACC_OUTPUTS / sizeof ACC_OUTPUTS[0])
+    bool rod = o->rod_acc_only && o->mode == SIM_RIG;
+    bool few = (o->accelerations_only || rod) && o->mode == SIM_RIG;
+    int m = rod         ? 1
+            : few       ? (int)(sizeof ACC_OUTPUTS / sizeof ACC_OUTPUTS[0])
             : o->energy ? N_OUTPUTS
                         : N_OUTPUTS - 2;
     for (int j = 0; j < m; j++) {
-        int i = few ? ACC_OUTPUTS[j] : j;
+        int i = rod ? ACC_OUTPUTS[1] : few ? ACC_OUTPUTS[j] : j; /* ACC_OUTPUTS[1]: rod_acc */
         *a[i] = calloc((size_t)n, sizeof(double));
         if (!*a[i])
             return -1;
@@ -150,7 +152,8 @@ static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o)
 static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double *u)
 {
     double du[S_RIG_N + E_N] = {0}, fd = 0, acc = 0; /* zeros if the state is not evaluable */
-    r->t[k] = t;
+    if (r->t)                                        /* NULL: rod_acc_only */
+        r->t[k] = t;
     if (s->o->mode == SIM_DYNO) {
         double x, xd;
         sim_dyno_stroke(s, t, &x, &xd);
@@ -166,6 +169,8 @@ static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double 
         if (sim_rig_outputs(t, u, s, &fd, &acc, &act_acc)) /* the force balance now */
             fd = acc = act_acc = 0;
         r->rod_acc[k] = acc;
+        if (!r->act_acc) /* rod_acc_only */
+            return;
         r->act_acc[k] = act_acc;
         r->force[k] = fd;
         if (!r->command) /* accelerations_only */

@@ -52,6 +52,9 @@ typedef struct {
     bool accelerations_only; /* rig: store only t, rod_acc, act_acc and force (eps_PSD);
                                 the others (work, dissipation too) stay NULL; the
                                 same bits in those four */
+    bool rod_acc_only;       /* rig: store rod_acc alone (eps_PSD's Welch input), every
+                                other output NULL, the same bits: three arrays less
+                                to fault in per run (8 bytes a sample each) */
 } sim_options_t;
 
 /* Defaults for a mode: the case's excitation timing and output rate. */

@@ -80,7 +80,10 @@ static int run_record(const vibration_t *v, const case_t *c, const design_t *d, 
     sim_options_t o;
     simulate_default_options(c, SIM_RIG, &o);
     o.excitation = v->ex;
-    o.accelerations_only = true; /* the Welch input only: no page faults for the rest */
+    /* the Welch input only: no page faults for the rest (rod_acc alone: psd
+     * of the paper case at 32 s, 4 210 -> 2 670 page faults, ~10 us each here) */
+    o.accelerations_only = true;
+    o.rod_acc_only = c->spectrum.output != SPEC_OUT_ACTUATOR;
     sim_result_t r;
     int rc = simulate_run(c, d, &o, &r, e);
     if (stats)

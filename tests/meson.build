@@ -17,6 +17,7 @@ if cmocka_dep.found()
     'vibration' : ['unit/test_vibration.c'],
     'psd_stats' : ['unit/test_psd_stats.c'],
     'simulate' : ['unit/test_simulate.c'],
+    'sim_outputs' : ['unit/test_sim_outputs.c'],
     'evaluate' : ['unit/test_evaluate.c'],
     'opt' : ['unit/test_opt.c'],
     'damper_opt' : ['unit/test_damper_opt.c'],
