@@ -28,6 +28,12 @@ static double hann(int i, int seg)
     return 0.5 * (1.0 - cos(2.0 * M_PI * i / seg));
 }
 
+/* The one-sided density's factor of bin k: 2, except 1 at DC and Nyquist. */
+static double one_sided(int k, int nb, int seg)
+{
+    return (k == 0 || (seg % 2 == 0 && k == nb - 1)) ? 1.0 : 2.0;
+}
+
 static int welch(const double *x, int n, double fs, int seg, double overlap, bool keep,
                  spectrum_t *out, err_t *e)
 {
@@ -70,20 +76,20 @@ static int welch(const double *x, int n, double fs, int seg, double overlap, boo
         for (int i = 0; i < seg; i++)
             buf[i] = (x[start + i] - mean) * win[i];
         fftw_execute(plan);
+        /* a segment's periodogram scaled as it is stored (the product the
+         * separate pass over seg_psd formed, without its 8 KB strides) */
+        double *sp = keep ? out->seg_psd + (size_t)m * nb : NULL;
         for (int k = 0; k < nb; k++) {
             double p2 = spec[k][0] * spec[k][0] + spec[k][1] * spec[k][1];
             out->psd[k] += p2;
-            if (keep)
-                out->seg_psd[(size_t)m * nb + k] = p2;
+            if (sp)
+                sp[k] = p2 * (one_sided(k, nb, seg) / (fs * w2));
         }
     }
     /* one-sided density: |X|^2 / (fs sum w^2), doubled except at DC and Nyquist */
     for (int k = 0; k < nb; k++) {
-        double one_sided = (k == 0 || (seg % 2 == 0 && k == nb - 1)) ? 1.0 : 2.0;
-        out->psd[k] *= one_sided / (fs * w2 * m);
+        out->psd[k] *= one_sided(k, nb, seg) / (fs * w2 * m);
         out->freq[k] = k * fs / seg;
-        for (int j = 0; keep && j < m; j++)
-            out->seg_psd[(size_t)j * nb + k] *= one_sided / (fs * w2);
     }
     out->nbins = nb;
     out->df = fs / seg;
