@@ -206,7 +206,7 @@ cleanup:
  * spline copies t and r and keeps four more arrays, its tridiagonal solver
  * four more, and reading c back cost a deriv2 evaluation per knot.
  * `shockopt psd` of the paper case at a 32 s record: excitation_create
- * 62.5 -> 30.5 million instructions (callgrind; with the in-place pre-roll
+ * 62.5 -> 28.1 million instructions (callgrind; with the in-place pre-roll
  * of gaussian_command), the process's page faults 6 260 -> 4 210 (perf
  * stat; 4 470 before r_i left the table), which on this virtual machine cost ~10 us each: more than
  * the instructions. */
