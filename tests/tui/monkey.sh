@@ -18,25 +18,8 @@ while [ $# -gt 0 ]; do
     *) echo "usage: monkey.sh BIN [--keys N] [--seed S]" >&2; exit 2 ;;
     esac
 done
-WORK=$(mktemp -d /tmp/shockopt_monkey_XXXXXX)
-SOCK="shockopt-monkey-$$"
-T="tmux -L $SOCK -f /dev/null"
-n=0
-fails=0
-cleanup() { $T kill-server 2>/dev/null; rm -rf "$WORK"; }
-trap cleanup EXIT
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-bad() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
-screen() { $T capture-pane -p -t so 2>/dev/null; }
-wait_for() {
-    local deadline=$(( $(date +%s%N) + ${2:-10} * 1000000000 ))
-    while [ "$(date +%s%N)" -lt $deadline ]; do
-        screen | grep -qF -- "$1" && return 0
-        sleep 0.05
-    done
-    return 1
-}
-keys() { $T send-keys -t so "$@"; }
+. "$(dirname "$0")/lib.sh"
+tui_lib_init monkey
 alive() { ! grep -q EXITED "$WORK/exit.log" 2>/dev/null; }
 clean() { ! grep -qE "Sanitizer|runtime error|AddressSanitizer|LeakSanitizer" "$WORK/stderr.log"; }
 

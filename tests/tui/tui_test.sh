@@ -5,35 +5,8 @@
 set -u
 BIN=$1
 SRC=$2
-WORK=$(mktemp -d /tmp/shockopt_tui_XXXXXX)
-SOCK="shockopt-tui-$$"
-T="tmux -L $SOCK -f /dev/null"
-n=0
-fails=0
-cleanup() { $T kill-server 2>/dev/null; rm -rf "$WORK"; }
-trap cleanup EXIT
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-bad() { n=$((n + 1)); fails=$((fails + 1)); echo "not ok $n - $1"; shift; for l in "$@"; do echo "# $l"; done; }
-screen() { $T capture-pane -p -t so 2>/dev/null; }
-# wait_for TEXT [SECONDS]: poll the screen every 50 ms
-wait_for() {
-    local deadline=$(( $(date +%s%N) + ${2:-10} * 1000000000 ))
-    while [ "$(date +%s%N)" -lt $deadline ]; do
-        screen | grep -qF -- "$1" && return 0
-        sleep 0.05
-    done
-    return 1
-}
-check() { # check NAME TEXT [SECONDS]
-    if wait_for "$2" "${3:-10}"; then ok "$1"; else bad "$1" "missing: $2" "$(screen | sed 's/^/| /')"; fi
-}
-keys() { $T send-keys -t so "$@"; }
-start() { # start ARGS...: a fresh session in WORK
-    $T kill-session -t so 2>/dev/null
-    $T new-session -d -s so -x 80 -y 24 -c "$WORK" \
-        "LANG=C.UTF-8 $BIN $* 2>>$WORK/stderr.log; echo EXITED \$? >> $WORK/exit.log; sleep 30"
-}
+. "$(dirname "$0")/lib.sh"
+tui_lib_init tui
 
 : > "$WORK/stderr.log"
 start
