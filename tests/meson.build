@@ -57,7 +57,8 @@ test('tui_monkey', bash,
 test('mpi', bash,
   args : [files('mpi/mpi_test.sh'), shockopt.full_path(), meson.project_source_root(),
     mpi_dep.found() ? '1' : '0'],
-  depends : shockopt, timeout : 300, is_parallel : false)
+  # mostly waiting (about 8 s CPU in release): beside the fuzz smoke
+  depends : shockopt, timeout : 300, priority : 90)
 
 # The progress lines of optimize and enumerate (issue 13; TAP): terminal
 # width, one line per generation / percent in a pipe, rate and ETA.
@@ -82,5 +83,7 @@ test('layers_selftest', sh,
 if get_option('b_sanitize') == 'none'
   test('fuzz', sh,
     args : [files('fuzz/run.sh'), '--seconds', '15', '--out', meson.current_build_dir() / 'fuzz'],
-    timeout : 900, is_parallel : false)
+    # one core for ~110 s: started first, beside the MPI test and the unit
+    # tests (the tmux tests stay serial and wait for it)
+    timeout : 900, priority : 100)
 endif
