@@ -4,6 +4,8 @@
  * the feasible column, case '-' and the per-command help. */
 #include "test_util.h"
 
+#include "cli_harness.h"
+
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,69 +13,13 @@
 #include "case_io.h"
 #include "csv.h"
 
-static char dir[256];
-static const char *bin;
 static char digest[CASE_DIGEST_LEN + 1]; /* of the built-in case */
-
-typedef struct {
-    int status;
-    char *out, *err;
-} run_t;
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return strdup("");
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    size_t got = fread(s, 1, (size_t)n, f);
-    s[got] = '\0';
-    fclose(f);
-    return s;
-}
-
-/* "shockopt ARGS" through the shell in the test directory (ARGS may go on
- * with pipes and redirections; stdin is /dev/null unless ARGS redirect it). */
-static run_t run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static run_t run(const char *fmt, ...)
-{
-    char args[4096], cmd[8192], o[512], e[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    snprintf(o, sizeof o, "%s/stdout", dir);
-    snprintf(e, sizeof e, "%s/stderr", dir);
-    snprintf(cmd, sizeof cmd, "cd %s && { %s %s ; } >%s 2>%s </dev/null", dir, bin, args, o, e);
-    int st = system(cmd);
-    run_t r = {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
-    return r;
-}
-
-static void done(run_t *r)
-{
-    free(r->out);
-    free(r->err);
-}
 
 static void must(run_t r)
 {
     if (r.status != 0)
         fail_msg("exit %d: %s", r.status, r.err);
     done(&r);
-}
-
-/* A CSV after its '#' lines. */
-static const char *body(const char *s)
-{
-    while (*s == '#') {
-        const char *nl = strchr(s, '\n');
-        s = nl ? nl + 1 : s + strlen(s);
-    }
-    return s;
 }
 
 static void write_text(const char *name, const char *text)
@@ -96,11 +42,6 @@ static char *read_in_dir(const char *name)
 static int setup(void **state)
 {
     (void)state;
-    bin = getenv("SHOCKOPT_BIN");
-    if (!bin) {
-        fprintf(stderr, "SHOCKOPT_BIN not set\n");
-        return -1;
-    }
     case_t *c = malloc(sizeof *c);
     err_t e = {0};
     if (!c || case_io_load_default(c, &e) || case_io_digest(c, digest, &e)) {
@@ -109,16 +50,13 @@ static int setup(void **state)
         return -1;
     }
     free(c);
-    snprintf(dir, sizeof dir, "/tmp/shockopt_cli2_XXXXXX");
-    return mkdtemp(dir) ? 0 : -1;
+    return harness_open("cli2");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return harness_close();
 }
 
 /* The file's '#' lines say what made it: version, command, the case with its

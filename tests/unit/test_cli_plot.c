@@ -2,63 +2,16 @@
  * legend and axis labels; bad options exit 2 with a message. */
 #include "test_util.h"
 
+#include "cli_harness.h"
+
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-static char dir[256];
-static const char *bin;
-
-typedef struct {
-    int status;
-    char *out, *err;
-} run_t;
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return strdup("");
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *s = malloc((size_t)n + 1);
-    size_t got = fread(s, 1, (size_t)n, f);
-    s[got] = '\0';
-    fclose(f);
-    return s;
-}
-
-static run_t run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static run_t run(const char *fmt, ...)
-{
-    char args[2048], cmd[4096], o[512], e[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    snprintf(o, sizeof o, "%s/stdout", dir);
-    snprintf(e, sizeof e, "%s/stderr", dir);
-    snprintf(cmd, sizeof cmd, "cd %s && { %s %s ; } >%s 2>%s </dev/null", dir, bin, args, o, e);
-    int st = system(cmd);
-    run_t r = {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
-    return r;
-}
-
-static void done(run_t *r)
-{
-    free(r->out);
-    free(r->err);
-}
-
 static int setup(void **state)
 {
     (void)state;
-    bin = getenv("SHOCKOPT_BIN");
-    if (!bin)
-        return -1;
-    snprintf(dir, sizeof dir, "/tmp/shockopt_cli_plot_XXXXXX");
-    if (!mkdtemp(dir))
+    if (harness_open("cli_plot"))
         return -1;
     /* a small quasi-static front for `plot front` */
     run_t r = run("optimize --no-psd --pop 12 --gens 4 --out front 2>/dev/null");
@@ -70,9 +23,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[300];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    return system(cmd) == 0 ? 0 : -1;
+    return harness_close();
 }
 
 /* Lines of out, each of exactly w characters (UTF-8 counted as one). */
