@@ -1,5 +1,6 @@
 /* follow — a run followed by reading its directory (follow.h). */
 #include "follow.h"
+#include "jobs.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -280,9 +281,6 @@ static bool nap(follow_t *f)
 static void *follow_main(void *arg)
 {
     follow_t *f = arg;
-    sigset_t s; /* the UI thread takes the signals */
-    sigfillset(&s);
-    pthread_sigmask(SIG_BLOCK, &s, NULL);
     opt_status_t *o = f->work;
     char out[2048];
     if (f->nargs && spawn(f, out, sizeof out) != 0) {
@@ -396,7 +394,7 @@ static int begin(follow_t *f, const char *dir, const case_t *c, err_t *e)
     f->stop_asked = false;
     pthread_mutex_unlock(&f->lock);
     publish(f);
-    int rc = pthread_create(&f->thread, NULL, follow_main, f);
+    int rc = jobs_thread_start(&f->thread, follow_main, f);
     if (rc) { /* nothing was spawned: the run never started */
         f->work->running = false;
         f->work->failed = true;

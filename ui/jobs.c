@@ -49,14 +49,18 @@ static void wake(jobs_t *j)
     (void)r;
 }
 
-static void block_signals(void)
+/* Every thread the UI starts starts here (the one pthread_create of ui/): it
+ * is created with SIGINT, SIGTERM, SIGWINCH and the rest blocked, so the UI
+ * thread alone takes the signals (the mask is inherited; blocking it in the
+ * caller leaves no window in which the new thread could take one). */
+int jobs_thread_start(pthread_t *t, void *(*fn)(void *), void *arg)
 {
-    sigset_t s;
-    sigemptyset(&s);
-    sigaddset(&s, SIGINT);
-    sigaddset(&s, SIGTERM);
-    sigaddset(&s, SIGWINCH);
-    pthread_sigmask(SIG_BLOCK, &s, NULL);
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &old);
+    int rc = pthread_create(t, NULL, fn, arg);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return rc;
 }
 
 /* The PSD worker keeps the vibration set-up (command, target) of the last case
@@ -64,7 +68,6 @@ static void block_signals(void)
 static void *psd_main(void *arg)
 {
     jobs_t *j = arg;
-    block_signals();
     case_t *have = malloc(sizeof *have), *req = malloc(sizeof *req);
     vibration_t *vib = NULL;
     bool have_valid = false;
@@ -139,7 +142,7 @@ jobs_t *jobs_create(int wake_fd)
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
     if (!j->psd_case || !j->robust_case || !j->robust_done || !j->sens_case || !j->sens_done ||
-        pthread_create(&j->psd_thread, NULL, psd_main, j)) {
+        jobs_thread_start(&j->psd_thread, psd_main, j)) {
         jobs_free(j);
         return NULL;
     }
@@ -208,7 +211,6 @@ bool jobs_psd_busy(jobs_t *j)
 static void *robust_main(void *arg)
 {
     jobs_t *j = arg;
-    block_signals();
     robust_job_t *res = calloc(1, sizeof *res);
     err_t e = {0};
     if (res) {
@@ -248,7 +250,7 @@ int jobs_robust_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
     pthread_mutex_lock(&j->lock);
     j->robust_running = true;
     pthread_mutex_unlock(&j->lock);
-    int rc = pthread_create(&j->robust_thread, NULL, robust_main, j);
+    int rc = jobs_thread_start(&j->robust_thread, robust_main, j);
     if (rc) {
         pthread_mutex_lock(&j->lock);
         j->robust_running = false;
@@ -299,7 +301,6 @@ static int sens_compute(const case_t *c, const design_t *d, sens_job_t *r, err_t
 static void *sens_main(void *arg)
 {
     jobs_t *j = arg;
-    block_signals();
     sens_job_t *res = calloc(1, sizeof *res);
     err_t e = {0};
     if (res) {
@@ -338,7 +339,7 @@ int jobs_sens_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
     pthread_mutex_lock(&j->lock);
     j->sens_running = true;
     pthread_mutex_unlock(&j->lock);
-    int rc = pthread_create(&j->sens_thread, NULL, sens_main, j);
+    int rc = jobs_thread_start(&j->sens_thread, sens_main, j);
     if (rc) {
         pthread_mutex_lock(&j->lock);
         j->sens_running = false;

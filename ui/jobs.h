@@ -6,6 +6,7 @@
 #ifndef SHOCKOPT_JOBS_H
 #define SHOCKOPT_JOBS_H
 
+#include <pthread.h>
 #include <stdbool.h>
 
 #include "case.h"
@@ -15,6 +16,10 @@
 #include "vibration.h"
 
 typedef struct jobs jobs_t;
+
+/* Start a UI thread with every signal blocked in it (the UI thread takes
+ * them); returns pthread_create's code.  The only thread start in ui/. */
+int jobs_thread_start(pthread_t *t, void *(*fn)(void *), void *arg);
 
 jobs_t *jobs_create(int wake_fd);
 void jobs_free(jobs_t *j);
