@@ -155,6 +155,7 @@ shockopt = executable('shockopt',
   'src/cli_plot.c', 'src/cli_options.c', 'src/cli_parse.c',
   'src/cli_progress.c', 'src/cli_complete.c', 'src/cli_measured.c', 'src/cli_picture.c',
   'src/cli_report.c',
+  'src/cli_report_html.c',
   include_directories : src_inc, implicit_include_directories : false,
   dependencies : [ui_dep, picture_dep, study_dep, thread_dep],
   install : true)

@@ -142,10 +142,11 @@ static bool has_operand(const cli_command_t *cmd, int n, char **words)
 
 /* The argument of option o (the previous word): its choices, the case's keys
  * or designs; nothing (file names) for the rest. */
-static void argument(FILE *out, const cli_option_t *o, int n, char **words, const char *cur)
+static void argument(FILE *out, const cli_use_t *u, const cli_option_t *o, int n, char **words,
+                     const char *cur)
 {
     if (o->type == CLI_CHOICE && o->words) {
-        for (const char *const *w = o->words; *w; w++)
+        for (const char *const *w = o == u->opt ? cli_use_words(u) : o->words; *w; w++)
             put(out, cur, *w);
     } else if (o == &cli_opt_set) {
         set_keys(out, cur);
@@ -180,7 +181,7 @@ int cli_complete(FILE *out, int n, char **words)
     if (prev && !strchr(words[n - 2], '=')) {
         const cli_option_t *o = resolved(cmd, prev->opt);
         if (cli_takes_arg(o)) {
-            argument(out, o, n, words, cur);
+            argument(out, prev, o, n, words, cur);
             return EXIT_OK;
         }
     }

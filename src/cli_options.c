@@ -212,12 +212,17 @@ void cli_words(const char *const *w, const char *sep, const char *last, char *bu
         k += (size_t)snprintf(buf + k, len - k, "%s%s", i == 0 ? "" : w[i + 1] ? sep : last, w[i]);
 }
 
+const char *const *cli_use_words(const cli_use_t *u)
+{
+    return u->words ? u->words : u->opt->words;
+}
+
 /* The argument's name in help and usage: the command's, the declaration's,
  * or a choice's words ("force|psd"). */
 const char *cli_use_argh(const cli_use_t *u, char *buf, size_t len)
 {
     if (u->opt->type == CLI_CHOICE) {
-        cli_words(u->opt->words, "|", "|", buf, len);
+        cli_words(cli_use_words(u), "|", "|", buf, len);
         return buf;
     }
     return u->argh ? u->argh : u->opt->argh;
@@ -244,6 +249,18 @@ bool cli_takes_arg(const cli_option_t *o)
     return o->type != CLI_FLAG && o->type != CLI_ALIAS;
 }
 
+/* Whether a use's narrower words are the declaration's first ones. */
+static bool words_prefix(const cli_use_t *u)
+{
+    if (!u->words)
+        return true;
+    int i = 0;
+    for (; u->words[i]; i++)
+        if (!u->opt->words[i] || strcmp(u->words[i], u->opt->words[i]))
+            return false;
+    return i > 0;
+}
+
 /* Whether the field u stores into has a size its type can fill (FLAG: a
  * bool or an int; INT: an int or a long; STRING given more than once: a
  * cli_list_t). */
@@ -260,7 +277,7 @@ static bool size_ok(const cli_use_t *u)
     case CLI_NUMBER:
         return u->size == sizeof(double);
     case CLI_CHOICE:
-        return u->size == sizeof(int) && o->words && o->words[0];
+        return u->size == sizeof(int) && o->words && o->words[0] && words_prefix(u);
     case CLI_ALIAS:
         return u->size == 0 && o->alias_of;
     default:

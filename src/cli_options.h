@@ -88,7 +88,13 @@ typedef struct {
     long lo, hi;             /* INT: a narrower range this command's code takes (0, 0: none) */
     int max;                 /* 0: the declaration's */
     unsigned flags;          /* added to the declaration's (CLI_F_REQUIRED) */
+    /* CHOICE: the words this command takes, the first ones of the
+     * declaration's (so that an index means one word everywhere); NULL: all */
+    const char *const *words;
 } cli_use_t;
+
+/* The words a CHOICE of this command takes (u->words or the declaration's). */
+const char *const *cli_use_words(const cli_use_t *u);
 
 /* The destination of a cli_use_t: {&cli_opt_case, CLI_AT(args_t, case_path)}. */
 #define CLI_AT(type, field) .offset = offsetof(type, field), .size = sizeof(((type *)0)->field)

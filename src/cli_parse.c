@@ -71,7 +71,7 @@ static void must_be(const cli_use_t *u, bool syntax, char *buf, size_t len)
     cli_use_limits(u, &lo, &hi);
     cli_use_range(u, range, sizeof range);
     if (o->type == CLI_CHOICE)
-        cli_words(o->words, ", ", " or ", buf, len);
+        cli_words(cli_use_words(u), ", ", " or ", buf, len);
     else if (o->type == CLI_NUMBER)
         snprintf(buf, len, "a number in %s", range);
     else if (hi == CLI_NO_LIMIT && lo > 0)
@@ -166,8 +166,8 @@ static int store(const char *sub, const cli_use_t *u, const char *arg, void *arg
     case CLI_NUMBER:
         return store_number(sub, u, arg, dst);
     case CLI_CHOICE:
-        for (int i = 0; u->opt->words[i]; i++)
-            if (!strcmp(arg, u->opt->words[i])) {
+        for (int i = 0; cli_use_words(u)[i]; i++)
+            if (!strcmp(arg, cli_use_words(u)[i])) {
                 *(int *)dst = i;
                 return EXIT_OK;
             }

@@ -4,12 +4,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include "atomic_file.h"
 #include "cli.h"
 
-static const char *const formats[] = {"text", "png", "svg", "pdf", NULL};
+/* --format's words: text, picture_format_names in their order, html (a
+ * report's web page: a plot's --format takes cli_picture_plot_formats) */
+static const char *const formats[] = {"text", "png", "svg", "pdf", "html", NULL};
+const char *const cli_picture_plot_formats[] = {"text", "png", "svg", "pdf", NULL};
 
 enum { PICTURE_SIZE_LO = 160, PICTURE_SIZE_HI = 8000 };
 
@@ -78,21 +82,36 @@ static int check_out(const char *sub, const char *path)
     return EXIT_OK;
 }
 
-int cli_picture_target(const char *sub, int format, const char *out, bool text_ok, int *fmt)
+/* The format out's extension names: a picture_format_t, CLI_PICTURE_HTML
+ * (.html, .htm) or -1. */
+static int format_of_path(const char *out)
 {
-    int ext = out && strcmp(out, "-") ? picture_format_of_path(out) : -1;
+    if (!out || !strcmp(out, "-"))
+        return -1;
+    const char *dot = strrchr(out, '.');
+    if (dot && (!strcasecmp(dot, ".html") || !strcasecmp(dot, ".htm")))
+        return CLI_PICTURE_HTML;
+    return picture_format_of_path(out);
+}
+
+int cli_picture_target(const char *sub, int format, const char *out, unsigned accept, int *fmt)
+{
+    int ext = format_of_path(out);
     *fmt = format > CLI_FORMAT_TEXT ? format - 1 : format == CLI_FORMAT_TEXT ? -1 : ext;
-    if (*fmt < 0 && !text_ok)
+    if (*fmt == CLI_PICTURE_HTML && !(accept & CLI_ACCEPT_HTML))
+        return cli_usage_error(sub, "html is a report's format (shockopt report -o FILE.html); "
+                                    "a plot is text, png, svg or pdf");
+    if (*fmt < 0 && !(accept & CLI_ACCEPT_TEXT))
         *fmt = PICTURE_PDF;
     if (*fmt < 0)
         return EXIT_OK; /* text: standard output or -o FILE */
-    const char *name = picture_format_names[*fmt];
+    const char *name = formats[*fmt + 1];
     if (!out || !strcmp(out, "-"))
-        return cli_usage_error(sub, "a %s picture is written to a file: give -o FILE.%s", name,
-                               name);
+        return cli_usage_error(sub, "a %s %s is written to a file: give -o FILE.%s", name,
+                               *fmt == CLI_PICTURE_HTML ? "page" : "picture", name);
     if (ext >= 0 && ext != *fmt)
         return cli_usage_error(sub, "--format %s, but -o %s names a %s file", name, out,
-                               picture_format_names[ext]);
+                               formats[ext + 1]);
     return check_out(sub, out);
 }
 

@@ -79,7 +79,7 @@ static const cli_use_t plot_options[] = {
     {&opt_envelope, CLI_AT(plot_args_t, envelope)},
     {&opt_difference, CLI_AT(plot_args_t, difference)},
     {&cli_opt_front, CLI_AT(plot_args_t, front), .help = "front: the pareto.csv to plot"},
-    {&cli_opt_format, CLI_AT(plot_args_t, format)},
+    {&cli_opt_format, CLI_AT(plot_args_t, format), .words = cli_picture_plot_formats},
     {&cli_opt_out, CLI_AT(plot_args_t, out),
      .help = "write to FILE (a picture: PNG, SVG or PDF by "
              "--format or the extension) instead of "
@@ -94,7 +94,7 @@ static int plot_parse(int argc, char **argv, plot_args_t *a)
     int first, rc = cli_parse(&cli_cmd_plot, argc, argv, a, &first);
     if (rc)
         return rc;
-    if ((rc = cli_picture_target("plot", a->format, a->out, true, &a->picture)))
+    if ((rc = cli_picture_target("plot", a->format, a->out, CLI_ACCEPT_TEXT, &a->picture)))
         return rc;
     if (a->picture >= 0 && (a->w || a->h || a->ascii))
         return cli_usage_error("plot", "--width, --height and --ascii are the text plot's: a "

@@ -11,36 +11,16 @@
 #include "cli.h"
 #include "cli_eval.h"
 #include "cli_picture.h"
+#include "cli_report_impl.h"
 #include "damper_problem.h"
 #include "plots.h"
 #include "units.h"
 #include "vibration.h"
 
-enum { REPORT_MAX = 1 + PLOTS_MAX_OVERLAY };
 /* an A4 page in points; a PNG at 150 dpi */
 #define PAGE_W   595.28
 #define PAGE_H   841.89
 #define PAGE_DPI 150.0
-
-typedef struct {
-    const char *case_path, *values, *front, *out;
-    cli_list_t levels; /* --design, repeated: the designs of the page */
-    cli_sets_t sets;
-    bool no_psd;
-    int format;
-} report_args_t;
-
-/* The designs of the page and what was computed for them. */
-typedef struct {
-    int n;
-    design_t d[REPORT_MAX];
-    eval_one_t one[REPORT_MAX];
-    vib_result_t vr[REPORT_MAX];
-    psd_levels_t target;
-    bool have_target;
-    design_t ref;
-    const char *ref_name;
-} report_set_t;
 
 static const cli_use_t report_options[] = {
     {&cli_opt_case, CLI_AT(report_args_t, case_path)},
@@ -57,12 +37,13 @@ static const cli_use_t report_options[] = {
     {&cli_opt_no_psd, CLI_AT(report_args_t, no_psd),
      .help = "skip the rig simulations: no PSD plot and no eps_PSD (fast)"},
     {&cli_opt_format, CLI_AT(report_args_t, format),
-     .help = "pdf (the default), svg or png (150 dpi); -o FILE's extension also picks it"},
+     .help = "pdf (the default), svg, png (150 dpi) or html (a web page, its plots inline "
+             "SVG); -o FILE's extension also picks it"},
     {&cli_opt_out, CLI_AT(report_args_t, out), .help = "the report's file",
      .flags = CLI_F_REQUIRED},
     {.opt = NULL}};
 
-static void set_free(report_set_t *s)
+void report_set_free(report_set_t *s)
 {
     for (int i = 0; i < REPORT_MAX; i++)
         vib_result_free(&s->vr[i]);
@@ -70,7 +51,7 @@ static void set_free(report_set_t *s)
 
 /* The designs: picked, evaluated quasi-statically and, unless --no-psd, on
  * the rig against the target.  An exit status, the message printed. */
-static int evaluate_set(const report_args_t *a, const case_t *c, report_set_t *s)
+int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
 {
     err_t e = {0};
     int rc;
@@ -120,7 +101,7 @@ static int evaluate_set(const report_args_t *a, const case_t *c, report_set_t *s
 }
 
 /* The plots' input: the first design, the others over it, the reference. */
-static void plot_input(const case_t *c, const report_set_t *s, plots_input_t *in)
+void report_plot_input(const case_t *c, const report_set_t *s, plots_input_t *in)
 {
     *in = (plots_input_t){.c = c, .d = &s->d[0], .qs = &s->one[0].r};
     if (s->n > 1)
@@ -142,7 +123,7 @@ static void plot_input(const case_t *c, const report_set_t *s, plots_input_t *in
 
 /* The front of --front (eps_DF against eps_S) or, without it, the designs
  * alone; each design marked with its glyph of the other plots. */
-static int front_plot(const report_args_t *a, const case_t *c, const report_set_t *s, plot_t *p)
+int report_front_plot(const report_args_t *a, const case_t *c, const report_set_t *s, plot_t *p)
 {
     double *x = NULL, *f = NULL, *g = NULL;
     int m = 2, n = 0;
@@ -200,31 +181,22 @@ static void cell_num(char *b, size_t n, double v)
         snprintf(b, n, "%.4g", v);
 }
 
-enum { TABLE_ROWS = 14, TABLE_W = 64 };
-
-/* The objectives and constraints: eval's rows up to "feasible" (the band
- * forces and stresses are on the plots), then the stress and eps_PSD limits. */
-static double table(picture_t *pic, const case_t *c, const report_set_t *s, double x, double y,
-                    double w)
+int report_table_cells(const case_t *c, const report_set_t *s, report_cells_t *txt)
 {
-    const char *cell[(TABLE_ROWS + 1) * (2 + REPORT_MAX)] = {0};
-    int cols = 2 + s->n, rows = 1;
-    char(*txt)[2 + REPORT_MAX][TABLE_W] = calloc(TABLE_ROWS + 1, sizeof *txt);
+    int rows = 1;
     eval_item_t *it = calloc(EVAL_MAX_ITEMS, sizeof *it);
-    if (!it || !txt) {
-        free(it);
-        free(txt);
-        return 0;
-    }
-    snprintf(txt[0][0], TABLE_W, "quantity");
-    snprintf(txt[0][1], TABLE_W, "unit");
+    if (!it)
+        return -1;
+    memset(txt, 0, sizeof *txt);
+    snprintf((*txt)[0][0], REPORT_CELL, "quantity");
+    snprintf((*txt)[0][1], REPORT_CELL, "unit");
     for (int k = 0; k < s->n; k++) {
-        snprintf(txt[0][2 + k], TABLE_W, "%.*s", TABLE_W - 1, s->one[k].label);
+        snprintf((*txt)[0][2 + k], REPORT_CELL, "%.*s", REPORT_CELL - 1, s->one[k].label);
         int n = eval_report_items(c, &s->one[k], it);
-        for (int i = 0, r = 1; i < n && r < TABLE_ROWS - 1; i++, r++) {
-            snprintf(txt[r][0], TABLE_W, "%s", it[i].name);
-            snprintf(txt[r][1], TABLE_W, "%s", it[i].unit);
-            cell_num(txt[r][2 + k], TABLE_W, it[i].v);
+        for (int i = 0, r = 1; i < n && r < REPORT_ROWS - 1; i++, r++) {
+            snprintf((*txt)[r][0], REPORT_CELL, "%s", it[i].name);
+            snprintf((*txt)[r][1], REPORT_CELL, "%s", it[i].unit);
+            cell_num((*txt)[r][2 + k], REPORT_CELL, it[i].v);
             rows = r + 1 > rows ? r + 1 : rows;
             if (!strcmp(it[i].name, "feasible"))
                 break;
@@ -232,26 +204,78 @@ static double table(picture_t *pic, const case_t *c, const report_set_t *s, doub
     }
     free(it);
     int r = rows++; /* the limits, each design's verdict */
-    snprintf(txt[r][0], TABLE_W, "stress <= %.0f MPa", c->constraints.max_stress / MPA);
-    snprintf(txt[r][1], TABLE_W, "limit");
+    snprintf((*txt)[r][0], REPORT_CELL, "stress <= %.0f MPa", c->constraints.max_stress / MPA);
+    snprintf((*txt)[r][1], REPORT_CELL, "limit");
     for (int k = 0; k < s->n; k++)
-        snprintf(txt[r][2 + k], TABLE_W, "%s", s->one[k].r.stress_excess <= 0 ? "ok" : "VIOLATED");
+        snprintf((*txt)[r][2 + k], REPORT_CELL, "%s",
+                 s->one[k].r.stress_excess <= 0 ? "ok" : "VIOLATED");
     if (c->constraints.max_psd_error > 0) {
         r = rows++;
-        snprintf(txt[r][0], TABLE_W, "eps_psd <= %.4g", c->constraints.max_psd_error);
-        snprintf(txt[r][1], TABLE_W, "limit");
+        snprintf((*txt)[r][0], REPORT_CELL, "eps_psd <= %.4g", c->constraints.max_psd_error);
+        snprintf((*txt)[r][1], REPORT_CELL, "limit");
         for (int k = 0; k < s->n; k++)
-            snprintf(txt[r][2 + k], TABLE_W, "%s",
+            snprintf((*txt)[r][2 + k], REPORT_CELL, "%s",
                      !s->one[k].psd.ok                            ? "-"
                      : cli_psd_within_limit(c, s->one[k].psd.eps) ? "ok"
                                                                   : "VIOLATED");
     }
+    return rows;
+}
+
+/* The objectives and constraints drawn as a table; returns its height. */
+static double table(picture_t *pic, const case_t *c, const report_set_t *s, double x, double y,
+                    double w)
+{
+    const char *cell[(REPORT_ROWS + 1) * REPORT_COLS] = {0};
+    report_cells_t *txt = malloc(sizeof *txt);
+    int cols = 2 + s->n, rows = txt ? report_table_cells(c, s, txt) : -1;
+    if (rows < 0) {
+        free(txt);
+        return 0;
+    }
     for (int i = 0; i < rows; i++)
         for (int j = 0; j < cols; j++)
-            cell[i * cols + j] = txt[i][j];
+            cell[i * cols + j] = (*txt)[i][j];
     double h = picture_table(pic, x, y, w, rows, cols, cell, 7);
     free(txt);
     return h;
+}
+
+void report_title(const report_set_t *s, char *t, size_t n)
+{
+    snprintf(t, n, "shockopt report: design ");
+    for (int i = 0; i < s->n; i++)
+        snprintf(t + strlen(t), n - strlen(t), "%s%s", i ? (i + 1 < s->n ? ", " : " and ") : "",
+                 s->one[i].label);
+}
+
+int report_digest(const report_args_t *a, const case_t *c, const report_set_t *s, int argc,
+                  char **argv, char *about, size_t n)
+{
+    char dl[REPORT_MAX * 300] = "";
+    for (int i = 0; i < s->n; i++) {
+        char one[300];
+        cli_design_label(s->one[i].label, s->one[i].have_levels ? s->one[i].level : NULL, one,
+                         sizeof one);
+        snprintf(dl + strlen(dl), sizeof dl - strlen(dl), "%s%s", i ? "; " : "", one);
+    }
+    return cli_csv_header_text(about, n, &cli_cmd_report, a->case_path, c, dl, argc, argv);
+}
+
+void report_settings(const report_args_t *a, const case_t *c, char *t, size_t n)
+{
+    double vs = 0;
+    for (int i = 0; i < c->objectives.n_stress_v; i++)
+        vs = fmax(vs, c->objectives.stress_velocity[i]);
+    snprintf(t, n,
+             "reference design %s; bands of %d rebound and %d compression points; stress (eq. 14) "
+             "at %.3g m/s, allowable %.0f MPa, endurance %.0f MPa; eps_PSD (eq. 13) over "
+             "%.3g-%.3g Hz, %s",
+             c->reference_design, c->band[DIR_REBOUND].n, c->band[DIR_COMPRESSION].n, vs,
+             c->constraints.max_stress / MPA, c->sn.endurance_stress / MPA, c->objectives.psd_f_lo,
+             c->objectives.psd_f_hi, a->no_psd ? "not computed (--no-psd)" : "");
+    if (!a->no_psd)
+        snprintf(t + strlen(t), n - strlen(t), "%.3g s record", c->excitation.record);
 }
 
 /* The page's head: its title, the case's digest (the '#' lines every CSV
@@ -260,21 +284,12 @@ static double table(picture_t *pic, const case_t *c, const report_set_t *s, doub
 static double head(picture_t *pic, const report_args_t *a, const case_t *c, const report_set_t *s,
                    double x, double y, int argc, char **argv)
 {
-    char t[1600] = "shockopt report: design ", about[4096];
-    for (int i = 0; i < s->n; i++)
-        snprintf(t + strlen(t), sizeof t - strlen(t), "%s%s",
-                 i ? (i + 1 < s->n ? ", " : " and ") : "", s->one[i].label);
+    char t[1600], about[4096];
+    report_title(s, t, sizeof t);
     picture_text(pic, x, y + 13, 13, true, t);
     double cy = y + 30;
     picture_text(pic, x, cy, 8, true, "case");
-    char dl[REPORT_MAX * 300] = "";
-    for (int i = 0; i < s->n; i++) {
-        char one[300];
-        cli_design_label(s->one[i].label, s->one[i].have_levels ? s->one[i].level : NULL, one,
-                         sizeof one);
-        snprintf(dl + strlen(dl), sizeof dl - strlen(dl), "%s%s", i ? "; " : "", one);
-    }
-    if (cli_csv_header_text(about, sizeof about, &cli_cmd_report, a->case_path, c, dl, argc, argv))
+    if (report_digest(a, c, s, argc, argv, about, sizeof about))
         return -1;
     for (char *l = about, *nl; *l; l = nl + 1) {
         if (!(nl = strchr(l, '\n')))
@@ -285,26 +300,13 @@ static double head(picture_t *pic, const report_args_t *a, const case_t *c, cons
                                 l[0] == '#' ? l + 2 : l) +
               9;
     }
-    double vs = 0;
-    for (int i = 0; i < c->objectives.n_stress_v; i++)
-        vs = fmax(vs, c->objectives.stress_velocity[i]);
-    snprintf(t, sizeof t,
-             "reference design %s; bands of %d rebound and %d compression points; stress (eq. 14) "
-             "at %.3g m/s, allowable %.0f MPa, endurance %.0f MPa; eps_PSD (eq. 13) over "
-             "%.3g-%.3g Hz, %s",
-             c->reference_design, c->band[DIR_REBOUND].n, c->band[DIR_COMPRESSION].n, vs,
-             c->constraints.max_stress / MPA, c->sn.endurance_stress / MPA, c->objectives.psd_f_lo,
-             c->objectives.psd_f_hi, a->no_psd ? "not computed (--no-psd)" : "");
-    if (!a->no_psd)
-        snprintf(t + strlen(t), sizeof t - strlen(t), "%.3g s record", c->excitation.record);
+    report_settings(a, c, t, sizeof t);
     cy += picture_text_wrap(pic, x + 30, cy, PAGE_W - 2 * x - 30, 7, false, t);
     return cy + 6 - y;
 }
 
-typedef void (*builder_t)(plot_t *p, const plots_input_t *in);
-
 /* One plot of the page in the box (x, y, w, h). */
-static void panel(picture_t *pic, builder_t build, const plots_input_t *in, const char *note,
+static void panel(picture_t *pic, report_builder_t build, const plots_input_t *in, const char *note,
                   double x, double y, double w, double h)
 {
     plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
@@ -329,14 +331,14 @@ static int page(picture_t *pic, const report_args_t *a, const case_t *c, const r
     top += m + 6;
     double w = (pw - 2 * m - gap) / 2, h = (ph - m - top - 2 * gap) / 3;
     plots_input_t in;
-    plot_input(c, s, &in);
+    report_plot_input(c, s, &in);
     panel(pic, plots_force, &in, NULL, m, top, w, h);
     panel(pic, plots_psd, &in, a->no_psd ? "not computed (--no-psd)" : NULL, m + w + gap, top, w,
           h);
     panel(pic, plots_stress, &in, NULL, m, top + h + gap, w, h);
     panel(pic, plots_sn, &in, NULL, m + w + gap, top + h + gap, w, h);
     plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
-    int rc = p ? front_plot(a, c, s, p) : EXIT_RUN;
+    int rc = p ? report_front_plot(a, c, s, p) : EXIT_RUN;
     if (!rc)
         picture_plot(pic, p, m, top + 2 * (h + gap), w, h);
     plot_free(p);
@@ -354,7 +356,7 @@ static int report_parse(int argc, char **argv, report_args_t *a, int *fmt)
         return rc;
     if (a->format == CLI_FORMAT_TEXT)
         return cli_usage_error("report", "a report is a page: --format pdf, svg or png");
-    return cli_picture_target("report", a->format, a->out, false, fmt);
+    return cli_picture_target("report", a->format, a->out, CLI_ACCEPT_HTML, fmt);
 }
 
 int cli_report(int argc, char **argv)
@@ -369,20 +371,25 @@ int cli_report(int argc, char **argv)
     err_t e = {0};
     rc = !c || !s ? EXIT_RUN : cli_load_case_set("report", a.case_path, &a.sets, c);
     if (!rc)
-        rc = evaluate_set(&a, c, s);
-    if (!rc && picture_create((picture_format_t)fmt, PAGE_W, PAGE_H, PAGE_DPI / 72, &pic, &e))
+        rc = report_evaluate(&a, c, s);
+    bool drew = !rc;
+    if (!rc && fmt == CLI_PICTURE_HTML && report_html(&a, c, s, argc, argv, &e))
         rc = EXIT_RUN;
-    if (!rc)
-        rc = page(pic, &a, c, s, argc, argv);
-    if (!rc && picture_write(pic, a.out, &e))
-        rc = EXIT_RUN;
+    else if (!rc && fmt != CLI_PICTURE_HTML) {
+        if (picture_create((picture_format_t)fmt, PAGE_W, PAGE_H, PAGE_DPI / 72, &pic, &e))
+            rc = EXIT_RUN;
+        if (!rc)
+            rc = page(pic, &a, c, s, argc, argv);
+        if (!rc && picture_write(pic, a.out, &e))
+            rc = EXIT_RUN;
+    }
     if (e.code)
         cli_error("report", "%s", e.msg);
     picture_free(pic);
-    if (pic)
+    if (drew)
         picture_release_fonts();
     if (s)
-        set_free(s);
+        report_set_free(s);
     free(s);
     free(c);
     return rc;
@@ -390,7 +397,7 @@ int cli_report(int argc, char **argv)
 
 const cli_command_t cli_cmd_report = {
     .name = "report",
-    .summary = "one page for a set of designs (PDF, SVG or PNG): plots, objectives, the case",
+    .summary = "one page for a set of designs (PDF, SVG, PNG or HTML): plots, objectives, the case",
     .run = cli_report,
     .about = "Draw one A4 page for the designs given (up to 5, the first as the design and the\n"
              "others over it, each its own colour, line style and marker, as plot draws them):\n"
@@ -401,5 +408,7 @@ const cli_command_t cli_cmd_report = {
              "objectives and constraints (eval's rows) and the case's digest: the version, the\n"
              "case with its content digest, the designs and the settings, as every CSV's '#'\n"
              "lines say, and the case's key settings.  PDF by default; -o FILE's extension or\n"
-             "--format picks SVG or PNG (150 dpi).  The file is written atomically.\n",
+             "--format picks SVG or PNG (150 dpi), or HTML: one self-contained web page with\n"
+             "the same plots as inline SVG, the table and the digest as text (to mail or\n"
+             "put on a wiki).  The file is written atomically.\n",
     .options = report_options};

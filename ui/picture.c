@@ -292,6 +292,16 @@ static void xml_text(FILE *f, const char *s)
     }
 }
 
+/* An SVG's <title> (the first text drawn) and <desc> (every text). */
+static void title_desc(FILE *f, const picture_t *pic)
+{
+    fputs("\n<title>", f);
+    xml_text(f, pic->title);
+    fputs("</title>\n<desc>", f);
+    xml_text(f, pic->text.s ? pic->text.s : "");
+    fputs("</desc>", f);
+}
+
 /* The surface's bytes; an SVG with its <title> and <desc> after the <svg> tag. */
 static int write_bytes(FILE *f, const void *arg, err_t *e)
 {
@@ -306,17 +316,16 @@ static int write_bytes(FILE *f, const void *arg, err_t *e)
     }
     if (head) {
         fwrite(b, 1, head, f);
-        fputs("\n<title>", f);
-        xml_text(f, pic->title);
-        fputs("</title>\n<desc>", f);
-        xml_text(f, pic->text.s ? pic->text.s : "");
-        fputs("</desc>", f);
+        title_desc(f, pic);
     }
     fwrite(b + head, 1, n - head, f);
     return ferror(f) ? SO_ERR_RUN : SO_OK;
 }
 
-int picture_write(picture_t *pic, const char *path, err_t *e)
+/* Ends the drawing: the surface's bytes in pic->out (an SVG's
+ * NUL-terminated for strstr, the NUL not counted).  what names the output
+ * in a message. */
+static int finish(picture_t *pic, const char *what, err_t *e)
 {
     cairo_status_t st;
     if (pic->fmt == PICTURE_PNG) {
@@ -331,13 +340,65 @@ int picture_write(picture_t *pic, const char *path, err_t *e)
     if (st == CAIRO_STATUS_SUCCESS && pic->out.failed)
         st = CAIRO_STATUS_NO_MEMORY;
     if (st != CAIRO_STATUS_SUCCESS)
-        return err_set(e, SO_ERR_RUN, "%s: %s", path, cairo_status_to_string(st));
-    if (pic->fmt == PICTURE_SVG) { /* NUL-terminated for strstr, the NUL not written */
+        return err_set(e, SO_ERR_RUN, "%s: %s", what, cairo_status_to_string(st));
+    if (pic->fmt == PICTURE_SVG) {
         if (mem_write(&pic->out, (const unsigned char *)"", 1) != CAIRO_STATUS_SUCCESS)
-            return err_set(e, SO_ERR_RUN, "%s: out of memory", path);
+            return err_set(e, SO_ERR_RUN, "%s: out of memory", what);
         pic->out.n--;
     }
+    return SO_OK;
+}
+
+int picture_write(picture_t *pic, const char *path, err_t *e)
+{
+    if (finish(pic, path, e))
+        return e->code;
     return atomic_file_write(path, write_bytes, pic, NULL, e);
+}
+
+/* Copies s[0..n) to f with every id="X" made id="<prefix>X" and every
+ * reference to one (href="#X", url(#X)) made to match: cairo names its
+ * glyphs, clips and patterns glyph0-1, clip1 ... the same in every SVG it
+ * writes, and in one HTML document an id must be unique (a second SVG's
+ * href="#glyph0-1" would draw the first one's glyph). */
+static void prefixed_ids(FILE *f, const char *s, size_t n, const char *prefix)
+{
+    static const char *const marks[] = {"id=\"", "href=\"#", "url(#"};
+    const char *end = s + n;
+    while (s < end) {
+        const char *next = end, *mark = NULL;
+        for (size_t k = 0; k < sizeof marks / sizeof *marks; k++) {
+            const char *q = strstr(s, marks[k]);
+            if (q && q < next)
+                next = q, mark = marks[k];
+        }
+        if (!mark) {
+            fwrite(s, 1, (size_t)(end - s), f);
+            break;
+        }
+        size_t len = strlen(mark);
+        fwrite(s, 1, (size_t)(next - s) + len, f);
+        fputs(prefix, f);
+        s = next + len;
+    }
+}
+
+int picture_svg_inline(picture_t *pic, FILE *f, const char *prefix, err_t *e)
+{
+    if (pic->fmt != PICTURE_SVG)
+        return err_set(e, SO_ERR_INPUT, "an inline picture is an SVG, not a %s",
+                       picture_format_names[pic->fmt]);
+    if (finish(pic, "inline SVG", e))
+        return e->code;
+    const char *b = (const char *)pic->out.b;
+    const char *svg = b ? strstr(b, "<svg") : NULL; /* the XML declaration left out */
+    const char *tag = svg ? strchr(svg, '>') : NULL;
+    if (!tag)
+        return err_set(e, SO_ERR_RUN, "inline SVG: cairo wrote no <svg> element");
+    prefixed_ids(f, svg, (size_t)(tag + 1 - svg), prefix);
+    title_desc(f, pic);
+    prefixed_ids(f, tag + 1, pic->out.n - (size_t)(tag + 1 - b), prefix);
+    return ferror(f) ? err_set(e, SO_ERR_RUN, "inline SVG: write failed") : SO_OK;
 }
 
 void picture_release_fonts(void)

@@ -23,6 +23,7 @@
 #define SHOCKOPT_PICTURE_H
 
 #include <stdbool.h>
+#include <stdio.h>
 
 #include "err.h"
 #include "plot.h"
@@ -63,6 +64,13 @@ int picture_next_page(picture_t *pic, err_t *e);
 /* Finishes the picture and writes it to path atomically: SO_OK, or an error
  * naming the file with e set. */
 int picture_write(picture_t *pic, const char *path, err_t *e);
+
+/* Finishes an SVG picture and writes it to f as an element to inline in an
+ * HTML page: the XML declaration left out, its <title> and <desc> as in a
+ * file, and every id (and every reference to one) begun with prefix so that
+ * several SVGs in one document keep their own.  SO_OK, or an error with e
+ * set (not an SVG; a failed write of f). */
+int picture_svg_inline(picture_t *pic, FILE *f, const char *prefix, err_t *e);
 
 /* Frees what cairo and fontconfig keep for the process (font caches and
  * configuration: cairo_debug_reset_static_data, FcFini) once no picture is

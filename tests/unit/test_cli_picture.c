@@ -1,12 +1,14 @@
 /* shockopt plot --format png|svg|pdf and shockopt report: each format is
  * rendered and read back (PNG signature and IHDR size, %PDF and its text
- * through pdftotext, the SVG's text), the legend names every design; bad
+ * through pdftotext, the SVG's text, the HTML page's text and its inline
+ * SVGs' ids), the legend names every design; bad
  * formats and outputs exit 2; the files are replaced atomically. */
 #include "test_util.h"
 
 #include "cli_harness.h"
 
 #include <stdbool.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -183,6 +185,93 @@ static void report_of_two_designs(void **state)
                                     "the designs in objective space (no --front given)", NULL});
 }
 
+/* Every id="..." of text[0..n) into ids (at most max, each at most 63
+ * characters); returns their count. */
+static int ids_of(const char *text, const char *end, char (*ids)[64], int max)
+{
+    int k = 0;
+    for (const char *p = text; (p = strstr(p, " id=\"")) && p < end && k < max; p += 5) {
+        size_t len = strcspn(p + 5, "\"");
+        snprintf(ids[k++], 64, "%.*s", (int)(len < 63 ? len : 63), p + 5);
+    }
+    return k;
+}
+
+static bool has_id(char (*ids)[64], int n, const char *id, size_t len)
+{
+    for (int i = 0; i < n; i++)
+        if (strlen(ids[i]) == len && !strncmp(ids[i], id, len))
+            return true;
+    return false;
+}
+
+/* An HTML page whose SVGs (want_svg of them) carry their own ids: every id
+ * of the page unique, every reference (href="#X", url(#X)) of an SVG to an
+ * id of that SVG (a browser would draw another plot's glyph otherwise). */
+static void check_html_svgs(const char *b, int want_svg)
+{
+    enum { MAX_IDS = 4000 };
+    char(*ids)[64] = calloc(MAX_IDS, 64);
+    int n = ids_of(b, b + strlen(b), ids, MAX_IDS);
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++)
+            if (!strcmp(ids[i], ids[j]))
+                fail_msg("id \"%s\" twice in the page", ids[i]);
+    int svgs = 0, refs = 0;
+    for (const char *s = b; (s = strstr(s, "<svg")); s++, svgs++) {
+        const char *end = strstr(s, "</svg>");
+        assert_non_null(end);
+        char(*own)[64] = calloc(MAX_IDS, 64);
+        int m = ids_of(s, end, own, MAX_IDS);
+        static const char *const marks[] = {"href=\"#", "url(#"};
+        for (int k = 0; k < 2; k++)
+            for (const char *r = s; (r = strstr(r, marks[k])) && r < end; r++, refs++) {
+                const char *id = r + strlen(marks[k]);
+                size_t len = strcspn(id, "\")");
+                if (!has_id(own, m, id, len))
+                    fail_msg("SVG %d refers to #%.*s, not one of its ids", svgs, (int)len, id);
+            }
+        free(own);
+    }
+    assert_int_equal(svgs, want_svg);
+    assert_true(refs > 10 * svgs); /* cairo's glyphs are referenced: the check saw them */
+    free(ids);
+}
+
+/* report -o FILE.html: one web page, its title and the case's digest as
+ * text, the objectives as an HTML table, the five plots as inline SVG
+ * (their legends in their text), no XML declaration inside, and each SVG's
+ * ids its own. */
+static void report_as_html(void **state)
+{
+    (void)state;
+    ok("report --design 19 --design 14 --no-psd --front front/pareto.csv -o report.html");
+    size_t n;
+    char *b = (char *)read_bin("report.html", &n);
+    assert_non_null(b);
+    assert_int_equal(strncmp(b, "<!DOCTYPE html>", 15), 0);
+    expect("report.html", b,
+           (const char *const[]){"<title>shockopt report: design 19 and 14</title>",
+                                 "<h1>shockopt report: design 19 and 14</h1>", "digest",
+                                 "design: 19 [3 7 3 4 1 8]; 14 [2 7 4 8 1 8]",
+                                 "<th>quantity</th><th>unit</th><th>19</th><th>14</th>",
+                                 "<td>eps_df</td>", "<td>stress &lt;= 1600 MPa</td>",
+                                 "damping force vs rod velocity", "design 14", "reference 19",
+                                 "Pareto front of front/pareto.csv", "not computed (--no-psd)",
+                                 "</body>\n</html>\n", NULL});
+    assert_null(strstr(b, "<?xml"));
+    check_html_svgs(b, 5);
+    free(b);
+    /* --format html picks it too: the same page but for the settings line
+     * (the arguments given) */
+    ok("report --design 19 --design 14 --no-psd --front front/pareto.csv --format html -o "
+       "page.htm");
+    run_t r = run("--version >/dev/null && grep -v '^settings: ' report.html >a.html && grep -v "
+                  "'^settings: ' page.htm >b.html && cmp a.html b.html");
+    assert_int_equal(r.status, 0);
+    done(&r);
+}
+
 /* Bad formats and outputs: exit 2 with a message, nothing written. */
 static void bad_format_or_output_exit_2(void **state)
 {
@@ -203,6 +292,9 @@ static void bad_format_or_output_exit_2(void **state)
         {"report -o r.pdf", "--design"},
         {"report --design 19 -o nonexistent/r.pdf", "nonexistent"},
         {"report --design 19 -o r.png --format pdf", "--format pdf, but -o r.png names a png"},
+        {"plot curves -o x.html", "html is a report's format"},
+        {"plot curves --format html -o x.txt", "--format 'html' must be text, png, svg or pdf"},
+        {"report --design 19 --format html -o r.pdf", "--format html, but -o r.pdf names a pdf"},
     };
     for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
         run_t r = run("%s", k[i].args);
@@ -211,7 +303,7 @@ static void bad_format_or_output_exit_2(void **state)
                      k[i].msg);
         done(&r);
     }
-    run_t r = run("ls x.gif x.png x.pdf r.txt r.pdf r.png 2>/dev/null");
+    run_t r = run("ls x.gif x.png x.pdf x.html x.txt r.txt r.pdf r.png 2>/dev/null");
     assert_string_equal(r.out, ""); /* nothing written */
     done(&r);
     r = run("plot --help && %s report --help", bin);
@@ -285,9 +377,13 @@ static void same_bytes_twice(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(png_of_every_plot),     cmocka_unit_test(pdf_and_svg_name_the_series),
-        cmocka_unit_test(report_of_two_designs), cmocka_unit_test(bad_format_or_output_exit_2),
-        cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
+        cmocka_unit_test(png_of_every_plot),
+        cmocka_unit_test(pdf_and_svg_name_the_series),
+        cmocka_unit_test(report_of_two_designs),
+        cmocka_unit_test(report_as_html),
+        cmocka_unit_test(bad_format_or_output_exit_2),
+        cmocka_unit_test(written_atomically),
+        cmocka_unit_test(same_bytes_twice),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
