@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_compare_loops.h"
 #include "cli_measured.h"
 #include "csv.h"
 #include "cvp.h"
@@ -13,7 +14,7 @@
 #include "vibration.h"
 
 typedef struct {
-    const char *case_path, *levels, *values, *out, *measured, *columns, *units, *summary;
+    const char *case_path, *levels, *values, *out, *measured, *columns, *units, *summary, *loops;
     int kind; /* -1: from the columns, else K_FORCE or K_PSD */
     cli_sets_t sets;
     int decimal_comma;
@@ -53,6 +54,10 @@ static const cli_use_t compare_options[] = {
     {&cli_opt_decimal_comma, CLI_AT(compare_args_t, decimal_comma)},
     {&cli_opt_out, CLI_AT(compare_args_t, out)},
     {&opt_summary, CLI_AT(compare_args_t, summary)},
+    {&cli_opt_loops, CLI_AT(compare_args_t, loops),
+     .help = "a raw record's loops to FILE (CSV): each test point's last whole cycle beside the "
+             "model's dyno loop at its stroke and peak velocity, at the same displacement; the "
+             "energy per cycle and the rms difference in the summary"},
     {.opt = NULL}};
 
 static const char *const v_names[] = {"velocity_m_per_s", "velocity", "v", "speed",
@@ -68,6 +73,8 @@ static const char *const x_names[] = {"position_m", "position", "x", "displaceme
 typedef struct {
     int n, psd, record; /* record: the points are a raw record's peak-velocity points */
     double *x, *y;
+    double *samples;  /* a record's time, position and force columns, SI */
+    cli_record_t raw; /* ... and its strokes, for --loops */
 } measured_t;
 
 /* A raw record: time, position and force columns (any of their units),
@@ -109,8 +116,8 @@ static int read_record(const compare_args_t *a, const csv_table_t *t, measured_t
     }
     m->n = rc ? 0 : k;
     m->record = 1;
-    free(pts);
-    free(col);
+    m->samples = col; /* kept for the loops */
+    m->raw = (cli_record_t){n, tt, xx, ff, pts, rc ? 0 : k};
     if (!rc)
         rc = cli_measured_speed_check(a->measured, m->x, m->n, sx / st, e);
     return rc;
@@ -297,6 +304,28 @@ static int check_model(const compare_args_t *a, const measured_t *ms, const doub
     return EXIT_OK;
 }
 
+/* What the measurement must be for the comparison asked: EXIT_OK, or
+ * EXIT_USAGE after the message. */
+static int check_measured(const compare_args_t *a, const measured_t *ms)
+{
+    if (a->loops && !ms->record)
+        return cli_usage_error("compare",
+                               "--loops: %s is not a raw record (time, position and force "
+                               "columns, or --kind record)",
+                               a->measured);
+    /* the fit divides by the spread of the measurement, the correlation by
+     * both spreads: one row or a constant column has neither */
+    if (ms->n < 2 || spread(ms->y, ms->n) == 0) {
+        cli_error("compare",
+                  "%s: %s: fit and correlation need at least 2 rows with different measured "
+                  "values",
+                  a->measured,
+                  ms->n < 2 ? (ms->n ? "one row" : "no rows") : "every measured value is equal");
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
 int cli_compare(int argc, char **argv)
 {
     compare_args_t a = {.kind = -1};
@@ -307,7 +336,7 @@ int cli_compare(int argc, char **argv)
     measured_t ms = {0};
     double *m = NULL;
     FILE *f = NULL, *sf = NULL;
-    cli_out_t out = {0}, sout = {0};
+    cli_out_t out = {0}, sout = {0}, lout = {0};
     err_t e = {0};
     design_t d;
     char label[256];
@@ -324,17 +353,8 @@ int cli_compare(int argc, char **argv)
         rc = e.code == SO_ERR_RUN ? EXIT_RUN : EXIT_USAGE;
         goto cleanup;
     }
-    /* the fit divides by the spread of the measurement, the correlation by
-     * both spreads: one row or a constant column has neither */
-    if (ms.n < 2 || spread(ms.y, ms.n) == 0) {
-        cli_error("compare",
-                  "%s: %s: fit and correlation need at least 2 rows with different measured "
-                  "values",
-                  a.measured,
-                  ms.n < 2 ? (ms.n ? "one row" : "no rows") : "every measured value is equal");
-        rc = EXIT_USAGE;
+    if ((rc = check_measured(&a, &ms)))
         goto cleanup;
-    }
     if (!(m = calloc((size_t)ms.n, sizeof *m))) {
         rc = EXIT_RUN;
         goto cleanup;
@@ -347,7 +367,8 @@ int cli_compare(int argc, char **argv)
     if ((rc = check_model(&a, &ms, m)))
         goto cleanup;
     if ((rc = cli_out_open(&out, a.out, "compare")) ||
-        (a.summary && (rc = cli_out_open(&sout, a.summary, "compare"))))
+        (a.summary && (rc = cli_out_open(&sout, a.summary, "compare"))) ||
+        (a.loops && (rc = cli_out_open(&lout, a.loops, "compare"))))
         goto cleanup;
     f = out.f;
     sf = sout.f;
@@ -357,14 +378,20 @@ int cli_compare(int argc, char **argv)
         goto cleanup;
     write_points(f, &ms, m);
     write_summary(sf ? sf : stderr, label, &a, &ms, m);
+    if (a.loops && !(rc = cli_csv_header(lout.f, &cli_cmd_compare, a.case_path, c, dl, argc, argv)))
+        rc = cli_compare_loops(a.measured, c, &d, label, &ms.raw, lout.f, sf ? sf : stderr);
 cleanup:;
     int wr = cli_out_close(&out, !rc);
     rc = rc ? rc : wr;
     wr = cli_out_close(&sout, !rc);
     rc = rc ? rc : wr;
+    wr = cli_out_close(&lout, !rc);
+    rc = rc ? rc : wr;
     free(c);
     free(ms.x);
     free(ms.y);
+    free(ms.samples);
+    free((void *)ms.raw.pts);
     free(m);
     return rc;
 }
@@ -386,5 +413,8 @@ const cli_command_t cli_cmd_compare = {
              "Writes the error per point as CSV (stdout or -o FILE) and the summary -- the\n"
              "percentage fit 100 (1 - |y - m| / |y - mean(y)|) (normalized RMS, as MATLAB's\n"
              "compare), the correlation coefficient and the rms error -- to stderr (or\n"
-             "--summary FILE).\n",
+             "--summary FILE).  A raw record (time, position, force: --kind record) gives a\n"
+             "point per stroke (its peak velocity and the force there); --loops FILE writes\n"
+             "each of its test points' last cycle beside the model's dyno loop at the same\n"
+             "stroke and peak velocity, and the summary the energy per cycle of both.\n",
     .options = compare_options};

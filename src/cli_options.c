@@ -62,6 +62,11 @@ const cli_option_t cli_opt_out = {.type = CLI_STRING,
                                   .argh = "FILE",
                                   .help = "write to FILE instead of standard output",
                                   .flags = CLI_F_NO_SETTING};
+const cli_option_t cli_opt_loops = {.type = CLI_STRING,
+                                    .name = "loops",
+                                    .argh = "FILE",
+                                    .help = "also write the force-displacement loops there (CSV)",
+                                    .flags = CLI_F_NO_SETTING};
 /* The range is the optimizer's (opt_limits.h): one thread limit. */
 const cli_option_t cli_opt_threads = {
     .type = CLI_INT,

@@ -193,7 +193,7 @@ static void hint_elsewhere(const cli_command_t *cmd, int argc, char **argv)
     } else if (optopt > 0 && optopt < VAL_BASE && isalpha(optopt)) {
         letter = optopt;
     }
-    char who[512] = "";
+    const char *who[64] = {0}; /* the commands that take it, NULL-terminated */
     const char *name = NULL;
     int n_who = 0;
     for (const cli_command_t *const *c = cli_commands; *c && (len || letter); c++) {
@@ -206,8 +206,8 @@ static void hint_elsewhere(const cli_command_t *cmd, int argc, char **argv)
             if (*c == cmd)
                 return; /* its own option: getopt's message was another one */
             name = o->name;
-            size_t l = strlen(who);
-            snprintf(who + l, sizeof who - l, "%s%s", n_who++ ? ", " : "", (*c)->name);
+            if (n_who < (int)(sizeof who / sizeof *who) - 1)
+                who[n_who++] = (*c)->name;
         }
     }
     if (!name)
@@ -217,7 +217,9 @@ static void hint_elsewhere(const cli_command_t *cmd, int argc, char **argv)
         snprintf(opt, sizeof opt, "-%c (--%s)", letter, name);
     else
         snprintf(opt, sizeof opt, "--%s", name);
-    cli_error(cmd->name, "%s is not an option of %s; %s take%s it", opt, cmd->name, who,
+    char names[512];
+    cli_words(who, ", ", " and ", names, sizeof names);
+    cli_error(cmd->name, "%s is not an option of %s; %s take%s it", opt, cmd->name, names,
               n_who == 1 ? "s" : "");
 }
 

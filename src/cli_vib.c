@@ -8,6 +8,7 @@
 #include "units.h"
 #include "case_io.h"
 #include "cli.h"
+#include "dyno_loop.h"
 #include "csv.h"
 #include "damper.h"
 #include "simulate.h"
@@ -61,17 +62,11 @@ static const cli_option_t opt_cycles = {.type = CLI_INT,
                                         .argh = "N",
                                         .help = "cycles per velocity (default 3)",
                                         .i = {2, 100}};
-static const cli_option_t opt_loops = {.type = CLI_STRING,
-                                       .name = "loops",
-                                       .argh = "FILE",
-                                       .help =
-                                           "also write the force-displacement loops there (CSV)",
-                                       .flags = CLI_F_NO_SETTING};
 static const cli_use_t dyno_options[] = {VIB_COMMON,
                                          {&opt_stroke, CLI_AT(vib_opts_t, stroke)},
                                          {&opt_frequency, CLI_AT(vib_opts_t, freq)},
                                          {&opt_cycles, CLI_AT(vib_opts_t, cycles)},
-                                         {&opt_loops, CLI_AT(vib_opts_t, loops)},
+                                         {&cli_opt_loops, CLI_AT(vib_opts_t, loops)},
                                          {&cli_opt_out, CLI_AT(vib_opts_t, out)},
                                          {.opt = NULL}};
 
@@ -275,31 +270,22 @@ static void put_row(FILE *f, const double *row, int n)
 static int dyno_point(const case_t *c, const design_t *d, const vib_opts_t *v, double vmax,
                       dyno_point_t *p, FILE *loops, err_t *e)
 {
-    sim_options_t o;
-    simulate_default_options(c, SIM_DYNO, &o);
-    o.dyno_frequency = v->freq > 0 ? v->freq : vmax / (2 * M_PI * v->stroke);
-    o.dyno_amplitude = vmax / (2 * M_PI * o.dyno_frequency);
-    o.out_rate = 400.0 * o.dyno_frequency; /* 400 samples per cycle */
-    o.t_end = v->cycles / o.dyno_frequency;
-    o.t_record = (v->cycles - 1) / o.dyno_frequency;
-    sim_result_t r;
-    int rc = simulate_run(c, d, &o, &r, e);
-    if (rc) {
-        sim_result_free(&r);
+    double hz = v->freq > 0 ? v->freq : vmax / (2 * M_PI * v->stroke);
+    dyno_loop_t l;
+    int rc = dyno_loop_run(c, d, vmax / (2 * M_PI * hz), hz, v->cycles, &l, e);
+    if (rc)
         return rc;
-    }
-    double comp = c->damper.gas_force_compensation ? r.static_force : 0.0;
-    /* samples 0 and 200 of the last cycle are the x = 0 crossings: rebound then compression */
+    /* samples 0 and DYNO_LOOP_SAMPLES / 2 of the last cycle are the x = 0
+     * crossings: rebound then compression */
     p->velocity = vmax;
-    p->force[DIR_REBOUND] = r.force[0] - comp;
-    p->force[DIR_COMPRESSION] = r.force[r.n / 2] - comp;
+    p->force[DIR_REBOUND] = l.f[0];
+    p->force[DIR_COMPRESSION] = l.f[l.n / 2];
     if (loops)
-        for (int i = 0; i < r.n; i++) {
-            const double row[] = {vmax, o.dyno_frequency, r.extension[i] / MM, r.velocity[i],
-                                  r.force[i] - comp};
+        for (int i = 0; i < l.n; i++) {
+            const double row[] = {vmax, hz, l.x[i] / MM, l.v[i], l.f[i]};
             put_row(loops, row, 5);
         }
-    sim_result_free(&r);
+    dyno_loop_free(&l);
     return SO_OK;
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Measured data as dynos write it (issue 23 item 3; TAP): units in the header
 (m/s, mm/s, in/s; N, kN, kgf, lbf) or --units, a text column, the range
-error and the unit-mistake error.  Each file is the model's own curve of #19
+error and the unit-mistake error; raw records to CVP points and to loops
+against the model's dyno loops.  Each file is the model's own curve of #19
 (shockopt curves) written in that unit: compare must find fit >= 99 %.
 Usage: units_test.py SHOCKOPT"""
 import os
@@ -167,6 +168,38 @@ with tempfile.TemporaryDirectory() as d:
        f"for all {len(peak)} velocities in both directions", r.stderr[-300:], sorted(matched))
     fit = fit_of(r.stderr)
     ok(fit is not None and fit >= 99.0, f"the record's points against the quasi-static model: fit {fit} % >= 99")
+    # its loops (--loops): each test point's last whole cycle against the
+    # model's dyno loop at the same stroke and peak velocity; the record is
+    # that loop, so the energies agree and the forces nearly do
+    lp = os.path.join(d, "lp.csv")
+    r = run("compare", "--design", "19", "--measured", p, "--loops", lp, "-o", os.devnull)
+    lines = [l for l in r.stderr.split("\n") if l.startswith("loop ")]
+    got = []
+    for l in lines:
+        m = re.search(r"at ([0-9.]+) m/s \(stroke \+-([0-9.]+) mm.*record ([0-9.e+-]+) J, model ([0-9.e+-]+) J"
+                      r".*rms difference ([0-9.e+-]+) N \(([0-9.]+) % of", l)
+        if m:
+            got.append([float(x) for x in m.groups()])
+    ok(r.returncode == 0 and len(got) == len(peak) and
+       sorted(round(g[0], 2) for g in got) == sorted(round(v, 2) for v in peak) and
+       all(abs(g[1] - 25.0) < 0.05 for g in got) and
+       all(abs(g[3] - g[2]) <= 1e-3 * g[2] and g[5] < 0.5 for g in got),
+       f"--loops: {len(got)} test points of {len(peak)}, stroke 25 mm, energy per cycle and force within "
+       f"0.1 % / 0.5 % of the dyno's own loops", r.returncode, r.stderr[-900:])
+    cols = [l.strip().split(",") for l in open(lp) if l[0].isdigit()] if r.returncode == 0 else []
+    ok(len(cols) > 6 * 400 and all(len(c) == 8 and c[7] != "" for c in cols),
+       f"--loops CSV: {len(cols)} samples, the model's force at each", cols[:2])
+    # against another design the loops differ: the comparison can fail
+    r = run("compare", "--design", "14", "--measured", p, "--loops", os.devnull, "-o", os.devnull)
+    rel = [abs(float(m.group(2)) - float(m.group(1))) / float(m.group(1)) for m in
+           re.finditer(r"record ([0-9.e+-]+) J, model ([0-9.e+-]+) J", r.stderr)]
+    ok(r.returncode == 0 and len(rel) == len(peak) and max(rel) > 0.05,
+       f"#14's loops against #19's record: energies differ by up to {100 * max(rel or [0]):.1f} %", r.stderr[-600:])
+    with open(os.path.join(d, "fv.csv"), "w") as f:
+        f.write("velocity_m_per_s,force_N\n0.1,150\n0.5,400\n1.0,800\n")
+    r = run("compare", "--design", "19", "--measured", os.path.join(d, "fv.csv"), "--loops", lp)
+    ok(r.returncode == 2 and "is not a raw record" in r.stderr, "--loops of an F-v table: exit 2",
+       r.stderr[-300:])
     record(p, 1.0, INCH := 0.0254, F["lbf"], "time,displacement,force")
     r = run("compare", "--design", "19", "--measured", p, "--units", "x=in,F=lbf", "-o", os.devnull)
     fit = fit_of(r.stderr)
@@ -184,6 +217,25 @@ with tempfile.TemporaryDirectory() as d:
         f.write("time_s,position_m,force_N\n" + "".join(f"{i * 1e-3},{i * 1e-4},{i}\n" for i in range(50)))
     r = run("compare", "--design", "19", "--measured", p)
     ok(r.returncode == 2 and "no whole stroke" in r.stderr, "one stroke cut by both ends: exit 2", r.stderr[-300:])
+
+# An oracle that is not the model: a linear damper F = c v on x = A sin(2 pi f t),
+# three cycles sampled at 1 kHz; a cycle dissipates pi c omega A^2 (the loop is
+# an ellipse), which --loops reports as the record's energy.
+with tempfile.TemporaryDirectory() as d:
+    import math
+    p = os.path.join(d, "visc.csv")
+    A, fr, c = 0.02, 2.0, 1500.0
+    with open(p, "w") as f:
+        f.write("time_s,position_m,force_N\n")
+        for i in range(int(3 / fr * 1000) + 1):
+            t = i / 1000
+            f.write(f"{t!r},{A * math.sin(2 * math.pi * fr * t)!r},"
+                    f"{c * A * 2 * math.pi * fr * math.cos(2 * math.pi * fr * t)!r}\n")
+    r = run("compare", "--design", "19", "--measured", p, "--loops", os.devnull, "-o", os.devnull)
+    w = [float(m.group(1)) for m in re.finditer(r"record ([0-9.e+-]+) J", r.stderr)]
+    want = math.pi * c * 2 * math.pi * fr * A * A
+    ok(r.returncode == 0 and len(w) == 1 and abs(w[0] - want) <= 2e-3 * want,
+       f"a linear damper's loop: {w} J per cycle against pi c omega A^2 = {want:.5g} J", r.stderr[-600:])
 
 # a velocity (central differences) whose sign alternates every sample: x_i =
 # 50 i um for even i, -50 i um for odd: every sample a stroke of its own, more than

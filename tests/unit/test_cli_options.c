@@ -401,7 +401,7 @@ static void ranges_and_letters(void **state)
         {"compare --measured x.csv --kind spectrum", "--kind 'spectrum' must be force, psd or record"},
         {"fit --direction up", "--direction 'up' must be rebound or compression"},
         {"robust --seed -1", "--seed '-1' must be a non-negative integer"},
-        {"psd --loops l.csv", "--loops is not an option of psd; dyno takes it"},
+        {"psd --loops l.csv", "--loops is not an option of psd; dyno and compare take it"},
         {"curves -j 2", "-j (--threads) is not an option of curves; eval, optimize, enumerate"},
         {"fit -S disc.poisson_ratio=0.29 --direction rebound", "invalid option -- 'S'"},
         {"compare", "--measured FILE is required"},
