@@ -9,6 +9,7 @@
 #ifndef SHOCKOPT_CASE_IO_H
 #define SHOCKOPT_CASE_IO_H
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "case.h"
@@ -67,6 +68,44 @@ int case_io_field_format(const case_t *c, int i, char *buf, size_t n);
 int case_io_field_parse(case_t *c, int i, const char *text, err_t *e);
 /* Every rule of the loader, cross-field ones included (write + reload). */
 int case_io_validate(const case_t *c, err_t *e);
+
+/* ---- the valves' disc stacks (valves.*.stack, model.md §5.2), for editors
+ * (the TUI's Stacks screen) and `case show` ---- */
+typedef struct {
+    double diameter, thickness; /* m (the design entry's thickness the design's) */
+    int count;                  /* discs (the design entry's: the design's) */
+    bool design;                /* thickness and count are the design's (x1 x2 / x3 x4) */
+    bool crossover;             /* narrower than a disc on each side: its thickness a gap */
+    double sigma;               /* Pa, its disc stress at the top stress velocity (NAN: none) */
+} case_stack_row_t;
+
+typedef struct {
+    int n;
+    case_stack_row_t row[CASE_MAX_SHIMS];
+    bool listed;        /* the case lists the stack (else the design's discs at the seat) */
+    int critical;       /* the row of the critical disc, -1 without stresses */
+    double velocity;    /* m/s, the stresses' (the highest stress velocity) */
+    double junction;    /* Pa, the junction pressure there */
+    double gap_closing; /* Pa, where a crossover gap closes (INFINITY: none) */
+    char why[256];      /* without stresses: the reason */
+} case_stack_view_t;
+
+/* Valve k's stack for design d (its entries, their stresses).  SO_OK, or
+ * the error that keeps the stack from being built (the stresses' failure is
+ * not one: why says it). */
+int case_stack_view(const case_t *c, const design_t *d, direction_t k, case_stack_view_t *out,
+                    err_t *e);
+
+/* Edits of valve k's list; a case that lists none gets { design = true; }
+ * (the paper's stack) first.  Values in SI; the loader's rules apply when
+ * the edited case is validated (case_io_validate). */
+typedef enum { CASE_STACK_DIAMETER, CASE_STACK_THICKNESS, CASE_STACK_COUNT } case_stack_field_t;
+int case_stack_edit(case_t *c, direction_t k, int i, case_stack_field_t f, double x, err_t *e);
+/* A disc entry after entry i: 2 mm narrower (at least 1 mm over the clamp),
+ * as thick as entry i (0.2 mm after the design entry), one disc. */
+int case_stack_insert(case_t *c, direction_t k, int i, err_t *e);
+/* Entry i removed (not the design entry: the design sets it). */
+int case_stack_remove(case_t *c, direction_t k, int i, err_t *e);
 
 /* Content digest of the case: 16 hex digits of a 64-bit hash of its
  * canonical text (case_io_write), so two files that load to the same case

@@ -10,6 +10,7 @@ if cmocka_dep.found()
     'numfmt' : ['unit/test_numfmt.c'],
     'physics' : ['unit/test_physics.c'],
     'stack' : ['unit/test_stack.c'],
+    'case_stack' : ['unit/test_case_stack.c'],
     'objectives' : ['unit/test_objectives.c'],
     'case_io' : ['unit/test_case_io.c'],
     'paper' : ['unit/test_paper.c'],
