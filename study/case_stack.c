@@ -221,10 +221,9 @@ int case_stack_remove(case_t *c, direction_t k, int i, err_t *e)
         return err_set(e, SO_ERR_INPUT, "%s stack: no entry %d (1..%d)", direction_name(k), i + 1,
                        st->n);
     if (st->entry[i].design)
-        return err_set(e, SO_ERR_INPUT,
-                       "%s stack entry %d is the design's (its thickness and count are the "
-                       "design variables): not removed",
-                       direction_name(k), i + 1);
+        return err_set(e, SO_ERR_INPUT, "%s stack entry %d is the design's: not removed (x%d, x%d)",
+                       direction_name(k), i + 1, (k == DIR_REBOUND ? VAR_HR : VAR_HC) + 1,
+                       (k == DIR_REBOUND ? VAR_HR : VAR_HC) + 2);
     memmove(&st->entry[i], &st->entry[i + 1], sizeof st->entry[0] * (size_t)(st->n - i - 1));
     st->n--;
     return SO_OK;

@@ -113,6 +113,11 @@ test('tui_runs', bash,
 test('tui_doubt', bash,
   args : [files('tui/doubt_test.sh'), shockopt.full_path(), meson.project_source_root()],
   depends : shockopt, timeout : 300, is_parallel : false)
+# The Stacks screen (issue 21 item 1): a tapered stack listed with its
+# stresses, edited, refused where the design or the loader says so, saved.
+test('tui_stacks', bash,
+  args : [files('tui/stacks_test.sh'), shockopt.full_path()],
+  depends : shockopt, timeout : 120, is_parallel : false)
 # A seeded monkey test (3000 keys, 40 resizes, a run going; ~60 s); the long
 # run is on demand: tests/tui/monkey.sh BUILD/shockopt --keys 50000.
 test('tui_monkey', bash,

@@ -4,7 +4,7 @@
 #include "screen.h"
 
 extern const screen_ops_t screen_help, screen_design, screen_bands, screen_model, screen_opt,
-    screen_pareto, screen_plots, screen_runs, screen_log, screen_sens;
+    screen_pareto, screen_plots, screen_runs, screen_stacks, screen_log, screen_sens;
 
 const screen_ops_t *const screens[] = {
     &screen_help,   /* F1 ?  the key table */
@@ -15,6 +15,7 @@ const screen_ops_t *const screens[] = {
     &screen_pareto, /* F6 P  the front, ranked */
     &screen_plots,  /* F7 L  force, PSD, stress, s-N */
     &screen_runs,   /* F8 J  the runs in the background */
+    &screen_stacks, /* F9 K  the valves' disc stacks */
     &screen_log,    /* m     the last messages */
     &screen_sens,   /* z     Sobol indices and elasticities */
 };

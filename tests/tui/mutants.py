@@ -20,10 +20,9 @@ import tempfile
 # script, file, the text, what replaces it, what the mutation breaks
 MUTANTS = [
     ("tui_test.sh", "ui/app.c",
-     "    a->nrank = a->opt->n;\n}",
-     "    a->nrank = a->opt->n;\n    if (a->nrank > 1) {\n        int t_ = a->order[0];\n"
-     "        a->order[0] = a->order[1];\n        a->order[1] = t_;\n    }\n}",
-     "Pareto's ranking: the first two ranks swapped"),
+     'return restore(a, a->undo, &a->nundo, a->redo, &a->nredo, "undo");',
+     "return REACT_NONE;",
+     "u undoes nothing"),
     ("tui2_test.sh", "ui/files.c",
      "if (k < 0 && c->n_designs >= CASE_MAX_DESIGNS)",
      "if (k < 0 && c->n_designs > CASE_MAX_DESIGNS)",
@@ -52,6 +51,10 @@ MUTANTS = [
      "        f->work->running = false;\n        f->work->failed = true;",
      "        f->work->failed = true;",
      "a follower thread that cannot start leaves the run shown as going"),
+    ("stacks_test.sh", "study/case_stack.c",
+     "    if (f != CASE_STACK_DIAMETER && en->design)",
+     "    if (f == CASE_STACK_COUNT && en->design)",
+     "the design entry's thickness editable on the Stacks screen"),
     ("monkey.sh", "ui/tui.c",
      '        mvprintw(0, 0, "terminal too small: %dx%d", COLS, LINES);',
      "        abort();",
@@ -59,7 +62,7 @@ MUTANTS = [
 ]
 
 SCRIPT_ARGS = {  # beyond the binary: the source root where the script takes it
-    "export_test.sh": [], "monkey.sh": [], "fault_start_test.sh": None,
+    "export_test.sh": [], "monkey.sh": [], "stacks_test.sh": [], "fault_start_test.sh": None,
 }
 
 

@@ -66,7 +66,7 @@ wait_quiet || bad "the program never went quiet" "$(tail -5 "$TRACE")"
 f0=$(frames)
 k0=$(count '^key ')
 # Up on the first row, Home with the force table at its top, keys no table has
-for k in k g Z Q T F9 F12; do keys $k; done
+for k in k g Z Q T F11 F12; do keys $k; done
 if wait_count '^key ' $((k0 + 7)); then ok "seven keys that change nothing were read"; else bad "the keys did not arrive" "$(tail -8 "$TRACE")"; fi
 none=$(tail -7 "$TRACE" | grep -c '^key [0-9]* reaction 0$')
 if [ "$none" = 7 ]; then ok "each returned no reaction"; else bad "reactions of keys that change nothing" "$(tail -7 "$TRACE")"; fi
