@@ -21,6 +21,8 @@ tui_lib_init stacks
     { print }' >"$WORK/tap.cfg"
 if "$BIN" case check "$WORK/tap.cfg" >/dev/null 2>&1; then ok "a tapered case"; else bad "a tapered case" "$("$BIN" case check "$WORK/tap.cfg" 2>&1)"; fi
 row() { screen | grep -E "^ $1 +$2 " | head -1; } # row VALVE N: its line
+no_row() { ! row "$1" "$2" | grep -q .; }          # no row VALVE N
+row_lacks() { ! row "$1" "$2" | grep -qF -- "$3"; } # row VALVE N without TEXT
 
 start -c tap.cfg
 check "starts" "eps_PSD = 0" 30
@@ -36,7 +38,7 @@ check "Enter edits the cell, its value selected" "rebound stack entry 2 thicknes
 keys 0.15 Enter
 check "the edit is taken" "rebound stack entry 2 updated"
 check "the ring's gap follows" "ring 0.15 mm gap"
-wait_until 10 sh -c "! screen | grep -qE '^ rebound +3 .*930\.9'" 2>/dev/null
+wait_until 10 row_lacks rebound 3 930.9
 if row rebound 3 | grep -q '930.9'; then bad "the stresses follow the edit" "$(row rebound 3)"; else ok "the stresses follow the edit ($(row rebound 3 | awk '{print $(NF-1)}') MPa)"; fi
 
 # the design entry: its thickness and count are the design's; not removable
@@ -52,7 +54,7 @@ keys a
 check "a adds an entry after the cursor" "rebound stack entry 1 has a disc entry after it"
 if row rebound 4 | grep -q '24'; then ok "four rebound entries, the new one second ($(row rebound 2 | awk '{print $3, $4, $5}'))"; else bad "four entries" "$(screen | sed 's/^/| /')"; fi
 keys u
-wait_until 10 sh -c "! screen | grep -qE '^ rebound +4 '"
+wait_until 10 no_row rebound 4
 if row rebound 4 | grep -q .; then bad "u undoes the add" "$(screen | sed 's/^/| /')"; else ok "u undoes the add"; fi
 
 # the loader's range: a 500 mm disc is refused, the stack as it was
