@@ -20,9 +20,10 @@ import tempfile
 # script, file, the text, what replaces it, what the mutation breaks
 MUTANTS = [
     ("tui_test.sh", "ui/app.c",
-     'return restore(a, a->undo, &a->nundo, a->redo, &a->nredo, "undo");',
-     "return REACT_NONE;",
-     "u undoes nothing"),
+     "    a->nrank = a->opt->n;\n}",
+     "    a->nrank = a->opt->n;\n    if (a->nrank > 1) {\n        int t_ = a->order[0];\n"
+     "        a->order[0] = a->order[1];\n        a->order[1] = t_;\n    }\n}",
+     "Pareto's ranking: the first two ranks swapped"),
     ("tui2_test.sh", "ui/files.c",
      "if (k < 0 && c->n_designs >= CASE_MAX_DESIGNS)",
      "if (k < 0 && c->n_designs > CASE_MAX_DESIGNS)",

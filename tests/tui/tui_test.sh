@@ -341,11 +341,13 @@ sed -i 's/minkowski_c = 2.0;/minkowski_c = 1.0;/; s/reference = "utopia";/refere
 rm -rf "$WORK"/shockopt-tui-*
 start -c rank.cfg
 check "a case with c = 1 from design 19 opens" "eps_PSD = 0.1"
-keys F5 j Enter C-u 4 Enter j j j Enter C-u 2 Enter s
-check "a short quasi-static run finishes" "generation limit after generation 4" 60
+# 12 generations: the quasi-static front of two designs (the exact one,
+# `enumerate --no-psd`), so that the order below is an order (4 found one)
+keys F5 j Enter C-u 12 Enter j j j Enter C-u 2 Enter s
+check "a short quasi-static run finishes" "generation limit after generation 12" 60
 check "the finished run's front is saved in a results directory" "front saved in shockopt-tui-"
 rundir=$(ls -d "$WORK"/shockopt-tui-* 2>/dev/null | head -1)
-if [ -n "$rundir" ] && [ "$(grep -vc '^#' "$rundir/pareto.csv")" -gt 1 ] && [ -s "$rundir/result.cfg" ]; then
+if [ -n "$rundir" ] && [ "$(grep -vc '^#' "$rundir/pareto.csv")" -gt 2 ] && [ -s "$rundir/result.cfg" ]; then
     ok "pareto.csv and result.cfg in $(basename "$rundir")"
 else
     bad "no autosaved front" "$(ls -l "$WORK")"
