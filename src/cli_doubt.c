@@ -329,10 +329,19 @@ int cli_doubt(int argc, char **argv)
         rc = EXIT_RUN;
         goto done;
     }
+    atomic_int cancel = 0; /* Ctrl-C or SIGTERM between designs: said, no report */
     doubt_options_t o = {s.with_rig, a.fixed_target, s.record_s, (int)a.threads,
-                         NULL,       progress_step,  &pr};
+                         &cancel,    progress_step,  &pr};
+    cli_run_catch_signals(&cancel);
     int dr = doubt_run(c, s.x, s.n, s.nfront, &o, &d, &e);
+    cli_run_catch_signals(NULL);
     cli_progress_end(&pr);
+    if (dr && atomic_load(&cancel)) {
+        cli_error("doubt", "cancelled during the %d variants of %d designs: no report written", nv,
+                  s.n);
+        rc = cli_run_exit_status(EXIT_OK);
+        goto done;
+    }
     if (dr) {
         cli_error("doubt", "%s", e.msg);
         rc = dr == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;

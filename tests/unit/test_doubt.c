@@ -205,6 +205,24 @@ static void rig_parameter_reaches_eps_psd(void **state)
     csv_table_free(d.t);
 }
 
+/* Ctrl-C during the variants: said, exit 128 + SIGINT, no report (it was
+ * a silent death by the default action). */
+static void sigint_during_the_variants(void **state)
+{
+    (void)state;
+    run_t r =
+        run("--version >/dev/null; (%s doubt -c small.cfg -j 1 --set excitation.long_record_s=0 "
+            "-o int.txt 2>int.err & pid=$!; for i in $(seq 600); do grep -q ' of 13 variants' "
+            "int.err && break; sleep 0.1; done; kill -INT $pid; wait $pid; echo status=$?); "
+            "cat int.err; ls int.txt 2>&1",
+            bin);
+    if (!strstr(r.out, "status=130") ||
+        !strstr(r.out, "cancelled during the 13 variants of 5 designs: no report written") ||
+        !strstr(r.out, "No such file"))
+        fail_msg("%s", r.out);
+    done(&r);
+}
+
 static void refusals(void **state)
 {
     (void)state;
@@ -263,6 +281,7 @@ int main(void)
         cmocka_unit_test(moves_and_holds_quasi_static),
         cmocka_unit_test(front_file_as_enumeration),
         cmocka_unit_test(rig_parameter_reaches_eps_psd),
+        cmocka_unit_test(sigint_during_the_variants),
         cmocka_unit_test(refusals),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
