@@ -382,12 +382,11 @@ static int start_own(batch_t *b, pthread_t *th)
     return rc;
 }
 
-static int backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n, const double *x,
-                   double *f, double *g, int *st, atomic_int *cancel)
+/* The batch over the ranks: chunks to whoever is idle, rank 0's own on its
+ * second thread, the lost ones handed out again. */
+static void run_batch(opt_mpi_t *m, opt_pool_t *pool, int n, const double *x, double *f, double *g,
+                      int *st, atomic_int *cancel)
 {
-    opt_mpi_t *m = ctx;
-    if (!same_problem(prob, &m->prob))
-        return 0;
     int threads = 0;
     for (int r = 0; r < m->size; r++)
         threads += m->threads[r];
@@ -434,6 +433,84 @@ static int backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n
             st[i] = OPT_CANCELLED;
     m->nqueue = 0;
     pthread_mutex_destroy(&b.lock);
+}
+
+/* The screen of design i (opt_pool_for's job). */
+typedef struct {
+    const opt_problem_t *prob;
+    const double *x;
+    double *f, *g;
+    int *st;
+    unsigned char *decided;
+} screen_job_t;
+
+static void screen_one(void *arg, int worker, long i)
+{
+    const screen_job_t *j = arg;
+    const opt_problem_t *p = j->prob;
+    j->decided[i] = (unsigned char)p->screen(
+        p->ctx, worker, j->x + (size_t)i * p->nvar, j->f + (size_t)i * p->nobj,
+        p->ncon ? j->g + (size_t)i * p->ncon : NULL, &j->st[i]);
+}
+
+/* Cost-aware hand-out (issue 22 item 4): the batch screened on rank 0's pool
+ * first; only the designs the screen leaves travel, packed, in chunks sized
+ * for their number (one at a time when few: a generation of 40 designs of
+ * which 5 need the rig went out in chunks of 5, and ranks idled 22-27 %).
+ * 0 when it could not pack them (out of memory): the batch then goes out
+ * whole, with the same results. */
+static int screened_batch(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *p, int n,
+                          const double *x, double *f, double *g, int *st, atomic_int *cancel)
+{
+    int nv = p->nvar, nf = p->nobj, nc = p->ncon;
+    unsigned char *decided = calloc((size_t)n, 1);
+    if (!decided)
+        return 0;
+    screen_job_t j = {p, x, f, g, st, decided};
+    double t0 = MPI_Wtime();
+    opt_pool_for(pool, n, screen_one, &j);
+    int k = 0;
+    for (int i = 0; i < n; i++)
+        k += !decided[i];
+    m->busy[0] += MPI_Wtime() - t0; /* the screened designs are rank 0's */
+    m->designs[0] += n - k;
+    int *at = malloc(sizeof *at * (size_t)(k + 1));
+    double *xs = malloc(sizeof *xs * (size_t)(k * nv + 1));
+    double *fs = malloc(sizeof *fs * (size_t)(k * nf + 1));
+    double *gs = malloc(sizeof *gs * (size_t)(k * nc + 1));
+    int *ss = malloc(sizeof *ss * (size_t)(k + 1));
+    int ok = at && xs && fs && gs && ss;
+    if (ok && k > 0) {
+        for (int i = 0, q = 0; i < n; i++)
+            if (!decided[i])
+                at[q++] = i;
+        for (int q = 0; q < k; q++)
+            memcpy(xs + (size_t)q * nv, x + (size_t)at[q] * nv, sizeof *xs * (size_t)nv);
+        run_batch(m, pool, k, xs, fs, nc ? gs : NULL, ss, cancel);
+        for (int q = 0; q < k; q++) {
+            memcpy(f + (size_t)at[q] * nf, fs + (size_t)q * nf, sizeof *fs * (size_t)nf);
+            if (nc)
+                memcpy(g + (size_t)at[q] * nc, gs + (size_t)q * nc, sizeof *gs * (size_t)nc);
+            st[at[q]] = ss[q];
+        }
+    }
+    free(decided);
+    free(at);
+    free(xs);
+    free(fs);
+    free(gs);
+    free(ss);
+    return ok;
+}
+
+static int backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n, const double *x,
+                   double *f, double *g, int *st, atomic_int *cancel)
+{
+    opt_mpi_t *m = ctx;
+    if (!same_problem(prob, &m->prob))
+        return 0;
+    if (!prob->screen || !screened_batch(m, pool, prob, n, x, f, g, st, cancel))
+        run_batch(m, pool, n, x, f, g, st, cancel);
     return 1;
 }
 

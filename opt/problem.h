@@ -21,6 +21,13 @@
  * Called concurrently: it must be thread-safe. */
 typedef int (*opt_eval_fn)(void *ctx, int worker, const double *x, double *f, double *g);
 
+/* The cheap part of an evaluation, optional: 1 when it decided the design
+ * (f, g and *st filled as eval would fill them: the same numbers), 0 when
+ * the design needs eval (its expensive part).  A batch backend that sends
+ * designs elsewhere (opt/mpi_pool) screens the batch where it is and sends
+ * only what is left: a design decided cheaply is not worth a message. */
+typedef int (*opt_screen_fn)(void *ctx, int worker, const double *x, double *f, double *g, int *st);
+
 #define OPT_EVAL_NOMEM (-998) /* never stored in a memo or a checkpoint */
 
 typedef struct {
@@ -29,6 +36,7 @@ typedef struct {
     double lower[OPT_MAX_VARS]; /* bounds of continuous variables */
     double upper[OPT_MAX_VARS];
     opt_eval_fn eval;
+    opt_screen_fn screen; /* NULL: none (every design is eval's) */
     void *ctx;
     /* Which variables each objective and constraint depends on: bit v for
      * variable v.  0 (what a zeroed problem has) is undeclared: every

@@ -66,11 +66,18 @@ void dp_travel_put(const case_t *c, double peak, double *f, double *g)
         f[DP_F_TRAVEL] = peak;
 }
 
-static int damper_eval_design(const damper_problem_t *dp, const double *x, double *f, double *g)
+/* A design's status when the rig must still run (the quasi-static part
+ * found it feasible): damper_eval_qs's "not decided". */
+#define DP_NEEDS_RIG (-1)
+
+/* The quasi-static part: eps_DF, eps_S, the band, stress and yield
+ * constraints; the status (0, 1 failed) when that decides the design (no
+ * rig, or infeasible: eps_PSD skipped), else DP_NEEDS_RIG with d set. */
+static int damper_eval_qs(const damper_problem_t *dp, const double *x, design_t *d, double *f,
+                          double *g)
 {
-    design_t d;
     eval_qs_t r;
-    if (dp_design_of(dp->c, x, &d) || evaluate_quasi_static_cached(dp->c, &d, dp->cache, &r, NULL))
+    if (dp_design_of(dp->c, x, d) || evaluate_quasi_static_cached(dp->c, d, dp->cache, &r, NULL))
         return 1;
     int m = dp_objectives(dp->c, dp->vib != NULL);
     f[0] = r.eps_df;
@@ -81,7 +88,7 @@ static int damper_eval_design(const damper_problem_t *dp, const double *x, doubl
         g[j] = 0.0;
     if (dp_yield_on(dp->c)) {
         double y;
-        if (!dp->yield || robust_yield_cached(dp->yield, &d, &y, NULL))
+        if (!dp->yield || robust_yield_cached(dp->yield, d, &y, NULL))
             return 1;
         g[DP_G_YIELD] = dp->c->optimizer.min_yield - y;
         if (dp->c->optimizer.yield_objective)
@@ -95,7 +102,14 @@ static int damper_eval_design(const damper_problem_t *dp, const double *x, doubl
             f[DP_F_TRAVEL] = DP_PSD_SKIPPED;
         return 0;
     }
-    return damper_eval_psd(dp, &d, x, f, g);
+    return DP_NEEDS_RIG;
+}
+
+static int damper_eval_design(const damper_problem_t *dp, const double *x, double *f, double *g)
+{
+    design_t d;
+    int st = damper_eval_qs(dp, x, &d, f, g);
+    return st == DP_NEEDS_RIG ? damper_eval_psd(dp, &d, x, f, g) : st;
 }
 
 /* A design's status: 0, the design's failure (1 quasi-static, 2 the rig),
@@ -105,6 +119,20 @@ static int damper_eval(void *ctx, int worker, const double *x, double *f, double
     (void)worker;
     errno = 0;
     return dp_eval_status(damper_eval_design(ctx, x, f, g));
+}
+
+/* The screen (opt_screen_fn): the quasi-static part decides every design
+ * that needs no rig run, with the numbers damper_eval gives it. */
+static int damper_screen(void *ctx, int worker, const double *x, double *f, double *g, int *st)
+{
+    (void)worker;
+    design_t d;
+    errno = 0;
+    int s = damper_eval_qs(ctx, x, &d, f, g);
+    if (s == DP_NEEDS_RIG)
+        return 0;
+    *st = dp_eval_status(s);
+    return 1;
 }
 
 int damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
@@ -135,6 +163,7 @@ int damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_
     for (int j = 0; j < CASE_NVARS; j++)
         p->levels[j] = c->levels[j].n;
     p->eval = damper_eval;
+    p->screen = damper_screen;
     p->ctx = dp;
     /* what each value depends on (opt/problem.h, the separable enumeration):
      * eps_DF (or the yield), eps_S and the band, stress and yield

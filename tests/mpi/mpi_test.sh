@@ -70,12 +70,20 @@ $MPIRUN -n 2 "$BIN" optimize $OPT --threads 2 --out opt_m2 >/dev/null 2>&1
 same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2 $?
 
 # progress (a pipe: one line per generation) and run.log: ranks, rate, busy per rank
+# (the designs the quasi-static screen decides stay on rank 0: issue 22's
+# cost-aware hand-out; those that need the rig go out, so ranks 1 and 2
+# together have some, and every design is some rank's)
 lines=$(grep -c "^gen [0-9]*, .* ev/s, .*3 ranks (3 up), busy [0-9]* [0-9]* [0-9]* %" opt_m3.err)
-if [ "$lines" -eq 4 ] && grep -q "^MPI rank 2: [1-9][0-9]* designs, busy [0-9.]* % of the run" \
-    opt_m3/run.log && grep -q "^MPI: 3 ranks" opt_m3/run.log; then
+per_rank=$(sed -n 's/^MPI rank \([0-9]\): \([0-9]*\) designs, busy [0-9.]* % of the run$/\1 \2/p' opt_m3/run.log)
+served=$(echo "$per_rank" | awk '$1 > 0 { s += $2 } END { print s + 0 }')
+all=$(echo "$per_rank" | awk '{ s += $2 } END { print s + 0 }')
+unique=$(sed -n 's/.*, \([0-9]*\) evaluations (\([0-9]*\) unique).*/\2/p' opt_m3.err | tail -1)
+if [ "$lines" -eq 4 ] && [ "$(echo "$per_rank" | wc -l)" -eq 3 ] && [ "$served" -ge 1 ] &&
+    [ "$all" = "$unique" ] && grep -q "^MPI: 3 ranks" opt_m3/run.log; then
     ok "progress and run.log give ranks, evaluations/s and busy per rank"
 else
     bad "progress and run.log give ranks, evaluations/s and busy per rank" "$lines lines" \
+        "ranks 1-2: $served designs, all ranks: $all, unique evaluations: $unique" \
         "$(cat opt_m3.err)" "$(grep MPI opt_m3/run.log)"
 fi
 
