@@ -180,13 +180,14 @@ static int plot_psd_run(const case_t *c, const vibration_t *vib, const design_t 
     return rc ? EXIT_RUN : EXIT_OK;
 }
 
-/* The PSD plot: the design's and every overlay's levels against the target. */
-static int plot_psd(const case_t *c, const design_t *d, const design_t *over, plots_input_t *in,
-                    plot_t *p, double *eps)
+/* The PSD plot: the design's, the reference's (the design's own when they
+ * are one: ref_is_d) and every overlay's levels against the target. */
+static int plot_psd(const case_t *c, const design_t *d, const design_t *over, bool ref_is_d,
+                    plots_input_t *in, plot_t *p, double *eps)
 {
     vibration_t *vib = NULL;
     err_t e = {0};
-    vib_result_t *vr = calloc(1 + PLOTS_MAX_OVERLAY, sizeof *vr);
+    vib_result_t *vr = calloc(2 + PLOTS_MAX_OVERLAY, sizeof *vr);
     int rc = vr ? EXIT_OK : EXIT_RUN;
     if (!rc && vibration_create(c, true, &vib, &e)) {
         cli_error("plot", "%s", e.msg);
@@ -202,12 +203,16 @@ static int plot_psd(const case_t *c, const design_t *d, const design_t *over, pl
             in->target = &target;
         }
     }
+    if (!rc && in->ref && ref_is_d)
+        in->ref_levels = in->levels;
+    else if (!rc && in->ref && !(rc = plot_psd_run(c, vib, in->ref, &vr[1], &eps_o)))
+        in->ref_levels = &vr[1].levels;
     for (int i = 0; !rc && i < in->n_overlay; i++)
-        if (!(rc = plot_psd_run(c, vib, &over[i], &vr[1 + i], &eps_o)))
-            in->overlay_levels[i] = &vr[1 + i].levels;
+        if (!(rc = plot_psd_run(c, vib, &over[i], &vr[2 + i], &eps_o)))
+            in->overlay_levels[i] = &vr[2 + i].levels;
     if (!rc)
         plots_psd(p, in);
-    for (int i = 0; vr && i < 1 + PLOTS_MAX_OVERLAY; i++)
+    for (int i = 0; vr && i < 2 + PLOTS_MAX_OVERLAY; i++)
         vib_result_free(&vr[i]);
     free(vr);
     vibration_free(vib);
@@ -248,17 +253,19 @@ static int plot_design(const plot_args_t *a, const case_t *c, plot_t *p)
     plots_input_t in = {.c = c, .d = &d, .qs = &qs, .grid = a->grid, .difference = a->difference};
     if ((rc = plot_overlays(a, c, over, olabel, &in)))
         return rc;
-    if (in.n_overlay) /* several designs: each named in the legend */
-        in.d_name = label;
     int k = case_find_design(c, c->reference_design);
+    bool ref_is_d = false;
     if (k >= 0 && !case_design_from_levels(c, c->design[k].level, &ref, NULL)) {
         in.ref = &ref;
         in.ref_name = c->design[k].name;
+        ref_is_d = have_levels && !memcmp(c->design[k].level, level, sizeof level);
     } else if (a->difference) {
         cli_error("plot", "--difference: the reference design %s does not evaluate",
                   c->reference_design);
         return EXIT_RUN;
     }
+    if (in.n_overlay || in.ref) /* several designs: each named in the legend */
+        in.d_name = label;
     robust_result_t rr;
     if (a->envelope) {
         robust_options_t o = {PLOT_ENVELOPE_SAMPLES, 1, 0};
@@ -274,7 +281,7 @@ static int plot_design(const plot_args_t *a, const case_t *c, plot_t *p)
         plots_force(p, &in);
         break;
     case K_PSD:
-        rc = plot_psd(c, &d, over, &in, p, &eps);
+        rc = plot_psd(c, &d, over, ref_is_d, &in, p, &eps);
         break;
     case K_STRESS:
         plots_stress(p, &in);

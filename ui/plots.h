@@ -22,8 +22,11 @@ typedef struct {
     const design_t *d;
     const char *d_name;  /* the design's name in the legend ("design NAME"); NULL: "design" */
     const eval_qs_t *qs; /* quasi-static verdict of d (out-of-band marks, s-N point) */
-    const design_t *ref; /* reference design and its name (force plot) */
+    /* the reference design and its name: on every plot, with its own glyph
+     * (o); on the PSD plot its levels when there are some */
+    const design_t *ref;
     const char *ref_name;
+    const psd_levels_t *ref_levels;
     /* further designs over the design, each its own series with its own glyph
      * (plots_overlay_glyph) as well as colour, named in the legend; on the
      * PSD plot those with levels */
@@ -36,7 +39,10 @@ typedef struct {
     const psd_levels_t *levels, *target;
     bool psd_stale, psd_failed;
     const robust_result_t *robust; /* P5-P95 envelope of the band forces */
-    bool difference;               /* force plot: F - F_ref of every curve and the band */
+    /* the difference view: the force plot as F - F_ref of every curve and
+     * the band, the PSD plot as L - L_ref of every spectrum and the target */
+    bool difference;
+    bool zoom; /* force plot: the band velocities (plots_band_vmax) */
     bool grid;
 } plots_input_t;
 
@@ -45,6 +51,10 @@ typedef struct {
 int plots_force_curve(const case_t *c, const design_t *d, double vmax, double *v, double *f, int n);
 /* The velocity half-range of the force plot: 2 m/s or the fastest band point. */
 double plots_force_vmax(const case_t *c);
+/* The zoomed force plot's: PLOTS_ZOOM_MARGIN x the fastest band velocity
+ * (the whole range when the case has no band). */
+#define PLOTS_ZOOM_MARGIN 1.1
+double plots_band_vmax(const case_t *c);
 /* The stress plot's: the force plot's or the fastest stress velocity of
  * eq. 14 (2.5 m/s in the paper's case), whichever is higher. */
 double plots_stress_vmax(const case_t *c);
@@ -58,6 +68,9 @@ int plots_overlay_series(int i);
  * reference's force at its velocities, the reference the zero line — the
  * 5-26 N differences a +-2500 N axis hides. */
 void plots_force(plot_t *p, const plots_input_t *in);
+/* The PSD plot; with in->difference and the reference's levels the
+ * difference view: each spectrum and the target less the reference's, in
+ * dB, the reference the zero line. */
 void plots_psd(plot_t *p, const plots_input_t *in);
 void plots_stress(plot_t *p, const plots_input_t *in);
 void plots_sn(plot_t *p, const plots_input_t *in);
@@ -66,6 +79,11 @@ void plots_sn(plot_t *p, const plots_input_t *in);
  * objectives (i0, i1); with m == 3 the third one splits the points into
  * "low" and "high" (below / above its mean).  sel >= 0 marks that point. */
 void plots_front(plot_t *p, int m, int n, const double *f, int i0, int i1, int sel, bool grid);
+/* On a front plotted by plots_front_of: a marked point (a named design of
+ * the case, a pinned one) as series id (3..PLOT_MAX_SERIES-1) with its legend
+ * name and glyph; call before plot_render. */
+void plots_front_mark(plot_t *p, int m, const double *f, int i0, int i1, int id, const char *name,
+                      char glyph);
 /* Objective names for axis labels: eps_DF, eps_PSD, eps_S (m = 3) or
  * eps_DF, eps_S (m = 2). */
 const char *plots_objective_name(int m, int i);

@@ -113,6 +113,52 @@ static void braille_grid_envelope(void **state)
     done(&r);
 }
 
+/* The rows of out from row `from` on: how many cells hold glyph g. */
+static int glyphs_from(const char *out, int from, char g)
+{
+    int n = 0, row = 0;
+    for (const char *s = out; *s; s++) {
+        if (*s == '\n')
+            row++;
+        else if (row >= from && *s == g)
+            n++;
+    }
+    return n;
+}
+
+/* The row of out holding text, or -1. */
+static int row_of(const char *out, const char *text)
+{
+    const char *at = strstr(out, text);
+    int row = 0;
+    for (const char *s = out; at && s < at; s++)
+        row += *s == '\n';
+    return at ? row : -1;
+}
+
+/* plot psd --design A: the case's reference_design's spectrum (19) is drawn
+ * with its own glyph and named in the legend, beside A's and the target; a
+ * design that is the reference draws it once (no second simulation). */
+static void psd_reference_spectrum(void **state)
+{
+    (void)state;
+    run_t r = run("plot psd --design 14 --ascii --width 80 --height 24");
+    if (r.status != 0)
+        fail_msg("plot psd --design 14: exit %d: %s", r.status, r.err);
+    assert_grid(r.out, 80, 24);
+    expect(r.out, (const char *const[]){"* design 14", "+ target", "o reference 19", NULL});
+    int top = row_of(r.out, "o reference 19");
+    if (glyphs_from(r.out, top + 1, 'o') < 20)
+        fail_msg("the reference's spectrum is not drawn (%d o's):\n%s",
+                 glyphs_from(r.out, top + 1, 'o'), r.out);
+    done(&r);
+    r = run("plot psd --design 14 --design 3 --ascii --width 80 --height 24");
+    assert_int_equal(r.status, 0);
+    expect(r.out, (const char *const[]){"o reference 19", "^ design 3", NULL});
+    assert_true(glyphs_from(r.out, row_of(r.out, "^ design 3") + 1, '^') >= 20);
+    done(&r);
+}
+
 static void bad_options_exit_2(void **state)
 {
     (void)state;
@@ -151,6 +197,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(each_kind_sized_with_legend),
         cmocka_unit_test(braille_grid_envelope),
+        cmocka_unit_test(psd_reference_spectrum),
         cmocka_unit_test(bad_options_exit_2),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
