@@ -57,6 +57,11 @@ typedef struct app {
     bool cmp_own;
     char cmp_name[CASE_NAME_LEN];
     int cmp_level[CASE_NVARS];
+    /* designs pinned over the plots (pins.h), each an overlay with its own
+     * glyph (plots_overlay_glyph): session state, not saved with the case */
+    int npin;
+    char pin_name[PLOTS_MAX_OVERLAY][CASE_NAME_LEN];
+    int pin_level[PLOTS_MAX_OVERLAY][CASE_NVARS];
     char qs_err[512];
     /* background */
     int wake[2];
@@ -64,6 +69,7 @@ typedef struct app {
     long psd_seq, psd_seen;
     psd_result_t psd;
     bool psd_current;
+    long psd_extra_seen; /* jobs_psd_extra_version at the last look */
     /* robust yield (y on Design): request number, the design (psd_seq) it was for */
     long robust_req, robust_seen, robust_for;
     robust_job_t robust;

@@ -9,6 +9,16 @@
 
 #include "damper_problem.h"
 
+/* One further spectrum: asked for, being computed, or cached. */
+typedef enum { SLOT_FREE, SLOT_QUEUED, SLOT_WORKING, SLOT_DONE } slot_state_t;
+typedef struct {
+    slot_state_t state;
+    int level[CASE_NVARS]; /* the key, with the case */
+    design_t d;
+    long used; /* extra_clock when last asked for: the oldest is reused */
+    psd_result_t res;
+} psd_slot_t;
+
 struct jobs {
     int wake_fd;
     pthread_mutex_t lock;
@@ -24,6 +34,12 @@ struct jobs {
     long psd_seq;
     psd_result_t psd_done;
     bool psd_have;
+    /* the plots' further spectra (jobs_psd_extra), served after the design's */
+    case_t *extra_case; /* the case the slots are for */
+    bool extra_valid;
+    long extra_gen; /* bumps when the case changes: answers for an older one are dropped */
+    long extra_clock, extra_version;
+    psd_slot_t extra[JOBS_PSD_EXTRA];
     /* robust yield: one thread per request */
     pthread_t robust_thread;
     bool robust_joinable, robust_running;
@@ -63,57 +79,104 @@ int jobs_thread_start(pthread_t *t, void *(*fn)(void *), void *arg)
     return rc;
 }
 
-/* The PSD worker keeps the vibration set-up (command, target) of the last case
- * it saw and rebuilds it only when the case changes. */
+/* The PSD worker's state: the vibration set-up (command, target) of the
+ * last case it saw, rebuilt only when the case changes. */
+typedef struct {
+    case_t *have;
+    vibration_t *vib;
+    bool have_valid;
+} psd_worker_t;
+
+/* eps_PSD and the levels of d under case c into res. */
+static void psd_compute(psd_worker_t *w, const case_t *c, const design_t *d, long seq,
+                        psd_result_t *res)
+{
+    memset(res, 0, sizeof *res);
+    res->seq = seq;
+    err_t e = {0};
+    if (!w->have_valid || memcmp(w->have, c, sizeof *c)) {
+        vibration_free(w->vib);
+        w->vib = NULL;
+        memcpy(w->have, c, sizeof *c);
+        w->have_valid = vibration_create(w->have, true, &w->vib, &e) == SO_OK;
+    }
+    if (w->have_valid) {
+        /* vib_result_t is large (levels + record): heap, like res */
+        vib_result_t *vr = calloc(1, sizeof *vr);
+        if (!vr)
+            err_set(&e, SO_ERR_RUN, "out of memory");
+        else if (vibration_evaluate(w->vib, w->have, d, vr, &e) == SO_OK) {
+            res->ok = true;
+            res->eps = vr->eps;
+            res->eps_se = vr->eps_se;
+            res->levels = vr->levels;
+            res->stats = vr->stats;
+            res->target = *vibration_target(w->vib);
+        }
+        if (vr)
+            vib_result_free(vr);
+        free(vr);
+    }
+    if (!res->ok)
+        snprintf(res->error, sizeof res->error, "%.511s", e.msg);
+}
+
+/* A further spectrum waiting (locked): its slot, or -1. */
+static int extra_queued(const jobs_t *j)
+{
+    for (int i = 0; i < JOBS_PSD_EXTRA; i++)
+        if (j->extra[i].state == SLOT_QUEUED)
+            return i;
+    return -1;
+}
+
+/* Serve slot i (called locked, returns locked): the case and design copied,
+ * computed unlocked, the answer kept unless the case changed meanwhile. */
+static void extra_serve(jobs_t *j, psd_worker_t *w, int i, case_t *req, psd_result_t *res)
+{
+    psd_slot_t *s = &j->extra[i];
+    memcpy(req, j->extra_case, sizeof *req);
+    design_t d = s->d;
+    long gen = j->extra_gen;
+    s->state = SLOT_WORKING;
+    pthread_mutex_unlock(&j->lock);
+    psd_compute(w, req, &d, 0, res);
+    pthread_mutex_lock(&j->lock);
+    if (gen == j->extra_gen && s->state == SLOT_WORKING) {
+        s->res = *res;
+        s->state = SLOT_DONE;
+        j->extra_version++;
+        wake(j);
+    }
+}
+
+/* The PSD worker: the design's request first, then the further ones. */
 static void *psd_main(void *arg)
 {
     jobs_t *j = arg;
-    case_t *have = malloc(sizeof *have), *req = malloc(sizeof *req);
-    vibration_t *vib = NULL;
-    bool have_valid = false;
+    psd_worker_t w = {malloc(sizeof *w.have), NULL, false};
+    case_t *req = malloc(sizeof *req);
     psd_result_t *res = malloc(sizeof *res);
     pthread_mutex_lock(&j->lock);
     for (;;) {
-        while (!j->quit && !j->psd_pending)
+        int x = -1;
+        while (!j->quit && !j->psd_pending && (x = extra_queued(j)) < 0)
             pthread_cond_wait(&j->cond, &j->lock);
         if (j->quit)
             break;
+        if (!w.have || !req || !res) /* no memory: no answers */
+            break;
+        if (!j->psd_pending) {
+            extra_serve(j, &w, x, req, res);
+            continue;
+        }
         memcpy(req, j->psd_case, sizeof *req);
         design_t d = j->psd_design;
         long seq = j->psd_seq;
         j->psd_pending = false;
         j->psd_working = true;
         pthread_mutex_unlock(&j->lock);
-
-        memset(res, 0, sizeof *res);
-        res->seq = seq;
-        err_t e = {0};
-        if (!have_valid || memcmp(have, req, sizeof *req)) {
-            vibration_free(vib);
-            vib = NULL;
-            memcpy(have, req, sizeof *req);
-            have_valid = vibration_create(have, true, &vib, &e) == SO_OK;
-        }
-        if (have_valid) {
-            /* vib_result_t is large (levels + record): heap, like res */
-            vib_result_t *vr = calloc(1, sizeof *vr);
-            if (!vr)
-                err_set(&e, SO_ERR_RUN, "out of memory");
-            else if (vibration_evaluate(vib, have, &d, vr, &e) == SO_OK) {
-                res->ok = true;
-                res->eps = vr->eps;
-                res->eps_se = vr->eps_se;
-                res->levels = vr->levels;
-                res->stats = vr->stats;
-                res->target = *vibration_target(vib);
-            }
-            if (vr)
-                vib_result_free(vr);
-            free(vr);
-        }
-        if (!res->ok)
-            snprintf(res->error, sizeof res->error, "%.511s", e.msg);
-
+        psd_compute(&w, req, &d, seq, res);
         pthread_mutex_lock(&j->lock);
         j->psd_done = *res;
         j->psd_have = true;
@@ -121,8 +184,8 @@ static void *psd_main(void *arg)
         wake(j);
     }
     pthread_mutex_unlock(&j->lock);
-    vibration_free(vib);
-    free(have);
+    vibration_free(w.vib);
+    free(w.have);
     free(req);
     free(res);
     return NULL;
@@ -135,14 +198,15 @@ jobs_t *jobs_create(int wake_fd)
         return NULL;
     j->wake_fd = wake_fd;
     j->psd_case = malloc(sizeof *j->psd_case);
+    j->extra_case = malloc(sizeof *j->extra_case);
     j->robust_case = malloc(sizeof *j->robust_case);
     j->robust_done = calloc(1, sizeof *j->robust_done);
     j->sens_case = malloc(sizeof *j->sens_case);
     j->sens_done = calloc(1, sizeof *j->sens_done);
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
-    if (!j->psd_case || !j->robust_case || !j->robust_done || !j->sens_case || !j->sens_done ||
-        jobs_thread_start(&j->psd_thread, psd_main, j)) {
+    if (!j->psd_case || !j->extra_case || !j->robust_case || !j->robust_done || !j->sens_case ||
+        !j->sens_done || jobs_thread_start(&j->psd_thread, psd_main, j)) {
         jobs_free(j);
         return NULL;
     }
@@ -167,6 +231,7 @@ void jobs_free(jobs_t *j)
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->cond);
     free(j->psd_case);
+    free(j->extra_case);
     free(j->robust_case);
     free(j->robust_done);
     free(j->sens_case);
@@ -204,6 +269,67 @@ bool jobs_psd_busy(jobs_t *j)
     bool b = j->psd_pending || j->psd_working;
     pthread_mutex_unlock(&j->lock);
     return b;
+}
+
+/* The slot of level (locked), a new one when there is none: a free one,
+ * else the one asked for longest ago that is not being computed; -1 when
+ * every one is. */
+static int extra_slot(jobs_t *j, const int level[CASE_NVARS], bool *found)
+{
+    int pick = -1;
+    *found = false;
+    for (int i = 0; i < JOBS_PSD_EXTRA; i++) {
+        const psd_slot_t *s = &j->extra[i];
+        if (s->state != SLOT_FREE && !memcmp(s->level, level, sizeof s->level)) {
+            *found = true;
+            return i;
+        }
+        bool pick_free = pick >= 0 && j->extra[pick].state == SLOT_FREE;
+        if (s->state == SLOT_WORKING || pick_free)
+            continue;
+        if (pick < 0 || s->state == SLOT_FREE || s->used < j->extra[pick].used)
+            pick = i;
+    }
+    return pick;
+}
+
+int jobs_psd_extra(jobs_t *j, const case_t *c, const design_t *d, const int level[CASE_NVARS],
+                   psd_result_t *out)
+{
+    int got = 0;
+    pthread_mutex_lock(&j->lock);
+    if (!j->extra_valid || memcmp(j->extra_case, c, sizeof *c)) { /* a new case: none holds */
+        memcpy(j->extra_case, c, sizeof *c);
+        j->extra_valid = true;
+        j->extra_gen++;
+        for (int i = 0; i < JOBS_PSD_EXTRA; i++)
+            j->extra[i].state = SLOT_FREE;
+    }
+    bool found;
+    int i = extra_slot(j, level, &found);
+    if (i >= 0) {
+        psd_slot_t *s = &j->extra[i];
+        s->used = ++j->extra_clock;
+        if (!found) {
+            memcpy(s->level, level, sizeof s->level);
+            s->d = *d;
+            s->state = SLOT_QUEUED;
+            pthread_cond_broadcast(&j->cond);
+        } else if (s->state == SLOT_DONE) {
+            *out = s->res;
+            got = 1;
+        }
+    }
+    pthread_mutex_unlock(&j->lock);
+    return got;
+}
+
+long jobs_psd_extra_version(jobs_t *j)
+{
+    pthread_mutex_lock(&j->lock);
+    long v = j->extra_version;
+    pthread_mutex_unlock(&j->lock);
+    return v;
 }
 
 /* ---- robust yield ---- */

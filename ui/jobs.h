@@ -28,7 +28,7 @@ void jobs_free(jobs_t *j);
 void jobs_psd_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
 
 typedef struct {
-    long seq; /* the request this answers */
+    long seq; /* the request this answers (0: a further spectrum's) */
     bool ok;
     double eps, eps_se; /* eq. 13 and its standard error from the record (NAN: none) */
     psd_levels_t levels, target;
@@ -39,6 +39,19 @@ typedef struct {
 /* Latest finished result; returns 1 when it is newer than *seen (updated). */
 int jobs_psd_result(jobs_t *j, long *seen, psd_result_t *out);
 bool jobs_psd_busy(jobs_t *j);
+
+/* ---- further spectra: the plots' reference and pinned designs ----
+ * Kept per design (its levels) and case, computed by the same worker after
+ * the design's own request; a changed case drops them all. */
+#define JOBS_PSD_EXTRA 5 /* the reference and PLOTS_MAX_OVERLAY pins */
+
+/* The spectrum of d (levels level) under c: 1 with *out filled (out->ok or
+ * its error) when it is computed; 0 when it is queued (now, unless it was)
+ * or being computed.  When every slot is busy the oldest is reused. */
+int jobs_psd_extra(jobs_t *j, const case_t *c, const design_t *d, const int level[CASE_NVARS],
+                   psd_result_t *out);
+/* Bumps whenever a further spectrum is done (the UI replots). */
+long jobs_psd_extra_version(jobs_t *j);
 
 /* ---- robust yield of one design (study/robust.h), one run at a time ---- */
 #define JOBS_ROBUST_SAMPLES 1000

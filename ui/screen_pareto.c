@@ -1,7 +1,9 @@
 /* Pareto screen (F6, P): the front's projections (the third objective as
- * glyph and colour, the selection marked) and the table ranked by the
- * case's preferences (c, n, w edit them; r ranks from the Design screen's
- * design instead); Enter loads a design into Design; v reads a doubt CSV
+ * glyph and colour, the selection marked, the case's named designs and the
+ * pinned ones marked with their glyphs) and the table ranked by the case's
+ * preferences (c, n, w edit them; r ranks from the Design screen's design
+ * instead), its last columns the marks; Enter loads a design into Design;
+ * p pins the selected row over the plots (pins.h), x unpins all; v reads a doubt CSV
  * (`shockopt doubt --csv`), whose verdict per design ("holds", "leaves
  * with ...") the table shows in a last column. */
 #include <curses.h>
@@ -12,7 +14,10 @@
 
 #include "case_io.h"
 #include "doubt.h"
+#include "pins.h"
 #include "screen.h"
+
+#define NAMED_GLYPH '#' /* a named design of the case on the front */
 
 /* The screen with the doubt CSV it shows (v). */
 typedef struct {
@@ -48,6 +53,43 @@ static reaction_t show(screen_t *s, app_t *a)
     return REACT_RANK;
 }
 
+/* Front point i's 1-based levels. */
+static void front_levels(const app_t *a, int i, int level[CASE_NVARS])
+{
+    const double *x = a->opt->x + (size_t)i * CASE_NVARS;
+    for (int j = 0; j < CASE_NVARS; j++)
+        level[j] = (int)x[j] + 1;
+}
+
+/* On projection (i0, i1): the named designs of the case and the pinned
+ * ones that are on the front, each pin its glyph, the named ones '#'; the
+ * selection (sel >= 0) over them. */
+static void mark_projection(const app_t *a, plot_t *pl, int i0, int i1, int sel)
+{
+    const opt_status_t *o = a->opt;
+    char named[48] = "named";
+    int level[CASE_NVARS], nn = 0;
+    for (int i = 0; i < o->n; i++) {
+        front_levels(a, i, level);
+        const char *name = pins_case_name(a->c, level);
+        if (name && strlen(named) + strlen(name) + 2 < sizeof named) {
+            snprintf(named + strlen(named), sizeof named - strlen(named), " %s", name);
+            nn++;
+        }
+    }
+    for (int i = 0; i < o->n; i++) {
+        front_levels(a, i, level);
+        int k = pins_find(a, level);
+        if (k >= 0)
+            plots_front_mark(pl, o->m, o->f + (size_t)i * o->m, i0, i1, plots_overlay_series(k),
+                             a->pin_name[k], plots_overlay_glyph(k));
+        else if (nn && pins_case_name(a->c, level))
+            plots_front_mark(pl, o->m, o->f + (size_t)i * o->m, i0, i1, 3, named, NAMED_GLYPH);
+    }
+    if (sel >= 0 && sel < o->n) /* series 2: plots_front_of's "selected" */
+        plot_mark(pl, 2, o->f[(size_t)sel * o->m + i0], o->f[(size_t)sel * o->m + i1], '@');
+}
+
 /* The front's projections from line 2, h lines, the selection marked. */
 static void draw_projections(const screen_t *s, app_t *a, int h)
 {
@@ -65,6 +107,7 @@ static void draw_projections(const screen_t *s, app_t *a, int h)
         }
         plots_front_of(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid,
                        a->c->optimizer.yield_objective);
+        mark_projection(a, pl, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel);
         plot_render(pl);
         app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
@@ -104,6 +147,60 @@ static int draw_how_ranked(const app_t *a, int y)
     return y;
 }
 
+/* Front point i's marks: its pin's glyph and the case's name of it. */
+static void row_marks(const app_t *a, int i, char *buf, size_t n)
+{
+    int level[CASE_NVARS];
+    front_levels(a, i, level);
+    int k = pins_find(a, level);
+    const char *name = pins_case_name(a->c, level);
+    snprintf(buf, n, "%c %s",
+             k >= 0 ? plots_overlay_glyph(k)
+             : name ? NAMED_GLYPH
+                    : ' ',
+             name     ? name
+             : k >= 0 ? "pinned"
+                      : "");
+}
+
+/* The ranked table from line y + 1: heading, rows, marks and verdicts. */
+static void draw_table(screen_t *s, app_t *a, int y)
+{
+    const opt_status_t *o = a->opt;
+    const pareto_screen_t *ps = (const pareto_screen_t *)s;
+    int m = o->m;
+    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s  mark%s",
+              plots_objective_label(m, 0, a->c->optimizer.yield_objective),
+              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "  doubt" : "");
+    list_view_t *lv = &s->list;
+    list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
+    for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
+        int i = a->order[r];
+        const double *x = o->x + (size_t)i * CASE_NVARS;
+        if (r == lv->sel)
+            attron(A_REVERSE);
+        char line[200], mark[CASE_NAME_LEN + 4]; /* levels up to two digits keep the columns */
+        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
+                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
+                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
+        for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
+            len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
+        row_marks(a, i, mark, sizeof mark);
+        if (len > 0 && len < (int)sizeof line - 12)
+            len += snprintf(line + len, sizeof line - (size_t)len, "  %-6.10s", mark);
+        if (ps->doubt.n) { /* the verdict, cut to the screen */
+            const char *v = doubt_verdict_of(&ps->doubt, x);
+            int room = COLS - 3 - len;
+            if (room > 3)
+                snprintf(line + len, sizeof line - (size_t)len, "  %.*s", room - 2,
+                         v ? v : "(not in the file)");
+        }
+        app_print(ly, 1, "%s", line);
+        if (r == lv->sel)
+            attroff(A_REVERSE);
+    }
+}
+
 static void draw(screen_t *s, app_t *a)
 {
     const opt_status_t *o = a->opt;
@@ -120,44 +217,20 @@ static void draw(screen_t *s, app_t *a)
         app_print(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
         return;
     }
-    int m = o->m;
     /* the plots take about half of the lines, the table the rest */
     int h = (LINES - 4) / 2;
     if (h < 10)
         h = 10;
+    char pins[400];
+    pins_describe(a, pins, sizeof pins);
+    app_print(1, 1, "%s", pins);
     draw_projections(s, a, h);
     int y = draw_how_ranked(a, 2 + h);
     const pareto_screen_t *ps = (const pareto_screen_t *)s;
     if (ps->doubt.n)
         app_print(++y, 1, "doubt: %d designs' verdicts from %s (v: another file)", ps->doubt.n,
                   ps->doubt_file);
-    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s%s",
-              plots_objective_label(m, 0, a->c->optimizer.yield_objective),
-              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "  doubt" : "");
-    list_view_t *lv = &s->list;
-    list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
-    for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
-        int i = a->order[r];
-        const double *x = o->x + (size_t)i * CASE_NVARS;
-        if (r == lv->sel)
-            attron(A_REVERSE);
-        char line[160]; /* levels up to two digits each keep the columns aligned */
-        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
-                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
-                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
-        for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
-            len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
-        if (ps->doubt.n) { /* the verdict, cut to the screen */
-            const char *v = doubt_verdict_of(&ps->doubt, x);
-            int room = COLS - 3 - len;
-            if (room > 3)
-                snprintf(line + len, sizeof line - (size_t)len, "  %.*s", room - 2,
-                         v ? v : "(not in the file)");
-        }
-        app_print(ly, 1, "%s", line);
-        if (r == lv->sel)
-            attroff(A_REVERSE);
-    }
+    draw_table(s, a, y);
 }
 
 /* Enter: the selected design into Design, shown there. */
@@ -174,6 +247,24 @@ static reaction_t k_load(screen_t *s, app_t *a, int key)
         a->level[j] = (int)x[j] + 1;
     app_say(a, false, "Pareto design #%d loaded into Design", s->list.sel + 1);
     return REACT_EVAL | REACT_SHOW_OF(SCREEN_START_KEY);
+}
+
+/* p: the selected row pinned over the plots, or unpinned. */
+static reaction_t k_pin(screen_t *s, app_t *a, int key)
+{
+    (void)key;
+    if (a->nrank == 0)
+        return REACT_NONE;
+    int level[CASE_NVARS];
+    front_levels(a, a->order[s->list.sel < 0 ? 0 : s->list.sel], level);
+    return pins_toggle(a, level);
+}
+
+static reaction_t k_unpin(screen_t *s, app_t *a, int key)
+{
+    (void)s;
+    (void)key;
+    return pins_clear(a);
 }
 
 /* c, n and w edit the case's preferences group (undoable, saved with the
@@ -271,6 +362,9 @@ static reaction_t k_doubt(screen_t *s, app_t *a, int key)
 static const screen_key_t keys[] = {
     {'\n', "Enter", "load the selected design into the Design screen", NULL, k_load},
     {KEY_ENTER, NULL, NULL, NULL, k_load},
+    {'p', "p", "pin (unpin) the selected design over the plots (its glyph; this session)", "Pin",
+     k_pin},
+    {'x', "x", "unpin every pinned design", NULL, k_unpin},
     {'c', "c", "Minkowski c: 1, 2, inf (the case's preferences, saved)", NULL, k_mink},
     {'r', "r", "reference point: the case's (utopia or a design) / the Design screen's", NULL,
      k_ref},

@@ -1,7 +1,12 @@
 /* Plots screen (F7, L): force-velocity (with the band and, on e, the P5-P95
- * scatter envelope), PSD, stress, s-N; the plot fills the terminal.  The
- * plot is built once and kept: it is built again only when what it shows
- * changes (REACT_PLOT: the design, the case, a background result, the
+ * scatter envelope), PSD, stress, s-N; the plot fills the terminal.  Every
+ * plot draws the design on screen, the design compared with (C) and the
+ * pinned designs (pins.h, the list on the screen's first line), each with
+ * its own glyph; the PSD plot their spectra, computed by the PSD worker
+ * after the design's (jobs_psd_extra).  d: the difference to the reference
+ * (force, PSD); b: the force plot zoomed to the band velocities.  The plot
+ * is built once and kept: it is built again only when what it shows changes
+ * (REACT_PLOT: the design, the case, the pins, a background result, the
  * grid), when the terminal's size or the plot shown changes. */
 #include <curses.h>
 #include <math.h>
@@ -9,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pins.h"
 #include "plots.h"
 #include "screen.h"
 
@@ -16,25 +22,66 @@ typedef struct {
     screen_t base;
     int kind;           /* the plot shown: a row of kinds[] */
     bool envelope;      /* e: the P5-P95 envelope on the force plot */
-    bool difference;    /* d: the force plot as F - F_ref */
+    bool difference;    /* d: the force plot as F - F_ref, the PSD plot as L - L_ref */
+    bool zoom;          /* b: the force plot at the band velocities */
     plot_t *plot;       /* the last plot built, rendered, and what it was built for: */
     int w, h, for_kind; /* its size and kind, */
     long version;       /* and the app's plot_version */
+    /* the pins and the reference as the plots take them, and their spectra
+     * (the PSD plot: [0] the reference's, [1 + i] pin i's) */
+    design_t pin[PLOTS_MAX_OVERLAY];
+    psd_result_t spectrum[1 + PLOTS_MAX_OVERLAY];
+    int waiting; /* spectra still computing at the last build */
 } plots_screen_t;
 
-/* What the plots show of the app's state (ref: storage for the reference). */
-static void plots_input(const plots_screen_t *ps, const app_t *a, plots_input_t *in, design_t *ref)
+/* The spectrum of (d, level) when the worker has it (queued otherwise). */
+static const psd_levels_t *spectrum(plots_screen_t *ps, const app_t *a, int k, const design_t *d,
+                                    const int level[CASE_NVARS])
+{
+    psd_result_t *r = &ps->spectrum[k];
+    if (!jobs_psd_extra(a->jobs, a->c, d, level, r)) {
+        ps->waiting++;
+        return NULL;
+    }
+    return r->ok && r->levels.n > 0 ? &r->levels : NULL;
+}
+
+/* The pins as overlays; on the PSD plot with their spectra. */
+static void pins_input(plots_screen_t *ps, const app_t *a, plots_input_t *in, bool psd)
+{
+    for (int i = 0; i < a->npin && i < PLOTS_MAX_OVERLAY; i++) {
+        if (case_design_from_levels(a->c, a->pin_level[i], &ps->pin[in->n_overlay], NULL))
+            continue; /* a pin the case no longer has levels for */
+        in->overlay[in->n_overlay] = &ps->pin[in->n_overlay];
+        in->overlay_name[in->n_overlay] = a->pin_name[i];
+        if (psd)
+            in->overlay_levels[in->n_overlay] =
+                spectrum(ps, a, 1 + in->n_overlay, &ps->pin[in->n_overlay], a->pin_level[i]);
+        in->n_overlay++;
+    }
+}
+
+/* What the plots show of the app's state (ref: storage for the reference);
+ * the PSD plot's (psd) asks for the reference's and the pins' spectra. */
+static void plots_input(plots_screen_t *ps, const app_t *a, plots_input_t *in, design_t *ref,
+                        bool psd)
 {
     memset(in, 0, sizeof *in);
     in->c = a->c;
     in->d = &a->d;
     in->qs = a->qs_ok ? &a->qs : NULL;
+    ps->waiting = 0;
     int level[CASE_NVARS];
     const char *name;
     if (app_compared(a, level, &name) && !case_design_from_levels(a->c, level, ref, NULL)) {
         in->ref = ref;
         in->ref_name = name;
+        if (psd)
+            in->ref_levels = spectrum(ps, a, 0, ref, level);
     }
+    pins_input(ps, a, in, psd);
+    if (in->n_overlay || in->ref) /* several designs: each named */
+        in->d_name = "on screen";
     if (a->psd.ok && a->psd.levels.n > 0) {
         in->levels = &a->psd.levels;
         in->target = &a->psd.target;
@@ -43,6 +90,7 @@ static void plots_input(const plots_screen_t *ps, const app_t *a, plots_input_t 
     in->psd_failed = a->psd_current && !a->psd.ok;
     in->robust = ps->envelope ? app_robust_current(a) : NULL;
     in->difference = ps->difference;
+    in->zoom = ps->zoom;
     in->grid = a->grid;
 }
 
@@ -58,9 +106,11 @@ static void force(plot_t *p, const plots_input_t *in, const plots_screen_t *ps, 
 
 static void psd(plot_t *p, const plots_input_t *in, const plots_screen_t *ps, const app_t *a)
 {
-    (void)ps;
     (void)a;
     plots_psd(p, in);
+    if (ps->waiting && !plot_note(p)[0])
+        plot_set_note(p, plot_mode(p) == PLOT_ASCII ? "the other designs' spectra: computing..."
+                                                    : "the other designs' spectra: computing…");
 }
 
 static void stress(plot_t *p, const plots_input_t *in, const plots_screen_t *ps, const app_t *a)
@@ -86,14 +136,14 @@ static const struct {
 enum { NKINDS = (int)(sizeof kinds / sizeof kinds[0]), KIND_FORCE = 0 };
 
 /* A w x h plot of the kind shown, rendered; NULL with e set. */
-static plot_t *build(const plots_screen_t *ps, app_t *a, int w, int h, err_t *e)
+static plot_t *build(plots_screen_t *ps, app_t *a, int w, int h, err_t *e)
 {
     plot_t *p = app_new_plot(a, w, h, e);
     if (!p)
         return NULL;
     plots_input_t in;
     design_t ref;
-    plots_input(ps, a, &in, &ref);
+    plots_input(ps, a, &in, &ref, kinds[ps->kind].build == psd);
     kinds[ps->kind].build(p, &in, ps, a);
     plot_render(p);
     app_trace(a, "plot %s %dx%d", kinds[ps->kind].name, w, h);
@@ -104,6 +154,9 @@ static void draw(screen_t *s, app_t *a)
 {
     plots_screen_t *ps = (plots_screen_t *)s;
     int w = COLS - 2, h = LINES - 5;
+    char pins[400];
+    pins_describe(a, pins, sizeof pins);
+    app_print(1, 1, "%s", pins);
     if (!ps->plot || ps->w != w || ps->h != h || ps->for_kind != ps->kind ||
         ps->version != a->plot_version) {
         err_t e = {0};
@@ -155,7 +208,10 @@ static reaction_t k_envelope(screen_t *s, app_t *a, int key)
     return REACT_PLOT | app_robust_start(a);
 }
 
-/* d: the force plot as the difference to the reference, or back. */
+enum { KIND_PSD = 1 };
+
+/* d: the force plot (or the PSD plot, when it is shown) as the difference
+ * to the reference, or back. */
 static reaction_t k_difference(screen_t *s, app_t *a, int key)
 {
     (void)key;
@@ -165,9 +221,42 @@ static reaction_t k_difference(screen_t *s, app_t *a, int key)
         return REACT_DRAW;
     }
     ps->difference = !ps->difference;
-    ps->kind = KIND_FORCE;
-    app_say(a, false, "force plot: %s", ps->difference ? "F - F_ref (d: the forces)" : "F");
+    if (ps->kind != KIND_PSD)
+        ps->kind = KIND_FORCE;
+    if (ps->kind == KIND_PSD)
+        app_say(a, false, "PSD plot: %s", ps->difference ? "L - L_ref in dB (d: the levels)" : "L");
+    else
+        app_say(a, false, "force plot: %s", ps->difference ? "F - F_ref (d: the forces)" : "F");
     return REACT_PLOT;
+}
+
+/* b: the force plot at the band velocities (+-1.1 x the fastest), or all. */
+static reaction_t k_zoom(screen_t *s, app_t *a, int key)
+{
+    (void)key;
+    plots_screen_t *ps = (plots_screen_t *)s;
+    ps->zoom = !ps->zoom;
+    ps->kind = KIND_FORCE;
+    if (ps->zoom)
+        app_say(a, false, "force plot zoomed to the band velocities: +-%.3g m/s (b: all of it)",
+                plots_band_vmax(a->c));
+    else
+        app_say(a, false, "force plot: +-%.3g m/s (b zooms to the band)", plots_force_vmax(a->c));
+    return REACT_PLOT;
+}
+
+static reaction_t k_pin(screen_t *s, app_t *a, int key)
+{
+    (void)s;
+    (void)key;
+    return pins_pick(a);
+}
+
+static reaction_t k_unpin(screen_t *s, app_t *a, int key)
+{
+    (void)s;
+    (void)key;
+    return pins_clear(a);
 }
 
 static const screen_key_t keys[] = {
@@ -177,8 +266,12 @@ static const screen_key_t keys[] = {
     {'h', NULL, NULL, NULL, k_next},
     {'\t', "Tab", "next plot", NULL, k_next},
     {'e', "e", "force plot: P5-P95 band forces under the tolerances", "Envelope", k_envelope},
-    {'d', "d", "force plot: F - F_ref, the difference to the reference (C picks it)", NULL,
-     k_difference},
+    {'d', "d", "force (PSD) plot: F - F_ref (dB - dB_ref), the difference to the reference (C)",
+     "Diff", k_difference},
+    {'b', "b", "force plot: zoom to the band velocities / all of it", "Zoom", k_zoom},
+    {'p', "p", "pin (or unpin) a design of the case over the plots (Pareto: p on a row)", "Pin",
+     k_pin},
+    {'x', "x", "unpin every pinned design", NULL, k_unpin},
 };
 
 const screen_ops_t screen_plots = {

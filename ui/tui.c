@@ -204,6 +204,11 @@ static reaction_t collect(app_t *a)
             r |= REACT_PLOT;
         }
     }
+    long extra = jobs_psd_extra_version(a->jobs); /* the plots' other spectra */
+    if (extra != a->psd_extra_seen) {
+        a->psd_extra_seen = extra;
+        r |= REACT_PLOT;
+    }
     if (jobs_robust_result(a->jobs, &a->robust_seen, &a->robust)) {
         a->robust_have = a->robust.seq == a->robust_req;
         if (a->robust_have && !a->robust.ok)
