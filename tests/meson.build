@@ -118,6 +118,12 @@ test('tui_doubt', bash,
 test('tui_stacks', bash,
   args : [files('tui/stacks_test.sh'), shockopt.full_path()],
   depends : shockopt, timeout : 120, is_parallel : false)
+# Issue 23 item 1 at 80x24 and 200x50: designs pinned from Pareto on the
+# force, PSD, stress and s-N plots (legend names, glyphs), the reference's
+# spectrum, C changing the reference, d on PSD, b's zoom, Pareto's marks.
+test('tui_overlay', bash,
+  args : [files('tui/overlay_test.sh'), shockopt.full_path(), meson.project_source_root()],
+  depends : shockopt, timeout : 300, is_parallel : false)
 # A seeded monkey test (3000 keys, 40 resizes, a run going; ~60 s); the long
 # run is on demand: tests/tui/monkey.sh BUILD/shockopt --keys 50000.
 test('tui_monkey', bash,
