@@ -147,31 +147,27 @@ static int draw_how_ranked(const app_t *a, int y)
     return y;
 }
 
-/* Front point i's marks: its pin's glyph and the case's name of it. */
-static void row_marks(const app_t *a, int i, char *buf, size_t n)
+/* Front point i's mark: its pin's glyph, '#' for a design of the case, or
+ * ' '; *name: the case's name of it (NULL: none). */
+static char row_mark(const app_t *a, int i, const char **name)
 {
     int level[CASE_NVARS];
     front_levels(a, i, level);
     int k = pins_find(a, level);
-    const char *name = pins_case_name(a->c, level);
-    snprintf(buf, n, "%c %s",
-             k >= 0 ? plots_overlay_glyph(k)
-             : name ? NAMED_GLYPH
-                    : ' ',
-             name     ? name
-             : k >= 0 ? "pinned"
-                      : "");
+    *name = pins_case_name(a->c, level);
+    return k >= 0 ? plots_overlay_glyph(k) : *name ? NAMED_GLYPH : ' ';
 }
 
-/* The ranked table from line y + 1: heading, rows, marks and verdicts. */
+/* The ranked table from line y + 1: heading, rows (the mark after the
+ * rank), the case's names (with a doubt CSV its verdicts instead). */
 static void draw_table(screen_t *s, app_t *a, int y)
 {
     const opt_status_t *o = a->opt;
     const pareto_screen_t *ps = (const pareto_screen_t *)s;
     int m = o->m;
-    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s  mark%s",
+    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s  %s",
               plots_objective_label(m, 0, a->c->optimizer.yield_objective),
-              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "  doubt" : "");
+              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "doubt" : "name");
     list_view_t *lv = &s->list;
     list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
     for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
@@ -179,15 +175,16 @@ static void draw_table(screen_t *s, app_t *a, int y)
         const double *x = o->x + (size_t)i * CASE_NVARS;
         if (r == lv->sel)
             attron(A_REVERSE);
-        char line[200], mark[CASE_NAME_LEN + 4]; /* levels up to two digits keep the columns */
-        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
-                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
-                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
+        const char *name;
+        char line[200], mark = row_mark(a, i, &name); /* levels up to two digits keep the columns */
+        int len = snprintf(line, sizeof line, "%4d%c%6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
+                           mark, a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1,
+                           (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
         for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
             len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
-        row_marks(a, i, mark, sizeof mark);
-        if (len > 0 && len < (int)sizeof line - 12)
-            len += snprintf(line + len, sizeof line - (size_t)len, "  %-6.10s", mark);
+        int room = COLS - 5 - len;
+        if (!ps->doubt.n && name && len > 0 && len < (int)sizeof line - 12 && room > 0)
+            snprintf(line + len, sizeof line - (size_t)len, "  %.*s", room, name);
         if (ps->doubt.n) { /* the verdict, cut to the screen */
             const char *v = doubt_verdict_of(&ps->doubt, x);
             int room = COLS - 3 - len;
