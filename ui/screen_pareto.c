@@ -158,16 +158,16 @@ static char row_mark(const app_t *a, int i, const char **name)
     return k >= 0 ? plots_overlay_glyph(k) : *name ? NAMED_GLYPH : ' ';
 }
 
-/* The ranked table from line y + 1: heading, rows (the mark after the
- * rank), the case's names (with a doubt CSV its verdicts instead). */
+/* The ranked table from line y + 1: heading, rows, each its mark and the
+ * case's name of it (with a doubt CSV its verdict instead of the name). */
 static void draw_table(screen_t *s, app_t *a, int y)
 {
     const opt_status_t *o = a->opt;
     const pareto_screen_t *ps = (const pareto_screen_t *)s;
     int m = o->m;
-    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s  %s",
+    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s   %s",
               plots_objective_label(m, 0, a->c->optimizer.yield_objective),
-              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "doubt" : "name");
+              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "  doubt" : " name");
     list_view_t *lv = &s->list;
     list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
     for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
@@ -177,14 +177,16 @@ static void draw_table(screen_t *s, app_t *a, int y)
             attron(A_REVERSE);
         const char *name;
         char line[200], mark = row_mark(a, i, &name); /* levels up to two digits keep the columns */
-        int len = snprintf(line, sizeof line, "%4d%c%6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
-                           mark, a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1,
-                           (int)x[2] + 1, (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
+        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
+                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
+                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
         for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
             len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
+        if (len > 0 && len < (int)sizeof line - 12)
+            len += snprintf(line + len, sizeof line - (size_t)len, "  %c", mark);
         int room = COLS - 5 - len;
         if (!ps->doubt.n && name && len > 0 && len < (int)sizeof line - 12 && room > 0)
-            snprintf(line + len, sizeof line - (size_t)len, "  %.*s", room, name);
+            snprintf(line + len, sizeof line - (size_t)len, " %.*s", room, name);
         if (ps->doubt.n) { /* the verdict, cut to the screen */
             const char *v = doubt_verdict_of(&ps->doubt, x);
             int room = COLS - 3 - len;

@@ -44,12 +44,12 @@ overlay_checks() { # overlay_checks COLS ROWS
     check "$size: tui --run on the front" "attached to $WORK/front" 20
     keys F6
     check "$size: Pareto's table" "ranked by Minkowski" 10
-    # row R of the table has mark M (a regex) after its rank and ends with TEXT
-    row_is() { screen | grep -qE "^ +$1$2 .* $3\$"; }
+    # row R of the table ends with mark M (a regex) and TEXT
+    row_is() { screen | grep -qE "^ +$1 .*  $2 ?$3\$"; }
     check_row() { # check_row NAME R M TEXT
         if wait_until 10 row_is "$2" "$3" "$4"; then ok "$1"; else bad "$1" "$(screen | sed 's/^/| /')"; fi
     }
-    check_row "$size: the table marks the case's design 19 (# after its rank, its name)" 1 '#' 19
+    check_row "$size: the table marks the case's design 19 (#, its name)" 1 '#' ' 19'
     check "$size: the projection's legend names it" "# named 19"
     keys p
     check "$size: p pins the selected row, 19" "pinned 19 (^ on the plots; for this session)"
@@ -58,8 +58,8 @@ overlay_checks() { # overlay_checks COLS ROWS
     keys j p
     check "$size: p on row 2 pins $second" "pinned $second (v on the plots"
     check "$size: the list of pins" "pinned:  ^ 19  v $second"
-    check_row "$size: the table marks pin 19 with ^" 1 '\^' 19
-    check_row "$size: and pin $second with v" 2 v '[0-9.e+-]+'
+    check_row "$size: the table marks pin 19 with ^" 1 '\^' ' 19'
+    check_row "$size: and pin $second with v" 2 v ''
     keys F7
     check "$size: Plots lists the pins" "pinned:  ^ 19  v $second" 10
     check "$size: force plot" "damping force vs rod velocity" 10
