@@ -38,11 +38,13 @@ typedef struct {
 static const psd_levels_t *spectrum(plots_screen_t *ps, const app_t *a, int k, const design_t *d,
                                     const int level[CASE_NVARS])
 {
-    psd_result_t *r = &ps->spectrum[k];
-    if (!jobs_psd_extra(a->jobs, a->c, d, level, r)) {
+    /* the design on screen's is the one jobs_psd_request computes */
+    bool own = !memcmp(level, a->level, sizeof a->level);
+    if (own ? !a->psd_current : !jobs_psd_extra(a->jobs, a->c, d, level, &ps->spectrum[k])) {
         ps->waiting++;
         return NULL;
     }
+    const psd_result_t *r = own ? &a->psd : &ps->spectrum[k];
     return r->ok && r->levels.n > 0 ? &r->levels : NULL;
 }
 
