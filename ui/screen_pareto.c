@@ -1,11 +1,13 @@
 /* Pareto screen (F6, P): the front's projections (the third objective as
- * glyph and colour, the selection marked, the case's named designs and the
- * pinned ones marked with their glyphs) and the table ranked by the case's
- * preferences (c, n, w edit them; r ranks from the Design screen's design
- * instead), its last columns the marks; Enter loads a design into Design;
- * p pins the selected row over the plots (pins.h), x unpins all; v reads a doubt CSV
- * (`shockopt doubt --csv`), whose verdict per design ("holds", "leaves
- * with ...") the table shows in a last column. */
+ * glyph and colour, the selection marked, the case's named designs '#' —
+ * on the eps_DF-eps_S projection those off the front too, at their
+ * quasi-static objectives — and the pinned ones with their glyphs) and the
+ * table ranked by the case's preferences (c, n, w edit them; r ranks from
+ * the Design screen's design instead), each row's mark and name; Enter
+ * loads a design into Design; p pins the selected row over the plots
+ * (pins.h), x unpins all; v reads a doubt CSV (`shockopt doubt --csv`),
+ * whose verdict per design ("holds", "leaves with ...") the table shows in
+ * a last column instead of the names. */
 #include <curses.h>
 #include <math.h>
 #include <stdio.h>
@@ -24,6 +26,13 @@ typedef struct {
     screen_t base;
     doubt_verdicts_t doubt;
     char doubt_file[512];
+    /* the case's named designs that are not on the front, with their
+     * quasi-static eps_DF and eps_S (as the front's), for the eps_DF-eps_S
+     * projection; computed for the app's plot_version */
+    bool off_valid;
+    long off_for;
+    int noff, off[CASE_MAX_DESIGNS];
+    double off_f[CASE_MAX_DESIGNS][2];
 } pareto_screen_t;
 
 static void fini(screen_t *s)
@@ -61,33 +70,91 @@ static void front_levels(const app_t *a, int i, int level[CASE_NVARS])
         level[j] = (int)x[j] + 1;
 }
 
-/* On projection (i0, i1): the named designs of the case and the pinned
- * ones that are on the front, each pin its glyph, the named ones '#'; the
+/* The case's named designs off the front, evaluated (quasi-static) once
+ * for each plot_version; none when the first objective is not eps_DF. */
+static void off_front(pareto_screen_t *ps, const app_t *a)
+{
+    if (ps->off_valid && ps->off_for == a->plot_version)
+        return;
+    ps->off_valid = true;
+    ps->off_for = a->plot_version;
+    ps->noff = 0;
+    const opt_status_t *o = a->opt;
+    int level[CASE_NVARS];
+    for (int k = 0; k < a->c->n_designs && !a->c->optimizer.yield_objective; k++) {
+        bool on = false;
+        for (int i = 0; i < o->n && !on; i++) {
+            front_levels(a, i, level);
+            on = !memcmp(level, a->c->design[k].level, sizeof level);
+        }
+        design_t d;
+        eval_qs_t q;
+        if (on || case_design_from_levels(a->c, a->c->design[k].level, &d, NULL) ||
+            evaluate_quasi_static(a->c, &d, &q, NULL))
+            continue;
+        ps->off[ps->noff] = k;
+        ps->off_f[ps->noff][0] = q.eps_df;
+        ps->off_f[ps->noff++][1] = q.eps_s;
+    }
+}
+
+/* [lo, hi] grown to hold v with a 5 % margin. */
+static void grow_to(double *lo, double *hi, double v)
+{
+    double m = 0.05 * (fmax(*hi, v) - fmin(*lo, v));
+    if (v < *lo)
+        *lo = v - m;
+    if (v > *hi)
+        *hi = v + m;
+}
+
+/* "named 19 3": the legend name of the named designs marked, into buf. */
+static void add_name(char *buf, size_t n, const char *name)
+{
+    if (strlen(buf) + strlen(name) + 2 < n)
+        snprintf(buf + strlen(buf), n - strlen(buf), " %s", name);
+}
+
+/* On projection (i0, i1): the case's named designs ('#') and the pinned
+ * ones (their glyphs) on the front; on the eps_DF-eps_S projection the
+ * named ones off the front too (the range grown to hold them); the
  * selection (sel >= 0) over them. */
-static void mark_projection(const app_t *a, plot_t *pl, int i0, int i1, int sel)
+static void mark_projection(const pareto_screen_t *ps, const app_t *a, plot_t *pl, int i0, int i1,
+                            int sel)
 {
     const opt_status_t *o = a->opt;
     char named[48] = "named";
-    int level[CASE_NVARS], nn = 0;
+    int level[CASE_NVARS], m = o->m;
+    bool df_s = i0 == 0 && i1 == DP_F_S(m) && ps->noff > 0;
     for (int i = 0; i < o->n; i++) {
         front_levels(a, i, level);
         const char *name = pins_case_name(a->c, level);
-        if (name && strlen(named) + strlen(name) + 2 < sizeof named) {
-            snprintf(named + strlen(named), sizeof named - strlen(named), " %s", name);
-            nn++;
-        }
+        if (name)
+            add_name(named, sizeof named, name);
     }
+    for (int j = 0; df_s && j < ps->noff; j++)
+        add_name(named, sizeof named, a->c->design[ps->off[j]].name);
     for (int i = 0; i < o->n; i++) {
         front_levels(a, i, level);
         int k = pins_find(a, level);
         if (k >= 0)
-            plots_front_mark(pl, o->m, o->f + (size_t)i * o->m, i0, i1, plots_overlay_series(k),
+            plots_front_mark(pl, m, o->f + (size_t)i * m, i0, i1, plots_overlay_series(k),
                              a->pin_name[k], plots_overlay_glyph(k));
-        else if (nn && pins_case_name(a->c, level))
-            plots_front_mark(pl, o->m, o->f + (size_t)i * o->m, i0, i1, 3, named, NAMED_GLYPH);
+        else if (pins_case_name(a->c, level))
+            plots_front_mark(pl, m, o->f + (size_t)i * m, i0, i1, 3, named, NAMED_GLYPH);
     }
+    double x0, x1, y0, y1;
+    plot_get_range(pl, &x0, &x1, &y0, &y1);
+    for (int j = 0; df_s && j < ps->noff; j++) {
+        double f[2] = {ps->off_f[j][0], ps->off_f[j][1]};
+        plots_front_mark(pl, 2, f, 0, 1, 3, named, NAMED_GLYPH);
+        grow_to(&x0, &x1, f[0]);
+        grow_to(&y0, &y1, f[1]);
+    }
+    if (df_s)
+        plot_set_range(pl, x0, x1, y0, y1);
     if (sel >= 0 && sel < o->n) /* series 2: plots_front_of's "selected" */
-        plot_mark(pl, 2, o->f[(size_t)sel * o->m + i0], o->f[(size_t)sel * o->m + i1], '@');
+        plot_mark(pl, 2, o->f[(size_t)sel * m + i0], o->f[(size_t)sel * m + i1], '@');
 }
 
 /* The front's projections from line 2, h lines, the selection marked. */
@@ -107,7 +174,8 @@ static void draw_projections(const screen_t *s, app_t *a, int h)
         }
         plots_front_of(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid,
                        a->c->optimizer.yield_objective);
-        mark_projection(a, pl, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel);
+        mark_projection((const pareto_screen_t *)s, a, pl, pairs[k][0], m == 3 ? pairs[k][1] : 1,
+                        sel);
         plot_render(pl);
         app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
@@ -223,6 +291,7 @@ static void draw(screen_t *s, app_t *a)
     char pins[400];
     pins_describe(a, pins, sizeof pins);
     app_print(1, 1, "%s", pins);
+    off_front((pareto_screen_t *)s, a);
     draw_projections(s, a, h);
     int y = draw_how_ranked(a, 2 + h);
     const pareto_screen_t *ps = (const pareto_screen_t *)s;

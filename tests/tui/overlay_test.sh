@@ -4,7 +4,8 @@
 # in the legend with its own glyph (^, v) in the plot; the reference's
 # spectrum on the PSD plot; C changing the reference the legends name; d on
 # the PSD plot (L - L_ref); b zooming the force plot to the band
-# velocities; Pareto marking the case's named design 19 (#).  A tiny
+# velocities; Pareto marking the case's named designs (#: 19 on the front
+# in the table and the projection, 3 and 14 off it on the projection).  A tiny
 # quasi-static front (40 x 30, under a second) read with tui --run; the real
 # binary in a private tmux server, polling the screen.  Prints TAP.
 # usage: overlay_test.sh SHOCKOPT_BINARY SOURCE_DIR
@@ -50,7 +51,8 @@ overlay_checks() { # overlay_checks COLS ROWS
         if wait_until 10 row_is "$2" "$3" "$4"; then ok "$1"; else bad "$1" "$(screen | sed 's/^/| /')"; fi
     }
     check_row "$size: the table marks the case's design 19 (#, its name)" 1 '#' ' 19'
-    check "$size: the projection's legend names it" "# named 19"
+    check "$size: the projection's legend names it and 3, 14 (off the front)" "# named 19 3 14"
+    check_glyphs "$size: 3 and 14 marked on the projection (19 under the selection)" '#' "# named 19 3 14" 2
     keys p
     check "$size: p pins the selected row, 19" "pinned 19 (^ on the plots; for this session)"
     local second
