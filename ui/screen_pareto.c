@@ -26,13 +26,16 @@ typedef struct {
     screen_t base;
     doubt_verdicts_t doubt;
     char doubt_file[512];
-    /* the case's named designs that are not on the front, with their
-     * quasi-static eps_DF and eps_S (as the front's), for the eps_DF-eps_S
-     * projection; computed for the app's plot_version */
+    /* the case's named designs and the pins that are not on the front, with
+     * their quasi-static eps_DF and eps_S (as the front's), for the
+     * eps_DF-eps_S projection; computed for the app's plot_version */
     bool off_valid;
     long off_for;
-    int noff, off[CASE_MAX_DESIGNS];
-    double off_f[CASE_MAX_DESIGNS][2];
+    int noff;
+    struct {
+        int design, pin; /* the case's design index or -1, the pin or -1 */
+        double f[2];
+    } off[CASE_MAX_DESIGNS + PLOTS_MAX_OVERLAY];
 } pareto_screen_t;
 
 static void fini(screen_t *s)
@@ -72,6 +75,32 @@ static void front_levels(const app_t *a, int i, int level[CASE_NVARS])
 
 /* The case's named designs off the front, evaluated (quasi-static) once
  * for each plot_version; none when the first objective is not eps_DF. */
+static bool on_front(const app_t *a, const int level[CASE_NVARS])
+{
+    int l[CASE_NVARS];
+    for (int i = 0; i < a->opt->n; i++) {
+        front_levels(a, i, l);
+        if (!memcmp(l, level, sizeof l))
+            return true;
+    }
+    return false;
+}
+
+/* Level off the front into ps->off (design k of the case or -1, pin p or
+ * -1) with its quasi-static objectives, when it evaluates. */
+static void add_off(pareto_screen_t *ps, const app_t *a, const int level[CASE_NVARS], int k, int p)
+{
+    design_t d;
+    eval_qs_t q;
+    if (on_front(a, level) || case_design_from_levels(a->c, level, &d, NULL) ||
+        evaluate_quasi_static(a->c, &d, &q, NULL))
+        return;
+    ps->off[ps->noff].design = k;
+    ps->off[ps->noff].pin = p;
+    ps->off[ps->noff].f[0] = q.eps_df;
+    ps->off[ps->noff++].f[1] = q.eps_s;
+}
+
 static void off_front(pareto_screen_t *ps, const app_t *a)
 {
     if (ps->off_valid && ps->off_for == a->plot_version)
@@ -79,23 +108,13 @@ static void off_front(pareto_screen_t *ps, const app_t *a)
     ps->off_valid = true;
     ps->off_for = a->plot_version;
     ps->noff = 0;
-    const opt_status_t *o = a->opt;
-    int level[CASE_NVARS];
-    for (int k = 0; k < a->c->n_designs && !a->c->optimizer.yield_objective; k++) {
-        bool on = false;
-        for (int i = 0; i < o->n && !on; i++) {
-            front_levels(a, i, level);
-            on = !memcmp(level, a->c->design[k].level, sizeof level);
-        }
-        design_t d;
-        eval_qs_t q;
-        if (on || case_design_from_levels(a->c, a->c->design[k].level, &d, NULL) ||
-            evaluate_quasi_static(a->c, &d, &q, NULL))
-            continue;
-        ps->off[ps->noff] = k;
-        ps->off_f[ps->noff][0] = q.eps_df;
-        ps->off_f[ps->noff++][1] = q.eps_s;
-    }
+    if (a->c->optimizer.yield_objective) /* the front's first objective is not eps_DF */
+        return;
+    for (int k = 0; k < a->c->n_designs; k++)
+        add_off(ps, a, a->c->design[k].level, k, pins_find(a, a->c->design[k].level));
+    for (int p = 0; p < a->npin; p++)
+        if (!pins_case_name(a->c, a->pin_level[p]))
+            add_off(ps, a, a->pin_level[p], -1, p);
 }
 
 /* [lo, hi] grown to hold v with a 5 % margin. */
@@ -116,9 +135,9 @@ static void add_name(char *buf, size_t n, const char *name)
 }
 
 /* On projection (i0, i1): the case's named designs ('#') and the pinned
- * ones (their glyphs) on the front; on the eps_DF-eps_S projection the
- * named ones off the front too (the range grown to hold them); the
- * selection (sel >= 0) over them. */
+ * ones (their glyphs) on the front; on the eps_DF-eps_S projection those
+ * off the front too (the range grown to hold them); the selection
+ * (sel >= 0) over them. */
 static void mark_projection(const pareto_screen_t *ps, const app_t *a, plot_t *pl, int i0, int i1,
                             int sel)
 {
@@ -129,11 +148,12 @@ static void mark_projection(const pareto_screen_t *ps, const app_t *a, plot_t *p
     for (int i = 0; i < o->n; i++) {
         front_levels(a, i, level);
         const char *name = pins_case_name(a->c, level);
-        if (name)
+        if (name && pins_find(a, level) < 0)
             add_name(named, sizeof named, name);
     }
     for (int j = 0; df_s && j < ps->noff; j++)
-        add_name(named, sizeof named, a->c->design[ps->off[j]].name);
+        if (ps->off[j].pin < 0)
+            add_name(named, sizeof named, a->c->design[ps->off[j].design].name);
     for (int i = 0; i < o->n; i++) {
         front_levels(a, i, level);
         int k = pins_find(a, level);
@@ -146,10 +166,14 @@ static void mark_projection(const pareto_screen_t *ps, const app_t *a, plot_t *p
     double x0, x1, y0, y1;
     plot_get_range(pl, &x0, &x1, &y0, &y1);
     for (int j = 0; df_s && j < ps->noff; j++) {
-        double f[2] = {ps->off_f[j][0], ps->off_f[j][1]};
-        plots_front_mark(pl, 2, f, 0, 1, 3, named, NAMED_GLYPH);
-        grow_to(&x0, &x1, f[0]);
-        grow_to(&y0, &y1, f[1]);
+        int p = ps->off[j].pin;
+        if (p >= 0)
+            plots_front_mark(pl, 2, ps->off[j].f, 0, 1, plots_overlay_series(p), a->pin_name[p],
+                             plots_overlay_glyph(p));
+        else
+            plots_front_mark(pl, 2, ps->off[j].f, 0, 1, 3, named, NAMED_GLYPH);
+        grow_to(&x0, &x1, ps->off[j].f[0]);
+        grow_to(&y0, &y1, ps->off[j].f[1]);
     }
     if (df_s)
         plot_set_range(pl, x0, x1, y0, y1);

@@ -111,6 +111,9 @@ overlay_checks() { # overlay_checks COLS ROWS
     keys p 1 4 Enter
     check "$size: p 14 pins the case's design 14" "pinned 14 (% on the plots" 10
     check "$size: the legend names it" "design 14"
+    keys F6
+    check "$size: Pareto marks pin 14 off the front with its glyph" "% 14" 10
+    check_glyphs "$size: % on the projection" '%' "% 14" 1
     keys x
     check "$size: x unpins" "3 pinned designs unpinned" 10
     check "$size: no pins listed" "pinned: none"
