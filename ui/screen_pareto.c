@@ -1,9 +1,13 @@
 /* Pareto screen (F6, P): the front's projections (the third objective as
- * glyph and colour, the selection marked) and the table ranked by the
- * case's preferences (c, n, w edit them; r ranks from the Design screen's
- * design instead); Enter loads a design into Design; v reads a doubt CSV
- * (`shockopt doubt --csv`), whose verdict per design ("holds", "leaves
- * with ...") the table shows in a last column. */
+ * glyph and colour, the selection marked, the case's named designs '#' —
+ * on the eps_DF-eps_S projection those off the front too, at their
+ * quasi-static objectives — and the pinned ones with their glyphs) and the
+ * table ranked by the case's preferences (c, n, w edit them; r ranks from
+ * the Design screen's design instead), each row's mark and name; Enter
+ * loads a design into Design; p pins the selected row over the plots
+ * (pins.h), x unpins all; v reads a doubt CSV (`shockopt doubt --csv`),
+ * whose verdict per design ("holds", "leaves with ...") the table shows in
+ * a last column instead of the names. */
 #include <curses.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,13 +16,26 @@
 
 #include "case_io.h"
 #include "doubt.h"
+#include "pins.h"
 #include "screen.h"
+
+#define NAMED_GLYPH '#' /* a named design of the case on the front */
 
 /* The screen with the doubt CSV it shows (v). */
 typedef struct {
     screen_t base;
     doubt_verdicts_t doubt;
     char doubt_file[512];
+    /* the case's named designs and the pins that are not on the front, with
+     * their quasi-static eps_DF and eps_S (as the front's), for the
+     * eps_DF-eps_S projection; computed for the app's plot_version */
+    bool off_valid;
+    long off_for;
+    int noff;
+    struct {
+        int design, pin; /* the case's design index or -1, the pin or -1 */
+        double f[2];
+    } off[CASE_MAX_DESIGNS + PLOTS_MAX_OVERLAY];
 } pareto_screen_t;
 
 static void fini(screen_t *s)
@@ -48,6 +65,122 @@ static reaction_t show(screen_t *s, app_t *a)
     return REACT_RANK;
 }
 
+/* Front point i's 1-based levels. */
+static void front_levels(const app_t *a, int i, int level[CASE_NVARS])
+{
+    const double *x = a->opt->x + (size_t)i * CASE_NVARS;
+    for (int j = 0; j < CASE_NVARS; j++)
+        level[j] = (int)x[j] + 1;
+}
+
+/* The case's named designs off the front, evaluated (quasi-static) once
+ * for each plot_version; none when the first objective is not eps_DF. */
+static bool on_front(const app_t *a, const int level[CASE_NVARS])
+{
+    int l[CASE_NVARS];
+    for (int i = 0; i < a->opt->n; i++) {
+        front_levels(a, i, l);
+        if (!memcmp(l, level, sizeof l))
+            return true;
+    }
+    return false;
+}
+
+/* Level off the front into ps->off (design k of the case or -1, pin p or
+ * -1) with its quasi-static objectives, when it evaluates. */
+static void add_off(pareto_screen_t *ps, const app_t *a, const int level[CASE_NVARS], int k, int p)
+{
+    design_t d;
+    eval_qs_t q;
+    if (on_front(a, level) || case_design_from_levels(a->c, level, &d, NULL) ||
+        evaluate_quasi_static(a->c, &d, &q, NULL))
+        return;
+    ps->off[ps->noff].design = k;
+    ps->off[ps->noff].pin = p;
+    ps->off[ps->noff].f[0] = q.eps_df;
+    ps->off[ps->noff++].f[1] = q.eps_s;
+}
+
+static void off_front(pareto_screen_t *ps, const app_t *a)
+{
+    if (ps->off_valid && ps->off_for == a->plot_version)
+        return;
+    ps->off_valid = true;
+    ps->off_for = a->plot_version;
+    ps->noff = 0;
+    if (a->c->optimizer.yield_objective) /* the front's first objective is not eps_DF */
+        return;
+    for (int k = 0; k < a->c->n_designs; k++)
+        add_off(ps, a, a->c->design[k].level, k, pins_find(a, a->c->design[k].level));
+    for (int p = 0; p < a->npin; p++)
+        if (!pins_case_name(a->c, a->pin_level[p]))
+            add_off(ps, a, a->pin_level[p], -1, p);
+}
+
+/* [lo, hi] grown to hold v with a 5 % margin. */
+static void grow_to(double *lo, double *hi, double v)
+{
+    double m = 0.05 * (fmax(*hi, v) - fmin(*lo, v));
+    if (v < *lo)
+        *lo = v - m;
+    if (v > *hi)
+        *hi = v + m;
+}
+
+/* "named 19 3": the legend name of the named designs marked, into buf. */
+static void add_name(char *buf, size_t n, const char *name)
+{
+    if (strlen(buf) + strlen(name) + 2 < n)
+        snprintf(buf + strlen(buf), n - strlen(buf), " %s", name);
+}
+
+/* On projection (i0, i1): the case's named designs ('#') and the pinned
+ * ones (their glyphs) on the front; on the eps_DF-eps_S projection those
+ * off the front too (the range grown to hold them); the selection
+ * (sel >= 0) over them. */
+static void mark_projection(const pareto_screen_t *ps, const app_t *a, plot_t *pl, int i0, int i1,
+                            int sel)
+{
+    const opt_status_t *o = a->opt;
+    char named[48] = "named";
+    int level[CASE_NVARS], m = o->m;
+    bool df_s = i0 == 0 && i1 == DP_F_S(m) && ps->noff > 0;
+    for (int i = 0; i < o->n; i++) {
+        front_levels(a, i, level);
+        const char *name = pins_case_name(a->c, level);
+        if (name && pins_find(a, level) < 0)
+            add_name(named, sizeof named, name);
+    }
+    for (int j = 0; df_s && j < ps->noff; j++)
+        if (ps->off[j].pin < 0)
+            add_name(named, sizeof named, a->c->design[ps->off[j].design].name);
+    for (int i = 0; i < o->n; i++) {
+        front_levels(a, i, level);
+        int k = pins_find(a, level);
+        if (k >= 0)
+            plots_front_mark(pl, m, o->f + (size_t)i * m, i0, i1, plots_overlay_series(k),
+                             a->pin_name[k], plots_overlay_glyph(k));
+        else if (pins_case_name(a->c, level))
+            plots_front_mark(pl, m, o->f + (size_t)i * m, i0, i1, 3, named, NAMED_GLYPH);
+    }
+    double x0, x1, y0, y1;
+    plot_get_range(pl, &x0, &x1, &y0, &y1);
+    for (int j = 0; df_s && j < ps->noff; j++) {
+        int p = ps->off[j].pin;
+        if (p >= 0)
+            plots_front_mark(pl, 2, ps->off[j].f, 0, 1, plots_overlay_series(p), a->pin_name[p],
+                             plots_overlay_glyph(p));
+        else
+            plots_front_mark(pl, 2, ps->off[j].f, 0, 1, 3, named, NAMED_GLYPH);
+        grow_to(&x0, &x1, ps->off[j].f[0]);
+        grow_to(&y0, &y1, ps->off[j].f[1]);
+    }
+    if (df_s)
+        plot_set_range(pl, x0, x1, y0, y1);
+    if (sel >= 0 && sel < o->n) /* series 2: plots_front_of's "selected" */
+        plot_mark(pl, 2, o->f[(size_t)sel * m + i0], o->f[(size_t)sel * m + i1], '@');
+}
+
 /* The front's projections from line 2, h lines, the selection marked. */
 static void draw_projections(const screen_t *s, app_t *a, int h)
 {
@@ -65,6 +198,8 @@ static void draw_projections(const screen_t *s, app_t *a, int h)
         }
         plots_front_of(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid,
                        a->c->optimizer.yield_objective);
+        mark_projection((const pareto_screen_t *)s, a, pl, pairs[k][0], m == 3 ? pairs[k][1] : 1,
+                        sel);
         plot_render(pl);
         app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
@@ -104,6 +239,59 @@ static int draw_how_ranked(const app_t *a, int y)
     return y;
 }
 
+/* Front point i's mark: its pin's glyph, '#' for a design of the case, or
+ * ' '; *name: the case's name of it (NULL: none). */
+static char row_mark(const app_t *a, int i, const char **name)
+{
+    int level[CASE_NVARS];
+    front_levels(a, i, level);
+    int k = pins_find(a, level);
+    *name = pins_case_name(a->c, level);
+    return k >= 0 ? plots_overlay_glyph(k) : *name ? NAMED_GLYPH : ' ';
+}
+
+/* The ranked table from line y + 1: heading, rows, each its mark and the
+ * case's name of it (with a doubt CSV its verdict instead of the name). */
+static void draw_table(screen_t *s, app_t *a, int y)
+{
+    const opt_status_t *o = a->opt;
+    const pareto_screen_t *ps = (const pareto_screen_t *)s;
+    int m = o->m;
+    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s   %s",
+              plots_objective_label(m, 0, a->c->optimizer.yield_objective),
+              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "  doubt" : " name");
+    list_view_t *lv = &s->list;
+    list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
+    for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
+        int i = a->order[r];
+        const double *x = o->x + (size_t)i * CASE_NVARS;
+        if (r == lv->sel)
+            attron(A_REVERSE);
+        const char *name;
+        char line[200], mark = row_mark(a, i, &name); /* levels up to two digits keep the columns */
+        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
+                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
+                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
+        for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
+            len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
+        if (len > 0 && len < (int)sizeof line - 12)
+            len += snprintf(line + len, sizeof line - (size_t)len, "  %c", mark);
+        int room = COLS - 5 - len;
+        if (!ps->doubt.n && name && len > 0 && len < (int)sizeof line - 12 && room > 0)
+            snprintf(line + len, sizeof line - (size_t)len, " %.*s", room, name);
+        if (ps->doubt.n) { /* the verdict, cut to the screen */
+            const char *v = doubt_verdict_of(&ps->doubt, x);
+            int room = COLS - 3 - len;
+            if (room > 3)
+                snprintf(line + len, sizeof line - (size_t)len, "  %.*s", room - 2,
+                         v ? v : "(not in the file)");
+        }
+        app_print(ly, 1, "%s", line);
+        if (r == lv->sel)
+            attroff(A_REVERSE);
+    }
+}
+
 static void draw(screen_t *s, app_t *a)
 {
     const opt_status_t *o = a->opt;
@@ -120,44 +308,21 @@ static void draw(screen_t *s, app_t *a)
         app_print(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
         return;
     }
-    int m = o->m;
     /* the plots take about half of the lines, the table the rest */
     int h = (LINES - 4) / 2;
     if (h < 10)
         h = 10;
+    char pins[400];
+    pins_describe(a, pins, sizeof pins);
+    app_print(1, 1, "%s", pins);
+    off_front((pareto_screen_t *)s, a);
     draw_projections(s, a, h);
     int y = draw_how_ranked(a, 2 + h);
     const pareto_screen_t *ps = (const pareto_screen_t *)s;
     if (ps->doubt.n)
         app_print(++y, 1, "doubt: %d designs' verdicts from %s (v: another file)", ps->doubt.n,
                   ps->doubt_file);
-    app_print(y + 1, 1, "rank  score   dist  levels            %8s%s%s",
-              plots_objective_label(m, 0, a->c->optimizer.yield_objective),
-              m == 3 ? "  eps_PSD    eps_S" : "    eps_S", ps->doubt.n ? "  doubt" : "");
-    list_view_t *lv = &s->list;
-    list_view_frame_t f = list_view_draw(lv, a->nrank, y + 2, LINES - 5 - y, 1);
-    for (int r = lv->top, ly = f.y; r < lv->top + f.count; r++, ly++) {
-        int i = a->order[r];
-        const double *x = o->x + (size_t)i * CASE_NVARS;
-        if (r == lv->sel)
-            attron(A_REVERSE);
-        char line[160]; /* levels up to two digits each keep the columns aligned */
-        int len = snprintf(line, sizeof line, "%4d %6.3f %6.3f %2d %2d %2d %2d %2d %2d ", r + 1,
-                           a->score[i], a->dist[i], (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1,
-                           (int)x[3] + 1, (int)x[4] + 1, (int)x[5] + 1);
-        for (int j = 0; j < m && len > 0 && len < (int)sizeof line - 12; j++)
-            len += snprintf(line + len, sizeof line - (size_t)len, " %8.4g", o->f[i * m + j]);
-        if (ps->doubt.n) { /* the verdict, cut to the screen */
-            const char *v = doubt_verdict_of(&ps->doubt, x);
-            int room = COLS - 3 - len;
-            if (room > 3)
-                snprintf(line + len, sizeof line - (size_t)len, "  %.*s", room - 2,
-                         v ? v : "(not in the file)");
-        }
-        app_print(ly, 1, "%s", line);
-        if (r == lv->sel)
-            attroff(A_REVERSE);
-    }
+    draw_table(s, a, y);
 }
 
 /* Enter: the selected design into Design, shown there. */
@@ -174,6 +339,24 @@ static reaction_t k_load(screen_t *s, app_t *a, int key)
         a->level[j] = (int)x[j] + 1;
     app_say(a, false, "Pareto design #%d loaded into Design", s->list.sel + 1);
     return REACT_EVAL | REACT_SHOW_OF(SCREEN_START_KEY);
+}
+
+/* p: the selected row pinned over the plots, or unpinned. */
+static reaction_t k_pin(screen_t *s, app_t *a, int key)
+{
+    (void)key;
+    if (a->nrank == 0)
+        return REACT_NONE;
+    int level[CASE_NVARS];
+    front_levels(a, a->order[s->list.sel < 0 ? 0 : s->list.sel], level);
+    return pins_toggle(a, level);
+}
+
+static reaction_t k_unpin(screen_t *s, app_t *a, int key)
+{
+    (void)s;
+    (void)key;
+    return pins_clear(a);
 }
 
 /* c, n and w edit the case's preferences group (undoable, saved with the
@@ -271,6 +454,9 @@ static reaction_t k_doubt(screen_t *s, app_t *a, int key)
 static const screen_key_t keys[] = {
     {'\n', "Enter", "load the selected design into the Design screen", NULL, k_load},
     {KEY_ENTER, NULL, NULL, NULL, k_load},
+    {'p', "p", "pin (unpin) the selected design over the plots (its glyph; this session)", "Pin",
+     k_pin},
+    {'x', "x", "unpin every pinned design", NULL, k_unpin},
     {'c', "c", "Minkowski c: 1, 2, inf (the case's preferences, saved)", NULL, k_mink},
     {'r', "r", "reference point: the case's (utopia or a design) / the Design screen's", NULL,
      k_ref},
