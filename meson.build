@@ -121,6 +121,7 @@ study_dep = declare_dependency(link_with : study_lib, include_directories : stud
 # ui/plot: the pure text-plot rasterizer and ui/plots, the program's plots
 # built on it (no ncurses: the TUI blits them, `shockopt plot` prints them)
 plot_lib = static_library('shockplot', 'ui/plot.c', 'ui/plots.c', 'ui/plot_layout.c',
+  'ui/text_wrap.c',
   include_directories : ui_inc, implicit_include_directories : false,
   dependencies : [study_dep, m_dep])
 plot_dep = declare_dependency(link_with : plot_lib, include_directories : plot_inc,

@@ -45,6 +45,7 @@ if cmocka_dep.found()
     'cli_compare' : ['unit/test_cli_compare.c'],
     'runs' : ['unit/test_runs.c'],
     'doubt' : ['unit/test_doubt.c'],
+    'text_wrap' : ['unit/test_text_wrap.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,

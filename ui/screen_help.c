@@ -1,22 +1,26 @@
 /* Help screen (F1, ?): every key, generated from the key tables — the keys
  * that show each screen, the list keys, each screen's own keys (named with
- * their screen), the keys of every screen — as a list that scrolls. */
+ * their screen), the keys of every screen — as a list that scrolls, each
+ * description wrapped to the width (text_wrap). */
 #include <curses.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "screen.h"
-
-typedef struct {
-    screen_t base;
-    const screen_set_t *set; /* the keys it lists */
-    int lines;
-} help_t;
+#include "text_wrap.h"
 
 typedef struct {
     char keys[16];
     const char *name, *screen, *what;
 } help_line_t;
+
+typedef struct {
+    screen_t base;           /* its list: the wrapped rows */
+    const screen_set_t *set; /* the keys it lists */
+    int lines;               /* entries */
+    help_line_t *line;       /* each entry (name NULL: the keys of a screen) */
+} help_t;
 
 /* Entry *line of table t (those with a name and a text), counting down. */
 static bool key_line(const screen_key_t *t, int n, const char *screen, int *line, help_line_t *h)
@@ -51,46 +55,109 @@ static bool help_line(const screen_set_t *set, int line, help_line_t *h)
     return key_line(set->global, set->nglobal, "", &line, h);
 }
 
+static const char *name_of(const help_line_t *l)
+{
+    return l->name ? l->name : l->keys;
+}
+
+/* The entries, made once (the key tables are const). */
 static int init(screen_t *s, const screen_set_t *set, err_t *e)
 {
-    (void)e;
     help_t *h = (help_t *)s;
     help_line_t l;
     h->set = set;
     while (help_line(set, h->lines, &l))
         h->lines++;
+    h->line = calloc((size_t)h->lines + 1, sizeof *h->line);
+    if (!h->line)
+        return err_set(e, SO_ERR_RUN, "out of memory for %d help lines", h->lines);
+    for (int i = 0; i < h->lines; i++) {
+        help_line(set, i, &h->line[i]);
+        if (h->line[i].name == h->line[i].keys) /* it points into its own copy */
+            h->line[i].name = NULL;
+    }
     return SO_OK;
+}
+
+static void fini(screen_t *s)
+{
+    free(((help_t *)s)->line);
+}
+
+/* The layout: from HELP_X the keys and the screen in columns NAME_W and
+ * SCREEN_W wide (a wider one pushes its description right), then the
+ * description, wrapped in the columns left, its rows under its first. */
+enum { HELP_X = 3, NAME_W = 10, SCREEN_W = 10 };
+
+static int text_width(void)
+{
+    return COLS - 1 - HELP_X;
+}
+
+/* Columns of entry l's keys (a wide one takes the screen column's room)
+ * and before its description. */
+static int name_width(const help_line_t *l)
+{
+    int nw = (int)strlen(name_of(l)) + 1;
+    return nw > NAME_W ? nw : NAME_W;
+}
+
+static int indent(const help_line_t *l)
+{
+    int sw = (int)strlen(l->screen) + 1, w = name_width(l) + sw;
+    return w > NAME_W + SCREEN_W ? w : NAME_W + SCREEN_W;
+}
+
+static const char *what(const void *ctx, int i, int *width)
+{
+    const help_line_t *l = &((const help_t *)ctx)->line[i];
+    *width -= indent(l);
+    return l->what;
 }
 
 static int rows(const screen_t *s, const app_t *a)
 {
     (void)a;
-    return ((const help_t *)s)->lines;
+    const help_t *h = (const help_t *)s;
+    return text_wrap_rows(h->lines, what, h, text_width());
 }
 
+/* `/` finds an entry by its first row, which stands for all of it. */
 static void row_text(const screen_t *s, const app_t *a, int i, char *buf, size_t n)
 {
     (void)a;
-    help_line_t l;
-    if (help_line(((const help_t *)s)->set, i, &l))
-        snprintf(buf, n, "%s %s %s", l.name, l.screen, l.what);
+    const help_t *h = (const help_t *)s;
+    int k, line;
+    buf[0] = '\0';
+    if (text_wrap_row(h->lines, what, h, text_width(), i, &k, &line) && line == 0)
+        snprintf(buf, n, "%s %s %s", name_of(&h->line[k]), h->line[k].screen, h->line[k].what);
 }
 
 static void draw(screen_t *s, app_t *a)
 {
-    (void)a;
     help_t *h = (help_t *)s;
     mvprintw(2, 1, "Keys (screen-specific ones name their screen)");
     list_view_t *lv = &s->list;
-    list_view_frame_t f = list_view_draw(lv, h->lines, 3, LINES - 6, 3);
+    int k, line, sel = -1;
+    if (text_wrap_row(h->lines, what, h, text_width(), lv->sel, &k, &line))
+        sel = k; /* the selected entry: every row of it reversed */
+    list_view_frame_t f = list_view_draw(lv, rows(s, a), 3, LINES - 6, HELP_X);
     for (int r = 0; r < f.count; r++) {
-        help_line_t l;
-        if (!help_line(h->set, lv->top + r, &l))
+        size_t off, len;
+        if (!text_wrap_row(h->lines, what, h, text_width(), lv->top + r, &k, &line))
             break;
-        if (lv->top + r == lv->sel)
+        const help_line_t *l = &h->line[k];
+        int w = text_width() - indent(l), nw = name_width(l);
+        if (!text_wrap_line(l->what, w, line, &off, &len))
+            break;
+        if (k == sel)
             attron(A_REVERSE);
-        app_print(f.y + r, 3, "%-9s %-9s %s", l.name, l.screen, l.what);
-        if (lv->top + r == lv->sel)
+        if (line == 0)
+            app_print(f.y + r, HELP_X, "%-*s %-*s %.*s", nw - 1, name_of(l), indent(l) - nw - 1,
+                      l->screen, (int)len, l->what + off);
+        else
+            app_print(f.y + r, HELP_X + indent(l), "%.*s", (int)len, l->what + off);
+        if (k == sel)
             attroff(A_REVERSE);
     }
 }
@@ -103,6 +170,7 @@ const screen_ops_t screen_help = {
     .bar = "Help",
     .size = sizeof(help_t),
     .init = init,
+    .fini = fini,
     .draw = draw,
     .rows = rows,
     .row_text = row_text,

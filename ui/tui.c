@@ -23,6 +23,7 @@
 #include "keymap.h"
 #include "runs.h"
 #include "screen.h"
+#include "text_wrap.h"
 
 /* SIGHUP (the terminal or the connection gone) and SIGTERM: the loop ends
  * and writes the unsaved edits to a recovery file (files.h); a run goes on,
@@ -134,21 +135,64 @@ static void draw_header(app_t *a, const char *screen)
     attroff(a->mono ? A_REVERSE : COLOR_PAIR(C_HEAD));
 }
 
-/* The prompt's label on the line above the key bar, its hint above it;
- * returns the label's width. */
+/* Lines last..first (upwards from line y) of text wrapped at width from
+ * column x, each line cleared first; at most max lines, the last of them
+ * ending "... (m: whole)" when more would follow.  Returns the lines used. */
+static int draw_wrapped_up(const char *text, int y, int x, int width, int max)
+{
+    int n = text_wrap_count(text, width), used = n < max ? n : max;
+    for (int k = 0; k < used; k++) {
+        size_t off, len;
+        int line = y - (used - 1 - k);
+        text_wrap_line(text, width, k, &off, &len);
+        move(line, 0);
+        clrtoeol();
+        if (k == used - 1 && n > used) {
+            size_t cut = text_wrap_bytes(text + off, width - 14); /* room for the mark */
+            mvprintw(line, x, "%.*s... (m: whole)", (int)(cut < len ? cut : len), text + off);
+        } else {
+            mvprintw(line, x, "%.*s", (int)len, text + off);
+        }
+    }
+    return used;
+}
+
+/* The prompt's label on the line above the key bar, its hint above it,
+ * both whole: a label wider than half the line wraps in half the line's
+ * columns (the editor keeps the other half), its last line before the
+ * editor, the others above it; a long hint wraps above them.  Returns the
+ * width of the label's part on the prompt line. */
 static int draw_prompt(const app_t *a)
 {
-    /* the label gets at most half the line, the editor the rest */
-    int lw = (int)strlen(a->edit_label);
-    if (lw > COLS / 2)
-        lw = COLS / 2;
-    if (a->edit_hint[0]) {
-        move(LINES - 3, 0);
+    int w = COLS / 2, n = text_wrap_count(a->edit_label, w);
+    for (int k = 0; k < n - 1; k++) {
+        size_t o, l;
+        int y = LINES - 2 - (n - 1) + k;
+        text_wrap_line(a->edit_label, w, k, &o, &l);
+        move(y, 0);
         clrtoeol();
-        app_print(LINES - 3, 1, "%s", a->edit_hint);
+        mvprintw(y, 0, "%.*s", (int)l, a->edit_label + o);
     }
-    mvprintw(LINES - 2, 0, "%.*s: ", lw, a->edit_label);
-    return lw;
+    if (a->edit_hint[0])
+        draw_wrapped_up(a->edit_hint, LINES - 3 - (n - 1), 1, COLS - 2, 3);
+    size_t off, len;
+    text_wrap_line(a->edit_label, w, n - 1, &off, &len);
+    mvprintw(LINES - 2, 0, "%.*s: ", (int)len, a->edit_label + off);
+    return text_wrap_cols(a->edit_label + off, len);
+}
+
+/* The status line, whole: a message wider than the line wraps onto the
+ * two lines above it (over the screen's last lines while it is shown);
+ * longer ones end "... (m: whole)", the m log has all of it. */
+static void draw_status(const app_t *a)
+{
+    if (!a->status[0])
+        return;
+    if (a->status_bad)
+        attron(app_attr_bad(a));
+    draw_wrapped_up(a->status, LINES - 2, 0, COLS - 1, 3);
+    if (a->status_bad)
+        attroff(app_attr_bad(a));
 }
 
 /* One frame: the header, the shown screen, the prompt or the status line,
@@ -179,13 +223,7 @@ static void draw(tui_t *t, const char *cause)
         return;
     }
     curs_set(0);
-    if (a->status[0]) {
-        if (a->status_bad)
-            attron(app_attr_bad(a));
-        mvprintw(LINES - 2, 0, "%.*s", COLS - 1, a->status);
-        if (a->status_bad)
-            attroff(app_attr_bad(a));
-    }
+    draw_status(a);
     keymap_draw_bar(&t->set, a);
     refresh();
 }
