@@ -68,6 +68,11 @@ typedef struct app {
     long robust_req, robust_seen, robust_for;
     robust_job_t robust;
     bool robust_have;
+    /* eps_PSD at the case's long record (r on Design): request number, the
+     * design (psd_seq) it was for */
+    long long_req, long_seen, long_for;
+    long_job_t longrec;
+    bool long_have;
     /* sensitivity (z): request number, the design (psd_seq) and levels it was for */
     long sens_req, sens_seen, sens_for;
     int sens_level[CASE_NVARS];

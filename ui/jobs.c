@@ -40,6 +40,14 @@ struct jobs {
     long sens_seq;
     sens_job_t *sens_done;
     bool sens_have;
+    /* eps_PSD at the long record: one thread per request */
+    pthread_t long_thread;
+    bool long_joinable, long_running;
+    case_t *long_case;
+    design_t long_design;
+    long long_seq;
+    long_job_t long_done;
+    bool long_have;
 };
 
 static void wake(jobs_t *j)
@@ -139,10 +147,11 @@ jobs_t *jobs_create(int wake_fd)
     j->robust_done = calloc(1, sizeof *j->robust_done);
     j->sens_case = malloc(sizeof *j->sens_case);
     j->sens_done = calloc(1, sizeof *j->sens_done);
+    j->long_case = malloc(sizeof *j->long_case);
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
     if (!j->psd_case || !j->robust_case || !j->robust_done || !j->sens_case || !j->sens_done ||
-        jobs_thread_start(&j->psd_thread, psd_main, j)) {
+        !j->long_case || jobs_thread_start(&j->psd_thread, psd_main, j)) {
         jobs_free(j);
         return NULL;
     }
@@ -164,6 +173,8 @@ void jobs_free(jobs_t *j)
         pthread_join(j->robust_thread, NULL);
     if (j->sens_joinable) /* nor robust_sobol: about a second */
         pthread_join(j->sens_thread, NULL);
+    if (j->long_joinable) /* nor the long record: seconds */
+        pthread_join(j->long_thread, NULL);
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->cond);
     free(j->psd_case);
@@ -171,6 +182,7 @@ void jobs_free(jobs_t *j)
     free(j->robust_done);
     free(j->sens_case);
     free(j->sens_done);
+    free(j->long_case);
     free(j);
 }
 
@@ -367,6 +379,93 @@ bool jobs_sens_busy(jobs_t *j)
 {
     pthread_mutex_lock(&j->lock);
     bool b = j->sens_running;
+    pthread_mutex_unlock(&j->lock);
+    return b;
+}
+
+/* ---- eps_PSD at the long record ---- */
+
+/* eq. 13 of d at c's long record: c's excitation.record set to it, the
+ * target made at that record as the refine makes it (study/refine.c). */
+static int long_compute(case_t *c, const design_t *d, long_job_t *r, err_t *e)
+{
+    r->record_s = c->excitation.long_record_s;
+    c->excitation.record = c->excitation.long_record_s;
+    vibration_t *vib = NULL;
+    vib_result_t *vr = calloc(1, sizeof *vr); /* large (levels + record): heap */
+    int rc = vr ? vibration_create(c, true, &vib, e) : err_set(e, SO_ERR_RUN, "out of memory");
+    if (!rc)
+        rc = vibration_evaluate(vib, c, d, vr, e);
+    if (!rc) {
+        r->eps = vr->eps;
+        r->eps_se = vr->eps_se;
+    }
+    if (vr)
+        vib_result_free(vr);
+    free(vr);
+    vibration_free(vib);
+    return rc;
+}
+
+static void *long_main(void *arg)
+{
+    jobs_t *j = arg;
+    long_job_t res = {.seq = j->long_seq}; /* written before the thread started */
+    err_t e = {0};
+    res.ok = long_compute(j->long_case, &j->long_design, &res, &e) == SO_OK;
+    if (!res.ok)
+        snprintf(res.error, sizeof res.error, "%.511s", e.msg);
+    pthread_mutex_lock(&j->lock);
+    j->long_done = res;
+    j->long_have = true;
+    j->long_running = false;
+    pthread_mutex_unlock(&j->lock);
+    wake(j);
+    return NULL;
+}
+
+int jobs_long_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+{
+    if (jobs_long_busy(j))
+        return -1;
+    if (j->long_joinable) {
+        pthread_join(j->long_thread, NULL);
+        j->long_joinable = false;
+    }
+    memcpy(j->long_case, c, sizeof *c);
+    j->long_design = *d;
+    j->long_seq = seq;
+    pthread_mutex_lock(&j->lock);
+    j->long_running = true;
+    pthread_mutex_unlock(&j->lock);
+    int rc = jobs_thread_start(&j->long_thread, long_main, j);
+    if (rc) {
+        pthread_mutex_lock(&j->lock);
+        j->long_running = false;
+        pthread_mutex_unlock(&j->lock);
+        return rc;
+    }
+    j->long_joinable = true;
+    return 0;
+}
+
+int jobs_long_result(jobs_t *j, long *seen, long_job_t *out)
+{
+    int fresh = 0;
+    pthread_mutex_lock(&j->lock);
+    if (j->long_have && j->long_done.seq != *seen) {
+        *out = j->long_done;
+        *seen = j->long_done.seq;
+        fresh = 1;
+    }
+    pthread_mutex_unlock(&j->lock);
+    return fresh;
+}
+
+bool jobs_long_busy(jobs_t *j)
+{
+    pthread_mutex_lock(&j->lock);
+    bool b = j->long_running;
     pthread_mutex_unlock(&j->lock);
     return b;
 }

@@ -85,6 +85,25 @@ int jobs_sens_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
 int jobs_sens_result(jobs_t *j, long *seen, sens_job_t *out);
 bool jobs_sens_busy(jobs_t *j);
 
+/* ---- eps_PSD of one design at the case's long record (r on Design):
+ * excitation.long_record_s, the record a refined front's eps_PSD is from
+ * (study/refine.h), one run at a time ---- */
+typedef struct {
+    long seq; /* the request this answers */
+    bool ok;
+    double record_s;    /* the long record */
+    double eps, eps_se; /* eq. 13 at that record and its standard error (NAN: none) */
+    char error[512];
+} long_job_t;
+
+/* Start vibration_evaluate at excitation.long_record_s on a copy of (c, d)
+ * in a thread; 0, -1 while one runs, or pthread_create's error number.  It
+ * cannot be cancelled: jobs_free waits for it (seconds at the paper's 32 s). */
+int jobs_long_request(jobs_t *j, const case_t *c, const design_t *d, long seq);
+/* The finished result; returns 1 when it is newer than *seen (updated). */
+int jobs_long_result(jobs_t *j, long *seen, long_job_t *out);
+bool jobs_long_busy(jobs_t *j);
+
 /* ---- an optimization's status, as the screens read it (follow.h) ---- */
 typedef struct {
     int population, generations;

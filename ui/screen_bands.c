@@ -16,22 +16,38 @@ typedef struct {
     int col;       /* the cell: velocity, min, nominal, max, tol % */
 } bands_screen_t;
 
-/* The layout, for drawing and for the mouse: the rows from line ROWS_Y,
- * column j of the NCOLS cells at col_x(j), COL_W wide; the model force at
- * MODEL_X. */
-enum { ROWS_Y = 3, NCOLS = 5, COL_W = 11, CELLS_X = 17, MODEL_X = 72 };
+/* The layout, for drawing and for the mouse (layout_of): the rows from
+ * line ROWS_Y, column j of the NCOLS cells at col_x(j), col_w wide (11 at
+ * 80 columns, up to 16 on a wide terminal); the model force at model_x,
+ * wide: its deviation from the nominal and its margin to the nearer limit
+ * after it. */
+enum { ROWS_Y = 3, NCOLS = 5, COL_W = 11, CELLS_X = 17, MODEL_X = 72, WIDE_COLS = 120 };
 
-static int col_x(int j)
+typedef struct {
+    bool wide;
+    int col_w, model_x;
+} bands_layout_t;
+
+static bands_layout_t layout_of(void)
 {
-    return CELLS_X + COL_W * j;
+    if (COLS < WIDE_COLS)
+        return (bands_layout_t){false, COL_W, MODEL_X};
+    int w = (COLS - CELLS_X - 40) / NCOLS;
+    w = w < COL_W ? COL_W : w > 16 ? 16 : w;
+    return (bands_layout_t){true, w, CELLS_X + NCOLS * w + 2};
+}
+
+static int col_x(const bands_layout_t *l, int j)
+{
+    return CELLS_X + l->col_w * j;
 }
 
 /* The cell under column x; -1 left of the cells. */
-static int col_at(int x)
+static int col_at(const bands_layout_t *l, int x)
 {
     if (x < CELLS_X)
         return -1;
-    int j = (x - CELLS_X) / COL_W;
+    int j = (x - CELLS_X) / l->col_w;
     return j < NCOLS ? j : NCOLS - 1;
 }
 
@@ -53,14 +69,36 @@ static int rows(const screen_t *s, const app_t *a)
     return a->c->band[0].n + a->c->band[1].n;
 }
 
+/* Row `row`'s model force at line y (wide: its deviation from the nominal
+ * and the margin to the nearer limit, negative outside the band). */
+static void draw_model(const app_t *a, const bands_layout_t *l, const band_row_t *b, int k, int i,
+                       int y)
+{
+    if (!a->qs_ok || i >= a->qs.n_band[k])
+        return;
+    bool in = a->qs.in_band[k][i];
+    double f = a->qs.band_force[k][i];
+    if (!in)
+        attron(app_attr_bad(a));
+    app_print(y, l->model_x, "%6.0f%s", f, in ? " " : "!");
+    if (l->wide) {
+        double margin = fmin(f - b->fmin, b->fmax - f);
+        app_print(y, l->model_x + 8, "%+8.1f %+9.1f",
+                  b->fnom > 0 ? 100 * (f - b->fnom) / b->fnom : 0, margin);
+    }
+    if (!in)
+        attroff(app_attr_bad(a));
+}
+
 static void draw(screen_t *s, app_t *a)
 {
     int cur_col = ((bands_screen_t *)s)->col;
+    bands_layout_t l = layout_of();
     static const char *const col[NCOLS] = {"v [m/s]", "min [N]", "nominal", "max [N]", "tol %"};
     app_print(ROWS_Y - 1, 1, "%-12s %2s", "direction", "#");
     for (int j = 0; j < NCOLS; j++)
-        app_print(ROWS_Y - 1, col_x(j), "%10s", col[j]);
-    app_print(ROWS_Y - 1, MODEL_X, "model");
+        app_print(ROWS_Y - 1, col_x(&l, j), "%*s", l.col_w - 1, col[j]);
+    app_print(ROWS_Y - 1, l.model_x, "%s", l.wide ? " model   F-nom %  margin N" : "model");
     list_view_t *lv = &s->list;
     list_view_frame_t f = list_view_draw(lv, rows(s, a), ROWS_Y, LINES - 6, 1);
     int labels = 0; /* rows whose tol_pct label differs from min/max */
@@ -74,25 +112,18 @@ static void draw(screen_t *s, app_t *a)
             if (cur)
                 attron(A_REVERSE);
             if (j < 4) {
-                app_print(y, col_x(j), "%10.6g", v[j]);
+                app_print(y, col_x(&l, j), "%*.6g", l.col_w - 1, v[j]);
             } else { /* the tolerance min and max really give, not the file's label */
                 char t[32];
                 tol_text(b, a->ascii, t, sizeof t);
-                app_print(y, col_x(j), "%10s", t);
+                app_print(y, col_x(&l, j), "%*s", l.col_w - 1, t);
             }
             if (cur)
                 attroff(A_REVERSE);
         }
         if (fabs(b->tol_pct - tol_of(b)) > 0.05)
             labels++;
-        if (a->qs_ok && i < a->qs.n_band[k]) {
-            bool in = a->qs.in_band[k][i];
-            if (!in)
-                attron(app_attr_bad(a));
-            app_print(y, MODEL_X, "%6.0f%s", a->qs.band_force[k][i], in ? " " : "!");
-            if (!in)
-                attroff(app_attr_bad(a));
-        }
+        draw_model(a, &l, b, k, i, y);
     }
     if (labels > 0)
         app_print(LINES - 3, 1,
@@ -106,7 +137,8 @@ static reaction_t mouse(screen_t *s, app_t *a, int y, int x, int wheel)
 {
     bool hit;
     reaction_t r = screen_list_mouse(&s->list, rows(s, a), y, wheel, &hit);
-    int j = col_at(x);
+    bands_layout_t l = layout_of(); /* the geometry draw used */
+    int j = col_at(&l, x);
     bands_screen_t *bs = (bands_screen_t *)s;
     if (hit && j >= 0 && j != bs->col) {
         bs->col = j;

@@ -1,6 +1,10 @@
-/* Design screen (F2, D): the six variables, the verdict, the force table
- * against the bands (with each force's difference to the case's reference
- * design), the robust yield (y). */
+/* Design screen (F2, D): the six variables, the verdict (eps_PSD named
+ * with its record; r: at the case's long record), the force table against
+ * the bands (with each force's difference to the case's reference design),
+ * the robust yield (y).  At 80 columns the compact layout; a wide terminal
+ * (WIDE_COLS) shows each variable's levels, longer labels and the force
+ * table's nominal and deviation columns (layout_of: drawing and the mouse
+ * read it). */
 #include <curses.h>
 #include <math.h>
 #include <stdio.h>
@@ -16,9 +20,23 @@ typedef struct {
 } design_screen_t;
 
 /* The layout: the variables from line VARS_Y (a click selects one), the
- * verdict at column VERDICT_X, the reason of an infeasible design on line
- * WHY_Y, the force table from FORCE_Y (the wheel scrolls it). */
-enum { VARS_Y = 3, VERDICT_X = 50, WHY_Y = 9, FORCE_Y = 10 };
+ * variables' levels (wide) from LEVELS_X, the verdict from column verdict_x, the reason of an
+ * infeasible design on line WHY_Y, the force table from FORCE_Y (the wheel scrolls it), its two
+ * directions from columns 1 and half (the other columns from each). */
+enum { VARS_Y = 3, LEVELS_X = 48, WHY_Y = 10, FORCE_Y = 11, WIDE_COLS = 120 };
+
+typedef struct {
+    bool wide;     /* COLS >= WIDE_COLS */
+    int verdict_x; /* 47 at 80 columns: room for "eps_PSD = 0.1206 ± 0.0157 (32 s)" */
+    int half;      /* the compression table's column */
+} design_layout_t;
+
+static design_layout_t layout_of(void)
+{
+    bool wide = COLS >= WIDE_COLS;
+    int vx = COLS - 72 < 48 ? 48 : COLS - 72 > 100 ? 100 : COLS - 72;
+    return (design_layout_t){wide, wide ? vx : 47, wide ? COLS / 2 : 40};
+}
 
 static const char *const var_label[CASE_NVARS] = {
     "x1 compression disc thickness", "x2 compression disc count", "x3 rebound disc thickness",
@@ -123,76 +141,110 @@ static int force_rows(const app_t *a)
     return a->c->band[0].n > a->c->band[1].n ? a->c->band[0].n : a->c->band[1].n;
 }
 
-/* The force table from line y: each band point's model force against the
- * band, out-of-band cells marked, scrolling when it does not fit. */
-static void draw_force_table(design_screen_t *ds, app_t *a, int y)
+/* The force table's headings at their values' columns (see the rows): the
+ * force, the band, wide: the nominal and the force's deviation from it;
+ * the last column the force minus the reference design's there. */
+static void force_heads(const app_t *a, const design_layout_t *l, int y)
 {
-    /* headings at their values' columns (see the row format below); the
-     * last column: the force minus the case's reference design's there */
     for (int k = 0; k < DIR_COUNT; k++) {
-        int x0 = k ? 40 : 1;
+        int x0 = k ? l->half : 1, xr = x0 + 32;
         app_print(y, x0, "v [m/s]");
         app_print(y, x0 + 8, "%7s", k ? "compr." : "rebound");
         app_print(y, x0 + 17, "%6s %6s", "min N", "max N");
-        if (a->ref_ok)
-            app_print(y, x0 + 32, "%s", a->ascii ? "d ref" : "Δ ref");
-    }
-    y++;
-    list_view_frame_t f = list_view_draw(&ds->force, force_rows(a), y, LINES - 4 - y, 1);
-    for (int r = 0; r < f.count; r++) {
-        int i = ds->force.top + r;
-        y = f.y + r;
-        for (int k = 0; k < DIR_COUNT; k++) {
-            if (i >= a->c->band[k].n)
-                continue;
-            const band_row_t *b = &a->c->band[k].row[i];
-            int x0 = k ? 40 : 1;
-            app_print(y, x0, "%-6.3g", b->velocity);
-            if (a->qs_ok) {
-                bool in = a->qs.in_band[k][i];
-                if (!in)
-                    attron(app_attr_bad(a));
-                app_print(y, x0 + 8, "%7.1f%s", a->qs.band_force[k][i], in ? " " : "!");
-                if (!in)
-                    attroff(app_attr_bad(a));
-            }
-            app_print(y, x0 + 17, "%6.1f %6.1f", b->fmin, b->fmax);
-            if (a->qs_ok && a->ref_ok && i < a->ref_qs.n_band[k]) {
-                double d = a->qs.band_force[k][i] - a->ref_qs.band_force[k][i];
-                app_print(y, x0 + 31, fabs(d) < 999.95 ? "%+6.1f" : "%+6.0f", d);
-            }
+        if (l->wide) {
+            app_print(y, x0 + 32, "%7s %7s", "nom. N", "F-nom %");
+            xr += 17;
         }
+        if (a->ref_ok)
+            app_print(y, xr, "%s", a->ascii ? "d ref" : "Δ ref");
     }
 }
 
-/* The verdict at (y, x): the objectives, the stress against its limit, the
- * life, feasibility. */
-/* The verdict from (y, x): the objectives, the stress against its limit,
- * the life, feasibility and, on WHY_Y, why not. */
-static void draw_verdict(app_t *a, int y, int x)
+/* Row i of direction k's table at line y. */
+static void force_row(const app_t *a, const design_layout_t *l, int k, int i, int y)
 {
-    if (!a->qs_ok) {
-        attron(app_attr_bad(a));
-        app_print(y, x, "evaluation failed");
-        attroff(app_attr_bad(a));
-        app_print(y + 1, x, "%.27s", a->qs_err);
-        return;
+    const band_row_t *b = &a->c->band[k].row[i];
+    int x0 = k ? l->half : 1, xr = x0 + 31;
+    app_print(y, x0, "%-6.3g", b->velocity);
+    double f = a->qs_ok ? a->qs.band_force[k][i] : NAN;
+    if (a->qs_ok) {
+        bool in = a->qs.in_band[k][i];
+        if (!in)
+            attron(app_attr_bad(a));
+        app_print(y, x0 + 8, "%7.1f%s", f, in ? " " : "!");
+        if (!in)
+            attroff(app_attr_bad(a));
     }
-    const eval_qs_t *q = &a->qs;
-    app_print(y++, x, "discs %d, thicknesses %d", a->d.discs[0] + a->d.discs[1],
-              a->d.thickness[0] == a->d.thickness[1] ? 1 : 2);
-    app_print(y++, x, "eps_DF  = %.5g", q->eps_df);
-    app_print(y++, x, "eps_S   = %.5g", q->eps_s);
+    app_print(y, x0 + 17, "%6.1f %6.1f", b->fmin, b->fmax);
+    if (l->wide) {
+        app_print(y, x0 + 32, "%7.1f", b->fnom);
+        if (a->qs_ok && b->fnom > 0)
+            app_print(y, x0 + 40, "%+7.1f", 100.0 * (f - b->fnom) / b->fnom);
+        xr += 17;
+    }
+    if (a->qs_ok && a->ref_ok && i < a->ref_qs.n_band[k]) {
+        double d = f - a->ref_qs.band_force[k][i];
+        app_print(y, xr, fabs(d) < 999.95 ? "%+6.1f" : "%+6.0f", d);
+    }
+}
+
+/* The force table from line y: each band point's model force against the
+ * band, out-of-band cells marked, scrolling when it does not fit. */
+static void draw_force_table(design_screen_t *ds, app_t *a, const design_layout_t *l, int y)
+{
+    force_heads(a, l, y++);
+    list_view_frame_t f = list_view_draw(&ds->force, force_rows(a), y, LINES - 4 - y, 1);
+    for (int r = 0; r < f.count; r++)
+        for (int k = 0; k < DIR_COUNT; k++)
+            if (ds->force.top + r < a->c->band[k].n)
+                force_row(a, l, k, ds->force.top + r, f.y + r);
+}
+
+/* eps_PSD at (y, x), named with its record ("(2 s)"; wide "(2 s record)"):
+ * the Pareto screen's refined front is from the long record. */
+static void draw_psd(app_t *a, const design_layout_t *l, int y, int x)
+{
+    const char *pm = a->ascii ? "+/-" : "\u00b1", *rec = l->wide ? " record" : "";
+    double t = a->c->excitation.record;
     if (a->psd_current && a->psd.ok && isfinite(a->psd.eps_se))
-        app_print(y++, x, "eps_PSD = %.4f %s %.4f", a->psd.eps, a->ascii ? "+/-" : "\u00b1",
-                  a->psd.eps_se);
+        app_print(y, x, "eps_PSD = %.4f %s %.4f (%g s%s)", a->psd.eps, pm, a->psd.eps_se, t, rec);
     else if (a->psd_current && a->psd.ok)
-        app_print(y++, x, "eps_PSD = %.5g", a->psd.eps);
+        app_print(y, x, "eps_PSD = %.5g (%g s%s)", a->psd.eps, t, rec);
     else if (a->psd_current)
-        app_print(y++, x, "eps_PSD failed");
+        app_print(y, x, "eps_PSD failed (%g s%s)", t, rec);
     else
-        app_print(y++, x, "eps_PSD %c computing", app_spinner(a));
-    /* the critical stress (highest velocity, most stressed valve) against the limit */
+        app_print(y, x, "eps_PSD %c computing (%g s%s)", app_spinner(a), t, rec);
+}
+
+/* The line under it: eps_PSD at the case's long record (r runs it). */
+static void draw_long(app_t *a, const design_layout_t *l, int y, int x)
+{
+    const excitation_params_t *ex = &a->c->excitation;
+    const char *pm = a->ascii ? "+/-" : "\u00b1", *as = l->wide ? " (a refined front's)" : "";
+    const long_job_t *r = &a->longrec;
+    if (!(ex->long_record_s > ex->record))
+        app_print(y, x, "  %s",
+                  l->wide ? "no long record in the case (excitation.long_record_s)"
+                          : "long record: none in the case");
+    else if (jobs_long_busy(a->jobs))
+        app_print(y, x, "  %g s record %c computing", ex->long_record_s, app_spinner(a));
+    else if (!a->long_have)
+        app_print(y, x, "  %g s record%s: r runs it", ex->long_record_s, as);
+    else if (a->long_for != a->psd_seq)
+        app_print(y, x, "  %g s record: stale (r again)", r->record_s);
+    else if (!r->ok)
+        app_print(y, x, "  %g s record: failed (m says why)", r->record_s);
+    else if (isfinite(r->eps_se))
+        app_print(y, x, "  %g s record: %.4f %s %.4f%s", r->record_s, r->eps, pm, r->eps_se, as);
+    else
+        app_print(y, x, "  %g s record: %.5g%s", r->record_s, r->eps, as);
+}
+
+/* The stress line at (y, x): the critical stress (highest velocity, most
+ * stressed valve) against the limit. */
+static void draw_stress(app_t *a, int y, int x)
+{
+    const eval_qs_t *q = &a->qs;
     double smax = a->c->constraints.max_stress;
     bool over = q->stress_excess > 0.0;
     if (over)
@@ -205,9 +257,30 @@ static void draw_verdict(app_t *a, int y, int x)
                      q->critical_stress / MPA, dec, pct, smax / MPA);
     if (w > 0 && COLS - 1 - x >= w + 14) /* the critical valve, where it fits */
         snprintf(sl + w, sizeof sl - (size_t)w, " (%s)", direction_name(q->critical_valve));
-    app_print(y++, x, "%s", sl);
+    app_print(y, x, "%s", sl);
     if (over)
         attroff(app_attr_bad(a));
+}
+
+/* The verdict from (y, x): the objectives, the stress against its limit,
+ * the life, feasibility and, on WHY_Y, why not. */
+static void draw_verdict(app_t *a, const design_layout_t *l, int y, int x)
+{
+    if (!a->qs_ok) {
+        attron(app_attr_bad(a));
+        app_print(y, x, "evaluation failed");
+        attroff(app_attr_bad(a));
+        app_print(y + 1, x, "%.*s", COLS - 2 - x, a->qs_err);
+        return;
+    }
+    const eval_qs_t *q = &a->qs;
+    app_print(y++, x, "discs %d, thicknesses %d", a->d.discs[0] + a->d.discs[1],
+              a->d.thickness[0] == a->d.thickness[1] ? 1 : 2);
+    app_print(y++, x, "eps_DF  = %.5g", q->eps_df);
+    app_print(y++, x, "eps_S   = %.5g", q->eps_s);
+    draw_psd(a, l, y++, x);
+    draw_long(a, l, y++, x);
+    draw_stress(a, y++, x);
     if (isinf(q->life))
         app_print(y++, x, "life: endurance");
     else
@@ -225,10 +298,27 @@ static void draw_verdict(app_t *a, int y, int x)
     }
 }
 
+/* Wide: variable v's levels after its value, the one chosen in brackets,
+ * as many as fit before column end. */
+static void draw_levels(const app_t *a, int v, int y, int x, int end)
+{
+    char buf[512];
+    size_t at = 0;
+    for (int i = 0; i < a->c->levels[v].n && at < sizeof buf - 40; i++) {
+        double val = a->c->levels[v].value[i] / (v == VAR_HC || v == VAR_HR ? MM : 1.0);
+        at += (size_t)snprintf(buf + at, sizeof buf - at, i + 1 == a->level[v] ? "[%g] " : "%g ",
+                               val);
+    }
+    if ((int)at <= end - x)
+        app_print(y, x, "%s", buf);
+}
+
 static void draw(screen_t *s, app_t *a)
 {
     design_screen_t *ds = (design_screen_t *)s;
-    app_print(VARS_Y - 1, 1, "Design variables (eq. 15)     level      value");
+    design_layout_t l = layout_of();
+    app_print(VARS_Y - 1, 1, "Design variables (eq. 15)     level  value%s",
+              l.wide ? "     levels (mm, discs)" : "");
     s->list.y = VARS_Y; /* where a click selects a variable (all six always fit) */
     s->list.count = CASE_NVARS;
     for (int v = 0; v < CASE_NVARS; v++) {
@@ -236,10 +326,12 @@ static void draw(screen_t *s, app_t *a)
         var_value(a, v, val, sizeof val);
         if (v == s->list.sel)
             attron(A_REVERSE);
-        app_print(VARS_Y + v, 1, "%-30s %2d/%-2d  %-12s", var_label[v], a->level[v],
+        app_print(VARS_Y + v, 1, "%-29s %2d/%-2d  %-9s", var_label[v], a->level[v],
                   a->c->levels[v].n, val);
         if (v == s->list.sel)
             attroff(A_REVERSE);
+        if (l.wide)
+            draw_levels(a, v, VARS_Y + v, LEVELS_X, l.verdict_x - 2);
     }
     int level[CASE_NVARS];
     const char *ref;
@@ -247,9 +339,9 @@ static void draw(screen_t *s, app_t *a)
         app_print(VARS_Y - 2, 1, "%s ref: against %s (%s; C compares with another)",
                   a->ascii ? "d" : "\u0394", ref,
                   a->cmp_own ? "this session" : "the case's reference_design");
-    draw_verdict(a, VARS_Y - 1, VERDICT_X); /* room for "σ 1608 MPa = 100.5 % of 1600" */
+    draw_verdict(a, &l, VARS_Y - 1, l.verdict_x);
     draw_robust(a, LINES - 4);
-    draw_force_table(ds, a, FORCE_Y);
+    draw_force_table(ds, a, &l, FORCE_Y);
 }
 
 static int rows(const screen_t *s, const app_t *a)
@@ -370,6 +462,35 @@ static reaction_t k_robust(screen_t *s, app_t *a, int key)
     return app_robust_start(a);
 }
 
+/* r: eps_PSD of the design on screen at the case's long record, in the
+ * background (the record a refined front's eps_PSD is from). */
+static reaction_t k_long(screen_t *s, app_t *a, int key)
+{
+    (void)s;
+    (void)key;
+    const excitation_params_t *ex = &a->c->excitation;
+    if (!(ex->long_record_s > ex->record)) {
+        app_say(a, true, "no long record: excitation.long_record_s (Model) is not above record_s");
+        return REACT_DRAW;
+    }
+    if (!a->qs_ok) {
+        app_say(a, true, "the long record: the design does not evaluate");
+        return REACT_DRAW;
+    }
+    int rc = jobs_long_request(a->jobs, a->c, &a->d, a->long_req + 1);
+    if (rc) {
+        app_say(a, true,
+                rc < 0 ? "the long record: one is still running"
+                       : "the long record: its thread could not start");
+        return REACT_DRAW;
+    }
+    a->long_req++;
+    a->long_for = a->psd_seq;
+    a->long_have = false;
+    app_say(a, false, "eps_PSD at the %g s record: computing in the background", ex->long_record_s);
+    return REACT_DRAW;
+}
+
 static const screen_key_t keys[] = {
     {'+', "+ Right l", "next level of the selected variable", NULL, k_plus},
     {KEY_RIGHT, NULL, NULL, NULL, k_plus},
@@ -380,6 +501,8 @@ static const screen_key_t keys[] = {
     {'\n', "Enter", "type the selected variable's level or value", NULL, k_enter},
     {KEY_ENTER, NULL, NULL, NULL, k_enter},
     {'y', "y", "robust yield: 1000 Monte Carlo samples of the tolerances", "Yield", k_robust},
+    {'r', "r", "eps_PSD at the case's long record (excitation.long_record_s), in the background",
+     "Long", k_long},
     {KEY_PPAGE, "PgUp PgDn", "the force table: a page up / down (Home End g G: its ends)", NULL,
      k_page},
     {KEY_NPAGE, NULL, NULL, NULL, k_page},

@@ -25,21 +25,44 @@ static void row_text(const screen_t *s, const app_t *a, int i, char *buf, size_t
     snprintf(buf, n, "%s.%s %s", info.group, info.key, info.doc);
 }
 
-static void draw(screen_t *s, app_t *a)
+/* The layout: the group column as wide as the longest group (up to a
+ * quarter of the width), the key column what the value and unit leave; on a
+ * wide terminal the key column as wide as the longest key, a wider value
+ * and after the unit the allowed range and the meaning. */
+enum { WIDE_COLS = 120 };
+
+typedef struct {
+    int gw, kx, kw, vw,
+        dx; /* group width, key column and width, value width, doc column (0: none) */
+} model_layout_t;
+
+static model_layout_t layout_of(void)
 {
-    list_view_t *lv = &s->list;
-    list_view_frame_t f = list_view_draw(lv, case_io_field_count(), 2, LINES - 5, 1);
-    /* the group column as wide as the longest group (up to a quarter of the
-     * width), the key column what the value and unit leave */
-    int gw = 1;
+    int gw = 1, keyw = 1;
     for (int i = 0; i < case_io_field_count(); i++) {
         case_field_info_t info;
         case_io_field_info(i, &info);
         gw = (int)strlen(info.group) > gw ? (int)strlen(info.group) : gw;
+        keyw = (int)strlen(info.key) > keyw ? (int)strlen(info.key) : keyw;
     }
     if (gw > COLS / 4)
         gw = COLS / 4;
-    int kx = 1 + gw + 1, kw = COLS - 1 - kx - 1 - 12 - 1 - 8;
+    model_layout_t l = {gw, 1 + gw + 1, 0, 12, 0};
+    if (COLS < WIDE_COLS) {
+        l.kw = COLS - 1 - l.kx - 1 - 12 - 1 - 8;
+        return l;
+    }
+    l.kw = keyw < 40 ? keyw : 40;
+    l.vw = 24;
+    l.dx = l.kx + l.kw + 1 + l.vw + 1 + 8 + 2;
+    return l;
+}
+
+static void draw(screen_t *s, app_t *a)
+{
+    list_view_t *lv = &s->list;
+    list_view_frame_t f = list_view_draw(lv, case_io_field_count(), 2, LINES - 5, 1);
+    model_layout_t l = layout_of();
     const char *group = "";
     for (int r = 0; r < f.count; r++) {
         int i = lv->top + r, y = f.y + r;
@@ -48,13 +71,15 @@ static void draw(screen_t *s, app_t *a)
         case_io_field_info(i, &info);
         case_io_field_format(a->c, i, val, sizeof val);
         if (strcmp(group, info.group) || r == 0) /* the top-level keys: group "" */
-            app_print(y, 1, "%-*.*s", gw, gw, info.group[0] ? info.group : "(top)");
+            app_print(y, 1, "%-*.*s", l.gw, l.gw, info.group[0] ? info.group : "(top)");
         group = info.group;
         if (i == lv->sel)
             attron(A_REVERSE);
-        app_print(y, kx, "%-*.*s %12.12s %-8.8s", kw, kw, info.key, val, info.unit);
+        app_print(y, l.kx, "%-*.*s %*.*s %-8.8s", l.kw, l.kw, info.key, l.vw, l.vw, val, info.unit);
         if (i == lv->sel)
             attroff(A_REVERSE);
+        if (l.dx)
+            app_print(y, l.dx, "%-22s %s", info.range, info.doc);
         if (i == lv->sel)
             app_print(LINES - 3, 1, "%s  allowed %s", info.doc, info.range);
     }

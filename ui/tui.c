@@ -248,6 +248,15 @@ static reaction_t collect(app_t *a)
             app_say(a, true, "robust yield failed: %s", a->robust.error);
         r |= REACT_PLOT;
     }
+    if (jobs_long_result(a->jobs, &a->long_seen, &a->longrec)) {
+        a->long_have = a->longrec.seq == a->long_req;
+        if (a->long_have && !a->longrec.ok)
+            app_say(a, true, "eps_PSD at the long record failed: %s", a->longrec.error);
+        else if (a->long_have)
+            app_say(a, false, "eps_PSD at the %g s record: %.4f", a->longrec.record_s,
+                    a->longrec.eps);
+        r |= REACT_DRAW;
+    }
     if (jobs_sens_result(a->jobs, &a->sens_seen, a->sens)) {
         a->sens_have = a->sens->seq == a->sens_req;
         if (a->sens_have && !a->sens->ok)
@@ -414,7 +423,7 @@ static void tui_loop(tui_t *t)
         cause = NULL;
         struct pollfd pf[2] = {{STDIN_FILENO, POLLIN, 0}, {a->wake[0], POLLIN, 0}};
         bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs) ||
-                    jobs_sens_busy(a->jobs);
+                    jobs_sens_busy(a->jobs) || jobs_long_busy(a->jobs);
         int n = poll(pf, 2, busy ? 120 : 1000);
         if (n > 0 && (pf[1].revents & POLLIN)) {
             char buf[64];
