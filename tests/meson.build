@@ -119,6 +119,12 @@ test('tui_doubt', bash,
 test('tui_stacks', bash,
   args : [files('tui/stacks_test.sh'), shockopt.full_path()],
   depends : shockopt, timeout : 120, is_parallel : false)
+# Issue 23 at 80x24 and 200x50 (items 2 and 5): prompts, band edits, the
+# stress plot, text wrapped whole (m log, Help, status, prompt labels),
+# Design's eps_PSD record and r's long record, the wide layouts (16 s here).
+test('tui_wide', bash,
+  args : [files('tui/wide_test.sh'), shockopt.full_path(), meson.project_source_root()],
+  depends : shockopt, timeout : 300, is_parallel : false)
 # A seeded monkey test (3000 keys, 40 resizes, a run going; ~60 s); the long
 # run is on demand: tests/tui/monkey.sh BUILD/shockopt --keys 50000.
 test('tui_monkey', bash,

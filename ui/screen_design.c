@@ -502,7 +502,7 @@ static const screen_key_t keys[] = {
     {KEY_ENTER, NULL, NULL, NULL, k_enter},
     {'y', "y", "robust yield: 1000 Monte Carlo samples of the tolerances", "Yield", k_robust},
     {'r', "r", "eps_PSD at the case's long record (excitation.long_record_s), in the background",
-     "Long", k_long},
+     NULL, k_long},
     {KEY_PPAGE, "PgUp PgDn", "the force table: a page up / down (Home End g G: its ends)", NULL,
      k_page},
     {KEY_NPAGE, NULL, NULL, NULL, k_page},

@@ -140,8 +140,13 @@ static void draw(screen_t *s, app_t *a)
     list_view_t *lv = &s->list;
     int k, line, sel = -1;
     if (text_wrap_row(h->lines, what, h, text_width(), lv->sel, &k, &line))
-        sel = k; /* the selected entry: every row of it reversed */
+        sel = k;        /* the selected entry: every row of it reversed */
+    int keep = lv->sel; /* the view takes the selected entry's last row too */
+    if (sel >= 0)
+        lv->sel +=
+            text_wrap_count(h->line[sel].what, text_width() - indent(&h->line[sel])) - 1 - line;
     list_view_frame_t f = list_view_draw(lv, rows(s, a), 3, LINES - 6, HELP_X);
+    lv->sel = keep;
     for (int r = 0; r < f.count; r++) {
         size_t off, len;
         if (!text_wrap_row(h->lines, what, h, text_width(), lv->top + r, &k, &line))

@@ -49,8 +49,12 @@ static void draw(screen_t *s, app_t *a)
     list_view_t *lv = &s->list;
     int w = text_width(), n = rows(s, a), sel_m = -1, m, line;
     if (text_wrap_row(a->nlog, message, a, w, lv->sel, &m, &line))
-        sel_m = m; /* the selected message: every row of it reversed */
+        sel_m = m;      /* the selected message: every row of it reversed */
+    int keep = lv->sel; /* the view takes the selected message's last row too */
+    if (sel_m >= 0)
+        lv->sel += text_wrap_count(a->log[sel_m] + 2, w) - 1 - line;
     list_view_frame_t f = list_view_draw(lv, n, LOG_Y, LINES - 6, 1);
+    lv->sel = keep;
     for (int r = 0; r < f.count; r++) {
         size_t off, len;
         if (!text_wrap_row(a->nlog, message, a, w, lv->top + r, &m, &line) ||
