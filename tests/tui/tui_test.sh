@@ -23,7 +23,7 @@ check "y: robust yield of #19 with its worst band point" \
 check "the key bar fits 80 columns, Quit included" "qQuit"
 keys F1
 check "Help lists the key table" "help: this list (generated from the key table)"
-keys NPage NPage NPage # the Runs screen (issue 20) added five lines above
+keys NPage NPage NPage NPage # the Runs screen (issue 20) added five lines above, wrapped descriptions (issue 23) more
 check "Help scrolls to the rest of the table" "redo"
 keys F2
 
