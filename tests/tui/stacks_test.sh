@@ -45,7 +45,8 @@ if row rebound 3 | grep -q '930.9'; then bad "the stresses follow the edit" "$(r
 keys Up Enter
 check "the design entry's thickness prompt" "rebound stack entry 1 thickness mm"
 keys 0.3 Enter
-check "refused: the design sets it" "the design sets its thickness and count (x3, x4"
+# the message wraps at 80 columns (issue 23): its first line
+check "refused: the design sets it" "refused: rebound stack entry 1: the design sets its thickness and count (x3,"
 keys d
 check "the design entry is not removed" "not removed"
 
