@@ -45,6 +45,7 @@ if cmocka_dep.found()
     'cli_compare' : ['unit/test_cli_compare.c'],
     'runs' : ['unit/test_runs.c'],
     'doubt' : ['unit/test_doubt.c'],
+    'text_wrap' : ['unit/test_text_wrap.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,
@@ -123,6 +124,12 @@ test('tui_stacks', bash,
 # spectrum, C changing the reference, d on PSD, b's zoom, Pareto's marks.
 test('tui_overlay', bash,
   args : [files('tui/overlay_test.sh'), shockopt.full_path(), meson.project_source_root()],
+  depends : shockopt, timeout : 300, is_parallel : false)
+# Issue 23 at 80x24 and 200x50 (items 2 and 5): prompts, band edits, the
+# stress plot, text wrapped whole (m log, Help, status, prompt labels),
+# Design's eps_PSD record and r's long record, the wide layouts (16 s here).
+test('tui_wide', bash,
+  args : [files('tui/wide_test.sh'), shockopt.full_path(), meson.project_source_root()],
   depends : shockopt, timeout : 300, is_parallel : false)
 # A seeded monkey test (3000 keys, 40 resizes, a run going; ~60 s); the long
 # run is on demand: tests/tui/monkey.sh BUILD/shockopt --keys 50000.
