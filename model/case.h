@@ -350,6 +350,23 @@ typedef struct {
     double weight_fatigue_life;
 } preference_params_t;
 
+/* Valve dynamics (issue 21 item 5, model.md §4.1): each disc stack and each
+ * check valve as a second-order element with a seat contact.  Absent or
+ * enabled = false: the valves open and close at once (the static network of
+ * §4, the paper's model). */
+typedef struct {
+    bool enabled;
+    double disc_density;         /* rho_s of the discs, kg/m^3 */
+    double added_mass_scale;     /* oil added mass in units of Lamb's (0 = in vacuo) */
+    double stack_damping_ratio;  /* zeta of the disc stacks, - */
+    double check_damping_ratio;  /* zeta of the check valves, - */
+    double seat_restitution;     /* e of the seat (and the check valve's stop), - */
+    double check_outer_diameter; /* check-valve plate, m */
+    double check_inner_diameter; /* m */
+    double check_thickness;      /* m */
+    double check_lift;           /* its travel to full opening (the stop), m */
+} valve_dynamics_params_t;
+
 typedef struct case_s {
     fluid_params_t fluid;
     damper_params_t damper;
@@ -373,6 +390,7 @@ typedef struct case_s {
     preference_params_t preferences;
     tolerance_params_t tolerances;
     model_uncertainty_params_t model_uncertainty;
+    valve_dynamics_params_t valve_dynamics;
 } case_t;
 
 /* A design in physical terms (MODEL.md §1). */

@@ -152,7 +152,8 @@ static void chamber_states(const damper_terms_t *m, damper_out_t *out, damper_li
  * sample: no valve flow, no fluid law).  Returns -1 if a pressure or volume
  * left the physical range. */
 static int damper_rhs(const sim_ctx_t *s, double ur, double uc, double x, double xd,
-                      damper_out_t *out, damper_lin_t *lin, bool rates)
+                      const double *uv, double *duv, damper_out_t *out, damper_lin_t *lin,
+                      bool rates)
 {
     const damper_params_t *p = &s->damper;
     const fluid_params_t *fl = &s->fluid;
@@ -172,8 +173,13 @@ static int damper_rhs(const sim_ctx_t *s, double ur, double uc, double x, double
     if (!rates)
         return 0;
     m.dp = pr - pc;
-    m.q = s->lut ? valve_lut_flow(s->lut, m.dp, lin ? &m.dq : NULL)
-                 : valve_net_flow(s->net, m.dp, NULL);
+    if (s->vd) /* the flow from the valves' lifts, which move (model.md §4.1) */
+        m.q = valve_dyn_eval(s->vd, m.dp, uv, duv);
+    else
+        m.q = s->lut ? valve_lut_flow(s->lut, m.dp, lin ? &m.dq : NULL)
+                     : valve_net_flow(s->net, m.dp, NULL);
+    if (!isfinite(m.q))
+        return -1;
     fluid_state_t fr, fc;
     fluid_state(fl, pr, &fr);
     fluid_state(fl, pc, &fc);
@@ -230,13 +236,14 @@ double sim_command(sim_ctx_t *s, double t, double *rdot)
 }
 
 /* The damper as the rig sees it: F_d and the chamber rates at extension x. */
-static int rig_damper(const sim_ctx_t *s, const double *u, double x, double xd, damper_out_t *out,
-                      damper_lin_t *lin, bool rates)
+static int rig_damper(const sim_ctx_t *s, const double *u, double *du, double x, double xd,
+                      damper_out_t *out, damper_lin_t *lin, bool rates)
 {
     memset(out, 0, sizeof *out);
     switch (s->o->damper) {
     case SIM_DAMPER_HYDRAULIC:
-        return damper_rhs(s, u[S_PR], u[S_PC], x, xd, out, lin, rates);
+        return damper_rhs(s, u[S_PR], u[S_PC], x, xd, s->iv >= 0 ? u + s->iv : NULL,
+                          s->iv >= 0 && du ? du + s->iv : NULL, out, lin, rates);
     case SIM_DAMPER_LOCKED:
         out->fd = s->f_static + LOCK_STIFFNESS * x + s->lock_damping * xd;
         if (lin) {
@@ -270,7 +277,7 @@ static int rig_eval(double t, const double *u, double *du, sim_ctx_t *s, double 
     const rig_params_t *r = &s->c->rig;
     double x = (u[S_Y] - s->y0) - u[S_XA], xd = u[S_YD] - u[S_XAD];
     damper_out_t dm;
-    if (rig_damper(s, u, x, xd, &dm, NULL, rates))
+    if (rig_damper(s, u, du, x, xd, &dm, NULL, rates))
         return -1;
     du[S_PR] = dm.dpr;
     du[S_PC] = dm.dpc;
@@ -324,7 +331,7 @@ int sim_rig_rhs(double t, const double *u, double *du, sim_ctx_t *s, double *rod
 int sim_rig_outputs(double t, const double *u, sim_ctx_t *s, double *fd, double *rod_acc,
                     double *act_acc)
 {
-    double du[S_RIG_N + E_N];
+    double du[SIM_STATES_MAX];
     int rc = rig_eval(t, u, du, s, rod_acc, fd, false);
     *act_acc = rc ? 0.0 : du[S_XAD];
     return rc;
@@ -404,7 +411,7 @@ static int rig_jac(sim_ctx_t *s, double t, const double *u, double *jac)
     double x = (u[S_Y] - s->y0) - u[S_XA], xd = u[S_YD] - u[S_XAD];
     damper_out_t dm;
     damper_lin_t l;
-    if (rig_damper(s, u, x, xd, &dm, &l, true))
+    if (rig_damper(s, u, NULL, x, xd, &dm, &l, true))
         return -1;
     if (s->o->damper == SIM_DAMPER_HYDRAULIC) {
         rig_chain(jac, n, S_PR, l.dpr, 1.0, true);
@@ -452,7 +459,8 @@ int sim_dyno_rhs(double t, const double *u, double *du, const sim_ctx_t *s, doub
     double x, xd;
     damper_out_t dm;
     sim_dyno_stroke(s, t, &x, &xd);
-    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &dm, NULL, true))
+    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, s->iv >= 0 ? u + s->iv : NULL,
+                   s->iv >= 0 ? du + s->iv : NULL, &dm, NULL, true))
         return -1;
     du[D_PR] = dm.dpr;
     du[D_PC] = dm.dpc;
@@ -473,7 +481,7 @@ static int dyno_jac(const sim_ctx_t *s, double t, const double *u, double *jac)
     damper_out_t dm;
     damper_lin_t l;
     sim_dyno_stroke(s, t, &x, &xd);
-    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, &dm, &l, true))
+    if (damper_rhs(s, u[D_PR], u[D_PC], x, xd, NULL, NULL, &dm, &l, true))
         return -1;
     JE(D_PR, D_PR) = l.dpr[L_PR];
     JE(D_PR, D_PC) = l.dpr[L_PC];
@@ -498,6 +506,8 @@ int sim_rhs(sim_ctx_t *s, double t, const double *u, double *du)
 int sim_jac(sim_ctx_t *s, double t, const double *u, double *jac)
 {
     memset(jac, 0, sizeof(double) * (size_t)s->n * (size_t)s->n);
+    if (s->vd)
+        return -1; /* no analytic Jacobian of the valves' lifts */
     return s->o->mode == SIM_DYNO ? dyno_jac(s, t, u, jac) : rig_jac(s, t, u, jac);
 }
 

@@ -7,6 +7,7 @@
 #include <stdbool.h>
 
 #include "simulate.h"
+#include "valve_dyn.h"
 #include "valve_net.h"
 
 /* State layout.  Rig: damper pressures, top-mount deflection and rate, actuator
@@ -16,6 +17,9 @@
 enum { S_PR, S_PC, S_Y, S_YD, S_XA, S_XAD, S_PA, S_PB, S_XS, S_XSD, S_IE, S_RIG_N };
 enum { D_PR, D_PC, S_DYNO_N };
 enum { E_W, E_D, E_N }; /* offsets of the energy integrals after the base state */
+/* With valve dynamics (model.md §4.1) their VALVE_DYN_STATES follow the base
+ * state, before the energy integrals. */
+#define SIM_STATES_MAX (S_RIG_N + VALVE_DYN_STATES + E_N)
 
 /* Stiff link standing in for a locked damper: 4 kHz against m1, damping 0.2. */
 #define LOCK_STIFFNESS 1e9
@@ -29,8 +33,10 @@ typedef struct {
     const sim_options_t *o;
     valve_net_t *net;
     valve_lut_t *lut;
-    int n;  /* states */
-    int iw; /* index of W (D follows), -1 without energy integrals */
+    valve_dyn_t *vd; /* the valves' lifts as states (NULL: their static laws at once) */
+    int n;           /* states */
+    int iv;          /* index of the valve states, -1 without valve dynamics */
+    int iw;          /* index of W (D follows), -1 without energy integrals */
     double a_reb;
     double y0;       /* static top-mount deflection */
     double f_static; /* F_d at rest */
@@ -63,7 +69,8 @@ double sim_chamber_state(const sim_ctx_t *s, double p);
 /* du = f(t, u); -1 if the state is not evaluable (pressure or volume <= 0). */
 int sim_rhs(sim_ctx_t *s, double t, const double *u, double *du);
 
-/* df/du at (t, u), column-major n x n (SUNDIALS' dense layout). */
+/* df/du at (t, u), column-major n x n (SUNDIALS' dense layout); -1 with
+ * valve dynamics (CVODE's difference quotients stand in). */
 int sim_jac(sim_ctx_t *s, double t, const double *u, double *jac);
 
 /* The rig's right-hand side, also giving the rod acceleration and F_d. */

@@ -38,6 +38,13 @@
 #define ATOL_SPOOL_RATE 1e-2 /* 1/s */
 #define ATOL_IE_PER_POS 1e-2 /* error integral: atol_position times this, m s */
 #define ATOL_ENERGY     1e-6 /* J */
+/* The valve elements' lifts and rates (model.md §4.1).  A stack near its
+ * opening pressure lifts by tenths of a micron: at the positions' 1e-9 m the
+ * lift went unresolved (the 0.1 Hz dyno of #19 0.35 % off the quasi-static
+ * force in compression, 0.09 % at 1e-11).  eps_PSD of #19: 0.125369 at
+ * these, 0.125459 with the lifts' 1e-12, 0.125402 with the rates' 1e-8. */
+#define ATOL_VALVE_LIFT 1e-11 /* m */
+#define ATOL_VALVE_RATE 1e-6  /* m/s */
 
 /* simulate_jacobian_check's central differences: a relative step, or a
  * thousand absolute tolerances for a state near 0 (plain ratios, no units). */
@@ -114,6 +121,8 @@ static void output_arrays(sim_result_t *r, double **a[N_OUTPUTS])
     memcpy(a, all, sizeof all);
 }
 
+_Static_assert(SIM_VALVE_ELEMENTS == VALVE_DYN_ELEMENTS, "one lift output per element");
+
 void sim_result_free(sim_result_t *r)
 {
     double **a[N_OUTPUTS];
@@ -122,14 +131,21 @@ void sim_result_free(sim_result_t *r)
         free(*a[i]);
         *a[i] = NULL;
     }
+    for (int i = 0; i < SIM_VALVE_ELEMENTS; i++) {
+        free(r->valve_lift[i]);
+        r->valve_lift[i] = NULL;
+    }
     r->n = 0;
 }
 
 /* The outputs of accelerations_only: their indices in output_arrays. */
 static const int ACC_OUTPUTS[] = {0, 5, 6, 7};
 
-static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o)
+static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o, bool lifts)
 {
+    for (int i = 0; lifts && i < SIM_VALVE_ELEMENTS; i++)
+        if (!(r->valve_lift[i] = calloc((size_t)n, sizeof(double))))
+            return -1;
     double **a[N_OUTPUTS];
     output_arrays(r, a);
     bool rod = o->rod_acc_only && o->mode == SIM_RIG;
@@ -150,9 +166,11 @@ static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o)
 /* Store one output sample from the state u at time t. */
 static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double *u)
 {
-    double du[S_RIG_N + E_N] = {0}, fd = 0, acc = 0; /* zeros if the state is not evaluable */
-    if (r->t)                                        /* NULL: rod_acc_only */
+    double du[SIM_STATES_MAX] = {0}, fd = 0, acc = 0; /* zeros if the state is not evaluable */
+    if (r->t)                                         /* NULL: rod_acc_only */
         r->t[k] = t;
+    for (int i = 0; r->valve_lift[0] && i < SIM_VALVE_ELEMENTS; i++)
+        r->valve_lift[i][k] = u[s->iv + 2 * i];
     if (s->o->mode == SIM_DYNO) {
         double x, xd;
         sim_dyno_stroke(s, t, &x, &xd);
@@ -238,11 +256,16 @@ static int ctx_init(sim_ctx_t *s, const case_t *c, const design_t *d, const sim_
     s->f_static = o->damper == SIM_DAMPER_NONE ? 0.0 : damper_static_gas_force(dp, 0.0);
     s->lock_damping = 0.4 * sqrt(LOCK_STIFFNESS * dp->moving_mass);
     int base = o->mode == SIM_DYNO ? S_DYNO_N : S_RIG_N;
+    bool dyn = c->valve_dynamics.enabled && o->damper == SIM_DAMPER_HYDRAULIC;
+    s->iv = dyn ? base : -1;
+    base += dyn ? VALVE_DYN_STATES : 0;
     s->n = o->energy ? base + E_N : base;
     s->iw = o->energy ? base : -1;
     if ((rc = valve_net_create(c, d, &s->net, e)))
         return rc;
-    if (!o->direct_valves &&
+    if (dyn && (rc = valve_dyn_create(c, s->net, &s->vd, e)))
+        return rc;
+    if (!dyn && !o->direct_valves &&
         (rc = valve_lut_create(s->net, c->solver.lut_points, VALVE_LUT_DP_MAX, &s->lut, e)))
         return rc;
     if (o->mode == SIM_RIG && o->damper != SIM_DAMPER_NONE)
@@ -282,6 +305,13 @@ static void initial_state(const sim_ctx_t *s, double *u, double *at)
         at[S_XS] = ATOL_SPOOL;
         at[S_XSD] = ATOL_SPOOL_RATE;
         at[S_IE] = sp->atol_position * ATOL_IE_PER_POS;
+    }
+    if (s->iv >= 0) {
+        valve_dyn_rest(s->vd, u + s->iv);
+        for (int i = 0; i < VALVE_DYN_STATES; i += 2) {
+            at[s->iv + i] = ATOL_VALVE_LIFT;
+            at[s->iv + i + 1] = ATOL_VALVE_RATE;
+        }
     }
     if (s->iw >= 0) {
         u[s->iw + E_W] = u[s->iw + E_D] = 0.0;
@@ -357,6 +387,7 @@ static void run_close(sim_run_t *run)
     if (run->ctx)
         SUNContext_Free(&run->ctx);
     valve_lut_free(run->s.lut);
+    valve_dyn_free(run->s.vd);
     valve_net_free(run->s.net);
 }
 
@@ -416,7 +447,7 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
     int first = (int)ceil(o->t_record / dt - 1e-9);
     int last = (int)floor(o->t_end / dt + 1e-9);
     int nout = simulate_output_count(o), rc = SO_OK, k = 0;
-    if (nout < 1 || alloc_outputs(r, nout, o))
+    if (nout < 1 || alloc_outputs(r, nout, o, o->valve_lifts && run->s.iv >= 0))
         return err_set(e, SO_ERR_RUN, "out of memory for %d output samples", nout);
     clock_t c0 = clock();
     double t = 0.0;

@@ -55,7 +55,12 @@ typedef struct {
     bool rod_acc_only;       /* rig: store rod_acc alone (eps_PSD's Welch input), every
                                 other output NULL, the same bits: three arrays less
                                 to fault in per run (8 bytes a sample each) */
+    bool valve_lifts;        /* with valve dynamics: also store the elements' lift states */
 } sim_options_t;
+
+/* The valve elements with lift states (valve_dyn.h: stack and check valve,
+ * rebound then compression). */
+#define SIM_VALVE_ELEMENTS 4
 
 /* Defaults for a mode: the case's excitation timing and output rate. */
 void simulate_default_options(const case_t *c, sim_mode_t mode, sim_options_t *o);
@@ -82,10 +87,13 @@ typedef struct {
     double *oil_mass;                  /* rho(p_r) V_r + rho(p_c) V_c, kg */
     double *work;                      /* int F_d x' dt, J (NULL unless options.energy) */
     double *dissipation;               /* int (dp Q + friction x') dt, J (likewise) */
-    double static_force;               /* F_d at rest (the static gas force), N */
-    double mount_peak; /* rig: the top mount's peak travel max |delta - delta0| over the
-                          stored samples, from its static deflection delta0 under the gas
-                          force (MODEL.md §7), m; 0 for the dyno */
+    /* lift states x of the valve elements, m (negative: pressed into the seat),
+     * in valve_dyn.h's order; NULL unless options.valve_lifts and valve dynamics */
+    double *valve_lift[SIM_VALVE_ELEMENTS];
+    double static_force; /* F_d at rest (the static gas force), N */
+    double mount_peak;   /* rig: the top mount's peak travel max |delta - delta0| over the
+                            stored samples, from its static deflection delta0 under the gas
+                            force (MODEL.md §7), m; 0 for the dyno */
     sim_stats_t stats;
     int cvode_flag;    /* 0, or CVODE's failure flag */
     char message[512]; /* CVODE's flag name and message on failure */

@@ -101,6 +101,57 @@ double valve_net_path_flow(valve_net_t *n, direction_t dir, double dp, valve_net
     return q;
 }
 
+/* The path with its lifts given (valve dynamics, model.md §4.1): the check
+ * valve's port open by `opening` (0..1, the fraction S of §4), the stack
+ * lifted by z >= 0; the drop dp is signed (a valve still open when the
+ * chambers' drop reverses passes the flow backwards).  Flow balance at J as
+ * junction_residual: port(dp - u) = bleed(u) + curtain(z, u), decreasing in
+ * u, so the root lies between 0 and dp. */
+struct lifted_arg {
+    const valve_net_t *n;
+    const valve_path_t *p;
+    double dp, opening, lift;
+};
+
+static double lifted_residual(double u, void *arg)
+{
+    const struct lifted_arg *a = arg;
+    const valve_net_t *n = a->n;
+    double port = orifice_flow(n->cd, n->re_cr, n->rho, n->nu, a->p->port_area * a->opening,
+                               a->p->port_dh, a->dp - u);
+    return port - bleed_flow(n, a->p, u) - curtain_flow(n, a->p, a->lift, u);
+}
+
+double valve_net_path_flow_lifted(valve_net_t *n, direction_t dir, double dp, double opening,
+                                  double lift, double *junction)
+{
+    struct lifted_arg arg = {n, &n->path[dir], dp, opening, lift};
+    double lo = fmin(0.0, dp), hi = fmax(0.0, dp), u = 0.0;
+    if (dp != 0.0 && opening > 0.0) {
+        gsl_function f = {lifted_residual, &arg};
+        double flo = lifted_residual(lo, &arg), fhi = lifted_residual(hi, &arg);
+        if (flo <= 0.0)
+            u = lo;
+        else if (fhi >= 0.0)
+            u = hi;
+        else if (root_brent(n->inner, &f, lo, hi, flo, fhi, &JUNCTION_TOL, &u, NULL))
+            return NAN;
+    }
+    *junction = u; /* port closed: J at the downstream pressure, through the bleed */
+    return bleed_flow(n, arg.p, u) + curtain_flow(n, arg.p, lift, u);
+}
+
+double valve_net_leak_coefficient(const valve_net_t *n)
+{
+    return n->leak_coeff;
+}
+
+void valve_net_check_ramp(const valve_net_t *n, double *p_open, double *p_full)
+{
+    *p_open = n->p_open;
+    *p_full = n->p_full;
+}
+
 double valve_net_flow(valve_net_t *n, double dp, valve_net_state_t *st)
 {
     double leak = n->leak_coeff * dp;

@@ -55,6 +55,19 @@ const valve_path_t *valve_net_path(const valve_net_t *n, direction_t dir);
  * the junction solve fails (a failed bracket: the caller fails the design). */
 double valve_net_path_flow(valve_net_t *n, direction_t dir, double dp, valve_net_state_t *st);
 
+/* One direction's path with the lifts given instead of their static laws
+ * (valve dynamics, model.md §4.1): the check valve's port open by the fraction
+ * `opening` (0..1: S of §4), the stack lifted by `lift` (m, >= 0), the drop dp
+ * across the path signed (positive in the path's own direction).  Returns the
+ * signed flow and sets *junction, the load on the stack (junction ->
+ * downstream, Pa, signed); NaN when the junction solve fails.  At the static
+ * lifts of the junction's load it is valve_net_path_flow. */
+double valve_net_path_flow_lifted(valve_net_t *n, direction_t dir, double dp, double opening,
+                                  double lift, double *junction);
+/* The seal's leakage per Pa (m^3/(s Pa)) and the check valve's ramp (Pa). */
+double valve_net_leak_coefficient(const valve_net_t *n);
+void valve_net_check_ramp(const valve_net_t *n, double *p_open, double *p_full);
+
 /* Total signed flow rebound -> compression for dp = p_r - p_c (direct solve;
  * NaN like valve_net_path_flow). */
 double valve_net_flow(valve_net_t *n, double dp, valve_net_state_t *st);

@@ -246,3 +246,12 @@ double valve_stack_opening_pressure(const valve_stack_t *s)
     double a2 = s->a * s->a;
     return s->preload * s->D / (fabs(s->k_y) * a2 * a2);
 }
+
+double valve_stack_pressure_for_lift(const valve_stack_t *s, double z)
+{
+    double w = fmax(z, 0.0) + s->preload; /* the deflection that lifts it by z */
+    if (s->law)
+        return stack_law_pressure_for(s->law, w);
+    double a2 = s->a * s->a;
+    return w * s->D / (fabs(s->k_y) * a2 * a2);
+}

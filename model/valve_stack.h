@@ -96,6 +96,10 @@ int valve_stack_critical_disc(const valve_stack_t *s);
 /* The entry whose discs see the highest stress under q. */
 int valve_stack_critical_entry(const valve_stack_t *s, double q);
 
+/* The inverse of valve_stack_lift: the pressure that lifts the stack by
+ * z >= 0 (the deflection z + z0), Pa; at z = 0 the opening pressure. */
+double valve_stack_pressure_for_lift(const valve_stack_t *s, double z);
+
 /* Pressure at which the stack starts to lift (|y_a| = z0), Pa. */
 double valve_stack_opening_pressure(const valve_stack_t *s);
 

@@ -413,25 +413,25 @@ const group_t case_schema_groups[] = {
      CASE_SCHEMA_N_UNCERTAINTY, NULL,
      "model doubt: each uncertain parameter's low and high value (both 0: not varied; optional)",
      1},
+    {"valve_dynamics", offsetof(case_t, valve_dynamics), case_schema_valve_dynamics_fields,
+     CASE_SCHEMA_N_VALVE_DYNAMICS, NULL, "valve lift dynamics (model.md §4.1; optional)", 1},
 };
 
 const int case_schema_ngroups = LEN(case_schema_groups);
 
-/* The scalar top-level keys: edited like a group's fields (case_io_field_*,
- * --set KEY=VALUE), read and written by their own code (case_check.c,
- * case_write.c), which keeps their rules. */
+/* The scalar top-level keys: edited like a group's fields (case_io_field_*, --set),
+ * read and written by their own code (case_check.c, case_write.c) with their rules. */
 static const field_t root_fields[] = {
     STR("reference_design", case_t, reference_design,
-        "the case's design: the default --design, the one the TUI compares with (a design in "
-        "'designs')"),
+        "the case's design: the default --design, the one the TUI compares with (in 'designs')"),
 };
 const group_t case_schema_root = {"", 0, root_fields, LEN(root_fields), NULL, "top-level keys", 0};
 
 const char *const case_schema_root_keys[] = {
-    "fluid",        "damper",     "restrictions",      "valves",     "disc",        "fatigue",
-    "rig",          "top_mount",  "excitation",        "spectrum",   "solver",      "bands",
-    "design_space", "designs",    "reference_design",  "objectives", "constraints", "optimizer",
-    "preferences",  "tolerances", "model_uncertainty", NULL};
+    "fluid",        "damper",     "restrictions",      "valves",         "disc",        "fatigue",
+    "rig",          "top_mount",  "excitation",        "spectrum",       "solver",      "bands",
+    "design_space", "designs",    "reference_design",  "objectives",     "constraints", "optimizer",
+    "preferences",  "tolerances", "model_uncertainty", "valve_dynamics", NULL};
 
 const char *const case_schema_var_keys[CASE_NVARS] = {
     "compression_thickness_mm", "compression_discs",

@@ -62,6 +62,9 @@ extern const int case_schema_n_shim_fields;
 /* The keys of model_uncertainty (case_uncertainty.c). */
 #define CASE_SCHEMA_N_UNCERTAINTY 14
 extern const field_t case_schema_uncertainty_fields[CASE_SCHEMA_N_UNCERTAINTY];
+/* The keys of valve_dynamics (case_valve_dynamics.c). */
+#define CASE_SCHEMA_N_VALVE_DYNAMICS 10
+extern const field_t case_schema_valve_dynamics_fields[CASE_SCHEMA_N_VALVE_DYNAMICS];
 /* Top-level keys of a case file. */
 extern const char *const case_schema_root_keys[];
 /* Keys of x1..x6 in design_space (eq. 15). */

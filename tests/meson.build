@@ -45,6 +45,8 @@ if cmocka_dep.found()
     'cli_compare' : ['unit/test_cli_compare.c'],
     'runs' : ['unit/test_runs.c'],
     'doubt' : ['unit/test_doubt.c'],
+    # issue 21 item 5: the valves' lifts as second-order elements
+    'valve_dyn' : ['unit/test_valve_dyn.c'],
   }
   foreach name, srcs : unit_tests
     exe = executable('test_' + name, srcs,
