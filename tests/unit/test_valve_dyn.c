@@ -187,6 +187,10 @@ static void stack_frequency_is_the_plates(void **state)
                           designs[j], direction_name((direction_t)k), (int)nd, h * 1e3,
                           kk * kk * p.a * p.a, exact / (2 * M_PI), dry / (2 * M_PI),
                           100 * (dry / exact - 1), sqrt(el->stiffness / el->mass) / (2 * M_PI));
+            print_message("  modal mass %.3f g of %.3f g (%.3f), in oil %.3f g; area %.1f mm^2; "
+                          "k %.4g N/m\n",
+                          el->dry_mass * 1e3, el->disc_mass * 1e3, el->dry_mass / el->disc_mass,
+                          el->mass * 1e3, el->area * 1e6, el->stiffness);
             assert_true(dry >= exact * (1 - 1e-9) && dry <= 1.02 * exact);
             double beta = 2 * 0.6689 * (fl.density / rho) * (g->outer_radius / (nd * h));
             assert_close(el->mass, el->dry_mass * (1 + beta), 1e-12, 0);
@@ -222,8 +226,9 @@ static void check_valve_frequency_by_hand(void **state)
         double m = p->disc_density * M_PI * (ro * ro - ri * ri) * p->check_thickness +
                    8.0 / 3.0 * fl.density * ro * ro * ro;
         const valve_element_t *el = valve_dyn_element(v, (direction_t)k, VALVE_DYN_CHECK);
-        print_message("%s check valve: %.1f Hz\n", direction_name((direction_t)k),
-                      sqrt(kk / m) / (2 * M_PI));
+        print_message("%s check valve: %.1f Hz, k %.4g N/m, m %.3f g, c %.4g N s/m\n",
+                      direction_name((direction_t)k), sqrt(kk / m) / (2 * M_PI), kk, m * 1e3,
+                      el->damping);
         assert_close(sqrt(el->stiffness / el->mass), sqrt(kk / m), 1e-12, 0);
         assert_close(el->damping, 2 * p->check_damping_ratio * sqrt(kk * m), 1e-12, 0);
     }
