@@ -497,6 +497,9 @@ int simulate_jacobian_check(const case_t *c, const design_t *d, const sim_option
     sim_result_t r = {0};
     int rc = run_open(&run, c, d, o, &r, e);
     double t = 0.0;
+    if (!rc && (run.s.vd || run.s.n > SIM_MAX_STATES)) /* the lifts have no analytic one */
+        rc = err_set(e, SO_ERR_INPUT, "Jacobian check: %d states (at most %d), %s", run.s.n,
+                     SIM_MAX_STATES, run.s.vd ? "valve dynamics" : "static valves");
     if (!rc && t_stop > 0 && CVode(run.mem, t_stop, run.y, &t, CV_NORMAL) < 0)
         rc = err_set(e, SO_ERR_RUN, "CVODE failed before t = %g s: %s", t_stop, r.message);
     if (!rc) {

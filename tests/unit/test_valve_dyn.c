@@ -366,6 +366,12 @@ static void keys_refused_with_their_line(void **state)
     assert_int_equal(simulate_run(&c, &d, &o, &r, &e), SO_ERR_INPUT);
     sim_result_free(&r);
     assert_non_null(strstr(e.msg, "check_lift_mm"));
+    /* no analytic Jacobian of the lifts: its check refuses instead of
+     * overrunning its SIM_MAX_STATES buffers */
+    int n = 0;
+    double u[SIM_MAX_STATES], jac[SIM_MAX_STATES * SIM_MAX_STATES],
+        fd[SIM_MAX_STATES * SIM_MAX_STATES];
+    assert_int_equal(simulate_jacobian_check(&base, &d, &o, 0.0, &n, u, jac, fd, &e), SO_ERR_INPUT);
 }
 
 int main(void)
