@@ -317,13 +317,19 @@ static void off_is_the_static_model(void **state)
 
 /* ----------------------------------------------------------- refusals */
 
-static const char *const KEYS[] = {
-    "disc_density_kg_per_m3",  "added_mass_scale",   "stack_damping_ratio",
-    "check_damping_ratio",     "seat_restitution",   "check_outer_diameter_mm",
-    "check_inner_diameter_mm", "check_thickness_mm", "check_lift_mm"};
+static const char *const KEYS[] = {"enabled",
+                                   "disc_density_kg_per_m3",
+                                   "added_mass_scale",
+                                   "stack_damping_ratio",
+                                   "check_damping_ratio",
+                                   "seat_restitution",
+                                   "check_outer_diameter_mm",
+                                   "check_inner_diameter_mm",
+                                   "check_thickness_mm",
+                                   "check_lift_mm"};
 
-/* Every key out of its range is refused at its line, naming it and its
- * range; enabled with a value the dynamics need at 0 is refused by the
+/* Every key out of its range (enabled: not a bool) is refused at its line,
+ * naming it; enabled with a value the dynamics need at 0 is refused by the
  * model, naming the key. */
 static void keys_refused_with_their_line(void **state)
 {
@@ -337,7 +343,7 @@ static void keys_refused_with_their_line(void **state)
         assert_non_null(at);
         const char *semi = strchr(at, ';');
         snprintf(find, sizeof find, "%.*s", (int)(semi - at + 1), at);
-        snprintf(repl, sizeof repl, "%s = 1e6;", KEYS[i]);
+        snprintf(repl, sizeof repl, "%s = %s;", KEYS[i], i ? "1e6" : "1"); /* enabled: a bool */
         size_t pre = (size_t)(at - text);
         char *bad = malloc(strlen(text) + 64);
         memcpy(bad, text, pre);
