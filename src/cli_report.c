@@ -47,6 +47,7 @@ void report_set_free(report_set_t *s)
 {
     for (int i = 0; i < REPORT_MAX; i++)
         vib_result_free(&s->vr[i]);
+    vib_result_free(&s->ref_vr);
 }
 
 /* The designs: picked, evaluated quasi-statically and, unless --no-psd, on
@@ -68,8 +69,14 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
         o->qs_ok = true;
     }
     int k = case_find_design(c, c->reference_design);
-    if (k >= 0 && !case_design_from_levels(c, c->design[k].level, &s->ref, NULL))
+    s->ref_is = -1;
+    if (k >= 0 && !case_design_from_levels(c, c->design[k].level, &s->ref, NULL)) {
         s->ref_name = c->design[k].name;
+        for (int i = 0; i < s->n && s->ref_is < 0; i++)
+            if (!memcmp(s->one[i].level, c->design[k].level, sizeof s->one[i].level) &&
+                s->one[i].have_levels)
+                s->ref_is = i;
+    }
     if (a->no_psd)
         return EXIT_OK;
     vibration_t *vib = NULL;
@@ -96,6 +103,13 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
         p->eps_se = s->vr[i].eps_se;
         p->mount_peak = s->vr[i].mount_peak;
     }
+    /* the reference's spectrum on the PSD plot: its own run unless it is one
+     * of the page's designs */
+    if (!rc && s->ref_name && s->ref_is < 0 &&
+        vibration_evaluate(vib, c, &s->ref, &s->ref_vr, &e)) {
+        cli_error("report", "the reference %s: eps_PSD failed: %s", s->ref_name, e.msg);
+        rc = EXIT_RUN;
+    }
     vibration_free(vib);
     return rc;
 }
@@ -117,6 +131,9 @@ void report_plot_input(const case_t *c, const report_set_t *s, plots_input_t *in
     }
     if (s->vr[0].levels.n)
         in->levels = &s->vr[0].levels;
+    const vib_result_t *rv = s->ref_is >= 0 ? &s->vr[s->ref_is] : &s->ref_vr;
+    if (s->ref_name && rv->levels.n)
+        in->ref_levels = &rv->levels;
     if (s->have_target)
         in->target = &s->target;
 }

@@ -36,6 +36,8 @@ typedef struct {
     bool have_target;
     design_t ref;
     const char *ref_name;
+    int ref_is;          /* the design of the page the reference is, -1: none */
+    vib_result_t ref_vr; /* the reference's rig run when it is none of them */
 } report_set_t;
 
 /* The designs picked, evaluated quasi-statically and, unless --no-psd, on

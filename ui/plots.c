@@ -241,6 +241,34 @@ static void force_difference(plot_t *p, const plots_input_t *in, force_curves_t 
         plot_points(p, 2, bx[k], by[1][k], rq.n_band[k]);
 }
 
+/* The force plot's series: the design, the band, its nominal, the
+ * reference (when drawn), the out-of-band marks, the envelope, the overlays. */
+static void force_series(plot_t *p, const plots_input_t *in, int nr)
+{
+    char name[96];
+    plots_design_name(in, name, sizeof name);
+    plot_series(p, 0, name, '*');
+    /* the band and the reference carry their glyphs on their lines: in
+     * braille they are not told apart from the design by colour alone */
+    plot_series(p, 1, "band min/max", '+');
+    plot_series_marks(p, 1, true);
+    plot_series(p, 2, "nominal", 'x');
+    plots_ref_name(in, "", name, sizeof name);
+    if (nr) {
+        plot_series(p, PLOTS_REF_SERIES, name, PLOTS_REF_GLYPH);
+        plot_series_marks(p, PLOTS_REF_SERIES, true);
+    }
+    int out = 0; /* the legend names the marks only when there are some */
+    for (int k = 0; in->qs && k < DIR_COUNT; k++)
+        for (int i = 0; i < in->c->band[k].n && i < in->qs->n_band[k]; i++)
+            out += !in->qs->in_band[k][i];
+    if (out)
+        plot_series(p, 4, "out of band", '!');
+    if (in->robust)
+        plot_series(p, 5, "P5-P95 (scatter)", ':');
+    plots_overlay_declare(p, in);
+}
+
 void plots_force(plot_t *p, const plots_input_t *in)
 {
     double vmax = force_vmax(in);
@@ -268,28 +296,7 @@ void plots_force(plot_t *p, const plots_input_t *in)
     plot_set_labels(p, "v [m/s]", "F [N]");
     plot_set_range(p, -vmax, vmax, lo, hi);
     plot_set_grid(p, in->grid);
-    char name[96];
-    plots_design_name(in, name, sizeof name);
-    plot_series(p, 0, name, '*');
-    /* the band and the reference carry their glyphs on their lines: in
-     * braille they are not told apart from the design by colour alone */
-    plot_series(p, 1, "band min/max", '+');
-    plot_series_marks(p, 1, true);
-    plot_series(p, 2, "nominal", 'x');
-    plots_ref_name(in, "", name, sizeof name);
-    if (nr) {
-        plot_series(p, PLOTS_REF_SERIES, name, PLOTS_REF_GLYPH);
-        plot_series_marks(p, PLOTS_REF_SERIES, true);
-    }
-    int out = 0; /* the legend names the marks only when there are some */
-    for (int k = 0; in->qs && k < DIR_COUNT; k++)
-        for (int i = 0; i < in->c->band[k].n && i < in->qs->n_band[k]; i++)
-            out += !in->qs->in_band[k][i];
-    if (out)
-        plot_series(p, 4, "out of band", '!');
-    if (in->robust)
-        plot_series(p, 5, "P5-P95 (scatter)", ':');
-    plots_overlay_declare(p, in);
+    force_series(p, in, nr);
     /* drawing order: the reference and the band under the designs, the
      * nominal points and the out-of-band marks over them */
     if (nr)

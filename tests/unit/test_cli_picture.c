@@ -272,6 +272,43 @@ static void report_as_html(void **state)
     done(&r);
 }
 
+/* The circles (paths with a curve, "C") drawn outside <defs> in the SVG
+ * of b that holds title: the markers of the series drawn with circles
+ * (the reference's 'o') and their legend sample; the glyphs of the text
+ * are <defs>' and are not counted. */
+static int circles_in(const char *b, const char *title)
+{
+    const char *svg = b, *at = strstr(b, title);
+    for (const char *q = b; (q = strstr(q, "<svg")) && q < at; q++)
+        svg = q;
+    const char *end = strstr(svg, "</svg>"), *defs_end = strstr(svg, "</defs>");
+    const char *p = defs_end && defs_end < end ? defs_end : svg;
+    int k = 0;
+    for (; (p = strstr(p, "<path")) && p < end; p++) {
+        const char *d = strstr(p, " d=\""), *close = strchr(p, '>');
+        const char *c = d ? strstr(d, " C ") : NULL;
+        k += d && c && c < close;
+    }
+    return k;
+}
+
+/* The reference's spectrum on the report's PSD plot (issue 23 item 1): #14
+ * on the page, the case's reference #19 run on the rig too, its curve drawn
+ * with its markers (o: circles), not only named in the legend. */
+static void report_reference_spectrum(void **state)
+{
+    (void)state;
+    ok("report --design 14 --set excitation.record_s=2 -o refpsd.html");
+    size_t n;
+    char *b = (char *)read_bin("refpsd.html", &n);
+    assert_non_null(b);
+    assert_non_null(strstr(b, "reference 19"));
+    int k = circles_in(b, "rod acceleration A_f vs target");
+    if (k < 5)
+        fail_msg("the PSD plot has %d circles: the reference's spectrum is not drawn", k);
+    free(b);
+}
+
 /* Bad formats and outputs: exit 2 with a message, nothing written. */
 static void bad_format_or_output_exit_2(void **state)
 {
@@ -377,13 +414,10 @@ static void same_bytes_twice(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(png_of_every_plot),
-        cmocka_unit_test(pdf_and_svg_name_the_series),
-        cmocka_unit_test(report_of_two_designs),
-        cmocka_unit_test(report_as_html),
-        cmocka_unit_test(bad_format_or_output_exit_2),
-        cmocka_unit_test(written_atomically),
-        cmocka_unit_test(same_bytes_twice),
+        cmocka_unit_test(png_of_every_plot),     cmocka_unit_test(pdf_and_svg_name_the_series),
+        cmocka_unit_test(report_of_two_designs), cmocka_unit_test(report_reference_spectrum),
+        cmocka_unit_test(report_as_html),        cmocka_unit_test(bad_format_or_output_exit_2),
+        cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
