@@ -96,6 +96,11 @@ typedef struct {
 int case_stack_view(const case_t *c, const design_t *d, direction_t k, case_stack_view_t *out,
                     err_t *e);
 
+/* Valve k's stack in a line for design d, from the seat outwards:
+ * "4x0.2 @26.66, 1x0.1 @14 ring, 2x0.2 @24" (count x thickness mm @ outer
+ * diameter mm; ring: a crossover shim, narrower than a disc on each side). */
+void case_stack_summary(const case_t *c, const design_t *d, direction_t k, char *buf, size_t n);
+
 /* Edits of valve k's list; a case that lists none gets { design = true; }
  * (the paper's stack) first.  Values in SI; the loader's rules apply when
  * the edited case is validated (case_io_validate). */

@@ -157,6 +157,33 @@ void case_stack_show(FILE *f, const case_t *c, direction_t k)
     free(v);
 }
 
+void case_stack_summary(const case_t *c, const design_t *d, direction_t k, char *buf, size_t n)
+{
+    const shim_stack_t *st = &c->valve[k].stack;
+    const shim_entry_t paper = {.design = true};
+    int m = st->n ? st->n : 1;
+    double dia[CASE_MAX_SHIMS];
+    for (int i = 0; i < m; i++) {
+        const shim_entry_t *en = st->n ? &st->entry[i] : &paper;
+        dia[i] = en->diameter > 0 ? en->diameter : 2 * c->valve[k].outer_radius;
+    }
+    size_t len = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < m && len < n; i++) {
+        const shim_entry_t *en = st->n ? &st->entry[i] : &paper;
+        bool before = false, after = false;
+        for (int j = 0; j < m; j++) {
+            before |= j < i && dia[j] > dia[i];
+            after |= j > i && dia[j] > dia[i];
+        }
+        int w = snprintf(buf + len, n - len, "%s%dx%.3g @%.4g%s", i ? ", " : "",
+                         en->design ? d->discs[k] : en->count,
+                         (en->design ? d->thickness[k] : en->thickness) / MM, dia[i] / MM,
+                         before && after ? " ring" : "");
+        len += w > 0 ? (size_t)w : 0;
+    }
+}
+
 /* Valve k's list, made the paper's { design = true; } when the case lists none. */
 static shim_stack_t *listed(case_t *c, direction_t k)
 {

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "case_io.h"
 #include "screen.h"
 #include "units.h"
 
@@ -190,7 +191,7 @@ static void force_row(const app_t *a, const design_layout_t *l, int k, int i, in
 
 /* The force table from line y: each band point's model force against the
  * band, out-of-band cells marked, scrolling when it does not fit. */
-static void draw_force_table(design_screen_t *ds, app_t *a, const design_layout_t *l, int y)
+static int draw_force_table(design_screen_t *ds, app_t *a, const design_layout_t *l, int y)
 {
     force_heads(a, l, y++);
     list_view_frame_t f = list_view_draw(&ds->force, force_rows(a), y, LINES - 4 - y, 1);
@@ -198,6 +199,21 @@ static void draw_force_table(design_screen_t *ds, app_t *a, const design_layout_
         for (int k = 0; k < DIR_COUNT; k++)
             if (ds->force.top + r < a->c->band[k].n)
                 force_row(a, l, k, ds->force.top + r, f.y + r);
+    return f.y + f.count;
+}
+
+/* The two stacks from line y, where there is room above the yield line:
+ * each entry count x thickness @ diameter (the Stacks screen, K, edits them). */
+static void draw_stacks(const app_t *a, int y)
+{
+    design_t d;
+    if (case_design_from_levels(a->c, a->level, &d, NULL))
+        return;
+    for (int k = 0; k < DIR_COUNT && y < LINES - 4; k++, y++) {
+        char line[512];
+        case_stack_summary(a->c, &d, (direction_t)k, line, sizeof line);
+        app_print(y, 1, "%-11s stack (K): %s mm", direction_name((direction_t)k), line);
+    }
 }
 
 /* eps_PSD at (y, x), named with its record ("(2 s)"; wide "(2 s record)"):
@@ -341,7 +357,7 @@ static void draw(screen_t *s, app_t *a)
                   a->cmp_own ? "this session" : "the case's reference_design");
     draw_verdict(a, &l, VARS_Y - 1, l.verdict_x);
     draw_robust(a, LINES - 4);
-    draw_force_table(ds, a, &l, FORCE_Y);
+    draw_stacks(a, draw_force_table(ds, a, &l, FORCE_Y));
 }
 
 static int rows(const screen_t *s, const app_t *a)

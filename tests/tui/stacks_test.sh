@@ -26,6 +26,8 @@ row_lacks() { ! row "$1" "$2" | grep -qF -- "$3"; } # row VALVE N without TEXT
 
 start -c tap.cfg
 check "starts" "eps_PSD = 0" 30
+check "Design lists the stacks" "rebound     stack (K): 4x0.2 @26.66, 1x0.1 @14 ring, 2x0.2 @24 mm"
+check "and the compression's" "compression stack (K): 7x0.2 @25.04 mm"
 keys K
 check "K shows the Stacks screen" "shockopt Stacks"
 check "the rebound ring shim listed as one" "ring 0.1 mm gap"
@@ -75,5 +77,10 @@ if grep -q 'thickness_mm = 0.15' "$WORK/tap.cfg" && "$BIN" case show "$WORK/tap.
 else
     bad "the saved case lists the edit" "$(grep -n 'stack\|thickness_mm' "$WORK/tap.cfg" | head -8)"
 fi
+# Design's line follows the edit and the design's own discs (x3 one level up)
+keys F2
+check "Design's stack line follows the edit" "1x0.15 @14 ring"
+keys j j +
+check "x3 one level up: the design entry's discs 0.25 mm" "rebound     stack (K): 4x0.25 @26.66"
 keys q
 [ "$fails" -eq 0 ]
