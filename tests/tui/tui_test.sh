@@ -23,7 +23,11 @@ check "y: robust yield of #19 with its worst band point" \
 check "the key bar fits 80 columns, Quit included" "qQuit"
 keys F1
 check "Help lists the key table" "help: this list (generated from the key table)"
-keys NPage NPage NPage NPage # the Runs screen (issue 20) added five lines above, wrapped descriptions (issue 23) more
+# PgDn until "redo" shows: the table grows with every screen and key (a
+# fixed count of pages broke with each one), but it must be there, within
+# ten pages
+if screen | grep -q "redo"; then bad "redo is on Help's first page: scrolling is not tested"; fi
+for _ in 1 2 3 4 5 6 7 8 9 10; do keys NPage; wait_for "redo" 1 && break; done
 check "Help scrolls to the rest of the table" "redo"
 keys F2
 
