@@ -125,8 +125,9 @@ static int plot_parse(int argc, char **argv, plot_args_t *a)
         return cli_usage_error("plot", "front plots a file: --design and --values do not apply");
     if (a->kind != K_CURVES && a->envelope)
         return cli_usage_error("plot", "--envelope is for the curves plot only");
-    if (a->kind != K_CURVES && a->difference)
-        return cli_usage_error("plot", "--difference is for the curves plot only");
+    if (a->kind != K_CURVES && a->kind != K_PSD && a->difference)
+        return cli_usage_error("plot", "--difference is for the curves and psd plots only (F - "
+                                       "F_ref, L - L_ref)");
     if (a->envelope && a->difference)
         return cli_usage_error("plot", "--difference shows no envelope: give one of them");
     if (a->picture >= 0)
@@ -375,7 +376,8 @@ const cli_command_t cli_cmd_plot = {
              "          points, the case's reference design and out-of-band marks;\n"
              "          --difference: F - F_ref against the reference design\n"
              "  psd     rod-acceleration levels A_f against the target (eq. 13; runs the\n"
-             "          rig simulation of the design, a few seconds)\n"
+             "          rig simulation of the design, a few seconds); --difference:\n"
+             "          L - L_ref in dB, the reference's spectrum the zero line\n"
              "  front   a Pareto front read from --front FILE (a pareto.csv written by\n"
              "          optimize, enumerate or the TUI's export): eps_DF against eps_S,\n"
              "          the points of a three-objective front split by eps_PSD.  Nothing\n"

@@ -204,7 +204,13 @@ static void plot_difference(void **state)
     done(&r);
     r = run("plot stress --difference");
     assert_int_equal(r.status, 2);
-    assert_non_null(strstr(r.err, "--difference is for the curves plot only"));
+    assert_non_null(strstr(r.err, "--difference is for the curves and psd plots only"));
+    done(&r);
+    /* the PSD's: L - L_ref in dB, the reference the zero line, a few dB */
+    r = run("plot psd --design 14 --difference --ascii --set excitation.record_s=2");
+    if (r.status != 0 || !strstr(r.out, "rod acceleration A_f less the reference 19's") ||
+        !strstr(r.out, "L - L_ref [dB]") || !strstr(r.out, "reference 19 (0)"))
+        fail_msg("exit %d:\n%s%s", r.status, r.out, r.err);
     done(&r);
 }
 
