@@ -89,9 +89,11 @@ static void fini(screen_t *s)
  * description, wrapped in the columns left, its rows under its first. */
 enum { HELP_X = 3, NAME_W = 10, SCREEN_W = 10 };
 
+/* The descriptions' width; without a screen (COLS 0: no terminal, as in a
+ * unit test of the table) nothing wraps: a row per entry. */
 static int text_width(void)
 {
-    return COLS - 1 - HELP_X;
+    return COLS > 0 ? COLS - 1 - HELP_X : 1 << 20;
 }
 
 /* Columns of entry l's keys (a wide one takes the screen column's room)
