@@ -53,7 +53,10 @@ if [ -z "$d" ] || [ ! -e "$d/progress.cfg" ]; then ok "no run was started (no pr
 start_with 3 -c qs.cfg
 check "the TUI again" "Design variables (eq. 15)" 20
 keys F5 s
-check "s starts the run" "optimization started in $RUNS/qs-" 20
+# the run's directory on the Optimize screen (the message "optimization
+# started in ..." is replaced by the failure's as soon as the run fails:
+# polled, it was missed when the pool failed within one poll)
+check "s starts the run" "run directory $RUNS/qs-" 20
 d=$(newest)
 check "the Optimize screen says it failed" "Run: failed: shockopt optimize:" 60
 if wait_until 30 ended "$d" && [ "$(state_of "$d")" = failed ]; then ok "runs show: failed"; else bad "runs show: $(state_of "$d")" "$(cat "$d/progress.cfg" 2>/dev/null)"; fi
