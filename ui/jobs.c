@@ -199,11 +199,12 @@ static void *psd_main(void *arg)
     return NULL;
 }
 
-jobs_t *jobs_create(int wake_fd)
+int jobs_create(int wake_fd, jobs_t **out, err_t *e)
 {
+    *out = NULL;
     jobs_t *j = calloc(1, sizeof *j);
     if (!j)
-        return NULL;
+        return err_set(e, SO_ERR_RUN, "the background jobs: out of memory");
     j->wake_fd = wake_fd;
     j->psd_case = malloc(sizeof *j->psd_case);
     j->extra_case = malloc(sizeof *j->extra_case);
@@ -215,12 +216,18 @@ jobs_t *jobs_create(int wake_fd)
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
     if (!j->psd_case || !j->extra_case || !j->robust_case || !j->robust_done || !j->sens_case ||
-        !j->sens_done || !j->long_case || jobs_thread_start(&j->psd_thread, psd_main, j)) {
+        !j->sens_done || !j->long_case) {
         jobs_free(j);
-        return NULL;
+        return err_set(e, SO_ERR_RUN, "the background jobs: out of memory");
+    }
+    int rc = jobs_thread_start(&j->psd_thread, psd_main, j);
+    if (rc) {
+        jobs_free(j);
+        return err_set(e, SO_ERR_RUN, "the eps_PSD worker thread cannot start: %s", strerror(rc));
     }
     j->psd_started = true;
-    return j;
+    *out = j;
+    return SO_OK;
 }
 
 void jobs_free(jobs_t *j)

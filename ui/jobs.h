@@ -10,6 +10,7 @@
 #include <stdbool.h>
 
 #include "case.h"
+#include "err.h"
 #include "damper_problem.h"
 #include "nsga2.h"
 #include "robust.h"
@@ -21,7 +22,9 @@ typedef struct jobs jobs_t;
  * them); returns pthread_create's code.  The only thread start in ui/. */
 int jobs_thread_start(pthread_t *t, void *(*fn)(void *), void *arg);
 
-jobs_t *jobs_create(int wake_fd);
+/* The jobs and their eps_PSD worker thread: SO_OK, or SO_ERR_RUN with the
+ * reason (out of memory; the thread's start refused, with pthread's). */
+int jobs_create(int wake_fd, jobs_t **out, err_t *e);
 void jobs_free(jobs_t *j);
 
 /* ---- eps_PSD of one design: a newer request supersedes an older one ---- */

@@ -374,9 +374,12 @@ static int tui_open(tui_t *t, const tui_options_t *args, err_t *e)
         snprintf(a->path, sizeof a->path, "%.511s", args->case_path);
     if (pipe(a->wake) || fcntl(a->wake[1], F_SETFL, O_NONBLOCK) ||
         fcntl(a->wake[0], F_SETFL, O_NONBLOCK) || fcntl(a->wake[0], F_SETFD, FD_CLOEXEC) ||
-        fcntl(a->wake[1], F_SETFD, FD_CLOEXEC) || !(a->jobs = jobs_create(a->wake[1])) ||
-        !(a->follow = follow_create(a->wake[1])))
-        return err_set(e, SO_ERR_RUN, "cannot start the worker thread");
+        fcntl(a->wake[1], F_SETFD, FD_CLOEXEC))
+        return err_set(e, SO_ERR_RUN, "the wake-up pipe: %s", strerror(errno));
+    if (jobs_create(a->wake[1], &a->jobs, e))
+        return e->code;
+    if (!(a->follow = follow_create(a->wake[1])))
+        return err_set(e, SO_ERR_RUN, "the run follower: out of memory");
     if (runs_folder(args->runs_dir, true, a->runs_folder, sizeof a->runs_folder, e))
         return SO_ERR_INPUT;
     hangup_wake = a->wake[1];

@@ -2,6 +2,7 @@
 # A thread that cannot start in a run the TUI starts (issue 24 item 2), the
 # real binary in a private tmux server under tests/fault's shim (the N-th
 # pthread_create fails with EAGAIN, counted in each process from its start):
+#   - N=1, the TUI's eps_PSD worker: the TUI says why and exits 1;
 #   - N=2, the TUI's follower thread (the first is its eps_PSD worker): s
 #     says "cannot start the follower thread" with the reason, the run is not
 #     started and nothing says it is going;
@@ -35,6 +36,16 @@ start_with() {
     start "$@"
     BIN=$keep
 }
+
+# ---- the TUI's own first thread (its eps_PSD worker): it does not open,
+# it says why and exits 1
+start_with 1 -c qs.cfg
+if wait_until 20 grep -q EXITED "$WORK/exit.log" && grep -q "EXITED 1" "$WORK/exit.log" &&
+    grep -q "the eps_PSD worker thread cannot start: $REASON" "$WORK/stderr.log"; then
+    ok "N=1: the worker thread cannot start: exit 1 with the reason"
+else
+    bad "N=1: the worker thread cannot start" "$(cat "$WORK/exit.log" 2>/dev/null)" "$(cat "$WORK/stderr.log")"
+fi
 
 # ---- the follower thread
 start_with 2 -c qs.cfg
