@@ -272,14 +272,14 @@ if get_option('b_sanitize') == 'none'
 endif
 
 # Fuzz smoke (tests/fuzz/): clang-14 libFuzzer targets built from the sources
-# by tests/fuzz/build.sh, each of the six run 10 s on its committed corpus
-# (60 s in all, as four at 15 s were); skipped (77) without clang-14's
+# by tests/fuzz/build.sh, each of the seven run 8 s on its committed corpus
+# (56 s in all, as six at 10 s were 60); skipped (77) without clang-14's
 # libFuzzer.  Long runs: tests/fuzz/run.sh --runs 1000000 (issue 24: a
 # million executions per target) or --seconds 600.
 # Only in the plain build: the targets carry their own ASan/UBSan.
 if get_option('b_sanitize') == 'none'
   test('fuzz', sh,
-    args : [files('fuzz/run.sh'), '--seconds', '10', '--out', meson.current_build_dir() / 'fuzz'],
+    args : [files('fuzz/run.sh'), '--seconds', '8', '--out', meson.current_build_dir() / 'fuzz'],
     # one core for ~110 s: started first, beside the MPI test and the unit
     # tests (the tmux tests stay serial and wait for it)
     timeout : 900, priority : 100)

@@ -62,4 +62,6 @@ objs() { for f in "$@"; do echo "$OBJ/$(echo "$f" | tr / _).o"; done; }
 "$CC" $FLAGS -o "$OUT/fuzz_case_stack" "$SRC/tests/fuzz/fuzz_case_stack.c" $(objs $BASE $MODEL $OPT $STUDY) $LIBS
 # shellcheck disable=SC2086
 "$CC" $FLAGS -o "$OUT/fuzz_runs" "$SRC/tests/fuzz/fuzz_runs.c" $(objs $BASE $MODEL $OPT $STUDY) $LIBS
+# shellcheck disable=SC2086
+"$CC" $FLAGS -o "$OUT/fuzz_cvp" "$SRC/tests/fuzz/fuzz_cvp.c" $(objs $BASE $MODEL $OPT $STUDY) $LIBS
 echo "fuzz: targets in $OUT"

@@ -20,7 +20,7 @@ while [ $# -gt 0 ]; do
     *) break ;;
     esac
 done
-TARGETS=${*:-"case_load csv_table dp_pareto checkpoint case_stack runs"}
+TARGETS=${*:-"case_load csv_table dp_pareto checkpoint case_stack runs cvp"}
 # --runs: the count decides (no time bound unless --seconds was given too)
 if [ -n "$RUNS" ] && [ -z "${SECONDS_SET:-}" ]; then
     SECONDS_EACH=0
