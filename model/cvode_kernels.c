@@ -20,6 +20,8 @@
  * constant (the compiler then emits straight-line code: the loop and
  * vectorization overhead was most of an 11-element call) and for any n. */
 #define INLINE static inline __attribute__((always_inline))
+/* unrolled completely when the trip count is the constant S_RIG_N or below */
+#define UNROLL _Pragma("GCC unroll 16")
 #define BY_LENGTH(n, call)                                                                         \
     do {                                                                                           \
         if ((n) == S_RIG_N)                                                                        \
@@ -295,20 +297,24 @@ typedef struct {
     sunrealtype *work; /* n: the solve's intermediate y of L y = P b */
 } lu_content_t;
 
-static void pack_factors(lu_content_t *lu, sunrealtype *const *a)
+INLINE void pack_factors(lu_content_t *lu, sunrealtype *const *a, const sunindextype n)
 {
-    const sunindextype n = lu->n;
+    UNROLL
     for (sunindextype i = 0; i < n; i++)
         lu->perm[i] = i;
+    UNROLL
     for (sunindextype k = 0; k < n; k++) {
         sunindextype p = lu->pivot[k], t = lu->perm[k];
         lu->perm[k] = lu->perm[p];
         lu->perm[p] = t;
     }
+    UNROLL
     for (sunindextype i = 0; i < n; i++) {
         sunrealtype *r = lu->rows + i * n;
+        UNROLL
         for (sunindextype k = 0; k < i; k++)
             *r++ = a[k][i];
+        UNROLL
         for (sunindextype k = n - 1; k > i; k--)
             *r++ = a[k][i];
         *r = a[i][i];
@@ -334,15 +340,16 @@ static int ls_initialize(SUNLinearSolver s)
 }
 
 /* Gaussian elimination with partial pivoting (first largest |a_ik| wins),
- * multipliers stored below the diagonal, column by column. */
-static int ls_setup(SUNLinearSolver s, SUNMatrix m)
+ * multipliers stored below the diagonal, column by column.  Inlined with n
+ * a constant for the rig's system, as the solve is: the short inner loops
+ * (10 rows at most) were mostly loop control. */
+INLINE int lu_factor(lu_content_t *lu, sunrealtype **a, const sunindextype n)
 {
-    lu_content_t *lu = s->content;
-    const sunindextype n = lu->n;
-    sunrealtype **a = SM_COLS_D(m);
+    UNROLL
     for (sunindextype k = 0; k < n; k++) {
         sunrealtype *ck = a[k];
         sunindextype l = k;
+        UNROLL
         for (sunindextype i = k + 1; i < n; i++)
             if (fabs(ck[i]) > fabs(ck[l]))
                 l = i;
@@ -350,23 +357,35 @@ static int ls_setup(SUNLinearSolver s, SUNMatrix m)
         if (ck[l] == 0.0)
             return (int)(lu->last_flag = k + 1); /* singular: CVODE retries */
         if (l != k)
-            for (sunindextype j = 0; j < n; j++) {
-                sunrealtype t = a[j][l];
-                a[j][l] = a[j][k];
-                a[j][k] = t;
-            }
+            UNROLL
+        for (sunindextype j = 0; j < n; j++) {
+            sunrealtype t = a[j][l];
+            a[j][l] = a[j][k];
+            a[j][k] = t;
+        }
         sunrealtype mult = 1.0 / ck[k];
+        UNROLL
         for (sunindextype i = k + 1; i < n; i++)
             ck[i] *= mult;
+        UNROLL
         for (sunindextype j = k + 1; j < n; j++) {
             sunrealtype *cj = a[j], akj = cj[k];
             if (akj != 0.0)
-                for (sunindextype i = k + 1; i < n; i++)
-                    cj[i] -= akj * ck[i];
+                UNROLL
+            for (sunindextype i = k + 1; i < n; i++)
+                cj[i] -= akj * ck[i];
         }
     }
-    pack_factors(lu, a);
+    pack_factors(lu, a, n);
     return (int)(lu->last_flag = CVC_OP_SUCCESS);
+}
+
+static int ls_setup(SUNLinearSolver s, SUNMatrix m)
+{
+    lu_content_t *lu = s->content;
+    if (lu->n == S_RIG_N)
+        return lu_factor(lu, SM_COLS_D(m), S_RIG_N);
+    return lu_factor(lu, SM_COLS_D(m), lu->n);
 }
 
 /* x = A^-1 b from the factors: permute, L y = P b, U x = y.  Row by row, each
@@ -380,19 +399,24 @@ INLINE void lu_solve(const lu_content_t *lu, const sunrealtype *b, sunrealtype *
                      const sunindextype n)
 {
     sunrealtype *w = lu->work; /* b is read whole before v is written: x may be b */
+    UNROLL
     for (sunindextype i = 0; i < n; i++)
         w[i] = b[lu->perm[i]];
+    UNROLL
     for (sunindextype i = 1; i < n; i++) {
         const sunrealtype *l = lu->rows + i * n;
         sunrealtype sum = w[i];
+        UNROLL
         for (sunindextype k = 0; k < i; k++)
             sum -= l[k] * w[k];
         w[i] = sum;
     }
+    UNROLL
     for (sunindextype i = n - 1; i >= 0; i--) {
         const sunrealtype *u = lu->rows + i * n + i;
         const sunindextype m_up = n - 1 - i;
         sunrealtype sum = w[i];
+        UNROLL
         for (sunindextype j = 0; j < m_up; j++)
             sum -= u[j] * v[n - 1 - j];
         v[i] = sum / u[m_up];

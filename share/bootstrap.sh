@@ -27,7 +27,18 @@ if [ -n "$missing" ]; then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing >&2
 fi
 
+# CVODE optimized from Debian's source package (share/sundials_build.sh says
+# why); without it, the system library: the same numbers, slower
+if sundials=$(sh share/sundials_build.sh build-deps/sundials); then
+    sundials_opt="-Dcmake_prefix_path=$(pwd)/$sundials"
+    echo "bootstrap: SUNDIALS: the optimized static build in $sundials" >&2
+else
+    sundials_opt="-Dcmake_prefix_path=[]"
+    echo "bootstrap: SUNDIALS: the system library (the optimized build failed, see above)" >&2
+fi
 if [ ! -f build/build.ninja ]; then
-    meson setup build --buildtype=release -Dwarning_level=3 >&2
+    meson setup build --buildtype=release -Dwarning_level=3 "$sundials_opt" >&2
+else
+    meson configure build "$sundials_opt" >&2
 fi
 ninja -C build >&2

@@ -169,6 +169,13 @@ test('units', find_program('python3'),
 # check catches a wrong-way include.
 sh = find_program('sh')
 test('layers', sh, args : [files('check_layers.sh'), meson.project_source_root()])
+# The release tree links the optimized SUNDIALS bootstrap built (issue 22
+# item 3; share/sundials_build.sh says why); skipped in a tree that uses the
+# system library.
+test('sundials_opt', sh,
+  args : [files('check_sundials_opt.sh'), meson.project_source_root(),
+    meson.project_build_root(), get_option('buildtype')] + get_option('cmake_prefix_path'),
+  depends : shockopt)
 # `meson install --destdir` installs the binary, man page and share/doc/model.md
 test('install', sh, args : [files('check_install.sh'), meson.project_build_root()],
   depends : shockopt, is_parallel : false)
