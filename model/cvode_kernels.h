@@ -16,7 +16,12 @@
  * solve and hottest vector kernels inlined for the rig's 11 states (still the
  * same bits): callgrind, the design run of #19 at a 32 s record, 1.545 ->
  * 1.337 G instructions (ls_solve 1290 -> 835, N_VLinearSum 90 -> 68 per call);
- * at 23c0f38 the same run took 5.235 G.
+ * at 23c0f38 the same run took 5.235 G.  Then (issue 22 item 3) the LU
+ * factorization, its packing and the solve unrolled completely for the 11
+ * states (#pragma GCC unroll; the triangular loops' bounds are constants once
+ * the outer loop is unrolled): ls_solve 835 -> 405, ls_setup 4 680 -> 2 600
+ * instructions a call; eval of #19 at a 32 s record (design and baseline runs)
+ * 2.193 -> 1.972 G against the optimized SUNDIALS of share/sundials_build.sh.
  *
  * Use: cvk_vector_ops on the state vector before CVodeInit (CVODE's clones
  * inherit the table), cvk_dense_matrix for the Jacobian, cvk_dense_solver for
