@@ -67,16 +67,17 @@ static int reference_load(const case_t *c, direction_t k, const design_t *d, dou
     return rc;
 }
 
-/* Whether entry i is narrower than a disc before it and one after it:
- * between those two, beyond its radius, its thickness is a gap (model.md
- * §5.2, a crossover). */
-static bool is_crossover(const valve_stack_t *s, int i)
+/* Whether entry i of a stack listed by its discs' sizes (radii or
+ * diameters: only their order counts) is narrower than a disc before it and
+ * one after it: between those two, beyond its radius, its thickness is a gap
+ * (model.md §5.2, a crossover).  The one rule for the view's flag and the
+ * summary's "ring". */
+static bool is_crossover(const double *size, int n, int i)
 {
-    const valve_stack_entry_t *en = &s->entry[i];
-    int before = 0, after = 0;
-    for (int j = 0; j < s->n_entries; j++) {
-        before |= j < i && s->entry[j].radius > en->radius;
-        after |= j > i && s->entry[j].radius > en->radius;
+    bool before = false, after = false;
+    for (int j = 0; j < n; j++) {
+        before |= j < i && size[j] > size[i];
+        after |= j > i && size[j] > size[i];
     }
     return before && after;
 }
@@ -96,12 +97,18 @@ int case_stack_view(const case_t *c, const design_t *d, direction_t k, case_stac
     if (!have)
         snprintf(out->why, sizeof out->why, "%.250s", why.msg);
     out->n = s.n_entries < CASE_MAX_SHIMS ? s.n_entries : CASE_MAX_SHIMS;
+    double radius[CASE_MAX_SHIMS];
+    for (int i = 0; i < out->n; i++)
+        radius[i] = s.entry[i].radius;
     for (int i = 0; i < out->n; i++) {
         const valve_stack_entry_t *en = &s.entry[i];
-        out->row[i] = (case_stack_row_t){
-            2 * en->radius,      en->thickness,
-            en->count,           i == s.design_entry,
-            is_crossover(&s, i), have ? valve_stack_entry_stress(&s, i, out->junction) : NAN};
+        out->row[i] =
+            (case_stack_row_t){2 * en->radius,
+                               en->thickness,
+                               en->count,
+                               i == s.design_entry,
+                               is_crossover(radius, out->n, i),
+                               have ? valve_stack_entry_stress(&s, i, out->junction) : NAN};
     }
     if (have)
         out->critical = valve_stack_critical_entry(&s, out->junction);
@@ -171,15 +178,10 @@ void case_stack_summary(const case_t *c, const design_t *d, direction_t k, char 
     buf[0] = '\0';
     for (int i = 0; i < m && len < n; i++) {
         const shim_entry_t *en = st->n ? &st->entry[i] : &paper;
-        bool before = false, after = false;
-        for (int j = 0; j < m; j++) {
-            before |= j < i && dia[j] > dia[i];
-            after |= j > i && dia[j] > dia[i];
-        }
         int w = snprintf(buf + len, n - len, "%s%dx%.3g @%.4g%s", i ? ", " : "",
                          en->design ? d->discs[k] : en->count,
                          (en->design ? d->thickness[k] : en->thickness) / MM, dia[i] / MM,
-                         before && after ? " ring" : "");
+                         is_crossover(dia, m, i) ? " ring" : "");
         len += w > 0 ? (size_t)w : 0;
     }
 }
