@@ -322,18 +322,24 @@ static double head(picture_t *pic, const report_args_t *a, const case_t *c, cons
     return cy + 6 - y;
 }
 
-/* One plot of the page in the box (x, y, w, h). */
-static void panel(picture_t *pic, report_builder_t build, const plots_input_t *in, const char *note,
-                  double x, double y, double w, double h)
+const report_panel_t report_panels[REPORT_PANELS] = {
+    {plots_force, "Damping force against rod velocity, with the customer's bands "
+                  "(eq. 11-12: eps_DF)"},
+    {plots_psd, "Power spectral density of the rig's force against the target "
+                "(eq. 13: eps_PSD)"},
+    {plots_stress, "Valve disc stress against rod velocity (eq. 14: eps_S)"},
+    {plots_sn, "Fatigue: the critical discs on the s-N curve"},
+};
+
+plot_t *report_panel_plot(const report_args_t *a, int k, const plots_input_t *in)
 {
     plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
     if (!p)
-        return;
-    build(p, in);
-    if (note)
-        plot_set_note(p, note);
-    picture_plot(pic, p, x, y, w, h);
-    plot_free(p);
+        return NULL;
+    report_panels[k].build(p, in);
+    if (report_panels[k].build == plots_psd && a->no_psd)
+        plot_set_note(p, "not computed (--no-psd)");
+    return p;
 }
 
 /* The page: head, the four plots, the front and the table (A4 portrait). */
@@ -343,19 +349,28 @@ static int page(picture_t *pic, const report_args_t *a, const case_t *c, const r
     const double pw = PAGE_W, ph = PAGE_H;
     const double m = 28, gap = 8;
     double top = head(pic, a, c, s, m, m, argc, argv);
-    if (top < 0)
+    if (top < 0) {
+        cli_error("report", "the case's digest does not fit the page's head");
         return EXIT_RUN;
+    }
     top += m + 6;
     double w = (pw - 2 * m - gap) / 2, h = (ph - m - top - 2 * gap) / 3;
     plots_input_t in;
     report_plot_input(c, s, &in);
-    panel(pic, plots_force, &in, NULL, m, top, w, h);
-    panel(pic, plots_psd, &in, a->no_psd ? "not computed (--no-psd)" : NULL, m + w + gap, top, w,
-          h);
-    panel(pic, plots_stress, &in, NULL, m, top + h + gap, w, h);
-    panel(pic, plots_sn, &in, NULL, m + w + gap, top + h + gap, w, h);
+    /* the four plots two by two, then the front beside the table */
+    for (int k = 0; k < REPORT_PANELS; k++) {
+        plot_t *q = report_panel_plot(a, k, &in);
+        if (!q) {
+            cli_error("report", "out of memory drawing the page");
+            return EXIT_RUN;
+        }
+        picture_plot(pic, q, m + (k % 2) * (w + gap), top + (k / 2) * (h + gap), w, h);
+        plot_free(q);
+    }
     plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
     int rc = p ? report_front_plot(a, c, s, p) : EXIT_RUN;
+    if (!p)
+        cli_error("report", "out of memory drawing the page");
     if (!rc)
         picture_plot(pic, p, m, top + 2 * (h + gap), w, h);
     plot_free(p);

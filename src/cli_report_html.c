@@ -80,29 +80,15 @@ static int figure(FILE *f, int k, const plot_t *p, const char *caption, err_t *e
 /* The four plots of the designs and the front, each a figure. */
 static int figures(FILE *f, const html_ctx_t *x, err_t *e)
 {
-    static const struct {
-        report_builder_t build;
-        const char *caption;
-    } panel[] = {
-        {plots_force, "Damping force against rod velocity, with the customer's bands "
-                      "(eq. 11-12: eps_DF)"},
-        {plots_psd, "Power spectral density of the rig's force against the target "
-                    "(eq. 13: eps_PSD)"},
-        {plots_stress, "Valve disc stress against rod velocity (eq. 14: eps_S)"},
-        {plots_sn, "Fatigue: the critical discs on the s-N curve"},
-    };
     plots_input_t in;
     report_plot_input(x->c, x->s, &in);
     int rc = SO_OK, k = 0;
     fputs("<div class=\"plots\">\n", f);
-    for (; k < (int)(sizeof panel / sizeof *panel) && !rc; k++) {
-        plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
+    for (; k < REPORT_PANELS && !rc; k++) {
+        plot_t *p = report_panel_plot(x->a, k, &in);
         if (!p)
             return err_set(e, SO_ERR_RUN, "report: out of memory");
-        panel[k].build(p, &in);
-        if (panel[k].build == plots_psd && x->a->no_psd)
-            plot_set_note(p, "not computed (--no-psd)");
-        rc = figure(f, k, p, panel[k].caption, e);
+        rc = figure(f, k, p, report_panels[k].caption, e);
         plot_free(p);
     }
     plot_t *p = rc ? NULL : plot_create(80, 24, PLOT_BRAILLE);

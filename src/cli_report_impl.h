@@ -52,6 +52,18 @@ void report_plot_input(const case_t *c, const report_set_t *s, plots_input_t *in
 int report_front_plot(const report_args_t *a, const case_t *c, const report_set_t *s, plot_t *p);
 typedef void (*report_builder_t)(plot_t *p, const plots_input_t *in);
 
+/* The four plots of the designs, in the order both reports show them: the
+ * builder, the web page's caption; and the one plot both build from it
+ * (plot_create, the builder, the PSD's "not computed" note under --no-psd):
+ * NULL out of memory. */
+enum { REPORT_PANELS = 4 };
+typedef struct {
+    report_builder_t build;
+    const char *caption;
+} report_panel_t;
+extern const report_panel_t report_panels[REPORT_PANELS];
+plot_t *report_panel_plot(const report_args_t *a, int k, const plots_input_t *in);
+
 /* The objectives and constraints table: rows of quantity, unit and a
  * column per design (the first row the heads).  Returns the rows, -1 out of
  * memory. */
