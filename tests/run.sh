@@ -11,6 +11,8 @@ status=0
 # The sanitizer tree at -O1 (-g kept), as ASan's documentation advises: at
 # -O0 it ran the suite at twice the CPU (farm-bench, a 2-generation optimize:
 # -O1/-O0 0.51 CPU) and CI ran out of its 90 minutes.
+# It links the system SUNDIALS, not bootstrap's optimized build of the same
+# release (build/ uses that): the fall-back is built and tested too.
 if [ ! -f build-asan/build.ninja ]; then
     meson setup build-asan --buildtype=debug -Doptimization=1 -Dwarning_level=3 -Dwerror=true \
         -Db_sanitize=address,undefined -Db_lundef=false >&2 || status=1
