@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 static const char *const var_label[CASE_NVARS] = {
@@ -41,8 +42,31 @@ int case_find_design(const case_t *c, const char *name)
     return -1;
 }
 
+/* A --design that is one word but no design's name: say which names there
+ * are, as well as the level form. */
+static int not_a_name(const case_t *c, const char *text, err_t *e)
+{
+    char names[256] = "";
+    size_t len = 0;
+    for (int i = 0; i < c->n_designs && len < sizeof names; i++) {
+        int w = snprintf(names + len, sizeof names - len, "%s%s", i ? ", " : "", c->design[i].name);
+        len += w > 0 ? (size_t)w : 0;
+    }
+    if (c->n_designs == 0)
+        return err_set(e, SO_ERR_INPUT,
+                       "--design '%s': the case names no designs; give 6 comma-separated level "
+                       "numbers (e.g. 3,7,3,4,1,8)",
+                       text);
+    return err_set(e, SO_ERR_INPUT,
+                   "--design '%s': no design of that name in the case (named: %s), nor 6 "
+                   "comma-separated level numbers (e.g. 3,7,3,4,1,8)",
+                   text, names);
+}
+
 int case_parse_levels(const case_t *c, const char *text, int level[CASE_NVARS], err_t *e)
 {
+    if (!strchr(text, ','))
+        return not_a_name(c, text, e);
     const char *p = text;
     for (int i = 0; i < CASE_NVARS; i++) {
         char *end;

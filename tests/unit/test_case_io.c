@@ -600,10 +600,36 @@ static void digest_follows_content_not_spelling(void **state)
     free(b);
 }
 
+/* --design with one word that names no design: the message lists the
+ * case's names as well as the level form (it said only "expected 6
+ * comma-separated level numbers"); a case without names says so. */
+static void design_word_refused_with_the_names(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_non_null(c);
+    err_t e = {0};
+    assert_int_equal(case_io_load_default(c, &e), SO_OK);
+    int lv[CASE_NVARS];
+    assert_int_equal(case_parse_levels(c, "99", lv, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "'99'"));
+    assert_non_null(strstr(e.msg, "named: 19, 3, 14"));
+    assert_non_null(strstr(e.msg, "3,7,3,4,1,8"));
+    c->n_designs = 0;
+    assert_int_equal(case_parse_levels(c, "19", lv, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "names no designs"));
+    /* the level forms still parse, and still say what is wrong */
+    assert_int_equal(case_parse_levels(c, "3,7,3,4,1,8", lv, &e), SO_OK);
+    assert_int_equal(lv[5], 8);
+    assert_int_equal(case_parse_levels(c, "3,7,3", lv, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "expected 6 comma-separated level numbers"));
+    free(c);
+}
+
 int main(void)
 {
     enum { NB = sizeof bad_cases / sizeof bad_cases[0] };
-    struct CMUnitTest tests[NB + 10];
+    struct CMUnitTest tests[NB + 11];
     for (int i = 0; i < NB; i++)
         tests[i] =
             (struct CMUnitTest){bad_cases[i].name, malformed, NULL, NULL, (void *)&bad_cases[i]};
@@ -617,5 +643,6 @@ int main(void)
     tests[NB + 7] = (struct CMUnitTest)cmocka_unit_test(subnormal_and_overflowing_values_refused);
     tests[NB + 8] = (struct CMUnitTest)cmocka_unit_test(digest_follows_content_not_spelling);
     tests[NB + 9] = (struct CMUnitTest)cmocka_unit_test(round_trip_listed_stack);
-    return _cmocka_run_group_tests("case_io", tests, NB + 10, setup_dir, remove_dir);
+    tests[NB + 10] = (struct CMUnitTest)cmocka_unit_test(design_word_refused_with_the_names);
+    return _cmocka_run_group_tests("case_io", tests, NB + 11, setup_dir, remove_dir);
 }
