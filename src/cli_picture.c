@@ -94,9 +94,29 @@ static int format_of_path(const char *out)
     return picture_format_of_path(out);
 }
 
+/* Extensions of picture formats cairo does not write here: -o plot.jpg
+ * would otherwise get the text plot under a picture's name. */
+static const char *foreign_picture(const char *out)
+{
+    static const char *const ext[] = {".jpg",  ".jpeg", ".gif", ".bmp", ".tif", ".tiff",
+                                      ".webp", ".eps",  ".ps",  ".emf", ".wmf"};
+    const char *dot = out ? strrchr(out, '.') : NULL;
+    for (size_t i = 0; dot && i < sizeof ext / sizeof *ext; i++)
+        if (!strcasecmp(dot, ext[i]))
+            return ext[i];
+    return NULL;
+}
+
 int cli_picture_target(const char *sub, int format, const char *out, unsigned accept, int *fmt)
 {
     int ext = format_of_path(out);
+    const char *foreign = ext < 0 ? foreign_picture(out) : NULL;
+    if (foreign && format > CLI_FORMAT_TEXT)
+        return cli_usage_error(sub, "--format %s, but -o %s names a %s file", formats[format], out,
+                               foreign + 1);
+    if (foreign)
+        return cli_usage_error(sub, "-o %s: %s pictures are not written; png, svg or pdf%s", out,
+                               foreign + 1, accept & CLI_ACCEPT_HTML ? " (or html)" : "");
     *fmt = format > CLI_FORMAT_TEXT ? format - 1 : format == CLI_FORMAT_TEXT ? -1 : ext;
     if (*fmt == CLI_PICTURE_HTML && !(accept & CLI_ACCEPT_HTML))
         return cli_usage_error(sub, "html is a report's format (shockopt report -o FILE.html); "

@@ -332,6 +332,10 @@ static void bad_format_or_output_exit_2(void **state)
         {"plot curves -o x.html", "html is a report's format"},
         {"plot curves --format html -o x.txt", "--format 'html' must be text, png, svg or pdf"},
         {"report --design 19 --format html -o r.pdf", "--format html, but -o r.pdf names a pdf"},
+        /* a picture format not written here: the text plot went under its name */
+        {"plot curves -o x.JPG", "-o x.JPG: jpg pictures are not written; png, svg or pdf"},
+        {"plot curves --format png -o x.gif", "--format png, but -o x.gif names a gif file"},
+        {"report --design 19 -o r.eps", "eps pictures are not written; png, svg or pdf (or html)"},
     };
     for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
         run_t r = run("%s", k[i].args);
@@ -340,7 +344,7 @@ static void bad_format_or_output_exit_2(void **state)
                      k[i].msg);
         done(&r);
     }
-    run_t r = run("ls x.gif x.png x.pdf x.html x.txt r.txt r.pdf r.png 2>/dev/null");
+    run_t r = run("ls x.gif x.JPG x.png x.pdf x.html x.txt r.txt r.pdf r.png r.eps 2>/dev/null");
     assert_string_equal(r.out, ""); /* nothing written */
     done(&r);
     r = run("plot --help && %s report --help", bin);
