@@ -89,3 +89,28 @@ int units_split_header(const char *header, char *name, size_t name_len, char *un
     trimmed(open + 1, (size_t)(header + n - 1 - (open + 1)), unit, unit_len);
     return 1;
 }
+
+int units_split_suffix(unit_quantity_t q, const char *header, char *name, size_t name_len,
+                       char *unit, size_t unit_len)
+{
+    for (const char *us = strchr(header, '_'); us; us = strchr(us + 1, '_')) {
+        char u[64];
+        size_t k = 0;
+        for (const char *c = us + 1; *c && k + 1 < sizeof u; k++) {
+            if (!strncasecmp(c, "_per_", 5)) {
+                u[k] = '/';
+                c += 5;
+            } else {
+                u[k] = *c++;
+            }
+        }
+        u[k] = '\0';
+        double f;
+        if (us > header && k && units_to_si(q, u, &f, NULL) == SO_OK) {
+            trimmed(header, (size_t)(us - header), name, name_len);
+            snprintf(unit, unit_len, "%s", u);
+            return 1;
+        }
+    }
+    return 0;
+}

@@ -33,4 +33,11 @@ void units_list(unit_quantity_t q, char *buf, size_t n);
 int units_split_header(const char *header, char *name, size_t name_len, char *unit,
                        size_t unit_len);
 
+/* A header in the program's own style with another unit, "velocity_mm_per_s",
+ * "force_kN", "position_mm": the name before the first '_' whose rest (each
+ * "_per_" read as "/") is a unit of q, and that unit ("mm/s"); 1 when there
+ * is one, 0 when not. */
+int units_split_suffix(unit_quantity_t q, const char *header, char *name, size_t name_len,
+                       char *unit, size_t unit_len);
+
 #endif

@@ -10,12 +10,26 @@
 #include "cli.h"
 #include "units.h"
 
-/* The column whose header, its "[unit]" aside, is one of aliases; -1. */
-static int find_with_unit(const csv_table_t *t, const char *const *aliases)
+/* A header's unit: in brackets ("Velocity [in/s]"), else, for a header that
+ * is not one of the aliases as it stands, a unit suffix in the program's own
+ * style ("velocity_mm_per_s"); 1 with name and unit, 0 when it states none. */
+static int header_unit(const char *header, const char *const *aliases, unit_quantity_t q,
+                       char *name, size_t name_len, char *unit, size_t unit_len)
+{
+    if (units_split_header(header, name, name_len, unit, unit_len))
+        return 1;
+    for (const char *const *a = aliases; *a; a++)
+        if (!strcasecmp(header, *a))
+            return 0; /* velocity_m_per_s is the alias itself: --units may still apply */
+    return units_split_suffix(q, header, name, name_len, unit, unit_len);
+}
+
+/* The column whose header, its unit aside, is one of aliases; -1. */
+static int find_with_unit(const csv_table_t *t, const char *const *aliases, unit_quantity_t q)
 {
     char name[128], unit[64];
     for (int j = 0; j < csv_table_cols(t); j++)
-        if (units_split_header(csv_table_name(t, j), name, sizeof name, unit, sizeof unit))
+        if (header_unit(csv_table_name(t, j), aliases, q, name, sizeof name, unit, sizeof unit))
             for (const char *const *a = aliases; *a; a++)
                 if (!strcasecmp(name, *a))
                     return j;
@@ -33,12 +47,13 @@ int cli_measured_column(const csv_table_t *t, const char *columns, const char *u
         err_t ignore = {0};
         j = csv_table_find(t, aliases, &ignore);
         if (j < 0)
-            j = find_with_unit(t, aliases);
+            j = find_with_unit(t, aliases, q);
     }
     if (j < 0 && (j = cli_table_column(t, columns, role, aliases, position, e)) < 0)
         return -1;
     char name[128], unit[64], given[64];
-    int in_header = units_split_header(csv_table_name(t, j), name, sizeof name, unit, sizeof unit);
+    int in_header =
+        header_unit(csv_table_name(t, j), aliases, q, name, sizeof name, unit, sizeof unit);
     const char *opt = cli_map_get(units, role, given, sizeof given);
     double fh = 1.0, fo = 1.0;
     if (in_header && units_to_si(q, unit, &fh, e) != SO_OK) {

@@ -65,6 +65,20 @@ with tempfile.TemporaryDirectory() as d:
         fit = fit_of(r.stderr)
         ok(r.returncode == 0 and fit is not None and fit >= 99.0,
            f"header '{hv.format(vu)}', '{hf.format(fu)}': fit {fit} % >= 99", r.stderr[-400:])
+    # the program's own header style with another unit: velocity_mm_per_s, force_kN
+    for vu, fu, hv, hf in [("mm/s", "kN", "velocity_mm_per_s", "force_kN"),
+                           ("in/s", "lbf", "v_in_per_s", "F_lbf")]:
+        p = os.path.join(d, f"suffix_{fu}.csv")
+        write(p, [hv, hf], vu, fu)
+        r = run("compare", "--design", "19", "--measured", p, "-o", os.devnull)
+        fit = fit_of(r.stderr)
+        ok(r.returncode == 0 and fit is not None and fit >= 99.0,
+           f"header '{hv}', '{hf}': fit {fit} % >= 99", r.stderr[-400:])
+    p = os.path.join(d, "suffix_bad.csv")
+    write(p, ["velocity_mm_per_s", "force_kN"], "mm/s", "kN")
+    r = run("compare", "--design", "19", "--measured", p, "--units", "v=m/s")
+    ok(r.returncode == 2 and "is in mm/s, --units says v=m/s" in r.stderr,
+       "a unit suffix and --units that disagree: exit 2", r.stderr[-300:])
     # no unit in the header: --units; a text column in between (a run id)
     p = os.path.join(d, "bare.csv")
     write(p, ["velocity", "run", "force"], "in/s", "lbf", extra=lambda i: f"run-{i % 3}")
