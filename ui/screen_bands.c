@@ -9,6 +9,7 @@
 
 #include "bands.h"
 #include "case_io.h"
+#include "cell_grid.h"
 #include "screen.h"
 
 typedef struct {
@@ -17,7 +18,7 @@ typedef struct {
 } bands_screen_t;
 
 /* The layout, for drawing and for the mouse (layout_of): the rows from
- * line ROWS_Y, column j of the NCOLS cells at col_x(j), col_w wide (11 at
+ * line ROWS_Y, column j of the NCOLS cells (cell_grid) col_w wide (11 at
  * 80 columns, up to 16 on a wide terminal); the model force at model_x,
  * wide: its deviation from the nominal and its margin to the nearer limit
  * after it. */
@@ -37,18 +38,10 @@ static bands_layout_t layout_of(void)
     return (bands_layout_t){true, w, CELLS_X + NCOLS * w + 2};
 }
 
-static int col_x(const bands_layout_t *l, int j)
+/* The cells of layout l. */
+static cell_grid_t grid_of(const bands_layout_t *l)
 {
-    return CELLS_X + l->col_w * j;
-}
-
-/* The cell under column x; -1 left of the cells. */
-static int col_at(const bands_layout_t *l, int x)
-{
-    if (x < CELLS_X)
-        return -1;
-    int j = (x - CELLS_X) / l->col_w;
-    return j < NCOLS ? j : NCOLS - 1;
+    return (cell_grid_t){CELLS_X, l->col_w, NCOLS};
 }
 
 static band_row_t *row_at(const app_t *a, int row, int *dir, int *idx)
@@ -96,8 +89,9 @@ static void draw(screen_t *s, app_t *a)
     bands_layout_t l = layout_of();
     static const char *const col[NCOLS] = {"v [m/s]", "min [N]", "nominal", "max [N]", "tol %"};
     app_print(ROWS_Y - 1, 1, "%-12s %2s", "direction", "#");
+    cell_grid_t g = grid_of(&l);
     for (int j = 0; j < NCOLS; j++)
-        app_print(ROWS_Y - 1, col_x(&l, j), "%*s", l.col_w - 1, col[j]);
+        app_print(ROWS_Y - 1, cell_grid_x(&g, j), "%*s", l.col_w - 1, col[j]);
     app_print(ROWS_Y - 1, l.model_x, "%s", l.wide ? " model   F-nom %  margin N" : "model");
     list_view_t *lv = &s->list;
     list_view_frame_t f = list_view_draw(lv, rows(s, a), ROWS_Y, LINES - 6, 1);
@@ -109,17 +103,13 @@ static void draw(screen_t *s, app_t *a)
         app_print(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
         for (int j = 0; j < NCOLS; j++) {
             bool cur = row == lv->sel && j == cur_col;
-            if (cur)
-                attron(A_REVERSE);
             if (j < 4) {
-                app_print(y, col_x(&l, j), "%*.6g", l.col_w - 1, v[j]);
+                cell_grid_print(&g, y, j, cur, "%*.6g", l.col_w - 1, v[j]);
             } else { /* the tolerance min and max really give, not the file's label */
                 char t[32];
                 tol_text(b, a->ascii, t, sizeof t);
-                app_print(y, col_x(&l, j), "%*s", l.col_w - 1, t);
+                cell_grid_print(&g, y, j, cur, "%*s", l.col_w - 1, t);
             }
-            if (cur)
-                attroff(A_REVERSE);
         }
         if (fabs(b->tol_pct - tol_of(b)) > 0.05)
             labels++;
@@ -135,16 +125,9 @@ static void draw(screen_t *s, app_t *a)
 /* A press picks the row and the cell under it, the wheel scrolls. */
 static reaction_t mouse(screen_t *s, app_t *a, int y, int x, int wheel)
 {
-    bool hit;
-    reaction_t r = screen_list_mouse(&s->list, rows(s, a), y, wheel, &hit);
     bands_layout_t l = layout_of(); /* the geometry draw used */
-    int j = col_at(&l, x);
-    bands_screen_t *bs = (bands_screen_t *)s;
-    if (hit && j >= 0 && j != bs->col) {
-        bs->col = j;
-        r |= REACT_DRAW;
-    }
-    return r;
+    cell_grid_t g = grid_of(&l);
+    return cell_grid_mouse(&g, &((bands_screen_t *)s)->col, &s->list, rows(s, a), y, x, wheel);
 }
 
 static void row_text(const screen_t *s, const app_t *a, int i, char *buf, size_t n)
@@ -292,12 +275,9 @@ static reaction_t k_enter(screen_t *s, app_t *a, int key)
 static reaction_t k_column(screen_t *s, app_t *a, int key)
 {
     (void)a;
-    bands_screen_t *bs = (bands_screen_t *)s;
-    int col = bs->col + (key == KEY_LEFT || key == 'h' ? -1 : 1);
-    if (col < 0 || col >= NCOLS)
-        return REACT_NONE;
-    bs->col = col;
-    return REACT_DRAW;
+    bands_layout_t l = layout_of();
+    cell_grid_t g = grid_of(&l);
+    return cell_grid_key(&g, &((bands_screen_t *)s)->col, key);
 }
 
 /* A row between two rows takes their mean velocity and forces; after the

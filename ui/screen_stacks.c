@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "case_io.h"
+#include "cell_grid.h"
 #include "screen.h"
 #include "units.h"
 
@@ -29,22 +30,11 @@ typedef struct {
 } stacks_screen_t;
 
 /* The layout, for drawing and for the mouse: rows from ROWS_Y, the NCOLS
- * cells at col_x(j), COL_W wide, then the entry's note and its stress. */
+ * cells (cell_grid) COL_W wide, then the entry's note and its stress. */
 enum { ROWS_Y = 3, NCOLS = 3, COL_W = 11, CELLS_X = 17, NOTE_X = CELLS_X + NCOLS * COL_W + 1 };
 enum { NOTE_W = 16, SIGMA_X = NOTE_X + NOTE_W + 1 }; /* the stress ends at column 76 */
 
-static int col_x(int j)
-{
-    return CELLS_X + COL_W * j;
-}
-
-static int col_at(int x)
-{
-    if (x < CELLS_X)
-        return -1;
-    int j = (x - CELLS_X) / COL_W;
-    return j < NCOLS ? j : NCOLS - 1;
-}
+static const cell_grid_t grid = {CELLS_X, COL_W, NCOLS};
 
 static void fini(screen_t *s)
 {
@@ -102,14 +92,8 @@ static void draw_row(const stacks_screen_t *ss, const app_t *a, int row, int y, 
     const case_stack_view_t *v = &ss->view[k];
     double cell[NCOLS] = {en->diameter / MM, en->thickness / MM, en->count};
     app_print(y, 1, "%-12s %2d", direction_name((direction_t)k), i + 1);
-    for (int j = 0; j < NCOLS; j++) {
-        bool cur = sel && j == ss->col;
-        if (cur)
-            attron(A_REVERSE);
-        app_print(y, col_x(j), j == 2 ? "%10.0f" : "%10.4g", cell[j]);
-        if (cur)
-            attroff(A_REVERSE);
-    }
+    for (int j = 0; j < NCOLS; j++)
+        cell_grid_print(&grid, y, j, sel && j == ss->col, j == 2 ? "%10.0f" : "%10.4g", cell[j]);
     char note[64] = "";
     if (en->design)
         snprintf(note, sizeof note, "design x%d x%d", (k == DIR_REBOUND ? VAR_HR : VAR_HC) + 1,
@@ -140,7 +124,7 @@ static void draw(screen_t *s, app_t *a)
     static const char *const head[NCOLS] = {"diam. mm", "thick. mm", "count"};
     app_print(ROWS_Y - 1, 1, "%-12s %2s", "valve", "#");
     for (int j = 0; j < NCOLS; j++)
-        app_print(ROWS_Y - 1, col_x(j), "%10s", head[j]);
+        app_print(ROWS_Y - 1, cell_grid_x(&grid, j), "%10s", head[j]);
     app_print(ROWS_Y - 1, SIGMA_X, "%8s", a->ascii ? "sig MPa" : "\u03c3 MPa");
     list_view_t *lv = &s->list;
     list_view_frame_t f = list_view_draw(lv, rows(s, a), ROWS_Y, LINES - 7, 1);
@@ -168,15 +152,7 @@ static void draw(screen_t *s, app_t *a)
 
 static reaction_t mouse(screen_t *s, app_t *a, int y, int x, int wheel)
 {
-    bool hit;
-    reaction_t r = screen_list_mouse(&s->list, rows(s, a), y, wheel, &hit);
-    int j = col_at(x);
-    stacks_screen_t *ss = (stacks_screen_t *)s;
-    if (hit && j >= 0 && j != ss->col) {
-        ss->col = j;
-        r |= REACT_DRAW;
-    }
-    return r;
+    return cell_grid_mouse(&grid, &((stacks_screen_t *)s)->col, &s->list, rows(s, a), y, x, wheel);
 }
 
 static void row_text(const screen_t *s, const app_t *a, int r, char *buf, size_t n)
@@ -273,12 +249,7 @@ static reaction_t k_enter(screen_t *s, app_t *a, int key)
 static reaction_t k_column(screen_t *s, app_t *a, int key)
 {
     (void)a;
-    stacks_screen_t *ss = (stacks_screen_t *)s;
-    int col = ss->col + (key == KEY_LEFT || key == 'h' ? -1 : 1);
-    if (col < 0 || col >= NCOLS)
-        return REACT_NONE;
-    ss->col = col;
-    return REACT_DRAW;
+    return cell_grid_key(&grid, &((stacks_screen_t *)s)->col, key);
 }
 
 static reaction_t k_add(screen_t *s, app_t *a, int key)

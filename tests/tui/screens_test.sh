@@ -109,6 +109,7 @@ keys / C-u "Sobol" Enter
 if wait_for "Sobol" 5 && screen | grep "Sobol" | grep -q "^ *z  "; then ok "z shows the Sensitivity screen (a screen's key)"; else bad "z in Help" "$(screen | grep Sobol)"; fi
 
 # ---- Bands: the cell under the mouse is the cell drawn there
+prompt_gone() { ! screen | grep -qF "$1"; }
 keys F3
 check "Bands" "tol %"
 names=("velocity m/s" "min N" "nominal N" "max N" "tol %")
@@ -118,7 +119,9 @@ for j in 0 1 2 3 4; do
     keys Enter
     if wait_for "rebound row 1 ${names[$j]}:" 5; then picked="$picked $j"; else echo "# cell $j: $(screen | tail -2 | head -1)"; fi
     keys Escape
-    wait_for "cancelled" 5
+    # the prompt gone (a "cancelled" of the previous cell may still be on
+    # screen: waiting for that let the next click reach the open prompt)
+    wait_until 5 prompt_gone "rebound row 1 ${names[$j]}:"
 done
 if [ "$picked" = " 0 1 2 3 4" ]; then ok "a click on each of the five cells edits that cell"; else bad "cells picked by the mouse:$picked"; fi
 quit
