@@ -15,7 +15,7 @@
 #   nopsd    `enumerate --no-psd` (250 000 designs, 2 threads), wall s
 #   enum     the whole `enumerate` (screen at 2 s, contenders at 32 s), wall s
 #            and simulated seconds from its run.log (ONLY=enum to run it alone:
-#            ~30 s a run)
+#            ~30-100 s a run), the fronts compared
 # env: ONLY="psd_ms psd nopsd enum" (the default: all)
 set -u
 A=$(realpath "$1")
@@ -78,6 +78,6 @@ for what in $ONLY; do
     enum)
         report enum 2 "s wall"
         report enum 1 "s CPU"
-        echo "enum     simulated: A $(tail -1 "$WORK/enum_sim.A" 2>/dev/null), B $(tail -1 "$WORK/enum_sim.B" 2>/dev/null); fronts $(grep -vc '^#' "$WORK/enum_pareto.A") and $(grep -vc '^#' "$WORK/enum_pareto.B") rows, $(cmp -s <(grep -v '^#' "$WORK/enum_pareto.A") <(grep -v '^#' "$WORK/enum_pareto.B") && echo identical || echo different) past the comments" ;;
+        echo "enum     simulated: A $(tail -1 "$WORK/enum_sim.A" 2>/dev/null), B $(tail -1 "$WORK/enum_sim.B" 2>/dev/null); fronts $(grep -vc '^#' "$WORK/enum_pareto.A") and $(grep -vc '^#' "$WORK/enum_pareto.B") rows, $(cmp -s <(grep -v '^#' "$WORK/enum_pareto.A" | cut -d, -f1-18) <(grep -v '^#' "$WORK/enum_pareto.B" | cut -d, -f1-18) && echo identical || echo different) in rank, score, levels, values and objectives (columns 1-18: later builds add columns)" ;;
     esac
 done
