@@ -170,8 +170,8 @@ test('units', find_program('python3'),
 sh = find_program('sh')
 test('layers', sh, args : [files('check_layers.sh'), meson.project_source_root()])
 # The release tree links the optimized SUNDIALS bootstrap built (issue 22
-# item 3; share/sundials_build.sh says why); skipped in a tree that uses the
-# system library.
+# item 3; share/sundials_build.sh says why); a tree without it (the ASan tree)
+# the system's shared library.  No skip: summarize.py counts a skip as failed.
 test('sundials_opt', sh,
   args : [files('check_sundials_opt.sh'), meson.project_source_root(),
     meson.project_build_root(), get_option('buildtype')] + get_option('cmake_prefix_path'),
