@@ -24,12 +24,12 @@
 
 #include "case_load.h"
 
+/* The text is taken in runs (strspn, strchr, strstr) rather than character by
+ * character: under the fuzz targets' instrumentation, which calls back on every
+ * comparison, the character loops were 60 % of a load of the paper case. */
 static size_t digits(const char *p)
 {
-    size_t n = 0;
-    while (isdigit((unsigned char)p[n]))
-        n++;
-    return n;
+    return strspn(p, "0123456789"); /* isdigit's, in every locale */
 }
 
 /* [eE][-+]?[0-9]+ */
@@ -114,13 +114,14 @@ static int fits_32_bits(const char *p, size_t len, int hex, long long *wrapped, 
 static const char *skip_comment(const char *p, int *line)
 {
     if (p[0] == '/' && p[1] == '*') {
-        for (p += 2; *p && !(p[0] == '*' && p[1] == '/'); p++)
-            *line += *p == '\n';
-        return *p ? p + 2 : p;
+        const char *end = strstr(p + 2, "*/");
+        const char *stop = end ? end : p + strlen(p);
+        for (const char *nl = p + 2; (nl = memchr(nl, '\n', (size_t)(stop - nl))); nl++)
+            (*line)++;
+        return end ? end + 2 : stop;
     }
-    while (*p && *p != '\n') /* # or //: to the end of the line */
-        p++;
-    return p;
+    const char *nl = strchr(p, '\n'); /* # or //: to the end of the line */
+    return nl ? nl : p + strlen(p);
 }
 
 static const char *skip_string(const char *p, int *line)
@@ -134,9 +135,18 @@ static const char *skip_string(const char *p, int *line)
     return *p ? p + 1 : p;
 }
 
+/* is_name_char's in every locale */
+#define NAME_ASCII "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_*"
+
 static int is_name_char(int c)
 {
     return isalnum(c) || c == '-' || c == '_' || c == '*';
+}
+
+/* @include, an integer or a float (is_name_char's are names' own) */
+static int may_start_literal(char c)
+{
+    return c == '@' || c == '+' || c == '-' || c == '.' || (c >= '0' && c <= '9');
 }
 
 int case_text_scan(const case_load_ctx_t *x, const char *text, case_text_scan_t *out)
@@ -146,20 +156,27 @@ int case_text_scan(const case_load_ctx_t *x, const char *text, case_text_scan_t 
     for (const char *p = text; *p;) {
         int hex = 0;
         size_t n;
-        if (*p == '\n') {
+        if (*p == ' ' || *p == '\t' || *p == '\r') {
+            p += strspn(p, " \t\r");
+        } else if (*p == '\n') {
             line++;
             p++;
         } else if (*p == '#' || (p[0] == '/' && (p[1] == '/' || p[1] == '*'))) {
             p = skip_comment(p, &line);
         } else if (*p == '"') {
             p = skip_string(p, &line);
-        } else if (!strncmp(p, "@include", 8)) {
+        } else if (isalpha((unsigned char)*p) || *p == '*') {
+            for (;; p++) { /* the ASCII name characters at once, then the locale's */
+                p += strspn(p, NAME_ASCII);
+                if (!is_name_char((unsigned char)*p))
+                    break;
+            }
+        } else if (!may_start_literal(*p)) {
+            p++; /* punctuation: no literal starts here */
+        } else if (*p == '@' && !strncmp(p, "@include", 8)) {
             return err_set_at(x->e, SO_ERR_INPUT, x->file, line, "@include",
                               "not supported: a case is one file (libconfig would open the "
                               "included file unchecked; copy its settings into this one)");
-        } else if (isalpha((unsigned char)*p) || *p == '*') {
-            while (is_name_char((unsigned char)*p))
-                p++;
         } else if ((n = integer_len(p, &hex)) > 0) {
             long long wrapped, exact;
             if (!out->line && !fits_32_bits(p, n, hex, &wrapped, &exact)) {

@@ -188,6 +188,35 @@ static void integers_read_as_written(void **state)
     free(d);
 }
 
+/* The scanner's runs (white space, names, comments) end where libconfig's
+ * tokens do: a literal after a block comment of three lines is found on its
+ * own line, tabs and CRs are white space, digits inside a name are the
+ * name's, and an unterminated comment or string at the end hides what
+ * follows (libconfig 1.5 reads such a file). */
+static void scanner_runs_end_at_the_tokens(void **state)
+{
+    (void)state;
+    int line;
+    char *a = default_with("seed = 1;", "/* one\n two\n three */ seed = 4294967296;", &line);
+    expect_refused(a, line + 2, "excitation.seed:", "value 4294967296 is out of range", NULL);
+    free(a);
+    a = default_with("seed = 1;", "seed =\t\r\t 4294967296 ;", &line);
+    expect_refused(a, line, "excitation.seed:", "value 4294967296 is out of range", NULL);
+    free(a);
+    a = default_with("seed = 1;", "seed = 1; x4294967356 = 1;", &line);
+    expect_refused(a, line, "excitation.x4294967356:", "unknown key", NULL);
+    free(a);
+    const char *tails[] = {"/* 4294967296", "\n\"4294967296"};
+    for (size_t i = 0; i < sizeof tails / sizeof tails[0]; i++) {
+        const char *d = case_io_default_text();
+        char *t = malloc(strlen(d) + strlen(tails[i]) + 1);
+        strcpy(t, d);
+        strcat(t, tails[i]);
+        free(expect_loads(t));
+        free(t);
+    }
+}
+
 /* The binary: case check and case save refuse, save writes nothing. */
 static void cli_refuses_wrapped_integer(void **state)
 {
@@ -480,6 +509,7 @@ int main(void)
         cmocka_unit_test(integers_past_32_bits_refused),
         cmocka_unit_test(set_refuses_the_same_range),
         cmocka_unit_test(integers_read_as_written),
+        cmocka_unit_test(scanner_runs_end_at_the_tokens),
         cmocka_unit_test(cli_refuses_wrapped_integer),
         cmocka_unit_test(include_refused_unread),
         cmocka_unit_test(syntax_error_says_it_once_with_the_line),
