@@ -1,3 +1,5 @@
+/* case_schema — the schema's table and its value parsing and printing (case_schema.h).
+ * Over 600 lines: the table is most of it, and one table is the point. */
 #include "case_schema.h"
 
 #include <float.h>
@@ -480,12 +482,17 @@ static void fmt_shortest(char *buf, size_t n, double si, double scale, const fie
         cand[1 + 2 * i] = up;
         cand[2 + 2 * i] = dn;
     }
-    for (int prec = 1; prec <= 17; prec++)
-        for (int k = 0; k < 2 * ULPS + 1; k++) {
+    char lo[32], hi[32];
+    for (int prec = 1; prec <= 17; prec++) {
+        /* "%.*g" rounds exactly, so monotonically: dn and up alike, all alike */
+        snprintf(lo, sizeof lo, "%.*g", prec, dn);
+        snprintf(hi, sizeof hi, "%.*g", prec, up);
+        for (int k = 0; k < (strcmp(lo, hi) ? 2 * ULPS + 1 : 1); k++) {
             snprintf(buf, n, "%.*g", prec, cand[k]);
             if (reads_back(buf, si, scale, f))
                 return;
         }
+    }
     /* none reads back (si has no file-unit double): the nearest one */
     snprintf(buf, n, "%.17g", y);
 }

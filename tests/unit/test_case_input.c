@@ -2,7 +2,8 @@
  * silently), @include (libconfig opens the file past every check), the
  * syntax error's message, the cross-field rules the rig needs, and the
  * messages of a failed baseline, an unreadable checkpoint, '-' for a CSV
- * input and a failed write, a checkpoint edited after it was written.  The loader directly and the
+ * input and a failed write, a checkpoint edited after it was written; the scanner's and the
+ * number printer's fast paths (the plain loops' results).  The loader directly and the
  * binary (each run under timeout(1): a hang fails the test instead of stalling the suite). */
 #include "test_util.h"
 
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include "case_io.h"
+#include "case_schema.h"
 #include "cli_harness.h"
 
 /* ------------------------------------------------------------ helpers */
@@ -214,6 +216,47 @@ static void scanner_runs_end_at_the_tokens(void **state)
         strcat(t, tails[i]);
         free(expect_loads(t));
         free(t);
+    }
+}
+
+/* The first "%.*g" of y's 17 neighbours that reads back to si, prec by
+ * prec: the plain search case_schema_fmt_num makes in fewer steps. */
+static double plain_shortest(double si, double scale)
+{
+    double y = si / scale, cand[17] = {y}, up = y, dn = y;
+    for (int i = 0; i < 8; i++) {
+        cand[1 + 2 * i] = up = nextafter(up, INFINITY);
+        cand[2 + 2 * i] = dn = nextafter(dn, -INFINITY);
+    }
+    char b[64];
+    for (int prec = 1; prec <= 17; prec++)
+        for (int k = 0; k < 17; k++) {
+            snprintf(b, sizeof b, "%.*g", prec, cand[k]);
+            if (strtod(b, NULL) * scale == si)
+                return strtod(b, NULL);
+        }
+    return y;
+}
+
+/* The case file's numbers: the value the plain search finds, for values of
+ * 1 to 17 digits in the units of the schema (mm, bar, MPa, cSt, ...). */
+static void numbers_as_the_plain_search_finds(void **state)
+{
+    (void)state;
+    const double scales[] = {1, 1e-3, 1e-6, 1e5, 1e6, 1e9, 1e-9, 0.1, 3.6, 1.0 / 60};
+    srand(24);
+    for (int i = 0; i < 2000; i++) {
+        double scale = scales[i % 10];
+        int digits = 1 + i % 17;
+        double mant = (double)rand() / RAND_MAX * 10, p = pow(10, rand() % 13 - 6);
+        char typed[64];
+        snprintf(typed, sizeof typed, "%.*g", digits, (i & 1 ? -mant : mant) * p);
+        double si = strtod(typed, NULL) * scale;
+        char b[64];
+        case_schema_fmt_num(b, sizeof b, si, scale);
+        if (strtod(b, NULL) != plain_shortest(si, scale))
+            fail_msg("%.17g / %g printed as %s, the plain search finds %.17g", si, scale, b,
+                     plain_shortest(si, scale));
     }
 }
 
@@ -510,6 +553,7 @@ int main(void)
         cmocka_unit_test(set_refuses_the_same_range),
         cmocka_unit_test(integers_read_as_written),
         cmocka_unit_test(scanner_runs_end_at_the_tokens),
+        cmocka_unit_test(numbers_as_the_plain_search_finds),
         cmocka_unit_test(cli_refuses_wrapped_integer),
         cmocka_unit_test(include_refused_unread),
         cmocka_unit_test(syntax_error_says_it_once_with_the_line),
