@@ -40,6 +40,7 @@ struct opt_mpi {
     double *busy; /* s evaluating */
     double t0;    /* attach */
     int lost;     /* a rank dropped, not yet reported, or -1 */
+    int dropped;  /* ranks dropped (or never greeted) since create */
     chunk_t *run; /* per rank: what it evaluates now */
     chunk_t *queue;
     int nqueue;     /* chunks given back by dropped ranks */

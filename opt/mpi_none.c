@@ -25,6 +25,18 @@ void opt_mpi_free(opt_mpi_t *m)
     (void)m;
 }
 
+int opt_mpi_end(opt_mpi_t *m, int status)
+{
+    (void)m;
+    return status;
+}
+
+int opt_mpi_dropped(const opt_mpi_t *m)
+{
+    (void)m;
+    return 0;
+}
+
 int opt_mpi_rank(const opt_mpi_t *m)
 {
     (void)m;

@@ -6,6 +6,7 @@
 #include <mpi.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -104,6 +105,7 @@ static int gather_hellos(opt_mpi_t *m, err_t *e)
             MPI_Request_free(&req[r]);
             hello[r] = 0;
             m->lost = r;
+            m->dropped++;
         }
         m->threads[r] = hello[r] > 0 ? (int)hello[r] : 0;
     }
@@ -123,12 +125,8 @@ static void stop_workers(opt_mpi_t *m)
         MPI_Send(NULL, 0, MPI_DOUBLE, r, TAG_STOP, MPI_COMM_WORLD);
 }
 
-void opt_mpi_free(opt_mpi_t *m)
+static void release(opt_mpi_t *m)
 {
-    if (!m)
-        return;
-    if (m->rank == 0 && m->threads)
-        stop_workers(m);
     free(m->threads);
     free(m->designs);
     free(m->busy);
@@ -137,9 +135,38 @@ void opt_mpi_free(opt_mpi_t *m)
     free(m->sent);
     free(m->buf);
     free(m);
+}
+
+void opt_mpi_free(opt_mpi_t *m)
+{
+    if (!m)
+        return;
+    if (m->rank == 0 && m->threads)
+        stop_workers(m);
+    release(m);
     LSAN_OFF();
     MPI_Finalize();
     LSAN_ON();
+}
+
+int opt_mpi_end(opt_mpi_t *m, int status)
+{
+    if (!m || m->rank != 0 || m->dropped == 0) {
+        opt_mpi_free(m);
+        return status;
+    }
+    /* a dropped rank may be stopped, not dead: MPI_Finalize would hold every
+     * other rank until it continued (ranks 0 and 1 waited there, rank 0
+     * spinning, with SHOCKOPT_MPI_TIMEOUT_S=2 and rank 2 stopped) */
+    release(m);
+    fflush(NULL);
+    MPI_Abort(MPI_COMM_WORLD, status);
+    return status; /* MPI_Abort does not return */
+}
+
+int opt_mpi_dropped(const opt_mpi_t *m)
+{
+    return m && m->rank == 0 ? m->dropped : 0;
 }
 
 int opt_mpi_rank(const opt_mpi_t *m)
@@ -178,6 +205,7 @@ static void drop(opt_mpi_t *m, int r)
     m->run[r].count = 0;
     m->threads[r] = 0;
     m->lost = r;
+    m->dropped++;
 }
 
 /* The next chunk of at most size designs: a re-queued one first. */

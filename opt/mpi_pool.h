@@ -41,6 +41,11 @@ int opt_mpi_env_size(void);
 int opt_mpi_create(opt_mpi_t **out, err_t *e);
 /* Rank 0: tell every serving rank to stop; every rank: MPI_Finalize.  NULL ok. */
 void opt_mpi_free(opt_mpi_t *m);
+/* The end of a job, returning status: opt_mpi_free, except on rank 0 after a
+ * rank was dropped (opt_mpi_dropped): then MPI_Abort(status) ends the job
+ * instead of MPI_Finalize, which would wait for a stopped rank; mpirun exits
+ * with status (Open MPI 4.1.4 and 5.0.9), and the call does not return. */
+int opt_mpi_end(opt_mpi_t *m, int status);
 int opt_mpi_rank(const opt_mpi_t *m); /* 0 for NULL */
 int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
 
@@ -73,5 +78,8 @@ double opt_mpi_busy(const opt_mpi_t *m, int r);
 int opt_mpi_rank_alive(const opt_mpi_t *m, int r);
 /* A rank dropped since the last call (its chunk was re-queued), or -1. */
 int opt_mpi_lost(opt_mpi_t *m);
+/* Rank 0: the ranks dropped since create, never greeted ones included (0 on
+ * other ranks and for NULL). */
+int opt_mpi_dropped(const opt_mpi_t *m);
 
 #endif

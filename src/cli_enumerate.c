@@ -141,8 +141,7 @@ int cli_enumerate(int argc, char **argv)
         return rc;
     }
     rc = enumerate(&o, a.out, &a.det);
-    opt_mpi_free(mpi);
-    return cli_run_exit_status(rc);
+    return cli_run_mpi_end("enumerate", mpi, cli_run_exit_status(rc));
 }
 
 const cli_command_t cli_cmd_enumerate = {

@@ -207,8 +207,7 @@ int cli_optimize(int argc, char **argv)
                                    : optimize(&o, a.out, &a.det);
     }
     free(rec);
-    opt_mpi_free(mpi);
-    return cli_run_exit_status(rc);
+    return cli_run_mpi_end("optimize", mpi, cli_run_exit_status(rc));
 }
 
 static const char *const optimize_forms[] = {"--resume DIR [-j N]", NULL};

@@ -120,6 +120,18 @@ int cli_run_mpi_start(const char *sub, opt_mpi_t **mpi)
     return EXIT_OK;
 }
 
+int cli_run_mpi_end(const char *sub, opt_mpi_t *mpi, int status)
+{
+    int k = opt_mpi_dropped(mpi);
+    if (k > 0)
+        fprintf(stderr,
+                "shockopt %s: %d MPI rank%s dropped during the run (dead, stopped or too slow): "
+                "the results are written; MPI_Abort ends the job (exit status %d) so that no "
+                "rank waits for %s in MPI_Finalize\n",
+                sub, k, k > 1 ? "s" : "", status, k > 1 ? "them" : "it");
+    return opt_mpi_end(mpi, status);
+}
+
 int cli_run_create(const char *sub, const run_options_t *o, case_t **c, run_t **r)
 {
     cli_sets_t sets = {.n = 0};

@@ -36,6 +36,10 @@ void cli_run_end_line(const cli_front_t *f);
  * of several SHOCKOPT_MPI_TIMEOUT_S sets how long a silent rank is waited
  * for.  Prints the error and returns an exit status. */
 int cli_run_mpi_start(const char *sub, opt_mpi_t **mpi);
+/* The end of MPI for every rank, returning status (opt_mpi_end): on rank 0
+ * after a rank was dropped it says so and MPI_Abort ends the job with status
+ * (it does not return then). */
+int cli_run_mpi_end(const char *sub, opt_mpi_t *mpi, int status);
 /* The case of o (o->case_path with o->sets) loaded into a new *c (free it),
  * then the run: prints the error and returns an exit status. */
 int cli_run_create(const char *sub, const run_options_t *o, case_t **c, run_t **r);

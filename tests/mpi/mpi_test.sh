@@ -2,8 +2,12 @@
 # optimize and enumerate across MPI ranks (issue 11): the same files as a
 # threaded run, byte for byte, for any number of ranks and threads; failed
 # evaluations on a serving rank; Ctrl-C on mpirun and a resume with fewer
-# ranks; a rank killed mid-run.  Prints TAP.
+# ranks; a rank killed mid-run, a rank stopped (dropped, the job ends).
+# Prints TAP.
 # usage: mpi_test.sh SHOCKOPT_BINARY SOURCE_DIR MPI_BUILT(1|0)
+# env: SHOCKOPT_TEST_MPIRUN (an mpirun other than PATH's),
+#      SHOCKOPT_TEST_MPI_RECOVERY=1 (also a rank killed under --enable-recovery
+#      / --with-ft ulfm: on demand)
 set -u
 BIN=$(realpath "$1")
 SRC=$2
@@ -17,7 +21,10 @@ bad() {
 }
 finish() { echo "1..$n"; [ "$fails" -eq 0 ]; exit $?; }
 
-if ! command -v mpirun >/dev/null 2>&1; then
+# SHOCKOPT_TEST_MPIRUN: another Open MPI's mpirun (with a shockopt built
+# against it), e.g. /work/ompi5/bin/mpirun; default the one on PATH
+MPIRUN_BIN=${SHOCKOPT_TEST_MPIRUN:-mpirun}
+if ! command -v "$MPIRUN_BIN" >/dev/null 2>&1; then
     echo "ok 1 # SKIP mpirun not found (apt-get install openmpi-bin libopenmpi-dev)"
     echo "1..1"
     exit 0
@@ -34,7 +41,10 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # MPI_Finalize themselves run with leak tracking off (opt/mpi_pool.c).
 export LSAN_OPTIONS="suppressions=$SRC/tests/mpi/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 A="ASAN_OPTIONS=fast_unwind_on_malloc=0:malloc_context_size=8${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
-MPIRUN="env $A mpirun --oversubscribe --bind-to none"
+MPIRUN="env $A $MPIRUN_BIN --oversubscribe --bind-to none"
+# the major version: 4 (Debian 12's 4.1.4) or 5 (PRRTE's mpirun)
+OMPI_MAJOR=$("$MPIRUN_BIN" --version 2>/dev/null | sed -n 's/.*(Open MPI) \([0-9]*\)\..*/\1/p' | head -1)
+OMPI_MAJOR=${OMPI_MAJOR:-4}
 
 if [ "$BUILT" != 1 ]; then
     # a build without MPI refuses a multi-rank launch instead of running the job N times
@@ -150,33 +160,84 @@ $MPIRUN -n 2 "$BIN" optimize --threads 1 --resume res_m >/dev/null 2>res_2.err
 same "--resume with 2 ranks (options from the checkpoint) of a run cancelled with 3 = an uninterrupted threaded run" res_t \
     res_m $?
 
+# rank 2 of the job mpirun (process $1) started: its pid, or empty
+rank2_of() {
+    local d c v=""
+    for d in $(pgrep -P "$1"); do # among mpirun's children (or its daemon's)
+        for c in $d $(pgrep -P "$d"); do
+            tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" && v=$c
+        done
+    done
+    echo "$v"
+}
+# A 3-rank run of $OPT --gens 30 into DIR whose rank 2 gets SIGNAL once the
+# first checkpoint exists; TIMEOUT: SHOCKOPT_MPI_TIMEOUT_S ("": the default);
+# EXTRA: more mpirun options.  Sets victim, rc, hung (yes/no: the job did
+# not end within 60 s after the signal).
+# usage: fault_run DIR SIGNAL TIMEOUT [EXTRA...]
+fault_run() {
+    local dir=$1 sig=$2 mp guard
+    export SHOCKOPT_MPI_TIMEOUT_S=$3
+    shift 3
+    $MPIRUN "$@" -n 3 "$BIN" optimize $OPT --gens 30 --threads 1 \
+        --out "$dir" >/dev/null 2>"$dir.err" &
+    mp=$!
+    for _ in $(seq 300); do [ -f "$dir/checkpoint.cfg" ] && break; sleep 0.05; done
+    victim=$(rank2_of $mp)
+    [ -n "$victim" ] && kill -"$sig" "$victim"
+    ( sleep 60; touch "$dir.hung"; kill -9 "$victim" $mp 2>/dev/null ) &
+    guard=$!
+    wait $mp
+    rc=$?
+    kill $guard 2>/dev/null
+    unset SHOCKOPT_MPI_TIMEOUT_S
+    hung=no
+    [ -e "$dir.hung" ] && hung=yes
+}
+
 # a rank killed mid-run (plain mpirun: Open MPI then ends the whole job):
 # the run must end by itself, not hang, keeping the last generation's
 # checkpoint, and --resume (here on threads) completes it with the same files.
-# (Under mpirun --enable-recovery rank 0 drops the rank and re-queues its
-# chunk instead: README, checked by hand.)
-$MPIRUN -n 3 "$BIN" optimize $OPT --gens 30 --threads 1 --out dead_m >/dev/null 2>dead.err &
-mp=$!
-for _ in $(seq 300); do [ -f dead_m/checkpoint.cfg ] && break; sleep 0.05; done
-victim=""
-for d in $(pgrep -P $mp); do # rank 2 among mpirun's children (or its daemon's)
-    for c in $d $(pgrep -P "$d"); do
-        tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" &&
-            victim=$c
-    done
-done
-[ -n "$victim" ] && kill -9 "$victim"
-( sleep 60; touch dead.hung; kill -9 $mp 2>/dev/null ) &
-guard=$!
-wait $mp
-kill $guard 2>/dev/null
-if [ -n "$victim" ] && [ ! -e dead.hung ] && [ -f dead_m/checkpoint.cfg ]; then
+# (Under the launcher's recovery option rank 0 drops the rank and re-queues
+# its chunk instead: the on-demand check below.)
+fault_run dead_m 9 ""
+if [ -n "$victim" ] && [ $hung = no ] && [ -f dead_m/checkpoint.cfg ]; then
     ok "a rank killed mid-run: the job ends (no hang) with a checkpoint"
 else
     bad "a rank killed mid-run: the job ends (no hang) with a checkpoint" \
-        "victim '${victim}', hung: $([ -e dead.hung ] && echo yes || echo no)" "$(tail -5 dead.err)"
+        "victim '${victim}', hung: $hung" "$(tail -5 dead_m.err)"
 fi
 "$BIN" optimize $OPT --gens 30 --threads 2 --out dead_t >/dev/null 2>&1
 "$BIN" optimize $OPT --gens 30 --threads 2 --resume dead_m >/dev/null 2>&1
 same "... and --resume on threads gives the uninterrupted run's files" dead_t dead_m $?
+
+# a stopped rank (kill -STOP: no failure Open MPI can see) is dropped after
+# SHOCKOPT_MPI_TIMEOUT_S=2 and its chunk handed out again; once the results
+# are written rank 0 ends the job with MPI_Abort (mpirun exits with rank 0's
+# status, 0), where MPI_Finalize waited until the stopped rank continued
+dropped_check() { # dropped_check NAME DIR: said, ended with exit 0, the same files
+    local name=$1 dir=$2
+    if [ -n "$victim" ] && [ $hung = no ] && [ $rc -eq 0 ] &&
+        grep -q "^MPI rank 2 stopped answering" "$dir.err" &&
+        grep -q "1 MPI rank dropped during the run .*MPI_Abort ends the job (exit status 0)" \
+            "$dir.err"; then
+        ok "$name: dropped, said, the job ends (exit 0)"
+    else
+        bad "$name: dropped, said, the job ends (exit 0)" \
+            "victim '${victim}', hung: $hung, exit $rc" "$(tail -5 "$dir.err")"
+    fi
+    same "$name: the same files as threaded" dead_t "$dir"
+}
+fault_run stop_m STOP 2
+dropped_check "a stopped rank" stop_m
+kill -9 "$victim" 2>/dev/null
+
+# On demand (SHOCKOPT_TEST_MPI_RECOVERY=1): a rank killed under the
+# launcher's recovery option, which keeps the job going: Open MPI 4's
+# --enable-recovery, Open MPI 5's --with-ft ulfm (README: MPI)
+if [ "${SHOCKOPT_TEST_MPI_RECOVERY:-0}" = 1 ]; then
+    if [ "$OMPI_MAJOR" -ge 5 ]; then RECOVERY="--with-ft ulfm"; else RECOVERY="--enable-recovery"; fi
+    fault_run rec_m 9 2 $RECOVERY
+    dropped_check "a rank killed under mpirun $RECOVERY" rec_m
+fi
 finish
