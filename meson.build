@@ -26,7 +26,7 @@ cmocka_dep = dependency('cmocka', required : false)
 # opt/mpi_none.c (one rank, multi-rank launches refused) without; only opt/
 # sees mpi.h.
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
-mpi_src = mpi_dep.found() ? ['opt/mpi_pool.c', 'opt/mpi_serve.c'] : ['opt/mpi_none.c']
+mpi_src = mpi_dep.found() ? ['opt/mpi_pool.c', 'opt/mpi_serve.c', 'opt/mpi_fault.c'] : ['opt/mpi_none.c']
 # SUNDIALS 6.x and 7.x (7.0 changed the error handling and SUNContext_Create):
 # the major version found selects the API in model/cvode_compat.h.  Another
 # SUNDIALS: -Dcmake_prefix_path=PREFIX (tests/check_sundials7.sh builds 7.x).

@@ -37,23 +37,33 @@ struct opt_mpi {
     opt_problem_t prob; /* the problem served (rank 0) */
     int *threads;       /* per rank; 0: not taking part */
     long *designs;
-    double *busy; /* s evaluating */
-    double t0;    /* attach */
-    int lost;     /* a rank dropped, not yet reported, or -1 */
-    int dropped;  /* ranks dropped (or never greeted) since create */
-    chunk_t *run; /* per rank: what it evaluates now */
+    double *busy;        /* s evaluating */
+    double t0;           /* attach */
+    int lost;            /* a rank dropped, not yet reported, or -1 */
+    int dropped;         /* ranks dropped (or never greeted) since create */
+    unsigned char *gone; /* per rank: one of them */
+    chunk_t *run;        /* per rank: what it evaluates now */
     chunk_t *queue;
-    int nqueue;     /* chunks given back by dropped ranks */
-    double *sent;   /* per rank: when its chunk was sent (MPI_Wtime) */
-    double slowest; /* the longest a chunk took to come back, s */
-    double timeout; /* a rank silent longer than this and 10 x slowest is dropped */
-    double *buf;    /* a message */
-    size_t bufsize; /* doubles */
+    int nqueue;            /* chunks given back by dropped ranks */
+    double *sent;          /* per rank: when its chunk was sent (MPI_Wtime) */
+    unsigned char *failed; /* per rank: failed, said ULFM (mpi_fault.c) */
+    double failed_checked; /* when it was last asked (MPI_Wtime) */
+    double slowest;        /* the longest a chunk took to come back, s */
+    double timeout;        /* a rank silent longer than this and 10 x slowest is dropped */
+    double *buf;           /* a message */
+    size_t bufsize;        /* doubles */
 };
 
 /* m->buf holds at least n doubles: 0, or -1 when out of memory. */
 int opt_mpi_ensure_buf(opt_mpi_t *m, size_t n);
 /* Sleep ns nanoseconds (< 1 s). */
 void opt_mpi_nap(long ns);
+/* Free m's memory (no message, no MPI_Finalize). */
+void opt_mpi_release(opt_mpi_t *m);
+
+/* mpi_fault.c, rank 0: failed[r] (m->size entries) set for each rank r > 0
+ * Open MPI knows failed (ULFM at run time: mpirun --with-ft ulfm); returns
+ * their number (0 without ULFM). */
+int opt_mpi_failed_ranks(opt_mpi_t *m, unsigned char *failed);
 
 #endif

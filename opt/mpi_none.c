@@ -25,6 +25,12 @@ void opt_mpi_free(opt_mpi_t *m)
     (void)m;
 }
 
+int opt_mpi_end_mode(opt_mpi_t *m)
+{
+    (void)m;
+    return OPT_MPI_END_FINALIZE;
+}
+
 int opt_mpi_end(opt_mpi_t *m, int status)
 {
     (void)m;
@@ -35,6 +41,11 @@ int opt_mpi_dropped(const opt_mpi_t *m)
 {
     (void)m;
     return 0;
+}
+
+const char *opt_mpi_fault_mode(void)
+{
+    return NULL;
 }
 
 int opt_mpi_rank(const opt_mpi_t *m)

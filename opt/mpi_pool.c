@@ -6,7 +6,6 @@
 #include <mpi.h>
 #include <pthread.h>
 #include <signal.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -60,8 +59,11 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
     m->run = calloc((size_t)m->size, sizeof(chunk_t));
     m->queue = calloc((size_t)m->size, sizeof(chunk_t));
     m->sent = calloc((size_t)m->size, sizeof(double));
+    m->failed = calloc((size_t)m->size, 1);
+    m->gone = calloc((size_t)m->size, 1);
     m->timeout = OPT_MPI_TIMEOUT_S;
-    if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue || !m->sent) {
+    if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue || !m->sent || !m->failed ||
+        !m->gone) {
         int size = m->size;
         opt_mpi_free(m);
         return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", size);
@@ -106,6 +108,7 @@ static int gather_hellos(opt_mpi_t *m, err_t *e)
             hello[r] = 0;
             m->lost = r;
             m->dropped++;
+            m->gone[r] = 1;
         }
         m->threads[r] = hello[r] > 0 ? (int)hello[r] : 0;
     }
@@ -125,7 +128,7 @@ static void stop_workers(opt_mpi_t *m)
         MPI_Send(NULL, 0, MPI_DOUBLE, r, TAG_STOP, MPI_COMM_WORLD);
 }
 
-static void release(opt_mpi_t *m)
+void opt_mpi_release(opt_mpi_t *m)
 {
     free(m->threads);
     free(m->designs);
@@ -133,6 +136,8 @@ static void release(opt_mpi_t *m)
     free(m->run);
     free(m->queue);
     free(m->sent);
+    free(m->failed);
+    free(m->gone);
     free(m->buf);
     free(m);
 }
@@ -143,30 +148,10 @@ void opt_mpi_free(opt_mpi_t *m)
         return;
     if (m->rank == 0 && m->threads)
         stop_workers(m);
-    release(m);
+    opt_mpi_release(m);
     LSAN_OFF();
     MPI_Finalize();
     LSAN_ON();
-}
-
-int opt_mpi_end(opt_mpi_t *m, int status)
-{
-    if (!m || m->rank != 0 || m->dropped == 0) {
-        opt_mpi_free(m);
-        return status;
-    }
-    /* a dropped rank may be stopped, not dead: MPI_Finalize would hold every
-     * other rank until it continued (ranks 0 and 1 waited there, rank 0
-     * spinning, with SHOCKOPT_MPI_TIMEOUT_S=2 and rank 2 stopped) */
-    release(m);
-    fflush(NULL);
-    MPI_Abort(MPI_COMM_WORLD, status);
-    return status; /* MPI_Abort does not return */
-}
-
-int opt_mpi_dropped(const opt_mpi_t *m)
-{
-    return m && m->rank == 0 ? m->dropped : 0;
 }
 
 int opt_mpi_rank(const opt_mpi_t *m)
@@ -206,6 +191,7 @@ static void drop(opt_mpi_t *m, int r)
     m->threads[r] = 0;
     m->lost = r;
     m->dropped++;
+    m->gone[r] = 1;
 }
 
 /* The next chunk of at most size designs: a re-queued one first. */
@@ -309,16 +295,29 @@ static int cancelled(const batch_t *b)
     return b->cancel && atomic_load(b->cancel);
 }
 
-/* Hand chunks to idle ranks, drop a rank past its deadline; 1 while any rank
- * has a chunk. */
+/* Under ULFM (mpi_fault.c) the ranks Open MPI knows failed, at most every
+ * OPT_MPI_FAILED_EVERY_S: into failed[], 1 when there is one. */
+#define OPT_MPI_FAILED_EVERY_S 0.2
+static int known_failed(opt_mpi_t *m, double now, unsigned char *failed)
+{
+    if (now - m->failed_checked < OPT_MPI_FAILED_EVERY_S)
+        return 0;
+    m->failed_checked = now;
+    return opt_mpi_failed_ranks(m, failed) > 0;
+}
+
+/* Hand chunks to idle ranks, drop a rank past its deadline or failed; 1
+ * while any rank has a chunk. */
 static int dispatch(batch_t *b, double now)
 {
     opt_mpi_t *m = b->m;
-    int busy = 0;
+    int busy = 0, failed = known_failed(m, now, m->failed);
     for (int r = 1; r < m->size; r++) {
         chunk_t c;
         if (m->run[r].count > 0 && now - m->sent[r] > deadline(m))
             drop_locked(b, r); /* dead or hung: its chunk goes to the others */
+        else if (failed && m->failed[r] && (m->threads[r] > 0 || m->run[r].count > 0))
+            drop_locked(b, r); /* dead, said ULFM: at once, not at the deadline */
         if (m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b) &&
             take_locked(b, b->size * m->threads[r], &c)) {
             m->sent[r] = now;

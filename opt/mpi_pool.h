@@ -41,10 +41,19 @@ int opt_mpi_env_size(void);
 int opt_mpi_create(opt_mpi_t **out, err_t *e);
 /* Rank 0: tell every serving rank to stop; every rank: MPI_Finalize.  NULL ok. */
 void opt_mpi_free(opt_mpi_t *m);
-/* The end of a job, returning status: opt_mpi_free, except on rank 0 after a
- * rank was dropped (opt_mpi_dropped): then MPI_Abort(status) ends the job
- * instead of MPI_Finalize, which would wait for a stopped rank; mpirun exits
- * with status (Open MPI 4.1.4 and 5.0.9), and the call does not return. */
+/* How the job ends on rank 0 (opt_mpi_end): MPI_Finalize (no rank dropped,
+ * or every dropped one dead, said ULFM); MPI_Abort, which ends the job (plain
+ * mpirun, Open MPI 4.1.4 and 5.0.9); MPI_Abort under ULFM, which ends rank 0
+ * only: Open MPI keeps a fault-tolerant job going (so does 4.1.4's
+ * --enable-recovery, which this cannot see), and mpirun then waits for a
+ * dropped rank that is stopped, not dead, until it continues or is killed. */
+enum { OPT_MPI_END_FINALIZE, OPT_MPI_END_ABORT, OPT_MPI_END_ABORT_HELD };
+int opt_mpi_end_mode(opt_mpi_t *m);
+/* The end of a job on every rank, returning status: opt_mpi_free, or on rank
+ * 0 after a rank was dropped that may be only stopped (opt_mpi_end_mode),
+ * MPI_Abort(status) instead of MPI_Finalize, which would wait for it; mpirun
+ * exits with status (Open MPI 4.1.4 and 5.0.9), and the call does not
+ * return. */
 int opt_mpi_end(opt_mpi_t *m, int status);
 int opt_mpi_rank(const opt_mpi_t *m); /* 0 for NULL */
 int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
@@ -57,7 +66,9 @@ int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
 int opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, err_t *e);
 /* A rank whose chunk has not come back after max(seconds, 10 x the slowest
  * chunk so far) is dropped and its chunk handed to the others (a dead rank
- * under mpirun --enable-recovery; without it mpirun ends the job).
+ * under mpirun --enable-recovery, a stopped or hung one; without a recovery
+ * option mpirun ends the job when a rank dies; under Open MPI 5's mpirun
+ * --with-ft ulfm a dead rank is dropped at once: mpi_fault.c).
  * Default OPT_MPI_TIMEOUT_S. */
 #define OPT_MPI_TIMEOUT_S 120.0
 void opt_mpi_set_timeout(opt_mpi_t *m, double seconds);
@@ -81,5 +92,9 @@ int opt_mpi_lost(opt_mpi_t *m);
 /* Rank 0: the ranks dropped since create, never greeted ones included (0 on
  * other ranks and for NULL). */
 int opt_mpi_dropped(const opt_mpi_t *m);
+/* What a rank that dies will do to this job, when the library says (Open
+ * MPI 5: whether mpirun --with-ft ulfm turned fault tolerance on), for the
+ * run's log; NULL when it does not say (Open MPI 4, no MPI). */
+const char *opt_mpi_fault_mode(void);
 
 #endif

@@ -122,13 +122,19 @@ int cli_run_mpi_start(const char *sub, opt_mpi_t **mpi)
 
 int cli_run_mpi_end(const char *sub, opt_mpi_t *mpi, int status)
 {
-    int k = opt_mpi_dropped(mpi);
-    if (k > 0)
+    int k = opt_mpi_dropped(mpi), mode = opt_mpi_end_mode(mpi);
+    if (mode != OPT_MPI_END_FINALIZE)
         fprintf(stderr,
-                "shockopt %s: %d MPI rank%s dropped during the run (dead, stopped or too slow): "
+                "shockopt %s: %d MPI rank%s dropped during the run (stopped, too slow or dead): "
                 "the results are written; MPI_Abort ends the job (exit status %d) so that no "
                 "rank waits for %s in MPI_Finalize\n",
                 sub, k, k > 1 ? "s" : "", status, k > 1 ? "them" : "it");
+    if (mode == OPT_MPI_END_ABORT_HELD)
+        fprintf(stderr,
+                "shockopt %s: under mpirun --with-ft ulfm MPI_Abort ends rank 0 only (Open MPI "
+                "keeps a fault-tolerant job going): mpirun waits for a dropped rank that is "
+                "stopped, not dead, until it continues or is killed\n",
+                sub);
     return opt_mpi_end(mpi, status);
 }
 

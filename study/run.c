@@ -73,6 +73,9 @@ static int mpi_pool(run_t *r, err_t *e)
         return fail_as(e, SO_ERR_RUN);
     run_log(r, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",
             opt_mpi_size(mpi), opt_mpi_alive(mpi) - 1, opt_pool_threads(r->pool));
+    const char *fault = opt_mpi_fault_mode(); /* Open MPI 5: ULFM on or off */
+    if (fault)
+        run_log(r, "MPI: %s\n", fault);
     for (int k = 1; k < opt_mpi_size(mpi); k++)
         if (!opt_mpi_rank_alive(mpi, k)) {
             char msg[160];

@@ -6,8 +6,8 @@
 # Prints TAP.
 # usage: mpi_test.sh SHOCKOPT_BINARY SOURCE_DIR MPI_BUILT(1|0)
 # env: SHOCKOPT_TEST_MPIRUN (an mpirun other than PATH's),
-#      SHOCKOPT_TEST_MPI_RECOVERY=1 (also a rank killed under --enable-recovery
-#      / --with-ft ulfm: on demand)
+#      SHOCKOPT_TEST_MPI_RECOVERY=1 (on demand: also a rank killed under
+#      --enable-recovery, and on Open MPI 5 under --with-ft ulfm)
 set -u
 BIN=$(realpath "$1")
 SRC=$2
@@ -137,6 +137,17 @@ else
 fi
 same "failed evaluations: the same files as threaded" fail_t fail_m3
 
+# rank $2 of the job mpirun (process $1) started: its pid, or empty
+rank_of() {
+    local d c v=""
+    for d in $(pgrep -P "$1"); do # among mpirun's children (or its daemon's)
+        for c in $d $(pgrep -P "$d"); do
+            tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2" && v=$c
+        done
+    done
+    echo "$v"
+}
+
 # Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2.
 # The small space is soon all in the memo: then the generations cost file
 # writes, not evaluations, so the run lasts long enough to be interrupted in
@@ -146,13 +157,22 @@ LONG="-c small.cfg --set optimizer.seed_weighted_sum=false --set optimizer.stall
 $MPIRUN -n 3 "$BIN" optimize $LONG --threads 1 --out res_m >res_1.out 2>res_1.err &
 mp=$!
 for _ in $(seq 300); do [ -f res_m/checkpoint.cfg ] && break; sleep 0.05; done
-kill -INT $mp
+if [ "$OMPI_MAJOR" -ge 5 ]; then
+    # Open MPI 5's mpirun kills the ranks 0.25 s after passing SIGTERM on
+    # (PRRTE 3.0, fixed): too soon for rank 0 to write; SIGTERM to rank 0
+    # itself stops the job cleanly (README: MPI)
+    what="SIGTERM to rank 0 of mpirun -n 3"
+    kill -TERM "$(rank_of $mp 0)"
+else
+    what="Ctrl-C on mpirun -n 3"
+    kill -INT $mp
+fi
 wait $mp
 if grep -q "cancelled after generation" res_1.err && [ -f res_m/checkpoint.cfg ] &&
     [ -f res_m/pareto.csv ]; then
-    ok "Ctrl-C on mpirun -n 3: cancelled with a checkpoint and the results so far"
+    ok "$what: cancelled with a checkpoint and the results so far"
 else
-    bad "Ctrl-C on mpirun -n 3: cancelled with a checkpoint and the results so far" \
+    bad "$what: cancelled with a checkpoint and the results so far" \
         "$(tail -4 res_1.err)" "$(ls res_m)"
 fi
 # no option repeated: every rank reads the run's options from its checkpoint
@@ -160,20 +180,10 @@ $MPIRUN -n 2 "$BIN" optimize --threads 1 --resume res_m >/dev/null 2>res_2.err
 same "--resume with 2 ranks (options from the checkpoint) of a run cancelled with 3 = an uninterrupted threaded run" res_t \
     res_m $?
 
-# rank 2 of the job mpirun (process $1) started: its pid, or empty
-rank2_of() {
-    local d c v=""
-    for d in $(pgrep -P "$1"); do # among mpirun's children (or its daemon's)
-        for c in $d $(pgrep -P "$d"); do
-            tr '\0' '\n' <"/proc/$c/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" && v=$c
-        done
-    done
-    echo "$v"
-}
 # A 3-rank run of $OPT --gens 30 into DIR whose rank 2 gets SIGNAL once the
 # first checkpoint exists; TIMEOUT: SHOCKOPT_MPI_TIMEOUT_S ("": the default);
 # EXTRA: more mpirun options.  Sets victim, rc, hung (yes/no: the job did
-# not end within 60 s after the signal).
+# not end within GUARD s after the signal, default 60).
 # usage: fault_run DIR SIGNAL TIMEOUT [EXTRA...]
 fault_run() {
     local dir=$1 sig=$2 mp guard
@@ -183,9 +193,9 @@ fault_run() {
         --out "$dir" >/dev/null 2>"$dir.err" &
     mp=$!
     for _ in $(seq 300); do [ -f "$dir/checkpoint.cfg" ] && break; sleep 0.05; done
-    victim=$(rank2_of $mp)
+    victim=$(rank_of $mp 2)
     [ -n "$victim" ] && kill -"$sig" "$victim"
-    ( sleep 60; touch "$dir.hung"; kill -9 "$victim" $mp 2>/dev/null ) &
+    ( sleep "${GUARD:-60}"; touch "$dir.hung"; kill -9 "$victim" $mp 2>/dev/null ) &
     guard=$!
     wait $mp
     rc=$?
@@ -215,29 +225,40 @@ same "... and --resume on threads gives the uninterrupted run's files" dead_t de
 # SHOCKOPT_MPI_TIMEOUT_S=2 and its chunk handed out again; once the results
 # are written rank 0 ends the job with MPI_Abort (mpirun exits with rank 0's
 # status, 0), where MPI_Finalize waited until the stopped rank continued
-dropped_check() { # dropped_check NAME DIR: said, ended with exit 0, the same files
-    local name=$1 dir=$2
+# dropped_check NAME DIR END: said, ended with exit 0, the same files; END
+# "abort": rank 0 said the job ends with MPI_Abort; "finalize": it did not
+# (ULFM: every dropped rank dead, so MPI_Finalize does not wait)
+dropped_check() {
+    local name=$1 dir=$2 said=yes
+    grep -q "1 MPI rank dropped during the run .*MPI_Abort ends the job (exit status 0)" \
+        "$dir.err" || said=no
     if [ -n "$victim" ] && [ $hung = no ] && [ $rc -eq 0 ] &&
         grep -q "^MPI rank 2 stopped answering" "$dir.err" &&
-        grep -q "1 MPI rank dropped during the run .*MPI_Abort ends the job (exit status 0)" \
-            "$dir.err"; then
-        ok "$name: dropped, said, the job ends (exit 0)"
+        { { [ "$3" = abort ] && [ $said = yes ]; } || { [ "$3" = finalize ] && [ $said = no ]; }; }; then
+        ok "$name: dropped, said, the job ends (exit 0, $3)"
     else
-        bad "$name: dropped, said, the job ends (exit 0)" \
-            "victim '${victim}', hung: $hung, exit $rc" "$(tail -5 "$dir.err")"
+        bad "$name: dropped, said, the job ends (exit 0, $3)" \
+            "victim '${victim}', hung: $hung, exit $rc, MPI_Abort said: $said" \
+            "$(tail -5 "$dir.err")"
     fi
     same "$name: the same files as threaded" dead_t "$dir"
 }
-fault_run stop_m STOP 2
-dropped_check "a stopped rank" stop_m
+# (the whole run after the signal: up to 240 s for an ASan build)
+GUARD=240 fault_run stop_m STOP 2
+dropped_check "a stopped rank" stop_m abort
 kill -9 "$victim" 2>/dev/null
 
 # On demand (SHOCKOPT_TEST_MPI_RECOVERY=1): a rank killed under the
-# launcher's recovery option, which keeps the job going: Open MPI 4's
-# --enable-recovery, Open MPI 5's --with-ft ulfm (README: MPI)
+# launcher's recovery option, which keeps the job going (README: MPI):
+# --enable-recovery (Open MPI 4 and 5: dropped once its chunk is late, then
+# MPI_Abort), and on Open MPI 5 also --with-ft ulfm (ULFM: dropped at once,
+# with the default timeout; the job ends in MPI_Finalize)
 if [ "${SHOCKOPT_TEST_MPI_RECOVERY:-0}" = 1 ]; then
-    if [ "$OMPI_MAJOR" -ge 5 ]; then RECOVERY="--with-ft ulfm"; else RECOVERY="--enable-recovery"; fi
-    fault_run rec_m 9 2 $RECOVERY
-    dropped_check "a rank killed under mpirun $RECOVERY" rec_m
+    GUARD=240 fault_run rec_m 9 2 --enable-recovery
+    dropped_check "a rank killed under mpirun --enable-recovery" rec_m abort
+    if [ "$OMPI_MAJOR" -ge 5 ]; then
+        GUARD=240 fault_run ulfm_m 9 "" --with-ft ulfm
+        dropped_check "a rank killed under mpirun --with-ft ulfm" ulfm_m finalize
+    fi
 fi
 finish
