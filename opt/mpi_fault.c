@@ -74,8 +74,11 @@ static int ft_enabled(void)
         int i;
         char s[256];
     } v = {0};
-    if (MPI_T_init_thread(MPI_THREAD_SINGLE, &provided) != MPI_SUCCESS)
+    LSAN_OFF(); /* as MPI_Init: Open MPI loads and unloads components here */
+    if (MPI_T_init_thread(MPI_THREAD_SINGLE, &provided) != MPI_SUCCESS) {
+        LSAN_ON();
         return -1;
+    }
     if (MPI_T_cvar_get_index("mpi_ft_enable", &idx) == MPI_SUCCESS &&
         MPI_T_cvar_get_info(idx, NULL, NULL, &verb, &type, NULL, NULL, NULL, &bind, &scope) ==
             MPI_SUCCESS &&
@@ -86,6 +89,7 @@ static int ft_enabled(void)
         MPI_T_cvar_handle_free(&h);
     }
     MPI_T_finalize();
+    LSAN_ON();
     return on;
 }
 

@@ -10,7 +10,8 @@
 
 /* Under LeakSanitizer, what Open MPI allocates in MPI_Init and MPI_Finalize
  * (its components, which it unloads, so no suppression can name them) is not
- * shockopt's: those two calls run with leak tracking off; everything else,
+ * shockopt's: those two calls (and mpi_fault.c's MPI_T_init_thread ..
+ * MPI_T_finalize) run with leak tracking off; everything else,
  * Open MPI included, stays checked (tests/mpi/lsan.supp names its libraries). */
 #if defined(__SANITIZE_ADDRESS__)
 #include <sanitizer/lsan_interface.h>
