@@ -195,7 +195,16 @@ fault_run() {
     for _ in $(seq 300); do [ -f "$dir/checkpoint.cfg" ] && break; sleep 0.05; done
     victim=$(rank_of $mp 2)
     [ -n "$victim" ] && kill -"$sig" "$victim"
-    ( sleep "${GUARD:-60}"; touch "$dir.hung"; kill -9 "$victim" $mp 2>/dev/null ) &
+    # (the guard's sleep ends with it and holds no pipe: meson waited for a
+    # leftover sleep past the script's end)
+    (
+        trap 'kill $s 2>/dev/null; exit 0' TERM
+        sleep "${GUARD:-60}" &
+        s=$!
+        wait $s
+        touch "$dir.hung"
+        kill -9 "$victim" $mp 2>/dev/null
+    ) >/dev/null 2>&1 &
     guard=$!
     wait $mp
     rc=$?
