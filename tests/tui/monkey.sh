@@ -20,6 +20,11 @@ while [ $# -gt 0 ]; do
 done
 . "$(dirname "$0")/lib.sh"
 tui_lib_init monkey
+# Bounded: every tmux call (a wedged server once held a CI run until meson's
+# 480 s timeout, with nothing printed), and the whole key loop (LIMIT_S): a
+# hang then fails here, with the screen and where it stopped.
+T="timeout 15 $T"
+LIMIT_S=${LIMIT_S:-150}
 alive() { ! grep -q EXITED "$WORK/exit.log" 2>/dev/null; }
 clean() { ! grep -qE "Sanitizer|runtime error|AddressSanitizer|LeakSanitizer" "$WORK/stderr.log"; }
 
@@ -43,6 +48,10 @@ sent=0 resizes=0 probes=0 hangs=0 pastes=0
 every=$((NKEYS / 40)); [ $every -lt 1 ] && every=1
 t0=$(date +%s)
 while [ $sent -lt "$NKEYS" ]; do
+    if [ $(( $(date +%s) - t0 )) -gt "$LIMIT_S" ]; then
+        bad "the key loop took over $LIMIT_S s (key $sent of $NKEYS, probe $probes)" "$(screen | head -26)"
+        break
+    fi
     batch=()
     for _ in 1 2 3 4 5 6 7 8; do
         r=$((RANDOM % 100))
