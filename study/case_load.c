@@ -105,7 +105,7 @@ int case_load_check_unknown(const case_load_ctx_t *x, const config_setting_t *s,
             continue;
         /* the suggestion only for an unknown key: the edit distance to every
          * key for every member was 70 % of loading the paper case (release
-         * build: 2.9 ms a load before, 0.8 ms after, farm-bench) */
+         * build: 2.9 ms a load before, 0.8 ms after, whole processes side by side) */
         const char *best = NULL;
         int bestd = 4;
         for (int k = 0; nkeys < 0 ? keys[k] != NULL : k < nkeys; k++) {

@@ -9,7 +9,7 @@ sh share/bootstrap.sh || { echo "0 passed, 1 failed"; exit 1; }
 
 status=0
 # The sanitizer tree at -O1 (-g kept), as ASan's documentation advises: at
-# -O0 it ran the suite at twice the CPU (farm-bench, a 2-generation optimize:
+# -O0 it ran the suite at twice the CPU (whole-process CPU, a 2-generation optimize:
 # -O1/-O0 0.51 CPU) and CI ran out of its 90 minutes.
 # It links the system SUNDIALS, not bootstrap's optimized build of the same
 # release (build/ uses that): the fall-back is built and tested too.
