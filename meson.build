@@ -22,11 +22,12 @@ cairo_dep = dependency('cairo')
 # its caches when a command's pictures are done
 fontconfig_dep = dependency('fontconfig')
 cmocka_dep = dependency('cmocka', required : false)
-# MPI (meson_options.txt): opt/mpi_pool.c and opt/mpi_serve.c with it,
+# MPI (meson_options.txt): opt/mpi_pool.c, mpi_batch.c and mpi_serve.c with it,
 # opt/mpi_none.c (one rank, multi-rank launches refused) without; only opt/
 # sees mpi.h.
 mpi_dep = dependency('mpi', language : 'c', required : get_option('mpi'))
-mpi_src = mpi_dep.found() ? ['opt/mpi_pool.c', 'opt/mpi_serve.c', 'opt/mpi_fault.c'] : ['opt/mpi_none.c']
+mpi_src = mpi_dep.found() ? ['opt/mpi_pool.c', 'opt/mpi_batch.c', 'opt/mpi_serve.c',
+  'opt/mpi_fault.c'] : ['opt/mpi_none.c']
 # SUNDIALS 6.x and 7.x (7.0 changed the error handling and SUNContext_Create):
 # the major version found selects the API in model/cvode_compat.h.  Another
 # SUNDIALS: -Dcmake_prefix_path=PREFIX (tests/check_sundials7.sh builds 7.x).
@@ -108,7 +109,7 @@ study_lib = static_library('shockstudy',
   'study/case_write.c', 'study/case_show.c',
   'study/case_field.c', 'study/case_fluid.c', 'study/bands.c', 'study/damper_problem.c', 'study/dp_results.c', 'study/dp_pair.c',
   'study/robust.c',
-  'study/records.c', 'study/refine.c', 'study/doubt.c', 'study/dp_race.c',
+  'study/records.c', 'study/refine.c', 'study/refine_long.c', 'study/doubt.c', 'study/dp_race.c',
   'study/curves.c',
   'study/robust_sample.c', 'study/robust_yield.c', 'study/robust_sobol.c', 'study/robust_sens.c',
   'study/run.c', 'study/run_enum.c', 'study/run_dir.c', 'study/run_lock.c', 'study/run_progress.c', 'study/run_record.c', 'study/run_report.c', 'study/runs.c',

@@ -22,7 +22,13 @@
 #define LSAN_ON()  ((void)0)
 #endif
 
-enum { TAG_HELLO = 1, TAG_WORK, TAG_RESULT, TAG_STOP };
+enum { TAG_HELLO = 1, TAG_WORK, TAG_RESULT, TAG_STOP, TAG_PREPARE };
+
+/* A chunk: [start, count, problem, then count x nvar variables]; its result:
+ * [start, count, busy s, then per design: status, f, g, n, n doubles of its
+ * side result (problem.h's aux)]. */
+#define OPT_MPI_WORK_HEAD   3
+#define OPT_MPI_RESULT_HEAD 3
 
 /* Chunks per rank and batch: enough that a rank finishing early finds work,
  * few enough that messages stay a small part of a chunk's time. */
@@ -35,8 +41,11 @@ typedef struct {
 struct opt_mpi {
     int rank, size;
     int attached;
-    opt_problem_t prob; /* the problem served (rank 0) */
-    int *threads;       /* per rank; 0: not taking part */
+    /* the problems served (rank 0): 0 the one attached, the others while
+     * opt_mpi_attach_also has them */
+    opt_problem_t probs[OPT_MPI_MAX_PROBLEMS];
+    unsigned char served[OPT_MPI_MAX_PROBLEMS];
+    int *threads; /* per rank; 0: not taking part */
     long *designs;
     double *busy;        /* s evaluating */
     double t0;           /* attach */
@@ -59,8 +68,29 @@ struct opt_mpi {
 int opt_mpi_ensure_buf(opt_mpi_t *m, size_t n);
 /* Sleep ns nanoseconds (< 1 s). */
 void opt_mpi_nap(long ns);
+
+/* A rank waiting for a message naps, it does not spin (Open MPI's blocking
+ * calls spin, and take a core from the evaluations): the first nap
+ * OPT_MPI_NAP_FIRST_NS, each next one twice the last, up to
+ * OPT_MPI_NAP_SHORT_NS while the wait is younger than OPT_MPI_NAP_SHORT_S
+ * (within a batch: the next design or result is on its way, and a nap's
+ * length is latency on every design: capped at 0.5 and 2 ms, 2 ranks ran at
+ * 0.90 of 2 threads), then up to OPT_MPI_NAP_LONG_NS (rank 0 sorts, writes
+ * or refines: waking then costs CPU, not time).  ns: the last nap (0 before
+ * the first); waited_s: how long the wait has lasted. */
+#define OPT_MPI_NAP_FIRST_NS 20000L
+#define OPT_MPI_NAP_SHORT_NS 50000L
+#define OPT_MPI_NAP_SHORT_S  0.05
+#define OPT_MPI_NAP_LONG_NS  2000000L
+long opt_mpi_nap_next(long ns, double waited_s);
 /* Free m's memory (no message, no MPI_Finalize). */
 void opt_mpi_release(opt_mpi_t *m);
+
+/* mpi_batch.c, rank 0: the pool's backend (an opt_pool_backend_fn, ctx the
+ * opt_mpi_t): the batch across the ranks, screened first when the problem
+ * screens; 0 for a problem other than the one attached. */
+int opt_mpi_backend(void *ctx, opt_pool_t *pool, const opt_problem_t *prob, int n, const double *x,
+                    double *f, double *g, int *st, atomic_int *cancel);
 
 /* mpi_fault.c, rank 0: failed[r] (m->size entries) set for each rank r > 0
  * Open MPI knows failed (ULFM at run time: mpirun --with-ft ulfm); returns

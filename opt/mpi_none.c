@@ -69,6 +69,39 @@ int opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, er
     return SO_OK;
 }
 
+int opt_mpi_attach_also(opt_mpi_t *m, int id, const opt_problem_t *prob, err_t *e)
+{
+    (void)m;
+    (void)id;
+    (void)prob;
+    (void)e;
+    return SO_OK;
+}
+
+void opt_mpi_prepare(opt_mpi_t *m, int id)
+{
+    (void)m;
+    (void)id;
+}
+
+void opt_mpi_use(opt_mpi_t *m, opt_pool_t *pool)
+{
+    (void)m;
+    (void)pool;
+}
+
+int opt_mpi_serve_all(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs, int n,
+                      atomic_int *cancel, err_t *e)
+{
+    (void)m;
+    (void)pool;
+    (void)probs;
+    (void)n;
+    (void)cancel;
+    (void)e;
+    return SO_OK;
+}
+
 void opt_mpi_set_timeout(opt_mpi_t *m, double seconds)
 {
     (void)m;

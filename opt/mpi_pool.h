@@ -64,6 +64,20 @@ int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
  * left out).  prob must outlive the pool's use.  SO_OK (also on other ranks
  * and for m NULL), or SO_ERR_RUN (out of memory) with e set: not attached. */
 int opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, err_t *e);
+/* Rank 0, after attach: batches of prob (problem id 1 .. OPT_MPI_MAX_PROBLEMS
+ * - 1: the serving ranks' probs[id], opt_mpi_serve_all) given to any pool
+ * with the backend go across the ranks too, until the call with prob NULL
+ * (prob must outlive that).  A problem with a side result (problem.h's aux)
+ * has it carried back.  SO_OK (also on other ranks and for m NULL), or
+ * SO_ERR_INPUT for an id out of range. */
+#define OPT_MPI_MAX_PROBLEMS 4
+int opt_mpi_attach_also(opt_mpi_t *m, int id, const opt_problem_t *prob, err_t *e);
+/* Rank 0: have every serving rank prepare its problem id (problem.h's
+ * prepare) now, without waiting for them. */
+void opt_mpi_prepare(opt_mpi_t *m, int id);
+/* Rank 0: give pool the backend (batches of the attached problems go across
+ * the ranks), for a pool other than the one attached; m NULL: nothing. */
+void opt_mpi_use(opt_mpi_t *m, opt_pool_t *pool);
 /* A rank whose chunk has not come back after max(seconds, 10 x the slowest
  * chunk so far) is dropped and its chunk handed to the others (a dead rank
  * under mpirun --enable-recovery, a stopped or hung one; without a recovery
@@ -79,6 +93,10 @@ void opt_mpi_set_timeout(opt_mpi_t *m, double seconds);
  * back as OPT_CANCELLED. */
 int opt_mpi_serve(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, atomic_int *cancel,
                   err_t *e);
+/* The same for n problems (at most OPT_MPI_MAX_PROBLEMS): probs[id] serves
+ * rank 0's problem id (0: the one attached; opt_mpi_attach_also). */
+int opt_mpi_serve_all(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs, int n,
+                      atomic_int *cancel, err_t *e);
 
 /* Load balance on rank 0 since attach: ranks taking part, designs evaluated
  * by rank r, the fraction of the wall time rank r spent evaluating, and

@@ -6,15 +6,31 @@
 
 #include "mpi_impl.h"
 
-/* One chunk on this rank's threads, and its result message. */
-static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, int len,
-                       atomic_int *cancel, err_t *e)
+/* Design i's side result (problem.h's aux) appended at m->buf[*at]: its
+ * count, then its doubles.  -1: out of memory. */
+static int append_aux(opt_mpi_t *m, const opt_problem_t *prob, const double *x, size_t *at)
 {
-    int nv = prob->nvar, nf = prob->nobj, nc = prob->ncon;
-    int count = len >= 2 ? (int)m->buf[1] : -1;
-    if (count < 0 || len != 2 + count * nv)
+    int na = prob->aux_get ? prob->aux_get(prob->ctx, x, NULL, 0) : 0;
+    if (na < 0 || opt_mpi_ensure_buf(m, *at + 1 + (size_t)na))
+        return -1;
+    m->buf[(*at)++] = na;
+    if (na > 0 && prob->aux_get(prob->ctx, x, m->buf + *at, na) != na)
+        return -1;
+    *at += (size_t)na;
+    return 0;
+}
+
+/* One chunk on this rank's threads, and its result message (mpi_impl.h's
+ * layouts). */
+static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs, int nprob,
+                       int len, atomic_int *cancel, err_t *e)
+{
+    int count = len >= OPT_MPI_WORK_HEAD ? (int)m->buf[1] : -1;
+    int id = len >= OPT_MPI_WORK_HEAD ? (int)m->buf[2] : -1;
+    if (id < 0 || id >= nprob || count < 0 || len != OPT_MPI_WORK_HEAD + count * probs[id].nvar)
         return err_set(e, SO_ERR_RUN, "MPI rank %d: a malformed chunk", m->rank);
-    size_t out = 3 + (size_t)count * (1 + nf + nc);
+    const opt_problem_t *prob = &probs[id];
+    int nv = prob->nvar, nf = prob->nobj, nc = prob->ncon;
     double *x = malloc(sizeof(double) * ((size_t)count * nv + 1));
     double *f = malloc(sizeof(double) * ((size_t)count * nf + 1));
     double *g = malloc(sizeof(double) * ((size_t)count * nc + 1));
@@ -24,26 +40,33 @@ static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob
     if (!x || !f || !g || !st)
         rc = err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory for %d designs", m->rank, count);
     if (!rc) {
-        memcpy(x, m->buf + 2, sizeof(double) * (size_t)count * nv);
+        memcpy(x, m->buf + OPT_MPI_WORK_HEAD, sizeof(double) * (size_t)count * nv);
         double t0 = MPI_Wtime();
         opt_pool_evaluate_local(pool, prob, count, x, f, nc ? g : NULL, st, cancel);
         double busy = MPI_Wtime() - t0;
-        if (opt_mpi_ensure_buf(m, out))
+        size_t at = OPT_MPI_RESULT_HEAD;
+        if (opt_mpi_ensure_buf(m, at + (size_t)count * (2 + nf + nc)))
             rc = err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory", m->rank);
-        double *p = m->buf;
-        if (!rc) {
-            *p++ = start;
-            *p++ = count;
-            *p++ = busy;
+        else {
+            m->buf[0] = start;
+            m->buf[1] = count;
+            m->buf[2] = busy;
         }
         for (int i = 0; !rc && i < count; i++) {
-            *p++ = st[i];
-            memcpy(p, f + (size_t)i * nf, sizeof(double) * nf);
-            p += nf;
-            memcpy(p, g + (size_t)i * nc, sizeof(double) * nc);
-            p += nc;
+            if (opt_mpi_ensure_buf(m, at + 1 + nf + nc)) {
+                rc = err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory", m->rank);
+                break;
+            }
+            m->buf[at++] = st[i];
+            memcpy(m->buf + at, f + (size_t)i * nf, sizeof(double) * nf);
+            at += nf;
+            memcpy(m->buf + at, g + (size_t)i * nc, sizeof(double) * nc);
+            at += nc;
+            if (append_aux(m, prob, x + (size_t)i * nv, &at))
+                rc =
+                    err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory for a side result", m->rank);
         }
-        if (!rc && MPI_Send(m->buf, (int)out, MPI_DOUBLE, 0, TAG_RESULT, MPI_COMM_WORLD))
+        if (!rc && MPI_Send(m->buf, (int)at, MPI_DOUBLE, 0, TAG_RESULT, MPI_COMM_WORLD))
             rc = err_set(e, SO_ERR_RUN, "MPI rank %d: sending results failed", m->rank);
     }
     free(x);
@@ -56,36 +79,52 @@ static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob
 int opt_mpi_serve(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, atomic_int *cancel,
                   err_t *e)
 {
+    return opt_mpi_serve_all(m, pool, prob, prob ? 1 : 0, cancel, e);
+}
+
+int opt_mpi_serve_all(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs, int n,
+                      atomic_int *cancel, err_t *e)
+{
     if (!m || m->rank == 0)
         return SO_OK;
-    double hello = pool && prob ? opt_pool_threads(pool) : 0;
+    if (n > OPT_MPI_MAX_PROBLEMS)
+        n = OPT_MPI_MAX_PROBLEMS;
+    double hello = pool && probs && n > 0 ? opt_pool_threads(pool) : 0;
     LSAN_OFF(); /* the first message to rank 0: Open MPI sets up its links */
     int rc = MPI_Send(&hello, 1, MPI_DOUBLE, 0, TAG_HELLO, MPI_COMM_WORLD);
     LSAN_ON();
     if (rc != MPI_SUCCESS)
         return err_set(e, SO_ERR_RUN, "MPI rank %d: rank 0 unreachable", m->rank);
-    long wait = 20000;
+    long nap = 0;
+    double since = MPI_Wtime(); /* the wait began */
     for (;;) {
         int flag = 0, len = 0;
         MPI_Status s;
         if (MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &s) != MPI_SUCCESS)
             return err_set(e, SO_ERR_RUN, "MPI rank %d: rank 0 unreachable", m->rank);
         if (!flag) {
-            opt_mpi_nap(wait); /* idle while rank 0 sorts, writes or refines: not spinning */
-            wait = wait < 2000000 ? 2 * wait : 2000000;
+            nap = opt_mpi_nap_next(nap, MPI_Wtime() - since);
+            opt_mpi_nap(nap);
             continue;
         }
-        wait = 20000;
         MPI_Get_count(&s, MPI_DOUBLE, &len);
         if (opt_mpi_ensure_buf(m, (size_t)len + 1) ||
             MPI_Recv(m->buf, len, MPI_DOUBLE, 0, s.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE))
             return err_set(e, SO_ERR_RUN, "MPI rank %d: receiving from rank 0 failed", m->rank);
         if (s.MPI_TAG == TAG_STOP)
             return SO_OK;
-        if (s.MPI_TAG != TAG_WORK || !pool || !prob)
+        if (s.MPI_TAG == TAG_PREPARE && len == 1 && m->buf[0] >= 0 && m->buf[0] < n &&
+            probs[(int)m->buf[0]].prepare) {
+            const opt_problem_t *p = &probs[(int)m->buf[0]];
+            p->prepare(p->ctx); /* rank 0 is doing its own meanwhile */
             continue;
-        int rc = serve_chunk(m, pool, prob, len, cancel, e);
+        }
+        if (s.MPI_TAG != TAG_WORK || !pool || !probs || n < 1)
+            continue;
+        int rc = serve_chunk(m, pool, probs, n, len, cancel, e);
         if (rc)
             return rc;
+        nap = 0;
+        since = MPI_Wtime();
     }
 }

@@ -199,6 +199,10 @@ void opt_pool_evaluate(opt_pool_t *p, const opt_problem_t *prob, int n, const do
 {
     if (n <= 0)
         return;
+    if (prob->batch) {
+        prob->batch(prob->ctx, p, n, x, f, g, status, cancel);
+        return;
+    }
     if (p->backend && p->backend(p->backend_ctx, p, prob, n, x, f, g, status, cancel))
         return;
     opt_pool_evaluate_local(p, prob, n, x, f, g, status, cancel);

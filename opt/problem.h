@@ -9,6 +9,7 @@
 #define OPT_MAX_OBJ  4
 #define OPT_MAX_CON  8
 
+#include <stdatomic.h>
 #include <stdint.h>
 
 /* Evaluate one design x (discrete variables hold 0-based level indices as
@@ -30,13 +31,41 @@ typedef int (*opt_screen_fn)(void *ctx, int worker, const double *x, double *f, 
 
 #define OPT_EVAL_NOMEM (-998) /* never stored in a memo or a checkpoint */
 
+/* A design's side result, optional (both or neither): what an evaluation
+ * keeps beside f and g (the damper's long-record run keeps the run's
+ * per-segment record for later pairings), carried back when the design was
+ * evaluated on another rank (opt/mpi_pool.h).  aux_get, where the design was
+ * evaluated, after eval: the number of doubles of design x's side result (0:
+ * none, < 0: out of memory), written to aux when that is at most cap.
+ * aux_put, where the batch came from: design x's n doubles (n 0: none),
+ * called for every design evaluated elsewhere once its f and g are in;
+ * non-zero: it could not be kept (out of memory). */
+typedef int (*opt_aux_get_fn)(void *ctx, const double *x, double *aux, int cap);
+typedef int (*opt_aux_put_fn)(void *ctx, const double *x, const double *aux, int n);
+
+/* A problem made from another one (a weighting of its objectives) may
+ * evaluate its batches itself, handing the other problem's evaluations to
+ * the same pool (opt/pool.h: so they go where that problem's go, across the
+ * MPI ranks): opt_pool_evaluate then calls batch for the whole batch, with
+ * opt_pool_evaluate's contract, instead of eval for each design. */
+struct opt_pool;
+typedef void (*opt_batch_fn)(void *ctx, struct opt_pool *pool, int n, const double *x, double *f,
+                             double *g, int *status, atomic_int *cancel);
+
 typedef struct {
     int nvar, nobj, ncon;
     int levels[OPT_MAX_VARS];   /* > 0: discrete with that many levels; 0: continuous */
     double lower[OPT_MAX_VARS]; /* bounds of continuous variables */
     double upper[OPT_MAX_VARS];
     opt_eval_fn eval;
-    opt_screen_fn screen; /* NULL: none (every design is eval's) */
+    opt_screen_fn screen;   /* NULL: none (every design is eval's) */
+    opt_aux_get_fn aux_get; /* NULL: no side result */
+    opt_aux_put_fn aux_put;
+    opt_batch_fn batch; /* NULL: eval, design by design */
+    /* Optional: make the problem ready to evaluate (a long set-up its first
+     * evaluation would do otherwise); where it is served on other MPI ranks,
+     * rank 0 has them do it while it does its own (opt_mpi_prepare). */
+    void (*prepare)(void *ctx);
     void *ctx;
     /* Which variables each objective and constraint depends on: bit v for
      * variable v.  0 (what a zeroed problem has) is undeclared: every

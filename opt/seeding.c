@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct {
@@ -11,6 +12,14 @@ typedef struct {
     double w[OPT_MAX_OBJ], scale[OPT_MAX_OBJ];
     err_t err; /* the first evaluation that could not be cached (lock held) */
 } ws_ctx_t;
+
+/* Eq. 2: the weighted sum of the inner objectives fi into f[0]. */
+static void scalarize(const ws_ctx_t *w, const double *fi, double *f)
+{
+    f[0] = 0;
+    for (int j = 0; j < w->inner->nobj; j++)
+        f[0] += w->w[j] * fi[j] / w->scale[j]; /* eq. 2 */
+}
 
 /* The scalarized problem: eq. 2 on the inner objectives, same constraints. */
 static int ws_eval(void *ctx, int worker, const double *x, double *f, double *g)
@@ -41,12 +50,76 @@ static int ws_eval(void *ctx, int worker, const double *x, double *f, double *g)
         }
         pthread_mutex_unlock(w->lock);
     }
-    f[0] = 0;
-    for (int j = 0; j < p->nobj; j++)
-        f[0] += w->w[j] * fi[j] / w->scale[j]; /* eq. 2 */
+    scalarize(w, fi, f);
     if (p->ncon)
         memcpy(g, gi, sizeof(double) * p->ncon);
     return st;
+}
+
+/* A batch of the scalarized problem: the designs not in the cache are
+ * evaluated as a batch of the inner problem on the same pool (so that they
+ * go where its batches go: across the MPI ranks, opt/mpi_pool.h), cached,
+ * and every design scalarized as ws_eval does it.  Out of memory for the
+ * batch: design by design (ws_eval), with the same numbers. */
+static void ws_batch(void *ctx, opt_pool_t *pool, int n, const double *x, double *f, double *g,
+                     int *st, atomic_int *cancel)
+{
+    ws_ctx_t *w = ctx;
+    const opt_problem_t *p = w->inner;
+    int nv = p->nvar, nf = p->nobj, nc = p->ncon;
+    int *at = malloc(sizeof *at * (size_t)n);
+    double *xs = calloc((size_t)n * nv, sizeof *xs); /* zeroed: GCC cannot see k's rows filled */
+    double *fs = malloc(sizeof *fs * (size_t)n * nf);
+    double *gs = malloc(sizeof *gs * ((size_t)n * nc + 1));
+    int *ss = malloc(sizeof *ss * (size_t)n);
+    if (!at || !xs || !fs || !gs || !ss) {
+        for (int i = 0; i < n; i++)
+            st[i] = cancel && atomic_load(cancel)
+                        ? OPT_CANCELLED
+                        : ws_eval(w, 0, x + (size_t)i * nv, f + i, nc ? g + (size_t)i * nc : NULL);
+        goto done;
+    }
+    int k = 0; /* the designs the cache lacks, packed */
+    for (int i = 0; i < n; i++)
+        if (opt_memo_find(w->cache, x + (size_t)i * nv) < 0) {
+            at[k] = i;
+            memcpy(xs + (size_t)k++ * nv, x + (size_t)i * nv, sizeof *xs * (size_t)nv);
+        }
+    if (k > 0)
+        opt_pool_evaluate(pool, p, k, xs, fs, nc ? gs : NULL, ss, cancel);
+    for (int q = 0; q < k; q++) {
+        err_t e;
+        if (ss[q] == OPT_CANCELLED || ss[q] == OPT_EVAL_NOMEM)
+            continue; /* no verdict: not cached (ws_eval's rule) */
+        if (opt_memo_find(w->cache, xs + (size_t)q * nv) < 0 &&
+            opt_memo_add(w->cache, xs + (size_t)q * nv, fs + (size_t)q * nf,
+                         nc ? gs + (size_t)q * nc : NULL, ss[q], &e)) {
+            if (!w->err.code)
+                w->err = e;
+            ss[q] = OPT_EVAL_NOMEM; /* the main run would miss it: stop */
+        }
+    }
+    for (int i = 0, q = 0; i < n; i++) {
+        if (q < k && at[q] == i) {
+            st[i] = ss[q];
+            scalarize(w, fs + (size_t)q * nf, f + i);
+            if (nc)
+                memcpy(g + (size_t)i * nc, gs + (size_t)q * nc, sizeof *g * (size_t)nc);
+            q++;
+            continue;
+        }
+        int r = opt_memo_find(w->cache, x + (size_t)i * nv);
+        st[i] = opt_memo_status(w->cache, r);
+        scalarize(w, opt_memo_f(w->cache, r), f + i);
+        if (nc)
+            memcpy(g + (size_t)i * nc, opt_memo_g(w->cache, r), sizeof *g * (size_t)nc);
+    }
+done:
+    free(at);
+    free(xs);
+    free(fs);
+    free(gs);
+    free(ss);
 }
 
 static int lex_less(const double *a, const double *b, int n)
@@ -120,6 +193,10 @@ int opt_weighted_sum_seeds(const opt_problem_t *p, const nsga2_options_t *o, int
     sp.nobj = 1;
     sp.eval = ws_eval;
     sp.ctx = &w;
+    sp.screen = NULL; /* p's own hooks take p's ctx, not w */
+    sp.aux_get = NULL;
+    sp.aux_put = NULL;
+    sp.batch = ws_batch;
     int ns = 0;
     double ideal[OPT_MAX_OBJ];
     for (int j = 0; j < OPT_MAX_OBJ; j++)

@@ -135,6 +135,21 @@ static int damper_screen(void *ctx, int worker, const double *x, double *f, doub
     return 1;
 }
 
+/* A design's record travels with its numbers when it was evaluated on
+ * another MPI rank (problem.h's side result): the refine's pruning and
+ * pareto.csv's pairings find it on rank 0 as after a threaded run. */
+static int damper_aux_get(void *ctx, const double *x, double *aux, int cap)
+{
+    const damper_problem_t *dp = ctx;
+    return dp->records ? dp_records_pack(dp->records, x, aux, cap) : 0;
+}
+
+static int damper_aux_put(void *ctx, const double *x, const double *aux, int n)
+{
+    const damper_problem_t *dp = ctx;
+    return dp->records ? dp_records_put_packed(dp->records, x, aux, n) : 0;
+}
+
 int damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_t *vib,
                          opt_problem_t *p, err_t *e)
 {
@@ -164,6 +179,8 @@ int damper_problem_setup(damper_problem_t *dp, const case_t *c, const vibration_
         p->levels[j] = c->levels[j].n;
     p->eval = damper_eval;
     p->screen = damper_screen;
+    p->aux_get = damper_aux_get;
+    p->aux_put = damper_aux_put;
     p->ctx = dp;
     /* what each value depends on (opt/problem.h, the separable enumeration):
      * eps_DF (or the yield), eps_S and the band, stress and yield

@@ -10,6 +10,7 @@
 #include "case.h"
 #include "evaluate.h"
 #include "memo.h"
+#include "mpi_pool.h"
 #include "nsga2.h"
 #include "problem.h"
 #include "records.h"
@@ -53,6 +54,8 @@ typedef struct {
                                          paired comparisons of refine.h and pareto.csv
                                          (NULL: without the rig) */
     struct robust_yield_cache *yield; /* per-stack yields for min_yield (NULL: off) */
+    opt_mpi_t *mpi;                   /* rank 0 of several: refine's long-record runs go
+                                         across the ranks (refine_long.h); NULL: here */
 } damper_problem_t;
 
 /* Samples of the min_yield constraint's yield (optimizer.yield_samples, 0 =

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <stdio.h>
 #include <stdint.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -129,6 +130,45 @@ int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e
         rc = err_set(e, SO_ERR_RUN, "out of memory for a vibration record");
     pthread_mutex_unlock(&r->lock);
     return rc;
+}
+
+int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap)
+{
+    vib_record_t rec = {0};
+    int rc = r ? dp_records_get(r, x, &rec, NULL) : SO_ERR_INPUT;
+    if (rc)
+        return rc == SO_ERR_INPUT ? 0 : -1; /* the run failed: none; else out of memory */
+    long n = DP_RECORD_PACK_HEAD + (long)rec.segments * rec.points;
+    if (n > INT_MAX / 2) {
+        vib_record_free(&rec);
+        return -1;
+    }
+    if (aux && n <= cap) {
+        aux[0] = rec.segments;
+        aux[1] = rec.points;
+        aux[2] = rec.var_factor;
+        memcpy(aux + DP_RECORD_PACK_HEAD, rec.band,
+               sizeof(double) * (size_t)(n - DP_RECORD_PACK_HEAD));
+    }
+    vib_record_free(&rec);
+    return (int)n;
+}
+
+int dp_records_put_packed(dp_records_t *r, const double *x, const double *aux, int n)
+{
+    if (n == 0)
+        return 0;
+    if (n < DP_RECORD_PACK_HEAD || !(aux[0] >= 1 && aux[1] >= 1) ||
+        aux[0] * aux[1] != (double)(n - DP_RECORD_PACK_HEAD))
+        return -1;
+    vib_record_t rec = {.segments = (int)aux[0], .points = (int)aux[1], .var_factor = aux[2]};
+    rec.band = malloc(sizeof(double) * (size_t)(n - DP_RECORD_PACK_HEAD));
+    if (!rec.band)
+        return -1;
+    memcpy(rec.band, aux + DP_RECORD_PACK_HEAD, sizeof(double) * (size_t)(n - DP_RECORD_PACK_HEAD));
+    int rc = dp_records_put(r, x, &rec, NULL);
+    vib_record_free(&rec);
+    return rc != SO_OK;
 }
 
 long dp_records_count(dp_records_t *r)

@@ -21,6 +21,15 @@ int dp_records_put(dp_records_t *r, const double *x, const vib_record_t *rec, er
  * when there is none. */
 int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e);
 long dp_records_count(dp_records_t *r);
+/* A record as doubles, for a message (problem.h's side result of a design
+ * evaluated on another MPI rank): [segments, points, var_factor, then the
+ * segments x points band densities].  pack: the length of design x's
+ * (0: there is none, -1: out of memory), written to aux when it is at most
+ * cap.  put_packed: keep design x's from its n doubles (n 0: nothing to
+ * keep); non-zero for one that does not add up or out of memory. */
+#define DP_RECORD_PACK_HEAD 3
+int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap);
+int dp_records_put_packed(dp_records_t *r, const double *x, const double *aux, int n);
 
 /* ---- what made an output file: its '#' header lines ----
  * Every CSV the program writes (CLI and TUI) starts with them: program

@@ -7,6 +7,7 @@
 
 #include "pareto.h"
 #include "pool.h"
+#include "refine_long.h"
 
 int dp_refine_enabled(const case_t *c)
 {
@@ -38,14 +39,6 @@ int dp_refined_find(const dp_refined_t *r, const double *x)
     return -1;
 }
 
-static int design_at(const case_t *c, const double *x, design_t *d)
-{
-    int level[CASE_NVARS];
-    for (int j = 0; j < CASE_NVARS; j++)
-        level[j] = (int)x[j] + 1;
-    return case_design_from_levels(c, level, d, NULL);
-}
-
 /* A screened design: its memo row and short-record record. */
 typedef struct {
     int row;
@@ -64,7 +57,7 @@ static int ensure_record(const damper_problem_t *dp, const opt_memo_t *memo, scr
     if (dp->records && dp_records_get(dp->records, x, &s->v.rec, NULL) == SO_OK)
         return SO_OK;
     design_t d;
-    if (design_at(dp->c, x, &d))
+    if (dp_design_of(dp->c, x, &d))
         return err_set(e, SO_ERR_INPUT, "a design outside the case's levels");
     vib_result_t again;
     int rc = vibration_evaluate(dp->vib, dp->c, &d, &again, e);
@@ -152,97 +145,6 @@ static int prune(const prune_t *p, const unsigned char *banned, unsigned char *k
         }
     }
     return SO_OK;
-}
-
-/* The long-record runs: the case at the long record, its vibration_t (kept
- * by the result for the front's paired comparisons), the pool. */
-typedef struct {
-    case_t *c;
-    vibration_t *vib;
-    dp_records_t *records; /* each run's record is kept */
-    opt_pool_t *pool;
-    dp_refine_progress_fn progress;
-    void *arg;
-    atomic_int done;
-    int total;
-} long_run_t;
-
-/* One long run as an opt/ problem (the pool evaluates the candidates by
- * index: threads do not change the results): f = eps, se, peak travel. */
-static int long_eval(void *ctx, int worker, const double *x, double *f, double *g)
-{
-    (void)worker;
-    (void)g;
-    long_run_t *l = ctx;
-    design_t d;
-    if (design_at(l->c, x, &d))
-        return 1;
-    vib_result_t v;
-    errno = 0;
-    int rc = vibration_evaluate(l->vib, l->c, &d, &v, NULL);
-    if (!rc)
-        rc = dp_records_put(l->records, x, &v.rec, NULL);
-    f[0] = v.eps;
-    f[1] = v.eps_se;
-    f[2] = v.mount_peak;
-    vib_result_free(&v);
-    if (l->progress)
-        l->progress(l->arg, atomic_fetch_add(&l->done, 1) + 1, l->total);
-    return dp_eval_status(rc ? 2 : 0);
-}
-
-static int long_open(const damper_problem_t *dp, int threads, dp_refine_progress_fn progress,
-                     void *arg, long_run_t *l, err_t *e)
-{
-    *l = (long_run_t){.progress = progress, .arg = arg};
-    if (!(l->c = malloc(sizeof *l->c)))
-        return err_set(e, SO_ERR_RUN, "out of memory");
-    *l->c = *dp->c;
-    l->c->excitation.record = l->c->excitation.long_record_s;
-    int rc = vibration_create(l->c, true, &l->vib, e);
-    if (rc)
-        return err_prefix(e, "long record (%g s)", l->c->excitation.record);
-    if ((rc = dp_records_create(&l->records, e)))
-        return rc;
-    return opt_pool_create(threads, &l->pool, e);
-}
-
-/* r's candidates from `from` to r->n - 1 at the long record. */
-static int long_batch(long_run_t *l, dp_refined_t *r, int from, atomic_int *cancel, err_t *e)
-{
-    int n = r->n - from;
-    double *f = malloc(sizeof(double) * 3 * (size_t)(n ? n : 1));
-    if (!f)
-        return err_set(e, SO_ERR_RUN, "out of memory");
-    l->total = r->n;
-    if (l->progress)
-        l->progress(l->arg, from, r->n);
-    opt_problem_t p = {.nvar = CASE_NVARS, .nobj = 3, .eval = long_eval, .ctx = l};
-    opt_pool_evaluate(l->pool, &p, n, r->x + (size_t)from * CASE_NVARS, f, NULL, r->status + from,
-                      cancel);
-    int rc = SO_OK;
-    for (int i = from; i < r->n; i++) {
-        if (r->status[i] == OPT_CANCELLED)
-            rc = err_set(e, SO_ERR_RUN, "cancelled during the long-record re-evaluation");
-        else if (r->status[i] == OPT_EVAL_NOMEM && !rc)
-            rc =
-                err_set(e, SO_ERR_RUN,
-                        "out of memory re-running design %d of %d at the long record", i + 1, r->n);
-        r->eps[i] = f[3 * (i - from)];
-        r->se[i] = f[3 * (i - from) + 1];
-        r->travel[i] = f[3 * (i - from) + 2];
-    }
-    free(f);
-    return rc;
-}
-
-/* The long run's vibration_t and records go to the result; the rest is freed. */
-static void long_close(long_run_t *l, dp_refined_t *r)
-{
-    r->vib = l->vib;
-    r->records = l->records;
-    opt_pool_free(l->pool);
-    free(l->c);
 }
 
 /* The objectives, violation and constraints of re-evaluated design i from the
@@ -333,9 +235,9 @@ static void enqueue(const prune_t *p, dp_refined_t *r, int *rows, int *slot, int
 }
 
 /* r's candidates from `from` on at the long record. */
-static int run_new(long_run_t *l, dp_refined_t *r, int from, atomic_int *cancel, err_t *e)
+static int run_new(dp_long_t *l, dp_refined_t *r, int from, atomic_int *cancel, err_t *e)
 {
-    return r->n > from ? long_batch(l, r, from, cancel, e) : SO_OK;
+    return r->n > from ? dp_long_batch(l, r, from, cancel, e) : SO_OK;
 }
 
 /* The pruners are the short-record front of the designs not known to fail
@@ -344,7 +246,7 @@ static int run_new(long_run_t *l, dp_refined_t *r, int from, atomic_int *cancel,
  * (designs only it dominated join the front), until every pruner meets the
  * limit; without a limit the first front.  Then every design the pruners do
  * not prune is run too.  rows[] gets each candidate's memo row. */
-static int choose_and_run(prune_t *p, long_run_t *l, dp_refined_t *r, int *rows, int *slot,
+static int choose_and_run(prune_t *p, dp_long_t *l, dp_refined_t *r, int *rows, int *slot,
                           unsigned char *keep, unsigned char *banned, atomic_int *cancel, err_t *e)
 {
     double travel_limit = p->dp->c->constraints.mount_travel;
@@ -390,7 +292,7 @@ int dp_refine_progress(const damper_problem_t *dp, const opt_memo_t *memo, int t
     int rc = collect(memo, &s, &n, e);
     if (rc)
         return rc;
-    long_run_t l = {0};
+    dp_long_t l = {0};
     dp_refined_t *r = calloc(1, sizeof *r);
     double *f = malloc(sizeof(double) * (size_t)m * (size_t)(n ? n : 1));
     double *cv = calloc((size_t)(n ? n : 1), sizeof(double));
@@ -411,19 +313,15 @@ int dp_refine_progress(const damper_problem_t *dp, const opt_memo_t *memo, int t
                  m,  f,
                  cv, front,
                  0,  c->optimizer.refine_margin_se > 0 ? c->optimizer.refine_margin_se : 2.0};
-    if ((rc = long_open(dp, threads, progress, arg, &l, e)) ||
+    if ((rc = dp_long_open(dp, threads, progress, arg, &l, e)) ||
         (rc = choose_and_run(&p, &l, r, rows, rows + n, flags, flags + n, cancel, e)) ||
         (rc = long_front(dp, memo, rows, m, r, e)))
         goto cleanup;
 cleanup:
     if (r)
-        long_close(&l, r);
-    else {
-        vibration_free(l.vib);
-        dp_records_free(l.records);
-        opt_pool_free(l.pool);
-        free(l.c);
-    }
+        dp_long_close(&l, r);
+    else
+        dp_long_discard(&l);
     for (int i = 0; s && i < n; i++)
         vib_result_free(&s[i].v);
     free(s);
@@ -447,7 +345,7 @@ int dp_refine_rows(const damper_problem_t *dp, const opt_memo_t *memo, const int
     *out = NULL;
     if (!dp->vib || !dp_refine_enabled(dp->c))
         return err_set(e, SO_ERR_INPUT, "no long record to refine with (excitation.long_record_s)");
-    long_run_t l = {0};
+    dp_long_t l = {0};
     dp_refined_t *r = calloc(1, sizeof *r);
     int rc = r ? refined_alloc(r, n, e) : err_set(e, SO_ERR_RUN, "out of memory");
     if (!rc) {
@@ -457,12 +355,12 @@ int dp_refine_rows(const damper_problem_t *dp, const opt_memo_t *memo, const int
             memcpy(r->x + (size_t)i * CASE_NVARS, opt_memo_x(memo, rows[i]),
                    sizeof(double) * CASE_NVARS);
         r->n = n;
-        if (!(rc = long_open(dp, threads, progress, arg, &l, e)) &&
+        if (!(rc = dp_long_open(dp, threads, progress, arg, &l, e)) &&
             !(rc = run_new(&l, r, 0, cancel, e)))
             rc = long_front(dp, memo, rows, dp_objectives(dp->c, true), r, e);
     }
     if (r)
-        long_close(&l, r);
+        dp_long_close(&l, r);
     if (rc) {
         dp_refined_free(r);
         return rc;

@@ -9,6 +9,7 @@
 #include "enumerate.h"
 #include "pool.h"
 #include "records.h"
+#include "refine_long.h"
 #include "run_impl.h"
 #include "runs.h"
 
@@ -71,6 +72,7 @@ static int mpi_pool(run_t *r, err_t *e)
         return fail_as(e, SO_ERR_RUN);
     if (opt_mpi_attach(mpi, r->pool, &r->prob, e))
         return fail_as(e, SO_ERR_RUN);
+    r->dp.mpi = mpi; /* refine's long-record runs go across the ranks too */
     run_log(r, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",
             opt_mpi_size(mpi), opt_mpi_alive(mpi) - 1, opt_pool_threads(r->pool));
     const char *fault = opt_mpi_fault_mode(); /* Open MPI 5: ULFM on or off */
@@ -157,7 +159,9 @@ static int setup_server(run_t *r, err_t *e)
     if (rc)
         return rc;
     solver_options(r);
-    if (opt_pool_create(r->so.threads, &r->pool, e)) {
+    if (opt_pool_create(r->so.threads, &r->pool, e) ||
+        (r->vib && dp_refine_enabled(r->c) &&
+         dp_long_serve_create(&r->dp, &r->long_serve, &r->long_prob, e))) {
         err_prefix(e, "MPI rank %d", opt_mpi_rank(r->o.mpi));
         return fail_as(e, SO_ERR_RUN);
     }
@@ -209,6 +213,7 @@ void run_free(run_t *r)
     dp_refined_free(r->refined);
     nsga2_free(r->s);
     opt_pool_free(r->pool);
+    dp_long_serve_free(r->long_serve);
     opt_memo_free(r->warm);
     opt_memo_free(r->memo);
     damper_problem_free(&r->dp);
@@ -396,6 +401,31 @@ bool run_refine_due(const run_t *r)
            dp_refine_enabled(r->c) && !r->refined; /* the race made its own */
 }
 
+/* Designs each rank has evaluated (rank 0 of several; NULL otherwise or
+ * out of memory: the log line is left out). */
+static long *rank_designs(const run_t *r)
+{
+    int n = opt_mpi_size(r->o.mpi);
+    long *d = n > 1 ? malloc(sizeof *d * (size_t)n) : NULL;
+    for (int k = 0; d && k < n; k++)
+        d[k] = opt_mpi_designs(r->o.mpi, k);
+    return d;
+}
+
+/* run.log: the ranks' shares of refine's long-record runs (refine_long.h). */
+static void log_refine_ranks(run_t *r, long *before)
+{
+    long *after = before ? rank_designs(r) : NULL;
+    if (after) {
+        run_log(r, "MPI: refine's long-record runs by rank:");
+        for (int k = 0; k < opt_mpi_size(r->o.mpi); k++)
+            run_log(r, " %ld", after[k] - before[k]);
+        run_log(r, "\n");
+    }
+    free(before);
+    free(after);
+}
+
 int run_refine(run_t *r, err_t *e)
 {
     if (!run_refine_due(r))
@@ -405,8 +435,10 @@ int run_refine(run_t *r, err_t *e)
             r->c->excitation.long_record_s);
     r->p.state = RUN_REFINING;
     run_on_refine(r, 0, 0);
+    long *before = rank_designs(r);
     int rc = dp_refine_progress(&r->dp, memo, r->so.threads, r->o.cancel, run_on_refine, r,
                                 &r->refined, e);
+    log_refine_ranks(r, before);
     r->p.state = RUN_RUNNING;
     if (rc) {
         r->refine_failed = !run_cancelled(r);
@@ -495,7 +527,12 @@ int run_serve(run_t *r, opt_mpi_t *mpi, atomic_int *cancel, err_t *e)
 {
     if (r && !r->serving)
         return err_set(e, SO_ERR_INPUT, "run_serve: the run is rank 0's");
-    return opt_mpi_serve(mpi, r ? r->pool : NULL, r ? &r->prob : NULL, cancel, e);
+    if (!r)
+        return opt_mpi_serve(mpi, NULL, NULL, cancel, e);
+    opt_problem_t probs[DP_LONG_MPI_ID + 1] = {r->prob}; /* by id (refine_long.h) */
+    probs[DP_LONG_MPI_ID] = r->long_prob;
+    return opt_mpi_serve_all(mpi, r->pool, probs, r->long_serve ? DP_LONG_MPI_ID + 1 : 1, cancel,
+                             e);
 }
 
 void run_get_progress(const run_t *r, run_progress_t *out)

@@ -141,11 +141,19 @@ test('tui_monkey', bash,
 
 # optimize and enumerate across MPI ranks (issue 11; TAP; "ok # SKIP" without
 # mpirun): byte-identical files for any ranks and threads, failures, resume.
+# batch_probe: the hand-out of a screened batch on its own (opt/ only).
+mpi_probe_args = []
+mpi_probe_deps = [shockopt]
+if mpi_dep.found()
+  batch_probe = executable('batch_probe', 'mpi/batch_probe.c', dependencies : opt_dep)
+  mpi_probe_args = [batch_probe.full_path()]
+  mpi_probe_deps += batch_probe
+endif
 test('mpi', bash,
   args : [files('mpi/mpi_test.sh'), shockopt.full_path(), meson.project_source_root(),
-    mpi_dep.found() ? '1' : '0'],
+    mpi_dep.found() ? '1' : '0'] + mpi_probe_args,
   # mostly waiting (about 8 s CPU in release): beside the fuzz smoke
-  depends : shockopt, timeout : 300, priority : 90)
+  depends : mpi_probe_deps, timeout : 300, priority : 90)
 
 # The progress lines of optimize and enumerate (issue 13; TAP): terminal
 # width, one line per generation / percent in a pipe, rate and ETA.

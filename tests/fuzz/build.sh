@@ -31,9 +31,9 @@ FLAGS="-std=c17 -D_DEFAULT_SOURCE -DSHOCKOPT_VERSION=\"fuzz\" -g -O1 -fno-omit-f
 python3 "$SRC/base/numfmt_pow10.py" "$OUT/numfmt_pow10.c"
 BASE="$(ls "$SRC"/base/*.c) $OUT/numfmt_pow10.c"
 MODEL=$(ls "$SRC"/model/*.c)
-# opt/mpi_pool.c, mpi_serve.c and mpi_fault.c are the MPI build's backend:
+# opt/mpi_pool.c, mpi_batch.c, mpi_serve.c and mpi_fault.c are the MPI build's backend:
 # the targets take the one-rank one
-OPT=$(ls "$SRC"/opt/*.c | grep -v '/mpi_\(pool\|serve\|fault\)\.c$')
+OPT=$(ls "$SRC"/opt/*.c | grep -v '/mpi_\(pool\|batch\|serve\|fault\)\.c$')
 STUDY="$(ls "$SRC"/study/*.c) $OUT/default_case.c"
 LIBS="-lconfig -lgsl -lgslcblas -lsundials_cvode -lsundials_nvecserial -lfftw3_threads -lfftw3 -lpthread -lm"
 

@@ -4,7 +4,7 @@
 # evaluations on a serving rank; Ctrl-C on mpirun and a resume with fewer
 # ranks; a rank killed mid-run, a rank stopped (dropped, the job ends).
 # Prints TAP.
-# usage: mpi_test.sh SHOCKOPT_BINARY SOURCE_DIR MPI_BUILT(1|0)
+# usage: mpi_test.sh SHOCKOPT_BINARY SOURCE_DIR MPI_BUILT(1|0) [BATCH_PROBE]
 # env: SHOCKOPT_TEST_MPIRUN (an mpirun other than PATH's),
 #      SHOCKOPT_TEST_MPI_RECOVERY=1 (on demand: also a rank killed under
 #      --enable-recovery, and on Open MPI 5 under --with-ft ulfm)
@@ -12,6 +12,7 @@ set -u
 BIN=$(realpath "$1")
 SRC=$2
 BUILT=${3:-1}
+PROBE=${4:-}
 n=0
 fails=0
 ok() { n=$((n + 1)); echo "ok $n - $1"; }
@@ -79,22 +80,72 @@ same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, res
 $MPIRUN -n 2 "$BIN" optimize $OPT --threads 2 --out opt_m2 >/dev/null 2>&1
 same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2 $?
 
+# weighted-sum seeding (the case's default) goes across the ranks too (issue
+# 22 item 4): the same files, and every evaluation is some rank's, the
+# seeding's 4 short runs included (they stayed on rank 0 before)
+SEEDED="--set excitation.record_s=1.0 --set excitation.long_record_s=2.0 --pop 12 --gens 2 --seed 3"
+"$BIN" optimize $SEEDED --threads 2 --out seed_t >/dev/null 2>&1
+$MPIRUN -n 2 "$BIN" optimize $SEEDED --threads 1 --out seed_m2 >/dev/null 2>&1
+same "optimize with weighted-sum seeding: 2 ranks = threaded" seed_t seed_m2 $?
+across=$(sed -n 's/^MPI: .* taking part at the end, \([0-9]*\) designs evaluated across them$/\1/p' \
+    seed_m2/run.log)
+unique=$(sed -n 's/^stopped: .*, \([0-9]*\) unique evaluations, .*/\1/p' seed_m2/run.log)
+long=$(sed -n "s/^MPI: refine's long-record runs by rank: //p" seed_m2/run.log |
+    awk '{ for (i = 1; i <= NF; i++) s += $i } END { print s + 0 }')
+if grep -q "^weighted-sum seeding: [0-9]* designs from [1-9]" seed_m2/run.log &&
+    [ -n "$across" ] && [ "$across" = "$((unique + long))" ]; then
+    ok "the seeding's evaluations across the ranks ($across = $unique unique + $long refine)"
+else
+    bad "the seeding's evaluations across the ranks" \
+        "across the ranks '${across}', unique '${unique}', refine's '${long}'" \
+        "$(grep -i "seeding\|MPI\|stopped" seed_m2/run.log)"
+fi
+
 # progress (a pipe: one line per generation) and run.log: ranks, rate, busy per rank
 # (the designs the quasi-static screen decides stay on rank 0: issue 22's
 # cost-aware hand-out; those that need the rig go out, so ranks 1 and 2
-# together have some, and every design is some rank's)
+# together have some, and every evaluation is some rank's: the unique ones
+# and refine's long-record runs)
 lines=$(grep -c "^gen [0-9]*, .* ev/s, .*3 ranks (3 up), busy [0-9]* [0-9]* [0-9]* %" opt_m3.err)
 per_rank=$(sed -n 's/^MPI rank \([0-9]\): \([0-9]*\) designs, busy [0-9.]* % of the run$/\1 \2/p' opt_m3/run.log)
 served=$(echo "$per_rank" | awk '$1 > 0 { s += $2 } END { print s + 0 }')
 all=$(echo "$per_rank" | awk '{ s += $2 } END { print s + 0 }')
 unique=$(sed -n 's/.*, \([0-9]*\) evaluations (\([0-9]*\) unique).*/\2/p' opt_m3.err | tail -1)
+long=$(sed -n "s/^MPI: refine's long-record runs by rank: //p" opt_m3/run.log |
+    awk '{ for (i = 1; i <= NF; i++) s += $i } END { print s + 0 }')
+unique=$((unique + long))
 if [ "$lines" -eq 4 ] && [ "$(echo "$per_rank" | wc -l)" -eq 3 ] && [ "$served" -ge 1 ] &&
     [ "$all" = "$unique" ] && grep -q "^MPI: 3 ranks" opt_m3/run.log; then
     ok "progress and run.log give ranks, evaluations/s and busy per rank"
 else
     bad "progress and run.log give ranks, evaluations/s and busy per rank" "$lines lines" \
-        "ranks 1-2: $served designs, all ranks: $all, unique evaluations: $unique" \
+        "ranks 1-2: $served designs, all ranks: $all, unique evaluations and refine's: $unique" \
         "$(cat opt_m3.err)" "$(grep MPI opt_m3/run.log)"
+fi
+
+# the hand-out of a screened batch on its own (tests/mpi/batch_probe.c): the
+# screen feeds the other ranks as it goes, every result at its own index
+if [ -n "$PROBE" ]; then
+    for r in 2 3; do
+        $MPIRUN -n $r "$PROBE" >probe.out 2>probe.err
+        rc=$?
+        if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq 4 ]; then
+            ok "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens"
+        else
+            bad "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens" \
+                "exit $rc" "$(cat probe.out probe.err)"
+        fi
+    done
+fi
+
+# refine's long-record runs go across the ranks too (issue 22 item 4; their
+# records come back with them: the files above are the threaded run's), the
+# serving ranks first: the one re-evaluated design is theirs
+share=$(sed -n "s/^MPI: refine's long-record runs by rank: //p" opt_m3/run.log)
+if [ "$(echo "$share" | awk '{ s = 0; for (i = 2; i <= NF; i++) s += $i; print (NF == 3 && s >= 1) }')" = 1 ]; then
+    ok "refine's long-record runs across the ranks (by rank: $share)"
+else
+    bad "refine's long-record runs across the ranks" "by rank: '${share}'" "$(grep -i "refine\|MPI" opt_m3/run.log)"
 fi
 
 # enumerate: a 100-design space (the rebound stack and one top-mount factor vary)

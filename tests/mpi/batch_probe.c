@@ -1,0 +1,168 @@
+/* batch_probe — the MPI hand-out of a screened batch (opt/mpi_batch.c),
+ * under mpirun -n 2 or more: a synthetic problem whose screen takes
+ * SCREEN_MS a design and decides the even ones, and whose evaluation of the
+ * odd ones takes EVAL_MS.  Rank 0 checks that every design's numbers come
+ * back at its own index (decided by the screen or evaluated, on any rank),
+ * and that another rank had started on a design the screen left before the
+ * screen of the batch was over: the screen feeds the hand-out as it goes (a
+ * batch screened whole first leaves the other ranks idle for the whole
+ * screen: issue 22 item 4); and that the side result (problem.h's aux) of
+ * every design evaluated on another rank comes back with it, and of no
+ * other.  Prints TAP on rank 0; exit 0 when all pass. */
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "err.h"
+#include "mpi_pool.h"
+#include "pool.h"
+#include "problem.h"
+
+#define DESIGNS   40
+#define SCREEN_MS 3
+#define EVAL_MS   20
+
+typedef struct {
+    int rank;
+    _Atomic double screen_end; /* monotonic s: the last screen's end (rank 0) */
+    double aux[DESIGNS];       /* rank 0: each design's side result, as it came */
+    int aux_n[DESIGNS];        /* how many times one came (-1: a malformed one) */
+} probe_t;
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void sleep_ms(int ms)
+{
+    struct timespec t = {0, ms * 1000000L};
+    while (nanosleep(&t, &t))
+        ;
+}
+
+/* f: the design's number, the rank and when its evaluation began */
+static int eval(void *ctx, int worker, const double *x, double *f, double *g)
+{
+    (void)worker;
+    (void)g;
+    const probe_t *p = ctx;
+    f[1] = p->rank;
+    f[2] = now_s();
+    sleep_ms(EVAL_MS);
+    f[0] = x[0];
+    return 0;
+}
+
+static int screen(void *ctx, int worker, const double *x, double *f, double *g, int *st)
+{
+    (void)worker;
+    (void)g;
+    probe_t *p = ctx;
+    sleep_ms(SCREEN_MS);
+    atomic_store(&p->screen_end, now_s());
+    if ((int)x[0] % 2)
+        return 0;
+    f[0] = x[0];
+    f[1] = -1;
+    f[2] = 0;
+    *st = 0;
+    return 1;
+}
+
+/* the side result: 10 x the design's number, 1 double (2 for odd tens, so
+ * that lengths vary within a chunk) */
+static int aux_get(void *ctx, const double *x, double *aux, int cap)
+{
+    (void)ctx;
+    int n = ((int)x[0] / 10) % 2 ? 2 : 1;
+    if (aux && cap >= n)
+        for (int i = 0; i < n; i++)
+            aux[i] = 10 * x[0];
+    return n;
+}
+
+static int aux_put(void *ctx, const double *x, const double *aux, int n)
+{
+    probe_t *p = ctx;
+    int i = (int)x[0];
+    int want = (i / 10) % 2 ? 2 : 1;
+    p->aux_n[i] =
+        n == want && aux[0] == 10 * x[0] && aux[n - 1] == 10 * x[0] ? p->aux_n[i] + 1 : -1;
+    p->aux[i] = aux[0];
+    return 0;
+}
+
+static int report(int ok, int n, const char *what)
+{
+    printf("%sok %d - %s\n", ok ? "" : "not ", n, what);
+    return ok;
+}
+
+int main(void)
+{
+    err_t e = {0};
+    opt_mpi_t *mpi = NULL;
+    opt_pool_t *pool = NULL;
+    probe_t p = {0};
+    if (opt_mpi_create(&mpi, &e) || !mpi || opt_pool_create(1, &pool, &e)) {
+        fprintf(stderr, "batch_probe: %s\n", mpi ? e.msg : "not launched by mpirun");
+        opt_mpi_free(mpi);
+        return 1;
+    }
+    p.rank = opt_mpi_rank(mpi);
+    opt_problem_t prob = {.nvar = 1,
+                          .nobj = 3,
+                          .eval = eval,
+                          .screen = screen,
+                          .aux_get = aux_get,
+                          .aux_put = aux_put,
+                          .ctx = &p};
+    prob.lower[0] = 0;
+    prob.upper[0] = DESIGNS;
+    int rc = 0;
+    if (p.rank > 0) {
+        rc = opt_mpi_serve(mpi, pool, &prob, NULL, &e) != SO_OK;
+        if (rc)
+            fprintf(stderr, "batch_probe: %s\n", e.msg);
+    } else if (opt_mpi_attach(mpi, pool, &prob, &e)) {
+        fprintf(stderr, "batch_probe: %s\n", e.msg);
+        rc = 1;
+    } else {
+        double x[DESIGNS], f[3 * DESIGNS];
+        int st[DESIGNS];
+        for (int i = 0; i < DESIGNS; i++)
+            x[i] = i;
+        opt_pool_evaluate(pool, &prob, DESIGNS, x, f, NULL, st, NULL);
+        int placed = 1, screened = 1, away = 0, aux_ok = 1;
+        double first_away = 1e300;
+        for (int i = 0; i < DESIGNS; i++) {
+            placed &= st[i] == 0 && f[3 * i] == i;
+            screened &= (i % 2 == 0) == (f[3 * i + 1] < 0);
+            aux_ok &= p.aux_n[i] == (f[3 * i + 1] > 0); /* once from another rank, else never */
+            if (f[3 * i + 1] > 0) {
+                away++;
+                first_away = f[3 * i + 2] < first_away ? f[3 * i + 2] : first_away;
+            }
+        }
+        double end = atomic_load(&p.screen_end);
+        int pass = report(placed, 1, "every design's numbers at its own index, status 0");
+        pass &=
+            report(screened, 2, "the even designs decided by the screen, the odd ones evaluated");
+        pass &= report(away > 0 && first_away < end, 3,
+                       "another rank began a design before the screen of the batch was over");
+        if (away == 0 || first_away >= end)
+            printf("# designs on other ranks %d, the first began %.3f s after the screen ended\n",
+                   away, away ? first_away - end : 0.0);
+        pass &= report(aux_ok, 4,
+                       "each design evaluated on another rank brought its side result, once");
+        printf("1..4\n");
+        rc = !pass;
+    }
+    opt_pool_free(pool);
+    opt_mpi_free(mpi);
+    return rc;
+}
