@@ -31,21 +31,26 @@ fi
 rm -rf "$DEST"
 mkdir -p "$DEST/src"
 
-# Debian's source package: needs a deb-src line.  A stock Debian 12 has none;
-# one for the release's own suites is added (and kept) in
-# /etc/apt/sources.list.d/shockopt-deb-src.sources.
-if ! (cd "$DEST/src" && apt-get source --download-only sundials >/dev/null 2>&1); then
+# Debian's source package of the installed version exactly (its headers are
+# the ones the system library was built from).  apt-get source needs a
+# deb-src line: a stock Debian 12 has none; when there is none, one for the
+# release's own suites is added (and kept) in
+# /etc/apt/sources.list.d/shockopt-deb-src.sources and the fetch tried again.
+fetch() { (cd "$DEST/src" && apt-get source "sundials=${ver}" >"../source.log" 2>&1); }
+if ! fetch; then
+    if grep -rqsE '^(deb-src|Types:.*deb-src)' /etc/apt/sources.list /etc/apt/sources.list.d/; then
+        tail -5 "$DEST/source.log" >&2
+        say "apt-get source sundials=$ver failed (with a deb-src line there)"
+        exit 1
+    fi
     codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-}")
     [ -n "$codename" ] || { say "no VERSION_CODENAME in /etc/os-release"; exit 1; }
     say "adding Debian's source index for $codename (deb-src)"
     printf 'Types: deb-src\nURIs: http://deb.debian.org/debian\nSuites: %s %s-updates\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' \
         "$codename" "$codename" | $SUDO tee /etc/apt/sources.list.d/shockopt-deb-src.sources >/dev/null
     $SUDO apt-get update -qq >&2 || { say "apt-get update failed"; exit 1; }
+    fetch || { tail -5 "$DEST/source.log" >&2; say "apt-get source sundials=$ver failed"; exit 1; }
 fi
-# the source of the installed version exactly (its headers are the ones the
-# system library was built from)
-(cd "$DEST/src" && apt-get source "sundials=${ver}" >"../source.log" 2>&1) ||
-    { tail -5 "$DEST/source.log" >&2; say "apt-get source sundials=$ver failed"; exit 1; }
 top=$(find "$DEST/src" -mindepth 1 -maxdepth 1 -type d -name 'sundials-*' | head -1)
 [ -f "$top/CMakeLists.txt" ] || { say "no unpacked source in $DEST/src"; exit 1; }
 
