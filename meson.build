@@ -138,7 +138,7 @@ picture_dep = declare_dependency(link_with : picture_lib, include_directories : 
   dependencies : [plot_dep])
 
 # ui/: the ncurses front end (the only user of ncurses)
-ui_lib = static_library('shockui', 'ui/tui.c', 'ui/app.c', 'ui/keymap.c', 'ui/jobs.c',
+ui_lib = static_library('shockui', 'ui/tui.c', 'ui/app.c', 'ui/keymap.c', 'ui/jobs.c', 'ui/jobs_oneshot.c',
   'ui/screen_design.c', 'ui/screen_bands.c', 'ui/screen_model.c', 'ui/screen_opt.c',
   'ui/screen_pareto.c', 'ui/screen_plots.c', 'ui/screen_sens.c', 'ui/list_view.c', 'ui/cell_grid.c', 'ui/line_edit.c',
   'ui/screen.c', 'ui/screens.c', 'ui/screen_help.c', 'ui/screen_log.c', 'ui/files.c',
