@@ -20,7 +20,9 @@
  * constant (the compiler then emits straight-line code: the loop and
  * vectorization overhead was most of an 11-element call) and for any n. */
 #define INLINE static inline __attribute__((always_inline))
-/* unrolled completely when the trip count is the constant S_RIG_N or below */
+/* unrolled completely when the trip count is the constant S_RIG_N or below;
+ * the any-n copy of each loop stays a loop (GCC leaves it silently; clang
+ * warns -Wpass-failed: the fuzz build quiets it) */
 #define UNROLL _Pragma("GCC unroll 16")
 #define BY_LENGTH(n, call)                                                                         \
     do {                                                                                           \

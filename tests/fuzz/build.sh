@@ -24,8 +24,10 @@ rm -f "$probe" "$OUT/probe"
 "$CC" -O1 -o "$OUT/embed" "$SRC/src/embed.c"
 "$OUT/embed" shockopt_default_case "$SRC/share/cases/paper.cfg" "$OUT/default_case.c"
 
+# -Wno-pass-failed: model/cvode_kernels.c's unroll pragma is meant for the
+# rig's 11 states; clang says it could not unroll the any-n copy of a loop
 FLAGS="-std=c17 -D_DEFAULT_SOURCE -DSHOCKOPT_VERSION=\"fuzz\" -g -O1 -fno-omit-frame-pointer
- -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+ -Wno-pass-failed -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
  -I$SRC/base -I$SRC/model -I$SRC/opt -I$SRC/study"
 # base/numfmt's table of powers of ten, as meson's numfmt_pow10 step makes it
 python3 "$SRC/base/numfmt_pow10.py" "$OUT/numfmt_pow10.c"
