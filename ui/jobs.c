@@ -152,15 +152,10 @@ int jobs_create(int wake_fd, jobs_t **out, err_t *e)
     j->wake_fd = wake_fd;
     j->psd_case = malloc(sizeof *j->psd_case);
     j->extra_case = malloc(sizeof *j->extra_case);
-    j->robust_case = malloc(sizeof *j->robust_case);
-    j->robust_done = calloc(1, sizeof *j->robust_done);
-    j->sens_case = malloc(sizeof *j->sens_case);
-    j->sens_done = calloc(1, sizeof *j->sens_done);
-    j->long_case = malloc(sizeof *j->long_case);
+    int oneshots = jobs_oneshots_init(j);
     pthread_mutex_init(&j->lock, NULL);
     pthread_cond_init(&j->cond, NULL);
-    if (!j->psd_case || !j->extra_case || !j->robust_case || !j->robust_done || !j->sens_case ||
-        !j->sens_done || !j->long_case) {
+    if (!j->psd_case || !j->extra_case || oneshots) {
         jobs_free(j);
         return err_set(e, SO_ERR_RUN, "the background jobs: out of memory");
     }
@@ -184,21 +179,12 @@ void jobs_free(jobs_t *j)
     pthread_mutex_unlock(&j->lock);
     if (j->psd_started)
         pthread_join(j->psd_thread, NULL);
-    if (j->robust_joinable) /* robust_run cannot be cancelled: about 0.3 s at most */
-        pthread_join(j->robust_thread, NULL);
-    if (j->sens_joinable) /* nor robust_sobol: about a second */
-        pthread_join(j->sens_thread, NULL);
-    if (j->long_joinable) /* nor the long record: seconds */
-        pthread_join(j->long_thread, NULL);
+    jobs_oneshots_free(j); /* their threads joined: robust_run takes about 0.3 s at
+                              most, robust_sobol a second, the long record seconds */
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->cond);
     free(j->psd_case);
     free(j->extra_case);
-    free(j->robust_case);
-    free(j->robust_done);
-    free(j->sens_case);
-    free(j->sens_done);
-    free(j->long_case);
     free(j);
 }
 

@@ -10,6 +10,26 @@
 
 #include "jobs.h"
 
+/* A worker that runs one thread per request (jobs_oneshot.c).  Its kind:
+ * the result's size and where its ok and error[] are (every *_job_t of
+ * jobs.h begins with the long seq of the request it answers), and the
+ * computation on the request's copies. */
+typedef struct {
+    size_t size, ok_at, error_at, error_len;
+    int (*compute)(case_t *c, const design_t *d, void *res, err_t *e);
+} jobs_oneshot_kind_t;
+
+typedef struct {
+    const jobs_oneshot_kind_t *kind;
+    struct jobs *j;
+    pthread_t thread;
+    bool joinable, running, have; /* running, have: under j->lock */
+    case_t *c;                    /* the request (written before its thread starts) */
+    design_t d;
+    long seq;
+    void *done; /* the last finished result, kind->size bytes (under j->lock) */
+} jobs_oneshot_t;
+
 /* One further spectrum: asked for, being computed, or cached. */
 typedef enum { SLOT_FREE, SLOT_QUEUED, SLOT_WORKING, SLOT_DONE } slot_state_t;
 typedef struct {
@@ -41,33 +61,17 @@ struct jobs {
     long extra_gen; /* bumps when the case changes: answers for an older one are dropped */
     long extra_clock, extra_version;
     psd_slot_t extra[JOBS_PSD_EXTRA];
-    /* robust yield: one thread per request */
-    pthread_t robust_thread;
-    bool robust_joinable, robust_running;
-    case_t *robust_case;
-    design_t robust_design;
-    long robust_seq;
-    robust_job_t *robust_done;
-    bool robust_have;
-    /* sensitivity: one thread per request */
-    pthread_t sens_thread;
-    bool sens_joinable, sens_running;
-    case_t *sens_case;
-    design_t sens_design;
-    long sens_seq;
-    sens_job_t *sens_done;
-    bool sens_have;
-    /* eps_PSD at the long record: one thread per request */
-    pthread_t long_thread;
-    bool long_joinable, long_running;
-    case_t *long_case;
-    design_t long_design;
-    long long_seq;
-    long_job_t long_done;
-    bool long_have;
+    /* robust yield, sensitivity, eps_PSD at the long record: one thread per
+     * request each (jobs_oneshot.c) */
+    jobs_oneshot_t robust, sens, longrec;
 };
 
 /* Tell the UI thread to look (a byte down its wake pipe). */
 void jobs_wake(jobs_t *j);
+/* jobs_oneshot.c: j's one-shot workers made (SO_OK, or -1: out of memory;
+ * free them either way), and freed (each one's thread joined first: none
+ * can be cancelled). */
+int jobs_oneshots_init(jobs_t *j);
+void jobs_oneshots_free(jobs_t *j);
 
 #endif

@@ -1,92 +1,108 @@
 /* jobs_oneshot — the workers of jobs.h that run one thread per request:
- * the robust yield, the sensitivity and eps_PSD at the long record (the PSD
+ * the robust yield, the sensitivity and eps_PSD at the long record, each a
+ * kind (its result and its computation) of the one worker here (the PSD
  * worker, set-up and tear-down are in jobs.c). */
-#include <pthread.h>
+#include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "jobs_impl.h"
 
-/* ---- robust yield ---- */
-
-static void *robust_main(void *arg)
+static void *oneshot_main(void *arg)
 {
-    jobs_t *j = arg;
-    robust_job_t *res = calloc(1, sizeof *res);
+    jobs_oneshot_t *o = arg;
+    const jobs_oneshot_kind_t *k = o->kind;
+    unsigned char *res = calloc(1, k->size); /* the results are large: heap */
     err_t e = {0};
     if (res) {
-        res->seq = j->robust_seq; /* written before the thread started */
-        robust_options_t o = {JOBS_ROBUST_SAMPLES, 1, 0};
-        res->ok = robust_run(j->robust_case, &j->robust_design, &o, &res->r, &e) == SO_OK;
-        if (!res->ok)
-            snprintf(res->error, sizeof res->error, "%.511s", e.msg);
+        memcpy(res, &o->seq, sizeof o->seq); /* o's request: written before the thread started */
+        bool ok = k->compute(o->c, &o->d, res, &e) == SO_OK;
+        memcpy(res + k->ok_at, &ok, sizeof ok);
+        if (!ok)
+            snprintf((char *)res + k->error_at, k->error_len, "%.511s", e.msg);
     }
-    pthread_mutex_lock(&j->lock);
+    pthread_mutex_lock(&o->j->lock);
     if (res)
-        *j->robust_done = *res;
+        memcpy(o->done, res, k->size);
     else {
-        memset(j->robust_done, 0, sizeof *j->robust_done);
-        j->robust_done->seq = j->robust_seq;
-        snprintf(j->robust_done->error, sizeof j->robust_done->error, "out of memory");
+        memset(o->done, 0, k->size);
+        memcpy(o->done, &o->seq, sizeof o->seq);
+        snprintf((char *)o->done + k->error_at, k->error_len, "out of memory");
     }
-    j->robust_have = true;
-    j->robust_running = false;
-    pthread_mutex_unlock(&j->lock);
-    jobs_wake(j);
+    o->have = true;
+    o->running = false;
+    pthread_mutex_unlock(&o->j->lock);
+    jobs_wake(o->j);
     free(res);
     return NULL;
 }
 
-int jobs_robust_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+static bool oneshot_busy(jobs_oneshot_t *o)
 {
-    if (jobs_robust_busy(j))
+    pthread_mutex_lock(&o->j->lock);
+    bool b = o->running;
+    pthread_mutex_unlock(&o->j->lock);
+    return b;
+}
+
+/* 0, -1 (nothing started) while one is still running, or pthread_create's
+ * error number when the thread could not start. */
+static int oneshot_request(jobs_oneshot_t *o, const case_t *c, const design_t *d, long seq)
+{
+    if (oneshot_busy(o))
         return -1;
-    if (j->robust_joinable) {
-        pthread_join(j->robust_thread, NULL);
-        j->robust_joinable = false;
+    if (o->joinable) {
+        pthread_join(o->thread, NULL);
+        o->joinable = false;
     }
-    memcpy(j->robust_case, c, sizeof *c);
-    j->robust_design = *d;
-    j->robust_seq = seq;
-    pthread_mutex_lock(&j->lock);
-    j->robust_running = true;
-    pthread_mutex_unlock(&j->lock);
-    int rc = jobs_thread_start(&j->robust_thread, robust_main, j);
+    memcpy(o->c, c, sizeof *c);
+    o->d = *d;
+    o->seq = seq;
+    pthread_mutex_lock(&o->j->lock);
+    o->running = true;
+    pthread_mutex_unlock(&o->j->lock);
+    int rc = jobs_thread_start(&o->thread, oneshot_main, o);
     if (rc) {
-        pthread_mutex_lock(&j->lock);
-        j->robust_running = false;
-        pthread_mutex_unlock(&j->lock);
+        pthread_mutex_lock(&o->j->lock);
+        o->running = false;
+        pthread_mutex_unlock(&o->j->lock);
         return rc;
     }
-    j->robust_joinable = true;
+    o->joinable = true;
     return 0;
 }
 
-int jobs_robust_result(jobs_t *j, long *seen, robust_job_t *out)
+/* The finished result into out (kind->size bytes); 1 when it answers a
+ * newer request than *seen (updated). */
+static int oneshot_result(jobs_oneshot_t *o, long *seen, void *out)
 {
     int fresh = 0;
-    pthread_mutex_lock(&j->lock);
-    if (j->robust_have && j->robust_done->seq != *seen) {
-        *out = *j->robust_done;
-        *seen = j->robust_done->seq;
+    pthread_mutex_lock(&o->j->lock);
+    long seq;
+    memcpy(&seq, o->done, sizeof seq);
+    if (o->have && seq != *seen) {
+        memcpy(out, o->done, o->kind->size);
+        *seen = seq;
         fresh = 1;
     }
-    pthread_mutex_unlock(&j->lock);
+    pthread_mutex_unlock(&o->j->lock);
     return fresh;
 }
 
-bool jobs_robust_busy(jobs_t *j)
+/* ---- robust yield ---- */
+
+static int robust_compute(case_t *c, const design_t *d, void *res, err_t *e)
 {
-    pthread_mutex_lock(&j->lock);
-    bool b = j->robust_running;
-    pthread_mutex_unlock(&j->lock);
-    return b;
+    robust_options_t o = {JOBS_ROBUST_SAMPLES, 1, 0};
+    return robust_run(c, d, &o, &((robust_job_t *)res)->r, e);
 }
 
 /* ---- sensitivity ---- */
 
-static int sens_compute(const case_t *c, const design_t *d, sens_job_t *r, err_t *e)
+static int sens_compute(case_t *c, const design_t *d, void *res, err_t *e)
 {
+    sens_job_t *r = res;
     r->k = robust_param_count();
     r->ny = robust_damper_outputs(c);
     if (r->k > JOBS_SENS_MAX_K || r->ny > JOBS_SENS_MAX_Y)
@@ -99,85 +115,13 @@ static int sens_compute(const case_t *c, const design_t *d, sens_job_t *r, err_t
     return rc ? rc : robust_elasticities(c, d, 1e-3, r->el, e);
 }
 
-static void *sens_main(void *arg)
-{
-    jobs_t *j = arg;
-    sens_job_t *res = calloc(1, sizeof *res);
-    err_t e = {0};
-    if (res) {
-        res->seq = j->sens_seq; /* written before the thread started */
-        res->ok = sens_compute(j->sens_case, &j->sens_design, res, &e) == SO_OK;
-        if (!res->ok)
-            snprintf(res->error, sizeof res->error, "%.511s", e.msg);
-    }
-    pthread_mutex_lock(&j->lock);
-    if (res) {
-        *j->sens_done = *res;
-    } else {
-        memset(j->sens_done, 0, sizeof *j->sens_done);
-        j->sens_done->seq = j->sens_seq;
-        snprintf(j->sens_done->error, sizeof j->sens_done->error, "out of memory");
-    }
-    j->sens_have = true;
-    j->sens_running = false;
-    pthread_mutex_unlock(&j->lock);
-    jobs_wake(j);
-    free(res);
-    return NULL;
-}
-
-int jobs_sens_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
-{
-    if (jobs_sens_busy(j))
-        return -1;
-    if (j->sens_joinable) {
-        pthread_join(j->sens_thread, NULL);
-        j->sens_joinable = false;
-    }
-    memcpy(j->sens_case, c, sizeof *c);
-    j->sens_design = *d;
-    j->sens_seq = seq;
-    pthread_mutex_lock(&j->lock);
-    j->sens_running = true;
-    pthread_mutex_unlock(&j->lock);
-    int rc = jobs_thread_start(&j->sens_thread, sens_main, j);
-    if (rc) {
-        pthread_mutex_lock(&j->lock);
-        j->sens_running = false;
-        pthread_mutex_unlock(&j->lock);
-        return rc;
-    }
-    j->sens_joinable = true;
-    return 0;
-}
-
-int jobs_sens_result(jobs_t *j, long *seen, sens_job_t *out)
-{
-    int fresh = 0;
-    pthread_mutex_lock(&j->lock);
-    if (j->sens_have && j->sens_done->seq != *seen) {
-        *out = *j->sens_done;
-        *seen = j->sens_done->seq;
-        fresh = 1;
-    }
-    pthread_mutex_unlock(&j->lock);
-    return fresh;
-}
-
-bool jobs_sens_busy(jobs_t *j)
-{
-    pthread_mutex_lock(&j->lock);
-    bool b = j->sens_running;
-    pthread_mutex_unlock(&j->lock);
-    return b;
-}
-
 /* ---- eps_PSD at the long record ---- */
 
 /* eq. 13 of d at c's long record: c's excitation.record set to it, the
  * target made at that record as the refine makes it (study/refine.c). */
-static int long_compute(case_t *c, const design_t *d, long_job_t *r, err_t *e)
+static int long_compute(case_t *c, const design_t *d, void *res, err_t *e)
 {
+    long_job_t *r = res;
     r->record_s = c->excitation.long_record_s;
     c->excitation.record = c->excitation.long_record_s;
     vibration_t *vib = NULL;
@@ -196,65 +140,90 @@ static int long_compute(case_t *c, const design_t *d, long_job_t *r, err_t *e)
     return rc;
 }
 
-static void *long_main(void *arg)
+#define KIND(type, fn)                                                                             \
+    {                                                                                              \
+        sizeof(type), offsetof(type, ok), offsetof(type, error), sizeof(((type *)0)->error), fn    \
+    }
+static const jobs_oneshot_kind_t robust_kind = KIND(robust_job_t, robust_compute);
+static const jobs_oneshot_kind_t sens_kind = KIND(sens_job_t, sens_compute);
+static const jobs_oneshot_kind_t long_kind = KIND(long_job_t, long_compute);
+/* every result begins with the seq of its request (oneshot_main writes it there) */
+_Static_assert(offsetof(robust_job_t, seq) == 0 && offsetof(sens_job_t, seq) == 0 &&
+                   offsetof(long_job_t, seq) == 0,
+               "a one-shot result begins with its seq");
+
+static int oneshot_init(jobs_oneshot_t *o, jobs_t *j, const jobs_oneshot_kind_t *kind)
 {
-    jobs_t *j = arg;
-    long_job_t res = {.seq = j->long_seq}; /* written before the thread started */
-    err_t e = {0};
-    res.ok = long_compute(j->long_case, &j->long_design, &res, &e) == SO_OK;
-    if (!res.ok)
-        snprintf(res.error, sizeof res.error, "%.511s", e.msg);
-    pthread_mutex_lock(&j->lock);
-    j->long_done = res;
-    j->long_have = true;
-    j->long_running = false;
-    pthread_mutex_unlock(&j->lock);
-    jobs_wake(j);
-    return NULL;
+    *o = (jobs_oneshot_t){.kind = kind, .j = j};
+    o->c = malloc(sizeof *o->c);
+    o->done = calloc(1, kind->size);
+    return o->c && o->done ? 0 : -1;
+}
+
+static void oneshot_free(jobs_oneshot_t *o)
+{
+    if (o->joinable)
+        pthread_join(o->thread, NULL);
+    free(o->c);
+    free(o->done);
+}
+
+int jobs_oneshots_init(jobs_t *j)
+{
+    int a = oneshot_init(&j->robust, j, &robust_kind);
+    int b = oneshot_init(&j->sens, j, &sens_kind);
+    int c = oneshot_init(&j->longrec, j, &long_kind);
+    return a || b || c ? -1 : 0;
+}
+
+void jobs_oneshots_free(jobs_t *j)
+{
+    oneshot_free(&j->robust);
+    oneshot_free(&j->sens);
+    oneshot_free(&j->longrec);
+}
+
+int jobs_robust_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+{
+    return oneshot_request(&j->robust, c, d, seq);
+}
+
+int jobs_robust_result(jobs_t *j, long *seen, robust_job_t *out)
+{
+    return oneshot_result(&j->robust, seen, out);
+}
+
+bool jobs_robust_busy(jobs_t *j)
+{
+    return oneshot_busy(&j->robust);
+}
+
+int jobs_sens_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
+{
+    return oneshot_request(&j->sens, c, d, seq);
+}
+
+int jobs_sens_result(jobs_t *j, long *seen, sens_job_t *out)
+{
+    return oneshot_result(&j->sens, seen, out);
+}
+
+bool jobs_sens_busy(jobs_t *j)
+{
+    return oneshot_busy(&j->sens);
 }
 
 int jobs_long_request(jobs_t *j, const case_t *c, const design_t *d, long seq)
 {
-    if (jobs_long_busy(j))
-        return -1;
-    if (j->long_joinable) {
-        pthread_join(j->long_thread, NULL);
-        j->long_joinable = false;
-    }
-    memcpy(j->long_case, c, sizeof *c);
-    j->long_design = *d;
-    j->long_seq = seq;
-    pthread_mutex_lock(&j->lock);
-    j->long_running = true;
-    pthread_mutex_unlock(&j->lock);
-    int rc = jobs_thread_start(&j->long_thread, long_main, j);
-    if (rc) {
-        pthread_mutex_lock(&j->lock);
-        j->long_running = false;
-        pthread_mutex_unlock(&j->lock);
-        return rc;
-    }
-    j->long_joinable = true;
-    return 0;
+    return oneshot_request(&j->longrec, c, d, seq);
 }
 
 int jobs_long_result(jobs_t *j, long *seen, long_job_t *out)
 {
-    int fresh = 0;
-    pthread_mutex_lock(&j->lock);
-    if (j->long_have && j->long_done.seq != *seen) {
-        *out = j->long_done;
-        *seen = j->long_done.seq;
-        fresh = 1;
-    }
-    pthread_mutex_unlock(&j->lock);
-    return fresh;
+    return oneshot_result(&j->longrec, seen, out);
 }
 
 bool jobs_long_busy(jobs_t *j)
 {
-    pthread_mutex_lock(&j->lock);
-    bool b = j->long_running;
-    pthread_mutex_unlock(&j->lock);
-    return b;
+    return oneshot_busy(&j->longrec);
 }
