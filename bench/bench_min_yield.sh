@@ -20,9 +20,9 @@ run() {
     shift
     /usr/bin/env time -f "%U %e" -o "$TMP/t" "$BIN" enumerate $NOPSD --threads 1 \
         --out "$TMP/$label" "$@" 2>"$TMP/err" >/dev/null
-    front=$(($(wc -l <"$TMP/$label/pareto.csv") - 1))
-    rig=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
-        h["eps_psd"] && $h["eps_psd"] != "" { n++ } END { print n + 0 }' "$TMP/$label/evaluations.csv")
+    front=$(grep -v "^#" "$TMP/$label/pareto.csv" | tail -n +2 | wc -l)
+    rig=$(awk -F, '/^#/ { next } !n++ { for (i = 1; i <= NF; i++) h[$i] = i; next }
+        h["eps_psd"] && $h["eps_psd"] != "" { r++ } END { print r + 0 }' "$TMP/$label/evaluations.csv")
     echo "bench_min_yield: $label: user $(cut -d' ' -f1 "$TMP/t") s, wall $(cut -d' ' -f2 "$TMP/t") s, front $front, rig runs $rig"
 }
 run without

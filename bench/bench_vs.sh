@@ -31,7 +31,10 @@
 #                   runs and fronts compared
 #   damper_opt      bench/bench_damper_opt --exact EXACT: wall s to 99 % of the
 #                   exact HV, 1 and 2 threads; EXACT (env) a pareto.csv of the
-#                   whole `enumerate`, else made once here with NEW's shockopt
+#                   whole `enumerate` at NSGA-II's record (long_record_s = 0:
+#                   against a front at 32 s the HV is 0 %), else made once
+#                   here so with NEW's shockopt (~1 min); DOPT_ARGS (env) more
+#                   arguments, e.g. "--gens 200"
 # env: ONLY="psd_ms psd nopsd enum eval opt robust stack" (the default)
 set -u
 A=$(realpath "$1")
@@ -39,6 +42,7 @@ B=$(realpath "$2")
 PAIRS=${3:-5}
 ONLY=${ONLY:-psd_ms psd nopsd enum eval opt robust stack}
 EXACT=${EXACT:-}
+DOPT_ARGS=${DOPT_ARGS:-}
 WORK=$(mktemp -d /tmp/shockopt_bench_vs_XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
 
@@ -61,15 +65,17 @@ run_out() {
 # pick FILE PATTERN: the number after PATTERN (a sed regex) in FILE, twice (the
 # "CPU wall" layout report reads)
 pick() { sed -n "s/.*$2 *\([0-9.e+-]*\).*/\1 \1/p" "$1" | head -1; }
-# rigs DIR: designs of DIR/evaluations.csv with an eps_PSD (the rig runs)
+# rigs DIR: designs of DIR/evaluations.csv with an eps_PSD (the rig runs; the
+# header is the first line after the # comments)
 rigs() {
-    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
-        h["eps_psd"] && $h["eps_psd"] != "" { n++ } END { print n + 0 }' "$1/evaluations.csv"
+    awk -F, '/^#/ { next } !n++ { for (i = 1; i <= NF; i++) h[$i] = i; next }
+        h["eps_psd"] && $h["eps_psd"] != "" { r++ } END { print r + 0 }' "$1/evaluations.csv"
 }
 front() { grep -v '^#' "$1" | tail -n +2 | wc -l; }
 # report NAME FIELD UNIT: medians of field (1 CPU, 2 wall, 3 user) of A and B, and of B/A
 report() {
     local a b r
+    [ -s "$WORK/$1.A" ] && [ -s "$WORK/$1.B" ] || { echo "$1: no figures"; return; }
     a=$(cut -d' ' -f"$2" "$WORK/$1.A" | median)
     b=$(cut -d' ' -f"$2" "$WORK/$1.B" | median)
     r=$(paste -d' ' <(cut -d' ' -f"$2" "$WORK/$1.A") <(cut -d' ' -f"$2" "$WORK/$1.B") |
@@ -143,17 +149,20 @@ for what in $ONLY; do
                     [ $y = with ] && set -- --set optimizer.min_yield=0.8
                     rm -rf "$WORK/my"
                     time_of "$WORK/mye_$y.$s" "$bld/shockopt" enumerate --threads 2 --out "$WORK/my" "$@"
-                    echo "$y: front $(front "$WORK/my/pareto.csv"), rig runs $(rigs "$WORK/my")" >>"$WORK/mye_out.$s"
+                    echo "$y: front $(front "$WORK/my/pareto.csv"), rig runs $(rigs "$WORK/my")" \
+                        "$(grep -o 'rig runs.*simulated s' "$WORK/my/run.log" | tail -1)" >>"$WORK/mye_out.$s"
                 done
                 tail -2 "$WORK/mye_out.$s" >"$WORK/mye_last.$s" ;;
             damper_opt)
                 if [ -z "$EXACT" ]; then
                     rm -rf "$WORK/ex"
-                    "$B/shockopt" enumerate --threads 2 --out "$WORK/ex" >/dev/null 2>"$WORK/err" ||
+                    "$B/shockopt" enumerate --threads 2 --out "$WORK/ex" --set excitation.long_record_s=0 \
+                        >/dev/null 2>"$WORK/err" ||
                         { echo "bench_vs: failed: enumerate for EXACT: $(tail -2 "$WORK/err")" >&2; exit 1; }
                     EXACT=$WORK/ex/pareto.csv
                 fi
-                run_out "$WORK/o" "$bld/bench/bench_damper_opt" --exact "$EXACT"
+                # shellcheck disable=SC2086
+                run_out "$WORK/o" "$bld/bench/bench_damper_opt" --exact "$EXACT" $DOPT_ARGS
                 for th in "1 thread:" "2 threads:"; do
                     n=${th%% *}
                     grep "^$th" "$WORK/o" | sed -n 's/.*reached at generation .* evaluations, \([0-9.]*\) s$/\1 \1/p' \
@@ -161,7 +170,8 @@ for what in $ONLY; do
                     grep "^$th" "$WORK/o" | sed -n 's/.*unique evaluations, \([0-9.]*\) s, final.*/\1 \1/p' \
                         >>"$WORK/dopt_run_$n.$s"
                 done
-                grep -o 'reached at generation.*evaluations\|99 % not reached' "$WORK/o" >"$WORK/dopt_gen.$s" ;;
+                sed -n 's/^\([12] threads*\): \(.* evaluations\), [0-9.]* s, \(final HV [0-9.]* %\) of exact; \(.*reached\( at generation [0-9]* after [0-9]* unique evaluations\)*\).*/\1: \2, \3, 99 % \4/p' \
+                    "$WORK/o" | sed 's/99 % 99 %/99 %/' >"$WORK/dopt_gen.$s" ;;
             esac
         done
     done
@@ -208,6 +218,6 @@ for what in $ONLY; do
         report dopt_99_2 1 "s wall"
         report dopt_run_1 1 "s wall"
         report dopt_run_2 1 "s wall"
-        echo "damper_opt 99 % at (1 and 2 threads, last pair) $(same "$WORK/dopt_gen.A" "$WORK/dopt_gen.B"); exact front $EXACT" ;;
+        echo "damper_opt (last pair) $(same "$WORK/dopt_gen.A" "$WORK/dopt_gen.B"); exact front $EXACT" ;;
     esac
 done
