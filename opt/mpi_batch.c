@@ -10,10 +10,12 @@
 
 #include "mpi_impl.h"
 
-/* How long a chunk may take before its rank counts as lost. */
-static double deadline(const opt_mpi_t *m)
+/* How long a chunk of problem id may take before its rank counts as lost
+ * (each problem its own: a long-record chunk takes 16 short ones' time). */
+static double deadline(const opt_mpi_t *m, int id)
 {
-    return 10 * m->slowest > m->timeout ? 10 * m->slowest : m->timeout;
+    double s = m->slowest[id];
+    return 10 * s > m->timeout ? 10 * s : m->timeout;
 }
 
 static int same_problem(const opt_problem_t *a, const opt_problem_t *b)
@@ -52,10 +54,30 @@ static int send_chunk(opt_mpi_t *m, int r, int id, const double *x, chunk_t c)
     return 0;
 }
 
+/* Whether the message m->buf[0 .. len) is a result for chunk c of a problem
+ * with nf objectives and nc constraints: every field in range, before any is
+ * used (a malformed message must leave nothing behind: a record it kept
+ * would stay, the first one of a design does). */
+static int result_fits(const double *buf, int len, chunk_t c, int nf, int nc)
+{
+    if (len < OPT_MPI_RESULT_HEAD || buf[0] != c.start || buf[1] != c.count)
+        return 0;
+    const double *p = buf + OPT_MPI_RESULT_HEAD, *end = buf + len;
+    for (int i = 0; i < c.count; i++) {
+        if (end - p < 2 + nf + nc)
+            return 0;
+        double na = p[1 + nf + nc];
+        if (!(na >= 0 && na <= end - p - (2 + nf + nc)))
+            return 0;
+        p += 2 + nf + nc + (long)na;
+    }
+    return p == end;
+}
+
 /* Rank r's result message (mpi_impl.h's layout) for its chunk of problem
- * p (x: the batch's designs) into f, g, st; each design's side result to
- * p->aux_put (one it could not keep: OPT_EVAL_NOMEM).  -1 for a message
- * that does not fit the chunk. */
+ * p (x: the batch's designs) into f, g, st; each evaluated design's side
+ * result to p->aux_put (one it could not keep: OPT_EVAL_NOMEM; a cancelled
+ * design has none).  -1 for a message that does not fit the chunk. */
 static int receive(opt_mpi_t *m, int r, const opt_problem_t *pr, const double *x, double *f,
                    double *g, int *st)
 {
@@ -65,30 +87,24 @@ static int receive(opt_mpi_t *m, int r, const opt_problem_t *pr, const double *x
         MPI_Get_count(&s, MPI_DOUBLE, &len) != MPI_SUCCESS || len < OPT_MPI_RESULT_HEAD ||
         opt_mpi_ensure_buf(m, (size_t)len) ||
         MPI_Recv(m->buf, len, MPI_DOUBLE, r, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
-            MPI_SUCCESS)
+            MPI_SUCCESS ||
+        !result_fits(m->buf, len, m->run[r], nf, nc))
         return -1;
-    int start = (int)m->buf[0], count = (int)m->buf[1];
-    if (start != m->run[r].start || count != m->run[r].count)
-        return -1;
-    const double *p = m->buf + OPT_MPI_RESULT_HEAD, *end = m->buf + len;
+    int start = m->run[r].start, count = m->run[r].count;
+    const double *p = m->buf + OPT_MPI_RESULT_HEAD;
     for (int i = start; i < start + count; i++) {
-        if (end - p < 2 + nf + nc)
-            return -1;
         st[i] = (int)*p++;
         memcpy(f + (size_t)i * nf, p, sizeof(double) * nf);
         p += nf;
         if (nc)
             memcpy(g + (size_t)i * nc, p, sizeof(double) * nc);
         p += nc;
-        double na = *p++;
-        if (!(na >= 0 && na <= end - p))
-            return -1;
-        if (pr->aux_put && pr->aux_put(pr->ctx, x + (size_t)i * nv, p, (int)na))
+        int na = (int)*p++;
+        if (st[i] != OPT_CANCELLED && pr->aux_put &&
+            pr->aux_put(pr->ctx, x + (size_t)i * nv, p, na))
             st[i] = OPT_EVAL_NOMEM; /* its record is lost: no verdict */
-        p += (int)na;
+        p += na;
     }
-    if (p != end)
-        return -1;
     m->busy[r] += m->buf[2];
     m->designs[r] += count;
     m->run[r].count = 0;
@@ -113,8 +129,9 @@ typedef struct {
 /* One batch on rank 0.  The main thread talks to the ranks (MPI is used
  * from it only: MPI_THREAD_FUNNELED); a second thread evaluates rank 0's own
  * chunks on its pool meanwhile, so a long design there never delays the
- * hand-out to the others.  lock guards the hand-out (next, ready, the queue,
- * the screen's count). */
+ * hand-out to the others.  lock guards the hand-out (next, ready, idle, the
+ * queue, the screen's count, and the ranks a drop changes: run, threads,
+ * gone). */
 typedef struct {
     opt_mpi_t *m;
     opt_pool_t *pool;
@@ -138,8 +155,9 @@ typedef struct {
 /* The next chunk for a rank of t threads: a re-queued one first; else at
  * most t x size designs, or, sized from what is left, a 1/CHUNKS_PER_RANK
  * share per thread (guided self-scheduling: big chunks first, one design at
- * a time at the end and while the screen is still finding them). */
-static int take_locked(batch_t *b, int t, chunk_t *c)
+ * a time at the end and while the screen is still finding them); own (rank
+ * 0's second thread): t designs, since nothing can take its chunk back. */
+static int take_locked(batch_t *b, int t, int own, chunk_t *c)
 {
     opt_mpi_t *m = b->m;
     int ok = 1;
@@ -150,7 +168,9 @@ static int take_locked(batch_t *b, int t, chunk_t *c)
         ok = 0;
     else {
         int left = b->ready - b->next;
-        int size = b->size > 0 ? b->size : left / (CHUNKS_PER_RANK * b->threads);
+        int size = own           ? 1 /* rank 0's own: t designs, the end of a batch stays short */
+                   : b->size > 0 ? b->size
+                                 : left / (CHUNKS_PER_RANK * b->threads);
         int count = (size < 1 ? 1 : size) * t;
         c->start = b->next;
         c->count = count < left ? count : left;
@@ -203,12 +223,12 @@ static int dispatch(batch_t *b, double now, int *sent)
     *sent = 0;
     for (int r = 1; r < m->size; r++) {
         chunk_t c;
-        if (m->run[r].count > 0 && now - m->sent[r] > deadline(m))
+        if (m->run[r].count > 0 && now - m->sent[r] > deadline(m, b->id))
             drop_locked(b, r); /* dead or hung: its chunk goes to the others */
         else if (failed && m->failed[r] && (m->threads[r] > 0 || m->run[r].count > 0))
             drop_locked(b, r); /* dead, said ULFM: at once, not at the deadline */
         if (m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b) &&
-            take_locked(b, m->threads[r], &c)) {
+            take_locked(b, m->threads[r], 0, &c)) {
             m->sent[r] = now;
             *sent = 1;
             if (send_chunk(m, r, b->id, b->x, c)) {
@@ -254,8 +274,8 @@ static int collect(batch_t *b, double now)
                 /* that rank alone was signalled: it is leaving; its chunk is not */
                 m->run[r] = c;
                 drop_locked(b, r);
-            } else if (now - m->sent[r] > m->slowest)
-                m->slowest = now - m->sent[r];
+            } else if (now - m->sent[r] > m->slowest[b->id])
+                m->slowest[b->id] = now - m->sent[r];
             continue;
         }
         /* from a rank already dropped: its chunk went elsewhere */
@@ -338,7 +358,7 @@ static int own_step(batch_t *b)
         opt_mpi_nap(OPT_MPI_NAP_FIRST_NS);
         return 1;
     }
-    if (!take_locked(b, t, &c))
+    if (!take_locked(b, t, 1, &c))
         return 0;
     double t0 = MPI_Wtime();
     opt_pool_evaluate_local(b->pool, b->p, c.count, b->x + (size_t)c.start * nv,

@@ -54,14 +54,14 @@ struct opt_mpi {
     unsigned char *gone; /* per rank: one of them */
     chunk_t *run;        /* per rank: what it evaluates now */
     chunk_t *queue;
-    int nqueue;            /* chunks given back by dropped ranks */
-    double *sent;          /* per rank: when its chunk was sent (MPI_Wtime) */
-    unsigned char *failed; /* per rank: failed, said ULFM (mpi_fault.c) */
-    double failed_checked; /* when it was last asked (MPI_Wtime) */
-    double slowest;        /* the longest a chunk took to come back, s */
-    double timeout;        /* a rank silent longer than this and 10 x slowest is dropped */
-    double *buf;           /* a message */
-    size_t bufsize;        /* doubles */
+    int nqueue;                           /* chunks given back by dropped ranks */
+    double *sent;                         /* per rank: when its chunk was sent (MPI_Wtime) */
+    unsigned char *failed;                /* per rank: failed, said ULFM (mpi_fault.c) */
+    double failed_checked;                /* when it was last asked (MPI_Wtime) */
+    double slowest[OPT_MPI_MAX_PROBLEMS]; /* per problem: the longest a chunk took, s */
+    double timeout; /* a rank silent longer than this and 10 x slowest is dropped */
+    double *buf;    /* a message */
+    size_t bufsize; /* doubles */
 };
 
 /* m->buf holds at least n doubles: 0, or -1 when out of memory. */

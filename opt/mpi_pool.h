@@ -79,7 +79,7 @@ void opt_mpi_prepare(opt_mpi_t *m, int id);
  * the ranks), for a pool other than the one attached; m NULL: nothing. */
 void opt_mpi_use(opt_mpi_t *m, opt_pool_t *pool);
 /* A rank whose chunk has not come back after max(seconds, 10 x the slowest
- * chunk so far) is dropped and its chunk handed to the others (a dead rank
+ * chunk of its problem so far) is dropped and its chunk handed to the others (a dead rank
  * under mpirun --enable-recovery, a stopped or hung one; without a recovery
  * option mpirun ends the job when a rank dies; under Open MPI 5's mpirun
  * --with-ft ulfm a dead rank is dropped at once: mpi_fault.c).

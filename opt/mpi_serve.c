@@ -6,17 +6,26 @@
 
 #include "mpi_impl.h"
 
-/* Design i's side result (problem.h's aux) appended at m->buf[*at]: its
- * count, then its doubles.  -1: out of memory. */
-static int append_aux(opt_mpi_t *m, const opt_problem_t *prob, const double *x, size_t *at)
+/* Design x's side result (problem.h's aux) appended at m->buf[*at]: its
+ * count, then its doubles; one that cannot be had (out of memory) goes as
+ * none, the design's status at m->buf[st_at] OPT_EVAL_NOMEM (no verdict, as
+ * a threaded run gives it).  -1: the message itself is out of memory. */
+static int append_aux(opt_mpi_t *m, const opt_problem_t *prob, const double *x, size_t st_at,
+                      size_t *at)
 {
     int na = prob->aux_get ? prob->aux_get(prob->ctx, x, NULL, 0) : 0;
-    if (na < 0 || opt_mpi_ensure_buf(m, *at + 1 + (size_t)na))
-        return -1;
-    m->buf[(*at)++] = na;
-    if (na > 0 && prob->aux_get(prob->ctx, x, m->buf + *at, na) != na)
-        return -1;
-    *at += (size_t)na;
+    if (na < 0 || opt_mpi_ensure_buf(m, *at + 1 + (size_t)(na > 0 ? na : 0)))
+        na = -1;
+    else if (na > 0 && prob->aux_get(prob->ctx, x, m->buf + *at + 1, na) != na)
+        na = -1;
+    if (na < 0) {
+        if (opt_mpi_ensure_buf(m, *at + 1))
+            return -1;
+        m->buf[st_at] = OPT_EVAL_NOMEM;
+        na = 0;
+    }
+    m->buf[*at] = na;
+    *at += 1 + (size_t)na;
     return 0;
 }
 
@@ -25,10 +34,12 @@ static int append_aux(opt_mpi_t *m, const opt_problem_t *prob, const double *x, 
 static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs, int nprob,
                        int len, atomic_int *cancel, err_t *e)
 {
-    int count = len >= OPT_MPI_WORK_HEAD ? (int)m->buf[1] : -1;
-    int id = len >= OPT_MPI_WORK_HEAD ? (int)m->buf[2] : -1;
-    if (id < 0 || id >= nprob || count < 0 || len != OPT_MPI_WORK_HEAD + count * probs[id].nvar)
+    /* the header's doubles in range before they become ints */
+    const double *h = m->buf;
+    if (len < OPT_MPI_WORK_HEAD || !(h[2] >= 0 && h[2] < nprob) || probs[(int)h[2]].nvar < 1 ||
+        !(h[1] >= 0 && h[1] * probs[(int)h[2]].nvar == len - OPT_MPI_WORK_HEAD))
         return err_set(e, SO_ERR_RUN, "MPI rank %d: a malformed chunk", m->rank);
+    int id = (int)h[2], count = (int)h[1];
     const opt_problem_t *prob = &probs[id];
     int nv = prob->nvar, nf = prob->nobj, nc = prob->ncon;
     double *x = malloc(sizeof(double) * ((size_t)count * nv + 1));
@@ -57,12 +68,13 @@ static int serve_chunk(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob
                 rc = err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory", m->rank);
                 break;
             }
+            size_t st_at = at;
             m->buf[at++] = st[i];
             memcpy(m->buf + at, f + (size_t)i * nf, sizeof(double) * nf);
             at += nf;
             memcpy(m->buf + at, g + (size_t)i * nc, sizeof(double) * nc);
             at += nc;
-            if (append_aux(m, prob, x + (size_t)i * nv, &at))
+            if (append_aux(m, prob, x + (size_t)i * nv, st_at, &at))
                 rc =
                     err_set(e, SO_ERR_RUN, "MPI rank %d: out of memory for a side result", m->rank);
         }

@@ -79,14 +79,17 @@ static void ws_batch(void *ctx, opt_pool_t *pool, int n, const double *x, double
                         : ws_eval(w, 0, x + (size_t)i * nv, f + i, nc ? g + (size_t)i * nc : NULL);
         goto done;
     }
-    int k = 0; /* the designs the cache lacks, packed */
+    int k = 0;                   /* the designs the cache lacks, packed */
+    pthread_mutex_lock(w->lock); /* the cache is ws_eval's too */
     for (int i = 0; i < n; i++)
         if (opt_memo_find(w->cache, x + (size_t)i * nv) < 0) {
             at[k] = i;
             memcpy(xs + (size_t)k++ * nv, x + (size_t)i * nv, sizeof *xs * (size_t)nv);
         }
+    pthread_mutex_unlock(w->lock);
     if (k > 0)
         opt_pool_evaluate(pool, p, k, xs, fs, nc ? gs : NULL, ss, cancel);
+    pthread_mutex_lock(w->lock);
     for (int q = 0; q < k; q++) {
         err_t e;
         if (ss[q] == OPT_CANCELLED || ss[q] == OPT_EVAL_NOMEM)
@@ -102,9 +105,11 @@ static void ws_batch(void *ctx, opt_pool_t *pool, int n, const double *x, double
     for (int i = 0, q = 0; i < n; i++) {
         if (q < k && at[q] == i) {
             st[i] = ss[q];
-            scalarize(w, fs + (size_t)q * nf, f + i);
-            if (nc)
-                memcpy(g + (size_t)i * nc, gs + (size_t)q * nc, sizeof *g * (size_t)nc);
+            if (ss[q] != OPT_CANCELLED && ss[q] != OPT_EVAL_NOMEM) { /* else no numbers */
+                scalarize(w, fs + (size_t)q * nf, f + i);
+                if (nc)
+                    memcpy(g + (size_t)i * nc, gs + (size_t)q * nc, sizeof *g * (size_t)nc);
+            }
             q++;
             continue;
         }
@@ -114,6 +119,7 @@ static void ws_batch(void *ctx, opt_pool_t *pool, int n, const double *x, double
         if (nc)
             memcpy(g + (size_t)i * nc, opt_memo_g(w->cache, r), sizeof *g * (size_t)nc);
     }
+    pthread_mutex_unlock(w->lock);
 done:
     free(at);
     free(xs);
@@ -196,6 +202,7 @@ int opt_weighted_sum_seeds(const opt_problem_t *p, const nsga2_options_t *o, int
     sp.screen = NULL; /* p's own hooks take p's ctx, not w */
     sp.aux_get = NULL;
     sp.aux_put = NULL;
+    sp.prepare = NULL;
     sp.batch = ws_batch;
     int ns = 0;
     double ideal[OPT_MAX_OBJ];

@@ -20,7 +20,7 @@ static void *oneshot_main(void *arg)
         bool ok = k->compute(o->c, &o->d, res, &e) == SO_OK;
         memcpy(res + k->ok_at, &ok, sizeof ok);
         if (!ok)
-            snprintf((char *)res + k->error_at, k->error_len, "%.511s", e.msg);
+            snprintf((char *)res + k->error_at, k->error_len, "%s", e.msg);
     }
     pthread_mutex_lock(&o->j->lock);
     if (res)

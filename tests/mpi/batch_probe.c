@@ -30,6 +30,8 @@ typedef struct {
     int aux_n[DESIGNS];        /* how many times one came (-1: a malformed one) */
 } probe_t;
 
+/* One clock for every rank: the test's ranks share a host (mpi_test runs
+ * them on one machine), and CLOCK_MONOTONIC is the host's. */
 static double now_s(void)
 {
     struct timespec t;
