@@ -16,7 +16,10 @@
 #include "refine.h"
 
 /* The long-record problem's id among the problems the ranks serve
- * (opt_mpi_attach_also; 0 is the run's own problem). */
+ * (opt_mpi_attach_also; 0 is the run's own problem).  Every rank makes it
+ * from its own case at excitation.long_record_s: a caller of dp_long_open
+ * (dp_refine_progress, dp_refine_rows) must pass the run's damper problem,
+ * not one of another case, or the ranks would run another record. */
 #define DP_LONG_MPI_ID 1
 
 /* The long-record runs: the case at the long record, its vibration_t (kept
