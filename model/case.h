@@ -334,6 +334,7 @@ typedef struct {
     double hv_tolerance;
     bool seed_weighted_sum;
     double refine_margin_se; /* paired SEs within which a design ties with the front; 0 = 2 */
+    bool refine_race;        /* the refinement races the screened designs (dp_race_refine) */
     double min_yield;        /* robust optimization: least yield under tolerances; 0 = off */
     int yield_samples;       /* Monte Carlo samples of that yield; 0 = 1000 */
     bool yield_objective;    /* first objective 1 - yield instead of eps_DF */

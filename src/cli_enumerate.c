@@ -17,14 +17,6 @@ typedef struct {
     cli_detach_t det;
 } enumerate_args_t;
 
-static const cli_option_t opt_race = {
-    .type = CLI_FLAG,
-    .name = "race",
-    .help = "the separable enumeration: the valve stacks quasi-static, each feasible pair's top "
-            "mounts raced on the rig from record_s to long_record_s (paired SEs, family-wise "
-            "chance 0.05 of dropping a front design); without it every feasible design runs at "
-            "record_s, then the refine"};
-
 static const cli_use_t enumerate_options[] = {
     {&cli_opt_case, CLI_AT(enumerate_args_t, case_path)},
     {&cli_opt_threads, CLI_AT(enumerate_args_t, threads),
@@ -36,7 +28,11 @@ static const cli_use_t enumerate_options[] = {
      .help = "the results directory (default shockopt-enumerate; an existing one must be "
              "empty)"},
     {&cli_opt_force, CLI_AT(enumerate_args_t, force)},
-    {&opt_race, CLI_AT(enumerate_args_t, race)},
+    {&cli_opt_race, CLI_AT(enumerate_args_t, race),
+     .help = "the separable enumeration: the valve stacks quasi-static, each feasible pair's top "
+             "mounts raced on the rig from record_s to long_record_s (paired SEs, family-wise "
+             "chance 0.05 of dropping a front design); without it every feasible design runs at "
+             "record_s, then the refine"},
     {&cli_opt_set, CLI_AT(enumerate_args_t, sets)},
     {&cli_opt_detach, CLI_AT(enumerate_args_t, detach)},
     {&cli_opt_runs_dir, CLI_AT(enumerate_args_t, runs_dir)},

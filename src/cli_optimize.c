@@ -16,7 +16,7 @@
 typedef struct {
     const char *case_path, *out, *resume, *out_opt, *runs_dir;
     long pop, gens, seed, threads;
-    int no_psd, force, detach;
+    int no_psd, force, detach, race;
     cli_sets_t sets;
     cli_detach_t det;
 } optimize_args_t;
@@ -46,6 +46,10 @@ static const cli_option_t opt_resume = {
         "again must agree (a case that changed is refused, exit 2)",
     .flags = CLI_F_NO_SETTING};
 
+/* --race is a setting of the case, so the checkpoint's --set list records it
+ * and a resumed run refines as it would have. */
+#define OPTIMIZE_RACE_SET "optimizer.refine_race=true"
+
 static const cli_use_t optimize_options[] = {
     {&cli_opt_case, CLI_AT(optimize_args_t, case_path)},
     {&opt_pop, CLI_AT(optimize_args_t, pop)},
@@ -61,6 +65,11 @@ static const cli_use_t optimize_options[] = {
     {&cli_opt_out, CLI_AT(optimize_args_t, out_opt), .argh = "DIR",
      .help = "the results directory (default shockopt-run; an existing one must be empty)"},
     {&cli_opt_force, CLI_AT(optimize_args_t, force)},
+    {&cli_opt_race, CLI_AT(optimize_args_t, race),
+     .help =
+         "refine by racing: the screened feasible designs, grouped by valve stacks, raced "
+         "on the rig from record_s over records 4 times longer to long_record_s (paired "
+         "SEs, family-wise chance 0.05 of dropping a front design), as --set " OPTIMIZE_RACE_SET},
     {&cli_opt_set, CLI_AT(optimize_args_t, sets)},
     {&opt_resume, CLI_AT(optimize_args_t, resume)},
     {&cli_opt_detach, CLI_AT(optimize_args_t, detach)},
@@ -83,6 +92,12 @@ static int parse_args(int argc, char **argv, optimize_args_t *a)
     if (a->resume && a->force)
         return cli_usage_error("optimize", "--force conflicts with --resume (which keeps the "
                                            "run's files)");
+    if (a->resume && a->race)
+        return cli_usage_error("optimize", "--race conflicts with --resume (a resumed run refines "
+                                           "as its checkpoint's --set list says)");
+    if (a->race && a->sets.n >= RUN_MAX_SETS)
+        return cli_usage_error("optimize", "--race and %d --set: at most %d settings", a->sets.n,
+                               RUN_MAX_SETS);
     if (a->resume)
         a->out = a->resume;
     return EXIT_OK;
@@ -98,6 +113,8 @@ static void run_options_of(const optimize_args_t *a, atomic_int *cancel, opt_mpi
     o->case_path = a->case_path;
     for (int i = 0; i < a->sets.n && o->nsets < RUN_MAX_SETS; i++)
         o->sets[o->nsets++] = a->sets.item[i];
+    if (a->race) /* room checked by parse_args */
+        o->sets[o->nsets++] = OPTIMIZE_RACE_SET;
     o->population = a->pop;
     o->generations = a->gens;
     o->seed = a->seed;

@@ -83,6 +83,8 @@ const cli_option_t cli_opt_no_psd = {
     .type = CLI_FLAG,
     .name = "no-psd",
     .help = "skip eps_PSD (the rig simulations): the quasi-static part only, fast"};
+/* optimize and enumerate: each use says what races (its own help) */
+const cli_option_t cli_opt_race = {.type = CLI_FLAG, .name = "race", .help = "race on the rig"};
 const cli_option_t cli_opt_csv = {.type = CLI_FLAG, .name = "csv", .help = "the results as CSV"};
 const cli_option_t cli_opt_quiet = {.type = CLI_FLAG,
                                     .letter = 'q',

@@ -154,8 +154,8 @@ void cli_help(FILE *f, const cli_command_t *cmd);
 
 /* ---- the options several commands take, declared once (cli_options.c) ---- */
 extern const cli_option_t cli_opt_case, cli_opt_design, cli_opt_values, cli_opt_set, cli_opt_out,
-    cli_opt_threads, cli_opt_seed, cli_opt_no_psd, cli_opt_csv, cli_opt_samples, cli_opt_force,
-    cli_opt_columns, cli_opt_units, cli_opt_decimal_comma, cli_opt_ascii, cli_opt_json,
-    cli_opt_detach, cli_opt_runs_dir, cli_opt_quiet, cli_opt_front, cli_opt_loops;
+    cli_opt_threads, cli_opt_seed, cli_opt_no_psd, cli_opt_race, cli_opt_csv, cli_opt_samples,
+    cli_opt_force, cli_opt_columns, cli_opt_units, cli_opt_decimal_comma, cli_opt_ascii,
+    cli_opt_json, cli_opt_detach, cli_opt_runs_dir, cli_opt_quiet, cli_opt_front, cli_opt_loops;
 
 #endif

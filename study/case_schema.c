@@ -336,6 +336,12 @@ static const field_t optimizer_fields[] = {
     NUM("refine_margin_se", optimizer_params_t, refine_margin_se, 1, 0, 10, F_OPTIONAL, "-",
         "paired standard errors of eps_PSD within which a design is re-evaluated with the "
         "front (0 or absent = 2)"),
+    {"refine_race", FT_BOOL, offsetof(optimizer_params_t, refine_race), 1, 0, 1, F_OPTIONAL, "",
+     NULL, 0, 0,
+     "the refinement races the screened designs by stack pair from record_s over records 4 "
+     "times longer to long_record_s (paired SEs, a family-wise chance of 0.05 of dropping a "
+     "front design; enumerate --race's rule) instead of running those within refine_margin_se "
+     "at the long record"},
     BOOL("seed_weighted_sum", optimizer_params_t, seed_weighted_sum,
          "seed the population with weighted-sum optima"),
     NUM("min_yield", optimizer_params_t, min_yield, 1, 0, 1, F_OPTIONAL, "-",

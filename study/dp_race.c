@@ -16,7 +16,8 @@ typedef struct {
     atomic_int *cancel;
     dp_refine_progress_fn progress;
     void *arg;
-    opt_memo_t *memo;
+    opt_memo_t *memo;         /* the enumeration's, filled at rung 0 (NULL: a refinement) */
+    const opt_memo_t *screen; /* the rows the last rung reads: memo, or the refined run's */
     dp_race_stats_t *st;
     int ov[CASE_NVARS], nov, iv[CASE_NVARS], niv; /* outer (stack) and inner variables */
     int nouter, ninner;                           /* their combinations */
@@ -29,6 +30,7 @@ typedef struct {
     int n;
     double *x, *f, *g;
     int *status, *rows; /* rows: each one's memo row */
+    int *grp_of;        /* a refinement's: each design's group (else id / ninner) */
     /* a longer rung: the case at its record, its excitation, each result */
     case_t *cr;
     vibration_t *vr;
@@ -242,7 +244,7 @@ static int rung_long(race_ctx_t *s, int n, const int *id, double *value, int *st
         return err_set(e, SO_ERR_RUN, "out of memory");
     for (int i = 0; i < n; i++)
         rows[i] = s->rows[id[i]];
-    int rc = dp_refine_rows(s->dp, s->memo, rows, n, s->threads, s->cancel, s->progress, s->arg,
+    int rc = dp_refine_rows(s->dp, s->screen, rows, n, s->threads, s->cancel, s->progress, s->arg,
                             &s->refined, e);
     free(rows);
     for (int i = 0; !rc && i < n; i++) {
@@ -257,6 +259,13 @@ static int race_evaluate(void *ctx, int rung, int n, const int *id, double *valu
 {
     race_ctx_t *s = ctx;
     s->st->rig_runs[rung] = n;
+    if (rung == 0 && !s->memo) { /* a refinement: the screen ran them (not counted here) */
+        for (int i = 0; i < n; i++) {
+            value[i] = s->f[(size_t)3 * id[i] + 1];
+            status[i] = 0;
+        }
+        return SO_OK;
+    }
     s->st->simulated_s += n * dp_rig_seconds(s->dp->c, s->st->record_s[rung]);
     if (rung == 0)
         return rung_short(s, n, id, value, status, e);
@@ -329,12 +338,27 @@ static void ctx_free(race_ctx_t *s)
     free(s->g);
     free(s->status);
     free(s->rows);
+    free(s->grp_of);
     for (int i = 0; s->res && i < s->n; i++)
         vib_result_free(&s->res[i]);
     free(s->res);
     vibration_free(s->vr);
     free(s->cr);
     opt_pool_free(s->own);
+}
+
+/* The outer (stack) variables, that every objective but eps_PSD depends on
+ * (the problem's declaration: dp_race_refusal checked it), and the inner. */
+static void split_vars(race_ctx_t *s)
+{
+    uint64_t outer = 0;
+    opt_problem_separable(s->p, 1, &outer);
+    for (int j = 0; j < s->p->nvar; j++) {
+        if (outer >> j & 1)
+            s->ov[s->nov++] = j, s->nouter *= s->p->levels[j];
+        else
+            s->iv[s->niv++] = j, s->ninner *= s->p->levels[j];
+    }
 }
 
 /* The race of the groups' designs; the exact objectives of each. */
@@ -348,11 +372,17 @@ static int race(race_ctx_t *s, err_t *e)
         return err_set(e, SO_ERR_RUN, "out of memory for %d designs", s->n);
     }
     for (int id = 0; id < s->n; id++) {
-        int o = s->outer_of[id / s->ninner];
-        fx[3 * id] = s->fo[2 * o];
+        if (s->grp_of) { /* a refinement: the screen's values, equal within a group */
+            fx[3 * id] = s->f[(size_t)3 * id];
+            fx[3 * id + 2] = s->f[(size_t)3 * id + 2];
+            grp[id] = s->grp_of[id];
+        } else {
+            int o = s->outer_of[id / s->ninner];
+            fx[3 * id] = s->fo[2 * o];
+            fx[3 * id + 2] = s->fo[2 * o + 1];
+            grp[id] = id / s->ninner;
+        }
         fx[3 * id + 1] = 0.0; /* raced */
-        fx[3 * id + 2] = s->fo[2 * o + 1];
-        grp[id] = id / s->ninner;
     }
     opt_race_options_t o = {s->st->rungs, DP_RACE_ALPHA, race_evaluate, race_paired, s};
     opt_race_result_t r;
@@ -384,17 +414,11 @@ int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_po
                     .progress = progress,
                     .arg = arg,
                     .memo = memo,
+                    .screen = memo,
                     .st = st,
                     .nouter = 1,
                     .ninner = 1};
-    uint64_t outer;
-    opt_problem_separable(p, 1, &outer);
-    for (int j = 0; j < p->nvar; j++) {
-        if (outer >> j & 1)
-            s.ov[s.nov++] = j, s.nouter *= p->levels[j];
-        else
-            s.iv[s.niv++] = j, s.ninner *= p->levels[j];
-    }
+    split_vars(&s);
     ladder(dp->c, st);
     int rc = outer_loop(&s, e);
     st->stacks = s.nouter;
@@ -406,6 +430,112 @@ int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_po
     else if (!rc)
         rc = race(&s, e);
     if (!rc) {
+        *refined = s.refined;
+        s.refined = NULL;
+    }
+    dp_refined_free(s.refined);
+    ctx_free(&s);
+    return rc;
+}
+
+/* A screened design's place in the grouping: its stacks' odometer index. */
+typedef struct {
+    long key;
+    int id;
+} keyed_t;
+
+static int by_key(const void *a, const void *b)
+{
+    const keyed_t *x = a, *y = b;
+    return x->key != y->key ? (x->key > y->key) - (x->key < y->key)
+                            : (x->id > y->id) - (x->id < y->id);
+}
+
+/* A screened design the refinement races: simulated (the rig ran: band and
+ * stress met) and feasible in the stacks' constraints, as the separable
+ * enumeration's groups are (band, stress, yield). */
+static int raceable(const opt_memo_t *memo, int i)
+{
+    const double *f = opt_memo_f(memo, i), *g = opt_memo_g(memo, i);
+    return !opt_memo_status(memo, i) && g[0] <= 0 && g[1] <= 0 && g[DP_G_YIELD] <= 0 &&
+           f[1] != DP_PSD_SKIPPED;
+}
+
+/* The refinement's designs: the screen's raceable ones, in memo order, each
+ * with its group (its stacks; groups numbered in the stacks' order). */
+static int from_memo(race_ctx_t *s, const opt_memo_t *memo, err_t *e)
+{
+    int total = opt_memo_count(memo);
+    s->n = 0;
+    for (int i = 0; i < total; i++)
+        s->n += raceable(memo, i);
+    size_t k = (size_t)(s->n ? s->n : 1);
+    s->x = malloc(sizeof(double) * CASE_NVARS * k);
+    s->f = malloc(sizeof(double) * 3 * k);
+    s->g = malloc(sizeof(double) * DP_NCON * k);
+    s->status = calloc(k, sizeof(int));
+    s->rows = malloc(sizeof(int) * k);
+    s->grp_of = malloc(sizeof(int) * k);
+    s->res = calloc(k, sizeof *s->res);
+    keyed_t *kd = malloc(sizeof *kd * k);
+    if (!s->x || !s->f || !s->g || !s->status || !s->rows || !s->grp_of || !s->res || !kd) {
+        free(kd);
+        return err_set(e, SO_ERR_RUN, "out of memory for %d designs", s->n);
+    }
+    for (int i = 0, id = 0; i < total; i++) {
+        if (!raceable(memo, i))
+            continue;
+        memcpy(s->x + (size_t)id * CASE_NVARS, opt_memo_x(memo, i), sizeof(double) * CASE_NVARS);
+        memcpy(s->f + (size_t)3 * id, opt_memo_f(memo, i), sizeof(double) * 3);
+        memcpy(s->g + (size_t)DP_NCON * id, opt_memo_g(memo, i), sizeof(double) * DP_NCON);
+        s->rows[id] = i;
+        kd[id] = (keyed_t){encode(s->p, s->ov, s->nov, s->x + (size_t)id * CASE_NVARS), id};
+        id++;
+    }
+    qsort(kd, (size_t)s->n, sizeof *kd, by_key);
+    s->ngroups = 0;
+    for (int j = 0; j < s->n; j++) {
+        if (j > 0 && kd[j].key != kd[j - 1].key)
+            s->ngroups++;
+        s->grp_of[kd[j].id] = s->ngroups;
+    }
+    s->ngroups += s->n > 0;
+    free(kd);
+    return SO_OK;
+}
+
+int dp_race_refine(const damper_problem_t *dp, const opt_problem_t *p, const opt_memo_t *memo,
+                   int threads, atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
+                   dp_refined_t **refined, dp_race_stats_t *st, err_t *e)
+{
+    *refined = NULL;
+    memset(st, 0, sizeof *st);
+    const char *why = dp_race_refusal(dp, p);
+    if (why)
+        return err_set(e, SO_ERR_INPUT, "the refinement cannot race: %s", why);
+    if (p->nobj != 3)
+        return err_set(e, SO_ERR_INPUT, "the refinement races eps_DF, eps_PSD and eps_S only");
+    race_ctx_t s = {.dp = dp,
+                    .p = p,
+                    .threads = threads,
+                    .cancel = cancel,
+                    .progress = progress,
+                    .arg = arg,
+                    .screen = memo,
+                    .st = st,
+                    .nouter = 1,
+                    .ninner = 1};
+    split_vars(&s);
+    ladder(dp->c, st);
+    int rc = from_memo(&s, memo, e);
+    st->feasible = s.ngroups;
+    st->stacks = s.n;
+    if (!rc && s.n == 0) /* nothing screened: the empty long-record front */
+        rc = dp_refine_rows(dp, memo, s.rows, 0, threads, cancel, progress, arg, &s.refined, e);
+    else if (!rc)
+        rc = race(&s, e);
+    if (!rc) {
+        s.refined->screened = s.n; /* as dp_refine's: the feasible designs screened */
         *refined = s.refined;
         s.refined = NULL;
     }

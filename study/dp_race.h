@@ -26,7 +26,8 @@
 #define DP_RACE_ALPHA 0.05
 
 typedef struct dp_race_stats {
-    long stacks, feasible; /* stack combinations, feasible ones */
+    long stacks, feasible; /* stack combinations, feasible ones; a refinement's: the
+                            * screened designs it races, their stack pairs */
     int rungs;             /* records of the rungs, s */
     double record_s[OPT_RACE_MAX_RUNGS];
     long rig_runs[OPT_RACE_MAX_RUNGS]; /* designs run at each rung */
@@ -52,5 +53,19 @@ const char *dp_race_refusal(const damper_problem_t *dp, const opt_problem_t *p);
 int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_pool_t *pool,
                       int threads, atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
                       opt_memo_t *memo, dp_refined_t **refined, dp_race_stats_t *st, err_t *e);
+
+/* The refinement as a race (optimizer.refine_race; optimize's and the full
+ * enumeration's): the screen's simulated designs feasible in band, stress and
+ * yield (memo: the run's evaluations at the short record), grouped by their
+ * stacks, race from their screen values (rung 0: no rig run) up the ladder
+ * to the long record as the separable enumeration's mounts do; *refined as
+ * dp_refine's, its front from the last rung's values.  st: the rungs
+ * (rig_runs[0] the designs raced, run by the screen: simulated_s counts the
+ * longer rungs only), stacks = those designs, feasible = their pairs.
+ * SO_OK; SO_ERR_INPUT (dp_race_refusal's reason, or not 3 objectives);
+ * SO_ERR_RUN (out of memory, "cancelled") with e set. */
+int dp_race_refine(const damper_problem_t *dp, const opt_problem_t *p, const opt_memo_t *memo,
+                   int threads, atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
+                   dp_refined_t **refined, dp_race_stats_t *st, err_t *e);
 
 #endif

@@ -333,9 +333,12 @@ int run_start(run_t *r, err_t *e)
         return err_set(e, SO_ERR_INPUT, "run_start: the run is not a new one of rank 0");
     r->t0 = run_now();
     int rc = SO_OK;
-    const char *why = r->o.race ? dp_race_refusal(&r->dp, &r->prob) : NULL;
+    /* a refinement that races is refused now, not after the optimization */
+    bool race_refine = r->c->optimizer.refine_race && r->vib && dp_refine_enabled(r->c);
+    const char *why = r->o.race || race_refine ? dp_race_refusal(&r->dp, &r->prob) : NULL;
     if (why)
-        rc = err_set(e, SO_ERR_INPUT, "--race: %s", why);
+        rc =
+            err_set(e, SO_ERR_INPUT, "%s: %s", r->o.race ? "--race" : "optimizer.refine_race", why);
     else if (r->o.kind == RUN_OPTIMIZE)
         rc = start_optimize(r, e);
     else
@@ -431,13 +434,20 @@ int run_refine(run_t *r, err_t *e)
     if (!run_refine_due(r))
         return SO_OK;
     const opt_memo_t *memo = r->o.kind == RUN_OPTIMIZE ? nsga2_memo(r->s) : r->memo;
-    run_say(r, false, "refine: re-evaluating the front's contenders at a %g s record",
-            r->c->excitation.long_record_s);
+    if (r->c->optimizer.refine_race)
+        run_say(r, false, "refine: racing the screened designs by stack pair to a %g s record",
+                r->c->excitation.long_record_s);
+    else
+        run_say(r, false, "refine: re-evaluating the front's contenders at a %g s record",
+                r->c->excitation.long_record_s);
     r->p.state = RUN_REFINING;
     run_on_refine(r, 0, 0);
     long *before = rank_designs(r);
-    int rc = dp_refine_progress(&r->dp, memo, r->so.threads, r->o.cancel, run_on_refine, r,
-                                &r->refined, e);
+    dp_race_stats_t st, *race = r->c->optimizer.refine_race ? &st : NULL;
+    int rc = race ? dp_race_refine(&r->dp, &r->prob, memo, r->so.threads, r->o.cancel,
+                                   run_on_refine, r, &r->refined, race, e)
+                  : dp_refine_progress(&r->dp, memo, r->so.threads, r->o.cancel, run_on_refine, r,
+                                       &r->refined, e);
     log_refine_ranks(r, before);
     r->p.state = RUN_RUNNING;
     if (rc) {
@@ -449,11 +459,17 @@ int run_refine(run_t *r, err_t *e)
         return rc;
     }
     const dp_refined_t *d = r->refined;
-    run_say(
-        r, true,
-        "refine: %ld feasible designs screened at %g s, %d re-evaluated at %g s, %d on the front",
-        d->screened, r->c->excitation.record, d->n, d->record_s, d->nf);
-    run_log_cost(r, memo, d);
+    if (race)
+        run_say(r, true,
+                "refine: %ld feasible designs of %ld stack pairs raced from %g s, %d at %g s, %d "
+                "on the front",
+                st.stacks, st.feasible, r->c->excitation.record, d->n, d->record_s, d->nf);
+    else
+        run_say(r, true,
+                "refine: %ld feasible designs screened at %g s, %d re-evaluated at %g s, %d on "
+                "the front",
+                d->screened, r->c->excitation.record, d->n, d->record_s, d->nf);
+    run_log_cost(r, memo, d, race);
     run_use_refined(r);
     return SO_OK;
 }

@@ -86,7 +86,8 @@ void run_on_refine(void *arg, int done, int total);
  * screen of memo's designs and its refine d. */
 struct dp_race_stats;
 void run_log_race(run_t *r, const struct dp_race_stats *st);
-void run_log_cost(run_t *r, const opt_memo_t *memo, const dp_refined_t *d);
+void run_log_cost(run_t *r, const opt_memo_t *memo, const dp_refined_t *d,
+                  const struct dp_race_stats *race);
 /* The ranks' load balance into run.log at the end (nothing without MPI). */
 void run_log_ranks(run_t *r);
 /* DIR/progress.cfg from the progress now: when force, else at most

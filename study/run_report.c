@@ -233,15 +233,29 @@ void run_log_race(run_t *r, const struct dp_race_stats *st)
 }
 
 /* The rig's cost of a screen and its refine into run.log (the separable
- * enumeration's log_race says the same of its rungs). */
-void run_log_cost(run_t *r, const opt_memo_t *memo, const dp_refined_t *d)
+ * enumeration's log_race says the same of its rungs); race: a refinement
+ * that raced (dp_race_refine), or NULL. */
+void run_log_cost(run_t *r, const opt_memo_t *memo, const dp_refined_t *d,
+                  const struct dp_race_stats *race)
 {
     long screen = 0;
     for (int i = 0; i < opt_memo_count(memo); i++)
         screen += opt_memo_f(memo, i)[1] != DP_PSD_SKIPPED && opt_memo_status(memo, i) != 1;
     const case_t *c = r->c;
-    run_log(r, "rig runs %ld at %g s, %d at %g s; %.0f simulated s\n", screen, c->excitation.record,
-            d->n, d->record_s,
-            screen * dp_rig_seconds(c, c->excitation.record) +
-                d->n * dp_rig_seconds(c, d->record_s));
+    double sim = screen * dp_rig_seconds(c, c->excitation.record);
+    run_log(r, "rig runs %ld at %g s", screen, c->excitation.record);
+    if (race) {
+        for (int i = 1; i < race->rungs; i++)
+            run_log(r, ", %ld at %g s", race->rig_runs[i], race->record_s[i]);
+        sim += race->simulated_s;
+    } else {
+        run_log(r, ", %d at %g s", d->n, d->record_s);
+        sim += d->n * dp_rig_seconds(c, d->record_s);
+    }
+    run_log(r, "; %.0f simulated s\n", sim);
+    if (race)
+        run_log(r,
+                "refine raced %ld feasible designs of %ld stack pairs: margin %.3g paired SE "
+                "(alpha %g, Bonferroni), %ld comparisons\n",
+                race->stacks, race->feasible, race->k, DP_RACE_ALPHA, race->comparisons);
 }

@@ -77,6 +77,16 @@ OPT="$SET --pop 12 --gens 3 --seed 3"
 $MPIRUN -n 3 "$BIN" optimize $OPT --threads 1 --out opt_m3 >opt_m3.out 2>opt_m3.err
 same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, result.cfg)" opt_t \
     opt_m3 $?
+# optimize --race: the screen through the ranks, its records back with the
+# designs (the race pairs them on rank 0), the last rung through the ranks
+"$BIN" optimize $OPT --race --threads 2 --out orace_t >/dev/null 2>&1
+$MPIRUN -n 3 "$BIN" optimize $OPT --race --threads 1 --out orace_m3 >/dev/null 2>&1
+same "optimize --race: 3 ranks = threaded" orace_t orace_m3 $?
+if grep -q "^refine raced [1-9]" orace_m3/run.log 2>/dev/null; then
+    ok "optimize --race across ranks: the refinement raced"
+else
+    bad "optimize --race across ranks: the refinement raced" "$(grep refine orace_m3/run.log)"
+fi
 $MPIRUN -n 2 "$BIN" optimize $OPT --threads 2 --out opt_m2 >/dev/null 2>&1
 same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2 $?
 

@@ -74,6 +74,108 @@ static void race_gives_the_full_front(void **state)
     free(log);
 }
 
+/* optimizer.refine_race in the full enumeration: the screen's feasible
+ * designs are the separable enumeration's (every mount of every feasible
+ * pair) with the same short-record values, so the refinement's race is
+ * --race's, and so are the files (the case's digest aside: it differs by the
+ * setting) and the rungs' runs. */
+static void refine_race_of_the_full_enumeration_is_the_race(void **state)
+{
+    (void)state;
+    run_t r = run("enumerate -c r.cfg --threads 2 --set optimizer.refine_race=true --out rr && "
+                  "for f in pareto evaluations; do grep -v '^#' race/$f.csv > a.csv; "
+                  "grep -v '^#' rr/$f.csv > b.csv; cmp a.csv b.csv || exit 1; done");
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    assert_non_null(strstr(r.err, "refine: 24 feasible designs of 6 stack pairs raced from 2 s"));
+    done(&r);
+    char path[512];
+    snprintf(path, sizeof path, "%s/race/run.log", dir);
+    char *log = slurp(path);
+    int n8 = -1, n8r = -1, cmp = -1, cmpr = -1;
+    double k = 0, kr = 1;
+    const char *at = strstr(log, "rig runs 24 at 2 s, ");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at, "rig runs 24 at 2 s, %d at 8 s", &n8), 1);
+    at = strstr(log, "; margin ");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at, "; margin %lg paired SE (alpha 0.05, Bonferroni), %d", &k, &cmp),
+                     2);
+    free(log);
+    snprintf(path, sizeof path, "%s/rr/run.log", dir);
+    log = slurp(path);
+    at = strstr(log, "rig runs 24 at 2 s, ");
+    if (!at)
+        fail_msg("rr/run.log: %s", log);
+    assert_int_equal(sscanf(at, "rig runs 24 at 2 s, %d at 8 s", &n8r), 1);
+    at = strstr(log, "refine raced 24 feasible designs of 6 stack pairs: margin ");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at,
+                            "refine raced 24 feasible designs of 6 stack pairs: margin %lg "
+                            "paired SE (alpha 0.05, Bonferroni), %d",
+                            &kr, &cmpr),
+                     2);
+    free(log);
+    assert_int_equal(n8r, n8);
+    assert_int_equal(cmpr, cmp);
+    assert_true(kr == k);
+}
+
+/* optimize --race: the setting in the checkpoint's --set list (a resume
+ * refines the same way), the race in run.log, the front from the long
+ * record; refused with --resume, and where the mount is judged per design
+ * before any evaluation (exit 2). */
+static void optimize_race_refines_by_racing(void **state)
+{
+    (void)state;
+    run_t r = run("optimize -c r.cfg --race --pop 8 --gens 3 --seed 1 --threads 2 --out or");
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    assert_non_null(strstr(r.err, "refine: racing the screened designs by stack pair"));
+    done(&r);
+    char path[512];
+    snprintf(path, sizeof path, "%s/or/checkpoint.cfg", dir);
+    char *text = slurp(path);
+    assert_non_null(strstr(text, "optimizer.refine_race=true"));
+    free(text);
+    snprintf(path, sizeof path, "%s/or/run.log", dir);
+    text = slurp(path);
+    assert_non_null(strstr(text, "refine raced "));
+    free(text);
+    /* every front row's eps_PSD from the 8 s record */
+    snprintf(path, sizeof path, "%s/or/pareto.csv", dir);
+    text = slurp(path);
+    int col = -1, rows = 0;
+    for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+        if (line[0] == '#')
+            continue;
+        char *field = line;
+        for (int i = 0; field; i++) {
+            char *next = strchr(field, ',');
+            size_t len = next ? (size_t)(next - field) : strlen(field);
+            if (col < 0 && len == 12 && !strncmp(field, "psd_record_s", 12))
+                col = i;
+            else if (col >= 0 && i == col) {
+                assert_true(len == 1 && field[0] == '8');
+                rows++;
+            }
+            field = next ? next + 1 : NULL;
+        }
+    }
+    free(text);
+    assert_true(col >= 0 && rows > 0);
+    r = run("optimize --resume or --race");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "--race conflicts with --resume"));
+    done(&r);
+    r = run("optimize -c r.cfg --race --set constraints.mount_travel_mm=1.0 --pop 8 --gens 1 "
+            "--out otl");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "optimizer.refine_race: "));
+    assert_non_null(strstr(r.err, "use the full enumerate"));
+    done(&r);
+}
+
 static void race_refuses_the_mount_judged_per_design(void **state)
 {
     (void)state;
@@ -91,6 +193,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(race_gives_the_full_front),
+        cmocka_unit_test(refine_race_of_the_full_enumeration_is_the_race),
+        cmocka_unit_test(optimize_race_refines_by_racing),
         cmocka_unit_test(race_refuses_the_mount_judged_per_design),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -8,6 +8,7 @@
 #include "case_io.h"
 #include "pareto.h"
 #include "pool.h"
+#include "dp_race.h"
 #include "refine.h"
 
 /* 0-based levels: the valve pairs that meet the band on the paper case
@@ -172,11 +173,114 @@ static void records_survive_a_missing_table(void **state)
     free(c);
 }
 
+/* optimizer.refine_race (issue 22 item 1: optimize uses the separable
+ * structure in its refinement): the screened designs race by stack pair up
+ * the ladder; the front must be the front of every raceable design at the
+ * long record (dp_refine_rows over all of them: the same long-record runs,
+ * so the same bits), with fewer long runs than designs.  The designs are
+ * three mounts of each pair, not a grid: what an optimization leaves. */
+static void race_refine_at(double record, double long_record, int rungs, int m)
+{
+    case_t *c = reduced_case();
+    c->excitation.record = record;
+    c->excitation.long_record_s = long_record;
+    err_t e = {0};
+    vibration_t *vs = NULL;
+    assert_int_equal(vibration_create(c, true, &vs, &e), SO_OK);
+    damper_problem_t dp;
+    opt_problem_t p;
+    assert_int_equal(damper_problem_setup(&dp, c, vs, &p, NULL), SO_OK);
+    double x[N * CASE_NVARS];
+    designs(x);
+    opt_memo_t *memo = NULL;
+    assert_int_equal(opt_memo_create(CASE_NVARS, 3, DP_NCON, &memo, &e), SO_OK);
+    evaluate_into(&p, x, m, memo); /* the first m: m / NM pairs */
+    dp_race_stats_t st;
+    dp_refined_t *r = NULL, *all = NULL;
+    if (dp_race_refine(&dp, &p, memo, 2, NULL, NULL, NULL, &r, &st, &e))
+        fail_msg("race refine: %s", e.msg);
+    int rows[N], n = 0;
+    for (int i = 0; i < m; i++) {
+        const double *f = opt_memo_f(memo, i), *g = opt_memo_g(memo, i);
+        if (!opt_memo_status(memo, i) && g[0] <= 0 && g[1] <= 0 && g[DP_G_YIELD] <= 0 &&
+            f[1] != DP_PSD_SKIPPED)
+            rows[n++] = i;
+    }
+    assert_int_equal(dp_refine_rows(&dp, memo, rows, n, 2, NULL, NULL, NULL, &all, &e), SO_OK);
+    print_message("records %g..%g s: %d raceable designs of %ld pairs; rig runs", record,
+                  long_record, n, st.feasible);
+    for (int i = 0; i < st.rungs; i++)
+        print_message(" %ld at %g s", st.rig_runs[i], st.record_s[i]);
+    print_message("; front %d (all-long %d), k %.3g\n", r->nf, all->nf, st.k);
+    assert_int_equal(st.rungs, rungs);
+    assert_int_equal(st.stacks, n);
+    assert_int_equal(st.rig_runs[0], n);
+    assert_int_equal(st.feasible, m / NM);   /* the pairs: each meets band and stress */
+    assert_true(st.rig_runs[rungs - 1] < n); /* the race dropped designs */
+    assert_int_equal(r->n, st.rig_runs[rungs - 1]);
+    assert_int_equal(r->screened, n); /* progress.cfg's refine_screened, as dp_refine's */
+    assert_true(st.k > 2 && st.comparisons > 0);
+    assert_int_equal(r->nf, all->nf);
+    double a[N * CASE_NVARS], b[N * CASE_NVARS];
+    memcpy(a, r->fx, sizeof(double) * CASE_NVARS * (size_t)r->nf);
+    memcpy(b, all->fx, sizeof(double) * CASE_NVARS * (size_t)r->nf);
+    qsort(a, (size_t)r->nf, sizeof(double) * CASE_NVARS, cmp_x);
+    qsort(b, (size_t)r->nf, sizeof(double) * CASE_NVARS, cmp_x);
+    assert_memory_equal(a, b, sizeof(double) * CASE_NVARS * (size_t)r->nf);
+    for (int i = 0; i < r->nf; i++) { /* the long record's values, bit for bit */
+        int k = dp_refined_find(all, r->fx + (size_t)i * CASE_NVARS);
+        int j = dp_refined_find(r, r->fx + (size_t)i * CASE_NVARS);
+        assert_true(k >= 0 && j >= 0);
+        assert_true(r->eps[j] == all->eps[k]);
+    }
+    dp_refined_free(r);
+    dp_refined_free(all);
+    damper_problem_free(&dp);
+    opt_memo_free(memo);
+    vibration_free(vs);
+    free(c);
+}
+
+static void race_refine_equals_all_long(void **state)
+{
+    (void)state;
+    race_refine_at(2.0, 8.0, 2, N); /* the screen's values, then the long record */
+    /* and a rung between, on the race's own threads (the reference, every
+     * design at 16 s, is the test's cost: 4 pairs) */
+    race_refine_at(1.0, 16.0, 3, NR * NM);
+}
+
+static void race_refine_refuses_what_is_judged_per_design(void **state)
+{
+    (void)state;
+    case_t *c = reduced_case();
+    c->constraints.mount_travel = 1e-3;
+    err_t e = {0};
+    vibration_t *vs = NULL;
+    assert_int_equal(vibration_create(c, true, &vs, &e), SO_OK);
+    damper_problem_t dp;
+    opt_problem_t p;
+    assert_int_equal(damper_problem_setup(&dp, c, vs, &p, NULL), SO_OK);
+    opt_memo_t *memo = NULL;
+    assert_int_equal(opt_memo_create(CASE_NVARS, p.nobj, DP_NCON, &memo, &e), SO_OK);
+    dp_race_stats_t st;
+    dp_refined_t *r = NULL;
+    assert_int_equal(dp_race_refine(&dp, &p, memo, 1, NULL, NULL, NULL, &r, &st, &e), SO_ERR_INPUT);
+    assert_null(r);
+    assert_non_null(strstr(e.msg, "the refinement cannot race"));
+    opt_memo_free(memo);
+    damper_problem_free(&dp);
+    vibration_free(vs);
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(screen_and_refine_equals_all_long),
         cmocka_unit_test(records_survive_a_missing_table),
+        cmocka_unit_test(race_refine_equals_all_long),
+        cmocka_unit_test(race_refine_refuses_what_is_judged_per_design),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
