@@ -56,7 +56,7 @@ const char *dp_race_refusal(const damper_problem_t *dp, const opt_problem_t *p)
     if (c->constraints.max_psd_error > 0 || c->constraints.mount_travel > 0 ||
         c->optimizer.travel_objective)
         return "constraints.max_psd_error, constraints.mount_travel_mm and "
-               "optimizer.travel_objective judge each mount: use the full enumerate";
+               "optimizer.travel_objective judge each mount";
     if (!opt_problem_separable(p, 1, &outer))
         return "the problem declares no variables that eps_PSD alone depends on";
     return NULL;
@@ -200,6 +200,10 @@ static void long_job(void *ctx, int worker, long i)
     (void)worker;
     race_ctx_t *s = ctx;
     int id = s->job_id[i];
+    if (s->cancel && atomic_load(s->cancel)) { /* Ctrl-C: the rest of the rung is not run */
+        s->job_status[i] = OPT_CANCELLED;
+        return;
+    }
     design_t d;
     vib_result_free(&s->res[id]);
     errno = 0;
@@ -259,7 +263,7 @@ static int race_evaluate(void *ctx, int rung, int n, const int *id, double *valu
 {
     race_ctx_t *s = ctx;
     s->st->rig_runs[rung] = n;
-    if (rung == 0 && !s->memo) { /* a refinement: the screen ran them (not counted here) */
+    if (rung == 0 && s->grp_of) { /* a refinement: the screen ran them (not counted here) */
         for (int i = 0; i < n; i++) {
             value[i] = s->f[(size_t)3 * id[i] + 1];
             status[i] = 0;
@@ -451,14 +455,11 @@ static int by_key(const void *a, const void *b)
                             : (x->id > y->id) - (x->id < y->id);
 }
 
-/* A screened design the refinement races: simulated (the rig ran: band and
- * stress met) and feasible in the stacks' constraints, as the separable
- * enumeration's groups are (band, stress, yield). */
+/* A screened design the refinement races: refine's candidate (simulated,
+ * band and stress met: the yield too, or the rig would have been skipped). */
 static int raceable(const opt_memo_t *memo, int i)
 {
-    const double *f = opt_memo_f(memo, i), *g = opt_memo_g(memo, i);
-    return !opt_memo_status(memo, i) && g[0] <= 0 && g[1] <= 0 && g[DP_G_YIELD] <= 0 &&
-           f[1] != DP_PSD_SKIPPED;
+    return dp_refine_candidate(memo, i);
 }
 
 /* The refinement's designs: the screen's raceable ones, in memo order, each
@@ -500,8 +501,20 @@ static int from_memo(race_ctx_t *s, const opt_memo_t *memo, err_t *e)
         s->grp_of[kd[j].id] = s->ngroups;
     }
     s->ngroups += s->n > 0;
+    /* the race's bound counts one front design a group: eps_DF and eps_S
+     * must be the same for every design of a pair (the problem's obj_vars) */
+    int rc = SO_OK;
+    for (int j = 1; !rc && j < s->n; j++) {
+        const double *a = s->f + (size_t)3 * kd[j - 1].id, *b = s->f + (size_t)3 * kd[j].id;
+        if (kd[j].key == kd[j - 1].key && (a[0] != b[0] || a[2] != b[2]))
+            rc = err_set(e, SO_ERR_INPUT,
+                         "the refinement cannot race: two designs of one stack pair differ in "
+                         "eps_DF or eps_S (memo rows %d and %d), which the problem declares "
+                         "the stacks' alone (obj_vars)",
+                         s->rows[kd[j - 1].id] + 1, s->rows[kd[j].id] + 1);
+    }
     free(kd);
-    return SO_OK;
+    return rc;
 }
 
 int dp_race_refine(const damper_problem_t *dp, const opt_problem_t *p, const opt_memo_t *memo,
@@ -513,8 +526,10 @@ int dp_race_refine(const damper_problem_t *dp, const opt_problem_t *p, const opt
     const char *why = dp_race_refusal(dp, p);
     if (why)
         return err_set(e, SO_ERR_INPUT, "the refinement cannot race: %s", why);
-    if (p->nobj != 3)
-        return err_set(e, SO_ERR_INPUT, "the refinement races eps_DF, eps_PSD and eps_S only");
+    if (p->nobj != 3) /* the refusal leaves the three; s->f holds three a design */
+        return err_set(e, SO_ERR_INPUT,
+                       "the refinement cannot race: it races eps_DF, eps_PSD "
+                       "and eps_S only (not optimizer.travel_objective)");
     race_ctx_t s = {.dp = dp,
                     .p = p,
                     .threads = threads,

@@ -68,6 +68,13 @@ static int ensure_record(const damper_problem_t *dp, const opt_memo_t *memo, scr
     return rc;
 }
 
+int dp_refine_candidate(const opt_memo_t *memo, int i)
+{
+    const double *f = opt_memo_f(memo, i), *g = opt_memo_g(memo, i);
+    return !opt_memo_status(memo, i) && g[0] <= 0 && g[1] <= 0 && f[1] != DP_PSD_SKIPPED &&
+           g[DP_G_TRAVEL] <= 0;
+}
+
 /* The feasible, simulated designs of the run (band and stress met: their
  * eps_PSD was computed); the PSD limit is judged later on long values.  A
  * design over the travel limit at the short record is left out: the long
@@ -81,8 +88,7 @@ static int collect(const opt_memo_t *memo, screened_t **out, int *n, err_t *e)
         return err_set(e, SO_ERR_RUN, "out of memory");
     for (int i = 0; i < total; i++) {
         const double *f = opt_memo_f(memo, i), *g = opt_memo_g(memo, i);
-        if (opt_memo_status(memo, i) || g[0] > 0 || g[1] > 0 || f[1] == DP_PSD_SKIPPED ||
-            g[DP_G_TRAVEL] > 0)
+        if (!dp_refine_candidate(memo, i))
             continue;
         s[k].v.eps = f[1];
         s[k].v.eps_se = -g[DP_G_PSD_SE];

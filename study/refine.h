@@ -63,6 +63,11 @@ int dp_refine_progress(const damper_problem_t *dp, const opt_memo_t *memo, int t
 int dp_refine_rows(const damper_problem_t *dp, const opt_memo_t *memo, const int *rows, int n,
                    int threads, atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
                    dp_refined_t **out, err_t *e);
+/* 1 when memo row i is a refinement candidate: evaluated, band and stress
+ * met (the yield too: else the rig was skipped, f[1] DP_PSD_SKIPPED),
+ * simulated, and not over the travel limit at the short record (the long
+ * record continues the short one: its peak is never lower). */
+int dp_refine_candidate(const opt_memo_t *memo, int i);
 void dp_refined_free(dp_refined_t *r);
 /* Index of design x among the re-evaluated ones, or -1. */
 int dp_refined_find(const dp_refined_t *r, const double *x);

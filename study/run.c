@@ -336,9 +336,13 @@ int run_start(run_t *r, err_t *e)
     /* a refinement that races is refused now, not after the optimization */
     bool race_refine = r->c->optimizer.refine_race && r->vib && dp_refine_enabled(r->c);
     const char *why = r->o.race || race_refine ? dp_race_refusal(&r->dp, &r->prob) : NULL;
-    if (why)
-        rc =
-            err_set(e, SO_ERR_INPUT, "%s: %s", r->o.race ? "--race" : "optimizer.refine_race", why);
+    if (why && r->o.race)
+        rc = err_set(e, SO_ERR_INPUT, "--race: %s: use the full enumerate", why);
+    else if (why)
+        rc = err_set(e, SO_ERR_INPUT,
+                     "optimizer.refine_race: %s: set it false (the refine re-runs the "
+                     "contenders at the long record)",
+                     why);
     else if (r->o.kind == RUN_OPTIMIZE)
         rc = start_optimize(r, e);
     else

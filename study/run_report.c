@@ -253,7 +253,9 @@ void run_log_cost(run_t *r, const opt_memo_t *memo, const dp_refined_t *d,
         sim += d->n * dp_rig_seconds(c, d->record_s);
     }
     run_log(r, "; %.0f simulated s\n", sim);
-    if (race)
+    if (race && race->stacks == 0)
+        run_log(r, "refine raced nothing: no feasible design was screened\n");
+    else if (race)
         run_log(r,
                 "refine raced %ld feasible designs of %ld stack pairs: margin %.3g paired SE "
                 "(alpha %g, Bonferroni), %ld comparisons\n",

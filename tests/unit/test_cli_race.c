@@ -6,6 +6,7 @@
 #include "test_util.h"
 
 #include <string.h>
+#include <unistd.h>
 
 #include "cli_harness.h"
 
@@ -82,15 +83,18 @@ static void race_gives_the_full_front(void **state)
 static void refine_race_of_the_full_enumeration_is_the_race(void **state)
 {
     (void)state;
-    run_t r = run("enumerate -c r.cfg --threads 2 --set optimizer.refine_race=true --out rr && "
-                  "for f in pareto evaluations; do grep -v '^#' race/$f.csv > a.csv; "
-                  "grep -v '^#' rr/$f.csv > b.csv; cmp a.csv b.csv || exit 1; done");
+    run_t r =
+        run("enumerate -c r.cfg --threads 2 --race --out race2 && "
+            "\"$SHOCKOPT_BIN\" enumerate -c r.cfg --threads 2 --set optimizer.refine_race=true "
+            "--out rr && "
+            "for f in pareto evaluations; do grep -v '^#' race2/$f.csv > a.csv; "
+            "grep -v '^#' rr/$f.csv > b.csv; cmp a.csv b.csv || exit 1; done");
     if (r.status != 0)
         fail_msg("exit %d: %s%s", r.status, r.out, r.err);
     assert_non_null(strstr(r.err, "refine: 24 feasible designs of 6 stack pairs raced from 2 s"));
     done(&r);
     char path[512];
-    snprintf(path, sizeof path, "%s/race/run.log", dir);
+    snprintf(path, sizeof path, "%s/race2/run.log", dir);
     char *log = slurp(path);
     int n8 = -1, n8r = -1, cmp = -1, cmpr = -1;
     double k = 0, kr = 1;
@@ -164,6 +168,14 @@ static void optimize_race_refines_by_racing(void **state)
     }
     free(text);
     assert_true(col >= 0 && rows > 0);
+    /* the same designs as the refine finds on this seed (README's figures say
+     * so on the paper case), but from the race: the log above */
+    r = run("optimize -c r.cfg --pop 8 --gens 3 --seed 1 --threads 2 --out op && "
+            "grep -v '^#' or/pareto.csv > a.csv && grep -v '^#' op/pareto.csv > b.csv && "
+            "cmp a.csv b.csv");
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    done(&r);
     r = run("optimize --resume or --race");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "--race conflicts with --resume"));
@@ -172,7 +184,17 @@ static void optimize_race_refines_by_racing(void **state)
             "--out otl");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "optimizer.refine_race: "));
-    assert_non_null(strstr(r.err, "use the full enumerate"));
+    assert_non_null(strstr(r.err, "judge each mount: set it false"));
+    done(&r);
+    snprintf(path, sizeof path, "%s/otl/evaluations.csv", dir);
+    assert_int_equal(access(path, F_OK), -1); /* refused before any evaluation */
+    /* no refinement, nothing to refuse: --no-psd and no long record run */
+    r = run("optimize -c r.cfg --race --no-psd --pop 8 --gens 1 --out onp && "
+            "\"$SHOCKOPT_BIN\" optimize -c r.cfg --race --set excitation.long_record_s=0 --pop 8 "
+            "--gens 1 --out onl");
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    assert_null(strstr(r.err, "refine"));
     done(&r);
 }
 

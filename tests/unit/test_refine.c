@@ -200,12 +200,9 @@ static void race_refine_at(double record, double long_record, int rungs, int m)
     if (dp_race_refine(&dp, &p, memo, 2, NULL, NULL, NULL, &r, &st, &e))
         fail_msg("race refine: %s", e.msg);
     int rows[N], n = 0;
-    for (int i = 0; i < m; i++) {
-        const double *f = opt_memo_f(memo, i), *g = opt_memo_g(memo, i);
-        if (!opt_memo_status(memo, i) && g[0] <= 0 && g[1] <= 0 && g[DP_G_YIELD] <= 0 &&
-            f[1] != DP_PSD_SKIPPED)
+    for (int i = 0; i < m; i++)
+        if (dp_refine_candidate(memo, i))
             rows[n++] = i;
-    }
     assert_int_equal(dp_refine_rows(&dp, memo, rows, n, 2, NULL, NULL, NULL, &all, &e), SO_OK);
     print_message("records %g..%g s: %d raceable designs of %ld pairs; rig runs", record,
                   long_record, n, st.feasible);
@@ -268,6 +265,20 @@ static void race_refine_refuses_what_is_judged_per_design(void **state)
     assert_int_equal(dp_race_refine(&dp, &p, memo, 1, NULL, NULL, NULL, &r, &st, &e), SO_ERR_INPUT);
     assert_null(r);
     assert_non_null(strstr(e.msg, "the refinement cannot race"));
+    opt_memo_free(memo);
+    /* two designs of one stack pair whose eps_DF differ: the race's bound
+     * (one front design a pair) would not hold, so it stops, naming them */
+    damper_problem_free(&dp);
+    c->constraints.mount_travel = 0;
+    assert_int_equal(damper_problem_setup(&dp, c, vs, &p, NULL), SO_OK);
+    assert_int_equal(opt_memo_create(CASE_NVARS, 3, DP_NCON, &memo, &e), SO_OK);
+    double x[N * CASE_NVARS], f[2][3] = {{0.1, 0.2, 7.0}, {0.1000001, 0.19, 7.0}}, g[DP_NCON] = {0};
+    designs(x); /* the first two: one stack pair, two mounts */
+    for (int i = 0; i < 2; i++)
+        assert_int_equal(opt_memo_add(memo, x + i * CASE_NVARS, f[i], g, 0, &e), SO_OK);
+    assert_int_equal(dp_race_refine(&dp, &p, memo, 1, NULL, NULL, NULL, &r, &st, &e), SO_ERR_INPUT);
+    assert_null(r);
+    assert_non_null(strstr(e.msg, "memo rows 1 and 2"));
     opt_memo_free(memo);
     damper_problem_free(&dp);
     vibration_free(vs);
