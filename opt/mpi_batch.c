@@ -77,7 +77,8 @@ static int result_fits(const double *buf, int len, chunk_t c, int nf, int nc)
 /* Rank r's result message (mpi_impl.h's layout) for its chunk of problem
  * p (x: the batch's designs) into f, g, st; each evaluated design's side
  * result to p->aux_put (one it could not keep: OPT_EVAL_NOMEM; a cancelled
- * design has none).  -1 for a message that does not fit the chunk. */
+ * design has none, nor one that rank had no memory for: it is run again).  -1 for a message that
+ * does not fit the chunk. */
 static int receive(opt_mpi_t *m, int r, const opt_problem_t *pr, const double *x, double *f,
                    double *g, int *st)
 {
@@ -100,7 +101,7 @@ static int receive(opt_mpi_t *m, int r, const opt_problem_t *pr, const double *x
             memcpy(g + (size_t)i * nc, p, sizeof(double) * nc);
         p += nc;
         int na = (int)*p++;
-        if (st[i] != OPT_CANCELLED && pr->aux_put &&
+        if (st[i] != OPT_CANCELLED && st[i] != OPT_EVAL_NOMEM && pr->aux_put &&
             pr->aux_put(pr->ctx, x + (size_t)i * nv, p, na))
             st[i] = OPT_EVAL_NOMEM; /* its record is lost: no verdict */
         p += na;
@@ -148,6 +149,9 @@ typedef struct {
     screen_t *screen; /* NULL: the designs are all there */
     int idle;         /* serving ranks the last hand-out left without a chunk */
     int next;
+    /* designs a serving rank returned OPT_EVAL_NOMEM, for rank 0's own thread
+     * (NULL: no room for the list, they stay so) */
+    int *retry, nretry;
     pthread_mutex_t lock;
     atomic_int own_done;
 } batch_t;
@@ -253,6 +257,22 @@ static int any_cancelled(const int *st, chunk_t c)
     return 0;
 }
 
+/* The designs of chunk c that came back OPT_EVAL_NOMEM: that rank could not
+ * carry them out (no verdict on the design, and its memory is not rank
+ * 0's), so rank 0's own thread runs them; one that fails there too stays
+ * so (the run stops with its error, as threaded).  Main thread (rank r's
+ * count is its). */
+static void retry_nomem(batch_t *b, int r, chunk_t c)
+{
+    pthread_mutex_lock(&b->lock);
+    for (int i = c.start; b->retry && i < c.start + c.count; i++)
+        if (b->st[i] == OPT_EVAL_NOMEM && b->nretry < b->n) {
+            b->retry[b->nretry++] = i;
+            b->m->designs[r]--; /* rank 0's, once it has run it */
+        }
+    pthread_mutex_unlock(&b->lock);
+}
+
 /* Collect what has arrived; 1 when something did. */
 static int collect(batch_t *b, double now)
 {
@@ -274,8 +294,11 @@ static int collect(batch_t *b, double now)
                 /* that rank alone was signalled: it is leaving; its chunk is not */
                 m->run[r] = c;
                 drop_locked(b, r);
-            } else if (now - m->sent[r] > m->slowest[b->id])
-                m->slowest[b->id] = now - m->sent[r];
+            } else {
+                if (now - m->sent[r] > m->slowest[b->id])
+                    m->slowest[b->id] = now - m->sent[r];
+                retry_nomem(b, r, c);
+            }
             continue;
         }
         /* from a rank already dropped: its chunk went elsewhere */
@@ -350,6 +373,17 @@ static int own_step(batch_t *b)
     opt_mpi_t *m = b->m;
     int t = opt_pool_threads(b->pool), nv = b->p->nvar, nf = b->p->nobj, nc = b->p->ncon;
     chunk_t c;
+    pthread_mutex_lock(&b->lock);
+    int again = b->nretry > 0 && !cancelled(b) ? b->retry[--b->nretry] : -1;
+    pthread_mutex_unlock(&b->lock);
+    if (again >= 0) { /* a serving rank's out-of-memory design: here, once */
+        opt_pool_evaluate_local(b->pool, b->p, 1, b->x + (size_t)again * nv,
+                                b->f + (size_t)again * nf, nc ? b->g + (size_t)again * nc : NULL,
+                                b->st + again, b->cancel);
+        m->designs[0]++;
+        m->retried++;
+        return 1;
+    }
     if (screening(b)) {
         screen_step(b);
         return 1;
@@ -401,6 +435,8 @@ static void run_batch(batch_t *b)
     b->idle = 0; /* every rank taking part is idle as a batch begins: theirs first */
     for (int r = 1; r < m->size; r++)
         b->idle += m->threads[r] > 0 && m->run[r].count == 0;
+    b->retry = malloc(sizeof *b->retry * (size_t)(b->n > 0 ? b->n : 1));
+    b->nretry = 0;
     pthread_mutex_init(&b->lock, NULL);
     atomic_init(&b->own_done, 0);
     pthread_t own;
@@ -422,7 +458,7 @@ static void run_batch(batch_t *b)
                 continue;
         }
         pthread_mutex_lock(&b->lock);
-        int left = m->nqueue > 0 || b->next < b->ready;
+        int left = m->nqueue > 0 || b->next < b->ready || (b->nretry > 0 && !cancelled(b));
         pthread_mutex_unlock(&b->lock);
         left |= screening(b);
         if (!busy && !left && (!threaded || atomic_load(&b->own_done)))
@@ -438,6 +474,7 @@ static void run_batch(batch_t *b)
         for (int i = m->queue[q].start; i < m->queue[q].start + m->queue[q].count; i++)
             b->st[i] = OPT_CANCELLED;
     m->nqueue = 0;
+    free(b->retry);
     pthread_mutex_destroy(&b->lock);
 }
 

@@ -51,6 +51,7 @@ struct opt_mpi {
     double t0;           /* attach */
     int lost;            /* a rank dropped, not yet reported, or -1 */
     int dropped;         /* ranks dropped (or never greeted) since create */
+    long retried;        /* designs a serving rank had no memory for, run on rank 0 */
     unsigned char *gone; /* per rank: one of them */
     chunk_t *run;        /* per rank: what it evaluates now */
     chunk_t *queue;

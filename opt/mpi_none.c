@@ -43,6 +43,12 @@ int opt_mpi_dropped(const opt_mpi_t *m)
     return 0;
 }
 
+long opt_mpi_retried(const opt_mpi_t *m)
+{
+    (void)m;
+    return 0;
+}
+
 const char *opt_mpi_fault_mode(void)
 {
     return NULL;

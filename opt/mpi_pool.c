@@ -232,6 +232,11 @@ int opt_mpi_alive(const opt_mpi_t *m)
     return m ? n : 1;
 }
 
+long opt_mpi_retried(const opt_mpi_t *m)
+{
+    return m && m->rank == 0 ? m->retried : 0;
+}
+
 long opt_mpi_designs(const opt_mpi_t *m, int r)
 {
     return m && r >= 0 && r < m->size ? m->designs[r] : 0;

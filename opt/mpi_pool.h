@@ -110,6 +110,10 @@ int opt_mpi_lost(opt_mpi_t *m);
 /* Rank 0: the ranks dropped since create, never greeted ones included (0 on
  * other ranks and for NULL). */
 int opt_mpi_dropped(const opt_mpi_t *m);
+/* Rank 0: the designs a serving rank returned out of memory (OPT_EVAL_NOMEM:
+ * no verdict, and that rank's memory is not this one's) that rank 0 then
+ * evaluated itself, since create (0 on other ranks and for NULL). */
+long opt_mpi_retried(const opt_mpi_t *m);
 /* What a rank that dies will do to this job, when the library says (Open
  * MPI 5: whether mpirun --with-ft ulfm turned fault tolerance on), for the
  * run's log; NULL when it does not say (Open MPI 4, no MPI). */

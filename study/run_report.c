@@ -174,6 +174,9 @@ void run_log_ranks(run_t *r)
         total += opt_mpi_designs(mpi, k);
     run_log(r, "MPI: %d ranks, %d taking part at the end, %ld designs evaluated across them\n",
             size, opt_mpi_alive(mpi), total);
+    if (opt_mpi_retried(mpi) > 0)
+        run_log(r, "MPI: %ld designs a serving rank had no memory for ran on rank 0\n",
+                opt_mpi_retried(mpi));
     for (int k = 0; k < size; k++)
         run_log(r, "MPI rank %d: %ld designs, busy %.1f %% of the run%s\n", k,
                 opt_mpi_designs(mpi, k), 100 * opt_mpi_busy(mpi, k),

@@ -8,7 +8,10 @@
  * batch screened whole first leaves the other ranks idle for the whole
  * screen: issue 22 item 4); and that the side result (problem.h's aux) of
  * every design evaluated on another rank comes back with it, and of no
- * other.  Prints TAP on rank 0; exit 0 when all pass. */
+ * other; and that the first design a serving rank takes, which it returns
+ * out of memory (OPT_EVAL_NOMEM: no verdict, that rank's memory), is run on
+ * rank 0 instead of stopping the run.  Prints TAP on rank 0; exit 0 when
+ * all pass. */
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,6 +31,7 @@ typedef struct {
     _Atomic double screen_end; /* monotonic s: the last screen's end (rank 0) */
     double aux[DESIGNS];       /* rank 0: each design's side result, as it came */
     int aux_n[DESIGNS];        /* how many times one came (-1: a malformed one) */
+    atomic_int evaluated;      /* designs this rank has evaluated */
 } probe_t;
 
 /* One clock for every rank: the test's ranks share a host (mpi_test runs
@@ -51,12 +55,13 @@ static int eval(void *ctx, int worker, const double *x, double *f, double *g)
 {
     (void)worker;
     (void)g;
-    const probe_t *p = ctx;
+    probe_t *p = ctx;
     f[1] = p->rank;
     f[2] = now_s();
     sleep_ms(EVAL_MS);
     f[0] = x[0];
-    return 0;
+    /* a serving rank's first design: out of memory there */
+    return p->rank > 0 && atomic_fetch_add(&p->evaluated, 1) == 0 ? OPT_EVAL_NOMEM : 0;
 }
 
 static int screen(void *ctx, int worker, const double *x, double *f, double *g, int *st)
@@ -161,7 +166,9 @@ int main(void)
                    away, away ? first_away - end : 0.0);
         pass &= report(aux_ok, 4,
                        "each design evaluated on another rank brought its side result, once");
-        printf("1..4\n");
+        pass &= report(opt_mpi_retried(mpi) >= 1 && opt_mpi_retried(mpi) <= opt_mpi_size(mpi) - 1,
+                       5, "a serving rank's out-of-memory design ran on rank 0 (status 0 above)");
+        printf("1..5\n");
         rc = !pass;
     }
     opt_pool_free(pool);

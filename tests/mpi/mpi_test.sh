@@ -78,11 +78,14 @@ $MPIRUN -n 3 "$BIN" optimize $OPT --threads 1 --out opt_m3 >opt_m3.out 2>opt_m3.
 same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, result.cfg)" opt_t \
     opt_m3 $?
 # optimize --race: the screen through the ranks, its records back with the
-# designs (the race pairs them on rank 0), the last rung through the ranks
-"$BIN" optimize $OPT --race --threads 2 --out orace_t >/dev/null 2>&1
-$MPIRUN -n 3 "$BIN" optimize $OPT --race --threads 1 --out orace_m3 >/dev/null 2>&1
+# designs (the race pairs them on rank 0), a rung between on rank 0's threads
+# (records 1, 4, 8 s), the last rung through the ranks
+RACE="--race --set excitation.long_record_s=8.0"
+"$BIN" optimize $OPT $RACE --threads 2 --out orace_t >/dev/null 2>&1
+$MPIRUN -n 3 "$BIN" optimize $OPT $RACE --threads 1 --out orace_m3 >/dev/null 2>&1
 same "optimize --race: 3 ranks = threaded" orace_t orace_m3 $?
-if grep -q "^refine raced [1-9]" orace_m3/run.log 2>/dev/null; then
+if grep -q "^refine raced [1-9]" orace_m3/run.log 2>/dev/null &&
+    grep -q "^rig runs [0-9]* at 1 s, [0-9]* at 4 s, [0-9]* at 8 s" orace_m3/run.log; then
     ok "optimize --race across ranks: the refinement raced"
 else
     bad "optimize --race across ranks: the refinement raced" "$(grep refine orace_m3/run.log)"
@@ -134,15 +137,16 @@ else
 fi
 
 # the hand-out of a screened batch on its own (tests/mpi/batch_probe.c): the
-# screen feeds the other ranks as it goes, every result at its own index
+# screen feeds the other ranks as it goes, every result at its own index, a
+# serving rank's out-of-memory design run on rank 0
 if [ -n "$PROBE" ]; then
     for r in 2 3; do
         $MPIRUN -n $r "$PROBE" >probe.out 2>probe.err
         rc=$?
-        if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq 4 ]; then
-            ok "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens"
+        if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq 5 ]; then
+            ok "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens, out of memory there run here"
         else
-            bad "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens" \
+            bad "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens, out of memory there run here" \
                 "exit $rc" "$(cat probe.out probe.err)"
         fi
     done
