@@ -36,7 +36,8 @@ typedef int (*opt_screen_fn)(void *ctx, int worker, const double *x, double *f, 
  * per-segment record for later pairings), carried back when the design was
  * evaluated on another rank (opt/mpi_pool.h).  aux_get, where the design was
  * evaluated, after eval: the number of doubles of design x's side result (0:
- * none, < 0: out of memory), written to aux when that is at most cap.
+ * none, < 0: out of memory), written to aux when that is at most cap (that
+ * call hands it over: the problem may let it go).
  * aux_put, where the batch came from: design x's n doubles (n 0: none),
  * called for every design evaluated elsewhere once its f and g are in;
  * non-zero: it could not be kept (out of memory). */

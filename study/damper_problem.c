@@ -137,11 +137,12 @@ static int damper_screen(void *ctx, int worker, const double *x, double *f, doub
 
 /* A design's record travels with its numbers when it was evaluated on
  * another MPI rank (problem.h's side result): the refine's pruning and
- * pareto.csv's pairings find it on rank 0 as after a threaded run. */
+ * pareto.csv's pairings find it on rank 0 as after a threaded run; the
+ * serving rank lets its copy go as it packs it. */
 static int damper_aux_get(void *ctx, const double *x, double *aux, int cap)
 {
     const damper_problem_t *dp = ctx;
-    return dp->records ? dp_records_pack(dp->records, x, aux, cap) : 0;
+    return dp->records ? dp_records_pack(dp->records, x, aux, cap, true) : 0;
 }
 
 static int damper_aux_put(void *ctx, const double *x, const double *aux, int n)

@@ -1,6 +1,7 @@
 #include "records.h"
 
 #include <pthread.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdint.h>
 #include <limits.h>
@@ -132,26 +133,49 @@ int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e
     return rc;
 }
 
-int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap)
+/* Empty slot i (its record freed) and close the gap (linear probing's
+ * backward shift, no tombstones): each later entry of the cluster whose home
+ * is not cyclically within (i, j] moves into the hole, which moves on. */
+static void remove_slot(dp_records_t *r, long i)
 {
-    vib_record_t rec = {0};
-    int rc = r ? dp_records_get(r, x, &rec, NULL) : SO_ERR_INPUT;
-    if (rc)
-        return rc == SO_ERR_INPUT ? 0 : -1; /* the run failed: none; else out of memory */
-    long n = DP_RECORD_PACK_HEAD + (long)rec.segments * rec.points;
-    if (n > INT_MAX / 2) {
-        vib_record_free(&rec);
-        return -1;
+    vib_record_free(&r->slot[i].rec);
+    r->slot[i].key = 0;
+    r->n--;
+    for (long j = (i + 1) & (r->cap - 1); r->slot[j].key; j = (j + 1) & (r->cap - 1)) {
+        long h = home(r->slot[j].key, r->cap);
+        int stays = i <= j ? h > i && h <= j : h > i || h <= j;
+        if (stays)
+            continue;
+        r->slot[i] = r->slot[j];
+        r->slot[j].key = 0;
+        r->slot[j].rec = (vib_record_t){0};
+        i = j;
     }
-    if (aux && n <= cap) {
-        aux[0] = rec.segments;
-        aux[1] = rec.points;
-        aux[2] = rec.var_factor;
-        memcpy(aux + DP_RECORD_PACK_HEAD, rec.band,
-               sizeof(double) * (size_t)(n - DP_RECORD_PACK_HEAD));
+}
+
+int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap, bool hand_over)
+{
+    if (!r)
+        return 0;
+    int n = 0;
+    pthread_mutex_lock(&r->lock);
+    slot_t *s = find(r, key_of(x));
+    if (s->key) { /* none: the run failed */
+        const vib_record_t *rec = &s->rec;
+        long len = DP_RECORD_PACK_HEAD + (long)rec->segments * rec->points;
+        n = len > INT_MAX / 2 ? -1 : (int)len;
+        if (n > 0 && aux && n <= cap) { /* read in place: the lock keeps it */
+            aux[0] = rec->segments;
+            aux[1] = rec->points;
+            aux[2] = rec->var_factor;
+            memcpy(aux + DP_RECORD_PACK_HEAD, rec->band,
+                   sizeof(double) * (size_t)(n - DP_RECORD_PACK_HEAD));
+            if (hand_over)
+                remove_slot(r, s - r->slot);
+        }
     }
-    vib_record_free(&rec);
-    return (int)n;
+    pthread_mutex_unlock(&r->lock);
+    return n;
 }
 
 int dp_records_put_packed(dp_records_t *r, const double *x, const double *aux, int n)

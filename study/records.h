@@ -6,6 +6,7 @@
 #ifndef SHOCKOPT_RECORDS_H
 #define SHOCKOPT_RECORDS_H
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "case.h"
@@ -24,11 +25,14 @@ long dp_records_count(dp_records_t *r);
 /* A record as doubles, for a message (problem.h's side result of a design
  * evaluated on another MPI rank): [segments, points, var_factor, then the
  * segments x points band densities].  pack: the length of design x's
- * (0: there is none, -1: out of memory), written to aux when it is at most
- * cap.  put_packed: keep design x's from its n doubles (n 0: nothing to
- * keep); non-zero for one that does not add up or out of memory. */
+ * (0: there is none, -1: too long), written to aux when it is at most cap,
+ * and with hand_over then removed from r (a serving MPI rank keeps nothing
+ * it has sent: rank 0 pairs the records, and an overnight run's would
+ * otherwise stay twice on a host).  put_packed: keep design x's from its n
+ * doubles (n 0: nothing to keep); non-zero for one that does not add up or
+ * out of memory. */
 #define DP_RECORD_PACK_HEAD 3
-int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap);
+int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap, bool hand_over);
 int dp_records_put_packed(dp_records_t *r, const double *x, const double *aux, int n);
 
 /* ---- what made an output file: its '#' header lines ----

@@ -56,7 +56,7 @@ static int long_eval(void *ctx, int worker, const double *x, double *f, double *
 static int long_aux_get(void *ctx, const double *x, double *aux, int cap)
 {
     const dp_long_t *l = ctx;
-    return l->records ? dp_records_pack(l->records, x, aux, cap) : 0;
+    return l->records ? dp_records_pack(l->records, x, aux, cap, true) : 0;
 }
 
 /* Rank 0: a run made on a serving rank: its record kept as if it had run

@@ -31,6 +31,7 @@ if cmocka_dep.found()
     'robust' : ['unit/test_robust.c'],
     'robust_opt' : ['unit/test_robust_opt.c'],
     'refine' : ['unit/test_refine.c'],
+    'records' : ['unit/test_records.c'],
     'race' : ['unit/test_race.c'],
     'cli_race' : ['unit/test_cli_race.c'],
     'resume' : ['unit/test_resume.c'],
