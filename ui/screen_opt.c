@@ -11,11 +11,22 @@
 #include "case_io.h"
 #include "screen.h"
 
-/* The settings, one row each from line FIELDS_Y; the last is the number of
- * objectives (optimizer.no_psd). */
-enum { NFIELDS = 5, FIELD_OBJECTIVES = 4, FIELDS_Y = 3 };
-static const char *const field_name[NFIELDS] = {"population", "generations", "seed", "threads",
-                                                "objectives"};
+/* The settings, one row each from line FIELDS_Y; then the number of
+ * objectives (optimizer.no_psd) and how the front is refined at the long
+ * record (optimizer.refine_race); INFO_Y the lines below them. */
+enum { NFIELDS = 6, FIELD_OBJECTIVES = 4, FIELD_REFINE = 5, FIELDS_Y = 3, INFO_Y = 9 };
+static const char *const field_name[NFIELDS] = {"population", "generations", "seed",
+                                                "threads",    "objectives",  "refine"};
+
+/* The refine row: what the run will do after its last generation. */
+static void refine_text(const case_t *c, char *v, size_t n)
+{
+    if (c->optimizer.no_psd || c->excitation.long_record_s <= c->excitation.record)
+        snprintf(v, n, "none (%s)", c->optimizer.no_psd ? "no rig" : "no long record");
+    else
+        snprintf(v, n, "%s to %g s", c->optimizer.refine_race ? "race" : "contenders",
+                 c->excitation.long_record_s);
+}
 
 static int rows(const screen_t *s, const app_t *a)
 {
@@ -52,9 +63,12 @@ static void draw_fields(screen_t *s, const app_t *a)
             snprintf(v, sizeof v, "%d%s", a->c->optimizer.threads,
                      a->c->optimizer.threads ? "" : " (all)");
             break;
-        default:
+        case FIELD_OBJECTIVES:
             snprintf(v, sizeof v, "%s, %s", a->c->optimizer.yield_objective ? "1-yield" : "eps_DF",
                      !a->c->optimizer.no_psd ? "eps_PSD, eps_S" : "eps_S (no rig)");
+            break;
+        default:
+            refine_text(a->c, v, sizeof v);
             break;
         }
         if (i == s->list.sel)
@@ -69,46 +83,47 @@ static void draw(screen_t *s, app_t *a)
 {
     draw_fields(s, a);
     const optimizer_params_t *op = &a->c->optimizer;
-    app_print(8, 3, "stopping: stall %d gens (HV tol %g), time %s, evals %s", op->stall_generations,
-              op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
+    app_print(INFO_Y, 3, "stopping: stall %d gens (HV tol %g), time %s, evals %s",
+              op->stall_generations, op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
               op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
     if (o->running && o->refining)
-        app_print(9, 1,
-                  "Run: REFINING %d/%d contenders at the %g s record (x stops: the %g s "
-                  "front is kept)",
-                  o->refine_done, o->refine_total, a->c->excitation.long_record_s,
-                  a->c->excitation.record);
+        app_print(INFO_Y + 1, 1,
+                  "Run: REFINING %d/%d %s at the %g s record (x stops: the %g s front is kept)",
+                  o->refine_done, o->refine_total,
+                  a->c->optimizer.refine_race ? "raced" : "contenders",
+                  a->c->excitation.long_record_s, a->c->excitation.record);
     else
-        app_print(9, 1, "Run: %s",
+        app_print(INFO_Y + 1, 1, "Run: %s",
                   o->running && !strcmp(o->status, "starting") ? "STARTING (its process sets up)"
                   : o->running                                 ? "RUNNING"
                   : o->status[0]                               ? o->status
                                                                : "not started");
-    app_print(10, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
+    app_print(INFO_Y + 2, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
-    app_print(11, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed, p->eta);
+    app_print(INFO_Y + 3, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed,
+              p->eta);
     char dir[1024];
     follow_dir(a->follow, dir, sizeof dir);
     if (!o->running && a->autosave[0])
-        app_print(12, 3, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
+        app_print(INFO_Y + 4, 3, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
     else if (dir[0])
-        app_print(12, 3, "run directory %s", dir);
+        app_print(INFO_Y + 4, 3, "run directory %s", dir);
     if (o->refine_note[0])
-        app_print(13, 3, "%s", o->refine_note);
+        app_print(INFO_Y + 5, 3, "%s", o->refine_note);
     if (o->n == 0)
         return;
     err_t e = {0};
-    plot_t *pl = app_new_plot(a, COLS - 2, LINES - 17, &e);
+    plot_t *pl = app_new_plot(a, COLS - 2, LINES - (INFO_Y + 9), &e);
     if (!pl) {
-        app_print(14, 1, "%s", e.msg);
+        app_print(INFO_Y + 6, 1, "%s", e.msg);
         return;
     }
     plot_set_title(pl, "front so far");
     plots_front_of(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid, a->c->optimizer.yield_objective);
     plot_render(pl);
-    app_blit(a, pl, 14, 1);
+    app_blit(a, pl, INFO_Y + 6, 1);
     plot_free(pl);
 }
 
@@ -124,6 +139,15 @@ static reaction_t typed(app_t *a, void *ctx, const char *t)
         }
         /* optimizer.no_psd: saved with the case, read by the CLI too */
         rc = app_edit_field(a, case_io_field_find("optimizer", "no_psd"), yes ? "false" : "true");
+    } else if (i == FIELD_REFINE) {
+        bool race = !strcmp(t, "race") || !strcmp(t, "r");
+        if (!race && strcmp(t, "contenders") && strcmp(t, "c")) {
+            app_say(a, true, "refine: race or contenders");
+            return REACT_DRAW;
+        }
+        /* optimizer.refine_race: saved with the case, read by the run */
+        rc = app_edit_field(a, case_io_field_find("optimizer", "refine_race"),
+                            race ? "true" : "false");
     } else {
         /* the case's optimizer group is the one source of these settings:
          * edited through the case's own field parser (same ranges as a case
@@ -143,6 +167,13 @@ static reaction_t k_enter(screen_t *s, app_t *a, int key)
         app_prompt(a, "objectives (3 or 2)", a->c->optimizer.no_psd ? "2" : "3", typed, s);
         app_prompt_hint(a, "3: eps_DF, eps_PSD, eps_S (rig simulation); 2: eps_DF, eps_S "
                            "(optimizer.no_psd, saved with the case)");
+        return REACT_DRAW;
+    }
+    if (i == FIELD_REFINE) {
+        app_prompt(a, "refine (race or contenders)",
+                   a->c->optimizer.refine_race ? "race" : "contenders", typed, s);
+        app_prompt_hint(a, "race: by stack pair up records 4x longer, 0.05 family-wise; "
+                           "contenders: within refine_margin_se (optimizer.refine_race)");
         return REACT_DRAW;
     }
     int field = case_io_field_find("optimizer", field_name[i]);

@@ -105,6 +105,24 @@ if grep -q "^# settings: .*objectives 2" "$WORK/obj-run/pareto.csv"; then ok "op
 $BIN optimize -c "$WORK/obj.cfg" --set optimizer.no_psd=false --pop 8 --gens 1 --out "$WORK/obj-run3" 2>/dev/null
 if grep -q "^# settings: .*objectives 3" "$WORK/obj-run3/pareto.csv"; then ok "--set optimizer.no_psd=false: 3 objectives"; else bad "no_psd=false ignored" "$(head -5 "$WORK/obj-run3/pareto.csv")"; fi
 
+# the refine setting: the Optimize screen's refine row is the case's
+# optimizer.refine_race (race or contenders), saved with the case
+$BIN case default > "$WORK/ref.cfg"
+start -c ref.cfg
+check "a case for the refine setting opens" "eps_PSD = 0.1" 20
+keys F5
+check "the refine row: the contenders to the long record" "refine       contenders to 32 s"
+keys j j j j j Enter
+check "the refine prompt is prefilled from the case" "refine (race or contenders): contenders"
+keys C-u bogus Enter
+check "a word that is neither is refused" "refine: race or contenders"
+keys j j j j j Enter C-u race Enter
+check "race on the Optimize screen" "refine       race to 32 s"
+keys C-s
+check "Ctrl-S saves the refine setting" "saved ref.cfg"
+if grep -q "refine_race = true;" "$WORK/ref.cfg"; then ok "optimizer.refine_race = true in the saved case"; else bad "refine_race not saved" "$(grep -n refine_race "$WORK/ref.cfg")"; fi
+quit
+
 # the line editor: Tab completes paths in the file prompts, Up/Down recall
 # the same prompt's earlier entries
 mkdir -p "$WORK/cases/deep-directory"
