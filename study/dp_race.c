@@ -434,6 +434,8 @@ int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_po
     else if (!rc)
         rc = race(&s, e);
     if (!rc) {
+        if (s.refined) /* as the full enumeration's refine: the feasible designs screened */
+            s.refined->screened = s.n;
         *refined = s.refined;
         s.refined = NULL;
     }

@@ -69,6 +69,16 @@ static void race_gives_the_full_front(void **state)
     assert_true(long_runs > 0 && long_runs < 24); /* the race dropped designs at 2 s */
     assert_non_null(strstr(log, "simulated s; margin "));
     free(log);
+    /* progress.cfg: the refined front of the 24 feasible designs screened, as
+     * the full enumeration's refine says it */
+    snprintf(path, sizeof path, "%s/race/progress.cfg", dir);
+    log = slurp(path);
+    assert_non_null(strstr(log, "refine_screened = 24L;"));
+    free(log);
+    snprintf(path, sizeof path, "%s/full/progress.cfg", dir);
+    log = slurp(path);
+    assert_non_null(strstr(log, "refine_screened = 24L;"));
+    free(log);
     snprintf(path, sizeof path, "%s/full/run.log", dir);
     log = slurp(path);
     assert_non_null(strstr(log, "rig runs 24 at 2 s, ")); /* the full one's cost too */
