@@ -38,6 +38,8 @@ typedef struct {
     opt_pool_t *own; /* the longer rungs' threads */
     const int *job_id;
     int *job_status;
+    atomic_int job_done; /* a rung between: its runs done, for the progress */
+    int job_total;
     dp_refined_t *refined;
 } race_ctx_t;
 
@@ -210,6 +212,8 @@ static void long_job(void *ctx, int worker, long i)
     int rc = dp_design_of(s->cr, s->x + (size_t)id * CASE_NVARS, &d) ||
              vibration_evaluate(s->vr, s->cr, &d, &s->res[id], NULL);
     s->job_status[i] = dp_eval_status(rc ? 2 : 0);
+    if (s->progress) /* as the last rung's runs tell theirs (refine.h) */
+        s->progress(s->arg, atomic_fetch_add(&s->job_done, 1) + 1, s->job_total);
 }
 
 /* A rung between the first and the last: its own excitation at its record. */
@@ -229,6 +233,10 @@ static int rung_between(race_ctx_t *s, int rung, int n, const int *id, double *v
         return err_prefix(e, "race at a %g s record", s->st->record_s[rung]);
     s->job_id = id;
     s->job_status = status;
+    atomic_store(&s->job_done, 0);
+    s->job_total = n;
+    if (s->progress) /* a front end shows the rung's runs: n of them */
+        s->progress(s->arg, 0, n);
     opt_pool_for(s->own, n, long_job, s);
     if (s->cancel && atomic_load(s->cancel))
         return err_set(e, SO_ERR_RUN, "cancelled");

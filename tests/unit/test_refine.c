@@ -173,6 +173,21 @@ static void records_survive_a_missing_table(void **state)
     free(c);
 }
 
+/* The progress a race tells: each (done, total) call in order. */
+typedef struct {
+    int n, done[64], total[64];
+} told_t;
+
+static void tell(void *arg, int done, int total)
+{
+    told_t *t = arg;
+    if (t->n < 64) {
+        t->done[t->n] = done;
+        t->total[t->n] = total;
+    }
+    t->n++;
+}
+
 /* optimizer.refine_race (issue 22 item 1: optimize uses the separable
  * structure in its refinement): the screened designs race by stack pair up
  * the ladder; the front must be the front of every raceable design at the
@@ -197,7 +212,8 @@ static void race_refine_at(double record, double long_record, int rungs, int m)
     evaluate_into(&p, x, m, memo); /* the first m: m / NM pairs */
     dp_race_stats_t st;
     dp_refined_t *r = NULL, *all = NULL;
-    if (dp_race_refine(&dp, &p, memo, 2, NULL, NULL, NULL, &r, &st, &e))
+    told_t told = {0};
+    if (dp_race_refine(&dp, &p, memo, 2, NULL, tell, &told, &r, &st, &e))
         fail_msg("race refine: %s", e.msg);
     int rows[N], n = 0;
     for (int i = 0; i < m; i++)
@@ -217,6 +233,17 @@ static void race_refine_at(double record, double long_record, int rungs, int m)
     assert_int_equal(r->n, st.rig_runs[rungs - 1]);
     assert_int_equal(r->screened, n); /* progress.cfg's refine_screened, as dp_refine's */
     assert_true(st.k > 2 && st.comparisons > 0);
+    /* progress: each rung after the screen says (0, runs) then every run,
+     * (one thread's order for a rung: the counts only) */
+    long expect = 0;
+    for (int i = 1; i < rungs; i++)
+        expect += 1 + st.rig_runs[i];
+    assert_int_equal(told.n, expect);
+    for (int i = 1, k = 0; i < rungs && told.n <= 64; k += 1 + (int)st.rig_runs[i], i++) {
+        assert_int_equal(told.done[k], 0);
+        assert_int_equal(told.total[k], st.rig_runs[i]);
+        assert_int_equal(told.total[k + (int)st.rig_runs[i]], st.rig_runs[i]);
+    }
     assert_int_equal(r->nf, all->nf);
     double a[N * CASE_NVARS], b[N * CASE_NVARS];
     memcpy(a, r->fx, sizeof(double) * CASE_NVARS * (size_t)r->nf);
