@@ -8,6 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mpi_pool.h"
+#include "refine_long.h"
+
 typedef struct {
     const damper_problem_t *dp;
     const opt_problem_t *p;
@@ -35,11 +38,6 @@ typedef struct {
     case_t *cr;
     vibration_t *vr;
     vib_result_t *res;
-    opt_pool_t *own; /* the longer rungs' threads */
-    const int *job_id;
-    int *job_status;
-    atomic_int job_done; /* a rung between: its runs done, for the progress */
-    int job_total;
     dp_refined_t *refined;
 } race_ctx_t;
 
@@ -197,55 +195,59 @@ static int rung_short(race_ctx_t *s, int n, const int *id, double *value, int *s
     return fill_memo(s, e);
 }
 
-static void long_job(void *ctx, int worker, long i)
-{
-    (void)worker;
-    race_ctx_t *s = ctx;
-    int id = s->job_id[i];
-    if (s->cancel && atomic_load(s->cancel)) { /* Ctrl-C: the rest of the rung is not run */
-        s->job_status[i] = OPT_CANCELLED;
-        return;
-    }
-    design_t d;
-    vib_result_free(&s->res[id]);
-    errno = 0;
-    int rc = dp_design_of(s->cr, s->x + (size_t)id * CASE_NVARS, &d) ||
-             vibration_evaluate(s->vr, s->cr, &d, &s->res[id], NULL);
-    s->job_status[i] = dp_eval_status(rc ? 2 : 0);
-    if (s->progress) /* as the last rung's runs tell theirs (refine.h) */
-        s->progress(s->arg, atomic_fetch_add(&s->job_done, 1) + 1, s->job_total);
-}
-
-/* A rung between the first and the last: its own excitation at its record. */
+/* A rung between the first and the last: the case at its record on the
+ * ranks (dp_long_open_at: problem dp_race_rung_mpi_id(rung) where they serve
+ * it, else this process's threads), each design's result and record kept
+ * for the rung's paired comparisons. */
 static int rung_between(race_ctx_t *s, int rung, int n, const int *id, double *value, int *status,
                         err_t *e)
 {
+    double record = s->st->record_s[rung];
     vibration_free(s->vr);
     s->vr = NULL;
     if (!s->cr && !(s->cr = malloc(sizeof *s->cr)))
         return err_set(e, SO_ERR_RUN, "out of memory");
     *s->cr = *s->dp->c;
-    s->cr->excitation.record = s->st->record_s[rung];
-    int rc = vibration_create(s->cr, true, &s->vr, e);
-    if (!rc && !s->own)
-        rc = opt_pool_create(s->threads, &s->own, e);
-    if (rc)
-        return err_prefix(e, "race at a %g s record", s->st->record_s[rung]);
-    s->job_id = id;
-    s->job_status = status;
-    atomic_store(&s->job_done, 0);
-    s->job_total = n;
-    if (s->progress) /* a front end shows the rung's runs: n of them */
-        s->progress(s->arg, 0, n);
-    opt_pool_for(s->own, n, long_job, s);
-    if (s->cancel && atomic_load(s->cancel))
-        return err_set(e, SO_ERR_RUN, "cancelled");
-    for (int i = 0; i < n; i++) {
-        if (status[i] == OPT_EVAL_NOMEM)
-            return err_set(e, SO_ERR_RUN, "out of memory at a %g s record", s->st->record_s[rung]);
-        value[i] = s->res[id[i]].eps;
+    s->cr->excitation.record = record;
+    size_t k = (size_t)(n ? n : 1);
+    double *x = malloc(sizeof(double) * CASE_NVARS * k), *f = malloc(sizeof(double) * 3 * k);
+    dp_long_t l = {0};
+    int rc = x && f ? SO_OK : err_set(e, SO_ERR_RUN, "out of memory");
+    if (!rc)
+        rc = dp_long_open_at(s->dp, record, dp_race_rung_mpi_id(s->dp->c, rung), s->threads,
+                             s->progress, s->arg, &l, e);
+    if (!rc) {
+        for (int i = 0; i < n; i++)
+            memcpy(x + (size_t)i * CASE_NVARS, s->x + (size_t)id[i] * CASE_NVARS,
+                   sizeof(double) * CASE_NVARS);
+        l.total = n;
+        if (s->progress) /* a front end shows the rung's runs: n of them */
+            s->progress(s->arg, 0, n);
+        rc = dp_long_run(&l, n, x, f, status, s->cancel, e);
     }
-    return SO_OK;
+    if (!rc && s->cancel && atomic_load(s->cancel))
+        rc = err_set(e, SO_ERR_RUN, "cancelled");
+    for (int i = 0; !rc && i < n; i++) {
+        vib_result_t *v = &s->res[id[i]];
+        vib_result_free(v);
+        if (status[i] == OPT_EVAL_NOMEM)
+            rc = err_set(e, SO_ERR_RUN, "out of memory at a %g s record", record);
+        else if (status[i] == 0 &&
+                 dp_records_get(l.records, x + (size_t)i * CASE_NVARS, &v->rec, NULL))
+            rc = err_set(e, SO_ERR_RUN, "out of memory for a %g s record", record);
+        v->eps = value[i] = f[3 * i];
+        v->eps_se = f[3 * i + 1];
+        v->mount_peak = f[3 * i + 2];
+    }
+    if (!rc) { /* the rung's vibration_t pairs its records */
+        s->vr = l.vib;
+        l.vib = NULL;
+    } else if (l.c)
+        rc = err_prefix(e, "race at a %g s record", record);
+    dp_long_discard(&l);
+    free(x);
+    free(f);
+    return rc;
 }
 
 /* The last rung: the long-record front of the designs left (refine.c). */
@@ -326,15 +328,29 @@ static int race_paired(void *ctx, int rung, int a, int b, double *diff, double *
 }
 
 /* The rungs' records: the short one, 4 times longer each, the long one last. */
-static void ladder(const case_t *c, dp_race_stats_t *st)
+int dp_race_ladder(const case_t *c, double *record_s)
 {
     double r = c->excitation.record, last = c->excitation.long_record_s;
-    st->rungs = 0;
-    st->record_s[st->rungs++] = r;
-    while (r < last && st->rungs < OPT_RACE_MAX_RUNGS) {
-        r = 4 * r < last && st->rungs + 1 < OPT_RACE_MAX_RUNGS ? 4 * r : last;
-        st->record_s[st->rungs++] = r;
+    int n = 0;
+    record_s[n++] = r;
+    while (r < last && n < OPT_RACE_MAX_RUNGS) {
+        r = 4 * r < last && n + 1 < OPT_RACE_MAX_RUNGS ? 4 * r : last;
+        record_s[n++] = r;
     }
+    return n;
+}
+
+int dp_race_rung_mpi_id(const case_t *c, int rung)
+{
+    double r[OPT_RACE_MAX_RUNGS];
+    int n = dp_race_ladder(c, r);
+    int id = DP_LONG_MPI_ID + rung;
+    return rung > 0 && rung < n - 1 && id < OPT_MPI_MAX_PROBLEMS ? id : -1;
+}
+
+static void ladder(const case_t *c, dp_race_stats_t *st)
+{
+    st->rungs = dp_race_ladder(c, st->record_s);
 }
 
 static void ctx_free(race_ctx_t *s)
@@ -356,7 +372,6 @@ static void ctx_free(race_ctx_t *s)
     free(s->res);
     vibration_free(s->vr);
     free(s->cr);
-    opt_pool_free(s->own);
 }
 
 /* The outer (stack) variables, that every objective but eps_PSD depends on

@@ -36,6 +36,15 @@ typedef struct dp_race_stats {
     long comparisons;
 } dp_race_stats_t;
 
+/* The race's records (the ladder): record_s, 4 times longer each, up to
+ * long_record_s, at most OPT_RACE_MAX_RUNGS; into record_s[], their count. */
+int dp_race_ladder(const case_t *c, double *record_s);
+/* The problem id across the MPI ranks of rung's runs, a rung between the
+ * first and the last (each rank serves those its case's ladder has,
+ * refine_long.h, after the long record's DP_LONG_MPI_ID), or -1: rank 0's
+ * threads only (no room among OPT_MPI_MAX_PROBLEMS, or not such a rung). */
+int dp_race_rung_mpi_id(const case_t *c, int rung);
+
 /* Seconds one rig run at a record of record_s simulates (the transient and
  * the record): the unit of the run logs' cost figures. */
 double dp_rig_seconds(const case_t *c, double record_s);

@@ -93,12 +93,20 @@ static opt_problem_t long_problem(dp_long_t *l, int serving)
 int dp_long_open(const damper_problem_t *dp, int threads, dp_refine_progress_fn progress, void *arg,
                  dp_long_t *l, err_t *e)
 {
-    *l = (dp_long_t){.dp = dp, .progress = progress, .arg = arg};
-    opt_mpi_prepare(dp->mpi, DP_LONG_MPI_ID); /* the serving ranks make theirs meanwhile */
+    return dp_long_open_at(dp, dp->c->excitation.long_record_s, DP_LONG_MPI_ID, threads, progress,
+                           arg, l, e);
+}
+
+int dp_long_open_at(const damper_problem_t *dp, double record_s, int id, int threads,
+                    dp_refine_progress_fn progress, void *arg, dp_long_t *l, err_t *e)
+{
+    *l = (dp_long_t){.dp = dp, .id = id, .progress = progress, .arg = arg};
+    if (id > 0)
+        opt_mpi_prepare(dp->mpi, id); /* the serving ranks make theirs meanwhile */
     if (!(l->c = malloc(sizeof *l->c)))
         return err_set(e, SO_ERR_RUN, "out of memory");
     *l->c = *dp->c;
-    l->c->excitation.record = l->c->excitation.long_record_s;
+    l->c->excitation.record = record_s;
     int rc = vibration_create(l->c, true, &l->vib, e);
     if (rc)
         return err_prefix(e, "long record (%g s)", l->c->excitation.record);
@@ -107,6 +115,19 @@ int dp_long_open(const damper_problem_t *dp, int threads, dp_refine_progress_fn 
     if ((rc = opt_pool_create(threads, &l->pool, e)))
         return rc;
     opt_mpi_use(dp->mpi, l->pool); /* rank 0 of several: the batches go across the ranks */
+    return SO_OK;
+}
+
+int dp_long_run(dp_long_t *l, int n, const double *x, double *f, int *status, atomic_int *cancel,
+                err_t *e)
+{
+    opt_problem_t p = long_problem(l, 0);
+    int rc = l->id > 0 ? opt_mpi_attach_also(l->dp->mpi, l->id, &p, e) : SO_OK;
+    if (rc)
+        return rc;
+    opt_pool_evaluate(l->pool, &p, n, x, f, NULL, status, cancel); /* unattached: here */
+    if (l->id > 0)
+        opt_mpi_attach_also(l->dp->mpi, l->id, NULL, NULL);
     return SO_OK;
 }
 
@@ -119,15 +140,11 @@ int dp_long_batch(dp_long_t *l, dp_refined_t *r, int from, atomic_int *cancel, e
     l->total = r->n;
     if (l->progress)
         l->progress(l->arg, from, r->n);
-    opt_problem_t p = long_problem(l, 0);
-    int rc = opt_mpi_attach_also(l->dp->mpi, DP_LONG_MPI_ID, &p, e);
+    int rc = dp_long_run(l, n, r->x + (size_t)from * CASE_NVARS, f, r->status + from, cancel, e);
     if (rc) {
         free(f);
         return rc;
     }
-    opt_pool_evaluate(l->pool, &p, n, r->x + (size_t)from * CASE_NVARS, f, NULL, r->status + from,
-                      cancel);
-    opt_mpi_attach_also(l->dp->mpi, DP_LONG_MPI_ID, NULL, NULL);
     for (int i = from; i < r->n; i++) {
         if (r->status[i] == OPT_CANCELLED)
             rc = err_set(e, SO_ERR_RUN, "cancelled during the long-record re-evaluation");
@@ -166,6 +183,12 @@ struct dp_long_serve {
 int dp_long_serve_create(const damper_problem_t *dp, dp_long_serve_t **out, opt_problem_t *prob,
                          err_t *e)
 {
+    return dp_long_serve_create_at(dp, dp->c->excitation.long_record_s, out, prob, e);
+}
+
+int dp_long_serve_create_at(const damper_problem_t *dp, double record_s, dp_long_serve_t **out,
+                            opt_problem_t *prob, err_t *e)
+{
     *out = NULL;
     dp_long_serve_t *s = calloc(1, sizeof *s);
     if (!s || !(s->l.c = malloc(sizeof *s->l.c)) || pthread_mutex_init(&s->l.open_lock, NULL)) {
@@ -177,7 +200,7 @@ int dp_long_serve_create(const damper_problem_t *dp, dp_long_serve_t **out, opt_
     s->l.dp = dp;
     s->l.lazy = 1;
     *s->l.c = *dp->c;
-    s->l.c->excitation.record = s->l.c->excitation.long_record_s;
+    s->l.c->excitation.record = record_s;
     *prob = long_problem(&s->l, 1);
     *out = s;
     return SO_OK;

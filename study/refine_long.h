@@ -26,6 +26,7 @@
  * by the result for the front's paired comparisons), the pool. */
 typedef struct {
     const damper_problem_t *dp;
+    int id; /* its problem id across the ranks (DP_LONG_MPI_ID, or a race's rung's) */
     case_t *c;
     vibration_t *vib;
     dp_records_t *records; /* each run's record is kept */
@@ -44,6 +45,18 @@ typedef struct {
  * dp_long_discard. */
 int dp_long_open(const damper_problem_t *dp, int threads, dp_refine_progress_fn progress, void *arg,
                  dp_long_t *l, err_t *e);
+/* The same at another record (a race's rung between, dp_race.c) served as
+ * problem id on the ranks (< OPT_MPI_MAX_PROBLEMS; every rank makes it from
+ * its own case at that record: dp_long_serve_create_at), or, id -1, on this
+ * process's threads only. */
+int dp_long_open_at(const damper_problem_t *dp, double record_s, int id, int threads,
+                    dp_refine_progress_fn progress, void *arg, dp_long_t *l, err_t *e);
+/* Designs x[n] at l's record: f[3 n] (eps, its SE, the mount's peak
+ * travel), status[n], each run's record kept in l->records; across the
+ * ranks when l's problem is theirs.  SO_OK, or a cancel / out of memory
+ * with e set (status says which designs). */
+int dp_long_run(dp_long_t *l, int n, const double *x, double *f, int *status, atomic_int *cancel,
+                err_t *e);
 /* r's candidates from `from` to r->n - 1 at the long record. */
 int dp_long_batch(dp_long_t *l, dp_refined_t *r, int from, atomic_int *cancel, err_t *e);
 /* The long run's vibration_t and records go to r; the rest is freed. */
@@ -58,6 +71,9 @@ void dp_long_discard(dp_long_t *l);
 typedef struct dp_long_serve dp_long_serve_t;
 int dp_long_serve_create(const damper_problem_t *dp, dp_long_serve_t **out, opt_problem_t *prob,
                          err_t *e);
+/* The same at another record (a race's rung between: dp_long_open_at). */
+int dp_long_serve_create_at(const damper_problem_t *dp, double record_s, dp_long_serve_t **out,
+                            opt_problem_t *prob, err_t *e);
 void dp_long_serve_free(dp_long_serve_t *s);
 
 #endif

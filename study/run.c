@@ -159,9 +159,20 @@ static int setup_server(run_t *r, err_t *e)
     if (rc)
         return rc;
     solver_options(r);
-    if (opt_pool_create(r->so.threads, &r->pool, e) ||
-        (r->vib && dp_refine_enabled(r->c) &&
-         dp_long_serve_create(&r->dp, &r->long_serve, &r->long_prob, e))) {
+    bool refines = r->vib && dp_refine_enabled(r->c);
+    rc = opt_pool_create(r->so.threads, &r->pool, e) ||
+         (refines && dp_long_serve_create(&r->dp, &r->long_serve, &r->long_prob, e));
+    /* a race's rungs between (records made at their first run: most runs
+     * never race) */
+    double record[OPT_RACE_MAX_RUNGS];
+    int rungs = refines ? dp_race_ladder(r->c, record) : 0;
+    for (int k = 1; !rc && k < rungs; k++) {
+        int id = dp_race_rung_mpi_id(r->c, k);
+        if (id > 0)
+            rc = dp_long_serve_create_at(&r->dp, record[k], &r->rung_serve[id], &r->rung_prob[id],
+                                         e);
+    }
+    if (rc) {
         err_prefix(e, "MPI rank %d", opt_mpi_rank(r->o.mpi));
         return fail_as(e, SO_ERR_RUN);
     }
@@ -214,6 +225,8 @@ void run_free(run_t *r)
     nsga2_free(r->s);
     opt_pool_free(r->pool);
     dp_long_serve_free(r->long_serve);
+    for (int k = 0; k < OPT_MPI_MAX_PROBLEMS; k++)
+        dp_long_serve_free(r->rung_serve[k]);
     opt_memo_free(r->warm);
     opt_memo_free(r->memo);
     damper_problem_free(&r->dp);
@@ -549,10 +562,15 @@ int run_serve(run_t *r, opt_mpi_t *mpi, atomic_int *cancel, err_t *e)
         return err_set(e, SO_ERR_INPUT, "run_serve: the run is rank 0's");
     if (!r)
         return opt_mpi_serve(mpi, NULL, NULL, cancel, e);
-    opt_problem_t probs[DP_LONG_MPI_ID + 1] = {r->prob}; /* by id (refine_long.h) */
-    probs[DP_LONG_MPI_ID] = r->long_prob;
-    return opt_mpi_serve_all(mpi, r->pool, probs, r->long_serve ? DP_LONG_MPI_ID + 1 : 1, cancel,
-                             e);
+    opt_problem_t probs[OPT_MPI_MAX_PROBLEMS] = {r->prob}; /* by id (refine_long.h, dp_race.h) */
+    int n = 1;
+    if (r->long_serve)
+        probs[n++] = r->long_prob; /* DP_LONG_MPI_ID */
+    while (n < OPT_MPI_MAX_PROBLEMS && r->rung_serve[n]) {
+        probs[n] = r->rung_prob[n];
+        n++;
+    }
+    return opt_mpi_serve_all(mpi, r->pool, probs, n, cancel, e);
 }
 
 void run_get_progress(const run_t *r, run_progress_t *out)

@@ -20,9 +20,12 @@ struct run {
     opt_problem_t prob;
     opt_problem_t long_prob;          /* a serving rank: refine's long-record runs */
     struct dp_long_serve *long_serve; /* a serving rank's long record (NULL: none) */
-    nsga2_options_t so;               /* the solver's (threads: the run's, enumerate too) */
-    bool serving;                     /* a rank other than 0: problem and pool only */
-    opt_pool_t *pool; /* MPI rank 0, enumerate, a serving rank; else the solver's own */
+    /* a serving rank: a race's rungs between, by problem id (dp_race_rung_mpi_id) */
+    opt_problem_t rung_prob[OPT_MPI_MAX_PROBLEMS];
+    struct dp_long_serve *rung_serve[OPT_MPI_MAX_PROBLEMS];
+    nsga2_options_t so; /* the solver's (threads: the run's, enumerate too) */
+    bool serving;       /* a rank other than 0: problem and pool only */
+    opt_pool_t *pool;   /* MPI rank 0, enumerate, a serving rank; else the solver's own */
     nsga2_t *s;
     opt_memo_t *warm; /* optimize: what seeding evaluated */
     opt_memo_t *memo; /* enumerate: every design */
