@@ -77,10 +77,11 @@ static int result_fits(const double *buf, int len, chunk_t c, int nf, int nc)
 /* Rank r's result message (mpi_impl.h's layout) for its chunk of problem
  * p (x: the batch's designs) into f, g, st; each evaluated design's side
  * result to p->aux_put (one it could not keep: OPT_EVAL_NOMEM; a cancelled
- * design has none, nor one that rank had no memory for: it is run again).  -1 for a message that
+ * design has none, nor one that rank had no memory for: remote_nomem[i] 1,
+ * it is run again here).  -1 for a message that
  * does not fit the chunk. */
 static int receive(opt_mpi_t *m, int r, const opt_problem_t *pr, const double *x, double *f,
-                   double *g, int *st)
+                   double *g, int *st, unsigned char *remote_nomem)
 {
     int nv = pr->nvar, nf = pr->nobj, nc = pr->ncon, len;
     MPI_Status s;
@@ -101,6 +102,8 @@ static int receive(opt_mpi_t *m, int r, const opt_problem_t *pr, const double *x
             memcpy(g + (size_t)i * nc, p, sizeof(double) * nc);
         p += nc;
         int na = (int)*p++;
+        if (remote_nomem) /* that rank's memory, not this one's */
+            remote_nomem[i] = st[i] == OPT_EVAL_NOMEM;
         if (st[i] != OPT_CANCELLED && st[i] != OPT_EVAL_NOMEM && pr->aux_put &&
             pr->aux_put(pr->ctx, x + (size_t)i * nv, p, na))
             st[i] = OPT_EVAL_NOMEM; /* its record is lost: no verdict */
@@ -149,9 +152,13 @@ typedef struct {
     screen_t *screen; /* NULL: the designs are all there */
     int idle;         /* serving ranks the last hand-out left without a chunk */
     int next;
-    /* designs a serving rank returned OPT_EVAL_NOMEM, for rank 0's own thread
-     * (NULL: no room for the list, they stay so) */
+    /* designs a serving rank returned OPT_EVAL_NOMEM, run on rank 0 (NULL: no
+     * room for the list, they stay so); remote_nomem: receive's marks;
+     * refused: per rank, it returned one, so it gets no more of this batch
+     * (a rank that cannot open a problem's record fails at once, and would
+     * take every chunk) */
     int *retry, nretry;
+    unsigned char *remote_nomem, *refused;
     pthread_mutex_t lock;
     atomic_int own_done;
 } batch_t;
@@ -196,6 +203,12 @@ static int cancelled(const batch_t *b)
     return b->cancel && atomic_load(b->cancel);
 }
 
+/* Rank r returned a design out of memory in this batch: no more for it. */
+static int refused(const batch_t *b, int r)
+{
+    return b->refused && b->refused[r];
+}
+
 /* 1 while the screen has designs left (or there is none: 0). */
 static int screening(batch_t *b)
 {
@@ -231,7 +244,7 @@ static int dispatch(batch_t *b, double now, int *sent)
             drop_locked(b, r); /* dead or hung: its chunk goes to the others */
         else if (failed && m->failed[r] && (m->threads[r] > 0 || m->run[r].count > 0))
             drop_locked(b, r); /* dead, said ULFM: at once, not at the deadline */
-        if (m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b) &&
+        if (m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b) && !refused(b, r) &&
             take_locked(b, m->threads[r], 0, &c)) {
             m->sent[r] = now;
             *sent = 1;
@@ -241,7 +254,7 @@ static int dispatch(batch_t *b, double now, int *sent)
             }
         }
         busy |= m->run[r].count > 0;
-        idle += m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b);
+        idle += m->threads[r] > 0 && m->run[r].count == 0 && !cancelled(b) && !refused(b, r);
     }
     pthread_mutex_lock(&b->lock);
     b->idle = idle;
@@ -266,9 +279,10 @@ static void retry_nomem(batch_t *b, int r, chunk_t c)
 {
     pthread_mutex_lock(&b->lock);
     for (int i = c.start; b->retry && i < c.start + c.count; i++)
-        if (b->st[i] == OPT_EVAL_NOMEM && b->nretry < b->n) {
+        if (b->remote_nomem[i] && b->st[i] == OPT_EVAL_NOMEM && b->nretry < b->n) {
             b->retry[b->nretry++] = i;
             b->m->designs[r]--; /* rank 0's, once it has run it */
+            b->refused[r] = 1;
         }
     pthread_mutex_unlock(&b->lock);
 }
@@ -288,7 +302,7 @@ static int collect(batch_t *b, double now)
         got = 1;
         if (r > 0 && r < m->size && m->run[r].count > 0) {
             chunk_t c = m->run[r];
-            if (receive(m, r, b->p, b->x, b->f, b->g, b->st))
+            if (receive(m, r, b->p, b->x, b->f, b->g, b->st, b->remote_nomem))
                 drop_locked(b, r);
             else if (!cancelled(b) && any_cancelled(b->st, c)) {
                 /* that rank alone was signalled: it is leaving; its chunk is not */
@@ -377,9 +391,11 @@ static int own_step(batch_t *b)
     int again = b->nretry > 0 && !cancelled(b) ? b->retry[--b->nretry] : -1;
     pthread_mutex_unlock(&b->lock);
     if (again >= 0) { /* a serving rank's out-of-memory design: here, once */
+        double t0 = MPI_Wtime();
         opt_pool_evaluate_local(b->pool, b->p, 1, b->x + (size_t)again * nv,
                                 b->f + (size_t)again * nf, nc ? b->g + (size_t)again * nc : NULL,
                                 b->st + again, b->cancel);
+        m->busy[0] += MPI_Wtime() - t0;
         m->designs[0]++;
         m->retried++;
         return 1;
@@ -436,6 +452,16 @@ static void run_batch(batch_t *b)
     for (int r = 1; r < m->size; r++)
         b->idle += m->threads[r] > 0 && m->run[r].count == 0;
     b->retry = malloc(sizeof *b->retry * (size_t)(b->n > 0 ? b->n : 1));
+    b->remote_nomem = calloc((size_t)(b->n > 0 ? b->n : 1), 1);
+    b->refused = calloc((size_t)m->size, 1);
+    if (!b->retry || !b->remote_nomem || !b->refused) { /* no retries: they stay out of memory */
+        free(b->retry);
+        free(b->remote_nomem);
+        free(b->refused);
+        b->retry = NULL;
+        b->remote_nomem = NULL;
+        b->refused = NULL;
+    }
     b->nretry = 0;
     pthread_mutex_init(&b->lock, NULL);
     atomic_init(&b->own_done, 0);
@@ -445,8 +471,10 @@ static void run_batch(batch_t *b)
     double since = MPI_Wtime(); /* the wait began: the last message in or out */
     for (;;) {
         double now = MPI_Wtime();
-        int sent, busy = dispatch(b, now, &sent);
+        /* collect first: a result that waited while this thread evaluated
+         * (rank 0's leftovers) must not count against its rank's deadline */
         int got = collect(b, now);
+        int sent, busy = dispatch(b, now, &sent);
         /* without the second thread, or after it ended (a dropped rank's chunk
          * came back): the main thread screens and evaluates between messages */
         if ((!threaded || atomic_load(&b->own_done)) && own_step(b))
@@ -470,11 +498,16 @@ static void run_batch(batch_t *b)
         pthread_join(own, NULL);
     for (int i = b->next; i < b->ready; i++)
         b->st[i] = OPT_CANCELLED; /* never handed out: a cancel stopped the hand-out */
+    for (int q = 0; q < b->nretry; q++)
+        b->st[b->retry[q]] = OPT_CANCELLED; /* not run again: a cancel came first */
+    b->nretry = 0;
     for (int q = 0; q < m->nqueue; q++)
         for (int i = m->queue[q].start; i < m->queue[q].start + m->queue[q].count; i++)
             b->st[i] = OPT_CANCELLED;
     m->nqueue = 0;
     free(b->retry);
+    free(b->remote_nomem);
+    free(b->refused);
     pthread_mutex_destroy(&b->lock);
 }
 

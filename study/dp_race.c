@@ -213,9 +213,11 @@ static int rung_between(race_ctx_t *s, int rung, int n, const int *id, double *v
     double *x = malloc(sizeof(double) * CASE_NVARS * k), *f = malloc(sizeof(double) * 3 * k);
     dp_long_t l = {0};
     int rc = x && f ? SO_OK : err_set(e, SO_ERR_RUN, "out of memory");
-    if (!rc)
-        rc = dp_long_open_at(s->dp, record, dp_race_rung_mpi_id(s->dp->c, rung), s->threads,
-                             s->progress, s->arg, &l, e);
+    for (size_t i = 0; f && i < 3 * k; i++)
+        f[i] = NAN; /* a failed design's: never set */
+    if (!rc && dp_long_open_at(s->dp, record, dp_race_rung_mpi_id(s->dp->c, rung), s->threads,
+                               s->progress, s->arg, &l, e))
+        rc = err_prefix(e, "race");
     if (!rc) {
         for (int i = 0; i < n; i++)
             memcpy(x + (size_t)i * CASE_NVARS, s->x + (size_t)id[i] * CASE_NVARS,
@@ -231,10 +233,11 @@ static int rung_between(race_ctx_t *s, int rung, int n, const int *id, double *v
         vib_result_t *v = &s->res[id[i]];
         vib_result_free(v);
         if (status[i] == OPT_EVAL_NOMEM)
-            rc = err_set(e, SO_ERR_RUN, "out of memory at a %g s record", record);
-        else if (status[i] == 0 &&
-                 dp_records_get(l.records, x + (size_t)i * CASE_NVARS, &v->rec, NULL))
-            rc = err_set(e, SO_ERR_RUN, "out of memory for a %g s record", record);
+            rc = err_set(e, SO_ERR_RUN, "out of memory running design %d at a %g s record",
+                         id[i] + 1, record);
+        else if (status[i] == 0 && dp_records_take(l.records, x + (size_t)i * CASE_NVARS, &v->rec))
+            rc = err_set(e, SO_ERR_RUN, "design %d ran at a %g s record and left no record",
+                         id[i] + 1, record);
         v->eps = value[i] = f[3 * i];
         v->eps_se = f[3 * i + 1];
         v->mount_peak = f[3 * i + 2];
@@ -242,8 +245,7 @@ static int rung_between(race_ctx_t *s, int rung, int n, const int *id, double *v
     if (!rc) { /* the rung's vibration_t pairs its records */
         s->vr = l.vib;
         l.vib = NULL;
-    } else if (l.c)
-        rc = err_prefix(e, "race at a %g s record", record);
+    }
     dp_long_discard(&l);
     free(x);
     free(f);

@@ -136,9 +136,13 @@ int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e
 /* Empty slot i (its record freed) and close the gap (linear probing's
  * backward shift, no tombstones): each later entry of the cluster whose home
  * is not cyclically within (i, j] moves into the hole, which moves on. */
-static void remove_slot(dp_records_t *r, long i)
+static void remove_slot(dp_records_t *r, long i, vib_record_t *out)
 {
-    vib_record_free(&r->slot[i].rec);
+    if (out) /* its record moves out */
+        *out = r->slot[i].rec;
+    else
+        vib_record_free(&r->slot[i].rec);
+    r->slot[i].rec = (vib_record_t){0};
     r->slot[i].key = 0;
     r->n--;
     for (long j = (i + 1) & (r->cap - 1); r->slot[j].key; j = (j + 1) & (r->cap - 1)) {
@@ -151,6 +155,19 @@ static void remove_slot(dp_records_t *r, long i)
         r->slot[j].rec = (vib_record_t){0};
         i = j;
     }
+}
+
+int dp_records_take(dp_records_t *r, const double *x, vib_record_t *out)
+{
+    int rc = SO_ERR_INPUT;
+    pthread_mutex_lock(&r->lock);
+    slot_t *s = find(r, key_of(x));
+    if (s->key) {
+        remove_slot(r, s - r->slot, out);
+        rc = SO_OK;
+    }
+    pthread_mutex_unlock(&r->lock);
+    return rc;
 }
 
 int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap, bool hand_over)
@@ -171,7 +188,7 @@ int dp_records_pack(dp_records_t *r, const double *x, double *aux, int cap, bool
             memcpy(aux + DP_RECORD_PACK_HEAD, rec->band,
                    sizeof(double) * (size_t)(n - DP_RECORD_PACK_HEAD));
             if (hand_over)
-                remove_slot(r, s - r->slot);
+                remove_slot(r, s - r->slot, NULL);
         }
     }
     pthread_mutex_unlock(&r->lock);

@@ -21,6 +21,9 @@ int dp_records_put(dp_records_t *r, const double *x, const vib_record_t *rec, er
 /* Copy design x's record into out (free with vib_record_free); SO_ERR_INPUT
  * when there is none. */
 int dp_records_get(dp_records_t *r, const double *x, vib_record_t *out, err_t *e);
+/* Move design x's record out of r into out (no copy: the caller frees it);
+ * SO_ERR_INPUT when there is none. */
+int dp_records_take(dp_records_t *r, const double *x, vib_record_t *out);
 long dp_records_count(dp_records_t *r);
 /* A record as doubles, for a message (problem.h's side result of a design
  * evaluated on another MPI rank): [segments, points, var_factor, then the

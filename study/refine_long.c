@@ -109,7 +109,7 @@ int dp_long_open_at(const damper_problem_t *dp, double record_s, int id, int thr
     l->c->excitation.record = record_s;
     int rc = vibration_create(l->c, true, &l->vib, e);
     if (rc)
-        return err_prefix(e, "long record (%g s)", l->c->excitation.record);
+        return err_prefix(e, "the %g s record", l->c->excitation.record);
     if ((rc = dp_records_create(&l->records, e)))
         return rc;
     if ((rc = opt_pool_create(threads, &l->pool, e)))

@@ -52,9 +52,9 @@ int dp_long_open(const damper_problem_t *dp, int threads, dp_refine_progress_fn 
 int dp_long_open_at(const damper_problem_t *dp, double record_s, int id, int threads,
                     dp_refine_progress_fn progress, void *arg, dp_long_t *l, err_t *e);
 /* Designs x[n] at l's record: f[3 n] (eps, its SE, the mount's peak
- * travel), status[n], each run's record kept in l->records; across the
- * ranks when l's problem is theirs.  SO_OK, or a cancel / out of memory
- * with e set (status says which designs). */
+ * travel; unset for a failed design), status[n] (a cancel, out of memory:
+ * there), each run's record kept in l->records; across the ranks when l's
+ * problem is theirs.  SO_OK, or SO_ERR_INPUT: the problem id out of range. */
 int dp_long_run(dp_long_t *l, int n, const double *x, double *f, int *status, atomic_int *cancel,
                 err_t *e);
 /* r's candidates from `from` to r->n - 1 at the long record. */

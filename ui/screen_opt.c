@@ -89,11 +89,10 @@ static void draw(screen_t *s, app_t *a)
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
     if (o->running && o->refining) /* a race tells each rung's runs in turn */
-        app_print(INFO_Y + 1, 1, "Run: REFINING %d/%d %s %g s%s (x stops: the %g s front is kept)",
+        app_print(INFO_Y + 1, 1, "Run: REFINING %d/%d %s %g s (x stops: the %g s front is kept)",
                   o->refine_done, o->refine_total,
-                  a->c->optimizer.refine_race ? "race runs to" : "contenders at the",
-                  a->c->excitation.long_record_s, a->c->optimizer.refine_race ? "" : " record",
-                  a->c->excitation.record);
+                  a->c->optimizer.refine_race ? "race runs to" : "contenders at",
+                  a->c->excitation.long_record_s, a->c->excitation.record);
     else
         app_print(INFO_Y + 1, 1, "Run: %s",
                   o->running && !strcmp(o->status, "starting") ? "STARTING (its process sets up)"

@@ -8,9 +8,10 @@
  * batch screened whole first leaves the other ranks idle for the whole
  * screen: issue 22 item 4); and that the side result (problem.h's aux) of
  * every design evaluated on another rank comes back with it, and of no
- * other; and that the first design a serving rank takes, which it returns
+ * other; and that the second design a serving rank takes, which it returns
  * out of memory (OPT_EVAL_NOMEM: no verdict, that rank's memory), is run on
- * rank 0 instead of stopping the run.  Prints TAP on rank 0; exit 0 when
+ * rank 0 instead of stopping the run, and that rank gets no more of the
+ * batch.  Prints TAP on rank 0; exit 0 when
  * all pass. */
 #include <stdatomic.h>
 #include <stdio.h>
@@ -60,8 +61,9 @@ static int eval(void *ctx, int worker, const double *x, double *f, double *g)
     f[2] = now_s();
     sleep_ms(EVAL_MS);
     f[0] = x[0];
-    /* a serving rank's first design: out of memory there */
-    return p->rank > 0 && atomic_fetch_add(&p->evaluated, 1) == 0 ? OPT_EVAL_NOMEM : 0;
+    /* a serving rank's second design: out of memory there (it then gets no
+     * more of the batch: its first stays its own, for checks 3 and 4) */
+    return p->rank > 0 && atomic_fetch_add(&p->evaluated, 1) == 1 ? OPT_EVAL_NOMEM : 0;
 }
 
 static int screen(void *ctx, int worker, const double *x, double *f, double *g, int *st)
@@ -166,8 +168,16 @@ int main(void)
                    away, away ? first_away - end : 0.0);
         pass &= report(aux_ok, 4,
                        "each design evaluated on another rank brought its side result, once");
-        pass &= report(opt_mpi_retried(mpi) >= 1 && opt_mpi_retried(mpi) <= opt_mpi_size(mpi) - 1,
-                       5, "a serving rank's out-of-memory design ran on rank 0 (status 0 above)");
+        /* each serving rank: its first design, then the one out of memory */
+        int served_ok = 1;
+        for (int r = 1; r < opt_mpi_size(mpi); r++)
+            served_ok &= opt_mpi_designs(mpi, r) == 1;
+        pass &= report(opt_mpi_retried(mpi) == opt_mpi_size(mpi) - 1 && served_ok, 5,
+                       "a serving rank's out-of-memory design ran on rank 0 (status 0 above), "
+                       "that rank got no more");
+        if (!served_ok || opt_mpi_retried(mpi) != opt_mpi_size(mpi) - 1)
+            printf("# retried %ld, rank 1 evaluated %ld\n", opt_mpi_retried(mpi),
+                   opt_mpi_designs(mpi, 1));
         printf("1..5\n");
         rc = !pass;
     }

@@ -78,17 +78,23 @@ $MPIRUN -n 3 "$BIN" optimize $OPT --threads 1 --out opt_m3 >opt_m3.out 2>opt_m3.
 same "optimize: 3 ranks x 1 thread = 2 threads (pareto.csv, evaluations.csv, result.cfg)" opt_t \
     opt_m3 $?
 # optimize --race: the screen through the ranks, its records back with the
-# designs (the race pairs them on rank 0), a rung between on rank 0's threads
-# (records 1, 4, 8 s), the last rung through the ranks
+# designs (the race pairs them on rank 0), a rung between (records 1, 4, 8 s)
+# and the last rung through the ranks: the by-rank count of refine's runs is
+# the 4 s and the 8 s runs (a rung between left on rank 0 would not count)
 RACE="--race --set excitation.long_record_s=8.0"
 "$BIN" optimize $OPT $RACE --threads 2 --out orace_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $OPT $RACE --threads 1 --out orace_m3 >/dev/null 2>&1
 same "optimize --race: 3 ranks = threaded" orace_t orace_m3 $?
-if grep -q "^refine raced [1-9]" orace_m3/run.log 2>/dev/null &&
-    grep -q "^rig runs [0-9]* at 1 s, [0-9]* at 4 s, [0-9]* at 8 s" orace_m3/run.log; then
-    ok "optimize --race across ranks: the refinement raced"
+rungs=$(sed -n 's/^rig runs [0-9]* at 1 s, \([0-9]*\) at 4 s, \([0-9]*\) at 8 s.*/\1 \2/p' \
+    orace_m3/run.log 2>/dev/null | awk '{ print $1 + $2 }')
+by_rank=$(sed -n "s/^MPI: refine's long-record runs by rank://p" orace_m3/run.log 2>/dev/null |
+    awk '{ for (i = 1; i <= NF; i++) s += $i; print s + 0 }')
+if grep -q "^refine raced [1-9]" orace_m3/run.log 2>/dev/null && [ -n "$rungs" ] &&
+    [ "$rungs" -gt 0 ] && [ "$rungs" = "$by_rank" ]; then
+    ok "optimize --race across ranks: the refinement raced, its 4 s and 8 s runs through the ranks ($rungs)"
 else
-    bad "optimize --race across ranks: the refinement raced" "$(grep refine orace_m3/run.log)"
+    bad "optimize --race across ranks: the refinement raced, its 4 s and 8 s runs through the ranks" \
+        "4 s + 8 s runs: ${rungs:-none}, by rank: ${by_rank:-none}" "$(grep -E 'refine|MPI' orace_m3/run.log)"
 fi
 $MPIRUN -n 2 "$BIN" optimize $OPT --threads 2 --out opt_m2 >/dev/null 2>&1
 same "optimize: 2 ranks x 2 threads = 2 threads" opt_t opt_m2 $?

@@ -5,6 +5,7 @@
  * across the table's growth. */
 #include "test_util.h"
 
+#include <stdint.h>
 #include <string.h>
 
 #include "records.h"
@@ -82,6 +83,61 @@ static void hand_over_removes_only_that_record(void **state)
     dp_records_free(r);
 }
 
+/* records.c's slot of a key in a table of cap slots (a copy: the test
+ * needs keys whose clusters wrap from the table's end to its start) */
+static long home_of(const double *x, long cap)
+{
+    uint64_t k = 0;
+    for (int j = 0; j < CASE_NVARS; j++)
+        k = (k << 6) | (uint64_t)((int)x[j] & 63);
+    k += 1;
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdULL;
+    k ^= k >> 33;
+    return (long)(k & (uint64_t)(cap - 1));
+}
+
+/* A cluster across the end of the (first, 1 024-slot) table: a at home
+ * 1 022, b at 1 023, c at 0 (slot 0), d at 1 023 (wrapped to slot 1).  a
+ * removed: b and c stay (each at or after its home), d moves back; all found.
+ * (c staying is the case a shift that forgot the wrap gets wrong.) */
+static void removal_across_the_wrap(void **state)
+{
+    (void)state;
+    enum { M = 4 };
+    double x[M][CASE_NVARS], band[SEG * PTS];
+    int found = 0;
+    const long want[M] = {1022, 1023, 0, 1023};
+    for (int k = 0; k < 1 << 22 && found < M; k++) {
+        double y[CASE_NVARS];
+        for (int j = 0; j < CASE_NVARS; j++)
+            y[j] = (double)((k >> (4 * j)) & 15);
+        if (home_of(y, 1024) == want[found])
+            memcpy(x[found++], y, sizeof y);
+    }
+    assert_int_equal(found, M);
+    dp_records_t *r = NULL;
+    err_t e = {0};
+    vib_record_t rec, got = {0};
+    assert_int_equal(dp_records_create(&r, &e), SO_OK);
+    for (int i = 0; i < M; i++) {
+        record_of(100 + i, band, &rec);
+        assert_int_equal(dp_records_put(r, x[i], &rec, &e), SO_OK);
+    }
+    assert_int_equal(dp_records_take(r, x[0], &got), SO_OK);
+    assert_true(got.band[0] == 100);
+    vib_record_free(&got);
+    for (int i = 1; i < M; i++) {
+        if (dp_records_get(r, x[i], &got, NULL) != SO_OK)
+            fail_msg("record %d lost after a removal across the wrap", i);
+        assert_true(got.band[0] == 100 + i);
+        vib_record_free(&got);
+    }
+    assert_int_equal(dp_records_take(r, x[0], &got), SO_ERR_INPUT);
+    assert_int_equal(dp_records_count(r), M - 1);
+    dp_records_free(r);
+}
+
 static void put_packed_round_trip(void **state)
 {
     (void)state;
@@ -111,6 +167,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(hand_over_removes_only_that_record),
+        cmocka_unit_test(removal_across_the_wrap),
         cmocka_unit_test(put_packed_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
