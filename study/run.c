@@ -356,9 +356,13 @@ int run_start(run_t *r, err_t *e)
                      "optimizer.refine_race: %s: set it false (the refine re-runs the "
                      "contenders at the long record)",
                      why);
-    else if (r->o.kind == RUN_OPTIMIZE)
+    else if (r->c->optimizer.refine_race && !race_refine && r->o.kind == RUN_OPTIMIZE)
+        /* optimize --race is that setting: say why it does nothing here */
+        run_say(r, false, "optimizer.refine_race: this run has no refinement (%s): nothing to race",
+                r->vib ? "no long record: excitation.long_record_s" : "no rig: --no-psd");
+    if (!rc && !why && r->o.kind == RUN_OPTIMIZE)
         rc = start_optimize(r, e);
-    else
+    else if (!why)
         run_log(r, "shockopt %s enumerate: case %s, %.0f designs, %d threads, objectives %d\n",
                 SHOCKOPT_VERSION, r->o.case_path ? r->o.case_path : "built-in",
                 opt_problem_space_size(&r->prob), opt_pool_threads(r->pool), r->prob.nobj);

@@ -204,7 +204,10 @@ static void optimize_race_refines_by_racing(void **state)
             "--gens 1 --out onl");
     if (r.status != 0)
         fail_msg("exit %d: %s%s", r.status, r.out, r.err);
-    assert_null(strstr(r.err, "refine"));
+    assert_non_null(
+        strstr(r.err, "this run has no refinement (no rig: --no-psd): nothing to race"));
+    assert_non_null(strstr(r.err, "this run has no refinement (no long record: "));
+    assert_null(strstr(r.err, "refine raced"));
     done(&r);
 }
 
