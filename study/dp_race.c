@@ -426,6 +426,21 @@ static int race(race_ctx_t *s, err_t *e)
     return rc;
 }
 
+/* Both entry points' end: on success the long-record front to *refined,
+ * its screened count the feasible designs raced (as dp_refine's); the rest
+ * freed. */
+static int finish(race_ctx_t *s, int rc, dp_refined_t **refined)
+{
+    if (!rc && s->refined) {
+        s->refined->screened = s->n;
+        *refined = s->refined;
+        s->refined = NULL;
+    }
+    dp_refined_free(s->refined);
+    ctx_free(s);
+    return rc;
+}
+
 int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_pool_t *pool,
                       int threads, atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
                       opt_memo_t *memo, dp_refined_t **refined, dp_race_stats_t *st, err_t *e)
@@ -458,15 +473,7 @@ int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_po
         rc = fill_memo(&s, e); /* nothing to race: the memo alone */
     else if (!rc)
         rc = race(&s, e);
-    if (!rc) {
-        if (s.refined) /* as the full enumeration's refine: the feasible designs screened */
-            s.refined->screened = s.n;
-        *refined = s.refined;
-        s.refined = NULL;
-    }
-    dp_refined_free(s.refined);
-    ctx_free(&s);
-    return rc;
+    return finish(&s, rc, refined);
 }
 
 /* A screened design's place in the grouping: its stacks' odometer index. */
@@ -482,40 +489,33 @@ static int by_key(const void *a, const void *b)
                             : (x->id > y->id) - (x->id < y->id);
 }
 
-/* A screened design the refinement races: refine's candidate (simulated,
- * band and stress met: the yield too, or the rig would have been skipped). */
-static int raceable(const opt_memo_t *memo, int i)
-{
-    return dp_refine_candidate(memo, i);
-}
-
-/* The refinement's designs: the screen's raceable ones, in memo order, each
- * with its group (its stacks; groups numbered in the stacks' order). */
+/* The refinement's designs: refine's candidates (dp_refine_candidate:
+ * simulated, band and stress met, so the yield too, or the rig would have
+ * been skipped), in memo order, each with its group (its stacks; groups
+ * numbered in the stacks' order).  Their g and status stay the memo's: only
+ * the enumeration fills s->g and s->status (rung 0 is its own there). */
 static int from_memo(race_ctx_t *s, const opt_memo_t *memo, err_t *e)
 {
     int total = opt_memo_count(memo);
     s->n = 0;
     for (int i = 0; i < total; i++)
-        s->n += raceable(memo, i);
+        s->n += dp_refine_candidate(memo, i);
     size_t k = (size_t)(s->n ? s->n : 1);
     s->x = malloc(sizeof(double) * CASE_NVARS * k);
     s->f = malloc(sizeof(double) * 3 * k);
-    s->g = malloc(sizeof(double) * DP_NCON * k);
-    s->status = calloc(k, sizeof(int));
     s->rows = malloc(sizeof(int) * k);
     s->grp_of = malloc(sizeof(int) * k);
     s->res = calloc(k, sizeof *s->res);
     keyed_t *kd = malloc(sizeof *kd * k);
-    if (!s->x || !s->f || !s->g || !s->status || !s->rows || !s->grp_of || !s->res || !kd) {
+    if (!s->x || !s->f || !s->rows || !s->grp_of || !s->res || !kd) {
         free(kd);
         return err_set(e, SO_ERR_RUN, "out of memory for %d designs", s->n);
     }
     for (int i = 0, id = 0; i < total; i++) {
-        if (!raceable(memo, i))
+        if (!dp_refine_candidate(memo, i))
             continue;
         memcpy(s->x + (size_t)id * CASE_NVARS, opt_memo_x(memo, i), sizeof(double) * CASE_NVARS);
         memcpy(s->f + (size_t)3 * id, opt_memo_f(memo, i), sizeof(double) * 3);
-        memcpy(s->g + (size_t)DP_NCON * id, opt_memo_g(memo, i), sizeof(double) * DP_NCON);
         s->rows[id] = i;
         kd[id] = (keyed_t){encode(s->p, s->ov, s->nov, s->x + (size_t)id * CASE_NVARS), id};
         id++;
@@ -576,12 +576,5 @@ int dp_race_refine(const damper_problem_t *dp, const opt_problem_t *p, const opt
         rc = dp_refine_rows(dp, memo, s.rows, 0, threads, cancel, progress, arg, &s.refined, e);
     else if (!rc)
         rc = race(&s, e);
-    if (!rc) {
-        s.refined->screened = s.n; /* as dp_refine's: the feasible designs screened */
-        *refined = s.refined;
-        s.refined = NULL;
-    }
-    dp_refined_free(s.refined);
-    ctx_free(&s);
-    return rc;
+    return finish(&s, rc, refined);
 }
