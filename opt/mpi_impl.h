@@ -5,6 +5,7 @@
 
 #include <mpi.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include "mpi_pool.h"
 
@@ -24,6 +25,14 @@
 
 enum { TAG_HELLO = 1, TAG_WORK, TAG_RESULT, TAG_STOP, TAG_PREPARE };
 
+/* A greeting: [threads (0: the rank's set-up failed), the signature's high
+ * and low 32 bits] (opt_mpi_set_signature: each half exact in a double). */
+#define OPT_MPI_HELLO_LEN 3
+static inline double opt_mpi_sig_half(uint64_t sig, int high)
+{
+    return (double)(high ? sig >> 32 : sig & UINT32_C(0xffffffff));
+}
+
 /* A chunk: [start, count, problem, then count x nvar variables]; its result:
  * [start, count, busy s, then per design: status, f, g, n, n doubles of its
  * side result (problem.h's aux)]. */
@@ -41,6 +50,9 @@ typedef struct {
 struct opt_mpi {
     int rank, size;
     int attached;
+    int greeted;            /* rank 0: the greetings are in (gather_hellos ran) */
+    uint64_t signature;     /* opt_mpi_set_signature */
+    unsigned char *differs; /* rank 0, per rank: greeted with another signature */
     /* the problems served (rank 0): 0 the one attached, the others while
      * opt_mpi_attach_also has them */
     opt_problem_t probs[OPT_MPI_MAX_PROBLEMS];

@@ -108,6 +108,19 @@ int opt_mpi_serve_all(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs
     return SO_OK;
 }
 
+void opt_mpi_set_signature(opt_mpi_t *m, uint64_t sig)
+{
+    (void)m;
+    (void)sig;
+}
+
+int opt_mpi_differs(const opt_mpi_t *m, int r)
+{
+    (void)m;
+    (void)r;
+    return 0;
+}
+
 void opt_mpi_set_timeout(opt_mpi_t *m, double seconds)
 {
     (void)m;

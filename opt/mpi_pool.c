@@ -3,6 +3,7 @@
  * mpi_batch.c, the serving ranks' loop in mpi_serve.c. */
 #include "mpi_pool.h"
 
+#include <inttypes.h>
 #include <mpi.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,9 +60,10 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
     m->sent = calloc((size_t)m->size, sizeof(double));
     m->failed = calloc((size_t)m->size, 1);
     m->gone = calloc((size_t)m->size, 1);
+    m->differs = calloc((size_t)m->size, 1);
     m->timeout = OPT_MPI_TIMEOUT_S;
     if (!m->threads || !m->designs || !m->busy || !m->run || !m->queue || !m->sent || !m->failed ||
-        !m->gone) {
+        !m->gone || !m->differs) {
         int size = m->size;
         opt_mpi_free(m);
         return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", size);
@@ -70,14 +72,15 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
     return SO_OK;
 }
 
-/* Rank 0: each rank's greeting (its thread count, 0 when its set-up failed)
- * into m->threads.  A rank silent for max(timeout, 30 s) — dead before it
- * could greet, under mpirun --enable-recovery — is left out, not waited for. */
+/* Rank 0: each rank's greeting (mpi_impl.h's layout: its thread count, 0
+ * when its set-up failed, and its signature) into m->threads and
+ * m->differs.  A rank silent for max(timeout, 30 s) — dead before it could
+ * greet, under mpirun --enable-recovery — is left out, not waited for. */
 static int gather_hellos(opt_mpi_t *m, err_t *e)
 {
     int n = m->size;
     MPI_Request *req = calloc((size_t)n, sizeof *req);
-    double *hello = calloc((size_t)n, sizeof *hello);
+    double *hello = calloc((size_t)n * OPT_MPI_HELLO_LEN, sizeof *hello);
     if (!req || !hello) {
         free(req);
         free(hello);
@@ -85,7 +88,8 @@ static int gather_hellos(opt_mpi_t *m, err_t *e)
     }
     LSAN_OFF(); /* the first message from each rank: Open MPI sets up its links */
     for (int r = 1; r < n; r++)
-        if (MPI_Irecv(&hello[r], 1, MPI_DOUBLE, r, TAG_HELLO, MPI_COMM_WORLD, &req[r]))
+        if (MPI_Irecv(&hello[r * OPT_MPI_HELLO_LEN], OPT_MPI_HELLO_LEN, MPI_DOUBLE, r, TAG_HELLO,
+                      MPI_COMM_WORLD, &req[r]))
             req[r] = MPI_REQUEST_NULL;
     double t0 = MPI_Wtime(), wait = m->timeout > 30 ? m->timeout : 30;
     for (int left = n - 1; left > 0 && MPI_Wtime() - t0 < wait;) {
@@ -100,17 +104,23 @@ static int gather_hellos(opt_mpi_t *m, err_t *e)
             opt_mpi_nap(1000000);
     }
     for (int r = 1; r < n; r++) {
+        double *h = &hello[r * OPT_MPI_HELLO_LEN];
         if (req[r] != MPI_REQUEST_NULL) { /* never greeted */
             MPI_Cancel(&req[r]);
             MPI_Request_free(&req[r]);
-            hello[r] = 0;
+            h[0] = 0;
             m->lost = r;
             m->dropped++;
             m->gone[r] = 1;
         }
-        m->threads[r] = hello[r] > 0 ? (int)hello[r] : 0;
+        m->threads[r] = h[0] > 0 ? (int)h[0] : 0;
+        /* a greeting of one double (a build before the signature) leaves
+         * the halves 0: it differs from any signature but 0 */
+        m->differs[r] = m->threads[r] > 0 && (h[1] != opt_mpi_sig_half(m->signature, 1) ||
+                                              h[2] != opt_mpi_sig_half(m->signature, 0));
     }
     LSAN_ON();
+    m->greeted = 1;
     free(req);
     free(hello);
     return SO_OK;
@@ -120,7 +130,7 @@ static int gather_hellos(opt_mpi_t *m, err_t *e)
  * (its set-up failed), then the stop to every rank. */
 static void stop_workers(opt_mpi_t *m)
 {
-    if (!m->attached)
+    if (!m->greeted)
         gather_hellos(m, NULL);       /* out of memory: the stops go out all the same */
     for (int r = 1; r < m->size; r++) /* a dropped rank too: it may be only slow */
         MPI_Send(NULL, 0, MPI_DOUBLE, r, TAG_STOP, MPI_COMM_WORLD);
@@ -136,6 +146,7 @@ void opt_mpi_release(opt_mpi_t *m)
     free(m->sent);
     free(m->failed);
     free(m->gone);
+    free(m->differs);
     free(m->buf);
     free(m);
 }
@@ -160,6 +171,17 @@ int opt_mpi_rank(const opt_mpi_t *m)
 int opt_mpi_size(const opt_mpi_t *m)
 {
     return m ? m->size : 1;
+}
+
+void opt_mpi_set_signature(opt_mpi_t *m, uint64_t sig)
+{
+    if (m)
+        m->signature = sig;
+}
+
+int opt_mpi_differs(const opt_mpi_t *m, int r)
+{
+    return m && m->rank == 0 && m->greeted && r > 0 && r < m->size ? m->differs[r] : 0;
 }
 
 void opt_mpi_set_timeout(opt_mpi_t *m, double seconds)
@@ -191,6 +213,15 @@ int opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, er
     int rc = gather_hellos(m, e);
     if (rc)
         return rc;
+    int differ = 0, first = 0;
+    for (int r = 1; r < m->size; r++)
+        if (m->differs[r] && !differ++)
+            first = r;
+    if (differ) /* their evaluations would be another problem's */
+        return err_set(e, SO_ERR_INPUT,
+                       "MPI: %d rank%s (rank %d first) greeted with a problem signature other "
+                       "than rank 0's (%016" PRIx64 "): not attached, nothing evaluated",
+                       differ, differ == 1 ? "" : "s", first, m->signature);
     m->attached = 1;
     m->t0 = MPI_Wtime();
     opt_pool_set_backend(pool, opt_mpi_backend, m);

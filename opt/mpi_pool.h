@@ -19,6 +19,7 @@
 #define OPT_MPI_POOL_H
 
 #include <stdatomic.h>
+#include <stdint.h>
 
 #include "err.h"
 #include "pool.h"
@@ -58,11 +59,25 @@ int opt_mpi_end(opt_mpi_t *m, int status);
 int opt_mpi_rank(const opt_mpi_t *m); /* 0 for NULL */
 int opt_mpi_size(const opt_mpi_t *m); /* 1 for NULL */
 
+/* Every rank, before opt_mpi_attach or opt_mpi_serve*: what the ranks must
+ * share to pool their evaluations — the caller's hash of what its problems
+ * compute (its input and program version): a rank that read other input
+ * would evaluate another problem, and its results would mix into rank 0's
+ * unseen.  The serving ranks send it in their greeting; rank 0 compares.
+ * 0 (the default): none given, compared all the same (a rank that gives one
+ * differs from a rank that does not). */
+void opt_mpi_set_signature(opt_mpi_t *m, uint64_t sig);
+/* Rank 0, after opt_mpi_attach: whether rank r greeted with a signature
+ * other than rank 0's (0 for NULL, other ranks, a rank whose set-up failed). */
+int opt_mpi_differs(const opt_mpi_t *m, int r);
+
 /* Rank 0: batches of prob given to pool go across the ranks from now on
  * (other problems stay on pool's threads).  Waits for each serving rank's
  * greeting (its thread count, or that its set-up failed: that rank is then
  * left out).  prob must outlive the pool's use.  SO_OK (also on other ranks
- * and for m NULL), or SO_ERR_RUN (out of memory) with e set: not attached. */
+ * and for m NULL), SO_ERR_RUN (out of memory) with e set: not attached, or
+ * SO_ERR_INPUT when a rank's signature differs (opt_mpi_differs): not
+ * attached, nothing evaluated (the stop goes to every rank at free). */
 int opt_mpi_attach(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *prob, err_t *e);
 /* Rank 0, after attach: batches of prob (problem id 1 .. OPT_MPI_MAX_PROBLEMS
  * - 1: the serving ranks' probs[id], opt_mpi_serve_all) given to any pool

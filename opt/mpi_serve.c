@@ -101,9 +101,11 @@ int opt_mpi_serve_all(opt_mpi_t *m, opt_pool_t *pool, const opt_problem_t *probs
         return SO_OK;
     if (n > OPT_MPI_MAX_PROBLEMS)
         n = OPT_MPI_MAX_PROBLEMS;
-    double hello = pool && probs && n > 0 ? opt_pool_threads(pool) : 0;
+    double hello[OPT_MPI_HELLO_LEN] = {pool && probs && n > 0 ? opt_pool_threads(pool) : 0,
+                                       opt_mpi_sig_half(m->signature, 1),
+                                       opt_mpi_sig_half(m->signature, 0)};
     LSAN_OFF(); /* the first message to rank 0: Open MPI sets up its links */
-    int rc = MPI_Send(&hello, 1, MPI_DOUBLE, 0, TAG_HELLO, MPI_COMM_WORLD);
+    int rc = MPI_Send(hello, OPT_MPI_HELLO_LEN, MPI_DOUBLE, 0, TAG_HELLO, MPI_COMM_WORLD);
     LSAN_ON();
     if (rc != MPI_SUCCESS)
         return err_set(e, SO_ERR_RUN, "MPI rank %d: rank 0 unreachable", m->rank);

@@ -5,8 +5,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "case_io.h"
 #include "dp_race.h"
 #include "enumerate.h"
+#include "hash.h"
 #include "pool.h"
 #include "records.h"
 #include "refine_long.h"
@@ -61,17 +63,45 @@ static void solver_options(run_t *r)
     r->p.generations = o->generations;
 }
 
+/* What every rank must compute alike to share the evaluations
+ * (opt_mpi_set_signature): the case's content as this rank read it (its file
+ * and --set list), the program's version and whether the rig runs.  A rank
+ * that read another copy of the case file (a node's own, a relative path
+ * from another directory) or runs another build would mix another problem's
+ * results into the front unseen. */
+static int mpi_signature(const run_t *r, err_t *e)
+{
+    char digest[CASE_DIGEST_LEN + 1];
+    if (case_io_digest(r->c, digest, e))
+        return fail_as(e, SO_ERR_RUN);
+    const unsigned char rig = r->vib != NULL;
+    uint64_t h = hash_fnv1a(HASH_FNV1A_INIT, digest, strlen(digest));
+    h = hash_fnv1a(h, SHOCKOPT_VERSION, strlen(SHOCKOPT_VERSION));
+    opt_mpi_set_signature(r->o.mpi, hash_fnv1a(h, &rig, 1));
+    return SO_OK;
+}
+
 /* Rank 0 of several: a pool whose batches of the problem go across the
- * ranks; the ranks that could not set up are left out. */
+ * ranks; the ranks that could not set up are left out; a rank that computes
+ * another problem stops the run before anything is evaluated. */
 static int mpi_pool(run_t *r, err_t *e)
 {
     opt_mpi_t *mpi = r->o.mpi;
     if (opt_mpi_size(mpi) < 2)
         return SO_OK;
-    if (opt_pool_create(r->so.threads, &r->pool, e))
+    if (opt_pool_create(r->so.threads, &r->pool, e) || mpi_signature(r, e))
         return fail_as(e, SO_ERR_RUN);
-    if (opt_mpi_attach(mpi, r->pool, &r->prob, e))
+    if (opt_mpi_attach(mpi, r->pool, &r->prob, e)) {
+        for (int k = 1; k < opt_mpi_size(mpi); k++)
+            if (opt_mpi_differs(mpi, k))
+                return err_set(e, SO_ERR_INPUT,
+                               "MPI rank %d reads another case or runs another shockopt than "
+                               "rank 0 (the case's content digest, the version or --no-psd "
+                               "differ): every rank must read the same case file, with the same "
+                               "--set list, and run the same build; nothing was evaluated",
+                               k);
         return fail_as(e, SO_ERR_RUN);
+    }
     r->dp.mpi = mpi; /* refine's long-record runs go across the ranks too */
     run_log(r, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",
             opt_mpi_size(mpi), opt_mpi_alive(mpi) - 1, opt_pool_threads(r->pool));
@@ -156,6 +186,8 @@ static int setup_run(run_t *r, err_t *e)
 static int setup_server(run_t *r, err_t *e)
 {
     int rc = make_problem(r, e);
+    if (!rc)
+        rc = mpi_signature(r, e);
     if (rc)
         return rc;
     solver_options(r);

@@ -142,6 +142,22 @@ else
         "$(cat opt_m3.err)" "$(grep MPI opt_m3/run.log)"
 fi
 
+# a rank that read another case (a node's own copy of the file, a path from
+# another directory: here another --set list, mpirun's MPMD form) would mix
+# another problem's evaluations into the front: the run stops at once, naming
+# the rank, before anything is evaluated
+$MPIRUN -n 2 "$BIN" optimize $OPT --threads 1 --out diff_m : \
+    -n 1 "$BIN" optimize $OPT --threads 1 --out diff_m --set damper.gas_pressure_bar=25 \
+    >diff_m.out 2>diff_m.err
+rc=$?
+if [ $rc -eq 2 ] && grep -q "MPI rank 2 reads another case or runs another shockopt" diff_m.err &&
+    [ ! -e diff_m/evaluations.csv ] && [ ! -e diff_m/checkpoint.cfg ]; then
+    ok "a rank that read another case: exit 2 naming it, nothing evaluated"
+else
+    bad "a rank that read another case: exit 2 naming it, nothing evaluated" "exit $rc" \
+        "$(cat diff_m.err)" "$(ls diff_m 2>&1)"
+fi
+
 # the hand-out of a screened batch on its own (tests/mpi/batch_probe.c): the
 # screen feeds the other ranks as it goes, every result at its own index, a
 # serving rank's out-of-memory design run on rank 0
