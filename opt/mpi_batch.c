@@ -270,6 +270,21 @@ static int any_cancelled(const int *st, chunk_t c)
     return 0;
 }
 
+/* What of chunk c a rank signalled alone did not carry out: from its first
+ * cancelled design on, when each design after it is cancelled too (a pool
+ * starts designs in order, so a cancel leaves a tail); else, a design
+ * evaluated after a cancelled one, the whole chunk. */
+static chunk_t not_carried_out(const int *st, chunk_t c)
+{
+    int i = c.start, end = c.start + c.count;
+    while (i < end && st[i] != OPT_CANCELLED)
+        i++;
+    for (int j = i; j < end; j++)
+        if (st[j] != OPT_CANCELLED)
+            return c;
+    return (chunk_t){i, end - i};
+}
+
 /* The designs of chunk c that came back OPT_EVAL_NOMEM: that rank could not
  * carry them out (no verdict on the design, and its memory is not rank
  * 0's), so rank 0's own thread runs them; one that fails there too stays
@@ -305,8 +320,13 @@ static int collect(batch_t *b, double now)
             if (receive(m, r, b->p, b->x, b->f, b->g, b->st, b->remote_nomem))
                 drop_locked(b, r);
             else if (!cancelled(b) && any_cancelled(b->st, c)) {
-                /* that rank alone was signalled: it is leaving; its chunk is not */
-                m->run[r] = c;
+                /* that rank alone was signalled: it is leaving; what it did
+                 * not carry out goes to the others, what it did stays (run
+                 * again, its side result and progress came twice) */
+                chunk_t rest = not_carried_out(b->st, c);
+                retry_nomem(b, r, (chunk_t){c.start, rest.start - c.start});
+                m->designs[r] -= rest.count;
+                m->run[r] = rest;
                 drop_locked(b, r);
             } else {
                 if (now - m->sent[r] > m->slowest[b->id])

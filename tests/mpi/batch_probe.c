@@ -11,11 +11,16 @@
  * other; and that the second design a serving rank takes, which it returns
  * out of memory (OPT_EVAL_NOMEM: no verdict, that rank's memory), is run on
  * rank 0 instead of stopping the run, and that rank gets no more of the
- * batch.  Prints TAP on rank 0; exit 0 when
- * all pass. */
+ * batch.  `batch_probe signalled`: no screen, and rank 1 is signalled alone
+ * after its first design (its own cancel set, as its SIGTERM handler does:
+ * the rest of its chunk comes back cancelled); rank 0 must keep what that
+ * rank evaluated and hand out only the rest (re-run, a design's side result
+ * came twice and the counts by rank added up to more than the batch).
+ * Prints TAP on rank 0; exit 0 when all pass. */
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "err.h"
@@ -33,6 +38,8 @@ typedef struct {
     double aux[DESIGNS];       /* rank 0: each design's side result, as it came */
     int aux_n[DESIGNS];        /* how many times one came (-1: a malformed one) */
     atomic_int evaluated;      /* designs this rank has evaluated */
+    int signalled;             /* the `signalled` mode */
+    atomic_int cancel;         /* this rank's own cancel (its signal handler's) */
 } probe_t;
 
 /* One clock for every rank: the test's ranks share a host (mpi_test runs
@@ -61,6 +68,11 @@ static int eval(void *ctx, int worker, const double *x, double *f, double *g)
     f[2] = now_s();
     sleep_ms(EVAL_MS);
     f[0] = x[0];
+    if (p->signalled) { /* rank 1 is signalled as its first design ends */
+        if (p->rank == 1 && atomic_fetch_add(&p->evaluated, 1) == 0)
+            atomic_store(&p->cancel, 1);
+        return 0;
+    }
     /* a serving rank's second design: out of memory there (it then gets no
      * more of the batch: its first stays its own, for checks 3 and 4) */
     return p->rank > 0 && atomic_fetch_add(&p->evaluated, 1) == 1 ? OPT_EVAL_NOMEM : 0;
@@ -111,7 +123,36 @@ static int report(int ok, int n, const char *what)
     return ok;
 }
 
-int main(void)
+/* The `signalled` mode on rank 0: every design evaluated (none is screened)
+ * once, where it ran: rank 1's first design its own, the rest of its chunk
+ * elsewhere. */
+static int check_signalled(opt_mpi_t *mpi, const probe_t *p, const double *f, const int *st)
+{
+    int placed = 1, aux_ok = 1, on1 = 0;
+    for (int i = 0; i < DESIGNS; i++) {
+        placed &= st[i] == 0 && f[3 * i] == i;
+        aux_ok &= p->aux_n[i] == (f[3 * i + 1] > 0); /* once from another rank, else never */
+        on1 += f[3 * i + 1] == 1;
+    }
+    long sum = 0;
+    for (int r = 0; r < opt_mpi_size(mpi); r++)
+        sum += opt_mpi_designs(mpi, r);
+    int pass =
+        report(placed, 1, "signalled rank: every design's numbers at its own index, status 0");
+    pass &= report(aux_ok, 2,
+                   "signalled rank: each design evaluated on another rank brought its side "
+                   "result once (what the signalled rank evaluated was not run again)");
+    pass &= report(on1 == 1 && opt_mpi_designs(mpi, 1) == 1 && sum == DESIGNS &&
+                       !opt_mpi_rank_alive(mpi, 1),
+                   3, "signalled rank: dropped after its one design; the counts by rank add up");
+    if (on1 != 1 || opt_mpi_designs(mpi, 1) != 1 || sum != DESIGNS)
+        printf("# designs from rank 1 %d, its count %ld, all ranks' %ld of %d\n", on1,
+               opt_mpi_designs(mpi, 1), sum, DESIGNS);
+    printf("1..3\n");
+    return pass;
+}
+
+int main(int argc, char **argv)
 {
     err_t e = {0};
     opt_mpi_t *mpi = NULL;
@@ -123,10 +164,11 @@ int main(void)
         return 1;
     }
     p.rank = opt_mpi_rank(mpi);
+    p.signalled = argc > 1 && !strcmp(argv[1], "signalled");
     opt_problem_t prob = {.nvar = 1,
                           .nobj = 3,
                           .eval = eval,
-                          .screen = screen,
+                          .screen = p.signalled ? NULL : screen,
                           .aux_get = aux_get,
                           .aux_put = aux_put,
                           .ctx = &p};
@@ -134,7 +176,7 @@ int main(void)
     prob.upper[0] = DESIGNS;
     int rc = 0;
     if (p.rank > 0) {
-        rc = opt_mpi_serve(mpi, pool, &prob, NULL, &e) != SO_OK;
+        rc = opt_mpi_serve(mpi, pool, &prob, &p.cancel, &e) != SO_OK;
         if (rc)
             fprintf(stderr, "batch_probe: %s\n", e.msg);
     } else if (opt_mpi_attach(mpi, pool, &prob, &e)) {
@@ -146,6 +188,10 @@ int main(void)
         for (int i = 0; i < DESIGNS; i++)
             x[i] = i;
         opt_pool_evaluate(pool, &prob, DESIGNS, x, f, NULL, st, NULL);
+        if (p.signalled) {
+            rc = !check_signalled(mpi, &p, f, st);
+            goto out;
+        }
         int placed = 1, screened = 1, away = 0, aux_ok = 1;
         double first_away = 1e300;
         for (int i = 0; i < DESIGNS; i++) {
@@ -181,6 +227,7 @@ int main(void)
         printf("1..5\n");
         rc = !pass;
     }
+out:
     opt_pool_free(pool);
     opt_mpi_free(mpi);
     return rc;

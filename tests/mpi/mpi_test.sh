@@ -171,6 +171,16 @@ if [ -n "$PROBE" ]; then
             bad "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens, out of memory there run here" \
                 "exit $rc" "$(cat probe.out probe.err)"
         fi
+        # a serving rank signalled alone mid-chunk: what it evaluated stays
+        # its own, only the rest is handed out again
+        $MPIRUN -n $r "$PROBE" signalled >probe.out 2>probe.err
+        rc=$?
+        if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq 3 ]; then
+            ok "a rank signalled alone on $r ranks: its evaluated designs kept, the rest run elsewhere, once"
+        else
+            bad "a rank signalled alone on $r ranks: its evaluated designs kept, the rest run elsewhere, once" \
+                "exit $rc" "$(cat probe.out probe.err)"
+        fi
     done
 fi
 
