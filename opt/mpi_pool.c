@@ -79,6 +79,8 @@ int opt_mpi_create(opt_mpi_t **out, err_t *e)
 static int gather_hellos(opt_mpi_t *m, err_t *e)
 {
     int n = m->size;
+    if (!m->threads || !m->gone || !m->differs) /* opt_mpi_create ran out of memory */
+        return err_set(e, SO_ERR_RUN, "MPI: out of memory for %d ranks", n);
     MPI_Request *req = calloc((size_t)n, sizeof *req);
     double *hello = calloc((size_t)n * OPT_MPI_HELLO_LEN, sizeof *hello);
     if (!req || !hello) {

@@ -65,10 +65,13 @@ static void solver_options(run_t *r)
 
 /* What every rank must compute alike to share the evaluations
  * (opt_mpi_set_signature): the case's content as this rank read it (its file
- * and --set list), the program's version and whether the rig runs.  A rank
- * that read another copy of the case file (a node's own, a relative path
- * from another directory) or runs another build would mix another problem's
- * results into the front unseen. */
+ * and --set list), the program's version, whether the rig runs and, when it
+ * does, the PSD target's levels as this rank has them — a target file is
+ * named in the case, not copied into it, and the baseline target is this
+ * rank's own simulation, so a build whose numbers differ shows there too.  A
+ * rank that read another copy of the case or target file (a node's own, a
+ * relative path from another directory) would otherwise mix another
+ * problem's results into the front unseen. */
 static int mpi_signature(const run_t *r, err_t *e)
 {
     char digest[CASE_DIGEST_LEN + 1];
@@ -77,7 +80,14 @@ static int mpi_signature(const run_t *r, err_t *e)
     const unsigned char rig = r->vib != NULL;
     uint64_t h = hash_fnv1a(HASH_FNV1A_INIT, digest, strlen(digest));
     h = hash_fnv1a(h, SHOCKOPT_VERSION, strlen(SHOCKOPT_VERSION));
-    opt_mpi_set_signature(r->o.mpi, hash_fnv1a(h, &rig, 1));
+    h = hash_fnv1a(h, &rig, 1);
+    const psd_levels_t *t = r->vib ? vibration_target(r->vib) : NULL;
+    if (t) {
+        h = hash_fnv1a(h, &t->n, sizeof t->n);
+        h = hash_fnv1a(h, t->freq, sizeof *t->freq * (size_t)t->n);
+        h = hash_fnv1a(h, t->db, sizeof *t->db * (size_t)t->n);
+    }
+    opt_mpi_set_signature(r->o.mpi, h);
     return SO_OK;
 }
 
@@ -92,15 +102,19 @@ static int mpi_pool(run_t *r, err_t *e)
     if (opt_pool_create(r->so.threads, &r->pool, e) || mpi_signature(r, e))
         return fail_as(e, SO_ERR_RUN);
     if (opt_mpi_attach(mpi, r->pool, &r->prob, e)) {
-        for (int k = 1; k < opt_mpi_size(mpi); k++)
-            if (opt_mpi_differs(mpi, k))
-                return err_set(e, SO_ERR_INPUT,
-                               "MPI rank %d reads another case or runs another shockopt than "
-                               "rank 0 (the case's content digest, the version or --no-psd "
-                               "differ): every rank must read the same case file, with the same "
-                               "--set list, and run the same build; nothing was evaluated",
-                               k);
-        return fail_as(e, SO_ERR_RUN);
+        int k = 1;
+        while (k < opt_mpi_size(mpi) && !opt_mpi_differs(mpi, k))
+            k++;
+        if (k == opt_mpi_size(mpi))
+            return fail_as(e, SO_ERR_RUN);
+        err_set(e, SO_ERR_INPUT,
+                "MPI rank %d reads another case or runs another shockopt than rank 0 (the "
+                "case's content digest, the PSD target's levels, the version or --no-psd "
+                "differ): every rank must read the same case and target files, with the same "
+                "--set list, and run the same build; nothing was evaluated",
+                k);
+        run_log(r, "%s\n", e->msg); /* the directory is taken: say why it stays empty */
+        return SO_ERR_INPUT;
     }
     r->dp.mpi = mpi; /* refine's long-record runs go across the ranks too */
     run_log(r, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",

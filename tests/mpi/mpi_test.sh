@@ -158,6 +158,30 @@ else
         "$(cat diff_m.err)" "$(ls diff_m 2>&1)"
 fi
 
+# ... or the same case naming a target file relative to another working
+# directory, whose copy there differs (the case's digest is the same: the
+# target's levels tell); with the same copy, the run goes on
+mkdir -p wd1 wd2
+printf 'frequency_Hz,level_dB\n0,-20\n1000,-20\n' >wd1/target.csv
+printf 'frequency_Hz,level_dB\n0,-20\n1000,-19\n' >wd2/target.csv
+TGT="--set objectives.psd_target=file --set objectives.psd_target_file=target.csv"
+$MPIRUN -n 2 -wdir "$WORK/wd1" "$BIN" optimize $OPT $TGT --threads 1 --out "$WORK/diff_t" : \
+    -n 1 -wdir "$WORK/wd2" "$BIN" optimize $OPT $TGT --threads 1 --out "$WORK/diff_t" \
+    >diff_t.out 2>diff_t.err
+rc=$?
+$MPIRUN -n 2 -wdir "$WORK/wd1" "$BIN" optimize $OPT $TGT --threads 1 --out "$WORK/same_t" : \
+    -n 1 -wdir "$WORK/wd1" "$BIN" optimize $OPT $TGT --threads 1 --out "$WORK/same_t" \
+    >same_t.out 2>same_t.err
+rc2=$?
+if [ $rc -eq 2 ] && grep -q "MPI rank 2 reads another case" diff_t.err &&
+    grep -q "MPI rank 2 reads another case" diff_t/run.log && [ ! -e diff_t/evaluations.csv ] &&
+    [ $rc2 -eq 0 ] && [ -s same_t/pareto.csv ]; then
+    ok "a rank whose target file differs (same case): exit 2, run.log says why; the same file runs"
+else
+    bad "a rank whose target file differs (same case): exit 2, run.log says why; the same file runs" \
+        "exit $rc, $rc2" "$(cat diff_t.err same_t.err)" "$(ls diff_t same_t 2>&1)"
+fi
+
 # the hand-out of a screened batch on its own (tests/mpi/batch_probe.c): the
 # screen feeds the other ranks as it goes, every result at its own index, a
 # serving rank's out-of-memory design run on rank 0
