@@ -482,12 +482,13 @@ static long *rank_designs(const run_t *r)
     return d;
 }
 
-/* run.log: the ranks' shares of refine's long-record runs (refine_long.h). */
+/* run.log: the ranks' shares of refine's rig runs (refine_long.h): the long
+ * record's, and a race's rungs' between the screen and it. */
 static void log_refine_ranks(run_t *r, long *before)
 {
     long *after = before ? rank_designs(r) : NULL;
     if (after) {
-        run_log(r, "MPI: refine's long-record runs by rank:");
+        run_log(r, "MPI: refine's rig runs by rank:");
         for (int k = 0; k < opt_mpi_size(r->o.mpi); k++)
             run_log(r, " %ld", after[k] - before[k]);
         run_log(r, "\n");

@@ -87,7 +87,7 @@ $MPIRUN -n 3 "$BIN" optimize $OPT $RACE --threads 1 --out orace_m3 >/dev/null 2>
 same "optimize --race: 3 ranks = threaded" orace_t orace_m3 $?
 rungs=$(sed -n 's/^rig runs [0-9]* at 1 s, \([0-9]*\) at 4 s, \([0-9]*\) at 8 s.*/\1 \2/p' \
     orace_m3/run.log 2>/dev/null | awk '{ print $1 + $2 }')
-by_rank=$(sed -n "s/^MPI: refine's long-record runs by rank://p" orace_m3/run.log 2>/dev/null |
+by_rank=$(sed -n "s/^MPI: refine's rig runs by rank://p" orace_m3/run.log 2>/dev/null |
     awk '{ for (i = 1; i <= NF; i++) s += $i; print s + 0 }')
 if grep -q "^refine raced [1-9]" orace_m3/run.log 2>/dev/null && [ -n "$rungs" ] &&
     [ "$rungs" -gt 0 ] && [ "$rungs" = "$by_rank" ]; then
@@ -109,7 +109,7 @@ same "optimize with weighted-sum seeding: 2 ranks = threaded" seed_t seed_m2 $?
 across=$(sed -n 's/^MPI: .* taking part at the end, \([0-9]*\) designs evaluated across them$/\1/p' \
     seed_m2/run.log)
 unique=$(sed -n 's/^stopped: .*, \([0-9]*\) unique evaluations, .*/\1/p' seed_m2/run.log)
-long=$(sed -n "s/^MPI: refine's long-record runs by rank: //p" seed_m2/run.log |
+long=$(sed -n "s/^MPI: refine's rig runs by rank: //p" seed_m2/run.log |
     awk '{ for (i = 1; i <= NF; i++) s += $i } END { print s + 0 }')
 if grep -q "^weighted-sum seeding: [0-9]* designs from [1-9]" seed_m2/run.log &&
     [ -n "$across" ] && [ "$across" = "$((unique + long))" ]; then
@@ -130,7 +130,7 @@ per_rank=$(sed -n 's/^MPI rank \([0-9]\): \([0-9]*\) designs, busy [0-9.]* % of 
 served=$(echo "$per_rank" | awk '$1 > 0 { s += $2 } END { print s + 0 }')
 all=$(echo "$per_rank" | awk '{ s += $2 } END { print s + 0 }')
 unique=$(sed -n 's/.*, \([0-9]*\) evaluations (\([0-9]*\) unique).*/\2/p' opt_m3.err | tail -1)
-long=$(sed -n "s/^MPI: refine's long-record runs by rank: //p" opt_m3/run.log |
+long=$(sed -n "s/^MPI: refine's rig runs by rank: //p" opt_m3/run.log |
     awk '{ for (i = 1; i <= NF; i++) s += $i } END { print s + 0 }')
 unique=$((unique + long))
 if [ "$lines" -eq 4 ] && [ "$(echo "$per_rank" | wc -l)" -eq 3 ] && [ "$served" -ge 1 ] &&
@@ -185,33 +185,28 @@ fi
 # the hand-out of a screened batch on its own (tests/mpi/batch_probe.c): the
 # screen feeds the other ranks as it goes, every result at its own index, a
 # serving rank's out-of-memory design run on rank 0
+probe() { # probe RANKS OKS NAME [ARG]: batch_probe on RANKS ranks passes its OKS checks
+    $MPIRUN -n "$1" "$PROBE" ${4:-} >probe.out 2>probe.err
+    local rc=$?
+    if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq "$2" ]; then
+        ok "$3"
+    else
+        bad "$3" "exit $rc" "$(cat probe.out probe.err)"
+    fi
+}
 if [ -n "$PROBE" ]; then
     for r in 2 3; do
-        $MPIRUN -n $r "$PROBE" >probe.out 2>probe.err
-        rc=$?
-        if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq 5 ]; then
-            ok "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens, out of memory there run here"
-        else
-            bad "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens, out of memory there run here" \
-                "exit $rc" "$(cat probe.out probe.err)"
-        fi
+        probe $r 5 "a screened batch on $r ranks: results and side results in place, ranks busy while rank 0 screens, out of memory there run here"
         # a serving rank signalled alone mid-chunk: what it evaluated stays
         # its own, only the rest is handed out again
-        $MPIRUN -n $r "$PROBE" signalled >probe.out 2>probe.err
-        rc=$?
-        if [ $rc -eq 0 ] && [ "$(grep -c "^ok " probe.out)" -eq 3 ]; then
-            ok "a rank signalled alone on $r ranks: its evaluated designs kept, the rest run elsewhere, once"
-        else
-            bad "a rank signalled alone on $r ranks: its evaluated designs kept, the rest run elsewhere, once" \
-                "exit $rc" "$(cat probe.out probe.err)"
-        fi
+        probe $r 3 "a rank signalled alone on $r ranks: its evaluated designs kept, the rest run elsewhere, once" signalled
     done
 fi
 
 # refine's long-record runs go across the ranks too (issue 22 item 4; their
 # records come back with them: the files above are the threaded run's), the
 # serving ranks first: the one re-evaluated design is theirs
-share=$(sed -n "s/^MPI: refine's long-record runs by rank: //p" opt_m3/run.log)
+share=$(sed -n "s/^MPI: refine's rig runs by rank: //p" opt_m3/run.log)
 if [ "$(echo "$share" | awk '{ s = 0; for (i = 2; i <= NF; i++) s += $i; print (NF == 3 && s >= 1) }')" = 1 ]; then
     ok "refine's long-record runs across the ranks (by rank: $share)"
 else
