@@ -100,6 +100,12 @@ default_case_c = custom_target('default_case',
   output : 'default_case.c',
   command : [embed, 'shockopt_default_case', '@INPUT@', '@OUTPUT@'])
 
+# the source tree's commit, for the MPI ranks' signature (study/run.c): a
+# rank running a build of another commit is refused (the version is the same)
+build_id_h = vcs_tag(command : ['git', 'describe', '--always', '--dirty', '--abbrev=12'],
+  input : 'study/build_id.h.in', output : 'build_id.h',
+  fallback : meson.project_version())
+
 # study/: the case as a design study: case files (libconfig), band rules, the
 # damper as an opt/ problem, result files, ranking.  Used by ui/ and src/.
 study_lib = static_library('shockstudy',
@@ -114,8 +120,8 @@ study_lib = static_library('shockstudy',
   'study/robust_sample.c', 'study/robust_yield.c', 'study/robust_sobol.c', 'study/robust_sens.c',
   'study/run.c', 'study/run_enum.c', 'study/run_dir.c', 'study/run_lock.c', 'study/run_progress.c', 'study/run_record.c', 'study/run_report.c', 'study/runs.c',
   'study/case_stack.c',
-  default_case_c,
-  include_directories : study_inc, implicit_include_directories : false,
+  default_case_c, build_id_h,
+  include_directories : [study_inc, include_directories('.')], # build_id.h, made in the build root implicit_include_directories : false,
   dependencies : [config_dep, model_dep, opt_dep])
 study_dep = declare_dependency(link_with : study_lib, include_directories : study_inc,
   dependencies : [config_dep, model_dep, opt_dep])
@@ -158,8 +164,9 @@ shockopt = executable('shockopt',
   'src/cli_plot.c', 'src/cli_options.c', 'src/cli_parse.c',
   'src/cli_progress.c', 'src/cli_complete.c', 'src/cli_measured.c', 'src/cli_picture.c',
   'src/cli_report.c',
-  'src/cli_report_html.c', 'src/cli_compare_loops.c',
-  include_directories : src_inc, implicit_include_directories : false,
+  'src/cli_report_html.c', 'src/cli_compare_loops.c', build_id_h,
+  include_directories : [src_inc, include_directories('.')], # build_id.h: -V's build
+  implicit_include_directories : false,
   dependencies : [ui_dep, picture_dep, study_dep, thread_dep],
   install : true)
 

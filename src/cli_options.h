@@ -151,6 +151,9 @@ int cli_options_check(const cli_command_t *cmd);
 /* The help text of cmd: the usage line made from its options, its prose, one
  * line per option (its argument, help and range) and its notes. */
 void cli_help(FILE *f, const cli_command_t *cmd);
+/* The -V/--version line: "shockopt VERSION (build ID)", ID the source tree's
+ * commit it was built from (build_id.h). */
+void cli_version(FILE *f);
 
 /* ---- the options several commands take, declared once (cli_options.c) ---- */
 extern const cli_option_t cli_opt_case, cli_opt_design, cli_opt_values, cli_opt_set, cli_opt_out,

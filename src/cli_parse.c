@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "build_id.h"
 #include "cli.h"
 
 /* getopt_long's tables of one command: its options, then the two every
@@ -258,7 +259,7 @@ int cli_parse(const cli_command_t *cmd, int argc, char **argv, void *args, int *
             return CLI_DONE;
         }
         if (k == n + 1) {
-            printf("shockopt %s\n", SHOCKOPT_VERSION);
+            cli_version(stdout);
             return CLI_DONE;
         }
         seen[k] = true;
@@ -295,4 +296,9 @@ void cli_settings(const cli_command_t *cmd, int argc, char **argv, char *buf, si
         n += (size_t)snprintf(buf + n, len - n, "%s%s", n ? " " : "", argv[i]);
     opterr = saved;
     optind = 1;
+}
+
+void cli_version(FILE *f)
+{
+    fprintf(f, "shockopt %s (build %s)\n", SHOCKOPT_VERSION, SHOCKOPT_BUILD_ID);
 }

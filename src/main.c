@@ -141,7 +141,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], CLI_COMPLETE_COMMAND)) /* the shell's completion asks */
         return finish(NULL, cli_complete(stdout, argc - 2, argv + 2));
     if (is_version(argv[1])) {
-        printf("shockopt %s\n", SHOCKOPT_VERSION);
+        cli_version(stdout);
         return finish(NULL, EXIT_OK);
     }
     if (!strcmp(argv[1], "help")) { /* shockopt help SUB = shockopt SUB --help */

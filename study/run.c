@@ -5,6 +5,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "build_id.h"
 #include "case_io.h"
 #include "dp_race.h"
 #include "enumerate.h"
@@ -65,7 +66,7 @@ static void solver_options(run_t *r)
 
 /* What every rank must compute alike to share the evaluations
  * (opt_mpi_set_signature): the case's content as this rank read it (its file
- * and --set list), the program's version, whether the rig runs and, when it
+ * and --set list), the build's commit (build_id.h), whether the rig runs and, when it
  * does, the PSD target's levels as this rank has them — a target file is
  * named in the case, not copied into it, and the baseline target is this
  * rank's own simulation, so a build whose numbers differ shows there too.  A
@@ -79,7 +80,7 @@ static int mpi_signature(const run_t *r, err_t *e)
         return fail_as(e, SO_ERR_RUN);
     const unsigned char rig = r->vib != NULL;
     uint64_t h = hash_fnv1a(HASH_FNV1A_INIT, digest, strlen(digest));
-    h = hash_fnv1a(h, SHOCKOPT_VERSION, strlen(SHOCKOPT_VERSION));
+    h = hash_fnv1a(h, SHOCKOPT_BUILD_ID, strlen(SHOCKOPT_BUILD_ID));
     h = hash_fnv1a(h, &rig, 1);
     const psd_levels_t *t = r->vib ? vibration_target(r->vib) : NULL;
     if (t) {
@@ -109,9 +110,10 @@ static int mpi_pool(run_t *r, err_t *e)
             return fail_as(e, SO_ERR_RUN);
         err_set(e, SO_ERR_INPUT,
                 "MPI rank %d reads another case or runs another shockopt than rank 0 (the "
-                "case's content digest, the PSD target's levels, the version or --no-psd "
-                "differ): every rank must read the same case and target files, with the same "
-                "--set list, and run the same build; nothing was evaluated",
+                "case's content digest, the PSD target's levels, the build (shockopt "
+                "--version) or --no-psd differ): every rank must read the same case and "
+                "target files, with the same --set list, and run the same build; nothing "
+                "was evaluated",
                 k);
         run_log(r, "%s\n", e->msg); /* the directory is taken: say why it stays empty */
         return SO_ERR_INPUT;

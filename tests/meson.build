@@ -185,6 +185,9 @@ test('sundials_opt', sh,
   args : [files('check_sundials_opt.sh'), meson.project_source_root(),
     meson.project_build_root(), get_option('buildtype')] + get_option('cmake_prefix_path'),
   depends : shockopt)
+# --version names the commit built (the MPI ranks' signature tells builds apart by it)
+test('build_id', sh, args : [files('check_build_id.sh'), meson.project_source_root(),
+    shockopt.full_path()], depends : shockopt)
 # `meson install --destdir` installs the binary, man page and share/doc/model.md
 test('install', sh, args : [files('check_install.sh'), meson.project_build_root()],
   depends : shockopt, is_parallel : false)

@@ -28,7 +28,9 @@ rm -f "$probe" "$OUT/probe"
 # rig's 11 states; clang says it could not unroll the any-n copy of a loop
 FLAGS="-std=c17 -D_DEFAULT_SOURCE -DSHOCKOPT_VERSION=\"fuzz\" -g -O1 -fno-omit-frame-pointer
  -Wno-pass-failed -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
- -I$SRC/base -I$SRC/model -I$SRC/opt -I$SRC/study"
+ -I$SRC/base -I$SRC/model -I$SRC/opt -I$SRC/study -I$OUT"
+# study/build_id.h, as meson's vcs_tag makes it (the fuzzers never greet a rank)
+sed 's/@VCS_TAG@/fuzz/' "$SRC/study/build_id.h.in" >"$OUT/build_id.h"
 # base/numfmt's table of powers of ten, as meson's numfmt_pow10 step makes it
 python3 "$SRC/base/numfmt_pow10.py" "$OUT/numfmt_pow10.c"
 BASE="$(ls "$SRC"/base/*.c) $OUT/numfmt_pow10.c"
