@@ -17,9 +17,12 @@
 #define NDES 3
 static const char *const designs[NDES] = {"3,7,3,4,1,10", "5,2,3,4,1,10", "3,7,2,10,1,10"};
 
+#define MAX_SEEDS 4000
+
 typedef struct {
     double sum, sum2, se2;
     int n;
+    double x[MAX_SEEDS], se[MAX_SEEDS]; /* each seed's, for the tail below */
 } acc_t;
 
 static void add(acc_t *a, double x, double se)
@@ -27,15 +30,31 @@ static void add(acc_t *a, double x, double se)
     a->sum += x;
     a->sum2 += x * x;
     a->se2 += se * se;
+    if (a->n < MAX_SEEDS) {
+        a->x[a->n] = x;
+        a->se[a->n] = se;
+    }
     a->n++;
 }
 
+/* The rms SE against the seed-to-seed spread says whether the SE is right on
+ * average; a race's margin k needs its tail too: how often a seed's value is
+ * more than k of its own SEs from the mean over the seeds (a normal with the
+ * SE exact: 4.6 % at 2, 0.27 % at 3; Student's t with the jackknife's M - 1
+ * degrees of freedom, M segments, is wider: with 3 segments 18 % and 9.5 %). */
 static void print(const char *what, const acc_t *a)
 {
     double m = a->sum / a->n, sd = sqrt(fmax(0, (a->sum2 - a->n * m * m) / (a->n - 1)));
     double rse = sqrt(a->se2 / a->n);
-    printf("  %-22s mean %+.5f  seed sd %.5f  rms se %.5f  se/sd %.2f\n", what, m, sd, rse,
-           rse / sd);
+    int n = a->n < MAX_SEEDS ? a->n : MAX_SEEDS, over2 = 0, over3 = 0;
+    for (int i = 0; i < n; i++) {
+        double z = fabs(a->x[i] - m) / a->se[i];
+        over2 += z > 2;
+        over3 += z > 3;
+    }
+    printf("  %-22s mean %+.5f  seed sd %.5f  rms se %.5f  se/sd %.2f  beyond 2 se %.1f %%, "
+           "3 se %.1f %%\n",
+           what, m, sd, rse, rse / sd, 100.0 * over2 / n, 100.0 * over3 / n);
 }
 
 static int one_kind(const case_t *base, excitation_kind_t kind, int seeds, int first)
@@ -53,7 +72,9 @@ static int one_kind(const case_t *base, excitation_kind_t kind, int seeds, int f
             return 1;
         }
     }
-    acc_t eps[NDES] = {{0}}, diff[2] = {{0}};
+    static acc_t eps[NDES], diff[2]; /* large: off the stack */
+    memset(eps, 0, sizeof eps);
+    memset(diff, 0, sizeof diff);
     clock_t t0 = clock();
     for (int s = first; s < first + seeds; s++) {
         c->excitation.seed = s;
