@@ -82,16 +82,16 @@ model_dep = declare_dependency(link_with : model_lib, include_directories : mode
   dependencies : [base_dep, gsl_dep, m_dep, sundials_dep, fftw_dep, fftw_threads_dep, thread_dep])
 
 # opt/: the optimizer, knows nothing of dampers (problems come as callbacks);
-# only its checkpoint file uses libconfig
+# only its checkpoint file uses libconfig, only the race's margin GSL (its t quantile)
 opt_lib = static_library('shockopt_opt',
   'opt/problem.c', 'opt/pareto.c', 'opt/pareto_hv.c', 'opt/pool.c', 'opt/memo.c', 'opt/nsga2.c',
   'opt/nsga2_vary.c', 'opt/nsga2_progress.c',
   'opt/enumerate.c', 'opt/race.c', 'opt/rank.c', 'opt/seeding.c', 'opt/testprob.c', 'opt/archive.c',
   'opt/checkpoint.c', 'opt/checkpoint_text.c', 'opt/mpi_env.c', mpi_src,
   include_directories : opt_inc, implicit_include_directories : false,
-  dependencies : [base_dep, m_dep, thread_dep, config_dep, mpi_dep])
+  dependencies : [base_dep, m_dep, thread_dep, config_dep, mpi_dep, gsl_dep])
 opt_dep = declare_dependency(link_with : opt_lib, include_directories : opt_inc,
-  dependencies : [base_dep, m_dep, thread_dep, config_dep, mpi_dep])
+  dependencies : [base_dep, m_dep, thread_dep, config_dep, mpi_dep, gsl_dep])
 
 # The built-in case is share/cases/paper.cfg compiled in.
 embed = executable('embed', 'src/embed.c', native : true)

@@ -1,28 +1,16 @@
 #include "race.h"
 
+#include <gsl/gsl_cdf.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "pareto.h"
 
-/* Q(k) = P(Z > k) of the standard normal. */
-static double upper_tail(double k)
+double opt_race_margin(double alpha, double comparisons, double df)
 {
-    return 0.5 * erfc(k / sqrt(2.0));
-}
-
-double opt_race_margin(double alpha, double comparisons)
-{
-    double p = alpha / (comparisons > 1 ? comparisons : 1), lo = 0.0, hi = 40.0;
-    for (int i = 0; i < 200; i++) { /* Q is decreasing: bisection to double precision */
-        double mid = 0.5 * (lo + hi);
-        if (upper_tail(mid) > p)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    return hi;
+    double p = alpha / (comparisons > 1 ? comparisons : 1);
+    return df > 0 ? gsl_cdf_tdist_Qinv(p, df) : gsl_cdf_ugaussian_Qinv(p);
 }
 
 void opt_race_result_free(opt_race_result_t *r)
@@ -118,7 +106,7 @@ static int prune(race_t *s, int rung, err_t *e)
             if (rc)
                 return rc;
             s->r->comparisons++;
-            if (isfinite(se) && se > 0 && diff > s->r->k * se)
+            if (isfinite(se) && se > 0 && diff > s->r->k[rung] * se)
                 keep = 0;
         }
         if (keep)
@@ -158,6 +146,10 @@ int opt_race_run(int n, int m, int raced, const double *f, const int *group, int
                  const opt_race_options_t *o, opt_race_result_t *out, err_t *e)
 {
     memset(out, 0, sizeof *out);
+    for (int r = 0; r < OPT_RACE_MAX_RUNGS; r++)
+        if (!(o->df[r] >= 0))
+            return err_set(e, SO_ERR_INPUT, "race: rung %d's degrees of freedom %g (allowed >= 0)",
+                           r, o->df[r]);
     if (o->rungs < 1 || o->rungs > OPT_RACE_MAX_RUNGS || !(o->alpha > 0 && o->alpha < 1) ||
         raced < 0 || raced >= m || n < 0 || ngroups < 1 || !o->evaluate || !o->paired)
         return err_set(e, SO_ERR_INPUT, "race: rungs 1..%d, alpha in (0, 1), a raced objective",
@@ -183,8 +175,8 @@ int opt_race_run(int n, int m, int raced, const double *f, const int *group, int
     int rc = s.alive && s.best && s.scratch && out->value && out->reached
                  ? SO_OK
                  : err_set(e, SO_ERR_RUN, "race: out of memory for %d designs", n);
-    if (!rc)
-        out->k = opt_race_margin(o->alpha, family(&s) * (o->rungs - 1));
+    for (int r = 0; !rc && r + 1 < o->rungs; r++)
+        out->k[r] = opt_race_margin(o->alpha, family(&s) * (o->rungs - 1), o->df[r]);
     for (int i = 0; !rc && i < n; i++) {
         s.alive[i] = i;
         out->value[i] = NAN;

@@ -19,14 +19,17 @@
  * last rung's difference and its standard error no larger than the one
  * estimated (a longer record continues a shorter one: the rung's error
  * includes the last rung's), one comparison drops b with a chance of at most
- * Q(k) = P(Z > k).  The front holds at most one design per group (ties
+ * Q(k) = P(Z > k) — with the standard error taken as exact; estimated with
+ * df degrees of freedom (a jackknife over M segments: M - 1), the ratio is
+ * Student's t and the chance at most T_df(k) = P(T_df > k), so each rung has
+ * its own margin k_r from its df_r.  The front holds at most one design per group (ties
  * aside), and the design of group G can only be compared with the designs
  * of the groups no worse than G in every exact objective (G's own
  * included), at each of the rungs - 1 rungs that drop; which of them are
  * compared (a group's best at the rung) may depend on the data, the union
  * bound counts them all.  Bonferroni over those sum_G n(G) * (rungs - 1)
- * comparisons gives k = Q^-1(alpha / that count), so the chance that the
- * race drops any front design is at most alpha.  Without a dropped front
+ * comparisons gives k_r = T_df_r^-1(alpha / that count) (Q^-1 where df_r is
+ * 0), so the chance that the race drops any front design is at most alpha.  Without a dropped front
  * design the last rung's front of the designs left is the front of all
  * designs at the last rung (every other design is dominated by a front
  * design, which is left). */
@@ -49,10 +52,12 @@ typedef struct {
      * finite or <= 0: unknown, no verdict).  SO_OK or an error as above. */
     int (*paired)(void *ctx, int rung, int a, int b, double *diff, double *se, err_t *e);
     void *ctx;
+    /* the degrees of freedom of rung r's standard errors; 0: taken as exact */
+    double df[OPT_RACE_MAX_RUNGS];
 } opt_race_options_t;
 
 typedef struct {
-    double k;                           /* the margin in standard errors */
+    double k[OPT_RACE_MAX_RUNGS];       /* each rung's margin in standard errors (not the last's) */
     long evaluated[OPT_RACE_MAX_RUNGS]; /* designs evaluated at each rung */
     long comparisons;                   /* paired comparisons made */
     int nfront, *front;                 /* the front: design ids, ascending */
@@ -60,8 +65,10 @@ typedef struct {
     int *reached;                       /* n: the last rung it was evaluated at, -1 failed */
 } opt_race_result_t;
 
-/* The margin k for alpha over `comparisons` comparisons: Q^-1(alpha / comparisons). */
-double opt_race_margin(double alpha, double comparisons);
+/* The margin k for alpha over `comparisons` comparisons, standard errors of
+ * df degrees of freedom: T_df^-1(alpha / comparisons), Student's t (GSL's
+ * gsl_cdf_tdist_Qinv); df 0: taken as exact, Q^-1 of the normal. */
+double opt_race_margin(double alpha, double comparisons, double df);
 
 /* Race n designs: f (n x m, row-major; column `raced` is ignored) the exact
  * objectives, group[i] in 0..ngroups-1.  SO_OK with out filled (free with

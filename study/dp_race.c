@@ -350,9 +350,22 @@ int dp_race_rung_mpi_id(const case_t *c, int rung)
     return rung > 0 && rung < n - 1 && id < OPT_MPI_MAX_PROBLEMS ? id : -1;
 }
 
+/* The rungs' records and their standard errors' degrees of freedom: the
+ * jackknife over a record's Welch segments has segments - 1 (vibration.c). */
 static void ladder(const case_t *c, dp_race_stats_t *st)
 {
     st->rungs = dp_race_ladder(c, st->record_s);
+    case_t *at = malloc(sizeof *at); /* a case is large: off the stack */
+    for (int r = 0; r < st->rungs; r++) {
+        int m = 0;
+        if (at) {
+            *at = *c;
+            at->excitation.record = st->record_s[r];
+            m = vibration_record_segments(at);
+        }
+        st->df[r] = m > 1 ? m - 1 : 1; /* out of memory: the widest t, never an optimistic margin */
+    }
+    free(at);
 }
 
 static void ctx_free(race_ctx_t *s)
@@ -413,11 +426,12 @@ static int race(race_ctx_t *s, err_t *e)
         }
         fx[3 * id + 1] = 0.0; /* raced */
     }
-    opt_race_options_t o = {s->st->rungs, DP_RACE_ALPHA, race_evaluate, race_paired, s};
+    opt_race_options_t o = {s->st->rungs, DP_RACE_ALPHA, race_evaluate, race_paired, s, {0}};
+    memcpy(o.df, s->st->df, sizeof o.df);
     opt_race_result_t r;
     int rc = opt_race_run(s->n, 3, 1, fx, grp, s->ngroups > 0 ? s->ngroups : 1, &o, &r, e);
     if (!rc) {
-        s->st->k = r.k;
+        memcpy(s->st->k, r.k, sizeof r.k);
         s->st->comparisons = r.comparisons;
         opt_race_result_free(&r);
     }

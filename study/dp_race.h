@@ -7,8 +7,11 @@
  * rung 0 at the case's record (excitation.record_s), then records 4 times
  * longer up to excitation.long_record_s, a design dropped when a pair's best
  * beats it by more than k paired standard errors, k by Bonferroni for a
- * family-wise chance DP_RACE_ALPHA of dropping a front design.  The front is
- * made from the long-record values only.
+ * family-wise chance DP_RACE_ALPHA of dropping a front design, from Student's
+ * t with the rung's jackknife degrees of freedom (its record's Welch segments
+ * - 1: a 2 s record's 7 segments give 6, and a normal margin would be
+ * optimistic there: README, bench_psd_se).  The front is made from the
+ * long-record values only.
  *
  * The result is what an enumeration with its refine gives: the memo holds
  * every design (the infeasible stacks' designs with their quasi-static
@@ -32,7 +35,8 @@ typedef struct dp_race_stats {
     double record_s[OPT_RACE_MAX_RUNGS];
     long rig_runs[OPT_RACE_MAX_RUNGS]; /* designs run at each rung */
     double simulated_s;                /* rig seconds simulated (transient + record a run) */
-    double k;                          /* the margin, standard errors */
+    double k[OPT_RACE_MAX_RUNGS];      /* each rung's margin, standard errors (not the last's) */
+    double df[OPT_RACE_MAX_RUNGS];     /* its SEs' degrees of freedom: Welch segments - 1 */
     long comparisons;
 } dp_race_stats_t;
 

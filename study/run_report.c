@@ -223,6 +223,20 @@ int run_write_progress(run_t *r, bool force, err_t *e)
     return rc;
 }
 
+/* A race's margins into run.log: "margin 10.4 (2 s) 4.76 (8 s) paired SE
+ * (alpha 0.05, Bonferroni; Student's t, 6 30 df), 2151 comparisons" — each
+ * rung that drops, its record and its SEs' degrees of freedom. */
+static void log_margins(run_t *r, const struct dp_race_stats *st)
+{
+    run_log(r, "margin");
+    for (int i = 0; i + 1 < st->rungs; i++)
+        run_log(r, " %.3g (%g s)", st->k[i], st->record_s[i]);
+    run_log(r, " paired SE (alpha %g, Bonferroni; Student's t,", DP_RACE_ALPHA);
+    for (int i = 0; i + 1 < st->rungs; i++)
+        run_log(r, " %g", st->df[i]);
+    run_log(r, " df), %ld comparisons\n", st->comparisons);
+}
+
 /* The separable enumeration (dp_race.h): its cost into run.log. */
 void run_log_race(run_t *r, const struct dp_race_stats *st)
 {
@@ -230,9 +244,8 @@ void run_log_race(run_t *r, const struct dp_race_stats *st)
             st->feasible);
     for (int i = 0; i < st->rungs; i++)
         run_log(r, "%s %ld at %g s", i ? "," : "", st->rig_runs[i], st->record_s[i]);
-    run_log(r,
-            "; %.0f simulated s; margin %.3g paired SE (alpha %g, Bonferroni), %ld comparisons\n",
-            st->simulated_s, st->k, DP_RACE_ALPHA, st->comparisons);
+    run_log(r, "; %.0f simulated s; ", st->simulated_s);
+    log_margins(r, st);
 }
 
 /* The rig's cost of a screen and its refine into run.log (the separable
@@ -258,9 +271,9 @@ void run_log_cost(run_t *r, const opt_memo_t *memo, const dp_refined_t *d,
     run_log(r, "; %.0f simulated s\n", sim);
     if (race && race->stacks == 0)
         run_log(r, "refine raced nothing: no feasible design was screened\n");
-    else if (race)
-        run_log(r,
-                "refine raced %ld feasible designs of %ld stack pairs: margin %.3g paired SE "
-                "(alpha %g, Bonferroni), %ld comparisons\n",
-                race->stacks, race->feasible, race->k, DP_RACE_ALPHA, race->comparisons);
+    else if (race) {
+        run_log(r, "refine raced %ld feasible designs of %ld stack pairs: ", race->stacks,
+                race->feasible);
+        log_margins(r, race);
+    }
 }

@@ -61,7 +61,7 @@ objs() { for f in "$@"; do echo "$OBJ/$(echo "$f" | tr / _).o"; done; }
 # shellcheck disable=SC2086
 "$CC" $FLAGS -o "$OUT/fuzz_dp_pareto" "$SRC/tests/fuzz/fuzz_dp_pareto.c" $(objs $BASE $MODEL $OPT $STUDY) $LIBS
 # shellcheck disable=SC2086
-"$CC" $FLAGS -o "$OUT/fuzz_checkpoint" "$SRC/tests/fuzz/fuzz_checkpoint.c" $(objs $BASE $OPT) -lconfig -lpthread -lm
+"$CC" $FLAGS -o "$OUT/fuzz_checkpoint" "$SRC/tests/fuzz/fuzz_checkpoint.c" $(objs $BASE $OPT) -lconfig -lgsl -lgslcblas -lpthread -lm
 # shellcheck disable=SC2086
 "$CC" $FLAGS -o "$OUT/fuzz_case_stack" "$SRC/tests/fuzz/fuzz_case_stack.c" $(objs $BASE $MODEL $OPT $STUDY) $LIBS
 # shellcheck disable=SC2086

@@ -113,7 +113,11 @@ static void refine_race_of_the_full_enumeration_is_the_race(void **state)
     assert_int_equal(sscanf(at, "rig runs 24 at 2 s, %d at 8 s", &n8), 1);
     at = strstr(log, "; margin ");
     assert_non_null(at);
-    assert_int_equal(sscanf(at, "; margin %lg paired SE (alpha 0.05, Bonferroni), %d", &k, &cmp),
+    /* the 2 s rung's margin from Student's t with its 7 segments' 6 df */
+    assert_int_equal(sscanf(at,
+                            "; margin %lg (2 s) paired SE (alpha 0.05, Bonferroni; Student's t, "
+                            "6 df), %d",
+                            &k, &cmp),
                      2);
     free(log);
     snprintf(path, sizeof path, "%s/rr/run.log", dir);
@@ -126,7 +130,7 @@ static void refine_race_of_the_full_enumeration_is_the_race(void **state)
     assert_non_null(at);
     assert_int_equal(sscanf(at,
                             "refine raced 24 feasible designs of 6 stack pairs: margin %lg "
-                            "paired SE (alpha 0.05, Bonferroni), %d",
+                            "(2 s) paired SE (alpha 0.05, Bonferroni; Student's t, 6 df), %d",
                             &kr, &cmpr),
                      2);
     free(log);

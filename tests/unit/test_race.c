@@ -111,8 +111,9 @@ static int full_front(const synth_t *s, int *front)
     return pareto_filter(f, NULL, N, 3, front, NULL);
 }
 
-/* Race with seed; 1 when its front is the full one. */
-static int race_finds_front(uint64_t seed, double se_scale, long *last_rung)
+/* Race with seed, rung 0's standard errors of df0 degrees of freedom (0:
+ * exact, as the synthetic SEs are); 1 when its front is the full one. */
+static int race_finds_front(uint64_t seed, double se_scale, double df0, long *last_rung)
 {
     static synth_t s;
     s.seed = seed;
@@ -124,7 +125,7 @@ static int race_finds_front(uint64_t seed, double se_scale, long *last_rung)
         exact(id, f + 3 * id);
         group[id] = id / NM;
     }
-    opt_race_options_t o = {RUNGS, 0.05, evaluate, paired, &s};
+    opt_race_options_t o = {RUNGS, 0.05, evaluate, paired, &s, {df0}};
     opt_race_result_t r;
     err_t e = {0};
     assert_int_equal(opt_race_run(N, 3, 2, f, group, NG, &o, &r, &e), SO_OK);
@@ -137,7 +138,10 @@ static int race_finds_front(uint64_t seed, double se_scale, long *last_rung)
             exact(h * NM, fh);
             fam += fh[0] <= fg[0] && fh[1] <= fg[1] ? NM : 0;
         }
-    assert_close(r.k, opt_race_margin(0.05, fam * (RUNGS - 1)), 1e-12, 0);
+    for (int k = 0; k + 1 < RUNGS; k++)
+        assert_close(r.k[k], opt_race_margin(0.05, fam * (RUNGS - 1), o.df[k]), 1e-12, 0);
+    if (df0 > 0 && df0 < 3)
+        assert_true(r.k[0] > 2 * r.k[1]); /* few df against exact */
     int front[N], nf = full_front(&s, front);
     assert_true(nf > 0);
     int same = nf == r.nfront && !memcmp(front, r.front, sizeof(int) * (size_t)nf);
@@ -152,7 +156,12 @@ static void race_returns_the_true_front(void **state)
     (void)state;
     for (uint64_t seed = 1; seed <= 8; seed++) {
         long last;
-        assert_true(race_finds_front(seed, 1.0, &last));
+        assert_true(race_finds_front(seed, 1.0, 0, &last));
+        /* rung 0's SEs as if from 3 pieces (2 df): a wider margin, the
+         * same front, still no full evaluation */
+        long last2;
+        assert_true(race_finds_front(seed, 1.0, 2, &last2));
+        assert_true(last2 >= last && last2 * 10 < N);
         /* the race is no full evaluation in disguise: < 1/10 reach the last rung */
         if (last * 10 >= N)
             fail_msg("seed %llu: %ld of %d designs reached the last rung", (unsigned long long)seed,
@@ -168,7 +177,7 @@ static void an_overconfident_race_loses_front_designs(void **state)
     int lost = 0;
     for (uint64_t seed = 1; seed <= 8; seed++) {
         long last;
-        lost += !race_finds_front(seed, 0.05, &last);
+        lost += !race_finds_front(seed, 0.05, 0, &last);
     }
     assert_true(lost > 0);
 }
@@ -176,9 +185,15 @@ static void an_overconfident_race_loses_front_designs(void **state)
 static void margin_is_bonferroni(void **state)
 {
     (void)state;
-    assert_close(opt_race_margin(0.05, 1), 1.6448536269514722, 1e-9, 0);
-    assert_close(opt_race_margin(0.05, 1e4), 4.4171734134667, 1e-6, 0); /* Q^-1(5e-6) */
-    assert_true(opt_race_margin(0.05, 1e6) > opt_race_margin(0.05, 1e4));
+    assert_close(opt_race_margin(0.05, 1, 0), 1.6448536269514722, 1e-9, 0);
+    assert_close(opt_race_margin(0.05, 1e4, 0), 4.4171734134667, 1e-6, 0); /* Q^-1(5e-6) */
+    assert_true(opt_race_margin(0.05, 1e6, 0) > opt_race_margin(0.05, 1e4, 0));
+    /* SEs of few degrees of freedom: Student's t (tables: t_6 0.95 = 1.943180,
+     * t_2 0.95 = 2.919986), wider the fewer, the normal's in the limit */
+    assert_close(opt_race_margin(0.05, 1, 6), 1.9431802805153, 1e-9, 0);
+    assert_close(opt_race_margin(0.05, 1, 2), 2.9199855803537, 1e-9, 0);
+    assert_true(opt_race_margin(0.05, 1e4, 6) > 2 * opt_race_margin(0.05, 1e4, 0));
+    assert_close(opt_race_margin(0.05, 1e4, 1e7), opt_race_margin(0.05, 1e4, 0), 1e-5, 0);
 }
 
 static void separability_is_declared(void **state)

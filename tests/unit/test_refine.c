@@ -224,7 +224,7 @@ static void race_refine_at(double record, double long_record, int rungs, int m)
                   long_record, n, st.feasible);
     for (int i = 0; i < st.rungs; i++)
         print_message(" %ld at %g s", st.rig_runs[i], st.record_s[i]);
-    print_message("; front %d (all-long %d), k %.3g\n", r->nf, all->nf, st.k);
+    print_message("; front %d (all-long %d), k %.3g\n", r->nf, all->nf, st.k[0]);
     assert_int_equal(st.rungs, rungs);
     assert_int_equal(st.stacks, n);
     assert_int_equal(st.rig_runs[0], n);
@@ -232,7 +232,17 @@ static void race_refine_at(double record, double long_record, int rungs, int m)
     assert_true(st.rig_runs[rungs - 1] < n); /* the race dropped designs */
     assert_int_equal(r->n, st.rig_runs[rungs - 1]);
     assert_int_equal(r->screened, n); /* progress.cfg's refine_screened, as dp_refine's */
-    assert_true(st.k > 2 && st.comparisons > 0);
+    assert_true(st.k[0] > 2 && st.comparisons > 0);
+    /* each rung's margin from its record's jackknife degrees of freedom */
+    case_t *at = malloc(sizeof *at);
+    assert_non_null(at);
+    for (int k = 0; k + 1 < st.rungs; k++) {
+        *at = *c;
+        at->excitation.record = st.record_s[k];
+        assert_int_equal(st.df[k], vibration_record_segments(at) - 1);
+        assert_true(st.k[k] > opt_race_margin(DP_RACE_ALPHA, 1, 0));
+    }
+    free(at);
     /* progress: each rung after the screen says (0, runs) then every run,
      * (one thread's order for a rung: the counts only) */
     long expect = 0;
