@@ -235,8 +235,14 @@ static int jackknife(const vibration_t *v, const case_t *c, const vib_record_t *
 
 int vibration_record_segments(const case_t *c)
 {
+    return vibration_record_segments_at(c, c->excitation.record);
+}
+
+int vibration_record_segments_at(const case_t *c, double record_s)
+{
     sim_options_t o;
     simulate_default_options(c, SIM_RIG, &o);
+    o.t_end = o.t_record + record_s; /* the rig's run at that record (simulate_default_options) */
     return spectrum_welch_count(simulate_output_count(&o), c->spectrum.segment,
                                 c->spectrum.overlap);
 }

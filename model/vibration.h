@@ -85,6 +85,8 @@ int vibration_evaluate(const vibration_t *v, const case_t *c, const design_t *d,
  * excitation's record at its sample rate, the spectrum's segment and
  * overlap): its standard error needs 2 or more. */
 int vibration_record_segments(const case_t *c);
+/* The same at a record of record_s instead of the case's. */
+int vibration_record_segments_at(const case_t *c, double record_s);
 
 /* Standard error of eps from a record (see vibration.c for the estimator).
  * With the baseline target the target's own record is paired with it (the

@@ -175,8 +175,9 @@ int opt_race_run(int n, int m, int raced, const double *f, const int *group, int
     int rc = s.alive && s.best && s.scratch && out->value && out->reached
                  ? SO_OK
                  : err_set(e, SO_ERR_RUN, "race: out of memory for %d designs", n);
+    double comparisons = rc ? 0 : family(&s) * (o->rungs - 1); /* the Bonferroni count */
     for (int r = 0; !rc && r + 1 < o->rungs; r++)
-        out->k[r] = opt_race_margin(o->alpha, family(&s) * (o->rungs - 1), o->df[r]);
+        out->k[r] = opt_race_margin(o->alpha, comparisons, o->df[r]);
     for (int i = 0; !rc && i < n; i++) {
         s.alive[i] = i;
         out->value[i] = NAN;

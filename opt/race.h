@@ -20,7 +20,7 @@
  * estimated (a longer record continues a shorter one: the rung's error
  * includes the last rung's), one comparison drops b with a chance of at most
  * Q(k) = P(Z > k) — with the standard error taken as exact; estimated with
- * df degrees of freedom (a jackknife over M segments: M - 1), the ratio is
+ * df degrees of freedom (e.g. a delete-one jackknife over M blocks: M - 1), the ratio is
  * Student's t and the chance at most T_df(k) = P(T_df > k), so each rung has
  * its own margin k_r from its df_r.  The front holds at most one design per group (ties
  * aside), and the design of group G can only be compared with the designs
@@ -52,7 +52,8 @@ typedef struct {
      * finite or <= 0: unknown, no verdict).  SO_OK or an error as above. */
     int (*paired)(void *ctx, int rung, int a, int b, double *diff, double *se, err_t *e);
     void *ctx;
-    /* the degrees of freedom of rung r's standard errors; 0: taken as exact */
+    /* the degrees of freedom of rung r's standard errors; 0: taken as exact
+     * (every entry >= 0, the unused rungs' too: zero-initialize) */
     double df[OPT_RACE_MAX_RUNGS];
 } opt_race_options_t;
 

@@ -355,17 +355,10 @@ int dp_race_rung_mpi_id(const case_t *c, int rung)
 static void ladder(const case_t *c, dp_race_stats_t *st)
 {
     st->rungs = dp_race_ladder(c, st->record_s);
-    case_t *at = malloc(sizeof *at); /* a case is large: off the stack */
     for (int r = 0; r < st->rungs; r++) {
-        int m = 0;
-        if (at) {
-            *at = *c;
-            at->excitation.record = st->record_s[r];
-            m = vibration_record_segments(at);
-        }
-        st->df[r] = m > 1 ? m - 1 : 1; /* out of memory: the widest t, never an optimistic margin */
+        int m = vibration_record_segments_at(c, st->record_s[r]);
+        st->df[r] = m > 1 ? m - 1 : 1; /* one segment has no SE: the race keeps its designs */
     }
-    free(at);
 }
 
 static void ctx_free(race_ctx_t *s)

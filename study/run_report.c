@@ -223,9 +223,10 @@ int run_write_progress(run_t *r, bool force, err_t *e)
     return rc;
 }
 
-/* A race's margins into run.log: "margin 10.4 (2 s) 4.76 (8 s) paired SE
- * (alpha 0.05, Bonferroni; Student's t, 6 30 df), 2151 comparisons" — each
- * rung that drops, its record and its SEs' degrees of freedom. */
+/* A race's margins into run.log: "margin 15.8 (2 s) 5.62 (8 s) paired SE
+ * (alpha 0.05, Bonferroni; Student's t, 6 30 df), 3895 comparisons" (the
+ * paper case) — each rung that drops, its record and its SEs' degrees of
+ * freedom; the comparisons made (the margin's count is all that can be). */
 static void log_margins(run_t *r, const struct dp_race_stats *st)
 {
     run_log(r, "margin");

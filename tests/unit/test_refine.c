@@ -241,6 +241,8 @@ static void race_refine_at(double record, double long_record, int rungs, int m)
         at->excitation.record = st.record_s[k];
         assert_int_equal(st.df[k], vibration_record_segments(at) - 1);
         assert_true(st.k[k] > opt_race_margin(DP_RACE_ALPHA, 1, 0));
+        if (k > 0) /* a longer record: more segments, a narrower margin */
+            assert_true(st.df[k] > st.df[k - 1] && st.k[k] < st.k[k - 1]);
     }
     free(at);
     /* progress: each rung after the screen says (0, runs) then every run,
