@@ -111,8 +111,8 @@ static int full_front(const synth_t *s, int *front)
     return pareto_filter(f, NULL, N, 3, front, NULL);
 }
 
-/* Race with seed, rung 0's standard errors of df0 degrees of freedom (0:
- * exact, as the synthetic SEs are); 1 when its front is the full one. */
+/* Race with seed, the margin at rung 0 for SEs of df0 degrees of freedom
+ * (0: exact, as the synthetic SEs are); 1 when its front is the full one. */
 static int race_finds_front(uint64_t seed, double se_scale, double df0, long *last_rung)
 {
     static synth_t s;
@@ -140,8 +140,8 @@ static int race_finds_front(uint64_t seed, double se_scale, double df0, long *la
         }
     for (int k = 0; k + 1 < RUNGS; k++)
         assert_close(r.k[k], opt_race_margin(0.05, fam * (RUNGS - 1), o.df[k]), 1e-12, 0);
-    if (df0 > 0 && df0 < 3)
-        assert_true(r.k[0] > 2 * r.k[1]); /* few df against exact */
+    if (df0 > 0 && df0 < 3) /* few df: a far wider margin than the normal's */
+        assert_true(r.k[0] > 2 * opt_race_margin(0.05, fam * (RUNGS - 1), 0));
     int front[N], nf = full_front(&s, front);
     assert_true(nf > 0);
     int same = nf == r.nfront && !memcmp(front, r.front, sizeof(int) * (size_t)nf);
@@ -157,7 +157,7 @@ static void race_returns_the_true_front(void **state)
     for (uint64_t seed = 1; seed <= 8; seed++) {
         long last;
         assert_true(race_finds_front(seed, 1.0, 0, &last));
-        /* rung 0's SEs as if from 3 pieces (2 df): a wider margin, the
+        /* rung 0's SEs as if from 3 blocks (2 df): a wider margin there, the
          * same front, still no full evaluation */
         long last2;
         assert_true(race_finds_front(seed, 1.0, 2, &last2));
@@ -180,6 +180,40 @@ static void an_overconfident_race_loses_front_designs(void **state)
         lost += !race_finds_front(seed, 0.05, 0, &last);
     }
     assert_true(lost > 0);
+}
+
+/* What one comparison risks when its SE is estimated (a jackknife over M
+ * blocks: M - 1 degrees of freedom): a difference whose truth is 0, normal
+ * about it, against k of its estimated SEs (the true SE times sqrt(chi^2_df
+ * / df)).  The normal margin, which takes the SE as exact, is passed far
+ * more often than its chance p; Student's t for the df holds p. */
+static void estimated_ses_need_the_t_margin(void **state)
+{
+    (void)state;
+    const int draws = 400000;
+    const double p = 0.01; /* alpha / comparisons of a margin */
+    for (int df = 2; df <= 6; df += 4) {
+        double kz = opt_race_margin(p, 1, 0), kt = opt_race_margin(p, 1, df);
+        long over_z = 0, over_t = 0;
+        for (int i = 0; i < draws; i++) {
+            opt_rng_t r;
+            opt_rng_seed(&r, 7, (uint64_t)df, (uint64_t)i);
+            double diff = gauss(&r), chi2 = 0;
+            for (int j = 0; j < df; j++) {
+                double z = gauss(&r);
+                chi2 += z * z;
+            }
+            double se = sqrt(chi2 / df);
+            over_z += diff > kz * se;
+            over_t += diff > kt * se;
+        }
+        double fz = (double)over_z / draws, ft = (double)over_t / draws;
+        print_message("SE of %d df, chance %g: the normal margin %.3g passed %.4f, the t margin "
+                      "%.3g %.4f\n",
+                      df, p, kz, fz, kt, ft);
+        assert_true(fz > 2.5 * p);                 /* 2 df: 0.074, 6 df: 0.027 */
+        assert_true(ft > 0.9 * p && ft < 1.1 * p); /* 400 000 draws: sd 1.6 % of p */
+    }
 }
 
 static void margin_is_bonferroni(void **state)
@@ -217,6 +251,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(race_returns_the_true_front),
         cmocka_unit_test(an_overconfident_race_loses_front_designs),
+        cmocka_unit_test(estimated_ses_need_the_t_margin),
         cmocka_unit_test(margin_is_bonferroni),
         cmocka_unit_test(separability_is_declared),
     };
