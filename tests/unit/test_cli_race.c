@@ -24,6 +24,17 @@ static int teardown(void **state)
 
 /* The paper case on 2 x 2 compression, 3 x 3 rebound stacks (2 and 3 of them
  * in the band) and 2 x 2 top mounts: 24 designs on the rig. */
+/* The test directory's file rel holds text (else the test fails showing it). */
+static void file_has(const char *rel, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, rel);
+    char *got = slurp(path);
+    if (!strstr(got, text))
+        fail_msg("%s has no \"%s\": %s", rel, text, got);
+    free(got);
+}
+
 static void write_case(void)
 {
     run_t r = run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
@@ -71,18 +82,9 @@ static void race_gives_the_full_front(void **state)
     free(log);
     /* progress.cfg: the refined front of the 24 feasible designs screened, as
      * the full enumeration's refine says it */
-    snprintf(path, sizeof path, "%s/race/progress.cfg", dir);
-    log = slurp(path);
-    assert_non_null(strstr(log, "refine_screened = 24L;"));
-    free(log);
-    snprintf(path, sizeof path, "%s/full/progress.cfg", dir);
-    log = slurp(path);
-    assert_non_null(strstr(log, "refine_screened = 24L;"));
-    free(log);
-    snprintf(path, sizeof path, "%s/full/run.log", dir);
-    log = slurp(path);
-    assert_non_null(strstr(log, "rig runs 24 at 2 s, ")); /* the full one's cost too */
-    free(log);
+    file_has("race/progress.cfg", "refine_screened = 24L;");
+    file_has("full/progress.cfg", "refine_screened = 24L;");
+    file_has("full/run.log", "rig runs 24 at 2 s, "); /* the full one's cost too */
 }
 
 /* optimizer.refine_race in the full enumeration: the screen's feasible
@@ -152,17 +154,11 @@ static void optimize_race_refines_by_racing(void **state)
     assert_non_null(strstr(r.err, "refine: racing the screened designs by stack pair"));
     done(&r);
     char path[512];
-    snprintf(path, sizeof path, "%s/or/checkpoint.cfg", dir);
-    char *text = slurp(path);
-    assert_non_null(strstr(text, "optimizer.refine_race=true"));
-    free(text);
-    snprintf(path, sizeof path, "%s/or/run.log", dir);
-    text = slurp(path);
-    assert_non_null(strstr(text, "refine raced "));
-    free(text);
+    file_has("or/checkpoint.cfg", "optimizer.refine_race=true");
+    file_has("or/run.log", "refine raced ");
     /* every front row's eps_PSD from the 8 s record */
     snprintf(path, sizeof path, "%s/or/pareto.csv", dir);
-    text = slurp(path);
+    char *text = slurp(path);
     int col = -1, rows = 0;
     for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
         if (line[0] == '#')
