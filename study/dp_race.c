@@ -396,6 +396,26 @@ static void split_vars(race_ctx_t *s)
     }
 }
 
+/* Both entry points' context: the variables split, the ladder in st; the
+ * last rung reads screen's rows.  The enumeration adds its pool and memo. */
+static void ctx_init(race_ctx_t *s, const damper_problem_t *dp, const opt_problem_t *p, int threads,
+                     atomic_int *cancel, dp_refine_progress_fn progress, void *arg,
+                     const opt_memo_t *screen, dp_race_stats_t *st)
+{
+    *s = (race_ctx_t){.dp = dp,
+                      .p = p,
+                      .threads = threads,
+                      .cancel = cancel,
+                      .progress = progress,
+                      .arg = arg,
+                      .screen = screen,
+                      .st = st,
+                      .nouter = 1,
+                      .ninner = 1};
+    split_vars(s);
+    ladder(dp->c, st);
+}
+
 /* The race of the groups' designs; the exact objectives of each. */
 static int race(race_ctx_t *s, err_t *e)
 {
@@ -457,20 +477,10 @@ int dp_race_enumerate(const damper_problem_t *dp, const opt_problem_t *p, opt_po
     const char *why = dp_race_refusal(dp, p);
     if (why)
         return err_set(e, SO_ERR_INPUT, "the separable enumerate cannot run: %s", why);
-    race_ctx_t s = {.dp = dp,
-                    .p = p,
-                    .pool = pool,
-                    .threads = threads,
-                    .cancel = cancel,
-                    .progress = progress,
-                    .arg = arg,
-                    .memo = memo,
-                    .screen = memo,
-                    .st = st,
-                    .nouter = 1,
-                    .ninner = 1};
-    split_vars(&s);
-    ladder(dp->c, st);
+    race_ctx_t s;
+    ctx_init(&s, dp, p, threads, cancel, progress, arg, memo, st);
+    s.pool = pool;
+    s.memo = memo; /* filled at rung 0 */
     int rc = outer_loop(&s, e);
     st->stacks = s.nouter;
     st->feasible = s.ngroups;
@@ -564,18 +574,8 @@ int dp_race_refine(const damper_problem_t *dp, const opt_problem_t *p, const opt
         return err_set(e, SO_ERR_INPUT,
                        "the refinement cannot race: it races eps_DF, eps_PSD "
                        "and eps_S only (not optimizer.travel_objective)");
-    race_ctx_t s = {.dp = dp,
-                    .p = p,
-                    .threads = threads,
-                    .cancel = cancel,
-                    .progress = progress,
-                    .arg = arg,
-                    .screen = memo,
-                    .st = st,
-                    .nouter = 1,
-                    .ninner = 1};
-    split_vars(&s);
-    ladder(dp->c, st);
+    race_ctx_t s;
+    ctx_init(&s, dp, p, threads, cancel, progress, arg, memo, st);
     int rc = from_memo(&s, memo, e);
     st->feasible = s.ngroups;
     st->stacks = s.n;
