@@ -115,8 +115,7 @@ static int mpi_pool(run_t *r, err_t *e)
                 "target files, with the same --set list, and run the same build; nothing "
                 "was evaluated",
                 k);
-        run_log(r, "%s\n", e->msg); /* the directory is taken: say why it stays empty */
-        return SO_ERR_INPUT;
+        return SO_ERR_INPUT; /* run.log says it too (open_log) */
     }
     r->dp.mpi = mpi; /* refine's long-record runs go across the ranks too */
     run_log(r, "MPI: %d ranks, %d serving (rank 0 evaluates too), %d threads on rank 0\n",
@@ -156,15 +155,19 @@ static int make_record(run_t *r, err_t *e)
     return rc;
 }
 
-/* The directory, its lock (a stale one replaced is said) and run.log. */
+/* The directory and its lock (a stale one replaced is said); run.log's
+ * lines are held in memory until the set-up has succeeded (open_log), so
+ * that a run which cannot start (a case whose baseline fails, a refused MPI
+ * rank) leaves an earlier run's files, run.log included, as they were. */
 static int take_dir(run_t *r, err_t *e)
 {
     run_lock_info_t stale;
     run_lock_state_t was;
     const char *cmd = r->o.kind == RUN_OPTIMIZE ? "optimize" : "enumerate";
-    int rc = run_dir_take(r->o.dir, r->o.mode, r->o.case_path, cmd, &r->dir_lock, &stale, &was, e);
-    if (!rc)
-        rc = run_dir_open_log(r->o.dir, r->o.mode, &r->log, e);
+    int rc = run_dir_take(r->o.dir, r->o.mode, r->o.case_path, cmd, &r->dir_lock, &stale, &was,
+                          &r->replaces, e);
+    if (!rc && !(r->log = open_memstream(&r->held, &r->held_len)))
+        rc = err_set(e, SO_ERR_RUN, "out of memory for run.log's first lines");
     runs_progress_t before; /* a resume keeps its run's first start */
     if (!rc && r->o.mode == RUN_DIR_RESUME &&
         runs_progress_read(r->o.dir, &before, NULL) == SO_OK && before.started > 0)
@@ -179,18 +182,57 @@ static int take_dir(run_t *r, err_t *e)
     return rc;
 }
 
+/* DIR/run.log in place of the held lines, which go into it first; forced,
+ * the earlier run's files removed before.  failed: the set-up's error (NULL:
+ * none), said in run.log, so that a new or resumed run's directory tells why
+ * it stays as it is; a forced run that failed writes nothing: the earlier
+ * run's files stay whole.  SO_OK, or the error of run.log's opening. */
+static int open_log(run_t *r, const err_t *failed, err_t *e)
+{
+    FILE *held = r->log, *log = NULL;
+    r->log = NULL;
+    if (failed)
+        fprintf(held, "set-up failed: %s\n", failed->msg);
+    int ok = fclose(held) == 0, rc = SO_OK;
+    if (!(failed && r->replaces)) {
+        if (!failed && r->replaces)
+            rc = run_dir_clear(r->o.dir, r->o.case_path, e);
+        if (!rc)
+            rc = run_dir_open_log(r->o.dir, r->o.mode, &log, e);
+        if (!rc && ok && r->held_len && fwrite(r->held, 1, r->held_len, log) != r->held_len)
+            r->log_errno = errno ? errno : EIO;
+    }
+    free(r->held);
+    r->held = NULL;
+    r->log = log;
+    return rc;
+}
+
 static int setup_run(run_t *r, err_t *e)
 {
     int rc;
     if (r->o.dir && (rc = take_dir(r, e)))
         return rc;
-    if ((rc = make_problem(r, e)))
+    err_t se = {0}; /* the set-up's error, for run.log before the caller */
+    if (!(rc = make_problem(r, &se))) {
+        solver_options(r);
+        if (r->o.kind == RUN_OPTIMIZE && r->o.dir)
+            rc = make_record(r, &se);
+    }
+    if (!rc)
+        rc = mpi_pool(r, &se);
+    int lrc = r->o.dir ? open_log(r, rc ? &se : NULL, e) : SO_OK;
+    if (rc) {
+        size_t n = strlen(se.msg);
+        if (r->o.dir && r->replaces && n + 1 < sizeof se.msg)
+            snprintf(se.msg + n, sizeof se.msg - n,
+                     " (--force: the earlier run's files in %s are as they were)", r->o.dir);
+        if (e)
+            *e = se;
         return rc;
-    solver_options(r);
-    if (r->o.kind == RUN_OPTIMIZE && r->o.dir && (rc = make_record(r, e)))
-        return rc;
-    if ((rc = mpi_pool(r, e)))
-        return rc;
+    }
+    if (lrc)
+        return lrc;
     if (r->o.kind == RUN_ENUMERATE &&
         (opt_memo_create(CASE_NVARS, r->prob.nobj, DP_NCON, &r->memo, e) ||
          (!r->pool && opt_pool_create(r->so.threads, &r->pool, e))))
@@ -268,6 +310,7 @@ void run_free(run_t *r)
         return;
     if (r->log)
         fclose(r->log);
+    free(r->held);
     run_lock_release(r->dir_lock); /* the last: the files are complete */
     dp_refined_free(r->refined);
     nsga2_free(r->s);

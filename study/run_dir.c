@@ -41,31 +41,38 @@ static bool same_file(const char *dir, const char *name, const char *path)
            x.st_dev == y.st_dev;
 }
 
-/* A directory that already holds files is an earlier run's: a new run into
- * it is refused, unless forced, which first removes the files a run writes.
- * Neither the run's own lock nor the case it reads (keep) counts. */
-static int check_reuse(const char *dir, int force, const char *keep, err_t *e)
+/* A directory that already holds files is an earlier run's (*used): a new
+ * run into it is refused unless forced.  Neither the run's own lock nor the
+ * case it reads (keep) counts.  Nothing is removed here: a forced run removes
+ * the earlier files once its set-up has succeeded (run_dir_clear), so a run
+ * that cannot start leaves them as they were. */
+static int check_reuse(const char *dir, int force, const char *keep, bool *used, err_t *e)
 {
     DIR *d = opendir(dir);
     const struct dirent *de;
-    int used = 0;
-    while (d && !used && (de = readdir(d)))
-        used = strcmp(de->d_name, ".") && strcmp(de->d_name, "..") &&
-               strcmp(de->d_name, RUN_LOCK_FILE) && !same_file(dir, de->d_name, keep);
+    *used = false;
+    while (d && !*used && (de = readdir(d)))
+        *used = strcmp(de->d_name, ".") && strcmp(de->d_name, "..") &&
+                strcmp(de->d_name, RUN_LOCK_FILE) && !same_file(dir, de->d_name, keep);
     if (d)
         closedir(d);
-    if (!used)
-        return SO_OK;
-    if (!force)
+    if (*used && !force)
         return err_set(e, SO_ERR_INPUT,
                        "%s is not empty (an earlier run's results?): choose another --out, "
                        "continue that run with --resume %s, or replace its results with --force",
                        dir, dir);
+    return SO_OK;
+}
+
+int run_dir_clear(const char *dir, const char *keep, err_t *e)
+{
     for (int f = 0; f < RUN_NFILES; f++) {
         char path[1024];
         int rc = run_dir_path(dir, (run_file_t)f, path, sizeof path, e);
         if (rc)
             return rc;
+        if (same_file(dir, run_file_name((run_file_t)f), keep))
+            continue; /* the case this run reads: its result.cfg replaces it at the end */
         if (unlink(path) && errno != ENOENT)
             return err_set(e, SO_ERR_INPUT, "--force: cannot remove %s: %s", path, strerror(errno));
     }
@@ -93,21 +100,25 @@ static int make_dir(const char *dir, run_dir_mode_t mode, err_t *e)
 
 int run_dir_prepare(const char *dir, run_dir_mode_t mode, err_t *e)
 {
+    bool used;
     int rc = make_dir(dir, mode, e);
     if (rc || mode == RUN_DIR_RESUME)
         return rc;
-    return check_reuse(dir, mode == RUN_DIR_FORCE, NULL, e);
+    rc = check_reuse(dir, mode == RUN_DIR_FORCE, NULL, &used, e);
+    return !rc && used ? run_dir_clear(dir, NULL, e) : rc;
 }
 
 int run_dir_take(const char *dir, run_dir_mode_t mode, const char *case_path, const char *command,
-                 run_lock_t **lock, run_lock_info_t *stale, run_lock_state_t *stale_state, err_t *e)
+                 run_lock_t **lock, run_lock_info_t *stale, run_lock_state_t *stale_state,
+                 bool *replaces, err_t *e)
 {
     *lock = NULL;
+    *replaces = false;
     int rc = make_dir(dir, mode, e);
     if (!rc)
         rc = run_lock_take(dir, command, lock, stale, stale_state, e);
     if (!rc && mode != RUN_DIR_RESUME)
-        rc = check_reuse(dir, mode == RUN_DIR_FORCE, case_path, e);
+        rc = check_reuse(dir, mode == RUN_DIR_FORCE, case_path, replaces, e);
     if (rc) {
         run_lock_release(*lock);
         *lock = NULL;

@@ -11,6 +11,7 @@
 #ifndef SHOCKOPT_RUN_DIR_H
 #define SHOCKOPT_RUN_DIR_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -35,21 +36,28 @@ int run_dir_path(const char *dir, run_file_t f, char *buf, size_t len, err_t *e)
 
 /* How a run takes its directory: a new one (created, or existing and empty),
  * the run it resumes (must exist; never created), or a new run replacing an
- * earlier run's files (which are removed first). */
+ * earlier run's files (removed once the new run's set-up has succeeded). */
 typedef enum { RUN_DIR_NEW = 0, RUN_DIR_RESUME = 1, RUN_DIR_FORCE = 2 } run_dir_mode_t;
 
 /* Before any computing: dir as mode says, proved writable, and (new) not an
  * earlier run's (a run into it would leave the old result.cfg when nothing
- * is feasible).  SO_OK, or SO_ERR_INPUT with the reason. */
+ * is feasible); forced, an earlier run's files removed at once.  SO_OK, or
+ * SO_ERR_INPUT with the reason. */
 int run_dir_prepare(const char *dir, run_dir_mode_t mode, err_t *e);
 /* The same for a run: dir's lock (run_lock_take, *lock; command: what runs)
  * taken after the directory is made and before its files are looked at, so
  * that neither a start nor --force touches the files of a run that goes on;
  * a file of dir that is the run's case (case_path, may be NULL) does not make
- * it an earlier run's.  A stale lock replaced: *stale, *stale_state. */
+ * it an earlier run's.  A stale lock replaced: *stale, *stale_state.  Nothing
+ * is removed: *replaces says that dir holds an earlier run's files, which a
+ * forced run removes with run_dir_clear once it can start. */
 int run_dir_take(const char *dir, run_dir_mode_t mode, const char *case_path, const char *command,
                  run_lock_t **lock, run_lock_info_t *stale, run_lock_state_t *stale_state,
-                 err_t *e);
+                 bool *replaces, err_t *e);
+/* An earlier run's files of dir removed (those RUN_NFILES names), but not
+ * keep (the run's case, when it is one of them; may be NULL).  SO_OK, or
+ * SO_ERR_INPUT naming the file that could not be removed. */
+int run_dir_clear(const char *dir, const char *keep, err_t *e);
 /* DIR/run.log, appended on resume, else new (SO_ERR_INPUT when it cannot be);
  * opened for appending and line-buffered: `tail -f` follows it, and what the
  * run's process writes to standard error there (a detached run) lands after

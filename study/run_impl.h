@@ -30,8 +30,11 @@ struct run {
     opt_memo_t *warm; /* optimize: what seeding evaluated */
     opt_memo_t *memo; /* enumerate: every design */
     double initial[DP_MAX_INITIAL * CASE_NVARS];
-    nsga2_run_t *record;  /* optimize with a directory: what determines the run */
-    FILE *log;            /* DIR/run.log, or NULL */
+    nsga2_run_t *record; /* optimize with a directory: what determines the run */
+    FILE *log;           /* DIR/run.log, or NULL; during the set-up a memory stream */
+    char *held;          /* that stream's buffer (run.log's lines until the set-up ends) */
+    size_t held_len;
+    bool replaces; /* --force over an earlier run's files: removed once the set-up succeeds */
     run_lock_t *dir_lock; /* DIR/run.lock, held from the set-up to run_free */
     /* progress: refine reports from the pool's threads under lock */
     pthread_mutex_t lock;

@@ -560,6 +560,69 @@ static void a_run_holds_its_directory(void **state)
     free(c);
 }
 
+/* --force replaces an earlier run's files only once the new run can start:
+ * a set-up that fails (here the PSD target's baseline, one solver step an
+ * interval) leaves every earlier file as it was, run.log included, and says
+ * so; a new directory's run.log tells why it stayed empty. */
+static void a_forced_run_that_cannot_start_keeps_the_earlier_run(void **state)
+{
+    (void)state;
+    static const char *const files[] = {"pareto.csv", "evaluations.csv", "checkpoint.cfg",
+                                        "result.cfg", "run.log",         "progress.cfg"};
+    case_t *c = default_case();
+    run_options_t o;
+    options(&o, "kept", 2, NULL);
+    o.events = (run_events_t){0};
+    run_free(run_through(c, &o));
+    char *before[6], path[64];
+    for (int k = 0; k < 6; k++) {
+        snprintf(path, sizeof path, "kept/%s", files[k]);
+        assert_non_null(before[k] = slurp(path));
+    }
+    case_t *bad = default_case();
+    bad->solver.max_steps = 1;
+    o.no_psd = false;
+    o.mode = RUN_DIR_FORCE;
+    run_t *r = NULL;
+    err_t e = {0};
+    assert_int_not_equal(run_create(bad, &o, &r, &e), SO_OK);
+    assert_null(r);
+    assert_non_null(strstr(e.msg, "PSD target"));
+    assert_non_null(strstr(e.msg, "the earlier run's files in kept are as they were"));
+    for (int k = 0; k < 6; k++) {
+        snprintf(path, sizeof path, "kept/%s", files[k]);
+        char *after = slurp(path);
+        assert_non_null(after);
+        assert_string_equal(before[k], after);
+        free(after);
+        free(before[k]);
+    }
+    assert_int_not_equal(access("kept/run.lock", F_OK), 0);
+    /* a new directory: the reason in run.log, nothing else written */
+    o.dir = "cannot";
+    o.mode = RUN_DIR_NEW;
+    assert_int_not_equal(run_create(bad, &o, &r, &e), SO_OK);
+    char *log = slurp("cannot/run.log");
+    assert_non_null(log);
+    assert_non_null(strstr(log, "set-up failed: PSD target"));
+    assert_null(strstr(e.msg, "as they were"));
+    assert_int_not_equal(access("cannot/pareto.csv", F_OK), 0);
+    free(log);
+    /* and the forced run that can start replaces them */
+    o.dir = "kept";
+    o.mode = RUN_DIR_FORCE;
+    o.no_psd = true;
+    o.generations = 1;
+    run_free(run_through(c, &o));
+    char *now = slurp("kept/run.log");
+    assert_non_null(now);
+    assert_non_null(strstr(now, "generations 1"));
+    assert_null(strstr(now, "generations 2"));
+    free(now);
+    free(bad);
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -573,6 +636,7 @@ int main(void)
         cmocka_unit_test(calls_out_of_order_are_refused),
         cmocka_unit_test(one_writer_per_directory),
         cmocka_unit_test(a_run_holds_its_directory),
+        cmocka_unit_test(a_forced_run_that_cannot_start_keeps_the_earlier_run),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
