@@ -305,17 +305,18 @@ static int act_stop(const runs_status_t *l, int n)
         if (r->state != RUNS_RUNNING) {
             cli_error("runs", "%s is not running (%s)", r->dir, runs_state_name(r->state));
             rc = EXIT_RUN;
-        } else if (r->lock_state != RUN_LOCK_HELD) {
-            cli_error("runs", "%s runs on host %s: stop it there", r->dir, r->lock.host);
-            rc = EXIT_RUN;
-        } else if (kill((pid_t)r->lock.pid, SIGINT) != 0) {
-            cli_error("runs", "%s: pid %ld: %s", r->dir, r->lock.pid, strerror(errno));
+            continue;
+        }
+        run_lock_info_t who;
+        err_t e = {0};
+        if (run_lock_signal(r->dir, SIGINT, &who, &e)) {
+            cli_error("runs", "%s", e.msg);
             rc = EXIT_RUN;
         } else {
             fprintf(stderr,
                     "shockopt runs: %s: SIGINT sent to pid %ld: it writes its files and ends "
                     "(shockopt runs wait %s)\n",
-                    r->dir, r->lock.pid, r->dir);
+                    r->dir, who.pid, r->dir);
         }
     }
     return rc;

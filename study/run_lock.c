@@ -289,3 +289,43 @@ int run_lock_probe(const char *dir, run_lock_info_t *info, run_lock_state_t *sta
     close(fd);
     return SO_OK;
 }
+
+int run_lock_signal(const char *dir, int sig, run_lock_info_t *info, err_t *e)
+{
+    run_lock_state_t st;
+    int rc = run_lock_probe(dir, info, &st, e);
+    if (rc)
+        return rc;
+    if (st == RUN_LOCK_ELSEWHERE)
+        return err_set(e, SO_ERR_INPUT, "%s runs on host %s: stop it there", dir, info->host);
+    if (st != RUN_LOCK_HELD || info->pid <= 0) {
+        char who[512] = "no run.lock";
+        if (st != RUN_LOCK_FREE)
+            run_lock_describe(info, st, who, sizeof who);
+        return err_set(e, SO_ERR_INPUT, "%s is not running (%s)", dir, who);
+    }
+    /* The file alone may name any process (a holder that died and whose pid
+     * came back with the same start time is not the only way: a copied or
+     * hand-made file); only the flock says that the run holds it.  A shared
+     * try-lock that succeeds means no one holds the exclusive one. */
+    char path[1024];
+    if ((rc = lock_path(dir, path, sizeof path, e)))
+        return rc;
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return err_set(e, SO_ERR_INPUT, "%s is not running (%s: %s)", dir, path, strerror(errno));
+    run_lock_info_t again;
+    bool held = flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+    bool same = parse(fd, &again) && again.pid == info->pid;
+    close(fd); /* drops the shared lock taken when no one held it */
+    if (!held)
+        return err_set(e, SO_ERR_INPUT,
+                       "%s is not running (%s names pid %ld, but no process holds its lock: "
+                       "stale; nothing signalled)",
+                       dir, path, info->pid);
+    if (!same)
+        return err_set(e, SO_ERR_INPUT, "%s: %s changed while it was read: try again", dir, path);
+    if (kill((pid_t)info->pid, sig) != 0)
+        return err_set(e, SO_ERR_RUN, "%s: pid %ld: %s", dir, info->pid, strerror(errno));
+    return SO_OK;
+}

@@ -52,6 +52,13 @@ void run_lock_release(run_lock_t *l);
  * *info when there is a file.  SO_OK, or SO_ERR_INPUT when it cannot be read. */
 int run_lock_probe(const char *dir, run_lock_info_t *info, run_lock_state_t *state, err_t *e);
 
+/* Signal sig to the run that holds dir's lock (runs stop, the TUI's stop):
+ * only when its process holds the flock now, not on the file's word alone
+ * (a stale or hand-made run.lock may name another process); *info its
+ * holder.  SO_OK; SO_ERR_INPUT (not running: no lock, stale, another host)
+ * or SO_ERR_RUN (kill failed) with the reason. */
+int run_lock_signal(const char *dir, int sig, run_lock_info_t *info, err_t *e);
+
 /* "pid 123 on host h, started 2026-12-18 19:38:55" and why it is stale
  * ("the process is gone", "before this host's last boot"). */
 void run_lock_describe(const run_lock_info_t *i, run_lock_state_t s, char *buf, size_t n);

@@ -467,21 +467,7 @@ int follow_resume(follow_t *f, const char *folder, const char *dir, const case_t
 int follow_stop_dir(const char *dir, err_t *e)
 {
     run_lock_info_t i;
-    run_lock_state_t s;
-    int rc = run_lock_probe(dir, &i, &s, e);
-    if (rc)
-        return rc;
-    if (s == RUN_LOCK_ELSEWHERE)
-        return err_set(e, SO_ERR_INPUT, "%s runs on host %s: stop it there", dir, i.host);
-    if (s != RUN_LOCK_HELD || i.pid <= 0) {
-        char who[512] = "no run.lock";
-        if (s != RUN_LOCK_FREE)
-            run_lock_describe(&i, s, who, sizeof who);
-        return err_set(e, SO_ERR_INPUT, "%s is not running (%s)", dir, who);
-    }
-    if (kill((pid_t)i.pid, SIGINT) != 0)
-        return err_set(e, SO_ERR_RUN, "%s: pid %ld: %s", dir, i.pid, strerror(errno));
-    return SO_OK;
+    return run_lock_signal(dir, SIGINT, &i, e);
 }
 
 int follow_stop(follow_t *f, err_t *e)

@@ -9,6 +9,7 @@
  * progress.cfg failed. */
 #include "test_util.h"
 
+#include <signal.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -521,6 +522,43 @@ static void one_writer_per_directory(void **state)
     assert_int_equal(access("locked/run.lock", F_OK), 0);
 }
 
+/* runs stop and the TUI's stop signal only the process that holds the
+ * lock's flock: a run.lock that names a live process nobody locked with (a
+ * copied or hand-made file, a stale one whose pid came back) is refused and
+ * that process is left alone (found by review: it got the SIGINT). */
+static void a_stop_signals_only_the_lock_holder(void **state)
+{
+    (void)state;
+    err_t e = {0};
+    run_lock_info_t info;
+    char host[256], boot[64];
+    gethostname(host, sizeof host);
+    this_boot(boot, sizeof boot);
+    pid_t child = fork();
+    if (child == 0) {
+        for (;;)
+            pause();
+    }
+    assert_true(child > 0);
+    assert_int_equal(mkdir("forged", 0755), 0);
+    write_lock("forged", child, host, boot[0] ? boot : "-", 0);
+    assert_int_equal(run_lock_signal("forged", SIGINT, &info, &e), SO_ERR_INPUT);
+    if (!strstr(e.msg, "no process holds its lock") || !strstr(e.msg, "nothing signalled"))
+        fail_msg("%s", e.msg);
+    assert_int_equal(waitpid(child, NULL, WNOHANG), 0); /* alive: not signalled */
+    kill(child, SIGKILL);
+    assert_int_equal(waitpid(child, NULL, 0), child);
+    /* no lock, and a held one (signal 0: the holder is there, nothing sent) */
+    assert_int_equal(mkdir("holder", 0755), 0);
+    assert_int_equal(run_lock_signal("holder", 0, &info, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "holder is not running (no run.lock)"));
+    run_lock_t *l = NULL;
+    assert_int_equal(run_lock_take("holder", "optimize", &l, NULL, NULL, &e), SO_OK);
+    assert_int_equal(run_lock_signal("holder", 0, &info, &e), SO_OK);
+    assert_int_equal(info.pid, (long)getpid());
+    run_lock_release(l);
+}
+
 /* A run holds its directory from run_create to run_free: another run into
  * it (--force, a resume) is refused and touches none of its files. */
 static void a_run_holds_its_directory(void **state)
@@ -636,6 +674,7 @@ int main(void)
         cmocka_unit_test(calls_out_of_order_are_refused),
         cmocka_unit_test(one_writer_per_directory),
         cmocka_unit_test(a_run_holds_its_directory),
+        cmocka_unit_test(a_stop_signals_only_the_lock_holder),
         cmocka_unit_test(a_forced_run_that_cannot_start_keeps_the_earlier_run),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
