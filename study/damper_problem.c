@@ -77,15 +77,19 @@ static int damper_eval_qs(const damper_problem_t *dp, const double *x, design_t 
                           double *g)
 {
     eval_qs_t r;
+    int m = dp_objectives(dp->c, dp->vib != NULL);
+    /* a failed design's numbers are 0, not what the buffer held: the memo,
+     * the checkpoint and evaluations.csv keep them (its status says failed) */
+    for (int j = 0; j < m; j++)
+        f[j] = 0.0;
+    for (int j = 0; j < DP_NCON; j++)
+        g[j] = 0.0;
     if (dp_design_of(dp->c, x, d) || evaluate_quasi_static_cached(dp->c, d, dp->cache, &r, NULL))
         return 1;
-    int m = dp_objectives(dp->c, dp->vib != NULL);
     f[0] = r.eps_df;
     f[DP_F_S(m)] = r.eps_s;
     g[0] = dp->c->constraints.force_in_band ? r.band_violation : 0.0;
-    g[1] = r.stress_excess;
-    for (int j = 2; j < DP_NCON; j++) /* PSD, SE, yield, travel: below, where they apply */
-        g[j] = 0.0;
+    g[1] = r.stress_excess; /* PSD, SE, yield, travel (0 above): below, where they apply */
     if (dp_yield_on(dp->c)) {
         double y;
         if (!dp->yield || robust_yield_cached(dp->yield, d, &y, NULL))

@@ -162,9 +162,13 @@ static void put_num(FILE *fp, double v)
 static void put_design(FILE *fp, const case_t *c, const double *x)
 {
     design_t d;
-    dp_design_of(c, x, &d);
+    int bad = dp_design_of(c, x, &d);
     fprintf(fp, "%d,%d,%d,%d,%d,%d", (int)x[0] + 1, (int)x[1] + 1, (int)x[2] + 1, (int)x[3] + 1,
             (int)x[4] + 1, (int)x[5] + 1);
+    if (bad) { /* levels that are no design of this case: no physical values */
+        fputs(",,,,,,", fp);
+        return;
+    }
     put_num(fp, d.thickness[DIR_COMPRESSION] / MM);
     fprintf(fp, ",%d", d.discs[DIR_COMPRESSION]);
     put_num(fp, d.thickness[DIR_REBOUND] / MM);
@@ -318,9 +322,14 @@ int dp_write_evaluations(FILE *fp, const void *arg)
             fputs(",,,", fp); /* not simulated */
         else
             put_objectives(fp, f, r->m);
-        for (int j = 0; j < DP_G_PSD_SE; j++)
-            put_num(fp, g[j]);
-        put_travel(fp, g);
+        if (st == 1) { /* the quasi-static part failed: no constraint known */
+            for (int j = 0; j < DP_G_PSD_SE + 2; j++)
+                fputc(',', fp);
+        } else {
+            for (int j = 0; j < DP_G_PSD_SE; j++)
+                put_num(fp, g[j]);
+            put_travel(fp, g);
+        }
         /* the second fidelity: the long record, where it was run */
         int k = r->m >= 3 ? dp_refined_find(r->refined, opt_memo_x(m, i)) : -1;
         bool long_ok = k >= 0 && !r->refined->status[k];

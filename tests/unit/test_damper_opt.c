@@ -70,6 +70,49 @@ static void quasi_static_ignores_top_mount(void **state)
     free(c);
 }
 
+/* A design whose quasi-static part fails has defined numbers (0) in f and
+ * g, not what the caller's buffer held: the memo, the checkpoint and
+ * evaluations.csv keep them, and the same run must write the same files
+ * (found by review: g was left as it was).  evaluations.csv leaves such a
+ * row's constraint columns empty. */
+static void a_failed_design_has_defined_numbers(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    damper_problem_t dp;
+    opt_problem_t p;
+    assert_int_equal(damper_problem_setup(&dp, c, NULL, &p, NULL), SO_OK);
+    const double x[CASE_NVARS] = {99, 3, 1, 4, 2, 2}; /* x1 past its levels: no design */
+    double f[3], g[DP_NCON];
+    for (int j = 0; j < 3; j++)
+        f[j] = 123.0;
+    for (int j = 0; j < DP_NCON; j++)
+        g[j] = 123.0;
+    assert_int_equal(p.eval(p.ctx, 0, x, f, g), 1);
+    for (int j = 0; j < p.nobj; j++)
+        assert_true(f[j] == 0.0);
+    for (int j = 0; j < DP_NCON; j++)
+        assert_true(g[j] == 0.0);
+    opt_memo_t *m = NULL;
+    assert_int_equal(opt_memo_create(CASE_NVARS, p.nobj, DP_NCON, &m, NULL), SO_OK);
+    assert_int_equal(opt_memo_add(m, x, f, g, 1, NULL), SO_OK);
+    dp_results_t r = {.c = c, .m = p.nobj, .memo = m};
+    char *text = NULL;
+    size_t len = 0;
+    FILE *fp = open_memstream(&text, &len);
+    assert_non_null(fp);
+    assert_int_equal(dp_write_evaluations(fp, &r), 0);
+    fclose(fp);
+    const char *row = strstr(text, "\n1,");
+    assert_non_null(row);
+    assert_non_null(strstr(row, ",,,,,,,,,,,,failed"));
+    free(text);
+    opt_memo_free(m);
+    damper_problem_free(&dp);
+    free(c);
+}
+
 /* The rank order is total: ascending, NaN last, ties in index order. */
 static void rank_order_total(void **state)
 {
@@ -238,6 +281,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ga_reaches_exact_front),
         cmocka_unit_test(quasi_static_ignores_top_mount),
+        cmocka_unit_test(a_failed_design_has_defined_numbers),
         cmocka_unit_test(rank_order_total),
         cmocka_unit_test(rank_scores_match_per_row),
     };
