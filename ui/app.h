@@ -31,9 +31,17 @@ enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series fro
 /* the name S gives the design on screen in the case */
 #define APP_SAVED_DESIGN "edited"
 
+/* An undo step: the case and the design on screen, and where the case
+ * came from (an undo of R, opening a file, gives back the file it replaced:
+ * ^S must write there, not to the file opened after) with the design
+ * compared with. */
 typedef struct {
     case_t c;
     int level[CASE_NVARS];
+    char path[512];
+    bool cmp_own;
+    char cmp_name[CASE_NAME_LEN];
+    int cmp_level[CASE_NVARS];
 } snap_t;
 
 struct app;

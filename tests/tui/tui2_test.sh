@@ -226,6 +226,27 @@ check "Ctrl-S with 32 named designs is refused with the reason" "the most it may
 if cmp -s "$WORK/full.cfg" "$WORK/full.orig"; then ok "the refused save left the file as it was"; else bad "the refused save changed full.cfg"; fi
 check "the case stays modified" "(modified)" 5
 quit
+# undo of R (a case opened) gives back the case's file too: ^S then writes
+# the case that was open to its own file, not over the file opened after
+# (found by review: a.cfg got b.cfg's path, b.cfg was overwritten)
+$BIN case default > "$WORK/ua.cfg"
+$BIN case default | sed 's/^  bulk_modulus_Pa = 1.6e9;/  bulk_modulus_Pa = 1.7e9;/' > "$WORK/ub.cfg"
+cp "$WORK/ub.cfg" "$WORK/ub.orig"
+start -c ua.cfg
+check "a case to undo an open over" "eps_PSD = 0.1" 20
+keys R C-u "ub.cfg" Enter
+check "the second case opens" "opened ub.cfg"
+keys u
+check "undo says whose case is back" "undo done: the case of ua.cfg again"
+keys C-s
+check "Ctrl-S after the undo saves the first case's file" "saved ua.cfg"
+if cmp -s "$WORK/ub.cfg" "$WORK/ub.orig" && ! grep -q "bulk_modulus_Pa = 1.7e" "$WORK/ua.cfg"; then
+    ok "ub.cfg untouched, ua.cfg keeps its own bulk modulus"
+else
+    bad "the undo's save went to the wrong file" "$(grep -n bulk_modulus_Pa "$WORK/ua.cfg" "$WORK/ub.cfg")"
+fi
+quit
+
 full_case 31 "$WORK/room.cfg"
 start -c room.cfg
 check "a case with 31 named designs opens" "eps_PSD = 0.1" 20
