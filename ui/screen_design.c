@@ -421,53 +421,64 @@ static reaction_t k_minus(screen_t *s, app_t *a, int key)
     return set_level(s, a, a->level[s->list.sel] - 1);
 }
 
-/* The level of a typed value in the variable's unit (mm, discs), or a
- * level number; -1 when it is neither. */
-static int typed_level(const app_t *a, int v, double x)
+/* The variable's unit on screen: mm for the thicknesses, else none. */
+static double var_scale(int v)
 {
-    int lv = -1;
-    double scale = (v == VAR_HC || v == VAR_HR) ? MM : 1.0;
+    return v == VAR_HC || v == VAR_HR ? MM : 1.0;
+}
+
+/* The level of a typed value in the variable's unit (mm, discs, factor), or
+ * -1.  A value is looked for first: a level number that is also a value
+ * (the factor 1, the count 7) means the value, so that the prompt's
+ * prefilled value, accepted unchanged, keeps the level (found by review:
+ * x5's "1", its level number, became the factor 1.0, level 10).  "#N" is
+ * level N, for every variable. */
+static int typed_level(const app_t *a, int v, const char *t)
+{
+    char *end;
+    bool numbered = t[0] == '#';
+    double x = strtod(t + numbered, &end);
+    if (end == t + numbered || *end)
+        return -2;
+    if (numbered)
+        return x == floor(x) && x >= 1 && x <= a->c->levels[v].n ? (int)x : -1;
+    double scale = var_scale(v);
     for (int i = 0; i < a->c->levels[v].n; i++)
         if (fabs(a->c->levels[v].value[i] - x * scale) <= 1e-9 * fmax(1.0, fabs(x * scale)))
-            lv = i + 1;
-    if (lv < 0 && x == floor(x) && x >= 1 && x <= a->c->levels[v].n && v != VAR_NC && v != VAR_NR)
-        lv = (int)x; /* a level number */
-    if (lv < 0 && (v == VAR_NC || v == VAR_NR))
-        for (int i = 0; i < a->c->levels[v].n; i++)
-            if (a->c->levels[v].value[i] == x)
-                lv = i + 1;
-    return lv;
+            return i + 1;
+    if (x == floor(x) && x >= 1 && x <= a->c->levels[v].n && v != VAR_NC && v != VAR_NR)
+        return (int)x; /* a level number without '#', where no value can be meant */
+    return -1;
 }
 
 static reaction_t typed(app_t *a, void *ctx, const char *t)
 {
     screen_t *s = ctx;
     int v = s->list.sel;
-    char *end;
-    double x = strtod(t, &end);
-    if (end == t || *end) {
-        app_say(a, true, "'%s' is not a number", t);
+    int lv = typed_level(a, v, t);
+    if (lv == -2) {
+        app_say(a, true, "'%s' is not a number (a value, or #level)", t);
         return REACT_DRAW;
     }
-    int lv = typed_level(a, v, x);
     if (lv < 0) {
-        app_say(a, true, "%s: %s is neither a level 1..%d nor one of its values", var_label[v], t,
+        app_say(a, true, "%s: %s is neither one of its values nor a level #1..#%d", var_label[v], t,
                 a->c->levels[v].n);
         return REACT_DRAW;
     }
     return set_level(s, a, lv);
 }
 
-/* Enter: a typed level number, or a value in the variable's unit. */
+/* Enter: a value in the variable's unit (prefilled with the level's), or
+ * #N for level N. */
 static reaction_t k_enter(screen_t *s, app_t *a, int key)
 {
     (void)key;
     int v = s->list.sel;
     char init[64], label[160];
-    snprintf(label, sizeof label, "%s: level 1..%d or value", var_label[v], a->c->levels[v].n);
-    snprintf(init, sizeof init, "%d", a->level[v]);
+    snprintf(label, sizeof label, "%s: value or #level 1..%d", var_label[v], a->c->levels[v].n);
+    snprintf(init, sizeof init, "%.10g", a->c->levels[v].value[a->level[v] - 1] / var_scale(v));
     app_prompt(a, label, init, typed, s);
-    app_prompt_hint(a, "a level number, or a value in the unit shown (mm, discs)");
+    app_prompt_hint(a, "a value in the unit shown (mm, discs, factor), or #N for level N");
     return REACT_DRAW;
 }
 
@@ -514,7 +525,7 @@ static const screen_key_t keys[] = {
     {'-', "- Left h", "previous level of the selected variable", NULL, k_minus},
     {KEY_LEFT, NULL, NULL, NULL, k_minus},
     {'h', NULL, NULL, NULL, k_minus},
-    {'\n', "Enter", "type the selected variable's level or value", NULL, k_enter},
+    {'\n', "Enter", "type the selected variable's value (or #N: level N)", NULL, k_enter},
     {KEY_ENTER, NULL, NULL, NULL, k_enter},
     {'y', "y", "robust yield: 1000 Monte Carlo samples of the tolerances", "Yield", k_robust},
     {'r', "r", "eps_PSD at the case's long record (excitation.long_record_s), in the background",

@@ -247,6 +247,28 @@ else
 fi
 quit
 
+# Design's Enter: the prompt holds the level's value, and accepting it keeps
+# the level (found by review: x5's prefilled "1", a level number, was taken
+# as the factor 1.0, level 10); #N is level N
+start
+check "a session for Design's prompt" "eps_PSD = 0.1" 20
+keys F2 j j j j Enter
+prompt_has() { $T capture-pane -p -t so | tail -4 | tr '\n' ' ' | tr -s ' ' | grep -qF "$1"; }
+if wait_until 5 prompt_has "x5 top-mount force factor: value or #level 1..10: 0.1"; then
+    ok "x5's prompt holds its value (the label wraps: the last lines joined)"
+else
+    bad "x5's prompt" "$(screen | tail -4)"
+fi
+keys Enter
+check "accepted unchanged: x5 stays at level 1" "x5 top-mount force factor -> level 1"
+keys Enter C-u "#4" Enter
+check "#4 is level 4" "x5 top-mount force factor -> level 4"
+keys Enter C-u "#11" Enter
+check "#11 is refused" "neither one of its values nor a level #1..#10"
+keys j Enter C-u 1 Enter
+check "x6's value 1 is its level 10" "x6 top-mount displacement -> level 10"
+quit
+
 full_case 31 "$WORK/room.cfg"
 start -c room.cfg
 check "a case with 31 named designs opens" "eps_PSD = 0.1" 20

@@ -91,8 +91,8 @@ checks() { # checks COLS ROWS
     check "$sz: Left keeps it for editing: 3050" "generations  3050"
     # ---- a prompt label longer than half the line wraps, not cut
     keys F2 Enter
-    label="x1 compression disc thickness: level 1..5 or value"
-    if wait_until 5 sh -c "$T capture-pane -p -t so | tail -4 | tr '\n' ' ' | tr -s ' ' | grep -qF '$label: 3'"; then
+    label="x1 compression disc thickness: value or #level 1..5"
+    if wait_until 5 sh -c "$T capture-pane -p -t so | tail -4 | tr '\n' ' ' | tr -s ' ' | grep -qF '$label: 0.2'"; then
         ok "$sz: the Design prompt's label whole ($label)"
     else
         bad "$sz: the prompt label" "$(screen | tail -4)"
