@@ -328,7 +328,7 @@ check "a click selects a Bands cell (compression row 2, min)" "compression row 2
 keys Escape F2
 mouse 0 5 7
 keys Enter
-check "a click selects a Design variable (x4)" "x4 rebound disc count: level"
+check "a click selects a Design variable (x4)" "x4 rebound disc count: value"
 keys Escape F1 / C-u mouse Enter
 check "Help lists the mouse" "wheel scrolls a list"
 keys / C-u answers Enter
