@@ -195,6 +195,12 @@ static void draw_status(const app_t *a)
         attroff(app_attr_bad(a));
 }
 
+/* The screens do not fit: a notice is drawn in their place. */
+static bool too_small(void)
+{
+    return COLS < MIN_W || LINES < MIN_H;
+}
+
 /* One frame: the header, the shown screen, the prompt or the status line,
  * the key bar; cause (key, job, tick, start) goes to the trace. */
 static void draw(tui_t *t, const char *cause)
@@ -203,9 +209,10 @@ static void draw(tui_t *t, const char *cause)
     app_trace(a, "frame %ld %s", ++t->frames, cause);
     t->said = a->said;
     erase();
-    if (COLS < MIN_W || LINES < MIN_H) {
+    if (too_small()) {
         mvprintw(0, 0, "terminal too small: %dx%d", COLS, LINES);
         mvprintw(1, 0, "shockopt needs %dx%d", MIN_W, MIN_H);
+        mvprintw(2, 0, "keys wait until then");
         refresh();
         return;
     }
@@ -442,6 +449,13 @@ static void tui_loop(tui_t *t)
             cause = "job";
         int ch;
         while ((ch = getch()) != ERR) {
+            /* behind the notice a key would act on a screen no one sees
+             * (found by review: + and d changed the design and deleted a
+             * band row at 20x5): only a resize and ^L go through */
+            if (too_small() && ch != KEY_RESIZE && ch != 12) {
+                app_trace(a, "key %d ignored: terminal too small", ch);
+                continue;
+            }
             reaction_t r = keymap_key(&t->set, a, ch);
             app_trace(a, "key %d reaction %#x", ch, r);
             if (apply(t, r))

@@ -259,10 +259,21 @@ $T resize-window -t so -x 100 -y 30
 # new size ("shockopt Design" alone was on the screen before the resize)
 keybar_at() { [ "$(screen | grep -n 'F1?Help' | tail -1 | cut -d: -f1)" = "$1" ]; }
 if wait_until 10 keybar_at 30; then ok "resize to 100x30: redrawn at the new size"; else bad "resize to 100x30: the key bar is not on line 30" "$(screen | sed 's/^/| /')"; fi
+design_shown() { screen | head -1 | grep -o 'design \[[^]]*\]'; }
+design_before=$(design_shown)
 $T resize-window -t so -x 60 -y 20
 check "below 80x24: a notice, no garbage" "terminal too small: 60x20"
+# keys behind the notice act on nothing (found by review: + changed the
+# design, d deleted a band row unseen)
+keys + + F3 d
+check "the notice says keys wait" "keys wait until then"
 $T resize-window -t so -x 80 -y 24
 check "and back to 80x24" "shockopt Design"
+if [ -n "$design_before" ] && [ "$(design_shown)" = "$design_before" ]; then
+    ok "keys typed behind the notice changed nothing ($design_before)"
+else
+    bad "keys acted behind the notice" "before: $design_before" "$(screen | head -3)"
+fi
 if screen | grep -q "terminal too small"; then bad "stale notice after resize"; else ok "no stale text after resize"; fi
 
 # quitting with unsaved edits asks
