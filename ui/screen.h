@@ -54,6 +54,9 @@ typedef struct screen_ops {
     /* optional: its key was typed (also when it is shown already) */
     reaction_t (*show)(screen_t *s, app_t *a);
     void (*draw)(screen_t *s, app_t *a); /* lines 1 .. LINES-3 (the loop draws the rest) */
+    /* optional: what it shows changes by itself (files of other processes):
+     * seconds between redraws while it is shown; 0 or absent: on events */
+    double (*redraw_s)(const screen_t *s, const app_t *a);
     /* optional (no list): rows of its list, and what `/` searches in row i */
     int (*rows)(const screen_t *s, const app_t *a);
     void (*row_text)(const screen_t *s, const app_t *a, int i, char *buf, size_t n);

@@ -319,6 +319,18 @@ static int init(screen_t *s, const screen_set_t *set, err_t *e)
     return SO_OK;
 }
 
+/* The runs going change their progress.cfg whether this terminal follows
+ * them or not: a redraw each second re-reads them while one runs (found by
+ * review: an unfollowed run's row stood still until the count changed). */
+static double redraw_s(const screen_t *s, const app_t *a)
+{
+    const runs_screen_t *r = (const runs_screen_t *)s;
+    int going = a->runs_going;
+    for (int i = 0; i < r->n; i++)
+        going += r->list[i].state == RUNS_RUNNING;
+    return going > 0 ? 1.0 : 0.0;
+}
+
 const screen_ops_t screen_runs = {
     .name = "Runs",
     .fkey = 8,
@@ -329,6 +341,7 @@ const screen_ops_t screen_runs = {
     .fini = fini,
     .show = show,
     .draw = draw,
+    .redraw_s = redraw_s,
     .rows = rows,
     .row_text = row_text,
     .keys = SCREEN_KEYS(keys),

@@ -45,6 +45,7 @@ typedef struct {
     screen_set_t set;
     bool quit, curses;
     long frames, said; /* frames drawn; a->said at the last one */
+    double drawn_at;   /* now_s() of the last frame */
 } tui_t;
 
 static double now_s(void)
@@ -207,6 +208,7 @@ static void draw(tui_t *t, const char *cause)
 {
     app_t *a = t->a;
     app_trace(a, "frame %ld %s", ++t->frames, cause);
+    t->drawn_at = now_s();
     t->said = a->said;
     erase();
     if (too_small()) {
@@ -439,7 +441,12 @@ static void tui_loop(tui_t *t)
         struct pollfd pf[2] = {{STDIN_FILENO, POLLIN, 0}, {a->wake[0], POLLIN, 0}};
         bool busy = !a->psd_current || a->opt->running || jobs_robust_busy(a->jobs) ||
                     jobs_sens_busy(a->jobs) || jobs_long_busy(a->jobs);
-        int n = poll(pf, 2, busy ? 120 : 1000);
+        const screen_t *shown = screen_set_current(&t->set);
+        double every = shown->ops->redraw_s ? shown->ops->redraw_s(shown, a) : 0.0;
+        int wait_ms = busy ? 120 : 1000;
+        if (every > 0 && every * 1000 < wait_ms)
+            wait_ms = (int)(every * 1000);
+        int n = poll(pf, 2, wait_ms);
         if (n > 0 && (pf[1].revents & POLLIN)) {
             char buf[64];
             ssize_t r = read(a->wake[0], buf, sizeof buf);
@@ -465,6 +472,8 @@ static void tui_loop(tui_t *t)
             a->spin++;
             cause = cause ? cause : "tick";
         }
+        if (every > 0 && now_s() - t->drawn_at >= every)
+            cause = cause ? cause : "shown screen's own";
         if (now_s() - a->runs_checked >= 2.0) { /* runs of other terminals, started or ended */
             int going = runs_count_running(a->runs_folder);
             a->runs_checked = now_s();

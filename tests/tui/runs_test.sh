@@ -121,6 +121,12 @@ start -c qs.cfg
 check "opened while a run goes: the header says so" "1 run going (J)" 20
 keys J g
 check "the long run on the Runs screen" "long " 10
+# not followed, no key pressed: its row still moves (found by review: it
+# stood still until the count of runs going changed)
+long_row() { screen | grep "^ long "; }
+row0=$(long_row)
+row_moved() { [ -n "$row0" ] && [ "$(long_row)" != "$row0" ]; }
+if wait_until 10 row_moved; then ok "an unfollowed run's row moves by itself ($(long_row | tr -s ' '))"; else bad "the Runs row stood still" "$row0"; fi
 keys Enter
 check "Enter attaches it" "optimizing gen" 10
 $BIN runs stop "$long" 2>/dev/null
