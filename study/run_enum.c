@@ -85,6 +85,9 @@ void run_use_refined(run_t *r)
     r->res.g = d->fg;
     r->res.refined = d;
     r->res.psd_record_s = d->record_s;
+    /* progress.cfg's front (runs show, the TUI's refine note) is the
+     * results' from now on, not the last generation's short-record one */
+    r->p.front_size = d->nf;
 }
 
 /* Every design as the separable enumeration sees it: the memo, the

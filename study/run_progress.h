@@ -38,7 +38,7 @@ typedef struct {
     long unique;       /* evaluated */
     double designs;    /* enumerate: designs in the space */
     int m;             /* objectives */
-    int front_size;    /* optimize: feasible non-dominated designs found */
+    int front_size;    /* feasible non-dominated designs found (after a refine: its front) */
     double hv;         /* optimize: the front's normalized hypervolume, in [0, 1] */
     double best[OPT_MAX_OBJ];
     double rate;         /* evaluations per second of this process */

@@ -175,6 +175,36 @@ static void in_memory_equals_directory(void **state)
     free(c);
 }
 
+/* After a refine the front the run reports (its progress, progress.cfg:
+ * runs show, the TUI's refine note) is the refined one, not the last
+ * generation's short-record front (found by review: "front 3" beside "4 on
+ * the front"). */
+static void a_refined_run_reports_its_front(void **state)
+{
+    (void)state;
+    case_t *c = default_case();
+    c->excitation.long_record_s = 4.0;
+    run_options_t o;
+    options(&o, "refined", 3, NULL);
+    o.events = (run_events_t){0};
+    o.no_psd = false;
+    o.population = 12;
+    o.seed = 6; /* its last generation's front holds 1 design, the refined 2 */
+    run_t *r = run_through(c, &o);
+    const double *x, *f, *g;
+    int n = run_front(r, &x, &f, &g);
+    assert_int_equal(n, 2);
+    run_progress_t p;
+    run_get_progress(r, &p);
+    assert_int_equal(p.front_size, n);
+    runs_progress_t disk;
+    assert_int_equal(runs_progress_read("refined", &disk, NULL), SO_OK);
+    assert_int_equal(disk.p.front_size, n);
+    assert_true(disk.refine_n >= n);
+    run_free(r);
+    free(c);
+}
+
 static void cancel_before_the_first_generation(void **state)
 {
     (void)state;
@@ -665,6 +695,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(in_memory_equals_directory),
+        cmocka_unit_test(a_refined_run_reports_its_front),
         cmocka_unit_test(cancel_before_the_first_generation),
         cmocka_unit_test(a_failed_checkpoint_write_says_failed),
         cmocka_unit_test(resume_continues_bit_identically),
