@@ -43,8 +43,8 @@
 static const field_t fluid_fields[] = {
     NUM("bulk_modulus_Pa", fluid_params_t, bulk_modulus, 1, CASE_BULK_MODULUS_MIN,
         CASE_BULK_MODULUS_MAX, 0, "Pa", "oil bulk modulus K"),
-    NUM("gas_oil_mass_ratio", fluid_params_t, gas_mass_ratio, 1, 0, CASE_GAS_MASS_RATIO_MAX, 0, "-",
-        "dissolved/entrained gas mass fraction zeta"),
+    NUM("gas_oil_mass_ratio", fluid_params_t, gas_mass_ratio, 1, CASE_GAS_MASS_RATIO_MIN,
+        CASE_GAS_MASS_RATIO_MAX, 0, "-", "dissolved/entrained gas mass fraction zeta"),
     NUM("gas_constant_J_per_kgK", fluid_params_t, gas_constant, 1, 1, 1e5, 0, "J/(kg K)",
         "specific gas constant R_s (N2: 296.8)"),
     NUM("temperature_K", fluid_params_t, temperature, 1, 200, 500, 0, "K",

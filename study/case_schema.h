@@ -50,8 +50,13 @@ extern const field_t case_schema_shim_fields[];
 extern const int case_schema_n_shim_fields;
 /* The ranges model_uncertainty shares with the keys it varies (one rule:
  * a low or high value is a value of that key). */
-#define CASE_BULK_MODULUS_MIN   1e7 /* Pa */
-#define CASE_BULK_MODULUS_MAX   1e11
+#define CASE_BULK_MODULUS_MIN 1e7 /* Pa */
+#define CASE_BULK_MODULUS_MAX 1e11
+/* The gas holds the cavitation floor (MODEL.md §2: K_eff falls as p nears
+ * p_cav); with none nothing does, and a chamber's pressure state runs off to
+ * -inf (CVODE fails: found by review, dyno at 5 bar gas pressure).  A trace
+ * stands for degassed oil: 1e-16 still solves there (measured). */
+#define CASE_GAS_MASS_RATIO_MIN 1e-15
 #define CASE_GAS_MASS_RATIO_MAX 1e-2
 #define CASE_FRICTION_MAX_N     1000.0
 #define CASE_SMOOTHING_MIN      1e-6 /* m/s */

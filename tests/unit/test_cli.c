@@ -356,6 +356,19 @@ static void simulate_and_dyno(void **state)
     assert_int_equal(r.status, 1);
     assert_non_null(strstr(r.err, "exceeds the damper's travel"));
     done(&r);
+    /* the gas holds the cavitation floor: without any the dyno's solve
+     * failed at 5 bar (found by review), so the least zeta is a trace that
+     * still stands for degassed oil */
+    r = run("dyno --cycles 2 --set damper.gas_pressure_bar=5 --set fluid.gas_oil_mass_ratio=0");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "fluid.gas_oil_mass_ratio: value 0 is out of range (allowed "
+                                  "[1e-15, 0.01])"));
+    done(&r);
+    r = run("dyno --cycles 2 --set damper.gas_pressure_bar=5 --set fluid.gas_oil_mass_ratio=1e-15");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "cavitation: compression from"));
+    assert_null(strstr(r.err, "CVODE"));
+    done(&r);
 }
 
 static void compare_fit_and_correlation(void **state)
