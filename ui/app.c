@@ -76,9 +76,6 @@ static snap_t *snapshot(const app_t *a, err_t *e)
     s->c = *a->c;
     memcpy(s->level, a->level, sizeof s->level);
     memcpy(s->path, a->path, sizeof s->path);
-    s->cmp_own = a->cmp_own;
-    memcpy(s->cmp_name, a->cmp_name, sizeof s->cmp_name);
-    memcpy(s->cmp_level, a->cmp_level, sizeof s->cmp_level);
     return s;
 }
 
@@ -122,9 +119,6 @@ static reaction_t restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int 
     *a->c = s->c;
     memcpy(a->level, s->level, sizeof a->level);
     memcpy(a->path, s->path, sizeof a->path);
-    a->cmp_own = s->cmp_own;
-    memcpy(a->cmp_name, s->cmp_name, sizeof a->cmp_name);
-    memcpy(a->cmp_level, s->cmp_level, sizeof a->cmp_level);
     free(s);
     a->dirty = true;
     if (moved)

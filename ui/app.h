@@ -33,15 +33,12 @@ enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series fro
 
 /* An undo step: the case and the design on screen, and where the case
  * came from (an undo of R, opening a file, gives back the file it replaced:
- * ^S must write there, not to the file opened after) with the design
- * compared with. */
+ * ^S must write there, not to the file opened after).  The session's choice
+ * of the design compared with (C, n) is no case edit and not undone. */
 typedef struct {
     case_t c;
     int level[CASE_NVARS];
     char path[512];
-    bool cmp_own;
-    char cmp_name[CASE_NAME_LEN];
-    int cmp_level[CASE_NVARS];
 } snap_t;
 
 struct app;

@@ -231,15 +231,21 @@ static reaction_t typed(app_t *a, void *ctx, const char *t)
         app_fail(a, &e);
     } else {
         *a->c = *c;
-        char tol[32];
+        char tol[32], aim[96] = "";
         tol_text(b, a->ascii, tol, sizeof tol);
+        /* eq. 11 measures from min and max: the signed eps_DF aims at the
+         * band's middle, which is the nominal only in a symmetric band */
+        double mid = 0.5 * (b->fmin + b->fmax);
+        if (a->c->objectives.df_mode == DF_SIGNED_MEAN &&
+            fabs(mid - b->fnom) > 1e-9 * fabs(b->fnom))
+            snprintf(aim, sizeof aim, "; eq. 11 aims at %g", mid);
         if (bs->col == BAND_MIN || bs->col == BAND_MAX) /* what the edit did to the band */
-            app_say(a, false, "%s row %d %s %g N: nominal %g N kept, tolerance %s %%",
+            app_say(a, false, "%s row %d %s %g N: nominal %g N kept, tolerance %s %%%s",
                     direction_name((direction_t)dir), idx + 1, bs->col == BAND_MIN ? "min" : "max",
-                    bs->col == BAND_MIN ? b->fmin : b->fmax, b->fnom, tol);
+                    bs->col == BAND_MIN ? b->fmin : b->fmax, b->fnom, tol, aim);
         else
-            app_say(a, false, "%s row %d updated: %g / %g / %g N, tolerance %s %%",
-                    direction_name((direction_t)dir), idx + 1, b->fmin, b->fnom, b->fmax, tol);
+            app_say(a, false, "%s row %d updated: %g / %g / %g N, tolerance %s %%%s",
+                    direction_name((direction_t)dir), idx + 1, b->fmin, b->fnom, b->fmax, tol, aim);
         r = REACT_EVAL;
     }
     free(c);

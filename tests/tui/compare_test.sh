@@ -70,6 +70,9 @@ check "the max prompt opens with 220 selected" "rebound row 1 max N: 220"
 keys 2 3 0 Enter
 check "max 230: the nominal is kept and the new tolerance said" \
     "rebound row 1 max 230 N: nominal 200 N kept, tolerance -10.0/+15.0 %"
+# the signed eps_DF (eq. 11) measures from min and max: its target is the
+# middle, which an asymmetric band moves off the nominal (found by review)
+check "an asymmetric band: where eq. 11 aims is said" "aims at 205"
 if row1 | grep -q " 180  *200  *230 -10.0/+15.0 "; then ok "the row: 180 / 200 / 230, -10.0/+15.0 %"; else bad "row 1 after max 230" "$(row1)"; fi
 keys h h Enter 2 0 5 Enter
 check "a min above the nominal is refused, not a moved nominal" \
