@@ -150,6 +150,11 @@ double evaluate_band_temperature(const case_t *c)
                                                : c->fluid.temperature;
 }
 
+int evaluate_band_damper(const case_t *c, const design_t *d, damper_t **out, err_t *e)
+{
+    return damper_create_at(c, d, evaluate_band_temperature(c), out, e);
+}
+
 /* The damper at the bands' temperature: dm itself when it is the operating one. */
 static int band_damper(const case_t *c, const design_t *d, damper_t *dm, damper_t **band_dm,
                        err_t *e)

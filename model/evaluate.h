@@ -19,7 +19,7 @@ typedef struct {
     /* critical disc stress of each valve at the stress velocities, Pa */
     int n_stress_v;
     double stress[DIR_COUNT][CASE_MAX_STRESS_V];
-    double lift[DIR_COUNT][CASE_MAX_STRESS_V]; /* m */
+    double lift[DIR_COUNT][CASE_MAX_STRESS_V];      /* m */
     int stress_entry[DIR_COUNT][CASE_MAX_STRESS_V]; /* the stack entry that sees it */
     double critical_stress; /* highest velocity, most stressed valve (paper §6), Pa */
     direction_t critical_valve;
@@ -49,6 +49,10 @@ int evaluate_quasi_static(const case_t *c, const design_t *d, eval_qs_t *out, er
 /* The oil temperature of the band forces, K: constraints.band_temperature,
  * 0 there meaning fluid.temperature (the operating one). */
 double evaluate_band_temperature(const case_t *c);
+/* The damper at that temperature: what the bands are checked against, so
+ * also what a curve drawn with the bands or fitted to them must be (found by
+ * review: the fit and the plots used the operating temperature). */
+int evaluate_band_damper(const case_t *c, const design_t *d, damper_t **out, err_t *e);
 
 /* From out->stress and out->eps_s_valve: eps_S, the critical valve and
  * stress (paper §6: highest velocity, most stressed valve), life and the

@@ -74,7 +74,8 @@ static int residuals(const gsl_vector *t, void *arg, gsl_vector *f)
     struct fit_ctx *x = arg;
     apply(x, t);
     damper_t *dm = NULL;
-    if (damper_create(x->c, &x->p->design, &dm, NULL) != SO_OK)
+    double temp = x->p->temperature > 0 ? x->p->temperature : x->c->fluid.temperature;
+    if (damper_create_at(x->c, &x->p->design, temp, &dm, NULL) != SO_OK)
         return GSL_EDOM;
     double sign = x->p->dir == DIR_REBOUND ? 1.0 : -1.0;
     int rc = GSL_SUCCESS;

@@ -18,6 +18,8 @@ typedef struct {
     double velocity[FIT_MAX_POINTS]; /* m/s, magnitudes */
     double force[FIT_MAX_POINTS];    /* N, magnitudes */
     design_t design;                 /* the stack the targets were measured with */
+    double temperature; /* K of the oil the targets hold at (a band's: its band temperature);
+                         * 0: fluid.temperature */
     int max_iter;
 } fit_problem_t;
 

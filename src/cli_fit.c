@@ -9,6 +9,7 @@
 #include "cli.h"
 #include "cli_measured.h"
 #include "csv.h"
+#include "evaluate.h"
 #include "fit.h"
 #include "valve_stack.h"
 
@@ -35,8 +36,8 @@ static int parse_params(const char *s, bool use[FIT_NPARAMS])
 
 /* A measured target: columns by name; in a signed file (velocities of both
  * signs) only the rows of dir (rebound: v > 0). */
-static int read_target(const char *path, const char *columns, const char *units,
-                       int decimal_comma, direction_t dir, fit_problem_t *p)
+static int read_target(const char *path, const char *columns, const char *units, int decimal_comma,
+                       direction_t dir, fit_problem_t *p)
 {
     static const char *const v_names[] = {"velocity_m_per_s", "velocity", "v", "speed",
                                           "v_m_per_s",        NULL};
@@ -45,8 +46,8 @@ static int read_target(const char *path, const char *columns, const char *units,
     err_t e = {0};
     int rc = cli_table_read(path, decimal_comma, &t, &e), jv = -1, jf = -1;
     double sv = 1, sf = 1; /* the columns' units to SI */
-    if (!rc && (jv = cli_measured_column(t, columns, units, "v", v_names, 0, UNIT_VELOCITY, &sv,
-                                         &e)) >= 0)
+    if (!rc &&
+        (jv = cli_measured_column(t, columns, units, "v", v_names, 0, UNIT_VELOCITY, &sv, &e)) >= 0)
         jf = cli_measured_column(t, columns, units, "F", f_names, 1, UNIT_FORCE, &sf, &e);
     if (!rc && (jv < 0 || jf < 0))
         rc = SO_ERR_INPUT;
@@ -166,9 +167,13 @@ static int fit_parse_args(int argc, char **argv, fit_args_t *a)
 /* The fit's target: the band's nominal curve or a measured file. */
 static int fit_target(const fit_args_t *a, const case_t *c, fit_problem_t *p)
 {
-    if (strcmp(a->target, "band") != 0)
-        return read_target(a->target, a->columns, a->units, a->decimal_comma, (direction_t)a->dir, p);
+    if (strcmp(a->target, "band") != 0) { /* measured at the operating temperature (say so) */
+        p->temperature = c->fluid.temperature;
+        return read_target(a->target, a->columns, a->units, a->decimal_comma, (direction_t)a->dir,
+                           p);
+    }
     const band_t *b = &c->band[a->dir];
+    p->temperature = evaluate_band_temperature(c); /* the band's forces hold there */
     p->n = b->n;
     for (int i = 0; i < b->n; i++) {
         p->velocity[i] = b->row[i].velocity;
@@ -180,8 +185,8 @@ static int fit_target(const fit_args_t *a, const case_t *c, fit_problem_t *p)
 static void fit_print(const fit_problem_t *p, const fit_result_t *r, const char *label,
                       const char *target)
 {
-    printf("fit of the %s valve, design %s, target %s: %d iterations (%s)\n",
-           direction_name(p->dir), label, target, r->iterations, r->stop_reason);
+    printf("fit of the %s valve, design %s, target %s at %.1f K oil: %d iterations (%s)\n",
+           direction_name(p->dir), label, target, p->temperature, r->iterations, r->stop_reason);
     static const double from_file[FIT_NPARAMS] = {MM, MM, MM2, MM2};
     static const char *const units[FIT_NPARAMS] = {"mm", "mm", "mm^2", "mm^2"};
     const double vb[] = {r->before.outer_radius, r->before.preload, r->before.bleed_area,

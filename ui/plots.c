@@ -31,7 +31,7 @@ int plots_force_curve(const case_t *c, const design_t *d, double vmax, double *v
     damper_point_t *pt = n >= 2 ? malloc(sizeof *pt * (size_t)n) : NULL;
     bool *solved = n >= 2 ? malloc(sizeof *solved * (size_t)n) : NULL;
     int k = 0;
-    if (pt && solved && damper_create(c, d, &dm, NULL) == SO_OK) {
+    if (pt && solved && evaluate_band_damper(c, d, &dm, NULL) == SO_OK) {
         fv_curve_sweep(dm, vmax, n, pt, solved, NULL); /* the failed points are left out */
         for (int i = 0; i < n; i++)
             if (solved[i]) {
@@ -166,7 +166,7 @@ static void force_grid(const case_t *c, const design_t *d, double vmax, int n, d
     bool *solved = malloc(sizeof *solved * (size_t)n);
     for (int i = 0; i < n; i++)
         f[i] = NAN;
-    if (pt && solved && damper_create(c, d, &dm, NULL) == SO_OK) {
+    if (pt && solved && evaluate_band_damper(c, d, &dm, NULL) == SO_OK) {
         fv_curve_sweep(dm, vmax, n, pt, solved, NULL);
         for (int i = 0; i < n; i++) {
             f[i] = solved[i] ? pt[i].force : NAN;

@@ -5,6 +5,7 @@
 
 #include "case_io.h"
 #include "damper.h"
+#include "evaluate.h"
 #include "fit.h"
 
 static void synthetic_targets(const case_t *truth, const design_t *d, direction_t dir,
@@ -63,6 +64,50 @@ static void recovers_known_geometry(void **state)
     free(c);
 }
 
+/* A fit to the band is a fit at the band's temperature: the fitted model's
+ * forces are the ones eval checks against the band (found by review: the fit
+ * used the operating temperature, 0 % off there, +5.5 % in eval at 253 K). */
+static void fits_at_the_targets_temperature(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    c->constraints.band_temperature = 253.0;
+    fit_problem_t *p = calloc(1, sizeof *p);
+    int l19[6] = {3, 7, 3, 4, 1, 8};
+    assert_int_equal(case_design_from_levels(c, l19, &p->design, NULL), SO_OK);
+    p->dir = DIR_REBOUND;
+    p->temperature = evaluate_band_temperature(c);
+    p->use[FIT_PRELOAD] = p->use[FIT_BLEED_AREA] = true;
+    fit_default_bounds(&c->valve[DIR_REBOUND], p);
+    p->n = c->band[DIR_REBOUND].n;
+    for (int i = 0; i < p->n; i++) {
+        p->velocity[i] = c->band[DIR_REBOUND].row[i].velocity;
+        p->force[i] = c->band[DIR_REBOUND].row[i].fnom;
+    }
+    fit_result_t r;
+    err_t e = {0};
+    if (fit_valve(c, p, &r, &e) != SO_OK)
+        fail_msg("%s", e.msg);
+    eval_qs_t *q = calloc(1, sizeof *q);
+    assert_int_equal(evaluate_quasi_static(c, &p->design, q, NULL), SO_OK);
+    assert_true(q->band_temperature == 253.0);
+    for (int i = 0; i < p->n; i++)
+        assert_close(q->band_force[DIR_REBOUND][i], r.model_force[i], 1e-9, 0);
+    /* the same fit at the operating temperature gives other forces there */
+    case_t *c2 = malloc(sizeof *c2);
+    assert_int_equal(case_io_load_default(c2, NULL), SO_OK);
+    c2->constraints.band_temperature = 253.0;
+    p->temperature = 0;
+    assert_int_equal(fit_valve(c2, p, &r, NULL), SO_OK);
+    assert_int_equal(evaluate_quasi_static(c2, &p->design, q, NULL), SO_OK);
+    assert_true(fabs(q->band_force[DIR_REBOUND][0] / r.model_force[0] - 1) > 0.01);
+    free(q);
+    free(p);
+    free(c);
+    free(c2);
+}
+
 static void respects_bounds(void **state)
 {
     (void)state;
@@ -119,6 +164,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(recovers_known_geometry),
+        cmocka_unit_test(fits_at_the_targets_temperature),
         cmocka_unit_test(respects_bounds),
         cmocka_unit_test(stress_factor_scaling),
     };

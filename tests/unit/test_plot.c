@@ -336,6 +336,33 @@ static void force_plot_band_inside(void **state)
 }
 
 /* A stale PSD plot says so and names the curve the previous design's. */
+/* The force curve drawn with the bands is the model at the bands'
+ * temperature (found by review: it was the operating one's while the
+ * bands were checked at constraints.band_temperature_K). */
+static void force_curve_at_the_bands_temperature(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    design_t d;
+    int l19[6] = {3, 7, 3, 4, 1, 8};
+    assert_int_equal(case_design_from_levels(c, l19, &d, NULL), SO_OK);
+    double v[2][41], f[2][41];
+    int n0 = plots_force_curve(c, &d, 0.13, v[0], f[0], 41); /* the operating one's */
+    c->constraints.band_temperature = 253.0;
+    int n1 = plots_force_curve(c, &d, 0.13, v[1], f[1], 41);
+    assert_int_equal(n0, 41);
+    assert_int_equal(n1, 41);
+    eval_qs_t *q = calloc(1, sizeof *q);
+    assert_int_equal(evaluate_quasi_static(c, &d, q, NULL), SO_OK);
+    /* 0.13 m/s, the band's first rebound row, is the sweep's last point */
+    assert_close(v[1][40], c->band[DIR_REBOUND].row[0].velocity, 1e-12, 0);
+    assert_close(fabs(f[1][40]), q->band_force[DIR_REBOUND][0], 1e-9, 0);
+    assert_true(fabs(f[1][40] / f[0][40] - 1) > 0.01); /* the cold oil's force differs */
+    free(q);
+    free(c);
+}
+
 static void psd_stale_marked(void **state)
 {
     (void)state;
@@ -528,6 +555,7 @@ int main(void)
         cmocka_unit_test(grid_toggles),
         cmocka_unit_test(note_and_utf8_labels),
         cmocka_unit_test(force_plot_band_inside),
+        cmocka_unit_test(force_curve_at_the_bands_temperature),
         cmocka_unit_test(psd_stale_marked),
         cmocka_unit_test(tiny_plot_keeps_axes),
         cmocka_unit_test(marked_lines_carry_their_glyph),
