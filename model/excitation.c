@@ -94,6 +94,29 @@ static int gaussian_preroll(const excitation_params_t *p)
     return p->kind == EXC_MULTISINE ? 0 : (int)lround(p->preroll * p->sample_rate);
 }
 
+double excitation_filter_decay(const excitation_params_t *p)
+{
+    return 2.0 * M_PI * p->cutoff * sin(M_PI / (2.0 * p->filter_order));
+}
+
+double excitation_preroll_needed(const excitation_params_t *p)
+{
+    return -log(EXCITATION_SETTLED) / excitation_filter_decay(p);
+}
+
+/* Samples of the filter's impulse response that its noise gain sums: until
+ * its energy has fallen below 1e-18 of the first sample's (ulps of the sum),
+ * at least 8192.  A fixed 8192 (2 s at 4096 Hz) cut the response off for low
+ * cutoffs: sigma 14.6 mm instead of 1.67 at 0.1 Hz (found by review); at the
+ * paper's 30 Hz the response is e^-144 down by then, so the sum is that of
+ * before, bit for bit. */
+static long gain_samples(const excitation_params_t *p)
+{
+    double t = log(1e18) / (2.0 * excitation_filter_decay(p));
+    double n = ceil(t * p->sample_rate);
+    return n > 8192 ? (long)n : 8192;
+}
+
 /* Filtered Gaussian noise (D10), n samples into r (no fade); r holds n + the
  * pre-roll: the noise is generated and filtered in place and shifted down
  * (no second record-sized buffer: its page faults cost more than its
@@ -106,22 +129,36 @@ static int gaussian_command(const excitation_params_t *p, int n, double *r, err_
         return rc;
     int nsec = p->filter_order / 2;
     int npre = gaussian_preroll(p);
-    double *h = calloc(8192, sizeof(double));
-    if (!h)
-        return err_set(e, SO_ERR_RUN, "out of memory");
-    /* noise gain of the filter: sqrt(sum h^2) of its impulse response */
-    h[0] = 1.0;
-    excitation_filter((const double(*)[5])sos, nsec, h, 8192);
-    double g2 = 0;
-    for (int i = 0; i < 8192; i++)
-        g2 += h[i] * h[i];
-    double scale = p->sigma / sqrt(g2);
+    double gain;
+    if ((rc = excitation_noise_gain(p, &gain, e)))
+        return rc;
+    double scale = p->sigma / gain;
     excitation_gaussian((uint64_t)p->seed, r, n + npre);
     excitation_filter((const double(*)[5])sos, nsec, r, n + npre);
     for (int i = 0; i < n; i++)
         r[i] = scale * r[npre + i]; /* reads ahead of the writes */
-    free(h);
     return rc;
+}
+
+int excitation_noise_gain(const excitation_params_t *p, double *gain, err_t *e)
+{
+    double sos[MAX_SECTIONS][5];
+    int rc = excitation_butterworth(p->filter_order, p->cutoff, p->sample_rate, sos, e);
+    if (rc)
+        return rc;
+    long nh = gain_samples(p);
+    double *h = calloc((size_t)nh, sizeof(double));
+    if (!h)
+        return err_set(e, SO_ERR_RUN, "out of memory for the filter's impulse response");
+    /* noise gain of the filter: sqrt(sum h^2) of its impulse response */
+    h[0] = 1.0;
+    excitation_filter((const double(*)[5])sos, p->filter_order / 2, h, (int)nh);
+    double g2 = 0;
+    for (long i = 0; i < nh; i++)
+        g2 += h[i] * h[i];
+    free(h);
+    *gain = sqrt(g2);
+    return SO_OK;
 }
 
 int excitation_multisine_period(const excitation_params_t *p, double *out, err_t *e)

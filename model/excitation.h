@@ -27,6 +27,21 @@ typedef struct excitation excitation_t;
 int excitation_create(const excitation_params_t *p, double duration, excitation_t **out, err_t *e);
 void excitation_free(excitation_t *x);
 
+/* The Butterworth noise filter's slowest decay rate, 1/s: the real part of
+ * its least damped pole, 2 pi cutoff sin(pi / (2 order)) (analog poles; the
+ * prewarped bilinear transform keeps them for cutoff << sample rate).  Its
+ * impulse response, and the start from rest the pre-roll discards, fall off
+ * as exp(-rate t). */
+double excitation_filter_decay(const excitation_params_t *p);
+/* The pre-roll the Gaussian command needs: the start from rest down to
+ * EXCITATION_SETTLED of the response (the case check refuses less). */
+#define EXCITATION_SETTLED 1e-3
+double excitation_preroll_needed(const excitation_params_t *p);
+
+/* The Butterworth filter's noise gain, sqrt(sum h^2) of its impulse
+ * response (the Gaussian command is scaled by sigma / gain, D10). */
+int excitation_noise_gain(const excitation_params_t *p, double *gain, err_t *e);
+
 /* The multisine period (s) for these parameters (the record), or SO_ERR_INPUT
  * if the record is not a whole number of samples or holds no line. */
 int excitation_multisine_period(const excitation_params_t *p, double *out, err_t *e);

@@ -9,6 +9,7 @@
 
 #include "case_io.h"
 #include "case_load.h"
+#include "excitation.h"
 #include "units.h"
 #include "vibration.h"
 
@@ -73,6 +74,14 @@ static int check_rig_and_sampling(const case_load_ctx_t *x, const config_t *cfg,
     if (ex->filter_order % 2)
         return case_load_fail(x, config_lookup(cfg, "excitation.filter_order"),
                               "must be even (cascaded second-order sections)");
+    double need = excitation_preroll_needed(ex);
+    if (ex->kind == EXC_GAUSSIAN && ex->preroll < need)
+        return case_load_fail(x, config_lookup(cfg, "excitation.preroll_s"),
+                              "%g s is shorter than the noise filter needs to settle at "
+                              "cutoff_Hz %g, filter_order %d (its start from rest decays to %g "
+                              "of the response in %.3g s): allowed at least %.3g s",
+                              ex->preroll, ex->cutoff, ex->filter_order, EXCITATION_SETTLED, need,
+                              need);
     if (!(o->psd_f_hi < 0.5 * ex->sample_rate))
         return case_load_fail(x, config_lookup(cfg, "objectives.psd_high_Hz"),
                               "must be below the Nyquist frequency %g Hz", 0.5 * ex->sample_rate);

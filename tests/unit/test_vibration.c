@@ -447,6 +447,38 @@ static void excitation_statistics(void **state)
     assert_close(10 * log10(gc2), -3.0103, 0, 1e-3);
 }
 
+/* The noise gain is the whole impulse response's: sum h^2 = 2 ENBW / fs,
+ * a Butterworth's ENBW = fc (pi / 2N) / sin(pi / 2N), for low cutoffs too
+ * (found by review: a fixed 8192 samples gave 8.8 times sigma at 0.1 Hz);
+ * and the case check asks for a pre-roll that lets the filter settle. */
+static void noise_gain_of_the_whole_response(void **state)
+{
+    (void)state;
+    const double cut[] = {0.1, 0.5, 5, 30};
+    const int order[] = {2, 4, 8};
+    for (size_t i = 0; i < sizeof cut / sizeof *cut; i++)
+        for (size_t j = 0; j < sizeof order / sizeof *order; j++) {
+            excitation_params_t p = base.excitation;
+            p.cutoff = cut[i];
+            p.filter_order = order[j];
+            double g, a = M_PI / (2.0 * order[j]);
+            assert_int_equal(excitation_noise_gain(&p, &g, NULL), SO_OK);
+            double want = sqrt(2.0 * cut[i] * a / sin(a) / p.sample_rate);
+            if (fabs(g / want - 1) > 2e-3)
+                fail_msg("%g Hz, order %d: gain %.6g, theory %.6g", cut[i], order[j], g, want);
+        }
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    c->excitation.cutoff = 1.0;
+    assert_int_equal(case_io_validate(c, &e), SO_ERR_INPUT);
+    if (!strstr(e.msg, "excitation.preroll_s") || !strstr(e.msg, "allowed at least 2.87 s"))
+        fail_msg("%s", e.msg);
+    c->excitation.preroll = 3.0;
+    assert_int_equal(case_io_validate(c, &e), SO_OK);
+    free(c);
+}
+
 /* ---- determinism ---- */
 
 typedef struct {
@@ -623,6 +655,7 @@ int main(void)
         cmocka_unit_test(pid_tracks_1hz),
         cmocka_unit_test(parseval_and_sine),
         cmocka_unit_test(excitation_statistics),
+        cmocka_unit_test(noise_gain_of_the_whole_response),
         cmocka_unit_test(excitation_eval_is_gsl_spline),
         cmocka_unit_test(determinism),
         cmocka_unit_test(stiffer_mount_moves_resonance_up),
