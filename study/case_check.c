@@ -167,6 +167,17 @@ int case_load_cross_check(const case_load_ctx_t *x, const config_t *cfg, case_t 
                               p->reference);
     if ((rc = check_rig_and_sampling(x, cfg, c)) || (rc = case_load_uncertainty(x, cfg, c)))
         return rc;
+    /* the constraint's limit is constraints.max_stress_MPa; the disc
+     * material's allowable stress bounds it (a lower limit is a safety
+     * factor).  Found by review: the material's value was read and never
+     * used, so an edit of it changed nothing, silently. */
+    if (c->constraints.max_stress > c->disc.allowable_stress)
+        return case_load_fail(x, config_lookup(cfg, "constraints.max_stress_MPa"),
+                              "%g MPa is above disc.allowable_stress_MPa (%g MPa): the stress "
+                              "limit may not exceed the disc material's allowable stress "
+                              "(allowed up to %g MPa)",
+                              c->constraints.max_stress / MPA, c->disc.allowable_stress / MPA,
+                              c->disc.allowable_stress / MPA);
     if (c->optimizer.travel_objective && c->optimizer.no_psd) /* the travel is the rig's */
         return case_load_fail(x, config_lookup(cfg, "optimizer.travel_objective"),
                               "needs the rig: optimizer.no_psd must be false");

@@ -165,7 +165,7 @@ static const field_t disc_fields[] = {
     NUM("stress_factor", disc_material_t, stress_factor, 1, 0.01, 10, 0, "-",
         "c_sigma: plate-theory correction of a valve without its own (fitted)"),
     NUM("allowable_stress_MPa", disc_material_t, allowable_stress, MPA, 1, 10000, 0, "MPa",
-        "allowable stress (Table 3, D6)"),
+        "allowable stress (Table 3, D6): the most constraints.max_stress_MPa may be"),
 };
 
 static const field_t fatigue_fields[] = {
@@ -189,7 +189,7 @@ static const field_t rig_fields[] = {
     NUM("bulk_modulus_Pa", rig_params_t, bulk_modulus, 1, 1e7, 1e11, 0, "Pa",
         "actuator oil bulk modulus"),
     NUM("rod_diameter_mm", rig_params_t, rod_diameter, MM, 1, 1000, 0, "mm",
-        "actuator rod diameter"),
+        "actuator rod diameter (Table 2, for the record: the model uses piston_area_mm2)"),
     NUM("chamber_volume_m3", rig_params_t, chamber_volume, 1, 1e-9, 1, 0, "m^3", "V_A0 = V_B0"),
     NUM("piston_area_mm2", rig_params_t, piston_area, MM2, 1, 1e6, 0, "mm^2", "A, each side"),
     NUM("piston_mass_kg", rig_params_t, piston_mass, 1, 1e-3, 1e4, 0, "kg", "m_a"),
@@ -300,7 +300,7 @@ static const field_t objective_fields[] = {
 static const field_t constraint_fields[] = {
     BOOL("force_in_band", constraint_params_t, force_in_band, "every band force inside [min, max]"),
     NUM("max_stress_MPa", constraint_params_t, max_stress, MPA, 1e-3, 10000, 0, "MPa",
-        "critical disc stress limit"),
+        "critical disc stress limit (at most disc.allowable_stress_MPa)"),
     NUM("max_psd_error", constraint_params_t, max_psd_error, 1, 0, 1e6, 0, "-",
         "eps_PSD limit (0 = off)"),
     NUM("band_temperature_K", constraint_params_t, band_temperature, 1, 0, CASE_MAX_TEMPERATURE,

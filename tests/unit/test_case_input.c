@@ -383,6 +383,33 @@ static void rig_pressures_cross_checked(void **state)
     free(b);
 }
 
+/* The stress limit and the disc material's allowable stress: the limit may
+ * be lower (a safety factor), not higher; an edit of the allowable that the
+ * limit exceeds is refused at the limit's line (found by review: the
+ * allowable was read and never used, so its edit changed nothing). */
+static void stress_limit_within_the_allowable(void **state)
+{
+    (void)state;
+    int line;
+    char *a = default_with("allowable_stress_MPa = 1600.0;", "allowable_stress_MPa = 900.0;", NULL);
+    char *b = replaced(a, "max_stress_MPa = 1600.0;", "max_stress_MPa = 1600.0;", &line);
+    expect_refused(b, line, "constraints.max_stress_MPa: 1600 MPa is above",
+                   "disc.allowable_stress_MPa (900 MPa)", "allowed up to 900 MPa", NULL);
+    free(b);
+    b = replaced(a, "max_stress_MPa = 1600.0;", "max_stress_MPa = 800.0;", &line);
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    char path[600];
+    write_file("limit.cfg", b);
+    snprintf(path, sizeof path, "%s/limit.cfg", dir);
+    if (case_io_load_file(path, c, &e))
+        fail_msg("%s", e.msg);
+    assert_true(c->constraints.max_stress == 800e6);
+    free(c);
+    free(a);
+    free(b);
+}
+
 /* One Welch segment: eps_PSD has no standard error (nan).  The boundary is
  * the model's: 8192 samples need a record of 12288 + 1 samples (3 s at
  * 4096 Hz, overlap 0.5), and psd then gives a finite eps_psd_se. */
@@ -551,6 +578,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(integers_past_32_bits_refused),
         cmocka_unit_test(set_refuses_the_same_range),
+        cmocka_unit_test(stress_limit_within_the_allowable),
         cmocka_unit_test(integers_read_as_written),
         cmocka_unit_test(scanner_runs_end_at_the_tokens),
         cmocka_unit_test(numbers_as_the_plain_search_finds),
