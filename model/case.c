@@ -6,6 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "units.h"
+
 static const char *const var_label[CASE_NVARS] = {
     "x1 compression thickness", "x2 compression discs",      "x3 rebound thickness",
     "x4 rebound discs",         "x5 top-mount force factor", "x6 top-mount displacement factor",
@@ -77,6 +79,9 @@ int case_parse_levels(const case_t *c, const char *text, int level[CASE_NVARS], 
                            "--design '%s': expected 6 comma-separated level numbers "
                            "(e.g. 3,7,3,4,1,8)",
                            text);
+        if (v < 1 || v > c->levels[i].n) /* before the cast: 4294967299 is no 3 */
+            return err_set(e, SO_ERR_INPUT, "--design '%s': x%d's level %ld is outside 1..%d", text,
+                           i + 1, v, c->levels[i].n);
         level[i] = (int)v;
         p = end;
         if (i < CASE_NVARS - 1) {
@@ -110,24 +115,27 @@ int case_parse_values(const char *text, design_t *out, err_t *e)
         double v = strtod(eq + 1, &end);
         if (end == eq + 1 || *end || errno || !isfinite(v))
             return err_set(e, SO_ERR_INPUT, "--values: '%s' is not a number", eq + 1);
+        /* the ranges a case's levels take (case.h), so a value is refused
+         * here exactly when a level of it would be (found by review: 1..50
+         * discs here, 64 in a case; s_F 1e-300 taken, then no root) */
         if (!strcmp(tok, "h_c") || !strcmp(tok, "h_r")) {
-            if (v < 0.01 || v > 2.0)
-                return err_set(e, SO_ERR_INPUT, "--values: %s = %g mm outside [0.01, 2] mm", tok,
-                               v);
-            d.thickness[tok[2] == 'c' ? DIR_COMPRESSION : DIR_REBOUND] = v * 1e-3;
+            if (!(v >= CASE_MIN_THICKNESS_MM && v <= CASE_MAX_THICKNESS_MM))
+                return err_set(e, SO_ERR_INPUT, "--values: %s = %g mm outside [%g, %g] mm", tok, v,
+                               CASE_MIN_THICKNESS_MM, CASE_MAX_THICKNESS_MM);
+            d.thickness[tok[2] == 'c' ? DIR_COMPRESSION : DIR_REBOUND] = v * MM;
         } else if (!strcmp(tok, "n_c") || !strcmp(tok, "n_r")) {
-            if (v != floor(v) || v < 1 || v > 50)
-                return err_set(e, SO_ERR_INPUT, "--values: %s = %g must be an integer in 1..50",
-                               tok, v);
+            if (v != floor(v) || v < 1 || v > CASE_MAX_DISCS)
+                return err_set(e, SO_ERR_INPUT, "--values: %s = %g must be an integer in 1..%d",
+                               tok, v, CASE_MAX_DISCS);
             d.discs[tok[2] == 'c' ? DIR_COMPRESSION : DIR_REBOUND] = (int)v;
-        } else if (!strcmp(tok, "s_f") || !strcmp(tok, "s_F")) {
-            if (v <= 0 || v > 100)
-                return err_set(e, SO_ERR_INPUT, "--values: s_F = %g outside (0, 100]", v);
-            d.force_factor = v;
-        } else if (!strcmp(tok, "s_x")) {
-            if (v <= 0 || v > 100)
-                return err_set(e, SO_ERR_INPUT, "--values: s_x = %g outside (0, 100]", v);
-            d.displacement_factor = v;
+        } else if (!strcmp(tok, "s_f") || !strcmp(tok, "s_F") || !strcmp(tok, "s_x")) {
+            if (!(v >= CASE_MIN_MOUNT_FACTOR && v <= CASE_MAX_MOUNT_FACTOR))
+                return err_set(e, SO_ERR_INPUT, "--values: %s = %g outside [%g, %g]", tok, v,
+                               CASE_MIN_MOUNT_FACTOR, CASE_MAX_MOUNT_FACTOR);
+            if (tok[2] == 'x')
+                d.displacement_factor = v;
+            else
+                d.force_factor = v;
         } else {
             return err_set(e, SO_ERR_INPUT,
                            "--values: unknown key '%s' (allowed: h_c, n_c, h_r, n_r in mm and "

@@ -32,6 +32,9 @@
  * leaves the doubles. */
 #define CASE_MIN_THICKNESS_MM 0.01
 #define CASE_MAX_MOUNT_FACTOR 100.0 /* top-mount force and displacement factors */
+/* The smallest mount factor (as the thinnest disc): below it the mount
+ * curve leaves the doubles. */
+#define CASE_MIN_MOUNT_FACTOR 1e-3
 #define CASE_MIN_TEMPERATURE  200.0 /* K: oil temperatures (operating, data, bands) */
 #define CASE_MAX_TEMPERATURE  500.0 /* K */
 #define CASE_MAX_SHIMS        50    /* entries of a listed stack (ReStackor lists up to 50) */

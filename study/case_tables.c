@@ -9,11 +9,6 @@
 #include "case_schema.h"
 #include "units.h"
 
-/* The smallest mount factor a design space may hold (the thinnest disc:
- * CASE_MIN_THICKNESS_MM, case.h): below it the mount curve leaves the
- * doubles. */
-#define CASE_MIN_MOUNT_FACTOR 1e-3
-
 static const char *const band_keys[] = {"velocity_m_per_s", "min_N", "nominal_N", "max_N",
                                         "tolerance_pct",    NULL};
 static const char *const design_keys[] = {"name", "levels", "note", NULL};

@@ -623,6 +623,23 @@ static void design_word_refused_with_the_names(void **state)
     assert_int_equal(lv[5], 8);
     assert_int_equal(case_parse_levels(c, "3,7,3", lv, &e), SO_ERR_INPUT);
     assert_non_null(strstr(e.msg, "expected 6 comma-separated level numbers"));
+    /* a level past int is no level (found by review: 4294967299 wrapped to 3) */
+    assert_int_equal(case_parse_levels(c, "4294967299,7,3,4,1,8", lv, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "x1's level 4294967299 is outside 1..5"));
+    assert_int_equal(case_parse_levels(c, "3,7,3,4,1,-1", lv, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "x6's level -1 is outside 1..10"));
+    /* --values takes what a case's levels take (case.h), no narrower, no wider */
+    design_t d;
+    assert_int_equal(case_design_from_levels(c, lv, &d, NULL), SO_OK);
+    assert_int_equal(case_parse_values("n_r=64,h_c=2,s_x=0.001,s_F=100", &d, &e), SO_OK);
+    assert_int_equal(d.discs[DIR_REBOUND], CASE_MAX_DISCS);
+    assert_true(d.force_factor == 100.0 && d.displacement_factor == 0.001);
+    assert_int_equal(case_parse_values("n_r=65", &d, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "integer in 1..64"));
+    assert_int_equal(case_parse_values("s_F=1e-300", &d, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "s_F = 1e-300 outside [0.001, 100]"));
+    assert_int_equal(case_parse_values("h_r=0.005", &d, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "outside [0.01, 2] mm"));
     free(c);
 }
 
