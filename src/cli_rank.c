@@ -77,37 +77,74 @@ static int rank_parse_args(int argc, char **argv, rank_args_t *a)
     return EXIT_OK;
 }
 
+/* One preference of the case from an option's text, by the case's own
+ * field and rule (range, "inf"): --c and --weights are the case's keys, so
+ * they take what the case file takes (found by review: NaN, -5, 1junk and
+ * c 0.0001 passed here while the case refused them). */
+static int set_preference(case_t *c, const char *key, const char *text, const char *option)
+{
+    err_t e = {0};
+    int i = case_io_field_find("preferences", key);
+    if (i < 0 || case_io_field_parse(c, i, text, &e))
+        return cli_usage_error("rank", "%s '%s': %s", option, text,
+                               e.msg[0] ? e.msg : "no such preference");
+    return EXIT_OK;
+}
+
+/* --c and --weights into the case's preferences (before dp_results_init). */
+static int rank_apply_preferences(const rank_args_t *a, case_t *c)
+{
+    int rc = a->cexp ? set_preference(c, "minkowski_c", a->cexp, "--c") : EXIT_OK;
+    if (rc || !a->weights)
+        return rc;
+    static const char *const keys[3] = {"weight_total_discs", "weight_distinct_thickness",
+                                        "weight_fatigue_life"};
+    char buf[256], *save = NULL;
+    int k = 0;
+    if (strlen(a->weights) >= sizeof buf)
+        return cli_usage_error("rank", "--weights: too long");
+    strcpy(buf, a->weights);
+    for (char *t = strtok_r(buf, ",", &save); t && k < 4; t = strtok_r(NULL, ",", &save))
+        if (k++ < 3 && (rc = set_preference(c, keys[k - 1], t, "--weights")))
+            return rc;
+    if (k != 3)
+        return cli_usage_error("rank", "--weights '%s' needs three numbers, e.g. 1,1,1",
+                               a->weights);
+    return EXIT_OK;
+}
+
+/* The numbers of a comma-separated list, exactly n, each finite: SO_OK. */
+static int parse_numbers(const char *text, int n, double *out)
+{
+    const char *s = text;
+    for (int k = 0; k < n; k++) {
+        char *end;
+        errno = 0;
+        out[k] = strtod(s, &end);
+        if (end == s || errno || !isfinite(out[k]) || (k < n - 1 ? *end != ',' : *end != '\0'))
+            return SO_ERR_INPUT;
+        s = end + 1;
+    }
+    return SO_OK;
+}
+
 /* --ref (objective values or utopia; a design name was set in the case
- * before dp_results_init), --c, --no-normalize and --weights onto r. */
+ * before dp_results_init) and --no-normalize onto r. */
 static int rank_apply_options(const rank_args_t *a, int named, int m, dp_results_t *r)
 {
     if (a->ref && !named && strcmp(a->ref, "utopia")) {
-        int k = 0;
-        for (char *s = (char *)a->ref, *end; k < m; s = end + 1) {
-            r->p0[k++] = strtod(s, &end);
-            if (end == s || (*end != ',' && k < m) || (*end && k == m))
-                return cli_usage_error("rank",
-                                       "--ref '%s': utopia, a design name or %d "
-                                       "comma-separated objective values",
-                                       a->ref, m);
-        }
+        if (parse_numbers(a->ref, m, r->p0))
+            return cli_usage_error("rank",
+                                   "--ref '%s': utopia, a design name or %d comma-separated "
+                                   "finite objective values",
+                                   a->ref, m);
         if (m == 4)
             r->p0[DP_F_TRAVEL] *= MM; /* the mount travel in mm, as pareto.csv gives it */
     } else if (a->ref && !strcmp(a->ref, "utopia")) {
         memset(r->p0, 0, sizeof r->p0);
     }
-    if (a->cexp) {
-        char *end = (char *)a->cexp; /* set by strtod unless "inf" */
-        r->minkowski_c = !strcmp(a->cexp, "inf") ? INFINITY : strtod(a->cexp, &end);
-        if (strcmp(a->cexp, "inf") && (*end || !(r->minkowski_c > 0)))
-            return cli_usage_error("rank", "--c '%s' must be > 0 or inf", a->cexp);
-    }
     if (a->no_norm)
         r->normalize = 0;
-    if (a->weights &&
-        sscanf(a->weights, "%lf,%lf,%lf", &r->weight[0], &r->weight[1], &r->weight[2]) != 3)
-        return cli_usage_error("rank", "--weights '%s' needs three numbers, e.g. 1,1,1",
-                               a->weights);
     return EXIT_OK;
 }
 
@@ -118,9 +155,9 @@ static int rank_weighted_sum_write(const rank_args_t *a, const dp_results_t *r, 
 {
     int n = r->n, m = r->m;
     double w[4] = {0, 0, 0, 0};
-    int k = sscanf(a->wsum, "%lf,%lf,%lf,%lf", &w[0], &w[1], &w[2], &w[3]);
-    if (k != m || w[0] < 0 || w[1] < 0 || w[2] < 0 || w[3] < 0)
-        return cli_usage_error("rank", "--weighted-sum '%s' needs %d weights >= 0", a->wsum, m);
+    if (parse_numbers(a->wsum, m, w) || w[0] < 0 || w[1] < 0 || w[2] < 0 || w[3] < 0)
+        return cli_usage_error("rank", "--weighted-sum '%s' needs %d finite weights >= 0", a->wsum,
+                               m);
     double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
     int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
     int rc = EXIT_OK;
@@ -188,6 +225,8 @@ int cli_rank(int argc, char **argv)
         rc = EXIT_RUN;
         goto cleanup;
     }
+    if ((rc = rank_apply_preferences(&a, c)))
+        goto cleanup;
     if (dp_results_init(&r, c, vib, m, &e)) {
         cli_error("rank", "%s", e.msg);
         rc = EXIT_RUN;

@@ -512,7 +512,21 @@ static void messages_once_and_rest_force(void **state)
         done(&r);
     }
     must(run("optimize --no-psd --pop 12 --gens 1 --out rk 2>/dev/null"));
-    const char *bad[] = {"--c -1", "--c x", "--weights 1,1", "--weighted-sum 1", "--ref 1,2,3,4"};
+    /* and what the case refuses in its preferences (found by review: NaN,
+     * negative weights, trailing text and c 0.0001 ranked) */
+    const char *bad[] = {"--c -1",
+                         "--c x",
+                         "--weights 1,1",
+                         "--weighted-sum 1",
+                         "--ref 1,2,3,4",
+                         "--weights 1,1,nan",
+                         "--weights -5,1,1",
+                         "--weights 1,1,1junk",
+                         "--weights 1,1,1,1",
+                         "--weighted-sum 1,1junk",
+                         "--weighted-sum nan,1",
+                         "--c 0.0001",
+                         "--ref nan,nan"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         run_t r = run("rank rk/pareto.csv %s", bad[i]);
         if (r.status != 2 || strncmp(r.err, "shockopt rank: ", 15) ||
@@ -520,6 +534,10 @@ static void messages_once_and_rest_force(void **state)
             fail_msg("rank %s: exit %d: %s", bad[i], r.status, r.err);
         done(&r);
     }
+    run_t rc = run("rank rk/pareto.csv --c 0.0001");
+    assert_non_null(strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20]"));
+    done(&rc);
+    must(run("rank rk/pareto.csv --c inf --weights 2,0,1 > /dev/null"));
     /* one prefix, the option named once */
     const struct {
         const char *cmd, *want;
