@@ -201,8 +201,12 @@ int cli_apply_set(case_t *c, const char *item, err_t *e)
         case_field_info_t fi;
         char *end;
         double v = strtod(eq + 1, &end);
-        if (case_io_field_info(i, &fi) == SO_OK && fi.numeric && end != eq + 1 && !*end &&
-            isfinite(v)) {
+        bool outside =
+            case_io_field_info(i, &fi) == SO_OK && fi.numeric &&
+            (v < fi.lo || v > fi.hi || (fi.lo_open && v == fi.lo) || (fi.hi_open && v == fi.hi));
+        /* only a number outside: 1e3 for an integer is in range, and the
+         * field's own message (an integer wanted) is the right one */
+        if (outside && end != eq + 1 && !*end && isfinite(v)) {
             char num[CLI_NUM_LEN];
             err_set(e, SO_ERR_INPUT, "%s: value %s is out of range (allowed %s)", path,
                     cli_num(num, v), fi.range);

@@ -534,6 +534,18 @@ static void messages_once_and_rest_force(void **state)
             fail_msg("rank %s: exit %d: %s", bad[i], r.status, r.err);
         done(&r);
     }
+    /* --set words a number out of range as the loader does, and only then:
+     * 1e3 for an integer is in range, not a number of that field (found by
+     * review: "value 1000 is out of range (allowed 4..50000)") */
+    run_t rs = run("eval --no-psd --set optimizer.population=1e3");
+    assert_int_equal(rs.status, 2);
+    assert_non_null(strstr(rs.err, "'1e3' refused: allowed integers 4..50000"));
+    assert_null(strstr(rs.err, "out of range"));
+    done(&rs);
+    rs = run("eval --no-psd --set optimizer.population=2");
+    assert_non_null(
+        strstr(rs.err, "optimizer.population: value 2 is out of range (allowed 4..50000)"));
+    done(&rs);
     run_t rc = run("rank rk/pareto.csv --c 0.0001");
     assert_non_null(strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20]"));
     done(&rc);
