@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,7 @@
 #include "cli.h"
 #include "csv.h"
 #include "damper_problem.h"
+#include "infile.h"
 
 void cli_error(const char *sub, const char *fmt, ...)
 {
@@ -402,7 +404,12 @@ int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t
     if (!decimal_comma)
         return csv_table_read_text(path, out, e);
     /* ';' separates the fields and ',' is the decimal point: rewrite the file
-     * to the reader's form in a temporary copy (the one reader stays csv_table) */
+     * to the reader's form in a temporary copy (the one reader stays csv_table).
+     * The reader's checks come first (found by review: the copy stopped at the
+     * cap and the cut file was read; a FIFO hung; a directory said nothing). */
+    int rc = infile_check(path, CSV_MAX_BYTES, "a CSV", NULL, e);
+    if (rc)
+        return rc;
     FILE *in = fopen(path, "rb");
     if (!in)
         return err_set(e, SO_ERR_INPUT, "%s: %s", path, strerror(errno));
@@ -421,10 +428,14 @@ int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t
     long n = 0;
     while ((ch = fgetc(in)) != EOF && ++n <= CSV_MAX_BYTES)
         fputc(ch == ',' ? '.' : ch == ';' ? ',' : ch, o);
-    int bad = ferror(in) || fclose(o) != 0;
+    bool over = ch != EOF; /* grew past the cap since the check: never read a cut copy */
+    int closed = fclose(o), bad = ferror(in) || closed != 0;
     fclose(in);
-    int rc = bad ? err_set(e, SO_ERR_RUN, "%s: cannot convert the decimal commas", path)
-                 : csv_table_read_text(tmp, out, e);
+    rc = over  ? err_set(e, SO_ERR_INPUT, "%s: larger than %lld bytes: a CSV may have at most that",
+                         path, (long long)CSV_MAX_BYTES)
+         : bad ? err_set(e, SO_ERR_RUN, "%s: cannot convert the decimal commas: %s", path,
+                         strerror(errno ? errno : EIO))
+               : csv_table_read_text(tmp, out, e);
     unlink(tmp);
     if (rc && e)
         msg_replace(e, tmp, path);

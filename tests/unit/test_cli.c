@@ -9,6 +9,7 @@
 #include "cli_harness.h"
 
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -851,6 +852,20 @@ static void measured_by_header(void **state)
     r = run("compare --measured comma.csv --decimal-comma");
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "\n0.13,199.49463505752266,"));
+    done(&r);
+    /* and the reader's checks first (found by review: a FIFO hung, a
+     * directory said nothing, a file past the cap was read cut) */
+    char fifo[512];
+    snprintf(fifo, sizeof fifo, "%s/comma.fifo", dir);
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0644), 0); /* a hang would end in meson's timeout */
+    r = run("compare --measured comma.fifo --decimal-comma");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "comma.fifo: not a regular file"));
+    done(&r);
+    r = run("compare --measured . --decimal-comma");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "not a regular file"));
     done(&r);
     /* fit --direction rebound on a signed file: only the rebound rows */
     r = run("curves --design 19 --points 21 --vmax 1.6 > signed.csv && %s fit --direction "
