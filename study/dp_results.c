@@ -457,6 +457,19 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
     int jse = rc ? -1 : csv_table_find(t, se_col, NULL);
     const char *yield_col[] = {"yield", NULL};
     int jy = rc ? -1 : csv_table_find(t, yield_col, NULL);
+    /* the levels' physical values, where the file has them (older files:
+     * none): a front read with another design space is refused, not
+     * relabelled (found by review: rank -c another.cfg printed 2 mm for the
+     * 0.2 mm designs the objectives belong to) */
+    static const char *const value_names[CASE_NVARS] = {
+        "compression_thickness_mm", "compression_discs",
+        "rebound_thickness_mm",     "rebound_discs",
+        "top_mount_force_factor",   "top_mount_displacement_factor"};
+    int jv[CASE_NVARS];
+    for (int j = 0; j < CASE_NVARS; j++) {
+        const char *col[] = {value_names[j], NULL};
+        jv[j] = rc ? -1 : csv_table_find(t, col, NULL);
+    }
     if (!rc && n > 0) {
         *x = malloc(sizeof(double) * CASE_NVARS * (size_t)n);
         *f = malloc(sizeof(double) * 4 * (size_t)n);
@@ -469,11 +482,20 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
             double lv;
             if ((rc = csv_table_number(t, i, jx[j], 1, &lv, e)))
                 break;
-            if (lv < 1 || lv > c->levels[j].n)
+            if (lv < 1 || lv > c->levels[j].n) {
                 rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), x_cols[j],
                                 "level %g is outside the case's levels 1..%d", lv, c->levels[j].n);
-            else
-                (*x)[(size_t)i * CASE_NVARS + j] = lv - 1;
+                break;
+            }
+            (*x)[(size_t)i * CASE_NVARS + j] = lv - 1;
+            double want = c->levels[j].value[(int)lv - 1] / (j == 0 || j == 2 ? MM : 1.0);
+            double got = jv[j] >= 0 ? csv_table_value(t, i, jv[j]) : NAN;
+            if (isfinite(got) && !(fabs(got - want) <= 1e-9 * fmax(1.0, fabs(want))))
+                rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), value_names[j],
+                                "%.10g in the file, but level %g of %s in this case is %.10g: "
+                                "the front was made with another design space; read it with "
+                                "its own case (-c)",
+                                got, lv, x_cols[j], want);
         }
         for (int j = 0; !rc && j < *m; j++)
             rc = csv_table_number(t, i, jf[j], 0, &(*f)[(size_t)i * *m + j], e);

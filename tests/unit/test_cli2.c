@@ -550,6 +550,16 @@ static void messages_once_and_rest_force(void **state)
     assert_non_null(strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20]"));
     done(&rc);
     must(run("rank rk/pareto.csv --c inf --weights 2,0,1 > /dev/null"));
+    /* a front read with another design space is refused, not relabelled
+     * (found by review: its thickness columns came out as the other case's) */
+    must(run("case default | sed 's/  compression_thickness_mm = \\[0.10, 0.15, 0.20,/"
+             "  compression_thickness_mm = [0.12, 0.17, 0.22,/' > other.cfg"));
+    rc = run("rank -c other.cfg rk/pareto.csv");
+    assert_int_equal(rc.status, 2);
+    if (!strstr(rc.err, "rk/pareto.csv:") || !strstr(rc.err, "compression_thickness_mm: ") ||
+        !strstr(rc.err, "in this case is 0.") || !strstr(rc.err, "another design space"))
+        fail_msg("%s", rc.err);
+    done(&rc);
     /* one prefix, the option named once */
     const struct {
         const char *cmd, *want;
