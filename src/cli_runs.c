@@ -141,8 +141,11 @@ static void show_text(const runs_status_t *r)
     }
     if (r->lock_state != RUN_LOCK_FREE)
         printf("lock: %s pid %ld on host %s\n", r->lock.command, r->lock.pid, r->lock.host);
-    if (!r->have_progress)
+    if (!r->have_progress) {
+        if (r->s.note[0]) /* a progress.cfg that could not be read: why */
+            printf("note: %s\n", r->s.note);
         return;
+    }
     printf("kind: %s\ncase: %s\nhost: %s\npid: %ld\nstarted: %s\nupdated: %s\n",
            p->kind == RUN_ENUMERATE ? "enumerate" : "optimize",
            r->s.case_path[0] ? r->s.case_path : "built-in", r->s.host, r->s.pid, t, u);

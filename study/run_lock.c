@@ -276,9 +276,15 @@ int run_lock_probe(const char *dir, run_lock_info_t *info, run_lock_state_t *sta
     int rc = lock_path(dir, path, sizeof path, e);
     if (rc)
         return rc;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    /* not blocking: a FIFO there would hold a reader (runs list, the TUI) */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0)
         return errno == ENOENT ? SO_OK : err_set(e, SO_ERR_INPUT, "%s: %s", path, strerror(errno));
+    struct stat sb;
+    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        close(fd);
+        return err_set(e, SO_ERR_INPUT, "%s: not a regular file", path);
+    }
     if (parse(fd, info)) {
         *state = judge(info);
     } else if (flock(fd, LOCK_SH | LOCK_NB) == 0) { /* empty and no holder: a creator died */
@@ -311,7 +317,7 @@ int run_lock_signal(const char *dir, int sig, run_lock_info_t *info, err_t *e)
     char path[1024];
     if ((rc = lock_path(dir, path, sizeof path, e)))
         return rc;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0)
         return err_set(e, SO_ERR_INPUT, "%s is not running (%s: %s)", dir, path, strerror(errno));
     run_lock_info_t again;

@@ -24,9 +24,11 @@ static int recorded_count(const nsga2_run_t *rec, const char *key, const char *p
     char *end = NULL;
     if (*v >= 0)
         return SO_OK;
+    errno = 0;
     long x = t ? strtol(t, &end, 10) : -1;
-    if (!t || *end || x < 0)
-        return err_set(e, SO_ERR_INPUT, "%s: run record: %s missing or not a count", path, key);
+    if (!t || end == t || *end || errno || x < 0 || x > INT_MAX) /* counts go into ints */
+        return err_set(e, SO_ERR_INPUT, "%s: run record: %s missing or not a count (allowed 0..%d)",
+                       path, key, INT_MAX);
     *v = x;
     return SO_OK;
 }

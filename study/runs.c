@@ -13,8 +13,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "infile.h"
 #include "nsga2.h"
 #include "run_dir.h"
+
+/* progress.cfg is a few hundred bytes; the cap only keeps a reader from a
+ * file that is not one */
+#define RUNS_PROGRESS_MAX_BYTES (1 << 20)
 
 const char *runs_state_name(runs_state_t s)
 {
@@ -192,6 +197,10 @@ int runs_progress_read(const char *dir, runs_progress_t *s, err_t *e)
         return rc;
     if (access(path, F_OK) != 0)
         return err_set(e, SO_ERR_INPUT, "%s: no %s", dir, run_file_name(RUN_FILE_PROGRESS));
+    /* the readers' checks (found by review: a FIFO made runs show hang, a
+     * directory read as "state: unknown") */
+    if ((rc = infile_check(path, RUNS_PROGRESS_MAX_BYTES, "a progress.cfg", NULL, e)))
+        return rc;
     config_t c;
     config_init(&c);
     if (config_read_file(&c, path) != CONFIG_TRUE) {
@@ -233,7 +242,11 @@ int runs_read(const char *dir, runs_status_t *st, err_t *e)
     int rc = run_lock_probe(dir, &st->lock, &st->lock_state, e);
     if (rc)
         return rc;
-    st->have_progress = runs_progress_read(dir, &st->s, NULL) == SO_OK;
+    err_t pe = {0};
+    st->have_progress = runs_progress_read(dir, &st->s, &pe) == SO_OK;
+    if (!st->have_progress && has_file(dir, run_file_name(RUN_FILE_PROGRESS)))
+        snprintf(st->s.note, sizeof st->s.note, "%.*s", (int)sizeof st->s.note - 1,
+                 pe.msg); /* why a progress.cfg there says nothing */
     st->have_checkpoint = has_file(dir, run_file_name(RUN_FILE_CHECKPOINT));
     run_state_t s = st->s.p.state;
     if (st->lock_state == RUN_LOCK_HELD || st->lock_state == RUN_LOCK_ELSEWHERE)

@@ -523,6 +523,10 @@ static void tampered_checkpoint_refused_by_item(void **state)
         {"s/^  hv = \\[[0-9.e+-]*,/  hv = [0.5,/", "checkpoint key hv: changed"},
         {"/^checksums = {/,/^};/d", "no checksums group"},
         {"/pop_g = (/{n;s/\\[[0-9.e+-]*,/[-5.0,/}", "checkpoint key pop_g: changed"},
+        /* a count past long: refused, not read as LONG_MAX and cast to -1
+         * (found by review: "--gens: generations -1" with no --gens given) */
+        {"s/\"generations=2\"/\"generations=99999999999999999999\"/",
+         "run record: generations missing or not a count (allowed 0..2147483647)"},
     };
     for (size_t i = 0; i < sizeof edits / sizeof edits[0]; i++) {
         r = sh("rm -rf t1 && cp -r t0 t1 && cp t1/pareto.csv before.csv && "

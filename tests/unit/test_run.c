@@ -589,6 +589,29 @@ static void a_stop_signals_only_the_lock_holder(void **state)
     run_lock_release(l);
 }
 
+/* The run directory's readers take regular files only (found by review: a
+ * FIFO progress.cfg or run.lock made runs show hang; a directory read as
+ * "state: unknown" without a word). */
+static void readers_refuse_what_is_no_file(void **state)
+{
+    (void)state;
+    err_t e = {0};
+    assert_int_equal(mkdir("nofile", 0755), 0);
+    assert_int_equal(mkfifo("nofile/progress.cfg", 0644), 0);
+    runs_progress_t p;
+    assert_int_equal(runs_progress_read("nofile", &p, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "nofile/progress.cfg: not a regular file"));
+    runs_status_t st;
+    assert_int_equal(runs_read("nofile", &st, &e), SO_OK);
+    assert_int_equal(st.state, RUNS_UNKNOWN);
+    assert_non_null(strstr(st.s.note, "not a regular file"));
+    assert_int_equal(mkfifo("nofile/run.lock", 0644), 0);
+    run_lock_info_t info;
+    run_lock_state_t ls;
+    assert_int_equal(run_lock_probe("nofile", &info, &ls, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "nofile/run.lock: not a regular file"));
+}
+
 /* A run holds its directory from run_create to run_free: another run into
  * it (--force, a resume) is refused and touches none of its files. */
 static void a_run_holds_its_directory(void **state)
@@ -706,6 +729,7 @@ int main(void)
         cmocka_unit_test(one_writer_per_directory),
         cmocka_unit_test(a_run_holds_its_directory),
         cmocka_unit_test(a_stop_signals_only_the_lock_holder),
+        cmocka_unit_test(readers_refuse_what_is_no_file),
         cmocka_unit_test(a_forced_run_that_cannot_start_keeps_the_earlier_run),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
