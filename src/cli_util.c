@@ -261,6 +261,17 @@ static char *read_stdin(err_t *e)
                 "default | shockopt eval -c -)");
         return NULL;
     }
+    /* the file's rules for standard input too (found by review: 2 MiB and a
+     * NUL byte, which cut the text short, passed here and not as a file) */
+    if (n > CASE_MAX_FILE_BYTES || memchr(s, '\0', n)) {
+        if (n > CASE_MAX_FILE_BYTES)
+            err_set(e, SO_ERR_INPUT, "standard input: larger than %d bytes: not a case file",
+                    CASE_MAX_FILE_BYTES);
+        else
+            err_set(e, SO_ERR_INPUT, "standard input: not a text file (contains a NUL byte)");
+        free(s);
+        return NULL;
+    }
     s[n] = '\0';
     return s;
 }

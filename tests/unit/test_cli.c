@@ -767,6 +767,20 @@ static void help_version_out_stdin(void **state)
     assert_non_null(strstr(r.err, "<stdin>:"));
     assert_non_null(strstr(r.err, "disc.poisson_ratio"));
     done(&r);
+    /* and the file's rules: a NUL byte, more than the file cap (found by
+     * review: both were taken from standard input, refused from a file) */
+    r = run("case default > nul.cfg && printf 'x\\000y' >> nul.cfg && %s eval --no-psd -c - "
+            "< nul.cfg",
+            bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "standard input: not a text file (contains a NUL byte)"));
+    done(&r);
+    r = run("case default > big.cfg && head -c 1500000 /dev/zero | tr '\\000' '#' >> big.cfg "
+            "&& %s eval --no-psd -c - < big.cfg",
+            bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "standard input: larger than 1048576 bytes"));
+    done(&r);
 }
 
 /* names the case's designs; the printed form "3 7 3 4 1 8" is accepted */
