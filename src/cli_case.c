@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "case_io.h"
 #include "cli.h"
@@ -85,8 +86,19 @@ int cli_case(int argc, char **argv)
             cli_error("case", "show: %s", e.msg);
             rc = EXIT_RUN;
         }
-    } else if (rc == EXIT_OK)
+    } else if (rc == EXIT_OK) {
+        struct stat si, so;
+        /* the writer writes the case from its values with the program's own
+         * comments: a file saved over itself loses what its author wrote in
+         * it (found by review: a case's provenance notes gone unsaid) */
+        if (strcmp(arg[0], "-") && strcmp(arg[1], "-") && stat(arg[0], &si) == 0 &&
+            stat(arg[1], &so) == 0 && si.st_ino == so.st_ino && si.st_dev == so.st_dev)
+            fprintf(stderr,
+                    "shockopt case: save %s over itself: its own comments are replaced by the "
+                    "program's (notes that must stay go in the designs' note fields)\n",
+                    arg[1]);
         rc = save(arg[1], c);
+    }
     free(c);
     return rc;
 }
@@ -99,7 +111,9 @@ const cli_command_t cli_cmd_case = {
     .about = "  check FILE   validate a case file (exit 0 or 2)\n"
              "  show [FILE]  print the case readably (default: the built-in one)\n"
              "  default      write the built-in case to stdout\n"
-             "  save IN OUT  load IN, apply the --set values, validate, save to OUT atomically\n\n"
+             "  save IN OUT  load IN, apply the --set values, validate, save to OUT atomically\n"
+             "               (written from the values, with the program's comments: IN's\n"
+             "               own comments are not carried over)\n\n"
              "FILE or IN '-' reads the case from standard input (as -c - does for every\n"
              "command); OUT '-' writes it to standard output, e.g.\n"
              "  shockopt case save paper.cfg gas25.cfg --set damper.gas_pressure_bar=25\n",

@@ -142,6 +142,14 @@ static void case_commands(void **state)
     done(&r);
     r = run("case default | %s case save - saved.cfg", bin); /* - is stdin, as for -c - */
     assert_int_equal(r.status, 0);
+    assert_null(strstr(r.err, "over itself"));
+    done(&r);
+    /* saved over itself: said, as its own comments go (found by review) */
+    r = run("case default > self.cfg && %s case save self.cfg self.cfg --set "
+            "damper.gas_pressure_bar=25",
+            bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "save self.cfg over itself: its own comments are replaced"));
     done(&r);
     run_t a = run("eval --no-psd --csv"), b = run("eval --no-psd --csv -c saved.cfg");
     assert_int_equal(b.status, 0);
