@@ -1,6 +1,7 @@
 /* files — save, open and export from the TUI (files.h). */
 #include "files.h"
 
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 #include "curves.h"
 #include "damper_problem.h"
 #include "fv_curve.h"
+#include "run_dir.h"
 
 static bool exists(const char *path)
 {
@@ -69,8 +71,24 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
     return r;
 }
 
+/* Whether path is a file of a run's directory (one with the run's
+ * progress.cfg): a case attached from a run (tui --run, Enter on Runs) is
+ * read from there, and its result.cfg or CASE.cfg are the run's own (found
+ * by review: ^S wrote the edits over the run's result.cfg, and over its case
+ * a resume then refused). */
+static bool in_run_dir(const char *path)
+{
+    char dir[600];
+    const char *slash = strrchr(path, '/');
+    int n = slash ? snprintf(dir, sizeof dir, "%.*s/%s", (int)(slash - path), path,
+                             run_file_name(RUN_FILE_PROGRESS))
+                  : snprintf(dir, sizeof dir, "%s", run_file_name(RUN_FILE_PROGRESS));
+    return n > 0 && (size_t)n < sizeof dir && exists(dir);
+}
+
 /* Another file of that name is overwritten only after a y; the case's own
- * file is saved over without asking (that is what Save means). */
+ * file is saved over without asking (that is what Save means), unless it is
+ * a run's. */
 static reaction_t typed_save(app_t *a, void *ctx, const char *t)
 {
     if (!t[0]) {
@@ -78,7 +96,7 @@ static reaction_t typed_save(app_t *a, void *ctx, const char *t)
         app_say(a, true, "no file name: not saved");
         return REACT_DRAW;
     }
-    if (strcmp(t, a->path) && exists(t)) {
+    if ((strcmp(t, a->path) || in_run_dir(t)) && exists(t)) {
         char q[LINE_EDIT_MAX + 40];
         snprintf(q, sizeof q, "%s exists: overwrite it?", t);
         app_confirm(a, q, write_case, ctx, t);
@@ -89,7 +107,9 @@ static reaction_t typed_save(app_t *a, void *ctx, const char *t)
 
 reaction_t files_save(app_t *a)
 {
-    app_prompt(a, "save case as", a->path[0] ? a->path : "shockopt-case.cfg", typed_save, NULL);
+    bool run = a->path[0] && in_run_dir(a->path);
+    app_prompt(a, run ? "the case is a run's: save it as" : "save case as",
+               a->path[0] && !run ? a->path : "shockopt-case.cfg", typed_save, NULL);
     app_prompt_paths(a);
     return REACT_DRAW;
 }
@@ -98,7 +118,7 @@ reaction_t files_save_now(app_t *a)
 {
     char path[sizeof a->path];
     memcpy(path, a->path, sizeof path); /* write_case sets a->path */
-    return path[0] ? write_case(a, NULL, path) : files_save(a);
+    return path[0] && !in_run_dir(path) ? write_case(a, NULL, path) : files_save(a);
 }
 
 static reaction_t typed_open(app_t *a, void *ctx, const char *t)

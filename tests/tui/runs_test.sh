@@ -113,6 +113,13 @@ check "tui --run DIR" "attached to $WORK/cli (its case loaded)" 20
 keys F6
 check "its front on Pareto" "ranked by Minkowski" 10
 if row_has "$(top_levels "$WORK/cli")"; then ok "the CLI run's top design is the first row"; else bad "first row" "$(screen | grep '^    1 ')"; fi
+# the case came from the run's directory: ^S asks where, it does not write
+# over the run's own files (found by review: result.cfg overwritten)
+cp "$WORK/cli/result.cfg" "$WORK/result.before"
+keys F2 j + C-s
+check "^S on a run's case asks where" "the case is a run's: save it as"
+keys Escape
+if cmp -s "$WORK/cli/result.cfg" "$WORK/result.before"; then ok "the run's result.cfg untouched"; else bad "^S wrote into the run's directory"; fi
 quit
 
 # ---- runs going: said in the header; attached, followed to the end
