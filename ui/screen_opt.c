@@ -101,8 +101,10 @@ static void draw(screen_t *s, app_t *a)
                                                                : "not started");
     app_print(INFO_Y + 2, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
-    app_print(INFO_Y + 3, 3, "hypervolume %.5g, elapsed %.1f s, ETA %.0f s", p->hv, p->elapsed,
-              p->eta);
+    char eta[32] = "-"; /* not known yet (setting up, no rate) */
+    if (isfinite(p->eta) && p->eta >= 0)
+        snprintf(eta, sizeof eta, "%.0f s", p->eta);
+    app_print(INFO_Y + 3, 3, "hypervolume %.5g, elapsed %.1f s, ETA %s", p->hv, p->elapsed, eta);
     char dir[1024];
     follow_dir(a->follow, dir, sizeof dir);
     if (!o->running && a->autosave[0])
