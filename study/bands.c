@@ -87,8 +87,13 @@ static void relabel(band_row_t *r)
 
 int bands_set_tolerance(band_row_t *r, double lo_pct, double hi_pct, err_t *e)
 {
-    if (!(lo_pct >= 0 && lo_pct <= 100 && hi_pct >= 0 && hi_pct <= 100))
-        return err_set(e, SO_ERR_INPUT, "tolerance -%g/+%g %% out of range (allowed [0, 100] %%)",
+    /* what the row's own rules leave (bands_check_row): min > 0, so below
+     * under 100 %; min < max, so not both 0 (found by review: the hint said
+     * 0..100 and both ends were refused, for another reason) */
+    if (!(lo_pct >= 0 && lo_pct < 100 && hi_pct >= 0 && hi_pct <= 100 && lo_pct + hi_pct > 0))
+        return err_set(e, SO_ERR_INPUT,
+                       "tolerance -%g/+%g %% out of range (allowed below nominal [0, 100) %%, "
+                       "above [0, 100] %%, not both 0)",
                        lo_pct, hi_pct);
     r->fmin = r->fnom * (1.0 - lo_pct / 100.0);
     r->fmax = r->fnom * (1.0 + hi_pct / 100.0);

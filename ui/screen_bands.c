@@ -265,7 +265,7 @@ static reaction_t k_enter(screen_t *s, app_t *a, int key)
         "min > 0, up to the nominal (eps_DF's target: kept)",
         "nominal: min and max keep their distances from it in %",
         "max from the nominal up (the nominal, eps_DF's target, is kept)",
-        "tolerance 0..100 %: 10 = nominal -+10 %, -8/+12 = -8 % and +12 %"};
+        "tolerance %: 10 = nominal -+10 % (0 < x < 100), -8/+12 = -8 % and +12 %"};
     char init[64], label[160];
     if (col == BAND_TOLERANCE) /* an asymmetric band's two sides: Enter keeps them */
         tol_text_fmt(b, a->ascii, true, init, sizeof init);

@@ -393,6 +393,19 @@ static void band_edits_keep_the_nominal(void **state)
     before = r;
     assert_int_equal(bands_set_tolerance(&r, 8, 120, &e), SO_ERR_INPUT);
     assert_memory_equal(&r, &before, sizeof r);
+    /* the ends the row's rules leave: 100 below is a zero min, 0 both sides
+     * no band; 0 below with some above is a band (found by review: said
+     * 0..100, refused both ends) */
+    assert_int_equal(bands_edit_row(&r, BAND_TOLERANCE, 100, &e), SO_ERR_INPUT);
+    assert_non_null(
+        strstr(e.msg, "allowed below nominal [0, 100) %, above [0, 100] %, not both 0"));
+    assert_int_equal(bands_edit_row(&r, BAND_TOLERANCE, 0, &e), SO_ERR_INPUT);
+    assert_memory_equal(&r, &before, sizeof r);
+    assert_int_equal(bands_set_tolerance(&r, 0, 12, &e), SO_OK);
+    assert_close(r.fmin, r.fnom, 0, 0);
+    assert_int_equal(bands_check_row(&(band_t){.n = 1, .row = {r}}, 0, NULL, &e), SO_OK);
+    assert_int_equal(bands_edit_row(&r, BAND_TOLERANCE, 99.5, &e), SO_OK);
+    assert_true(r.fmin > 0);
 }
 
 int main(void)
