@@ -6,6 +6,7 @@
 
 #include "case_io.h"
 #include "cli.h"
+#include "fatigue.h"
 #include "cli_eval.h"
 #include "damper_problem.h"
 #include "units.h"
@@ -39,6 +40,11 @@ static void print_life(FILE *f, double life)
 {
     if (isinf(life))
         fprintf(f, "infinite (at or below the endurance limit)");
+    else if (fatigue_static_failure(life))
+        fprintf(f,
+                "under one cycle (%.3g: the stress is far past the s-N curve's data, a "
+                "static failure)",
+                life);
     else
         fprintf(f, "%.3g cycles", life);
 }

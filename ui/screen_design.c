@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "case_io.h"
+#include "fatigue.h"
 #include "screen.h"
 #include "units.h"
 
@@ -299,6 +300,8 @@ static void draw_verdict(app_t *a, const design_layout_t *l, int y, int x)
     draw_stress(a, y++, x);
     if (isinf(q->life))
         app_print(y++, x, "life: endurance");
+    else if (fatigue_static_failure(q->life))
+        app_print(y++, x, "life < 1 cycle: static");
     else
         app_print(y++, x, "life %.3g cycles", q->life);
     if (!q->feasible)

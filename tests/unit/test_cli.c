@@ -907,6 +907,16 @@ static void measured_by_header(void **state)
 static void set_overrides(void **state)
 {
     (void)state;
+    /* a stress far past the s-N data: said as a static failure, not as a
+     * fraction of a cycle (found by review: "6.62e-07 cycles") */
+    run_t sf = run("eval --no-psd --set valves.rebound.preload_mm=5 "
+                   "--set valves.rebound.bleed_area_mm2=0");
+    assert_non_null(strstr(sf.out, "fatigue life under one cycle ("));
+    assert_non_null(strstr(sf.out, "a static failure)"));
+    done(&sf);
+    sf = run("eval --no-psd");
+    assert_non_null(strstr(sf.out, "fatigue life 4.17e+06 cycles"));
+    done(&sf);
     run_t r = run("case default | sed 's/gas_pressure_bar = 30.0;/gas_pressure_bar = 25.0;/' > "
                   "gas25.cfg && %s eval --no-psd --csv -c gas25.cfg",
                   bin);
