@@ -129,8 +129,14 @@ int robust_evaluate(const case_t *cs, const design_t *ds, const double stress_sc
      * stress, life and the stress constraint follow it */
     const objective_params_t *o = &cs->objectives;
     for (int k = 0; k < DIR_COUNT; k++) {
+        /* only where the design's discs carry the stress: a listed stack's
+         * fixed entry that is critical has its own thickness, which the
+         * scatter of the design's discs does not make thicker (found by
+         * review: its stress was scaled by the design discs' hmax / h_eq) */
+        const shim_stack_t *st = &cs->valve[k].stack;
         for (int i = 0; i < out->n_stress_v; i++)
-            out->stress[k][i] *= stress_scale[k];
+            if (st->n == 0 || st->entry[out->stress_entry[k][i]].design)
+                out->stress[k][i] *= stress_scale[k];
         out->eps_s_valve[k] = objectives_stress_valve(out->stress[k], o->n_stress_v, o->stress_ref,
                                                       o->stress_tol, o->stress_alpha);
     }

@@ -55,6 +55,40 @@ static void zero_scatter_yield_is_exact(void **state)
     free(c);
 }
 
+/* The scatter of the design's discs scales the stress the design's discs
+ * carry, not a listed stack's fixed entry that is critical (found by
+ * review: the fixed 0.3 mm disc's stress was scaled by the design discs'
+ * hmax / h_eq). */
+static void stress_scale_only_on_the_design_discs(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    shim_stack_t *st = &c->valve[DIR_REBOUND].stack;
+    memset(st, 0, sizeof *st);
+    st->n = 2;
+    st->entry[0].design = true;
+    st->entry[1].thickness = 0.3e-3; /* thicker than #19's 0.2 mm: critical */
+    st->entry[1].count = 1;
+    err_t e = {0};
+    if (case_io_validate(c, &e))
+        fail_msg("%s", e.msg);
+    design_t d = named(c, "19");
+    eval_qs_t *q0 = calloc(1, sizeof *q0), *q1 = calloc(1, sizeof *q1);
+    assert_int_equal(evaluate_quasi_static(c, &d, q0, NULL), SO_OK);
+    int top = q0->n_stress_v - 1;
+    assert_int_equal(q0->stress_entry[DIR_REBOUND][top], 1);
+    const double scale[DIR_COUNT] = {1.05, 1.05};
+    assert_int_equal(robust_evaluate(c, &d, scale, q1, NULL), SO_OK);
+    assert_true(q1->stress[DIR_REBOUND][top] == q0->stress[DIR_REBOUND][top]);
+    /* the compression valve's plain stack: its design discs, scaled */
+    assert_close(q1->stress[DIR_COMPRESSION][top], 1.05 * q0->stress[DIR_COMPRESSION][top], 1e-15,
+                 0);
+    free(q0);
+    free(q1);
+    free(c);
+}
+
 static void yield_se_matches_seed_spread(void **state)
 {
     (void)state;
@@ -218,6 +252,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(zero_scatter_yield_is_exact),
+        cmocka_unit_test(stress_scale_only_on_the_design_discs),
         cmocka_unit_test(yield_se_matches_seed_spread),
         cmocka_unit_test(threads_give_identical_results),
         cmocka_unit_test(sobol_reproduces_ishigami),
