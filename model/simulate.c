@@ -400,6 +400,7 @@ static int run_open(sim_run_t *run, const case_t *c, const design_t *d, const si
     if ((rc = check_options(c, o, e)) || (rc = ctx_init(&run->s, c, d, o, e)))
         return rc;
     r->static_force = run->s.f_static;
+    r->damper = run->s.damper;
     run->errors = (cvc_errors_t){cv_error, r};
     if ((rc = cvc_context_create(&run->errors, &run->ctx, e)))
         return rc;

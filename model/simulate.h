@@ -90,10 +90,12 @@ typedef struct {
     /* lift states x of the valve elements, m (negative: pressed into the seat),
      * in valve_dyn.h's order; NULL unless options.valve_lifts and valve dynamics */
     double *valve_lift[SIM_VALVE_ELEMENTS];
-    double static_force; /* F_d at rest (the static gas force), N */
-    double mount_peak;   /* rig: the top mount's peak travel max |delta - delta0| over the
-                            stored samples, from its static deflection delta0 under the gas
-                            force (MODEL.md §7), m; 0 for the dyno */
+    double static_force;    /* F_d at rest (the static gas force), N */
+    damper_params_t damper; /* the run's damper (its gas at the operating temperature): the
+                             * static gas force at a stroke, damper_static_gas_force */
+    double mount_peak;      /* rig: the top mount's peak travel max |delta - delta0| over the
+                               stored samples, from its static deflection delta0 under the gas
+                               force (MODEL.md §7), m; 0 for the dyno */
     sim_stats_t stats;
     int cvode_flag;    /* 0, or CVODE's failure flag */
     char message[512]; /* CVODE's flag name and message on failure */

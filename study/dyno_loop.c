@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "damper.h"
 #include "simulate.h"
 
 int dyno_loop_run(const case_t *c, const design_t *d, double amplitude, double frequency,
@@ -26,12 +27,16 @@ int dyno_loop_run(const case_t *c, const design_t *d, double amplitude, double f
     if (!rc && !b)
         rc = err_set(e, SO_ERR_RUN, "dyno: out of memory for %d samples", r.n);
     if (!rc) {
-        double comp = c->damper.gas_force_compensation ? r.static_force : 0.0;
+        /* gas force compensation: the static gas force at each sample's
+         * stroke (MODEL.md §3: "at that stroke position"; at x = 0 only it
+         * left +-13 N at +-25 mm in the loop: found by review) */
+        bool comp = c->damper.gas_force_compensation;
         *out = (dyno_loop_t){r.n, b, b + r.n, b + 2 * r.n, frequency, amplitude};
         for (int i = 0; i < r.n; i++) {
             out->x[i] = r.extension[i];
             out->v[i] = r.velocity[i];
-            out->f[i] = r.force[i] - comp;
+            out->f[i] =
+                r.force[i] - (comp ? damper_static_gas_force(&r.damper, r.extension[i]) : 0.0);
         }
     }
     sim_result_free(&r);

@@ -12,6 +12,7 @@
 
 #include "case_io.h"
 #include "damper.h"
+#include "dyno_loop.h"
 #include "excitation.h"
 #include "fluid.h"
 #include "rig.h"
@@ -191,6 +192,43 @@ static void dyno_matches_quasi_static(void **state)
             sim_result_free(&r);
         }
     damper_free(dm);
+}
+
+/* Gas force compensation takes the static gas force at each sample's stroke
+ * (MODEL.md §3: "at that stroke position"): the compensated loop is the raw
+ * one less -(p_g(x) - p_atm) A_rod of the operating damper, which moves by
+ * 27 N over the +-25 mm stroke, where one subtraction at x = 0 left that
+ * change in the loop (found by review). */
+static void dyno_loop_compensates_at_each_stroke(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    *c = base;
+    design_t d = named("19");
+    dyno_loop_t raw, comp;
+    err_t e = {0};
+    c->damper.gas_force_compensation = false;
+    if (dyno_loop_run(c, &d, 0.025, 0.2, 2, &raw, &e))
+        fail_msg("%s", e.msg);
+    c->damper.gas_force_compensation = true;
+    if (dyno_loop_run(c, &d, 0.025, 0.2, 2, &comp, &e))
+        fail_msg("%s", e.msg);
+    fluid_params_t fl;
+    damper_params_t op;
+    assert_int_equal(damper_operating_at(c, c->fluid.temperature, &fl, &op, NULL), SO_OK);
+    assert_int_equal(raw.n, comp.n);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < raw.n; i++) {
+        assert_true(raw.x[i] == comp.x[i]);
+        double sub = raw.f[i] - comp.f[i], want = damper_static_gas_force(&op, raw.x[i]);
+        assert_close(sub, want, 1e-12, 1e-9);
+        lo = fmin(lo, sub);
+        hi = fmax(hi, sub);
+    }
+    assert_true(hi - lo > 20.0); /* not one constant */
+    dyno_loop_free(&raw);
+    dyno_loop_free(&comp);
+    free(c);
 }
 
 /* ---- §10 item 9: the rig ---- */
@@ -651,6 +689,7 @@ int main(void)
         cmocka_unit_test(static_force_slow_stroke),
         cmocka_unit_test(violent_pulse),
         cmocka_unit_test(dyno_matches_quasi_static),
+        cmocka_unit_test(dyno_loop_compensates_at_each_stroke),
         cmocka_unit_test(rig_resonance),
         cmocka_unit_test(pid_tracks_1hz),
         cmocka_unit_test(parseval_and_sine),
