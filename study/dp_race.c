@@ -129,6 +129,7 @@ static int designs(race_ctx_t *s, err_t *e)
     if (!s->x || !s->f || !s->g || !s->status || !s->rows || !s->res)
         return err_set(e, SO_ERR_RUN, "out of memory for %d designs", s->n);
     for (int id = 0; id < s->n; id++) {
+        s->status[id] = OPT_CANCELLED; /* until rung 0 evaluates it */
         double *x = s->x + (size_t)id * CASE_NVARS;
         memcpy(x, s->xo + (size_t)s->outer_of[id / s->ninner] * CASE_NVARS,
                sizeof(double) * CASE_NVARS);
@@ -139,7 +140,9 @@ static int designs(race_ctx_t *s, err_t *e)
 
 /* The memo in the full enumeration's order (opt_enumerate's odometer):
  * an infeasible pair's designs as the rig-less evaluation leaves them (the
- * rig skipped), the raced ones with their rung-0 values. */
+ * rig skipped), the raced ones with their rung-0 values; after a cancel
+ * the raced ones not evaluated are left out (as a cancelled enumerate's
+ * memo holds what it evaluated). */
 static int fill_memo(race_ctx_t *s, err_t *e)
 {
     double total = opt_problem_space_size(s->p), x[CASE_NVARS], f[3];
@@ -157,6 +160,9 @@ static int fill_memo(race_ctx_t *s, err_t *e)
             rc = opt_memo_add(s->memo, x, f, s->go + (size_t)o * DP_NCON, s->sto[o], e);
         } else {
             int id = grp * s->ninner + (int)in;
+            s->rows[id] = -1;
+            if (s->status[id] == OPT_CANCELLED)
+                continue;
             s->rows[id] = opt_memo_count(s->memo);
             rc = opt_memo_add(s->memo, x, s->f + (size_t)3 * id, s->g + (size_t)DP_NCON * id,
                               s->status[id], e);
@@ -181,12 +187,17 @@ static int rung_short(race_ctx_t *s, int n, const int *id, double *value, int *s
         if (s->progress)
             s->progress(s->arg, from + k, s->n);
     }
-    if (s->cancel && atomic_load(s->cancel))
-        return err_set(e, SO_ERR_RUN, "cancelled");
+    /* a cancel keeps what was evaluated: the memo's short-record front is the
+     * cancelled run's result (found by review: it wrote an empty front) */
+    bool stopped = s->cancel && atomic_load(s->cancel);
+    for (int i = 0; !stopped && i < n; i++)
+        stopped = s->status[id[i]] == OPT_CANCELLED;
+    if (stopped) {
+        int rc = fill_memo(s, e);
+        return rc ? rc : err_set(e, SO_ERR_RUN, "cancelled");
+    }
     for (int i = 0; i < n; i++) {
         int st = s->status[id[i]];
-        if (st == OPT_CANCELLED)
-            return err_set(e, SO_ERR_RUN, "cancelled");
         if (st == OPT_EVAL_NOMEM)
             return err_set(e, SO_ERR_RUN, "out of memory evaluating design %d", id[i] + 1);
         value[i] = s->f[(size_t)3 * id[i] + 1];

@@ -87,6 +87,27 @@ static void race_gives_the_full_front(void **state)
     file_has("full/run.log", "rig runs 24 at 2 s, "); /* the full one's cost too */
 }
 
+/* A cancelled race keeps what it evaluated, as a cancelled enumerate does:
+ * the memo's short-record front is the result (found by review: a SIGTERM
+ * during rung 0 wrote empty files).  SIGINT 3 s in falls in rung 0 on the
+ * paper case (its 1 800 rig runs take ~10 s on 2 threads). */
+static void a_cancelled_race_keeps_what_it_evaluated(void **state)
+{
+    (void)state;
+    run_t r = run("enumerate --threads 2 --race --out rc & pid=$!; sleep 3; kill -INT $pid; "
+                  "wait $pid");
+    assert_int_equal(r.status, 130);
+    if (!strstr(r.err, "(cancelled),") || !strstr(r.err, "on the partial front") ||
+        strstr(r.err, " 0 on the partial front"))
+        fail_msg("%s", r.err);
+    done(&r);
+    r = run("--version >/dev/null; grep -v '^#' rc/evaluations.csv | awk -F, 'NR > 1 && $15 != "
+            "\"\"' | wc -l");
+    long raced = strtol(r.out, NULL, 10);
+    assert_true(raced > 0 && raced < 1800); /* some of rung 0's designs, with their eps_PSD */
+    done(&r);
+}
+
 /* optimizer.refine_race in the full enumeration: the screen's feasible
  * designs are the separable enumeration's (every mount of every feasible
  * pair) with the same short-record values, so the refinement's race is
@@ -228,6 +249,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(race_gives_the_full_front),
+        cmocka_unit_test(a_cancelled_race_keeps_what_it_evaluated),
         cmocka_unit_test(refine_race_of_the_full_enumeration_is_the_race),
         cmocka_unit_test(optimize_race_refines_by_racing),
         cmocka_unit_test(race_refuses_the_mount_judged_per_design),
