@@ -18,6 +18,7 @@
 #include "damper_problem.h"
 #include "run_dir.h"
 #include "runs.h"
+#include "text_wrap.h"
 
 /* ------------------------------------------------------------ messages */
 
@@ -297,6 +298,36 @@ void app_print(int y, int x, const char *fmt, ...)
         at += b > 0 ? (size_t)b : 1;
     }
     mvaddnstr(y, x, buf, (int)at);
+}
+
+/* app_print's room from column x: to the last column but one */
+static int wrap_width(int x)
+{
+    return COLS - 1 - x > 0 ? COLS - 1 - x : 1;
+}
+
+int app_wrap_count(int x, const char *text)
+{
+    return text_wrap_count(text, wrap_width(x));
+}
+
+int app_print_wrap(int y, int x, int max, const char *text)
+{
+    int w = wrap_width(x), n = text_wrap_count(text, w), used = n < max ? n : max;
+    for (int k = 0; k < used; k++) {
+        size_t off, len;
+        text_wrap_line(text, w, k, &off, &len);
+        const char *line = text + off;
+        bool more = k == used - 1 && n > used && w > 4;
+        if (more) { /* the rest wrapped again with room for the mark: cut at a space */
+            text_wrap_line(line, w - 4, 0, &off, &len);
+            line += off;
+        }
+        mvaddnstr(y + k, x, line, (int)len);
+        if (more)
+            addstr(" ...");
+    }
+    return used;
 }
 
 void app_fmt_fit(char *buf, size_t n, double v, int width)

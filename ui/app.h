@@ -159,6 +159,12 @@ void app_trace(const app_t *a, const char *fmt, ...) __attribute__((format(print
 /* ---- drawing helpers */
 /* printf at (y, x), clipped before the last column (nothing wraps). */
 void app_print(int y, int x, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* The lines text takes from column x with app_print's room, wrapped at
+ * spaces (text_wrap: a word or a number is never cut). */
+int app_wrap_count(int x, const char *text);
+/* text from (y, x) wrapped so onto the lines below, at most max of them (a
+ * longer one ends its last with " ..."); returns the lines drawn. */
+int app_print_wrap(int y, int x, int max, const char *text);
 int app_attr_series(const app_t *a, int s);
 int app_attr_bad(const app_t *a);
 char app_spinner(const app_t *a); /* | / - \ turning while work runs */

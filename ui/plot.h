@@ -26,6 +26,10 @@ typedef struct plot plot_t;
 /* Smallest plot: axes, one row of legend and a few data cells. */
 #define PLOT_MIN_W 20
 #define PLOT_MIN_H 6
+/* Shortest plot worth drawing: its legend row, the x axis, tick labels and
+ * label leave about five data rows, room for three y ticks; a screen with
+ * fewer lines to give says so instead of drawing two unlabelled rows. */
+#define PLOT_READABLE_H 10
 
 /* A plot of w x h character cells (axes, labels and legend included);
  * NULL below PLOT_MIN_W x PLOT_MIN_H or without memory. */
@@ -102,8 +106,10 @@ char plot_series_glyph(const plot_t *p, int id);
 bool plot_series_marks_on(const plot_t *p, int id);
 bool plot_series_has_line(const plot_t *p, int id);
 
-/* "Nice" ticks (1-2-5 x 10^k) covering [lo, hi] with at most max ticks;
- * returns the count written to ticks (at most 16). */
+/* "Nice" ticks (1-2-5 x 10^k) covering [lo, hi] with at most max ticks,
+ * and at least two when hi > lo and max >= 2 (a finer step, then its first
+ * and last, when the step for max leaves fewer); returns the count written
+ * to ticks (at most 16). */
 int plot_ticks(double lo, double hi, int max, double *ticks);
 /* A tick's label ("%.4g"), the same in the text plot and the picture. */
 void plot_tick_label(char *b, size_t n, double v);

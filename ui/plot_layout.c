@@ -15,16 +15,34 @@ int plot_ticks(double lo, double hi, int max, double *ticks)
         return 0;
     if (max > 16)
         max = 16;
-    double raw = (hi - lo) / (max - 1), mag = pow(10, floor(log10(raw))), step = 10 * mag;
     static const double nice[] = {1, 2, 5, 10};
-    for (int i = 0; i < 4; i++)
-        if (nice[i] * mag >= raw) {
-            step = nice[i] * mag;
-            break;
-        }
+    double raw = (hi - lo) / (max - 1), mag = pow(10, floor(log10(raw)));
+    int k = 0;
+    while (k < 3 && nice[k] * mag < raw)
+        k++;
+    /* The step for max ticks can leave one tick or none when the range does
+     * not start on a multiple of it ([0.3, 2.9] at max 2: step 5, no tick;
+     * [-1e-5, 3.3]: only 0): a finer step then, until two (an axis with one
+     * label tells no scale), and of more than max its first and last, the
+     * range's ends labelled.  A step under half the range always gives two
+     * (and at most six); the bound only guards a range too narrow for the
+     * doubles. */
     int n = 0;
-    for (double t = ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step && n < max; t += step)
-        ticks[n++] = fabs(t) < 1e-12 * step ? 0.0 : t;
+    for (int finer = 0; finer < 64 && n < 2; finer++) {
+        double step = nice[k] * mag;
+        n = 0;
+        for (double t = ceil(lo / step - 1e-9) * step;
+             t <= hi + 1e-9 * step && n < (finer ? 16 : max); t += step)
+            ticks[n++] = fabs(t) < 1e-12 * step ? 0.0 : t;
+        if (--k < 0) {
+            k = 2;
+            mag /= 10;
+        }
+    }
+    if (n > max) {
+        ticks[1] = ticks[n - 1];
+        n = 2;
+    }
     return n;
 }
 
@@ -196,13 +214,22 @@ void plot_draw_axes(plot_t *p, const double *yt, int ny)
         for (int c = p->lm + 1; p->grid && c < p->w; c += 2)
             plot_cell(p, r, c)->grid = 1;
     }
-    /* x ticks: as many as their labels leave room for */
-    char lo[32], hi[32];
-    plot_tick_label(lo, sizeof lo, p->x0);
-    plot_tick_label(hi, sizeof hi, p->x1);
-    int lw = (int)(strlen(lo) > strlen(hi) ? strlen(lo) : strlen(hi)) + 3;
+    /* x ticks: as many as their labels leave room for, measured on the
+     * tick labels themselves (not the axis ends: a range grown to -1e-5
+     * has "-1.234e-05" there, which left room for one tick) */
     double t[16];
-    int n = plot_ticks(p->x0, p->x1, p->pw / lw + 1, t), last_end = -1;
+    int n = 0, last_end = -1;
+    for (int max = p->pw / 4 + 1 < 16 ? p->pw / 4 + 1 : 16; max >= 2; max--) {
+        n = plot_ticks(p->x0, p->x1, max, t);
+        int lw = 0;
+        for (int i = 0; i < n; i++) {
+            plot_tick_label(b, sizeof b, t[i]);
+            lw = (int)strlen(b) > lw ? (int)strlen(b) : lw;
+        }
+        /* three columns between labels */
+        if (n < 2 || (t[1] - t[0]) / (p->x1 - p->x0) * (p->pw - 1) >= lw + 3)
+            break;
+    }
     for (int i = 0; i < n; i++) {
         int c = tick_col(p, t[i]);
         plot_cell(p, axis, c)->text = '+';

@@ -20,6 +20,7 @@ typedef struct {
     const screen_set_t *set; /* the keys it lists */
     int lines;               /* entries */
     help_line_t *line;       /* each entry (name NULL: the keys of a screen) */
+    int name_w, indent;      /* the keys' column, the columns before the descriptions */
 } help_t;
 
 /* Entry *line of table t (those with a name and a text), counting down. */
@@ -60,6 +61,13 @@ static const char *name_of(const help_line_t *l)
     return l->name ? l->name : l->keys;
 }
 
+/* The layout: from HELP_X the keys and the screen in columns at least
+ * NAME_W and SCREEN_W wide, as wide as the widest of the table's (keys
+ * without a screen may take its column; "Right Left" of "Sensitivity" once
+ * pushed its description out of the column), then the description,
+ * wrapped in the columns left, its rows under its first. */
+enum { HELP_X = 3, NAME_W = 10, SCREEN_W = 10 };
+
 /* The entries, made once (the key tables are const). */
 static int init(screen_t *s, const screen_set_t *set, err_t *e)
 {
@@ -71,11 +79,21 @@ static int init(screen_t *s, const screen_set_t *set, err_t *e)
     h->line = calloc((size_t)h->lines + 1, sizeof *h->line);
     if (!h->line)
         return err_set(e, SO_ERR_RUN, "out of memory for %d help lines", h->lines);
+    int sw = SCREEN_W, alone = 0; /* the screen column; keys without a screen */
+    h->name_w = NAME_W;
     for (int i = 0; i < h->lines; i++) {
+        const help_line_t *l = &h->line[i];
         help_line(set, i, &h->line[i]);
-        if (h->line[i].name == h->line[i].keys) /* it points into its own copy */
+        if (l->name == l->keys) /* it points into its own copy */
             h->line[i].name = NULL;
+        int nw = (int)strlen(name_of(l)) + 1, w = (int)strlen(l->screen) + 1;
+        if (!l->screen[0]) /* they take the screen column's room */
+            alone = nw > alone ? nw : alone;
+        else
+            h->name_w = nw > h->name_w ? nw : h->name_w;
+        sw = w > sw ? w : sw;
     }
+    h->indent = h->name_w + sw > alone ? h->name_w + sw : alone;
     return SO_OK;
 }
 
@@ -84,11 +102,6 @@ static void fini(screen_t *s)
     free(((help_t *)s)->line);
 }
 
-/* The layout: from HELP_X the keys and the screen in columns NAME_W and
- * SCREEN_W wide (a wider one pushes its description right), then the
- * description, wrapped in the columns left, its rows under its first. */
-enum { HELP_X = 3, NAME_W = 10, SCREEN_W = 10 };
-
 /* The descriptions' width; without a screen (COLS 0: no terminal, as in a
  * unit test of the table) nothing wraps: a row per entry. */
 static int text_width(void)
@@ -96,25 +109,24 @@ static int text_width(void)
     return COLS > 0 ? COLS - 1 - HELP_X : 1 << 20;
 }
 
-/* Columns of entry l's keys (a wide one takes the screen column's room)
- * and before its description. */
-static int name_width(const help_line_t *l)
+/* Columns before every description. */
+static int indent(const help_t *h)
 {
-    int nw = (int)strlen(name_of(l)) + 1;
-    return nw > NAME_W ? nw : NAME_W;
+    return h->indent;
 }
 
-static int indent(const help_line_t *l)
+/* Columns of entry l's keys (keys without a screen take its column's room). */
+static int name_width(const help_t *h, const help_line_t *l)
 {
-    int sw = (int)strlen(l->screen) + 1, w = name_width(l) + sw;
-    return w > NAME_W + SCREEN_W ? w : NAME_W + SCREEN_W;
+    int nw = (int)strlen(name_of(l)) + 1;
+    return nw > h->name_w ? nw : h->name_w;
 }
 
 static const char *what(const void *ctx, int i, int *width)
 {
-    const help_line_t *l = &((const help_t *)ctx)->line[i];
-    *width -= indent(l);
-    return l->what;
+    const help_t *h = ctx;
+    *width -= indent(h);
+    return h->line[i].what;
 }
 
 static int rows(const screen_t *s, const app_t *a)
@@ -145,8 +157,7 @@ static void draw(screen_t *s, app_t *a)
         sel = k;        /* the selected entry: every row of it reversed */
     int keep = lv->sel; /* the view takes the selected entry's last row too */
     if (sel >= 0)
-        lv->sel +=
-            text_wrap_count(h->line[sel].what, text_width() - indent(&h->line[sel])) - 1 - line;
+        lv->sel += text_wrap_count(h->line[sel].what, text_width() - indent(h)) - 1 - line;
     list_view_frame_t f = list_view_draw(lv, rows(s, a), 3, LINES - 6, HELP_X);
     lv->sel = keep;
     for (int r = 0; r < f.count; r++) {
@@ -154,16 +165,16 @@ static void draw(screen_t *s, app_t *a)
         if (!text_wrap_row(h->lines, what, h, text_width(), lv->top + r, &k, &line))
             break;
         const help_line_t *l = &h->line[k];
-        int w = text_width() - indent(l), nw = name_width(l);
+        int w = text_width() - indent(h), nw = name_width(h, l);
         if (!text_wrap_line(l->what, w, line, &off, &len))
             break;
         if (k == sel)
             attron(A_REVERSE);
         if (line == 0)
-            app_print(f.y + r, HELP_X, "%-*s %-*s %.*s", nw - 1, name_of(l), indent(l) - nw - 1,
+            app_print(f.y + r, HELP_X, "%-*s %-*s %.*s", nw - 1, name_of(l), indent(h) - nw - 1,
                       l->screen, (int)len, l->what + off);
         else
-            app_print(f.y + r, HELP_X + indent(l), "%.*s", (int)len, l->what + off);
+            app_print(f.y + r, HELP_X + indent(h), "%.*s", (int)len, l->what + off);
         if (k == sel)
             attroff(A_REVERSE);
     }

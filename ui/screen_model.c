@@ -61,7 +61,18 @@ static model_layout_t layout_of(void)
 static void draw(screen_t *s, app_t *a)
 {
     list_view_t *lv = &s->list;
-    list_view_frame_t f = list_view_draw(lv, case_io_field_count(), 2, LINES - 5, 1);
+    /* the selected parameter's meaning and range under the list, whole:
+     * wrapped, up to four lines (the longest, a refine setting's, needs
+     * four at 80 columns), the list giving them the lines */
+    char about[640] = "";
+    if (lv->sel >= 0 && lv->sel < case_io_field_count()) {
+        case_field_info_t info;
+        case_io_field_info(lv->sel, &info);
+        snprintf(about, sizeof about, "%s  allowed %s", info.doc, info.range);
+    }
+    int nl = app_wrap_count(1, about);
+    nl = nl < 4 ? nl : 4;
+    list_view_frame_t f = list_view_draw(lv, case_io_field_count(), 2, LINES - 4 - nl, 1);
     model_layout_t l = layout_of();
     const char *group = "";
     for (int r = 0; r < f.count; r++) {
@@ -80,9 +91,8 @@ static void draw(screen_t *s, app_t *a)
             attroff(A_REVERSE);
         if (l.dx)
             app_print(y, l.dx, "%-22s %s", info.range, info.doc);
-        if (i == lv->sel)
-            app_print(LINES - 3, 1, "%s  allowed %s", info.doc, info.range);
     }
+    app_print_wrap(LINES - 2 - nl, 1, nl, about);
 }
 
 static reaction_t typed(app_t *a, void *ctx, const char *t)

@@ -88,43 +88,57 @@ static void draw(screen_t *s, app_t *a)
               op->max_evaluations > 0 ? "limited" : "no limit");
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
+    /* the run's lines from INFO_Y + 1, wrapped where the width is short (a
+     * long status or run directory), each pushing the rest down */
+    char line[1400];
     if (o->running && o->refining) /* a race tells each rung's runs in turn */
-        app_print(INFO_Y + 1, 1, "Run: REFINING %d/%d %s %g s (x stops: the %g s front is kept)",
-                  o->refine_done, o->refine_total,
-                  a->c->optimizer.refine_race ? "race runs to" : "contenders at",
-                  a->c->excitation.long_record_s, a->c->excitation.record);
+        snprintf(line, sizeof line, "Run: REFINING %d/%d %s %g s (x stops: the %g s front is kept)",
+                 o->refine_done, o->refine_total,
+                 a->c->optimizer.refine_race ? "race runs to" : "contenders at",
+                 a->c->excitation.long_record_s, a->c->excitation.record);
     else
-        app_print(INFO_Y + 1, 1, "Run: %s",
-                  o->running && !strcmp(o->status, "starting") ? "STARTING (its process sets up)"
-                  : o->running                                 ? "RUNNING"
-                  : o->status[0]                               ? o->status
-                                                               : "not started");
-    app_print(INFO_Y + 2, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
+        snprintf(line, sizeof line, "Run: %s",
+                 o->running && !strcmp(o->status, "starting") ? "STARTING (its process sets up)"
+                 : o->running                                 ? "RUNNING"
+                 : o->status[0]                               ? o->status
+                                                              : "not started");
+    int y = INFO_Y + 1;
+    y += app_print_wrap(y, 1, 3, line);
+    app_print(y++, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
     char eta[32] = "-"; /* not known yet (setting up, no rate) */
     if (isfinite(p->eta) && p->eta >= 0)
         snprintf(eta, sizeof eta, "%.0f s", p->eta);
-    app_print(INFO_Y + 3, 3, "hypervolume %.5g, elapsed %.1f s, ETA %s", p->hv, p->elapsed, eta);
+    app_print(y++, 3, "hypervolume %.5g, elapsed %.1f s, ETA %s", p->hv, p->elapsed, eta);
     char dir[1024];
     follow_dir(a->follow, dir, sizeof dir);
+    line[0] = '\0';
     if (!o->running && a->autosave[0])
-        app_print(INFO_Y + 4, 3, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
+        snprintf(line, sizeof line, "front saved in %s/ (pareto.csv, result.cfg)", a->autosave);
     else if (dir[0])
-        app_print(INFO_Y + 4, 3, "run directory %s", dir);
-    if (o->refine_note[0])
-        app_print(INFO_Y + 5, 3, "%s", o->refine_note);
+        snprintf(line, sizeof line, "run directory %s", dir);
+    y += line[0] ? app_print_wrap(y, 3, 3, line) : 1;
+    /* the refine note's line kept when there is none: the plot does not jump */
+    y += o->refine_note[0] ? app_print_wrap(y, 3, 2, o->refine_note) : 1;
     if (o->n == 0)
         return;
+    int h = LINES - 3 - y;     /* to the line above the status line's */
+    if (h < PLOT_READABLE_H) { /* 80x24 leaves 6 lines: two data rows, no y ticks */
+        app_print(y, 1,
+                  "front so far: %d design%s; F6 Pareto plots it (here it needs %d more lines)",
+                  o->n, o->n == 1 ? "" : "s", PLOT_READABLE_H - h);
+        return;
+    }
     err_t e = {0};
-    plot_t *pl = app_new_plot(a, COLS - 2, LINES - (INFO_Y + 9), &e);
+    plot_t *pl = app_new_plot(a, COLS - 2, h, &e);
     if (!pl) {
-        app_print(INFO_Y + 6, 1, "%s", e.msg);
+        app_print(y, 1, "%s", e.msg);
         return;
     }
     plot_set_title(pl, "front so far");
     plots_front_of(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid, a->c->optimizer.yield_objective);
     plot_render(pl);
-    app_blit(a, pl, INFO_Y + 6, 1);
+    app_blit(a, pl, y, 1);
     plot_free(pl);
 }
 

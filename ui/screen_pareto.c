@@ -207,34 +207,38 @@ static void draw_projections(const screen_t *s, app_t *a, int h)
 }
 
 /* From line y: how the table is ranked and which record its eps_PSD is
- * from; returns the last line used. */
+ * from, each wrapped (at 80 columns a refine note takes two lines); returns
+ * the last line used. */
 static int draw_how_ranked(const app_t *a, int y)
 {
     const opt_status_t *o = a->opt;
     const preference_params_t *pr = &a->c->preferences;
-    char from[96];
+    char from[96], line[600];
     if (a->rank_vs_design)
         snprintf(from, sizeof from, "the Design screen's design");
     else if (case_find_design(a->c, pr->reference) >= 0)
         snprintf(from, sizeof from, "design %s", pr->reference);
     else
         snprintf(from, sizeof from, "utopia");
-    app_print(y, 1, "ranked by Minkowski c=%g from %s, %snormalized, preference weights %g/%g/%g",
-              pr->minkowski_c, from, pr->normalize ? "" : "not ", pr->weight_total_discs,
-              pr->weight_distinct_thickness, pr->weight_fatigue_life);
+    snprintf(line, sizeof line,
+             "ranked by Minkowski c=%g from %s, %snormalized, preference weights %g/%g/%g",
+             pr->minkowski_c, from, pr->normalize ? "" : "not ", pr->weight_total_discs,
+             pr->weight_distinct_thickness, pr->weight_fatigue_life);
+    y += app_print_wrap(y, 1, 2, line) - 1;
     if (o->m == 3) { /* which record the eps_PSD column comes from (issue 9) */
         if (o->refined)
-            app_print(++y, 1,
-                      "eps_PSD at the %g s record: the front re-evaluated (%ld feasible "
-                      "screened at %g s)",
-                      o->psd_record_s, o->refine_screened, a->c->excitation.record);
+            snprintf(line, sizeof line,
+                     "eps_PSD at the %g s record: the front re-evaluated (%ld feasible "
+                     "screened at %g s)",
+                     o->psd_record_s, o->refine_screened, a->c->excitation.record);
         else if (o->refining)
-            app_print(++y, 1, "eps_PSD at the %g s record; re-evaluating at %g s (%d/%d)",
-                      o->psd_record_s, a->c->excitation.long_record_s, o->refine_done,
-                      o->refine_total);
+            snprintf(line, sizeof line, "eps_PSD at the %g s record; re-evaluating at %g s (%d/%d)",
+                     o->psd_record_s, a->c->excitation.long_record_s, o->refine_done,
+                     o->refine_total);
         else
-            app_print(++y, 1, "eps_PSD at the %g s record (short: not re-evaluated%s%s)",
-                      o->psd_record_s, o->refine_note[0] ? "; " : "", o->refine_note);
+            snprintf(line, sizeof line, "eps_PSD at the %g s record (short: not re-evaluated%s%s)",
+                     o->psd_record_s, o->refine_note[0] ? "; " : "", o->refine_note);
+        y += app_print_wrap(y + 1, 1, 3, line);
     }
     return y;
 }
@@ -310,8 +314,8 @@ static void draw(screen_t *s, app_t *a)
     }
     /* the plots take about half of the lines, the table the rest */
     int h = (LINES - 4) / 2;
-    if (h < 10)
-        h = 10;
+    if (h < PLOT_READABLE_H)
+        h = PLOT_READABLE_H;
     char pins[400];
     pins_describe(a, pins, sizeof pins);
     app_print(1, 1, "%s", pins);

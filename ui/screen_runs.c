@@ -134,32 +134,39 @@ static const char *host_of(const runs_status_t *r)
     return r->lock.host[0] ? r->lock.host : r->s.host[0] ? r->s.host : "-";
 }
 
-/* The selected run in full from line y. */
-static void draw_detail(const runs_status_t *r, int y)
+/* The selected run in full: its lines into line[], each at column
+ * DETAIL_X[k]; returns how many. */
+enum { DETAIL_LINES = 5, DETAIL_N = 1200 };
+static const int detail_x[DETAIL_LINES] = {1, 3, 3, 3, 3};
+
+static int detail_text(const runs_status_t *r, char line[DETAIL_LINES][DETAIL_N])
 {
     char gen[64], best[128], eta[32], t0[32], t1[32];
     fields(r, gen, best, eta, sizeof gen);
     when(r->s.started, "%Y-%m-%d %H:%M:%S", t0, sizeof t0);
     when(r->s.updated, "%H:%M:%S", t1, sizeof t1);
     const run_progress_t *p = &r->s.p;
-    app_print(y, 1, "%s", r->dir);
-    app_print(y + 1, 3, "%s %s, case %s, host %s, pid %ld, started %s, updated %s",
-              p->kind == RUN_ENUMERATE ? "enumerate" : "optimize", runs_state_name(r->state),
-              r->s.case_path[0] ? r->s.case_path : "built-in", host_of(r),
-              r->lock.pid ? r->lock.pid : r->s.pid, t0, t1);
-    app_print(y + 2, 3, "progress %s, %ld evaluations (%ld unique), front %d, HV %.4g, ETA %s", gen,
-              p->evaluations, p->unique, p->front_size, p->hv, eta);
-    app_print(y + 3, 3, "best %s", best);
+    int n = 0;
+    snprintf(line[n++], DETAIL_N, "%s", r->dir);
+    snprintf(line[n++], DETAIL_N, "%s %s, case %s, host %s, pid %ld, started %s, updated %s",
+             p->kind == RUN_ENUMERATE ? "enumerate" : "optimize", runs_state_name(r->state),
+             r->s.case_path[0] ? r->s.case_path : "built-in", host_of(r),
+             r->lock.pid ? r->lock.pid : r->s.pid, t0, t1);
+    snprintf(line[n++], DETAIL_N,
+             "progress %s, %ld evaluations (%ld unique), front %d, HV %.4g, ETA %s", gen,
+             p->evaluations, p->unique, p->front_size, p->hv, eta);
+    snprintf(line[n++], DETAIL_N, "best %s", best);
     if (r->state == RUNS_STALE) {
         const char *why = r->lock_state == RUN_LOCK_STALE_BOOT ? "ran before this boot"
                           : r->lock_state == RUN_LOCK_FREE     ? "ended without its last word"
                                                                : "is gone";
-        app_print(y + 4, 3, "stale: pid %ld (host %s) %s%s", r->lock.pid ? r->lock.pid : r->s.pid,
-                  host_of(r), why,
-                  r->have_checkpoint ? "; r resumes it" : "; no checkpoint: start it again");
+        snprintf(line[n++], DETAIL_N, "stale: pid %ld (host %s) %s%s",
+                 r->lock.pid ? r->lock.pid : r->s.pid, host_of(r), why,
+                 r->have_checkpoint ? "; r resumes it" : "; no checkpoint: start it again");
     } else if (r->s.note[0]) {
-        app_print(y + 4, 3, "%s", r->s.note);
+        snprintf(line[n++], DETAIL_N, "%s", r->s.note);
     }
+    return n;
 }
 
 static void draw(screen_t *s, app_t *a)
@@ -170,19 +177,31 @@ static void draw(screen_t *s, app_t *a)
     int going = 0;
     for (int i = 0; i < r->n; i++)
         going += r->list[i].state == RUNS_RUNNING;
-    app_print(1, 1, "Runs in %s: %d, %d running (Enter attach, x stop, r resume, l load, d delete)",
-              a->runs_folder, r->n, going);
+    /* the header, the selected run's lines: wrapped where the width is
+     * short (a long runs folder, case path or note), the table between
+     * them giving the lines */
+    char head[1200];
+    snprintf(head, sizeof head,
+             "Runs in %s: %d, %d running (Enter attach, x stop, r resume, l load, d delete)",
+             a->runs_folder, r->n, going);
+    int y = 1 + app_print_wrap(1, 1, 3, head);
     if (!r->n) {
-        app_print(3, 2, "No runs yet: s on the Optimize screen starts one (it outlives the TUI).");
+        app_print_wrap(y + 1, 2, 2,
+                       "No runs yet: s on the Optimize screen starts one (it outlives the TUI).");
         return;
     }
     bool wide = COLS >= 110; /* the best values fit in the table */
-    app_print(2, 1, "%-24s %-8s %-10s %-11s %-6s %-7s %-6s%s", "name", "state", "case", "started",
+    app_print(y, 1, "%-24s %-8s %-10s %-11s %-6s %-7s %-6s%s", "name", "state", "case", "started",
               "host", "gen", "ETA", wide ? " best" : "");
-    int h = LINES - 3 - 6 - 3; /* the rest: the selected run in full */
     list_view_t *lv = &s->list;
-    list_view_frame_t f = list_view_draw(lv, r->n, 3, h, 1);
-    for (int i = lv->top, y = f.y; i < lv->top + f.count; i++, y++) {
+    char detail[DETAIL_LINES][DETAIL_N];
+    int nd = detail_text(&r->list[lv->sel < 0 || lv->sel >= r->n ? 0 : lv->sel], detail), dl = 0;
+    for (int k = 0; k < nd; k++)
+        dl += app_wrap_count(detail_x[k], detail[k]);
+    /* the list to the line above the detail's, which end before the status line's */
+    int h = LINES - 3 - dl - 1 - (y + 1);
+    list_view_frame_t f = list_view_draw(lv, r->n, y + 1, h > 1 ? h : 1, 1);
+    for (int i = lv->top, row = f.y; i < lv->top + f.count; i++, row++) {
         const runs_status_t *x = &r->list[i];
         char gen[64], best[128], eta[32], t0[32];
         fields(x, gen, best, eta, sizeof gen);
@@ -191,7 +210,7 @@ static void draw(screen_t *s, app_t *a)
             attron(A_REVERSE);
         if (x->state == RUNS_STALE || x->state == RUNS_FAILED)
             attron(app_attr_bad(a));
-        app_print(y, 1, "%-24.24s %-8s %-10.10s %-11s %-6.6s %-7s %-6s%s%s", x->name,
+        app_print(row, 1, "%-24.24s %-8s %-10.10s %-11s %-6.6s %-7s %-6s%s%s", x->name,
                   runs_state_name(x->state), case_of(x), t0, host_of(x), gen, eta, wide ? " " : "",
                   wide ? best : "");
         if (x->state == RUNS_STALE || x->state == RUNS_FAILED)
@@ -199,7 +218,9 @@ static void draw(screen_t *s, app_t *a)
         if (i == lv->sel)
             attroff(A_REVERSE);
     }
-    draw_detail(&r->list[lv->sel], LINES - 3 - 5);
+    nd = detail_text(&r->list[lv->sel], detail); /* list_view_draw may have moved it */
+    for (int k = 0, row = LINES - 3 - dl; k < nd && row < LINES - 3; k++)
+        row += app_print_wrap(row, detail_x[k], LINES - 3 - row, detail[k]);
 }
 
 /* ------------------------------------------------------------ keys */

@@ -65,16 +65,25 @@ static void draw(screen_t *scr, app_t *a)
         app_print(2, 1, "sensitivity failed: %s", s->error);
         return;
     }
-    char nb[96];
+    char nb[96], head[256], note[160];
     int o = ((sens_screen_t *)scr)->out % s->ny;
-    app_print(2, 1, "%s of design [%d %d %d %d %d %d]%s  (Left/Right: output %d of %d)",
-              output_name(a->c, o, nb, sizeof nb), a->sens_level[0], a->sens_level[1],
-              a->sens_level[2], a->sens_level[3], a->sens_level[4], a->sens_level[5],
-              current(a) ? "" : ", stale: z recomputes", o + 1, s->ny);
+    snprintf(head, sizeof head, "%s of design [%d %d %d %d %d %d]%s  (Left/Right: output %d of %d)",
+             output_name(a->c, o, nb, sizeof nb), a->sens_level[0], a->sens_level[1],
+             a->sens_level[2], a->sens_level[3], a->sens_level[4], a->sens_level[5],
+             current(a) ? "" : ", stale: z recomputes", o + 1, s->ny);
+    /* a heading wider than the line (a band force's, stale) takes the empty
+     * line above it too */
+    app_print_wrap(app_wrap_count(1, head) > 1 ? 1 : 2, 1, 2, head);
     app_print(3, 1, "%-26s %-22s %-19s %8s", "scatter parameter", "S1 [95% CI]", "ST [95% CI]",
               "elast."); /* 8 columns: the note below says what it is */
+    snprintf(note, sizeof note,
+             "S1 Saltelli, ST Jansen, %d base samples, seed 1; elast. d ln y/d ln p at nominal",
+             JOBS_SENS_SAMPLES);
+    /* the note under the table, wrapped (two lines at 80 columns): the
+     * table gives it the lines */
+    int nl = app_wrap_count(1, note);
     list_view_t *lv = &scr->list;
-    list_view_frame_t f = list_view_draw(lv, s->k, 4, LINES - 7, 1);
+    list_view_frame_t f = list_view_draw(lv, s->k, 4, LINES - 6 - nl, 1);
     for (int r = 0; r < f.count; r++) {
         int j = lv->top + r, i = j * s->ny + o;
         if (j == lv->sel)
@@ -87,9 +96,7 @@ static void draw(screen_t *scr, app_t *a)
         if (j == lv->sel)
             attroff(A_REVERSE);
     }
-    app_print(LINES - 3, 1,
-              "S1 Saltelli, ST Jansen, %d base samples, seed 1; elast. d ln y/d ln p at nominal",
-              JOBS_SENS_SAMPLES);
+    app_print_wrap(LINES - 2 - nl, 1, nl, note);
 }
 
 /* z: the sensitivity of the design on screen, in the background. */

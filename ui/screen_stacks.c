@@ -116,11 +116,19 @@ static void draw(screen_t *s, app_t *a)
     stacks_screen_t *ss = (stacks_screen_t *)s;
     refresh_views(ss, a);
     const case_stack_view_t *v = &ss->view[0];
-    char at[40] = "";
+    char at[40] = "", line[160];
     if (v->critical >= 0)
         snprintf(at, sizeof at, ", stresses at %.3g m/s", v->velocity);
-    app_print(1, 1, "disc stacks, seat outwards (model.md 5.2): design [%d %d %d %d %d %d]%s",
-              a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5], at);
+    /* one line above the table: at 80 columns without the reference, which
+     * cut the velocity ("stresses at 2" for 2.5 m/s) */
+    for (int ref = 1; ref >= 0; ref--) {
+        snprintf(line, sizeof line, "disc stacks, seat outwards%s: design [%d %d %d %d %d %d]%s",
+                 ref ? " (model.md 5.2)" : "", a->level[0], a->level[1], a->level[2], a->level[3],
+                 a->level[4], a->level[5], at);
+        if (app_wrap_count(1, line) == 1)
+            break;
+    }
+    app_print(1, 1, "%s", line);
     static const char *const head[NCOLS] = {"diam. mm", "thick. mm", "count"};
     app_print(ROWS_Y - 1, 1, "%-12s %2s", "valve", "#");
     for (int j = 0; j < NCOLS; j++)

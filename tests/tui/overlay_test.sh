@@ -5,9 +5,11 @@
 # spectrum on the PSD plot; C changing the reference the legends name; d on
 # the PSD plot (L - L_ref); b zooming the force plot to the band
 # velocities; Pareto marking the case's named designs (#: 19 on the front
-# in the table and the projection, 3 and 14 off it on the projection).  A tiny
-# quasi-static front (40 x 30, under a second) read with tui --run; the real
-# binary in a private tmux server, polling the screen.  Prints TAP.
+# in the table and the projection, 3 and 14 off it on the projection); at
+# 80x24 each of a 3-objective front's three projections labels two x and y
+# ticks or more, and Optimize plots the front only where it has the lines.  A tiny quasi-static front (40 x 30, under a second) and a
+# 3-objective one (20 x 5) read with tui --run; the real binary in a private
+# tmux server, polling the screen.  Prints TAP.
 # usage: overlay_test.sh SHOCKOPT_BINARY SOURCE_DIR
 set -u
 BIN=$1
@@ -121,6 +123,44 @@ overlay_checks() { # overlay_checks COLS ROWS
 }
 overlay_checks 80 24
 overlay_checks 200 50
+
+# ---- the three projections of a 3-objective front at 80x24, 25 columns
+# each: every axis labels two ticks or more.  The eps_DF-eps_S one grows
+# its range to hold 3 and 14 (off the front): a start a hair off 0 once
+# gave a long end label that left room for one tick ("2" alone), and a
+# 1-2-5 step for two ticks left one ("0.0014", "0.115").
+$BIN case default | sed 's/^  population = 60;/  population = 20;/; s/^  generations = 60;/  generations = 5;/; s/^  long_record_s = 32.0;/  long_record_s = 0.0;/' > "$WORK/t3.cfg"
+(cd "$WORK" && $BIN optimize -c t3.cfg --out front3 2>/dev/null) || bad "the 3-objective front's run"
+new_session 80 24 "LANG=C.UTF-8 $BIN tui -c t3.cfg --run $WORK/front3 2>>$WORK/stderr.log; echo EXITED \$? >> $WORK/exit.log; sleep 30"
+check "80x24: tui --run on a 3-objective front" "attached to $WORK/front3" 20
+keys F6
+check "80x24: its projections, 3 and 14 off the front" "# named 19 3 14" 10
+# the x tick labels of plot k (columns 2 + 26k on, 25 wide), as words
+x_labels() { screen | awk -v k="$1" '/\+--.*\+--.*\+--/ { getline; print substr($0, 2 + k * 26, 25); exit }'; }
+# the y tick labels of plot k: the numbers before its axis ('|' or '+')
+y_labels() { screen | awk -v k="$1" '/\+--.*\+--.*\+--/ { exit } { s = substr($0, 2 + k * 26, 25); if (match(s, /^ *[-0-9.e]+\+/)) n++ } END { print n + 0 }'; }
+for k in 0 1 2; do
+    name=$(echo "eps_DF-eps_PSD eps_DF-eps_S eps_PSD-eps_S" | cut -d' ' -f$((k + 1)))
+    if [ "$(x_labels $k | wc -w)" -ge 2 ] && ! x_labels $k | grep -q "e-"; then
+        ok "80x24: $name: x ticks labelled:$(x_labels $k | tr -s ' ')"
+    else
+        bad "80x24: $name: x tick labels '$(x_labels $k)'" "$(screen | head -14 | sed 's/^/| /')"
+    fi
+    if [ "$(y_labels $k)" -ge 2 ]; then ok "80x24: $name: $(y_labels $k) y ticks labelled"; else bad "80x24: $name: $(y_labels $k) y tick labels" "$(screen | head -14 | sed 's/^/| /')"; fi
+done
+# ---- Optimize's "front so far": at 80x24 six lines are left, two data rows
+# and no y tick: it says where the front is plotted instead; from 80x28 on
+# (PLOT_READABLE_H, 10 lines) the plot, its y ticks and its x label
+keys F5
+check "80x24: Optimize says the plot needs 4 more lines" "front so far: 1 design; F6 Pareto plots it (here it needs 4 more lines)"
+if screen | grep -q "eps_S *front so far"; then bad "80x24: a 6-line front plot" "$(screen | sed 's/^/| /')"; else ok "80x24: no 6-line plot"; fi
+$T resize-window -t so -x 80 -y 28
+check "80x28: the front plotted" "front so far  o eps_PSD low"
+opt_y_ticks() { screen | grep -cE '^ *[0-9.]+\+'; }
+opt_plot_whole() { [ "$(opt_y_ticks)" -ge 2 ] && screen | sed -n '25p' | grep -q "^ *eps_DF *$"; }
+if wait_until 5 opt_plot_whole; then ok "80x28: $(opt_y_ticks) y ticks, eps_DF above the status line"; else bad "80x28: the front plot" "$(screen | sed 's/^/| /')"; fi
+$T resize-window -t so -x 80 -y 24
+quit
 
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then
     bad "sanitizer report" "$(head -40 "$WORK/stderr.log")"

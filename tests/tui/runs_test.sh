@@ -11,7 +11,8 @@
 # going and, following a run of tens of generations a second, sends at most
 # HEADER_BPS bytes a second (tmux pipe-pane over HEADER_S seconds: 10 in the
 # suite, 60 on demand); a hang-up with unsaved edits leaves a recovery file
-# that the next open offers and y restores.  Prints TAP.
+# that the next open offers and y restores; at 80 columns the Runs header
+# and the run's detail wrap, never cut.  Prints TAP.
 # usage: runs_test.sh SHOCKOPT_BINARY SOURCE_DIR
 set -u
 BIN=$1
@@ -66,6 +67,19 @@ check "the TUI again" "Design variables (eq. 15)" 20
 keys J
 check "the Runs screen" "Runs in $RUNS: 1, 0 running"
 if screen | grep -q "^ $(basename "$d1") *finished *qs.cfg"; then ok "it lists the run finished, case qs.cfg"; else bad "the Runs screen" "$(screen | sed -n 2,6p)"; fi
+# at 80 columns the header (a long runs folder) and the run's detail wrap,
+# never cut: the keys' list to its end, the detail's state line to "updated"
+whole_screen() { screen | tr '\n' ' ' | tr -s ' '; }
+if whole_screen | grep -qF "Runs in $RUNS: 1, 0 running (Enter attach, x stop, r resume, l load, d delete)"; then
+    ok "the Runs header whole"
+else
+    bad "the Runs header" "$(screen | sed -n 2,4p)"
+fi
+if whole_screen | grep -qE "optimize finished, case [^ ]*qs.cfg, host [^ ]+, pid [0-9]+, started [0-9-]+ [0-9:]+, updated [0-9:]+ progress 30/30"; then
+    ok "the run's detail whole: case, host, pid, started, updated"
+else
+    bad "the run's detail" "$(screen | tail -10)"
+fi
 keys l
 check "l loads its front into Pareto" "ranked by Minkowski" 10
 if row_has "$(top_levels "$WORK/cli")"; then ok "Pareto's first row is optimize's top design [$(top_levels "$WORK/cli")]"; else bad "Pareto's first row" "$(screen | grep '^    1 ')" "cli: $(top_levels "$WORK/cli")"; fi
@@ -100,8 +114,10 @@ keys J
 check "a run killed with kill -9 shows stale" "qs-k9" 10
 if screen | grep -q "^ qs-k9 *stale"; then ok "its row says stale"; else bad "the stale row" "$(screen | grep qs-k9)"; fi
 keys g
+# the first row under the table's heading (the header above it may wrap)
+first=$(( $(screen | grep -n "^ name  *state" | cut -d: -f1) + 1 ))
 row=$(screen | grep -n "^ qs-k9" | cut -d: -f1)
-for _ in $(seq 5 "$row"); do keys j; done
+for _ in $(seq $((first + 1)) "$row"); do keys j; done
 check "the detail names the dead lock's process" "is gone; r resumes it" 10
 keys r
 if wait_until 120 is_state "$d3" finished && same_files "$WORK/cli" "$d3" >/dev/null; then ok "r recovers the stale run: the files of the run never stopped"; else bad "after r: $(state_of "$d3")" "$(tail -3 "$d3/run.log")"; fi

@@ -26,8 +26,21 @@ start -c mf.cfg
 check "a case with long_record_s = 8 opens" "eps_PSD = 0.1" 20
 keys F5 s
 check "the run ends with the long-record re-evaluation" "refined: " 120
+# at 80 columns Optimize's Run line wraps, never cut: the refine's words to
+# their end ("... on the front")
+whole_screen() { screen | tr '\n' ' ' | tr -s ' '; }
+if whole_screen | grep -qE "Run: generation limit after generation 10, [0-9]+ unique evaluations; refined: [0-9]+ of [0-9]+ feasible re-run at 8 s, [0-9]+ on the front generation 10"; then
+    ok "Optimize's Run line whole (wrapped)"
+else
+    bad "Optimize's Run line" "$(screen | sed -n 10,14p)"
+fi
 keys F6
 check "Pareto says the front's eps_PSD is the long record's" "eps_PSD at the 8 s record: the front re-evaluated" 10
+if whole_screen | grep -qE "eps_PSD at the 8 s record: the front re-evaluated \([0-9]+ feasible screened at 2 s\)"; then
+    ok "that line whole at 80 columns"
+else
+    bad "Pareto's record line" "$(screen | grep -A1 'eps_PSD at the 8 s record')"
+fi
 row=$(screen | grep "^    1 ")
 tui_psd=$(echo "$row" | awk '{print $11}')
 want=$(printf '%.4g' "$cli_psd")

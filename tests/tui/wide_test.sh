@@ -7,7 +7,9 @@
 # are not cut; Design names eps_PSD's record and r runs the case's long
 # record; wide terminals widen Design, Bands and Model (and the mouse reads
 # the geometry drawn); at 80 columns the sensitivity table shows a tiny
-# elasticity whole.  The real binary in a private tmux server, polling the
+# elasticity whole.  Texts wider than 80 columns wrap or shorten, never cut:
+# Model's line of the selected parameter, Stacks' line, the sensitivity
+# heading and note; Help's descriptions keep one column.  The real binary in a private tmux server, polling the
 # screen; the case is the default with an 8 s long record (a short run).
 # Prints TAP.  usage: wide_test.sh SHOCKOPT_BINARY SOURCE_DIR
 set -u
@@ -31,6 +33,11 @@ mouse() {
 }
 # widest: the longest line on the screen (columns, UTF-8 characters)
 widest() { screen | LANG=C.UTF-8 awk '{ if (length($0) > m) m = length($0) } END { print m + 0 }'; }
+# joined LINES: screen lines FROM-TO (1-based, sed ranges) as one line, runs
+# of spaces one: a wrapped text reads as it was written
+joined() { screen | sed -n "$1p" | tr '\n' ' ' | tr -s ' '; }
+# has_joined LINES TEXT: TEXT is in those lines joined (polled with wait_until)
+has_joined() { joined "$1" | grep -qF -- "$2"; }
 
 $BIN case default | sed 's/^  long_record_s = 32.0;/  long_record_s = 8.0;/' > "$WORK/w.cfg"
 grep -q "long_record_s = 8.0;" "$WORK/w.cfg" || bad "the test case has no 8 s long record"
@@ -126,6 +133,19 @@ checks() { # checks COLS ROWS
         check "$sz: Model" "bulk_modulus_Pa"
         if screen | sed -n '3,5p' | grep -q "oil bulk modulus K"; then bad "$sz: wide Model at 80"; else ok "$sz: the compact Model"; fi
     fi
+    # the selected parameter's line under the list: the longest meaning
+    # (refine_race's, four lines at 80 columns) whole, its range at the end
+    keys / C-u "refine_race" Enter
+    check "$sz: / finds refine_race" "refine_race: row"
+    about="the refinement races the screened designs by stack pair from record_s over records 4 times longer to long_record_s"
+    if wait_until 5 has_joined "$((r - 6)),$((r - 2))" "$about" && has_joined "$((r - 6)),$((r - 2))" "instead of running those within refine_margin_se at the long record allowed yes | no"; then
+        ok "$sz: Model's line for refine_race whole, 'allowed yes | no' at its end"
+    else
+        bad "$sz: Model's refine_race line" "$(screen | tail -7)"
+    fi
+    w=$(widest)
+    if [ "$w" -le "$c" ]; then ok "$sz: Model fits the width ($w)"; else bad "$sz: Model $w columns"; fi
+    keys g
     # ---- a long message: the status line wraps, m shows it whole
     keys R
     check "$sz: the open prompt" "open case file:"
@@ -164,6 +184,22 @@ checks() { # checks COLS ROWS
     if [ "$rows" = "$([ "$c" -ge 120 ] && echo 1 || echo 2)" ]; then ok "$sz: it takes $rows row(s)"; else bad "$sz: r's description in $rows rows" "$(screen | sed -n "${line},$((line + 1))p")"; fi
     w=$(widest)
     if [ "$w" -le "$c" ]; then ok "$sz: Help fits the width ($w)"; else bad "$sz: Help $w columns"; fi
+    # every description starts in the one column: "Right Left" of
+    # "Sensitivity" (the widest keys and screen) too
+    keys / C-u "the next / previous output" Enter
+    check "$sz: Help lists Sensitivity's Right Left" "Right Left"
+    col_of() { screen | grep -F -- "$1" | head -1 | LANG=C.UTF-8 awk -v t="$1" '{ print index($0, t) }'; }
+    same_col() { [ -n "$(col_of "the next / previous output")" ] && [ "$(col_of "the next / previous output")" = "$(col_of "delete the entry (not the design's)")" ]; }
+    if wait_until 5 same_col; then
+        ok "$sz: Sensitivity's description in the column of the others (column $(col_of "the next / previous output"))"
+    else
+        bad "$sz: Help's description columns" "$(screen | grep -F -e "the next / previous output" -e "delete the entry")"
+    fi
+    # ---- Stacks: its line above the table whole (2.5 m/s, not "2")
+    keys K
+    check "$sz: Stacks" "disc stacks, seat outwards"
+    if screen | sed -n 2p | grep -qE "stresses at 2\.5 m/s *$"; then ok "$sz: Stacks' stresses at 2.5 m/s whole"; else bad "$sz: Stacks' line 1" "$(screen | sed -n 2p)"; fi
+    if [ "$c" -ge 120 ]; then check "$sz: with its reference at $c columns" "disc stacks, seat outwards (model.md 5.2): design"; fi
     # ---- the stress plot reaches 2.5 m/s
     keys F7 Tab Tab
     check "$sz: the stress plot" "critical disc stress vs rod speed" 10
@@ -200,6 +236,18 @@ if awk -v a="$el" -v b="$cli" 'BEGIN { exit !(b != 0 && a / b > 0.95 && a / b < 
 else
     bad "80x24: elasticity '$el' against the CLI's $cli" "$(screen | grep '^ gas_pressure ')"
 fi
+# the note under the table whole (two lines at 80 columns), above the status line
+if has_joined "18,22" "S1 Saltelli, ST Jansen, 512 base samples, seed 1; elast. d ln y/d ln p at nominal"; then
+    ok "80x24: the sensitivity note whole"
+else
+    bad "80x24: the sensitivity note" "$(screen | sed -n 18,23p)"
+fi
+# the last output, a band force's: its heading wraps onto the line above
+keys Left
+check "80x24: Left: the last output" "compression force at"
+if wait_until 5 has_joined "2,3" "(Left/Right: output 14 of 14)"; then ok "80x24: its heading whole"; else bad "80x24: the heading" "$(screen | sed -n 2,4p)"; fi
+w=$(widest)
+if [ "$w" -le 80 ]; then ok "80x24: Sensitivity fits the width ($w)"; else bad "80x24: Sensitivity $w columns"; fi
 quit
 
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log"; then

@@ -108,6 +108,47 @@ static void ticks_125(void **state)
     for (int i = 0; i < n; i++)
         assert_true(t[i] >= 0.013 - 1e-12 && t[i] <= 0.087 + 1e-12);
     assert_int_equal(plot_ticks(1, 1, 5, t), 0);
+    /* two ticks at least, inside the range, where the step for max leaves
+     * one or none: [0.3, 2.9] (step 5), a range grown to a tiny negative
+     * start (only 0), one that is all between two multiples */
+    const double lo[] = {0.3, -1.234e-05, 0.001355}, hi[] = {2.9, 3.3, 0.001405};
+    for (int k = 0; k < 3; k++) {
+        n = plot_ticks(lo[k], hi[k], 2, t);
+        assert_int_equal(n, 2);
+        assert_true(t[0] >= lo[k] && t[1] <= hi[k] && t[1] > t[0]);
+    }
+    /* of more than max finer ticks, the first and last: the ends labelled */
+    n = plot_ticks(0.001355, 0.001405, 2, t);
+    assert_close(t[0], 0.00136, 1e-9, 0);
+    assert_close(t[1], 0.0014, 1e-9, 0);
+}
+
+/* Words (labels) of a row. */
+static int words(const char *row)
+{
+    int n = 0;
+    for (const char *s = row; *s; s++)
+        n += (s == row || s[-1] == ' ') && *s != ' ';
+    return n;
+}
+
+/* Pareto's eps_DF-eps_S projection at 80 columns (25 wide): an x range
+ * grown a hair below 0 labels two ticks or more, never "-1.234e-05". */
+static void narrow_x_axis_two_labels(void **state)
+{
+    (void)state;
+    const double x0[] = {-1.234e-05, 0.001355, 0.0013, 0.3};
+    const double x1[] = {3.3, 0.001405, 3.31, 2.9};
+    for (int k = 0; k < 4; k++) {
+        plot_t *p = plot_create(25, 10, PLOT_ASCII);
+        plot_set_labels(p, "eps_DF", "eps_S");
+        plot_set_range(p, x0[k], x1[k], 7.3, 8.7);
+        plot_render(p);
+        const char *labels = plot_row(p, plot_height(p) - 2);
+        if (words(labels) < 2 || strstr(labels, "e-"))
+            fail_msg("x range [%g, %g]: tick labels \"%s\"", x0[k], x1[k], labels);
+        plot_free(p);
+    }
 }
 
 /* Characters (columns) of a UTF-8 row. */
@@ -550,6 +591,7 @@ int main(void)
         cmocka_unit_test(golden_ascii),
         cmocka_unit_test(golden_braille),
         cmocka_unit_test(ticks_125),
+        cmocka_unit_test(narrow_x_axis_two_labels),
         cmocka_unit_test(legend_wraps_complete_coloured),
         cmocka_unit_test(tick_density_follows_size),
         cmocka_unit_test(grid_toggles),
