@@ -58,7 +58,8 @@ typedef struct {
     double eta_c, eta_m;       /* SBX and polynomial-mutation indices (continuous): 20, 20 */
     long max_evaluations;      /* unique evaluations, 0 = none */
     double max_time;           /* s, 0 = none */
-    int stall_generations;     /* 0 = no stall test */
+    int stall_generations;     /* 0 = no stall test; none while a front member lies
+                                * beyond the progress box's reference (below) */
     double hv_tolerance;       /* relative rise of the progress HV over the stall window */
     /* Progress hypervolume: the front's, clipped to the box [ideal, ref] and
      * divided by the box's volume, so it lies in [0, 1] and never falls.

@@ -36,6 +36,7 @@ struct nsga2 {
     double *hv; /* normalized hypervolume per generation (when computed) */
     int hv_gen; /* generation whose hypervolume prog.hv holds, -2: none */
     int have_ref;
+    int outside; /* archive members beyond the box's reference in some objective (front_stats) */
     double ref[OPT_MAX_OBJ], ideal[OPT_MAX_OBJ]; /* normalization box of the progress HV */
     double t0, elapsed_before;
     nsga2_timing_t timing;

@@ -96,6 +96,13 @@ static int front_stats(nsga2_t *s)
     if (na < 0)
         return s->err.code;
     p->front_size = na;
+    s->outside = 0;
+    for (int i = 0; s->have_ref && i < na; i++) {
+        int out = 0;
+        for (int j = 0; j < s->m; j++)
+            out |= f[(size_t)i * s->m + j] > s->ref[j];
+        s->outside += out;
+    }
     for (int j = 0; j < s->m; j++) {
         p->best[j] = INFINITY;
         for (int i = 0; i < na; i++)
@@ -141,8 +148,12 @@ nsga2_stop_t nsga2_check_stop(const nsga2_t *s)
         return NSGA2_EVALUATIONS;
     if (s->o.max_time > 0 && s->prog.elapsed >= s->o.max_time)
         return NSGA2_TIME;
+    /* the box was fixed from the first feasible generation: a front member
+     * beyond its reference adds nothing to the HV, so while one is there the
+     * HV cannot tell progress (found by review: a sparse first generation's
+     * small box stopped runs whose front still grew) */
     int w = s->o.stall_generations;
-    if (w > 0 && s->gen >= w && s->have_ref) {
+    if (w > 0 && s->gen >= w && s->have_ref && s->outside == 0) {
         double now_hv = s->hv[s->gen], then = s->hv[s->gen - w];
         if (now_hv - then <= s->o.hv_tolerance * fmax(fabs(now_hv), 1e-300))
             return NSGA2_STALL;

@@ -546,6 +546,17 @@ static void messages_once_and_rest_force(void **state)
     assert_non_null(
         strstr(rs.err, "optimizer.population: value 2 is out of range (allowed 4..50000)"));
     done(&rs);
+    /* the stall rule waits while a front design lies beyond the progress box
+     * (found by review: seed 11's first generation had one feasible design,
+     * its small box left the eps_S 7.5 member found at generation ~50
+     * outside, the HV stood still and the run stopped at 100 while the front
+     * had grown) */
+    run_t st = run("optimize --no-psd --pop 5 --gens 150 --seed 11 --threads 1 --out st11");
+    assert_int_equal(st.status, 0);
+    if (!strstr(st.err, "generation limit after generation 150") ||
+        !strstr(st.err, "2 on the front"))
+        fail_msg("%s", st.err);
+    done(&st);
     run_t rc = run("rank rk/pareto.csv --c 0.0001");
     assert_non_null(strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20]"));
     done(&rc);
