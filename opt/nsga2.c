@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "hash.h"
 #include "nsga2_impl.h"
 
 static int lex_less(const double *a, const double *b, int n)
@@ -131,9 +132,14 @@ static int alloc_state(nsga2_t *s, err_t *e)
     s->mf = malloc(sizeof(double) * n * s->m);
     s->mg = malloc(sizeof(double) * n * s->gw);
     s->hv = calloc((size_t)s->o.generations + 2, sizeof(double));
+    size_t cap = 16; /* at most n rows at a time: at most half full */
+    while (cap < 2 * n)
+        cap <<= 1;
+    s->rowset = malloc(sizeof(int) * cap);
+    s->rowmask = cap - 1;
     if (!s->x || !s->f || !s->g || !s->cv || !s->st || !s->rank || !s->crowd || !s->sx || !s->sf ||
         !s->sg || !s->scv || !s->sst || !s->sel || !s->order || !s->taken || !s->src || !s->ms ||
-        !s->mx || !s->mf || !s->mg || !s->hv)
+        !s->mx || !s->mf || !s->mg || !s->hv || !s->rowset)
         return err_set(e, SO_ERR_RUN, "optimizer: out of memory for a population of %d", s->N);
     int rc = pareto_ws_create((int)n2, &s->ws, e);
     if (!rc)
@@ -204,7 +210,7 @@ void nsga2_free(nsga2_t *s)
     pareto_ws_free(s->ws);
     void *bufs[] = {s->x,     s->f,  s->g,   s->cv,  s->st,  s->rank,  s->crowd, s->sx,
                     s->sf,    s->sg, s->scv, s->sst, s->sel, s->order, s->src,   s->ms,
-                    s->taken, s->mx, s->mf,  s->mg,  s->hv,  s->hvbuf};
+                    s->taken, s->mx, s->mf,  s->mg,  s->hv,  s->hvbuf, s->rowset};
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
         free(bufs[i]);
     free(s);
@@ -218,12 +224,41 @@ static nsga2_stop_t failed(nsga2_t *s)
     return s->stop = NSGA2_FAILED;
 }
 
+static uint64_t row_hash(const nsga2_t *s, const double *x)
+{
+    return hash_fnv1a(HASH_FNV1A_INIT, x, sizeof(double) * (size_t)s->nv);
+}
+
+void nsga2_rows_clear(nsga2_t *s)
+{
+    memset(s->rowset, 0xff, sizeof(int) * (s->rowmask + 1));
+}
+
+int nsga2_rows_find(const nsga2_t *s, const double *rows, const double *x)
+{
+    for (size_t h = row_hash(s, x) & s->rowmask;; h = (h + 1) & s->rowmask) {
+        int k = s->rowset[h];
+        if (k < 0 || !memcmp(rows + (size_t)k * s->nv, x, sizeof(double) * s->nv))
+            return k;
+    }
+}
+
+void nsga2_rows_add(nsga2_t *s, const double *rows, int k)
+{
+    size_t h = row_hash(s, rows + (size_t)k * s->nv) & s->rowmask;
+    while (s->rowset[h] >= 0)
+        h = (h + 1) & s->rowmask;
+    s->rowset[h] = k;
+}
+
 /* The designs of a batch to evaluate: src[i] is where design i's result
  * comes from (-2 - k: memo row k; j >= 0: the j-th distinct new design,
  * copied to s->mx).  Returns the number of new designs. */
 static int distinct_new(nsga2_t *s, int n, const double *x)
 {
     int *src = s->src, nm = 0;
+    if (s->memo)
+        nsga2_rows_clear(s);
     for (int i = 0; i < n; i++) {
         const double *xi = x + (size_t)i * s->nv;
         src[i] = -1;
@@ -233,15 +268,13 @@ static int distinct_new(nsga2_t *s, int n, const double *x)
                 src[i] = -2 - k; /* from the memo */
                 continue;
             }
-            for (int j = 0; j < nm; j++) /* the same design twice in this batch */
-                if (!memcmp(s->mx + (size_t)j * s->nv, xi, sizeof(double) * s->nv)) {
-                    src[i] = j;
-                    break;
-                }
+            src[i] = nsga2_rows_find(s, s->mx, xi); /* the same design twice in this batch */
             if (src[i] >= 0)
                 continue;
         }
         memcpy(s->mx + (size_t)nm * s->nv, xi, sizeof(double) * s->nv);
+        if (s->memo)
+            nsga2_rows_add(s, s->mx, nm);
         src[i] = nm++;
     }
     return nm;

@@ -25,6 +25,10 @@ struct nsga2 {
     int *sst, *sel, *order, *src, *ms;
     unsigned char *taken;
     double *mx, *mf, *mg;
+    /* the rows of a batch so far (children, new designs), by hash: their
+     * repeats found in O(1) (nsga2_rows_*); -1 an empty slot */
+    int *rowset;
+    size_t rowmask;
     pareto_ws_t *ws;
     /* archive: feasible non-dominated designs found */
     opt_archive_t *archive;
@@ -51,6 +55,13 @@ double nsga2_violation(const nsga2_t *s, const double *g, int status);
  * (NSGA2_FAILED with s->err set when out of memory). */
 nsga2_stop_t nsga2_resumed(nsga2_t *s, double elapsed_before);
 double nsga2_now(void);
+
+/* A batch's rows without a scan of the batch for each (an O(N^2) memcmp
+ * took 82 % of a population of 30 000's CPU: found by review): clear, then
+ * find x among the rows added (its row, or -1), add row k of rows. */
+void nsga2_rows_clear(nsga2_t *s);
+int nsga2_rows_find(const nsga2_t *s, const double *rows, const double *x);
+void nsga2_rows_add(nsga2_t *s, const double *rows, int k);
 
 /* nsga2_vary.c: a random design of the space; a design pulled into it; the
  * N offspring of the ranked parents into child (N x nvar). */

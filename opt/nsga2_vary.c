@@ -85,6 +85,8 @@ static double poly_mutate(const nsga2_t *s, opt_rng_t *r, int j, double y)
 void nsga2_make_offspring(nsga2_t *s, double *child)
 {
     double pm = s->o.mutation_rate > 0 ? s->o.mutation_rate : 1.0 / s->nv;
+    if (s->memo)
+        nsga2_rows_clear(s); /* the children so far (below) */
     for (int i = 0; i < s->N; i += 2) {
         opt_rng_t r;
         opt_rng_seed(&r, s->o.seed, (uint64_t)s->gen + 1, (uint64_t)i + 1); /* own stream */
@@ -124,14 +126,14 @@ void nsga2_make_offspring(nsga2_t *s, double *child)
              * times at most) keeps the search finding new designs instead of
              * spending generations on memo hits. */
             for (int tries = 0; s->memo && tries < 8; tries++) {
-                int dup = opt_memo_find(s->memo, c) >= 0;
-                for (int q = 0; !dup && q < i + k; q++)
-                    dup = !memcmp(child + (size_t)q * s->nv, c, sizeof(double) * s->nv);
+                int dup = opt_memo_find(s->memo, c) >= 0 || nsga2_rows_find(s, child, c) >= 0;
                 if (!dup)
                     break;
                 int j = opt_rng_int(&r, s->nv);
                 c[j] = opt_rng_int(&r, s->p.levels[j]);
             }
+            if (s->memo)
+                nsga2_rows_add(s, child, i + k);
         }
     }
 }

@@ -11,6 +11,7 @@
 #include "archive.h"
 #include "checkpoint.h"
 #include "nsga2.h"
+#include "nsga2_impl.h"
 #include "pareto.h"
 #include "rank.h"
 #include "rng.h"
@@ -723,6 +724,44 @@ static void four_objective_progress_hv(void **state)
     nsga2_free(s);
 }
 
+/* A batch's rows by hash (children, new designs; found by review: the scan
+ * of the batch for each row was O(N^2), 82 % of a 30 000 population's CPU):
+ * a repeat is found as its first row, a new row is not, with rows that
+ * collide in the table and after a clear. */
+static void batch_rows_without_a_scan(void **state)
+{
+    (void)state;
+    opt_problem_t p;
+    assert_int_equal(testprob_setup("zdt1", 0, 0, &p, NULL), 0);
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 40;
+    o.generations = 1;
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    int nv = p.nvar, n = 40;
+    double *rows = calloc((size_t)n * nv, sizeof(double));
+    for (int k = 0; k < n; k++)
+        rows[(size_t)k * nv] = k % 25; /* rows 25..39 repeat rows 0..14 */
+    nsga2_rows_clear(s);
+    for (int k = 0; k < n; k++) {
+        int at = nsga2_rows_find(s, rows, rows + (size_t)k * nv);
+        if (k < 25)
+            assert_int_equal(at, -1);
+        else
+            assert_int_equal(at, k - 25);
+        if (at < 0)
+            nsga2_rows_add(s, rows, k);
+    }
+    double other[64] = {0};
+    other[0] = 0.5;
+    assert_int_equal(nsga2_rows_find(s, rows, other), -1);
+    nsga2_rows_clear(s);
+    assert_int_equal(nsga2_rows_find(s, rows, rows), -1);
+    free(rows);
+    nsga2_free(s);
+}
+
 static void minkowski_normalized_unit_free(void **state)
 {
     (void)state;
@@ -957,6 +996,7 @@ int main(void)
         cmocka_unit_test(large_population),
         cmocka_unit_test(progress_hv_normalized),
         cmocka_unit_test(four_objective_progress_hv),
+        cmocka_unit_test(batch_rows_without_a_scan),
         cmocka_unit_test(minkowski_normalized_unit_free),
         cmocka_unit_test(seeding_ties_any_threads),
         cmocka_unit_test(cancel_resume_identical),
