@@ -175,6 +175,11 @@ int nsga2_create(const opt_problem_t *p, const nsga2_options_t *o, nsga2_t **out
         return err_set(e, SO_ERR_INPUT, "optimizer: %d generations", o->generations);
     if (o->n_initial < 0 || (o->n_initial > 0 && !o->initial))
         return err_set(e, SO_ERR_INPUT, "optimizer: %d initial designs", o->n_initial);
+    for (int j = 0; j < p->nvar; j++) /* a continuous variable's bounds; equal: it is fixed */
+        if (p->levels[j] <= 0 && !(p->lower[j] <= p->upper[j]))
+            return err_set(e, SO_ERR_INPUT,
+                           "optimizer: variable %d's bounds [%g, %g]: the lower above the upper",
+                           j + 1, p->lower[j], p->upper[j]);
     nsga2_t *s = calloc(1, sizeof *s);
     if (!s)
         return err_set(e, SO_ERR_RUN, "optimizer: out of memory");

@@ -74,6 +74,8 @@ static void sbx(const nsga2_t *s, opt_rng_t *r, int j, double *c1, double *c2)
 static double poly_mutate(const nsga2_t *s, opt_rng_t *r, int j, double y)
 {
     double lo = s->p.lower[j], hi = s->p.upper[j], eta = s->o.eta_m;
+    if (!(hi > lo)) /* a fixed variable: its one value (the divisions below would be 0/0) */
+        return lo;
     double d1 = (y - lo) / (hi - lo), d2 = (hi - y) / (hi - lo), u = opt_rng_uniform(r), dq;
     if (u < 0.5)
         dq = pow(2 * u + (1 - 2 * u) * pow(1 - d1, eta + 1), 1 / (eta + 1)) - 1;

@@ -437,10 +437,16 @@ typedef struct {
     double x, y, z;
 } pt3_t;
 
+/* z, then y, then x: a total order, so the sweep's sums come in the same
+ * order whatever the C library's qsort does with ties (found by review) */
 static int cmp_pt3(const void *a, const void *b)
 {
     const pt3_t *p = a, *q = b;
-    return (p->z > q->z) - (p->z < q->z);
+    if (p->z != q->z)
+        return p->z < q->z ? -1 : 1;
+    if (p->y != q->y)
+        return p->y < q->y ? -1 : 1;
+    return (p->x > q->x) - (p->x < q->x);
 }
 
 size_t pareto_hv3_scratch(int n)

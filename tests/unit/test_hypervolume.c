@@ -230,12 +230,47 @@ static void closed_forms_and_invariances(void **state)
     assert_true(pareto_hypervolume(f5, 30, 0, r5) < 0);
 }
 
+/* The 3-objective sweep orders its points totally (z, then y, then x), so
+ * the same front in any order gives the same bits: ties in z were left to
+ * the C library's qsort, whose order of equal keys is its own (found by
+ * review). */
+static void ties_give_the_same_bits_in_any_order(void **state)
+{
+    (void)state;
+    enum { N = 300 };
+    double f[3 * N], g[3 * N];
+    opt_rng_t r;
+    opt_rng_seed(&r, 7, 1, 1);
+    for (int i = 0; i < N; i++) {
+        f[3 * i] = opt_rng_uniform(&r);
+        f[3 * i + 1] = opt_rng_uniform(&r);
+        f[3 * i + 2] = 0.1 * (1 + i % 3); /* three z values: ties everywhere */
+    }
+    const double ref[3] = {1.1, 1.1, 1.1};
+    double hv = pareto_hypervolume(f, N, 3, ref);
+    assert_true(hv > 0);
+    for (int t = 0; t < 5; t++) {
+        memcpy(g, f, sizeof f);
+        for (int i = N - 1; i > 0; i--) { /* Fisher-Yates */
+            int j = opt_rng_int(&r, i + 1);
+            for (int k = 0; k < 3; k++) {
+                double tmp = g[3 * i + k];
+                g[3 * i + k] = g[3 * j + k];
+                g[3 * j + k] = tmp;
+            }
+        }
+        double h = pareto_hypervolume(g, N, 3, ref);
+        assert_memory_equal(&h, &hv, sizeof h);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(integer_points_vs_cell_count),
         cmocka_unit_test(small_sets_vs_inclusion_exclusion),
         cmocka_unit_test(random_fronts_vs_grid),
+        cmocka_unit_test(ties_give_the_same_bits_in_any_order),
         cmocka_unit_test(closed_forms_and_invariances),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -762,6 +762,38 @@ static void batch_rows_without_a_scan(void **state)
     nsga2_free(s);
 }
 
+/* A continuous variable whose bounds are equal is fixed: every design holds
+ * its value, none NaN (found by review: the mutation's 0/0); bounds the wrong
+ * way round are refused. */
+static void fixed_continuous_variable(void **state)
+{
+    (void)state;
+    opt_problem_t p;
+    assert_int_equal(testprob_setup("zdt1", 0, 0, &p, NULL), 0);
+    p.lower[0] = p.upper[0] = 0.5;
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 20;
+    o.generations = 10;
+    o.mutation_rate = 1.0; /* every variable, every child */
+    nsga2_t *s = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    assert_int_equal(nsga2_run(s), NSGA2_GENERATIONS);
+    const double *x, *f;
+    int n = nsga2_front(s, &x, &f, NULL);
+    assert_true(n > 0);
+    for (int i = 0; i < n; i++) {
+        assert_true(x[(size_t)i * p.nvar] == 0.5);
+        for (int j = 0; j < p.nobj; j++)
+            assert_true(isfinite(f[(size_t)i * p.nobj + j]));
+    }
+    nsga2_free(s);
+    p.lower[0] = 0.6;
+    err_t e = {0};
+    assert_int_equal(nsga2_create(&p, &o, &s, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "variable 1's bounds [0.6, 0.5]"));
+}
+
 static void minkowski_normalized_unit_free(void **state)
 {
     (void)state;
@@ -997,6 +1029,7 @@ int main(void)
         cmocka_unit_test(progress_hv_normalized),
         cmocka_unit_test(four_objective_progress_hv),
         cmocka_unit_test(batch_rows_without_a_scan),
+        cmocka_unit_test(fixed_continuous_variable),
         cmocka_unit_test(minkowski_normalized_unit_free),
         cmocka_unit_test(seeding_ties_any_threads),
         cmocka_unit_test(cancel_resume_identical),
