@@ -469,10 +469,15 @@ int app_edit_fields(app_t *a, int n, const int *field, const char *const *text)
         rc = case_io_field_parse(c, field[i], text[i], &e);
     if (!rc)
         rc = case_io_validate(c, &e);
-    if (!rc)
+    /* the value it had: no edit, no undo step, not modified (found by
+     * review: Enter on a prompt as prefilled said "updated") */
+    bool same = !rc && memcmp(c, a->c, sizeof *c) == 0;
+    if (!rc && !same)
         rc = app_push_undo(a, &e);
     if (rc) {
         app_fail(a, &e);
+    } else if (same) {
+        app_say(a, false, "unchanged");
     } else {
         *a->c = *c;
         app_say(a, false, "updated");

@@ -404,6 +404,10 @@ static reaction_t set_level(screen_t *s, app_t *a, int level)
         app_say(a, true, "%s: level %d is outside 1..%d", var_label[v], level, a->c->levels[v].n);
         return REACT_DRAW;
     }
+    if (level == a->level[v]) { /* no edit: no undo step */
+        app_say(a, false, "%s stays at level %d", var_label[v], level);
+        return REACT_DRAW;
+    }
     err_t e = {0};
     if (app_push_undo(a, &e))
         return app_fail(a, &e);

@@ -46,7 +46,7 @@ keys Enter 7 Escape
 check "Esc after typing cancels" "cancelled"
 check "the value is unchanged" "generations  402"
 keys Enter Enter
-check "Enter alone accepts the value as it is" "updated"
+check "Enter alone accepts the value as it is: no edit" "unchanged"
 check "and keeps it" "generations  402"
 # a second / search is the new text, not the last one with it appended
 keys F4 / gas_pressure Enter
@@ -170,7 +170,7 @@ check "a name that is no design is refused" "'nonsense' is not a design of the c
 keys F4 G Enter
 check "Model lists reference_design with its value" 'reference_design text: "compared"'
 keys Enter
-check "Enter on the value as shown keeps it" "updated"
+check "Enter on the value as shown keeps it: no edit" "unchanged"
 keys Enter 9 9 Enter
 check "a reference that is no design is refused by the loader's rule" \
     "reference_design: \"99\" is not a design in 'designs'"

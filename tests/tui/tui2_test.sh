@@ -273,7 +273,8 @@ else
     bad "x5's prompt" "$(screen | tail -4)"
 fi
 keys Enter
-check "accepted unchanged: x5 stays at level 1" "x5 top-mount force factor -> level 1"
+check "accepted unchanged: x5 stays at level 1" "x5 top-mount force factor stays at level 1"
+if screen | grep -q "(modified)"; then bad "an unchanged value marked the case modified"; else ok "an unchanged value is no edit"; fi
 keys Enter C-u "#4" Enter
 check "#4 is level 4" "x5 top-mount force factor -> level 4"
 keys Enter C-u "#11" Enter
