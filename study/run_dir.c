@@ -72,7 +72,7 @@ int run_dir_clear(const char *dir, const char *keep, err_t *e)
         if (rc)
             return rc;
         if (same_file(dir, run_file_name((run_file_t)f), keep))
-            continue; /* the case this run reads: its result.cfg replaces it at the end */
+            continue; /* keep: a file the caller still needs */
         if (unlink(path) && errno != ENOENT)
             return err_set(e, SO_ERR_INPUT, "--force: cannot remove %s: %s", path, strerror(errno));
     }

@@ -710,6 +710,15 @@ static void a_forced_run_that_cannot_start_keeps_the_earlier_run(void **state)
     assert_non_null(strstr(now, "generations 1"));
     assert_null(strstr(now, "generations 2"));
     free(now);
+    /* forced over a run whose result.cfg is the case it reads, with nothing
+     * feasible: that old result.cfg must not pass for this run's (found by
+     * review of the change above: it was kept) */
+    assert_int_equal(access("kept/result.cfg", F_OK), 0);
+    c->constraints.max_stress = 1.0; /* 1 Pa: no design meets it */
+    c->disc.allowable_stress = 1.0;
+    o.case_path = "kept/result.cfg";
+    run_free(run_through(c, &o));
+    assert_int_not_equal(access("kept/result.cfg", F_OK), 0);
     free(bad);
     free(c);
 }
