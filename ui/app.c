@@ -77,6 +77,7 @@ static snap_t *snapshot(const app_t *a, err_t *e)
     s->c = *a->c;
     memcpy(s->level, a->level, sizeof s->level);
     memcpy(s->path, a->path, sizeof s->path);
+    s->file_step = false;
     return s;
 }
 
@@ -94,6 +95,14 @@ int app_push_undo(app_t *a, err_t *e)
     app_clear_stack(a->redo, &a->nredo);
     a->dirty = true;
     return SO_OK;
+}
+
+int app_push_undo_file(app_t *a, err_t *e)
+{
+    int rc = app_push_undo(a, e);
+    if (!rc)
+        a->undo[a->nundo - 1]->file_step = true;
+    return rc;
 }
 
 /* Undo or redo: the state now goes onto the other stack (the oldest there
@@ -116,10 +125,12 @@ static reaction_t restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int 
     }
     to[(*nto)++] = cur;
     snap_t *s = from[--*nfrom];
-    bool moved = strcmp(a->path, s->path) != 0;
+    cur->file_step = s->file_step; /* redo gives the file opened back */
+    bool moved = s->file_step && strcmp(a->path, s->path) != 0;
     *a->c = s->c;
     memcpy(a->level, s->level, sizeof a->level);
-    memcpy(a->path, s->path, sizeof a->path);
+    if (s->file_step)
+        memcpy(a->path, s->path, sizeof a->path);
     free(s);
     a->dirty = true;
     if (moved)
@@ -574,7 +585,7 @@ reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume
                     "first (S, u), then attach");
             return REACT_DRAW;
         }
-        if (app_push_undo(a, &e)) {
+        if (app_push_undo_file(a, &e)) {
             free(c);
             return app_fail(a, &e);
         }

@@ -31,14 +31,17 @@ enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series fro
 /* the name S gives the design on screen in the case */
 #define APP_SAVED_DESIGN "edited"
 
-/* An undo step: the case and the design on screen, and where the case
- * came from (an undo of R, opening a file, gives back the file it replaced:
- * ^S must write there, not to the file opened after).  The session's choice
- * of the design compared with (C, n) is no case edit and not undone. */
+/* An undo step: the case and the design on screen, and, for a step that
+ * changed the case's file (R opening one, a run attached: app_push_undo_file),
+ * the file it replaced: an undo gives it back, so ^S writes there, not to the
+ * file opened after.  Other steps leave the file as it is now (an edit undone
+ * after a save-as stays with the file saved to).  The session's choice of the
+ * design compared with (C, n) is no case edit and not undone. */
 typedef struct {
     case_t c;
     int level[CASE_NVARS];
     char path[512];
+    bool file_step;
 } snap_t;
 
 struct app;
@@ -182,6 +185,8 @@ void app_clear_stack(snap_t **s, int *n);
 /* Before every change of the case or the levels: the state for undo (a
  * new change drops redo).  Fails (nothing may change) without memory. */
 int app_push_undo(app_t *a, err_t *e);
+/* The same for a step that is about to change the case's file (a->path). */
+int app_push_undo_file(app_t *a, err_t *e);
 /* u / U: back (forward) one change; REACT_EVAL, or a message why not. */
 reaction_t app_undo(app_t *a);
 reaction_t app_redo(app_t *a);

@@ -131,7 +131,7 @@ static reaction_t typed_open(app_t *a, void *ctx, const char *t)
         return app_fail(a, &e);
     }
     reaction_t r = REACT_DRAW;
-    if (case_io_load_file(t, c, &e) || app_push_undo(a, &e)) {
+    if (case_io_load_file(t, c, &e) || app_push_undo_file(a, &e)) {
         app_fail(a, &e);
     } else {
         *a->c = *c;

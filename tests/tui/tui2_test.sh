@@ -259,6 +259,21 @@ else
     bad "the undo's save went to the wrong file" "$(grep -n bulk_modulus_Pa "$WORK/ua.cfg" "$WORK/ub.cfg")"
 fi
 quit
+# an edit undone after a save-as stays with the file saved to: ^S writes
+# that one, not the file the case came from (found by review of the above)
+cp "$WORK/ua.cfg" "$WORK/ua.orig"
+start -c ua.cfg
+check "a case to save as another" "eps_PSD = 0.1" 20
+keys F2 j j j +
+check "an edit (x4 + 1)" "design [3 7 3 5 1 8]"
+keys S C-u "uc.cfg" Enter
+check "saved as uc.cfg" "saved uc.cfg"
+keys u
+check "the edit undone" "design [3 7 3 4 1 8]"
+keys C-s
+check "^S after it saves uc.cfg, the file saved to" "saved uc.cfg"
+if cmp -s "$WORK/ua.cfg" "$WORK/ua.orig"; then ok "ua.cfg untouched"; else bad "^S wrote ua.cfg after a save-as and an undo"; fi
+quit
 
 # Design's Enter: the prompt holds the level's value, and accepting it keeps
 # the level (found by review: x5's prefilled "1", a level number, was taken
