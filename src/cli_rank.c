@@ -156,8 +156,8 @@ static int rank_weighted_sum_write(const rank_args_t *a, const dp_results_t *r, 
     int n = r->n, m = r->m;
     double w[4] = {0, 0, 0, 0};
     if (parse_numbers(a->wsum, m, w) || w[0] < 0 || w[1] < 0 || w[2] < 0 || w[3] < 0)
-        return cli_usage_error("rank", "--weighted-sum '%s' needs %d finite weights >= 0", a->wsum,
-                               m);
+        return cli_usage_error("rank", "--weighted-sum '%s' needs %d weights (finite, >= 0)",
+                               a->wsum, m);
     double *s = malloc(sizeof(double) * (size_t)(n ? n : 1));
     int *order = malloc(sizeof(int) * (size_t)(n ? n : 1));
     int rc = EXIT_OK;

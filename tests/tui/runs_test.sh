@@ -25,11 +25,9 @@ tui_lib_init runs
 RUNS=$WORK/runs
 quit() { keys q; sleep 0.2; keys y; sleep 0.3; }
 
-# the case: quasi-static, 40 x 2000 with no stall stop (seconds: the runs
-# below must still go when the screen looks; 30 generations were seconds only
-# while every generation rewrote the whole memo), two threads
-$BIN case default | sed 's/^  population = 60;/  population = 40;/; s/^  generations = 60;/  generations = 2000;/; s/^  threads = 0;/  threads = 2;/; s/^  no_psd = false;/  no_psd = true;/; s/^  stall_generations = 100;/  stall_generations = 1000000;/' > "$WORK/qs.cfg"
-grep -q "^  no_psd = true;" "$WORK/qs.cfg" && grep -q "^  generations = 2000;" "$WORK/qs.cfg" && grep -q "^  stall_generations = 1000000;" "$WORK/qs.cfg" || bad "the test case" "$(sed -n '/^optimizer/,/^}/p' "$WORK/qs.cfg")"
+# the case: quasi-static, 40 x 30 (seconds), two threads
+$BIN case default | sed 's/^  population = 60;/  population = 40;/; s/^  generations = 60;/  generations = 30;/; s/^  threads = 0;/  threads = 2;/; s/^  no_psd = false;/  no_psd = true;/' > "$WORK/qs.cfg"
+grep -q "^  no_psd = true;" "$WORK/qs.cfg" && grep -q "^  generations = 30;" "$WORK/qs.cfg" || bad "the test case" "$(sed -n '/^optimizer/,/^}/p' "$WORK/qs.cfg")"
 (cd "$WORK" && $BIN optimize -c qs.cfg --out cli 2>/dev/null) || bad "the CLI's reference run"
 
 same_files() { # same_files A B: pareto.csv, evaluations.csv, result.cfg below their '#' lines
@@ -56,7 +54,7 @@ if wait_until 60 at_generation "$d1" 2 && is_state "$d1" running; then ok "the r
 pid=$(sed -n 's/^pid //p' "$d1/run.lock")
 g=$(generation_of "$d1")
 $T kill-server
-if [ "$g" -lt 2000 ] && wait_until 120 is_state "$d1" finished; then
+if [ "$g" -lt 30 ] && wait_until 120 is_state "$d1" finished; then
     ok "killed with the tmux server at generation $g, the run (pid $pid) finished"
 else
     bad "the run after the hang-up: $(state_of "$d1")" "$(tail -5 "$d1/run.log")"
@@ -77,7 +75,7 @@ if whole_screen | grep -qF "Runs in $RUNS: 1, 0 running (Enter attach, x stop, r
 else
     bad "the Runs header" "$(screen | sed -n 2,4p)"
 fi
-if whole_screen | grep -qE "optimize finished, case [^ ]*qs.cfg, host [^ ]+, pid [0-9]+, started [0-9-]+ [0-9:]+, updated [0-9:]+ progress 2000/2000"; then
+if whole_screen | grep -qE "optimize finished, case [^ ]*qs.cfg, host [^ ]+, pid [0-9]+, started [0-9-]+ [0-9:]+, updated [0-9:]+ progress 30/30"; then
     ok "the run's detail whole: case, host, pid, started, updated"
 else
     bad "the run's detail" "$(screen | tail -10)"
@@ -104,7 +102,7 @@ check "r resumes it" "resuming $d2" 10
 if wait_until 120 is_state "$d2" finished; then ok "the resumed run finished"; else bad "resumed: $(state_of "$d2")" "$(tail -5 "$d2/run.log")"; fi
 if diff=$(same_files "$WORK/cli" "$d2"); then ok "stopped and resumed: the files of the run never stopped"; else bad "$diff differs after stop and resume"; fi
 keys F5
-check "Optimize says how it ended" "generation limit after generation 2000" 10
+check "Optimize says how it ended" "generation limit after generation 30" 10
 
 # ---- kill -9: stale on the Runs screen, r recovers it
 d3=$( (cd "$WORK" && $BIN optimize -c qs.cfg --detach --out "$RUNS/qs-k9" 2>/dev/null) )
@@ -207,7 +205,7 @@ else
     bad "no recovery file" "$(ls -l "$WORK")" "$(tail -3 "$WORK/stderr.log")"
 fi
 grep -q "the unsaved edits are in qs.cfg.save (offered on the next open" "$WORK/stderr.log" && ok "and said where" || bad "stderr" "$(tail -3 "$WORK/stderr.log")"
-if cmp -s <($BIN case default | sed 's/^  population = 60;/  population = 40;/; s/^  generations = 60;/  generations = 2000;/; s/^  threads = 0;/  threads = 2;/; s/^  no_psd = false;/  no_psd = true;/; s/^  stall_generations = 100;/  stall_generations = 1000000;/') "$WORK/qs.cfg"; then ok "the case file itself is untouched"; else bad "qs.cfg changed"; fi
+if cmp -s <($BIN case default | sed 's/^  population = 60;/  population = 40;/; s/^  generations = 60;/  generations = 30;/; s/^  threads = 0;/  threads = 2;/; s/^  no_psd = false;/  no_psd = true;/') "$WORK/qs.cfg"; then ok "the case file itself is untouched"; else bad "qs.cfg changed"; fi
 start -c qs.cfg
 check "the next open offers it" "qs.cfg.save holds edits not saved when the TUI was hung up" 20
 keys y
