@@ -99,14 +99,18 @@ static int rank_apply_preferences(const rank_args_t *a, case_t *c)
         return rc;
     static const char *const keys[3] = {"weight_total_discs", "weight_distinct_thickness",
                                         "weight_fatigue_life"};
-    char buf[256], *save = NULL;
+    char buf[256];
     int k = 0;
     if (strlen(a->weights) >= sizeof buf)
         return cli_usage_error("rank", "--weights: too long");
     strcpy(buf, a->weights);
-    for (char *t = strtok_r(buf, ",", &save); t && k < 4; t = strtok_r(NULL, ",", &save))
+    /* each comma a field, empty ones too (strtok would merge "1,,1,1" to 3) */
+    for (char *t = buf, *end; t && k < 4; t = end ? end + 1 : NULL) {
+        if ((end = strchr(t, ',')))
+            *end = '\0';
         if (k++ < 3 && (rc = set_preference(c, keys[k - 1], t, "--weights")))
             return rc;
+    }
     if (k != 3)
         return cli_usage_error("rank", "--weights '%s' needs three numbers, e.g. 1,1,1",
                                a->weights);

@@ -526,7 +526,9 @@ static void messages_once_and_rest_force(void **state)
                          "--weighted-sum 1,1junk",
                          "--weighted-sum nan,1",
                          "--c 0.0001",
-                         "--ref nan,nan"};
+                         "--ref nan,nan",
+                         "--weights 1,,1,1",
+                         "--weights 1,1,1,"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         run_t r = run("rank rk/pareto.csv %s", bad[i]);
         if (r.status != 2 || strncmp(r.err, "shockopt rank: ", 15) ||

@@ -89,13 +89,14 @@ static void race_gives_the_full_front(void **state)
 
 /* A cancelled race keeps what it evaluated, as a cancelled enumerate does:
  * the memo's short-record front is the result (found by review: a SIGTERM
- * during rung 0 wrote empty files).  SIGINT 3 s in falls in rung 0 on the
- * paper case (its 1 800 rig runs take ~10 s on 2 threads). */
+ * during rung 0 wrote empty files).  SIGINT once progress.cfg shows rung 0
+ * under way (its 1 800 rig runs take ~10 s on 2 threads, more under ASan). */
 static void a_cancelled_race_keeps_what_it_evaluated(void **state)
 {
     (void)state;
-    run_t r = run("enumerate --threads 2 --race --out rc & pid=$!; sleep 3; kill -INT $pid; "
-                  "wait $pid");
+    run_t r = run("enumerate --threads 2 --race --out rc & pid=$!; for i in $(seq 1200); do "
+                  "grep -q 'refine_done = [1-9]' rc/progress.cfg 2>/dev/null && break; sleep "
+                  "0.05; done; kill -INT $pid; wait $pid");
     assert_int_equal(r.status, 130);
     if (!strstr(r.err, "(cancelled),") || !strstr(r.err, "on the partial front") ||
         strstr(r.err, " 0 on the partial front"))
