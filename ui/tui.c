@@ -45,6 +45,7 @@ typedef struct {
     screen_set_t set;
     bool quit, curses;
     long frames, said; /* frames drawn; a->said at the last one */
+    bool recover;      /* quit with unsaved edits where no question could be seen */
     double drawn_at;   /* now_s() of the last frame */
 } tui_t;
 
@@ -214,7 +215,7 @@ static void draw(tui_t *t, const char *cause)
     if (too_small()) {
         mvprintw(0, 0, "terminal too small: %dx%d", COLS, LINES);
         mvprintw(1, 0, "shockopt needs %dx%d", MIN_W, MIN_H);
-        mvprintw(2, 0, "keys wait until then");
+        mvprintw(2, 0, "keys wait until then (q quits)");
         refresh();
         return;
     }
@@ -460,6 +461,14 @@ static void tui_loop(tui_t *t)
              * (found by review: + and d changed the design and deleted a
              * band row at 20x5): only a resize and ^L go through */
             if (too_small() && ch != KEY_RESIZE && ch != 12) {
+                /* the quit keys still quit (a terminal that cannot grow must
+                 * not hold the program): unsaved edits go to the recovery
+                 * file, as on a hang-up, since no question can be seen */
+                if (ch == 'q' || ch == KEY_F(10) || ch == 3 || ch == 17) {
+                    t->quit = true;
+                    t->recover = a->dirty;
+                    break;
+                }
                 app_trace(a, "key %d ignored: terminal too small", ch);
                 continue;
             }
@@ -523,18 +532,21 @@ static void tui_close(tui_t *t)
 static void save_recovery(tui_t *t)
 {
     app_t *a = t->a;
-    char path[1200];
+    char path[1200], why[64];
     err_t e = {0};
     if (!a->dirty)
         return;
+    if (hung_up)
+        snprintf(why, sizeof why, "signal %d", (int)hung_up);
+    else
+        snprintf(why, sizeof why, "quit in a terminal too small to ask");
     if (files_recovery_write(a, path, sizeof path, &e))
-        fprintf(stderr, "shockopt: signal %d: the unsaved edits are lost: %s\n", (int)hung_up,
-                e.msg);
+        fprintf(stderr, "shockopt: %s: the unsaved edits are lost: %s\n", why, e.msg);
     else
         fprintf(stderr,
-                "shockopt: signal %d: the unsaved edits are in %s (offered on the next "
-                "open of the case)\n",
-                (int)hung_up, path);
+                "shockopt: %s: the unsaved edits are in %s (offered on the next open of the "
+                "case)\n",
+                why, path);
 }
 
 int tui_main(const tui_options_t *args)
@@ -545,7 +557,7 @@ int tui_main(const tui_options_t *args)
     int rc = tui_open(&t, args, &e);
     if (rc == SO_OK)
         tui_loop(&t);
-    if (rc == SO_OK && hung_up) {
+    if (rc == SO_OK && (hung_up || t.recover)) {
         if (t.curses)
             endwin();
         t.curses = false;

@@ -298,6 +298,25 @@ keys j Enter C-u 1 Enter
 check "x6's value 1 is its level 10" "x6 top-mount displacement -> level 10"
 quit
 
+# q still quits behind the "too small" notice; unsaved edits go to the
+# recovery file as on a hang-up (found by review: no key quit there)
+$BIN case default > "$WORK/small.cfg"
+start -c small.cfg
+check "a case to quit small" "eps_PSD = 0.1" 20
+keys F2 j +
+check "an unsaved edit" "(modified)"
+TUI_EXITS0=$(tui_exits)
+$T resize-window -t so -x 60 -y 20
+check "the notice" "keys wait until then (q quits)"
+keys q
+if wait_until 10 sh -c "[ \$(grep -c EXITED '$WORK/exit.log') -gt $TUI_EXITS0 ]" && [ -s "$WORK/small.cfg.save" ]; then
+    ok "q quit the too-small TUI, the edits in small.cfg.save"
+else
+    bad "q behind the notice" "$(ls "$WORK" | grep small)" "$(tail -3 "$WORK/stderr.log")"
+fi
+TUI_EXITS0=0
+$T resize-window -t so -x 80 -y 24
+
 full_case 31 "$WORK/room.cfg"
 start -c room.cfg
 check "a case with 31 named designs opens" "eps_PSD = 0.1" 20
