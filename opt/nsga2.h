@@ -59,7 +59,9 @@ typedef struct {
     long max_evaluations;      /* unique evaluations, 0 = none */
     double max_time;           /* s, 0 = none */
     int stall_generations;     /* 0 = no stall test; none while a front member lies
-                                * beyond the progress box's reference (below) */
+                                * beyond the progress box's reference (below): such a
+                                * member is usually an extreme of the front and stays,
+                                * so the run then goes to its other limits */
     double hv_tolerance;       /* relative rise of the progress HV over the stall window */
     /* Progress hypervolume: the front's, clipped to the box [ideal, ref] and
      * divided by the box's volume, so it lies in [0, 1] and never falls.
