@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include "app.h"
@@ -201,6 +202,18 @@ static void draw_status(const app_t *a)
 static bool too_small(void)
 {
     return COLS < MIN_W || LINES < MIN_H;
+}
+
+/* Keys wait while the terminal is too small now: its own size (TIOCGWINSZ),
+ * not curses' COLS and LINES, which change only when the KEY_RESIZE queued
+ * behind a key is read; a key typed just after the terminal grew would be
+ * dropped otherwise (a probe of the monkey test under load was). */
+static bool keys_wait(void)
+{
+    struct winsize w;
+    if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 0 && w.ws_row > 0)
+        return w.ws_col < MIN_W || w.ws_row < MIN_H;
+    return too_small();
 }
 
 /* One frame: the header, the shown screen, the prompt or the status line,
@@ -460,7 +473,7 @@ static void tui_loop(tui_t *t)
             /* behind the notice a key would act on a screen no one sees
              * (found by review: + and d changed the design and deleted a
              * band row at 20x5): only a resize and ^L go through */
-            if (too_small() && ch != KEY_RESIZE && ch != 12) {
+            if (ch != KEY_RESIZE && ch != 12 && keys_wait()) {
                 /* the quit keys still quit (a terminal that cannot grow must
                  * not hold the program): unsaved edits go to the recovery
                  * file, as on a hang-up, since no question can be seen */
