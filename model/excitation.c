@@ -117,6 +117,9 @@ static long gain_samples(const excitation_params_t *p)
     return n > 8192 ? (long)n : 8192;
 }
 
+/* sqrt(sum h^2) of the cascade's impulse response (below). */
+static int noise_gain(const excitation_params_t *p, const double (*sos)[5], double *gain, err_t *e);
+
 /* Filtered Gaussian noise (D10), n samples into r (no fade); r holds n + the
  * pre-roll: the noise is generated and filtered in place and shifted down
  * (no second record-sized buffer: its page faults cost more than its
@@ -130,7 +133,7 @@ static int gaussian_command(const excitation_params_t *p, int n, double *r, err_
     int nsec = p->filter_order / 2;
     int npre = gaussian_preroll(p);
     double gain;
-    if ((rc = excitation_noise_gain(p, &gain, e)))
+    if ((rc = noise_gain(p, (const double(*)[5])sos, &gain, e)))
         return rc;
     double scale = p->sigma / gain;
     excitation_gaussian((uint64_t)p->seed, r, n + npre);
@@ -144,15 +147,18 @@ int excitation_noise_gain(const excitation_params_t *p, double *gain, err_t *e)
 {
     double sos[MAX_SECTIONS][5];
     int rc = excitation_butterworth(p->filter_order, p->cutoff, p->sample_rate, sos, e);
-    if (rc)
-        return rc;
+    return rc ? rc : noise_gain(p, (const double(*)[5])sos, gain, e);
+}
+
+static int noise_gain(const excitation_params_t *p, const double (*sos)[5], double *gain, err_t *e)
+{
     long nh = gain_samples(p);
     double *h = calloc((size_t)nh, sizeof(double));
     if (!h)
         return err_set(e, SO_ERR_RUN, "out of memory for the filter's impulse response");
     /* noise gain of the filter: sqrt(sum h^2) of its impulse response */
     h[0] = 1.0;
-    excitation_filter((const double(*)[5])sos, p->filter_order / 2, h, (int)nh);
+    excitation_filter(sos, p->filter_order / 2, h, (int)nh);
     double g2 = 0;
     for (long i = 0; i < nh; i++)
         g2 += h[i] * h[i];

@@ -211,9 +211,17 @@ static double yield_of(const case_t *c, const double *g)
     return c->optimizer.min_yield - g[DP_G_YIELD];
 }
 
+/* The levels' physical value columns, written by put_design and checked by
+ * dp_read_pareto against the reading case's levels: their names once. */
+#define COL_HC "compression_thickness_mm"
+#define COL_NC "compression_discs"
+#define COL_HR "rebound_thickness_mm"
+#define COL_NR "rebound_discs"
+#define COL_SF "top_mount_force_factor"
+#define COL_SX "top_mount_displacement_factor"
+static const char *const value_cols[CASE_NVARS] = {COL_HC, COL_NC, COL_HR, COL_NR, COL_SF, COL_SX};
 static const char *design_header =
-    "x1,x2,x3,x4,x5,x6,compression_thickness_mm,compression_discs,rebound_thickness_mm,"
-    "rebound_discs,top_mount_force_factor,top_mount_displacement_factor";
+    "x1,x2,x3,x4,x5,x6," COL_HC "," COL_NC "," COL_HR "," COL_NR "," COL_SF "," COL_SX;
 
 /* The columns are the same with and without eps_PSD (blank cells when the
  * rig was not run), so a script reads every run's files alike; the first
@@ -461,13 +469,9 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
      * none): a front read with another design space is refused, not
      * relabelled (found by review: rank -c another.cfg printed 2 mm for the
      * 0.2 mm designs the objectives belong to) */
-    static const char *const value_names[CASE_NVARS] = {
-        "compression_thickness_mm", "compression_discs",
-        "rebound_thickness_mm",     "rebound_discs",
-        "top_mount_force_factor",   "top_mount_displacement_factor"};
     int jv[CASE_NVARS];
     for (int j = 0; j < CASE_NVARS; j++) {
-        const char *col[] = {value_names[j], NULL};
+        const char *col[] = {value_cols[j], NULL};
         jv[j] = rc ? -1 : csv_table_find(t, col, NULL);
     }
     if (!rc && n > 0) {
@@ -491,7 +495,7 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
             double want = c->levels[j].value[(int)lv - 1] / (j == 0 || j == 2 ? MM : 1.0);
             double got = jv[j] >= 0 ? csv_table_value(t, i, jv[j]) : NAN;
             if (isfinite(got) && !(fabs(got - want) <= 1e-9 * fmax(1.0, fabs(want))))
-                rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), value_names[j],
+                rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), value_cols[j],
                                 "%.10g in the file, but level %g of %s in this case is %.10g: "
                                 "the front was made with another design space; read it with "
                                 "its own case (-c)",

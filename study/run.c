@@ -196,12 +196,13 @@ static int open_log(run_t *r, const err_t *failed, err_t *e)
     int ok = fclose(held) == 0, rc = SO_OK;
     if (!(failed && r->replaces)) {
         if (!failed && r->replaces)
-            rc = run_dir_clear(r->o.dir, NULL, e); /* the case is read: an old result.cfg
-                                                    * must never pass for this run's */
+            rc = run_dir_clear(r->o.dir, e);
         if (!rc)
             rc = run_dir_open_log(r->o.dir, r->o.mode, &log, e);
-        if (!rc && ok && r->held_len && fwrite(r->held, 1, r->held_len, log) != r->held_len)
-            r->log_errno = errno ? errno : EIO;
+        /* the held lines lost (the memory stream failed) or not written:
+         * run_finish says run.log is incomplete */
+        if (!rc && (!ok || (r->held_len && fwrite(r->held, 1, r->held_len, log) != r->held_len)))
+            r->log_errno = ok && errno ? errno : EIO;
     }
     free(r->held);
     r->held = NULL;

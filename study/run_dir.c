@@ -64,15 +64,13 @@ static int check_reuse(const char *dir, int force, const char *keep, bool *used,
     return SO_OK;
 }
 
-int run_dir_clear(const char *dir, const char *keep, err_t *e)
+int run_dir_clear(const char *dir, err_t *e)
 {
     for (int f = 0; f < RUN_NFILES; f++) {
         char path[1024];
         int rc = run_dir_path(dir, (run_file_t)f, path, sizeof path, e);
         if (rc)
             return rc;
-        if (same_file(dir, run_file_name((run_file_t)f), keep))
-            continue; /* keep: a file the caller still needs */
         if (unlink(path) && errno != ENOENT)
             return err_set(e, SO_ERR_INPUT, "--force: cannot remove %s: %s", path, strerror(errno));
     }
@@ -105,7 +103,7 @@ int run_dir_prepare(const char *dir, run_dir_mode_t mode, err_t *e)
     if (rc || mode == RUN_DIR_RESUME)
         return rc;
     rc = check_reuse(dir, mode == RUN_DIR_FORCE, NULL, &used, e);
-    return !rc && used ? run_dir_clear(dir, NULL, e) : rc;
+    return !rc && used ? run_dir_clear(dir, e) : rc;
 }
 
 int run_dir_take(const char *dir, run_dir_mode_t mode, const char *case_path, const char *command,

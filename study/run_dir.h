@@ -54,10 +54,11 @@ int run_dir_prepare(const char *dir, run_dir_mode_t mode, err_t *e);
 int run_dir_take(const char *dir, run_dir_mode_t mode, const char *case_path, const char *command,
                  run_lock_t **lock, run_lock_info_t *stale, run_lock_state_t *stale_state,
                  bool *replaces, err_t *e);
-/* An earlier run's files of dir removed (those RUN_NFILES names), but not
- * keep (the run's case, when it is one of them; may be NULL).  SO_OK, or
- * SO_ERR_INPUT naming the file that could not be removed. */
-int run_dir_clear(const char *dir, const char *keep, err_t *e);
+/* An earlier run's files of dir removed (those RUN_NFILES names; a
+ * result.cfg that is the run's case too: it is read by then, and an old one
+ * must never pass for the new run's).  SO_OK, or SO_ERR_INPUT naming the
+ * file that could not be removed. */
+int run_dir_clear(const char *dir, err_t *e);
 /* DIR/run.log, appended on resume, else new (SO_ERR_INPUT when it cannot be);
  * opened for appending and line-buffered: `tail -f` follows it, and what the
  * run's process writes to standard error there (a detached run) lands after

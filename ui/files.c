@@ -78,12 +78,13 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
  * a resume then refused). */
 static bool in_run_dir(const char *path)
 {
-    char dir[600];
+    char dir[600], progress[700];
     const char *slash = strrchr(path, '/');
-    int n = slash ? snprintf(dir, sizeof dir, "%.*s/%s", (int)(slash - path), path,
-                             run_file_name(RUN_FILE_PROGRESS))
-                  : snprintf(dir, sizeof dir, "%s", run_file_name(RUN_FILE_PROGRESS));
-    return n > 0 && (size_t)n < sizeof dir && exists(dir);
+    int n = slash ? snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path)
+                  : snprintf(dir, sizeof dir, ".");
+    return n > 0 && (size_t)n < sizeof dir &&
+           run_dir_path(dir, RUN_FILE_PROGRESS, progress, sizeof progress, NULL) == SO_OK &&
+           exists(progress);
 }
 
 /* Another file of that name is overwritten only after a y; the case's own
