@@ -466,6 +466,12 @@ int run_start(run_t *r, err_t *e)
     return rc;
 }
 
+/* The share of an optimization's time its per-generation files may take
+ * (step_optimize): beyond it, generations go by between writes; files that
+ * take less than RUN_FILES_CHEAP_S are written after every generation. */
+#define RUN_FILES_SHARE   0.1
+#define RUN_FILES_CHEAP_S 0.05
+
 /* ---------------------------------------------------------------- steps */
 
 static int step_optimize(run_t *r, bool *more, err_t *e)
@@ -482,10 +488,23 @@ static int step_optimize(run_t *r, bool *more, err_t *e)
     r->p.evaluations = op->evaluations;
     r->p.unique = op->unique;
     r->res.n = nsga2_front(r->s, &r->res.x, &r->res.f, &r->res.g);
-    /* everything after each generation (a kill loses at most one), and also
+    /* the files after each generation (a kill loses at most one), and also
      * when a cancel came before the first population was complete: what
-     * seeding evaluated is kept */
-    int rc = write_files(r, e);
+     * seeding evaluated is kept.  They hold the whole memo, so their cost
+     * grows with the run: once they take RUN_FILES_CHEAP_S and writing them
+     * each generation would take more than RUN_FILES_SHARE of the time,
+     * generations go by between writes (found by review: a 3 000-generation
+     * run fell from 677 to 72 evaluations/s, 60 % of it in formatting).  The
+     * stop's generation is always written. */
+    double now = run_now();
+    int rc = SO_OK;
+    if (stop != NSGA2_RUNNING || r->files_at <= 0 || r->files_cost < RUN_FILES_CHEAP_S ||
+        now - r->files_at >= r->files_cost / RUN_FILES_SHARE) {
+        rc = write_files(r, e);
+        r->files_at = run_now();
+        r->files_cost = r->files_at - now;
+        r->files_writes++;
+    }
     *more = !rc && stop == NSGA2_RUNNING;
     return rc;
 }
@@ -606,6 +625,9 @@ static void log_optimize_end(run_t *r)
     }
     run_log(r, "stopped: %s at generation %d, %ld unique evaluations, %.2f s\n",
             nsga2_stop_name(r->p.stop), nsga2_generation(r->s), p->unique, p->elapsed);
+    if (r->o.dir) /* how often a kill's loss was bounded (step_optimize) */
+        run_log(r, "files written after %ld generations of this run (the last took %.3g s)\n",
+                r->files_writes, r->files_cost);
 }
 
 int run_finish(run_t *r, err_t *e)

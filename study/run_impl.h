@@ -39,8 +39,10 @@ struct run {
     /* progress: refine reports from the pool's threads under lock */
     pthread_mutex_t lock;
     run_progress_t p;
-    double t0, tbase; /* start of run_start; the rate's base time (monotonic s) */
-    long base;        /* evaluations before the rate's base (a resumed run's) */
+    double t0, tbase;            /* start of run_start; the rate's base time (monotonic s) */
+    double files_at, files_cost; /* monotonic s of the last generation's files, and their cost */
+    long files_writes;           /* generations whose files were written */
+    long base;                   /* evaluations before the rate's base (a resumed run's) */
     bool rate_started;
     double next_pct; /* enumerate: the next percentage run.log gets */
     /* the front and its files: res.c NULL until the ranking is set up */

@@ -554,9 +554,10 @@ static void output_dir_checked_first(void **state)
 static void optimize_sigint_keeps_results(void **state)
 {
     (void)state;
+    /* no stall stop: the run must still go at 2 s (it stalls at ~100 in ~1 s) */
     run_t r = run("--version >/dev/null; timeout --preserve-status -s INT 2 %s optimize --no-psd "
-                  "--pop 100 --gens 100000 --threads 2 --out big; echo status=$?; tail -c 200 "
-                  "big/run.log",
+                  "--pop 100 --gens 100000 --threads 2 --set optimizer.stall_generations=100000 "
+                  "--out big; echo status=$?; tail -c 400 big/run.log",
                   bin);
     /* a clean stop (results written, "stopped" logged), exit 128 + SIGINT */
     assert_non_null(strstr(r.out, "status=130"));
