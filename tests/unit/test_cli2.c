@@ -559,6 +559,27 @@ static void messages_once_and_rest_force(void **state)
         !strstr(st.err, "2 on the front"))
         fail_msg("%s", st.err);
     done(&st);
+    /* a long run does not rewrite its whole memo each generation once that
+     * costs (found by review: 3 000 generations fell from 677 to 72
+     * evaluations/s); the last generation's files are there all the same */
+    st = run("optimize --no-psd --pop 4 --gens 3000 --seed 2 --threads 1 "
+             "--set optimizer.seed_weighted_sum=false --set optimizer.stall_generations=100000 "
+             "--out long3k");
+    assert_int_equal(st.status, 0);
+    done(&st);
+    st = run(
+        "--version > /dev/null; sed -n 's/^files written after \\([0-9]*\\) generations.*/\\1/p' "
+        "long3k/run.log; grep -c '^gen' long3k/run.log");
+    long written = -1, gens = -1;
+    assert_int_equal(sscanf(st.out, "%ld %ld", &written, &gens), 2);
+    assert_int_equal(gens, 3001);
+    if (!(written >= 1 && written < 3000))
+        fail_msg("files written after %ld of 3001 generations", written);
+    done(&st);
+    st = run("optimize --no-psd --pop 4 --gens 3000 --seed 2 --resume long3k");
+    assert_int_equal(st.status, 0); /* the checkpoint is the last generation's: complete */
+    assert_non_null(strstr(st.err, "after generation 3000"));
+    done(&st);
     run_t rc = run("rank rk/pareto.csv --c 0.0001");
     assert_non_null(strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20]"));
     done(&rc);
