@@ -9,18 +9,27 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "csv.h"
 #include "hash.h"
 
 /* ------------------------------------------------------------ values */
 
+/* The shortest text that reads back to v (csv_format_double: a fifth of one
+ * "%.17g", which took 40 % of a quasi-static optimize's CPU when every
+ * generation rewrites the memo), with -0 kept (a memo's rows are compared
+ * bytewise) and ".0" where it would read as a libconfig integer. */
 void ckpt_put_num(FILE *f, double v)
 {
-    char b[40];
+    char b[CSV_NUM_LEN + 2];
     if (!isfinite(v)) {
         fputs("0.0", f);
         return;
     }
-    snprintf(b, sizeof b, "%.17g", v);
+    if (v == 0 && signbit(v)) {
+        fputs("-0.0", f);
+        return;
+    }
+    csv_format_double(b, v);
     if (!strpbrk(b, ".eE"))
         strcat(b, ".0");
     fputs(b, f);

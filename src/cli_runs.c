@@ -156,6 +156,8 @@ static void show_text(const runs_status_t *r)
            p->front_size, b, p->hv, p->rate, p->elapsed, eta);
     if (r->s.note[0])
         printf("note: %s\n", r->s.note);
+    if (p->kind == RUN_OPTIMIZE && r->s.checkpoint_generation >= 0) /* what a kill loses */
+        printf("checkpoint: generation %d\n", r->s.checkpoint_generation);
     printf("resumable: %s\n", p->kind == RUN_OPTIMIZE && r->have_checkpoint &&
                                       r->state != RUNS_RUNNING && r->state != RUNS_FINISHED
                                   ? "yes"
@@ -227,6 +229,7 @@ static void json_run(const runs_status_t *r)
         json_num(p->elapsed);
         fputs(", \"eta\": ", stdout);
         json_num(r->state == RUNS_RUNNING ? p->eta : NAN);
+        printf(", \"checkpoint_generation\": %d", r->s.checkpoint_generation);
         fputs(", \"note\": ", stdout);
         json_str(r->s.note);
     }

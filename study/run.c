@@ -296,6 +296,7 @@ int run_create(const case_t *c, const run_options_t *o, run_t **out, err_t *e)
                             .eta = NAN};
     r->started = (long long)time(NULL);
     r->progress_at = -1;
+    r->files_generation = -1;
     int rc = opt_mpi_rank(o->mpi) > 0 ? setup_server(r, e) : setup_run(r, e);
     if (rc) {
         run_free(r);
@@ -421,6 +422,7 @@ static int start_optimize(run_t *r, err_t *e)
             return rc;
         if (nsga2_load(r->s, path, e))
             return fail_as(e, SO_ERR_INPUT);
+        r->files_generation = nsga2_generation(r->s);
     }
     return r->o.dir ? run_results_init(r, e) : SO_OK;
 }
@@ -466,11 +468,13 @@ int run_start(run_t *r, err_t *e)
     return rc;
 }
 
-/* The share of an optimization's time its per-generation files may take
- * (step_optimize): beyond it, generations go by between writes; files that
- * take less than RUN_FILES_CHEAP_S are written after every generation. */
-#define RUN_FILES_SHARE   0.1
-#define RUN_FILES_CHEAP_S 0.05
+/* What an optimization's per-generation files may cost (step_optimize): the
+ * first RUN_FILES_FREE_S of writing in a process, then at most
+ * RUN_FILES_SHARE of its time.  A budget, not a per-write limit: one slow
+ * fsync spends it and is not a pause of its own, and a short run has its
+ * files after every generation. */
+#define RUN_FILES_SHARE  0.1
+#define RUN_FILES_FREE_S 1.0
 
 /* ---------------------------------------------------------------- steps */
 
@@ -491,18 +495,22 @@ static int step_optimize(run_t *r, bool *more, err_t *e)
     /* the files after each generation (a kill loses at most one), and also
      * when a cancel came before the first population was complete: what
      * seeding evaluated is kept.  They hold the whole memo, so their cost
-     * grows with the run: once they take RUN_FILES_CHEAP_S and writing them
-     * each generation would take more than RUN_FILES_SHARE of the time,
-     * generations go by between writes (found by review: a 3 000-generation
-     * run fell from 677 to 72 evaluations/s, 60 % of it in formatting).  The
-     * stop's generation is always written. */
+     * grows with the run: once the last write's cost would overspend the
+     * budget (RUN_FILES_SHARE), generations go by between writes (found by
+     * review: a 3 000-generation run fell from 677 to 72 evaluations/s,
+     * rewriting its memo each generation).  The stop's generation is always
+     * written, so a cancel or a limit loses nothing. */
     double now = run_now();
     int rc = SO_OK;
-    if (stop != NSGA2_RUNNING || r->files_at <= 0 || r->files_cost < RUN_FILES_CHEAP_S ||
-        now - r->files_at >= r->files_cost / RUN_FILES_SHARE) {
+    if (stop != NSGA2_RUNNING || r->files_writes == 0 ||
+        r->files_spent + r->files_cost <= RUN_FILES_FREE_S + RUN_FILES_SHARE * (now - r->t0)) {
         rc = write_files(r, e);
-        r->files_at = run_now();
-        r->files_cost = r->files_at - now;
+        if (!rc) { /* progress.cfg says at once what a kill would lose */
+            r->files_generation = r->p.generation;
+            run_write_progress(r, true, NULL);
+        }
+        r->files_cost = run_now() - now;
+        r->files_spent += r->files_cost;
         r->files_writes++;
     }
     *more = !rc && stop == NSGA2_RUNNING;
@@ -626,8 +634,9 @@ static void log_optimize_end(run_t *r)
     run_log(r, "stopped: %s at generation %d, %ld unique evaluations, %.2f s\n",
             nsga2_stop_name(r->p.stop), nsga2_generation(r->s), p->unique, p->elapsed);
     if (r->o.dir) /* how often a kill's loss was bounded (step_optimize) */
-        run_log(r, "files written after %ld generations of this run (the last took %.3g s)\n",
-                r->files_writes, r->files_cost);
+        run_log(
+            r, "files written after %ld generations of this run (%.3g s in all, the last %.3g s)\n",
+            r->files_writes, r->files_spent, r->files_cost);
 }
 
 int run_finish(run_t *r, err_t *e)

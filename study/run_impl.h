@@ -39,10 +39,11 @@ struct run {
     /* progress: refine reports from the pool's threads under lock */
     pthread_mutex_t lock;
     run_progress_t p;
-    double t0, tbase;            /* start of run_start; the rate's base time (monotonic s) */
-    double files_at, files_cost; /* monotonic s of the last generation's files, and their cost */
-    long files_writes;           /* generations whose files were written */
-    long base;                   /* evaluations before the rate's base (a resumed run's) */
+    double t0, tbase;               /* start of run_start; the rate's base time (monotonic s) */
+    double files_spent, files_cost; /* s spent on per-generation files, the last write's */
+    long files_writes;              /* generations whose files were written */
+    int files_generation;           /* the generation of the files on disk, -1 none */
+    long base;                      /* evaluations before the rate's base (a resumed run's) */
     bool rate_started;
     double next_pct; /* enumerate: the next percentage run.log gets */
     /* the front and its files: res.c NULL until the ranking is set up */

@@ -203,7 +203,8 @@ int run_write_progress(run_t *r, bool force, err_t *e)
                          .refine_screened = r->refined ? r->refined->screened : 0,
                          .refine_n = r->refined ? r->refined->n : 0,
                          .population = r->o.kind == RUN_OPTIMIZE ? r->so.population : 0,
-                         .seed = r->o.kind == RUN_OPTIMIZE ? (long long)r->so.seed : -1};
+                         .seed = r->o.kind == RUN_OPTIMIZE ? (long long)r->so.seed : -1,
+                         .checkpoint_generation = r->files_generation};
     if (r->p.m == 3)
         s.psd_record_s = r->refined ? r->refined->record_s : r->c->excitation.record;
     snprintf(s.case_path, sizeof s.case_path, "%s", r->o.case_path ? r->o.case_path : "");

@@ -84,9 +84,9 @@ int runs_progress_write(FILE *f, const runs_progress_t *s)
     }
     fprintf(f,
             "refine_done = %d;\nrefine_total = %d;\nrefined = %s;\nrefine_screened = %ldL;\n"
-            "refine_n = %d;\npopulation = %d;\nseed = %lldL;\n",
+            "refine_n = %d;\npopulation = %d;\nseed = %lldL;\ncheckpoint_generation = %d;\n",
             p->refine_done, p->refine_total, s->refined ? "true" : "false", s->refine_screened,
-            s->refine_n, s->population, s->seed);
+            s->refine_n, s->population, s->seed, s->checkpoint_generation);
     put_string(f, "note", s->note);
     return ferror(f) ? -1 : 0;
 }
@@ -149,11 +149,18 @@ static void get_values(const config_t *c, runs_progress_t *s)
 {
     run_progress_t *p = &s->p;
     double v[24] = {0};
-    const char *keys[] = {
-        "pid",      "started",    "updated",      "generation",  "generations",  "evaluations",
-        "unique",   "designs",    "objectives",   "front",       "hv",           "rate",
-        "elapsed",  "eta",        "psd_record_s", "refine_done", "refine_total", "refine_screened",
-        "refine_n", "population", "seed"};
+    v[21] = -1; /* no checkpoint_generation: a file of an older shockopt */
+    const char *keys[] = {"pid",          "started",
+                          "updated",      "generation",
+                          "generations",  "evaluations",
+                          "unique",       "designs",
+                          "objectives",   "front",
+                          "hv",           "rate",
+                          "elapsed",      "eta",
+                          "psd_record_s", "refine_done",
+                          "refine_total", "refine_screened",
+                          "refine_n",     "population",
+                          "seed",         "checkpoint_generation"};
     for (int k = 0; k < (int)(sizeof keys / sizeof keys[0]); k++)
         get_num(c, keys[k], &v[k]);
     const long long I = INT_MAX, L = LONG_MAX;
@@ -177,6 +184,7 @@ static void get_values(const config_t *c, runs_progress_t *s)
     s->refine_screened = (long)in_range(v[17], -L, L);
     s->refine_n = (int)in_range(v[18], -I, I);
     s->population = (int)in_range(v[19], -I, I);
+    s->checkpoint_generation = (int)in_range(v[21], -1, I);
     long long seed = -1; /* beyond a double's 53 bits */
     s->seed = config_lookup_int64(c, "seed", &seed) == CONFIG_TRUE
                   ? seed

@@ -43,7 +43,8 @@ typedef struct {
     int refine_n;               /* ... of which it re-evaluated at the long record */
     int population;             /* optimize: the run's settings (enumerate: 0, -1) */
     long long seed;
-    char note[320]; /* the run's last lasting line ("refine: ...", "weighted-sum ...") */
+    int checkpoint_generation; /* optimize: the generation of the files on disk, -1 none yet */
+    char note[320];            /* the run's last lasting line ("refine: ...", "weighted-sum ...") */
 } runs_progress_t;
 
 /* progress.cfg's content for s. */

@@ -160,9 +160,12 @@ static int detail_text(const runs_status_t *r, char line[DETAIL_LINES][DETAIL_N]
         const char *why = r->lock_state == RUN_LOCK_STALE_BOOT ? "ran before this boot"
                           : r->lock_state == RUN_LOCK_FREE     ? "ended without its last word"
                                                                : "is gone";
-        snprintf(line[n++], DETAIL_N, "stale: pid %ld (host %s) %s%s",
+        char from[48] = ""; /* what the kill lost */
+        if (r->have_checkpoint && r->s.checkpoint_generation >= 0)
+            snprintf(from, sizeof from, " from generation %d", r->s.checkpoint_generation);
+        snprintf(line[n++], DETAIL_N, "stale: pid %ld (host %s) %s%s%s",
                  r->lock.pid ? r->lock.pid : r->s.pid, host_of(r), why,
-                 r->have_checkpoint ? "; r resumes it" : "; no checkpoint: start it again");
+                 r->have_checkpoint ? "; r resumes it" : "; no checkpoint: start it again", from);
     } else if (r->s.note[0]) {
         snprintf(line[n++], DETAIL_N, "%s", r->s.note);
     }

@@ -265,10 +265,12 @@ rank_of() {
 }
 
 # Ctrl-C on mpirun once a checkpoint exists (3 ranks), then --resume with 2.
-# The small space is soon all in the memo: then the generations cost file
-# writes, not evaluations, so the run lasts long enough to be interrupted in
-# a release build without costing an ASan build much CPU.
-LONG="-c small.cfg --set optimizer.seed_weighted_sum=false --set optimizer.stall_generations=1000 --pop 12 --gens 300 --seed 5"
+# The small space is soon all in the memo: then a generation is
+# under a millisecond's work (its files are not written after each one once they
+# cost, study/run.c), and 3 000 of them, with no stall stop, last long enough
+# to be interrupted in a release build (2.2 s on 3 ranks) without costing an
+# ASan build much CPU.
+LONG="-c small.cfg --set optimizer.seed_weighted_sum=false --set optimizer.stall_generations=100000 --pop 12 --gens 3000 --seed 5"
 "$BIN" optimize $LONG --threads 2 --out res_t >/dev/null 2>&1
 $MPIRUN -n 3 "$BIN" optimize $LONG --threads 1 --out res_m >res_1.out 2>res_1.err &
 mp=$!

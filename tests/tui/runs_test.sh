@@ -118,7 +118,7 @@ keys g
 first=$(( $(screen | grep -n "^ name  *state" | cut -d: -f1) + 1 ))
 row=$(screen | grep -n "^ qs-k9" | cut -d: -f1)
 for _ in $(seq $((first + 1)) "$row"); do keys j; done
-check "the detail names the dead lock's process" "is gone; r resumes it" 10
+check "the detail names the dead lock's process" "is gone; r resumes it from generation" 10
 keys r
 if wait_until 120 is_state "$d3" finished && same_files "$WORK/cli" "$d3" >/dev/null; then ok "r recovers the stale run: the files of the run never stopped"; else bad "after r: $(state_of "$d3")" "$(tail -3 "$d3/run.log")"; fi
 quit
@@ -139,7 +139,9 @@ if cmp -s "$WORK/cli/result.cfg" "$WORK/result.before"; then ok "the run's resul
 quit
 
 # ---- runs going: said in the header; attached, followed to the end
-long=$( (cd "$WORK" && $BIN optimize -c qs.cfg --gens 1000000 --detach --out "$RUNS/long" 2>/dev/null) )
+# (no stall stop: it must still go when attached; its generations are memo
+# hits soon, milliseconds each, and its files are not written after each one)
+long=$( (cd "$WORK" && $BIN optimize -c qs.cfg --gens 1000000 --set optimizer.stall_generations=1000000 --detach --out "$RUNS/long" 2>/dev/null) )
 start -c qs.cfg
 check "opened while a run goes: the header says so" "1 run going (J)" 20
 keys J g

@@ -576,6 +576,9 @@ static void messages_once_and_rest_force(void **state)
     if (!(written >= 1 && written < 3000))
         fail_msg("files written after %ld of 3001 generations", written);
     done(&st);
+    st = run("runs show long3k");
+    assert_non_null(strstr(st.out, "\ncheckpoint: generation 3000\n"));
+    done(&st);
     st = run("optimize --no-psd --pop 4 --gens 3000 --seed 2 --resume long3k");
     assert_int_equal(st.status, 0); /* the checkpoint is the last generation's: complete */
     assert_non_null(strstr(st.err, "after generation 3000"));

@@ -112,15 +112,32 @@ static int checkpoint_generation(const char *out)
     return g;
 }
 
-/* Start the run, wait until its checkpoint holds generation >= at, then send
+/* The last generation OUT/run.log reports ("gen N, ..." after each one,
+ * line-buffered), -1 before the first.  A run's files are not written after
+ * every generation once they cost (study/run.c), so the checkpoint does not
+ * say where the run is. */
+static int log_generation(const char *out)
+{
+    char name[300];
+    snprintf(name, sizeof name, "%s/run.log", out);
+    char *s = slurp_in(name);
+    int g = -1;
+    for (const char *p = s; (p = strstr(p, "\ngen ")); p += 5)
+        g = atoi(p + 5);
+    free(s);
+    return g;
+}
+
+/* Start the run, wait until its run.log reports generation >= at, then send
  * sig: the run stops in the generation it is computing (many are left, so it
- * is always mid-run) and exits 128 + sig with its results written. */
+ * is always mid-run), writes its checkpoint there and exits 128 + sig with
+ * its results written. */
 static int interrupt_at(const char *args, const char *out, int at, int sig, int gens)
 {
     pid_t pid = start(args);
     struct timespec nap = {0, 1000000};
     int g, st;
-    for (long i = 0; (g = checkpoint_generation(out)) < at; i++) {
+    for (long i = 0; (g = log_generation(out)) < at; i++) {
         if (waitpid(pid, &st, WNOHANG) == pid || i > 120000)
             fail_msg("%s: ended or hung before generation %d (at %d)", args, at, g);
         nanosleep(&nap, NULL);

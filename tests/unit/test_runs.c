@@ -41,24 +41,50 @@ static char *slurp_in(const char *name)
     return slurp(path);
 }
 
+/* The last generation OUT/run.log reports ("gen N, ..." after each one,
+ * line-buffered), -1 before the first.  Not the checkpoint's: a run's files
+ * are not written after every generation once they cost (study/run.c); the
+ * first generation's always are. */
+static int log_generation(const char *out)
+{
+    char name[300];
+    snprintf(name, sizeof name, "%s/run.log", out);
+    char *s = slurp_in(name);
+    int g = -1;
+    for (const char *p = s ? s : ""; (p = strstr(p, "\ngen ")); p += 5)
+        g = atoi(p + 5);
+    free(s);
+    return g;
+}
+
 /* The generation of OUT/checkpoint.cfg, -1 without one. */
 static int checkpoint_generation(const char *out)
 {
     char name[300];
     snprintf(name, sizeof name, "%s/checkpoint.cfg", out);
     char *s = slurp_in(name);
-    const char *p = strstr(s, "\n  generation = ");
+    const char *p = s ? strstr(s, "\n  generation = ") : NULL;
     int g = p ? atoi(p + 16) : -1;
     free(s);
     return g;
 }
 
-/* Poll (1 ms) until OUT's checkpoint holds generation >= at; pid must not end. */
+/* The generation `runs show OUT` gives as its checkpoint's, -1 without one. */
+static int shown_checkpoint(const char *out)
+{
+    run_t r = run("runs show %s", out);
+    const char *p = strstr(r.out, "\ncheckpoint: generation ");
+    int g = p ? atoi(p + 24) : -1;
+    done(&r);
+    return g;
+}
+
+/* Poll (1 ms) until OUT's run.log reports generation >= at; pid must not end. */
 static void wait_generation(pid_t pid, const char *out, int at)
 {
     struct timespec nap = {0, 1000000};
     int st;
-    for (long i = 0; checkpoint_generation(out) < at; i++) {
+    for (long i = 0; log_generation(out) < at; i++) {
         if (waitpid(pid, &st, WNOHANG) == pid || i > 120000)
             fail_msg("%s: the run ended or hung before generation %d", out, at);
         nanosleep(&nap, NULL);
@@ -210,7 +236,7 @@ static void runs_list_reports_stale_resume_recovers(void **state)
     long pid = atol(strstr(lock, "pid ") + 4);
     free(lock);
     struct timespec nap = {0, 1000000};
-    for (long i = 0; checkpoint_generation("det9") < 2 && i < 120000; i++)
+    for (long i = 0; log_generation("det9") < 2 && i < 120000; i++)
         nanosleep(&nap, NULL);
     assert_int_equal(kill((pid_t)pid, SIGKILL), 0);
     r = run("runs list");
@@ -225,6 +251,12 @@ static void runs_list_reports_stale_resume_recovers(void **state)
     r = run("runs list --json");
     assert_non_null(strstr(r.out, "\"name\": \"det9\", \"state\": \"stale\""));
     done(&r);
+    /* what the kill lost: progress.cfg is written just after the checkpoint,
+     * so it names the checkpoint's generation (one before it when the kill
+     * fell between the two) */
+    int kept = checkpoint_generation("det9"), shown = shown_checkpoint("det9");
+    if (kept < 0 || shown > kept || shown < kept - 1)
+        fail_msg("runs show det9: checkpoint at generation %d, the file's %d", shown, kept);
     r = run("runs resume det9");
     if (r.status != 0 || strncmp(r.out, where, strlen(where)) || !strstr(r.err, "was stale"))
         fail_msg("runs resume: exit %d: %s%s", r.status, r.out, r.err);
@@ -274,7 +306,7 @@ static void detach_gives_the_foreground_files(void **state)
     done(&r);
     pid = -1;
     struct timespec nap = {0, 1000000};
-    for (long i = 0; checkpoint_generation("sr") < 2 && i < 120000; i++)
+    for (long i = 0; log_generation("sr") < 2 && i < 120000; i++)
         nanosleep(&nap, NULL);
     r = run("runs stop sr");
     if (r.status != 0 || !strstr(r.err, "SIGINT sent to pid"))
@@ -288,6 +320,9 @@ static void detach_gives_the_foreground_files(void **state)
     if (!strstr(r.out, "state: stopped\n") || !strstr(r.out, "resumable: yes"))
         fail_msg("runs show:\n%s", r.out);
     done(&r);
+    /* a stop writes the checkpoint of its generation, and says so */
+    assert_int_equal(shown_checkpoint("sr"), checkpoint_generation("sr"));
+    assert_true(checkpoint_generation("sr") >= 2);
     r = run("runs stop sr");
     assert_int_equal(r.status, 1);
     assert_non_null(strstr(r.err, "is not running (stopped)"));
