@@ -65,6 +65,8 @@ static int save_state(const nsga2_t *s, FILE *f, err_t *e)
     fprintf(f, ";\n  have_ref = %s;\n", s->have_ref ? "true" : "false");
     ckpt_put_vec(f, "ref", s->ref, s->m);
     ckpt_put_vec(f, "ideal", s->ideal, s->m);
+    fprintf(f, "  box_generation = %d;\n", s->box_gen);
+    ckpt_put_ints(f, "box_free", s->box_free, s->m);
     ckpt_put_vec(f, "hv", s->hv, s->gen >= 0 ? s->gen + 1 : 0);
     int np = s->gen >= 0 ? s->N : 0;
     ckpt_put_rows(f, "pop_x", s->x, np, s->nv);
@@ -265,6 +267,24 @@ static int get_rows(const rd_t *r, const char *key, double **a, int n, int w, in
     return SO_OK;
 }
 
+/* n integers of [lo, hi]. */
+static int get_ints(const rd_t *r, const char *key, int *a, int n, int lo, int hi)
+{
+    const config_setting_t *l = config_setting_get_member(r->grp, key);
+    if (!l || !config_setting_is_array(l) || config_setting_length(l) != n)
+        return bad(r, key, "missing or of the wrong length");
+    for (int i = 0; i < n; i++) {
+        const config_setting_t *v = config_setting_get_elem(l, (unsigned)i);
+        if (config_setting_type(v) != CONFIG_TYPE_INT || (a[i] = config_setting_get_int(v)) < lo ||
+            a[i] > hi) {
+            char m[64];
+            snprintf(m, sizeof m, "a value not an integer of %d..%d", lo, hi);
+            return bad(r, key, m);
+        }
+    }
+    return SO_OK;
+}
+
 static int get_status(const rd_t *r, const char *key, int *a, int n)
 {
     const config_setting_t *l = config_setting_get_member(r->grp, key);
@@ -423,6 +443,18 @@ static int load_group(const rd_t *r, nsga2_t *s)
     for (int j = 0; have_ref && j < s->m; j++)
         if (!(s->ideal[j] < s->ref[j]))
             return bad(r, "ideal", "not below ref in every objective");
+    /* the stall window's start and the box's ends that may widen
+     * (nsga2_progress.c); a checkpoint of an older shockopt has neither: its
+     * box was fixed at the start, for good */
+    long long box_gen = 0;
+    if (config_setting_get_member(r->grp, "box_generation") &&
+        (rc = get_int(r, "box_generation", 0, gen, &box_gen)))
+        return rc;
+    int box_free[OPT_MAX_OBJ] = {0};
+    if (config_setting_get_member(r->grp, "box_free") &&
+        (rc =
+             get_ints(r, "box_free", box_free, s->m, 0, NSGA2_BOX_REF_FREE | NSGA2_BOX_IDEAL_FREE)))
+        return rc;
     if ((rc = get_vec(r, "hv", s->hv, (int)gen + 1, &nhv)))
         return rc;
     for (int k = 0; k <= gen; k++)
@@ -435,6 +467,8 @@ static int load_group(const rd_t *r, nsga2_t *s)
     s->evaluations = (long)ev;
     s->unique = (long)un;
     s->have_ref = have_ref;
+    s->box_gen = (int)box_gen;
+    memcpy(s->box_free, box_free, sizeof box_free);
     s->elapsed_before = el;
     return SO_OK;
 }

@@ -58,20 +58,22 @@ typedef struct {
     double eta_c, eta_m;       /* SBX and polynomial-mutation indices (continuous): 20, 20 */
     long max_evaluations;      /* unique evaluations, 0 = none */
     double max_time;           /* s, 0 = none */
-    int stall_generations;     /* 0 = no stall test; none while a front member lies
-                                * beyond the progress box's reference (below): such a
-                                * member is usually an extreme of the front and stays,
-                                * so the run then goes to its other limits */
+    int stall_generations;     /* 0 = no stall test; the window starts where the
+                                * progress box was fixed or last widened (below); none
+                                * while a front member lies beyond a box the options fix */
     double hv_tolerance;       /* relative rise of the progress HV over the stall window */
     /* Progress hypervolume: the front's, clipped to the box [ideal, ref] and
-     * divided by the box's volume, so it lies in [0, 1] and never falls.
+     * divided by the box's volume, so it lies in [0, 1] and never falls within one box.
      * Each objective's reference: hv_ref when have_hv_ref; else the worst
      * value among the feasible ones of the first hv_ref_designs initial
      * designs (named designs), plus hv_ref_margin of its magnitude; else (or
      * when none is feasible) the first generation's feasible worst plus
      * hv_ref_margin of its range (or magnitude).  Ideal: hv_ideal when
      * have_hv_ideal, else the first generation's best minus (ref - best).
-     * Fixed at the first generation with a feasible design; checkpointed. */
+     * Fixed at the first generation with a feasible design; an end the
+     * options leave free is widened by the same rules, from the front, when
+     * a front member lies beyond it (the HV then compares only within the
+     * new box); checkpointed. */
     int have_hv_ref;
     double hv_ref[OPT_MAX_OBJ];
     int hv_ref_designs;
@@ -116,8 +118,9 @@ int nsga2_generation(const nsga2_t *s);
 const opt_progress_t *nsga2_progress(nsga2_t *s);
 const nsga2_timing_t *nsga2_timing(const nsga2_t *s);
 /* The progress HV's box: reference and ideal points (0 before the first
- * generation with a feasible design). */
-int nsga2_hv_box(const nsga2_t *s, double *ref, double *ideal);
+ * generation with a feasible design) and the generation it was fixed or last
+ * widened at (-1: none yet); returns whether there is one. */
+int nsga2_hv_box(const nsga2_t *s, double *ref, double *ideal, int *generation);
 
 /* The feasible non-dominated designs found so far (archive): n, x, f, g;
  * valid until the next step.  Never allocates: create, load and every step

@@ -40,7 +40,9 @@ struct nsga2 {
     double *hv; /* normalized hypervolume per generation (when computed) */
     int hv_gen; /* generation whose hypervolume prog.hv holds, -2: none */
     int have_ref;
-    int outside; /* archive members beyond the box's reference in some objective (front_stats) */
+    int outside; /* archive members beyond the box (front_stats): only a user's box has them */
+    int box_gen; /* the generation the box was fixed or last widened (the stall window's start) */
+    int box_free[OPT_MAX_OBJ]; /* per objective: NSGA2_BOX_REF_FREE | NSGA2_BOX_IDEAL_FREE */
     double ref[OPT_MAX_OBJ], ideal[OPT_MAX_OBJ]; /* normalization box of the progress HV */
     double t0, elapsed_before;
     nsga2_timing_t timing;
@@ -48,6 +50,10 @@ struct nsga2 {
     nsga2_stop_t stop;
     err_t err; /* why, when stop is NSGA2_FAILED */
 };
+
+/* The ends of the progress box widen_box may move: those neither the options
+ * nor the named designs fixed (checkpointed as box_free). */
+enum { NSGA2_BOX_REF_FREE = 1, NSGA2_BOX_IDEAL_FREE = 2 };
 
 /* Total constraint violation (INFINITY for a failed design). */
 double nsga2_violation(const nsga2_t *s, const double *g, int status);

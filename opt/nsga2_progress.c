@@ -32,6 +32,7 @@ static void set_box(nsga2_t *s)
                 named = fmax(named, v);
         }
         double mg = o->hv_ref_margin > 0 ? o->hv_ref_margin : 0.1, r;
+        s->box_free[j] = o->have_hv_ideal ? 0 : NSGA2_BOX_IDEAL_FREE;
         if (o->have_hv_ref)
             r = o->hv_ref[j];
         else if (isfinite(named) && named != 0)
@@ -39,6 +40,7 @@ static void set_box(nsga2_t *s)
         else {
             double w = fmax(hi - lo, fabs(hi));
             r = hi + mg * (w > 0 ? w : 1.0);
+            s->box_free[j] |= NSGA2_BOX_REF_FREE;
         }
         s->ref[j] = r;
         if (o->have_hv_ideal)
@@ -49,6 +51,55 @@ static void set_box(nsga2_t *s)
             s->ideal[j] = s->ref[j] - 1.0; /* a degenerate box: unit width */
     }
     s->have_ref = 1;
+    s->box_gen = s->gen;
+}
+
+/* The box widened to hold the archive's n members f where it has one beyond
+ * it, by set_box's rules, at the ends set_box took from the first generation
+ * (box_free; the options' ends and the named designs' reference stay): a
+ * member beyond the reference adds nothing to the HV and one below the ideal
+ * is clipped to it, so the HV could not see the front's progress there
+ * (found by review: a sparse first generation's small box stopped a run
+ * whose front still grew).  The HV history before it is in the old box: the
+ * stall window starts again at this generation (box_gen).  Returns whether
+ * it widened. */
+static int widen_box(nsga2_t *s, const double *f, int n)
+{
+    const nsga2_options_t *o = &s->o;
+    double mg = o->hv_ref_margin > 0 ? o->hv_ref_margin : 0.1;
+    int widened = 0;
+    for (int j = 0; j < s->m; j++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < n; i++) {
+            lo = fmin(lo, f[(size_t)i * s->m + j]);
+            hi = fmax(hi, f[(size_t)i * s->m + j]);
+        }
+        if ((s->box_free[j] & NSGA2_BOX_REF_FREE) && hi > s->ref[j]) {
+            double w = fmax(hi - lo, fabs(hi));
+            s->ref[j] = hi + mg * (w > 0 ? w : 1.0);
+            widened = 1;
+        }
+        if ((s->box_free[j] & NSGA2_BOX_IDEAL_FREE) && lo < s->ideal[j]) {
+            s->ideal[j] = lo - (s->ref[j] - lo);
+            widened = 1;
+        }
+    }
+    if (widened)
+        s->box_gen = s->gen;
+    return widened;
+}
+
+/* Archive members beyond the box [ideal, ref] in some objective. */
+static int count_outside(const nsga2_t *s, const double *f, int n)
+{
+    int outside = 0;
+    for (int i = 0; s->have_ref && i < n; i++) {
+        int out = 0;
+        for (int j = 0; j < s->m; j++)
+            out |= f[(size_t)i * s->m + j] > s->ref[j] || f[(size_t)i * s->m + j] < s->ideal[j];
+        outside += out;
+    }
+    return outside;
 }
 
 /* The archive's n members' hypervolume in the box, normalized: *hv in
@@ -96,13 +147,9 @@ static int front_stats(nsga2_t *s)
     if (na < 0)
         return s->err.code;
     p->front_size = na;
-    s->outside = 0;
-    for (int i = 0; s->have_ref && i < na; i++) {
-        int out = 0;
-        for (int j = 0; j < s->m; j++)
-            out |= f[(size_t)i * s->m + j] > s->ref[j];
-        s->outside += out;
-    }
+    s->outside = count_outside(s, f, na);
+    if (s->outside > 0 && widen_box(s, f, na))
+        s->outside = count_outside(s, f, na); /* fixed ends may still leave some out */
     for (int j = 0; j < s->m; j++) {
         p->best[j] = INFINITY;
         for (int i = 0; i < na; i++)
@@ -148,12 +195,11 @@ nsga2_stop_t nsga2_check_stop(const nsga2_t *s)
         return NSGA2_EVALUATIONS;
     if (s->o.max_time > 0 && s->prog.elapsed >= s->o.max_time)
         return NSGA2_TIME;
-    /* the box was fixed from the first feasible generation: a front member
-     * beyond its reference adds nothing to the HV, so while one is there the
-     * HV cannot tell progress (found by review: a sparse first generation's
-     * small box stopped runs whose front still grew) */
+    /* the window compares HVs of one box: it starts where the box was fixed
+     * or last widened (widen_box); while a front member lies beyond an end
+     * the options or the named designs fixed, the HV cannot tell progress */
     int w = s->o.stall_generations;
-    if (w > 0 && s->gen >= w && s->have_ref && s->outside == 0) {
+    if (w > 0 && s->have_ref && s->gen - s->box_gen >= w && s->outside == 0) {
         double now_hv = s->hv[s->gen], then = s->hv[s->gen - w];
         if (now_hv - then <= s->o.hv_tolerance * fmax(fabs(now_hv), 1e-300))
             return NSGA2_STALL;
@@ -178,11 +224,12 @@ const opt_progress_t *nsga2_progress(nsga2_t *s)
     return &s->prog;
 }
 
-int nsga2_hv_box(const nsga2_t *s, double *ref, double *ideal)
+int nsga2_hv_box(const nsga2_t *s, double *ref, double *ideal, int *generation)
 {
     for (int j = 0; j < s->m; j++) {
         ref[j] = s->have_ref ? s->ref[j] : 0;
         ideal[j] = s->have_ref ? s->ideal[j] : 0;
     }
+    *generation = s->have_ref ? s->box_gen : -1;
     return s->have_ref;
 }

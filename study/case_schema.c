@@ -330,8 +330,8 @@ static const field_t optimizer_fields[] = {
         "unique evaluation limit (0 = none)"),
     NUM("max_time_s", optimizer_params_t, max_time, 1, 0, 1e7, 0, "s", "time limit (0 = none)"),
     INT("stall_generations", optimizer_params_t, stall_generations, 1, OPT_MAX_GENERATIONS,
-        "hypervolume stall window (not while a front design lies beyond the progress "
-        "box's reference: the run then goes to its generation, evaluation or time limit)"),
+        "hypervolume stall window, in generations since the progress box was fixed or "
+        "last widened (it widens when a front design lies beyond it)"),
     NUM("hv_tolerance", optimizer_params_t, hv_tolerance, 1, 0, 1, 0, "-",
         "relative hypervolume change counted as a stall"),
     NUM("refine_margin_se", optimizer_params_t, refine_margin_se, 1, 0, 10, F_OPTIONAL, "-",

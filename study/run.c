@@ -622,14 +622,15 @@ static void log_optimize_end(run_t *r)
     const opt_progress_t *p = nsga2_progress(r->s);
     int m = r->prob.nobj;
     double ref[OPT_MAX_OBJ], ideal[OPT_MAX_OBJ];
-    if (nsga2_hv_box(r->s, ref, ideal)) {
+    int since;
+    if (nsga2_hv_box(r->s, ref, ideal, &since)) {
         run_log(r, "progress hypervolume box (normalized to [0, 1]): ideal");
         for (int j = 0; j < m; j++)
             run_log(r, " %.6g", ideal[j]);
         run_log(r, ", reference");
         for (int j = 0; j < m; j++)
             run_log(r, " %.6g", ref[j]);
-        run_log(r, "\n");
+        run_log(r, " (from generation %d)\n", since);
     }
     run_log(r, "stopped: %s at generation %d, %ld unique evaluations, %.2f s\n",
             nsga2_stop_name(r->p.stop), nsga2_generation(r->s), p->unique, p->elapsed);

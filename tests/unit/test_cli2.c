@@ -548,16 +548,28 @@ static void messages_once_and_rest_force(void **state)
     assert_non_null(
         strstr(rs.err, "optimizer.population: value 2 is out of range (allowed 4..50000)"));
     done(&rs);
-    /* the stall rule waits while a front design lies beyond the progress box
-     * (found by review: seed 11's first generation had one feasible design,
-     * its small box left the eps_S 7.5 member found at generation ~50
-     * outside, the HV stood still and the run stopped at 100 while the front
-     * had grown) */
+    /* the stall rule sees a front that grows beyond the progress box (found
+     * by review: seed 11's first generation had one feasible design, its
+     * small box left the eps_S 7.5 member found at generation 38 outside,
+     * the HV stood still and the run stopped at 100 while the front had
+     * grown): the box widens there, the stall window starts again, and the
+     * run stops with the front a run without the stall rule has at 150 */
     run_t st = run("optimize --no-psd --pop 5 --gens 150 --seed 11 --threads 1 --out st11");
     assert_int_equal(st.status, 0);
-    if (!strstr(st.err, "generation limit after generation 150") ||
+    if (!strstr(st.err, "hypervolume stall after generation 139") ||
         !strstr(st.err, "2 on the front"))
         fail_msg("%s", st.err);
+    done(&st);
+    st = run("optimize --no-psd --pop 5 --gens 150 --seed 11 --threads 1 --set "
+             "optimizer.stall_generations=1000000 --out nost11");
+    if (st.status != 0 || !strstr(st.err, "generation limit after generation 150"))
+        fail_msg("%s", st.err);
+    done(&st);
+    st = run("--version >/dev/null; grep -c 'reference .* (from generation 38)$' st11/run.log && "
+             "grep -v '^#' st11/pareto.csv > f1.csv && grep -v '^#' nost11/pareto.csv > f2.csv && "
+             "cmp f1.csv f2.csv");
+    if (st.status != 0)
+        fail_msg("the box's widening or the front: %s%s", st.out, st.err);
     done(&st);
     /* a long run does not rewrite its whole memo each generation once that
      * costs (found by review: 3 000 generations fell from 677 to 72

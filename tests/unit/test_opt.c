@@ -654,7 +654,9 @@ static void progress_hv_normalized(void **state)
     assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
     nsga2_step(s);
     double ref[2], ideal[2], f0[2], f1[2];
-    assert_int_equal(nsga2_hv_box(s, ref, ideal), 1);
+    int since = -2;
+    assert_int_equal(nsga2_hv_box(s, ref, ideal, &since), 1);
+    assert_int_equal(since, 0);
     p.eval(p.ctx, 0, named, f0, NULL);
     p.eval(p.ctx, 0, named + 30, f1, NULL);
     assert_close(ref[0], 1.1 * fmax(f0[0], f1[0]), 1e-15, 0);
@@ -662,6 +664,7 @@ static void progress_hv_normalized(void **state)
     assert_close(ideal[0], 0, 0, 0);
     for (int k = 0; k < 3; k++)
         nsga2_step(s);
+    assert_int_equal(nsga2_hv_box(s, ref, ideal, &since), 1); /* as saved */
     char path[] = "/tmp/shockopt_box_XXXXXX";
     FILE *fp = fdopen(mkstemp(path), "w");
     assert_int_equal(nsga2_save(s, fp, NULL), 0);
@@ -675,10 +678,101 @@ static void progress_hv_normalized(void **state)
     if (nsga2_load(r2, path, &e))
         fail_msg("%s", e.msg);
     double ref2[2], ideal2[2];
-    nsga2_hv_box(r2, ref2, ideal2);
+    int since2 = -2;
+    nsga2_hv_box(r2, ref2, ideal2, &since2);
     assert_memory_equal(ref2, ref, sizeof ref);
     assert_memory_equal(ideal2, ideal, sizeof ideal);
+    assert_int_equal(since2, since);
     assert_close(nsga2_progress(r2)->hv, nsga2_progress(s)->hv, 0, 0);
+    nsga2_free(s);
+    nsga2_free(r2);
+    unlink(path);
+}
+
+/* f = (x0, 1 - x0 + x1): the front is the line f1 + f2 = 1 (x1 = 0). */
+static int line_front(void *ctx, int worker, const double *x, double *f, double *g)
+{
+    (void)ctx;
+    (void)worker;
+    (void)g;
+    f[0] = x[0];
+    f[1] = 1 - x[0] + x[1];
+    return 0;
+}
+
+/* A first generation in a cluster (f near (0.5, 0.5)) fixes a small box; the
+ * front then spreads along its line beyond both ends: the box widens (found
+ * by review: a member beyond the box adds nothing to the HV, which stood
+ * still and stopped the run by stall while the front grew), the stall
+ * window starts again there, and a checkpoint keeps both: the resumed run
+ * stops where the uninterrupted one does, in the same box. */
+static void progress_box_widens(void **state)
+{
+    (void)state;
+    opt_problem_t p = {.nvar = 2, .nobj = 2, .eval = line_front};
+    p.upper[0] = p.upper[1] = 1;
+    nsga2_options_t o;
+    nsga2_default_options(&o);
+    o.population = 8;
+    o.generations = 400;
+    o.stall_generations = 10;
+    o.threads = 1;
+    double cluster[8 * 2];
+    for (int i = 0; i < 8; i++) {
+        cluster[2 * i] = 0.5 + 0.001 * i;
+        cluster[2 * i + 1] = 0.001 * (i % 3);
+    }
+    o.initial = cluster;
+    o.n_initial = 8;
+    nsga2_t *s = NULL, *r2 = NULL;
+    assert_int_equal(nsga2_create(&p, &o, &s, NULL), 0);
+    double ref0[2], ideal0[2], ref[2], ideal[2];
+    int since0 = -2, since = -2;
+    nsga2_step(s);
+    assert_int_equal(nsga2_hv_box(s, ref0, ideal0, &since0), 1);
+    assert_int_equal(since0, 0);
+    assert_true(ref0[0] < 0.6 && ref0[1] < 0.6); /* the cluster's box */
+    int saved_at = -1;
+    char path[] = "/tmp/shockopt_widen_XXXXXX";
+    nsga2_stop_t stop;
+    while ((stop = nsga2_step(s)) == NSGA2_RUNNING) {
+        nsga2_hv_box(s, ref, ideal, &since);
+        if (saved_at < 0 && since > 0) { /* just widened: resumed from here */
+            FILE *fp = fdopen(mkstemp(path), "w");
+            assert_int_equal(nsga2_save(s, fp, NULL), 0);
+            fclose(fp);
+            saved_at = nsga2_generation(s);
+        }
+    }
+    nsga2_hv_box(s, ref, ideal, &since);
+    if (!(saved_at > 0 && since > 0 && ref[0] > ref0[0] && ref[1] > ref0[1] &&
+          ideal[0] < ideal0[0] && ideal[1] < ideal0[1]))
+        fail_msg("box from generation %d: [%g %g] .. [%g %g] (first [%g %g] .. [%g %g])", since,
+                 ideal[0], ideal[1], ref[0], ref[1], ideal0[0], ideal0[1], ref0[0], ref0[1]);
+    /* every archive member inside the final box; the stall counted from it */
+    const double *ax, *af;
+    int na = opt_archive_get(s->archive, &ax, &af, NULL, NULL);
+    for (int i = 0; i < na; i++)
+        for (int j = 0; j < 2; j++)
+            assert_true(af[2 * i + j] >= ideal[j] && af[2 * i + j] <= ref[j]);
+    assert_int_equal(stop, NSGA2_STALL);
+    assert_true(nsga2_generation(s) >= since + o.stall_generations);
+    /* resumed at the widening: the same stop, generation and box */
+    assert_int_equal(nsga2_create(&p, &o, &r2, NULL), 0);
+    err_t e = {0};
+    if (nsga2_load(r2, path, &e))
+        fail_msg("%s", e.msg);
+    nsga2_stop_t stop2;
+    while ((stop2 = nsga2_step(r2)) == NSGA2_RUNNING)
+        ;
+    double ref2[2], ideal2[2];
+    int since2 = -2;
+    nsga2_hv_box(r2, ref2, ideal2, &since2);
+    assert_int_equal(stop2, stop);
+    assert_int_equal(nsga2_generation(r2), nsga2_generation(s));
+    assert_int_equal(since2, since);
+    assert_memory_equal(ref2, ref, sizeof ref);
+    assert_memory_equal(ideal2, ideal, sizeof ideal);
     nsga2_free(s);
     nsga2_free(r2);
     unlink(path);
@@ -1027,6 +1121,7 @@ int main(void)
         cmocka_unit_test(archive_vs_brute),
         cmocka_unit_test(large_population),
         cmocka_unit_test(progress_hv_normalized),
+        cmocka_unit_test(progress_box_widens),
         cmocka_unit_test(four_objective_progress_hv),
         cmocka_unit_test(batch_rows_without_a_scan),
         cmocka_unit_test(fixed_continuous_variable),
