@@ -376,9 +376,13 @@ static int write_files(run_t *r, err_t *e)
 {
     if (!r->o.dir)
         return SO_OK;
-    if (r->s && nsga2_generation(r->s) >= 0 &&
-        dp_write_atomic(r->o.dir, run_file_name(RUN_FILE_CHECKPOINT), write_checkpoint, r, e))
-        return fail_as(e, SO_ERR_RUN);
+    if (r->s && nsga2_generation(r->s) >= 0) {
+        if (dp_write_atomic(r->o.dir, run_file_name(RUN_FILE_CHECKPOINT), write_checkpoint, r, e))
+            return fail_as(e, SO_ERR_RUN);
+        /* in place: a resume starts there even when a result file fails next
+         * (found by review: progress.cfg named the one before) */
+        r->files_generation = nsga2_generation(r->s);
+    }
     return run_dir_write_results(r->o.dir, &r->res, r->note, e);
 }
 
@@ -505,10 +509,10 @@ static int step_optimize(run_t *r, bool *more, err_t *e)
     if (stop != NSGA2_RUNNING || r->files_writes == 0 ||
         r->files_spent + r->files_cost <= RUN_FILES_FREE_S + RUN_FILES_SHARE * (now - r->t0)) {
         rc = write_files(r, e);
-        if (!rc) { /* progress.cfg says at once what a kill would lose */
-            r->files_generation = r->p.generation;
+        if (rc) /* how the run ended (found by review: "stopped: running") */
+            r->p.stop = NSGA2_FAILED;
+        else /* progress.cfg says at once what a kill would lose */
             run_write_progress(r, true, NULL);
-        }
         r->files_cost = run_now() - now;
         r->files_spent += r->files_cost;
         r->files_writes++;

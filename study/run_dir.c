@@ -145,6 +145,17 @@ int run_dir_open_log(const char *dir, run_dir_mode_t mode, FILE **log, err_t *e)
 
 int run_dir_write_results(const char *dir, const dp_results_t *r, const char *note, err_t *e)
 {
+    /* no front, no result.cfg: an earlier front's (a short-record front the
+     * long-record refine left empty) would pass for this one's.  Removed
+     * first, so that pareto.csv's directory fsync makes it lasting. */
+    char path[1024];
+    if (r->n == 0) {
+        if (run_dir_path(dir, RUN_FILE_RESULT, path, sizeof path, e))
+            return SO_ERR_RUN;
+        if (unlink(path) && errno != ENOENT)
+            return err_set(e, SO_ERR_RUN, "%s: cannot remove the earlier front's case: %s", path,
+                           strerror(errno));
+    }
     if (dp_write_atomic(dir, run_file_name(RUN_FILE_PARETO), dp_write_pareto, r, e) ||
         (r->memo &&
          dp_write_atomic(dir, run_file_name(RUN_FILE_EVALUATIONS), dp_write_evaluations, r, e)))

@@ -217,6 +217,14 @@ if get_option('b_sanitize') == 'none'
     args : sweep + ['--work', meson.current_build_dir() / 'fault-optimize', '--stride', '8',
       '--', 'optimize', '--pop', '8', '--gens', '2', '--no-psd', '--threads', '1', '-o', '{out}'],
     depends : [shockopt, fault_shim], timeout : 600)
+  # every rename of a 5-generation optimize (33 points, ~4 s): a failed file
+  # leaves progress.cfg failed, its stop not "running" and its checkpoint
+  # generation the checkpoint in place (found by review)
+  test('fault_optimize_rename', python3,
+    args : sweep_base + ['--work', meson.current_build_dir() / 'fault-optimize-rename', '--all',
+      '--kind', 'rename', '--', 'optimize', '--pop', '8', '--gens', '5', '--no-psd', '--seed', '3',
+      '--threads', '1', '-o', '{out}'],
+    depends : [shockopt, fault_shim], timeout : 120)
   # the set-up with all it can allocate: yield cache and vibration records too
   test('fault_setup', python3,
     args : sweep + ['--work', meson.current_build_dir() / 'fault-setup', '--stride', '0',

@@ -258,6 +258,29 @@ def after_checks(args, ref, out, got, r):
         r["verdict"] = "progress-not-failed"
         r["msg"] = "exit %d, progress.cfg says %s" % (r["rc"], state.group(1).decode())
         return
+    # an optimization that failed mid-run names how it ended and where a
+    # resume starts (found by review: stop "running" after a failed write;
+    # the checkpoint before the one in place when a result file failed after
+    # checkpoint.cfg was renamed)
+    prog, ckpt = got.get("progress.cfg", b""), got.get("checkpoint.cfg", b"")
+    stop = re.search(rb'(?m)^stop = "([a-z ]*)";', prog)
+    at = re.search(rb'(?m)^checkpoint_generation = (-?[0-9]+);', prog)
+    kept = re.search(rb'(?m)^  generation = (-?[0-9]+);', ckpt)
+    if r["rc"] != 0 and kept and "run_write_progress" not in r["stack"]:
+        if state and state.group(1) == b"failed" and stop and stop.group(1) == b"running":
+            r["verdict"] = "progress-stop-running"
+            r["msg"] = "exit %d, progress.cfg's stop is running" % r["rc"]
+            return
+        # (a directory fsync that failed after the rename: the new file is
+        # in place but maybe not lasting, and progress.cfg may name the one
+        # before, which a crash could bring back)
+        unsynced = "fsync of the directory" in r["msg"]
+        if at and int(at.group(1)) != int(kept.group(1)) and \
+                not (unsynced and int(at.group(1)) < int(kept.group(1))):
+            r["verdict"] = "progress-checkpoint"
+            r["msg"] = "progress.cfg names generation %s, checkpoint.cfg holds %s" % (
+                at.group(1).decode(), kept.group(1).decode())
+            return
     for src, name in args.seed:
         # whole: as it was, the fault-free file, or (a failed row reported in
         # it: sweep, eval --designs) as many lines as that, the last ended
@@ -423,13 +446,15 @@ def main():
     unreached = [r for r in results if not r["fired"] and r["verdict"] != "same"]
     check(6, "every run whose fault was never reached gives the fault-free files", unreached)
     check(7, "no sanitizer report, inputs unchanged, no temporary file left, progress.cfg "
-          "failed after a failure, %s%s" %
+          "failed after a failure (its stop not running, its checkpoint generation the one in "
+          "place), %s%s" %
           ("every seeded file whole (" + ", ".join(n for _, n in args.seed) + "), "
            if args.seed else "", "a rerun without faults gives the fault-free files"
            if args.do_rerun else "(no rerun)"),
           [r for r in results if r["verdict"] in ("sanitizer", "input-changed", "temporary-left",
                                                    "torn", "rerun-different",
-                                                   "progress-not-failed")])
+                                                   "progress-not-failed", "progress-stop-running",
+                                                   "progress-checkpoint")])
     shutil.rmtree(out, ignore_errors=True)
     return 1 if failed else 0
 

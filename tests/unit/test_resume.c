@@ -144,11 +144,15 @@ static int interrupt_at(const char *args, const char *out, int at, int sig, int 
     }
     assert_int_equal(kill(pid, sig), 0);
     run_t r = finish(pid);
+    /* the checkpoint is the stop's generation: none lost (found by review:
+     * any older one would resume to the same files) */
     int stopped = checkpoint_generation(out);
-    if (r.status != 128 + sig || !strstr(r.err, "cancelled after generation") || stopped >= gens ||
-        stopped < at)
-        fail_msg("%s: signal %d at generation %d: exit %d, checkpoint at %d: %s", args, sig, g,
-                 r.status, stopped, r.err);
+    const char *c = strstr(r.err, "cancelled after generation ");
+    int said = c ? atoi(c + 27) : -1;
+    if (r.status != 128 + sig || said != stopped || stopped >= gens || stopped < at)
+        fail_msg("%s: signal %d at generation %d: exit %d, checkpoint at %d, cancelled after %d: "
+                 "%s",
+                 args, sig, g, r.status, stopped, said, r.err);
     done(&r);
     return stopped;
 }
@@ -218,6 +222,27 @@ static void stop_resume_identical(void **state)
         done(&r);
         same_results("ref", outs[k]);
     }
+}
+
+/* A long run whose files are no longer written after every generation
+ * (study/run.c: their budget is spent): a SIGINT still leaves the checkpoint
+ * of the generation it stopped at (interrupt_at), not the last one written
+ * before (found by review: a change that skipped the stop's write passed
+ * every test, the resume giving the same files from an older checkpoint). */
+static void stop_writes_its_generation_when_writes_are_skipped(void **state)
+{
+    (void)state;
+    int g = interrupt_at("optimize --no-psd --pop 4 --gens 30000 --seed 2 --threads 1 "
+                         "--set optimizer.seed_weighted_sum=false "
+                         "--set optimizer.stall_generations=1000000 --out skip",
+                         "skip", 1500, SIGINT, 30000);
+    char *log = slurp_in("skip/run.log");
+    const char *w = strstr(log, "\nfiles written after ");
+    long written = w ? atol(w + 21) : -1;
+    free(log);
+    if (!(written > 0 && written < g))
+        fail_msg("files written after %ld generations of %d: not the skipping regime", written,
+                 g + 1);
 }
 
 /* With eps_PSD (a 1 s record) and the multi-fidelity front (16 s): stopped by
@@ -518,9 +543,13 @@ static void run_record_round_trip(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(run_record_round_trip),       cmocka_unit_test(stop_resume_identical),
-        cmocka_unit_test(stop_resume_identical_psd),   cmocka_unit_test(resume_refuses_another_run),
-        cmocka_unit_test(resume_checks_the_record),    cmocka_unit_test(results_dir_not_reused),
+        cmocka_unit_test(run_record_round_trip),
+        cmocka_unit_test(stop_resume_identical),
+        cmocka_unit_test(stop_writes_its_generation_when_writes_are_skipped),
+        cmocka_unit_test(stop_resume_identical_psd),
+        cmocka_unit_test(resume_refuses_another_run),
+        cmocka_unit_test(resume_checks_the_record),
+        cmocka_unit_test(results_dir_not_reused),
         cmocka_unit_test(enumerate_cancel_is_partial),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -439,6 +439,36 @@ static void autosave_gets_a_new_directory(void **state)
     free(c);
 }
 
+/* A front that became empty (a long-record refine that keeps no design)
+ * leaves no result.cfg of the front before it beside its empty pareto.csv
+ * (found by review: the short-record front's case passed for the run's). */
+static void an_empty_front_removes_the_earlier_result(void **state)
+{
+    (void)state;
+    case_t *c = default_case();
+    dp_results_t r;
+    err_t e = {0};
+    assert_int_equal(dp_results_init(&r, c, NULL, 2, &e), SO_OK);
+    assert_int_equal(mkdir("emptied", 0755), 0);
+    double x[6] = {3, 7, 3, 4, 1, 8}, f[2] = {0.1, 8}, g[DP_NCON] = {0};
+    r.n = 1;
+    r.x = x;
+    r.f = f;
+    r.g = g;
+    if (run_dir_write_results("emptied", &r, "note", &e))
+        fail_msg("%s", e.msg);
+    assert_int_equal(access("emptied/result.cfg", F_OK), 0);
+    r.n = 0;
+    if (run_dir_write_results("emptied", &r, "note", &e))
+        fail_msg("%s", e.msg);
+    assert_int_not_equal(access("emptied/result.cfg", F_OK), 0);
+    char *p = slurp("emptied/pareto.csv");
+    assert_non_null(p);
+    assert_null(strstr(p, "\n1,")); /* no rank-1 row */
+    free(p);
+    free(c);
+}
+
 static void calls_out_of_order_are_refused(void **state)
 {
     (void)state;
@@ -727,6 +757,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(in_memory_equals_directory),
+        cmocka_unit_test(an_empty_front_removes_the_earlier_result),
         cmocka_unit_test(a_refined_run_reports_its_front),
         cmocka_unit_test(cancel_before_the_first_generation),
         cmocka_unit_test(a_failed_checkpoint_write_says_failed),

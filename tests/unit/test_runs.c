@@ -251,9 +251,11 @@ static void runs_list_reports_stale_resume_recovers(void **state)
     r = run("runs list --json");
     assert_non_null(strstr(r.out, "\"name\": \"det9\", \"state\": \"stale\""));
     done(&r);
-    /* what the kill lost: progress.cfg is written just after the checkpoint,
-     * so it names the checkpoint's generation (one before it when the kill
-     * fell between the two) */
+    /* what the kill lost: progress.cfg is written just after each
+     * checkpoint, so it names the checkpoint's generation, or the one
+     * written before when the kill fell between the two: here the previous
+     * generation, as the kill comes within the run's first second of writing
+     * (study/run.c: every generation's files written) */
     int kept = checkpoint_generation("det9"), shown = shown_checkpoint("det9");
     if (kept < 0 || shown > kept || shown < kept - 1)
         fail_msg("runs show det9: checkpoint at generation %d, the file's %d", shown, kept);
