@@ -567,9 +567,14 @@ static void optimize_sigint_keeps_results(void **state)
             "&& test -s big/checkpoint.cfg");
     assert_int_equal(r.status, 0);
     done(&r);
-    /* the checkpoint resumes */
-    r = run("optimize --no-psd --pop 100 --gens 100000 --threads 2 --resume big & pid=$!; sleep "
-            "1; kill -INT $pid; wait $pid; echo status=$?");
+    /* the checkpoint resumes: SIGINT once the resumed run reports a
+     * generation (a background job of sh starts with SIGINT ignored, and the
+     * set-up that reads the checkpoint, before the handler, took more than a
+     * fixed second under ASan) */
+    r = run("optimize --no-psd --pop 100 --gens 100000 --threads 2 --resume big & pid=$!; "
+            "n0=$(grep -c '^gen ' big/run.log); i=0; "
+            "while [ $(grep -c '^gen ' big/run.log) -le $n0 ] && [ $i -lt 1200 ]; do sleep 0.1; "
+            "i=$((i+1)); done; kill -INT $pid; wait $pid; echo status=$?");
     assert_non_null(strstr(r.out, "status=130"));
     assert_non_null(strstr(r.err, "cancelled after generation"));
     done(&r);
