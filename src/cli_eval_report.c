@@ -436,7 +436,10 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
     cli_json_num(f, r->critical_stress / MPA);
     fprintf(f, ", \"critical_valve\": \"%s\", \"fatigue_life_cycles\": ",
             direction_name(r->critical_valve));
-    cli_json_num(f, r->life); /* null = infinite */
+    cli_json_num(f, r->life); /* JSON has no infinity: null, and said so beside it */
+    /* below the endurance limit, the best case, not "not computed" (found by
+     * review: a script sorting on the life took the best design for missing) */
+    fprintf(f, ", \"fatigue_life_infinite\": %s", isinf(r->life) && r->life > 0 ? "true" : "false");
     fprintf(f, ",\n  \"points_out_of_band\": %d, \"points_cavitating\": %d, ", r->n_out_of_band,
             r->n_cavitating);
     fprintf(f, "\"cavitation_velocity_m_per_s\": {\"rebound\": "); /* null: none */

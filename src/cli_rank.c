@@ -39,7 +39,8 @@ static const cli_option_t opt_ref = {
 static const cli_option_t opt_no_normalize = {
     .type = CLI_FLAG,
     .name = "no-normalize",
-    .help = "distances in the objectives' own units (default: by the front's ideal-nadir range)"};
+    .help = "distances in the objectives' own units (default: each objective divided by the "
+            "span from REF to the front's worst value)"};
 static const cli_option_t opt_weights = {
     .type = CLI_STRING,
     .name = "weights",
@@ -274,9 +275,10 @@ const cli_command_t cli_cmd_rank = {
     .run = cli_rank,
     .operands = "PARETO.csv",
     .about = "Re-rank a front written by optimize or enumerate without re-running: Minkowski\n"
-             "distance (eq. 10) with exponent C from REF, optionally normalized by the front's\n"
-             "ideal-nadir range, plus the weighted customer preferences.  Defaults come from\n"
-             "the case's preferences group.  --weighted-sum ranks by the weighted sum of the\n"
-             "(normalized) objectives instead (eq. 2), the single-objective scan the paper\n"
-             "compares with.  Writes the ranked CSV to stdout (or -o/--out FILE).\n",
+             "distance (eq. 10) with exponent C from REF, each objective divided by the span\n"
+             "from REF to the front's worst value (unless --no-normalize), plus the weighted\n"
+             "customer preferences.  Defaults come from the case's preferences group.\n"
+             "--weighted-sum ranks by the weighted sum of the (ideal-nadir normalized)\n"
+             "objectives instead (eq. 2), the single-objective scan the paper compares with.\n"
+             "Writes the ranked CSV to stdout (or -o/--out FILE).\n",
     .options = rank_options};

@@ -137,8 +137,9 @@ static void write_csv(FILE *out, const robust_args_t *a, const case_t *c, const 
         }
     fprintf(out,
             "# yield %.6g, se %.6g, samples %ld, failed %ld, stress_p95_MPa %.6g, "
-            "life_p5 %.6g\n",
-            r->yield, r->yield_se, r->samples, r->failed, r->stress_p95 / MPA, r->life_p5);
+            "life_p5 %.6g, yield_lo95 %.6g, yield_hi95 %.6g\n",
+            r->yield, r->yield_se, r->samples, r->failed, r->stress_p95 / MPA, r->life_p5,
+            r->yield_lo, r->yield_hi);
     fprintf(out,
             "# preload %s: below 0 with probability rebound %.6g, compression %.6g; "
             "samples taken as 0: rebound %ld, compression %ld\n",
@@ -153,8 +154,10 @@ static void write_text(FILE *out, const robust_args_t *a, const case_t *c, const
 {
     fprintf(out, "design %s under scatter: %ld samples (seed %ld), %ld failed\n", label, r->samples,
             a->seed, r->failed);
-    fprintf(out, "  yield %.1f %% +- %.1f %% (all band points inside)\n", 100 * r->yield,
-            100 * r->yield_se);
+    fprintf(out,
+            "  yield %.1f %% +- %.1f %% (SE; 95 %% interval %.1f-%.1f %%; all band points "
+            "inside)\n",
+            100 * r->yield, 100 * r->yield_se, 100 * r->yield_lo, 100 * r->yield_hi);
     report_preload(out, c, r);
     fprintf(out, "  %-11s %7s %8s %8s %8s %8s %8s %7s\n", "direction", "v m/s", "min N", "max N",
             "P5 N", "P50 N", "P95 N", "P(out)");

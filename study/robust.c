@@ -53,9 +53,31 @@ static void mc_one(void *arg, int worker, long i)
         m->progress(m->progress_arg);
 }
 
+void robust_wilson(long in, long n, double z, double *lo, double *hi)
+{
+    /* E. B. Wilson, "Probable inference, the law of succession, and
+     * statistical inference", JASA 22 (1927) 209-212 */
+    double N = (double)n, p = (double)in / N, z2n = z * z / N;
+    double mid = (p + z2n / 2) / (1 + z2n);
+    double half = z / (1 + z2n) * sqrt(p * (1 - p) / N + z2n / (4 * N));
+    *lo = fmax(0.0, mid - half);
+    *hi = fmin(1.0, mid + half);
+}
+
+/* GSL's interpolated quantile, (1 - d) v[i] + d v[i + 1] at i + d = p (n - 1),
+ * except where a neighbour is infinite (a life below the endurance limit):
+ * GSL's 0 * inf made "-nan cycles" whenever p (n - 1) was whole, as at
+ * 1001 samples (found by review).  A weight on an infinite neighbour gives
+ * infinity; none (d = 0) the sample itself. */
 static double quantile(double *v, long n, double p)
 {
     gsl_sort(v, 1, (size_t)n);
+    double at = p * (double)(n - 1);
+    long i = (long)floor(at);
+    if (i >= n - 1 || at == (double)i)
+        return v[i < n - 1 ? i : n - 1];
+    if (isinf(v[i]) || isinf(v[i + 1]))
+        return isinf(v[i]) ? v[i] : v[i + 1];
     return gsl_stats_quantile_from_sorted_data(v, 1, (size_t)n, p);
 }
 
@@ -101,6 +123,7 @@ static int summarize(const case_t *c, const mc_t *m, long n, double *v, robust_r
     /* a sample the model cannot evaluate counts against the yield */
     r->yield = (double)in / (double)n;
     r->yield_se = sqrt(r->yield * (1.0 - r->yield) / (double)(n - 1));
+    robust_wilson(in, n, ROBUST_Z95, &r->yield_lo, &r->yield_hi);
     if (good == 0)
         return err_set(e, SO_ERR_RUN, "no sample could be evaluated");
     band_stats(c, m, n, good, v, r);

@@ -32,8 +32,9 @@ typedef struct {
 } robust_options_t;
 
 typedef struct {
-    long samples, failed;   /* failed: the model could not evaluate that sample */
-    double yield, yield_se; /* fraction with every band point inside, and its SE */
+    long samples, failed;      /* failed: the model could not evaluate that sample */
+    double yield, yield_se;    /* fraction with every band point inside, and its SE */
+    double yield_lo, yield_hi; /* its 95 % interval (robust_wilson) */
     int n_band[DIR_COUNT];
     double f_p5[DIR_COUNT][CASE_MAX_BAND_ROWS], f_p50[DIR_COUNT][CASE_MAX_BAND_ROWS],
         f_p95[DIR_COUNT][CASE_MAX_BAND_ROWS];
@@ -74,6 +75,12 @@ int robust_run(const case_t *c, const design_t *d, const robust_options_t *o, ro
  * did it (a command's progress line: thread-safe, cheap). */
 int robust_run_progress(const case_t *c, const design_t *d, const robust_options_t *o,
                         void (*progress)(void *arg), void *arg, robust_result_t *r, err_t *e);
+
+/* The Wilson score interval of a yield of in of n samples at z standard
+ * normal deviates (1.96: 95 %): where the SE says nothing (0 or n of n in,
+ * SE 0) it still bounds the yield (0 of 30: up to 11.4 %). */
+void robust_wilson(long in, long n, double z, double *lo, double *hi);
+#define ROBUST_Z95 1.959963984540054
 
 /* ---- per-stack yield (robust optimization, optimizer.min_yield) ----
  * The yield of robust_run (same samples and seed: the same value, bit for

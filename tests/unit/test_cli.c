@@ -1022,6 +1022,14 @@ static void eval_json_round_trip(void **state)
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out, "None None\n");
     done(&r);
+    /* an infinite fatigue life (below the endurance limit): null, and said */
+    r = run("eval --no-psd --design 19 --design 14 --set fatigue.endurance_stress_MPa=1100 --json "
+            "| python3 -c 'import json, sys; d = json.load(sys.stdin)[\"designs\"]; "
+            "print([(x[\"fatigue_life_cycles\"], x[\"fatigue_life_infinite\"]) for x in d])'");
+    assert_int_equal(r.status, 0);
+    if (!strstr(r.out, "[(None, True), (") || strstr(r.out, "(None, False)"))
+        fail_msg("%s%s", r.out, r.err);
+    done(&r);
     r = run("eval --no-psd --csv");
     assert_non_null(strstr(r.out, "\nobjective,,,eps_psd,,-,"));
     done(&r);

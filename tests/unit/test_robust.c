@@ -55,6 +55,59 @@ static void zero_scatter_yield_is_exact(void **state)
     free(c);
 }
 
+/* The yield's 95 % interval (Wilson): where the SE collapses to 0 at 0 or n
+ * of n (found by review: "0.0 % +- 0.0 %" of 30 samples read as certain) it
+ * still bounds the yield; the values are the closed forms z^2 / (n + z^2)
+ * at the edges and the textbook 50 of 100. */
+static void yield_interval_at_the_edges(void **state)
+{
+    (void)state;
+    double lo, hi, z2 = ROBUST_Z95 * ROBUST_Z95;
+    robust_wilson(0, 30, ROBUST_Z95, &lo, &hi);
+    assert_close(lo, 0.0, 0, 1e-15);
+    assert_close(hi, z2 / (30 + z2), 1e-12, 0); /* 0.1135 */
+    robust_wilson(30, 30, ROBUST_Z95, &lo, &hi);
+    assert_close(lo, 30 / (30 + z2), 1e-12, 0);
+    assert_close(hi, 1.0, 0, 1e-15);
+    robust_wilson(50, 100, ROBUST_Z95, &lo, &hi);
+    assert_close(lo, 0.40383, 0, 5e-6);
+    assert_close(hi, 0.59617, 0, 5e-6);
+    /* and robust_run reports it: 200 of 200 in without scatter */
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    memset(&c->tolerances, 0, sizeof c->tolerances);
+    robust_options_t o = {200, 7, 2};
+    robust_result_t r;
+    err_t e = {0};
+    design_t d19 = named(c, "19");
+    assert_int_equal(robust_run(c, &d19, &o, &r, &e), SO_OK);
+    assert_close(r.yield_lo, 200 / (200 + z2), 1e-12, 0);
+    assert_true(r.yield_hi == 1.0);
+    free(c);
+}
+
+/* Every sample below the endurance limit (infinite life): P5 is infinite at
+ * any sample count, not GSL's 0 * inf = NaN where 0.05 (n - 1) is whole
+ * (found by review: "-nan cycles" at 21, 1001, 10001 samples). */
+static void infinite_lives_give_an_infinite_quantile(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    *c = *the_case;
+    c->sn.endurance_stress = 1500e6; /* above every sample's stress */
+    design_t d19 = named(c, "19");
+    const long counts[] = {21, 1001, 1000};
+    for (int k = 0; k < 3; k++) {
+        robust_options_t o = {counts[k], 7, 2};
+        robust_result_t r;
+        err_t e = {0};
+        assert_int_equal(robust_run(c, &d19, &o, &r, &e), SO_OK);
+        if (!(isinf(r.life_p5) && r.life_p5 > 0))
+            fail_msg("%ld samples: life P5 %g", counts[k], r.life_p5);
+    }
+    free(c);
+}
+
 /* The scatter of the design's discs scales the stress the design's discs
  * carry, not a listed stack's fixed entry that is critical (found by
  * review: the fixed 0.3 mm disc's stress was scaled by the design discs'
@@ -252,6 +305,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(zero_scatter_yield_is_exact),
+        cmocka_unit_test(infinite_lives_give_an_infinite_quantile),
+        cmocka_unit_test(yield_interval_at_the_edges),
         cmocka_unit_test(stress_scale_only_on_the_design_discs),
         cmocka_unit_test(yield_se_matches_seed_spread),
         cmocka_unit_test(threads_give_identical_results),
