@@ -23,10 +23,17 @@ typedef struct {
     char **argv;
 } html_ctx_t;
 
-/* HTML text of s: the five characters HTML gives a meaning escaped. */
+/* HTML text of s: the five characters HTML gives a meaning escaped, and a
+ * byte that begins no UTF-8 character U+FFFD (the page says it is UTF-8;
+ * a Latin-1 directory in the case's path is not). */
 static void html_text(FILE *f, const char *s)
 {
-    for (; *s; s++) {
+    for (size_t k; *s; s += k ? k : 1) {
+        k = picture_utf8_valid(s);
+        if (!k) {
+            fputs(PICTURE_UTF8_BAD, f);
+            continue;
+        }
         switch (*s) {
         case '<':
             fputs("&lt;", f);
@@ -44,7 +51,7 @@ static void html_text(FILE *f, const char *s)
             fputs("&#39;", f);
             break;
         default:
-            fputc(*s, f);
+            fwrite(s, 1, k, f);
         }
     }
 }

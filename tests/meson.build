@@ -63,6 +63,11 @@ if cmocka_dep.found()
     link_args : ['-Wl,--wrap=pthread_create'],
     dependencies : [study_dep, cmocka_dep, thread_dep, m_dep])
   test('pool', test_pool, env : test_env, timeout : 300)
+  # ui/picture alone: UTF-8 for cairo, a failed drawing not written
+  test('picture', executable('test_picture', 'unit/test_picture.c',
+      include_directories : include_directories('.'),
+      dependencies : [picture_dep, cmocka_dep]),
+    env : test_env)
   # ui/screen: the table of screens and the key tables (links the ncurses ui/)
   test('screens', executable('test_screens', 'unit/test_screens.c',
       include_directories : include_directories('.'),

@@ -133,6 +133,58 @@ void picture_free(picture_t *pic)
 
 /* ------------------------------------------------------------ text */
 
+size_t picture_utf8_valid(const char *s)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    size_t n = u[0] < 0x80   ? 1
+               : u[0] < 0xC2 ? 0
+               : u[0] < 0xE0 ? 2
+               : u[0] < 0xF0 ? 3
+               : u[0] < 0xF5 ? 4
+                             : 0;
+    /* the second byte's range (Unicode's table 3-7) rules out the overlong
+     * forms, the surrogates and what lies past U+10FFFF; a NUL (or any byte
+     * outside 80..BF) ends a sequence cut short, so nothing past it is read */
+    unsigned lo = u[0] == 0xE0 ? 0xA0 : u[0] == 0xF0 ? 0x90 : 0x80;
+    unsigned hi = u[0] == 0xED ? 0x9F : u[0] == 0xF4 ? 0x8F : 0xBF;
+    for (size_t i = 1; i < n; i++)
+        if (u[i] < (i == 1 ? lo : 0x80) || u[i] > (i == 1 ? hi : 0xBF))
+            return 0;
+    return n;
+}
+
+/* s as cairo takes it: s itself when it is valid UTF-8, else a copy in
+ * *owned (to free) with each byte that begins no character made U+FFFD.
+ * Cairo puts its context in an error state on invalid UTF-8 and draws
+ * nothing more (a Latin-1 directory in the case's path blanked the page).
+ * NULL when out of memory. */
+static const char *utf8_clean(const char *s, char **owned)
+{
+    *owned = NULL;
+    const char *q = s;
+    for (size_t k; *q && (k = picture_utf8_valid(q)); q += k)
+        ;
+    if (!*q)
+        return s;
+    char *o = malloc(3 * strlen(s) + 1), *w = o; /* U+FFFD is three bytes */
+    if (!o)
+        return NULL;
+    while (*s) {
+        size_t k = picture_utf8_valid(s);
+        if (k) {
+            memcpy(w, s, k);
+            w += k;
+            s += k;
+        } else {
+            memcpy(w, PICTURE_UTF8_BAD, 3);
+            w += 3;
+            s++;
+        }
+    }
+    *w = '\0';
+    return *owned = o;
+}
+
 void picture_font(cairo_t *cr, double size, bool bold)
 {
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
@@ -142,8 +194,12 @@ void picture_font(cairo_t *cr, double size, bool bold)
 
 double picture_text_width(cairo_t *cr, const char *s)
 {
-    cairo_text_extents_t x;
-    cairo_text_extents(cr, s, &x);
+    char *owned;
+    const char *t = utf8_clean(s, &owned);
+    cairo_text_extents_t x = {0};
+    if (t)
+        cairo_text_extents(cr, t, &x);
+    free(owned);
     return x.x_advance;
 }
 
@@ -153,9 +209,16 @@ void picture_put(picture_t *pic, double x, double y, double anchor, const char *
 {
     if (!s || !*s)
         return;
-    cairo_move_to(pic->cr, x - anchor * picture_text_width(pic->cr, s), y);
-    cairo_show_text(pic->cr, s);
-    log_text(pic, s);
+    char *owned;
+    const char *t = utf8_clean(s, &owned);
+    if (!t) { /* the picture would lack a text: finish says so */
+        pic->out.failed = true;
+        return;
+    }
+    cairo_move_to(pic->cr, x - anchor * picture_text_width(pic->cr, t), y);
+    cairo_show_text(pic->cr, t);
+    log_text(pic, t);
+    free(owned);
 }
 
 double picture_text(picture_t *pic, double x, double y, double size, bool bold, const char *s)
@@ -277,18 +340,24 @@ int picture_next_page(picture_t *pic, err_t *e)
     return SO_OK;
 }
 
-/* XML text of s (the SVG's title and desc). */
+/* XML text of s (the SVG's title and desc): the file says it is UTF-8, so
+ * a byte that begins no character is U+FFFD (the title is a cut copy and
+ * may end inside one). */
 static void xml_text(FILE *f, const char *s)
 {
-    for (; *s; s++) {
-        if (*s == '<')
+    while (*s) {
+        size_t k = picture_utf8_valid(s);
+        if (!k)
+            fputs(PICTURE_UTF8_BAD, f);
+        else if (*s == '<')
             fputs("&lt;", f);
         else if (*s == '>')
             fputs("&gt;", f);
         else if (*s == '&')
             fputs("&amp;", f);
         else
-            fputc(*s, f);
+            fwrite(s, 1, k, f);
+        s += k ? k : 1;
     }
 }
 
@@ -327,7 +396,12 @@ static int write_bytes(FILE *f, const void *arg, err_t *e)
  * in a message. */
 static int finish(picture_t *pic, const char *what, err_t *e)
 {
-    cairo_status_t st;
+    /* a context in an error state ignored every call since: the picture
+     * would be written blank or half drawn */
+    cairo_status_t st = pic->cr ? cairo_status(pic->cr) : CAIRO_STATUS_SUCCESS;
+    if (st != CAIRO_STATUS_SUCCESS)
+        return err_set(e, SO_ERR_RUN, "%s: drawing the picture failed: %s", what,
+                       cairo_status_to_string(st));
     if (pic->fmt == PICTURE_PNG) {
         cairo_surface_flush(pic->surface);
         st = cairo_surface_write_to_png_stream(pic->surface, mem_write, &pic->out);

@@ -309,6 +309,48 @@ static void report_reference_spectrum(void **state)
     free(b);
 }
 
+/* The <use> elements of an SVG's body: the glyphs cairo drew. */
+static int glyphs_in(const char *b)
+{
+    int n = 0;
+    for (const char *p = strstr(b, "</defs>"); p && (p = strstr(p, "<use")); p++)
+        n++;
+    return n;
+}
+
+/* A case in a Latin-1 directory ("j\xfcrgen", not UTF-8): the report draws
+ * all of its page (cairo stopped drawing at the path's byte: a blank page,
+ * exit 0) with U+FFFD for the byte, and writes no byte that is not UTF-8
+ * into its SVG or its web page. */
+static void latin1_case_path(void **state)
+{
+    (void)state;
+    run_t r = run("case default >def.cfg && mkdir -p \"$(printf 'j\\374rgen')\" jxrgen && cp "
+                  "def.cfg \"$(printf 'j\\374rgen')\"/case.cfg && cp def.cfg jxrgen/case.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    ok("report --no-psd -c \"$(printf 'j\\374rgen')\"/case.cfg --design 19 -o lat.svg");
+    ok("report --no-psd -c jxrgen/case.cfg --design 19 -o asc.svg");
+    ok("report --no-psd -c \"$(printf 'j\\374rgen')\"/case.cfg --design 19 -o lat.html");
+    size_t n;
+    char *lat = (char *)read_bin("lat.svg", &n), *asc = (char *)read_bin("asc.svg", &n);
+    char *html = (char *)read_bin("lat.html", &n);
+    assert_non_null(lat);
+    assert_non_null(asc);
+    assert_non_null(html);
+    if (glyphs_in(lat) != glyphs_in(asc) || glyphs_in(asc) < 500)
+        fail_msg("glyphs drawn: %d with the Latin-1 path, %d with an ASCII one", glyphs_in(lat),
+                 glyphs_in(asc));
+    for (const char *b = lat; b; b = b == lat ? html : NULL) {
+        assert_null(strchr(b, '\xfc'));
+        assert_non_null(strstr(b, "case: j\xEF\xBF\xBDrgen/case.cfg"));
+    }
+    check_html_svgs(html, 5);
+    free(lat);
+    free(asc);
+    free(html);
+}
+
 /* Bad formats and outputs: exit 2 with a message, nothing written. */
 static void bad_format_or_output_exit_2(void **state)
 {
@@ -422,6 +464,7 @@ int main(void)
         cmocka_unit_test(report_of_two_designs), cmocka_unit_test(report_reference_spectrum),
         cmocka_unit_test(report_as_html),        cmocka_unit_test(bad_format_or_output_exit_2),
         cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
+        cmocka_unit_test(latin1_case_path),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
