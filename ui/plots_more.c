@@ -252,10 +252,38 @@ static int sn_curve(const sn_curve_t *sn, double *x, double *y, int max)
     return n;
 }
 
-/* A life on the s-N plot's axis: endurance (infinite) at the right edge. */
-static double sn_x(double life)
+/* The s-N plot's x axis (log10 N): 10^3..10^9 unless a life lies outside.
+ * An infinite life is drawn at the right edge (less SN_EDGE), a finite
+ * one where it is: the axis reaches below the shortest and past the
+ * longest life and N_D by SN_MARGIN, to whole decades, so that no finite
+ * life is drawn at the edge an infinite one is (a 401-cycle design was
+ * named and not drawn; 10^8.97 was drawn at 10^8.95 as if infinite). */
+enum { SN_X_LO = 3, SN_X_HI = 9 };
+#define SN_MARGIN 0.25
+#define SN_EDGE   0.05
+
+typedef struct {
+    double lo, hi; /* the finite lives' log10 range, N_D's included */
+} sn_span_t;
+
+static void sn_span_add(sn_span_t *s, double life)
 {
-    return isfinite(life) ? fmin(log10(life), 8.95) : 8.95;
+    if (isfinite(life) && life > 0) {
+        s->lo = fmin(s->lo, log10(life));
+        s->hi = fmax(s->hi, log10(life));
+    }
+}
+
+static void sn_axis(const sn_span_t *s, double *x0, double *x1)
+{
+    *x0 = fmin(SN_X_LO, floor(s->lo - SN_MARGIN));
+    *x1 = fmax(SN_X_HI, ceil(s->hi + SN_MARGIN));
+}
+
+/* A life on the s-N plot's axis ending at x1. */
+static double sn_x(double life, double x1)
+{
+    return isfinite(life) && life > 0 ? log10(life) : x1 - SN_EDGE;
 }
 
 void plots_sn(plot_t *p, const plots_input_t *in)
@@ -264,6 +292,10 @@ void plots_sn(plot_t *p, const plots_input_t *in)
     double x[60], y[60], lo = sn->endurance_stress * 0.8 / MPA,
                          hi = sn->endurance_stress * 1.9 / MPA;
     int n = sn_curve(sn, x, y, 60);
+    sn_span_t span = {INFINITY, -INFINITY};
+    sn_span_add(&span, sn->endurance_cycles);
+    for (int i = 0; i < n; i++) /* a table's curve may go past N_D */
+        span.hi = fmax(span.hi, x[i]);
     plot_set_title(p, "s-N curve with the design's critical disc");
     plot_set_labels(p, "log10 N [cycles]", plots_ascii(p) ? "sigma [MPa]" : "σ [MPa]");
     plot_set_grid(p, in->grid);
@@ -278,31 +310,35 @@ void plots_sn(plot_t *p, const plots_input_t *in)
         plot_series(p, 2, name, '@');
         lo = fmin(lo, 0.95 * in->qs->critical_stress / MPA);
         hi = fmax(hi, 1.05 * in->qs->critical_stress / MPA);
+        sn_span_add(&span, in->qs->life);
     }
     /* the reference's and the overlays' critical discs, each its glyph */
     other_t o[1 + PLOTS_MAX_OVERLAY];
-    double ox[1 + PLOTS_MAX_OVERLAY], oy[1 + PLOTS_MAX_OVERLAY];
+    double olife[1 + PLOTS_MAX_OVERLAY], oy[1 + PLOTS_MAX_OVERLAY];
     int no = others(in, PLOTS_REF_SERIES, o);
     for (int i = 0; i < no; i++) {
         eval_qs_t q;
-        ox[i] = oy[i] = NAN;
+        olife[i] = oy[i] = NAN;
         if (evaluate_quasi_static(in->c, o[i].d, &q, NULL) != SO_OK)
             continue;
         snprintf(name, sizeof name, "%s%s", o[i].name, isfinite(q.life) ? "" : " (endurance)");
         plot_series(p, o[i].id, name, o[i].glyph);
-        ox[i] = sn_x(q.life);
+        olife[i] = q.life;
         oy[i] = q.critical_stress / MPA;
         lo = fmin(lo, 0.95 * oy[i]);
         hi = fmax(hi, 1.05 * oy[i]);
+        sn_span_add(&span, q.life);
     }
-    plot_set_range(p, 3, 9, lo, hi);
-    double ex[2] = {log10(sn->endurance_cycles), 9}, ey[2];
+    double x0, x1;
+    sn_axis(&span, &x0, &x1);
+    plot_set_range(p, x0, x1, lo, hi);
+    double ex[2] = {log10(sn->endurance_cycles), x1}, ey[2];
     ey[0] = ey[1] = sn->endurance_stress / MPA;
     plot_line(p, 1, ex, ey, 2);
     plot_line(p, 0, x, y, n);
     for (int i = 0; i < no; i++)
         if (isfinite(oy[i]))
-            plot_mark(p, o[i].id, ox[i], oy[i], o[i].glyph);
+            plot_mark(p, o[i].id, sn_x(olife[i], x1), oy[i], o[i].glyph);
     if (in->qs)
-        plot_mark(p, 2, sn_x(in->qs->life), in->qs->critical_stress / MPA, '@');
+        plot_mark(p, 2, sn_x(in->qs->life, x1), in->qs->critical_stress / MPA, '@');
 }

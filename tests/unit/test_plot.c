@@ -585,10 +585,62 @@ static void recorded_calls_read_back(void **state)
     free(c);
 }
 
+/* The s-N plot's mark of the design (series 2) and the plot's x range for
+ * a design whose life is life. */
+static void sn_mark(const case_t *c, double life, double *mx, double *x0, double *x1)
+{
+    eval_qs_t qs = {.life = life, .critical_stress = 1.2 * c->sn.endurance_stress};
+    plots_input_t in = {.c = c, .qs = &qs};
+    plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
+    plots_sn(p, &in);
+    double y0, y1;
+    plot_get_range(p, x0, x1, &y0, &y1);
+    *mx = NAN;
+    for (int i = 0; i < plot_op_count(p); i++) {
+        plot_op_t o = plot_op_at(p, i);
+        if (o.kind == PLOT_OP_MARK && o.series == 2)
+            *mx = o.x[0];
+    }
+    plot_free(p);
+}
+
+/* Every finite life is drawn where it is on the s-N plot, inside the range
+ * (401 cycles was left of the fixed 10^3..10^9: named, not drawn), and
+ * apart from the right edge an infinite life is drawn at (10^8.97 was
+ * drawn at 10^8.95 as if infinite); the range stays 10^3..10^9 when the
+ * lives are in it. */
+static void sn_range_holds_every_life(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    assert_int_equal(case_io_load(NULL, c, &e), SO_OK);
+    c->sn.n_points = 0;
+    c->sn.endurance_cycles = 2e6;
+    double mx, x0, x1, inf_x, ix0, ix1;
+    sn_mark(c, INFINITY, &inf_x, &ix0, &ix1);
+    assert_true(ix0 == 3 && ix1 == 9 && inf_x > 8.9 && inf_x < 9);
+    sn_mark(c, 401, &mx, &x0, &x1);
+    assert_close(mx, log10(401), 1e-12, 0);
+    if (!(x0 < mx - 0.2 && x1 == 9))
+        fail_msg("401 cycles at %g on %g..%g", mx, x0, x1);
+    sn_mark(c, pow(10, 8.97), &mx, &x0, &x1);
+    assert_close(mx, 8.97, 1e-12, 0);
+    c->sn.endurance_cycles = pow(10, 8.97); /* N_D itself near the edge */
+    double nx, nx0, nx1, ninf, n0, n1;
+    sn_mark(c, 1e8, &nx, &nx0, &nx1);
+    sn_mark(c, INFINITY, &ninf, &n0, &n1);
+    if (!(x1 > 8.97 + 0.2 && nx1 > 8.97 + 0.2 && ninf > 8.97 + 0.2 && x0 == 3))
+        fail_msg("10^8.97 cycles on %g..%g; N_D 10^8.97: range %g..%g, an infinite life at %g", x0,
+                 x1, nx0, nx1, ninf);
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(golden_ascii),
+        cmocka_unit_test(sn_range_holds_every_life),
         cmocka_unit_test(golden_braille),
         cmocka_unit_test(ticks_125),
         cmocka_unit_test(narrow_x_axis_two_labels),
