@@ -2,6 +2,7 @@
  * styles and markers, legend, axes and ticks (picture.h). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "picture_impl.h"
 
@@ -169,9 +170,16 @@ static double legend(picture_t *pic, const plot_t *p, double x, double y, double
     double sw = 2.6 * fs, row = 1.35 * fs, cx = x, cy = y;
     int n = 0;
     for (int id = 0; id < PLOT_MAX_SERIES; id++) {
-        const char *name = plot_series_name(p, id);
-        if (!name)
+        const char *full = plot_series_name(p, id);
+        if (!full)
             continue;
+        /* a name wider than the legend is shortened in the middle (its end
+         * tells designs apart), a character at a time until it fits */
+        char name[PLOT_NAME_LEN];
+        snprintf(name, sizeof name, "%s", full);
+        for (int cols = (int)strlen(full) - 1;
+             cols > 4 && sw + 0.4 * fs + picture_text_width(cr, name) > w; cols--)
+            plot_text_middle(name, sizeof name, full, cols, false);
         double ew = sw + 0.4 * fs + picture_text_width(cr, name);
         if (n++ && cx + ew > x + w) {
             cx = x;

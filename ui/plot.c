@@ -57,7 +57,7 @@ plot_mode_t plot_mode(const plot_t *p)
 
 void plot_set_title(plot_t *p, const char *t)
 {
-    snprintf(p->title, sizeof p->title, "%s", t);
+    plot_text_middle(p->title, sizeof p->title, t, (int)sizeof p->title, p->mode == PLOT_ASCII);
 }
 
 const char *plot_title(const plot_t *p)
@@ -101,7 +101,8 @@ void plot_series(plot_t *p, int id, const char *name, char glyph)
 {
     if (id < 0 || id >= PLOT_MAX_SERIES)
         return;
-    snprintf(p->names[id], sizeof p->names[id], "%s", name);
+    plot_text_middle(p->names[id], sizeof p->names[id], name, (int)sizeof p->names[id],
+                     p->mode == PLOT_ASCII);
     p->glyphs[id] = glyph;
     p->declared[id] = true;
 }

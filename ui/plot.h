@@ -13,8 +13,18 @@
 #define SHOCKOPT_PLOT_H
 
 #include <stdbool.h>
+#include <stddef.h>
+
+#include "case.h" /* CASE_NAME_LEN */
 
 #define PLOT_MAX_SERIES 12
+/* The bytes (NUL included) of a series' legend name: a design's name of up
+ * to CASE_NAME_LEN with the words the plots put around it ("reference ",
+ * "design ", " compression", " (endurance: right edge)"); and of the title,
+ * the plot's words with five designs' names (plot --design A --design B
+ * ...).  A longer one is shortened in the middle (plot_text_middle). */
+#define PLOT_NAME_LEN  (CASE_NAME_LEN + 48)
+#define PLOT_TITLE_LEN (128 + 5 * (CASE_NAME_LEN + 8))
 
 typedef enum {
     PLOT_BRAILLE = 0, /* UTF-8: braille dots for lines, glyphs for points */
@@ -115,5 +125,11 @@ int plot_ticks(double lo, double hi, int max, double *ticks);
 void plot_tick_label(char *b, size_t n, double v);
 /* Bytes of the UTF-8 character starting at s (1 for a stray byte). */
 int plot_utf8_len(const char *s);
+/* src into dst (n bytes) as it is when it fits in n - 1 bytes and cols
+ * columns (UTF-8 characters), else shortened in the middle: its start and
+ * its end, the end's the larger half, with "…" ("..." when ascii) between.
+ * The ends are kept because designs' names differ there ("...-revA",
+ * "...-revB"), where cutting the end gives two the same name. */
+void plot_text_middle(char *dst, size_t n, const char *src, int cols, bool ascii);
 
 #endif

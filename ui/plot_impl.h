@@ -31,9 +31,9 @@ struct plot {
     int w, h;
     plot_mode_t mode;
     double x0, x1, y0, y1;
-    char title[256], xlabel[96], ylabel[96], note[64];
+    char title[PLOT_TITLE_LEN], xlabel[96], ylabel[96], note[64];
     bool grid;
-    char names[PLOT_MAX_SERIES][48];
+    char names[PLOT_MAX_SERIES][PLOT_NAME_LEN];
     char glyphs[PLOT_MAX_SERIES];
     bool declared[PLOT_MAX_SERIES], has_line[PLOT_MAX_SERIES];
     bool marks[PLOT_MAX_SERIES]; /* lines carry the glyph (plot_series_marks) */

@@ -78,6 +78,57 @@ int plot_text_cols(const char *s)
     return n;
 }
 
+/* The start of the UTF-8 character before end (not before s). */
+static const char *utf8_prev(const char *s, const char *end)
+{
+    const char *q = end - 1;
+    for (int k = 0; k < 3 && q > s && ((unsigned char)*q & 0xC0) == 0x80; k++)
+        q--;
+    return q + plot_utf8_len(q) == end ? q : end - 1;
+}
+
+void plot_text_middle(char *dst, size_t n, const char *src, int cols, bool ascii)
+{
+    if (n == 0)
+        return;
+    size_t len = strlen(src);
+    if (len < n && plot_text_cols(src) <= cols) {
+        memcpy(dst, src, len + 1);
+        return;
+    }
+    const char *dots = ascii ? "..." : "\xE2\x80\xA6" /* U+2026 */;
+    int dcols = ascii ? 3 : 1;
+    size_t bytes = n - 1 > strlen(dots) ? n - 1 - strlen(dots) : 0; /* for both ends */
+    int room = cols - dcols > 0 ? cols - dcols : 0;
+    /* the end: the larger half of the room, whole characters */
+    const char *tail = src + len;
+    int tc = 0;
+    while (tail > src && tc < (room + 1) / 2) {
+        const char *q = utf8_prev(src, tail);
+        if ((size_t)(src + len - q) > (bytes + 1) / 2)
+            break;
+        tail = q;
+        tc++;
+    }
+    /* the start: what is left */
+    size_t tb = (size_t)(src + len - tail), hb = 0;
+    for (int hc = 0; hc < room - tc && src + hb < tail;) {
+        size_t k = (size_t)plot_utf8_len(src + hb);
+        if (hb + k + tb > bytes)
+            break;
+        hb += k;
+        hc++;
+    }
+    if (hb + strlen(dots) + tb >= n) { /* no room for the dots: the start alone */
+        memcpy(dst, src, hb);
+        dst[hb] = '\0';
+        return;
+    }
+    memcpy(dst, src, hb);
+    memcpy(dst + hb, dots, strlen(dots));
+    memcpy(dst + hb + strlen(dots), tail, tb + 1);
+}
+
 /* Text from column c of row r; returns the column after it. */
 int plot_put_text(plot_t *p, int r, int c, const char *s)
 {
@@ -157,10 +208,14 @@ int plot_layout_legend(plot_t *p, bool draw)
         if (!p->declared[id] || !p->names[id][0])
             continue;
         int sw = p->mode == PLOT_BRAILLE && p->has_line[id] ? 2 : 1;
-        int at = flow(p, &r, &c, sw + 1 + plot_text_cols(p->names[id]), 2);
+        /* a name wider than a row (indented by one) is shortened in the
+         * middle: its end tells designs apart */
+        char name[PLOT_NAME_LEN];
+        plot_text_middle(name, sizeof name, p->names[id], p->w - 2 - sw, p->mode == PLOT_ASCII);
+        int at = flow(p, &r, &c, sw + 1 + plot_text_cols(name), 2);
         if (draw && r < p->top) {
             put_sample(p, r, at, id);
-            plot_put_text(p, r, at + sw + 1, p->names[id]);
+            plot_put_text(p, r, at + sw + 1, name);
         }
     }
     return r + 1;

@@ -111,9 +111,9 @@ int plots_overlay_series(int i)
     return 6 + i; /* after the force plot's six */
 }
 
-void plots_design_name(const plots_input_t *in, char *buf, size_t n)
+void plots_design_name(const plots_input_t *in, const char *suffix, char *buf, size_t n)
 {
-    snprintf(buf, n, "design%s%s", in->d_name ? " " : "", in->d_name ? in->d_name : "");
+    snprintf(buf, n, "design%s%s%s", in->d_name ? " " : "", in->d_name ? in->d_name : "", suffix);
 }
 
 void plots_ref_name(const plots_input_t *in, const char *suffix, char *buf, size_t n)
@@ -128,7 +128,7 @@ int plots_overlay_count(const plots_input_t *in)
 
 void plots_overlay_declare(plot_t *p, const plots_input_t *in)
 {
-    char name[96];
+    char name[PLOTS_NAME_BUF];
     for (int i = 0; i < in->n_overlay && i < PLOTS_MAX_OVERLAY; i++) {
         snprintf(name, sizeof name, "design %s", in->overlay_name[i] ? in->overlay_name[i] : "");
         plot_series(p, plots_overlay_series(i), name, plots_overlay_glyph(i));
@@ -212,14 +212,14 @@ static void force_difference(plot_t *p, const plots_input_t *in, force_curves_t 
             plots_grow(&lo, &hi, by[q][k], rq.n_band[k]);
     }
     plots_pad(&lo, &hi);
-    char name[128];
+    char name[PLOTS_NAME_BUF];
     snprintf(name, sizeof name, "force less the reference %s's (compression < 0)%s",
              in->ref_name ? in->ref_name : "", in->zoom ? ", band velocities" : "");
     plot_set_title(p, name);
     plot_set_labels(p, "v [m/s]", plots_ascii(p) ? "F - F_ref [N]" : "F − F_ref [N]");
     plot_set_range(p, -vmax, vmax, lo, hi);
     plot_set_grid(p, in->grid);
-    plots_design_name(in, name, sizeof name);
+    plots_design_name(in, "", name, sizeof name);
     plot_series(p, 0, name, '*');
     plot_series(p, 1, "band min/max", '+');
     plot_series_marks(p, 1, true);
@@ -245,8 +245,8 @@ static void force_difference(plot_t *p, const plots_input_t *in, force_curves_t 
  * reference (when drawn), the out-of-band marks, the envelope, the overlays. */
 static void force_series(plot_t *p, const plots_input_t *in, int nr)
 {
-    char name[96];
-    plots_design_name(in, name, sizeof name);
+    char name[PLOTS_NAME_BUF];
+    plots_design_name(in, "", name, sizeof name);
     plot_series(p, 0, name, '*');
     /* the band and the reference carry their glyphs on their lines: in
      * braille they are not told apart from the design by colour alone */

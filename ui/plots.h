@@ -13,6 +13,11 @@
 #include "robust.h"
 #include "vibration.h"
 
+/* A legend name as built, before plot_series shortens it to PLOT_NAME_LEN
+ * in the middle: a design's label (the CLI's are up to 255 bytes: --values'
+ * "values ...") with the words around it, whole, so that its end is kept. */
+#define PLOTS_NAME_BUF (256 + PLOT_NAME_LEN)
+
 /* Designs drawn over the design (`plot --design A --design B`). */
 #define PLOTS_MAX_OVERLAY 4
 

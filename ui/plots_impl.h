@@ -18,8 +18,8 @@ void plots_pad(double *lo, double *hi);
 /* [lo, hi] grown to hold the finite values of y[0..n). */
 void plots_grow(double *lo, double *hi, const double *y, int n);
 bool plots_ascii(const plot_t *p);
-/* The legend name of the design: "design" or "design NAME". */
-void plots_design_name(const plots_input_t *in, char *buf, size_t n);
+/* The legend name of the design, "design" or "design NAME", and suffix. */
+void plots_design_name(const plots_input_t *in, const char *suffix, char *buf, size_t n);
 /* "reference NAME" with a suffix (" (0)" on a difference view). */
 void plots_ref_name(const plots_input_t *in, const char *suffix, char *buf, size_t n);
 /* Declare the overlays' series (their lines marked with their glyph). */

@@ -56,7 +56,7 @@ static void psd_curves(const plots_input_t *in, psd_curves_t *pc)
 /* The PSD plot's title, labels, legend and note. */
 static void psd_frame(plot_t *p, const plots_input_t *in, const psd_curves_t *pc)
 {
-    char name[128];
+    char name[PLOTS_NAME_BUF];
     bool a = plots_ascii(p);
     if (pc->diff) {
         snprintf(name, sizeof name, "rod acceleration A_f less the reference %s's",
@@ -69,7 +69,7 @@ static void psd_frame(plot_t *p, const plots_input_t *in, const psd_curves_t *pc
     }
     plot_set_grid(p, in->grid);
     /* a stale curve is shown as what it is: the previous design's */
-    plots_design_name(in, name, sizeof name);
+    plots_design_name(in, "", name, sizeof name);
     plot_series(p, 0, in->psd_stale ? "previous design" : name, in->psd_stale ? '.' : '*');
     plot_series(p, 1, "target", '+');
     if (in->ref) { /* declared while its spectrum computes: the legend names it */
@@ -156,7 +156,7 @@ static void stress_curve(const case_t *c, const design_t *d, int k, double vmax,
  * reference (series ref_id, its glyph), then the overlays; their count. */
 typedef struct {
     const design_t *d;
-    char name[96];
+    char name[PLOTS_NAME_BUF];
     int id;
     char glyph;
 } other_t;
@@ -200,12 +200,14 @@ void plots_stress(plot_t *p, const plots_input_t *in)
     plot_set_grid(p, in->grid);
     other_t o[1 + PLOTS_MAX_OVERLAY];
     int no = others(in, STRESS_REF, o);
-    char name[160], dn[96];
-    plots_design_name(in, dn, sizeof dn); /* with others the valves say whose they are */
-    snprintf(name, sizeof name, "%s%srebound", no ? dn : "", no ? " " : "");
-    plot_series(p, 0, name, '*');
-    snprintf(name, sizeof name, "%s%scompression", no ? dn : "", no ? " " : "");
-    plot_series(p, 1, name, 'x');
+    char name[PLOTS_NAME_BUF];
+    /* with others the valves say whose they are */
+    if (no)
+        plots_design_name(in, " rebound", name, sizeof name);
+    plot_series(p, 0, no ? name : "rebound", '*');
+    if (no)
+        plots_design_name(in, " compression", name, sizeof name);
+    plot_series(p, 1, no ? name : "compression", 'x');
     plot_series(p, 2, "allowable", '=');
     plot_series(p, 3, "endurance", '-');
     double hi = fmax(allow, endur), vtop = stress_vtop(in->c);
@@ -301,12 +303,10 @@ void plots_sn(plot_t *p, const plots_input_t *in)
     plot_set_grid(p, in->grid);
     plot_series(p, 0, "s-N", '*');
     plot_series(p, 1, "endurance", '-');
-    char name[160];
+    char name[PLOTS_NAME_BUF];
     if (in->qs) {
-        char dn[96];
-        plots_design_name(in, dn, sizeof dn);
-        snprintf(name, sizeof name, "%s%s", dn,
-                 isfinite(in->qs->life) ? "" : " (endurance: right edge)");
+        plots_design_name(in, isfinite(in->qs->life) ? "" : " (endurance: right edge)", name,
+                          sizeof name);
         plot_series(p, 2, name, '@');
         lo = fmin(lo, 0.95 * in->qs->critical_stress / MPA);
         hi = fmax(hi, 1.05 * in->qs->critical_stress / MPA);

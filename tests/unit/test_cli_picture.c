@@ -309,6 +309,40 @@ static void report_reference_spectrum(void **state)
     free(b);
 }
 
+/* Two designs whose names differ at their end: each legend names its own
+ * (cut at 47 bytes both read "design customer-proposal-2025-front-left-
+ * damper-"); a legend too narrow for a name shortens it in the middle, its
+ * end kept. */
+static void long_design_names_told_apart(void **state)
+{
+    (void)state;
+    run_t r =
+        run("case default | sed 's/^designs = ($/designs = (\\n"
+            "  { name = \"customer-proposal-2025-front-left-damper-revA\"; levels = [3, 7, 3, "
+            "5, 2, 8]; },\\n"
+            "  { name = \"customer-proposal-2025-front-left-damper-revB\"; levels = [2, 7, 4, "
+            "8, 1, 8]; },/' >long.cfg");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    const char *both = "--design customer-proposal-2025-front-left-damper-revA --design "
+                       "customer-proposal-2025-front-left-damper-revB";
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "plot stress -c long.cfg %s -o long.svg", both);
+    ok(cmd);
+    check_svg("long.svg", 4000,
+              (const char *const[]){"\ndesign customer-proposal-2025-front-left-damper-revA "
+                                    "rebound\n",
+                                    "\ndesign customer-proposal-2025-front-left-damper-revA "
+                                    "compression\n",
+                                    "\ndesign customer-proposal-2025-front-left-damper-revB\n",
+                                    NULL});
+    snprintf(cmd, sizeof cmd, "plot stress -c long.cfg %s -o narrow.svg --size 200x300", both);
+    ok(cmd);
+    check_svg("narrow.svg", 4000,
+              (const char *const[]){"\xE2\x80\xA6", "-damper-revA rebound\n",
+                                    "-damper-revA compression\n", "damper-revB\n", NULL});
+}
+
 /* The <use> elements of an SVG's body: the glyphs cairo drew. */
 static int glyphs_in(const char *b)
 {
@@ -464,7 +498,7 @@ int main(void)
         cmocka_unit_test(report_of_two_designs), cmocka_unit_test(report_reference_spectrum),
         cmocka_unit_test(report_as_html),        cmocka_unit_test(bad_format_or_output_exit_2),
         cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
-        cmocka_unit_test(latin1_case_path),
+        cmocka_unit_test(latin1_case_path),      cmocka_unit_test(long_design_names_told_apart),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

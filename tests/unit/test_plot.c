@@ -585,6 +585,61 @@ static void recorded_calls_read_back(void **state)
     free(c);
 }
 
+/* plot_text_middle: a text that fits is kept; a longer one keeps its start
+ * and its end (the larger half) around "…" or "...", whole characters, at
+ * most cols columns and n - 1 bytes. */
+static void text_shortened_in_the_middle(void **state)
+{
+    (void)state;
+    const char *a = "customer-proposal-2025-front-left-damper-revA";
+    char b[PLOT_NAME_LEN];
+    plot_text_middle(b, sizeof b, a, 80, false);
+    assert_string_equal(b, a);
+    plot_text_middle(b, sizeof b, a, 20, false);
+    assert_string_equal(b, "customer-\xE2\x80\xA6"
+                           "amper-revA");
+    plot_text_middle(b, sizeof b, a, 20, true);
+    assert_string_equal(b, "customer...mper-revA");
+    assert_int_equal(strlen(b), 20);
+    plot_text_middle(b, 16, a, 80, true); /* the bytes bound it */
+    assert_string_equal(b, "custom...r-revA");
+    /* UTF-8 characters are not cut: "ü" is two bytes, one column */
+    plot_text_middle(b, 12, "\xC3\xBC\xC3\xBC\xC3\xBC\xC3\xBC\xC3\xBC\xC3\xBC\xC3\xBC\xC3\xBC", 80,
+                     true);
+    assert_string_equal(b, "\xC3\xBC\xC3\xBC...\xC3\xBC\xC3\xBC");
+}
+
+/* A design's name of the case's longest (CASE_NAME_LEN - 1 bytes) is a
+ * legend name whole with the words around it, and two that differ at the
+ * end keep their ends (cut at 47 bytes, "...-revA" and "...-revB" were the
+ * same "design customer-proposal-2025-front-left-damper-"); a legend
+ * narrower than a name shows it shortened in the middle. */
+static void legend_names_keep_their_ends(void **state)
+{
+    (void)state;
+    char longest[CASE_NAME_LEN], name[PLOT_NAME_LEN + 32];
+    memset(longest, 'n', sizeof longest - 1);
+    longest[sizeof longest - 1] = '\0';
+    longest[sizeof longest - 2] = 'Z';
+    plot_t *p = plot_create(40, 14, PLOT_ASCII);
+    plot_series(p, 0, "design customer-proposal-2025-front-left-damper-revA", '*');
+    plot_series(p, 1, "design customer-proposal-2025-front-left-damper-revB", 'x');
+    snprintf(name, sizeof name, "reference %s (endurance: right edge)", longest);
+    plot_series(p, 2, name, 'o');
+    assert_string_equal(plot_series_name(p, 0),
+                        "design customer-proposal-2025-front-left-damper-revA");
+    assert_string_equal(plot_series_name(p, 1),
+                        "design customer-proposal-2025-front-left-damper-revB");
+    assert_string_equal(plot_series_name(p, 2), name);
+    plot_set_range(p, 0, 1, 0, 1);
+    plot_render(p);
+    char *out = all_rows(p);
+    if (!strstr(out, "-revA") || !strstr(out, "-revB") || !strstr(out, "right edge)"))
+        fail_msg("the legend lost a name's end:\n%s", out);
+    free(out);
+    plot_free(p);
+}
+
 /* The s-N plot's mark of the design (series 2) and the plot's x range for
  * a design whose life is life. */
 static void sn_mark(const case_t *c, double life, double *mx, double *x0, double *x1)
@@ -641,6 +696,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(golden_ascii),
         cmocka_unit_test(sn_range_holds_every_life),
+        cmocka_unit_test(text_shortened_in_the_middle),
+        cmocka_unit_test(legend_names_keep_their_ends),
         cmocka_unit_test(golden_braille),
         cmocka_unit_test(ticks_125),
         cmocka_unit_test(narrow_x_axis_two_labels),
