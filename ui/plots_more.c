@@ -187,7 +187,10 @@ static double stress_vtop(const case_t *c)
     return vtop;
 }
 
-enum { STRESS_N = 51, STRESS_REF = 5 };
+/* The endurance line's series: 10 (brown, solid), one no other plot's
+ * design, band or reference takes (the reference is PLOTS_REF_SERIES, as on
+ * every plot: a picture draws it in the reference's vermillion dash-dot). */
+enum { STRESS_N = 51, STRESS_ENDURANCE = 10 };
 
 void plots_stress(plot_t *p, const plots_input_t *in)
 {
@@ -199,7 +202,7 @@ void plots_stress(plot_t *p, const plots_input_t *in)
     plot_set_labels(p, "|v| [m/s]", plots_ascii(p) ? "sigma [MPa]" : "σ [MPa]");
     plot_set_grid(p, in->grid);
     other_t o[1 + PLOTS_MAX_OVERLAY];
-    int no = others(in, STRESS_REF, o);
+    int no = others(in, PLOTS_REF_SERIES, o);
     char name[PLOTS_NAME_BUF];
     /* with others the valves say whose they are */
     if (no)
@@ -209,7 +212,7 @@ void plots_stress(plot_t *p, const plots_input_t *in)
         plots_design_name(in, " compression", name, sizeof name);
     plot_series(p, 1, no ? name : "compression", 'x');
     plot_series(p, 2, "allowable", '=');
-    plot_series(p, 3, "endurance", '-');
+    plot_series(p, STRESS_ENDURANCE, "endurance", '-');
     double hi = fmax(allow, endur), vtop = stress_vtop(in->c);
     for (int k = 0; k < 2; k++)
         stress_curve(in->c, in->d, k, vmax, v, s[k], STRESS_N, &hi);
@@ -229,7 +232,7 @@ void plots_stress(plot_t *p, const plots_input_t *in)
     plot_set_range(p, 0, vmax, 0, hi * 1.08);
     double ax[2] = {0, vmax}, ay[2] = {allow, allow}, ey[2] = {endur, endur};
     plot_line(p, 2, ax, ay, 2);
-    plot_line(p, 3, ax, ey, 2);
+    plot_line(p, STRESS_ENDURANCE, ax, ey, 2);
     for (int i = no - 1; i >= 0; i--) /* the reference lowest */
         for (int k = 0; k < 2; k++)
             plot_line(p, o[i].id, v, os[i][k], STRESS_N);

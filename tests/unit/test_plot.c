@@ -8,6 +8,7 @@
 #include "evaluate.h"
 #include "plot.h"
 #include "plots.h"
+#include "units.h"
 
 static char *render(plot_mode_t mode)
 {
@@ -640,6 +641,42 @@ static void legend_names_keep_their_ends(void **state)
     plot_free(p);
 }
 
+/* The stress plot's reference on series 3, the reference's on every plot
+ * (a picture's vermillion dash-dot with circles), its lines drawn there;
+ * the endurance line on a series of its own (it took 3 and the reference
+ * was drawn grey dotted, the P5-P95 envelope's style). */
+static void stress_reference_on_its_series(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    err_t e = {0};
+    assert_int_equal(case_io_load(NULL, c, &e), SO_OK);
+    design_t d, ref;
+    assert_int_equal(case_design_from_levels(c, c->design[case_find_design(c, "14")].level, &d, &e),
+                     SO_OK);
+    assert_int_equal(
+        case_design_from_levels(c, c->design[case_find_design(c, "19")].level, &ref, &e), SO_OK);
+    plots_input_t in = {.c = c, .d = &d, .ref = &ref, .ref_name = "19"};
+    plot_t *p = plot_create(80, 24, PLOT_BRAILLE);
+    plots_stress(p, &in);
+    assert_string_equal(plot_series_name(p, 3), "reference 19");
+    assert_int_equal(plot_series_glyph(p, 3), 'o');
+    int endurance = -1, ref_lines = 0;
+    for (int id = 0; id < PLOT_MAX_SERIES; id++)
+        if (plot_series_name(p, id) && !strcmp(plot_series_name(p, id), "endurance"))
+            endurance = id;
+    assert_true(endurance >= 0 && endurance != 3 && endurance != 5);
+    for (int i = 0; i < plot_op_count(p); i++) {
+        plot_op_t o = plot_op_at(p, i);
+        ref_lines += o.kind == PLOT_OP_LINE && o.series == 3;
+        if (o.kind == PLOT_OP_LINE && o.series == endurance)
+            assert_true(o.n == 2 && o.y[0] == c->sn.endurance_stress / MPA);
+    }
+    assert_int_equal(ref_lines, 2); /* its rebound and compression valves */
+    plot_free(p);
+    free(c);
+}
+
 /* The s-N plot's mark of the design (series 2) and the plot's x range for
  * a design whose life is life. */
 static void sn_mark(const case_t *c, double life, double *mx, double *x0, double *x1)
@@ -696,6 +733,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(golden_ascii),
         cmocka_unit_test(sn_range_holds_every_life),
+        cmocka_unit_test(stress_reference_on_its_series),
         cmocka_unit_test(text_shortened_in_the_middle),
         cmocka_unit_test(legend_names_keep_their_ends),
         cmocka_unit_test(golden_braille),
