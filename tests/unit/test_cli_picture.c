@@ -7,6 +7,7 @@
 
 #include "cli_harness.h"
 
+#include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
@@ -292,6 +293,79 @@ static int circles_in(const char *b, const char *title)
     return k;
 }
 
+/* The overlays' colours (ui/picture_plot.c's styles 6-9: Okabe and Ito's
+ * green, purple, orange and sky blue). */
+static const double overlay_rgb[4][3] = {
+    {0.000, 0.620, 0.451}, {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914}};
+
+typedef struct {
+    int strokes; /* paths stroked in the colour: legend sample, markers, lines */
+    int lines;   /* of them with 20 segments or more: a curve */
+} ink_t;
+
+/* The paths of the SVG body b (from its </defs>: the glyphs are not
+ * counted) stroked in colour rgb (within half a percent), read from
+ * cairo's style="...stroke:rgb(R%,G%,B%)" or stroke="rgb(R%, G%, B%)". */
+static ink_t ink_of(const char *b, const double *rgb)
+{
+    ink_t k = {0, 0};
+    const char *p = strstr(b, "</defs>");
+    for (p = p ? p : b; (p = strstr(p, "<path")); p++) {
+        const char *close = strchr(p, '>');
+        const char *c = strstr(p, "stroke:rgb("), *a = strstr(p, "stroke=\"rgb(");
+        c = c && c < close ? c + 11 : a && a < close ? a + 12 : NULL;
+        double r, g, bl;
+        if (!c || sscanf(c, " %lf%% , %lf%% , %lf%%", &r, &g, &bl) != 3 ||
+            fabs(r / 100 - rgb[0]) > 0.005 || fabs(g / 100 - rgb[1]) > 0.005 ||
+            fabs(bl / 100 - rgb[2]) > 0.005)
+            continue;
+        k.strokes++;
+        const char *d = strstr(p, " d=\"");
+        int seg = 0;
+        for (const char *q = d && d < close ? d : close; q && q < close && (q = strstr(q, " L "));
+             q++)
+            seg += q < close;
+        k.lines += seg >= 20;
+    }
+    return k;
+}
+
+/* Each of four overlays drawn, not only named: its colour on its legend
+ * sample and, in the plot, on its curves (their count) and markers (a
+ * picture whose draw_op skipped a series still said every name in its
+ * <desc>, which is all the checks above read). */
+static void every_overlay_drawn(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *kind;
+        int lines, strokes; /* per overlay, at least */
+    } k[] = {
+        {"curves", 1, 8}, /* its force curve with markers, the legend's sample */
+        {"stress", 2, 8}, /* both valves */
+        {"sn", 0, 2},     /* its critical disc's marker and the legend's */
+    };
+    for (size_t i = 0; i < sizeof k / sizeof *k; i++) {
+        char cmd[300], name[32];
+        snprintf(name, sizeof name, "over_%s.svg", k[i].kind);
+        snprintf(cmd, sizeof cmd,
+                 "plot %s --design 19 --design 14 --design 3,7,2,9,1,10 --design 2,2,2,2,2,2 "
+                 "--design 4,4,4,4,4,4 -o %s",
+                 k[i].kind, name);
+        ok(cmd);
+        size_t n;
+        char *b = (char *)read_bin(name, &n);
+        assert_non_null(b);
+        for (int o = 0; o < 4; o++) {
+            ink_t ink = ink_of(b, overlay_rgb[o]);
+            if (ink.lines != k[i].lines || ink.strokes < k[i].strokes)
+                fail_msg("%s: overlay %d: %d curves, %d strokes (want %d, >= %d)", name, o + 1,
+                         ink.lines, ink.strokes, k[i].lines, k[i].strokes);
+        }
+        free(b);
+    }
+}
+
 /* The reference's spectrum on the report's PSD plot (issue 23 item 1): #14
  * on the page, the case's reference #19 run on the rig too, its curve drawn
  * with its markers (o: circles), not only named in the legend. */
@@ -499,6 +573,7 @@ int main(void)
         cmocka_unit_test(report_as_html),        cmocka_unit_test(bad_format_or_output_exit_2),
         cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
         cmocka_unit_test(latin1_case_path),      cmocka_unit_test(long_design_names_told_apart),
+        cmocka_unit_test(every_overlay_drawn),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
