@@ -60,6 +60,10 @@ const cli_option_t cli_opt_size = {.type = CLI_STRING,
 /* The directory of path takes a new file; a path that is there is a file. */
 static int check_out(const char *sub, const char *path)
 {
+    if (!*path) { /* "" would be "." and fail as a directory after the computing */
+        cli_error(sub, "-o '': an empty file name");
+        return EXIT_USAGE;
+    }
     struct stat st;
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
         cli_error(sub, "%s: not a regular file", path);
@@ -123,8 +127,11 @@ int cli_picture_target(const char *sub, int format, const char *out, unsigned ac
                                     "a plot is text, png, svg or pdf");
     if (*fmt < 0 && !(accept & CLI_ACCEPT_TEXT))
         *fmt = PICTURE_PDF;
-    if (*fmt < 0)
-        return EXIT_OK; /* text: standard output or -o FILE */
+    if (*fmt < 0 && ext >= 0) /* --format text: the extension names another */
+        return cli_usage_error(sub, "--format text, but -o %s names a %s file", out,
+                               formats[ext + 1]);
+    if (*fmt < 0) /* text: standard output, or -o FILE checked as a picture's is */
+        return !out || !strcmp(out, "-") ? EXIT_OK : check_out(sub, out);
     const char *name = formats[*fmt + 1];
     if (!out || !strcmp(out, "-"))
         return cli_usage_error(sub, "a %s %s is written to a file: give -o FILE.%s", name,

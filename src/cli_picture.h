@@ -25,9 +25,10 @@ enum { CLI_ACCEPT_TEXT = 1, CLI_ACCEPT_HTML = 2 };
  * (format >= 0) or out's extension names (.png, .svg, .pdf, .html), else
  * text when accept has CLI_ACCEPT_TEXT, else PDF.  *fmt: a
  * picture_format_t, CLI_PICTURE_HTML (only with CLI_ACCEPT_HTML), or -1 for
- * text.  A file format needs out, which must not contradict --format; its
- * directory must take a new file.  EXIT_OK, or EXIT_USAGE with the message
- * printed. */
+ * text.  A file format needs out, which must not contradict --format (nor
+ * --format text a picture's or a page's extension); every out but "-" must
+ * name a file whose directory takes a new one.  EXIT_OK, or EXIT_USAGE with
+ * the message printed. */
 int cli_picture_target(const char *sub, int format, const char *out, unsigned accept, int *fmt);
 /* --size "WxH" (NULL: def_w x def_h) into *w, *h: EXIT_OK or EXIT_USAGE. */
 int cli_picture_size(const char *sub, const char *size, double def_w, double def_h, double *w,

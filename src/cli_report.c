@@ -387,7 +387,7 @@ static int report_parse(int argc, char **argv, report_args_t *a, int *fmt)
     if (rc)
         return rc;
     if (a->format == CLI_FORMAT_TEXT)
-        return cli_usage_error("report", "a report is a page: --format pdf, svg or png");
+        return cli_usage_error("report", "a report is a page: --format pdf, svg, png or html");
     return cli_picture_target("report", a->format, a->out, CLI_ACCEPT_HTML, fmt);
 }
 

@@ -486,6 +486,14 @@ static void bad_format_or_output_exit_2(void **state)
         {"plot curves -o x.JPG", "-o x.JPG: jpg pictures are not written; png, svg or pdf"},
         {"plot curves --format png -o x.gif", "--format png, but -o x.gif names a gif file"},
         {"report --design 19 -o r.eps", "eps pictures are not written; png, svg or pdf (or html)"},
+        /* the text plot's -o checked as a picture's, before the computing
+         * (the rig ran first, then "creating a temporary file failed", 1) */
+        {"plot curves --format text -o t.png", "--format text, but -o t.png names a png file"},
+        {"plot curves --format text -o t.html", "--format text, but -o t.html names a html file"},
+        {"plot psd -o nonexistent/x", "-o nonexistent/x: nonexistent"},
+        {"plot curves -o ''", "-o '': an empty file name"},
+        {"report --design 19 -o ''", "-o '': an empty file name"},
+        {"report --design 19 --format text -o r.txt", "--format pdf, svg, png or html"},
     };
     for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
         run_t r = run("%s", k[i].args);
@@ -494,7 +502,8 @@ static void bad_format_or_output_exit_2(void **state)
                      k[i].msg);
         done(&r);
     }
-    run_t r = run("ls x.gif x.JPG x.png x.pdf x.html x.txt r.txt r.pdf r.png r.eps 2>/dev/null");
+    run_t r = run(
+        "ls x.gif x.JPG x.png x.pdf x.html x.txt r.txt r.pdf r.png r.eps t.png t.html 2>/dev/null");
     assert_string_equal(r.out, ""); /* nothing written */
     done(&r);
     r = run("plot --help && %s report --help", bin);
