@@ -325,8 +325,9 @@ static double head(picture_t *pic, const report_args_t *a, const case_t *c, cons
 const report_panel_t report_panels[REPORT_PANELS] = {
     {plots_force, "Damping force against rod velocity, with the customer's bands "
                   "(eq. 11-12: eps_DF)"},
-    {plots_psd, "Power spectral density of the rig's force against the target "
-                "(eq. 13: eps_PSD)"},
+    /* what plots_psd draws: the rod's acceleration spectrum, not a force */
+    {plots_psd, "Power spectral density of the rod acceleration A_f, L in dB re 1 (m/s²)²/Hz, "
+                "against the target (eq. 13: eps_PSD)"},
     {plots_stress, "Valve disc stress against rod velocity (eq. 14: eps_S)"},
     {plots_sn, "Fatigue: the critical discs on the s-N curve"},
 };

@@ -261,6 +261,13 @@ static void report_as_html(void **state)
                                  "Pareto front of front/pareto.csv", "not computed (--no-psd)",
                                  "</body>\n</html>\n", NULL});
     assert_null(strstr(b, "<?xml"));
+    /* the PSD figure's caption says what its plot shows (it said "the rig's
+     * force" under the rod acceleration's spectrum) */
+    expect("report.html", b,
+           (const char *const[]){"<figcaption>Power spectral density of the rod acceleration "
+                                 "A_f, L in dB re 1 (m/s²)²/Hz, against the target",
+                                 NULL});
+    assert_null(strstr(b, "force against the target"));
     check_html_svgs(b, 5);
     free(b);
     /* --format html picks it too: the same page but for the settings line
