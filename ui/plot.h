@@ -121,7 +121,8 @@ bool plot_series_has_line(const plot_t *p, int id);
  * and last, when the step for max leaves fewer); returns the count written
  * to ticks (at most 16). */
 int plot_ticks(double lo, double hi, int max, double *ticks);
-/* A tick's label ("%.4g"), the same in the text plot and the picture. */
+/* A tick's label, the same in the text plot and the picture: a whole
+ * number of up to six digits as it is (20000), else "%.4g". */
 void plot_tick_label(char *b, size_t n, double v);
 /* Bytes of the UTF-8 character starting at s (1 for a stray byte). */
 int plot_utf8_len(const char *s);

@@ -143,9 +143,17 @@ int plot_put_text(plot_t *p, int r, int c, const char *s)
     return c;
 }
 
+/* The largest whole tick printed with all its digits (six): %.4g put 10 kN
+ * forces as "1e+04, 2e+04". */
+#define TICK_WHOLE_MAX 999999.0
+
 void plot_tick_label(char *b, size_t n, double v)
 {
-    snprintf(b, n, "%.4g", v);
+    double r = nearbyint(v); /* a tick summed in steps may miss it by an ulp or so */
+    if (fabs(r) <= TICK_WHOLE_MAX && fabs(v - r) <= 1e-9 * fmax(1.0, fabs(v)))
+        snprintf(b, n, "%.0f", r == 0 ? 0.0 : r); /* no "-0" */
+    else
+        snprintf(b, n, "%.4g", v);
 }
 
 /* Legend sample of a series at (r, c): two braille line cells for a line

@@ -677,6 +677,35 @@ static void stress_reference_on_its_series(void **state)
     free(c);
 }
 
+/* A whole tick of up to six digits is printed whole (%.4g wrote 10 kN as
+ * "1e+04" and 12.5 kN as "1.25e+04"); others as %.4g; no "-0". */
+static void tick_labels_whole_numbers(void **state)
+{
+    (void)state;
+    static const struct {
+        double v;
+        const char *s;
+    } k[] = {{10000, "10000"},         {-20000, "-20000"}, {12500, "12500"},
+             {999999, "999999"},       {1e6, "1e+06"},     {0.5, "0.5"},
+             {1.25e-5, "1.25e-05"},    {-0.0, "0"},        {3, "3"},
+             {15000 + 1e-12, "15000"}, {2.5, "2.5"}};
+    char b[32];
+    for (size_t i = 0; i < sizeof k / sizeof *k; i++) {
+        plot_tick_label(b, sizeof b, k[i].v);
+        if (strcmp(b, k[i].s))
+            fail_msg("%.17g: '%s', want '%s'", k[i].v, b, k[i].s);
+    }
+    /* a force plot's axis to 20 kN reads in whole newtons */
+    plot_t *p = plot_create(60, 16, PLOT_ASCII);
+    plot_set_range(p, 0, 1, -20000, 20000);
+    plot_render(p);
+    char *out = all_rows(p);
+    if (!strstr(out, "10000") || strstr(out, "e+04"))
+        fail_msg("the y ticks:\n%s", out);
+    free(out);
+    plot_free(p);
+}
+
 /* The s-N plot's mark of the design (series 2) and the plot's x range for
  * a design whose life is life. */
 static void sn_mark(const case_t *c, double life, double *mx, double *x0, double *x1)
@@ -733,6 +762,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(golden_ascii),
         cmocka_unit_test(sn_range_holds_every_life),
+        cmocka_unit_test(tick_labels_whole_numbers),
         cmocka_unit_test(stress_reference_on_its_series),
         cmocka_unit_test(text_shortened_in_the_middle),
         cmocka_unit_test(legend_names_keep_their_ends),
