@@ -117,9 +117,9 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
 /* The plots' input: the first design, the others over it, the reference. */
 void report_plot_input(const case_t *c, const report_set_t *s, plots_input_t *in)
 {
-    *in = (plots_input_t){.c = c, .d = &s->d[0], .qs = &s->one[0].r};
-    if (s->n > 1)
-        in->d_name = s->one[0].label;
+    /* named even alone: a page mailed on says which design it shows (the
+     * reference, named, is on every plot beside it) */
+    *in = (plots_input_t){.c = c, .d = &s->d[0], .qs = &s->one[0].r, .d_name = s->one[0].label};
     if (s->ref_name) {
         in->ref = &s->ref;
         in->ref_name = s->ref_name;

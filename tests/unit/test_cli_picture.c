@@ -186,6 +186,22 @@ static void report_of_two_designs(void **state)
                                     "the designs in objective space (no --front given)", NULL});
 }
 
+/* A report of one design names it in every legend, as one of two is
+ * ("design" alone beside "reference 19" before). */
+static void report_of_one_design_names_it(void **state)
+{
+    (void)state;
+    ok("report --design 14 --no-psd -o one.svg");
+    check_svg("one.svg", 20000,
+              (const char *const[]){"\ndesign 14\n", "\ndesign 14 rebound\n",
+                                    "\ndesign 14 compression\n", "\nreference 19\n", NULL});
+    size_t n;
+    char *b = (char *)read_bin("one.svg", &n);
+    assert_null(strstr(b, "\ndesign\n"));
+    assert_null(strstr(b, "\ndesign rebound\n"));
+    free(b);
+}
+
 /* Every id="..." of text[0..n) into ids (at most max, each at most 63
  * characters); returns their count. */
 static int ids_of(const char *text, const char *end, char (*ids)[64], int max)
@@ -589,7 +605,7 @@ int main(void)
         cmocka_unit_test(report_as_html),        cmocka_unit_test(bad_format_or_output_exit_2),
         cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
         cmocka_unit_test(latin1_case_path),      cmocka_unit_test(long_design_names_told_apart),
-        cmocka_unit_test(every_overlay_drawn),
+        cmocka_unit_test(every_overlay_drawn),   cmocka_unit_test(report_of_one_design_names_it),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
