@@ -303,8 +303,8 @@ static double head(picture_t *pic, const report_args_t *a, const case_t *c, cons
 {
     char t[1600], about[4096];
     report_title(s, t, sizeof t);
-    picture_text(pic, x, y + 13, 13, true, t);
-    double cy = y + 30;
+    /* wrapped: five long names ran off the page */
+    double cy = y + 30 + picture_text_wrap(pic, x, y + 13, PAGE_W - 2 * x, 13, true, t);
     picture_text(pic, x, cy, 8, true, "case");
     if (report_digest(a, c, s, argc, argv, about, sizeof about))
         return -1;

@@ -235,18 +235,36 @@ double picture_text(picture_t *pic, double x, double y, double size, bool bold, 
 double picture_text_wrap(picture_t *pic, double x, double y, double w, double size, bool bold,
                          const char *s)
 {
-    char line[1024];
+    char line[1024], try[1024];
     size_t n = 0;
     double dy = 0;
+    /* split: the word is wider than a line, so it breaks after its '/'s (a
+     * long path); glued: this piece goes on from the last without a blank */
+    bool split = false, glued = false;
     cairo_set_source_rgb(pic->cr, 0, 0, 0);
     picture_font(pic->cr, size, bold);
+    if (!pic->title[0])
+        snprintf(pic->title, sizeof pic->title, "%s", s);
     while (*s) {
         const char *end = s + strcspn(s, " ");
         size_t len = (size_t)(end - s);
+        if (!glued) {
+            snprintf(try, sizeof try, "%.*s", (int)len, s);
+            split = picture_text_width(pic->cr, try) > w;
+        }
+        /* after a '/' past the piece's first character: "/home/" goes whole */
+        const char *slash = split && len > 1 ? memchr(s + 1, '/', len - 1) : NULL;
+        bool more = slash && slash + 1 < end;
+        if (more)
+            len = (size_t)(slash + 1 - s);
+        if (n + 2 >= sizeof line) { /* a full buffer: its line as it is */
+            picture_put(pic, x, y + dy, 0, line);
+            dy += 1.25 * size;
+            n = 0;
+        }
         if (n + len + 2 > sizeof line)
             len = sizeof line - n - 2;
-        char try[1024];
-        snprintf(try, sizeof try, "%.*s%s%.*s", (int)n, line, n ? " " : "", (int)len, s);
+        snprintf(try, sizeof try, "%.*s%s%.*s", (int)n, line, n && !glued ? " " : "", (int)len, s);
         if (n && picture_text_width(pic->cr, try) > w) { /* the word goes on the next line */
             line[n] = '\0';
             picture_put(pic, x, y + dy, 0, line);
@@ -254,7 +272,10 @@ double picture_text_wrap(picture_t *pic, double x, double y, double w, double si
             snprintf(try, sizeof try, "%.*s", (int)len, s);
         }
         n = (size_t)snprintf(line, sizeof line, "%s", try);
-        s = *end ? end + 1 : end;
+        s += len;
+        glued = more;
+        if (!glued && *s == ' ')
+            s++;
     }
     if (n)
         picture_put(pic, x, y + dy, 0, line);

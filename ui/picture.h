@@ -58,8 +58,9 @@ void picture_plot(picture_t *pic, const plot_t *p, double x, double y, double w,
 /* Text with its baseline at y from x, size units high; returns its width. */
 double picture_text(picture_t *pic, double x, double y, double size, bool bold, const char *s);
 /* The same wrapped at blanks to lines of at most w units (a word longer
- * than w stands alone), each 1.25 size below the last; returns the height
- * of the lines after the first. */
+ * than w breaks after its '/'s, a path at its directories, else stands
+ * alone), each 1.25 size below the last; returns the height of the lines
+ * after the first.  The first text drawn is the SVG's <title> whole. */
 double picture_text_wrap(picture_t *pic, double x, double y, double w, double size, bool bold,
                          const char *s);
 /* A table of rows x cols texts (cell[r * cols + c], NULL = empty) in the box

@@ -438,6 +438,23 @@ static void long_design_names_told_apart(void **state)
     check_svg("narrow.svg", 4000,
               (const char *const[]){"\xE2\x80\xA6", "-damper-revA rebound\n",
                                     "-damper-revA compression\n", "damper-revB\n", NULL});
+    /* the report's title of four designs wraps on the page (it ran off
+     * the A4 page on one line); the SVG's <title> is the whole of it */
+    snprintf(cmd, sizeof cmd, "report --no-psd -c long.cfg %s --design 19 --design 14 -o lt.svg",
+             both);
+    ok(cmd);
+    const char *title = "shockopt report: design customer-proposal-2025-front-left-damper-revA, "
+                        "customer-proposal-2025-front-left-damper-revB, 19 and 14";
+    char whole[300];
+    snprintf(whole, sizeof whole, "<title>%s</title>", title);
+    check_svg("lt.svg", 20000, (const char *const[]){whole, NULL});
+    size_t n;
+    char *b = (char *)read_bin("lt.svg", &n), *desc = strstr(b, "<desc>");
+    assert_non_null(desc);
+    snprintf(whole, sizeof whole, "<desc>%s\n", title); /* the first text drawn */
+    assert_int_equal(strncmp(desc, "<desc>shockopt report: design ", 30), 0);
+    assert_null(strstr(desc, whole));
+    free(b);
 }
 
 /* The <use> elements of an SVG's body: the glyphs cairo drew. */

@@ -4,6 +4,7 @@
  * drawing failed not written. */
 #include "test_util.h"
 
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -137,12 +138,48 @@ static void failed_drawing_is_not_written(void **state)
     }
 }
 
+/* A word wider than the line breaks after its '/'s (a long path in the
+ * report's digest ran off the page: it stood alone on its line); the
+ * lines joined again (no blank after a '/') are the text. */
+static void long_path_breaks_at_slashes(void **state)
+{
+    (void)state;
+    const char *text = "case: /home/jurgen/customer-projects/front-axle/iteration-0042/case.cfg, "
+                       "digest 7fcad2c5";
+    char path[128];
+    snprintf(path, sizeof path, "%s/wrap.svg", dir);
+    picture_t *pic = NULL;
+    err_t e = {0};
+    assert_int_equal(picture_create(PICTURE_SVG, 400, 200, 1, &pic, &e), SO_OK);
+    double dy = picture_text_wrap(pic, 10, 20, 120, 8, false, text);
+    assert_int_equal(picture_write(pic, path, &e), SO_OK);
+    picture_free(pic);
+    char *b = slurp(path), *desc = b ? strstr(b, "<desc>") : NULL;
+    assert_non_null(desc);
+    assert_non_null(strstr(b, "<title>case: /home/jurgen/")); /* the whole text */
+    char joined[256] = "";
+    int lines = 0, slashed = 0;
+    const char *stop = strstr(desc, "</desc>");
+    for (char *l = desc + 6, *nl; (nl = strchr(l, '\n')) && nl < stop; l = nl + 1, lines++) {
+        size_t at = strlen(joined);
+        bool glue = at && joined[at - 1] == '/';
+        snprintf(joined + at, sizeof joined - at, "%s%.*s", at && !glue ? " " : "", (int)(nl - l),
+                 l);
+        slashed += nl > l && nl[-1] == '/';
+    }
+    if (strcmp(joined, text) || slashed < 2 || dy < 1.25 * 8 * (lines - 1) - 1e-9)
+        fail_msg("%d lines (%d after a '/', dy %g):\n%.*s", lines, slashed, dy, (int)(stop - desc),
+                 desc);
+    free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(utf8_valid_by_rfc3629),
         cmocka_unit_test(stray_byte_is_replaced),
         cmocka_unit_test(failed_drawing_is_not_written),
+        cmocka_unit_test(long_path_breaks_at_slashes),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
