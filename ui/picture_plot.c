@@ -129,6 +129,12 @@ static void marker(cairo_t *cr, int id, char g, double x, double y, double r)
 
 /* ------------------------------------------------------------ a plot */
 
+/* The largest font of a plot of PICTURE_BASE_W x PICTURE_BASE_H units (the
+ * default --size) and above. */
+#define PICTURE_FS_MAX 13.0
+#define PICTURE_BASE_W 800.0
+#define PICTURE_BASE_H 500.0
+
 /* The data area of a plot in picture units, and its data range. */
 typedef struct {
     double ax, ay, aw, ah;
@@ -296,7 +302,11 @@ static void draw_op(cairo_t *cr, const plot_t *p, const frame_t *f, const plot_o
 void picture_plot(picture_t *pic, const plot_t *p, double x, double y, double w, double h)
 {
     cairo_t *cr = pic->cr;
-    double fs = fmin(fmax(fmin(w / 55, h / 34), 6), 13), ts = 1.1 * fs;
+    /* the font (and with it every line width and marker: fs / 9) from the
+     * box, at most PICTURE_FS_MAX on the default 800x500 and as much larger
+     * as the box is past it: a 3200x2000 PNG kept 13-pixel text */
+    double grow = fmax(1, fmin(w / PICTURE_BASE_W, h / PICTURE_BASE_H));
+    double fs = fmin(fmax(fmin(w / 55, h / 34), 6), PICTURE_FS_MAX * grow), ts = 1.1 * fs;
     cairo_save(cr);
     picture_font(cr, ts, true); /* the title, smaller until it fits */
     double tw = picture_text_width(cr, plot_title(p));

@@ -322,8 +322,9 @@ static const double overlay_rgb[4][3] = {
     {0.000, 0.620, 0.451}, {0.800, 0.475, 0.655}, {0.902, 0.624, 0.000}, {0.337, 0.706, 0.914}};
 
 typedef struct {
-    int strokes; /* paths stroked in the colour: legend sample, markers, lines */
-    int lines;   /* of them with 20 segments or more: a curve */
+    int strokes;  /* paths stroked in the colour: legend sample, markers, lines */
+    int lines;    /* of them with 20 segments or more: a curve */
+    double width; /* the last curve's stroke width */
 } ink_t;
 
 /* The paths of the SVG body b (from its </defs>: the glyphs are not
@@ -331,7 +332,7 @@ typedef struct {
  * cairo's style="...stroke:rgb(R%,G%,B%)" or stroke="rgb(R%, G%, B%)". */
 static ink_t ink_of(const char *b, const double *rgb)
 {
-    ink_t k = {0, 0};
+    ink_t k = {0, 0, 0};
     const char *p = strstr(b, "</defs>");
     for (p = p ? p : b; (p = strstr(p, "<path")); p++) {
         const char *close = strchr(p, '>');
@@ -349,6 +350,9 @@ static ink_t ink_of(const char *b, const double *rgb)
              q++)
             seg += q < close;
         k.lines += seg >= 20;
+        const char *sw = strstr(p, "stroke-width");
+        if (seg >= 20 && sw && sw < close)
+            sscanf(sw + 12, "%*[:=\"]%lf", &k.width);
     }
     return k;
 }
@@ -385,6 +389,36 @@ static void every_overlay_drawn(void **state)
                 fail_msg("%s: overlay %d: %d curves, %d strokes (want %d, >= %d)", name, o + 1,
                          ink.lines, ink.strokes, k[i].lines, k[i].strokes);
         }
+        free(b);
+    }
+}
+
+/* A picture larger than the default 800x500 draws its text and lines as
+ * much larger (they kept their 13-unit font and 2.3-unit curve at any
+ * --size): the design's curve twice as wide at 1600x1000, the same at
+ * 800x500 and 640x400 as before. */
+static void text_and_lines_grow_with_the_size(void **state)
+{
+    (void)state;
+    static const double blue[3] = {0.000, 0.447, 0.698}; /* the design's */
+    static const struct {
+        const char *size;
+        double width; /* 1.6 x fs / 9 */
+    } k[] = {{"800x500", 1.6 * 13 / 9},
+             {"1600x1000", 1.6 * 26 / 9},
+             {"3200x1000", 1.6 * 26 / 9},
+             {"640x400", 1.6 * 11.636 / 9}};
+    for (size_t i = 0; i < sizeof k / sizeof *k; i++) {
+        char cmd[200];
+        snprintf(cmd, sizeof cmd, "plot curves --size %s -o grow.svg", k[i].size);
+        ok(cmd);
+        size_t n;
+        char *b = (char *)read_bin("grow.svg", &n);
+        assert_non_null(b);
+        ink_t ink = ink_of(b, blue);
+        if (ink.lines != 1 || fabs(ink.width - k[i].width) > 0.01)
+            fail_msg("--size %s: %d curves, width %g (want %g)", k[i].size, ink.lines, ink.width,
+                     k[i].width);
         free(b);
     }
 }
@@ -617,12 +651,19 @@ static void same_bytes_twice(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(png_of_every_plot),     cmocka_unit_test(pdf_and_svg_name_the_series),
-        cmocka_unit_test(report_of_two_designs), cmocka_unit_test(report_reference_spectrum),
-        cmocka_unit_test(report_as_html),        cmocka_unit_test(bad_format_or_output_exit_2),
-        cmocka_unit_test(written_atomically),    cmocka_unit_test(same_bytes_twice),
-        cmocka_unit_test(latin1_case_path),      cmocka_unit_test(long_design_names_told_apart),
-        cmocka_unit_test(every_overlay_drawn),   cmocka_unit_test(report_of_one_design_names_it),
+        cmocka_unit_test(png_of_every_plot),
+        cmocka_unit_test(pdf_and_svg_name_the_series),
+        cmocka_unit_test(report_of_two_designs),
+        cmocka_unit_test(report_reference_spectrum),
+        cmocka_unit_test(report_as_html),
+        cmocka_unit_test(bad_format_or_output_exit_2),
+        cmocka_unit_test(written_atomically),
+        cmocka_unit_test(same_bytes_twice),
+        cmocka_unit_test(latin1_case_path),
+        cmocka_unit_test(long_design_names_told_apart),
+        cmocka_unit_test(every_overlay_drawn),
+        cmocka_unit_test(report_of_one_design_names_it),
+        cmocka_unit_test(text_and_lines_grow_with_the_size),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
