@@ -176,7 +176,10 @@ if screen | grep -q "generations: 951"; then bad "Ctrl-K left text"; else ok "no
 keys C-u 6 Enter
 check "generations set to 6" "generations  6"
 keys s
-check "progress advances" "optimizing gen" 20
+# (its generations may be memo hits of the run before, milliseconds each:
+# the header says it optimizes or, after them, refines)
+going() { screen | grep -qE "optimizing gen [0-9]|refining [0-9]+/[0-9]+"; }
+if wait_until 20 going; then ok "progress advances"; else bad "progress advances" "$(screen | head -3)"; fi
 # the UI never blocks: a keystroke shows while the optimizer runs
 t0=$(date +%s%N)
 keys F1
