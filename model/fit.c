@@ -174,12 +174,18 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
                        to_param(p, x.idx[j], *geom_slot(&scratch->valve[p->dir], x.idx[j])));
     gsl_multifit_nlinear_init(t0, &fdf, w);
     int info = 0;
-    int status = gsl_multifit_nlinear_driver((size_t)(p->max_iter > 0 ? p->max_iter : 200), 1e-10,
-                                             1e-10, 1e-12, NULL, NULL, &info, w);
+    size_t max_iter = (size_t)(p->max_iter > 0 ? p->max_iter : 200);
+    int status = gsl_multifit_nlinear_driver(max_iter, 1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
     r->iterations = (int)gsl_multifit_nlinear_niter(w);
-    r->stop_reason = status != GSL_SUCCESS ? gsl_strerror(status)
-                     : info == 1           ? "small step"
-                                           : "small gradient";
+    /* GSL's driver says GSL_EMAXITER too when its first step makes no
+     * progress (the start already fits: a model's own curve); only a run to
+     * the limit is no convergence */
+    bool stuck = status == GSL_EMAXITER && (size_t)r->iterations < max_iter;
+    r->converged = status == GSL_SUCCESS || stuck;
+    r->stop_reason = stuck                   ? "no step lowers the residuals"
+                     : status != GSL_SUCCESS ? gsl_strerror(status)
+                     : info == 1             ? "small step"
+                                             : "small gradient";
     if (status != GSL_SUCCESS && status != GSL_EMAXITER) {
         rc = err_set(e, SO_ERR_RUN, "fit failed: %s", gsl_strerror(status));
         goto cleanup;
@@ -187,6 +193,10 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
     if ((rc = final_residuals(&x, gsl_multifit_nlinear_position(w), r, e)))
         goto cleanup;
     r->after = scratch->valve[p->dir];
+    for (int k = 0; k < FIT_NPARAMS; k++) {
+        double v = *geom_slot(&r->after, k), tol = FIT_AT_BOUND * (p->hi[k] - p->lo[k]);
+        r->at_bound[k] = p->use[k] && (v - p->lo[k] <= tol || p->hi[k] - v <= tol);
+    }
     c->valve[p->dir] = r->after;
 cleanup:
     if (w)

@@ -30,7 +30,13 @@ typedef struct {
     double rms_pct, max_abs_pct;
     int iterations;
     const char *stop_reason;
+    bool converged; /* GSL's step or gradient test met, not its iteration limit */
+    /* a free value on its bound (within FIT_AT_BOUND of the range): the fit
+     * wanted beyond it, and the residuals say so, not a stationary point */
+    bool at_bound[FIT_NPARAMS];
 } fit_result_t;
+
+#define FIT_AT_BOUND 1e-6
 
 extern const char *const fit_param_names[FIT_NPARAMS];
 

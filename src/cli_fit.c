@@ -194,8 +194,9 @@ static void fit_print(const fit_problem_t *p, const fit_result_t *r, const char 
     const double va[] = {r->after.outer_radius, r->after.preload, r->after.bleed_area,
                          r->after.port_area};
     for (int k = 0; k < FIT_NPARAMS; k++)
-        printf("  %-13s %-5s %12.6g -> %12.6g %s\n", fit_param_names[k],
-               p->use[k] ? "free" : "fixed", vb[k] / from_file[k], va[k] / from_file[k], units[k]);
+        printf("  %-13s %-5s %12.6g -> %12.6g %s%s\n", fit_param_names[k],
+               p->use[k] ? "free" : "fixed", vb[k] / from_file[k], va[k] / from_file[k], units[k],
+               r->at_bound[k] ? "  (at its bound: the targets want beyond it)" : "");
     printf("  %8s %10s %10s %10s\n", "v [m/s]", "target [N]", "model [N]", "resid [%]");
     for (int i = 0; i < p->n; i++)
         printf("  %8.3f %10.1f %10.1f %+10.3f\n", p->velocity[i], p->force[i], r->model_force[i],
@@ -255,6 +256,12 @@ int cli_fit(int argc, char **argv)
         goto cleanup;
     }
     fit_print(p, r, label, a.target);
+    if (!r->converged) { /* not a fit to keep (found by review: -o written, exit 0) */
+        cli_error("fit", "no convergence in %d iterations (%s)%s%s", r->iterations, r->stop_reason,
+                  a.out ? ": nothing written to " : "", a.out ? a.out : "");
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
     if (a.stress && (rc = fit_stress(&a, c, &p->design)))
         goto cleanup;
     if (a.out) {

@@ -282,6 +282,19 @@ static void fit_to_measured_csv(void **state)
     sscanf(p, "port_area_mm2 %lf", &area);
     assert_close(area, 76.33012, 1e-4, 0);
     done(&r);
+    /* targets no geometry reaches: the iteration limit, values on their
+     * bounds said, exit 1 and no -o written (found by review: exit 0, the
+     * case written with the bleed area at its upper bound) */
+    r = run("--version >/dev/null; printf 'velocity_m_per_s,force_N\n0.1,5\n0.5,6\n1.0,7\n"
+            "1.5,10000\n' > wild.csv && %s fit --direction rebound --design 19 --target wild.csv "
+            "-o wild.cfg; echo rc=$?; test -e wild.cfg && echo written",
+            bin);
+    if (!strstr(r.out, "rc=1") || strstr(r.out, "written\n") ||
+        !strstr(r.out, "(at its bound: the targets want beyond it)") ||
+        !strstr(r.err, "no convergence in 200 iterations") ||
+        !strstr(r.err, "nothing written to wild.cfg"))
+        fail_msg("%s%s", r.out, r.err);
+    done(&r);
     r = run("fit --direction sideways");
     assert_int_equal(r.status, 2);
     done(&r);
