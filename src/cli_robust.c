@@ -292,9 +292,14 @@ int cli_sensitivity(int argc, char **argv)
                 for (size_t q = 0; q < sizeof v / sizeof v[0]; q++)
                     put(out, v[q]);
                 fputc('\n', out);
-            } else if (st[i] > 0.005 || fabs(el[i]) > 0.01)
-                fprintf(out, "  %-26s %5.3f [%5.3f %5.3f] %5.3f [%5.3f %5.3f] %10.3f\n",
-                        robust_param_name(j), s1[i], l1[i], h1[i], st[i], lt[i], ht[i], el[i]);
+            } else if (st[i] > 0.005 || fabs(el[i]) > 0.01 || (isnan(el[i]) && st[i] > 0)) {
+                fprintf(out, "  %-26s %5.3f [%5.3f %5.3f] %5.3f [%5.3f %5.3f] ",
+                        robust_param_name(j), s1[i], l1[i], h1[i], st[i], lt[i], ht[i]);
+                if (isnan(el[i])) /* robust_elasticities: a kink at nominal (or p = 0) */
+                    fprintf(out, "%10s\n", "n/a");
+                else
+                    fprintf(out, "%10.3f\n", el[i]);
+            }
         }
         if (!a.csv)
             fprintf(out, "\n");

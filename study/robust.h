@@ -139,7 +139,10 @@ int robust_damper_model(const double *u, double *y, void *arg);
 
 /* One-at-a-time elasticity d ln y / d ln p of every damper output to every
  * scatter parameter at nominal (central difference, relative step h).
- * el is robust_param_count() x robust_damper_outputs(c). */
+ * el is robust_param_count() x robust_damper_outputs(c); NaN for a zero
+ * parameter and at a kink: one-sided elasticities of opposite sign, both
+ * beyond ROBUST_KINK_ELASTICITY in size (a smooth extremum's are near 0). */
+#define ROBUST_KINK_ELASTICITY 1.0
 int robust_elasticities(const case_t *c, const design_t *d, double h, double *el, err_t *e);
 
 #endif

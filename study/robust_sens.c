@@ -2,6 +2,7 @@
  * sensitivity study (robust_damper_model, robust.h), and the one-at-a-time
  * elasticities at nominal. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 
 #include "robust_impl.h"
@@ -112,11 +113,16 @@ int robust_elasticities(const case_t *c, const design_t *d, double h, double *el
     int ny = robust_damper_outputs(c);
     case_t *cs = malloc(sizeof *cs);
     double *yp = malloc(sizeof(double) * (size_t)ny), *ym = malloc(sizeof(double) * (size_t)ny);
+    double *y0 = malloc(sizeof(double) * (size_t)ny);
     int rc = SO_OK;
-    if (!cs || !yp || !ym) {
+    if (!cs || !yp || !ym || !y0) {
         rc = err_set(e, SO_ERR_RUN, "out of memory");
         goto cleanup;
     }
+    eval_qs_t q0;
+    if ((rc = evaluate_quasi_static(c, d, &q0, e)))
+        goto cleanup;
+    outputs_of(c, &q0, y0);
     for (int j = 0; j < N_PARAMS && !rc; j++) {
         design_t ds;
         eval_qs_t q;
@@ -140,12 +146,22 @@ int robust_elasticities(const case_t *c, const design_t *d, double h, double *el
                 break;
             outputs_of(cs, &q, y[s]);
         }
-        for (int o = 0; o < ny && !rc; o++)
-            el[j * ny + o] = (log(fabs(yp[o])) - log(fabs(ym[o]))) / (log1p(h) - log1p(-h));
+        for (int o = 0; o < ny && !rc; o++) {
+            /* a kink at nominal (an |x| such as eps_DF of a design on its
+             * nominal: found by review, -16 printed where either side's
+             * slope is about +-1 300) has one-sided elasticities of opposite
+             * sign and more than proportional: no single value says it */
+            double up = (log(fabs(yp[o])) - log(fabs(y0[o]))) / log1p(h);
+            double down = (log(fabs(y0[o])) - log(fabs(ym[o]))) / -log1p(-h);
+            bool kink = up * down < 0 && fmin(fabs(up), fabs(down)) > ROBUST_KINK_ELASTICITY;
+            el[j * ny + o] =
+                kink ? NAN : (log(fabs(yp[o])) - log(fabs(ym[o]))) / (log1p(h) - log1p(-h));
+        }
     }
 cleanup:
     free(cs);
     free(yp);
     free(ym);
+    free(y0);
     return rc;
 }

@@ -241,6 +241,14 @@ static void elasticity_matches_finite_difference(void **state)
                   fd);
     assert_true(el[0 * ny + out] > 0); /* a stiffer disc gives more force */
     assert_close(el[0 * ny + out], fd, 0.02, 1e-3);
+    /* eps_DF (output 0) of #19 itself, which sits on its nominal: a V in
+     * the rebound thickness (parameter 0), no single elasticity (found by
+     * review: -16.5 printed for one-sided slopes of +1 260 and -1 290) */
+    design_t d19 = named(c, "19");
+    assert_int_equal(robust_elasticities(c, &d19, 1e-3, el, &e), SO_OK);
+    if (!isnan(el[0 * ny + 0]))
+        fail_msg("eps_DF's elasticity to the rebound thickness at #19: %g, not n/a", el[0]);
+    assert_true(isfinite(el[0 * ny + out]) && el[0 * ny + out] > 0); /* a force: smooth */
     free(el);
     free(c);
 }
