@@ -54,15 +54,19 @@ static const cli_use_t doubt_options[] = {
     {&cli_opt_quiet, CLI_AT(doubt_args_t, quiet)},
     {.opt = NULL}};
 
-static bool same_x(const double *a, const double *b)
+/* a and b the same in the variables of mask (bit j: x_j) */
+static bool same_in(const double *a, const double *b, uint64_t mask)
 {
-    return !memcmp(a, b, sizeof(double) * CASE_NVARS);
+    for (int j = 0; j < CASE_NVARS; j++)
+        if ((mask >> j & 1) && a[j] != b[j])
+            return false;
+    return true;
 }
 
-static bool in_list(const double *x, const double *list, int n)
+static bool in_list(const double *x, const double *list, int n, uint64_t mask)
 {
     for (int i = 0; i < n; i++)
-        if (same_x(x, list + (size_t)i * CASE_NVARS))
+        if (same_in(x, list + (size_t)i * CASE_NVARS, mask))
             return true;
     return false;
 }
@@ -100,7 +104,11 @@ static int add_near(doubt_set_t *s, int *cap, long near, const double *x, const 
     for (int i = 0; !rc && i < n; i++) {
         const double *xi = x + (size_t)i * CASE_NVARS;
         bool pick = any_long ? has_long[i] : rank[i] == 1 && cv[i] == 0;
-        if (!pick || in_list(xi, s->x, s->n))
+        /* without the rig the top mount changes no objective or constraint
+         * (the problem's obj_vars: DP_STACK_VARS), so a design whose stacks
+         * are in the set already is that design to every variant (found by
+         * review: 40 near misses were 20 mount copies of 2 stack pairs) */
+        if (!pick || in_list(xi, s->x, s->n, s->with_rig ? ~(uint64_t)0 : DP_STACK_VARS))
             continue;
         if (found++ < near && add(s, xi, cap))
             rc = err_set(e, SO_ERR_RUN, "doubt: out of memory");

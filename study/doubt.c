@@ -195,6 +195,14 @@ static int rank_front(doubt_t *d, int k, const case_t *vc, const vibration_t *vi
         if (!(rc = dp_rank(&r, dist, score, order, e)))
             for (int a = 0; a < nf; a++)
                 fr[idx[order[a]]] = a + 1;
+        /* pareto_filter keeps one of equal points: a feasible design equal
+         * in every objective to a ranked one has its rank too (found by
+         * review: of two mount copies without the rig one was on the front,
+         * the other a near miss) */
+        for (int i = 0; !rc && i < n; i++)
+            for (int a = 0; fr[i] == DOUBT_OFF && a < nf; a++)
+                if (!memcmp(f + (size_t)i * m, f + (size_t)idx[a] * m, sizeof(double) * (size_t)m))
+                    fr[i] = fr[idx[a]];
     }
     free(cv);
     free(buf);

@@ -169,6 +169,60 @@ static void front_file_as_enumeration(void **state)
     done(&r);
 }
 
+/* Without the rig the top mount changes nothing (found by review): two
+ * mount copies of a front design tie in every variant, so they get the same
+ * rank and verdict, and the near misses are distinct stack pairs, not mount
+ * copies of the same two. */
+static void mount_copies_are_one_design_without_the_rig(void **state)
+{
+    (void)state;
+    run_t r = run("--version >/dev/null; sed -e 's/top_mount_displacement_factor = \\[0.8\\];/"
+                  "top_mount_displacement_factor = [0.1, 0.8];/' -e 's/levels = \\[1, 1, 3, 4, "
+                  "1, 1\\];/levels = [1, 1, 3, 4, 1, 2];/' small.cfg > mounts.cfg && grep -q "
+                  "'displacement_factor = \\[0.1, 0.8\\]' mounts.cfg && %s enumerate -c "
+                  "mounts.cfg --no-psd --out mt 2>/dev/null && mkdir -p mt2 && cp "
+                  "mt/evaluations.csv mt2/ && python3 -c \"import csv; rows = "
+                  "list(csv.reader(open('mt/pareto.csv'))); h = [i for i, r in enumerate(rows) if "
+                  "r and r[0] == 'rank'][0]; c = rows[h]; one = rows[h + 1][:]; "
+                  "one[c.index('x6')] = '1' if one[c.index('x6')] == '2' else '2'; "
+                  "one[c.index('top_mount_displacement_factor')] = '0.1' if "
+                  "one[c.index('x6')] == '1' else '0.8'; rows.insert(h + 2, one); "
+                  "csv.writer(open('mt2/pareto.csv', 'w'), lineterminator='\\n')"
+                  ".writerows(rows)\" && %s doubt -c mounts.cfg --no-psd --front mt2/pareto.csv "
+                  "-j 2 -q --csv -o mc.csv",
+                  bin, bin);
+    if (r.status)
+        fail_msg("exit %d: %s %s", r.status, r.out, r.err);
+    done(&r);
+    dcsv_t d;
+    dcsv_open(&d, "mc.csv");
+    int rows = csv_table_rows(d.t),
+        jrole = csv_table_find(d.t, (const char *[]){"role", NULL}, NULL);
+    int copies = 0, near = 0;
+    for (int i = 0; i < rows; i++)
+        for (int k = i + 1; k < rows; k++) {
+            bool same_variant =
+                !strcmp(csv_table_text(d.t, i, d.jp), csv_table_text(d.t, k, d.jp)) &&
+                !strcmp(csv_table_text(d.t, i, d.js), csv_table_text(d.t, k, d.js));
+            bool same_stacks = true;
+            for (int j = 0; j < 4; j++)
+                same_stacks &= csv_table_value(d.t, i, d.jx[j]) == csv_table_value(d.t, k, d.jx[j]);
+            if (!same_variant || !same_stacks)
+                continue;
+            /* only the front's two copies share stacks: both roles front */
+            assert_string_equal(csv_table_text(d.t, i, jrole), "front");
+            assert_string_equal(csv_table_text(d.t, k, jrole), "front");
+            assert_true(dcsv_num(&d, i, "front_rank") == dcsv_num(&d, k, "front_rank"));
+            assert_string_equal(dcsv_text(&d, i, "verdict"), dcsv_text(&d, k, "verdict"));
+            copies++;
+        }
+    for (int i = 0; i < rows; i++)
+        near += !strcmp(csv_table_text(d.t, i, jrole), "near");
+    csv_table_free(d.t);
+    if (!(copies > 0 && near > 0))
+        fail_msg("%d pairs of copies, %d near rows", copies, near);
+}
+
 /* On the rig (2 s): the mount's damping reaches eps_PSD, not eps_DF or
  * eps_S; the other parameters not varied here. */
 static void rig_parameter_reaches_eps_psd(void **state)
@@ -280,6 +334,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(moves_and_holds_quasi_static),
         cmocka_unit_test(front_file_as_enumeration),
+        cmocka_unit_test(mount_copies_are_one_design_without_the_rig),
         cmocka_unit_test(rig_parameter_reaches_eps_psd),
         cmocka_unit_test(sigint_during_the_variants),
         cmocka_unit_test(refusals),
