@@ -58,6 +58,7 @@ numfmt_pow10_c = custom_target('numfmt_pow10',
   command : [import('python').find_installation(), '@INPUT@', '@OUTPUT@'])
 base_lib = static_library('shockbase',
   'base/err.c', 'base/atomic_file.c', 'base/csv.c', 'base/unit_names.c', 'base/infile.c', 'base/numfmt.c',
+  'base/utf8.c',
   numfmt_pow10_c,
   include_directories : base_inc, implicit_include_directories : false,
   dependencies : [m_dep])

@@ -11,6 +11,7 @@
 #include "atomic_file.h"
 #include "cli_report_impl.h"
 #include "picture.h"
+#include "utf8.h"
 
 /* A figure's size in points; the page's style scales it to the column. */
 enum { FIG_W = 560, FIG_H = 350 };
@@ -29,9 +30,9 @@ typedef struct {
 static void html_text(FILE *f, const char *s)
 {
     for (size_t k; *s; s += k ? k : 1) {
-        k = picture_utf8_valid(s);
+        k = utf8_valid(s);
         if (!k) {
-            fputs(PICTURE_UTF8_BAD, f);
+            fputs(UTF8_REPLACEMENT, f);
             continue;
         }
         switch (*s) {

@@ -19,6 +19,7 @@
 #include "run_dir.h"
 #include "runs.h"
 #include "text_wrap.h"
+#include "utf8.h"
 
 /* ------------------------------------------------------------ messages */
 
@@ -363,7 +364,7 @@ void app_blit(app_t *a, plot_t *p, int y, int x)
         const char *s = plot_row(p, r);
         move(y + r, x);
         for (int c = 0; c < plot_width(p) && *s; c++) {
-            int len = plot_utf8_len(s);
+            int len = (int)utf8_len(s);
             int ser = plot_cell_series(p, r, c);
             if (ser >= 0)
                 attron(app_attr_series(a, ser));

@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "atomic_file.h"
+#include "utf8.h"
 
 const char *const picture_format_names[] = {"png", "svg", "pdf", NULL};
 
@@ -133,26 +134,6 @@ void picture_free(picture_t *pic)
 
 /* ------------------------------------------------------------ text */
 
-size_t picture_utf8_valid(const char *s)
-{
-    const unsigned char *u = (const unsigned char *)s;
-    size_t n = u[0] < 0x80   ? 1
-               : u[0] < 0xC2 ? 0
-               : u[0] < 0xE0 ? 2
-               : u[0] < 0xF0 ? 3
-               : u[0] < 0xF5 ? 4
-                             : 0;
-    /* the second byte's range (Unicode's table 3-7) rules out the overlong
-     * forms, the surrogates and what lies past U+10FFFF; a NUL (or any byte
-     * outside 80..BF) ends a sequence cut short, so nothing past it is read */
-    unsigned lo = u[0] == 0xE0 ? 0xA0 : u[0] == 0xF0 ? 0x90 : 0x80;
-    unsigned hi = u[0] == 0xED ? 0x9F : u[0] == 0xF4 ? 0x8F : 0xBF;
-    for (size_t i = 1; i < n; i++)
-        if (u[i] < (i == 1 ? lo : 0x80) || u[i] > (i == 1 ? hi : 0xBF))
-            return 0;
-    return n;
-}
-
 /* s as cairo takes it: s itself when it is valid UTF-8, else a copy in
  * *owned (to free) with each byte that begins no character made U+FFFD.
  * Cairo puts its context in an error state on invalid UTF-8 and draws
@@ -162,7 +143,7 @@ static const char *utf8_clean(const char *s, char **owned)
 {
     *owned = NULL;
     const char *q = s;
-    for (size_t k; *q && (k = picture_utf8_valid(q)); q += k)
+    for (size_t k; *q && (k = utf8_valid(q)); q += k)
         ;
     if (!*q)
         return s;
@@ -170,13 +151,13 @@ static const char *utf8_clean(const char *s, char **owned)
     if (!o)
         return NULL;
     while (*s) {
-        size_t k = picture_utf8_valid(s);
+        size_t k = utf8_valid(s);
         if (k) {
             memcpy(w, s, k);
             w += k;
             s += k;
         } else {
-            memcpy(w, PICTURE_UTF8_BAD, 3);
+            memcpy(w, UTF8_REPLACEMENT, 3);
             w += 3;
             s++;
         }
@@ -367,9 +348,9 @@ int picture_next_page(picture_t *pic, err_t *e)
 static void xml_text(FILE *f, const char *s)
 {
     while (*s) {
-        size_t k = picture_utf8_valid(s);
+        size_t k = utf8_valid(s);
         if (!k)
-            fputs(PICTURE_UTF8_BAD, f);
+            fputs(UTF8_REPLACEMENT, f);
         else if (*s == '<')
             fputs("&lt;", f);
         else if (*s == '>')

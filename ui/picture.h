@@ -38,14 +38,6 @@ int picture_format_of_path(const char *path);
 
 typedef struct picture picture_t;
 
-/* U+FFFD, the replacement character: what a byte of a text that begins no
- * UTF-8 character becomes in a picture, its SVG's text and a report's page. */
-#define PICTURE_UTF8_BAD "\xEF\xBF\xBD"
-/* The bytes (1-4) of the valid UTF-8 character s begins (RFC 3629: no
- * overlong form, no surrogate, nothing past U+10FFFF), 0 when it begins
- * none; *s is not NUL. */
-size_t picture_utf8_valid(const char *s);
-
 /* A picture of w x h units, (0, 0) at the top left: points (1/72 in) in an
  * SVG or a PDF, scale pixels each in a PNG (1: one pixel a unit; 150/72: a
  * page's points at 150 dpi).  SO_OK, or an error with e set. */

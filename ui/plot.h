@@ -124,8 +124,6 @@ int plot_ticks(double lo, double hi, int max, double *ticks);
 /* A tick's label, the same in the text plot and the picture: a whole
  * number of up to six digits as it is (20000), else "%.4g". */
 void plot_tick_label(char *b, size_t n, double v);
-/* Bytes of the UTF-8 character starting at s (1 for a stray byte). */
-int plot_utf8_len(const char *s);
 /* src into dst (n bytes) as it is when it fits in n - 1 bytes and cols
  * columns (UTF-8 characters), else shortened in the middle: its start and
  * its end, the end's the larger half, with "…" ("..." when ascii) between.

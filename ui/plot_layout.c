@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "plot_impl.h"
+#include "utf8.h"
 
 int plot_ticks(double lo, double hi, int max, double *ticks)
 {
@@ -46,21 +47,11 @@ int plot_ticks(double lo, double hi, int max, double *ticks)
     return n;
 }
 
-int plot_utf8_len(const char *s)
-{
-    unsigned char b = (unsigned char)*s;
-    int n = b < 0x80 ? 1 : b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : b >= 0xC0 ? 2 : 1;
-    for (int i = 1; i < n; i++)
-        if (((unsigned char)s[i] & 0xC0) != 0x80)
-            return 1;
-    return n;
-}
-
 /* Next code point of UTF-8 text (a stray byte stands for itself). */
 static uint32_t utf8_next(const char **s)
 {
     const unsigned char *u = (const unsigned char *)*s;
-    int n = plot_utf8_len(*s);
+    int n = (int)utf8_len(*s);
     uint32_t cp = n == 1 ? u[0] : n == 2 ? u[0] & 0x1Fu : n == 3 ? u[0] & 0x0Fu : u[0] & 0x07u;
     for (int i = 1; i < n; i++)
         cp = (cp << 6) | (u[i] & 0x3Fu);
@@ -72,7 +63,7 @@ int plot_text_cols(const char *s)
 {
     int n = 0;
     while (*s) {
-        s += plot_utf8_len(s);
+        s += (int)utf8_len(s);
         n++;
     }
     return n;
@@ -84,7 +75,7 @@ static const char *utf8_prev(const char *s, const char *end)
     const char *q = end - 1;
     for (int k = 0; k < 3 && q > s && ((unsigned char)*q & 0xC0) == 0x80; k++)
         q--;
-    return q + plot_utf8_len(q) == end ? q : end - 1;
+    return q + (int)utf8_len(q) == end ? q : end - 1;
 }
 
 void plot_text_middle(char *dst, size_t n, const char *src, int cols, bool ascii)
@@ -113,7 +104,7 @@ void plot_text_middle(char *dst, size_t n, const char *src, int cols, bool ascii
     /* the start: what is left */
     size_t tb = (size_t)(src + len - tail), hb = 0;
     for (int hc = 0; hc < room - tc && src + hb < tail;) {
-        size_t k = (size_t)plot_utf8_len(src + hb);
+        size_t k = utf8_len(src + hb);
         if (hb + k + tb > bytes)
             break;
         hb += k;

@@ -3,21 +3,12 @@
 
 #include <string.h>
 
-/* Bytes of the UTF-8 character at s (1 for a stray byte). */
-static size_t char_bytes(const char *s)
-{
-    unsigned char c = (unsigned char)*s;
-    size_t n = c >= 0xf0 ? 4 : c >= 0xe0 ? 3 : c >= 0xc0 ? 2 : 1;
-    for (size_t i = 1; i < n; i++)
-        if (((unsigned char)s[i] & 0xc0) != 0x80)
-            return 1;
-    return n;
-}
+#include "utf8.h"
 
 int text_wrap_cols(const char *s, size_t n)
 {
     int cols = 0;
-    for (size_t at = 0; at < n && s[at]; at += char_bytes(s + at))
+    for (size_t at = 0; at < n && s[at]; at += utf8_len(s + at))
         cols++;
     return cols;
 }
@@ -26,7 +17,7 @@ size_t text_wrap_bytes(const char *s, int cols)
 {
     size_t at = 0;
     for (int c = 0; c < cols && s[at]; c++)
-        at += char_bytes(s + at);
+        at += utf8_len(s + at);
     return at;
 }
 
@@ -39,7 +30,7 @@ static size_t one_line(const char *s, int width, const char **next)
     while (s[at] && s[at] != '\n' && cols < width) {
         if (s[at] == ' ')
             brk = at; /* the last space that fits */
-        at += char_bytes(s + at);
+        at += utf8_len(s + at);
         cols++;
     }
     size_t len = at;

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "picture.h"
+#include "utf8.h"
 
 static char dir[64];
 
@@ -55,8 +56,8 @@ static void utf8_valid_by_rfc3629(void **state)
         {"\xE2\x88!", 0},        /* cut short by an ASCII byte */
     };
     for (size_t i = 0; i < sizeof k / sizeof *k; i++)
-        if (picture_utf8_valid(k[i].s) != k[i].n)
-            fail_msg("case %zu: %zu bytes, want %zu", i, picture_utf8_valid(k[i].s), k[i].n);
+        if (utf8_valid(k[i].s) != k[i].n)
+            fail_msg("case %zu: %zu bytes, want %zu", i, utf8_valid(k[i].s), k[i].n);
 }
 
 static char *slurp(const char *path)

@@ -9,6 +9,7 @@
 #include "plot.h"
 #include "plots.h"
 #include "units.h"
+#include "utf8.h"
 
 static char *render(plot_mode_t mode)
 {
@@ -156,7 +157,7 @@ static void narrow_x_axis_two_labels(void **state)
 static int cols(const char *s)
 {
     int n = 0;
-    for (; *s; s += plot_utf8_len(s))
+    for (; *s; s += (int)utf8_len(s))
         n++;
     return n;
 }
@@ -211,7 +212,7 @@ static void legend_wraps_complete_coloured(void **state)
                 if (!at)
                     continue;
                 int c = 0;
-                for (const char *s = row; s < at; s += plot_utf8_len(s))
+                for (const char *s = row; s < at; s += (int)utf8_len(s))
                     c++;
                 found = plot_cell_series(p, r, c - 2) == i;
             }
@@ -495,7 +496,7 @@ static void marked_lines_carry_their_glyph(void **state)
                 os += ser == 0 && *q == 'o';
                 pluses += ser == 1 && *q == '+';
                 cells0 += ser == 0;
-                q += plot_utf8_len(q);
+                q += (int)utf8_len(q);
             }
         }
         char *out = all_rows(p);
