@@ -250,6 +250,14 @@ static double table(picture_t *pic, const case_t *c, const report_set_t *s, doub
         free(txt);
         return 0;
     }
+    /* a design's column as wide as its numbers: a long name shortened in
+     * the middle (its ends tell designs apart), not the whole table's font
+     * shrunk past reading and off the page (found by review) */
+    char head[REPORT_COLS][REPORT_CELL];
+    for (int j = 2; j < cols; j++) {
+        plot_text_middle(head[j], sizeof head[j], (*txt)[0][j], REPORT_HEAD_COLS, false);
+        snprintf((*txt)[0][j], REPORT_CELL, "%s", head[j]);
+    }
     for (int i = 0; i < rows; i++)
         for (int j = 0; j < cols; j++)
             cell[i * cols + j] = (*txt)[i][j];

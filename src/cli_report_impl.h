@@ -68,6 +68,8 @@ plot_t *report_panel_plot(const report_args_t *a, int k, const plots_input_t *in
  * column per design (the first row the heads).  Returns the rows, -1 out of
  * memory. */
 enum { REPORT_ROWS = 14, REPORT_CELL = 64, REPORT_COLS = 2 + REPORT_MAX };
+/* the page's table: a design's name in its column head, at most (characters) */
+enum { REPORT_HEAD_COLS = 16 };
 typedef char report_cells_t[REPORT_ROWS + 1][REPORT_COLS][REPORT_CELL];
 int report_table_cells(const case_t *c, const report_set_t *s, report_cells_t *txt);
 

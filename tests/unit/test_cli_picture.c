@@ -488,6 +488,11 @@ static void long_design_names_told_apart(void **state)
     snprintf(whole, sizeof whole, "<desc>%s\n", title); /* the first text drawn */
     assert_int_equal(strncmp(desc, "<desc>shockopt report: design ", 30), 0);
     assert_null(strstr(desc, whole));
+    /* the table's column heads: the names shortened in the middle, told
+     * apart by their ends (found by review: whole names shrank the table's
+     * font past reading and still ran off the page) */
+    assert_non_null(strstr(desc, "\ncustome\xE2\x80\xA6per-revA\n"));
+    assert_non_null(strstr(desc, "\ncustome\xE2\x80\xA6per-revB\n"));
     free(b);
 }
 
