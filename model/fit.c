@@ -178,9 +178,9 @@ int fit_valve(case_t *c, const fit_problem_t *p, fit_result_t *r, err_t *e)
     int status = gsl_multifit_nlinear_driver(max_iter, 1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
     r->iterations = (int)gsl_multifit_nlinear_niter(w);
     /* GSL's driver says GSL_EMAXITER too when its first step makes no
-     * progress (the start already fits: a model's own curve); only a run to
-     * the limit is no convergence */
-    bool stuck = status == GSL_EMAXITER && (size_t)r->iterations < max_iter;
+     * progress (the start already fits: a model's own curve), with info
+     * GSL_ENOPROG; only a run to the limit is no convergence */
+    bool stuck = status == GSL_EMAXITER && info == GSL_ENOPROG;
     r->converged = status == GSL_SUCCESS || stuck;
     r->stop_reason = stuck                   ? "no step lowers the residuals"
                      : status != GSL_SUCCESS ? gsl_strerror(status)

@@ -244,7 +244,7 @@ const cli_command_t cli_cmd_optimize = {
              "  pareto.csv       the feasible front, ranked (eq. 10 + preferences)\n"
              "  evaluations.csv  every unique design evaluated\n"
              "  result.cfg       the case with the top-ranked design as reference_design\n"
-             "  checkpoint.cfg   the last complete generation, the case's digest, the options\n"
+             "  checkpoint.cfg   the last generation written, the case's digest, the options\n"
              "  run.log          settings, seed, version, progress, timings\n"
              "  run.lock         while it runs: its process; a second writer is refused\n",
     .options = optimize_options,

@@ -229,7 +229,10 @@ static void json_run(const runs_status_t *r)
         json_num(p->elapsed);
         fputs(", \"eta\": ", stdout);
         json_num(r->state == RUNS_RUNNING ? p->eta : NAN);
-        printf(", \"checkpoint_generation\": %d", r->s.checkpoint_generation);
+        if (r->s.checkpoint_generation >= 0)
+            printf(", \"checkpoint_generation\": %d", r->s.checkpoint_generation);
+        else /* an enumeration, or no checkpoint yet */
+            printf(", \"checkpoint_generation\": null");
         fputs(", \"note\": ", stdout);
         json_str(r->s.note);
     }

@@ -232,7 +232,8 @@ void dp_nsga2_options(const case_t *c, nsga2_options_t *o)
     o->stall_generations = op->stall_generations;
     o->hv_tolerance = op->hv_tolerance;
     /* progress HV: reference = the first generation's worst feasible value of
-     * each objective + 10 % of its range (the named designs alone make a box
+     * each objective + 10 % of its value (max(range, |value|): the value, the
+     * objectives being >= 0; the named designs alone make a box
      * around #19 that every other front design lies outside of: the HV then
      * stays at 0.008 all run); the objectives are >= 0 (outer absolute values
      * of eq. 11-14), so the box starts at 0 */

@@ -379,9 +379,11 @@ static int write_files(run_t *r, err_t *e)
     if (r->s && nsga2_generation(r->s) >= 0) {
         if (dp_write_atomic(r->o.dir, run_file_name(RUN_FILE_CHECKPOINT), write_checkpoint, r, e))
             return fail_as(e, SO_ERR_RUN);
-        /* in place: a resume starts there even when a result file fails next
-         * (found by review: progress.cfg named the one before) */
+        /* in place: a resume starts there even when a result file fails
+         * next, and progress.cfg says so before the results' fsyncs (found by
+         * review: it named the one before, through a kill in between) */
         r->files_generation = nsga2_generation(r->s);
+        run_write_progress(r, true, NULL);
     }
     return run_dir_write_results(r->o.dir, &r->res, r->note, e);
 }
@@ -485,7 +487,7 @@ int run_start(run_t *r, err_t *e)
 static int step_optimize(run_t *r, bool *more, err_t *e)
 {
     nsga2_stop_t stop = nsga2_step(r->s);
-    if (nsga2_error(r->s, e)) { /* the files of the last complete generation stay */
+    if (nsga2_error(r->s, e)) { /* the files of the last generation written stay */
         r->p.stop = NSGA2_FAILED;
         *more = false;
         return fail_as(e, SO_ERR_RUN);
@@ -511,8 +513,6 @@ static int step_optimize(run_t *r, bool *more, err_t *e)
         rc = write_files(r, e);
         if (rc) /* how the run ended (found by review: "stopped: running") */
             r->p.stop = NSGA2_FAILED;
-        else /* progress.cfg says at once what a kill would lose */
-            run_write_progress(r, true, NULL);
         r->files_cost = run_now() - now;
         r->files_spent += r->files_cost;
         r->files_writes++;

@@ -230,6 +230,17 @@ if get_option('b_sanitize') == 'none'
       '--kind', 'rename', '--', 'optimize', '--pop', '8', '--gens', '5', '--no-psd', '--seed', '3',
       '--threads', '1', '-o', '{out}'],
     depends : [shockopt, fault_shim], timeout : 120)
+  # kill -9 at every rename of it (33 points, ~8 s): what each leaves resumes
+  # (or, before the first checkpoint, starts again with --force) to the
+  # fault-free files, and progress.cfg names the checkpoint in place (found
+  # by review: it named the one before while the result files were written)
+  test('fault_optimize_kill', python3,
+    args : sweep_base + ['--work', meson.current_build_dir() / 'fault-optimize-kill', '--all',
+      '--kind', 'rename', '--kill', '--rerun', 'optimize --resume {out} --threads 1',
+      '--rerun', 'optimize --pop 8 --gens 5 --no-psd --seed 3 --threads 1 -o {out} --force',
+      '--', 'optimize', '--pop', '8', '--gens', '5', '--no-psd', '--seed', '3',
+      '--threads', '1', '-o', '{out}'],
+    depends : [shockopt, fault_shim], timeout : 180)
   # the set-up with all it can allocate: yield cache and vibration records too
   test('fault_setup', python3,
     args : sweep + ['--work', meson.current_build_dir() / 'fault-setup', '--stride', '0',

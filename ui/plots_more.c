@@ -288,7 +288,8 @@ static void sn_axis(const sn_span_t *s, double *x0, double *x1)
 /* A life on the s-N plot's axis ending at x1. */
 static double sn_x(double life, double x1)
 {
-    return isfinite(life) && life > 0 ? log10(life) : x1 - SN_EDGE;
+    /* an infinite life at the edge; none (0, NaN: no stress solved) not drawn */
+    return isinf(life) && life > 0 ? x1 - SN_EDGE : life > 0 ? log10(life) : NAN;
 }
 
 void plots_sn(plot_t *p, const plots_input_t *in)

@@ -21,6 +21,9 @@
  *   SHOCKOPT_FAULT_PTHREAD_CREATE=N  of pthread_create: EAGAIN
  *   0 or unset: count only
  *   SHOCKOPT_FAULT_PERSIST=1   every call from the N-th on fails
+ *   SHOCKOPT_FAULT_KILL=1      the N-th call is not made: the process dies of
+ *                              SIGKILL there (what kill -9 or a power cut at
+ *                              that point leaves: fault_sweep.py --kill)
  *   SHOCKOPT_FAULT_REPORT=PATH append to PATH: "fired KIND N" and the stack of
  *                              the failed call; "signal S" and the stack on a
  *                              fatal signal; "calls KIND C fired F" at exit
@@ -65,6 +68,7 @@ static __thread int busy __attribute__((tls_model("initial-exec")));
 static volatile sig_atomic_t ready; /* the constructor ran: count from here */
 static char report[4096];           /* SHOCKOPT_FAULT_REPORT, or "" */
 static int trace[FAULT_KINDS];      /* SHOCKOPT_FAULT_TRACE */
+static int kill_at_fault;           /* SHOCKOPT_FAULT_KILL */
 
 static void put(int fd, const char *s)
 {
@@ -107,6 +111,8 @@ static int fail_call(fault_kind_t k, int err)
     snprintf(line, sizeof line, "%s %s %ld\n", fail ? "fired" : "call", fault_kind_name(k),
              fault_calls(k));
     report_stack(line);
+    if (fail && kill_at_fault) /* the report is written: its stack names the point */
+        syscall(SYS_kill, getpid(), SIGKILL);
     busy = 0;
     if (fail)
         errno = err;
@@ -331,6 +337,8 @@ __attribute__((constructor)) static void fault_shim_start(void)
         const char *v = getenv(fault_kind_env((fault_kind_t)k));
         fault_arm((fault_kind_t)k, v ? atol(v) : 0, 0);
     }
+    const char *kl = getenv("SHOCKOPT_FAULT_KILL");
+    kill_at_fault = kl && atoi(kl) > 0;
     const char *p = getenv("SHOCKOPT_FAULT_PERSIST");
     if (p && atoi(p) > 0)
         for (int k = 0; k < FAULT_KINDS; k++) {

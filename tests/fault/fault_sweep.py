@@ -172,6 +172,9 @@ def run(args, work, n, trace=False, again=None):
     for k in NAMED:
         env.pop("SHOCKOPT_FAULT_" + k.upper(), None)
     env["SHOCKOPT_FAULT_" + args.kind.upper()] = "0" if again else str(n)
+    env.pop("SHOCKOPT_FAULT_KILL", None)
+    if args.kill and not again:
+        env["SHOCKOPT_FAULT_KILL"] = "1"
     if trace:
         env["SHOCKOPT_FAULT_TRACE"] = args.kind
     cmd = again or args.cmd
@@ -213,6 +216,8 @@ def classify(args, syms, ref, n):
         r["rc"], r["verdict"] = -1, "hang"
     elif SANITIZER.search(text):
         r["verdict"], r["msg"] = "sanitizer", SANITIZER.search(text).group(0)
+    elif args.kill and fire and rc == -signal.SIGKILL:
+        r["verdict"], r["msg"] = "killed", "killed at the fault"
     elif rc < 0:
         top, blame = crash_frame(sig[2]) if sig else (("?", "?"), ("?", "?"))
         r["frame"] = "%s %s" % top + ("" if blame == top else " called from %s %s" % blame)
@@ -229,7 +234,7 @@ def classify(args, syms, ref, n):
     if focus and r["verdict"] == "error":
         if rc != 1 or not all(args.focus_text[f] in text for f in focus):
             r["verdict"] = "focus-error-unnamed"
-    if r["verdict"] in ("error", "same", "DIFFERENT", "error-without-message"):
+    if r["verdict"] in ("error", "same", "DIFFERENT", "error-without-message", "killed"):
         after_checks(args, ref, out, got, r)
     shutil.rmtree(out, ignore_errors=True)
     for f in (rep, out + ".again"):
@@ -245,15 +250,16 @@ def after_checks(args, ref, out, got, r):
     if changed:
         r["verdict"], r["msg"] = "input-changed", "changed: " + ", ".join(changed)
         return
+    killed = r["verdict"] == "killed"  # (--kill) a temporary file and "running" are its due
     left = [n for n in os.listdir(out) if ".tmp." in n or ".shockopt-write-test" in n] \
-        if os.path.isdir(out) else []
+        if os.path.isdir(out) and not killed else []
     if left:
         r["verdict"], r["msg"] = "temporary-left", "left: " + ", ".join(sorted(left))
         return
     # a run that failed says so in progress.cfg (issue 24: not "finished" or
     # "running" after a failed checkpoint write), unless its own write failed
     state = re.search(rb'(?m)^state = "([a-z]*)";', got.get("progress.cfg", b""))
-    if r["rc"] != 0 and state and state.group(1) != b"failed" and \
+    if r["rc"] != 0 and not killed and state and state.group(1) != b"failed" and \
             "run_write_progress" not in r["stack"]:
         r["verdict"] = "progress-not-failed"
         r["msg"] = "exit %d, progress.cfg says %s" % (r["rc"], state.group(1).decode())
@@ -266,8 +272,11 @@ def after_checks(args, ref, out, got, r):
     stop = re.search(rb'(?m)^stop = "([a-z ]*)";', prog)
     at = re.search(rb'(?m)^checkpoint_generation = (-?[0-9]+);', prog)
     kept = re.search(rb'(?m)^  generation = (-?[0-9]+);', ckpt)
+    # (killed: progress.cfg is rewritten just after each checkpoint, so it
+    # names the checkpoint in place unless the kill fell in that rewrite)
     if r["rc"] != 0 and kept and "run_write_progress" not in r["stack"]:
-        if state and state.group(1) == b"failed" and stop and stop.group(1) == b"running":
+        if not killed and state and state.group(1) == b"failed" and stop and \
+                stop.group(1) == b"running":
             r["verdict"] = "progress-stop-running"
             r["msg"] = "exit %d, progress.cfg's stop is running" % r["rc"]
             return
@@ -327,6 +336,10 @@ def main():
                     help="FUNC: also every allocation whose stack does not hold FUNC (e.g. all "
                     "but the case's parse)")
     ap.add_argument("--kind", default="malloc", help="the fault kind (fault.c's kinds[])")
+    ap.add_argument("--kill", action="store_true",
+                    help="the fault is the process's death by SIGKILL at that call (kill -9 or "
+                    "a power cut there): with --rerun, what it leaves must resume to the "
+                    "fault-free files")
     ap.add_argument("--ends", action="store_true",
                     help="with --stride: the last point too (the first is always in)")
     ap.add_argument("--only", default="", help="N,N,...: these fault points alone")
@@ -371,7 +384,7 @@ def main():
     ref = snapshot(out)
     args.ref_rerun = snapshot(out, rerun=True)
     traced = [b for b in blocks if b[0] == "call"]
-    print("1..7")
+    print("1..8" if args.kill else "1..7")
     ok = rc == 0 and calls is not None and ref
     print("%s 1 - fault-free run: exit %d, %s calls of %s, files %s" %
           ("ok" if ok else "not ok", rc, calls, args.kind, ", ".join(sorted(ref)) or "none"))
@@ -455,6 +468,11 @@ def main():
                                                    "torn", "rerun-different",
                                                    "progress-not-failed", "progress-stop-running",
                                                    "progress-checkpoint")])
+    if args.kill:
+        check(8, "every fault reached killed the process there (SIGKILL, --kill)",
+              [r for r in results if r["fired"] and r["verdict"] not in ("killed", "torn",
+                                                                         "rerun-different",
+                                                                         "progress-checkpoint")])
     shutil.rmtree(out, ignore_errors=True)
     return 1 if failed else 0
 

@@ -383,6 +383,10 @@ static void the_runs_folder(void **state)
     if (!p || !strstr(p, "\"state\": \"finished\", \"kind\": \"enumerate\", \"case\": "
                          "\"small.cfg\""))
         fail_msg("runs list --json:\n%s", r.out);
+    /* an enumeration has no checkpoint: null, not -1 (found by review) */
+    const char *q = strstr(p, "\"checkpoint_generation\": ");
+    if (!q || strncmp(q + 25, "null", 4))
+        fail_msg("runs list --json: %.80s", q ? q : p);
     char name[64];
     sscanf(p + 9, "%63[^\"]", name);
     done(&r);
