@@ -40,6 +40,10 @@ void fluid_state(const fluid_params_t *f, double p, fluid_state_t *out);
  * paper's constant-temperature oil).  The 0.7 form holds for nu >= 2 cSt:
  * the loader refuses data and temperatures below that. */
 #define FLUID_D341_MIN_NU (2.0e-6) /* m^2/s: 2 cSt, the 0.7 form's lower end (ASTM D341) */
+/* m^2/s: 20 000 cSt, about where a damper oil stops flowing (its pour point,
+ * -50 to -60 C for the paper's oil by D341: 6 550 cSt at 223 K, 35 000 at
+ * 213 K): colder, a Newtonian oil is no model of the damper */
+#define FLUID_MAX_NU (2.0e-2)
 typedef struct {
     double t_ref;  /* K */
     double nu_ref; /* m^2/s at t_ref */

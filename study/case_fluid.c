@@ -87,6 +87,11 @@ static int check_at(const case_t *c, double t, const char *tkey, const char **ke
                    "at %g K the oil's viscosity is %.3g cSt, below 2 cSt where ASTM D341's law "
                    "holds",
                    t, nu / CST);
+    if (nu > FLUID_MAX_NU) /* found by review: 200 K read as 5.8e5 cSt, +1411 % force */
+        return bad(key, tkey, why,
+                   "at %g K the oil's viscosity is %.3g cSt, above %g cSt: past the oil's pour "
+                   "point, where the model's Newtonian oil does not hold",
+                   t, nu / CST, FLUID_MAX_NU / CST);
     fluid_params_t fl;
     damper_params_t dp;
     err_t e = {0};

@@ -267,7 +267,9 @@ static const char *const psd_sides[] = {"two_sided", "louder", NULL};
 static const field_t objective_fields[] = {
     ENUM("df_mode", objective_params_t, df_mode, df_modes,
          "eq. 11: signed_mean (D3 default) | mean_abs"),
-    NUM("df_alpha", objective_params_t, df_alpha, 1, 1e-3, 10, 0, "-", "alpha of eq. 11"),
+    NUM("df_alpha", objective_params_t, df_alpha, 1, 1e-3, 10, 0, "-",
+        "alpha of eq. 11: a whole one the printed power (an even one squares the signed "
+        "deviations), any other sgn(x)|x|^alpha, so the two differ at even alpha"),
     ENUM("df_combine", objective_params_t, df_combine, combines,
          "rebound + compression: mean | max"),
     NUM("psd_low_Hz", objective_params_t, psd_f_lo, 1, 1e-3, 10000, 0, "Hz", "a of eq. 13"),
@@ -275,7 +277,8 @@ static const field_t objective_fields[] = {
     NUM("psd_step_Hz", objective_params_t, psd_f_step, 1, 1e-3, 1000, 0, "Hz",
         "frequency step of eq. 13"),
     NUM("psd_tol_dB", objective_params_t, psd_tol, 1, 1e-3, 100, 0, "dB", "tol_PSD"),
-    NUM("psd_alpha", objective_params_t, psd_alpha, 1, 1e-3, 10, 0, "-", "alpha of eq. 13"),
+    NUM("psd_alpha", objective_params_t, psd_alpha, 1, 1e-3, 10, 0, "-",
+        "alpha of eq. 13: a whole one the printed power, any other sgn(x)|x|^alpha (as df_alpha)"),
     OPT_ENUM("psd_sided", objective_params_t, psd_sided, psd_sides,
              "eq. 13 as printed: two_sided (default) | louder (only bands above the target)"),
     ENUM("psd_norm", objective_params_t, psd_norm, psd_norms,

@@ -405,6 +405,18 @@ static void sn_curve(void **state)
     assert_close(fatigue_life(&t, 1000e6), 1e6, 1e-12, 0);
     assert_close(fatigue_life(&t, sqrt(900e6 * 1000e6)), 1e7, 1e-9, 0);
     assert_true(fatigue_life(&t, 1300e6) < 1e4);
+    /* a table whose first point lies before N_D: its first segment goes on
+     * below it, down to sigma_D (950 MPa), not infinite at once */
+    t.n_points = 2;
+    t.point_stress[0] = 1010e6;
+    t.point_cycles[0] = 1e6;
+    t.point_stress[1] = 1200e6;
+    t.point_cycles[1] = 1e5;
+    double k = log(1e5 / 1e6) / log(1200.0 / 1010.0); /* the segment's log-log slope */
+    assert_close(fatigue_life(&t, 1007e6), 1e6 * pow(1007.0 / 1010.0, k), 1e-9, 0);
+    assert_true(fatigue_life(&t, 1007e6) > 1e6 &&
+                fatigue_life(&t, 951e6) > fatigue_life(&t, 1007e6));
+    assert_true(isinf(fatigue_life(&t, 950e6)));
 }
 
 int main(void)
