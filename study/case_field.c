@@ -266,6 +266,32 @@ int case_io_validate(const case_t *c, err_t *e)
     return rc;
 }
 
+uint64_t case_io_text_hash(const char *text)
+{
+    uint64_t h = HASH_FNV1A_INIT;
+    const char *run = text; /* the text since the last part hashed */
+    bool in_string = false;
+    for (const char *p = text; *p; p++) {
+        if (in_string) {
+            if (*p == '\\' && p[1])
+                p++; /* an escaped character, a quote included */
+            else if (*p == '"')
+                in_string = false;
+        } else if (*p == '"') {
+            in_string = true;
+        } else if (*p == '#') {
+            const char *end = p;
+            while (end > run && (end[-1] == ' ' || end[-1] == '\t'))
+                end--;
+            h = hash_fnv1a(h, run, (size_t)(end - run));
+            while (p[1] && p[1] != '\n')
+                p++;
+            run = p + 1; /* the newline is the next part's */
+        }
+    }
+    return hash_fnv1a(h, run, strlen(run));
+}
+
 int case_io_digest(const case_t *c, char out[CASE_DIGEST_LEN + 1], err_t *e)
 {
     char *buf = NULL;
@@ -274,7 +300,7 @@ int case_io_digest(const case_t *c, char out[CASE_DIGEST_LEN + 1], err_t *e)
         return err_prefix(e, "the case's digest");
     /* an identity check against accidents (another case, an edited file),
      * not a defence against forgery, so no cryptographic hash */
-    uint64_t h = hash_fnv1a(HASH_FNV1A_INIT, buf, strlen(buf));
+    uint64_t h = case_io_text_hash(buf);
     free(buf);
     snprintf(out, CASE_DIGEST_LEN + 1, "%016" PRIx64, h);
     return SO_OK;

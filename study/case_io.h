@@ -10,6 +10,7 @@
 #define SHOCKOPT_CASE_IO_H
 
 #include <stdbool.h>
+#include <stdint.h>
 #include <stdio.h>
 
 #include "case.h"
@@ -118,5 +119,11 @@ int case_stack_remove(case_t *c, direction_t k, int i, err_t *e);
  * Checkpoints and the header comments of output files record it. */
 #define CASE_DIGEST_LEN 16
 int case_io_digest(const case_t *c, char out[CASE_DIGEST_LEN + 1], err_t *e);
+/* The hash of case text as case_io_digest takes it: its comments (from a '#'
+ * outside a string to the line's end, and the blanks before it) left out,
+ * so the writer's documentation of a key is no part of the case (found by
+ * review: a help text changed in a new build refused the resume of a run
+ * started by the one before). */
+uint64_t case_io_text_hash(const char *text);
 
 #endif

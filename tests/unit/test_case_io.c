@@ -599,6 +599,16 @@ static void digest_follows_content_not_spelling(void **state)
     b->fluid.temperature += 1.0;
     assert_int_equal(case_io_digest(b, db, &e), SO_OK);
     assert_string_not_equal(da, db);
+    /* the writer's comments (a key's documentation, which a new build may
+     * reword) are no part of the digest; a '#' inside a string is */
+    assert_true(case_io_text_hash("a = 1;  # one\nb = \"x # y\";\n") ==
+                case_io_text_hash("a = 1; # the first, reworded\nb = \"x # y\";\n"));
+    assert_true(case_io_text_hash("a = 1;\nb = \"x # y\";\n") ==
+                case_io_text_hash("a = 1;  # one\nb = \"x # y\";  # \"quoted\"\n"));
+    assert_true(case_io_text_hash("b = \"x # y\";\n") != case_io_text_hash("b = \"x # z\";\n"));
+    assert_true(case_io_text_hash("b = \"a\\\" # y\";\n") !=
+                case_io_text_hash("b = \"a\\\" # z\";\n"));
+    assert_true(case_io_text_hash("a = 1;\n") != case_io_text_hash("a = 2;\n"));
     free(alt);
     free(a);
     free(b);
