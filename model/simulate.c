@@ -12,6 +12,7 @@
 #include "simulate.h"
 
 #include <cvode/cvode.h>
+#include <gsl/gsl_eigen.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -477,12 +478,67 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
     return rc ? rc : rs;
 }
 
+/* The rig loop at rest, linearized (check_stability): an unstable loop
+ * rings in a limit cycle whose spectrum eps_PSD would read as the design's
+ * (found by review: K_dp = 0, which MODEL.md §7 says is unstable, gave #19
+ * eps_PSD 0.146 and "feasible", 42 dB at 94 Hz hidden by a target that rang
+ * as much).  GSL's nonsymmetric eigensolver on the n x n Jacobian (n <= 13:
+ * microseconds beside the run). */
+static int check_stability(sim_run_t *run, err_t *e)
+{
+    sim_ctx_t *s = &run->s;
+    int n = s->n, rc = SO_OK;
+    double jac[SIM_MAX_STATES * SIM_MAX_STATES];
+    if (sim_jac(s, 0.0, N_VGetArrayPointer(run->y), jac))
+        return SO_OK; /* valve dynamics: no analytic Jacobian, not checked */
+    gsl_matrix *m = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
+    if (!m || !ev || !w) {
+        rc = err_set(e, SO_ERR_RUN, "rig stability check: out of memory");
+        goto cleanup;
+    }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) /* the Jacobian is column-major */
+            gsl_matrix_set(m, (size_t)i, (size_t)j, jac[j * n + i]);
+    gsl_eigen_nonsymm_params(0, 1, w); /* balanced: the states' scales span 1e-3 .. 1e7 */
+    if (gsl_eigen_nonsymm(m, ev, w) != GSL_SUCCESS) {
+        rc = err_set(e, SO_ERR_RUN, "rig stability check: the eigenvalues did not converge");
+        goto cleanup;
+    }
+    double grow = -INFINITY, im = 0;
+    for (int i = 0; i < n; i++) {
+        gsl_complex z = gsl_vector_complex_get(ev, (size_t)i);
+        if (GSL_REAL(z) > grow) {
+            grow = GSL_REAL(z);
+            im = fabs(GSL_IMAG(z));
+        }
+    }
+    if (grow > SIM_UNSTABLE_GROWTH)
+        rc = err_set(e, SO_ERR_RUN,
+                     "the rig loop is unstable at rest: a mode at %.1f Hz grows at %.3g 1/s "
+                     "(x e in %.3g ms); its spectrum would be a limit cycle's, not the design's "
+                     "(rig.dp_feedback_per_Pa %g /Pa, the PID gains and the actuator: MODEL.md "
+                     "§7 gives K_dp = 1e-8 stable, 0 and above about 1.7e-8 not)",
+                     im / (2 * M_PI), grow, 1e3 / grow, s->c->rig.dp_feedback);
+cleanup:
+    if (w)
+        gsl_eigen_nonsymm_free(w);
+    if (ev)
+        gsl_vector_complex_free(ev);
+    if (m)
+        gsl_matrix_free(m);
+    return rc;
+}
+
 int simulate_run(const case_t *c, const design_t *d, const sim_options_t *o, sim_result_t *r,
                  err_t *e)
 {
     sim_run_t run;
     memset(r, 0, sizeof *r);
     int rc = run_open(&run, c, d, o, r, e);
+    if (!rc && o->check_stability && o->mode == SIM_RIG)
+        rc = check_stability(&run, e);
     if (!rc)
         rc = integrate(&run, r, e);
     run_close(&run);

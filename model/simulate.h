@@ -56,7 +56,14 @@ typedef struct {
                                 other output NULL, the same bits: three arrays less
                                 to fault in per run (8 bytes a sample each) */
     bool valve_lifts;        /* with valve dynamics: also store the elements' lift states */
+    bool check_stability;    /* rig: refuse a loop unstable at rest (SIM_UNSTABLE_GROWTH) */
 } sim_options_t;
+
+/* check_stability: the rig loop linearized at its starting equilibrium (the
+ * analytic Jacobian's eigenvalues; none without one: valve dynamics) may
+ * have no mode growing faster than this (1/s: e-fold in 1 000 s; a stable
+ * loop's slowest modes are ~1e-11 from 0, round-off) */
+#define SIM_UNSTABLE_GROWTH 1e-3
 
 /* The valve elements with lift states (valve_dyn.h: stack and check valve,
  * rebound then compression). */

@@ -86,6 +86,7 @@ static int run_record(const vibration_t *v, const case_t *c, const design_t *d, 
      * of the paper case at 32 s, 4 210 -> 2 670 page faults, ~10 us each here) */
     o.accelerations_only = true;
     o.rod_acc_only = c->spectrum.output != SPEC_OUT_ACTUATOR;
+    o.check_stability = true; /* a ringing loop is no measurement of the design */
     sim_result_t r;
     int rc = simulate_run(c, d, &o, &r, e);
     if (stats)

@@ -366,6 +366,32 @@ static void pid_tracks_1hz(void **state)
     assert_true(acc > 20 * acc_stable);
 }
 
+/* A loop unstable at rest is refused before its run (found by review:
+ * K_dp = 0 gave a limit cycle whose spectrum eps_PSD read as #19's, and
+ * "feasible"): MODEL.md §7's 0 and above ~1.7e-8 are, 1e-8 is not; the
+ * message names the mode and the key. */
+static void unstable_rig_loop_refused(void **state)
+{
+    (void)state;
+    const double kdp[] = {0.0, 3e-8, 1e-8};
+    const char *hz[] = {"a mode at 94.", "a mode at 181.", NULL};
+    for (int i = 0; i < 3; i++) {
+        case_t c = base;
+        c.rig.dp_feedback = kdp[i];
+        vibration_t *v = NULL;
+        err_t e = {0};
+        int rc = vibration_create(&c, true, &v, &e);
+        if (!hz[i]) {
+            if (rc)
+                fail_msg("K_dp %g: %s", kdp[i], e.msg);
+        } else if (rc == SO_OK || !strstr(e.msg, "the rig loop is unstable at rest") ||
+                   !strstr(e.msg, hz[i]) || !strstr(e.msg, "rig.dp_feedback_per_Pa")) {
+            fail_msg("K_dp %g: %s", kdp[i], rc ? e.msg : "accepted");
+        }
+        vibration_free(v);
+    }
+}
+
 /* ---- §10 item 10: spectrum ---- */
 
 static void parseval_and_sine(void **state)
@@ -692,6 +718,7 @@ int main(void)
         cmocka_unit_test(dyno_loop_compensates_at_each_stroke),
         cmocka_unit_test(rig_resonance),
         cmocka_unit_test(pid_tracks_1hz),
+        cmocka_unit_test(unstable_rig_loop_refused),
         cmocka_unit_test(parseval_and_sine),
         cmocka_unit_test(excitation_statistics),
         cmocka_unit_test(noise_gain_of_the_whole_response),
