@@ -78,6 +78,7 @@ static snap_t *snapshot(const app_t *a, err_t *e)
     s->c = *a->c;
     memcpy(s->level, a->level, sizeof s->level);
     memcpy(s->path, a->path, sizeof s->path);
+    s->stamp = a->stamp;
     s->file_step = false;
     return s;
 }
@@ -130,8 +131,10 @@ static reaction_t restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int 
     bool moved = s->file_step && strcmp(a->path, s->path) != 0;
     *a->c = s->c;
     memcpy(a->level, s->level, sizeof a->level);
-    if (s->file_step)
+    if (s->file_step) {
         memcpy(a->path, s->path, sizeof a->path);
+        a->stamp = s->stamp;
+    }
     free(s);
     a->dirty = true;
     if (moved)
@@ -458,6 +461,34 @@ void app_rank_front(app_t *a)
     a->nrank = a->opt->n;
 }
 
+static app_file_stamp_t stamp_of(const char *path)
+{
+    struct stat st;
+    app_file_stamp_t s = {0};
+    if (path[0] && stat(path, &st) == 0)
+        s = (app_file_stamp_t){true,
+                               (unsigned long long)st.st_dev,
+                               (unsigned long long)st.st_ino,
+                               (unsigned long long)st.st_size,
+                               (long long)st.st_mtim.tv_sec,
+                               (long long)st.st_mtim.tv_nsec};
+    return s;
+}
+
+void app_file_stamp(app_t *a)
+{
+    a->stamp = stamp_of(a->path);
+}
+
+bool app_file_changed(const app_t *a)
+{
+    app_file_stamp_t now = stamp_of(a->path);
+    const app_file_stamp_t *was = &a->stamp;
+    return was->known && now.known &&
+           (now.dev != was->dev || now.ino != was->ino || now.size != was->size ||
+            now.mtime_s != was->mtime_s || now.mtime_ns != was->mtime_ns);
+}
+
 void app_load_design_of_case(app_t *a)
 {
     int k = case_find_design(a->c, APP_SAVED_DESIGN);
@@ -592,6 +623,7 @@ reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume
         }
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", path);
+        app_file_stamp(a);
         app_load_design_of_case(a);
         a->dirty = false;
         r = REACT_EVAL;

@@ -37,10 +37,19 @@ enum { C_HEAD = 1, C_BAD, C_GOOD, C_BAR, C_SERIES }; /* colour pairs; series fro
  * file opened after.  Other steps leave the file as it is now (an edit undone
  * after a save-as stays with the file saved to).  The session's choice of the
  * design compared with (C, n) is no case edit and not undone. */
+/* What the case's file was when this session last read or wrote it: ^S
+ * asks before writing over a file changed since (app_file_changed). */
+typedef struct {
+    bool known;
+    unsigned long long dev, ino, size;
+    long long mtime_s, mtime_ns;
+} app_file_stamp_t;
+
 typedef struct {
     case_t c;
     int level[CASE_NVARS];
     char path[512];
+    app_file_stamp_t stamp;
     bool file_step;
 } snap_t;
 
@@ -52,6 +61,7 @@ typedef reaction_t (*app_answer_fn)(struct app *a, void *ctx, const char *text);
 typedef struct app {
     case_t *c;
     char path[512];
+    app_file_stamp_t stamp; /* path's file as last read or written here */
     bool dirty;
     int level[CASE_NVARS];
     design_t d;
@@ -187,6 +197,12 @@ void app_clear_stack(snap_t **s, int *n);
 int app_push_undo(app_t *a, err_t *e);
 /* The same for a step that is about to change the case's file (a->path). */
 int app_push_undo_file(app_t *a, err_t *e);
+/* a->path's file as it is now, read or written by this session (stamp). */
+void app_file_stamp(app_t *a);
+/* Whether a->path's file differs from its stamp: another program (another
+ * TUI, an editor) wrote it since (found by review: ^S overwrote a case
+ * another TUI had saved, its edits lost).  A file gone is no change. */
+bool app_file_changed(const app_t *a);
 /* u / U: back (forward) one change; REACT_EVAL, or a message why not. */
 reaction_t app_undo(app_t *a);
 reaction_t app_redo(app_t *a);

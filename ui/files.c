@@ -62,6 +62,7 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
     } else {
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
+        app_file_stamp(a);
         a->dirty = false;
         app_say(a, false, "saved %s", t);
         if (quit)
@@ -87,6 +88,19 @@ static bool in_run_dir(const char *path)
            exists(progress);
 }
 
+/* The case's own file changed on disk since this session read or wrote it:
+ * written over only after a y. */
+static reaction_t ask_changed(app_t *a, void *ctx, const char *t)
+{
+    char q[LINE_EDIT_MAX + 120];
+    snprintf(q, sizeof q,
+             "%s changed on disk since it was opened or saved here (another TUI, an editor?): "
+             "overwrite it?",
+             t);
+    app_confirm(a, q, write_case, ctx, t);
+    return REACT_DRAW;
+}
+
 /* Another file of that name is overwritten only after a y; the case's own
  * file is saved over without asking (that is what Save means), unless it is
  * a run's. */
@@ -103,6 +117,8 @@ static reaction_t typed_save(app_t *a, void *ctx, const char *t)
         app_confirm(a, q, write_case, ctx, t);
         return REACT_DRAW;
     }
+    if (!strcmp(t, a->path) && app_file_changed(a))
+        return ask_changed(a, ctx, t);
     return write_case(a, ctx, t);
 }
 
@@ -119,6 +135,8 @@ reaction_t files_save_now(app_t *a)
 {
     char path[sizeof a->path];
     memcpy(path, a->path, sizeof path); /* write_case sets a->path */
+    if (path[0] && !in_run_dir(path) && app_file_changed(a))
+        return ask_changed(a, NULL, path);
     return path[0] && !in_run_dir(path) ? write_case(a, NULL, path) : files_save(a);
 }
 
@@ -137,6 +155,7 @@ static reaction_t typed_open(app_t *a, void *ctx, const char *t)
     } else {
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
+        app_file_stamp(a);
         app_load_design_of_case(a);
         a->cmp_own = false; /* compared with the new case's reference_design */
         a->dirty = false;

@@ -393,8 +393,10 @@ static int tui_open(tui_t *t, const tui_options_t *args, err_t *e)
         return err_set(e, SO_ERR_RUN, "out of memory");
     if (case_io_load(args->case_path, a->c, e))
         return SO_ERR_INPUT;
-    if (args->case_path)
+    if (args->case_path) {
         snprintf(a->path, sizeof a->path, "%.511s", args->case_path);
+        app_file_stamp(a);
+    }
     if (pipe(a->wake) || fcntl(a->wake[1], F_SETFL, O_NONBLOCK) ||
         fcntl(a->wake[0], F_SETFL, O_NONBLOCK) || fcntl(a->wake[0], F_SETFD, FD_CLOEXEC) ||
         fcntl(a->wake[1], F_SETFD, FD_CLOEXEC))

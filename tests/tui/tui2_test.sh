@@ -317,6 +317,29 @@ fi
 TUI_EXITS0=0
 $T resize-window -t so -x 80 -y 24
 
+# ^S over the case's file that another program wrote since it was opened
+# asks first (found by review: another TUI's saved edit was overwritten)
+$BIN case default > "$WORK/shared.cfg"
+start -c shared.cfg
+check "a case another program will write" "eps_PSD = 0.1" 20
+keys j +
+sleep 0.3
+printf '# written by someone else\n' >> "$WORK/shared.cfg"
+cp "$WORK/shared.cfg" "$WORK/shared.theirs"
+keys C-s
+check "Ctrl-S on a file changed on disk asks" "changed on disk since it was opened or saved here" 10
+keys n
+sleep 0.3
+if cmp -s "$WORK/shared.cfg" "$WORK/shared.theirs"; then ok "n leaves the other program's file"; else bad "n wrote over the changed file"; fi
+keys C-s
+check "asked again" "changed on disk since it was opened or saved here" 10
+keys y
+check "y saves" "saved shared.cfg" 10
+keys j + C-s
+check "saved again without a question: the file is this session's now" "saved shared.cfg" 10
+if screen | grep -q "changed on disk"; then bad "asked about its own save"; else ok "no question after its own save"; fi
+quit
+
 full_case 31 "$WORK/room.cfg"
 start -c room.cfg
 check "a case with 31 named designs opens" "eps_PSD = 0.1" 20
