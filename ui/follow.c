@@ -40,6 +40,8 @@ struct follow {
     char front_err[300];       /* why pareto.csv did not read ("" it did) */
     opt_status_t *st;          /* published, under lock */
     opt_status_t *work;        /* the thread's */
+    opt_status_t *before;      /* what was published when this job began */
+    bool fresh;                /* a new run's directory, made by follow_start */
 };
 
 static void wake(follow_t *f)
@@ -278,14 +280,37 @@ static bool nap(follow_t *f)
     return go;
 }
 
+/* A new run's directory whose process refused to start holds only the case
+ * follow_start saved and the run.log of the refusal: removed, as a refused
+ * `optimize --detach` leaves none (found by review: an "unknown" run on the
+ * Runs screen); anything else in it stays. */
+static void drop_fresh_dir(const follow_t *f)
+{
+    char path[RUNS_PATH_MAX + 64];
+    if (f->nargs >= 4 && !strcmp(f->args[2], "-c"))
+        unlink(f->args[3]);
+    if (run_dir_path(f->dir, RUN_FILE_LOG, path, sizeof path, NULL) == SO_OK)
+        unlink(path);
+    rmdir(f->dir);
+}
+
 static void *follow_main(void *arg)
 {
     follow_t *f = arg;
     opt_status_t *o = f->work;
     char out[2048];
     if (f->nargs && spawn(f, out, sizeof out) != 0) {
-        last_message(out, o->status, sizeof o->status);
-        o->running = false;
+        /* refused (a case the rig refuses, a directory in use): the run
+         * shown before stays shown, with the reason (found by review: its
+         * front was wiped and the reason cut at 256 bytes) */
+        char why[sizeof o->status];
+        last_message(out, why, sizeof why);
+        memcpy(o, f->before, sizeof *o);
+        o->running = o->saw_running = o->refining = false;
+        o->start_failed = true;
+        snprintf(o->status, sizeof o->status, "%s", why);
+        if (f->fresh)
+            drop_fresh_dir(f);
         pthread_mutex_lock(&f->lock);
         f->spawning = f->stop_asked = false;
         pthread_mutex_unlock(&f->lock);
@@ -342,9 +367,10 @@ follow_t *follow_create(int wake_fd)
     f->c = malloc(sizeof *f->c);
     f->st = calloc(1, sizeof *f->st);
     f->work = calloc(1, sizeof *f->work);
+    f->before = calloc(1, sizeof *f->before);
     pthread_mutex_init(&f->lock, NULL);
     pthread_cond_init(&f->cond, NULL);
-    if (!f->c || !f->st || !f->work) {
+    if (!f->c || !f->st || !f->work || !f->before) {
         follow_free(f);
         return NULL;
     }
@@ -375,6 +401,7 @@ void follow_free(follow_t *f)
     free(f->c);
     free(f->st);
     free(f->work);
+    free(f->before);
     free(f);
 }
 
@@ -386,6 +413,9 @@ static int begin(follow_t *f, const char *dir, const case_t *c, err_t *e)
         return err_set(e, SO_ERR_INPUT, "%.200s...: the path is too long", dir);
     *f->c = *c;
     f->front_err[0] = '\0';
+    pthread_mutex_lock(&f->lock);
+    memcpy(f->before, f->st, sizeof *f->before); /* shown again if the start is refused */
+    pthread_mutex_unlock(&f->lock);
     memset(f->work, 0, sizeof *f->work);
     f->work->running = true; /* until the directory says more */
     snprintf(f->work->status, sizeof f->work->status, "%s", f->nargs ? "starting" : "running");
@@ -447,12 +477,14 @@ int follow_start(follow_t *f, const char *folder, const case_t *c, const char *c
     const char *argv[] = {"shockopt", "optimize", "-c",         file,   "--out",
                           dir,        "--detach", "--runs-dir", folder, NULL};
     set_args(f, argv);
+    f->fresh = true;
     return begin(f, dir, c, e);
 }
 
 int follow_attach(follow_t *f, const char *dir, const case_t *c, err_t *e)
 {
     f->nargs = 0;
+    f->fresh = false;
     return begin(f, dir, c, e);
 }
 
@@ -461,6 +493,7 @@ int follow_resume(follow_t *f, const char *folder, const char *dir, const case_t
     const char *argv[] = {"shockopt", "optimize",   "--resume", dir,
                           "--detach", "--runs-dir", folder,     NULL};
     set_args(f, argv);
+    f->fresh = false;
     return begin(f, dir, c, e);
 }
 

@@ -147,7 +147,9 @@ typedef struct {
     double psd_record_s;   /* the record of the front's eps_PSD: 0 = not run */
     bool refined;          /* the front is the long-record one */
     char refine_note[160]; /* how the refine went ("" when it did not run) */
-    char status[256];      /* how it ended, or an error */
+    char status[1024];     /* how it ended, or an error (a run's message whole) */
+    bool start_failed;     /* its process refused to start: status says why, the rest is
+                            * the run shown before it (follow.c) */
     long version;          /* bumps with every update */
 } opt_status_t;
 

@@ -298,7 +298,9 @@ static reaction_t collect(app_t *a)
         r |= REACT_RANK;
         /* a failed run's front stays in its directory; an empty one is no front */
         bool ended = was && !a->opt->running && a->opt->saw_running;
-        if (ended && (a->opt->failed || a->opt->n == 0)) {
+        if (was && !a->opt->running && a->opt->start_failed) /* kept in m, marked */
+            app_say(a, true, "optimization not started: %s", a->opt->status);
+        else if (ended && (a->opt->failed || a->opt->n == 0)) {
             app_say(a, a->opt->failed, "optimization: %s", a->opt->status);
         } else if (ended) {
             a->autosave[0] = '\0';

@@ -158,6 +158,21 @@ $BIN runs stop "$long" 2>/dev/null
 check "Optimize follows it to its end" "cancelled after generation" 30
 quit
 
+# ---- a start the run's process refuses (the rig loop unstable: K_dp = 0):
+# the reason whole, kept in m, the front shown before left, no directory left
+# behind (found by review: "optimization started", the reason cut at 256
+# bytes, the front wiped, an "unknown" run on Runs)
+$BIN case default | sed 's/^  dp_feedback_per_Pa = 1e-8; .*/  dp_feedback_per_Pa = 0.0;/' > "$WORK/unstable.cfg"
+grep -q "^  dp_feedback_per_Pa = 0.0;" "$WORK/unstable.cfg" || bad "the unstable case" "$(grep dp_feedback "$WORK/unstable.cfg")"
+start -c unstable.cfg
+keys F5 s
+check "a refused start says so" "optimization not started: shockopt optimize:" 60
+keys m
+check "the reason whole in m" "(rig.dp_feedback_per_Pa 0 /Pa" 10
+keys Escape
+if ls -d "$RUNS"/unstable-* >/dev/null 2>&1; then bad "a refused start left a directory" "$(ls "$RUNS")"; else ok "no directory left by the refused start"; fi
+quit
+
 # ---- the header's bytes: a run whose generations come tens of times a second
 # (memo hits; here a stand-in: a live process's lock and progress.cfg
 # replaced by this script) followed on the Design screen for HEADER_S s
