@@ -106,8 +106,8 @@ static void draw(screen_t *s, app_t *a)
     y += app_print_wrap(y, 1, 3, line);
     app_print(y++, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);
-    char eta[32] = "-"; /* not known yet (setting up, no rate) */
-    if (isfinite(p->eta) && p->eta >= 0)
+    char eta[32] = "-"; /* not known yet (setting up, no rate), or the run is over */
+    if (o->running && isfinite(p->eta) && p->eta >= 0)
         snprintf(eta, sizeof eta, "%.0f s", p->eta);
     app_print(y++, 3, "hypervolume %.5g, elapsed %.1f s, ETA %s", p->hv, p->elapsed, eta);
     char dir[1024];

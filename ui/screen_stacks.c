@@ -139,10 +139,10 @@ static void draw(screen_t *s, app_t *a)
     for (int r = 0; r < f.count; r++)
         draw_row(ss, a, lv->top + r, f.y + r, lv->top + r == lv->sel);
     int y = f.y + f.count + 1;
-    if (v->critical >= 0 && y < LINES - 3)
-        app_print(y++, 1,
-                  "* the critical disc of the valve (eq. 14); a ring shim narrower than "
-                  "its neighbours leaves a gap");
+    if (v->critical >= 0 && y < LINES - 3) /* wrapped at words: 80 columns cut it (review) */
+        y += app_print_wrap(y, 1, 3,
+                            "* the critical disc of the valve (eq. 14); a ring shim narrower "
+                            "than its neighbours leaves a gap");
     for (int k = 0; k < DIR_COUNT && y < LINES - 3; k++, y++) {
         const case_stack_view_t *w = &ss->view[k];
         if (ss->view_rc[k])

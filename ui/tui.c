@@ -228,7 +228,7 @@ static void draw(tui_t *t, const char *cause)
     if (too_small()) {
         mvprintw(0, 0, "terminal too small: %dx%d", COLS, LINES);
         mvprintw(1, 0, "shockopt needs %dx%d", MIN_W, MIN_H);
-        mvprintw(2, 0, "keys wait until then (q quits)");
+        mvprintw(2, 0, "keys are ignored until then (q quits)");
         refresh();
         return;
     }

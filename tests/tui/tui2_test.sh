@@ -307,7 +307,7 @@ keys F2 j +
 check "an unsaved edit" "(modified)"
 TUI_EXITS0=$(tui_exits)
 $T resize-window -t so -x 60 -y 20
-check "the notice" "keys wait until then (q quits)"
+check "the notice" "keys are ignored until then (q quits)"
 keys q
 if wait_until 10 sh -c "[ \$(grep -c EXITED '$WORK/exit.log') -gt $TUI_EXITS0 ]" && [ -s "$WORK/small.cfg.save" ]; then
     ok "q quit the too-small TUI, the edits in small.cfg.save"

@@ -269,7 +269,7 @@ check "below 80x24: a notice, no garbage" "terminal too small: 60x20"
 # keys behind the notice act on nothing (found by review: + changed the
 # design, d deleted a band row unseen)
 keys + + F3 d
-check "the notice says keys wait" "keys wait until then"
+check "the notice says keys are ignored" "keys are ignored until then"
 $T resize-window -t so -x 80 -y 24
 check "and back to 80x24" "shockopt Design"
 if [ -n "$design_before" ] && [ "$(design_shown)" = "$design_before" ]; then
