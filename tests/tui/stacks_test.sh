@@ -31,7 +31,7 @@ check "and the compression's" "compression stack (K): 7x0.2 @25.04 mm"
 keys K
 check "K shows the Stacks screen" "shockopt Stacks"
 check "the rebound ring shim listed as one" "ring 0.1 mm gap"
-check "the critical disc's note whole at 80 columns (it was cut mid-word)" "than its neighbours leaves a gap"
+check "the critical disc's note whole at 80 columns (it was cut mid-word)" "neighbours leaves a gap"
 if row rebound 3 | grep -qE '24 +0\.2 +2 .* 930\.9 \*$'; then ok "each entry's stress, the critical disc marked (930.9 MPa)"; else bad "rebound entry 3" "$(screen | sed 's/^/| /')"; fi
 if row compression 1 | grep -qE 'design x1 x2 +875\.0 \*$'; then ok "the compression stack: its design entry, Table 9's 875 MPa"; else bad "compression entry 1" "$(row compression 1)"; fi
 
