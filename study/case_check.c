@@ -140,6 +140,33 @@ int case_load_cross_check(const case_load_ctx_t *x, const config_t *cfg, case_t 
         return case_load_fail(x, config_lookup(cfg, "damper.rod_area_m2"),
                               "rod area must be smaller than the piston area %g m^2",
                               d->piston_area);
+    /* a valve's discs lie on the piston: none wider than its bore (found by
+     * review: a 99 mm disc on the 35.7 mm piston was taken, its forces
+     * changed without a word) */
+    double bore = 2 * sqrt(d->piston_area / M_PI);
+    for (int k = 0; k < DIR_COUNT; k++) {
+        const valve_geometry_t *g = &c->valve[k];
+        const char *dn = direction_name((direction_t)k);
+        char path[80];
+        if (2 * g->outer_radius > bore) {
+            snprintf(path, sizeof path, "valves.%s.outer_radius_mm", dn);
+            return case_load_fail(x, config_lookup(cfg, path),
+                                  "a disc of %.4g mm diameter is wider than the piston's %.4g mm "
+                                  "bore (damper.piston_area_m2 %g m^2)",
+                                  2 * g->outer_radius / MM, bore / MM, d->piston_area);
+        }
+        for (int i = 0; i < g->stack.n; i++)
+            if (g->stack.entry[i].diameter > bore) {
+                snprintf(path, sizeof path, "valves.%s.stack", dn);
+                config_setting_t *st = config_lookup(cfg, path);
+                config_setting_t *en = st ? config_setting_get_elem(st, (unsigned)i) : NULL;
+                return case_load_fail(
+                    x, en ? en : st,
+                    "valves.%s.stack[%d].diameter_mm: %.4g mm, wider than the piston's %.4g mm "
+                    "bore (damper.piston_area_m2 %g m^2)",
+                    dn, i, g->stack.entry[i].diameter / MM, bore / MM, d->piston_area);
+            }
+    }
     const objective_params_t *o = &c->objectives;
     if (!(o->psd_f_lo < o->psd_f_hi))
         return case_load_fail(x, config_lookup(cfg, "objectives.psd_high_Hz"),

@@ -175,6 +175,11 @@ static const bad_case_t bad_cases[] = {
     {"seat_land_range", "seat_land_mm = 0.0;", "seat_land_mm = 30;", NULL, 0,
      "valves.rebound.seat_land_mm", "allowed [0, 20] mm"},
     /* valves.*.stack (model.md §5.2) */
+    {"disc_wider_than_the_bore", "{ design = true; }              #",
+     "{ design = true; diameter_mm = 99.0; } #", NULL, 0, "valves.rebound.stack[0].diameter_mm",
+     "wider than the piston's 35.68 mm bore"},
+    {"seat_wider_than_the_bore", "outer_radius_mm = 13.32933;", "outer_radius_mm = 20.0;", NULL, 0,
+     "valves.rebound.outer_radius_mm", "wider than the piston's 35.68 mm bore"},
     {"stack_unknown_key", "{ design = true; }              #",
      "{ design = true; diameter_m = 20.0; } #", NULL, 0, "valves.rebound.stack[0].diameter_m",
      "did you mean 'diameter_mm'"},
@@ -365,7 +370,7 @@ static void round_trip_awkward_values(void **state)
     for (int i = 0; i < 200; i++) {
         s = s * 6364136223846793005ULL + 1442695040888963407ULL;
         double u = (double)(s >> 11) / 9007199254740992.0;
-        c->valve[0].outer_radius = 9e-3 + 10e-3 * u;
+        c->valve[0].outer_radius = 9e-3 + 8e-3 * u; /* a disc inside the 35.7 mm bore */
         c->valve[1].preload = 1e-5 * u;
         c->valve[0].port_area = 1e-5 + 1e-4 * u;
         c->damper.gas_pressure = 2e5 + 4e6 * u;
