@@ -225,8 +225,9 @@ static reaction_t typed(app_t *a, void *ctx, const char *t)
     band_row_t *b = &c->band[dir].row[idx];
     reaction_t r = REACT_DRAW;
     if (set_cell(b, bs->col, t, &e) || bands_check_row(&c->band[dir], idx, NULL, &e) ||
-        case_io_validate(c, &e)) {
-        app_say(a, true, "refused: %s", e.msg);
+        case_io_validate(c, &e)) { /* which row: the list may have scrolled (review) */
+        app_say(a, true, "refused: %s band row %d: %s", direction_name((direction_t)dir), idx + 1,
+                e.msg);
     } else if (app_push_undo(a, &e)) {
         app_fail(a, &e);
     } else {

@@ -76,7 +76,7 @@ check "an asymmetric band: where eq. 11 aims is said" "aims at 205"
 if row1 | grep -q " 180  *200  *230 -10.0/+15.0 "; then ok "the row: 180 / 200 / 230, -10.0/+15.0 %"; else bad "row 1 after max 230" "$(row1)"; fi
 keys h h Enter 2 0 5 Enter
 check "a min above the nominal is refused, not a moved nominal" \
-    "refused: min 205 N above the nominal 200 N"
+    "refused: rebound band row 1: min 205 N above the nominal 200 N"
 keys C-s
 check "Ctrl-S saves the case" "saved b.cfg"
 if grep -q "velocity_m_per_s = 0.13; min_N = 180.0; *nominal_N = 200.0; *max_N = 230.0;" "$WORK/b.cfg"; then
@@ -106,7 +106,7 @@ check "tol -8/+12: an asymmetric band typed" "rebound row 1 updated: 193.2 / 210
 keys Enter 5 Enter
 check "tol 5: symmetric again" "rebound row 1 updated: 199.5 / 210 / 220.5 N, tolerance ±5.0 %"
 keys Enter x Enter
-check "a tolerance that is not one is refused" "refused: 'x' is not a tolerance"
+check "a tolerance that is not one is refused" "refused: rebound band row 1: 'x' is not a tolerance"
 quit
 
 # ---- the reference: saving keeps it; C picks the design compared with,

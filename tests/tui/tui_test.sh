@@ -71,7 +71,7 @@ check "Bands screen" "tol %"
 keys l l l Enter
 check "band cell editor opens" "rebound row 1 max N: 220"
 keys BSpace BSpace BSpace 1 9 9 Enter
-check "a max below the nominal is refused" "refused: max 199 N below the nominal 200 N"
+check "a max below the nominal is refused" "refused: rebound band row 1: max 199 N below the nominal 200 N"
 keys h Enter 1 8 9 . 5 Enter
 check "the nominal moves min and max with it" "rebound row 1 updated: 170.55 / 189.5 / 208.45 N"
 keys h Enter 1 8 0 Enter
@@ -80,7 +80,7 @@ keys l l Enter 1 9 9 Enter
 check "edited band point becomes out of band" "199!"
 keys l Escape
 keys h h h h j Enter BSpace BSpace BSpace BSpace 0 . 1 Enter
-check "refused band input gets a message" "refused: velocities must increase"
+check "refused band input gets a message" "refused: rebound band row 2: velocities must increase"
 keys Escape
 keys a
 check "a adds a band row" "rebound       7"
