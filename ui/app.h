@@ -62,6 +62,7 @@ typedef struct app {
     case_t *c;
     char path[512];
     app_file_stamp_t stamp; /* path's file as last read or written here */
+    bool comments_said;     /* a save over an existing file said its comments go (once) */
     bool dirty;
     int level[CASE_NVARS];
     design_t d;

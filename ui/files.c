@@ -57,6 +57,7 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
         return app_fail(a, &e);
     }
     reaction_t r = REACT_DRAW;
+    bool over = exists(t); /* its own comments go: said once a session, as case save says */
     if (case_to_save(a, c, &e) || case_io_save(t, c, &e)) {
         app_fail(a, &e);
     } else {
@@ -64,7 +65,15 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
         snprintf(a->path, sizeof a->path, "%.511s", t);
         app_file_stamp(a);
         a->dirty = false;
-        app_say(a, false, "saved %s", t);
+        if (over && !a->comments_said) {
+            a->comments_said = true;
+            app_say(a, true,
+                    "saved %s: written from the values, its own comments replaced by the "
+                    "program's (notes that must stay go in the designs' note fields)",
+                    t);
+        } else {
+            app_say(a, false, "saved %s", t);
+        }
         if (quit)
             r |= REACT_QUIT;
     }

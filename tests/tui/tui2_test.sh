@@ -335,9 +335,11 @@ keys C-s
 check "asked again" "changed on disk since it was opened or saved here" 10
 keys y
 check "y saves" "saved shared.cfg" 10
+check "the first save over a file says its own comments go (as case save does)" "its own comments replaced" 5
 keys j + C-s
 check "saved again without a question: the file is this session's now" "saved shared.cfg" 10
 if screen | grep -q "changed on disk"; then bad "asked about its own save"; else ok "no question after its own save"; fi
+if screen | grep -q "comments replaced"; then bad "the comments said again"; else ok "said once a session"; fi
 quit
 
 full_case 31 "$WORK/room.cfg"
