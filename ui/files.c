@@ -67,10 +67,7 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
         a->dirty = false;
         if (over && !a->comments_said) {
             a->comments_said = true;
-            app_say(a, true,
-                    "saved %s: written from the values, its own comments replaced by the "
-                    "program's (notes that must stay go in the designs' note fields)",
-                    t);
+            app_say(a, true, "saved %s: its own comments replaced by the program's", t);
         } else {
             app_say(a, false, "saved %s", t);
         }
