@@ -53,7 +53,12 @@ static void draw(screen_t *s, app_t *a)
     int keep = lv->sel; /* the view takes the selected message's last row too */
     if (sel_m >= 0)
         lv->sel += text_wrap_count(a->log[sel_m] + 2, w) - 1 - line;
-    list_view_frame_t f = list_view_draw(lv, n, LOG_Y, LINES - 6, 1);
+    /* the status line wraps up over the screen's last lines (tui.c's
+     * draw_status, at most 3): the log ends above it, or its newest message
+     * (the status itself, said "(m: whole)") was cut there (found in CI) */
+    int st = a->status[0] ? text_wrap_count(a->status, COLS - 1) : 1;
+    int h = LINES - 6 - ((st < 3 ? st : 3) - 1);
+    list_view_frame_t f = list_view_draw(lv, n, LOG_Y, h, 1);
     lv->sel = keep;
     for (int r = 0; r < f.count; r++) {
         size_t off, len;
