@@ -26,6 +26,9 @@ start -c mf.cfg
 check "a case with long_record_s = 8 opens" "eps_PSD = 0.1" 20
 keys F5 s
 check "the run ends with the long-record re-evaluation" "refined: " 120
+# (the refine's note can show a moment before the Run line says how the run
+# ended: wait for that too, as the clean clone's CI under load showed)
+check "Optimize says how the run ended" "Run: generation limit after generation 10" 30
 # at 80 columns Optimize's Run line wraps, never cut: the refine's words to
 # their end ("... on the front")
 whole_screen() { screen | tr '\n' ' ' | tr -s ' '; }
