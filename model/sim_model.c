@@ -269,6 +269,11 @@ static double controller(const sim_ctx_t *s, double ref, double rdot, const doub
                               r->ff_gain * rdot - r->dp_feedback * (u[S_PA] - u[S_PB]));
 }
 
+double sim_rig_control(const sim_ctx_t *s, double ref, double rdot, const double *u)
+{
+    return controller(s, ref, rdot, u);
+}
+
 /* The coupled rig of MODEL.md §7.  Without rates only the force balance (F_d,
  * y'', x_a''): an output sample needs no valve flows, command or controller. */
 static int rig_eval(double t, const double *u, double *du, sim_ctx_t *s, double *rod_acc,

@@ -89,6 +89,10 @@ void sim_dyno_stroke(const sim_ctx_t *s, double t, double *x, double *xd);
 /* The position command r(t), r'(t) (the last value cached in s). */
 double sim_command(sim_ctx_t *s, double t, double *rdot);
 
+/* The rig controller's output at state u for command r(t), r'(t), before the
+ * spool's saturation to [-1, 1] (MODEL.md §7). */
+double sim_rig_control(const sim_ctx_t *s, double ref, double rdot, const double *u);
+
 /* Oil mass rho(p_r) V_r + rho(p_c) V_c at extension x, kg, from the chambers'
  * states ur, uc (sim_chamber_pressure). */
 double sim_oil_mass(const sim_ctx_t *s, double ur, double uc, double x);

@@ -124,6 +124,43 @@ static void output_arrays(sim_result_t *r, double **a[N_OUTPUTS])
 
 _Static_assert(SIM_VALVE_ELEMENTS == VALVE_DYN_ELEMENTS, "one lift output per element");
 
+void sim_tracking_describe(const sim_tracking_t *t, char *buf, size_t n)
+{
+    if (n > 0)
+        buf[0] = '\0';
+    if (!t || t->samples < 1 || !(t->command_rms > 0))
+        return;
+    snprintf(buf, n,
+             "amplitude %+.2f dB of the command's rms, tracking error %.3g of it, servo valve at "
+             "full opening %.3g %% and load pressure beyond %.0f %% of the supply %.3g %% of "
+             "the record",
+             20.0 * log10(t->actuator_rms / t->command_rms), t->error_rms / t->command_rms,
+             100.0 * t->saturated, 100.0 * SIM_LOAD_PRESSURE_SHARE, 100.0 * t->starved);
+}
+
+int sim_tracking_warning(const sim_tracking_t *t, char *buf, size_t n)
+{
+    if (n > 0)
+        buf[0] = '\0';
+    if (!t || t->samples < 1 || !(t->command_rms > 0))
+        return 0;
+    double db = 20.0 * log10(t->actuator_rms / t->command_rms);
+    bool amp = !(fabs(db) <= SIM_AMPLITUDE_TOL_DB), sat = t->saturated > SIM_LIMIT_SHARE,
+         starved = t->starved > SIM_LIMIT_SHARE;
+    if (!amp && !sat && !starved)
+        return 0;
+    /* every number: the ones within their limits tell which cause it is */
+    snprintf(buf, n,
+             "the rig did not carry out its command: amplitude %+.2f dB of the command's rms "
+             "(limit +-%.1f dB), servo valve at full opening %.1f %% and load pressure beyond "
+             "%.0f %% of the supply %.1f %% of the record (limits %.0f %%); the spectrum is of "
+             "another test than the one asked for: check rig.supply_pressure_bar, "
+             "rig.valve_flow_gain_m3_per_s_sqrtPa and the controller's gains",
+             db, SIM_AMPLITUDE_TOL_DB, 100.0 * t->saturated, 100.0 * SIM_LOAD_PRESSURE_SHARE,
+             100.0 * t->starved, 100.0 * SIM_LIMIT_SHARE);
+    return 1;
+}
+
 void sim_result_free(sim_result_t *r)
 {
     double **a[N_OUTPUTS];
@@ -164,6 +201,25 @@ static int alloc_outputs(sim_result_t *r, int n, const sim_options_t *o, bool li
     return 0;
 }
 
+/* The tracking sums of one output sample (integrate takes the roots).  Every
+ * SIM_TRACKING_EVERY-th sample only: at every one, the command's spline and
+ * the controller cost 3 % of a rig run (bench_vs psd_ms, 5 pairs: B/A
+ * 1.032); every 8th (512 Hz on a command below 30 Hz) 1 024 samples of a 2 s
+ * record still resolve the 1 % limits. */
+static void track(sim_ctx_t *s, sim_result_t *r, double t, const double *u)
+{
+    sim_tracking_t *tr = &r->tracking;
+    const rig_params_t *rg = &s->c->rig;
+    double rdot, ref = sim_command(s, t, &rdot), err = ref - u[S_XA];
+    tr->error_rms += err * err;
+    tr->command_rms += ref * ref;
+    tr->actuator_rms += u[S_XA] * u[S_XA];
+    tr->starved += fabs(u[S_PA] - u[S_PB]) >
+                   SIM_LOAD_PRESSURE_SHARE * (rg->supply_pressure - rg->tank_pressure);
+    tr->saturated += fabs(sim_rig_control(s, ref, rdot, u)) > 1.0;
+    tr->samples++;
+}
+
 /* Store one output sample from the state u at time t. */
 static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double *u)
 {
@@ -188,7 +244,9 @@ static void record(sim_ctx_t *s, sim_result_t *r, int k, double t, const double 
             fd = acc = act_acc = 0;
         r->rod_acc[k] = acc;
         r->mount_peak = fmax(r->mount_peak, fabs(u[S_Y] - s->y0)); /* every rig run */
-        if (!r->act_acc)                                           /* rod_acc_only */
+        if (k % SIM_TRACKING_EVERY == 0)
+            track(s, r, t, u);
+        if (!r->act_acc) /* rod_acc_only */
             return;
         r->act_acc[k] = act_acc;
         r->force[k] = fd;
@@ -472,6 +530,14 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
         record(&run->s, r, k++, tout, N_VGetArrayPointer(run->y));
     }
     r->n = k;
+    if (r->tracking.samples > 0) {
+        sim_tracking_t *tr = &r->tracking;
+        tr->error_rms = sqrt(tr->error_rms / tr->samples);
+        tr->command_rms = sqrt(tr->command_rms / tr->samples);
+        tr->actuator_rms = sqrt(tr->actuator_rms / tr->samples);
+        tr->starved /= tr->samples;
+        tr->saturated /= tr->samples;
+    }
     r->stats.wall = (double)(clock() - c0) / CLOCKS_PER_SEC;
     r->stats.simulated = t;
     int rs = collect_stats(run->mem, r, rc ? NULL : e); /* a failure's message stays */

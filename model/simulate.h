@@ -80,6 +80,44 @@ typedef struct {
     double wall;      /* s of CPU time in CVODE */
 } sim_stats_t;
 
+/* How well the rig carried out its command over the stored samples (a test
+ * engineer's first check: a rig that cannot follow its command measures a
+ * test other than the one asked for). */
+typedef struct {
+    double error_rms;    /* rms of command - actuator position, m */
+    double command_rms;  /* rms of the command about 0, m */
+    double actuator_rms; /* rms of the actuator position about 0, m */
+    double starved;      /* fraction of the samples with the load pressure |p_A - p_B| beyond 2/3 of
+                            p_s - p_T (the servo-valve sizing rule: its flow falls off there) */
+    double saturated;    /* fraction of the samples with the controller's output beyond the
+                            spool's full opening (|u| > 1: the valve gives all it has) */
+    int samples;         /* output samples the figures are over: every SIM_TRACKING_EVERY-th */
+} sim_tracking_t;
+#define SIM_TRACKING_EVERY 8
+
+/* The test as asked for: the achieved motion's rms within SIM_AMPLITUDE_TOL_DB
+ * of the command's, the spool's command inside its full opening and the load
+ * pressure inside SIM_LOAD_PRESSURE_SHARE of the supply each for all but
+ * SIM_LIMIT_SHARE of the record; else sim_tracking_warning says the rig did
+ * not carry it out.  Not the tracking error: the paper's 37 Hz loop on noise
+ * up to 30 Hz leaves an rms error of 0.55 of the command's from phase lag
+ * alone (#19 and the baseline on the paper case: amplitude 0.993 and 0.984,
+ * never saturated or starved).  Measured on #19 (`psd --design 19 --set
+ * rig.supply_pressure_bar=P`): 100 bar amplitude 0.92 (-0.7 dB, taken); 60 bar
+ * 0.85 (-1.45 dB); 30 bar 0.72 and starved 2.8 %; 20 bar 0.64 and starved
+ * 23 % (the valve cannot push #19's 1.3 kN). */
+#define SIM_AMPLITUDE_TOL_DB    1.0
+#define SIM_LOAD_PRESSURE_SHARE (2.0 / 3.0)
+#define SIM_LIMIT_SHARE         0.01
+
+/* The figures of t in words into buf (n bytes): amplitude in dB, tracking
+ * error, the shares saturated and starved; "" for a run without any. */
+void sim_tracking_describe(const sim_tracking_t *t, char *buf, size_t n);
+
+/* 1 and a sentence in buf (n bytes) when t is beyond a limit above (what,
+ * how much, against which limit, what to check); else 0, buf "". */
+int sim_tracking_warning(const sim_tracking_t *t, char *buf, size_t n);
+
 typedef struct {
     int n;                             /* stored samples */
     double *t;                         /* s */
@@ -97,12 +135,14 @@ typedef struct {
     /* lift states x of the valve elements, m (negative: pressed into the seat),
      * in valve_dyn.h's order; NULL unless options.valve_lifts and valve dynamics */
     double *valve_lift[SIM_VALVE_ELEMENTS];
-    double static_force;    /* F_d at rest (the static gas force), N */
-    damper_params_t damper; /* the run's damper (its gas at the operating temperature): the
-                             * static gas force at a stroke, damper_static_gas_force */
-    double mount_peak;      /* rig: the top mount's peak travel max |delta - delta0| over the
-                               stored samples, from its static deflection delta0 under the gas
-                               force (MODEL.md §7), m; 0 for the dyno */
+    double static_force;     /* F_d at rest (the static gas force), N */
+    damper_params_t damper;  /* the run's damper (its gas at the operating temperature): the
+                              * static gas force at a stroke, damper_static_gas_force */
+    double mount_peak;       /* rig: the top mount's peak travel max |delta - delta0| over the
+                                stored samples, from its static deflection delta0 under the gas
+                                force (MODEL.md §7), m; 0 for the dyno */
+    sim_tracking_t tracking; /* rig: over the stored samples (every SIM_TRACKING_EVERY-th);
+                                zeros for the dyno */
     sim_stats_t stats;
     int cvode_flag;    /* 0, or CVODE's failure flag */
     char message[512]; /* CVODE's flag name and message on failure */

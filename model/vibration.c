@@ -39,7 +39,8 @@ struct vibration {
     bool has_target;
     psd_levels_t target;
     sim_stats_t target_stats;
-    vib_record_t target_rec; /* baseline target only (segments 0 for a file) */
+    sim_tracking_t target_tracking; /* the baseline's run (zeros when the target is a file) */
+    vib_record_t target_rec;        /* baseline target only (segments 0 for a file) */
     int nrho;
     double rho[VIB_MAX_RHO]; /* segment-lag correlations of one band's power */
 };
@@ -71,11 +72,17 @@ const sim_stats_t *vibration_target_stats(const vibration_t *v)
     return &v->target_stats;
 }
 
+const sim_tracking_t *vibration_target_tracking(const vibration_t *v)
+{
+    return &v->target_tracking;
+}
+
 /* Simulate, Welch, levels A_f; rec (may be NULL) gets the per-segment bands,
- * mount_peak (may be NULL) the top mount's peak deflection. */
+ * mount_peak and tracking (may be NULL) the top mount's peak deflection and
+ * how well the rig carried out its command. */
 static int run_record(const vibration_t *v, const case_t *c, const design_t *d, psd_levels_t *out,
                       spectrum_t *full, vib_record_t *rec, sim_stats_t *stats, double *mount_peak,
-                      err_t *e)
+                      sim_tracking_t *tracking, err_t *e)
 {
     if (rec)
         memset(rec, 0, sizeof *rec);
@@ -93,6 +100,8 @@ static int run_record(const vibration_t *v, const case_t *c, const design_t *d, 
         *stats = r.stats;
     if (mount_peak)
         *mount_peak = r.mount_peak;
+    if (tracking)
+        *tracking = r.tracking;
     if (rc) {
         sim_result_free(&r);
         return rc;
@@ -138,7 +147,7 @@ static int run_record(const vibration_t *v, const case_t *c, const design_t *d, 
 int vibration_levels(const vibration_t *v, const case_t *c, const design_t *d, psd_levels_t *out,
                      spectrum_t *full, sim_stats_t *stats, err_t *e)
 {
-    return run_record(v, c, d, out, full, NULL, stats, NULL, e);
+    return run_record(v, c, d, out, full, NULL, stats, NULL, NULL, e);
 }
 
 double vibration_objective(const case_t *c, const psd_levels_t *a, const psd_levels_t *target)
@@ -268,7 +277,8 @@ int vibration_evaluate(const vibration_t *v, const case_t *c, const design_t *d,
 {
     memset(out, 0, sizeof *out);
     out->eps = out->eps_se = NAN;
-    int rc = run_record(v, c, d, &out->levels, NULL, &out->rec, &out->stats, &out->mount_peak, e);
+    int rc = run_record(v, c, d, &out->levels, NULL, &out->rec, &out->stats, &out->mount_peak,
+                        &out->tracking, e);
     if (rc || !v->has_target)
         return rc;
     out->eps = vibration_objective(c, &out->levels, &v->target);
@@ -371,7 +381,8 @@ int vibration_create(const case_t *c, bool with_target, vibration_t **out, err_t
             }
             if ((rc = case_design_from_levels(c, c->design[k].level, &d, e)))
                 goto fail;
-            rc = run_record(v, c, &d, &v->target, NULL, &v->target_rec, &v->target_stats, NULL, e);
+            rc = run_record(v, c, &d, &v->target, NULL, &v->target_rec, &v->target_stats, NULL,
+                            &v->target_tracking, e);
             if (rc)
                 err_prefix(e, "baseline design %s", o->baseline);
             for (int i = 0; !rc && i < v->target.n; i++)

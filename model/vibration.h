@@ -40,10 +40,11 @@ void vib_record_free(vib_record_t *r);
 /* One design's vibration result: levels, eq. 13 and its standard error. */
 typedef struct {
     psd_levels_t levels;
-    double eps;        /* eq. 13 against the case's target (NAN without a target) */
-    double eps_se;     /* standard error of eps from the record (NAN without a target) */
-    double mount_peak; /* the top mount's peak deflection on the rig over the analysed
-                          record (sim_result_t.mount_peak), m */
+    double eps;              /* eq. 13 against the case's target (NAN without a target) */
+    double eps_se;           /* standard error of eps from the record (NAN without a target) */
+    double mount_peak;       /* the top mount's peak deflection on the rig over the analysed
+                                record (sim_result_t.mount_peak), m */
+    sim_tracking_t tracking; /* the rig's tracking of its command (sim_result_t.tracking) */
     vib_record_t rec;
     sim_stats_t stats;
 } vib_result_t;
@@ -61,6 +62,9 @@ const excitation_t *vibration_excitation(const vibration_t *v);
 const psd_levels_t *vibration_target(const vibration_t *v);
 /* Solver statistics of the baseline run (zero when the target is a file). */
 const sim_stats_t *vibration_target_stats(const vibration_t *v);
+/* How well the rig carried out the baseline's run (zeros when the target is
+ * a file): sim_tracking_warning tells whether the target is a test at all. */
+const sim_tracking_t *vibration_target_tracking(const vibration_t *v);
 
 /* Levels A_f of a design; full (may be NULL) receives the whole Welch spectrum
  * (free with spectrum_free), stats (may be NULL) the solver statistics. */

@@ -99,6 +99,7 @@ static int eval_design(const case_t *c, const vibration_t *vib, const design_t *
         one->psd.eps = vr->eps;
         one->psd.eps_se = vr->eps_se;
         one->psd.mount_peak = vr->mount_peak;
+        one->psd.tracking = vr->tracking;
         one->psd.stats = vr->stats;
     }
     if (!one->psd.ok) {
@@ -202,6 +203,10 @@ int cli_eval(int argc, char **argv)
                 snprintf(all[k].psd.error, sizeof all[k].psd.error, "%s", pe.msg);
             rc = pe.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         }
+        char w[768];
+        if (vib && sim_tracking_warning(vibration_target_tracking(vib), w, sizeof w))
+            fprintf(stderr, "shockopt eval: warning: PSD target (baseline design %s): %s\n",
+                    c->objectives.baseline, w);
     }
     for (int k = 0; k < n; k++) {
         all[k].psd.wanted = !a.no_psd;

@@ -20,7 +20,8 @@ typedef struct {
      * NAN where either design's eps_PSD or the pairing failed */
     bool paired;
     double delta, delta_se;
-    double mount_peak; /* the top mount's peak deflection on the rig, m */
+    double mount_peak;       /* the top mount's peak deflection on the rig, m */
+    sim_tracking_t tracking; /* how well the rig carried out the design's test */
     sim_stats_t stats;
     char error[1024];
 } psd_part_t;

@@ -73,6 +73,12 @@ static void report_psd_text(FILE *f, const case_t *c, const psd_part_t *p)
             "  mount travel = %.4g mm   (the top mount's peak deflection on the rig from its "
             "static one, over the %g s record)\n",
             p->mount_peak / MM, c->excitation.record);
+    char d[512], w[768];
+    sim_tracking_describe(&p->tracking, d, sizeof d);
+    if (d[0])
+        fprintf(f, "  rig test: %s\n", d);
+    if (sim_tracking_warning(&p->tracking, w, sizeof w))
+        fprintf(f, "  WARNING: %s\n", w);
     fprintf(f,
             "  solver: %.3g s simulated, %ld steps, %ld right-hand sides (+%ld for Jacobians), "
             "%ld error-test / %ld convergence failures, %.3g s CPU\n",
@@ -432,6 +438,22 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
     }
     fprintf(f, ", \"mount_travel_mm\": ");
     cli_json_num(f, ok ? p->mount_peak / MM : NAN);
+    /* the rig's test as carried out (sim_tracking_t); null without the rig */
+    const sim_tracking_t *tr = &p->tracking;
+    bool tk = ok && tr->samples > 0 && tr->command_rms > 0;
+    char w[768];
+    fprintf(f, ",\n  \"rig_amplitude_dB\": ");
+    cli_json_num(f, tk ? 20.0 * log10(tr->actuator_rms / tr->command_rms) : NAN);
+    fprintf(f, ", \"rig_tracking_error\": ");
+    cli_json_num(f, tk ? tr->error_rms / tr->command_rms : NAN);
+    fprintf(f, ", \"rig_valve_saturated_pct\": ");
+    cli_json_num(f, tk ? 100.0 * tr->saturated : NAN);
+    fprintf(f, ", \"rig_load_pressure_starved_pct\": ");
+    cli_json_num(f, tk ? 100.0 * tr->starved : NAN);
+    fprintf(f, ", \"rig_test_as_asked\": %s",
+            !tk                                     ? "null"
+            : sim_tracking_warning(tr, w, sizeof w) ? "false"
+                                                    : "true");
     fprintf(f, ",\n  \"critical_stress_MPa\": ");
     cli_json_num(f, r->critical_stress / MPA);
     fprintf(f, ", \"critical_valve\": \"%s\", \"fatigue_life_cycles\": ",

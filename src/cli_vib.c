@@ -109,6 +109,20 @@ static void print_stats(FILE *f, const char *what, const sim_stats_t *s)
 
 /* ------------------------------------------------------------ simulate */
 
+/* How well the rig carried out the command of one run, and the warning when
+ * it did not (sim_tracking_warning); nothing for a run that had none (a
+ * target read from a file). */
+static void print_tracking(FILE *f, const char *cmd, const char *what, const sim_tracking_t *t)
+{
+    char d[512], w[768];
+    sim_tracking_describe(t, d, sizeof d);
+    if (!d[0])
+        return;
+    fprintf(f, "rig, %s: %s\n", what, d);
+    if (sim_tracking_warning(t, w, sizeof w))
+        fprintf(f, "%s: warning: %s: %s\n", cmd, what, w);
+}
+
 int cli_simulate(int argc, char **argv)
 {
     vib_opts_t v;
@@ -159,6 +173,7 @@ int cli_simulate(int argc, char **argv)
         }
         fputc('\n', f);
     }
+    print_tracking(stderr, "simulate", "the run", &r.tracking); /* the rig's: none on the dyno */
     print_stats(stderr, "simulate", &r.stats);
 cleanup:
     if (f) {
@@ -237,6 +252,9 @@ int cli_psd(int argc, char **argv)
         fprintf(stderr,
                 "eps_PSD = %.6g, eps_psd_se = %s (full precision %s), mount travel %.4g mm\n",
                 vr.eps, cli_num(a, vr.eps_se), cli_num(b, vr.eps), vr.mount_peak / MM);
+        print_tracking(stderr, "psd", "the design's run", &vr.tracking);
+        print_tracking(stderr, "psd", "the target's (baseline's) run",
+                       vibration_target_tracking(vib));
     }
     print_stats(stderr, "psd", &st);
     rc = cli_out_close(&out, true);

@@ -235,6 +235,14 @@ static int setup_run(run_t *r, err_t *e)
     }
     if (lrc)
         return lrc;
+    char w[512], msg[640];
+    if (r->vib && sim_tracking_warning(vibration_target_tracking(r->vib), w, sizeof w)) {
+        /* every eps_PSD is against this run: a user should know before a night's run */
+        snprintf(msg, sizeof msg, "PSD target (baseline design %s): %s", r->c->objectives.baseline,
+                 w);
+        run_warn(r, msg);
+        run_log(r, "warning: %s\n", msg);
+    }
     if (r->o.kind == RUN_ENUMERATE &&
         (opt_memo_create(CASE_NVARS, r->prob.nobj, DP_NCON, &r->memo, e) ||
          (!r->pool && opt_pool_create(r->so.threads, &r->pool, e))))

@@ -334,6 +334,47 @@ static void psd_and_eval_psd(void **state)
     done(&r);
 }
 
+/* The rig's test as carried out: said for the design's run and the target's
+ * by psd, in eval's report and JSON, and a run's log warns when the target
+ * itself is no test as asked (a 20 bar supply cannot push the baseline). */
+static void rig_tracking_said(void **state)
+{
+    (void)state;
+    write_short_case();
+    run_t r = run("psd -c short.cfg --design 19");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "rig, the design's run: amplitude "));
+    assert_non_null(strstr(r.err, "rig, the target's (baseline's) run: amplitude "));
+    assert_null(strstr(r.err, "warning"));
+    done(&r);
+    r = run("psd -c short.cfg --design 19 --set rig.supply_pressure_bar=20");
+    assert_int_equal(r.status, 0); /* a warning: the spectrum is there, of another test */
+    assert_non_null(
+        strstr(r.err, "psd: warning: the design's run: the rig did not carry out its command"));
+    assert_non_null(strstr(r.err, "psd: warning: the target's (baseline's) run: the rig did not"));
+    done(&r);
+    r = run("eval -c short.cfg --design 19 --json");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\"rig_test_as_asked\": true"));
+    done(&r);
+    r = run("eval -c short.cfg --design 19 --json --set rig.supply_pressure_bar=20");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\"rig_test_as_asked\": false"));
+    assert_non_null(strstr(r.err, "warning: PSD target (baseline design 14): the rig did not"));
+    done(&r);
+    r = run("eval -c short.cfg --design 19 --set rig.supply_pressure_bar=20");
+    assert_non_null(strstr(r.out, "  rig test: amplitude -"));
+    assert_non_null(strstr(r.out, "  WARNING: the rig did not carry out its command"));
+    done(&r);
+    r = run("optimize -c short.cfg --set rig.supply_pressure_bar=20 --pop 4 --gens 1 "
+            "--set excitation.long_record_s=0 --set optimizer.seed_weighted_sum=false --out tw "
+            ">/dev/null 2>&1; grep '^warning' tw/run.log");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "warning: PSD target (baseline design 14): the rig did not carry "
+                                  "out its command: amplitude -"));
+    done(&r);
+}
+
 static void solver_failure_exit_1(void **state)
 {
     (void)state;
@@ -1129,6 +1170,7 @@ int main(void)
         cmocka_unit_test(set_overrides),
         cmocka_unit_test(eval_side_by_side),
         cmocka_unit_test(eval_json_round_trip),
+        cmocka_unit_test(rig_tracking_said),
         cmocka_unit_test(sweep_grid_threads),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -392,6 +392,72 @@ static void unstable_rig_loop_refused(void **state)
     }
 }
 
+/* The rig's test as carried out (sim_tracking_t): the paper case's rig
+ * follows #19's command within 0.1 dB, never at full opening or starved, and
+ * no warning; a 20 bar supply cannot push #19's force: the amplitude falls
+ * below the 1 dB limit, the load pressure passes 2/3 of the supply, and both
+ * the design's run and the baseline's (the target) say so. */
+static void rig_tracking_of_the_test(void **state)
+{
+    (void)state;
+    design_t d = named("19");
+    const double supply[] = {210e5, 20e5};
+    for (int i = 0; i < 2; i++) {
+        case_t c = base;
+        c.excitation.record = 2.0;
+        c.rig.supply_pressure = supply[i];
+        vibration_t *v = NULL;
+        err_t e = {0};
+        assert_int_equal(vibration_create(&c, true, &v, &e), SO_OK);
+        vib_result_t r = {0};
+        assert_int_equal(vibration_evaluate(v, &c, &d, &r, &e), SO_OK);
+        const sim_tracking_t *t = &r.tracking, *tt = vibration_target_tracking(v);
+        double db = 20 * log10(t->actuator_rms / t->command_rms);
+        char w[768], wt[768];
+        int warned = sim_tracking_warning(t, w, sizeof w);
+        int warned_t = sim_tracking_warning(tt, wt, sizeof wt);
+        sim_options_t o;
+        simulate_default_options(&c, SIM_RIG, &o);
+        int n = simulate_output_count(&o); /* the record analysed, every 8th sample */
+        assert_int_equal(t->samples, (n + SIM_TRACKING_EVERY - 1) / SIM_TRACKING_EVERY);
+        if (i == 0) {
+            if (!(fabs(db) < 0.1 && t->saturated == 0 && t->starved == 0 && !warned && !warned_t &&
+                  !w[0]))
+                fail_msg("210 bar: %.3f dB, saturated %g, starved %g: %s", db, t->saturated,
+                         t->starved, w);
+            /* the phase lag of a 37 Hz loop on noise to 30 Hz: not a failure */
+            assert_true(t->error_rms / t->command_rms > 0.4);
+        } else if (!(db < -3 && t->starved > 0.1 && warned && warned_t &&
+                     strstr(w, "the rig did not carry out its command") &&
+                     strstr(w, "rig.supply_pressure_bar") && strstr(wt, "load pressure"))) {
+            fail_msg("20 bar: %.3f dB, starved %g: %s", db, t->starved, w);
+        }
+        vib_result_free(&r);
+        vibration_free(v);
+    }
+    /* each limit alone, just inside and just beyond */
+    sim_tracking_t t = {.error_rms = 0.5, .command_rms = 1, .actuator_rms = 1, .samples = 100};
+    char w[768];
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 0);
+    t.saturated = 0.0101;
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 1);
+    assert_non_null(strstr(w, "servo valve at full opening 1.0 %"));
+    t.saturated = 0.01;
+    t.starved = 0.0101;
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 1);
+    t.starved = 0;
+    t.actuator_rms = pow(10, -0.99 / 20);
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 0);
+    t.actuator_rms = pow(10, 1.01 / 20);
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 1);
+    assert_non_null(strstr(w, "amplitude +1.01 dB"));
+    t.actuator_rms = NAN; /* a run gone wrong is no test as asked */
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 1);
+    t.samples = 0; /* no rig run (a target file): nothing to say */
+    assert_int_equal(sim_tracking_warning(&t, w, sizeof w), 0);
+    assert_string_equal(w, "");
+}
+
 /* ---- §10 item 10: spectrum ---- */
 
 static void parseval_and_sine(void **state)
@@ -719,6 +785,7 @@ int main(void)
         cmocka_unit_test(rig_resonance),
         cmocka_unit_test(pid_tracks_1hz),
         cmocka_unit_test(unstable_rig_loop_refused),
+        cmocka_unit_test(rig_tracking_of_the_test),
         cmocka_unit_test(parseval_and_sine),
         cmocka_unit_test(excitation_statistics),
         cmocka_unit_test(noise_gain_of_the_whole_response),
