@@ -544,6 +544,28 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
     return rc ? rc : rs;
 }
 
+/* Central differences of the right-hand side at (t, u) into jac (column-
+ * major n x n), each state's step relative to its tolerance scale; -1 where
+ * the right-hand side cannot be evaluated near u. */
+static int fd_jacobian(sim_run_t *run, double t, const double *u, double *jac)
+{
+    sim_ctx_t *s = &run->s;
+    const double *at = N_VGetArrayPointer(run->atol);
+    int n = s->n, bad = 0;
+    double up[SIM_STATES_MAX], fp[SIM_STATES_MAX], fm[SIM_STATES_MAX];
+    for (int j = 0; !bad && j < n; j++) {
+        double h = FD_STEP * fmax(fabs(u[j]), at[j] / FD_STEP_ATOL);
+        memcpy(up, u, sizeof(double) * (size_t)n);
+        up[j] = u[j] + h;
+        bad = sim_rhs(s, t, up, fp);
+        up[j] = u[j] - h;
+        bad |= sim_rhs(s, t, up, fm);
+        for (int i = 0; !bad && i < n; i++)
+            jac[(size_t)j * (size_t)n + (size_t)i] = (fp[i] - fm[i]) / (2.0 * h);
+    }
+    return bad ? -1 : 0;
+}
+
 /* The rig loop at rest, linearized (check_stability): an unstable loop
  * rings in a limit cycle whose spectrum eps_PSD would read as the design's
  * (found by review: K_dp = 0, which MODEL.md §7 says is unstable, gave #19
@@ -554,9 +576,18 @@ static int check_stability(sim_run_t *run, err_t *e)
 {
     sim_ctx_t *s = &run->s;
     int n = s->n, rc = SO_OK;
-    double jac[SIM_MAX_STATES * SIM_MAX_STATES];
-    if (sim_jac(s, 0.0, N_VGetArrayPointer(run->y), jac))
-        return SO_OK; /* valve dynamics: no analytic Jacobian, not checked */
+    double jac[SIM_STATES_MAX * SIM_STATES_MAX];
+    /* with valve dynamics there is no analytic Jacobian: central differences
+     * (the valves at rest sit on their seats, a smooth contact).  #19 with
+     * valve dynamics, 19 states: K_dp = 0 grows at 59.8 1/s at 94.4 Hz, 3e-8
+     * at 94.7 1/s at 182.4 Hz (11 states, analytic: 58.1 at 94.6, 91.7 at
+     * 181.6); 5e-9 .. 1.5e-8 at most 2.3e-11 1/s, as the analytic one's
+     * round-off, far below SIM_UNSTABLE_GROWTH */
+    if (sim_jac(s, 0.0, N_VGetArrayPointer(run->y), jac) &&
+        fd_jacobian(run, 0.0, N_VGetArrayPointer(run->y), jac))
+        return err_set(e, SO_ERR_RUN,
+                       "rig stability check: the right-hand side cannot be "
+                       "evaluated near the rest state");
     gsl_matrix *m = gsl_matrix_alloc((size_t)n, (size_t)n);
     gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
     gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
@@ -631,21 +662,8 @@ int simulate_jacobian_check(const case_t *c, const design_t *d, const sim_option
         memcpy(u, N_VGetArrayPointer(run.y), sizeof(double) * (size_t)s->n);
         if (sim_jac(s, t, u, jac))
             rc = err_set(e, SO_ERR_RUN, "Jacobian not evaluable at t = %g s", t);
-        /* central differences, step relative to each state's tolerance scale */
-        const double *at = N_VGetArrayPointer(run.atol);
-        double up[SIM_MAX_STATES], fp[SIM_MAX_STATES], fm[SIM_MAX_STATES];
-        for (int j = 0; !rc && j < s->n; j++) {
-            double h = FD_STEP * fmax(fabs(u[j]), at[j] / FD_STEP_ATOL);
-            memcpy(up, u, sizeof(double) * (size_t)s->n);
-            up[j] = u[j] + h;
-            int bad = sim_rhs(s, t, up, fp);
-            up[j] = u[j] - h;
-            bad |= sim_rhs(s, t, up, fm);
-            if (bad)
-                rc = err_set(e, SO_ERR_RUN, "right-hand side not evaluable near the state");
-            for (int i = 0; !rc && i < s->n; i++)
-                jac_fd[(size_t)j * (size_t)s->n + (size_t)i] = (fp[i] - fm[i]) / (2.0 * h);
-        }
+        if (!rc && fd_jacobian(&run, t, u, jac_fd))
+            rc = err_set(e, SO_ERR_RUN, "right-hand side not evaluable near the state");
     }
     run_close(&run);
     return rc;

@@ -60,7 +60,8 @@ typedef struct {
 } sim_options_t;
 
 /* check_stability: the rig loop linearized at its starting equilibrium (the
- * analytic Jacobian's eigenvalues; none without one: valve dynamics) may
+ * analytic Jacobian's eigenvalues; with valve dynamics, which have none, a
+ * central-difference one's) may
  * have no mode growing faster than this (1/s: e-fold in 1 000 s; a stable
  * loop's slowest modes are ~1e-11 from 0, round-off) */
 #define SIM_UNSTABLE_GROWTH 1e-3

@@ -373,11 +373,15 @@ static void pid_tracks_1hz(void **state)
 static void unstable_rig_loop_refused(void **state)
 {
     (void)state;
-    const double kdp[] = {0.0, 3e-8, 1e-8};
-    const char *hz[] = {"a mode at 94.", "a mode at 181.", NULL};
-    for (int i = 0; i < 3; i++) {
+    /* with valve dynamics (19 states, no analytic Jacobian: central
+     * differences) as without (found by review: skipped there) */
+    const double kdp[] = {0.0, 3e-8, 1e-8, 0.0, 3e-8, 1e-8};
+    const char *hz[] = {"a mode at 94.", "a mode at 181.", NULL,
+                        "a mode at 94.", "a mode at 182.", NULL};
+    for (int i = 0; i < 6; i++) {
         case_t c = base;
         c.rig.dp_feedback = kdp[i];
+        c.valve_dynamics.enabled = i >= 3;
         vibration_t *v = NULL;
         err_t e = {0};
         int rc = vibration_create(&c, true, &v, &e);
