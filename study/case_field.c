@@ -1,6 +1,7 @@
 /* case_field — the case's scalar fields for editors (case_io.h). */
 #define _GNU_SOURCE /* fopencookie */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <inttypes.h>
@@ -137,6 +138,11 @@ int case_io_field_parse(case_t *c, int i, const char *text, err_t *e)
         errno = 0;
         double v = strtod(text, &end);
         case_schema_range_text(f, r, sizeof r);
+        if (end != text && !*end && errno == ERANGE && fabs(v) > 1)
+            /* strtod's HUGE_VAL: not the value typed, nor "inf" (found by review) */
+            return err_set(e, SO_ERR_INPUT,
+                           "%s.%s: '%s' refused: beyond the largest number (%.3g): allowed %s",
+                           g->path, f->key, text, DBL_MAX, r);
         if (end == text || *end || errno || !case_schema_in_range(f, v))
             return err_set(e, SO_ERR_INPUT, "%s.%s: '%s' refused: allowed %s", g->path, f->key,
                            text, r);

@@ -455,9 +455,10 @@ const char *const case_schema_var_keys[CASE_NVARS] = {
 
 void case_schema_range_text(const field_t *f, char *buf, size_t n)
 {
-    snprintf(buf, n, "%c%g, %g%c%s%s", (f->flags & F_LO_OPEN) ? '(' : '[', f->lo, f->hi,
+    /* a field that takes inf says so: "allowed [0.1, 20]" hid it (found by review) */
+    snprintf(buf, n, "%c%g, %g%c%s%s%s", (f->flags & F_LO_OPEN) ? '(' : '[', f->lo, f->hi,
              (f->flags & F_HI_OPEN) ? ')' : ']', strcmp(f->unit, "-") ? " " : "",
-             strcmp(f->unit, "-") ? f->unit : "");
+             strcmp(f->unit, "-") ? f->unit : "", f->type == FT_NUM_OR_INF ? " or inf" : "");
 }
 
 int case_schema_in_range(const field_t *f, double v)

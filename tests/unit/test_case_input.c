@@ -159,6 +159,20 @@ static void set_refuses_the_same_range(void **state)
     expect_in(e.msg, "allowed integers 4..50000");
     assert_int_equal(case_io_field_parse(c, k, "99999999999999999999", &e), SO_ERR_INPUT);
     expect_in(e.msg, "allowed integers 4..50000");
+    /* a number beyond a double's range is no inf: said as what it is, and a
+     * field that takes inf says so in its range */
+    k = case_io_field_find("preferences", "minkowski_c");
+    assert_true(k >= 0);
+    assert_int_equal(case_io_field_parse(c, k, "1e400", &e), SO_ERR_INPUT);
+    expect_in(e.msg, "preferences.minkowski_c: '1e400' refused: beyond the largest number "
+                     "(1.8e+308): allowed [0.1, 20] or inf");
+    assert_int_equal(case_io_field_parse(c, k, "inf", &e), SO_OK);
+    assert_true(isinf(c->preferences.minkowski_c));
+    k = case_io_field_find("damper", "gas_pressure_bar");
+    assert_true(k >= 0);
+    assert_int_equal(case_io_field_parse(c, k, "-1e400", &e), SO_ERR_INPUT);
+    expect_in(e.msg, "beyond the largest number");
+    assert_null(strstr(e.msg, "or inf"));
     free(c);
 }
 

@@ -596,7 +596,8 @@ static void messages_once_and_rest_force(void **state)
     assert_non_null(strstr(st.err, "after generation 3000"));
     done(&st);
     run_t rc = run("rank rk/pareto.csv --c 0.0001");
-    assert_non_null(strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20]"));
+    assert_non_null(
+        strstr(rc.err, "preferences.minkowski_c: '0.0001' refused: allowed [0.1, 20] or inf"));
     done(&rc);
     must(run("rank rk/pareto.csv --c inf --weights 2,0,1 > /dev/null"));
     /* a front read with another design space is refused, not relabelled
