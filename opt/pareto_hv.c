@@ -51,6 +51,7 @@ typedef struct {
     const double *ref;
     double **lim; /* per depth m - d: the limit set, up to n rows of d - 1 */
     void *hv3;    /* pareto_hv3's scratch for n points */
+    double *row;  /* one row of up to m: sort_rows' (done before each recursion) */
 } wfg_t;
 
 static int weakly_dominates(const double *a, const double *b, int d)
@@ -87,10 +88,36 @@ static int nondominated(double *p, int n, int d)
     return k;
 }
 
-static int cmp_first_desc(const void *a, const void *b)
+/* Rows of d in a total order: the first column worst (largest) first, ties
+ * by the other columns, smallest first.  qsort on the first column alone
+ * left ties in the C library's order of equal keys, and so the bits of the
+ * sum to its sort (found by review: the same 4-objective front in another
+ * order gave another last bit); qsort's comparator cannot see d, so this
+ * sort is its own: insertion, stable, O(n^2 d) moves beside WFG's
+ * exponential recursion over the same rows. */
+static int row_before(const double *a, const double *b, int d)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x < y) - (x > y);
+    if (a[0] != b[0])
+        return a[0] > b[0];
+    for (int k = 1; k < d; k++)
+        if (a[k] != b[k])
+            return a[k] < b[k];
+    return 0;
+}
+
+static void sort_rows(double *p, int n, int d, double *row)
+{
+    size_t sz = sizeof(double) * (size_t)d;
+    for (int i = 1; i < n; i++) {
+        int j = i;
+        memcpy(row, p + (size_t)i * d, sz);
+        while (j > 0 && row_before(row, p + (size_t)(j - 1) * d, d))
+            j--;
+        if (j < i) {
+            memmove(p + (size_t)(j + 1) * d, p + (size_t)j * d, sz * (size_t)(i - j));
+            memcpy(p + (size_t)j * d, row, sz);
+        }
+    }
 }
 
 static double inclhv(const double *p, int d, const double *ref)
@@ -118,7 +145,7 @@ static double wfg(const wfg_t *w, double *p, int n, int d)
         return pareto_hv3(p, n, ref, w->hv3);
     if (n == 1)
         return inclhv(p, d, ref);
-    qsort(p, (size_t)n, sizeof(double) * (size_t)d, cmp_first_desc);
+    sort_rows(p, n, d, w->row);
     double *lim = w->lim[w->m - d], vol = 0;
     for (int i = 0; i < n; i++) {
         const double *pi = p + (size_t)i * d;
@@ -142,7 +169,8 @@ static double hv_wfg(const double *f, int n, int m, const double *ref)
     double *p = malloc(sizeof(double) * rows * (size_t)m);
     double **lim = calloc((size_t)(m - 3), sizeof *lim);
     void *hv3 = malloc(pareto_hv3_scratch(n));
-    int ok = p && lim && hv3;
+    double *row = malloc(sizeof(double) * (size_t)m);
+    int ok = p && lim && hv3 && row;
     for (int l = 0; ok && l < m - 3; l++)
         ok = (lim[l] = malloc(sizeof(double) * rows * (size_t)(m - 1))) != NULL;
     double vol = -1.0;
@@ -157,13 +185,14 @@ static double hv_wfg(const double *f, int n, int m, const double *ref)
                 memcpy(p + (size_t)k++ * m, fi, sizeof(double) * (size_t)m);
         }
         k = nondominated(p, k, m);
-        wfg_t w = {m, ref, lim, hv3};
+        wfg_t w = {m, ref, lim, hv3, row};
         vol = k > 0 ? wfg(&w, p, k, m) : 0.0;
     }
     for (int l = 0; lim && l < m - 3; l++)
         free(lim[l]);
     free(lim);
     free(hv3);
+    free(row);
     free(p);
     return vol;
 }

@@ -262,6 +262,33 @@ static void ties_give_the_same_bits_in_any_order(void **state)
         double h = pareto_hypervolume(g, N, 3, ref);
         assert_memory_equal(&h, &hv, sizeof h);
     }
+    /* and WFG's sort of 4 objectives: ties in its first column (found by
+     * review: left to qsort) */
+    enum { M = 60 };
+    double f4[4 * M], g4[4 * M];
+    for (int i = 0; i < M; i++) {
+        f4[4 * i] = 0.1 * (1 + i % 4); /* four values: ties everywhere */
+        double a = opt_rng_uniform(&r), b = opt_rng_uniform(&r), s = a + b + 0.5;
+        f4[4 * i + 1] = a / s;
+        f4[4 * i + 2] = b / s;
+        f4[4 * i + 3] = 0.5 / s - 0.1 * (i % 4); /* a trade-off with the first column */
+    }
+    const double ref4[4] = {1.1, 1.1, 1.1, 1.1};
+    double hv4 = pareto_hypervolume(f4, M, 4, ref4);
+    assert_true(hv4 > 0);
+    for (int t = 0; t < 20; t++) {
+        memcpy(g4, f4, sizeof f4);
+        for (int i = M - 1; i > 0; i--) {
+            int j = opt_rng_int(&r, i + 1);
+            for (int k = 0; k < 4; k++) {
+                double tmp = g4[4 * i + k];
+                g4[4 * i + k] = g4[4 * j + k];
+                g4[4 * j + k] = tmp;
+            }
+        }
+        double h = pareto_hypervolume(g4, M, 4, ref4);
+        assert_memory_equal(&h, &hv4, sizeof h);
+    }
 }
 
 int main(void)
