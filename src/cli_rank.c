@@ -203,7 +203,7 @@ int cli_rank(int argc, char **argv)
     int rc = rank_parse_args(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
-    case_t *c = malloc(sizeof *c);
+    case_t *c = malloc(sizeof *c), *cr = NULL;
     vibration_t *vib = NULL;
     double *x = NULL, *f = NULL, *g = NULL;
     err_t e = {0};
@@ -220,19 +220,39 @@ int cli_rank(int argc, char **argv)
         goto cleanup;
     }
     dp_results_t r;
+    /* the record the front's eps_PSD is from (a refined front's: the long
+     * one): the reference design is scored there, and the output says it
+     * (found by review: P0 at record_s, psd_record_s 2 for a 32 s front) */
+    double record = 0;
+    if (dp_pareto_record(a.file, &record, &e)) {
+        cli_error("rank", "%s", e.msg);
+        rc = EXIT_USAGE;
+        goto cleanup;
+    }
     /* a named reference with eps_PSD needs the rig */
     int named = a.ref && case_find_design(c, a.ref) >= 0;
     if (named)
         snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", a.ref);
+    if ((rc = rank_apply_preferences(&a, c)))
+        goto cleanup;
+    if (m >= 3 && record > 0 && !(cr = malloc(sizeof *cr))) {
+        cli_error("rank", "out of memory");
+        rc = EXIT_RUN;
+        goto cleanup;
+    }
+    const case_t *at = c; /* the case at the front's record */
+    if (cr) {
+        *cr = *c;
+        cr->excitation.record = record;
+        at = cr;
+    }
     if (m >= 3 && case_find_design(c, c->preferences.reference) >= 0 &&
-        vibration_create(c, true, &vib, &e)) {
+        vibration_create(at, true, &vib, &e)) {
         cli_error("rank", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
     }
-    if ((rc = rank_apply_preferences(&a, c)))
-        goto cleanup;
-    if (dp_results_init(&r, c, vib, m, &e)) {
+    if (dp_results_init(&r, at, vib, m, &e)) {
         cli_error("rank", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
@@ -265,6 +285,7 @@ cleanup:
     free(f);
     free(g);
     vibration_free(vib);
+    free(cr);
     free(c);
     return rc;
 }

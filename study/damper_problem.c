@@ -272,6 +272,29 @@ int dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_options
     return SO_OK;
 }
 
+/* P0 = the named reference design's objectives, evaluated on case c (its
+ * record the one vib was made at). */
+static int reference_p0(dp_results_t *r, const case_t *c, const vibration_t *vib, int k, err_t *e)
+{
+    const char *name = c->preferences.reference;
+    if (r->m >= 3 && !vib)
+        return err_set(e, SO_ERR_INPUT, "reference design %s: eps_PSD needs the rig", name);
+    damper_problem_t dp;
+    opt_problem_t p;
+    int rc = damper_problem_setup(&dp, c, r->m >= 3 ? vib : NULL, &p, e);
+    if (rc)
+        return rc;
+    double x[CASE_NVARS], g[DP_NCON];
+    for (int j = 0; j < CASE_NVARS; j++)
+        x[j] = c->design[k].level[j] - 1;
+    int st = p.eval(p.ctx, 0, x, r->p0, g);
+    if (st)
+        rc = err_set(e, SO_ERR_RUN, "reference design %s could not be evaluated%s", name,
+                     st == OPT_EVAL_NOMEM ? ": out of memory" : "");
+    damper_problem_free(&dp);
+    return rc;
+}
+
 int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e)
 {
     memset(r, 0, sizeof *r);
@@ -286,23 +309,21 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
     r->weight[2] = pr->weight_fatigue_life;
     int k = case_find_design(c, pr->reference);
     if (k < 0)
-        return SO_OK; /* utopia: the origin (eq. 9) */
-    if (m >= 3 && !vib)
-        return err_set(e, SO_ERR_INPUT, "reference design %s: eps_PSD needs the rig",
-                       pr->reference);
-    /* a reference design: its own objectives are P0 */
-    damper_problem_t dp;
-    opt_problem_t p;
-    int rc = damper_problem_setup(&dp, c, m >= 3 ? vib : NULL, &p, e);
-    if (rc)
-        return rc;
-    double x[CASE_NVARS], g[DP_NCON];
-    for (int j = 0; j < CASE_NVARS; j++)
-        x[j] = c->design[k].level[j] - 1;
-    int st = p.eval(p.ctx, 0, x, r->p0, g);
-    if (st)
-        rc = err_set(e, SO_ERR_RUN, "reference design %s could not be evaluated%s", pr->reference,
-                     st == OPT_EVAL_NOMEM ? ": out of memory" : "");
-    damper_problem_free(&dp);
-    return rc;
+        return SO_OK;                     /* utopia: the origin (eq. 9) */
+    return reference_p0(r, c, vib, k, e); /* a reference design: its own objectives are P0 */
+}
+
+int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double record_s, err_t *e)
+{
+    int k = case_find_design(r->c, r->c->preferences.reference);
+    if (k < 0 || r->m < 3)
+        return SO_OK; /* the origin, or no eps_PSD: nothing depends on the record */
+    case_t *at = malloc(sizeof *at);
+    if (!at)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    *at = *r->c;
+    at->excitation.record = record_s;
+    int rc = reference_p0(r, at, vib, k, e);
+    free(at);
+    return rc ? err_prefix(e, "at the %g s record", record_s) : SO_OK;
 }

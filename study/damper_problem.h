@@ -148,6 +148,12 @@ typedef struct {
 /* Ranking settings from the case (preferences group; reference = utopia or a
  * named design's objectives, computed here). */
 int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e);
+/* P0 of a named reference design again, on the record the front's eps_PSD
+ * values come from (vib: made at record_s; the refine's long record): a
+ * reference scored on the screening record against a long-record front was
+ * no distance from itself (found by review: #19 on the front, 0.0014 from
+ * its own P0). */
+int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double record_s, err_t *e);
 
 /* Score each front member: normalized Minkowski distance + sum of weighted
  * preference terms (each in [0, 1]: total discs, distinct thicknesses - 1,
@@ -177,9 +183,14 @@ int dp_write_evaluations(FILE *fp, const void *results);
 int dp_write_result_case(const char *dir, const dp_results_t *r, const char *note, err_t *e);
 
 /* Read a pareto.csv written by dp_write_pareto into x (n x 6, 0-based levels),
- * f (n x m) and g (n x DP_NCON); returns n, or -1 with a message. */
+ * f (n x m) and g (n x DP_NCON); returns n, or -1 with a message (also when
+ * its '# settings' line names other objectives than the case gives). */
 int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, double **g, int *m,
                    err_t *e);
+/* The record length the front's eps_PSD values are from (its psd_record_s
+ * column), 0 when it has none (no rig, or an older file); SO_ERR_INPUT for
+ * rows of different records. */
+int dp_pareto_record(const char *path, double *record_s, err_t *e);
 
 /* Write DIR/NAME atomically (atomic_file) with writer; e names the failed step. */
 int dp_write_atomic(const char *dir, const char *name, int (*writer)(FILE *f, const void *arg),

@@ -356,7 +356,16 @@ int dp_write_evaluations(FILE *fp, const void *arg)
         } else {
             fputs(",,", fp);
         }
-        fprintf(fp, ",%s,%s", st ? "" : dp_feasible(g) ? "1" : "0", st ? "failed" : "ok");
+        /* a design re-run at the long record is judged there, as the front
+         * is (found by review: feasible 1 beside a long-record travel over
+         * the limit that kept it off the front) */
+        int ok = !st && dp_feasible(g);
+        if (!st && long_ok) {
+            double lf[OPT_MAX_OBJ], lg[DP_NCON], cv;
+            dp_refined_values(r->c, m, i, r->refined, k, r->m, lf, &cv, lg);
+            ok = cv == 0 && dp_feasible(lg);
+        }
+        fprintf(fp, ",%s,%s", st ? "" : ok ? "1" : "0", st ? "failed" : "ok");
         if (robust && !st)
             put_num(fp, yield_of(r->c, g));
         else if (robust)
@@ -427,6 +436,50 @@ static int dp_call_writer(FILE *f, const void *arg, err_t *e)
     return a->writer(f, a->arg) ? SO_ERR_RUN : SO_OK;
 }
 
+/* The objectives a front was made with, from its '# settings: ...,
+ * objectives N' line (dp_records_about); 0 when the file has none (older
+ * files, or written by hand). */
+static int header_objectives(const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    char line[4096];
+    int m = 0;
+    while (fp && fgets(line, sizeof line, fp) && line[0] == '#') {
+        const char *at = strstr(line, "# settings:") == line ? strstr(line, "objectives ") : NULL;
+        if (at && sscanf(at, "objectives %d", &m) == 1)
+            break;
+        m = 0;
+    }
+    if (fp)
+        fclose(fp);
+    return m;
+}
+
+int dp_pareto_record(const char *path, double *record_s, err_t *e)
+{
+    *record_s = 0;
+    csv_table_t *t;
+    if (csv_table_read(path, &t, e))
+        return SO_ERR_INPUT;
+    const char *col[] = {"psd_record_s", NULL};
+    int j = csv_table_find(t, col, NULL), rc = SO_OK;
+    for (int i = 0; j >= 0 && i < csv_table_rows(t); i++) {
+        double v = csv_table_value(t, i, j);
+        if (isnan(v)) /* blank: no eps_PSD in that row */
+            continue;
+        if (*record_s > 0 && v != *record_s) {
+            rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), "psd_record_s",
+                            "%g s, but an earlier row's eps_PSD is from a %g s record: one front "
+                            "has one record",
+                            v, *record_s);
+            break;
+        }
+        *record_s = v;
+    }
+    csv_table_free(t);
+    return rc;
+}
+
 int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, double **g, int *m,
                    err_t *e)
 {
@@ -452,6 +505,20 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
     int jt[2] = {csv_table_find(t, travel_excess_col, NULL), csv_table_find(t, travel_col, NULL)};
     if (*m == 3 && c->optimizer.travel_objective) /* the fourth objective: mount_travel_mm */
         *m = 4;
+    /* the objectives are the front's, not this case's: a 4-objective front
+     * ranked on 3 (found by review: rank -c with another optimizer group
+     * re-ranked it without a word) */
+    int made = header_objectives(path);
+    if (made > 0 && made != *m) {
+        err_set(e, SO_ERR_INPUT,
+                "%s: the front was made with %d objectives (its '# settings' line), but this case "
+                "gives %d (optimizer.travel_objective %s, eps_PSD %s): read it with its own case "
+                "(-c) or --set optimizer.travel_objective=%s",
+                path, made, *m, c->optimizer.travel_objective ? "true" : "false",
+                *m >= 3 ? "in the file" : "not in the file", made == 4 ? "true" : "false");
+        csv_table_free(t);
+        return -1;
+    }
     for (int j = 0; !rc && j < CASE_NVARS; j++)
         rc = (jx[j] = find_col(t, x_cols[j], e)) < 0;
     for (int j = 0; !rc && j < *m; j++)

@@ -153,11 +153,8 @@ static int prune(const prune_t *p, const unsigned char *banned, unsigned char *k
     return SO_OK;
 }
 
-/* The objectives, violation and constraints of re-evaluated design i from the
- * long record: eps_PSD and the travel at the long record, the PSD and travel
- * limits judged on them, a failed evaluation infeasible. */
-static void long_values(const case_t *c, const opt_memo_t *memo, int row, const dp_refined_t *r,
-                        int i, int m, double *f, double *cv, double *g)
+void dp_refined_values(const case_t *c, const opt_memo_t *memo, int row, const dp_refined_t *r,
+                       int i, int m, double *f, double *cv, double *g)
 {
     double limit = c->constraints.max_psd_error;
     memcpy(f, opt_memo_f(memo, row), sizeof(double) * (size_t)m);
@@ -180,8 +177,8 @@ static int long_front(const damper_problem_t *dp, const opt_memo_t *memo, const 
     int *idx = malloc(sizeof(int) * (size_t)(n ? n : 1));
     int rc = f && cv && g && idx ? SO_OK : err_set(e, SO_ERR_RUN, "out of memory");
     for (int i = 0; !rc && i < n; i++)
-        long_values(dp->c, memo, rows[i], r, i, m, f + (size_t)m * i, cv + i,
-                    g + (size_t)DP_NCON * i);
+        dp_refined_values(dp->c, memo, rows[i], r, i, m, f + (size_t)m * i, cv + i,
+                          g + (size_t)DP_NCON * i);
     int nf = rc ? -1 : pareto_filter(f, cv, n, m, idx, e);
     if (!rc && nf < 0)
         rc = SO_ERR_RUN;

@@ -68,6 +68,13 @@ int dp_refine_rows(const damper_problem_t *dp, const opt_memo_t *memo, const int
  * simulated, and not over the travel limit at the short record (the long
  * record continues the short one: its peak is never lower). */
 int dp_refine_candidate(const opt_memo_t *memo, int i);
+/* The objectives f[m], violation *cv and constraints g[DP_NCON] of
+ * re-evaluated design i (memo row row) from the long record: eps_PSD and the
+ * travel there, the PSD and travel limits judged on them, a failed
+ * evaluation infeasible (cv inf).  The front's rule, and evaluations.csv's
+ * `feasible` for the designs run there. */
+void dp_refined_values(const case_t *c, const opt_memo_t *memo, int row, const dp_refined_t *r,
+                       int i, int m, double *f, double *cv, double *g);
 void dp_refined_free(dp_refined_t *r);
 /* Index of design x among the re-evaluated ones, or -1. */
 int dp_refined_find(const dp_refined_t *r, const double *x);

@@ -624,7 +624,11 @@ int run_refine(run_t *r, err_t *e)
                 "the front",
                 d->screened, r->c->excitation.record, d->n, d->record_s, d->nf);
     run_log_cost(r, memo, d, race);
-    run_use_refined(r);
+    if ((rc = run_use_refined(r, e))) {
+        r->refine_failed = true;
+        run_log(r, "refine failed: %s\n", e ? e->msg : "");
+        return rc;
+    }
     return SO_OK;
 }
 

@@ -76,9 +76,11 @@ int run_step_enumerate(run_t *r, err_t *e)
 }
 
 /* The long-record front's results (the refine's or the race's). */
-void run_use_refined(run_t *r)
+int run_use_refined(run_t *r, err_t *e)
 {
     const dp_refined_t *d = r->refined;
+    if (r->res.c && dp_results_reference_at(&r->res, d->vib, d->record_s, e))
+        return SO_ERR_RUN; /* the front stays the short record's: nothing written of it */
     r->res.n = d->nf;
     r->res.x = d->fx;
     r->res.f = d->ff;
@@ -88,6 +90,7 @@ void run_use_refined(run_t *r)
     /* progress.cfg's front (runs show, the TUI's refine note) is the
      * results' from now on, not the last generation's short-record one */
     r->p.front_size = d->nf;
+    return SO_OK;
 }
 
 /* Every design as the separable enumeration sees it: the memo, the
@@ -113,7 +116,8 @@ int run_step_race(run_t *r, err_t *e)
         return rc;
     run_log_race(r, &st);
     if (r->refined) {
-        run_use_refined(r);
+        if ((rc = run_use_refined(r, e)))
+            return rc;
         run_say(
             r, true,
             "separable enumerate: %ld designs, %ld pairs feasible, %ld at %g s, %d on the front",

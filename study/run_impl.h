@@ -78,7 +78,7 @@ int run_results_init(run_t *r, err_t *e);
  * the run's results. */
 int run_step_enumerate(run_t *r, err_t *e);
 int run_step_race(run_t *r, err_t *e);
-void run_use_refined(run_t *r);
+int run_use_refined(run_t *r, err_t *e);
 
 /* run_report.c: what the run tells run.log and the front end's events. */
 double run_now(void); /* monotonic s */

@@ -670,6 +670,64 @@ static void robust_out(void **state)
     done(&r);
 }
 
+/* A refined front is judged on its long record throughout (found by review):
+ * the named reference design's P0 is its long-record objectives (#19 on the
+ * front is no distance from itself), rank scores it there and says the
+ * front's record, evaluations.csv's `feasible` of a design re-run there is
+ * the long record's verdict (a travel over the limit there: 0), and rank
+ * refuses a front whose objectives the case would change. */
+static void refined_front_judged_on_its_record(void **state)
+{
+    (void)state;
+    run_t r = run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+                  "compression_thickness_mm = [0.15, 0.20];/' -e 's/compression_discs = \\[.*\\];/"
+                  "compression_discs = [4, 7];/' -e 's/rebound_thickness_mm = \\[.*\\];/"
+                  "rebound_thickness_mm = [0.15, 0.20, 0.25];/' -e 's/rebound_discs = \\[.*\\];/"
+                  "rebound_discs = [4, 8, 9, 10];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+                  "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+                  "\\[.*\\];/top_mount_displacement_factor = [0.8, 1.0];/' -e "
+                  "'s/levels = \\[3, 7, 3, 4, 1, 8\\]/levels = [2, 2, 2, 1, 1, 1]/' -e "
+                  "'s/levels = \\[3, 7, 3, 5, 2, 8\\]/levels = [2, 2, 2, 2, 1, 1]/' -e "
+                  "'s/levels = \\[2, 7, 4, 8, 1, 8\\]/levels = [1, 2, 3, 2, 1, 1]/' > lr.cfg && "
+                  "%s enumerate -c lr.cfg --set constraints.mount_travel_mm=1.25 --set "
+                  "preferences.reference=19 --set preferences.normalize=false --out lr "
+                  ">/dev/null 2>&1 && grep -v '^#' lr/pareto.csv",
+                  bin);
+    assert_int_equal(r.status, 0);
+    /* #19 ([2 2 2 1 1 1] here) ranks first at distance 0 from itself, at 32 s */
+    assert_non_null(strstr(r.out, "\n1,1,0,2,2,2,1,1,1,"));
+    done(&r);
+    r = run("rank lr/pareto.csv -c lr.cfg --ref 19 --no-normalize --set "
+            "constraints.mount_travel_mm=1.25");
+    assert_int_equal(r.status, 0);
+    const char *row = strstr(r.out, "\n1,");
+    assert_non_null(row);
+    assert_int_equal(strncmp(row, "\n1,1,0,2,2,2,1,1,1,", 19), 0);
+    /* psd_record_s, the 23rd column, is the front's 32 s (it said 2) */
+    const char *q = row + 1;
+    for (int k = 0; k < 22; k++)
+        q = strchr(q, ',') + 1;
+    assert_int_equal(strncmp(q, "32,", 3), 0);
+    done(&r);
+    /* every design re-run at 32 s over the 1.25 mm travel limit there is infeasible */
+    r = run("--version >/dev/null; python3 -c \"import csv; rows = [r for r in "
+            "csv.DictReader(l for l in open('lr/evaluations.csv') if l[0] != '#') if "
+            "r['mount_travel_long_mm']]; print(len(rows), sum(1 for r in rows if "
+            "float(r['mount_travel_long_mm']) > 1.25), sum(1 for r in rows if "
+            "float(r['mount_travel_long_mm']) > 1.25 and r['feasible'] == '1'))\"");
+    assert_int_equal(r.status, 0);
+    int re = 0, over = 0, over_ok = -1;
+    assert_int_equal(sscanf(r.out, "%d %d %d", &re, &over, &over_ok), 3);
+    if (!(re >= 5 && over >= 2 && over_ok == 0))
+        fail_msg("re-run %d, over the limit %d, of them feasible %d", re, over, over_ok);
+    done(&r);
+    r = run("rank lr/pareto.csv -c lr.cfg --set optimizer.travel_objective=true");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "lr/pareto.csv: the front was made with 3 objectives (its "
+                                  "'# settings' line), but this case gives 4"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -682,6 +740,7 @@ int main(void)
         cmocka_unit_test(case_dash_help_decimal),
         cmocka_unit_test(messages_once_and_rest_force),
         cmocka_unit_test(robust_out),
+        cmocka_unit_test(refined_front_judged_on_its_record),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
