@@ -324,15 +324,11 @@ static int plot_output(const plot_args_t *a, plot_t *p)
             return write_rows(stdout, p, &e) ? EXIT_RUN : EXIT_OK;
     } else {
         double w, h;
-        picture_t *pic = NULL;
-        int rc = cli_picture_size("plot", a->size, 800, 500, &w, &h);
+        int rc = cli_picture_size("plot", a->size, PICTURE_PLOT_W, PICTURE_PLOT_H, &w, &h);
         if (rc)
             return rc;
-        if (!picture_create((picture_format_t)a->picture, w, h, 1, &pic, &e)) {
-            picture_plot(pic, p, 0, 0, w, h);
-            picture_write(pic, a->out, &e);
-        }
-        picture_free(pic);
+        const plot_t *one = p;
+        picture_plots_write(&one, 1, (picture_format_t)a->picture, w, h, a->out, NULL, &e);
         picture_release_fonts();
     }
     if (!e.code && a->picture < 0)

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #include "atomic_file.h"
@@ -23,6 +24,31 @@ int picture_format_of_path(const char *path)
     for (int i = 0; dot && picture_format_names[i]; i++)
         if (!strcasecmp(dot + 1, picture_format_names[i]))
             return i;
+    return -1;
+}
+
+int picture_format_require(const char *path, err_t *e)
+{
+    int fmt = picture_format_of_path(path);
+    if (fmt >= 0)
+        return fmt;
+    char ext[64] = "";
+    for (int i = 0; picture_format_names[i]; i++)
+        snprintf(ext + strlen(ext), sizeof ext - strlen(ext), "%s.%s",
+                 !i                            ? ""
+                 : picture_format_names[i + 1] ? ", "
+                                               : " or ",
+                 picture_format_names[i]);
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    const char *slash = path ? strrchr(path, '/') : NULL;
+    if (!path || !*path)
+        err_set(e, SO_ERR_INPUT, "no file name: a picture is %s (the extension picks the format)",
+                ext);
+    else if (!dot || (slash && dot < slash))
+        err_set(e, SO_ERR_INPUT,
+                "%s: no extension; a picture is %s (the extension picks the format)", path, ext);
+    else
+        err_set(e, SO_ERR_INPUT, "%s: %s pictures are not written; %s", path, dot, ext);
     return -1;
 }
 
@@ -430,6 +456,24 @@ int picture_write(picture_t *pic, const char *path, err_t *e)
     if (finish(pic, path, e))
         return e->code;
     return atomic_file_write(path, write_bytes, pic, NULL, e);
+}
+
+int picture_plots_write(const plot_t *const *p, int n, picture_format_t fmt, double w, double h,
+                        const char *path, long long *bytes, err_t *e)
+{
+    if (n < 1)
+        return err_set(e, SO_ERR_INPUT, "%s: no plot to draw", path);
+    picture_t *pic = NULL;
+    int rc = picture_create(fmt, n * w, h, 1, &pic, e);
+    for (int i = 0; !rc && i < n; i++)
+        picture_plot(pic, p[i], i * w, 0, w, h);
+    if (!rc)
+        rc = picture_write(pic, path, e);
+    picture_free(pic);
+    struct stat st;
+    if (!rc && bytes)
+        *bytes = stat(path, &st) == 0 ? (long long)st.st_size : -1;
+    return rc;
 }
 
 /* Copies s[0..n) to f with every id="X" made id="<prefix>X" and every

@@ -35,6 +35,13 @@ typedef enum { PICTURE_PNG, PICTURE_SVG, PICTURE_PDF } picture_format_t;
 extern const char *const picture_format_names[];
 /* The format a file name's extension names (.png, .svg, .pdf in any case), or -1. */
 int picture_format_of_path(const char *path);
+/* The same, or -1 with e set: a message naming path and the extensions a
+ * picture may have (the TUI's I says it as it is). */
+int picture_format_require(const char *path, err_t *e);
+
+/* A plot's picture by default, in picture_create's units (pixels of a PNG,
+ * points of an SVG or PDF): `plot --size`'s default and the TUI's I. */
+enum { PICTURE_PLOT_W = 800, PICTURE_PLOT_H = 500 };
 
 typedef struct picture picture_t;
 
@@ -66,6 +73,15 @@ int picture_next_page(picture_t *pic, err_t *e);
 /* Finishes the picture and writes it to path atomically: SO_OK, or an error
  * naming the file with e set. */
 int picture_write(picture_t *pic, const char *path, err_t *e);
+
+/* The step from shown plots to a picture file, of `shockopt plot -o` and
+ * the TUI's I: plots p[0..n) side by side, each in a w x h box (the
+ * picture n w x h, a pixel a unit in a PNG), drawn as picture_plot draws
+ * them into a picture of format fmt and written to path atomically
+ * (picture_write).  *bytes (may be NULL): the size of the file written.
+ * SO_OK, or an error naming the file with e set (nothing written then). */
+int picture_plots_write(const plot_t *const *p, int n, picture_format_t fmt, double w, double h,
+                        const char *path, long long *bytes, err_t *e);
 
 /* Finishes an SVG picture and writes it to f as an element to inline in an
  * HTML page: the XML declaration left out, its <title> and <desc> as in a

@@ -174,6 +174,59 @@ static void long_path_breaks_at_slashes(void **state)
     free(b);
 }
 
+/* picture_plots_write (`plot -o`, the TUI's I): the plots side by side in
+ * one picture of n w x h (the PNG's IHDR), the SVG's <title> the first
+ * plot's and its <desc> every plot's texts, the bytes the file's; a name
+ * that is no picture's is refused naming the formats, and no file. */
+static void plots_side_by_side(void **state)
+{
+    (void)state;
+    plot_t *p[2] = {plot_create(40, 12, PLOT_BRAILLE), plot_create(40, 12, PLOT_BRAILLE)};
+    assert_true(p[0] && p[1]);
+    const double x[] = {0, 1, 2}, y[] = {1, 3, 2};
+    for (int i = 0; i < 2; i++) {
+        plot_set_title(p[i], i ? "right plot" : "left plot");
+        plot_set_labels(p[i], i ? "v [m/s]" : "eps_DF", "F [N]");
+        plot_set_range(p[i], 0, 2, 0, 4);
+        plot_series(p[i], 0, "design", '*');
+        plot_line(p[i], 0, x, y, 3);
+    }
+    const plot_t *const *pp = (const plot_t *const *)p;
+    char path[128];
+    err_t e = {0};
+    long long bytes = 0;
+    snprintf(path, sizeof path, "%s/two.png", dir);
+    assert_int_equal(picture_plots_write(pp, 2, PICTURE_PNG, 300, 200, path, &bytes, &e), SO_OK);
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    unsigned char h[24];
+    assert_int_equal(fread(h, 1, sizeof h, f), sizeof h);
+    fseek(f, 0, SEEK_END);
+    assert_int_equal(ftell(f), bytes);
+    fclose(f);
+    assert_memory_equal(h, "\x89PNG\r\n\x1a\n", 8);
+    assert_int_equal((h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19], 600);
+    assert_int_equal((h[20] << 24) | (h[21] << 16) | (h[22] << 8) | h[23], 200);
+    snprintf(path, sizeof path, "%s/two.svg", dir);
+    assert_int_equal(picture_plots_write(pp, 2, PICTURE_SVG, 300, 200, path, NULL, &e), SO_OK);
+    char *b = slurp(path);
+    assert_non_null(b);
+    assert_non_null(strstr(b, "<title>left plot</title>"));
+    assert_non_null(strstr(b, "\nright plot\n"));
+    assert_non_null(strstr(b, "\nv [m/s]\n"));
+    free(b);
+    snprintf(path, sizeof path, "%s/two.jpg", dir);
+    assert_int_equal(picture_format_require(path, &e), -1);
+    assert_non_null(strstr(e.msg, "two.jpg: .jpg pictures are not written"));
+    assert_non_null(strstr(e.msg, ".png, .svg or .pdf"));
+    assert_int_equal(picture_format_require("figs.d/plot", &e), -1);
+    assert_non_null(strstr(e.msg, "figs.d/plot: no extension"));
+    assert_int_equal(picture_format_require("Plot.PDF", &e), PICTURE_PDF);
+    assert_int_equal(access(path, F_OK), -1);
+    plot_free(p[0]);
+    plot_free(p[1]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -181,6 +234,7 @@ int main(void)
         cmocka_unit_test(stray_byte_is_replaced),
         cmocka_unit_test(failed_drawing_is_not_written),
         cmocka_unit_test(long_path_breaks_at_slashes),
+        cmocka_unit_test(plots_side_by_side),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
