@@ -152,9 +152,9 @@ ui_lib = static_library('shockui', 'ui/tui.c', 'ui/app.c', 'ui/keymap.c', 'ui/jo
   'ui/compare.c', 'ui/pins.c',
   'ui/follow.c', 'ui/screen_runs.c', 'ui/screen_stacks.c',
   include_directories : ui_inc, implicit_include_directories : false,
-  dependencies : [ncurses_dep, study_dep, plot_dep, thread_dep])
+  dependencies : [ncurses_dep, study_dep, plot_dep, picture_dep, thread_dep])
 ui_dep = declare_dependency(link_with : ui_lib, include_directories : ui_inc,
-  dependencies : [ncurses_dep, study_dep, plot_dep, thread_dep])
+  dependencies : [ncurses_dep, study_dep, plot_dep, picture_dep, thread_dep])
 
 # src/: main and the CLI subcommands
 shockopt = executable('shockopt',

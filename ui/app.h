@@ -152,8 +152,9 @@ typedef struct app {
     char confirm_no[300];     /* said on any answer but y ("" = "not done") */
     char log[APP_LOG_N][520]; /* the last messages, oldest first */
     int nlog;
-    long said;                  /* bumps with every message (the loop draws it) */
-    char search[LINE_EDIT_MAX]; /* the last / text */
+    long said;                   /* bumps with every message (the loop draws it) */
+    char search[LINE_EDIT_MAX];  /* the last / text */
+    char picture[LINE_EDIT_MAX]; /* the last picture I wrote: the next one's directory, format */
     char status[512];
     bool status_bad;
     bool ascii, mono, mouse;

@@ -3,6 +3,7 @@
 
 #include <stdbool.h>
 #include <stdio.h>
+#include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -13,7 +14,9 @@
 #include "curves.h"
 #include "damper_problem.h"
 #include "fv_curve.h"
+#include "picture.h"
 #include "run_dir.h"
+#include "screen.h"
 
 static bool exists(const char *path)
 {
@@ -229,6 +232,85 @@ static reaction_t typed_export(app_t *a, void *ctx, const char *dir)
 reaction_t files_export(app_t *a)
 {
     app_prompt(a, "export CSV to directory", ".", typed_export, NULL);
+    app_prompt_paths(a);
+    return REACT_DRAW;
+}
+
+/* ------------------------------------------------------------ picture */
+
+/* y (or no file there): the plots s shows now, drawn into t. */
+static reaction_t write_picture(app_t *a, void *ctx, const char *t)
+{
+    screen_t *s = ctx;
+    const plot_t *p[SCREEN_MAX_PLOTS];
+    char name[64];
+    int n = s->ops->plots ? s->ops->plots(s, a, p, name, sizeof name) : 0;
+    err_t e = {0};
+    int fmt = picture_format_require(t, &e);
+    if (fmt < 0)
+        return app_fail(a, &e);
+    if (n == 0) {
+        app_say(a, true, "%s shows no plot now: no picture written", s->ops->name);
+        return REACT_DRAW;
+    }
+    long long bytes = -1;
+    int rc = picture_plots_write(p, n, (picture_format_t)fmt, PICTURE_PLOT_W, PICTURE_PLOT_H, t,
+                                 &bytes, &e);
+    picture_release_fonts(); /* as a command that drew pictures does: nothing kept */
+    if (rc) {
+        app_say(a, true, "%s; no picture written", e.msg);
+        return REACT_DRAW;
+    }
+    snprintf(a->picture, sizeof a->picture, "%s", t);
+    char upper[8];
+    snprintf(upper, sizeof upper, "%s", picture_format_names[fmt]);
+    for (char *c = upper; *c; c++)
+        *c = (char)toupper((unsigned char)*c);
+    app_say(a, false, "wrote %s: %s, %dx%d %s, %lld bytes", t, upper, n * PICTURE_PLOT_W,
+            PICTURE_PLOT_H, fmt == PICTURE_PNG ? "px" : "pt", bytes);
+    return REACT_DRAW;
+}
+
+/* A name that is not a picture's is refused at once; a file there is
+ * written over only after a y (anything else but a regular file is the
+ * write's refusal). */
+static reaction_t typed_picture(app_t *a, void *ctx, const char *t)
+{
+    err_t e = {0};
+    if (picture_format_require(t, &e) < 0) {
+        app_say(a, true, "%s; no picture written", e.msg);
+        return REACT_DRAW;
+    }
+    struct stat st;
+    if (stat(t, &st) == 0 && S_ISREG(st.st_mode)) {
+        char q[LINE_EDIT_MAX + 40];
+        snprintf(q, sizeof q, "%s exists: overwrite it?", t);
+        app_confirm(a, q, write_picture, ctx, t);
+        app_confirm_no(a, "not overwritten: no picture written");
+        return REACT_DRAW;
+    }
+    return write_picture(a, ctx, t);
+}
+
+reaction_t files_picture(app_t *a, screen_t *s)
+{
+    const plot_t *p[SCREEN_MAX_PLOTS];
+    char name[64], def[LINE_EDIT_MAX];
+    if (!s->ops->plots || s->ops->plots(s, a, p, name, sizeof name) == 0) {
+        app_say(a, true, "%s shows no plot: nothing to write as a picture", s->ops->name);
+        return REACT_DRAW;
+    }
+    /* the last picture's directory and format, else the current directory's PNG */
+    const char *last = a->picture, *slash = strrchr(last, '/');
+    int fmt = picture_format_of_path(last);
+    snprintf(def, sizeof def, "%.*s%s.%s", slash ? (int)(slash + 1 - last) : 0, last, name,
+             picture_format_names[fmt >= 0 ? fmt : PICTURE_PNG]);
+    app_prompt(a, "write the plot as a picture", def, typed_picture, s);
+    char hint[160];
+    snprintf(hint, sizeof hint,
+             "the extension picks the format: .png (%dx%d pixels a plot), .svg or .pdf (points)",
+             PICTURE_PLOT_W, PICTURE_PLOT_H);
+    app_prompt_hint(a, hint);
     app_prompt_paths(a);
     return REACT_DRAW;
 }

@@ -112,6 +112,12 @@ static reaction_t k_export(screen_t *s, app_t *a, int key)
     return files_export(a);
 }
 
+static reaction_t k_picture(screen_t *s, app_t *a, int key)
+{
+    (void)key;
+    return files_picture(a, s);
+}
+
 static reaction_t k_compare(screen_t *s, app_t *a, int key)
 {
     (void)s;
@@ -175,6 +181,10 @@ const screen_key_t keymap_global[] = {
      k_compare},
     {'R', "R", "read (open) a case file", NULL, k_open},
     {'E', "E", "export curves.csv and pareto.csv", NULL, k_export},
+    {'I', "I",
+     "write the plot shown (Plots, Pareto, Optimize) as a picture: .png, .svg or .pdf by the "
+     "name's extension (asks before overwriting)",
+     NULL, k_picture},
     {19, "^S", "save the case to its file (no prompt once it has one)", NULL, k_save_now},
     {12, "^L", "redraw the screen", NULL, k_repaint},
     {'q', "q F10 ^C", "quit (asks when edits are unsaved: y, n, s; a run goes on)", "Quit", k_quit},
@@ -191,7 +201,8 @@ const screen_key_t keymap_global[] = {
      "the value opens selected: a character replaces it, an editing key keeps it", NULL, NULL},
     {SCREEN_KEY_DOC, "prompt Up Down", "earlier entries of the same prompt (this session)", NULL,
      NULL},
-    {SCREEN_KEY_DOC, "prompt Tab", "completes a file name (Open, Save, Export)", NULL, NULL},
+    {SCREEN_KEY_DOC, "prompt Tab", "completes a file name (Open, Save, Export, Picture)", NULL,
+     NULL},
     {SCREEN_KEY_DOC, "mouse",
      "wheel scrolls a list, a click selects its row (Bands: the cell); key bar", NULL, NULL},
 };

@@ -63,9 +63,17 @@ typedef struct screen_ops {
     /* optional: a press at (y, x) or the wheel (wheel rows, < 0 up) over
      * the screen; without it the list takes it (screen_list_mouse) */
     reaction_t (*mouse)(screen_t *s, app_t *a, int y, int x, int wheel);
+    /* optional: the plots it shows, left to right (at most
+     * SCREEN_MAX_PLOTS; as its next frame draws them, built by the same
+     * calls; kept by the screen until then), for I's picture of them
+     * (files_picture), and that picture's file name without its extension
+     * ("curves") into name; returns how many, 0 when it shows none */
+    int (*plots)(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n);
     const screen_key_t *keys; /* its own keys (before every screen's) */
     int nkeys;
 } screen_ops_t;
+
+#define SCREEN_MAX_PLOTS 3 /* Pareto's three projections */
 
 struct screen {
     const screen_ops_t *ops;

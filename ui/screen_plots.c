@@ -132,10 +132,13 @@ static void sn(plot_t *p, const plots_input_t *in, const plots_screen_t *ps, con
 /* The plots, in the order Left/Right/Tab go through them: a new one is a
  * builder (in plots.c, shared with `shockopt plot`) and a row here. */
 static const struct {
-    const char *name;
+    const char *name, *file; /* file: I's picture (`shockopt plot`'s name for it) */
     void (*build)(plot_t *p, const plots_input_t *in, const plots_screen_t *ps, const app_t *a);
-} kinds[] = {{"force", force}, {"PSD", psd}, {"stress", stress}, {"s-N", sn}};
-enum { NKINDS = (int)(sizeof kinds / sizeof kinds[0]), KIND_FORCE = 0 };
+} kinds[] = {{"force", "curves", force},
+             {"PSD", "psd", psd},
+             {"stress", "stress", stress},
+             {"s-N", "sn", sn}};
+enum { NKINDS = (int)(sizeof kinds / sizeof kinds[0]), KIND_FORCE = 0, KIND_PSD = 1 };
 
 /* A w x h plot of the kind shown, rendered; NULL with e set. */
 static plot_t *build(plots_screen_t *ps, app_t *a, int w, int h, err_t *e)
@@ -152,28 +155,51 @@ static plot_t *build(plots_screen_t *ps, app_t *a, int w, int h, err_t *e)
     return p;
 }
 
+/* The plot of the kind shown at the terminal's size, rendered: the one
+ * kept, or built again when what it shows, the size or the kind changed;
+ * NULL with e set.  Draw blits it, I draws it as a picture (keys typed
+ * ahead, Right then I, change the kind before a frame is drawn). */
+static const plot_t *current(plots_screen_t *ps, app_t *a, err_t *e)
+{
+    int w = COLS - 2, h = LINES - 5;
+    if (ps->plot && ps->w == w && ps->h == h && ps->for_kind == ps->kind &&
+        ps->version == a->plot_version)
+        return ps->plot;
+    plot_free(ps->plot);
+    ps->plot = build(ps, a, w, h, e);
+    ps->w = w;
+    ps->h = h;
+    ps->for_kind = ps->kind;
+    ps->version = a->plot_version;
+    return ps->plot;
+}
+
 static void draw(screen_t *s, app_t *a)
 {
     plots_screen_t *ps = (plots_screen_t *)s;
-    int w = COLS - 2, h = LINES - 5;
     char pins[400];
     pins_describe(a, pins, sizeof pins);
     app_print(1, 1, "%s", pins);
-    if (!ps->plot || ps->w != w || ps->h != h || ps->for_kind != ps->kind ||
-        ps->version != a->plot_version) {
-        err_t e = {0};
-        plot_free(ps->plot);
-        ps->plot = build(ps, a, w, h, &e);
-        if (!ps->plot) {
-            app_print(2, 1, "%s", e.msg);
-            return;
-        }
-        ps->w = w;
-        ps->h = h;
-        ps->for_kind = ps->kind;
-        ps->version = a->plot_version;
-    }
-    app_blit(a, ps->plot, 2, 1);
+    err_t e = {0};
+    if (current(ps, a, &e))
+        app_blit(a, ps->plot, 2, 1);
+    else
+        app_print(2, 1, "%s", e.msg);
+}
+
+/* I: the plot shown, as its picture curves.png (-diff: F - F_ref, -zoom:
+ * the band velocities), psd.png (-diff), stress.png or sn.png. */
+static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
+{
+    plots_screen_t *ps = (plots_screen_t *)s;
+    err_t e = {0};
+    if (!current(ps, a, &e))
+        return 0;
+    bool diff = ps->difference && (ps->kind == KIND_FORCE || ps->kind == KIND_PSD);
+    snprintf(name, n, "%s%s%s", kinds[ps->kind].file, diff ? "-diff" : "",
+             ps->zoom && ps->kind == KIND_FORCE ? "-zoom" : "");
+    p[0] = ps->plot;
+    return 1;
 }
 
 static void fini(screen_t *s)
@@ -209,8 +235,6 @@ static reaction_t k_envelope(screen_t *s, app_t *a, int key)
     }
     return REACT_PLOT | app_robust_start(a);
 }
-
-enum { KIND_PSD = 1 };
 
 /* d: the force plot (or the PSD plot, when it is shown) as the difference
  * to the reference, or back. */
@@ -285,5 +309,6 @@ const screen_ops_t screen_plots = {
     .size = sizeof(plots_screen_t),
     .fini = fini,
     .draw = draw,
+    .plots = plots,
     .keys = SCREEN_KEYS(keys),
 };
