@@ -28,6 +28,45 @@ static void refine_text(const case_t *c, char *v, size_t n)
                  c->excitation.long_record_s);
 }
 
+/* The screen with I's picture of the front so far (plots). */
+typedef struct {
+    screen_t base;
+    plot_t *shown;
+} opt_screen_t;
+
+/* The front so far, w x h, rendered; NULL with e set. */
+static plot_t *front_plot(const app_t *a, int w, int h, err_t *e)
+{
+    const opt_status_t *o = a->opt;
+    plot_t *pl = app_new_plot(a, w, h, e);
+    if (!pl)
+        return NULL;
+    plot_set_title(pl, "front so far");
+    plots_front_of(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid, a->c->optimizer.yield_objective);
+    plot_render(pl);
+    return pl;
+}
+
+/* I: the front so far as draw draws it (also where the terminal leaves it
+ * no room), kept until the next I, as front-so-far.png. */
+static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
+{
+    opt_screen_t *os = (opt_screen_t *)s;
+    plot_free(os->shown);
+    os->shown = NULL;
+    err_t e = {0};
+    if (a->opt->n == 0 || !(os->shown = front_plot(a, COLS - 2, PLOT_READABLE_H, &e)))
+        return 0;
+    snprintf(name, n, "front-so-far");
+    p[0] = os->shown;
+    return 1;
+}
+
+static void fini(screen_t *s)
+{
+    plot_free(((opt_screen_t *)s)->shown);
+}
+
 static int rows(const screen_t *s, const app_t *a)
 {
     (void)s;
@@ -130,14 +169,11 @@ static void draw(screen_t *s, app_t *a)
         return;
     }
     err_t e = {0};
-    plot_t *pl = app_new_plot(a, COLS - 2, h, &e);
+    plot_t *pl = front_plot(a, COLS - 2, h, &e);
     if (!pl) {
         app_print(y, 1, "%s", e.msg);
         return;
     }
-    plot_set_title(pl, "front so far");
-    plots_front_of(pl, o->m, o->n, o->f, 0, o->m - 1, -1, a->grid, a->c->optimizer.yield_objective);
-    plot_render(pl);
     app_blit(a, pl, y, 1);
     plot_free(pl);
 }
@@ -246,9 +282,11 @@ const screen_ops_t screen_opt = {
     .letter = 'O',
     .what = "Optimize screen: settings, start and stop",
     .bar = "Opt",
-    .size = sizeof(screen_t),
+    .size = sizeof(opt_screen_t),
+    .fini = fini,
     .draw = draw,
     .rows = rows,
     .row_text = row_text,
+    .plots = plots,
     .keys = SCREEN_KEYS(keys),
 };

@@ -36,11 +36,16 @@ typedef struct {
         int design, pin; /* the case's design index or -1, the pin or -1 */
         double f[2];
     } off[CASE_MAX_DESIGNS + PLOTS_MAX_OVERLAY];
+    plot_t *shown[SCREEN_MAX_PLOTS]; /* I's projections (plots) */
+    int nshown;
 } pareto_screen_t;
+
+static void free_shown(pareto_screen_t *ps);
 
 static void fini(screen_t *s)
 {
     doubt_verdicts_free(&((pareto_screen_t *)s)->doubt);
+    free_shown((pareto_screen_t *)s);
 }
 
 static int rows(const screen_t *s, const app_t *a)
@@ -181,29 +186,91 @@ static void mark_projection(const pareto_screen_t *ps, const app_t *a, plot_t *p
         plot_mark(pl, 2, o->f[(size_t)sel * m + i0], o->f[(size_t)sel * m + i1], '@');
 }
 
-/* The front's projections from line 2, h lines, the selection marked. */
-static void draw_projections(const screen_t *s, app_t *a, int h)
+/* The projections: three of a three-objective front, side by side (one
+ * column spare at the right), else one; about half of the lines, the
+ * table the rest. */
+static int projections(const app_t *a)
+{
+    return a->opt->m == 3 ? 3 : 1;
+}
+
+static int projection_w(int np)
+{
+    return np == 3 ? (COLS - 2) / 3 - 1 : COLS - 3;
+}
+
+static int projection_h(void)
+{
+    int h = (LINES - 4) / 2;
+    return h < PLOT_READABLE_H ? PLOT_READABLE_H : h;
+}
+
+/* Projection k of the front, w x h, the selection marked, rendered (the
+ * screen's off-front designs up to date: off_front); NULL with e set. */
+static plot_t *projection(const screen_t *s, app_t *a, int k, int w, int h, err_t *e)
 {
     const opt_status_t *o = a->opt;
     int m = o->m, sel = a->nrank > 0 ? a->order[s->list.sel < 0 ? 0 : s->list.sel] : -1;
-    int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}}, np = m == 3 ? 3 : 1;
-    /* three plots share the width, one column spare at the right */
-    int w = np == 3 ? (COLS - 2) / 3 - 1 : COLS - 3;
+    int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    plot_t *pl = app_new_plot(a, w, h, e);
+    if (!pl)
+        return NULL;
+    plots_front_of(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid,
+                   a->c->optimizer.yield_objective);
+    mark_projection((const pareto_screen_t *)s, a, pl, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel);
+    plot_render(pl);
+    return pl;
+}
+
+/* The front's projections from line 2, the selection marked. */
+static void draw_projections(const screen_t *s, app_t *a)
+{
+    int np = projections(a), w = projection_w(np);
     for (int k = 0; k < np; k++) {
         err_t e = {0};
-        plot_t *pl = app_new_plot(a, w, h, &e);
+        plot_t *pl = projection(s, a, k, w, projection_h(), &e);
         if (!pl) {
             app_print(2, 1 + k * (w + 1), "%.*s", w, e.msg);
             continue;
         }
-        plots_front_of(pl, m, o->n, o->f, pairs[k][0], m == 3 ? pairs[k][1] : 1, sel, a->grid,
-                       a->c->optimizer.yield_objective);
-        mark_projection((const pareto_screen_t *)s, a, pl, pairs[k][0], m == 3 ? pairs[k][1] : 1,
-                        sel);
-        plot_render(pl);
         app_blit(a, pl, 2, 1 + k * (w + 1));
         plot_free(pl);
     }
+}
+
+/* I: the projections as draw_projections draws them, kept in ps->shown
+ * until the next I (or fini), as front.png; the first titled with the
+ * front's size (the screen has no room for a title). */
+static void free_shown(pareto_screen_t *ps)
+{
+    for (int k = 0; k < ps->nshown; k++)
+        plot_free(ps->shown[k]);
+    ps->nshown = 0;
+}
+
+static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
+{
+    pareto_screen_t *ps = (pareto_screen_t *)s;
+    free_shown(ps);
+    if (a->opt->n == 0)
+        return 0;
+    off_front(ps, a);
+    int np = projections(a);
+    for (int k = 0; k < np; k++) {
+        err_t e = {0};
+        plot_t *pl = projection(s, a, k, projection_w(np), projection_h(), &e);
+        if (!pl) {
+            free_shown(ps);
+            return 0;
+        }
+        p[ps->nshown] = ps->shown[ps->nshown] = pl;
+        ps->nshown++;
+    }
+    char title[96];
+    snprintf(title, sizeof title, "Pareto front, %d designs", a->opt->n);
+    plot_set_title(ps->shown[0], title);
+    snprintf(name, n, "front");
+    return ps->nshown;
 }
 
 /* From line y: how the table is ranked and which record its eps_PSD is
@@ -312,15 +379,12 @@ static void draw(screen_t *s, app_t *a)
         app_print(3, 2, "No front yet: start an optimization on the Optimize screen (F5, s).");
         return;
     }
-    /* the plots take about half of the lines, the table the rest */
-    int h = (LINES - 4) / 2;
-    if (h < PLOT_READABLE_H)
-        h = PLOT_READABLE_H;
+    int h = projection_h();
     char pins[400];
     pins_describe(a, pins, sizeof pins);
     app_print(1, 1, "%s", pins);
     off_front((pareto_screen_t *)s, a);
-    draw_projections(s, a, h);
+    draw_projections(s, a);
     int y = draw_how_ranked(a, 2 + h);
     const pareto_screen_t *ps = (const pareto_screen_t *)s;
     if (ps->doubt.n)
@@ -482,5 +546,6 @@ const screen_ops_t screen_pareto = {
     .draw = draw,
     .rows = rows,
     .row_text = row_text,
+    .plots = plots,
     .keys = SCREEN_KEYS(keys),
 };
