@@ -102,6 +102,11 @@ test('tui2', bash,
 test('tui_export', bash,
   args : [files('tui/export_test.sh'), shockopt.full_path()],
   depends : shockopt, timeout : 120, is_parallel : false)
+# I: the plot shown as a picture (PNG, SVG: size, bytes, title and axis
+# labels), the default name, the overwrite question, the refusals (~4 s).
+test('tui_picture', bash,
+  args : [files('tui/picture_test.sh'), shockopt.full_path()],
+  depends : shockopt, timeout : 120, is_parallel : false)
 # The screen interface (issue 19): frames per key from the program's trace,
 # the Plots screen's plot kept between frames, key-bar entries, mouse cells.
 test('tui_screens', bash,
