@@ -266,8 +266,13 @@ static reaction_t write_picture(app_t *a, void *ctx, const char *t)
     snprintf(upper, sizeof upper, "%s", picture_format_names[fmt]);
     for (char *c = upper; *c; c++)
         *c = (char)toupper((unsigned char)*c);
-    app_say(a, false, "wrote %s: %s, %dx%d %s, %lld bytes", t, upper, n * PICTURE_PLOT_W,
-            PICTURE_PLOT_H, fmt == PICTURE_PNG ? "px" : "pt", bytes);
+    /* a plot drawn while its data is being computed says so on it, and here */
+    const char *note = "";
+    for (int i = 0; i < n && !note[0]; i++)
+        note = plot_note(p[i]);
+    app_say(a, false, "wrote %s: %s, %dx%d %s, %lld bytes%s%s", t, upper, n * PICTURE_PLOT_W,
+            PICTURE_PLOT_H, fmt == PICTURE_PNG ? "px" : "pt", bytes,
+            note[0] ? "; drawn with its note: " : "", note);
     return REACT_DRAW;
 }
 
