@@ -1,9 +1,9 @@
 /* files — save, open and export from the TUI (files.h). */
 #include "files.h"
 
+#include <ctype.h>
 #include <stdbool.h>
 #include <stdio.h>
-#include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -247,8 +247,10 @@ static reaction_t write_picture(app_t *a, void *ctx, const char *t)
     int n = s->ops->plots ? s->ops->plots(s, a, p, name, sizeof name) : 0;
     err_t e = {0};
     int fmt = picture_format_require(t, &e);
-    if (fmt < 0)
-        return app_fail(a, &e);
+    if (fmt < 0) {
+        app_say(a, true, "%s; no picture written", e.msg);
+        return REACT_DRAW;
+    }
     if (n == 0) {
         app_say(a, true, "%s shows no plot now: no picture written", s->ops->name);
         return REACT_DRAW;

@@ -40,7 +40,13 @@ typedef struct {
     int nshown;
 } pareto_screen_t;
 
-static void free_shown(pareto_screen_t *ps);
+/* I's projections freed (plots). */
+static void free_shown(pareto_screen_t *ps)
+{
+    for (int k = 0; k < ps->nshown; k++)
+        plot_free(ps->shown[k]);
+    ps->nshown = 0;
+}
 
 static void fini(screen_t *s)
 {
@@ -241,13 +247,6 @@ static void draw_projections(const screen_t *s, app_t *a)
 /* I: the projections as draw_projections draws them, kept in ps->shown
  * until the next I (or fini), as front.png; the first titled with the
  * front's size (the screen has no room for a title). */
-static void free_shown(pareto_screen_t *ps)
-{
-    for (int k = 0; k < ps->nshown; k++)
-        plot_free(ps->shown[k]);
-    ps->nshown = 0;
-}
-
 static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
 {
     pareto_screen_t *ps = (pareto_screen_t *)s;
