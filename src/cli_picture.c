@@ -16,6 +16,8 @@ static const char *const formats[] = {"text", "png", "svg", "pdf", "html", NULL}
 const char *const cli_picture_plot_formats[] = {"text", "png", "svg", "pdf", NULL};
 
 enum { PICTURE_SIZE_LO = 160, PICTURE_SIZE_HI = 8000 };
+#define CLI_PICTURE_STR_(x) #x
+#define CLI_PICTURE_STR(x)  CLI_PICTURE_STR_(x)
 
 /* "WxH", each PICTURE_SIZE_LO..PICTURE_SIZE_HI. */
 static int size_parse(const char *s, long *w, long *h)
@@ -50,12 +52,14 @@ const cli_option_t cli_opt_format = {
     .help = "text (the default: on standard output), or a picture: png, svg or pdf, written to "
             "-o FILE (whose extension also picks the format)",
     .words = formats};
-const cli_option_t cli_opt_size = {.type = CLI_STRING,
-                                   .name = "size",
-                                   .argh = "WxH",
-                                   .help = "a picture's size: pixels of a PNG, points of an SVG "
-                                           "or PDF (default 800x500)",
-                                   .check = size_check};
+const cli_option_t cli_opt_size = {
+    .type = CLI_STRING,
+    .name = "size",
+    .argh = "WxH",
+    .help =
+        "a picture's size: pixels of a PNG, points of an SVG "
+        "or PDF (default " CLI_PICTURE_STR(PICTURE_PLOT_W) "x" CLI_PICTURE_STR(PICTURE_PLOT_H) ")",
+    .check = size_check};
 
 /* The directory of path takes a new file; a path that is there is a file. */
 static int check_out(const char *sub, const char *path)

@@ -41,7 +41,8 @@ int picture_format_require(const char *path, err_t *e);
 
 /* A plot's picture by default, in picture_create's units (pixels of a PNG,
  * points of an SVG or PDF): `plot --size`'s default and the TUI's I. */
-enum { PICTURE_PLOT_W = 800, PICTURE_PLOT_H = 500 };
+#define PICTURE_PLOT_W 800
+#define PICTURE_PLOT_H 500
 
 typedef struct picture picture_t;
 
