@@ -11,6 +11,7 @@
 #include "bands.h"
 #include "csv.h"
 #include "err.h"
+#include "grid.h"
 
 static char dir[256];
 
@@ -408,6 +409,24 @@ static void band_edits_keep_the_nominal(void **state)
     assert_true(r.fmin > 0);
 }
 
+/* A grid's ends are its ends (found by review: sweep 0.1:0.7:7 ran at
+ * 0.10000000000000002 and 0.6999999999999998); its middle 0 for lo = -hi. */
+static void grid_ends_exact(void **state)
+{
+    (void)state;
+    const double lo[] = {0.1, 0.3, -2.5, 1e-3, 7.77};
+    const double hi[] = {0.7, 0.9, 2.5, 0.0123, 19.1};
+    for (int k = 0; k < 5; k++)
+        for (long n = 2; n <= 50; n++) {
+            assert_true(grid_point(lo[k], hi[k], 0, n) == lo[k]);
+            assert_true(grid_point(lo[k], hi[k], n - 1, n) == hi[k]);
+            for (long i = 1; i < n; i++) /* increasing */
+                assert_true(grid_point(lo[k], hi[k], i, n) > grid_point(lo[k], hi[k], i - 1, n));
+        }
+    assert_true(grid_point(-2.5, 2.5, 25, 51) == 0.0);
+    assert_true(grid_point(0.0, 0.1, 1, 3) == 0.05);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -424,6 +443,7 @@ int main(void)
         cmocka_unit_test(csv_long_line_is_one_row),
         cmocka_unit_test(band_rules),
         cmocka_unit_test(band_edits_keep_the_nominal),
+        cmocka_unit_test(grid_ends_exact),
     };
     return cmocka_run_group_tests(tests, setup_dir, remove_dir);
 }
