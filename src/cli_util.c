@@ -158,6 +158,14 @@ int cli_field_lookup(const char *path, err_t *e)
     int i = case_io_field_find(group, key);
     if (i >= 0)
         return i;
+    const char *list = case_io_list_key(path);
+    if (list) { /* a key of the case, not a value --set takes (found by review: "unknown key") */
+        err_set(e, SO_ERR_INPUT,
+                "%s: %s, a list in the case file: --set changes single values; edit the list in "
+                "a case file (`shockopt case default > my.cfg` writes one) and give it with -c",
+                path, list);
+        return -1;
+    }
     int best = -1, bestd = 4;
     char full[400], bestname[400] = "";
     for (int k = 0; k < case_io_field_count(); k++) {

@@ -63,6 +63,38 @@ int case_io_field_find(const char *group, const char *key)
     return -1;
 }
 
+const char *case_io_list_key(const char *path)
+{
+    /* the tables and lists (case_tables.c, the stack entries, the s-N
+     * points) by their first component or group */
+    static const struct {
+        const char *prefix, *what;
+    } tables[] = {{"bands", "the tolerance bands' rows"},
+                  {"design_space", "the levels of a design variable"},
+                  {"designs", "the named designs"},
+                  {"fatigue.points", "the measured s-N points"},
+                  {"valves.rebound.stack", "the rebound stack's entries"},
+                  {"valves.compression.stack", "the compression stack's entries"}};
+    for (size_t k = 0; k < sizeof tables / sizeof tables[0]; k++) {
+        size_t n = strlen(tables[k].prefix);
+        if (!strncmp(path, tables[k].prefix, n) && strchr(".[", path[n]) && path[n])
+            return tables[k].what;
+        if (!strcmp(path, tables[k].prefix))
+            return tables[k].what;
+    }
+    /* the schema's arrays (FT_DARRAY: not editable one value at a time) */
+    const char *dot = strrchr(path, '.');
+    for (int k = 0; dot && edit_group(k); k++) {
+        const group_t *g = edit_group(k);
+        if (strlen(g->path) != (size_t)(dot - path) || strncmp(g->path, path, (size_t)(dot - path)))
+            continue;
+        for (int j = 0; j < g->n; j++)
+            if (g->f[j].type == FT_DARRAY && !strcmp(g->f[j].key, dot + 1))
+                return g->f[j].doc;
+    }
+    return NULL;
+}
+
 int case_io_field_info(int i, case_field_info_t *out)
 {
     const group_t *g;

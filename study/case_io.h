@@ -64,6 +64,11 @@ typedef struct {
 int case_io_field_count(void);
 /* Index of group.key ("optimizer", "population"), or -1. */
 int case_io_field_find(const char *group, const char *key);
+/* What a path names when it is a list or table of the case file (bands, the
+ * design space, the designs, the s-N points, a stack's entries, an array
+ * key such as objectives.stress_velocities_m_per_s), which the editing
+ * calls do not change one value at a time; NULL for anything else. */
+const char *case_io_list_key(const char *path);
 int case_io_field_info(int i, case_field_info_t *out);
 int case_io_field_format(const case_t *c, int i, char *buf, size_t n);
 int case_io_field_parse(case_t *c, int i, const char *text, err_t *e);

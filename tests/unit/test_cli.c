@@ -993,6 +993,20 @@ static void set_overrides(void **state)
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "unknown key (did you mean 'damper.gas_pressure_bar'?)"));
     done(&r);
+    /* a list of the case is no unknown key (found by review: "did you mean
+     * 'excitation.kind'?" for a band row) */
+    const char *lists[][2] = {{"objectives.stress_velocities_m_per_s=1.5", "velocities of eq. 14"},
+                              {"'bands.rebound[0].min_N=5'", "the tolerance bands' rows"},
+                              {"design_space.rebound_discs=4", "the levels of a design variable"},
+                              {"valves.rebound.stack=1", "the rebound stack's entries"}};
+    for (int k = 0; k < 4; k++) {
+        r = run("eval --no-psd --set %s", lists[k][0]);
+        assert_int_equal(r.status, 2);
+        assert_non_null(strstr(r.err, lists[k][1]));
+        assert_non_null(strstr(r.err, "a list in the case file: --set changes single values"));
+        assert_null(strstr(r.err, "unknown key"));
+        done(&r);
+    }
     /* the range message of the file */
     r = run("case default | sed 's/gas_pressure_bar = 30.0;/gas_pressure_bar = 0.5;/' > "
             "gas05.cfg; %s eval -c gas05.cfg; %s curves --set damper.gas_pressure_bar=0.5",
