@@ -107,6 +107,34 @@ int app_push_undo_file(app_t *a, err_t *e)
     return rc;
 }
 
+static bool same_stamp(const app_file_stamp_t *x, const app_file_stamp_t *y)
+{
+    return x->known == y->known && x->dev == y->dev && x->ino == y->ino && x->size == y->size &&
+           x->mtime_s == y->mtime_s && x->mtime_ns == y->mtime_ns;
+}
+
+/* Whether the state is the one last saved or loaded: the same case, levels,
+ * file and version of it (its stamp). */
+static bool at_saved(const app_t *a)
+{
+    const snap_t *s = a->saved;
+    return s && !memcmp(&s->c, a->c, sizeof s->c) && !memcmp(s->level, a->level, sizeof s->level) &&
+           !strcmp(s->path, a->path) && same_stamp(&s->stamp, &a->stamp);
+}
+
+bool app_modified(const app_t *a)
+{
+    return a->dirty && !at_saved(a);
+}
+
+void app_mark_saved(app_t *a)
+{
+    app_file_stamp(a);
+    free(a->saved);
+    a->saved = snapshot(a, &(err_t){0}); /* NULL without memory: modified after any undo */
+    a->dirty = false;
+}
+
 /* Undo or redo: the state now goes onto the other stack (the oldest there
  * makes room), the newest of from comes back. */
 static reaction_t restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int *nto,
@@ -136,7 +164,7 @@ static reaction_t restore(app_t *a, snap_t **from, int *nfrom, snap_t **to, int 
         a->stamp = s->stamp;
     }
     free(s);
-    a->dirty = true;
+    a->dirty = true; /* app_modified compares with the state saved */
     if (moved)
         app_say(a, false, "%s done: the case of %s again", what,
                 a->path[0] ? a->path : "the built-in default");
@@ -610,7 +638,7 @@ reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume
         return app_fail(a, &(err_t){.msg = "out of memory"});
     int rc = run_case_of(dir, c, path, sizeof path, &e);
     if (!rc && (take_case || !same_space(c, a->c))) {
-        if (a->dirty) {
+        if (app_modified(a)) {
             free(c);
             app_say(a, true,
                     "the run's case is another design space: save or undo the edits "
@@ -623,9 +651,8 @@ reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume
         }
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", path);
-        app_file_stamp(a);
         app_load_design_of_case(a);
-        a->dirty = false;
+        app_mark_saved(a);
         r = REACT_EVAL;
     }
     free(c); /* a run whose case is not found is read with this one's */

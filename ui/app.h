@@ -63,7 +63,7 @@ typedef struct app {
     char path[512];
     app_file_stamp_t stamp; /* path's file as last read or written here */
     bool comments_said;     /* a save over an existing file said its comments go (once) */
-    bool dirty;
+    bool dirty; /* changed since saved or loaded; app_modified says if it still differs */
     int level[CASE_NVARS];
     design_t d;
     eval_qs_t qs;
@@ -162,6 +162,7 @@ typedef struct app {
     FILE *trace; /* SHOCKOPT_TUI_TRACE: one line per frame and plot built, or NULL */
     snap_t *undo[MAX_UNDO], *redo[MAX_UNDO];
     int nundo, nredo;
+    snap_t *saved; /* the state as last saved or loaded (app_mark_saved), NULL not known */
 } app_t;
 
 /* ---- messages */
@@ -201,6 +202,14 @@ int app_push_undo(app_t *a, err_t *e);
 int app_push_undo_file(app_t *a, err_t *e);
 /* a->path's file as it is now, read or written by this session (stamp). */
 void app_file_stamp(app_t *a);
+/* The case, the levels and a->path's file are what was just saved or loaded
+ * (stamped, kept as a->saved, not modified). */
+void app_mark_saved(app_t *a);
+/* Whether there are unsaved edits: changes since then (dirty) that left the
+ * case, the levels or the file other than a->saved, compared, not counted
+ * (found by review: u back to the file's state, or U back to what ^S saved,
+ * still said "(modified)"). */
+bool app_modified(const app_t *a);
 /* Whether a->path's file differs from its stamp: another program (another
  * TUI, an editor) wrote it since (found by review: ^S overwrote a case
  * another TUI had saved, its edits lost).  A file gone is no change. */

@@ -66,8 +66,7 @@ static reaction_t write_case(app_t *a, void *ctx, const char *t)
     } else {
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
-        app_file_stamp(a);
-        a->dirty = false;
+        app_mark_saved(a);
         if (over && !a->comments_said) {
             a->comments_said = true;
             app_say(a, true, "saved %s: its own comments replaced by the program's", t);
@@ -164,10 +163,9 @@ static reaction_t typed_open(app_t *a, void *ctx, const char *t)
     } else {
         *a->c = *c;
         snprintf(a->path, sizeof a->path, "%.511s", t);
-        app_file_stamp(a);
         app_load_design_of_case(a);
         a->cmp_own = false; /* compared with the new case's reference_design */
-        a->dirty = false;
+        app_mark_saved(a);
         app_say(a, false, "opened %s", t);
         r = REACT_EVAL | files_recovery_offer(a); /* the loop clamps: fewer band rows, say */
     }

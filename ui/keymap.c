@@ -140,7 +140,7 @@ static reaction_t k_quit(screen_t *s, app_t *a, int key)
 {
     (void)s;
     (void)key;
-    if (!a->dirty)
+    if (!app_modified(a))
         return REACT_QUIT;
     a->asking_quit = true;
     app_say(a, true, "unsaved changes%s: quit anyway? (y = quit, n = stay, s = save first)",
@@ -351,7 +351,7 @@ static reaction_t quit_key(app_t *a, int ch)
     a->asking_quit = false;
     if (ch == 'y' || ch == 'Y')
         return REACT_QUIT;
-    if (ch == 's' && a->dirty) {
+    if (ch == 's' && app_modified(a)) {
         a->quit_after_save = true;
         return files_save(a);
     }

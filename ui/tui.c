@@ -106,8 +106,8 @@ static void draw_header(app_t *a, const char *screen)
     int fixed = 0;
     for (int with_oil = 1; with_oil >= 0; with_oil--) {
         snprintf(tail, sizeof tail, "%s%s | design [%d %d %d %d %d %d]",
-                 a->dirty ? " (modified)" : "", with_oil ? oil : "", a->level[0], a->level[1],
-                 a->level[2], a->level[3], a->level[4], a->level[5]);
+                 app_modified(a) ? " (modified)" : "", with_oil ? oil : "", a->level[0],
+                 a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
         fixed = 1 + (int)strlen("shockopt  | ") + (int)strlen(screen) + (int)strlen(tail) +
                 (int)strlen(right) + 1;
         if (COLS - fixed > 3)
@@ -395,10 +395,8 @@ static int tui_open(tui_t *t, const tui_options_t *args, err_t *e)
         return err_set(e, SO_ERR_RUN, "out of memory");
     if (case_io_load(args->case_path, a->c, e))
         return SO_ERR_INPUT;
-    if (args->case_path) {
+    if (args->case_path)
         snprintf(a->path, sizeof a->path, "%.511s", args->case_path);
-        app_file_stamp(a);
-    }
     if (pipe(a->wake) || fcntl(a->wake[1], F_SETFL, O_NONBLOCK) ||
         fcntl(a->wake[0], F_SETFL, O_NONBLOCK) || fcntl(a->wake[0], F_SETFD, FD_CLOEXEC) ||
         fcntl(a->wake[1], F_SETFD, FD_CLOEXEC))
@@ -425,6 +423,7 @@ static int tui_open(tui_t *t, const tui_options_t *args, err_t *e)
     a->ascii = args->ascii || strcmp(nl_langinfo(CODESET), "UTF-8");
     a->mouse = args->mouse;
     app_load_design_of_case(a);
+    app_mark_saved(a); /* the case as opened: undone back to it, not modified */
     for (int i = 0; i < args->nruns && a->nextra < 16; i++)
         snprintf(a->extra_runs[a->nextra++], sizeof a->extra_runs[0], "%s", args->runs[i]);
     if (args->nruns) { /* without -c the run's own case reads its front */
@@ -483,7 +482,7 @@ static void tui_loop(tui_t *t)
                  * file, as on a hang-up, since no question can be seen */
                 if (ch == 'q' || ch == KEY_F(10) || ch == 3 || ch == 17) {
                     t->quit = true;
-                    t->recover = a->dirty;
+                    t->recover = app_modified(a);
                     break;
                 }
                 app_trace(a, "key %d ignored: terminal too small", ch);
@@ -537,6 +536,7 @@ static void tui_close(tui_t *t)
         fclose(a->trace);
     app_clear_stack(a->undo, &a->nundo);
     app_clear_stack(a->redo, &a->nredo);
+    free(a->saved);
     free(a->c);
     free(a->rank_case);
     free(a->sens);
@@ -551,7 +551,7 @@ static void save_recovery(tui_t *t)
     app_t *a = t->a;
     char path[1200], why[64];
     err_t e = {0};
-    if (!a->dirty)
+    if (!app_modified(a))
         return;
     if (hung_up)
         snprintf(why, sizeof why, "signal %d", (int)hung_up);

@@ -345,6 +345,36 @@ if screen | grep -q "changed on disk"; then bad "asked about its own save"; else
 if screen | grep -q "comments replaced"; then bad "the comments said again"; else ok "said once a session"; fi
 quit
 
+# edits, undo and redo back to the state saved or opened: not modified,
+# decided by the state, not by counting edits (found by review: "(modified)"
+# stayed after u back to the file as opened, and after U back to what ^S saved)
+$BIN case default > "$WORK/undo.cfg"
+start -c undo.cfg
+check "a case to undo on" "eps_PSD = 0.1" 20
+not_modified() { screen | head -1 | grep -q "| undo.cfg | oil" && ! screen | head -1 | grep -q "(modified)"; }
+keys j +
+check "an edit marks it modified" "(modified)"
+keys -
+if wait_until 5 not_modified; then ok "+ then - back to the file's levels: not modified"; else bad "modified after + and - back to the opened state" "$(screen | head -1)"; fi
+keys +
+check "+ again: modified" "(modified)"
+keys u
+check "u undoes it" "undo done"
+if wait_until 5 not_modified; then ok "u back to the file as opened: not modified"; else bad "modified after u back to the opened state" "$(screen | head -1)"; fi
+keys U
+check "U redoes it: modified again" "(modified)"
+keys j + C-s
+check "^S saves two edits" "saved undo.cfg" 10
+if wait_until 5 not_modified; then ok "not modified after ^S"; else bad "modified after ^S" "$(screen | head -1)"; fi
+keys u
+check "u after the save: the state before it, modified" "(modified)"
+keys U
+check "U redoes the saved edit" "redo done"
+if wait_until 5 not_modified; then ok "U back to the state ^S saved: not modified"; else bad "modified after U back to the saved state" "$(screen | head -1)"; fi
+keys u u
+check "u twice: back before both edits, modified (the file holds them)" "(modified)"
+quit
+
 full_case 31 "$WORK/room.cfg"
 start -c room.cfg
 check "a case with 31 named designs opens" "eps_PSD = 0.1" 20
