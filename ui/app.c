@@ -628,10 +628,35 @@ static bool same_space(const case_t *x, const case_t *y)
     return true;
 }
 
+/* Whether dir is a run's directory: its progress.cfg there and readable;
+ * otherwise said, naming dir and what is missing. */
+static bool is_run_dir(app_t *a, const char *dir, bool resume)
+{
+    struct stat st;
+    char path[RUNS_PATH_MAX + 64];
+    const char *none = resume ? "nothing resumed" : "nothing loaded";
+    runs_progress_t p;
+    err_t e = {0};
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        app_say(a, true, "%s: no such directory (the run's files are gone?): %s", dir, none);
+    else if (run_dir_path(dir, RUN_FILE_PROGRESS, path, sizeof path, &e))
+        app_say(a, true, "%s: %s", e.msg, none);
+    else if (access(path, F_OK) != 0)
+        app_say(a, true, "%s has no %s: not a run, or its files are gone (%s)", dir,
+                run_file_name(RUN_FILE_PROGRESS), none);
+    else if (runs_progress_read(dir, &p, &e))
+        app_say(a, true, "%s: %s", e.msg, none);
+    else
+        return true;
+    return false;
+}
+
 reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume)
 {
     err_t e = {0};
     char path[1200];
+    if (!is_run_dir(a, dir, resume))
+        return REACT_DRAW; /* nothing changed: the run shown before stays */
     case_t *c = malloc(sizeof *c);
     reaction_t r = REACT_RANK;
     if (!c)

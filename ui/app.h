@@ -265,8 +265,10 @@ void app_autosave_front(app_t *a);
 /* Follow the run in dir (Runs screen's Enter, l and r, --run), resumed
  * first when resume: its case (its result.cfg, else the case file it read)
  * is loaded first when take_case or when its design space is not this
- * case's (refused while edits are unsaved).  REACT_RANK (REACT_EVAL when the
- * case changed), or a message why not. */
+ * case's (refused while edits are unsaved).  A directory without a readable
+ * progress.cfg (no run, or its files gone) is refused, nothing changed.
+ * REACT_RANK (REACT_EVAL too when the case changed) when it is followed,
+ * else a message why not and REACT_DRAW. */
 reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume);
 
 #endif

@@ -234,24 +234,31 @@ static const runs_status_t *selected(screen_t *s)
     return r->n ? &r->list[s->list.sel] : NULL;
 }
 
+/* The selected run followed (resumed first when resume), then the screen
+ * of key shown; a refusal stays here with its message (found by review: l
+ * on a directory without progress.cfg attached it, Pareto emptied). */
+static reaction_t follow_selected(screen_t *s, app_t *a, bool resume, int key)
+{
+    const runs_status_t *r = selected(s);
+    if (!r)
+        return REACT_NONE;
+    reaction_t got = app_attach_run(a, r->dir, false, resume);
+    ((runs_screen_t *)s)->read_at = -1; /* what it found there shown */
+    return got & REACT_RANK ? got | REACT_SHOW_OF(key) : got;
+}
+
 /* Enter: follow it on Optimize (and Pareto). */
 static reaction_t k_attach(screen_t *s, app_t *a, int key)
 {
     (void)key;
-    const runs_status_t *r = selected(s);
-    if (!r)
-        return REACT_NONE;
-    return app_attach_run(a, r->dir, false, false) | REACT_SHOW_OF('O');
+    return follow_selected(s, a, false, 'O');
 }
 
 /* l: its front into Pareto (followed as Enter does, shown on Pareto). */
 static reaction_t k_load(screen_t *s, app_t *a, int key)
 {
     (void)key;
-    const runs_status_t *r = selected(s);
-    if (!r)
-        return REACT_NONE;
-    return app_attach_run(a, r->dir, false, false) | REACT_SHOW_OF('P');
+    return follow_selected(s, a, false, 'P');
 }
 
 static reaction_t k_stop(screen_t *s, app_t *a, int key)
@@ -290,8 +297,7 @@ static reaction_t k_resume(screen_t *s, app_t *a, int key)
         app_say(a, true, "the followed run is running: one at a time here (x stops it)");
         return REACT_DRAW;
     }
-    ((runs_screen_t *)s)->read_at = -1;
-    return app_attach_run(a, r->dir, false, true) | REACT_SHOW_OF('O');
+    return follow_selected(s, a, true, 'O');
 }
 
 static reaction_t delete_yes(app_t *a, void *ctx, const char *dir)

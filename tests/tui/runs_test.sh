@@ -84,6 +84,26 @@ keys l
 check "l loads its front into Pareto" "ranked by Minkowski" 10
 if row_has "$(top_levels "$WORK/cli")"; then ok "Pareto's first row is optimize's top design [$(top_levels "$WORK/cli")]"; else bad "Pareto's first row" "$(screen | grep '^    1 ')" "cli: $(top_levels "$WORK/cli")"; fi
 
+# l (and Enter) on a directory that is no run, no progress.cfg there: refused,
+# naming it and what is missing, nothing shown changes (found by review: it
+# attached, Pareto's front and Optimize's run gave way to an "unknown" run)
+mkdir "$RUNS/junk"
+echo "not a run" > "$RUNS/junk/run.log"
+keys J / C-u junk Enter
+check "a directory without progress.cfg on the Runs screen" "/junk: row"
+keys l
+said_no_run() { whole_screen | grep -qF "$RUNS/junk has no progress.cfg: not a run, or its files are gone (nothing loaded)"; }
+if wait_until 10 said_no_run; then ok "l on it is refused, naming it and progress.cfg"; else bad "l on a directory without progress.cfg" "$(screen | tail -4)"; fi
+if screen | head -1 | grep -q "^ shockopt Runs "; then ok "the refusal stays on the Runs screen"; else bad "the screen after the refusal" "$(screen | head -1)"; fi
+keys Enter
+check "Enter on it is refused too" "(nothing loaded)"
+keys F6
+check "Pareto" "ranked by Minkowski" 10
+if row_has "$(top_levels "$WORK/cli")"; then ok "Pareto still shows the front loaded before"; else bad "Pareto's front after the refusal" "$(screen | sed -n 2,20p)"; fi
+keys F5
+check "Optimize still follows the run loaded before" "run directory $d1" 10
+rm -rf "$RUNS/junk"
+
 # ---- stopped from the Runs screen, resumed from it: the files of a run never stopped
 keys F5 s
 check "a second run" "optimization started in $RUNS/qs-" 10
