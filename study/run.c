@@ -453,7 +453,7 @@ int run_start(run_t *r, err_t *e)
 {
     if (r->serving || r->p.state != RUN_CREATED)
         return err_set(e, SO_ERR_INPUT, "run_start: the run is not a new one of rank 0");
-    r->t0 = run_now();
+    r->t0 = r->elapsed_at = run_now();
     int rc = SO_OK;
     /* a refinement that races is refused now, not after the optimization */
     bool race_refine = r->c->optimizer.refine_race && r->vib && dp_refine_enabled(r->c);

@@ -40,6 +40,7 @@ struct run {
     pthread_mutex_t lock;
     run_progress_t p;
     double t0, tbase;               /* start of run_start; the rate's base time (monotonic s) */
+    double elapsed_at;              /* monotonic s p.elapsed was last set (a refine adds on) */
     double files_spent, files_cost; /* s spent on per-generation files, the last write's */
     long files_writes;              /* generations whose files were written */
     int files_generation;           /* the generation of the files on disk, -1 none */

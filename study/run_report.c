@@ -124,6 +124,7 @@ void run_on_generation(const opt_progress_t *op, void *arg)
     r->p.hv = op->hv;
     memcpy(r->p.best, op->best, sizeof r->p.best);
     r->p.elapsed = op->elapsed;
+    r->elapsed_at = run_now();
     r->p.eta = op->eta;
     r->p.rate = eval_rate(r, op);
     report(r, true);
@@ -138,7 +139,8 @@ void run_on_batch(long done, double total, void *arg)
     bool step = pct >= r->next_pct || (double)done >= total;
     if (step)
         r->next_pct = floor(pct) + 1.0;
-    double t = run_now() - r->t0, rate = t > 0 ? (double)done / t : 0.0;
+    r->elapsed_at = run_now();
+    double t = r->elapsed_at - r->t0, rate = t > 0 ? (double)done / t : 0.0;
     say_lost(r);
     r->p.evaluations = r->p.unique = done;
     r->p.designs = total;
@@ -156,6 +158,11 @@ void run_on_refine(void *arg, int done, int total)
     if (done > r->p.refine_done || done == 0)
         r->p.refine_done = done; /* threads may report out of order */
     r->p.refine_total = total;
+    /* the run's time goes on through the refine (found by review: the TUI's
+     * elapsed stood still at the last generation's while it refined) */
+    double t = run_now();
+    r->p.elapsed += t - r->elapsed_at;
+    r->elapsed_at = t;
     run_write_progress(r, done == 0, NULL);
     if (r->o.events.progress)
         r->o.events.progress(&r->p, NULL, r->o.events.arg);

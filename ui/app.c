@@ -661,8 +661,8 @@ reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume
     reaction_t r = REACT_RANK;
     if (!c)
         return app_fail(a, &(err_t){.msg = "out of memory"});
-    int rc = run_case_of(dir, c, path, sizeof path, &e);
-    if (!rc && (take_case || !same_space(c, a->c))) {
+    bool own = run_case_of(dir, c, path, sizeof path, &e) == SO_OK;
+    if (own && (take_case || !same_space(c, a->c))) {
         if (app_modified(a)) {
             free(c);
             app_say(a, true,
@@ -680,9 +680,12 @@ reaction_t app_attach_run(app_t *a, const char *dir, bool take_case, bool resume
         app_mark_saved(a);
         r = REACT_EVAL;
     }
-    free(c); /* a run whose case is not found is read with this one's */
-    if (resume ? follow_resume(a->follow, a->runs_folder, dir, a->c, &e)
-               : follow_attach(a->follow, dir, a->c, &e))
+    /* a run whose case is not found is read with this one's */
+    const case_t *reads = own ? c : a->c;
+    int rc = resume ? follow_resume(a->follow, a->runs_folder, dir, reads, own, &e)
+                    : follow_attach(a->follow, dir, reads, own, &e);
+    free(c);
+    if (rc)
         return app_fail(a, &e);
     a->autosave[0] = '\0';
     app_say(a, false, "%s %s%s", resume ? "resuming" : "attached to", dir,

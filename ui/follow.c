@@ -36,6 +36,7 @@ struct follow {
     int nargs; /* > 0: spawn this command line first */
     char args[MAX_ARGS][RUNS_PATH_MAX + 32];
     case_t *c;
+    bool own_case;             /* c is the run's own case (follow_case) */
     bool spawning, stop_asked; /* under lock: x while the run's process starts */
     char front_err[300];       /* why pareto.csv did not read ("" it did) */
     opt_status_t *st;          /* published, under lock */
@@ -405,13 +406,15 @@ void follow_free(follow_t *f)
     free(f);
 }
 
-/* The thread for dir (args already set), the status reset to running. */
-static int begin(follow_t *f, const char *dir, const case_t *c, err_t *e)
+/* The thread for dir (args already set), the status reset to running;
+ * own: c is the run's own case. */
+static int begin(follow_t *f, const char *dir, const case_t *c, bool own, err_t *e)
 {
     finish(f);
     if (snprintf(f->dir, sizeof f->dir, "%s", dir) >= (int)sizeof f->dir)
         return err_set(e, SO_ERR_INPUT, "%.200s...: the path is too long", dir);
     *f->c = *c;
+    f->own_case = own;
     f->front_err[0] = '\0';
     pthread_mutex_lock(&f->lock);
     memcpy(f->before, f->st, sizeof *f->before); /* shown again if the start is refused */
@@ -478,23 +481,29 @@ int follow_start(follow_t *f, const char *folder, const case_t *c, const char *c
                           dir,        "--detach", "--runs-dir", folder, NULL};
     set_args(f, argv);
     f->fresh = true;
-    return begin(f, dir, c, e);
+    return begin(f, dir, c, true, e);
 }
 
-int follow_attach(follow_t *f, const char *dir, const case_t *c, err_t *e)
+int follow_attach(follow_t *f, const char *dir, const case_t *c, bool own, err_t *e)
 {
     f->nargs = 0;
     f->fresh = false;
-    return begin(f, dir, c, e);
+    return begin(f, dir, c, own, e);
 }
 
-int follow_resume(follow_t *f, const char *folder, const char *dir, const case_t *c, err_t *e)
+int follow_resume(follow_t *f, const char *folder, const char *dir, const case_t *c, bool own,
+                  err_t *e)
 {
     const char *argv[] = {"shockopt", "optimize",   "--resume", dir,
                           "--detach", "--runs-dir", folder,     NULL};
     set_args(f, argv);
     f->fresh = false;
-    return begin(f, dir, c, e);
+    return begin(f, dir, c, own, e);
+}
+
+const case_t *follow_case(const follow_t *f)
+{
+    return f->dir[0] && f->own_case ? f->c : NULL;
 }
 
 int follow_stop_dir(const char *dir, err_t *e)

@@ -34,11 +34,19 @@ void follow_free(follow_t *f);
 int follow_start(follow_t *f, const char *folder, const case_t *c, const char *case_path, char *dir,
                  size_t n, err_t *e);
 /* Follow the run in dir (the followed one before is left to itself); c: the
- * case whose design space reads its pareto.csv (copied). */
-int follow_attach(follow_t *f, const char *dir, const case_t *c, err_t *e);
+ * case whose design space reads its pareto.csv (copied), own: c is the run's
+ * own case (read from its directory), which follow_case gives. */
+int follow_attach(follow_t *f, const char *dir, const case_t *c, bool own, err_t *e);
 /* A stopped or stale optimization in dir continued in the background
  * (`shockopt optimize --resume DIR --detach --runs-dir folder`), followed. */
-int follow_resume(follow_t *f, const char *folder, const char *dir, const case_t *c, err_t *e);
+int follow_resume(follow_t *f, const char *folder, const char *dir, const case_t *c, bool own,
+                  err_t *e);
+/* The followed run's own case (the one follow_start saved in its directory,
+ * or the one given own to follow_attach or follow_resume): its settings and
+ * records are the run's, which the TUI's case may not share (another case's
+ * run, or edits since).  NULL when not known or no run is followed; valid
+ * until the next start, attach or resume. */
+const case_t *follow_case(const follow_t *f);
 /* SIGINT to the followed run's process (it checkpoints, writes its files,
  * ends; while it starts, once it has: then it stops after its set-up): SO_OK,
  * or SO_ERR_INPUT when it does not run here.  The status says "starting"

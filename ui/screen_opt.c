@@ -130,11 +130,18 @@ static void draw(screen_t *s, app_t *a)
     /* the run's lines from INFO_Y + 1, wrapped where the width is short (a
      * long status or run directory), each pushing the rest down */
     char line[1400];
-    if (o->running && o->refining) /* a race tells each rung's runs in turn */
+    /* the run's own case says how it refines (found by review: the TUI's
+     * case said it, another case's or one edited since the start) */
+    const case_t *rc = follow_case(a->follow);
+    if (o->running && o->refining && rc) /* a race tells each rung's runs in turn */
         snprintf(line, sizeof line, "Run: REFINING %d/%d %s %g s (x stops: the %g s front is kept)",
                  o->refine_done, o->refine_total,
-                 a->c->optimizer.refine_race ? "race runs to" : "contenders at",
-                 a->c->excitation.long_record_s, a->c->excitation.record);
+                 rc->optimizer.refine_race ? "race runs to" : "contenders at",
+                 rc->excitation.long_record_s, rc->excitation.record);
+    else if (o->running && o->refining) /* its case not found: what progress.cfg says */
+        snprintf(line, sizeof line,
+                 "Run: REFINING %d/%d at the long record (x stops: the %g s front is kept)",
+                 o->refine_done, o->refine_total, o->psd_record_s);
     else
         snprintf(line, sizeof line, "Run: %s",
                  o->running && !strcmp(o->status, "starting") ? "STARTING (its process sets up)"

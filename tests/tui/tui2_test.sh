@@ -94,6 +94,26 @@ keys F6
 check "Pareto: the 2 s record's values" "eps_PSD at the 2 s record (short: not re-evaluated; refine cancelled" 10
 quit
 
+# a run of another case followed through its refine: the REFINING line's
+# records are the run's case's (1000 s, not this case's 32 s) and its elapsed
+# time goes on (found by review: both the TUI's case's, the time standing still)
+$BIN case default | sed 's/population = 60;/population = 40;/; s/generations = 60;/generations = 6;/; s/long_record_s = 32.0;/long_record_s = 1000.0;/' > "$WORK/other.cfg"
+$BIN case default > "$WORK/mine.cfg"
+(cd "$WORK" && $BIN optimize -c other.cfg --detach --out "$WORK/other-run" >/dev/null 2>&1) || bad "the other case's run did not start"
+start -c mine.cfg --run "$WORK/other-run"
+check "a TUI of another case follows its run" "attached to $WORK/other-run" 20
+keys F5
+check "the run's refine on Optimize" "REFINING" 60
+refine_line() { whole_screen | grep -qE "Run: REFINING [0-9]+/[0-9]+ contenders at 1000 s \(x stops: the 2 s front is kept\)"; }
+if wait_until 5 refine_line; then ok "the REFINING line names the run's long record (1000 s)"; else bad "the REFINING line" "$(screen | sed -n 10,13p)"; fi
+elapsed_of() { screen | sed -n 's/.*, elapsed \([0-9.]*\) s,.*/\1/p' | head -1; }
+e0=$(elapsed_of)
+elapsed_moved() { screen | grep -q "REFINING" && [ "$(elapsed_of)" != "$e0" ]; }
+if [ -n "$e0" ] && wait_until 30 elapsed_moved; then ok "elapsed goes on while it refines ($e0 s, then $(elapsed_of) s)"; else bad "elapsed stood still while refining" "$e0 s" "$(screen | sed -n 10,14p)"; fi
+keys x
+check "x stops the followed run's refine" "refine cancelled: the 2 s front is kept" 60
+quit
+
 # settings flow: the Optimize screen's objectives (2 or 3) is the case's
 # optimizer.no_psd, saved with the case; the CLI reads it as its --no-psd default
 $BIN case default > "$WORK/obj.cfg"
