@@ -81,55 +81,105 @@ static void row_text(const screen_t *s, const app_t *a, int i, char *buf, size_t
     snprintf(buf, n, "%s", field_name[i]);
 }
 
-static void draw_fields(screen_t *s, const app_t *a)
+/* Setting i of case c as the row shows it. */
+static void field_text(const case_t *c, int i, char *v, size_t n)
 {
-    app_print(FIELDS_Y - 1, 1, "NSGA-II settings");
+    const optimizer_params_t *op = &c->optimizer;
+    switch (i) {
+    case 0:
+        snprintf(v, n, "%d", op->population);
+        break;
+    case 1:
+        snprintf(v, n, "%d", op->generations);
+        break;
+    case 2:
+        snprintf(v, n, "%d", op->seed);
+        break;
+    case 3:
+        snprintf(v, n, "%d%s", op->threads, op->threads ? "" : " (all)");
+        break;
+    case FIELD_OBJECTIVES:
+        snprintf(v, n, "%s, %s", op->yield_objective ? "1-yield" : "eps_DF",
+                 !op->no_psd ? "eps_PSD, eps_S" : "eps_S (no rig)");
+        break;
+    default:
+        refine_text(c, v, n);
+        break;
+    }
+}
+
+/* How case c's run stops. */
+static void stopping_text(const case_t *c, char *v, size_t n)
+{
+    const optimizer_params_t *op = &c->optimizer;
+    snprintf(v, n, "stall %d gens (HV tol %g), time %s, evals %s", op->stall_generations,
+             op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
+             op->max_evaluations > 0 ? "limited" : "no limit");
+}
+
+/* The followed run's own case when its settings are not this case's (a run
+ * of another case, or edits since the start): its settings are shown beside
+ * the case's (found by review: the case's were shown for another case's
+ * run); NULL when they are the same or the run's case is not known. */
+static const case_t *other_run_case(const app_t *a)
+{
+    const case_t *rc = follow_case(a->follow);
+    if (!rc)
+        return NULL;
+    char x[160], y[160];
+    for (int i = 0; i < NFIELDS; i++) {
+        field_text(a->c, i, x, sizeof x);
+        field_text(rc, i, y, sizeof y);
+        if (strcmp(x, y))
+            return rc;
+    }
+    stopping_text(a->c, x, sizeof x);
+    stopping_text(rc, y, sizeof y);
+    return strcmp(x, y) ? rc : NULL;
+}
+
+/* The settings' rows (the case's, which Enter edits), with the run's at
+ * RUN_X when run is not NULL. */
+enum { RUN_X = 45 };
+static void draw_fields(screen_t *s, const app_t *a, const case_t *run)
+{
+    if (run) {
+        app_print(FIELDS_Y - 1, 1, "NSGA-II settings: this case's (Enter edits)");
+        app_print(FIELDS_Y - 1, RUN_X, "the run's (its own case)");
+    } else {
+        app_print(FIELDS_Y - 1, 1, "NSGA-II settings");
+    }
     s->list.y = FIELDS_Y; /* where a click selects a setting (all fit) */
     s->list.count = NFIELDS;
     for (int i = 0; i < NFIELDS; i++) {
         char v[64];
-        switch (i) {
-        case 0:
-            snprintf(v, sizeof v, "%d", a->c->optimizer.population);
-            break;
-        case 1:
-            snprintf(v, sizeof v, "%d", a->c->optimizer.generations);
-            break;
-        case 2:
-            snprintf(v, sizeof v, "%d", a->c->optimizer.seed);
-            break;
-        case 3:
-            snprintf(v, sizeof v, "%d%s", a->c->optimizer.threads,
-                     a->c->optimizer.threads ? "" : " (all)");
-            break;
-        case FIELD_OBJECTIVES:
-            snprintf(v, sizeof v, "%s, %s", a->c->optimizer.yield_objective ? "1-yield" : "eps_DF",
-                     !a->c->optimizer.no_psd ? "eps_PSD, eps_S" : "eps_S (no rig)");
-            break;
-        default:
-            refine_text(a->c, v, sizeof v);
-            break;
-        }
+        field_text(a->c, i, v, sizeof v);
         if (i == s->list.sel)
             attron(A_REVERSE);
         app_print(FIELDS_Y + i, 3, "%-12s %-28s", field_name[i], v);
         if (i == s->list.sel)
             attroff(A_REVERSE);
+        if (run) {
+            field_text(run, i, v, sizeof v);
+            app_print(FIELDS_Y + i, RUN_X, "%s", v);
+        }
     }
 }
 
 static void draw(screen_t *s, app_t *a)
 {
-    draw_fields(s, a);
-    const optimizer_params_t *op = &a->c->optimizer;
-    app_print(INFO_Y, 3, "stopping: stall %d gens (HV tol %g), time %s, evals %s",
-              op->stall_generations, op->hv_tolerance, op->max_time > 0 ? "limited" : "no limit",
-              op->max_evaluations > 0 ? "limited" : "no limit");
+    const case_t *run = other_run_case(a);
+    draw_fields(s, a, run);
+    char stop[160], run_stop[160] = "", line[1400];
+    stopping_text(a->c, stop, sizeof stop);
+    if (run)
+        stopping_text(run, run_stop, sizeof run_stop);
+    snprintf(line, sizeof line, "stopping: %s%s%s", stop, run ? "; the run's: " : "", run_stop);
+    int y = INFO_Y + app_print_wrap(INFO_Y, 3, 2, line);
     const opt_status_t *o = a->opt;
     const opt_progress_t *p = &o->progress;
-    /* the run's lines from INFO_Y + 1, wrapped where the width is short (a
+    /* the run's lines below the stopping line, wrapped where the width is short (a
      * long status or run directory), each pushing the rest down */
-    char line[1400];
     /* the run's own case says how it refines (found by review: the TUI's
      * case said it, another case's or one edited since the start) */
     const case_t *rc = follow_case(a->follow);
@@ -148,7 +198,6 @@ static void draw(screen_t *s, app_t *a)
                  : o->running                                 ? "RUNNING"
                  : o->status[0]                               ? o->status
                                                               : "not started");
-    int y = INFO_Y + 1;
     y += app_print_wrap(y, 1, 3, line);
     app_print(y++, 3, "generation %d, %ld evaluations (%ld unique), front %d", p->generation,
               p->evaluations, p->unique, o->n);

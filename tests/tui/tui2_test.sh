@@ -104,6 +104,15 @@ start -c mine.cfg --run "$WORK/other-run"
 check "a TUI of another case follows its run" "attached to $WORK/other-run" 20
 keys F5
 check "the run's refine on Optimize" "REFINING" 60
+# the settings block: this case's (which Enter edits) and the run's own
+# (found by review: only this case's, shown as if they were the run's)
+if screen | grep -q "NSGA-II settings: this case's (Enter edits) *the run's (its own case)" &&
+    screen | grep -qE "^   population   60 +40 *$" && screen | grep -qE "^   generations  60 +6 *$" &&
+    screen | grep -qE "^   refine       contenders to 32 s +contenders to 1000 s *$"; then
+    ok "Optimize shows the run's settings (population 40, generations 6, refine to 1000 s) beside this case's"
+else
+    bad "Optimize's settings block for another case's run" "$(screen | sed -n 2,10p)"
+fi
 refine_line() { whole_screen | grep -qE "Run: REFINING [0-9]+/[0-9]+ contenders at 1000 s \(x stops: the 2 s front is kept\)"; }
 if wait_until 5 refine_line; then ok "the REFINING line names the run's long record (1000 s)"; else bad "the REFINING line" "$(screen | sed -n 10,13p)"; fi
 elapsed_of() { screen | sed -n 's/.*, elapsed \([0-9.]*\) s,.*/\1/p' | head -1; }
