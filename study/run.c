@@ -151,6 +151,16 @@ static int make_record(run_t *r, err_t *e)
     }
     if (!rc && rec)
         rc = run_record_check(r, rec, e);
+    /* a finished run has nothing to resume (`runs show`: resumable no); run
+     * again, it re-ran its refine's long records for the same files (found
+     * by review).  After the checks above: a resume with another seed or
+     * case is told that first. */
+    if (!rc && r->o.mode == RUN_DIR_RESUME && r->resumes_finished)
+        rc = err_set(e, SO_ERR_INPUT,
+                     "--resume %s: the run finished (%s at generation %d): nothing to resume; its "
+                     "results are as they were (a new run: another --out, or --force to replace "
+                     "it)",
+                     r->o.dir, nsga2_stop_name(r->finished_stop), r->finished_generation);
     free(read);
     return rc;
 }
@@ -169,9 +179,15 @@ static int take_dir(run_t *r, err_t *e)
     if (!rc && !(r->log = open_memstream(&r->held, &r->held_len)))
         rc = err_set(e, SO_ERR_RUN, "out of memory for run.log's first lines");
     runs_progress_t before; /* a resume keeps its run's first start */
-    if (!rc && r->o.mode == RUN_DIR_RESUME &&
-        runs_progress_read(r->o.dir, &before, NULL) == SO_OK && before.started > 0)
+    bool read =
+        !rc && r->o.mode == RUN_DIR_RESUME && runs_progress_read(r->o.dir, &before, NULL) == SO_OK;
+    if (read && before.started > 0)
         r->started = before.started;
+    if (read && before.p.state == RUN_FINISHED) { /* make_record refuses it */
+        r->resumes_finished = true;
+        r->finished_stop = before.p.stop;
+        r->finished_generation = before.p.generation;
+    }
     if (!rc && was != RUN_LOCK_FREE) {
         char who[512], msg[800];
         run_lock_describe(&stale, was, who, sizeof who);

@@ -53,6 +53,11 @@ struct run {
     double *fx, *ff, *fg; /* enumerate's front */
     dp_refined_t *refined;
     bool refine_failed;
+    /* --resume of a run whose progress.cfg says finished (take_dir), refused
+     * by make_record; its stop and generation for the message */
+    bool resumes_finished;
+    nsga2_stop_t finished_stop;
+    int finished_generation;
     bool step_failed; /* a step's error (its files, a worker): the run failed */
     int log_errno;    /* the first write error of run.log (0: none) */
     long done;        /* enumerate: designs evaluated */

@@ -591,9 +591,12 @@ static void messages_once_and_rest_force(void **state)
     st = run("runs show long3k");
     assert_non_null(strstr(st.out, "\ncheckpoint: generation 3000\n"));
     done(&st);
+    /* the checkpoint is the last generation's (above): the run finished, a
+     * resume has nothing to do and says so (it had re-run it, found by review) */
     st = run("optimize --no-psd --pop 4 --gens 3000 --seed 2 --resume long3k");
-    assert_int_equal(st.status, 0); /* the checkpoint is the last generation's: complete */
-    assert_non_null(strstr(st.err, "after generation 3000"));
+    assert_int_equal(st.status, 2);
+    assert_non_null(strstr(st.err, "--resume long3k: the run finished (generation limit at "
+                                   "generation 3000): nothing to resume"));
     done(&st);
     run_t rc = run("rank rk/pareto.csv --c 0.0001");
     assert_non_null(

@@ -670,7 +670,21 @@ static void a_run_holds_its_directory(void **state)
     assert_string_equal(before, after);
     run_free(a);
     assert_int_not_equal(access("held/run.lock", F_OK), 0);
-    /* free again: the resume takes it (and finds the run complete) */
+    /* free again: the resume takes it and finds the run finished, which it
+     * refuses (nothing to resume: it had re-run a finished run, found by
+     * review), letting it go; a forced run takes it and holds it */
+    assert_int_equal(run_create(c, &o, &b, &e), SO_ERR_INPUT);
+    assert_null(b);
+    assert_non_null(strstr(e.msg, "--resume held: the run finished (generation limit at "
+                                  "generation 2): nothing to resume"));
+    assert_null(strstr(e.msg, "in use"));
+    assert_int_not_equal(access("held/run.lock", F_OK), 0);
+    char *kept = slurp("held/pareto.csv");
+    assert_string_equal(before, kept);
+    free(kept);
+    options(&o, "held", 2, NULL);
+    o.events = (run_events_t){0};
+    o.mode = RUN_DIR_FORCE;
     assert_int_equal(run_create(c, &o, &b, &e), SO_OK);
     assert_int_equal(access("held/run.lock", F_OK), 0);
     run_free(b);
