@@ -129,8 +129,18 @@ int cli_picture_target(const char *sub, int format, const char *out, unsigned ac
     if (*fmt == CLI_PICTURE_HTML && !(accept & CLI_ACCEPT_HTML))
         return cli_usage_error(sub, "html is a report's format (shockopt report -o FILE.html); "
                                     "a plot is text, png, svg or pdf");
-    if (*fmt < 0 && !(accept & CLI_ACCEPT_TEXT))
+    if (*fmt < 0 && !(accept & CLI_ACCEPT_TEXT)) {
+        /* no format given and none named: a name with another extension is
+         * refused, not given a PDF (found by review: report -o r.txt) */
+        const char *base = out ? strrchr(out, '/') : NULL, *dot;
+        dot = out ? strrchr(base ? base + 1 : out, '.') : NULL;
+        if (format < 0 && dot && dot[1])
+            return cli_usage_error(sub,
+                                   "-o %s: a %s file is no page of %s: name it .pdf, .svg, "
+                                   ".png%s, or give --format",
+                                   out, dot + 1, sub, accept & CLI_ACCEPT_HTML ? " or .html" : "");
         *fmt = PICTURE_PDF;
+    }
     if (*fmt < 0 && ext >= 0) /* --format text: the extension names another */
         return cli_usage_error(sub, "--format text, but -o %s names a %s file", out,
                                formats[ext + 1]);

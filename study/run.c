@@ -656,7 +656,9 @@ static void log_optimize_end(run_t *r)
     double ref[OPT_MAX_OBJ], ideal[OPT_MAX_OBJ];
     int since;
     if (nsga2_hv_box(r->s, ref, ideal, &since)) {
-        run_log(r, "progress hypervolume box (normalized to [0, 1]): ideal");
+        /* the objectives' own values: the box the HV scales to [0, 1] (the
+         * label said "normalized" beside 12.5, found by review) */
+        run_log(r, "progress hypervolume box (scaled to [0, 1] for the HV): ideal");
         for (int j = 0; j < m; j++)
             run_log(r, " %.6g", ideal[j]);
         run_log(r, ", reference");

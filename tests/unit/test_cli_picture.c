@@ -573,6 +573,9 @@ static void bad_format_or_output_exit_2(void **state)
         {"plot curves -o ''", "-o '': an empty file name"},
         {"report --design 19 -o ''", "-o '': an empty file name"},
         {"report --design 19 --format text -o r.txt", "--format pdf, svg, png or html"},
+        /* another extension is no PDF's (found by review: a PDF named r.txt) */
+        {"report --design 19 --no-psd -o r.txt",
+         "-o r.txt: a txt file is no page of report: name it .pdf, .svg, .png or .html"},
     };
     for (size_t i = 0; i < sizeof k / sizeof k[0]; i++) {
         run_t r = run("%s", k[i].args);
