@@ -236,14 +236,22 @@ static int model_values(const case_t *c, const design_t *d, const compare_args_t
     return rc;
 }
 
+/* One row a point: the values in their units, error = model - measured,
+ * and for forces deviation_pct = 100 (|model| - |measured|) / |measured|, the
+ * magnitudes' deviation as eval's deviation_pct (D7: a compression force 362
+ * N of the model against 356 measured is +1.7 %, not -1.7 %); a spectrum's
+ * has none (a percentage of a level in dB means nothing: 0.79 dB was 285 %).
+ * Found by review. */
 static void write_points(FILE *f, const measured_t *ms, const double *m)
 {
-    fprintf(f, "%s,measured,model,error,error_pct\n",
-            ms->psd ? "frequency_Hz" : "velocity_m_per_s");
+    const char *u = ms->psd ? "dB" : "N";
+    fprintf(f, "%s,measured_%s,model_%s,error_%s,deviation_pct\n",
+            ms->psd ? "frequency_Hz" : "velocity_m_per_s", u, u, u);
     for (int i = 0; i < ms->n; i++) {
         double err = m[i] - ms->y[i];
-        const double row[] = {ms->x[i], ms->y[i], m[i], err,
-                              ms->y[i] != 0 ? 100 * err / fabs(ms->y[i]) : NAN};
+        double dev =
+            !ms->psd && ms->y[i] != 0 ? 100 * (fabs(m[i]) - fabs(ms->y[i])) / fabs(ms->y[i]) : NAN;
+        const double row[] = {ms->x[i], ms->y[i], m[i], err, dev};
         for (int k = 0; k < 5; k++) {
             if (k)
                 fputc(',', f);

@@ -797,8 +797,28 @@ static void options_have_effect_or_refused(void **state)
             "--out cmpout.csv && grep -v '^#' cmpout.csv | head -1 && grep -vc '^#' cmpout.csv",
             bin);
     assert_int_equal(r.status, 0);
-    assert_non_null(strstr(r.out, "velocity_m_per_s,measured,model,error,error_pct\n12\n"));
+    assert_non_null(
+        strstr(r.out, "velocity_m_per_s,measured_N,model_N,error_N,deviation_pct\n12\n"));
     assert_non_null(strstr(r.err, "fit 100.0000 %"));
+    done(&r);
+    /* the deviation is of the magnitudes, as eval's (D7): a compression
+     * force 1 % weaker measured is the model +1 %, not -1 % (found by review) */
+    r = run("--version >/dev/null; printf 'velocity_m_per_s,force_N\n-1.0,-%%s\n1.0,%%s\n' "
+            "$(%s curves --points 3 --vmax 1.0 | awk -F, '$1==\"-1\" {printf \"%%.6f\", "
+            "-$2 / 1.01} $1==\"1\" {printf \" %%.6f\", $2 / 1.01}') > m3.csv && %s compare "
+            "--measured m3.csv | grep -v '^#'",
+            bin, bin);
+    assert_int_equal(r.status, 0);
+    double v[2], meas[2], mod[2], err[2], dev[2];
+    const char *line = strchr(r.out, '\n') + 1;
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(
+            sscanf(line, "%lf,%lf,%lf,%lf,%lf", &v[k], &meas[k], &mod[k], &err[k], &dev[k]), 5);
+        line = strchr(line, '\n') + 1;
+    }
+    assert_true(v[0] == -1.0 && meas[0] < 0 && mod[0] < 0 && err[0] < 0); /* signed N */
+    assert_close(dev[0], 1.0, 1e-4, 0);
+    assert_close(dev[1], 1.0, 1e-4, 0);
     done(&r);
 }
 
