@@ -119,27 +119,37 @@ static void put(FILE *out, double v)
     cli_put_num(out, v);
 }
 
-/* --csv: a row per band point, the yield and the preload as '#' lines. */
+/* --csv: a row per band point, with the design's yield, its SE and Wilson
+ * interval, the P95 stress and the P5 life on every row (a '#' line alone,
+ * at 6 digits, was dropped by `pd.read_csv(comment='#')`: found by review),
+ * and the preload as a '#' line. */
 static void write_csv(FILE *out, const robust_args_t *a, const case_t *c, const char *label,
                       const robust_result_t *r, int argc, char **argv)
 {
     csv_header(out, &cli_cmd_robust, a, c, label, argc, argv);
-    fprintf(out, "direction,velocity_m_per_s,min_N,max_N,f_p5_N,f_p50_N,f_p95_N,p_out\n");
+    fprintf(out, "direction,velocity_m_per_s,min_N,max_N,f_p5_N,f_p50_N,f_p95_N,p_out,yield,"
+                 "yield_se,yield_lo95,yield_hi95,stress_p95_MPa,life_p5_cycles,samples,failed\n");
     for (int k = 0; k < DIR_COUNT; k++)
         for (int b = 0; b < r->n_band[k]; b++) {
             const band_row_t *row = &c->band[k].row[b];
             fputs(direction_name((direction_t)k), out);
-            const double v[] = {row->velocity,  row->fmin,      row->fmax,     r->f_p5[k][b],
-                                r->f_p50[k][b], r->f_p95[k][b], r->p_out[k][b]};
+            const double v[] = {row->velocity,  row->fmin,          row->fmax,
+                                r->f_p5[k][b],  r->f_p50[k][b],     r->f_p95[k][b],
+                                r->p_out[k][b], r->yield,           r->yield_se,
+                                r->yield_lo,    r->yield_hi,        r->stress_p95 / MPA,
+                                r->life_p5,     (double)r->samples, (double)r->failed};
             for (size_t q = 0; q < sizeof v / sizeof v[0]; q++)
                 put(out, v[q]);
             fputc('\n', out);
         }
+    char y[CLI_NUM_LEN], se[CLI_NUM_LEN], st[CLI_NUM_LEN], lf[CLI_NUM_LEN], lo[CLI_NUM_LEN],
+        hi[CLI_NUM_LEN];
     fprintf(out,
-            "# yield %.6g, se %.6g, samples %ld, failed %ld, stress_p95_MPa %.6g, "
-            "life_p5 %.6g, yield_lo95 %.6g, yield_hi95 %.6g\n",
-            r->yield, r->yield_se, r->samples, r->failed, r->stress_p95 / MPA, r->life_p5,
-            r->yield_lo, r->yield_hi);
+            "# yield %s, se %s, samples %ld, failed %ld, stress_p95_MPa %s, life_p5 %s, "
+            "yield_lo95 %s, yield_hi95 %s\n",
+            cli_num(y, r->yield), cli_num(se, r->yield_se), r->samples, r->failed,
+            cli_num(st, r->stress_p95 / MPA), cli_num(lf, r->life_p5), cli_num(lo, r->yield_lo),
+            cli_num(hi, r->yield_hi));
     fprintf(out,
             "# preload %s: below 0 with probability rebound %.6g, compression %.6g; "
             "samples taken as 0: rebound %ld, compression %ld\n",

@@ -700,6 +700,23 @@ static void robust_and_sensitivity(void **state)
     assert_int_equal(a.status, 0);
     assert_non_null(strstr(a.out, "direction,velocity_m_per_s,min_N,max_N,f_p5_N"));
     assert_non_null(strstr(a.out, "# yield "));
+    /* the summary in the data too (a '#' line is dropped by CSV readers),
+     * the same on every row and as the '#' line says it */
+    assert_non_null(strstr(a.out, ",p_out,yield,yield_se,yield_lo95,yield_hi95,stress_p95_MPa,"
+                                  "life_p5_cycles,samples,failed\n"));
+    {
+        const char *hy = strstr(a.out, "# yield ");
+        double yh = -1, yr = -2;
+        assert_int_equal(sscanf(hy, "# yield %lf,", &yh), 1);
+        const char *row = strstr(a.out, "\nrebound,");
+        assert_non_null(row);
+        const char *p = row + 1;
+        for (int k = 0; k < 8; k++)
+            p = strchr(p, ',') + 1;
+        assert_int_equal(sscanf(p, "%lf,", &yr), 1);
+        assert_true(yr == yh && yr > 0 && yr <= 1);
+        assert_non_null(strstr(a.out, ",400,0\n")); /* samples, failed */
+    }
     run_t b = run("robust --design 19 --samples 400 --threads 2 --csv");
     assert_int_equal(b.status, 0);
     assert_string_equal(a.out, b.out); /* threads give identical results */
