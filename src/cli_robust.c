@@ -107,9 +107,10 @@ static void csv_header(FILE *out, const cli_command_t *cmd, const robust_args_t 
 {
     char settings[CLI_SETTINGS_LEN];
     cli_settings(cmd, argc, argv, settings, sizeof settings);
-    dp_records_about_write(
-        out, &(dp_records_about_t){a->cmd, a->case_path, c, label, (long long)a->seed, settings},
-        NULL);
+    dp_records_about_write(out,
+                           &(dp_records_about_t){a->cmd, a->case_path, c, label, (long long)a->seed,
+                                                 settings, NULL, 0},
+                           NULL);
 }
 
 /* Comma and a number as every CSV writes it (csv_format_double). */

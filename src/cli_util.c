@@ -525,7 +525,7 @@ int cli_csv_header(FILE *f, const cli_command_t *cmd, const char *case_path, con
     cli_settings(cmd, argc, argv, settings, sizeof settings);
     err_t e = {0};
     if (dp_records_about_write(
-            f, &(dp_records_about_t){cmd->name, case_path, c, design, -1, settings}, &e)) {
+            f, &(dp_records_about_t){cmd->name, case_path, c, design, -1, settings, NULL, 0}, &e)) {
         cli_error(cmd->name, "%s", e.msg);
         return EXIT_RUN;
     }
@@ -539,8 +539,9 @@ int cli_csv_header_text(char *buf, size_t len, const cli_command_t *cmd, const c
     cli_settings(cmd, argc, argv, settings, sizeof settings);
     err_t e = {0};
     buf[0] = '\0';
-    if (dp_records_about_text(&(dp_records_about_t){cmd->name, case_path, c, design, -1, settings},
-                              buf, len, &e)) {
+    if (dp_records_about_text(
+            &(dp_records_about_t){cmd->name, case_path, c, design, -1, settings, NULL, 0}, buf, len,
+            &e)) {
         cli_error(cmd->name, "%s", e.msg);
         return EXIT_RUN;
     }

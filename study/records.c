@@ -250,6 +250,8 @@ int dp_records_about_write(FILE *f, const dp_records_about_t *a, err_t *e)
         fprintf(f, "# seed: %lld\n", a->seed);
     if (a->settings && *a->settings)
         about_line(f, "settings", a->settings, "");
+    for (int i = 0; a->sets && i < a->nsets; i++) /* what makes the digest the named case's */
+        about_line(f, "set", a->sets[i], "");
     return SO_OK;
 }
 

@@ -52,6 +52,10 @@ typedef struct {
     const char *design;    /* NULL: no design line */
     long long seed;        /* < 0: no seed line */
     const char *settings;  /* the options, or NULL */
+    /* the --set overrides applied to the case (the digest is of the case
+     * with them), nsets of them: a "# set:" line when there are any */
+    const char *const *sets;
+    int nsets;
 } dp_records_about_t;
 /* SO_OK, or SO_ERR_RUN (the case's digest: out of memory) with e set and
  * nothing written: lines with an unknown digest would not say what made the

@@ -379,7 +379,11 @@ int run_results_init(run_t *r, err_t *e)
                              .case_path = r->o.case_path,
                              .c = r->c,
                              .seed = opt ? (long long)r->so.seed : -1,
-                             .settings = settings};
+                             .settings = settings,
+                             /* the digest is of the case with them: without
+                              * them no file said how (found by review) */
+                             .sets = r->o.sets,
+                             .nsets = r->o.nsets};
     if (dp_records_about_text(&ab, r->comment, sizeof r->comment, e))
         return fail_as(e, SO_ERR_RUN);
     r->res.comment = r->comment;

@@ -577,7 +577,9 @@ void app_about(const app_t *a, const char *sub, bool front, char *buf, size_t n)
                              a->c,
                              front ? NULL : design,
                              front ? a->opt->settings.seed : -1,
-                             front ? settings : NULL};
+                             front ? settings : NULL,
+                             NULL,
+                             0};
     if (dp_records_about_text(&ab, buf, n, NULL))
         buf[0] = '\0';
 }

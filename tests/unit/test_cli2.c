@@ -141,7 +141,7 @@ static void csv_headers_everywhere(void **state)
         {"eval.csv", "eval", "quantity", 0},
         {"eval2.csv", "eval", "design", 0},
         {"sweep.csv", "sweep", "damper.gas_pressure_bar", 1},
-        {"compare.csv", "compare", "measured", 1},
+        {"compare.csv", "compare", "measured_N", 1},
         {"psd.csv", "psd", "level_dB", 1},
         {"sim.csv", "simulate", "rod_acceleration_m_per_s2", 1},
         {"dyno.csv", "dyno", "rebound_force_N", 1},
@@ -177,6 +177,16 @@ static void csv_headers_everywhere(void **state)
     assert_non_null(
         strstr(t, "# seed: 1\n# settings: population 12, generations 2, objectives 2\n"));
     free(t);
+    /* a run's --set list is said: its digest is of the case with them (found
+     * by review: no run file said how the digest came about) */
+    run_t sr = run("optimize --no-psd --pop 4 --gens 1 --set damper.gas_pressure_bar=25 --set "
+                   "optimizer.seed_weighted_sum=false --out runset >/dev/null 2>&1 && grep '^#' "
+                   "runset/pareto.csv runset/evaluations.csv");
+    assert_int_equal(sr.status, 0);
+    assert_non_null(strstr(sr.out, "runset/pareto.csv:# set: damper.gas_pressure_bar=25\n"
+                                   "runset/pareto.csv:# set: optimizer.seed_weighted_sum=false\n"));
+    assert_non_null(strstr(sr.out, "runset/evaluations.csv:# set: damper.gas_pressure_bar=25\n"));
+    done(&sr);
     /* a newline in a path cannot break the comment block */
     run_t nl = run("case default > \"$(printf 'x\\ny.cfg')\" && %s curves --points 3 -c "
                    "\"$(printf 'x\\ny.cfg')\" | grep -vc '^#'",
