@@ -84,6 +84,7 @@ static int enumerate(run_options_t *o, const char *out, cli_detach_t *d)
     }
     if (rc)
         goto cleanup;
+    cli_run_warn_unjudged(o, c, r);
     cli_run_catch_signals(o->cancel);
     if ((rc = cli_run_steps(&f, r))) {
         cli_run_catch_signals(NULL);

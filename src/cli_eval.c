@@ -220,6 +220,13 @@ int cli_eval(int argc, char **argv)
     }
     if (n > 1)
         eval_pair(c, vib, all, vr, n);
+    for (int k = 0; k < n; k++) /* a script reading CSV or JSON learns it here too */
+        if (eval_verdict(c, &all[k]) == CLI_NOT_JUDGED) {
+            char why[400];
+            cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+            fprintf(stderr, "shockopt eval: warning: design %s: feasibility not judged: %s\n",
+                    all[k].label, why);
+        }
     cli_out_t o;
     int wr = cli_out_open(&o, a.out, "eval");
     if (wr) {

@@ -44,6 +44,7 @@ typedef struct {
     double v;
     bool own_delta; /* the delta cell is delta, not v - the first design's v */
     double delta;
+    char text[16]; /* non-empty: the cell's text in place of v (feasible: "not judged") */
 } eval_item_t;
 
 enum { EVAL_MAX_ITEMS = 2 * CASE_MAX_BAND_ROWS + 2 * CASE_MAX_STRESS_V + 16 };
@@ -53,6 +54,10 @@ enum { EVAL_MAX_ITEMS = 2 * CASE_MAX_BAND_ROWS + 2 * CASE_MAX_STRESS_V + 16 };
  * points in band and feasible, then the band forces and the stresses.
  * Returns the count. */
 int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it);
+
+/* The design's verdict on the case's constraints (cli_verdict): the rig's
+ * from its psd part. */
+cli_verdict_t eval_verdict(const case_t *c, const eval_one_t *one);
 
 void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eval_one_t *one);
 /* The designs side by side: one row per quantity, delta = design - the first. */

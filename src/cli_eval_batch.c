@@ -211,9 +211,12 @@ static void write_rows(FILE *f, const batch_job_t *j)
         fprintf(f, "%d,", r->n_out_of_band);
         put(f, r->band_violation);
         put(f, r->stress_excess);
-        bool feasible =
-            r->feasible && (!b->psd_ok || cli_rig_feasible(j->c, b->eps_psd, b->mount_peak));
-        fprintf(f, "%d,\n", feasible);
+        /* a failed row is above; not judged (a rig limit under --no-psd): blank */
+        cli_verdict_t v = cli_verdict(j->c, r->feasible, j->vib ? CLI_RIG_RAN : CLI_RIG_SKIPPED,
+                                      b->eps_psd, b->mount_peak);
+        if (v != CLI_NOT_JUDGED)
+            fprintf(f, "%d", v == CLI_FEASIBLE);
+        fputs(",\n", f);
     }
 }
 
@@ -271,6 +274,18 @@ int eval_batch(const eval_batch_args_t *a)
     fprintf(stderr, "shockopt eval: %d designs from %s, %d failed%s%.256s%s\n", j.n, a->designs,
             failed, failed ? " (see the error column; the first: " : "",
             failed ? j.rows[first].error : "", failed ? ")" : "");
+    int unjudged = 0;
+    for (int i = 0; !vib && i < j.n; i++) /* --no-psd */
+        unjudged += !j.rows[i].rc && cli_verdict(c, j.rows[i].r.feasible, CLI_RIG_SKIPPED, NAN,
+                                                 NAN) == CLI_NOT_JUDGED;
+    if (unjudged) {
+        char why[400];
+        cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+        fprintf(stderr,
+                "shockopt eval: warning: feasibility of %d design%s not judged (the feasible "
+                "column blank): %s\n",
+                unjudged, unjudged > 1 ? "s" : "", why);
+    }
     rc = failed ? EXIT_RUN : EXIT_OK;
 cleanup:;
     int wr = cli_out_close(&out, complete);

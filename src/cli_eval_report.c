@@ -86,11 +86,18 @@ static void report_psd_text(FILE *f, const case_t *c, const psd_part_t *p)
             p->stats.err_test_fails, p->stats.conv_fails, p->stats.wall);
 }
 
-/* The rig's constraints: the PSD limit and the mount's travel limit (not
- * judged where the rig was not run). */
-static bool psd_feasible(const case_t *c, const psd_part_t *psd)
+cli_verdict_t eval_verdict(const case_t *c, const eval_one_t *one)
 {
-    return !psd->wanted || !psd->ok || cli_rig_feasible(c, psd->eps, psd->mount_peak);
+    const psd_part_t *p = &one->psd;
+    cli_rig_t rig = !p->wanted ? CLI_RIG_SKIPPED : p->ok ? CLI_RIG_RAN : CLI_RIG_FAILED;
+    return cli_verdict(c, one->r.feasible, rig, p->eps, p->mount_peak);
+}
+
+/* A rig limit's line without the rig's numbers: not judged, and why. */
+static void rig_limit_not_judged(FILE *f, const psd_part_t *psd, const char *limit)
+{
+    fprintf(f, "  %s -- NOT JUDGED (%s)\n", limit,
+            !psd->wanted ? "eps_PSD not computed: --no-psd" : "the rig run failed");
 }
 
 static void report_forces_text(FILE *f, const case_t *c, const eval_qs_t *r)
@@ -211,15 +218,32 @@ void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eva
     fprintf(f, "  critical stress: %.1f MPa <= %.1f MPa -- %s\n", r->critical_stress / MPA,
             c->constraints.max_stress / MPA, r->stress_excess <= 0 ? "ok" : "VIOLATED");
     report_cavitation_text(f, c, r);
-    bool psd_ok = psd_feasible(c, psd);
-    if (psd->wanted && psd->ok && c->constraints.max_psd_error > 0)
+    bool rig = psd->wanted && psd->ok;
+    char limit[128];
+    if (c->constraints.max_psd_error > 0 && rig)
         fprintf(f, "  eps_PSD: %.4g <= %.4g -- %s\n", psd->eps, c->constraints.max_psd_error,
                 cli_psd_within_limit(c, psd->eps) ? "ok" : "VIOLATED");
-    if (psd->wanted && psd->ok && c->constraints.mount_travel > 0)
+    else if (c->constraints.max_psd_error > 0) {
+        snprintf(limit, sizeof limit, "eps_PSD <= %.4g", c->constraints.max_psd_error);
+        rig_limit_not_judged(f, psd, limit);
+    }
+    if (c->constraints.mount_travel > 0 && rig)
         fprintf(f, "  mount travel: %.4g mm <= %.4g mm -- %s\n", psd->mount_peak / MM,
                 c->constraints.mount_travel / MM,
                 dp_travel_excess(c, psd->mount_peak) > 0 ? "VIOLATED" : "ok");
-    fprintf(f, "  design is %s\n", r->feasible && psd_ok ? "FEASIBLE" : "INFEASIBLE");
+    else if (c->constraints.mount_travel > 0) {
+        snprintf(limit, sizeof limit, "mount travel <= %.4g mm", c->constraints.mount_travel / MM);
+        rig_limit_not_judged(f, psd, limit);
+    }
+    cli_verdict_t v = eval_verdict(c, one);
+    char why[400];
+    cli_verdict_reason(c, v, why, sizeof why);
+    if (v == CLI_NOT_JUDGED)
+        fprintf(f, "  design is NOT JUDGED: the quasi-static constraints hold, but %s\n", why);
+    else if (v == CLI_FAILED)
+        fprintf(f, "  design is INFEASIBLE (%s)\n", why);
+    else
+        fprintf(f, "  design is %s\n", v == CLI_FEASIBLE ? "FEASIBLE" : "INFEASIBLE");
 }
 
 /* ------------------------------------------------------------ side by side */
@@ -233,6 +257,7 @@ int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it)
         snprintf(it[n].name, sizeof it[n].name, __VA_ARGS__);                                      \
         snprintf(it[n].unit, sizeof it[n].unit, "%s", UNIT);                                       \
         it[n].own_delta = false;                                                                   \
+        it[n].text[0] = '\0';                                                                      \
         it[n++].v = (V);                                                                           \
     } while (0)
     bool psd = one->psd.wanted && one->psd.ok;
@@ -248,7 +273,10 @@ int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it)
     ITEM("cycles", r->life, "fatigue life");
     ITEM("-", (double)total_discs(&r->design), "discs");
     ITEM("-", (double)(npts_of(r) - r->n_out_of_band), "points in band");
-    ITEM("-", (double)(r->feasible && psd_feasible(c, &one->psd)), "feasible");
+    cli_verdict_t v = eval_verdict(c, one); /* not judged: no number, the cell says it */
+    ITEM("-", v == CLI_NOT_JUDGED ? NAN : (double)(v == CLI_FEASIBLE), "feasible");
+    if (v == CLI_NOT_JUDGED)
+        snprintf(it[n - 1].text, sizeof it[n - 1].text, "not judged");
     for (int k = 0; k < DIR_COUNT; k++)
         for (int i = 0; i < r->n_band[k]; i++)
             ITEM("N", r->band_force[k][i], "F %s %g m/s", direction_name((direction_t)k),
@@ -299,7 +327,10 @@ void eval_report_side_by_side(FILE *f, const case_t *c, const char *case_name,
         for (int k = 0; k < n; k++) {
             double v = it[(size_t)k * EVAL_MAX_ITEMS + (size_t)i].v;
             const eval_item_t *ik = &it[(size_t)k * EVAL_MAX_ITEMS + (size_t)i];
-            cell(f, v);
+            if (ik->text[0])
+                fprintf(f, " %14s", ik->text);
+            else
+                cell(f, v);
             if (k && ik->own_delta)
                 cell(f, ik->delta);
             else if (k)
@@ -398,8 +429,9 @@ void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char
     csv_row(f, dn, "constraint", "", NAN, "stress_excess", r->stress_excess, "-", NULL, 0, 0);
     csv_row(f, dn, "constraint", "", NAN, "travel_excess",
             ok ? dp_travel_excess(c, psd->mount_peak) : NAN, "-", NULL, 0, 0);
-    csv_row(f, dn, "constraint", "", NAN, "feasible", r->feasible && psd_feasible(c, psd), "-",
-            NULL, 0, 0);
+    cli_verdict_t verdict = eval_verdict(c, one); /* not judged: blank */
+    csv_row(f, dn, "constraint", "", NAN, "feasible",
+            verdict == CLI_NOT_JUDGED ? NAN : (double)(verdict == CLI_FEASIBLE), "-", NULL, 0, 0);
     for (int k = 0; k < DIR_COUNT; k++) /* inf: no cavitation in that direction */
         csv_row(f, dn, "constraint", direction_name((direction_t)k), NAN, "cavitation_velocity",
                 r->cavitation_velocity[k], "m/s", NULL, 0, 0);
@@ -470,8 +502,19 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
     cli_json_num(f, r->cavitation_velocity[DIR_COMPRESSION]);
     fprintf(f, "}, \"stress_excess\": ");
     cli_json_num(f, r->stress_excess);
-    fprintf(f, ", \"feasible\": %s,\n  \"bands\": [",
-            r->feasible && psd_feasible(c, p) ? "true" : "false");
+    /* null: not judged (a rig limit without the rig); the reason beside it */
+    cli_verdict_t v = eval_verdict(c, one);
+    char why[400];
+    cli_verdict_reason(c, v, why, sizeof why);
+    fprintf(f, ", \"feasible\": %s, \"feasible_reason\": ",
+            v == CLI_NOT_JUDGED ? "null"
+            : v == CLI_FEASIBLE ? "true"
+                                : "false");
+    if (why[0])
+        cli_json_str(f, why);
+    else
+        fputs("null", f);
+    fprintf(f, ",\n  \"bands\": [");
     int first = 1;
     for (int k = 0; k < DIR_COUNT; k++)
         for (int i = 0; i < r->n_band[k]; i++) {

@@ -176,6 +176,7 @@ static int optimize(run_options_t *o, const char *out, cli_detach_t *d)
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
+    cli_run_warn_unjudged(o, c, r);
     rc = cli_run_steps(&f, r);
     if (!rc)
         rc = cli_run_refine(&f, r);

@@ -77,6 +77,13 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
                 s->one[i].have_levels)
                 s->ref_is = i;
     }
+    for (int i = 0; a->no_psd && i < s->n; i++)
+        if (eval_verdict(c, &s->one[i]) == CLI_NOT_JUDGED) {
+            char why[400];
+            cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+            fprintf(stderr, "shockopt report: warning: design %s: feasibility not judged: %s\n",
+                    s->one[i].label, why);
+        }
     if (a->no_psd)
         return EXIT_OK;
     vibration_t *vib = NULL;
@@ -213,7 +220,10 @@ int report_table_cells(const case_t *c, const report_set_t *s, report_cells_t *t
         for (int i = 0, r = 1; i < n && r < REPORT_ROWS - 1; i++, r++) {
             snprintf((*txt)[r][0], REPORT_CELL, "%s", it[i].name);
             snprintf((*txt)[r][1], REPORT_CELL, "%s", it[i].unit);
-            cell_num((*txt)[r][2 + k], REPORT_CELL, it[i].v);
+            if (it[i].text[0]) /* feasible: "not judged" */
+                snprintf((*txt)[r][2 + k], REPORT_CELL, "%s", it[i].text);
+            else
+                cell_num((*txt)[r][2 + k], REPORT_CELL, it[i].v);
             rows = r + 1 > rows ? r + 1 : rows;
             if (!strcmp(it[i].name, "feasible"))
                 break;
@@ -232,9 +242,19 @@ int report_table_cells(const case_t *c, const report_set_t *s, report_cells_t *t
         snprintf((*txt)[r][1], REPORT_CELL, "limit");
         for (int k = 0; k < s->n; k++)
             snprintf((*txt)[r][2 + k], REPORT_CELL, "%s",
-                     !s->one[k].psd.ok                            ? "-"
+                     !s->one[k].psd.ok                            ? "not judged"
                      : cli_psd_within_limit(c, s->one[k].psd.eps) ? "ok"
                                                                   : "VIOLATED");
+    }
+    if (c->constraints.mount_travel > 0) {
+        r = rows++;
+        snprintf((*txt)[r][0], REPORT_CELL, "travel <= %.4g mm", c->constraints.mount_travel / MM);
+        snprintf((*txt)[r][1], REPORT_CELL, "limit");
+        for (int k = 0; k < s->n; k++)
+            snprintf((*txt)[r][2 + k], REPORT_CELL, "%s",
+                     !s->one[k].psd.ok                                   ? "not judged"
+                     : dp_travel_excess(c, s->one[k].psd.mount_peak) > 0 ? "VIOLATED"
+                                                                         : "ok");
     }
     return rows;
 }

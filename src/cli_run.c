@@ -160,6 +160,18 @@ int cli_run_create(const char *sub, const run_options_t *o, case_t **c, run_t **
     return rc;
 }
 
+void cli_run_warn_unjudged(const run_options_t *o, const case_t *c, run_t *r)
+{
+    char limits[200], msg[400];
+    int n = o->no_psd || c->optimizer.no_psd ? cli_rig_limits(c, limits, sizeof limits) : 0;
+    if (!n)
+        return;
+    snprintf(msg, sizeof msg,
+             "--no-psd: %s cannot be judged (%s the rig run's): the front is found without %s",
+             limits, n > 1 ? "they are" : "it is", n > 1 ? "them" : "it");
+    run_note_warning(r, msg);
+}
+
 int cli_run_serve(const char *sub, const run_options_t *o, opt_mpi_t *mpi)
 {
     case_t *c = NULL;

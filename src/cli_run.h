@@ -43,6 +43,11 @@ int cli_run_mpi_end(const char *sub, opt_mpi_t *mpi, int status);
 /* The case of o (o->case_path with o->sets) loaded into a new *c (free it),
  * then the run: prints the error and returns an exit status. */
 int cli_run_create(const char *sub, const run_options_t *o, case_t **c, run_t **r);
+/* After run_start: a rig limit (constraints.mount_travel_mm,
+ * constraints.max_psd_error) under --no-psd or optimizer.no_psd cannot be
+ * judged, every design passes it: a warning naming it on stderr and in
+ * run.log (run_note_warning); nothing without one. */
+void cli_run_warn_unjudged(const run_options_t *o, const case_t *c, run_t *r);
 /* A rank other than 0: the same case and run set-up, then evaluate what rank
  * 0 hands out until it says stop (a rank that could not set up says why and
  * is left out).  Writes no file.  Returns the exit status. */

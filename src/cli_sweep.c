@@ -26,7 +26,7 @@ typedef struct {
 
 typedef struct {
     double eps_df, eps_s, eps_psd, eps_psd_se, mount_travel, stress, life;
-    int out_of_band, feasible, rc;
+    int out_of_band, feasible, rc; /* feasible -1: not judged (a rig limit, --no-psd) */
     char error[256];
 } sweep_row_t;
 
@@ -111,7 +111,9 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
     row->stress = r.critical_stress / MPA;
     row->life = r.life;
     row->out_of_band = r.n_out_of_band;
-    row->feasible = r.feasible;
+    /* a failed rig run is a failed point (its error); -1: not judged */
+    cli_verdict_t v = cli_verdict(c, r.feasible, CLI_RIG_SKIPPED, NAN, NAN);
+    row->feasible = v == CLI_NOT_JUDGED ? -1 : v == CLI_FEASIBLE;
     if (j->psd) {
         if ((row->rc = vibration_create(c, true, &vib, &e)) ||
             (row->rc = vibration_evaluate(vib, c, j->design, &vr, &e)))
@@ -119,7 +121,8 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
         row->eps_psd = vr.eps;
         row->eps_psd_se = vr.eps_se;
         row->mount_travel = vr.mount_peak / MM;
-        row->feasible = row->feasible && cli_rig_feasible(c, vr.eps, vr.mount_peak);
+        row->feasible =
+            cli_verdict(c, r.feasible, CLI_RIG_RAN, vr.eps, vr.mount_peak) == CLI_FEASIBLE;
     }
 fail:
     if (row->rc)
@@ -184,7 +187,9 @@ static void write_rows(FILE *f, const sweep_job_t *j)
                 cli_put_num(f, v[k]);
             fputc(',', f);
         }
-        if (!r->rc)
+        if (!r->rc && r->feasible < 0) /* not judged: blank */
+            fprintf(f, "%d,,", r->out_of_band);
+        else if (!r->rc)
             fprintf(f, "%d,%d,", r->out_of_band, r->feasible);
         else
             fputs(",,", f);
@@ -328,6 +333,23 @@ int cli_sweep(int argc, char **argv)
         fprintf(stderr, "sweep: %d points of design %s, %d failed%s%.256s%s\n", j.n_points, label,
                 failed, failed ? " (see the error column; the first: " : "",
                 failed ? j.rows[first].error : "", failed ? ")" : "");
+    int unjudged = 0;
+    for (int p = 0; p < j.n_points; p++)
+        unjudged += !j.rows[p].rc && j.rows[p].feasible < 0;
+    if (unjudged) { /* a swept limit: the base case may have none to name */
+        char why[400], limits[200];
+        if (cli_rig_limits(c, limits, sizeof limits))
+            cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+        else
+            snprintf(why, sizeof why,
+                     "the swept constraints.mount_travel_mm or "
+                     "constraints.max_psd_error need the rig run: eps_PSD not "
+                     "computed (--no-psd)");
+        fprintf(stderr,
+                "shockopt sweep: warning: feasibility of %d point%s not judged (the feasible "
+                "column blank): %s\n",
+                unjudged, unjudged > 1 ? "s" : "", why);
+    }
     rc = failed ? EXIT_RUN : EXIT_OK;
 cleanup:;
     int wr = cli_out_close(&out, complete);

@@ -69,7 +69,7 @@ typedef struct {
     const char *sets[RUN_MAX_SETS]; /* the KEY=VALUE overrides applied to the case */
     /* < 0: the case's optimizer group (threads 0: every core) */
     long population, generations, seed, threads;
-    bool no_psd;     /* eps_DF and eps_S only (so does the case's optimizer.no_psd) */
+    bool no_psd; /* eps_DF and eps_S only (so does the case's optimizer.no_psd) */
     /* enumerate: the separable enumeration (dp_race.h: stacks quasi-static,
      * each pair's mounts raced to the long record) instead of every design
      * at the short record and the refine */
@@ -128,6 +128,10 @@ bool run_refine_due(const run_t *r);
 /* The end: run.log's last lines (the stop, the hypervolume box, the ranks'
  * load); the state becomes finished, stopped or failed. */
 int run_finish(run_t *r, err_t *e);
+
+/* A warning of the front end's about the run (a constraint it cannot judge):
+ * to the events' warn and as "warning: MSG" into run.log. */
+void run_note_warning(run_t *r, const char *msg);
 
 /* Stop at the next design (async-signal-safe: one atomic store). */
 void run_cancel(run_t *r);

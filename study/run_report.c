@@ -53,6 +53,12 @@ void run_warn(run_t *r, const char *msg)
         r->o.events.warn(msg, r->o.events.arg);
 }
 
+void run_note_warning(run_t *r, const char *msg)
+{
+    run_warn(r, msg);
+    run_log(r, "warning: %s\n", msg);
+}
+
 /* A rank dropped since the last report: said once, on its own line. */
 static void say_lost(run_t *r)
 {

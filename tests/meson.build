@@ -17,6 +17,8 @@ if cmocka_dep.found()
     'fit' : ['unit/test_fit.c'],
     'cli' : ['unit/test_cli.c'],
     'cli2' : ['unit/test_cli2.c'],
+    # a review's defects: verdicts without the rig, --designs values, runs show, ...
+    'cli3' : ['unit/test_cli3.c'],
     'vibration' : ['unit/test_vibration.c'],
     'psd_stats' : ['unit/test_psd_stats.c'],
     'simulate' : ['unit/test_simulate.c'],

@@ -1,0 +1,224 @@
+/* End-to-end tests of the shockopt binary, part 3 (a review's defects): the
+ * verdict without the rig (a rig limit under --no-psd is not judged, a failed
+ * eps_PSD is not feasible) in eval, eval --designs, sweep, report, optimize
+ * and enumerate. */
+#include "test_util.h"
+
+#include "cli_harness.h"
+
+#include <stdbool.h>
+#include <string.h>
+
+static void must(run_t r)
+{
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    done(&r);
+}
+
+static void write_text(const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static char *read_in_dir(const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return slurp(path);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    return harness_open("cli3");
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    return harness_close();
+}
+
+/* The line of a CSV whose text starts with prefix (after a newline). */
+static const char *line_of(const char *text, const char *prefix)
+{
+    char want[256];
+    snprintf(want, sizeof want, "\n%s", prefix);
+    const char *l = strstr(text, want);
+    return l ? l + 1 : NULL;
+}
+
+/* A line (up to its newline) ends with suffix. */
+static bool line_ends(const char *line, const char *suffix)
+{
+    const char *nl = strchr(line, '\n'), *end = nl ? nl : line + strlen(line);
+    size_t n = strlen(suffix);
+    return (size_t)(end - line) >= n && !strncmp(end - n, suffix, n);
+}
+
+/* #19 meets every quasi-static constraint and travels 0.99 mm on the rig: a
+ * 0.5 mm limit it violates, and without the rig (--no-psd) nobody can say. */
+static void rig_limit_without_rig(void **state)
+{
+    (void)state;
+    const char *limits[] = {"constraints.mount_travel_mm=0.5", "constraints.max_psd_error=0.01"};
+    for (size_t i = 0; i < 2; i++) {
+        run_t r = run("eval --no-psd --set %s", limits[i]);
+        assert_int_equal(r.status, 0);
+        if (strstr(r.out, "design is FEASIBLE") || !strstr(r.out, "design is NOT JUDGED"))
+            fail_msg("%s: %s", limits[i], r.out);
+        char key[64];
+        snprintf(key, sizeof key, "%.*s", (int)(strchr(limits[i], '=') - limits[i]), limits[i]);
+        assert_non_null(strstr(r.out, key)); /* which limit */
+        assert_non_null(strstr(r.out, "NOT JUDGED (eps_PSD not computed: --no-psd)"));
+        assert_non_null(strstr(r.err, "warning: design 19: feasibility not judged"));
+        done(&r);
+        /* JSON: null, and the reason beside it */
+        r = run("eval --no-psd --json --set %s | python3 -c 'import json, sys; d = "
+                "json.load(sys.stdin)[\"designs\"][0]; print(d[\"feasible\"], "
+                "d[\"feasible_reason\"])'",
+                limits[i]);
+        assert_int_equal(r.status, 0);
+        if (strncmp(r.out, "None ", 5) || !strstr(r.out, key))
+            fail_msg("%s: %s", limits[i], r.out);
+        done(&r);
+        /* CSV: blank */
+        r = run("eval --no-psd --csv --set %s", limits[i]);
+        assert_int_equal(r.status, 0);
+        assert_non_null(strstr(r.out, "\nconstraint,,,feasible,,-,"));
+        done(&r);
+    }
+    /* with the rig: INFEASIBLE, as measured */
+    run_t r = run("eval --set constraints.mount_travel_mm=0.5");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "mount travel: 0.9933 mm <= 0.5 mm -- VIOLATED"));
+    assert_non_null(strstr(r.out, "design is INFEASIBLE"));
+    done(&r);
+    /* without a limit --no-psd judges on the quasi-static constraints */
+    r = run(
+        "eval --no-psd --json | python3 -c 'import json, sys; d = "
+        "json.load(sys.stdin)[\"designs\"][0]; print(d[\"feasible\"], d[\"feasible_reason\"])'");
+    assert_string_equal(r.out, "True None\n");
+    done(&r);
+    /* side by side: the cell says it */
+    r = run("eval --no-psd --design 19 --design 3 --set constraints.mount_travel_mm=0.5");
+    assert_int_equal(r.status, 0);
+    const char *fl = line_of(r.out, "feasible ");
+    assert_non_null(fl);
+    assert_non_null(strstr(fl, "not judged"));
+    done(&r);
+}
+
+/* A failed eps_PSD (the solver's step limit) is a failed design: never
+ * FEASIBLE, and the rig limit's line says why it is not judged. */
+static void failed_rig_not_feasible(void **state)
+{
+    (void)state;
+    run_t r = run("eval --set solver.max_steps=10 --set constraints.mount_travel_mm=0.5");
+    assert_int_equal(r.status, 1);
+    if (strstr(r.out, "design is FEASIBLE") || !strstr(r.out, "design is INFEASIBLE"))
+        fail_msg("%s", r.out);
+    assert_non_null(strstr(r.out, "mount travel <= 0.5 mm -- NOT JUDGED (the rig run failed)"));
+    done(&r);
+    r = run("eval --set solver.max_steps=10");
+    assert_int_equal(r.status, 1);
+    assert_null(strstr(r.out, "design is FEASIBLE"));
+    done(&r);
+    r = run(
+        "eval --set solver.max_steps=10 --json | python3 -c 'import json, sys; d = "
+        "json.load(sys.stdin)[\"designs\"][0]; print(d[\"feasible\"], d[\"feasible_reason\"])'");
+    assert_string_equal(r.out, "False eps_PSD failed: a failed design is not feasible\n");
+    done(&r);
+    r = run("eval --set solver.max_steps=10 --csv");
+    assert_non_null(strstr(r.out, "\nconstraint,,,feasible,0,-,"));
+    done(&r);
+}
+
+/* eval --designs, sweep and report: the same rule */
+static void batch_sweep_report_not_judged(void **state)
+{
+    (void)state;
+    write_text("lv.csv", "x1,x2,x3,x4,x5,x6\n3,7,3,4,1,8\n2,7,4,8,1,8\n");
+    run_t r = run("eval --no-psd --designs lv.csv --set constraints.mount_travel_mm=0.5");
+    assert_int_equal(r.status, 0);
+    const char *a = line_of(r.out, "2,3,7,3,4,1,8,"), *b = line_of(r.out, "3,2,7,4,8,1,8,");
+    assert_non_null(a);
+    assert_non_null(b);
+    /* feasible then error: #19 blank, the other infeasible on its bands */
+    assert_true(line_ends(a, ",,"));
+    assert_true(line_ends(b, ",0,"));
+    assert_non_null(strstr(r.err, "feasibility of 1 design not judged"));
+    assert_non_null(strstr(r.err, "constraints.mount_travel_mm = 0.5 mm"));
+    done(&r);
+    r = run("eval --no-psd --designs lv.csv");
+    assert_int_equal(r.status, 0);
+    assert_true(line_ends(line_of(r.out, "2,3,7,3,4,1,8,"), ",1,"));
+    assert_null(strstr(r.err, "not judged"));
+    done(&r);
+    r = run("sweep --no-psd -q --set damper.gas_pressure_bar=30,40 --set "
+            "constraints.max_psd_error=0.2");
+    assert_int_equal(r.status, 0);
+    const char *p = line_of(r.out, "40,");
+    assert_non_null(p);
+    assert_true(line_ends(p, ",0,,")); /* in band, feasible blank, no error */
+    assert_non_null(strstr(r.err, "feasibility of 2 points not judged"));
+    assert_non_null(strstr(r.err, "constraints.max_psd_error = 0.2"));
+    done(&r);
+    r = run("report --no-psd --design 19 --set constraints.mount_travel_mm=0.5 -o r.html");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "feasibility not judged"));
+    done(&r);
+    char *html = read_in_dir("r.html");
+    assert_non_null(strstr(html, "not judged"));
+    assert_non_null(strstr(html, "travel &lt;= 0.5 mm"));
+    free(html);
+}
+
+/* optimize and enumerate cannot judge a rig limit under --no-psd: they say
+ * so, on stderr and in run.log */
+static void runs_warn_unjudged_limit(void **state)
+{
+    (void)state;
+    must(run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+             "compression_thickness_mm = [0.20];/' -e 's/compression_discs = \\[.*\\];/"
+             "compression_discs = [7];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+             "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+             "\\[.*\\];/top_mount_displacement_factor = [0.8];/' -e "
+             "'s/levels = \\[[0-9, ]*\\];/levels = [1, 1, 3, 4, 1, 1];/' > small.cfg"));
+    const char *cmd[] = {"enumerate -c small.cfg --no-psd --out en",
+                         "optimize -c small.cfg --no-psd --pop 8 --gens 1 --out op"};
+    const char *log[] = {"en/run.log", "op/run.log"};
+    for (int i = 0; i < 2; i++) {
+        run_t r = run("%s --set constraints.mount_travel_mm=0.5", cmd[i]);
+        assert_int_equal(r.status, 0);
+        const char *want = "--no-psd: constraints.mount_travel_mm = 0.5 mm cannot be judged";
+        if (!strstr(r.err, want))
+            fail_msg("%s: %s", cmd[i], r.err);
+        done(&r);
+        char *text = read_in_dir(log[i]);
+        assert_non_null(strstr(text, "warning: "));
+        assert_non_null(strstr(text, want));
+        free(text);
+    }
+    run_t r = run("enumerate -c small.cfg --no-psd --out en2");
+    assert_int_equal(r.status, 0);
+    assert_null(strstr(r.err, "cannot be judged"));
+    done(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(rig_limit_without_rig),
+        cmocka_unit_test(failed_rig_not_feasible),
+        cmocka_unit_test(batch_sweep_report_not_judged),
+        cmocka_unit_test(runs_warn_unjudged_limit),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
