@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "csv.h"
 #include "units.h"
 
 static const char *const var_label[CASE_NVARS] = {
@@ -34,6 +35,20 @@ int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design
     out->force_factor = v[VAR_SF];
     out->displacement_factor = v[VAR_SX];
     return SO_OK;
+}
+
+int case_check_level_value(const case_t *c, int var, int level, double value, const char *path,
+                           int line, const char *column, err_t *e)
+{
+    double want = c->levels[var].value[level - 1] / (var == VAR_HC || var == VAR_HR ? MM : 1.0);
+    if (fabs(value - want) <= 1e-9 * fmax(1.0, fabs(want)))
+        return SO_OK;
+    char got_s[CSV_NUM_LEN], want_s[CSV_NUM_LEN];
+    return err_set_at(e, SO_ERR_INPUT, path, line, column,
+                      "%s in the file, but level %d of x%d in this case is %s: the file was made "
+                      "with another design space; read it with its own case (-c)",
+                      csv_format_double(got_s, value), level, var + 1,
+                      csv_format_double(want_s, want));
 }
 
 int case_find_design(const case_t *c, const char *name)

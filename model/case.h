@@ -410,6 +410,15 @@ const char *direction_name(direction_t d);
 /* Levels (1-based, eq. 15) -> physical design; SO_ERR_INPUT if out of range. */
 int case_design_from_levels(const case_t *c, const int level[CASE_NVARS], design_t *out, err_t *e);
 
+/* A file's value of design variable var (0-based: x1..x6) beside its level
+ * (1-based), in the file's unit (mm for a thickness, a count, a factor),
+ * against the case's value of that level (to 1e-9 relative): a file's levels
+ * are read only where its values agree, else the file was made with another
+ * design space (rank, eval --designs).  SO_OK, or SO_ERR_INPUT at path:line:
+ * column naming the file's value, the level and the case's value. */
+int case_check_level_value(const case_t *c, int var, int level, double value, const char *path,
+                           int line, const char *column, err_t *e);
+
 /* Find a named design; returns its index or -1. */
 int case_find_design(const case_t *c, const char *name);
 

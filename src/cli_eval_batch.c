@@ -52,9 +52,11 @@ static int find(const csv_table_t *t, const char *const *names)
     return csv_table_find(t, names, NULL);
 }
 
-/* Row i's design from its level columns jx (all six). */
-static int row_levels(const case_t *c, const csv_table_t *t, int i, const int *jx, batch_row_t *b,
-                      err_t *e)
+/* Row i's design from its level columns jx (all six); its value columns jv
+ * (-1: not in the file; a blank cell) must agree, as rank's do: levels of
+ * another design space are refused, not read as this case's. */
+static int row_levels(const case_t *c, const csv_table_t *t, int i, const int *jx, const int *jv,
+                      batch_row_t *b, err_t *e)
 {
     for (int j = 0; j < CASE_NVARS; j++) {
         double v;
@@ -64,6 +66,10 @@ static int row_levels(const case_t *c, const csv_table_t *t, int i, const int *j
             return err_set_at(e, SO_ERR_INPUT, csv_table_path(t), b->line, level_cols[j],
                               "level %g is outside the case's levels 1..%d", v, c->levels[j].n);
         b->level[j] = (int)v;
+        double got = jv[j] >= 0 ? csv_table_value(t, i, jv[j]) : NAN;
+        if (isfinite(got) && case_check_level_value(c, j, b->level[j], got, csv_table_path(t),
+                                                    b->line, csv_table_name(t, jv[j]), e))
+            return SO_ERR_INPUT;
     }
     b->have_levels = true;
     return case_design_from_levels(c, b->level, &b->d, e);
@@ -127,7 +133,7 @@ static int read_designs(const case_t *c, const design_t *ref, const char *path, 
         batch_row_t *b = &(*out)[i];
         b->line = csv_table_line(t, i);
         /* levels when the file has them (a pareto.csv has both) */
-        rc = nx ? row_levels(c, t, i, jx, b, e) : row_values(t, i, jv, ref, b, e);
+        rc = nx ? row_levels(c, t, i, jx, jv, b, e) : row_values(t, i, jv, ref, b, e);
     }
     csv_table_free(t);
     if (rc) {

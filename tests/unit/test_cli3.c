@@ -212,13 +212,55 @@ static void runs_warn_unjudged_limit(void **state)
     done(&r);
 }
 
+/* eval --designs reads a file's levels only where its value columns agree
+ * (rank's rule): levels of another design space are refused, naming file,
+ * line, column and both values, never evaluated as this case's */
+static void designs_of_another_space(void **state)
+{
+    (void)state;
+    must(run("case default | sed -e 's/compression_thickness_mm = \\[.*\\];/"
+             "compression_thickness_mm = [0.15, 0.20];/' -e 's/compression_discs = \\[.*\\];/"
+             "compression_discs = [4, 7];/' -e 's/rebound_thickness_mm = \\[.*\\];/"
+             "rebound_thickness_mm = [0.15, 0.20, 0.25];/' -e 's/rebound_discs = \\[.*\\];/"
+             "rebound_discs = [4, 8, 9, 10];/' -e 's/top_mount_force_factor = \\[.*\\];/"
+             "top_mount_force_factor = [0.1];/' -e 's/top_mount_displacement_factor = "
+             "\\[.*\\];/top_mount_displacement_factor = [0.8, 1.0];/' -e "
+             "'s/levels = \\[3, 7, 3, 4, 1, 8\\]/levels = [2, 2, 2, 1, 1, 1]/' -e "
+             "'s/levels = \\[3, 7, 3, 5, 2, 8\\]/levels = [2, 2, 2, 2, 1, 1]/' -e "
+             "'s/levels = \\[2, 7, 4, 8, 1, 8\\]/levels = [1, 2, 3, 2, 1, 1]/' > p.cfg && "
+             "%s enumerate -c p.cfg --no-psd --out en1 2>/dev/null",
+             bin));
+    run_t r = run("eval --designs en1/pareto.csv --no-psd");
+    if (r.status != 2 || *r.out ||
+        !strstr(r.err, "en1/pareto.csv:5: compression_thickness_mm: 0.2 in the file, but level 2 "
+                       "of x1 in this case is 0.15: the file was made with another design space"))
+        fail_msg("exit %d: %s%s", r.status, r.err, r.out);
+    done(&r);
+    /* rank refuses the same file */
+    r = run("rank en1/pareto.csv");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "another design space"));
+    done(&r);
+    /* with its own case it is read */
+    r = run("eval --designs en1/pareto.csv --no-psd -c p.cfg");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\n5,2,2,2,1,1,1,0.2,7,0.2,4,0.1,0.8,"));
+    done(&r);
+    /* any value column, the --values keys too; a blank cell is not checked */
+    write_text("mix.csv", "x1,x2,x3,x4,x5,x6,n_c,s_x\n3,7,3,4,1,8,7,\n3,7,3,4,1,8,7,0.9\n");
+    r = run("eval --designs mix.csv --no-psd");
+    if (r.status != 2 || !strstr(r.err, "mix.csv:3: s_x: 0.9 in the file, but level 8 of x6 in "
+                                        "this case is 0.8"))
+        fail_msg("exit %d: %s", r.status, r.err);
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(rig_limit_without_rig),
-        cmocka_unit_test(failed_rig_not_feasible),
-        cmocka_unit_test(batch_sweep_report_not_judged),
-        cmocka_unit_test(runs_warn_unjudged_limit),
+        cmocka_unit_test(rig_limit_without_rig),         cmocka_unit_test(failed_rig_not_feasible),
+        cmocka_unit_test(batch_sweep_report_not_judged), cmocka_unit_test(runs_warn_unjudged_limit),
+        cmocka_unit_test(designs_of_another_space),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
