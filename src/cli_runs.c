@@ -180,12 +180,10 @@ static void json_str(const char *s)
     putchar('"');
 }
 
+/* The shortest round-trip number, null when not finite (cli_json_num). */
 static void json_num(double v)
 {
-    if (isfinite(v))
-        printf("%.10g", v);
-    else
-        fputs("null", stdout);
+    cli_json_num(stdout, v);
 }
 
 static void json_run(const runs_status_t *r)
@@ -205,7 +203,10 @@ static void json_run(const runs_status_t *r)
     if (r->have_progress) {
         printf(", \"kind\": \"%s\", \"case\": ",
                p->kind == RUN_ENUMERATE ? "enumerate" : "optimize");
-        json_str(r->s.case_path);
+        if (r->s.case_path[0])
+            json_str(r->s.case_path);
+        else /* the built-in case (text: "built-in"): no file */
+            fputs("null", stdout);
         fputs(", \"host\": ", stdout);
         json_str(r->s.host);
         printf(", \"pid\": %ld, \"started\": %lld, \"updated\": %lld", r->s.pid, r->s.started,

@@ -46,6 +46,20 @@ static int memo_front(run_t *r, int *nf, err_t *e)
     return rc;
 }
 
+/* progress.cfg's front (runs list / show, the TUI's Runs screen): its size
+ * and each objective's best value over it, as an optimization's generations
+ * report them (nsga2's front_stats). */
+static void front_progress(run_t *r, int n, const double *f)
+{
+    int m = r->p.m < OPT_MAX_OBJ ? r->p.m : OPT_MAX_OBJ;
+    r->p.front_size = n;
+    for (int j = 0; j < m; j++) {
+        r->p.best[j] = n > 0 ? INFINITY : 0.0;
+        for (int i = 0; i < n; i++)
+            r->p.best[j] = fmin(r->p.best[j], f[(size_t)i * r->p.m + j]);
+    }
+}
+
 /* The front of every evaluation as the run's results (the files are written
  * at the end, run_finish, after the refine); cancelled: a partial front. */
 static int enumerate_front(run_t *r, bool cancelled, err_t *e)
@@ -58,6 +72,7 @@ static int enumerate_front(run_t *r, bool cancelled, err_t *e)
     r->res.x = r->fx;
     r->res.f = r->ff;
     r->res.g = r->fg;
+    front_progress(r, nf, r->ff);
     r->p.stop = cancelled ? NSGA2_CANCELLED : NSGA2_EVALUATIONS;
     snprintf(r->note, sizeof r->note, "%s",
              cancelled ? "top-ranked design of a cancelled enumerate (partial front)"
@@ -89,7 +104,7 @@ int run_use_refined(run_t *r, err_t *e)
     r->res.psd_record_s = d->record_s;
     /* progress.cfg's front (runs show, the TUI's refine note) is the
      * results' from now on, not the last generation's short-record one */
-    r->p.front_size = d->nf;
+    front_progress(r, d->nf, d->ff);
     return SO_OK;
 }
 

@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "csv.h"
 #include "infile.h"
 #include "nsga2.h"
 #include "run_dir.h"
@@ -46,10 +47,12 @@ static void put_string(FILE *f, const char *key, const char *v)
 }
 
 /* A libconfig float (always with a point or an exponent); not finite: -1. */
+/* The shortest text that reads back to v (csv_format_double: the one number
+ * format), a float to libconfig ("2.0"); not finite: -1. */
 static void put_float(FILE *f, double v)
 {
-    char buf[40];
-    snprintf(buf, sizeof buf, "%.10g", isfinite(v) ? v : -1.0);
+    char buf[CSV_NUM_LEN];
+    csv_format_double(buf, isfinite(v) ? v : -1.0);
     fprintf(f, "%s%s", buf, strpbrk(buf, ".en") ? "" : ".0");
 }
 

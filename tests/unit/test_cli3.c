@@ -255,12 +255,56 @@ static void designs_of_another_space(void **state)
     done(&r);
 }
 
+/* runs show / list of a finished enumeration: its front's size and best
+ * values (they were 0 and "0 0 0"), JSON numbers that read back to
+ * pareto.csv's, the built-in case null in JSON ("built-in" in text) */
+static void runs_show_enumerate(void **state)
+{
+    (void)state;
+    /* p.cfg and en1 (--no-psd) of designs_of_another_space; enr with the rig */
+    must(run("--version >/dev/null && test -d en1 && %s enumerate -c p.cfg --out enr 2>/dev/null",
+             bin));
+    const char *check =
+        "import csv, json, subprocess, sys\n"
+        "d = sys.argv[1]\n"
+        "rows = list(csv.DictReader(l for l in open(d + '/pareto.csv') if l[0] != '#'))\n"
+        "cols = ['eps_df', 'eps_psd', 'eps_s'] if rows[0]['eps_psd'] else ['eps_df', 'eps_s']\n"
+        "best = [min(float(r[c]) for r in rows) for c in cols]\n"
+        "j = json.loads(subprocess.check_output([sys.argv[2], 'runs', 'show', d, "
+        "'--json']))[0]\n"
+        "assert j['front'] == len(rows), (j['front'], len(rows))\n"
+        "assert j['best'] == best, (j['best'], best)\n"
+        "t = subprocess.check_output([sys.argv[2], 'runs', 'show', d]).decode()\n"
+        "assert 'front: %d\\n' % len(rows) in t, t\n"
+        "assert 'best: ' + ' '.join('%.4g' % b for b in best) + '\\n' in t, t\n"
+        "print(len(rows), len(best))\n";
+    write_text("check.py", check);
+    run_t r =
+        run("--version >/dev/null && python3 check.py en1 %s && python3 check.py enr %s", bin, bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    assert_string_equal(r.out, "2 2\n3 3\n");
+    done(&r);
+    r = run("runs list en1 enr");
+    assert_int_equal(r.status, 0);
+    assert_null(strstr(r.out, "100 %      -"));
+    done(&r);
+    /* the built-in case */
+    must(run("optimize --no-psd --pop 8 --gens 1 --out bi 2>/dev/null"));
+    r = run("runs show bi --json | python3 -c 'import json, sys; "
+            "print(json.load(sys.stdin)[0][\"case\"])' "
+            "&& %s runs show bi | grep '^case:'",
+            bin);
+    assert_string_equal(r.out, "None\ncase: built-in\n");
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rig_limit_without_rig),         cmocka_unit_test(failed_rig_not_feasible),
         cmocka_unit_test(batch_sweep_report_not_judged), cmocka_unit_test(runs_warn_unjudged_limit),
-        cmocka_unit_test(designs_of_another_space),
+        cmocka_unit_test(designs_of_another_space),      cmocka_unit_test(runs_show_enumerate),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
