@@ -440,3 +440,18 @@ void csv_put_double(FILE *f, double v)
     char buf[CSV_NUM_LEN];
     fputs(csv_format_double(buf, v), f);
 }
+
+void csv_put_text(FILE *f, const char *s, bool always)
+{
+    if (!always && !s[strcspn(s, ",;\"\r\n")]) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}

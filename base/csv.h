@@ -14,6 +14,7 @@
 #ifndef SHOCKOPT_CSV_H
 #define SHOCKOPT_CSV_H
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "err.h"
@@ -65,5 +66,9 @@ enum { CSV_NUM_LEN = 40 };
 const char *csv_format_double(char buf[CSV_NUM_LEN], double v);
 /* Write csv_format_double(v) to f. */
 void csv_put_double(FILE *f, double v);
+/* Write s as one CSV field (RFC 4180): in double quotes with its quotes
+ * doubled when it holds a comma, a semicolon (this reader's other
+ * separator), a quote, CR or LF, or always is set; else as it is. */
+void csv_put_text(FILE *f, const char *s, bool always);
 
 #endif

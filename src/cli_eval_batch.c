@@ -208,10 +208,9 @@ static void write_rows(FILE *f, const batch_job_t *j)
         for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
             put(f, b->rc ? NAN : out[k]);
         if (b->rc) {
-            fputs(",,,,\"", f); /* the message quoted, its quotes doubled */
-            for (const char *s = b->error; *s; s++)
-                fputs(*s == '"' ? "\"\"" : (char[2]){*s, 0}, f);
-            fputs("\"\n", f);
+            fputs(",,,,", f); /* the message quoted, its quotes doubled */
+            csv_put_text(f, b->error, true);
+            fputc('\n', f);
             continue;
         }
         fprintf(f, "%d,", r->n_out_of_band);

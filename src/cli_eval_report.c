@@ -10,6 +10,7 @@
 #include "cli_eval.h"
 #include "damper_problem.h"
 #include "units.h"
+#include "utf8.h"
 
 static const char *df_mode_name(df_mode_t m)
 {
@@ -289,14 +290,31 @@ int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it)
     return n;
 }
 
-static void cell(FILE *f, double v)
+/* The characters of s (UTF-8; a stray byte one). */
+static int text_chars(const char *s)
 {
+    int n = 0;
+    for (; *s; s += utf8_len(s))
+        n++;
+    return n;
+}
+
+/* s right-aligned in a column of w characters, after a blank. */
+static void cell_text(FILE *f, const char *s, int w)
+{
+    fprintf(f, " %*s", w + (int)strlen(s) - text_chars(s), s);
+}
+
+static void cell(FILE *f, double v, int w)
+{
+    char num[32];
     if (isnan(v))
-        fprintf(f, " %14s", "-");
+        snprintf(num, sizeof num, "-");
     else if (isinf(v))
-        fprintf(f, " %14s", v > 0 ? "inf" : "-inf");
+        snprintf(num, sizeof num, "%s", v > 0 ? "inf" : "-inf");
     else
-        fprintf(f, " %14.6g", v);
+        snprintf(num, sizeof num, "%.6g", v);
+    cell_text(f, num, w);
 }
 
 /* The designs side by side: one row per quantity, Δ = design − the first. */
@@ -314,11 +332,16 @@ void eval_report_side_by_side(FILE *f, const case_t *c, const char *case_name,
             "eps_psd_se row the paired standard error of the eps_psd delta, from the "
             "per-segment differences on the common excitation)\n\n",
             case_name, n, all[0].label);
+    /* the columns as wide as the longest name: never cut (two names cut to
+     * 14 characters could read the same) */
+    int w = 14;
+    for (int k = 0; k < n; k++)
+        w = text_chars(all[k].label) > w ? text_chars(all[k].label) : w;
     fprintf(f, "%-26s %-7s", "quantity", "unit");
     for (int k = 0; k < n; k++) {
-        fprintf(f, " %14.14s", all[k].label);
+        cell_text(f, all[k].label, w);
         if (k)
-            fprintf(f, " %14s", "delta");
+            cell_text(f, "delta", w);
     }
     fputc('\n', f);
     for (int i = 0; i < rows; i++) {
@@ -328,13 +351,13 @@ void eval_report_side_by_side(FILE *f, const case_t *c, const char *case_name,
             double v = it[(size_t)k * EVAL_MAX_ITEMS + (size_t)i].v;
             const eval_item_t *ik = &it[(size_t)k * EVAL_MAX_ITEMS + (size_t)i];
             if (ik->text[0])
-                fprintf(f, " %14s", ik->text);
+                cell_text(f, ik->text, w);
             else
-                cell(f, v);
+                cell(f, v, w);
             if (k && ik->own_delta)
-                cell(f, ik->delta);
+                cell(f, ik->delta, w);
             else if (k)
-                cell(f, isinf(v) || isinf(v0) ? NAN : v - v0);
+                cell(f, isinf(v) || isinf(v0) ? NAN : v - v0, w);
         }
         fputc('\n', f);
     }
@@ -347,8 +370,10 @@ static void csv_row(FILE *f, const char *design, const char *section, const char
                     const char *qty, double value, const char *unit, const band_row_t *b,
                     int in_band, double dev)
 {
-    if (design)
-        fprintf(f, "%s,", design);
+    if (design) { /* a name with a comma or a quote is one field (RFC 4180) */
+        csv_put_text(f, design, false);
+        fputc(',', f);
+    }
     fprintf(f, "%s,%s,", section, dir);
     if (isfinite(v))
         cli_put_num(f, v);

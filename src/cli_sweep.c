@@ -193,13 +193,8 @@ static void write_rows(FILE *f, const sweep_job_t *j)
             fprintf(f, "%d,%d,", r->out_of_band, r->feasible);
         else
             fputs(",,", f);
-        /* the message quoted, its quotes doubled */
-        if (r->rc) {
-            fputc('"', f);
-            for (const char *s = r->error; *s; s++)
-                fputs(*s == '"' ? "\"\"" : (char[2]){*s, 0}, f);
-            fputc('"', f);
-        }
+        if (r->rc) /* the message quoted, its quotes doubled */
+            csv_put_text(f, r->error, true);
         fputc('\n', f);
     }
 }

@@ -299,12 +299,47 @@ static void runs_show_enumerate(void **state)
     done(&r);
 }
 
+/* eval side by side: a design's name is one CSV field whatever it holds
+ * (RFC 4180), and the text table never cuts names to look alike */
+static void side_by_side_names(void **state)
+{
+    (void)state;
+    write_text("names.sed", "s/{ name = \"3\";  levels/{ name = \"a,b\\\\\"c\";  levels/\n"
+                            "s/{ name = \"19\"; levels/{ name = \"candidate_A_v10\"; levels/\n"
+                            "s/reference_design = \"19\"/reference_design = \"candidate_A_v10\"/\n"
+                            "s/\\(name = \"14\".*PSD baseline\"; }\\)/\\1,\\n  "
+                            "{ name = \"candidate_A_v11\"; levels = [3, 7, 3, 4, 1, 9]; }/\n");
+    must(run("case default | sed -f names.sed > n.cfg && %s case check n.cfg", bin));
+    run_t r = run("eval -c n.cfg --no-psd --csv --design candidate_A_v10 --design 'a,b\"c' | "
+                  "python3 -c 'import csv, sys; r = list(csv.reader(l for l in sys.stdin if l[0] "
+                  "!= \"#\")); print(sorted(set(len(x) for x in r)), sorted(set(x[0] for x in "
+                  "r[1:])))'");
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "[12] ['a,b\"c', 'candidate_A_v10']\n");
+    done(&r);
+    r = run("eval -c n.cfg --no-psd --design candidate_A_v10 --design candidate_A_v11 --design "
+            "'a,b\"c'");
+    assert_int_equal(r.status, 0);
+    const char *head = strstr(r.out, "\nquantity ");
+    assert_non_null(head);
+    assert_non_null(strstr(head, " candidate_A_v10 candidate_A_v11 "));
+    /* every row as wide as the head: the columns line up */
+    const char *nl = strchr(head + 1, '\n'), *row = strstr(head, "\neps_df ");
+    assert_non_null(row);
+    assert_int_equal((int)(strchr(row + 1, '\n') - row), (int)(nl - head));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(rig_limit_without_rig),         cmocka_unit_test(failed_rig_not_feasible),
-        cmocka_unit_test(batch_sweep_report_not_judged), cmocka_unit_test(runs_warn_unjudged_limit),
-        cmocka_unit_test(designs_of_another_space),      cmocka_unit_test(runs_show_enumerate),
+        cmocka_unit_test(rig_limit_without_rig),
+        cmocka_unit_test(failed_rig_not_feasible),
+        cmocka_unit_test(batch_sweep_report_not_judged),
+        cmocka_unit_test(runs_warn_unjudged_limit),
+        cmocka_unit_test(designs_of_another_space),
+        cmocka_unit_test(runs_show_enumerate),
+        cmocka_unit_test(side_by_side_names),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
