@@ -204,6 +204,8 @@ int cli_eval(int argc, char **argv)
             rc = pe.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         }
         char w[768];
+        for (int k = 0; vib && k < n; k++) /* for the CSV's and JSON's target figures */
+            all[k].psd.target_tracking = *vibration_target_tracking(vib);
         if (vib && sim_tracking_warning(vibration_target_tracking(vib), w, sizeof w))
             fprintf(stderr, "shockopt eval: warning: PSD target (baseline design %s): %s\n",
                     c->objectives.baseline, w);
@@ -220,6 +222,11 @@ int cli_eval(int argc, char **argv)
     }
     if (n > 1)
         eval_pair(c, vib, all, vr, n);
+    for (int k = 0; (a.csv || a.json) && k < n; k++) { /* the text says it in its rig lines */
+        char w[768];
+        if (all[k].psd.ok && sim_tracking_warning(&all[k].psd.tracking, w, sizeof w))
+            fprintf(stderr, "shockopt eval: warning: design %s: %s\n", all[k].label, w);
+    }
     for (int k = 0; k < n; k++) /* a script reading CSV or JSON learns it here too */
         if (eval_verdict(c, &all[k]) == CLI_NOT_JUDGED) {
             char why[400];

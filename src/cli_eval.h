@@ -22,6 +22,9 @@ typedef struct {
     double delta, delta_se;
     double mount_peak;       /* the top mount's peak deflection on the rig, m */
     sim_tracking_t tracking; /* how well the rig carried out the design's test */
+    /* ... and the target's (the baseline's run; zeros when the target is a
+     * file or was not made) */
+    sim_tracking_t target_tracking;
     sim_stats_t stats;
     char error[1024];
 } psd_part_t;

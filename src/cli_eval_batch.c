@@ -36,6 +36,7 @@ typedef struct {
     eval_qs_t r;
     bool psd_ok;
     double eps_psd, eps_psd_se, mount_peak; /* mount_peak: the rig's peak mount travel, m */
+    sim_tracking_t tracking;                /* the rig's test as carried out */
     int rc;
     char error[256];
 } batch_row_t;
@@ -154,6 +155,7 @@ static void eval_row(const batch_job_t *j, batch_row_t *b)
             b->eps_psd = vr.eps;
             b->eps_psd_se = vr.eps_se;
             b->mount_peak = vr.mount_peak;
+            b->tracking = vr.tracking;
         }
         vib_result_free(&vr);
     }
@@ -255,6 +257,10 @@ int eval_batch(const eval_batch_args_t *a)
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
+    char w[768];
+    if (vib && sim_tracking_warning(vibration_target_tracking(vib), w, sizeof w))
+        fprintf(stderr, "shockopt eval: warning: PSD target (baseline design %s): %s\n",
+                c->objectives.baseline, w);
     if (opt_pool_create((int)a->threads, &pool, &e)) {
         cli_error("eval", "%s", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
@@ -279,6 +285,20 @@ int eval_batch(const eval_batch_args_t *a)
     fprintf(stderr, "shockopt eval: %d designs from %s, %d failed%s%.256s%s\n", j.n, a->designs,
             failed, failed ? " (see the error column; the first: " : "",
             failed ? j.rows[first].error : "", failed ? ")" : "");
+    /* the designs' own rig runs that did not carry out the test: counted,
+     * the first said */
+    int untested = 0, first_untested = -1;
+    for (int i = 0; i < j.n; i++)
+        if (j.rows[i].psd_ok && sim_tracking_warning(&j.rows[i].tracking, w, sizeof w) &&
+            untested++ == 0)
+            first_untested = i;
+    if (untested) {
+        sim_tracking_warning(&j.rows[first_untested].tracking, w, sizeof w);
+        fprintf(stderr,
+                "shockopt eval: warning: the rig test of %d of %d designs was not carried out as "
+                "asked (the first: line %d: %s)\n",
+                untested, j.n, j.rows[first_untested].line, w);
+    }
     int unjudged = 0;
     for (int i = 0; !vib && i < j.n; i++) /* --no-psd */
         unjudged += !j.rows[i].rc && cli_verdict(c, j.rows[i].r.feasible, CLI_RIG_SKIPPED, NAN,

@@ -364,6 +364,27 @@ void eval_report_side_by_side(FILE *f, const case_t *c, const char *case_name,
     free(it);
 }
 
+/* ------------------------------------------------------------ the rig's test */
+
+/* The figures of a rig run's test as carried out (sim_tracking_t), NAN
+ * without a run (--no-psd, a failure, a target from a file): amplitude in
+ * dB of the command's rms, tracking error as a share of it, the shares
+ * saturated and starved in %, and as_asked 1 / 0 by sim_tracking_warning
+ * (NAN: no run). */
+typedef struct {
+    double amplitude_db, tracking_error, saturated_pct, starved_pct, as_asked;
+} rig_figures_t;
+
+static rig_figures_t rig_figures(const sim_tracking_t *tr, bool ran)
+{
+    char w[768];
+    if (!ran || tr->samples < 1 || !(tr->command_rms > 0))
+        return (rig_figures_t){NAN, NAN, NAN, NAN, NAN};
+    return (rig_figures_t){20.0 * log10(tr->actuator_rms / tr->command_rms),
+                           tr->error_rms / tr->command_rms, 100.0 * tr->saturated,
+                           100.0 * tr->starved, sim_tracking_warning(tr, w, sizeof w) ? 0.0 : 1.0};
+}
+
 /* ------------------------------------------------------------ CSV */
 
 static void csv_row(FILE *f, const char *design, const char *section, const char *dir, double v,
@@ -435,6 +456,19 @@ void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char
     }
     csv_row(f, dn, "rig", "", NAN, "mount_travel", ok ? psd->mount_peak / MM : NAN, "mm", NULL, 0,
             0);
+    /* the rig's test as carried out: the design's run and the target's
+     * (blank: not run, or the target a file) */
+    const char *sec[] = {"rig", "target_rig"};
+    const rig_figures_t fig[] = {rig_figures(&psd->tracking, ok),
+                                 rig_figures(&psd->target_tracking, psd->wanted)};
+    for (int k = 0; k < 2; k++) {
+        csv_row(f, dn, sec[k], "", NAN, "amplitude", fig[k].amplitude_db, "dB", NULL, 0, 0);
+        csv_row(f, dn, sec[k], "", NAN, "tracking_error", fig[k].tracking_error, "-", NULL, 0, 0);
+        csv_row(f, dn, sec[k], "", NAN, "valve_saturated", fig[k].saturated_pct, "%", NULL, 0, 0);
+        csv_row(f, dn, sec[k], "", NAN, "load_pressure_starved", fig[k].starved_pct, "%", NULL, 0,
+                0);
+        csv_row(f, dn, sec[k], "", NAN, "test_as_asked", fig[k].as_asked, "-", NULL, 0, 0);
+    }
     csv_row(f, dn, "solver", "", NAN, "simulated", ok ? psd->stats.simulated : NAN, "s", NULL, 0,
             0);
     csv_row(f, dn, "solver", "", NAN, "steps", ok ? (double)psd->stats.steps : NAN, "-", NULL, 0,
@@ -466,6 +500,24 @@ void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char
 
 /* ------------------------------------------------------------ JSON */
 
+/* PREFIX_amplitude_dB ... PREFIX_test_as_asked: the figures, null where
+ * there are none. */
+static void json_rig(FILE *f, const char *prefix, rig_figures_t g)
+{
+    fprintf(f, "\"%s_amplitude_dB\": ", prefix);
+    cli_json_num(f, g.amplitude_db);
+    fprintf(f, ", \"%s_tracking_error\": ", prefix);
+    cli_json_num(f, g.tracking_error);
+    fprintf(f, ", \"%s_valve_saturated_pct\": ", prefix);
+    cli_json_num(f, g.saturated_pct);
+    fprintf(f, ", \"%s_load_pressure_starved_pct\": ", prefix);
+    cli_json_num(f, g.starved_pct);
+    fprintf(f, ", \"%s_test_as_asked\": %s", prefix,
+            isnan(g.as_asked) ? "null"
+            : g.as_asked > 0  ? "true"
+                              : "false");
+}
+
 static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
 {
     const eval_qs_t *r = &one->r;
@@ -496,21 +548,8 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
     fprintf(f, ", \"mount_travel_mm\": ");
     cli_json_num(f, ok ? p->mount_peak / MM : NAN);
     /* the rig's test as carried out (sim_tracking_t); null without the rig */
-    const sim_tracking_t *tr = &p->tracking;
-    bool tk = ok && tr->samples > 0 && tr->command_rms > 0;
-    char w[768];
-    fprintf(f, ",\n  \"rig_amplitude_dB\": ");
-    cli_json_num(f, tk ? 20.0 * log10(tr->actuator_rms / tr->command_rms) : NAN);
-    fprintf(f, ", \"rig_tracking_error\": ");
-    cli_json_num(f, tk ? tr->error_rms / tr->command_rms : NAN);
-    fprintf(f, ", \"rig_valve_saturated_pct\": ");
-    cli_json_num(f, tk ? 100.0 * tr->saturated : NAN);
-    fprintf(f, ", \"rig_load_pressure_starved_pct\": ");
-    cli_json_num(f, tk ? 100.0 * tr->starved : NAN);
-    fprintf(f, ", \"rig_test_as_asked\": %s",
-            !tk                                     ? "null"
-            : sim_tracking_warning(tr, w, sizeof w) ? "false"
-                                                    : "true");
+    fputs(",\n  ", f);
+    json_rig(f, "rig", rig_figures(&p->tracking, ok));
     fprintf(f, ",\n  \"critical_stress_MPa\": ");
     cli_json_num(f, r->critical_stress / MPA);
     fprintf(f, ", \"critical_valve\": \"%s\", \"fatigue_life_cycles\": ",
@@ -573,6 +612,10 @@ int eval_report_json(FILE *f, const case_t *c, const char *case_name, const eval
     fprintf(f, "{\"program\": \"shockopt %s\", \"case\": ", SHOCKOPT_VERSION);
     cli_json_str(f, case_name);
     fprintf(f, ", \"case_digest\": \"%s\"", digest);
+    /* the PSD target's rig run (the baseline's), the one every eps_PSD is
+     * against: null when it is a file or was not run (--no-psd) */
+    fputs(",\n ", f);
+    json_rig(f, "target_rig", rig_figures(&all[0].psd.target_tracking, all[0].psd.wanted));
     fprintf(f, ",\n \"designs\": [");
     for (int k = 0; k < n; k++) {
         fputs(k ? ",\n " : "\n ", f);

@@ -97,6 +97,7 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
         s->target = *t;
         s->have_target = true;
     }
+    s->target_tracking = *vibration_target_tracking(vib);
     for (int i = 0; i < s->n && !rc; i++) {
         psd_part_t *p = &s->one[i].psd;
         p->wanted = true;
@@ -109,7 +110,11 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
         p->eps = s->vr[i].eps;
         p->eps_se = s->vr[i].eps_se;
         p->mount_peak = s->vr[i].mount_peak;
+        p->tracking = s->vr[i].tracking;
     }
+    char w[4096];
+    if (!rc && report_rig_warnings(c, s, w, sizeof w)) /* as on the page */
+        fprintf(stderr, "shockopt report: warning: %s\n", w + strlen("WARNING: "));
     /* the reference's spectrum on the PSD plot: its own run unless it is one
      * of the page's designs */
     if (!rc && s->ref_name && s->ref_is < 0 &&
@@ -323,6 +328,24 @@ void report_settings(const report_args_t *a, const case_t *c, char *t, size_t n)
         snprintf(t + strlen(t), n - strlen(t), "%.3g s record", c->excitation.record);
 }
 
+int report_rig_warnings(const case_t *c, const report_set_t *s, char *t, size_t n)
+{
+    char w[768];
+    int k = 0;
+    t[0] = '\0';
+    if (sim_tracking_warning(&s->target_tracking, w, sizeof w)) {
+        snprintf(t, n, "WARNING: PSD target (baseline design %s): %s", c->objectives.baseline, w);
+        k++;
+    }
+    for (int i = 0; i < s->n; i++)
+        if (s->one[i].psd.ok && sim_tracking_warning(&s->one[i].psd.tracking, w, sizeof w)) {
+            size_t l = strlen(t);
+            snprintf(t + l, n - l, "%sdesign %s: %s", k ? "; " : "WARNING: ", s->one[i].label, w);
+            k++;
+        }
+    return k;
+}
+
 /* The page's head: its title, the case's digest (the '#' lines every CSV
  * starts with: version, case with its content digest, designs, settings)
  * and the case's key settings.  Returns the height used. */
@@ -347,6 +370,9 @@ static double head(picture_t *pic, const report_args_t *a, const case_t *c, cons
     }
     report_settings(a, c, t, sizeof t);
     cy += picture_text_wrap(pic, x + 30, cy, PAGE_W - 2 * x - 30, 7, false, t);
+    char w[4096]; /* the rig's test not as asked: the spectra are of another test */
+    if (report_rig_warnings(c, s, w, sizeof w))
+        cy += 9 + picture_text_wrap(pic, x + 30, cy + 9, PAGE_W - 2 * x - 30, 7, true, w);
     return cy + 6 - y;
 }
 

@@ -167,6 +167,12 @@ static int head(FILE *f, const html_ctx_t *x, err_t *e)
     report_settings(x->a, x->c, t, sizeof t);
     html_text(f, t);
     fputs("</p>\n", f);
+    char w[4096]; /* the rig's test not as asked: the spectra are of another test */
+    if (report_rig_warnings(x->c, x->s, w, sizeof w)) {
+        fputs("<p class=\"warning\"><strong>", f);
+        html_text(f, w);
+        fputs("</strong></p>\n", f);
+    }
     return SO_OK;
 }
 

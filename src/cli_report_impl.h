@@ -34,6 +34,7 @@ typedef struct {
     vib_result_t vr[REPORT_MAX];
     psd_levels_t target;
     bool have_target;
+    sim_tracking_t target_tracking; /* the target's rig run (zeros: a file, or --no-psd) */
     design_t ref;
     const char *ref_name;
     int ref_is;          /* the design of the page the reference is, -1: none */
@@ -81,6 +82,12 @@ int report_digest(const report_args_t *a, const case_t *c, const report_set_t *s
                   char **argv, char *about, size_t n);
 /* The case's key settings in a sentence (reference, bands, stress, PSD). */
 void report_settings(const report_args_t *a, const case_t *c, char *t, size_t n);
+
+/* The rig's test as carried out where it was not as asked (sim_tracking_warning):
+ * "WARNING: PSD target (baseline design 14): the rig did not ...; design 19:
+ * ..." for the page; "" and 0 when every run was the test asked for, else the
+ * count of runs. */
+int report_rig_warnings(const case_t *c, const report_set_t *s, char *t, size_t n);
 
 /* The web page (a self-contained HTML file, its plots inline SVG) written
  * atomically to a->out: SO_OK, or an error with e set. */

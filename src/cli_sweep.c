@@ -27,6 +27,9 @@ typedef struct {
 typedef struct {
     double eps_df, eps_s, eps_psd, eps_psd_se, mount_travel, stress, life;
     int out_of_band, feasible, rc; /* feasible -1: not judged (a rig limit, --no-psd) */
+    /* the rig's test as carried out: the point's target (its baseline's run)
+     * and the design's (zeros without the rig) */
+    sim_tracking_t target_tracking, tracking;
     char error[256];
 } sweep_row_t;
 
@@ -115,9 +118,12 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
     cli_verdict_t v = cli_verdict(c, r.feasible, CLI_RIG_SKIPPED, NAN, NAN);
     row->feasible = v == CLI_NOT_JUDGED ? -1 : v == CLI_FEASIBLE;
     if (j->psd) {
-        if ((row->rc = vibration_create(c, true, &vib, &e)) ||
-            (row->rc = vibration_evaluate(vib, c, j->design, &vr, &e)))
+        if ((row->rc = vibration_create(c, true, &vib, &e)))
             goto fail;
+        row->target_tracking = *vibration_target_tracking(vib);
+        if ((row->rc = vibration_evaluate(vib, c, j->design, &vr, &e)))
+            goto fail;
+        row->tracking = vr.tracking;
         row->eps_psd = vr.eps;
         row->eps_psd_se = vr.eps_se;
         row->mount_travel = vr.mount_peak / MM;
@@ -196,6 +202,32 @@ static void write_rows(FILE *f, const sweep_job_t *j)
         if (r->rc) /* the message quoted, its quotes doubled */
             csv_put_text(f, r->error, true);
         fputc('\n', f);
+    }
+}
+
+/* The points whose rig did not carry out the test as asked (the target's
+ * run, the design's): counted on stderr, the first named with its warning
+ * (sim_tracking_warning), as eval warns of its one target. */
+static void sweep_say_untested(const sweep_job_t *j)
+{
+    static const char *const what[] = {"PSD target's (baseline's)", "design's"};
+    for (int k = 0; k < 2; k++) {
+        int n = 0, first = -1;
+        char w[768];
+        for (int p = 0; p < j->n_points; p++) {
+            const sweep_row_t *r = &j->rows[p];
+            if (sim_tracking_warning(k ? &r->tracking : &r->target_tracking, w, sizeof w) &&
+                n++ == 0)
+                first = p;
+        }
+        if (!n)
+            continue;
+        const sweep_row_t *r = &j->rows[first];
+        sim_tracking_warning(k ? &r->tracking : &r->target_tracking, w, sizeof w);
+        fprintf(stderr,
+                "shockopt sweep: warning: the %s rig test was not carried out as asked at %d of "
+                "%d points (the first: point %d: %s)\n",
+                what[k], n, j->n_points, first + 1, w);
     }
 }
 
@@ -328,6 +360,7 @@ int cli_sweep(int argc, char **argv)
         fprintf(stderr, "sweep: %d points of design %s, %d failed%s%.256s%s\n", j.n_points, label,
                 failed, failed ? " (see the error column; the first: " : "",
                 failed ? j.rows[first].error : "", failed ? ")" : "");
+    sweep_say_untested(&j);
     int unjudged = 0;
     for (int p = 0; p < j.n_points; p++)
         unjudged += !j.rows[p].rc && j.rows[p].feasible < 0;

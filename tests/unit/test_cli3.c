@@ -330,6 +330,77 @@ static void side_by_side_names(void **state)
     done(&r);
 }
 
+/* The rig's test as carried out where it was not as asked (a 20 bar
+ * supply: -3.9 dB, 7 % starved for the target, 23 % for #19): in eval's CSV
+ * and JSON for the design and the target, on stderr for eval --designs and
+ * sweep, on report's page */
+static void rig_test_warnings(void **state)
+{
+    (void)state;
+    const char *low = "--set rig.supply_pressure_bar=20";
+    run_t r = run("eval --csv %s", low);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "\nrig,,,test_as_asked,0,-,"));
+    assert_non_null(strstr(r.out, "\ntarget_rig,,,test_as_asked,0,-,"));
+    assert_non_null(strstr(r.out, "\ntarget_rig,,,load_pressure_starved,7.2"));
+    assert_non_null(strstr(r.err, "warning: PSD target (baseline design 14): the rig did not"));
+    assert_non_null(strstr(r.err, "warning: design 19: the rig did not carry out"));
+    done(&r);
+    r = run("eval --csv");
+    assert_non_null(strstr(r.out, "\nrig,,,test_as_asked,1,-,"));
+    assert_non_null(strstr(r.out, "\ntarget_rig,,,test_as_asked,1,-,"));
+    done(&r);
+    r = run("eval --csv --no-psd");
+    assert_non_null(strstr(r.out, "\nrig,,,test_as_asked,,-,"));
+    assert_non_null(strstr(r.out, "\ntarget_rig,,,test_as_asked,,-,"));
+    done(&r);
+    /* JSON: the target's figures beside the designs; null for a target file */
+    write_text("tgt.py", "print('frequency_Hz,level_dB')\n"
+                         "for f in range(60, 411): print(f'{f},-20')\n");
+    const char *show = "python3 -c 'import json, sys; d = json.load(sys.stdin); "
+                       "print(d[\"target_rig_test_as_asked\"], d[\"target_rig_amplitude_dB\"] "
+                       "is None, d[\"designs\"][0][\"rig_test_as_asked\"])'";
+    r = run("eval --json %s 2>/dev/null | %s && %s eval --json | %s && python3 tgt.py > tgt.csv "
+            "&& %s eval --json --set objectives.psd_target=file --set "
+            "objectives.psd_target_file=tgt.csv | %s && %s eval --json --no-psd | %s",
+            low, show, bin, show, bin, show, bin, show);
+    if (r.status != 0)
+        fail_msg("exit %d: %s", r.status, r.err);
+    assert_string_equal(r.out, "False False False\nTrue False True\nNone True True\n"
+                               "None True None\n");
+    done(&r);
+    /* a batch and a sweep: the target once, the designs counted */
+    write_text("lv.csv", "x1,x2,x3,x4,x5,x6\n3,7,3,4,1,8\n2,7,4,8,1,8\n");
+    r = run("eval --designs lv.csv %s", low);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "warning: PSD target (baseline design 14): the rig did not"));
+    assert_non_null(strstr(r.err, "the rig test of 2 of 2 designs was not carried out as asked "
+                                  "(the first: line 2: the rig did not carry out"));
+    done(&r);
+    r = run("eval --designs lv.csv");
+    assert_null(strstr(r.err, "warning"));
+    done(&r);
+    r = run("sweep -q --set rig.supply_pressure_bar=20,100");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "the PSD target's (baseline's) rig test was not carried out as "
+                                  "asked at 1 of 2 points (the first: point 1: the rig did not"));
+    assert_non_null(strstr(r.err, "the design's rig test was not carried out as asked at 1 of 2 "
+                                  "points"));
+    done(&r);
+    /* the report's page says it (and stderr) */
+    r = run("report --design 19 %s -o low.html && %s report --design 19 -o ok.html", low, bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "shockopt report: warning: PSD target (baseline design 14)"));
+    done(&r);
+    char *html = read_in_dir("low.html"), *ok = read_in_dir("ok.html");
+    assert_non_null(strstr(html, "<p class=\"warning\"><strong>WARNING: PSD target (baseline "
+                                 "design 14): the rig did not carry out its command"));
+    assert_non_null(strstr(html, "; design 19: the rig did not carry out its command"));
+    assert_null(strstr(ok, "class=\"warning\""));
+    free(html);
+    free(ok);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -340,6 +411,7 @@ int main(void)
         cmocka_unit_test(designs_of_another_space),
         cmocka_unit_test(runs_show_enumerate),
         cmocka_unit_test(side_by_side_names),
+        cmocka_unit_test(rig_test_warnings),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
