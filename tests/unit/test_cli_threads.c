@@ -117,7 +117,14 @@ static void checkpoint_refuses(void **state)
     if (r.status != 2 || strncmp(r.err, want, strlen(want)))
         fail_msg("exit %d: %s", r.status, r.err);
     done(&r);
-    must(run("optimize --resume ck2 --threads 2 2>/dev/null && cmp ck/pareto.csv ck2/pareto.csv"));
+    /* --threads given again is taken over the checkpoint's: the resume gets
+     * past the record to the run's own state, which is finished (nothing to
+     * resume since a finished run is refused; its files as they were) */
+    r = run("optimize --resume ck2 --threads 2; cmp ck/pareto.csv ck2/pareto.csv && echo same");
+    if (!strstr(r.err, "--resume ck2: the run finished") || strstr(r.err, "threads 100000") ||
+        !strstr(r.out, "same"))
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    done(&r);
 }
 
 /* The pool's users: 0 (one per core), 1 and more threads than jobs give the
