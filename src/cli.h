@@ -61,6 +61,8 @@ typedef struct {
     const char *path, *sub;
 } cli_out_t;
 int cli_out_open(cli_out_t *o, const char *path, const char *sub);
+/* EXIT_USAGE after the message for -o '' (an empty file name), else EXIT_OK. */
+int cli_out_refuse_empty(const char *sub, const char *path);
 /* complete: flush, sync and put the file in place (stdout: flush, check);
  * else the temporary file is removed and PATH stays as it was.  EXIT_OK or,
  * with a message naming the file and the step, EXIT_RUN.  A closed or never

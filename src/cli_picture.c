@@ -64,10 +64,8 @@ const cli_option_t cli_opt_size = {
 /* The directory of path takes a new file; a path that is there is a file. */
 static int check_out(const char *sub, const char *path)
 {
-    if (!*path) { /* "" would be "." and fail as a directory after the computing */
-        cli_error(sub, "-o '': an empty file name");
+    if (cli_out_refuse_empty(sub, path))
         return EXIT_USAGE;
-    }
     struct stat st;
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
         cli_error(sub, "%s: not a regular file", path);

@@ -43,6 +43,15 @@ int cli_usage_error(const char *sub, const char *fmt, ...)
     return EXIT_USAGE;
 }
 
+int cli_out_refuse_empty(const char *sub, const char *path)
+{
+    if (path && !*path) { /* "" is "." to the system: "is a directory", after the computing */
+        cli_error(sub, "-o '': an empty file name");
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
 int cli_out_open(cli_out_t *o, const char *path, const char *sub)
 {
     *o = (cli_out_t){.path = path, .sub = sub};
@@ -50,6 +59,8 @@ int cli_out_open(cli_out_t *o, const char *path, const char *sub)
         o->f = stdout;
         return EXIT_OK;
     }
+    if (cli_out_refuse_empty(sub, path)) /* found by review: ": is a directory" */
+        return EXIT_USAGE;
     struct stat st; /* a device or a pipe has no temporary file to rename */
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
         if (!(o->f = fopen(path, "w")))

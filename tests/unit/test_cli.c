@@ -1030,6 +1030,11 @@ static void set_overrides(void **state)
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "unknown key (did you mean 'damper.gas_pressure_bar'?)"));
     done(&r);
+    /* -o '' is an empty name, not "is a directory" (found by review) */
+    r = run("eval --no-psd -o ''");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "shockopt eval: -o '': an empty file name"));
+    done(&r);
     /* a list of the case is no unknown key (found by review: "did you mean
      * 'excitation.kind'?" for a band row) */
     const char *lists[][2] = {{"objectives.stress_velocities_m_per_s=1.5", "velocities of eq. 14"},
