@@ -559,14 +559,10 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
                 break;
             }
             (*x)[(size_t)i * CASE_NVARS + j] = lv - 1;
-            double want = c->levels[j].value[(int)lv - 1] / (j == 0 || j == 2 ? MM : 1.0);
             double got = jv[j] >= 0 ? csv_table_value(t, i, jv[j]) : NAN;
-            if (isfinite(got) && !(fabs(got - want) <= 1e-9 * fmax(1.0, fabs(want))))
-                rc = err_set_at(e, SO_ERR_INPUT, path, csv_table_line(t, i), value_cols[j],
-                                "%.10g in the file, but level %g of %s in this case is %.10g: "
-                                "the front was made with another design space; read it with "
-                                "its own case (-c)",
-                                got, lv, x_cols[j], want);
+            if (isfinite(got)) /* the one rule, eval --designs' too */
+                rc = case_check_level_value(c, j, (int)lv, got, path, csv_table_line(t, i),
+                                            value_cols[j], e);
         }
         for (int j = 0; !rc && j < *m; j++)
             rc = csv_table_number(t, i, jf[j], 0, &(*f)[(size_t)i * *m + j], e);
