@@ -473,6 +473,22 @@ static int load_group(const rd_t *r, nsga2_t *s)
     return SO_OK;
 }
 
+int nsga2_verify(const char *path, err_t *e)
+{
+    int rc = infile_check(path, CKPT_MAX_BYTES, "a checkpoint", NULL, e);
+    if (rc)
+        return rc;
+    config_t cfg;
+    config_init(&cfg);
+    ckpt_sums_t sums;
+    if ((rc = read_config(&cfg, path, &sums, e)) == SO_OK)
+        rc = config_lookup(&cfg, "nsga2")
+                 ? check_sums(config_lookup(&cfg, "checksums"), &sums, path, e)
+                 : err_set(e, SO_ERR_INPUT, "%s: not an NSGA-II checkpoint (no nsga2 group)", path);
+    config_destroy(&cfg);
+    return rc;
+}
+
 int nsga2_load(nsga2_t *s, const char *path, err_t *e)
 {
     if (s->gen >= 0 || (s->memo && opt_memo_count(s->memo) > 0))

@@ -17,6 +17,10 @@
 int nsga2_save(const nsga2_t *s, FILE *f, err_t *e);
 /* SO_OK, or SO_ERR_INPUT (unreadable, malformed, another run) with e set. */
 int nsga2_load(nsga2_t *s, const char *path, err_t *e);
+/* The checkpoint at path reads and its checksums hold (nsga2_load's first and
+ * last checks, without a solver): an edited item is named as nsga2_load names
+ * it.  SO_OK, or SO_ERR_INPUT with e set. */
+int nsga2_verify(const char *path, err_t *e);
 
 /* The run record: what determines a run beyond the solver's own state, as
  * the caller states it (opt/ gives the strings no meaning): a content digest

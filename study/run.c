@@ -155,7 +155,10 @@ static int make_record(run_t *r, err_t *e)
      * again, it re-ran its refine's long records for the same files (found
      * by review).  After the checks above: a resume with another seed or
      * case is told that first. */
-    if (!rc && r->o.mode == RUN_DIR_RESUME && r->resumes_finished)
+    char path[1024];
+    if (!rc && r->o.mode == RUN_DIR_RESUME && r->resumes_finished &&
+        !(rc = run_dir_path(r->o.dir, RUN_FILE_CHECKPOINT, path, sizeof path, e)) &&
+        !(rc = nsga2_verify(path, e))) /* an edited checkpoint is named as a resume names it */
         rc = err_set(e, SO_ERR_INPUT,
                      "--resume %s: the run finished (%s at generation %d): nothing to resume; its "
                      "results are as they were (a new run: another --out, or --force to replace "
