@@ -222,7 +222,9 @@ int cli_eval(int argc, char **argv)
     }
     if (n > 1)
         eval_pair(c, vib, all, vr, n);
-    for (int k = 0; (a.csv || a.json) && k < n; k++) { /* the text says it in its rig lines */
+    /* one design's text says it in its rig lines; the side-by-side table has
+     * none (found by review) */
+    for (int k = 0; (a.csv || a.json || n > 1) && k < n; k++) {
         char w[768];
         if (all[k].psd.ok && sim_tracking_warning(&all[k].psd.tracking, w, sizeof w))
             fprintf(stderr, "shockopt eval: warning: design %s: %s\n", all[k].label, w);

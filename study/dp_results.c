@@ -360,7 +360,7 @@ int dp_write_evaluations(FILE *fp, const void *arg)
          * is (found by review: feasible 1 beside a long-record travel over
          * the limit that kept it off the front) */
         int ok = !st && dp_feasible(g);
-        if (!st && long_ok) {
+        if (!st && k >= 0) { /* its long-record run failed: infeasible, as on the front (review) */
             double lf[OPT_MAX_OBJ], lg[DP_NCON], cv;
             dp_refined_values(r->c, m, i, r->refined, k, r->m, lf, &cv, lg);
             ok = cv == 0 && dp_feasible(lg);
@@ -509,7 +509,7 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
      * ranked on 3 (found by review: rank -c with another optimizer group
      * re-ranked it without a word) */
     int made = header_objectives(path);
-    if (made > 0 && made != *m) {
+    if (made > 0 && made != *m && n > 0) { /* no row: *m was not read from the file (review) */
         err_set(e, SO_ERR_INPUT,
                 "%s: the front was made with %d objectives (its '# settings' line), but this case "
                 "gives %d (optimizer.travel_objective %s, eps_PSD %s): read it with its own case "

@@ -161,8 +161,8 @@ static int make_record(run_t *r, err_t *e)
         !(rc = nsga2_verify(path, e))) /* an edited checkpoint is named as a resume names it */
         rc = err_set(e, SO_ERR_INPUT,
                      "--resume %s: the run finished (%s at generation %d): nothing to resume; its "
-                     "results are as they were (a new run: another --out, or --force to replace "
-                     "it)",
+                     "results are as they were, run.log notes the refusal (a new run: another "
+                     "--out, or --force to replace it)",
                      r->o.dir, nsga2_stop_name(r->finished_stop), r->finished_generation);
     free(read);
     return rc;

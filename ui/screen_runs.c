@@ -244,7 +244,9 @@ static reaction_t follow_selected(screen_t *s, app_t *a, bool resume, int key)
         return REACT_NONE;
     reaction_t got = app_attach_run(a, r->dir, false, resume);
     ((runs_screen_t *)s)->read_at = -1; /* what it found there shown */
-    return got & REACT_RANK ? got | REACT_SHOW_OF(key) : got;
+    /* attached: REACT_RANK, or REACT_EVAL when the run's case was loaded
+     * (found by review: the screen stayed on Runs then) */
+    return got & (REACT_RANK | REACT_EVAL) ? got | REACT_SHOW_OF(key) : got;
 }
 
 /* Enter: follow it on Optimize (and Pareto). */

@@ -254,6 +254,21 @@ keys u
 check "u undoes the restore" "| design [3 7 3 4 1 8]"
 quit
 
+# ---- Enter on a run of another design space: its case is loaded and the
+# run shown on Optimize (found by review: the load's REACT_EVAL replaced
+# REACT_RANK and the screen stayed on Runs)
+sed 's/top_mount_force_factor = \[0.1,/top_mount_force_factor = [0.15,/' "$WORK/qs.cfg" > "$WORK/sp.cfg"
+grep -q "top_mount_force_factor = \[0.15," "$WORK/sp.cfg" || bad "the other space's case" "$(grep top_mount_force "$WORK/sp.cfg")"
+(cd "$WORK" && $BIN optimize -c sp.cfg --gens 2 --out "$RUNS/sp-run" >/dev/null 2>&1) || bad "the other space's run"
+start -c qs.cfg
+check "a session on qs.cfg" "Design variables (eq. 15)" 20
+keys J / C-u sp-run Enter
+check "the other space's run on the Runs screen" "/sp-run: row"
+keys Enter
+check "Enter attaches it, loading its case" "(its case loaded)" 10
+if screen | head -1 | grep -q "^ shockopt Optimize "; then ok "and shows it on Optimize"; else bad "the screen after attaching another space's run" "$(screen | head -1)"; fi
+quit
+
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log" "$RUNS"/*/run.log 2>/dev/null; then
     bad "sanitizer report" "$(grep -E -A30 'Sanitizer|runtime error' "$WORK/stderr.log" "$RUNS"/*/run.log 2>/dev/null | head -60)"
 else

@@ -362,6 +362,13 @@ static void rig_tracking_said(void **state)
     assert_non_null(strstr(r.out, "\"rig_test_as_asked\": false"));
     assert_non_null(strstr(r.err, "warning: PSD target (baseline design 14): the rig did not"));
     done(&r);
+    /* side by side: the table has no rig lines, so each design's warning
+     * goes to stderr (found by review: hidden) */
+    r = run("eval -c short.cfg --design 19 --design 3 --set rig.supply_pressure_bar=20");
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.err, "warning: design 19: the rig did not carry out its command"));
+    assert_non_null(strstr(r.err, "warning: design 3: the rig did not carry out its command"));
+    done(&r);
     r = run("eval -c short.cfg --design 19 --set rig.supply_pressure_bar=20");
     assert_non_null(strstr(r.out, "  rig test: amplitude -"));
     assert_non_null(strstr(r.out, "  WARNING: the rig did not carry out its command"));

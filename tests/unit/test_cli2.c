@@ -734,6 +734,15 @@ static void refined_front_judged_on_its_record(void **state)
     if (!(re >= 5 && over >= 2 && over_ok == 0))
         fail_msg("re-run %d, over the limit %d, of them feasible %d", re, over, over_ok);
     done(&r);
+    /* an empty front made with the rig reads (no row says the objectives:
+     * its header's 3 were refused as not 2, found by review) */
+    r = run("optimize --pop 8 --gens 1 --threads 1 --set constraints.max_stress_MPa=100 --set "
+            "excitation.long_record_s=0 --set optimizer.seed_weighted_sum=false --out ef "
+            ">/dev/null 2>&1; %s rank ef/pareto.csv --set constraints.max_stress_MPa=100",
+            bin);
+    assert_int_equal(r.status, 0);
+    assert_null(strstr(r.err, "objectives"));
+    done(&r);
     r = run("rank lr/pareto.csv -c lr.cfg --set optimizer.travel_objective=true");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "lr/pareto.csv: the front was made with 3 objectives (its "
