@@ -313,6 +313,30 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
     return reference_p0(r, c, vib, k, e); /* a reference design: its own objectives are P0 */
 }
 
+int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e)
+{
+    memset(p0, 0, sizeof(double) * 4);
+    int k = case_find_design(c, c->preferences.reference);
+    if (k < 0)
+        return SO_OK; /* utopia: the origin (eq. 9) */
+    case_t *at = malloc(sizeof *at);
+    if (!at)
+        return err_set(e, SO_ERR_RUN, "out of memory");
+    *at = *c;
+    if (record_s > 0)
+        at->excitation.record = record_s;
+    vibration_t *vib = NULL;
+    dp_results_t r = {.c = at, .m = m};
+    int rc = m >= 3 ? vibration_create(at, true, &vib, e) : SO_OK;
+    if (!rc)
+        rc = reference_p0(&r, at, vib, k, e);
+    if (!rc)
+        memcpy(p0, r.p0, sizeof r.p0);
+    vibration_free(vib);
+    free(at);
+    return rc;
+}
+
 int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double record_s, err_t *e)
 {
     int k = case_find_design(r->c, r->c->preferences.reference);

@@ -154,6 +154,10 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
  * no distance from itself (found by review: #19 on the front, 0.0014 from
  * its own P0). */
 int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double record_s, err_t *e);
+/* The same point for a front read elsewhere (the TUI's): c's named reference
+ * design's objectives for m objectives, eps_PSD at record_s (0: c's own
+ * record), or the origin; into p0[4]. */
+int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e);
 
 /* Score each front member: normalized Minkowski distance + sum of weighted
  * preference terms (each in [0, 1]: total discs, distinct thicknesses - 1,

@@ -417,12 +417,15 @@ plot_t *app_new_plot(const app_t *a, int w, int h, err_t *e)
     return p;
 }
 
-/* The case's reference point (eq. 9) for an m-objective front, as the CLI's
- * rank computes it (dp_results_init: a named design's own objectives, eps_PSD
- * by the rig when m = 3); kept until the case changes. */
-static const double *case_reference_point(app_t *a, int m)
+/* The case's reference point (eq. 9) for an m-objective front whose eps_PSD
+ * is from record_s, as the CLI's rank computes it (dp_reference_point: a
+ * named design's own objectives, eps_PSD by the rig at the front's record —
+ * a refined front's long one, found by review); kept until the case or the
+ * record changes. */
+static const double *case_reference_point(app_t *a, int m, double record_s)
 {
-    if (a->rank_case && a->rank_m == m && !memcmp(a->rank_case, a->c, sizeof *a->c))
+    if (a->rank_case && a->rank_m == m && a->rank_record == record_s &&
+        !memcmp(a->rank_case, a->c, sizeof *a->c))
         return a->rank_ok ? a->rank_p0 : NULL;
     if (!a->rank_case && !(a->rank_case = malloc(sizeof *a->rank_case))) {
         app_say(a, true, "ranking: out of memory (ranked from utopia)");
@@ -430,16 +433,10 @@ static const double *case_reference_point(app_t *a, int m)
     }
     *a->rank_case = *a->c;
     a->rank_m = m;
-    vibration_t *vib = NULL;
-    dp_results_t r;
+    a->rank_record = record_s;
     err_t e = {0};
-    bool named = case_find_design(a->c, a->c->preferences.reference) >= 0;
-    a->rank_ok = (!named || m != 3 || vibration_create(a->c, true, &vib, &e) == SO_OK) &&
-                 dp_results_init(&r, a->c, vib, m, &e) == SO_OK;
-    vibration_free(vib);
-    if (a->rank_ok)
-        memcpy(a->rank_p0, r.p0, sizeof a->rank_p0);
-    else
+    a->rank_ok = dp_reference_point(a->c, m, m >= 3 ? record_s : 0, a->rank_p0, &e) == SO_OK;
+    if (!a->rank_ok)
         app_say(a, true, "ranking: %s (ranked from utopia)", e.msg);
     return a->rank_ok ? a->rank_p0 : NULL;
 }
@@ -467,7 +464,7 @@ void app_front_results(app_t *a, dp_results_t *r)
         if (r->m == 3)
             r->p0[1] = a->psd_current && a->psd.ok ? a->psd.eps : 0.0;
     } else if (!a->rank_vs_design) {
-        const double *p0 = case_reference_point(a, r->m);
+        const double *p0 = case_reference_point(a, r->m, o->psd_record_s);
         if (p0)
             memcpy(r->p0, p0, sizeof r->p0);
     }

@@ -126,6 +126,7 @@ typedef struct app {
     bool rank_vs_design;
     case_t *rank_case; /* the case the reference point was computed for */
     int rank_m;
+    double rank_record; /* the front's eps_PSD record it was computed at (0: the case's) */
     double rank_p0[4];
     bool rank_ok;
     char autosave[600]; /* where the last finished run's front was saved */

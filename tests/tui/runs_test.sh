@@ -269,6 +269,29 @@ check "Enter attaches it, loading its case" "(its case loaded)" 10
 if screen | head -1 | grep -q "^ shockopt Optimize "; then ok "and shows it on Optimize"; else bad "the screen after attaching another space's run" "$(screen | head -1)"; fi
 quit
 
+# ---- a refined front ranked from a named design: its P0 at the front's
+# 32 s record, as pareto.csv ranks it (found by review: the TUI took it at
+# the 2 s record and #19 on the front was 0.001 from itself)
+$BIN case default | sed -e 's/compression_thickness_mm = \[.*\];/compression_thickness_mm = [0.15, 0.20];/' \
+    -e 's/compression_discs = \[.*\];/compression_discs = [4, 7];/' \
+    -e 's/rebound_thickness_mm = \[.*\];/rebound_thickness_mm = [0.15, 0.20, 0.25];/' \
+    -e 's/rebound_discs = \[.*\];/rebound_discs = [4, 8, 9, 10];/' \
+    -e 's/top_mount_force_factor = \[.*\];/top_mount_force_factor = [0.1];/' \
+    -e 's/top_mount_displacement_factor = \[.*\];/top_mount_displacement_factor = [0.8, 1.0];/' \
+    -e 's/levels = \[3, 7, 3, 4, 1, 8\]/levels = [2, 2, 2, 1, 1, 1]/' \
+    -e 's/levels = \[3, 7, 3, 5, 2, 8\]/levels = [2, 2, 2, 2, 1, 1]/' \
+    -e 's/levels = \[2, 7, 4, 8, 1, 8\]/levels = [1, 2, 3, 2, 1, 1]/' \
+    -e 's/^  reference = "utopia";/  reference = "19";/' -e 's/^  normalize = true;/  normalize = false;/' \
+    -e 's/^  mount_travel_mm = 0.0;/  mount_travel_mm = 1.25;/' > "$WORK/ref.cfg"
+(cd "$WORK" && $BIN enumerate -c ref.cfg --out lr >/dev/null 2>&1) || bad "the small refined enumeration"
+if grep -v '^#' "$WORK/lr/pareto.csv" | grep -q '^1,1,0,2,2,2,1,1,1,'; then ok "pareto.csv: #19 first, 0 from itself"; else bad "pareto.csv's first row" "$(grep -v '^#' "$WORK/lr/pareto.csv" | sed -n 2p)"; fi
+start -c ref.cfg --run lr
+check "the refined run followed" "Design variables (eq. 15)" 20
+keys F6
+check "Pareto ranks from design 19" "ranked by Minkowski c=2 from design 19, not normalized" 10
+if screen | grep -qE "^ +1 +1\.000 +0\.000 +2 +2 +2 +1 +1 +1 "; then ok "and #19 is 0 from itself there too"; else bad "Pareto's first row" "$(screen | grep -E '^ +1 ')"; fi
+quit
+
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log" "$RUNS"/*/run.log 2>/dev/null; then
     bad "sanitizer report" "$(grep -E -A30 'Sanitizer|runtime error' "$WORK/stderr.log" "$RUNS"/*/run.log 2>/dev/null | head -60)"
 else
