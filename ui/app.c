@@ -629,6 +629,14 @@ static bool same_space(const case_t *x, const case_t *y)
 
 /* Whether dir is a run's directory: its progress.cfg there and readable;
  * otherwise said, naming dir and what is missing. */
+/* A live process holds dir's run lock. */
+static bool lock_held(const char *dir)
+{
+    run_lock_info_t info;
+    run_lock_state_t st;
+    return run_lock_probe(dir, &info, &st, NULL) == SO_OK && st == RUN_LOCK_HELD;
+}
+
 static bool is_run_dir(app_t *a, const char *dir, bool resume)
 {
     struct stat st;
@@ -640,6 +648,13 @@ static bool is_run_dir(app_t *a, const char *dir, bool resume)
         app_say(a, true, "%s: no such directory (the run's files are gone?): %s", dir, none);
     else if (run_dir_path(dir, RUN_FILE_PROGRESS, path, sizeof path, &e))
         app_say(a, true, "%s: %s", e.msg, none);
+    else if (access(path, F_OK) != 0 && lock_held(dir))
+        /* a run still setting up (its baseline, its ranks) has no progress
+         * yet: not "not a run" (found by review) */
+        app_say(a, true,
+                "%s is starting (its run holds the lock, no %s yet): try again in a moment "
+                "(%s)",
+                dir, run_file_name(RUN_FILE_PROGRESS), none);
     else if (access(path, F_OK) != 0)
         app_say(a, true, "%s has no %s: not a run, or its files are gone (%s)", dir,
                 run_file_name(RUN_FILE_PROGRESS), none);

@@ -103,6 +103,20 @@ if row_has "$(top_levels "$WORK/cli")"; then ok "Pareto still shows the front lo
 keys F5
 check "Optimize still follows the run loaded before" "run directory $d1" 10
 rm -rf "$RUNS/junk"
+# a run still setting up (its lock held, no progress.cfg yet) is starting,
+# not "not a run" (found by review)
+mkdir "$RUNS/starting"
+sleep 600 &
+starter=$!
+printf 'pid %s\nhost %s\nboot -\nstarted %s\nproc_start 0\ncommand optimize\n' "$starter" "$(hostname)" "$(date +%s)" > "$RUNS/starting/run.lock"
+keys J / C-u starting Enter
+check "a run still setting up on the Runs screen" "/starting: row"
+keys l
+said_starting() { whole_screen | grep -qF "$RUNS/starting is starting (its run holds the lock, no progress.cfg yet)"; }
+if wait_until 10 said_starting; then ok "l on it says it is starting"; else bad "l on a run still setting up" "$(screen | tail -4)"; fi
+kill "$starter" 2>/dev/null
+wait "$starter" 2>/dev/null
+rm -rf "$RUNS/starting"
 
 # ---- stopped from the Runs screen, resumed from it: the files of a run never stopped
 keys F5 s
