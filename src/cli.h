@@ -103,42 +103,6 @@ int cli_pick_design_ex(const char *sub, const case_t *c, const char *levels_opt,
 int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_opt, design_t *d,
                     int level[CASE_NVARS], bool *have_levels, char *label, size_t label_len);
 
-/* eps_PSD within the case's limit (constraints.max_psd_error; 0 = no limit). */
-bool cli_psd_within_limit(const case_t *c, double eps_psd);
-/* The rig's constraints of a design: the PSD limit and the top mount's travel
- * limit (dp_travel_excess) on its eps_PSD and peak travel (m). */
-bool cli_rig_feasible(const case_t *c, double eps_psd, double mount_peak);
-
-/* A design's verdict on every constraint of the case: the one rule of eval
- * (text, side by side, CSV, JSON), eval --designs, sweep and report.  The
- * rig's limits (constraints.max_psd_error, constraints.mount_travel_mm) are
- * judged on its run alone: without it (--no-psd) a design that meets the
- * quasi-static constraints is not judged, never FEASIBLE; a failed rig run
- * (the design's or the target's) is a failed design, not feasible. */
-typedef enum {
-    CLI_RIG_SKIPPED, /* not run (--no-psd) */
-    CLI_RIG_FAILED,  /* eps_PSD failed */
-    CLI_RIG_RAN,
-} cli_rig_t;
-typedef enum {
-    CLI_FEASIBLE,
-    CLI_INFEASIBLE, /* a constraint violated */
-    CLI_FAILED,     /* eps_PSD failed: not feasible */
-    CLI_NOT_JUDGED, /* the quasi-static constraints hold; a rig limit is set, the rig not run */
-} cli_verdict_t;
-/* qs_feasible: the quasi-static constraints (eval_qs_t.feasible); eps_psd
- * and mount_peak (m) count with CLI_RIG_RAN only. */
-cli_verdict_t cli_verdict(const case_t *c, bool qs_feasible, cli_rig_t rig, double eps_psd,
-                          double mount_peak);
-/* The rig limits the case sets, by their keys ("constraints.mount_travel_mm =
- * 0.5 mm and constraints.max_psd_error = 0.1"; "" when none); their count. */
-int cli_rig_limits(const case_t *c, char *buf, size_t len);
-/* Why a verdict is not a judgement on every constraint, for the reports:
- * CLI_NOT_JUDGED "constraints.mount_travel_mm = 0.5 mm needs the rig run:
- * eps_PSD not computed (--no-psd)", CLI_FAILED "eps_PSD failed: a failed
- * design is not feasible"; "" for the others. */
-void cli_verdict_reason(const case_t *c, cli_verdict_t v, char *buf, size_t len);
-
 /* A measured table (csv_table); decimal_comma: ';' separates fields and ','
  * is the decimal point. */
 int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t *e);

@@ -230,9 +230,9 @@ int cli_eval(int argc, char **argv)
             fprintf(stderr, "shockopt eval: warning: design %s: %s\n", all[k].label, w);
     }
     for (int k = 0; k < n; k++) /* a script reading CSV or JSON learns it here too */
-        if (eval_verdict(c, &all[k]) == CLI_NOT_JUDGED) {
+        if (eval_verdict(c, &all[k]) == DP_NOT_JUDGED) {
             char why[400];
-            cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+            dp_verdict_reason(c, DP_NOT_JUDGED, why, sizeof why);
             fprintf(stderr, "shockopt eval: warning: design %s: feasibility not judged: %s\n",
                     all[k].label, why);
         }

@@ -7,6 +7,7 @@
 
 #include "case.h"
 #include "cli.h"
+#include "damper_problem.h"
 #include "evaluate.h"
 #include "simulate.h"
 
@@ -58,9 +59,9 @@ enum { EVAL_MAX_ITEMS = 2 * CASE_MAX_BAND_ROWS + 2 * CASE_MAX_STRESS_V + 16 };
  * Returns the count. */
 int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it);
 
-/* The design's verdict on the case's constraints (cli_verdict): the rig's
+/* The design's verdict on the case's constraints (dp_verdict): the rig's
  * from its psd part. */
-cli_verdict_t eval_verdict(const case_t *c, const eval_one_t *one);
+dp_verdict_t eval_verdict(const case_t *c, const eval_one_t *one);
 
 void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eval_one_t *one);
 /* The designs side by side: one row per quantity, delta = design - the first. */

@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "cli_eval.h"
 #include "csv.h"
+#include "damper_problem.h"
 #include "evaluate.h"
 #include "pool.h"
 #include "units.h"
@@ -219,10 +220,10 @@ static void write_rows(FILE *f, const batch_job_t *j)
         put(f, r->band_violation);
         put(f, r->stress_excess);
         /* a failed row is above; not judged (a rig limit under --no-psd): blank */
-        cli_verdict_t v = cli_verdict(j->c, r->feasible, j->vib ? CLI_RIG_RAN : CLI_RIG_SKIPPED,
-                                      b->eps_psd, b->mount_peak);
-        if (v != CLI_NOT_JUDGED)
-            fprintf(f, "%d", v == CLI_FEASIBLE);
+        dp_verdict_t v = dp_verdict(j->c, r->feasible, j->vib ? DP_RIG_RAN : DP_RIG_SKIPPED,
+                                    b->eps_psd, b->mount_peak);
+        if (v != DP_NOT_JUDGED)
+            fprintf(f, "%d", v == DP_FEASIBLE);
         fputs(",\n", f);
     }
 }
@@ -301,11 +302,11 @@ int eval_batch(const eval_batch_args_t *a)
     }
     int unjudged = 0;
     for (int i = 0; !vib && i < j.n; i++) /* --no-psd */
-        unjudged += !j.rows[i].rc && cli_verdict(c, j.rows[i].r.feasible, CLI_RIG_SKIPPED, NAN,
-                                                 NAN) == CLI_NOT_JUDGED;
+        unjudged += !j.rows[i].rc &&
+                    dp_verdict(c, j.rows[i].r.feasible, DP_RIG_SKIPPED, NAN, NAN) == DP_NOT_JUDGED;
     if (unjudged) {
         char why[400];
-        cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+        dp_verdict_reason(c, DP_NOT_JUDGED, why, sizeof why);
         fprintf(stderr,
                 "shockopt eval: warning: feasibility of %d design%s not judged (the feasible "
                 "column blank): %s\n",

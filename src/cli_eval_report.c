@@ -87,11 +87,11 @@ static void report_psd_text(FILE *f, const case_t *c, const psd_part_t *p)
             p->stats.err_test_fails, p->stats.conv_fails, p->stats.wall);
 }
 
-cli_verdict_t eval_verdict(const case_t *c, const eval_one_t *one)
+dp_verdict_t eval_verdict(const case_t *c, const eval_one_t *one)
 {
     const psd_part_t *p = &one->psd;
-    cli_rig_t rig = !p->wanted ? CLI_RIG_SKIPPED : p->ok ? CLI_RIG_RAN : CLI_RIG_FAILED;
-    return cli_verdict(c, one->r.feasible, rig, p->eps, p->mount_peak);
+    dp_rig_t rig = !p->wanted ? DP_RIG_SKIPPED : p->ok ? DP_RIG_RAN : DP_RIG_FAILED;
+    return dp_verdict(c, one->r.feasible, rig, p->eps, p->mount_peak);
 }
 
 /* A rig limit's line without the rig's numbers: not judged, and why. */
@@ -223,7 +223,7 @@ void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eva
     char limit[128];
     if (c->constraints.max_psd_error > 0 && rig)
         fprintf(f, "  eps_PSD: %.4g <= %.4g -- %s\n", psd->eps, c->constraints.max_psd_error,
-                cli_psd_within_limit(c, psd->eps) ? "ok" : "VIOLATED");
+                dp_psd_within_limit(c, psd->eps) ? "ok" : "VIOLATED");
     else if (c->constraints.max_psd_error > 0) {
         snprintf(limit, sizeof limit, "eps_PSD <= %.4g", c->constraints.max_psd_error);
         rig_limit_not_judged(f, psd, limit);
@@ -236,15 +236,15 @@ void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eva
         snprintf(limit, sizeof limit, "mount travel <= %.4g mm", c->constraints.mount_travel / MM);
         rig_limit_not_judged(f, psd, limit);
     }
-    cli_verdict_t v = eval_verdict(c, one);
+    dp_verdict_t v = eval_verdict(c, one);
     char why[400];
-    cli_verdict_reason(c, v, why, sizeof why);
-    if (v == CLI_NOT_JUDGED)
+    dp_verdict_reason(c, v, why, sizeof why);
+    if (v == DP_NOT_JUDGED)
         fprintf(f, "  design is NOT JUDGED: the quasi-static constraints hold, but %s\n", why);
-    else if (v == CLI_FAILED)
+    else if (v == DP_RIG_RUN_FAILED)
         fprintf(f, "  design is INFEASIBLE (%s)\n", why);
     else
-        fprintf(f, "  design is %s\n", v == CLI_FEASIBLE ? "FEASIBLE" : "INFEASIBLE");
+        fprintf(f, "  design is %s\n", v == DP_FEASIBLE ? "FEASIBLE" : "INFEASIBLE");
 }
 
 /* ------------------------------------------------------------ side by side */
@@ -274,9 +274,9 @@ int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it)
     ITEM("cycles", r->life, "fatigue life");
     ITEM("-", (double)total_discs(&r->design), "discs");
     ITEM("-", (double)(npts_of(r) - r->n_out_of_band), "points in band");
-    cli_verdict_t v = eval_verdict(c, one); /* not judged: no number, the cell says it */
-    ITEM("-", v == CLI_NOT_JUDGED ? NAN : (double)(v == CLI_FEASIBLE), "feasible");
-    if (v == CLI_NOT_JUDGED)
+    dp_verdict_t v = eval_verdict(c, one); /* not judged: no number, the cell says it */
+    ITEM("-", v == DP_NOT_JUDGED ? NAN : (double)(v == DP_FEASIBLE), "feasible");
+    if (v == DP_NOT_JUDGED)
         snprintf(it[n - 1].text, sizeof it[n - 1].text, "not judged");
     for (int k = 0; k < DIR_COUNT; k++)
         for (int i = 0; i < r->n_band[k]; i++)
@@ -488,9 +488,9 @@ void eval_report_csv(FILE *f, const case_t *c, const eval_one_t *one, const char
     csv_row(f, dn, "constraint", "", NAN, "stress_excess", r->stress_excess, "-", NULL, 0, 0);
     csv_row(f, dn, "constraint", "", NAN, "travel_excess",
             ok ? dp_travel_excess(c, psd->mount_peak) : NAN, "-", NULL, 0, 0);
-    cli_verdict_t verdict = eval_verdict(c, one); /* not judged: blank */
+    dp_verdict_t verdict = eval_verdict(c, one); /* not judged: blank */
     csv_row(f, dn, "constraint", "", NAN, "feasible",
-            verdict == CLI_NOT_JUDGED ? NAN : (double)(verdict == CLI_FEASIBLE), "-", NULL, 0, 0);
+            verdict == DP_NOT_JUDGED ? NAN : (double)(verdict == DP_FEASIBLE), "-", NULL, 0, 0);
     for (int k = 0; k < DIR_COUNT; k++) /* inf: no cavitation in that direction */
         csv_row(f, dn, "constraint", direction_name((direction_t)k), NAN, "cavitation_velocity",
                 r->cavitation_velocity[k], "m/s", NULL, 0, 0);
@@ -567,13 +567,13 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
     fprintf(f, "}, \"stress_excess\": ");
     cli_json_num(f, r->stress_excess);
     /* null: not judged (a rig limit without the rig); the reason beside it */
-    cli_verdict_t v = eval_verdict(c, one);
+    dp_verdict_t v = eval_verdict(c, one);
     char why[400];
-    cli_verdict_reason(c, v, why, sizeof why);
+    dp_verdict_reason(c, v, why, sizeof why);
     fprintf(f, ", \"feasible\": %s, \"feasible_reason\": ",
-            v == CLI_NOT_JUDGED ? "null"
-            : v == CLI_FEASIBLE ? "true"
-                                : "false");
+            v == DP_NOT_JUDGED ? "null"
+            : v == DP_FEASIBLE ? "true"
+                               : "false");
     if (why[0])
         cli_json_str(f, why);
     else

@@ -78,9 +78,9 @@ int report_evaluate(const report_args_t *a, const case_t *c, report_set_t *s)
                 s->ref_is = i;
     }
     for (int i = 0; a->no_psd && i < s->n; i++)
-        if (eval_verdict(c, &s->one[i]) == CLI_NOT_JUDGED) {
+        if (eval_verdict(c, &s->one[i]) == DP_NOT_JUDGED) {
             char why[400];
-            cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+            dp_verdict_reason(c, DP_NOT_JUDGED, why, sizeof why);
             fprintf(stderr, "shockopt report: warning: design %s: feasibility not judged: %s\n",
                     s->one[i].label, why);
         }
@@ -247,9 +247,9 @@ int report_table_cells(const case_t *c, const report_set_t *s, report_cells_t *t
         snprintf((*txt)[r][1], REPORT_CELL, "limit");
         for (int k = 0; k < s->n; k++)
             snprintf((*txt)[r][2 + k], REPORT_CELL, "%s",
-                     !s->one[k].psd.ok                            ? "not judged"
-                     : cli_psd_within_limit(c, s->one[k].psd.eps) ? "ok"
-                                                                  : "VIOLATED");
+                     !s->one[k].psd.ok                           ? "not judged"
+                     : dp_psd_within_limit(c, s->one[k].psd.eps) ? "ok"
+                                                                 : "VIOLATED");
     }
     if (c->constraints.mount_travel > 0) {
         r = rows++;

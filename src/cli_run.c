@@ -14,6 +14,7 @@
 
 #include "cli.h"
 #include "cli_run.h"
+#include "damper_problem.h"
 #include "run_dir.h"
 
 /* A signal handler can only reach static storage: the lock-free atomic it sets
@@ -163,7 +164,7 @@ int cli_run_create(const char *sub, const run_options_t *o, case_t **c, run_t **
 void cli_run_warn_unjudged(const run_options_t *o, const case_t *c, run_t *r)
 {
     char limits[200], msg[400];
-    int n = o->no_psd || c->optimizer.no_psd ? cli_rig_limits(c, limits, sizeof limits) : 0;
+    int n = o->no_psd || c->optimizer.no_psd ? dp_rig_limits(c, limits, sizeof limits) : 0;
     if (!n)
         return;
     snprintf(msg, sizeof msg,

@@ -10,6 +10,7 @@
 #include "case_io.h"
 #include "cli.h"
 #include "cli_progress.h"
+#include "damper_problem.h"
 #include "evaluate.h"
 #include "grid.h"
 #include "pool.h"
@@ -115,8 +116,8 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
     row->life = r.life;
     row->out_of_band = r.n_out_of_band;
     /* a failed rig run is a failed point (its error); -1: not judged */
-    cli_verdict_t v = cli_verdict(c, r.feasible, CLI_RIG_SKIPPED, NAN, NAN);
-    row->feasible = v == CLI_NOT_JUDGED ? -1 : v == CLI_FEASIBLE;
+    dp_verdict_t v = dp_verdict(c, r.feasible, DP_RIG_SKIPPED, NAN, NAN);
+    row->feasible = v == DP_NOT_JUDGED ? -1 : v == DP_FEASIBLE;
     if (j->psd) {
         if ((row->rc = vibration_create(c, true, &vib, &e)))
             goto fail;
@@ -127,8 +128,7 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
         row->eps_psd = vr.eps;
         row->eps_psd_se = vr.eps_se;
         row->mount_travel = vr.mount_peak / MM;
-        row->feasible =
-            cli_verdict(c, r.feasible, CLI_RIG_RAN, vr.eps, vr.mount_peak) == CLI_FEASIBLE;
+        row->feasible = dp_verdict(c, r.feasible, DP_RIG_RAN, vr.eps, vr.mount_peak) == DP_FEASIBLE;
     }
 fail:
     if (row->rc)
@@ -366,8 +366,8 @@ int cli_sweep(int argc, char **argv)
         unjudged += !j.rows[p].rc && j.rows[p].feasible < 0;
     if (unjudged) { /* a swept limit: the base case may have none to name */
         char why[400], limits[200];
-        if (cli_rig_limits(c, limits, sizeof limits))
-            cli_verdict_reason(c, CLI_NOT_JUDGED, why, sizeof why);
+        if (dp_rig_limits(c, limits, sizeof limits))
+            dp_verdict_reason(c, DP_NOT_JUDGED, why, sizeof why);
         else
             snprintf(why, sizeof why,
                      "the swept constraints.mount_travel_mm or "

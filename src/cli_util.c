@@ -560,61 +560,6 @@ int cli_csv_header_text(char *buf, size_t len, const cli_command_t *cmd, const c
     return EXIT_OK;
 }
 
-bool cli_psd_within_limit(const case_t *c, double eps_psd)
-{
-    return c->constraints.max_psd_error <= 0 || eps_psd <= c->constraints.max_psd_error;
-}
-
-bool cli_rig_feasible(const case_t *c, double eps_psd, double mount_peak)
-{
-    return cli_psd_within_limit(c, eps_psd) && !(dp_travel_excess(c, mount_peak) > 0);
-}
-
-cli_verdict_t cli_verdict(const case_t *c, bool qs_feasible, cli_rig_t rig, double eps_psd,
-                          double mount_peak)
-{
-    char limits[200];
-    if (!qs_feasible)
-        return CLI_INFEASIBLE;
-    if (rig == CLI_RIG_FAILED)
-        return CLI_FAILED;
-    if (rig == CLI_RIG_SKIPPED)
-        return cli_rig_limits(c, limits, sizeof limits) ? CLI_NOT_JUDGED : CLI_FEASIBLE;
-    return cli_rig_feasible(c, eps_psd, mount_peak) ? CLI_FEASIBLE : CLI_INFEASIBLE;
-}
-
-int cli_rig_limits(const case_t *c, char *buf, size_t len)
-{
-    char a[CLI_NUM_LEN];
-    int n = 0;
-    buf[0] = '\0';
-    if (c->constraints.mount_travel > 0) {
-        snprintf(buf, len, "constraints.mount_travel_mm = %s mm",
-                 cli_num(a, c->constraints.mount_travel / MM));
-        n++;
-    }
-    if (c->constraints.max_psd_error > 0) {
-        size_t l = strlen(buf);
-        snprintf(buf + l, len - l, "%sconstraints.max_psd_error = %s", n ? " and " : "",
-                 cli_num(a, c->constraints.max_psd_error));
-        n++;
-    }
-    return n;
-}
-
-void cli_verdict_reason(const case_t *c, cli_verdict_t v, char *buf, size_t len)
-{
-    char limits[200];
-    buf[0] = '\0';
-    if (v == CLI_NOT_JUDGED) {
-        int n = cli_rig_limits(c, limits, sizeof limits);
-        snprintf(buf, len, "%s need%s the rig run: eps_PSD not computed (--no-psd)", limits,
-                 n > 1 ? "" : "s");
-    } else if (v == CLI_FAILED) {
-        snprintf(buf, len, "eps_PSD failed: a failed design is not feasible");
-    }
-}
-
 /* ------------------------------------------------------------ JSON */
 
 void cli_json_str(FILE *f, const char *s)

@@ -6,9 +6,11 @@
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "case_io.h"
+#include "csv.h"
 #include "evaluate.h"
 #include "refine.h"
 #include "robust.h"
@@ -50,6 +52,61 @@ static int damper_eval_psd(const damper_problem_t *dp, const design_t *d, const 
 int dp_objectives(const case_t *c, bool with_rig)
 {
     return !with_rig ? 2 : c->optimizer.travel_objective ? 4 : 3;
+}
+
+bool dp_psd_within_limit(const case_t *c, double eps_psd)
+{
+    return c->constraints.max_psd_error <= 0 || eps_psd <= c->constraints.max_psd_error;
+}
+
+bool dp_rig_feasible(const case_t *c, double eps_psd, double mount_peak)
+{
+    return dp_psd_within_limit(c, eps_psd) && !(dp_travel_excess(c, mount_peak) > 0);
+}
+
+dp_verdict_t dp_verdict(const case_t *c, bool qs_feasible, dp_rig_t rig, double eps_psd,
+                        double mount_peak)
+{
+    char limits[200];
+    if (!qs_feasible)
+        return DP_INFEASIBLE;
+    if (rig == DP_RIG_FAILED)
+        return DP_RIG_RUN_FAILED;
+    if (rig == DP_RIG_SKIPPED)
+        return dp_rig_limits(c, limits, sizeof limits) ? DP_NOT_JUDGED : DP_FEASIBLE;
+    return dp_rig_feasible(c, eps_psd, mount_peak) ? DP_FEASIBLE : DP_INFEASIBLE;
+}
+
+int dp_rig_limits(const case_t *c, char *buf, size_t len)
+{
+    char a[CSV_NUM_LEN];
+    int n = 0;
+    buf[0] = '\0';
+    if (c->constraints.mount_travel > 0) {
+        snprintf(buf, len, "constraints.mount_travel_mm = %s mm",
+                 csv_format_double(a, c->constraints.mount_travel / MM));
+        n++;
+    }
+    if (c->constraints.max_psd_error > 0) {
+        size_t l = strlen(buf);
+        snprintf(buf + l, len - l, "%sconstraints.max_psd_error = %s", n ? " and " : "",
+                 csv_format_double(a, c->constraints.max_psd_error));
+        n++;
+    }
+    return n;
+}
+
+void dp_verdict_reason(const case_t *c, dp_verdict_t v, char *buf, size_t len)
+{
+    char limits[200];
+    buf[0] = '\0';
+    if (v == DP_NOT_JUDGED) {
+        int n = dp_rig_limits(c, limits, sizeof limits);
+        snprintf(buf, len, "%s need%s the rig run: eps_PSD not computed (--no-psd)", limits,
+                 n > 1 ? "" : "s");
+    } else if (v == DP_RIG_RUN_FAILED) {
+        snprintf(buf, len, "eps_PSD failed: a failed design is not feasible");
+    }
 }
 
 double dp_travel_excess(const case_t *c, double peak)

@@ -71,6 +71,43 @@ int dp_yield_on(const case_t *c);
  * optimizer.travel_objective. */
 int dp_objectives(const case_t *c, bool with_rig);
 
+/* eps_PSD within the case's limit (constraints.max_psd_error; 0 = no limit). */
+bool dp_psd_within_limit(const case_t *c, double eps_psd);
+/* The rig's constraints of a design: the PSD limit and the top mount's travel
+ * limit (dp_travel_excess) on its eps_PSD and peak travel (m). */
+bool dp_rig_feasible(const case_t *c, double eps_psd, double mount_peak);
+
+/* A design's verdict on every constraint of the case: the one rule of eval
+ * (text, side by side, CSV, JSON), eval --designs, sweep, report and the
+ * TUI's Design screen.  The
+ * rig's limits (constraints.max_psd_error, constraints.mount_travel_mm) are
+ * judged on its run alone: without it (--no-psd) a design that meets the
+ * quasi-static constraints is not judged, never FEASIBLE; a failed rig run
+ * (the design's or the target's) is a failed design, not feasible. */
+typedef enum {
+    DP_RIG_SKIPPED, /* not run (--no-psd) */
+    DP_RIG_FAILED,  /* eps_PSD failed */
+    DP_RIG_RAN,
+} dp_rig_t;
+typedef enum {
+    DP_FEASIBLE,
+    DP_INFEASIBLE,     /* a constraint violated */
+    DP_RIG_RUN_FAILED, /* eps_PSD failed: not feasible */
+    DP_NOT_JUDGED,     /* the quasi-static constraints hold; a rig limit is set, the rig not run */
+} dp_verdict_t;
+/* qs_feasible: the quasi-static constraints (eval_qs_t.feasible); eps_psd
+ * and mount_peak (m) count with DP_RIG_RAN only. */
+dp_verdict_t dp_verdict(const case_t *c, bool qs_feasible, dp_rig_t rig, double eps_psd,
+                        double mount_peak);
+/* The rig limits the case sets, by their keys ("constraints.mount_travel_mm =
+ * 0.5 mm and constraints.max_psd_error = 0.1"; "" when none); their count. */
+int dp_rig_limits(const case_t *c, char *buf, size_t len);
+/* Why a verdict is not a judgement on every constraint, for the reports:
+ * DP_NOT_JUDGED "constraints.mount_travel_mm = 0.5 mm needs the rig run:
+ * eps_PSD not computed (--no-psd)", DP_RIG_RUN_FAILED "eps_PSD failed: a failed
+ * design is not feasible"; "" for the others. */
+void dp_verdict_reason(const case_t *c, dp_verdict_t v, char *buf, size_t len);
+
 /* A design's peak mount travel on the rig (m) into g (DP_G_MOUNT, and
  * DP_G_TRAVEL against constraints.mount_travel) and, with
  * optimizer.travel_objective, f[DP_F_TRAVEL]: one rule for the screening

@@ -61,6 +61,7 @@ static void psd_compute(psd_worker_t *w, const case_t *c, const design_t *d, lon
             res->ok = true;
             res->eps = vr->eps;
             res->eps_se = vr->eps_se;
+            res->mount_peak = vr->mount_peak;
             res->levels = vr->levels;
             res->stats = vr->stats;
             res->target = *vibration_target(w->vib);

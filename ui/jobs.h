@@ -34,6 +34,7 @@ typedef struct {
     long seq; /* the request this answers (0: a further spectrum's) */
     bool ok;
     double eps, eps_se; /* eq. 13 and its standard error from the record (NAN: none) */
+    double mount_peak;  /* the top mount's peak travel on the rig, m (the travel limit's) */
     psd_levels_t levels, target;
     sim_stats_t stats;
     char error[512];

@@ -109,6 +109,14 @@ static int why_infeasible(const app_t *a, char *buf, size_t n)
         len += (size_t)snprintf(buf + len, n - len, "%s %s %.0f MPa > %.0f MPa max, %+.1f %%",
                                 sigma, direction_name(q->critical_valve), q->critical_stress / MPA,
                                 a->c->constraints.max_stress / MPA, 100.0 * q->stress_excess);
+    /* the rig's limits, judged on its run (dp_verdict's rule) */
+    const constraint_params_t *lim = &a->c->constraints;
+    if (a->psd_current && a->psd.ok && dp_travel_excess(a->c, a->psd.mount_peak) > 0 && len < n)
+        len += (size_t)snprintf(buf + len, n - len, "%smount travel %.3g mm > %.3g mm limit",
+                                len ? "; " : "", a->psd.mount_peak / MM, lim->mount_travel / MM);
+    if (a->psd_current && a->psd.ok && !dp_psd_within_limit(a->c, a->psd.eps) && len < n)
+        len += (size_t)snprintf(buf + len, n - len, "%seps_PSD %.4g > %.4g limit", len ? "; " : "",
+                                a->psd.eps, lim->max_psd_error);
     return len > 0;
 }
 
@@ -304,10 +312,21 @@ static void draw_verdict(app_t *a, const design_layout_t *l, int y, int x)
         app_print(y++, x, "life < 1 cycle: static");
     else
         app_print(y++, x, "life %.3g cycles", q->life);
-    if (!q->feasible)
+    /* eval's verdict (dp_verdict): a rig limit is judged on the rig run
+     * alone, so with one set the design is not FEASIBLE before its run is
+     * in, and a failed run is not feasible (found by review: FEASIBLE from
+     * the quasi-static checks alone) */
+    dp_rig_t rig = !a->psd_current ? DP_RIG_SKIPPED : a->psd.ok ? DP_RIG_RAN : DP_RIG_FAILED;
+    dp_verdict_t v = dp_verdict(a->c, q->feasible, rig, a->psd.eps, a->psd.mount_peak);
+    bool bad = v == DP_INFEASIBLE || v == DP_RIG_RUN_FAILED;
+    if (bad)
         attron(app_attr_bad(a));
-    app_print(y++, x, "%s", q->feasible ? "FEASIBLE" : "INFEASIBLE");
-    if (!q->feasible)
+    app_print(y++, x, "%s",
+              v == DP_FEASIBLE         ? "FEASIBLE"
+              : v == DP_INFEASIBLE     ? "INFEASIBLE"
+              : v == DP_RIG_RUN_FAILED ? "INFEASIBLE (eps_PSD failed)"
+                                       : "not judged yet: the rig's limits wait for its run");
+    if (bad)
         attroff(app_attr_bad(a));
     char why[256];
     if (why_infeasible(a, why, sizeof why)) {

@@ -387,6 +387,18 @@ if grep -q "minkowski_c = 2" "$WORK/rank.cfg"; then ok "the ranking setting is s
 keys q
 sleep 0.3
 
+# a rig limit is judged on the rig's run, as eval judges it (found by review:
+# the Design screen said FEASIBLE from the quasi-static checks alone): #19's
+# 0.99 mm travel over a 0.5 mm limit
+$BIN case default | sed 's/^  mount_travel_mm = 0.0;/  mount_travel_mm = 0.5;/' > "$WORK/travel.cfg"
+grep -q "^  mount_travel_mm = 0.5;" "$WORK/travel.cfg" || bad "the travel case" "$(grep mount_travel "$WORK/travel.cfg")"
+start -c travel.cfg
+check "a case with a 0.5 mm travel limit opens" "Design variables (eq. 15)" 20
+check "#19 is infeasible once its rig run is in" "INFEASIBLE" 30
+check "and says why: the travel" "mount travel 0.993 mm > 0.5 mm limit" 10
+keys q
+sleep 0.3
+
 # a run that finds no feasible design says so (the stress limit below every design)
 $BIN case default | sed 's/max_stress_MPa = 1600.0;/max_stress_MPa = 10.0;/' > "$WORK/infeasible.cfg"
 start -c infeasible.cfg
