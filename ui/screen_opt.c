@@ -117,10 +117,27 @@ static void stopping_text(const case_t *c, char *v, size_t n)
              op->max_evaluations > 0 ? "limited" : "no limit");
 }
 
+/* Setting i of the followed run: population, generations and seed as the
+ * run says them (progress.cfg: a CLI run's --pop, --gens, --seed are in no
+ * case file, found by review), the rest from its own case rc. */
+static void run_field_text(const app_t *a, const case_t *rc, int i, char *v, size_t n)
+{
+    const opt_settings_t *st = &a->opt->settings;
+    if (i == 0 && st->population > 0)
+        snprintf(v, n, "%d", st->population);
+    else if (i == 1 && st->generations > 0)
+        snprintf(v, n, "%d", st->generations);
+    else if (i == 2 && st->seed >= 0)
+        snprintf(v, n, "%lld", st->seed);
+    else
+        field_text(rc, i, v, n);
+}
+
 /* The followed run's own case when its settings are not this case's (a run
- * of another case, or edits since the start): its settings are shown beside
- * the case's (found by review: the case's were shown for another case's
- * run); NULL when they are the same or the run's case is not known. */
+ * of another case, or edits since the start, or its own command line): its
+ * settings are shown beside the case's (found by review: the case's were
+ * shown for another case's run); NULL when they are the same or the run's
+ * case is not known. */
 static const case_t *other_run_case(const app_t *a)
 {
     const case_t *rc = follow_case(a->follow);
@@ -129,7 +146,7 @@ static const case_t *other_run_case(const app_t *a)
     char x[160], y[160];
     for (int i = 0; i < NFIELDS; i++) {
         field_text(a->c, i, x, sizeof x);
-        field_text(rc, i, y, sizeof y);
+        run_field_text(a, rc, i, y, sizeof y);
         if (strcmp(x, y))
             return rc;
     }
@@ -160,7 +177,7 @@ static void draw_fields(screen_t *s, const app_t *a, const case_t *run)
         if (i == s->list.sel)
             attroff(A_REVERSE);
         if (run) {
-            field_text(run, i, v, sizeof v);
+            run_field_text(a, run, i, v, sizeof v);
             app_print(FIELDS_Y + i, RUN_X, "%s", v);
         }
     }

@@ -97,9 +97,12 @@ quit
 # a run of another case followed through its refine: the REFINING line's
 # records are the run's case's (1000 s, not this case's 32 s) and its elapsed
 # time goes on (found by review: both the TUI's case's, the time standing still)
-$BIN case default | sed 's/population = 60;/population = 40;/; s/generations = 60;/generations = 6;/; s/long_record_s = 32.0;/long_record_s = 1000.0;/' > "$WORK/other.cfg"
+# (the population and generations on the run's command line: they are in no
+# case file, and the run's column shows them from its progress.cfg, found by
+# review: it showed the run's case file's 60 and 60)
+$BIN case default | sed 's/long_record_s = 32.0;/long_record_s = 1000.0;/' > "$WORK/other.cfg"
 $BIN case default > "$WORK/mine.cfg"
-(cd "$WORK" && $BIN optimize -c other.cfg --detach --out "$WORK/other-run" >/dev/null 2>&1) || bad "the other case's run did not start"
+(cd "$WORK" && $BIN optimize -c other.cfg --pop 40 --gens 6 --detach --out "$WORK/other-run" >/dev/null 2>&1) || bad "the other case's run did not start"
 start -c mine.cfg --run "$WORK/other-run"
 check "a TUI of another case follows its run" "attached to $WORK/other-run" 20
 keys F5
