@@ -94,13 +94,16 @@ keys F6
 check "Pareto: the 2 s record's values" "eps_PSD at the 2 s record (short: not re-evaluated; refine cancelled" 10
 quit
 
+# (400 s: a refine long enough to stop with x, each contender's run short
+# enough that x's cancel, between runs, comes soon under ASan too: 1000 s
+# made the test 88 s there)
 # a run of another case followed through its refine: the REFINING line's
-# records are the run's case's (1000 s, not this case's 32 s) and its elapsed
+# records are the run's case's (400 s, not this case's 32 s) and its elapsed
 # time goes on (found by review: both the TUI's case's, the time standing still)
 # (the population and generations on the run's command line: they are in no
 # case file, and the run's column shows them from its progress.cfg, found by
 # review: it showed the run's case file's 60 and 60)
-$BIN case default | sed 's/long_record_s = 32.0;/long_record_s = 1000.0;/' > "$WORK/other.cfg"
+$BIN case default | sed 's/long_record_s = 32.0;/long_record_s = 400.0;/' > "$WORK/other.cfg"
 $BIN case default > "$WORK/mine.cfg"
 (cd "$WORK" && $BIN optimize -c other.cfg --pop 40 --gens 6 --detach --out "$WORK/other-run" >/dev/null 2>&1) || bad "the other case's run did not start"
 start -c mine.cfg --run "$WORK/other-run"
@@ -111,13 +114,13 @@ check "the run's refine on Optimize" "REFINING" 60
 # (found by review: only this case's, shown as if they were the run's)
 if screen | grep -q "NSGA-II settings: this case's (Enter edits) *the run's (its own case)" &&
     screen | grep -qE "^   population   60 +40 *$" && screen | grep -qE "^   generations  60 +6 *$" &&
-    screen | grep -qE "^   refine       contenders to 32 s +contenders to 1000 s *$"; then
-    ok "Optimize shows the run's settings (population 40, generations 6, refine to 1000 s) beside this case's"
+    screen | grep -qE "^   refine       contenders to 32 s +contenders to 400 s *$"; then
+    ok "Optimize shows the run's settings (population 40, generations 6, refine to 400 s) beside this case's"
 else
     bad "Optimize's settings block for another case's run" "$(screen | sed -n 2,10p)"
 fi
-refine_line() { whole_screen | grep -qE "Run: REFINING [0-9]+/[0-9]+ contenders at 1000 s \(x stops: the 2 s front is kept\)"; }
-if wait_until 5 refine_line; then ok "the REFINING line names the run's long record (1000 s)"; else bad "the REFINING line" "$(screen | sed -n 10,13p)"; fi
+refine_line() { whole_screen | grep -qE "Run: REFINING [0-9]+/[0-9]+ contenders at 400 s \(x stops: the 2 s front is kept\)"; }
+if wait_until 5 refine_line; then ok "the REFINING line names the run's long record (400 s)"; else bad "the REFINING line" "$(screen | sed -n 10,13p)"; fi
 elapsed_of() { screen | sed -n 's/.*, elapsed \([0-9.]*\) s,.*/\1/p' | head -1; }
 e0=$(elapsed_of)
 elapsed_moved() { screen | grep -q "REFINING" && [ "$(elapsed_of)" != "$e0" ]; }
