@@ -32,6 +32,34 @@ static int distinct_thickness(const design_t *d)
     return d->thickness[0] == d->thickness[1] ? 1 : 2;
 }
 
+/* The discs the stacks list beyond the design's own (a tapered or crossover
+ * stack's other entries, the same for every design), and the distinct
+ * thicknesses of all of them with the design's into *distinct (found by
+ * review: "11 discs in all" of a 4 + 2 + 1 tapered stack counted the design's
+ * alone). */
+static int listed_discs(const case_t *c, const design_t *d, int *distinct)
+{
+    double seen[2 + 2 * CASE_MAX_SHIMS];
+    int ns = 0, extra = 0;
+    seen[ns++] = d->thickness[0];
+    if (d->thickness[1] != d->thickness[0])
+        seen[ns++] = d->thickness[1];
+    for (int k = 0; k < DIR_COUNT; k++)
+        for (int i = 0; i < c->valve[k].stack.n; i++) {
+            const shim_entry_t *en = &c->valve[k].stack.entry[i];
+            if (en->design || en->count < 1)
+                continue;
+            extra += en->count;
+            int j = 0;
+            while (j < ns && seen[j] != en->thickness)
+                j++;
+            if (j == ns)
+                seen[ns++] = en->thickness;
+        }
+    *distinct = ns;
+    return extra;
+}
+
 static int npts_of(const eval_qs_t *r)
 {
     return r->n_band[0] + r->n_band[1];
@@ -188,12 +216,21 @@ void eval_report_text(FILE *f, const case_t *c, const char *case_name, const eva
     if (one->have_levels && one->label[0] != '[')
         fprintf(f, " = [%d %d %d %d %d %d]", level[0], level[1], level[2], level[3], level[4],
                 level[5]);
+    int distinct, extra = listed_discs(c, d, &distinct);
     fprintf(f,
             "\n  compression stack %d x %.3g mm, rebound stack %d x %.3g mm, top mount s_F %.3g, "
-            "s_x %.3g\n  %d discs in all, %d distinct thickness%s\n\n",
+            "s_x %.3g\n",
             d->discs[DIR_COMPRESSION], d->thickness[DIR_COMPRESSION] / MM, d->discs[DIR_REBOUND],
-            d->thickness[DIR_REBOUND] / MM, d->force_factor, d->displacement_factor, total_discs(d),
-            distinct_thickness(d), distinct_thickness(d) > 1 ? "es" : "");
+            d->thickness[DIR_REBOUND] / MM, d->force_factor, d->displacement_factor);
+    if (extra)
+        fprintf(f,
+                "  %d discs in all (the design's %d, the stacks' other entries %d), %d distinct "
+                "thickness%s (the preferences count the design's: %d and %d)\n\n",
+                total_discs(d) + extra, total_discs(d), extra, distinct, distinct > 1 ? "es" : "",
+                total_discs(d), distinct_thickness(d));
+    else
+        fprintf(f, "  %d discs in all, %d distinct thickness%s\n\n", total_discs(d),
+                distinct_thickness(d), distinct_thickness(d) > 1 ? "es" : "");
     report_forces_text(f, c, r);
     fprintf(f, "\n\nObjectives\n");
     fprintf(f,

@@ -382,6 +382,27 @@ static void rig_tracking_said(void **state)
     done(&r);
 }
 
+/* A listed stack's other entries count among the discs, the preferences'
+ * design count said beside (found by review: "11 discs in all" of a stack
+ * that lists 3 more). */
+static void listed_stack_discs_counted(void **state)
+{
+    (void)state;
+    run_t r = run("case default | sed '0,/{ design = true; }              #/s//{ design = "
+                  "true; }, { diameter_mm = 20.0; thickness_mm = 0.1; count = 2; }, { "
+                  "diameter_mm = 18.0; thickness_mm = 0.2; count = 1; } #/' > tap.cfg && %s eval "
+                  "-c tap.cfg --no-psd --design 19",
+                  bin);
+    assert_int_equal(r.status, 0);
+    assert_non_null(strstr(r.out, "  14 discs in all (the design's 11, the stacks' other entries "
+                                  "3), 2 distinct thicknesses (the preferences count the "
+                                  "design's: 11 and 1)\n"));
+    done(&r);
+    r = run("eval --no-psd --design 19");
+    assert_non_null(strstr(r.out, "\n  11 discs in all, 1 distinct thickness\n"));
+    done(&r);
+}
+
 static void solver_failure_exit_1(void **state)
 {
     (void)state;
@@ -1234,6 +1255,7 @@ int main(void)
         cmocka_unit_test(eval_side_by_side),
         cmocka_unit_test(eval_json_round_trip),
         cmocka_unit_test(rig_tracking_said),
+        cmocka_unit_test(listed_stack_discs_counted),
         cmocka_unit_test(sweep_grid_threads),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
