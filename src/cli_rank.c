@@ -203,8 +203,7 @@ int cli_rank(int argc, char **argv)
     int rc = rank_parse_args(argc, argv, &a);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
-    case_t *c = malloc(sizeof *c), *cr = NULL;
-    vibration_t *vib = NULL;
+    case_t *c = malloc(sizeof *c);
     double *x = NULL, *f = NULL, *g = NULL;
     err_t e = {0};
     if (!c)
@@ -235,24 +234,7 @@ int cli_rank(int argc, char **argv)
         snprintf(c->preferences.reference, sizeof c->preferences.reference, "%s", a.ref);
     if ((rc = rank_apply_preferences(&a, c)))
         goto cleanup;
-    if (m >= 3 && record > 0 && !(cr = malloc(sizeof *cr))) {
-        cli_error("rank", "out of memory");
-        rc = EXIT_RUN;
-        goto cleanup;
-    }
-    const case_t *at = c; /* the case at the front's record */
-    if (cr) {
-        *cr = *c;
-        cr->excitation.record = record;
-        at = cr;
-    }
-    if (m >= 3 && case_find_design(c, c->preferences.reference) >= 0 &&
-        vibration_create(at, true, &vib, &e)) {
-        cli_error("rank", "%s", e.msg);
-        rc = EXIT_RUN;
-        goto cleanup;
-    }
-    if (dp_results_init(&r, at, vib, m, &e)) {
+    if (dp_results_init_at(&r, c, m, record, &e)) {
         cli_error("rank", "%s", e.msg);
         rc = EXIT_RUN;
         goto cleanup;
@@ -284,8 +266,6 @@ cleanup:
     free(x);
     free(f);
     free(g);
-    vibration_free(vib);
-    free(cr);
     free(c);
     return rc;
 }

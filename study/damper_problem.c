@@ -352,7 +352,8 @@ static int reference_p0(dp_results_t *r, const case_t *c, const vibration_t *vib
     return rc;
 }
 
-int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e)
+/* The ranking settings of c (preferences group) into r, P0 the origin. */
+static void ranking_of(dp_results_t *r, const case_t *c, int m, const vibration_t *vib)
 {
     memset(r, 0, sizeof *r);
     const preference_params_t *pr = &c->preferences;
@@ -364,10 +365,36 @@ int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, in
     r->weight[0] = pr->weight_total_discs;
     r->weight[1] = pr->weight_distinct_thickness;
     r->weight[2] = pr->weight_fatigue_life;
-    int k = case_find_design(c, pr->reference);
+}
+
+/* A copy of c at record_s (0: c's own record), or NULL out of memory. */
+static case_t *case_at_record(const case_t *c, double record_s, err_t *e)
+{
+    case_t *at = malloc(sizeof *at);
+    if (!at) {
+        err_set(e, SO_ERR_RUN, "out of memory");
+        return NULL;
+    }
+    *at = *c;
+    if (record_s > 0)
+        at->excitation.record = record_s;
+    return at;
+}
+
+int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e)
+{
+    ranking_of(r, c, m, vib);
+    int k = case_find_design(c, c->preferences.reference);
     if (k < 0)
         return SO_OK;                     /* utopia: the origin (eq. 9) */
     return reference_p0(r, c, vib, k, e); /* a reference design: its own objectives are P0 */
+}
+
+int dp_results_init_at(dp_results_t *r, const case_t *c, int m, double record_s, err_t *e)
+{
+    ranking_of(r, c, m, NULL);
+    r->psd_record_s = m >= 3 ? record_s : 0;
+    return dp_reference_point(c, m, m >= 3 ? record_s : 0, r->p0, e);
 }
 
 int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e)
@@ -376,12 +403,9 @@ int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], er
     int k = case_find_design(c, c->preferences.reference);
     if (k < 0)
         return SO_OK; /* utopia: the origin (eq. 9) */
-    case_t *at = malloc(sizeof *at);
+    case_t *at = case_at_record(c, record_s, e);
     if (!at)
-        return err_set(e, SO_ERR_RUN, "out of memory");
-    *at = *c;
-    if (record_s > 0)
-        at->excitation.record = record_s;
+        return SO_ERR_RUN;
     vibration_t *vib = NULL;
     dp_results_t r = {.c = at, .m = m};
     int rc = m >= 3 ? vibration_create(at, true, &vib, e) : SO_OK;
@@ -399,11 +423,9 @@ int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double reco
     int k = case_find_design(r->c, r->c->preferences.reference);
     if (k < 0 || r->m < 3)
         return SO_OK; /* the origin, or no eps_PSD: nothing depends on the record */
-    case_t *at = malloc(sizeof *at);
+    case_t *at = case_at_record(r->c, record_s, e);
     if (!at)
-        return err_set(e, SO_ERR_RUN, "out of memory");
-    *at = *r->c;
-    at->excitation.record = record_s;
+        return SO_ERR_RUN;
     int rc = reference_p0(r, at, vib, k, e);
     free(at);
     return rc ? err_prefix(e, "at the %g s record", record_s) : SO_OK;

@@ -185,6 +185,10 @@ typedef struct {
 /* Ranking settings from the case (preferences group; reference = utopia or a
  * named design's objectives, computed here). */
 int dp_results_init(dp_results_t *r, const case_t *c, const vibration_t *vib, int m, err_t *e);
+/* The same for a front read from a file whose eps_PSD is from record_s (0:
+ * none, or the case's): P0 made there (dp_reference_point, its own rig run),
+ * r->psd_record_s set; no paired columns (pair_vib NULL). */
+int dp_results_init_at(dp_results_t *r, const case_t *c, int m, double record_s, err_t *e);
 /* P0 of a named reference design again, on the record the front's eps_PSD
  * values come from (vib: made at record_s; the refine's long record): a
  * reference scored on the screening record against a long-record front was
