@@ -77,6 +77,17 @@ const sim_tracking_t *vibration_target_tracking(const vibration_t *v)
     return &v->target_tracking;
 }
 
+int vibration_target_warning(const case_t *c, const sim_tracking_t *t, char *buf, size_t n)
+{
+    char w[768];
+    if (n > 0)
+        buf[0] = '\0';
+    if (!sim_tracking_warning(t, w, sizeof w))
+        return 0;
+    snprintf(buf, n, "PSD target (baseline design %s): %s", c->objectives.baseline, w);
+    return 1;
+}
+
 /* Simulate, Welch, levels A_f; rec (may be NULL) gets the per-segment bands,
  * mount_peak and tracking (may be NULL) the top mount's peak deflection and
  * how well the rig carried out its command. */

@@ -65,6 +65,11 @@ const sim_stats_t *vibration_target_stats(const vibration_t *v);
 /* How well the rig carried out the baseline's run (zeros when the target is
  * a file): sim_tracking_warning tells whether the target is a test at all. */
 const sim_tracking_t *vibration_target_tracking(const vibration_t *v);
+/* 1 and "PSD target (baseline design NAME): <sim_tracking_warning>" in buf
+ * (n bytes) when the target's run (tracking t, of case c's baseline) did not
+ * carry out its test; else 0, buf "".  The one wording of every command's
+ * and the run log's target warning. */
+int vibration_target_warning(const case_t *c, const sim_tracking_t *t, char *buf, size_t n);
 
 /* Levels A_f of a design; full (may be NULL) receives the whole Welch spectrum
  * (free with spectrum_free), stats (may be NULL) the solver statistics. */

@@ -203,12 +203,11 @@ int cli_eval(int argc, char **argv)
                 snprintf(all[k].psd.error, sizeof all[k].psd.error, "%s", pe.msg);
             rc = pe.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         }
-        char w[768];
+        char w[900];
         for (int k = 0; vib && k < n; k++) /* for the CSV's and JSON's target figures */
             all[k].psd.target_tracking = *vibration_target_tracking(vib);
-        if (vib && sim_tracking_warning(vibration_target_tracking(vib), w, sizeof w))
-            fprintf(stderr, "shockopt eval: warning: PSD target (baseline design %s): %s\n",
-                    c->objectives.baseline, w);
+        if (vib && vibration_target_warning(c, vibration_target_tracking(vib), w, sizeof w))
+            fprintf(stderr, "shockopt eval: warning: %s\n", w);
     }
     for (int k = 0; k < n; k++) {
         all[k].psd.wanted = !a.no_psd;

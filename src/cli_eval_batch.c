@@ -258,10 +258,9 @@ int eval_batch(const eval_batch_args_t *a)
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }
-    char w[768];
-    if (vib && sim_tracking_warning(vibration_target_tracking(vib), w, sizeof w))
-        fprintf(stderr, "shockopt eval: warning: PSD target (baseline design %s): %s\n",
-                c->objectives.baseline, w);
+    char w[900];
+    if (vib && vibration_target_warning(c, vibration_target_tracking(vib), w, sizeof w))
+        fprintf(stderr, "shockopt eval: warning: %s\n", w);
     if (opt_pool_create((int)a->threads, &pool, &e)) {
         cli_error("eval", "%s", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;

@@ -330,11 +330,11 @@ void report_settings(const report_args_t *a, const case_t *c, char *t, size_t n)
 
 int report_rig_warnings(const case_t *c, const report_set_t *s, char *t, size_t n)
 {
-    char w[768];
+    char w[900];
     int k = 0;
     t[0] = '\0';
-    if (sim_tracking_warning(&s->target_tracking, w, sizeof w)) {
-        snprintf(t, n, "WARNING: PSD target (baseline design %s): %s", c->objectives.baseline, w);
+    if (vibration_target_warning(c, &s->target_tracking, w, sizeof w)) {
+        snprintf(t, n, "WARNING: %s", w);
         k++;
     }
     for (int i = 0; i < s->n; i++)

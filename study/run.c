@@ -254,11 +254,10 @@ static int setup_run(run_t *r, err_t *e)
     }
     if (lrc)
         return lrc;
-    char w[512], msg[640];
-    if (r->vib && sim_tracking_warning(vibration_target_tracking(r->vib), w, sizeof w)) {
-        /* every eps_PSD is against this run: a user should know before a night's run */
-        snprintf(msg, sizeof msg, "PSD target (baseline design %s): %s", r->c->objectives.baseline,
-                 w);
+    char msg[900];
+    /* every eps_PSD is against this run: a user should know before a night's run */
+    if (r->vib &&
+        vibration_target_warning(r->c, vibration_target_tracking(r->vib), msg, sizeof msg)) {
         run_warn(r, msg);
         run_log(r, "warning: %s\n", msg);
     }
