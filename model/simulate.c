@@ -124,6 +124,13 @@ static void output_arrays(sim_result_t *r, double **a[N_OUTPUTS])
 
 _Static_assert(SIM_VALVE_ELEMENTS == VALVE_DYN_ELEMENTS, "one lift output per element");
 
+double sim_tracking_amplitude_db(const sim_tracking_t *t)
+{
+    return t && t->samples > 0 && t->command_rms > 0
+               ? 20.0 * log10(t->actuator_rms / t->command_rms)
+               : NAN;
+}
+
 void sim_tracking_describe(const sim_tracking_t *t, char *buf, size_t n)
 {
     if (n > 0)
@@ -134,8 +141,8 @@ void sim_tracking_describe(const sim_tracking_t *t, char *buf, size_t n)
              "amplitude %+.2f dB of the command's rms, tracking error %.3g of it, servo valve at "
              "full opening %.3g %% and load pressure beyond %.0f %% of the supply %.3g %% of "
              "the record",
-             20.0 * log10(t->actuator_rms / t->command_rms), t->error_rms / t->command_rms,
-             100.0 * t->saturated, 100.0 * SIM_LOAD_PRESSURE_SHARE, 100.0 * t->starved);
+             sim_tracking_amplitude_db(t), t->error_rms / t->command_rms, 100.0 * t->saturated,
+             100.0 * SIM_LOAD_PRESSURE_SHARE, 100.0 * t->starved);
 }
 
 int sim_tracking_warning(const sim_tracking_t *t, char *buf, size_t n)
@@ -144,7 +151,7 @@ int sim_tracking_warning(const sim_tracking_t *t, char *buf, size_t n)
         buf[0] = '\0';
     if (!t || t->samples < 1 || !(t->command_rms > 0))
         return 0;
-    double db = 20.0 * log10(t->actuator_rms / t->command_rms);
+    double db = sim_tracking_amplitude_db(t);
     bool amp = !(fabs(db) <= SIM_AMPLITUDE_TOL_DB), sat = t->saturated > SIM_LIMIT_SHARE,
          starved = t->starved > SIM_LIMIT_SHARE;
     if (!amp && !sat && !starved)
@@ -570,7 +577,7 @@ static int fd_jacobian(sim_run_t *run, double t, const double *u, double *jac)
  * rings in a limit cycle whose spectrum eps_PSD would read as the design's
  * (found by review: K_dp = 0, which MODEL.md §7 says is unstable, gave #19
  * eps_PSD 0.146 and "feasible", 42 dB at 94 Hz hidden by a target that rang
- * as much).  GSL's nonsymmetric eigensolver on the n x n Jacobian (n <= 13:
+ * as much).  GSL's nonsymmetric eigensolver on the n x n Jacobian (n <= 21:
  * microseconds beside the run). */
 static int check_stability(sim_run_t *run, err_t *e)
 {

@@ -111,6 +111,10 @@ typedef struct {
 #define SIM_LOAD_PRESSURE_SHARE (2.0 / 3.0)
 #define SIM_LIMIT_SHARE         0.01
 
+/* The achieved motion's rms against the command's, dB (the amplitude the
+ * warning judges; NAN without samples). */
+double sim_tracking_amplitude_db(const sim_tracking_t *t);
+
 /* The figures of t in words into buf (n bytes): amplitude in dB, tracking
  * error, the shares saturated and starved; "" for a run without any. */
 void sim_tracking_describe(const sim_tracking_t *t, char *buf, size_t n);

@@ -417,9 +417,9 @@ static rig_figures_t rig_figures(const sim_tracking_t *tr, bool ran)
     char w[768];
     if (!ran || tr->samples < 1 || !(tr->command_rms > 0))
         return (rig_figures_t){NAN, NAN, NAN, NAN, NAN};
-    return (rig_figures_t){20.0 * log10(tr->actuator_rms / tr->command_rms),
-                           tr->error_rms / tr->command_rms, 100.0 * tr->saturated,
-                           100.0 * tr->starved, sim_tracking_warning(tr, w, sizeof w) ? 0.0 : 1.0};
+    return (rig_figures_t){sim_tracking_amplitude_db(tr), tr->error_rms / tr->command_rms,
+                           100.0 * tr->saturated, 100.0 * tr->starved,
+                           sim_tracking_warning(tr, w, sizeof w) ? 0.0 : 1.0};
 }
 
 /* ------------------------------------------------------------ CSV */

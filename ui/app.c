@@ -509,9 +509,7 @@ bool app_file_changed(const app_t *a)
 {
     app_file_stamp_t now = stamp_of(a->path);
     const app_file_stamp_t *was = &a->stamp;
-    return was->known && now.known &&
-           (now.dev != was->dev || now.ino != was->ino || now.size != was->size ||
-            now.mtime_s != was->mtime_s || now.mtime_ns != was->mtime_ns);
+    return was->known && now.known && !same_stamp(&now, was);
 }
 
 void app_load_design_of_case(app_t *a)
@@ -627,8 +625,6 @@ static bool same_space(const case_t *x, const case_t *y)
     return true;
 }
 
-/* Whether dir is a run's directory: its progress.cfg there and readable;
- * otherwise said, naming dir and what is missing. */
 /* A live process holds dir's run lock. */
 static bool lock_held(const char *dir)
 {
@@ -636,6 +632,9 @@ static bool lock_held(const char *dir)
     run_lock_state_t st;
     return run_lock_probe(dir, &info, &st, NULL) == SO_OK && st == RUN_LOCK_HELD;
 }
+
+/* Whether dir is a run's directory: its progress.cfg there and readable;
+ * otherwise said, naming dir and what is missing. */
 
 static bool is_run_dir(app_t *a, const char *dir, bool resume)
 {
