@@ -91,66 +91,69 @@ test_alloc_faults = executable('test_alloc_faults', 'unit/test_alloc_faults.c',
   dependencies : [study_dep, cmocka_dep, thread_dep])
 test('alloc_faults', test_alloc_faults, env : test_env, timeout : 300)
 
-# End-to-end TUI tests in a private tmux server (TAP on stdout).
+# End-to-end TUI tests in a private tmux server (TAP on stdout).  Each has its
+# own server (-L), work directory and runs directory: they run beside each
+# other and the rest (serial, they had left a core idle for ~2 of the CI's
+# 13 minutes); their waits poll the screen with timeouts of 10 s and more.
 bash = find_program('bash')
 test('tui', bash,
   args : [files('tui/tui_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 600, is_parallel : false)
+  depends : shockopt, timeout : 600)
 test('tui2', bash,
   args : [files('tui/tui2_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 600, is_parallel : false)
+  depends : shockopt, timeout : 600)
 # The TUI's curves.csv export against `shockopt curves` of the same design
 # (issue 19 item 5: the same bytes below the '#' lines).
 test('tui_export', bash,
   args : [files('tui/export_test.sh'), shockopt.full_path()],
-  depends : shockopt, timeout : 120, is_parallel : false)
+  depends : shockopt, timeout : 120)
 # I: the plot shown as a picture (PNG, SVG: size, bytes, title and axis
 # labels), the default name, the overwrite question, the refusals (~4 s).
 test('tui_picture', bash,
   args : [files('tui/picture_test.sh'), shockopt.full_path()],
-  depends : shockopt, timeout : 120, is_parallel : false)
+  depends : shockopt, timeout : 120)
 # The screen interface (issue 19): frames per key from the program's trace,
 # the Plots screen's plot kept between frames, key-bar entries, mouse cells.
 test('tui_screens', bash,
   args : [files('tui/screens_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 600, is_parallel : false)
+  depends : shockopt, timeout : 600)
 # Issue 23 at 80x24: prompts with the value selected (typing replaces it),
 # band edits that keep the nominal, the reference picker, overlays.
 test('tui_compare', bash,
   args : [files('tui/compare_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 300, is_parallel : false)
+  depends : shockopt, timeout : 300)
 # Runs that outlive the TUI (issue 20): SIGHUP mid-run, the Runs screen's
 # stop / resume / load / stale, tui --run, the header's bytes (10 s here;
 # HEADER_S=60 bash tests/tui/runs_test.sh BUILD/shockopt . on demand).
 test('tui_runs', bash,
   args : [files('tui/runs_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 600, is_parallel : false)
+  depends : shockopt, timeout : 600)
 # The Pareto screen's doubt column (issue 21 item 6): v reads a doubt CSV.
 test('tui_doubt', bash,
   args : [files('tui/doubt_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 300, is_parallel : false)
+  depends : shockopt, timeout : 300)
 # The Stacks screen (issue 21 item 1): a tapered stack listed with its
 # stresses, edited, refused where the design or the loader says so, saved.
 test('tui_stacks', bash,
   args : [files('tui/stacks_test.sh'), shockopt.full_path()],
-  depends : shockopt, timeout : 120, is_parallel : false)
+  depends : shockopt, timeout : 120)
 # Issue 23 item 1 at 80x24 and 200x50: designs pinned from Pareto on the
 # force, PSD, stress and s-N plots (legend names, glyphs), the reference's
 # spectrum, C changing the reference, d on PSD, b's zoom, Pareto's marks.
 test('tui_overlay', bash,
   args : [files('tui/overlay_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 300, is_parallel : false)
+  depends : shockopt, timeout : 300)
 # Issue 23 at 80x24 and 200x50 (items 2 and 5): prompts, band edits, the
 # stress plot, text wrapped whole (m log, Help, status, prompt labels),
 # Design's eps_PSD record and r's long record, the wide layouts (16 s here).
 test('tui_wide', bash,
   args : [files('tui/wide_test.sh'), shockopt.full_path(), meson.project_source_root()],
-  depends : shockopt, timeout : 300, is_parallel : false)
+  depends : shockopt, timeout : 300)
 # A seeded monkey test (3000 keys, 40 resizes, a run going; ~60 s); the long
 # run is on demand: tests/tui/monkey.sh BUILD/shockopt --keys 50000.
 test('tui_monkey', bash,
   args : [files('tui/monkey.sh'), shockopt.full_path()],
-  depends : shockopt, timeout : 240, is_parallel : false)
+  depends : shockopt, timeout : 240)
 
 # optimize and enumerate across MPI ranks (issue 11; TAP; "ok # SKIP" without
 # mpirun): byte-identical files for any ranks and threads, failures, resume.
@@ -202,7 +205,8 @@ test('build_id', sh, args : [files('check_build_id.sh'), meson.project_source_ro
     shockopt.full_path()], depends : shockopt)
 # `meson install --destdir` installs the binary, man page and share/doc/model.md
 test('install', sh, args : [files('check_install.sh'), meson.project_build_root()],
-  depends : shockopt, is_parallel : false)
+  depends : shockopt, is_parallel : false,
+  priority : -100)  # alone, so last: a serial test makes the running ones drain first
 test('layers_selftest', sh,
   args : [files('check_layers_selftest.sh'), meson.project_source_root()],
   timeout : 120)  # two passes of the shell check: ~15 s idle, 31 s seen on a loaded machine
@@ -318,19 +322,18 @@ if get_option('b_sanitize') == 'none'
   test('tui_fault_start', bash,
     args : [files('tui/fault_start_test.sh'), shockopt.full_path(), meson.project_source_root(),
       fault_shim.full_path()],
-    depends : [shockopt, fault_shim], timeout : 120, is_parallel : false)
+    depends : [shockopt, fault_shim], timeout : 120)
 endif
 
 # Fuzz smoke (tests/fuzz/): clang-14 libFuzzer targets built from the sources
-# by tests/fuzz/build.sh, each of the seven run 8 s on its committed corpus
-# (56 s in all, as six at 10 s were 60); skipped (77) without clang-14's
+# by tests/fuzz/build.sh (~25 s), each of the seven run 5 s on its committed
+# corpus after replaying it (~60 s in all); skipped (77) without clang-14's
 # libFuzzer.  Long runs: tests/fuzz/run.sh --runs 1000000 (issue 24: a
 # million executions per target) or --seconds 600.
 # Only in the plain build: the targets carry their own ASan/UBSan.
 if get_option('b_sanitize') == 'none'
   test('fuzz', sh,
-    args : [files('fuzz/run.sh'), '--seconds', '8', '--out', meson.current_build_dir() / 'fuzz'],
-    # one core for ~110 s: started first, beside the MPI test and the unit
-    # tests (the tmux tests stay serial and wait for it)
+    args : [files('fuzz/run.sh'), '--seconds', '5', '--out', meson.current_build_dir() / 'fuzz'],
+    # one core for ~60 s: started first, beside the MPI test
     timeout : 900, priority : 100)
 endif

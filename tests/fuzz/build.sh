@@ -51,8 +51,13 @@ mkdir -p "$OBJ"
 CFLAGS_NOLINK=$(echo "$FLAGS" | sed 's/-fsanitize=fuzzer,/-fsanitize=fuzzer-no-link,/')
 export CC CFLAGS_NOLINK OBJ
 # shellcheck disable=SC2086
+# model/cvode_kernels.c at -O0: its kernels inlined for the rig's length
+# took clang 97 s at -O1 with the fuzzer's and ASan's instrumentation (0.3 s
+# at -O0; every other file under 1.3 s) and the fuzzers never run the rig's
+# hot loop: the fuzz test had been 154 s of the suite's critical path.
 printf '%s\n' $BASE $MODEL $OPT $STUDY | xargs -P 2 -I{} sh -c '
-    exec $CC $CFLAGS_NOLINK -c "{}" -o "$OBJ/$(echo "{}" | tr / _).o"'
+    case "{}" in *model/cvode_kernels.c) opt=-O0 ;; *) opt= ;; esac
+    exec $CC $CFLAGS_NOLINK $opt -c "{}" -o "$OBJ/$(echo "{}" | tr / _).o"'
 objs() { for f in "$@"; do echo "$OBJ/$(echo "$f" | tr / _).o"; done; }
 # shellcheck disable=SC2086
 "$CC" $FLAGS -o "$OUT/fuzz_csv_table" "$SRC/tests/fuzz/fuzz_csv_table.c" $(objs $BASE) -lm

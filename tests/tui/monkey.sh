@@ -42,8 +42,14 @@ special=(Up Down Left Right Home End PPage NPage Enter Escape BSpace Tab BTab DC
          F1 F2 F3 F4 F5 F6 F7 F8 F9 F11 F12 C-a C-e C-u C-w C-k C-l C-s C-d C-g C-b C-f
          Space)
 letters="abcdefghijklmnoprstuvwxzABCDEFGHIJKLMNOPRSTUVWXZ0123456789+-.,/?!@#\$%^&*()[]{};:'\"<>~|"
+# An X10 mouse report is \e[M and three bytes, which ncurses reads blocking:
+# a bare \e[M would swallow the next probe's Escape, Escape and F1's \e and
+# leave "OP" as keys (a flake in CI: "1 of 6 probes unanswered").  No terminal
+# sends half a report, so the monkey sends whole ones, with random bytes.
 escs=($'\e[' $'\eO' $'\e[1;5A' $'\e[200~' $'\e[M' $'\e[<0;5;5M' $'\e[99~' $'\e]0;x\a' $'\e' $'\e[15;2~')
-rand_letter() { echo -n "${letters:$((RANDOM % ${#letters})):1}"; }
+# letters drawn in this shell, not in $(...): bash reseeds RANDOM in a
+# subshell, which made the keys (and so the probes' timing) differ run to run
+rand_letter() { LETTER=${letters:$((RANDOM % ${#letters})):1}; }
 sent=0 resizes=0 probes=0 hangs=0 pastes=0
 every=$((NKEYS / 40)); [ $every -lt 1 ] && every=1
 t0=$(date +%s)
@@ -55,18 +61,22 @@ while [ $sent -lt "$NKEYS" ]; do
     batch=()
     for _ in 1 2 3 4 5 6 7 8; do
         r=$((RANDOM % 100))
-        if [ $r -lt 45 ]; then batch+=("$(rand_letter)")
+        if [ $r -lt 45 ]; then rand_letter; batch+=("$LETTER")
         else batch+=("${special[$((RANDOM % ${#special[@]}))]}"); fi
     done
     keys "${batch[@]}" 2>/dev/null
     sent=$((sent + 8))
     r=$((RANDOM % 100))
     if [ $r -lt 6 ]; then # a raw escape sequence
-        $T send-keys -t so -l "${escs[$((RANDOM % ${#escs[@]}))]}" 2>/dev/null
+        e=${escs[$((RANDOM % ${#escs[@]}))]}
+        if [ "$e" = $'\e[M' ]; then # a whole report: button, column, row bytes
+            rand_letter; e+=$LETTER; rand_letter; e+=$LETTER; rand_letter; e+=$LETTER
+        fi
+        $T send-keys -t so -l "$e" 2>/dev/null
         sent=$((sent + 1))
     elif [ $r -lt 10 ]; then # a paste: 20..80 characters at once
         p=""
-        for _ in $(seq $((20 + RANDOM % 60))); do p+=$(rand_letter); done
+        for _ in $(seq $((20 + RANDOM % 60))); do rand_letter; p+=$LETTER; done
         p=${p//q/}
         $T send-keys -t so -l "$p" 2>/dev/null
         sent=$((sent + ${#p}))
