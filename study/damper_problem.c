@@ -331,11 +331,13 @@ int dp_initial_population(const case_t *c, const opt_problem_t *p, nsga2_options
 
 /* P0 = the named reference design's objectives, evaluated on case c (its
  * record the one vib was made at). */
-static int reference_p0(dp_results_t *r, const case_t *c, const vibration_t *vib, int k, err_t *e)
+/* The objectives of the design at 1-based level[] (named name in messages)
+ * for r->m objectives into r->p0, eps_PSD by vib. */
+static int design_p0(dp_results_t *r, const case_t *c, const vibration_t *vib,
+                     const int level[CASE_NVARS], const char *name, err_t *e)
 {
-    const char *name = c->preferences.reference;
     if (r->m >= 3 && !vib)
-        return err_set(e, SO_ERR_INPUT, "reference design %s: eps_PSD needs the rig", name);
+        return err_set(e, SO_ERR_INPUT, "%s: eps_PSD needs the rig", name);
     damper_problem_t dp;
     opt_problem_t p;
     int rc = damper_problem_setup(&dp, c, r->m >= 3 ? vib : NULL, &p, e);
@@ -343,13 +345,20 @@ static int reference_p0(dp_results_t *r, const case_t *c, const vibration_t *vib
         return rc;
     double x[CASE_NVARS], g[DP_NCON];
     for (int j = 0; j < CASE_NVARS; j++)
-        x[j] = c->design[k].level[j] - 1;
+        x[j] = level[j] - 1;
     int st = p.eval(p.ctx, 0, x, r->p0, g);
     if (st)
-        rc = err_set(e, SO_ERR_RUN, "reference design %s could not be evaluated%s", name,
+        rc = err_set(e, SO_ERR_RUN, "%s could not be evaluated%s", name,
                      st == OPT_EVAL_NOMEM ? ": out of memory" : "");
     damper_problem_free(&dp);
     return rc;
+}
+
+static int reference_p0(dp_results_t *r, const case_t *c, const vibration_t *vib, int k, err_t *e)
+{
+    char name[sizeof c->preferences.reference + 32];
+    snprintf(name, sizeof name, "reference design %s", c->preferences.reference);
+    return design_p0(r, c, vib, c->design[k].level, name, e);
 }
 
 /* The ranking settings of c (preferences group) into r, P0 the origin. */
@@ -397,12 +406,11 @@ int dp_results_init_at(dp_results_t *r, const case_t *c, int m, double record_s,
     return dp_reference_point(c, m, m >= 3 ? record_s : 0, r->p0, e);
 }
 
-int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e)
+/* P0 from the design at level[] (name: how messages call it), eps_PSD by its
+ * own rig at record_s (0: c's record). */
+static int point_at(const case_t *c, const int level[CASE_NVARS], const char *name, int m,
+                    double record_s, double p0[4], err_t *e)
 {
-    memset(p0, 0, sizeof(double) * 4);
-    int k = case_find_design(c, c->preferences.reference);
-    if (k < 0)
-        return SO_OK; /* utopia: the origin (eq. 9) */
     case_t *at = case_at_record(c, record_s, e);
     if (!at)
         return SO_ERR_RUN;
@@ -410,12 +418,33 @@ int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], er
     dp_results_t r = {.c = at, .m = m};
     int rc = m >= 3 ? vibration_create(at, true, &vib, e) : SO_OK;
     if (!rc)
-        rc = reference_p0(&r, at, vib, k, e);
+        rc = design_p0(&r, at, vib, level, name, e);
     if (!rc)
         memcpy(p0, r.p0, sizeof r.p0);
     vibration_free(vib);
     free(at);
     return rc;
+}
+
+int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e)
+{
+    memset(p0, 0, sizeof(double) * 4);
+    int k = case_find_design(c, c->preferences.reference);
+    if (k < 0)
+        return SO_OK; /* utopia: the origin (eq. 9) */
+    char name[sizeof c->preferences.reference + 32];
+    snprintf(name, sizeof name, "reference design %s", c->preferences.reference);
+    return point_at(c, c->design[k].level, name, m, m >= 3 ? record_s : 0, p0, e);
+}
+
+int dp_design_point(const case_t *c, const int level[CASE_NVARS], int m, double record_s,
+                    double p0[4], err_t *e)
+{
+    memset(p0, 0, sizeof(double) * 4);
+    design_t d;
+    if (case_design_from_levels(c, level, &d, e))
+        return SO_ERR_INPUT;
+    return point_at(c, level, "the design", m, m >= 3 ? record_s : 0, p0, e);
 }
 
 int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double record_s, err_t *e)

@@ -199,6 +199,12 @@ int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double reco
  * design's objectives for m objectives, eps_PSD at record_s (0: c's own
  * record), or the origin; into p0[4]. */
 int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e);
+/* The same point from a design given by its 1-based levels (the TUI's
+ * Design screen's design as the reference): its objectives, eps_PSD by its
+ * own rig at record_s (0: c's record) — a refined front's long record, where
+ * the screen's own eps_PSD is from c's record. */
+int dp_design_point(const case_t *c, const int level[CASE_NVARS], int m, double record_s,
+                    double p0[4], err_t *e);
 
 /* Score each front member: normalized Minkowski distance + sum of weighted
  * preference terms (each in [0, 1]: total discs, distinct thicknesses - 1,

@@ -417,14 +417,19 @@ plot_t *app_new_plot(const app_t *a, int w, int h, err_t *e)
     return p;
 }
 
-/* The case's reference point (eq. 9) for an m-objective front whose eps_PSD
- * is from record_s, as the CLI's rank computes it (dp_reference_point: a
+/* The reference point (eq. 9) for an m-objective front whose eps_PSD is from
+ * record_s, as the CLI's rank computes it: the case's (dp_reference_point: a
  * named design's own objectives, eps_PSD by the rig at the front's record —
- * a refined front's long one, found by review); kept until the case or the
- * record changes. */
-static const double *case_reference_point(app_t *a, int m, double record_s)
+ * a refined front's long one, found by review) or, with rank_vs_design, the
+ * Design screen's design's the same way (dp_design_point: the screen's own
+ * eps_PSD is from the case's record, and a refined front's #19 ranked from
+ * #19 was not 0 from itself); kept until the case, the record or that design
+ * changes. */
+static const double *reference_point(app_t *a, int m, double record_s)
 {
-    if (a->rank_case && a->rank_m == m && a->rank_record == record_s &&
+    bool design = a->rank_vs_design;
+    if (a->rank_case && a->rank_m == m && a->rank_record == record_s && a->rank_design == design &&
+        (!design || !memcmp(a->rank_level, a->level, sizeof a->rank_level)) &&
         !memcmp(a->rank_case, a->c, sizeof *a->c))
         return a->rank_ok ? a->rank_p0 : NULL;
     if (!a->rank_case && !(a->rank_case = malloc(sizeof *a->rank_case))) {
@@ -434,8 +439,11 @@ static const double *case_reference_point(app_t *a, int m, double record_s)
     *a->rank_case = *a->c;
     a->rank_m = m;
     a->rank_record = record_s;
+    a->rank_design = design;
+    memcpy(a->rank_level, a->level, sizeof a->rank_level);
     err_t e = {0};
-    a->rank_ok = dp_reference_point(a->c, m, m >= 3 ? record_s : 0, a->rank_p0, &e) == SO_OK;
+    a->rank_ok = (design ? dp_design_point(a->c, a->level, m, record_s, a->rank_p0, &e)
+                         : dp_reference_point(a->c, m, record_s, a->rank_p0, &e)) == SO_OK;
     if (!a->rank_ok)
         app_say(a, true, "ranking: %s (ranked from utopia)", e.msg);
     return a->rank_ok ? a->rank_p0 : NULL;
@@ -458,16 +466,9 @@ void app_front_results(app_t *a, dp_results_t *r)
     r->weight[0] = pr->weight_total_discs;
     r->weight[1] = pr->weight_distinct_thickness;
     r->weight[2] = pr->weight_fatigue_life;
-    if (a->rank_vs_design && a->qs_ok) {
-        r->p0[0] = a->qs.eps_df;
-        r->p0[r->m - 1] = a->qs.eps_s;
-        if (r->m == 3)
-            r->p0[1] = a->psd_current && a->psd.ok ? a->psd.eps : 0.0;
-    } else if (!a->rank_vs_design) {
-        const double *p0 = case_reference_point(a, r->m, o->psd_record_s);
-        if (p0)
-            memcpy(r->p0, p0, sizeof r->p0);
-    }
+    const double *p0 = reference_point(a, r->m, o->psd_record_s);
+    if (p0)
+        memcpy(r->p0, p0, sizeof r->p0);
 }
 
 void app_rank_front(app_t *a)

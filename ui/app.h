@@ -125,6 +125,8 @@ typedef struct app {
     double dist[JOBS_MAX_FRONT], score[JOBS_MAX_FRONT];
     bool rank_vs_design;
     case_t *rank_case; /* the case the reference point was computed for */
+    bool rank_design;  /* ... from the Design screen's design (rank_level) */
+    int rank_level[CASE_NVARS];
     int rank_m;
     double rank_record; /* the front's eps_PSD record it was computed at (0: the case's) */
     double rank_p0[4];

@@ -304,6 +304,13 @@ check "the refined run followed" "Design variables (eq. 15)" 20
 keys F6
 check "Pareto ranks from design 19" "ranked by Minkowski c=2 from design 19, not normalized" 10
 if screen | grep -qE "^ +1 +1\.000 +0\.000 +2 +2 +2 +1 +1 +1 "; then ok "and #19 is 0 from itself there too"; else bad "Pareto's first row" "$(screen | grep -E '^ +1 ')"; fi
+# r: from the Design screen's design (#19's levels there): its eps_PSD at
+# the front's 32 s record too (found by review: the screen's own 2 s value,
+# or 0 before the screen's rig run had finished)
+if screen | head -1 | grep -q "design \[2 2 2 1 1 1\]"; then ok "the Design screen has #19's levels"; else bad "the Design screen's design" "$(screen | head -1)"; fi
+keys r
+check "r ranks from the Design screen's design" "from the Design screen's design" 10
+if wait_until 10 sh -c "$T capture-pane -p -t so | grep -qE '^ +1 +1\.000 +0\.000 +2 +2 +2 +1 +1 +1 '"; then ok "and #19 is 0 from it"; else bad "Pareto's first row ranked from the Design screen's design" "$(screen | grep -E '^ +1 ')"; fi
 quit
 
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log" "$RUNS"/*/run.log 2>/dev/null; then

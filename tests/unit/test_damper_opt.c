@@ -276,6 +276,42 @@ static void ga_reaches_exact_front(void **state)
     free(c);
 }
 
+/* dp_design_point (the TUI's Pareto ranked from the Design screen's design):
+ * the named reference design's levels give dp_reference_point's P0 at the
+ * same record, a longer record another eps_PSD and the same quasi-static
+ * objectives; a level outside the case refused, naming it. */
+static void design_point_is_reference_point(void **state)
+{
+    (void)state;
+    case_t *c = malloc(sizeof *c);
+    assert_int_equal(case_io_load_default(c, NULL), SO_OK);
+    snprintf(c->preferences.reference, sizeof c->preferences.reference, "19");
+    const int *l19 = c->design[case_find_design(c, "19")].level;
+    double ref[4], des[4], longer[4];
+    err_t e = {0};
+    assert_int_equal(dp_reference_point(c, 3, 0, ref, &e), SO_OK);
+    assert_int_equal(dp_design_point(c, l19, 3, 0, des, &e), SO_OK);
+    for (int k = 0; k < 4; k++)
+        assert_true(ref[k] == des[k]);
+    assert_true(des[1] > 0 && des[1] < 1); /* a rig run's value, not a failure's */
+    assert_int_equal(dp_design_point(c, l19, 3, 4.0, longer, &e), SO_OK);
+    assert_true(longer[0] == des[0] && longer[2] == des[2]);
+    assert_true(longer[1] != des[1] && longer[1] > 0 && longer[1] < 1);
+    assert_int_equal(dp_reference_point(c, 3, 4.0, ref, &e), SO_OK);
+    assert_true(ref[1] == longer[1]);
+    /* two objectives: no rig, the record does not matter */
+    assert_int_equal(dp_design_point(c, l19, 2, 4.0, des, &e), SO_OK);
+    assert_true(des[0] == longer[0] && des[1] == longer[2]);
+    int bad[CASE_NVARS];
+    memcpy(bad, l19, sizeof bad);
+    bad[VAR_NR] = c->levels[VAR_NR].n + 1;
+    assert_int_equal(dp_design_point(c, bad, 3, 0, des, &e), SO_ERR_INPUT);
+    char want[32];
+    snprintf(want, sizeof want, "outside 1..%d", c->levels[VAR_NR].n);
+    assert_non_null(strstr(e.msg, want));
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -284,6 +320,7 @@ int main(void)
         cmocka_unit_test(a_failed_design_has_defined_numbers),
         cmocka_unit_test(rank_order_total),
         cmocka_unit_test(rank_scores_match_per_row),
+        cmocka_unit_test(design_point_is_reference_point),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
