@@ -151,9 +151,12 @@ static void show_text(const runs_status_t *r)
            r->s.case_path[0] ? r->s.case_path : "built-in", r->s.host, r->s.pid, t, u);
     printf("run state: %s (%s)\nprogress: %s\nevaluations: %ld (%ld unique)\n",
            run_state_name(p->state), nsga2_stop_name(p->stop), g, p->evaluations, p->unique);
-    printf("front: %d\nbest: %s\nhypervolume: %.5g\nrate: %.0f evaluations/s\nelapsed: %.1f "
-           "s\nETA: %s\n",
-           p->front_size, b, p->hv, p->rate, p->elapsed, eta);
+    printf("front: %d\nbest: %s\n", p->front_size, b);
+    if (run_progress_has_hv(p))
+        printf("hypervolume: %.5g\n", p->hv);
+    else
+        printf("hypervolume: - (none: an enumeration's front is exact)\n");
+    printf("rate: %.0f evaluations/s\nelapsed: %.1f s\nETA: %s\n", p->rate, p->elapsed, eta);
     if (r->s.note[0])
         printf("note: %s\n", r->s.note);
     if (p->kind == RUN_OPTIMIZE && r->s.checkpoint_generation >= 0) /* what a kill loses */
@@ -223,7 +226,7 @@ static void json_run(const runs_status_t *r)
             json_num(p->best[j]);
         }
         fputs("], \"hv\": ", stdout);
-        json_num(p->hv);
+        json_num(run_progress_has_hv(p) ? p->hv : NAN);
         fputs(", \"rate\": ", stdout);
         json_num(p->rate);
         fputs(", \"elapsed\": ", stdout);

@@ -109,3 +109,8 @@ void run_progress_line(const run_progress_t *p, run_line_t *l)
         optimize_line(p, l);
     rank_field(l, p);
 }
+
+bool run_progress_has_hv(const run_progress_t *p)
+{
+    return p->kind == RUN_OPTIMIZE;
+}

@@ -7,6 +7,7 @@
 #ifndef SHOCKOPT_RUN_PROGRESS_H
 #define SHOCKOPT_RUN_PROGRESS_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "nsga2.h"
@@ -62,6 +63,9 @@ typedef struct {
  * 40 %", rate, ETA, "... of ... designs", elapsed; both then the ranks'
  * load with several ranks. */
 void run_progress_line(const run_progress_t *p, run_line_t *line);
+/* Whether p's hv is a measure: an optimization's, in its box; an enumeration
+ * has none (its front is exact and no box is made: runs show said 0). */
+bool run_progress_has_hv(const run_progress_t *p);
 /* The leading fields of line whose join by ", " fits in width characters,
  * into out (size bytes; every field: width >= size). */
 void run_line_join(const run_line_t *line, size_t width, char *out, size_t size);

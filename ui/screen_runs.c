@@ -152,9 +152,11 @@ static int detail_text(const runs_status_t *r, char line[DETAIL_LINES][DETAIL_N]
              p->kind == RUN_ENUMERATE ? "enumerate" : "optimize", runs_state_name(r->state),
              r->s.case_path[0] ? r->s.case_path : "built-in", host_of(r),
              r->lock.pid ? r->lock.pid : r->s.pid, t0, t1);
-    snprintf(line[n++], DETAIL_N,
-             "progress %s, %ld evaluations (%ld unique), front %d, HV %.4g, ETA %s", gen,
-             p->evaluations, p->unique, p->front_size, p->hv, eta);
+    char hv[32] = "";
+    if (run_progress_has_hv(p))
+        snprintf(hv, sizeof hv, ", HV %.4g", p->hv);
+    snprintf(line[n++], DETAIL_N, "progress %s, %ld evaluations (%ld unique), front %d%s, ETA %s",
+             gen, p->evaluations, p->unique, p->front_size, hv, eta);
     snprintf(line[n++], DETAIL_N, "best %s", best);
     if (r->state == RUNS_STALE) {
         const char *why = r->lock_state == RUN_LOCK_STALE_BOOT ? "ran before this boot"

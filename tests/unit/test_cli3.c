@@ -277,6 +277,9 @@ static void runs_show_enumerate(void **state)
         "t = subprocess.check_output([sys.argv[2], 'runs', 'show', d]).decode()\n"
         "assert 'front: %d\\n' % len(rows) in t, t\n"
         "assert 'best: ' + ' '.join('%.4g' % b for b in best) + '\\n' in t, t\n"
+        /* no hypervolume is measured for an enumeration: none, not 0 */
+        "assert j['hv'] is None, j['hv']\n"
+        "assert 'hypervolume: - (none' in t, t\n"
         "print(len(rows), len(best))\n";
     write_text("check.py", check);
     run_t r =
@@ -296,6 +299,13 @@ static void runs_show_enumerate(void **state)
             "&& %s runs show bi | grep '^case:'",
             bin);
     assert_string_equal(r.out, "None\ncase: built-in\n");
+    done(&r);
+    /* an optimization's is a number, in [0, 1] */
+    r = run("runs show bi --json | python3 -c 'import json, sys; "
+            "h = json.load(sys.stdin)[0][\"hv\"]; print(0 <= h <= 1)' "
+            "&& %s runs show bi | grep -c '^hypervolume: [0-9]'",
+            bin);
+    assert_string_equal(r.out, "True\n1\n");
     done(&r);
 }
 
