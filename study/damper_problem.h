@@ -26,6 +26,9 @@
  * (0 without a limit or without the rig); DP_G_MOUNT = -(the top mount's
  * peak travel on the rig, m), carried like the SE (0: the rig not run). */
 #define DP_NCON     7
+#define DP_G_BAND   0
+#define DP_G_STRESS 1
+#define DP_G_PSD    2
 #define DP_G_PSD_SE 3
 #define DP_G_YIELD  4
 #define DP_G_TRAVEL 5

@@ -330,12 +330,16 @@ int dp_write_evaluations(FILE *fp, const void *arg)
             fputs(",,,", fp); /* not simulated */
         else
             put_objectives(fp, f, r->m);
+        int rig = r->m >= 3 && !st && f[1] != DP_PSD_SKIPPED;
         if (st == 1) { /* the quasi-static part failed: no constraint known */
             for (int j = 0; j < DP_G_PSD_SE + 2; j++)
                 fputc(',', fp);
         } else {
             for (int j = 0; j < DP_G_PSD_SE; j++)
-                put_num(fp, g[j]);
+                if (j == DP_G_PSD && !rig)
+                    fputc(',', fp); /* no rig run: not judged (it read 0, "within") */
+                else
+                    put_num(fp, g[j]);
             put_travel(fp, g);
         }
         /* the second fidelity: the long record, where it was run */
@@ -345,7 +349,6 @@ int dp_write_evaluations(FILE *fp, const void *arg)
             put_num(fp, r->refined->travel[k] / MM);
         else
             fputc(',', fp);
-        int rig = r->m >= 3 && !st && f[1] != DP_PSD_SKIPPED;
         if (rig && g[DP_G_PSD_SE] != 0.0)
             put_num(fp, -g[DP_G_PSD_SE]);
         else

@@ -436,7 +436,10 @@ static void fixed_columns_and_feasible(void **state)
             "for path in sys.argv[1:]:\n"
             "    for row in csv.DictReader(l for l in open(path) if l[0] != \"#\"):\n"
             "        if row[\"status\"] != \"ok\": continue\n"
-            "        ok = all(float(row[k]) <= 0 for k in (\"band_violation\", "
+            /* psd_excess blank exactly where the rig did not run (eps_psd
+             * blank: --no-psd, or skipped): not judged; it read 0 */
+            "        assert (row[\"psd_excess\"] == \"\") == (row[\"eps_psd\"] == \"\"), row\n"
+            "        ok = all(float(row[k] or 0) <= 0 for k in (\"band_violation\", "
             "\"stress_excess\", \"psd_excess\"))\n"
             "        assert row[\"feasible\"] == (\"1\" if ok else \"0\"), row\n"
             "        n[ok] += 1\n"
