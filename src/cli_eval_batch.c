@@ -35,6 +35,7 @@ typedef struct {
     design_t d;
     /* results */
     eval_qs_t r;
+    bool qs_ok; /* the quasi-static part's values hold (a failed rig run keeps them) */
     bool psd_ok;
     double eps_psd, eps_psd_se, mount_peak; /* mount_peak: the rig's peak mount travel, m */
     sim_tracking_t tracking;                /* the rig's test as carried out */
@@ -149,7 +150,8 @@ static void eval_row(const batch_job_t *j, batch_row_t *b)
 {
     err_t e = {0};
     b->eps_psd = b->eps_psd_se = b->mount_peak = NAN;
-    if ((b->rc = evaluate_quasi_static(j->c, &b->d, &b->r, &e)) == SO_OK && j->vib) {
+    b->qs_ok = (b->rc = evaluate_quasi_static(j->c, &b->d, &b->r, &e)) == SO_OK;
+    if (b->qs_ok && j->vib) {
         vib_result_t vr = {0};
         if ((b->rc = vibration_evaluate(j->vib, j->c, &b->d, &vr, &e)) == SO_OK) {
             b->psd_ok = true;
@@ -208,17 +210,23 @@ static void write_rows(FILE *f, const batch_job_t *j)
         const double out[] = {r->eps_df,     b->eps_psd,         r->eps_s,
                               b->eps_psd_se, b->mount_peak / MM, r->critical_stress / MPA,
                               r->life};
+        /* a failed rig run keeps the quasi-static values, as a single eval
+         * does (they were blank); its rig columns are NaN, blank */
         for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
-            put(f, b->rc ? NAN : out[k]);
+            put(f, b->qs_ok ? out[k] : NAN);
+        if (b->qs_ok) {
+            fprintf(f, "%d,", r->n_out_of_band);
+            put(f, r->band_violation);
+            put(f, r->stress_excess);
+        } else {
+            fputs(",,,", f);
+        }
         if (b->rc) {
-            fputs(",,,,", f); /* the message quoted, its quotes doubled */
+            fputc(',', f); /* feasible blank: failed; the message quoted, its quotes doubled */
             csv_put_text(f, b->error, true);
             fputc('\n', f);
             continue;
         }
-        fprintf(f, "%d,", r->n_out_of_band);
-        put(f, r->band_violation);
-        put(f, r->stress_excess);
         /* a failed row is above; not judged (a rig limit under --no-psd): blank */
         dp_verdict_t v = dp_verdict(j->c, r->feasible, j->vib ? DP_RIG_RAN : DP_RIG_SKIPPED,
                                     b->eps_psd, b->mount_peak);

@@ -28,6 +28,7 @@ typedef struct {
 typedef struct {
     double eps_df, eps_s, eps_psd, eps_psd_se, mount_travel, stress, life;
     int out_of_band, feasible, rc; /* feasible -1: not judged (a rig limit, --no-psd) */
+    bool qs_ok;                    /* the quasi-static values hold (a failed rig run keeps them) */
     /* the rig's test as carried out: the point's target (its baseline's run)
      * and the design's (zeros without the rig) */
     sim_tracking_t target_tracking, tracking;
@@ -107,6 +108,7 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
     vibration_t *vib = NULL;
     vib_result_t vr = {0};
     row->eps_psd = row->eps_psd_se = row->mount_travel = NAN;
+    row->qs_ok = false;
     if ((row->rc = point_case(j, p, c, &e)) ||
         (row->rc = evaluate_quasi_static(c, j->design, &r, &e)))
         goto fail;
@@ -115,6 +117,7 @@ static void eval_point(const sweep_job_t *j, int p, case_t *c, sweep_row_t *row)
     row->stress = r.critical_stress / MPA;
     row->life = r.life;
     row->out_of_band = r.n_out_of_band;
+    row->qs_ok = true;
     /* a failed rig run is a failed point (its error); -1: not judged */
     dp_verdict_t v = dp_verdict(c, r.feasible, DP_RIG_SKIPPED, NAN, NAN);
     row->feasible = v == DP_NOT_JUDGED ? -1 : v == DP_FEASIBLE;
@@ -188,17 +191,20 @@ static void write_rows(FILE *f, const sweep_job_t *j)
         }
         const double v[] = {r->eps_df,       r->eps_s,  r->eps_psd, r->eps_psd_se,
                             r->mount_travel, r->stress, r->life};
+        /* a point whose rig run failed keeps its quasi-static values, as a
+         * single eval does (they were blank); feasible blank (failed) */
         for (int k = 0; k < 7; k++) {
-            if (!r->rc && !isnan(v[k]))
+            if (r->qs_ok && !isnan(v[k]))
                 cli_put_num(f, v[k]);
             fputc(',', f);
         }
-        if (!r->rc && r->feasible < 0) /* not judged: blank */
-            fprintf(f, "%d,,", r->out_of_band);
-        else if (!r->rc)
-            fprintf(f, "%d,%d,", r->out_of_band, r->feasible);
+        if (r->qs_ok)
+            fprintf(f, "%d,", r->out_of_band);
         else
-            fputs(",,", f);
+            fputc(',', f);
+        if (!r->rc && r->feasible >= 0) /* not judged (-1) or failed: blank */
+            fprintf(f, "%d", r->feasible);
+        fputc(',', f);
         if (r->rc) /* the message quoted, its quotes doubled */
             csv_put_text(f, r->error, true);
         fputc('\n', f);

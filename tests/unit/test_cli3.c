@@ -411,11 +411,45 @@ static void rig_test_warnings(void **state)
     free(ok);
 }
 
+/* A design or point whose rig run fails keeps its quasi-static values (as a
+ * single eval does; they were blank): eps_PSD and feasible blank, the error
+ * said.  The mount at 0.001 needs more than 5 000 steps an output interval
+ * where the baseline needs fewer. */
+static void failed_rig_keeps_quasi_static(void **state)
+{
+    (void)state;
+    write_text("vals.csv", "compression_thickness_mm,compression_discs,rebound_thickness_mm,"
+                           "rebound_discs,top_mount_force_factor,top_mount_displacement_factor\n"
+                           "0.2,7,0.2,4,0.1,0.8\n0.2,7,0.2,4,0.001,0.001\n");
+    run_t r = run("eval --designs vals.csv --set solver.max_steps=5000 > v.out; echo $?; "
+                  "python3 -c 'import csv\n"
+                  "a, b = csv.DictReader(l for l in open(\"v.out\") if l[0] != \"#\")\n"
+                  "qs = (\"eps_df\", \"eps_s\", \"critical_stress_MPa\", \"fatigue_life_cycles\", "
+                  "\"points_out_of_band\", \"band_violation\", \"stress_excess\")\n"
+                  "assert all(a[k] != \"\" and a[k] == b[k] for k in qs), (a, b)\n"
+                  "assert a[\"eps_psd\"] != \"\" and a[\"feasible\"] == \"1\", a\n"
+                  "assert b[\"eps_psd\"] == b[\"mount_travel_mm\"] == b[\"feasible\"] == \"\", b\n"
+                  "assert b[\"error\"].startswith(\"CVODE failed\"), b\n"
+                  "print(\"ok\")'");
+    assert_string_equal(r.out, "1\nok\n"); /* exit 1: a failed design */
+    done(&r);
+    /* sweep: a point whose rig fails keeps its quasi-static columns */
+    r = run("sweep -q --set damper.gas_pressure_bar=30,40 --set solver.max_steps=10");
+    const char *p = line_of(r.out, "40,");
+    assert_non_null(p);
+    double df, es;
+    assert_int_equal(sscanf(p, "40,%lf,%lf,,,,", &df, &es), 2);
+    assert_true(df > 0 && es > 0);
+    assert_non_null(strstr(p, ",0,,\"baseline design 14: CVODE failed"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rig_limit_without_rig),
         cmocka_unit_test(failed_rig_not_feasible),
+        cmocka_unit_test(failed_rig_keeps_quasi_static),
         cmocka_unit_test(batch_sweep_report_not_judged),
         cmocka_unit_test(runs_warn_unjudged_limit),
         cmocka_unit_test(designs_of_another_space),
