@@ -66,9 +66,38 @@ static int keep_text(csv_table_t *t, int row, int j, const char *s)
     return SO_OK;
 }
 
-/* Split line in place into fields (at most max); returns the count.  seps:
- * ",;" or, in a file of decimal commas, ";" alone. */
-static int split(char *line, char **field, int max, const char *seps)
+/* Whether record p ends inside a quoted field (RFC 4180: a field whose first
+ * character after blanks is '"' runs to the next lone '"', separators and
+ * line breaks in it its text, "" a quote): its record goes on on the next
+ * line.  A quote inside an unquoted field is text (12" wheel). */
+static bool quote_open(const char *p, const char *seps)
+{
+    for (;;) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '"') {
+            for (p++;; p++) {
+                if (!*p)
+                    return true;
+                if (*p == '"' && p[1] == '"')
+                    p++;
+                else if (*p == '"')
+                    break;
+            }
+            p++;
+        }
+        p += strcspn(p, seps);
+        if (!*p)
+            return false;
+        p++;
+    }
+}
+
+/* Split record line in place into fields (at most max); returns the count,
+ * or -1 with *bad at text after a quoted field's closing quote.  seps: ",;"
+ * or, in a file of decimal commas, ";" alone.  A quoted field (quote_open)
+ * loses its quotes, "" reads as one; an unquoted one its blanks around. */
+static int split(char *line, char **field, int max, const char *seps, const char **bad)
 {
     int n = 0;
     char *s = line;
@@ -78,12 +107,31 @@ static int split(char *line, char **field, int max, const char *seps)
         if (n < max)
             field[n] = s;
         n++;
-        char *end = s + strcspn(s, seps);
-        char sep = *end;
-        char *t = end;
-        while (t > s && isspace((unsigned char)t[-1]))
-            t--;
-        *t = '\0';
+        char *end, sep;
+        if (*s == '"') { /* unquote in place: the text only shrinks */
+            char *r = s + 1, *w = s;
+            while (*r && !(*r == '"' && r[1] != '"')) {
+                if (*r == '"') /* "" */
+                    r++;
+                *w++ = *r++;
+            }
+            end = *r ? r + 1 : r; /* past the closing quote (quote_open joined the lines) */
+            while (*end == ' ' || *end == '\t')
+                end++;
+            if (*end && !strchr(seps, *end)) {
+                *bad = end;
+                return -1;
+            }
+            sep = *end;
+            *w = '\0';
+        } else {
+            end = s + strcspn(s, seps);
+            sep = *end;
+            char *t = end;
+            while (t > s && isspace((unsigned char)t[-1]))
+                t--;
+            *t = '\0';
+        }
         if (!sep)
             break;
         s = end + 1;
@@ -175,6 +223,8 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
     char **field = malloc(sizeof *field * CSV_MAX_FIELDS);
     if (!field)
         return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+    char *rec = NULL; /* a record whose quoted field goes on over lines, joined */
+    size_t rec_cap = 0;
     while (getline(&line, &len, f) >= 0) {
         lineno++;
         char *p = line;
@@ -188,13 +238,61 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             continue;
         if (semi < 0) /* the first line decides: ';' separates, ',' is a decimal point */
             semi = strchr(p, ';') != NULL;
-        int n = split(p, field, CSV_MAX_FIELDS, semi ? ";" : ",;");
+        const char *seps = semi ? ";" : ",;";
+        int start = lineno;
+        if (quote_open(p, seps)) {
+            size_t used = strlen(p);
+            if (used + 1 > rec_cap) {
+                char *r = realloc(rec, used + 1);
+                if (!r) {
+                    rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                    break;
+                }
+                rec = r;
+                rec_cap = used + 1;
+            }
+            memcpy(rec, p, used + 1);
+            while (!rc && quote_open(rec, seps)) {
+                if (getline(&line, &len, f) < 0) {
+                    rc = ferror(f) ? SO_OK /* said below */
+                                   : err_set_at(e, SO_ERR_INPUT, t->path, start, NULL,
+                                                "a quoted field is not closed (no '\"' before "
+                                                "the end of the file)");
+                    break;
+                }
+                lineno++;
+                line[strcspn(line, "\r\n")] = '\0';
+                size_t add = strlen(line);
+                if (used + add + 2 > rec_cap) {
+                    char *r = realloc(rec, used + add + 2);
+                    if (!r) {
+                        rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                        break;
+                    }
+                    rec = r;
+                    rec_cap = used + add + 2;
+                }
+                rec[used++] = '\n'; /* the line break is the field's text */
+                memcpy(rec + used, line, add + 1);
+                used += add;
+            }
+            if (rc || ferror(f))
+                break;
+            p = rec;
+        }
+        const char *bad = NULL;
+        int n = split(p, field, CSV_MAX_FIELDS, seps, &bad);
+        if (n < 0) {
+            rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL,
+                            "text after a quoted field's closing quote: '%.20s'", bad);
+            break;
+        }
         if (semi) /* "0,13" is 0.13 (a header name keeps its text, ',' read as '.') */
             for (int j = 0; j < n && j < CSV_MAX_FIELDS; j++)
                 for (char *q = field[j]; (q = strchr(q, ',')); q++)
                     *q = '.';
         if (n > CSV_MAX_FIELDS) {
-            rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL, "more than %d columns",
+            rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL, "more than %d columns",
                             CSV_MAX_FIELDS);
             break;
         }
@@ -217,7 +315,7 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
             break;
         }
-        if ((rc = store_row(t, field, n, lineno, e)))
+        if ((rc = store_row(t, field, n, start, e)))
             break;
     }
     /* getline's -1 before the end: a read error, or its buffer's growth failed */
@@ -225,6 +323,7 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
         rc = err_set(e, SO_ERR_INPUT, "%s: read error: %s", t->path, strerror(errno));
     else if (!rc && !feof(f))
         rc = err_set(e, SO_ERR_RUN, "%s: line %d: out of memory", t->path, lineno + 1);
+    free(rec);
     free(field);
     free(line);
     return rc;
@@ -443,7 +542,9 @@ void csv_put_double(FILE *f, double v)
 
 void csv_put_text(FILE *f, const char *s, bool always)
 {
-    if (!always && !s[strcspn(s, ",;\"\r\n")]) {
+    size_t n = strlen(s);
+    bool blank_end = n && (strchr(" \t", s[0]) || strchr(" \t", s[n - 1])); /* the reader trims */
+    if (!always && !blank_end && !s[strcspn(s, ",;\"\r\n")]) {
         fputs(s, f);
         return;
     }

@@ -6,7 +6,10 @@
  * mark is ignored; fields are separated by ',' or, when the first line that is
  * not a comment has a ';', by ';' alone and a ',' in a number is its decimal
  * point (a spreadsheet's export in a decimal-comma locale: "v;F" then
- * "0,13;205").  The first line that
+ * "0,13;205").  A field may be quoted (RFC 4180, as spreadsheets and
+ * csv_put_text write): a '"' first opens it, the next lone '"' closes it,
+ * separators and line breaks between are its text and "" is a quote; a row's
+ * line is where its record starts.  The first line that
  * is not a comment is the header when any of its fields is not a number, and
  * columns are then found by header name.  Every value must be a finite
  * number (an empty cell reads as missing); errors name the file, the line and
@@ -29,7 +32,7 @@ int csv_table_read(const char *path, csv_table_t **out, err_t *e);
 void csv_table_free(csv_table_t *t);
 /* The same for a file with text columns (shockopt's evaluations.csv and
  * doubt.csv): a cell that is not a number reads as NaN and keeps its text,
- * csv_table_text.  Fields are split at every ',' (no quoting). */
+ * csv_table_text. */
 int csv_table_read_text(const char *path, csv_table_t **out, err_t *e);
 /* The text of cell (i, j) when it is not a number (csv_table_read_text),
  * else NULL.  csv_table_number refuses such a cell ("'x' is not a number"):
@@ -68,7 +71,8 @@ const char *csv_format_double(char buf[CSV_NUM_LEN], double v);
 void csv_put_double(FILE *f, double v);
 /* Write s as one CSV field (RFC 4180): in double quotes with its quotes
  * doubled when it holds a comma, a semicolon (this reader's other
- * separator), a quote, CR or LF, or always is set; else as it is. */
+ * separator), a quote, CR or LF, begins or ends with a blank (the reader
+ * trims unquoted fields), or always is set; else as it is. */
 void csv_put_text(FILE *f, const char *s, bool always);
 
 #endif

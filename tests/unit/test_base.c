@@ -292,6 +292,71 @@ static void csv_errors_name_line_and_column(void **state)
     assert_non_null(strstr(e.msg, "not a regular file"));
 }
 
+/* RFC 4180 quoting, as spreadsheets export and csv_put_text writes: quoted
+ * headers and numbers read as unquoted ones (a quoted header was "no column
+ * 'velocity_m_per_s'"), separators, "" and line breaks inside quotes are the
+ * field's text, a row's line is where its record starts; an open quote or
+ * text after a closing one refused at its line. */
+static void csv_quoted_fields(void **state)
+{
+    (void)state;
+    char p[512];
+    path_in(p, sizeof p, "q.csv");
+    put_file(p, "\"velocity_m_per_s\", \"force_N\" ,note\n\"0.1\",\"500\",\"a, b; c\"\n"
+                "0.5,1200,\"say \"\"hi\"\"\nnext line\"\n1.0, \"1800\",12\" wheel\n");
+    csv_table_t *t;
+    err_t e = {0};
+    assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_rows(t), 3);
+    assert_int_equal(csv_table_cols(t), 3);
+    assert_string_equal(csv_table_name(t, 0), "velocity_m_per_s");
+    assert_string_equal(csv_table_name(t, 1), "force_N");
+    assert_close(csv_table_value(t, 0, 0), 0.1, 0, 0);
+    assert_close(csv_table_value(t, 0, 1), 500, 0, 0);
+    assert_string_equal(csv_table_text(t, 0, 2), "a, b; c");
+    assert_string_equal(csv_table_text(t, 1, 2), "say \"hi\"\nnext line");
+    assert_close(csv_table_value(t, 2, 1), 1800, 0, 0);
+    assert_string_equal(csv_table_text(t, 2, 2), "12\" wheel"); /* a quote inside: text */
+    assert_int_equal(csv_table_line(t, 1), 3);
+    assert_int_equal(csv_table_line(t, 2), 5); /* after a record of two lines */
+    csv_table_free(t);
+    /* what csv_put_text writes reads back */
+    const char *texts[] = {"plain", "a,b", "q\"uote", "semi;colon", "two\nlines", "", " lead"};
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fputs("n,text\n", f);
+    for (int i = 0; i < 7; i++) {
+        fprintf(f, "%d,", i);
+        csv_put_text(f, texts[i], i == 5);
+        fputc('\n', f);
+    }
+    fclose(f);
+    assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_rows(t), 7);
+    for (int i = 0; i < 7; i++) {
+        const char *got = csv_table_text(t, i, 1);
+        if (i == 5) /* empty reads as missing */
+            continue;
+        assert_non_null(got);
+        assert_string_equal(got, texts[i]);
+    }
+    assert_true(isnan(csv_table_value(t, 5, 1)));
+    csv_table_free(t);
+    /* refusals name the record's line */
+    put_file(p, "v,F\n0.1,2\n0.2,\"3\n0.3,4\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 3);
+    assert_non_null(strstr(e.msg, "not closed"));
+    put_file(p, "v,F\n0.1,\"2\" 5\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 2);
+    assert_non_null(strstr(e.msg, "after a quoted field's closing quote"));
+    /* a quoted text in a numeric column is still refused where strict */
+    put_file(p, "v,F\n0.1,\"x\"\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "'x' is not a number"));
+}
+
 static void csv_long_line_is_one_row(void **state)
 {
     (void)state;
@@ -441,6 +506,7 @@ int main(void)
         cmocka_unit_test(csv_by_header_name),
         cmocka_unit_test(csv_errors_name_line_and_column),
         cmocka_unit_test(csv_long_line_is_one_row),
+        cmocka_unit_test(csv_quoted_fields),
         cmocka_unit_test(band_rules),
         cmocka_unit_test(band_edits_keep_the_nominal),
         cmocka_unit_test(grid_ends_exact),
