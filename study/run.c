@@ -312,6 +312,7 @@ int run_create(const case_t *c, const run_options_t *o, run_t **out, err_t *e)
     }
     *r->c = *c;
     r->o = *o;
+    run_case_absolute(o->case_path, r->case_abs, sizeof r->case_abs);
     if (!r->o.cancel)
         r->o.cancel = &r->own_cancel;
     r->p = (run_progress_t){.kind = o->kind,

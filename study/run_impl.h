@@ -66,6 +66,11 @@ struct run {
     double progress_at;   /* monotonic s of the last write (< 0: none yet) */
     bool progress_failed; /* its write error said once */
     char said[320];       /* the last line said to keep */
+    /* progress.cfg's case: o.case_path made absolute at the start (realpath),
+     * so that a TUI or runs command in another directory finds it (a run
+     * started from elsewhere with -c cases/x.cfg had been loaded relative to
+     * the TUI's directory); "-" and "" as given */
+    char case_abs[512];
 };
 
 /* dir's checkpoint's run record into rec: SO_OK, or SO_ERR_INPUT (no
@@ -73,6 +78,10 @@ struct run {
 int run_record_read(const char *dir, nsga2_run_t *rec, err_t *e);
 /* The run record of r (its options, the case's digest) into r->record. */
 int run_record_make(run_t *r, err_t *e);
+/* The case file given (NULL: built-in, "-": standard input) as an absolute
+ * path into out: "" for the built-in case, "-" and a path realpath cannot
+ * resolve (or one longer than n) as given. */
+void run_case_absolute(const char *given, char *out, size_t n);
 /* rec (the checkpoint's) against r's: every item that determines the run
  * agrees, or SO_ERR_INPUT naming the one that differs. */
 int run_record_check(const run_t *r, const nsga2_run_t *rec, err_t *e);

@@ -188,12 +188,19 @@ static int record_options(const run_t *r, nsga2_run_t *rec, err_t *e)
                : nsga2_run_add(rec, "refine", e, "off");
 }
 
+void run_case_absolute(const char *given, char *out, size_t n)
+{
+    char abs[PATH_MAX];
+    snprintf(out, n, "%s",
+             !given                                                          ? ""
+             : strcmp(given, "-") && realpath(given, abs) && strlen(abs) < n ? abs
+                                                                             : given);
+}
+
 int run_record_make(run_t *r, err_t *e)
 {
     nsga2_run_t *rec = r->record;
-    const char *given = r->o.case_path;
-    char abs[PATH_MAX];
-    const char *cp = !given ? "" : strcmp(given, "-") && realpath(given, abs) ? abs : given;
+    const char *given = r->o.case_path, *cp = r->case_abs;
     memset(rec, 0, sizeof *rec);
     int rc = case_io_digest(r->c, rec->digest, e);
     if (!rc)

@@ -220,7 +220,7 @@ int run_write_progress(run_t *r, bool force, err_t *e)
                          .checkpoint_generation = r->files_generation};
     if (r->p.m == 3)
         s.psd_record_s = r->refined ? r->refined->record_s : r->c->excitation.record;
-    snprintf(s.case_path, sizeof s.case_path, "%s", r->o.case_path ? r->o.case_path : "");
+    snprintf(s.case_path, sizeof s.case_path, "%s", r->case_abs);
     if (gethostname(s.host, sizeof s.host) != 0)
         snprintf(s.host, sizeof s.host, "?");
     s.host[sizeof s.host - 1] = '\0';

@@ -33,7 +33,7 @@
 /* What a run's process says of itself (progress.cfg). */
 typedef struct {
     run_progress_t p;
-    char case_path[512]; /* as the run was given it; "" the built-in case */
+    char case_path[512]; /* absolute (run_case_absolute; older runs: as given); "" built-in */
     char host[256];
     long pid;
     long long started, updated; /* wall clock, s since the epoch (started: the first start) */

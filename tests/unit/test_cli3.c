@@ -444,6 +444,29 @@ static void failed_rig_keeps_quasi_static(void **state)
     done(&r);
 }
 
+/* progress.cfg names the case by its absolute path: the TUI's Runs screen
+ * and `runs show` in another directory load the run's case from it (a run
+ * started with -c p.cfg in sub/ had been read as p.cfg of the reader's
+ * directory); the checkpoint keeps the path as given beside it. */
+static void run_case_path_absolute(void **state)
+{
+    (void)state;
+    run_t r = run("--version >/dev/null && mkdir -p sub && %s case default > sub/p.cfg && cd sub "
+                  "&& %s optimize --no-psd -c p.cfg --pop 8 --gens 1 --out ../ra 2>/dev/null && "
+                  "cd .. && pwd -P && sed -n 's/^case = \"\\(.*\\)\";$/\\1/p' ra/progress.cfg && "
+                  "grep -c '\"case_given=p.cfg\"' ra/checkpoint.cfg && R=$PWD/ra && cd / && "
+                  "%s runs show $R | grep '^case:'",
+                  bin, bin, bin);
+    assert_int_equal(r.status, 0);
+    char want[2200];
+    int n = (int)strcspn(r.out, "\n"); /* the work directory, pwd's */
+    assert_true(r.out[0] == '/' && n < 1000);
+    snprintf(want, sizeof want, "%.*s\n%.*s/sub/p.cfg\n1\ncase: %.*s/sub/p.cfg\n", n, r.out, n,
+             r.out, n, r.out);
+    assert_string_equal(r.out, want);
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -454,6 +477,7 @@ int main(void)
         cmocka_unit_test(runs_warn_unjudged_limit),
         cmocka_unit_test(designs_of_another_space),
         cmocka_unit_test(runs_show_enumerate),
+        cmocka_unit_test(run_case_path_absolute),
         cmocka_unit_test(side_by_side_names),
         cmocka_unit_test(rig_test_warnings),
     };

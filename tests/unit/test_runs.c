@@ -380,9 +380,11 @@ static void the_runs_folder(void **state)
     done(&r);
     r = run("runs list --json");
     const char *p = strstr(r.out, "\"name\": \"small-2");
-    if (!p || !strstr(p, "\"state\": \"finished\", \"kind\": \"enumerate\", \"case\": "
-                         "\"small.cfg\""))
-        fail_msg("runs list --json:\n%s", r.out);
+    char want_case[700]; /* the case by its absolute path (run_case_absolute) */
+    snprintf(want_case, sizeof want_case,
+             "\"state\": \"finished\", \"kind\": \"enumerate\", \"case\": \"%s/small.cfg\"", dir);
+    if (!p || !strstr(p, want_case))
+        fail_msg("runs list --json:\n%s\nwant %s", r.out, want_case);
     /* an enumeration has no checkpoint: null, not -1 (found by review) */
     const char *q = strstr(p, "\"checkpoint_generation\": ");
     if (!q || strncmp(q + 25, "null", 4))
