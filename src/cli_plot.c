@@ -328,7 +328,7 @@ static int plot_output(const plot_args_t *a, plot_t *p)
         if (rc)
             return rc;
         const plot_t *one = p;
-        picture_plots_write(&one, 1, (picture_format_t)a->picture, w, h, a->out, NULL, &e);
+        picture_plots_write(&one, 1, (picture_format_t)a->picture, w, h, NULL, a->out, NULL, &e);
         picture_release_fonts();
     }
     if (!e.code && a->picture < 0)

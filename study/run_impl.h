@@ -71,6 +71,7 @@ struct run {
      * started from elsewhere with -c cases/x.cfg had been loaded relative to
      * the TUI's directory); "-" and "" as given */
     char case_abs[512];
+    double refine_t0; /* monotonic s the refine's pass started (run_on_refine) */
 };
 
 /* dir's checkpoint's run record into rec: SO_OK, or SO_ERR_INPUT (no

@@ -169,6 +169,13 @@ void run_on_refine(void *arg, int done, int total)
     double t = run_now();
     r->p.elapsed += t - r->elapsed_at;
     r->elapsed_at = t;
+    /* ETA of the refine's pass (a race's rung) from its own pace: its runs
+     * are of one record, alike in cost (it said the last generation's 0) */
+    if (done == 0)
+        r->refine_t0 = t;
+    r->p.eta = r->p.refine_done > 0 ? (t - r->refine_t0) / r->p.refine_done *
+                                          (total - r->p.refine_done)
+                                    : NAN;
     run_write_progress(r, done == 0, NULL);
     if (r->o.events.progress)
         r->o.events.progress(&r->p, NULL, r->o.events.arg);

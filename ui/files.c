@@ -241,8 +241,8 @@ static reaction_t write_picture(app_t *a, void *ctx, const char *t)
 {
     screen_t *s = ctx;
     const plot_t *p[SCREEN_MAX_PLOTS];
-    char name[64];
-    int n = s->ops->plots ? s->ops->plots(s, a, p, name, sizeof name) : 0;
+    char name[256], caption[256] = "";
+    int n = s->ops->plots ? s->ops->plots(s, a, p, name, caption, sizeof name) : 0;
     err_t e = {0};
     int fmt = picture_format_require(t, &e);
     if (fmt < 0) {
@@ -254,8 +254,8 @@ static reaction_t write_picture(app_t *a, void *ctx, const char *t)
         return REACT_DRAW;
     }
     long long bytes = -1;
-    int rc = picture_plots_write(p, n, (picture_format_t)fmt, PICTURE_PLOT_W, PICTURE_PLOT_H, t,
-                                 &bytes, &e);
+    int rc = picture_plots_write(p, n, (picture_format_t)fmt, PICTURE_PLOT_W, PICTURE_PLOT_H,
+                                 caption, t, &bytes, &e);
     picture_release_fonts(); /* as a command that drew pictures does: nothing kept */
     if (rc) {
         app_say(a, true, "%s; no picture written", e.msg);
@@ -300,8 +300,8 @@ static reaction_t typed_picture(app_t *a, void *ctx, const char *t)
 reaction_t files_picture(app_t *a, screen_t *s)
 {
     const plot_t *p[SCREEN_MAX_PLOTS];
-    char name[64], def[LINE_EDIT_MAX];
-    if (!s->ops->plots || s->ops->plots(s, a, p, name, sizeof name) == 0) {
+    char name[256], caption[256], def[LINE_EDIT_MAX];
+    if (!s->ops->plots || s->ops->plots(s, a, p, name, caption, sizeof name) == 0) {
         app_say(a, true, "%s shows no plot: nothing to write as a picture", s->ops->name);
         return REACT_DRAW;
     }

@@ -459,12 +459,14 @@ int picture_write(picture_t *pic, const char *path, err_t *e)
 }
 
 int picture_plots_write(const plot_t *const *p, int n, picture_format_t fmt, double w, double h,
-                        const char *path, long long *bytes, err_t *e)
+                        const char *caption, const char *path, long long *bytes, err_t *e)
 {
     if (n < 1)
         return err_set(e, SO_ERR_INPUT, "%s: no plot to draw", path);
     picture_t *pic = NULL;
     int rc = picture_create(fmt, n * w, h, 1, &pic, e);
+    if (!rc && caption)
+        snprintf(pic->caption, sizeof pic->caption, "%s", caption);
     for (int i = 0; !rc && i < n; i++)
         picture_plot(pic, p[i], i * w, 0, w, h);
     if (!rc)

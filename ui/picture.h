@@ -79,10 +79,13 @@ int picture_write(picture_t *pic, const char *path, err_t *e);
  * the TUI's I: plots p[0..n) side by side, each in a w x h box (the
  * picture n w x h, a pixel a unit in a PNG), drawn as picture_plot draws
  * them into a picture of format fmt and written to path atomically
- * (picture_write).  *bytes (may be NULL): the size of the file written.
- * SO_OK, or an error naming the file with e set (nothing written then). */
+ * (picture_write).  caption (NULL or ""): what the titles go on with
+ * ("design 19 [3 7 3 4 1 8]": the TUI's plots name the design in its
+ * header, a picture has none).  *bytes (may be NULL): the size of the file
+ * written.  SO_OK, or an error naming the file with e set (nothing written
+ * then). */
 int picture_plots_write(const plot_t *const *p, int n, picture_format_t fmt, double w, double h,
-                        const char *path, long long *bytes, err_t *e);
+                        const char *caption, const char *path, long long *bytes, err_t *e);
 
 /* Finishes an SVG picture and writes it to f as an element to inline in an
  * HTML page: the XML declaration left out, its <title> and <desc> as in a

@@ -31,6 +31,7 @@ struct picture {
     membuf_t out;
     textlog_t text;
     char title[256];
+    char caption[256]; /* appended to every plot's title (picture_plots_write) */
 };
 
 /* The font (DejaVu Sans, fontconfig's) at size, bold or not. */

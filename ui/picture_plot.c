@@ -309,14 +309,17 @@ void picture_plot(picture_t *pic, const plot_t *p, double x, double y, double w,
     double fs = fmin(fmax(fmin(w / 55, h / 34), 6), PICTURE_FS_MAX * grow), ts = 1.1 * fs;
     cairo_save(cr);
     picture_font(cr, ts, true); /* the title, smaller until it fits */
-    double tw = picture_text_width(cr, plot_title(p));
+    char title[600];
+    snprintf(title, sizeof title, "%s%s%s", plot_title(p), pic->caption[0] ? ", " : "",
+             pic->caption);
+    double tw = picture_text_width(cr, title);
     if (tw > w)
         ts *= w / tw;
     cairo_set_source_rgb(cr, 0, 0, 0);
     picture_font(cr, ts, true);
-    picture_put(pic, x + w / 2, y + 1.1 * fs, 0.5, plot_title(p));
+    picture_put(pic, x + w / 2, y + 1.1 * fs, 0.5, title);
     if (!pic->title[0])
-        snprintf(pic->title, sizeof pic->title, "%s", plot_title(p));
+        snprintf(pic->title, sizeof pic->title, "%.255s", title);
     double top = y + 1.6 * fs;
     top += legend(pic, p, x + fs, top, w - 2 * fs, fs, false) + 0.4 * fs;
     frame_t f;

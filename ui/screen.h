@@ -67,8 +67,10 @@ typedef struct screen_ops {
      * SCREEN_MAX_PLOTS; as its next frame draws them, built by the same
      * calls; kept by the screen until then), for I's picture of them
      * (files_picture), and that picture's file name without its extension
-     * ("curves") into name; returns how many, 0 when it shows none */
-    int (*plots)(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n);
+     * ("curves") into name, what the titles go on with in the picture
+     * ("design 19 [3 7 3 4 1 8]": the screen's header says it) into caption
+     * (n bytes each); returns how many, 0 when it shows none */
+    int (*plots)(screen_t *s, app_t *a, const plot_t **p, char *name, char *caption, size_t n);
     const screen_key_t *keys; /* its own keys (before every screen's) */
     int nkeys;
 } screen_ops_t;

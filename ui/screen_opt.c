@@ -49,9 +49,10 @@ static plot_t *front_plot(const app_t *a, int w, int h, err_t *e)
 
 /* I: the front so far as draw draws it (also where the terminal leaves it
  * no room), kept until the next I, as front-so-far.png. */
-static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
+static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, char *caption, size_t n)
 {
     opt_screen_t *os = (opt_screen_t *)s;
+    caption[0] = '\0'; /* its title says what it is */
     plot_free(os->shown);
     os->shown = NULL;
     err_t e = {0};

@@ -247,9 +247,10 @@ static void draw_projections(const screen_t *s, app_t *a)
 /* I: the projections as draw_projections draws them, kept in ps->shown
  * until the next I (or fini), as front.png; the first titled with the
  * front's size (the screen has no room for a title). */
-static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
+static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, char *caption, size_t n)
 {
     pareto_screen_t *ps = (pareto_screen_t *)s;
+    caption[0] = '\0'; /* its titles say what they are */
     free_shown(ps);
     if (a->opt->n == 0)
         return 0;

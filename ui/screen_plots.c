@@ -189,7 +189,7 @@ static void draw(screen_t *s, app_t *a)
 
 /* I: the plot shown, as its picture curves.png (-diff: F - F_ref, -zoom:
  * the band velocities), psd.png (-diff), stress.png or sn.png. */
-static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
+static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, char *caption, size_t n)
 {
     plots_screen_t *ps = (plots_screen_t *)s;
     err_t e = {0};
@@ -198,6 +198,18 @@ static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, size_t n)
     bool diff = ps->difference && (ps->kind == KIND_FORCE || ps->kind == KIND_PSD);
     snprintf(name, n, "%s%s%s", kinds[ps->kind].file, diff ? "-diff" : "",
              ps->zoom && ps->kind == KIND_FORCE ? "-zoom" : "");
+    /* the design (named when the case names its levels) and, on the PSD
+     * plot, its eps_PSD, as `shockopt plot -o` titles it: the header that
+     * says it on the screen is not in the picture */
+    const char *named = "";
+    for (int k = 0; k < a->c->n_designs && !named[0]; k++)
+        if (!memcmp(a->c->design[k].level, a->level, sizeof a->level))
+            named = a->c->design[k].name;
+    int len =
+        snprintf(caption, n, "design %s%s[%d %d %d %d %d %d]", named, named[0] ? " " : "",
+                 a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
+    if (ps->kind == KIND_PSD && a->psd_current && a->psd.ok && len > 0 && (size_t)len < n)
+        snprintf(caption + len, n - (size_t)len, ", eps_PSD %.4f", a->psd.eps);
     p[0] = ps->plot;
     return 1;
 }

@@ -148,6 +148,17 @@ static int detail_text(const runs_status_t *r, char line[DETAIL_LINES][DETAIL_N]
     const run_progress_t *p = &r->s.p;
     int n = 0;
     snprintf(line[n++], DETAIL_N, "%s", r->dir);
+    if (!r->have_progress) { /* no progress.cfg: no kind, case or pid to tell (it said pid 0) */
+        if (r->lock_state != RUN_LOCK_FREE) {
+            when(r->lock.started, "%Y-%m-%d %H:%M:%S", t0, sizeof t0);
+            snprintf(line[n++], DETAIL_N, "%s: %s pid %ld on host %s holds its lock, started %s",
+                     runs_state_name(r->state), r->lock.command[0] ? r->lock.command : "a run",
+                     r->lock.pid, host_of(r), t0);
+        } else
+            snprintf(line[n++], DETAIL_N, "%s: no progress.cfg%s%s", runs_state_name(r->state),
+                     r->s.note[0] ? ": " : "", r->s.note);
+        return n;
+    }
     snprintf(line[n++], DETAIL_N, "%s %s, case %s, host %s, pid %ld, started %s, updated %s",
              p->kind == RUN_ENUMERATE ? "enumerate" : "optimize", runs_state_name(r->state),
              r->s.case_path[0] ? r->s.case_path : "built-in", host_of(r),

@@ -61,13 +61,29 @@ check "its default name" "write the plot as a picture: stress.png"
 keys C-u figs/stress.svg Enter
 check "the SVG is written" "wrote figs/stress.svg: SVG, 800x500 pt, "
 svg="$WORK/figs/stress.svg"
-if grep -q '<title>critical disc stress vs rod speed</title>' "$svg" 2>/dev/null &&
+# the title names the design, as `shockopt plot -o` does (the screen's
+# header, which says it there, is not in the picture)
+if grep -q '<title>critical disc stress vs rod speed, design 19 \[3 7 3 4 1 8\]</title>' "$svg" 2>/dev/null &&
     grep -q '^|v| \[m/s\]$' "$svg" && grep -q '^σ \[MPa\]$' "$svg"; then
-    ok "its <title> and <desc> hold the plot's title and axis labels"
+    ok "its <title> and <desc> hold the plot's title, the design and axis labels"
 else
     bad "its <title> and <desc>" "$(grep -o '<title>.*</title>' "$svg" 2>&1)" \
         "$(sed -n '/<desc>/,/<\/desc>/p' "$svg" 2>&1 | head -20)"
 fi
+# the PSD plot's picture: with the design's eps_PSD (the rig's run done)
+keys Left
+check "the PSD plot" "rod acceleration" 10
+psd_done() { ! screen | grep -q "computing"; }
+wait_until 30 psd_done
+keys I C-u figs/psd.svg Enter
+check "the PSD SVG is written" "wrote figs/psd.svg: SVG" 10
+if grep -qE '<title>.*, design 19 \[3 7 3 4 1 8\], eps_PSD 0\.[0-9]{4}</title>' "$WORK/figs/psd.svg" 2>/dev/null; then
+    ok "its title has the design and its eps_PSD"
+else
+    bad "the PSD picture's title" "$(grep -o '<title>.*</title>' "$WORK/figs/psd.svg" 2>&1)"
+fi
+keys Right # back on the stress plot
+check "back on the stress plot" "critical disc stress vs rod speed"
 keys Right I
 check "the next default: the last picture's directory and format" \
     "write the plot as a picture: figs/sn.svg"

@@ -91,6 +91,9 @@ mkdir "$RUNS/junk"
 echo "not a run" > "$RUNS/junk/run.log"
 keys J / C-u junk Enter
 check "a directory without progress.cfg on the Runs screen" "/junk: row"
+# its detail lines say what is there, not an optimization's fields (it
+# said "optimize ..., pid 0")
+if screen | grep -qF "no progress.cfg" && ! screen | grep -qE "pid 0\b"; then ok "its detail: no progress.cfg, no pid 0"; else bad "the detail of a directory without progress.cfg" "$(screen | tail -6)"; fi
 keys l
 said_no_run() { whole_screen | grep -qF "$RUNS/junk has no progress.cfg: not a run, or its files are gone (nothing loaded)"; }
 if wait_until 10 said_no_run; then ok "l on it is refused, naming it and progress.cfg"; else bad "l on a directory without progress.cfg" "$(screen | tail -4)"; fi
@@ -106,11 +109,12 @@ rm -rf "$RUNS/junk"
 # a run still setting up (its lock held, no progress.cfg yet) is starting,
 # not "not a run" (found by review)
 mkdir "$RUNS/starting"
-sleep 600 &
+sleep 600 >/dev/null 2>&1 </dev/null & # not on the test's output: a bail-out would leave meson waiting for it
 starter=$!
 printf 'pid %s\nhost %s\nboot -\nstarted %s\nproc_start 0\ncommand optimize\n' "$starter" "$(hostname)" "$(date +%s)" > "$RUNS/starting/run.lock"
 keys J / C-u starting Enter
 check "a run still setting up on the Runs screen" "/starting: row"
+if screen | grep -qF "optimize pid $starter on host" && ! screen | grep -qE "pid 0\b"; then ok "its detail: the lock's command and pid"; else bad "the detail of a run still setting up" "$(screen | tail -6)"; fi
 keys l
 said_starting() { whole_screen | grep -qF "$RUNS/starting is starting (its run holds the lock, no progress.cfg yet)"; }
 if wait_until 10 said_starting; then ok "l on it says it is starting"; else bad "l on a run still setting up" "$(screen | tail -4)"; fi
@@ -212,7 +216,7 @@ quit
 # replaced by this script) followed on the Design screen for HEADER_S s
 fake=$RUNS/fast
 mkdir -p "$fake"
-sleep 600 &
+sleep 600 >/dev/null 2>&1 </dev/null & # not on the test's output: a bail-out would leave meson waiting for it
 holder=$!
 printf 'pid %s\nhost %s\nboot -\nstarted %s\nproc_start 0\ncommand optimize\n' "$holder" "$(hostname)" "$(date +%s)" > "$fake/run.lock"
 progress() { # progress GENERATION: progress.cfg replaced (rename) as a run does it

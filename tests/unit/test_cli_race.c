@@ -96,8 +96,16 @@ static void a_cancelled_race_keeps_what_it_evaluated(void **state)
     (void)state;
     run_t r = run("enumerate --threads 2 --race --out rc & pid=$!; for i in $(seq 1200); do "
                   "grep -q 'refine_done = [1-9]' rc/progress.cfg 2>/dev/null && break; sleep "
-                  "0.05; done; kill -INT $pid; wait $pid");
+                  "0.05; done; cp rc/progress.cfg mid.cfg; kill -INT $pid; wait $pid");
     assert_int_equal(r.status, 130);
+    /* while it refines, the ETA is the pass's own (it said the last
+     * generation's, 0): a positive number of seconds */
+    run_t eta = run("--version >/dev/null; sed -n 's/^eta = \\(.*\\);$/\\1/p' mid.cfg");
+    char *end;
+    double eta_s = strtod(eta.out, &end);
+    if (!(end != eta.out && eta_s > 0 && eta_s < 1e6))
+        fail_msg("eta in progress.cfg while refining: '%s'", eta.out);
+    done(&eta);
     if (!strstr(r.err, "(cancelled),") || !strstr(r.err, "on the partial front") ||
         strstr(r.err, " 0 on the partial front"))
         fail_msg("%s", r.err);

@@ -196,7 +196,8 @@ static void plots_side_by_side(void **state)
     err_t e = {0};
     long long bytes = 0;
     snprintf(path, sizeof path, "%s/two.png", dir);
-    assert_int_equal(picture_plots_write(pp, 2, PICTURE_PNG, 300, 200, path, &bytes, &e), SO_OK);
+    assert_int_equal(picture_plots_write(pp, 2, PICTURE_PNG, 300, 200, NULL, path, &bytes, &e),
+                     SO_OK);
     FILE *f = fopen(path, "rb");
     assert_non_null(f);
     unsigned char h[24];
@@ -208,12 +209,22 @@ static void plots_side_by_side(void **state)
     assert_int_equal((h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19], 600);
     assert_int_equal((h[20] << 24) | (h[21] << 16) | (h[22] << 8) | h[23], 200);
     snprintf(path, sizeof path, "%s/two.svg", dir);
-    assert_int_equal(picture_plots_write(pp, 2, PICTURE_SVG, 300, 200, path, NULL, &e), SO_OK);
+    assert_int_equal(picture_plots_write(pp, 2, PICTURE_SVG, 300, 200, NULL, path, NULL, &e),
+                     SO_OK);
     char *b = slurp(path);
     assert_non_null(b);
     assert_non_null(strstr(b, "<title>left plot</title>"));
     assert_non_null(strstr(b, "\nright plot\n"));
     assert_non_null(strstr(b, "\nv [m/s]\n"));
+    free(b);
+    /* a caption goes on every title (the TUI's design) */
+    assert_int_equal(picture_plots_write(pp, 2, PICTURE_SVG, 300, 200, "design 19 [3 7 3 4 1 8]",
+                                         path, NULL, &e),
+                     SO_OK);
+    b = slurp(path);
+    assert_non_null(b);
+    assert_non_null(strstr(b, "<title>left plot, design 19 [3 7 3 4 1 8]</title>"));
+    assert_non_null(strstr(b, "\nright plot, design 19 [3 7 3 4 1 8]\n"));
     free(b);
     snprintf(path, sizeof path, "%s/two.jpg", dir);
     assert_int_equal(picture_format_require(path, &e), -1);
