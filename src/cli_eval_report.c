@@ -309,7 +309,11 @@ int eval_report_items(const case_t *c, const eval_one_t *one, eval_item_t *it)
     ITEM("-", r->eps_s, "eps_s");
     ITEM("MPa", r->critical_stress / MPA, "critical stress");
     ITEM("cycles", r->life, "fatigue life");
-    ITEM("-", (double)total_discs(&r->design), "discs");
+    int distinct, extra = listed_discs(c, &r->design, &distinct);
+    (void)distinct;
+    /* every disc, a listed stack's other entries too, as the text's "in all"
+     * (it counted the design's alone) */
+    ITEM("-", (double)(total_discs(&r->design) + extra), "discs in all");
     ITEM("-", (double)(npts_of(r) - r->n_out_of_band), "points in band");
     dp_verdict_t v = eval_verdict(c, one); /* not judged: no number, the cell says it */
     ITEM("-", v == DP_NOT_JUDGED ? NAN : (double)(v == DP_FEASIBLE), "feasible");

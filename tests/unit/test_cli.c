@@ -401,6 +401,11 @@ static void listed_stack_discs_counted(void **state)
     r = run("eval --no-psd --design 19");
     assert_non_null(strstr(r.out, "\n  11 discs in all, 1 distinct thickness\n"));
     done(&r);
+    /* side by side the same count (it was the design's 11) */
+    r = run("eval -c tap.cfg --no-psd --design 19 --design 3 | grep '^discs in all ' | tr -s ' '");
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "discs in all - 14 15 1\n");
+    done(&r);
 }
 
 static void solver_failure_exit_1(void **state)
