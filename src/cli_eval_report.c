@@ -572,6 +572,24 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
                 one->level[3], one->level[4], one->level[5]);
     else
         fputs("null", f);
+    /* the design's physical values, named as the CSV files' columns (a
+     * --values design has no levels, and a levels design said none) */
+    const design_t *d = &r->design;
+    const double dv[CASE_NVARS] = {d->thickness[DIR_COMPRESSION] / MM,
+                                   d->discs[DIR_COMPRESSION],
+                                   d->thickness[DIR_REBOUND] / MM,
+                                   d->discs[DIR_REBOUND],
+                                   d->force_factor,
+                                   d->displacement_factor};
+    static const char *const names[CASE_NVARS] = {
+        "compression_thickness_mm", "compression_discs",
+        "rebound_thickness_mm",     "rebound_discs",
+        "top_mount_force_factor",   "top_mount_displacement_factor"};
+    for (int k = 0; k < CASE_NVARS; k++) {
+        fprintf(f, "%s\"%s\": ", k ? ", " : ", \"values\": {", names[k]);
+        cli_json_num(f, dv[k]);
+    }
+    fputc('}', f);
     fprintf(f, ",\n  \"eps_df\": ");
     cli_json_num(f, r->eps_df);
     fprintf(f, ", \"eps_s\": ");

@@ -467,6 +467,29 @@ static void run_case_path_absolute(void **state)
     done(&r);
 }
 
+/* eval --json names each design's physical values, as the CSV columns do
+ * (a --values design had only its label; levels null) */
+static void eval_json_values(void **state)
+{
+    (void)state;
+    const char *show = "| python3 -c 'import json, sys\n"
+                       "a = json.load(sys.stdin)[\"designs\"][0]\n"
+                       "print(a[\"levels\"], sorted(a[\"values\"].items()))'";
+    run_t r = run("eval --no-psd --values h_c=0.25,n_c=7,h_r=0.2,n_r=4,s_f=0.1,s_x=0.8 --json %s "
+                  "&& %s eval --no-psd --design 19 --json %s",
+                  show, bin, show);
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    assert_string_equal(
+        r.out, "None [('compression_discs', 7), ('compression_thickness_mm', 0.25), "
+               "('rebound_discs', 4), ('rebound_thickness_mm', 0.2), "
+               "('top_mount_displacement_factor', 0.8), ('top_mount_force_factor', 0.1)]\n"
+               "[3, 7, 3, 4, 1, 8] [('compression_discs', 7), ('compression_thickness_mm', 0.2), "
+               "('rebound_discs', 4), ('rebound_thickness_mm', 0.2), "
+               "('top_mount_displacement_factor', 0.8), ('top_mount_force_factor', 0.1)]\n");
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -478,6 +501,7 @@ int main(void)
         cmocka_unit_test(designs_of_another_space),
         cmocka_unit_test(runs_show_enumerate),
         cmocka_unit_test(run_case_path_absolute),
+        cmocka_unit_test(eval_json_values),
         cmocka_unit_test(side_by_side_names),
         cmocka_unit_test(rig_test_warnings),
     };
