@@ -66,36 +66,59 @@ static int keep_text(csv_table_t *t, int row, int j, const char *s)
     return SO_OK;
 }
 
-/* Whether record p ends inside a quoted field (RFC 4180: a field whose first
- * character after blanks is '"' runs to the next lone '"', separators and
- * line breaks in it its text, "" a quote): its record goes on on the next
- * line.  A quote inside an unquoted field is text (12" wheel). */
-static bool quote_open(const char *p, const char *seps)
+/* Scans p, the rest of a record, from inside a quoted field or not: whether
+ * it ends inside one (RFC 4180: a field whose first character after blanks
+ * is '"' runs to the next lone '"', separators and line breaks in it its
+ * text, "" a quote), its record then going on on the next line; *semi (may
+ * be NULL) set when a ';' separates two fields (outside quotes).  A quote
+ * inside an unquoted field is text (12" wheel).  Each line is scanned once
+ * (a record over many lines had been rescanned from its start: quadratic). */
+static bool quotes_open_after(const char *p, const char *seps, bool inside, bool *semi)
 {
     for (;;) {
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '"') {
-            for (p++;; p++) {
-                if (!*p)
-                    return true;
-                if (*p == '"' && p[1] == '"')
-                    p++;
-                else if (*p == '"')
-                    break;
-            }
-            p++;
+        if (!inside) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            inside = *p == '"';
+            p += inside;
+        }
+        for (; inside; p++) {
+            if (!*p)
+                return true;
+            if (*p == '"' && p[1] == '"')
+                p++;
+            else if (*p == '"')
+                inside = false;
         }
         p += strcspn(p, seps);
         if (!*p)
             return false;
+        if (*p == ';' && semi)
+            *semi = true;
         p++;
     }
 }
 
+/* A field of a decimal-comma file (';' separates) that reads as a number
+ * with its ',' as '.' ("0,13") gets '.'; any other keeps its commas (a
+ * header's or a note's text). */
+static void decimal_comma(char *s)
+{
+    char buf[64];
+    size_t n = strlen(s);
+    if (!strchr(s, ',') || n >= sizeof buf)
+        return;
+    for (size_t i = 0; i <= n; i++)
+        buf[i] = s[i] == ',' ? '.' : s[i];
+    char *end;
+    (void)strtod(buf, &end);
+    if (end != buf && *end == '\0')
+        memcpy(s, buf, n);
+}
+
 /* Split record line in place into fields (at most max); returns the count,
  * or -1 with *bad at text after a quoted field's closing quote.  seps: ",;"
- * or, in a file of decimal commas, ";" alone.  A quoted field (quote_open)
+ * or, in a file of decimal commas, ";" alone.  A quoted field (quotes_open_after)
  * loses its quotes, "" reads as one; an unquoted one its blanks around. */
 static int split(char *line, char **field, int max, const char *seps, const char **bad)
 {
@@ -115,7 +138,7 @@ static int split(char *line, char **field, int max, const char *seps, const char
                     r++;
                 *w++ = *r++;
             }
-            end = *r ? r + 1 : r; /* past the closing quote (quote_open joined the lines) */
+            end = *r ? r + 1 : r; /* past the closing quote (the lines were joined) */
             while (*end == ' ' || *end == '\t')
                 end++;
             if (*end && !strchr(seps, *end)) {
@@ -236,61 +259,73 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             p++;
         if (*p == '#' || *p == '\0')
             continue;
-        if (semi < 0) /* the first line decides: ';' separates, ',' is a decimal point */
-            semi = strchr(p, ';') != NULL;
+        if (semi < 0) {        /* the first line decides: ';' separates, ',' is a decimal point */
+            bool seen = false; /* a ';' between fields, not one quoted in a note */
+            (void)quotes_open_after(p, ",;", false, &seen);
+            semi = seen;
+        }
         const char *seps = semi ? ";" : ",;";
         int start = lineno;
-        if (quote_open(p, seps)) {
+        if (quotes_open_after(p, seps, false, NULL)) {
             size_t used = strlen(p);
+            bool open = true, stop = false;
             if (used + 1 > rec_cap) {
-                char *r = realloc(rec, used + 1);
+                char *r = realloc(rec, used + 1 > 2 * rec_cap ? used + 1 : 2 * rec_cap);
                 if (!r) {
                     rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
                     break;
                 }
                 rec = r;
-                rec_cap = used + 1;
+                rec_cap = used + 1 > 2 * rec_cap ? used + 1 : 2 * rec_cap;
             }
             memcpy(rec, p, used + 1);
-            while (!rc && quote_open(rec, seps)) {
+            while (open) {
                 if (getline(&line, &len, f) < 0) {
-                    rc = ferror(f) ? SO_OK /* said below */
-                                   : err_set_at(e, SO_ERR_INPUT, t->path, start, NULL,
-                                                "a quoted field is not closed (no '\"' before "
-                                                "the end of the file)");
+                    if (feof(f) && !ferror(f))
+                        rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL,
+                                        "a quoted field is not closed (no '\"' before the end "
+                                        "of the file)");
+                    stop = true; /* else a read error or no memory: said below */
                     break;
                 }
                 lineno++;
                 line[strcspn(line, "\r\n")] = '\0';
-                size_t add = strlen(line);
-                if (used + add + 2 > rec_cap) {
-                    char *r = realloc(rec, used + add + 2);
+                size_t add = strlen(line), need = used + add + 2;
+                if (need > rec_cap) { /* doubling: a long record costs its length */
+                    size_t nc = need > 2 * rec_cap ? need : 2 * rec_cap;
+                    char *r = realloc(rec, nc);
                     if (!r) {
                         rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                        stop = true;
                         break;
                     }
                     rec = r;
-                    rec_cap = used + add + 2;
+                    rec_cap = nc;
                 }
                 rec[used++] = '\n'; /* the line break is the field's text */
                 memcpy(rec + used, line, add + 1);
                 used += add;
+                open = quotes_open_after(line, seps, true, NULL);
             }
-            if (rc || ferror(f))
+            if (stop)
                 break;
             p = rec;
         }
         const char *bad = NULL;
         int n = split(p, field, CSV_MAX_FIELDS, seps, &bad);
         if (n < 0) {
-            rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL,
+            /* the line of the text in a record over several: the record's last
+             * less the line breaks after it (split has left those as they were) */
+            int at = lineno;
+            for (const char *q = bad; *q; q++)
+                at -= *q == '\n';
+            rc = err_set_at(e, SO_ERR_INPUT, t->path, at, NULL,
                             "text after a quoted field's closing quote: '%.20s'", bad);
             break;
         }
-        if (semi) /* "0,13" is 0.13 (a header name keeps its text, ',' read as '.') */
+        if (semi) /* "0,13" is 0.13 */
             for (int j = 0; j < n && j < CSV_MAX_FIELDS; j++)
-                for (char *q = field[j]; (q = strchr(q, ',')); q++)
-                    *q = '.';
+                decimal_comma(field[j]);
         if (n > CSV_MAX_FIELDS) {
             rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL, "more than %d columns",
                             CSV_MAX_FIELDS);

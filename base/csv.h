@@ -4,8 +4,8 @@
  *
  * Lines starting with '#' and blank lines are skipped; a UTF-8 byte-order
  * mark is ignored; fields are separated by ',' or, when the first line that is
- * not a comment has a ';', by ';' alone and a ',' in a number is its decimal
- * point (a spreadsheet's export in a decimal-comma locale: "v;F" then
+ * not a comment has a ';' between fields (not in quotes), by ';' alone and a
+ * ',' in a field that then reads as a number is its decimal point (a spreadsheet's export in a decimal-comma locale: "v;F" then
  * "0,13;205").  A field may be quoted (RFC 4180, as spreadsheets and
  * csv_put_text write): a '"' first opens it, the next lone '"' closes it,
  * separators and line breaks between are its text and "" is a quote; a row's

@@ -10,6 +10,7 @@
 #include "atomic_file.h"
 #include "bands.h"
 #include "csv.h"
+#include <time.h>
 #include "err.h"
 #include "grid.h"
 
@@ -321,19 +322,20 @@ static void csv_quoted_fields(void **state)
     assert_int_equal(csv_table_line(t, 2), 5); /* after a record of two lines */
     csv_table_free(t);
     /* what csv_put_text writes reads back */
-    const char *texts[] = {"plain", "a,b", "q\"uote", "semi;colon", "two\nlines", "", " lead"};
+    const char *texts[] = {"plain",      "a,b", "q\"uote", "semi;colon",
+                           "two\nlines", "",    " lead",   "trail\t"};
     FILE *f = fopen(p, "w");
     assert_non_null(f);
     fputs("n,text\n", f);
-    for (int i = 0; i < 7; i++) {
+    for (int i = 0; i < 8; i++) {
         fprintf(f, "%d,", i);
         csv_put_text(f, texts[i], i == 5);
         fputc('\n', f);
     }
     fclose(f);
     assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
-    assert_int_equal(csv_table_rows(t), 7);
-    for (int i = 0; i < 7; i++) {
+    assert_int_equal(csv_table_rows(t), 8);
+    for (int i = 0; i < 8; i++) {
         const char *got = csv_table_text(t, i, 1);
         if (i == 5) /* empty reads as missing */
             continue;
@@ -351,6 +353,46 @@ static void csv_quoted_fields(void **state)
     assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
     assert_int_equal(e.line, 2);
     assert_non_null(strstr(e.msg, "after a quoted field's closing quote"));
+    /* the text after a closing quote named at its own line, in a record of two */
+    put_file(p, "v,F,n\n0.1,2,\"a\nb\" x\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 3);
+    /* a ';' quoted in the first line's note does not make it a decimal-comma
+     * file (found by review: csv_put_text quotes a ';') */
+    put_file(p, "velocity_m_per_s,force_N,\"note; x\"\n0.1,500,a\n");
+    assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_cols(t), 3);
+    assert_string_equal(csv_table_name(t, 2), "note; x");
+    assert_close(csv_table_value(t, 0, 1), 500, 0, 0);
+    csv_table_free(t);
+    /* a decimal-comma file: quoted numbers read with ',' as '.', a note keeps
+     * its commas (it read "a. b") */
+    put_file(p, "v;F;note\n0,1;\"500,5\";\"a, b\"\n\"0,5\";1200;x\n");
+    assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
+    assert_close(csv_table_value(t, 0, 0), 0.1, 0, 0);
+    assert_close(csv_table_value(t, 0, 1), 500.5, 0, 0);
+    assert_string_equal(csv_table_text(t, 0, 2), "a, b");
+    assert_close(csv_table_value(t, 1, 0), 0.5, 0, 0);
+    csv_table_free(t);
+    /* a record over 200 000 lines reads in linear time (each line scanned
+     * once: rescanning the record was quadratic, 5 s for 80 000 lines) */
+    f = fopen(p, "w");
+    assert_non_null(f);
+    fputs("v,F,note\n0.1,500,\"start\n", f);
+    for (int i = 0; i < 200000; i++)
+        fprintf(f, "line %d\n", i);
+    fputs("end\"\n0.5,1200,x\n", f);
+    fclose(f);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    assert_int_equal(csv_table_rows(t), 2);
+    assert_int_equal(csv_table_line(t, 1), 200004);
+    double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    print_message("a record of 200 002 lines read in %.3f s\n", secs);
+    assert_true(secs < 5.0);
+    csv_table_free(t);
     /* a quoted text in a numeric column is still refused where strict */
     put_file(p, "v,F\n0.1,\"x\"\n");
     assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
