@@ -71,7 +71,10 @@ struct run {
      * started from elsewhere with -c cases/x.cfg had been loaded relative to
      * the TUI's directory); "-" and "" as given */
     char case_abs[512];
-    double refine_t0; /* monotonic s the refine's pass started (run_on_refine) */
+    /* the refine's pass (run_on_refine): monotonic s its clock started, its
+     * total and its done then */
+    double refine_t0;
+    int refine_pass_total, refine_pass_done0;
 };
 
 /* dir's checkpoint's run record into rec: SO_OK, or SO_ERR_INPUT (no

@@ -171,11 +171,17 @@ void run_on_refine(void *arg, int done, int total)
     r->elapsed_at = t;
     /* ETA of the refine's pass (a race's rung) from its own pace: its runs
      * are of one record, alike in cost (it said the last generation's 0) */
-    if (done == 0)
+    /* a pass starts at its done 0, or where its total changes (a race's
+     * rung 0 reports its first batch first: the clock had stayed at 0 and the
+     * ETA been the machine's uptime over done, found by review) */
+    if (done == 0 || total != r->refine_pass_total || r->refine_t0 <= 0) {
         r->refine_t0 = t;
-    r->p.eta = r->p.refine_done > 0 ? (t - r->refine_t0) / r->p.refine_done *
-                                          (total - r->p.refine_done)
-                                    : NAN;
+        r->refine_pass_total = total;
+        r->refine_pass_done0 = done;
+    }
+    int did = r->p.refine_done - r->refine_pass_done0; /* in this pass, since its clock */
+    r->p.eta =
+        did > 0 && t > r->refine_t0 ? (t - r->refine_t0) / did * (total - r->p.refine_done) : NAN;
     run_write_progress(r, done == 0, NULL);
     if (r->o.events.progress)
         r->o.events.progress(&r->p, NULL, r->o.events.arg);

@@ -95,16 +95,23 @@ static void a_cancelled_race_keeps_what_it_evaluated(void **state)
 {
     (void)state;
     run_t r = run("enumerate --threads 2 --race --out rc & pid=$!; for i in $(seq 1200); do "
-                  "grep -q 'refine_done = [1-9]' rc/progress.cfg 2>/dev/null && break; sleep "
-                  "0.05; done; cp rc/progress.cfg mid.cfg; kill -INT $pid; wait $pid");
+                  "cp rc/progress.cfg mid.cfg 2>/dev/null && grep -q 'refine_done = [1-9]' "
+                  "mid.cfg && grep -q '^eta = [0-9]' mid.cfg && break; sleep 0.05; done; "
+                  "kill -INT $pid; wait $pid");
     assert_int_equal(r.status, 130);
-    /* while it refines, the ETA is the pass's own (it said the last
-     * generation's, 0): a positive number of seconds */
-    run_t eta = run("--version >/dev/null; sed -n 's/^eta = \\(.*\\);$/\\1/p' mid.cfg");
-    char *end;
-    double eta_s = strtod(eta.out, &end);
-    if (!(end != eta.out && eta_s > 0 && eta_s < 1e6))
-        fail_msg("eta in progress.cfg while refining: '%s'", eta.out);
+    /* while it refines, the ETA is the pass's own pace (it said the last
+     * generation's 0, then, in a race's rung 0, the machine's uptime over the
+     * designs done: found by review): positive, and no more than the run's
+     * whole elapsed time per design done, twice over, for those left */
+    run_t eta = run("--version >/dev/null; for k in eta elapsed refine_done refine_total; do sed "
+                    "-n \"s/^$k = \\(.*\\);$/\\1/p\" mid.cfg | tr -d L; done | tr '\\n' ' '");
+    double eta_s = 0, elapsed = 0, rdone = 0, rtotal = 0;
+    if (sscanf(eta.out, "%lf %lf %lf %lf", &eta_s, &elapsed, &rdone, &rtotal) != 4 ||
+        !(eta_s > 0 && rdone > 0 && rtotal > rdone &&
+          eta_s <= 2 * elapsed / rdone * (rtotal - rdone)))
+        fail_msg("eta, elapsed, done, total in progress.cfg while refining: '%s'", eta.out);
+    print_message("while refining: eta %.3g s, elapsed %.3g s, %g of %g\n", eta_s, elapsed, rdone,
+                  rtotal);
     done(&eta);
     if (!strstr(r.err, "(cancelled),") || !strstr(r.err, "on the partial front") ||
         strstr(r.err, " 0 on the partial front"))
