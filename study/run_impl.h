@@ -4,6 +4,7 @@
 #ifndef SHOCKOPT_RUN_IMPL_H
 #define SHOCKOPT_RUN_IMPL_H
 
+#include <limits.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdbool.h>
@@ -70,7 +71,7 @@ struct run {
      * so that a TUI or runs command in another directory finds it (a run
      * started from elsewhere with -c cases/x.cfg had been loaded relative to
      * the TUI's directory); "-" and "" as given */
-    char case_abs[512];
+    char case_abs[PATH_MAX];
     /* the refine's pass (run_on_refine): monotonic s its clock started, its
      * total and its done then */
     double refine_t0;

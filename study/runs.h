@@ -19,6 +19,7 @@
 #ifndef SHOCKOPT_RUNS_H
 #define SHOCKOPT_RUNS_H
 
+#include <limits.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -33,7 +34,7 @@
 /* What a run's process says of itself (progress.cfg). */
 typedef struct {
     run_progress_t p;
-    char case_path[512]; /* absolute (run_case_absolute; older runs: as given); "" built-in */
+    char case_path[PATH_MAX]; /* absolute (run_case_absolute; older runs: as given); "" built-in */
     char host[256];
     long pid;
     long long started, updated; /* wall clock, s since the epoch (started: the first start) */

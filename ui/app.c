@@ -613,7 +613,7 @@ static int run_case_of(const char *dir, case_t *c, char *path, size_t n, err_t *
         return case_io_load_file(path, c, e);
     if (runs_progress_read(dir, &p, e))
         return SO_ERR_INPUT;
-    snprintf(path, n, "%s", p.case_path);
+    snprintf(path, n, "%.*s", (int)n - 1, p.case_path); /* shown; the load takes it whole */
     return case_io_load(p.case_path[0] ? p.case_path : NULL, c, e);
 }
 

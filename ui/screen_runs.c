@@ -159,7 +159,7 @@ static int detail_text(const runs_status_t *r, char line[DETAIL_LINES][DETAIL_N]
                      r->s.note[0] ? ": " : "", r->s.note);
         return n;
     }
-    snprintf(line[n++], DETAIL_N, "%s %s, case %s, host %s, pid %ld, started %s, updated %s",
+    snprintf(line[n++], DETAIL_N, "%s %s, case %.800s, host %s, pid %ld, started %s, updated %s",
              p->kind == RUN_ENUMERATE ? "enumerate" : "optimize", runs_state_name(r->state),
              r->s.case_path[0] ? r->s.case_path : "built-in", host_of(r),
              r->lock.pid ? r->lock.pid : r->s.pid, t0, t1);

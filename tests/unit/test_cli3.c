@@ -465,6 +465,20 @@ static void run_case_path_absolute(void **state)
              r.out, n, r.out);
     assert_string_equal(r.out, want);
     done(&r);
+    /* an absolute path past 512 characters kept whole (progress.cfg and the
+     * checkpoint's record; found by review: it fell back to the path given) */
+    r = run("--version >/dev/null && L=$(printf 'x%%.0s' $(seq 120)) && D=$L/$L/$L/$L/$L && "
+            "mkdir -p $D && %s case default > $D/p.cfg && cd $D && %s optimize --no-psd -c p.cfg "
+            "--pop 8 --gens 1 --out r 2>/dev/null && A=$(pwd -P)/p.cfg && echo ${#A} && grep -c "
+            "\"^case = \\\"$A\\\";\" r/progress.cfg && grep -c \"\\\"case=$A\\\"\" "
+            "r/checkpoint.cfg",
+            bin, bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    long len = strtol(r.out, NULL, 10);
+    assert_true(len > 600);
+    assert_non_null(strstr(r.out, "\n1\n1\n"));
+    done(&r);
 }
 
 /* eval --json names each design's physical values, as the CSV columns do
