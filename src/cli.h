@@ -132,7 +132,5 @@ int cli_csv_header_text(char *buf, size_t len, const cli_command_t *cmd, const c
  * infinities (JSON has neither). */
 void cli_json_str(FILE *f, const char *s);
 void cli_json_num(FILE *f, double v);
-/* "19 [3 7 3 4 1 8]" from a name and levels (level NULL: the name alone). */
-void cli_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len);
 
 #endif

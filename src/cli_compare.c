@@ -381,7 +381,7 @@ int cli_compare(int argc, char **argv)
     f = out.f;
     sf = sout.f;
     char dl[300];
-    cli_design_label(label, have ? level : NULL, dl, sizeof dl);
+    dp_design_label(label, have ? level : NULL, dl, sizeof dl);
     if ((rc = cli_csv_header(f, &cli_cmd_compare, a.case_path, c, dl, argc, argv)))
         goto cleanup;
     write_points(f, &ms, m);

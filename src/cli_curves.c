@@ -68,7 +68,7 @@ int cli_curves(int argc, char **argv)
         goto cleanup;
     f = out.f;
     char dl[300];
-    cli_design_label(label, have_levels ? level : NULL, dl, sizeof dl);
+    dp_design_label(label, have_levels ? level : NULL, dl, sizeof dl);
     double vcav; /* where a chamber reaches the floor (damper.h); rebound: never */
     if ((rc = cli_csv_header(f, &cli_cmd_curves, a.case_path, c, dl, argc, argv))) {
     } else if (damper_cavitation_velocity(dm, DIR_COMPRESSION, &vcav, &e) != SO_OK ||

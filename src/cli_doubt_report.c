@@ -23,7 +23,7 @@ static void label(const case_t *c, const double *x, char *buf, size_t n)
     for (int k = 0; k < c->n_designs && !name; k++)
         if (!memcmp(c->design[k].level, lv, sizeof lv))
             name = c->design[k].name;
-    cli_design_label(name, lv, buf, n);
+    dp_design_label(name, lv, buf, n);
 }
 
 static const double *xi(const doubt_t *d, int i)

@@ -150,7 +150,7 @@ static int eval_write(FILE *f, const eval_args_t *a, const case_t *c, const eval
         char dl[EVAL_MAX_DESIGNS * 40] = "";
         for (int k = 0, l = 0; k < n && l < (int)sizeof dl; k++) {
             char one[300];
-            cli_design_label(all[k].label, all[k].have_levels ? all[k].level : NULL, one,
+            dp_design_label(all[k].label, all[k].have_levels ? all[k].level : NULL, one,
                              sizeof one);
             l += snprintf(dl + l, sizeof dl - (size_t)l, "%s%s", k ? "; " : "", one);
         }

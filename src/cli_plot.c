@@ -293,7 +293,9 @@ static int plot_design(const plot_args_t *a, const case_t *c, plot_t *p)
     }
     if (!rc) { /* the design (and eps_PSD) in the plot's title */
         char t[1600];
-        snprintf(t, sizeof t, "%s, design %s", plot_title(p), label);
+        char dl[300]; /* its name and levels, as the TUI's pictures and '# design:' lines */
+        dp_design_label(label, have_levels ? level : NULL, dl, sizeof dl);
+        snprintf(t, sizeof t, "%s, design %s", plot_title(p), dl);
         for (int i = 0; i < in.n_overlay; i++)
             snprintf(t + strlen(t), sizeof t - strlen(t), "%s%s", i ? ", " : " with ", olabel[i]);
         if (isfinite(eps))

@@ -305,7 +305,7 @@ int report_digest(const report_args_t *a, const case_t *c, const report_set_t *s
     char dl[REPORT_MAX * 300] = "";
     for (int i = 0; i < s->n; i++) {
         char one[300];
-        cli_design_label(s->one[i].label, s->one[i].have_levels ? s->one[i].level : NULL, one,
+        dp_design_label(s->one[i].label, s->one[i].have_levels ? s->one[i].level : NULL, one,
                          sizeof one);
         snprintf(dl + strlen(dl), sizeof dl - strlen(dl), "%s%s", i ? "; " : "", one);
     }

@@ -353,7 +353,7 @@ int cli_sweep(int argc, char **argv)
     if (rc)
         goto cleanup;
     char dl[300];
-    cli_design_label(label, have ? level : NULL, dl, sizeof dl);
+    dp_design_label(label, have ? level : NULL, dl, sizeof dl);
     if ((rc = cli_csv_header(f, &cli_cmd_sweep, a.case_path, c, dl, argc, argv)))
         goto cleanup;
     write_rows(f, &j);

@@ -520,16 +520,6 @@ int cli_table_column(const csv_table_t *t, const char *map, const char *role,
 
 /* ------------------------------------------------------------ header comments */
 
-void cli_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len)
-{
-    if (level)
-        snprintf(buf, len, "%s%s[%d %d %d %d %d %d]", name && *name != '[' ? name : "",
-                 name && *name != '[' ? " " : "", level[0], level[1], level[2], level[3], level[4],
-                 level[5]);
-    else
-        snprintf(buf, len, "%s", name ? name : "");
-}
-
 int cli_csv_header(FILE *f, const cli_command_t *cmd, const char *case_path, const case_t *c,
                    const char *design, int argc, char **argv)
 {

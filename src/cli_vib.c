@@ -87,7 +87,7 @@ static int load_case_design(const vib_opts_t *v, const char *cmd, case_t *c, des
     char name[256];
     if ((rc = cli_pick_design_ex(cmd, c, v->levels, v->values, d, level, &have, name, sizeof name)))
         return rc;
-    cli_design_label(name, have ? level : NULL, label, len);
+    dp_design_label(name, have ? level : NULL, label, len);
     return EXIT_OK;
 }
 

@@ -266,3 +266,13 @@ int dp_records_about_text(const dp_records_about_t *a, char *buf, size_t len, er
     fclose(f);
     return rc;
 }
+
+void dp_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len)
+{
+    if (level)
+        snprintf(buf, len, "%s%s[%d %d %d %d %d %d]", name && *name != '[' ? name : "",
+                 name && *name != '[' ? " " : "", level[0], level[1], level[2], level[3], level[4],
+                 level[5]);
+    else
+        snprintf(buf, len, "%s", name ? name : "");
+}

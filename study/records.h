@@ -61,6 +61,10 @@ typedef struct {
  * nothing written: lines with an unknown digest would not say what made the
  * file.  Write errors show in ferror(f). */
 int dp_records_about_write(FILE *f, const dp_records_about_t *a, err_t *e);
+/* A design as the '# design:' lines, plot titles and the TUI's pictures name
+ * it: "19 [3 7 3 4 1 8]", "[3 7 3 4 1 8]" unnamed (level NULL: the name
+ * alone, e.g. a --values design's) into buf (len bytes). */
+void dp_design_label(const char *name, const int level[CASE_NVARS], char *buf, size_t len);
 /* The same into buf (len bytes); SO_ERR_RUN also when it does not fit. */
 int dp_records_about_text(const dp_records_about_t *a, char *buf, size_t len, err_t *e);
 

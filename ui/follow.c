@@ -206,6 +206,7 @@ static void take_progress(opt_status_t *o, const runs_status_t *s)
     if (p->m)
         o->m = p->m;
     o->refining = p->state == RUN_REFINING;
+    o->has_hv = run_progress_has_hv(p);
     o->refine_done = p->refine_done;
     o->refine_total = p->refine_total;
     o->refine_screened = s->s.refine_screened;

@@ -143,6 +143,7 @@ typedef struct {
      * when the case has excitation.long_record_s: the candidates re-run at
      * the long record; then the front above is the long-record one */
     bool refining;
+    bool has_hv; /* its hv is a measure (run_progress_has_hv: not an enumeration's) */
     int refine_done, refine_total;
     long refine_screened;
     double psd_record_s;   /* the record of the front's eps_PSD: 0 = not run */

@@ -222,7 +222,10 @@ static void draw(screen_t *s, app_t *a)
     char eta[32] = "-"; /* not known yet (setting up, no rate), or the run is over */
     if (o->running && isfinite(p->eta) && p->eta >= 0)
         snprintf(eta, sizeof eta, "%.0f s", p->eta);
-    app_print(y++, 3, "hypervolume %.5g, elapsed %.1f s, ETA %s", p->hv, p->elapsed, eta);
+    char hv[32] = "-"; /* an enumeration's: none (run_progress_has_hv) */
+    if (o->has_hv)
+        snprintf(hv, sizeof hv, "%.5g", p->hv);
+    app_print(y++, 3, "hypervolume %s, elapsed %.1f s, ETA %s", hv, p->elapsed, eta);
     char dir[1024];
     follow_dir(a->follow, dir, sizeof dir);
     line[0] = '\0';

@@ -198,16 +198,16 @@ static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, char *capt
     bool diff = ps->difference && (ps->kind == KIND_FORCE || ps->kind == KIND_PSD);
     snprintf(name, n, "%s%s%s", kinds[ps->kind].file, diff ? "-diff" : "",
              ps->zoom && ps->kind == KIND_FORCE ? "-zoom" : "");
-    /* the design (named when the case names its levels) and, on the PSD
-     * plot, its eps_PSD, as `shockopt plot -o` titles it: the header that
-     * says it on the screen is not in the picture */
-    const char *named = "";
-    for (int k = 0; k < a->c->n_designs && !named[0]; k++)
+    /* the design (named when the case names its levels: dp_design_label)
+     * and, on the PSD plot, its eps_PSD, as `shockopt plot -o` titles it:
+     * the header that says it on the screen is not in the picture */
+    const char *named = NULL;
+    for (int k = 0; k < a->c->n_designs && !named; k++)
         if (!memcmp(a->c->design[k].level, a->level, sizeof a->level))
             named = a->c->design[k].name;
-    int len =
-        snprintf(caption, n, "design %s%s[%d %d %d %d %d %d]", named, named[0] ? " " : "",
-                 a->level[0], a->level[1], a->level[2], a->level[3], a->level[4], a->level[5]);
+    char dl[300];
+    dp_design_label(named, a->level, dl, sizeof dl);
+    int len = snprintf(caption, n, "design %s", dl);
     if (ps->kind == KIND_PSD && a->psd_current && a->psd.ok && len > 0 && (size_t)len < n)
         snprintf(caption + len, n - (size_t)len, ", eps_PSD %.4f", a->psd.eps);
     p[0] = ps->plot;

@@ -76,7 +76,8 @@ while [ $sent -lt "$NKEYS" ]; do
         sent=$((sent + 1))
     elif [ $r -lt 10 ]; then # a paste: 20..80 characters at once
         p=""
-        for _ in $(seq $((20 + RANDOM % 60))); do rand_letter; p+=$LETTER; done
+        len=$((20 + RANDOM % 60)) # drawn here: $(seq $((RANDOM ...))) drew it in a subshell
+        for ((k = 0; k < len; k++)); do rand_letter; p+=$LETTER; done
         p=${p//q/}
         $T send-keys -t so -l "$p" 2>/dev/null
         sent=$((sent + ${#p}))

@@ -305,6 +305,8 @@ $BIN case default | sed -e 's/compression_thickness_mm = \[.*\];/compression_thi
 if grep -v '^#' "$WORK/lr/pareto.csv" | grep -q '^1,1,0,2,2,2,1,1,1,'; then ok "pareto.csv: #19 first, 0 from itself"; else bad "pareto.csv's first row" "$(grep -v '^#' "$WORK/lr/pareto.csv" | sed -n 2p)"; fi
 start -c ref.cfg --run lr
 check "the refined run followed" "Design variables (eq. 15)" 20
+keys F5 # an enumeration has no hypervolume: none, not 0 (run_progress_has_hv)
+check "Optimize: the enumeration's hypervolume is none" "hypervolume -, elapsed" 10
 keys F6
 check "Pareto ranks from design 19" "ranked by Minkowski c=2 from design 19, not normalized" 10
 if screen | grep -qE "^ +1 +1\.000 +0\.000 +2 +2 +2 +1 +1 +1 "; then ok "and #19 is 0 from itself there too"; else bad "Pareto's first row" "$(screen | grep -E '^ +1 ')"; fi
