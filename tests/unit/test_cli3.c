@@ -438,7 +438,9 @@ static void failed_rig_keeps_quasi_static(void **state)
     const char *p = line_of(r.out, "40,");
     assert_non_null(p);
     double df, es;
-    assert_int_equal(sscanf(p, "40,%lf,%lf,,,,", &df, &es), 2);
+    int at = 0;
+    assert_int_equal(sscanf(p, "40,%lf,%lf%n", &df, &es, &at), 2);
+    assert_true(!strncmp(p + at, ",,,,", 4)); /* eps_PSD, its SE, the travel: blank */
     assert_true(df > 0 && es > 0);
     assert_non_null(strstr(p, ",0,,\"baseline design 14: CVODE failed"));
     done(&r);
