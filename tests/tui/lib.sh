@@ -15,7 +15,13 @@ tui_lib_init() {
 }
 # the pids of the runs going in WORK/runs (their run.lock)
 tui_lib_runs() { sed -n 's/^pid //p' "$WORK"/runs/*/run.lock 2>/dev/null; }
+# helper processes a test started (a lock holder's sleep): killed at the end
+# too, should the test bail out before it does (a background sleep ignores
+# the runs' SIGINT)
+TUI_LIB_PIDS=""
+tui_lib_kill_later() { TUI_LIB_PIDS="$TUI_LIB_PIDS $1"; }
 tui_lib_cleanup() {
+    for p in $TUI_LIB_PIDS; do kill "$p" 2>/dev/null; done
     $T kill-server 2>/dev/null
     for p in $(tui_lib_runs); do kill -INT "$p" 2>/dev/null; done
     for _ in $(seq 100); do [ -z "$(tui_lib_runs)" ] && break; sleep 0.1; done

@@ -111,6 +111,7 @@ rm -rf "$RUNS/junk"
 mkdir "$RUNS/starting"
 sleep 600 >/dev/null 2>&1 </dev/null & # not on the test's output: a bail-out would leave meson waiting for it
 starter=$!
+tui_lib_kill_later "$starter"
 printf 'pid %s\nhost %s\nboot -\nstarted %s\nproc_start 0\ncommand optimize\n' "$starter" "$(hostname)" "$(date +%s)" > "$RUNS/starting/run.lock"
 keys J / C-u starting Enter
 check "a run still setting up on the Runs screen" "/starting: row"
@@ -218,6 +219,7 @@ fake=$RUNS/fast
 mkdir -p "$fake"
 sleep 600 >/dev/null 2>&1 </dev/null & # not on the test's output: a bail-out would leave meson waiting for it
 holder=$!
+tui_lib_kill_later "$holder"
 printf 'pid %s\nhost %s\nboot -\nstarted %s\nproc_start 0\ncommand optimize\n' "$holder" "$(hostname)" "$(date +%s)" > "$fake/run.lock"
 progress() { # progress GENERATION: progress.cfg replaced (rename) as a run does it
     printf 'kind = "optimize";\nstate = "running";\nstop = "running";\ncase = "";\nhost = "h";\npid = %s;\nstarted = 1L;\nupdated = 1L;\ngeneration = %s;\ngenerations = 1000000;\nevaluations = %sL;\nunique = 900L;\nobjectives = 2;\nfront = 0;\n' "$holder" "$1" "$((40 * $1))" > "$fake/progress.tmp"
