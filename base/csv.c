@@ -3,6 +3,7 @@
 #include <stdbool.h>
 #include "infile.h"
 #include "numfmt.h"
+#include "utf8.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -18,6 +19,7 @@ struct csv_table {
     char **names; /* cols entries when header */
     double *v;    /* rows x cols, NaN for empty cells */
     int *line;    /* rows */
+    int *fields;  /* rows: the fields the row had (a short row's missing cells are NaN) */
     /* csv_table_read_text: the cells that are not numbers (NaN in v), by
      * their index row * cols + column, increasing */
     bool text_ok;
@@ -36,6 +38,7 @@ void csv_table_free(csv_table_t *t)
     free(t->names);
     free(t->v);
     free(t->line);
+    free(t->fields);
     for (long k = 0; k < t->ntext; k++)
         free(t->text[k]);
     free(t->text_at);
@@ -186,20 +189,62 @@ static int grow(csv_table_t *t, int *cap)
     if (!l)
         return -1;
     t->line = l;
+    int *nf = realloc(t->fields, sizeof *nf * (size_t)nc);
+    if (!nf)
+        return -1;
+    t->fields = nf;
     *cap = nc;
     return 0;
 }
 
-static int take_header(csv_table_t *t, char **field, int n)
+/* Cell text s as a message shows it (buf, n bytes): at most 40 characters
+ * ("..." after), a control byte or one that begins no UTF-8 character as
+ * \xNN (a binary file's bytes had gone to the terminal as they were, and a
+ * 2 MB number had pushed the reason out of the message). */
+static const char *shown(const char *s, char *buf, size_t n)
+{
+    size_t w = 0;
+    int chars = 0;
+    while (*s && chars < 40 && w + 8 < n) {
+        size_t k = utf8_valid(s);
+        unsigned char c = (unsigned char)*s;
+        if (k == 0 || c < 0x20 || c == 0x7f) {
+            w += (size_t)snprintf(buf + w, n - w, "\\x%02X", c);
+            s++;
+        } else {
+            memcpy(buf + w, s, k);
+            w += k;
+            s += k;
+        }
+        chars++;
+    }
+    buf[w] = '\0';
+    if (*s && w + 4 < n)
+        memcpy(buf + w, "...", 4);
+    return buf;
+}
+
+/* The header line lineno's n names; a name given twice (not empty) is
+ * refused: a column found by name would be the first one, silently (it
+ * said "psd_excess: empty cell" of the row after). */
+static int take_header(csv_table_t *t, char **field, int n, int lineno, err_t *e)
 {
     t->header = 1;
     t->cols = n;
     t->names = calloc((size_t)n, sizeof *t->names);
     if (!t->names)
-        return -1;
-    for (int j = 0; j < n; j++)
+        return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+    for (int j = 0; j < n; j++) {
+        for (int i = 0; i < j && field[j][0]; i++)
+            if (!strcasecmp(field[i], field[j])) {
+                char buf[400];
+                return err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL,
+                                  "column '%s' is named twice (columns %d and %d)",
+                                  shown(field[j], buf, sizeof buf), i + 1, j + 1);
+            }
         if (!(t->names[j] = strdup(field[j])))
-            return -1;
+            return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+    }
     return 0;
 }
 
@@ -225,13 +270,15 @@ static int store_row(csv_table_t *t, char **field, int n, int lineno, err_t *e)
             snprintf(key, sizeof key, "column %d", j + 1);
             col = key;
         }
+        char buf[400];
         if (k < 0)
             return err_set_at(e, SO_ERR_INPUT, t->path, lineno, col, "'%s' is not a number",
-                              field[j]);
+                              shown(field[j], buf, sizeof buf));
         if (k > 0 && !isfinite(row[j]))
             return err_set_at(e, SO_ERR_INPUT, t->path, lineno, col, "'%s' is not a finite number",
-                              field[j]);
+                              shown(field[j], buf, sizeof buf));
     }
+    t->fields[t->rows] = n;
     t->line[t->rows++] = lineno;
     return SO_OK;
 }
@@ -248,9 +295,14 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
         return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
     char *rec = NULL; /* a record whose quoted field goes on over lines, joined */
     size_t rec_cap = 0;
-    while (getline(&line, &len, f) >= 0) {
+    ssize_t got;
+    while ((got = getline(&line, &len, f)) >= 0) {
         lineno++;
         char *p = line;
+        if ((size_t)got != strlen(line)) { /* a NUL: no text file (its bytes cut at it) */
+            rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL, "not a text file (a NUL byte)");
+            break;
+        }
         if (lineno == 1 && (unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB &&
             (unsigned char)p[2] == 0xBF)
             p += 3; /* UTF-8 byte-order mark (spreadsheet exports) */
@@ -338,13 +390,19 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
                 text |= parse_num(field[j], &v) < 0;
             }
             if (text) {
-                if (take_header(t, field, n)) {
-                    rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                if ((rc = take_header(t, field, n, start, e)))
                     break;
-                }
                 continue;
             }
             t->cols = n;
+        }
+        if (n > t->cols) { /* never a value in the wrong column (it took the first ones) */
+            rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL, "%d fields, but the %s has %d%s",
+                            n, t->header ? "header" : "first row", t->cols,
+                            semi ? ""
+                                 : " (decimal commas? a file that writes 0,13 separates its "
+                                   "fields with ';', or give --decimal-comma)");
+            break;
         }
         if (t->rows == cap && grow(t, &cap)) {
             rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
@@ -447,8 +505,11 @@ int csv_table_find(const csv_table_t *t, const char *const *names, err_t *e)
                     return j;
     char have[512] = "";
     size_t len = 0;
-    for (int j = 0; t->header && j < t->cols && len < sizeof have; j++)
-        len += (size_t)snprintf(have + len, sizeof have - len, "%s%s", j ? ", " : "", t->names[j]);
+    for (int j = 0; t->header && j < t->cols && len < sizeof have; j++) {
+        char buf[400];
+        len += (size_t)snprintf(have + len, sizeof have - len, "%s%s", j ? ", " : "",
+                                shown(t->names[j], buf, sizeof buf));
+    }
     err_set(e, SO_ERR_INPUT, "%s: no column '%s'%s%s%s", t->path, names[0],
             t->header ? " (the file has: " : " (the file has no header line)", have,
             t->header ? ")" : "");
@@ -477,9 +538,14 @@ int csv_table_number(const csv_table_t *t, int i, int j, int integral, double *v
         col = key;
     }
     const char *text = csv_table_text(t, i, j);
+    char buf[400];
     if (text) /* a text cell (csv_table_read_text) in a column that is used */
         return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col,
-                          "'%s' is not a number", text);
+                          "'%s' is not a number", shown(text, buf, sizeof buf));
+    if (isnan(x) && i >= 0 && i < t->rows && j >= t->fields[i])
+        return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col,
+                          "the row ends after %d fields (column %d of %d is missing)", t->fields[i],
+                          j + 1, t->cols);
     if (isnan(x))
         return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col, "empty cell");
     if (integral && x != floor(x))

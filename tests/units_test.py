@@ -214,7 +214,7 @@ with tempfile.TemporaryDirectory() as d:
     r = run("compare", "--design", "19", "--measured", os.path.join(d, "fv.csv"), "--loops", lp)
     ok(r.returncode == 2 and "is not a raw record" in r.stderr, "--loops of an F-v table: exit 2",
        r.stderr[-300:])
-    record(p, 1.0, INCH := 0.0254, F["lbf"], "time,displacement,force")
+    record(p, 1.0, INCH := 0.0254, F["lbf"], "time,displacement,force,note")
     r = run("compare", "--design", "19", "--measured", p, "--units", "x=in,F=lbf", "-o", os.devnull)
     fit = fit_of(r.stderr)
     ok(r.returncode == 0 and fit is not None and fit >= 99.0, f"the record in s, in, lbf (--units): fit {fit} %",

@@ -399,6 +399,60 @@ static void csv_quoted_fields(void **state)
     assert_non_null(strstr(e.msg, "'x' is not a number"));
 }
 
+/* A row wider than the header is refused (its values had been taken into
+ * the first columns: a decimal comma in a ',' file shifted every column
+ * after it); a short row's missing cell said as such; a header naming a
+ * column twice, a NUL byte, refused; a cell's text shown escaped and cut. */
+static void csv_row_width_and_shown_text(void **state)
+{
+    (void)state;
+    char p[512];
+    path_in(p, sizeof p, "w.csv");
+    csv_table_t *t;
+    err_t e = {0};
+    put_file(p, "v,F\n0.1,2\n0,13,200\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 3);
+    assert_non_null(strstr(e.msg, "3 fields, but the header has 2 (decimal commas?"));
+    put_file(p, "1,2\n3,4,5\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "3 fields, but the first row has 2"));
+    put_file(p, "x1,x2,x3\n1,2\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    double v;
+    assert_int_equal(csv_table_number(t, 0, 2, 1, &v, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "the row ends after 2 fields (column 3 of 3 is missing)"));
+    put_file(p, "x1,x2,\n1,2,\n"); /* an empty last cell is a cell */
+    csv_table_free(t);
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_number(t, 0, 2, 1, &v, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "empty cell"));
+    csv_table_free(t);
+    put_file(p, "v,F,V\n1,2,3\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "column 'V' is named twice (columns 1 and 3)"));
+    FILE *f = fopen(p, "wb");
+    assert_non_null(f);
+    fwrite("v,F\n1,\0002\n", 1, 10, f);
+    fclose(f);
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_int_equal(e.line, 2);
+    assert_non_null(strstr(e.msg, "not a text file (a NUL byte)"));
+    /* a stray byte and a control byte escaped, a long value cut, the reason kept */
+    put_file(p, "v,F\n1,\xff\x1b[2Jx\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "'\\xFF\\x1B[2Jx' is not a number"));
+    f = fopen(p, "w");
+    assert_non_null(f);
+    fputs("v,F\n1,", f);
+    for (int i = 0; i < 100000; i++)
+        fputc('9', f);
+    fputs("x\n", f);
+    fclose(f);
+    assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "9999999999...' is not a number"));
+}
+
 static void csv_long_line_is_one_row(void **state)
 {
     (void)state;
@@ -549,6 +603,7 @@ int main(void)
         cmocka_unit_test(csv_errors_name_line_and_column),
         cmocka_unit_test(csv_long_line_is_one_row),
         cmocka_unit_test(csv_quoted_fields),
+        cmocka_unit_test(csv_row_width_and_shown_text),
         cmocka_unit_test(band_rules),
         cmocka_unit_test(band_edits_keep_the_nominal),
         cmocka_unit_test(grid_ends_exact),
