@@ -23,6 +23,7 @@ struct csv_table {
     /* csv_table_read_text: the cells that are not numbers (NaN in v), by
      * their index row * cols + column, increasing */
     bool text_ok;
+    bool decimal_comma; /* ';' separates whatever the first line has (--decimal-comma) */
     long ntext, captext;
     long *text_at;
     char **text;
@@ -311,6 +312,8 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             p++;
         if (*p == '#' || *p == '\0')
             continue;
+        if (semi < 0 && t->decimal_comma)
+            semi = 1;
         if (semi < 0) {        /* the first line decides: ';' separates, ',' is a decimal point */
             bool seen = false; /* a ';' between fields, not one quoted in a note */
             (void)quotes_open_after(p, ",;", false, &seen);
@@ -422,7 +425,8 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
     return rc;
 }
 
-static int table_read(const char *path, bool text_ok, csv_table_t **out, err_t *e)
+static int table_read(const char *path, bool text_ok, bool decimal_comma, csv_table_t **out,
+                      err_t *e)
 {
     *out = NULL;
     int rc = infile_check(path, CSV_MAX_BYTES, "a CSV", NULL, e);
@@ -438,6 +442,7 @@ static int table_read(const char *path, bool text_ok, csv_table_t **out, err_t *
     }
     snprintf(t->path, sizeof t->path, "%s", path);
     t->text_ok = text_ok;
+    t->decimal_comma = decimal_comma;
     rc = read_rows(t, f, e);
     fclose(f);
     if (rc) {
@@ -450,12 +455,17 @@ static int table_read(const char *path, bool text_ok, csv_table_t **out, err_t *
 
 int csv_table_read(const char *path, csv_table_t **out, err_t *e)
 {
-    return table_read(path, false, out, e);
+    return table_read(path, false, false, out, e);
 }
 
 int csv_table_read_text(const char *path, csv_table_t **out, err_t *e)
 {
-    return table_read(path, true, out, e);
+    return table_read(path, true, false, out, e);
+}
+
+int csv_table_read_decimal_comma(const char *path, csv_table_t **out, err_t *e)
+{
+    return table_read(path, true, true, out, e);
 }
 
 const char *csv_table_text(const csv_table_t *t, int i, int j)

@@ -5,12 +5,11 @@
  * Lines starting with '#' and blank lines are skipped; a UTF-8 byte-order
  * mark is ignored; fields are separated by ',' or, when the first line that is
  * not a comment has a ';' between fields (not in quotes), by ';' alone and a
- * ',' in a field that then reads as a number is its decimal point (a spreadsheet's export in a decimal-comma locale: "v;F" then
- * "0,13;205").  A field may be quoted (RFC 4180, as spreadsheets and
- * csv_put_text write): a '"' first opens it, the next lone '"' closes it,
- * separators and line breaks between are its text and "" is a quote; a row's
- * line is where its record starts.  The first line that
- * is not a comment is the header when any of its fields is not a number, and
+ * ',' in a field that then reads as a number is its decimal point (a spreadsheet's export in a
+ * decimal-comma locale: "v;F" then "0,13;205").  A field may be quoted (RFC 4180, as spreadsheets
+ * and csv_put_text write): a '"' first opens it, the next lone '"' closes it, separators and line
+ * breaks between are its text and "" is a quote; a row's line is where its record starts.  The
+ * first line that is not a comment is the header when any of its fields is not a number, and
  * columns are then found by header name.  Every value must be a finite
  * number (an empty cell reads as missing); errors name the file, the line and
  * the column.  Lines have no length limit. */
@@ -38,6 +37,11 @@ int csv_table_read_text(const char *path, csv_table_t **out, err_t *e);
  * else NULL.  csv_table_number refuses such a cell ("'x' is not a number"):
  * a measured file's comment or run-id column is refused only where used. */
 const char *csv_table_text(const csv_table_t *t, int i, int j);
+/* csv_table_read_text of a file that separates its fields with ';' and
+ * writes its decimal point as ',' whatever its first line holds (the
+ * --decimal-comma option; a first line with a ';' between fields says so by
+ * itself): messages name the file and its own text. */
+int csv_table_read_decimal_comma(const char *path, csv_table_t **out, err_t *e);
 
 const char *csv_table_path(const csv_table_t *t);
 int csv_table_rows(const csv_table_t *t);

@@ -101,14 +101,24 @@ static int choose_free(const fit_problem_t *p, struct fit_ctx *x, err_t *e)
         if (p->use[k])
             x->idx[x->nfree++] = k;
     if (x->nfree == 0)
-        return err_set(e, SO_ERR_INPUT, "fit: no free parameter chosen");
-    if (p->n < x->nfree)
-        return err_set(e, SO_ERR_INPUT, "fit: %d points cannot determine %d parameters", p->n,
-                       x->nfree);
+        return err_set(e, SO_ERR_INPUT, "no free parameter chosen");
+    /* points at distinct velocities: a point given twice tells nothing new
+     * (three copies of one point had "fitted" three parameters, rms 0 %) */
+    int distinct = 0;
+    for (int i = 0; i < p->n; i++) {
+        int j = 0;
+        while (j < i && p->velocity[j] != p->velocity[i])
+            j++;
+        distinct += j == i;
+    }
+    if (distinct < x->nfree)
+        return err_set(e, SO_ERR_INPUT,
+                       "%d point%s at %d distinct velocit%s cannot determine %d parameters", p->n,
+                       p->n == 1 ? "" : "s", distinct, distinct == 1 ? "y" : "ies", x->nfree);
     for (int j = 0; j < x->nfree; j++) {
         int k = x->idx[j];
         if (!(p->lo[k] < p->hi[k]))
-            return err_set(e, SO_ERR_INPUT, "fit: bounds of %s are empty", fit_param_names[k]);
+            return err_set(e, SO_ERR_INPUT, "the bounds of %s are empty", fit_param_names[k]);
     }
     return SO_OK;
 }
@@ -123,7 +133,7 @@ static int final_residuals(struct fit_ctx *x, const gsl_vector *t, fit_result_t 
     x->model_force = r->model_force;
     if (residuals(t, x, f) != GSL_SUCCESS) {
         gsl_vector_free(f);
-        return err_set(e, SO_ERR_RUN, "fit: the model fails at the fitted values");
+        return err_set(e, SO_ERR_RUN, "the model fails at the fitted values");
     }
     double ss = 0.0;
     for (int i = 0; i < p->n; i++) {

@@ -105,6 +105,10 @@ int cli_pick_design(const case_t *c, const char *levels_opt, const char *values_
 
 /* A measured table (csv_table); decimal_comma: ';' separates fields and ','
  * is the decimal point. */
+/* A --columns or --units map (ROLE=NAME,...) of command sub whose roles are
+ * among roles ("v,F"): EXIT_OK, or EXIT_USAGE saying the entry (an unknown
+ * role had been ignored silently). */
+int cli_map_check(const char *sub, const char *opt, const char *map, const char *roles);
 int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t *e);
 /* The value role takes in a map "v=speed,F=load" (--columns, --units) into
  * buf, or NULL when the map does not name role. */

@@ -340,6 +340,10 @@ int cli_compare(int argc, char **argv)
     int rc = cli_parse(&cli_cmd_compare, argc, argv, &a, NULL);
     if (rc)
         return rc < 0 ? EXIT_OK : rc;
+    /* v, F: force-velocity; f, dB: a spectrum; t, x (and F): a record */
+    if ((rc = cli_map_check("compare", "columns", a.columns, "v,F,f,dB,t,x")) ||
+        (rc = cli_map_check("compare", "units", a.units, "v,F,f,dB,t,x")))
+        return rc;
     case_t *c = malloc(sizeof *c);
     measured_t ms = {0};
     double *m = NULL;

@@ -29,6 +29,10 @@ static int parse_params(const char *s, bool use[FIT_NPARAMS])
                     t);
             return EXIT_USAGE;
         }
+        if (use[k]) { /* it had been taken once, silently */
+            fprintf(stderr, "shockopt fit: -p names %s twice\n", t);
+            return EXIT_USAGE;
+        }
         use[k] = true;
     }
     return EXIT_OK;
@@ -157,6 +161,9 @@ static int fit_parse_args(int argc, char **argv, fit_args_t *a)
     int rc = cli_parse(&cli_cmd_fit, argc, argv, a, NULL);
     if (rc)
         return rc;
+    if ((rc = cli_map_check("fit", "columns", a->columns, "v,F")) ||
+        (rc = cli_map_check("fit", "units", a->units, "v,F")))
+        return rc;
     if (a->stress && (sscanf(a->stress, "%lf@%lf", &a->s_mpa, &a->s_v) != 2 || !(a->s_mpa > 0) ||
                       !(a->s_v > 0) || a->s_v > 20))
         return cli_usage_error("fit", "--stress-target '%s' must be MPA@V, e.g. 1007@2.5",
@@ -251,7 +258,9 @@ int cli_fit(int argc, char **argv)
     if ((rc = fit_target(&a, c, p)))
         goto cleanup;
     if (fit_valve(c, p, r, &e) != SO_OK) {
-        cli_error("fit", "%s", e.msg);
+        const char *tg = a.target && strcmp(a.target, "band") ? a.target : "the band";
+        cli_error("fit", "%s%s%s", e.code == SO_ERR_INPUT ? tg : "",
+                  e.code == SO_ERR_INPUT ? ": " : "", e.msg);
         rc = e.code == SO_ERR_INPUT ? EXIT_USAGE : EXIT_RUN;
         goto cleanup;
     }

@@ -412,65 +412,36 @@ int cli_pick_design_ex(const char *sub, const case_t *c, const char *levels_opt,
 
 /* ------------------------------------------------------------ measured tables */
 
-/* Replace every occurrence of from in e->msg by to (a temporary file's name
- * by the user's). */
-static void msg_replace(err_t *e, const char *from, const char *to)
-{
-    char out[sizeof e->msg];
-    size_t n = 0, lf = strlen(from);
-    for (const char *s = e->msg; *s && n + 1 < sizeof out;) {
-        if (!strncmp(s, from, lf)) {
-            n += (size_t)snprintf(out + n, sizeof out - n, "%s", to);
-            s += lf;
-        } else {
-            out[n++] = *s++;
-        }
-    }
-    out[n < sizeof out ? n : sizeof out - 1] = '\0';
-    snprintf(e->msg, sizeof e->msg, "%s", out);
-}
-
 int cli_table_read(const char *path, int decimal_comma, csv_table_t **out, err_t *e)
 {
-    if (!decimal_comma)
-        return csv_table_read_text(path, out, e);
-    /* ';' separates the fields and ',' is the decimal point: rewrite the file
-     * to the reader's form in a temporary copy (the one reader stays csv_table).
-     * The reader's checks come first (found by review: the copy stopped at the
-     * cap and the cut file was read; a FIFO hung; a directory said nothing). */
-    int rc = infile_check(path, CSV_MAX_BYTES, "a CSV", NULL, e);
-    if (rc)
-        return rc;
-    FILE *in = fopen(path, "rb");
-    if (!in)
-        return err_set(e, SO_ERR_INPUT, "%s: %s", path, strerror(errno));
-    char tmp[] = "/tmp/shockopt-csv-XXXXXX";
-    int fd = mkstemp(tmp);
-    FILE *o = fd >= 0 ? fdopen(fd, "w") : NULL;
-    if (!o) {
-        if (fd >= 0) {
-            close(fd);
-            unlink(tmp);
+    /* the reader's own mode (a temporary copy with the commas rewritten had
+     * named itself and the rewritten text in messages: '/tmp/shockopt-csv-
+     * TqevBg:3: force_N: '2.5.5'', found by a probe of bad inputs) */
+    return decimal_comma ? csv_table_read_decimal_comma(path, out, e)
+                         : csv_table_read_text(path, out, e);
+}
+
+int cli_map_check(const char *sub, const char *opt, const char *map, const char *roles)
+{
+    for (const char *s = map; s && *s;) {
+        const char *end = strchr(s, ','), *eq = strchr(s, '=');
+        size_t l = end ? (size_t)(end - s) : strlen(s);
+        size_t lr = eq && (size_t)(eq - s) < l ? (size_t)(eq - s) : l;
+        bool known = false;
+        for (const char *r = roles; *r && lr > 0;) {
+            size_t k = strcspn(r, ",");
+            known |= k == lr && !strncmp(r, s, lr);
+            r += k + (r[k] == ',');
         }
-        fclose(in);
-        return err_set(e, SO_ERR_RUN, "temporary file: %s", strerror(errno));
+        if (lr == l || lr + 1 == l) /* no '=', or nothing after it */
+            return cli_usage_error(sub, "--%s '%.*s': give ROLE=NAME (roles %s)", opt, (int)l, s,
+                                   roles);
+        if (!known) /* a typo had been ignored: the default column read instead */
+            return cli_usage_error(sub, "--%s '%.*s': '%.*s' is not one of %s", opt, (int)l, s,
+                                   (int)lr, s, roles);
+        s = end ? end + 1 : NULL;
     }
-    int ch;
-    long n = 0;
-    while ((ch = fgetc(in)) != EOF && ++n <= CSV_MAX_BYTES)
-        fputc(ch == ',' ? '.' : ch == ';' ? ',' : ch, o);
-    bool over = ch != EOF; /* grew past the cap since the check: never read a cut copy */
-    int closed = fclose(o), bad = ferror(in) || closed != 0;
-    fclose(in);
-    rc = over  ? err_set(e, SO_ERR_INPUT, "%s: larger than %lld bytes: a CSV may have at most that",
-                         path, (long long)CSV_MAX_BYTES)
-         : bad ? err_set(e, SO_ERR_RUN, "%s: cannot convert the decimal commas: %s", path,
-                         strerror(errno ? errno : EIO))
-               : csv_table_read_text(tmp, out, e);
-    unlink(tmp);
-    if (rc && e)
-        msg_replace(e, tmp, path);
-    return rc;
+    return EXIT_OK;
 }
 
 /* The header name that --columns maps role to ("v=speed,F=load"), or NULL. */

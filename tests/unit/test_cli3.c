@@ -506,6 +506,50 @@ static void eval_json_values(void **state)
     done(&r);
 }
 
+/* From a probe of bad inputs: --columns / --units entries of no role
+ * refused (ignored before); fit of a point given three times refused as
+ * underdetermined (it "fitted" three parameters, rms 0 %), -p naming a
+ * parameter twice refused, its messages naming the file once ("fit: fit:");
+ * --decimal-comma messages name the user's file and its own text (a
+ * temporary copy's name and '2.5.5' had been said). */
+static void measured_input_refusals(void **state)
+{
+    (void)state;
+    write_text("fv.csv", "velocity_m_per_s,force_N\n0.13,200\n0.52,450\n1.05,790\n");
+    run_t r = run("compare -m fv.csv --columns bogus");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "--columns 'bogus': give ROLE=NAME"));
+    done(&r);
+    r = run("compare -m fv.csv --columns x=velocity_m_per_s,q=force_N");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "--columns 'q=force_N': 'q' is not one of v,F,f,dB,t,x"));
+    done(&r);
+    r = run("fit -r rebound -t fv.csv --units v=mm/s,dB=dB");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "--units 'dB=dB': 'dB' is not one of v,F"));
+    done(&r);
+    r = run("compare -m fv.csv --columns v=velocity_m_per_s");
+    assert_int_equal(r.status, 0);
+    done(&r);
+    write_text("same.csv", "velocity_m_per_s,force_N\n0.13,200\n0.13,200\n0.13,200\n");
+    r = run("fit -r rebound -t same.csv");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "shockopt fit: same.csv: 3 points at 1 distinct velocity "
+                                  "cannot determine 3 parameters"));
+    assert_null(strstr(r.err, "fit: fit:"));
+    done(&r);
+    r = run("fit -r rebound -t fv.csv -p preload,preload");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "-p names preload twice"));
+    done(&r);
+    write_text("dc.csv", "v;F\n0,13;200\n0,52;2,5,5\n");
+    r = run("compare -m dc.csv --decimal-comma");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "dc.csv:3: F: '2,5,5' is not a number"));
+    assert_null(strstr(r.err, "shockopt-csv-"));
+    done(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -518,6 +562,7 @@ int main(void)
         cmocka_unit_test(runs_show_enumerate),
         cmocka_unit_test(run_case_path_absolute),
         cmocka_unit_test(eval_json_values),
+        cmocka_unit_test(measured_input_refusals),
         cmocka_unit_test(side_by_side_names),
         cmocka_unit_test(rig_test_warnings),
     };
