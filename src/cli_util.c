@@ -178,6 +178,23 @@ int cli_field_lookup(const char *path, err_t *e)
                 path, list);
         return -1;
     }
+    /* a group's name alone ("fluid"): it holds keys, name one (it said
+     * "unknown key", found by a probe of bad inputs) */
+    char keys[240] = "";
+    int nk = 0;
+    for (int k = 0; k < case_io_field_count() && nk < 4; k++) {
+        case_field_info_t fi;
+        if (case_io_field_info(k, &fi) == SO_OK && !strcmp(fi.group, path)) {
+            size_t l = strlen(keys);
+            snprintf(keys + l, sizeof keys - l, "%s%s.%s", nk ? ", " : "", path, fi.key);
+            nk++;
+        }
+    }
+    if (nk) {
+        err_set(e, SO_ERR_INPUT, "%s is a group of the case: give GROUP.KEY, e.g. %s%s", path, keys,
+                nk == 4 ? ", ..." : "");
+        return -1;
+    }
     int best = -1, bestd = 4;
     char full[400], bestname[400] = "";
     for (int k = 0; k < case_io_field_count(); k++) {

@@ -448,6 +448,11 @@ static int syntax_error(const case_load_ctx_t *x, const config_t *cfg, const cha
 
 int case_io_load_string(const char *text, const char *name, case_t *out, err_t *e)
 {
+    /* a UTF-8 byte-order mark (an editor's or a spreadsheet's): skipped, as
+     * the CSV reader skips it (libconfig had said "syntax error at '\xEF\xBB\xBF'",
+     * an invisible character; found by a probe of bad inputs) */
+    if (!strncmp(text, "\xEF\xBB\xBF", 3))
+        text += 3;
     case_load_ctx_t x = {name, e};
     case_text_scan_t scan;
     int rc = case_text_scan(&x, text, &scan); /* before libconfig opens an @include */

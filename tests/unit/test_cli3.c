@@ -542,6 +542,28 @@ static void measured_input_refusals(void **state)
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "-p names preload twice"));
     done(&r);
+    /* a case file with a UTF-8 byte-order mark reads (it said "syntax error
+     * at" an invisible character), its digest the file's without it */
+    r = run(
+        "--version >/dev/null; printf '\\357\\273\\277' > bom.cfg && %s case default >> bom.cfg "
+        "&& %s case default > nobom.cfg && %s case check bom.cfg && %s eval --no-psd --csv -c "
+        "bom.cfg "
+        "| grep '^# case' | sed 's/.*digest //' && %s eval --no-psd --csv -c nobom.cfg | grep '^# "
+        "case' "
+        "| sed 's/.*digest //'",
+        bin, bin, bin, bin, bin);
+    if (r.status != 0)
+        fail_msg("exit %d: %s%s", r.status, r.out, r.err);
+    assert_non_null(strstr(r.out, "bom.cfg: ok"));
+    {
+        const char *d1 = strstr(r.out, "\n") + 1, *d2 = strstr(d1, "\n") + 1;
+        assert_true(strlen(d1) > 16 && !strncmp(d1, d2, 16));
+    }
+    done(&r);
+    r = run("eval --no-psd --set fluid=3");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "fluid is a group of the case: give GROUP.KEY, e.g. fluid."));
+    done(&r);
     write_text("dc.csv", "v;F\n0,13;200\n0,52;2,5,5\n");
     r = run("compare -m dc.csv --decimal-comma");
     assert_int_equal(r.status, 2);
