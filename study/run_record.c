@@ -53,6 +53,14 @@ int run_record_read(const char *dir, nsga2_run_t *rec, err_t *e)
     int rc = run_dir_path(dir, RUN_FILE_CHECKPOINT, path, sizeof path, e);
     if (rc)
         return rc;
+    char progress[1024];
+    if (access(path, F_OK) != 0 && errno == ENOENT &&
+        !run_dir_path(dir, RUN_FILE_PROGRESS, progress, sizeof progress, NULL) &&
+        access(progress, F_OK) != 0 && errno == ENOENT) /* no run's files at all */
+        return err_set(e, SO_ERR_INPUT,
+                       "--resume %s: not a run directory (no %s, no %s: give the directory an "
+                       "optimize --out wrote)",
+                       dir, run_file_name(RUN_FILE_CHECKPOINT), run_file_name(RUN_FILE_PROGRESS));
     if (access(path, F_OK) != 0 && errno == ENOENT)
         return err_set(e, SO_ERR_INPUT,
                        "--resume %s: no %s (nothing to resume: a run stopped before its first "

@@ -386,10 +386,18 @@ static void resume_checks_the_record(void **state)
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "rec5/checkpoint.cfg: not a regular file"));
     done(&r);
-    /* a directory without a checkpoint (a run stopped in its first generation) */
-    r = run("--version >/dev/null && mkdir -p rec6 && %s optimize --resume rec6", bin);
+    /* a run without a checkpoint (stopped in its first generation: its
+     * progress.cfg and no checkpoint.cfg) */
+    r = run("--version >/dev/null && mkdir -p rec6 && echo 'state = \"stopped\";' > "
+            "rec6/progress.cfg && %s optimize --resume rec6",
+            bin);
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "rec6: no checkpoint.cfg (nothing to resume"));
+    done(&r);
+    /* a directory of no run's files: said so (it suggested --force) */
+    r = run("--version >/dev/null && mkdir -p rec7 && %s optimize --resume rec7", bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "rec7: not a run directory (no checkpoint.cfg, no progress.cfg"));
     done(&r);
     /* --resume never creates its directory */
     r = run("optimize --resume never/made --no-psd --pop 8");
