@@ -531,7 +531,13 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
             snprintf(r->message, sizeof r->message, "%s: %s", name ? name : "CV_FAILURE", detail);
             free(name);
             r->cvode_flag = flag;
-            rc = err_set(e, SO_ERR_RUN, "CVODE failed at t = %.6g s: %s", t, r->message);
+            /* the case's key that sets CVODE's step limit (its message says
+             * "mxstep": found by a probe of bad inputs) */
+            char hint[96] = "";
+            if (flag == CV_TOO_MUCH_WORK)
+                snprintf(hint, sizeof hint, " (solver.max_steps = %ld a %g s output interval)",
+                         (long)run->s.c->solver.max_steps, dt);
+            rc = err_set(e, SO_ERR_RUN, "CVODE failed at t = %.6g s: %s%s", t, r->message, hint);
             break;
         }
         record(&run->s, r, k++, tout, N_VGetArrayPointer(run->y));

@@ -60,6 +60,11 @@ typedef struct {
     atomic_file_t *tmp; /* NULL: stdout, a device or a pipe */
     const char *path, *sub;
 } cli_out_t;
+/* Before the work: the directory of path takes a new file and a path that
+ * is there is a regular file (picture, report, case save and fit -o; a
+ * failure after the computing had exited 1 with the work lost): EXIT_OK, or
+ * EXIT_USAGE said. */
+int cli_out_check(const char *sub, const char *path);
 int cli_out_open(cli_out_t *o, const char *path, const char *sub);
 /* EXIT_USAGE after the message for -o '' (an empty file name), else EXIT_OK. */
 int cli_out_refuse_empty(const char *sub, const char *path);

@@ -60,6 +60,13 @@ int cli_case(int argc, char **argv)
     const char *sub = argv[first];
     char **arg = argv + first + 1;
     int n = argc - first - 1;
+    static const char *const subs[] = {"check", "show", "default", "save"};
+    bool known = false;
+    for (size_t k = 0; k < sizeof subs / sizeof subs[0]; k++)
+        known |= !strcmp(sub, subs[k]);
+    if (!known) /* it said "'bogus' with 0 arguments is not one of its forms" */
+        return cli_usage_error("case", "'%s' is not a case command: check, show, default or save",
+                               sub);
     if (!form_ok(sub, n))
         return cli_usage_error("case", "'%s' with %d argument%s is not one of its forms", sub, n,
                                n == 1 ? "" : "s");
@@ -76,6 +83,11 @@ int cli_case(int argc, char **argv)
         return EXIT_RUN;
     }
     const char *in = n ? arg[0] : NULL; /* show without FILE: the built-in case */
+    /* save's OUT before the reading (its unwritable directory exited 1 after) */
+    if (!strcmp(sub, "save") && strcmp(arg[1], "-") && (rc = cli_out_check("case", arg[1]))) {
+        free(c);
+        return rc;
+    }
     rc = cli_load_case_set("case", in, &a.sets, c);
     if (rc == EXIT_OK && !strcmp(sub, "check"))
         printf("%s: ok (%d + %d band rows, %d designs)\n", strcmp(in, "-") ? in : "<stdin>",

@@ -164,10 +164,14 @@ static int fit_parse_args(int argc, char **argv, fit_args_t *a)
     if ((rc = cli_map_check("fit", "columns", a->columns, "v,F")) ||
         (rc = cli_map_check("fit", "units", a->units, "v,F")))
         return rc;
-    if (a->stress && (sscanf(a->stress, "%lf@%lf", &a->s_mpa, &a->s_v) != 2 || !(a->s_mpa > 0) ||
-                      !(a->s_v > 0) || a->s_v > 20))
+    if (a->stress && sscanf(a->stress, "%lf@%lf", &a->s_mpa, &a->s_v) != 2)
         return cli_usage_error("fit", "--stress-target '%s' must be MPA@V, e.g. 1007@2.5",
                                a->stress);
+    if (a->stress && (!(a->s_mpa > 0) || !(a->s_v > 0) || a->s_v > 20))
+        return cli_usage_error("fit",
+                               "--stress-target '%s': the stress must be above 0 MPa and the rod "
+                               "speed in (0, 20] m/s",
+                               a->stress); /* the form was right (it said "must be MPA@V") */
     return EXIT_OK;
 }
 
@@ -243,6 +247,9 @@ int cli_fit(int argc, char **argv)
         rc = EXIT_RUN;
         goto cleanup;
     }
+    /* -o before the fit (an unwritable directory exited 1 after it, the fit lost) */
+    if (a.out && strcmp(a.out, "-") && (rc = cli_out_check("fit", a.out)))
+        goto cleanup;
     if ((rc = cli_load_case_set("fit", a.case_path, &a.sets, c)))
         goto cleanup;
     int level[CASE_NVARS];

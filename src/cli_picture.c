@@ -61,33 +61,6 @@ const cli_option_t cli_opt_size = {
         "or PDF (default " CLI_PICTURE_STR(PICTURE_PLOT_W) "x" CLI_PICTURE_STR(PICTURE_PLOT_H) ")",
     .check = size_check};
 
-/* The directory of path takes a new file; a path that is there is a file. */
-static int check_out(const char *sub, const char *path)
-{
-    if (cli_out_refuse_empty(sub, path))
-        return EXIT_USAGE;
-    struct stat st;
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
-        cli_error(sub, "%s: not a regular file", path);
-        return EXIT_USAGE;
-    }
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == dir)
-        dir[1] = '\0';
-    else
-        *slash = '\0';
-    err_t e = {0};
-    if (atomic_file_check_dir(dir, &e)) {
-        cli_error(sub, "-o %s: %s", path, e.msg);
-        return EXIT_USAGE;
-    }
-    return EXIT_OK;
-}
-
 /* The format out's extension names: a picture_format_t, CLI_PICTURE_HTML
  * (.html, .htm) or -1. */
 static int format_of_path(const char *out)
@@ -143,7 +116,7 @@ int cli_picture_target(const char *sub, int format, const char *out, unsigned ac
         return cli_usage_error(sub, "--format text, but -o %s names a %s file", out,
                                formats[ext + 1]);
     if (*fmt < 0) /* text: standard output, or -o FILE checked as a picture's is */
-        return !out || !strcmp(out, "-") ? EXIT_OK : check_out(sub, out);
+        return !out || !strcmp(out, "-") ? EXIT_OK : cli_out_check(sub, out);
     const char *name = formats[*fmt + 1];
     if (!out || !strcmp(out, "-"))
         return cli_usage_error(sub, "a %s %s is written to a file: give -o FILE.%s", name,
@@ -151,7 +124,7 @@ int cli_picture_target(const char *sub, int format, const char *out, unsigned ac
     if (ext >= 0 && ext != *fmt)
         return cli_usage_error(sub, "--format %s, but -o %s names a %s file", name, out,
                                formats[ext + 1]);
-    return check_out(sub, out);
+    return cli_out_check(sub, out);
 }
 
 int cli_picture_size(const char *sub, const char *size, double def_w, double def_h, double *w,

@@ -52,6 +52,32 @@ int cli_out_refuse_empty(const char *sub, const char *path)
     return EXIT_OK;
 }
 
+int cli_out_check(const char *sub, const char *path)
+{
+    if (cli_out_refuse_empty(sub, path))
+        return EXIT_USAGE;
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        cli_error(sub, "%s: not a regular file", path);
+        return EXIT_USAGE;
+    }
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == dir)
+        dir[1] = '\0';
+    else
+        *slash = '\0';
+    err_t e = {0};
+    if (atomic_file_check_dir(dir, &e)) {
+        cli_error(sub, "-o %s: %s", path, e.msg);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
 int cli_out_open(cli_out_t *o, const char *path, const char *sub)
 {
     *o = (cli_out_t){.path = path, .sub = sub};

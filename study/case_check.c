@@ -170,7 +170,9 @@ int case_load_cross_check(const case_load_ctx_t *x, const config_t *cfg, case_t 
     const objective_params_t *o = &c->objectives;
     if (!(o->psd_f_lo < o->psd_f_hi))
         return case_load_fail(x, config_lookup(cfg, "objectives.psd_high_Hz"),
-                              "must exceed psd_low_Hz (%g Hz)", o->psd_f_lo);
+                              "%g Hz must exceed psd_low_Hz (%g Hz): the band of eq. 13 is "
+                              "psd_low_Hz to psd_high_Hz",
+                              o->psd_f_hi, o->psd_f_lo);
     if (o->psd_target == PSD_TARGET_FILE && !o->psd_target_file[0])
         return case_load_fail(x, config_lookup(cfg, "objectives.psd_target_file"),
                               "psd_target = \"file\" needs a file name");

@@ -431,6 +431,11 @@ static void line_text(const char *text, int n, char *buf, size_t len)
 static int syntax_error(const case_load_ctx_t *x, const config_t *cfg, const char *text)
 {
     const char *f = config_error_file(cfg), *why = config_error_text(cfg);
+    /* libconfig's words for an array of mixed types, with what to write
+     * (found by a probe of bad inputs: levels = [3, 7, 3, 4, 1, 2.5]) */
+    if (why && !strcmp(why, "mismatched element type in array"))
+        why = "mismatched element type in array (an array [ ] holds one type: integers such as "
+              "a level or a count as 7, reals as 0.2 or 7.0, text in quotes)";
     int line = config_error_line(cfg);
     char at[96] = "";
     int from = line;

@@ -110,6 +110,17 @@ int case_load_design_space(const case_load_ctx_t *x, const config_t *cfg, case_t
                                           lo, hi, is_thick ? " mm" : "");
                 c->levels[v].value[i] = is_thick ? val * MM : val;
             }
+            /* a value given twice is the same designs twice: an enumeration
+             * evaluated them again and a front could hold both (found by a
+             * probe of bad inputs: [1, ..., 7, 7, 9, 10] was taken) */
+            for (int j = 0; j < i; j++)
+                if (c->levels[v].value[j] == c->levels[v].value[i])
+                    return case_load_fail(x, el,
+                                          "level %d repeats level %d's value %g: each level "
+                                          "of a variable is another value",
+                                          i + 1, j + 1,
+                                          is_thick ? c->levels[v].value[i] / MM
+                                                   : c->levels[v].value[i]);
         }
     }
     return SO_OK;

@@ -560,6 +560,28 @@ static void measured_input_refusals(void **state)
         assert_true(strlen(d1) > 16 && !strncmp(d1, d2, 16));
     }
     done(&r);
+    /* an unwritable -o refused before the work, exit 2 as eval's (they said 1
+     * after it) */
+    r = run("case save - nodir/x.cfg < /dev/null");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "-o nodir/x.cfg: nodir: No such file or directory"));
+    done(&r);
+    r = run("fit -r rebound -o nodir/f.cfg");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "-o nodir/f.cfg: nodir: No such file or directory"));
+    done(&r);
+    r = run("case bogus");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "'bogus' is not a case command: check, show, default or save"));
+    done(&r);
+    r = run("fit -r rebound --stress-target -5@2.5");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "the stress must be above 0 MPa and the rod speed in (0, 20]"));
+    done(&r);
+    r = run("fit -r rebound --stress-target 1007");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "must be MPA@V, e.g. 1007@2.5"));
+    done(&r);
     r = run("eval --no-psd --set fluid=3");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "fluid is a group of the case: give GROUP.KEY, e.g. fluid."));
@@ -569,6 +591,37 @@ static void measured_input_refusals(void **state)
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "dc.csv:3: F: '2,5,5' is not a number"));
     assert_null(strstr(r.err, "shockopt-csv-"));
+    done(&r);
+}
+
+/* From the probe of bad inputs, the case's messages: a design-space level
+ * repeated refused (taken before: the same designs twice), an array of
+ * mixed types says what to write, the eq. 13 band's limits both said, a
+ * step-limit failure names solver.max_steps (CVODE says "mxstep"). */
+static void case_input_messages(void **state)
+{
+    (void)state;
+    run_t r = run("case default | sed 's/top_mount_displacement_factor = \\[0.1, 0.2, /"
+                  "top_mount_displacement_factor = [0.1, 0.1, /' > dup.cfg && %s case check "
+                  "dup.cfg",
+                  bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "design_space.top_mount_displacement_factor"));
+    assert_non_null(strstr(r.err, "level 2 repeats level 1's value 0.1"));
+    done(&r);
+    r = run("case default | sed 's/levels = \\[3, 7, 3, 4, 1, 8\\]/levels = [3, 7, 3, 4, 1, 2.5]/' "
+            "> mix.cfg && %s case check mix.cfg",
+            bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "mismatched element type in array (an array [ ] holds one type"));
+    done(&r);
+    r = run("eval --no-psd --set objectives.psd_low_Hz=500");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "psd_high_Hz: 400 Hz must exceed psd_low_Hz (500 Hz)"));
+    done(&r);
+    r = run("eval --set solver.max_steps=10");
+    assert_int_equal(r.status, 1);
+    assert_non_null(strstr(r.err, "(solver.max_steps = 10 a "));
     done(&r);
 }
 
@@ -585,6 +638,7 @@ int main(void)
         cmocka_unit_test(run_case_path_absolute),
         cmocka_unit_test(eval_json_values),
         cmocka_unit_test(measured_input_refusals),
+        cmocka_unit_test(case_input_messages),
         cmocka_unit_test(side_by_side_names),
         cmocka_unit_test(rig_test_warnings),
     };
