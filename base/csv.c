@@ -225,27 +225,19 @@ static const char *shown(const char *s, char *buf, size_t n)
     return buf;
 }
 
-/* The header line lineno's n names; a name given twice (not empty) is
- * refused: a column found by name would be the first one, silently (it
- * said "psd_excess: empty cell" of the row after). */
-static int take_header(csv_table_t *t, char **field, int n, int lineno, err_t *e)
+/* The header line's n names (a name given twice is refused where it is
+ * looked up, csv_table_find: a dyno's export may repeat a channel nothing
+ * reads). */
+static int take_header(csv_table_t *t, char **field, int n, err_t *e)
 {
     t->header = 1;
     t->cols = n;
     t->names = calloc((size_t)n, sizeof *t->names);
     if (!t->names)
         return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
-    for (int j = 0; j < n; j++) {
-        for (int i = 0; i < j && field[j][0]; i++)
-            if (!strcasecmp(field[i], field[j])) {
-                char buf[400];
-                return err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL,
-                                  "column '%s' is named twice (columns %d and %d)",
-                                  shown(field[j], buf, sizeof buf), i + 1, j + 1);
-            }
+    for (int j = 0; j < n; j++)
         if (!(t->names[j] = strdup(field[j])))
             return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
-    }
     return 0;
 }
 
@@ -265,13 +257,12 @@ static int store_row(csv_table_t *t, char **field, int n, int lineno, err_t *e)
                 return err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
             continue;
         }
-        const char *col = t->header ? t->names[j] : NULL;
-        char key[32];
+        char key[400], buf[400]; /* the header's name shown escaped, as the cell */
+        const char *col = t->header && t->names[j][0] ? shown(t->names[j], key, sizeof key) : NULL;
         if (!col) {
             snprintf(key, sizeof key, "column %d", j + 1);
             col = key;
         }
-        char buf[400];
         if (k < 0)
             return err_set_at(e, SO_ERR_INPUT, t->path, lineno, col, "'%s' is not a number",
                               shown(field[j], buf, sizeof buf));
@@ -319,7 +310,7 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             (void)quotes_open_after(p, ",;", false, &seen);
             semi = seen;
         }
-        const char *seps = semi ? ";" : ",;";
+        const char *seps = semi ? ";" : ","; /* a ';' in a comma file's cell is its text */
         int start = lineno;
         if (quotes_open_after(p, seps, false, NULL)) {
             size_t used = strlen(p);
@@ -335,7 +326,14 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             }
             memcpy(rec, p, used + 1);
             while (open) {
-                if (getline(&line, &len, f) < 0) {
+                ssize_t more = getline(&line, &len, f);
+                if (more >= 0 && (size_t)more != strlen(line)) { /* a NUL in the record */
+                    rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno + 1, NULL,
+                                    "not a text file (a NUL byte)");
+                    stop = true;
+                    break;
+                }
+                if (more < 0) {
                     if (feof(f) && !ferror(f))
                         rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL,
                                         "a quoted field is not closed (no '\"' before the end "
@@ -374,8 +372,10 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
             int at = lineno;
             for (const char *q = bad; *q; q++)
                 at -= *q == '\n';
+            char sb[400];
             rc = err_set_at(e, SO_ERR_INPUT, t->path, at, NULL,
-                            "text after a quoted field's closing quote: '%.20s'", bad);
+                            "text after a quoted field's closing quote: '%s'",
+                            shown(bad, sb, sizeof sb));
             break;
         }
         if (semi) /* "0,13" is 0.13 */
@@ -393,18 +393,21 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
                 text |= parse_num(field[j], &v) < 0;
             }
             if (text) {
-                if ((rc = take_header(t, field, n, start, e)))
+                if ((rc = take_header(t, field, n, e)))
                     break;
                 continue;
             }
             t->cols = n;
         }
-        if (n > t->cols) { /* never a value in the wrong column (it took the first ones) */
+        int extra = 0; /* fields past the header's with text (blank ones: a trailing ',') */
+        for (int j = t->cols; j < n && j < CSV_MAX_FIELDS; j++)
+            extra += field[j][0] != '\0';
+        if (extra) { /* never a value in the wrong column (it took the first ones) */
             rc = err_set_at(e, SO_ERR_INPUT, t->path, start, NULL, "%d fields, but the %s has %d%s",
                             n, t->header ? "header" : "first row", t->cols,
                             semi ? ""
                                  : " (decimal commas? a file that writes 0,13 separates its "
-                                   "fields with ';', or give --decimal-comma)");
+                                   "fields with ';')");
             break;
         }
         if (t->rows == cap && grow(t, &cap)) {
@@ -508,11 +511,23 @@ const char *csv_table_name(const csv_table_t *t, int j)
 
 int csv_table_find(const csv_table_t *t, const char *const *names, err_t *e)
 {
-    if (t->header)
-        for (int j = 0; j < t->cols; j++)
-            for (const char *const *n = names; *n; n++)
-                if (strcasecmp(t->names[j], *n) == 0)
-                    return j;
+    int found = -1;
+    for (int j = 0; t->header && j < t->cols; j++)
+        for (const char *const *n = names; *n; n++)
+            if (strcasecmp(t->names[j], *n) == 0) {
+                if (found >= 0) { /* which one? (the first had been taken silently) */
+                    char b1[400], b2[400];
+                    err_set(e, SO_ERR_INPUT,
+                            "%s: columns %d ('%s') and %d ('%s') both match '%s': rename one",
+                            t->path, found + 1, shown(t->names[found], b1, sizeof b1), j + 1,
+                            shown(t->names[j], b2, sizeof b2), names[0]);
+                    return -1;
+                }
+                found = j;
+                break;
+            }
+    if (found >= 0)
+        return found;
     char have[512] = "";
     size_t len = 0;
     for (int j = 0; t->header && j < t->cols && len < sizeof have; j++) {
@@ -541,12 +556,11 @@ double csv_table_value(const csv_table_t *t, int i, int j)
 int csv_table_number(const csv_table_t *t, int i, int j, int integral, double *v, err_t *e)
 {
     double x = csv_table_value(t, i, j);
-    char key[32];
+    char key[400];
     const char *col = csv_table_name(t, j);
-    if (!col[0]) {
+    if (!col[0])
         snprintf(key, sizeof key, "column %d", j + 1);
-        col = key;
-    }
+    col = col[0] ? shown(col, key, sizeof key) : key;
     const char *text = csv_table_text(t, i, j);
     char buf[400];
     if (text) /* a text cell (csv_table_read_text) in a column that is used */
@@ -554,8 +568,8 @@ int csv_table_number(const csv_table_t *t, int i, int j, int integral, double *v
                           "'%s' is not a number", shown(text, buf, sizeof buf));
     if (isnan(x) && i >= 0 && i < t->rows && j >= t->fields[i])
         return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col,
-                          "the row ends after %d fields (column %d of %d is missing)", t->fields[i],
-                          j + 1, t->cols);
+                          "the row ends after %d field%s (column %d of %d is missing)",
+                          t->fields[i], t->fields[i] == 1 ? "" : "s", j + 1, t->cols);
     if (isnan(x))
         return err_set_at(e, SO_ERR_INPUT, t->path, csv_table_line(t, i), col, "empty cell");
     if (integral && x != floor(x))

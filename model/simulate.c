@@ -533,10 +533,12 @@ static int integrate(sim_run_t *run, sim_result_t *r, err_t *e)
             r->cvode_flag = flag;
             /* the case's key that sets CVODE's step limit (its message says
              * "mxstep": found by a probe of bad inputs) */
-            char hint[96] = "";
+            char hint[128] = ""; /* the call's span: the first one runs the transient */
+            double from = i == (first > 0 ? first : 1) ? 0.0 : (i - 1) * dt;
             if (flag == CV_TOO_MUCH_WORK)
-                snprintf(hint, sizeof hint, " (solver.max_steps = %ld a %g s output interval)",
-                         (long)run->s.c->solver.max_steps, dt);
+                snprintf(hint, sizeof hint,
+                         " (solver.max_steps = %ld steps for the output span %g..%g s)",
+                         (long)run->s.c->solver.max_steps, from, tout);
             rc = err_set(e, SO_ERR_RUN, "CVODE failed at t = %.6g s: %s%s", t, r->message, hint);
             break;
         }

@@ -65,6 +65,8 @@ typedef struct {
  * failure after the computing had exited 1 with the work lost): EXIT_OK, or
  * EXIT_USAGE said. */
 int cli_out_check(const char *sub, const char *path);
+/* The same, its message naming path after label ("-o ", "OUT "). */
+int cli_out_check_as(const char *sub, const char *label, const char *path);
 int cli_out_open(cli_out_t *o, const char *path, const char *sub);
 /* EXIT_USAGE after the message for -o '' (an empty file name), else EXIT_OK. */
 int cli_out_refuse_empty(const char *sub, const char *path);

@@ -84,7 +84,8 @@ int cli_case(int argc, char **argv)
     }
     const char *in = n ? arg[0] : NULL; /* show without FILE: the built-in case */
     /* save's OUT before the reading (its unwritable directory exited 1 after) */
-    if (!strcmp(sub, "save") && strcmp(arg[1], "-") && (rc = cli_out_check("case", arg[1]))) {
+    if (!strcmp(sub, "save") && strcmp(arg[1], "-") &&
+        (rc = cli_out_check_as("case", "save OUT ", arg[1]))) {
         free(c);
         return rc;
     }

@@ -35,6 +35,14 @@ static int parse_params(const char *s, bool use[FIT_NPARAMS])
         }
         use[k] = true;
     }
+    bool any = false;
+    for (int k = 0; k < FIT_NPARAMS; k++)
+        any |= use[k];
+    if (!any) { /* -p "": a usage error, not the target's ("the band: no free parameter") */
+        fprintf(stderr, "shockopt fit: -p names no parameter (allowed: outer_radius, preload, "
+                        "bleed_area, port_area)\n");
+        return EXIT_USAGE;
+    }
     return EXIT_OK;
 }
 
@@ -146,7 +154,8 @@ static const cli_use_t fit_options[] = {
     {&opt_params, CLI_AT(fit_args_t, params)},
     {&opt_stress_target, CLI_AT(fit_args_t, stress)},
     {&cli_opt_set, CLI_AT(fit_args_t, sets)},
-    {&cli_opt_columns, CLI_AT(fit_args_t, columns)},
+    {&cli_opt_columns, CLI_AT(fit_args_t, columns),
+     .help = "the measured file's columns by header name, e.g. v=speed,F=load"},
     {&cli_opt_units, CLI_AT(fit_args_t, units)},
     {&cli_opt_decimal_comma, CLI_AT(fit_args_t, decimal_comma)},
     {&cli_opt_out, CLI_AT(fit_args_t, out), .argh = "OUT.cfg",
@@ -248,7 +257,12 @@ int cli_fit(int argc, char **argv)
         goto cleanup;
     }
     /* -o before the fit (an unwritable directory exited 1 after it, the fit lost) */
-    if (a.out && strcmp(a.out, "-") && (rc = cli_out_check("fit", a.out)))
+    if (a.out && !strcmp(a.out, "-")) { /* it wrote a file named '-' */
+        rc = cli_usage_error("fit", "-o -: the fitted case goes to a file (the fit's report is "
+                                    "on standard output)");
+        goto cleanup;
+    }
+    if (a.out && (rc = cli_out_check("fit", a.out)))
         goto cleanup;
     if ((rc = cli_load_case_set("fit", a.case_path, &a.sets, c)))
         goto cleanup;

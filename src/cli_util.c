@@ -54,6 +54,11 @@ int cli_out_refuse_empty(const char *sub, const char *path)
 
 int cli_out_check(const char *sub, const char *path)
 {
+    return cli_out_check_as(sub, "-o ", path);
+}
+
+int cli_out_check_as(const char *sub, const char *label, const char *path)
+{
     if (cli_out_refuse_empty(sub, path))
         return EXIT_USAGE;
     struct stat st;
@@ -72,7 +77,7 @@ int cli_out_check(const char *sub, const char *path)
         *slash = '\0';
     err_t e = {0};
     if (atomic_file_check_dir(dir, &e)) {
-        cli_error(sub, "-o %s: %s", path, e.msg);
+        cli_error(sub, "%s%s: %s", label, path, e.msg);
         return EXIT_USAGE;
     }
     return EXIT_OK;
@@ -208,17 +213,20 @@ int cli_field_lookup(const char *path, err_t *e)
      * "unknown key", found by a probe of bad inputs) */
     char keys[240] = "";
     int nk = 0;
-    for (int k = 0; k < case_io_field_count() && nk < 4; k++) {
-        case_field_info_t fi;
-        if (case_io_field_info(k, &fi) == SO_OK && !strcmp(fi.group, path)) {
+    size_t lp = strlen(path);
+    for (int k = 0; k < case_io_field_count(); k++) {
+        case_field_info_t fi; /* the group or one inside it ("valves": valves.rebound.*) */
+        if (case_io_field_info(k, &fi) == SO_OK && !strncmp(fi.group, path, lp) &&
+            (fi.group[lp] == '\0' || fi.group[lp] == '.')) {
             size_t l = strlen(keys);
-            snprintf(keys + l, sizeof keys - l, "%s%s.%s", nk ? ", " : "", path, fi.key);
+            if (nk < 4)
+                snprintf(keys + l, sizeof keys - l, "%s%s.%s", nk ? ", " : "", fi.group, fi.key);
             nk++;
         }
     }
     if (nk) {
         err_set(e, SO_ERR_INPUT, "%s is a group of the case: give GROUP.KEY, e.g. %s%s", path, keys,
-                nk == 4 ? ", ..." : "");
+                nk > 4 ? ", ..." : "");
         return -1;
     }
     int best = -1, bestd = 4;

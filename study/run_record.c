@@ -15,6 +15,7 @@
 #include "case_io.h"
 #include "pool.h"
 #include "run_impl.h"
+#include "runs.h"
 
 /* A count option not given (< 0): the record's. */
 static int recorded_count(const nsga2_run_t *rec, const char *key, const char *path, long *v,
@@ -53,14 +54,31 @@ int run_record_read(const char *dir, nsga2_run_t *rec, err_t *e)
     int rc = run_dir_path(dir, RUN_FILE_CHECKPOINT, path, sizeof path, e);
     if (rc)
         return rc;
-    char progress[1024];
-    if (access(path, F_OK) != 0 && errno == ENOENT &&
-        !run_dir_path(dir, RUN_FILE_PROGRESS, progress, sizeof progress, NULL) &&
-        access(progress, F_OK) != 0 && errno == ENOENT) /* no run's files at all */
-        return err_set(e, SO_ERR_INPUT,
-                       "--resume %s: not a run directory (no %s, no %s: give the directory an "
-                       "optimize --out wrote)",
-                       dir, run_file_name(RUN_FILE_CHECKPOINT), run_file_name(RUN_FILE_PROGRESS));
+    if (access(path, F_OK) != 0 && errno == ENOENT) {
+        /* no checkpoint: which directory is it?  An enumeration's (its
+         * progress.cfg says so), one of no run's files at all, or a run
+         * stopped before its first checkpoint (below) */
+        bool any = false;
+        for (int f = 0; f < RUN_NFILES && !any; f++) {
+            char other[1024];
+            any = !run_dir_path(dir, (run_file_t)f, other, sizeof other, NULL) &&
+                  access(other, F_OK) == 0;
+        }
+        runs_progress_t *pr = malloc(sizeof *pr);
+        bool enumeration =
+            pr && runs_progress_read(dir, pr, NULL) == SO_OK && pr->p.kind == RUN_ENUMERATE;
+        free(pr);
+        if (enumeration)
+            return err_set(e, SO_ERR_INPUT,
+                           "--resume %s: an enumeration's directory (an enumerate keeps no "
+                           "checkpoint: nothing to resume; run it again with --force)",
+                           dir);
+        if (!any)
+            return err_set(e, SO_ERR_INPUT,
+                           "--resume %s: not a run directory (none of a run's files: give the "
+                           "directory an optimize --out wrote)",
+                           dir);
+    }
     if (access(path, F_OK) != 0 && errno == ENOENT)
         return err_set(e, SO_ERR_INPUT,
                        "--resume %s: no %s (nothing to resume: a run stopped before its first "

@@ -428,9 +428,29 @@ static void csv_row_width_and_shown_text(void **state)
     assert_int_equal(csv_table_number(t, 0, 2, 1, &v, &e), SO_ERR_INPUT);
     assert_non_null(strstr(e.msg, "empty cell"));
     csv_table_free(t);
-    put_file(p, "v,F,V\n1,2,3\n");
+    /* a column named twice: refused where it is looked up (a repeated
+     * channel nothing reads is no error), never the first taken silently */
+    put_file(p, "v,F,V,temp,Temp\n1,2,3,4,5\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    const char *vn[] = {"v", NULL}, *fn[] = {"F", NULL};
+    assert_int_equal(csv_table_find(t, vn, &e), -1);
+    assert_non_null(strstr(e.msg, "columns 1 ('v') and 3 ('V') both match 'v': rename one"));
+    assert_int_equal(csv_table_find(t, fn, &e), 1);
+    csv_table_free(t);
+    /* blank fields past the header's (a trailing ',') are no values: read */
+    put_file(p, "v,F\n0.5,300,\n0.6,310,,\n");
+    assert_int_equal(csv_table_read(p, &t, &e), SO_OK);
+    assert_int_equal(csv_table_rows(t), 2);
+    csv_table_free(t);
+    /* a ';' in a comma file's text cell is its text, not a separator */
+    put_file(p, "v,F,note\n1,500,c;d\n");
+    assert_int_equal(csv_table_read_text(p, &t, &e), SO_OK);
+    assert_string_equal(csv_table_text(t, 0, 2), "c;d");
+    csv_table_free(t);
+    /* a header's name escaped in messages too */
+    put_file(p, "v,F\x1b[31m\n1,x\n");
     assert_int_equal(csv_table_read(p, &t, &e), SO_ERR_INPUT);
-    assert_non_null(strstr(e.msg, "column 'V' is named twice (columns 1 and 3)"));
+    assert_non_null(strstr(e.key, "F\\x1B[31m"));
     FILE *f = fopen(p, "wb");
     assert_non_null(f);
     fwrite("v,F\n1,\0002\n", 1, 10, f);

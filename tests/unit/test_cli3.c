@@ -564,11 +564,15 @@ static void measured_input_refusals(void **state)
      * after it) */
     r = run("case save - nodir/x.cfg < /dev/null");
     assert_int_equal(r.status, 2);
-    assert_non_null(strstr(r.err, "-o nodir/x.cfg: nodir: No such file or directory"));
+    assert_non_null(strstr(r.err, "save OUT nodir/x.cfg: nodir: No such file or directory"));
     done(&r);
     r = run("fit -r rebound -o nodir/f.cfg");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "-o nodir/f.cfg: nodir: No such file or directory"));
+    done(&r);
+    r = run("fit -r rebound -o - && ls -- -");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "-o -: the fitted case goes to a file"));
     done(&r);
     r = run("case bogus");
     assert_int_equal(r.status, 2);
@@ -621,7 +625,7 @@ static void case_input_messages(void **state)
     done(&r);
     r = run("eval --set solver.max_steps=10");
     assert_int_equal(r.status, 1);
-    assert_non_null(strstr(r.err, "(solver.max_steps = 10 a "));
+    assert_non_null(strstr(r.err, "(solver.max_steps = 10 steps for the output span 0..0.5 s)"));
     done(&r);
 }
 

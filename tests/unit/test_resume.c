@@ -397,7 +397,16 @@ static void resume_checks_the_record(void **state)
     /* a directory of no run's files: said so (it suggested --force) */
     r = run("--version >/dev/null && mkdir -p rec7 && %s optimize --resume rec7", bin);
     assert_int_equal(r.status, 2);
-    assert_non_null(strstr(r.err, "rec7: not a run directory (no checkpoint.cfg, no progress.cfg"));
+    assert_non_null(strstr(r.err, "rec7: not a run directory (none of a run's files"));
+    done(&r);
+    /* an enumeration's directory: said so (its progress.cfg's kind) */
+    r = run("--version >/dev/null && mkdir -p rec8 && printf 'kind = \"enumerate\";\\nstate = "
+            "\"finished\";\\n' > "
+            "rec8/progress.cfg && %s optimize --resume rec8",
+            bin);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "rec8: an enumeration's directory (an enumerate keeps no "
+                                  "checkpoint: nothing to resume"));
     done(&r);
     /* --resume never creates its directory */
     r = run("optimize --resume never/made --no-psd --pop 8");
