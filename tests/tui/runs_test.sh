@@ -319,6 +319,13 @@ if screen | head -1 | grep -q "design \[2 2 2 1 1 1\]"; then ok "the Design scre
 keys r
 check "r ranks from the Design screen's design" "from the Design screen's design" 10
 if wait_until 10 sh -c "$T capture-pane -p -t so | grep -qE '^ +1 +1\.000 +0\.000 +2 +2 +2 +1 +1 +1 '"; then ok "and #19 is 0 from it"; else bad "Pareto's first row ranked from the Design screen's design" "$(screen | grep -E '^ +1 ')"; fi
+# another design on the Design screen: Pareto ranks from it (the point is
+# made again for it: the cache's key has the levels), #19 no longer 0
+keys F2 j j j +
+check "the Design screen's design changed" "design [2 2 2 2 1 1]" 10
+keys F6
+ranked_from_other() { ! screen | grep -qE '^ +[0-9]+ +[0-9.]+ +0\.000 +2 +2 +2 +1 +1 +1 ' && screen | grep -qE '^ +[0-9]+ +[0-9.]+ +[0-9.]+ +2 +2 +2 +1 +1 +1 '; }
+if wait_until 10 ranked_from_other; then ok "ranked from the changed design: #19 is not 0 from it"; else bad "Pareto after the Design screen's design changed" "$(screen | grep -E '^ +[0-9]+ ' | head -5)"; fi
 quit
 
 if grep -qE "Sanitizer|runtime error" "$WORK/stderr.log" "$RUNS"/*/run.log 2>/dev/null; then
