@@ -81,6 +81,8 @@ int run_dir_clear(const char *dir, err_t *e)
 static int make_dir(const char *dir, run_dir_mode_t mode, err_t *e)
 {
     struct stat st;
+    if (!dir[0]) /* it said ": cannot create the output directory" (eval's -o '': an empty name) */
+        return err_set(e, SO_ERR_INPUT, "--out '': an empty directory name");
     if (mode == RUN_DIR_RESUME) {
         if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
             return err_set(e, SO_ERR_INPUT, "--resume %s: %s (nothing to resume)", dir,

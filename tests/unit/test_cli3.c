@@ -574,6 +574,10 @@ static void measured_input_refusals(void **state)
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "-o -: the fitted case goes to a file"));
     done(&r);
+    r = run("optimize --no-psd --pop 8 --gens 1 --out ''");
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, "--out '': an empty directory name"));
+    done(&r);
     r = run("case bogus");
     assert_int_equal(r.status, 2);
     assert_non_null(strstr(r.err, "'bogus' is not a case command: check, show, default or save"));
