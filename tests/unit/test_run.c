@@ -360,8 +360,15 @@ static void directory_modes(void **state)
     nsga2_run_t *rec = calloc(1, sizeof *rec);
     run_options_t o;
     run_options_init(&o, RUN_OPTIMIZE);
+    /* fresh holds notes.txt alone (--force took the run's files): no run's */
     assert_int_equal(run_resume_options("fresh", &o, rec, &e), SO_ERR_INPUT);
-    assert_non_null(strstr(e.msg, "no checkpoint.cfg"));
+    assert_non_null(strstr(e.msg, "fresh: not a run directory (none of a run's files"));
+    /* a run's file there (its log), no checkpoint: nothing to resume */
+    f = fopen("fresh/run.log", "w");
+    assert_non_null(f);
+    fclose(f);
+    assert_int_equal(run_resume_options("fresh", &o, rec, &e), SO_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "no checkpoint.cfg (nothing to resume"));
     free(rec);
     assert_string_equal(run_file_name(RUN_FILE_LOG), "run.log");
     char path[16];
