@@ -119,6 +119,12 @@ static reaction_t typed_save(app_t *a, void *ctx, const char *t)
         app_say(a, true, "no file name: not saved");
         return REACT_DRAW;
     }
+    struct stat st; /* refused at once (it asked to overwrite a directory first) */
+    if (stat(t, &st) == 0 && !S_ISREG(st.st_mode)) {
+        a->quit_after_save = false;
+        app_say(a, true, "%s: not a regular file: not saved", t);
+        return REACT_DRAW;
+    }
     if ((strcmp(t, a->path) || in_run_dir(t)) && exists(t)) {
         char q[LINE_EDIT_MAX + 40];
         snprintf(q, sizeof q, "%s exists: overwrite it?", t);
@@ -152,6 +158,10 @@ static reaction_t typed_open(app_t *a, void *ctx, const char *t)
 {
     (void)ctx;
     err_t e = {0};
+    if (!t[0]) { /* it said ": cannot open: No such file or directory" */
+        app_say(a, true, "no file name: nothing opened");
+        return REACT_DRAW;
+    }
     case_t *c = malloc(sizeof *c);
     if (!c) {
         err_set(&e, SO_ERR_RUN, "out of memory: %s not opened", t);
@@ -173,9 +183,23 @@ static reaction_t typed_open(app_t *a, void *ctx, const char *t)
     return r;
 }
 
+/* Unsaved edits are set aside only after a y (u undoes the open): Open had
+ * replaced them without a word (found by a probe of the prompts). */
+static reaction_t typed_open_ask(app_t *a, void *ctx, const char *t)
+{
+    if (t[0] && app_modified(a)) {
+        char q[LINE_EDIT_MAX + 80];
+        snprintf(q, sizeof q, "the case has unsaved changes: open %s instead (u brings them back)?",
+                 t);
+        app_confirm(a, q, typed_open, ctx, t);
+        return REACT_DRAW;
+    }
+    return typed_open(a, ctx, t);
+}
+
 reaction_t files_open(app_t *a)
 {
-    app_prompt(a, "open case file", a->path, typed_open, NULL);
+    app_prompt(a, "open case file", a->path, typed_open_ask, NULL);
     app_prompt_paths(a);
     return REACT_DRAW;
 }
@@ -215,6 +239,10 @@ static reaction_t write_export(app_t *a, void *ctx, const char *dir)
 
 static reaction_t typed_export(app_t *a, void *ctx, const char *dir)
 {
+    if (!dir[0]) { /* "" + "/curves.csv" was the root's (found by a probe of the prompts) */
+        app_say(a, true, "no directory name: not exported");
+        return REACT_DRAW;
+    }
     char p1[LINE_EDIT_MAX + 16], p2[LINE_EDIT_MAX + 16];
     snprintf(p1, sizeof p1, "%s/curves.csv", dir);
     snprintf(p2, sizeof p2, "%s/pareto.csv", dir);

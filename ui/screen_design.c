@@ -464,7 +464,7 @@ static int typed_level(const app_t *a, int v, const char *t)
     char *end;
     bool numbered = t[0] == '#';
     double x = strtod(t + numbered, &end);
-    if (end == t + numbered || *end)
+    if (end == t + numbered || *end || !isfinite(x)) /* inf matched level 1: |v - inf| <= inf */
         return -2;
     if (numbered)
         return x == floor(x) && x >= 1 && x <= a->c->levels[v].n ? (int)x : -1;
@@ -482,13 +482,23 @@ static reaction_t typed(app_t *a, void *ctx, const char *t)
     screen_t *s = ctx;
     int v = s->list.sel;
     int lv = typed_level(a, v, t);
+    /* the variable's values, as the message names them (it named neither the
+     * field nor them: found by a probe of the prompts) */
+    char vals[200] = "";
+    for (int i = 0; i < a->c->levels[v].n; i++) {
+        size_t l = strlen(vals);
+        snprintf(vals + l, sizeof vals - l, "%s%g", i ? ", " : "",
+                 a->c->levels[v].value[i] / var_scale(v));
+    }
+    const char *unit = var_scale(v) == MM ? " mm" : "";
     if (lv == -2) {
-        app_say(a, true, "'%s' is not a number (a value, or #level)", t);
+        app_say(a, true, "%s: '%s' is not a number (one of %s%s, or #1..#%d for a level)",
+                var_label[v], t, vals, unit, a->c->levels[v].n);
         return REACT_DRAW;
     }
     if (lv < 0) {
-        app_say(a, true, "%s: %s is neither one of its values nor a level #1..#%d", var_label[v], t,
-                a->c->levels[v].n);
+        app_say(a, true, "%s: %s is neither one of its values (%s%s) nor a level #1..#%d",
+                var_label[v], t, vals, unit, a->c->levels[v].n);
         return REACT_DRAW;
     }
     return set_level(s, a, lv);

@@ -52,5 +52,26 @@ if cmp -s <(body "$WORK/curves.csv") <(body "$WORK/d2/curves.csv"); then
 else
     ok "the two designs' curves differ"
 fi
+# from a probe of the prompts: an empty directory name is refused (it was
+# "" + "/curves.csv", the root's: it asked to overwrite /curves.csv)
+keys E C-u Enter
+check "an empty export directory is refused" "no directory name: not exported"
+# a Design value of inf or 1e400 is no value (it took level 1): refused,
+# naming the field and its values
+keys F2 Enter C-u inf Enter
+check "inf is refused on the Design screen" "x4 rebound disc count: 'inf' is not a number (one of 1, 2, 3"
+if screen | head -1 | grep -q "design \[3 7 3 5 1 8\]"; then ok "and the design is unchanged"; else bad "the design after inf" "$(screen | head -1)"; fi
+# Save onto a directory refused at once (it asked to overwrite it first)
+mkdir -p "$WORK/adir"
+keys S C-u adir Enter
+check "Save onto a directory is refused" "adir: not a regular file: not saved"
+# Open with unsaved edits asks first (it replaced them without a word)
+"$BIN" case default > "$WORK/other.cfg"
+keys R C-u other.cfg Enter
+check "Open with unsaved edits asks" "the case has unsaved changes: open other.cfg instead"
+keys n
+if screen | head -1 | grep -q "design \[3 7 3 5 1 8\]"; then ok "n keeps the edits"; else bad "the design after n" "$(screen | head -1)"; fi
+keys R C-u Enter
+check "an empty Open name is refused" "no file name: nothing opened"
 echo "1..$n"
 [ "$fails" -eq 0 ]

@@ -331,7 +331,7 @@ if screen | grep -q "(modified)"; then bad "an unchanged value marked the case m
 keys Enter C-u "#4" Enter
 check "#4 is level 4" "x5 top-mount force factor -> level 4"
 keys Enter C-u "#11" Enter
-check "#11 is refused" "neither one of its values nor a level #1..#10"
+check "#11 is refused, naming the values" "#11 is neither one of its values (0.1, 0.2, 0.3"
 keys j Enter C-u 1 Enter
 check "x6's value 1 is its level 10" "x6 top-mount displacement -> level 10"
 quit
