@@ -277,6 +277,27 @@ static int store_row(csv_table_t *t, char **field, int n, int lineno, err_t *e)
 
 enum { CSV_MAX_FIELDS = 4096 };
 
+/* *buf of *cap bytes holding at least need: doubled (a record over many
+ * lines costs its length); -1 without memory. */
+static int reserve(char **buf, size_t *cap, size_t need)
+{
+    if (need <= *cap)
+        return 0;
+    size_t nc = need > 2 * *cap ? need : 2 * *cap;
+    char *r = realloc(*buf, nc);
+    if (!r)
+        return -1;
+    *buf = r;
+    *cap = nc;
+    return 0;
+}
+
+/* getline's got bytes hold a NUL: no text file (the line's strings stop at it). */
+static bool has_nul(const char *line, ssize_t got)
+{
+    return got >= 0 && (size_t)got != strlen(line);
+}
+
 static int read_rows(csv_table_t *t, FILE *f, err_t *e)
 {
     char *line = NULL;
@@ -291,7 +312,7 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
     while ((got = getline(&line, &len, f)) >= 0) {
         lineno++;
         char *p = line;
-        if ((size_t)got != strlen(line)) { /* a NUL: no text file (its bytes cut at it) */
+        if (has_nul(line, got)) {
             rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno, NULL, "not a text file (a NUL byte)");
             break;
         }
@@ -315,19 +336,14 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
         if (quotes_open_after(p, seps, false, NULL)) {
             size_t used = strlen(p);
             bool open = true, stop = false;
-            if (used + 1 > rec_cap) {
-                char *r = realloc(rec, used + 1 > 2 * rec_cap ? used + 1 : 2 * rec_cap);
-                if (!r) {
-                    rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
-                    break;
-                }
-                rec = r;
-                rec_cap = used + 1 > 2 * rec_cap ? used + 1 : 2 * rec_cap;
+            if (reserve(&rec, &rec_cap, used + 1)) {
+                rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                break;
             }
             memcpy(rec, p, used + 1);
             while (open) {
                 ssize_t more = getline(&line, &len, f);
-                if (more >= 0 && (size_t)more != strlen(line)) { /* a NUL in the record */
+                if (has_nul(line, more)) {
                     rc = err_set_at(e, SO_ERR_INPUT, t->path, lineno + 1, NULL,
                                     "not a text file (a NUL byte)");
                     stop = true;
@@ -343,17 +359,11 @@ static int read_rows(csv_table_t *t, FILE *f, err_t *e)
                 }
                 lineno++;
                 line[strcspn(line, "\r\n")] = '\0';
-                size_t add = strlen(line), need = used + add + 2;
-                if (need > rec_cap) { /* doubling: a long record costs its length */
-                    size_t nc = need > 2 * rec_cap ? need : 2 * rec_cap;
-                    char *r = realloc(rec, nc);
-                    if (!r) {
-                        rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
-                        stop = true;
-                        break;
-                    }
-                    rec = r;
-                    rec_cap = nc;
+                size_t add = strlen(line);
+                if (reserve(&rec, &rec_cap, used + add + 2)) {
+                    rc = err_set(e, SO_ERR_RUN, "%s: out of memory", t->path);
+                    stop = true;
+                    break;
                 }
                 rec[used++] = '\n'; /* the line break is the field's text */
                 memcpy(rec + used, line, add + 1);

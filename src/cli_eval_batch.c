@@ -198,12 +198,8 @@ static void write_rows(FILE *f, const batch_job_t *j)
                 fprintf(f, "%d", b->level[k]);
             fputc(',', f);
         }
-        const double dv[] = {d->thickness[DIR_COMPRESSION] / MM,
-                             d->discs[DIR_COMPRESSION],
-                             d->thickness[DIR_REBOUND] / MM,
-                             d->discs[DIR_REBOUND],
-                             d->force_factor,
-                             d->displacement_factor};
+        double dv[CASE_NVARS];
+        dp_design_file_values(d, dv);
         for (int k = 0; k < CASE_NVARS; k++)
             put(f, dv[k]);
         const eval_qs_t *r = &b->r;

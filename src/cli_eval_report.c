@@ -574,19 +574,10 @@ static void json_design(FILE *f, const case_t *c, const eval_one_t *one)
         fputs("null", f);
     /* the design's physical values, named as the CSV files' columns (a
      * --values design has no levels, and a levels design said none) */
-    const design_t *d = &r->design;
-    const double dv[CASE_NVARS] = {d->thickness[DIR_COMPRESSION] / MM,
-                                   d->discs[DIR_COMPRESSION],
-                                   d->thickness[DIR_REBOUND] / MM,
-                                   d->discs[DIR_REBOUND],
-                                   d->force_factor,
-                                   d->displacement_factor};
-    static const char *const names[CASE_NVARS] = {
-        "compression_thickness_mm", "compression_discs",
-        "rebound_thickness_mm",     "rebound_discs",
-        "top_mount_force_factor",   "top_mount_displacement_factor"};
+    double dv[CASE_NVARS];
+    dp_design_file_values(&r->design, dv);
     for (int k = 0; k < CASE_NVARS; k++) {
-        fprintf(f, "%s\"%s\": ", k ? ", " : ", \"values\": {", names[k]);
+        fprintf(f, "%s\"%s\": ", k ? ", " : ", \"values\": {", dp_value_cols[k]);
         cli_json_num(f, dv[k]);
     }
     fputc('}', f);

@@ -15,18 +15,19 @@
 
 static int parse_params(const char *s, bool use[FIT_NPARAMS])
 {
-    char buf[256];
+    char buf[256], allowed[128] = "";
+    for (int k = 0; k < FIT_NPARAMS; k++) /* the names the messages list, fit's own */
+        snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed), "%s%s", k ? ", " : "",
+                 fit_param_names[k]);
     snprintf(buf, sizeof buf, "%s", s);
     memset(use, 0, sizeof(bool) * FIT_NPARAMS);
+    int n = 0;
     for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         int k = 0;
         while (k < FIT_NPARAMS && strcmp(t, fit_param_names[k]))
             k++;
         if (k == FIT_NPARAMS) {
-            fprintf(stderr,
-                    "shockopt fit: unknown parameter '%s' (allowed: outer_radius, preload, "
-                    "bleed_area, port_area)\n",
-                    t);
+            fprintf(stderr, "shockopt fit: unknown parameter '%s' (allowed: %s)\n", t, allowed);
             return EXIT_USAGE;
         }
         if (use[k]) { /* it had been taken once, silently */
@@ -34,13 +35,10 @@ static int parse_params(const char *s, bool use[FIT_NPARAMS])
             return EXIT_USAGE;
         }
         use[k] = true;
+        n++;
     }
-    bool any = false;
-    for (int k = 0; k < FIT_NPARAMS; k++)
-        any |= use[k];
-    if (!any) { /* -p "": a usage error, not the target's ("the band: no free parameter") */
-        fprintf(stderr, "shockopt fit: -p names no parameter (allowed: outer_radius, preload, "
-                        "bleed_area, port_area)\n");
+    if (!n) { /* -p "": a usage error, not the target's ("the band: no free parameter") */
+        fprintf(stderr, "shockopt fit: -p names no parameter (allowed: %s)\n", allowed);
         return EXIT_USAGE;
     }
     return EXIT_OK;

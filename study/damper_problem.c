@@ -406,19 +406,22 @@ int dp_results_init_at(dp_results_t *r, const case_t *c, int m, double record_s,
     return dp_reference_point(c, m, m >= 3 ? record_s : 0, r->p0, e);
 }
 
-/* P0 from the design at level[] (name: how messages call it), eps_PSD by its
- * own rig at record_s (0: c's record). */
-static int point_at(const case_t *c, const int level[CASE_NVARS], const char *name, int m,
-                    double record_s, double p0[4], err_t *e)
+/* P0 from c's named design k (reference_p0's words) or, k < 0, from the
+ * design at level[], eps_PSD by its own rig at record_s (0: c's record; m < 3:
+ * no rig). */
+static int point_at(const case_t *c, int k, const int level[CASE_NVARS], int m, double record_s,
+                    double p0[4], err_t *e)
 {
-    case_t *at = case_at_record(c, record_s, e);
+    memset(p0, 0, sizeof(double) * 4);
+    case_t *at = case_at_record(c, m >= 3 ? record_s : 0, e);
     if (!at)
         return SO_ERR_RUN;
     vibration_t *vib = NULL;
     dp_results_t r = {.c = at, .m = m};
     int rc = m >= 3 ? vibration_create(at, true, &vib, e) : SO_OK;
     if (!rc)
-        rc = design_p0(&r, at, vib, level, name, e);
+        rc = k >= 0 ? reference_p0(&r, at, vib, k, e)
+                    : design_p0(&r, at, vib, level, "the design", e);
     if (!rc)
         memcpy(p0, r.p0, sizeof r.p0);
     vibration_free(vib);
@@ -428,13 +431,12 @@ static int point_at(const case_t *c, const int level[CASE_NVARS], const char *na
 
 int dp_reference_point(const case_t *c, int m, double record_s, double p0[4], err_t *e)
 {
-    memset(p0, 0, sizeof(double) * 4);
     int k = case_find_design(c, c->preferences.reference);
-    if (k < 0)
+    if (k < 0) {
+        memset(p0, 0, sizeof(double) * 4);
         return SO_OK; /* utopia: the origin (eq. 9) */
-    char name[sizeof c->preferences.reference + 32];
-    snprintf(name, sizeof name, "reference design %s", c->preferences.reference);
-    return point_at(c, c->design[k].level, name, m, m >= 3 ? record_s : 0, p0, e);
+    }
+    return point_at(c, k, NULL, m, record_s, p0, e);
 }
 
 int dp_design_point(const case_t *c, const int level[CASE_NVARS], int m, double record_s,
@@ -444,7 +446,7 @@ int dp_design_point(const case_t *c, const int level[CASE_NVARS], int m, double 
     design_t d;
     if (case_design_from_levels(c, level, &d, e))
         return SO_ERR_INPUT;
-    return point_at(c, level, "the design", m, m >= 3 ? record_s : 0, p0, e);
+    return point_at(c, -1, level, m, record_s, p0, e);
 }
 
 int dp_results_reference_at(dp_results_t *r, const vibration_t *vib, double record_s, err_t *e)

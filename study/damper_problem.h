@@ -135,6 +135,11 @@ void damper_problem_free(damper_problem_t *dp);
 /* The design of a level vector as opt/ holds it (0-based levels): SO_OK, or
  * SO_ERR_INPUT outside the case's levels. */
 int dp_design_of(const case_t *c, const double *x, design_t *d);
+/* The design's values in the files' units (thickness mm, discs, factors) and
+ * their columns' names (pareto.csv, evaluations.csv, eval --designs, eval
+ * --json), x1..x6's order: the one place that says them. */
+extern const char *const dp_value_cols[CASE_NVARS];
+void dp_design_file_values(const design_t *d, double v[CASE_NVARS]);
 /* The status of an evaluation made with errno cleared before it and
  * returning st (0 or a failed design's code): OPT_EVAL_NOMEM when an
  * allocation failed on the way (errno ENOMEM), whatever it returned: a

@@ -169,12 +169,10 @@ static void put_design(FILE *fp, const case_t *c, const double *x)
         fputs(",,,,,,", fp);
         return;
     }
-    put_num(fp, d.thickness[DIR_COMPRESSION] / MM);
-    fprintf(fp, ",%d", d.discs[DIR_COMPRESSION]);
-    put_num(fp, d.thickness[DIR_REBOUND] / MM);
-    fprintf(fp, ",%d", d.discs[DIR_REBOUND]);
-    put_num(fp, d.force_factor);
-    put_num(fp, d.displacement_factor);
+    double v[CASE_NVARS];
+    dp_design_file_values(&d, v); /* counts print as digits: csv_format_double's whole numbers */
+    for (int k = 0; k < CASE_NVARS; k++)
+        put_num(fp, v[k]);
 }
 
 /* Every constraint met (DP_G_CARRIED: the SE and the travel only ride along). */
@@ -219,7 +217,17 @@ static double yield_of(const case_t *c, const double *g)
 #define COL_NR "rebound_discs"
 #define COL_SF "top_mount_force_factor"
 #define COL_SX "top_mount_displacement_factor"
-static const char *const value_cols[CASE_NVARS] = {COL_HC, COL_NC, COL_HR, COL_NR, COL_SF, COL_SX};
+const char *const dp_value_cols[CASE_NVARS] = {COL_HC, COL_NC, COL_HR, COL_NR, COL_SF, COL_SX};
+
+void dp_design_file_values(const design_t *d, double v[CASE_NVARS])
+{
+    v[0] = d->thickness[DIR_COMPRESSION] / MM;
+    v[1] = d->discs[DIR_COMPRESSION];
+    v[2] = d->thickness[DIR_REBOUND] / MM;
+    v[3] = d->discs[DIR_REBOUND];
+    v[4] = d->force_factor;
+    v[5] = d->displacement_factor;
+}
 static const char *design_header =
     "x1,x2,x3,x4,x5,x6," COL_HC "," COL_NC "," COL_HR "," COL_NR "," COL_SF "," COL_SX;
 
@@ -541,7 +549,7 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
      * 0.2 mm designs the objectives belong to) */
     int jv[CASE_NVARS];
     for (int j = 0; j < CASE_NVARS; j++) {
-        const char *col[] = {value_cols[j], NULL};
+        const char *col[] = {dp_value_cols[j], NULL};
         jv[j] = rc ? -1 : csv_table_find(t, col, NULL);
     }
     if (!rc && n > 0) {
@@ -565,7 +573,7 @@ int dp_read_pareto(const char *path, const case_t *c, double **x, double **f, do
             double got = jv[j] >= 0 ? csv_table_value(t, i, jv[j]) : NAN;
             if (isfinite(got)) /* the one rule, eval --designs' too */
                 rc = case_check_level_value(c, j, (int)lv, got, path, csv_table_line(t, i),
-                                            value_cols[j], e);
+                                            dp_value_cols[j], e);
         }
         for (int j = 0; !rc && j < *m; j++)
             rc = csv_table_number(t, i, jf[j], 0, &(*f)[(size_t)i * *m + j], e);

@@ -201,12 +201,8 @@ static int plots(screen_t *s, app_t *a, const plot_t **p, char *name, char *capt
     /* the design (named when the case names its levels: dp_design_label)
      * and, on the PSD plot, its eps_PSD, as `shockopt plot -o` titles it:
      * the header that says it on the screen is not in the picture */
-    const char *named = NULL;
-    for (int k = 0; k < a->c->n_designs && !named; k++)
-        if (!memcmp(a->c->design[k].level, a->level, sizeof a->level))
-            named = a->c->design[k].name;
     char dl[300];
-    dp_design_label(named, a->level, dl, sizeof dl);
+    dp_design_label(pins_case_name(a->c, a->level), a->level, dl, sizeof dl);
     int len = snprintf(caption, n, "design %s", dl);
     if (ps->kind == KIND_PSD && a->psd_current && a->psd.ok && len > 0 && (size_t)len < n)
         snprintf(caption + len, n - (size_t)len, ", eps_PSD %.4f", a->psd.eps);
